@@ -1,0 +1,9 @@
+add_executable(atmoglobe
+  main.cpp options.cpp stats.cpp cmd_render.cpp cmd_view.cpp)
+target_link_libraries(atmoglobe PRIVATE
+  atmo::scene CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
+  glfw atmo::imgui)
+atmo_target_settings(atmoglobe)
+# GLFW must not pull in GL headers: the engine owns GL, ImGui's backend has its own loader.
+target_compile_definitions(atmoglobe PRIVATE GLFW_INCLUDE_NONE)
+set_target_properties(atmoglobe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,29 @@
+#pragma once
+// The subcommands. Each returns the process exit code: 0 success, 1 failure, 2 bad usage.
+#include <string>
+
+#include "options.hpp"
+
+namespace atmo::app {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+/** Prints "atmoglobe <command>: <message>" as one line on stderr. */
+void printError(const std::string& command, const std::string& message);
+
+struct RenderCommand {
+  ViewOptionsText view;
+  std::string outPath;
+};
+int runRender(const RenderCommand& command);
+
+struct ViewCommand {
+  ViewOptionsText view;
+  int frames = 0;  // 0: run until the window closes
+  std::string screenshotPath;
+};
+int runView(const ViewCommand& command);
+
+}  // namespace atmo::app

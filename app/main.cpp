@@ -1,0 +1,79 @@
+// atmoglobe: command line entry. `atmoglobe [view] [DATA]`, `atmoglobe render [DATA] --out F`.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+
+namespace atmo::app {
+
+void printError(const std::string& command, const std::string& message) {
+  std::fprintf(stderr, "atmoglobe %s: error: %s\n", command.c_str(), message.c_str());
+}
+
+}  // namespace atmo::app
+
+int main(int argc, char** argv) {
+  using namespace atmo::app;
+  // Logs go to stderr so stdout carries only results (written file paths, reports).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("atmoglobe"));
+  spdlog::set_pattern("[%l] %v");
+
+  // `atmoglobe [DATA] [options]` means `atmoglobe view ...`.
+  std::vector<std::string> args(argv + 1, argv + argc);
+  const std::vector<std::string> commands = {"view", "render"};
+  const bool topLevel =
+      !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
+  if (!topLevel &&
+      (args.empty() || std::find(commands.begin(), commands.end(), args[0]) == commands.end()))
+    args.insert(args.begin(), "view");
+
+  CLI::App app{"atmoglobe: 3D atmospheric data on a virtual globe (spherical volume textures)"};
+  app.set_version_flag("--version", "atmoglobe 0.1.0");
+  app.require_subcommand(1);
+  std::string logLevel = "info";
+  app.add_option("--log-level", logLevel, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+
+  ViewCommand view;
+  CLI::App* viewCmd = app.add_subcommand("view", "Open the interactive viewer window (default)");
+  viewCmd->fallthrough();  // --log-level may follow the subcommand
+  addViewOptions(*viewCmd, view.view, "1280x720");
+  auto* framesOpt =
+      viewCmd->add_option("--frames", view.frames, "Render this many frames, then exit")
+          ->check(CLI::Range(1, 1000000));
+  viewCmd
+      ->add_option("--screenshot", view.screenshotPath,
+                   "After the last frame, save the window (with its panel) as this PNG")
+      ->needs(framesOpt);
+
+  RenderCommand render;
+  CLI::App* renderCmd = app.add_subcommand("render", "Draw one picture headless (EGL) to a PNG");
+  renderCmd->fallthrough();
+  addViewOptions(*renderCmd, render.view, "1280x720");
+  renderCmd->add_option("--out", render.outPath, "Output PNG file")->required();
+
+  std::vector<const char*> cargs{argv[0]};
+  for (const auto& a : args) cargs.push_back(a.c_str());
+  try {
+    app.parse(int(cargs.size()), cargs.data());
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    const std::string name = viewCmd->parsed() ? "view" : renderCmd->parsed() ? "render" : "";
+    std::fprintf(stderr, "atmoglobe%s%s: error: %s (see --help)\n", name.empty() ? "" : " ",
+                 name.c_str(), e.what());
+    return kExitUsage;
+  }
+  spdlog::set_level(spdlog::level::from_str(logLevel));
+
+  if (renderCmd->parsed()) return runRender(render);
+  return runView(view);
+}

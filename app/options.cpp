@@ -1,0 +1,143 @@
+#include "options.hpp"
+
+#include <fmt/format.h>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+namespace atmo::app {
+
+namespace {
+
+// The extent of the default dataset (the Isabel grid, DATA.md), framed when no camera is given.
+geo::GeoExtent defaultDataExtent() {
+  return geo::GeoExtent::fromDegrees(-83.0, 23.7, -62.0, 41.7).value();
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t at = s.find(sep, start);
+    parts.push_back(s.substr(start, at == std::string::npos ? std::string::npos : at - start));
+    if (at == std::string::npos) break;
+    start = at + 1;
+  }
+  return parts;
+}
+
+std::optional<double> parseNumber(const std::string& s) {
+  double v = 0.0;
+  const char* end = s.data() + s.size();
+  auto [ptr, ec] = std::from_chars(s.data(), end, v);
+  if (ec != std::errc() || ptr != end || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::optional<int> parseInt(const std::string& s) {
+  int v = 0;
+  const char* end = s.data() + s.size();
+  auto [ptr, ec] = std::from_chars(s.data(), end, v);
+  if (ec != std::errc() || ptr != end) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+void addViewOptions(CLI::App& c, ViewOptionsText& t, const std::string& defaultSize) {
+  t.size = defaultSize;
+  t.layers = scene::Layers::all().toString();
+  c.add_option("DATA", t.data, "Dataset (not supported yet: the plain globe is drawn)");
+  c.add_option("--size", t.size, "Image size in pixels, WxH")->capture_default_str();
+  c.add_option("--camera", t.camera,
+               "LON,LAT,RANGE_KM[,HEADING_DEG,PITCH_DEG]: look at that ground point from that "
+               "range (heading 0 = north up, pitch -90 = straight down); default frames the data");
+  c.add_option("--vscale", t.vscale, "Vertical exaggeration k (0 < k <= 1000)")
+      ->capture_default_str();
+  c.add_option("--layers", t.layers,
+               fmt::format("Comma-separated layers: {}", fmt::join(scene::Layers::names(), ",")))
+      ->capture_default_str();
+  c.add_option("--stats", t.statsPath,
+               "Write GL renderer strings, size and GPU ms per pass to this JSON file");
+  c.add_flag("--gl-debug", t.glDebug, "Synchronous OpenGL debug output");
+}
+
+Result<ViewOptions> validate(const ViewOptionsText& t) {
+  ViewOptions o;
+  {
+    const auto parts = split(t.size, 'x');
+    std::optional<int> w, h;
+    if (parts.size() == 2) w = parseInt(parts[0]), h = parseInt(parts[1]);
+    if (!w || !h || *w < 1 || *h < 1 || *w > 16384 || *h > 16384)
+      return makeError(fmt::format(
+          "--size '{}': expected WxH with whole numbers of pixels from 1 to 16384", t.size));
+    o.widthPx = *w;
+    o.heightPx = *h;
+  }
+  if (!t.camera.empty()) {
+    const auto parts = split(t.camera, ',');
+    std::vector<double> v;
+    for (const auto& p : parts) {
+      const auto n = parseNumber(p);
+      if (!n) break;
+      v.push_back(*n);
+    }
+    if ((parts.size() != 3 && parts.size() != 5) || v.size() != parts.size())
+      return makeError(
+          fmt::format("--camera '{}': expected LON,LAT,RANGE_KM[,HEADING_DEG,"
+                      "PITCH_DEG] as numbers",
+                      t.camera));
+    auto lookAt = v.size() == 5 ? geo::LookAt::fromDegrees(v[0], v[1], v[2], v[3], v[4])
+                                : geo::LookAt::fromDegrees(v[0], v[1], v[2]);
+    if (!lookAt)
+      return makeError(fmt::format("--camera '{}': {}", t.camera, lookAt.error().message));
+    o.lookAt = lookAt.value();
+  }
+  if (!(t.vscale > 0.0) || t.vscale > 1000.0 || !std::isfinite(t.vscale))
+    return makeError(fmt::format("--vscale {}: expected a number in (0, 1000]", t.vscale));
+  o.frame.exaggeration = t.vscale;
+  auto layers = scene::Layers::parse(t.layers);
+  if (!layers) return layers.error();
+  o.frame.layers = layers.value();
+  if (!t.statsPath.empty()) {
+    if (auto s = checkOutputPath("--stats", t.statsPath); !s) return s.error();
+  }
+  o.statsPath = t.statsPath;
+  o.glDebug = t.glDebug;
+  return o;
+}
+
+geo::LookAt initialLookAt(const ViewOptions& o, int widthPx, int heightPx) {
+  if (o.lookAt) return *o.lookAt;
+  return geo::frameExtent(defaultDataExtent(), geo::radians(kFovYDegrees),
+                          double(widthPx) / double(heightPx));
+}
+
+geo::Camera makeCamera(const ViewOptions& o, int widthPx, int heightPx) {
+  return geo::Camera::fromLookAt(initialLookAt(o, widthPx, heightPx), widthPx, heightPx,
+                                 geo::radians(kFovYDegrees), o.frame.exaggeration);
+}
+
+Status checkOutputPath(const std::string& option, const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  const fs::path folder = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    return makeError(
+        fmt::format("{} {}: folder '{}' does not exist", option, path, folder.string()));
+  if (fs::is_directory(p, ec))
+    return makeError(fmt::format("{} {}: is a folder, expected a file name", option, path));
+  return Ok{};
+}
+
+Status checkData(const std::string& data) {
+  if (data.empty()) return Ok{};
+  return makeError(
+      fmt::format("DATA '{}': dataset readers are not built yet; run without DATA to "
+                  "see the plain globe",
+                  data));
+}
+
+}  // namespace atmo::app

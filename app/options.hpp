@@ -1,0 +1,52 @@
+#pragma once
+// Options every picture-making command shares (render, view, later record and bench), parsed by
+// CLI11 as strings and validated here so each bad value gets one line naming the option.
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/geo/camera.hpp"
+#include "atmoglobe/scene/layers.hpp"
+#include "atmoglobe/scene/renderer.hpp"
+
+namespace atmo::app {
+
+/** Raw option text, as typed. */
+struct ViewOptionsText {
+  std::string data;
+  std::string size;
+  std::string camera;
+  double vscale = 1.0;
+  std::string layers;
+  std::string statsPath;
+  bool glDebug = false;
+};
+
+/** Validated options. */
+struct ViewOptions {
+  int widthPx = 0;
+  int heightPx = 0;
+  std::optional<geo::LookAt> lookAt;  // empty: frame the data
+  scene::FrameSettings frame;
+  std::string statsPath;
+  bool glDebug = false;
+};
+
+/** Registers the shared options on a subcommand; @p defaultSize is "WxH". */
+void addViewOptions(CLI::App& command, ViewOptionsText& text, const std::string& defaultSize);
+/** Validates; errors name the option and what was expected. */
+Result<ViewOptions> validate(const ViewOptionsText& text);
+/** The look-at to start from: the given one, or one that frames the data. */
+geo::LookAt initialLookAt(const ViewOptions& options, int widthPx, int heightPx);
+/** The camera of initialLookAt on a viewport. */
+geo::Camera makeCamera(const ViewOptions& options, int widthPx, int heightPx);
+/** Checks that a file can be written at @p path (its folder exists, it is not a folder). */
+Status checkOutputPath(const std::string& option, const std::string& path);
+/** Rejects a DATA argument until dataset readers exist. */
+Status checkData(const std::string& data);
+
+/** Vertical field of view of every camera the app makes. */
+inline constexpr double kFovYDegrees = 45.0;
+
+}  // namespace atmo::app

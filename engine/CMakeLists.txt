@@ -1,0 +1,6 @@
+add_subdirectory(core)
+add_subdirectory(geo)
+add_subdirectory(io)
+add_subdirectory(gl)
+add_subdirectory(globe)
+add_subdirectory(scene)

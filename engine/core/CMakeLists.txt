@@ -1,0 +1,1 @@
+atmo_add_module(core SOURCES src/result.cpp PUBLIC_DEPS fmt::fmt)

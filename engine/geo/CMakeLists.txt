@@ -1,0 +1,3 @@
+atmo_add_module(geo
+  SOURCES src/earth.cpp src/extent.cpp src/camera.cpp
+  PUBLIC_DEPS atmo::core glm::glm)

@@ -1,0 +1,89 @@
+#pragma once
+/** @file
+ * A longitude/latitude rectangle that may cross the antimeridian (west > east) or span 360°, and
+ * the normalised coordinates (u, v, s) of the paper's Eq. 3 over it.
+ */
+#include <glm/vec3.hpp>
+#include <string>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/geo/earth.hpp"
+
+namespace atmo::geo {
+
+/**
+ * @brief West/south/east/north rectangle, radians.
+ *
+ * Stored as the west edge in [-π, π) and a width in (0, 2π], so "west > east" (crossing the
+ * antimeridian) and "global" need no special cases. Latitudes satisfy −π/2 ≤ south < north ≤ π/2.
+ */
+class GeoExtent {
+ public:
+  /**
+   * @brief Validated construction from degrees. West and east may be given in −180…180 or 0…360
+   * (or past 360); west > east after wrapping means the extent crosses the antimeridian; a span of
+   * exactly 360° (e.g. −180…180 or 0…360) is global.
+   */
+  static Result<GeoExtent> fromDegrees(double westDeg, double southDeg, double eastDeg,
+                                       double northDeg);
+  /** @brief The whole globe. */
+  static GeoExtent global();
+
+  double westRadians() const { return westRadians_; }
+  /** @brief East edge wrapped into (-π, π]. */
+  double eastRadians() const;
+  double southRadians() const { return southRadians_; }
+  double northRadians() const { return northRadians_; }
+  double widthRadians() const { return widthRadians_; }
+  double heightRadians() const { return northRadians_ - southRadians_; }
+
+  /** @brief True when the extent crosses ±180° (and is not global). */
+  bool crossesAntimeridian() const;
+  /** @brief True when the extent spans all 360° of longitude. */
+  bool isGlobal() const;
+  /** @brief Centre longitude (wrapped into [-π, π)) and latitude. */
+  double centerLongitudeRadians() const;
+  double centerLatitudeRadians() const { return 0.5 * (southRadians_ + northRadians_); }
+
+  /**
+   * @brief Longitude offset east of the west edge, unwrapped so it is continuous across the
+   * antimeridian and across the wrap of a global extent. Inside: [0, width]. Points outside map to
+   * whichever side of the extent is nearer (negative west of it, > width east of it), so the
+   * mapping is continuous at both edges.
+   */
+  double longitudeOffsetRadians(double longitudeRadians) const;
+
+  /** @brief True when (lon, lat) lies in the extent (edges included). */
+  bool contains(double longitudeRadians, double latitudeRadians) const;
+
+  /** @brief "W,S,E,N" in degrees, for messages. */
+  std::string toString() const;
+
+ private:
+  GeoExtent(double west, double south, double width, double north)
+      : westRadians_(west), southRadians_(south), northRadians_(north), widthRadians_(width) {}
+  double westRadians_;
+  double southRadians_;
+  double northRadians_;
+  double widthRadians_;
+};
+
+/**
+ * @brief The paper's Eq. 3: normalised texture coordinates of a scene point.
+ *
+ * u = lon offset / width, v = (lat − south)/(north − south), s = (h − bottom)/(top − bottom),
+ * with h recovered from the radius as (|p| − R)/k so the texture never changes with k.
+ */
+struct VolumeMapping {
+  GeoExtent extent;
+  double bottomMeters = 0.0;
+  double topMeters = 1.0;
+  double exaggeration = 1.0;
+
+  /** @brief (u, v, s) of a scene-space point, metres from the Earth's centre. */
+  glm::dvec3 normalizedCoordinates(const glm::dvec3& positionMeters) const;
+  /** @brief Scene-space point of normalised (u, v, s): the inverse map. */
+  glm::dvec3 positionMeters(const glm::dvec3& uvs) const;
+};
+
+}  // namespace atmo::geo

@@ -1,0 +1,40 @@
+#pragma once
+/** @file
+ * GL state has one owner (CONVENTIONS.md rule 4): each pass states the fixed-function state it
+ * needs as a PipelineState and applies it through the StateCache, which changes only what differs.
+ * Nothing assumes what the previous pass left behind. Code outside the engine that touches GL
+ * (ImGui's backend) must be followed by invalidate().
+ */
+namespace atmo::gl {
+
+/** @brief Depth test; reversed-Z, so "nearer" is Greater. */
+enum class DepthTest { Off, Greater, GreaterEqual, Always };
+/** @brief Blending of the fragment colour onto the target. */
+enum class Blend { Off, PremultipliedOver };
+/** @brief Face culling. Front faces are counter-clockwise. */
+enum class Cull { Off, Back, Front };
+
+/** @brief The fixed-function state one pass needs. */
+struct PipelineState {
+  DepthTest depthTest = DepthTest::Off;
+  bool depthWrite = false;
+  Blend blend = Blend::Off;
+  Cull cull = Cull::Off;
+};
+
+/** @brief Tracks the context's current fixed-function state and applies PipelineStates. */
+class StateCache {
+ public:
+  /** @brief Sets the state that never changes (reversed-Z clip control, seamless cubemaps). */
+  void initialize();
+  /** @brief Makes the context's state equal to @p state, issuing only the needed GL calls. */
+  void apply(const PipelineState& state);
+  /** @brief Forgets what is known, so the next apply() sets everything (after foreign GL code). */
+  void invalidate() { valid_ = false; }
+
+ private:
+  PipelineState current_;
+  bool valid_ = false;
+};
+
+}  // namespace atmo::gl

@@ -1,0 +1,45 @@
+#include "atmoglobe/gl/context.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "atmoglobe/gl/debug.hpp"
+#include "gl_internal.hpp"
+
+namespace atmo::gl {
+
+namespace {
+std::string glString(GLenum name) {
+  const auto* s = reinterpret_cast<const char*>(glGetString(name));
+  return s != nullptr ? std::string(s) : std::string("?");
+}
+}  // namespace
+
+Result<std::unique_ptr<Device>> Device::create(ProcLoader loader, std::string platform,
+                                               bool debug) {
+  const int version = gladLoadGL(reinterpret_cast<GLADloadfunc>(loader));
+  if (version == 0) return makeError(platform + ": could not load OpenGL functions");
+  const int major = GLAD_VERSION_MAJOR(version), minor = GLAD_VERSION_MINOR(version);
+  if (major * 10 + minor < 45)
+    return makeError(
+        fmt::format("{}: OpenGL {}.{} context, expected 4.5 core", platform, major, minor));
+  std::unique_ptr<Device> d(new Device());
+  d->info_ = {glString(GL_VENDOR), glString(GL_RENDERER), glString(GL_VERSION),
+              glString(GL_SHADING_LANGUAGE_VERSION), std::move(platform)};
+  glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &d->limits_.max3DTextureSize);
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &d->limits_.maxTextureSize);
+  installDebugOutput(debug);
+  d->state_.initialize();
+  d->emptyVertexArray_ = VertexArray::create();
+  spdlog::info("OpenGL: {} | {} | {} ({})", d->info_.vendor, d->info_.renderer, d->info_.version,
+               d->info_.platform);
+  return d;
+}
+
+Device::~Device() = default;
+
+void Device::drawFullscreenTriangle() { emptyVertexArray_.draw(Primitive::Triangles, 0, 3); }
+
+void Device::finish() { glFinish(); }
+
+}  // namespace atmo::gl

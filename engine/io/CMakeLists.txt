@@ -1,0 +1,4 @@
+atmo_add_module(io
+  SOURCES src/atomic_file.cpp src/image.cpp
+  PUBLIC_DEPS atmo::core
+  PRIVATE_DEPS atmo::stb fmt::fmt)

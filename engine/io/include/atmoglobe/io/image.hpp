@@ -1,0 +1,34 @@
+#pragma once
+/** @file 8-bit RGBA images, top row first, and their PNG encoding. */
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "atmoglobe/core/result.hpp"
+
+namespace atmo::io {
+
+/** @brief An sRGB-encoded 8-bit RGBA image, rows top to bottom. */
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgba;  ///< width·height·4 bytes
+
+  Image() = default;
+  Image(int w, int h) : width(w), height(h), rgba(std::size_t(w) * std::size_t(h) * 4u, 0) {}
+
+  /** @brief Pointer to the 4 bytes of pixel (x, y), y counted from the top. */
+  std::uint8_t* at(int x, int y) {
+    return &rgba[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4u];
+  }
+  const std::uint8_t* at(int x, int y) const {
+    return &rgba[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4u];
+  }
+};
+
+/** @brief Encodes @p image as PNG and writes it atomically (see writeFileAtomic). */
+Status writePng(const std::filesystem::path& path, const Image& image);
+/** @brief Reads a PNG or JPEG file into RGBA8; the error names the file and the problem. */
+Result<Image> readImage(const std::filesystem::path& path);
+
+}  // namespace atmo::io

@@ -1,0 +1,43 @@
+#include "atmoglobe/io/image.hpp"
+
+#include <fmt/format.h>
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include "atmoglobe/io/atomic_file.hpp"
+
+namespace atmo::io {
+
+namespace {
+void appendBytes(void* context, void* data, int size) {
+  auto* out = static_cast<std::vector<unsigned char>*>(context);
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  out->insert(out->end(), bytes, bytes + size);
+}
+}  // namespace
+
+Status writePng(const std::filesystem::path& path, const Image& image) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.rgba.size() != std::size_t(image.width) * std::size_t(image.height) * 4u)
+    return makeError(
+        fmt::format("{}: image is empty or its pixel buffer has the wrong size", path.string()));
+  std::vector<unsigned char> encoded;
+  if (stbi_write_png_to_func(appendBytes, &encoded, image.width, image.height, 4, image.rgba.data(),
+                             image.width * 4) == 0)
+    return makeError(fmt::format("{}: PNG encoding failed", path.string()));
+  return writeFileAtomic(path, encoded);
+}
+
+Result<Image> readImage(const std::filesystem::path& path) {
+  int w = 0, h = 0, channels = 0;
+  unsigned char* data = stbi_load(path.c_str(), &w, &h, &channels, 4);
+  if (data == nullptr)
+    return makeError(
+        fmt::format("{}: cannot read image: {}", path.string(), stbi_failure_reason()));
+  Image image(w, h);
+  std::copy(data, data + image.rgba.size(), image.rgba.begin());
+  stbi_image_free(data);
+  return image;
+}
+
+}  // namespace atmo::io

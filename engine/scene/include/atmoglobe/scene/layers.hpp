@@ -1,0 +1,40 @@
+#pragma once
+/** @file The scene's layers, as the CLI's --layers and state files name them. */
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "atmoglobe/core/result.hpp"
+
+namespace atmo::scene {
+
+/** @brief One drawable layer. Names are the lower-case enumerator names. */
+enum class Layer : unsigned {
+  Globe = 1u << 0,      ///< the plain sphere
+  Graticule = 1u << 1,  ///< 10° lon/lat lines on the sphere
+  Marker = 1u << 2,     ///< a ring at the camera's target point
+};
+
+/** @brief A set of layers. */
+class Layers {
+ public:
+  /** @brief Everything that exists. */
+  static Layers all();
+  /** @brief Parses "a,b,c"; unknown or repeated names are errors that list the valid ones. */
+  static Result<Layers> parse(std::string_view list);
+  /** @brief The valid names, in drawing order. */
+  static const std::vector<std::string>& names();
+
+  bool has(Layer layer) const { return (bits_ & unsigned(layer)) != 0; }
+  void set(Layer layer, bool on) {
+    bits_ = on ? bits_ | unsigned(layer) : bits_ & ~unsigned(layer);
+  }
+  /** @brief "a,b,c" in drawing order. */
+  std::string toString() const;
+  bool operator==(const Layers&) const = default;
+
+ private:
+  unsigned bits_ = 0;
+};
+
+}  // namespace atmo::scene

@@ -1,0 +1,60 @@
+#pragma once
+/** @file
+ * One frame: which passes run, in which order, into which target. Pass 1 fills the G-buffer with
+ * the globe; the present pass resolves it over the sky into an sRGB RGBA8 image with the screen-
+ * space marks. Later passes (entry/exit, ray cast) slot in between.
+ */
+#include <memory>
+#include <vector>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/geo/camera.hpp"
+#include "atmoglobe/gl/context.hpp"
+#include "atmoglobe/gl/shader.hpp"
+#include "atmoglobe/gl/timer.hpp"
+#include "atmoglobe/globe/gbuffer.hpp"
+#include "atmoglobe/globe/sphere_pass.hpp"
+#include "atmoglobe/io/image.hpp"
+#include "atmoglobe/scene/layers.hpp"
+
+namespace atmo::scene {
+
+/** @brief What a frame shows besides the camera. */
+struct FrameSettings {
+  Layers layers = Layers::all();
+  /** @brief Vertical exaggeration k shared by every layer (R + h·k). */
+  double exaggeration = 1.0;
+};
+
+/** @brief The sky colour (linear RGB) where nothing is drawn. */
+inline constexpr float kSkyLinear[3] = {0.002f, 0.003f, 0.008f};
+
+/** @brief Runs the frame's passes on one GL device. */
+class Renderer {
+ public:
+  static Result<std::unique_ptr<Renderer>> create(gl::Device& device,
+                                                  const gl::ShaderLibrary& shaders);
+  /** @brief Draws a frame of the camera's viewport size into the output target. */
+  Status render(const geo::Camera& camera, const FrameSettings& settings);
+  /** @brief The last frame as an image (waits for the GPU). */
+  io::Image readOutput() const;
+  /** @brief Copies the last frame into the window's default framebuffer. */
+  void presentToDefault() const;
+  /** @brief GPU time per pass of the newest finished frame; @p wait blocks for the last one. */
+  const std::vector<gl::PassTime>& passTimes(bool wait);
+
+ private:
+  explicit Renderer(gl::Device& device) : device_(device) {}
+  Status resize(int width, int height);
+
+  gl::Device& device_;
+  globe::GBuffer gbuffer_;
+  globe::SpherePass sphere_;
+  gl::Program present_;
+  gl::Texture output_;
+  gl::Framebuffer outputFramebuffer_;
+  gl::PassTimer timer_;
+  int width_ = 0, height_ = 0;
+};
+
+}  // namespace atmo::scene

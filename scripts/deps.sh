@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Shared by run.sh and test.sh: install the Debian packages atmoglobe needs, only those missing,
+# then configure and build. Sourced, not executed.
+set -euo pipefail
+
+ATMO_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+ATMO_BUILD=${ATMO_BUILD:-$ATMO_ROOT/build}
+
+# Build and runtime dependencies (Debian 12 names). Data packages are optional at run time,
+# but the default scene and the tests use them, so both scripts install them.
+ATMO_PACKAGES=(
+  cmake g++ make pkg-config
+  libglfw3-dev libglm-dev libnetcdf-dev netcdf-bin libstb-dev catch2 libimgui-dev python3-glad
+  libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev
+  libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libtbb-dev zlib1g-dev
+  xvfb x11-apps imagemagick
+  ferret-datasets xplanet-images gmt-gshhg-low libncarg-data
+)
+
+atmo_install_missing() {
+  local missing=() p
+  for p in "${ATMO_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "atmoglobe: installing missing Debian packages: ${missing[*]}"
+  local sudo=()
+  [ "$(id -u)" -ne 0 ] && sudo=(sudo)
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+atmo_build() {
+  # Configure once; later calls only rebuild what changed.
+  if [ ! -f "$ATMO_BUILD/CMakeCache.txt" ]; then
+    cmake -S "$ATMO_ROOT" -B "$ATMO_BUILD" -DCMAKE_BUILD_TYPE=Release
+  fi
+  cmake --build "$ATMO_BUILD" --parallel "$(nproc)"
+}

@@ -1,0 +1,26 @@
+#version 450 core
+// Final pass: the G-buffer colour over the sky, screen-space marks, sRGB encoding.
+#include "common_color.glsl"
+
+layout(binding = 0) uniform sampler2D uColor;
+layout(binding = 1) uniform sampler2D uPosition;
+uniform vec3 uSky;
+uniform int uMarker;
+uniform vec2 uMarkerPx;  // window pixels, origin bottom-left
+
+out vec4 outColor;
+
+void main() {
+    ivec2 px = ivec2(gl_FragCoord.xy);
+    vec4 surface = texelFetch(uColor, px, 0);
+    vec3 color = mix(uSky, surface.rgb, surface.a);
+    if (uMarker != 0) {
+        // A 2-pixel ring of radius 7 px with a dark halo so it reads on any background.
+        float r = length(gl_FragCoord.xy - uMarkerPx);
+        float ring = 1.0 - smoothstep(1.0, 2.0, abs(r - 7.0));
+        float halo = 1.0 - smoothstep(2.0, 3.5, abs(r - 7.0));
+        color = mix(color, vec3(0.0), 0.6 * halo);
+        color = mix(color, vec3(1.0, 0.78, 0.1), ring);
+    }
+    outColor = vec4(linearToSrgb(color), 1.0);
+}

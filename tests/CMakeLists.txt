@@ -1,0 +1,26 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One Catch2 binary per engine module (tests mirror engine/), plus the CLI tests.
+function(atmo_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain ${ARG_DEPS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  atmo_target_settings(${name})
+  catch_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}"
+                       ENVIRONMENT "ATMOGLOBE_SHADER_DIR=${PROJECT_SOURCE_DIR}/shaders")
+endfunction()
+
+atmo_add_test(test_geo SOURCES geo/test_earth.cpp geo/test_extent.cpp geo/test_camera.cpp
+              DEPS atmo::geo LABELS cpu)
+atmo_add_test(test_io SOURCES io/test_image.cpp DEPS atmo::io LABELS cpu)
+atmo_add_test(test_gl SOURCES gl/test_context.cpp gl/test_shader.cpp gl/test_objects.cpp
+              DEPS atmo::gl LABELS gpu)
+target_compile_definitions(test_gl PRIVATE ATMO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gl/data")
+atmo_add_test(test_scene SOURCES scene/test_layers.cpp scene/test_globe_render.cpp
+              DEPS atmo::scene LABELS gpu)
+atmo_add_test(test_app SOURCES app/test_cli.cpp DEPS atmo::io atmo::geo LABELS cli)
+target_compile_definitions(test_app PRIVATE
+  ATMOGLOBE_EXE="$<TARGET_FILE:atmoglobe>" ATMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_app atmoglobe)

@@ -1,0 +1,170 @@
+// The atmoglobe command as a user runs it: exit codes, one-line errors, files it writes.
+#include <sys/wait.h>
+#include <unistd.h>
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "atmoglobe/geo/camera.hpp"
+#include "atmoglobe/io/image.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+fs::path scratch() {
+  static const fs::path p = [] {
+    fs::path d = fs::temp_directory_path() / ("atmo_cli_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return p;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs the executable through the shell with @p env prefixed (e.g. "env -u DISPLAY").
+Run run(const std::string& args, const std::string& env = "") {
+  const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
+  const std::string cmd = env + " '" ATMOGLOBE_EXE "' " + args + " >'" + out.string() + "' 2>'" +
+                          err.string() + "' </dev/null";
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+int lineCount(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+bool isSky(const std::uint8_t* p) { return p[0] <= 12 && p[1] <= 14 && p[2] <= 26; }
+
+}  // namespace
+
+TEST_CASE("render writes the plain globe to a PNG", "[cli][render]") {
+  const fs::path png = scratch() / "globe.png";
+  const fs::path stats = scratch() / "stats.json";
+  const Run r = run("render --size 320x240 --out '" + png.string() + "' --stats '" +
+                    stats.string() + "' --log-level warn");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  REQUIRE(r.out == png.string() + "\n");
+  auto img = atmo::io::readImage(png);
+  REQUIRE(img.ok());
+  REQUIRE(img->width == 320);
+  REQUIRE(img->height == 240);
+  REQUIRE_FALSE(isSky(img->at(160, 100)));
+  REQUIRE(isSky(img->at(0, 0)));
+  REQUIRE(isSky(img->at(319, 239)));
+  const std::string json = slurp(stats);
+  for (const char* key : {"\"renderer\"", "\"vendor\"", "\"version\"", "\"passes\"", "\"gbuffer\"",
+                          "\"present\"", "\"gpu_ms\"", "\"total_ms\"", "\"width\": 320"})
+    REQUIRE(json.find(key) != std::string::npos);
+}
+
+TEST_CASE("bad options: one line naming the option, exit 2", "[cli][errors]") {
+  const fs::path png = scratch() / "never.png";
+  struct Case {
+    std::string args, mention;
+  };
+  const Case cases[] = {
+      {"render --size 0x0 --out " + png.string(), "--size"},
+      {"render --size 12 --out " + png.string(), "--size"},
+      {"render --camera 0,95,100 --out " + png.string(), "latitude"},
+      {"render --camera 0,45 --out " + png.string(), "--camera"},
+      {"render --camera 0,45,-3 --out " + png.string(), "range"},
+      {"render --layers globe,clouds --out " + png.string(), "clouds"},
+      {"render --vscale -1 --out " + png.string(), "--vscale"},
+      {"render --vscale abc --out " + png.string(), "--vscale"},
+      {"render --out", "--out"},
+      {"render --size 10x10", "--out"},
+      {"render --bogus --out " + png.string(), "--bogus"},
+      {"render --out /no/such/folder/x.png", "does not exist"},
+      {"view --screenshot x.png", "--frames"},
+      {"view --frames 0", "--frames"},
+  };
+  for (const auto& c : cases) {
+    const Run r = run(c.args);
+    INFO(c.args << " -> " << r.code << ": " << r.err);
+    REQUIRE(r.code == 2);
+    REQUIRE(lineCount(r.err) == 1);
+    REQUIRE(r.err.find(c.mention) != std::string::npos);
+  }
+  REQUIRE_FALSE(fs::exists(png));
+}
+
+TEST_CASE("failures: one line, exit 1", "[cli][errors]") {
+  const Run data = run("render synthetic:isabel --out " + (scratch() / "d.png").string());
+  REQUIRE(data.code == 1);
+  REQUIRE(lineCount(data.err) == 1);
+  REQUIRE(data.err.find("synthetic:isabel") != std::string::npos);
+
+  const Run noDisplay = run("view --frames 1", "env -u DISPLAY -u WAYLAND_DISPLAY");
+  REQUIRE(noDisplay.code == 1);
+  REQUIRE(lineCount(noDisplay.err) == 1);
+  REQUIRE(noDisplay.err.find("no display") != std::string::npos);
+}
+
+TEST_CASE("help on every command", "[cli][help]") {
+  for (const char* cmd : {"--help", "view --help", "render --help"}) {
+    const Run r = run(cmd);
+    INFO(cmd);
+    REQUIRE(r.code == 0);
+    const bool mentions =
+        r.out.find("--size") != std::string::npos || r.out.find("render") != std::string::npos;
+    REQUIRE(mentions);
+  }
+  REQUIRE(run("render --help").out.find("--out") != std::string::npos);
+}
+
+TEST_CASE("view under X: a screenshot with the globe and the panel", "[cli][window]") {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0')
+    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  const fs::path shot = scratch() / "shot.png";
+  const fs::path ref = scratch() / "ref.png";
+  const Run v =
+      run("view --size 640x480 --frames 30 --screenshot '" + shot.string() + "' --log-level warn");
+  INFO(v.err);
+  REQUIRE(v.code == 0);
+  const Run h = run("render --size 640x480 --out '" + ref.string() + "' --log-level warn");
+  REQUIRE(h.code == 0);
+  auto a = atmo::io::readImage(shot);
+  auto b = atmo::io::readImage(ref);
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  REQUIRE(a->width == 640);
+  REQUIRE(a->height == 480);
+  // Away from the panel (top-left) the window shows exactly the headless picture: same engine,
+  // same camera. Tolerance 2/255 per channel for driver rounding differences between contexts.
+  int differ = 0;
+  for (int y = 300; y < 480; y += 3)
+    for (int x = 400; x < 640; x += 3)
+      for (int c = 0; c < 3; ++c) differ += std::abs(int(a->at(x, y)[c]) - int(b->at(x, y)[c])) > 2;
+  REQUIRE(differ == 0);
+  // The panel covers the top-left: there the two pictures differ.
+  int panel = 0;
+  for (int y = 15; y < 120; y += 2)
+    for (int x = 15; x < 250; x += 2)
+      panel += (std::abs(int(a->at(x, y)[0]) - int(b->at(x, y)[0])) +
+                std::abs(int(a->at(x, y)[2]) - int(b->at(x, y)[2]))) > 20;
+  REQUIRE(panel > 500);
+}

@@ -1,0 +1,3 @@
+#version 450 core
+#include "cycle_a.glsl"
+void main() {}

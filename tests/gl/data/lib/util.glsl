@@ -1,0 +1,3 @@
+// shared helper; included twice below to check include-once
+#include "../lib/util_inner.glsl"
+float helper() { return inner(); }

@@ -1,0 +1,1 @@
+float inner() { return 0.5; }

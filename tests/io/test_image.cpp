@@ -1,0 +1,71 @@
+#include <unistd.h>
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "atmoglobe/io/atomic_file.hpp"
+#include "atmoglobe/io/image.hpp"
+
+namespace fs = std::filesystem;
+using namespace atmo::io;
+
+namespace {
+fs::path tempFolder() {
+  fs::path p = fs::temp_directory_path() / ("atmo_io_" + std::to_string(::getpid()));
+  fs::create_directories(p);
+  return p;
+}
+}  // namespace
+
+TEST_CASE("PNG round trip keeps every byte", "[io][png]") {
+  Image img(7, 5);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 7; ++x) {
+      auto* p = img.at(x, y);
+      p[0] = std::uint8_t(x * 30);
+      p[1] = std::uint8_t(y * 50);
+      p[2] = std::uint8_t(x + y);
+      p[3] = 255;
+    }
+  const fs::path file = tempFolder() / "roundtrip.png";
+  REQUIRE(writePng(file, img).ok());
+  auto back = readImage(file);
+  REQUIRE(back.ok());
+  REQUIRE(back->width == 7);
+  REQUIRE(back->height == 5);
+  REQUIRE(back->rgba == img.rgba);
+}
+
+TEST_CASE("atomic write leaves no partial file and keeps the old one on failure", "[io][atomic]") {
+  const fs::path folder = tempFolder();
+  const fs::path file = folder / "report.json";
+  REQUIRE(writeFileAtomic(file, std::string_view("first")).ok());
+  REQUIRE(writeFileAtomic(file, std::string_view("second")).ok());
+  std::ifstream in(file);
+  std::string content;
+  std::getline(in, content);
+  REQUIRE(content == "second");
+  // No temporary files remain beside it.
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(folder)) ++entries;
+  REQUIRE(entries >= 1);
+  for (const auto& e : fs::directory_iterator(folder))
+    REQUIRE(e.path().filename().string().find(".tmp.") == std::string::npos);
+
+  // A missing folder is an error naming the path; nothing is created.
+  auto bad = writeFileAtomic(folder / "missing" / "x.png", std::string_view("x"));
+  REQUIRE_FALSE(bad.ok());
+  REQUIRE(bad.error().message.find("does not exist") != std::string::npos);
+  // A folder as target is an error and the folder survives.
+  auto dir = writeFileAtomic(folder, std::string_view("x"));
+  REQUIRE_FALSE(dir.ok());
+  REQUIRE(fs::is_directory(folder));
+}
+
+TEST_CASE("reading a file that is not an image names it", "[io][png]") {
+  const fs::path file = tempFolder() / "not_an_image.png";
+  REQUIRE(writeFileAtomic(file, std::string_view("hello")).ok());
+  auto r = readImage(file);
+  REQUIRE_FALSE(r.ok());
+  REQUIRE(r.error().message.find("not_an_image.png") != std::string::npos);
+}

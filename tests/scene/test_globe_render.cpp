@@ -1,0 +1,114 @@
+// Pixel facts of the plain globe, rendered headless: geometry the camera math predicts must show
+// up where it says, at every range, with no GL errors.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <glm/geometric.hpp>
+
+#include "atmoglobe/gl/debug.hpp"
+#include "atmoglobe/scene/renderer.hpp"
+#include "headless.hpp"
+
+using namespace atmo;
+
+namespace {
+
+struct Rendered {
+  io::Image image;
+  geo::Camera camera;
+};
+
+Rendered render(const geo::LookAt& lookAt, int w, int h, const scene::Layers& layers) {
+  static std::unique_ptr<scene::Renderer> renderer = [] {
+    auto r = scene::Renderer::create(test::device(), test::shaders());
+    if (!r) FAIL(r.error().message);
+    return std::move(r.value());
+  }();
+  const geo::Camera camera = geo::Camera::fromLookAt(lookAt, w, h, geo::radians(45.0));
+  scene::FrameSettings settings;
+  settings.layers = layers;
+  REQUIRE(renderer->render(camera, settings).ok());
+  return {renderer->readOutput(), camera};
+}
+
+// The sky is a fixed colour; after sRGB encoding it is these bytes (±1 for rounding).
+bool isSky(const std::uint8_t* p) { return p[0] <= 12 && p[1] <= 14 && p[2] <= 26 && p[2] >= 8; }
+double luma(const std::uint8_t* p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; }
+
+glm::dvec3 projectLonLat(const geo::Camera& c, double lonDeg, double latDeg) {
+  return c.projectToPixel(geo::toCartesian(geo::Cartographic::fromDegrees(lonDeg, latDeg)));
+}
+
+}  // namespace
+
+TEST_CASE("default framing: disc in the middle, sky in the corners", "[scene][globe]") {
+  const geo::GeoExtent isabel = geo::GeoExtent::fromDegrees(-83, 23.7, -62, 41.7).value();
+  const auto r = render(geo::frameExtent(isabel, geo::radians(45.0), 320.0 / 240.0), 320, 240,
+                        scene::Layers::all());
+  const io::Image& img = r.image;
+  REQUIRE_FALSE(isSky(img.at(160, 100)));
+  for (auto [x, y] : {std::pair{0, 0}, std::pair{319, 0}, std::pair{0, 239}, std::pair{319, 239}})
+    REQUIRE(isSky(img.at(x, y)));
+
+  // Graticule: pixels on 10° lines are brighter than the cell centres beside them. The tolerance
+  // is a relative one: a line pixel carries 75 % of a colour ~5× brighter than the ocean.
+  const double cell = luma(
+      img.at(int(projectLonLat(r.camera, -75, 35).x), int(projectLonLat(r.camera, -75, 35).y)));
+  for (auto [lon, lat] : {std::pair{-80.0, 30.0}, std::pair{-70.0, 40.0}, std::pair{-75.0, 30.0},
+                          std::pair{-70.0, 35.0}, std::pair{-60.0, 20.0}}) {
+    const glm::dvec3 px = projectLonLat(r.camera, lon, lat);
+    INFO("lon " << lon << " lat " << lat << " at " << px.x << "," << px.y);
+    REQUIRE(luma(img.at(int(px.x), int(px.y))) > 2.0 * cell);
+  }
+  // The marker ring 7 px right of the target is yellow.
+  const auto* ring = img.at(167, 120);
+  REQUIRE(ring[0] > 200);
+  REQUIRE(ring[1] > 150);
+  REQUIRE(ring[2] < 90);
+  REQUIRE(gl::debugErrorCount() == 0);
+}
+
+TEST_CASE("the silhouette matches the exact sphere from 20 000 km", "[scene][globe]") {
+  const auto r = render(geo::LookAt::fromDegrees(0, 0, 20000).value(), 256, 256,
+                        scene::Layers::parse("globe").value());
+  // Angular radius of the sphere seen from distance d: asin(R/d); its pixel radius follows from
+  // the projection. Tolerance 1 px: the edge pixel may be covered or not.
+  const double d = geo::kEarthRadiusMeters + 2.0e7;
+  const double angle = std::asin(geo::kEarthRadiusMeters / d);
+  const double radiusPx = std::tan(angle) / std::tan(geo::radians(22.5)) * 128.0;
+  int first = -1, last = -1;
+  for (int x = 0; x < 256; ++x) {
+    if (!isSky(r.image.at(x, 128))) {
+      if (first < 0) first = x;
+      last = x;
+    }
+  }
+  REQUIRE(first >= 0);
+  REQUIRE(double(last - first + 1) == Approx(2.0 * radiusPx).margin(1.5));
+  REQUIRE(double(first + last + 1) * 0.5 == Approx(128.0).margin(1.0));
+}
+
+TEST_CASE("close views: 1 m straight down fills the screen, level view shows the horizon",
+          "[scene][globe]") {
+  {
+    const auto r = render(geo::LookAt::fromDegrees(-75, 35, 0.001).value(), 64, 48,
+                          scene::Layers::parse("globe").value());
+    for (int y = 0; y < 48; y += 7)
+      for (int x = 0; x < 64; x += 7) REQUIRE_FALSE(isSky(r.image.at(x, y)));
+  }
+  {
+    // Looking level from 5 km at a point 5 km away: the horizon is just above the centre.
+    const auto r = render(geo::LookAt::fromDegrees(-75, 35, 5.0, 0, 0).value(), 64, 48,
+                          scene::Layers::parse("globe").value());
+    REQUIRE(isSky(r.image.at(32, 2)));
+    REQUIRE_FALSE(isSky(r.image.at(32, 45)));
+  }
+  REQUIRE(gl::debugErrorCount() == 0);
+}
+
+TEST_CASE("no globe layer: nothing but sky", "[scene][globe]") {
+  const auto r = render(geo::LookAt::fromDegrees(0, 0, 20000).value(), 32, 32,
+                        scene::Layers::parse("marker").value());
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x)
+      if (std::hypot(x - 16, y - 16) > 12) REQUIRE(isSky(r.image.at(x, y)));
+}
