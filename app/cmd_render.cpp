@@ -22,7 +22,7 @@ int runRender(const RenderCommand& cmd) {
     printError("render", s.error().message);
     return kExitUsage;
   }
-  if (auto s = checkData(cmd.view.data); !s) {
+  if (auto s = openData(cmd.view.data, *options); !s) {
     printError("render", s.error().message);
     return kExitFailure;
   }

@@ -73,7 +73,7 @@ int runView(const ViewCommand& cmd) {
       return kExitUsage;
     }
   }
-  if (auto s = checkData(cmd.view.data); !s) {
+  if (auto s = openData(cmd.view.data, *options); !s) {
     printError("view", s.error().message);
     return kExitFailure;
   }

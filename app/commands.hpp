@@ -26,4 +26,21 @@ struct ViewCommand {
 };
 int runView(const ViewCommand& command);
 
+struct InfoCommand {
+  std::string data;
+  std::string variable;
+  std::string grid;
+  bool json = false;
+};
+int runInfo(const InfoCommand& command);
+
+struct MakeIsabelCommand {
+  std::string out;
+  std::string format = "raw";
+  std::string steps;
+  std::string vars;
+  std::string grid;
+};
+int runMakeIsabel(const MakeIsabelCommand& command);
+
 }  // namespace atmo::app

@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
 
   // `atmoglobe [DATA] [options]` means `atmoglobe view ...`.
   std::vector<std::string> args(argv + 1, argv + argc);
-  const std::vector<std::string> commands = {"view", "render"};
+  const std::vector<std::string> commands = {"view", "render", "info", "make-isabel"};
   const bool topLevel =
       !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
   if (!topLevel &&
@@ -56,6 +56,28 @@ int main(int argc, char** argv) {
   addViewOptions(*renderCmd, render.view, "1280x720");
   renderCmd->add_option("--out", render.outPath, "Output PNG file")->required();
 
+  InfoCommand info;
+  CLI::App* infoCmd = app.add_subcommand("info", "Summarise a dataset (axes, extent, variables)");
+  infoCmd->fallthrough();
+  infoCmd->add_option("DATA", info.data, "NetCDF file, folder of Isabel files, or synthetic:isabel")
+      ->required();
+  infoCmd->add_option("--var", info.variable, "Only this variable");
+  infoCmd->add_option("--grid", info.grid,
+                      "Grid of synthetic:isabel, NXxNYxNZ (default 500x500x100)");
+  infoCmd->add_flag("--json", info.json, "One JSON object on stdout");
+
+  MakeIsabelCommand make;
+  CLI::App* makeCmd = app.add_subcommand(
+      "make-isabel", "Write the synthetic hurricane to disk (Isabel raw format)");
+  makeCmd->fallthrough();
+  makeCmd->add_option("--out", make.out, "Output folder (created if missing)")->required();
+  makeCmd->add_option("--format", make.format, "raw (Isabel's VARfNN.bin) or nc")
+      ->check(CLI::IsMember({"raw", "nc"}))
+      ->capture_default_str();
+  makeCmd->add_option("--steps", make.steps, "Hours A-B, 1-based (default 1-48)");
+  makeCmd->add_option("--vars", make.vars, "Comma-separated variables (default all)");
+  makeCmd->add_option("--grid", make.grid, "Grid NXxNYxNZ (default 500x500x100)");
+
   std::vector<const char*> cargs{argv[0]};
   for (const auto& a : args) cargs.push_back(a.c_str());
   try {
@@ -67,7 +89,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const std::string name = viewCmd->parsed() ? "view" : renderCmd->parsed() ? "render" : "";
+    std::string name;
+    for (const CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd})
+      if (c->parsed()) name = c->get_name();
     std::fprintf(stderr, "atmoglobe%s%s: error: %s (see --help)\n", name.empty() ? "" : " ",
                  name.c_str(), e.what());
     return kExitUsage;
@@ -75,5 +99,7 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(logLevel));
 
   if (renderCmd->parsed()) return runRender(render);
+  if (infoCmd->parsed()) return runInfo(info);
+  if (makeCmd->parsed()) return runMakeIsabel(make);
   return runView(view);
 }

@@ -1,5 +1,7 @@
 #include "options.hpp"
 
+#include "atmoglobe/data/dataset.hpp"
+
 #include <fmt/format.h>
 #include <charconv>
 #include <cmath>
@@ -9,11 +11,6 @@
 namespace atmo::app {
 
 namespace {
-
-// The extent of the default dataset (the Isabel grid, DATA.md), framed when no camera is given.
-geo::GeoExtent defaultDataExtent() {
-  return geo::GeoExtent::fromDegrees(-83.0, 23.7, -62.0, 41.7).value();
-}
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> parts;
@@ -48,7 +45,8 @@ std::optional<int> parseInt(const std::string& s) {
 void addViewOptions(CLI::App& c, ViewOptionsText& t, const std::string& defaultSize) {
   t.size = defaultSize;
   t.layers = scene::Layers::all().toString();
-  c.add_option("DATA", t.data, "Dataset (not supported yet: the plain globe is drawn)");
+  c.add_option("DATA", t.data,
+               "Folder of Isabel files or synthetic:isabel (default); the camera frames it");
   c.add_option("--size", t.size, "Image size in pixels, WxH")->capture_default_str();
   c.add_option("--camera", t.camera,
                "LON,LAT,RANGE_KM[,HEADING_DEG,PITCH_DEG]: look at that ground point from that "
@@ -110,7 +108,7 @@ Result<ViewOptions> validate(const ViewOptionsText& t) {
 
 geo::LookAt initialLookAt(const ViewOptions& o, int widthPx, int heightPx) {
   if (o.lookAt) return *o.lookAt;
-  return geo::frameExtent(defaultDataExtent(), geo::radians(kFovYDegrees),
+  return geo::frameExtent(o.dataExtent, geo::radians(kFovYDegrees),
                           double(widthPx) / double(heightPx));
 }
 
@@ -132,12 +130,11 @@ Status checkOutputPath(const std::string& option, const std::string& path) {
   return Ok{};
 }
 
-Status checkData(const std::string& data) {
-  if (data.empty()) return Ok{};
-  return makeError(
-      fmt::format("DATA '{}': dataset readers are not built yet; run without DATA to "
-                  "see the plain globe",
-                  data));
+Status openData(const std::string& data, ViewOptions& options) {
+  auto dataset = data::openDataset(data.empty() ? "synthetic:isabel" : data);
+  if (!dataset) return dataset.error();
+  options.dataExtent = dataset.value()->extent();
+  return Ok{};
 }
 
 }  // namespace atmo::app

@@ -7,6 +7,7 @@
 
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/geo/camera.hpp"
+#include "atmoglobe/geo/extent.hpp"
 #include "atmoglobe/scene/layers.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 
@@ -31,6 +32,8 @@ struct ViewOptions {
   scene::FrameSettings frame;
   std::string statsPath;
   bool glDebug = false;
+  /** Extent of the opened dataset: what the default camera frames. */
+  geo::GeoExtent dataExtent = geo::GeoExtent::global();
 };
 
 /** Registers the shared options on a subcommand; @p defaultSize is "WxH". */
@@ -43,8 +46,11 @@ geo::LookAt initialLookAt(const ViewOptions& options, int widthPx, int heightPx)
 geo::Camera makeCamera(const ViewOptions& options, int widthPx, int heightPx);
 /** Checks that a file can be written at @p path (its folder exists, it is not a folder). */
 Status checkOutputPath(const std::string& option, const std::string& path);
-/** Rejects a DATA argument until dataset readers exist. */
-Status checkData(const std::string& data);
+/**
+ * Opens DATA (default synthetic:isabel) and records its extent in @p options. The volume is not
+ * drawn yet; the dataset decides what the camera frames.
+ */
+Status openData(const std::string& data, ViewOptions& options);
 
 /** Vertical field of view of every camera the app makes. */
 inline constexpr double kFovYDegrees = 45.0;

@@ -1,6 +1,7 @@
 add_subdirectory(core)
 add_subdirectory(geo)
 add_subdirectory(io)
+add_subdirectory(data)
 add_subdirectory(gl)
 add_subdirectory(globe)
 add_subdirectory(scene)

@@ -112,15 +112,62 @@ TEST_CASE("bad options: one line naming the option, exit 2", "[cli][errors]") {
 }
 
 TEST_CASE("failures: one line, exit 1", "[cli][errors]") {
-  const Run data = run("render synthetic:isabel --out " + (scratch() / "d.png").string());
+  const Run data = run("render /no/such/data --out " + (scratch() / "d.png").string());
   REQUIRE(data.code == 1);
   REQUIRE(lineCount(data.err) == 1);
-  REQUIRE(data.err.find("synthetic:isabel") != std::string::npos);
+  REQUIRE(data.err.find("/no/such/data") != std::string::npos);
+  REQUIRE_FALSE(fs::exists(scratch() / "d.png"));
 
   const Run noDisplay = run("view --frames 1", "env -u DISPLAY -u WAYLAND_DISPLAY");
   REQUIRE(noDisplay.code == 1);
   REQUIRE(lineCount(noDisplay.err) == 1);
   REQUIRE(noDisplay.err.find("no display") != std::string::npos);
+}
+
+TEST_CASE("info --json describes the synthetic storm", "[cli][info]") {
+  const Run r = run("info synthetic:isabel --grid 50x40x20 --var TC --json");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  for (const char* key :
+       {"\"source\": \"synthetic:isabel\"", "\"west_deg\": -83.0", "\"north_deg\": 41.7",
+        "\"crosses_antimeridian\": false", "\"count\": 50", "\"count\": 40", "\"kind\": \"height\"",
+        "\"min_m\": 35.0", "\"max_m\": 19835.0", "\"count\": 48", "\"first\": \"hour 01\"",
+        "\"name\": \"TC\"", "\"units\": \"degC\"", "\"missing_fraction\""})
+    REQUIRE(r.out.find(key) != std::string::npos);
+  const Run human = run("info synthetic:isabel --grid 50x40x20 --var QCLOUD");
+  REQUIRE(human.code == 0);
+  REQUIRE(human.out.find("QCLOUD") != std::string::npos);
+  const Run bad = run("info synthetic:isabel --grid 8x8x4 --var NOPE");
+  REQUIRE(bad.code == 1);
+  REQUIRE(lineCount(bad.err) == 1);
+  REQUIRE(bad.err.find("QCLOUD") != std::string::npos);
+  const Run grid = run("info synthetic:isabel --grid 8x8");
+  REQUIRE(grid.code == 2);
+}
+
+TEST_CASE("make-isabel writes raw bricks that info reads back", "[cli][make-isabel]") {
+  const fs::path dir = scratch() / "isabel_raw";
+  fs::remove_all(dir);
+  const Run w = run("make-isabel --out '" + dir.string() +
+                    "' --format raw --steps 2-3 --vars QCLOUD,W --grid 30x20x10");
+  INFO(w.err);
+  REQUIRE(w.code == 0);
+  REQUIRE(fs::file_size(dir / "QCLOUDf02.bin") == 30 * 20 * 10 * 4);
+  REQUIRE(fs::exists(dir / "Wf03.bin"));
+  REQUIRE_FALSE(fs::exists(dir / "QCLOUDf01.bin"));
+  REQUIRE(w.err.find("4/4 files") != std::string::npos);  // progress
+  const Run i = run("info '" + dir.string() + "' --json");
+  REQUIRE(i.code == 0);
+  REQUIRE(i.out.find("\"first\": \"hour 02\"") != std::string::npos);
+  REQUIRE(i.out.find("\"name\": \"W\"") != std::string::npos);
+  for (const char* bad :
+       {"--steps 0-3", "--steps 5-2", "--steps 1-49", "--vars QCLOUD,NOPE", "--format tiff"}) {
+    const Run b = run("make-isabel --out '" + (scratch() / "never").string() + "' " + bad);
+    INFO(bad << ": " << b.err);
+    REQUIRE(b.code == 2);
+    REQUIRE(lineCount(b.err) == 1);
+  }
+  REQUIRE_FALSE(fs::exists(scratch() / "never"));
 }
 
 TEST_CASE("help on every command", "[cli][help]") {

@@ -1,0 +1,211 @@
+// atmoglobe info and make-isabel: what a dataset holds, and writing the synthetic storm to disk.
+#include <fmt/format.h>
+#include <unistd.h>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "atmoglobe/data/isabel.hpp"
+#include "commands.hpp"
+
+namespace atmo::app {
+
+namespace {
+
+nlohmann::ordered_json numberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+double minOf(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+double maxOf(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
+
+Result<data::OpenOptions> openOptions(const std::string& gridText) {
+  data::OpenOptions o;
+  if (!gridText.empty()) {
+    auto g = data::GridSize::parse(gridText);
+    if (!g) return g.error();
+    o.syntheticGrid = g.value();
+  }
+  return o;
+}
+
+}  // namespace
+
+int runInfo(const InfoCommand& cmd) {
+  auto options = openOptions(cmd.grid);
+  if (!options) {
+    printError("info", options.error().message);
+    return kExitUsage;
+  }
+  auto opened = data::openDataset(cmd.data, options.value());
+  if (!opened) {
+    printError("info", opened.error().message);
+    return kExitFailure;
+  }
+  const data::Dataset& d = *opened.value();
+  std::vector<const data::Variable*> vars;
+  if (!cmd.variable.empty()) {
+    auto v = d.variable(cmd.variable);
+    if (!v) {
+      printError("info", v.error().message);
+      return kExitFailure;
+    }
+    vars.push_back(v.value());
+  } else {
+    for (const auto& v : d.variables()) vars.push_back(&v);
+  }
+
+  nlohmann::ordered_json variables = nlohmann::ordered_json::array();
+  for (const auto* v : vars) {
+    auto field = d.readStep(v->name, 0);
+    if (!field) {
+      printError("info", field.error().message);
+      return kExitFailure;
+    }
+    const data::FieldStats s = data::computeStats(field.value());
+    variables.push_back({{"name", v->name},
+                         {"units", v->units},
+                         {"long_name", v->longName},
+                         {"dims", v->dims},
+                         {"min", numberOrNull(s.min)},
+                         {"max", numberOrNull(s.max)},
+                         {"missing_fraction", s.missingFraction}});
+  }
+  const auto& e = d.extent();
+  const auto& lon = d.longitude().values;
+  const auto& lat = d.latitude().values;
+  const auto& z = d.vertical().values;
+  nlohmann::ordered_json j = {
+      {"source", d.source()},
+      {"extent",
+       {{"west_deg", geo::degrees(e.westRadians())},
+        {"south_deg", geo::degrees(e.southRadians())},
+        {"east_deg", geo::degrees(e.eastRadians())},
+        {"north_deg", geo::degrees(e.northRadians())},
+        {"crosses_antimeridian", e.crossesAntimeridian()},
+        {"global", e.isGlobal()}}},
+      {"axes",
+       {{"lon",
+         {{"count", lon.size()},
+          {"min_deg", geo::degrees(minOf(lon))},
+          {"max_deg", geo::degrees(maxOf(lon))},
+          {"uniform", d.longitude().uniform},
+          {"wraps", d.longitude().wraps}}},
+        {"lat",
+         {{"count", lat.size()},
+          {"min_deg", geo::degrees(minOf(lat))},
+          {"max_deg", geo::degrees(maxOf(lat))},
+          {"uniform", d.latitude().uniform},
+          {"ascending", d.latitude().ascending}}},
+        {"vertical",
+         {{"kind", data::toString(d.verticalKind())},
+          {"count", z.size()},
+          {"min_m", minOf(z)},
+          {"max_m", maxOf(z)},
+          {"uniform", d.vertical().uniform}}},
+        {"time",
+         {{"count", d.time().size()},
+          {"first", d.timeLabels().empty() ? "" : d.timeLabels().front()},
+          {"last", d.timeLabels().empty() ? "" : d.timeLabels().back()}}}}},
+      {"variables", variables},
+  };
+  if (cmd.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+    return kExitOk;
+  }
+  std::printf("%s\n", d.source().c_str());
+  std::printf("  extent    %s%s%s\n", e.toString().c_str(),
+              e.crossesAntimeridian() ? " (crosses the antimeridian)" : "",
+              e.isGlobal() ? " (global)" : "");
+  std::printf("  grid      %zu lon x %zu lat x %zu levels, %zu time steps\n", lon.size(),
+              lat.size(), z.size(), d.time().size());
+  std::printf("  vertical  %s, %.1f .. %.1f m%s\n", data::toString(d.verticalKind()), minOf(z),
+              maxOf(z), d.vertical().uniform ? "" : " (non-uniform)");
+  if (!d.timeLabels().empty())
+    std::printf("  time      %s .. %s\n", d.timeLabels().front().c_str(),
+                d.timeLabels().back().c_str());
+  std::printf("  %-8s %-8s %12s %12s %8s  %s\n", "variable", "units", "min", "max", "missing",
+              "long name");
+  for (const auto& v : j["variables"]) {
+    auto num = [](const nlohmann::ordered_json& x) {
+      return x.is_null() ? std::string("-") : fmt::format("{:.6g}", x.get<double>());
+    };
+    std::printf("  %-8s %-8s %12s %12s %7.2f%%  %s\n", v["name"].get<std::string>().c_str(),
+                v["units"].get<std::string>().c_str(), num(v["min"]).c_str(), num(v["max"]).c_str(),
+                100.0 * v["missing_fraction"].get<double>(),
+                v["long_name"].get<std::string>().c_str());
+  }
+  std::printf("  (min, max and missing over the first time step)\n");
+  return kExitOk;
+}
+
+int runMakeIsabel(const MakeIsabelCommand& cmd) {
+  auto options = openOptions(cmd.grid);
+  if (!options) {
+    printError("make-isabel", options.error().message);
+    return kExitUsage;
+  }
+  if (cmd.format != "raw") {
+    printError("make-isabel", fmt::format("--format {}: writing NetCDF is not built yet; use "
+                                          "--format raw",
+                                          cmd.format));
+    return kExitFailure;
+  }
+  std::size_t first = 1, last = data::isabel::kSteps;
+  if (!cmd.steps.empty()) {
+    unsigned a = 0, b = 0;
+    char dash = 0, extra = 0;
+    const int n = std::sscanf(cmd.steps.c_str(), "%u%c%u%c", &a, &dash, &b, &extra);
+    if (n == 1) b = a;
+    if (!((n == 1) || (n == 3 && dash == '-')) || a < 1 || b < a || b > data::isabel::kSteps) {
+      printError("make-isabel", fmt::format("--steps '{}': expected A-B (or A) within 1-{}",
+                                            cmd.steps, data::isabel::kSteps));
+      return kExitUsage;
+    }
+    first = a;
+    last = b;
+  }
+  auto dataset = data::openDataset("synthetic:isabel", options.value());
+  const data::Dataset& d = *dataset.value();
+  std::vector<std::string> vars;
+  if (cmd.vars.empty()) {
+    for (const auto& v : d.variables()) vars.push_back(v.name);
+  } else {
+    std::size_t start = 0;
+    while (start <= cmd.vars.size()) {
+      const std::size_t comma = std::min(cmd.vars.find(',', start), cmd.vars.size());
+      const std::string name = cmd.vars.substr(start, comma - start);
+      if (auto v = d.variable(name); !v) {
+        printError("make-isabel", "--vars: " + v.error().message);
+        return kExitUsage;
+      }
+      vars.push_back(name);
+      start = comma + 1;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(cmd.out, ec);
+  if (ec || !std::filesystem::is_directory(cmd.out)) {
+    printError("make-isabel", fmt::format("--out {}: cannot create folder: {}", cmd.out,
+                                          ec ? ec.message() : "not a folder"));
+    return kExitFailure;
+  }
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  auto progress = [&](std::size_t done, std::size_t total) {
+    const int width = 30;
+    const int filled = int(double(width) * double(done) / double(total));
+    std::fprintf(stderr, "%smake-isabel [%s%s] %zu/%zu files%s", tty ? "\r" : "",
+                 std::string(std::size_t(filled), '#').c_str(),
+                 std::string(std::size_t(width - filled), '.').c_str(), done, total,
+                 tty && done < total ? "" : "\n");
+  };
+  if (auto s = data::isabel::writeRaw(d, cmd.out, vars, first - 1, last - 1, progress); !s) {
+    printError("make-isabel", s.error().message);
+    return kExitFailure;
+  }
+  std::printf("%s\n", cmd.out.c_str());
+  return kExitOk;
+}
+
+}  // namespace atmo::app

@@ -1,0 +1,117 @@
+#pragma once
+/** @file
+ * The data model every reader fills (no GL): axes in SI units, variables with their missing-value
+ * rule, time steps read one at a time as float arrays, x (longitude) fastest, missing as NaN.
+ */
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/geo/extent.hpp"
+
+namespace atmo::data {
+
+/** @brief A coordinate axis. Values in SI: radians (lon, lat), metres (vertical), seconds (time).
+ */
+struct Axis {
+  std::string name;
+  std::string units;  ///< units of `values` (SI), e.g. "rad", "m", "s"
+  std::vector<double> values;
+  bool uniform = true;    ///< equal spacing within 1e-6 of a step
+  bool ascending = true;  ///< values increase with index
+  bool wraps = false;     ///< longitude only: the axis covers 360° and wraps around
+
+  std::size_t size() const { return values.size(); }
+  /** @brief Fills uniform/ascending from the values (monotonic values assumed). */
+  void classify();
+};
+
+/** @brief How the vertical coordinate was given in the file (altitude is always what we store). */
+enum class VerticalKind { Height, Pressure, Depth, Hybrid };
+/** @brief "height", "pressure", "depth" or "hybrid". */
+const char* toString(VerticalKind kind);
+
+/** @brief A 3D (per time step) variable. */
+struct Variable {
+  std::string name;
+  std::string longName;
+  std::string units;
+  std::vector<std::string> dims;  ///< slowest first, as in the file, e.g. {"time","z","y","x"}
+  /** @brief Nominal value range (from the file's attributes or the generator), NaN if unknown. */
+  double nominalMin = std::numeric_limits<double>::quiet_NaN();
+  double nominalMax = std::numeric_limits<double>::quiet_NaN();
+  /** @brief How missing values are recognised, in words (for `info` and docs). */
+  std::string missingRule;
+};
+
+/** @brief One step of one variable: nx·ny·nz floats, index x + nx·(y + ny·z), NaN = missing. */
+struct Field {
+  std::size_t nx = 0, ny = 0, nz = 0;
+  std::vector<float> values;
+};
+
+/** @brief Statistics of one field: min/max over valid values and the missing fraction. */
+struct FieldStats {
+  double min = std::numeric_limits<double>::quiet_NaN();
+  double max = std::numeric_limits<double>::quiet_NaN();
+  double missingFraction = 0.0;
+};
+FieldStats computeStats(const Field& field);
+
+/** @brief An opened dataset. Reading a step may take time; it is safe from one thread at a time. */
+class Dataset {
+ public:
+  virtual ~Dataset() = default;
+
+  /** @brief What was opened, e.g. a path or "synthetic:isabel". */
+  const std::string& source() const { return source_; }
+  const Axis& longitude() const { return lon_; }
+  const Axis& latitude() const { return lat_; }
+  /** @brief Altitude of each level in metres (negative below sea level: depths). */
+  const Axis& vertical() const { return vertical_; }
+  VerticalKind verticalKind() const { return verticalKind_; }
+  /** @brief Time of each step in seconds since timeOrigin, and a label per step. */
+  const Axis& time() const { return time_; }
+  const std::vector<std::string>& timeLabels() const { return timeLabels_; }
+  const geo::GeoExtent& extent() const { return extent_; }
+  const std::vector<Variable>& variables() const { return variables_; }
+
+  /** @brief The variable of that name; the error lists the valid names. */
+  Result<const Variable*> variable(const std::string& name) const;
+  /** @brief Reads step @p step of @p variable; missing values are NaN. */
+  virtual Result<Field> readStep(const std::string& variable, std::size_t step) const = 0;
+
+ protected:
+  Dataset() : extent_(geo::GeoExtent::global()) {}
+  std::string source_;
+  Axis lon_, lat_, vertical_, time_;
+  VerticalKind verticalKind_ = VerticalKind::Height;
+  std::vector<std::string> timeLabels_;
+  geo::GeoExtent extent_;
+  std::vector<Variable> variables_;
+};
+
+/** @brief Grid dimensions, e.g. from `--grid 64x64x20`. */
+struct GridSize {
+  std::size_t nx = 500, ny = 500, nz = 100;
+  /** @brief Parses "NXxNYxNZ" (each 2…4096). */
+  static Result<GridSize> parse(const std::string& text);
+};
+
+/** @brief Options for openDataset. */
+struct OpenOptions {
+  /** @brief Grid of the synthetic dataset (ignored for files). */
+  GridSize syntheticGrid;
+};
+
+/**
+ * @brief Opens DATA: "synthetic:isabel", a folder of Isabel raw bricks, or (later) a NetCDF file.
+ * Errors are one line naming the path and the problem.
+ */
+Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec,
+                                             const OpenOptions& options = {});
+
+}  // namespace atmo::data

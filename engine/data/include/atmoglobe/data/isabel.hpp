@@ -1,0 +1,58 @@
+#pragma once
+/** @file
+ * Hurricane Isabel (IEEE Visualization 2004 contest), as DATA.md describes it: the grid, the
+ * variables and their ranges, the raw brick format, and the built-in synthetic storm on that grid.
+ */
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "atmoglobe/data/dataset.hpp"
+
+namespace atmo::data::isabel {
+
+/** @brief Grid of the real data: 500×500×100, 83°W→62°W, 23.7°N→41.7°N, 0.035→19.835 km. */
+inline constexpr double kWestDeg = -83.0, kEastDeg = -62.0, kSouthDeg = 23.7, kNorthDeg = 41.7;
+inline constexpr double kBottomMeters = 35.0, kTopMeters = 19835.0;
+inline constexpr std::size_t kSteps = 48;
+/** @brief The value Isabel stores in below-ground voxels. */
+inline constexpr float kBelowGround = 1.0e35f;
+
+/** @brief One Isabel variable with its units and value range (DATA.md). */
+struct VariableInfo {
+  const char* name;
+  const char* longName;
+  const char* units;
+  double min, max;
+};
+/** @brief The variables the synthetic storm generates (Isabel's 13 plus wind speed). */
+const std::vector<VariableInfo>& variables();
+
+/** @brief Axes of the Isabel grid resampled to @p grid (same extent and altitude range). */
+void fillAxes(const GridSize& grid, Axis& lon, Axis& lat, Axis& vertical);
+
+/**
+ * @brief The built-in synthetic hurricane: deterministic, analytic, 48 hourly steps on the Isabel
+ * grid (or a smaller copy), generated on demand.
+ */
+std::unique_ptr<Dataset> openSynthetic(const GridSize& grid);
+
+/** @brief Opens a folder of `VARfNN.bin` / `VARfNN.bin.gz` files (any subset). */
+Result<std::unique_ptr<Dataset>> openRawFolder(const std::filesystem::path& folder);
+
+/** @brief Progress callback: done and total units of work. */
+using Progress = std::function<void(std::size_t done, std::size_t total)>;
+
+/**
+ * @brief Writes steps [firstStep, lastStep] (0-based) of @p variables of @p dataset as Isabel raw
+ * bricks `VARfNN.bin` (NN = step + 1): big-endian float32, x fastest, NaN written as 1.0e35.
+ * A grid other than 500×500×100 also gets `isabel-grid.txt` ("NX NY NZ") so the reader knows it.
+ * Each file is written atomically.
+ */
+Status writeRaw(const Dataset& dataset, const std::filesystem::path& folder,
+                const std::vector<std::string>& variables, std::size_t firstStep,
+                std::size_t lastStep, const Progress& progress = {});
+
+}  // namespace atmo::data::isabel

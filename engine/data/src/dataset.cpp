@@ -1,0 +1,97 @@
+#include <fmt/format.h>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+
+#include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/data/isabel.hpp"
+
+namespace atmo::data {
+
+void Axis::classify() {
+  ascending = values.size() < 2 || values.back() > values.front();
+  uniform = true;
+  if (values.size() > 2) {
+    const double step = (values.back() - values.front()) / double(values.size() - 1);
+    for (std::size_t i = 1; i < values.size(); ++i)
+      if (std::abs((values[i] - values[i - 1]) - step) > 1e-6 * std::abs(step)) uniform = false;
+  }
+}
+
+const char* toString(VerticalKind kind) {
+  switch (kind) {
+    case VerticalKind::Height:
+      return "height";
+    case VerticalKind::Pressure:
+      return "pressure";
+    case VerticalKind::Depth:
+      return "depth";
+    case VerticalKind::Hybrid:
+      return "hybrid";
+  }
+  return "?";
+}
+
+FieldStats computeStats(const Field& field) {
+  FieldStats s;
+  std::size_t missing = 0;
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (float v : field.values) {
+    if (std::isnan(v)) {
+      ++missing;
+      continue;
+    }
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  if (missing < field.values.size()) {
+    s.min = double(lo);
+    s.max = double(hi);
+  }
+  s.missingFraction = field.values.empty() ? 1.0 : double(missing) / double(field.values.size());
+  return s;
+}
+
+Result<const Variable*> Dataset::variable(const std::string& name) const {
+  for (const auto& v : variables_)
+    if (v.name == name) return &v;
+  std::vector<std::string> names;
+  for (const auto& v : variables_) names.push_back(v.name);
+  return makeError(
+      fmt::format("{}: no variable '{}'; valid: {}", source_, name, fmt::join(names, ", ")));
+}
+
+Result<GridSize> GridSize::parse(const std::string& text) {
+  GridSize g;
+  std::size_t* out[3] = {&g.nx, &g.ny, &g.nz};
+  const char* p = text.data();
+  const char* end = p + text.size();
+  for (int i = 0; i < 3; ++i) {
+    auto [next, ec] = std::from_chars(p, end, *out[i]);
+    const bool sepOk = i == 2 ? next == end : (next != end && *next == 'x');
+    if (ec != std::errc() || !sepOk || *out[i] < 2 || *out[i] > 4096)
+      return makeError(
+          fmt::format("--grid '{}': expected NXxNYxNZ with each from 2 to 4096", text));
+    p = next + 1;
+  }
+  return g;
+}
+
+Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec, const OpenOptions& options) {
+  if (spec == "synthetic:isabel") return isabel::openSynthetic(options.syntheticGrid);
+  if (spec.rfind("synthetic:", 0) == 0)
+    return makeError(
+        fmt::format("DATA '{}': unknown synthetic dataset; expected synthetic:isabel", spec));
+  std::error_code ec;
+  const std::filesystem::path path(spec);
+  if (!std::filesystem::exists(path, ec))
+    return makeError(fmt::format("{}: no such file or folder", spec));
+  if (std::filesystem::is_directory(path, ec)) return isabel::openRawFolder(path);
+  return makeError(
+      fmt::format("{}: NetCDF reading is not built yet; expected a folder of Isabel "
+                  "VARfNN.bin(.gz) files or synthetic:isabel",
+                  spec));
+}
+
+}  // namespace atmo::data

@@ -1,0 +1,247 @@
+// Isabel raw bricks: one file per variable per hour, VARfNN.bin or VARfNN.bin.gz, each
+// nx·ny·nz big-endian float32 with x fastest, 1.0e35 below the ground (DATA.md).
+#include <fmt/format.h>
+#include <zlib.h>
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+
+#include "atmoglobe/data/isabel.hpp"
+#include "atmoglobe/io/atomic_file.hpp"
+
+namespace atmo::data::isabel {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kGridFile = "isabel-grid.txt";
+// Isabel marks below-ground voxels with 1.0e35; anything this large is no physical value of any
+// Isabel variable (the largest magnitude is ~5.5e3 Pa), so ≥ 1e30 counts as missing.
+constexpr float kMissingThreshold = 1.0e30f;
+
+std::uint32_t byteSwap(std::uint32_t v) {
+  return (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24);
+}
+
+float decodeBigEndian(const unsigned char* p) {
+  std::uint32_t u;
+  std::memcpy(&u, p, 4);
+  if constexpr (std::endian::native == std::endian::little) u = byteSwap(u);
+  return std::bit_cast<float>(u);
+}
+
+void encodeBigEndian(float f, unsigned char* p) {
+  std::uint32_t u = std::bit_cast<std::uint32_t>(f);
+  if constexpr (std::endian::native == std::endian::little) u = byteSwap(u);
+  std::memcpy(p, &u, 4);
+}
+
+// Reads the whole file (gzip-compressed or not), expecting exactly one brick of @p grid.
+Result<std::vector<unsigned char>> readBrick(const fs::path& path, const GridSize& grid) {
+  const std::size_t expected = grid.nx * grid.ny * grid.nz * 4;
+  std::vector<unsigned char> bytes(expected + 1);  // one more, to notice a file that is too long
+  std::size_t got = 0;
+  if (path.extension() == ".gz") {
+    gzFile gz = gzopen(path.c_str(), "rb");
+    if (gz == nullptr) return makeError(fmt::format("{}: cannot open", path.string()));
+    gzbuffer(gz, 1u << 20);
+    while (got < bytes.size()) {
+      const unsigned chunk = unsigned(std::min<std::size_t>(bytes.size() - got, 1u << 30));
+      const int n = gzread(gz, bytes.data() + got, chunk);
+      if (n < 0) {
+        int code = 0;
+        const std::string why = gzerror(gz, &code);
+        gzclose(gz);
+        return makeError(
+            fmt::format("{}: corrupt gzip data after {} bytes: {}", path.string(), got, why));
+      }
+      if (n == 0) break;
+      got += std::size_t(n);
+    }
+    int code = 0;
+    const char* why = gzerror(gz, &code);
+    // A gzip stream cut short reads as end-of-file with Z_BUF_ERROR.
+    const bool cut = code == Z_BUF_ERROR;
+    const std::string message = why != nullptr ? why : "";
+    gzclose(gz);
+    if (cut && got < expected)
+      return makeError(fmt::format("{}: truncated gzip stream ({} of {} bytes): {}", path.string(),
+                                   got, expected, message));
+  } else {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return makeError(fmt::format("{}: cannot open", path.string()));
+    in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
+    got = std::size_t(in.gcount());
+  }
+  if (got != expected)
+    return makeError(fmt::format("{}: {} {} bytes, expected {} ({}x{}x{} big-endian float32)",
+                                 path.string(), got > expected ? "more than" : "only",
+                                 got > expected ? expected : got, expected, grid.nx, grid.ny,
+                                 grid.nz));
+  bytes.resize(expected);
+  return bytes;
+}
+
+class RawFolder final : public Dataset {
+ public:
+  RawFolder(fs::path folder, GridSize grid, std::map<std::string, std::map<int, fs::path>> files)
+      : folder_(std::move(folder)), grid_(grid), files_(std::move(files)) {
+    source_ = folder_.string();
+    fillAxes(grid_, lon_, lat_, vertical_);
+    extent_ = geo::GeoExtent::fromDegrees(kWestDeg, kSouthDeg, kEastDeg, kNorthDeg).value();
+    std::set<int> hours;
+    for (const auto& [name, steps] : files_)
+      for (const auto& [hour, path] : steps) hours.insert(hour);
+    hours_.assign(hours.begin(), hours.end());
+    time_.name = "time";
+    time_.units = "s";
+    for (int h : hours_) {
+      time_.values.push_back(double(h) * 3600.0);
+      timeLabels_.push_back(fmt::format("hour {:02}", h));
+    }
+    time_.classify();
+    for (const auto& [name, steps] : files_) {
+      Variable v{name,
+                 "",
+                 "",
+                 {"time", "z", "y", "x"},
+                 std::nan(""),
+                 std::nan(""),
+                 "values >= 1e30 (Isabel's 1.0e35 below ground) and non-finite values"};
+      for (const auto& info : isabel::variables())
+        if (name == info.name) {
+          v.longName = info.longName;
+          v.units = info.units;
+          v.nominalMin = info.min;
+          v.nominalMax = info.max;
+        }
+      variables_.push_back(std::move(v));
+    }
+  }
+
+  Result<Field> readStep(const std::string& name, std::size_t step) const override {
+    auto v = variable(name);
+    if (!v) return v.error();
+    if (step >= hours_.size())
+      return makeError(
+          fmt::format("{}: step {} out of range 0..{}", source_, step, hours_.size() - 1));
+    const auto& steps = files_.at(name);
+    const auto it = steps.find(hours_[step]);
+    if (it == steps.end())
+      return makeError(fmt::format("{}: {}f{:02}.bin(.gz) is missing for step {}", source_, name,
+                                   hours_[step], step));
+    const std::size_t count = grid_.nx * grid_.ny * grid_.nz;
+    auto bytes = readBrick(it->second, grid_);
+    if (!bytes) return bytes.error();
+    Field f{grid_.nx, grid_.ny, grid_.nz, std::vector<float>(count)};
+    for (std::size_t i = 0; i < count; ++i) {
+      const float x = decodeBigEndian(bytes->data() + 4 * i);
+      f.values[i] = (!std::isfinite(x) || std::abs(x) >= kMissingThreshold)
+                        ? std::numeric_limits<float>::quiet_NaN()
+                        : x;
+    }
+    return f;
+  }
+
+ private:
+  fs::path folder_;
+  GridSize grid_;
+  std::map<std::string, std::map<int, fs::path>> files_;
+  std::vector<int> hours_;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<Dataset>> openRawFolder(const fs::path& folder) {
+  static const std::regex name(R"(^([A-Za-z]+)f(\d\d)\.bin(\.gz)?$)");
+  std::map<std::string, std::map<int, fs::path>> files;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    std::smatch m;
+    const std::string file = entry.path().filename().string();
+    if (!entry.is_regular_file() || !std::regex_match(file, m, name)) continue;
+    const int hour = std::stoi(m[2].str());
+    if (hour < 1 || hour > 99) continue;
+    auto& slot = files[m[1].str()][hour];
+    // Prefer the uncompressed copy when both exist: it reads faster.
+    if (slot.empty() || !m[3].matched) slot = entry.path();
+  }
+  if (ec)
+    return makeError(fmt::format("{}: cannot list folder: {}", folder.string(), ec.message()));
+  if (files.empty())
+    return makeError(
+        fmt::format("{}: no Isabel files (expected VARfNN.bin or VARfNN.bin.gz, "
+                    "e.g. QCLOUDf01.bin.gz)",
+                    folder.string()));
+  GridSize grid;
+  const fs::path gridFile = folder / kGridFile;
+  if (fs::exists(gridFile, ec)) {
+    std::ifstream in(gridFile);
+    std::size_t nx = 0, ny = 0, nz = 0;
+    if (!(in >> nx >> ny >> nz) || nx < 2 || ny < 2 || nz < 2 || nx > 4096 || ny > 4096 ||
+        nz > 4096)
+      return makeError(fmt::format("{}: expected three grid sizes \"NX NY NZ\" from 2 to 4096",
+                                   gridFile.string()));
+    grid = {nx, ny, nz};
+  }
+  return std::unique_ptr<Dataset>(new RawFolder(folder, grid, std::move(files)));
+}
+
+Status writeRaw(const Dataset& dataset, const fs::path& folder,
+                const std::vector<std::string>& variables, std::size_t firstStep,
+                std::size_t lastStep, const Progress& progress) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    return makeError(fmt::format("{}: folder does not exist", folder.string()));
+  const geo::GeoExtent isabel =
+      geo::GeoExtent::fromDegrees(kWestDeg, kSouthDeg, kEastDeg, kNorthDeg).value();
+  if (std::abs(dataset.extent().westRadians() - isabel.westRadians()) > 1e-9 ||
+      std::abs(dataset.extent().widthRadians() - isabel.widthRadians()) > 1e-9 ||
+      std::abs(dataset.extent().southRadians() - isabel.southRadians()) > 1e-9 ||
+      std::abs(dataset.extent().northRadians() - isabel.northRadians()) > 1e-9)
+    return makeError(
+        fmt::format("{}: raw Isabel files carry no georeference, so only data on "
+                    "Isabel's extent can be written as raw",
+                    dataset.source()));
+  if (lastStep >= dataset.time().size() || firstStep > lastStep)
+    return makeError(fmt::format("steps {}-{}: outside the dataset's 1-{}", firstStep + 1,
+                                 lastStep + 1, dataset.time().size()));
+  for (const auto& v : variables)
+    if (auto r = dataset.variable(v); !r) return r.error();
+
+  const std::size_t nx = dataset.longitude().size(), ny = dataset.latitude().size(),
+                    nz = dataset.vertical().size();
+  if (nx != 500 || ny != 500 || nz != 100) {
+    if (auto s = io::writeFileAtomic(folder / kGridFile, fmt::format("{} {} {}\n", nx, ny, nz)); !s)
+      return s;
+  } else {
+    fs::remove(folder / kGridFile, ec);
+  }
+  const std::size_t total = variables.size() * (lastStep - firstStep + 1);
+  std::size_t done = 0;
+  std::vector<unsigned char> bytes;
+  for (const auto& name : variables) {
+    for (std::size_t step = firstStep; step <= lastStep; ++step) {
+      auto field = dataset.readStep(name, step);
+      if (!field) return field.error();
+      bytes.resize(field->values.size() * 4);
+      for (std::size_t i = 0; i < field->values.size(); ++i) {
+        const float x = field->values[i];
+        encodeBigEndian(std::isnan(x) ? kBelowGround : x, bytes.data() + 4 * i);
+      }
+      const int hour = int(std::lround(dataset.time().values[step] / 3600.0));
+      const fs::path file = folder / fmt::format("{}f{:02}.bin", name, hour);
+      if (auto s = io::writeFileAtomic(file, bytes); !s) return s;
+      if (progress) progress(++done, total);
+    }
+  }
+  return Ok{};
+}
+
+}  // namespace atmo::data::isabel

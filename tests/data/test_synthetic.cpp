@@ -1,0 +1,156 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "atmoglobe/data/isabel.hpp"
+
+using namespace atmo;
+using namespace atmo::data;
+
+namespace {
+std::unique_ptr<Dataset> small() { return isabel::openSynthetic(GridSize{100, 100, 40}); }
+
+// Surface (lowest level) pressure minimum: the storm's centre.
+std::pair<double, double> surfaceCentre(const Dataset& d, std::size_t step) {
+  const Field f = d.readStep("P", step).value();
+  double best = 1e30;
+  std::pair<double, double> at{0, 0};
+  for (std::size_t j = 0; j < f.ny; ++j)
+    for (std::size_t i = 0; i < f.nx; ++i) {
+      const float v = f.values[i + f.nx * j];
+      if (!std::isnan(v) && double(v) < best) {
+        best = double(v);
+        at = {geo::degrees(d.longitude().values[i]), geo::degrees(d.latitude().values[j])};
+      }
+    }
+  return at;
+}
+}  // namespace
+
+TEST_CASE("synthetic Isabel has Isabel's grid, variables and time axis", "[data][synthetic]") {
+  const auto d = isabel::openSynthetic(GridSize{});
+  REQUIRE(d->longitude().size() == 500);
+  REQUIRE(d->latitude().size() == 500);
+  REQUIRE(d->vertical().size() == 100);
+  REQUIRE(d->time().size() == 48);
+  REQUIRE(d->vertical().values.front() == Approx(35.0));
+  REQUIRE(d->vertical().values[1] - d->vertical().values[0] == Approx(200.0));
+  REQUIRE(d->vertical().values.back() == Approx(19835.0));
+  REQUIRE(geo::degrees(d->extent().westRadians()) == Approx(-83.0));
+  REQUIRE(geo::degrees(d->extent().northRadians()) == Approx(41.7));
+  for (const char* name :
+       {"QCLOUD", "QRAIN", "QVAPOR", "PRECIP", "TC", "P", "U", "V", "W", "SPEED"})
+    REQUIRE(d->variable(name).ok());
+  auto bad = d->variable("QFOG");
+  REQUIRE_FALSE(bad.ok());
+  REQUIRE(bad.error().message.find("QCLOUD") != std::string::npos);  // lists the valid names
+}
+
+TEST_CASE("every variable stays inside Isabel's published range", "[data][synthetic]") {
+  const auto d = small();
+  for (const auto& v : d->variables()) {
+    for (std::size_t step : {std::size_t(0), std::size_t(23), std::size_t(47)}) {
+      const FieldStats s = computeStats(d->readStep(v.name, step).value());
+      INFO(v.name << " step " << step << ": " << s.min << " .. " << s.max);
+      // The generator is built to these ranges; float rounding is the only slack (1e-6 relative).
+      REQUIRE(s.min >= v.nominalMin - 1e-6 * std::abs(v.nominalMin) - 1e-12);
+      REQUIRE(s.max <= v.nominalMax + 1e-6 * std::abs(v.nominalMax) + 1e-12);
+      // ...and, while the storm is mature (not yet weakened inland), uses a good part of it: a
+      // nearly constant field would show nothing.
+      if (step < 36) REQUIRE(s.max - s.min > 0.3 * (v.nominalMax - v.nominalMin));
+    }
+  }
+}
+
+TEST_CASE("generation is deterministic", "[data][synthetic]") {
+  const auto a = small(), b = small();
+  const Field fa = a->readStep("QCLOUD", 11).value(), fb = b->readStep("QCLOUD", 11).value();
+  REQUIRE(fa.values.size() == fb.values.size());
+  for (std::size_t i = 0; i < fa.values.size(); ++i) {
+    if (std::isnan(fa.values[i]))
+      REQUIRE(std::isnan(fb.values[i]));
+    else
+      REQUIRE(fa.values[i] == fb.values[i]);
+  }
+}
+
+TEST_CASE("below the terrain is missing, over the sea is not", "[data][synthetic]") {
+  const auto d = small();
+  const Field f = d->readStep("TC", 0).value();
+  auto at = [&](double lonDeg, double latDeg, std::size_t k) {
+    const auto i = std::size_t(std::lround((lonDeg + 83.0) / 21.0 * 99.0));
+    const auto j = std::size_t(std::lround((latDeg - 23.7) / 18.0 * 99.0));
+    return f.values[i + f.nx * (j + f.ny * k)];
+  };
+  REQUIRE(std::isnan(at(-80.5, 37.5, 0)));         // Blue Ridge, Virginia, lowest level
+  REQUIRE_FALSE(std::isnan(at(-80.5, 37.5, 39)));  // same column near the top
+  REQUIRE_FALSE(std::isnan(at(-65.0, 30.0, 0)));   // open Atlantic
+  const FieldStats s = computeStats(f);
+  REQUIRE(s.missingFraction > 0.0);
+  REQUIRE(s.missingFraction < 0.05);
+}
+
+TEST_CASE("the storm moves north-north-west to landfall in North Carolina", "[data][synthetic]") {
+  const auto d = isabel::openSynthetic(GridSize{200, 200, 10});
+  const auto start = surfaceCentre(*d, 0);
+  const auto landfall = surfaceCentre(*d, 35);  // hour 36
+  const auto end = surfaceCentre(*d, 47);
+  // Grid spacing is ~0.1°; the centre found on it is within a cell of the analytic track.
+  REQUIRE(landfall.first == Approx(-76.4).margin(0.3));
+  REQUIRE(landfall.second == Approx(34.9).margin(0.3));
+  const double dLon = (landfall.first - start.first) * std::cos(geo::radians(31.0));
+  const double dLat = landfall.second - start.second;
+  const double bearing = geo::degrees(std::atan2(dLon, dLat));  // from north, clockwise
+  REQUIRE(bearing < -15.0);                                     // west of north...
+  REQUIRE(bearing > -45.0);  // ...but more north than north-west: NNW
+  REQUIRE(end.second > landfall.second);
+  // Weakening inland: the surface wind maximum drops after landfall.
+  const double vLandfall = computeStats(d->readStep("SPEED", 35).value()).max;
+  const double vEnd = computeStats(d->readStep("SPEED", 47).value()).max;
+  REQUIRE(vEnd < 0.8 * vLandfall);
+}
+
+TEST_CASE("anatomy: calm eye, eyewall updrafts, warm core aloft", "[data][synthetic]") {
+  const auto d = isabel::openSynthetic(GridSize{200, 200, 40});
+  const auto centre = surfaceCentre(*d, 23);
+  const auto index = [&](double lonDeg, double latDeg) {
+    const auto i = std::size_t(std::lround((lonDeg + 83.0) / 21.0 * 199.0));
+    const auto j = std::size_t(std::lround((latDeg - 23.7) / 18.0 * 199.0));
+    return i + 200 * j;
+  };
+  const Field speed = d->readStep("SPEED", 23).value();
+  const Field w = d->readStep("W", 23).value();
+  const Field tc = d->readStep("TC", 23).value();
+  const std::size_t eye = index(centre.first, centre.second);
+  // 48 km east of the centre is on the surface radius of maximum wind (48 km at hour 24).
+  const double kmPerLonDeg = 111.2 * std::cos(geo::radians(centre.second));
+  const std::size_t wall = index(centre.first + 48.0 / kmPerLonDeg, centre.second);
+  REQUIRE(speed.values[eye] < 0.3f * speed.values[wall]);
+  // The strongest updraft at ~7.5 km sits in the eyewall ring (which slopes outward to ~62 km
+  // there), at least 5 m/s; the eye column sinks.
+  const std::size_t mid = 200 * 200 * 15;
+  float wMax = -1e30f;
+  double wMaxKm = 0.0;
+  for (std::size_t j = 0; j < 200; ++j)
+    for (std::size_t i = 0; i < 200; ++i) {
+      const float v = w.values[mid + i + 200 * j];
+      if (!std::isnan(v) && v > wMax) {
+        wMax = v;
+        const double lon = -83.0 + 21.0 * double(i) / 199.0, lat = 23.7 + 18.0 * double(j) / 199.0;
+        wMaxKm = std::hypot((lon - centre.first) * kmPerLonDeg, (lat - centre.second) * 111.2);
+      }
+    }
+  REQUIRE(wMax > 5.0f);
+  REQUIRE(wMaxKm > 40.0);
+  REQUIRE(wMaxKm < 90.0);
+  REQUIRE(w.values[mid + eye] < 0.0f);
+  const std::size_t upper = 200 * 200 * 20;  // ~10 km
+  const std::size_t far = index(-64.0, 26.0);
+  REQUIRE(tc.values[upper + eye] > tc.values[upper + far] + 5.0f);
+}
+
+TEST_CASE("grid sizes parse and reject nonsense", "[data][grid]") {
+  REQUIRE(GridSize::parse("64x32x10").ok());
+  REQUIRE(GridSize::parse("64x32x10")->ny == 32);
+  for (const char* bad : {"", "64x32", "64x32x1", "0x10x10", "64x32x10x", "axbxc", "99999x2x2"})
+    REQUIRE_FALSE(GridSize::parse(bad).ok());
+}
