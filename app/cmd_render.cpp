@@ -1,4 +1,4 @@
-// atmoglobe render: one frame headless (EGL) to a PNG.
+// atmoglobe render: one frame headless (EGL, or the CPU reference) to a PNG.
 #include <spdlog/spdlog.h>
 #include <chrono>
 #include <cstdio>
@@ -6,11 +6,37 @@
 #include "atmoglobe/gl/headless_context.hpp"
 #include "atmoglobe/gl/shader.hpp"
 #include "atmoglobe/io/image.hpp"
+#include "atmoglobe/reference/reference_renderer.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 #include "commands.hpp"
 #include "stats.hpp"
 
 namespace atmo::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// The picture from the CPU reference (comparison scene only).
+Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camera) {
+  if (!o.frame.comparisonScene() || !o.loaded)
+    return makeError("--renderer reference draws the comparison scene only: use --layers volume");
+  reference::ReferenceScene scene;
+  scene.placement = o.loaded->placement;
+  scene.placement.exaggeration = o.frame.exaggeration;
+  scene.volume = o.loaded->volume.get();
+  scene.format = o.loaded->format;
+  scene.transfer = &o.loaded->transfer;
+  scene.sphereLinear =
+      glm::dvec3(scene::kComparisonSphereLinear[0], scene::kComparisonSphereLinear[1],
+                 scene::kComparisonSphereLinear[2]);
+  return reference::render(camera, scene);
+}
+
+}  // namespace
 
 int runRender(const RenderCommand& cmd) {
   auto options = validate(cmd.view);
@@ -18,57 +44,109 @@ int runRender(const RenderCommand& cmd) {
     printError("render", options.error().message);
     return kExitUsage;
   }
+  if (cmd.renderer != "gpu" && cmd.renderer != "reference") {
+    printError("render", "--renderer '" + cmd.renderer + "': expected gpu or reference");
+    return kExitUsage;
+  }
   if (auto s = checkOutputPath("--out", cmd.outPath); !s) {
     printError("render", s.error().message);
     return kExitUsage;
   }
-  if (auto s = openData(cmd.view.data, *options); !s) {
+  std::optional<io::Image> compareTo;
+  if (!cmd.comparePath.empty()) {
+    auto ref = io::readImage(cmd.comparePath);
+    if (!ref) {
+      printError("render", "--compare " + ref.error().message);
+      return kExitFailure;
+    }
+    compareTo = std::move(ref.value());
+  }
+  if (auto s = openData(cmd.view, *options); !s) {
     printError("render", s.error().message);
-    return kExitFailure;
-  }
-  auto context = gl::HeadlessContext::create(options->glDebug);
-  if (!context) {
-    printError("render", context.error().message);
-    return kExitFailure;
-  }
-  gl::Device& device = context.value()->device();
-  if (options->widthPx > device.limits().maxTextureSize ||
-      options->heightPx > device.limits().maxTextureSize) {
-    printError("render", "--size: larger than this GPU's maximum texture size " +
-                             std::to_string(device.limits().maxTextureSize));
-    return kExitUsage;
-  }
-  auto renderer =
-      scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
-  if (!renderer) {
-    printError("render", renderer.error().message);
     return kExitFailure;
   }
   const geo::Camera camera = makeCamera(*options, options->widthPx, options->heightPx);
 
-  const auto start = std::chrono::steady_clock::now();
-  if (auto s = renderer.value()->render(camera, options->frame); !s) {
-    printError("render", s.error().message);
-    return kExitFailure;
+  FrameStats stats;
+  stats.widthPx = options->widthPx;
+  stats.heightPx = options->heightPx;
+  io::Image image;
+  std::unique_ptr<gl::HeadlessContext> context;
+  if (cmd.renderer == "reference") {
+    const auto start = Clock::now();
+    auto picture = renderReference(*options, camera);
+    if (!picture) {
+      printError("render", picture.error().message);
+      return kExitUsage;
+    }
+    image = std::move(picture.value());
+    stats.totalMs = msSince(start);
+    stats.gl.renderer = "CPU reference (double precision)";
+    stats.gl.platform = "CPU";
+  } else {
+    auto created = gl::HeadlessContext::create(options->glDebug);
+    if (!created) {
+      printError("render", created.error().message);
+      return kExitFailure;
+    }
+    context = std::move(created.value());
+    gl::Device& device = context->device();
+    if (options->widthPx > device.limits().maxTextureSize ||
+        options->heightPx > device.limits().maxTextureSize) {
+      printError("render", "--size: larger than this GPU's maximum texture size " +
+                               std::to_string(device.limits().maxTextureSize));
+      return kExitUsage;
+    }
+    auto renderer =
+        scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
+    if (!renderer) {
+      printError("render", renderer.error().message);
+      return kExitFailure;
+    }
+    scene::FrameSettings frame = options->frame;
+    applyVolume(*options, *renderer.value(), frame);
+    const auto start = Clock::now();
+    if (auto s = renderer.value()->render(camera, frame); !s) {
+      printError("render", s.error().message);
+      return kExitFailure;
+    }
+    image = renderer.value()->readOutput();
+    stats.totalMs = msSince(start);
+    stats.gl = device.info();
+    stats.passes = renderer.value()->passTimes(true);
+    const scene::VolumeSampleStats samples = renderer.value()->volumeSampleStats();
+    stats.coveredPixels = samples.coveredPixels;
+    stats.samplesPerPixel = samples.meanSamples;
   }
-  const io::Image image = renderer.value()->readOutput();
-  const double totalMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-
+  if (options->loaded) {
+    stats.volume = true;
+    stats.variable = options->loaded->variable;
+    stats.timeLabel = options->loaded->timeLabel;
+    stats.format = volume::toString(options->loaded->format);
+    stats.quantizationError = options->loaded->quantizationError;
+    stats.method = volume::toString(options->loaded->rayCast.method);
+  }
   if (auto s = io::writePng(cmd.outPath, image); !s) {
     printError("render", s.error().message);
     return kExitFailure;
   }
+  std::printf("%s\n", cmd.outPath.c_str());
+  if (compareTo) {
+    auto error = reference::compare(image, *compareTo);
+    if (!error) {
+      printError("render", "--compare " + cmd.comparePath + ": " + error.error().message);
+      return kExitFailure;
+    }
+    stats.comparison = error.value();
+    std::printf("rmse %.4f max %.0f psnr %.2f dB (8-bit units, against %s)\n", error->rmse,
+                error->maxError, error->psnr, cmd.comparePath.c_str());
+  }
   if (!options->statsPath.empty()) {
-    FrameStats stats{device.info(),     options->widthPx,
-                     options->heightPx, renderer.value()->passTimes(true),
-                     totalMs,           1};
     if (auto s = writeStats(options->statsPath, stats); !s) {
       printError("render", s.error().message);
       return kExitFailure;
     }
   }
-  std::printf("%s\n", cmd.outPath.c_str());
   return kExitOk;
 }
 

@@ -73,7 +73,7 @@ int runView(const ViewCommand& cmd) {
       return kExitUsage;
     }
   }
-  if (auto s = openData(cmd.view.data, *options); !s) {
+  if (auto s = openData(cmd.view, *options); !s) {
     printError("view", s.error().message);
     return kExitFailure;
   }
@@ -139,6 +139,7 @@ int runView(const ViewCommand& cmd) {
     orbit.home = initialLookAt(*options, std::max(fbW, 1), std::max(fbH, 1));
     orbit.lookAt = orbit.home;
     scene::FrameSettings frame = options->frame;
+    applyVolume(*options, *renderer.value(), frame);
 
     FrameStats stats;
     stats.gl = (*device)->info();

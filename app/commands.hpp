@@ -16,6 +16,8 @@ void printError(const std::string& command, const std::string& message);
 struct RenderCommand {
   ViewOptionsText view;
   std::string outPath;
+  std::string renderer = "gpu";
+  std::string comparePath;
 };
 int runRender(const RenderCommand& command);
 

@@ -55,6 +55,12 @@ int main(int argc, char** argv) {
   renderCmd->fallthrough();
   addViewOptions(*renderCmd, render.view, "1280x720");
   renderCmd->add_option("--out", render.outPath, "Output PNG file")->required();
+  renderCmd
+      ->add_option("--renderer", render.renderer,
+                   "gpu, or reference (CPU double precision, comparison scene only)")
+      ->capture_default_str();
+  renderCmd->add_option("--compare", render.comparePath,
+                        "Report RMSE, max error and PSNR (8-bit units) against this PNG");
 
   InfoCommand info;
   CLI::App* infoCmd = app.add_subcommand("info", "Summarise a dataset (axes, extent, variables)");

@@ -44,7 +44,7 @@ std::optional<int> parseInt(const std::string& s) {
 
 void addViewOptions(CLI::App& c, ViewOptionsText& t, const std::string& defaultSize) {
   t.size = defaultSize;
-  t.layers = scene::Layers::all().toString();
+  t.layers = scene::Layers::defaults().toString();
   c.add_option("DATA", t.data,
                "Folder of Isabel files or synthetic:isabel (default); the camera frames it");
   c.add_option("--size", t.size, "Image size in pixels, WxH")->capture_default_str();
@@ -59,6 +59,7 @@ void addViewOptions(CLI::App& c, ViewOptionsText& t, const std::string& defaultS
   c.add_option("--stats", t.statsPath,
                "Write GL renderer strings, size and GPU ms per pass to this JSON file");
   c.add_flag("--gl-debug", t.glDebug, "Synchronous OpenGL debug output");
+  addVolumeOptions(c, t.volume);
 }
 
 Result<ViewOptions> validate(const ViewOptionsText& t) {
@@ -103,6 +104,7 @@ Result<ViewOptions> validate(const ViewOptionsText& t) {
   }
   o.statsPath = t.statsPath;
   o.glDebug = t.glDebug;
+  if (auto s = validateVolumeOptions(t.volume); !s) return s.error();
   return o;
 }
 
@@ -130,11 +132,30 @@ Status checkOutputPath(const std::string& option, const std::string& path) {
   return Ok{};
 }
 
-Status openData(const std::string& data, ViewOptions& options) {
-  auto dataset = data::openDataset(data.empty() ? "synthetic:isabel" : data);
+Status openData(const ViewOptionsText& text, ViewOptions& options) {
+  auto openOptions = dataOpenOptions(text.volume);
+  if (!openOptions) return openOptions.error();
+  auto dataset =
+      data::openDataset(text.data.empty() ? "synthetic:isabel" : text.data, openOptions.value());
   if (!dataset) return dataset.error();
   options.dataExtent = dataset.value()->extent();
+  if (options.frame.layers.has(scene::Layer::Volume)) {
+    auto loaded = loadVolume(*dataset.value(), text.volume);
+    if (!loaded) return loaded.error();
+    options.dataExtent = loaded->placement.extent;
+    options.loaded = std::move(loaded.value());
+  }
   return Ok{};
+}
+
+void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
+                 scene::FrameSettings& frame) {
+  if (!options.loaded) return;
+  const LoadedVolume& v = *options.loaded;
+  renderer.setVolume(v.volume, v.format, v.placement.extent.isGlobal());
+  renderer.setTransferFunction(v.transfer);
+  frame.placement = v.placement;
+  frame.rayCast = v.rayCast;
 }
 
 }  // namespace atmo::app

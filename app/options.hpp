@@ -10,6 +10,7 @@
 #include "atmoglobe/geo/extent.hpp"
 #include "atmoglobe/scene/layers.hpp"
 #include "atmoglobe/scene/renderer.hpp"
+#include "volume_setup.hpp"
 
 namespace atmo::app {
 
@@ -22,6 +23,7 @@ struct ViewOptionsText {
   std::string layers;
   std::string statsPath;
   bool glDebug = false;
+  VolumeOptionsText volume;
 };
 
 /** Validated options. */
@@ -34,6 +36,8 @@ struct ViewOptions {
   bool glDebug = false;
   /** Extent of the opened dataset: what the default camera frames. */
   geo::GeoExtent dataExtent = geo::GeoExtent::global();
+  /** The step to draw, when the volume layer is on. */
+  std::optional<LoadedVolume> loaded;
 };
 
 /** Registers the shared options on a subcommand; @p defaultSize is "WxH". */
@@ -47,10 +51,13 @@ geo::Camera makeCamera(const ViewOptions& options, int widthPx, int heightPx);
 /** Checks that a file can be written at @p path (its folder exists, it is not a folder). */
 Status checkOutputPath(const std::string& option, const std::string& path);
 /**
- * Opens DATA (default synthetic:isabel) and records its extent in @p options. The volume is not
- * drawn yet; the dataset decides what the camera frames.
+ * Opens DATA (default synthetic:isabel), records the extent the camera frames and, when the
+ * volume layer is on, reads and prepares the step to draw.
  */
-Status openData(const std::string& data, ViewOptions& options);
+Status openData(const ViewOptionsText& text, ViewOptions& options);
+/** Hands the loaded volume (if any) to the renderer and fills the frame's volume settings. */
+void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
+                 scene::FrameSettings& frame);
 
 /** Vertical field of view of every camera the app makes. */
 inline constexpr double kFovYDegrees = 45.0;

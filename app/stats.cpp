@@ -1,5 +1,6 @@
 #include "stats.hpp"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "atmoglobe/io/atomic_file.hpp"
@@ -13,7 +14,7 @@ Status writeStats(const std::string& path, const FrameStats& s) {
     passes.push_back({{"name", p.pass}, {"gpu_ms", p.milliseconds}});
     gpuTotal += p.milliseconds;
   }
-  const nlohmann::ordered_json j = {
+  nlohmann::ordered_json j = {
       {"renderer",
        {{"vendor", s.gl.vendor},
         {"renderer", s.gl.renderer},
@@ -26,6 +27,22 @@ Status writeStats(const std::string& path, const FrameStats& s) {
       {"gpu_ms_total", gpuTotal},
       {"total_ms", s.totalMs},
   };
+  if (s.volume) {
+    j["volume"] = {{"variable", s.variable},
+                   {"time", s.timeLabel},
+                   {"method", s.method},
+                   {"format", s.format},
+                   {"quantization_error", s.quantizationError},
+                   {"covered_pixels", s.coveredPixels},
+                   {"samples_per_pixel", s.samplesPerPixel}};
+  }
+  if (s.comparison) {
+    const double psnr = s.comparison->psnr;
+    j["compare"] = {{"rmse", s.comparison->rmse},
+                    {"max_err", s.comparison->maxError},
+                    {"psnr", std::isfinite(psnr) ? nlohmann::ordered_json(psnr)
+                                                 : nlohmann::ordered_json(nullptr)}};
+  }
   return io::writeFileAtomic(path, j.dump(2) + "\n");
 }
 

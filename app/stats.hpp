@@ -3,9 +3,11 @@
 #include <string>
 #include <vector>
 
+#include <optional>
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/gl/timer.hpp"
+#include "atmoglobe/reference/reference_renderer.hpp"
 
 namespace atmo::app {
 
@@ -16,6 +18,12 @@ struct FrameStats {
   std::vector<gl::PassTime> passes;
   double totalMs = 0.0;  // wall-clock time of the frame on the CPU, GPU work included
   int frames = 1;
+  bool volume = false;
+  std::string variable, timeLabel, format, method;
+  double quantizationError = 0.0;
+  std::size_t coveredPixels = 0;
+  double samplesPerPixel = 0.0;
+  std::optional<reference::ImageError> comparison;
 };
 
 /** Writes @p stats as JSON to @p path atomically. */

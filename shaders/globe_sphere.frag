@@ -7,6 +7,8 @@ uniform int uGraticule;
 uniform float uGraticuleSpacingDeg;
 uniform float uGraticuleWidthPx;
 uniform vec3 uLightDir;
+uniform int uFlat;        // the comparison scene: one unlit colour
+uniform vec3 uFlatColor;
 
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outPosition;
@@ -33,9 +35,9 @@ void main() {
     // A procedural ocean-and-land-agnostic base colour: the plain globe has no data yet.
     vec3 base = vec3(0.045, 0.09, 0.19);
     float diffuse = max(dot(n, uLightDir), 0.0);
-    vec3 color = base * (0.35 + 0.65 * diffuse);
+    vec3 color = uFlat != 0 ? uFlatColor : base * (0.35 + 0.65 * diffuse);
 
-    if (uGraticule != 0) {
+    if (uGraticule != 0 && uFlat == 0) {
         float latDeg = degrees(atan(n.z, length(n.xy)));
         float lonDeg = degrees(atan(n.y, n.x));
         // Longitude jumps at ±180°; a copy shifted by 180° is continuous there, so take the

@@ -4,6 +4,8 @@
 
 layout(binding = 0) uniform sampler2D uColor;
 layout(binding = 1) uniform sampler2D uPosition;
+layout(binding = 2) uniform sampler2D uVolume;  // premultiplied RGBA
+uniform int uHasVolume;
 uniform vec3 uSky;
 uniform int uMarker;
 uniform vec2 uMarkerPx;  // window pixels, origin bottom-left
@@ -14,6 +16,10 @@ void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
     vec4 surface = texelFetch(uColor, px, 0);
     vec3 color = mix(uSky, surface.rgb, surface.a);
+    if (uHasVolume != 0) {
+        vec4 v = texelFetch(uVolume, px, 0);
+        color = v.rgb + (1.0 - v.a) * color;
+    }
     if (uMarker != 0) {
         // A 2-pixel ring of radius 7 px with a dark halo so it reads on any background.
         float r = length(gl_FragCoord.xy - uMarkerPx);

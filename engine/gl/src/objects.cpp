@@ -35,6 +35,10 @@ GLenum internalFormat(Format format) {
       return GL_R16;
     case Format::RG32F:
       return GL_RG32F;
+    case Format::RG16F:
+      return GL_RG16F;
+    case Format::RG8:
+      return GL_RG8;
     case Format::Depth32F:
       return GL_DEPTH_COMPONENT32F;
   }
@@ -219,7 +223,20 @@ void Texture::setWrap(Wrap wrap) {
   glTextureParameteri(object_.name(), GL_TEXTURE_WRAP_R, w);
 }
 
+void Texture::setWrapS(Wrap wrap) {
+  glTextureParameteri(object_.name(), GL_TEXTURE_WRAP_S,
+                      wrap == Wrap::Repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE);
+}
+
 void Texture::generateMipmaps() { glGenerateTextureMipmap(object_.name()); }
+
+std::vector<float> Texture::readRgbaFloat() const {
+  std::vector<float> out(std::size_t(width_) * std::size_t(height_) * std::size_t(depth_) * 4u);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glGetTextureImage(object_.name(), 0, GL_RGBA, GL_FLOAT, GLsizei(out.size() * sizeof(float)),
+                    out.data());
+  return out;
+}
 
 void Texture::bind(unsigned unit) const { glBindTextureUnit(unit, object_.name()); }
 

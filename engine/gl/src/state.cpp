@@ -19,6 +19,7 @@ void StateCache::apply(const PipelineState& s) {
       glEnable(GL_DEPTH_TEST);
       glDepthFunc(s.depthTest == DepthTest::Greater        ? GL_GREATER
                   : s.depthTest == DepthTest::GreaterEqual ? GL_GEQUAL
+                  : s.depthTest == DepthTest::Less         ? GL_LESS
                                                            : GL_ALWAYS);
     }
   }

@@ -37,6 +37,8 @@ void SpherePass::draw(gl::Device& device, const geo::Camera& camera, const Spher
   program_.set("uGraticule", style.graticule ? 1 : 0);
   program_.set("uGraticuleSpacingDeg", float(style.graticuleSpacingDegrees));
   program_.set("uGraticuleWidthPx", float(style.graticuleWidthPx));
+  program_.set("uFlat", style.flat ? 1 : 0);
+  program_.set("uFlatColor", style.flatColorLinear);
   // A headlight from above the camera: every view is lit until the sun option exists.
   program_.set("uLightDir", glm::vec3(glm::normalize(-camera.forward() + 0.6 * camera.up())));
   device.drawFullscreenTriangle();

@@ -7,10 +7,11 @@
 namespace atmo::scene {
 
 namespace {
-const std::array<std::pair<const char*, Layer>, 3> kLayers = {{
+const std::array<std::pair<const char*, Layer>, 4> kLayers = {{
     {"globe", Layer::Globe},
     {"graticule", Layer::Graticule},
     {"marker", Layer::Marker},
+    {"volume", Layer::Volume},
 }};
 }  // namespace
 
@@ -26,6 +27,14 @@ const std::vector<std::string>& Layers::names() {
 Layers Layers::all() {
   Layers l;
   for (const auto& [name, layer] : kLayers) l.set(layer, true);
+  return l;
+}
+
+Layers Layers::defaults() {
+  Layers l;
+  l.set(Layer::Globe, true);
+  l.set(Layer::Graticule, true);
+  l.set(Layer::Volume, true);
   return l;
 }
 

@@ -10,6 +10,9 @@ Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
   auto sphere = globe::SpherePass::create(shaders);
   if (!sphere) return sphere.error();
   r->sphere_ = std::move(sphere.value());
+  auto rayCaster = volume::RayCaster::create(shaders);
+  if (!rayCaster) return rayCaster.error();
+  r->rayCaster_ = std::move(rayCaster.value());
   auto present = shaders.graphics("scene_fullscreen.vert", "scene_present.frag");
   if (!present) return present.error();
   r->present_ = std::move(present.value());
@@ -35,12 +38,27 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
 
   timer_.beginPass("gbuffer");
   gbuffer_.bindAndClear(device_.state());
-  if (settings.layers.has(Layer::Globe)) {
+  const bool comparison = settings.comparisonScene();
+  if (settings.layers.has(Layer::Globe) || comparison) {
     globe::SphereStyle style;
     style.graticule = settings.layers.has(Layer::Graticule);
+    style.flat = comparison;
+    style.flatColorLinear = glm::vec3(kComparisonSphereLinear[0], kComparisonSphereLinear[1],
+                                      kComparisonSphereLinear[2]);
     sphere_.draw(device_, camera, style);
   }
   timer_.endPass();
+
+  volumeDrawn_ = settings.layers.has(Layer::Volume) && volume_ && tf_;
+  if (volumeDrawn_) {
+    volume::VolumePlacement placement = settings.placement;
+    placement.exaggeration = settings.exaggeration;
+    rayCaster_.setPlacement(placement);
+    if (auto s =
+            rayCaster_.render(device_, timer_, camera, gbuffer_, volumeTexture_, settings.rayCast);
+        !s)
+      return s;
+  }
 
   timer_.beginPass("present");
   device_.state().apply({});
@@ -50,7 +68,11 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   gbuffer_.position().bind(1);
   present_.set("uColor", 0);
   present_.set("uPosition", 1);
-  present_.set("uSky", glm::vec3(kSkyLinear[0], kSkyLinear[1], kSkyLinear[2]));
+  present_.set("uSky", comparison ? glm::vec3(0.0f)
+                                  : glm::vec3(kSkyLinear[0], kSkyLinear[1], kSkyLinear[2]));
+  present_.set("uVolume", 2);
+  present_.set("uHasVolume", volumeDrawn_ ? 1 : 0);
+  if (volumeDrawn_) rayCaster_.output().bind(2);
   // The marker is drawn where the target projects, if the camera sees that side of the globe.
   const glm::dvec3 target = camera.targetMeters();
   const glm::dvec3 pixel = camera.projectToPixel(target);
@@ -64,6 +86,34 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
 
   timer_.endFrame();
   return Ok{};
+}
+
+void Renderer::setVolume(std::shared_ptr<const volume::PreparedVolume> volume,
+                         volume::TextureFormat format, bool wrapLongitude) {
+  volume_ = std::move(volume);
+  volumeTexture_.upload(*volume_, format, wrapLongitude);
+  if (tf_) volumeTexture_.updateSkipping(*volume_, *tf_);
+}
+
+void Renderer::setTransferFunction(const volume::TransferFunction& tf) {
+  tf_ = tf;
+  rayCaster_.setTransferFunction(tf);
+  if (volume_) volumeTexture_.updateSkipping(*volume_, tf);
+}
+
+VolumeSampleStats Renderer::volumeSampleStats() const {
+  VolumeSampleStats s;
+  if (!volumeDrawn_) return s;
+  const std::vector<float> stats = rayCaster_.statistics().readRgbaFloat();
+  double total = 0.0;
+  for (std::size_t i = 0; i < stats.size(); i += 4) {
+    if (stats[i] > 0.0f) {
+      ++s.coveredPixels;
+      total += double(stats[i]);
+    }
+  }
+  s.meanSamples = s.coveredPixels > 0 ? total / double(s.coveredPixels) : 0.0;
+  return s;
 }
 
 io::Image Renderer::readOutput() const { return outputFramebuffer_.readRgba8(0, width_, height_); }

@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
@@ -74,7 +75,20 @@ struct QueryTraits {
 };
 
 /** @brief Pixel formats used by the engine (sized internal formats). */
-enum class Format { RGBA8, SRGB8_ALPHA8, RGBA16F, RGBA32F, R32F, R16F, R8, R16, RG32F, Depth32F };
+enum class Format {
+  RGBA8,
+  SRGB8_ALPHA8,
+  RGBA16F,
+  RGBA32F,
+  R32F,
+  R16F,
+  R8,
+  R16,
+  RG32F,
+  RG16F,
+  RG8,
+  Depth32F
+};
 /** @brief Texture minification/magnification filter. */
 enum class Filter { Nearest, Linear, LinearMipmapLinear };
 /** @brief Texture wrap mode. */
@@ -132,7 +146,11 @@ class Texture {
   void uploadRgba8(std::span<const std::uint8_t> texels);
   void setFilter(Filter minFilter, Filter magFilter);
   void setWrap(Wrap wrap);
+  /** @brief Wrap mode of the first (s, x) coordinate only. */
+  void setWrapS(Wrap wrap);
   void generateMipmaps();
+  /** @brief Reads level 0 back as RGBA floats (rows bottom to top, as GL stores them). */
+  std::vector<float> readRgbaFloat() const;
   /** @brief Binds to texture unit @p unit for sampling. */
   void bind(unsigned unit) const;
 

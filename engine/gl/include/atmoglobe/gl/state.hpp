@@ -8,7 +8,7 @@
 namespace atmo::gl {
 
 /** @brief Depth test; reversed-Z, so "nearer" is Greater. */
-enum class DepthTest { Off, Greater, GreaterEqual, Always };
+enum class DepthTest { Off, Greater, GreaterEqual, Less, Always };
 /** @brief Blending of the fragment colour onto the target. */
 enum class Blend { Off, PremultipliedOver };
 /** @brief Face culling. Front faces are counter-clockwise. */

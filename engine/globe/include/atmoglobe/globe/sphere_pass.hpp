@@ -18,6 +18,9 @@ struct SphereStyle {
   double graticuleSpacingDegrees = 10.0;
   /** @brief Line width of the graticule in pixels. */
   double graticuleWidthPx = 1.25;
+  /** @brief One unlit colour (the comparison scene), instead of the shaded globe. */
+  bool flat = false;
+  glm::vec3 flatColorLinear{0.05f, 0.05f, 0.05f};
 };
 
 /** @brief Draws the sphere into the bound G-buffer. */

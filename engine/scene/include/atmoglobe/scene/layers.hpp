@@ -13,6 +13,7 @@ enum class Layer : unsigned {
   Globe = 1u << 0,      ///< the plain sphere
   Graticule = 1u << 1,  ///< 10° lon/lat lines on the sphere
   Marker = 1u << 2,     ///< a ring at the camera's target point
+  Volume = 1u << 3,     ///< the ray-cast spherical volume texture
 };
 
 /** @brief A set of layers. */
@@ -20,6 +21,8 @@ class Layers {
  public:
   /** @brief Everything that exists. */
   static Layers all();
+  /** @brief What a picture shows by default: globe, graticule, volume. */
+  static Layers defaults();
   /** @brief Parses "a,b,c"; unknown or repeated names are errors that list the valid ones. */
   static Result<Layers> parse(std::string_view list);
   /** @brief The valid names, in drawing order. */

@@ -5,6 +5,7 @@
  * space marks. Later passes (entry/exit, ray cast) slot in between.
  */
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "atmoglobe/core/result.hpp"
@@ -16,18 +17,39 @@
 #include "atmoglobe/globe/sphere_pass.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/scene/layers.hpp"
+#include "atmoglobe/volume/prepared_volume.hpp"
+#include "atmoglobe/volume/ray_caster.hpp"
+#include "atmoglobe/volume/transfer_function.hpp"
+#include "atmoglobe/volume/volume_texture.hpp"
 
 namespace atmo::scene {
 
 /** @brief What a frame shows besides the camera. */
 struct FrameSettings {
-  Layers layers = Layers::all();
+  Layers layers = Layers::defaults();
   /** @brief Vertical exaggeration k shared by every layer (R + h·k). */
   double exaggeration = 1.0;
+  /** @brief Where the volume sits (its k is overwritten with `exaggeration`). */
+  volume::VolumePlacement placement;
+  volume::RayCastSettings rayCast;
+
+  /**
+   * @brief The comparison scene: `--layers volume` alone draws the volume over a plain opaque
+   * sphere of one colour under a black sky, which the CPU reference draws too.
+   */
+  bool comparisonScene() const { return layers.has(Layer::Volume) && !layers.has(Layer::Globe); }
 };
 
 /** @brief The sky colour (linear RGB) where nothing is drawn. */
 inline constexpr float kSkyLinear[3] = {0.002f, 0.003f, 0.008f};
+/** @brief The comparison scene's sphere colour (linear RGB); its sky is black. */
+inline constexpr float kComparisonSphereLinear[3] = {0.05f, 0.05f, 0.05f};
+
+/** @brief Ray statistics of a frame's volume pass. */
+struct VolumeSampleStats {
+  std::size_t coveredPixels = 0;  ///< pixels whose ray took at least one sample
+  double meanSamples = 0.0;       ///< mean samples per covered pixel
+};
 
 /** @brief Runs the frame's passes on one GL device. */
 class Renderer {
@@ -43,6 +65,14 @@ class Renderer {
   /** @brief GPU time per pass of the newest finished frame; @p wait blocks for the last one. */
   const std::vector<gl::PassTime>& passTimes(bool wait);
 
+  /** @brief Uploads one step (the texture follows the volume; k never touches it). */
+  void setVolume(std::shared_ptr<const volume::PreparedVolume> volume, volume::TextureFormat format,
+                 bool wrapLongitude);
+  /** @brief Uploads the transfer function and rebuilds the empty-space skip flags. */
+  void setTransferFunction(const volume::TransferFunction& tf);
+  /** @brief Samples per pixel of the last frame's volume pass (reads back; slow). */
+  VolumeSampleStats volumeSampleStats() const;
+
  private:
   explicit Renderer(gl::Device& device) : device_(device) {}
   Status resize(int width, int height);
@@ -50,6 +80,11 @@ class Renderer {
   gl::Device& device_;
   globe::GBuffer gbuffer_;
   globe::SpherePass sphere_;
+  volume::RayCaster rayCaster_;
+  volume::VolumeTexture volumeTexture_;
+  std::shared_ptr<const volume::PreparedVolume> volume_;
+  std::optional<volume::TransferFunction> tf_;
+  bool volumeDrawn_ = false;
   gl::Program present_;
   gl::Texture output_;
   gl::Framebuffer outputFramebuffer_;

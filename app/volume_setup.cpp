@@ -1,0 +1,165 @@
+#include "volume_setup.hpp"
+
+#include <fmt/format.h>
+#include <cmath>
+#include <sstream>
+
+namespace atmo::app {
+
+namespace {
+
+Result<std::vector<double>> numbers(const std::string& option, const std::string& text,
+                                    std::size_t count, const std::string& expected) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    try {
+      std::size_t used = 0;
+      const double x = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(x)) throw std::invalid_argument(part);
+      v.push_back(x);
+    } catch (const std::exception&) {
+      return makeError(fmt::format("{} '{}': expected {}", option, text, expected));
+    }
+  }
+  if (v.size() != count)
+    return makeError(fmt::format("{} '{}': expected {}", option, text, expected));
+  return v;
+}
+
+std::string defaultTransfer(const std::string& variable) {
+  if (variable == "QCLOUD" || variable == "QICE" || variable == "QSNOW" || variable == "CLOUD")
+    return "cloud";
+  if (variable == "P" || variable == "W" || variable == "U" || variable == "V") return "diverging";
+  return "viridis";
+}
+
+}  // namespace
+
+void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
+  c.add_option("--var", t.variable, "Variable to draw")->capture_default_str();
+  c.add_option("--time", t.time, "Time step, 0-based (fractions blend two steps)")
+      ->capture_default_str();
+  c.add_option("--tf", t.transfer,
+               "Transfer function: cloud, diverging, viridis or FILE.json "
+               "(default by variable)");
+  c.add_option("--range", t.range,
+               "MIN,MAX value range of the transfer function (default: the "
+               "step's valid range, symmetric for diverging)");
+  c.add_option("--method", t.method, "adaptive or paper")->capture_default_str();
+  c.add_option("--samples", t.samples, "Samples per ray for --method paper (1..4096)")
+      ->capture_default_str();
+  c.add_option("--step", t.step, "Step in voxels for --method adaptive (0.01..8)")
+      ->capture_default_str();
+  c.add_option("--format", t.format, "Texture format: r32f, r16f or r8")->capture_default_str();
+  c.add_option("--extent", t.extent,
+               "W,S,E,N degrees: place the data on another extent (west > "
+               "east crosses the antimeridian)");
+  c.add_option("--grid", t.grid, "Grid of synthetic:isabel, NXxNYxNZ (default 500x500x100)");
+  c.add_flag("--no-skipping", t.noSkipping, "Adaptive method without empty-space skipping");
+  c.add_flag("--no-early-stop", t.noEarlyStop, "Adaptive method without early ray termination");
+}
+
+Status validateVolumeOptions(const VolumeOptionsText& t) {
+  if (auto m = volume::parseMethod(t.method); !m) return m.error();
+  if (auto f = volume::parseTextureFormat(t.format); !f) return f.error();
+  if (t.samples < 1 || t.samples > 4096)
+    return makeError(fmt::format("--samples {}: expected 1..4096", t.samples));
+  if (!(t.step >= 0.01 && t.step <= 8.0))
+    return makeError(fmt::format("--step {}: expected 0.01..8 voxels", t.step));
+  if (!(t.time >= 0.0) || !std::isfinite(t.time))
+    return makeError(fmt::format("--time {}: expected a step index >= 0", t.time));
+  if (!t.range.empty()) {
+    auto r = numbers("--range", t.range, 2, "MIN,MAX with MIN < MAX");
+    if (!r) return r.error();
+    if (!((*r)[0] < (*r)[1]))
+      return makeError(fmt::format("--range '{}': expected MIN < MAX", t.range));
+  }
+  if (!t.extent.empty()) {
+    auto e = numbers("--extent", t.extent, 4, "W,S,E,N in degrees");
+    if (!e) return e.error();
+    auto g = geo::GeoExtent::fromDegrees((*e)[0], (*e)[1], (*e)[2], (*e)[3]);
+    if (!g) return makeError("--extent: " + g.error().message);
+  }
+  if (!t.grid.empty())
+    if (auto g = data::GridSize::parse(t.grid); !g) return g.error();
+  return Ok{};
+}
+
+Result<data::OpenOptions> dataOpenOptions(const VolumeOptionsText& t) {
+  data::OpenOptions o;
+  if (!t.grid.empty()) {
+    auto g = data::GridSize::parse(t.grid);
+    if (!g) return g.error();
+    o.syntheticGrid = g.value();
+  }
+  return o;
+}
+
+Result<LoadedVolume> loadVolume(const data::Dataset& d, const VolumeOptionsText& t) {
+  LoadedVolume out;
+  auto variable = d.variable(t.variable);
+  if (!variable) return variable.error();
+  const std::size_t steps = d.time().size();
+  if (t.time > double(steps - 1))
+    return makeError(fmt::format("--time {}: {} has steps 0..{}", t.time, d.source(), steps - 1));
+  if (t.time != std::floor(t.time))
+    return makeError(
+        fmt::format("--time {}: blending between steps is not built yet; give a "
+                    "whole step",
+                    t.time));
+  const auto step = std::size_t(t.time);
+  if (!d.vertical().uniform || !d.latitude().uniform || !d.longitude().uniform)
+    return makeError(fmt::format("{}: non-uniform axes are not drawn yet", d.source()));
+  auto field = d.readStep(t.variable, step);
+  if (!field) return field.error();
+  auto prepared = volume::PreparedVolume::prepare(
+      field.value(), fmt::format("{} {} step {}", d.source(), t.variable, step));
+  if (!prepared) return prepared.error();
+  out.volume = std::make_shared<const volume::PreparedVolume>(std::move(prepared.value()));
+  out.variable = t.variable;
+  out.units = variable.value()->units;
+  out.timeLabel = step < d.timeLabels().size() ? d.timeLabels()[step] : std::to_string(step);
+  out.format = volume::parseTextureFormat(t.format).value();
+  out.quantizationError = out.volume->quantizationError(out.format);
+
+  const std::string tfName = t.transfer.empty() ? defaultTransfer(t.variable) : t.transfer;
+  double lo = out.volume->validMin(), hi = out.volume->validMax();
+  if (tfName == "diverging") {
+    const double m = std::max(std::abs(lo), std::abs(hi));
+    lo = -m;
+    hi = m;
+  }
+  if (!(lo < hi)) hi = lo + 1.0;  // a constant field: any non-empty range shows it
+  if (!t.range.empty()) {
+    auto r = numbers("--range", t.range, 2, "MIN,MAX");
+    lo = (*r)[0];
+    hi = (*r)[1];
+  }
+  const bool file = tfName.size() > 5 && tfName.substr(tfName.size() - 5) == ".json";
+  auto tf = file ? volume::TransferFunction::load(tfName, lo, hi)
+                 : volume::TransferFunction::preset(tfName, lo, hi);
+  if (!tf) return tf.error();
+  out.transfer = tf.value();
+  if (!t.range.empty()) out.transfer.setRange(lo, hi);
+
+  out.placement.extent = d.extent();
+  if (!t.extent.empty()) {
+    auto e = numbers("--extent", t.extent, 4, "W,S,E,N");
+    out.placement.extent = geo::GeoExtent::fromDegrees((*e)[0], (*e)[1], (*e)[2], (*e)[3]).value();
+  }
+  out.placement.bottomMeters = d.vertical().values.front();
+  out.placement.topMeters = d.vertical().values.back();
+  out.placement.nx = out.volume->nx();
+  out.placement.ny = out.volume->ny();
+  out.placement.nz = out.volume->nz();
+  out.rayCast.method = volume::parseMethod(t.method).value();
+  out.rayCast.samples = t.samples;
+  out.rayCast.stepVoxels = t.step;
+  out.rayCast.emptySpaceSkipping = !t.noSkipping;
+  out.rayCast.earlyTermination = !t.noEarlyStop;
+  return out;
+}
+
+}  // namespace atmo::app

@@ -1,0 +1,244 @@
+#include "atmoglobe/reference/reference_renderer.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <vector>
+
+namespace atmo::reference {
+
+namespace {
+
+using glm::dvec3;
+
+struct Interval {
+  double t0, t1;
+};
+
+// Both roots of |o + t d|² = r² (d unit), or none. Uses the cancellation-free pair q, c/q.
+bool sphereRoots(const dvec3& o, const dvec3& d, double r, double& t0, double& t1) {
+  const double len = glm::length(o);
+  const double b = glm::dot(o, d);
+  const double c = (len - r) * (len + r);
+  const double disc = b * b - c;
+  if (disc < 0.0) return false;
+  const double q = b > 0.0 ? -b - std::sqrt(disc) : -b + std::sqrt(disc);
+  if (q == 0.0) {
+    t0 = t1 = 0.0;
+    return true;
+  }
+  t0 = c / q;
+  t1 = q;
+  if (t0 > t1) std::swap(t0, t1);
+  return true;
+}
+
+double srgbEncode(double c) {
+  c = std::clamp(c, 0.0, 1.0);
+  return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+}
+
+class Marcher {
+ public:
+  Marcher(const ReferenceScene& s, const ReferenceOptions& o)
+      : s_(s), o_(o), values_(s.volume->quantized(s.format)) {
+    const auto& p = s.placement;
+    wrap_ = p.extent.isGlobal();
+    cells_ = dvec3(double(wrap_ ? p.nx : p.nx - 1), double(p.ny - 1), double(p.nz - 1));
+    rBottom_ = geo::kEarthRadiusMeters + p.bottomMeters * p.exaggeration;
+    rTop_ = geo::kEarthRadiusMeters + p.topMeters * p.exaggeration;
+  }
+
+  glm::dvec3 shade(const dvec3& origin, const dvec3& d) const {
+    const double tGlobe = geo::intersectSphere(origin, d, geo::kEarthRadiusMeters);
+    const double tMax = tGlobe >= 0.0 ? tGlobe : std::numeric_limits<double>::infinity();
+    const dvec3 background = tGlobe >= 0.0 ? s_.sphereLinear : s_.skyLinear;
+    glm::dvec4 acc(0.0);
+    double a0, a1;
+    if (sphereRoots(origin, d, rTop_, a0, a1)) {
+      std::vector<Interval> parts;
+      double b0, b1;
+      if (sphereRoots(origin, d, rBottom_, b0, b1)) {
+        parts.push_back({a0, std::min(b0, a1)});
+        parts.push_back({std::max(b1, a0), a1});
+      } else {
+        parts.push_back({a0, a1});
+      }
+      for (auto part : parts) {
+        part.t0 = std::max(part.t0, 0.0);
+        part.t1 = std::min(part.t1, tMax);
+        if (part.t1 > part.t0) march(origin, d, part, acc);
+        if (acc.w > 1.0 - 1e-9) break;
+      }
+    }
+    return dvec3(acc) + (1.0 - acc.w) * background;
+  }
+
+ private:
+  // Normalised (u, v, s) of a scene point (double, Eq. 2 and 3 in atan2 form).
+  dvec3 uvs(const dvec3& p, double& rho, double& lat) const {
+    const auto& pl = s_.placement;
+    const geo::Cartographic c = geo::toCartographic(p, pl.exaggeration);
+    rho = glm::length(p);
+    lat = c.latitudeRadians;
+    return {pl.extent.longitudeOffsetRadians(c.longitudeRadians) / pl.extent.widthRadians(),
+            (c.latitudeRadians - pl.extent.southRadians()) / pl.extent.heightRadians(),
+            (c.heightMeters - pl.bottomMeters) / (pl.topMeters - pl.bottomMeters)};
+  }
+
+  static bool inside(const dvec3& q) {
+    return q.x >= 0.0 && q.x <= 1.0 && q.y >= 0.0 && q.y <= 1.0 && q.z >= 0.0 && q.z <= 1.0;
+  }
+
+  bool insideAt(const dvec3& o, const dvec3& d, double t) const {
+    double rho, lat;
+    return inside(uvs(o + t * d, rho, lat));
+  }
+
+  // Length of ray that crosses one voxel, at a point.
+  double voxelLength(const dvec3& p, const dvec3& d, double rho, double lat) const {
+    const auto& pl = s_.placement;
+    const dvec3 up = p / rho;
+    const double h = std::hypot(up.x, up.y);
+    const dvec3 east = h > 0.0 ? dvec3(-up.y, up.x, 0.0) / h : dvec3(0.0, 1.0, 0.0);
+    const dvec3 north = glm::cross(up, east);
+    const dvec3 size(pl.extent.widthRadians() / cells_.x * rho * std::max(std::cos(lat), 1e-4),
+                     pl.extent.heightRadians() / cells_.y * rho,
+                     (pl.topMeters - pl.bottomMeters) / cells_.z * pl.exaggeration);
+    const dvec3 local(glm::dot(d, east) / size.x, glm::dot(d, north) / size.y,
+                      glm::dot(d, up) / size.z);
+    return 1.0 / std::max(glm::length(local), 1e-300);
+  }
+
+  // Trilinear value and validity in index space.
+  void sample(const dvec3& q, double& value, double& validity) const {
+    const auto& pl = s_.placement;
+    const dvec3 f = q * cells_;
+    const std::size_t nx = pl.nx, ny = pl.ny, nz = pl.nz;
+    double fx = f.x, fy = std::clamp(f.y, 0.0, double(ny - 1)),
+           fz = std::clamp(f.z, 0.0, double(nz - 1));
+    std::size_t i0, i1;
+    double tx;
+    if (wrap_) {
+      fx = std::fmod(fx, double(nx));
+      if (fx < 0.0) fx += double(nx);
+      i0 = std::min(std::size_t(fx), nx - 1);
+      i1 = (i0 + 1) % nx;
+      tx = fx - double(i0);
+    } else {
+      fx = std::clamp(fx, 0.0, double(nx - 1));
+      i0 = std::min(std::size_t(fx), nx - 2);
+      i1 = i0 + 1;
+      tx = fx - double(i0);
+    }
+    const std::size_t j0 = std::min(std::size_t(fy), ny - 2),
+                      k0 = std::min(std::size_t(fz), nz - 2);
+    const double ty = fy - double(j0), tz = fz - double(k0);
+    value = validity = 0.0;
+    const auto& valid = s_.volume->validity();
+    for (int c = 0; c < 8; ++c) {
+      const std::size_t i = (c & 1) ? i1 : i0, j = j0 + std::size_t((c >> 1) & 1),
+                        k = k0 + std::size_t((c >> 2) & 1);
+      const double w =
+          ((c & 1) ? tx : 1.0 - tx) * ((c & 2) ? ty : 1.0 - ty) * ((c & 4) ? tz : 1.0 - tz);
+      const std::size_t at = i + nx * (j + ny * k);
+      value += w * double(values_[at]);
+      validity += w * double(valid[at]);
+    }
+  }
+
+  void integrate(const dvec3& o, const dvec3& d, double t0, double t1, glm::dvec4& acc) const {
+    const double tm = 0.5 * (t0 + t1);
+    const dvec3 p = o + tm * d;
+    double rho, lat;
+    const dvec3 q = uvs(p, rho, lat);
+    if (!inside(q)) return;
+    double value, validity;
+    sample(q, value, validity);
+    if (validity < 0.5) return;
+    const glm::dvec4 tf = s_.transfer->evaluate(value);
+    if (tf.w <= 0.0) return;
+    const double alpha = 1.0 - std::pow(1.0 - tf.w, (t1 - t0) / voxelLength(p, d, rho, lat));
+    acc += glm::dvec4((1.0 - acc.w) * alpha * dvec3(tf), (1.0 - acc.w) * alpha);
+  }
+
+  void march(const dvec3& o, const dvec3& d, const Interval& part, glm::dvec4& acc) const {
+    double t = part.t0;
+    while (t < part.t1 && acc.w < 1.0 - 1e-9) {
+      const dvec3 p = o + t * d;
+      double rho, lat;
+      uvs(p, rho, lat);
+      const double dt = std::min(o_.stepVoxels * voxelLength(p, d, rho, lat), part.t1 - t);
+      const double t1 = t + dt;
+      // A wall crossing inside the step: split there, so the boundary is exact.
+      const bool in0 = insideAt(o, d, t), in1 = insideAt(o, d, t1);
+      if (in0 != in1) {
+        double lo = t, hi = t1;
+        for (int i = 0; i < 40 && hi - lo > 1e-9 * dt; ++i) {
+          const double mid = 0.5 * (lo + hi);
+          (insideAt(o, d, mid) == in0 ? lo : hi) = mid;
+        }
+        const double cut = 0.5 * (lo + hi);
+        integrate(o, d, t, cut, acc);
+        integrate(o, d, cut, t1, acc);
+      } else {
+        integrate(o, d, t, t1, acc);
+      }
+      t = t1;
+    }
+  }
+
+  const ReferenceScene& s_;
+  const ReferenceOptions& o_;
+  std::vector<float> values_;
+  bool wrap_ = false;
+  dvec3 cells_{1.0};
+  double rBottom_ = 0.0, rTop_ = 0.0;
+};
+
+}  // namespace
+
+io::Image render(const geo::Camera& camera, const ReferenceScene& scene,
+                 const ReferenceOptions& options) {
+  const int w = camera.widthPx(), h = camera.heightPx();
+  io::Image image(w, h);
+  const Marcher marcher(scene, options);
+  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y != rows.end(); ++y)
+      for (int x = 0; x < w; ++x) {
+        const dvec3 c =
+            marcher.shade(camera.positionMeters(), camera.rayDirection(x + 0.5, y + 0.5));
+        std::uint8_t* px = image.at(x, y);
+        for (int i = 0; i < 3; ++i) px[i] = std::uint8_t(std::lround(srgbEncode(c[i]) * 255.0));
+        px[3] = 255;
+      }
+  });
+  return image;
+}
+
+Result<ImageError> compare(const io::Image& a, const io::Image& b) {
+  if (a.width != b.width || a.height != b.height)
+    return makeError("images differ in size: " + std::to_string(a.width) + "x" +
+                     std::to_string(a.height) + " vs " + std::to_string(b.width) + "x" +
+                     std::to_string(b.height));
+  double sum = 0.0, worst = 0.0;
+  const std::size_t n = std::size_t(a.width) * std::size_t(a.height);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double e =
+          double(a.rgba[4 * i + std::size_t(c)]) - double(b.rgba[4 * i + std::size_t(c)]);
+      sum += e * e;
+      worst = std::max(worst, std::abs(e));
+    }
+  ImageError r;
+  r.rmse = std::sqrt(sum / double(3 * n));
+  r.maxError = worst;
+  r.psnr =
+      r.rmse > 0.0 ? 20.0 * std::log10(255.0 / r.rmse) : std::numeric_limits<double>::infinity();
+  return r;
+}
+
+}  // namespace atmo::reference

@@ -1,0 +1,46 @@
+#pragma once
+/** @file
+ * The bounding mesh the ray caster rasterises for entry and exit positions: two spherical shells
+ * (bottom and top altitude, at R + h·k) and four walls, with no east/west walls on a 360° extent
+ * and no polar wall where the extent reaches a pole (the shells close there with triangles, not
+ * slivers). It is rebuilt when k changes; the texture never is.
+ *
+ * It must enclose the volume, or rays would start late and end early. Flat triangles between
+ * vertices on a sphere lie inside it, so the top shell's vertices are pushed out by 1/cos θ,
+ * θ the largest angular radius of a shell triangle; the bottom shell's chords already lie below
+ * the bottom. Meridian walls are exact (planes); parallel walls are cones whose chords stray by
+ * the sagitta of a latitude circle, below 0.05 voxel of the Isabel grid.
+ */
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "atmoglobe/geo/extent.hpp"
+
+namespace atmo::volume {
+
+/** @brief Where a volume sits: its extent, altitude range and grid size, and the scene's k. */
+struct VolumePlacement {
+  geo::GeoExtent extent = geo::GeoExtent::global();
+  double bottomMeters = 0.0;
+  double topMeters = 1.0;
+  double exaggeration = 1.0;
+  std::size_t nx = 2, ny = 2, nz = 2;
+};
+
+struct BoundingMesh {
+  /** @brief Scene-space origin of the vertices (the extent's centre on the bottom shell). */
+  glm::dvec3 originMeters{0.0};
+  /** @brief Vertex positions relative to the origin, metres. */
+  std::vector<glm::vec3> positions;
+  /** @brief Triangles, counter-clockwise seen from outside the volume. */
+  std::vector<std::uint32_t> indices;
+  /** @brief Segments along longitude and latitude. */
+  std::size_t lonSegments = 0, latSegments = 0;
+
+  /** @brief Builds the mesh: about one segment per degree and never more than one per cell. */
+  static BoundingMesh build(const VolumePlacement& placement);
+};
+
+}  // namespace atmo::volume

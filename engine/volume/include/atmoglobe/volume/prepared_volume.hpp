@@ -1,0 +1,70 @@
+#pragma once
+/** @file
+ * One step of one variable made ready for sampling on both renderers (no GL here).
+ *
+ * Missing values and linear filtering: a NaN (or Isabel's 1.0e35) would smear into every sample
+ * whose trilinear footprint touches it. So each voxel carries a validity (1 valid, 0 missing) in
+ * a second channel, and every missing voxel next to a valid one (26-neighbourhood) takes the mean
+ * of its valid neighbours as its value. Trilinear interpolation of the value then mixes only
+ * valid-looking numbers, and a sample counts as valid when its interpolated validity is ≥ 0.5:
+ * the data's edge sits half-way between the last valid and the first missing voxel, and no
+ * invented value ever reaches the transfer function from a missing voxel. Cells with no valid
+ * corner have validity 0 and are never used, so one fill pass is complete.
+ */
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/data/dataset.hpp"
+
+namespace atmo::volume {
+
+/** @brief How the texture stores values. */
+enum class TextureFormat { R32F, R16F, R8 };
+/** @brief "r32f", "r16f", "r8". */
+const char* toString(TextureFormat format);
+Result<TextureFormat> parseTextureFormat(const std::string& text);
+
+/** @brief Voxels per brick edge for min/max empty-space skipping. */
+inline constexpr std::size_t kBrickSize = 8;
+
+class PreparedVolume {
+ public:
+  /** @brief Fills missing neighbours, computes the valid range and the min/max bricks. */
+  static Result<PreparedVolume> prepare(const data::Field& field, const std::string& label);
+
+  std::size_t nx() const { return nx_; }
+  std::size_t ny() const { return ny_; }
+  std::size_t nz() const { return nz_; }
+  /** @brief Values with missing neighbours filled (x fastest); far-missing voxels hold validMin. */
+  const std::vector<float>& values() const { return values_; }
+  /** @brief 1 for a valid voxel, 0 for a missing one. */
+  const std::vector<float>& validity() const { return validity_; }
+  double validMin() const { return validMin_; }
+  double validMax() const { return validMax_; }
+
+  /** @brief Values as the chosen format stores them, for the CPU to match the GPU exactly. */
+  std::vector<float> quantized(TextureFormat format) const;
+  /** @brief Largest |stored − true| over valid voxels for a format (data units). */
+  double quantizationError(TextureFormat format) const;
+
+  std::size_t bricksX() const { return bx_; }
+  std::size_t bricksY() const { return by_; }
+  std::size_t bricksZ() const { return bz_; }
+  /**
+   * @brief Per brick: 1 when a ray may jump one brick's smallest dimension from inside it
+   * without passing anything visible: no voxel of it or of its 26 neighbours (their trilinear
+   * footprints included) is both valid and inside [visibleLo, visibleHi].
+   */
+  std::vector<std::uint8_t> skippableBricks(double visibleLo, double visibleHi) const;
+
+ private:
+  std::size_t nx_ = 0, ny_ = 0, nz_ = 0;
+  std::vector<float> values_, validity_;
+  double validMin_ = 0.0, validMax_ = 0.0;
+  std::size_t bx_ = 0, by_ = 0, bz_ = 0;
+  std::vector<float> brickMin_, brickMax_;  // NaN-free; brickMin > brickMax when no valid voxel
+};
+
+}  // namespace atmo::volume

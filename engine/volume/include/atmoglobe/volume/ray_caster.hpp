@@ -1,0 +1,71 @@
+#pragma once
+/** @file
+ * Passes 2 and 3: the bounding mesh rasterised into entry and exit position textures
+ * (back faces culled → entries, front faces culled → exits), then the ray march.
+ */
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/geo/camera.hpp"
+#include "atmoglobe/gl/context.hpp"
+#include "atmoglobe/gl/objects.hpp"
+#include "atmoglobe/gl/shader.hpp"
+#include "atmoglobe/gl/timer.hpp"
+#include "atmoglobe/globe/gbuffer.hpp"
+#include "atmoglobe/volume/bounding_mesh.hpp"
+#include "atmoglobe/volume/transfer_function.hpp"
+#include "atmoglobe/volume/volume_texture.hpp"
+
+namespace atmo::volume {
+
+/** @brief The two ray-casting methods. */
+enum class Method { Paper, Adaptive };
+const char* toString(Method method);
+Result<Method> parseMethod(const std::string& text);
+
+/** @brief How rays are marched. */
+struct RayCastSettings {
+  Method method = Method::Adaptive;
+  /** @brief Samples per ray for the paper method. */
+  int samples = 128;
+  /** @brief Step in voxel lengths along the ray for the adaptive method. */
+  double stepVoxels = 0.5;
+  bool emptySpaceSkipping = true;
+  bool earlyTermination = true;
+};
+
+/** @brief True when the camera is inside the exaggerated volume (rays then start at it). */
+bool cameraInside(const geo::Camera& camera, const VolumePlacement& placement);
+
+class RayCaster {
+ public:
+  static Result<RayCaster> create(const gl::ShaderLibrary& shaders);
+  /** @brief Rebuilds the bounding mesh when the placement (extent, range, k, grid) changes. */
+  void setPlacement(const VolumePlacement& placement);
+  /** @brief Uploads the transfer function table. */
+  void setTransferFunction(const TransferFunction& tf);
+
+  /** @brief Entry, exit and march passes into output(), timed as "entry_exit" and "raycast". */
+  Status render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
+                const globe::GBuffer& gbuffer, const VolumeTexture& texture,
+                const RayCastSettings& settings);
+  /** @brief Premultiplied RGBA of the volume, camera viewport size. */
+  const gl::Texture& output() const { return color_; }
+  /** @brief Per pixel: x = samples taken. */
+  const gl::Texture& statistics() const { return stats_; }
+  const BoundingMesh& mesh() const { return mesh_; }
+
+ private:
+  Status resize(int width, int height);
+  gl::Program bounds_, raycast_;
+  VolumePlacement placement_;
+  bool hasPlacement_ = false;
+  BoundingMesh mesh_;
+  gl::Buffer vertices_, indices_;
+  gl::VertexArray vao_;
+  gl::Texture transfer_;
+  TransferFunction tf_;
+  int width_ = 0, height_ = 0;
+  gl::Texture entry_, exit_, depth_, color_, stats_;
+  gl::Framebuffer entryFb_, exitFb_, marchFb_;
+};
+
+}  // namespace atmo::volume

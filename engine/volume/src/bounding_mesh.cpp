@@ -1,0 +1,105 @@
+#include "atmoglobe/volume/bounding_mesh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+
+namespace atmo::volume {
+
+namespace {
+constexpr double kSegmentRadians = geo::kPi / 180.0;  // ~1° per segment
+}
+
+BoundingMesh BoundingMesh::build(const VolumePlacement& p) {
+  BoundingMesh m;
+  const geo::GeoExtent& e = p.extent;
+  const bool global = e.isGlobal();
+  const bool southPole = e.southRadians() <= -0.5 * geo::kPi + 1e-12;
+  const bool northPole = e.northRadians() >= 0.5 * geo::kPi - 1e-12;
+  m.lonSegments =
+      std::clamp<std::size_t>(std::size_t(std::ceil(e.widthRadians() / kSegmentRadians)), 1,
+                              std::max<std::size_t>(p.nx - 1, 1));
+  m.latSegments =
+      std::clamp<std::size_t>(std::size_t(std::ceil(e.heightRadians() / kSegmentRadians)), 1,
+                              std::max<std::size_t>(p.ny - 1, 1));
+  // A global mesh needs enough segments around to stay convex-ish per cell: at least 8.
+  if (global) m.lonSegments = std::max<std::size_t>(m.lonSegments, 8);
+  const std::size_t nl = m.lonSegments, nb = m.latSegments;
+  const double dLon = e.widthRadians() / double(nl), dLat = e.heightRadians() / double(nb);
+  // Angular radius of a shell cell's circumscribed circle, bounded by its half-diagonal.
+  const double theta = 0.5 * std::hypot(dLon, dLat);
+  const double rBottom = geo::kEarthRadiusMeters + p.bottomMeters * p.exaggeration;
+  const double rTop = (geo::kEarthRadiusMeters + p.topMeters * p.exaggeration) / std::cos(theta);
+
+  m.originMeters =
+      rBottom * geo::surfaceNormal(e.centerLongitudeRadians(), e.centerLatitudeRadians());
+  auto lonAt = [&](std::size_t i) { return e.westRadians() + dLon * double(i); };
+  auto latAt = [&](std::size_t j) { return e.southRadians() + dLat * double(j); };
+  std::vector<glm::dvec3> points;  // double until the end
+  auto vertex = [&](std::size_t i, std::size_t j, double radius) {
+    points.push_back(radius * geo::surfaceNormal(lonAt(i), latAt(j)));
+    return std::uint32_t(points.size() - 1);
+  };
+  // Grid of vertices per shell: (nl + 1) × (nb + 1).
+  std::vector<std::uint32_t> top, bottom;
+  for (std::size_t j = 0; j <= nb; ++j)
+    for (std::size_t i = 0; i <= nl; ++i) {
+      top.push_back(vertex(i, j, rTop));
+      bottom.push_back(vertex(i, j, rBottom));
+    }
+  auto idx = [&](const std::vector<std::uint32_t>& g, std::size_t i, std::size_t j) {
+    return g[i + (nl + 1) * j];
+  };
+
+  // Adds a triangle facing @p outward, dropping degenerate ones (collapsed pole rows).
+  auto triangle = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c,
+                      const glm::dvec3& outward) {
+    const glm::dvec3 n = glm::cross(points[b] - points[a], points[c] - points[a]);
+    const double scale = glm::length(points[b] - points[a]) * glm::length(points[c] - points[a]);
+    if (glm::length(n) <= 1e-9 * scale || scale == 0.0) return;
+    if (glm::dot(n, outward) < 0.0) std::swap(b, c);
+    m.indices.insert(m.indices.end(), {a, b, c});
+  };
+  auto quad = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d,
+                  const glm::dvec3& outward) {
+    triangle(a, b, c, outward);
+    triangle(a, c, d, outward);
+  };
+  auto centre = [&](std::uint32_t a, std::uint32_t c) { return 0.5 * (points[a] + points[c]); };
+
+  for (std::size_t j = 0; j < nb; ++j)
+    for (std::size_t i = 0; i < nl; ++i) {
+      const auto t0 = idx(top, i, j), t1 = idx(top, i + 1, j), t2 = idx(top, i + 1, j + 1),
+                 t3 = idx(top, i, j + 1);
+      quad(t0, t1, t2, t3, glm::normalize(centre(t0, t2)));
+      const auto b0 = idx(bottom, i, j), b1 = idx(bottom, i + 1, j), b2 = idx(bottom, i + 1, j + 1),
+                 b3 = idx(bottom, i, j + 1);
+      quad(b0, b1, b2, b3, -glm::normalize(centre(b0, b2)));
+    }
+  if (!global) {
+    const geo::LocalFrame west = geo::localFrame(lonAt(0), 0.0);
+    const geo::LocalFrame east = geo::localFrame(lonAt(nl), 0.0);
+    for (std::size_t j = 0; j < nb; ++j) {
+      quad(idx(bottom, 0, j), idx(bottom, 0, j + 1), idx(top, 0, j + 1), idx(top, 0, j),
+           -west.east);
+      quad(idx(bottom, nl, j), idx(bottom, nl, j + 1), idx(top, nl, j + 1), idx(top, nl, j),
+           east.east);
+    }
+  }
+  for (std::size_t i = 0; i < nl; ++i) {
+    if (!southPole) {
+      const geo::LocalFrame f = geo::localFrame(lonAt(i) + 0.5 * dLon, latAt(0));
+      quad(idx(bottom, i, 0), idx(bottom, i + 1, 0), idx(top, i + 1, 0), idx(top, i, 0), -f.north);
+    }
+    if (!northPole) {
+      const geo::LocalFrame f = geo::localFrame(lonAt(i) + 0.5 * dLon, latAt(nb));
+      quad(idx(bottom, i, nb), idx(bottom, i + 1, nb), idx(top, i + 1, nb), idx(top, i, nb),
+           f.north);
+    }
+  }
+  m.positions.reserve(points.size());
+  for (const auto& q : points) m.positions.push_back(glm::vec3(q - m.originMeters));
+  return m;
+}
+
+}  // namespace atmo::volume

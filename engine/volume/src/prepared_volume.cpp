@@ -1,0 +1,174 @@
+#include "atmoglobe/volume/prepared_volume.hpp"
+
+#include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace atmo::volume {
+
+namespace {
+
+// IEEE half precision rounding (round to nearest even) of a float, back as float: what an R16F
+// texture stores.
+float toHalfAndBack(float x) {
+  if (!std::isfinite(x)) return x;
+  const float a = std::abs(x);
+  if (a >= 65520.0f) return std::copysign(std::numeric_limits<float>::infinity(), x);
+  if (a < 6.103515625e-05f) {  // subnormal half: fixed step 2^-24
+    return std::nearbyint(x * 16777216.0f) / 16777216.0f;
+  }
+  int e = 0;
+  std::frexp(a, &e);                            // a = m · 2^e, m in [0.5, 1)
+  const float step = std::ldexp(1.0f, e - 11);  // 10 mantissa bits after the leading one
+  return std::nearbyint(x / step) * step;
+}
+
+}  // namespace
+
+const char* toString(TextureFormat format) {
+  switch (format) {
+    case TextureFormat::R32F:
+      return "r32f";
+    case TextureFormat::R16F:
+      return "r16f";
+    case TextureFormat::R8:
+      return "r8";
+  }
+  return "?";
+}
+
+Result<TextureFormat> parseTextureFormat(const std::string& text) {
+  if (text == "r32f") return TextureFormat::R32F;
+  if (text == "r16f") return TextureFormat::R16F;
+  if (text == "r8") return TextureFormat::R8;
+  return makeError(fmt::format("--format '{}': expected r32f, r16f or r8", text));
+}
+
+Result<PreparedVolume> PreparedVolume::prepare(const data::Field& field, const std::string& label) {
+  PreparedVolume p;
+  p.nx_ = field.nx;
+  p.ny_ = field.ny;
+  p.nz_ = field.nz;
+  const std::size_t n = field.values.size();
+  if (n != p.nx_ * p.ny_ * p.nz_ || p.nx_ < 2 || p.ny_ < 2 || p.nz_ < 2)
+    return makeError(fmt::format("{}: field is not a 3D grid of at least 2x2x2", label));
+  p.values_ = field.values;
+  p.validity_.assign(n, 0.0f);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isnan(field.values[i])) {
+      p.validity_[i] = 1.0f;
+      lo = std::min(lo, double(field.values[i]));
+      hi = std::max(hi, double(field.values[i]));
+    }
+  }
+  if (!(lo <= hi)) return makeError(fmt::format("{}: every value is missing", label));
+  p.validMin_ = lo;
+  p.validMax_ = hi;
+
+  const std::size_t nx = p.nx_, ny = p.ny_, nz = p.nz_;
+  auto at = [&](std::size_t i, std::size_t j, std::size_t k) { return i + nx * (j + ny * k); };
+  // Missing voxels with no valid neighbour are never part of a sample with validity ≥ 0.5.
+  std::vector<std::uint8_t> farMissing(n, 0);
+  for (std::size_t k = 0; k < nz; ++k)
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        const std::size_t c = at(i, j, k);
+        if (p.validity_[c] != 0.0f) continue;
+        double sum = 0.0;
+        int count = 0;
+        for (std::size_t kk = k == 0 ? 0 : k - 1; kk <= std::min(k + 1, nz - 1); ++kk)
+          for (std::size_t jj = j == 0 ? 0 : j - 1; jj <= std::min(j + 1, ny - 1); ++jj)
+            for (std::size_t ii = i == 0 ? 0 : i - 1; ii <= std::min(i + 1, nx - 1); ++ii) {
+              const std::size_t q = at(ii, jj, kk);
+              if (p.validity_[q] != 0.0f) {
+                sum += double(field.values[q]);
+                ++count;
+              }
+            }
+        p.values_[c] = count > 0 ? float(sum / count) : float(lo);
+        farMissing[c] = count == 0;
+      }
+
+  // Bricks: brick b covers sample positions [8b, 8b + 8) in index space, whose trilinear
+  // footprints read voxels 8b … 8b + 8.
+  p.bx_ = (nx - 1 + kBrickSize - 1) / kBrickSize;
+  p.by_ = (ny - 1 + kBrickSize - 1) / kBrickSize;
+  p.bz_ = (nz - 1 + kBrickSize - 1) / kBrickSize;
+  p.brickMin_.assign(p.bx_ * p.by_ * p.bz_, std::numeric_limits<float>::infinity());
+  p.brickMax_.assign(p.bx_ * p.by_ * p.bz_, -std::numeric_limits<float>::infinity());
+  for (std::size_t bk = 0; bk < p.bz_; ++bk)
+    for (std::size_t bj = 0; bj < p.by_; ++bj)
+      for (std::size_t bi = 0; bi < p.bx_; ++bi) {
+        float mn = std::numeric_limits<float>::infinity(), mx = -mn;
+        for (std::size_t k = bk * kBrickSize; k <= std::min((bk + 1) * kBrickSize, nz - 1); ++k)
+          for (std::size_t j = bj * kBrickSize; j <= std::min((bj + 1) * kBrickSize, ny - 1); ++j)
+            for (std::size_t i = bi * kBrickSize; i <= std::min((bi + 1) * kBrickSize, nx - 1);
+                 ++i) {
+              const std::size_t c = at(i, j, k);
+              // Filled missing voxels take part in interpolation too, so they count.
+              if (farMissing[c] != 0) continue;
+              mn = std::min(mn, p.values_[c]);
+              mx = std::max(mx, p.values_[c]);
+            }
+        const std::size_t b = bi + p.bx_ * (bj + p.by_ * bk);
+        p.brickMin_[b] = mn;
+        p.brickMax_[b] = mx;
+      }
+  return p;
+}
+
+std::vector<float> PreparedVolume::quantized(TextureFormat format) const {
+  std::vector<float> out(values_.size());
+  const double range = std::max(validMax_ - validMin_, 1e-30);
+  for (std::size_t i = 0; i < values_.size(); ++i) {
+    const float v = values_[i];
+    switch (format) {
+      case TextureFormat::R32F:
+        out[i] = v;
+        break;
+      case TextureFormat::R16F:
+        out[i] = toHalfAndBack(v);
+        break;
+      case TextureFormat::R8: {
+        const double q =
+            std::nearbyint(std::clamp((double(v) - validMin_) / range, 0.0, 1.0) * 255.0);
+        out[i] = float(validMin_ + q / 255.0 * range);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+double PreparedVolume::quantizationError(TextureFormat format) const {
+  const std::vector<float> q = quantized(format);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (validity_[i] != 0.0f) worst = std::max(worst, std::abs(double(q[i]) - double(values_[i])));
+  return worst;
+}
+
+std::vector<std::uint8_t> PreparedVolume::skippableBricks(double visibleLo,
+                                                          double visibleHi) const {
+  const std::size_t count = bx_ * by_ * bz_;
+  std::vector<std::uint8_t> occupied(count, 0), skip(count, 0);
+  for (std::size_t b = 0; b < count; ++b)
+    occupied[b] = brickMin_[b] <= brickMax_[b] && double(brickMax_[b]) >= visibleLo &&
+                  double(brickMin_[b]) <= visibleHi;
+  for (std::size_t k = 0; k < bz_; ++k)
+    for (std::size_t j = 0; j < by_; ++j)
+      for (std::size_t i = 0; i < bx_; ++i) {
+        bool any = false;
+        for (std::size_t kk = k == 0 ? 0 : k - 1; kk <= std::min(k + 1, bz_ - 1) && !any; ++kk)
+          for (std::size_t jj = j == 0 ? 0 : j - 1; jj <= std::min(j + 1, by_ - 1) && !any; ++jj)
+            for (std::size_t ii = i == 0 ? 0 : i - 1; ii <= std::min(i + 1, bx_ - 1) && !any; ++ii)
+              any = occupied[ii + bx_ * (jj + by_ * kk)] != 0;
+        skip[i + bx_ * (j + by_ * k)] = any ? 0 : 1;
+      }
+  return skip;
+}
+
+}  // namespace atmo::volume

@@ -1,0 +1,69 @@
+// The spherical mapping (the paper's Eq. 2 and Eq. 3, in stable form) from a camera-relative
+// point to normalised volume coordinates (u, v, s), and the length of one voxel along a ray.
+//
+// Altitude is the delicate part: |p + camera| − R in float loses ~0.5 m at Earth scale. So the
+// point is taken into a local frame at the mesh origin O (east, north, up; O at radius r0) and
+//   ρ² − R² = |q|² + 2 q_z r0 + (r0² − R²),   h·k = (ρ² − R²) / (ρ + R),
+// where r0² − R² comes from the CPU in double: no term cancels.
+uniform vec3 uOriginRel;     // O − camera
+uniform mat3 uToLocal;       // scene axes → local east/north/up at O
+uniform float uOriginRadius; // r0, metres
+uniform float uOriginC;      // r0² − R², metres²
+uniform float uRadius;       // R
+uniform float uK;            // vertical exaggeration
+uniform float uWest;         // radians
+uniform float uWidth;        // radians (2π for a global extent)
+uniform float uSouth;        // radians
+uniform float uHeight;       // radians
+uniform float uBottom;       // metres (true altitude)
+uniform float uTop;          // metres
+uniform int uGlobal;         // 1: longitude wraps
+uniform vec3 uCells;         // cells per axis: (nx − 1 or nx when wrapping, ny − 1, nz − 1)
+
+const float TWO_PI = 6.28318530717959;
+
+struct VolumePoint {
+    vec3 uvs;          // normalised coordinates; inside the data when all in [0, 1]
+    vec3 up, east, north;
+    float rho;         // scene radius, metres
+    float latitude;
+};
+
+VolumePoint locate(vec3 p) {
+    VolumePoint o;
+    vec3 q = uToLocal * (p - uOriginRel);
+    float rho2mR2 = dot(q, q) + 2.0 * q.z * uOriginRadius + uOriginC;
+    vec3 fromCentreLocal = vec3(q.xy, q.z + uOriginRadius);
+    float rho = length(fromCentreLocal);
+    float hk = rho2mR2 / (rho + uRadius);
+    vec3 w = transpose(uToLocal) * fromCentreLocal;  // scene axes, from the Earth's centre
+    float horizontal = length(w.xy);
+    float lon = atan(w.y, w.x);
+    float lat = atan(w.z, horizontal);
+    float offset = mod(lon - uWest, TWO_PI);
+    if (uGlobal == 0 && offset > uWidth + 0.5 * (TWO_PI - uWidth)) offset -= TWO_PI;
+    o.uvs = vec3(offset / uWidth, (lat - uSouth) / uHeight, (hk / uK - uBottom) / (uTop - uBottom));
+    o.up = w / rho;
+    o.east = horizontal > 0.0 ? vec3(-w.y, w.x, 0.0) / horizontal : vec3(0.0, 1.0, 0.0);
+    o.north = cross(o.up, o.east);
+    o.rho = rho;
+    o.latitude = lat;
+    return o;
+}
+
+bool insideVolume(vec3 uvs) {
+    return all(greaterThanEqual(uvs, vec3(0.0))) && all(lessThanEqual(uvs, vec3(1.0)));
+}
+
+// Physical size of one voxel (east, north, up) at a point, in scene metres.
+vec3 voxelSize(VolumePoint pt) {
+    float cosLat = max(cos(pt.latitude), 1e-4);
+    return vec3(uWidth / uCells.x * pt.rho * cosLat, uHeight / uCells.y * pt.rho,
+                (uTop - uBottom) / uCells.z * uK);
+}
+
+// Length of ray, direction d, that crosses one voxel: 1 / |d in voxel units|.
+float voxelLengthAlong(VolumePoint pt, vec3 d) {
+    vec3 local = vec3(dot(d, pt.east), dot(d, pt.north), dot(d, pt.up)) / voxelSize(pt);
+    return 1.0 / max(length(local), 1e-30);
+}

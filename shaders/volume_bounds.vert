@@ -1,0 +1,10 @@
+#version 450 core
+// Entry/exit pass: the bounding mesh, vertices relative to the mesh origin, drawn camera-relative.
+layout(location = 0) in vec3 aPosition;
+uniform vec3 uOriginRel;      // mesh origin minus camera, metres (formed in double)
+uniform mat4 uViewProjection; // camera-relative scene → clip
+out vec3 vRel;
+void main() {
+    vRel = aPosition + uOriginRel;
+    gl_Position = uViewProjection * vec4(vRel, 1.0);
+}

@@ -1,0 +1,117 @@
+#version 450 core
+// Pass 3: march each pixel's ray through the spherical volume texture between its entry and
+// exit, stop at the G-buffer surface, composite front to back with premultiplied alpha.
+#include "common_camera.glsl"
+#include "common_volume.glsl"
+
+layout(binding = 0) uniform sampler2D uEntry;
+layout(binding = 1) uniform sampler2D uExit;
+layout(binding = 2) uniform sampler2D uSurface;   // G-buffer position (w = 1 on surfaces)
+layout(binding = 3) uniform sampler3D uVolume;    // (value, validity)
+layout(binding = 4) uniform sampler3D uBricks;    // 1 = may skip one brick's smallest size
+layout(binding = 5) uniform sampler1D uTransfer;  // linear RGB, opacity per voxel length
+
+uniform int uInside;          // camera inside the volume: rays start at the camera
+uniform int uMethod;          // 0 paper (N equidistant samples), 1 adaptive
+uniform int uSamples;
+uniform float uStepVoxels;
+uniform int uSkipping;
+uniform int uEarlyStop;
+uniform float uTfMin;
+uniform float uTfMax;
+uniform int uNormalized;      // R8: value = uNormMin + stored · uNormRange
+uniform float uNormMin;
+uniform float uNormRange;
+uniform vec3 uTexSize;
+uniform vec3 uBrickCount;
+
+layout(location = 0) out vec4 outColor;  // premultiplied
+layout(location = 1) out vec4 outStats;  // x: samples taken
+
+const float BRICK = 8.0;
+const float OPAQUE = 0.996;  // remaining light below 0.4 %: under one 8-bit step
+const int MAX_STEPS = 8192;
+
+vec3 textureCoord(vec3 uvs) {
+    return (uvs * uCells + 0.5) / uTexSize;
+}
+
+// Adds the sample at `uvs` standing for a segment `dt` long to `acc`. Returns false if missing.
+void integrate(vec3 uvs, float dt, float voxelLength, inout vec4 acc) {
+    vec2 sv = texture(uVolume, textureCoord(uvs)).rg;
+    if (sv.g < 0.5) return;  // missing: no value reaches the transfer function
+    float value = uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r;
+    float x = (value - uTfMin) / (uTfMax - uTfMin);
+    if (x < 0.0 || x > 1.0) return;
+    vec4 tf = texture(uTransfer, x);
+    // Opacity is per voxel length: correct it for the segment this sample stands for.
+    float alpha = 1.0 - pow(max(1.0 - tf.a, 0.0), dt / voxelLength);
+    acc.rgb += (1.0 - acc.a) * alpha * tf.rgb;
+    acc.a += (1.0 - acc.a) * alpha;
+}
+
+void main() {
+    ivec2 px = ivec2(gl_FragCoord.xy);
+    outColor = vec4(0.0);
+    outStats = vec4(0.0);
+    vec4 exitP = texelFetch(uExit, px, 0);
+    if (exitP.w == 0.0) return;
+    vec4 entryP = texelFetch(uEntry, px, 0);
+    vec3 d = cameraRayDirection(gl_FragCoord.xy);
+    float tEnter = (uInside != 0 || entryP.w == 0.0) ? 0.0 : dot(entryP.xyz, d);
+    float tExit = dot(exitP.xyz, d);
+    vec4 surface = texelFetch(uSurface, px, 0);
+    if (surface.w != 0.0) {
+        float tSurface = length(surface.xyz);
+        if (tSurface <= tEnter) return;        // case 1: the volume is hidden
+        tExit = min(tExit, tSurface);          // case 2: partly hidden, exit moves to the surface
+    }                                          // case 3: not hidden
+    if (tExit <= tEnter) return;
+
+    vec4 acc = vec4(0.0);
+    int samples = 0;
+    if (uMethod == 0) {
+        // The paper: N equidistant samples between entry and exit, nothing skipped.
+        float dt = (tExit - tEnter) / float(uSamples);
+        for (int i = 0; i < uSamples; ++i) {
+            float t = tEnter + (float(i) + 0.5) * dt;
+            VolumePoint pt = locate(t * d);
+            if (!insideVolume(pt.uvs)) continue;
+            integrate(pt.uvs, dt, voxelLengthAlong(pt, d), acc);
+            ++samples;
+        }
+    } else {
+        // Adaptive: steps of uStepVoxels voxel lengths along the ray, each sampled at its
+        // midpoint, whose voxel length also sets the next step (one locate() per step).
+        float t = tEnter;
+        float dt = uStepVoxels * voxelLengthAlong(locate(tEnter * d), d);
+        for (int i = 0; i < MAX_STEPS && t < tExit; ++i) {
+            float seg = min(dt, tExit - t);
+            VolumePoint pt = locate((t + 0.5 * seg) * d);
+            float voxelLength = voxelLengthAlong(pt, d);
+            if (insideVolume(pt.uvs)) {
+                ivec3 brick = ivec3(min(floor(pt.uvs * uCells / BRICK), uBrickCount - 1.0));
+                if (uSkipping != 0 && texelFetch(uBricks, brick, 0).r > 0.5) {
+                    // The brick and its neighbours hold nothing visible: from the midpoint, any
+                    // point closer than a brick's smallest side (taken two bricks poleward) lies
+                    // in one of them. The jump starts half a step (≤ 0.25 voxel) before it, so
+                    // 0.95 of a brick keeps the landing inside that margin.
+                    vec3 size = voxelSize(pt);
+                    float cosHere = max(cos(pt.latitude), 1e-4);
+                    float cosFar = max(cos(min(abs(pt.latitude) + 2.0 * BRICK * uHeight / uCells.y,
+                                               1.5707963)), 1e-4);
+                    float jump = 0.95 * BRICK * min(min(size.x / cosHere * cosFar, size.y), size.z);
+                    t += max(jump, seg);
+                    continue;
+                }
+                integrate(pt.uvs, seg, voxelLength, acc);
+                ++samples;
+            }
+            t += seg;
+            dt = uStepVoxels * voxelLength;
+            if (uEarlyStop != 0 && acc.a >= OPAQUE) break;
+        }
+    }
+    outColor = acc;
+    outStats = vec4(float(samples), 0.0, 0.0, 1.0);
+}
