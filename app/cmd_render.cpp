@@ -21,7 +21,7 @@ double msSince(Clock::time_point t0) {
 }
 
 // The picture from the CPU reference (comparison scene only).
-Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camera) {
+Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camera, double step) {
   if (!o.frame.comparisonScene() || !o.loaded)
     return makeError("--renderer reference draws the comparison scene only: use --layers volume");
   reference::ReferenceScene scene;
@@ -33,7 +33,9 @@ Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camer
   scene.sphereLinear =
       glm::dvec3(scene::kComparisonSphereLinear[0], scene::kComparisonSphereLinear[1],
                  scene::kComparisonSphereLinear[2]);
-  return reference::render(camera, scene);
+  reference::ReferenceOptions options;
+  options.stepVoxels = step;
+  return reference::render(camera, scene, options);
 }
 
 }  // namespace
@@ -74,7 +76,7 @@ int runRender(const RenderCommand& cmd) {
   std::unique_ptr<gl::HeadlessContext> context;
   if (cmd.renderer == "reference") {
     const auto start = Clock::now();
-    auto picture = renderReference(*options, camera);
+    auto picture = renderReference(*options, camera, cmd.referenceStep);
     if (!picture) {
       printError("render", picture.error().message);
       return kExitUsage;

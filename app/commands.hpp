@@ -18,6 +18,7 @@ struct RenderCommand {
   std::string outPath;
   std::string renderer = "gpu";
   std::string comparePath;
+  double referenceStep = 0.125;
 };
 int runRender(const RenderCommand& command);
 

@@ -59,6 +59,11 @@ int main(int argc, char** argv) {
       ->add_option("--renderer", render.renderer,
                    "gpu, or reference (CPU double precision, comparison scene only)")
       ->capture_default_str();
+  renderCmd
+      ->add_option("--reference-step", render.referenceStep,
+                   "Step of the reference renderer in voxels (1/64 .. 1/8)")
+      ->check(CLI::Range(1.0 / 64.0, 0.125))
+      ->capture_default_str();
   renderCmd->add_option("--compare", render.comparePath,
                         "Report RMSE, max error and PSNR (8-bit units) against this PNG");
 

@@ -82,33 +82,59 @@ void main() {
         }
     } else {
         // Adaptive: steps of uStepVoxels voxel lengths along the ray, each sampled at its
-        // midpoint, whose voxel length also sets the next step (one locate() per step).
+        // midpoint, whose voxel length sets the next step. Where a step crosses the volume's
+        // boundary (shell or wall) the crossing is found by bisection and only the inside part
+        // is integrated: the bounding mesh is only a conservative hull, and counting a partial
+        // step whole (or not at all) at a dense boundary is a first-order error.
         float t = tEnter;
-        float dt = uStepVoxels * voxelLengthAlong(locate(tEnter * d), d);
+        VolumePoint start = locate(t * d);
+        bool inStart = insideVolume(start.uvs);
+        float dt = uStepVoxels * voxelLengthAlong(start, d);
         for (int i = 0; i < MAX_STEPS && t < tExit; ++i) {
             float seg = min(dt, tExit - t);
-            VolumePoint pt = locate((t + 0.5 * seg) * d);
-            float voxelLength = voxelLengthAlong(pt, d);
-            if (insideVolume(pt.uvs)) {
-                ivec3 brick = ivec3(min(floor(pt.uvs * uCells / BRICK), uBrickCount - 1.0));
-                if (uSkipping != 0 && texelFetch(uBricks, brick, 0).r > 0.5) {
-                    // The brick and its neighbours hold nothing visible: from the midpoint, any
-                    // point closer than a brick's smallest side (taken two bricks poleward) lies
-                    // in one of them. The jump starts half a step (≤ 0.25 voxel) before it, so
-                    // 0.95 of a brick keeps the landing inside that margin.
-                    vec3 size = voxelSize(pt);
-                    float cosHere = max(cos(pt.latitude), 1e-4);
-                    float cosFar = max(cos(min(abs(pt.latitude) + 2.0 * BRICK * uHeight / uCells.y,
-                                               1.5707963)), 1e-4);
-                    float jump = 0.95 * BRICK * min(min(size.x / cosHere * cosFar, size.y), size.z);
-                    t += max(jump, seg);
-                    continue;
-                }
-                integrate(pt.uvs, seg, voxelLength, acc);
-                ++samples;
+            float tEnd = t + seg;
+            VolumePoint end = locate(tEnd * d);
+            bool inEnd = insideVolume(end.uvs);
+            if (!inStart && !inEnd) {
+                dt = uStepVoxels * voxelLengthAlong(end, d);
+                t = tEnd;
+                start = end;
+                continue;
             }
-            t += seg;
+            float a = t, b = tEnd;
+            if (inStart != inEnd) {
+                float lo = t, hi = tEnd;
+                for (int k = 0; k < 12; ++k) {
+                    float m = 0.5 * (lo + hi);
+                    if (insideVolume(locate(m * d).uvs) == inStart) lo = m; else hi = m;
+                }
+                if (inStart) b = 0.5 * (lo + hi); else a = 0.5 * (lo + hi);
+            }
+            VolumePoint pt = locate(0.5 * (a + b) * d);
+            float voxelLength = voxelLengthAlong(pt, d);
+            ivec3 brick = ivec3(clamp(floor(pt.uvs * uCells / BRICK), vec3(0.0), uBrickCount - 1.0));
+            if (uSkipping != 0 && texelFetch(uBricks, brick, 0).r > 0.5) {
+                // The brick and its neighbours hold nothing visible: from the midpoint, any
+                // point closer than a brick's smallest side (taken two bricks poleward) lies in
+                // one of them. The jump starts half a step (≤ 0.25 voxel) before it, so 0.95
+                // of a brick keeps the landing inside that margin.
+                vec3 size = voxelSize(pt);
+                float cosHere = max(cos(pt.latitude), 1e-4);
+                float cosFar = max(cos(min(abs(pt.latitude) + 2.0 * BRICK * uHeight / uCells.y,
+                                           1.5707963)), 1e-4);
+                float jump = 0.95 * BRICK * min(min(size.x / cosHere * cosFar, size.y), size.z);
+                t += max(jump, seg);
+                start = locate(t * d);
+                inStart = insideVolume(start.uvs);
+                dt = uStepVoxels * voxelLength;
+                continue;
+            }
+            integrate(pt.uvs, b - a, voxelLength, acc);
+            ++samples;
             dt = uStepVoxels * voxelLength;
+            t = tEnd;
+            start = end;
+            inStart = inEnd;
             if (uEarlyStop != 0 && acc.a >= OPAQUE) break;
         }
     }

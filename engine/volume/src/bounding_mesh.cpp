@@ -7,8 +7,16 @@
 namespace atmo::volume {
 
 namespace {
-constexpr double kSegmentRadians = geo::kPi / 180.0;  // ~1° per segment
+// Segments are as long as keeps the chord's sagitta R·θ²/8 under a quarter of a voxel's
+// (exaggerated) height, and no longer than 2°: the mesh is then a tight hull, so few samples
+// fall outside the volume.
+double segmentRadians(const VolumePlacement& p) {
+  const double voxelHeight =
+      (p.topMeters - p.bottomMeters) / double(std::max<std::size_t>(p.nz - 1, 1)) * p.exaggeration;
+  const double theta = std::sqrt(8.0 * 0.25 * voxelHeight / geo::kEarthRadiusMeters);
+  return std::min(theta, 2.0 * geo::kPi / 180.0);
 }
+}  // namespace
 
 BoundingMesh BoundingMesh::build(const VolumePlacement& p) {
   BoundingMesh m;
@@ -16,12 +24,12 @@ BoundingMesh BoundingMesh::build(const VolumePlacement& p) {
   const bool global = e.isGlobal();
   const bool southPole = e.southRadians() <= -0.5 * geo::kPi + 1e-12;
   const bool northPole = e.northRadians() >= 0.5 * geo::kPi - 1e-12;
-  m.lonSegments =
-      std::clamp<std::size_t>(std::size_t(std::ceil(e.widthRadians() / kSegmentRadians)), 1,
-                              std::max<std::size_t>(p.nx - 1, 1));
-  m.latSegments =
-      std::clamp<std::size_t>(std::size_t(std::ceil(e.heightRadians() / kSegmentRadians)), 1,
-                              std::max<std::size_t>(p.ny - 1, 1));
+  const double segment = segmentRadians(p);
+  // Never finer than one segment per data cell, nor more than 1024 along an axis.
+  m.lonSegments = std::clamp<std::size_t>(std::size_t(std::ceil(e.widthRadians() / segment)), 1,
+                                          std::clamp<std::size_t>(p.nx - 1, 1, 1024));
+  m.latSegments = std::clamp<std::size_t>(std::size_t(std::ceil(e.heightRadians() / segment)), 1,
+                                          std::clamp<std::size_t>(p.ny - 1, 1, 1024));
   // A global mesh needs enough segments around to stay convex-ish per cell: at least 8.
   if (global) m.lonSegments = std::max<std::size_t>(m.lonSegments, 8);
   const std::size_t nl = m.lonSegments, nb = m.latSegments;

@@ -39,7 +39,10 @@ struct BoundingMesh {
   /** @brief Segments along longitude and latitude. */
   std::size_t lonSegments = 0, latSegments = 0;
 
-  /** @brief Builds the mesh: about one segment per degree and never more than one per cell. */
+  /**
+   * @brief Builds the mesh: segments short enough that a chord's sagitta stays under a quarter of
+   * an (exaggerated) voxel height, at most 2°, never more than one per data cell.
+   */
   static BoundingMesh build(const VolumePlacement& placement);
 };
 

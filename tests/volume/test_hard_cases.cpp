@@ -1,0 +1,185 @@
+// The ray caster against the CPU double-precision reference on the hard cases of issue 4: thin
+// and exaggerated shells, stretched extents, the pole, the antimeridian, the global seam, the
+// camera inside, grazing rays, tiny and far views, missing values. Tolerance: RMSE ≤ 1.0 in
+// 8-bit units at default quality (adaptive, 0.5 voxel steps, r32f), the bar issue 4 sets.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "atmoglobe/data/isabel.hpp"
+#include "atmoglobe/gl/debug.hpp"
+#include "atmoglobe/reference/reference_renderer.hpp"
+#include "atmoglobe/scene/renderer.hpp"
+#include "headless.hpp"
+
+using namespace atmo;
+
+namespace {
+
+constexpr int kWidth = 96, kHeight = 72;
+
+// A clearly visible transfer function: opacity up to 0.25 per voxel length over viridis colours,
+// so errors in geometry or sampling show up instead of fading into a faint haze.
+volume::TransferFunction strongTransfer(double lo, double hi) {
+  return volume::TransferFunction::fromStops(
+      {{0.0, 0.267, 0.005, 0.329}, {0.5, 0.164, 0.471, 0.558}, {1.0, 0.993, 0.906, 0.144}},
+      {{0.0, 0.0}, {0.08, 0.0}, {0.5, 0.12}, {1.0, 0.25}}, lo, hi);
+}
+
+std::shared_ptr<const volume::PreparedVolume> synthetic(const std::string& var, std::size_t step,
+                                                        data::GridSize grid) {
+  const auto d = data::isabel::openSynthetic(grid);
+  return std::make_shared<const volume::PreparedVolume>(
+      volume::PreparedVolume::prepare(d->readStep(var, step).value(), var).value());
+}
+
+struct Case {
+  std::string name;
+  std::shared_ptr<const volume::PreparedVolume> volume;
+  geo::GeoExtent extent;
+  double exaggeration;
+  geo::LookAt lookAt;
+  double bottom = data::isabel::kBottomMeters, top = data::isabel::kTopMeters;
+  /** Fraction of pixels the volume must visibly change (guards against a vacuous pass). */
+  double minCovered = 0.02;
+};
+
+struct Outcome {
+  reference::ImageError adaptive, paper;
+  double covered = 0.0;
+};
+
+Outcome run(const Case& c) {
+  static std::unique_ptr<scene::Renderer> renderer = [] {
+    auto r = scene::Renderer::create(test::device(), test::shaders());
+    if (!r) FAIL(r.error().message);
+    return std::move(r.value());
+  }();
+  const volume::TransferFunction tf = strongTransfer(c.volume->validMin(), c.volume->validMax());
+  volume::VolumePlacement placement{c.extent,       c.bottom,       c.top,         c.exaggeration,
+                                    c.volume->nx(), c.volume->ny(), c.volume->nz()};
+  renderer->setVolume(c.volume, volume::TextureFormat::R32F, c.extent.isGlobal());
+  renderer->setTransferFunction(tf);
+  const geo::Camera camera =
+      geo::Camera::fromLookAt(c.lookAt, kWidth, kHeight, geo::radians(45.0), c.exaggeration);
+  scene::FrameSettings frame;
+  frame.layers = scene::Layers::parse("volume").value();
+  frame.exaggeration = c.exaggeration;
+  frame.placement = placement;
+  auto renderWith = [&](volume::Method m) {
+    frame.rayCast.method = m;
+    REQUIRE(renderer->render(camera, frame).ok());
+    return renderer->readOutput();
+  };
+  const io::Image adaptive = renderWith(volume::Method::Adaptive);
+  const io::Image paper = renderWith(volume::Method::Paper);
+
+  reference::ReferenceScene scene;
+  scene.placement = placement;
+  scene.volume = c.volume.get();
+  scene.transfer = &tf;
+  scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
+  const io::Image ref = reference::render(camera, scene);
+  // The same reference scene without a volume: how many pixels the volume changes.
+  const volume::TransferFunction clear = volume::TransferFunction::fromStops(
+      {{0.0, 0.0, 0.0, 0.0}}, {{0.0, 0.0}}, c.volume->validMin(), c.volume->validMax() + 1.0);
+  scene.transfer = &clear;
+  const io::Image empty = reference::render(camera, scene);
+
+  Outcome o;
+  o.adaptive = reference::compare(adaptive, ref).value();
+  o.paper = reference::compare(paper, ref).value();
+  int changed = 0;
+  for (std::size_t i = 0; i < ref.rgba.size(); i += 4)
+    changed += std::abs(int(ref.rgba[i + 1]) - int(empty.rgba[i + 1])) > 8;
+  o.covered = double(changed) / double(kWidth * kHeight);
+  return o;
+}
+
+void check(const Case& c) {
+  const Outcome o = run(c);
+  INFO(c.name << ": adaptive rmse " << o.adaptive.rmse << " max " << o.adaptive.maxError
+              << " | paper rmse " << o.paper.rmse << " max " << o.paper.maxError << " | covered "
+              << o.covered);
+  CHECK(o.covered >= c.minCovered);
+  CHECK(o.adaptive.rmse <= 1.0);
+  CHECK(gl::debugErrorCount() == 0);
+}
+
+geo::GeoExtent extent(double w, double s, double e, double n) {
+  return geo::GeoExtent::fromDegrees(w, s, e, n).value();
+}
+const geo::GeoExtent kIsabel = extent(-83, 23.7, -62, 41.7);
+
+// The storm's cloud: fine structure, most of the domain empty (tests sampling and skipping).
+std::shared_ptr<const volume::PreparedVolume> storm() {
+  static auto v = synthetic("QCLOUD", 23, {96, 96, 32});
+  return v;
+}
+// Water vapour fills the whole volume (tests the geometry: shells, walls, poles, seams).
+std::shared_ptr<const volume::PreparedVolume> vapour() {
+  static auto v = synthetic("QVAPOR", 23, {96, 96, 32});
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("hard case: Isabel's extent at k = 1 and k = 25", "[volume][reference]") {
+  check({"isabel k=1", storm(), kIsabel, 1.0,
+         geo::LookAt::fromDegrees(-74.5, 30.5, 900, -20, -55).value(), 35.0, 19835.0, 0.01});
+  check({"isabel k=25", storm(), kIsabel, 25.0,
+         geo::LookAt::fromDegrees(-74.5, 30.5, 1100, -20, -50).value()});
+}
+
+TEST_CASE("hard case: the paper's stretched extents, one reaching the pole",
+          "[volume][reference]") {
+  check({"70E-140E x 23N-41.7N", vapour(), extent(70, 23, 140, 41.7), 20.0,
+         geo::LookAt::fromDegrees(105, 32, 9000).value()});
+  check({"0E-180E x 0N-90N", vapour(), extent(0, 0, 180, 90), 25.0,
+         geo::LookAt::fromDegrees(90, 60, 14000, 0, -70).value()});
+}
+
+TEST_CASE("hard case: across the antimeridian and the global seam", "[volume][reference]") {
+  check({"antimeridian", vapour(), extent(165, 10, -165, 40), 20.0,
+         geo::LookAt::fromDegrees(180, 25, 5000).value()});
+  static auto globalField = synthetic("QVAPOR", 0, {72, 36, 12});
+  check({"global seam", globalField, extent(-180, -90, 180, 90), 40.0,
+         geo::LookAt::fromDegrees(180, 20, 15000).value(), 35.0, 19835.0, 0.15});
+}
+
+TEST_CASE("hard case: camera inside the volume, and grazing rays", "[volume][reference]") {
+  geo::LookAt inside = geo::LookAt::fromDegrees(-73.5, 31.0, 60, 250, 0).value();
+  inside.targetHeightMeters = 6000.0;  // the camera sits ~6 km up (scene: 6 km · k)
+  check({"camera inside, level", storm(), kIsabel, 20.0, inside});
+  geo::LookAt graze = geo::LookAt::fromDegrees(-72.0, 31.0, 400, 250, 0).value();
+  graze.targetHeightMeters = 19700.0;  // just under the top shell, looking level along it
+  check({"grazing the top shell", storm(), kIsabel, 20.0, graze, 35.0, 19835.0, 0.01});
+}
+
+TEST_CASE("hard case: a 1x1 degree extent from 5 km and a far view", "[volume][reference]") {
+  check({"1x1 from 5 km", vapour(), extent(-73, 30, -72, 31), 1.0,
+         geo::LookAt::fromDegrees(-72.5, 30.5, 5, 0, -60).value(), 35.0, 19835.0, 0.05});
+  Case far{"17832 km", vapour(), kIsabel, 25.0,
+           geo::LookAt::fromDegrees(-72.5, 32.7, 17832).value()};
+  far.minCovered = 0.002;  // a few pixels: that is the case
+  check(far);
+}
+
+TEST_CASE("hard case: missing values beside valid ones", "[volume][reference]") {
+  // A smooth field with a missing slab and a checkerboard of missing columns: no value of a
+  // missing voxel may show, on either renderer.
+  data::Field f{48, 40, 16, {}};
+  f.values.resize(48 * 40 * 16);
+  for (std::size_t k = 0; k < 16; ++k)
+    for (std::size_t j = 0; j < 40; ++j)
+      for (std::size_t i = 0; i < 48; ++i) {
+        const double x = double(i) / 47.0, y = double(j) / 39.0, z = double(k) / 15.0;
+        float v = float(0.5 + 0.5 * std::sin(6.0 * x) * std::cos(5.0 * y) * (1.0 - z));
+        if (i > 30 && k < 6) v = NAN;
+        if ((i / 4 + j / 4) % 2 == 0 && i < 20) v = NAN;
+        f.values[i + 48 * (j + 40 * k)] = v;
+      }
+  auto v = std::make_shared<const volume::PreparedVolume>(
+      volume::PreparedVolume::prepare(f, "missing").value());
+  check({"missing beside valid", v, kIsabel, 25.0,
+         geo::LookAt::fromDegrees(-72.5, 30.0, 2500, 10, -60).value()});
+}
