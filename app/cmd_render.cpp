@@ -27,7 +27,7 @@ Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camer
   reference::ReferenceScene scene;
   scene.placement = o.loaded->placement;
   scene.placement.exaggeration = o.frame.exaggeration;
-  scene.volume = o.loaded->volume.get();
+  scene.steps = o.loaded->steps;
   scene.format = o.loaded->format;
   scene.transfer = &o.loaded->transfer;
   scene.sphereLinear =

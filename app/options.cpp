@@ -152,7 +152,7 @@ void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
                  scene::FrameSettings& frame) {
   if (!options.loaded) return;
   const LoadedVolume& v = *options.loaded;
-  renderer.setVolume(v.volume, v.format, v.placement.extent.isGlobal());
+  renderer.setVolume(v.steps, v.format, v.placement.extent.isGlobal());
   renderer.setTransferFunction(v.transfer);
   frame.placement = v.placement;
   frame.rayCast = v.rayCast;

@@ -104,28 +104,39 @@ Result<LoadedVolume> loadVolume(const data::Dataset& d, const VolumeOptionsText&
   const std::size_t steps = d.time().size();
   if (t.time > double(steps - 1))
     return makeError(fmt::format("--time {}: {} has steps 0..{}", t.time, d.source(), steps - 1));
-  if (t.time != std::floor(t.time))
-    return makeError(
-        fmt::format("--time {}: blending between steps is not built yet; give a "
-                    "whole step",
-                    t.time));
-  const auto step = std::size_t(t.time);
+  const auto step = std::size_t(std::floor(t.time));
+  const double fraction = t.time - double(step);
   if (!d.vertical().uniform || !d.latitude().uniform || !d.longitude().uniform)
     return makeError(fmt::format("{}: non-uniform axes are not drawn yet", d.source()));
-  auto field = d.readStep(t.variable, step);
-  if (!field) return field.error();
-  auto prepared = volume::PreparedVolume::prepare(
-      field.value(), fmt::format("{} {} step {}", d.source(), t.variable, step));
-  if (!prepared) return prepared.error();
-  out.volume = std::make_shared<const volume::PreparedVolume>(std::move(prepared.value()));
+  auto prepare = [&](std::size_t s) -> Result<std::shared_ptr<const volume::PreparedVolume>> {
+    auto field = d.readStep(t.variable, s);
+    if (!field) return field.error();
+    auto prepared = volume::PreparedVolume::prepare(
+        field.value(), fmt::format("{} {} step {}", d.source(), t.variable, s));
+    if (!prepared) return prepared.error();
+    return std::make_shared<const volume::PreparedVolume>(std::move(prepared.value()));
+  };
+  auto current = prepare(step);
+  if (!current) return current.error();
+  out.steps.current = current.value();
+  if (fraction > 0.0) {
+    auto next = prepare(step + 1);
+    if (!next) return next.error();
+    out.steps.next = next.value();
+    out.steps.fraction = fraction;
+  }
   out.variable = t.variable;
   out.units = variable.value()->units;
   out.timeLabel = step < d.timeLabels().size() ? d.timeLabels()[step] : std::to_string(step);
+  if (out.steps.next)
+    out.timeLabel += fmt::format(" + {:.2f} of {}", fraction, d.timeLabels()[step + 1]);
   out.format = volume::parseTextureFormat(t.format).value();
-  out.quantizationError = out.volume->quantizationError(out.format);
+  out.quantizationError =
+      out.steps.current->quantizationError(out.format, out.steps.normalization());
 
   const std::string tfName = t.transfer.empty() ? defaultTransfer(t.variable) : t.transfer;
-  double lo = out.volume->validMin(), hi = out.volume->validMax();
+  const volume::ValueRange valid = out.steps.normalization();
+  double lo = valid.min, hi = valid.max;
   if (tfName == "diverging") {
     const double m = std::max(std::abs(lo), std::abs(hi));
     lo = -m;
@@ -151,9 +162,9 @@ Result<LoadedVolume> loadVolume(const data::Dataset& d, const VolumeOptionsText&
   }
   out.placement.bottomMeters = d.vertical().values.front();
   out.placement.topMeters = d.vertical().values.back();
-  out.placement.nx = out.volume->nx();
-  out.placement.ny = out.volume->ny();
-  out.placement.nz = out.volume->nz();
+  out.placement.nx = out.steps.current->nx();
+  out.placement.ny = out.steps.current->ny();
+  out.placement.nz = out.steps.current->nz();
   out.rayCast.method = volume::parseMethod(t.method).value();
   out.rayCast.samples = t.samples;
   out.rayCast.stepVoxels = t.step;

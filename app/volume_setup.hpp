@@ -33,7 +33,7 @@ void addVolumeOptions(CLI::App& command, VolumeOptionsText& text);
 
 /** One step ready to draw, with everything both renderers need to agree on. */
 struct LoadedVolume {
-  std::shared_ptr<const volume::PreparedVolume> volume;
+  volume::VolumeSteps steps;
   volume::TransferFunction transfer;
   volume::VolumePlacement placement;  // exaggeration filled in by the frame
   volume::TextureFormat format = volume::TextureFormat::R32F;

@@ -19,6 +19,14 @@ uniform float uBottom;       // metres (true altitude)
 uniform float uTop;          // metres
 uniform int uGlobal;         // 1: longitude wraps
 uniform vec3 uCells;         // cells per axis: (nx − 1 or nx when wrapping, ny − 1, nz − 1)
+// Non-uniform axes: normalised coordinate → (fractional index / cells, cell size), sampled at
+// uLookupSize points x_i = i / (uLookupSize − 1). Uniform axes use uvs · cells directly.
+layout(binding = 7) uniform sampler1D uAxisLookupX;
+layout(binding = 8) uniform sampler1D uAxisLookupY;
+layout(binding = 9) uniform sampler1D uAxisLookupZ;
+uniform ivec3 uNonUniform;
+uniform float uLookupSize;
+uniform vec3 uMinCell;       // smallest cell per axis, normalised units
 
 const float TWO_PI = 6.28318530717959;
 
@@ -51,15 +59,41 @@ VolumePoint locate(vec3 p) {
     return o;
 }
 
+vec2 axisLookup(sampler1D map, float x) {
+    return texture(map, (clamp(x, 0.0, 1.0) * (uLookupSize - 1.0) + 0.5) / uLookupSize).rg;
+}
+
+// Fractional grid index of normalised coordinates.
+vec3 gridIndex(vec3 uvs) {
+    vec3 index = uvs * uCells;
+    if (uNonUniform.x != 0) index.x = axisLookup(uAxisLookupX, uvs.x).r * uCells.x;
+    if (uNonUniform.y != 0) index.y = axisLookup(uAxisLookupY, uvs.y).r * uCells.y;
+    if (uNonUniform.z != 0) index.z = axisLookup(uAxisLookupZ, uvs.z).r * uCells.z;
+    return index;
+}
+
+// Size of the cell holding the point, per axis, in normalised units.
+vec3 cellSize(vec3 uvs) {
+    vec3 size = 1.0 / uCells;
+    if (uNonUniform.x != 0) size.x = axisLookup(uAxisLookupX, uvs.x).g;
+    if (uNonUniform.y != 0) size.y = axisLookup(uAxisLookupY, uvs.y).g;
+    if (uNonUniform.z != 0) size.z = axisLookup(uAxisLookupZ, uvs.z).g;
+    return size;
+}
+
+// Normalised units → scene metres at a point (east, north, up).
+vec3 metresPerUnit(VolumePoint pt) {
+    float cosLat = max(cos(pt.latitude), 1e-4);
+    return vec3(uWidth * pt.rho * cosLat, uHeight * pt.rho, (uTop - uBottom) * uK);
+}
+
 bool insideVolume(vec3 uvs) {
     return all(greaterThanEqual(uvs, vec3(0.0))) && all(lessThanEqual(uvs, vec3(1.0)));
 }
 
-// Physical size of one voxel (east, north, up) at a point, in scene metres.
+// Physical size of the voxel (east, north, up) at a point, in scene metres.
 vec3 voxelSize(VolumePoint pt) {
-    float cosLat = max(cos(pt.latitude), 1e-4);
-    return vec3(uWidth / uCells.x * pt.rho * cosLat, uHeight / uCells.y * pt.rho,
-                (uTop - uBottom) / uCells.z * uK);
+    return cellSize(pt.uvs) * metresPerUnit(pt);
 }
 
 // Length of ray, direction d, that crosses one voxel: 1 / |d in voxel units|.

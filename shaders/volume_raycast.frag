@@ -10,6 +10,8 @@ layout(binding = 2) uniform sampler2D uSurface;   // G-buffer position (w = 1 on
 layout(binding = 3) uniform sampler3D uVolume;    // (value, validity)
 layout(binding = 4) uniform sampler3D uBricks;    // 1 = may skip one brick's smallest size
 layout(binding = 5) uniform sampler1D uTransfer;  // linear RGB, opacity per voxel length
+layout(binding = 6) uniform sampler3D uVolumeNext;  // the next time step, blended by uTimeFraction
+uniform float uTimeFraction;
 
 uniform int uInside;          // camera inside the volume: rays start at the camera
 uniform int uMethod;          // 0 paper (N equidistant samples), 1 adaptive
@@ -33,12 +35,14 @@ const float OPAQUE = 0.996;  // remaining light below 0.4 %: under one 8-bit ste
 const int MAX_STEPS = 8192;
 
 vec3 textureCoord(vec3 uvs) {
-    return (uvs * uCells + 0.5) / uTexSize;
+    return (gridIndex(uvs) + 0.5) / uTexSize;
 }
 
 // Adds the sample at `uvs` standing for a segment `dt` long to `acc`. Returns false if missing.
 void integrate(vec3 uvs, float dt, float voxelLength, inout vec4 acc) {
-    vec2 sv = texture(uVolume, textureCoord(uvs)).rg;
+    vec3 tc = textureCoord(uvs);
+    vec2 sv = texture(uVolume, tc).rg;
+    if (uTimeFraction > 0.0) sv = mix(sv, texture(uVolumeNext, tc).rg, uTimeFraction);
     if (sv.g < 0.5) return;  // missing: no value reaches the transfer function
     float value = uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r;
     float x = (value - uTfMin) / (uTfMax - uTfMin);
@@ -94,6 +98,14 @@ void main() {
             float seg = min(dt, tExit - t);
             float tEnd = t + seg;
             VolumePoint end = locate(tEnd * d);
+            // Heading into smaller cells (non-uniform axes, toward a pole), the step taken from
+            // the last sample would skip over them: shorten it to the voxel length at its end.
+            float endLength = uStepVoxels * voxelLengthAlong(end, d);
+            if (seg > 1.5 * endLength) {
+                seg = endLength;
+                tEnd = t + seg;
+                end = locate(tEnd * d);
+            }
             bool inEnd = insideVolume(end.uvs);
             if (!inStart && !inEnd) {
                 dt = uStepVoxels * voxelLengthAlong(end, d);
@@ -112,15 +124,15 @@ void main() {
             }
             VolumePoint pt = locate(0.5 * (a + b) * d);
             float voxelLength = voxelLengthAlong(pt, d);
-            ivec3 brick = ivec3(clamp(floor(pt.uvs * uCells / BRICK), vec3(0.0), uBrickCount - 1.0));
+            ivec3 brick = ivec3(clamp(floor(gridIndex(pt.uvs) / BRICK), vec3(0.0), uBrickCount - 1.0));
             if (uSkipping != 0 && texelFetch(uBricks, brick, 0).r > 0.5) {
                 // The brick and its neighbours hold nothing visible: from the midpoint, any
                 // point closer than a brick's smallest side (taken two bricks poleward) lies in
                 // one of them. The jump starts half a step (≤ 0.25 voxel) before it, so 0.95
                 // of a brick keeps the landing inside that margin.
-                vec3 size = voxelSize(pt);
+                vec3 size = uMinCell * metresPerUnit(pt);
                 float cosHere = max(cos(pt.latitude), 1e-4);
-                float cosFar = max(cos(min(abs(pt.latitude) + 2.0 * BRICK * uHeight / uCells.y,
+                float cosFar = max(cos(min(abs(pt.latitude) + 2.0 * BRICK * uMinCell.y * uHeight,
                                            1.5707963)), 1e-4);
                 float jump = 0.95 * BRICK * min(min(size.x / cosHere * cosFar, size.y), size.z);
                 t += max(jump, seg);

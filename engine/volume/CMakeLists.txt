@@ -1,6 +1,6 @@
 # volume_core: what both renderers share (no GL): prepared volumes, transfer functions, the mesh.
 atmo_add_module(volume_core
-  SOURCES src/prepared_volume.cpp src/transfer_function.cpp src/bounding_mesh.cpp
+  SOURCES src/prepared_volume.cpp src/transfer_function.cpp src/bounding_mesh.cpp src/axis_map.cpp
   PUBLIC_DEPS atmo::data atmo::geo glm::glm
   PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json)
 # volume: the GPU side (spherical volume texture, ray caster).

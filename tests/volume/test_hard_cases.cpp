@@ -2,6 +2,7 @@
 // and exaggerated shells, stretched extents, the pole, the antimeridian, the global seam, the
 // camera inside, grazing rays, tiny and far views, missing values. Tolerance: RMSE ≤ 1.0 in
 // 8-bit units at default quality (adaptive, 0.5 voxel steps, r32f), the bar issue 4 sets.
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -41,7 +42,25 @@ struct Case {
   double bottom = data::isabel::kBottomMeters, top = data::isabel::kTopMeters;
   /** Fraction of pixels the volume must visibly change (guards against a vacuous pass). */
   double minCovered = 0.02;
+  /** Time blending: the next step and its weight. */
+  std::shared_ptr<const volume::PreparedVolume> next = nullptr;
+  double fraction = 0.0;
+  /** Non-uniform lon, lat, vertical axes (empty: even spacing). */
+  std::array<volume::AxisMap, 3> axes{};
 };
+
+volume::VolumePlacement placementOf(const Case& c) {
+  volume::VolumePlacement p;
+  p.extent = c.extent;
+  p.bottomMeters = c.bottom;
+  p.topMeters = c.top;
+  p.exaggeration = c.exaggeration;
+  p.nx = c.volume->nx();
+  p.ny = c.volume->ny();
+  p.nz = c.volume->nz();
+  for (int a = 0; a < 3; ++a) p.axes[a] = c.axes[std::size_t(a)];
+  return p;
+}
 
 struct Outcome {
   reference::ImageError adaptive, paper;
@@ -55,9 +74,9 @@ Outcome run(const Case& c) {
     return std::move(r.value());
   }();
   const volume::TransferFunction tf = strongTransfer(c.volume->validMin(), c.volume->validMax());
-  volume::VolumePlacement placement{c.extent,       c.bottom,       c.top,         c.exaggeration,
-                                    c.volume->nx(), c.volume->ny(), c.volume->nz()};
-  renderer->setVolume(c.volume, volume::TextureFormat::R32F, c.extent.isGlobal());
+  const volume::VolumePlacement placement = placementOf(c);
+  const volume::VolumeSteps steps{c.volume, c.next, c.fraction};
+  renderer->setVolume(steps, volume::TextureFormat::R32F, c.extent.isGlobal());
   renderer->setTransferFunction(tf);
   const geo::Camera camera =
       geo::Camera::fromLookAt(c.lookAt, kWidth, kHeight, geo::radians(45.0), c.exaggeration);
@@ -75,7 +94,7 @@ Outcome run(const Case& c) {
 
   reference::ReferenceScene scene;
   scene.placement = placement;
-  scene.volume = c.volume.get();
+  scene.steps = steps;
   scene.transfer = &tf;
   scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
   const io::Image ref = reference::render(camera, scene);
@@ -93,6 +112,18 @@ Outcome run(const Case& c) {
     changed += std::abs(int(ref.rgba[i + 1]) - int(empty.rgba[i + 1])) > 8;
   o.covered = double(changed) / double(kWidth * kHeight);
   return o;
+}
+
+io::Image referenceImage(const Case& c) {
+  const volume::TransferFunction tf = strongTransfer(c.volume->validMin(), c.volume->validMax());
+  reference::ReferenceScene scene;
+  scene.placement = placementOf(c);
+  scene.steps = {c.volume, c.next, c.fraction};
+  scene.transfer = &tf;
+  scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
+  return reference::render(
+      geo::Camera::fromLookAt(c.lookAt, kWidth, kHeight, geo::radians(45.0), c.exaggeration),
+      scene);
 }
 
 void check(const Case& c) {
@@ -162,6 +193,51 @@ TEST_CASE("hard case: a 1x1 degree extent from 5 km and a far view", "[volume][r
            geo::LookAt::fromDegrees(-72.5, 32.7, 17832).value()};
   far.minCovered = 0.002;  // a few pixels: that is the case
   check(far);
+}
+
+TEST_CASE("time interpolation blends two steps on both renderers", "[volume][reference]") {
+  static auto later = synthetic("QCLOUD", 24, {96, 96, 32});
+  Case blend{"step 23.5", storm(), kIsabel, 25.0,
+             geo::LookAt::fromDegrees(-74.5, 30.5, 1100, -20, -50).value()};
+  blend.next = later;
+  blend.fraction = 0.5;
+  check(blend);
+  // Both renderers could ignore the next step alike; the blend must differ from each end.
+  Case only23 = blend, only24 = blend;
+  only23.next = nullptr;
+  only23.fraction = 0.0;
+  only24.volume = later;
+  only24.next = nullptr;
+  only24.fraction = 0.0;
+  const io::Image mid = referenceImage(blend), a = referenceImage(only23),
+                  b = referenceImage(only24);
+  CHECK(reference::compare(mid, a).value().rmse > 0.5);
+  CHECK(reference::compare(mid, b).value().rmse > 0.5);
+}
+
+TEST_CASE("hard case: non-uniform latitude and vertical axes", "[volume][reference]") {
+  // Latitudes spaced like a Gaussian grid (denser towards the edges) and levels spaced like
+  // pressure levels (denser near the ground), both through the lookup maps.
+  const auto v = vapour();
+  std::vector<double> lat(v->ny()), z(v->nz());
+  for (std::size_t j = 0; j < lat.size(); ++j)
+    lat[j] = 0.5 - 0.5 * std::cos(geo::kPi * double(j) / double(lat.size() - 1));
+  for (std::size_t k = 0; k < z.size(); ++k) z[k] = std::pow(double(k) / double(z.size() - 1), 1.8);
+  Case c{"non-uniform", v, kIsabel, 25.0,
+         geo::LookAt::fromDegrees(-72.5, 30.0, 2500, 10, -45).value()};
+  Case latOnly = c, zOnly = c;
+  latOnly.axes[1] = volume::AxisMap(lat, false);
+  latOnly.name = "lat only";
+  check(latOnly);
+  zOnly.axes[2] = volume::AxisMap(z, false);
+  zOnly.name = "z only";
+  check(zOnly);
+  c.axes[1] = volume::AxisMap(lat, false);
+  c.axes[2] = volume::AxisMap(z, false);
+  check(c);
+  Case uniform = c;
+  uniform.axes = {};
+  CHECK(reference::compare(referenceImage(c), referenceImage(uniform)).value().rmse > 1.0);
 }
 
 TEST_CASE("hard case: missing values beside valid ones", "[volume][reference]") {

@@ -335,6 +335,9 @@ int Program::location(const std::string& uniform) {
 void Program::set(const std::string& u, int v) {
   glProgramUniform1i(object_.name(), location(u), v);
 }
+void Program::set(const std::string& u, const glm::ivec3& v) {
+  glProgramUniform3iv(object_.name(), location(u), 1, &v.x);
+}
 void Program::set(const std::string& u, float v) {
   glProgramUniform1f(object_.name(), location(u), v);
 }

@@ -43,8 +43,11 @@ double srgbEncode(double c) {
 
 class Marcher {
  public:
-  Marcher(const ReferenceScene& s, const ReferenceOptions& o)
-      : s_(s), o_(o), values_(s.volume->quantized(s.format)) {
+  Marcher(const ReferenceScene& s, const ReferenceOptions& o) : s_(s), o_(o) {
+    const volume::ValueRange norm = s.steps.normalization();
+    values_ = s.steps.current->quantized(s.format, norm);
+    fraction_ = s.steps.next ? s.steps.fraction : 0.0;
+    if (s.steps.next) nextValues_ = s.steps.next->quantized(s.format, norm);
     const auto& p = s.placement;
     wrap_ = p.extent.isGlobal();
     cells_ = dvec3(double(wrap_ ? p.nx : p.nx - 1), double(p.ny - 1), double(p.nz - 1));
@@ -105,9 +108,13 @@ class Marcher {
     const double h = std::hypot(up.x, up.y);
     const dvec3 east = h > 0.0 ? dvec3(-up.y, up.x, 0.0) / h : dvec3(0.0, 1.0, 0.0);
     const dvec3 north = glm::cross(up, east);
-    const dvec3 size(pl.extent.widthRadians() / cells_.x * rho * std::max(std::cos(lat), 1e-4),
-                     pl.extent.heightRadians() / cells_.y * rho,
-                     (pl.topMeters - pl.bottomMeters) / cells_.z * pl.exaggeration);
+    const dvec3 q = uvs(p, rho, lat);
+    dvec3 cell = 1.0 / cells_;
+    for (int a = 0; a < 3; ++a)
+      if (!pl.axes[a].empty()) cell[a] = pl.axes[a].cellSize(q[a]);
+    const dvec3 size(cell.x * pl.extent.widthRadians() * rho * std::max(std::cos(lat), 1e-4),
+                     cell.y * pl.extent.heightRadians() * rho,
+                     cell.z * (pl.topMeters - pl.bottomMeters) * pl.exaggeration);
     const dvec3 local(glm::dot(d, east) / size.x, glm::dot(d, north) / size.y,
                       glm::dot(d, up) / size.z);
     return 1.0 / std::max(glm::length(local), 1e-300);
@@ -116,7 +123,9 @@ class Marcher {
   // Trilinear value and validity in index space.
   void sample(const dvec3& q, double& value, double& validity) const {
     const auto& pl = s_.placement;
-    const dvec3 f = q * cells_;
+    dvec3 f = q * cells_;
+    for (int a = 0; a < 3; ++a)
+      if (!pl.axes[a].empty()) f[a] = pl.axes[a].index(std::clamp(q[a], 0.0, 1.0));
     const std::size_t nx = pl.nx, ny = pl.ny, nz = pl.nz;
     double fx = f.x, fy = std::clamp(f.y, 0.0, double(ny - 1)),
            fz = std::clamp(f.z, 0.0, double(nz - 1));
@@ -138,15 +147,21 @@ class Marcher {
                       k0 = std::min(std::size_t(fz), nz - 2);
     const double ty = fy - double(j0), tz = fz - double(k0);
     value = validity = 0.0;
-    const auto& valid = s_.volume->validity();
+    const auto& valid = s_.steps.current->validity();
+    const std::vector<float>* nextValid = s_.steps.next ? &s_.steps.next->validity() : nullptr;
     for (int c = 0; c < 8; ++c) {
       const std::size_t i = (c & 1) ? i1 : i0, j = j0 + std::size_t((c >> 1) & 1),
                         k = k0 + std::size_t((c >> 2) & 1);
       const double w =
           ((c & 1) ? tx : 1.0 - tx) * ((c & 2) ? ty : 1.0 - ty) * ((c & 4) ? tz : 1.0 - tz);
       const std::size_t at = i + nx * (j + ny * k);
-      value += w * double(values_[at]);
-      validity += w * double(valid[at]);
+      double v = double(values_[at]), g = double(valid[at]);
+      if (fraction_ > 0.0) {
+        v += fraction_ * (double(nextValues_[at]) - v);
+        g += fraction_ * (double((*nextValid)[at]) - g);
+      }
+      value += w * v;
+      validity += w * g;
     }
   }
 
@@ -193,7 +208,8 @@ class Marcher {
 
   const ReferenceScene& s_;
   const ReferenceOptions& o_;
-  std::vector<float> values_;
+  std::vector<float> values_, nextValues_;
+  double fraction_ = 0.0;
   bool wrap_ = false;
   dvec3 cells_{1.0};
   double rBottom_ = 0.0, rTop_ = 0.0;

@@ -88,9 +88,9 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   return Ok{};
 }
 
-void Renderer::setVolume(std::shared_ptr<const volume::PreparedVolume> volume,
-                         volume::TextureFormat format, bool wrapLongitude) {
-  volume_ = std::move(volume);
+void Renderer::setVolume(const volume::VolumeSteps& steps, volume::TextureFormat format,
+                         bool wrapLongitude) {
+  volume_ = steps;
   volumeTexture_.upload(*volume_, format, wrapLongitude);
   if (tf_) volumeTexture_.updateSkipping(*volume_, *tf_);
 }

@@ -120,9 +120,9 @@ Result<PreparedVolume> PreparedVolume::prepare(const data::Field& field, const s
   return p;
 }
 
-std::vector<float> PreparedVolume::quantized(TextureFormat format) const {
+std::vector<float> PreparedVolume::quantized(TextureFormat format, ValueRange r8) const {
   std::vector<float> out(values_.size());
-  const double range = std::max(validMax_ - validMin_, 1e-30);
+  const double range = std::max(r8.max - r8.min, 1e-30);
   for (std::size_t i = 0; i < values_.size(); ++i) {
     const float v = values_[i];
     switch (format) {
@@ -133,9 +133,8 @@ std::vector<float> PreparedVolume::quantized(TextureFormat format) const {
         out[i] = toHalfAndBack(v);
         break;
       case TextureFormat::R8: {
-        const double q =
-            std::nearbyint(std::clamp((double(v) - validMin_) / range, 0.0, 1.0) * 255.0);
-        out[i] = float(validMin_ + q / 255.0 * range);
+        const double q = std::nearbyint(std::clamp((double(v) - r8.min) / range, 0.0, 1.0) * 255.0);
+        out[i] = float(r8.min + q / 255.0 * range);
         break;
       }
     }
@@ -143,8 +142,8 @@ std::vector<float> PreparedVolume::quantized(TextureFormat format) const {
   return out;
 }
 
-double PreparedVolume::quantizationError(TextureFormat format) const {
-  const std::vector<float> q = quantized(format);
+double PreparedVolume::quantizationError(TextureFormat format, ValueRange r8) const {
+  const std::vector<float> q = quantized(format, r8);
   double worst = 0.0;
   for (std::size_t i = 0; i < q.size(); ++i)
     if (validity_[i] != 0.0f) worst = std::max(worst, std::abs(double(q[i]) - double(values_[i])));
@@ -169,6 +168,15 @@ std::vector<std::uint8_t> PreparedVolume::skippableBricks(double visibleLo,
         skip[i + bx_ * (j + by_ * k)] = any ? 0 : 1;
       }
   return skip;
+}
+
+ValueRange VolumeSteps::normalization() const {
+  ValueRange r = current->validRange();
+  if (next) {
+    r.min = std::min(r.min, next->validMin());
+    r.max = std::max(r.max, next->validMax());
+  }
+  return r;
 }
 
 }  // namespace atmo::volume

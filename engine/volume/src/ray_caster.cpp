@@ -9,6 +9,12 @@
 
 namespace atmo::volume {
 
+namespace {
+// Lookup texels per non-uniform axis: the piecewise-linear index map is exact at each texel
+// and off by at most 1/4096 of a kink's slope change in between.
+constexpr int kLookupSize = 4096;
+}  // namespace
+
 const char* toString(Method method) { return method == Method::Paper ? "paper" : "adaptive"; }
 
 Result<Method> parseMethod(const std::string& text) {
@@ -36,14 +42,15 @@ Result<RayCaster> RayCaster::create(const gl::ShaderLibrary& shaders) {
 }
 
 void RayCaster::setPlacement(const VolumePlacement& p) {
-  const bool same = hasPlacement_ && p.exaggeration == placement_.exaggeration &&
-                    p.bottomMeters == placement_.bottomMeters &&
-                    p.topMeters == placement_.topMeters &&
-                    p.extent.westRadians() == placement_.extent.westRadians() &&
-                    p.extent.widthRadians() == placement_.extent.widthRadians() &&
-                    p.extent.southRadians() == placement_.extent.southRadians() &&
-                    p.extent.northRadians() == placement_.extent.northRadians() &&
-                    p.nx == placement_.nx && p.ny == placement_.ny && p.nz == placement_.nz;
+  const bool same =
+      hasPlacement_ && p.exaggeration == placement_.exaggeration &&
+      p.bottomMeters == placement_.bottomMeters && p.topMeters == placement_.topMeters &&
+      p.extent.westRadians() == placement_.extent.westRadians() &&
+      p.extent.widthRadians() == placement_.extent.widthRadians() &&
+      p.extent.southRadians() == placement_.extent.southRadians() &&
+      p.extent.northRadians() == placement_.extent.northRadians() && p.nx == placement_.nx &&
+      p.ny == placement_.ny && p.nz == placement_.nz && p.axes[0] == placement_.axes[0] &&
+      p.axes[1] == placement_.axes[1] && p.axes[2] == placement_.axes[2];
   if (same) return;
   placement_ = p;
   hasPlacement_ = true;
@@ -55,6 +62,20 @@ void RayCaster::setPlacement(const VolumePlacement& p) {
   vao_.setVertexBuffer(0, vertices_, sizeof(glm::vec3));
   vao_.setFloatAttribute(0, 0, 3, 0);
   vao_.setIndexBuffer(indices_);
+  for (int a = 0; a < 3; ++a) {
+    axisLookup_[a] = gl::Texture::create1D(gl::Format::RG32F, p.axes[a].empty() ? 2 : kLookupSize);
+    if (p.axes[a].empty()) {
+      axisLookup_[a].uploadFloat(std::vector<float>{0.0f, 0.0f, 1.0f, 0.0f}, 2);
+      continue;
+    }
+    std::vector<float> texels(2 * kLookupSize);
+    for (int i = 0; i < kLookupSize; ++i) {
+      const double x = double(i) / double(kLookupSize - 1);
+      texels[std::size_t(2 * i)] = float(p.axes[a].index(x) / p.axes[a].cells());
+      texels[std::size_t(2 * i + 1)] = float(p.axes[a].cellSize(x));
+    }
+    axisLookup_[a].uploadFloat(texels, 2);
+  }
 }
 
 void RayCaster::setTransferFunction(const TransferFunction& tf) {
@@ -150,7 +171,20 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   r.set("uTop", float(p.topMeters));
   const bool wrap = p.extent.isGlobal();
   r.set("uGlobal", wrap ? 1 : 0);
-  r.set("uCells", glm::vec3(float(wrap ? p.nx : p.nx - 1), float(p.ny - 1), float(p.nz - 1)));
+  const glm::vec3 cells(float(wrap ? p.nx : p.nx - 1), float(p.ny - 1), float(p.nz - 1));
+  r.set("uCells", cells);
+  glm::vec3 minCell = 1.0f / cells;
+  glm::ivec3 nonUniform(0);
+  for (int a = 0; a < 3; ++a) {
+    if (!p.axes[a].empty()) {
+      nonUniform[a] = 1;
+      minCell[a] = float(p.axes[a].minCellSize());
+    }
+    axisLookup_[a].bind(7u + unsigned(a));
+  }
+  r.set("uNonUniform", nonUniform);
+  r.set("uMinCell", minCell);
+  r.set("uLookupSize", float(kLookupSize));
   r.set("uTexSize", glm::vec3(float(p.nx), float(p.ny), float(p.nz)));
   r.set("uBrickCount", glm::vec3(float(texture.bricks().width()), float(texture.bricks().height()),
                                  float(texture.bricks().depth())));
@@ -171,6 +205,8 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   texture.values().bind(3);
   texture.bricks().bind(4);
   transfer_.bind(5);
+  texture.nextValues().bind(6);
+  r.set("uTimeFraction", float(texture.fraction()));
   device.drawFullscreenTriangle();
   timer.endPass();
   return Ok{};

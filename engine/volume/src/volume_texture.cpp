@@ -4,33 +4,56 @@
 
 namespace atmo::volume {
 
-void VolumeTexture::upload(const PreparedVolume& v, TextureFormat format, bool wrapLongitude) {
-  format_ = format;
-  normMin_ = v.validMin();
-  normMax_ = v.validMax();
+namespace {
+
+gl::Texture uploadOne(const PreparedVolume& v, TextureFormat format, ValueRange norm,
+                      bool wrapLongitude) {
   const gl::Format glFormat = format == TextureFormat::R32F   ? gl::Format::RG32F
                               : format == TextureFormat::R16F ? gl::Format::RG16F
                                                               : gl::Format::RG8;
-  values_ = gl::Texture::create3D(glFormat, int(v.nx()), int(v.ny()), int(v.nz()));
+  gl::Texture t = gl::Texture::create3D(glFormat, int(v.nx()), int(v.ny()), int(v.nz()));
   std::vector<float> texels(v.values().size() * 2);
-  const double range = std::max(normMax_ - normMin_, 1e-30);
+  const double range = std::max(norm.max - norm.min, 1e-30);
   for (std::size_t i = 0; i < v.values().size(); ++i) {
     const float value = v.values()[i];
     texels[2 * i] = format == TextureFormat::R8
-                        ? float(std::clamp((double(value) - normMin_) / range, 0.0, 1.0))
+                        ? float(std::clamp((double(value) - norm.min) / range, 0.0, 1.0))
                         : value;
     texels[2 * i + 1] = v.validity()[i];
   }
   // The driver rounds to the stored format exactly as PreparedVolume::quantized() does.
-  values_.uploadFloat(texels, 2);
-  values_.setFilter(gl::Filter::Linear, gl::Filter::Linear);
-  values_.setWrap(gl::Wrap::ClampToEdge);
-  if (wrapLongitude) values_.setWrapS(gl::Wrap::Repeat);
+  t.uploadFloat(texels, 2);
+  t.setFilter(gl::Filter::Linear, gl::Filter::Linear);
+  t.setWrap(gl::Wrap::ClampToEdge);
+  if (wrapLongitude) t.setWrapS(gl::Wrap::Repeat);
+  return t;
 }
 
-void VolumeTexture::updateSkipping(const PreparedVolume& v, const TransferFunction& tf) {
+}  // namespace
+
+void VolumeTexture::upload(const VolumeSteps& steps, TextureFormat format, bool wrapLongitude) {
+  format_ = format;
+  const ValueRange norm = steps.normalization();
+  normMin_ = norm.min;
+  normMax_ = norm.max;
+  values_ = uploadOne(*steps.current, format, norm, wrapLongitude);
+  hasNext_ = steps.next != nullptr;
+  fraction_ = hasNext_ ? steps.fraction : 0.0;
+  if (hasNext_)
+    next_ = uploadOne(*steps.next, format, norm, wrapLongitude);
+  else
+    next_.reset();
+}
+
+void VolumeTexture::updateSkipping(const VolumeSteps& steps, const TransferFunction& tf) {
   const auto range = tf.visibleRange();
-  const std::vector<std::uint8_t> skip = v.skippableBricks(range[0], range[1]);
+  std::vector<std::uint8_t> skip = steps.current->skippableBricks(range[0], range[1]);
+  if (steps.next) {
+    // A brick may be skipped only where neither step has anything visible.
+    const std::vector<std::uint8_t> other = steps.next->skippableBricks(range[0], range[1]);
+    for (std::size_t i = 0; i < skip.size(); ++i) skip[i] = skip[i] & other[i];
+  }
+  const PreparedVolume& v = *steps.current;
   std::vector<float> texels(skip.begin(), skip.end());
   if (bricks_.name() == 0 || bricks_.width() != int(v.bricksX()) ||
       bricks_.height() != int(v.bricksY()) || bricks_.depth() != int(v.bricksZ()))

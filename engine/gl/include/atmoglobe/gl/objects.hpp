@@ -158,6 +158,8 @@ class Texture {
   int height() const { return height_; }
   int depth() const { return depth_; }
   Format format() const { return format_; }
+  /** @brief Deletes the texture. */
+  void reset() { object_.reset(); }
   unsigned name() const { return object_.name(); }
 
  private:
@@ -202,6 +204,7 @@ class Program {
   explicit Program(unsigned name) : object_(name) {}
   void use() const;
   void set(const std::string& uniform, int value);
+  void set(const std::string& uniform, const glm::ivec3& value);
   void set(const std::string& uniform, float value);
   void set(const std::string& uniform, const glm::vec2& value);
   void set(const std::string& uniform, const glm::vec3& value);

@@ -18,7 +18,7 @@ namespace atmo::reference {
 
 struct ReferenceScene {
   volume::VolumePlacement placement;
-  const volume::PreparedVolume* volume = nullptr;
+  volume::VolumeSteps steps;
   /** @brief The stored format: the reference samples the values the GPU texture holds. */
   volume::TextureFormat format = volume::TextureFormat::R32F;
   const volume::TransferFunction* transfer = nullptr;

@@ -65,8 +65,8 @@ class Renderer {
   /** @brief GPU time per pass of the newest finished frame; @p wait blocks for the last one. */
   const std::vector<gl::PassTime>& passTimes(bool wait);
 
-  /** @brief Uploads one step (the texture follows the volume; k never touches it). */
-  void setVolume(std::shared_ptr<const volume::PreparedVolume> volume, volume::TextureFormat format,
+  /** @brief Uploads the step(s) to draw (k never touches the texture). */
+  void setVolume(const volume::VolumeSteps& steps, volume::TextureFormat format,
                  bool wrapLongitude);
   /** @brief Uploads the transfer function and rebuilds the empty-space skip flags. */
   void setTransferFunction(const volume::TransferFunction& tf);
@@ -82,7 +82,7 @@ class Renderer {
   globe::SpherePass sphere_;
   volume::RayCaster rayCaster_;
   volume::VolumeTexture volumeTexture_;
-  std::shared_ptr<const volume::PreparedVolume> volume_;
+  std::optional<volume::VolumeSteps> volume_;
   std::optional<volume::TransferFunction> tf_;
   bool volumeDrawn_ = false;
   gl::Program present_;

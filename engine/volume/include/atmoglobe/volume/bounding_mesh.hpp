@@ -17,6 +17,7 @@
 #include <glm/vec3.hpp>
 
 #include "atmoglobe/geo/extent.hpp"
+#include "atmoglobe/volume/axis_map.hpp"
 
 namespace atmo::volume {
 
@@ -27,6 +28,8 @@ struct VolumePlacement {
   double topMeters = 1.0;
   double exaggeration = 1.0;
   std::size_t nx = 2, ny = 2, nz = 2;
+  /** @brief Non-uniform axes (lon, lat, vertical); empty maps mean evenly spaced. */
+  AxisMap axes[3];
 };
 
 struct BoundingMesh {

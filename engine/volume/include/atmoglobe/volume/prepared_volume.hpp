@@ -12,6 +12,7 @@
  * corner have validity 0 and are never used, so one fill pass is complete.
  */
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,11 @@ enum class TextureFormat { R32F, R16F, R8 };
 /** @brief "r32f", "r16f", "r8". */
 const char* toString(TextureFormat format);
 Result<TextureFormat> parseTextureFormat(const std::string& text);
+
+/** @brief A closed value interval. */
+struct ValueRange {
+  double min = 0.0, max = 1.0;
+};
 
 /** @brief Voxels per brick edge for min/max empty-space skipping. */
 inline constexpr std::size_t kBrickSize = 8;
@@ -44,10 +50,15 @@ class PreparedVolume {
   double validMin() const { return validMin_; }
   double validMax() const { return validMax_; }
 
-  /** @brief Values as the chosen format stores them, for the CPU to match the GPU exactly. */
-  std::vector<float> quantized(TextureFormat format) const;
+  ValueRange validRange() const { return {validMin_, validMax_}; }
+
+  /**
+   * @brief Values as the chosen format stores them, for the CPU to match the GPU exactly. R8
+   * is normalised over @p r8Range (shared by the steps that are blended).
+   */
+  std::vector<float> quantized(TextureFormat format, ValueRange r8Range) const;
   /** @brief Largest |stored − true| over valid voxels for a format (data units). */
-  double quantizationError(TextureFormat format) const;
+  double quantizationError(TextureFormat format, ValueRange r8Range) const;
 
   std::size_t bricksX() const { return bx_; }
   std::size_t bricksY() const { return by_; }
@@ -65,6 +76,18 @@ class PreparedVolume {
   double validMin_ = 0.0, validMax_ = 0.0;
   std::size_t bx_ = 0, by_ = 0, bz_ = 0;
   std::vector<float> brickMin_, brickMax_;  // NaN-free; brickMin > brickMax when no valid voxel
+};
+
+/**
+ * @brief What is drawn at a fractional time: a step, and optionally the next one blended in.
+ * value = (1 − f)·current + f·next and validity likewise, before the ≥ 0.5 rule.
+ */
+struct VolumeSteps {
+  std::shared_ptr<const PreparedVolume> current;
+  std::shared_ptr<const PreparedVolume> next;  ///< null: no blending
+  double fraction = 0.0;                       ///< weight of `next`, in [0, 1)
+  /** @brief The union of both steps' valid ranges (R8 normalisation). */
+  ValueRange normalization() const;
 };
 
 }  // namespace atmo::volume

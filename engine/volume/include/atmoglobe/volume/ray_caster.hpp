@@ -62,6 +62,7 @@ class RayCaster {
   gl::Buffer vertices_, indices_;
   gl::VertexArray vao_;
   gl::Texture transfer_;
+  gl::Texture axisLookup_[3];
   TransferFunction tf_;
   int width_ = 0, height_ = 0;
   gl::Texture entry_, exit_, depth_, color_, stats_;

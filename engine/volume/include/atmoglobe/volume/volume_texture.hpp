@@ -1,7 +1,8 @@
 #pragma once
 /** @file
  * The spherical volume texture: one step of one variable uploaded in lon/lat/alt index order,
- * not reprojected, as an RG texture (value, validity), plus the brick texture of skip flags.
+ * not reprojected, as an RG texture (value, validity); the next step beside it for blending in
+ * time; and the brick texture of skip flags.
  */
 #include "atmoglobe/gl/objects.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
@@ -11,13 +12,19 @@ namespace atmo::volume {
 
 class VolumeTexture {
  public:
-  /** @brief Uploads @p volume in @p format (RG32F, RG16F, or RG8 normalised over the valid range).
+  /**
+   * @brief Uploads the step(s) in @p format (RG32F, RG16F, or RG8 normalised over both steps'
+   * valid range); the next step goes in a second texture beside the first.
    */
-  void upload(const PreparedVolume& volume, TextureFormat format, bool wrapLongitude);
-  /** @brief Rebuilds the skip flags for the transfer function's visible range. */
-  void updateSkipping(const PreparedVolume& volume, const TransferFunction& tf);
+  void upload(const VolumeSteps& steps, TextureFormat format, bool wrapLongitude);
+  /** @brief Rebuilds the skip flags for the transfer function's visible range (both steps). */
+  void updateSkipping(const VolumeSteps& steps, const TransferFunction& tf);
 
   const gl::Texture& values() const { return values_; }
+  /** @brief The next step's texture; the current one when not blending. */
+  const gl::Texture& nextValues() const { return hasNext_ ? next_ : values_; }
+  /** @brief Weight of the next step. */
+  double fraction() const { return fraction_; }
   const gl::Texture& bricks() const { return bricks_; }
   TextureFormat format() const { return format_; }
   /** @brief The range R8 is normalised over (value = min + stored · (max − min)). */
@@ -26,7 +33,9 @@ class VolumeTexture {
   bool empty() const { return values_.name() == 0; }
 
  private:
-  gl::Texture values_, bricks_;
+  gl::Texture values_, next_, bricks_;
+  bool hasNext_ = false;
+  double fraction_ = 0.0;
   TextureFormat format_ = TextureFormat::R32F;
   double normMin_ = 0.0, normMax_ = 1.0;
 };
