@@ -1,5 +1,6 @@
 // atmoglobe info and make-isabel: what a dataset holds, and writing the synthetic storm to disk.
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 #include <cmath>
 #include <cstdio>
@@ -44,6 +45,7 @@ int runInfo(const InfoCommand& cmd) {
     return kExitFailure;
   }
   const data::Dataset& d = *opened.value();
+  for (const auto& w : d.warnings()) spdlog::warn("{}", w);
   std::vector<const data::Variable*> vars;
   if (!cmd.variable.empty()) {
     auto v = d.variable(cmd.variable);

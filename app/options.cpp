@@ -1,5 +1,7 @@
 #include "options.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include "atmoglobe/data/dataset.hpp"
 
 #include <fmt/format.h>
@@ -138,6 +140,7 @@ Status openData(const ViewOptionsText& text, ViewOptions& options) {
   auto dataset =
       data::openDataset(text.data.empty() ? "synthetic:isabel" : text.data, openOptions.value());
   if (!dataset) return dataset.error();
+  for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
   options.dataExtent = dataset.value()->extent();
   if (options.frame.layers.has(scene::Layer::Volume)) {
     auto loaded = loadVolume(*dataset.value(), text.volume);

@@ -106,8 +106,6 @@ Result<LoadedVolume> loadVolume(const data::Dataset& d, const VolumeOptionsText&
     return makeError(fmt::format("--time {}: {} has steps 0..{}", t.time, d.source(), steps - 1));
   const auto step = std::size_t(std::floor(t.time));
   const double fraction = t.time - double(step);
-  if (!d.vertical().uniform || !d.latitude().uniform || !d.longitude().uniform)
-    return makeError(fmt::format("{}: non-uniform axes are not drawn yet", d.source()));
   auto prepare = [&](std::size_t s) -> Result<std::shared_ptr<const volume::PreparedVolume>> {
     auto field = d.readStep(t.variable, s);
     if (!field) return field.error();
@@ -162,6 +160,26 @@ Result<LoadedVolume> loadVolume(const data::Dataset& d, const VolumeOptionsText&
   }
   out.placement.bottomMeters = d.vertical().values.front();
   out.placement.topMeters = d.vertical().values.back();
+  // Non-uniform axes are sampled through lookup maps of normalised positions.
+  const auto& e = d.extent();
+  if (!d.longitude().uniform || (e.isGlobal() && !d.longitude().values.empty())) {
+    std::vector<double> pos;
+    for (double lon : d.longitude().values)
+      pos.push_back(e.longitudeOffsetRadians(lon) / e.widthRadians());
+    if (!d.longitude().uniform) out.placement.axes[0] = volume::AxisMap(pos, e.isGlobal());
+  }
+  if (!d.latitude().uniform) {
+    std::vector<double> pos;
+    for (double lat : d.latitude().values)
+      pos.push_back((lat - e.southRadians()) / e.heightRadians());
+    out.placement.axes[1] = volume::AxisMap(pos, false);
+  }
+  if (!d.vertical().uniform) {
+    std::vector<double> pos;
+    const double bottom = d.vertical().values.front(), top = d.vertical().values.back();
+    for (double z : d.vertical().values) pos.push_back((z - bottom) / (top - bottom));
+    out.placement.axes[2] = volume::AxisMap(pos, false);
+  }
   out.placement.nx = out.steps.current->nx();
   out.placement.ny = out.steps.current->ny();
   out.placement.nz = out.steps.current->nz();

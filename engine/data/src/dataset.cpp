@@ -6,6 +6,7 @@
 
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/isabel.hpp"
+#include "netcdf_reader.hpp"
 
 namespace atmo::data {
 
@@ -56,6 +57,8 @@ FieldStats computeStats(const Field& field) {
 Result<const Variable*> Dataset::variable(const std::string& name) const {
   for (const auto& v : variables_)
     if (v.name == name) return &v;
+  if (auto it = unsupported_.find(name); it != unsupported_.end())
+    return makeError(fmt::format("{}: variable '{}' {}", source_, name, it->second));
   std::vector<std::string> names;
   for (const auto& v : variables_) names.push_back(v.name);
   return makeError(
@@ -88,10 +91,8 @@ Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec, const Open
   if (!std::filesystem::exists(path, ec))
     return makeError(fmt::format("{}: no such file or folder", spec));
   if (std::filesystem::is_directory(path, ec)) return isabel::openRawFolder(path);
-  return makeError(
-      fmt::format("{}: NetCDF reading is not built yet; expected a folder of Isabel "
-                  "VARfNN.bin(.gz) files or synthetic:isabel",
-                  spec));
+  std::vector<std::string> warnings;
+  return openNetcdf(spec, warnings);
 }
 
 }  // namespace atmo::data

@@ -5,6 +5,7 @@
  */
 #include <cstddef>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,9 +21,10 @@ struct Axis {
   std::string name;
   std::string units;  ///< units of `values` (SI), e.g. "rad", "m", "s"
   std::vector<double> values;
-  bool uniform = true;    ///< equal spacing within 1e-6 of a step
-  bool ascending = true;  ///< values increase with index
-  bool wraps = false;     ///< longitude only: the axis covers 360° and wraps around
+  bool uniform = true;  ///< equal spacing within 1e-6 of a step
+  /** @brief The file's axis increases with index (data is always served ascending). */
+  bool ascending = true;
+  bool wraps = false;  ///< longitude only: the axis covers 360° and wraps around
 
   std::size_t size() const { return values.size(); }
   /** @brief Fills uniform/ascending from the values (monotonic values assumed). */
@@ -79,6 +81,9 @@ class Dataset {
   const geo::GeoExtent& extent() const { return extent_; }
   const std::vector<Variable>& variables() const { return variables_; }
 
+  /** @brief Assumptions made while opening (one line each), for the user to see. */
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
   /** @brief The variable of that name; the error lists the valid names. */
   Result<const Variable*> variable(const std::string& name) const;
   /** @brief Reads step @p step of @p variable; missing values are NaN. */
@@ -92,6 +97,9 @@ class Dataset {
   std::vector<std::string> timeLabels_;
   geo::GeoExtent extent_;
   std::vector<Variable> variables_;
+  std::vector<std::string> warnings_;
+  /** @brief Variables found but not usable, with the reason (e.g. "has 2 dimensions ..."). */
+  std::map<std::string, std::string> unsupported_;
 };
 
 /** @brief Grid dimensions, e.g. from `--grid 64x64x20`. */
@@ -108,7 +116,7 @@ struct OpenOptions {
 };
 
 /**
- * @brief Opens DATA: "synthetic:isabel", a folder of Isabel raw bricks, or (later) a NetCDF file.
+ * @brief Opens DATA: "synthetic:isabel", a folder of Isabel raw bricks, or a CF NetCDF file.
  * Errors are one line naming the path and the problem.
  */
 Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec,

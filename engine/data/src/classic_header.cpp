@@ -1,0 +1,151 @@
+#include "classic_header.hpp"
+
+#include <fstream>
+#include <vector>
+
+namespace atmo::data {
+
+namespace {
+
+// A big-endian reader over the header bytes; any overrun makes it fail.
+struct Reader {
+  std::vector<unsigned char> bytes;
+  std::size_t at = 0;
+  bool ok = true;
+  bool wide = false;  // CDF-5: 8-byte counts
+
+  std::uint64_t be(int n) {
+    if (at + std::size_t(n) > bytes.size()) {
+      ok = false;
+      return 0;
+    }
+    std::uint64_t v = 0;
+    for (int i = 0; i < n; ++i) v = (v << 8) | bytes[at++];
+    return v;
+  }
+  std::uint64_t count() { return be(wide ? 8 : 4); }
+  void skip(std::uint64_t n) {
+    if (at + n > bytes.size())
+      ok = false;
+    else
+      at += std::size_t(n);
+  }
+  void name() {
+    const std::uint64_t n = count();
+    skip((n + 3) / 4 * 4);
+  }
+};
+
+std::uint64_t typeSize(std::uint64_t type) {
+  switch (type) {
+    case 1:
+    case 2:
+    case 7:
+      return 1;  // byte, char, ubyte
+    case 3:
+    case 8:
+      return 2;  // short, ushort
+    case 4:
+    case 5:
+    case 9:
+      return 4;  // int, float, uint
+    case 6:
+    case 10:
+    case 11:
+      return 8;  // double, int64, uint64
+    default:
+      return 0;
+  }
+}
+
+void attributes(Reader& r) {
+  const std::uint64_t tag = r.be(4);
+  const std::uint64_t n = r.count();
+  if (tag == 0) return;
+  for (std::uint64_t i = 0; i < n && r.ok; ++i) {
+    r.name();
+    const std::uint64_t type = r.be(4);
+    const std::uint64_t values = r.count();
+    r.skip((values * typeSize(type) + 3) / 4 * 4);
+  }
+}
+
+}  // namespace
+
+std::optional<std::uint64_t> classicRequiredSize(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  Reader r;
+  // Headers are small; 16 MiB covers files with very many attributes.
+  r.bytes.resize(16u << 20);
+  in.read(reinterpret_cast<char*>(r.bytes.data()), std::streamsize(r.bytes.size()));
+  r.bytes.resize(std::size_t(in.gcount()));
+  if (r.bytes.size() < 4 || r.bytes[0] != 'C' || r.bytes[1] != 'D' || r.bytes[2] != 'F')
+    return std::nullopt;
+  const int version = r.bytes[3];
+  r.at = 4;
+  r.wide = version == 5;
+  const bool offset64 = version != 1;
+  std::uint64_t numrecs = r.count();
+  if (numrecs == (r.wide ? ~0ull : 0xFFFFFFFFull)) numrecs = 0;  // streaming: unknown
+
+  std::vector<std::uint64_t> dimLength;
+  {
+    const std::uint64_t tag = r.be(4);
+    const std::uint64_t n = r.count();
+    for (std::uint64_t i = 0; tag != 0 && i < n && r.ok; ++i) {
+      r.name();
+      dimLength.push_back(r.count());  // 0 marks the record dimension
+    }
+  }
+  attributes(r);
+  struct Var {
+    std::uint64_t begin, vsize, unpadded;
+    bool record;
+  };
+  std::vector<Var> vars;
+  std::uint64_t recsize = 0;
+  {
+    const std::uint64_t tag = r.be(4);
+    const std::uint64_t n = r.count();
+    for (std::uint64_t i = 0; tag != 0 && i < n && r.ok; ++i) {
+      r.name();
+      const std::uint64_t ndims = r.count();
+      bool record = false;
+      std::uint64_t elements = 1;
+      for (std::uint64_t d = 0; d < ndims && r.ok; ++d) {
+        const std::uint64_t id = r.count();
+        if (id >= dimLength.size()) return std::nullopt;
+        if (dimLength[id] == 0 && d == 0)
+          record = true;
+        else
+          elements *= dimLength[id];
+      }
+      attributes(r);
+      const std::uint64_t type = r.be(4);
+      const std::uint64_t vsize = r.count();
+      const std::uint64_t begin = r.be(offset64 ? 8 : 4);
+      vars.push_back({begin, vsize, elements * typeSize(type), record});
+      if (record) recsize += vsize;
+    }
+  }
+  if (!r.ok) return std::nullopt;
+  std::size_t recordVars = 0;
+  for (const auto& v : vars) recordVars += v.record;
+  std::uint64_t need = r.at;
+  for (const auto& v : vars) {
+    std::uint64_t end;
+    if (!v.record)
+      end = v.begin + v.unpadded;
+    else if (numrecs == 0)
+      end = v.begin;
+    else {
+      // With a single record variable records are not padded (the format's special case).
+      const std::uint64_t stride = recordVars == 1 ? v.unpadded : recsize;
+      end = v.begin + (numrecs - 1) * stride + v.unpadded;
+    }
+    need = std::max(need, end);
+  }
+  return need;
+}
+
+}  // namespace atmo::data

@@ -1,0 +1,603 @@
+// CF NetCDF through NetCDF-C: rectilinear lon/lat grids, any axis order, ascending or descending
+// axes (stored ascending), vertical as height, depth or pressure, packing and every kind of
+// fill value, netCDF-4 groups. Everything the file gets wrong that is safe to assume is a
+// warning; the rest is a one-line error naming the file, the variable and what was expected.
+#include <fmt/format.h>
+#include <netcdf.h>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <regex>
+#include <sstream>
+
+#include "atmoglobe/data/dataset.hpp"
+#include "classic_header.hpp"
+#include "netcdf_reader.hpp"
+
+namespace atmo::data {
+
+namespace {
+
+enum class Role { None, Lon, Lat, Vertical, Time };
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
+}
+
+std::optional<std::string> textAttribute(int group, int var, const char* name) {
+  nc_type type;
+  std::size_t len = 0;
+  if (nc_inq_att(group, var, name, &type, &len) != NC_NOERR || type != NC_CHAR) return std::nullopt;
+  std::string s(len, '\0');
+  if (nc_get_att_text(group, var, name, s.data()) != NC_NOERR) return std::nullopt;
+  while (!s.empty() && (s.back() == '\0' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+std::vector<double> numberAttribute(int group, int var, const char* name) {
+  nc_type type;
+  std::size_t len = 0;
+  if (nc_inq_att(group, var, name, &type, &len) != NC_NOERR || type == NC_CHAR ||
+      type == NC_STRING || len == 0)
+    return {};
+  std::vector<double> v(len);
+  if (nc_get_att_double(group, var, name, v.data()) != NC_NOERR) return {};
+  return v;
+}
+
+// Standard atmosphere (US 1976) pressure → geometric-ish (geopotential) altitude, metres.
+double pressureToAltitude(double pa) {
+  struct Layer {
+    double baseH, baseP, baseT, lapse;
+  };
+  static const Layer layers[] = {{0.0, 101325.0, 288.15, -0.0065},
+                                 {11000.0, 22632.06, 216.65, 0.0},
+                                 {20000.0, 5474.889, 216.65, 0.001},
+                                 {32000.0, 868.0187, 228.65, 0.0028},
+                                 {47000.0, 110.9063, 270.65, 0.0}};
+  constexpr double g0 = 9.80665, R = 287.053;
+  const Layer* l = &layers[0];
+  for (const auto& layer : layers)
+    if (pa <= layer.baseP) l = &layer;
+  if (l->lapse == 0.0) return l->baseH + R * l->baseT / g0 * std::log(l->baseP / pa);
+  return l->baseH + l->baseT / l->lapse * (std::pow(pa / l->baseP, -R * l->lapse / g0) - 1.0);
+}
+
+// Days from 1970-01-01 to a proleptic Gregorian date (Howard Hinnant's algorithm).
+long long daysFromCivil(long long y, unsigned m, unsigned d) {
+  y -= m <= 2;
+  const long long era = (y >= 0 ? y : y - 399) / 400;
+  const unsigned yoe = unsigned(y - era * 400);
+  const unsigned doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
+  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  return era * 146097 + static_cast<long long>(doe) - 719468;
+}
+
+std::string isoFromSeconds(double secondsSinceEpoch) {
+  const long long total = static_cast<long long>(std::floor(secondsSinceEpoch));
+  long long days = total >= 0 ? total / 86400 : -((-total + 86399) / 86400);
+  long long rest = total - days * 86400;
+  // civil from days
+  days += 719468;
+  const long long era = (days >= 0 ? days : days - 146096) / 146097;
+  const unsigned doe = unsigned(days - era * 146097);
+  const unsigned yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  long long y = static_cast<long long>(yoe) + era * 400;
+  const unsigned doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const unsigned mp = (5 * doy + 2) / 153;
+  const unsigned d = doy - (153 * mp + 2) / 5 + 1;
+  const unsigned m = mp < 10 ? mp + 3 : mp - 9;
+  y += m <= 2;
+  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}Z", y, m, d, rest / 3600, (rest / 60) % 60,
+                     rest % 60);
+}
+
+struct AxisInfo {
+  Role role = Role::None;
+  int dim = -1;
+  std::string name;
+  std::vector<double> values;  // file units
+  std::string units;
+  bool positiveDown = false;
+};
+
+class NetcdfDataset final : public Dataset {
+ public:
+  ~NetcdfDataset() override {
+    if (ncid_ >= 0) nc_close(ncid_);
+  }
+
+  static Result<std::unique_ptr<Dataset>> open(const std::string& path,
+                                               std::vector<std::string>& warnings) {
+    int ncid = -1;
+    const int status = nc_open(path.c_str(), NC_NOWRITE, &ncid);
+    if (status != NC_NOERR) {
+      if (status == NC_ENOTNC)
+        return makeError(
+            fmt::format("{}: not a NetCDF file (or truncated): {}", path, nc_strerror(status)));
+      return makeError(fmt::format("{}: cannot open as NetCDF: {}", path, nc_strerror(status)));
+    }
+    std::unique_ptr<NetcdfDataset> d(new NetcdfDataset());
+    d->ncid_ = ncid;
+    d->source_ = path;
+    if (auto s = checkClassicSize(ncid, path); !s) return s.error();
+    if (auto s = d->scan(warnings); !s) return s.error();
+    d->warnings_ = warnings;
+    return std::unique_ptr<Dataset>(std::move(d));
+  }
+
+  Result<Field> readStep(const std::string& name, std::size_t step) const override {
+    auto v = variable(name);
+    if (!v) return v.error();
+    const VarInfo& info = vars_.at(name);
+    if (step >= std::max<std::size_t>(time_.size(), 1))
+      return makeError(fmt::format("{}: step {} out of range 0..{}", source_, step,
+                                   std::max<std::size_t>(time_.size(), 1) - 1));
+    const std::size_t nx = lon_.size(), ny = lat_.size(), nz = vertical_.size();
+    const std::size_t fileNx = nx + (repeatedLon_ ? 1 : 0);
+    std::vector<std::size_t> start(info.dims.size(), 0), count(info.dims.size(), 1);
+    std::size_t total = 1;
+    for (std::size_t i = 0; i < info.dims.size(); ++i) {
+      const Role r = info.roles[i];
+      if (r == Role::Time) {
+        start[i] = step;
+        count[i] = 1;
+      } else {
+        count[i] = r == Role::Lon ? fileNx : r == Role::Lat ? ny : nz;
+        total *= count[i];
+      }
+    }
+    std::vector<double> raw(total);
+    const int status =
+        nc_get_vara_double(info.group, info.id, start.data(), count.data(), raw.data());
+    if (status != NC_NOERR)
+      return makeError(fmt::format("{}: reading '{}' step {} failed: {}", source_, name, step,
+                                   nc_strerror(status)));
+    // Strides of each role in the file's (C-order) block, then copy into x-fastest order with
+    // the flips that make every axis ascending.
+    std::size_t stride[4] = {0, 0, 0, 0};  // lon, lat, vertical
+    std::size_t s = 1;
+    for (std::size_t i = info.dims.size(); i-- > 0;) {
+      const Role r = info.roles[i];
+      if (r == Role::Time) continue;
+      stride[r == Role::Lon ? 0 : r == Role::Lat ? 1 : 2] = s;
+      s *= count[i];
+    }
+    Field f{nx, ny, nz, std::vector<float>(nx * ny * nz)};
+    for (std::size_t k = 0; k < nz; ++k) {
+      const std::size_t fk = flip_[2] ? nz - 1 - k : k;
+      for (std::size_t j = 0; j < ny; ++j) {
+        const std::size_t fj = flip_[1] ? ny - 1 - j : j;
+        for (std::size_t i = 0; i < nx; ++i) {
+          // A flipped axis with a repeated wrap column drops the file's first column.
+          const std::size_t fi = flip_[0] ? fileNx - 1 - i : i;
+          const double x = raw[fi * stride[0] + fj * stride[1] + fk * stride[2]];
+          float out;
+          if (info.isMissing(x)) {
+            out = std::numeric_limits<float>::quiet_NaN();
+          } else {
+            out = float(x * info.scale + info.offset);
+          }
+          f.values[i + nx * (j + ny * k)] = out;
+        }
+      }
+    }
+    return f;
+  }
+
+ private:
+  struct VarInfo {
+    int group = 0, id = 0;
+    std::vector<int> dims;
+    std::vector<Role> roles;
+    std::vector<double> fills;
+    double validMin = -std::numeric_limits<double>::infinity();
+    double validMax = std::numeric_limits<double>::infinity();
+    double scale = 1.0, offset = 0.0;
+    bool isMissing(double raw) const {
+      if (!std::isfinite(raw)) return true;
+      for (double f : fills)
+        if (raw == f || (std::abs(f) > 1e30 && std::abs(raw - f) <= 1e-6 * std::abs(f)))
+          return true;
+      return raw < validMin || raw > validMax;
+    }
+  };
+
+  NetcdfDataset() = default;
+
+  // NetCDF-C reads past the end of a truncated classic file as zeros, without an error; the
+  // header says exactly how long the file must be.
+  static Status checkClassicSize(int ncid, const std::string& path) {
+    int format = 0;
+    nc_inq_format(ncid, &format);
+    if (format != NC_FORMAT_CLASSIC && format != NC_FORMAT_64BIT_OFFSET &&
+        format != NC_FORMAT_64BIT_DATA)
+      return Ok{};  // HDF5-based files report their own corruption
+    const auto need = classicRequiredSize(path);
+    std::error_code ec;
+    const std::uintmax_t have = std::filesystem::file_size(path, ec);
+    if (!need) return makeError(fmt::format("{}: unreadable classic NetCDF header", path));
+    if (!ec && have < *need)
+      return makeError(fmt::format("{}: truncated: the header needs {} bytes, the file has {}",
+                                   path, *need, have));
+    return Ok{};
+  }
+
+  // Finds the group holding the data: the first (depth first) with a variable of ≥ 3 dims.
+  static int dataGroup(int group) {
+    int nvars = 0;
+    nc_inq_nvars(group, &nvars);
+    for (int v = 0; v < nvars; ++v) {
+      int ndims = 0;
+      nc_inq_varndims(group, v, &ndims);
+      if (ndims >= 3) return group;
+    }
+    int ngroups = 0;
+    nc_inq_grps(group, &ngroups, nullptr);
+    std::vector<int> groups(std::size_t(std::max(ngroups, 0)));
+    if (ngroups > 0) nc_inq_grps(group, nullptr, groups.data());
+    for (int g : groups)
+      if (int found = dataGroup(g); found >= 0) return found;
+    return -1;
+  }
+
+  Role classify(int group, int var, const std::string& name, AxisInfo& a) const {
+    const std::string axis = lower(textAttribute(group, var, "axis").value_or(""));
+    const std::string standard = lower(textAttribute(group, var, "standard_name").value_or(""));
+    const std::string units = lower(textAttribute(group, var, "units").value_or(""));
+    const std::string positive = lower(textAttribute(group, var, "positive").value_or(""));
+    const std::string n = lower(name);
+    a.units = units;
+    a.positiveDown = positive == "down";
+    if (axis == "x" || standard == "longitude" || units.rfind("degrees_east", 0) == 0 ||
+        units == "degree_east" || units == "degreese" || n == "lon" || n == "longitude")
+      return Role::Lon;
+    if (axis == "y" || standard == "latitude" || units.rfind("degrees_north", 0) == 0 ||
+        units == "degree_north" || units == "degreesn" || n == "lat" || n == "latitude")
+      return Role::Lat;
+    if (axis == "t" || standard == "time" || units.find(" since ") != std::string::npos ||
+        n == "time")
+      return Role::Time;
+    if (axis == "z" || !positive.empty() || standard == "air_pressure" || standard == "height" ||
+        standard == "altitude" || standard == "depth" ||
+        standard.find("hybrid") != std::string::npos || n == "lev" || n == "level" || n == "z" ||
+        n == "depth" || n == "height" || n == "plev")
+      return Role::Vertical;
+    return Role::None;
+  }
+
+  Status scan(std::vector<std::string>& warnings) {
+    const int group = dataGroup(ncid_);
+    if (group < 0)
+      return makeError(
+          fmt::format("{}: no variable with 3 or more dimensions (expected a "
+                      "3D field on lon/lat/vertical)",
+                      source_));
+    // Coordinate variables: 1D variables named like their dimension (searched up the groups).
+    int ndims = 0;
+    nc_inq_dimids(group, &ndims, nullptr, 1);  // this group's dimensions and its parents'
+    std::vector<int> dimIds(std::size_t(std::max(ndims, 0)));
+    nc_inq_dimids(group, &ndims, dimIds.data(), 1);
+    std::map<int, AxisInfo> axes;
+    for (int dim : dimIds) {
+      char dimName[NC_MAX_NAME + 1] = {0};
+      std::size_t len = 0;
+      nc_inq_dim(group, dim, dimName, &len);
+      int var = -1;
+      int g = group;
+      while (nc_inq_varid(g, dimName, &var) != NC_NOERR) {
+        int parent = -1;
+        if (nc_inq_grp_parent(g, &parent) != NC_NOERR) {
+          var = -1;
+          break;
+        }
+        g = parent;
+      }
+      AxisInfo a;
+      a.dim = dim;
+      a.name = dimName;
+      if (var >= 0) {
+        int vdims = 0;
+        nc_inq_varndims(g, var, &vdims);
+        if (vdims == 1) {
+          a.values.resize(len);
+          nc_get_var_double(g, var, a.values.data());
+          a.role = classify(g, var, dimName, a);
+          const auto scale = numberAttribute(g, var, "scale_factor");
+          const auto offset = numberAttribute(g, var, "add_offset");
+          for (double& v : a.values)
+            v = v * (scale.empty() ? 1.0 : scale[0]) + (offset.empty() ? 0.0 : offset[0]);
+        }
+      }
+      axes[dim] = a;
+    }
+
+    int nvars = 0;
+    nc_inq_nvars(group, &nvars);
+    // Variables named in a `coordinates` attribute are coordinates, not fields.
+    std::vector<std::string> auxiliary;
+    for (int v = 0; v < nvars; ++v) {
+      if (auto c = textAttribute(group, v, "coordinates")) {
+        std::istringstream words(*c);
+        for (std::string w; words >> w;) auxiliary.push_back(w);
+      }
+    }
+    std::optional<std::vector<int>> grid;  // lon, lat, vertical dims of the first 3D variable
+    for (int v = 0; v < nvars; ++v) {
+      char name[NC_MAX_NAME + 1] = {0};
+      int vdims = 0;
+      nc_inq_varname(group, v, name);
+      nc_inq_varndims(group, v, &vdims);
+      std::vector<int> dims(std::size_t(std::max(vdims, 0)));
+      nc_inq_vardimid(group, v, dims.data());
+      if (axes.count(dims.empty() ? -1 : dims[0]) && vdims == 1 && axes[dims[0]].name == name)
+        continue;  // a coordinate variable
+      std::vector<Role> roles;
+      int counts[5] = {0, 0, 0, 0, 0};
+      for (int dim : dims) {
+        const Role r = axes.count(dim) ? axes[dim].role : Role::None;
+        roles.push_back(r);
+        counts[int(r)]++;
+      }
+      const auto coordinates = textAttribute(group, v, "coordinates");
+      if (vdims < 2) continue;  // scalars and 1D series are not fields
+      if (std::find(auxiliary.begin(), auxiliary.end(), name) != auxiliary.end()) continue;
+      std::string problem;
+      if (counts[int(Role::Lon)] != 1 || counts[int(Role::Lat)] != 1) {
+        problem = coordinates ? "uses curvilinear (2D) coordinates '" + *coordinates +
+                                    "', which are not supported yet"
+                              : "has no longitude and latitude dimensions with coordinate "
+                                "variables (expected CF axes X and Y)";
+      } else if (counts[int(Role::Vertical)] != 1) {
+        problem = fmt::format(
+            "has {} dimensions without a vertical axis; expected 3 spatial "
+            "dimensions (vertical, latitude, longitude)",
+            vdims);
+      } else if (counts[int(Role::None)] > 0 || counts[int(Role::Time)] > 1) {
+        problem = "has a dimension that is none of longitude, latitude, vertical or time";
+      }
+      if (!problem.empty()) {
+        unsupported_[name] = problem;
+        continue;
+      }
+      std::vector<int> spatial(3);
+      for (std::size_t i = 0; i < dims.size(); ++i) {
+        if (roles[i] == Role::Lon) spatial[0] = dims[i];
+        if (roles[i] == Role::Lat) spatial[1] = dims[i];
+        if (roles[i] == Role::Vertical) spatial[2] = dims[i];
+      }
+      if (!grid) grid = spatial;
+      if (*grid != spatial) {
+        unsupported_[name] = "lies on another grid than the first variable (one grid per dataset)";
+        continue;
+      }
+      VarInfo info;
+      info.group = group;
+      info.id = v;
+      info.dims = dims;
+      info.roles = roles;
+      for (const char* att : {"_FillValue", "missing_value"})
+        for (double f : numberAttribute(group, v, att)) info.fills.push_back(f);
+      if (numberAttribute(group, v, "_FillValue").empty()) {
+        // NetCDF's default fill for the type applies when no _FillValue is given.
+        nc_type type;
+        nc_inq_vartype(group, v, &type);
+        if (type == NC_FLOAT) info.fills.push_back(double(NC_FILL_FLOAT));
+        if (type == NC_DOUBLE) info.fills.push_back(NC_FILL_DOUBLE);
+        if (type == NC_SHORT) info.fills.push_back(NC_FILL_SHORT);
+        if (type == NC_INT) info.fills.push_back(NC_FILL_INT);
+        if (type == NC_BYTE) info.fills.push_back(NC_FILL_BYTE);
+      }
+      const auto range = numberAttribute(group, v, "valid_range");
+      if (range.size() == 2) {
+        info.validMin = range[0];
+        info.validMax = range[1];
+      }
+      if (auto mn = numberAttribute(group, v, "valid_min"); !mn.empty()) info.validMin = mn[0];
+      if (auto mx = numberAttribute(group, v, "valid_max"); !mx.empty()) info.validMax = mx[0];
+      if (auto sc = numberAttribute(group, v, "scale_factor"); !sc.empty()) info.scale = sc[0];
+      if (auto of = numberAttribute(group, v, "add_offset"); !of.empty()) info.offset = of[0];
+      Variable var;
+      var.name = name;
+      var.longName = textAttribute(group, v, "long_name").value_or("");
+      var.units = textAttribute(group, v, "units").value_or("");
+      for (int dim : dims) var.dims.push_back(axes[dim].name);
+      var.missingRule =
+          "NaN where the value equals _FillValue or missing_value, lies outside "
+          "valid_min/valid_max/valid_range (before unpacking), or is not finite";
+      variables_.push_back(var);
+      vars_[name] = info;
+    }
+    if (!grid) {
+      if (!unsupported_.empty()) {
+        const auto& [name, why] = *unsupported_.begin();
+        return makeError(fmt::format("{}: variable '{}' {}", source_, name, why));
+      }
+      return makeError(
+          fmt::format("{}: no 3D variable on longitude, latitude and vertical axes", source_));
+    }
+    return buildAxes(axes.at((*grid)[0]), axes.at((*grid)[1]), axes.at((*grid)[2]), axes, warnings);
+  }
+
+  Status buildAxes(const AxisInfo& lon, const AxisInfo& lat, const AxisInfo& vert,
+                   const std::map<int, AxisInfo>& all, std::vector<std::string>& warnings) {
+    auto monotonic = [&](const AxisInfo& a) -> Result<bool> {  // returns ascending
+      if (a.values.size() < 2)
+        return makeError(fmt::format("{}: axis '{}' has {} value(s); expected at least 2", source_,
+                                     a.name, a.values.size()));
+      const bool up = a.values[1] > a.values[0];
+      for (std::size_t i = 1; i < a.values.size(); ++i)
+        if ((a.values[i] > a.values[i - 1]) != up || a.values[i] == a.values[i - 1])
+          return makeError(fmt::format("{}: axis '{}' is not monotonic at index {} ({} after {})",
+                                       source_, a.name, i, a.values[i], a.values[i - 1]));
+      return up;
+    };
+    for (const AxisInfo* a : {&lon, &lat, &vert}) {
+      for (double v : a->values)
+        if (!std::isfinite(v))
+          return makeError(fmt::format("{}: axis '{}' holds a non-finite value", source_, a->name));
+    }
+    auto lonUp = monotonic(lon);
+    if (!lonUp) return lonUp.error();
+    auto latUp = monotonic(lat);
+    if (!latUp) return latUp.error();
+    auto vertUp = monotonic(vert);
+    if (!vertUp) return vertUp.error();
+
+    // Longitude: ascending degrees; a repeated wrap column (last = first + 360) is dropped.
+    std::vector<double> lonDeg = lon.values;
+    flip_[0] = !lonUp.value();
+    if (flip_[0]) std::reverse(lonDeg.begin(), lonDeg.end());
+    const double step = (lonDeg.back() - lonDeg.front()) / double(lonDeg.size() - 1);
+    bool wraps = false;
+    if (std::abs(lonDeg.back() - lonDeg.front() - 360.0) < 1e-6 * 360.0) {
+      warnings.push_back(
+          fmt::format("{}: longitude '{}' repeats its first column at +360; the "
+                      "repeated column is ignored",
+                      source_, lon.name));
+      lonDeg.pop_back();
+      repeatedLon_ = true;
+      wraps = true;
+    } else if (std::abs(lonDeg.back() - lonDeg.front() + step - 360.0) < 0.01 * std::abs(step)) {
+      wraps = true;
+    }
+    if (lonDeg.back() - lonDeg.front() > 360.0 + 1e-9)
+      return makeError(
+          fmt::format("{}: longitude '{}' spans more than 360 degrees", source_, lon.name));
+    if (lat.values.front() < -90.0 - 1e-9 || lat.values.back() > 90.0 + 1e-9 ||
+        *std::max_element(lat.values.begin(), lat.values.end()) > 90.0 + 1e-9 ||
+        *std::min_element(lat.values.begin(), lat.values.end()) < -90.0 - 1e-9)
+      return makeError(fmt::format("{}: latitude '{}' leaves -90..90 degrees", source_, lat.name));
+    lon_.name = lon.name;
+    lon_.units = "rad";
+    for (double v : lonDeg) lon_.values.push_back(geo::radians(v));
+    lon_.classify();
+    lon_.ascending = lonUp.value();  // as the file has it; the data is served ascending
+    lon_.wraps = wraps;
+
+    std::vector<double> latDeg = lat.values;
+    flip_[1] = !latUp.value();
+    if (flip_[1]) std::reverse(latDeg.begin(), latDeg.end());
+    lat_.name = lat.name;
+    lat_.units = "rad";
+    for (double v : latDeg) lat_.values.push_back(geo::radians(v));
+    lat_.classify();
+    lat_.ascending = latUp.value();
+
+    // Vertical → altitude in metres, ascending.
+    const std::string u = vert.units;
+    std::vector<double> alt;
+    if (u == "pa" || u == "hpa" || u == "mbar" || u == "millibar" || u == "mb" || u == "kpa") {
+      const double toPa = u == "pa" ? 1.0 : u == "kpa" ? 1000.0 : 100.0;
+      verticalKind_ = VerticalKind::Pressure;
+      for (double p : vert.values) {
+        if (!(p > 0.0))
+          return makeError(fmt::format("{}: pressure level {} {} on '{}' is not positive", source_,
+                                       p, vert.units, vert.name));
+        alt.push_back(pressureToAltitude(p * toPa));
+      }
+      warnings.push_back(
+          fmt::format("{}: vertical '{}' is pressure; altitudes from the US "
+                      "standard atmosphere 1976",
+                      source_, vert.name));
+    } else {
+      double toM = 1.0;
+      if (u == "km" || u == "kilometers" || u == "kilometres")
+        toM = 1000.0;
+      else if (u == "m" || u == "meter" || u == "meters" || u == "metre" || u == "metres")
+        toM = 1.0;
+      else if (u.find("level") != std::string::npos || u.empty() || u == "1")
+        return makeError(
+            fmt::format("{}: vertical '{}' has units '{}'; expected height or depth in "
+                        "m or km, or pressure in Pa or hPa (hybrid levels are not "
+                        "supported yet)",
+                        source_, vert.name, vert.units));
+      else
+        warnings.push_back(fmt::format("{}: vertical '{}' has units '{}'; assuming metres", source_,
+                                       vert.name, vert.units));
+      const bool depth = vert.positiveDown;
+      verticalKind_ = depth ? VerticalKind::Depth : VerticalKind::Height;
+      for (double v : vert.values) alt.push_back(depth ? 0.0 - v * toM : v * toM);
+    }
+    flip_[2] = alt.front() > alt.back();
+    if (flip_[2]) std::reverse(alt.begin(), alt.end());
+    vertical_.name = vert.name;
+    vertical_.units = "m";
+    vertical_.values = alt;
+    vertical_.classify();
+    vertical_.ascending = !flip_[2];  // altitude increasing with the file's index
+
+    // Time: the variables' time dimension, CF units to ISO labels where possible.
+    for (const auto& [dim, a] : all) {
+      if (a.role != Role::Time) continue;
+      time_.name = a.name;
+      time_.units = "s";
+      static const std::regex since(
+          R"(^\s*(\w+?)s?\s+since\s+(-?\d+)-(\d+)-(\d+)(?:[ T](\d+):(\d+)(?::(\d+(?:\.\d*)?))?)?)");
+      std::smatch m;
+      double unitSeconds = 0.0;
+      long long originDays = 0;
+      double originSeconds = 0.0;
+      if (std::regex_search(a.units, m, since)) {
+        const std::string unit = m[1].str();
+        unitSeconds = unit == "second" || unit == "sec"               ? 1.0
+                      : unit == "minute" || unit == "min"             ? 60.0
+                      : unit == "hour" || unit == "hr" || unit == "h" ? 3600.0
+                      : unit == "day"                                 ? 86400.0
+                                                                      : 0.0;
+        originDays = daysFromCivil(std::stoll(m[2].str()), unsigned(std::stoul(m[3].str())),
+                                   unsigned(std::stoul(m[4].str())));
+        originSeconds = (m[5].matched ? std::stod(m[5].str()) * 3600.0 : 0.0) +
+                        (m[6].matched ? std::stod(m[6].str()) * 60.0 : 0.0) +
+                        (m[7].matched ? std::stod(m[7].str()) : 0.0);
+      }
+      for (double t : a.values) {
+        if (unitSeconds > 0.0) {
+          const double s = t * unitSeconds;
+          time_.values.push_back(s);
+          timeLabels_.push_back(isoFromSeconds(double(originDays) * 86400.0 + originSeconds + s));
+        } else {
+          time_.values.push_back(t);
+          timeLabels_.push_back(fmt::format("{} {}", t, a.units));
+        }
+      }
+      time_.classify();
+      break;
+    }
+    if (time_.values.empty()) {
+      time_.values = {0.0};
+      timeLabels_ = {"(no time axis)"};
+    }
+
+    // Extent: cell edges half a step beyond the outer points of a wrapping axis; the outer
+    // points themselves otherwise (the data is defined between its samples).
+    const double west = lonDeg.front();
+    const double east = wraps ? west + 360.0 : lonDeg.back();
+    auto extent = geo::GeoExtent::fromDegrees(west, latDeg.front(), east, latDeg.back());
+    if (!extent)
+      return makeError(
+          fmt::format("{}: the axes give no usable extent: {}", source_, extent.error().message));
+    extent_ = extent.value();
+    return Ok{};
+  }
+
+  int ncid_ = -1;
+  std::map<std::string, VarInfo> vars_;
+  bool flip_[3] = {false, false, false};
+  bool repeatedLon_ = false;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<Dataset>> openNetcdf(const std::string& path,
+                                            std::vector<std::string>& warnings) {
+  return NetcdfDataset::open(path, warnings);
+}
+
+}  // namespace atmo::data

@@ -1,0 +1,204 @@
+// The CF NetCDF reader on files written by ncgen from tests/data/netcdf/*.cdl (each convention
+// DATA.md lists) and on the two real files Debian ships. Expected values come from the CDL
+// sources and from ncdump, never from the reader itself.
+#include <unistd.h>
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "atmoglobe/data/dataset.hpp"
+
+namespace fs = std::filesystem;
+using namespace atmo;
+using namespace atmo::data;
+
+namespace {
+
+const fs::path kCdl = ATMO_NETCDF_CDL_DIR;
+
+std::string capture(const std::string& command) {
+  std::string out;
+  FILE* p = ::popen(command.c_str(), "r");
+  REQUIRE(p != nullptr);
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, p)) > 0) out.append(buffer, n);
+  ::pclose(p);
+  return out;
+}
+
+// Writes tests/data/netcdf/NAME.cdl as a NetCDF file of the given kind and returns its path.
+fs::path generate(const std::string& name, const std::string& kind) {
+  const fs::path dir = fs::temp_directory_path() / ("atmo_nc_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path out = dir / (name + "_" + kind + ".nc");
+  const std::string cmd =
+      "ncgen -k " + kind + " -o '" + out.string() + "' '" + (kCdl / (name + ".cdl")).string() + "'";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  return out;
+}
+
+std::unique_ptr<Dataset> open(const fs::path& p) {
+  auto d = openDataset(p.string());
+  INFO(p << ": " << (d.ok() ? std::string("ok") : d.error().message));
+  REQUIRE(d.ok());
+  return std::move(d.value());
+}
+
+float at(const Field& f, std::size_t i, std::size_t j, std::size_t k) {
+  return f.values[i + f.nx * (j + f.ny * k)];
+}
+
+// The first numbers of a variable as ncdump prints them.
+std::vector<double> ncdumpValues(const std::string& file, const std::string& var, std::size_t n) {
+  const std::string text = capture("ncdump -v " + var + " '" + file + "'");
+  const auto at = text.find("\n " + var + " =");
+  REQUIRE(at != std::string::npos);
+  std::istringstream in(text.substr(at + var.size() + 4));
+  std::vector<double> v;
+  std::string token;
+  while (v.size() < n && in >> token) {
+    token.erase(std::remove(token.begin(), token.end(), ','), token.end());
+    if (token == "_")
+      v.push_back(-1e35);  // ncdump's mark for a fill value
+    else if (!token.empty())
+      v.push_back(std::stod(token));
+  }
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("packed shorts, every fill rule, descending lat, lon past 360, km heights",
+          "[data][netcdf]") {
+  for (const char* kind : {"classic", "64-bit-offset", "nc4"}) {
+    INFO(kind);
+    const auto d = open(generate("descending_packed", kind));
+    REQUIRE(d->longitude().size() == 4);
+    // 350, 355, 360, 365 °E are −10, −5, 0, 5.
+    REQUIRE(geo::degrees(d->extent().westRadians()) == Approx(-10.0));
+    REQUIRE(geo::degrees(d->extent().eastRadians()) == Approx(5.0));
+    REQUIRE_FALSE(d->latitude().ascending);  // the file runs north to south
+    REQUIRE(geo::degrees(d->latitude().values.front()) == Approx(20.0));
+    REQUIRE(d->vertical().values.front() == Approx(1000.0));
+    REQUIRE(d->vertical().values.back() == Approx(3000.0));
+    REQUIRE(d->time().size() == 2);
+    REQUIRE(d->timeLabels()[0] == "2003-09-17T12:00:00Z");
+    REQUIRE(d->timeLabels()[1] == "2003-09-17T18:00:00Z");
+    const Field f = d->readStep("q", 0).value();
+    // Row lat 40 (file row 0) is served last; raw r unpacks to 10 + 0.5 r.
+    REQUIRE(at(f, 0, 2, 0) == 10.0f);
+    REQUIRE(at(f, 3, 2, 0) == 11.5f);
+    REQUIRE(std::isnan(at(f, 2, 1, 0)));  // _FillValue −999
+    REQUIRE(std::isnan(at(f, 2, 2, 1)));  // missing_value −998
+    REQUIRE(std::isnan(at(f, 2, 0, 1)));  // 150 outside valid_range (packed units)
+    REQUIRE(at(f, 3, 0, 1) == 21.5f);
+    REQUIRE(computeStats(f).missingFraction == Approx(3.0 / 24.0));
+    REQUIRE(d->readStep("q", 1).value().values[0] == 10.5f);
+  }
+}
+
+TEST_CASE("netCDF-4 groups, depth axis, lon before lat in the dimensions", "[data][netcdf]") {
+  const auto d = open(generate("depth_groups", "nc4"));
+  REQUIRE(d->verticalKind() == VerticalKind::Depth);
+  // Depths 0, 10, 50 m positive down are altitudes −50, −10, 0, served ascending.
+  REQUIRE(d->vertical().values == std::vector<double>{-50.0, -10.0, 0.0});
+  REQUIRE_FALSE(d->vertical().uniform);
+  const Field f = d->readStep("temp", 0).value();
+  // temp[depth d][x][y] = 1 + y + 2x + 6d in the CDL; altitude index k is depth 2 − k.
+  for (std::size_t k = 0; k < 3; ++k)
+    for (std::size_t j = 0; j < 2; ++j)
+      for (std::size_t i = 0; i < 3; ++i)
+        REQUIRE(at(f, i, j, k) == float(1 + j + 2 * i + 6 * (2 - k)));
+}
+
+TEST_CASE("pressure levels become standard-atmosphere altitudes", "[data][netcdf]") {
+  const auto d = open(generate("pressure", "classic"));
+  REQUIRE(d->verticalKind() == VerticalKind::Pressure);
+  // US standard atmosphere 1976: 1000 hPa ≈ 111 m, 500 hPa ≈ 5574 m, 100 hPa ≈ 16180 m
+  // (published tables, to the metre).
+  REQUIRE(d->vertical().values[0] == Approx(110.9).margin(1.0));
+  REQUIRE(d->vertical().values[1] == Approx(5574.0).margin(2.0));
+  REQUIRE(d->vertical().values[2] == Approx(16180.0).margin(2.0));
+  REQUIRE(d->readStep("t", 0).value().values[8] == 210.0f);
+  REQUIRE_FALSE(d->warnings().empty());  // the standard-atmosphere assumption is said
+  auto ps = d->readStep("ps", 0);
+  REQUIRE_FALSE(ps.ok());
+  REQUIRE(ps.error().message.find("2 dimensions") != std::string::npos);
+}
+
+TEST_CASE("bad NetCDF input: one clear error each", "[data][netcdf][errors]") {
+  auto message = [](const std::string& path) {
+    auto r = openDataset(path);
+    REQUIRE_FALSE(r.ok());
+    return r.error().message;
+  };
+  CHECK(message(generate("bad_axis", "classic").string()).find("not monotonic") !=
+        std::string::npos);
+  CHECK(message(generate("curvilinear", "classic").string()).find("curvilinear") !=
+        std::string::npos);
+  const fs::path text = fs::temp_directory_path() / "atmo_not_netcdf.nc";
+  { std::ofstream(text) << "just text\n"; }
+  CHECK(message(text.string()).find("not a NetCDF file") != std::string::npos);
+  // Truncated: the classic header survives, the data does not.
+  const fs::path full = generate("descending_packed", "classic");
+  const fs::path cut = full.string() + ".cut";
+  fs::copy_file(full, cut, fs::copy_options::overwrite_existing);
+  fs::resize_file(cut, fs::file_size(full) - 40);
+  CHECK(message(cut.string()).find("truncated") != std::string::npos);
+  const fs::path nc4 = generate("depth_groups", "nc4");
+  const fs::path cut4 = nc4.string() + ".cut";
+  fs::copy_file(nc4, cut4, fs::copy_options::overwrite_existing);
+  fs::resize_file(cut4, fs::file_size(nc4) / 2);
+  CHECK(message(cut4.string()).find(cut4.string()) != std::string::npos);
+  // All missing: opens (info reports it), a step reads as all NaN.
+  const auto d = open(generate("all_missing", "classic"));
+  CHECK(computeStats(d->readStep("v", 0).value()).missingFraction == 1.0);
+}
+
+TEST_CASE("real file: ECHAM5 on Gaussian latitudes and pressure levels", "[data][netcdf][real]") {
+  const std::string file = "/usr/share/ncarg/data/nug/rectilinear_grid_3D.nc";
+  const auto d = open(file);
+  REQUIRE(d->longitude().size() == 192);
+  REQUIRE(d->latitude().size() == 96);
+  REQUIRE(d->vertical().size() == 17);
+  REQUIRE(d->longitude().wraps);
+  REQUIRE(d->extent().isGlobal());
+  REQUIRE_FALSE(d->latitude().uniform);    // Gaussian
+  REQUIRE_FALSE(d->latitude().ascending);  // north to south in the file
+  REQUIRE(d->verticalKind() == VerticalKind::Pressure);
+  REQUIRE(d->timeLabels().front() == "2001-01-01T00:00:00Z");
+  // The file's first values are t at 1000 hPa, the northernmost row, lon −180 eastward.
+  const auto expected = ncdumpValues(file, "t", 3);
+  const Field f = d->readStep("t", 0).value();
+  for (std::size_t i = 0; i < 3; ++i)
+    REQUIRE(double(at(f, i, 95, 0)) == Approx(expected[i]).epsilon(1e-6));
+}
+
+TEST_CASE("real file: Ferret ocean atlas with depths, fill values, lon past 360",
+          "[data][netcdf][real]") {
+  const std::string file = "/usr/share/ferret-vis/data/ocean_atlas_subset.nc";
+  const auto d = open(file);
+  REQUIRE(d->time().size() == 12);
+  REQUIRE(d->verticalKind() == VerticalKind::Depth);
+  REQUIRE(d->vertical().values.back() == Approx(0.0).margin(1e-9));
+  REQUIRE(d->vertical().values.front() < -500.0);
+  REQUIRE(d->longitude().wraps);
+  const Field f = d->readStep("TEMP", 0).value();
+  const FieldStats s = computeStats(f);
+  REQUIRE(s.missingFraction > 0.2);  // land
+  REQUIRE(s.missingFraction < 0.6);
+  // ncdump's first values: the shallowest level, southernmost row (land: fill −1e34).
+  const auto expected = ncdumpValues(file, "TEMP", 4);
+  const std::size_t top = f.nz - 1;  // depth 0 is the highest altitude
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (expected[i] < -1e33)
+      REQUIRE(std::isnan(at(f, i, 0, top)));
+    else
+      REQUIRE(double(at(f, i, 0, top)) == Approx(expected[i]).epsilon(1e-6));
+  }
+}
