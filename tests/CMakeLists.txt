@@ -17,7 +17,7 @@ atmo_add_test(test_geo SOURCES geo/test_earth.cpp geo/test_extent.cpp geo/test_c
 atmo_add_test(test_io SOURCES io/test_image.cpp DEPS atmo::io LABELS cpu)
 find_package(ZLIB REQUIRED)
 atmo_add_test(test_data SOURCES data/test_synthetic.cpp data/test_isabel_raw.cpp
-              data/test_netcdf.cpp
+              data/test_netcdf.cpp data/test_time_step_cache.cpp
               DEPS atmo::data ZLIB::ZLIB LABELS cpu)
 target_compile_definitions(test_data PRIVATE
   ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf")

@@ -1,0 +1,171 @@
+#include "atmoglobe/data/time_step_cache.hpp"
+
+#include <algorithm>
+#include <unistd.h>
+
+namespace atmo::data {
+
+namespace {
+std::size_t fieldBytes(const Field& f) { return f.values.size() * sizeof(float); }
+}  // namespace
+
+std::size_t TimeStepCache::defaultBudget() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || size <= 0) return std::size_t(1) << 30;
+  return std::size_t(pages) * std::size_t(size) / 4;
+}
+
+TimeStepCache::TimeStepCache(std::shared_ptr<const Dataset> dataset, Options options)
+    : dataset_(std::move(dataset)), options_(options) {
+  if (options_.budgetBytes == 0) options_.budgetBytes = defaultBudget();
+  thread_ = std::thread([this] { worker(); });
+}
+
+TimeStepCache::~TimeStepCache() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void TimeStepCache::setVariable(const std::string& variable) {
+  std::lock_guard lock(mutex_);
+  if (variable == variable_) return;
+  variable_ = variable;
+  ++generation_;  // a read in progress finishes, then is discarded
+  held_.clear();
+  recency_.clear();
+  errors_.clear();
+  queue_.clear();
+  stats_.bytes = 0;
+}
+
+void TimeStepCache::queueLocked(std::size_t step, bool front) {
+  // A read in progress counts only if it is for the current variable.
+  if (held_.count(step) || errors_.count(step) || (reading_ == step && readingGeneration_ == generation_))
+    return;
+  auto it = std::find(queue_.begin(), queue_.end(), step);
+  if (it != queue_.end()) {
+    if (!front) return;
+    queue_.erase(it);
+  }
+  if (front) queue_.push_front(step);
+  else queue_.push_back(step);
+}
+
+void TimeStepCache::setCurrent(std::size_t step, int direction) {
+  {
+    std::lock_guard lock(mutex_);
+    const std::size_t n = dataset_->time().size();
+    current_ = step;
+    direction_ = direction >= 0 ? 1 : -1;
+    // Drop queued read-ahead that is no longer ahead, then queue the new window in order.
+    queue_.clear();
+    queueLocked(step, false);
+    for (std::size_t k = 1; k <= options_.prefetch && k < n; ++k) {
+      const long long next = static_cast<long long>(step) + direction_ * static_cast<long long>(k);
+      if (next < 0 || next >= static_cast<long long>(n)) {
+        if (!options_.loop) break;
+        queueLocked(std::size_t((next % static_cast<long long>(n) + static_cast<long long>(n)) %
+                                static_cast<long long>(n)),
+                    false);
+      } else {
+        queueLocked(std::size_t(next), false);
+      }
+    }
+  }
+  wake_.notify_all();
+}
+
+std::shared_ptr<const Field> TimeStepCache::tryGet(std::size_t step) {
+  std::unique_lock lock(mutex_);
+  auto it = held_.find(step);
+  if (it != held_.end()) {
+    ++stats_.hits;
+    recency_.remove(step);
+    recency_.push_front(step);
+    return it->second;
+  }
+  ++stats_.misses;
+  queueLocked(step, true);
+  lock.unlock();
+  wake_.notify_all();
+  return nullptr;
+}
+
+Result<std::shared_ptr<const Field>> TimeStepCache::get(std::size_t step) {
+  std::unique_lock lock(mutex_);
+  queueLocked(step, true);
+  wake_.notify_all();
+  done_.wait(lock, [&] { return held_.count(step) || errors_.count(step) || stop_; });
+  if (auto e = errors_.find(step); e != errors_.end()) return e->second;
+  if (stop_) return makeError("time step cache stopped");
+  recency_.remove(step);
+  recency_.push_front(step);
+  return held_.at(step);
+}
+
+TimeStepCache::Stats TimeStepCache::stats() const {
+  std::lock_guard lock(mutex_);
+  return stats_;
+}
+
+void TimeStepCache::evictLocked() {
+  // Least recently used first, but never the current step or the read-ahead window.
+  auto protectedStep = [&](std::size_t s) {
+    const std::size_t n = dataset_->time().size();
+    for (std::size_t k = 0; k <= options_.prefetch; ++k) {
+      const long long w = static_cast<long long>(current_) + direction_ * static_cast<long long>(k);
+      const long long m = ((w % static_cast<long long>(n)) + static_cast<long long>(n)) %
+                          static_cast<long long>(n);
+      if (std::size_t(m) == s) return true;
+    }
+    return false;
+  };
+  for (auto it = recency_.end(); stats_.bytes > options_.budgetBytes && it != recency_.begin();) {
+    --it;
+    if (protectedStep(*it)) continue;
+    stats_.bytes -= fieldBytes(*held_.at(*it));
+    held_.erase(*it);
+    it = recency_.erase(it);
+  }
+}
+
+void TimeStepCache::worker() {
+  std::unique_lock lock(mutex_);
+  while (true) {
+    wake_.wait(lock, [&] { return stop_ || (!queue_.empty() && !variable_.empty()); });
+    if (stop_) return;
+    const std::size_t step = queue_.front();
+    queue_.pop_front();
+    const std::size_t generation = generation_;
+    const std::string variable = variable_;
+    reading_ = step;
+    readingGeneration_ = generation;
+    lock.unlock();
+    // The read runs without the lock: tryGet() never waits on it.
+    auto field = dataset_->readStep(variable, step);
+    lock.lock();
+    reading_.reset();
+    ++stats_.reads;
+    if (generation != generation_) {
+      ++stats_.discarded;
+      continue;
+    }
+    if (!field) {
+      errors_.emplace(step, field.error());
+    } else {
+      auto shared = std::make_shared<const Field>(std::move(field.value()));
+      stats_.bytes += fieldBytes(*shared);
+      held_[step] = std::move(shared);
+      recency_.remove(step);
+      recency_.push_front(step);
+      evictLocked();
+    }
+    done_.notify_all();
+  }
+}
+
+}  // namespace atmo::data

@@ -1,0 +1,133 @@
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <condition_variable>
+#include <fmt/format.h>
+#include <mutex>
+#include <thread>
+
+#include "atmoglobe/data/time_step_cache.hpp"
+
+using namespace atmo;
+using namespace atmo::data;
+
+namespace {
+
+// A dataset of 48 tiny steps whose reads take a while (or wait on a latch the test holds).
+// Step s of variable "a" is filled with s, of "b" with 1000 + s; step 7 of "bad" fails.
+class FakeDataset final : public Dataset {
+ public:
+  explicit FakeDataset(std::chrono::milliseconds delay) : delay_(delay) {
+    source_ = "fake";
+    time_.values.resize(48);
+    variables_ = {{"a", "", "", {}, 0, 1, ""}, {"b", "", "", {}, 0, 1, ""}, {"bad", "", "", {}, 0, 1, ""}};
+  }
+  Result<Field> readStep(const std::string& name, std::size_t step) const override {
+    {
+      std::unique_lock lock(latchMutex_);
+      ++started_;
+      latchChanged_.notify_all();
+      latchChanged_.wait(lock, [&] { return !latched_; });
+    }
+    std::this_thread::sleep_for(delay_);
+    if (name == "bad" && step == 7) return makeError("fake: step 7 is corrupt");
+    Field f{4, 4, 4, std::vector<float>(64, float(step) + (name == "b" ? 1000.0f : 0.0f))};
+    return f;
+  }
+  void latch(bool on) {
+    std::lock_guard lock(latchMutex_);
+    latched_ = on;
+    latchChanged_.notify_all();
+  }
+  void waitStarted(int n) const {
+    std::unique_lock lock(latchMutex_);
+    latchChanged_.wait(lock, [&] { return started_ >= n; });
+  }
+
+ private:
+  std::chrono::milliseconds delay_;
+  mutable std::mutex latchMutex_;
+  mutable std::condition_variable latchChanged_;
+  mutable int started_ = 0;
+  bool latched_ = false;
+};
+
+}  // namespace
+
+TEST_CASE("a 48-step play-through waits on no read once prefetch is warm", "[data][cache]") {
+  // Reads take 25 ms, frames come every 60 ms: with 4 steps of read-ahead the worker stays
+  // ahead, so after warm-up no frame finds its step missing. This measures the design, not
+  // the machine: the margin is 2.4x on the read time and the reads do not use the CPU.
+  auto d = std::make_shared<FakeDataset>(std::chrono::milliseconds(25));
+  TimeStepCache cache(d, {std::size_t(64) << 20, 4, true});
+  cache.setVariable("a");
+  cache.setCurrent(0);
+  REQUIRE(cache.get(0).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // warm: steps 1..4 read ahead
+  const auto before = cache.stats();
+  for (std::size_t frame = 0; frame < 48; ++frame) {
+    const std::size_t step = frame;
+    cache.setCurrent(step);
+    const auto f = cache.tryGet(step);
+    REQUIRE(f != nullptr);
+    REQUIRE(f->values[0] == float(step));
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  }
+  const auto after = cache.stats();
+  REQUIRE(after.misses - before.misses == 0);
+  REQUIRE(after.hits - before.hits == 48);
+}
+
+TEST_CASE("tryGet never waits for a read in progress", "[data][cache]") {
+  auto d = std::make_shared<FakeDataset>(std::chrono::milliseconds(0));
+  TimeStepCache cache(d, {std::size_t(64) << 20, 2, true});
+  d->latch(true);
+  cache.setVariable("a");
+  cache.setCurrent(5);
+  d->waitStarted(1);  // the worker is inside readStep, held by the latch
+  // If tryGet waited on the read this would hang (and the test time out).
+  REQUIRE(cache.tryGet(5) == nullptr);
+  REQUIRE(cache.tryGet(9) == nullptr);
+  d->latch(false);
+  REQUIRE(cache.get(5).value()->values[0] == 5.0f);
+  REQUIRE(cache.get(9).value()->values[0] == 9.0f);  // asked for first by tryGet, then read
+}
+
+TEST_CASE("changing variable cancels work in flight", "[data][cache]") {
+  auto d = std::make_shared<FakeDataset>(std::chrono::milliseconds(0));
+  TimeStepCache cache(d, {std::size_t(64) << 20, 3, true});
+  d->latch(true);
+  cache.setVariable("a");
+  cache.setCurrent(10);
+  d->waitStarted(1);
+  cache.setVariable("b");  // the read of a/10 is running: its result must not be kept
+  cache.setCurrent(10);
+  d->latch(false);
+  const auto f = cache.get(10);
+  REQUIRE(f.ok());
+  REQUIRE(f.value()->values[0] == 1010.0f);
+  REQUIRE(cache.stats().discarded >= 1);
+}
+
+TEST_CASE("held steps stay within the memory budget", "[data][cache]") {
+  auto d = std::make_shared<FakeDataset>(std::chrono::milliseconds(0));
+  const std::size_t stepBytes = 64 * sizeof(float);
+  TimeStepCache cache(d, {6 * stepBytes, 2, false});
+  cache.setVariable("a");
+  for (std::size_t s = 0; s < 48; ++s) {
+    cache.setCurrent(s);
+    REQUIRE(cache.get(s).ok());
+    REQUIRE(cache.stats().bytes <= 6 * stepBytes);
+  }
+}
+
+TEST_CASE("a failed read is reported, not retried forever", "[data][cache]") {
+  auto d = std::make_shared<FakeDataset>(std::chrono::milliseconds(0));
+  TimeStepCache cache(d, {std::size_t(64) << 20, 2, false});
+  cache.setVariable("bad");
+  auto r = cache.get(7);
+  REQUIRE_FALSE(r.ok());
+  REQUIRE(r.error().message.find("step 7") != std::string::npos);
+  REQUIRE(cache.get(6).ok());
+  REQUIRE(TimeStepCache::defaultBudget() > 0);
+}
