@@ -148,12 +148,6 @@ int runMakeIsabel(const MakeIsabelCommand& cmd) {
     printError("make-isabel", options.error().message);
     return kExitUsage;
   }
-  if (cmd.format != "raw") {
-    printError("make-isabel", fmt::format("--format {}: writing NetCDF is not built yet; use "
-                                          "--format raw",
-                                          cmd.format));
-    return kExitFailure;
-  }
   std::size_t first = 1, last = data::isabel::kSteps;
   if (!cmd.steps.empty()) {
     unsigned a = 0, b = 0;
@@ -197,11 +191,20 @@ int runMakeIsabel(const MakeIsabelCommand& cmd) {
   auto progress = [&](std::size_t done, std::size_t total) {
     const int width = 30;
     const int filled = int(double(width) * double(done) / double(total));
-    std::fprintf(stderr, "%smake-isabel [%s%s] %zu/%zu files%s", tty ? "\r" : "",
+    std::fprintf(stderr, "%smake-isabel [%s%s] %zu/%zu steps written%s", tty ? "\r" : "",
                  std::string(std::size_t(filled), '#').c_str(),
                  std::string(std::size_t(width - filled), '.').c_str(), done, total,
                  tty && done < total ? "" : "\n");
   };
+  if (cmd.format == "nc") {
+    const std::string file = (std::filesystem::path(cmd.out) / "isabel.nc").string();
+    if (auto s = data::isabel::writeNetcdf(d, file, vars, first - 1, last - 1, progress); !s) {
+      printError("make-isabel", s.error().message);
+      return kExitFailure;
+    }
+    std::printf("%s\n", file.c_str());
+    return kExitOk;
+  }
   if (auto s = data::isabel::writeRaw(d, cmd.out, vars, first - 1, last - 1, progress); !s) {
     printError("make-isabel", s.error().message);
     return kExitFailure;

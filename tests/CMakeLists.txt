@@ -3,21 +3,30 @@ include(Catch)
 
 # One Catch2 binary per engine module (tests mirror engine/), plus the CLI tests.
 function(atmo_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS;ENV" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain ${ARG_DEPS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   atmo_target_settings(${name})
   catch_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}"
-                       ENVIRONMENT "ATMOGLOBE_SHADER_DIR=${PROJECT_SOURCE_DIR}/shaders")
+                       ENVIRONMENT "ATMOGLOBE_SHADER_DIR=${PROJECT_SOURCE_DIR}/shaders;${ARG_ENV}")
 endfunction()
 
 atmo_add_test(test_geo SOURCES geo/test_earth.cpp geo/test_extent.cpp geo/test_camera.cpp
               DEPS atmo::geo LABELS cpu)
 atmo_add_test(test_io SOURCES io/test_image.cpp DEPS atmo::io LABELS cpu)
 find_package(ZLIB REQUIRED)
+# The readers' hard and bad inputs again under AddressSanitizer + UBSan.
+atmo_add_test(test_data_asan SOURCES data/test_isabel_raw.cpp data/test_netcdf.cpp
+              data/test_corruption.cpp
+              DEPS atmo_data_asan ZLIB::ZLIB LABELS cpu asan
+              # A corrupted header can make NetCDF-C ask for ~80 GB; like plain malloc, the
+              # sanitizer's allocator must then return null (NetCDF reports NC_ENOMEM).
+              ENV "ASAN_OPTIONS=allocator_may_return_null=1")
+target_compile_definitions(test_data_asan PRIVATE
+  ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf")
 atmo_add_test(test_data SOURCES data/test_synthetic.cpp data/test_isabel_raw.cpp
-              data/test_netcdf.cpp data/test_time_step_cache.cpp
+              data/test_netcdf.cpp data/test_time_step_cache.cpp data/test_corruption.cpp
               DEPS atmo::data ZLIB::ZLIB LABELS cpu)
 target_compile_definitions(test_data PRIVATE
   ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf")

@@ -155,7 +155,7 @@ TEST_CASE("make-isabel writes raw bricks that info reads back", "[cli][make-isab
   REQUIRE(fs::file_size(dir / "QCLOUDf02.bin") == 30 * 20 * 10 * 4);
   REQUIRE(fs::exists(dir / "Wf03.bin"));
   REQUIRE_FALSE(fs::exists(dir / "QCLOUDf01.bin"));
-  REQUIRE(w.err.find("4/4 files") != std::string::npos);  // progress
+  REQUIRE(w.err.find("4/4 steps written") != std::string::npos);  // progress
   const Run i = run("info '" + dir.string() + "' --json");
   REQUIRE(i.code == 0);
   REQUIRE(i.out.find("\"first\": \"hour 02\"") != std::string::npos);

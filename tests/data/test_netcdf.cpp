@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/data/isabel.hpp"
 
 namespace fs = std::filesystem;
 using namespace atmo;
@@ -201,4 +202,28 @@ TEST_CASE("real file: Ferret ocean atlas with depths, fill values, lon past 360"
     else
       REQUIRE(double(at(f, i, 0, top)) == Approx(expected[i]).epsilon(1e-6));
   }
+}
+
+TEST_CASE("make-isabel's NetCDF reads back exactly", "[data][netcdf]") {
+  const auto synth = isabel::openSynthetic(GridSize{40, 30, 12});
+  const fs::path file =
+      fs::temp_directory_path() / ("atmo_written_" + std::to_string(::getpid()) + ".nc");
+  REQUIRE(isabel::writeNetcdf(*synth, file, {"QCLOUD", "W"}, 3, 5).ok());
+  const auto d = open(file);
+  REQUIRE(d->time().size() == 3);
+  REQUIRE(d->timeLabels().front() == "2003-09-17T04:00:00Z");  // step 3 is hour 4
+  for (std::size_t t = 0; t < 3; ++t) {
+    const Field a = synth->readStep("W", 3 + t).value(), b = d->readStep("W", t).value();
+    REQUIRE(a.values.size() == b.values.size());
+    for (std::size_t i = 0; i < a.values.size(); ++i) {
+      if (std::isnan(a.values[i]))
+        REQUIRE(std::isnan(b.values[i]));
+      else
+        REQUIRE(a.values[i] == b.values[i]);
+    }
+  }
+  // No temporary file is left beside it.
+  for (const auto& e : fs::directory_iterator(file.parent_path()))
+    REQUIRE(e.path().filename().string().find(".atmo_written_" + std::to_string(::getpid()) +
+                                              ".nc.tmp") == std::string::npos);
 }

@@ -1,8 +1,8 @@
+#include <fmt/format.h>
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <condition_variable>
-#include <fmt/format.h>
 #include <mutex>
 #include <thread>
 
@@ -20,7 +20,8 @@ class FakeDataset final : public Dataset {
   explicit FakeDataset(std::chrono::milliseconds delay) : delay_(delay) {
     source_ = "fake";
     time_.values.resize(48);
-    variables_ = {{"a", "", "", {}, 0, 1, ""}, {"b", "", "", {}, 0, 1, ""}, {"bad", "", "", {}, 0, 1, ""}};
+    variables_ = {
+        {"a", "", "", {}, 0, 1, ""}, {"b", "", "", {}, 0, 1, ""}, {"bad", "", "", {}, 0, 1, ""}};
   }
   Result<Field> readStep(const std::string& name, std::size_t step) const override {
     {

@@ -32,7 +32,15 @@ struct Reader {
   }
   void name() {
     const std::uint64_t n = count();
-    skip((n + 3) / 4 * 4);
+    if (n == 0 || n > 256)
+      ok = false;  // NC_MAX_NAME
+    else
+      skip((n + 3) / 4 * 4);
+  }
+  // A list of n entries, each at least minBytes long, must fit in what is left.
+  bool plausible(std::uint64_t n, std::uint64_t minBytes) {
+    if (n > (bytes.size() - std::min(at, bytes.size())) / minBytes) ok = false;
+    return ok;
   }
 };
 
@@ -61,16 +69,32 @@ std::uint64_t typeSize(std::uint64_t type) {
 void attributes(Reader& r) {
   const std::uint64_t tag = r.be(4);
   const std::uint64_t n = r.count();
-  if (tag == 0) return;
+  if (tag == 0) {
+    if (n != 0) r.ok = false;
+    return;
+  }
+  if (tag != 0x0C || !r.plausible(n, 12)) {
+    r.ok = false;
+    return;
+  }
   for (std::uint64_t i = 0; i < n && r.ok; ++i) {
     r.name();
     const std::uint64_t type = r.be(4);
     const std::uint64_t values = r.count();
+    if (typeSize(type) == 0 || !r.plausible(values, typeSize(type))) return void(r.ok = false);
     r.skip((values * typeSize(type) + 3) / 4 * 4);
   }
 }
 
 }  // namespace
+
+bool isClassicNetcdf(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[4] = {0, 0, 0, 0};
+  in.read(magic, 4);
+  return in.gcount() == 4 && magic[0] == 'C' && magic[1] == 'D' && magic[2] == 'F' &&
+         (magic[3] == 1 || magic[3] == 2 || magic[3] == 5);
+}
 
 std::optional<std::uint64_t> classicRequiredSize(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -82,6 +106,7 @@ std::optional<std::uint64_t> classicRequiredSize(const std::string& path) {
   if (r.bytes.size() < 4 || r.bytes[0] != 'C' || r.bytes[1] != 'D' || r.bytes[2] != 'F')
     return std::nullopt;
   const int version = r.bytes[3];
+  if (version != 1 && version != 2 && version != 5) return std::nullopt;
   r.at = 4;
   r.wide = version == 5;
   const bool offset64 = version != 1;
@@ -92,6 +117,8 @@ std::optional<std::uint64_t> classicRequiredSize(const std::string& path) {
   {
     const std::uint64_t tag = r.be(4);
     const std::uint64_t n = r.count();
+    if ((tag != 0 && tag != 0x0A) || (tag == 0 && n != 0) || !r.plausible(n, 12))
+      return std::nullopt;
     for (std::uint64_t i = 0; tag != 0 && i < n && r.ok; ++i) {
       r.name();
       dimLength.push_back(r.count());  // 0 marks the record dimension
@@ -107,9 +134,12 @@ std::optional<std::uint64_t> classicRequiredSize(const std::string& path) {
   {
     const std::uint64_t tag = r.be(4);
     const std::uint64_t n = r.count();
+    if ((tag != 0 && tag != 0x0B) || (tag == 0 && n != 0) || !r.plausible(n, 24))
+      return std::nullopt;
     for (std::uint64_t i = 0; tag != 0 && i < n && r.ok; ++i) {
       r.name();
       const std::uint64_t ndims = r.count();
+      if (!r.plausible(ndims, 4) || ndims > 1024) return std::nullopt;
       bool record = false;
       std::uint64_t elements = 1;
       for (std::uint64_t d = 0; d < ndims && r.ok; ++d) {
@@ -122,6 +152,7 @@ std::optional<std::uint64_t> classicRequiredSize(const std::string& path) {
       }
       attributes(r);
       const std::uint64_t type = r.be(4);
+      if (typeSize(type) == 0) return std::nullopt;
       const std::uint64_t vsize = r.count();
       const std::uint64_t begin = r.be(offset64 ? 8 : 4);
       vars.push_back({begin, vsize, elements * typeSize(type), record});

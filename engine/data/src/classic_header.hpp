@@ -8,7 +8,15 @@
 
 namespace atmo::data {
 
-/** @brief Bytes the data needs (largest begin + size), or nothing if the header is unreadable. */
+/** @brief True when the file starts with a classic NetCDF magic number ("CDF" 1, 2 or 5). */
+bool isClassicNetcdf(const std::string& path);
+
+/**
+ * @brief Bytes the data needs (largest begin + size), or nothing if the header is corrupt: a
+ * count that the remaining header bytes cannot hold, a name longer than NC_MAX_NAME, an unknown
+ * type. NetCDF-C 4.9.0 crashes on such headers (it sizes a hash map by the count), so they are
+ * refused before nc_open sees them.
+ */
 std::optional<std::uint64_t> classicRequiredSize(const std::string& path);
 
 }  // namespace atmo::data

@@ -115,6 +115,17 @@ class NetcdfDataset final : public Dataset {
 
   static Result<std::unique_ptr<Dataset>> open(const std::string& path,
                                                std::vector<std::string>& warnings) {
+    // Classic headers are checked first: NetCDF-C crashes on some corrupt ones.
+    if (isClassicNetcdf(path)) {
+      const auto need = classicRequiredSize(path);
+      if (!need)
+        return makeError(fmt::format("{}: corrupt or truncated classic NetCDF header", path));
+      std::error_code ec;
+      const std::uintmax_t have = std::filesystem::file_size(path, ec);
+      if (!ec && have < *need)
+        return makeError(fmt::format("{}: truncated: the header needs {} bytes, the file has {}",
+                                     path, *need, have));
+    }
     int ncid = -1;
     const int status = nc_open(path.c_str(), NC_NOWRITE, &ncid);
     if (status != NC_NOERR) {
@@ -126,7 +137,6 @@ class NetcdfDataset final : public Dataset {
     std::unique_ptr<NetcdfDataset> d(new NetcdfDataset());
     d->ncid_ = ncid;
     d->source_ = path;
-    if (auto s = checkClassicSize(ncid, path); !s) return s.error();
     if (auto s = d->scan(warnings); !s) return s.error();
     d->warnings_ = warnings;
     return std::unique_ptr<Dataset>(std::move(d));
@@ -210,24 +220,6 @@ class NetcdfDataset final : public Dataset {
   };
 
   NetcdfDataset() = default;
-
-  // NetCDF-C reads past the end of a truncated classic file as zeros, without an error; the
-  // header says exactly how long the file must be.
-  static Status checkClassicSize(int ncid, const std::string& path) {
-    int format = 0;
-    nc_inq_format(ncid, &format);
-    if (format != NC_FORMAT_CLASSIC && format != NC_FORMAT_64BIT_OFFSET &&
-        format != NC_FORMAT_64BIT_DATA)
-      return Ok{};  // HDF5-based files report their own corruption
-    const auto need = classicRequiredSize(path);
-    std::error_code ec;
-    const std::uintmax_t have = std::filesystem::file_size(path, ec);
-    if (!need) return makeError(fmt::format("{}: unreadable classic NetCDF header", path));
-    if (!ec && have < *need)
-      return makeError(fmt::format("{}: truncated: the header needs {} bytes, the file has {}",
-                                   path, *need, have));
-    return Ok{};
-  }
 
   // Finds the group holding the data: the first (depth first) with a variable of ≥ 3 dims.
   static int dataGroup(int group) {

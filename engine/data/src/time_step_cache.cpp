@@ -1,7 +1,7 @@
 #include "atmoglobe/data/time_step_cache.hpp"
 
-#include <algorithm>
 #include <unistd.h>
+#include <algorithm>
 
 namespace atmo::data {
 
@@ -44,15 +44,18 @@ void TimeStepCache::setVariable(const std::string& variable) {
 
 void TimeStepCache::queueLocked(std::size_t step, bool front) {
   // A read in progress counts only if it is for the current variable.
-  if (held_.count(step) || errors_.count(step) || (reading_ == step && readingGeneration_ == generation_))
+  if (held_.count(step) || errors_.count(step) ||
+      (reading_ == step && readingGeneration_ == generation_))
     return;
   auto it = std::find(queue_.begin(), queue_.end(), step);
   if (it != queue_.end()) {
     if (!front) return;
     queue_.erase(it);
   }
-  if (front) queue_.push_front(step);
-  else queue_.push_back(step);
+  if (front)
+    queue_.push_front(step);
+  else
+    queue_.push_back(step);
 }
 
 void TimeStepCache::setCurrent(std::size_t step, int direction) {
@@ -118,8 +121,8 @@ void TimeStepCache::evictLocked() {
     const std::size_t n = dataset_->time().size();
     for (std::size_t k = 0; k <= options_.prefetch; ++k) {
       const long long w = static_cast<long long>(current_) + direction_ * static_cast<long long>(k);
-      const long long m = ((w % static_cast<long long>(n)) + static_cast<long long>(n)) %
-                          static_cast<long long>(n);
+      const long long m =
+          ((w % static_cast<long long>(n)) + static_cast<long long>(n)) % static_cast<long long>(n);
       if (std::size_t(m) == s) return true;
     }
     return false;

@@ -55,4 +55,12 @@ Status writeRaw(const Dataset& dataset, const std::filesystem::path& folder,
                 const std::vector<std::string>& variables, std::size_t firstStep,
                 std::size_t lastStep, const Progress& progress = {});
 
+/**
+ * @brief Writes steps [firstStep, lastStep] of @p variables as one CF NetCDF-4 file (deflated,
+ * float, _FillValue 1.0e35 for missing, time in hours since 2003-09-17 00:00), atomically.
+ */
+Status writeNetcdf(const Dataset& dataset, const std::filesystem::path& file,
+                   const std::vector<std::string>& variables, std::size_t firstStep,
+                   std::size_t lastStep, const Progress& progress = {});
+
 }  // namespace atmo::data::isabel
