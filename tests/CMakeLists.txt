@@ -35,6 +35,7 @@ atmo_add_test(test_gl SOURCES gl/test_context.cpp gl/test_shader.cpp gl/test_obj
 target_compile_definitions(test_gl PRIVATE ATMO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gl/data")
 atmo_add_test(test_scene SOURCES scene/test_layers.cpp scene/test_globe_render.cpp
               DEPS atmo::scene LABELS gpu)
+atmo_add_test(test_volume_core SOURCES volume/test_volume_core.cpp DEPS atmo::volume_core LABELS cpu)
 atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp
               DEPS atmo::scene atmo::reference atmo::data LABELS gpu)
 atmo_add_test(test_app SOURCES app/test_cli.cpp DEPS atmo::io atmo::geo LABELS cli)

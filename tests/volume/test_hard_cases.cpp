@@ -240,6 +240,14 @@ TEST_CASE("hard case: non-uniform latitude and vertical axes", "[volume][referen
   CHECK(reference::compare(referenceImage(c), referenceImage(uniform)).value().rmse > 1.0);
 }
 
+TEST_CASE("depth case: the opaque surface cuts through the volume", "[volume][reference]") {
+  // The storm placed from 5 km below sea level to 15 km above: the sphere hides its lower
+  // part (the eyewall's base is cut off), rays stop at the G-buffer surface (the paper's partly
+  // hidden case) and, where the surface is nearer than the entry, show nothing (hidden).
+  check({"surface cuts the volume", storm(), kIsabel, 25.0,
+         geo::LookAt::fromDegrees(-74.5, 30.5, 1100, -20, -50).value(), -5000.0, 15000.0, 0.01});
+}
+
 TEST_CASE("hard case: missing values beside valid ones", "[volume][reference]") {
   // A smooth field with a missing slab and a checkerboard of missing columns: no value of a
   // missing voxel may show, on either renderer.

@@ -63,8 +63,12 @@ BoundingMesh BoundingMesh::build(const VolumePlacement& p) {
   auto triangle = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c,
                       const glm::dvec3& outward) {
     const glm::dvec3 n = glm::cross(points[b] - points[a], points[c] - points[a]);
-    const double scale = glm::length(points[b] - points[a]) * glm::length(points[c] - points[a]);
-    if (glm::length(n) <= 1e-9 * scale || scale == 0.0) return;
+    // Degenerate (a collapsed pole row): area negligible against the longest edge squared.
+    // A test against the product of two edges would keep a triangle with one ~0 edge.
+    const double longest =
+        std::max({glm::length(points[b] - points[a]), glm::length(points[c] - points[b]),
+                  glm::length(points[a] - points[c])});
+    if (glm::length(n) <= 1e-9 * longest * longest) return;
     if (glm::dot(n, outward) < 0.0) std::swap(b, c);
     m.indices.insert(m.indices.end(), {a, b, c});
   };

@@ -1,0 +1,151 @@
+// The GL-free volume pieces: transfer functions, the bounding mesh's guarantees, axis maps.
+#include <unistd.h>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <glm/geometric.hpp>
+
+#include "atmoglobe/volume/axis_map.hpp"
+#include "atmoglobe/volume/bounding_mesh.hpp"
+#include "atmoglobe/volume/prepared_volume.hpp"
+#include "atmoglobe/volume/transfer_function.hpp"
+
+using namespace atmo;
+using namespace atmo::volume;
+
+namespace {
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + name);
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+VolumePlacement placement(double w, double s, double e, double n, double k) {
+  VolumePlacement p;
+  p.extent = geo::GeoExtent::fromDegrees(w, s, e, n).value();
+  p.bottomMeters = 35.0;
+  p.topMeters = 19835.0;
+  p.exaggeration = k;
+  p.nx = 200;
+  p.ny = 100;
+  p.nz = 50;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("presets and JSON transfer functions", "[volume][tf]") {
+  for (const auto& name : TransferFunction::presetNames())
+    REQUIRE(TransferFunction::preset(name, 0, 1).ok());
+  REQUIRE_FALSE(TransferFunction::preset("rainbow", 0, 1).ok());
+  const auto tf = TransferFunction::preset("cloud", 0.0, 10.0).value();
+  REQUIRE(tf.evaluate(-1.0).w == 0.0);  // outside the range: transparent
+  REQUIRE(tf.evaluate(11.0).w == 0.0);
+  REQUIRE(tf.evaluate(10.0).w > tf.evaluate(5.0).w);  // the cloud ramp rises
+  const auto visible = tf.visibleRange();
+  REQUIRE(visible[0] > 0.0);  // the lowest values of cloud are transparent
+  REQUIRE(visible[1] >= 10.0);
+
+  const auto good =
+      writeTemp("tf.json", R"({"range": [2, 4], "colormap": [[0, 1, 0, 0], [1, 0, 0, 1]],
+                                             "opacity": [[0, 0], [1, 0.5]]})");
+  auto loaded = TransferFunction::load(good, 0, 1);
+  REQUIRE(loaded.ok());
+  REQUIRE(loaded->minValue() == 2.0);
+  REQUIRE(loaded->evaluate(4.0).w == Approx(0.5));
+  REQUIRE(loaded->evaluate(2.0).x == Approx(1.0));  // sRGB 1 → linear 1, red at the bottom
+  for (const char* bad :
+       {R"({"opacity": [[0, 2]]})", R"({"range": [3, 1], "opacity": [[0, 0]]})",
+        R"({"colormap": "nope", "opacity": [[0, 0]]})", R"({"colormap": "viridis"})", "{not json",
+        R"({"opacity": [[1, 0], [0, 1]]})"}) {
+    auto r = TransferFunction::load(writeTemp("bad.json", bad), 0, 1);
+    INFO(bad);
+    REQUIRE_FALSE(r.ok());
+    REQUIRE(r.error().message.find("bad.json") != std::string::npos);
+  }
+  REQUIRE_FALSE(TransferFunction::load("/no/such/tf.json", 0, 1).ok());
+}
+
+TEST_CASE("the bounding mesh encloses the volume and closes properly", "[volume][mesh]") {
+  for (auto p : {placement(-83, 23.7, -62, 41.7, 1), placement(-83, 23.7, -62, 41.7, 25),
+                 placement(0, 0, 180, 90, 25), placement(170, -10, -170, 10, 20),
+                 placement(-180, -90, 180, 90, 40)}) {
+    const BoundingMesh m = BoundingMesh::build(p);
+    REQUIRE(m.indices.size() % 3 == 0);
+    const double rTop = geo::kEarthRadiusMeters + p.topMeters * p.exaggeration;
+    const double rBottom = geo::kEarthRadiusMeters + p.bottomMeters * p.exaggeration;
+    std::size_t outward = 0, inward = 0;
+    for (std::size_t t = 0; t < m.indices.size(); t += 3) {
+      const glm::dvec3 a = m.originMeters + glm::dvec3(m.positions[m.indices[t]]);
+      const glm::dvec3 b = m.originMeters + glm::dvec3(m.positions[m.indices[t + 1]]);
+      const glm::dvec3 c = m.originMeters + glm::dvec3(m.positions[m.indices[t + 2]]);
+      const glm::dvec3 n = glm::normalize(glm::cross(b - a, c - a));
+      const double facing = glm::dot(n, glm::normalize(a + b + c));
+      const bool top = glm::length(a) > rTop - 10.0 && glm::length(b) > rTop - 10.0 &&
+                       glm::length(c) > rTop - 10.0;
+      if (top) {
+        // Every point of a top-shell triangle lies at or beyond the top sphere: the mesh
+        // encloses the volume. Slack 3 m: the vertices are float32 relative to the origin.
+        ++outward;
+        INFO("triangle at " << geo::degrees(geo::toCartographic(a).longitudeRadians) << ","
+                            << geo::degrees(geo::toCartographic(a).latitudeRadians) << " / "
+                            << geo::degrees(geo::toCartographic(b).longitudeRadians) << ","
+                            << geo::degrees(geo::toCartographic(b).latitudeRadians) << " / "
+                            << geo::degrees(geo::toCartographic(c).longitudeRadians) << ","
+                            << geo::degrees(geo::toCartographic(c).latitudeRadians) << " extent "
+                            << p.extent.toString());
+        REQUIRE(facing > 0.0);
+        for (int i = 0; i <= 8; ++i)
+          for (int j = 0; i + j <= 8; ++j) {
+            const glm::dvec3 q = a + (b - a) * (i / 8.0) + (c - a) * (j / 8.0);
+            REQUIRE(glm::length(q) >= rTop - 3.0);
+          }
+      }
+      if (glm::length(a) < rBottom + 10.0 && glm::length(b) < rBottom + 10.0 &&
+          glm::length(c) < rBottom + 10.0) {
+        ++inward;
+        REQUIRE(facing < 0.0);  // bottom-shell triangles face the Earth's centre
+      }
+    }
+    REQUIRE(outward > 0);
+    REQUIRE(inward > 0);
+    // Never more than one segment per data cell.
+    REQUIRE(m.lonSegments <= (p.extent.isGlobal() ? p.nx : p.nx - 1));
+    REQUIRE(m.latSegments <= p.ny - 1);
+  }
+  // A global extent has no east/west walls: every vertex is on a shell.
+  const BoundingMesh global = BoundingMesh::build(placement(-180, -60, 180, 60, 10));
+  const BoundingMesh regional = BoundingMesh::build(placement(-180, -60, 179, 60, 10));
+  REQUIRE(global.indices.size() < regional.indices.size());
+}
+
+TEST_CASE("axis maps invert positions and report cell sizes", "[volume][axis]") {
+  const AxisMap m({0.0, 0.1, 0.4, 1.0}, false);
+  REQUIRE(m.index(0.0) == 0.0);
+  REQUIRE(m.index(0.1) == Approx(1.0));
+  REQUIRE(m.index(0.25) == Approx(1.5));
+  REQUIRE(m.index(1.0) == Approx(3.0));
+  REQUIRE(m.cellSize(0.2) == Approx(0.3));
+  REQUIRE(m.minCellSize() == Approx(0.1));
+  const AxisMap wrap({0.0, 0.5}, true);  // two cells around, the second back to 1 ≡ 0
+  REQUIRE(wrap.cells() == 2.0);
+  REQUIRE(wrap.index(0.75) == Approx(1.5));
+}
+
+TEST_CASE("missing values are filled from valid neighbours only", "[volume][prepared]") {
+  data::Field f{3, 3, 3, std::vector<float>(27, 2.0f)};
+  f.values[13] = NAN;                                     // the centre
+  for (std::size_t i = 0; i < 9; ++i) f.values[i] = NAN;  // the whole bottom layer
+  f.values[26] = 8.0f;
+  const auto p = PreparedVolume::prepare(f, "t").value();
+  REQUIRE(p.validity()[13] == 0.0f);
+  // The centre's 26 neighbours: 9 missing below, 16 at 2.0, 1 at 8.0 → mean of the valid 17.
+  REQUIRE(p.values()[13] == Approx((16 * 2.0 + 8.0) / 17.0));
+  REQUIRE(p.validMin() == 2.0);
+  REQUIRE(p.validMax() == 8.0);
+  REQUIRE(p.quantizationError(TextureFormat::R32F, p.validRange()) == 0.0);
+  REQUIRE(p.quantizationError(TextureFormat::R8, p.validRange()) <=
+          (8.0 - 2.0) / 255.0 / 2.0 + 1e-7);
+  data::Field empty{2, 2, 2, std::vector<float>(8, NAN)};
+  REQUIRE_FALSE(PreparedVolume::prepare(empty, "all missing").ok());
+}
