@@ -46,4 +46,13 @@ struct MakeIsabelCommand {
 };
 int runMakeIsabel(const MakeIsabelCommand& command);
 
+struct BenchCommand {
+  std::string data;
+  std::string out;
+  bool quick = false;
+  std::string size = "320x240";
+  VolumeOptionsText volume;
+};
+int runBench(const BenchCommand& command);
+
 }  // namespace atmo::app

@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
 
   // `atmoglobe [DATA] [options]` means `atmoglobe view ...`.
   std::vector<std::string> args(argv + 1, argv + argc);
-  const std::vector<std::string> commands = {"view", "render", "info", "make-isabel"};
+  const std::vector<std::string> commands = {"view", "render", "info", "make-isabel", "bench"};
   const bool topLevel =
       !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
   if (!topLevel &&
@@ -89,6 +89,21 @@ int main(int argc, char** argv) {
   makeCmd->add_option("--vars", make.vars, "Comma-separated variables (default all)");
   makeCmd->add_option("--grid", make.grid, "Grid NXxNYxNZ (default 500x500x100)");
 
+  BenchCommand bench;
+  bench.volume.time = 24.0;  // the mature storm
+  CLI::App* benchCmd = app.add_subcommand(
+      "bench", "Speed against error: the paper's Fig. 13 protocol, every method side by side");
+  benchCmd->fallthrough();
+  benchCmd->add_option("DATA", bench.data, "Dataset (default synthetic:isabel)");
+  benchCmd->add_option("--out", bench.out, "Output folder (results.csv, summary.md, plots)")
+      ->required();
+  benchCmd->add_flag("--quick", bench.quick, "A small subset in seconds (for CI)");
+  benchCmd->add_option("--size", bench.size, "Image size WxH")->capture_default_str();
+  benchCmd->add_option("--var", bench.volume.variable, "Variable")->capture_default_str();
+  benchCmd->add_option("--time", bench.volume.time, "Time step")->capture_default_str();
+  benchCmd->add_option("--grid", bench.volume.grid, "Grid of synthetic:isabel, NXxNYxNZ");
+  benchCmd->add_option("--tf", bench.volume.transfer, "Transfer function preset or JSON file");
+
   std::vector<const char*> cargs{argv[0]};
   for (const auto& a : args) cargs.push_back(a.c_str());
   try {
@@ -101,7 +116,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::string name;
-    for (const CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd})
+    for (const CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd})
       if (c->parsed()) name = c->get_name();
     std::fprintf(stderr, "atmoglobe%s%s: error: %s (see --help)\n", name.empty() ? "" : " ",
                  name.c_str(), e.what());
@@ -112,5 +127,6 @@ int main(int argc, char** argv) {
   if (renderCmd->parsed()) return runRender(render);
   if (infoCmd->parsed()) return runInfo(info);
   if (makeCmd->parsed()) return runMakeIsabel(make);
+  if (benchCmd->parsed()) return runBench(bench);
   return runView(view);
 }

@@ -2,6 +2,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -168,6 +169,37 @@ TEST_CASE("make-isabel writes raw bricks that info reads back", "[cli][make-isab
     REQUIRE(lineCount(b.err) == 1);
   }
   REQUIRE_FALSE(fs::exists(scratch() / "never"));
+}
+
+TEST_CASE("bench --quick writes the results table with finite errors", "[cli][bench]") {
+  const fs::path dir = scratch() / "bench";
+  fs::remove_all(dir);
+  const Run r = run("bench --out '" + dir.string() +
+                    "' --quick --grid 40x40x16 --size 64x48 --log-level warn");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  std::istringstream csv(slurp(dir / "results.csv"));
+  std::string header;
+  std::getline(csv, header);
+  REQUIRE(header ==
+          "method,setting,format,distance_km,vscale,width,height,gpu_ms_median,gpu_ms_min,"
+          "gpu_ms_max,covered_pixels,samples_per_pixel,rmse,max_err,psnr,renderer");
+  int paper128 = 0, adaptive05 = 0;
+  for (std::string line; std::getline(csv, line);) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    REQUIRE(cells.size() == 16);
+    paper128 += cells[0] == "paper" && cells[1] == "128";
+    adaptive05 += cells[0] == "adaptive" && cells[1] == "0.5";
+    for (int c : {12, 13})
+      REQUIRE(std::isfinite(std::stod(cells[std::size_t(c)])));  // rmse, max_err
+    REQUIRE(std::stod(cells[7]) > 0.0);  // a GPU time was measured (its value is not asserted)
+  }
+  // Quick mode still runs paper/128 and the default adaptive setting at every view (2 × 2).
+  REQUIRE(paper128 == 4);
+  REQUIRE(adaptive05 == 4);
+  REQUIRE(slurp(dir / "summary.md").find("time ratio") != std::string::npos);
 }
 
 TEST_CASE("help on every command", "[cli][help]") {

@@ -1,0 +1,310 @@
+// atmoglobe bench: the paper's performance experiment (its Fig. 13) with the error axis it
+// lacks. Every configuration runs side by side in one process on the same GL device, and every
+// time comes with its error against the CPU reference of the same view.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/gl/headless_context.hpp"
+#include "atmoglobe/io/atomic_file.hpp"
+#include "atmoglobe/reference/reference_renderer.hpp"
+#include "atmoglobe/scene/renderer.hpp"
+#include "commands.hpp"
+
+namespace atmo::app {
+
+namespace {
+
+struct Config {
+  volume::Method method;
+  double setting;  // samples (paper) or step in voxels (adaptive)
+  volume::TextureFormat format;
+  bool skipping;
+  std::string label() const {
+    return method == volume::Method::Paper
+               ? fmt::format("paper/{}", int(setting))
+               : fmt::format("adaptive/{}{}{}", setting,
+                             format == volume::TextureFormat::R32F
+                                 ? ""
+                                 : std::string("/") + volume::toString(format),
+                             skipping ? "" : "/no-skip");
+  }
+};
+
+struct Row {
+  Config config;
+  double distanceKm, vscale;
+  int width, height;
+  double msMedian, msMin, msMax;
+  std::size_t covered;
+  double samplesPerPixel;
+  reference::ImageError error;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string csvNumber(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : "inf"; }
+
+}  // namespace
+
+int runBench(const BenchCommand& cmd) {
+  auto sizeText = ViewOptionsText{};
+  sizeText.size = cmd.size;
+  sizeText.layers = "volume";
+  sizeText.volume = cmd.volume;
+  auto options = validate(sizeText);
+  if (!options) {
+    printError("bench", options.error().message);
+    return kExitUsage;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(cmd.out, ec);
+  if (ec || !std::filesystem::is_directory(cmd.out)) {
+    printError("bench", fmt::format("--out {}: cannot create folder", cmd.out));
+    return kExitFailure;
+  }
+  sizeText.data = cmd.data;
+  if (auto s = openData(sizeText, *options); !s) {
+    printError("bench", s.error().message);
+    return kExitFailure;
+  }
+  const LoadedVolume& loaded = *options->loaded;
+  auto context = gl::HeadlessContext::create(false);
+  if (!context) {
+    printError("bench", context.error().message);
+    return kExitFailure;
+  }
+  gl::Device& device = context.value()->device();
+  auto renderer =
+      scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
+  if (!renderer) {
+    printError("bench", renderer.error().message);
+    return kExitFailure;
+  }
+  renderer.value()->setTransferFunction(loaded.transfer);
+
+  // The paper's protocol: 13 distances evenly from 17 832 km to 2 000 km, k = 1 … 25.
+  std::vector<double> distances, ks;
+  if (cmd.quick) {
+    distances = {17832.0, 2000.0};
+    ks = {1.0, 20.0};
+  } else {
+    for (int i = 0; i < 13; ++i) distances.push_back(17832.0 - i * (17832.0 - 2000.0) / 12.0);
+    ks = {1.0, 5.0, 10.0, 15.0, 20.0, 25.0};
+  }
+  using volume::Method;
+  using volume::TextureFormat;
+  std::vector<Config> configs = {{Method::Paper, 128, TextureFormat::R32F, false},
+                                 {Method::Adaptive, 0.5, TextureFormat::R32F, true}};
+  if (!cmd.quick) {
+    configs.insert(configs.begin(), {Method::Paper, 64, TextureFormat::R32F, false});
+    configs.push_back({Method::Paper, 256, TextureFormat::R32F, false});
+    configs.push_back({Method::Adaptive, 0.25, TextureFormat::R32F, true});
+    configs.push_back({Method::Adaptive, 1.0, TextureFormat::R32F, true});
+    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R32F, false});
+    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R16F, true});
+    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R8, true});
+  }
+  const int frames = cmd.quick ? 3 : 10;
+  const int w = options->widthPx, h = options->heightPx;
+  const geo::GeoExtent& extent = loaded.placement.extent;
+  std::vector<Row> rows;
+  const std::size_t views = distances.size() * ks.size();
+  std::size_t view = 0;
+  std::optional<TextureFormat> uploaded;
+  const auto start = std::chrono::steady_clock::now();
+  for (double k : ks) {
+    for (double d : distances) {
+      ++view;
+      geo::LookAt look;
+      look.longitudeRadians = extent.centerLongitudeRadians();
+      look.latitudeRadians = extent.centerLatitudeRadians();
+      look.rangeMeters = d * 1000.0;
+      const geo::Camera camera = geo::Camera::fromLookAt(look, w, h, geo::radians(kFovYDegrees), k);
+      reference::ReferenceScene scene;
+      scene.placement = loaded.placement;
+      scene.placement.exaggeration = k;
+      scene.steps = loaded.steps;
+      scene.transfer = &loaded.transfer;
+      scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
+      std::map<TextureFormat, io::Image> refs;
+      for (const Config& c : configs) {
+        if (!refs.count(c.format)) {
+          scene.format = c.format;
+          refs[c.format] = reference::render(camera, scene);
+        }
+        if (uploaded != c.format) {
+          renderer.value()->setVolume(loaded.steps, c.format, extent.isGlobal());
+          uploaded = c.format;
+        }
+        scene::FrameSettings frame;
+        frame.layers = scene::Layers::parse("volume").value();
+        frame.exaggeration = k;
+        frame.placement = loaded.placement;
+        frame.rayCast.method = c.method;
+        frame.rayCast.samples = int(c.setting);
+        frame.rayCast.stepVoxels = c.setting;
+        frame.rayCast.emptySpaceSkipping = c.skipping;
+        frame.rayCast.earlyTermination = c.method == Method::Adaptive;
+        std::vector<double> times;
+        for (int f = 0; f < frames + 2; ++f) {  // two warm-up frames
+          if (auto s = renderer.value()->render(camera, frame); !s) {
+            printError("bench", s.error().message);
+            return kExitFailure;
+          }
+          double total = 0.0;
+          for (const auto& p : renderer.value()->passTimes(true)) total += p.milliseconds;
+          if (f >= 2) times.push_back(total);
+        }
+        const io::Image image = renderer.value()->readOutput();
+        const auto samples = renderer.value()->volumeSampleStats();
+        Row r{c,
+              d,
+              k,
+              w,
+              h,
+              median(times),
+              *std::min_element(times.begin(), times.end()),
+              *std::max_element(times.begin(), times.end()),
+              samples.coveredPixels,
+              samples.meanSamples,
+              reference::compare(image, refs[c.format]).value()};
+        rows.push_back(r);
+      }
+      std::fprintf(stderr, "bench [%zu/%zu] k=%g distance %.0f km\n", view, views, k, d);
+    }
+  }
+
+  // results.csv
+  std::string csv =
+      "method,setting,format,distance_km,vscale,width,height,gpu_ms_median,gpu_ms_min,"
+      "gpu_ms_max,covered_pixels,samples_per_pixel,rmse,max_err,psnr,renderer\n";
+  std::string rendererName = device.info().renderer;
+  std::replace(rendererName.begin(), rendererName.end(), ',', ';');
+  for (const Row& r : rows)
+    csv += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+        volume::toString(r.config.method) +
+            std::string(r.config.skipping || r.config.method == Method::Paper ? "" : "-noskip"),
+        csvNumber(r.config.setting), volume::toString(r.config.format), csvNumber(r.distanceKm),
+        csvNumber(r.vscale), r.width, r.height, csvNumber(r.msMedian), csvNumber(r.msMin),
+        csvNumber(r.msMax), r.covered, csvNumber(r.samplesPerPixel), csvNumber(r.error.rmse),
+        csvNumber(r.error.maxError), csvNumber(r.error.psnr), rendererName);
+  const std::filesystem::path out(cmd.out);
+  if (auto s = io::writeFileAtomic(out / "results.csv", csv); !s) {
+    printError("bench", s.error().message);
+    return kExitFailure;
+  }
+
+  // summary.md: adaptive (default) against paper/128 per view.
+  auto find = [&](const std::string& label, double d, double k) -> const Row* {
+    for (const Row& r : rows)
+      if (r.config.label() == label && r.distanceKm == d && r.vscale == k) return &r;
+    return nullptr;
+  };
+  std::string md = fmt::format(
+      "# Benchmark summary\n\nRenderer: {} ({}). Image {}x{}, data {} {} ({}x{}x{}), {} frames per "
+      "measurement after 2 warm-up frames. Time is the GPU time of all passes from timer "
+      "queries; error is against the CPU double-precision reference at the same size, in 8-bit "
+      "units.\n\n| k | distance km | paper/128 ms | adaptive/0.5 ms | time ratio (paper/adaptive) "
+      "| "
+      "paper RMSE | adaptive RMSE | error ratio (adaptive/paper) "
+      "|\n|---|---|---|---|---|---|---|---|\n",
+      device.info().renderer, device.info().version, w, h, loaded.variable, loaded.timeLabel,
+      loaded.placement.nx, loaded.placement.ny, loaded.placement.nz, frames);
+  std::vector<double> timeRatios, errorRatios;
+  int slower = 0;
+  for (double k : ks)
+    for (double d : distances) {
+      const Row* p = find("paper/128", d, k);
+      const Row* a = find("adaptive/0.5", d, k);
+      if (!p || !a) continue;
+      const double tr = p->msMedian / std::max(a->msMedian, 1e-9);
+      // An error ratio means something only when both errors are measurable (above 0.01).
+      const bool measurable = p->error.rmse > 0.01 && a->error.rmse > 0.01;
+      const double er = a->error.rmse / std::max(p->error.rmse, 1e-12);
+      timeRatios.push_back(tr);
+      if (measurable) errorRatios.push_back(er);
+      slower += tr < 1.0;
+      md += fmt::format("| {} | {:.0f} | {:.2f} | {:.2f} | {:.2f} | {:.3f} | {:.3f} | {} |\n", k, d,
+                        p->msMedian, a->msMedian, tr, p->error.rmse, a->error.rmse,
+                        measurable ? fmt::format("{:.2f}", er) : std::string("—"));
+    }
+  md += fmt::format(
+      "\nMedian time ratio (paper/128 ÷ adaptive/0.5): {:.2f}; median error ratio "
+      "(adaptive ÷ paper): {:.2f}; views where adaptive is slower: {} of {}.\n",
+      timeRatios.empty() ? 0.0 : median(timeRatios),
+      errorRatios.empty() ? 0.0 : median(errorRatios), slower, timeRatios.size());
+  md +=
+      "\n## Every configuration (median over views)\n\n| configuration | GPU ms | RMSE | max err | "
+      "samples/pixel |\n|---|---|---|---|---|\n";
+  for (const Config& c : configs) {
+    std::vector<double> t, e, m, s;
+    for (const Row& r : rows)
+      if (r.config.label() == c.label()) {
+        t.push_back(r.msMedian);
+        e.push_back(r.error.rmse);
+        m.push_back(r.error.maxError);
+        s.push_back(r.samplesPerPixel);
+      }
+    md += fmt::format("| {} | {:.2f} | {:.3f} | {:.0f} | {:.1f} |\n", c.label(), median(t),
+                      median(e), median(m), median(s));
+  }
+  md += "\nThe Cartesian-resampling baseline is not measured yet.\n";
+  if (auto s = io::writeFileAtomic(out / "summary.md", md); !s) {
+    printError("bench", s.error().message);
+    return kExitFailure;
+  }
+
+  // Plots with gnuplot when it is installed (gnuplot-nox).
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    std::string gp = fmt::format(
+        "set datafile separator ','\nset terminal pngcairo size 900,600\nset key outside\n"
+        "set key autotitle columnhead\n"
+        "set output '{0}/fps_vs_distance.png'\nset xlabel 'distance (km)'\nset ylabel 'frames per "
+        "second (GPU time)'\nset title 'adaptive/0.5 (solid) and paper/128 (dashed), one curve per "
+        "exaggeration'\nplot ",
+        out.string());
+    for (std::size_t i = 0; i < ks.size(); ++i)
+      gp += fmt::format(
+          "{}'{}/results.csv' using (strcol(1) eq 'adaptive' && $2 == 0.5 && strcol(3) eq 'r32f' "
+          "&& $5 == {} ? "
+          "$4 : 1/0):(1000/$8) with linespoints lt {} title 'k={} adaptive', "
+          "'{}/results.csv' using (strcol(1) eq 'paper' && $2 == 128 && $5 == {} ? $4 : "
+          "1/0):(1000/$8) "
+          "with linespoints lt {} dt 2 title 'k={} paper'",
+          i ? ", " : "", out.string(), ks[i], i + 1, ks[i], out.string(), ks[i], i + 1, ks[i]);
+    gp += fmt::format(
+        "\nset output '{0}/error_vs_time.png'\nset xlabel 'GPU ms per frame'\nset "
+        "ylabel 'RMSE (8-bit units)'\nset logscale x\nset title 'error against time, "
+        "every view'\nplot '{0}/results.csv' using (strcol(1) eq 'paper' ? $8 : 1/0):13 with "
+        "points title 'paper', '{0}/results.csv' using (strcol(1) eq 'adaptive' ? $8 : "
+        "1/0):13 with points title 'adaptive', '{0}/results.csv' using (strcol(1) eq "
+        "'adaptive-noskip' ? $8 : 1/0):13 with points title 'adaptive, no skipping'\n",
+        out.string());
+    const std::filesystem::path script = out / "plots.gp";
+    if (auto s = io::writeFileAtomic(script, gp); s)
+      if (std::system(("gnuplot '" + script.string() + "' 2>/dev/null").c_str()) != 0)
+        spdlog::warn("bench: gnuplot failed; plots skipped");
+  } else {
+    spdlog::warn(
+        "bench: gnuplot not found, plots skipped (install the Debian package gnuplot-nox)");
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("%s (%zu measurements in %.0f s)\n", (out / "results.csv").string().c_str(),
+              rows.size(), seconds);
+  return kExitOk;
+}
+
+}  // namespace atmo::app
