@@ -47,24 +47,23 @@ Status writeNetcdf(const Dataset& d, const std::filesystem::path& file,
   auto text = [&](int var, const char* name, const std::string& value) {
     nc_put_att_text(nc, var, name, value.size(), value.c_str());
   };
-  int vt, vz, vy, vx;
-  nc_def_var(nc, "time", NC_DOUBLE, 1, &dt, &vt);
-  text(vt, "units", "hours since 2003-09-17 00:00:00");
-  text(vt, "standard_name", "time");
-  text(vt, "axis", "T");
-  nc_def_var(nc, "altitude", NC_DOUBLE, 1, &dz, &vz);
-  text(vz, "units", "m");
+  // A CF coordinate variable: its units, standard name and axis.
+  auto axis = [&](const char* name, int dim, const char* units, const char* axisName) {
+    int var = -1;
+    nc_def_var(nc, name, NC_DOUBLE, 1, &dim, &var);
+    text(var, "units", units);
+    text(var, "standard_name",
+         std::string(name) == "lat"   ? "latitude"
+         : std::string(name) == "lon" ? "longitude"
+                                      : name);
+    text(var, "axis", axisName);
+    return var;
+  };
+  const int vt = axis("time", dt, "hours since 2003-09-17 00:00:00", "T");
+  const int vz = axis("altitude", dz, "m", "Z");
   text(vz, "positive", "up");
-  text(vz, "standard_name", "altitude");
-  text(vz, "axis", "Z");
-  nc_def_var(nc, "lat", NC_DOUBLE, 1, &dy, &vy);
-  text(vy, "units", "degrees_north");
-  text(vy, "standard_name", "latitude");
-  text(vy, "axis", "Y");
-  nc_def_var(nc, "lon", NC_DOUBLE, 1, &dx, &vx);
-  text(vx, "units", "degrees_east");
-  text(vx, "standard_name", "longitude");
-  text(vx, "axis", "X");
+  const int vy = axis("lat", dy, "degrees_north", "Y");
+  const int vx = axis("lon", dx, "degrees_east", "X");
   text(NC_GLOBAL, "Conventions", "CF-1.8");
   text(NC_GLOBAL, "source", d.source());
   text(NC_GLOBAL, "title", "atmoglobe synthetic hurricane on the Hurricane Isabel grid");
