@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "atmoglobe/data/isabel.hpp"
+#include "fields.hpp"
 
 namespace fs = std::filesystem;
 using namespace atmo::data;
@@ -25,16 +26,6 @@ void gzipFile(const fs::path& from, const fs::path& to) {
   gzFile gz = gzopen(to.c_str(), "wb1");
   gzwrite(gz, bytes.data(), unsigned(bytes.size()));
   gzclose(gz);
-}
-
-void requireSameField(const Field& a, const Field& b) {
-  REQUIRE(a.values.size() == b.values.size());
-  for (std::size_t i = 0; i < a.values.size(); ++i) {
-    if (std::isnan(a.values[i]))
-      REQUIRE(std::isnan(b.values[i]));
-    else
-      REQUIRE(a.values[i] == b.values[i]);
-  }
 }
 
 const GridSize kGrid{40, 30, 12};
@@ -68,8 +59,10 @@ TEST_CASE("raw bricks round-trip exactly, plain and gzip", "[data][raw]") {
   REQUIRE(d.longitude().size() == 40);
   REQUIRE(d.variables().size() == 2);
   REQUIRE(d.variable("TC").value()->units == "degC");
-  requireSameField(d.readStep("QCLOUD", 0).value(), synth->readStep("QCLOUD", 2).value());
-  requireSameField(d.readStep("TC", 2).value(), synth->readStep("TC", 4).value());  // from .gz
+  atmo::test::requireSameField(d.readStep("QCLOUD", 0).value(),
+                               synth->readStep("QCLOUD", 2).value());
+  atmo::test::requireSameField(d.readStep("TC", 2).value(),
+                               synth->readStep("TC", 4).value());  // from .gz
   REQUIRE(computeStats(d.readStep("TC", 0).value()).missingFraction > 0.0);
 }
 

@@ -12,6 +12,7 @@
 
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/isabel.hpp"
+#include "fields.hpp"
 
 namespace fs = std::filesystem;
 using namespace atmo;
@@ -213,14 +214,7 @@ TEST_CASE("make-isabel's NetCDF reads back exactly", "[data][netcdf]") {
   REQUIRE(d->time().size() == 3);
   REQUIRE(d->timeLabels().front() == "2003-09-17T04:00:00Z");  // step 3 is hour 4
   for (std::size_t t = 0; t < 3; ++t) {
-    const Field a = synth->readStep("W", 3 + t).value(), b = d->readStep("W", t).value();
-    REQUIRE(a.values.size() == b.values.size());
-    for (std::size_t i = 0; i < a.values.size(); ++i) {
-      if (std::isnan(a.values[i]))
-        REQUIRE(std::isnan(b.values[i]));
-      else
-        REQUIRE(a.values[i] == b.values[i]);
-    }
+    test::requireSameField(synth->readStep("W", 3 + t).value(), d->readStep("W", t).value());
   }
   // No temporary file is left beside it.
   for (const auto& e : fs::directory_iterator(file.parent_path()))

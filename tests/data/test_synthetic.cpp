@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "atmoglobe/data/isabel.hpp"
+#include "fields.hpp"
 
 using namespace atmo;
 using namespace atmo::data;
@@ -63,14 +64,7 @@ TEST_CASE("every variable stays inside Isabel's published range", "[data][synthe
 
 TEST_CASE("generation is deterministic", "[data][synthetic]") {
   const auto a = small(), b = small();
-  const Field fa = a->readStep("QCLOUD", 11).value(), fb = b->readStep("QCLOUD", 11).value();
-  REQUIRE(fa.values.size() == fb.values.size());
-  for (std::size_t i = 0; i < fa.values.size(); ++i) {
-    if (std::isnan(fa.values[i]))
-      REQUIRE(std::isnan(fb.values[i]));
-    else
-      REQUIRE(fa.values[i] == fb.values[i]);
-  }
+  test::requireSameField(a->readStep("QCLOUD", 11).value(), b->readStep("QCLOUD", 11).value());
 }
 
 TEST_CASE("below the terrain is missing, over the sea is not", "[data][synthetic]") {
