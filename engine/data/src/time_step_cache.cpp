@@ -58,26 +58,30 @@ void TimeStepCache::queueLocked(std::size_t step, bool front) {
     queue_.push_back(step);
 }
 
+std::vector<std::size_t> TimeStepCache::windowLocked() const {
+  // The current step, then up to `prefetch` steps ahead in the playing direction, wrapping
+  // around the ends only when playback loops.
+  const long long n = static_cast<long long>(dataset_->time().size());
+  std::vector<std::size_t> window{current_};
+  for (long long k = 1; k <= static_cast<long long>(options_.prefetch) && k < n; ++k) {
+    long long next = static_cast<long long>(current_) + direction_ * k;
+    if (next < 0 || next >= n) {
+      if (!options_.loop) break;
+      next = (next % n + n) % n;
+    }
+    window.push_back(std::size_t(next));
+  }
+  return window;
+}
+
 void TimeStepCache::setCurrent(std::size_t step, int direction) {
   {
     std::lock_guard lock(mutex_);
-    const std::size_t n = dataset_->time().size();
     current_ = step;
     direction_ = direction >= 0 ? 1 : -1;
     // Drop queued read-ahead that is no longer ahead, then queue the new window in order.
     queue_.clear();
-    queueLocked(step, false);
-    for (std::size_t k = 1; k <= options_.prefetch && k < n; ++k) {
-      const long long next = static_cast<long long>(step) + direction_ * static_cast<long long>(k);
-      if (next < 0 || next >= static_cast<long long>(n)) {
-        if (!options_.loop) break;
-        queueLocked(std::size_t((next % static_cast<long long>(n) + static_cast<long long>(n)) %
-                                static_cast<long long>(n)),
-                    false);
-      } else {
-        queueLocked(std::size_t(next), false);
-      }
-    }
+    for (std::size_t s : windowLocked()) queueLocked(s, false);
   }
   wake_.notify_all();
 }
@@ -117,15 +121,9 @@ TimeStepCache::Stats TimeStepCache::stats() const {
 
 void TimeStepCache::evictLocked() {
   // Least recently used first, but never the current step or the read-ahead window.
+  const std::vector<std::size_t> window = windowLocked();
   auto protectedStep = [&](std::size_t s) {
-    const std::size_t n = dataset_->time().size();
-    for (std::size_t k = 0; k <= options_.prefetch; ++k) {
-      const long long w = static_cast<long long>(current_) + direction_ * static_cast<long long>(k);
-      const long long m =
-          ((w % static_cast<long long>(n)) + static_cast<long long>(n)) % static_cast<long long>(n);
-      if (std::size_t(m) == s) return true;
-    }
-    return false;
+    return std::find(window.begin(), window.end(), s) != window.end();
   };
   for (auto it = recency_.end(); stats_.bytes > options_.budgetBytes && it != recency_.begin();) {
     --it;

@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "atmoglobe/data/dataset.hpp"
 
@@ -58,6 +59,8 @@ class TimeStepCache {
   void worker();
   void queueLocked(std::size_t step, bool front);
   void evictLocked();
+  /** The current step and its read-ahead window (mutex held). */
+  std::vector<std::size_t> windowLocked() const;
 
   std::shared_ptr<const Dataset> dataset_;
   Options options_;
