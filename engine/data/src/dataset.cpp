@@ -95,4 +95,12 @@ Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec, const Open
   return openNetcdf(spec, warnings);
 }
 
+Result<std::unique_ptr<Dataset>> openSurfaceNetcdf(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    return makeError(fmt::format("{}: no such file", path));
+  std::vector<std::string> warnings;
+  return openNetcdfSurface(path, warnings);
+}
+
 }  // namespace atmo::data

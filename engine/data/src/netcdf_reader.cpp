@@ -114,7 +114,7 @@ class NetcdfDataset final : public Dataset {
   }
 
   static Result<std::unique_ptr<Dataset>> open(const std::string& path,
-                                               std::vector<std::string>& warnings) {
+                                               std::vector<std::string>& warnings, bool surface) {
     // Classic headers are checked first: NetCDF-C crashes on some corrupt ones.
     if (isClassicNetcdf(path)) {
       const auto need = classicRequiredSize(path);
@@ -137,6 +137,7 @@ class NetcdfDataset final : public Dataset {
     std::unique_ptr<NetcdfDataset> d(new NetcdfDataset());
     d->ncid_ = ncid;
     d->source_ = path;
+    d->surface_ = surface;
     if (auto s = d->scan(warnings); !s) return s.error();
     d->warnings_ = warnings;
     return std::unique_ptr<Dataset>(std::move(d));
@@ -221,21 +222,22 @@ class NetcdfDataset final : public Dataset {
 
   NetcdfDataset() = default;
 
-  // Finds the group holding the data: the first (depth first) with a variable of ≥ 3 dims.
-  static int dataGroup(int group) {
+  // Finds the group holding the data: the first (depth first) with a variable of at least
+  // @p minDims dimensions.
+  static int dataGroup(int group, int minDims) {
     int nvars = 0;
     nc_inq_nvars(group, &nvars);
     for (int v = 0; v < nvars; ++v) {
       int ndims = 0;
       nc_inq_varndims(group, v, &ndims);
-      if (ndims >= 3) return group;
+      if (ndims >= minDims) return group;
     }
     int ngroups = 0;
     nc_inq_grps(group, &ngroups, nullptr);
     std::vector<int> groups(std::size_t(std::max(ngroups, 0)));
     if (ngroups > 0) nc_inq_grps(group, nullptr, groups.data());
     for (int g : groups)
-      if (int found = dataGroup(g); found >= 0) return found;
+      if (int found = dataGroup(g, minDims); found >= 0) return found;
     return -1;
   }
 
@@ -265,12 +267,11 @@ class NetcdfDataset final : public Dataset {
   }
 
   Status scan(std::vector<std::string>& warnings) {
-    const int group = dataGroup(ncid_);
+    const int group = dataGroup(ncid_, surface_ ? 2 : 3);
     if (group < 0)
-      return makeError(
-          fmt::format("{}: no variable with 3 or more dimensions (expected a "
-                      "3D field on lon/lat/vertical)",
-                      source_));
+      return makeError(fmt::format("{}: no variable with {} or more dimensions (expected a {})",
+                                   source_, surface_ ? 2 : 3,
+                                   surface_ ? "2D field on lon/lat" : "3D field on lon/lat/vertical"));
     // Coordinate variables: 1D variables named like their dimension (searched up the groups).
     int ndims = 0;
     nc_inq_dimids(group, &ndims, nullptr, 1);  // this group's dimensions and its parents'
@@ -346,7 +347,9 @@ class NetcdfDataset final : public Dataset {
                                     "', which are not supported yet"
                               : "has no longitude and latitude dimensions with coordinate "
                                 "variables (expected CF axes X and Y)";
-      } else if (counts[int(Role::Vertical)] != 1) {
+      } else if (surface_ && counts[int(Role::Vertical)] != 0) {
+        problem = "has a vertical dimension; expected a 2D surface field on longitude and latitude";
+      } else if (!surface_ && counts[int(Role::Vertical)] != 1) {
         problem = fmt::format(
             "has {} dimensions without a vertical axis; expected 3 spatial "
             "dimensions (vertical, latitude, longitude)",
@@ -358,7 +361,7 @@ class NetcdfDataset final : public Dataset {
         unsupported_[name] = problem;
         continue;
       }
-      std::vector<int> spatial(3);
+      std::vector<int> spatial(3, -1);
       for (std::size_t i = 0; i < dims.size(); ++i) {
         if (roles[i] == Role::Lon) spatial[0] = dims[i];
         if (roles[i] == Role::Lat) spatial[1] = dims[i];
@@ -414,7 +417,12 @@ class NetcdfDataset final : public Dataset {
       return makeError(
           fmt::format("{}: no 3D variable on longitude, latitude and vertical axes", source_));
     }
-    return buildAxes(axes.at((*grid)[0]), axes.at((*grid)[1]), axes.at((*grid)[2]), axes, warnings);
+    AxisInfo surfaceLevel;  // a surface field: one level at 0 m
+    surfaceLevel.name = "surface";
+    surfaceLevel.units = "m";
+    surfaceLevel.values = {0.0};
+    return buildAxes(axes.at((*grid)[0]), axes.at((*grid)[1]),
+                     surface_ ? surfaceLevel : axes.at((*grid)[2]), axes, warnings);
   }
 
   Status buildAxes(const AxisInfo& lon, const AxisInfo& lat, const AxisInfo& vert,
@@ -439,7 +447,7 @@ class NetcdfDataset final : public Dataset {
     if (!lonUp) return lonUp.error();
     auto latUp = monotonic(lat);
     if (!latUp) return latUp.error();
-    auto vertUp = monotonic(vert);
+    auto vertUp = surface_ ? Result<bool>(true) : monotonic(vert);
     if (!vertUp) return vertUp.error();
 
     // Longitude: ascending degrees; a repeated wrap column (last = first + 360) is dropped.
@@ -583,13 +591,19 @@ class NetcdfDataset final : public Dataset {
   std::map<std::string, VarInfo> vars_;
   bool flip_[3] = {false, false, false};
   bool repeatedLon_ = false;
+  bool surface_ = false;  // 2D fields on lon/lat (terrain), served as one level at 0 m
 };
 
 }  // namespace
 
 Result<std::unique_ptr<Dataset>> openNetcdf(const std::string& path,
                                             std::vector<std::string>& warnings) {
-  return NetcdfDataset::open(path, warnings);
+  return NetcdfDataset::open(path, warnings, false);
+}
+
+Result<std::unique_ptr<Dataset>> openNetcdfSurface(const std::string& path,
+                                                   std::vector<std::string>& warnings) {
+  return NetcdfDataset::open(path, warnings, true);
 }
 
 }  // namespace atmo::data

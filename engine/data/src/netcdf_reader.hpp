@@ -9,4 +9,7 @@ namespace atmo::data {
 /** Opens a CF NetCDF file; assumptions it makes are appended to @p warnings. */
 Result<std::unique_ptr<Dataset>> openNetcdf(const std::string& path,
                                             std::vector<std::string>& warnings);
+/** Opens the 2D lon/lat fields of a CF NetCDF file (terrain), served as one level at 0 m. */
+Result<std::unique_ptr<Dataset>> openNetcdfSurface(const std::string& path,
+                                                   std::vector<std::string>& warnings);
 }  // namespace atmo::data

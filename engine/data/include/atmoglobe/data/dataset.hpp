@@ -122,4 +122,10 @@ struct OpenOptions {
 Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec,
                                              const OpenOptions& options = {});
 
+/**
+ * @brief Opens the 2D longitude/latitude fields of a CF NetCDF file (terrain, e.g. etopo20's
+ * ROSE) with the same reader and rules as openDataset: one level at 0 m, one time step.
+ */
+Result<std::unique_ptr<Dataset>> openSurfaceNetcdf(const std::string& path);
+
 }  // namespace atmo::data
