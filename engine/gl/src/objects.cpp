@@ -1,4 +1,5 @@
 #include <fmt/format.h>
+#include <algorithm>
 #include <cassert>
 
 #include "gl_internal.hpp"
@@ -229,6 +230,16 @@ void Texture::setWrapS(Wrap wrap) {
 }
 
 void Texture::generateMipmaps() { glGenerateTextureMipmap(object_.name()); }
+
+float Texture::setAnisotropy(float maxRatio) {
+  if (!GLAD_GL_ARB_texture_filter_anisotropic && !GLAD_GL_EXT_texture_filter_anisotropic)
+    return 1.0f;
+  float limit = 1.0f;
+  glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &limit);
+  const float ratio = std::clamp(maxRatio, 1.0f, limit);
+  glTextureParameterf(object_.name(), GL_TEXTURE_MAX_ANISOTROPY, ratio);
+  return ratio;
+}
 
 std::vector<float> Texture::readRgbaFloat() const {
   std::vector<float> out(std::size_t(width_) * std::size_t(height_) * std::size_t(depth_) * 4u);

@@ -178,6 +178,20 @@ Result<Program> ShaderLibrary::graphics(const std::string& vertexFile,
   return link({&vs.value(), &fsh.value()}, vertexFile + " + " + fragmentFile);
 }
 
+Result<Program> ShaderLibrary::graphicsWithGeometry(const std::string& vertexFile,
+                                        const std::string& geometryFile,
+                                        const std::string& fragmentFile,
+                                        const std::vector<std::string>& defines) const {
+  auto vs = compileStage(GL_VERTEX_SHADER, root_, vertexFile, defines);
+  if (!vs) return vs.error();
+  auto gs = compileStage(GL_GEOMETRY_SHADER, root_, geometryFile, defines);
+  if (!gs) return gs.error();
+  auto fsh = compileStage(GL_FRAGMENT_SHADER, root_, fragmentFile, defines);
+  if (!fsh) return fsh.error();
+  return link({&vs.value(), &gs.value(), &fsh.value()},
+              vertexFile + " + " + geometryFile + " + " + fragmentFile);
+}
+
 Result<Program> ShaderLibrary::compute(const std::string& file,
                                        const std::vector<std::string>& defines) const {
   auto cs = compileStage(GL_COMPUTE_SHADER, root_, file, defines);

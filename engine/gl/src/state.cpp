@@ -31,6 +31,10 @@ void StateCache::apply(const PipelineState& s) {
       glEnable(GL_BLEND);
       glBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
       glBlendEquation(GL_FUNC_ADD);
+      // Overlays blend their colour only: the G-buffer's position and normal targets take
+      // the overlay's values as they are.
+      if (s.blend == Blend::PremultipliedOverFirst)
+        for (GLuint i = 1; i < 8; ++i) glDisablei(GL_BLEND, i);
     }
   }
   if (all || s.cull != current_.cull) {

@@ -149,6 +149,8 @@ class Texture {
   /** @brief Wrap mode of the first (s, x) coordinate only. */
   void setWrapS(Wrap wrap);
   void generateMipmaps();
+  /** @brief Anisotropic filtering up to @p maxRatio where the driver has it; returns the ratio set. */
+  float setAnisotropy(float maxRatio);
   /** @brief Reads level 0 back as RGBA floats (rows bottom to top, as GL stores them). */
   std::vector<float> readRgbaFloat() const;
   /** @brief Binds to texture unit @p unit for sampling. */

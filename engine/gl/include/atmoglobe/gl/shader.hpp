@@ -45,6 +45,11 @@ class ShaderLibrary {
   /** @brief Compiles and links a vertex + fragment program. */
   Result<Program> graphics(const std::string& vertexFile, const std::string& fragmentFile,
                            const std::vector<std::string>& defines = {}) const;
+  /** @brief Compiles and links a vertex + geometry + fragment program. */
+  Result<Program> graphicsWithGeometry(const std::string& vertexFile,
+                                       const std::string& geometryFile,
+                           const std::string& fragmentFile,
+                           const std::vector<std::string>& defines = {}) const;
   /** @brief Compiles and links a compute program. */
   Result<Program> compute(const std::string& file,
                           const std::vector<std::string>& defines = {}) const;

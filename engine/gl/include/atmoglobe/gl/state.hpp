@@ -10,7 +10,11 @@ namespace atmo::gl {
 /** @brief Depth test; reversed-Z, so "nearer" is Greater. */
 enum class DepthTest { Off, Greater, GreaterEqual, Less, Always };
 /** @brief Blending of the fragment colour onto the target. */
-enum class Blend { Off, PremultipliedOver };
+enum class Blend {
+  Off,
+  PremultipliedOver,       ///< every colour target
+  PremultipliedOverFirst,  ///< colour target 0 only; the others are overwritten
+};
 /** @brief Face culling. Front faces are counter-clockwise. */
 enum class Cull { Off, Back, Front };
 
