@@ -39,8 +39,7 @@ void SpherePass::draw(gl::Device& device, const geo::Camera& camera, const Spher
   program_.set("uGraticuleWidthPx", float(style.graticuleWidthPx));
   program_.set("uFlat", style.flat ? 1 : 0);
   program_.set("uFlatColor", style.flatColorLinear);
-  // A headlight from above the camera: every view is lit until the sun option exists.
-  program_.set("uLightDir", glm::vec3(glm::normalize(-camera.forward() + 0.6 * camera.up())));
+  program_.set("uLightDir", glm::vec3(style.lightDirection));
   device.drawFullscreenTriangle();
 }
 

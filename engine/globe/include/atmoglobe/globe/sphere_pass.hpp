@@ -21,6 +21,8 @@ struct SphereStyle {
   /** @brief One unlit colour (the comparison scene), instead of the shaded globe. */
   bool flat = false;
   glm::vec3 flatColorLinear{0.05f, 0.05f, 0.05f};
+  /** @brief Unit direction towards the light, scene axes. */
+  glm::dvec3 lightDirection{1.0, 0.0, 0.0};
 };
 
 /** @brief Draws the sphere into the bound G-buffer. */

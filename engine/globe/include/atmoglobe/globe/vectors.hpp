@@ -1,0 +1,74 @@
+#pragma once
+/** @file
+ * Vector overlays without GL: polylines and points in degrees, read from GSHHG's binned netCDF
+ * (coastlines, borders) or GeoJSON, or made (graticule), and tessellated into line segments
+ * that follow the sphere and the terrain.
+ */
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/globe/terrain.hpp"
+
+namespace atmo::globe {
+
+/** @brief Altitude value meaning "on the terrain surface". */
+inline constexpr double kOnTerrain = std::numeric_limits<double>::quiet_NaN();
+
+/** @brief A line through (lon°, lat°, altitude m or kOnTerrain) points. */
+struct Polyline {
+  std::vector<glm::dvec3> points;
+  int level = 1;     ///< GSHHG level (1 coast / national border, 2 lake / state border, …)
+  std::string name;  ///< label, when the source has one
+};
+
+/** @brief A labelled point (lon°, lat°, altitude m or kOnTerrain). */
+struct PointFeature {
+  glm::dvec3 position;
+  std::string name;
+};
+
+/** @brief What one overlay file holds. */
+struct VectorData {
+  std::vector<Polyline> lines;
+  std::vector<PointFeature> points;
+};
+
+/**
+ * @brief Reads a GSHHG binned netCDF file (binned_GSHHS_*.nc shorelines or binned_border_*.nc
+ * borders, GMT's format) and returns its segments up to @p maxLevel, longitudes in −180…180.
+ * Shoreline polygons (islands, lakes) smaller than @p minAreaKm2 are left out, and so are
+ * rings the file's simplification squashed into strokes.
+ */
+Result<std::vector<Polyline>> readGshhg(const std::string& path, int maxLevel,
+                                        double minAreaKm2 = 0.0);
+
+/**
+ * @brief Reads a GeoJSON file: Point, MultiPoint, LineString, MultiLineString, Polygon and
+ * MultiPolygon (rings as lines), GeometryCollection, Feature and FeatureCollection; a
+ * feature's properties.name becomes its label; a third coordinate is an altitude in metres.
+ */
+Result<VectorData> readGeoJson(const std::string& path);
+
+/** @brief Meridians and parallels every @p spacingDeg degrees (parallels stop short of the poles). */
+std::vector<Polyline> graticuleLines(double spacingDeg);
+
+/** @brief One end of a drawn segment: 16 bytes. */
+struct LineVertex {
+  glm::vec3 up;   ///< unit direction from the Earth's centre
+  float height;   ///< metres above the sphere (drawn at R + height·k)
+};
+
+/**
+ * @brief Segment pairs (GL_LINES order) for the polylines: segments are split to at most
+ * @p maxStepDeg degrees so they follow the sphere and the terrain; points on the terrain take
+ * its drawn elevation from @p terrain (0 m without one).
+ */
+std::vector<LineVertex> tessellateLines(const std::vector<Polyline>& lines,
+                                        const TerrainModel* terrain, double maxStepDeg);
+
+}  // namespace atmo::globe
