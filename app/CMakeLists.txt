@@ -1,5 +1,5 @@
 add_executable(atmoglobe
-  main.cpp options.cpp stats.cpp cmd_render.cpp cmd_view.cpp cmd_data.cpp cmd_bench.cpp volume_setup.cpp)
+  main.cpp options.cpp stats.cpp cmd_render.cpp cmd_view.cpp cmd_data.cpp cmd_bench.cpp volume_setup.cpp globe_setup.cpp)
 target_link_libraries(atmoglobe PRIVATE
   atmo::scene atmo::reference atmo::data CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
   glfw atmo::imgui)

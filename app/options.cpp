@@ -62,6 +62,7 @@ void addViewOptions(CLI::App& c, ViewOptionsText& t, const std::string& defaultS
                "Write GL renderer strings, size and GPU ms per pass to this JSON file");
   c.add_flag("--gl-debug", t.glDebug, "Synchronous OpenGL debug output");
   addVolumeOptions(c, t.volume);
+  addGlobeOptions(c, t.globe);
 }
 
 Result<ViewOptions> validate(const ViewOptionsText& t) {
@@ -107,6 +108,7 @@ Result<ViewOptions> validate(const ViewOptionsText& t) {
   o.statsPath = t.statsPath;
   o.glDebug = t.glDebug;
   if (auto s = validateVolumeOptions(t.volume); !s) return s.error();
+  if (auto s = validateGlobeOptions(t.globe, o.frame); !s) return s.error();
   return o;
 }
 
@@ -148,11 +150,15 @@ Status openData(const ViewOptionsText& text, ViewOptions& options) {
     options.dataExtent = loaded->placement.extent;
     options.loaded = std::move(loaded.value());
   }
+  auto globe = loadGlobe(text.globe, options.frame.layers);
+  if (!globe) return globe.error();
+  options.globe = std::move(globe.value());
   return Ok{};
 }
 
 void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
                  scene::FrameSettings& frame) {
+  applyGlobe(options.globe, renderer);
   if (!options.loaded) return;
   const LoadedVolume& v = *options.loaded;
   renderer.setVolume(v.steps, v.format, v.placement.extent.isGlobal());

@@ -10,6 +10,7 @@
 #include "atmoglobe/geo/extent.hpp"
 #include "atmoglobe/scene/layers.hpp"
 #include "atmoglobe/scene/renderer.hpp"
+#include "globe_setup.hpp"
 #include "volume_setup.hpp"
 
 namespace atmo::app {
@@ -24,6 +25,7 @@ struct ViewOptionsText {
   std::string statsPath;
   bool glDebug = false;
   VolumeOptionsText volume;
+  GlobeOptionsText globe;
 };
 
 /** Validated options. */
@@ -38,6 +40,8 @@ struct ViewOptions {
   geo::GeoExtent dataExtent = geo::GeoExtent::global();
   /** The step to draw, when the volume layer is on. */
   std::optional<LoadedVolume> loaded;
+  /** Terrain and imagery, when those layers are on. */
+  LoadedGlobe globe;
 };
 
 /** Registers the shared options on a subcommand; @p defaultSize is "WxH". */
@@ -55,7 +59,7 @@ Status checkOutputPath(const std::string& option, const std::string& path);
  * volume layer is on, reads and prepares the step to draw.
  */
 Status openData(const ViewOptionsText& text, ViewOptions& options);
-/** Hands the loaded volume (if any) to the renderer and fills the frame's volume settings. */
+/** Hands the loaded volume (if any) and globe files to the renderer; fills the frame's settings. */
 void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
                  scene::FrameSettings& frame);
 

@@ -7,11 +7,16 @@
 namespace atmo::scene {
 
 namespace {
-const std::array<std::pair<const char*, Layer>, 4> kLayers = {{
+const std::array<std::pair<const char*, Layer>, 9> kLayers = {{
     {"globe", Layer::Globe},
+    {"terrain", Layer::Terrain},
+    {"imagery", Layer::Imagery},
+    {"coastlines", Layer::Coastlines},
+    {"borders", Layer::Borders},
     {"graticule", Layer::Graticule},
-    {"marker", Layer::Marker},
+    {"track", Layer::Track},
     {"volume", Layer::Volume},
+    {"marker", Layer::Marker},
 }};
 }  // namespace
 
@@ -31,10 +36,8 @@ Layers Layers::all() {
 }
 
 Layers Layers::defaults() {
-  Layers l;
-  l.set(Layer::Globe, true);
-  l.set(Layer::Graticule, true);
-  l.set(Layer::Volume, true);
+  Layers l = all();
+  l.set(Layer::Marker, false);
   return l;
 }
 

@@ -10,6 +10,14 @@ Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
   auto sphere = globe::SpherePass::create(shaders);
   if (!sphere) return sphere.error();
   r->sphere_ = std::move(sphere.value());
+  auto terrain = globe::TerrainPass::create(shaders);
+  if (!terrain) return terrain.error();
+  r->terrain_ = std::move(terrain.value());
+  auto lines = globe::LinePass::create(shaders);
+  if (!lines) return lines.error();
+  r->lines_ = std::move(lines.value());
+  r->setOverlay(Overlay::Graticule, {{std::numeric_limits<double>::infinity(),
+                                      globe::graticuleLines(10.0)}});
   auto rayCaster = volume::RayCaster::create(shaders);
   if (!rayCaster) return rayCaster.error();
   r->rayCaster_ = std::move(rayCaster.value());
@@ -39,14 +47,30 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   timer_.beginPass("gbuffer");
   gbuffer_.bindAndClear(device_.state());
   const bool comparison = settings.comparisonScene();
-  if (settings.layers.has(Layer::Globe) || comparison) {
+  const bool tiles =
+      tiles_ && (settings.layers.has(Layer::Terrain) || settings.layers.has(Layer::Imagery));
+  terrainStats_ = {};
+  const glm::dvec3 light =
+      settings.sunDirection
+          ? *settings.sunDirection
+          : glm::normalize(-camera.forward() + 0.6 * camera.up());  // a light above the camera
+  if (tiles) {
+    globe::TerrainStyle style;
+    style.heights = settings.layers.has(Layer::Terrain);
+    style.imagery = settings.layers.has(Layer::Imagery);
+    style.lightDirection = light;
+    terrainStats_ = terrain_->draw(device_, camera, *tiles_, settings.exaggeration, settings.terrain,
+                                   style, settings.waitForTiles);
+  } else if (settings.layers.has(Layer::Globe) || comparison) {
     globe::SphereStyle style;
-    style.graticule = settings.layers.has(Layer::Graticule);
+    style.graticule = false;  // the graticule is an overlay, drawn with the others
     style.flat = comparison;
     style.flatColorLinear = glm::vec3(kComparisonSphereLinear[0], kComparisonSphereLinear[1],
                                       kComparisonSphereLinear[2]);
+    style.lightDirection = light;
     sphere_.draw(device_, camera, style);
   }
+  if (!comparison) drawOverlays(camera, settings, tiles);
   timer_.endPass();
 
   volumeDrawn_ = settings.layers.has(Layer::Volume) && volume_ && tf_;
@@ -94,6 +118,69 @@ void Renderer::setVolume(const volume::VolumeSteps& steps, volume::TextureFormat
   volumeTexture_.upload(*volume_, format, wrapLongitude);
   if (tf_) volumeTexture_.updateSkipping(*volume_, *tf_);
 }
+
+void Renderer::setTerrain(std::shared_ptr<const globe::TerrainModel> model) {
+  tiles_.reset();
+  terrainModel_ = model;
+  if (model) tiles_ = std::make_unique<globe::TileCache>(std::move(model));
+  // Lines on the terrain take its heights: rebuild them on next use.
+  for (auto& [kind, data] : overlays_)
+    for (auto& b : data.built) b.reset();
+}
+
+void Renderer::setOverlay(Overlay overlay, std::vector<OverlayLevel> levels) {
+  OverlayData& d = overlays_[overlay];
+  d.levels = std::move(levels);
+  d.built.clear();
+  d.built.resize(d.levels.size());
+}
+
+void Renderer::drawOverlays(const geo::Camera& camera, const FrameSettings& settings,
+                            bool tiles) {
+  struct Entry {
+    Overlay overlay;
+    std::optional<Layer> layer;  // empty: always (user overlays)
+    globe::LineStyle style;
+  };
+  // Linear colours chosen to read on imagery and on the dark comparison globe alike.
+  static const Entry entries[] = {
+      {Overlay::Coastlines, Layer::Coastlines, {{0.85f, 0.78f, 0.45f}, 1.5f, 0.9f}},
+      {Overlay::Borders, Layer::Borders, {{0.80f, 0.35f, 0.35f}, 1.25f, 0.85f}},
+      {Overlay::Graticule, Layer::Graticule, {{0.40f, 0.46f, 0.52f}, 1.0f, 0.6f}},
+      {Overlay::Track, Layer::Track, {{1.0f, 0.30f, 0.04f}, 2.5f, 1.0f}},
+      {Overlay::User, std::nullopt, {{0.15f, 0.85f, 1.0f}, 2.0f, 1.0f}},
+  };
+  // Heights on tiles deviate from the heightfield by up to the screen-space error; the exact
+  // sphere needs only a little.
+  const double biasPx = tiles ? settings.terrain.maxScreenErrorPx + 1.5 : 0.75;
+  const globe::TerrainModel* terrain =
+      tiles && settings.layers.has(Layer::Terrain) ? terrainModel_.get() : nullptr;
+  const double k = settings.exaggeration;
+  const double height = camera.heightAboveSphereMeters();
+  for (const Entry& e : entries) {
+    if (e.layer && !settings.layers.has(*e.layer)) continue;
+    auto it = overlays_.find(e.overlay);
+    if (it == overlays_.end() || it->second.levels.empty()) continue;
+    OverlayData& d = it->second;
+    if (d.builtOn != terrain) {
+      for (auto& b : d.built) b.reset();
+      d.builtOn = terrain;
+    }
+    std::size_t level = d.levels.size() - 1;
+    for (std::size_t i = 0; i < d.levels.size(); ++i) {
+      if (height <= d.levels[i].maxCameraHeightMeters) {
+        level = i;
+        break;
+      }
+    }
+    auto& built = d.built[level];
+    if (!built)
+      built = globe::LineSet::build(globe::tessellateLines(d.levels[level].lines, terrain, 0.5));
+    lines_->draw(device_, camera, *built, k, e.style, biasPx);
+  }
+}
+
+void Renderer::setImagery(const io::Image& image) { terrain_->setImagery(image); }
 
 void Renderer::setTransferFunction(const volume::TransferFunction& tf) {
   tf_ = tf;

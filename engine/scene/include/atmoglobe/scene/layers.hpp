@@ -10,10 +10,15 @@ namespace atmo::scene {
 
 /** @brief One drawable layer. Names are the lower-case enumerator names. */
 enum class Layer : unsigned {
-  Globe = 1u << 0,      ///< the plain sphere
-  Graticule = 1u << 1,  ///< 10° lon/lat lines on the sphere
-  Marker = 1u << 2,     ///< a ring at the camera's target point
-  Volume = 1u << 3,     ///< the ray-cast spherical volume texture
+  Globe = 1u << 0,       ///< the Earth: a smooth sphere where no terrain tiles are drawn
+  Terrain = 1u << 1,     ///< terrain tiles with heights at R + h·k
+  Imagery = 1u << 2,     ///< the image draped on the tiles (hypsometric colours without it)
+  Coastlines = 1u << 3,  ///< GSHHG shorelines
+  Borders = 1u << 4,     ///< GSHHG national borders
+  Graticule = 1u << 5,   ///< labelled 10° lon/lat lines
+  Track = 1u << 6,       ///< the storm track with hour marks
+  Volume = 1u << 7,      ///< the ray-cast spherical volume texture
+  Marker = 1u << 8,      ///< a ring at the camera's target point
 };
 
 /** @brief A set of layers. */
@@ -21,7 +26,7 @@ class Layers {
  public:
   /** @brief Everything that exists. */
   static Layers all();
-  /** @brief What a picture shows by default: globe, graticule, volume. */
+  /** @brief What a picture shows by default: everything but the marker. */
   static Layers defaults();
   /** @brief Parses "a,b,c"; unknown or repeated names are errors that list the valid ones. */
   static Result<Layers> parse(std::string_view list);

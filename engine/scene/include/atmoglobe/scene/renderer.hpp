@@ -4,6 +4,8 @@
  * the globe; the present pass resolves it over the sky into an sRGB RGBA8 image with the screen-
  * space marks. Later passes (entry/exit, ray cast) slot in between.
  */
+#include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -14,7 +16,10 @@
 #include "atmoglobe/gl/shader.hpp"
 #include "atmoglobe/gl/timer.hpp"
 #include "atmoglobe/globe/gbuffer.hpp"
+#include "atmoglobe/globe/line_pass.hpp"
 #include "atmoglobe/globe/sphere_pass.hpp"
+#include "atmoglobe/globe/terrain_pass.hpp"
+#include "atmoglobe/globe/tile_cache.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/scene/layers.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
@@ -32,18 +37,36 @@ struct FrameSettings {
   /** @brief Where the volume sits (its k is overwritten with `exaggeration`). */
   volume::VolumePlacement placement;
   volume::RayCastSettings rayCast;
+  /** @brief Terrain tile selection (screen-space error, tile limit). */
+  globe::TerrainOptions terrain;
+  /** @brief Build every selected tile before drawing (pictures); a window draws what is ready. */
+  bool waitForTiles = true;
+  /** @brief Unit direction towards the sun, scene axes; empty: a light above the camera. */
+  std::optional<glm::dvec3> sunDirection;
 
   /**
    * @brief The comparison scene: `--layers volume` alone draws the volume over a plain opaque
    * sphere of one colour under a black sky, which the CPU reference draws too.
    */
-  bool comparisonScene() const { return layers.has(Layer::Volume) && !layers.has(Layer::Globe); }
+  bool comparisonScene() const {
+    return layers.has(Layer::Volume) && !layers.has(Layer::Globe) && !layers.has(Layer::Terrain) &&
+           !layers.has(Layer::Imagery);
+  }
 };
 
 /** @brief The sky colour (linear RGB) where nothing is drawn. */
 inline constexpr float kSkyLinear[3] = {0.002f, 0.003f, 0.008f};
 /** @brief The comparison scene's sphere colour (linear RGB); its sky is black. */
 inline constexpr float kComparisonSphereLinear[3] = {0.05f, 0.05f, 0.05f};
+
+/** @brief The vector overlays a scene draws, in drawing order. */
+enum class Overlay { Coastlines, Borders, Graticule, Track, User };
+
+/** @brief One resolution of an overlay: used while the camera is at most this high. */
+struct OverlayLevel {
+  double maxCameraHeightMeters = std::numeric_limits<double>::infinity();
+  std::vector<globe::Polyline> lines;
+};
 
 /** @brief Ray statistics of a frame's volume pass. */
 struct VolumeSampleStats {
@@ -70,6 +93,17 @@ class Renderer {
                  bool wrapLongitude);
   /** @brief Uploads the transfer function and rebuilds the empty-space skip flags. */
   void setTransferFunction(const volume::TransferFunction& tf);
+  /**
+   * @brief Lines of one overlay, finest last; each frame draws the first level whose camera
+   * height bound the camera is under. The graticule is built in.
+   */
+  void setOverlay(Overlay overlay, std::vector<OverlayLevel> levels);
+  /** @brief Terrain to draw as tiles (null: the plain sphere); built tiles are kept. */
+  void setTerrain(std::shared_ptr<const globe::TerrainModel> model);
+  /** @brief Imagery to drape on the tiles. */
+  void setImagery(const io::Image& image);
+  /** @brief What the last frame's terrain pass drew. */
+  const globe::TerrainDrawStats& terrainStats() const { return terrainStats_; }
   /** @brief Samples per pixel of the last frame's volume pass (reads back; slow). */
   VolumeSampleStats volumeSampleStats() const;
 
@@ -80,6 +114,18 @@ class Renderer {
   gl::Device& device_;
   globe::GBuffer gbuffer_;
   globe::SpherePass sphere_;
+  std::optional<globe::TerrainPass> terrain_;
+  std::optional<globe::LinePass> lines_;
+  struct OverlayData {
+    std::vector<OverlayLevel> levels;
+    std::vector<std::optional<globe::LineSet>> built;  // per level, made on first use
+    const globe::TerrainModel* builtOn = nullptr;       // the terrain their heights came from
+  };
+  std::map<Overlay, OverlayData> overlays_;
+  std::shared_ptr<const globe::TerrainModel> terrainModel_;
+  void drawOverlays(const geo::Camera& camera, const FrameSettings& settings, bool tiles);
+  std::unique_ptr<globe::TileCache> tiles_;
+  globe::TerrainDrawStats terrainStats_;
   volume::RayCaster rayCaster_;
   volume::VolumeTexture volumeTexture_;
   std::optional<volume::VolumeSteps> volume_;

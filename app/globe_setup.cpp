@@ -1,0 +1,138 @@
+#include "globe_setup.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+#include <tuple>
+
+#include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/globe/vectors.hpp"
+
+namespace atmo::app {
+
+void addGlobeOptions(CLI::App& c, GlobeOptionsText& t) {
+  c.add_option("--terrain", t.terrain,
+               "Elevation: etopo20, etopo5 (finer, 37 MB), none, or a CF NetCDF file with a 2D "
+               "lon/lat variable in metres")
+      ->capture_default_str();
+  c.add_option("--imagery", t.imagery,
+               "Image draped on the terrain: default (xplanet's earth.jpg), none (hypsometric "
+               "colours), or any equirectangular JPEG/PNG covering -180..180, north row first")
+      ->capture_default_str();
+  c.add_flag("--sea-floor", t.seaFloor, "Draw ocean depths (default: the sea is flat at 0 m)");
+  c.add_option("--max-sse", t.maxScreenError,
+               "Largest terrain error on screen, pixels (0.25..64); tiles refine until below")
+      ->capture_default_str();
+  c.add_option("--sun", t.sun,
+               "LON,LAT of the sub-solar point in degrees; default lights from above the camera");
+}
+
+Status validateGlobeOptions(const GlobeOptionsText& t, scene::FrameSettings& frame) {
+  if (!(t.maxScreenError >= 0.25 && t.maxScreenError <= 64.0))
+    return makeError(fmt::format("--max-sse {}: expected pixels from 0.25 to 64", t.maxScreenError));
+  frame.terrain.maxScreenErrorPx = t.maxScreenError;
+  if (!t.sun.empty()) {
+    double lon = 0.0, lat = 0.0;
+    char extra = 0;
+    if (std::sscanf(t.sun.c_str(), "%lf,%lf%c", &lon, &lat, &extra) != 2 || !std::isfinite(lon) ||
+        !std::isfinite(lat) || std::abs(lat) > 90.0)
+      return makeError(fmt::format(
+          "--sun '{}': expected LON,LAT in degrees with latitude in -90..90", t.sun));
+    frame.sunDirection = geo::surfaceNormal(geo::radians(lon), geo::radians(lat));
+  }
+  return Ok{};
+}
+
+namespace {
+
+bool exists(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+
+}  // namespace
+
+Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& layers) {
+  LoadedGlobe g;
+  // GSHHG's crude, low and intermediate resolutions, switched by camera height (their
+  // Douglas-Peucker tolerances are 25, 5 and 1 km: at 1280 px across, each stays within about
+  // a pixel up to the height where the next coarser one takes over).
+  // Islands and lakes smaller than a few pixels at the heights a resolution serves are clutter.
+  struct Resolution {
+    char letter;
+    double maxHeightMeters;
+    double minAreaKm2;
+  };
+  const Resolution resolutions[] = {{'c', std::numeric_limits<double>::infinity(), 5000.0},
+                                    {'l', 1.5e7, 1500.0},
+                                    {'i', 1.5e6, 30.0}};
+  for (const auto& [layer, prefix, maxLevel, out] :
+       {std::tuple{scene::Layer::Coastlines, "binned_GSHHS_", 2, &g.coastlines},
+        std::tuple{scene::Layer::Borders, "binned_border_", 1, &g.borders}}) {
+    if (!layers.has(layer)) continue;
+    for (const Resolution& r : resolutions) {
+      const std::string path = fmt::format("{}/{}{}.nc", kGshhgFolder, prefix, r.letter);
+      if (!exists(path)) continue;
+      auto lines = globe::readGshhg(path, maxLevel, r.minAreaKm2);
+      if (!lines) return lines.error();
+      out->push_back({r.maxHeightMeters, std::move(lines.value())});
+    }
+    // Finest last; the renderer takes the first level the camera is under.
+    std::reverse(out->begin(), out->end());
+    if (out->empty())
+      spdlog::warn("{}: no {}*.nc in {}; install the Debian package gmt-gshhg-low",
+                   layer == scene::Layer::Coastlines ? "coastlines" : "borders", prefix,
+                   kGshhgFolder);
+  }
+  const bool wantsTiles =
+      layers.has(scene::Layer::Terrain) || layers.has(scene::Layer::Imagery);
+  if (!wantsTiles) return g;
+
+  globe::Heightfield heights;
+  if (layers.has(scene::Layer::Terrain) && t.terrain != "none") {
+    const bool named = t.terrain == "etopo20" || t.terrain == "etopo5";
+    const std::string path =
+        t.terrain == "etopo20" ? kEtopo20Path : t.terrain == "etopo5" ? kEtopo5Path : t.terrain;
+    if (named && !exists(path)) {
+      spdlog::warn("terrain: {} is missing; install the Debian package ferret-datasets "
+                   "(drawing the sea-level sphere)",
+                   path);
+    } else {
+      auto loaded = globe::Heightfield::load(path);
+      if (!loaded) return makeError("--terrain " + loaded.error().message);
+      heights = std::move(loaded.value());
+    }
+  }
+  g.terrain = globe::TerrainModel::build(std::move(heights), t.seaFloor);
+
+  if (layers.has(scene::Layer::Imagery) && t.imagery != "none") {
+    const bool byDefault = t.imagery == "default";
+    const std::string path = byDefault ? kEarthImagePath : t.imagery;
+    if (byDefault && !exists(path)) {
+      spdlog::warn("imagery: {} is missing; install the Debian package xplanet-images "
+                   "(drawing elevation colours)",
+                   path);
+    } else {
+      auto image = io::readImage(path);
+      if (!image) return makeError("--imagery " + image.error().message);
+      if (image->width < 2 || image->height < 2)
+        return makeError(fmt::format("--imagery {}: {}x{} pixels is too small", path,
+                                     image->width, image->height));
+      g.imagery = std::move(image.value());
+    }
+  }
+  return g;
+}
+
+void applyGlobe(const LoadedGlobe& g, scene::Renderer& renderer) {
+  renderer.setOverlay(scene::Overlay::Coastlines, g.coastlines);
+  renderer.setOverlay(scene::Overlay::Borders, g.borders);
+  renderer.setTerrain(g.terrain);
+  if (g.imagery) renderer.setImagery(*g.imagery);
+}
+
+}  // namespace atmo::app

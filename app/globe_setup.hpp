@@ -1,0 +1,46 @@
+#pragma once
+// The globe's files (terrain, imagery, later vector overlays): options, loading with one warning
+// per missing default file (naming the Debian package), and handing them to the renderer.
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/globe/terrain.hpp"
+#include "atmoglobe/io/image.hpp"
+#include "atmoglobe/scene/renderer.hpp"
+
+namespace atmo::app {
+
+/** Where Debian installs the default scene's files. */
+inline constexpr const char* kEtopo20Path = "/usr/share/ferret-vis/data/etopo20.cdf";
+inline constexpr const char* kEtopo5Path = "/usr/share/ferret-vis/data/etopo5.cdf";
+inline constexpr const char* kEarthImagePath = "/usr/share/xplanet/images/earth.jpg";
+inline constexpr const char* kGshhgFolder = "/usr/share/gmt-gshhg";
+
+struct GlobeOptionsText {
+  std::string terrain = "etopo20";
+  std::string imagery = "default";
+  bool seaFloor = false;
+  double maxScreenError = 2.0;
+  std::string sun;
+};
+
+struct LoadedGlobe {
+  std::shared_ptr<const globe::TerrainModel> terrain;  // null: no tiles (plain sphere)
+  std::optional<io::Image> imagery;
+  std::vector<scene::OverlayLevel> coastlines, borders;  // coarse to fine
+};
+
+void addGlobeOptions(CLI::App& command, GlobeOptionsText& text);
+/** Checks the option values and puts what the frame needs into @p frame. */
+Status validateGlobeOptions(const GlobeOptionsText& text, scene::FrameSettings& frame);
+/**
+ * Loads what the layers need. A default file that is missing is a warning (the scene still
+ * renders); a file named on the command line that cannot be read is an error.
+ */
+Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& text, const scene::Layers& layers);
+void applyGlobe(const LoadedGlobe& globe, scene::Renderer& renderer);
+
+}  // namespace atmo::app
