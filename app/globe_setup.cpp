@@ -27,6 +27,9 @@ void addGlobeOptions(CLI::App& c, GlobeOptionsText& t) {
   c.add_option("--max-sse", t.maxScreenError,
                "Largest terrain error on screen, pixels (0.25..64); tiles refine until below")
       ->capture_default_str();
+  c.add_option("--overlay", t.overlay,
+               "GeoJSON file of points and lines to draw (names from properties.name; a third "
+               "coordinate is an altitude in metres, otherwise on the terrain)");
   c.add_option("--sun", t.sun,
                "LON,LAT of the sub-solar point in degrees; default lights from above the camera");
 }
@@ -58,6 +61,11 @@ bool exists(const std::string& path) {
 
 Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& layers) {
   LoadedGlobe g;
+  if (!t.overlay.empty()) {
+    auto overlay = globe::readGeoJson(t.overlay);
+    if (!overlay) return makeError("--overlay " + overlay.error().message);
+    g.overlay = std::move(overlay.value());
+  }
   // GSHHG's crude, low and intermediate resolutions, switched by camera height (their
   // Douglas-Peucker tolerances are 25, 5 and 1 km: at 1280 px across, each stays within about
   // a pixel up to the height where the next coarser one takes over).
@@ -132,6 +140,20 @@ void applyGlobe(const LoadedGlobe& g, scene::Renderer& renderer) {
   renderer.setOverlay(scene::Overlay::Coastlines, g.coastlines);
   renderer.setOverlay(scene::Overlay::Borders, g.borders);
   renderer.setTerrain(g.terrain);
+  if (g.overlay) {
+    renderer.setOverlay(scene::Overlay::User,
+                        {{std::numeric_limits<double>::infinity(), g.overlay->lines}});
+    std::vector<scene::OverlayMark> marks;
+    for (const auto& p : g.overlay->points)
+      marks.push_back({p.position.x, p.position.y, p.position.z, p.name, true, 2});
+    // A named line is labelled at its middle point.
+    for (const auto& line : g.overlay->lines) {
+      if (line.name.empty()) continue;
+      const glm::dvec3& mid = line.points[line.points.size() / 2];
+      marks.push_back({mid.x, mid.y, mid.z, line.name, false, 2});
+    }
+    renderer.setMarks(scene::Overlay::User, std::move(marks));
+  }
   if (g.imagery) renderer.setImagery(*g.imagery);
 }
 

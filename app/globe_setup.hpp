@@ -8,6 +8,7 @@
 
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/globe/terrain.hpp"
+#include "atmoglobe/globe/vectors.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 
@@ -25,12 +26,14 @@ struct GlobeOptionsText {
   bool seaFloor = false;
   double maxScreenError = 2.0;
   std::string sun;
+  std::string overlay;
 };
 
 struct LoadedGlobe {
   std::shared_ptr<const globe::TerrainModel> terrain;  // null: no tiles (plain sphere)
   std::optional<io::Image> imagery;
   std::vector<scene::OverlayLevel> coastlines, borders;  // coarse to fine
+  std::optional<globe::VectorData> overlay;               // --overlay FILE
 };
 
 void addGlobeOptions(CLI::App& command, GlobeOptionsText& text);

@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <vector>
 
 namespace atmo::app {
@@ -150,6 +151,13 @@ Status openData(const ViewOptionsText& text, ViewOptions& options) {
     options.dataExtent = loaded->placement.extent;
     options.loaded = std::move(loaded.value());
   }
+  if (options.frame.layers.has(scene::Layer::Track)) {
+    auto track = data::computeTrack(*dataset.value());
+    if (track)
+      options.track = std::move(track.value());
+    else
+      spdlog::warn("track: {}; no track drawn", track.error().message);
+  }
   auto globe = loadGlobe(text.globe, options.frame.layers);
   if (!globe) return globe.error();
   options.globe = std::move(globe.value());
@@ -159,6 +167,18 @@ Status openData(const ViewOptionsText& text, ViewOptions& options) {
 void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
                  scene::FrameSettings& frame) {
   applyGlobe(options.globe, renderer);
+  if (options.track) {
+    globe::Polyline line;
+    for (const auto& p : options.track->points)
+      line.points.push_back({p.longitudeDeg, p.latitudeDeg, globe::kOnTerrain});
+    renderer.setOverlay(scene::Overlay::Track, {{std::numeric_limits<double>::infinity(), {line}}});
+    // A dot every step, the time label every 6.
+    std::vector<scene::OverlayMark> marks;
+    for (const auto& p : options.track->points)
+      marks.push_back({p.longitudeDeg, p.latitudeDeg, globe::kOnTerrain,
+                       p.step % 6 == 0 ? p.label : std::string(), true, 1});
+    renderer.setMarks(scene::Overlay::Track, std::move(marks));
+  }
   if (!options.loaded) return;
   const LoadedVolume& v = *options.loaded;
   renderer.setVolume(v.steps, v.format, v.placement.extent.isGlobal());

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "atmoglobe/core/result.hpp"
+#include "atmoglobe/data/track.hpp"
 #include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/geo/extent.hpp"
 #include "atmoglobe/scene/layers.hpp"
@@ -42,6 +43,8 @@ struct ViewOptions {
   std::optional<LoadedVolume> loaded;
   /** Terrain and imagery, when those layers are on. */
   LoadedGlobe globe;
+  /** The storm track, when that layer is on and the data has a pressure variable. */
+  std::optional<data::StormTrack> track;
 };
 
 /** Registers the shared options on a subcommand; @p defaultSize is "WxH". */

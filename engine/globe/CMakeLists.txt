@@ -3,11 +3,13 @@
 find_package(TBB REQUIRED)
 find_package(netCDF REQUIRED)
 atmo_add_module(globe_core
-  SOURCES src/heightfield.cpp src/terrain.cpp src/tile_cache.cpp src/vectors.cpp
+  SOURCES src/heightfield.cpp src/terrain.cpp src/tile_cache.cpp src/vectors.cpp src/labels.cpp
   PUBLIC_DEPS atmo::geo atmo::core glm::glm
   PRIVATE_DEPS atmo::data TBB::tbb fmt::fmt Threads::Threads netCDF::netcdf
                nlohmann_json::nlohmann_json)
 # globe: pass 1 (G-buffer, sphere, terrain, overlays).
 atmo_add_module(globe
   SOURCES src/gbuffer.cpp src/sphere_pass.cpp src/terrain_pass.cpp src/line_pass.cpp
-  PUBLIC_DEPS atmo::globe_core atmo::gl atmo::geo atmo::io)
+          src/label_pass.cpp
+  PUBLIC_DEPS atmo::globe_core atmo::gl atmo::geo atmo::io
+  PRIVATE_DEPS atmo::stb)

@@ -65,6 +65,20 @@ Result<const Variable*> Dataset::variable(const std::string& name) const {
       fmt::format("{}: no variable '{}'; valid: {}", source_, name, fmt::join(names, ", ")));
 }
 
+Result<Field> Dataset::readLevels(const std::string& variable, std::size_t step,
+                                  std::size_t first, std::size_t count) const {
+  if (count == 0 || first + count > vertical_.size())
+    return makeError(fmt::format("{}: levels {}..{} out of range 0..{}", source_, first,
+                                 first + count - 1, vertical_.size() - 1));
+  auto whole = readStep(variable, step);
+  if (!whole) return whole.error();
+  const std::size_t plane = whole->nx * whole->ny;
+  Field f{whole->nx, whole->ny, count, {}};
+  f.values.assign(whole->values.begin() + std::ptrdiff_t(first * plane),
+                  whole->values.begin() + std::ptrdiff_t((first + count) * plane));
+  return f;
+}
+
 Result<GridSize> GridSize::parse(const std::string& text) {
   GridSize g;
   std::size_t* out[3] = {&g.nx, &g.ny, &g.nz};

@@ -168,6 +168,35 @@ class SyntheticIsabel final : public Dataset {
     return f;
   }
 
+  Result<Field> readLevels(const std::string& name, std::size_t step, std::size_t first,
+                           std::size_t count) const override {
+    auto v = variable(name);
+    if (!v) return v.error();
+    if (step >= kSteps)
+      return makeError(
+          fmt::format("synthetic:isabel: step {} out of range 0..{}", step, kSteps - 1));
+    if (count == 0 || first + count > grid_.nz)
+      return makeError(fmt::format("synthetic:isabel: levels {}..{} out of range 0..{}", first,
+                                   first + count - 1, grid_.nz - 1));
+    const Var which = Var(std::size_t(v.value() - variables_.data()));
+    const Storm storm = stormAt(double(step + 1));
+    // Generated into a full-height field's first levels' slots, then cut: generateLevel
+    // addresses levels by their index in the whole grid.
+    const std::size_t plane = grid_.nx * grid_.ny;
+    Field f{grid_.nx, grid_.ny, first + count, std::vector<float>(plane * (first + count))};
+#if defined(__SSE__)
+    const unsigned csr = _mm_getcsr();  // flush-to-zero, as in readStep
+    _mm_setcsr(csr | 0x8040u);
+#endif
+    for (std::size_t k = first; k < first + count; ++k) generateLevel(which, storm, k, f);
+#if defined(__SSE__)
+    _mm_setcsr(csr);
+#endif
+    f.values.erase(f.values.begin(), f.values.begin() + std::ptrdiff_t(first * plane));
+    f.nz = count;
+    return f;
+  }
+
  private:
   // Everything that depends on the level only, computed once per level.
   struct Level {

@@ -1,5 +1,9 @@
 #include "atmoglobe/scene/renderer.hpp"
 
+#include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
+
 #include <glm/geometric.hpp>
 
 namespace atmo::scene {
@@ -16,6 +20,9 @@ Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
   auto lines = globe::LinePass::create(shaders);
   if (!lines) return lines.error();
   r->lines_ = std::move(lines.value());
+  auto labels = globe::LabelPass::create(shaders, globe::kDefaultFontPath);
+  if (!labels) return labels.error();
+  r->labels_ = std::move(labels.value());
   r->setOverlay(Overlay::Graticule, {{std::numeric_limits<double>::infinity(),
                                       globe::graticuleLines(10.0)}});
   auto rayCaster = volume::RayCaster::create(shaders);
@@ -106,6 +113,9 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   // GL's window y runs bottom to top.
   present_.set("uMarkerPx", glm::vec2(float(pixel.x), float(height_ - pixel.y)));
   device_.drawFullscreenTriangle();
+  labelsPlaced_ = 0;
+  if (!comparison)
+    labelsPlaced_ = labels_->draw(device_, camera, gbuffer_.position(), frameMarks(camera, settings, tiles));
   timer_.endPass();
 
   timer_.endFrame();
@@ -126,6 +136,57 @@ void Renderer::setTerrain(std::shared_ptr<const globe::TerrainModel> model) {
   // Lines on the terrain take its heights: rebuild them on next use.
   for (auto& [kind, data] : overlays_)
     for (auto& b : data.built) b.reset();
+}
+
+void Renderer::setMarks(Overlay overlay, std::vector<OverlayMark> marks) {
+  marks_[overlay] = std::move(marks);
+}
+
+std::vector<globe::Mark> Renderer::frameMarks(const geo::Camera& camera,
+                                              const FrameSettings& settings, bool tiles) const {
+  const globe::TerrainModel* terrain =
+      tiles && settings.layers.has(Layer::Terrain) ? terrainModel_.get() : nullptr;
+  const double k = settings.exaggeration;
+  auto place = [&](double lonDeg, double latDeg, double altitude) {
+    const double lon = geo::radians(lonDeg), lat = geo::radians(latDeg);
+    const double h = std::isnan(altitude) ? (terrain ? terrain->elevation(lon, lat) : 0.0) : altitude;
+    return geo::toCartesian({lon, lat, h}, k);
+  };
+  std::vector<globe::Mark> out;
+  struct Source {
+    Overlay overlay;
+    std::optional<Layer> layer;
+    glm::vec3 color;
+  };
+  const Source sources[] = {{Overlay::User, std::nullopt, {0.15f, 0.85f, 1.0f}},
+                            {Overlay::Track, Layer::Track, {1.0f, 0.45f, 0.1f}}};
+  for (const Source& src : sources) {
+    if (src.layer && !settings.layers.has(*src.layer)) continue;
+    auto it = marks_.find(src.overlay);
+    if (it == marks_.end()) continue;
+    for (const OverlayMark& m : it->second)
+      out.push_back({place(m.longitudeDeg, m.latitudeDeg, m.altitudeMeters), m.text, src.color,
+                     m.dot, m.priority});
+  }
+  if (settings.layers.has(Layer::Graticule)) {
+    // Meridian labels along the parallel through the view's target, parallel labels along its
+    // meridian, each at the nearest 10° crossing so they sit on the lines.
+    const geo::Cartographic t = geo::toCartographic(camera.targetMeters(), k);
+    const double tLon = geo::degrees(t.longitudeRadians), tLat = geo::degrees(t.latitudeRadians);
+    const double alongLat = std::clamp(10.0 * std::round(tLat / 10.0), -80.0, 80.0);
+    const double alongLon = 10.0 * std::round(tLon / 10.0);
+    const glm::vec3 color(0.75f, 0.8f, 0.85f);
+    for (int lon = -170; lon <= 180; lon += 10) {
+      const std::string text = lon == 0 || lon == 180 ? fmt::format("{}°", std::abs(lon))
+                                                      : fmt::format("{}°{}", std::abs(lon), lon < 0 ? 'W' : 'E');
+      out.push_back({place(double(lon), alongLat, 0.0), text, color, false, -1});
+    }
+    for (int lat = -80; lat <= 80; lat += 10) {
+      const std::string text = lat == 0 ? std::string("0°") : fmt::format("{}°{}", std::abs(lat), lat < 0 ? 'S' : 'N');
+      out.push_back({place(alongLon, double(lat), 0.0), text, color, false, -1});
+    }
+  }
+  return out;
 }
 
 void Renderer::setOverlay(Overlay overlay, std::vector<OverlayLevel> levels) {

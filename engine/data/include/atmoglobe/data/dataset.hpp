@@ -88,6 +88,12 @@ class Dataset {
   Result<const Variable*> variable(const std::string& name) const;
   /** @brief Reads step @p step of @p variable; missing values are NaN. */
   virtual Result<Field> readStep(const std::string& variable, std::size_t step) const = 0;
+  /**
+   * @brief Levels @p first … @p first + @p count − 1 of one step (nz = count). Readers that can
+   * read less than a whole step do; the default reads the step and slices it.
+   */
+  virtual Result<Field> readLevels(const std::string& variable, std::size_t step,
+                                   std::size_t first, std::size_t count) const;
 
  protected:
   Dataset() : extent_(geo::GeoExtent::global()) {}

@@ -16,6 +16,7 @@
 #include "atmoglobe/gl/shader.hpp"
 #include "atmoglobe/gl/timer.hpp"
 #include "atmoglobe/globe/gbuffer.hpp"
+#include "atmoglobe/globe/label_pass.hpp"
 #include "atmoglobe/globe/line_pass.hpp"
 #include "atmoglobe/globe/sphere_pass.hpp"
 #include "atmoglobe/globe/terrain_pass.hpp"
@@ -68,6 +69,15 @@ struct OverlayLevel {
   std::vector<globe::Polyline> lines;
 };
 
+/** @brief A labelled point of an overlay (track hours, GeoJSON points and names). */
+struct OverlayMark {
+  double longitudeDeg = 0.0, latitudeDeg = 0.0;
+  double altitudeMeters = globe::kOnTerrain;  ///< kOnTerrain: on the drawn terrain
+  std::string text;
+  bool dot = true;
+  int priority = 0;
+};
+
 /** @brief Ray statistics of a frame's volume pass. */
 struct VolumeSampleStats {
   std::size_t coveredPixels = 0;  ///< pixels whose ray took at least one sample
@@ -98,6 +108,12 @@ class Renderer {
    * height bound the camera is under. The graticule is built in.
    */
   void setOverlay(Overlay overlay, std::vector<OverlayLevel> levels);
+  /** @brief Labelled points of one overlay (drawn with its layer; user marks always). */
+  void setMarks(Overlay overlay, std::vector<OverlayMark> marks);
+  /** @brief False when the label font could not be read (marks are drawn without text). */
+  bool hasLabelFont() const { return labels_->hasFont(); }
+  /** @brief Labels placed in the last frame. */
+  std::size_t labelsPlaced() const { return labelsPlaced_; }
   /** @brief Terrain to draw as tiles (null: the plain sphere); built tiles are kept. */
   void setTerrain(std::shared_ptr<const globe::TerrainModel> model);
   /** @brief Imagery to drape on the tiles. */
@@ -116,6 +132,11 @@ class Renderer {
   globe::SpherePass sphere_;
   std::optional<globe::TerrainPass> terrain_;
   std::optional<globe::LinePass> lines_;
+  std::optional<globe::LabelPass> labels_;
+  std::map<Overlay, std::vector<OverlayMark>> marks_;
+  std::size_t labelsPlaced_ = 0;
+  std::vector<globe::Mark> frameMarks(const geo::Camera& camera, const FrameSettings& settings,
+                                      bool tiles) const;
   struct OverlayData {
     std::vector<OverlayLevel> levels;
     std::vector<std::optional<globe::LineSet>> built;  // per level, made on first use

@@ -1,0 +1,28 @@
+#version 450 core
+// Labels and marks, in window pixels (origin bottom-left). A mark whose anchor lies behind a
+// surface in the G-buffer (a mountain, the globe's far side) is dropped here.
+layout(location = 0) in vec2 aPixel;
+layout(location = 1) in vec2 aUv;      // atlas texels for glyphs; −1…1 across a dot
+layout(location = 2) in vec4 aColor;   // linear RGB, alpha
+layout(location = 3) in vec3 aAnchor;  // camera-relative metres
+layout(location = 4) in vec2 aAnchorPixel;
+layout(location = 5) in float aKind;   // 0 glyph, 1 dot
+
+layout(binding = 1) uniform sampler2D uSurface;  // G-buffer position
+uniform vec2 uViewport;
+
+out vec2 vUv;
+out vec4 vColor;
+flat out float vKind;
+
+void main() {
+    vec4 surface = texelFetch(uSurface, ivec2(aAnchorPixel), 0);
+    float anchorDist = length(aAnchor);
+    // A percent of the distance absorbs the terrain tiles' deviation from the true surface.
+    bool hidden = surface.w > 0.5 && length(surface.xyz) < anchorDist * 0.99 - 20.0;
+    vUv = aUv;
+    vColor = aColor;
+    vKind = aKind;
+    gl_Position = hidden ? vec4(2.0, 2.0, 2.0, 1.0)
+                         : vec4(aPixel / uViewport * 2.0 - 1.0, 0.0, 1.0);
+}
