@@ -208,11 +208,17 @@ int runView(const ViewCommand& cmd) {
                   geo::degrees(orbit.lookAt.pitchRadians));
       ImGui::Text("Camera height %.3f km", camera.heightAboveSphereMeters() / 1000.0);
       ImGui::Separator();
-      bool graticule = frame.layers.has(scene::Layer::Graticule);
-      if (ImGui::Checkbox("Graticule", &graticule))
-        frame.layers.set(scene::Layer::Graticule, graticule);
-      bool marker = frame.layers.has(scene::Layer::Marker);
-      if (ImGui::Checkbox("Target marker", &marker)) frame.layers.set(scene::Layer::Marker, marker);
+      ImGui::TextUnformatted("Layers");
+      for (const std::string& name : scene::Layers::names()) {
+        const scene::Layer layer = scene::Layers::parse(name).value().only();
+        bool on = frame.layers.has(layer);
+        if (ImGui::Checkbox(name.c_str(), &on)) frame.layers.set(layer, on);
+      }
+      const auto& terrain = renderer.value()->terrainStats();
+      if (terrain.tilesWanted > 0)
+        ImGui::Text("Tiles %zu drawn, %zu wanted, %zu building (deepest level %d)",
+                    terrain.tilesDrawn, terrain.tilesWanted, terrain.tilesPending,
+                    terrain.deepestLevel);
       if (ImGui::Button("Reset view (R)")) orbit.lookAt = orbit.home;
       ImGui::Separator();
       ImGui::TextWrapped("%s", stats.gl.renderer.c_str());
@@ -220,6 +226,9 @@ int runView(const ViewCommand& cmd) {
       ImGui::End();
       ImGui::Render();
 
+      // The window never waits for tiles (ancestors stand in), except for a scripted
+      // screenshot, which must show the finished picture.
+      frame.waitForTiles = cmd.frames > 0 && frameCount + 1 >= cmd.frames;
       if (auto s = renderer.value()->render(camera, frame); !s) {
         printError("view", s.error().message);
         exitCode = kExitFailure;

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <algorithm>
 #include <filesystem>
 #include <limits>
@@ -13,6 +14,11 @@
 #include "atmoglobe/globe/vectors.hpp"
 
 namespace atmo::app {
+
+std::string systemDataPath(const std::string& underShare) {
+  const char* root = std::getenv("ATMOGLOBE_SYSTEM_DATA");
+  return std::string(root != nullptr && *root != '\0' ? root : "/usr/share") + "/" + underShare;
+}
 
 void addGlobeOptions(CLI::App& c, GlobeOptionsText& t) {
   c.add_option("--terrain", t.terrain,
@@ -83,7 +89,8 @@ Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& la
         std::tuple{scene::Layer::Borders, "binned_border_", 1, &g.borders}}) {
     if (!layers.has(layer)) continue;
     for (const Resolution& r : resolutions) {
-      const std::string path = fmt::format("{}/{}{}.nc", kGshhgFolder, prefix, r.letter);
+      const std::string path =
+          fmt::format("{}/{}{}.nc", systemDataPath(kGshhgFolder), prefix, r.letter);
       if (!exists(path)) continue;
       auto lines = globe::readGshhg(path, maxLevel, r.minAreaKm2);
       if (!lines) return lines.error();
@@ -94,7 +101,7 @@ Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& la
     if (out->empty())
       spdlog::warn("{}: no {}*.nc in {}; install the Debian package gmt-gshhg-low",
                    layer == scene::Layer::Coastlines ? "coastlines" : "borders", prefix,
-                   kGshhgFolder);
+                   systemDataPath(kGshhgFolder));
   }
   const bool wantsTiles =
       layers.has(scene::Layer::Terrain) || layers.has(scene::Layer::Imagery);
@@ -103,8 +110,9 @@ Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& la
   globe::Heightfield heights;
   if (layers.has(scene::Layer::Terrain) && t.terrain != "none") {
     const bool named = t.terrain == "etopo20" || t.terrain == "etopo5";
-    const std::string path =
-        t.terrain == "etopo20" ? kEtopo20Path : t.terrain == "etopo5" ? kEtopo5Path : t.terrain;
+    const std::string path = t.terrain == "etopo20"  ? systemDataPath(kEtopo20)
+                             : t.terrain == "etopo5" ? systemDataPath(kEtopo5)
+                                                     : t.terrain;
     if (named && !exists(path)) {
       spdlog::warn("terrain: {} is missing; install the Debian package ferret-datasets "
                    "(drawing the sea-level sphere)",
@@ -119,7 +127,7 @@ Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& la
 
   if (layers.has(scene::Layer::Imagery) && t.imagery != "none") {
     const bool byDefault = t.imagery == "default";
-    const std::string path = byDefault ? kEarthImagePath : t.imagery;
+    const std::string path = byDefault ? systemDataPath(kEarthImage) : t.imagery;
     if (byDefault && !exists(path)) {
       spdlog::warn("imagery: {} is missing; install the Debian package xplanet-images "
                    "(drawing elevation colours)",
@@ -140,6 +148,10 @@ void applyGlobe(const LoadedGlobe& g, scene::Renderer& renderer) {
   renderer.setOverlay(scene::Overlay::Coastlines, g.coastlines);
   renderer.setOverlay(scene::Overlay::Borders, g.borders);
   renderer.setTerrain(g.terrain);
+  if (!renderer.loadLabelFont(systemDataPath(kLabelFont)))
+    spdlog::warn("labels: {} is missing; install the Debian package fonts-dejavu-core (marks "
+                 "are drawn without text)",
+                 systemDataPath(kLabelFont));
   if (g.overlay) {
     renderer.setOverlay(scene::Overlay::User,
                         {{std::numeric_limits<double>::infinity(), g.overlay->lines}});

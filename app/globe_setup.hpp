@@ -14,11 +14,17 @@
 
 namespace atmo::app {
 
-/** Where Debian installs the default scene's files. */
-inline constexpr const char* kEtopo20Path = "/usr/share/ferret-vis/data/etopo20.cdf";
-inline constexpr const char* kEtopo5Path = "/usr/share/ferret-vis/data/etopo5.cdf";
-inline constexpr const char* kEarthImagePath = "/usr/share/xplanet/images/earth.jpg";
-inline constexpr const char* kGshhgFolder = "/usr/share/gmt-gshhg";
+/**
+ * Where Debian installs the default scene's files, under /usr/share, or under
+ * $ATMOGLOBE_SYSTEM_DATA when set (tests point it at an empty folder to see the scene without
+ * the data packages).
+ */
+std::string systemDataPath(const std::string& underShare);
+inline constexpr const char* kEtopo20 = "ferret-vis/data/etopo20.cdf";
+inline constexpr const char* kEtopo5 = "ferret-vis/data/etopo5.cdf";
+inline constexpr const char* kEarthImage = "xplanet/images/earth.jpg";
+inline constexpr const char* kGshhgFolder = "gmt-gshhg";
+inline constexpr const char* kLabelFont = "fonts/truetype/dejavu/DejaVuSans.ttf";
 
 struct GlobeOptionsText {
   std::string terrain = "etopo20";

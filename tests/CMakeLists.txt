@@ -34,6 +34,7 @@ atmo_add_test(test_gl SOURCES gl/test_context.cpp gl/test_shader.cpp gl/test_obj
               DEPS atmo::gl LABELS gpu)
 target_compile_definitions(test_gl PRIVATE ATMO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gl/data")
 atmo_add_test(test_scene SOURCES scene/test_layers.cpp scene/test_globe_render.cpp
+              scene/test_terrain_render.cpp
               DEPS atmo::scene LABELS gpu)
 atmo_add_test(test_volume_core SOURCES volume/test_volume_core.cpp DEPS atmo::volume_core LABELS cpu)
 atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp
@@ -42,3 +43,5 @@ atmo_add_test(test_app SOURCES app/test_cli.cpp DEPS atmo::io atmo::geo LABELS c
 target_compile_definitions(test_app PRIVATE
   ATMOGLOBE_EXE="$<TARGET_FILE:atmoglobe>" ATMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_app atmoglobe)
+atmo_add_test(test_globe_core SOURCES globe/test_terrain.cpp globe/test_vectors.cpp
+              DEPS atmo::globe_core atmo::data LABELS cpu)

@@ -99,6 +99,10 @@ TEST_CASE("bad options: one line naming the option, exit 2", "[cli][errors]") {
       {"render --size 10x10", "--out"},
       {"render --bogus --out " + png.string(), "--bogus"},
       {"render --out /no/such/folder/x.png", "does not exist"},
+      {"render --max-sse 0 --out " + png.string(), "--max-sse"},
+      {"render --sun 0,100 --out " + png.string(), "--sun"},
+      {"render --sun east --out " + png.string(), "--sun"},
+      {"render --layers terrain,terrain --out " + png.string(), "twice"},
       {"view --screenshot x.png", "--frames"},
       {"view --frames 0", "--frames"},
   };
@@ -119,10 +123,52 @@ TEST_CASE("failures: one line, exit 1", "[cli][errors]") {
   REQUIRE(data.err.find("/no/such/data") != std::string::npos);
   REQUIRE_FALSE(fs::exists(scratch() / "d.png"));
 
+  // Globe files named on the command line must be readable.
+  const fs::path bad = scratch() / "bad.geojson";
+  std::ofstream(bad) << "{\"type\": \"Point\"";
+  const std::pair<std::string, std::string> globeFailures[] = {
+      {"--terrain /no/such/relief.cdf", "/no/such/relief.cdf"},
+      {"--terrain /usr/share/ncarg/data/nug/rectilinear_grid_3D.nc", "rectilinear_grid_3D.nc"},
+      {"--imagery /no/such/earth.jpg", "/no/such/earth.jpg"},
+      {"--overlay " + bad.string(), bad.string()},
+  };
+  for (const auto& [args, mention] : globeFailures) {
+    const Run r = run("render --size 64x48 --layers globe,terrain,imagery " + args + " --out " +
+                      (scratch() / "g.png").string());
+    INFO(args << " -> " << r.err);
+    REQUIRE(r.code == 1);
+    REQUIRE(lineCount(r.err) == 1);
+    REQUIRE(r.err.find(mention) != std::string::npos);
+    REQUIRE_FALSE(fs::exists(scratch() / "g.png"));
+  }
+
   const Run noDisplay = run("view --frames 1", "env -u DISPLAY -u WAYLAND_DISPLAY");
   REQUIRE(noDisplay.code == 1);
   REQUIRE(lineCount(noDisplay.err) == 1);
   REQUIRE(noDisplay.err.find("no display") != std::string::npos);
+}
+
+TEST_CASE("without the data packages the scene still renders, one warning each",
+          "[cli][render][globe]") {
+  // ATMOGLOBE_SYSTEM_DATA stands in for /usr/share: an empty folder is a machine without
+  // ferret-datasets, xplanet-images, gmt-gshhg-low and fonts-dejavu-core.
+  const fs::path empty = scratch() / "no_packages";
+  fs::create_directories(empty);
+  const fs::path png = scratch() / "bare.png";
+  const Run r = run("render --size 160x120 --grid 40x40x10 --out " + png.string(),
+                    "env ATMOGLOBE_SYSTEM_DATA=" + empty.string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  REQUIRE(fs::exists(png));
+  for (const char* package : {"ferret-datasets", "xplanet-images", "gmt-gshhg-low",
+                              "fonts-dejavu-core"})
+    CHECK(r.err.find(package) != std::string::npos);
+  // One line per missing thing: terrain, imagery, coastlines, borders, font.
+  std::size_t warnings = 0;
+  for (std::size_t at = r.err.find("[warning]"); at != std::string::npos;
+       at = r.err.find("[warning]", at + 1))
+    ++warnings;
+  CHECK(warnings == 5);
 }
 
 TEST_CASE("info --json describes the synthetic storm", "[cli][info]") {
@@ -236,7 +282,7 @@ TEST_CASE("view under X: a screenshot with the globe and the panel", "[cli][wind
   // same camera. Tolerance 2/255 per channel for driver rounding differences between contexts.
   int differ = 0;
   for (int y = 300; y < 480; y += 3)
-    for (int x = 400; x < 640; x += 3)
+    for (int x = 460; x < 640; x += 3)
       for (int c = 0; c < 3; ++c) differ += std::abs(int(a->at(x, y)[c]) - int(b->at(x, y)[c])) > 2;
   REQUIRE(differ == 0);
   // The panel covers the top-left: there the two pictures differ.

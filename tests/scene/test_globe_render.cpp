@@ -43,7 +43,7 @@ glm::dvec3 projectLonLat(const geo::Camera& c, double lonDeg, double latDeg) {
 TEST_CASE("default framing: disc in the middle, sky in the corners", "[scene][globe]") {
   const geo::GeoExtent isabel = geo::GeoExtent::fromDegrees(-83, 23.7, -62, 41.7).value();
   const auto r = render(geo::frameExtent(isabel, geo::radians(45.0), 320.0 / 240.0), 320, 240,
-                        scene::Layers::all());
+                        scene::Layers::parse("globe,graticule,marker").value());
   const io::Image& img = r.image;
   REQUIRE_FALSE(isSky(img.at(160, 100)));
   for (auto [x, y] : {std::pair{0, 0}, std::pair{319, 0}, std::pair{0, 239}, std::pair{319, 239}})
@@ -59,8 +59,8 @@ TEST_CASE("default framing: disc in the middle, sky in the corners", "[scene][gl
     INFO("lon " << lon << " lat " << lat << " at " << px.x << "," << px.y);
     REQUIRE(luma(img.at(int(px.x), int(px.y))) > 2.0 * cell);
   }
-  // The marker ring 7 px right of the target is yellow.
-  const auto* ring = img.at(167, 120);
+  // The marker ring 7 px left of the target is yellow (right of it a graticule label may sit).
+  const auto* ring = img.at(153, 120);
   REQUIRE(ring[0] > 200);
   REQUIRE(ring[1] > 150);
   REQUIRE(ring[2] < 90);

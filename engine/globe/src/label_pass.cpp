@@ -2,6 +2,7 @@
 
 #include <stb_truetype.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <fstream>
@@ -110,6 +111,8 @@ std::size_t LabelPass::draw(gl::Device& device, const geo::Camera& camera,
     const double dist = glm::length(to);
     const double hit = geo::intersectSphere(eye, to / dist, geo::kEarthRadiusMeters - 100.0);
     if (hit > 0.0 && hit < dist * 0.999) continue;
+    // Near the limb labels crowd and read sideways: only where the surface faces the camera.
+    if (glm::dot(glm::normalize(m.positionMeters), -to / dist) < 0.2) continue;
     visible[i] = true;
     pixels[i] = p;
     if (!m.text.empty() && hasFont_)
@@ -131,9 +134,15 @@ std::size_t LabelPass::draw(gl::Device& device, const geo::Camera& camera,
                               {{lo.x, hi.y}, {uvLo.x, uvHi.y}, color, anchor, anchorPx, kind}};
     v.insert(v.end(), {c[0], c[1], c[2], c[0], c[2], c[3]});
   };
+  // Dots closer than 7 px to one already drawn would merge into a smear: thinned in order.
+  std::vector<glm::vec2> dots;
   for (std::size_t i = 0; i < marks.size(); ++i) {
     if (!visible[i] || !marks[i].dot) continue;
     const glm::vec2 c(float(pixels[i].x), float(double(height) - pixels[i].y));
+    const bool crowded = std::any_of(dots.begin(), dots.end(),
+                                     [&](const glm::vec2& d) { return glm::length(d - c) < 7.0f; });
+    if (crowded) continue;
+    dots.push_back(c);
     quad(c - glm::vec2(5.0f), c + glm::vec2(5.0f), glm::vec2(-1.0f), glm::vec2(1.0f), marks[i],
          pixels[i], 1.0f);
   }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <glm/geometric.hpp>
 
 #include "atmoglobe/geo/earth.hpp"
@@ -113,7 +114,23 @@ TileInfo TerrainModel::info(const TileKey& key) const {
     scale *= 0.25;
   }
   TileInfo i = pyramid_[std::size_t(k.level)][std::size_t(k.x + tilesX(k.level) * k.y)];
-  i.errorMeters = float(double(i.errorMeters) * scale);
+  if (k.level == key.level) return i;
+  // Below the pyramid the ancestor's height range would be far too wide (a 600 m tile would
+  // span a whole mountain range's heights). The range is sampled on a 5 × 5 grid instead, with
+  // the error of a mesh of that spacing (two levels up) as margin.
+  const double ancestorError = double(i.errorMeters);
+  i.errorMeters = float(ancestorError * scale);
+  const double margin = ancestorError * scale * 16.0;
+  const TileBounds b = tileBounds(key);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int j = 0; j <= 4; ++j)
+    for (int q = 0; q <= 4; ++q) {
+      const double h = elevation(b.west + (b.east - b.west) * q / 4.0, b.south + (b.north - b.south) * j / 4.0);
+      lo = std::min(lo, h);
+      hi = std::max(hi, h);
+    }
+  i.minMeters = float(std::max(lo - margin, double(i.minMeters)));
+  i.maxMeters = float(std::min(hi + margin, double(i.maxMeters)));
   return i;
 }
 

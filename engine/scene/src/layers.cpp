@@ -65,6 +65,12 @@ Result<Layers> Layers::parse(std::string_view list) {
   return out;
 }
 
+Layer Layers::only() const {
+  for (const auto& [name, layer] : kLayers)
+    if (has(layer)) return layer;
+  return Layer::Globe;
+}
+
 std::string Layers::toString() const {
   std::string s;
   for (const auto& [name, layer] : kLayers)

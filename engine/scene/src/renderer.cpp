@@ -20,6 +20,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
   auto lines = globe::LinePass::create(shaders);
   if (!lines) return lines.error();
   r->lines_ = std::move(lines.value());
+  r->shaders_ = shaders.root();
   auto labels = globe::LabelPass::create(shaders, globe::kDefaultFontPath);
   if (!labels) return labels.error();
   r->labels_ = std::move(labels.value());
@@ -54,8 +55,12 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   timer_.beginPass("gbuffer");
   gbuffer_.bindAndClear(device_.state());
   const bool comparison = settings.comparisonScene();
-  const bool tiles =
-      tiles_ && (settings.layers.has(Layer::Terrain) || settings.layers.has(Layer::Imagery));
+  // Tiles only when they have something to show: heights, or an image to drape. Otherwise
+  // the exact sphere with its procedural colour.
+  const bool heights = settings.layers.has(Layer::Terrain) && terrainModel_ &&
+                       !terrainModel_->heightfield().empty();
+  const bool image = settings.layers.has(Layer::Imagery) && terrain_->hasImagery();
+  const bool tiles = tiles_ && (heights || image);
   terrainStats_ = {};
   const glm::dvec3 light =
       settings.sunDirection
@@ -136,6 +141,13 @@ void Renderer::setTerrain(std::shared_ptr<const globe::TerrainModel> model) {
   // Lines on the terrain take its heights: rebuild them on next use.
   for (auto& [kind, data] : overlays_)
     for (auto& b : data.built) b.reset();
+}
+
+bool Renderer::loadLabelFont(const std::string& path) {
+  auto labels = globe::LabelPass::create(gl::ShaderLibrary(shaders_), path);
+  if (!labels) return false;
+  labels_ = std::move(labels.value());  // without the font: dots only
+  return labels_->hasFont();
 }
 
 void Renderer::setMarks(Overlay overlay, std::vector<OverlayMark> marks) {

@@ -34,6 +34,8 @@ class Layers {
   static const std::vector<std::string>& names();
 
   bool has(Layer layer) const { return (bits_ & unsigned(layer)) != 0; }
+  /** @brief The one layer of a single-layer set (the first in drawing order otherwise). */
+  Layer only() const;
   void set(Layer layer, bool on) {
     bits_ = on ? bits_ | unsigned(layer) : bits_ & ~unsigned(layer);
   }

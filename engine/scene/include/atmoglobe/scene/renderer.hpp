@@ -4,6 +4,7 @@
  * the globe; the present pass resolves it over the sky into an sRGB RGBA8 image with the screen-
  * space marks. Later passes (entry/exit, ray cast) slot in between.
  */
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <memory>
@@ -110,8 +111,9 @@ class Renderer {
   void setOverlay(Overlay overlay, std::vector<OverlayLevel> levels);
   /** @brief Labelled points of one overlay (drawn with its layer; user marks always). */
   void setMarks(Overlay overlay, std::vector<OverlayMark> marks);
-  /** @brief False when the label font could not be read (marks are drawn without text). */
-  bool hasLabelFont() const { return labels_->hasFont(); }
+  /** @brief Loads the TrueType font for labels; false when it cannot be read (marks are then
+   * drawn without text). */
+  bool loadLabelFont(const std::string& path);
   /** @brief Labels placed in the last frame. */
   std::size_t labelsPlaced() const { return labelsPlaced_; }
   /** @brief Terrain to draw as tiles (null: the plain sphere); built tiles are kept. */
@@ -120,6 +122,9 @@ class Renderer {
   void setImagery(const io::Image& image);
   /** @brief What the last frame's terrain pass drew. */
   const globe::TerrainDrawStats& terrainStats() const { return terrainStats_; }
+  /** @brief The last frame's pass 1 targets and ray caster (for tests and tools). */
+  const globe::GBuffer& gbuffer() const { return gbuffer_; }
+  const volume::RayCaster& rayCaster() const { return rayCaster_; }
   /** @brief Samples per pixel of the last frame's volume pass (reads back; slow). */
   VolumeSampleStats volumeSampleStats() const;
 
@@ -133,6 +138,7 @@ class Renderer {
   std::optional<globe::TerrainPass> terrain_;
   std::optional<globe::LinePass> lines_;
   std::optional<globe::LabelPass> labels_;
+  std::filesystem::path shaders_;
   std::map<Overlay, std::vector<OverlayMark>> marks_;
   std::size_t labelsPlaced_ = 0;
   std::vector<globe::Mark> frameMarks(const geo::Camera& camera, const FrameSettings& settings,

@@ -49,6 +49,9 @@ class RayCaster {
                 const RayCastSettings& settings);
   /** @brief Premultiplied RGBA of the volume, camera viewport size. */
   const gl::Texture& output() const { return color_; }
+  /** @brief Camera-relative ray entry and exit points of the last frame (w = 1 where covered). */
+  const gl::Texture& entry() const { return entry_; }
+  const gl::Texture& exit() const { return exit_; }
   /** @brief Per pixel: x = samples taken. */
   const gl::Texture& statistics() const { return stats_; }
   const BoundingMesh& mesh() const { return mesh_; }

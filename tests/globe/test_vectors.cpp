@@ -1,0 +1,178 @@
+// Vector overlays without GL: GSHHG decoding checked against places on the map, GeoJSON (every
+// geometry type, every bad input), the graticule, tessellation, label placement, the track.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "atmoglobe/data/isabel.hpp"
+#include "atmoglobe/data/track.hpp"
+#include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/globe/labels.hpp"
+#include "atmoglobe/globe/vectors.hpp"
+
+using namespace atmo;
+
+namespace {
+
+// Distance in degrees (lon scaled by cos lat) from a place to the nearest point of any line.
+double nearest(const std::vector<globe::Polyline>& lines, double lon, double lat) {
+  double best = 1e9;
+  for (const auto& l : lines)
+    for (const auto& p : l.points)
+      best = std::min(best, std::hypot((p.x - lon) * std::cos(geo::radians(lat)), p.y - lat));
+  return best;
+}
+
+std::filesystem::path writeTemp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("atmoglobe_test_" + name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("GSHHG shorelines decode onto the places they outline", "[globe][vectors]") {
+  auto coast = globe::readGshhg("/usr/share/gmt-gshhg/binned_GSHHS_l.nc", 2);
+  REQUIRE(coast.ok());
+  std::size_t points = 0;
+  for (const auto& l : coast.value()) {
+    points += l.points.size();
+    for (const auto& p : l.points) {
+      REQUIRE(p.x >= -180.0);
+      REQUIRE(p.x <= 180.0);
+      REQUIRE(std::abs(p.y) <= 90.0);
+    }
+  }
+  CHECK(points > 50000);
+  // Coastal points, known to a few km; the low resolution's tolerance is 5 km (0.05°).
+  CHECK(nearest(coast.value(), -75.53, 35.25) < 0.1);  // Cape Hatteras
+  CHECK(nearest(coast.value(), 151.21, -33.86) < 0.1);  // Sydney harbour
+  CHECK(nearest(coast.value(), -5.61, 36.01) < 0.1);   // Tarifa, Gibraltar strait
+  // And far from any coast, nothing.
+  CHECK(nearest(coast.value(), -30.0, 0.0) > 3.0);     // mid-Atlantic
+  // Levels: lakes (2) are there at level 2 and gone at level 1.
+  auto shoresOnly = globe::readGshhg("/usr/share/gmt-gshhg/binned_GSHHS_l.nc", 1);
+  REQUIRE(shoresOnly.ok());
+  CHECK(nearest(coast.value(), -87.0, 44.0) < 0.5);        // Lake Michigan's shore
+  CHECK(nearest(shoresOnly.value(), -87.0, 44.0) > 3.0);
+  CHECK(nearest(shoresOnly.value(), -100.0, 40.0) > 3.0);  // Kansas: no sea shore near
+  // An area floor drops small islands.
+  auto big = globe::readGshhg("/usr/share/gmt-gshhg/binned_GSHHS_l.nc", 2, 1.0e5);
+  REQUIRE(big.ok());
+  CHECK(big->size() < coast->size());
+}
+
+TEST_CASE("GSHHG borders decode, and bad files are one-line errors", "[globe][vectors]") {
+  auto borders = globe::readGshhg("/usr/share/gmt-gshhg/binned_border_l.nc", 1);
+  REQUIRE(borders.ok());
+  CHECK(nearest(borders.value(), -100.0, 49.0) < 0.05);  // the 49th parallel, US–Canada
+  CHECK(nearest(borders.value(), -100.0, 45.0) > 2.0);
+  auto missing = globe::readGshhg("/nonexistent/binned_GSHHS_l.nc", 1);
+  REQUIRE_FALSE(missing.ok());
+  CHECK(missing.error().message.find("/nonexistent/binned_GSHHS_l.nc") != std::string::npos);
+  // A netCDF file of another kind names what it lacks.
+  auto wrong = globe::readGshhg("/usr/share/ferret-vis/data/etopo20.cdf", 1);
+  REQUIRE_FALSE(wrong.ok());
+  CHECK(wrong.error().message.find("GSHHG") != std::string::npos);
+  const auto text = writeTemp("not_netcdf.nc", "plain text");
+  CHECK_FALSE(globe::readGshhg(text.string(), 1).ok());
+}
+
+TEST_CASE("GeoJSON: every geometry type, names and altitudes", "[globe][vectors]") {
+  const auto path = writeTemp("all.geojson", R"({"type": "FeatureCollection", "features": [
+    {"type": "Feature", "properties": {"name": "A"}, "geometry": {"type": "Point", "coordinates": [-75, 35]}},
+    {"type": "Feature", "properties": {}, "geometry": {"type": "MultiPoint", "coordinates": [[1, 2], [3, 4, 500]]}},
+    {"type": "Feature", "properties": {"name": "L"}, "geometry": {"type": "LineString", "coordinates": [[0, 0], [1, 1]]}},
+    {"type": "Feature", "geometry": {"type": "MultiLineString", "coordinates": [[[0, 0], [1, 0]], [[0, 1], [1, 1]]]}},
+    {"type": "Feature", "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 0]]]}},
+    {"type": "Feature", "geometry": {"type": "MultiPolygon", "coordinates": [[[[5, 5], [6, 5], [6, 6], [5, 5]]], [[[7, 7], [8, 7], [8, 8], [7, 7]]]]}},
+    {"type": "Feature", "geometry": {"type": "GeometryCollection", "geometries": [{"type": "Point", "coordinates": [9, 9]}]}},
+    {"type": "Feature", "geometry": null}
+  ]})");
+  auto d = globe::readGeoJson(path.string());
+  REQUIRE(d.ok());
+  CHECK(d->points.size() == 4);
+  CHECK(d->lines.size() == 1 + 2 + 1 + 2);
+  CHECK(d->points[0].name == "A");
+  CHECK(std::isnan(d->points[0].position.z));  // on the terrain
+  CHECK(d->points[2].position.z == 500.0);
+  CHECK(d->lines[0].name == "L");
+  // A bare geometry is a valid document too.
+  const auto bare = writeTemp("bare.geojson", R"({"type": "LineString", "coordinates": [[0, 0], [2, 2]]})");
+  REQUIRE(globe::readGeoJson(bare.string()).ok());
+}
+
+TEST_CASE("GeoJSON: bad inputs are one line naming the file", "[globe][vectors]") {
+  const std::pair<const char*, const char*> bad[] = {
+      {"truncated", R"({"type": "FeatureCollection", "features": [)"},
+      {"no_type", R"({"features": []})"},
+      {"unknown_type", R"({"type": "Circle", "coordinates": [0, 0]})"},
+      {"bad_position", R"({"type": "Point", "coordinates": ["a", 0]})"},
+      {"lat_out_of_range", R"({"type": "Point", "coordinates": [0, 95]})"},
+      {"empty", R"({"type": "FeatureCollection", "features": []})"},
+      {"no_geometry", R"({"type": "Feature", "properties": {}})"},
+  };
+  for (const auto& [name, text] : bad) {
+    const auto path = writeTemp(std::string(name) + ".geojson", text);
+    auto r = globe::readGeoJson(path.string());
+    INFO(name);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().message.find(path.string()) != std::string::npos);
+    CHECK(r.error().message.find('\n') == std::string::npos);
+  }
+  CHECK_FALSE(globe::readGeoJson("/nonexistent/x.geojson").ok());
+}
+
+TEST_CASE("tessellation follows the sphere and takes the short way round", "[globe][vectors]") {
+  globe::Polyline across;
+  across.points = {{179.0, 10.0, 0.0}, {-179.0, 10.0, 0.0}};  // 2° across the antimeridian
+  const auto v = globe::tessellateLines({across}, nullptr, 0.5);
+  REQUIRE(v.size() == 2 * 4);  // four 0.5° steps, not 716
+  for (const auto& p : v) REQUIRE(std::abs(glm::length(glm::dvec3(p.up)) - 1.0) < 1e-6);
+  const auto grid = globe::graticuleLines(10.0);
+  CHECK(grid.size() == 36 + 17);
+}
+
+TEST_CASE("labels never overlap, and priority decides who stays", "[globe][labels]") {
+  std::vector<globe::LabelCandidate> c;
+  // Twenty labels on one spot: at most four fit around it (one per side).
+  for (std::size_t i = 0; i < 20; ++i) c.push_back({{200.0, 200.0}, {60.0, 15.0}, 0, i});
+  c.push_back({{200.0, 200.0}, {60.0, 15.0}, 5, 99});
+  const auto placed = globe::placeLabels(c, 2.0, 640, 480);
+  REQUIRE(placed.size() == 4);
+  CHECK(placed.front().id == 99);
+  for (std::size_t a = 0; a < placed.size(); ++a)
+    for (std::size_t b = a + 1; b < placed.size(); ++b) {
+      const auto& p = placed[a].cornerPx;
+      const auto& q = placed[b].cornerPx;
+      const bool apart = p.x + 60.0 + 2.0 <= q.x || q.x + 60.0 + 2.0 <= p.x ||
+                         p.y + 15.0 + 2.0 <= q.y || q.y + 15.0 + 2.0 <= p.y;
+      REQUIRE(apart);
+    }
+  // Off-screen boxes are not placed.
+  CHECK(globe::placeLabels({{{-100.0, -100.0}, {60.0, 15.0}, 0, 0}}, 2.0, 640, 480).empty());
+}
+
+TEST_CASE("the synthetic storm's track runs north-north-west to the Carolina coast",
+          "[globe][track]") {
+  const auto d = data::isabel::openSynthetic({100, 100, 20});
+  auto track = data::computeTrack(*d);
+  REQUIRE(track.ok());
+  CHECK(track->variable == "P");
+  REQUIRE(track->points.size() == 48);
+  const auto& first = track->points.front();
+  const auto& last = track->points.back();
+  CHECK(last.latitudeDeg > first.latitudeDeg + 5.0);
+  CHECK(last.longitudeDeg < first.longitudeDeg);
+  // Landfall at Drum Inlet, NC (34.9°N, 76.4°W) at hour 36 by the synthetic storm's design;
+  // found within 1° on this 0.2° grid (the pressure minimum is the vortex centre, displaced a
+  // little by the steering flow).
+  const auto& landfall = track->points[35];
+  CHECK(std::abs(landfall.latitudeDeg - 34.9) < 1.0);
+  CHECK(std::abs(landfall.longitudeDeg + 76.4) < 1.0);
+  for (const auto& p : track->points) CHECK(p.value < 0.0);  // P is a perturbation: low inside
+  auto bad = data::computeTrack(*d, "NOPE");
+  REQUIRE_FALSE(bad.ok());
+  CHECK(bad.error().message.find("NOPE") != std::string::npos);
+}

@@ -1,0 +1,234 @@
+// The globe's terrain in the G-buffer against the volume, headless, with known geometry: a ridge
+// in front of the volume hides exactly the pixels where it is nearer than the ray's entry;
+// terrain inside the volume cuts rays at the surface (optical depth in proportion to the path
+// left); terrain and volume scale together with k; no crack between tiles shows the sky.
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+
+#include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/scene/renderer.hpp"
+#include "headless.hpp"
+
+using namespace atmo;
+
+namespace {
+
+constexpr int kW = 160, kH = 100;
+
+scene::Renderer& renderer() {
+  static std::unique_ptr<scene::Renderer> r = [] {
+    auto created = scene::Renderer::create(test::device(), test::shaders());
+    if (!created) FAIL(created.error().message);
+    return std::move(created.value());
+  }();
+  return *r;
+}
+
+// A uniform volume: every voxel 1 (one corner voxel 0 so the value range is 0…1), drawn with a
+// constant, light opacity so no ray saturates and optical depth is proportional to path length.
+void setUniformVolume(scene::FrameSettings& frame, const geo::GeoExtent& extent, double top) {
+  data::Field f{24, 24, 12, std::vector<float>(24 * 24 * 12, 1.0f)};
+  f.values[0] = 0.0f;
+  auto prepared = volume::PreparedVolume::prepare(f, "uniform");
+  REQUIRE(prepared.ok());
+  auto vol = std::make_shared<const volume::PreparedVolume>(std::move(prepared.value()));
+  renderer().setVolume({vol, nullptr, 0.0}, volume::TextureFormat::R32F, false);
+  renderer().setTransferFunction(volume::TransferFunction::fromStops(
+      {{0.0, 1.0, 1.0, 1.0}, {1.0, 1.0, 1.0, 1.0}}, {{0.0, 0.0}, {0.5, 0.03}, {1.0, 0.03}}, 0.0,
+      1.0));
+  frame.placement.extent = extent;
+  frame.placement.bottomMeters = 0.0;
+  frame.placement.topMeters = top;
+  frame.placement.nx = 24;
+  frame.placement.ny = 24;
+  frame.placement.nz = 12;
+  frame.rayCast.earlyTermination = false;
+}
+
+struct Frame {
+  std::vector<float> surface, entry, exit, volume;
+  geo::Camera camera;
+};
+
+Frame draw(const geo::Camera& camera, const scene::FrameSettings& frame) {
+  REQUIRE(renderer().render(camera, frame).ok());
+  return {renderer().gbuffer().position().readRgbaFloat(),
+          renderer().rayCaster().entry().readRgbaFloat(),
+          renderer().rayCaster().exit().readRgbaFloat(),
+          renderer().rayCaster().output().readRgbaFloat(), camera};
+}
+
+double dist(const std::vector<float>& t, std::size_t px) {
+  return glm::length(glm::dvec3(t[4 * px], t[4 * px + 1], t[4 * px + 2]));
+}
+bool covered(const std::vector<float>& t, std::size_t px) { return t[4 * px + 3] > 0.5f; }
+double alpha(const Frame& f, std::size_t px) { return double(f.volume[4 * px + 3]); }
+
+std::shared_ptr<const globe::TerrainModel> model(const std::function<double(double, double)>& h) {
+  // 0.1° cells: finer than every feature below.
+  return globe::TerrainModel::build(globe::Heightfield::fromFunction(3600, 1800, h), false);
+}
+
+scene::FrameSettings frameWith(const std::string& layers, double k) {
+  scene::FrameSettings s;
+  s.layers = scene::Layers::parse(layers).value();
+  s.exaggeration = k;
+  return s;
+}
+
+const geo::GeoExtent kBox = geo::GeoExtent::fromDegrees(-79.0, 33.0, -75.0, 37.0).value();
+
+}  // namespace
+
+TEST_CASE("a ridge in front of the volume hides exactly the pixels it is nearer than",
+          "[scene][terrain]") {
+  // A 6 km ridge along 79.6°W, seen from the west, in front of the volume east of it.
+  renderer().setTerrain(model([](double lon, double) {
+    const double d = (geo::degrees(lon) + 79.6) / 0.3;
+    return 6000.0 * std::exp(-d * d);
+  }));
+  const double k = 4.0;
+  const auto camera = geo::Camera::fromLookAt(
+      geo::LookAt::fromDegrees(-77.0, 35.0, 700.0, 90.0, -6.0).value(), kW, kH,
+      geo::radians(45.0), k);
+  auto withTerrain = frameWith("globe,terrain,volume", k);
+  setUniformVolume(withTerrain, kBox, 10000.0);
+  auto plain = withTerrain;
+  plain.layers = scene::Layers::parse("globe,volume").value();
+  const Frame t = draw(camera, withTerrain);
+  const Frame p = draw(camera, plain);
+
+  std::size_t hidden = 0, compared = 0;
+  for (std::size_t px = 0; px < std::size_t(kW * kH); ++px) {
+    if (!covered(t.entry, px) || !covered(t.surface, px)) continue;
+    const double tS = dist(t.surface, px), tE = dist(t.entry, px), tX = dist(t.exit, px);
+    if (tS < tE * (1.0 - 1e-4)) {
+      // The ridge is nearer than the volume's entry: nothing of the volume may show.
+      REQUIRE(alpha(t, px) == 0.0);
+      if (alpha(p, px) > 0.02) ++hidden;
+    } else if (tS > tX * 1.001 && alpha(p, px) > 0.0) {
+      // The surface is beyond the volume: the ridge changes nothing. 1e-3 is half an 8-bit
+      // step: the same rays, sampled the same way.
+      REQUIRE(std::abs(alpha(t, px) - alpha(p, px)) < 1e-3);
+      ++compared;
+    }
+  }
+  INFO("hidden " << hidden << ", compared " << compared);
+  CHECK(hidden >= 100);  // not vacuous: the ridge hides a visible band of the volume
+  CHECK(compared >= 100);
+}
+
+TEST_CASE("terrain inside the volume cuts rays at the surface", "[scene][terrain]") {
+  // A 6 km mountain in the middle of a 10 km thick volume.
+  renderer().setTerrain(model([](double lon, double lat) {
+    const double dx = (geo::degrees(lon) + 77.0) / 0.8, dy = (geo::degrees(lat) - 35.0) / 0.8;
+    return 6000.0 * std::exp(-dx * dx - dy * dy);
+  }));
+  const double k = 5.0;
+  const auto camera = geo::Camera::fromLookAt(
+      geo::LookAt::fromDegrees(-77.0, 35.0, 500.0, 20.0, -25.0).value(), kW, kH,
+      geo::radians(45.0), k);
+  auto withTerrain = frameWith("globe,terrain,volume", k);
+  setUniformVolume(withTerrain, kBox, 10000.0);
+  auto plain = withTerrain;
+  plain.layers = scene::Layers::parse("globe,volume").value();
+  const Frame t = draw(camera, withTerrain);
+  const Frame p = draw(camera, plain);
+  // Uniform density: optical depth τ = −ln(1 − α) grows in proportion to the path marched.
+  // Where the mountain stands inside the volume, τ with terrain / τ without must be the
+  // fraction of the path left before the surface. Tolerance 0.03 (median) and 0.1 (each
+  // pixel): the march places its last sample within half a step of where the path ends.
+  std::vector<double> errors;
+  for (std::size_t px = 0; px < std::size_t(kW * kH); ++px) {
+    if (!covered(t.entry, px) || !covered(t.surface, px) || !covered(p.surface, px)) continue;
+    const double tE = dist(t.entry, px), tX = dist(t.exit, px);
+    const double tS = dist(t.surface, px), tEnd = std::min(tX, dist(p.surface, px));
+    if (!(tS > tE && tS < tEnd)) continue;
+    const double expected = (tS - tE) / (tEnd - tE);
+    if (expected < 0.1 || expected > 0.9 || alpha(p, px) < 0.05) continue;
+    const double ratio = std::log(1.0 - alpha(t, px)) / std::log(1.0 - alpha(p, px));
+    errors.push_back(std::abs(ratio - expected));
+  }
+  REQUIRE(errors.size() >= 100);
+  std::sort(errors.begin(), errors.end());
+  INFO(errors.size() << " pixels, median error " << errors[errors.size() / 2] << ", max "
+                     << errors.back());
+  CHECK(errors[errors.size() / 2] < 0.03);
+  CHECK(errors.back() < 0.1);
+}
+
+TEST_CASE("terrain and volume scale together when k changes", "[scene][terrain]") {
+  // A 3 km mesa with a flat top, inside a 6 km volume; straight down onto its centre.
+  renderer().setTerrain(model([](double lon, double lat) {
+    const double r = std::hypot(geo::degrees(lon) + 77.0, geo::degrees(lat) - 35.0);
+    return 3000.0 / (1.0 + std::exp((r - 1.0) / 0.05));
+  }));
+  std::vector<double> centreTau;
+  for (double k : {1.0, 3.0, 10.0}) {
+    const auto camera = geo::Camera::fromLookAt(
+        geo::LookAt::fromDegrees(-77.0, 35.0, 450.0, 0.0, -90.0).value(), kW, kH,
+        geo::radians(45.0), k);
+    auto frame = frameWith("globe,terrain,volume", k);
+    setUniformVolume(frame, kBox, 6000.0);
+    const Frame f = draw(camera, frame);
+    const std::size_t centre = std::size_t(kW / 2 + kW * (kH / 2));
+    // The mesa top is drawn at R + 3000·k: 0.5% is what the tiles' screen-space error allows
+    // for at this range.
+    const glm::dvec3 world = camera.positionMeters() +
+                             glm::dvec3(f.surface[4 * centre], f.surface[4 * centre + 1],
+                                        f.surface[4 * centre + 2]);
+    INFO("k " << k);
+    CHECK(glm::length(world) - geo::kEarthRadiusMeters == Approx(3000.0 * k).epsilon(0.005));
+    // A plain pixel inside the extent, off the mesa: the whole column.
+    const glm::dvec3 plainPx =
+        camera.projectToPixel(geo::toCartesian(geo::Cartographic::fromDegrees(-78.6, 33.4), k));
+    const std::size_t off = std::size_t(plainPx.x) + kW * std::size_t(kH - 1 - int(plainPx.y));
+    const double tauCentre = -std::log(1.0 - alpha(f, centre));
+    const double tauPlain = -std::log(1.0 - alpha(f, off));
+    // Half the column stands above the mesa at every k; 5% for the ends of the march.
+    CHECK(tauCentre / tauPlain == Approx(0.5).epsilon(0.05));
+    centreTau.push_back(tauCentre);
+  }
+  // Opacity correction keeps a column's look at any k; the terrain moved with the volume, so
+  // the cut column's optical depth is the same too (2%, the march's end-point error).
+  CHECK(centreTau[1] == Approx(centreTau[0]).epsilon(0.02));
+  CHECK(centreTau[2] == Approx(centreTau[0]).epsilon(0.02));
+}
+
+TEST_CASE("no crack between terrain tiles shows the sky", "[scene][terrain]") {
+  // Rough terrain, strongly exaggerated, seen low towards the horizon with a coarse error
+  // budget: many tiles of different levels meet in view.
+  auto rough = model([](double lon, double lat) {
+    return 600.0 * (1.0 + std::sin(lon * 720.0) * std::cos(lat * 600.0));
+  });
+  renderer().setTerrain(rough);
+  const double k = 5.0;
+  const auto camera = geo::Camera::fromLookAt(
+      geo::LookAt::fromDegrees(-77.0, 35.0, 150.0, 10.0, -6.0).value(), kW * 2, kH * 2,
+      geo::radians(45.0), k);
+  auto frame = frameWith("globe,terrain", k);
+  frame.terrain.maxScreenErrorPx = 8.0;
+  const auto sel = globe::selectTiles(*rough, camera, k, frame.terrain);
+  int shallowest = 99;
+  for (const auto& key : sel.tiles) shallowest = std::min(shallowest, key.level);
+  REQUIRE(sel.deepestLevel - shallowest >= 3);
+  REQUIRE(renderer().render(camera, frame).ok());
+  const auto surface = renderer().gbuffer().position().readRgbaFloat();
+  // A heightfield has no overhangs: going up a column (rows bottom to top in GL order) the
+  // surface ends once, at the skyline. A sky pixel below a surface pixel is a crack.
+  std::size_t skyline = 0;
+  for (int x = 0; x < kW * 2; ++x) {
+    bool sky = false;
+    for (int y = 0; y < kH * 2; ++y) {
+      const bool s = surface[4 * std::size_t(x + kW * 2 * y) + 3] > 0.5f;
+      if (!s) sky = true;
+      INFO("column " << x << " row " << y);
+      REQUIRE_FALSE((s && sky));
+    }
+    skyline += sky ? 1 : 0;
+  }
+  CHECK(skyline > std::size_t(kW));  // the horizon is in view: a crack could show sky
+  CHECK(renderer().terrainStats().tilesDrawn == renderer().terrainStats().tilesWanted);
+}
