@@ -115,8 +115,10 @@ Result<ViewOptions> validate(const ViewOptionsText& t) {
 
 geo::LookAt initialLookAt(const ViewOptions& o, int widthPx, int heightPx) {
   if (o.lookAt) return *o.lookAt;
+  // The data fills 60% of the view: close enough to read the storm, with the coast and the
+  // land around it in view.
   return geo::frameExtent(o.dataExtent, geo::radians(kFovYDegrees),
-                          double(widthPx) / double(heightPx));
+                          double(widthPx) / double(heightPx), 0.6);
 }
 
 geo::Camera makeCamera(const ViewOptions& o, int widthPx, int heightPx) {
