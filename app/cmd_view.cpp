@@ -16,6 +16,8 @@
 #include "atmoglobe/scene/renderer.hpp"
 #include "commands.hpp"
 #include "stats.hpp"
+#include "view_state.hpp"
+#include "viewer_session.hpp"
 
 namespace atmo::app {
 
@@ -140,11 +142,12 @@ int runView(const ViewCommand& cmd) {
     orbit.lookAt = orbit.home;
     scene::FrameSettings frame = options->frame;
     applyVolume(*options, *renderer.value(), frame);
+    ViewerSession session(*options, cmd);
 
     FrameStats stats;
     stats.gl = (*device)->info();
     int frameCount = 0;
-    bool resetWasDown = false;
+    bool resetWasDown = false, frameWasDown = false;
     const auto start = std::chrono::steady_clock::now();
     while (glfwWindowShouldClose(window) == GLFW_FALSE) {
       glfwPollEvents();
@@ -178,7 +181,7 @@ int runView(const ViewCommand& cmd) {
       orbit.lastY = my;
       // ImGui 1.86 has no named keys; GLFW's key state is the source.
       const auto key = [window](int k) { return glfwGetKey(window, k) == GLFW_PRESS; };
-      const bool resetDown = key(GLFW_KEY_R);
+      const bool resetDown = key(GLFW_KEY_R), frameDown = key(GLFW_KEY_F);
       if (!io.WantCaptureKeyboard) {
         const double step = 8.0;
         if (key(GLFW_KEY_LEFT)) orbit.pan(step, 0.0, fbH);
@@ -188,52 +191,44 @@ int runView(const ViewCommand& cmd) {
         if (key(GLFW_KEY_EQUAL) || key(GLFW_KEY_KP_ADD)) orbit.zoom(0.1);
         if (key(GLFW_KEY_MINUS) || key(GLFW_KEY_KP_SUBTRACT)) orbit.zoom(-0.1);
         if (resetDown && !resetWasDown) orbit.lookAt = orbit.home;
+        if (frameDown && !frameWasDown)
+          orbit.lookAt = geo::frameExtent(frame.placement.extent, geo::radians(kFovYDegrees),
+                                          double(fbW) / double(fbH), 0.6);
+        if (key(GLFW_KEY_SPACE) && !session.spaceWasDown) session.playing = !session.playing;
       }
+      session.spaceWasDown = key(GLFW_KEY_SPACE);
       resetWasDown = resetDown;
+      frameWasDown = frameDown;
 
-      const geo::Camera camera = geo::Camera::fromLookAt(
-          orbit.lookAt, fbW, fbH, geo::radians(kFovYDegrees), frame.exaggeration);
-      const auto& times = renderer.value()->passTimes(false);
-
-      ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-      ImGui::Begin("atmoglobe", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
-      ImGui::Text("%.1f FPS (%.2f ms)", double(io.Framerate),
-                  1000.0 / double(std::max(io.Framerate, 1e-3f)));
-      for (const auto& t : times) ImGui::Text("GPU %-8s %7.3f ms", t.pass.c_str(), t.milliseconds);
-      ImGui::Separator();
-      ImGui::Text("Target  %.4f°, %.4f°", geo::degrees(orbit.lookAt.longitudeRadians),
-                  geo::degrees(orbit.lookAt.latitudeRadians));
-      ImGui::Text("Range   %.3f km", orbit.lookAt.rangeMeters / 1000.0);
-      ImGui::Text("Heading %.1f°  Pitch %.1f°", geo::degrees(orbit.lookAt.headingRadians),
-                  geo::degrees(orbit.lookAt.pitchRadians));
-      ImGui::Text("Camera height %.3f km", camera.heightAboveSphereMeters() / 1000.0);
-      ImGui::Separator();
-      ImGui::TextUnformatted("Layers");
-      for (const std::string& name : scene::Layers::names()) {
-        const scene::Layer layer = scene::Layers::parse(name).value().only();
-        bool on = frame.layers.has(layer);
-        if (ImGui::Checkbox(name.c_str(), &on)) frame.layers.set(layer, on);
+      // Never below the terrain: the range grows until the camera clears the drawn surface.
+      geo::Camera camera = geo::Camera::fromLookAt(orbit.lookAt, fbW, fbH,
+                                                   geo::radians(kFovYDegrees), frame.exaggeration);
+      if (options->globe.terrain && frame.layers.has(scene::Layer::Terrain)) {
+        for (int i = 0; i < 60; ++i) {
+          const geo::Cartographic c = geo::toCartographic(camera.positionMeters());
+          const double ground =
+              options->globe.terrain->elevation(c.longitudeRadians, c.latitudeRadians) *
+                  frame.exaggeration + 20.0;
+          if (c.heightMeters > ground) break;
+          orbit.lookAt.rangeMeters *= 1.05;
+          camera = geo::Camera::fromLookAt(orbit.lookAt, fbW, fbH, geo::radians(kFovYDegrees),
+                                           frame.exaggeration);
+        }
       }
-      const auto& terrain = renderer.value()->terrainStats();
-      if (terrain.tilesWanted > 0)
-        ImGui::Text("Tiles %zu drawn, %zu wanted, %zu building (deepest level %d)",
-                    terrain.tilesDrawn, terrain.tilesWanted, terrain.tilesPending,
-                    terrain.deepestLevel);
-      if (ImGui::Button("Reset view (R)")) orbit.lookAt = orbit.home;
-      ImGui::Separator();
-      ImGui::TextWrapped("%s", stats.gl.renderer.c_str());
-      ImGui::TextDisabled("Left drag: pan  Right drag: turn/tilt  Wheel: zoom");
-      ImGui::End();
-      ImGui::Render();
+
+      session.advance(double(io.DeltaTime), *renderer.value(), frame);
+      session.drawPanel(*renderer.value(), frame, orbit.lookAt, orbit.home, camera, stats.gl);
 
       // The window never waits for tiles (ancestors stand in), except for a scripted
       // screenshot, which must show the finished picture.
       frame.waitForTiles = cmd.frames > 0 && frameCount + 1 >= cmd.frames;
+      ImGui::Render();
       if (auto s = renderer.value()->render(camera, frame); !s) {
         printError("view", s.error().message);
         exitCode = kExitFailure;
         break;
       }
+      session.afterRender(*renderer.value());
       renderer.value()->presentToDefault();
       gl::bindDefaultFramebuffer(fbW, fbH);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -252,6 +247,12 @@ int runView(const ViewCommand& cmd) {
       }
       glfwSwapBuffers(window);
       if (last) break;
+    }
+    if (exitCode == kExitOk && !cmd.saveStatePath.empty()) {
+      if (auto s = saveState(cmd.saveStatePath, session.state(orbit.lookAt, frame)); !s) {
+        printError("view", s.error().message);
+        exitCode = kExitFailure;
+      }
     }
     stats.widthPx = fbW;
     stats.heightPx = fbH;

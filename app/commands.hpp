@@ -26,6 +26,7 @@ struct ViewCommand {
   ViewOptionsText view;
   int frames = 0;  // 0: run until the window closes
   std::string screenshotPath;
+  std::string saveStatePath;  // written when the window closes
 };
 int runView(const ViewCommand& command);
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "view_state.hpp"
 
 namespace atmo::app {
 
@@ -49,6 +50,9 @@ int main(int argc, char** argv) {
       ->add_option("--screenshot", view.screenshotPath,
                    "After the last frame, save the window (with its panel) as this PNG")
       ->needs(framesOpt);
+  viewCmd->add_option("--save-state", view.saveStatePath,
+                      "When the window closes, save the view state (camera, time, transfer "
+                      "function, ...) to this JSON file for view/render --state");
 
   RenderCommand render;
   CLI::App* renderCmd = app.add_subcommand("render", "Draw one picture headless (EGL) to a PNG");
@@ -123,6 +127,17 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   spdlog::set_level(spdlog::level::from_str(logLevel));
+
+  // A state file fills the options not given on the command line.
+  for (auto [command, text] : {std::pair{renderCmd, &render.view}, std::pair{viewCmd, &view.view}}) {
+    if (!command->parsed() || text->statePath.empty()) continue;
+    auto state = loadState(text->statePath);
+    if (!state) {
+      printError(command->get_name(), state.error().message);
+      return kExitFailure;
+    }
+    applyState(state.value(), *command, *text);
+  }
 
   if (renderCmd->parsed()) return runRender(render);
   if (infoCmd->parsed()) return runInfo(info);

@@ -61,6 +61,9 @@ void addViewOptions(CLI::App& c, ViewOptionsText& t, const std::string& defaultS
       ->capture_default_str();
   c.add_option("--stats", t.statsPath,
                "Write GL renderer strings, size and GPU ms per pass to this JSON file");
+  c.add_option("--state", t.statePath,
+               "View state JSON (saved by the viewer): dataset, variable, time, camera, "
+               "exaggeration, layers, transfer function, quality; options given here win");
   c.add_flag("--gl-debug", t.glDebug, "Synchronous OpenGL debug output");
   addVolumeOptions(c, t.volume);
   addGlobeOptions(c, t.globe);
@@ -146,15 +149,17 @@ Status openData(const ViewOptionsText& text, ViewOptions& options) {
       data::openDataset(text.data.empty() ? "synthetic:isabel" : text.data, openOptions.value());
   if (!dataset) return dataset.error();
   for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
-  options.dataExtent = dataset.value()->extent();
+  options.dataset = std::shared_ptr<const data::Dataset>(std::move(dataset.value()));
+  const data::Dataset& d = *options.dataset;
+  options.dataExtent = d.extent();
   if (options.frame.layers.has(scene::Layer::Volume)) {
-    auto loaded = loadVolume(*dataset.value(), text.volume);
+    auto loaded = loadVolume(d, text.volume);
     if (!loaded) return loaded.error();
     options.dataExtent = loaded->placement.extent;
     options.loaded = std::move(loaded.value());
   }
   if (options.frame.layers.has(scene::Layer::Track)) {
-    auto track = data::computeTrack(*dataset.value());
+    auto track = data::computeTrack(d);
     if (track)
       options.track = std::move(track.value());
     else

@@ -2,6 +2,7 @@
 // Options every picture-making command shares (render, view, later record and bench), parsed by
 // CLI11 as strings and validated here so each bad value gets one line naming the option.
 #include <CLI/CLI.hpp>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -24,6 +25,7 @@ struct ViewOptionsText {
   double vscale = 1.0;
   std::string layers;
   std::string statsPath;
+  std::string statePath;
   bool glDebug = false;
   VolumeOptionsText volume;
   GlobeOptionsText globe;
@@ -43,6 +45,8 @@ struct ViewOptions {
   std::optional<LoadedVolume> loaded;
   /** Terrain and imagery, when those layers are on. */
   LoadedGlobe globe;
+  /** The opened dataset (the viewer keeps reading steps from it). */
+  std::shared_ptr<const data::Dataset> dataset;
   /** The storm track, when that layer is on and the data has a pressure variable. */
   std::optional<data::StormTrack> track;
 };

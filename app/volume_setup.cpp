@@ -28,14 +28,15 @@ Result<std::vector<double>> numbers(const std::string& option, const std::string
   return v;
 }
 
+}  // namespace
+
 std::string defaultTransfer(const std::string& variable) {
   if (variable == "QCLOUD" || variable == "QICE" || variable == "QSNOW" || variable == "CLOUD")
     return "cloud";
   if (variable == "P" || variable == "W" || variable == "U" || variable == "V") return "diverging";
+  if (variable == "TC") return "thermal";
   return "viridis";
 }
-
-}  // namespace
 
 void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
   c.add_option("--var", t.variable, "Variable to draw")->capture_default_str();
@@ -97,6 +98,42 @@ Result<data::OpenOptions> dataOpenOptions(const VolumeOptionsText& t) {
   return o;
 }
 
+volume::VolumePlacement placementFor(const data::Dataset& d, const std::string& extentText,
+                                     const volume::PreparedVolume& volume) {
+  volume::VolumePlacement p;
+  p.extent = d.extent();
+  if (!extentText.empty()) {
+    auto e = numbers("--extent", extentText, 4, "W,S,E,N");
+    p.extent = geo::GeoExtent::fromDegrees((*e)[0], (*e)[1], (*e)[2], (*e)[3]).value();
+  }
+  p.bottomMeters = d.vertical().values.front();
+  p.topMeters = d.vertical().values.back();
+  // Non-uniform axes are sampled through lookup maps of normalised positions.
+  const auto& e = d.extent();
+  if (!d.longitude().uniform || (e.isGlobal() && !d.longitude().values.empty())) {
+    std::vector<double> pos;
+    for (double lon : d.longitude().values)
+      pos.push_back(e.longitudeOffsetRadians(lon) / e.widthRadians());
+    if (!d.longitude().uniform) p.axes[0] = volume::AxisMap(pos, e.isGlobal());
+  }
+  if (!d.latitude().uniform) {
+    std::vector<double> pos;
+    for (double lat : d.latitude().values)
+      pos.push_back((lat - e.southRadians()) / e.heightRadians());
+    p.axes[1] = volume::AxisMap(pos, false);
+  }
+  if (!d.vertical().uniform) {
+    std::vector<double> pos;
+    const double bottom = d.vertical().values.front(), top = d.vertical().values.back();
+    for (double z : d.vertical().values) pos.push_back((z - bottom) / (top - bottom));
+    p.axes[2] = volume::AxisMap(pos, false);
+  }
+  p.nx = volume.nx();
+  p.ny = volume.ny();
+  p.nz = volume.nz();
+  return p;
+}
+
 Result<LoadedVolume> loadVolume(const data::Dataset& d, const VolumeOptionsText& t) {
   LoadedVolume out;
   auto variable = d.variable(t.variable);
@@ -147,42 +184,15 @@ Result<LoadedVolume> loadVolume(const data::Dataset& d, const VolumeOptionsText&
     hi = (*r)[1];
   }
   const bool file = tfName.size() > 5 && tfName.substr(tfName.size() - 5) == ".json";
-  auto tf = file ? volume::TransferFunction::load(tfName, lo, hi)
-                 : volume::TransferFunction::preset(tfName, lo, hi);
+  auto tf = !t.transferJson.empty()
+                ? volume::TransferFunction::parse(t.transferJson, lo, hi, "state transfer_function")
+            : file ? volume::TransferFunction::load(tfName, lo, hi)
+                   : volume::TransferFunction::preset(tfName, lo, hi);
   if (!tf) return tf.error();
   out.transfer = tf.value();
   if (!t.range.empty()) out.transfer.setRange(lo, hi);
 
-  out.placement.extent = d.extent();
-  if (!t.extent.empty()) {
-    auto e = numbers("--extent", t.extent, 4, "W,S,E,N");
-    out.placement.extent = geo::GeoExtent::fromDegrees((*e)[0], (*e)[1], (*e)[2], (*e)[3]).value();
-  }
-  out.placement.bottomMeters = d.vertical().values.front();
-  out.placement.topMeters = d.vertical().values.back();
-  // Non-uniform axes are sampled through lookup maps of normalised positions.
-  const auto& e = d.extent();
-  if (!d.longitude().uniform || (e.isGlobal() && !d.longitude().values.empty())) {
-    std::vector<double> pos;
-    for (double lon : d.longitude().values)
-      pos.push_back(e.longitudeOffsetRadians(lon) / e.widthRadians());
-    if (!d.longitude().uniform) out.placement.axes[0] = volume::AxisMap(pos, e.isGlobal());
-  }
-  if (!d.latitude().uniform) {
-    std::vector<double> pos;
-    for (double lat : d.latitude().values)
-      pos.push_back((lat - e.southRadians()) / e.heightRadians());
-    out.placement.axes[1] = volume::AxisMap(pos, false);
-  }
-  if (!d.vertical().uniform) {
-    std::vector<double> pos;
-    const double bottom = d.vertical().values.front(), top = d.vertical().values.back();
-    for (double z : d.vertical().values) pos.push_back((z - bottom) / (top - bottom));
-    out.placement.axes[2] = volume::AxisMap(pos, false);
-  }
-  out.placement.nx = out.steps.current->nx();
-  out.placement.ny = out.steps.current->ny();
-  out.placement.nz = out.steps.current->nz();
+  out.placement = placementFor(d, t.extent, *out.steps.current);
   out.rayCast.method = volume::parseMethod(t.method).value();
   out.rayCast.samples = t.samples;
   out.rayCast.stepVoxels = t.step;

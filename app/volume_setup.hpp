@@ -18,6 +18,7 @@ struct VolumeOptionsText {
   std::string variable = "QCLOUD";
   double time = 0.0;
   std::string transfer;  // empty: by variable
+  std::string transferJson;  // a transfer function inline (from a state file); wins over transfer
   std::string range;     // "MIN,MAX"; empty: the step's valid range
   std::string method = "adaptive";
   int samples = 128;
@@ -42,10 +43,15 @@ struct LoadedVolume {
   double quantizationError = 0.0;
 };
 
+/** The transfer-function preset a variable gets by default. */
+std::string defaultTransfer(const std::string& variable);
 /** Checks the option values that need no data (exit 2 on failure). */
 Status validateVolumeOptions(const VolumeOptionsText& text);
 /** The open options DATA needs (the synthetic grid). */
 Result<data::OpenOptions> dataOpenOptions(const VolumeOptionsText& text);
+/** Where @p volume of @p dataset sits (extent, altitudes, non-uniform axes, grid size). */
+volume::VolumePlacement placementFor(const data::Dataset& dataset, const std::string& extentText,
+                                     const volume::PreparedVolume& volume);
 /** Reads and prepares the step (exit 1 on failure). */
 Result<LoadedVolume> loadVolume(const data::Dataset& dataset, const VolumeOptionsText& text);
 

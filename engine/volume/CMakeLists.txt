@@ -2,7 +2,7 @@
 atmo_add_module(volume_core
   SOURCES src/prepared_volume.cpp src/transfer_function.cpp src/bounding_mesh.cpp src/axis_map.cpp
   PUBLIC_DEPS atmo::data atmo::geo glm::glm
-  PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS atmo::io fmt::fmt nlohmann_json::nlohmann_json)
 # volume: the GPU side (spherical volume texture, ray caster).
 atmo_add_module(volume
   SOURCES src/volume_texture.cpp src/ray_caster.cpp

@@ -293,3 +293,89 @@ TEST_CASE("view under X: a screenshot with the globe and the panel", "[cli][wind
                 std::abs(int(a->at(x, y)[2]) - int(b->at(x, y)[2]))) > 20;
   REQUIRE(panel > 500);
 }
+
+namespace {
+
+// Pixels (sampled every 2nd) whose colour differs by more than 2/255 in a channel, inside
+// [x0, x1) × [y0, y1).
+int differingPixels(const atmo::io::Image& a, const atmo::io::Image& b, int x0, int x1, int y0,
+                    int y1) {
+  int n = 0;
+  for (int y = y0; y < y1; y += 2)
+    for (int x = x0; x < x1; x += 2) {
+      bool d = false;
+      for (int c = 0; c < 3; ++c) d = d || std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])) > 2;
+      n += d ? 1 : 0;
+    }
+  return n;
+}
+
+atmo::io::Image image(const fs::path& p) {
+  auto i = atmo::io::readImage(p);
+  if (!i) FAIL(i.error().message);
+  return std::move(i.value());
+}
+
+}  // namespace
+
+TEST_CASE("view state files: saved by the viewer, the same picture in view and render",
+          "[cli][window][state]") {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0')
+    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  const fs::path state = scratch() / "state.json";
+  const std::string common = "--size 960x540 --grid 64x64x16 --log-level warn";
+  // The viewer writes the state of the view it opened with (a camera, a time, k, the preset
+  // transfer function) when it closes.
+  const Run saved = run("view " + common + " --time 30 --vscale 4 --camera=-76,33,2500,20,-60 "
+                        "--frames 2 --save-state " + state.string());
+  INFO(saved.err);
+  REQUIRE(saved.code == 0);
+  REQUIRE(fs::exists(state));
+
+  const fs::path shot = scratch() / "state_view.png", pic = scratch() / "state_render.png";
+  const Run v = run("view --state " + state.string() + " --size 960x540 --frames 3 --screenshot " +
+                    shot.string() + " --log-level warn");
+  INFO(v.err);
+  REQUIRE(v.code == 0);
+  const Run r = run("render --state " + state.string() + " --size 960x540 --out " + pic.string() +
+                    " --log-level warn");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  // Right of the panel and above the colour bar the two pictures are the same frame: same
+  // engine, same state. 2/255 per channel for rounding differences between the contexts.
+  const auto a = image(shot), b = image(pic);
+  CHECK(differingPixels(a, b, 480, 960, 0, 440) == 0);
+
+  // The transfer function came back from the state file exactly: the state's picture is the
+  // picture of the options it was saved from.
+  const fs::path direct = scratch() / "direct.png";
+  REQUIRE(run("render " + common + " --time 30 --vscale 4 --camera=-76,33,2500,20,-60 --out " +
+              direct.string()).code == 0);
+  CHECK(differingPixels(b, image(direct), 0, 960, 0, 540) == 0);
+
+  // Command-line options win over the state: another exaggeration, another picture …
+  const fs::path k20 = scratch() / "k20.png";
+  REQUIRE(run("render --state " + state.string() + " --size 960x540 --vscale 20 --out " +
+              k20.string() + " --log-level warn").code == 0);
+  CHECK(differingPixels(b, image(k20), 0, 960, 0, 540) > 500);
+  // … and steps 0 and 47 of the storm differ.
+  const fs::path t0 = scratch() / "t0.png", t47 = scratch() / "t47.png";
+  REQUIRE(run("render --state " + state.string() + " --size 960x540 --time 0 --out " + t0.string() +
+              " --log-level warn").code == 0);
+  REQUIRE(run("render --state " + state.string() + " --size 960x540 --time 47 --out " +
+              t47.string() + " --log-level warn").code == 0);
+  CHECK(differingPixels(image(t0), image(t47), 0, 960, 0, 540) > 500);
+}
+
+TEST_CASE("bad state files are one line, exit 1", "[cli][state]") {
+  const fs::path bad = scratch() / "bad_state.json";
+  std::ofstream(bad) << "{\"format\": \"something else\"}";
+  for (const std::string& path : {bad.string(), std::string("/no/such/state.json")}) {
+    const Run r = run("render --state " + path + " --out " + (scratch() / "s.png").string());
+    INFO(r.err);
+    REQUIRE(r.code == 1);
+    REQUIRE(lineCount(r.err) == 1);
+    REQUIRE(r.err.find(path) != std::string::npos);
+  }
+}

@@ -149,3 +149,30 @@ TEST_CASE("missing values are filled from valid neighbours only", "[volume][prep
   data::Field empty{2, 2, 2, std::vector<float>(8, NAN)};
   REQUIRE_FALSE(PreparedVolume::prepare(empty, "all missing").ok());
 }
+
+TEST_CASE("transfer functions save and load back identically", "[volume][tf]") {
+  const auto dir = std::filesystem::temp_directory_path();
+  for (const auto& name : volume::TransferFunction::presetNames()) {
+    auto tf = volume::TransferFunction::preset(name, -3.0, 7.5);
+    REQUIRE(tf.ok());
+    // An edited curve: the round trip must keep the points, not only the preset.
+    auto edited = tf.value();
+    edited.setOpacity({{0.0, 0.0}, {0.37, 0.21}, {0.81, 0.05}, {1.0, 0.4}});
+    const auto path = (dir / ("atmoglobe_tf_" + name + ".json")).string();
+    REQUIRE(edited.save(path).ok());
+    auto back = volume::TransferFunction::load(path, 0.0, 1.0);
+    REQUIRE(back.ok());
+    CHECK(back->minValue() == -3.0);
+    CHECK(back->maxValue() == 7.5);
+    CHECK(back->colormapName() == name);
+    // Bit-identical tables: the same stops through the same code (JSON keeps doubles exactly).
+    REQUIRE(back->table() == edited.table());
+  }
+  // Explicit colour stops round-trip too.
+  auto custom = volume::TransferFunction::fromStops({{0.0, 0.1, 0.2, 0.3}, {1.0, 0.9, 0.8, 0.7}},
+                                                    {{0.0, 0.0}, {1.0, 0.5}}, 1.0, 2.0);
+  auto parsed = volume::TransferFunction::parse(custom.toJson(), 0.0, 1.0, "inline");
+  REQUIRE(parsed.ok());
+  REQUIRE(parsed->table() == custom.table());
+  CHECK_FALSE(volume::TransferFunction::parse("{\"opacity\": 3}", 0, 1, "inline").ok());
+}

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
+
+#include "atmoglobe/io/atomic_file.hpp"
 #include <nlohmann/json.hpp>
 
 namespace atmo::volume {
@@ -17,7 +20,7 @@ double srgbToLinear(double c) {
   return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
 }
 
-const std::vector<ColorStop>* colormap(const std::string& name) {
+const std::vector<ColorStop>* namedColormap(const std::string& name) {
   static const std::vector<ColorStop> cloud = {{0.0, 0.55, 0.58, 0.62}, {1.0, 1.0, 1.0, 1.0}};
   // Blue – white – red, for perturbation fields centred on zero.
   static const std::vector<ColorStop> diverging = {
@@ -27,9 +30,20 @@ const std::vector<ColorStop>* colormap(const std::string& name) {
       {0.000, 0.267, 0.005, 0.329}, {0.125, 0.283, 0.141, 0.458}, {0.250, 0.254, 0.265, 0.530},
       {0.375, 0.207, 0.372, 0.553}, {0.500, 0.164, 0.471, 0.558}, {0.625, 0.128, 0.567, 0.551},
       {0.750, 0.135, 0.659, 0.518}, {0.875, 0.267, 0.749, 0.441}, {1.000, 0.993, 0.906, 0.144}};
+  // Magma at nine points of matplotlib's published table.
+  static const std::vector<ColorStop> magma = {
+      {0.000, 0.001, 0.000, 0.014}, {0.125, 0.110, 0.066, 0.296}, {0.250, 0.316, 0.071, 0.485},
+      {0.375, 0.512, 0.130, 0.508}, {0.500, 0.716, 0.215, 0.475}, {0.625, 0.907, 0.318, 0.392},
+      {0.750, 0.987, 0.536, 0.382}, {0.875, 0.996, 0.765, 0.532}, {1.000, 0.987, 0.991, 0.750}};
+  // Thermal: deep blue through cyan, yellow and red to near white, for temperatures.
+  static const std::vector<ColorStop> thermal = {{0.00, 0.02, 0.02, 0.35}, {0.25, 0.10, 0.55, 0.85},
+                                                 {0.50, 0.95, 0.90, 0.30}, {0.75, 0.90, 0.25, 0.10},
+                                                 {1.00, 1.00, 0.95, 0.90}};
   if (name == "cloud") return &cloud;
   if (name == "diverging") return &diverging;
   if (name == "viridis") return &viridis;
+  if (name == "magma") return &magma;
+  if (name == "thermal") return &thermal;
   return nullptr;
 }
 
@@ -55,26 +69,78 @@ double interpolate(const std::vector<Stop>& stops, double x, Get get) {
 }  // namespace
 
 const std::vector<std::string>& TransferFunction::presetNames() {
-  static const std::vector<std::string> names = {"cloud", "diverging", "viridis"};
+  static const std::vector<std::string> names = {"cloud", "diverging", "viridis", "magma",
+                                                  "thermal"};
   return names;
+}
+
+const std::vector<ColorStop>* TransferFunction::colormap(const std::string& name) {
+  return namedColormap(name);
 }
 
 TransferFunction TransferFunction::fromStops(const std::vector<ColorStop>& colors,
                                              const std::vector<OpacityStop>& opacity,
                                              double minValue, double maxValue) {
   TransferFunction tf;
-  tf.table_.resize(kEntries);
-  for (int i = 0; i < kEntries; ++i) {
-    const double x = double(i) / double(kEntries - 1);
-    tf.table_[std::size_t(i)] = glm::vec4(
-        float(srgbToLinear(interpolate(colors, x, [](const ColorStop& s) { return s.r; }))),
-        float(srgbToLinear(interpolate(colors, x, [](const ColorStop& s) { return s.g; }))),
-        float(srgbToLinear(interpolate(colors, x, [](const ColorStop& s) { return s.b; }))),
-        float(std::clamp(interpolate(opacity, x, [](const OpacityStop& s) { return s.a; }), 0.0,
-                         1.0)));
-  }
+  tf.colors_ = colors;
+  tf.opacity_ = opacity;
+  tf.rebuild();
   tf.setRange(minValue, maxValue);
   return tf;
+}
+
+void TransferFunction::rebuild() {
+  table_.resize(kEntries);
+  for (int i = 0; i < kEntries; ++i) {
+    const double x = double(i) / double(kEntries - 1);
+    table_[std::size_t(i)] = glm::vec4(
+        float(srgbToLinear(interpolate(colors_, x, [](const ColorStop& s) { return s.r; }))),
+        float(srgbToLinear(interpolate(colors_, x, [](const ColorStop& s) { return s.g; }))),
+        float(srgbToLinear(interpolate(colors_, x, [](const ColorStop& s) { return s.b; }))),
+        float(std::clamp(interpolate(opacity_, x, [](const OpacityStop& s) { return s.a; }), 0.0,
+                         1.0)));
+  }
+}
+
+void TransferFunction::setOpacity(const std::vector<OpacityStop>& opacity) {
+  if (opacity.empty()) return;
+  opacity_ = opacity;
+  std::stable_sort(opacity_.begin(), opacity_.end(),
+                   [](const OpacityStop& a, const OpacityStop& b) { return a.x < b.x; });
+  for (auto& o : opacity_) {
+    o.x = std::clamp(o.x, 0.0, 1.0);
+    o.a = std::clamp(o.a, 0.0, 1.0);
+  }
+  rebuild();
+}
+
+bool TransferFunction::setColormap(const std::string& name) {
+  const auto* c = namedColormap(name);
+  if (c == nullptr) return false;
+  colors_ = *c;
+  colormapName_ = name;
+  rebuild();
+  return true;
+}
+
+std::string TransferFunction::toJson() const {
+  nlohmann::json j;
+  j["range"] = {min_, max_};
+  if (!colormapName_.empty()) {
+    j["colormap"] = colormapName_;
+  } else {
+    nlohmann::json stops = nlohmann::json::array();
+    for (const auto& c : colors_) stops.push_back({c.x, c.r, c.g, c.b});
+    j["colormap"] = stops;
+  }
+  nlohmann::json opacity = nlohmann::json::array();
+  for (const auto& o : opacity_) opacity.push_back({o.x, o.a});
+  j["opacity"] = opacity;
+  return j.dump(2) + "\n";
+}
+
+Status TransferFunction::save(const std::string& path) const {
+  return io::writeFileAtomic(path, toJson());
 }
 
 Result<TransferFunction> TransferFunction::preset(const std::string& name, double minValue,
@@ -83,16 +149,25 @@ Result<TransferFunction> TransferFunction::preset(const std::string& name, doubl
   if (colors == nullptr)
     return makeError(fmt::format("--tf '{}': unknown preset; expected {} or a .json file", name,
                                  fmt::join(presetNames(), ", ")));
-  return fromStops(*colors, defaultOpacity(name), minValue, maxValue);
+  TransferFunction tf = fromStops(*colors, defaultOpacity(name), minValue, maxValue);
+  tf.colormapName_ = name;
+  return tf;
 }
 
 Result<TransferFunction> TransferFunction::load(const std::string& path, double defaultMin,
                                                 double defaultMax) {
   std::ifstream in(path);
   if (!in) return makeError(fmt::format("{}: cannot open transfer function file", path));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse(text.str(), defaultMin, defaultMax, path);
+}
+
+Result<TransferFunction> TransferFunction::parse(const std::string& text, double defaultMin,
+                                                 double defaultMax, const std::string& path) {
   nlohmann::json j;
   try {
-    in >> j;
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     return makeError(fmt::format("{}: not valid JSON: {}", path, e.what()));
   }
@@ -108,9 +183,11 @@ Result<TransferFunction> TransferFunction::load(const std::string& path, double 
     if (!(lo < hi) || !std::isfinite(lo) || !std::isfinite(hi))
       return fail("\"range\" must have min < max, both finite");
     std::vector<ColorStop> colors;
+    std::string colormapName;
     const auto& cm = j.value("colormap", nlohmann::json("viridis"));
     if (cm.is_string()) {
-      const auto* named = colormap(cm.get<std::string>());
+      colormapName = cm.get<std::string>();
+      const auto* named = namedColormap(cm.get<std::string>());
       if (named == nullptr) return fail("unknown colormap '" + cm.get<std::string>() + "'");
       colors = *named;
     } else {
@@ -133,7 +210,9 @@ Result<TransferFunction> TransferFunction::load(const std::string& path, double 
       if (opacity[i].x < opacity[i - 1].x) return fail("opacity stops must be sorted by x");
     for (const auto& o : opacity)
       if (o.a < 0.0 || o.a > 1.0) return fail("opacity values must lie in 0..1");
-    return fromStops(colors, opacity, lo, hi);
+    TransferFunction tf = fromStops(colors, opacity, lo, hi);
+    tf.colormapName_ = colormapName;
+    return tf;
   } catch (const nlohmann::json::exception& e) {
     return fail(std::string("unexpected content: ") + e.what());
   }

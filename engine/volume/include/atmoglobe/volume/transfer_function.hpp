@@ -20,7 +20,7 @@ class TransferFunction {
  public:
   static constexpr int kEntries = 256;
 
-  /** @brief A named preset over [min, max]: "cloud", "diverging", "viridis". */
+  /** @brief A named preset over [min, max]: cloud, diverging, viridis, magma, thermal. */
   static Result<TransferFunction> preset(const std::string& name, double minValue, double maxValue);
   /** @brief The preset names. */
   static const std::vector<std::string>& presetNames();
@@ -31,6 +31,13 @@ class TransferFunction {
    */
   static Result<TransferFunction> load(const std::string& path, double defaultMin,
                                        double defaultMax);
+  /** @brief The same format from JSON text; errors start with @p where. */
+  static Result<TransferFunction> parse(const std::string& jsonText, double defaultMin,
+                                        double defaultMax, const std::string& where);
+  /** @brief This function in load()'s format (colormap by name when it is a preset's). */
+  std::string toJson() const;
+  /** @brief Writes toJson() atomically. */
+  Status save(const std::string& path) const;
 
   /** @brief A colour stop: position x in 0…1 across the range and an sRGB colour 0…1. */
   struct ColorStop {
@@ -44,6 +51,17 @@ class TransferFunction {
   static TransferFunction fromStops(const std::vector<ColorStop>& colors,
                                     const std::vector<OpacityStop>& opacity, double minValue,
                                     double maxValue);
+  /** @brief The colour stops of a named colormap (null when unknown). */
+  static const std::vector<ColorStop>* colormap(const std::string& name);
+
+  const std::vector<ColorStop>& colorStops() const { return colors_; }
+  const std::vector<OpacityStop>& opacityStops() const { return opacity_; }
+  /** @brief The colormap's preset name, or empty for explicit stops. */
+  const std::string& colormapName() const { return colormapName_; }
+  /** @brief Replaces the opacity stops (sorted by x, α in 0…1) and rebuilds the table. */
+  void setOpacity(const std::vector<OpacityStop>& opacity);
+  /** @brief Replaces the colours by a named colormap's; false when the name is unknown. */
+  bool setColormap(const std::string& name);
 
   /** @brief Linear RGB and opacity (per voxel length) at a value; outside the range α = 0. */
   glm::dvec4 evaluate(double value) const;
@@ -56,7 +74,11 @@ class TransferFunction {
   std::array<double, 2> visibleRange() const;
 
  private:
+  void rebuild();
   std::vector<glm::vec4> table_;
+  std::vector<ColorStop> colors_;
+  std::vector<OpacityStop> opacity_;
+  std::string colormapName_;
   double min_ = 0.0, max_ = 1.0;
 };
 

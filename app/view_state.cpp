@@ -1,0 +1,108 @@
+#include "view_state.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/io/atomic_file.hpp"
+
+namespace atmo::app {
+
+using nlohmann::json;
+
+Status saveState(const std::string& path, const ViewState& s) {
+  json j;
+  j["format"] = "atmoglobe view state";
+  j["version"] = 1;
+  j["data"] = s.data;
+  if (!s.grid.empty()) j["grid"] = s.grid;
+  j["variable"] = s.variable;
+  j["time"] = s.time;
+  j["camera"] = {{"lon_deg", geo::degrees(s.camera.longitudeRadians)},
+                 {"lat_deg", geo::degrees(s.camera.latitudeRadians)},
+                 {"range_km", s.camera.rangeMeters / 1000.0},
+                 {"heading_deg", geo::degrees(s.camera.headingRadians)},
+                 {"pitch_deg", geo::degrees(s.camera.pitchRadians)}};
+  j["vscale"] = s.exaggeration;
+  j["layers"] = s.layers;
+  if (!s.transferJson.empty()) j["transfer_function"] = json::parse(s.transferJson);
+  j["quality"] = {{"method", s.method}, {"step_voxels", s.step}, {"samples", s.samples},
+                  {"format", s.format}};
+  return io::writeFileAtomic(path, j.dump(2) + "\n");
+}
+
+Result<ViewState> loadState(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return makeError(fmt::format("--state {}: cannot open", path));
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    return makeError(fmt::format("--state {}: not valid JSON: {}", path, e.what()));
+  }
+  auto fail = [&](const std::string& what) {
+    return makeError(fmt::format("--state {}: {}", path, what));
+  };
+  if (!j.is_object() || j.value("format", "") != "atmoglobe view state")
+    return fail("not an atmoglobe view state (expected \"format\": \"atmoglobe view state\")");
+  if (j.value("version", 0) != 1) return fail("unsupported version (expected 1)");
+  ViewState s;
+  try {
+    s.data = j.value("data", s.data);
+    s.grid = j.value("grid", s.grid);
+    s.variable = j.value("variable", s.variable);
+    s.time = j.value("time", s.time);
+    if (j.contains("camera")) {
+      const json& c = j.at("camera");
+      auto lookAt = geo::LookAt::fromDegrees(c.at("lon_deg").get<double>(),
+                                             c.at("lat_deg").get<double>(),
+                                             c.at("range_km").get<double>(),
+                                             c.value("heading_deg", 0.0), c.value("pitch_deg", -90.0));
+      if (!lookAt) return fail("camera: " + lookAt.error().message);
+      s.camera = lookAt.value();
+    } else {
+      return fail("missing \"camera\"");
+    }
+    s.exaggeration = j.value("vscale", s.exaggeration);
+    s.layers = j.value("layers", s.layers);
+    if (j.contains("transfer_function")) s.transferJson = j.at("transfer_function").dump();
+    if (j.contains("quality")) {
+      const json& q = j.at("quality");
+      s.method = q.value("method", s.method);
+      s.step = q.value("step_voxels", s.step);
+      s.samples = q.value("samples", s.samples);
+      s.format = q.value("format", s.format);
+    }
+  } catch (const json::exception& e) {
+    return fail(std::string("unexpected content: ") + e.what());
+  }
+  return s;
+}
+
+void applyState(const ViewState& s, const CLI::App& c, ViewOptionsText& t) {
+  auto unset = [&](const char* option) { return c.count(option) == 0; };
+  if (unset("DATA")) t.data = s.data;
+  if (unset("--grid") && !s.grid.empty()) t.volume.grid = s.grid;
+  if (unset("--var")) t.volume.variable = s.variable;
+  if (unset("--time")) t.volume.time = s.time;
+  if (unset("--camera"))
+    t.camera = fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}",
+                           geo::degrees(s.camera.longitudeRadians),
+                           geo::degrees(s.camera.latitudeRadians), s.camera.rangeMeters / 1000.0,
+                           geo::degrees(s.camera.headingRadians),
+                           geo::degrees(s.camera.pitchRadians));
+  if (unset("--vscale")) t.vscale = s.exaggeration;
+  if (unset("--layers") && !s.layers.empty()) t.layers = s.layers;
+  if (unset("--tf") && unset("--range") && !s.transferJson.empty())
+    t.volume.transferJson = s.transferJson;
+  if (unset("--method")) t.volume.method = s.method;
+  if (unset("--step")) t.volume.step = s.step;
+  if (unset("--samples")) t.volume.samples = s.samples;
+  if (unset("--format")) t.volume.format = s.format;
+}
+
+}  // namespace atmo::app

@@ -1,0 +1,40 @@
+#pragma once
+// View state files: the whole view (dataset, variable, time, camera, exaggeration, layers,
+// transfer function, quality) as one JSON object, saved by the viewer and read by
+// `view --state` and `render --state` (docs/USER_GUIDE.md documents the format).
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/geo/camera.hpp"
+#include "options.hpp"
+
+namespace atmo::app {
+
+struct ViewState {
+  std::string data = "synthetic:isabel";
+  std::string grid;  // synthetic grid, when not the full one
+  std::string variable = "QCLOUD";
+  double time = 0.0;
+  geo::LookAt camera;
+  double exaggeration = 1.0;
+  std::string layers;
+  std::string transferJson;  // TransferFunction::toJson()
+  std::string method = "adaptive";
+  double step = 0.5;
+  int samples = 128;
+  std::string format = "r32f";
+};
+
+/** Writes @p state atomically as JSON. */
+Status saveState(const std::string& path, const ViewState& state);
+/** Reads a state file; errors name the file and the key. */
+Result<ViewState> loadState(const std::string& path);
+/**
+ * Puts the state's values into the option text of @p command, except where the option was
+ * given on the command line (which wins).
+ */
+void applyState(const ViewState& state, const CLI::App& command, ViewOptionsText& text);
+
+}  // namespace atmo::app

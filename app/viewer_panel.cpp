@@ -1,0 +1,229 @@
+#include "viewer_panel.hpp"
+
+#include <fmt/format.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+
+namespace atmo::app {
+
+Histogram histogramOf(const volume::PreparedVolume& v, double lo, double hi, int bins) {
+  Histogram h;
+  h.lo = lo;
+  h.hi = hi;
+  h.counts.assign(std::size_t(bins), 0.0);
+  if (!(hi > lo)) return h;
+  const auto& values = v.values();
+  const auto& valid = v.validity();
+  const std::size_t stride = std::max<std::size_t>(1, values.size() / 2000000);
+  for (std::size_t i = 0; i < values.size(); i += stride) {
+    if (valid[i] < 0.5f) continue;
+    const double x = (double(values[i]) - lo) / (hi - lo);
+    if (x < 0.0 || x > 1.0) continue;
+    h.counts[std::min(std::size_t(x * bins), std::size_t(bins - 1))] += 1.0;
+  }
+  return h;
+}
+
+std::array<double, 2> percentileRange(const volume::PreparedVolume& v, double p0, double p1) {
+  const auto& values = v.values();
+  const auto& valid = v.validity();
+  const std::size_t stride = std::max<std::size_t>(1, values.size() / 1000000);
+  std::vector<float> sample;
+  for (std::size_t i = 0; i < values.size(); i += stride)
+    if (valid[i] >= 0.5f) sample.push_back(values[i]);
+  if (sample.empty()) return {v.validMin(), v.validMax()};
+  auto at = [&](double p) {
+    const auto k = std::size_t(std::clamp(p / 100.0, 0.0, 1.0) * double(sample.size() - 1));
+    std::nth_element(sample.begin(), sample.begin() + std::ptrdiff_t(k), sample.end());
+    return double(sample[k]);
+  };
+  double lo = at(p0), hi = at(p1);
+  if (!(hi > lo)) hi = lo + std::max(std::abs(lo) * 1e-3, 1e-12);
+  return {lo, hi};
+}
+
+namespace {
+
+ImU32 srgbColor(const glm::vec4& linear, float alpha) {
+  auto enc = [](float c) {
+    c = std::clamp(c, 0.0f, 1.0f);
+    return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+  };
+  return ImGui::ColorConvertFloat4ToU32(ImVec4(enc(linear.x), enc(linear.y), enc(linear.z), alpha));
+}
+
+}  // namespace
+
+bool drawTransferEditor(volume::TransferFunction& tf, const Histogram& histogram,
+                        TransferEditorState& st, const volume::PreparedVolume* current) {
+  bool changed = false;
+  // Colormap presets.
+  const auto& names = volume::TransferFunction::presetNames();
+  const std::string shown = tf.colormapName().empty() ? "custom" : tf.colormapName();
+  if (ImGui::BeginCombo("Colours", shown.c_str())) {
+    for (const auto& n : names) {
+      if (ImGui::Selectable(n.c_str(), n == tf.colormapName())) {
+        tf.setColormap(n);
+        changed = true;
+      }
+    }
+    ImGui::EndCombo();
+  }
+  // Value range: typed, or from percentiles of the current step.
+  double range[2] = {tf.minValue(), tf.maxValue()};
+  if (ImGui::InputScalarN("Range", ImGuiDataType_Double, range, 2, nullptr, nullptr, "%.4g",
+                          ImGuiInputTextFlags_EnterReturnsTrue) &&
+      range[1] > range[0]) {
+    tf.setRange(range[0], range[1]);
+    changed = true;
+  }
+  if (current != nullptr) {
+    if (ImGui::Button("Auto 1-99%")) {
+      const auto r = percentileRange(*current, 1.0, 99.0);
+      tf.setRange(r[0], r[1]);
+      changed = true;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Full range")) {
+      tf.setRange(current->validMin(), current->validMax() > current->validMin()
+                                           ? current->validMax()
+                                           : current->validMin() + 1.0);
+      changed = true;
+    }
+    ImGui::SameLine();
+  }
+  ImGui::Checkbox("Log histogram", &st.logHistogram);
+
+  // The opacity curve over the histogram.
+  const ImVec2 size(std::max(ImGui::GetContentRegionAvail().x, 220.0f), 130.0f);
+  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  const ImVec2 p1(p0.x + size.x, p0.y + size.y);
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  draw->AddRectFilled(p0, p1, IM_COL32(20, 22, 28, 255));
+  double most = 0.0;
+  for (double c : histogram.counts) most = std::max(most, st.logHistogram ? std::log1p(c) : c);
+  if (most > 0.0) {
+    const float w = size.x / float(histogram.counts.size());
+    for (std::size_t i = 0; i < histogram.counts.size(); ++i) {
+      const double c = st.logHistogram ? std::log1p(histogram.counts[i]) : histogram.counts[i];
+      const float h = float(c / most) * size.y;
+      draw->AddRectFilled(ImVec2(p0.x + w * float(i), p1.y - h), ImVec2(p0.x + w * float(i + 1), p1.y),
+                          IM_COL32(90, 95, 110, 255));
+    }
+  }
+  // The colour strip along the bottom.
+  const auto& table = tf.table();
+  for (int i = 0; i < 64; ++i) {
+    const auto& c = table[std::size_t(i * (volume::TransferFunction::kEntries - 1) / 63)];
+    draw->AddRectFilled(ImVec2(p0.x + size.x * float(i) / 64.0f, p1.y - 6.0f),
+                        ImVec2(p0.x + size.x * float(i + 1) / 64.0f, p1.y), srgbColor(c, 1.0f));
+  }
+  std::vector<volume::TransferFunction::OpacityStop> stops = tf.opacityStops();
+  auto toScreen = [&](const volume::TransferFunction::OpacityStop& s) {
+    return ImVec2(p0.x + float(s.x) * size.x,
+                  p1.y - std::min(float(s.a) / st.curveTop, 1.0f) * size.y);
+  };
+  for (std::size_t i = 1; i < stops.size(); ++i)
+    draw->AddLine(toScreen(stops[i - 1]), toScreen(stops[i]), IM_COL32(255, 200, 60, 255), 2.0f);
+  ImGui::InvisibleButton("curve", size, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  const ImVec2 mouse = ImGui::GetIO().MousePos;
+  const double mx = std::clamp(double((mouse.x - p0.x) / size.x), 0.0, 1.0);
+  const double my = std::clamp(double((p1.y - mouse.y) / size.y), 0.0, 1.0) * double(st.curveTop);
+  int hovered = -1;
+  for (std::size_t i = 0; i < stops.size(); ++i) {
+    const ImVec2 q = toScreen(stops[i]);
+    const bool near = std::hypot(q.x - mouse.x, q.y - mouse.y) < 7.0f;
+    if (near) hovered = int(i);
+    draw->AddCircleFilled(q, near || st.dragging == int(i) ? 6.0f : 4.5f, IM_COL32(255, 230, 120, 255));
+  }
+  if (ImGui::IsItemActivated() && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) st.dragging = hovered;
+  if (st.dragging >= 0 && ImGui::IsMouseDown(ImGuiMouseButton_Left) &&
+      std::size_t(st.dragging) < stops.size()) {
+    // End points keep their x so the curve always spans the range.
+    auto& s = stops[std::size_t(st.dragging)];
+    if (st.dragging > 0 && std::size_t(st.dragging) + 1 < stops.size())
+      s.x = std::clamp(mx, stops[std::size_t(st.dragging) - 1].x, stops[std::size_t(st.dragging) + 1].x);
+    s.a = my;
+    tf.setOpacity(stops);
+    changed = true;
+  }
+  if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) st.dragging = -1;
+  if (ImGui::IsItemHovered() && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left) && hovered < 0) {
+    stops.push_back({mx, my});
+    tf.setOpacity(stops);
+    changed = true;
+  }
+  if (ImGui::IsItemHovered() && ImGui::IsMouseClicked(ImGuiMouseButton_Right) && hovered > 0 &&
+      std::size_t(hovered) + 1 < stops.size()) {
+    stops.erase(stops.begin() + hovered);
+    tf.setOpacity(stops);
+    changed = true;
+  }
+  ImGui::SliderFloat("Curve top", &st.curveTop, 0.01f, 1.0f, "opacity %.2f/voxel",
+                     ImGuiSliderFlags_Logarithmic);
+  ImGui::TextDisabled("Drag points, double-click to add, right-click to remove");
+
+  // Save and load.
+  char path[512];
+  std::snprintf(path, sizeof(path), "%s", st.path.c_str());
+  if (ImGui::InputText("TF file", path, sizeof(path))) st.path = path;
+  if (ImGui::Button("Save TF")) {
+    auto s = tf.save(st.path);
+    st.message = s ? "saved " + st.path : s.error().message;
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Load TF")) {
+    auto loaded = volume::TransferFunction::load(st.path, tf.minValue(), tf.maxValue());
+    if (loaded) {
+      tf = loaded.value();
+      changed = true;
+      st.message = "loaded " + st.path;
+    } else {
+      st.message = loaded.error().message;
+    }
+  }
+  if (!st.message.empty()) ImGui::TextWrapped("%s", st.message.c_str());
+  return changed;
+}
+
+void drawColorBar(const volume::TransferFunction& tf, const std::string& variable,
+                  const std::string& units, float width, float height) {
+  ImDrawList* draw = ImGui::GetForegroundDrawList();
+  const float barW = 260.0f, barH = 14.0f;
+  const ImVec2 p0(width - barW - 24.0f, height - 46.0f);
+  draw->AddRectFilled(ImVec2(p0.x - 8, p0.y - 22), ImVec2(p0.x + barW + 8, p0.y + barH + 22),
+                      IM_COL32(0, 0, 0, 150), 4.0f);
+  const auto& table = tf.table();
+  for (int i = 0; i < 64; ++i) {
+    const auto& c = table[std::size_t(i * (volume::TransferFunction::kEntries - 1) / 63)];
+    draw->AddRectFilled(ImVec2(p0.x + barW * float(i) / 64.0f, p0.y),
+                        ImVec2(p0.x + barW * float(i + 1) / 64.0f, p0.y + barH),
+                        srgbColor(c, 1.0f));
+  }
+  draw->AddRect(p0, ImVec2(p0.x + barW, p0.y + barH), IM_COL32(200, 200, 200, 255));
+  const std::string title = units.empty() ? variable : fmt::format("{} ({})", variable, units);
+  draw->AddText(ImVec2(p0.x, p0.y - 18.0f), IM_COL32(230, 230, 230, 255), title.c_str());
+  const std::string lo = fmt::format("{:.3g}", tf.minValue()), hi = fmt::format("{:.3g}", tf.maxValue());
+  draw->AddText(ImVec2(p0.x, p0.y + barH + 3.0f), IM_COL32(230, 230, 230, 255), lo.c_str());
+  const float hiW = ImGui::CalcTextSize(hi.c_str()).x;
+  draw->AddText(ImVec2(p0.x + barW - hiW, p0.y + barH + 3.0f), IM_COL32(230, 230, 230, 255),
+                hi.c_str());
+}
+
+std::string uniqueFileName(const std::string& prefix, const std::string& extension) {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char stamp[32];
+  std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", &local);
+  std::string name = fmt::format("{}-{}.{}", prefix, stamp, extension);
+  for (int n = 2; std::filesystem::exists(name); ++n)
+    name = fmt::format("{}-{}-{}.{}", prefix, stamp, n, extension);
+  return name;
+}
+
+}  // namespace atmo::app

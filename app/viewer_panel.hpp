@@ -1,0 +1,46 @@
+#pragma once
+// Widgets of the viewer's panel that are more than a line of ImGui: the transfer-function
+// editor (opacity curve over the variable's histogram), the colour bar, file names.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "atmoglobe/volume/prepared_volume.hpp"
+#include "atmoglobe/volume/transfer_function.hpp"
+
+namespace atmo::app {
+
+/** Counts of valid values in bins over [lo, hi]. */
+struct Histogram {
+  std::vector<double> counts;
+  double lo = 0.0, hi = 1.0;
+};
+Histogram histogramOf(const volume::PreparedVolume& volume, double lo, double hi, int bins = 96);
+/** The values at two percentiles (0…100) of the valid voxels (sampled, at most ~1 M). */
+std::array<double, 2> percentileRange(const volume::PreparedVolume& volume, double lowPercent,
+                                      double highPercent);
+
+struct TransferEditorState {
+  bool logHistogram = true;
+  float curveTop = 0.25f;  ///< opacity at the top of the curve canvas
+  int dragging = -1;
+  std::string path = "transfer.json";
+  std::string message;
+};
+
+/**
+ * The editor: colormap presets, value range (typed), the opacity curve with draggable points
+ * over the histogram (drag to move, double-click to add, right-click to remove), save/load.
+ * @return true when the function changed (the picture should follow).
+ */
+bool drawTransferEditor(volume::TransferFunction& tf, const Histogram& histogram,
+                        TransferEditorState& state, const volume::PreparedVolume* current);
+
+/** A colour bar with the range and units, bottom right of the viewport. */
+void drawColorBar(const volume::TransferFunction& tf, const std::string& variable,
+                  const std::string& units, float viewportWidth, float viewportHeight);
+
+/** "PREFIX-YYYYmmdd-HHMMSS.EXT" in the current folder, with -2, -3 … so nothing is overwritten. */
+std::string uniqueFileName(const std::string& prefix, const std::string& extension);
+
+}  // namespace atmo::app

@@ -1,0 +1,332 @@
+#include "viewer_session.hpp"
+
+#include <fmt/format.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/io/image.hpp"
+
+namespace atmo::app {
+
+ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
+    : dataSpec_(cmd.view.data.empty() ? "synthetic:isabel" : cmd.view.data),
+      grid_(cmd.view.volume.grid),
+      dataset_(o.dataset),
+      variable_(cmd.view.volume.variable),
+      time_(cmd.view.volume.time) {
+  openPath_ = dataSpec_;
+  recent_.push_back(dataSpec_);
+  if (o.loaded) {
+    tf_ = o.loaded->transfer;
+    hasTf_ = true;
+    units_ = o.loaded->units;
+    format_ = o.loaded->format;
+    interpolate_ = o.loaded->steps.next != nullptr || true;
+  }
+  if (dataset_ && o.frame.layers.has(scene::Layer::Volume)) {
+    stream_ = std::make_unique<VolumeStream>(dataset_, variable_);
+    if (o.loaded) {
+      const auto s0 = std::size_t(std::floor(time_));
+      stream_->seed(s0, o.loaded->steps.current);
+      if (o.loaded->steps.next) stream_->seed(s0 + 1, o.loaded->steps.next);
+      shown_ = o.loaded->steps.current;
+      shownNext_ = o.loaded->steps.next;
+      shownFraction_ = o.loaded->steps.fraction;
+      histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
+    }
+  }
+}
+
+void ViewerSession::applyTransfer(scene::Renderer& renderer) {
+  renderer.setTransferFunction(tf_);
+  if (shown_) histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
+  tfDirty_ = false;
+}
+
+void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::FrameSettings& frame) {
+  if (!stream_) return;
+  const std::size_t steps = std::max<std::size_t>(stream_->dataset().time().size(), 1);
+  const double last = double(steps - 1);
+  double next = time_;
+  if (playing) {
+    next += seconds * double(speed_);
+    if (next > last + (loop_ ? 1.0 : 0.0) - 1e-9) {
+      if (loop_) {
+        next = std::fmod(next, double(steps));
+      } else {
+        next = last;
+        playing = false;
+      }
+    }
+  }
+  // The steps the new time needs; without interpolation, whole steps only.
+  auto s0 = std::size_t(std::floor(next));
+  double fraction = interpolate_ ? next - double(s0) : 0.0;
+  if (s0 >= steps) s0 = steps - 1;
+  std::optional<std::size_t> s1;
+  if (fraction > 1e-6) s1 = (s0 + 1) % steps;
+  auto p0 = stream_->get(s0, +1);
+  auto p1 = s1 ? stream_->get(*s1, +1) : nullptr;
+  waiting_ = !p0 || (s1 && !p1);
+  if (waiting_) {
+    // Playback holds still rather than skipping a step it has not got.
+    if (playing) ++waits_;
+    if (!playing) time_ = next;  // a slider move: show the step once it arrives
+    return;
+  }
+  time_ = next;
+  if (p0 != shown_ || p1 != shownNext_ || std::abs(fraction - shownFraction_) > 1e-9 || formatDirty_) {
+    const bool firstOfVariable = resetTfOnNext_;
+    if (resetTfOnNext_) {
+      // A new variable: its default preset over its own range.
+      const std::string preset = defaultTransfer(variable_);
+      double lo = p0->validMin(), hi = p0->validMax();
+      if (preset == "diverging") {
+        const double m = std::max(std::abs(lo), std::abs(hi));
+        lo = -m;
+        hi = m;
+      }
+      if (!(hi > lo)) hi = lo + 1.0;
+      tf_ = volume::TransferFunction::preset(preset, lo, hi).value();
+      hasTf_ = true;
+      resetTfOnNext_ = false;
+    }
+    volume::VolumeSteps vs{p0, p1, s1 ? fraction : 0.0};
+    if (frame.placement.nx != p0->nx() || frame.placement.ny != p0->ny() ||
+        frame.placement.nz != p0->nz()) {
+      const double k = frame.placement.exaggeration;
+      frame.placement = placementFor(stream_->dataset(), "", *p0);
+      frame.placement.exaggeration = k;
+    }
+    renderer.setVolume(vs, format_, frame.placement.extent.isGlobal());
+    shown_ = p0;
+    shownNext_ = p1;
+    shownFraction_ = fraction;
+    formatDirty_ = false;
+    if (firstOfVariable || !hasTf_) tfDirty_ = true;
+    histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
+  }
+  if (tfDirty_) applyTransfer(renderer);
+}
+
+void ViewerSession::startOpen(const std::string& path) {
+  const std::string grid = grid_;
+  opening_ = std::async(std::launch::async, [path, grid]() -> Result<std::unique_ptr<data::Dataset>> {
+    data::OpenOptions o;
+    if (!grid.empty())
+      if (auto g = data::GridSize::parse(grid)) o.syntheticGrid = g.value();
+    return data::openDataset(path, o);
+  });
+  message_ = "opening " + path + " …";
+}
+
+void ViewerSession::finishOpen(scene::Renderer& renderer, scene::FrameSettings& frame,
+                               geo::LookAt& lookAt) {
+  if (!opening_.valid() || opening_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+    return;
+  auto opened = opening_.get();
+  if (!opened) {
+    message_ = opened.error().message;
+    return;
+  }
+  dataset_ = std::shared_ptr<const data::Dataset>(std::move(opened.value()));
+  if (dataset_->variables().empty()) {
+    message_ = dataset_->source() + ": no variable to draw";
+    return;
+  }
+  dataSpec_ = openPath_;
+  if (std::find(recent_.begin(), recent_.end(), openPath_) == recent_.end())
+    recent_.insert(recent_.begin(), openPath_);
+  if (!dataset_->variable(variable_)) variable_ = dataset_->variables().front().name;
+  units_ = dataset_->variable(variable_).value()->units;
+  stream_ = std::make_unique<VolumeStream>(dataset_, variable_);
+  shown_.reset();
+  shownNext_.reset();
+  frame.placement.nx = 0;  // a new grid: placed on its first step
+  time_ = std::min(time_, double(std::max<std::size_t>(dataset_->time().size(), 1) - 1));
+  resetTfOnNext_ = true;
+  frame.layers.set(scene::Layer::Volume, true);
+  lookAt = geo::frameExtent(dataset_->extent(), geo::radians(kFovYDegrees), 16.0 / 9.0, 0.6);
+  (void)renderer;
+  message_ = "opened " + dataset_->source();
+}
+
+void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& frame,
+                              geo::LookAt& lookAt, const geo::LookAt& home,
+                              const geo::Camera& camera, const gl::GlInfo& gl) {
+  finishOpen(renderer, frame, lookAt);
+  const ImGuiIO& io = ImGui::GetIO();
+  ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(300, 0), ImVec2(420, io.DisplaySize.y - 20));
+  ImGui::Begin("atmoglobe", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  ImGui::Text("%.1f FPS (%.1f ms)", double(io.Framerate), 1000.0 / double(std::max(io.Framerate, 1e-3f)));
+
+  if (ImGui::CollapsingHeader("Data", ImGuiTreeNodeFlags_DefaultOpen)) {
+    char path[512];
+    std::snprintf(path, sizeof(path), "%s", openPath_.c_str());
+    if (ImGui::InputText("Path", path, sizeof(path))) openPath_ = path;
+    if (ImGui::Button(opening_.valid() ? "Opening…" : "Open") && !opening_.valid())
+      startOpen(openPath_);
+    ImGui::SameLine();
+    if (ImGui::BeginCombo("##recent", "Recent", ImGuiComboFlags_NoPreview)) {
+      for (const auto& r : recent_)
+        if (ImGui::Selectable(r.c_str())) openPath_ = r;
+      ImGui::EndCombo();
+    }
+    if (dataset_) {
+      ImGui::TextWrapped("%s: %zu×%zu×%zu, %zu steps", dataset_->source().c_str(),
+                         dataset_->longitude().size(), dataset_->latitude().size(),
+                         dataset_->vertical().size(), dataset_->time().size());
+      if (ImGui::BeginCombo("Variable", variable_.c_str())) {
+        for (const auto& v : dataset_->variables()) {
+          const std::string label = fmt::format("{} ({}) {}", v.name, v.units, v.longName);
+          if (ImGui::Selectable(label.c_str(), v.name == variable_) && v.name != variable_ && stream_) {
+            variable_ = v.name;
+            units_ = v.units;
+            stream_->setVariable(variable_);
+            resetTfOnNext_ = true;
+          }
+        }
+        ImGui::EndCombo();
+      }
+    }
+    if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
+  }
+
+  if (stream_ && hasTf_ && ImGui::CollapsingHeader("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (drawTransferEditor(tf_, histogram_, tfEditor_, shown_.get())) tfDirty_ = true;
+  }
+
+  if (stream_ && ImGui::CollapsingHeader("Time", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const auto& d = stream_->dataset();
+    const int steps = int(std::max<std::size_t>(d.time().size(), 1));
+    int step = int(std::floor(time_));
+    const std::string label =
+        std::size_t(step) < d.timeLabels().size() ? d.timeLabels()[std::size_t(step)] : "";
+    if (ImGui::SliderInt("Step", &step, 0, steps - 1, fmt::format("%d  {}", label).c_str()))
+      time_ = double(step);
+    if (ImGui::Button(playing ? "Pause (space)" : "Play (space)")) playing = !playing;
+    ImGui::SameLine();
+    ImGui::Checkbox("Loop", &loop_);
+    ImGui::SameLine();
+    ImGui::Checkbox("Interpolate", &interpolate_);
+    ImGui::SliderFloat("Speed", &speed_, 0.1f, 12.0f, "%.1f steps/s", ImGuiSliderFlags_Logarithmic);
+    if (waiting_)
+      ImGui::TextColored(ImVec4(1.0f, 0.7f, 0.2f, 1.0f), "waiting for step %d (reading, preparing)",
+                         int(std::floor(time_)));
+    else
+      ImGui::Text("steps ready: %zu hits, %zu misses; playback waited %zu frames",
+                  stream_->hits(), stream_->misses(), waits_);
+    if (!stream_->error().empty()) ImGui::TextWrapped("%s", stream_->error().c_str());
+  }
+
+  if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
+    float k = float(frame.exaggeration);
+    if (ImGui::SliderFloat("Exaggeration", &k, 1.0f, 100.0f, "%.1f x", ImGuiSliderFlags_Logarithmic))
+      frame.exaggeration = double(k);
+    ImGui::Text("Target %.3f°, %.3f°  range %.1f km", geo::degrees(lookAt.longitudeRadians),
+                geo::degrees(lookAt.latitudeRadians), lookAt.rangeMeters / 1000.0);
+    ImGui::Text("Heading %.1f°  pitch %.1f°  height %.2f km", geo::degrees(lookAt.headingRadians),
+                geo::degrees(lookAt.pitchRadians), camera.heightAboveSphereMeters() / 1000.0);
+    if (ImGui::Button("Reset (R)")) lookAt = home;
+    ImGui::SameLine();
+    if (ImGui::Button("Frame data (F)"))
+      lookAt = geo::frameExtent(frame.placement.extent, geo::radians(kFovYDegrees),
+                                double(camera.widthPx()) / double(camera.heightPx()), 0.6);
+    ImGui::SameLine();
+    if (ImGui::Button("Screenshot")) screenshotRequested_ = true;
+    ImGui::SameLine();
+    if (ImGui::Button("Save view")) {
+      const std::string name = uniqueFileName("atmoglobe-view", "json");
+      auto s = saveState(name, state(lookAt, frame));
+      message_ = s ? "saved " + name : s.error().message;
+    }
+    ImGui::TextDisabled("Drag: pan  Right drag: turn/tilt  Wheel: zoom");
+  }
+
+  if (ImGui::CollapsingHeader("Rendering")) {
+    int method = frame.rayCast.method == volume::Method::Paper ? 1 : 0;
+    if (ImGui::Combo("Method", &method, "adaptive\0paper\0"))
+      frame.rayCast.method = method == 1 ? volume::Method::Paper : volume::Method::Adaptive;
+    if (frame.rayCast.method == volume::Method::Adaptive) {
+      float step = float(frame.rayCast.stepVoxels);
+      if (ImGui::SliderFloat("Step", &step, 0.125f, 4.0f, "%.3f voxel", ImGuiSliderFlags_Logarithmic))
+        frame.rayCast.stepVoxels = double(step);
+      ImGui::Checkbox("Empty-space skipping", &frame.rayCast.emptySpaceSkipping);
+    } else {
+      ImGui::SliderInt("Samples", &frame.rayCast.samples, 16, 1024);
+    }
+    int format = format_ == volume::TextureFormat::R32F ? 0 : format_ == volume::TextureFormat::R16F ? 1 : 2;
+    if (ImGui::Combo("Texture", &format, "r32f\0r16f\0r8\0")) {
+      format_ = format == 0 ? volume::TextureFormat::R32F
+                : format == 1 ? volume::TextureFormat::R16F
+                              : volume::TextureFormat::R8;
+      formatDirty_ = true;
+    }
+    float sse = float(frame.terrain.maxScreenErrorPx);
+    if (ImGui::SliderFloat("Terrain error", &sse, 0.5f, 16.0f, "%.1f px", ImGuiSliderFlags_Logarithmic))
+      frame.terrain.maxScreenErrorPx = double(sse);
+  }
+
+  if (ImGui::CollapsingHeader("Layers")) {
+    for (const std::string& name : scene::Layers::names()) {
+      const scene::Layer layer = scene::Layers::parse(name).value().only();
+      bool on = frame.layers.has(layer);
+      if (ImGui::Checkbox(name.c_str(), &on)) frame.layers.set(layer, on);
+    }
+  }
+
+  if (ImGui::CollapsingHeader("Stats")) {
+    for (const auto& t : renderer.passTimes(false))
+      ImGui::Text("GPU %-10s %7.2f ms", t.pass.c_str(), t.milliseconds);
+    const auto& terrain = renderer.terrainStats();
+    if (terrain.tilesWanted > 0)
+      ImGui::Text("tiles %zu drawn / %zu wanted, %zu building, level ≤ %d", terrain.tilesDrawn,
+                  terrain.tilesWanted, terrain.tilesPending, terrain.deepestLevel);
+    if (ImGui::Button("Measure samples/pixel")) measureSamples_ = true;
+    if (samplesPerPixel_ >= 0.0) {
+      ImGui::SameLine();
+      ImGui::Text("%.1f", samplesPerPixel_);
+    }
+    ImGui::TextWrapped("%s", gl.renderer.c_str());
+  }
+  ImGui::End();
+
+  if (hasTf_ && frame.layers.has(scene::Layer::Volume))
+    drawColorBar(tf_, variable_, units_, io.DisplaySize.x, io.DisplaySize.y);
+}
+
+void ViewerSession::afterRender(scene::Renderer& renderer) {
+  if (measureSamples_) {
+    samplesPerPixel_ = renderer.volumeSampleStats().meanSamples;
+    measureSamples_ = false;
+  }
+  if (!screenshotRequested_) return;
+  screenshotRequested_ = false;
+  const std::string name = uniqueFileName("atmoglobe", "png");
+  auto s = io::writePng(name, renderer.readOutput());
+  message_ = s ? "saved " + name : s.error().message;
+}
+
+ViewState ViewerSession::state(const geo::LookAt& lookAt, const scene::FrameSettings& frame) const {
+  ViewState s;
+  s.data = dataSpec_;
+  s.grid = grid_;
+  s.variable = variable_;
+  s.time = interpolate_ ? time_ : std::floor(time_);
+  s.camera = lookAt;
+  s.exaggeration = frame.exaggeration;
+  s.layers = frame.layers.toString();
+  if (hasTf_) s.transferJson = tf_.toJson();
+  s.method = volume::toString(frame.rayCast.method);
+  s.step = frame.rayCast.stepVoxels;
+  s.samples = frame.rayCast.samples;
+  s.format = volume::toString(format_);
+  return s;
+}
+
+}  // namespace atmo::app

@@ -1,0 +1,67 @@
+#pragma once
+// What the viewer window holds besides the camera: the dataset and its time steps (streamed),
+// the transfer function being edited, playback, and the panel that drives them.
+#include <future>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "atmoglobe/gl/context.hpp"
+#include "atmoglobe/scene/renderer.hpp"
+#include "commands.hpp"
+#include "options.hpp"
+#include "view_state.hpp"
+#include "viewer_panel.hpp"
+#include "volume_stream.hpp"
+
+namespace atmo::app {
+
+class ViewerSession {
+ public:
+  ViewerSession(const ViewOptions& options, const ViewCommand& command);
+  /** Moves playback on by @p seconds (never past a step that is not ready) and hands the
+   * steps to draw to the renderer. */
+  void advance(double seconds, scene::Renderer& renderer, scene::FrameSettings& frame);
+  /** The panel: data, transfer function, time, view, rendering, layers, stats. */
+  void drawPanel(scene::Renderer& renderer, scene::FrameSettings& frame, geo::LookAt& lookAt,
+                 const geo::LookAt& home, const geo::Camera& camera, const gl::GlInfo& gl);
+  /** Work that needs the finished frame (the screenshot button). */
+  void afterRender(scene::Renderer& renderer);
+  /** The whole view, for a state file. */
+  ViewState state(const geo::LookAt& lookAt, const scene::FrameSettings& frame) const;
+
+  bool playing = false;
+  bool spaceWasDown = false;
+
+ private:
+  void applyTransfer(scene::Renderer& renderer);
+  void startOpen(const std::string& path);
+  void finishOpen(scene::Renderer& renderer, scene::FrameSettings& frame, geo::LookAt& lookAt);
+
+  std::string dataSpec_, grid_;
+  std::shared_ptr<const data::Dataset> dataset_;
+  std::unique_ptr<VolumeStream> stream_;
+  std::string variable_, units_;
+  volume::TransferFunction tf_;
+  bool hasTf_ = false, tfDirty_ = false, resetTfOnNext_ = false;
+  volume::TextureFormat format_ = volume::TextureFormat::R32F;
+  bool formatDirty_ = false;
+  TransferEditorState tfEditor_;
+  Histogram histogram_;
+  std::shared_ptr<const volume::PreparedVolume> shown_, shownNext_;
+  double shownFraction_ = -1.0;
+  double time_ = 0.0;
+  bool loop_ = true, interpolate_ = true;
+  float speed_ = 2.0f;  // steps per second
+  bool waiting_ = false;
+  std::size_t waits_ = 0;
+  bool screenshotRequested_ = false;
+  std::string message_;
+  std::string openPath_;
+  std::vector<std::string> recent_;
+  std::future<Result<std::unique_ptr<data::Dataset>>> opening_;
+  double samplesPerPixel_ = -1.0;
+  bool measureSamples_ = false;
+};
+
+}  // namespace atmo::app
