@@ -36,6 +36,9 @@ void addGlobeOptions(CLI::App& c, GlobeOptionsText& t) {
   c.add_option("--overlay", t.overlay,
                "GeoJSON file of points and lines to draw (names from properties.name; a third "
                "coordinate is an altitude in metres, otherwise on the terrain)");
+  c.add_option("--globe-opacity", t.globeOpacity,
+               "Opacity of the ground (0.05..1); below 1 data under the surface shows through")
+      ->capture_default_str();
   c.add_option("--sun", t.sun,
                "LON,LAT of the sub-solar point in degrees; default lights from above the camera");
 }
@@ -44,6 +47,9 @@ Status validateGlobeOptions(const GlobeOptionsText& t, scene::FrameSettings& fra
   if (!(t.maxScreenError >= 0.25 && t.maxScreenError <= 64.0))
     return makeError(fmt::format("--max-sse {}: expected pixels from 0.25 to 64", t.maxScreenError));
   frame.terrain.maxScreenErrorPx = t.maxScreenError;
+  if (!(t.globeOpacity >= 0.05 && t.globeOpacity <= 1.0))
+    return makeError(fmt::format("--globe-opacity {}: expected 0.05..1", t.globeOpacity));
+  frame.globeOpacity = t.globeOpacity;
   if (!t.sun.empty()) {
     double lon = 0.0, lat = 0.0;
     char extra = 0;

@@ -33,6 +33,7 @@ struct GlobeOptionsText {
   double maxScreenError = 2.0;
   std::string sun;
   std::string overlay;
+  double globeOpacity = 1.0;
 };
 
 struct LoadedGlobe {

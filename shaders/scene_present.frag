@@ -5,7 +5,9 @@
 layout(binding = 0) uniform sampler2D uColor;
 layout(binding = 1) uniform sampler2D uPosition;
 layout(binding = 2) uniform sampler2D uVolume;  // premultiplied RGBA
+layout(binding = 3) uniform sampler2D uVolumeStats;  // y = 1: the ray composited the surface
 uniform int uHasVolume;
+uniform float uGlobeAlpha;  // below 1: a translucent globe
 uniform vec3 uSky;
 uniform int uMarker;
 uniform vec2 uMarkerPx;  // window pixels, origin bottom-left
@@ -15,10 +17,12 @@ out vec4 outColor;
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
     vec4 surface = texelFetch(uColor, px, 0);
-    vec3 color = mix(uSky, surface.rgb, surface.a);
+    vec3 color = mix(uSky, surface.rgb, surface.a * uGlobeAlpha);
     if (uHasVolume != 0) {
         vec4 v = texelFetch(uVolume, px, 0);
-        color = v.rgb + (1.0 - v.a) * color;
+        // A translucent globe was composited inside the ray where the ray crossed it.
+        vec3 behind = texelFetch(uVolumeStats, px, 0).y > 0.5 ? uSky : color;
+        color = v.rgb + (1.0 - v.a) * behind;
     }
     if (uMarker != 0) {
         // A 2-pixel ring of radius 7 px with a dark halo so it reads on any background.

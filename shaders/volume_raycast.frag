@@ -26,6 +26,8 @@ uniform float uNormMin;
 uniform float uNormRange;
 uniform vec3 uTexSize;
 uniform vec3 uBrickCount;
+layout(binding = 10) uniform sampler2D uSurfaceColor;  // G-buffer colour (translucent globe)
+uniform float uSurfaceAlpha;  // 1: the surface is opaque and cuts rays
 
 layout(location = 0) out vec4 outColor;  // premultiplied
 layout(location = 1) out vec4 outStats;  // x: samples taken
@@ -54,30 +56,15 @@ void integrate(vec3 uvs, float dt, float voxelLength, inout vec4 acc) {
     acc.a += (1.0 - acc.a) * alpha;
 }
 
-void main() {
-    ivec2 px = ivec2(gl_FragCoord.xy);
-    outColor = vec4(0.0);
-    outStats = vec4(0.0);
-    vec4 exitP = texelFetch(uExit, px, 0);
-    if (exitP.w == 0.0) return;
-    vec4 entryP = texelFetch(uEntry, px, 0);
-    vec3 d = cameraRayDirection(gl_FragCoord.xy);
-    float tEnter = (uInside != 0 || entryP.w == 0.0) ? 0.0 : dot(entryP.xyz, d);
-    float tExit = dot(exitP.xyz, d);
-    vec4 surface = texelFetch(uSurface, px, 0);
-    if (surface.w != 0.0) {
-        float tSurface = length(surface.xyz);
-        if (tSurface <= tEnter) return;        // case 1: the volume is hidden
-        tExit = min(tExit, tSurface);          // case 2: partly hidden, exit moves to the surface
-    }                                          // case 3: not hidden
-    if (tExit <= tEnter) return;
-
-    vec4 acc = vec4(0.0);
+// Marches [tEnter, tExit) along the unit ray d into acc; returns the samples taken. The paper's
+// method spreads its N samples over the whole ray; a part of it gets its share of them.
+int march(vec3 d, float tEnter, float tExit, float share, inout vec4 acc) {
     int samples = 0;
     if (uMethod == 0) {
         // The paper: N equidistant samples between entry and exit, nothing skipped.
-        float dt = (tExit - tEnter) / float(uSamples);
-        for (int i = 0; i < uSamples; ++i) {
+        int n = max(int(ceil(float(uSamples) * share)), 1);
+        float dt = (tExit - tEnter) / float(n);
+        for (int i = 0; i < n; ++i) {
             float t = tEnter + (float(i) + 0.5) * dt;
             VolumePoint pt = locate(t * d);
             if (!insideVolume(pt.uvs)) continue;
@@ -150,6 +137,50 @@ void main() {
             if (uEarlyStop != 0 && acc.a >= OPAQUE) break;
         }
     }
+    return samples;
+}
+
+void main() {
+    ivec2 px = ivec2(gl_FragCoord.xy);
+    outColor = vec4(0.0);
+    outStats = vec4(0.0);
+    vec4 exitP = texelFetch(uExit, px, 0);
+    if (exitP.w == 0.0) return;
+    vec4 entryP = texelFetch(uEntry, px, 0);
+    vec3 d = cameraRayDirection(gl_FragCoord.xy);
+    float tEnter = (uInside != 0 || entryP.w == 0.0) ? 0.0 : dot(entryP.xyz, d);
+    float tExit = dot(exitP.xyz, d);
+    vec4 surface = texelFetch(uSurface, px, 0);
+    float tSurface = surface.w != 0.0 ? length(surface.xyz) : 3.0e38;
+    vec4 acc = vec4(0.0);
+    int samples = 0;
+    float crossed = 0.0;
+    if (uSurfaceAlpha >= 1.0) {
+        // The paper's three depth cases against an opaque surface.
+        if (tSurface <= tEnter) return;        // case 1: the volume is hidden
+        tExit = min(tExit, tSurface);          // case 2: partly hidden, exit moves to the surface
+        if (tExit <= tEnter) return;           // case 3: not hidden
+        samples = march(d, tEnter, tExit, 1.0, acc);
+    } else {
+        // A translucent globe: the surface is one more layer on the ray, composited where the
+        // ray crosses it, so what lies below (ocean depths, subsurface data) shows through.
+        if (tExit <= tEnter) return;
+        float full = tExit - tEnter;
+        vec4 ground = vec4(texelFetch(uSurfaceColor, px, 0).rgb * uSurfaceAlpha, uSurfaceAlpha);
+        if (tSurface <= tEnter) {
+            acc = ground;
+            crossed = 1.0;
+            samples = march(d, tEnter, tExit, 1.0, acc);
+        } else if (tSurface < tExit) {
+            samples = march(d, tEnter, tSurface, (tSurface - tEnter) / full, acc);
+            acc += (1.0 - acc.a) * ground;
+            crossed = 1.0;
+            samples += march(d, tSurface, tExit, (tExit - tSurface) / full, acc);
+        } else {
+            samples = march(d, tEnter, tExit, 1.0, acc);
+        }
+    }
     outColor = acc;
-    outStats = vec4(float(samples), 0.0, 0.0, 1.0);
+    // y: the surface was composited into this ray (the present pass must not add it again).
+    outStats = vec4(float(samples), crossed, 0.0, 1.0);
 }

@@ -232,3 +232,27 @@ TEST_CASE("no crack between terrain tiles shows the sky", "[scene][terrain]") {
   CHECK(skyline > std::size_t(kW));  // the horizon is in view: a crack could show sky
   CHECK(renderer().terrainStats().tilesDrawn == renderer().terrainStats().tilesWanted);
 }
+
+TEST_CASE("a translucent globe shows data below the surface", "[scene][terrain]") {
+  // A uniform volume from 6 km to 1 km below sea level: under an opaque globe it is hidden
+  // (every ray's surface is nearer than its entry); under a translucent one it shows, behind
+  // the ground's own share.
+  renderer().setTerrain(nullptr);
+  const auto camera = geo::Camera::fromLookAt(
+      geo::LookAt::fromDegrees(-77.0, 35.0, 900.0, 0.0, -70.0).value(), kW, kH,
+      geo::radians(45.0), 50.0);
+  auto frame = frameWith("globe,volume", 50.0);
+  setUniformVolume(frame, kBox, -1000.0);
+  frame.placement.bottomMeters = -6000.0;
+  const Frame opaque = draw(camera, frame);
+  frame.globeOpacity = 0.3;
+  const Frame clear = draw(camera, frame);
+  std::size_t shown = 0;
+  for (std::size_t px = 0; px < std::size_t(kW * kH); ++px) {
+    REQUIRE(alpha(opaque, px) == 0.0);
+    if (!covered(clear.entry, px) && !covered(clear.exit, px)) continue;
+    // The ground contributes 0.3 where the ray crosses it; the volume below adds to it.
+    if (alpha(clear, px) > 0.3 + 0.02) ++shown;
+  }
+  CHECK(shown >= 200);
+}

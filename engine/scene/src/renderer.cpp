@@ -90,9 +90,9 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
     volume::VolumePlacement placement = settings.placement;
     placement.exaggeration = settings.exaggeration;
     rayCaster_.setPlacement(placement);
-    if (auto s =
-            rayCaster_.render(device_, timer_, camera, gbuffer_, volumeTexture_, settings.rayCast);
-        !s)
+    volume::RayCastSettings rayCast = settings.rayCast;
+    rayCast.surfaceAlpha = comparison ? 1.0 : settings.globeOpacity;
+    if (auto s = rayCaster_.render(device_, timer_, camera, gbuffer_, volumeTexture_, rayCast); !s)
       return s;
   }
 
@@ -108,7 +108,11 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
                                   : glm::vec3(kSkyLinear[0], kSkyLinear[1], kSkyLinear[2]));
   present_.set("uVolume", 2);
   present_.set("uHasVolume", volumeDrawn_ ? 1 : 0);
-  if (volumeDrawn_) rayCaster_.output().bind(2);
+  present_.set("uGlobeAlpha", comparison ? 1.0f : float(std::clamp(settings.globeOpacity, 0.0, 1.0)));
+  if (volumeDrawn_) {
+    rayCaster_.output().bind(2);
+    rayCaster_.statistics().bind(3);
+  }
   // The marker is drawn where the target projects, if the camera sees that side of the globe.
   const glm::dvec3 target = camera.targetMeters();
   const glm::dvec3 pixel = camera.projectToPixel(target);

@@ -1,6 +1,7 @@
 #include "atmoglobe/volume/ray_caster.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -207,6 +208,8 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   transfer_.bind(5);
   texture.nextValues().bind(6);
   r.set("uTimeFraction", float(texture.fraction()));
+  r.set("uSurfaceAlpha", float(std::clamp(settings.surfaceAlpha, 0.0, 1.0)));
+  gbuffer.color().bind(10);
   device.drawFullscreenTriangle();
   timer.endPass();
   return Ok{};

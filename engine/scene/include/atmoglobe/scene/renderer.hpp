@@ -43,6 +43,11 @@ struct FrameSettings {
   globe::TerrainOptions terrain;
   /** @brief Build every selected tile before drawing (pictures); a window draws what is ready. */
   bool waitForTiles = true;
+  /**
+   * @brief Opacity of the globe (terrain, imagery, sphere): below 1 the ground is translucent
+   * and data below it (ocean depths, subsurface) shows through.
+   */
+  double globeOpacity = 1.0;
   /** @brief Unit direction towards the sun, scene axes; empty: a light above the camera. */
   std::optional<glm::dvec3> sunDirection;
 

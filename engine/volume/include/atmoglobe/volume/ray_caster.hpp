@@ -30,6 +30,11 @@ struct RayCastSettings {
   double stepVoxels = 0.5;
   bool emptySpaceSkipping = true;
   bool earlyTermination = true;
+  /**
+   * @brief Opacity of the G-buffer surface. 1: opaque, rays stop at it (the paper's depth
+   * cases). Below 1: a translucent globe, composited where the ray crosses it.
+   */
+  double surfaceAlpha = 1.0;
 };
 
 /** @brief True when the camera is inside the exaggerated volume (rays then start at it). */
