@@ -281,7 +281,8 @@ TEST_CASE("view under X: a screenshot with the globe and the panel", "[cli][wind
   // Away from the panel (top-left) the window shows exactly the headless picture: same engine,
   // same camera. Tolerance 2/255 per channel for driver rounding differences between contexts.
   int differ = 0;
-  for (int y = 300; y < 480; y += 3)
+  // (Right of the panel, above the colour bar.)
+  for (int y = 0; y < 400; y += 3)
     for (int x = 460; x < 640; x += 3)
       for (int c = 0; c < 3; ++c) differ += std::abs(int(a->at(x, y)[c]) - int(b->at(x, y)[c])) > 2;
   REQUIRE(differ == 0);
