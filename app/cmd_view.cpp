@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "stats.hpp"
 #include "view_state.hpp"
+#include "camera_controller.hpp"
 #include "viewer_session.hpp"
 
 namespace atmo::app {
@@ -29,37 +30,6 @@ void onGlfwError(int code, const char* message) {
   gGlfwError = std::string(message) + " (GLFW error " + std::to_string(code) + ")";
 }
 
-// Orbit camera driven by mouse and keys: left drag pans the target, right drag turns heading and
-// pitch, the wheel zooms (toward the target for now).
-struct OrbitController {
-  geo::LookAt home;
-  geo::LookAt lookAt;
-  bool dragging[2] = {false, false};
-  double lastX = 0.0, lastY = 0.0;
-
-  void pan(double dxPx, double dyPx, int heightPx) {
-    const double metresPerPx =
-        lookAt.rangeMeters * 2.0 * std::tan(0.5 * geo::radians(kFovYDegrees)) / heightPx;
-    const double h = lookAt.headingRadians;
-    // Screen right and up as east/north components on the ground.
-    const double east = -dxPx * std::cos(h) + dyPx * std::sin(h);
-    const double north = dxPx * std::sin(h) + dyPx * std::cos(h);
-    const double cosLat = std::max(std::cos(lookAt.latitudeRadians), 1e-3);
-    lookAt.longitudeRadians = geo::wrapLongitude(
-        lookAt.longitudeRadians + east * metresPerPx / (geo::kEarthRadiusMeters * cosLat));
-    lookAt.latitudeRadians =
-        std::clamp(lookAt.latitudeRadians + north * metresPerPx / geo::kEarthRadiusMeters,
-                   geo::radians(-89.9), geo::radians(89.9));
-  }
-  void turn(double dxPx, double dyPx) {
-    lookAt.headingRadians = geo::wrapLongitude(lookAt.headingRadians + dxPx * 0.005);
-    lookAt.pitchRadians = std::clamp(lookAt.pitchRadians - dyPx * 0.005, -0.5 * geo::kPi, 0.0);
-  }
-  void zoom(double steps) {
-    lookAt.rangeMeters =
-        std::clamp(lookAt.rangeMeters * std::pow(0.85, steps), 10.0, geo::kMaxRangeMeters);
-  }
-};
 
 }  // namespace
 
@@ -137,9 +107,9 @@ int runView(const ViewCommand& cmd) {
 
     int fbW = 0, fbH = 0;
     glfwGetFramebufferSize(window, &fbW, &fbH);
-    OrbitController orbit;
-    orbit.home = initialLookAt(*options, std::max(fbW, 1), std::max(fbH, 1));
-    orbit.lookAt = orbit.home;
+    CameraController control;
+    control.home = initialLookAt(*options, std::max(fbW, 1), std::max(fbH, 1));
+    control.lookAt = control.home;
     scene::FrameSettings frame = options->frame;
     applyVolume(*options, *renderer.value(), frame);
     ViewerSession session(*options, cmd);
@@ -147,8 +117,11 @@ int runView(const ViewCommand& cmd) {
     FrameStats stats;
     stats.gl = (*device)->info();
     int frameCount = 0;
-    bool resetWasDown = false, frameWasDown = false;
+    bool resetWasDown = false, frameWasDown = false, flyWasDown = false;
     const auto start = std::chrono::steady_clock::now();
+    geo::Camera camera = geo::Camera::fromLookAt(control.lookAt, std::max(fbW, 1),
+                                                 std::max(fbH, 1), geo::radians(kFovYDegrees),
+                                                 frame.exaggeration);
     while (glfwWindowShouldClose(window) == GLFW_FALSE) {
       glfwPollEvents();
       glfwGetFramebufferSize(window, &fbW, &fbH);
@@ -158,78 +131,91 @@ int runView(const ViewCommand& cmd) {
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
       const ImGuiIO& io = ImGui::GetIO();
+      const double dt = std::clamp(double(io.DeltaTime), 1e-4, 0.25);
 
       // Input ImGui wants never moves the camera.
       double mx = 0.0, my = 0.0;
       glfwGetCursorPos(window, &mx, &my);
-      if (!io.WantCaptureMouse) {
-        for (int b = 0; b < 2; ++b) {
-          const bool down = glfwGetMouseButton(window, b) == GLFW_PRESS;
-          if (down && orbit.dragging[b]) {
-            if (b == 0)
-              orbit.pan(mx - orbit.lastX, my - orbit.lastY, fbH);
-            else
-              orbit.turn(mx - orbit.lastX, my - orbit.lastY);
-          }
-          orbit.dragging[b] = down;
-        }
-        if (io.MouseWheel != 0.0f) orbit.zoom(double(io.MouseWheel));
-      } else {
-        orbit.dragging[0] = orbit.dragging[1] = false;
-      }
-      orbit.lastX = mx;
-      orbit.lastY = my;
+      if (!io.WantCaptureMouse)
+        control.mouse(glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS,
+                      glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS, mx, my,
+                      double(io.MouseWheel), camera);
+      else
+        control.releaseMouse();
+      control.coast(dt, fbH);
       // ImGui 1.86 has no named keys; GLFW's key state is the source.
       const auto key = [window](int k) { return glfwGetKey(window, k) == GLFW_PRESS; };
-      const bool resetDown = key(GLFW_KEY_R), frameDown = key(GLFW_KEY_F);
+      const bool resetDown = key(GLFW_KEY_R), frameDown = key(GLFW_KEY_F), flyDown = key(GLFW_KEY_G);
       if (!io.WantCaptureKeyboard) {
-        const double step = 8.0;
-        if (key(GLFW_KEY_LEFT)) orbit.pan(step, 0.0, fbH);
-        if (key(GLFW_KEY_RIGHT)) orbit.pan(-step, 0.0, fbH);
-        if (key(GLFW_KEY_UP)) orbit.pan(0.0, step, fbH);
-        if (key(GLFW_KEY_DOWN)) orbit.pan(0.0, -step, fbH);
-        if (key(GLFW_KEY_EQUAL) || key(GLFW_KEY_KP_ADD)) orbit.zoom(0.1);
-        if (key(GLFW_KEY_MINUS) || key(GLFW_KEY_KP_SUBTRACT)) orbit.zoom(-0.1);
-        if (resetDown && !resetWasDown) orbit.lookAt = orbit.home;
-        if (frameDown && !frameWasDown)
-          orbit.lookAt = geo::frameExtent(frame.placement.extent, geo::radians(kFovYDegrees),
-                                          double(fbW) / double(fbH), 0.6);
+        control.keys(key(GLFW_KEY_UP) || key(GLFW_KEY_W), key(GLFW_KEY_DOWN) || key(GLFW_KEY_S),
+                     key(GLFW_KEY_LEFT) || key(GLFW_KEY_A), key(GLFW_KEY_RIGHT) || key(GLFW_KEY_D),
+                     key(GLFW_KEY_E), key(GLFW_KEY_Q),
+                     key(GLFW_KEY_EQUAL) || key(GLFW_KEY_KP_ADD),
+                     key(GLFW_KEY_MINUS) || key(GLFW_KEY_KP_SUBTRACT), dt, camera,
+                     frame.exaggeration);
+        if (resetDown && !resetWasDown) {
+          control.fly = false;
+          control.lookAt = control.home;
+        }
+        if (frameDown && !frameWasDown) {
+          control.fly = false;
+          control.lookAt = geo::frameExtent(frame.placement.extent, geo::radians(kFovYDegrees),
+                                            double(fbW) / double(fbH), 0.6);
+        }
+        if (flyDown && !flyWasDown) control.setFly(!control.fly, camera, frame.exaggeration);
         if (key(GLFW_KEY_SPACE) && !session.spaceWasDown) session.playing = !session.playing;
       }
       session.spaceWasDown = key(GLFW_KEY_SPACE);
       resetWasDown = resetDown;
       frameWasDown = frameDown;
+      flyWasDown = flyDown;
 
-      // Never below the terrain: the range grows until the camera clears the drawn surface.
-      geo::Camera camera = geo::Camera::fromLookAt(orbit.lookAt, fbW, fbH,
-                                                   geo::radians(kFovYDegrees), frame.exaggeration);
-      if (options->globe.terrain && frame.layers.has(scene::Layer::Terrain)) {
-        for (int i = 0; i < 60; ++i) {
-          const geo::Cartographic c = geo::toCartographic(camera.positionMeters());
-          const double ground =
-              options->globe.terrain->elevation(c.longitudeRadians, c.latitudeRadians) *
-                  frame.exaggeration + 20.0;
-          if (c.heightMeters > ground) break;
-          orbit.lookAt.rangeMeters *= 1.05;
-          camera = geo::Camera::fromLookAt(orbit.lookAt, fbW, fbH, geo::radians(kFovYDegrees),
-                                           frame.exaggeration);
-        }
+      // Never below the terrain: the range (orbit) or the eye (fly) rises until it clears the
+      // drawn surface.
+      camera = geo::Camera::fromLookAt(control.lookAt, fbW, fbH, geo::radians(kFovYDegrees),
+                                       frame.exaggeration);
+      const auto* terrain = options->globe.terrain.get();
+      for (int i = 0; i < 60; ++i) {
+        const geo::Cartographic c = geo::toCartographic(camera.positionMeters());
+        const double ground =
+            (terrain && frame.layers.has(scene::Layer::Terrain)
+                 ? std::max(terrain->elevation(c.longitudeRadians, c.latitudeRadians), 0.0) *
+                       frame.exaggeration
+                 : 0.0) +
+            20.0;
+        if (c.heightMeters > ground) break;
+        if (control.fly)
+          control.lookAt.targetHeightMeters += (ground - c.heightMeters + 1.0) / frame.exaggeration;
+        else
+          control.lookAt.rangeMeters *= 1.05;
+        camera = geo::Camera::fromLookAt(control.lookAt, fbW, fbH, geo::radians(kFovYDegrees),
+                                         frame.exaggeration);
       }
-
+      geo::LookAt& lookAtRef = control.lookAt;
       session.advance(double(io.DeltaTime), *renderer.value(), frame);
-      session.drawPanel(*renderer.value(), frame, orbit.lookAt, orbit.home, camera, stats.gl);
+      session.drawPanel(*renderer.value(), frame, control, camera, stats.gl);
 
       // The window never waits for tiles (ancestors stand in), except for a scripted
       // screenshot, which must show the finished picture.
       frame.waitForTiles = cmd.frames > 0 && frameCount + 1 >= cmd.frames;
       ImGui::Render();
-      if (auto s = renderer.value()->render(camera, frame); !s) {
+      // While the camera moves the frame is drawn at half size and scaled up; the full picture
+      // follows as soon as it stops.
+      const bool coarse = session.coarseWhileMoving && control.moving() && !frame.waitForTiles;
+      const geo::Camera drawn =
+          coarse ? geo::Camera::fromLookAt(control.lookAt, std::max(fbW / 2, 1),
+                                           std::max(fbH / 2, 1), geo::radians(kFovYDegrees),
+                                           frame.exaggeration)
+                 : camera;
+      control.endFrame();
+      (void)lookAtRef;
+      if (auto s = renderer.value()->render(drawn, frame); !s) {
         printError("view", s.error().message);
         exitCode = kExitFailure;
         break;
       }
-      session.afterRender(*renderer.value());
-      renderer.value()->presentToDefault();
+      session.afterRender(*renderer.value(), drawn, frame);
+      renderer.value()->presentToDefault(fbW, fbH);
       gl::bindDefaultFramebuffer(fbW, fbH);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       (*device)->state().invalidate();  // ImGui's backend changed GL state behind the cache
@@ -249,7 +235,7 @@ int runView(const ViewCommand& cmd) {
       if (last) break;
     }
     if (exitCode == kExitOk && !cmd.saveStatePath.empty()) {
-      if (auto s = saveState(cmd.saveStatePath, session.state(orbit.lookAt, frame)); !s) {
+      if (auto s = saveState(cmd.saveStatePath, session.state(control.lookAt, frame)); !s) {
         printError("view", s.error().message);
         exitCode = kExitFailure;
       }

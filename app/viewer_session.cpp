@@ -156,8 +156,9 @@ void ViewerSession::finishOpen(scene::Renderer& renderer, scene::FrameSettings& 
 }
 
 void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& frame,
-                              geo::LookAt& lookAt, const geo::LookAt& home,
-                              const geo::Camera& camera, const gl::GlInfo& gl) {
+                              CameraController& control, const geo::Camera& camera,
+                              const gl::GlInfo& gl) {
+  geo::LookAt& lookAt = control.lookAt;
   finishOpen(renderer, frame, lookAt);
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
@@ -232,11 +233,40 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
                 geo::degrees(lookAt.latitudeRadians), lookAt.rangeMeters / 1000.0);
     ImGui::Text("Heading %.1f°  pitch %.1f°  height %.2f km", geo::degrees(lookAt.headingRadians),
                 geo::degrees(lookAt.pitchRadians), camera.heightAboveSphereMeters() / 1000.0);
-    if (ImGui::Button("Reset (R)")) lookAt = home;
+    if (ImGui::Button("Reset (R)")) {
+      control.fly = false;
+      lookAt = control.home;
+    }
     ImGui::SameLine();
-    if (ImGui::Button("Frame data (F)"))
+    if (ImGui::Button("Frame data (F)")) {
+      control.fly = false;
       lookAt = geo::frameExtent(frame.placement.extent, geo::radians(kFovYDegrees),
                                 double(camera.widthPx()) / double(camera.heightPx()), 0.6);
+    }
+    ImGui::SameLine();
+    bool fly = control.fly;
+    if (ImGui::Checkbox("Fly (G)", &fly)) control.setFly(fly, camera, frame.exaggeration);
+    // Bookmarks: views to come back to.
+    ImGui::InputText("##bookmark", bookmarkName_, sizeof(bookmarkName_));
+    ImGui::SameLine();
+    if (ImGui::Button("Bookmark"))
+      control.bookmarks.push_back({bookmarkName_, control.lookAt, control.fly});
+    for (std::size_t i = 0; i < control.bookmarks.size(); ++i) {
+      ImGui::PushID(int(i));
+      if (ImGui::Button(control.bookmarks[i].name.c_str())) {
+        control.lookAt = control.bookmarks[i].lookAt;
+        control.fly = control.bookmarks[i].fly;
+      }
+      ImGui::SameLine();
+      if (ImGui::SmallButton("x")) {
+        control.bookmarks.erase(control.bookmarks.begin() + std::ptrdiff_t(i));
+        ImGui::PopID();
+        break;
+      }
+      if (i + 1 < control.bookmarks.size()) ImGui::SameLine();
+      ImGui::PopID();
+    }
+    ImGui::InputInt2("Shot size", shotSize_);
     ImGui::SameLine();
     if (ImGui::Button("Screenshot")) screenshotRequested_ = true;
     ImGui::SameLine();
@@ -245,7 +275,8 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
       auto s = saveState(name, state(lookAt, frame));
       message_ = s ? "saved " + name : s.error().message;
     }
-    ImGui::TextDisabled("Drag: pan  Right drag: turn/tilt  Wheel: zoom");
+    ImGui::TextDisabled(control.fly ? "Fly: WASD move, Q/E down/up, drag to look"
+                                    : "Drag: pan  Right drag: turn/tilt  Wheel: zoom to cursor");
   }
 
   if (ImGui::CollapsingHeader("Rendering")) {
@@ -267,6 +298,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
                               : volume::TextureFormat::R8;
       formatDirty_ = true;
     }
+    ImGui::Checkbox("Half resolution while moving", &coarseWhileMoving);
     float sse = float(frame.terrain.maxScreenErrorPx);
     if (ImGui::SliderFloat("Terrain error", &sse, 0.5f, 16.0f, "%.1f px", ImGuiSliderFlags_Logarithmic))
       frame.terrain.maxScreenErrorPx = double(sse);
@@ -287,6 +319,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
     if (terrain.tilesWanted > 0)
       ImGui::Text("tiles %zu drawn / %zu wanted, %zu building, level ≤ %d", terrain.tilesDrawn,
                   terrain.tilesWanted, terrain.tilesPending, terrain.deepestLevel);
+    ImGui::Text("GPU memory held: %.1f MB", double(renderer.gpuBytes()) / 1.0e6);
     if (ImGui::Button("Measure samples/pixel")) measureSamples_ = true;
     if (samplesPerPixel_ >= 0.0) {
       ImGui::SameLine();
@@ -300,7 +333,8 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
     drawColorBar(tf_, variable_, units_, io.DisplaySize.x, io.DisplaySize.y);
 }
 
-void ViewerSession::afterRender(scene::Renderer& renderer) {
+void ViewerSession::afterRender(scene::Renderer& renderer, const geo::Camera& camera,
+                                const scene::FrameSettings& frame) {
   if (measureSamples_) {
     samplesPerPixel_ = renderer.volumeSampleStats().meanSamples;
     measureSamples_ = false;
@@ -308,8 +342,17 @@ void ViewerSession::afterRender(scene::Renderer& renderer) {
   if (!screenshotRequested_) return;
   screenshotRequested_ = false;
   const std::string name = uniqueFileName("atmoglobe", "png");
-  auto s = io::writePng(name, renderer.readOutput());
-  message_ = s ? "saved " + name : s.error().message;
+  // The picture without the panel, at the window's size or the one asked for (drawn again,
+  // with every terrain tile, then the window's frame is drawn as it was).
+  const int w = shotSize_[0] > 0 ? std::min(shotSize_[0], 16384) : camera.widthPx();
+  const int h = shotSize_[1] > 0 ? std::min(shotSize_[1], 16384) : camera.heightPx();
+  scene::FrameSettings full = frame;
+  full.waitForTiles = true;
+  const geo::Camera sized = camera.resized(w, h);
+  const Status drawn = renderer.render(sized, full);
+  auto s = drawn ? io::writePng(name, renderer.readOutput()) : Status(drawn.error());
+  message_ = s ? fmt::format("saved {} ({}x{})", name, w, h) : s.error().message;
+  if (w != camera.widthPx() || h != camera.heightPx()) (void)renderer.render(camera, frame);
 }
 
 ViewState ViewerSession::state(const geo::LookAt& lookAt, const scene::FrameSettings& frame) const {

@@ -8,6 +8,7 @@
 
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/scene/renderer.hpp"
+#include "camera_controller.hpp"
 #include "commands.hpp"
 #include "options.hpp"
 #include "view_state.hpp"
@@ -23,15 +24,18 @@ class ViewerSession {
    * steps to draw to the renderer. */
   void advance(double seconds, scene::Renderer& renderer, scene::FrameSettings& frame);
   /** The panel: data, transfer function, time, view, rendering, layers, stats. */
-  void drawPanel(scene::Renderer& renderer, scene::FrameSettings& frame, geo::LookAt& lookAt,
-                 const geo::LookAt& home, const geo::Camera& camera, const gl::GlInfo& gl);
-  /** Work that needs the finished frame (the screenshot button). */
-  void afterRender(scene::Renderer& renderer);
+  void drawPanel(scene::Renderer& renderer, scene::FrameSettings& frame,
+                 CameraController& control, const geo::Camera& camera, const gl::GlInfo& gl);
+  /** Work that needs the finished frame (screenshot, samples per pixel). */
+  void afterRender(scene::Renderer& renderer, const geo::Camera& camera,
+                   const scene::FrameSettings& frame);
   /** The whole view, for a state file. */
   ViewState state(const geo::LookAt& lookAt, const scene::FrameSettings& frame) const;
 
   bool playing = false;
   bool spaceWasDown = false;
+  /** Draw at half resolution while the camera moves. */
+  bool coarseWhileMoving = true;
 
  private:
   void applyTransfer(scene::Renderer& renderer);
@@ -56,6 +60,8 @@ class ViewerSession {
   bool waiting_ = false;
   std::size_t waits_ = 0;
   bool screenshotRequested_ = false;
+  int shotSize_[2] = {0, 0};  // 0: the window's size
+  char bookmarkName_[64] = "view";
   std::string message_;
   std::string openPath_;
   std::vector<std::string> recent_;

@@ -63,7 +63,7 @@ bool isSky(const std::uint8_t* p) { return p[0] <= 12 && p[1] <= 14 && p[2] <= 2
 TEST_CASE("render writes the plain globe to a PNG", "[cli][render]") {
   const fs::path png = scratch() / "globe.png";
   const fs::path stats = scratch() / "stats.json";
-  const Run r = run("render --size 320x240 --layers globe,graticule,marker --out '" + png.string() +
+  const Run r = run("render --size 320x240 --camera=-72.5,32.7,20000 --layers globe,graticule,marker --out '" + png.string() +
                     "' --stats '" + stats.string() + "' --log-level warn");
   INFO(r.err);
   REQUIRE(r.code == 0);

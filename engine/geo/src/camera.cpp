@@ -56,6 +56,14 @@ Camera Camera::fromLookAt(const LookAt& l, int widthPx, int heightPx, double ver
   return c;
 }
 
+Camera Camera::resized(int widthPx, int heightPx) const {
+  assert(widthPx > 0 && heightPx > 0);
+  Camera c = *this;
+  c.widthPx_ = widthPx;
+  c.heightPx_ = heightPx;
+  return c;
+}
+
 double Camera::heightAboveSphereMeters() const {
   return glm::length(position_) - kEarthRadiusMeters;
 }

@@ -314,10 +314,13 @@ io::Image Framebuffer::readRgba8(unsigned index, int width, int height) const {
   return readBound(width, height);
 }
 
-void Framebuffer::blitToDefault(int width, int height) const {
+void Framebuffer::blitToDefault(int width, int height, int toWidth, int toHeight) const {
   glNamedFramebufferReadBuffer(object_.name(), GL_COLOR_ATTACHMENT0);
-  glBlitNamedFramebuffer(object_.name(), 0, 0, 0, width, height, 0, 0, width, height,
-                         GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  if (toWidth <= 0) toWidth = width;
+  if (toHeight <= 0) toHeight = height;
+  const bool same = toWidth == width && toHeight == height;
+  glBlitNamedFramebuffer(object_.name(), 0, 0, 0, width, height, 0, 0, toWidth, toHeight,
+                         GL_COLOR_BUFFER_BIT, same ? GL_NEAREST : GL_LINEAR);
 }
 
 void bindDefaultFramebuffer(int width, int height) {

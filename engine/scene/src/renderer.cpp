@@ -282,7 +282,27 @@ VolumeSampleStats Renderer::volumeSampleStats() const {
 
 io::Image Renderer::readOutput() const { return outputFramebuffer_.readRgba8(0, width_, height_); }
 
-void Renderer::presentToDefault() const { outputFramebuffer_.blitToDefault(width_, height_); }
+void Renderer::presentToDefault(int windowWidth, int windowHeight) const {
+  outputFramebuffer_.blitToDefault(width_, height_, windowWidth, windowHeight);
+}
+
+std::size_t Renderer::gpuBytes() const {
+  const std::size_t px = std::size_t(width_) * std::size_t(height_);
+  // G-buffer (RGBA16F, RGBA32F, RGBA16F, D32F), ray caster (2× RGBA32F, D32F, RGBA16F,
+  // RGBA32F), output RGBA8.
+  std::size_t bytes = px * (8 + 16 + 8 + 4) + px * (16 + 16 + 4 + 8 + 16) + px * 4;
+  if (volume_) {
+    const auto& v = *volume_->current;
+    const std::size_t voxels = v.nx() * v.ny() * v.nz();
+    const std::size_t perVoxel = volumeTexture_.format() == volume::TextureFormat::R32F   ? 8
+                                 : volumeTexture_.format() == volume::TextureFormat::R16F ? 4
+                                                                                          : 2;
+    bytes += voxels * perVoxel * (volume_->next ? 2 : 1);
+  }
+  if (tiles_) bytes += tiles_->size() * (globe::kTileSegments + 1) * (globe::kTileSegments + 5) *
+                       sizeof(globe::TileVertex);
+  return bytes;
+}
 
 const std::vector<gl::PassTime>& Renderer::passTimes(bool wait) {
   return wait ? timer_.waitLast() : timer_.latest();

@@ -49,6 +49,8 @@ class Camera {
   static Camera fromLookAt(const LookAt& lookAt, int widthPx, int heightPx,
                            double verticalFovRadians = radians(45.0), double exaggeration = 1.0);
 
+  /** @brief The same pose on another viewport (same vertical field of view). */
+  Camera resized(int widthPx, int heightPx) const;
   /** @brief Scene-space position, metres from the Earth's centre. */
   const glm::dvec3& positionMeters() const { return position_; }
   /** @brief Unit view direction, up and right vectors in scene axes. */

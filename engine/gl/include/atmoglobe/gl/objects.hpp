@@ -188,7 +188,7 @@ class Framebuffer {
   /** @brief Reads colour attachment @p index (RGBA8) into a top-row-first image. */
   io::Image readRgba8(unsigned index, int width, int height) const;
   /** @brief Copies colour attachment 0 into the window's default framebuffer. */
-  void blitToDefault(int width, int height) const;
+  void blitToDefault(int width, int height, int toWidth = 0, int toHeight = 0) const;
 
  private:
   Object<FramebufferTraits> object_;

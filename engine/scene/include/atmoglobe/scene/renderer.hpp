@@ -99,8 +99,12 @@ class Renderer {
   Status render(const geo::Camera& camera, const FrameSettings& settings);
   /** @brief The last frame as an image (waits for the GPU). */
   io::Image readOutput() const;
-  /** @brief Copies the last frame into the window's default framebuffer. */
-  void presentToDefault() const;
+  /** @brief Copies the last frame into the window's default framebuffer, scaled to the window
+   * size when given (a reduced-resolution frame while the camera moves). */
+  void presentToDefault(int windowWidth = 0, int windowHeight = 0) const;
+  /** @brief Bytes of GPU memory the renderer's textures and buffers hold (an estimate from
+   * their sizes and formats). */
+  std::size_t gpuBytes() const;
   /** @brief GPU time per pass of the newest finished frame; @p wait blocks for the last one. */
   const std::vector<gl::PassTime>& passTimes(bool wait);
 
