@@ -369,6 +369,16 @@ TEST_CASE("view state files: saved by the viewer, the same picture in view and r
   CHECK(differingPixels(image(t0), image(t47), 0, 960, 0, 540) > 500);
 }
 
+TEST_CASE("the user guide's shipped state renders", "[cli][state]") {
+  const fs::path png = scratch() / "guide.png";
+  const Run r = run("render --state " + std::string(ATMO_SOURCE_DIR) +
+                    "/assets/states/eyewall_k15.json --grid 100x100x25 --size 320x180 --out " +
+                    png.string() + " --log-level warn");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  REQUIRE(fs::exists(png));
+}
+
 TEST_CASE("bad state files are one line, exit 1", "[cli][state]") {
   const fs::path bad = scratch() / "bad_state.json";
   std::ofstream(bad) << "{\"format\": \"something else\"}";
