@@ -112,6 +112,14 @@ int runInfo(const InfoCommand& cmd) {
           {"last", d.timeLabels().empty() ? "" : d.timeLabels().back()}}}}},
       {"variables", variables},
   };
+  if (const auto& r = d.verticalResampling()) {
+    // The error of putting column-dependent levels on one vertical axis (DATA.md).
+    j["axes"]["vertical"]["resampling"] = {{"method", r->method},
+                                           {"variable", r->variable},
+                                           {"rms", r->rms},
+                                           {"max", r->max},
+                                           {"range", r->range}};
+  }
   if (cmd.json) {
     std::printf("%s\n", j.dump(2).c_str());
     return kExitOk;
@@ -124,6 +132,9 @@ int runInfo(const InfoCommand& cmd) {
               lat.size(), z.size(), d.time().size());
   std::printf("  vertical  %s, %.1f .. %.1f m%s\n", data::toString(d.verticalKind()), minOf(z),
               maxOf(z), d.vertical().uniform ? "" : " (non-uniform)");
+  if (const auto& r = d.verticalResampling())
+    std::printf("  levels    %s; on '%s' step 0: RMS %.3g, max %.3g\n", r->method.c_str(),
+                r->variable.c_str(), r->rms, r->max);
   if (!d.timeLabels().empty())
     std::printf("  time      %s .. %s\n", d.timeLabels().front().c_str(),
                 d.timeLabels().back().c_str());

@@ -39,7 +39,8 @@ atmo_add_test(test_scene SOURCES scene/test_layers.cpp scene/test_globe_render.c
 atmo_add_test(test_volume_core SOURCES volume/test_volume_core.cpp DEPS atmo::volume_core LABELS cpu)
 atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp
               DEPS atmo::scene atmo::reference atmo::data LABELS gpu)
-atmo_add_test(test_app SOURCES app/test_cli.cpp DEPS atmo::io atmo::geo LABELS cli)
+atmo_add_test(test_app SOURCES app/test_cli.cpp DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json
+              LABELS cli)
 target_compile_definitions(test_app PRIVATE
   ATMOGLOBE_EXE="$<TARGET_FILE:atmoglobe>" ATMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_app atmoglobe)

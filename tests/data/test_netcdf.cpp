@@ -221,3 +221,65 @@ TEST_CASE("make-isabel's NetCDF reads back exactly", "[data][netcdf]") {
     REQUIRE(e.path().filename().string().find(".atmo_written_" + std::to_string(::getpid()) +
                                               ".nc.tmp") == std::string::npos);
 }
+
+TEST_CASE("hybrid sigma-pressure levels are resampled per column, and the cost is reported",
+          "[data][netcdf]") {
+  const auto d = open(generate("hybrid", "nc4"));
+  REQUIRE(d->verticalKind() == VerticalKind::Hybrid);
+  REQUIRE(d->vertical().size() == 5);
+  // Ascending altitudes (the file runs top to bottom).
+  for (std::size_t k = 1; k < 5; ++k) REQUIRE(d->vertical().values[k] > d->vertical().values[k - 1]);
+  // T is linear in standard-atmosphere height, so on the fixed heights it is exactly
+  // 288.15 − 0.0065·z wherever the column reaches (1e-3 K: float storage of ~300 K values).
+  for (std::size_t step : {0u, 1u}) {
+    const Field t = d->readStep("T", step).value();
+    std::size_t valid = 0;
+    for (std::size_t k = 0; k < t.nz; ++k)
+      for (std::size_t p = 0; p < t.nx * t.ny; ++p) {
+        const float v = t.values[p + t.nx * t.ny * k];
+        if (std::isnan(v)) continue;
+        ++valid;
+        REQUIRE(double(v) == Approx(288.15 - 0.0065 * d->vertical().values[k]).margin(1e-3));
+      }
+    // Columns whose surface pressure is far from the mean lack the lowest or highest fixed
+    // level (no data there: NaN), the rest are filled.
+    CHECK(valid >= t.nx * t.ny * (t.nz - 2));
+  }
+  // The error report: measured on the first variable (PS is 2D and not a field here).
+  REQUIRE(d->verticalResampling().has_value());
+  const auto& r = *d->verticalResampling();
+  CHECK(r.variable == "T");
+  CHECK(r.max < 1e-3);  // exact for T
+  bool said = false;
+  for (const auto& w : d->warnings()) said = said || w.find("resampled per column") != std::string::npos;
+  CHECK(said);
+  // Q decays exponentially with height: linear interpolation between a column's levels (1–3 km
+  // apart) departs from the curve by up to Δz²/8 · Q'' ≈ 20% of Q here, and is never exact
+  // where a fixed height falls between native ones.
+  const Field q = d->readStep("Q", 0).value();
+  double worst = 0.0;
+  for (std::size_t k = 0; k < q.nz; ++k)
+    for (std::size_t p = 0; p < q.nx * q.ny; ++p) {
+      const float v = q.values[p + q.nx * q.ny * k];
+      if (std::isnan(v)) continue;
+      const double truth = 0.01 * std::exp(-d->vertical().values[k] / 2000.0);
+      worst = std::max(worst, std::abs(double(v) - truth) / truth);
+    }
+  CHECK(worst < 0.25);
+  CHECK(worst > 1e-3);
+}
+
+TEST_CASE("pressure levels take their height from geopotential where the file has it",
+          "[data][netcdf]") {
+  const auto d = open(generate("geopotential", "classic"));
+  REQUIRE(d->verticalKind() == VerticalKind::Pressure);
+  // The per-level means of zg in the CDL, exactly (sums of four float-exact values).
+  REQUIRE(d->vertical().values[0] == Approx(120.0).margin(1e-9));
+  REQUIRE(d->vertical().values[1] == Approx(5600.0).margin(1e-9));
+  REQUIRE(d->vertical().values[2] == Approx(16300.0).margin(1e-9));
+  REQUIRE(d->verticalResampling().has_value());
+  CHECK(d->verticalResampling()->max == Approx(20.0));  // 140 − 120: the spread within a level
+  bool said = false;
+  for (const auto& w : d->warnings()) said = said || w.find("geopotential") != std::string::npos;
+  CHECK(said);
+}

@@ -105,7 +105,48 @@ struct AxisInfo {
   std::vector<double> values;  // file units
   std::string units;
   bool positiveDown = false;
+  int group = -1, var = -1;  // the coordinate variable
+  std::string standardName, formulaTerms;
 };
+
+// Finds variable @p name in @p group or, failing that, its ancestors.
+bool findVariable(int group, const std::string& name, int& foundGroup, int& foundVar) {
+  for (int g = group;;) {
+    if (nc_inq_varid(g, name.c_str(), &foundVar) == NC_NOERR) {
+      foundGroup = g;
+      return true;
+    }
+    int parent = -1;
+    if (nc_inq_grp_parent(g, &parent) != NC_NOERR) return false;
+    g = parent;
+  }
+}
+
+// Linear interpolation of a column given at ascending heights zFrom onto heights zTo. Outside
+// the column by up to half its end cell the end cell's line is extended; beyond, NaN (no data
+// there: below the ground or above the model top).
+void interpolateColumn(const std::vector<double>& zFrom, const std::vector<double>& vFrom,
+                       const std::vector<double>& zTo, std::vector<double>& out) {
+  const std::size_t n = zFrom.size();
+  out.assign(zTo.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t m = 0; m < zTo.size(); ++m) {
+    const double z = zTo[m];
+    if (z <= zFrom[0]) {
+      const double cell = zFrom[1] - zFrom[0];
+      if (zFrom[0] - z <= 0.5 * cell) out[m] = vFrom[0] + (z - zFrom[0]) / cell * (vFrom[1] - vFrom[0]);
+      continue;
+    }
+    if (z >= zFrom[n - 1]) {
+      const double cell = zFrom[n - 1] - zFrom[n - 2];
+      if (z - zFrom[n - 1] <= 0.5 * cell)
+        out[m] = vFrom[n - 1] + (z - zFrom[n - 1]) / cell * (vFrom[n - 1] - vFrom[n - 2]);
+      continue;
+    }
+    const std::size_t k = std::size_t(std::upper_bound(zFrom.begin(), zFrom.end(), z) - zFrom.begin());
+    const double t = (z - zFrom[k - 1]) / (zFrom[k] - zFrom[k - 1]);
+    out[m] = vFrom[k - 1] + t * (vFrom[k] - vFrom[k - 1]);  // NaN at either end stays NaN
+  }
+}
 
 class NetcdfDataset final : public Dataset {
  public:
@@ -199,6 +240,11 @@ class NetcdfDataset final : public Dataset {
         }
       }
     }
+    if (hybrid_ && !hybridOff_) {
+      auto ps = readSurfacePressure(step);
+      if (!ps) return ps.error();
+      resampleHybrid(f, ps.value(), false);
+    }
     return f;
   }
 
@@ -211,6 +257,7 @@ class NetcdfDataset final : public Dataset {
     double validMin = -std::numeric_limits<double>::infinity();
     double validMax = std::numeric_limits<double>::infinity();
     double scale = 1.0, offset = 0.0;
+    std::string standardName, units;
     bool isMissing(double raw) const {
       if (!std::isfinite(raw)) return true;
       for (double f : fills)
@@ -302,6 +349,10 @@ class NetcdfDataset final : public Dataset {
           a.values.resize(len);
           nc_get_var_double(g, var, a.values.data());
           a.role = classify(g, var, dimName, a);
+          a.group = g;
+          a.var = var;
+          a.standardName = lower(textAttribute(g, var, "standard_name").value_or(""));
+          a.formulaTerms = textAttribute(g, var, "formula_terms").value_or("");
           const auto scale = numberAttribute(g, var, "scale_factor");
           const auto offset = numberAttribute(g, var, "add_offset");
           for (double& v : a.values)
@@ -398,6 +449,8 @@ class NetcdfDataset final : public Dataset {
       if (auto mx = numberAttribute(group, v, "valid_max"); !mx.empty()) info.validMax = mx[0];
       if (auto sc = numberAttribute(group, v, "scale_factor"); !sc.empty()) info.scale = sc[0];
       if (auto of = numberAttribute(group, v, "add_offset"); !of.empty()) info.offset = of[0];
+      info.standardName = lower(textAttribute(group, v, "standard_name").value_or(""));
+      info.units = lower(textAttribute(group, v, "units").value_or(""));
       Variable var;
       var.name = name;
       var.longName = textAttribute(group, v, "long_name").value_or("");
@@ -421,8 +474,13 @@ class NetcdfDataset final : public Dataset {
     surfaceLevel.name = "surface";
     surfaceLevel.units = "m";
     surfaceLevel.values = {0.0};
-    return buildAxes(axes.at((*grid)[0]), axes.at((*grid)[1]),
-                     surface_ ? surfaceLevel : axes.at((*grid)[2]), axes, warnings);
+    if (auto s = buildAxes(axes.at((*grid)[0]), axes.at((*grid)[1]),
+                           surface_ ? surfaceLevel : axes.at((*grid)[2]), axes, warnings);
+        !s)
+      return s;
+    if (hybrid_) return measureHybridError(warnings);
+    if (verticalKind_ == VerticalKind::Pressure) return useGeopotential(warnings);
+    return Ok{};
   }
 
   Status buildAxes(const AxisInfo& lon, const AxisInfo& lat, const AxisInfo& vert,
@@ -493,7 +551,12 @@ class NetcdfDataset final : public Dataset {
     // Vertical → altitude in metres, ascending.
     const std::string u = vert.units;
     std::vector<double> alt;
-    if (u == "pa" || u == "hpa" || u == "mbar" || u == "millibar" || u == "mb" || u == "kpa") {
+    if (vert.standardName == "atmosphere_hybrid_sigma_pressure_coordinate") {
+      auto h = setupHybrid(vert, all);
+      if (!h) return h.error();
+      alt = h.value();
+      verticalKind_ = VerticalKind::Hybrid;
+    } else if (u == "pa" || u == "hpa" || u == "mbar" || u == "millibar" || u == "mb" || u == "kpa") {
       const double toPa = u == "pa" ? 1.0 : u == "kpa" ? 1000.0 : 100.0;
       verticalKind_ = VerticalKind::Pressure;
       for (double p : vert.values) {
@@ -586,6 +649,269 @@ class NetcdfDataset final : public Dataset {
     extent_ = extent.value();
     return Ok{};
   }
+
+  // Hybrid sigma-pressure levels: p(k) = a(k)·p0 + b(k)·ps (or ap(k) + b(k)·ps), per column.
+  struct Hybrid {
+    std::vector<double> a, b;  // file level order; a already multiplied by p0
+    int psGroup = -1, psVar = -1;
+    std::vector<Role> psRoles;
+    double psScale = 1.0, psOffset = 0.0;
+  };
+
+  Result<std::vector<double>> setupHybrid(const AxisInfo& vert, const std::map<int, AxisInfo>& all) {
+    std::map<std::string, std::string> terms;
+    static const std::regex term(R"((\w+)\s*:\s*(\w+))");
+    for (std::sregex_iterator it(vert.formulaTerms.begin(), vert.formulaTerms.end(), term), end;
+         it != end; ++it)
+      terms[lower((*it)[1].str())] = (*it)[2].str();
+    const bool apForm = terms.count("ap") > 0;
+    if (!terms.count("b") || !terms.count("ps") || (!apForm && (!terms.count("a") || !terms.count("p0"))))
+      return makeError(fmt::format(
+          "{}: hybrid axis '{}' has formula_terms '{}'; expected \"a: A b: B p0: P0 ps: PS\" or "
+          "\"ap: AP b: B ps: PS\"",
+          source_, vert.name, vert.formulaTerms));
+    const std::size_t nz = vert.values.size();
+    auto read1d = [&](const std::string& name) -> Result<std::vector<double>> {
+      int g = -1, v = -1;
+      if (!findVariable(vert.group, name, g, v))
+        return makeError(fmt::format("{}: formula term variable '{}' of '{}' is missing", source_,
+                                     name, vert.name));
+      int nd = 0;
+      nc_inq_varndims(g, v, &nd);
+      std::size_t len = 1;
+      if (nd == 1) {
+        int dim = -1;
+        nc_inq_vardimid(g, v, &dim);
+        nc_inq_dimlen(g, dim, &len);
+      }
+      std::vector<double> out(len);
+      if (nd > 1 || nc_get_var_double(g, v, out.data()) != NC_NOERR)
+        return makeError(fmt::format("{}: formula term '{}' is not a 1D or scalar number", source_, name));
+      const auto scale = numberAttribute(g, v, "scale_factor");
+      const auto offset = numberAttribute(g, v, "add_offset");
+      for (double& x : out) x = x * (scale.empty() ? 1.0 : scale[0]) + (offset.empty() ? 0.0 : offset[0]);
+      return out;
+    };
+    Hybrid h;
+    auto a = read1d(apForm ? terms["ap"] : terms["a"]);
+    if (!a) return a.error();
+    auto b = read1d(terms["b"]);
+    if (!b) return b.error();
+    if (a->size() != nz || b->size() != nz)
+      return makeError(fmt::format("{}: hybrid coefficients of '{}' have {} and {} values; the axis "
+                                   "has {} levels", source_, vert.name, a->size(), b->size(), nz));
+    double p0 = 1.0;
+    if (!apForm) {
+      auto p = read1d(terms["p0"]);
+      if (!p) return p.error();
+      p0 = p->at(0);
+    }
+    for (double& x : a.value()) x *= p0;
+    h.a = a.value();
+    h.b = b.value();
+    if (!findVariable(vert.group, terms["ps"], h.psGroup, h.psVar))
+      return makeError(fmt::format("{}: surface pressure '{}' of '{}' is missing", source_,
+                                   terms["ps"], vert.name));
+    int nd = 0;
+    nc_inq_varndims(h.psGroup, h.psVar, &nd);
+    std::vector<int> dims(std::size_t(std::max(nd, 0)));
+    nc_inq_vardimid(h.psGroup, h.psVar, dims.data());
+    for (int d : dims) h.psRoles.push_back(all.count(d) ? all.at(d).role : Role::None);
+    const auto count = [&](Role r) { return std::count(h.psRoles.begin(), h.psRoles.end(), r); };
+    if (count(Role::Lon) != 1 || count(Role::Lat) != 1 || count(Role::None) + count(Role::Vertical) > 0)
+      return makeError(fmt::format("{}: surface pressure '{}' must lie on (time,) latitude, "
+                                   "longitude", source_, terms["ps"]));
+    if (auto sc = numberAttribute(h.psGroup, h.psVar, "scale_factor"); !sc.empty()) h.psScale = sc[0];
+    if (auto of = numberAttribute(h.psGroup, h.psVar, "add_offset"); !of.empty()) h.psOffset = of[0];
+    hybrid_ = h;
+    // The fixed axis: the levels' altitudes at the mean surface pressure of the first step.
+    auto ps = readSurfacePressureRaw(0);
+    if (!ps) return ps.error();
+    double mean = 0.0;
+    for (double p : ps.value()) mean += p;
+    mean /= double(ps->size());
+    psReference_ = mean;
+    std::vector<double> alt;
+    for (std::size_t k = 0; k < nz; ++k) alt.push_back(pressureToAltitude(h.a[k] + h.b[k] * mean));
+    return alt;
+  }
+
+  // Surface pressure of a step in the file's own lon/lat order (lon fastest), Pa.
+  Result<std::vector<double>> readSurfacePressureRaw(std::size_t step) const {
+    const Hybrid& h = *hybrid_;
+    std::vector<std::size_t> start(h.psRoles.size(), 0), count(h.psRoles.size(), 1);
+    std::size_t total = 1;
+    int lenLon = 0, lenLat = 0;
+    for (std::size_t i = 0; i < h.psRoles.size(); ++i) {
+      int dim = -1;
+      std::vector<int> dims(h.psRoles.size());
+      nc_inq_vardimid(h.psGroup, h.psVar, dims.data());
+      dim = dims[i];
+      std::size_t len = 0;
+      nc_inq_dimlen(h.psGroup, dim, &len);
+      if (h.psRoles[i] == Role::Time) {
+        start[i] = std::min(step, len - 1);
+      } else {
+        count[i] = len;
+        total *= len;
+        (h.psRoles[i] == Role::Lon ? lenLon : lenLat) = int(len);
+      }
+    }
+    std::vector<double> raw(total);
+    if (nc_get_vara_double(h.psGroup, h.psVar, start.data(), count.data(), raw.data()) != NC_NOERR)
+      return makeError(fmt::format("{}: reading surface pressure at step {} failed", source_, step));
+    // Into lon-fastest order whatever the file's dimension order.
+    const bool lonFirst = std::find(h.psRoles.begin(), h.psRoles.end(), Role::Lon) <
+                          std::find(h.psRoles.begin(), h.psRoles.end(), Role::Lat);
+    std::vector<double> out(raw.size());
+    for (int j = 0; j < lenLat; ++j)
+      for (int i = 0; i < lenLon; ++i)
+        out[std::size_t(i + lenLon * j)] =
+            raw[std::size_t(lonFirst ? j + lenLat * i : i + lenLon * j)] * h.psScale + h.psOffset;
+    for (double p : out)
+      if (!(p > 0.0) || !std::isfinite(p))
+        return makeError(fmt::format("{}: surface pressure {} Pa at step {} is not positive", source_, p, step));
+    return out;
+  }
+
+  // Surface pressure in the served orientation (ascending axes, wrap column dropped).
+  Result<std::vector<double>> readSurfacePressure(std::size_t step) const {
+    auto raw = readSurfacePressureRaw(step);
+    if (!raw) return raw.error();
+    const std::size_t nx = lon_.size(), ny = lat_.size(), fileNx = nx + (repeatedLon_ ? 1 : 0);
+    std::vector<double> out(nx * ny);
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i)
+        out[i + nx * j] = (*raw)[(flip_[0] ? fileNx - 1 - i : i) + fileNx * (flip_[1] ? ny - 1 - j : j)];
+    return out;
+  }
+
+  // Each column from its own hybrid levels onto the fixed axis (or back, for the error).
+  void resampleHybrid(Field& f, const std::vector<double>& ps, bool back) const {
+    const Hybrid& h = *hybrid_;
+    const std::size_t nx = f.nx, ny = f.ny, nz = f.nz;
+    std::vector<double> native(nz), values(nz), out;
+    for (std::size_t j = 0; j < ny; ++j) {
+      for (std::size_t i = 0; i < nx; ++i) {
+        for (std::size_t k = 0; k < nz; ++k) {
+          const std::size_t kn = flip_[2] ? nz - 1 - k : k;
+          native[k] = pressureToAltitude(h.a[kn] + h.b[kn] * ps[i + nx * j]);
+          values[k] = double(f.values[i + nx * (j + ny * k)]);
+        }
+        if (back)
+          interpolateColumn(vertical_.values, values, native, out);
+        else
+          interpolateColumn(native, values, vertical_.values, out);
+        for (std::size_t k = 0; k < nz; ++k) f.values[i + nx * (j + ny * k)] = float(out[k]);
+      }
+    }
+  }
+
+  // What resampling costs: each column of the first variable at step 0 to the fixed axis and
+  // back, against the original.
+  Status measureHybridError(std::vector<std::string>& warnings) {
+    if (variables_.empty()) return Ok{};
+    const std::string name = variables_.front().name;
+    auto resampled = readStep(name, 0);
+    if (!resampled) return resampled.error();
+    auto ps = readSurfacePressure(0);
+    if (!ps) return ps.error();
+    hybridOff_ = true;
+    auto original = readStep(name, 0);
+    hybridOff_ = false;
+    if (!original) return original.error();
+    Field back = resampled.value();
+    resampleHybrid(back, ps.value(), true);
+    double sum = 0.0, worst = 0.0, lo = 1e300, hi = -1e300;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < back.values.size(); ++i) {
+      const double a = double(original->values[i]), b = double(back.values[i]);
+      if (std::isnan(a)) continue;
+      lo = std::min(lo, a);
+      hi = std::max(hi, a);
+      if (std::isnan(b)) continue;
+      sum += (a - b) * (a - b);
+      worst = std::max(worst, std::abs(a - b));
+      ++n;
+    }
+    VerticalResampling r;
+    r.method = fmt::format("hybrid sigma-pressure levels resampled per column onto {} fixed "
+                           "altitudes (their heights at the mean surface pressure {:.1f} hPa, US "
+                           "standard atmosphere), linear in height",
+                           vertical_.size(), psReference_ / 100.0);
+    r.variable = name;
+    r.rms = n > 0 ? std::sqrt(sum / double(n)) : 0.0;
+    r.max = worst;
+    r.range = hi > lo ? hi - lo : 0.0;
+    resampling_ = r;
+    warnings.push_back(fmt::format("{}: {}; round trip on '{}' step 0: RMS {:.3g}, max {:.3g} {} "
+                                   "({:.2g}% of its range)",
+                                   source_, r.method, name, r.rms, r.max,
+                                   variables_.front().units, r.range > 0 ? 100.0 * r.max / r.range : 0.0));
+    return Ok{};
+  }
+
+  // Pressure levels with geopotential height in the file: each level at its mean height.
+  Status useGeopotential(std::vector<std::string>& warnings) {
+    for (const auto& [name, info] : vars_) {
+      const std::string n = lower(name);
+      const bool geopotential = info.standardName == "geopotential" ||
+                                info.units == "m2 s-2" || info.units == "m2/s2" ||
+                                info.units == "m**2 s**-2";
+      const bool height = info.standardName == "geopotential_height" || n == "zg" || n == "hgt" ||
+                          n == "gph" || n == "geopotential_height" || n == "z";
+      if (!geopotential && !height) continue;
+      auto field = readStep(name, 0);
+      if (!field) return field.error();
+      const Field& f = field.value();
+      const double g0 = 9.80665;  // m/s², to turn geopotential into geopotential height
+      std::vector<double> mean(f.nz, 0.0), spread(f.nz, 0.0);
+      double sum2 = 0.0;
+      std::size_t count = 0;
+      for (std::size_t k = 0; k < f.nz; ++k) {
+        std::size_t c = 0;
+        for (std::size_t p = 0; p < f.nx * f.ny; ++p) {
+          const double v = double(f.values[p + f.nx * f.ny * k]) / (geopotential ? g0 : 1.0);
+          if (std::isnan(v)) continue;
+          mean[k] += v;
+          ++c;
+        }
+        if (c == 0) return Ok{};  // a level without values: keep the standard atmosphere
+        mean[k] /= double(c);
+        for (std::size_t p = 0; p < f.nx * f.ny; ++p) {
+          const double v = double(f.values[p + f.nx * f.ny * k]) / (geopotential ? g0 : 1.0);
+          if (std::isnan(v)) continue;
+          spread[k] = std::max(spread[k], std::abs(v - mean[k]));
+          sum2 += (v - mean[k]) * (v - mean[k]);
+          ++count;
+        }
+      }
+      for (std::size_t k = 1; k < f.nz; ++k)
+        if (!(mean[k] > mean[k - 1])) {
+          warnings.push_back(fmt::format("{}: geopotential '{}' does not increase with the levels; "
+                                         "keeping the standard atmosphere", source_, name));
+          return Ok{};
+        }
+      vertical_.values = mean;
+      vertical_.classify();
+      VerticalResampling r;
+      r.method = fmt::format("pressure levels placed at the mean geopotential height of '{}' "
+                             "(step 0) instead of the standard atmosphere", name);
+      r.variable = name;
+      r.rms = count > 0 ? std::sqrt(sum2 / double(count)) : 0.0;
+      r.max = *std::max_element(spread.begin(), spread.end());
+      r.range = mean.back() - mean.front();
+      resampling_ = r;
+      warnings.push_back(fmt::format("{}: {}; heights differ from the level mean by RMS {:.0f} m, "
+                                     "max {:.0f} m", source_, r.method, r.rms, r.max));
+      return Ok{};
+    }
+    return Ok{};
+  }
+
+  std::optional<Hybrid> hybrid_;
+  double psReference_ = 101325.0;
+  bool hybridOff_ = false;  // reads native levels (to measure the resampling error)
 
   int ncid_ = -1;
   std::map<std::string, VarInfo> vars_;

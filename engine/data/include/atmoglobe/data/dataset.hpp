@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <limits>
 #include <map>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -84,6 +85,16 @@ class Dataset {
   /** @brief Assumptions made while opening (one line each), for the user to see. */
   const std::vector<std::string>& warnings() const { return warnings_; }
 
+  /** @brief The error of putting column-dependent levels (hybrid, geopotential) on one axis. */
+  struct VerticalResampling {
+    std::string method;    ///< what was done, one line
+    std::string variable;  ///< the variable the error was measured on (step 0)
+    double rms = 0.0, max = 0.0;  ///< in the variable's units
+    double range = 0.0;           ///< the variable's value range, for scale
+  };
+  /** @brief Set when the vertical axis was resampled or averaged at load. */
+  const std::optional<VerticalResampling>& verticalResampling() const { return resampling_; }
+
   /** @brief The variable of that name; the error lists the valid names. */
   Result<const Variable*> variable(const std::string& name) const;
   /** @brief Reads step @p step of @p variable; missing values are NaN. */
@@ -104,6 +115,7 @@ class Dataset {
   geo::GeoExtent extent_;
   std::vector<Variable> variables_;
   std::vector<std::string> warnings_;
+  std::optional<VerticalResampling> resampling_;
   /** @brief Variables found but not usable, with the reason (e.g. "has 2 dimensions ..."). */
   std::map<std::string, std::string> unsupported_;
 };
