@@ -247,18 +247,41 @@ int runBench(const BenchCommand& cmd) {
       errorRatios.empty() ? 0.0 : median(errorRatios), slower, timeRatios.size());
   md +=
       "\n## Every configuration (median over views)\n\n| configuration | GPU ms | RMSE | max err | "
-      "samples/pixel |\n|---|---|---|---|---|\n";
+      "samples/pixel | Pareto |\n|---|---|---|---|---|---|\n";
+  // Medians per configuration, then the Pareto front: no other configuration is at least as
+  // fast and at least as accurate, and better in one.
+  struct Summary {
+    std::string label;
+    double ms, rmse, maxErr, spp;
+  };
+  std::vector<Summary> summaries;
   for (const Config& c : configs) {
-    std::vector<double> t, e, m, s;
+    std::vector<double> t, e, m, sp;
     for (const Row& r : rows)
       if (r.config.label() == c.label()) {
         t.push_back(r.msMedian);
         e.push_back(r.error.rmse);
         m.push_back(r.error.maxError);
-        s.push_back(r.samplesPerPixel);
+        sp.push_back(r.samplesPerPixel);
       }
-    md += fmt::format("| {} | {:.2f} | {:.3f} | {:.0f} | {:.1f} |\n", c.label(), median(t),
-                      median(e), median(m), median(s));
+    summaries.push_back({c.label(), median(t), median(e), median(m), median(sp)});
+  }
+  auto dominated = [&](const Summary& a) {
+    return std::any_of(summaries.begin(), summaries.end(), [&](const Summary& b) {
+      return b.ms <= a.ms && b.rmse <= a.rmse && (b.ms < a.ms || b.rmse < a.rmse);
+    });
+  };
+  std::string pareto = "configuration,gpu_ms_median,rmse_median,on_front\n";
+  for (const Summary& sm : summaries) {
+    const bool front = !dominated(sm);
+    md += fmt::format("| {} | {:.2f} | {:.3f} | {:.0f} | {:.1f} | {} |\n", sm.label, sm.ms,
+                      sm.rmse, sm.maxErr, sm.spp, front ? "on the front" : "");
+    pareto += fmt::format("{},{},{},{}\n", sm.label, csvNumber(sm.ms), csvNumber(sm.rmse),
+                          front ? 1 : 0);
+  }
+  if (auto s = io::writeFileAtomic(out / "pareto.csv", pareto); !s) {
+    printError("bench", s.error().message);
+    return kExitFailure;
   }
   md += "\nThe Cartesian-resampling baseline is not measured yet.\n";
   if (auto s = io::writeFileAtomic(out / "summary.md", md); !s) {
@@ -279,10 +302,10 @@ int runBench(const BenchCommand& cmd) {
       gp += fmt::format(
           "{}'{}/results.csv' using (strcol(1) eq 'adaptive' && $2 == 0.5 && strcol(3) eq 'r32f' "
           "&& $5 == {} ? "
-          "$4 : 1/0):(1000/$8) with linespoints lt {} title 'k={} adaptive', "
+          "$4 : 1/0):(1000/$8) with lines lw 2 lt {} title 'k={} adaptive', "
           "'{}/results.csv' using (strcol(1) eq 'paper' && $2 == 128 && $5 == {} ? $4 : "
           "1/0):(1000/$8) "
-          "with linespoints lt {} dt 2 title 'k={} paper'",
+          "with lines lw 2 lt {} dt 2 title 'k={} paper'",
           i ? ", " : "", out.string(), ks[i], i + 1, ks[i], out.string(), ks[i], i + 1, ks[i]);
     gp += fmt::format(
         "\nset output '{0}/error_vs_time.png'\nset xlabel 'GPU ms per frame'\nset "
@@ -290,7 +313,13 @@ int runBench(const BenchCommand& cmd) {
         "every view'\nplot '{0}/results.csv' using (strcol(1) eq 'paper' ? $8 : 1/0):13 with "
         "points title 'paper', '{0}/results.csv' using (strcol(1) eq 'adaptive' ? $8 : "
         "1/0):13 with points title 'adaptive', '{0}/results.csv' using (strcol(1) eq "
-        "'adaptive-noskip' ? $8 : 1/0):13 with points title 'adaptive, no skipping'\n",
+        "'adaptive-noskip' ? $8 : 1/0):13 with points title 'adaptive, no skipping'\n"
+        "set output '{0}/pareto.png'\nset title 'median over views: the Pareto front of "
+        "time and error'\nset key inside top right noautotitle\nset termoption noenhanced\n"
+        "plot '< sort -t, -k2 -g {0}/pareto.csv | grep \",1$\"' using 2:3 with linespoints lw 2 "
+        "pt 7 title 'Pareto front', '{0}/pareto.csv' using 2:3:1 with labels offset 0,1 "
+        "font ',9' notitle, '{0}/pareto.csv' using 2:3 with points pt 6 ps 1.5 title "
+        "'configurations'\n",
         out.string());
     const std::filesystem::path script = out / "plots.gp";
     if (auto s = io::writeFileAtomic(script, gp); s)

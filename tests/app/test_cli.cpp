@@ -2,6 +2,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <catch2/catch.hpp>
+#include <array>
 #include <algorithm>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -333,6 +334,24 @@ TEST_CASE("bench --quick writes the results table with finite errors", "[cli][be
   REQUIRE(paper128 == 4);
   REQUIRE(adaptive05 == 4);
   REQUIRE(slurp(dir / "summary.md").find("time ratio") != std::string::npos);
+  // The Pareto front over the configurations: at least one is on it, and one on it is never
+  // both slower and less accurate than another.
+  std::istringstream pareto(slurp(dir / "pareto.csv"));
+  std::getline(pareto, header);
+  REQUIRE(header == "configuration,gpu_ms_median,rmse_median,on_front");
+  std::vector<std::array<double, 3>> points;
+  for (std::string line; std::getline(pareto, line);) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    REQUIRE(cells.size() == 4);
+    points.push_back({std::stod(cells[1]), std::stod(cells[2]), std::stod(cells[3])});
+  }
+  REQUIRE(points.size() == 2);
+  for (const auto& a : points)
+    for (const auto& b : points)
+      if (a[2] == 1.0) REQUIRE_FALSE((b[0] <= a[0] && b[1] <= a[1] && (b[0] < a[0] || b[1] < a[1])));
+  REQUIRE(std::any_of(points.begin(), points.end(), [](const auto& p) { return p[2] == 1.0; }));
 }
 
 TEST_CASE("help on every command", "[cli][help]") {
