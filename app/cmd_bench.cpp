@@ -15,6 +15,7 @@
 #include "atmoglobe/io/atomic_file.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
 #include "atmoglobe/scene/renderer.hpp"
+#include "atmoglobe/volume/cartesian.hpp"
 #include "commands.hpp"
 
 namespace atmo::app {
@@ -23,10 +24,12 @@ namespace {
 
 struct Config {
   volume::Method method;
-  double setting;  // samples (paper) or step in voxels (adaptive)
+  double setting;  // samples (paper), step in voxels (adaptive), voxel scale (Cartesian)
   volume::TextureFormat format;
   bool skipping;
+  bool cartesian = false;
   std::string label() const {
+    if (cartesian) return fmt::format("cartesian/{}", setting);
     return method == volume::Method::Paper
                ? fmt::format("paper/{}", int(setting))
                : fmt::format("adaptive/{}{}{}", setting,
@@ -105,7 +108,8 @@ int runBench(const BenchCommand& cmd) {
   using volume::Method;
   using volume::TextureFormat;
   std::vector<Config> configs = {{Method::Paper, 128, TextureFormat::R32F, false},
-                                 {Method::Adaptive, 0.5, TextureFormat::R32F, true}};
+                                 {Method::Adaptive, 0.5, TextureFormat::R32F, true},
+                                 {Method::Adaptive, 1.0, TextureFormat::R32F, false, true}};
   if (!cmd.quick) {
     configs.insert(configs.begin(), {Method::Paper, 64, TextureFormat::R32F, false});
     configs.push_back({Method::Paper, 256, TextureFormat::R32F, false});
@@ -121,7 +125,16 @@ int runBench(const BenchCommand& cmd) {
   std::vector<Row> rows;
   const std::size_t views = distances.size() * ks.size();
   std::size_t view = 0;
-  std::optional<TextureFormat> uploaded;
+  std::string uploaded;  // what the volume texture holds now
+  // The Cartesian baseline, resampled once per exaggeration (the paper's objection: it must be
+  // redone whenever k changes), within a memory budget of 2^26 voxels (512 MB as RG32F): where
+  // the data's own cell size would need more, the voxels grow until it fits.
+  struct Baseline {
+    volume::CartesianVolume volume;
+    double scale = 1.0;
+  };
+  std::map<double, Baseline> baselines;
+  constexpr std::size_t kMaxBaselineVoxels = std::size_t(1) << 26;
   const auto start = std::chrono::steady_clock::now();
   for (double k : ks) {
     for (double d : distances) {
@@ -143,9 +156,35 @@ int runBench(const BenchCommand& cmd) {
           scene.format = c.format;
           refs[c.format] = reference::render(camera, scene);
         }
-        if (uploaded != c.format) {
-          renderer.value()->setVolume(loaded.steps, c.format, extent.isGlobal());
-          uploaded = c.format;
+        const std::string key =
+            c.cartesian ? fmt::format("cartesian k={}", k) : volume::toString(c.format);
+        if (c.cartesian && !baselines.count(k)) {
+          volume::VolumePlacement placed = loaded.placement;
+          placed.exaggeration = k;
+          Baseline b;
+          b.scale = c.setting;
+          for (;;) {
+            auto resampled = volume::resampleCartesian(*loaded.steps.current, placed, b.scale,
+                                                       kMaxBaselineVoxels);
+            if (resampled) {
+              b.volume = std::move(resampled.value());
+              break;
+            }
+            if (b.scale > 64.0) {
+              printError("bench", resampled.error().message);
+              return kExitFailure;
+            }
+            b.scale *= 1.25;
+          }
+          baselines[k] = std::move(b);
+        }
+        if (uploaded != key) {
+          if (c.cartesian)
+            renderer.value()->setVolume({baselines.at(k).volume.volume, nullptr, 0.0},
+                                        TextureFormat::R32F, false);
+          else
+            renderer.value()->setVolume(loaded.steps, c.format, extent.isGlobal());
+          uploaded = key;
         }
         scene::FrameSettings frame;
         frame.layers = scene::Layers::parse("volume").value();
@@ -156,6 +195,10 @@ int runBench(const BenchCommand& cmd) {
         frame.rayCast.stepVoxels = c.setting;
         frame.rayCast.emptySpaceSkipping = c.skipping;
         frame.rayCast.earlyTermination = c.method == Method::Adaptive;
+        if (c.cartesian) {
+          frame.cartesian = baselines.at(k).volume.box;
+          frame.rayCast.stepVoxels = 0.5;  // half the smallest voxel side
+        }
         std::vector<double> times;
         for (int f = 0; f < frames + 2; ++f) {  // two warm-up frames
           if (auto s = renderer.value()->render(camera, frame); !s) {
@@ -194,9 +237,11 @@ int runBench(const BenchCommand& cmd) {
   for (const Row& r : rows)
     csv += fmt::format(
         "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-        volume::toString(r.config.method) +
-            std::string(r.config.skipping || r.config.method == Method::Paper ? "" : "-noskip"),
-        csvNumber(r.config.setting), volume::toString(r.config.format), csvNumber(r.distanceKm),
+        r.config.cartesian
+            ? std::string("cartesian")
+            : volume::toString(r.config.method) +
+                  std::string(r.config.skipping || r.config.method == Method::Paper ? "" : "-noskip"),
+        csvNumber(r.config.cartesian ? baselines.at(r.vscale).scale : r.config.setting), volume::toString(r.config.format), csvNumber(r.distanceKm),
         csvNumber(r.vscale), r.width, r.height, csvNumber(r.msMedian), csvNumber(r.msMin),
         csvNumber(r.msMax), r.covered, csvNumber(r.samplesPerPixel), csvNumber(r.error.rmse),
         csvNumber(r.error.maxError), csvNumber(r.error.psnr), rendererName);
@@ -283,7 +328,21 @@ int runBench(const BenchCommand& cmd) {
     printError("bench", s.error().message);
     return kExitFailure;
   }
-  md += "\nThe Cartesian-resampling baseline is not measured yet.\n";
+  md += "\n## The Cartesian-resampling baseline\n\nThe spherical grid resampled into a box (east, "
+        "north, up at the extent's centre) with voxels the size of the data's cells there "
+        "(scale 1; grown where the box would exceed 2^26 voxels), ray-cast with half-voxel "
+        "steps. It is resampled again for every k.\n\n| k | voxels | memory (RG32F) | voxel "
+        "scale | resampling time (CPU) |\n|---|---|---|---|---|\n";
+  for (const auto& [k, b] : baselines) {
+    const auto& box = b.volume.box;
+    md += fmt::format("| {} | {}x{}x{} | {:.0f} MB | {:.2f} | {:.2f} s |\n", k, box.nx, box.ny,
+                      box.nz, double(box.nx * box.ny * box.nz) * 8.0 / 1.0e6, b.scale,
+                      b.volume.seconds);
+  }
+  md += fmt::format("\nThe spherical volume texture itself: {}x{}x{}, {:.0f} MB as RG32F, for every "
+                    "k.\n",
+                    loaded.placement.nx, loaded.placement.ny, loaded.placement.nz,
+                    double(loaded.placement.nx * loaded.placement.ny * loaded.placement.nz) * 8.0 / 1.0e6);
   if (auto s = io::writeFileAtomic(out / "summary.md", md); !s) {
     printError("bench", s.error().message);
     return kExitFailure;

@@ -1,8 +1,10 @@
+find_package(TBB REQUIRED)
 # volume_core: what both renderers share (no GL): prepared volumes, transfer functions, the mesh.
 atmo_add_module(volume_core
   SOURCES src/prepared_volume.cpp src/transfer_function.cpp src/bounding_mesh.cpp src/axis_map.cpp
+          src/cartesian.cpp
   PUBLIC_DEPS atmo::data atmo::geo glm::glm
-  PRIVATE_DEPS atmo::io fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS atmo::io fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
 # volume: the GPU side (spherical volume texture, ray caster).
 atmo_add_module(volume
   SOURCES src/volume_texture.cpp src/ray_caster.cpp

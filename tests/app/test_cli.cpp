@@ -318,7 +318,7 @@ TEST_CASE("bench --quick writes the results table with finite errors", "[cli][be
   REQUIRE(header ==
           "method,setting,format,distance_km,vscale,width,height,gpu_ms_median,gpu_ms_min,"
           "gpu_ms_max,covered_pixels,samples_per_pixel,rmse,max_err,psnr,renderer");
-  int paper128 = 0, adaptive05 = 0;
+  int paper128 = 0, adaptive05 = 0, cartesian = 0;
   for (std::string line; std::getline(csv, line);) {
     std::vector<std::string> cells;
     std::stringstream row(line);
@@ -326,6 +326,7 @@ TEST_CASE("bench --quick writes the results table with finite errors", "[cli][be
     REQUIRE(cells.size() == 16);
     paper128 += cells[0] == "paper" && cells[1] == "128";
     adaptive05 += cells[0] == "adaptive" && cells[1] == "0.5";
+    cartesian += cells[0] == "cartesian";
     for (int c : {12, 13})
       REQUIRE(std::isfinite(std::stod(cells[std::size_t(c)])));  // rmse, max_err
     REQUIRE(std::stod(cells[7]) > 0.0);  // a GPU time was measured (its value is not asserted)
@@ -333,6 +334,8 @@ TEST_CASE("bench --quick writes the results table with finite errors", "[cli][be
   // Quick mode still runs paper/128 and the default adaptive setting at every view (2 × 2).
   REQUIRE(paper128 == 4);
   REQUIRE(adaptive05 == 4);
+  REQUIRE(cartesian == 4);
+  REQUIRE(slurp(dir / "summary.md").find("Cartesian-resampling baseline") != std::string::npos);
   REQUIRE(slurp(dir / "summary.md").find("time ratio") != std::string::npos);
   // The Pareto front over the configurations: at least one is on it, and one on it is never
   // both slower and less accurate than another.
@@ -347,7 +350,7 @@ TEST_CASE("bench --quick writes the results table with finite errors", "[cli][be
     REQUIRE(cells.size() == 4);
     points.push_back({std::stod(cells[1]), std::stod(cells[2]), std::stod(cells[3])});
   }
-  REQUIRE(points.size() == 2);
+  REQUIRE(points.size() == 3);  // paper/128, adaptive/0.5, the Cartesian baseline
   for (const auto& a : points)
     for (const auto& b : points)
       if (a[2] == 1.0) REQUIRE_FALSE((b[0] <= a[0] && b[1] <= a[1] && (b[0] < a[0] || b[1] < a[1])));

@@ -8,6 +8,7 @@
 
 #include "atmoglobe/volume/axis_map.hpp"
 #include "atmoglobe/volume/bounding_mesh.hpp"
+#include "atmoglobe/volume/cartesian.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 
@@ -175,4 +176,47 @@ TEST_CASE("transfer functions save and load back identically", "[volume][tf]") {
   REQUIRE(parsed.ok());
   REQUIRE(parsed->table() == custom.table());
   CHECK_FALSE(volume::TransferFunction::parse("{\"opacity\": 3}", 0, 1, "inline").ok());
+}
+
+TEST_CASE("the Cartesian baseline box holds the volume, resampled", "[volume][cartesian]") {
+  // A field linear in the longitude index: trilinear resampling reproduces it wherever a box
+  // voxel centre falls inside the data (to float rounding), and nothing outside.
+  data::Field f{20, 16, 6, std::vector<float>(20 * 16 * 6)};
+  for (std::size_t k = 0; k < 6; ++k)
+    for (std::size_t j = 0; j < 16; ++j)
+      for (std::size_t i = 0; i < 20; ++i) f.values[i + 20 * (j + 16 * k)] = float(i);
+  const auto prepared = volume::PreparedVolume::prepare(f, "ramp").value();
+  volume::VolumePlacement p;
+  p.extent = geo::GeoExtent::fromDegrees(-80.0, 30.0, -70.0, 38.0).value();
+  p.bottomMeters = 0.0;
+  p.topMeters = 10000.0;
+  p.exaggeration = 10.0;
+  p.nx = 20;
+  p.ny = 16;
+  p.nz = 6;
+  auto box = volume::resampleCartesian(prepared, p, 1.0, std::size_t(1) << 24);
+  REQUIRE(box.ok());
+  const auto& b = box->box;
+  // Voxels the size of the data's cells at the centre: 10°/19 of longitude at 34°N, etc.
+  CHECK(b.voxelMeters.x == Approx(geo::radians(10.0 / 19.0) * geo::kEarthRadiusMeters *
+                                  std::cos(geo::radians(34.0))));
+  CHECK(b.voxelMeters.z == Approx(10000.0 / 5.0 * 10.0));
+  const auto& v = *box->volume;
+  std::size_t inside = 0;
+  for (std::size_t z = 0; z < b.nz; ++z)
+    for (std::size_t y = 0; y < b.ny; ++y)
+      for (std::size_t x = 0; x < b.nx; ++x) {
+        const std::size_t at = x + b.nx * (y + b.ny * z);
+        if (v.validity()[at] < 0.5f) continue;
+        ++inside;
+        const glm::dvec3 centre = b.cornerMeters + b.axes * ((glm::dvec3(double(x), double(y),
+                                                                         double(z)) + 0.5) *
+                                                             b.voxelMeters);
+        const geo::Cartographic c = geo::toCartographic(centre, 10.0);
+        const double expected = (geo::degrees(c.longitudeRadians) + 80.0) / 10.0 * 19.0;
+        REQUIRE(double(v.values()[at]) == Approx(expected).margin(1e-3));
+      }
+  CHECK(inside > 1000);
+  // A memory limit it cannot meet is an error, not a silent truncation.
+  CHECK_FALSE(volume::resampleCartesian(prepared, p, 0.1, 1000).ok());
 }

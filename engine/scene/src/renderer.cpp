@@ -92,8 +92,12 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
     rayCaster_.setPlacement(placement);
     volume::RayCastSettings rayCast = settings.rayCast;
     rayCast.surfaceAlpha = comparison ? 1.0 : settings.globeOpacity;
-    if (auto s = rayCaster_.render(device_, timer_, camera, gbuffer_, volumeTexture_, rayCast); !s)
-      return s;
+    const Status s = settings.cartesian
+                         ? rayCaster_.renderCartesian(device_, timer_, camera, gbuffer_,
+                                                      volumeTexture_, *settings.cartesian, rayCast)
+                         : rayCaster_.render(device_, timer_, camera, gbuffer_, volumeTexture_,
+                                             rayCast);
+    if (!s) return s;
   }
 
   timer_.beginPass("present");

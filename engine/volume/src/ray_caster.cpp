@@ -36,6 +36,9 @@ Result<RayCaster> RayCaster::create(const gl::ShaderLibrary& shaders) {
   if (!bounds) return bounds.error();
   auto raycast = shaders.graphics("scene_fullscreen.vert", "volume_raycast.frag");
   if (!raycast) return raycast.error();
+  auto cartesian = shaders.graphics("scene_fullscreen.vert", "volume_cartesian.frag");
+  if (!cartesian) return cartesian.error();
+  r.cartesian_ = std::move(cartesian.value());
   r.bounds_ = std::move(bounds.value());
   r.raycast_ = std::move(raycast.value());
   r.transfer_ = gl::Texture::create1D(gl::Format::RGBA32F, TransferFunction::kEntries);
@@ -210,6 +213,34 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   r.set("uTimeFraction", float(texture.fraction()));
   r.set("uSurfaceAlpha", float(std::clamp(settings.surfaceAlpha, 0.0, 1.0)));
   gbuffer.color().bind(10);
+  device.drawFullscreenTriangle();
+  timer.endPass();
+  return Ok{};
+}
+
+Status RayCaster::renderCartesian(gl::Device& device, gl::PassTimer& timer,
+                                  const geo::Camera& camera, const globe::GBuffer& gbuffer,
+                                  const VolumeTexture& texture, const CartesianBox& box,
+                                  const RayCastSettings& settings) {
+  if (texture.empty()) return makeError("ray caster: no Cartesian volume to draw");
+  if (auto s = resize(camera.widthPx(), camera.heightPx()); !s) return s;
+  timer.beginPass("raycast");
+  device.state().apply({});
+  marchFb_.bind(width_, height_);
+  gl::Program& r = cartesian_;
+  r.use();
+  globe::setCameraUniforms(r, camera);
+  r.set("uBoxCornerRel", glm::vec3(box.cornerMeters - camera.positionMeters()));
+  r.set("uSceneToBox", glm::mat3(glm::transpose(box.axes)));
+  r.set("uBoxSize", glm::vec3(box.sizeMeters));
+  r.set("uVoxel", glm::vec3(box.voxelMeters));
+  r.set("uStepVoxels", float(settings.stepVoxels));
+  r.set("uEarlyStop", settings.earlyTermination ? 1 : 0);
+  r.set("uTfMin", float(tf_.minValue()));
+  r.set("uTfMax", float(tf_.maxValue()));
+  gbuffer.position().bind(2);
+  texture.values().bind(3);
+  transfer_.bind(5);
   device.drawFullscreenTriangle();
   timer.endPass();
   return Ok{};

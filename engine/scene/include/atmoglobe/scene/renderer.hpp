@@ -48,6 +48,8 @@ struct FrameSettings {
    * and data below it (ocean depths, subsurface) shows through.
    */
   double globeOpacity = 1.0;
+  /** @brief Set: the volume set by setVolume is this Cartesian box (bench's baseline). */
+  std::optional<volume::CartesianBox> cartesian;
   /** @brief Unit direction towards the sun, scene axes; empty: a light above the camera. */
   std::optional<glm::dvec3> sunDirection;
 

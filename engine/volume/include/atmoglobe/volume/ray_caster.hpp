@@ -11,6 +11,7 @@
 #include "atmoglobe/gl/timer.hpp"
 #include "atmoglobe/globe/gbuffer.hpp"
 #include "atmoglobe/volume/bounding_mesh.hpp"
+#include "atmoglobe/volume/cartesian.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 #include "atmoglobe/volume/volume_texture.hpp"
 
@@ -52,6 +53,13 @@ class RayCaster {
   Status render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
                 const globe::GBuffer& gbuffer, const VolumeTexture& texture,
                 const RayCastSettings& settings);
+  /**
+   * @brief The Cartesian-resampling baseline: @p texture holds the box's voxels; the march is
+   * timed as "raycast" (there is no entry/exit pass: the box is intersected analytically).
+   */
+  Status renderCartesian(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
+                         const globe::GBuffer& gbuffer, const VolumeTexture& texture,
+                         const CartesianBox& box, const RayCastSettings& settings);
   /** @brief Premultiplied RGBA of the volume, camera viewport size. */
   const gl::Texture& output() const { return color_; }
   /** @brief Camera-relative ray entry and exit points of the last frame (w = 1 where covered). */
@@ -63,7 +71,7 @@ class RayCaster {
 
  private:
   Status resize(int width, int height);
-  gl::Program bounds_, raycast_;
+  gl::Program bounds_, raycast_, cartesian_;
   VolumePlacement placement_;
   bool hasPlacement_ = false;
   BoundingMesh mesh_;

@@ -1,0 +1,64 @@
+#version 450 core
+// The Cartesian-resampling baseline (bench only): the volume resampled into a box in a local
+// east/north/up frame, ray-cast as a box (slab intersection, equal steps), with the same
+// transfer function, opacity correction (per data voxel length), surface cut and compositing
+// as the spherical ray caster.
+#include "common_camera.glsl"
+
+layout(binding = 2) uniform sampler2D uSurface;   // G-buffer position (w = 1 on surfaces)
+layout(binding = 3) uniform sampler3D uVolume;    // (value, validity) in box voxels
+layout(binding = 5) uniform sampler1D uTransfer;  // linear RGB, opacity per voxel length
+uniform vec3 uBoxCornerRel;   // the box's corner minus the camera, metres
+uniform mat3 uSceneToBox;     // scene axes → box axes
+uniform vec3 uBoxSize;        // metres
+uniform vec3 uVoxel;          // metres
+uniform float uStepVoxels;    // step as a fraction of the smallest voxel side
+uniform int uEarlyStop;
+uniform float uTfMin;
+uniform float uTfMax;
+
+layout(location = 0) out vec4 outColor;  // premultiplied
+layout(location = 1) out vec4 outStats;  // x: samples taken
+
+const float OPAQUE = 0.996;
+const int MAX_STEPS = 8192;
+
+void main() {
+    ivec2 px = ivec2(gl_FragCoord.xy);
+    outColor = vec4(0.0);
+    outStats = vec4(0.0);
+    vec3 d = cameraRayDirection(gl_FragCoord.xy);
+    vec3 o = uSceneToBox * (-uBoxCornerRel);  // the camera in box coordinates
+    vec3 dl = uSceneToBox * d;
+    vec3 inv = 1.0 / dl;
+    vec3 t0 = (vec3(0.0) - o) * inv, t1 = (uBoxSize - o) * inv;
+    vec3 tmin = min(t0, t1), tmax = max(t0, t1);
+    float tEnter = max(max(max(tmin.x, tmin.y), tmin.z), 0.0);
+    float tExit = min(min(tmax.x, tmax.y), tmax.z);
+    vec4 surface = texelFetch(uSurface, px, 0);
+    if (surface.w != 0.0) tExit = min(tExit, length(surface.xyz));
+    if (tExit <= tEnter) return;
+    // One data voxel's length along this ray: the box voxels are the data's cells.
+    float voxelLength = 1.0 / dot(abs(dl), 1.0 / uVoxel);
+    float dt = uStepVoxels * min(min(uVoxel.x, uVoxel.y), uVoxel.z);
+    vec4 acc = vec4(0.0);
+    int samples = 0;
+    for (int i = 0; i < MAX_STEPS; ++i) {
+        float a = tEnter + float(i) * dt;
+        if (a >= tExit) break;
+        float seg = min(dt, tExit - a);
+        vec3 tc = (o + dl * (a + 0.5 * seg)) / uBoxSize;
+        vec2 sv = texture(uVolume, tc).rg;
+        ++samples;
+        if (sv.g < 0.5) continue;
+        float x = (sv.r - uTfMin) / (uTfMax - uTfMin);
+        if (x < 0.0 || x > 1.0) continue;
+        vec4 tf = texture(uTransfer, x);
+        float alpha = 1.0 - pow(max(1.0 - tf.a, 0.0), seg / voxelLength);
+        acc.rgb += (1.0 - acc.a) * alpha * tf.rgb;
+        acc.a += (1.0 - acc.a) * alpha;
+        if (uEarlyStop != 0 && acc.a >= OPAQUE) break;
+    }
+    outColor = acc;
+    outStats = vec4(float(samples), 0.0, 0.0, 1.0);
+}
