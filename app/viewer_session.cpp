@@ -298,6 +298,22 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
                               : volume::TextureFormat::R8;
       formatDirty_ = true;
     }
+    // Lighting: from above the camera (every view lit), or a sun at a sub-solar point.
+    bool sun = frame.sunDirection.has_value();
+    if (ImGui::Checkbox("Sun", &sun)) {
+      if (sun)
+        frame.sunDirection = geo::surfaceNormal(geo::radians(sunLonLat_[0]), geo::radians(sunLonLat_[1]));
+      else
+        frame.sunDirection.reset();
+    }
+    if (sun) {
+      ImGui::SameLine();
+      if (ImGui::SliderFloat2("sub-solar lon/lat", sunLonLat_, -180.0f, 180.0f, "%.0f°")) {
+        sunLonLat_[1] = std::clamp(sunLonLat_[1], -90.0f, 90.0f);
+        frame.sunDirection =
+            geo::surfaceNormal(geo::radians(double(sunLonLat_[0])), geo::radians(double(sunLonLat_[1])));
+      }
+    }
     ImGui::Checkbox("Half resolution while moving", &coarseWhileMoving);
     float sse = float(frame.terrain.maxScreenErrorPx);
     if (ImGui::SliderFloat("Terrain error", &sse, 0.5f, 16.0f, "%.1f px", ImGuiSliderFlags_Logarithmic))

@@ -62,6 +62,7 @@ class ViewerSession {
   bool screenshotRequested_ = false;
   int shotSize_[2] = {0, 0};  // 0: the window's size
   char bookmarkName_[64] = "view";
+  float sunLonLat_[2] = {-60.0f, 20.0f};
   std::string message_;
   std::string openPath_;
   std::vector<std::string> recent_;
