@@ -464,6 +464,21 @@ TEST_CASE("view state files: saved by the viewer, the same picture in view and r
               direct.string()).code == 0);
   CHECK(differingPixels(b, image(direct), 0, 960, 0, 540) == 0);
 
+  // In the viewer too: another exaggeration, another picture; steps 0 and 47 differ (right of
+  // the panel, above the colour bar).
+  const fs::path vk20 = scratch() / "view_k20.png", v0 = scratch() / "view_t0.png",
+                 v47 = scratch() / "view_t47.png";
+  for (const auto& [extra, png] : {std::pair{std::string("--vscale 20"), vk20},
+                                   std::pair{std::string("--time 0"), v0},
+                                   std::pair{std::string("--time 47"), v47}}) {
+    const Run shotRun = run("view --state " + state.string() + " --size 960x540 " + extra +
+                            " --frames 2 --screenshot " + png.string() + " --log-level warn");
+    INFO(extra << ": " << shotRun.err);
+    REQUIRE(shotRun.code == 0);
+  }
+  CHECK(differingPixels(a, image(vk20), 480, 960, 0, 440) > 300);
+  CHECK(differingPixels(image(v0), image(v47), 480, 960, 0, 440) > 300);
+
   // Command-line options win over the state: another exaggeration, another picture …
   const fs::path k20 = scratch() / "k20.png";
   REQUIRE(run("render --state " + state.string() + " --size 960x540 --vscale 20 --out " +
