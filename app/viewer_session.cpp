@@ -25,7 +25,6 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
     hasTf_ = true;
     units_ = o.loaded->units;
     format_ = o.loaded->format;
-    interpolate_ = o.loaded->steps.next != nullptr || true;
   }
   if (dataset_ && o.frame.layers.has(scene::Layer::Volume)) {
     stream_ = std::make_unique<VolumeStream>(dataset_, variable_);
