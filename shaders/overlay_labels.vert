@@ -9,6 +9,8 @@ layout(location = 4) in vec2 aAnchorPixel;
 layout(location = 5) in float aKind;   // 0 glyph, 1 dot
 
 layout(binding = 1) uniform sampler2D uSurface;  // G-buffer position
+layout(binding = 2) uniform sampler2D uVolume;   // the volume's premultiplied colour
+uniform int uHasVolume;
 uniform vec2 uViewport;
 
 out vec2 vUv;
@@ -22,6 +24,8 @@ void main() {
     bool hidden = surface.w > 0.5 && length(surface.xyz) < anchorDist * 0.99 - 20.0;
     vUv = aUv;
     vColor = aColor;
+    // Under the storm a mark is covered in proportion to the opacity in front of it.
+    if (uHasVolume != 0) vColor.a *= 1.0 - texelFetch(uVolume, ivec2(aAnchorPixel), 0).a;
     vKind = aKind;
     gl_Position = hidden ? vec4(2.0, 2.0, 2.0, 1.0)
                          : vec4(aPixel / uViewport * 2.0 - 1.0, 0.0, 1.0);

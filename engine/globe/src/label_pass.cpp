@@ -95,7 +95,8 @@ double LabelPass::measure(const std::string& text) const {
 }
 
 std::size_t LabelPass::draw(gl::Device& device, const geo::Camera& camera,
-                            const gl::Texture& surfacePosition, const std::vector<Mark>& marks) {
+                            const gl::Texture& surfacePosition, const std::vector<Mark>& marks,
+                            const gl::Texture* volume) {
   const int width = camera.widthPx(), height = camera.heightPx();
   const glm::dvec3 eye = camera.positionMeters();
   std::vector<LabelCandidate> candidates;
@@ -177,6 +178,12 @@ std::size_t LabelPass::draw(gl::Device& device, const geo::Camera& camera,
   program_.set("uViewport", glm::vec2(float(width), float(height)));
   atlas_.bind(0);
   surfacePosition.bind(1);
+  if (!clearVolume_.name()) {
+    clearVolume_ = gl::Texture::create2D(gl::Format::RGBA16F, 1, 1);
+    clearVolume_.uploadFloat(std::vector<float>{0.0f, 0.0f, 0.0f, 0.0f}, 4);
+  }
+  (volume != nullptr ? *volume : clearVolume_).bind(2);
+  program_.set("uHasVolume", volume != nullptr ? 1 : 0);
   vao.draw(gl::Primitive::Triangles, 0, int(v.size()));
   return placed.size();
 }

@@ -128,7 +128,9 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   device_.drawFullscreenTriangle();
   labelsPlaced_ = 0;
   if (!comparison)
-    labelsPlaced_ = labels_->draw(device_, camera, gbuffer_.position(), frameMarks(camera, settings, tiles));
+    labelsPlaced_ = labels_->draw(device_, camera, gbuffer_.position(),
+                                  frameMarks(camera, settings, tiles),
+                                  volumeDrawn_ ? &rayCaster_.output() : nullptr);
   timer_.endPass();
 
   timer_.endFrame();

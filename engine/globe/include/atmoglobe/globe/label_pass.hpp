@@ -39,11 +39,13 @@ class LabelPass {
   double measure(const std::string& text) const;
   /**
    * @brief Draws into the bound target (sRGB-encoded RGBA8, origin bottom-left).
-   * @p surfacePosition is the G-buffer's camera-relative position target.
+   * @p surfacePosition is the G-buffer's camera-relative position target. @p volume, when
+   * given, is the volume's premultiplied colour: a mark on the ground under the storm is covered
+   * in proportion to the storm's opacity at its anchor, like the lines.
    * @return how many labels were placed.
    */
   std::size_t draw(gl::Device& device, const geo::Camera& camera, const gl::Texture& surfacePosition,
-                   const std::vector<Mark>& marks);
+                   const std::vector<Mark>& marks, const gl::Texture* volume = nullptr);
 
  private:
   struct Glyph {
@@ -52,6 +54,7 @@ class LabelPass {
   };
   gl::Program program_;
   gl::Texture atlas_;
+  gl::Texture clearVolume_;  // 1×1 transparent: no volume drawn
   std::vector<Glyph> glyphs_;  // Latin-1 32…255
   float pixelHeight_ = 15.0f;
   float ascent_ = 12.0f;
