@@ -243,6 +243,7 @@ int runView(const ViewCommand& cmd) {
     stats.widthPx = fbW;
     stats.heightPx = fbH;
     stats.frames = frameCount;
+    stats.playback = session.playbackStats();
     stats.passes = renderer.value()->passTimes(true);
     stats.totalMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)

@@ -27,6 +27,7 @@ struct ViewCommand {
   int frames = 0;  // 0: run until the window closes
   std::string screenshotPath;
   std::string saveStatePath;  // written when the window closes
+  bool play = false;          // start playing
 };
 int runView(const ViewCommand& command);
 

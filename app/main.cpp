@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
       ->add_option("--screenshot", view.screenshotPath,
                    "After the last frame, save the window (with its panel) as this PNG")
       ->needs(framesOpt);
+  viewCmd->add_flag("--play", view.play, "Start playing the time steps");
   viewCmd->add_option("--save-state", view.saveStatePath,
                       "When the window closes, save the view state (camera, time, transfer "
                       "function, ...) to this JSON file for view/render --state");

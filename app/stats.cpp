@@ -36,6 +36,13 @@ Status writeStats(const std::string& path, const FrameStats& s) {
                    {"covered_pixels", s.coveredPixels},
                    {"samples_per_pixel", s.samplesPerPixel}};
   }
+  if (s.playback) {
+    j["playback"] = {{"first_time", s.playback->firstTime},
+                     {"last_time", s.playback->lastTime},
+                     {"waited_frames", s.playback->waitedFrames},
+                     {"step_hits", s.playback->hits},
+                     {"step_misses", s.playback->misses}};
+  }
   if (s.comparison) {
     const double psnr = s.comparison->psnr;
     j["compare"] = {{"rmse", s.comparison->rmse},

@@ -24,6 +24,12 @@ struct FrameStats {
   std::size_t coveredPixels = 0;
   double samplesPerPixel = 0.0;
   std::optional<reference::ImageError> comparison;
+  /** The viewer's playback: steps shown, and frames that had to wait for a step. */
+  struct Playback {
+    double firstTime = 0.0, lastTime = 0.0;
+    std::size_t waitedFrames = 0, hits = 0, misses = 0;
+  };
+  std::optional<Playback> playback;
 };
 
 /** Writes @p stats as JSON to @p path atomically. */

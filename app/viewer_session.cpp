@@ -18,6 +18,8 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
       dataset_(o.dataset),
       variable_(cmd.view.volume.variable),
       time_(cmd.view.volume.time) {
+  playing = cmd.play;
+  firstTime_ = time_;
   openPath_ = dataSpec_;
   recent_.push_back(dataSpec_);
   if (o.loaded) {
@@ -368,6 +370,18 @@ void ViewerSession::afterRender(scene::Renderer& renderer, const geo::Camera& ca
   auto s = drawn ? io::writePng(name, renderer.readOutput()) : Status(drawn.error());
   message_ = s ? fmt::format("saved {} ({}x{})", name, w, h) : s.error().message;
   if (w != camera.widthPx() || h != camera.heightPx()) (void)renderer.render(camera, frame);
+}
+
+FrameStats::Playback ViewerSession::playbackStats() const {
+  FrameStats::Playback p;
+  p.firstTime = firstTime_;
+  p.lastTime = time_;
+  p.waitedFrames = waits_;
+  if (stream_) {
+    p.hits = stream_->hits();
+    p.misses = stream_->misses();
+  }
+  return p;
 }
 
 ViewState ViewerSession::state(const geo::LookAt& lookAt, const scene::FrameSettings& frame) const {

@@ -10,6 +10,7 @@
 #include "atmoglobe/scene/renderer.hpp"
 #include "camera_controller.hpp"
 #include "commands.hpp"
+#include "stats.hpp"
 #include "options.hpp"
 #include "view_state.hpp"
 #include "viewer_panel.hpp"
@@ -34,6 +35,8 @@ class ViewerSession {
 
   bool playing = false;
   bool spaceWasDown = false;
+  /** Playback so far, for --stats. */
+  FrameStats::Playback playbackStats() const;
   /** Draw at half resolution while the camera moves. */
   bool coarseWhileMoving = true;
 
@@ -58,6 +61,7 @@ class ViewerSession {
   bool loop_ = true, interpolate_ = true;
   float speed_ = 2.0f;  // steps per second
   bool waiting_ = false;
+  double firstTime_ = 0.0;
   std::size_t waits_ = 0;
   bool screenshotRequested_ = false;
   int shotSize_[2] = {0, 0};  // 0: the window's size

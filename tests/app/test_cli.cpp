@@ -503,6 +503,25 @@ TEST_CASE("the user guide's shipped state renders", "[cli][state]") {
   REQUIRE(fs::exists(png));
 }
 
+TEST_CASE("playback in the window waits on no step once prefetch is warm", "[cli][window][play]") {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0')
+    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  const fs::path stats = scratch() / "play.json";
+  const Run r = run("view --grid 40x40x10 --size 320x180 --play --frames 120 --stats " +
+                    stats.string() + " --log-level warn");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(slurp(stats));
+  const auto& p = j.at("playback");
+  // It played (several steps in 120 frames at 2 steps per second) …
+  CHECK(p.at("last_time").get<double>() - p.at("first_time").get<double>() >= 2.0);
+  // … and waited only while prefetch warmed up: the first frames of play need step 1, which
+  // is asked for when play starts (reading and preparing it takes a frame or two). After that
+  // every step was read and prepared ahead.
+  CHECK(p.at("waited_frames").get<std::size_t>() <= 3);
+}
+
 TEST_CASE("bad state files are one line, exit 1", "[cli][state]") {
   const fs::path bad = scratch() / "bad_state.json";
   std::ofstream(bad) << "{\"format\": \"something else\"}";
