@@ -191,7 +191,6 @@ int runView(const ViewCommand& cmd) {
         camera = geo::Camera::fromLookAt(control.lookAt, fbW, fbH, geo::radians(kFovYDegrees),
                                          frame.exaggeration);
       }
-      geo::LookAt& lookAtRef = control.lookAt;
       session.advance(double(io.DeltaTime), *renderer.value(), frame);
       session.drawPanel(*renderer.value(), frame, control, camera, stats.gl);
 
@@ -208,7 +207,6 @@ int runView(const ViewCommand& cmd) {
                                            frame.exaggeration)
                  : camera;
       control.endFrame();
-      (void)lookAtRef;
       if (auto s = renderer.value()->render(drawn, frame); !s) {
         printError("view", s.error().message);
         exitCode = kExitFailure;

@@ -125,8 +125,7 @@ void ViewerSession::startOpen(const std::string& path) {
   message_ = "opening " + path + " …";
 }
 
-void ViewerSession::finishOpen(scene::Renderer& renderer, scene::FrameSettings& frame,
-                               geo::LookAt& lookAt) {
+void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt) {
   if (!opening_.valid() || opening_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
     return;
   auto opened = opening_.get();
@@ -152,7 +151,6 @@ void ViewerSession::finishOpen(scene::Renderer& renderer, scene::FrameSettings& 
   resetTfOnNext_ = true;
   frame.layers.set(scene::Layer::Volume, true);
   lookAt = geo::frameExtent(dataset_->extent(), geo::radians(kFovYDegrees), 16.0 / 9.0, 0.6);
-  (void)renderer;
   message_ = "opened " + dataset_->source();
 }
 
@@ -160,7 +158,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
                               CameraController& control, const geo::Camera& camera,
                               const gl::GlInfo& gl) {
   geo::LookAt& lookAt = control.lookAt;
-  finishOpen(renderer, frame, lookAt);
+  finishOpen(frame, lookAt);
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSizeConstraints(ImVec2(300, 0), ImVec2(420, io.DisplaySize.y - 20));

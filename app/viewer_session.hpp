@@ -43,7 +43,7 @@ class ViewerSession {
  private:
   void applyTransfer(scene::Renderer& renderer);
   void startOpen(const std::string& path);
-  void finishOpen(scene::Renderer& renderer, scene::FrameSettings& frame, geo::LookAt& lookAt);
+  void finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt);
 
   std::string dataSpec_, grid_;
   std::shared_ptr<const data::Dataset> dataset_;

@@ -34,9 +34,6 @@ void SpherePass::draw(gl::Device& device, const geo::Camera& camera, const Spher
   device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Off});
   program_.use();
   setCameraUniforms(program_, camera);
-  program_.set("uGraticule", style.graticule ? 1 : 0);
-  program_.set("uGraticuleSpacingDeg", float(style.graticuleSpacingDegrees));
-  program_.set("uGraticuleWidthPx", float(style.graticuleWidthPx));
   program_.set("uFlat", style.flat ? 1 : 0);
   program_.set("uFlatColor", style.flatColorLinear);
   program_.set("uLightDir", glm::vec3(style.lightDirection));

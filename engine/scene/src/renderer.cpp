@@ -75,7 +75,6 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
                                    style, settings.waitForTiles);
   } else if (settings.layers.has(Layer::Globe) || comparison) {
     globe::SphereStyle style;
-    style.graticule = false;  // the graticule is an overlay, drawn with the others
     style.flat = comparison;
     style.flatColorLinear = glm::vec3(kComparisonSphereLinear[0], kComparisonSphereLinear[1],
                                       kComparisonSphereLinear[2]);

@@ -1,8 +1,8 @@
 #pragma once
 /** @file
  * The plain globe: the Earth sphere ray-traced per pixel (exact silhouette at every range, the
- * same sphere the CPU reference traces), shaded with a procedural colour, with an optional
- * anti-aliased graticule, written into the G-buffer.
+ * same sphere the CPU reference traces), shaded with a procedural colour, written into the
+ * G-buffer. The graticule is an overlay (LinePass), drawn on it like on the terrain.
  */
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/geo/camera.hpp"
@@ -14,10 +14,6 @@ namespace atmo::globe {
 
 /** @brief Settings of the plain-globe pass. */
 struct SphereStyle {
-  bool graticule = true;
-  double graticuleSpacingDegrees = 10.0;
-  /** @brief Line width of the graticule in pixels. */
-  double graticuleWidthPx = 1.25;
   /** @brief One unlit colour (the comparison scene), instead of the shaded globe. */
   bool flat = false;
   glm::vec3 flatColorLinear{0.05f, 0.05f, 0.05f};
