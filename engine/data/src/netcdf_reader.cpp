@@ -654,7 +654,8 @@ class NetcdfDataset final : public Dataset {
   struct Hybrid {
     std::vector<double> a, b;  // file level order; a already multiplied by p0
     int psGroup = -1, psVar = -1;
-    std::vector<Role> psRoles;
+    std::vector<Role> psRoles;           // per dimension of ps, in the file's order
+    std::vector<std::size_t> psLengths;  // their lengths
     double psScale = 1.0, psOffset = 0.0;
   };
 
@@ -716,7 +717,12 @@ class NetcdfDataset final : public Dataset {
     nc_inq_varndims(h.psGroup, h.psVar, &nd);
     std::vector<int> dims(std::size_t(std::max(nd, 0)));
     nc_inq_vardimid(h.psGroup, h.psVar, dims.data());
-    for (int d : dims) h.psRoles.push_back(all.count(d) ? all.at(d).role : Role::None);
+    for (int d : dims) {
+      h.psRoles.push_back(all.count(d) ? all.at(d).role : Role::None);
+      std::size_t len = 0;
+      nc_inq_dimlen(h.psGroup, d, &len);
+      h.psLengths.push_back(len);
+    }
     const auto count = [&](Role r) { return std::count(h.psRoles.begin(), h.psRoles.end(), r); };
     if (count(Role::Lon) != 1 || count(Role::Lat) != 1 || count(Role::None) + count(Role::Vertical) > 0)
       return makeError(fmt::format("{}: surface pressure '{}' must lie on (time,) latitude, "
@@ -743,12 +749,7 @@ class NetcdfDataset final : public Dataset {
     std::size_t total = 1;
     int lenLon = 0, lenLat = 0;
     for (std::size_t i = 0; i < h.psRoles.size(); ++i) {
-      int dim = -1;
-      std::vector<int> dims(h.psRoles.size());
-      nc_inq_vardimid(h.psGroup, h.psVar, dims.data());
-      dim = dims[i];
-      std::size_t len = 0;
-      nc_inq_dimlen(h.psGroup, dim, &len);
+      const std::size_t len = h.psLengths[i];
       if (h.psRoles[i] == Role::Time) {
         start[i] = std::min(step, len - 1);
       } else {

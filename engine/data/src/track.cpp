@@ -1,12 +1,9 @@
 #include "atmoglobe/data/track.hpp"
 
 #include <fmt/format.h>
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <limits>
-#include <mutex>
-#include <optional>
 
 #include "atmoglobe/geo/earth.hpp"
 
@@ -31,20 +28,11 @@ Result<StormTrack> computeTrack(const Dataset& dataset, const std::string& varia
   const std::size_t steps = std::max<std::size_t>(dataset.time().size(), 1);
   const std::size_t count = std::min(levels, dataset.vertical().size());
   track.points.resize(steps);
-  std::mutex errorMutex;
-  std::optional<Error> failure;
-  // Readers are safe from one thread at a time.
-  std::mutex readMutex;
-  tbb::parallel_for(std::size_t(0), steps, [&](std::size_t step) {
-    Result<Field> field = [&] {
-      std::lock_guard lock(readMutex);
-      return dataset.readLevels(track.variable, step, 0, count);
-    }();
-    if (!field) {
-      std::lock_guard lock(errorMutex);
-      if (!failure) failure = field.error();
-      return;
-    }
+  // One step after another: a Dataset reads from one thread at a time, and the reads are the
+  // work (the search below is a few microseconds per level).
+  for (std::size_t step = 0; step < steps; ++step) {
+    auto field = dataset.readLevels(track.variable, step, 0, count);
+    if (!field) return field.error();
     const Field& f = field.value();
     double best = std::numeric_limits<double>::infinity();
     std::size_t bi = 0, bj = 0;
@@ -68,8 +56,7 @@ Result<StormTrack> computeTrack(const Dataset& dataset, const std::string& varia
     p.longitudeDeg = geo::degrees(dataset.longitude().values[bi]);
     p.latitudeDeg = geo::degrees(dataset.latitude().values[bj]);
     p.label = step < dataset.timeLabels().size() ? dataset.timeLabels()[step] : "";
-  });
-  if (failure) return *failure;
+  }
   for (const auto& p : track.points)
     if (!std::isfinite(p.value))
       return makeError(fmt::format("{}: '{}' is missing everywhere at step {}", dataset.source(),

@@ -71,7 +71,7 @@ void Heightfield::finish() {
   max_ = double(*hi);
 }
 
-double Heightfield::locate(const std::vector<double>& axis, double x, bool wrap) const {
+double Heightfield::locate(const std::vector<double>& axis, double x, bool wrap, bool uniform) {
   const std::size_t n = axis.size();
   if (wrap) {
     // Into [axis[0], axis[0] + 2π); the cell past the last sample wraps to the first.
@@ -83,7 +83,6 @@ double Heightfield::locate(const std::vector<double>& axis, double x, bool wrap)
   } else if (x < axis[0] || x > axis[n - 1]) {
     return -1.0;
   }
-  const bool uniform = &axis == &lon_ ? uniformLon_ : uniformLat_;
   if (uniform) {
     const double step = (axis[n - 1] - axis[0]) / double(n - 1);
     return std::clamp((x - axis[0]) / step, 0.0, double(n - 1));
@@ -96,10 +95,10 @@ double Heightfield::locate(const std::vector<double>& axis, double x, bool wrap)
 double Heightfield::sample(double longitudeRadians, double latitudeRadians) const {
   if (values_.empty()) return 0.0;
   const std::size_t nx = lon_.size(), ny = lat_.size();
-  const double fx = locate(lon_, longitudeRadians, wraps_);
+  const double fx = locate(lon_, longitudeRadians, wraps_, uniformLon_);
   // Latitudes beyond the outer rows (cell-centred grids stop short of the poles) clamp.
   const double lat = std::clamp(latitudeRadians, lat_.front(), lat_.back());
-  const double fy = locate(lat_, lat, false);
+  const double fy = locate(lat_, lat, false, uniformLat_);
   if (fx < 0.0 || fy < 0.0) return 0.0;
   const std::size_t i0 = std::min(std::size_t(fx), nx - 1);
   const std::size_t j0 = std::min(std::size_t(fy), ny - 1);

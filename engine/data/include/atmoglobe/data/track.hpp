@@ -29,7 +29,7 @@ inline const std::vector<std::string> kTrackPressureNames = {"P", "PSFC", "ps", 
 
 /**
  * @brief For each step, the column whose lowest valid value among the lowest @p levels levels
- * is smallest (the storm's centre of low pressure). Steps run in parallel. Errors when the
+ * is smallest (the storm's centre of low pressure). Errors when the
  * dataset has none of the pressure variables (or not @p variable, when named).
  */
 Result<StormTrack> computeTrack(const Dataset& dataset, const std::string& variable = "",

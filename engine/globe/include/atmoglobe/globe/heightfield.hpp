@@ -40,7 +40,7 @@ class Heightfield {
 
  private:
   // Fractional index of x on an ascending axis; -1 outside (when not wrapping).
-  double locate(const std::vector<double>& axis, double x, bool wrap) const;
+  static double locate(const std::vector<double>& axis, double x, bool wrap, bool uniform);
   void finish();
 
   std::string source_ = "flat";
