@@ -5,7 +5,6 @@
 #include <array>
 #include <algorithm>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +14,7 @@
 
 #include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/io/image.hpp"
+#include "ncdump.hpp"
 
 namespace fs = std::filesystem;
 
@@ -196,43 +196,6 @@ TEST_CASE("info --json describes the synthetic storm", "[cli][info]") {
   REQUIRE(grid.code == 2);
 }
 
-namespace {
-
-// Standard output of a shell command (ncdump: facts read independently of atmoglobe).
-std::string shellOutput(const std::string& command) {
-  std::string out;
-  FILE* p = ::popen(command.c_str(), "r");
-  REQUIRE(p != nullptr);
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, p)) > 0) out.append(buffer, n);
-  REQUIRE(::pclose(p) == 0);
-  return out;
-}
-
-// The numbers ncdump prints for a dimension's length (fixed or UNLIMITED) and for a variable.
-std::size_t ncdumpDim(const std::string& header, const std::string& dim) {
-  std::smatch m;
-  if (std::regex_search(header, m, std::regex("\\b" + dim + " = UNLIMITED ; // \\((\\d+) currently\\)")) ||
-      std::regex_search(header, m, std::regex("\\b" + dim + " = (\\d+) ;")))
-    return std::stoul(m[1].str());
-  FAIL("ncdump shows no dimension " << dim);
-  return 0;
-}
-
-std::vector<double> ncdumpValues(const std::string& path, const std::string& var) {
-  const std::string out = shellOutput("ncdump -v " + var + " '" + path + "'");
-  const std::string data = out.substr(out.find("data:"));
-  const std::string body = data.substr(data.find(var + " ="));
-  std::vector<double> v;
-  std::regex number(R"([-+]?\d+(\.\d*)?([eE][-+]?\d+)?)");
-  const std::string list = body.substr(body.find('=') + 1, body.find(';') - body.find('=') - 1);
-  for (std::sregex_iterator it(list.begin(), list.end(), number), end; it != end; ++it)
-    v.push_back(std::stod(it->str()));
-  return v;
-}
-
-}  // namespace
 
 TEST_CASE("info --json agrees with ncdump on the real files", "[cli][info][real]") {
   struct RealFile {
@@ -250,31 +213,31 @@ TEST_CASE("info --json agrees with ncdump on the real files", "[cli][info][real]
     const Run info = run("info '" + f.path + "' --json --log-level off");
     REQUIRE(info.code == 0);
     const auto j = nlohmann::json::parse(info.out);
-    const Run header{0, shellOutput("ncdump -h '" + f.path + "'"), ""};
+    const std::string header = atmo::test::shellOutput("ncdump -h '" + f.path + "'");
     // Counts: ncdump's dimension lengths (ocean_atlas's longitudes do not repeat a column).
-    CHECK(j["axes"]["lon"]["count"].get<std::size_t>() == ncdumpDim(header.out, f.lon));
-    CHECK(j["axes"]["lat"]["count"].get<std::size_t>() == ncdumpDim(header.out, f.lat));
-    CHECK(j["axes"]["vertical"]["count"].get<std::size_t>() == ncdumpDim(header.out, f.vertical));
-    CHECK(j["axes"]["time"]["count"].get<std::size_t>() == ncdumpDim(header.out, f.time));
+    CHECK(j["axes"]["lon"]["count"].get<std::size_t>() == atmo::test::ncdumpDim(header, f.lon));
+    CHECK(j["axes"]["lat"]["count"].get<std::size_t>() == atmo::test::ncdumpDim(header, f.lat));
+    CHECK(j["axes"]["vertical"]["count"].get<std::size_t>() == atmo::test::ncdumpDim(header, f.vertical));
+    CHECK(j["axes"]["time"]["count"].get<std::size_t>() == atmo::test::ncdumpDim(header, f.time));
     CHECK(j["axes"]["vertical"]["kind"] == f.kind);
     // Latitudes: the extremes of ncdump's values (to the 1e-9° the conversions keep).
-    const auto lat = ncdumpValues(f.path, f.lat);
+    const auto lat = atmo::test::ncdumpValues(f.path, f.lat);
     CHECK(j["axes"]["lat"]["min_deg"].get<double>() ==
           Approx(*std::min_element(lat.begin(), lat.end())).margin(1e-9));
     CHECK(j["axes"]["lat"]["max_deg"].get<double>() ==
           Approx(*std::max_element(lat.begin(), lat.end())).margin(1e-9));
     if (f.depth) {
       // Depths positive down become negative altitudes.
-      const auto z = ncdumpValues(f.path, f.vertical);
+      const auto z = atmo::test::ncdumpValues(f.path, f.vertical);
       CHECK(j["axes"]["vertical"]["min_m"].get<double>() ==
             Approx(-*std::max_element(z.begin(), z.end())).margin(1e-9));
     }
     // Every variable info lists is one ncdump shows, with ncdump's units.
     for (const auto& v : j["variables"]) {
       const std::string name = v["name"].get<std::string>();
-      CHECK(header.out.find(" " + name + "(") != std::string::npos);
+      CHECK(header.find(" " + name + "(") != std::string::npos);
       if (!v["units"].get<std::string>().empty())
-        CHECK(header.out.find(name + ":units = \"" + v["units"].get<std::string>() + "\"") !=
+        CHECK(header.find(name + ":units = \"" + v["units"].get<std::string>() + "\"") !=
               std::string::npos);
     }
   }

@@ -13,6 +13,7 @@
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/isabel.hpp"
 #include "fields.hpp"
+#include "ncdump.hpp"
 
 namespace fs = std::filesystem;
 using namespace atmo;
@@ -22,16 +23,6 @@ namespace {
 
 const fs::path kCdl = ATMO_NETCDF_CDL_DIR;
 
-std::string capture(const std::string& command) {
-  std::string out;
-  FILE* p = ::popen(command.c_str(), "r");
-  REQUIRE(p != nullptr);
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, p)) > 0) out.append(buffer, n);
-  ::pclose(p);
-  return out;
-}
 
 // Writes tests/data/netcdf/NAME.cdl as a NetCDF file of the given kind and returns its path.
 fs::path generate(const std::string& name, const std::string& kind) {
@@ -55,23 +46,6 @@ float at(const Field& f, std::size_t i, std::size_t j, std::size_t k) {
   return f.values[i + f.nx * (j + f.ny * k)];
 }
 
-// The first numbers of a variable as ncdump prints them.
-std::vector<double> ncdumpValues(const std::string& file, const std::string& var, std::size_t n) {
-  const std::string text = capture("ncdump -v " + var + " '" + file + "'");
-  const auto at = text.find("\n " + var + " =");
-  REQUIRE(at != std::string::npos);
-  std::istringstream in(text.substr(at + var.size() + 4));
-  std::vector<double> v;
-  std::string token;
-  while (v.size() < n && in >> token) {
-    token.erase(std::remove(token.begin(), token.end(), ','), token.end());
-    if (token == "_")
-      v.push_back(-1e35);  // ncdump's mark for a fill value
-    else if (!token.empty())
-      v.push_back(std::stod(token));
-  }
-  return v;
-}
 
 }  // namespace
 
@@ -175,7 +149,7 @@ TEST_CASE("real file: ECHAM5 on Gaussian latitudes and pressure levels", "[data]
   REQUIRE(d->verticalKind() == VerticalKind::Pressure);
   REQUIRE(d->timeLabels().front() == "2001-01-01T00:00:00Z");
   // The file's first values are t at 1000 hPa, the northernmost row, lon −180 eastward.
-  const auto expected = ncdumpValues(file, "t", 3);
+  const auto expected = test::ncdumpValues(file, "t", 3);
   const Field f = d->readStep("t", 0).value();
   for (std::size_t i = 0; i < 3; ++i)
     REQUIRE(double(at(f, i, 95, 0)) == Approx(expected[i]).epsilon(1e-6));
@@ -195,7 +169,7 @@ TEST_CASE("real file: Ferret ocean atlas with depths, fill values, lon past 360"
   REQUIRE(s.missingFraction > 0.2);  // land
   REQUIRE(s.missingFraction < 0.6);
   // ncdump's first values: the shallowest level, southernmost row (land: fill −1e34).
-  const auto expected = ncdumpValues(file, "TEMP", 4);
+  const auto expected = test::ncdumpValues(file, "TEMP", 4);
   const std::size_t top = f.nz - 1;  // depth 0 is the highest altitude
   for (std::size_t i = 0; i < 4; ++i) {
     if (expected[i] < -1e33)

@@ -80,6 +80,17 @@ scene::FrameSettings frameWith(const std::string& layers, double k) {
 
 const geo::GeoExtent kBox = geo::GeoExtent::fromDegrees(-79.0, 33.0, -75.0, 37.0).value();
 
+// The uniform volume over kBox from 0 m to @p top, drawn with the terrain set and then over the
+// plain sphere: the same rays, with and without the terrain cutting them.
+std::pair<Frame, Frame> drawWithAndWithoutTerrain(const geo::Camera& camera, double k, double top) {
+  auto withTerrain = frameWith("globe,terrain,volume", k);
+  setUniformVolume(withTerrain, kBox, top);
+  auto plain = withTerrain;
+  plain.layers = scene::Layers::parse("globe,volume").value();
+  Frame t = draw(camera, withTerrain);
+  return {std::move(t), draw(camera, plain)};
+}
+
 }  // namespace
 
 TEST_CASE("a ridge in front of the volume hides exactly the pixels it is nearer than",
@@ -93,12 +104,7 @@ TEST_CASE("a ridge in front of the volume hides exactly the pixels it is nearer 
   const auto camera = geo::Camera::fromLookAt(
       geo::LookAt::fromDegrees(-77.0, 35.0, 700.0, 90.0, -6.0).value(), kW, kH,
       geo::radians(45.0), k);
-  auto withTerrain = frameWith("globe,terrain,volume", k);
-  setUniformVolume(withTerrain, kBox, 10000.0);
-  auto plain = withTerrain;
-  plain.layers = scene::Layers::parse("globe,volume").value();
-  const Frame t = draw(camera, withTerrain);
-  const Frame p = draw(camera, plain);
+  const auto [t, p] = drawWithAndWithoutTerrain(camera, k, 10000.0);
 
   std::size_t hidden = 0, compared = 0;
   for (std::size_t px = 0; px < std::size_t(kW * kH); ++px) {
@@ -130,12 +136,7 @@ TEST_CASE("terrain inside the volume cuts rays at the surface", "[scene][terrain
   const auto camera = geo::Camera::fromLookAt(
       geo::LookAt::fromDegrees(-77.0, 35.0, 500.0, 20.0, -25.0).value(), kW, kH,
       geo::radians(45.0), k);
-  auto withTerrain = frameWith("globe,terrain,volume", k);
-  setUniformVolume(withTerrain, kBox, 10000.0);
-  auto plain = withTerrain;
-  plain.layers = scene::Layers::parse("globe,volume").value();
-  const Frame t = draw(camera, withTerrain);
-  const Frame p = draw(camera, plain);
+  const auto [t, p] = drawWithAndWithoutTerrain(camera, k, 10000.0);
   // Uniform density: optical depth τ = −ln(1 − α) grows in proportion to the path marched.
   // Where the mountain stands inside the volume, τ with terrain / τ without must be the
   // fraction of the path left before the surface. Tolerance 0.03 (median) and 0.1 (each
