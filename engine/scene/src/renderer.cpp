@@ -24,6 +24,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
   auto labels = globe::LabelPass::create(shaders, globe::kDefaultFontPath);
   if (!labels) return labels.error();
   r->labels_ = std::move(labels.value());
+  r->fontPath_ = globe::kDefaultFontPath;
   r->setOverlay(Overlay::Graticule, {{std::numeric_limits<double>::infinity(),
                                       globe::graticuleLines(10.0)}});
   auto rayCaster = volume::RayCaster::create(shaders);
@@ -153,6 +154,8 @@ void Renderer::setTerrain(std::shared_ptr<const globe::TerrainModel> model) {
 }
 
 bool Renderer::loadLabelFont(const std::string& path) {
+  if (path == fontPath_ && labels_->hasFont()) return true;  // baked already
+  fontPath_ = path;
   auto labels = globe::LabelPass::create(gl::ShaderLibrary(shaders_), path);
   if (!labels) return false;
   labels_ = std::move(labels.value());  // without the font: dots only

@@ -150,6 +150,7 @@ class Renderer {
   std::optional<globe::LinePass> lines_;
   std::optional<globe::LabelPass> labels_;
   std::filesystem::path shaders_;
+  std::string fontPath_;  // the font labels_ was baked from
   std::map<Overlay, std::vector<OverlayMark>> marks_;
   std::size_t labelsPlaced_ = 0;
   std::vector<globe::Mark> frameMarks(const geo::Camera& camera, const FrameSettings& settings,
