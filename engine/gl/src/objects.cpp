@@ -40,6 +40,8 @@ GLenum internalFormat(Format format) {
       return GL_RG16F;
     case Format::RG8:
       return GL_RG8;
+    case Format::RG16UI:
+      return GL_RG16UI;
     case Format::Depth32F:
       return GL_DEPTH_COMPONENT32F;
   }
@@ -185,6 +187,21 @@ void Texture::uploadFloat(std::span<const float> texels, int components) {
   else
     glTextureSubImage3D(object_.name(), 0, 0, 0, 0, width_, height_, depth_, layout, GL_FLOAT,
                         texels.data());
+}
+
+void Texture::uploadUint16(std::span<const std::uint16_t> texels) {
+  assert(format_ == Format::RG16UI);
+  assert(texels.size() == std::size_t(width_) * std::size_t(height_) * std::size_t(depth_) * 2u);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 2);
+  if (dimensions_ == 1)
+    glTextureSubImage1D(object_.name(), 0, 0, width_, GL_RG_INTEGER, GL_UNSIGNED_SHORT,
+                        texels.data());
+  else if (dimensions_ == 2)
+    glTextureSubImage2D(object_.name(), 0, 0, 0, width_, height_, GL_RG_INTEGER,
+                        GL_UNSIGNED_SHORT, texels.data());
+  else
+    glTextureSubImage3D(object_.name(), 0, 0, 0, 0, width_, height_, depth_, GL_RG_INTEGER,
+                        GL_UNSIGNED_SHORT, texels.data());
 }
 
 void Texture::uploadRgba8(std::span<const std::uint8_t> texels) {

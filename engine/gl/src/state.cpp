@@ -45,9 +45,16 @@ void StateCache::apply(const PipelineState& s) {
       glCullFace(s.cull == Cull::Back ? GL_BACK : GL_FRONT);
     }
   }
+  if (all || !(s.scissor == current_.scissor)) {
+    if (s.scissor.on()) {
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(s.scissor.x, s.scissor.y, s.scissor.width, s.scissor.height);
+    } else {
+      glDisable(GL_SCISSOR_TEST);
+    }
+  }
   if (all) {
     // Foreign code (ImGui) may leave these on; no pass of ours uses them.
-    glDisable(GL_SCISSOR_TEST);
     glDisable(GL_STENCIL_TEST);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);

@@ -87,6 +87,7 @@ enum class Format {
   RG32F,
   RG16F,
   RG8,
+  RG16UI,  ///< unsigned integers, read with texelFetch from a usampler
   Depth32F
 };
 /** @brief Texture minification/magnification filter. */
@@ -142,6 +143,8 @@ class Texture {
 
   /** @brief Uploads float texels (RGBA, RG or R matching the format) to level 0. */
   void uploadFloat(std::span<const float> texels, int components);
+  /** @brief Uploads unsigned integer RG texels (an RG16UI texture) to level 0. */
+  void uploadUint16(std::span<const std::uint16_t> texels);
   /** @brief Uploads 8-bit RGBA texels to level 0 (rows bottom to top as GL expects). */
   void uploadRgba8(std::span<const std::uint8_t> texels);
   void setFilter(Filter minFilter, Filter magFilter);

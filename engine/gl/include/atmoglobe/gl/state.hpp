@@ -18,12 +18,20 @@ enum class Blend {
 /** @brief Face culling. Front faces are counter-clockwise. */
 enum class Cull { Off, Back, Front };
 
+/** @brief A pixel rectangle fragments are limited to (GL window coordinates); empty: off. */
+struct Scissor {
+  int x = 0, y = 0, width = 0, height = 0;
+  bool on() const { return width > 0 && height > 0; }
+  bool operator==(const Scissor&) const = default;
+};
+
 /** @brief The fixed-function state one pass needs. */
 struct PipelineState {
   DepthTest depthTest = DepthTest::Off;
   bool depthWrite = false;
   Blend blend = Blend::Off;
   Cull cull = Cull::Off;
+  Scissor scissor{};
 };
 
 /** @brief Tracks the context's current fixed-function state and applies PipelineStates. */
