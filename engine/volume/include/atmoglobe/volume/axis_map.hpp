@@ -20,6 +20,8 @@ class AxisMap {
   AxisMap(std::vector<double> positions, bool wraps);
 
   bool empty() const { return positions_.empty(); }
+  /** @brief The normalised position of each grid index (a wrapping axis ends with 1). */
+  const std::vector<double>& positions() const { return positions_; }
   /** @brief Fractional index of a normalised coordinate (clamped to the axis' ends). */
   double index(double x) const;
   /** @brief Size of the cell holding x, in normalised units. */
