@@ -35,6 +35,7 @@ struct VolumePoint {
     vec3 up, east, north;
     float rho;         // scene radius, metres
     float latitude;
+    float cosLat;      // cos(latitude), from the point's distance to the axis
 };
 
 VolumePoint locate(vec3 p) {
@@ -56,34 +57,40 @@ VolumePoint locate(vec3 p) {
     o.north = cross(o.up, o.east);
     o.rho = rho;
     o.latitude = lat;
+    o.cosLat = horizontal / rho;
     return o;
 }
 
 vec2 axisLookup(sampler1D map, float x) {
-    return texture(map, (clamp(x, 0.0, 1.0) * (uLookupSize - 1.0) + 0.5) / uLookupSize).rg;
+    return textureLod(map, (clamp(x, 0.0, 1.0) * (uLookupSize - 1.0) + 0.5) / uLookupSize, 0.0).rg;
 }
 
-// Fractional grid index of normalised coordinates.
+// Fractional grid index of normalised coordinates. Programs for grids with a non-uniform axis
+// are built with NON_UNIFORM; the others never look an axis up.
 vec3 gridIndex(vec3 uvs) {
     vec3 index = uvs * uCells;
+#ifdef NON_UNIFORM
     if (uNonUniform.x != 0) index.x = axisLookup(uAxisLookupX, uvs.x).r * uCells.x;
     if (uNonUniform.y != 0) index.y = axisLookup(uAxisLookupY, uvs.y).r * uCells.y;
     if (uNonUniform.z != 0) index.z = axisLookup(uAxisLookupZ, uvs.z).r * uCells.z;
+#endif
     return index;
 }
 
 // Size of the cell holding the point, per axis, in normalised units.
 vec3 cellSize(vec3 uvs) {
     vec3 size = 1.0 / uCells;
+#ifdef NON_UNIFORM
     if (uNonUniform.x != 0) size.x = axisLookup(uAxisLookupX, uvs.x).g;
     if (uNonUniform.y != 0) size.y = axisLookup(uAxisLookupY, uvs.y).g;
     if (uNonUniform.z != 0) size.z = axisLookup(uAxisLookupZ, uvs.z).g;
+#endif
     return size;
 }
 
 // Normalised units → scene metres at a point (east, north, up).
 vec3 metresPerUnit(VolumePoint pt) {
-    float cosLat = max(cos(pt.latitude), 1e-4);
+    float cosLat = max(pt.cosLat, 1e-4);
     return vec3(uWidth * pt.rho * cosLat, uHeight * pt.rho, (uTop - uBottom) * uK);
 }
 

@@ -1,6 +1,15 @@
 #version 450 core
 // Pass 3: march each pixel's ray through the spherical volume texture between its entry and
 // exit, stop at the G-buffer surface, composite front to back with premultiplied alpha.
+//
+// Variants (#define), so that each program holds only the code its settings run (on a SIMD
+// software rasteriser such as llvmpipe every branch of a loop body costs, taken or not):
+//   PAPER          the paper's method: N equidistant samples per ray; otherwise adaptive
+//   SKIPPING       adaptive: jump over layers the brick columns mark as invisible
+//   PREINTEGRATED  adaptive: segments from the pre-integrated table
+//   TIME_BLEND     blend the next time step in by uTimeFraction
+//   TRANSLUCENT    the globe's surface is a translucent layer on the ray, not a cut
+//   NON_UNIFORM    some axis is non-uniform (common_volume.glsl)
 #include "common_camera.glsl"
 #include "common_volume.glsl"
 
@@ -8,16 +17,13 @@ layout(binding = 0) uniform sampler2D uEntry;
 layout(binding = 1) uniform sampler2D uExit;
 layout(binding = 2) uniform sampler2D uSurface;   // G-buffer position (w = 1 on surfaces)
 layout(binding = 3) uniform sampler3D uVolume;    // (value, validity)
-layout(binding = 4) uniform sampler3D uBricks;    // 1 = may skip one brick's smallest size
 layout(binding = 5) uniform sampler1D uTransfer;  // linear RGB, opacity per voxel length
 layout(binding = 6) uniform sampler3D uVolumeNext;  // the next time step, blended by uTimeFraction
 uniform float uTimeFraction;
 
 uniform int uInside;          // camera inside the volume: rays start at the camera
-uniform int uMethod;          // 0 paper (N equidistant samples), 1 adaptive
-uniform int uSamples;
-uniform float uStepVoxels;
-uniform int uSkipping;
+uniform int uSamples;         // paper: samples per ray
+uniform float uStepVoxels;    // adaptive: the most cells a step crosses sideways
 uniform int uEarlyStop;
 uniform float uTfMin;
 uniform float uTfMax;
@@ -27,7 +33,16 @@ uniform float uNormRange;
 uniform vec3 uTexSize;
 uniform vec3 uBrickCount;
 layout(binding = 10) uniform sampler2D uSurfaceColor;  // G-buffer colour (translucent globe)
-uniform float uSurfaceAlpha;  // 1: the surface is opaque and cuts rays
+uniform float uSurfaceAlpha;
+layout(binding = 11) uniform sampler2D uPreint;  // pre-integrated segments (front x, back x)
+uniform vec2 uShellC;         // r0² − (R + bottom·k)², r0² − (R + top·k)², from double
+layout(binding = 12) uniform sampler1D uLevelHeights;  // level j's altitude, metres (texelFetch)
+uniform float uOriginLift;    // r0 − R, metres
+layout(binding = 14) uniform sampler1D uLonFaces;  // (sin, cos) of each meridian face
+layout(binding = 15) uniform sampler1D uLatFaces;  // (sin, cos) of each parallel face
+// Per brick column and layer: the nearest layer at or below, and at or above, that may hold
+// something visible (0xFFFF: none).
+layout(binding = 13) uniform usampler3D uNearestVisible;
 
 layout(location = 0) out vec4 outColor;  // premultiplied
 layout(location = 1) out vec4 outStats;  // x: samples taken
@@ -36,116 +51,348 @@ const float BRICK = 8.0;
 const float OPAQUE = 0.996;  // remaining light below 0.4 %: under one 8-bit step
 const int MAX_STEPS = 8192;
 
-vec3 textureCoord(vec3 uvs) {
-    return (gridIndex(uvs) + 0.5) / uTexSize;
+// The value at a grid index as a transfer-function coordinate (x, 0…1 across its range) and
+// its interpolated validity (y; valid where ≥ 0.5).
+vec2 classifyIndex(vec3 index) {
+    vec3 tc = (index + 0.5) / uTexSize;
+    vec2 sv = textureLod(uVolume, tc, 0.0).rg;
+#ifdef TIME_BLEND
+    sv = mix(sv, textureLod(uVolumeNext, tc, 0.0).rg, uTimeFraction);
+#endif
+    float value = uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r;
+    return vec2((value - uTfMin) / (uTfMax - uTfMin), sv.g);
 }
 
-// Adds the sample at `uvs` standing for a segment `dt` long to `acc`. Returns false if missing.
+#ifdef PAPER
+
+// Adds the sample at `uvs` standing for a segment `dt` long to `acc`.
 void integrate(vec3 uvs, float dt, float voxelLength, inout vec4 acc) {
-    vec3 tc = textureCoord(uvs);
-    vec2 sv = texture(uVolume, tc).rg;
-    if (uTimeFraction > 0.0) sv = mix(sv, texture(uVolumeNext, tc).rg, uTimeFraction);
-    if (sv.g < 0.5) return;  // missing: no value reaches the transfer function
-    float value = uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r;
-    float x = (value - uTfMin) / (uTfMax - uTfMin);
-    if (x < 0.0 || x > 1.0) return;
-    vec4 tf = texture(uTransfer, x);
+    vec2 c = classifyIndex(gridIndex(uvs));
+    if (c.y < 0.5 || c.x < 0.0 || c.x > 1.0) return;  // missing, or outside the range
+    vec4 tf = textureLod(uTransfer, c.x, 0.0);
     // Opacity is per voxel length: correct it for the segment this sample stands for.
     float alpha = 1.0 - pow(max(1.0 - tf.a, 0.0), dt / voxelLength);
     acc.rgb += (1.0 - acc.a) * alpha * tf.rgb;
     acc.a += (1.0 - acc.a) * alpha;
 }
 
-// Marches [tEnter, tExit) along the unit ray d into acc; returns the samples taken. The paper's
-// method spreads its N samples over the whole ray; a part of it gets its share of them.
+// The paper: N equidistant samples between entry and exit, nothing skipped. A part of the ray
+// gets its share of them.
 int march(vec3 d, float tEnter, float tExit, float share, inout vec4 acc) {
     int samples = 0;
-    if (uMethod == 0) {
-        // The paper: N equidistant samples between entry and exit, nothing skipped.
-        int n = max(int(ceil(float(uSamples) * share)), 1);
-        float dt = (tExit - tEnter) / float(n);
-        for (int i = 0; i < n; ++i) {
-            float t = tEnter + (float(i) + 0.5) * dt;
-            VolumePoint pt = locate(t * d);
-            if (!insideVolume(pt.uvs)) continue;
-            integrate(pt.uvs, dt, voxelLengthAlong(pt, d), acc);
-            ++samples;
+    int n = max(int(ceil(float(uSamples) * share)), 1);
+    float dt = (tExit - tEnter) / float(n);
+    for (int i = 0; i < n; ++i) {
+        float t = tEnter + (float(i) + 0.5) * dt;
+        VolumePoint pt = locate(t * d);
+        if (!insideVolume(pt.uvs)) continue;
+        integrate(pt.uvs, dt, voxelLengthAlong(pt, d), acc);
+        ++samples;
+    }
+    return samples;
+}
+
+#else  // adaptive
+
+// Adds a segment `voxels` voxel lengths long whose value and validity run linearly from front
+// to back (classifyIndex() results): where one end is missing, only the part up to where the
+// validity falls through ½ counts, as for a sample. Only the part whose value lies in
+// the transfer function's range counts. Pre-integrated: the table holds the exact integral
+// for one voxel length, scaled to others by the power law (exact for the opacity, whose
+// optical depth is linear in the length; for the colour exact when the value is constant).
+// Otherwise the transfer function at the mean value stands for the segment. Straight-line
+// code: every case is a select.
+void addSegment(vec2 front, vec2 back, float voxels, inout vec4 acc) {
+    // Validity runs linearly too: only the part where it is at least ½ counts.
+    bool validFront = front.y >= 0.5, validBack = back.y >= 0.5;
+    float gd = back.y - front.y;
+    float u = validFront == validBack ? 1.0 : clamp((0.5 - front.y) / gd, 0.0, 1.0);
+    float xf = validFront ? front.x : mix(front.x, back.x, u);
+    float xb = validBack ? back.x : mix(front.x, back.x, u);
+    voxels *= validFront == validBack ? (validFront ? 1.0 : 0.0) : (validFront ? u : 1.0 - u);
+    float dx = xb - xf;
+    bool level = abs(dx) < 1e-12;
+    float inv = 1.0 / (level ? 1.0 : dx);
+    float u0 = -xf * inv, u1 = (1.0 - xf) * inv;
+    bool inRange = xf >= 0.0 && xf <= 1.0;
+    float lo = level ? (inRange ? 0.0 : 1.0) : max(min(u0, u1), 0.0);
+    float hi = level ? 1.0 : min(max(u0, u1), 1.0);
+    voxels *= max(hi - lo, 0.0);
+    float cf = clamp(xf + lo * dx, 0.0, 1.0), cb = clamp(xf + hi * dx, 0.0, 1.0);
+#ifdef PREINTEGRATED
+    vec4 s = textureLod(uPreint, vec2(cf, cb), 0.0);
+#else
+    vec4 tf = textureLod(uTransfer, 0.5 * (cf + cb), 0.0);
+    vec4 s = vec4(tf.rgb * tf.a, tf.a);
+#endif
+    float alpha = 1.0 - pow(max(1.0 - s.a, 1e-30), voxels);
+    s.rgb *= s.a > 1e-6 ? alpha / s.a : voxels;
+    acc += (1.0 - acc.a) * vec4(s.rgb, alpha);
+}
+
+// The roots of t² + 2bt + c = 0, each in its stable form; false when there are none.
+bool roots(float b, float c, out float lo, out float hi) {
+    float disc = b * b - c;
+    float q = -(b + (b >= 0.0 ? 1.0 : -1.0) * sqrt(max(disc, 0.0)));
+    float other = q != 0.0 ? c / q : 0.0;
+    lo = min(q, other);
+    hi = max(q, other);
+    return disc >= 0.0;
+}
+
+// r0² − r², r the radius of level j (R + h_j·k), without Earth-sized squares.
+float levelC(int j) {
+#ifdef NON_UNIFORM
+    float hk = texelFetch(uLevelHeights, j, 0).r * uK;
+#else
+    float hk = (uBottom + float(j) * (uTop - uBottom) / uCells.z) * uK;
+#endif
+    return (uOriginLift - hk) * (2.0 * uRadius + uOriginLift + hk);
+}
+
+// The lon/lat walls only: between the shells the altitude is known to be inside.
+bool insideWalls(vec3 uvs) {
+    return all(greaterThanEqual(uvs.xy, vec2(0.0))) && all(lessThanEqual(uvs.xy, vec2(1.0)));
+}
+
+vec3 indexAt(vec3 uvs) {
+    return gridIndex(vec3(uvs.xy, clamp(uvs.z, 0.0, 1.0)));
+}
+
+// Along the ray from pt (parameter t there), the nearest meridian and parallel cell faces
+// ahead: a plane through the axis, and a cone (its roots in the stable form, c from the
+// angle difference, so nothing cancels). Returns the parameter, 3e38 when none; `axis` and
+// `face` say which.
+float nextFace(VolumePoint pt, vec3 index, vec3 d, float t, out int axis, out float face) {
+    float best = 3.0e38;
+    axis = -1;
+    face = 0.0;
+    vec3 w = pt.up * pt.rho;  // the point from the Earth's centre, scene axes
+    int lonFaces = textureSize(uLonFaces, 0);
+    int i = (w.x * d.y - w.y * d.x) > 0.0 ? int(floor(index.x + 1e-3)) + 1
+                                          : int(ceil(index.x - 1e-3)) - 1;
+    if (uGlobal != 0) i = i < 0 ? i + lonFaces - 1 : (i > lonFaces - 1 ? i - lonFaces + 1 : i);
+    if (i >= 0 && i < lonFaces) {
+        vec2 sc = texelFetch(uLonFaces, i, 0).rg;
+        vec2 n = vec2(-sc.x, sc.y);
+        float den = dot(n, d.xy);
+        float s = abs(den) > 1e-12 ? -dot(n, w.xy) / den : -1.0;
+        if (s > 0.0 && dot(w.xy + s * d.xy, sc.yx) > 0.0) {
+            best = t + s;
+            axis = 0;
+            face = float(i);
         }
-    } else {
-        // Adaptive: steps of uStepVoxels voxel lengths along the ray, each sampled at its
-        // midpoint, whose voxel length sets the next step. Where a step crosses the volume's
-        // boundary (shell or wall) the crossing is found by bisection and only the inside part
-        // is integrated: the bounding mesh is only a conservative hull, and counting a partial
-        // step whole (or not at all) at a dense boundary is a first-order error.
-        float t = tEnter;
-        VolumePoint start = locate(t * d);
-        bool inStart = insideVolume(start.uvs);
-        float dt = uStepVoxels * voxelLengthAlong(start, d);
-        for (int i = 0; i < MAX_STEPS && t < tExit; ++i) {
-            float seg = min(dt, tExit - t);
-            float tEnd = t + seg;
-            VolumePoint end = locate(tEnd * d);
-            // Heading into smaller cells (non-uniform axes, toward a pole), the step taken from
-            // the last sample would skip over them: shorten it to the voxel length at its end.
-            float endLength = uStepVoxels * voxelLengthAlong(end, d);
-            if (seg > 1.5 * endLength) {
-                seg = endLength;
-                tEnd = t + seg;
-                end = locate(tEnd * d);
+    }
+    int latFaces = textureSize(uLatFaces, 0);
+    int j = dot(d, pt.north) > 0.0 ? int(floor(index.y + 1e-3)) + 1 : int(ceil(index.y - 1e-3)) - 1;
+    if (j >= 0 && j < latFaces) {
+        vec2 sc = texelFetch(uLatFaces, j, 0).rg;  // sin φ, cos φ
+        float sinLat = pt.up.z, cosLat = pt.cosLat;
+        float qa = d.z * d.z - sc.x * sc.x;
+        float qb = sc.y * sc.y * w.z * d.z - sc.x * sc.x * dot(w.xy, d.xy);
+        float qc = pt.rho * pt.rho * (sinLat * sc.y - cosLat * sc.x) * (sinLat * sc.y + cosLat * sc.x);
+        float disc = qb * qb - qa * qc;
+        if (disc >= 0.0) {
+            float q = -(qb + (qb >= 0.0 ? 1.0 : -1.0) * sqrt(disc));
+            float r1 = abs(qa) > 1e-12 ? q / qa : -1.0;
+            float r2 = q != 0.0 ? qc / q : -1.0;
+            // The smaller positive root on the face's own nappe (the sign of its latitude).
+            bool ok1 = r1 > 0.0 && (w.z + r1 * d.z) * sc.x >= 0.0;
+            bool ok2 = r2 > 0.0 && (w.z + r2 * d.z) * sc.x >= 0.0;
+            float s = ok1 && ok2 ? min(r1, r2) : (ok1 ? r1 : (ok2 ? r2 : -1.0));
+            if (s > 0.0 && t + s < best) {
+                best = t + s;
+                axis = 1;
+                face = float(j);
             }
-            bool inEnd = insideVolume(end.uvs);
-            if (!inStart && !inEnd) {
-                dt = uStepVoxels * voxelLengthAlong(end, d);
-                t = tEnd;
-                start = end;
-                continue;
-            }
-            float a = t, b = tEnd;
-            if (inStart != inEnd) {
-                float lo = t, hi = tEnd;
-                for (int k = 0; k < 12; ++k) {
-                    float m = 0.5 * (lo + hi);
-                    if (insideVolume(locate(m * d).uvs) == inStart) lo = m; else hi = m;
-                }
-                if (inStart) b = 0.5 * (lo + hi); else a = 0.5 * (lo + hi);
-            }
-            VolumePoint pt = locate(0.5 * (a + b) * d);
-            float voxelLength = voxelLengthAlong(pt, d);
-            ivec3 brick = ivec3(clamp(floor(gridIndex(pt.uvs) / BRICK), vec3(0.0), uBrickCount - 1.0));
-            if (uSkipping != 0 && texelFetch(uBricks, brick, 0).r > 0.5) {
-                // The brick and its neighbours hold nothing visible: from the midpoint, any
-                // point closer than a brick's smallest side (taken two bricks poleward) lies in
-                // one of them. The jump starts half a step (≤ 0.25 voxel) before it, so 0.95
-                // of a brick keeps the landing inside that margin.
-                vec3 size = uMinCell * metresPerUnit(pt);
-                float cosHere = max(cos(pt.latitude), 1e-4);
-                float cosFar = max(cos(min(abs(pt.latitude) + 2.0 * BRICK * uMinCell.y * uHeight,
-                                           1.5707963)), 1e-4);
-                float jump = 0.95 * BRICK * min(min(size.x / cosHere * cosFar, size.y), size.z);
-                t += max(jump, seg);
-                start = locate(t * d);
-                inStart = insideVolume(start.uvs);
-                dt = uStepVoxels * voxelLength;
-                continue;
-            }
-            integrate(pt.uvs, b - a, voxelLength, acc);
+        }
+    }
+    return best;
+}
+
+// Grid-index step from one point to the next, the short way round a wrapping longitude.
+vec3 indexDelta(vec3 from, vec3 to) {
+    vec3 delta = to - from;
+    if (uGlobal != 0) delta.x -= uCells.x * round(delta.x / uCells.x);
+    return delta;
+}
+
+// How far along the ray it may go from pt and stay within one brick sideways, so inside the
+// neighbourhood a brick column's visible layers describe.
+float sidewaysReach(VolumePoint pt, vec3 d) {
+    vec3 size = uMinCell * metresPerUnit(pt);
+    float cosHere = max(pt.cosLat, 1e-4);
+    float cosFar = max(cos(min(abs(pt.latitude) + 2.0 * BRICK * uMinCell.y * uHeight, 1.5707963)),
+                       1e-4);
+    float side = 0.95 * BRICK * min(size.x / cosHere * cosFar, size.y);
+    float across = sqrt(max(1.0 - dot(d, pt.up) * dot(d, pt.up), 0.0));
+    return side / max(across, 1e-6);
+}
+
+ivec2 columnOf(vec3 index) {
+    return ivec2(clamp(floor(index.xy / BRICK), vec2(0.0), uBrickCount.xy - 1.0));
+}
+
+// The adaptive march: the ray steps from level sphere to level sphere, each crossing found
+// exactly as the root of a quadratic, so every kink of the data's vertical interpolation lies
+// on a segment end and between two ends the value runs (nearly) linearly: what
+// pre-integration assumes. A step never crosses more than uStepVoxels cells sideways (nor, for
+// a step below 1, that much of a layer). Each sample serves two segments; a segment's length
+// in voxels is its grid-index length.
+//
+// The ray is clipped to the shells exactly (the bounding mesh is only a conservative hull):
+// [a, b), less (g0, g1) where it passes below the bottom. The inner loop holds only the common
+// step (walls included, as a straight-line secant); the outer loop handles what is rare: the
+// gap, and jumps over invisible layers.
+int march(vec3 d, float tEnter, float tExit, float share, inout vec4 acc) {
+    // The ray as t ↦ tEnter + t in the local frame at the mesh origin:
+    // ρ² − r² = t² + 2Bt + q2 + (r0² − r²), with no term of Earth-radius size squared.
+    vec3 qb = uToLocal * (tEnter * d - uOriginRel);
+    vec3 dq = uToLocal * d;
+    float bq = dot(qb, dq) + uOriginRadius * dq.z;
+    float q2 = dot(qb, qb) + 2.0 * uOriginRadius * qb.z;
+    float top0, top1, bottom0, bottom1;
+    if (!roots(bq, q2 + uShellC.y, top0, top1)) return 0;
+    float a = max(top0, 0.0), b = min(top1, tExit - tEnter);
+    float g0 = b, g1 = b;  // no gap
+    if (roots(bq, q2 + uShellC.x, bottom0, bottom1) && bottom1 > a) {
+        g0 = min(max(bottom0, a), b);
+        g1 = min(bottom1, b);
+    }
+    if (b <= a) return 0;
+
+    int samples = 0;
+    int lastLayer = int(uCells.z) - 1;
+    float t = a;
+    VolumePoint pt;
+    vec3 index;
+    int layer;
+    bool inFront;
+    vec2 front;
+    bool relocate = true;
+    // A step whose far end lies across a wall, left for the outer loop.
+    bool wall = false;
+    float tWall;
+    VolumePoint ptWall;
+    vec3 indexWall;
+    int layerWall;
+    float voxelsWall;
+    int steps = 0;
+    // The outer loop handles what is rare: the gap below the bottom, and walls.
+    for (int round = 0; round < 16; ++round) {
+        if (wall) {
+            // The inside end's value over the inside part, the crossing found by the secant of
+            // the coordinate that leaves [0, 1] (lon and lat are all but linear over a step).
+            vec2 back = inFront ? vec2(0.0) : classifyIndex(indexWall);
+            vec2 inner = inFront ? pt.uvs.xy : ptWall.uvs.xy;
+            vec2 outer = inFront ? ptWall.uvs.xy : pt.uvs.xy;
+            vec2 edge = clamp(outer, 0.0, 1.0);
+            vec2 span = outer - inner;
+            vec2 f = vec2(abs(span.x) > 1e-12 ? (edge.x - inner.x) / span.x : 1.0,
+                          abs(span.y) > 1e-12 ? (edge.y - inner.y) / span.y : 1.0);
+            vec2 v = inFront ? front : back;
+            addSegment(v, v, voxelsWall * clamp(min(f.x, f.y), 0.0, 1.0), acc);
             ++samples;
-            dt = uStepVoxels * voxelLength;
-            t = tEnd;
-            start = end;
-            inStart = inEnd;
-            if (uEarlyStop != 0 && acc.a >= OPAQUE) break;
+            t = tWall;
+            pt = ptWall;
+            index = indexWall;
+            layer = layerWall;
+            inFront = !inFront;
+            front = back;
+            wall = false;
+        }
+        if (t >= g0 && t < g1) {
+            t = g1;
+            relocate = true;
+        }
+        float tEnd = t < g0 ? g0 : b;
+        if (t >= tEnd || (uEarlyStop != 0 && acc.a >= OPAQUE)) break;
+        if (relocate) {
+            pt = locate((tEnter + t) * d);
+            index = indexAt(pt.uvs);
+            layer = clamp(int(floor(index.z)), 0, lastLayer);
+            inFront = insideWalls(pt.uvs);
+            front = inFront ? classifyIndex(index) : vec2(0.0);
+            relocate = false;
+        }
+        for (; steps < MAX_STEPS; ++steps) {
+            // Where the step may go: in a layer that may hold something visible, to the next
+            // level (down through the layer's bottom before the ray's closest approach to the
+            // centre, up through its top after) and at most uStepVoxels cells sideways (and of
+            // a layer, when below 1). In one that holds nothing within a brick sideways, on to
+            // the next layer that may, or as far as the ray stays within that brick: that
+            // segment adds nothing.
+            bool down = t < -bq;
+            vec3 cell = cellSize(pt.uvs) * metresPerUnit(pt);
+            float upward = abs(dot(d, pt.up));
+            float across = sqrt(max(1.0 - upward * upward, 0.0));
+            float cap = uStepVoxels * min(cell.x, cell.y) / max(across, 1e-6);
+            int level = down ? layer : layer + 1;
+            bool visible = true;
+#ifdef SKIPPING
+            uvec2 nearest = texelFetch(uNearestVisible, ivec3(columnOf(index), layer), 0).rg;
+            int next = int(down ? nearest.x : nearest.y);
+            visible = !inFront || next == layer;
+            if (!visible) {
+                // Its top level going down, its bottom going up; none: out of the shells.
+                level = next == 0xFFFF ? (down ? -1 : lastLayer + 2) : (down ? next + 1 : next);
+                cap = sidewaysReach(pt, d);
+            }
+#endif
+            float lo, hi;
+            bool hit = level >= 0 && level <= lastLayer + 1 &&
+                       roots(bq, q2 + levelC(clamp(level, 0, lastLayer + 1)), lo, hi);
+            // Down and the level not reached: the ray turns first, at its closest approach.
+            bool reaches = down ? hit && lo > t : hit;
+            float tLevel = down ? (reaches ? lo : -bq) : (hit ? hi : tEnd);
+            // Nor across a cell face sideways: the data's interpolation kinks there too.
+            int faceAxis;
+            float face;
+            float tFace = visible ? nextFace(pt, index, d, t, faceAxis, face) : 3.0e38;
+            float tNext = min(min(min(tLevel, tFace), t + cap), tEnd);
+            bool onLevel = reaches && tLevel <= tNext;
+            bool onFace = tFace <= tNext;
+            VolumePoint end = locate((tEnter + tNext) * d);
+            vec3 endIndex = indexAt(end.uvs);
+            if (onLevel) endIndex.z = float(level);
+            if (onFace && faceAxis == 0) endIndex.x = face;
+            if (onFace && faceAxis == 1) endIndex.y = face;
+            int endLayer = clamp(onLevel ? (down ? level - 1 : level) : int(floor(endIndex.z)), 0,
+                                 lastLayer);
+            bool inEnd = insideWalls(end.uvs);
+            float voxels = visible ? length(indexDelta(index, endIndex)) : 0.0;
+            if (inEnd != inFront) {
+                wall = true;
+                tWall = tNext;
+                ptWall = end;
+                indexWall = endIndex;
+                layerWall = endLayer;
+                voxelsWall = voxels;
+                break;
+            }
+            vec2 back = inEnd ? classifyIndex(endIndex) : vec2(0.0);
+            if (inEnd) addSegment(front, back, voxels, acc);
+            samples += visible && inEnd ? 1 : 0;
+            t = tNext;
+            pt = end;
+            index = endIndex;
+            layer = endLayer;
+            front = back;
+            if (t >= tEnd || (uEarlyStop != 0 && acc.a >= OPAQUE)) break;
         }
     }
     return samples;
 }
 
+#endif
+
+// Pixels without volume are discarded, not returned from: the target is cleared to zero
+// before this pass, and a SIMD rasteriser stops running a block's shader once all its pixels
+// are discarded (a return only masks them off and runs on).
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
-    outColor = vec4(0.0);
-    outStats = vec4(0.0);
     vec4 exitP = texelFetch(uExit, px, 0);
-    if (exitP.w == 0.0) return;
+    if (exitP.w == 0.0) discard;
     vec4 entryP = texelFetch(uEntry, px, 0);
     vec3 d = cameraRayDirection(gl_FragCoord.xy);
     float tEnter = (uInside != 0 || entryP.w == 0.0) ? 0.0 : dot(entryP.xyz, d);
@@ -155,31 +402,27 @@ void main() {
     vec4 acc = vec4(0.0);
     int samples = 0;
     float crossed = 0.0;
-    if (uSurfaceAlpha >= 1.0) {
-        // The paper's three depth cases against an opaque surface.
-        if (tSurface <= tEnter) return;        // case 1: the volume is hidden
-        tExit = min(tExit, tSurface);          // case 2: partly hidden, exit moves to the surface
-        if (tExit <= tEnter) return;           // case 3: not hidden
-        samples = march(d, tEnter, tExit, 1.0, acc);
-    } else {
-        // A translucent globe: the surface is one more layer on the ray, composited where the
-        // ray crosses it, so what lies below (ocean depths, subsurface data) shows through.
-        if (tExit <= tEnter) return;
-        float full = tExit - tEnter;
-        vec4 ground = vec4(texelFetch(uSurfaceColor, px, 0).rgb * uSurfaceAlpha, uSurfaceAlpha);
-        if (tSurface <= tEnter) {
-            acc = ground;
-            crossed = 1.0;
-            samples = march(d, tEnter, tExit, 1.0, acc);
-        } else if (tSurface < tExit) {
-            samples = march(d, tEnter, tSurface, (tSurface - tEnter) / full, acc);
-            acc += (1.0 - acc.a) * ground;
-            crossed = 1.0;
-            samples += march(d, tSurface, tExit, (tExit - tSurface) / full, acc);
-        } else {
-            samples = march(d, tEnter, tExit, 1.0, acc);
-        }
+#ifndef TRANSLUCENT
+    // The paper's three depth cases against an opaque surface.
+    if (tSurface <= tEnter) discard;       // case 1: the volume is hidden
+    tExit = min(tExit, tSurface);          // case 2: partly hidden, exit moves to the surface
+    if (tExit <= tEnter) discard;          // case 3: not hidden
+    samples = march(d, tEnter, tExit, 1.0, acc);
+#else
+    // A translucent globe: the surface is one more layer on the ray, composited where the ray
+    // crosses it, so what lies below (ocean depths, subsurface data) shows through: the ray in
+    // front of the surface, the surface, the ray behind it.
+    if (tExit <= tEnter) discard;
+    float full = tExit - tEnter;
+    vec4 ground = vec4(texelFetch(uSurfaceColor, px, 0).rgb * uSurfaceAlpha, uSurfaceAlpha);
+    float cut = clamp(tSurface, tEnter, tExit);
+    if (cut > tEnter) samples = march(d, tEnter, cut, (cut - tEnter) / full, acc);
+    if (tSurface < tExit) {
+        acc += (1.0 - acc.a) * ground;
+        crossed = 1.0;
+        samples += march(d, cut, tExit, (tExit - cut) / full, acc);
     }
+#endif
     outColor = acc;
     // y: the surface was composited into this ray (the present pass must not add it again).
     outStats = vec4(float(samples), crossed, 0.0, 1.0);

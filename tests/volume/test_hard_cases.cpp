@@ -5,6 +5,8 @@
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdlib>
+#include <cctype>
 
 #include "atmoglobe/data/isabel.hpp"
 #include "atmoglobe/gl/debug.hpp"
@@ -104,6 +106,14 @@ Outcome run(const Case& c) {
   scene.transfer = &clear;
   const io::Image empty = reference::render(camera, scene);
 
+  // For a person looking into a failure: the three pictures, written where this says.
+  if (const char* dir = std::getenv("ATMOGLOBE_DEBUG_IMAGES")) {
+    std::string n = c.name;
+    for (char& ch : n) if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    (void)io::writePng(std::string(dir) + "/" + n + "_adaptive.png", adaptive);
+    (void)io::writePng(std::string(dir) + "/" + n + "_paper.png", paper);
+    (void)io::writePng(std::string(dir) + "/" + n + "_ref.png", ref);
+  }
   Outcome o;
   o.adaptive = reference::compare(adaptive, ref).value();
   o.paper = reference::compare(paper, ref).value();
@@ -266,4 +276,40 @@ TEST_CASE("hard case: missing values beside valid ones", "[volume][reference]") 
       volume::PreparedVolume::prepare(f, "missing").value());
   check({"missing beside valid", v, kIsabel, 25.0,
          geo::LookAt::fromDegrees(-72.5, 30.0, 2500, 10, -60).value()});
+}
+
+TEST_CASE("a frame after another view equals the same frame drawn first", "[volume]") {
+  // The ray caster clears only what the last frame's footprint and this one's reach: a far view
+  // after a near one (and the other way round) must come out as from a fresh renderer, on
+  // both methods. Exact equality: the same GL state and inputs give the same pixels.
+  const auto v = storm();
+  const volume::TransferFunction tf = strongTransfer(v->validMin(), v->validMax());
+  Case c{"", v, kIsabel, 10.0, geo::LookAt::fromDegrees(-74.5, 30.5, 600, -20, -50).value()};
+  const volume::VolumePlacement placement = placementOf(c);
+  auto picture = [&](scene::Renderer& r, const geo::LookAt& look, volume::Method m) {
+    const geo::Camera camera =
+        geo::Camera::fromLookAt(look, kWidth, kHeight, geo::radians(45.0), c.exaggeration);
+    scene::FrameSettings frame;
+    frame.layers = scene::Layers::parse("volume").value();
+    frame.exaggeration = c.exaggeration;
+    frame.placement = placement;
+    frame.rayCast.method = m;
+    REQUIRE(r.render(camera, frame).ok());
+    return r.readOutput();
+  };
+  auto fresh = [&] {
+    auto r = scene::Renderer::create(test::device(), test::shaders());
+    REQUIRE(r.ok());
+    r.value()->setVolume({v, nullptr, 0.0}, volume::TextureFormat::R32F, false);
+    r.value()->setTransferFunction(tf);
+    return std::move(r.value());
+  };
+  const geo::LookAt near = c.lookAt, far = geo::LookAt::fromDegrees(-72.5, 32.7, 9000).value();
+  for (volume::Method m : {volume::Method::Adaptive, volume::Method::Paper}) {
+    auto a = fresh(), b = fresh();
+    const io::Image farFirst = picture(*a, far, m), nearFirst = picture(*b, near, m);
+    const io::Image farAfterNear = picture(*b, far, m), nearAfterFar = picture(*a, near, m);
+    CHECK(farAfterNear.rgba == farFirst.rgba);
+    CHECK(nearAfterFar.rgba == nearFirst.rgba);
+  }
 }

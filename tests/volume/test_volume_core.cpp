@@ -9,6 +9,7 @@
 #include "atmoglobe/volume/axis_map.hpp"
 #include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/cartesian.hpp"
+#include "atmoglobe/volume/preintegration.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 
@@ -219,4 +220,97 @@ TEST_CASE("the Cartesian baseline box holds the volume, resampled", "[volume][ca
   CHECK(inside > 1000);
   // A memory limit it cannot meet is an error, not a silent truncation.
   CHECK_FALSE(volume::resampleCartesian(prepared, p, 0.1, 1000).ok());
+}
+
+TEST_CASE("pre-integrated segments are the transfer function's integral", "[volume][preint]") {
+  const auto tf = TransferFunction::preset("viridis", 0.0, 1.0).value();
+  // A ramp of opacity so that neighbouring texels differ.
+  TransferFunction ramp = tf;
+  ramp.setOpacity({{0.0, 0.0}, {0.3, 0.05}, {0.7, 0.6}, {1.0, 0.9}});
+  const int n = TransferFunction::kEntries;
+  const auto x = [&](int i) { return (double(i) + 0.5) / n; };
+  for (double length : {1.0, 2.5}) {
+    const PreintegrationTable table = preintegrate(ramp, length);
+    REQUIRE(table.size == n);
+    REQUIRE(table.entries.size() == std::size_t(n) * std::size_t(n));
+    // A constant value: exactly the opacity correction α′ = 1 − (1 − α)^L, colour c·α′.
+    for (int i : {0, 77, 180, 255}) {
+      const glm::dvec4 tfv = ramp.evaluate(x(i));
+      const glm::dvec4 e = lookup(table, x(i), x(i));
+      const double alpha = 1.0 - std::pow(1.0 - tfv.w, length);
+      INFO("length " << length << " texel " << i);
+      REQUIRE(e.w == Approx(alpha).margin(1e-6));
+      for (int c = 0; c < 3; ++c) REQUIRE(e[c] == Approx(tfv[c] * alpha).margin(1e-6));
+    }
+    // A ramp: against a brute-force quadrature of the emission-absorption integral with 20 000
+    // sub-steps. The table takes one sub-step per texel crossed, second-order accurate in
+    // them; 2e-3 is under half an 8-bit step (1/255 ≈ 3.9e-3) in every channel.
+    for (auto [i, j] : {std::pair{10, 240}, std::pair{240, 10}, std::pair{120, 130},
+                        std::pair{0, 255}}) {
+      const int steps = 20000;
+      double transmittance = 1.0;
+      glm::dvec3 colour(0.0);
+      for (int s = 0; s < steps; ++s) {
+        const double v = x(i) + (x(j) - x(i)) * (s + 0.5) / steps;
+        const glm::dvec4 t = ramp.evaluate(v);
+        const double a = 1.0 - std::pow(1.0 - t.w, length / steps);
+        colour += transmittance * a * glm::dvec3(t);
+        transmittance *= 1.0 - a;
+      }
+      const glm::dvec4 e = lookup(table, x(i), x(j));
+      INFO("length " << length << " front " << i << " back " << j);
+      REQUIRE(e.w == Approx(1.0 - transmittance).margin(2e-3));
+      for (int c = 0; c < 3; ++c) REQUIRE(e[c] == Approx(colour[c]).margin(2e-3));
+    }
+    // Front to back is not back to front: the nearer colour shows more.
+    const glm::dvec4 dense = lookup(table, x(250), x(10)), clear = lookup(table, x(10), x(250));
+    REQUIRE(dense.w == Approx(clear.w).margin(1e-6));  // the same optical depth
+    REQUIRE(glm::length(glm::dvec3(dense) - glm::dvec3(clear)) > 1e-3);
+  }
+}
+
+TEST_CASE("layer masks mark the visible layers of each brick column and its neighbours",
+          "[volume][skipping]") {
+  // 33 × 33 × 10 voxels: 4 × 4 brick columns (cells 0–7, 8–15, …), 9 layers. One visible voxel
+  // at (12, 20, 4): brick column (1, 2), levels 4 → layers 3 and 4.
+  data::Field f{33, 33, 10, std::vector<float>(33 * 33 * 10, 0.0f)};
+  f.values[12 + 33 * (20 + 33 * 4)] = 1.0f;
+  // And one at (2, 2, 8) beside the western edge: column (0, 0), layers 7 and 8.
+  f.values[2 + 33 * (2 + 33 * 8)] = 1.0f;
+  const auto v = PreparedVolume::prepare(f, "t").value();
+  REQUIRE(v.bricksX() == 4);
+  REQUIRE(v.bricksY() == 4);
+  REQUIRE(v.layers() == 9);
+  REQUIRE(v.layerMaskWords() == 1);
+  const std::vector<std::uint32_t> masks = v.layerMasks(0.5, 1.0);
+  REQUIRE(masks.size() == 16);
+  const auto column = [&](std::size_t i, std::size_t j) { return masks[i + 4 * j]; };
+  const std::uint32_t blob = (1u << 3) | (1u << 4), edge = (1u << 7) | (1u << 8);
+  // The blob's column and its 8 neighbours, nothing further.
+  for (std::size_t j = 0; j < 4; ++j)
+    for (std::size_t i = 0; i < 4; ++i) {
+      INFO("column " << i << ", " << j);
+      const bool nearBlob = i <= 2 && j >= 1;
+      // The edge voxel's column (0, 0) reaches (1, ·) and, round the wrap, (3, ·), for j ≤ 1.
+      const bool nearEdge = j <= 1 && i != 2;
+      REQUIRE(column(i, j) == ((nearBlob ? blob : 0u) | (nearEdge ? edge : 0u)));
+    }
+  // Nothing is visible when the range excludes every value.
+  const std::vector<std::uint32_t> none = v.layerMasks(2.0, 3.0);
+  REQUIRE(std::all_of(none.begin(), none.end(), [](std::uint32_t m) { return m == 0u; }));
+
+  // The jump table: nearest set layer at or below, and at or above.
+  const std::vector<std::uint16_t> nearest = nearestVisibleLayers(masks, 16, 9);
+  REQUIRE(nearest.size() == 16 * 9 * 2);
+  const auto at = [&](std::size_t c, std::size_t l, int side) { return nearest[(c + 16 * l) * 2 + std::size_t(side)]; };
+  const std::size_t blobColumn = 1 + 4 * 2;
+  REQUIRE(at(blobColumn, 0, 0) == 0xFFFF);
+  REQUIRE(at(blobColumn, 0, 1) == 3);
+  REQUIRE(at(blobColumn, 3, 0) == 3);
+  REQUIRE(at(blobColumn, 4, 1) == 4);
+  REQUIRE(at(blobColumn, 6, 0) == 4);
+  REQUIRE(at(blobColumn, 6, 1) == 0xFFFF);
+  const std::size_t both = 0 + 4 * 1;  // beside the blob and the edge voxel
+  REQUIRE(at(both, 5, 0) == 4);
+  REQUIRE(at(both, 5, 1) == 7);
 }

@@ -306,6 +306,8 @@ std::size_t Renderer::gpuBytes() const {
                                  : volumeTexture_.format() == volume::TextureFormat::R16F ? 4
                                                                                           : 2;
     bytes += voxels * perVoxel * (volume_->next ? 2 : 1);
+    // The skipping jump table (RG16UI per brick column and layer), the pre-integration table.
+    bytes += v.bricksX() * v.bricksY() * v.layers() * 4 + std::size_t(256 * 256 * 16);
   }
   if (tiles_) bytes += tiles_->size() * (globe::kTileSegments + 1) * (globe::kTileSegments + 5) *
                        sizeof(globe::TileVertex);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -92,31 +93,37 @@ Result<PreparedVolume> PreparedVolume::prepare(const data::Field& field, const s
         farMissing[c] = count == 0;
       }
 
-  // Bricks: brick b covers sample positions [8b, 8b + 8) in index space, whose trilinear
-  // footprints read voxels 8b … 8b + 8.
+  // Brick columns: column b covers sample positions [8b, 8b + 8) sideways in index space,
+  // whose trilinear footprints read voxels 8b … 8b + 8.
   p.bx_ = (nx - 1 + kBrickSize - 1) / kBrickSize;
   p.by_ = (ny - 1 + kBrickSize - 1) / kBrickSize;
-  p.bz_ = (nz - 1 + kBrickSize - 1) / kBrickSize;
-  p.brickMin_.assign(p.bx_ * p.by_ * p.bz_, std::numeric_limits<float>::infinity());
-  p.brickMax_.assign(p.bx_ * p.by_ * p.bz_, -std::numeric_limits<float>::infinity());
-  for (std::size_t bk = 0; bk < p.bz_; ++bk)
+  // Brick columns, level by level, then layer by layer (a layer reads its two levels).
+  const std::size_t columns = p.bx_ * p.by_;
+  std::vector<float> levelMin(columns * nz, std::numeric_limits<float>::infinity());
+  std::vector<float> levelMax(columns * nz, -std::numeric_limits<float>::infinity());
+  for (std::size_t k = 0; k < nz; ++k)
     for (std::size_t bj = 0; bj < p.by_; ++bj)
       for (std::size_t bi = 0; bi < p.bx_; ++bi) {
         float mn = std::numeric_limits<float>::infinity(), mx = -mn;
-        for (std::size_t k = bk * kBrickSize; k <= std::min((bk + 1) * kBrickSize, nz - 1); ++k)
-          for (std::size_t j = bj * kBrickSize; j <= std::min((bj + 1) * kBrickSize, ny - 1); ++j)
-            for (std::size_t i = bi * kBrickSize; i <= std::min((bi + 1) * kBrickSize, nx - 1);
-                 ++i) {
-              const std::size_t c = at(i, j, k);
-              // Filled missing voxels take part in interpolation too, so they count.
-              if (farMissing[c] != 0) continue;
-              mn = std::min(mn, p.values_[c]);
-              mx = std::max(mx, p.values_[c]);
-            }
-        const std::size_t b = bi + p.bx_ * (bj + p.by_ * bk);
-        p.brickMin_[b] = mn;
-        p.brickMax_[b] = mx;
+        for (std::size_t j = bj * kBrickSize; j <= std::min((bj + 1) * kBrickSize, ny - 1); ++j)
+          for (std::size_t i = bi * kBrickSize; i <= std::min((bi + 1) * kBrickSize, nx - 1); ++i) {
+            const std::size_t c = at(i, j, k);
+            // Filled missing voxels take part in interpolation too, so they count.
+            if (farMissing[c] != 0) continue;
+            mn = std::min(mn, p.values_[c]);
+            mx = std::max(mx, p.values_[c]);
+          }
+        levelMin[bi + p.bx_ * (bj + p.by_ * k)] = mn;
+        levelMax[bi + p.bx_ * (bj + p.by_ * k)] = mx;
       }
+  const std::size_t layers = nz - 1;
+  p.layerMin_.resize(columns * layers);
+  p.layerMax_.resize(columns * layers);
+  for (std::size_t l = 0; l < layers; ++l)
+    for (std::size_t c = 0; c < columns; ++c) {
+      p.layerMin_[c + columns * l] = std::min(levelMin[c + columns * l], levelMin[c + columns * (l + 1)]);
+      p.layerMax_[c + columns * l] = std::max(levelMax[c + columns * l], levelMax[c + columns * (l + 1)]);
+    }
   return p;
 }
 
@@ -150,24 +157,51 @@ double PreparedVolume::quantizationError(TextureFormat format, ValueRange r8) co
   return worst;
 }
 
-std::vector<std::uint8_t> PreparedVolume::skippableBricks(double visibleLo,
-                                                          double visibleHi) const {
-  const std::size_t count = bx_ * by_ * bz_;
-  std::vector<std::uint8_t> occupied(count, 0), skip(count, 0);
-  for (std::size_t b = 0; b < count; ++b)
-    occupied[b] = brickMin_[b] <= brickMax_[b] && double(brickMax_[b]) >= visibleLo &&
-                  double(brickMin_[b]) <= visibleHi;
-  for (std::size_t k = 0; k < bz_; ++k)
-    for (std::size_t j = 0; j < by_; ++j)
-      for (std::size_t i = 0; i < bx_; ++i) {
-        bool any = false;
-        for (std::size_t kk = k == 0 ? 0 : k - 1; kk <= std::min(k + 1, bz_ - 1) && !any; ++kk)
-          for (std::size_t jj = j == 0 ? 0 : j - 1; jj <= std::min(j + 1, by_ - 1) && !any; ++jj)
-            for (std::size_t ii = i == 0 ? 0 : i - 1; ii <= std::min(i + 1, bx_ - 1) && !any; ++ii)
-              any = occupied[ii + bx_ * (jj + by_ * kk)] != 0;
-        skip[i + bx_ * (j + by_ * k)] = any ? 0 : 1;
+std::vector<std::uint32_t> PreparedVolume::layerMasks(double visibleLo, double visibleHi) const {
+  const std::size_t columns = bx_ * by_, layers = nz_ - 1, words = layerMaskWords();
+  std::vector<std::uint32_t> own(columns * words, 0u);
+  for (std::size_t l = 0; l < layers; ++l)
+    for (std::size_t c = 0; c < columns; ++c) {
+      const float mn = layerMin_[c + columns * l], mx = layerMax_[c + columns * l];
+      if (mn <= mx && double(mx) >= visibleLo && double(mn) <= visibleHi)
+        own[c * words + l / 32] |= 1u << (l % 32);
+    }
+  // Dilated over the 3 × 3 columns around.
+  std::vector<std::uint32_t> out(columns * words, 0u);
+  for (std::size_t j = 0; j < by_; ++j)
+    for (std::size_t i = 0; i < bx_; ++i)
+      for (std::size_t w = 0; w < words; ++w) {
+        std::uint32_t bits = 0u;
+        for (std::size_t jj = j == 0 ? 0 : j - 1; jj <= std::min(j + 1, by_ - 1); ++jj)
+          for (std::size_t k = 0; k < 3; ++k) {
+            const std::size_t ii = (i + bx_ - 1 + k) % bx_;
+            bits |= own[(ii + bx_ * jj) * words + w];
+          }
+        out[(i + bx_ * j) * words + w] = bits;
       }
-  return skip;
+  return out;
+}
+
+std::vector<std::uint16_t> nearestVisibleLayers(const std::vector<std::uint32_t>& masks,
+                                                std::size_t columns, std::size_t layers) {
+  constexpr std::uint16_t kNone = 0xFFFF;
+  const std::size_t words = (layers + 31) / 32;
+  assert(masks.size() == columns * words && layers < kNone);
+  std::vector<std::uint16_t> out(columns * layers * 2, kNone);
+  for (std::size_t c = 0; c < columns; ++c) {
+    auto set = [&](std::size_t l) { return (masks[c * words + l / 32] >> (l % 32)) & 1u; };
+    std::uint16_t below = kNone;
+    for (std::size_t l = 0; l < layers; ++l) {
+      if (set(l)) below = std::uint16_t(l);
+      out[(c + columns * l) * 2] = below;
+    }
+    std::uint16_t above = kNone;
+    for (std::size_t l = layers; l-- > 0;) {
+      if (set(l)) above = std::uint16_t(l);
+      out[(c + columns * l) * 2 + 1] = above;
+    }
+  }
+  return out;
 }
 
 ValueRange VolumeSteps::normalization() const {

@@ -30,17 +30,71 @@ bool cameraInside(const geo::Camera& camera, const VolumePlacement& p) {
          p.extent.contains(c.longitudeRadians, c.latitudeRadians);
 }
 
+// The pixels the bounding mesh can cover: the bounding box of its projected vertices (a
+// triangle in front of the camera projects inside its vertices' hull), one pixel wider for
+// rasterisation's rounding. The whole image when a vertex lies behind the camera.
+gl::Scissor meshFootprint(const BoundingMesh& mesh, const geo::Camera& camera) {
+  const int w = camera.widthPx(), h = camera.heightPx();
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const glm::vec3& v : mesh.positions) {
+    const glm::dvec3 px = camera.projectToPixel(mesh.originMeters + glm::dvec3(v));
+    if (px.z < 0.0) return {0, 0, w, h};
+    x0 = std::min(x0, px.x);
+    x1 = std::max(x1, px.x);
+    y0 = std::min(y0, px.y);
+    y1 = std::max(y1, px.y);
+  }
+  const int left = std::clamp(int(std::floor(x0)) - 1, 0, w);
+  const int right = std::clamp(int(std::ceil(x1)) + 1, 0, w);
+  const int top = std::clamp(int(std::floor(y0)) - 1, 0, h);
+  const int bottom = std::clamp(int(std::ceil(y1)) + 1, 0, h);
+  if (right <= left || bottom <= top) return {0, 0, 1, 1};  // off screen: one pixel, no work
+  return {left, h - bottom, right - left, bottom - top};   // GL's y runs bottom to top
+}
+
+// The ray-cast program's variants (volume_raycast.frag's #defines), as flags.
+enum Variant : unsigned {
+  kPaper = 1u << 0,
+  kSkipping = 1u << 1,
+  kPreintegrated = 1u << 2,
+  kTimeBlend = 1u << 3,
+  kTranslucent = 1u << 4,
+  kNonUniform = 1u << 5,
+};
+
+Result<gl::Program*> RayCaster::raycastProgram(unsigned variant) {
+  if (auto it = raycast_.find(variant); it != raycast_.end()) return &it->second;
+  std::vector<std::string> defines;
+  const std::pair<Variant, const char*> names[] = {
+      {kPaper, "PAPER"},           {kSkipping, "SKIPPING"},       {kPreintegrated, "PREINTEGRATED"},
+      {kTimeBlend, "TIME_BLEND"},  {kTranslucent, "TRANSLUCENT"}, {kNonUniform, "NON_UNIFORM"}};
+  for (const auto& [flag, name] : names)
+    if (variant & flag) defines.push_back(name);
+  auto program = shaders_.graphics("scene_fullscreen.vert", "volume_raycast.frag", defines);
+  if (!program) return program.error();
+  return &raycast_.emplace(variant, std::move(program.value())).first->second;
+}
+
+// The smallest rectangle holding both.
+gl::Scissor unite(const gl::Scissor& a, const gl::Scissor& b) {
+  if (!a.on()) return b;
+  if (!b.on()) return a;
+  const int x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y);
+  const int x1 = std::max(a.x + a.width, b.x + b.width), y1 = std::max(a.y + a.height, b.y + b.height);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
 Result<RayCaster> RayCaster::create(const gl::ShaderLibrary& shaders) {
   RayCaster r;
+  r.shaders_ = shaders;
   auto bounds = shaders.graphics("volume_bounds.vert", "volume_bounds.frag");
   if (!bounds) return bounds.error();
-  auto raycast = shaders.graphics("scene_fullscreen.vert", "volume_raycast.frag");
-  if (!raycast) return raycast.error();
+  // The default variant now, so that a broken shader fails here and not at the first frame.
+  if (auto raycast = r.raycastProgram(kSkipping | kPreintegrated); !raycast) return raycast.error();
   auto cartesian = shaders.graphics("scene_fullscreen.vert", "volume_cartesian.frag");
   if (!cartesian) return cartesian.error();
   r.cartesian_ = std::move(cartesian.value());
   r.bounds_ = std::move(bounds.value());
-  r.raycast_ = std::move(raycast.value());
   r.transfer_ = gl::Texture::create1D(gl::Format::RGBA32F, TransferFunction::kEntries);
   return r;
 }
@@ -80,6 +134,32 @@ void RayCaster::setPlacement(const VolumePlacement& p) {
     }
     axisLookup_[a].uploadFloat(texels, 2);
   }
+  // Each level's true altitude, for the march's exact level crossings.
+  std::vector<float> heights(p.nz);
+  for (std::size_t k = 0; k < p.nz; ++k) {
+    const double x = p.axes[2].empty() ? double(k) / double(p.nz - 1) : p.axes[2].positions()[k];
+    heights[k] = float(p.bottomMeters + x * (p.topMeters - p.bottomMeters));
+  }
+  levelHeights_ = gl::Texture::create1D(gl::Format::R32F, int(p.nz));
+  levelHeights_.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
+  levelHeights_.uploadFloat(heights, 1);
+  // Each meridian and parallel face as (sin, cos) of its longitude or latitude, for the march's
+  // exact face crossings; a wrapping axis has its last face back at the first.
+  auto faces = [&](int a, std::size_t n, double start, double span) {
+    std::vector<float> sc;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = p.axes[a].empty() ? double(i) / double(n - 1) : p.axes[a].positions()[i];
+      sc.push_back(float(std::sin(start + x * span)));
+      sc.push_back(float(std::cos(start + x * span)));
+    }
+    gl::Texture t = gl::Texture::create1D(gl::Format::RG32F, int(n));
+    t.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
+    t.uploadFloat(sc, 2);
+    return t;
+  };
+  const bool wrap = p.extent.isGlobal();
+  lonFaces_ = faces(0, wrap ? p.nx + 1 : p.nx, p.extent.westRadians(), p.extent.widthRadians());
+  latFaces_ = faces(1, p.ny, p.extent.southRadians(), p.extent.heightRadians());
 }
 
 void RayCaster::setTransferFunction(const TransferFunction& tf) {
@@ -88,6 +168,7 @@ void RayCaster::setTransferFunction(const TransferFunction& tf) {
   texels.reserve(TransferFunction::kEntries * 4);
   for (const auto& e : tf.table()) texels.insert(texels.end(), {e.x, e.y, e.z, e.w});
   transfer_.uploadFloat(texels, 4);
+  preintReady_ = false;
 }
 
 Status RayCaster::resize(int width, int height) {
@@ -113,6 +194,7 @@ Status RayCaster::resize(int width, int height) {
   if (auto s = marchFb_.finalize(2); !s) return makeError("ray-cast target: " + s.error().message);
   width_ = width;
   height_ = height;
+  lastFootprint_ = {0, 0, width, height};  // new textures: everything is to be cleared
   return Ok{};
 }
 
@@ -126,29 +208,68 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   const int indexCount = int(mesh_.indices.size());
 
   timer.beginPass("entry_exit");
+  // Every target is zero outside the mesh's footprint. Only what the last frame's footprint
+  // and this one's cover can differ from that, so only that is cleared.
+  const gl::Scissor footprint = meshFootprint(mesh_, camera);
+  const gl::Scissor cleared = unite(footprint, lastFootprint_);
+  lastFootprint_ = footprint;
   bounds_.use();
   bounds_.set("uOriginRel", originRel);
   bounds_.set("uViewProjection", camera.viewProjectionRelative());
   // Entries: nearest front faces (reversed-Z: greater is nearer).
-  device.state().apply({gl::DepthTest::Off, true, gl::Blend::Off, gl::Cull::Off});
+  device.state().apply({gl::DepthTest::Off, true, gl::Blend::Off, gl::Cull::Off, cleared});
   entryFb_.bind(width_, height_);
   entryFb_.clearColor(0, glm::vec4(0.0f));
   entryFb_.clearDepth(0.0f);
-  device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Back});
+  device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Back, footprint});
   vao_.drawIndexed(gl::Primitive::Triangles, indexCount);
   // Exits: farthest back faces.
-  device.state().apply({gl::DepthTest::Off, true, gl::Blend::Off, gl::Cull::Off});
+  device.state().apply({gl::DepthTest::Off, true, gl::Blend::Off, gl::Cull::Off, cleared});
   exitFb_.bind(width_, height_);
   exitFb_.clearColor(0, glm::vec4(0.0f));
   exitFb_.clearDepth(1.0f);
-  device.state().apply({gl::DepthTest::Less, true, gl::Blend::Off, gl::Cull::Front});
+  device.state().apply({gl::DepthTest::Less, true, gl::Blend::Off, gl::Cull::Front, footprint});
   vao_.drawIndexed(gl::Primitive::Triangles, indexCount);
   timer.endPass();
 
+  const bool preintegrated = settings.method == Method::Adaptive && settings.preintegrated;
+  if (preintegrated && !preintReady_) {
+    // One voxel: the length of a vertical step through one layer; others scale it.
+    const PreintegrationTable table = preintegrate(tf_, 1.0);
+    std::vector<float> texels;
+    texels.reserve(table.entries.size() * 4);
+    for (const auto& e : table.entries) texels.insert(texels.end(), {e.x, e.y, e.z, e.w});
+    if (preint_.width() != table.size) {
+      preint_ = gl::Texture::create2D(gl::Format::RGBA32F, table.size, table.size);
+      preint_.setFilter(gl::Filter::Linear, gl::Filter::Linear);
+      preint_.setWrap(gl::Wrap::ClampToEdge);
+    }
+    preint_.uploadFloat(texels, 4);
+    preintReady_ = true;
+  }
+
   timer.beginPass("raycast");
-  device.state().apply({});
+  // Only the mesh's footprint runs the ray cast.
+  gl::PipelineState clear;
+  clear.scissor = cleared;
+  device.state().apply(clear);
   marchFb_.bind(width_, height_);
-  gl::Program& r = raycast_;
+  marchFb_.clearColor(0, glm::vec4(0.0f));
+  marchFb_.clearColor(1, glm::vec4(0.0f));
+  gl::PipelineState march;
+  march.scissor = footprint;
+  device.state().apply(march);
+  const bool translucent = settings.surfaceAlpha < 1.0;
+  const bool anyNonUniform = !p.axes[0].empty() || !p.axes[1].empty() || !p.axes[2].empty();
+  unsigned variant = (texture.fraction() > 0.0 ? kTimeBlend : 0u) |
+                     (translucent ? kTranslucent : 0u) | (anyNonUniform ? kNonUniform : 0u);
+  if (settings.method == Method::Paper)
+    variant |= kPaper;
+  else
+    variant |= (settings.emptySpaceSkipping ? kSkipping : 0u) | (preintegrated ? kPreintegrated : 0u);
+  auto program = raycastProgram(variant);
+  if (!program) return program.error();
+  gl::Program& r = *program.value();
   r.use();
   globe::setCameraUniforms(r, camera);
   // The local frame at the mesh origin: rows east, north, up (scene → local).
@@ -165,6 +286,14 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   r.set("uToLocal", glm::mat3(toLocal));
   r.set("uOriginRadius", float(r0));
   r.set("uOriginC", float((r0 - geo::kEarthRadiusMeters) * (r0 + geo::kEarthRadiusMeters)));
+  // The shells as r0² − radius², in double: the difference of two Earth-sized squares.
+  const double rBottom = geo::kEarthRadiusMeters + p.bottomMeters * p.exaggeration;
+  const double rTop = geo::kEarthRadiusMeters + p.topMeters * p.exaggeration;
+  r.set("uOriginLift", float(r0 - geo::kEarthRadiusMeters));
+  levelHeights_.bind(12);
+  lonFaces_.bind(14);
+  latFaces_.bind(15);
+  r.set("uShellC", glm::vec2(float((r0 - rBottom) * (r0 + rBottom)), float((r0 - rTop) * (r0 + rTop))));
   r.set("uRadius", float(geo::kEarthRadiusMeters));
   r.set("uK", float(p.exaggeration));
   r.set("uWest", float(p.extent.westRadians()));
@@ -190,13 +319,11 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   r.set("uMinCell", minCell);
   r.set("uLookupSize", float(kLookupSize));
   r.set("uTexSize", glm::vec3(float(p.nx), float(p.ny), float(p.nz)));
-  r.set("uBrickCount", glm::vec3(float(texture.bricks().width()), float(texture.bricks().height()),
-                                 float(texture.bricks().depth())));
+  r.set("uBrickCount", glm::vec3(float(texture.nearestVisible().width()),
+                                 float(texture.nearestVisible().height()), 1.0f));
   r.set("uInside", cameraInside(camera, p) ? 1 : 0);
-  r.set("uMethod", settings.method == Method::Paper ? 0 : 1);
   r.set("uSamples", settings.samples);
   r.set("uStepVoxels", float(settings.stepVoxels));
-  r.set("uSkipping", settings.emptySpaceSkipping ? 1 : 0);
   r.set("uEarlyStop", settings.earlyTermination ? 1 : 0);
   r.set("uTfMin", float(tf_.minValue()));
   r.set("uTfMax", float(tf_.maxValue()));
@@ -207,13 +334,15 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   exit_.bind(1);
   gbuffer.position().bind(2);
   texture.values().bind(3);
-  texture.bricks().bind(4);
+  texture.nearestVisible().bind(13);
   transfer_.bind(5);
   texture.nextValues().bind(6);
   r.set("uTimeFraction", float(texture.fraction()));
   r.set("uSurfaceAlpha", float(std::clamp(settings.surfaceAlpha, 0.0, 1.0)));
   gbuffer.color().bind(10);
+  if (preintegrated) preint_.bind(11);
   device.drawFullscreenTriangle();
+  device.state().apply({});
   timer.endPass();
   return Ok{};
 }
@@ -225,6 +354,7 @@ Status RayCaster::renderCartesian(gl::Device& device, gl::PassTimer& timer,
   if (texture.empty()) return makeError("ray caster: no Cartesian volume to draw");
   if (auto s = resize(camera.widthPx(), camera.heightPx()); !s) return s;
   timer.beginPass("raycast");
+  lastFootprint_ = {0, 0, width_, height_};  // it writes every pixel of the march targets
   device.state().apply({});
   marchFb_.bind(width_, height_);
   gl::Program& r = cartesian_;

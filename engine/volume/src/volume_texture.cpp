@@ -47,20 +47,20 @@ void VolumeTexture::upload(const VolumeSteps& steps, TextureFormat format, bool 
 
 void VolumeTexture::updateSkipping(const VolumeSteps& steps, const TransferFunction& tf) {
   const auto range = tf.visibleRange();
-  std::vector<std::uint8_t> skip = steps.current->skippableBricks(range[0], range[1]);
-  if (steps.next) {
-    // A brick may be skipped only where neither step has anything visible.
-    const std::vector<std::uint8_t> other = steps.next->skippableBricks(range[0], range[1]);
-    for (std::size_t i = 0; i < skip.size(); ++i) skip[i] = skip[i] & other[i];
-  }
   const PreparedVolume& v = *steps.current;
-  std::vector<float> texels(skip.begin(), skip.end());
-  if (bricks_.name() == 0 || bricks_.width() != int(v.bricksX()) ||
-      bricks_.height() != int(v.bricksY()) || bricks_.depth() != int(v.bricksZ()))
-    bricks_ =
-        gl::Texture::create3D(gl::Format::R8, int(v.bricksX()), int(v.bricksY()), int(v.bricksZ()));
-  bricks_.uploadFloat(texels, 1);
-  bricks_.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
+  std::vector<std::uint32_t> masks = v.layerMasks(range[0], range[1]);
+  if (steps.next) {
+    const std::vector<std::uint32_t> other = steps.next->layerMasks(range[0], range[1]);
+    for (std::size_t i = 0; i < masks.size(); ++i) masks[i] |= other[i];
+  }
+  const std::vector<std::uint16_t> nearest =
+      nearestVisibleLayers(masks, v.bricksX() * v.bricksY(), v.layers());
+  if (nearestVisible_.name() == 0 || nearestVisible_.width() != int(v.bricksX()) ||
+      nearestVisible_.height() != int(v.bricksY()) || nearestVisible_.depth() != int(v.layers()))
+    nearestVisible_ = gl::Texture::create3D(gl::Format::RG16UI, int(v.bricksX()),
+                                            int(v.bricksY()), int(v.layers()));
+  nearestVisible_.uploadUint16(nearest);
+  nearestVisible_.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
 }
 
 }  // namespace atmo::volume

@@ -32,12 +32,12 @@ struct ValueRange {
   double min = 0.0, max = 1.0;
 };
 
-/** @brief Voxels per brick edge for min/max empty-space skipping. */
+/** @brief Cells per brick column side for min/max empty-space skipping. */
 inline constexpr std::size_t kBrickSize = 8;
 
 class PreparedVolume {
  public:
-  /** @brief Fills missing neighbours, computes the valid range and the min/max bricks. */
+  /** @brief Fills missing neighbours, computes the valid range and the min/max per layer. */
   static Result<PreparedVolume> prepare(const data::Field& field, const std::string& label);
 
   std::size_t nx() const { return nx_; }
@@ -60,23 +60,39 @@ class PreparedVolume {
   /** @brief Largest |stored − true| over valid voxels for a format (data units). */
   double quantizationError(TextureFormat format, ValueRange r8Range) const;
 
+  /** @brief Columns of bricks (kBrickSize cells square) across and along the grid. */
   std::size_t bricksX() const { return bx_; }
   std::size_t bricksY() const { return by_; }
-  std::size_t bricksZ() const { return bz_; }
+  /** @brief Layers (nz − 1; layer l lies between levels l and l + 1). */
+  std::size_t layers() const { return nz_ - 1; }
+  /** @brief 32-bit words of layerMasks() per column. */
+  std::size_t layerMaskWords() const { return (nz_ - 1 + 31) / 32; }
   /**
-   * @brief Per brick: 1 when a ray may jump one brick's smallest dimension from inside it
-   * without passing anything visible: no voxel of it or of its 26 neighbours (their trilinear
-   * footprints included) is both valid and inside [visibleLo, visibleHi].
+   * @brief Per column of bricks (bricksX × bricksY, x fastest, layerMaskWords() words each): a
+   * bit per layer (layer l at bit l % 32 of word l / 32), set where a voxel of the layer in the
+   * column or in its 8 horizontal neighbours (trilinear footprints included) is valid and
+   * inside [visibleLo, visibleHi]. Longitude neighbours wrap round (conservative for a
+   * regional grid). A ray that moves less than one brick sideways from a point in the column
+   * meets visible data only in the layers set. Masks of two steps combine by OR.
    */
-  std::vector<std::uint8_t> skippableBricks(double visibleLo, double visibleHi) const;
+  std::vector<std::uint32_t> layerMasks(double visibleLo, double visibleHi) const;
 
  private:
   std::size_t nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<float> values_, validity_;
   double validMin_ = 0.0, validMax_ = 0.0;
-  std::size_t bx_ = 0, by_ = 0, bz_ = 0;
-  std::vector<float> brickMin_, brickMax_;  // NaN-free; brickMin > brickMax when no valid voxel
+  std::size_t bx_ = 0, by_ = 0;
+  // Per brick column and layer, NaN-free; min > max where no voxel is valid.
+  std::vector<float> layerMin_, layerMax_;
 };
+
+/**
+ * @brief From layerMasks(): per column and layer (x fastest, then y, then layer), the nearest
+ * set layer at or below it and the nearest at or above it, 0xFFFF where there is none; a layer
+ * is set where both equal it. The ray caster's jump table (RG16UI).
+ */
+std::vector<std::uint16_t> nearestVisibleLayers(const std::vector<std::uint32_t>& masks,
+                                                std::size_t columns, std::size_t layers);
 
 /**
  * @brief What is drawn at a fractional time: a step, and optionally the next one blended in.

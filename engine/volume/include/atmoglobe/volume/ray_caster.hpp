@@ -3,15 +3,19 @@
  * Passes 2 and 3: the bounding mesh rasterised into entry and exit position textures
  * (back faces culled → entries, front faces culled → exits), then the ray march.
  */
+#include <map>
+
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/gl/objects.hpp"
 #include "atmoglobe/gl/shader.hpp"
+#include "atmoglobe/gl/state.hpp"
 #include "atmoglobe/gl/timer.hpp"
 #include "atmoglobe/globe/gbuffer.hpp"
 #include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/cartesian.hpp"
+#include "atmoglobe/volume/preintegration.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 #include "atmoglobe/volume/volume_texture.hpp"
 
@@ -31,6 +35,11 @@ struct RayCastSettings {
   double stepVoxels = 0.5;
   bool emptySpaceSkipping = true;
   bool earlyTermination = true;
+  /**
+   * @brief Adaptive method: each step's segment from the pre-integrated table (front and back
+   * values), rather than the transfer function at the segment's mean value.
+   */
+  bool preintegrated = true;
   /**
    * @brief Opacity of the G-buffer surface. 1: opaque, rays stop at it (the paper's depth
    * cases). Below 1: a translucent globe, composited where the ray crosses it.
@@ -71,16 +80,24 @@ class RayCaster {
 
  private:
   Status resize(int width, int height);
-  gl::Program bounds_, raycast_, cartesian_;
+  /** @brief The ray-cast program for a set of variant flags, compiled on first use. */
+  Result<gl::Program*> raycastProgram(unsigned variant);
+  gl::ShaderLibrary shaders_{""};
+  gl::Program bounds_, cartesian_;
+  std::map<unsigned, gl::Program> raycast_;  // by variant flags
   VolumePlacement placement_;
   bool hasPlacement_ = false;
   BoundingMesh mesh_;
   gl::Buffer vertices_, indices_;
   gl::VertexArray vao_;
   gl::Texture transfer_;
+  gl::Texture preint_;
+  bool preintReady_ = false;  // preint_ holds the current transfer function's table
+  gl::Texture levelHeights_, lonFaces_, latFaces_;
   gl::Texture axisLookup_[3];
   TransferFunction tf_;
   int width_ = 0, height_ = 0;
+  gl::Scissor lastFootprint_;  // the part of the targets the last frame wrote
   gl::Texture entry_, exit_, depth_, color_, stats_;
   gl::Framebuffer entryFb_, exitFb_, marchFb_;
 };

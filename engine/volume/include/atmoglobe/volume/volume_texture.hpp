@@ -2,7 +2,7 @@
 /** @file
  * The spherical volume texture: one step of one variable uploaded in lon/lat/alt index order,
  * not reprojected, as an RG texture (value, validity); the next step beside it for blending in
- * time; and the brick texture of skip flags.
+ * time; and the jump table of empty-space skipping.
  */
 #include "atmoglobe/gl/objects.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
@@ -25,7 +25,11 @@ class VolumeTexture {
   const gl::Texture& nextValues() const { return hasNext_ ? next_ : values_; }
   /** @brief Weight of the next step. */
   double fraction() const { return fraction_; }
-  const gl::Texture& bricks() const { return bricks_; }
+  /**
+   * @brief Per brick column and layer: the nearest layer at or below, and at or above, that
+   * may hold something visible (RG16UI; 0xFFFF: none). See nearestVisibleLayers().
+   */
+  const gl::Texture& nearestVisible() const { return nearestVisible_; }
   TextureFormat format() const { return format_; }
   /** @brief The range R8 is normalised over (value = min + stored · (max − min)). */
   double normalizedMin() const { return normMin_; }
@@ -33,7 +37,7 @@ class VolumeTexture {
   bool empty() const { return values_.name() == 0; }
 
  private:
-  gl::Texture values_, next_, bricks_;
+  gl::Texture values_, next_, nearestVisible_;
   bool hasNext_ = false;
   double fraction_ = 0.0;
   TextureFormat format_ = TextureFormat::R32F;
