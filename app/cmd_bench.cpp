@@ -28,17 +28,81 @@ struct Config {
   volume::TextureFormat format;
   bool skipping;
   bool cartesian = false;
+  bool preintegrated = true;
   std::string label() const {
     if (cartesian) return fmt::format("cartesian/{}", setting);
     return method == volume::Method::Paper
                ? fmt::format("paper/{}", int(setting))
-               : fmt::format("adaptive/{}{}{}", setting,
+               : fmt::format("adaptive/{}{}{}{}", setting,
                              format == volume::TextureFormat::R32F
                                  ? ""
                                  : std::string("/") + volume::toString(format),
-                             skipping ? "" : "/no-skip");
+                             skipping ? "" : "/no-skip", preintegrated ? "" : "/no-preint");
   }
 };
+
+// results.csv's method column: paper, adaptive (with -noskip, -nopreint where those are off)
+// or cartesian.
+std::string methodColumn(const Config& c) {
+  if (c.cartesian) return "cartesian";
+  if (c.method == volume::Method::Paper) return "paper";
+  return std::string("adaptive") + (c.skipping ? "" : "-noskip") + (c.preintegrated ? "" : "-nopreint");
+}
+
+// A configuration from its label: paper/N, adaptive/STEP[/r16f|/r8][/no-skip][/no-preint] or
+// cartesian/SCALE.
+Result<Config> parseConfig(const std::string& label) {
+  std::vector<std::string> parts;
+  for (std::size_t from = 0;;) {
+    const std::size_t slash = label.find('/', from);
+    parts.push_back(label.substr(from, slash - from));
+    if (slash == std::string::npos) break;
+    from = slash + 1;
+  }
+  const auto bad = [&](const std::string& why) {
+    return makeError(fmt::format("configuration '{}': {} (expected paper/N, "
+                                 "adaptive/STEP[/r16f|/r8][/no-skip][/no-preint] or "
+                                 "cartesian/SCALE)",
+                                 label, why));
+  };
+  if (parts.size() < 2) return bad("no setting");
+  double setting = 0.0;
+  try {
+    std::size_t used = 0;
+    setting = std::stod(parts[1], &used);
+    if (used != parts[1].size()) return bad("setting '" + parts[1] + "' is not a number");
+  } catch (const std::exception&) {
+    return bad("setting '" + parts[1] + "' is not a number");
+  }
+  Config c{volume::Method::Adaptive, setting, volume::TextureFormat::R32F, true};
+  if (parts[0] == "paper") {
+    if (parts.size() != 2 || setting < 1 || setting > 4096 || setting != std::floor(setting))
+      return bad("paper takes a whole number of samples, 1..4096");
+    c.method = volume::Method::Paper;
+    c.skipping = false;
+  } else if (parts[0] == "cartesian") {
+    if (parts.size() != 2 || !(setting >= 0.25 && setting <= 16.0))
+      return bad("cartesian takes a voxel scale, 0.25..16");
+    c.cartesian = true;
+    c.skipping = false;
+  } else if (parts[0] == "adaptive") {
+    if (!(setting >= 0.01 && setting <= 8.0)) return bad("adaptive takes a step of 0.01..8 voxels");
+    for (std::size_t i = 2; i < parts.size(); ++i) {
+      if (parts[i] == "no-skip") {
+        c.skipping = false;
+      } else if (parts[i] == "no-preint") {
+        c.preintegrated = false;
+      } else if (auto f = volume::parseTextureFormat(parts[i]); f) {
+        c.format = f.value();
+      } else {
+        return bad("unknown option '" + parts[i] + "'");
+      }
+    }
+  } else {
+    return bad("unknown method '" + parts[0] + "'");
+  }
+  return c;
+}
 
 struct Row {
   Config config;
@@ -48,6 +112,7 @@ struct Row {
   std::size_t covered;
   double samplesPerPixel;
   reference::ImageError error;
+  std::vector<std::pair<std::string, double>> passes;  // median GPU ms per pass
 };
 
 double median(std::vector<double> v) {
@@ -69,6 +134,34 @@ int runBench(const BenchCommand& cmd) {
   if (!options) {
     printError("bench", options.error().message);
     return kExitUsage;
+  }
+  using volume::Method;
+  using volume::TextureFormat;
+  std::vector<Config> configs = {{Method::Paper, 128, TextureFormat::R32F, false},
+                                 {Method::Adaptive, 0.5, TextureFormat::R32F, true},
+                                 {Method::Adaptive, 1.0, TextureFormat::R32F, false, true}};
+  if (!cmd.quick) {
+    configs.insert(configs.begin(), {Method::Paper, 64, TextureFormat::R32F, false});
+    configs.push_back({Method::Paper, 256, TextureFormat::R32F, false});
+    configs.push_back({Method::Adaptive, 0.25, TextureFormat::R32F, true});
+    configs.push_back({Method::Adaptive, 1.0, TextureFormat::R32F, true});
+    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R32F, false});
+    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R32F, true, false, false});
+    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R16F, true});
+    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R8, true});
+  }
+  if (!cmd.only.empty()) {
+    configs.clear();
+    for (std::size_t from = 0; from <= cmd.only.size();) {
+      const std::size_t comma = std::min(cmd.only.find(',', from), cmd.only.size());
+      auto c = parseConfig(cmd.only.substr(from, comma - from));
+      if (!c) {
+        printError("bench", "--only: " + c.error().message);
+        return kExitUsage;
+      }
+      configs.push_back(c.value());
+      from = comma + 1;
+    }
   }
   std::error_code ec;
   std::filesystem::create_directories(cmd.out, ec);
@@ -105,20 +198,8 @@ int runBench(const BenchCommand& cmd) {
     for (int i = 0; i < 13; ++i) distances.push_back(17832.0 - i * (17832.0 - 2000.0) / 12.0);
     ks = {1.0, 5.0, 10.0, 15.0, 20.0, 25.0};
   }
-  using volume::Method;
-  using volume::TextureFormat;
-  std::vector<Config> configs = {{Method::Paper, 128, TextureFormat::R32F, false},
-                                 {Method::Adaptive, 0.5, TextureFormat::R32F, true},
-                                 {Method::Adaptive, 1.0, TextureFormat::R32F, false, true}};
-  if (!cmd.quick) {
-    configs.insert(configs.begin(), {Method::Paper, 64, TextureFormat::R32F, false});
-    configs.push_back({Method::Paper, 256, TextureFormat::R32F, false});
-    configs.push_back({Method::Adaptive, 0.25, TextureFormat::R32F, true});
-    configs.push_back({Method::Adaptive, 1.0, TextureFormat::R32F, true});
-    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R32F, false});
-    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R16F, true});
-    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R8, true});
-  }
+  if (!cmd.distancesKm.empty()) distances = cmd.distancesKm;
+  if (!cmd.exaggerations.empty()) ks = cmd.exaggerations;
   const int frames = cmd.quick ? 3 : 10;
   const int w = options->widthPx, h = options->heightPx;
   const geo::GeoExtent& extent = loaded.placement.extent;
@@ -194,21 +275,34 @@ int runBench(const BenchCommand& cmd) {
         frame.rayCast.samples = int(c.setting);
         frame.rayCast.stepVoxels = c.setting;
         frame.rayCast.emptySpaceSkipping = c.skipping;
+        frame.rayCast.preintegrated = c.preintegrated;
         frame.rayCast.earlyTermination = c.method == Method::Adaptive;
         if (c.cartesian) {
           frame.cartesian = baselines.at(k).volume.box;
           frame.rayCast.stepVoxels = 0.5;  // half the smallest voxel side
         }
         std::vector<double> times;
+        std::vector<std::pair<std::string, std::vector<double>>> passTimes;
         for (int f = 0; f < frames + 2; ++f) {  // two warm-up frames
           if (auto s = renderer.value()->render(camera, frame); !s) {
             printError("bench", s.error().message);
             return kExitFailure;
           }
           double total = 0.0;
-          for (const auto& p : renderer.value()->passTimes(true)) total += p.milliseconds;
+          const auto& measured = renderer.value()->passTimes(true);
+          if (passTimes.size() != measured.size()) {
+            passTimes.clear();
+            for (const auto& p : measured) passTimes.push_back({p.pass, {}});
+          }
+          for (std::size_t i = 0; i < measured.size(); ++i) {
+            total += measured[i].milliseconds;
+            if (f >= 2) passTimes[i].second.push_back(measured[i].milliseconds);
+          }
           if (f >= 2) times.push_back(total);
         }
+        std::vector<std::pair<std::string, double>> passMedians;
+        for (const auto& [pass, t] : passTimes)
+          if (!t.empty()) passMedians.push_back({pass, median(t)});
         const io::Image image = renderer.value()->readOutput();
         const auto samples = renderer.value()->volumeSampleStats();
         Row r{c,
@@ -221,7 +315,8 @@ int runBench(const BenchCommand& cmd) {
               *std::max_element(times.begin(), times.end()),
               samples.coveredPixels,
               samples.meanSamples,
-              reference::compare(image, refs[c.format]).value()};
+              reference::compare(image, refs[c.format]).value(),
+              passMedians};
         rows.push_back(r);
       }
       std::fprintf(stderr, "bench [%zu/%zu] k=%g distance %.0f km\n", view, views, k, d);
@@ -237,16 +332,25 @@ int runBench(const BenchCommand& cmd) {
   for (const Row& r : rows)
     csv += fmt::format(
         "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-        r.config.cartesian
-            ? std::string("cartesian")
-            : volume::toString(r.config.method) +
-                  std::string(r.config.skipping || r.config.method == Method::Paper ? "" : "-noskip"),
-        csvNumber(r.config.cartesian ? baselines.at(r.vscale).scale : r.config.setting), volume::toString(r.config.format), csvNumber(r.distanceKm),
+        methodColumn(r.config),
+        csvNumber(r.config.cartesian ? baselines.at(r.vscale).scale : r.config.setting),
+        volume::toString(r.config.format), csvNumber(r.distanceKm),
         csvNumber(r.vscale), r.width, r.height, csvNumber(r.msMedian), csvNumber(r.msMin),
         csvNumber(r.msMax), r.covered, csvNumber(r.samplesPerPixel), csvNumber(r.error.rmse),
         csvNumber(r.error.maxError), csvNumber(r.error.psnr), rendererName);
   const std::filesystem::path out(cmd.out);
   if (auto s = io::writeFileAtomic(out / "results.csv", csv); !s) {
+    printError("bench", s.error().message);
+    return kExitFailure;
+  }
+  // passes.csv: where each frame's time goes (the median per pass), so a ratio of frame times
+  // can be read against the fixed cost of the passes every method shares.
+  std::string passesCsv = "configuration,distance_km,vscale,pass,gpu_ms_median\n";
+  for (const Row& r : rows)
+    for (const auto& [pass, ms] : r.passes)
+      passesCsv += fmt::format("{},{},{},{},{}\n", r.config.label(), csvNumber(r.distanceKm),
+                               csvNumber(r.vscale), pass, csvNumber(ms));
+  if (auto s = io::writeFileAtomic(out / "passes.csv", passesCsv); !s) {
     printError("bench", s.error().message);
     return kExitFailure;
   }
@@ -352,29 +456,30 @@ int runBench(const BenchCommand& cmd) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
     std::string gp = fmt::format(
         "set datafile separator ','\nset terminal pngcairo size 900,600\nset key outside\n"
-        "set key autotitle columnhead\n"
+        "set key noautotitle\n"
         "set output '{0}/fps_vs_distance.png'\nset xlabel 'distance (km)'\nset ylabel 'frames per "
         "second (GPU time)'\nset title 'adaptive/0.5 (solid) and paper/128 (dashed), one curve per "
         "exaggeration'\nplot ",
         out.string());
+    // Each curve from its own rows (awk picks them), so that gnuplot joins its points.
     for (std::size_t i = 0; i < ks.size(); ++i)
       gp += fmt::format(
-          "{}'{}/results.csv' using (strcol(1) eq 'adaptive' && $2 == 0.5 && strcol(3) eq 'r32f' "
-          "&& $5 == {} ? "
-          "$4 : 1/0):(1000/$8) with lines lw 2 lt {} title 'k={} adaptive', "
-          "'{}/results.csv' using (strcol(1) eq 'paper' && $2 == 128 && $5 == {} ? $4 : "
-          "1/0):(1000/$8) "
-          "with lines lw 2 lt {} dt 2 title 'k={} paper'",
-          i ? ", " : "", out.string(), ks[i], i + 1, ks[i], out.string(), ks[i], i + 1, ks[i]);
+          "{0}\"< awk -F, '$1 == \\\"adaptive\\\" && $2 == 0.5 && $3 == \\\"r32f\\\" && $5 == {2}' "
+          "{1}/results.csv\" using 4:(1000/$8) with linespoints lw 2 lt {3} pt 7 ps 0.6 "
+          "title 'k={2} adaptive', "
+          "\"< awk -F, '$1 == \\\"paper\\\" && $2 == 128 && $5 == {2}' {1}/results.csv\" "
+          "using 4:(1000/$8) with linespoints lw 2 lt {3} dt 2 pt 6 ps 0.6 title 'k={2} paper'",
+          i ? ", " : "", out.string(), ks[i], i + 1);
     gp += fmt::format(
-        "\nset output '{0}/error_vs_time.png'\nset xlabel 'GPU ms per frame'\nset "
+        "\nset key autotitle columnhead\nset output '{0}/error_vs_time.png'\nset xlabel 'GPU ms per frame'\nset "
         "ylabel 'RMSE (8-bit units)'\nset logscale x\nset title 'error against time, "
         "every view'\nplot '{0}/results.csv' using (strcol(1) eq 'paper' ? $8 : 1/0):13 with "
-        "points title 'paper', '{0}/results.csv' using (strcol(1) eq 'adaptive' ? $8 : "
-        "1/0):13 with points title 'adaptive', '{0}/results.csv' using (strcol(1) eq "
+        "points title 'paper', '{0}/results.csv' using (strcol(1) eq 'adaptive' && strcol(3) eq "
+        "'r32f' ? $8 : 1/0):13 with points title 'adaptive (r32f)', '{0}/results.csv' using (strcol(1) eq "
         "'adaptive-noskip' ? $8 : 1/0):13 with points title 'adaptive, no skipping'\n"
         "set output '{0}/pareto.png'\nset title 'median over views: the Pareto front of "
         "time and error'\nset key inside top right noautotitle\nset termoption noenhanced\n"
+        "set logscale y\n"
         "plot '< sort -t, -k2 -g {0}/pareto.csv | grep \",1$\"' using 2:3 with linespoints lw 2 "
         "pt 7 title 'Pareto front', '{0}/pareto.csv' using 2:3:1 with labels offset 0,1 "
         "font ',9' notitle, '{0}/pareto.csv' using 2:3 with points pt 6 ps 1.5 title "

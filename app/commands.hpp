@@ -53,6 +53,9 @@ struct BenchCommand {
   std::string out;
   bool quick = false;
   std::string size = "320x240";
+  std::string only;  // comma-separated configuration labels; empty: all
+  std::vector<double> distancesKm;  // empty: the protocol's (or --quick's)
+  std::vector<double> exaggerations;
   VolumeOptionsText volume;
 };
 int runBench(const BenchCommand& command);

@@ -104,6 +104,19 @@ int main(int argc, char** argv) {
       ->required();
   benchCmd->add_flag("--quick", bench.quick, "A small subset in seconds (for CI)");
   benchCmd->add_option("--size", bench.size, "Image size WxH")->capture_default_str();
+  benchCmd->add_option("--only", bench.only,
+                       "Run only these configurations, comma-separated labels as in summary.md "
+                       "(e.g. paper/128,adaptive/0.5)");
+  benchCmd
+      ->add_option("--distances", bench.distancesKm,
+                   "Only these camera distances, km (default: 13 from 17832 to 2000)")
+      ->delimiter(',')
+      ->check(CLI::Range(10.0, 100000.0));
+  benchCmd
+      ->add_option("--vscales", bench.exaggerations,
+                   "Only these vertical exaggerations (default: 1,5,10,15,20,25)")
+      ->delimiter(',')
+      ->check(CLI::Range(0.01, 1000.0));
   benchCmd->add_option("--var", bench.volume.variable, "Variable")->capture_default_str();
   benchCmd->add_option("--time", bench.volume.time, "Time step")->capture_default_str();
   benchCmd->add_option("--grid", bench.volume.grid, "Grid of synthetic:isabel, NXxNYxNZ");

@@ -287,6 +287,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
       if (ImGui::SliderFloat("Step", &step, 0.125f, 4.0f, "%.3f voxel", ImGuiSliderFlags_Logarithmic))
         frame.rayCast.stepVoxels = double(step);
       ImGui::Checkbox("Empty-space skipping", &frame.rayCast.emptySpaceSkipping);
+      ImGui::Checkbox("Pre-integrated segments", &frame.rayCast.preintegrated);
     } else {
       ImGui::SliderInt("Samples", &frame.rayCast.samples, 16, 1024);
     }

@@ -59,6 +59,9 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
                "east crosses the antimeridian)");
   c.add_option("--grid", t.grid, "Grid of synthetic:isabel, NXxNYxNZ (default 500x500x100)");
   c.add_flag("--no-skipping", t.noSkipping, "Adaptive method without empty-space skipping");
+  c.add_flag("--no-preintegration", t.noPreintegration,
+             "Adaptive method without pre-integrated segments (the transfer function at each "
+             "segment's mean value)");
   c.add_flag("--no-early-stop", t.noEarlyStop, "Adaptive method without early ray termination");
 }
 
@@ -197,6 +200,7 @@ Result<LoadedVolume> loadVolume(const data::Dataset& d, const VolumeOptionsText&
   out.rayCast.samples = t.samples;
   out.rayCast.stepVoxels = t.step;
   out.rayCast.emptySpaceSkipping = !t.noSkipping;
+  out.rayCast.preintegrated = !t.noPreintegration;
   out.rayCast.earlyTermination = !t.noEarlyStop;
   return out;
 }

@@ -27,6 +27,7 @@ struct VolumeOptionsText {
   std::string extent;  // "W,S,E,N"; empty: the dataset's own
   std::string grid;    // synthetic grid
   bool noSkipping = false;
+  bool noPreintegration = false;
   bool noEarlyStop = false;
 };
 

@@ -11,11 +11,14 @@ import sys
 
 
 def label(row):
+    """The configuration's label as `bench` prints it (summary.md, --only)."""
     method, setting, fmt = row["method"], row["setting"], row["format"]
-    if method == "paper":
-        return f"paper/{setting}"
+    if method in ("paper", "cartesian"):
+        return f"{method}/{setting}"
     extra = "" if fmt == "r32f" else f"/{fmt}"
-    return f"{method}/{setting}{extra}"
+    extra += "/no-skip" if "-noskip" in method else ""
+    extra += "/no-preint" if "-nopreint" in method else ""
+    return f"adaptive/{setting}{extra}"
 
 
 def main(path):
@@ -30,7 +33,7 @@ def main(path):
     print("| k | distance km | paper/128 ms | adaptive ms | time ratio paper/adaptive | "
           "paper RMSE | adaptive RMSE | adaptive max err |")
     print("|---|---|---|---|---|---|---|---|")
-    ratios, slower, err_ok = [], 0, 0
+    ratios, slower, err_ok, err_strict = [], 0, 0, 0
     for (k, d), v in sorted(by_view.items()):
         p, a = v.get("paper/128"), v.get("adaptive/0.5")
         if not p or not a:
@@ -40,11 +43,12 @@ def main(path):
         ratios.append(tp / ta)
         slower += ta > tp
         err_ok += ea <= ep + 0.005
+        err_strict += ea <= ep
         print(f"| {k:g} | {d:.0f} | {tp:.1f} | {ta:.1f} | {tp / ta:.2f} | {ep:.3f} | {ea:.3f} | "
               f"{float(a['max_err']):.0f} |")
     print(f"\nMedian time ratio {statistics.median(ratios):.2f} (target ≥ 3); adaptive slower in "
-          f"{slower} of {len(ratios)} views; adaptive RMSE ≤ paper RMSE (+0.005) in {err_ok} of "
-          f"{len(ratios)} views.\n")
+          f"{slower} of {len(ratios)} views; adaptive RMSE ≤ paper RMSE in {err_strict} of "
+          f"{len(ratios)} views (≤ paper + 0.005 in {err_ok}).\n")
     configs = {}
     for r in rows:
         configs.setdefault(label(r), []).append(r)
@@ -63,9 +67,24 @@ def main(path):
              if not any(t2 <= t and e2 <= e and (t2, e2) != (t, e) for t2, e2 in med.values())]
     print("\nPareto front (no other configuration is both faster and more accurate): "
           + ", ".join(sorted(front, key=lambda n: med[n][0])) + ".")
-    with open(path.rsplit("/", 1)[0] + "/pareto.dat", "w") as out:
-        for n, (t, e) in sorted(med.items(), key=lambda x: x[1][0]):
-            out.write(f"{t} {e} \"{n}\" {1 if n in front else 0}\n")
+    passes_path = path.rsplit("/", 1)[0] + "/passes.csv"
+    try:
+        passes = list(csv.DictReader(open(passes_path)))
+    except OSError:
+        passes = []
+    if passes:
+        # Where the frame goes: each pass's median over the views, per configuration.
+        names = list(dict.fromkeys(r["pass"] for r in passes))
+        print("\n### Where the time goes: each pass, median over the views (ms)\n")
+        print("| configuration | " + " | ".join(names) + " |")
+        print("|---|" + "---|" * len(names))
+        per = {}
+        for r in passes:
+            per.setdefault(r["configuration"], {}).setdefault(r["pass"], []).append(
+                float(r["gpu_ms_median"]))
+        for name, ps in per.items():
+            cells = [f"{statistics.median(ps[n]):.2f}" if n in ps else "—" for n in names]
+            print(f"| {name} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":

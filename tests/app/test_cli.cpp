@@ -320,6 +320,30 @@ TEST_CASE("bench --quick writes the results table with finite errors", "[cli][be
   REQUIRE(std::any_of(points.begin(), points.end(), [](const auto& p) { return p[2] == 1.0; }));
 }
 
+TEST_CASE("bench --only runs the configurations named, and rejects others", "[cli][bench]") {
+  const fs::path dir = scratch() / "bench-only";
+  fs::remove_all(dir);
+  const Run r = run("bench --out '" + dir.string() +
+                    "' --only paper/32,adaptive/1/no-preint --distances 5000 --vscales 10 "
+                    "--grid 40x40x16 --size 48x36 --log-level warn");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const std::string csv = slurp(dir / "results.csv");
+  REQUIRE(csv.find("\npaper,32,r32f,5000,10,") != std::string::npos);
+  REQUIRE(csv.find("\nadaptive-nopreint,1,r32f,5000,10,") != std::string::npos);
+  REQUIRE(std::count(csv.begin(), csv.end(), '\n') == 3);  // the header and two rows
+  // Where the time went, per pass.
+  REQUIRE(slurp(dir / "passes.csv").find("paper/32,5000,10,raycast,") != std::string::npos);
+  for (const char* bad : {"--only adaptive/0", "--only paper/12.5", "--only sideways/2",
+                          "--only adaptive/1/r12", "--distances 0", "--vscales -1"}) {
+    const Run b = run("bench --out '" + (scratch() / "never").string() + "' " + bad);
+    INFO(bad << ": " << b.err);
+    REQUIRE(b.code == 2);
+    REQUIRE(lineCount(b.err) == 1);
+  }
+  REQUIRE_FALSE(fs::exists(scratch() / "never"));
+}
+
 TEST_CASE("help on every command", "[cli][help]") {
   for (const char* cmd : {"--help", "view --help", "render --help"}) {
     const Run r = run(cmd);
