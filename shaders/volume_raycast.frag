@@ -31,7 +31,7 @@ uniform int uNormalized;      // R8: value = uNormMin + stored · uNormRange
 uniform float uNormMin;
 uniform float uNormRange;
 uniform vec3 uTexSize;
-uniform vec3 uBrickCount;
+uniform vec2 uColumnCount;   // brick columns across and along the grid
 layout(binding = 10) uniform sampler2D uSurfaceColor;  // G-buffer colour (translucent globe)
 uniform float uSurfaceAlpha;
 layout(binding = 11) uniform sampler2D uPreint;  // pre-integrated segments (front x, back x)
@@ -230,20 +230,20 @@ float sidewaysReach(VolumePoint pt, vec3 d) {
 }
 
 ivec2 columnOf(vec3 index) {
-    return ivec2(clamp(floor(index.xy / BRICK), vec2(0.0), uBrickCount.xy - 1.0));
+    return ivec2(clamp(floor(index.xy / BRICK), vec2(0.0), uColumnCount - 1.0));
 }
 
-// The adaptive march: the ray steps from level sphere to level sphere, each crossing found
-// exactly as the root of a quadratic, so every kink of the data's vertical interpolation lies
-// on a segment end and between two ends the value runs (nearly) linearly: what
-// pre-integration assumes. A step never crosses more than uStepVoxels cells sideways (nor, for
-// a step below 1, that much of a layer). Each sample serves two segments; a segment's length
-// in voxels is its grid-index length.
+// The adaptive march: the ray steps from level sphere to level sphere and from cell face to
+// cell face, each crossing found exactly as the root of a quadratic (or a plane), so every kink
+// of the data's interpolation lies on a segment end and between two ends the value runs
+// (nearly) linearly: what pre-integration assumes. A step never crosses more than uStepVoxels
+// cells sideways. Each sample serves two segments; a segment's length in voxels is its
+// grid-index length.
 //
 // The ray is clipped to the shells exactly (the bounding mesh is only a conservative hull):
-// [a, b), less (g0, g1) where it passes below the bottom. The inner loop holds only the common
-// step (walls included, as a straight-line secant); the outer loop handles what is rare: the
-// gap, and jumps over invisible layers.
+// [a, b), less (g0, g1) where it passes below the bottom. The inner loop holds the common step,
+// jumps over invisible layers included; the outer loop handles what is rare: the gap, and
+// walls.
 int march(vec3 d, float tEnter, float tExit, float share, inout vec4 acc) {
     // The ray as t ↦ tEnter + t in the local frame at the mesh origin:
     // ρ² − r² = t² + 2Bt + q2 + (r0² − r²), with no term of Earth-radius size squared.
@@ -318,8 +318,8 @@ int march(vec3 d, float tEnter, float tExit, float share, inout vec4 acc) {
         for (; steps < MAX_STEPS; ++steps) {
             // Where the step may go: in a layer that may hold something visible, to the next
             // level (down through the layer's bottom before the ray's closest approach to the
-            // centre, up through its top after) and at most uStepVoxels cells sideways (and of
-            // a layer, when below 1). In one that holds nothing within a brick sideways, on to
+            // centre, up through its top after) and at most uStepVoxels cells sideways. In one
+            // that holds nothing within a brick sideways, on to
             // the next layer that may, or as far as the ray stays within that brick: that
             // segment adds nothing.
             bool down = t < -bq;

@@ -96,6 +96,10 @@ Result<RayCaster> RayCaster::create(const gl::ShaderLibrary& shaders) {
   r.cartesian_ = std::move(cartesian.value());
   r.bounds_ = std::move(bounds.value());
   r.transfer_ = gl::Texture::create1D(gl::Format::RGBA32F, TransferFunction::kEntries);
+  r.preint_ = gl::Texture::create2D(gl::Format::RGBA32F, TransferFunction::kEntries,
+                                    TransferFunction::kEntries);
+  r.preint_.setFilter(gl::Filter::Linear, gl::Filter::Linear);
+  r.preint_.setWrap(gl::Wrap::ClampToEdge);
   return r;
 }
 
@@ -134,12 +138,14 @@ void RayCaster::setPlacement(const VolumePlacement& p) {
     }
     axisLookup_[a].uploadFloat(texels, 2);
   }
+  // Grid position i of n along axis a, normalised (0 at the first edge, 1 at the last).
+  auto position = [&](int a, std::size_t i, std::size_t n) {
+    return p.axes[a].empty() ? double(i) / double(n - 1) : p.axes[a].positions()[i];
+  };
   // Each level's true altitude, for the march's exact level crossings.
   std::vector<float> heights(p.nz);
-  for (std::size_t k = 0; k < p.nz; ++k) {
-    const double x = p.axes[2].empty() ? double(k) / double(p.nz - 1) : p.axes[2].positions()[k];
-    heights[k] = float(p.bottomMeters + x * (p.topMeters - p.bottomMeters));
-  }
+  for (std::size_t k = 0; k < p.nz; ++k)
+    heights[k] = float(p.bottomMeters + position(2, k, p.nz) * (p.topMeters - p.bottomMeters));
   levelHeights_ = gl::Texture::create1D(gl::Format::R32F, int(p.nz));
   levelHeights_.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
   levelHeights_.uploadFloat(heights, 1);
@@ -148,9 +154,9 @@ void RayCaster::setPlacement(const VolumePlacement& p) {
   auto faces = [&](int a, std::size_t n, double start, double span) {
     std::vector<float> sc;
     for (std::size_t i = 0; i < n; ++i) {
-      const double x = p.axes[a].empty() ? double(i) / double(n - 1) : p.axes[a].positions()[i];
-      sc.push_back(float(std::sin(start + x * span)));
-      sc.push_back(float(std::cos(start + x * span)));
+      const double angle = start + position(a, i, n) * span;
+      sc.push_back(float(std::sin(angle)));
+      sc.push_back(float(std::cos(angle)));
     }
     gl::Texture t = gl::Texture::create1D(gl::Format::RG32F, int(n));
     t.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
@@ -168,7 +174,13 @@ void RayCaster::setTransferFunction(const TransferFunction& tf) {
   texels.reserve(TransferFunction::kEntries * 4);
   for (const auto& e : tf.table()) texels.insert(texels.end(), {e.x, e.y, e.z, e.w});
   transfer_.uploadFloat(texels, 4);
-  preintReady_ = false;
+  // The pre-integrated segments, for one voxel length (a vertical step through one layer; the
+  // march scales it to others).
+  const PreintegrationTable table = preintegrate(tf, 1.0);
+  std::vector<float> segments;
+  segments.reserve(table.entries.size() * 4);
+  for (const auto& e : table.entries) segments.insert(segments.end(), {e.x, e.y, e.z, e.w});
+  preint_.uploadFloat(segments, 4);
 }
 
 Status RayCaster::resize(int width, int height) {
@@ -233,20 +245,6 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   timer.endPass();
 
   const bool preintegrated = settings.method == Method::Adaptive && settings.preintegrated;
-  if (preintegrated && !preintReady_) {
-    // One voxel: the length of a vertical step through one layer; others scale it.
-    const PreintegrationTable table = preintegrate(tf_, 1.0);
-    std::vector<float> texels;
-    texels.reserve(table.entries.size() * 4);
-    for (const auto& e : table.entries) texels.insert(texels.end(), {e.x, e.y, e.z, e.w});
-    if (preint_.width() != table.size) {
-      preint_ = gl::Texture::create2D(gl::Format::RGBA32F, table.size, table.size);
-      preint_.setFilter(gl::Filter::Linear, gl::Filter::Linear);
-      preint_.setWrap(gl::Wrap::ClampToEdge);
-    }
-    preint_.uploadFloat(texels, 4);
-    preintReady_ = true;
-  }
 
   timer.beginPass("raycast");
   // Only the mesh's footprint runs the ray cast.
@@ -319,8 +317,8 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   r.set("uMinCell", minCell);
   r.set("uLookupSize", float(kLookupSize));
   r.set("uTexSize", glm::vec3(float(p.nx), float(p.ny), float(p.nz)));
-  r.set("uBrickCount", glm::vec3(float(texture.nearestVisible().width()),
-                                 float(texture.nearestVisible().height()), 1.0f));
+  r.set("uColumnCount", glm::vec2(float(texture.nearestVisible().width()),
+                                  float(texture.nearestVisible().height())));
   r.set("uInside", cameraInside(camera, p) ? 1 : 0);
   r.set("uSamples", settings.samples);
   r.set("uStepVoxels", float(settings.stepVoxels));

@@ -6,9 +6,9 @@
  * only what the linear assumption loses, not what a point sample of the transfer function
  * misses between two samples.
  *
- * The segment is `segmentVoxels` voxel lengths long, the adaptive method's step, so one table
- * serves every full step; a shorter part (at a boundary) scales it by the power law that is
- * exact for constant values. The integral is the emission-absorption model the reference
+ * The table is for segments `segmentVoxels` voxel lengths long (the ray caster uses one: a
+ * vertical step through one layer); a segment of another length scales it by the power law,
+ * exact for the opacity and for the colour of a constant value. The integral is the emission-absorption model the reference
  * renderer converges to: extinction τ(x) = −ln(1 − α(x)) per voxel length, emission c(x)·τ(x).
  */
 #include <vector>

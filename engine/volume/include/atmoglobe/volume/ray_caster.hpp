@@ -55,7 +55,7 @@ class RayCaster {
   static Result<RayCaster> create(const gl::ShaderLibrary& shaders);
   /** @brief Rebuilds the bounding mesh when the placement (extent, range, k, grid) changes. */
   void setPlacement(const VolumePlacement& placement);
-  /** @brief Uploads the transfer function table. */
+  /** @brief Uploads the transfer function table and its pre-integrated segments. */
   void setTransferFunction(const TransferFunction& tf);
 
   /** @brief Entry, exit and march passes into output(), timed as "entry_exit" and "raycast". */
@@ -91,8 +91,7 @@ class RayCaster {
   gl::Buffer vertices_, indices_;
   gl::VertexArray vao_;
   gl::Texture transfer_;
-  gl::Texture preint_;
-  bool preintReady_ = false;  // preint_ holds the current transfer function's table
+  gl::Texture preint_;  // the transfer function's pre-integrated segments
   gl::Texture levelHeights_, lonFaces_, latFaces_;
   gl::Texture axisLookup_[3];
   TransferFunction tf_;
