@@ -137,31 +137,21 @@ int runBench(const BenchCommand& cmd) {
   }
   using volume::Method;
   using volume::TextureFormat;
-  std::vector<Config> configs = {{Method::Paper, 128, TextureFormat::R32F, false},
-                                 {Method::Adaptive, 0.5, TextureFormat::R32F, true},
-                                 {Method::Adaptive, 1.0, TextureFormat::R32F, false, true}};
-  if (!cmd.quick) {
-    configs.insert(configs.begin(), {Method::Paper, 64, TextureFormat::R32F, false});
-    configs.push_back({Method::Paper, 256, TextureFormat::R32F, false});
-    configs.push_back({Method::Adaptive, 0.25, TextureFormat::R32F, true});
-    configs.push_back({Method::Adaptive, 1.0, TextureFormat::R32F, true});
-    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R32F, false});
-    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R32F, true, false, false});
-    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R16F, true});
-    configs.push_back({Method::Adaptive, 0.5, TextureFormat::R8, true});
-  }
-  if (!cmd.only.empty()) {
-    configs.clear();
-    for (std::size_t from = 0; from <= cmd.only.size();) {
-      const std::size_t comma = std::min(cmd.only.find(',', from), cmd.only.size());
-      auto c = parseConfig(cmd.only.substr(from, comma - from));
-      if (!c) {
-        printError("bench", "--only: " + c.error().message);
-        return kExitUsage;
-      }
-      configs.push_back(c.value());
-      from = comma + 1;
+  // Quick: paper/128, the default and the Cartesian baseline; --only: what it names.
+  std::vector<std::string> labels = {"paper/128", "adaptive/0.5", "cartesian/1"};
+  if (!cmd.quick)
+    labels = {"paper/64",     "paper/128",       "adaptive/0.5",         "cartesian/1",
+              "paper/256",    "adaptive/0.25",   "adaptive/1",           "adaptive/0.5/no-skip",
+              "adaptive/0.5/no-preint",          "adaptive/0.5/r16f",    "adaptive/0.5/r8"};
+  if (!cmd.only.empty()) labels = cmd.only;
+  std::vector<Config> configs;
+  for (const std::string& label : labels) {
+    auto c = parseConfig(label);
+    if (!c) {
+      printError("bench", "--only: " + c.error().message);
+      return kExitUsage;
     }
+    configs.push_back(c.value());
   }
   std::error_code ec;
   std::filesystem::create_directories(cmd.out, ec);

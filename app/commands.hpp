@@ -53,7 +53,7 @@ struct BenchCommand {
   std::string out;
   bool quick = false;
   std::string size = "320x240";
-  std::string only;  // comma-separated configuration labels; empty: all
+  std::vector<std::string> only;  // configuration labels; empty: the protocol's
   std::vector<double> distancesKm;  // empty: the protocol's (or --quick's)
   std::vector<double> exaggerations;
   VolumeOptionsText volume;

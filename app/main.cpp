@@ -104,9 +104,11 @@ int main(int argc, char** argv) {
       ->required();
   benchCmd->add_flag("--quick", bench.quick, "A small subset in seconds (for CI)");
   benchCmd->add_option("--size", bench.size, "Image size WxH")->capture_default_str();
-  benchCmd->add_option("--only", bench.only,
-                       "Run only these configurations, comma-separated labels as in summary.md "
-                       "(e.g. paper/128,adaptive/0.5)");
+  benchCmd
+      ->add_option("--only", bench.only,
+                   "Run only these configurations, comma-separated labels as in summary.md "
+                   "(e.g. paper/128,adaptive/0.5)")
+      ->delimiter(',');
   benchCmd
       ->add_option("--distances", bench.distancesKm,
                    "Only these camera distances, km (default: 13 from 17832 to 2000)")
