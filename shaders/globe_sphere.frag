@@ -1,6 +1,6 @@
 #version 450 core
 // Pass 1, plain globe: ray-trace the sphere per pixel and write the G-buffer (the graticule is
-// an overlay, drawn after it).
+// an overlay, drawn after it). DEPTH: also the exact depth, for the overlays that test against it.
 #include "common_camera.glsl"
 #include "common_sphere.glsl"
 
@@ -27,5 +27,7 @@ void main() {
     outColor = vec4(color, 1.0);
     outPosition = vec4(p, 1.0);
     outNormal = vec4(n, 0.0);
+#ifdef DEPTH
     gl_FragDepth = reversedDepth(p);
+#endif
 }

@@ -1,15 +1,16 @@
 #version 450 core
-// Final pass: the G-buffer colour over the sky, screen-space marks, sRGB encoding.
+// Final pass: the G-buffer colour over the sky, the volume over both, screen-space marks, sRGB
+// encoding (exact: the target's own encoding, on llvmpipe, rounds ~2 % of the bytes the other
+// way from the reference's).
+// VOLUME: the ray caster's image is composited (drawn only over the ray caster's footprint;
+// elsewhere it is empty). MARKER: the target's ring.
 #include "common_color.glsl"
 
 layout(binding = 0) uniform sampler2D uColor;
-layout(binding = 1) uniform sampler2D uPosition;
 layout(binding = 2) uniform sampler2D uVolume;  // premultiplied RGBA
 layout(binding = 3) uniform sampler2D uVolumeStats;  // y = 1: the ray composited the surface
-uniform int uHasVolume;
 uniform float uGlobeAlpha;  // below 1: a translucent globe
 uniform vec3 uSky;
-uniform int uMarker;
 uniform vec2 uMarkerPx;  // window pixels, origin bottom-left
 
 out vec4 outColor;
@@ -18,19 +19,19 @@ void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
     vec4 surface = texelFetch(uColor, px, 0);
     vec3 color = mix(uSky, surface.rgb, surface.a * uGlobeAlpha);
-    if (uHasVolume != 0) {
-        vec4 v = texelFetch(uVolume, px, 0);
-        // A translucent globe was composited inside the ray where the ray crossed it.
-        vec3 behind = texelFetch(uVolumeStats, px, 0).y > 0.5 ? uSky : color;
-        color = v.rgb + (1.0 - v.a) * behind;
-    }
-    if (uMarker != 0) {
-        // A 2-pixel ring of radius 7 px with a dark halo so it reads on any background.
-        float r = length(gl_FragCoord.xy - uMarkerPx);
-        float ring = 1.0 - smoothstep(1.0, 2.0, abs(r - 7.0));
-        float halo = 1.0 - smoothstep(2.0, 3.5, abs(r - 7.0));
-        color = mix(color, vec3(0.0), 0.6 * halo);
-        color = mix(color, vec3(1.0, 0.78, 0.1), ring);
-    }
+#ifdef VOLUME
+    vec4 v = texelFetch(uVolume, px, 0);
+    // A translucent globe was composited inside the ray where the ray crossed it.
+    vec3 behind = texelFetch(uVolumeStats, px, 0).y > 0.5 ? uSky : color;
+    color = v.rgb + (1.0 - v.a) * behind;
+#endif
+#ifdef MARKER
+    // A 2-pixel ring of radius 7 px with a dark halo so it reads on any background.
+    float r = length(gl_FragCoord.xy - uMarkerPx);
+    float ring = 1.0 - smoothstep(1.0, 2.0, abs(r - 7.0));
+    float halo = 1.0 - smoothstep(2.0, 3.5, abs(r - 7.0));
+    color = mix(color, vec3(0.0), 0.6 * halo);
+    color = mix(color, vec3(1.0, 0.78, 0.1), ring);
+#endif
     outColor = vec4(linearToSrgb(color), 1.0);
 }

@@ -3,8 +3,6 @@
 layout(location = 0) in vec3 aPosition;
 uniform vec3 uOriginRel;      // mesh origin minus camera, metres (formed in double)
 uniform mat4 uViewProjection; // camera-relative scene → clip
-out vec3 vRel;
 void main() {
-    vRel = aPosition + uOriginRel;
-    gl_Position = uViewProjection * vec4(vRel, 1.0);
+    gl_Position = uViewProjection * vec4(aPosition + uOriginRel, 1.0);
 }

@@ -13,8 +13,8 @@
 #include "common_camera.glsl"
 #include "common_volume.glsl"
 
-layout(binding = 0) uniform sampler2D uEntry;
-layout(binding = 1) uniform sampler2D uExit;
+layout(binding = 0) uniform sampler2D uEntry;  // bounding-mesh depths (reversed-Z): entry 0 and
+layout(binding = 1) uniform sampler2D uExit;   // exit 1 where the mesh does not cover the pixel
 layout(binding = 2) uniform sampler2D uSurface;   // G-buffer position (w = 1 on surfaces)
 layout(binding = 3) uniform sampler3D uVolume;    // (value, validity)
 layout(binding = 5) uniform sampler1D uTransfer;  // linear RGB, opacity per voxel length
@@ -391,12 +391,14 @@ int march(vec3 d, float tEnter, float tExit, float share, inout vec4 acc) {
 // are discarded (a return only masks them off and runs on).
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
-    vec4 exitP = texelFetch(uExit, px, 0);
-    if (exitP.w == 0.0) discard;
-    vec4 entryP = texelFetch(uEntry, px, 0);
+    float exitDepth = texelFetch(uExit, px, 0).r;
+    if (exitDepth >= 1.0) discard;
+    float entryDepth = texelFetch(uEntry, px, 0).r;
     vec3 d = cameraRayDirection(gl_FragCoord.xy);
-    float tEnter = (uInside != 0 || entryP.w == 0.0) ? 0.0 : dot(entryP.xyz, d);
-    float tExit = dot(exitP.xyz, d);
+    // Depth z lies uNear / z along the view axis; the ray's parameter divides by d's share of it.
+    float perAxis = uNear / dot(d, uCamForward);
+    float tEnter = (uInside != 0 || entryDepth <= 0.0) ? 0.0 : perAxis / entryDepth;
+    float tExit = perAxis / exitDepth;
     vec4 surface = texelFetch(uSurface, px, 0);
     float tSurface = surface.w != 0.0 ? length(surface.xyz) : 3.0e38;
     vec4 acc = vec4(0.0);

@@ -1,10 +1,12 @@
 // Pixel facts of the plain globe, rendered headless: geometry the camera math predicts must show
 // up where it says, at every range, with no GL errors.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 
 #include "atmoglobe/gl/debug.hpp"
+#include "atmoglobe/globe/sphere_pass.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 #include "headless.hpp"
 
@@ -111,4 +113,54 @@ TEST_CASE("no globe layer: nothing but sky", "[scene][globe]") {
   for (int y = 0; y < 32; ++y)
     for (int x = 0; x < 32; ++x)
       if (std::hypot(x - 16, y - 16) > 12) REQUIRE(isSky(r.image.at(x, y)));
+}
+
+TEST_CASE("the sphere's footprint holds every pixel the sphere covers, and little else",
+          "[scene][globe]") {
+  // Brute force: a double-precision ray per pixel centre. The footprint must contain every
+  // hit (else the G-buffer loses globe pixels); it may exceed the hits' bounding box by at most
+  // 2 px per side (the 1 px rounding margin plus the pixel the edge can land in), unless the
+  // function falls back to the whole image, which it must only do when a tangent point of the
+  // sphere lies behind the camera (the projection is then unbounded) or the camera is inside.
+  struct View {
+    double lon, lat, rangeKm, heading, pitch;
+  };
+  const View views[] = {{-72, 32, 17832, 0, -90}, {-72, 32, 40000, 30, -60}, {10, 70, 9000, 0, -35},
+                        {0, 0, 3000, 45, -20},    {150, -40, 800, 0, -5},    {0, 0, 60000, 0, -89}};
+  const int w = 160, h = 120;
+  for (const View& v : views) {
+    const geo::Camera cam = geo::Camera::fromLookAt(
+        geo::LookAt::fromDegrees(v.lon, v.lat, v.rangeKm, v.heading, v.pitch).value(), w, h);
+    const gl::Scissor f = globe::sphereFootprint(cam, geo::kEarthRadiusMeters);
+    int x0 = w, x1 = -1, y0 = h, y1 = -1;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const glm::dvec3 d = cam.rayDirection(x + 0.5, y + 0.5);
+        const glm::dvec3 o = cam.positionMeters();
+        const double b = glm::dot(o, d);
+        const double c = glm::dot(o, o) - geo::kEarthRadiusMeters * geo::kEarthRadiusMeters;
+        if (b * b - c < 0.0 || (c > 0.0 && b > 0.0)) continue;  // missed, or sphere behind
+        const int gy = h - 1 - y;                               // GL rows run bottom to top
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+        y0 = std::min(y0, gy);
+        y1 = std::max(y1, gy);
+        INFO("view range " << v.rangeKm << " km, pixel " << x << "," << gy);
+        REQUIRE(x >= f.x);
+        REQUIRE(x < f.x + f.width);
+        REQUIRE(gy >= f.y);
+        REQUIRE(gy < f.y + f.height);
+      }
+    INFO("view range " << v.rangeKm << " km: footprint " << f.x << "," << f.y << " " << f.width
+                       << "x" << f.height << ", hits " << x0 << ".." << x1 << ", " << y0 << ".."
+                       << y1);
+    REQUIRE(x1 >= 0);
+    const bool whole = f.x == 0 && f.y == 0 && f.width == w && f.height == h;
+    if (!whole || v.rangeKm > 5000) {  // the near, tilted views see the horizon: unbounded
+      REQUIRE(f.x >= x0 - 2);
+      REQUIRE(f.x + f.width <= x1 + 1 + 2);
+      REQUIRE(f.y >= y0 - 2);
+      REQUIRE(f.y + f.height <= y1 + 1 + 2);
+    }
+  }
 }

@@ -52,11 +52,29 @@ struct Frame {
   geo::Camera camera;
 };
 
+// The ray caster's entry/exit depths as camera-relative points like the G-buffer's (w = 1
+// where the mesh covers the pixel): depth z lies near / z along the view axis.
+std::vector<float> points(const std::vector<float>& depth, const geo::Camera& camera,
+                          float uncovered) {
+  std::vector<float> out(depth.size() * 4, 0.0f);
+  for (std::size_t px = 0; px < depth.size(); ++px) {
+    if (depth[px] == uncovered) continue;
+    const int x = int(px % std::size_t(camera.widthPx())), row = int(px / std::size_t(camera.widthPx()));
+    const glm::dvec3 d = camera.rayDirection(x + 0.5, camera.heightPx() - row - 0.5);
+    const glm::dvec3 q = d * (camera.nearMeters() / double(depth[px]) / glm::dot(d, camera.forward()));
+    out[4 * px] = float(q.x);
+    out[4 * px + 1] = float(q.y);
+    out[4 * px + 2] = float(q.z);
+    out[4 * px + 3] = 1.0f;
+  }
+  return out;
+}
+
 Frame draw(const geo::Camera& camera, const scene::FrameSettings& frame) {
   REQUIRE(renderer().render(camera, frame).ok());
   return {renderer().gbuffer().position().readRgbaFloat(),
-          renderer().rayCaster().entry().readRgbaFloat(),
-          renderer().rayCaster().exit().readRgbaFloat(),
+          points(renderer().rayCaster().entry().readDepth(), camera, 0.0f),
+          points(renderer().rayCaster().exit().readDepth(), camera, 1.0f),
           renderer().rayCaster().output().readRgbaFloat(), camera};
 }
 

@@ -266,6 +266,14 @@ std::vector<float> Texture::readRgbaFloat() const {
   return out;
 }
 
+std::vector<float> Texture::readDepth() const {
+  std::vector<float> out(std::size_t(width_) * std::size_t(height_) * std::size_t(depth_));
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glGetTextureImage(object_.name(), 0, GL_DEPTH_COMPONENT, GL_FLOAT,
+                    GLsizei(out.size() * sizeof(float)), out.data());
+  return out;
+}
+
 void Texture::bind(unsigned unit) const { glBindTextureUnit(unit, object_.name()); }
 
 // ---- Framebuffer ----

@@ -8,6 +8,28 @@
 
 namespace atmo::scene {
 
+namespace {
+
+// The present pass's variants (scene_present.frag's #defines).
+constexpr unsigned kPresentVolume = 1u << 0;
+constexpr unsigned kPresentMarker = 1u << 1;
+
+// The parts of @p whole outside @p inner (at most four rectangles: below, above, left, right).
+std::vector<gl::Scissor> outside(const gl::Scissor& whole, const gl::Scissor& inner) {
+  const int x0 = std::max(inner.x, whole.x), x1 = std::min(inner.x + inner.width, whole.x + whole.width);
+  const int y0 = std::max(inner.y, whole.y), y1 = std::min(inner.y + inner.height, whole.y + whole.height);
+  if (x1 <= x0 || y1 <= y0) return {whole};
+  std::vector<gl::Scissor> parts = {
+      {whole.x, whole.y, whole.width, y0 - whole.y},
+      {whole.x, y1, whole.width, whole.y + whole.height - y1},
+      {whole.x, y0, x0 - whole.x, y1 - y0},
+      {x1, y0, whole.x + whole.width - x1, y1 - y0}};
+  std::erase_if(parts, [](const gl::Scissor& s) { return !s.on(); });
+  return parts;
+}
+
+}  // namespace
+
 Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
                                                    const gl::ShaderLibrary& shaders) {
   std::unique_ptr<Renderer> r(new Renderer(device));
@@ -30,9 +52,14 @@ Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
   auto rayCaster = volume::RayCaster::create(shaders);
   if (!rayCaster) return rayCaster.error();
   r->rayCaster_ = std::move(rayCaster.value());
-  auto present = shaders.graphics("scene_fullscreen.vert", "scene_present.frag");
-  if (!present) return present.error();
-  r->present_ = std::move(present.value());
+  for (unsigned variant = 0; variant < 4; ++variant) {
+    std::vector<std::string> defines;
+    if (variant & kPresentVolume) defines.push_back("VOLUME");
+    if (variant & kPresentMarker) defines.push_back("MARKER");
+    auto present = shaders.graphics("scene_fullscreen.vert", "scene_present.frag", defines);
+    if (!present) return present.error();
+    r->present_.emplace(variant, std::move(present.value()));
+  }
   return r;
 }
 
@@ -80,6 +107,7 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
     style.flatColorLinear = glm::vec3(kComparisonSphereLinear[0], kComparisonSphereLinear[1],
                                       kComparisonSphereLinear[2]);
     style.lightDirection = light;
+    style.writeDepth = !comparison;  // the comparison scene draws no overlays
     sphere_.draw(device_, camera, style);
   }
   if (!comparison) drawOverlays(camera, settings, tiles);
@@ -101,18 +129,8 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   }
 
   timer_.beginPass("present");
-  device_.state().apply({});
   outputFramebuffer_.bind(width_, height_);
-  present_.use();
   gbuffer_.color().bind(0);
-  gbuffer_.position().bind(1);
-  present_.set("uColor", 0);
-  present_.set("uPosition", 1);
-  present_.set("uSky", comparison ? glm::vec3(0.0f)
-                                  : glm::vec3(kSkyLinear[0], kSkyLinear[1], kSkyLinear[2]));
-  present_.set("uVolume", 2);
-  present_.set("uHasVolume", volumeDrawn_ ? 1 : 0);
-  present_.set("uGlobeAlpha", comparison ? 1.0f : float(std::clamp(settings.globeOpacity, 0.0, 1.0)));
   if (volumeDrawn_) {
     rayCaster_.output().bind(2);
     rayCaster_.statistics().bind(3);
@@ -122,10 +140,35 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   const glm::dvec3 pixel = camera.projectToPixel(target);
   const bool facing = glm::dot(target - camera.positionMeters(), glm::normalize(target)) < 0.0;
   const bool marker = settings.layers.has(Layer::Marker) && facing && pixel.z > 0.0;
-  present_.set("uMarker", marker ? 1 : 0);
-  // GL's window y runs bottom to top.
-  present_.set("uMarkerPx", glm::vec2(float(pixel.x), float(height_ - pixel.y)));
-  device_.drawFullscreenTriangle();
+  // The volume's image is empty outside the ray caster's footprint: there the variant without
+  // it. Each pixel is written once.
+  auto present = [&](unsigned variant, const gl::Scissor& rect) {
+    gl::PipelineState state;
+    state.scissor = rect;
+    device_.state().apply(state);
+    gl::Program& p = present_.at(variant | (marker ? kPresentMarker : 0u));
+    p.use();
+    p.set("uColor", 0);
+    p.set("uSky", comparison ? glm::vec3(0.0f)
+                             : glm::vec3(kSkyLinear[0], kSkyLinear[1], kSkyLinear[2]));
+    p.set("uGlobeAlpha", comparison ? 1.0f : float(std::clamp(settings.globeOpacity, 0.0, 1.0)));
+    if (variant & kPresentVolume) {
+      p.set("uVolume", 2);
+      p.set("uVolumeStats", 3);
+    }
+    // GL's window y runs bottom to top.
+    if (marker) p.set("uMarkerPx", glm::vec2(float(pixel.x), float(height_ - pixel.y)));
+    device_.drawFullscreenTriangle();
+  };
+  const gl::Scissor whole{0, 0, width_, height_};
+  if (volumeDrawn_) {
+    const gl::Scissor footprint = rayCaster_.footprint();
+    for (const gl::Scissor& rect : outside(whole, footprint)) present(0u, rect);
+    present(kPresentVolume, footprint);
+  } else {
+    present(0u, whole);
+  }
+  device_.state().apply({});
   labelsPlaced_ = 0;
   if (!comparison)
     labelsPlaced_ = labels_->draw(device_, camera, gbuffer_.position(),

@@ -185,24 +185,22 @@ void RayCaster::setTransferFunction(const TransferFunction& tf) {
 
 Status RayCaster::resize(int width, int height) {
   if (width == width_ && height == height_) return Ok{};
-  entry_ = gl::Texture::create2D(gl::Format::RGBA32F, width, height);
-  exit_ = gl::Texture::create2D(gl::Format::RGBA32F, width, height);
-  depth_ = gl::Texture::create2D(gl::Format::Depth32F, width, height);
+  // Entry and exit are depth only: the ray's parameter follows from the depth and its direction.
+  entry_ = gl::Texture::create2D(gl::Format::Depth32F, width, height);
+  exit_ = gl::Texture::create2D(gl::Format::Depth32F, width, height);
   color_ = gl::Texture::create2D(gl::Format::RGBA16F, width, height);
-  stats_ = gl::Texture::create2D(gl::Format::RGBA32F, width, height);
-  for (gl::Texture* t : {&entry_, &exit_, &depth_, &color_, &stats_})
+  stats_ = gl::Texture::create2D(gl::Format::RG32F, width, height);
+  for (gl::Texture* t : {&entry_, &exit_, &color_, &stats_})
     t->setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
   entryFb_ = gl::Framebuffer::create();
-  entryFb_.attachColor(0, entry_);
-  entryFb_.attachDepth(depth_);
+  entryFb_.attachDepth(entry_);
   exitFb_ = gl::Framebuffer::create();
-  exitFb_.attachColor(0, exit_);
-  exitFb_.attachDepth(depth_);
+  exitFb_.attachDepth(exit_);
   marchFb_ = gl::Framebuffer::create();
   marchFb_.attachColor(0, color_);
   marchFb_.attachColor(1, stats_);
   for (auto* fb : {&entryFb_, &exitFb_})
-    if (auto s = fb->finalize(1); !s) return makeError("entry/exit target: " + s.error().message);
+    if (auto s = fb->finalize(0); !s) return makeError("entry/exit target: " + s.error().message);
   if (auto s = marchFb_.finalize(2); !s) return makeError("ray-cast target: " + s.error().message);
   width_ = width;
   height_ = height;
@@ -231,14 +229,12 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   // Entries: nearest front faces (reversed-Z: greater is nearer).
   device.state().apply({gl::DepthTest::Off, true, gl::Blend::Off, gl::Cull::Off, cleared});
   entryFb_.bind(width_, height_);
-  entryFb_.clearColor(0, glm::vec4(0.0f));
   entryFb_.clearDepth(0.0f);
   device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Back, footprint});
   vao_.drawIndexed(gl::Primitive::Triangles, indexCount);
   // Exits: farthest back faces.
   device.state().apply({gl::DepthTest::Off, true, gl::Blend::Off, gl::Cull::Off, cleared});
   exitFb_.bind(width_, height_);
-  exitFb_.clearColor(0, glm::vec4(0.0f));
   exitFb_.clearDepth(1.0f);
   device.state().apply({gl::DepthTest::Less, true, gl::Blend::Off, gl::Cull::Front, footprint});
   vao_.drawIndexed(gl::Primitive::Triangles, indexCount);

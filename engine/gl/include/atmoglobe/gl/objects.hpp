@@ -156,6 +156,8 @@ class Texture {
   float setAnisotropy(float maxRatio);
   /** @brief Reads level 0 back as RGBA floats (rows bottom to top, as GL stores them). */
   std::vector<float> readRgbaFloat() const;
+  /** @brief Reads a depth texture back, one float per texel. */
+  std::vector<float> readDepth() const;
   /** @brief Binds to texture unit @p unit for sampling. */
   void bind(unsigned unit) const;
 

@@ -19,6 +19,12 @@ struct SphereStyle {
   glm::vec3 flatColorLinear{0.05f, 0.05f, 0.05f};
   /** @brief Unit direction towards the light, scene axes. */
   glm::dvec3 lightDirection{1.0, 0.0, 0.0};
+  /**
+   * @brief Writes the exact depth for the passes that test against it (overlays). Off when
+   * nothing does: the ray caster reads the position target, and a shader-written depth costs
+   * (on llvmpipe) half the pass.
+   */
+  bool writeDepth = true;
 };
 
 /** @brief Draws the sphere into the bound G-buffer. */
@@ -29,8 +35,17 @@ class SpherePass {
   void draw(gl::Device& device, const geo::Camera& camera, const SphereStyle& style);
 
  private:
-  gl::Program program_;
+  gl::Program program_;       // writes gl_FragDepth
+  gl::Program programNoDepth_;
 };
+
+/**
+ * @brief The pixel rectangle (GL window coordinates) the sphere of @p radiusMeters about the
+ * Earth's centre can cover in @p camera's image: the exact bounds of its perspective projection
+ * (tangent planes through the camera's up and right axes), one pixel wider for rounding. The
+ * whole image when the camera is inside the sphere or a tangent point lies behind it.
+ */
+gl::Scissor sphereFootprint(const geo::Camera& camera, double radiusMeters);
 
 /** @brief Camera uniforms every full-screen ray pass shares (common_camera.glsl). */
 void setCameraUniforms(gl::Program& program, const geo::Camera& camera);

@@ -170,7 +170,8 @@ class Renderer {
   std::optional<volume::VolumeSteps> volume_;
   std::optional<volume::TransferFunction> tf_;
   bool volumeDrawn_ = false;
-  gl::Program present_;
+  // The present pass's variants, by kPresent* flags (scene_present.frag's #defines).
+  std::map<unsigned, gl::Program> present_;
   gl::Texture output_;
   gl::Framebuffer outputFramebuffer_;
   gl::PassTimer timer_;

@@ -71,7 +71,14 @@ class RayCaster {
                          const CartesianBox& box, const RayCastSettings& settings);
   /** @brief Premultiplied RGBA of the volume, camera viewport size. */
   const gl::Texture& output() const { return color_; }
-  /** @brief Camera-relative ray entry and exit points of the last frame (w = 1 where covered). */
+  /** @brief The pixels the last render may have written (GL window coordinates); output() and
+   * statistics() are zero elsewhere. */
+  const gl::Scissor& footprint() const { return lastFootprint_; }
+  /**
+   * @brief Reversed-Z depth (Depth32F) of the ray's entry into and exit from the bounding mesh
+   * in the last frame: entry 0 and exit 1 where the mesh does not cover the pixel. A point at
+   * depth z lies uNear / z along the view axis (common_camera.glsl).
+   */
   const gl::Texture& entry() const { return entry_; }
   const gl::Texture& exit() const { return exit_; }
   /** @brief Per pixel: x = samples taken. */
@@ -97,7 +104,7 @@ class RayCaster {
   TransferFunction tf_;
   int width_ = 0, height_ = 0;
   gl::Scissor lastFootprint_;  // the part of the targets the last frame wrote
-  gl::Texture entry_, exit_, depth_, color_, stats_;
+  gl::Texture entry_, exit_, color_, stats_;
   gl::Framebuffer entryFb_, exitFb_, marchFb_;
 };
 
