@@ -218,12 +218,12 @@ vec3 indexDelta(vec3 from, vec3 to) {
 }
 
 // How far along the ray it may go from pt and stay within one brick sideways, so inside the
-// neighbourhood a brick column's visible layers describe.
-float sidewaysReach(VolumePoint pt, vec3 d) {
+// neighbourhood a brick column's visible layers describe. `turn`: cos and sin of two bricks'
+// latitude span, so that the cosine two bricks poleward is cos(|φ| + δ) by the angle sum.
+float sidewaysReach(VolumePoint pt, vec3 d, vec2 turn) {
     vec3 size = uMinCell * metresPerUnit(pt);
     float cosHere = max(pt.cosLat, 1e-4);
-    float cosFar = max(cos(min(abs(pt.latitude) + 2.0 * BRICK * uMinCell.y * uHeight, 1.5707963)),
-                       1e-4);
+    float cosFar = max(pt.cosLat * turn.x - abs(pt.up.z) * turn.y, 1e-4);
     float side = 0.95 * BRICK * min(size.x / cosHere * cosFar, size.y);
     float across = sqrt(max(1.0 - dot(d, pt.up) * dot(d, pt.up), 0.0));
     return side / max(across, 1e-6);
@@ -263,6 +263,8 @@ int march(vec3 d, float tEnter, float tExit, float share, inout vec4 acc) {
 
     int samples = 0;
     int lastLayer = int(uCells.z) - 1;
+    float brickSpan = min(2.0 * BRICK * uMinCell.y * uHeight, 1.5707963);
+    vec2 brickTurn = vec2(cos(brickSpan), sin(brickSpan));
     float t = a;
     VolumePoint pt;
     vec3 index;
@@ -336,7 +338,7 @@ int march(vec3 d, float tEnter, float tExit, float share, inout vec4 acc) {
             if (!visible) {
                 // Its top level going down, its bottom going up; none: out of the shells.
                 level = next == 0xFFFF ? (down ? -1 : lastLayer + 2) : (down ? next + 1 : next);
-                cap = sidewaysReach(pt, d);
+                cap = sidewaysReach(pt, d, brickTurn);
             }
 #endif
             float lo, hi;
