@@ -29,28 +29,60 @@ struct Config {
   bool skipping;
   bool cartesian = false;
   bool preintegrated = true;
+  bool half = false;  // the viewer's frame while the camera moves: half size, scaled up
   std::string label() const {
     if (cartesian) return fmt::format("cartesian/{}", setting);
     return method == volume::Method::Paper
                ? fmt::format("paper/{}", int(setting))
-               : fmt::format("adaptive/{}{}{}{}", setting,
+               : fmt::format("adaptive/{}{}{}{}{}", setting,
                              format == volume::TextureFormat::R32F
                                  ? ""
                                  : std::string("/") + volume::toString(format),
-                             skipping ? "" : "/no-skip", preintegrated ? "" : "/no-preint");
+                             skipping ? "" : "/no-skip", preintegrated ? "" : "/no-preint",
+                             half ? "/half" : "");
   }
 };
 
-// results.csv's method column: paper, adaptive (with -noskip, -nopreint where those are off)
-// or cartesian.
+// results.csv's method column: paper, adaptive (with -noskip, -nopreint, -half where those
+// apply) or cartesian.
 std::string methodColumn(const Config& c) {
   if (c.cartesian) return "cartesian";
   if (c.method == volume::Method::Paper) return "paper";
-  return std::string("adaptive") + (c.skipping ? "" : "-noskip") + (c.preintegrated ? "" : "-nopreint");
+  return std::string("adaptive") + (c.skipping ? "" : "-noskip") +
+         (c.preintegrated ? "" : "-nopreint") + (c.half ? "-half" : "");
 }
 
-// A configuration from its label: paper/N, adaptive/STEP[/r16f|/r8][/no-skip][/no-preint] or
-// cartesian/SCALE.
+// What the viewer shows while the camera moves: the half-size frame scaled up to the window by
+// the blit's bilinear filter (texel centres aligned, the stored sRGB bytes interpolated as
+// they are), so that its error is measured against the full-size reference.
+io::Image scaleUp(const io::Image& small, int width, int height) {
+  io::Image out(width, height);
+  const auto coordinate = [](int i, int to, int from, int& i0, int& i1, double& f) {
+    const double s = std::clamp((i + 0.5) * double(from) / double(to) - 0.5, 0.0, double(from - 1));
+    i0 = int(std::floor(s));
+    i1 = std::min(i0 + 1, from - 1);
+    f = s - double(i0);
+  };
+  for (int y = 0; y < height; ++y) {
+    int y0, y1;
+    double fy;
+    coordinate(y, height, small.height, y0, y1, fy);
+    for (int x = 0; x < width; ++x) {
+      int x0, x1;
+      double fx;
+      coordinate(x, width, small.width, x0, x1, fx);
+      for (int ch = 0; ch < 4; ++ch) {
+        const double top = (1.0 - fx) * small.at(x0, y0)[ch] + fx * small.at(x1, y0)[ch];
+        const double bottom = (1.0 - fx) * small.at(x0, y1)[ch] + fx * small.at(x1, y1)[ch];
+        out.at(x, y)[ch] = std::uint8_t(std::lround((1.0 - fy) * top + fy * bottom));
+      }
+    }
+  }
+  return out;
+}
+
+// A configuration from its label: paper/N, adaptive/STEP[/r16f|/r8][/no-skip][/no-preint][/half]
+// or cartesian/SCALE.
 Result<Config> parseConfig(const std::string& label) {
   std::vector<std::string> parts;
   for (std::size_t from = 0;;) {
@@ -61,7 +93,7 @@ Result<Config> parseConfig(const std::string& label) {
   }
   const auto bad = [&](const std::string& why) {
     return makeError(fmt::format("configuration '{}': {} (expected paper/N, "
-                                 "adaptive/STEP[/r16f|/r8][/no-skip][/no-preint] or "
+                                 "adaptive/STEP[/r16f|/r8][/no-skip][/no-preint][/half] or "
                                  "cartesian/SCALE)",
                                  label, why));
   };
@@ -92,6 +124,8 @@ Result<Config> parseConfig(const std::string& label) {
         c.skipping = false;
       } else if (parts[i] == "no-preint") {
         c.preintegrated = false;
+      } else if (parts[i] == "half") {
+        c.half = true;
       } else if (auto f = volume::parseTextureFormat(parts[i]); f) {
         c.format = f.value();
       } else {
@@ -142,7 +176,8 @@ int runBench(const BenchCommand& cmd) {
   if (!cmd.quick)
     labels = {"paper/64",     "paper/128",       "adaptive/0.5",         "cartesian/1",
               "paper/256",    "adaptive/0.25",   "adaptive/1",           "adaptive/0.5/no-skip",
-              "adaptive/0.5/no-preint",          "adaptive/0.5/r16f",    "adaptive/0.5/r8"};
+              "adaptive/0.5/no-preint",          "adaptive/0.5/r16f",    "adaptive/0.5/r8",
+              "adaptive/0.5/half"};
   if (!cmd.only.empty()) labels = cmd.only;
   std::vector<Config> configs;
   for (const std::string& label : labels) {
@@ -273,8 +308,10 @@ int runBench(const BenchCommand& cmd) {
         }
         std::vector<double> times;
         std::vector<std::pair<std::string, std::vector<double>>> passTimes;
+        const geo::Camera drawn =
+            c.half ? camera.resized(std::max(w / 2, 1), std::max(h / 2, 1)) : camera;
         for (int f = 0; f < frames + 2; ++f) {  // two warm-up frames
-          if (auto s = renderer.value()->render(camera, frame); !s) {
+          if (auto s = renderer.value()->render(drawn, frame); !s) {
             printError("bench", s.error().message);
             return kExitFailure;
           }
@@ -293,7 +330,8 @@ int runBench(const BenchCommand& cmd) {
         std::vector<std::pair<std::string, double>> passMedians;
         for (const auto& [pass, t] : passTimes)
           if (!t.empty()) passMedians.push_back({pass, median(t)});
-        const io::Image image = renderer.value()->readOutput();
+        const io::Image image = c.half ? scaleUp(renderer.value()->readOutput(), w, h)
+                                       : renderer.value()->readOutput();
         const auto samples = renderer.value()->volumeSampleStats();
         Row r{c,
               d,
