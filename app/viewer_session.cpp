@@ -43,9 +43,12 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
 }
 
 void ViewerSession::applyTransfer(scene::Renderer& renderer) {
-  renderer.setTransferFunction(tf_);
+  // An edit in the panel does not wait for the pre-integrated segments: while an opacity point
+  // is dragged the frame would stall ~75 ms each time.
+  renderer.setTransferFunction(tf_, !tfEdited_);
   if (shown_) histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
   tfDirty_ = false;
+  tfEdited_ = false;
 }
 
 void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::FrameSettings& frame) {
@@ -198,7 +201,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   }
 
   if (stream_ && hasTf_ && ImGui::CollapsingHeader("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) {
-    if (drawTransferEditor(tf_, histogram_, tfEditor_, shown_.get())) tfDirty_ = true;
+    if (drawTransferEditor(tf_, histogram_, tfEditor_, shown_.get())) tfDirty_ = tfEdited_ = true;
   }
 
   if (stream_ && ImGui::CollapsingHeader("Time", ImGuiTreeNodeFlags_DefaultOpen)) {

@@ -51,6 +51,7 @@ class ViewerSession {
   std::string variable_, units_;
   volume::TransferFunction tf_;
   bool hasTf_ = false, tfDirty_ = false, resetTfOnNext_ = false;
+  bool tfEdited_ = false;  // the change came from the panel's editor
   volume::TextureFormat format_ = volume::TextureFormat::R32F;
   bool formatDirty_ = false;
   TransferEditorState tfEditor_;

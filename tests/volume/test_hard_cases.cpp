@@ -3,6 +3,7 @@
 // camera inside, grazing rays, tiny and far views, missing values. Tolerance: RMSE ≤ 1.0 in
 // 8-bit units at default quality (adaptive, 0.5 voxel steps, r32f), the bar issue 4 sets.
 #include <array>
+#include <chrono>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
@@ -312,4 +313,55 @@ TEST_CASE("a frame after another view equals the same frame drawn first", "[volu
     CHECK(farAfterNear.rgba == farFirst.rgba);
     CHECK(nearAfterFar.rgba == nearFirst.rgba);
   }
+}
+
+TEST_CASE("an edited transfer function draws without pre-integration until its table lands",
+          "[volume]") {
+  // The viewer does not wait for the pre-integrated segments of an edit (~75 ms here). Until
+  // they land a frame is the --no-preintegration picture of the new transfer function; after,
+  // it is exactly the picture of a renderer that waited. Exact equality: same inputs, same GL.
+  const auto v = storm();
+  const volume::TransferFunction before = strongTransfer(v->validMin(), v->validMax());
+  volume::TransferFunction after = before;
+  after.setRange(v->validMin(), 0.5 * (v->validMin() + v->validMax()));
+  Case c{"", v, kIsabel, 10.0, geo::LookAt::fromDegrees(-74.5, 30.5, 600, -20, -50).value()};
+  const geo::Camera camera =
+      geo::Camera::fromLookAt(c.lookAt, kWidth, kHeight, geo::radians(45.0), c.exaggeration);
+  auto picture = [&](scene::Renderer& r, bool preintegrated) {
+    scene::FrameSettings frame;
+    frame.layers = scene::Layers::parse("volume").value();
+    frame.exaggeration = c.exaggeration;
+    frame.placement = placementOf(c);
+    frame.rayCast.preintegrated = preintegrated;
+    REQUIRE(r.render(camera, frame).ok());
+    return r.readOutput();
+  };
+  auto fresh = [&](const volume::TransferFunction& tf) {
+    auto r = scene::Renderer::create(test::device(), test::shaders());
+    REQUIRE(r.ok());
+    r.value()->setVolume({v, nullptr, 0.0}, volume::TextureFormat::R32F, false);
+    r.value()->setTransferFunction(tf);
+    return std::move(r.value());
+  };
+  auto waited = fresh(after);
+  const io::Image withTable = picture(*waited, true), withoutTable = picture(*waited, false);
+  REQUIRE(withTable.rgba != withoutTable.rgba);  // not vacuous: the two pictures differ
+
+  auto edited = fresh(before);
+  edited->setTransferFunction(after, false);
+  const io::Image first = picture(*edited, true);
+  CHECK(first.rgba == (edited->rayCaster().preintegrationReady() ? withTable : withoutTable).rgba);
+  // Two further edits while the first builds: only the last one's table may land.
+  volume::TransferFunction other = after;
+  other.setRange(v->validMin(), v->validMax());
+  edited->setTransferFunction(other, false);
+  edited->setTransferFunction(after, false);
+  const auto start = std::chrono::steady_clock::now();
+  io::Image last;
+  do {
+    last = picture(*edited, true);
+  } while (!edited->rayCaster().preintegrationReady() &&
+           std::chrono::steady_clock::now() - start < std::chrono::seconds(30));
+  REQUIRE(edited->rayCaster().preintegrationReady());
+  CHECK(last.rgba == withTable.rgba);
 }

@@ -310,9 +310,9 @@ void Renderer::drawOverlays(const geo::Camera& camera, const FrameSettings& sett
 
 void Renderer::setImagery(const io::Image& image) { terrain_->setImagery(image); }
 
-void Renderer::setTransferFunction(const volume::TransferFunction& tf) {
+void Renderer::setTransferFunction(const volume::TransferFunction& tf, bool wait) {
   tf_ = tf;
-  rayCaster_.setTransferFunction(tf);
+  rayCaster_.setTransferFunction(tf, wait);
   if (volume_) volumeTexture_.updateSkipping(*volume_, tf);
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -168,7 +169,7 @@ void RayCaster::setPlacement(const VolumePlacement& p) {
   latFaces_ = faces(1, p.ny, p.extent.southRadians(), p.extent.heightRadians());
 }
 
-void RayCaster::setTransferFunction(const TransferFunction& tf) {
+void RayCaster::setTransferFunction(const TransferFunction& tf, bool wait) {
   tf_ = tf;
   std::vector<float> texels;
   texels.reserve(TransferFunction::kEntries * 4);
@@ -176,7 +177,37 @@ void RayCaster::setTransferFunction(const TransferFunction& tf) {
   transfer_.uploadFloat(texels, 4);
   // The pre-integrated segments, for one voxel length (a vertical step through one layer; the
   // march scales it to others).
-  const PreintegrationTable table = preintegrate(tf, 1.0);
+  if (wait) {
+    if (building_.valid()) building_.wait();  // its result is stale now: dropped below
+    building_ = {};
+    pendingTf_.reset();
+    uploadPreintegration(preintegrate(tf, 1.0));
+    preintStale_ = false;
+    return;
+  }
+  preintStale_ = true;
+  pendingTf_ = tf;
+  collectPreintegration();
+}
+
+void RayCaster::collectPreintegration() {
+  if (building_.valid()) {
+    if (building_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+    const PreintegrationTable table = building_.get();
+    if (!pendingTf_) {  // nothing newer was asked for: this is tf_'s
+      uploadPreintegration(table);
+      preintStale_ = false;
+    }
+  }
+  if (pendingTf_) {
+    buildingTf_ = *pendingTf_;
+    pendingTf_.reset();
+    building_ = std::async(std::launch::async,
+                           [tf = buildingTf_] { return preintegrate(tf, 1.0); });
+  }
+}
+
+void RayCaster::uploadPreintegration(const PreintegrationTable& table) {
   std::vector<float> segments;
   segments.reserve(table.entries.size() * 4);
   for (const auto& e : table.entries) segments.insert(segments.end(), {e.x, e.y, e.z, e.w});
@@ -240,7 +271,9 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   vao_.drawIndexed(gl::Primitive::Triangles, indexCount);
   timer.endPass();
 
-  const bool preintegrated = settings.method == Method::Adaptive && settings.preintegrated;
+  collectPreintegration();
+  const bool preintegrated =
+      settings.method == Method::Adaptive && settings.preintegrated && !preintStale_;
 
   timer.beginPass("raycast");
   // Only the mesh's footprint runs the ray cast.

@@ -113,8 +113,11 @@ class Renderer {
   /** @brief Uploads the step(s) to draw (k never touches the texture). */
   void setVolume(const volume::VolumeSteps& steps, volume::TextureFormat format,
                  bool wrapLongitude);
-  /** @brief Uploads the transfer function and rebuilds the empty-space skip flags. */
-  void setTransferFunction(const volume::TransferFunction& tf);
+  /**
+   * @brief Uploads the transfer function and rebuilds the empty-space skip flags. With @p wait
+   * false the pre-integrated segments follow from a worker (volume::RayCaster).
+   */
+  void setTransferFunction(const volume::TransferFunction& tf, bool wait = true);
   /**
    * @brief Lines of one overlay, finest last; each frame draws the first level whose camera
    * height bound the camera is under. The graticule is built in.

@@ -3,7 +3,9 @@
  * Passes 2 and 3: the bounding mesh rasterised into entry and exit position textures
  * (back faces culled → entries, front faces culled → exits), then the ray march.
  */
+#include <future>
 #include <map>
+#include <optional>
 
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/geo/camera.hpp"
@@ -55,8 +57,15 @@ class RayCaster {
   static Result<RayCaster> create(const gl::ShaderLibrary& shaders);
   /** @brief Rebuilds the bounding mesh when the placement (extent, range, k, grid) changes. */
   void setPlacement(const VolumePlacement& placement);
-  /** @brief Uploads the transfer function table and its pre-integrated segments. */
-  void setTransferFunction(const TransferFunction& tf);
+  /**
+   * @brief Uploads the transfer function table and its pre-integrated segments. Building the
+   * segments takes ~75 ms on 2 cores: with @p wait false (an edit in the viewer) they are built
+   * on a worker, one build at a time and the latest request last, and until they land the march
+   * integrates without them (the `--no-preintegration` picture) instead of stalling the frame.
+   */
+  void setTransferFunction(const TransferFunction& tf, bool wait = true);
+  /** @brief False while the last transfer function's segments are still being built. */
+  bool preintegrationReady() const { return !preintStale_; }
 
   /** @brief Entry, exit and march passes into output(), timed as "entry_exit" and "raycast". */
   Status render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
@@ -89,6 +98,9 @@ class RayCaster {
   Status resize(int width, int height);
   /** @brief The ray-cast program for a set of variant flags, compiled on first use. */
   Result<gl::Program*> raycastProgram(unsigned variant);
+  void uploadPreintegration(const PreintegrationTable& table);
+  /** @brief Uploads a finished worker build; starts the pending request, if any. */
+  void collectPreintegration();
   gl::ShaderLibrary shaders_{""};
   gl::Program bounds_, cartesian_;
   std::map<unsigned, gl::Program> raycast_;  // by variant flags
@@ -99,6 +111,10 @@ class RayCaster {
   gl::VertexArray vao_;
   gl::Texture transfer_;
   gl::Texture preint_;  // the transfer function's pre-integrated segments
+  bool preintStale_ = false;  // preint_ is not tf_'s
+  std::future<PreintegrationTable> building_;  // a worker build in flight
+  TransferFunction buildingTf_;                // what it builds
+  std::optional<TransferFunction> pendingTf_;  // the latest request made while it ran
   gl::Texture levelHeights_, lonFaces_, latFaces_;
   gl::Texture axisLookup_[3];
   TransferFunction tf_;
