@@ -200,10 +200,9 @@ void RayCaster::collectPreintegration() {
     }
   }
   if (pendingTf_) {
-    buildingTf_ = *pendingTf_;
-    pendingTf_.reset();
     building_ = std::async(std::launch::async,
-                           [tf = buildingTf_] { return preintegrate(tf, 1.0); });
+                           [tf = *pendingTf_] { return preintegrate(tf, 1.0); });
+    pendingTf_.reset();
   }
 }
 

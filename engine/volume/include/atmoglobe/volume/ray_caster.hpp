@@ -113,7 +113,6 @@ class RayCaster {
   gl::Texture preint_;  // the transfer function's pre-integrated segments
   bool preintStale_ = false;  // preint_ is not tf_'s
   std::future<PreintegrationTable> building_;  // a worker build in flight
-  TransferFunction buildingTf_;                // what it builds
   std::optional<TransferFunction> pendingTf_;  // the latest request made while it ran
   gl::Texture levelHeights_, lonFaces_, latFaces_;
   gl::Texture axisLookup_[3];
