@@ -1,6 +1,38 @@
 #include "gl_internal.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace atmo::gl {
+
+Scissor scissorAround(double x0, double y0, double x1, double y1, int width, int height) {
+  const int left = std::clamp(int(std::floor(x0)) - 1, 0, width);
+  const int right = std::clamp(int(std::ceil(x1)) + 1, 0, width);
+  const int bottom = std::clamp(int(std::floor(y0)) - 1, 0, height);
+  const int top = std::clamp(int(std::ceil(y1)) + 1, 0, height);
+  if (right <= left || top <= bottom) return {0, 0, 1, 1};
+  return {left, bottom, right - left, top - bottom};
+}
+
+Scissor unite(const Scissor& a, const Scissor& b) {
+  if (!a.on()) return b;
+  if (!b.on()) return a;
+  const int x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y);
+  const int x1 = std::max(a.x + a.width, b.x + b.width), y1 = std::max(a.y + a.height, b.y + b.height);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+std::vector<Scissor> outside(const Scissor& whole, const Scissor& inner) {
+  const int x0 = std::max(inner.x, whole.x), x1 = std::min(inner.x + inner.width, whole.x + whole.width);
+  const int y0 = std::max(inner.y, whole.y), y1 = std::min(inner.y + inner.height, whole.y + whole.height);
+  if (x1 <= x0 || y1 <= y0) return {whole};
+  std::vector<Scissor> parts = {{whole.x, whole.y, whole.width, y0 - whole.y},
+                                {whole.x, y1, whole.width, whole.y + whole.height - y1},
+                                {whole.x, y0, x0 - whole.x, y1 - y0},
+                                {x1, y0, whole.x + whole.width - x1, y1 - y0}};
+  std::erase_if(parts, [](const Scissor& s) { return !s.on(); });
+  return parts;
+}
 
 void StateCache::initialize() {
   // Reversed-Z: depth in [0, 1] straight from clip z / w, cleared to 0 (infinitely far).

@@ -45,12 +45,7 @@ gl::Scissor sphereFootprint(const geo::Camera& camera, double radiusMeters) {
   auto px = [](double tangent, double tanHalf, int size) {
     return (tangent / tanHalf + 1.0) * 0.5 * double(size);
   };
-  const int left = std::clamp(int(std::floor(px(x0, tanX, w))) - 1, 0, w);
-  const int right = std::clamp(int(std::ceil(px(x1, tanX, w))) + 1, 0, w);
-  const int bottom = std::clamp(int(std::floor(px(y0, tanY, h))) - 1, 0, h);
-  const int top = std::clamp(int(std::ceil(px(y1, tanY, h))) + 1, 0, h);
-  if (right <= left || top <= bottom) return {0, 0, 1, 1};  // off screen: one pixel, no work
-  return {left, bottom, right - left, top - bottom};
+  return gl::scissorAround(px(x0, tanX, w), px(y0, tanY, h), px(x1, tanX, w), px(y1, tanY, h), w, h);
 }
 
 void setCameraUniforms(gl::Program& program, const geo::Camera& camera) {

@@ -14,20 +14,6 @@ namespace {
 constexpr unsigned kPresentVolume = 1u << 0;
 constexpr unsigned kPresentMarker = 1u << 1;
 
-// The parts of @p whole outside @p inner (at most four rectangles: below, above, left, right).
-std::vector<gl::Scissor> outside(const gl::Scissor& whole, const gl::Scissor& inner) {
-  const int x0 = std::max(inner.x, whole.x), x1 = std::min(inner.x + inner.width, whole.x + whole.width);
-  const int y0 = std::max(inner.y, whole.y), y1 = std::min(inner.y + inner.height, whole.y + whole.height);
-  if (x1 <= x0 || y1 <= y0) return {whole};
-  std::vector<gl::Scissor> parts = {
-      {whole.x, whole.y, whole.width, y0 - whole.y},
-      {whole.x, y1, whole.width, whole.y + whole.height - y1},
-      {whole.x, y0, x0 - whole.x, y1 - y0},
-      {x1, y0, whole.x + whole.width - x1, y1 - y0}};
-  std::erase_if(parts, [](const gl::Scissor& s) { return !s.on(); });
-  return parts;
-}
-
 }  // namespace
 
 Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
@@ -163,7 +149,7 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   const gl::Scissor whole{0, 0, width_, height_};
   if (volumeDrawn_) {
     const gl::Scissor footprint = rayCaster_.footprint();
-    for (const gl::Scissor& rect : outside(whole, footprint)) present(0u, rect);
+    for (const gl::Scissor& rect : gl::outside(whole, footprint)) present(0u, rect);
     present(kPresentVolume, footprint);
   } else {
     present(0u, whole);

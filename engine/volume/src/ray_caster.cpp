@@ -45,12 +45,7 @@ gl::Scissor meshFootprint(const BoundingMesh& mesh, const geo::Camera& camera) {
     y0 = std::min(y0, px.y);
     y1 = std::max(y1, px.y);
   }
-  const int left = std::clamp(int(std::floor(x0)) - 1, 0, w);
-  const int right = std::clamp(int(std::ceil(x1)) + 1, 0, w);
-  const int top = std::clamp(int(std::floor(y0)) - 1, 0, h);
-  const int bottom = std::clamp(int(std::ceil(y1)) + 1, 0, h);
-  if (right <= left || bottom <= top) return {0, 0, 1, 1};  // off screen: one pixel, no work
-  return {left, h - bottom, right - left, bottom - top};   // GL's y runs bottom to top
+  return gl::scissorAround(x0, h - y1, x1, h - y0, w, h);  // GL's y runs bottom to top
 }
 
 // The ray-cast program's variants (volume_raycast.frag's #defines), as flags.
@@ -74,15 +69,6 @@ Result<gl::Program*> RayCaster::raycastProgram(unsigned variant) {
   auto program = shaders_.graphics("scene_fullscreen.vert", "volume_raycast.frag", defines);
   if (!program) return program.error();
   return &raycast_.emplace(variant, std::move(program.value())).first->second;
-}
-
-// The smallest rectangle holding both.
-gl::Scissor unite(const gl::Scissor& a, const gl::Scissor& b) {
-  if (!a.on()) return b;
-  if (!b.on()) return a;
-  const int x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y);
-  const int x1 = std::max(a.x + a.width, b.x + b.width), y1 = std::max(a.y + a.height, b.y + b.height);
-  return {x0, y0, x1 - x0, y1 - y0};
 }
 
 Result<RayCaster> RayCaster::create(const gl::ShaderLibrary& shaders) {
@@ -251,7 +237,7 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   // Every target is zero outside the mesh's footprint. Only what the last frame's footprint
   // and this one's cover can differ from that, so only that is cleared.
   const gl::Scissor footprint = meshFootprint(mesh_, camera);
-  const gl::Scissor cleared = unite(footprint, lastFootprint_);
+  const gl::Scissor cleared = gl::unite(footprint, lastFootprint_);
   lastFootprint_ = footprint;
   bounds_.use();
   bounds_.set("uOriginRel", originRel);

@@ -5,6 +5,8 @@
  * Nothing assumes what the previous pass left behind. Code outside the engine that touches GL
  * (ImGui's backend) must be followed by invalidate().
  */
+#include <vector>
+
 namespace atmo::gl {
 
 /** @brief Depth test; reversed-Z, so "nearer" is Greater. */
@@ -24,6 +26,17 @@ struct Scissor {
   bool on() const { return width > 0 && height > 0; }
   bool operator==(const Scissor&) const = default;
 };
+
+/**
+ * @brief The rectangle holding pixel bounds [x0, x1] × [y0, y1] (GL window coordinates, y up)
+ * of something rasterised, one pixel wider for rounding, clamped to a width × height image;
+ * one pixel (next to no work) when the bounds miss the image.
+ */
+Scissor scissorAround(double x0, double y0, double x1, double y1, int width, int height);
+/** @brief The smallest rectangle holding both (an empty one holds nothing). */
+Scissor unite(const Scissor& a, const Scissor& b);
+/** @brief The parts of @p whole outside @p inner: at most four rectangles. */
+std::vector<Scissor> outside(const Scissor& whole, const Scissor& inner);
 
 /** @brief The fixed-function state one pass needs. */
 struct PipelineState {
