@@ -8,6 +8,8 @@
 #include <limits>
 #include <vector>
 
+#include "atmoglobe/io/srgb.hpp"
+
 namespace atmo::reference {
 
 namespace {
@@ -34,11 +36,6 @@ bool sphereRoots(const dvec3& o, const dvec3& d, double r, double& t0, double& t
   t1 = q;
   if (t0 > t1) std::swap(t0, t1);
   return true;
-}
-
-double srgbEncode(double c) {
-  c = std::clamp(c, 0.0, 1.0);
-  return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
 }
 
 class Marcher {
@@ -228,7 +225,7 @@ io::Image render(const geo::Camera& camera, const ReferenceScene& scene,
         const dvec3 c =
             marcher.shade(camera.positionMeters(), camera.rayDirection(x + 0.5, y + 0.5));
         std::uint8_t* px = image.at(x, y);
-        for (int i = 0; i < 3; ++i) px[i] = std::uint8_t(std::lround(srgbEncode(c[i]) * 255.0));
+        for (int i = 0; i < 3; ++i) px[i] = io::srgbByte(c[i]);
         px[3] = 255;
       }
   });

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "atmoglobe/io/atomic_file.hpp"
+#include "atmoglobe/io/srgb.hpp"
 #include <nlohmann/json.hpp>
 
 namespace atmo::volume {
@@ -15,10 +16,6 @@ namespace {
 
 using ColorStop = TransferFunction::ColorStop;
 using OpacityStop = TransferFunction::OpacityStop;
-
-double srgbToLinear(double c) {
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
 
 const std::vector<ColorStop>* namedColormap(const std::string& name) {
   static const std::vector<ColorStop> cloud = {{0.0, 0.55, 0.58, 0.62}, {1.0, 1.0, 1.0, 1.0}};
@@ -94,9 +91,9 @@ void TransferFunction::rebuild() {
   for (int i = 0; i < kEntries; ++i) {
     const double x = double(i) / double(kEntries - 1);
     table_[std::size_t(i)] = glm::vec4(
-        float(srgbToLinear(interpolate(colors_, x, [](const ColorStop& s) { return s.r; }))),
-        float(srgbToLinear(interpolate(colors_, x, [](const ColorStop& s) { return s.g; }))),
-        float(srgbToLinear(interpolate(colors_, x, [](const ColorStop& s) { return s.b; }))),
+        float(io::srgbDecode(interpolate(colors_, x, [](const ColorStop& s) { return s.r; }))),
+        float(io::srgbDecode(interpolate(colors_, x, [](const ColorStop& s) { return s.g; }))),
+        float(io::srgbDecode(interpolate(colors_, x, [](const ColorStop& s) { return s.b; }))),
         float(std::clamp(interpolate(opacity_, x, [](const OpacityStop& s) { return s.a; }), 0.0,
                          1.0)));
   }
