@@ -10,7 +10,6 @@ uniform vec3 uFlatColor;
 
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outPosition;
-layout(location = 2) out vec4 outNormal;
 
 void main() {
     vec3 d = cameraRayDirection(gl_FragCoord.xy);
@@ -26,7 +25,6 @@ void main() {
 
     outColor = vec4(color, 1.0);
     outPosition = vec4(p, 1.0);
-    outNormal = vec4(n, 0.0);
 #ifdef DEPTH
     gl_FragDepth = reversedDepth(p);
 #endif

@@ -1,6 +1,6 @@
 #version 450 core
 // Pass 1, terrain tiles: imagery (or a hypsometric ramp), lit with normals from the heightfield's
-// slopes at the current exaggeration; writes colour, camera-relative position and normal.
+// slopes at the current exaggeration; writes colour and camera-relative position.
 #include "common_globe.glsl"
 
 in vec3 vRel;
@@ -16,7 +16,6 @@ uniform vec3 uLightDir;   // unit, towards the light
 
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outPosition;
-layout(location = 2) out vec4 outNormal;
 
 void main() {
     vec3 up = normalize(vUp);
@@ -33,5 +32,4 @@ void main() {
 
     outColor = vec4(color, 1.0);
     outPosition = vec4(vRel, 1.0);
-    outNormal = vec4(n, 0.0);
 }

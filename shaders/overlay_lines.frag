@@ -11,7 +11,6 @@ uniform float uHalfWidthPx;
 
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outPosition;
-layout(location = 2) out vec4 outNormal;
 
 void main() {
     float coverage = clamp(uHalfWidthPx + 0.5 - abs(gAcrossPx), 0.0, 1.0);
@@ -19,5 +18,4 @@ void main() {
     float a = coverage * uOpacity;
     outColor = vec4(uColor * a, a);
     outPosition = vec4(gRel, 1.0);
-    outNormal = vec4(normalize(gUp), 0.0);
 }

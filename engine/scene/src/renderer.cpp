@@ -325,9 +325,9 @@ void Renderer::presentToDefault(int windowWidth, int windowHeight) const {
 
 std::size_t Renderer::gpuBytes() const {
   const std::size_t px = std::size_t(width_) * std::size_t(height_);
-  // G-buffer (RGBA16F, RGBA32F, RGBA16F, D32F), ray caster (entry and exit D32F, RGBA16F,
-  // RG32F), output RGBA8.
-  std::size_t bytes = px * (8 + 16 + 8 + 4) + px * (4 + 4 + 8 + 8) + px * 4;
+  // G-buffer (RGBA16F, RGBA32F, D32F), ray caster (entry and exit D32F, RGBA16F, RG32F),
+  // output RGBA8.
+  std::size_t bytes = px * (8 + 16 + 4) + px * (4 + 4 + 8 + 8) + px * 4;
   if (volume_) {
     const auto& v = *volume_->current;
     const std::size_t voxels = v.nx() * v.ny() * v.nz();
