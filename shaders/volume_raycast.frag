@@ -159,21 +159,39 @@ vec3 indexAt(vec3 uvs) {
     return gridIndex(vec3(uvs.xy, clamp(uvs.z, 0.0, 1.0)));
 }
 
+// (sin, cos) of the angle a + δ from a's (sin, cos), for |δ| within a cell or so (the series'
+// first omitted terms, δ⁷/5040 and δ⁸/40320, are below float precision for cells up to 10°).
+vec2 turned(vec2 sc, float delta) {
+    float d2 = delta * delta;
+    float s = delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
+    float c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+    return vec2(sc.x * c + sc.y * s, sc.y * c - sc.x * s);
+}
+
 // Along the ray from pt (parameter t there), the nearest meridian and parallel cell faces
 // ahead: a plane through the axis, and a cone (its roots in the stable form, c from the
 // angle difference, so nothing cancels). Returns the parameter, 3e38 when none; `axis` and
-// `face` say which.
+// `face` say which. A face's (sin, cos) on a uniform axis is the point's own turned by the
+// angle to the face, less than a cell (a texel fetch costs more on a software rasteriser);
+// non-uniform axes look them up.
 float nextFace(VolumePoint pt, vec3 index, vec3 d, float t, out int axis, out float face) {
     float best = 3.0e38;
     axis = -1;
     face = 0.0;
     vec3 w = pt.up * pt.rho;  // the point from the Earth's centre, scene axes
-    int lonFaces = textureSize(uLonFaces, 0);
-    int i = (w.x * d.y - w.y * d.x) > 0.0 ? int(floor(index.x + 1e-3)) + 1
-                                          : int(ceil(index.x - 1e-3)) - 1;
+    int lonFaces = int(uCells.x) + 1;
+    int ahead = (w.x * d.y - w.y * d.x) > 0.0 ? int(floor(index.x + 1e-3)) + 1
+                                              : int(ceil(index.x - 1e-3)) - 1;
+    int i = ahead;
     if (uGlobal != 0) i = i < 0 ? i + lonFaces - 1 : (i > lonFaces - 1 ? i - lonFaces + 1 : i);
     if (i >= 0 && i < lonFaces) {
+#ifdef NON_UNIFORM
         vec2 sc = texelFetch(uLonFaces, i, 0).rg;
+#else
+        float horizontal = pt.cosLat * pt.rho;
+        vec2 sc = turned(vec2(w.y, w.x) / max(horizontal, 1e-30),
+                         (float(ahead) - index.x) * uWidth / uCells.x);
+#endif
         vec2 n = vec2(-sc.x, sc.y);
         float den = dot(n, d.xy);
         float s = abs(den) > 1e-12 ? -dot(n, w.xy) / den : -1.0;
@@ -183,11 +201,15 @@ float nextFace(VolumePoint pt, vec3 index, vec3 d, float t, out int axis, out fl
             face = float(i);
         }
     }
-    int latFaces = textureSize(uLatFaces, 0);
+    int latFaces = int(uCells.y) + 1;
     int j = dot(d, pt.north) > 0.0 ? int(floor(index.y + 1e-3)) + 1 : int(ceil(index.y - 1e-3)) - 1;
     if (j >= 0 && j < latFaces) {
-        vec2 sc = texelFetch(uLatFaces, j, 0).rg;  // sin φ, cos φ
         float sinLat = pt.up.z, cosLat = pt.cosLat;
+#ifdef NON_UNIFORM
+        vec2 sc = texelFetch(uLatFaces, j, 0).rg;  // sin φ, cos φ
+#else
+        vec2 sc = turned(vec2(sinLat, cosLat), (float(j) - index.y) * uHeight / uCells.y);
+#endif
         float qa = d.z * d.z - sc.x * sc.x;
         float qb = sc.y * sc.y * w.z * d.z - sc.x * sc.x * dot(w.xy, d.xy);
         float qc = pt.rho * pt.rho * (sinLat * sc.y - cosLat * sc.x) * (sinLat * sc.y + cosLat * sc.x);
@@ -388,13 +410,22 @@ int march(vec3 d, float tEnter, float tExit, float share, inout vec4 acc) {
 
 #endif
 
-// Pixels without volume are discarded, not returned from: the target is cleared to zero
-// before this pass, and a SIMD rasteriser stops running a block's shader once all its pixels
-// are discarded (a return only masks them off and runs on).
+// A pixel without volume leaves the target as cleared (zero). How it leaves was measured on
+// llvmpipe (A/B of shader copies, docs/DEVELOPING.md): the adaptive march is 7-9 % faster when
+// such a pixel returns, since a discarded pixel still keeps the march's loops running as far as
+// its own conditions say; the paper's fixed-count loop is ~3 % faster with a discard.
+#ifdef PAPER
+#define NO_VOLUME discard
+#else
+#define NO_VOLUME return
+#endif
+
 void main() {
+    outColor = vec4(0.0);
+    outStats = vec4(0.0);
     ivec2 px = ivec2(gl_FragCoord.xy);
     float exitDepth = texelFetch(uExit, px, 0).r;
-    if (exitDepth >= 1.0) discard;
+    if (exitDepth >= 1.0) NO_VOLUME;
     float entryDepth = texelFetch(uEntry, px, 0).r;
     vec3 d = cameraRayDirection(gl_FragCoord.xy);
     // Depth z lies uNear / z along the view axis; the ray's parameter divides by d's share of it.
@@ -408,15 +439,15 @@ void main() {
     float crossed = 0.0;
 #ifndef TRANSLUCENT
     // The paper's three depth cases against an opaque surface.
-    if (tSurface <= tEnter) discard;       // case 1: the volume is hidden
+    if (tSurface <= tEnter) NO_VOLUME;       // case 1: the volume is hidden
     tExit = min(tExit, tSurface);          // case 2: partly hidden, exit moves to the surface
-    if (tExit <= tEnter) discard;          // case 3: not hidden
+    if (tExit <= tEnter) NO_VOLUME;          // case 3: not hidden
     samples = march(d, tEnter, tExit, 1.0, acc);
 #else
     // A translucent globe: the surface is one more layer on the ray, composited where the ray
     // crosses it, so what lies below (ocean depths, subsurface data) shows through: the ray in
     // front of the surface, the surface, the ray behind it.
-    if (tExit <= tEnter) discard;
+    if (tExit <= tEnter) NO_VOLUME;
     float full = tExit - tEnter;
     vec4 ground = vec4(texelFetch(uSurfaceColor, px, 0).rgb * uSurfaceAlpha, uSurfaceAlpha);
     float cut = clamp(tSurface, tEnter, tExit);
