@@ -4,6 +4,8 @@
 // way from the reference's).
 // VOLUME: the ray caster's image is composited (drawn only over the ray caster's footprint;
 // elsewhere it is empty). MARKER: the target's ring.
+// Sky, where nothing is over it, is written as the exact code uSkySrgb, as the renderer's clear
+// writes it outside the rectangle that can hold more than sky.
 #include "common_color.glsl"
 
 layout(binding = 0) uniform sampler2D uColor;
@@ -11,6 +13,7 @@ layout(binding = 2) uniform sampler2D uVolume;  // premultiplied RGBA
 layout(binding = 3) uniform sampler2D uVolumeStats;  // y = 1: the ray composited the surface
 uniform float uGlobeAlpha;  // below 1: a translucent globe
 uniform vec3 uSky;
+uniform vec3 uSkySrgb;  // the sky's exact 8-bit code / 255
 uniform vec2 uMarkerPx;  // window pixels, origin bottom-left
 
 out vec4 outColor;
@@ -19,11 +22,13 @@ void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
     vec4 surface = texelFetch(uColor, px, 0);
     vec3 color = mix(uSky, surface.rgb, surface.a * uGlobeAlpha);
+    bool sky = surface.a * uGlobeAlpha == 0.0;
 #ifdef VOLUME
     vec4 v = texelFetch(uVolume, px, 0);
     // A translucent globe was composited inside the ray where the ray crossed it.
     vec3 behind = texelFetch(uVolumeStats, px, 0).y > 0.5 ? uSky : color;
     color = v.rgb + (1.0 - v.a) * behind;
+    sky = sky && v == vec4(0.0);
 #endif
 #ifdef MARKER
     // A 2-pixel ring of radius 7 px with a dark halo so it reads on any background.
@@ -32,6 +37,7 @@ void main() {
     float halo = 1.0 - smoothstep(2.0, 3.5, abs(r - 7.0));
     color = mix(color, vec3(0.0), 0.6 * halo);
     color = mix(color, vec3(1.0, 0.78, 0.1), ring);
+    sky = sky && halo == 0.0;
 #endif
-    outColor = vec4(linearToSrgb(color), 1.0);
+    outColor = vec4(sky ? uSkySrgb : linearToSrgb(color), 1.0);
 }

@@ -5,9 +5,11 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <glm/geometric.hpp>
 
 #include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/globe/sphere_pass.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 #include "headless.hpp"
 
@@ -274,4 +276,73 @@ TEST_CASE("a translucent globe shows data below the surface", "[scene][terrain]"
     if (alpha(clear, px) > 0.3 + 0.02) ++shown;
   }
   CHECK(shown >= 200);
+}
+
+TEST_CASE("the present pass runs wherever pass 1 drew: raised terrain, lines above it, marker",
+          "[scene][terrain]") {
+  // Outside the rectangle the present pass runs in, the image is only cleared to the sky. Two
+  // scenes from 20 000 km at k = 100 put what pass 1 draws outside the sphere's own footprint:
+  // an 8 km plateau (drawn 800 km up), and, over the plain sphere, a user line 10 km up (drawn
+  // 1 000 km up) that follows the limb of that raised sphere, so that its anti-aliased quad
+  // reaches past the limb. Every pixel the G-buffer holds must lie in the rectangle, and the
+  // sky must read the same inside and outside it (no seam). No graticule: its labels are drawn
+  // over the sky after the present pass.
+  const double k = 100.0, lineHeight = 10000.0;
+  const auto camera = geo::Camera::fromLookAt(geo::LookAt::fromDegrees(0.0, 0.0, 20000.0).value(),
+                                              kW, kH, geo::radians(45.0), k);
+  const double fromCentre = geo::kEarthRadiusMeters + 20000.0e3;
+  const double limb = std::acos((geo::kEarthRadiusMeters + lineHeight * k) / fromCentre) - 1e-4;
+  globe::Polyline high;
+  for (double phi = -1.2; phi <= 1.2; phi += 0.05)
+    high.points.push_back({geo::degrees(std::atan2(std::sin(limb) * std::cos(phi), std::cos(limb))),
+                           geo::degrees(std::asin(std::sin(limb) * std::sin(phi))), lineHeight});
+  for (const bool terrain : {true, false}) {
+    INFO((terrain ? "plateau" : "line along the limb"));
+    renderer().setTerrain(terrain ? model([](double, double) { return 8000.0; }) : nullptr);
+    std::vector<scene::OverlayLevel> line;
+    if (!terrain) line.push_back({std::numeric_limits<double>::infinity(), {high}});
+    renderer().setOverlay(scene::Overlay::User, line);
+    REQUIRE(renderer().render(camera, frameWith("globe,terrain,marker", k)).ok());
+    const gl::Scissor rect = renderer().presentRect();
+    const gl::Scissor sphere = globe::sphereFootprint(camera, geo::kEarthRadiusMeters);
+    INFO("present rectangle " << rect.x << "," << rect.y << " " << rect.width << "x"
+                              << rect.height << ", sphere " << sphere.x << "," << sphere.y << " "
+                              << sphere.width << "x" << sphere.height);
+    const std::vector<float> color = renderer().gbuffer().color().readRgbaFloat();  // rows up
+    const io::Image image = renderer().readOutput();                                  // rows down
+    auto inside = [](const gl::Scissor& s, int x, int y) {
+      return x >= s.x && x < s.x + s.width && y >= s.y && y < s.y + s.height;
+    };
+    auto drawn = [&](int x, int y) {
+      return color[4 * (std::size_t(y) * kW + std::size_t(x)) + 3] > 0.0f;
+    };
+    std::size_t beyondSphere = 0, skyInside = 0;
+    const std::uint8_t* skyOut = nullptr;
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x) {
+        if (drawn(x, y)) {
+          if (!inside(sphere, x, y)) ++beyondSphere;
+          INFO("G-buffer pixel " << x << "," << y);
+          REQUIRE(inside(rect, x, y));
+        } else if (!inside(rect, x, y)) {
+          skyOut = image.at(x, kH - 1 - y);
+        }
+      }
+    REQUIRE(skyOut != nullptr);
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x) {
+        if (!inside(rect, x, y) || drawn(x, y) || std::hypot(x - kW / 2, y - kH / 2) < 14.0)
+          continue;  // the marker's ring is at the centre
+        const std::uint8_t* out = image.at(x, kH - 1 - y);
+        ++skyInside;
+        INFO("sky pixel " << x << "," << y << ": " << int(out[0]) << " " << int(out[1]) << " "
+                          << int(out[2]) << " against " << int(skyOut[0]) << " "
+                          << int(skyOut[1]) << " " << int(skyOut[2]));
+        REQUIRE(std::equal(out, out + 3, skyOut));
+      }
+    CHECK(beyondSphere > 10);  // the raise is exercised
+    CHECK(skyInside > 50);
+  }
+  renderer().setOverlay(scene::Overlay::User, {});
+  renderer().setTerrain(nullptr);
 }

@@ -22,6 +22,13 @@ Scissor unite(const Scissor& a, const Scissor& b) {
   return {x0, y0, x1 - x0, y1 - y0};
 }
 
+Scissor widen(const Scissor& s, int px, int width, int height) {
+  if (!s.on()) return s;
+  const int x0 = std::max(s.x - px, 0), y0 = std::max(s.y - px, 0);
+  const int x1 = std::min(s.x + s.width + px, width), y1 = std::min(s.y + s.height + px, height);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
 std::vector<Scissor> outside(const Scissor& whole, const Scissor& inner) {
   const int x0 = std::max(inner.x, whole.x), x1 = std::min(inner.x + inner.width, whole.x + whole.width);
   const int y0 = std::max(inner.y, whole.y), y1 = std::min(inner.y + inner.height, whole.y + whole.height);

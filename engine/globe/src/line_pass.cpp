@@ -1,5 +1,6 @@
 #include "atmoglobe/globe/line_pass.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -12,6 +13,10 @@ LineSet LineSet::build(const std::vector<LineVertex>& segments) {
   LineSet s;
   s.count_ = int(segments.size());
   if (segments.empty()) return s;
+  s.maxHeight_ = double(std::max_element(segments.begin(), segments.end(),
+                                         [](const LineVertex& a, const LineVertex& b) {
+                                           return a.height < b.height;
+                                         })->height);
   s.vertices_ = gl::Buffer::create(segments.size() * sizeof(LineVertex), segments.data());
   s.vao_ = gl::VertexArray::create();
   s.vao_.setVertexBuffer(0, s.vertices_, sizeof(LineVertex));

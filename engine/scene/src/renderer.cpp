@@ -6,6 +6,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "atmoglobe/io/srgb.hpp"
+
 namespace atmo::scene {
 
 namespace {
@@ -13,6 +15,8 @@ namespace {
 // The present pass's variants (scene_present.frag's #defines).
 constexpr unsigned kPresentVolume = 1u << 0;
 constexpr unsigned kPresentMarker = 1u << 1;
+// The marker's ring (radius 7 px) and halo reach 10.5 px from the target (scene_present.frag).
+constexpr double kMarkerReachPx = 11.0;
 
 }  // namespace
 
@@ -80,7 +84,11 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
       settings.sunDirection
           ? *settings.sunDirection
           : glm::normalize(-camera.forward() + 0.6 * camera.up());  // a light above the camera
+  // How high above the sphere pass 1 draws anything, metres before exaggeration, and how many
+  // pixels a line reaches beyond that: outside the rectangle this bounds there is only sky.
+  double contentTop = 0.0, contentPx = 0.0;
   if (tiles) {
+    if (heights) contentTop = std::max(terrainModel_->heightfield().maxMeters(), 0.0);
     globe::TerrainStyle style;
     style.heights = settings.layers.has(Layer::Terrain);
     style.imagery = settings.layers.has(Layer::Imagery);
@@ -96,7 +104,11 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
     style.writeDepth = !comparison;  // the comparison scene draws no overlays
     sphere_.draw(device_, camera, style);
   }
-  if (!comparison) drawOverlays(camera, settings, tiles);
+  if (!comparison) {
+    const OverlayReach reach = drawOverlays(camera, settings, tiles);
+    contentTop = std::max(contentTop, reach.heightMeters);
+    contentPx = reach.px;
+  }
   timer_.endPass();
 
   volumeDrawn_ = settings.layers.has(Layer::Volume) && volume_ && tf_;
@@ -128,6 +140,10 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   const bool marker = settings.layers.has(Layer::Marker) && facing && pixel.z > 0.0;
   // The volume's image is empty outside the ray caster's footprint: there the variant without
   // it. Each pixel is written once.
+  // The sky's exact 8-bit code, for the clear and for the shader's sky pixels alike.
+  glm::vec3 skySrgb(0.0f);
+  if (!comparison)
+    for (int i = 0; i < 3; ++i) skySrgb[i] = float(io::srgbByte(double(kSkyLinear[i]))) / 255.0f;
   auto present = [&](unsigned variant, const gl::Scissor& rect) {
     gl::PipelineState state;
     state.scissor = rect;
@@ -135,6 +151,7 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
     gl::Program& p = present_.at(variant | (marker ? kPresentMarker : 0u));
     p.use();
     p.set("uColor", 0);
+    p.set("uSkySrgb", skySrgb);
     p.set("uSky", comparison ? glm::vec3(0.0f)
                              : glm::vec3(kSkyLinear[0], kSkyLinear[1], kSkyLinear[2]));
     p.set("uGlobeAlpha", comparison ? 1.0f : float(std::clamp(settings.globeOpacity, 0.0, 1.0)));
@@ -146,13 +163,30 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
     if (marker) p.set("uMarkerPx", glm::vec2(float(pixel.x), float(height_ - pixel.y)));
     device_.drawFullscreenTriangle();
   };
+  // Only the rectangle that can hold more than sky runs the pass; the rest is a clear to the
+  // sky's exact code, which the shader also writes for its own sky pixels (no seam). The pass
+  // is a fixed cost per pixel that the clear is not: at 320×240 on llvmpipe 0.8 → 0.4 ms for the
+  // globe seen whole.
   const gl::Scissor whole{0, 0, width_, height_};
+  gl::Scissor content = gl::widen(
+      globe::sphereFootprint(camera, geo::kEarthRadiusMeters + contentTop * settings.exaggeration),
+      int(std::ceil(contentPx)), width_, height_);
+  if (marker) {
+    const double x = pixel.x, y = double(height_) - pixel.y;  // GL's y runs bottom to top
+    const double r = kMarkerReachPx;
+    content = gl::unite(content, gl::scissorAround(x - r, y - r, x + r, y + r, width_, height_));
+  }
+  const gl::Scissor footprint = volumeDrawn_ ? rayCaster_.footprint() : gl::Scissor{};
+  presentRect_ = gl::unite(content, footprint);
+  if (!(presentRect_ == whole)) {
+    device_.state().apply({});
+    outputFramebuffer_.clearColor(0, glm::vec4(skySrgb, 1.0f));
+  }
   if (volumeDrawn_) {
-    const gl::Scissor footprint = rayCaster_.footprint();
-    for (const gl::Scissor& rect : gl::outside(whole, footprint)) present(0u, rect);
+    for (const gl::Scissor& rect : gl::outside(content, footprint)) present(0u, rect);
     present(kPresentVolume, footprint);
   } else {
-    present(0u, whole);
+    present(0u, content);
   }
   device_.state().apply({});
   labelsPlaced_ = 0;
@@ -249,8 +283,9 @@ void Renderer::setOverlay(Overlay overlay, std::vector<OverlayLevel> levels) {
   d.built.resize(d.levels.size());
 }
 
-void Renderer::drawOverlays(const geo::Camera& camera, const FrameSettings& settings,
-                            bool tiles) {
+Renderer::OverlayReach Renderer::drawOverlays(const geo::Camera& camera,
+                                              const FrameSettings& settings, bool tiles) {
+  OverlayReach reach;
   struct Entry {
     Overlay overlay;
     std::optional<Layer> layer;  // empty: always (user overlays)
@@ -291,7 +326,11 @@ void Renderer::drawOverlays(const geo::Camera& camera, const FrameSettings& sett
     if (!built)
       built = globe::LineSet::build(globe::tessellateLines(d.levels[level].lines, terrain, 0.5));
     lines_->draw(device_, camera, *built, k, e.style, biasPx);
+    if (built->empty()) continue;
+    reach.heightMeters = std::max(reach.heightMeters, built->maxHeightMeters());
+    reach.px = std::max(reach.px, globe::LinePass::reachPx(e.style));
   }
+  return reach;
 }
 
 void Renderer::setImagery(const io::Image& image) { terrain_->setImagery(image); }

@@ -35,6 +35,8 @@ struct Scissor {
 Scissor scissorAround(double x0, double y0, double x1, double y1, int width, int height);
 /** @brief The smallest rectangle holding both (an empty one holds nothing). */
 Scissor unite(const Scissor& a, const Scissor& b);
+/** @brief @p s grown by @p px on every side, clamped to a width × height image. */
+Scissor widen(const Scissor& s, int px, int width, int height);
 /** @brief The parts of @p whole outside @p inner: at most four rectangles. */
 std::vector<Scissor> outside(const Scissor& whole, const Scissor& inner);
 

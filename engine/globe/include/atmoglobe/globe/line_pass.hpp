@@ -19,12 +19,15 @@ class LineSet {
   static LineSet build(const std::vector<LineVertex>& segments);
   bool empty() const { return count_ == 0; }
   int vertexCount() const { return count_; }
+  /** @brief The highest vertex, metres above the sphere (0 when empty). */
+  double maxHeightMeters() const { return maxHeight_; }
 
  private:
   friend class LinePass;
   gl::Buffer vertices_;
   gl::VertexArray vao_;
   int count_ = 0;
+  double maxHeight_ = 0.0;
 };
 
 /** @brief How one set of lines looks. */
@@ -44,6 +47,9 @@ class LinePass {
    */
   void draw(gl::Device& device, const geo::Camera& camera, const LineSet& lines,
             double exaggeration, const LineStyle& style, double biasPx);
+  /** @brief How far a line's quad reaches from its centre line, pixels: half its width and
+   * the anti-aliasing fringe (overlay_lines.geom). */
+  static double reachPx(const LineStyle& style) { return 0.5 * double(style.widthPx) + 1.0; }
 
  private:
   gl::Program program_;

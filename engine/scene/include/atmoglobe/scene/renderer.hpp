@@ -139,6 +139,9 @@ class Renderer {
   /** @brief The last frame's pass 1 targets and ray caster (for tests and tools). */
   const globe::GBuffer& gbuffer() const { return gbuffer_; }
   const volume::RayCaster& rayCaster() const { return rayCaster_; }
+  /** @brief The rectangle the last frame's present pass ran in (GL window coordinates); the
+   * rest of the image was cleared to the sky. */
+  const gl::Scissor& presentRect() const { return presentRect_; }
   /** @brief Samples per pixel of the last frame's volume pass (reads back; slow). */
   VolumeSampleStats volumeSampleStats() const;
 
@@ -165,7 +168,13 @@ class Renderer {
   };
   std::map<Overlay, OverlayData> overlays_;
   std::shared_ptr<const globe::TerrainModel> terrainModel_;
-  void drawOverlays(const geo::Camera& camera, const FrameSettings& settings, bool tiles);
+  // What the overlays drew reaches: the highest line, metres above the sphere before
+  // exaggeration, and how far a line's quad reaches from its centre, pixels (0: none drawn).
+  struct OverlayReach {
+    double heightMeters = 0.0;
+    double px = 0.0;
+  };
+  OverlayReach drawOverlays(const geo::Camera& camera, const FrameSettings& settings, bool tiles);
   std::unique_ptr<globe::TileCache> tiles_;
   globe::TerrainDrawStats terrainStats_;
   volume::RayCaster rayCaster_;
@@ -176,6 +185,7 @@ class Renderer {
   // The present pass's variants, by kPresent* flags (scene_present.frag's #defines).
   std::map<unsigned, gl::Program> present_;
   gl::Texture output_;
+  gl::Scissor presentRect_;
   gl::Framebuffer outputFramebuffer_;
   gl::PassTimer timer_;
   int width_ = 0, height_ = 0;
