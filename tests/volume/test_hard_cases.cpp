@@ -365,3 +365,55 @@ TEST_CASE("an edited transfer function draws without pre-integration until its t
   REQUIRE(edited->rayCaster().preintegrationReady());
   CHECK(last.rgba == withTable.rgba);
 }
+
+TEST_CASE("rays only through what can show: the visible part's mesh keeps the picture",
+          "[volume]") {
+  // With skipping, the adaptive march's entry and exit come from a mesh around the grid points
+  // the transfer function can show. The march clips to the whole volume exactly either way,
+  // so the picture is the whole mesh's but for rounding where rays now start (a different
+  // entry point gives float parameters that differ in the last bits): at most 1 in 8 bits, on
+  // under 1 % of the pixels. Showing only the upper part of the range makes that part small.
+  const auto v = storm();
+  volume::TransferFunction tf = strongTransfer(v->validMin(), v->validMax());
+  tf.setRange(v->validMin() + 0.6 * (v->validMax() - v->validMin()), v->validMax());
+  auto r = scene::Renderer::create(test::device(), test::shaders());
+  REQUIRE(r.ok());
+  r.value()->setVolume({v, nullptr, 0.0}, volume::TextureFormat::R32F, false);
+  r.value()->setTransferFunction(tf);
+  for (const geo::LookAt& look : {geo::LookAt::fromDegrees(-74.5, 30.5, 600, -20, -50).value(),
+                                  geo::LookAt::fromDegrees(-72.5, 32.7, 9000).value()}) {
+    Case c{"", v, kIsabel, 10.0, look};
+    const geo::Camera camera =
+        geo::Camera::fromLookAt(look, kWidth, kHeight, geo::radians(45.0), c.exaggeration);
+    scene::FrameSettings frame;
+    frame.layers = scene::Layers::parse("volume").value();
+    frame.exaggeration = c.exaggeration;
+    frame.placement = placementOf(c);
+    auto picture = [&](bool visibleBounds) {
+      frame.rayCast.visibleBounds = visibleBounds;
+      REQUIRE(r.value()->render(camera, frame).ok());
+      return r.value()->readOutput();
+    };
+    const io::Image whole = picture(false);
+    const gl::Scissor wholeRect = r.value()->rayCaster().footprint();
+    const io::Image visible = picture(true);
+    const gl::Scissor visibleRect = r.value()->rayCaster().footprint();
+    // The visible part's mesh is the one drawn, and it is smaller on screen.
+    CHECK(r.value()->rayCaster().drawnMesh().originMeters !=
+          r.value()->rayCaster().mesh().originMeters);
+    CHECK(visibleRect.width * visibleRect.height < wholeRect.width * wholeRect.height);
+    std::size_t differ = 0, shown = 0;
+    int worst = 0;
+    for (std::size_t i = 0; i < whole.rgba.size(); ++i) {
+      const int d = std::abs(int(whole.rgba[i]) - int(visible.rgba[i]));
+      worst = std::max(worst, d);
+      differ += d > 0 ? 1 : 0;
+      shown += whole.rgba[i] > 0 ? 1 : 0;
+    }
+    INFO("range " << look.rangeMeters / 1000.0 << " km: " << differ << " bytes differ, worst "
+                  << worst << ", " << shown << " bytes shown");
+    CHECK(shown > 300);
+    CHECK(worst <= 1);
+    CHECK(double(differ) <= 0.01 * double(whole.rgba.size()));
+  }
+}

@@ -314,3 +314,35 @@ TEST_CASE("layer masks mark the visible layers of each brick column and its neig
   REQUIRE(at(both, 5, 0) == 4);
   REQUIRE(at(both, 5, 1) == 7);
 }
+
+TEST_CASE("the visible box holds every set column and layer, and the part it places",
+          "[volume][skipping]") {
+  // 41 × 33 × 10 voxels, 5 × 4 brick columns. One visible voxel at (20, 12, 4): column (2, 1),
+  // and with its neighbours columns 1–3 × 0–2, layers 3 and 4.
+  data::Field f{41, 33, 10, std::vector<float>(41 * 33 * 10, 0.0f)};
+  f.values[20 + 41 * (12 + 33 * 4)] = 1.0f;
+  const auto v = PreparedVolume::prepare(f, "t").value();
+  const IndexBox box = visibleBox(v.layerMasks(0.5, 1.0), v);
+  REQUIRE_FALSE(box.empty());
+  // Points of columns 1–3 (cells 8–31), 0–2 (cells 0–23), levels of layers 3–4.
+  CHECK(box == IndexBox{8, 32, 0, 24, 3, 5});
+  CHECK(visibleBox(v.layerMasks(2.0, 3.0), v).empty());
+
+  // Placed on a 40° × 32° extent from 0 to 9 km: 1° and 1 km per cell.
+  VolumePlacement p;
+  p.extent = geo::GeoExtent::fromDegrees(-80.0, 10.0, -40.0, 42.0).value();
+  p.nx = 41;
+  p.ny = 33;
+  p.nz = 10;
+  p.topMeters = 9000.0;
+  p.exaggeration = 5.0;
+  const VolumePlacement s = subPlacement(p, box);
+  CHECK(geo::degrees(s.extent.westRadians()) == Approx(-72.0).margin(1e-9));
+  CHECK(geo::degrees(s.extent.widthRadians()) == Approx(24.0).margin(1e-9));
+  CHECK(geo::degrees(s.extent.southRadians()) == Approx(10.0).margin(1e-9));
+  CHECK(geo::degrees(s.extent.northRadians()) == Approx(34.0).margin(1e-9));
+  CHECK(s.bottomMeters == Approx(3000.0));
+  CHECK(s.topMeters == Approx(5000.0));
+  CHECK(s.exaggeration == 5.0);
+  CHECK((s.nx == 25 && s.ny == 25 && s.nz == 3));
+}

@@ -1,8 +1,11 @@
 #include "atmoglobe/volume/bounding_mesh.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <glm/geometric.hpp>
+
+#include "atmoglobe/geo/earth.hpp"
 
 namespace atmo::volume {
 
@@ -112,6 +115,34 @@ BoundingMesh BoundingMesh::build(const VolumePlacement& p) {
   m.positions.reserve(points.size());
   for (const auto& q : points) m.positions.push_back(glm::vec3(q - m.originMeters));
   return m;
+}
+
+VolumePlacement subPlacement(const VolumePlacement& p, const IndexBox& box) {
+  assert(!box.empty() && box.x1 < p.nx && box.y1 < p.ny && box.z1 < p.nz);
+  auto position = [&](int a, std::size_t i, std::size_t n) {
+    return p.axes[a].empty() ? double(i) / double(n - 1) : p.axes[a].positions()[i];
+  };
+  const geo::GeoExtent& e = p.extent;
+  VolumePlacement s;
+  s.exaggeration = p.exaggeration;
+  const double span = p.topMeters - p.bottomMeters;
+  s.bottomMeters = p.bottomMeters + position(2, box.z0, p.nz) * span;
+  s.topMeters = p.bottomMeters + position(2, box.z1, p.nz) * span;
+  const double south = e.southRadians() + position(1, box.y0, p.ny) * e.heightRadians();
+  const double north = e.southRadians() + position(1, box.y1, p.ny) * e.heightRadians();
+  double west = e.westRadians(), east = e.westRadians() + e.widthRadians();
+  s.nx = p.nx;
+  if (!e.isGlobal()) {
+    west = e.westRadians() + position(0, box.x0, p.nx) * e.widthRadians();
+    east = e.westRadians() + position(0, box.x1, p.nx) * e.widthRadians();
+    s.nx = box.x1 - box.x0 + 1;
+  }
+  s.ny = box.y1 - box.y0 + 1;
+  s.nz = box.z1 - box.z0 + 1;
+  s.extent = geo::GeoExtent::fromDegrees(geo::degrees(west), geo::degrees(south),
+                                         geo::degrees(east), geo::degrees(north))
+                 .value();
+  return s;
 }
 
 }  // namespace atmo::volume

@@ -213,4 +213,30 @@ ValueRange VolumeSteps::normalization() const {
   return r;
 }
 
+IndexBox visibleBox(const std::vector<std::uint32_t>& masks, const PreparedVolume& v) {
+  const std::size_t words = v.layerMaskWords(), columns = v.bricksX() * v.bricksY();
+  assert(masks.size() == columns * words);
+  std::size_t bx0 = v.bricksX(), bx1 = 0, by0 = v.bricksY(), by1 = 0, l0 = v.layers(), l1 = 0;
+  bool any = false;
+  for (std::size_t c = 0; c < columns; ++c) {
+    for (std::size_t l = 0; l < v.layers(); ++l) {
+      if (!((masks[c * words + l / 32] >> (l % 32)) & 1u)) continue;
+      const std::size_t bx = c % v.bricksX(), by = c / v.bricksX();
+      bx0 = std::min(bx0, bx);
+      bx1 = std::max(bx1, bx);
+      by0 = std::min(by0, by);
+      by1 = std::max(by1, by);
+      l0 = std::min(l0, l);
+      l1 = std::max(l1, l);
+      any = true;
+    }
+  }
+  if (!any) return {};
+  // Column b holds cells [b·B, (b + 1)·B), so points b·B … (b + 1)·B; layer l lies between
+  // levels l and l + 1.
+  return {bx0 * kBrickSize, std::min((bx1 + 1) * kBrickSize, v.nx() - 1),
+          by0 * kBrickSize, std::min((by1 + 1) * kBrickSize, v.ny() - 1),
+          l0,               l1 + 1};
+}
+
 }  // namespace atmo::volume

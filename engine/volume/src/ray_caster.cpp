@@ -90,6 +90,37 @@ Result<RayCaster> RayCaster::create(const gl::ShaderLibrary& shaders) {
   return r;
 }
 
+RayCaster::MeshBuffers RayCaster::MeshBuffers::upload(BoundingMesh mesh) {
+  MeshBuffers b;
+  b.mesh = std::move(mesh);
+  b.vertices = gl::Buffer::create(b.mesh.positions.size() * sizeof(glm::vec3),
+                                  b.mesh.positions.data());
+  b.indices = gl::Buffer::create(b.mesh.indices.size() * sizeof(std::uint32_t),
+                                 b.mesh.indices.data());
+  b.vao = gl::VertexArray::create();
+  b.vao.setVertexBuffer(0, b.vertices, sizeof(glm::vec3));
+  b.vao.setFloatAttribute(0, 0, 3, 0);
+  b.vao.setIndexBuffer(b.indices);
+  return b;
+}
+
+bool RayCaster::boundVisible(const VolumeTexture& texture, const RayCastSettings& settings) {
+  // With empty-space skipping the adaptive march needs rays only through what can show
+  // anything: a mesh around it covers fewer pixels and starts rays nearer the data. The march
+  // still clips to the whole volume exactly, in the whole mesh's frame. (The paper's method
+  // samples the whole mesh by design.)
+  const IndexBox& box = texture.visibleBox();
+  const IndexBox whole{0, placement_.nx - 1, 0, placement_.ny - 1, 0, placement_.nz - 1};
+  if (settings.method != Method::Adaptive || !settings.emptySpaceSkipping ||
+      !settings.visibleBounds || box.empty() || box == whole)
+    return false;
+  if (!(box == visibleBox_)) {
+    visible_ = MeshBuffers::upload(BoundingMesh::build(subPlacement(placement_, box)));
+    visibleBox_ = box;
+  }
+  return true;
+}
+
 void RayCaster::setPlacement(const VolumePlacement& p) {
   const bool same =
       hasPlacement_ && p.exaggeration == placement_.exaggeration &&
@@ -103,14 +134,9 @@ void RayCaster::setPlacement(const VolumePlacement& p) {
   if (same) return;
   placement_ = p;
   hasPlacement_ = true;
-  mesh_ = BoundingMesh::build(p);
-  vertices_ =
-      gl::Buffer::create(mesh_.positions.size() * sizeof(glm::vec3), mesh_.positions.data());
-  indices_ = gl::Buffer::create(mesh_.indices.size() * sizeof(std::uint32_t), mesh_.indices.data());
-  vao_ = gl::VertexArray::create();
-  vao_.setVertexBuffer(0, vertices_, sizeof(glm::vec3));
-  vao_.setFloatAttribute(0, 0, 3, 0);
-  vao_.setIndexBuffer(indices_);
+  full_ = MeshBuffers::upload(BoundingMesh::build(p));
+  visibleBox_ = {};
+  drawnVisible_ = false;
   for (int a = 0; a < 3; ++a) {
     axisLookup_[a] = gl::Texture::create1D(gl::Format::RG32F, p.axes[a].empty() ? 2 : kLookupSize);
     if (p.axes[a].empty()) {
@@ -230,30 +256,32 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   if (!hasPlacement_ || texture.empty()) return makeError("ray caster: no volume to draw");
   if (auto s = resize(camera.widthPx(), camera.heightPx()); !s) return s;
   const VolumePlacement& p = placement_;
-  const glm::vec3 originRel(mesh_.originMeters - camera.positionMeters());
-  const int indexCount = int(mesh_.indices.size());
+  const glm::vec3 originRel(full_.mesh.originMeters - camera.positionMeters());
+  drawnVisible_ = boundVisible(texture, settings);
+  const MeshBuffers& drawn = drawnVisible_ ? visible_ : full_;
+  const int indexCount = int(drawn.mesh.indices.size());
 
   timer.beginPass("entry_exit");
   // Every target is zero outside the mesh's footprint. Only what the last frame's footprint
   // and this one's cover can differ from that, so only that is cleared.
-  const gl::Scissor footprint = meshFootprint(mesh_, camera);
+  const gl::Scissor footprint = meshFootprint(drawn.mesh, camera);
   const gl::Scissor cleared = gl::unite(footprint, lastFootprint_);
   lastFootprint_ = footprint;
   bounds_.use();
-  bounds_.set("uOriginRel", originRel);
+  bounds_.set("uOriginRel", glm::vec3(drawn.mesh.originMeters - camera.positionMeters()));
   bounds_.set("uViewProjection", camera.viewProjectionRelative());
   // Entries: nearest front faces (reversed-Z: greater is nearer).
   device.state().apply({gl::DepthTest::Off, true, gl::Blend::Off, gl::Cull::Off, cleared});
   entryFb_.bind(width_, height_);
   entryFb_.clearDepth(0.0f);
   device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Back, footprint});
-  vao_.drawIndexed(gl::Primitive::Triangles, indexCount);
+  drawn.vao.drawIndexed(gl::Primitive::Triangles, indexCount);
   // Exits: farthest back faces.
   device.state().apply({gl::DepthTest::Off, true, gl::Blend::Off, gl::Cull::Off, cleared});
   exitFb_.bind(width_, height_);
   exitFb_.clearDepth(1.0f);
   device.state().apply({gl::DepthTest::Less, true, gl::Blend::Off, gl::Cull::Front, footprint});
-  vao_.drawIndexed(gl::Primitive::Triangles, indexCount);
+  drawn.vao.drawIndexed(gl::Primitive::Triangles, indexCount);
   timer.endPass();
 
   collectPreintegration();
@@ -285,7 +313,7 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   r.use();
   globe::setCameraUniforms(r, camera);
   // The local frame at the mesh origin: rows east, north, up (scene → local).
-  const geo::Cartographic oc = geo::toCartographic(mesh_.originMeters, p.exaggeration);
+  const geo::Cartographic oc = geo::toCartographic(full_.mesh.originMeters, p.exaggeration);
   const geo::LocalFrame f = geo::localFrame(oc.longitudeRadians, oc.latitudeRadians);
   glm::dmat3 toLocal(1.0);
   for (int i = 0; i < 3; ++i) {
@@ -293,7 +321,7 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
     toLocal[i][1] = f.north[i];
     toLocal[i][2] = f.up[i];
   }
-  const double r0 = glm::length(mesh_.originMeters);
+  const double r0 = glm::length(full_.mesh.originMeters);
   r.set("uOriginRel", originRel);
   r.set("uToLocal", glm::mat3(toLocal));
   r.set("uOriginRadius", float(r0));

@@ -53,6 +53,7 @@ void VolumeTexture::updateSkipping(const VolumeSteps& steps, const TransferFunct
     const std::vector<std::uint32_t> other = steps.next->layerMasks(range[0], range[1]);
     for (std::size_t i = 0; i < masks.size(); ++i) masks[i] |= other[i];
   }
+  visibleBox_ = volume::visibleBox(masks, v);
   const std::vector<std::uint16_t> nearest =
       nearestVisibleLayers(masks, v.bricksX() * v.bricksY(), v.layers());
   if (nearestVisible_.name() == 0 || nearestVisible_.width() != int(v.bricksX()) ||

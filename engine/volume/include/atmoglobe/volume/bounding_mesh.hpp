@@ -18,6 +18,7 @@
 
 #include "atmoglobe/geo/extent.hpp"
 #include "atmoglobe/volume/axis_map.hpp"
+#include "atmoglobe/volume/prepared_volume.hpp"
 
 namespace atmo::volume {
 
@@ -48,5 +49,12 @@ struct BoundingMesh {
    */
   static BoundingMesh build(const VolumePlacement& placement);
 };
+
+/**
+ * @brief Where the grid points @p box of @p placement lie: the extent and altitude range they
+ * span, with uniform axes (the mesh needs no more). A 360° extent keeps its whole longitude
+ * range, since a box's longitudes there may wrap. @p box must not be empty.
+ */
+VolumePlacement subPlacement(const VolumePlacement& placement, const IndexBox& box);
 
 }  // namespace atmo::volume

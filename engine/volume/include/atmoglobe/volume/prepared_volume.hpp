@@ -94,6 +94,20 @@ class PreparedVolume {
 std::vector<std::uint16_t> nearestVisibleLayers(const std::vector<std::uint32_t>& masks,
                                                 std::size_t columns, std::size_t layers);
 
+/** @brief Grid points [x0, x1] × [y0, y1] × [z0, z1] (inclusive); empty when x1 < x0. */
+struct IndexBox {
+  std::size_t x0 = 1, x1 = 0, y0 = 1, y1 = 0, z0 = 1, z1 = 0;
+  bool empty() const { return x1 < x0; }
+  bool operator==(const IndexBox&) const = default;
+};
+
+/**
+ * @brief The box of grid points around every set column and layer of layerMasks() for @p v:
+ * outside it a ray meets nothing the transfer function shows (the masks already hold each
+ * column's neighbours, trilinear footprints included). Empty when no bit is set.
+ */
+IndexBox visibleBox(const std::vector<std::uint32_t>& masks, const PreparedVolume& v);
+
 /**
  * @brief What is drawn at a fractional time: a step, and optionally the next one blended in.
  * value = (1 − f)·current + f·next and validity likewise, before the ≥ 0.5 rule.

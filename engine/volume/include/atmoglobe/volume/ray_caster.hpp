@@ -36,6 +36,11 @@ struct RayCastSettings {
   /** @brief Step in voxel lengths along the ray for the adaptive method. */
   double stepVoxels = 0.5;
   bool emptySpaceSkipping = true;
+  /**
+   * @brief Adaptive method with skipping: entry and exit from a mesh around the grid points
+   * that can show anything (VolumeTexture::visibleBox()), not the whole volume's.
+   */
+  bool visibleBounds = true;
   bool earlyTermination = true;
   /**
    * @brief Adaptive method: each step's segment from the pre-integrated table (front and back
@@ -92,7 +97,11 @@ class RayCaster {
   const gl::Texture& exit() const { return exit_; }
   /** @brief Per pixel: x = samples taken. */
   const gl::Texture& statistics() const { return stats_; }
-  const BoundingMesh& mesh() const { return mesh_; }
+  /** @brief The whole volume's bounding mesh. */
+  const BoundingMesh& mesh() const { return full_.mesh; }
+  /** @brief The mesh the last render's entry and exit came from: the whole volume's, or, for
+   * the adaptive march with empty-space skipping, the one around what can show anything. */
+  const BoundingMesh& drawnMesh() const { return drawnVisible_ ? visible_.mesh : full_.mesh; }
 
  private:
   Status resize(int width, int height);
@@ -106,9 +115,19 @@ class RayCaster {
   std::map<unsigned, gl::Program> raycast_;  // by variant flags
   VolumePlacement placement_;
   bool hasPlacement_ = false;
-  BoundingMesh mesh_;
-  gl::Buffer vertices_, indices_;
-  gl::VertexArray vao_;
+  // A bounding mesh on the GPU.
+  struct MeshBuffers {
+    BoundingMesh mesh;
+    gl::Buffer vertices, indices;
+    gl::VertexArray vao;
+    static MeshBuffers upload(BoundingMesh mesh);
+  };
+  // Whether entry and exit are drawn from visible_ for these settings (built if need be).
+  bool boundVisible(const VolumeTexture& texture, const RayCastSettings& settings);
+  MeshBuffers full_;     // the whole volume's; the march's frame is at its origin
+  MeshBuffers visible_;  // around visibleBox_
+  IndexBox visibleBox_;  // what visible_ was built for (empty: not built)
+  bool drawnVisible_ = false;  // the last render drew visible_
   gl::Texture transfer_;
   gl::Texture preint_;  // the transfer function's pre-integrated segments
   bool preintStale_ = false;  // preint_ is not tf_'s

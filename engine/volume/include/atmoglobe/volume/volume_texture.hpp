@@ -30,6 +30,8 @@ class VolumeTexture {
    * may hold something visible (RG16UI; 0xFFFF: none). See nearestVisibleLayers().
    */
   const gl::Texture& nearestVisible() const { return nearestVisible_; }
+  /** @brief The grid points around everything the transfer function shows (visibleBox()). */
+  const IndexBox& visibleBox() const { return visibleBox_; }
   TextureFormat format() const { return format_; }
   /** @brief The range R8 is normalised over (value = min + stored · (max − min)). */
   double normalizedMin() const { return normMin_; }
@@ -38,6 +40,7 @@ class VolumeTexture {
 
  private:
   gl::Texture values_, next_, nearestVisible_;
+  IndexBox visibleBox_;
   bool hasNext_ = false;
   double fraction_ = 0.0;
   TextureFormat format_ = TextureFormat::R32F;
