@@ -33,8 +33,8 @@ def main(path):
     print(f"Renderer: `{rows[0]['renderer']}`, image {rows[0]['width']}x{rows[0]['height']}.\n")
     print("### Adaptive (default, 0.5 voxel) against paper/128, every view\n")
     print("| k | distance km | paper/128 ms | adaptive ms | time ratio paper/adaptive | "
-          "paper RMSE | adaptive RMSE | adaptive max err |")
-    print("|---|---|---|---|---|---|---|---|")
+          "paper RMSE | adaptive RMSE | error ratio adaptive/paper | adaptive max err |")
+    print("|---|---|---|---|---|---|---|---|---|")
     ratios, slower, err_ok, err_strict = [], 0, 0, 0
     for (k, d), v in sorted(by_view.items()):
         p, a = v.get("paper/128"), v.get("adaptive/0.5")
@@ -46,8 +46,11 @@ def main(path):
         slower += ta > tp
         err_ok += ea <= ep + 0.005
         err_strict += ea <= ep
+        # As in summary.md: an error ratio means something only when both RMSEs exceed 0.01
+        # (below that a handful of pixels one 8-bit step off decide).
+        er = f"{ea / ep:.2f}" if ep > 0.01 and ea > 0.01 else "—"
         print(f"| {k:g} | {d:.0f} | {tp:.1f} | {ta:.1f} | {tp / ta:.2f} | {ep:.3f} | {ea:.3f} | "
-              f"{float(a['max_err']):.0f} |")
+              f"{er} | {float(a['max_err']):.0f} |")
     print(f"\nMedian time ratio {statistics.median(ratios):.2f} (target ≥ 3); adaptive slower in "
           f"{slower} of {len(ratios)} views; adaptive RMSE ≤ paper RMSE in {err_strict} of "
           f"{len(ratios)} views (≤ paper + 0.005 in {err_ok}).\n")
