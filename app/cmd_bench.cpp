@@ -31,27 +31,29 @@ struct Config {
   bool preintegrated = true;
   bool half = false;  // the viewer's frame while the camera moves: half size, scaled up
   bool visibleBounds = true;  // false: entry and exit from the whole volume's mesh
+  bool earlyStop = true;      // adaptive: early ray termination
   std::string label() const {
     if (cartesian) return fmt::format("cartesian/{}", setting);
     return method == volume::Method::Paper
                ? fmt::format("paper/{}", int(setting))
-               : fmt::format("adaptive/{}{}{}{}{}{}", setting,
+               : fmt::format("adaptive/{}{}{}{}{}{}{}", setting,
                              format == volume::TextureFormat::R32F
                                  ? ""
                                  : std::string("/") + volume::toString(format),
                              skipping ? "" : "/no-skip", preintegrated ? "" : "/no-preint",
-                             visibleBounds ? "" : "/whole-mesh", half ? "/half" : "");
+                             visibleBounds ? "" : "/whole-mesh", earlyStop ? "" : "/no-early-stop",
+                             half ? "/half" : "");
   }
 };
 
-// results.csv's method column: paper, adaptive (with -noskip, -nopreint, -wholemesh, -half
-// where those apply) or cartesian.
+// results.csv's method column: paper, adaptive (with -noskip, -nopreint, -wholemesh,
+// -noearlystop, -half where those apply) or cartesian.
 std::string methodColumn(const Config& c) {
   if (c.cartesian) return "cartesian";
   if (c.method == volume::Method::Paper) return "paper";
   return std::string("adaptive") + (c.skipping ? "" : "-noskip") +
          (c.preintegrated ? "" : "-nopreint") + (c.visibleBounds ? "" : "-wholemesh") +
-         (c.half ? "-half" : "");
+         (c.earlyStop ? "" : "-noearlystop") + (c.half ? "-half" : "");
 }
 
 // What the viewer shows while the camera moves: the half-size frame scaled up to the window by
@@ -83,8 +85,8 @@ io::Image scaleUp(const io::Image& small, int width, int height) {
   return out;
 }
 
-// A configuration from its label: paper/N,
-// adaptive/STEP[/r16f|/r8][/no-skip][/no-preint][/whole-mesh][/half] or cartesian/SCALE.
+// A configuration from its label: paper/N, cartesian/SCALE or
+// adaptive/STEP[/r16f|/r8][/no-skip][/no-preint][/whole-mesh][/no-early-stop][/half].
 Result<Config> parseConfig(const std::string& label) {
   std::vector<std::string> parts;
   for (std::size_t from = 0;;) {
@@ -95,8 +97,8 @@ Result<Config> parseConfig(const std::string& label) {
   }
   const auto bad = [&](const std::string& why) {
     return makeError(fmt::format("configuration '{}': {} (expected paper/N, "
-                                 "adaptive/STEP[/r16f|/r8][/no-skip][/no-preint][/whole-mesh][/half] or "
-                                 "cartesian/SCALE)",
+                                 "adaptive/STEP[/r16f|/r8][/no-skip][/no-preint][/whole-mesh]"
+                                 "[/no-early-stop][/half] or cartesian/SCALE)",
                                  label, why));
   };
   if (parts.size() < 2) return bad("no setting");
@@ -128,6 +130,8 @@ Result<Config> parseConfig(const std::string& label) {
         c.preintegrated = false;
       } else if (parts[i] == "whole-mesh") {
         c.visibleBounds = false;
+      } else if (parts[i] == "no-early-stop") {
+        c.earlyStop = false;
       } else if (parts[i] == "half") {
         c.half = true;
       } else if (auto f = volume::parseTextureFormat(parts[i]); f) {
@@ -306,7 +310,7 @@ int runBench(const BenchCommand& cmd) {
         frame.rayCast.emptySpaceSkipping = c.skipping;
         frame.rayCast.preintegrated = c.preintegrated;
         frame.rayCast.visibleBounds = c.visibleBounds;
-        frame.rayCast.earlyTermination = c.method == Method::Adaptive;
+        frame.rayCast.earlyTermination = c.method == Method::Adaptive && c.earlyStop;
         if (c.cartesian) {
           frame.cartesian = baselines.at(k).volume.box;
           frame.rayCast.stepVoxels = 0.5;  // half the smallest voxel side

@@ -19,6 +19,7 @@ def label(row):
     extra += "/no-skip" if "-noskip" in method else ""
     extra += "/no-preint" if "-nopreint" in method else ""
     extra += "/whole-mesh" if "-wholemesh" in method else ""
+    extra += "/no-early-stop" if "-noearlystop" in method else ""
     extra += "/half" if "-half" in method else ""
     return f"adaptive/{setting}{extra}"
 
