@@ -119,9 +119,7 @@ BoundingMesh BoundingMesh::build(const VolumePlacement& p) {
 
 VolumePlacement subPlacement(const VolumePlacement& p, const IndexBox& box) {
   assert(!box.empty() && box.x1 < p.nx && box.y1 < p.ny && box.z1 < p.nz);
-  auto position = [&](int a, std::size_t i, std::size_t n) {
-    return p.axes[a].empty() ? double(i) / double(n - 1) : p.axes[a].positions()[i];
-  };
+  auto position = [&](int a, std::size_t i, std::size_t n) { return gridPosition(p, a, i, n); };
   const geo::GeoExtent& e = p.extent;
   VolumePlacement s;
   s.exaggeration = p.exaggeration;

@@ -152,9 +152,7 @@ void RayCaster::setPlacement(const VolumePlacement& p) {
     axisLookup_[a].uploadFloat(texels, 2);
   }
   // Grid position i of n along axis a, normalised (0 at the first edge, 1 at the last).
-  auto position = [&](int a, std::size_t i, std::size_t n) {
-    return p.axes[a].empty() ? double(i) / double(n - 1) : p.axes[a].positions()[i];
-  };
+  auto position = [&](int a, std::size_t i, std::size_t n) { return gridPosition(p, a, i, n); };
   // Each level's true altitude, for the march's exact level crossings.
   std::vector<float> heights(p.nz);
   for (std::size_t k = 0; k < p.nz; ++k)

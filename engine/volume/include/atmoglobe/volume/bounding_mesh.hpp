@@ -33,6 +33,14 @@ struct VolumePlacement {
   AxisMap axes[3];
 };
 
+/**
+ * @brief Normalised coordinate 0…1 of grid point @p i of @p n along @p axis (0 lon, 1 lat,
+ * 2 vertical): evenly spaced, or the axis map's position where it is non-uniform.
+ */
+inline double gridPosition(const VolumePlacement& p, int axis, std::size_t i, std::size_t n) {
+  return p.axes[axis].empty() ? double(i) / double(n - 1) : p.axes[axis].positions()[i];
+}
+
 struct BoundingMesh {
   /** @brief Scene-space origin of the vertices (the extent's centre on the bottom shell). */
   glm::dvec3 originMeters{0.0};
