@@ -148,7 +148,7 @@ Result<Config> parseConfig(const std::string& label) {
 
 struct Row {
   Config config;
-  double distanceKm, vscale;
+  double distanceKm, exaggeration;
   int width, height;
   double msMedian, msMin, msMax;
   std::size_t covered;
@@ -203,11 +203,11 @@ int runBench(const BenchCommand& cmd) {
     return kExitFailure;
   }
   sizeText.data = cmd.data;
-  if (auto s = openData(sizeText, *options); !s) {
+  if (auto s = openData(sizeText.globe, *options); !s) {
     printError("bench", s.error().message);
     return kExitFailure;
   }
-  const LoadedVolume& loaded = *options->loaded;
+  const volume::LoadedVolume& loaded = *options->loaded;
   auto context = gl::HeadlessContext::create(false);
   if (!context) {
     printError("bench", context.error().message);
@@ -260,7 +260,6 @@ int runBench(const BenchCommand& cmd) {
       const geo::Camera camera = geo::Camera::fromLookAt(look, w, h, geo::radians(kFovYDegrees), k);
       reference::ReferenceScene scene;
       scene.placement = loaded.placement;
-      scene.placement.exaggeration = k;
       scene.steps = loaded.steps;
       scene.transfer = &loaded.transfer;
       scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
@@ -268,17 +267,15 @@ int runBench(const BenchCommand& cmd) {
       for (const Config& c : configs) {
         if (!refs.count(c.format)) {
           scene.format = c.format;
-          refs[c.format] = reference::render(camera, scene);
+          refs[c.format] = reference::render(camera, scene, k);
         }
         const std::string key =
             c.cartesian ? fmt::format("cartesian k={}", k) : volume::toString(c.format);
         if (c.cartesian && !baselines.count(k)) {
-          volume::VolumePlacement placed = loaded.placement;
-          placed.exaggeration = k;
           Baseline b;
           b.scale = c.setting;
           for (;;) {
-            auto resampled = volume::resampleCartesian(*loaded.steps.current, placed, b.scale,
+            auto resampled = volume::resampleCartesian(*loaded.steps.current, loaded.placement, k, b.scale,
                                                        kMaxBaselineVoxels);
             if (resampled) {
               b.volume = std::move(resampled.value());
@@ -370,9 +367,9 @@ int runBench(const BenchCommand& cmd) {
     csv += fmt::format(
         "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
         methodColumn(r.config),
-        csvNumber(r.config.cartesian ? baselines.at(r.vscale).scale : r.config.setting),
+        csvNumber(r.config.cartesian ? baselines.at(r.exaggeration).scale : r.config.setting),
         volume::toString(r.config.format), csvNumber(r.distanceKm),
-        csvNumber(r.vscale), r.width, r.height, csvNumber(r.msMedian), csvNumber(r.msMin),
+        csvNumber(r.exaggeration), r.width, r.height, csvNumber(r.msMedian), csvNumber(r.msMin),
         csvNumber(r.msMax), r.covered, csvNumber(r.samplesPerPixel), csvNumber(r.error.rmse),
         csvNumber(r.error.maxError), csvNumber(r.error.psnr), rendererName);
   const std::filesystem::path out(cmd.out);
@@ -386,7 +383,7 @@ int runBench(const BenchCommand& cmd) {
   for (const Row& r : rows)
     for (const auto& [pass, ms] : r.passes)
       passesCsv += fmt::format("{},{},{},{},{}\n", r.config.label(), csvNumber(r.distanceKm),
-                               csvNumber(r.vscale), pass, csvNumber(ms));
+                               csvNumber(r.exaggeration), pass, csvNumber(ms));
   if (auto s = io::writeFileAtomic(out / "passes.csv", passesCsv); !s) {
     printError("bench", s.error().message);
     return kExitFailure;
@@ -395,7 +392,7 @@ int runBench(const BenchCommand& cmd) {
   // summary.md: adaptive (default) against paper/128 per view.
   auto find = [&](const std::string& label, double d, double k) -> const Row* {
     for (const Row& r : rows)
-      if (r.config.label() == label && r.distanceKm == d && r.vscale == k) return &r;
+      if (r.config.label() == label && r.distanceKm == d && r.exaggeration == k) return &r;
     return nullptr;
   };
   std::string md = fmt::format(

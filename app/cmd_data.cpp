@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
+#include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/isabel.hpp"
 #include "commands.hpp"
 
@@ -21,20 +23,21 @@ nlohmann::ordered_json numberOrNull(double v) {
 double minOf(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 double maxOf(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
 
-Result<data::OpenOptions> openOptions(const std::string& gridText) {
-  data::OpenOptions o;
-  if (!gridText.empty()) {
-    auto g = data::GridSize::parse(gridText);
-    if (!g) return g.error();
-    o.syntheticGrid = g.value();
-  }
-  return o;
+// --steps A-B (or A), 1-based hours within the 48 of Isabel.
+Result<std::pair<std::size_t, std::size_t>> parseSteps(const std::string& text) {
+  const auto parts = splitList(text, '-');
+  std::optional<long long> a = parts.size() <= 2 ? parseInteger(parts[0]) : std::nullopt;
+  std::optional<long long> b = parts.size() == 2 ? parseInteger(parts[1]) : a;
+  const long long last = static_cast<long long>(data::isabel::kSteps);
+  if (!a || !b || *a < 1 || *b < *a || *b > last)
+    return makeError(fmt::format("--steps '{}': expected A-B (or A) within 1-{}", text, last));
+  return std::pair{std::size_t(*a), std::size_t(*b)};
 }
 
 }  // namespace
 
 int runInfo(const InfoCommand& cmd) {
-  auto options = openOptions(cmd.grid);
+  auto options = parseOpenOptions(cmd.grid);
   if (!options) {
     printError("info", options.error().message);
     return kExitUsage;
@@ -154,24 +157,19 @@ int runInfo(const InfoCommand& cmd) {
 }
 
 int runMakeIsabel(const MakeIsabelCommand& cmd) {
-  auto options = openOptions(cmd.grid);
+  auto options = parseOpenOptions(cmd.grid);
   if (!options) {
     printError("make-isabel", options.error().message);
     return kExitUsage;
   }
   std::size_t first = 1, last = data::isabel::kSteps;
   if (!cmd.steps.empty()) {
-    unsigned a = 0, b = 0;
-    char dash = 0, extra = 0;
-    const int n = std::sscanf(cmd.steps.c_str(), "%u%c%u%c", &a, &dash, &b, &extra);
-    if (n == 1) b = a;
-    if (!((n == 1) || (n == 3 && dash == '-')) || a < 1 || b < a || b > data::isabel::kSteps) {
-      printError("make-isabel", fmt::format("--steps '{}': expected A-B (or A) within 1-{}",
-                                            cmd.steps, data::isabel::kSteps));
+    auto steps = parseSteps(cmd.steps);
+    if (!steps) {
+      printError("make-isabel", steps.error().message);
       return kExitUsage;
     }
-    first = a;
-    last = b;
+    std::tie(first, last) = steps.value();
   }
   auto dataset = data::openDataset("synthetic:isabel", options.value());
   const data::Dataset& d = *dataset.value();

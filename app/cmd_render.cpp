@@ -26,7 +26,6 @@ Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camer
     return makeError("--renderer reference draws the comparison scene only: use --layers volume");
   reference::ReferenceScene scene;
   scene.placement = o.loaded->placement;
-  scene.placement.exaggeration = o.frame.exaggeration;
   scene.steps = o.loaded->steps;
   scene.format = o.loaded->format;
   scene.transfer = &o.loaded->transfer;
@@ -35,7 +34,7 @@ Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camer
                  scene::kComparisonSphereLinear[2]);
   reference::ReferenceOptions options;
   options.stepVoxels = step;
-  return reference::render(camera, scene, options);
+  return reference::render(camera, scene, o.frame.exaggeration, options);
 }
 
 }  // namespace
@@ -63,7 +62,7 @@ int runRender(const RenderCommand& cmd) {
     }
     compareTo = std::move(ref.value());
   }
-  if (auto s = openData(cmd.view, *options); !s) {
+  if (auto s = openData(cmd.view.globe, *options); !s) {
     printError("render", s.error().message);
     return kExitFailure;
   }

@@ -45,7 +45,7 @@ int runView(const ViewCommand& cmd) {
       return kExitUsage;
     }
   }
-  if (auto s = openData(cmd.view, *options); !s) {
+  if (auto s = openData(cmd.view.globe, *options); !s) {
     printError("view", s.error().message);
     return kExitFailure;
   }

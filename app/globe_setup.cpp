@@ -10,6 +10,7 @@
 #include <limits>
 #include <tuple>
 
+#include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/globe/vectors.hpp"
 
@@ -51,12 +52,11 @@ Status validateGlobeOptions(const GlobeOptionsText& t, scene::FrameSettings& fra
     return makeError(fmt::format("--globe-opacity {}: expected 0.05..1", t.globeOpacity));
   frame.globeOpacity = t.globeOpacity;
   if (!t.sun.empty()) {
-    double lon = 0.0, lat = 0.0;
-    char extra = 0;
-    if (std::sscanf(t.sun.c_str(), "%lf,%lf%c", &lon, &lat, &extra) != 2 || !std::isfinite(lon) ||
-        !std::isfinite(lat) || std::abs(lat) > 90.0)
-      return makeError(fmt::format(
-          "--sun '{}': expected LON,LAT in degrees with latitude in -90..90", t.sun));
+    const char* expected = "LON,LAT in degrees with latitude in -90..90";
+    auto v = parseNumberList("--sun", t.sun, 2, expected);
+    if (!v) return v.error();
+    const double lon = (*v)[0], lat = (*v)[1];
+    if (std::abs(lat) > 90.0) return makeError(fmt::format("--sun '{}': expected {}", t.sun, expected));
     frame.sunDirection = geo::surfaceNormal(geo::radians(lon), geo::radians(lat));
   }
   return Ok{};

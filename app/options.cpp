@@ -2,48 +2,17 @@
 
 #include <spdlog/spdlog.h>
 
+#include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/geo/earth.hpp"
 
 #include <fmt/format.h>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <vector>
 
 namespace atmo::app {
-
-namespace {
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t at = s.find(sep, start);
-    parts.push_back(s.substr(start, at == std::string::npos ? std::string::npos : at - start));
-    if (at == std::string::npos) break;
-    start = at + 1;
-  }
-  return parts;
-}
-
-std::optional<double> parseNumber(const std::string& s) {
-  double v = 0.0;
-  const char* end = s.data() + s.size();
-  auto [ptr, ec] = std::from_chars(s.data(), end, v);
-  if (ec != std::errc() || ptr != end || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
-std::optional<int> parseInt(const std::string& s) {
-  int v = 0;
-  const char* end = s.data() + s.size();
-  auto [ptr, ec] = std::from_chars(s.data(), end, v);
-  if (ec != std::errc() || ptr != end) return std::nullopt;
-  return v;
-}
-
-}  // namespace
 
 void addViewOptions(CLI::App& c, ViewOptionsText& t, const std::string& defaultSize) {
   t.size = defaultSize;
@@ -54,7 +23,7 @@ void addViewOptions(CLI::App& c, ViewOptionsText& t, const std::string& defaultS
   c.add_option("--camera", t.camera,
                "LON,LAT,RANGE_KM[,HEADING_DEG,PITCH_DEG]: look at that ground point from that "
                "range (heading 0 = north up, pitch -90 = straight down); default frames the data");
-  c.add_option("--vscale", t.vscale, "Vertical exaggeration k (0 < k <= 1000)")
+  c.add_option("--vscale", t.exaggeration, "Vertical exaggeration k (0 < k <= 1000)")
       ->capture_default_str();
   c.add_option("--layers", t.layers,
                fmt::format("Comma-separated layers: {}", fmt::join(scene::Layers::names(), ",")))
@@ -69,40 +38,53 @@ void addViewOptions(CLI::App& c, ViewOptionsText& t, const std::string& defaultS
   addGlobeOptions(c, t.globe);
 }
 
+namespace {
+
+Status parseSize(const std::string& text, ViewOptions& o) {
+  const auto parts = splitList(text, 'x');
+  std::optional<long long> w, h;
+  if (parts.size() == 2) w = parseInteger(parts[0]), h = parseInteger(parts[1]);
+  if (!w || !h || !kImageSideLimits.contains(*w) || !kImageSideLimits.contains(*h))
+    return makeError(fmt::format("--size '{}': expected WxH with whole numbers of pixels from {} to {}",
+                                 text, kImageSideLimits.min, kImageSideLimits.max));
+  o.widthPx = int(*w);
+  o.heightPx = int(*h);
+  return Ok{};
+}
+
+Result<geo::LookAt> parseCamera(const std::string& text) {
+  const auto parts = splitList(text, ',');
+  std::vector<double> v;
+  for (const auto& p : parts) {
+    const auto n = parseNumber(p);
+    if (!n) break;
+    v.push_back(*n);
+  }
+  if ((parts.size() != 3 && parts.size() != 5) || v.size() != parts.size())
+    return makeError(fmt::format(
+        "--camera '{}': expected LON,LAT,RANGE_KM[,HEADING_DEG,PITCH_DEG] as numbers", text));
+  auto lookAt = v.size() == 5 ? geo::LookAt::fromDegrees(v[0], v[1], v[2], v[3], v[4])
+                              : geo::LookAt::fromDegrees(v[0], v[1], v[2]);
+  if (!lookAt) return makeError(fmt::format("--camera '{}': {}", text, lookAt.error().message));
+  return lookAt.value();
+}
+
+}  // namespace
+
 Result<ViewOptions> validate(const ViewOptionsText& t) {
   ViewOptions o;
-  {
-    const auto parts = split(t.size, 'x');
-    std::optional<int> w, h;
-    if (parts.size() == 2) w = parseInt(parts[0]), h = parseInt(parts[1]);
-    if (!w || !h || *w < 1 || *h < 1 || *w > 16384 || *h > 16384)
-      return makeError(fmt::format(
-          "--size '{}': expected WxH with whole numbers of pixels from 1 to 16384", t.size));
-    o.widthPx = *w;
-    o.heightPx = *h;
-  }
+  if (!t.data.empty()) o.dataSpec = t.data;
+  if (auto s = parseSize(t.size, o); !s) return s.error();
   if (!t.camera.empty()) {
-    const auto parts = split(t.camera, ',');
-    std::vector<double> v;
-    for (const auto& p : parts) {
-      const auto n = parseNumber(p);
-      if (!n) break;
-      v.push_back(*n);
-    }
-    if ((parts.size() != 3 && parts.size() != 5) || v.size() != parts.size())
-      return makeError(
-          fmt::format("--camera '{}': expected LON,LAT,RANGE_KM[,HEADING_DEG,"
-                      "PITCH_DEG] as numbers",
-                      t.camera));
-    auto lookAt = v.size() == 5 ? geo::LookAt::fromDegrees(v[0], v[1], v[2], v[3], v[4])
-                                : geo::LookAt::fromDegrees(v[0], v[1], v[2]);
-    if (!lookAt)
-      return makeError(fmt::format("--camera '{}': {}", t.camera, lookAt.error().message));
+    auto lookAt = parseCamera(t.camera);
+    if (!lookAt) return lookAt.error();
     o.lookAt = lookAt.value();
   }
-  if (!(t.vscale > 0.0) || t.vscale > 1000.0 || !std::isfinite(t.vscale))
-    return makeError(fmt::format("--vscale {}: expected a number in (0, 1000]", t.vscale));
-  o.frame.exaggeration = t.vscale;
+  if (!(t.exaggeration > 0.0) || t.exaggeration > geo::kMaxExaggeration ||
+      !std::isfinite(t.exaggeration))
+    return makeError(fmt::format("--vscale {}: expected a number in (0, {}]", t.exaggeration,
+                                 geo::kMaxExaggeration));
+  o.frame.exaggeration = t.exaggeration;
   auto layers = scene::Layers::parse(t.layers);
   if (!layers) return layers.error();
   o.frame.layers = layers.value();
@@ -111,7 +93,12 @@ Result<ViewOptions> validate(const ViewOptionsText& t) {
   }
   o.statsPath = t.statsPath;
   o.glDebug = t.glDebug;
-  if (auto s = validateVolumeOptions(t.volume); !s) return s.error();
+  auto volume = parseVolumeOptions(t.volume);
+  if (!volume) return volume.error();
+  o.volume = std::move(volume.value());
+  auto open = parseOpenOptions(t.volume.grid);
+  if (!open) return open.error();
+  o.open = open.value();
   if (auto s = validateGlobeOptions(t.globe, o.frame); !s) return s.error();
   return o;
 }
@@ -142,18 +129,15 @@ Status checkOutputPath(const std::string& option, const std::string& path) {
   return Ok{};
 }
 
-Status openData(const ViewOptionsText& text, ViewOptions& options) {
-  auto openOptions = dataOpenOptions(text.volume);
-  if (!openOptions) return openOptions.error();
-  auto dataset =
-      data::openDataset(text.data.empty() ? "synthetic:isabel" : text.data, openOptions.value());
+Status openData(const GlobeOptionsText& globeText, ViewOptions& options) {
+  auto dataset = data::openDataset(options.dataSpec, options.open);
   if (!dataset) return dataset.error();
   for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
   options.dataset = std::shared_ptr<const data::Dataset>(std::move(dataset.value()));
   const data::Dataset& d = *options.dataset;
   options.dataExtent = d.extent();
   if (options.frame.layers.has(scene::Layer::Volume)) {
-    auto loaded = loadVolume(d, text.volume);
+    auto loaded = volume::loadVolume(options.dataset, options.volume);
     if (!loaded) return loaded.error();
     options.dataExtent = loaded->placement.extent;
     options.loaded = std::move(loaded.value());
@@ -165,7 +149,7 @@ Status openData(const ViewOptionsText& text, ViewOptions& options) {
     else
       spdlog::warn("track: {}; no track drawn", track.error().message);
   }
-  auto globe = loadGlobe(text.globe, options.frame.layers);
+  auto globe = loadGlobe(globeText, options.frame.layers);
   if (!globe) return globe.error();
   options.globe = std::move(globe.value());
   return Ok{};
@@ -187,7 +171,7 @@ void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
     renderer.setMarks(scene::Overlay::Track, std::move(marks));
   }
   if (!options.loaded) return;
-  const LoadedVolume& v = *options.loaded;
+  const volume::LoadedVolume& v = *options.loaded;
   renderer.setVolume(v.steps, v.format, v.placement.extent.isGlobal());
   renderer.setTransferFunction(v.transfer);
   frame.placement = v.placement;

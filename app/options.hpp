@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/data/track.hpp"
 #include "atmoglobe/geo/camera.hpp"
@@ -22,7 +23,7 @@ struct ViewOptionsText {
   std::string data;
   std::string size;
   std::string camera;
-  double vscale = 1.0;
+  double exaggeration = 1.0;  // --vscale
   std::string layers;
   std::string statsPath;
   std::string statePath;
@@ -31,8 +32,14 @@ struct ViewOptionsText {
   GlobeOptionsText globe;
 };
 
-/** Validated options. */
+/** Validated options: every value typed and checked. */
 struct ViewOptions {
+  /** DATA as given (synthetic:isabel when none). */
+  std::string dataSpec = "synthetic:isabel";
+  /** How DATA opens (the synthetic grid). */
+  data::OpenOptions open;
+  /** The volume to draw, when the volume layer is on. */
+  volume::VolumeRequest volume;
   int widthPx = 0;
   int heightPx = 0;
   std::optional<geo::LookAt> lookAt;  // empty: frame the data
@@ -41,8 +48,8 @@ struct ViewOptions {
   bool glDebug = false;
   /** Extent of the opened dataset: what the default camera frames. */
   geo::GeoExtent dataExtent = geo::GeoExtent::global();
-  /** The step to draw, when the volume layer is on. */
-  std::optional<LoadedVolume> loaded;
+  /** The step to draw (and the stream it came from), when the volume layer is on. */
+  std::optional<volume::LoadedVolume> loaded;
   /** Terrain and imagery, when those layers are on. */
   LoadedGlobe globe;
   /** The opened dataset (the viewer keeps reading steps from it). */
@@ -62,14 +69,16 @@ geo::Camera makeCamera(const ViewOptions& options, int widthPx, int heightPx);
 /** Checks that a file can be written at @p path (its folder exists, it is not a folder). */
 Status checkOutputPath(const std::string& option, const std::string& path);
 /**
- * Opens DATA (default synthetic:isabel), records the extent the camera frames and, when the
- * volume layer is on, reads and prepares the step to draw.
+ * Opens DATA, records the extent the camera frames and, when the volume layer is on, reads and
+ * prepares the step to draw; loads the globe's files (@p globe: their option text).
  */
-Status openData(const ViewOptionsText& text, ViewOptions& options);
+Status openData(const GlobeOptionsText& globe, ViewOptions& options);
 /** Hands the loaded volume (if any) and globe files to the renderer; fills the frame's settings. */
 void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
                  scene::FrameSettings& frame);
 
+/** Pixels a side of a picture or window may have. */
+inline constexpr Limits<long long> kImageSideLimits{1, 16384};
 /** Vertical field of view of every camera the app makes. */
 inline constexpr double kFovYDegrees = 45.0;
 

@@ -95,7 +95,7 @@ void applyState(const ViewState& s, const CLI::App& c, ViewOptionsText& t) {
                            geo::degrees(s.camera.latitudeRadians), s.camera.rangeMeters / 1000.0,
                            geo::degrees(s.camera.headingRadians),
                            geo::degrees(s.camera.pitchRadians));
-  if (unset("--vscale")) t.vscale = s.exaggeration;
+  if (unset("--vscale")) t.exaggeration = s.exaggeration;
   if (unset("--layers") && !s.layers.empty()) t.layers = s.layers;
   if (unset("--tf") && unset("--range") && !s.transferJson.empty())
     t.volume.transferJson = s.transferJson;

@@ -13,8 +13,9 @@
 namespace atmo::app {
 
 ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
-    : dataSpec_(cmd.view.data.empty() ? "synthetic:isabel" : cmd.view.data),
+    : dataSpec_(o.dataSpec),
       grid_(cmd.view.volume.grid),
+      open_(o.open),
       dataset_(o.dataset),
       variable_(cmd.view.volume.variable),
       time_(cmd.view.volume.time) {
@@ -29,11 +30,10 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
     format_ = o.loaded->format;
   }
   if (dataset_ && o.frame.layers.has(scene::Layer::Volume)) {
-    stream_ = std::make_unique<VolumeStream>(dataset_, variable_);
+    // The stream the first step came from keeps streaming: its steps are already held.
+    stream_ = o.loaded ? o.loaded->stream
+                       : std::make_shared<volume::StepStream>(dataset_, variable_);
     if (o.loaded) {
-      const auto s0 = std::size_t(std::floor(time_));
-      stream_->seed(s0, o.loaded->steps.current);
-      if (o.loaded->steps.next) stream_->seed(s0 + 1, o.loaded->steps.next);
       shown_ = o.loaded->steps.current;
       shownNext_ = o.loaded->steps.next;
       shownFraction_ = o.loaded->steps.fraction;
@@ -53,7 +53,7 @@ void ViewerSession::applyTransfer(scene::Renderer& renderer) {
 
 void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::FrameSettings& frame) {
   if (!stream_) return;
-  const std::size_t steps = std::max<std::size_t>(stream_->dataset().time().size(), 1);
+  const std::size_t steps = std::max<std::size_t>(stream_->stepCount(), 1);
   const double last = double(steps - 1);
   double next = time_;
   if (playing) {
@@ -68,14 +68,9 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
     }
   }
   // The steps the new time needs; without interpolation, whole steps only.
-  auto s0 = std::size_t(std::floor(next));
-  double fraction = interpolate_ ? next - double(s0) : 0.0;
-  if (s0 >= steps) s0 = steps - 1;
-  std::optional<std::size_t> s1;
-  if (fraction > 1e-6) s1 = (s0 + 1) % steps;
-  auto p0 = stream_->get(s0, +1);
-  auto p1 = s1 ? stream_->get(*s1, +1) : nullptr;
-  waiting_ = !p0 || (s1 && !p1);
+  const std::optional<volume::VolumeSteps> ready =
+      volume::tryStepsAt(*stream_, interpolate_ ? next : std::floor(next), +1);
+  waiting_ = !ready;
   if (waiting_) {
     // Playback holds still rather than skipping a step it has not got.
     if (playing) ++waits_;
@@ -83,30 +78,25 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
     return;
   }
   time_ = next;
+  const auto& p0 = ready->current;
+  const auto& p1 = ready->next;
+  const double fraction = ready->fraction;
   if (p0 != shown_ || p1 != shownNext_ || std::abs(fraction - shownFraction_) > 1e-9 || formatDirty_) {
     const bool firstOfVariable = resetTfOnNext_;
     if (resetTfOnNext_) {
       // A new variable: its default preset over its own range.
-      const std::string preset = defaultTransfer(variable_);
-      double lo = p0->validMin(), hi = p0->validMax();
-      if (preset == "diverging") {
-        const double m = std::max(std::abs(lo), std::abs(hi));
-        lo = -m;
-        hi = m;
+      if (auto tf = volume::makeTransfer({}, variable_, p0->validRange())) {
+        tf_ = std::move(tf.value());
+        hasTf_ = true;
+      } else {
+        message_ = tf.error().message;
       }
-      if (!(hi > lo)) hi = lo + 1.0;
-      tf_ = volume::TransferFunction::preset(preset, lo, hi).value();
-      hasTf_ = true;
       resetTfOnNext_ = false;
     }
-    volume::VolumeSteps vs{p0, p1, s1 ? fraction : 0.0};
     if (frame.placement.nx != p0->nx() || frame.placement.ny != p0->ny() ||
-        frame.placement.nz != p0->nz()) {
-      const double k = frame.placement.exaggeration;
-      frame.placement = placementFor(stream_->dataset(), "", *p0);
-      frame.placement.exaggeration = k;
-    }
-    renderer.setVolume(vs, format_, frame.placement.extent.isGlobal());
+        frame.placement.nz != p0->nz())
+      frame.placement = volume::placementFor(stream_->dataset());
+    renderer.setVolume(*ready, format_, frame.placement.extent.isGlobal());
     shown_ = p0;
     shownNext_ = p1;
     shownFraction_ = fraction;
@@ -118,12 +108,8 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
 }
 
 void ViewerSession::startOpen(const std::string& path) {
-  const std::string grid = grid_;
-  opening_ = std::async(std::launch::async, [path, grid]() -> Result<std::unique_ptr<data::Dataset>> {
-    data::OpenOptions o;
-    if (!grid.empty())
-      if (auto g = data::GridSize::parse(grid)) o.syntheticGrid = g.value();
-    return data::openDataset(path, o);
+  opening_ = std::async(std::launch::async, [path, open = open_] {
+    return data::openDataset(path, open);
   });
   message_ = "opening " + path + " …";
 }
@@ -146,7 +132,7 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
     recent_.insert(recent_.begin(), openPath_);
   if (!dataset_->variable(variable_)) variable_ = dataset_->variables().front().name;
   units_ = dataset_->variable(variable_).value()->units;
-  stream_ = std::make_unique<VolumeStream>(dataset_, variable_);
+  stream_ = std::make_shared<volume::StepStream>(dataset_, variable_);
   shown_.reset();
   shownNext_.reset();
   frame.placement.nx = 0;  // a new grid: placed on its first step
@@ -205,7 +191,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   }
 
   if (stream_ && ImGui::CollapsingHeader("Time", ImGuiTreeNodeFlags_DefaultOpen)) {
-    const auto& d = stream_->dataset();
+    const data::Dataset& d = stream_->dataset();
     const int steps = int(std::max<std::size_t>(d.time().size(), 1));
     int step = int(std::floor(time_));
     const std::string label =
@@ -223,8 +209,9 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
                          int(std::floor(time_)));
     else
       ImGui::Text("steps ready: %zu hits, %zu misses; playback waited %zu frames",
-                  stream_->hits(), stream_->misses(), waits_);
-    if (!stream_->error().empty()) ImGui::TextWrapped("%s", stream_->error().c_str());
+                  stream_->stats().hits, stream_->stats().misses, waits_);
+    if (const std::string error = stream_->lastError(); !error.empty())
+      ImGui::TextWrapped("%s", error.c_str());
   }
 
   if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -380,8 +367,9 @@ FrameStats::Playback ViewerSession::playbackStats() const {
   p.lastTime = time_;
   p.waitedFrames = waits_;
   if (stream_) {
-    p.hits = stream_->hits();
-    p.misses = stream_->misses();
+    const auto stats = stream_->stats();
+    p.hits = stats.hits;
+    p.misses = stats.misses;
   }
   return p;
 }

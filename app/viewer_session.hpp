@@ -8,13 +8,13 @@
 
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/scene/renderer.hpp"
+#include "atmoglobe/volume/volume_source.hpp"
 #include "camera_controller.hpp"
 #include "commands.hpp"
 #include "stats.hpp"
 #include "options.hpp"
 #include "view_state.hpp"
 #include "viewer_panel.hpp"
-#include "volume_stream.hpp"
 
 namespace atmo::app {
 
@@ -45,9 +45,11 @@ class ViewerSession {
   void startOpen(const std::string& path);
   void finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt);
 
-  std::string dataSpec_, grid_;
+  std::string dataSpec_;
+  std::string grid_;          // --grid as given, for the state file
+  data::OpenOptions open_;    // how a dataset opened from the panel opens (typed --grid)
   std::shared_ptr<const data::Dataset> dataset_;
-  std::unique_ptr<VolumeStream> stream_;
+  std::shared_ptr<volume::StepStream> stream_;
   std::string variable_, units_;
   volume::TransferFunction tf_;
   bool hasTf_ = false, tfDirty_ = false, resetTfOnNext_ = false;

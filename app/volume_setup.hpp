@@ -1,25 +1,22 @@
 #pragma once
-// Volume options shared by render and view: which variable and step, how it looks and is marched.
+// The volume's command-line options (render, view, bench) and their one parse into the engine's
+// typed request (volume/volume_source.hpp): each value is checked here, once, at the edge.
 #include <CLI/CLI.hpp>
-#include <memory>
-#include <optional>
 #include <string>
 
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/data/dataset.hpp"
-#include "atmoglobe/volume/bounding_mesh.hpp"
-#include "atmoglobe/volume/prepared_volume.hpp"
-#include "atmoglobe/volume/ray_caster.hpp"
-#include "atmoglobe/volume/transfer_function.hpp"
+#include "atmoglobe/volume/volume_source.hpp"
 
 namespace atmo::app {
 
+/** The volume options as typed. */
 struct VolumeOptionsText {
   std::string variable = "QCLOUD";
   double time = 0.0;
-  std::string transfer;  // empty: by variable
+  std::string transfer;      // preset or FILE.json; empty: by variable
   std::string transferJson;  // a transfer function inline (from a state file); wins over transfer
-  std::string range;     // "MIN,MAX"; empty: the step's valid range
+  std::string range;         // "MIN,MAX"; empty: the step's valid range
   std::string method = "adaptive";
   int samples = 128;
   double step = 0.5;
@@ -32,28 +29,9 @@ struct VolumeOptionsText {
 };
 
 void addVolumeOptions(CLI::App& command, VolumeOptionsText& text);
-
-/** One step ready to draw, with everything both renderers need to agree on. */
-struct LoadedVolume {
-  volume::VolumeSteps steps;
-  volume::TransferFunction transfer;
-  volume::VolumePlacement placement;  // exaggeration filled in by the frame
-  volume::TextureFormat format = volume::TextureFormat::R32F;
-  volume::RayCastSettings rayCast;
-  std::string variable, units, timeLabel;
-  double quantizationError = 0.0;
-};
-
-/** The transfer-function preset a variable gets by default. */
-std::string defaultTransfer(const std::string& variable);
-/** Checks the option values that need no data (exit 2 on failure). */
-Status validateVolumeOptions(const VolumeOptionsText& text);
-/** The open options DATA needs (the synthetic grid). */
-Result<data::OpenOptions> dataOpenOptions(const VolumeOptionsText& text);
-/** Where @p volume of @p dataset sits (extent, altitudes, non-uniform axes, grid size). */
-volume::VolumePlacement placementFor(const data::Dataset& dataset, const std::string& extentText,
-                                     const volume::PreparedVolume& volume);
-/** Reads and prepares the step (exit 1 on failure). */
-Result<LoadedVolume> loadVolume(const data::Dataset& dataset, const VolumeOptionsText& text);
+/** Checks every value (errors name the option; exit 2) and gives the typed request. */
+Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& text);
+/** The open options of DATA (the synthetic grid), from --grid. */
+Result<data::OpenOptions> parseOpenOptions(const std::string& gridText);
 
 }  // namespace atmo::app

@@ -10,7 +10,7 @@ uniform mat3 uToLocal;       // scene axes → local east/north/up at O
 uniform float uOriginRadius; // r0, metres
 uniform float uOriginC;      // r0² − R², metres²
 uniform float uRadius;       // R
-uniform float uK;            // vertical exaggeration
+uniform float uExaggeration;  // vertical exaggeration k: heights drawn at R + h·k
 uniform float uWest;         // radians
 uniform float uWidth;        // radians (2π for a global extent)
 uniform float uSouth;        // radians
@@ -51,7 +51,7 @@ VolumePoint locate(vec3 p) {
     float lat = atan(w.z, horizontal);
     float offset = mod(lon - uWest, TWO_PI);
     if (uGlobal == 0 && offset > uWidth + 0.5 * (TWO_PI - uWidth)) offset -= TWO_PI;
-    o.uvs = vec3(offset / uWidth, (lat - uSouth) / uHeight, (hk / uK - uBottom) / (uTop - uBottom));
+    o.uvs = vec3(offset / uWidth, (lat - uSouth) / uHeight, (hk / uExaggeration - uBottom) / (uTop - uBottom));
     o.up = w / rho;
     o.east = horizontal > 0.0 ? vec3(-w.y, w.x, 0.0) / horizontal : vec3(0.0, 1.0, 0.0);
     o.north = cross(o.up, o.east);
@@ -91,7 +91,7 @@ vec3 cellSize(vec3 uvs) {
 // Normalised units → scene metres at a point (east, north, up).
 vec3 metresPerUnit(VolumePoint pt) {
     float cosLat = max(pt.cosLat, 1e-4);
-    return vec3(uWidth * pt.rho * cosLat, uHeight * pt.rho, (uTop - uBottom) * uK);
+    return vec3(uWidth * pt.rho * cosLat, uHeight * pt.rho, (uTop - uBottom) * uExaggeration);
 }
 
 bool insideVolume(vec3 uvs) {

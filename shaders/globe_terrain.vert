@@ -11,7 +11,7 @@ layout(location = 6) in float aSkirt;
 
 uniform vec3 uTileRel;        // tile centre minus camera, metres
 uniform mat4 uViewProjection; // camera-relative scene → clip
-uniform float uK;             // vertical exaggeration
+uniform float uExaggeration;  // vertical exaggeration k: heights drawn at R + h·k
 uniform float uSkirtDepth;    // metres below the surface for skirt vertices
 
 out vec3 vRel;
@@ -21,11 +21,11 @@ out vec2 vSlope;
 out float vRawHeight;
 
 void main() {
-    float lift = aHeight * uK - aSkirt * uSkirtDepth;
+    float lift = aHeight * uExaggeration - aSkirt * uSkirtDepth;
     vRel = uTileRel + aOffset + aUp * lift;
     vUp = aUp;
     vUv = aUv;
-    vSlope = aSlope * uK;
+    vSlope = aSlope * uExaggeration;
     vRawHeight = aRawHeight;
     gl_Position = uViewProjection * vec4(vRel, 1.0);
 }

@@ -143,9 +143,9 @@ bool roots(float b, float c, out float lo, out float hi) {
 // r0² − r², r the radius of level j (R + h_j·k), without Earth-sized squares.
 float levelC(int j) {
 #ifdef NON_UNIFORM
-    float hk = texelFetch(uLevelHeights, j, 0).r * uK;
+    float hk = texelFetch(uLevelHeights, j, 0).r * uExaggeration;
 #else
-    float hk = (uBottom + float(j) * (uTop - uBottom) / uCells.z) * uK;
+    float hk = (uBottom + float(j) * (uTop - uBottom) / uCells.z) * uExaggeration;
 #endif
     return (uOriginLift - hk) * (2.0 * uRadius + uOriginLift + hk);
 }

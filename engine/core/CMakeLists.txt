@@ -1,1 +1,1 @@
-atmo_add_module(core SOURCES src/result.cpp PUBLIC_DEPS fmt::fmt)
+atmo_add_module(core SOURCES src/result.cpp src/parse.cpp PUBLIC_DEPS fmt::fmt)

@@ -2,7 +2,8 @@ find_package(TBB REQUIRED)
 # volume_core: what both renderers share (no GL): prepared volumes, transfer functions, the mesh.
 atmo_add_module(volume_core
   SOURCES src/prepared_volume.cpp src/transfer_function.cpp src/bounding_mesh.cpp src/axis_map.cpp
-          src/cartesian.cpp src/preintegration.cpp
+          src/cartesian.cpp src/preintegration.cpp src/ray_cast_settings.cpp
+          src/volume_source.cpp
   PUBLIC_DEPS atmo::data atmo::geo glm::glm
   PRIVATE_DEPS atmo::io fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
 # volume: the GPU side (spherical volume texture, ray caster).

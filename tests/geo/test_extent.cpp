@@ -72,12 +72,12 @@ TEST_CASE("a global extent wraps without a seam", "[geo][extent]") {
 
 TEST_CASE("volume mapping is the inverse of its position map (Eq. 3)", "[geo][extent]") {
   for (double k : {1.0, 25.0}) {
-    VolumeMapping m{GeoExtent::fromDegrees(170, 23.7, -170, 41.7).value(), 35.0, 19835.0, k};
+    VolumeMapping m{GeoExtent::fromDegrees(170, 23.7, -170, 41.7).value(), 35.0, 19835.0};
     for (double u : {0.0, 0.25, 0.999}) {
       for (double v : {0.0, 0.5, 1.0}) {
         for (double s : {0.0, 0.5, 1.0}) {
           const glm::dvec3 uvs(u, v, s);
-          const glm::dvec3 back = m.normalizedCoordinates(m.positionMeters(uvs));
+          const glm::dvec3 back = m.normalizedCoordinates(m.positionMeters(uvs, k), k);
           REQUIRE(glm::length(back - uvs) < 1e-9);
         }
       }

@@ -57,7 +57,6 @@ volume::VolumePlacement placementOf(const Case& c) {
   p.extent = c.extent;
   p.bottomMeters = c.bottom;
   p.topMeters = c.top;
-  p.exaggeration = c.exaggeration;
   p.nx = c.volume->nx();
   p.ny = c.volume->ny();
   p.nz = c.volume->nz();
@@ -100,12 +99,12 @@ Outcome run(const Case& c) {
   scene.steps = steps;
   scene.transfer = &tf;
   scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
-  const io::Image ref = reference::render(camera, scene);
+  const io::Image ref = reference::render(camera, scene, c.exaggeration);
   // The same reference scene without a volume: how many pixels the volume changes.
   const volume::TransferFunction clear = volume::TransferFunction::fromStops(
       {{0.0, 0.0, 0.0, 0.0}}, {{0.0, 0.0}}, c.volume->validMin(), c.volume->validMax() + 1.0);
   scene.transfer = &clear;
-  const io::Image empty = reference::render(camera, scene);
+  const io::Image empty = reference::render(camera, scene, c.exaggeration);
 
   // For a person looking into a failure: the three pictures, written where this says.
   if (const char* dir = std::getenv("ATMOGLOBE_DEBUG_IMAGES")) {
@@ -134,7 +133,7 @@ io::Image referenceImage(const Case& c) {
   scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
   return reference::render(
       geo::Camera::fromLookAt(c.lookAt, kWidth, kHeight, geo::radians(45.0), c.exaggeration),
-      scene);
+      scene, c.exaggeration);
 }
 
 void check(const Case& c) {

@@ -23,16 +23,20 @@ std::string writeTemp(const std::string& name, const std::string& text) {
   return p.string();
 }
 
-VolumePlacement placement(double w, double s, double e, double n, double k) {
+// A placement and the exaggeration it is drawn at.
+struct Placed {
+  VolumePlacement p;
+  double k;
+};
+Placed placement(double w, double s, double e, double n, double k) {
   VolumePlacement p;
   p.extent = geo::GeoExtent::fromDegrees(w, s, e, n).value();
   p.bottomMeters = 35.0;
   p.topMeters = 19835.0;
-  p.exaggeration = k;
   p.nx = 200;
   p.ny = 100;
   p.nz = 50;
-  return p;
+  return {p, k};
 }
 }  // namespace
 
@@ -69,13 +73,14 @@ TEST_CASE("presets and JSON transfer functions", "[volume][tf]") {
 }
 
 TEST_CASE("the bounding mesh encloses the volume and closes properly", "[volume][mesh]") {
-  for (auto p : {placement(-83, 23.7, -62, 41.7, 1), placement(-83, 23.7, -62, 41.7, 25),
+  for (const Placed& placed : {placement(-83, 23.7, -62, 41.7, 1), placement(-83, 23.7, -62, 41.7, 25),
                  placement(0, 0, 180, 90, 25), placement(170, -10, -170, 10, 20),
                  placement(-180, -90, 180, 90, 40)}) {
-    const BoundingMesh m = BoundingMesh::build(p);
+    const VolumePlacement& p = placed.p;
+    const BoundingMesh m = BoundingMesh::build(p, placed.k);
     REQUIRE(m.indices.size() % 3 == 0);
-    const double rTop = geo::kEarthRadiusMeters + p.topMeters * p.exaggeration;
-    const double rBottom = geo::kEarthRadiusMeters + p.bottomMeters * p.exaggeration;
+    const double rTop = geo::kEarthRadiusMeters + p.topMeters * placed.k;
+    const double rBottom = geo::kEarthRadiusMeters + p.bottomMeters * placed.k;
     std::size_t outward = 0, inward = 0;
     for (std::size_t t = 0; t < m.indices.size(); t += 3) {
       const glm::dvec3 a = m.originMeters + glm::dvec3(m.positions[m.indices[t]]);
@@ -116,8 +121,8 @@ TEST_CASE("the bounding mesh encloses the volume and closes properly", "[volume]
     REQUIRE(m.latSegments <= p.ny - 1);
   }
   // A global extent has no east/west walls: every vertex is on a shell.
-  const BoundingMesh global = BoundingMesh::build(placement(-180, -60, 180, 60, 10));
-  const BoundingMesh regional = BoundingMesh::build(placement(-180, -60, 179, 60, 10));
+  const BoundingMesh global = BoundingMesh::build(placement(-180, -60, 180, 60, 10).p, 10.0);
+  const BoundingMesh regional = BoundingMesh::build(placement(-180, -60, 179, 60, 10).p, 10.0);
   REQUIRE(global.indices.size() < regional.indices.size());
 }
 
@@ -191,11 +196,10 @@ TEST_CASE("the Cartesian baseline box holds the volume, resampled", "[volume][ca
   p.extent = geo::GeoExtent::fromDegrees(-80.0, 30.0, -70.0, 38.0).value();
   p.bottomMeters = 0.0;
   p.topMeters = 10000.0;
-  p.exaggeration = 10.0;
   p.nx = 20;
   p.ny = 16;
   p.nz = 6;
-  auto box = volume::resampleCartesian(prepared, p, 1.0, std::size_t(1) << 24);
+  auto box = volume::resampleCartesian(prepared, p, 10.0, 1.0, std::size_t(1) << 24);
   REQUIRE(box.ok());
   const auto& b = box->box;
   // Voxels the size of the data's cells at the centre: 10°/19 of longitude at 34°N, etc.
@@ -219,7 +223,7 @@ TEST_CASE("the Cartesian baseline box holds the volume, resampled", "[volume][ca
       }
   CHECK(inside > 1000);
   // A memory limit it cannot meet is an error, not a silent truncation.
-  CHECK_FALSE(volume::resampleCartesian(prepared, p, 0.1, 1000).ok());
+  CHECK_FALSE(volume::resampleCartesian(prepared, p, 10.0, 0.1, 1000).ok());
 }
 
 TEST_CASE("pre-integrated segments are the transfer function's integral", "[volume][preint]") {
@@ -335,7 +339,6 @@ TEST_CASE("the visible box holds every set column and layer, and the part it pla
   p.ny = 33;
   p.nz = 10;
   p.topMeters = 9000.0;
-  p.exaggeration = 5.0;
   const VolumePlacement s = subPlacement(p, box);
   CHECK(geo::degrees(s.extent.westRadians()) == Approx(-72.0).margin(1e-9));
   CHECK(geo::degrees(s.extent.widthRadians()) == Approx(24.0).margin(1e-9));
@@ -343,6 +346,5 @@ TEST_CASE("the visible box holds every set column and layer, and the part it pla
   CHECK(geo::degrees(s.extent.northRadians()) == Approx(34.0).margin(1e-9));
   CHECK(s.bottomMeters == Approx(3000.0));
   CHECK(s.topMeters == Approx(5000.0));
-  CHECK(s.exaggeration == 5.0);
   CHECK((s.nx == 25 && s.ny == 25 && s.nz == 3));
 }

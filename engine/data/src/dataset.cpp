@@ -1,9 +1,9 @@
 #include <fmt/format.h>
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 
+#include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/isabel.hpp"
 #include "netcdf_reader.hpp"
@@ -82,15 +82,16 @@ Result<Field> Dataset::readLevels(const std::string& variable, std::size_t step,
 Result<GridSize> GridSize::parse(const std::string& text) {
   GridSize g;
   std::size_t* out[3] = {&g.nx, &g.ny, &g.nz};
-  const char* p = text.data();
-  const char* end = p + text.size();
-  for (int i = 0; i < 3; ++i) {
-    auto [next, ec] = std::from_chars(p, end, *out[i]);
-    const bool sepOk = i == 2 ? next == end : (next != end && *next == 'x');
-    if (ec != std::errc() || !sepOk || *out[i] < 2 || *out[i] > 4096)
-      return makeError(
-          fmt::format("--grid '{}': expected NXxNYxNZ with each from 2 to 4096", text));
-    p = next + 1;
+  const std::vector<std::string> parts = splitList(text, 'x');
+  const auto bad = [&] {
+    return makeError(fmt::format("--grid '{}': expected NXxNYxNZ with each from {} to {}", text,
+                                 kPointsPerAxis.min, kPointsPerAxis.max));
+  };
+  if (parts.size() != 3) return bad();
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto n = parseInteger(parts[i]);
+    if (!n || !kPointsPerAxis.contains(*n)) return bad();
+    *out[i] = std::size_t(*n);
   }
   return g;
 }

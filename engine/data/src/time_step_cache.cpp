@@ -5,23 +5,30 @@
 
 namespace atmo::data {
 
-namespace {
-std::size_t fieldBytes(const Field& f) { return f.values.size() * sizeof(float); }
-}  // namespace
+TimeStepCache::TimeStepCache(std::shared_ptr<const Dataset> dataset, Options options)
+    : StepCache<Field>(
+          dataset->time().size(),
+          [dataset](const std::string& variable, std::size_t step) -> Result<Loaded> {
+            auto field = dataset->readStep(variable, step);
+            if (!field) return field.error();
+            const std::size_t bytes = field->values.size() * sizeof(float);
+            return Loaded{std::make_shared<const Field>(std::move(field.value())), bytes};
+          },
+          options) {}
 
-std::size_t TimeStepCache::defaultBudget() {
+std::size_t StepCacheBase::defaultBudget() {
   const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGESIZE);
   if (pages <= 0 || size <= 0) return std::size_t(1) << 30;
   return std::size_t(pages) * std::size_t(size) / 4;
 }
 
-TimeStepCache::TimeStepCache(std::shared_ptr<const Dataset> dataset, Options options)
-    : dataset_(std::move(dataset)), options_(options) {
+StepCacheBase::StepCacheBase(std::size_t stepCount, Loader loader, Options options)
+    : stepCount_(stepCount), loader_(std::move(loader)), options_(options) {
   if (options_.budgetBytes == 0) options_.budgetBytes = defaultBudget();
   thread_ = std::thread([this] { worker(); });
 }
 
-TimeStepCache::~TimeStepCache() {
+StepCacheBase::~StepCacheBase() {
   {
     std::lock_guard lock(mutex_);
     stop_ = true;
@@ -30,7 +37,7 @@ TimeStepCache::~TimeStepCache() {
   thread_.join();
 }
 
-void TimeStepCache::setVariable(const std::string& variable) {
+void StepCacheBase::setVariable(const std::string& variable) {
   std::lock_guard lock(mutex_);
   if (variable == variable_) return;
   variable_ = variable;
@@ -38,11 +45,22 @@ void TimeStepCache::setVariable(const std::string& variable) {
   held_.clear();
   recency_.clear();
   errors_.clear();
+  lastError_.clear();
   queue_.clear();
   stats_.bytes = 0;
 }
 
-void TimeStepCache::queueLocked(std::size_t step, bool front) {
+std::string StepCacheBase::variable() const {
+  std::lock_guard lock(mutex_);
+  return variable_;
+}
+
+std::string StepCacheBase::lastError() const {
+  std::lock_guard lock(mutex_);
+  return lastError_;
+}
+
+void StepCacheBase::queueLocked(std::size_t step, bool front) {
   // A read in progress counts only if it is for the current variable.
   if (held_.count(step) || errors_.count(step) ||
       (reading_ == step && readingGeneration_ == generation_))
@@ -58,10 +76,10 @@ void TimeStepCache::queueLocked(std::size_t step, bool front) {
     queue_.push_back(step);
 }
 
-std::vector<std::size_t> TimeStepCache::windowLocked() const {
+std::vector<std::size_t> StepCacheBase::windowLocked() const {
   // The current step, then up to `prefetch` steps ahead in the playing direction, wrapping
   // around the ends only when playback loops.
-  const long long n = static_cast<long long>(dataset_->time().size());
+  const long long n = static_cast<long long>(stepCount_);
   std::vector<std::size_t> window{current_};
   for (long long k = 1; k <= static_cast<long long>(options_.prefetch) && k < n; ++k) {
     long long next = static_cast<long long>(current_) + direction_ * k;
@@ -74,7 +92,7 @@ std::vector<std::size_t> TimeStepCache::windowLocked() const {
   return window;
 }
 
-void TimeStepCache::setCurrent(std::size_t step, int direction) {
+void StepCacheBase::setCurrent(std::size_t step, int direction) {
   {
     std::lock_guard lock(mutex_);
     current_ = step;
@@ -86,14 +104,14 @@ void TimeStepCache::setCurrent(std::size_t step, int direction) {
   wake_.notify_all();
 }
 
-std::shared_ptr<const Field> TimeStepCache::tryGet(std::size_t step) {
+std::shared_ptr<const void> StepCacheBase::tryGetItem(std::size_t step) {
   std::unique_lock lock(mutex_);
   auto it = held_.find(step);
   if (it != held_.end()) {
     ++stats_.hits;
     recency_.remove(step);
     recency_.push_front(step);
-    return it->second;
+    return it->second.item;
   }
   ++stats_.misses;
   queueLocked(step, true);
@@ -102,7 +120,7 @@ std::shared_ptr<const Field> TimeStepCache::tryGet(std::size_t step) {
   return nullptr;
 }
 
-Result<std::shared_ptr<const Field>> TimeStepCache::get(std::size_t step) {
+Result<std::shared_ptr<const void>> StepCacheBase::getItem(std::size_t step) {
   std::unique_lock lock(mutex_);
   queueLocked(step, true);
   wake_.notify_all();
@@ -111,15 +129,15 @@ Result<std::shared_ptr<const Field>> TimeStepCache::get(std::size_t step) {
   if (stop_) return makeError("time step cache stopped");
   recency_.remove(step);
   recency_.push_front(step);
-  return held_.at(step);
+  return held_.at(step).item;
 }
 
-TimeStepCache::Stats TimeStepCache::stats() const {
+StepCacheBase::Stats StepCacheBase::stats() const {
   std::lock_guard lock(mutex_);
   return stats_;
 }
 
-void TimeStepCache::evictLocked() {
+void StepCacheBase::evictLocked() {
   // Least recently used first, but never the current step or the read-ahead window.
   const std::vector<std::size_t> window = windowLocked();
   auto protectedStep = [&](std::size_t s) {
@@ -128,13 +146,13 @@ void TimeStepCache::evictLocked() {
   for (auto it = recency_.end(); stats_.bytes > options_.budgetBytes && it != recency_.begin();) {
     --it;
     if (protectedStep(*it)) continue;
-    stats_.bytes -= fieldBytes(*held_.at(*it));
+    stats_.bytes -= held_.at(*it).bytes;
     held_.erase(*it);
     it = recency_.erase(it);
   }
 }
 
-void TimeStepCache::worker() {
+void StepCacheBase::worker() {
   std::unique_lock lock(mutex_);
   while (true) {
     wake_.wait(lock, [&] { return stop_ || (!queue_.empty() && !variable_.empty()); });
@@ -147,7 +165,7 @@ void TimeStepCache::worker() {
     readingGeneration_ = generation;
     lock.unlock();
     // The read runs without the lock: tryGet() never waits on it.
-    auto field = dataset_->readStep(variable, step);
+    auto loaded = loader_(variable, step);
     lock.lock();
     reading_.reset();
     ++stats_.reads;
@@ -155,12 +173,12 @@ void TimeStepCache::worker() {
       ++stats_.discarded;
       continue;
     }
-    if (!field) {
-      errors_.emplace(step, field.error());
+    if (!loaded) {
+      errors_.emplace(step, loaded.error());
+      lastError_ = loaded.error().message;
     } else {
-      auto shared = std::make_shared<const Field>(std::move(field.value()));
-      stats_.bytes += fieldBytes(*shared);
-      held_[step] = std::move(shared);
+      stats_.bytes += loaded->bytes;
+      held_[step] = {std::move(loaded->item), loaded->bytes};
       recency_.remove(step);
       recency_.push_front(step);
       evictLocked();

@@ -73,14 +73,15 @@ std::string GeoExtent::toString() const {
                      degrees(eastRadians()), degrees(northRadians_));
 }
 
-glm::dvec3 VolumeMapping::normalizedCoordinates(const glm::dvec3& positionMeters) const {
+glm::dvec3 VolumeMapping::normalizedCoordinates(const glm::dvec3& positionMeters,
+                                                double exaggeration) const {
   const Cartographic c = toCartographic(positionMeters, exaggeration);
   return {extent.longitudeOffsetRadians(c.longitudeRadians) / extent.widthRadians(),
           (c.latitudeRadians - extent.southRadians()) / extent.heightRadians(),
           (c.heightMeters - bottomMeters) / (topMeters - bottomMeters)};
 }
 
-glm::dvec3 VolumeMapping::positionMeters(const glm::dvec3& uvs) const {
+glm::dvec3 VolumeMapping::positionMeters(const glm::dvec3& uvs, double exaggeration) const {
   const Cartographic c{extent.westRadians() + uvs.x * extent.widthRadians(),
                        extent.southRadians() + uvs.y * extent.heightRadians(),
                        bottomMeters + uvs.z * (topMeters - bottomMeters)};

@@ -45,7 +45,7 @@ void LinePass::draw(gl::Device& device, const geo::Camera& camera, const LineSet
   setCameraUniforms(program_, camera);
   program_.set("uEarthCenterRel", glm::vec3(-camera.positionMeters()));
   program_.set("uRadius", float(geo::kEarthRadiusMeters));
-  program_.set("uK", float(exaggeration));
+  program_.set("uExaggeration", float(exaggeration));
   program_.set("uHalfWidthPx", 0.5f * style.widthPx);
   program_.set("uColor", style.colorLinear);
   program_.set("uOpacity", style.opacity);

@@ -48,7 +48,7 @@ TerrainDrawStats TerrainPass::draw(gl::Device& device, const geo::Camera& camera
   device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Off});
   program_.use();
   program_.set("uViewProjection", camera.viewProjectionRelative());
-  program_.set("uK", float(k));
+  program_.set("uExaggeration", float(k));
   program_.set("uHasImagery", style.imagery && hasImagery() ? 1 : 0);
   program_.set("uShade", style.shade ? 1 : 0);
   program_.set("uLightDir", glm::vec3(style.lightDirection));

@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <limits>
@@ -40,7 +41,8 @@ bool sphereRoots(const dvec3& o, const dvec3& d, double r, double& t0, double& t
 
 class Marcher {
  public:
-  Marcher(const ReferenceScene& s, const ReferenceOptions& o) : s_(s), o_(o) {
+  Marcher(const ReferenceScene& s, double exaggeration, const ReferenceOptions& o)
+      : s_(s), o_(o), k_(exaggeration) {
     const volume::ValueRange norm = s.steps.normalization();
     values_ = s.steps.current->quantized(s.format, norm);
     fraction_ = s.steps.next ? s.steps.fraction : 0.0;
@@ -48,8 +50,8 @@ class Marcher {
     const auto& p = s.placement;
     wrap_ = p.extent.isGlobal();
     cells_ = dvec3(double(wrap_ ? p.nx : p.nx - 1), double(p.ny - 1), double(p.nz - 1));
-    rBottom_ = geo::kEarthRadiusMeters + p.bottomMeters * p.exaggeration;
-    rTop_ = geo::kEarthRadiusMeters + p.topMeters * p.exaggeration;
+    rBottom_ = geo::kEarthRadiusMeters + p.bottomMeters * k_;
+    rTop_ = geo::kEarthRadiusMeters + p.topMeters * k_;
   }
 
   glm::dvec3 shade(const dvec3& origin, const dvec3& d) const {
@@ -81,7 +83,7 @@ class Marcher {
   // Normalised (u, v, s) of a scene point (double, Eq. 2 and 3 in atan2 form).
   dvec3 uvs(const dvec3& p, double& rho, double& lat) const {
     const auto& pl = s_.placement;
-    const geo::Cartographic c = geo::toCartographic(p, pl.exaggeration);
+    const geo::Cartographic c = geo::toCartographic(p, k_);
     rho = glm::length(p);
     lat = c.latitudeRadians;
     return {pl.extent.longitudeOffsetRadians(c.longitudeRadians) / pl.extent.widthRadians(),
@@ -111,7 +113,7 @@ class Marcher {
       if (!pl.axes[a].empty()) cell[a] = pl.axes[a].cellSize(q[a]);
     const dvec3 size(cell.x * pl.extent.widthRadians() * rho * std::max(std::cos(lat), 1e-4),
                      cell.y * pl.extent.heightRadians() * rho,
-                     cell.z * (pl.topMeters - pl.bottomMeters) * pl.exaggeration);
+                     cell.z * (pl.topMeters - pl.bottomMeters) * k_);
     const dvec3 local(glm::dot(d, east) / size.x, glm::dot(d, north) / size.y,
                       glm::dot(d, up) / size.z);
     return 1.0 / std::max(glm::length(local), 1e-300);
@@ -205,6 +207,7 @@ class Marcher {
 
   const ReferenceScene& s_;
   const ReferenceOptions& o_;
+  double k_;  // vertical exaggeration
   std::vector<float> values_, nextValues_;
   double fraction_ = 0.0;
   bool wrap_ = false;
@@ -214,11 +217,12 @@ class Marcher {
 
 }  // namespace
 
-io::Image render(const geo::Camera& camera, const ReferenceScene& scene,
+io::Image render(const geo::Camera& camera, const ReferenceScene& scene, double exaggeration,
                  const ReferenceOptions& options) {
+  assert(exaggeration > 0.0);
   const int w = camera.widthPx(), h = camera.heightPx();
   io::Image image(w, h);
-  const Marcher marcher(scene, options);
+  const Marcher marcher(scene, exaggeration, options);
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y != rows.end(); ++y)
       for (int x = 0; x < w; ++x) {

@@ -113,16 +113,14 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
 
   volumeDrawn_ = settings.layers.has(Layer::Volume) && volume_ && tf_;
   if (volumeDrawn_) {
-    volume::VolumePlacement placement = settings.placement;
-    placement.exaggeration = settings.exaggeration;
-    rayCaster_.setPlacement(placement);
+    rayCaster_.setPlacement(settings.placement);
     volume::RayCastSettings rayCast = settings.rayCast;
     rayCast.surfaceAlpha = comparison ? 1.0 : settings.globeOpacity;
     const Status s = settings.cartesian
                          ? rayCaster_.renderCartesian(device_, timer_, camera, gbuffer_,
                                                       volumeTexture_, *settings.cartesian, rayCast)
                          : rayCaster_.render(device_, timer_, camera, gbuffer_, volumeTexture_,
-                                             rayCast);
+                                             rayCast, settings.exaggeration);
     if (!s) return s;
   }
 

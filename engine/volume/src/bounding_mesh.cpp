@@ -13,21 +13,23 @@ namespace {
 // Segments are as long as keeps the chord's sagitta R·θ²/8 under a quarter of a voxel's
 // (exaggerated) height, and no longer than 2°: the mesh is then a tight hull, so few samples
 // fall outside the volume.
-double segmentRadians(const VolumePlacement& p) {
+double segmentRadians(const VolumePlacement& p, double exaggeration) {
   const double voxelHeight =
-      (p.topMeters - p.bottomMeters) / double(std::max<std::size_t>(p.nz - 1, 1)) * p.exaggeration;
+      (p.topMeters - p.bottomMeters) / double(std::max<std::size_t>(p.nz - 1, 1)) * exaggeration;
   const double theta = std::sqrt(8.0 * 0.25 * voxelHeight / geo::kEarthRadiusMeters);
   return std::min(theta, 2.0 * geo::kPi / 180.0);
 }
 }  // namespace
 
-BoundingMesh BoundingMesh::build(const VolumePlacement& p) {
+BoundingMesh BoundingMesh::build(const VolumePlacement& p, double exaggeration) {
+  assert(exaggeration > 0.0);
   BoundingMesh m;
+  m.exaggeration = exaggeration;
   const geo::GeoExtent& e = p.extent;
   const bool global = e.isGlobal();
   const bool southPole = e.southRadians() <= -0.5 * geo::kPi + 1e-12;
   const bool northPole = e.northRadians() >= 0.5 * geo::kPi - 1e-12;
-  const double segment = segmentRadians(p);
+  const double segment = segmentRadians(p, exaggeration);
   // Never finer than one segment per data cell, nor more than 1024 along an axis.
   m.lonSegments = std::clamp<std::size_t>(std::size_t(std::ceil(e.widthRadians() / segment)), 1,
                                           std::clamp<std::size_t>(p.nx - 1, 1, 1024));
@@ -39,8 +41,8 @@ BoundingMesh BoundingMesh::build(const VolumePlacement& p) {
   const double dLon = e.widthRadians() / double(nl), dLat = e.heightRadians() / double(nb);
   // Angular radius of a shell cell's circumscribed circle, bounded by its half-diagonal.
   const double theta = 0.5 * std::hypot(dLon, dLat);
-  const double rBottom = geo::kEarthRadiusMeters + p.bottomMeters * p.exaggeration;
-  const double rTop = (geo::kEarthRadiusMeters + p.topMeters * p.exaggeration) / std::cos(theta);
+  const double rBottom = geo::kEarthRadiusMeters + p.bottomMeters * exaggeration;
+  const double rTop = (geo::kEarthRadiusMeters + p.topMeters * exaggeration) / std::cos(theta);
 
   m.originMeters =
       rBottom * geo::surfaceNormal(e.centerLongitudeRadians(), e.centerLatitudeRadians());
@@ -122,7 +124,6 @@ VolumePlacement subPlacement(const VolumePlacement& p, const IndexBox& box) {
   auto position = [&](int a, std::size_t i, std::size_t n) { return gridPosition(p, a, i, n); };
   const geo::GeoExtent& e = p.extent;
   VolumePlacement s;
-  s.exaggeration = p.exaggeration;
   const double span = p.topMeters - p.bottomMeters;
   s.bottomMeters = p.bottomMeters + position(2, box.z0, p.nz) * span;
   s.topMeters = p.bottomMeters + position(2, box.z1, p.nz) * span;

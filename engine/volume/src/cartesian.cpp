@@ -14,13 +14,12 @@
 namespace atmo::volume {
 
 Result<CartesianVolume> resampleCartesian(const PreparedVolume& v, const VolumePlacement& p,
-                                          double voxelScale, std::size_t maxVoxels) {
+                                          double k, double voxelScale, std::size_t maxVoxels) {
   const auto start = std::chrono::steady_clock::now();
   for (int a = 0; a < 3; ++a)
     if (!p.axes[a].empty())
       return makeError("Cartesian resampling: non-uniform axes are not supported");
   const geo::GeoExtent& e = p.extent;
-  const double k = p.exaggeration;
   const double lonC = e.centerLongitudeRadians(), latC = e.centerLatitudeRadians();
   const geo::LocalFrame f = geo::localFrame(lonC, latC);
   const glm::dvec3 centre = geo::toCartesian({lonC, latC, 0.0}, 1.0);
@@ -94,7 +93,7 @@ Result<CartesianVolume> resampleCartesian(const PreparedVolume& v, const VolumeP
       }
     }
   });
-  auto prepared = PreparedVolume::prepare(field, "Cartesian resampling");
+  auto prepared = PreparedVolume::prepare(std::move(field), "Cartesian resampling");
   if (!prepared) return prepared.error();
   out.volume = std::make_shared<const PreparedVolume>(std::move(prepared.value()));
   out.seconds =

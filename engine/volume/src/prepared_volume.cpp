@@ -47,7 +47,7 @@ Result<TextureFormat> parseTextureFormat(const std::string& text) {
   return makeError(fmt::format("--format '{}': expected r32f, r16f or r8", text));
 }
 
-Result<PreparedVolume> PreparedVolume::prepare(const data::Field& field, const std::string& label) {
+Result<PreparedVolume> PreparedVolume::prepare(data::Field field, const std::string& label) {
   PreparedVolume p;
   p.nx_ = field.nx;
   p.ny_ = field.ny;
@@ -55,14 +55,14 @@ Result<PreparedVolume> PreparedVolume::prepare(const data::Field& field, const s
   const std::size_t n = field.values.size();
   if (n != p.nx_ * p.ny_ * p.nz_ || p.nx_ < 2 || p.ny_ < 2 || p.nz_ < 2)
     return makeError(fmt::format("{}: field is not a 3D grid of at least 2x2x2", label));
-  p.values_ = field.values;
+  p.values_ = std::move(field.values);  // taken, not copied: a full Isabel step is 100 MB
   p.validity_.assign(n, 0.0f);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isnan(field.values[i])) {
+    if (!std::isnan(p.values_[i])) {
       p.validity_[i] = 1.0f;
-      lo = std::min(lo, double(field.values[i]));
-      hi = std::max(hi, double(field.values[i]));
+      lo = std::min(lo, double(p.values_[i]));
+      hi = std::max(hi, double(p.values_[i]));
     }
   }
   if (!(lo <= hi)) return makeError(fmt::format("{}: every value is missing", label));
@@ -85,7 +85,7 @@ Result<PreparedVolume> PreparedVolume::prepare(const data::Field& field, const s
             for (std::size_t ii = i == 0 ? 0 : i - 1; ii <= std::min(i + 1, nx - 1); ++ii) {
               const std::size_t q = at(ii, jj, kk);
               if (p.validity_[q] != 0.0f) {
-                sum += double(field.values[q]);
+                sum += double(p.values_[q]);
                 ++count;
               }
             }

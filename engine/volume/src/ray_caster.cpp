@@ -17,16 +17,8 @@ namespace {
 constexpr int kLookupSize = 4096;
 }  // namespace
 
-const char* toString(Method method) { return method == Method::Paper ? "paper" : "adaptive"; }
-
-Result<Method> parseMethod(const std::string& text) {
-  if (text == "paper") return Method::Paper;
-  if (text == "adaptive") return Method::Adaptive;
-  return makeError(fmt::format("--method '{}': expected paper or adaptive", text));
-}
-
-bool cameraInside(const geo::Camera& camera, const VolumePlacement& p) {
-  const geo::Cartographic c = geo::toCartographic(camera.positionMeters(), p.exaggeration);
+bool cameraInside(const geo::Camera& camera, const VolumePlacement& p, double exaggeration) {
+  const geo::Cartographic c = geo::toCartographic(camera.positionMeters(), exaggeration);
   return c.heightMeters >= p.bottomMeters && c.heightMeters <= p.topMeters &&
          p.extent.contains(c.longitudeRadians, c.latitudeRadians);
 }
@@ -104,6 +96,13 @@ RayCaster::MeshBuffers RayCaster::MeshBuffers::upload(BoundingMesh mesh) {
   return b;
 }
 
+void RayCaster::buildMeshes(double exaggeration) {
+  if (!full_.mesh.positions.empty() && full_.mesh.exaggeration == exaggeration) return;
+  full_ = MeshBuffers::upload(BoundingMesh::build(placement_, exaggeration));
+  visibleBox_ = {};  // rebuilt at this k on next use
+  drawnVisible_ = false;
+}
+
 bool RayCaster::boundVisible(const VolumeTexture& texture, const RayCastSettings& settings) {
   // With empty-space skipping the adaptive march needs rays only through what can show
   // anything: a mesh around it covers fewer pixels and starts rays nearer the data. The march
@@ -115,7 +114,8 @@ bool RayCaster::boundVisible(const VolumeTexture& texture, const RayCastSettings
       !settings.visibleBounds || box.empty() || box == whole)
     return false;
   if (!(box == visibleBox_)) {
-    visible_ = MeshBuffers::upload(BoundingMesh::build(subPlacement(placement_, box)));
+    visible_ = MeshBuffers::upload(
+        BoundingMesh::build(subPlacement(placement_, box), full_.mesh.exaggeration));
     visibleBox_ = box;
   }
   return true;
@@ -123,8 +123,7 @@ bool RayCaster::boundVisible(const VolumeTexture& texture, const RayCastSettings
 
 void RayCaster::setPlacement(const VolumePlacement& p) {
   const bool same =
-      hasPlacement_ && p.exaggeration == placement_.exaggeration &&
-      p.bottomMeters == placement_.bottomMeters && p.topMeters == placement_.topMeters &&
+      hasPlacement_ && p.bottomMeters == placement_.bottomMeters && p.topMeters == placement_.topMeters &&
       p.extent.westRadians() == placement_.extent.westRadians() &&
       p.extent.widthRadians() == placement_.extent.widthRadians() &&
       p.extent.southRadians() == placement_.extent.southRadians() &&
@@ -134,7 +133,8 @@ void RayCaster::setPlacement(const VolumePlacement& p) {
   if (same) return;
   placement_ = p;
   hasPlacement_ = true;
-  full_ = MeshBuffers::upload(BoundingMesh::build(p));
+  full_ = {};  // the meshes follow at the frame's k (buildMeshes)
+  visible_ = {};
   visibleBox_ = {};
   drawnVisible_ = false;
   for (int a = 0; a < 3; ++a) {
@@ -250,10 +250,12 @@ Status RayCaster::resize(int width, int height) {
 
 Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
                          const globe::GBuffer& gbuffer, const VolumeTexture& texture,
-                         const RayCastSettings& settings) {
+                         const RayCastSettings& settings, double exaggeration) {
   if (!hasPlacement_ || texture.empty()) return makeError("ray caster: no volume to draw");
   if (auto s = resize(camera.widthPx(), camera.heightPx()); !s) return s;
   const VolumePlacement& p = placement_;
+  const double k = exaggeration;
+  buildMeshes(k);
   const glm::vec3 originRel(full_.mesh.originMeters - camera.positionMeters());
   drawnVisible_ = boundVisible(texture, settings);
   const MeshBuffers& drawn = drawnVisible_ ? visible_ : full_;
@@ -311,7 +313,7 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   r.use();
   globe::setCameraUniforms(r, camera);
   // The local frame at the mesh origin: rows east, north, up (scene → local).
-  const geo::Cartographic oc = geo::toCartographic(full_.mesh.originMeters, p.exaggeration);
+  const geo::Cartographic oc = geo::toCartographic(full_.mesh.originMeters, k);
   const geo::LocalFrame f = geo::localFrame(oc.longitudeRadians, oc.latitudeRadians);
   glm::dmat3 toLocal(1.0);
   for (int i = 0; i < 3; ++i) {
@@ -325,15 +327,15 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   r.set("uOriginRadius", float(r0));
   r.set("uOriginC", float((r0 - geo::kEarthRadiusMeters) * (r0 + geo::kEarthRadiusMeters)));
   // The shells as r0² − radius², in double: the difference of two Earth-sized squares.
-  const double rBottom = geo::kEarthRadiusMeters + p.bottomMeters * p.exaggeration;
-  const double rTop = geo::kEarthRadiusMeters + p.topMeters * p.exaggeration;
+  const double rBottom = geo::kEarthRadiusMeters + p.bottomMeters * k;
+  const double rTop = geo::kEarthRadiusMeters + p.topMeters * k;
   r.set("uOriginLift", float(r0 - geo::kEarthRadiusMeters));
   levelHeights_.bind(12);
   lonFaces_.bind(14);
   latFaces_.bind(15);
   r.set("uShellC", glm::vec2(float((r0 - rBottom) * (r0 + rBottom)), float((r0 - rTop) * (r0 + rTop))));
   r.set("uRadius", float(geo::kEarthRadiusMeters));
-  r.set("uK", float(p.exaggeration));
+  r.set("uExaggeration", float(k));
   r.set("uWest", float(p.extent.westRadians()));
   r.set("uWidth", float(p.extent.widthRadians()));
   r.set("uSouth", float(p.extent.southRadians()));
@@ -359,7 +361,7 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   r.set("uTexSize", glm::vec3(float(p.nx), float(p.ny), float(p.nz)));
   r.set("uColumnCount", glm::vec2(float(texture.nearestVisible().width()),
                                   float(texture.nearestVisible().height())));
-  r.set("uInside", cameraInside(camera, p) ? 1 : 0);
+  r.set("uInside", cameraInside(camera, p, k) ? 1 : 0);
   r.set("uSamples", settings.samples);
   r.set("uStepVoxels", float(settings.stepVoxels));
   r.set("uEarlyStop", settings.earlyTermination ? 1 : 0);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/geo/extent.hpp"
 
@@ -122,8 +123,10 @@ class Dataset {
 
 /** @brief Grid dimensions, e.g. from `--grid 64x64x20`. */
 struct GridSize {
+  /** @brief Points per axis a synthetic grid may have. */
+  static constexpr Limits<long long> kPointsPerAxis{2, 4096};
   std::size_t nx = 500, ny = 500, nz = 100;
-  /** @brief Parses "NXxNYxNZ" (each 2…4096). */
+  /** @brief Parses "NXxNYxNZ" (each within kPointsPerAxis). */
   static Result<GridSize> parse(const std::string& text);
 };
 

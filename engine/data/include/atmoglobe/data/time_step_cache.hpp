@@ -1,12 +1,17 @@
 #pragma once
 /** @file
- * Decoded time steps kept in memory within a budget, with the next steps read ahead on a
- * worker thread while the current one is shown. tryGet() never waits: the frame loop asks,
- * and either has the step or draws the last one it had while the worker catches up.
+ * Time steps kept in memory within a budget, with the next steps loaded ahead on a worker thread
+ * while the current one is shown. tryGet() never waits: the frame loop asks, and either has the
+ * step or draws the last one it had while the worker catches up.
+ *
+ * What a step is depends on the loader: TimeStepCache holds decoded fields; the volume module's
+ * StepStream (volume/volume_source.hpp) holds steps decoded and prepared for drawing, in the
+ * same one cache, so a step is read and prepared once on one worker.
  */
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
+#include <functional>
 #include <list>
 #include <map>
 #include <memory>
@@ -20,40 +25,54 @@
 
 namespace atmo::data {
 
-class TimeStepCache {
+/** @brief The cache's machinery, over type-erased items; use StepCache<T>. */
+class StepCacheBase {
  public:
   struct Options {
-    /** @brief Bytes of decoded steps to keep; 0 means a quarter of the machine's memory. */
+    /** @brief Bytes of steps to keep; 0 means a quarter of the machine's memory. */
     std::size_t budgetBytes = 0;
-    /** @brief Steps to read ahead of the current one, in the playing direction. */
+    /** @brief Steps to load ahead of the current one, in the playing direction. */
     std::size_t prefetch = 4;
     /** @brief Playback wraps from the last step to the first (for read-ahead). */
     bool loop = true;
   };
   struct Stats {
-    std::size_t hits = 0;       ///< tryGet found the step decoded
+    std::size_t hits = 0;       ///< tryGet found the step loaded
     std::size_t misses = 0;     ///< tryGet had to ask for it: the frame would have waited
-    std::size_t reads = 0;      ///< steps the worker decoded
-    std::size_t discarded = 0;  ///< reads thrown away because the variable changed meanwhile
-    std::size_t bytes = 0;      ///< decoded bytes held now
+    std::size_t reads = 0;      ///< steps the worker loaded
+    std::size_t discarded = 0;  ///< loads thrown away because the variable changed meanwhile
+    std::size_t bytes = 0;      ///< bytes of loaded steps held now
   };
+  /** @brief A loaded step and the bytes it holds. */
+  struct Loaded {
+    std::shared_ptr<const void> item;
+    std::size_t bytes = 0;
+  };
+  /** @brief Loads one step of one variable (runs on the worker, without the lock). */
+  using Loader = std::function<Result<Loaded>(const std::string& variable, std::size_t step)>;
 
-  TimeStepCache(std::shared_ptr<const Dataset> dataset, Options options);
-  ~TimeStepCache();
-  TimeStepCache(const TimeStepCache&) = delete;
-  TimeStepCache& operator=(const TimeStepCache&) = delete;
+  StepCacheBase(std::size_t stepCount, Loader loader, Options options);
+  ~StepCacheBase();
+  StepCacheBase(const StepCacheBase&) = delete;
+  StepCacheBase& operator=(const StepCacheBase&) = delete;
 
   /** @brief Switches variable: drops held steps and cancels queued and running work. */
   void setVariable(const std::string& variable);
+  /** @brief The variable whose steps are loaded. */
+  std::string variable() const;
   /** @brief The step shown now and the playing direction (+1, −1); queues the read-ahead. */
   void setCurrent(std::size_t step, int direction = +1);
-  /** @brief The step if decoded (never waits); otherwise queues it first and returns null. */
-  std::shared_ptr<const Field> tryGet(std::size_t step);
-  /** @brief Waits for the step (for headless rendering); the error is the reader's. */
-  Result<std::shared_ptr<const Field>> get(std::size_t step);
   Stats stats() const;
+  /** @brief The newest load error of the current variable ("" if none), for the viewer. */
+  std::string lastError() const;
+  /** @brief Steps of the dataset. */
+  std::size_t stepCount() const { return stepCount_; }
   /** @brief The default budget: a quarter of physical memory. */
   static std::size_t defaultBudget();
+
+ protected:
+  std::shared_ptr<const void> tryGetItem(std::size_t step);
+  Result<std::shared_ptr<const void>> getItem(std::size_t step);
 
  private:
   void worker();
@@ -62,7 +81,8 @@ class TimeStepCache {
   /** The current step and its read-ahead window (mutex held). */
   std::vector<std::size_t> windowLocked() const;
 
-  std::shared_ptr<const Dataset> dataset_;
+  std::size_t stepCount_;
+  Loader loader_;
   Options options_;
   mutable std::mutex mutex_;
   std::condition_variable wake_, done_;
@@ -70,15 +90,43 @@ class TimeStepCache {
   std::size_t generation_ = 0;
   std::size_t current_ = 0;
   int direction_ = 1;
-  std::map<std::size_t, std::shared_ptr<const Field>> held_;
+  struct Held {
+    std::shared_ptr<const void> item;
+    std::size_t bytes = 0;
+  };
+  std::map<std::size_t, Held> held_;
   std::list<std::size_t> recency_;  // most recent first
   std::map<std::size_t, Error> errors_;
+  std::string lastError_;
   std::deque<std::size_t> queue_;
   std::optional<std::size_t> reading_;
   std::size_t readingGeneration_ = 0;
   Stats stats_;
   bool stop_ = false;
   std::thread thread_;
+};
+
+/** @brief Steps of type T, loaded by the loader given (which makes `Loaded::item` a T). */
+template <typename T>
+class StepCache : public StepCacheBase {
+ public:
+  using StepCacheBase::StepCacheBase;
+  /** @brief The step if loaded (never waits); otherwise queues it first and returns null. */
+  std::shared_ptr<const T> tryGet(std::size_t step) {
+    return std::static_pointer_cast<const T>(tryGetItem(step));
+  }
+  /** @brief Waits for the step (for headless rendering); the error is the loader's. */
+  Result<std::shared_ptr<const T>> get(std::size_t step) {
+    auto item = getItem(step);
+    if (!item) return item.error();
+    return std::static_pointer_cast<const T>(item.value());
+  }
+};
+
+/** @brief Decoded fields of a dataset. */
+class TimeStepCache : public StepCache<Field> {
+ public:
+  TimeStepCache(std::shared_ptr<const Dataset> dataset, Options options);
 };
 
 }  // namespace atmo::data

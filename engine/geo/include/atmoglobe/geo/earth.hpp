@@ -13,6 +13,8 @@ namespace atmo::geo {
 inline constexpr double kEarthRadiusMeters = 6371008.8;
 inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
+/** @brief The largest vertical exaggeration k any front end accepts (k > 0 and at most this). */
+inline constexpr double kMaxExaggeration = 1000.0;
 
 /** @brief Degrees → radians. */
 constexpr double radians(double degrees) { return degrees * (kPi / 180.0); }

@@ -78,12 +78,12 @@ struct VolumeMapping {
   GeoExtent extent;
   double bottomMeters = 0.0;
   double topMeters = 1.0;
-  double exaggeration = 1.0;
 
-  /** @brief (u, v, s) of a scene-space point, metres from the Earth's centre. */
-  glm::dvec3 normalizedCoordinates(const glm::dvec3& positionMeters) const;
-  /** @brief Scene-space point of normalised (u, v, s): the inverse map. */
-  glm::dvec3 positionMeters(const glm::dvec3& uvs) const;
+  /** @brief (u, v, s) of a scene-space point, metres from the Earth's centre, drawn at
+   * R + h·@p exaggeration. */
+  glm::dvec3 normalizedCoordinates(const glm::dvec3& positionMeters, double exaggeration) const;
+  /** @brief Scene-space point of normalised (u, v, s) at @p exaggeration: the inverse map. */
+  glm::dvec3 positionMeters(const glm::dvec3& uvs, double exaggeration) const;
 };
 
 }  // namespace atmo::geo

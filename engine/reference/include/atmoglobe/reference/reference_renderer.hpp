@@ -31,8 +31,11 @@ struct ReferenceOptions {
   double stepVoxels = 0.125;
 };
 
-/** @brief Renders the camera's viewport on all cores. */
-io::Image render(const geo::Camera& camera, const ReferenceScene& scene,
+/**
+ * @brief Renders the camera's viewport on all cores, every layer at R + h·@p exaggeration (the
+ * frame's k: the scene definition itself holds none).
+ */
+io::Image render(const geo::Camera& camera, const ReferenceScene& scene, double exaggeration,
                  const ReferenceOptions& options = {});
 
 /** @brief Error between two images of the same size, RGB, in 8-bit units. */

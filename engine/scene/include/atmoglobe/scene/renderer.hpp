@@ -34,9 +34,12 @@ namespace atmo::scene {
 /** @brief What a frame shows besides the camera. */
 struct FrameSettings {
   Layers layers = Layers::defaults();
-  /** @brief Vertical exaggeration k shared by every layer (R + h·k). */
+  /**
+   * @brief Vertical exaggeration k shared by every layer (R + h·k): its one home. Every pass gets
+   * it from here as an argument; nothing else stores it.
+   */
   double exaggeration = 1.0;
-  /** @brief Where the volume sits (its k is overwritten with `exaggeration`). */
+  /** @brief Where the volume sits (extent, altitudes, grid, axes). */
   volume::VolumePlacement placement;
   volume::RayCastSettings rayCast;
   /** @brief Terrain tile selection (screen-space error, tile limit). */

@@ -22,12 +22,15 @@
 
 namespace atmo::volume {
 
-/** @brief Where a volume sits: its extent, altitude range and grid size, and the scene's k. */
+/**
+ * @brief Where a volume sits: its extent, altitude range and grid size. The scene's vertical
+ * exaggeration is not here: it belongs to the frame (scene::FrameSettings::exaggeration) and is
+ * passed to whatever draws at R + h·k.
+ */
 struct VolumePlacement {
   geo::GeoExtent extent = geo::GeoExtent::global();
   double bottomMeters = 0.0;
   double topMeters = 1.0;
-  double exaggeration = 1.0;
   std::size_t nx = 2, ny = 2, nz = 2;
   /** @brief Non-uniform axes (lon, lat, vertical); empty maps mean evenly spaced. */
   AxisMap axes[3];
@@ -51,11 +54,15 @@ struct BoundingMesh {
   /** @brief Segments along longitude and latitude. */
   std::size_t lonSegments = 0, latSegments = 0;
 
+  /** @brief The vertical exaggeration the shells were built at (R + h·k). */
+  double exaggeration = 1.0;
+
   /**
-   * @brief Builds the mesh: segments short enough that a chord's sagitta stays under a quarter of
-   * an (exaggerated) voxel height, at most 2°, never more than one per data cell.
+   * @brief Builds the mesh at vertical exaggeration @p exaggeration (> 0): segments short enough
+   * that a chord's sagitta stays under a quarter of an (exaggerated) voxel height, at most 2°,
+   * never more than one per data cell.
    */
-  static BoundingMesh build(const VolumePlacement& placement);
+  static BoundingMesh build(const VolumePlacement& placement, double exaggeration);
 };
 
 /**

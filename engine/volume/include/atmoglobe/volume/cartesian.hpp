@@ -32,13 +32,13 @@ struct CartesianVolume {
 };
 
 /**
- * @brief Resamples @p volume, placed by @p placement (its exaggeration included), into a box
- * whose voxels are @p voxelScale times the data's cells at the extent's centre (east, north,
+ * @brief Resamples @p volume, placed by @p placement at vertical exaggeration @p exaggeration,
+ * into a box whose voxels are @p voxelScale times the data's cells at the extent's centre (east, north,
  * and k times the level spacing up). Voxels outside the data are missing. Refuses more than
  * @p maxVoxels voxels. Uniform axes only.
  */
 Result<CartesianVolume> resampleCartesian(const PreparedVolume& volume,
-                                          const VolumePlacement& placement, double voxelScale,
-                                          std::size_t maxVoxels);
+                                          const VolumePlacement& placement, double exaggeration,
+                                          double voxelScale, std::size_t maxVoxels);
 
 }  // namespace atmo::volume

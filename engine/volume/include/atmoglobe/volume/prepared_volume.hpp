@@ -37,8 +37,11 @@ inline constexpr std::size_t kBrickSize = 8;
 
 class PreparedVolume {
  public:
-  /** @brief Fills missing neighbours, computes the valid range and the min/max per layer. */
-  static Result<PreparedVolume> prepare(const data::Field& field, const std::string& label);
+  /**
+   * @brief Fills missing neighbours, computes the valid range and the min/max per layer. The
+   * field's values are moved in: pass an rvalue to avoid a copy.
+   */
+  static Result<PreparedVolume> prepare(data::Field field, const std::string& label);
 
   std::size_t nx() const { return nx_; }
   std::size_t ny() const { return ny_; }

@@ -18,49 +18,22 @@
 #include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/cartesian.hpp"
 #include "atmoglobe/volume/preintegration.hpp"
+#include "atmoglobe/volume/ray_cast_settings.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 #include "atmoglobe/volume/volume_texture.hpp"
 
 namespace atmo::volume {
 
-/** @brief The two ray-casting methods. */
-enum class Method { Paper, Adaptive };
-const char* toString(Method method);
-Result<Method> parseMethod(const std::string& text);
-
-/** @brief How rays are marched. */
-struct RayCastSettings {
-  Method method = Method::Adaptive;
-  /** @brief Samples per ray for the paper method. */
-  int samples = 128;
-  /** @brief Step in voxel lengths along the ray for the adaptive method. */
-  double stepVoxels = 0.5;
-  bool emptySpaceSkipping = true;
-  /**
-   * @brief Adaptive method with skipping: entry and exit from a mesh around the grid points
-   * that can show anything (VolumeTexture::visibleBox()), not the whole volume's.
-   */
-  bool visibleBounds = true;
-  bool earlyTermination = true;
-  /**
-   * @brief Adaptive method: each step's segment from the pre-integrated table (front and back
-   * values), rather than the transfer function at the segment's mean value.
-   */
-  bool preintegrated = true;
-  /**
-   * @brief Opacity of the G-buffer surface. 1: opaque, rays stop at it (the paper's depth
-   * cases). Below 1: a translucent globe, composited where the ray crosses it.
-   */
-  double surfaceAlpha = 1.0;
-};
-
-/** @brief True when the camera is inside the exaggerated volume (rays then start at it). */
-bool cameraInside(const geo::Camera& camera, const VolumePlacement& placement);
+/** @brief True when the camera is inside the volume drawn at R + h·@p exaggeration (rays then
+ * start at it). */
+bool cameraInside(const geo::Camera& camera, const VolumePlacement& placement,
+                  double exaggeration);
 
 class RayCaster {
  public:
   static Result<RayCaster> create(const gl::ShaderLibrary& shaders);
-  /** @brief Rebuilds the bounding mesh when the placement (extent, range, k, grid) changes. */
+  /** @brief Where the volume sits (extent, range, grid, axes); the lookup textures follow when it
+   * changes. The bounding meshes are built in render() at the frame's k. */
   void setPlacement(const VolumePlacement& placement);
   /**
    * @brief Uploads the transfer function table and its pre-integrated segments. Building the
@@ -72,10 +45,14 @@ class RayCaster {
   /** @brief False while the last transfer function's segments are still being built. */
   bool preintegrationReady() const { return !preintStale_; }
 
-  /** @brief Entry, exit and march passes into output(), timed as "entry_exit" and "raycast". */
+  /**
+   * @brief Entry, exit and march passes into output(), timed as "entry_exit" and "raycast", with
+   * the volume drawn at R + h·@p exaggeration (the frame's k; the meshes are rebuilt when it
+   * changes, the texture never is).
+   */
   Status render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
                 const globe::GBuffer& gbuffer, const VolumeTexture& texture,
-                const RayCastSettings& settings);
+                const RayCastSettings& settings, double exaggeration);
   /**
    * @brief The Cartesian-resampling baseline: @p texture holds the box's voxels; the march is
    * timed as "raycast" (there is no entry/exit pass: the box is intersected analytically).
@@ -122,6 +99,8 @@ class RayCaster {
     gl::VertexArray vao;
     static MeshBuffers upload(BoundingMesh mesh);
   };
+  // The whole volume's mesh at @p exaggeration, rebuilt only when k or the placement changed.
+  void buildMeshes(double exaggeration);
   // Whether entry and exit are drawn from visible_ for these settings (built if need be).
   bool boundVisible(const VolumeTexture& texture, const RayCastSettings& settings);
   MeshBuffers full_;     // the whole volume's; the march's frame is at its origin

@@ -1,0 +1,53 @@
+#pragma once
+/** @file
+ * How rays are marched, and the limits of every quality setting. The limits are defined here
+ * once: the command line, state files, the viewer's panel and the benchmark's labels all check
+ * against them (no GL here, so the CPU side can validate a request before any context exists).
+ */
+#include <string>
+
+#include "atmoglobe/core/parse.hpp"
+#include "atmoglobe/core/result.hpp"
+
+namespace atmo::volume {
+
+/** @brief The two ray-casting methods. */
+enum class Method { Paper, Adaptive };
+const char* toString(Method method);
+Result<Method> parseMethod(const std::string& text);
+
+/** @brief Samples per ray of the paper's method. */
+inline constexpr Limits<int> kSampleLimits{1, 4096};
+/** @brief Step of the adaptive method, in voxel lengths. */
+inline constexpr Limits<double> kStepVoxelLimits{0.01, 8.0};
+
+/** @brief How rays are marched. */
+struct RayCastSettings {
+  Method method = Method::Adaptive;
+  /** @brief Samples per ray for the paper method (kSampleLimits). */
+  int samples = 128;
+  /** @brief Step in voxel lengths along the ray for the adaptive method (kStepVoxelLimits). */
+  double stepVoxels = 0.5;
+  bool emptySpaceSkipping = true;
+  /**
+   * @brief Adaptive method with skipping: entry and exit from a mesh around the grid points
+   * that can show anything (VolumeTexture::visibleBox()), not the whole volume's.
+   */
+  bool visibleBounds = true;
+  bool earlyTermination = true;
+  /**
+   * @brief Adaptive method: each step's segment from the pre-integrated table (front and back
+   * values), rather than the transfer function at the segment's mean value.
+   */
+  bool preintegrated = true;
+  /**
+   * @brief Opacity of the G-buffer surface. 1: opaque, rays stop at it (the paper's depth
+   * cases). Below 1: a translucent globe, composited where the ray crosses it.
+   */
+  double surfaceAlpha = 1.0;
+
+  /** @brief Checks samples and step against their limits; errors name --samples or --step. */
+  Status validate() const;
+};
+
+}  // namespace atmo::volume

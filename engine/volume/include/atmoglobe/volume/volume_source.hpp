@@ -1,0 +1,107 @@
+#pragma once
+/** @file
+ * "A volume in a scene", the engine side every front end uses (command line, state file, panel,
+ * benchmark): a typed request, parsed and checked once at the edge; the placement a dataset
+ * gives it; the transfer function's defaults; and the one cache that streams its steps, read and
+ * prepared on a worker (no GL here).
+ *
+ * The path of a voxel value: data::Dataset::readStep (on StepStream's worker) →
+ * PreparedVolume::prepare (the values moved in, not copied) → StepStream holds it →
+ * scene::Renderer::setVolume → VolumeTexture::upload (GL). docs/ARCHITECTURE.md draws it.
+ */
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/data/time_step_cache.hpp"
+#include "atmoglobe/geo/extent.hpp"
+#include "atmoglobe/volume/bounding_mesh.hpp"
+#include "atmoglobe/volume/prepared_volume.hpp"
+#include "atmoglobe/volume/ray_cast_settings.hpp"
+#include "atmoglobe/volume/transfer_function.hpp"
+
+namespace atmo::volume {
+
+/** @brief Which transfer function, over which values. */
+struct TransferRequest {
+  /** @brief A preset name (TransferFunction::presetNames()); empty: by variable. */
+  std::string preset;
+  /** @brief A JSON file (docs/RENDERING.md); wins over the preset. */
+  std::string file;
+  /** @brief An inline JSON transfer function (a state file's); wins over both. */
+  std::string json;
+  /** @brief The value range; empty: the step's valid range (symmetric for diverging). */
+  std::optional<ValueRange> range;
+};
+
+/** @brief What to draw and how: typed, every value already checked against its limits. */
+struct VolumeRequest {
+  std::string variable = "QCLOUD";
+  /** @brief 0-based step; a fraction blends two steps. */
+  double time = 0.0;
+  /** @brief Place the data on this extent instead of its own. */
+  std::optional<geo::GeoExtent> extent;
+  TransferRequest transfer;
+  TextureFormat format = TextureFormat::R32F;
+  RayCastSettings rayCast;
+};
+
+/**
+ * @brief Where @p dataset's grid sits: its extent (or @p extent), altitude range, grid size and
+ * the lookup maps of its non-uniform axes.
+ */
+VolumePlacement placementFor(const data::Dataset& dataset,
+                             const std::optional<geo::GeoExtent>& extent = std::nullopt);
+
+/** @brief The preset a variable gets by default (cloud water: "cloud", winds: "diverging"). */
+std::string defaultTransferName(const std::string& variable);
+/**
+ * @brief The transfer function @p request asks for, over its range or the default range of the
+ * preset for @p valid (symmetric about 0 for diverging; never empty).
+ */
+Result<TransferFunction> makeTransfer(const TransferRequest& request, const std::string& variable,
+                                      ValueRange valid);
+
+/**
+ * @brief The prepared steps of one variable, streamed: read and prepared on one worker within a
+ * memory budget, the next steps ahead of the current one (data::StepCache). The frame loop asks
+ * with tryGet() and never waits; headless commands wait with get().
+ */
+class StepStream : public data::StepCache<PreparedVolume> {
+ public:
+  StepStream(std::shared_ptr<const data::Dataset> dataset, const std::string& variable,
+             Options options = {});
+  const data::Dataset& dataset() const { return *dataset_; }
+  const std::shared_ptr<const data::Dataset>& datasetPointer() const { return dataset_; }
+
+ private:
+  std::shared_ptr<const data::Dataset> dataset_;
+};
+
+/** @brief A request loaded: what both renderers need to agree on, and the stream it came from. */
+struct LoadedVolume {
+  std::shared_ptr<StepStream> stream;
+  VolumeSteps steps;
+  TransferFunction transfer;
+  VolumePlacement placement;
+  TextureFormat format = TextureFormat::R32F;
+  RayCastSettings rayCast;
+  std::string variable, units, timeLabel;
+  /** @brief Largest |stored − true| of the format over the drawn steps (data units). */
+  double quantizationError = 0.0;
+};
+
+/**
+ * @brief Opens @p request's variable of @p dataset, waits for the step(s) at its time, and makes
+ * the placement and the transfer function. Errors name the variable, the time or the file.
+ */
+Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
+                                const VolumeRequest& request);
+
+/** @brief The steps to draw at fractional @p time (0 ≤ time ≤ last step), if the stream has
+ * them (never waits); the next step is asked for only when the fraction is above 1e-6. */
+std::optional<VolumeSteps> tryStepsAt(StepStream& stream, double time, int direction);
+
+}  // namespace atmo::volume

@@ -1,0 +1,25 @@
+#include "atmoglobe/volume/ray_cast_settings.hpp"
+
+#include <fmt/format.h>
+
+namespace atmo::volume {
+
+const char* toString(Method method) { return method == Method::Paper ? "paper" : "adaptive"; }
+
+Result<Method> parseMethod(const std::string& text) {
+  if (text == "paper") return Method::Paper;
+  if (text == "adaptive") return Method::Adaptive;
+  return makeError(fmt::format("--method '{}': expected paper or adaptive", text));
+}
+
+Status RayCastSettings::validate() const {
+  if (!kSampleLimits.contains(samples))
+    return makeError(fmt::format("--samples {}: expected {}..{}", samples, kSampleLimits.min,
+                                 kSampleLimits.max));
+  if (!kStepVoxelLimits.contains(stepVoxels))
+    return makeError(fmt::format("--step {}: expected {}..{} voxels", stepVoxels,
+                                 kStepVoxelLimits.min, kStepVoxelLimits.max));
+  return Ok{};
+}
+
+}  // namespace atmo::volume
