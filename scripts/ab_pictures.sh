@@ -22,8 +22,8 @@ fi
 for v in "${views[@]}"; do
   name=${v%%|*} args=${v#*|}
   # shellcheck disable=SC2086
-  "$base" render $args --log-level error --out "$out/a/$name.png" >/dev/null
+  "$base" render $args --log-level warn --out "$out/a/$name.png" >/dev/null
   # shellcheck disable=SC2086
-  result=$("$new" render $args --log-level error --out "$out/b/$name.png" --compare "$out/a/$name.png" | tail -1)
+  result=$("$new" render $args --log-level warn --out "$out/b/$name.png" --compare "$out/a/$name.png" | tail -1)
   echo "$name: $result"
 done

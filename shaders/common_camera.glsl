@@ -1,11 +1,21 @@
-// Camera-relative ray generation shared by every full-screen ray pass. Space: scene axes
+// The frame's camera, one uniform block every pass reads (filled once per frame by
+// frame::CameraBlock, engine/frame/include/atmoglobe/frame/camera_block.hpp, member for member),
+// and camera-relative ray generation for the full-screen ray passes. Space: scene axes
 // (Earth-centred orientation) translated so the camera is the origin; metres.
-uniform vec3 uCamForward;   // unit view direction
-uniform vec3 uCamRight;     // right · tan(fovY/2) · aspect
-uniform vec3 uCamUp;        // up · tan(fovY/2)
-uniform vec2 uViewport;     // pixels
-uniform float uNear;        // metres; reversed-Z depth = uNear / view-axis distance
-uniform mat4 uViewProjection;  // camera-relative scene → clip
+#include "common_bindings.glsl"
+
+layout(std140, binding = ATMO_BLOCK_CAMERA) uniform CameraBlock {
+    mat4 uViewProjection;  // camera-relative scene → clip
+    vec3 uCamForward;      // unit view direction
+    float uNear;           // metres; reversed-Z depth = uNear / view-axis distance
+    vec3 uCamRight;        // right · tan(fovY/2) · aspect
+    float uEarthRadius;    // metres
+    vec3 uCamUp;           // up · tan(fovY/2)
+    float uEarthC;         // (|c| − R)(|c| + R), metres², formed in double on the CPU
+    vec3 uEarthCenter;     // Earth's centre minus the camera position, metres
+    float uPixelAngle;     // radians per pixel
+    vec2 uViewport;        // pixels
+};
 
 vec3 cameraRayDirection(vec2 fragCoord) {
     vec2 ndc = fragCoord / uViewport * 2.0 - 1.0;

@@ -1,8 +1,7 @@
-// The Earth sphere, camera-relative. uEarthC = |o|² − R² is formed in double on the CPU: in
-// float it would cancel to noise when the camera is near the surface.
-uniform vec3 uEarthCenter;  // Earth's centre minus the camera position, metres
-uniform float uEarthRadius; // metres
-uniform float uEarthC;      // (|c| − R)(|c| + R), metres²
+// The Earth sphere, camera-relative (uEarthCenter, uEarthRadius, uEarthC from the camera block).
+// uEarthC = |o|² − R² is formed in double on the CPU: in float it would cancel to noise when the
+// camera is near the surface.
+#include "common_camera.glsl"
 
 // Distance along the unit ray d from the camera to the sphere's first hit, or −1 on a miss.
 // The root is taken as c / (b + √disc), the form that does not cancel when c is small.

@@ -5,28 +5,51 @@
 // point is taken into a local frame at the mesh origin O (east, north, up; O at radius r0) and
 //   ρ² − R² = |q|² + 2 q_z r0 + (r0² − R²),   h·k = (ρ² − R²) / (ρ + R),
 // where r0² − R² comes from the CPU in double: no term cancels.
-uniform vec3 uOriginRel;     // O − camera
-uniform mat3 uToLocal;       // scene axes → local east/north/up at O
-uniform float uOriginRadius; // r0, metres
-uniform float uOriginC;      // r0² − R², metres²
-uniform float uRadius;       // R
-uniform float uExaggeration;  // vertical exaggeration k: heights drawn at R + h·k
-uniform float uWest;         // radians
-uniform float uWidth;        // radians (2π for a global extent)
-uniform float uSouth;        // radians
-uniform float uHeight;       // radians
-uniform float uBottom;       // metres (true altitude)
-uniform float uTop;          // metres
-uniform int uGlobal;         // 1: longitude wraps
-uniform vec3 uCells;         // cells per axis: (nx − 1 or nx when wrapping, ny − 1, nz − 1)
+//
+// The ray caster's per-frame values are one uniform block, filled by volume::RayCaster from its
+// C++ twin VolumeBlockData (engine/volume/src/volume_block.hpp), member for member (std140).
+#include "common_bindings.glsl"
+
+layout(std140, binding = ATMO_BLOCK_VOLUME) uniform VolumeBlock {
+    mat3 uToLocal;          // scene axes → local east/north/up at O
+    vec3 uOriginRel;        // O − camera
+    float uOriginRadius;    // r0, metres
+    vec3 uCells;            // cells per axis: (nx − 1 or nx when wrapping, ny − 1, nz − 1)
+    float uOriginC;         // r0² − R², metres²
+    vec3 uMinCell;          // smallest cell per axis, normalised units
+    float uRadius;          // R
+    vec3 uTexSize;          // texels per axis of the volume texture
+    float uExaggeration;    // vertical exaggeration k: heights drawn at R + h·k
+    ivec3 uNonUniform;      // per axis: 1 where it is sampled through its lookup texture
+    int uGlobal;            // 1: longitude wraps
+    vec2 uShellC;           // r0² − (R + bottom·k)², r0² − (R + top·k)², from double
+    vec2 uColumnCount;      // brick columns across and along the grid
+    float uWest;            // radians
+    float uWidth;           // radians (2π for a global extent)
+    float uSouth;           // radians
+    float uHeight;          // radians
+    float uBottom;          // metres (true altitude)
+    float uTop;             // metres
+    float uLookupSize;      // texels of each lookup texture
+    float uOriginLift;      // r0 − R, metres
+    float uStepVoxels;      // adaptive: the most cells a step crosses sideways
+    float uTfMin;           // the transfer function's value range
+    float uTfMax;
+    float uNormMin;         // R8: value = uNormMin + stored · uNormRange
+    float uNormRange;
+    float uTimeFraction;    // weight of the next time step
+    float uSurfaceAlpha;    // opacity of the G-buffer surface (TRANSLUCENT)
+    int uInside;            // camera inside the volume: rays start at the camera
+    int uSamples;           // paper: samples per ray
+    int uEarlyStop;         // 1: stop a ray once it is opaque
+    int uNormalized;        // 1: R8 storage, see uNormMin
+};
+
 // Non-uniform axes: normalised coordinate → (fractional index / cells, cell size), sampled at
 // uLookupSize points x_i = i / (uLookupSize − 1). Uniform axes use uvs · cells directly.
-layout(binding = 7) uniform sampler1D uAxisLookupX;
-layout(binding = 8) uniform sampler1D uAxisLookupY;
-layout(binding = 9) uniform sampler1D uAxisLookupZ;
-uniform ivec3 uNonUniform;
-uniform float uLookupSize;
-uniform vec3 uMinCell;       // smallest cell per axis, normalised units
+layout(binding = ATMO_RAYCAST_AXIS_LOOKUP_X) uniform sampler1D uAxisLookupX;
+layout(binding = ATMO_RAYCAST_AXIS_LOOKUP_X + 1) uniform sampler1D uAxisLookupY;
+layout(binding = ATMO_RAYCAST_AXIS_LOOKUP_X + 2) uniform sampler1D uAxisLookupZ;
 
 const float TWO_PI = 6.28318530717959;
 

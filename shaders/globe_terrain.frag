@@ -1,4 +1,5 @@
 #version 450 core
+#include "common_bindings.glsl"
 // Pass 1, terrain tiles: imagery (or a hypsometric ramp), lit with normals from the heightfield's
 // slopes at the current exaggeration; writes colour and camera-relative position.
 #include "common_globe.glsl"
@@ -9,7 +10,7 @@ in vec2 vUv;
 in vec2 vSlope;
 in float vRawHeight;
 
-layout(binding = 0) uniform sampler2D uImagery;  // sRGB texture: sampled as linear colour
+layout(binding = ATMO_TERRAIN_IMAGERY) uniform sampler2D uImagery;  // sRGB texture: sampled as linear colour
 uniform int uHasImagery;
 uniform int uShade;       // 0: unlit (elevation only)
 uniform vec3 uLightDir;   // unit, towards the light

@@ -1,4 +1,5 @@
 #version 450 core
+#include "common_camera.glsl"
 // Pass 1, terrain tiles: vertices relative to the tile centre, moved camera-relative in double on
 // the CPU (uTileRel), raised to R + h·k so terrain and volume scale together.
 layout(location = 0) in vec3 aOffset;
@@ -10,7 +11,6 @@ layout(location = 5) in vec2 aSlope;
 layout(location = 6) in float aSkirt;
 
 uniform vec3 uTileRel;        // tile centre minus camera, metres
-uniform mat4 uViewProjection; // camera-relative scene → clip
 uniform float uExaggeration;  // vertical exaggeration k: heights drawn at R + h·k
 uniform float uSkirtDepth;    // metres below the surface for skirt vertices
 

@@ -1,4 +1,5 @@
 #version 450 core
+#include "common_bindings.glsl"
 // Glyphs from the baked atlas with a dark halo; dots as rings. Output is premultiplied and
 // sRGB-encoded, blended over the finished (encoded) frame.
 #include "common_color.glsl"
@@ -7,7 +8,7 @@ in vec2 vUv;
 in vec4 vColor;
 flat in float vKind;
 
-layout(binding = 0) uniform sampler2D uAtlas;  // R8 coverage
+layout(binding = ATMO_LABELS_ATLAS) uniform sampler2D uAtlas;  // R8 coverage
 
 out vec4 outColor;
 

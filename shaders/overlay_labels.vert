@@ -8,10 +8,11 @@ layout(location = 3) in vec3 aAnchor;  // camera-relative metres
 layout(location = 4) in vec2 aAnchorPixel;
 layout(location = 5) in float aKind;   // 0 glyph, 1 dot
 
-layout(binding = 1) uniform sampler2D uSurface;  // G-buffer position
-layout(binding = 2) uniform sampler2D uVolume;   // the volume's premultiplied colour
+#include "common_camera.glsl"
+
+layout(binding = ATMO_LABELS_SURFACE) uniform sampler2D uSurface;  // G-buffer position
+layout(binding = ATMO_LABELS_VOLUME) uniform sampler2D uVolume;  // the volume's premultiplied colour
 uniform int uHasVolume;
-uniform vec2 uViewport;
 
 out vec2 vUv;
 out vec4 vColor;

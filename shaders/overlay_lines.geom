@@ -7,12 +7,10 @@ layout(triangle_strip, max_vertices = 4) out;
 in vec3 vRel[];
 in vec3 vUp[];
 
-uniform vec2 uViewport;
+#include "common_camera.glsl"
+
 uniform float uHalfWidthPx;
-uniform float uNear;
-uniform vec3 uCamForward;
 uniform float uBiasPx;       // pulls the line towards the camera by this many pixels' worth
-uniform float uPixelAngle;   // radians per pixel
 
 out vec3 gRel;
 out vec3 gUp;

@@ -3,16 +3,15 @@
 layout(location = 0) in vec3 aUp;
 layout(location = 1) in float aHeight;
 
-uniform vec3 uEarthCenterRel;  // Earth's centre minus camera, metres
-uniform float uRadius;
+#include "common_camera.glsl"
+
 uniform float uExaggeration;
-uniform mat4 uViewProjection;
 
 out vec3 vRel;
 out vec3 vUp;
 
 void main() {
-    vRel = uEarthCenterRel + aUp * (uRadius + aHeight * uExaggeration);
+    vRel = uEarthCenter + aUp * (uEarthRadius + aHeight * uExaggeration);
     vUp = aUp;
     gl_Position = uViewProjection * vec4(vRel, 1.0);
 }

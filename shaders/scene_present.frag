@@ -1,4 +1,5 @@
 #version 450 core
+#include "common_bindings.glsl"
 // Final pass: the G-buffer colour over the sky, the volume over both, screen-space marks, sRGB
 // encoding (exact: the target's own encoding, on llvmpipe, rounds ~2 % of the bytes the other
 // way from the reference's).
@@ -8,9 +9,9 @@
 // writes it outside the rectangle that can hold more than sky.
 #include "common_color.glsl"
 
-layout(binding = 0) uniform sampler2D uColor;
-layout(binding = 2) uniform sampler2D uVolume;  // premultiplied RGBA
-layout(binding = 3) uniform sampler2D uVolumeStats;  // y = 1: the ray composited the surface
+layout(binding = ATMO_PRESENT_COLOR) uniform sampler2D uColor;
+layout(binding = ATMO_PRESENT_VOLUME) uniform sampler2D uVolume;  // premultiplied RGBA
+layout(binding = ATMO_PRESENT_VOLUME_STATS) uniform sampler2D uVolumeStats;  // y = 1: the ray composited the surface
 uniform float uGlobeAlpha;  // below 1: a translucent globe
 uniform vec3 uSky;
 uniform vec3 uSkySrgb;  // the sky's exact 8-bit code / 255

@@ -1,8 +1,9 @@
 #version 450 core
 // Entry/exit pass: the bounding mesh, vertices relative to the mesh origin, drawn camera-relative.
 layout(location = 0) in vec3 aPosition;
+#include "common_camera.glsl"
+
 uniform vec3 uOriginRel;      // mesh origin minus camera, metres (formed in double)
-uniform mat4 uViewProjection; // camera-relative scene → clip
 void main() {
     gl_Position = uViewProjection * vec4(aPosition + uOriginRel, 1.0);
 }

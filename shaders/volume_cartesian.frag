@@ -4,10 +4,11 @@
 // transfer function, opacity correction (per data voxel length), surface cut and compositing
 // as the spherical ray caster.
 #include "common_camera.glsl"
+#include "common_composite.glsl"
 
-layout(binding = 2) uniform sampler2D uSurface;   // G-buffer position (w = 1 on surfaces)
-layout(binding = 3) uniform sampler3D uVolume;    // (value, validity) in box voxels
-layout(binding = 5) uniform sampler1D uTransfer;  // linear RGB, opacity per voxel length
+layout(binding = ATMO_RAYCAST_SURFACE) uniform sampler2D uSurface;   // G-buffer position (w = 1 on surfaces)
+layout(binding = ATMO_RAYCAST_VOLUME) uniform sampler3D uVolume;    // (value, validity) in box voxels
+layout(binding = ATMO_RAYCAST_TRANSFER) uniform sampler1D uTransfer;  // linear RGB, opacity per voxel length
 uniform vec3 uBoxCornerRel;   // the box's corner minus the camera, metres
 uniform mat3 uSceneToBox;     // scene axes → box axes
 uniform vec3 uBoxSize;        // metres
@@ -19,9 +20,6 @@ uniform float uTfMax;
 
 layout(location = 0) out vec4 outColor;  // premultiplied
 layout(location = 1) out vec4 outStats;  // x: samples taken
-
-const float OPAQUE = 0.996;
-const int MAX_STEPS = 8192;
 
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
@@ -51,12 +49,9 @@ void main() {
         vec2 sv = texture(uVolume, tc).rg;
         ++samples;
         if (sv.g < 0.5) continue;
-        float x = (sv.r - uTfMin) / (uTfMax - uTfMin);
+        float x = transferCoordinate(sv.r, uTfMin, uTfMax);
         if (x < 0.0 || x > 1.0) continue;
-        vec4 tf = texture(uTransfer, x);
-        float alpha = 1.0 - pow(max(1.0 - tf.a, 0.0), seg / voxelLength);
-        acc.rgb += (1.0 - acc.a) * alpha * tf.rgb;
-        acc.a += (1.0 - acc.a) * alpha;
+        compositeSample(texture(uTransfer, x), seg / voxelLength, acc);
         if (uEarlyStop != 0 && acc.a >= OPAQUE) break;
     }
     outColor = acc;

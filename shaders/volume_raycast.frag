@@ -12,44 +12,27 @@
 //   NON_UNIFORM    some axis is non-uniform (common_volume.glsl)
 #include "common_camera.glsl"
 #include "common_volume.glsl"
+#include "common_composite.glsl"
 
-layout(binding = 0) uniform sampler2D uEntry;  // bounding-mesh depths (reversed-Z): entry 0 and
-layout(binding = 1) uniform sampler2D uExit;   // exit 1 where the mesh does not cover the pixel
-layout(binding = 2) uniform sampler2D uSurface;   // G-buffer position (w = 1 on surfaces)
-layout(binding = 3) uniform sampler3D uVolume;    // (value, validity)
-layout(binding = 5) uniform sampler1D uTransfer;  // linear RGB, opacity per voxel length
-layout(binding = 6) uniform sampler3D uVolumeNext;  // the next time step, blended by uTimeFraction
-uniform float uTimeFraction;
-
-uniform int uInside;          // camera inside the volume: rays start at the camera
-uniform int uSamples;         // paper: samples per ray
-uniform float uStepVoxels;    // adaptive: the most cells a step crosses sideways
-uniform int uEarlyStop;
-uniform float uTfMin;
-uniform float uTfMax;
-uniform int uNormalized;      // R8: value = uNormMin + stored · uNormRange
-uniform float uNormMin;
-uniform float uNormRange;
-uniform vec3 uTexSize;
-uniform vec2 uColumnCount;   // brick columns across and along the grid
-layout(binding = 10) uniform sampler2D uSurfaceColor;  // G-buffer colour (translucent globe)
-uniform float uSurfaceAlpha;
-layout(binding = 11) uniform sampler2D uPreint;  // pre-integrated segments (front x, back x)
-uniform vec2 uShellC;         // r0² − (R + bottom·k)², r0² − (R + top·k)², from double
-layout(binding = 12) uniform sampler1D uLevelHeights;  // level j's altitude, metres (texelFetch)
-uniform float uOriginLift;    // r0 − R, metres
-layout(binding = 14) uniform sampler1D uLonFaces;  // (sin, cos) of each meridian face
-layout(binding = 15) uniform sampler1D uLatFaces;  // (sin, cos) of each parallel face
+layout(binding = ATMO_RAYCAST_ENTRY) uniform sampler2D uEntry;  // bounding-mesh depths (reversed-Z): entry 0 and
+layout(binding = ATMO_RAYCAST_EXIT) uniform sampler2D uExit;   // exit 1 where the mesh does not cover the pixel
+layout(binding = ATMO_RAYCAST_SURFACE) uniform sampler2D uSurface;   // G-buffer position (w = 1 on surfaces)
+layout(binding = ATMO_RAYCAST_VOLUME) uniform sampler3D uVolume;    // (value, validity)
+layout(binding = ATMO_RAYCAST_TRANSFER) uniform sampler1D uTransfer;  // linear RGB, opacity per voxel length
+layout(binding = ATMO_RAYCAST_VOLUME_NEXT) uniform sampler3D uVolumeNext;  // the next time step, blended by uTimeFraction
+layout(binding = ATMO_RAYCAST_SURFACE_COLOR) uniform sampler2D uSurfaceColor;  // G-buffer colour (translucent globe)
+layout(binding = ATMO_RAYCAST_PREINTEGRATED) uniform sampler2D uPreint;  // pre-integrated segments (front x, back x)
+layout(binding = ATMO_RAYCAST_LEVEL_HEIGHTS) uniform sampler1D uLevelHeights;  // level j's altitude, metres (texelFetch)
+layout(binding = ATMO_RAYCAST_LON_FACES) uniform sampler1D uLonFaces;  // (sin, cos) of each meridian face
+layout(binding = ATMO_RAYCAST_LAT_FACES) uniform sampler1D uLatFaces;  // (sin, cos) of each parallel face
 // Per brick column and layer: the nearest layer at or below, and at or above, that may hold
 // something visible (0xFFFF: none).
-layout(binding = 13) uniform usampler3D uNearestVisible;
+layout(binding = ATMO_RAYCAST_NEAREST_VISIBLE) uniform usampler3D uNearestVisible;
 
 layout(location = 0) out vec4 outColor;  // premultiplied
 layout(location = 1) out vec4 outStats;  // x: samples taken
 
-const float BRICK = 8.0;
-const float OPAQUE = 0.996;  // remaining light below 0.4 %: under one 8-bit step
-const int MAX_STEPS = 8192;
+const float BRICK = float(ATMO_BRICK_SIZE);
 
 // The value at a grid index as a transfer-function coordinate (x, 0…1 across its range) and
 // its interpolated validity (y; valid where ≥ 0.5).
@@ -60,7 +43,7 @@ vec2 classifyIndex(vec3 index) {
     sv = mix(sv, textureLod(uVolumeNext, tc, 0.0).rg, uTimeFraction);
 #endif
     float value = uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r;
-    return vec2((value - uTfMin) / (uTfMax - uTfMin), sv.g);
+    return vec2(transferCoordinate(value, uTfMin, uTfMax), sv.g);
 }
 
 #ifdef PAPER
@@ -69,11 +52,8 @@ vec2 classifyIndex(vec3 index) {
 void integrate(vec3 uvs, float dt, float voxelLength, inout vec4 acc) {
     vec2 c = classifyIndex(gridIndex(uvs));
     if (c.y < 0.5 || c.x < 0.0 || c.x > 1.0) return;  // missing, or outside the range
-    vec4 tf = textureLod(uTransfer, c.x, 0.0);
-    // Opacity is per voxel length: correct it for the segment this sample stands for.
-    float alpha = 1.0 - pow(max(1.0 - tf.a, 0.0), dt / voxelLength);
-    acc.rgb += (1.0 - acc.a) * alpha * tf.rgb;
-    acc.a += (1.0 - acc.a) * alpha;
+    // Opacity is per voxel length: corrected for the segment this sample stands for.
+    compositeSample(textureLod(uTransfer, c.x, 0.0), dt / voxelLength, acc);
 }
 
 // The paper: N equidistant samples between entry and exit, nothing skipped. A part of the ray
@@ -130,14 +110,24 @@ void addSegment(vec2 front, vec2 back, float voxels, inout vec4 acc) {
     acc += (1.0 - acc.a) * vec4(s.rgb, alpha);
 }
 
-// The roots of t² + 2bt + c = 0, each in its stable form; false when there are none.
-bool roots(float b, float c, out float lo, out float hi) {
-    float disc = b * b - c;
+// The roots of a t² + 2b t + c = 0 in their stable forms, r1 = q / a and r2 = c / q with
+// q = −(b + sign(b)·√disc), neither of which cancels; `none` stands for a root that is not
+// there (a = 0, or q = 0). False when disc = b² − ac < 0.
+bool stableRoots(float a, float b, float c, float none, out float r1, out float r2) {
+    float disc = b * b - a * c;
     float q = -(b + (b >= 0.0 ? 1.0 : -1.0) * sqrt(max(disc, 0.0)));
-    float other = q != 0.0 ? c / q : 0.0;
-    lo = min(q, other);
-    hi = max(q, other);
+    r1 = abs(a) > 1e-12 ? q / a : none;
+    r2 = q != 0.0 ? c / q : none;
     return disc >= 0.0;
+}
+
+// The roots of t² + 2bt + c = 0, ordered; false when there are none.
+bool roots(float b, float c, out float lo, out float hi) {
+    float r1, r2;
+    bool real = stableRoots(1.0, b, c, 0.0, r1, r2);
+    lo = min(r1, r2);
+    hi = max(r1, r2);
+    return real;
 }
 
 // r0² − r², r the radius of level j (R + h_j·k), without Earth-sized squares.
@@ -213,11 +203,8 @@ float nextFace(VolumePoint pt, vec3 index, vec3 d, float t, out int axis, out fl
         float qa = d.z * d.z - sc.x * sc.x;
         float qb = sc.y * sc.y * w.z * d.z - sc.x * sc.x * dot(w.xy, d.xy);
         float qc = pt.rho * pt.rho * (sinLat * sc.y - cosLat * sc.x) * (sinLat * sc.y + cosLat * sc.x);
-        float disc = qb * qb - qa * qc;
-        if (disc >= 0.0) {
-            float q = -(qb + (qb >= 0.0 ? 1.0 : -1.0) * sqrt(disc));
-            float r1 = abs(qa) > 1e-12 ? q / qa : -1.0;
-            float r2 = q != 0.0 ? qc / q : -1.0;
+        float r1, r2;
+        if (stableRoots(qa, qb, qc, -1.0, r1, r2)) {
             // The smaller positive root on the face's own nappe (the sign of its latitude).
             bool ok1 = r1 > 0.0 && (w.z + r1 * d.z) * sc.x >= 0.0;
             bool ok2 = r2 > 0.0 && (w.z + r2 * d.z) * sc.x >= 0.0;

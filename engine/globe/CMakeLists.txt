@@ -9,7 +9,7 @@ atmo_add_module(globe_core
                nlohmann_json::nlohmann_json)
 # globe: pass 1 (G-buffer, sphere, terrain, overlays).
 atmo_add_module(globe
-  SOURCES src/gbuffer.cpp src/sphere_pass.cpp src/terrain_pass.cpp src/line_pass.cpp
+  SOURCES src/sphere_pass.cpp src/terrain_pass.cpp src/line_pass.cpp
           src/label_pass.cpp
-  PUBLIC_DEPS atmo::globe_core atmo::gl atmo::geo atmo::io
+  PUBLIC_DEPS atmo::globe_core atmo::frame atmo::gl atmo::geo atmo::io
   PRIVATE_DEPS atmo::stb)

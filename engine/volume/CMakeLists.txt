@@ -9,5 +9,5 @@ atmo_add_module(volume_core
 # volume: the GPU side (spherical volume texture, ray caster).
 atmo_add_module(volume
   SOURCES src/volume_texture.cpp src/ray_caster.cpp
-  PUBLIC_DEPS atmo::volume_core atmo::gl atmo::globe
+  PUBLIC_DEPS atmo::volume_core atmo::frame atmo::gl
   PRIVATE_DEPS fmt::fmt)

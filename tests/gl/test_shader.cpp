@@ -58,3 +58,21 @@ TEST_CASE("every project shader compiles", "[gl][shader]") {
     REQUIRE(p.ok());
   }
 }
+
+TEST_CASE("a uniform no shader declares is caught; a declared one optimised out is not",
+          "[gl][shader]") {
+  test::device();
+  gl::ShaderLibrary lib(kData);
+  auto program = lib.graphics("pass.vert", "uniforms.frag");
+  REQUIRE(program.ok());
+  const bool fatal = gl::setUnknownUniformsFatal(false);  // debug builds would assert otherwise
+  const std::size_t before = gl::unknownUniforms().size();
+  program->set("uUsed", 1.0f);
+  program->set("uUnused", 1.0f);  // declared, but the compiler dropped it: fine
+  CHECK(gl::unknownUniforms().size() == before);
+  program->set("uUsd", 1.0f);  // a typo
+  const auto unknown = gl::unknownUniforms();
+  REQUIRE(unknown.size() == before + 1);
+  CHECK(unknown.back() == "uUsd");
+  gl::setUnknownUniformsFatal(fatal);
+}

@@ -346,3 +346,48 @@ TEST_CASE("the present pass runs wherever pass 1 drew: raised terrain, lines abo
   renderer().setOverlay(scene::Overlay::User, {});
   renderer().setTerrain(nullptr);
 }
+
+TEST_CASE("every pass sets only uniforms its shaders declare", "[scene][gl]") {
+  // A frame of each kind through every pass: terrain tiles with lines, labels and the marker,
+  // the plain sphere, the comparison scene; each ray-cast variant (adaptive and paper, time
+  // blend, translucent globe, non-uniform axis) and the Cartesian baseline. A misspelt name, or
+  // one left behind when a uniform moved into a block, is recorded by gl::Program in release
+  // builds too (debug builds assert at the call).
+  const std::size_t before = gl::unknownUniforms().size();
+  renderer().setTerrain(model([](double, double) { return 500.0; }));
+  const geo::Camera camera = geo::Camera::fromLookAt(
+      geo::LookAt::fromDegrees(-77.0, 35.0, 900.0, 0.0, -60.0).value(), kW, kH,
+      geo::radians(45.0), 20.0);
+  std::vector<double> levels;
+  for (int i = 0; i < 12; ++i) levels.push_back((i / 11.0) * (i / 11.0));
+  for (const char* layers : {"globe,terrain,graticule,marker,volume", "globe,graticule,volume", "volume"})
+    for (auto method : {volume::Method::Adaptive, volume::Method::Paper})
+      for (int variant = 0; variant < 3; ++variant) {
+        auto frame = frameWith(layers, 20.0);
+        setUniformVolume(frame, kBox, 15000.0);
+        frame.rayCast.method = method;
+        if (variant == 1) frame.globeOpacity = 0.5;
+        if (variant == 2) frame.placement.axes[2] = volume::AxisMap(levels, false);
+        REQUIRE(renderer().render(camera, frame).ok());
+      }
+  auto frame = frameWith("volume", 20.0);
+  setUniformVolume(frame, kBox, 15000.0);
+  data::Field f{24, 24, 12, std::vector<float>(24 * 24 * 12, 1.0f)};
+  f.values[0] = 0.0f;
+  auto step = std::make_shared<const volume::PreparedVolume>(
+      volume::PreparedVolume::prepare(f, "uniform").value());
+  renderer().setVolume({step, step, 0.5}, volume::TextureFormat::R32F, false);  // time blend
+  REQUIRE(renderer().render(camera, frame).ok());
+  auto box = volume::resampleCartesian(*step, frame.placement, 20.0, 1.0, std::size_t(1) << 22);
+  REQUIRE(box.ok());
+  renderer().setVolume({box->volume, nullptr, 0.0}, volume::TextureFormat::R32F, false);
+  frame.cartesian = box->box;
+  REQUIRE(renderer().render(camera, frame).ok());
+  renderer().setTerrain(nullptr);
+
+  const auto unknown = gl::unknownUniforms();
+  std::string names;
+  for (std::size_t i = before; i < unknown.size(); ++i) names += unknown[i] + " ";
+  INFO("uniforms no shader of their program declares: " << names);
+  CHECK(unknown.size() == before);
+}

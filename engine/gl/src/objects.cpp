@@ -1,6 +1,11 @@
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <algorithm>
 #include <cassert>
+#include <initializer_list>
+#include <mutex>
+#include <type_traits>
+#include <utility>
 
 #include "gl_internal.hpp"
 
@@ -16,52 +21,36 @@ void QueryTraits::destroy(unsigned n) { glDeleteQueries(1, &n); }
 
 namespace detail {
 
+namespace {
+// One lookup for every enum → GL mapping: (value, GL enum) pairs; unmatched gives @p none.
+template <typename E>
+GLenum lookup(E value, std::initializer_list<std::pair<std::type_identity_t<E>, GLenum>> table,
+              GLenum none = GL_NONE) {
+  for (const auto& [from, to] : table)
+    if (from == value) return to;
+  return none;
+}
+}  // namespace
+
 GLenum internalFormat(Format format) {
-  switch (format) {
-    case Format::RGBA8:
-      return GL_RGBA8;
-    case Format::SRGB8_ALPHA8:
-      return GL_SRGB8_ALPHA8;
-    case Format::RGBA16F:
-      return GL_RGBA16F;
-    case Format::RGBA32F:
-      return GL_RGBA32F;
-    case Format::R32F:
-      return GL_R32F;
-    case Format::R16F:
-      return GL_R16F;
-    case Format::R8:
-      return GL_R8;
-    case Format::R16:
-      return GL_R16;
-    case Format::RG32F:
-      return GL_RG32F;
-    case Format::RG16F:
-      return GL_RG16F;
-    case Format::RG8:
-      return GL_RG8;
-    case Format::RG16UI:
-      return GL_RG16UI;
-    case Format::Depth32F:
-      return GL_DEPTH_COMPONENT32F;
-  }
-  return GL_NONE;
+  return lookup(format, {{Format::RGBA8, GL_RGBA8},     {Format::SRGB8_ALPHA8, GL_SRGB8_ALPHA8},
+                         {Format::RGBA16F, GL_RGBA16F}, {Format::RGBA32F, GL_RGBA32F},
+                         {Format::R32F, GL_R32F},       {Format::R16F, GL_R16F},
+                         {Format::R8, GL_R8},           {Format::R16, GL_R16},
+                         {Format::RG32F, GL_RG32F},     {Format::RG16F, GL_RG16F},
+                         {Format::RG8, GL_RG8},         {Format::RG16UI, GL_RG16UI},
+                         {Format::Depth32F, GL_DEPTH_COMPONENT32F}});
 }
 
 GLenum primitive(Primitive p) {
-  switch (p) {
-    case Primitive::Triangles:
-      return GL_TRIANGLES;
-    case Primitive::TriangleStrip:
-      return GL_TRIANGLE_STRIP;
-    case Primitive::Lines:
-      return GL_LINES;
-    case Primitive::LineStrip:
-      return GL_LINE_STRIP;
-    case Primitive::Points:
-      return GL_POINTS;
-  }
-  return GL_NONE;
+  return lookup(p, {{Primitive::Triangles, GL_TRIANGLES}, {Primitive::Lines, GL_LINES},
+                    {Primitive::TriangleStrip, GL_TRIANGLE_STRIP},
+                    {Primitive::LineStrip, GL_LINE_STRIP}, {Primitive::Points, GL_POINTS}});
+}
+
+GLenum filter(Filter f) {
+  return lookup(f, {{Filter::Nearest, GL_NEAREST}, {Filter::Linear, GL_LINEAR},
+                    {Filter::LinearMipmapLinear, GL_LINEAR_MIPMAP_LINEAR}}, GL_LINEAR);
 }
 
 }  // namespace detail
@@ -84,13 +73,15 @@ void Buffer::update(std::size_t offsetBytes, std::size_t sizeBytes, const void* 
   glNamedBufferSubData(object_.name(), GLintptr(offsetBytes), GLsizeiptr(sizeBytes), data);
 }
 
+void Buffer::bindUniform(unsigned binding) const {
+  glBindBufferBase(GL_UNIFORM_BUFFER, binding, object_.name());
+}
+
 // ---- VertexArray ----
 
 VertexArray VertexArray::create() {
-  GLuint n = 0;
-  glCreateVertexArrays(1, &n);
   VertexArray v;
-  v.object_ = Object<VertexArrayTraits>(n);
+  v.object_ = Object<VertexArrayTraits>(detail::newName(glCreateVertexArrays));
   return v;
 }
 
@@ -126,51 +117,39 @@ void VertexArray::drawIndexed(Primitive p, int count, std::size_t firstIndex) co
 
 // ---- Texture ----
 
-Texture Texture::create1D(Format format, int width) {
+Texture Texture::allocate(unsigned target, int dimensions, Format format, int width, int height,
+                          int depth, int levels) {
   Texture t;
   GLuint n = 0;
-  glCreateTextures(GL_TEXTURE_1D, 1, &n);
+  glCreateTextures(target, 1, &n);
   t.object_ = Object<TextureTraits>(n);
-  t.dimensions_ = 1;
-  t.width_ = width;
-  t.height_ = t.depth_ = 1;
-  t.format_ = format;
-  glTextureStorage1D(n, 1, detail::internalFormat(format), width);
-  t.setFilter(Filter::Linear, Filter::Linear);
-  t.setWrap(Wrap::ClampToEdge);
-  return t;
-}
-
-Texture Texture::create2D(Format format, int width, int height, int levels) {
-  Texture t;
-  GLuint n = 0;
-  glCreateTextures(GL_TEXTURE_2D, 1, &n);
-  t.object_ = Object<TextureTraits>(n);
-  t.dimensions_ = 2;
-  t.width_ = width;
-  t.height_ = height;
-  t.depth_ = 1;
-  t.format_ = format;
-  glTextureStorage2D(n, levels, detail::internalFormat(format), width, height);
-  t.setFilter(Filter::Linear, Filter::Linear);
-  t.setWrap(Wrap::ClampToEdge);
-  return t;
-}
-
-Texture Texture::create3D(Format format, int width, int height, int depth) {
-  Texture t;
-  GLuint n = 0;
-  glCreateTextures(GL_TEXTURE_3D, 1, &n);
-  t.object_ = Object<TextureTraits>(n);
-  t.dimensions_ = 3;
+  t.dimensions_ = dimensions;
   t.width_ = width;
   t.height_ = height;
   t.depth_ = depth;
   t.format_ = format;
-  glTextureStorage3D(n, 1, detail::internalFormat(format), width, height, depth);
+  const GLenum internal = detail::internalFormat(format);
+  if (dimensions == 1)
+    glTextureStorage1D(n, levels, internal, width);
+  else if (dimensions == 2)
+    glTextureStorage2D(n, levels, internal, width, height);
+  else
+    glTextureStorage3D(n, levels, internal, width, height, depth);
   t.setFilter(Filter::Linear, Filter::Linear);
   t.setWrap(Wrap::ClampToEdge);
   return t;
+}
+
+Texture Texture::create1D(Format format, int width) {
+  return allocate(GL_TEXTURE_1D, 1, format, width, 1, 1, 1);
+}
+
+Texture Texture::create2D(Format format, int width, int height, int levels) {
+  return allocate(GL_TEXTURE_2D, 2, format, width, height, 1, levels);
+}
+
+Texture Texture::create3D(Format format, int width, int height, int depth) {
+  return allocate(GL_TEXTURE_3D, 3, format, width, height, depth, 1);
 }
 
 void Texture::uploadFloat(std::span<const float> texels, int components) {
@@ -218,18 +197,7 @@ void Texture::uploadRgba8(std::span<const std::uint8_t> texels) {
 }
 
 void Texture::setFilter(Filter minFilter, Filter magFilter) {
-  auto toGl = [](Filter f) -> GLint {
-    switch (f) {
-      case Filter::Nearest:
-        return GL_NEAREST;
-      case Filter::Linear:
-        return GL_LINEAR;
-      case Filter::LinearMipmapLinear:
-        return GL_LINEAR_MIPMAP_LINEAR;
-    }
-    return GL_LINEAR;
-  };
-  glTextureParameteri(object_.name(), GL_TEXTURE_MIN_FILTER, toGl(minFilter));
+  glTextureParameteri(object_.name(), GL_TEXTURE_MIN_FILTER, GLint(detail::filter(minFilter)));
   glTextureParameteri(object_.name(), GL_TEXTURE_MAG_FILTER,
                       magFilter == Filter::Nearest ? GL_NEAREST : GL_LINEAR);
 }
@@ -279,10 +247,8 @@ void Texture::bind(unsigned unit) const { glBindTextureUnit(unit, object_.name()
 // ---- Framebuffer ----
 
 Framebuffer Framebuffer::create() {
-  GLuint n = 0;
-  glCreateFramebuffers(1, &n);
   Framebuffer f;
-  f.object_ = Object<FramebufferTraits>(n);
+  f.object_ = Object<FramebufferTraits>(detail::newName(glCreateFramebuffers));
   return f;
 }
 
@@ -363,11 +329,40 @@ io::Image readDefaultFramebuffer(int width, int height) {
 
 void Program::use() const { glUseProgram(object_.name()); }
 
+namespace {
+std::mutex unknownMutex;
+std::vector<std::string> unknownNames;
+#ifdef NDEBUG
+bool unknownFatal = false;
+#else
+bool unknownFatal = true;
+#endif
+}  // namespace
+
+bool setUnknownUniformsFatal(bool fatal) {
+  std::lock_guard lock(unknownMutex);
+  return std::exchange(unknownFatal, fatal);
+}
+
+std::vector<std::string> unknownUniforms() {
+  std::lock_guard lock(unknownMutex);
+  return unknownNames;
+}
+
 int Program::location(const std::string& uniform) {
   auto it = locations_.find(uniform);
   if (it != locations_.end()) return it->second;
   const int loc = glGetUniformLocation(object_.name(), uniform.c_str());
   locations_.emplace(uniform, loc);
+  if (loc < 0 && !declared_.count(uniform)) {
+    spdlog::error("GL program {}: uniform '{}' is not declared by any of its shaders",
+                  object_.name(), uniform);
+    std::lock_guard lock(unknownMutex);
+    unknownNames.push_back(uniform);
+    if (unknownFatal) {
+      assert(!"a uniform set by name is not declared by the program's shaders");
+    }
+  }
   return loc;
 }
 

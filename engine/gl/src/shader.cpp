@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <regex>
+#include <unordered_set>
 #include <sstream>
 
 #include "gl_internal.hpp"
@@ -94,9 +95,24 @@ struct Expander {
   }
 };
 
-Result<Object<ShaderTraits>> compileStage(GLenum stage, const fs::path& root,
-                                          const std::string& file,
-                                          const std::vector<std::string>& defines) {
+// A compiled stage and the names of the loose uniforms its source declares (block members are
+// not set by name, so they are not listed).
+struct Stage {
+  Object<ShaderTraits> shader;
+  std::unordered_set<std::string> uniforms;
+};
+
+std::unordered_set<std::string> declaredUniforms(const std::string& source) {
+  static const std::regex declaration(R"(\buniform\s+\w+\s+(\w+)\s*[;\[])");
+  std::unordered_set<std::string> names;
+  for (auto it = std::sregex_iterator(source.begin(), source.end(), declaration);
+       it != std::sregex_iterator(); ++it)
+    names.insert((*it)[1].str());
+  return names;
+}
+
+Result<Stage> compileStage(GLenum stage, const fs::path& root, const std::string& file,
+                           const std::vector<std::string>& defines) {
   auto source = preprocessShader(root, file, defines);
   if (!source) return source.error();
   Object<ShaderTraits> shader(glCreateShader(stage));
@@ -116,15 +132,16 @@ Result<Object<ShaderTraits>> compileStage(GLenum stage, const fs::path& root,
     std::replace(mapped.begin(), mapped.end(), '\n', ';');
     return makeError(fmt::format("shader {}: compile failed: {}", file, mapped));
   }
-  return shader;
+  return Stage{std::move(shader), declaredUniforms(source->text)};
 }
 
-Result<Program> link(const std::vector<const Object<ShaderTraits>*>& stages,
-                     const std::string& label) {
-  Program program(glCreateProgram());
-  for (const auto* stage : stages) glAttachShader(program.name(), stage->name());
+Result<Program> link(const std::vector<const Stage*>& stages, const std::string& label) {
+  std::unordered_set<std::string> declared;
+  for (const Stage* stage : stages) declared.insert(stage->uniforms.begin(), stage->uniforms.end());
+  Program program(glCreateProgram(), std::move(declared));
+  for (const Stage* stage : stages) glAttachShader(program.name(), stage->shader.name());
   glLinkProgram(program.name());
-  for (const auto* stage : stages) glDetachShader(program.name(), stage->name());
+  for (const Stage* stage : stages) glDetachShader(program.name(), stage->shader.name());
   GLint ok = GL_FALSE;
   glGetProgramiv(program.name(), GL_LINK_STATUS, &ok);
   if (ok != GL_TRUE) {

@@ -1,5 +1,7 @@
 #include "atmoglobe/globe/label_pass.hpp"
 
+#include "atmoglobe/core/shader_interface.hpp"
+
 #include <stb_truetype.h>
 
 #include <algorithm>
@@ -95,6 +97,7 @@ double LabelPass::measure(const std::string& text) const {
 }
 
 std::size_t LabelPass::draw(gl::Device& device, const geo::Camera& camera,
+                            const frame::CameraBlock& cameraBlock,
                             const gl::Texture& surfacePosition, const std::vector<Mark>& marks,
                             const gl::Texture* volume) {
   const int width = camera.widthPx(), height = camera.heightPx();
@@ -175,14 +178,14 @@ std::size_t LabelPass::draw(gl::Device& device, const geo::Camera& camera,
   vao.setFloatAttribute(5, 0, 1, offsetof(LabelVertex, kind));
   device.state().apply({gl::DepthTest::Off, false, gl::Blend::PremultipliedOver, gl::Cull::Off});
   program_.use();
-  program_.set("uViewport", glm::vec2(float(width), float(height)));
-  atlas_.bind(0);
-  surfacePosition.bind(1);
+  cameraBlock.bind();
+  atlas_.bind(ATMO_LABELS_ATLAS);
+  surfacePosition.bind(ATMO_LABELS_SURFACE);
   if (!clearVolume_.name()) {
     clearVolume_ = gl::Texture::create2D(gl::Format::RGBA16F, 1, 1);
     clearVolume_.uploadFloat(std::vector<float>{0.0f, 0.0f, 0.0f, 0.0f}, 4);
   }
-  (volume != nullptr ? *volume : clearVolume_).bind(2);
+  (volume != nullptr ? *volume : clearVolume_).bind(ATMO_LABELS_VOLUME);
   program_.set("uHasVolume", volume != nullptr ? 1 : 0);
   vao.draw(gl::Primitive::Triangles, 0, int(v.size()));
   return placed.size();

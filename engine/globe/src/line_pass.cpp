@@ -34,24 +34,21 @@ Result<LinePass> LinePass::create(const gl::ShaderLibrary& shaders) {
   return pass;
 }
 
-void LinePass::draw(gl::Device& device, const geo::Camera& camera, const LineSet& lines,
-                    double exaggeration, const LineStyle& style, double biasPx) {
+void LinePass::draw(gl::Device& device, const frame::CameraBlock& cameraBlock,
+                    const LineSet& lines, double exaggeration, const LineStyle& style,
+                    double biasPx) {
   if (lines.empty()) return;
   // Depth-tested, not written: crossing lines and their fringes blend instead of cutting
   // each other.
   device.state().apply(
       {gl::DepthTest::GreaterEqual, false, gl::Blend::PremultipliedOverFirst, gl::Cull::Off});
   program_.use();
-  setCameraUniforms(program_, camera);
-  program_.set("uEarthCenterRel", glm::vec3(-camera.positionMeters()));
-  program_.set("uRadius", float(geo::kEarthRadiusMeters));
+  cameraBlock.bind();
   program_.set("uExaggeration", float(exaggeration));
   program_.set("uHalfWidthPx", 0.5f * style.widthPx);
   program_.set("uColor", style.colorLinear);
   program_.set("uOpacity", style.opacity);
   program_.set("uBiasPx", float(biasPx));
-  program_.set("uPixelAngle",
-               float(2.0 * std::tan(0.5 * camera.verticalFovRadians()) / camera.heightPx()));
   lines.vao_.draw(gl::Primitive::Lines, 0, lines.count_);
 }
 

@@ -48,23 +48,6 @@ gl::Scissor sphereFootprint(const geo::Camera& camera, double radiusMeters) {
   return gl::scissorAround(px(x0, tanX, w), px(y0, tanY, h), px(x1, tanX, w), px(y1, tanY, h), w, h);
 }
 
-void setCameraUniforms(gl::Program& program, const geo::Camera& camera) {
-  const double tanHalf = std::tan(0.5 * camera.verticalFovRadians());
-  program.set("uCamForward", glm::vec3(camera.forward()));
-  program.set("uCamRight", glm::vec3(camera.right() * (tanHalf * camera.aspect())));
-  program.set("uCamUp", glm::vec3(camera.up() * tanHalf));
-  program.set("uViewport", glm::vec2(float(camera.widthPx()), float(camera.heightPx())));
-  program.set("uNear", float(camera.nearMeters()));
-  program.set("uViewProjection", camera.viewProjectionRelative());
-  // The Earth's centre relative to the camera (float: 0.5 m steps at Earth scale, fine for a
-  // direction) and c = |o|² − R² formed in double, where float would cancel catastrophically.
-  const glm::dvec3 centre = -camera.positionMeters();
-  const double len = glm::length(centre);
-  program.set("uEarthCenter", glm::vec3(centre));
-  program.set("uEarthRadius", float(geo::kEarthRadiusMeters));
-  program.set("uEarthC", float((len - geo::kEarthRadiusMeters) * (len + geo::kEarthRadiusMeters)));
-}
-
 Result<SpherePass> SpherePass::create(const gl::ShaderLibrary& shaders) {
   auto program = shaders.graphics("scene_fullscreen.vert", "globe_sphere.frag", {"DEPTH"});
   if (!program) return program.error();
@@ -76,7 +59,8 @@ Result<SpherePass> SpherePass::create(const gl::ShaderLibrary& shaders) {
   return pass;
 }
 
-void SpherePass::draw(gl::Device& device, const geo::Camera& camera, const SphereStyle& style) {
+void SpherePass::draw(gl::Device& device, const geo::Camera& camera,
+                      const frame::CameraBlock& cameraBlock, const SphereStyle& style) {
   // The first draw into the cleared G-buffer: nothing to test against, so the depth test only
   // writes. Pixels the sphere cannot cover do not run the shader.
   const gl::Scissor footprint = sphereFootprint(camera, geo::kEarthRadiusMeters);
@@ -86,7 +70,7 @@ void SpherePass::draw(gl::Device& device, const geo::Camera& camera, const Spher
     device.state().apply({gl::DepthTest::Off, false, gl::Blend::Off, gl::Cull::Off, footprint});
   gl::Program& program = style.writeDepth ? program_ : programNoDepth_;
   program.use();
-  setCameraUniforms(program, camera);
+  cameraBlock.bind();
   program.set("uFlat", style.flat ? 1 : 0);
   program.set("uFlatColor", style.flatColorLinear);
   program.set("uLightDir", glm::vec3(style.lightDirection));

@@ -1,5 +1,7 @@
 #include "atmoglobe/globe/terrain_pass.hpp"
 
+#include "atmoglobe/core/shader_interface.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -30,7 +32,8 @@ void TerrainPass::setImagery(const io::Image& image) {
 }
 
 TerrainDrawStats TerrainPass::draw(gl::Device& device, const geo::Camera& camera,
-                                   TileCache& cache, double exaggeration,
+                                   const frame::CameraBlock& cameraBlock, TileCache& cache,
+                                   double exaggeration,
                                    const TerrainOptions& options, const TerrainStyle& style,
                                    bool waitForTiles) {
   const double k = style.heights ? exaggeration : 0.0;
@@ -47,12 +50,12 @@ TerrainDrawStats TerrainPass::draw(gl::Device& device, const geo::Camera& camera
 
   device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Off});
   program_.use();
-  program_.set("uViewProjection", camera.viewProjectionRelative());
+  cameraBlock.bind();
   program_.set("uExaggeration", float(k));
   program_.set("uHasImagery", style.imagery && hasImagery() ? 1 : 0);
   program_.set("uShade", style.shade ? 1 : 0);
   program_.set("uLightDir", glm::vec3(style.lightDirection));
-  if (hasImagery()) imagery_.bind(0);
+  if (hasImagery()) imagery_.bind(ATMO_TERRAIN_IMAGERY);
   for (const auto& mesh : meshes) {
     auto [it, added] = gpu_.try_emplace(mesh->key);
     GpuTile& g = it->second;

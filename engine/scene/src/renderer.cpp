@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "atmoglobe/core/shader_interface.hpp"
 #include "atmoglobe/io/srgb.hpp"
 
 namespace atmo::scene {
@@ -23,6 +24,7 @@ constexpr double kMarkerReachPx = 11.0;
 Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
                                                    const gl::ShaderLibrary& shaders) {
   std::unique_ptr<Renderer> r(new Renderer(device));
+  r->cameraBlock_ = frame::CameraBlock::create();
   auto sphere = globe::SpherePass::create(shaders);
   if (!sphere) return sphere.error();
   r->sphere_ = std::move(sphere.value());
@@ -68,8 +70,30 @@ Status Renderer::resize(int width, int height) {
 
 Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings) {
   if (auto s = resize(camera.widthPx(), camera.heightPx()); !s) return s;
+  cameraBlock_.update(camera);
   timer_.beginFrame();
+  const GlobeDrawn globe = drawGlobe(camera, settings);
+  volumeDrawn_ = settings.layers.has(Layer::Volume) && volume_ && tf_;
+  if (volumeDrawn_) {
+    rayCaster_.setPlacement(settings.placement);
+    volume::RayCastSettings rayCast = settings.rayCast;
+    rayCast.surfaceAlpha = settings.comparisonScene() ? 1.0 : settings.globeOpacity;
+    const Status s =
+        settings.cartesian
+            ? rayCaster_.renderCartesian(device_, timer_, camera, cameraBlock_, gbuffer_,
+                                         volumeTexture_, *settings.cartesian, rayCast)
+            : rayCaster_.render(device_, timer_, camera, cameraBlock_, gbuffer_, volumeTexture_,
+                                rayCast, settings.exaggeration);
+    if (!s) return s;
+  }
+  timer_.beginPass("present");
+  present(camera, settings, globe);
+  timer_.endPass();
+  timer_.endFrame();
+  return Ok{};
+}
 
+Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameSettings& settings) {
   timer_.beginPass("gbuffer");
   gbuffer_.bindAndClear(device_.state());
   const bool comparison = settings.comparisonScene();
@@ -78,23 +102,21 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   const bool heights = settings.layers.has(Layer::Terrain) && terrainModel_ &&
                        !terrainModel_->heightfield().empty();
   const bool image = settings.layers.has(Layer::Imagery) && terrain_->hasImagery();
-  const bool tiles = tiles_ && (heights || image);
+  GlobeDrawn drawn;
+  drawn.tiles = tiles_ && (heights || image);
   terrainStats_ = {};
   const glm::dvec3 light =
       settings.sunDirection
           ? *settings.sunDirection
           : glm::normalize(-camera.forward() + 0.6 * camera.up());  // a light above the camera
-  // How high above the sphere pass 1 draws anything, metres before exaggeration, and how many
-  // pixels a line reaches beyond that: outside the rectangle this bounds there is only sky.
-  double contentTop = 0.0, contentPx = 0.0;
-  if (tiles) {
-    if (heights) contentTop = std::max(terrainModel_->heightfield().maxMeters(), 0.0);
+  if (drawn.tiles) {
+    if (heights) drawn.contentTopMeters = std::max(terrainModel_->heightfield().maxMeters(), 0.0);
     globe::TerrainStyle style;
     style.heights = settings.layers.has(Layer::Terrain);
     style.imagery = settings.layers.has(Layer::Imagery);
     style.lightDirection = light;
-    terrainStats_ = terrain_->draw(device_, camera, *tiles_, settings.exaggeration, settings.terrain,
-                                   style, settings.waitForTiles);
+    terrainStats_ = terrain_->draw(device_, camera, cameraBlock_, *tiles_, settings.exaggeration,
+                                   settings.terrain, style, settings.waitForTiles);
   } else if (settings.layers.has(Layer::Globe) || comparison) {
     globe::SphereStyle style;
     style.flat = comparison;
@@ -102,61 +124,47 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
                                       kComparisonSphereLinear[2]);
     style.lightDirection = light;
     style.writeDepth = !comparison;  // the comparison scene draws no overlays
-    sphere_.draw(device_, camera, style);
+    sphere_.draw(device_, camera, cameraBlock_, style);
   }
   if (!comparison) {
-    const OverlayReach reach = drawOverlays(camera, settings, tiles);
-    contentTop = std::max(contentTop, reach.heightMeters);
-    contentPx = reach.px;
+    const OverlayReach reach = drawOverlays(camera, settings, drawn.tiles);
+    drawn.contentTopMeters = std::max(drawn.contentTopMeters, reach.heightMeters);
+    drawn.contentPx = reach.px;
   }
   timer_.endPass();
+  return drawn;
+}
 
-  volumeDrawn_ = settings.layers.has(Layer::Volume) && volume_ && tf_;
-  if (volumeDrawn_) {
-    rayCaster_.setPlacement(settings.placement);
-    volume::RayCastSettings rayCast = settings.rayCast;
-    rayCast.surfaceAlpha = comparison ? 1.0 : settings.globeOpacity;
-    const Status s = settings.cartesian
-                         ? rayCaster_.renderCartesian(device_, timer_, camera, gbuffer_,
-                                                      volumeTexture_, *settings.cartesian, rayCast)
-                         : rayCaster_.render(device_, timer_, camera, gbuffer_, volumeTexture_,
-                                             rayCast, settings.exaggeration);
-    if (!s) return s;
-  }
-
-  timer_.beginPass("present");
+void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,
+                       const GlobeDrawn& globe) {
+  const bool comparison = settings.comparisonScene();
   outputFramebuffer_.bind(width_, height_);
-  gbuffer_.color().bind(0);
+  gbuffer_.color().bind(ATMO_PRESENT_COLOR);
   if (volumeDrawn_) {
-    rayCaster_.output().bind(2);
-    rayCaster_.statistics().bind(3);
+    rayCaster_.output().bind(ATMO_PRESENT_VOLUME);
+    rayCaster_.statistics().bind(ATMO_PRESENT_VOLUME_STATS);
   }
   // The marker is drawn where the target projects, if the camera sees that side of the globe.
   const glm::dvec3 target = camera.targetMeters();
   const glm::dvec3 pixel = camera.projectToPixel(target);
   const bool facing = glm::dot(target - camera.positionMeters(), glm::normalize(target)) < 0.0;
   const bool marker = settings.layers.has(Layer::Marker) && facing && pixel.z > 0.0;
-  // The volume's image is empty outside the ray caster's footprint: there the variant without
-  // it. Each pixel is written once.
   // The sky's exact 8-bit code, for the clear and for the shader's sky pixels alike.
   glm::vec3 skySrgb(0.0f);
   if (!comparison)
     for (int i = 0; i < 3; ++i) skySrgb[i] = float(io::srgbByte(double(kSkyLinear[i]))) / 255.0f;
-  auto present = [&](unsigned variant, const gl::Scissor& rect) {
+  // The volume's image is empty outside the ray caster's footprint: there the variant without
+  // it. Each pixel is written once.
+  auto draw = [&](unsigned variant, const gl::Scissor& rect) {
     gl::PipelineState state;
     state.scissor = rect;
     device_.state().apply(state);
     gl::Program& p = present_.at(variant | (marker ? kPresentMarker : 0u));
     p.use();
-    p.set("uColor", 0);
     p.set("uSkySrgb", skySrgb);
     p.set("uSky", comparison ? glm::vec3(0.0f)
                              : glm::vec3(kSkyLinear[0], kSkyLinear[1], kSkyLinear[2]));
     p.set("uGlobeAlpha", comparison ? 1.0f : float(std::clamp(settings.globeOpacity, 0.0, 1.0)));
-    if (variant & kPresentVolume) {
-      p.set("uVolume", 2);
-      p.set("uVolumeStats", 3);
-    }
     // GL's window y runs bottom to top.
     if (marker) p.set("uMarkerPx", glm::vec2(float(pixel.x), float(height_ - pixel.y)));
     device_.drawFullscreenTriangle();
@@ -167,8 +175,9 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   // globe seen whole.
   const gl::Scissor whole{0, 0, width_, height_};
   gl::Scissor content = gl::widen(
-      globe::sphereFootprint(camera, geo::kEarthRadiusMeters + contentTop * settings.exaggeration),
-      int(std::ceil(contentPx)), width_, height_);
+      globe::sphereFootprint(camera, geo::kEarthRadiusMeters +
+                                         globe.contentTopMeters * settings.exaggeration),
+      int(std::ceil(globe.contentPx)), width_, height_);
   if (marker) {
     const double x = pixel.x, y = double(height_) - pixel.y;  // GL's y runs bottom to top
     const double r = kMarkerReachPx;
@@ -181,21 +190,17 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
     outputFramebuffer_.clearColor(0, glm::vec4(skySrgb, 1.0f));
   }
   if (volumeDrawn_) {
-    for (const gl::Scissor& rect : gl::outside(content, footprint)) present(0u, rect);
-    present(kPresentVolume, footprint);
+    for (const gl::Scissor& rect : gl::outside(content, footprint)) draw(0u, rect);
+    draw(kPresentVolume, footprint);
   } else {
-    present(0u, content);
+    draw(0u, content);
   }
   device_.state().apply({});
   labelsPlaced_ = 0;
   if (!comparison)
-    labelsPlaced_ = labels_->draw(device_, camera, gbuffer_.position(),
-                                  frameMarks(camera, settings, tiles),
+    labelsPlaced_ = labels_->draw(device_, camera, cameraBlock_, gbuffer_.position(),
+                                  frameMarks(camera, settings, globe.tiles),
                                   volumeDrawn_ ? &rayCaster_.output() : nullptr);
-  timer_.endPass();
-
-  timer_.endFrame();
-  return Ok{};
 }
 
 void Renderer::setVolume(const volume::VolumeSteps& steps, volume::TextureFormat format,
@@ -323,7 +328,7 @@ Renderer::OverlayReach Renderer::drawOverlays(const geo::Camera& camera,
     auto& built = d.built[level];
     if (!built)
       built = globe::LineSet::build(globe::tessellateLines(d.levels[level].lines, terrain, 0.5));
-    lines_->draw(device_, camera, *built, k, e.style, biasPx);
+    lines_->draw(device_, cameraBlock_, *built, k, e.style, biasPx);
     if (built->empty()) continue;
     reach.heightMeters = std::max(reach.heightMeters, built->maxHeightMeters());
     reach.px = std::max(reach.px, globe::LinePass::reachPx(e.style));

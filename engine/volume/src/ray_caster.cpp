@@ -7,7 +7,8 @@
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
-#include "atmoglobe/globe/sphere_pass.hpp"
+#include "atmoglobe/core/shader_interface.hpp"
+#include "volume_block.hpp"
 
 namespace atmo::volume {
 
@@ -74,6 +75,7 @@ Result<RayCaster> RayCaster::create(const gl::ShaderLibrary& shaders) {
   if (!cartesian) return cartesian.error();
   r.cartesian_ = std::move(cartesian.value());
   r.bounds_ = std::move(bounds.value());
+  r.volumeBlock_ = gl::Buffer::create(sizeof(VolumeBlockData), nullptr, true);
   r.transfer_ = gl::Texture::create1D(gl::Format::RGBA32F, TransferFunction::kEntries);
   r.preint_ = gl::Texture::create2D(gl::Format::RGBA32F, TransferFunction::kEntries,
                                     TransferFunction::kEntries);
@@ -248,28 +250,17 @@ Status RayCaster::resize(int width, int height) {
   return Ok{};
 }
 
-Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
-                         const globe::GBuffer& gbuffer, const VolumeTexture& texture,
-                         const RayCastSettings& settings, double exaggeration) {
-  if (!hasPlacement_ || texture.empty()) return makeError("ray caster: no volume to draw");
-  if (auto s = resize(camera.widthPx(), camera.heightPx()); !s) return s;
-  const VolumePlacement& p = placement_;
-  const double k = exaggeration;
-  buildMeshes(k);
-  const glm::vec3 originRel(full_.mesh.originMeters - camera.positionMeters());
-  drawnVisible_ = boundVisible(texture, settings);
-  const MeshBuffers& drawn = drawnVisible_ ? visible_ : full_;
+gl::Scissor RayCaster::drawEntryExit(gl::Device& device, const geo::Camera& camera,
+                                     const frame::CameraBlock& cameraBlock, const MeshBuffers& drawn) {
   const int indexCount = int(drawn.mesh.indices.size());
-
-  timer.beginPass("entry_exit");
   // Every target is zero outside the mesh's footprint. Only what the last frame's footprint
   // and this one's cover can differ from that, so only that is cleared.
   const gl::Scissor footprint = meshFootprint(drawn.mesh, camera);
   const gl::Scissor cleared = gl::unite(footprint, lastFootprint_);
   lastFootprint_ = footprint;
   bounds_.use();
+  cameraBlock.bind();
   bounds_.set("uOriginRel", glm::vec3(drawn.mesh.originMeters - camera.positionMeters()));
-  bounds_.set("uViewProjection", camera.viewProjectionRelative());
   // Entries: nearest front faces (reversed-Z: greater is nearer).
   device.state().apply({gl::DepthTest::Off, true, gl::Blend::Off, gl::Cull::Off, cleared});
   entryFb_.bind(width_, height_);
@@ -282,105 +273,125 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   exitFb_.clearDepth(1.0f);
   device.state().apply({gl::DepthTest::Less, true, gl::Blend::Off, gl::Cull::Front, footprint});
   drawn.vao.drawIndexed(gl::Primitive::Triangles, indexCount);
-  timer.endPass();
-
-  collectPreintegration();
-  const bool preintegrated =
-      settings.method == Method::Adaptive && settings.preintegrated && !preintStale_;
-
-  timer.beginPass("raycast");
-  // Only the mesh's footprint runs the ray cast.
+  // The march's targets: cleared where last frame or this one may write.
   gl::PipelineState clear;
   clear.scissor = cleared;
   device.state().apply(clear);
   marchFb_.bind(width_, height_);
   marchFb_.clearColor(0, glm::vec4(0.0f));
   marchFb_.clearColor(1, glm::vec4(0.0f));
-  gl::PipelineState march;
-  march.scissor = footprint;
-  device.state().apply(march);
-  const bool translucent = settings.surfaceAlpha < 1.0;
+  return footprint;
+}
+
+void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeTexture& texture,
+                                  const RayCastSettings& settings, double k) {
+  const VolumePlacement& p = placement_;
+  VolumeBlockData b{};
+  // The local frame at the mesh origin: rows east, north, up (scene → local).
+  const glm::dvec3 origin = full_.mesh.originMeters;
+  const geo::Cartographic oc = geo::toCartographic(origin, k);
+  const geo::LocalFrame f = geo::localFrame(oc.longitudeRadians, oc.latitudeRadians);
+  for (int i = 0; i < 3; ++i)
+    b.toLocal[i] = glm::vec4(float(f.east[i]), float(f.north[i]), float(f.up[i]), 0.0f);
+  const double r0 = glm::length(origin), R = geo::kEarthRadiusMeters;
+  b.originRel = glm::vec3(origin - camera.positionMeters());
+  b.originRadius = float(r0);
+  b.originC = float((r0 - R) * (r0 + R));
+  b.originLift = float(r0 - R);
+  // The shells as r0² − radius², in double: the difference of two Earth-sized squares.
+  const double rBottom = R + p.bottomMeters * k, rTop = R + p.topMeters * k;
+  b.shellC = glm::vec2(float((r0 - rBottom) * (r0 + rBottom)), float((r0 - rTop) * (r0 + rTop)));
+  b.radius = float(R);
+  b.exaggeration = float(k);
+  b.west = float(p.extent.westRadians());
+  b.width = float(p.extent.widthRadians());
+  b.south = float(p.extent.southRadians());
+  b.height = float(p.extent.heightRadians());
+  b.bottom = float(p.bottomMeters);
+  b.top = float(p.topMeters);
+  const bool wrap = p.extent.isGlobal();
+  b.global = wrap ? 1 : 0;
+  b.cells = glm::vec3(float(wrap ? p.nx : p.nx - 1), float(p.ny - 1), float(p.nz - 1));
+  b.minCell = 1.0f / b.cells;
+  for (int a = 0; a < 3; ++a) {
+    if (p.axes[a].empty()) continue;
+    b.nonUniform[a] = 1;
+    b.minCell[a] = float(p.axes[a].minCellSize());
+  }
+  b.lookupSize = float(kLookupSize);
+  b.texSize = glm::vec3(float(p.nx), float(p.ny), float(p.nz));
+  b.columnCount = glm::vec2(float(texture.nearestVisible().width()),
+                            float(texture.nearestVisible().height()));
+  b.inside = cameraInside(camera, p, k) ? 1 : 0;
+  b.samples = settings.samples;
+  b.stepVoxels = float(settings.stepVoxels);
+  b.earlyStop = settings.earlyTermination ? 1 : 0;
+  b.tfMin = float(tf_.minValue());
+  b.tfMax = float(tf_.maxValue());
+  b.normalized = texture.format() == TextureFormat::R8 ? 1 : 0;
+  b.normMin = float(texture.normalizedMin());
+  b.normRange = float(texture.normalizedMax() - texture.normalizedMin());
+  b.timeFraction = float(texture.fraction());
+  b.surfaceAlpha = float(std::clamp(settings.surfaceAlpha, 0.0, 1.0));
+  volumeBlock_.update(0, sizeof(b), &b);
+  volumeBlock_.bindUniform(ATMO_BLOCK_VOLUME);
+}
+
+void RayCaster::bindMarchTextures(const frame::GBuffer& gbuffer, const VolumeTexture& texture,
+                                  bool preintegrated) const {
+  entry_.bind(ATMO_RAYCAST_ENTRY);
+  exit_.bind(ATMO_RAYCAST_EXIT);
+  gbuffer.position().bind(ATMO_RAYCAST_SURFACE);
+  gbuffer.color().bind(ATMO_RAYCAST_SURFACE_COLOR);
+  texture.values().bind(ATMO_RAYCAST_VOLUME);
+  texture.nextValues().bind(ATMO_RAYCAST_VOLUME_NEXT);
+  texture.nearestVisible().bind(ATMO_RAYCAST_NEAREST_VISIBLE);
+  transfer_.bind(ATMO_RAYCAST_TRANSFER);
+  if (preintegrated) preint_.bind(ATMO_RAYCAST_PREINTEGRATED);
+  for (unsigned a = 0; a < 3; ++a) axisLookup_[a].bind(ATMO_RAYCAST_AXIS_LOOKUP_X + a);
+  levelHeights_.bind(ATMO_RAYCAST_LEVEL_HEIGHTS);
+  lonFaces_.bind(ATMO_RAYCAST_LON_FACES);
+  latFaces_.bind(ATMO_RAYCAST_LAT_FACES);
+}
+
+Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
+                         const frame::CameraBlock& cameraBlock, const frame::GBuffer& gbuffer,
+                         const VolumeTexture& texture, const RayCastSettings& settings,
+                         double exaggeration) {
+  if (!hasPlacement_ || texture.empty()) return makeError("ray caster: no volume to draw");
+  if (auto s = resize(camera.widthPx(), camera.heightPx()); !s) return s;
+  buildMeshes(exaggeration);
+  drawnVisible_ = boundVisible(texture, settings);
+
+  timer.beginPass("entry_exit");
+  const gl::Scissor footprint =
+      drawEntryExit(device, camera, cameraBlock, drawnVisible_ ? visible_ : full_);
+  timer.endPass();
+
+  collectPreintegration();
+  const bool preintegrated =
+      settings.method == Method::Adaptive && settings.preintegrated && !preintStale_;
+  const VolumePlacement& p = placement_;
   const bool anyNonUniform = !p.axes[0].empty() || !p.axes[1].empty() || !p.axes[2].empty();
   unsigned variant = (texture.fraction() > 0.0 ? kTimeBlend : 0u) |
-                     (translucent ? kTranslucent : 0u) | (anyNonUniform ? kNonUniform : 0u);
+                     (settings.surfaceAlpha < 1.0 ? kTranslucent : 0u) |
+                     (anyNonUniform ? kNonUniform : 0u);
   if (settings.method == Method::Paper)
     variant |= kPaper;
   else
     variant |= (settings.emptySpaceSkipping ? kSkipping : 0u) | (preintegrated ? kPreintegrated : 0u);
   auto program = raycastProgram(variant);
   if (!program) return program.error();
-  gl::Program& r = *program.value();
-  r.use();
-  globe::setCameraUniforms(r, camera);
-  // The local frame at the mesh origin: rows east, north, up (scene → local).
-  const geo::Cartographic oc = geo::toCartographic(full_.mesh.originMeters, k);
-  const geo::LocalFrame f = geo::localFrame(oc.longitudeRadians, oc.latitudeRadians);
-  glm::dmat3 toLocal(1.0);
-  for (int i = 0; i < 3; ++i) {
-    toLocal[i][0] = f.east[i];
-    toLocal[i][1] = f.north[i];
-    toLocal[i][2] = f.up[i];
-  }
-  const double r0 = glm::length(full_.mesh.originMeters);
-  r.set("uOriginRel", originRel);
-  r.set("uToLocal", glm::mat3(toLocal));
-  r.set("uOriginRadius", float(r0));
-  r.set("uOriginC", float((r0 - geo::kEarthRadiusMeters) * (r0 + geo::kEarthRadiusMeters)));
-  // The shells as r0² − radius², in double: the difference of two Earth-sized squares.
-  const double rBottom = geo::kEarthRadiusMeters + p.bottomMeters * k;
-  const double rTop = geo::kEarthRadiusMeters + p.topMeters * k;
-  r.set("uOriginLift", float(r0 - geo::kEarthRadiusMeters));
-  levelHeights_.bind(12);
-  lonFaces_.bind(14);
-  latFaces_.bind(15);
-  r.set("uShellC", glm::vec2(float((r0 - rBottom) * (r0 + rBottom)), float((r0 - rTop) * (r0 + rTop))));
-  r.set("uRadius", float(geo::kEarthRadiusMeters));
-  r.set("uExaggeration", float(k));
-  r.set("uWest", float(p.extent.westRadians()));
-  r.set("uWidth", float(p.extent.widthRadians()));
-  r.set("uSouth", float(p.extent.southRadians()));
-  r.set("uHeight", float(p.extent.heightRadians()));
-  r.set("uBottom", float(p.bottomMeters));
-  r.set("uTop", float(p.topMeters));
-  const bool wrap = p.extent.isGlobal();
-  r.set("uGlobal", wrap ? 1 : 0);
-  const glm::vec3 cells(float(wrap ? p.nx : p.nx - 1), float(p.ny - 1), float(p.nz - 1));
-  r.set("uCells", cells);
-  glm::vec3 minCell = 1.0f / cells;
-  glm::ivec3 nonUniform(0);
-  for (int a = 0; a < 3; ++a) {
-    if (!p.axes[a].empty()) {
-      nonUniform[a] = 1;
-      minCell[a] = float(p.axes[a].minCellSize());
-    }
-    axisLookup_[a].bind(7u + unsigned(a));
-  }
-  r.set("uNonUniform", nonUniform);
-  r.set("uMinCell", minCell);
-  r.set("uLookupSize", float(kLookupSize));
-  r.set("uTexSize", glm::vec3(float(p.nx), float(p.ny), float(p.nz)));
-  r.set("uColumnCount", glm::vec2(float(texture.nearestVisible().width()),
-                                  float(texture.nearestVisible().height())));
-  r.set("uInside", cameraInside(camera, p, k) ? 1 : 0);
-  r.set("uSamples", settings.samples);
-  r.set("uStepVoxels", float(settings.stepVoxels));
-  r.set("uEarlyStop", settings.earlyTermination ? 1 : 0);
-  r.set("uTfMin", float(tf_.minValue()));
-  r.set("uTfMax", float(tf_.maxValue()));
-  r.set("uNormalized", texture.format() == TextureFormat::R8 ? 1 : 0);
-  r.set("uNormMin", float(texture.normalizedMin()));
-  r.set("uNormRange", float(texture.normalizedMax() - texture.normalizedMin()));
-  entry_.bind(0);
-  exit_.bind(1);
-  gbuffer.position().bind(2);
-  texture.values().bind(3);
-  texture.nearestVisible().bind(13);
-  transfer_.bind(5);
-  texture.nextValues().bind(6);
-  r.set("uTimeFraction", float(texture.fraction()));
-  r.set("uSurfaceAlpha", float(std::clamp(settings.surfaceAlpha, 0.0, 1.0)));
-  gbuffer.color().bind(10);
-  if (preintegrated) preint_.bind(11);
+
+  timer.beginPass("raycast");
+  // Only the mesh's footprint runs the ray cast.
+  gl::PipelineState march;
+  march.scissor = footprint;
+  device.state().apply(march);
+  program.value()->use();
+  cameraBlock.bind();
+  uploadVolumeBlock(camera, texture, settings, exaggeration);
+  bindMarchTextures(gbuffer, texture, preintegrated);
   device.drawFullscreenTriangle();
   device.state().apply({});
   timer.endPass();
@@ -388,9 +399,9 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
 }
 
 Status RayCaster::renderCartesian(gl::Device& device, gl::PassTimer& timer,
-                                  const geo::Camera& camera, const globe::GBuffer& gbuffer,
-                                  const VolumeTexture& texture, const CartesianBox& box,
-                                  const RayCastSettings& settings) {
+                                  const geo::Camera& camera, const frame::CameraBlock& cameraBlock,
+                                  const frame::GBuffer& gbuffer, const VolumeTexture& texture,
+                                  const CartesianBox& box, const RayCastSettings& settings) {
   if (texture.empty()) return makeError("ray caster: no Cartesian volume to draw");
   if (auto s = resize(camera.widthPx(), camera.heightPx()); !s) return s;
   timer.beginPass("raycast");
@@ -399,7 +410,7 @@ Status RayCaster::renderCartesian(gl::Device& device, gl::PassTimer& timer,
   marchFb_.bind(width_, height_);
   gl::Program& r = cartesian_;
   r.use();
-  globe::setCameraUniforms(r, camera);
+  cameraBlock.bind();
   r.set("uBoxCornerRel", glm::vec3(box.cornerMeters - camera.positionMeters()));
   r.set("uSceneToBox", glm::mat3(glm::transpose(box.axes)));
   r.set("uBoxSize", glm::vec3(box.sizeMeters));
@@ -408,9 +419,9 @@ Status RayCaster::renderCartesian(gl::Device& device, gl::PassTimer& timer,
   r.set("uEarlyStop", settings.earlyTermination ? 1 : 0);
   r.set("uTfMin", float(tf_.minValue()));
   r.set("uTfMax", float(tf_.maxValue()));
-  gbuffer.position().bind(2);
-  texture.values().bind(3);
-  transfer_.bind(5);
+  gbuffer.position().bind(ATMO_RAYCAST_SURFACE);
+  texture.values().bind(ATMO_RAYCAST_VOLUME);
+  transfer_.bind(ATMO_RAYCAST_TRANSFER);
   device.drawFullscreenTriangle();
   timer.endPass();
   return Ok{};

@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include <glm/mat3x3.hpp>
@@ -102,6 +103,8 @@ class Buffer {
   static Buffer create(std::size_t sizeBytes, const void* data = nullptr, bool dynamic = false);
   /** @brief Overwrites bytes starting at @p offsetBytes (the buffer must be dynamic). */
   void update(std::size_t offsetBytes, std::size_t sizeBytes, const void* data);
+  /** @brief Binds the whole buffer as the uniform block at binding point @p binding. */
+  void bindUniform(unsigned binding) const;
   std::size_t sizeBytes() const { return size_; }
   unsigned name() const { return object_.name(); }
 
@@ -170,6 +173,9 @@ class Texture {
   unsigned name() const { return object_.name(); }
 
  private:
+  // Creates the texture with immutable storage (1, 2 or 3 dimensions), linear and clamped.
+  static Texture allocate(unsigned target, int dimensions, Format format, int width, int height,
+                          int depth, int levels);
   Object<TextureTraits> object_;
   int dimensions_ = 0;
   int width_ = 0, height_ = 0, depth_ = 0;
@@ -205,10 +211,18 @@ void bindDefaultFramebuffer(int width, int height);
 io::Image readDefaultFramebuffer(int width, int height);
 
 /** @brief A linked program; uniforms are set by name with their locations cached. */
+/**
+ * @brief A linked program. Uniforms are set by name; a name that none of its stages declares
+ * (a typo, or a uniform that moved into a block) is a programmer's mistake: it asserts in debug
+ * builds and is recorded for unknownUniforms() in every build. A declared uniform the compiler
+ * optimised out is fine (it is simply not set).
+ */
 class Program {
  public:
   Program() = default;
-  explicit Program(unsigned name) : object_(name) {}
+  /** @brief Takes @p name; @p declared: the uniform names its stages' sources declare. */
+  Program(unsigned name, std::unordered_set<std::string> declared)
+      : object_(name), declared_(std::move(declared)) {}
   void use() const;
   void set(const std::string& uniform, int value);
   void set(const std::string& uniform, const glm::ivec3& value);
@@ -224,7 +238,16 @@ class Program {
  private:
   int location(const std::string& uniform);
   Object<ProgramTraits> object_;
+  std::unordered_set<std::string> declared_;
   std::unordered_map<std::string, int> locations_;
 };
+
+/** @brief Every uniform name set on a program that does not declare it, since the start. */
+std::vector<std::string> unknownUniforms();
+/**
+ * @brief Whether setting an undeclared uniform asserts (the default in debug builds; release
+ * builds only record it). Tests of the check itself turn it off.
+ */
+bool setUnknownUniformsFatal(bool fatal);  ///< returns the previous setting
 
 }  // namespace atmo::gl

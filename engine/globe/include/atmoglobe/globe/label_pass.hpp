@@ -10,6 +10,7 @@
 #include <glm/vec3.hpp>
 
 #include "atmoglobe/core/result.hpp"
+#include "atmoglobe/frame/camera_block.hpp"
 #include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/gl/objects.hpp"
@@ -44,7 +45,8 @@ class LabelPass {
    * in proportion to the storm's opacity at its anchor, like the lines.
    * @return how many labels were placed.
    */
-  std::size_t draw(gl::Device& device, const geo::Camera& camera, const gl::Texture& surfacePosition,
+  std::size_t draw(gl::Device& device, const geo::Camera& camera,
+                   const frame::CameraBlock& cameraBlock, const gl::Texture& surfacePosition,
                    const std::vector<Mark>& marks, const gl::Texture* volume = nullptr);
 
  private:

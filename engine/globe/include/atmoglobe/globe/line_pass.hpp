@@ -5,6 +5,7 @@
  * stops at them where they stand in front of it.
  */
 #include "atmoglobe/core/result.hpp"
+#include "atmoglobe/frame/camera_block.hpp"
 #include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/gl/objects.hpp"
@@ -45,7 +46,7 @@ class LinePass {
    * far (in pixels' worth of distance) lines are pulled towards the camera so coarse terrain
    * tiles do not swallow them; use the terrain's screen-space error plus a margin.
    */
-  void draw(gl::Device& device, const geo::Camera& camera, const LineSet& lines,
+  void draw(gl::Device& device, const frame::CameraBlock& cameraBlock, const LineSet& lines,
             double exaggeration, const LineStyle& style, double biasPx);
   /** @brief How far a line's quad reaches from its centre line, pixels: half its width and
    * the anti-aliasing fringe (overlay_lines.geom). */

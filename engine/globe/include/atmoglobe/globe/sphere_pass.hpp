@@ -5,6 +5,7 @@
  * G-buffer. The graticule is an overlay (LinePass), drawn on it like on the terrain.
  */
 #include "atmoglobe/core/result.hpp"
+#include "atmoglobe/frame/camera_block.hpp"
 #include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/gl/objects.hpp"
@@ -32,7 +33,8 @@ class SpherePass {
  public:
   static Result<SpherePass> create(const gl::ShaderLibrary& shaders);
   /** @brief Draws; the caller has bound and cleared the G-buffer. */
-  void draw(gl::Device& device, const geo::Camera& camera, const SphereStyle& style);
+  void draw(gl::Device& device, const geo::Camera& camera, const frame::CameraBlock& cameraBlock,
+            const SphereStyle& style);
 
  private:
   gl::Program program_;       // writes gl_FragDepth
@@ -46,8 +48,5 @@ class SpherePass {
  * whole image when the camera is inside the sphere or a tangent point lies behind it.
  */
 gl::Scissor sphereFootprint(const geo::Camera& camera, double radiusMeters);
-
-/** @brief Camera uniforms every full-screen ray pass shares (common_camera.glsl). */
-void setCameraUniforms(gl::Program& program, const geo::Camera& camera);
 
 }  // namespace atmo::globe

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "atmoglobe/core/result.hpp"
+#include "atmoglobe/frame/camera_block.hpp"
 #include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/gl/objects.hpp"
@@ -45,7 +46,8 @@ class TerrainPass {
    * @brief Draws into the bound, cleared G-buffer. @p waitForTiles builds every selected tile
    * first (headless pictures); otherwise missing tiles are drawn as built ancestors.
    */
-  TerrainDrawStats draw(gl::Device& device, const geo::Camera& camera, TileCache& cache,
+  TerrainDrawStats draw(gl::Device& device, const geo::Camera& camera,
+                        const frame::CameraBlock& cameraBlock, TileCache& cache,
                         double exaggeration, const TerrainOptions& options,
                         const TerrainStyle& style, bool waitForTiles);
 

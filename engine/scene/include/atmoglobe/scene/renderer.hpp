@@ -16,7 +16,8 @@
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/gl/shader.hpp"
 #include "atmoglobe/gl/timer.hpp"
-#include "atmoglobe/globe/gbuffer.hpp"
+#include "atmoglobe/frame/camera_block.hpp"
+#include "atmoglobe/frame/gbuffer.hpp"
 #include "atmoglobe/globe/label_pass.hpp"
 #include "atmoglobe/globe/line_pass.hpp"
 #include "atmoglobe/globe/sphere_pass.hpp"
@@ -140,7 +141,7 @@ class Renderer {
   /** @brief What the last frame's terrain pass drew. */
   const globe::TerrainDrawStats& terrainStats() const { return terrainStats_; }
   /** @brief The last frame's pass 1 targets and ray caster (for tests and tools). */
-  const globe::GBuffer& gbuffer() const { return gbuffer_; }
+  const frame::GBuffer& gbuffer() const { return gbuffer_; }
   const volume::RayCaster& rayCaster() const { return rayCaster_; }
   /** @brief The rectangle the last frame's present pass ran in (GL window coordinates); the
    * rest of the image was cleared to the sky. */
@@ -151,9 +152,20 @@ class Renderer {
  private:
   explicit Renderer(gl::Device& device) : device_(device) {}
   Status resize(int width, int height);
+  // What pass 1 drew: tiles or the sphere, and how far above the sphere (metres before
+  // exaggeration) and beyond it (pixels) anything reaches: outside that there is only sky.
+  struct GlobeDrawn {
+    bool tiles = false;
+    double contentTopMeters = 0.0, contentPx = 0.0;
+  };
+  /** @brief Pass 1: the G-buffer (terrain tiles or the sphere, then the overlays). */
+  GlobeDrawn drawGlobe(const geo::Camera& camera, const FrameSettings& settings);
+  /** @brief The present pass: G-buffer and volume over the sky into the output, then labels. */
+  void present(const geo::Camera& camera, const FrameSettings& settings, const GlobeDrawn& globe);
 
   gl::Device& device_;
-  globe::GBuffer gbuffer_;
+  frame::CameraBlock cameraBlock_;
+  frame::GBuffer gbuffer_;
   globe::SpherePass sphere_;
   std::optional<globe::TerrainPass> terrain_;
   std::optional<globe::LinePass> lines_;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "atmoglobe/core/result.hpp"
+#include "atmoglobe/core/shader_interface.hpp"
 #include "atmoglobe/data/dataset.hpp"
 
 namespace atmo::volume {
@@ -33,7 +34,7 @@ struct ValueRange {
 };
 
 /** @brief Cells per brick column side for min/max empty-space skipping. */
-inline constexpr std::size_t kBrickSize = 8;
+inline constexpr std::size_t kBrickSize = ATMO_BRICK_SIZE;  // the shaders' BRICK too
 
 class PreparedVolume {
  public:

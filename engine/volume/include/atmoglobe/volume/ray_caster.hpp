@@ -14,7 +14,8 @@
 #include "atmoglobe/gl/shader.hpp"
 #include "atmoglobe/gl/state.hpp"
 #include "atmoglobe/gl/timer.hpp"
-#include "atmoglobe/globe/gbuffer.hpp"
+#include "atmoglobe/frame/camera_block.hpp"
+#include "atmoglobe/frame/gbuffer.hpp"
 #include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/cartesian.hpp"
 #include "atmoglobe/volume/preintegration.hpp"
@@ -51,15 +52,17 @@ class RayCaster {
    * changes, the texture never is).
    */
   Status render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
-                const globe::GBuffer& gbuffer, const VolumeTexture& texture,
-                const RayCastSettings& settings, double exaggeration);
+                const frame::CameraBlock& cameraBlock, const frame::GBuffer& gbuffer,
+                const VolumeTexture& texture, const RayCastSettings& settings,
+                double exaggeration);
   /**
    * @brief The Cartesian-resampling baseline: @p texture holds the box's voxels; the march is
    * timed as "raycast" (there is no entry/exit pass: the box is intersected analytically).
    */
   Status renderCartesian(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
-                         const globe::GBuffer& gbuffer, const VolumeTexture& texture,
-                         const CartesianBox& box, const RayCastSettings& settings);
+                         const frame::CameraBlock& cameraBlock, const frame::GBuffer& gbuffer,
+                         const VolumeTexture& texture, const CartesianBox& box,
+                         const RayCastSettings& settings);
   /** @brief Premultiplied RGBA of the volume, camera viewport size. */
   const gl::Texture& output() const { return color_; }
   /** @brief The pixels the last render may have written (GL window coordinates); output() and
@@ -99,6 +102,14 @@ class RayCaster {
     gl::VertexArray vao;
     static MeshBuffers upload(BoundingMesh mesh);
   };
+  // Entry and exit depths from @p drawn, and the march targets cleared; returns the footprint.
+  gl::Scissor drawEntryExit(gl::Device& device, const geo::Camera& camera,
+                            const frame::CameraBlock& cameraBlock, const MeshBuffers& drawn);
+  // The march's per-frame values (VolumeBlock) uploaded and bound.
+  void uploadVolumeBlock(const geo::Camera& camera, const VolumeTexture& texture,
+                         const RayCastSettings& settings, double exaggeration);
+  void bindMarchTextures(const frame::GBuffer& gbuffer, const VolumeTexture& texture,
+                         bool preintegrated) const;
   // The whole volume's mesh at @p exaggeration, rebuilt only when k or the placement changed.
   void buildMeshes(double exaggeration);
   // Whether entry and exit are drawn from visible_ for these settings (built if need be).
@@ -107,6 +118,7 @@ class RayCaster {
   MeshBuffers visible_;  // around visibleBox_
   IndexBox visibleBox_;  // what visible_ was built for (empty: not built)
   bool drawnVisible_ = false;  // the last render drew visible_
+  gl::Buffer volumeBlock_;  // VolumeBlock (volume_block.hpp)
   gl::Texture transfer_;
   gl::Texture preint_;  // the transfer function's pre-integrated segments
   bool preintStale_ = false;  // preint_ is not tf_'s

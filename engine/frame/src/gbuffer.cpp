@@ -1,8 +1,8 @@
-#include "atmoglobe/globe/gbuffer.hpp"
+#include "atmoglobe/frame/gbuffer.hpp"
 
 #include <cassert>
 
-namespace atmo::globe {
+namespace atmo::frame {
 
 Status GBuffer::resize(int width, int height) {
   assert(width > 0 && height > 0);
@@ -32,4 +32,4 @@ void GBuffer::bindAndClear(gl::StateCache& state) const {
   framebuffer_.clearDepth(0.0f);
 }
 
-}  // namespace atmo::globe
+}  // namespace atmo::frame

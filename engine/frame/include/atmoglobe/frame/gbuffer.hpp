@@ -8,7 +8,7 @@
 #include "atmoglobe/gl/objects.hpp"
 #include "atmoglobe/gl/state.hpp"
 
-namespace atmo::globe {
+namespace atmo::frame {
 
 /** @brief Colour (RGBA16F, linear, alpha 1 on surfaces), position (RGBA32F, metres from the
  * camera, w = 1 on surfaces and 0 for sky) and Depth32F. */
@@ -31,4 +31,4 @@ class GBuffer {
   gl::Framebuffer framebuffer_;
 };
 
-}  // namespace atmo::globe
+}  // namespace atmo::frame

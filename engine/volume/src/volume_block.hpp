@@ -1,0 +1,47 @@
+#pragma once
+// The C++ twin of VolumeBlock (shaders/common_volume.glsl): the ray caster's per-frame values,
+// member for member in std140 order. A vec3 followed by a scalar shares one 16-byte slot; the
+// mat3 is three vec4 columns. The static_asserts below pin the offsets the shader expects.
+#include <cstddef>
+#include <cstdint>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+namespace atmo::volume {
+
+struct VolumeBlockData {
+  glm::vec4 toLocal[3];  // scene axes → local east/north/up at the mesh origin (columns)
+  glm::vec3 originRel;
+  float originRadius;
+  glm::vec3 cells;
+  float originC;
+  glm::vec3 minCell;
+  float radius;
+  glm::vec3 texSize;
+  float exaggeration;
+  glm::ivec3 nonUniform;
+  std::int32_t global;
+  glm::vec2 shellC;
+  glm::vec2 columnCount;
+  float west, width, south, height;
+  float bottom, top, lookupSize, originLift;
+  float stepVoxels, tfMin, tfMax, normMin;
+  float normRange, timeFraction, surfaceAlpha;
+  std::int32_t inside;
+  std::int32_t samples, earlyStop, normalized, padding;
+};
+
+static_assert(offsetof(VolumeBlockData, originRel) == 48);
+static_assert(offsetof(VolumeBlockData, cells) == 64);
+static_assert(offsetof(VolumeBlockData, texSize) == 96);
+static_assert(offsetof(VolumeBlockData, nonUniform) == 112);
+static_assert(offsetof(VolumeBlockData, shellC) == 128);
+static_assert(offsetof(VolumeBlockData, west) == 144);
+static_assert(offsetof(VolumeBlockData, stepVoxels) == 176);
+static_assert(offsetof(VolumeBlockData, inside) == 204);
+static_assert(offsetof(VolumeBlockData, samples) == 208);
+static_assert(sizeof(VolumeBlockData) == 224);
+
+}  // namespace atmo::volume

@@ -1,0 +1,39 @@
+// The interface between the C++ passes and the shaders, read by both languages: GLSL includes
+// this file, and C++ includes it through engine/gl/include/atmoglobe/gl/bindings.hpp. Each
+// texture unit, uniform-block binding point and shared constant is defined here once. Only
+// `#define NAME integer` lines and comments, so that the file means the same in both.
+
+// Uniform blocks.
+#define ATMO_BLOCK_CAMERA 0  // CameraBlock (common_camera.glsl, frame::CameraBlock)
+#define ATMO_BLOCK_VOLUME 1  // VolumeBlock (common_volume.glsl, volume::RayCaster)
+
+// The ray caster (volume_raycast.frag; the Cartesian baseline uses the same units).
+#define ATMO_RAYCAST_ENTRY 0
+#define ATMO_RAYCAST_EXIT 1
+#define ATMO_RAYCAST_SURFACE 2
+#define ATMO_RAYCAST_VOLUME 3
+#define ATMO_RAYCAST_TRANSFER 5
+#define ATMO_RAYCAST_VOLUME_NEXT 6
+#define ATMO_RAYCAST_AXIS_LOOKUP_X 7  // and Y, Z at the next two units
+#define ATMO_RAYCAST_SURFACE_COLOR 10
+#define ATMO_RAYCAST_PREINTEGRATED 11
+#define ATMO_RAYCAST_LEVEL_HEIGHTS 12
+#define ATMO_RAYCAST_NEAREST_VISIBLE 13
+#define ATMO_RAYCAST_LON_FACES 14
+#define ATMO_RAYCAST_LAT_FACES 15
+
+// The present pass (scene_present.frag).
+#define ATMO_PRESENT_COLOR 0
+#define ATMO_PRESENT_VOLUME 2
+#define ATMO_PRESENT_VOLUME_STATS 3
+
+// The label pass (overlay_labels.*).
+#define ATMO_LABELS_ATLAS 0
+#define ATMO_LABELS_SURFACE 1
+#define ATMO_LABELS_VOLUME 2
+
+// The terrain pass (globe_terrain.frag).
+#define ATMO_TERRAIN_IMAGERY 0
+
+// Cells per brick column side of empty-space skipping (volume::kBrickSize).
+#define ATMO_BRICK_SIZE 8
