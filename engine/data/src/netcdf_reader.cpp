@@ -151,7 +151,8 @@ void interpolateColumn(const std::vector<double>& zFrom, const std::vector<doubl
 class NetcdfDataset final : public Dataset {
  public:
   ~NetcdfDataset() override {
-    if (ncid_ >= 0) nc_close(ncid_);
+    // Read-only: a failing close has nothing left to lose, and a destructor cannot report it.
+    if (ncid_ >= 0) (void)nc_close(ncid_);
   }
 
   static Result<std::unique_ptr<Dataset>> open(const std::string& path,
@@ -269,22 +270,33 @@ class NetcdfDataset final : public Dataset {
 
   NetcdfDataset() = default;
 
+  // A NetCDF-C call that must succeed: its status, as an error naming the file and the call.
+  Status nc(int status, const char* call) const {
+    if (status == NC_NOERR) return Ok{};
+    return makeError(fmt::format("{}: corrupt or unreadable NetCDF metadata ({}: {})", source_,
+                                 call, nc_strerror(status)));
+  }
+
   // Finds the group holding the data: the first (depth first) with a variable of at least
-  // @p minDims dimensions.
-  static int dataGroup(int group, int minDims) {
+  // @p minDims dimensions; -1 when there is none.
+  Result<int> dataGroup(int group, int minDims) const {
     int nvars = 0;
-    nc_inq_nvars(group, &nvars);
+    if (auto s = nc(nc_inq_nvars(group, &nvars), "nc_inq_nvars"); !s) return s.error();
     for (int v = 0; v < nvars; ++v) {
       int ndims = 0;
-      nc_inq_varndims(group, v, &ndims);
+      if (auto s = nc(nc_inq_varndims(group, v, &ndims), "nc_inq_varndims"); !s) return s.error();
       if (ndims >= minDims) return group;
     }
     int ngroups = 0;
-    nc_inq_grps(group, &ngroups, nullptr);
+    if (auto s = nc(nc_inq_grps(group, &ngroups, nullptr), "nc_inq_grps"); !s) return s.error();
     std::vector<int> groups(std::size_t(std::max(ngroups, 0)));
-    if (ngroups > 0) nc_inq_grps(group, nullptr, groups.data());
-    for (int g : groups)
-      if (int found = dataGroup(g, minDims); found >= 0) return found;
+    if (ngroups > 0)
+      if (auto s = nc(nc_inq_grps(group, nullptr, groups.data()), "nc_inq_grps"); !s)
+        return s.error();
+    for (int g : groups) {
+      auto found = dataGroup(g, minDims);
+      if (!found || found.value() >= 0) return found;
+    }
     return -1;
   }
 
@@ -313,41 +325,31 @@ class NetcdfDataset final : public Dataset {
     return Role::None;
   }
 
-  Status scan(std::vector<std::string>& warnings) {
-    const int group = dataGroup(ncid_, surface_ ? 2 : 3);
-    if (group < 0)
-      return makeError(fmt::format("{}: no variable with {} or more dimensions (expected a {})",
-                                   source_, surface_ ? 2 : 3,
-                                   surface_ ? "2D field on lon/lat" : "3D field on lon/lat/vertical"));
-    // Coordinate variables: 1D variables named like their dimension (searched up the groups).
+  // The coordinate variables of @p group's dimensions (and its parents'): 1D variables named
+  // like their dimension, searched up the groups, classified and unpacked.
+  Result<std::map<int, AxisInfo>> readAxes(int group) const {
     int ndims = 0;
-    nc_inq_dimids(group, &ndims, nullptr, 1);  // this group's dimensions and its parents'
+    if (auto s = nc(nc_inq_dimids(group, &ndims, nullptr, 1), "nc_inq_dimids"); !s)
+      return s.error();
     std::vector<int> dimIds(std::size_t(std::max(ndims, 0)));
-    nc_inq_dimids(group, &ndims, dimIds.data(), 1);
+    if (auto s = nc(nc_inq_dimids(group, &ndims, dimIds.data(), 1), "nc_inq_dimids"); !s)
+      return s.error();
     std::map<int, AxisInfo> axes;
     for (int dim : dimIds) {
       char dimName[NC_MAX_NAME + 1] = {0};
       std::size_t len = 0;
-      nc_inq_dim(group, dim, dimName, &len);
-      int var = -1;
-      int g = group;
-      while (nc_inq_varid(g, dimName, &var) != NC_NOERR) {
-        int parent = -1;
-        if (nc_inq_grp_parent(g, &parent) != NC_NOERR) {
-          var = -1;
-          break;
-        }
-        g = parent;
-      }
+      if (auto s = nc(nc_inq_dim(group, dim, dimName, &len), "nc_inq_dim"); !s) return s.error();
       AxisInfo a;
       a.dim = dim;
       a.name = dimName;
-      if (var >= 0) {
+      int g = -1, var = -1;
+      if (findVariable(group, dimName, g, var)) {
         int vdims = 0;
-        nc_inq_varndims(g, var, &vdims);
+        if (auto s = nc(nc_inq_varndims(g, var, &vdims), "nc_inq_varndims"); !s) return s.error();
         if (vdims == 1) {
           a.values.resize(len);
-          nc_get_var_double(g, var, a.values.data());
+          if (auto s = nc(nc_get_var_double(g, var, a.values.data()), "reading an axis"); !s)
+            return makeError(fmt::format("{} ('{}')", s.error().message, dimName));
           a.role = classify(g, var, dimName, a);
           a.group = g;
           a.var = var;
@@ -361,9 +363,126 @@ class NetcdfDataset final : public Dataset {
       }
       axes[dim] = a;
     }
+    return axes;
+  }
 
+  // Why variable @p v (with these dimension roles) cannot be drawn; empty when it can.
+  std::string unsupportedBecause(int group, int v, int vdims, const std::vector<Role>& roles) const {
+    int counts[5] = {0, 0, 0, 0, 0};
+    for (Role r : roles) counts[int(r)]++;
+    const auto coordinates = textAttribute(group, v, "coordinates");
+    if (counts[int(Role::Lon)] != 1 || counts[int(Role::Lat)] != 1)
+      return coordinates ? "uses curvilinear (2D) coordinates '" + *coordinates +
+                               "', which are not supported yet"
+                         : "has no longitude and latitude dimensions with coordinate "
+                           "variables (expected CF axes X and Y)";
+    if (surface_ && counts[int(Role::Vertical)] != 0)
+      return "has a vertical dimension; expected a 2D surface field on longitude and latitude";
+    if (!surface_ && counts[int(Role::Vertical)] != 1)
+      return fmt::format(
+          "has {} dimensions without a vertical axis; expected 3 spatial "
+          "dimensions (vertical, latitude, longitude)",
+          vdims);
+    if (counts[int(Role::None)] > 0 || counts[int(Role::Time)] > 1)
+      return "has a dimension that is none of longitude, latitude, vertical or time";
+    return {};
+  }
+
+  // Variable @p v of @p group: a field to draw (into variables_ and vars_), an unsupported one
+  // (into unsupported_, with the reason), or neither (a coordinate, a scalar or a series).
+  // @p grid: the first field's lon/lat/vertical dimensions, which every field must share.
+  Status describeVariable(int group, int v, std::map<int, AxisInfo>& axes,
+                          const std::vector<std::string>& auxiliary,
+                          std::optional<std::vector<int>>& grid) {
+    char name[NC_MAX_NAME + 1] = {0};
+    int vdims = 0;
+    if (auto s = nc(nc_inq_varname(group, v, name), "nc_inq_varname"); !s) return s;
+    if (auto s = nc(nc_inq_varndims(group, v, &vdims), "nc_inq_varndims"); !s) return s;
+    std::vector<int> dims(std::size_t(std::max(vdims, 0)));
+    if (vdims > 0)
+      if (auto s = nc(nc_inq_vardimid(group, v, dims.data()), "nc_inq_vardimid"); !s) return s;
+    if (axes.count(dims.empty() ? -1 : dims[0]) && vdims == 1 && axes[dims[0]].name == name)
+      return Ok{};  // a coordinate variable
+    if (vdims < 2) return Ok{};  // scalars and 1D series are not fields
+    if (std::find(auxiliary.begin(), auxiliary.end(), name) != auxiliary.end()) return Ok{};
+    std::vector<Role> roles;
+    for (int dim : dims) roles.push_back(axes.count(dim) ? axes[dim].role : Role::None);
+    if (std::string problem = unsupportedBecause(group, v, vdims, roles); !problem.empty()) {
+      unsupported_[name] = problem;
+      return Ok{};
+    }
+    std::vector<int> spatial(3, -1);
+    for (std::size_t i = 0; i < dims.size(); ++i) {
+      if (roles[i] == Role::Lon) spatial[0] = dims[i];
+      if (roles[i] == Role::Lat) spatial[1] = dims[i];
+      if (roles[i] == Role::Vertical) spatial[2] = dims[i];
+    }
+    if (!grid) grid = spatial;
+    if (*grid != spatial) {
+      unsupported_[name] = "lies on another grid than the first variable (one grid per dataset)";
+      return Ok{};
+    }
+    VarInfo info;
+    info.group = group;
+    info.id = v;
+    info.dims = dims;
+    info.roles = roles;
+    if (auto s = fillRules(group, v, info); !s) return s;
+    Variable var;
+    var.name = name;
+    var.longName = textAttribute(group, v, "long_name").value_or("");
+    var.units = textAttribute(group, v, "units").value_or("");
+    for (int dim : dims) var.dims.push_back(axes[dim].name);
+    var.missingRule =
+        "NaN where the value equals _FillValue or missing_value, lies outside "
+        "valid_min/valid_max/valid_range (before unpacking), or is not finite";
+    variables_.push_back(var);
+    vars_[name] = info;
+    return Ok{};
+  }
+
+  // A variable's missing-value rules and packing (CF: _FillValue or the type's default fill,
+  // missing_value, valid_min/valid_max/valid_range, scale_factor/add_offset).
+  Status fillRules(int group, int v, VarInfo& info) const {
+    for (const char* att : {"_FillValue", "missing_value"})
+      for (double f : numberAttribute(group, v, att)) info.fills.push_back(f);
+    if (numberAttribute(group, v, "_FillValue").empty()) {
+      // NetCDF's default fill for the type applies when no _FillValue is given.
+      nc_type type;
+      if (auto s = nc(nc_inq_vartype(group, v, &type), "nc_inq_vartype"); !s) return s;
+      if (type == NC_FLOAT) info.fills.push_back(double(NC_FILL_FLOAT));
+      if (type == NC_DOUBLE) info.fills.push_back(NC_FILL_DOUBLE);
+      if (type == NC_SHORT) info.fills.push_back(NC_FILL_SHORT);
+      if (type == NC_INT) info.fills.push_back(NC_FILL_INT);
+      if (type == NC_BYTE) info.fills.push_back(NC_FILL_BYTE);
+    }
+    const auto range = numberAttribute(group, v, "valid_range");
+    if (range.size() == 2) {
+      info.validMin = range[0];
+      info.validMax = range[1];
+    }
+    if (auto mn = numberAttribute(group, v, "valid_min"); !mn.empty()) info.validMin = mn[0];
+    if (auto mx = numberAttribute(group, v, "valid_max"); !mx.empty()) info.validMax = mx[0];
+    if (auto sc = numberAttribute(group, v, "scale_factor"); !sc.empty()) info.scale = sc[0];
+    if (auto of = numberAttribute(group, v, "add_offset"); !of.empty()) info.offset = of[0];
+    info.standardName = lower(textAttribute(group, v, "standard_name").value_or(""));
+    info.units = lower(textAttribute(group, v, "units").value_or(""));
+    return Ok{};
+  }
+
+  Status scan(std::vector<std::string>& warnings) {
+    auto found = dataGroup(ncid_, surface_ ? 2 : 3);
+    if (!found) return found.error();
+    const int group = found.value();
+    if (group < 0)
+      return makeError(fmt::format("{}: no variable with {} or more dimensions (expected a {})",
+                                   source_, surface_ ? 2 : 3,
+                                   surface_ ? "2D field on lon/lat" : "3D field on lon/lat/vertical"));
+    auto axesRead = readAxes(group);
+    if (!axesRead) return axesRead.error();
+    std::map<int, AxisInfo>& axes = axesRead.value();
     int nvars = 0;
-    nc_inq_nvars(group, &nvars);
+    if (auto s = nc(nc_inq_nvars(group, &nvars), "nc_inq_nvars"); !s) return s;
     // Variables named in a `coordinates` attribute are coordinates, not fields.
     std::vector<std::string> auxiliary;
     for (int v = 0; v < nvars; ++v) {
@@ -373,95 +492,8 @@ class NetcdfDataset final : public Dataset {
       }
     }
     std::optional<std::vector<int>> grid;  // lon, lat, vertical dims of the first 3D variable
-    for (int v = 0; v < nvars; ++v) {
-      char name[NC_MAX_NAME + 1] = {0};
-      int vdims = 0;
-      nc_inq_varname(group, v, name);
-      nc_inq_varndims(group, v, &vdims);
-      std::vector<int> dims(std::size_t(std::max(vdims, 0)));
-      nc_inq_vardimid(group, v, dims.data());
-      if (axes.count(dims.empty() ? -1 : dims[0]) && vdims == 1 && axes[dims[0]].name == name)
-        continue;  // a coordinate variable
-      std::vector<Role> roles;
-      int counts[5] = {0, 0, 0, 0, 0};
-      for (int dim : dims) {
-        const Role r = axes.count(dim) ? axes[dim].role : Role::None;
-        roles.push_back(r);
-        counts[int(r)]++;
-      }
-      const auto coordinates = textAttribute(group, v, "coordinates");
-      if (vdims < 2) continue;  // scalars and 1D series are not fields
-      if (std::find(auxiliary.begin(), auxiliary.end(), name) != auxiliary.end()) continue;
-      std::string problem;
-      if (counts[int(Role::Lon)] != 1 || counts[int(Role::Lat)] != 1) {
-        problem = coordinates ? "uses curvilinear (2D) coordinates '" + *coordinates +
-                                    "', which are not supported yet"
-                              : "has no longitude and latitude dimensions with coordinate "
-                                "variables (expected CF axes X and Y)";
-      } else if (surface_ && counts[int(Role::Vertical)] != 0) {
-        problem = "has a vertical dimension; expected a 2D surface field on longitude and latitude";
-      } else if (!surface_ && counts[int(Role::Vertical)] != 1) {
-        problem = fmt::format(
-            "has {} dimensions without a vertical axis; expected 3 spatial "
-            "dimensions (vertical, latitude, longitude)",
-            vdims);
-      } else if (counts[int(Role::None)] > 0 || counts[int(Role::Time)] > 1) {
-        problem = "has a dimension that is none of longitude, latitude, vertical or time";
-      }
-      if (!problem.empty()) {
-        unsupported_[name] = problem;
-        continue;
-      }
-      std::vector<int> spatial(3, -1);
-      for (std::size_t i = 0; i < dims.size(); ++i) {
-        if (roles[i] == Role::Lon) spatial[0] = dims[i];
-        if (roles[i] == Role::Lat) spatial[1] = dims[i];
-        if (roles[i] == Role::Vertical) spatial[2] = dims[i];
-      }
-      if (!grid) grid = spatial;
-      if (*grid != spatial) {
-        unsupported_[name] = "lies on another grid than the first variable (one grid per dataset)";
-        continue;
-      }
-      VarInfo info;
-      info.group = group;
-      info.id = v;
-      info.dims = dims;
-      info.roles = roles;
-      for (const char* att : {"_FillValue", "missing_value"})
-        for (double f : numberAttribute(group, v, att)) info.fills.push_back(f);
-      if (numberAttribute(group, v, "_FillValue").empty()) {
-        // NetCDF's default fill for the type applies when no _FillValue is given.
-        nc_type type;
-        nc_inq_vartype(group, v, &type);
-        if (type == NC_FLOAT) info.fills.push_back(double(NC_FILL_FLOAT));
-        if (type == NC_DOUBLE) info.fills.push_back(NC_FILL_DOUBLE);
-        if (type == NC_SHORT) info.fills.push_back(NC_FILL_SHORT);
-        if (type == NC_INT) info.fills.push_back(NC_FILL_INT);
-        if (type == NC_BYTE) info.fills.push_back(NC_FILL_BYTE);
-      }
-      const auto range = numberAttribute(group, v, "valid_range");
-      if (range.size() == 2) {
-        info.validMin = range[0];
-        info.validMax = range[1];
-      }
-      if (auto mn = numberAttribute(group, v, "valid_min"); !mn.empty()) info.validMin = mn[0];
-      if (auto mx = numberAttribute(group, v, "valid_max"); !mx.empty()) info.validMax = mx[0];
-      if (auto sc = numberAttribute(group, v, "scale_factor"); !sc.empty()) info.scale = sc[0];
-      if (auto of = numberAttribute(group, v, "add_offset"); !of.empty()) info.offset = of[0];
-      info.standardName = lower(textAttribute(group, v, "standard_name").value_or(""));
-      info.units = lower(textAttribute(group, v, "units").value_or(""));
-      Variable var;
-      var.name = name;
-      var.longName = textAttribute(group, v, "long_name").value_or("");
-      var.units = textAttribute(group, v, "units").value_or("");
-      for (int dim : dims) var.dims.push_back(axes[dim].name);
-      var.missingRule =
-          "NaN where the value equals _FillValue or missing_value, lies outside "
-          "valid_min/valid_max/valid_range (before unpacking), or is not finite";
-      variables_.push_back(var);
-      vars_[name] = info;
-    }
+    for (int v = 0; v < nvars; ++v)
+      if (auto s = describeVariable(group, v, axes, auxiliary, grid); !s) return s;
     if (!grid) {
       if (!unsupported_.empty()) {
         const auto& [name, why] = *unsupported_.begin();
@@ -549,6 +581,36 @@ class NetcdfDataset final : public Dataset {
     lat_.ascending = latUp.value();
 
     // Vertical → altitude in metres, ascending.
+    auto altitudes = verticalAltitudes(vert, all, warnings);
+    if (!altitudes) return altitudes.error();
+    std::vector<double> alt = std::move(altitudes.value());
+    flip_[2] = alt.front() > alt.back();
+    if (flip_[2]) std::reverse(alt.begin(), alt.end());
+    vertical_.name = vert.name;
+    vertical_.units = "m";
+    vertical_.values = alt;
+    vertical_.classify();
+    vertical_.ascending = !flip_[2];  // altitude increasing with the file's index
+
+    readTime(all);
+
+    // Extent: cell edges half a step beyond the outer points of a wrapping axis; the outer
+    // points themselves otherwise (the data is defined between its samples).
+    const double west = lonDeg.front();
+    const double east = wraps ? west + 360.0 : lonDeg.back();
+    auto extent = geo::GeoExtent::fromDegrees(west, latDeg.front(), east, latDeg.back());
+    if (!extent)
+      return makeError(
+          fmt::format("{}: the axes give no usable extent: {}", source_, extent.error().message));
+    extent_ = extent.value();
+    return Ok{};
+  }
+
+  // The vertical axis as altitudes in metres (file order): hybrid levels, pressure (US standard
+  // atmosphere), or height/depth in m or km; anything else is refused with the axis and units.
+  Result<std::vector<double>> verticalAltitudes(const AxisInfo& vert,
+                                                const std::map<int, AxisInfo>& all,
+                                                std::vector<std::string>& warnings) {
     const std::string u = vert.units;
     std::vector<double> alt;
     if (vert.standardName == "atmosphere_hybrid_sigma_pressure_coordinate") {
@@ -588,15 +650,11 @@ class NetcdfDataset final : public Dataset {
       verticalKind_ = depth ? VerticalKind::Depth : VerticalKind::Height;
       for (double v : vert.values) alt.push_back(depth ? 0.0 - v * toM : v * toM);
     }
-    flip_[2] = alt.front() > alt.back();
-    if (flip_[2]) std::reverse(alt.begin(), alt.end());
-    vertical_.name = vert.name;
-    vertical_.units = "m";
-    vertical_.values = alt;
-    vertical_.classify();
-    vertical_.ascending = !flip_[2];  // altitude increasing with the file's index
+    return alt;
+  }
 
-    // Time: the variables' time dimension, CF units to ISO labels where possible.
+  // Time: the variables' time dimension, CF units to ISO labels where possible.
+  void readTime(const std::map<int, AxisInfo>& all) {
     for (const auto& [dim, a] : all) {
       if (a.role != Role::Time) continue;
       time_.name = a.name;
@@ -638,16 +696,6 @@ class NetcdfDataset final : public Dataset {
       timeLabels_ = {"(no time axis)"};
     }
 
-    // Extent: cell edges half a step beyond the outer points of a wrapping axis; the outer
-    // points themselves otherwise (the data is defined between its samples).
-    const double west = lonDeg.front();
-    const double east = wraps ? west + 360.0 : lonDeg.back();
-    auto extent = geo::GeoExtent::fromDegrees(west, latDeg.front(), east, latDeg.back());
-    if (!extent)
-      return makeError(
-          fmt::format("{}: the axes give no usable extent: {}", source_, extent.error().message));
-    extent_ = extent.value();
-    return Ok{};
   }
 
   // Hybrid sigma-pressure levels: p(k) = a(k)·p0 + b(k)·ps (or ap(k) + b(k)·ps), per column.
@@ -678,12 +726,12 @@ class NetcdfDataset final : public Dataset {
         return makeError(fmt::format("{}: formula term variable '{}' of '{}' is missing", source_,
                                      name, vert.name));
       int nd = 0;
-      nc_inq_varndims(g, v, &nd);
+      if (auto s = nc(nc_inq_varndims(g, v, &nd), "nc_inq_varndims"); !s) return s.error();
       std::size_t len = 1;
       if (nd == 1) {
         int dim = -1;
-        nc_inq_vardimid(g, v, &dim);
-        nc_inq_dimlen(g, dim, &len);
+        if (auto s = nc(nc_inq_vardimid(g, v, &dim), "nc_inq_vardimid"); !s) return s.error();
+        if (auto s = nc(nc_inq_dimlen(g, dim, &len), "nc_inq_dimlen"); !s) return s.error();
       }
       std::vector<double> out(len);
       if (nd > 1 || nc_get_var_double(g, v, out.data()) != NC_NOERR)
@@ -714,13 +762,16 @@ class NetcdfDataset final : public Dataset {
       return makeError(fmt::format("{}: surface pressure '{}' of '{}' is missing", source_,
                                    terms["ps"], vert.name));
     int nd = 0;
-    nc_inq_varndims(h.psGroup, h.psVar, &nd);
+    if (auto s = nc(nc_inq_varndims(h.psGroup, h.psVar, &nd), "nc_inq_varndims"); !s)
+      return s.error();
     std::vector<int> dims(std::size_t(std::max(nd, 0)));
-    nc_inq_vardimid(h.psGroup, h.psVar, dims.data());
+    if (nd > 0)
+      if (auto s = nc(nc_inq_vardimid(h.psGroup, h.psVar, dims.data()), "nc_inq_vardimid"); !s)
+        return s.error();
     for (int d : dims) {
       h.psRoles.push_back(all.count(d) ? all.at(d).role : Role::None);
       std::size_t len = 0;
-      nc_inq_dimlen(h.psGroup, d, &len);
+      if (auto s = nc(nc_inq_dimlen(h.psGroup, d, &len), "nc_inq_dimlen"); !s) return s.error();
       h.psLengths.push_back(len);
     }
     const auto count = [&](Role r) { return std::count(h.psRoles.begin(), h.psRoles.end(), r); };
