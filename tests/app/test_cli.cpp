@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -268,6 +269,35 @@ TEST_CASE("make-isabel writes raw bricks that info reads back", "[cli][make-isab
   REQUIRE_FALSE(fs::exists(scratch() / "never"));
 }
 
+// A CSV file as rows of cells by column name (the header's), so that a test names the columns
+// it reads; the header itself too.
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+};
+Csv readCsv(const std::string& text) {
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    return cells;
+  };
+  std::istringstream in(text);
+  Csv csv;
+  std::string line;
+  std::getline(in, line);
+  csv.header = split(line);
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    REQUIRE(cells.size() == csv.header.size());
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < cells.size(); ++i) row[csv.header[i]] = cells[i];
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
 TEST_CASE("bench --quick writes the results table with finite errors", "[cli][bench]") {
   const fs::path dir = scratch() / "bench";
   fs::remove_all(dir);
@@ -275,24 +305,24 @@ TEST_CASE("bench --quick writes the results table with finite errors", "[cli][be
                     "' --quick --grid 40x40x16 --size 64x48 --log-level warn");
   INFO(r.err);
   REQUIRE(r.code == 0);
-  std::istringstream csv(slurp(dir / "results.csv"));
-  std::string header;
-  std::getline(csv, header);
-  REQUIRE(header ==
-          "method,setting,format,distance_km,vscale,width,height,gpu_ms_median,gpu_ms_min,"
-          "gpu_ms_max,covered_pixels,samples_per_pixel,rmse,max_err,psnr,renderer");
+  const Csv results = readCsv(slurp(dir / "results.csv"));
+  // The columns documented in docs/BENCHMARKS.md, in their order, then the configuration's label.
+  const std::vector<std::string> columns = {
+      "method",        "setting",    "format",       "distance_km",  "vscale",
+      "width",         "height",     "gpu_ms_median", "gpu_ms_min",  "gpu_ms_max",
+      "covered_pixels", "samples_per_pixel", "rmse",  "max_err",     "psnr",
+      "renderer",      "configuration"};
+  REQUIRE(results.header == columns);
   int paper128 = 0, adaptive05 = 0, cartesian = 0;
-  for (std::string line; std::getline(csv, line);) {
-    std::vector<std::string> cells;
-    std::stringstream row(line);
-    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
-    REQUIRE(cells.size() == 16);
-    paper128 += cells[0] == "paper" && cells[1] == "128";
-    adaptive05 += cells[0] == "adaptive" && cells[1] == "0.5";
-    cartesian += cells[0] == "cartesian";
-    for (int c : {12, 13})
-      REQUIRE(std::isfinite(std::stod(cells[std::size_t(c)])));  // rmse, max_err
-    REQUIRE(std::stod(cells[7]) > 0.0);  // a GPU time was measured (its value is not asserted)
+  for (const auto& row : results.rows) {
+    paper128 += row.at("method") == "paper" && row.at("setting") == "128";
+    adaptive05 += row.at("method") == "adaptive" && row.at("setting") == "0.5";
+    cartesian += row.at("method") == "cartesian";
+    // The label names the configuration that ran: the codec reads back what it wrote.
+    if (row.at("method") == "adaptive") REQUIRE(row.at("configuration") == "adaptive/0.5");
+    for (const char* c : {"rmse", "max_err"}) REQUIRE(std::isfinite(std::stod(row.at(c))));
+    // A GPU time was measured (its value is not asserted).
+    REQUIRE(std::stod(row.at("gpu_ms_median")) > 0.0);
   }
   // Quick mode still runs paper/128 and the default adaptive setting at every view (2 × 2).
   REQUIRE(paper128 == 4);
@@ -302,17 +332,13 @@ TEST_CASE("bench --quick writes the results table with finite errors", "[cli][be
   REQUIRE(slurp(dir / "summary.md").find("time ratio") != std::string::npos);
   // The Pareto front over the configurations: at least one is on it, and one on it is never
   // both slower and less accurate than another.
-  std::istringstream pareto(slurp(dir / "pareto.csv"));
-  std::getline(pareto, header);
-  REQUIRE(header == "configuration,gpu_ms_median,rmse_median,on_front");
+  const Csv pareto = readCsv(slurp(dir / "pareto.csv"));
+  REQUIRE(pareto.header ==
+          std::vector<std::string>{"configuration", "gpu_ms_median", "rmse_median", "on_front"});
   std::vector<std::array<double, 3>> points;
-  for (std::string line; std::getline(pareto, line);) {
-    std::vector<std::string> cells;
-    std::stringstream row(line);
-    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
-    REQUIRE(cells.size() == 4);
-    points.push_back({std::stod(cells[1]), std::stod(cells[2]), std::stod(cells[3])});
-  }
+  for (const auto& row : pareto.rows)
+    points.push_back({std::stod(row.at("gpu_ms_median")), std::stod(row.at("rmse_median")),
+                      std::stod(row.at("on_front"))});
   REQUIRE(points.size() == 3);  // paper/128, adaptive/0.5, the Cartesian baseline
   for (const auto& a : points)
     for (const auto& b : points)
