@@ -36,38 +36,15 @@ Result<std::pair<std::size_t, std::size_t>> parseSteps(const std::string& text) 
 
 }  // namespace
 
-int runInfo(const InfoCommand& cmd) {
-  auto options = parseOpenOptions(cmd.grid);
-  if (!options) {
-    printError("info", options.error().message);
-    return kExitUsage;
-  }
-  auto opened = data::openDataset(cmd.data, options.value());
-  if (!opened) {
-    printError("info", opened.error().message);
-    return kExitFailure;
-  }
-  const data::Dataset& d = *opened.value();
-  for (const auto& w : d.warnings()) spdlog::warn("{}", w);
-  std::vector<const data::Variable*> vars;
-  if (!cmd.variable.empty()) {
-    auto v = d.variable(cmd.variable);
-    if (!v) {
-      printError("info", v.error().message);
-      return kExitFailure;
-    }
-    vars.push_back(v.value());
-  } else {
-    for (const auto& v : d.variables()) vars.push_back(&v);
-  }
+namespace {
 
+// Each variable's name, units, dimensions and its first step's range and missing fraction.
+Result<nlohmann::ordered_json> variablesJson(const data::Dataset& d,
+                                             const std::vector<const data::Variable*>& vars) {
   nlohmann::ordered_json variables = nlohmann::ordered_json::array();
   for (const auto* v : vars) {
     auto field = d.readStep(v->name, 0);
-    if (!field) {
-      printError("info", field.error().message);
-      return kExitFailure;
-    }
+    if (!field) return field.error();
     const data::FieldStats s = data::computeStats(field.value());
     variables.push_back({{"name", v->name},
                          {"units", v->units},
@@ -77,6 +54,11 @@ int runInfo(const InfoCommand& cmd) {
                          {"max", numberOrNull(s.max)},
                          {"missing_fraction", s.missingFraction}});
   }
+  return variables;
+}
+
+// The dataset as `info --json` prints it.
+nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json variables) {
   const auto& e = d.extent();
   const auto& lon = d.longitude().values;
   const auto& lat = d.latitude().values;
@@ -123,10 +105,15 @@ int runInfo(const InfoCommand& cmd) {
                                            {"max", r->max},
                                            {"range", r->range}};
   }
-  if (cmd.json) {
-    std::printf("%s\n", j.dump(2).c_str());
-    return kExitOk;
-  }
+  return j;
+}
+
+// The same, as a few lines for a person.
+void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j) {
+  const auto& e = d.extent();
+  const auto& lon = d.longitude().values;
+  const auto& lat = d.latitude().values;
+  const auto& z = d.vertical().values;
   std::printf("%s\n", d.source().c_str());
   std::printf("  extent    %s%s%s\n", e.toString().c_str(),
               e.crossesAntimeridian() ? " (crosses the antimeridian)" : "",
@@ -153,6 +140,44 @@ int runInfo(const InfoCommand& cmd) {
                 v["long_name"].get<std::string>().c_str());
   }
   std::printf("  (min, max and missing over the first time step)\n");
+}
+
+}  // namespace
+
+int runInfo(const InfoCommand& cmd) {
+  auto options = parseOpenOptions(cmd.grid);
+  if (!options) {
+    printError("info", options.error().message);
+    return kExitUsage;
+  }
+  auto opened = data::openDataset(cmd.data, options.value());
+  if (!opened) {
+    printError("info", opened.error().message);
+    return kExitFailure;
+  }
+  const data::Dataset& d = *opened.value();
+  for (const auto& w : d.warnings()) spdlog::warn("{}", w);
+  std::vector<const data::Variable*> vars;
+  if (!cmd.variable.empty()) {
+    auto v = d.variable(cmd.variable);
+    if (!v) {
+      printError("info", v.error().message);
+      return kExitFailure;
+    }
+    vars.push_back(v.value());
+  } else {
+    for (const auto& v : d.variables()) vars.push_back(&v);
+  }
+  auto variables = variablesJson(d, vars);
+  if (!variables) {
+    printError("info", variables.error().message);
+    return kExitFailure;
+  }
+  const nlohmann::ordered_json j = describe(d, std::move(variables.value()));
+  if (cmd.json)
+    std::printf("%s\n", j.dump(2).c_str());
+  else
+    printDescription(d, j);
   return kExitOk;
 }
 

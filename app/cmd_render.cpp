@@ -37,6 +37,70 @@ Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camer
   return reference::render(camera, scene, o.frame.exaggeration, options);
 }
 
+// The picture from the GPU, headless; its GL strings, pass times and samples go into @p stats.
+// A usage error (a size the GPU cannot draw) is marked in @p usage.
+Result<io::Image> renderGpu(const ViewOptions& o, const geo::Camera& camera, FrameStats& stats,
+                            bool& usage) {
+  auto created = gl::HeadlessContext::create(o.glDebug);
+  if (!created) return created.error();
+  std::unique_ptr<gl::HeadlessContext> context = std::move(created.value());
+  gl::Device& device = context->device();
+  const int maxSize = device.limits().maxTextureSize;
+  if (o.widthPx > maxSize || o.heightPx > maxSize) {
+    usage = true;
+    return makeError("--size: larger than this GPU's maximum texture size " + std::to_string(maxSize));
+  }
+  auto renderer = scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
+  if (!renderer) return renderer.error();
+  scene::FrameSettings frame = o.frame;
+  applyVolume(o, *renderer.value(), frame);
+  const auto start = Clock::now();
+  if (auto s = renderer.value()->render(camera, frame); !s) return s.error();
+  io::Image image = renderer.value()->readOutput();
+  stats.totalMs = msSince(start);
+  stats.gl = device.info();
+  stats.passes = renderer.value()->passTimes(true);
+  const scene::VolumeSampleStats samples = renderer.value()->volumeSampleStats();
+  stats.coveredPixels = samples.coveredPixels;
+  stats.samplesPerPixel = samples.meanSamples;
+  return image;
+}
+
+// Writes the picture, then the comparison and the stats when asked for; the exit code.
+int finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& image,
+           const std::optional<io::Image>& compareTo, FrameStats& stats) {
+  if (o.loaded) {
+    stats.volume = true;
+    stats.variable = o.loaded->variable;
+    stats.timeLabel = o.loaded->timeLabel;
+    stats.format = volume::toString(o.loaded->format);
+    stats.quantizationError = o.loaded->quantizationError;
+    stats.method = volume::toString(o.loaded->rayCast.method);
+  }
+  if (auto s = io::writePng(cmd.outPath, image); !s) {
+    printError("render", s.error().message);
+    return kExitFailure;
+  }
+  std::printf("%s\n", cmd.outPath.c_str());
+  if (compareTo) {
+    auto error = reference::compare(image, *compareTo);
+    if (!error) {
+      printError("render", "--compare " + cmd.comparePath + ": " + error.error().message);
+      return kExitFailure;
+    }
+    stats.comparison = error.value();
+    std::printf("rmse %.4f max %.0f psnr %.2f dB (8-bit units, against %s)\n", error->rmse,
+                error->maxError, error->psnr, cmd.comparePath.c_str());
+  }
+  if (!o.statsPath.empty()) {
+    if (auto s = writeStats(o.statsPath, stats); !s) {
+      printError("render", s.error().message);
+      return kExitFailure;
+    }
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int runRender(const RenderCommand& cmd) {
@@ -72,7 +136,6 @@ int runRender(const RenderCommand& cmd) {
   stats.widthPx = options->widthPx;
   stats.heightPx = options->heightPx;
   io::Image image;
-  std::unique_ptr<gl::HeadlessContext> context;
   if (cmd.renderer == "reference") {
     const auto start = Clock::now();
     auto picture = renderReference(*options, camera, cmd.referenceStep);
@@ -85,70 +148,15 @@ int runRender(const RenderCommand& cmd) {
     stats.gl.renderer = "CPU reference (double precision)";
     stats.gl.platform = "CPU";
   } else {
-    auto created = gl::HeadlessContext::create(options->glDebug);
-    if (!created) {
-      printError("render", created.error().message);
-      return kExitFailure;
+    bool usage = false;
+    auto picture = renderGpu(*options, camera, stats, usage);
+    if (!picture) {
+      printError("render", picture.error().message);
+      return usage ? kExitUsage : kExitFailure;
     }
-    context = std::move(created.value());
-    gl::Device& device = context->device();
-    if (options->widthPx > device.limits().maxTextureSize ||
-        options->heightPx > device.limits().maxTextureSize) {
-      printError("render", "--size: larger than this GPU's maximum texture size " +
-                               std::to_string(device.limits().maxTextureSize));
-      return kExitUsage;
-    }
-    auto renderer =
-        scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
-    if (!renderer) {
-      printError("render", renderer.error().message);
-      return kExitFailure;
-    }
-    scene::FrameSettings frame = options->frame;
-    applyVolume(*options, *renderer.value(), frame);
-    const auto start = Clock::now();
-    if (auto s = renderer.value()->render(camera, frame); !s) {
-      printError("render", s.error().message);
-      return kExitFailure;
-    }
-    image = renderer.value()->readOutput();
-    stats.totalMs = msSince(start);
-    stats.gl = device.info();
-    stats.passes = renderer.value()->passTimes(true);
-    const scene::VolumeSampleStats samples = renderer.value()->volumeSampleStats();
-    stats.coveredPixels = samples.coveredPixels;
-    stats.samplesPerPixel = samples.meanSamples;
+    image = std::move(picture.value());
   }
-  if (options->loaded) {
-    stats.volume = true;
-    stats.variable = options->loaded->variable;
-    stats.timeLabel = options->loaded->timeLabel;
-    stats.format = volume::toString(options->loaded->format);
-    stats.quantizationError = options->loaded->quantizationError;
-    stats.method = volume::toString(options->loaded->rayCast.method);
-  }
-  if (auto s = io::writePng(cmd.outPath, image); !s) {
-    printError("render", s.error().message);
-    return kExitFailure;
-  }
-  std::printf("%s\n", cmd.outPath.c_str());
-  if (compareTo) {
-    auto error = reference::compare(image, *compareTo);
-    if (!error) {
-      printError("render", "--compare " + cmd.comparePath + ": " + error.error().message);
-      return kExitFailure;
-    }
-    stats.comparison = error.value();
-    std::printf("rmse %.4f max %.0f psnr %.2f dB (8-bit units, against %s)\n", error->rmse,
-                error->maxError, error->psnr, cmd.comparePath.c_str());
-  }
-  if (!options->statsPath.empty()) {
-    if (auto s = writeStats(options->statsPath, stats); !s) {
-      printError("render", s.error().message);
-      return kExitFailure;
-    }
-  }
-  return kExitOk;
+  return finish(cmd, *options, image, compareTo, stats);
 }
 
 }  // namespace atmo::app

@@ -9,15 +9,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <string>
 
 #include "atmoglobe/gl/shader.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/scene/renderer.hpp"
+#include "camera_controller.hpp"
 #include "commands.hpp"
 #include "stats.hpp"
 #include "view_state.hpp"
-#include "camera_controller.hpp"
 #include "viewer_session.hpp"
 
 namespace atmo::app {
@@ -30,6 +31,243 @@ void onGlfwError(int code, const char* message) {
   gGlfwError = std::string(message) + " (GLFW error " + std::to_string(code) + ")";
 }
 
+// The window and GLFW itself, released in that order.
+struct Window {
+  GLFWwindow* handle = nullptr;
+  Window() = default;
+  Window(const Window&) = delete;
+  Window& operator=(const Window&) = delete;
+  ~Window() {
+    if (handle != nullptr) glfwDestroyWindow(handle);
+    glfwTerminate();
+  }
+};
+
+// A 4.5 core window of the options' size; its context is current.
+Status openWindow(const ViewOptions& options, int frames, Window& window) {
+  const char* display = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  if ((display == nullptr || *display == '\0') && (wayland == nullptr || *wayland == '\0'))
+    return makeError(
+        "no display (DISPLAY and WAYLAND_DISPLAY are unset); use 'atmoglobe render --out "
+        "FILE.png' to draw headless");
+  glfwSetErrorCallback(onGlfwError);
+  if (glfwInit() == GLFW_FALSE) return makeError("cannot open a window: " + gGlfwError);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, options.glDebug ? GLFW_TRUE : GLFW_FALSE);
+  window.handle =
+      glfwCreateWindow(options.widthPx, options.heightPx, "atmoglobe", nullptr, nullptr);
+  if (window.handle == nullptr)
+    return makeError("cannot create an OpenGL 4.5 core window: " + gGlfwError);
+  glfwMakeContextCurrent(window.handle);
+  glfwSwapInterval(frames > 0 ? 0 : 1);
+  return Ok{};
+}
+
+// Dear ImGui on the window, for the scope's lifetime.
+struct ImGuiScope {
+  explicit ImGuiScope(GLFWwindow* window) {
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the user's folder
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForOpenGL(window, true);
+    ImGui_ImplOpenGL3_Init("#version 450 core");
+  }
+  ImGuiScope(const ImGuiScope&) = delete;
+  ImGuiScope& operator=(const ImGuiScope&) = delete;
+  ~ImGuiScope() {
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+  }
+};
+
+// The frame loop: input to the camera, the session's time and panel, the engine's frame, the
+// UI over it, and the scripted end (--frames, --screenshot).
+class Viewer {
+ public:
+  Viewer(const ViewCommand& cmd, const ViewOptions& options, GLFWwindow* window,
+         gl::Device& device, scene::Renderer& renderer)
+      : cmd_(cmd), options_(options), window_(window), device_(device), renderer_(renderer),
+        session_(options, cmd) {
+    glfwGetFramebufferSize(window_, &fbW_, &fbH_);
+    control_.home = initialLookAt(options, std::max(fbW_, 1), std::max(fbH_, 1));
+    control_.lookAt = control_.home;
+    frame_ = options.frame;
+    applyVolume(options, renderer_, frame_);
+    stats_.gl = device_.info();
+    camera_ = cameraAt(std::max(fbW_, 1), std::max(fbH_, 1));
+  }
+
+  int run() {
+    const auto start = std::chrono::steady_clock::now();
+    int exitCode = kExitOk;
+    while (glfwWindowShouldClose(window_) == GLFW_FALSE) {
+      glfwPollEvents();
+      glfwGetFramebufferSize(window_, &fbW_, &fbH_);
+      if (fbW_ <= 0 || fbH_ <= 0) continue;  // minimised
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      const double seconds = double(ImGui::GetIO().DeltaTime);
+      handleInput(std::clamp(seconds, 1e-4, 0.25));
+      keepAboveTerrain();
+      session_.advance(seconds, renderer_, frame_);
+      session_.drawPanel(renderer_, frame_, control_, camera_, stats_.gl);
+      if (auto s = drawFrame(); !s) {
+        printError("view", s.error().message);
+        exitCode = kExitFailure;
+        break;
+      }
+      ++frameCount_;
+      const bool last = cmd_.frames > 0 && frameCount_ >= cmd_.frames;
+      if (last && !cmd_.screenshotPath.empty() && !screenshot()) exitCode = kExitFailure;
+      glfwSwapBuffers(window_);
+      if (last) break;
+    }
+    return finish(exitCode, start);
+  }
+
+ private:
+  geo::Camera cameraAt(int width, int height) const {
+    return geo::Camera::fromLookAt(control_.lookAt, width, height, geo::radians(kFovYDegrees),
+                                   frame_.exaggeration);
+  }
+
+  // Input ImGui wants never moves the camera. ImGui 1.86 has no named keys; GLFW's key state is
+  // the source.
+  void handleInput(double dt) {
+    const ImGuiIO& io = ImGui::GetIO();
+    double mx = 0.0, my = 0.0;
+    glfwGetCursorPos(window_, &mx, &my);
+    if (!io.WantCaptureMouse)
+      control_.mouse(glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS,
+                     glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS, mx, my,
+                     double(io.MouseWheel), camera_);
+    else
+      control_.releaseMouse();
+    control_.coast(dt, fbH_);
+    const auto key = [this](int k) { return glfwGetKey(window_, k) == GLFW_PRESS; };
+    const bool resetDown = key(GLFW_KEY_R), frameDown = key(GLFW_KEY_F), flyDown = key(GLFW_KEY_G);
+    if (!io.WantCaptureKeyboard) {
+      control_.keys(key(GLFW_KEY_UP) || key(GLFW_KEY_W), key(GLFW_KEY_DOWN) || key(GLFW_KEY_S),
+                    key(GLFW_KEY_LEFT) || key(GLFW_KEY_A), key(GLFW_KEY_RIGHT) || key(GLFW_KEY_D),
+                    key(GLFW_KEY_E), key(GLFW_KEY_Q), key(GLFW_KEY_EQUAL) || key(GLFW_KEY_KP_ADD),
+                    key(GLFW_KEY_MINUS) || key(GLFW_KEY_KP_SUBTRACT), dt, camera_,
+                    frame_.exaggeration);
+      if (resetDown && !resetWasDown_) {
+        control_.fly = false;
+        control_.lookAt = control_.home;
+      }
+      if (frameDown && !frameWasDown_) {
+        control_.fly = false;
+        control_.lookAt = geo::frameExtent(frame_.placement.extent, geo::radians(kFovYDegrees),
+                                           double(fbW_) / double(fbH_), 0.6);
+      }
+      if (flyDown && !flyWasDown_) control_.setFly(!control_.fly, camera_, frame_.exaggeration);
+      if (key(GLFW_KEY_SPACE) && !session_.spaceWasDown) session_.playing = !session_.playing;
+    }
+    session_.spaceWasDown = key(GLFW_KEY_SPACE);
+    resetWasDown_ = resetDown;
+    frameWasDown_ = frameDown;
+    flyWasDown_ = flyDown;
+  }
+
+  // Never below the terrain: the range (orbit) or the eye (fly) rises until it clears the
+  // drawn surface.
+  void keepAboveTerrain() {
+    camera_ = cameraAt(fbW_, fbH_);
+    const auto* terrain = options_.globe.terrain.get();
+    const bool drawn = terrain && frame_.layers.has(scene::Layer::Terrain);
+    const double k = frame_.exaggeration;
+    for (int i = 0; i < 60; ++i) {
+      const geo::Cartographic c = geo::toCartographic(camera_.positionMeters());
+      const double surface =
+          drawn ? std::max(terrain->elevation(c.longitudeRadians, c.latitudeRadians), 0.0) * k : 0.0;
+      const double ground = surface + 20.0;
+      if (c.heightMeters > ground) break;
+      if (control_.fly)
+        control_.lookAt.targetHeightMeters += (ground - c.heightMeters + 1.0) / k;
+      else
+        control_.lookAt.rangeMeters *= 1.05;
+      camera_ = cameraAt(fbW_, fbH_);
+    }
+  }
+
+  // The engine's frame into the window, the panel over it.
+  Status drawFrame() {
+    // The window never waits for tiles (ancestors stand in), except for a scripted
+    // screenshot, which must show the finished picture.
+    frame_.waitForTiles = cmd_.frames > 0 && frameCount_ + 1 >= cmd_.frames;
+    ImGui::Render();
+    // While the camera moves the frame is drawn at half size and scaled up; the full picture
+    // follows as soon as it stops.
+    const bool coarse = session_.coarseWhileMoving && control_.moving() && !frame_.waitForTiles;
+    const geo::Camera drawn =
+        coarse ? cameraAt(std::max(fbW_ / 2, 1), std::max(fbH_ / 2, 1)) : camera_;
+    control_.endFrame();
+    if (auto s = renderer_.render(drawn, frame_); !s) return s;
+    session_.afterRender(renderer_, drawn, frame_);
+    renderer_.presentToDefault(fbW_, fbH_);
+    gl::bindDefaultFramebuffer(fbW_, fbH_);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    device_.state().invalidate();  // ImGui's backend changed GL state behind the cache
+    return Ok{};
+  }
+
+  bool screenshot() {
+    const io::Image shot = gl::readDefaultFramebuffer(fbW_, fbH_);
+    if (auto s = io::writePng(cmd_.screenshotPath, shot); !s) {
+      printError("view", s.error().message);
+      return false;
+    }
+    std::printf("%s\n", cmd_.screenshotPath.c_str());
+    return true;
+  }
+
+  // The view state and the stats, when asked for and nothing failed.
+  int finish(int exitCode, std::chrono::steady_clock::time_point start) {
+    if (exitCode == kExitOk && !cmd_.saveStatePath.empty()) {
+      if (auto s = saveState(cmd_.saveStatePath, session_.state(control_.lookAt, frame_)); !s) {
+        printError("view", s.error().message);
+        exitCode = kExitFailure;
+      }
+    }
+    stats_.widthPx = fbW_;
+    stats_.heightPx = fbH_;
+    stats_.frames = frameCount_;
+    stats_.playback = session_.playbackStats();
+    stats_.passes = renderer_.passTimes(true);
+    stats_.totalMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count() /
+        std::max(frameCount_, 1);
+    if (exitCode == kExitOk && !options_.statsPath.empty()) {
+      if (auto s = writeStats(options_.statsPath, stats_); !s) {
+        printError("view", s.error().message);
+        exitCode = kExitFailure;
+      }
+    }
+    return exitCode;
+  }
+
+  const ViewCommand& cmd_;
+  const ViewOptions& options_;
+  GLFWwindow* window_;
+  gl::Device& device_;
+  scene::Renderer& renderer_;
+  CameraController control_;
+  scene::FrameSettings frame_;
+  ViewerSession session_;
+  FrameStats stats_;
+  geo::Camera camera_;
+  int fbW_ = 0, fbH_ = 0, frameCount_ = 0;
+  bool resetWasDown_ = false, frameWasDown_ = false, flyWasDown_ = false;
+};
 
 }  // namespace
 
@@ -49,220 +287,25 @@ int runView(const ViewCommand& cmd) {
     printError("view", s.error().message);
     return kExitFailure;
   }
-  const char* display = std::getenv("DISPLAY");
-  const char* wayland = std::getenv("WAYLAND_DISPLAY");
-  if ((display == nullptr || *display == '\0') && (wayland == nullptr || *wayland == '\0')) {
-    printError("view",
-               "no display (DISPLAY and WAYLAND_DISPLAY are unset); use 'atmoglobe "
-               "render --out FILE.png' to draw headless");
+  Window window;
+  if (auto s = openWindow(*options, cmd.frames, window); !s) {
+    printError("view", s.error().message);
     return kExitFailure;
   }
-
-  glfwSetErrorCallback(onGlfwError);
-  if (glfwInit() == GLFW_FALSE) {
-    printError("view", "cannot open a window: " + gGlfwError);
+  auto device = gl::Device::create(reinterpret_cast<gl::ProcLoader>(glfwGetProcAddress),
+                                   "GLFW window", options->glDebug);
+  if (!device) {
+    printError("view", device.error().message);
     return kExitFailure;
   }
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
-  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
-  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, options->glDebug ? GLFW_TRUE : GLFW_FALSE);
-  GLFWwindow* window =
-      glfwCreateWindow(options->widthPx, options->heightPx, "atmoglobe", nullptr, nullptr);
-  if (window == nullptr) {
-    printError("view", "cannot create an OpenGL 4.5 core window: " + gGlfwError);
-    glfwTerminate();
+  auto renderer =
+      scene::Renderer::create(**device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
+  if (!renderer) {
+    printError("view", renderer.error().message);
     return kExitFailure;
   }
-  glfwMakeContextCurrent(window);
-  glfwSwapInterval(cmd.frames > 0 ? 0 : 1);
-
-  int exitCode = kExitOk;
-  {
-    auto device = gl::Device::create(reinterpret_cast<gl::ProcLoader>(glfwGetProcAddress),
-                                     "GLFW window", options->glDebug);
-    if (!device) {
-      printError("view", device.error().message);
-      glfwDestroyWindow(window);
-      glfwTerminate();
-      return kExitFailure;
-    }
-    auto renderer =
-        scene::Renderer::create(**device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
-    if (!renderer) {
-      printError("view", renderer.error().message);
-      device.value().reset();
-      glfwDestroyWindow(window);
-      glfwTerminate();
-      return kExitFailure;
-    }
-
-    IMGUI_CHECKVERSION();
-    ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the user's folder
-    ImGui::StyleColorsDark();
-    ImGui_ImplGlfw_InitForOpenGL(window, true);
-    ImGui_ImplOpenGL3_Init("#version 450 core");
-
-    int fbW = 0, fbH = 0;
-    glfwGetFramebufferSize(window, &fbW, &fbH);
-    CameraController control;
-    control.home = initialLookAt(*options, std::max(fbW, 1), std::max(fbH, 1));
-    control.lookAt = control.home;
-    scene::FrameSettings frame = options->frame;
-    applyVolume(*options, *renderer.value(), frame);
-    ViewerSession session(*options, cmd);
-
-    FrameStats stats;
-    stats.gl = (*device)->info();
-    int frameCount = 0;
-    bool resetWasDown = false, frameWasDown = false, flyWasDown = false;
-    const auto start = std::chrono::steady_clock::now();
-    geo::Camera camera = geo::Camera::fromLookAt(control.lookAt, std::max(fbW, 1),
-                                                 std::max(fbH, 1), geo::radians(kFovYDegrees),
-                                                 frame.exaggeration);
-    while (glfwWindowShouldClose(window) == GLFW_FALSE) {
-      glfwPollEvents();
-      glfwGetFramebufferSize(window, &fbW, &fbH);
-      if (fbW <= 0 || fbH <= 0) continue;  // minimised
-
-      ImGui_ImplOpenGL3_NewFrame();
-      ImGui_ImplGlfw_NewFrame();
-      ImGui::NewFrame();
-      const ImGuiIO& io = ImGui::GetIO();
-      const double dt = std::clamp(double(io.DeltaTime), 1e-4, 0.25);
-
-      // Input ImGui wants never moves the camera.
-      double mx = 0.0, my = 0.0;
-      glfwGetCursorPos(window, &mx, &my);
-      if (!io.WantCaptureMouse)
-        control.mouse(glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS,
-                      glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS, mx, my,
-                      double(io.MouseWheel), camera);
-      else
-        control.releaseMouse();
-      control.coast(dt, fbH);
-      // ImGui 1.86 has no named keys; GLFW's key state is the source.
-      const auto key = [window](int k) { return glfwGetKey(window, k) == GLFW_PRESS; };
-      const bool resetDown = key(GLFW_KEY_R), frameDown = key(GLFW_KEY_F), flyDown = key(GLFW_KEY_G);
-      if (!io.WantCaptureKeyboard) {
-        control.keys(key(GLFW_KEY_UP) || key(GLFW_KEY_W), key(GLFW_KEY_DOWN) || key(GLFW_KEY_S),
-                     key(GLFW_KEY_LEFT) || key(GLFW_KEY_A), key(GLFW_KEY_RIGHT) || key(GLFW_KEY_D),
-                     key(GLFW_KEY_E), key(GLFW_KEY_Q),
-                     key(GLFW_KEY_EQUAL) || key(GLFW_KEY_KP_ADD),
-                     key(GLFW_KEY_MINUS) || key(GLFW_KEY_KP_SUBTRACT), dt, camera,
-                     frame.exaggeration);
-        if (resetDown && !resetWasDown) {
-          control.fly = false;
-          control.lookAt = control.home;
-        }
-        if (frameDown && !frameWasDown) {
-          control.fly = false;
-          control.lookAt = geo::frameExtent(frame.placement.extent, geo::radians(kFovYDegrees),
-                                            double(fbW) / double(fbH), 0.6);
-        }
-        if (flyDown && !flyWasDown) control.setFly(!control.fly, camera, frame.exaggeration);
-        if (key(GLFW_KEY_SPACE) && !session.spaceWasDown) session.playing = !session.playing;
-      }
-      session.spaceWasDown = key(GLFW_KEY_SPACE);
-      resetWasDown = resetDown;
-      frameWasDown = frameDown;
-      flyWasDown = flyDown;
-
-      // Never below the terrain: the range (orbit) or the eye (fly) rises until it clears the
-      // drawn surface.
-      camera = geo::Camera::fromLookAt(control.lookAt, fbW, fbH, geo::radians(kFovYDegrees),
-                                       frame.exaggeration);
-      const auto* terrain = options->globe.terrain.get();
-      for (int i = 0; i < 60; ++i) {
-        const geo::Cartographic c = geo::toCartographic(camera.positionMeters());
-        const double ground =
-            (terrain && frame.layers.has(scene::Layer::Terrain)
-                 ? std::max(terrain->elevation(c.longitudeRadians, c.latitudeRadians), 0.0) *
-                       frame.exaggeration
-                 : 0.0) +
-            20.0;
-        if (c.heightMeters > ground) break;
-        if (control.fly)
-          control.lookAt.targetHeightMeters += (ground - c.heightMeters + 1.0) / frame.exaggeration;
-        else
-          control.lookAt.rangeMeters *= 1.05;
-        camera = geo::Camera::fromLookAt(control.lookAt, fbW, fbH, geo::radians(kFovYDegrees),
-                                         frame.exaggeration);
-      }
-      session.advance(double(io.DeltaTime), *renderer.value(), frame);
-      session.drawPanel(*renderer.value(), frame, control, camera, stats.gl);
-
-      // The window never waits for tiles (ancestors stand in), except for a scripted
-      // screenshot, which must show the finished picture.
-      frame.waitForTiles = cmd.frames > 0 && frameCount + 1 >= cmd.frames;
-      ImGui::Render();
-      // While the camera moves the frame is drawn at half size and scaled up; the full picture
-      // follows as soon as it stops.
-      const bool coarse = session.coarseWhileMoving && control.moving() && !frame.waitForTiles;
-      const geo::Camera drawn =
-          coarse ? geo::Camera::fromLookAt(control.lookAt, std::max(fbW / 2, 1),
-                                           std::max(fbH / 2, 1), geo::radians(kFovYDegrees),
-                                           frame.exaggeration)
-                 : camera;
-      control.endFrame();
-      if (auto s = renderer.value()->render(drawn, frame); !s) {
-        printError("view", s.error().message);
-        exitCode = kExitFailure;
-        break;
-      }
-      session.afterRender(*renderer.value(), drawn, frame);
-      renderer.value()->presentToDefault(fbW, fbH);
-      gl::bindDefaultFramebuffer(fbW, fbH);
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      (*device)->state().invalidate();  // ImGui's backend changed GL state behind the cache
-
-      ++frameCount;
-      const bool last = cmd.frames > 0 && frameCount >= cmd.frames;
-      if (last && !cmd.screenshotPath.empty()) {
-        const io::Image shot = gl::readDefaultFramebuffer(fbW, fbH);
-        if (auto s = io::writePng(cmd.screenshotPath, shot); !s) {
-          printError("view", s.error().message);
-          exitCode = kExitFailure;
-        } else {
-          std::printf("%s\n", cmd.screenshotPath.c_str());
-        }
-      }
-      glfwSwapBuffers(window);
-      if (last) break;
-    }
-    if (exitCode == kExitOk && !cmd.saveStatePath.empty()) {
-      if (auto s = saveState(cmd.saveStatePath, session.state(control.lookAt, frame)); !s) {
-        printError("view", s.error().message);
-        exitCode = kExitFailure;
-      }
-    }
-    stats.widthPx = fbW;
-    stats.heightPx = fbH;
-    stats.frames = frameCount;
-    stats.playback = session.playbackStats();
-    stats.passes = renderer.value()->passTimes(true);
-    stats.totalMs =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-            .count() /
-        std::max(frameCount, 1);
-    if (exitCode == kExitOk && !options->statsPath.empty()) {
-      if (auto s = writeStats(options->statsPath, stats); !s) {
-        printError("view", s.error().message);
-        exitCode = kExitFailure;
-      }
-    }
-
-    ImGui_ImplOpenGL3_Shutdown();
-    ImGui_ImplGlfw_Shutdown();
-    ImGui::DestroyContext();
-    renderer.value().reset();
-    device.value().reset();
-  }
-  glfwDestroyWindow(window);
-  glfwTerminate();
-  return exitCode;
+  const ImGuiScope imgui(window.handle);
+  return Viewer(cmd, *options, window.handle, **device, *renderer.value()).run();
 }
 
 }  // namespace atmo::app

@@ -78,35 +78,19 @@ Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& la
     if (!overlay) return makeError("--overlay " + overlay.error().message);
     g.overlay = std::move(overlay.value());
   }
-  // GSHHG's crude, low and intermediate resolutions, switched by camera height (their
-  // Douglas-Peucker tolerances are 25, 5 and 1 km: at 1280 px across, each stays within about
-  // a pixel up to the height where the next coarser one takes over).
-  // Islands and lakes smaller than a few pixels at the heights a resolution serves are clutter.
-  struct Resolution {
-    char letter;
-    double maxHeightMeters;
-    double minAreaKm2;
-  };
-  const Resolution resolutions[] = {{'c', std::numeric_limits<double>::infinity(), 5000.0},
-                                    {'l', 1.5e7, 1500.0},
-                                    {'i', 1.5e6, 30.0}};
-  for (const auto& [layer, prefix, maxLevel, out] :
-       {std::tuple{scene::Layer::Coastlines, "binned_GSHHS_", 2, &g.coastlines},
-        std::tuple{scene::Layer::Borders, "binned_border_", 1, &g.borders}}) {
+  for (const auto& [layer, kind, out] :
+       {std::tuple{scene::Layer::Coastlines, globe::GshhgKind::Shorelines, &g.coastlines},
+        std::tuple{scene::Layer::Borders, globe::GshhgKind::Borders, &g.borders}}) {
     if (!layers.has(layer)) continue;
-    for (const Resolution& r : resolutions) {
-      const std::string path =
-          fmt::format("{}/{}{}.nc", systemDataPath(kGshhgFolder), prefix, r.letter);
-      if (!exists(path)) continue;
-      auto lines = globe::readGshhg(path, maxLevel, r.minAreaKm2);
-      if (!lines) return lines.error();
-      out->push_back({r.maxHeightMeters, std::move(lines.value())});
-    }
-    // Finest last; the renderer takes the first level the camera is under.
-    std::reverse(out->begin(), out->end());
+    auto levels = globe::readGshhgLevels(systemDataPath(kGshhgFolder), kind);
+    if (!levels) return levels.error();
+    // Finest first: the renderer takes the first level whose height bound holds the camera.
+    for (auto& level : levels.value())
+      out->push_back({level.maxCameraHeightMeters, std::move(level.lines)});
     if (out->empty())
       spdlog::warn("{}: no {}*.nc in {}; install the Debian package gmt-gshhg-low",
-                   layer == scene::Layer::Coastlines ? "coastlines" : "borders", prefix,
+                   layer == scene::Layer::Coastlines ? "coastlines" : "borders",
+                   kind == globe::GshhgKind::Shorelines ? "binned_GSHHS_" : "binned_border_",
                    systemDataPath(kGshhgFolder));
   }
   const bool wantsTiles =

@@ -39,7 +39,7 @@ struct GlobeOptionsText {
 struct LoadedGlobe {
   std::shared_ptr<const globe::TerrainModel> terrain;  // null: no tiles (plain sphere)
   std::optional<io::Image> imagery;
-  std::vector<scene::OverlayLevel> coastlines, borders;  // coarse to fine
+  std::vector<scene::OverlayLevel> coastlines, borders;  // finest first
   std::optional<globe::VectorData> overlay;               // --overlay FILE
 };
 

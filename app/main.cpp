@@ -15,31 +15,8 @@ void printError(const std::string& command, const std::string& message) {
   std::fprintf(stderr, "atmoglobe %s: error: %s\n", command.c_str(), message.c_str());
 }
 
-}  // namespace atmo::app
-
-int main(int argc, char** argv) {
-  using namespace atmo::app;
-  // Logs go to stderr so stdout carries only results (written file paths, reports).
-  spdlog::set_default_logger(spdlog::stderr_color_mt("atmoglobe"));
-  spdlog::set_pattern("[%l] %v");
-
-  // `atmoglobe [DATA] [options]` means `atmoglobe view ...`.
-  std::vector<std::string> args(argv + 1, argv + argc);
-  const std::vector<std::string> commands = {"view", "render", "info", "make-isabel", "bench"};
-  const bool topLevel =
-      !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
-  if (!topLevel &&
-      (args.empty() || std::find(commands.begin(), commands.end(), args[0]) == commands.end()))
-    args.insert(args.begin(), "view");
-
-  CLI::App app{"atmoglobe: 3D atmospheric data on a virtual globe (spherical volume textures)"};
-  app.set_version_flag("--version", "atmoglobe 0.1.0");
-  app.require_subcommand(1);
-  std::string logLevel = "info";
-  app.add_option("--log-level", logLevel, "trace, debug, info, warn, error or off")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
-
-  ViewCommand view;
+// Each subcommand's options, registered on @p app into the command's struct; the subcommand.
+CLI::App* addViewCommand(CLI::App& app, ViewCommand& view) {
   CLI::App* viewCmd = app.add_subcommand("view", "Open the interactive viewer window (default)");
   viewCmd->fallthrough();  // --log-level may follow the subcommand
   addViewOptions(*viewCmd, view.view, "1280x720");
@@ -55,7 +32,10 @@ int main(int argc, char** argv) {
                       "When the window closes, save the view state (camera, time, transfer "
                       "function, ...) to this JSON file for view/render --state");
 
-  RenderCommand render;
+  return viewCmd;
+}
+
+CLI::App* addRenderCommand(CLI::App& app, RenderCommand& render) {
   CLI::App* renderCmd = app.add_subcommand("render", "Draw one picture headless (EGL) to a PNG");
   renderCmd->fallthrough();
   addViewOptions(*renderCmd, render.view, "1280x720");
@@ -72,7 +52,10 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--compare", render.comparePath,
                         "Report RMSE, max error and PSNR (8-bit units) against this PNG");
 
-  InfoCommand info;
+  return renderCmd;
+}
+
+CLI::App* addInfoCommand(CLI::App& app, InfoCommand& info) {
   CLI::App* infoCmd = app.add_subcommand("info", "Summarise a dataset (axes, extent, variables)");
   infoCmd->fallthrough();
   infoCmd->add_option("DATA", info.data, "NetCDF file, folder of Isabel files, or synthetic:isabel")
@@ -82,7 +65,10 @@ int main(int argc, char** argv) {
                       "Grid of synthetic:isabel, NXxNYxNZ (default 500x500x100)");
   infoCmd->add_flag("--json", info.json, "One JSON object on stdout");
 
-  MakeIsabelCommand make;
+  return infoCmd;
+}
+
+CLI::App* addMakeIsabelCommand(CLI::App& app, MakeIsabelCommand& make) {
   CLI::App* makeCmd = app.add_subcommand(
       "make-isabel", "Write the synthetic hurricane to disk (Isabel raw format)");
   makeCmd->fallthrough();
@@ -94,7 +80,10 @@ int main(int argc, char** argv) {
   makeCmd->add_option("--vars", make.vars, "Comma-separated variables (default all)");
   makeCmd->add_option("--grid", make.grid, "Grid NXxNYxNZ (default 500x500x100)");
 
-  BenchCommand bench;
+  return makeCmd;
+}
+
+CLI::App* addBenchCommand(CLI::App& app, BenchCommand& bench) {
   bench.volume.time = 24.0;  // the mature storm
   CLI::App* benchCmd = app.add_subcommand(
       "bench", "Speed against error: the paper's Fig. 13 protocol, every method side by side");
@@ -123,6 +112,44 @@ int main(int argc, char** argv) {
   benchCmd->add_option("--time", bench.volume.time, "Time step")->capture_default_str();
   benchCmd->add_option("--grid", bench.volume.grid, "Grid of synthetic:isabel, NXxNYxNZ");
   benchCmd->add_option("--tf", bench.volume.transfer, "Transfer function preset or JSON file");
+
+  return benchCmd;
+}
+
+}  // namespace atmo::app
+
+int main(int argc, char** argv) {
+  using namespace atmo::app;
+  // Logs go to stderr so stdout carries only results (written file paths, reports).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("atmoglobe"));
+  spdlog::set_pattern("[%l] %v");
+
+  // `atmoglobe [DATA] [options]` means `atmoglobe view ...`.
+  std::vector<std::string> args(argv + 1, argv + argc);
+  const std::vector<std::string> commands = {"view", "render", "info", "make-isabel", "bench"};
+  const bool topLevel =
+      !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
+  if (!topLevel &&
+      (args.empty() || std::find(commands.begin(), commands.end(), args[0]) == commands.end()))
+    args.insert(args.begin(), "view");
+
+  CLI::App app{"atmoglobe: 3D atmospheric data on a virtual globe (spherical volume textures)"};
+  app.set_version_flag("--version", "atmoglobe 0.1.0");
+  app.require_subcommand(1);
+  std::string logLevel = "info";
+  app.add_option("--log-level", logLevel, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+
+  ViewCommand view;
+  RenderCommand render;
+  InfoCommand info;
+  MakeIsabelCommand make;
+  BenchCommand bench;
+  CLI::App* viewCmd = addViewCommand(app, view);
+  CLI::App* renderCmd = addRenderCommand(app, render);
+  CLI::App* infoCmd = addInfoCommand(app, info);
+  CLI::App* makeCmd = addMakeIsabelCommand(app, make);
+  CLI::App* benchCmd = addBenchCommand(app, bench);
 
   std::vector<const char*> cargs{argv[0]};
   for (const auto& a : args) cargs.push_back(a.c_str());

@@ -58,10 +58,11 @@ ImU32 srgbColor(const glm::vec4& linear, float alpha) {
 
 }  // namespace
 
-bool drawTransferEditor(volume::TransferFunction& tf, const Histogram& histogram,
-                        TransferEditorState& st, const volume::PreparedVolume* current) {
+namespace {
+
+// The colour map presets.
+bool editColours(volume::TransferFunction& tf) {
   bool changed = false;
-  // Colormap presets.
   const auto& names = volume::TransferFunction::presetNames();
   const std::string shown = tf.colormapName().empty() ? "custom" : tf.colormapName();
   if (ImGui::BeginCombo("Colours", shown.c_str())) {
@@ -73,7 +74,13 @@ bool drawTransferEditor(volume::TransferFunction& tf, const Histogram& histogram
     }
     ImGui::EndCombo();
   }
-  // Value range: typed, or from percentiles of the current step.
+  return changed;
+}
+
+// Value range: typed, or from percentiles of the current step.
+bool editRange(volume::TransferFunction& tf, TransferEditorState& st,
+               const volume::PreparedVolume* current) {
+  bool changed = false;
   double range[2] = {tf.minValue(), tf.maxValue()};
   if (ImGui::InputScalarN("Range", ImGuiDataType_Double, range, 2, nullptr, nullptr, "%.4g",
                           ImGuiInputTextFlags_EnterReturnsTrue) &&
@@ -98,11 +105,13 @@ bool drawTransferEditor(volume::TransferFunction& tf, const Histogram& histogram
   }
   ImGui::Checkbox("Log histogram", &st.logHistogram);
 
-  // The opacity curve over the histogram.
-  const ImVec2 size(std::max(ImGui::GetContentRegionAvail().x, 220.0f), 130.0f);
-  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  return changed;
+}
+
+// The histogram (linear or log counts) and the colour strip along the bottom, behind the curve.
+void drawCurveBackground(ImDrawList* draw, ImVec2 p0, ImVec2 size, const Histogram& histogram,
+                         const TransferEditorState& st, const volume::TransferFunction& tf) {
   const ImVec2 p1(p0.x + size.x, p0.y + size.y);
-  ImDrawList* draw = ImGui::GetWindowDrawList();
   draw->AddRectFilled(p0, p1, IM_COL32(20, 22, 28, 255));
   double most = 0.0;
   for (double c : histogram.counts) most = std::max(most, st.logHistogram ? std::log1p(c) : c);
@@ -122,6 +131,17 @@ bool drawTransferEditor(volume::TransferFunction& tf, const Histogram& histogram
     draw->AddRectFilled(ImVec2(p0.x + size.x * float(i) / 64.0f, p1.y - 6.0f),
                         ImVec2(p0.x + size.x * float(i + 1) / 64.0f, p1.y), srgbColor(c, 1.0f));
   }
+}
+
+// The opacity curve over the histogram: drag points, double-click to add, right-click to remove.
+bool editOpacityCurve(volume::TransferFunction& tf, const Histogram& histogram,
+                      TransferEditorState& st) {
+  bool changed = false;
+  const ImVec2 size(std::max(ImGui::GetContentRegionAvail().x, 220.0f), 130.0f);
+  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  const ImVec2 p1(p0.x + size.x, p0.y + size.y);
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  drawCurveBackground(draw, p0, size, histogram, st, tf);
   std::vector<volume::TransferFunction::OpacityStop> stops = tf.opacityStops();
   auto toScreen = [&](const volume::TransferFunction::OpacityStop& s) {
     return ImVec2(p0.x + float(s.x) * size.x,
@@ -167,7 +187,12 @@ bool drawTransferEditor(volume::TransferFunction& tf, const Histogram& histogram
                      ImGuiSliderFlags_Logarithmic);
   ImGui::TextDisabled("Drag points, double-click to add, right-click to remove");
 
-  // Save and load.
+  return changed;
+}
+
+// Save to and load from a JSON file (docs/RENDERING.md).
+bool saveOrLoad(volume::TransferFunction& tf, TransferEditorState& st) {
+  bool changed = false;
   char path[512];
   std::snprintf(path, sizeof(path), "%s", st.path.c_str());
   if (ImGui::InputText("TF file", path, sizeof(path))) st.path = path;
@@ -187,6 +212,17 @@ bool drawTransferEditor(volume::TransferFunction& tf, const Histogram& histogram
     }
   }
   if (!st.message.empty()) ImGui::TextWrapped("%s", st.message.c_str());
+  return changed;
+}
+
+}  // namespace
+
+bool drawTransferEditor(volume::TransferFunction& tf, const Histogram& histogram,
+                        TransferEditorState& st, const volume::PreparedVolume* current) {
+  bool changed = editColours(tf);
+  changed |= editRange(tf, st, current);
+  changed |= editOpacityCurve(tf, histogram, st);
+  changed |= saveOrLoad(tf, st);
   return changed;
 }
 

@@ -154,189 +154,212 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   ImGui::Begin("atmoglobe", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   ImGui::Text("%.1f FPS (%.1f ms)", double(io.Framerate), 1000.0 / double(std::max(io.Framerate, 1e-3f)));
 
-  if (ImGui::CollapsingHeader("Data", ImGuiTreeNodeFlags_DefaultOpen)) {
-    char path[512];
-    std::snprintf(path, sizeof(path), "%s", openPath_.c_str());
-    if (ImGui::InputText("Path", path, sizeof(path))) openPath_ = path;
-    if (ImGui::Button(opening_.valid() ? "Opening…" : "Open") && !opening_.valid())
-      startOpen(openPath_);
-    ImGui::SameLine();
-    if (ImGui::BeginCombo("##recent", "Recent", ImGuiComboFlags_NoPreview)) {
-      for (const auto& r : recent_)
-        if (ImGui::Selectable(r.c_str())) openPath_ = r;
-      ImGui::EndCombo();
-    }
-    if (dataset_) {
-      ImGui::TextWrapped("%s: %zu×%zu×%zu, %zu steps", dataset_->source().c_str(),
-                         dataset_->longitude().size(), dataset_->latitude().size(),
-                         dataset_->vertical().size(), dataset_->time().size());
-      if (ImGui::BeginCombo("Variable", variable_.c_str())) {
-        for (const auto& v : dataset_->variables()) {
-          const std::string label = fmt::format("{} ({}) {}", v.name, v.units, v.longName);
-          if (ImGui::Selectable(label.c_str(), v.name == variable_) && v.name != variable_ && stream_) {
-            variable_ = v.name;
-            units_ = v.units;
-            stream_->setVariable(variable_);
-            resetTfOnNext_ = true;
-          }
-        }
-        ImGui::EndCombo();
-      }
-    }
-    if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
-  }
-
-  if (stream_ && hasTf_ && ImGui::CollapsingHeader("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) {
-    if (drawTransferEditor(tf_, histogram_, tfEditor_, shown_.get())) tfDirty_ = tfEdited_ = true;
-  }
-
-  if (stream_ && ImGui::CollapsingHeader("Time", ImGuiTreeNodeFlags_DefaultOpen)) {
-    const data::Dataset& d = stream_->dataset();
-    const int steps = int(std::max<std::size_t>(d.time().size(), 1));
-    int step = int(std::floor(time_));
-    const std::string label =
-        std::size_t(step) < d.timeLabels().size() ? d.timeLabels()[std::size_t(step)] : "";
-    if (ImGui::SliderInt("Step", &step, 0, steps - 1, fmt::format("%d  {}", label).c_str()))
-      time_ = double(step);
-    if (ImGui::Button(playing ? "Pause (space)" : "Play (space)")) playing = !playing;
-    ImGui::SameLine();
-    ImGui::Checkbox("Loop", &loop_);
-    ImGui::SameLine();
-    ImGui::Checkbox("Interpolate", &interpolate_);
-    ImGui::SliderFloat("Speed", &speed_, 0.1f, 12.0f, "%.1f steps/s", ImGuiSliderFlags_Logarithmic);
-    if (waiting_)
-      ImGui::TextColored(ImVec4(1.0f, 0.7f, 0.2f, 1.0f), "waiting for step %d (reading, preparing)",
-                         int(std::floor(time_)));
-    else
-      ImGui::Text("steps ready: %zu hits, %zu misses; playback waited %zu frames",
-                  stream_->stats().hits, stream_->stats().misses, waits_);
-    if (const std::string error = stream_->lastError(); !error.empty())
-      ImGui::TextWrapped("%s", error.c_str());
-  }
-
-  if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
-    float k = float(frame.exaggeration);
-    if (ImGui::SliderFloat("Exaggeration", &k, 1.0f, 100.0f, "%.1f x", ImGuiSliderFlags_Logarithmic))
-      frame.exaggeration = double(k);
-    ImGui::Text("Target %.3f°, %.3f°  range %.1f km", geo::degrees(lookAt.longitudeRadians),
-                geo::degrees(lookAt.latitudeRadians), lookAt.rangeMeters / 1000.0);
-    ImGui::Text("Heading %.1f°  pitch %.1f°  height %.2f km", geo::degrees(lookAt.headingRadians),
-                geo::degrees(lookAt.pitchRadians), camera.heightAboveSphereMeters() / 1000.0);
-    if (ImGui::Button("Reset (R)")) {
-      control.fly = false;
-      lookAt = control.home;
-    }
-    ImGui::SameLine();
-    if (ImGui::Button("Frame data (F)")) {
-      control.fly = false;
-      lookAt = geo::frameExtent(frame.placement.extent, geo::radians(kFovYDegrees),
-                                double(camera.widthPx()) / double(camera.heightPx()), 0.6);
-    }
-    ImGui::SameLine();
-    bool fly = control.fly;
-    if (ImGui::Checkbox("Fly (G)", &fly)) control.setFly(fly, camera, frame.exaggeration);
-    // Bookmarks: views to come back to.
-    ImGui::InputText("##bookmark", bookmarkName_, sizeof(bookmarkName_));
-    ImGui::SameLine();
-    if (ImGui::Button("Bookmark"))
-      control.bookmarks.push_back({bookmarkName_, control.lookAt, control.fly});
-    for (std::size_t i = 0; i < control.bookmarks.size(); ++i) {
-      ImGui::PushID(int(i));
-      if (ImGui::Button(control.bookmarks[i].name.c_str())) {
-        control.lookAt = control.bookmarks[i].lookAt;
-        control.fly = control.bookmarks[i].fly;
-      }
-      ImGui::SameLine();
-      if (ImGui::SmallButton("x")) {
-        control.bookmarks.erase(control.bookmarks.begin() + std::ptrdiff_t(i));
-        ImGui::PopID();
-        break;
-      }
-      if (i + 1 < control.bookmarks.size()) ImGui::SameLine();
-      ImGui::PopID();
-    }
-    ImGui::InputInt2("Shot size", shotSize_);
-    ImGui::SameLine();
-    if (ImGui::Button("Screenshot")) screenshotRequested_ = true;
-    ImGui::SameLine();
-    if (ImGui::Button("Save view")) {
-      const std::string name = uniqueFileName("atmoglobe-view", "json");
-      auto s = saveState(name, state(lookAt, frame));
-      message_ = s ? "saved " + name : s.error().message;
-    }
-    ImGui::TextDisabled(control.fly ? "Fly: WASD move, Q/E down/up, drag to look"
-                                    : "Drag: pan  Right drag: turn/tilt  Wheel: zoom to cursor");
-  }
-
-  if (ImGui::CollapsingHeader("Rendering")) {
-    int method = frame.rayCast.method == volume::Method::Paper ? 1 : 0;
-    if (ImGui::Combo("Method", &method, "adaptive\0paper\0"))
-      frame.rayCast.method = method == 1 ? volume::Method::Paper : volume::Method::Adaptive;
-    if (frame.rayCast.method == volume::Method::Adaptive) {
-      float step = float(frame.rayCast.stepVoxels);
-      if (ImGui::SliderFloat("Step", &step, 0.125f, 4.0f, "%.3f voxel", ImGuiSliderFlags_Logarithmic))
-        frame.rayCast.stepVoxels = double(step);
-      ImGui::Checkbox("Empty-space skipping", &frame.rayCast.emptySpaceSkipping);
-      ImGui::Checkbox("Pre-integrated segments", &frame.rayCast.preintegrated);
-    } else {
-      ImGui::SliderInt("Samples", &frame.rayCast.samples, 16, 1024);
-    }
-    int format = format_ == volume::TextureFormat::R32F ? 0 : format_ == volume::TextureFormat::R16F ? 1 : 2;
-    if (ImGui::Combo("Texture", &format, "r32f\0r16f\0r8\0")) {
-      format_ = format == 0 ? volume::TextureFormat::R32F
-                : format == 1 ? volume::TextureFormat::R16F
-                              : volume::TextureFormat::R8;
-      formatDirty_ = true;
-    }
-    // Lighting: from above the camera (every view lit), or a sun at a sub-solar point.
-    bool sun = frame.sunDirection.has_value();
-    if (ImGui::Checkbox("Sun", &sun)) {
-      if (sun)
-        frame.sunDirection = geo::surfaceNormal(geo::radians(sunLonLat_[0]), geo::radians(sunLonLat_[1]));
-      else
-        frame.sunDirection.reset();
-    }
-    if (sun) {
-      ImGui::SameLine();
-      if (ImGui::SliderFloat2("sub-solar lon/lat", sunLonLat_, -180.0f, 180.0f, "%.0f°")) {
-        sunLonLat_[1] = std::clamp(sunLonLat_[1], -90.0f, 90.0f);
-        frame.sunDirection =
-            geo::surfaceNormal(geo::radians(double(sunLonLat_[0])), geo::radians(double(sunLonLat_[1])));
-      }
-    }
-    ImGui::Checkbox("Half resolution while moving", &coarseWhileMoving);
-    float sse = float(frame.terrain.maxScreenErrorPx);
-    if (ImGui::SliderFloat("Terrain error", &sse, 0.5f, 16.0f, "%.1f px", ImGuiSliderFlags_Logarithmic))
-      frame.terrain.maxScreenErrorPx = double(sse);
-  }
-
-  if (ImGui::CollapsingHeader("Layers")) {
-    for (const std::string& name : scene::Layers::names()) {
-      const scene::Layer layer = scene::Layers::parse(name).value().only();
-      bool on = frame.layers.has(layer);
-      if (ImGui::Checkbox(name.c_str(), &on)) frame.layers.set(layer, on);
-    }
-  }
-
-  if (ImGui::CollapsingHeader("Stats")) {
-    for (const auto& t : renderer.passTimes(false))
-      ImGui::Text("GPU %-10s %7.2f ms", t.pass.c_str(), t.milliseconds);
-    const auto& terrain = renderer.terrainStats();
-    if (terrain.tilesWanted > 0)
-      ImGui::Text("tiles %zu drawn / %zu wanted, %zu building, level ≤ %d", terrain.tilesDrawn,
-                  terrain.tilesWanted, terrain.tilesPending, terrain.deepestLevel);
-    ImGui::Text("GPU memory held: %.1f MB", double(renderer.gpuBytes()) / 1.0e6);
-    if (ImGui::Button("Measure samples/pixel")) measureSamples_ = true;
-    if (samplesPerPixel_ >= 0.0) {
-      ImGui::SameLine();
-      ImGui::Text("%.1f", samplesPerPixel_);
-    }
-    ImGui::TextWrapped("%s", gl.renderer.c_str());
-  }
+  if (ImGui::CollapsingHeader("Data", ImGuiTreeNodeFlags_DefaultOpen)) panelData();
+  if (stream_ && hasTf_ && ImGui::CollapsingHeader("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) panelTransfer();
+  if (stream_ && ImGui::CollapsingHeader("Time", ImGuiTreeNodeFlags_DefaultOpen)) panelTime();
+  if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) panelView(frame, control, camera);
+  if (ImGui::CollapsingHeader("Rendering")) panelRendering(frame);
+  if (ImGui::CollapsingHeader("Layers")) panelLayers(frame);
+  if (ImGui::CollapsingHeader("Stats")) panelStats(renderer, gl);
   ImGui::End();
 
   if (hasTf_ && frame.layers.has(scene::Layer::Volume))
     drawColorBar(tf_, variable_, units_, io.DisplaySize.x, io.DisplaySize.y);
+}
+
+void ViewerSession::panelData() {
+  char path[512];
+  std::snprintf(path, sizeof(path), "%s", openPath_.c_str());
+  if (ImGui::InputText("Path", path, sizeof(path))) openPath_ = path;
+  if (ImGui::Button(opening_.valid() ? "Opening…" : "Open") && !opening_.valid())
+    startOpen(openPath_);
+  ImGui::SameLine();
+  if (ImGui::BeginCombo("##recent", "Recent", ImGuiComboFlags_NoPreview)) {
+    for (const auto& r : recent_)
+      if (ImGui::Selectable(r.c_str())) openPath_ = r;
+    ImGui::EndCombo();
+  }
+  if (dataset_) {
+    ImGui::TextWrapped("%s: %zu×%zu×%zu, %zu steps", dataset_->source().c_str(),
+                       dataset_->longitude().size(), dataset_->latitude().size(),
+                       dataset_->vertical().size(), dataset_->time().size());
+    if (ImGui::BeginCombo("Variable", variable_.c_str())) {
+      for (const auto& v : dataset_->variables()) {
+        const std::string label = fmt::format("{} ({}) {}", v.name, v.units, v.longName);
+        if (ImGui::Selectable(label.c_str(), v.name == variable_) && v.name != variable_ && stream_) {
+          variable_ = v.name;
+          units_ = v.units;
+          stream_->setVariable(variable_);
+          resetTfOnNext_ = true;
+        }
+      }
+      ImGui::EndCombo();
+    }
+  }
+  if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
+
+}
+
+void ViewerSession::panelTransfer() {
+  if (drawTransferEditor(tf_, histogram_, tfEditor_, shown_.get())) tfDirty_ = tfEdited_ = true;
+
+}
+
+void ViewerSession::panelTime() {
+  const data::Dataset& d = stream_->dataset();
+  const int steps = int(std::max<std::size_t>(d.time().size(), 1));
+  int step = int(std::floor(time_));
+  const std::string label =
+      std::size_t(step) < d.timeLabels().size() ? d.timeLabels()[std::size_t(step)] : "";
+  if (ImGui::SliderInt("Step", &step, 0, steps - 1, fmt::format("%d  {}", label).c_str()))
+    time_ = double(step);
+  if (ImGui::Button(playing ? "Pause (space)" : "Play (space)")) playing = !playing;
+  ImGui::SameLine();
+  ImGui::Checkbox("Loop", &loop_);
+  ImGui::SameLine();
+  ImGui::Checkbox("Interpolate", &interpolate_);
+  ImGui::SliderFloat("Speed", &speed_, 0.1f, 12.0f, "%.1f steps/s", ImGuiSliderFlags_Logarithmic);
+  if (waiting_)
+    ImGui::TextColored(ImVec4(1.0f, 0.7f, 0.2f, 1.0f), "waiting for step %d (reading, preparing)",
+                       int(std::floor(time_)));
+  else
+    ImGui::Text("steps ready: %zu hits, %zu misses; playback waited %zu frames",
+                stream_->stats().hits, stream_->stats().misses, waits_);
+  if (const std::string error = stream_->lastError(); !error.empty())
+    ImGui::TextWrapped("%s", error.c_str());
+
+}
+
+void ViewerSession::panelView(scene::FrameSettings& frame, CameraController& control,
+                            const geo::Camera& camera) {
+  geo::LookAt& lookAt = control.lookAt;
+  float k = float(frame.exaggeration);
+  // From 1 (below it the atmosphere is flattened; --vscale reaches that) to the limit every front
+  // end shares.
+  if (ImGui::SliderFloat("Exaggeration", &k, 1.0f, float(geo::kMaxExaggeration), "%.1f x",
+                         ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp))
+    frame.exaggeration = double(k);
+  ImGui::Text("Target %.3f°, %.3f°  range %.1f km", geo::degrees(lookAt.longitudeRadians),
+              geo::degrees(lookAt.latitudeRadians), lookAt.rangeMeters / 1000.0);
+  ImGui::Text("Heading %.1f°  pitch %.1f°  height %.2f km", geo::degrees(lookAt.headingRadians),
+              geo::degrees(lookAt.pitchRadians), camera.heightAboveSphereMeters() / 1000.0);
+  if (ImGui::Button("Reset (R)")) {
+    control.fly = false;
+    lookAt = control.home;
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Frame data (F)")) {
+    control.fly = false;
+    lookAt = geo::frameExtent(frame.placement.extent, geo::radians(kFovYDegrees),
+                              double(camera.widthPx()) / double(camera.heightPx()), 0.6);
+  }
+  ImGui::SameLine();
+  bool fly = control.fly;
+  if (ImGui::Checkbox("Fly (G)", &fly)) control.setFly(fly, camera, frame.exaggeration);
+  // Bookmarks: views to come back to.
+  ImGui::InputText("##bookmark", bookmarkName_, sizeof(bookmarkName_));
+  ImGui::SameLine();
+  if (ImGui::Button("Bookmark"))
+    control.bookmarks.push_back({bookmarkName_, control.lookAt, control.fly});
+  for (std::size_t i = 0; i < control.bookmarks.size(); ++i) {
+    ImGui::PushID(int(i));
+    if (ImGui::Button(control.bookmarks[i].name.c_str())) {
+      control.lookAt = control.bookmarks[i].lookAt;
+      control.fly = control.bookmarks[i].fly;
+    }
+    ImGui::SameLine();
+    if (ImGui::SmallButton("x")) {
+      control.bookmarks.erase(control.bookmarks.begin() + std::ptrdiff_t(i));
+      ImGui::PopID();
+      break;
+    }
+    if (i + 1 < control.bookmarks.size()) ImGui::SameLine();
+    ImGui::PopID();
+  }
+  ImGui::InputInt2("Shot size", shotSize_);
+  ImGui::SameLine();
+  if (ImGui::Button("Screenshot")) screenshotRequested_ = true;
+  ImGui::SameLine();
+  if (ImGui::Button("Save view")) {
+    const std::string name = uniqueFileName("atmoglobe-view", "json");
+    auto s = saveState(name, state(lookAt, frame));
+    message_ = s ? "saved " + name : s.error().message;
+  }
+  ImGui::TextDisabled(control.fly ? "Fly: WASD move, Q/E down/up, drag to look"
+                                  : "Drag: pan  Right drag: turn/tilt  Wheel: zoom to cursor");
+
+}
+
+void ViewerSession::panelRendering(scene::FrameSettings& frame) {
+  int method = frame.rayCast.method == volume::Method::Paper ? 1 : 0;
+  if (ImGui::Combo("Method", &method, "adaptive\0paper\0"))
+    frame.rayCast.method = method == 1 ? volume::Method::Paper : volume::Method::Adaptive;
+  if (frame.rayCast.method == volume::Method::Adaptive) {
+    float step = float(frame.rayCast.stepVoxels);
+    if (ImGui::SliderFloat("Step", &step, float(volume::kStepVoxelLimits.min),
+                           float(volume::kStepVoxelLimits.max), "%.3f voxel",
+                           ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp))
+      frame.rayCast.stepVoxels = double(step);
+    ImGui::Checkbox("Empty-space skipping", &frame.rayCast.emptySpaceSkipping);
+    ImGui::Checkbox("Pre-integrated segments", &frame.rayCast.preintegrated);
+  } else {
+    ImGui::SliderInt("Samples", &frame.rayCast.samples, volume::kSampleLimits.min,
+                     volume::kSampleLimits.max, "%d", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+  }
+  int format = format_ == volume::TextureFormat::R32F ? 0 : format_ == volume::TextureFormat::R16F ? 1 : 2;
+  if (ImGui::Combo("Texture", &format, "r32f\0r16f\0r8\0")) {
+    format_ = format == 0 ? volume::TextureFormat::R32F
+              : format == 1 ? volume::TextureFormat::R16F
+                            : volume::TextureFormat::R8;
+    formatDirty_ = true;
+  }
+  // Lighting: from above the camera (every view lit), or a sun at a sub-solar point.
+  bool sun = frame.sunDirection.has_value();
+  if (ImGui::Checkbox("Sun", &sun)) {
+    if (sun)
+      frame.sunDirection = geo::surfaceNormal(geo::radians(sunLonLat_[0]), geo::radians(sunLonLat_[1]));
+    else
+      frame.sunDirection.reset();
+  }
+  if (sun) {
+    ImGui::SameLine();
+    if (ImGui::SliderFloat2("sub-solar lon/lat", sunLonLat_, -180.0f, 180.0f, "%.0f°")) {
+      sunLonLat_[1] = std::clamp(sunLonLat_[1], -90.0f, 90.0f);
+      frame.sunDirection =
+          geo::surfaceNormal(geo::radians(double(sunLonLat_[0])), geo::radians(double(sunLonLat_[1])));
+    }
+  }
+  ImGui::Checkbox("Half resolution while moving", &coarseWhileMoving);
+  float sse = float(frame.terrain.maxScreenErrorPx);
+  if (ImGui::SliderFloat("Terrain error", &sse, 0.5f, 16.0f, "%.1f px", ImGuiSliderFlags_Logarithmic))
+    frame.terrain.maxScreenErrorPx = double(sse);
+
+}
+
+void ViewerSession::panelLayers(scene::FrameSettings& frame) {
+  for (const std::string& name : scene::Layers::names()) {
+    const scene::Layer layer = scene::Layers::parse(name).value().only();
+    bool on = frame.layers.has(layer);
+    if (ImGui::Checkbox(name.c_str(), &on)) frame.layers.set(layer, on);
+  }
+
+}
+
+void ViewerSession::panelStats(scene::Renderer& renderer, const gl::GlInfo& gl) {
+  for (const auto& t : renderer.passTimes(false))
+    ImGui::Text("GPU %-10s %7.2f ms", t.pass.c_str(), t.milliseconds);
+  const auto& terrain = renderer.terrainStats();
+  if (terrain.tilesWanted > 0)
+    ImGui::Text("tiles %zu drawn / %zu wanted, %zu building, level ≤ %d", terrain.tilesDrawn,
+                terrain.tilesWanted, terrain.tilesPending, terrain.deepestLevel);
+  ImGui::Text("GPU memory held: %.1f MB", double(renderer.gpuBytes()) / 1.0e6);
+  if (ImGui::Button("Measure samples/pixel")) measureSamples_ = true;
+  if (samplesPerPixel_ >= 0.0) {
+    ImGui::SameLine();
+    ImGui::Text("%.1f", samplesPerPixel_);
+  }
+  ImGui::TextWrapped("%s", gl.renderer.c_str());
+
 }
 
 void ViewerSession::afterRender(scene::Renderer& renderer, const geo::Camera& camera,

@@ -42,6 +42,14 @@ class ViewerSession {
 
  private:
   void applyTransfer(scene::Renderer& renderer);
+  // The panel's sections, one each.
+  void panelData();
+  void panelTransfer();
+  void panelTime();
+  void panelView(scene::FrameSettings& frame, CameraController& control, const geo::Camera& camera);
+  void panelRendering(scene::FrameSettings& frame);
+  void panelLayers(scene::FrameSettings& frame);
+  void panelStats(scene::Renderer& renderer, const gl::GlInfo& gl);
   void startOpen(const std::string& path);
   void finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt);
 

@@ -14,6 +14,9 @@ views=(
   "comparison_r8_noskip|--layers volume --vscale 10 --format r8 --no-skipping --size 240x180 ${grid[*]} --time 24"
   "diverging_w|--var W --layers volume,globe --vscale 15 --size 240x180 ${grid[*]} --time 30"
   "extent_antimeridian|--layers volume --extent 170,20,-170,40 --vscale 20 --size 240x180 ${grid[*]}"
+  "coastlines_crude|--layers globe,coastlines,borders --camera 0,0,20000 --size 200x150"
+  "coastlines_low|--layers globe,coastlines,borders --camera -75,32,3000 --size 200x150"
+  "coastlines_intermediate|--layers globe,coastlines,borders --camera -75,32,800 --size 200x150"
   "translucent|--globe-opacity 0.5 --vscale 20 --size 240x180 ${grid[*]} --time 24 --camera -74.5,30.5,1500,0,-60"
 )
 if [ -f /usr/share/ncarg/data/nug/rectilinear_grid_3D.nc ]; then

@@ -15,116 +15,158 @@ namespace {
 // Isabel's marker for missing data, also the written _FillValue.
 constexpr float kFill = 1.0e35f;
 
+// One NetCDF-4 file being written to a temporary path: every call checked, the temporary file
+// removed on any failure, renamed over the target only when complete.
+class Writer {
+ public:
+  Writer(const Dataset& d, std::filesystem::path file) : d_(d), file_(std::move(file)) {
+    const auto folder = file_.has_parent_path() ? file_.parent_path() : std::filesystem::path(".");
+    tmp_ = folder / fmt::format(".{}.tmp.{}", file_.filename().string(), ::getpid());
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+  ~Writer() {
+    if (nc_ >= 0) (void)nc_close(nc_);  // an abandoned file: its status no longer matters
+    std::error_code ec;
+    if (!committed_) std::filesystem::remove(tmp_, ec);
+  }
+
+  Status create() { return check(nc_create(tmp_.c_str(), NC_CLOBBER | NC_NETCDF4, &nc_), "cannot create"); }
+
+  // Dimensions, CF coordinate variables, global attributes and one variable per name.
+  Status defineHeader(const std::vector<std::string>& variables, std::size_t steps) {
+    const std::size_t sizes[4] = {steps, d_.vertical().size(), d_.latitude().size(),
+                                  d_.longitude().size()};
+    const char* names[4] = {"time", "altitude", "lat", "lon"};
+    for (int i = 0; i < 4; ++i)
+      if (auto s = check(nc_def_dim(nc_, names[i], sizes[i], &dims_[i]), "cannot define dimensions"); !s)
+        return s;
+    const char* units[4] = {"hours since 2003-09-17 00:00:00", "m", "degrees_north", "degrees_east"};
+    const char* standard[4] = {"time", "altitude", "latitude", "longitude"};
+    const char* axes[4] = {"T", "Z", "Y", "X"};
+    for (int i = 0; i < 4; ++i) {
+      if (auto s = check(nc_def_var(nc_, names[i], NC_DOUBLE, 1, &dims_[i], &axisVars_[i]),
+                         "cannot define axes");
+          !s)
+        return s;
+      for (auto [att, value] : {std::pair{"units", units[i]}, {"standard_name", standard[i]},
+                                {"axis", axes[i]}})
+        if (auto s = text(axisVars_[i], att, value); !s) return s;
+    }
+    if (auto s = text(axisVars_[1], "positive", "up"); !s) return s;
+    for (auto [att, value] : {std::pair<const char*, std::string>{"Conventions", "CF-1.8"},
+                              {"source", d_.source()},
+                              {"title", "atmoglobe synthetic hurricane on the Hurricane Isabel grid"}})
+      if (auto s = text(NC_GLOBAL, att, value); !s) return s;
+    for (const auto& name : variables)
+      if (auto s = defineVariable(name); !s) return s;
+    return check(nc_enddef(nc_), "cannot write header");
+  }
+
+  Status writeAxes(std::size_t firstStep, std::size_t steps) {
+    std::vector<double> hours;
+    for (std::size_t t = 0; t < steps; ++t) hours.push_back(d_.time().values[firstStep + t] / 3600.0);
+    std::vector<double> lat, lon;
+    for (double v : d_.latitude().values) lat.push_back(geo::degrees(v));
+    for (double v : d_.longitude().values) lon.push_back(geo::degrees(v));
+    const std::vector<double>* values[4] = {&hours, &d_.vertical().values, &lat, &lon};
+    for (int i = 0; i < 4; ++i)
+      if (auto s = check(nc_put_var_double(nc_, axisVars_[i], values[i]->data()), "cannot write axes");
+          !s)
+        return s;
+    return Ok{};
+  }
+
+  // Every step of every variable, missing values as Isabel's fill.
+  Status writeSteps(const std::vector<std::string>& variables, std::size_t firstStep,
+                    std::size_t steps, const Progress& progress) {
+    const std::size_t nx = d_.longitude().size(), ny = d_.latitude().size(), nz = d_.vertical().size();
+    const std::size_t total = variables.size() * steps;
+    std::size_t done = 0;
+    for (std::size_t i = 0; i < variables.size(); ++i)
+      for (std::size_t t = 0; t < steps; ++t) {
+        auto field = d_.readStep(variables[i], firstStep + t);
+        if (!field) return field.error();
+        for (float& x : field->values)
+          if (std::isnan(x)) x = kFill;
+        const std::size_t start[4] = {t, 0, 0, 0}, count[4] = {1, nz, ny, nx};
+        if (auto s = check(nc_put_vara_float(nc_, variableIds_[i], start, count, field->values.data()),
+                           "cannot write " + variables[i]);
+            !s)
+          return s;
+        if (progress) progress(++done, total);
+      }
+    return Ok{};
+  }
+
+  // Closes the file and renames it over the target.
+  Status commit() {
+    const int status = nc_close(nc_);
+    nc_ = -1;
+    if (auto s = check(status, "cannot finish"); !s) return s;
+    std::error_code ec;
+    std::filesystem::rename(tmp_, file_, ec);
+    if (ec)
+      return makeError(fmt::format("{}: cannot rename into place: {}", file_.string(), ec.message()));
+    committed_ = true;
+    return Ok{};
+  }
+
+ private:
+  Status check(int status, const std::string& what) const {
+    if (status == NC_NOERR) return Ok{};
+    return makeError(fmt::format("{}: {}: {}", file_.string(), what, nc_strerror(status)));
+  }
+
+  Status text(int var, const char* name, const std::string& value) {
+    return check(nc_put_att_text(nc_, var, name, value.size(), value.c_str()),
+                 std::string("cannot write attribute ") + name);
+  }
+
+  // A deflated float variable chunked by level slabs, with Isabel's fill as _FillValue.
+  Status defineVariable(const std::string& name) {
+    const Variable& info = *d_.variable(name).value();
+    int v = -1;
+    const std::size_t chunks[4] = {1, std::min<std::size_t>(d_.vertical().size(), 10),
+                                   d_.latitude().size(), d_.longitude().size()};
+    const std::string what = "cannot define variable " + name;
+    if (auto s = check(nc_def_var(nc_, name.c_str(), NC_FLOAT, 4, dims_, &v), what); !s) return s;
+    for (int status : {nc_def_var_chunking(nc_, v, NC_CHUNKED, chunks),
+                       nc_def_var_deflate(nc_, v, 1, 1, 1), nc_def_var_fill(nc_, v, 0, &kFill),
+                       nc_put_att_float(nc_, v, "missing_value", NC_FLOAT, 1, &kFill)})
+      if (auto s = check(status, what); !s) return s;
+    if (auto s = text(v, "units", info.units); !s) return s;
+    if (auto s = text(v, "long_name", info.longName); !s) return s;
+    variableIds_.push_back(v);
+    return Ok{};
+  }
+
+  const Dataset& d_;
+  std::filesystem::path file_, tmp_;
+  int nc_ = -1;
+  int dims_[4] = {-1, -1, -1, -1};      // time, altitude, lat, lon
+  int axisVars_[4] = {-1, -1, -1, -1};  // their coordinate variables
+  std::vector<int> variableIds_;
+  bool committed_ = false;
+};
+
 }  // namespace
 
 Status writeNetcdf(const Dataset& d, const std::filesystem::path& file,
                    const std::vector<std::string>& variables, std::size_t firstStep,
                    std::size_t lastStep, const Progress& progress) {
-  namespace fs = std::filesystem;
   if (lastStep >= d.time().size() || firstStep > lastStep)
     return makeError(fmt::format("steps {}-{}: outside the dataset's 1-{}", firstStep + 1,
                                  lastStep + 1, d.time().size()));
   for (const auto& v : variables)
     if (auto r = d.variable(v); !r) return r.error();
-  const fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");
-  const fs::path tmp = folder / fmt::format(".{}.tmp.{}", file.filename().string(), ::getpid());
-  int nc = -1;
-  auto fail = [&](int status, const std::string& what) -> Status {
-    if (nc >= 0) nc_close(nc);
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    return makeError(fmt::format("{}: {}: {}", file.string(), what, nc_strerror(status)));
-  };
-  int s = nc_create(tmp.c_str(), NC_CLOBBER | NC_NETCDF4, &nc);
-  if (s != NC_NOERR) return fail(s, "cannot create");
-  const std::size_t nx = d.longitude().size(), ny = d.latitude().size(), nz = d.vertical().size();
-  const std::size_t nt = lastStep - firstStep + 1;
-  int dt, dz, dy, dx;
-  nc_def_dim(nc, "time", nt, &dt);
-  nc_def_dim(nc, "altitude", nz, &dz);
-  nc_def_dim(nc, "lat", ny, &dy);
-  nc_def_dim(nc, "lon", nx, &dx);
-  auto text = [&](int var, const char* name, const std::string& value) {
-    nc_put_att_text(nc, var, name, value.size(), value.c_str());
-  };
-  // A CF coordinate variable: its units, standard name and axis.
-  auto axis = [&](const char* name, int dim, const char* units, const char* axisName) {
-    int var = -1;
-    nc_def_var(nc, name, NC_DOUBLE, 1, &dim, &var);
-    text(var, "units", units);
-    text(var, "standard_name",
-         std::string(name) == "lat"   ? "latitude"
-         : std::string(name) == "lon" ? "longitude"
-                                      : name);
-    text(var, "axis", axisName);
-    return var;
-  };
-  const int vt = axis("time", dt, "hours since 2003-09-17 00:00:00", "T");
-  const int vz = axis("altitude", dz, "m", "Z");
-  text(vz, "positive", "up");
-  const int vy = axis("lat", dy, "degrees_north", "Y");
-  const int vx = axis("lon", dx, "degrees_east", "X");
-  text(NC_GLOBAL, "Conventions", "CF-1.8");
-  text(NC_GLOBAL, "source", d.source());
-  text(NC_GLOBAL, "title", "atmoglobe synthetic hurricane on the Hurricane Isabel grid");
-  std::vector<int> ids;
-  const int dims[4] = {dt, dz, dy, dx};
-  for (const auto& name : variables) {
-    const Variable& info = *d.variable(name).value();
-    int v;
-    s = nc_def_var(nc, name.c_str(), NC_FLOAT, 4, dims, &v);
-    if (s != NC_NOERR) return fail(s, "cannot define variable " + name);
-    const std::size_t chunks[4] = {1, std::min<std::size_t>(nz, 10), ny, nx};
-    nc_def_var_chunking(nc, v, NC_CHUNKED, chunks);
-    nc_def_var_deflate(nc, v, 1, 1, 1);
-    nc_def_var_fill(nc, v, 0, &kFill);
-    nc_put_att_float(nc, v, "missing_value", NC_FLOAT, 1, &kFill);
-    text(v, "units", info.units);
-    text(v, "long_name", info.longName);
-    ids.push_back(v);
-  }
-  s = nc_enddef(nc);
-  if (s != NC_NOERR) return fail(s, "cannot write header");
-  std::vector<double> values;
-  for (std::size_t t = 0; t < nt; ++t) values.push_back(d.time().values[firstStep + t] / 3600.0);
-  nc_put_var_double(nc, vt, values.data());
-  nc_put_var_double(nc, vz, d.vertical().values.data());
-  values.clear();
-  for (double v : d.latitude().values) values.push_back(geo::degrees(v));
-  nc_put_var_double(nc, vy, values.data());
-  values.clear();
-  for (double v : d.longitude().values) values.push_back(geo::degrees(v));
-  nc_put_var_double(nc, vx, values.data());
-
-  const std::size_t total = variables.size() * nt;
-  std::size_t done = 0;
-  for (std::size_t i = 0; i < variables.size(); ++i) {
-    for (std::size_t t = 0; t < nt; ++t) {
-      auto field = d.readStep(variables[i], firstStep + t);
-      if (!field) {
-        nc_close(nc);
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        return field.error();
-      }
-      for (float& x : field->values)
-        if (std::isnan(x)) x = kFill;
-      const std::size_t start[4] = {t, 0, 0, 0}, count[4] = {1, nz, ny, nx};
-      s = nc_put_vara_float(nc, ids[i], start, count, field->values.data());
-      if (s != NC_NOERR) return fail(s, "cannot write " + variables[i]);
-      if (progress) progress(++done, total);
-    }
-  }
-  s = nc_close(nc);
-  nc = -1;
-  if (s != NC_NOERR) return fail(s, "cannot finish");
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    return makeError(fmt::format("{}: cannot rename into place: {}", file.string(), ec.message()));
-  }
-  return Ok{};
+  const std::size_t steps = lastStep - firstStep + 1;
+  Writer w(d, file);
+  if (auto s = w.create(); !s) return s;
+  if (auto s = w.defineHeader(variables, steps); !s) return s;
+  if (auto s = w.writeAxes(firstStep, steps); !s) return s;
+  if (auto s = w.writeSteps(variables, firstStep, steps, progress); !s) return s;
+  return w.commit();
 }
 
 }  // namespace atmo::data::isabel

@@ -57,6 +57,52 @@ bool collapsed(const std::vector<glm::dvec3>& ring) {
   return 0.5 * std::abs(area) < 0.1 * perimeter * perimeter / 16.0;
 }
 
+// Per segment: its point count, its level and (shorelines) the area of its polygon, km².
+struct SegmentTable {
+  std::vector<int> counts, levels;
+  std::vector<double> areaKm2;
+};
+
+// Shorelines pack the point count and level into one word; borders store them apart.
+Result<SegmentTable> readSegmentTable(int id, const std::string& path) {
+  SegmentTable t;
+  int infoVar = -1;
+  if (nc_inq_varid(id, "Embedded_npts_levels_exit_entry_for_a_segment", &infoVar) != NC_NOERR) {
+    auto n = readInts(id, path, "N_points_for_a_segment");
+    if (!n) return n.error();
+    auto l = readInts(id, path, "Hierarchial_level_of_a_segment");
+    if (!l) return l.error();
+    t.counts = n.value();
+    t.levels = l.value();
+    return t;
+  }
+  auto info = readInts(id, path, "Embedded_npts_levels_exit_entry_for_a_segment");
+  if (!info) return info.error();
+  for (int word : info.value()) {
+    const unsigned u = unsigned(word);
+    t.counts.push_back(int(u >> 9));
+    t.levels.push_back(int((u >> 6) & 7u));
+  }
+  auto ids = readInts(id, path, "Id_of_GSHHS_ID");
+  if (!ids) return ids.error();
+  int areaVar = -1, areaDim = -1;
+  std::size_t polygons = 0;
+  if (nc_inq_varid(id, "The_km_squared_area_of_polygons", &areaVar) != NC_NOERR)
+    return makeError(fmt::format("{}: no variable 'The_km_squared_area_of_polygons'", path));
+  if (nc_inq_vardimid(id, areaVar, &areaDim) != NC_NOERR ||
+      nc_inq_dimlen(id, areaDim, &polygons) != NC_NOERR)
+    return makeError(fmt::format("{}: cannot read the size of the polygon areas", path));
+  std::vector<double> areas(polygons);
+  if (polygons > 0 && nc_get_var_double(id, areaVar, areas.data()) != NC_NOERR)
+    return makeError(fmt::format("{}: reading polygon areas failed", path));
+  for (int polygon : ids.value()) {
+    if (polygon < 0 || std::size_t(polygon) >= polygons)
+      return makeError(fmt::format("{}: segment names polygon {} of {}", path, polygon, polygons));
+    t.areaKm2.push_back(std::abs(areas[std::size_t(polygon)]));
+  }
+  return t;
+}
+
 }  // namespace
 
 Result<std::vector<Polyline>> readGshhg(const std::string& path, int maxLevel,
@@ -76,43 +122,11 @@ Result<std::vector<Polyline>> readGshhg(const std::string& path, int maxLevel,
   auto dy = readInts(f.id, path, "Relative_latitude_from_SW_corner_of_bin");
   for (const auto* r : {&binMinutes, &binsX, &firstSegment, &segmentCount, &firstPoint, &dx, &dy})
     if (!*r) return r->error();
-  // Shorelines pack the point count and level into one word; borders store them apart.
-  std::vector<int> counts, levels;
-  std::vector<double> segmentArea;  // km² of the polygon each segment belongs to (shorelines)
-  int infoVar = -1;
-  if (nc_inq_varid(f.id, "Embedded_npts_levels_exit_entry_for_a_segment", &infoVar) == NC_NOERR) {
-    auto info = readInts(f.id, path, "Embedded_npts_levels_exit_entry_for_a_segment");
-    if (!info) return info.error();
-    for (int word : info.value()) {
-      const unsigned u = unsigned(word);
-      counts.push_back(int(u >> 9));
-      levels.push_back(int((u >> 6) & 7u));
-    }
-    auto ids = readInts(f.id, path, "Id_of_GSHHS_ID");
-    if (!ids) return ids.error();
-    int areaVar = -1;
-    if (nc_inq_varid(f.id, "The_km_squared_area_of_polygons", &areaVar) != NC_NOERR)
-      return makeError(fmt::format("{}: no variable 'The_km_squared_area_of_polygons'", path));
-    int areaDim = -1;
-    std::size_t polygons = 0;
-    nc_inq_vardimid(f.id, areaVar, &areaDim);
-    nc_inq_dimlen(f.id, areaDim, &polygons);
-    std::vector<double> areas(polygons);
-    if (polygons > 0 && nc_get_var_double(f.id, areaVar, areas.data()) != NC_NOERR)
-      return makeError(fmt::format("{}: reading polygon areas failed", path));
-    for (int id : ids.value()) {
-      if (id < 0 || std::size_t(id) >= polygons)
-        return makeError(fmt::format("{}: segment names polygon {} of {}", path, id, polygons));
-      segmentArea.push_back(std::abs(areas[std::size_t(id)]));
-    }
-  } else {
-    auto n = readInts(f.id, path, "N_points_for_a_segment");
-    if (!n) return n.error();
-    auto l = readInts(f.id, path, "Hierarchial_level_of_a_segment");
-    if (!l) return l.error();
-    counts = n.value();
-    levels = l.value();
-  }
+  auto table = readSegmentTable(f.id, path);
+  if (!table) return table.error();
+  const std::vector<int>& counts = table->counts;
+  const std::vector<int>& levels = table->levels;
+  const std::vector<double>& segmentArea = table->areaKm2;
   const double binDeg = binMinutes.value().at(0) / 60.0;
   const int nx = binsX.value().at(0);
   if (!(binDeg > 0.0) || nx <= 0 || std::abs(binDeg * nx - 360.0) > 1e-6)
@@ -154,6 +168,35 @@ Result<std::vector<Polyline>> readGshhg(const std::string& path, int maxLevel,
       if (!collapsed(line.points)) out.push_back(std::move(line));
     }
   }
+  return out;
+}
+
+Result<std::vector<GshhgLevel>> readGshhgLevels(const std::string& folder, GshhgKind kind) {
+  // GSHHG's crude, low and intermediate resolutions, switched by camera height (their
+  // Douglas-Peucker tolerances are 25, 5 and 1 km: at 1280 px across, each stays within about
+  // a pixel up to the height where the next coarser one takes over). Islands and lakes smaller
+  // than a few pixels at the heights a resolution serves are clutter.
+  struct Resolution {
+    char letter;
+    double maxHeightMeters;
+    double minAreaKm2;
+  };
+  const Resolution resolutions[] = {{'c', std::numeric_limits<double>::infinity(), 5000.0},
+                                    {'l', 1.5e7, 1500.0},
+                                    {'i', 1.5e6, 30.0}};
+  const bool shorelines = kind == GshhgKind::Shorelines;
+  const char* prefix = shorelines ? "binned_GSHHS_" : "binned_border_";
+  const int maxLevel = shorelines ? 2 : 1;  // land and lakes; national borders
+  std::vector<GshhgLevel> out;
+  for (const Resolution& r : resolutions) {
+    const std::string path = fmt::format("{}/{}{}.nc", folder, prefix, r.letter);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) continue;
+    auto lines = readGshhg(path, maxLevel, r.minAreaKm2);
+    if (!lines) return lines.error();
+    out.push_back({r.maxHeightMeters, std::move(lines.value())});
+  }
+  std::reverse(out.begin(), out.end());  // finest first
   return out;
 }
 

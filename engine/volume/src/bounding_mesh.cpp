@@ -19,6 +19,30 @@ double segmentRadians(const VolumePlacement& p, double exaggeration) {
   const double theta = std::sqrt(8.0 * 0.25 * voxelHeight / geo::kEarthRadiusMeters);
   return std::min(theta, 2.0 * geo::kPi / 180.0);
 }
+// The mesh's triangles over its vertices (double until the end), each facing outward.
+struct Faces {
+  const std::vector<glm::dvec3>& points;
+  std::vector<std::uint32_t>& indices;
+
+  // Adds a triangle facing @p outward, dropping degenerate ones (collapsed pole rows).
+  void triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c, const glm::dvec3& outward) {
+    const glm::dvec3 n = glm::cross(points[b] - points[a], points[c] - points[a]);
+    // Degenerate (a collapsed pole row): area negligible against the longest edge squared.
+    // A test against the product of two edges would keep a triangle with one ~0 edge.
+    const double longest =
+        std::max({glm::length(points[b] - points[a]), glm::length(points[c] - points[b]),
+                  glm::length(points[a] - points[c])});
+    if (glm::length(n) <= 1e-9 * longest * longest) return;
+    if (glm::dot(n, outward) < 0.0) std::swap(b, c);
+    indices.insert(indices.end(), {a, b, c});
+  }
+  void quad(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d,
+            const glm::dvec3& outward) {
+    triangle(a, b, c, outward);
+    triangle(a, c, d, outward);
+  }
+};
+
 }  // namespace
 
 BoundingMesh BoundingMesh::build(const VolumePlacement& p, double exaggeration) {
@@ -64,24 +88,9 @@ BoundingMesh BoundingMesh::build(const VolumePlacement& p, double exaggeration) 
     return g[i + (nl + 1) * j];
   };
 
-  // Adds a triangle facing @p outward, dropping degenerate ones (collapsed pole rows).
-  auto triangle = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c,
-                      const glm::dvec3& outward) {
-    const glm::dvec3 n = glm::cross(points[b] - points[a], points[c] - points[a]);
-    // Degenerate (a collapsed pole row): area negligible against the longest edge squared.
-    // A test against the product of two edges would keep a triangle with one ~0 edge.
-    const double longest =
-        std::max({glm::length(points[b] - points[a]), glm::length(points[c] - points[b]),
-                  glm::length(points[a] - points[c])});
-    if (glm::length(n) <= 1e-9 * longest * longest) return;
-    if (glm::dot(n, outward) < 0.0) std::swap(b, c);
-    m.indices.insert(m.indices.end(), {a, b, c});
-  };
+  Faces faces{points, m.indices};
   auto quad = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d,
-                  const glm::dvec3& outward) {
-    triangle(a, b, c, outward);
-    triangle(a, c, d, outward);
-  };
+                  const glm::dvec3& outward) { faces.quad(a, b, c, d, outward); };
   auto centre = [&](std::uint32_t a, std::uint32_t c) { return 0.5 * (points[a] + points[c]); };
 
   for (std::size_t j = 0; j < nb; ++j)

@@ -123,8 +123,8 @@ class Renderer {
    */
   void setTransferFunction(const volume::TransferFunction& tf, bool wait = true);
   /**
-   * @brief Lines of one overlay, finest last; each frame draws the first level whose camera
-   * height bound the camera is under. The graticule is built in.
+   * @brief Lines of one overlay, finest first; each frame draws the first level whose camera
+   * height bound holds the camera (the last when none does). The graticule is built in.
    */
   void setOverlay(Overlay overlay, std::vector<OverlayLevel> levels);
   /** @brief Labelled points of one overlay (drawn with its layer; user marks always). */
