@@ -515,29 +515,31 @@ class NetcdfDataset final : public Dataset {
     return Ok{};
   }
 
+  // Whether a strictly monotonic axis of at least two values ascends; an error otherwise.
+  Result<bool> ascending(const AxisInfo& a) const {
+    if (a.values.size() < 2)
+      return makeError(fmt::format("{}: axis '{}' has {} value(s); expected at least 2", source_,
+                                   a.name, a.values.size()));
+    const bool up = a.values[1] > a.values[0];
+    for (std::size_t i = 1; i < a.values.size(); ++i)
+      if ((a.values[i] > a.values[i - 1]) != up || a.values[i] == a.values[i - 1])
+        return makeError(fmt::format("{}: axis '{}' is not monotonic at index {} ({} after {})",
+                                     source_, a.name, i, a.values[i], a.values[i - 1]));
+    return up;
+  }
+
   Status buildAxes(const AxisInfo& lon, const AxisInfo& lat, const AxisInfo& vert,
                    const std::map<int, AxisInfo>& all, std::vector<std::string>& warnings) {
-    auto monotonic = [&](const AxisInfo& a) -> Result<bool> {  // returns ascending
-      if (a.values.size() < 2)
-        return makeError(fmt::format("{}: axis '{}' has {} value(s); expected at least 2", source_,
-                                     a.name, a.values.size()));
-      const bool up = a.values[1] > a.values[0];
-      for (std::size_t i = 1; i < a.values.size(); ++i)
-        if ((a.values[i] > a.values[i - 1]) != up || a.values[i] == a.values[i - 1])
-          return makeError(fmt::format("{}: axis '{}' is not monotonic at index {} ({} after {})",
-                                       source_, a.name, i, a.values[i], a.values[i - 1]));
-      return up;
-    };
     for (const AxisInfo* a : {&lon, &lat, &vert}) {
       for (double v : a->values)
         if (!std::isfinite(v))
           return makeError(fmt::format("{}: axis '{}' holds a non-finite value", source_, a->name));
     }
-    auto lonUp = monotonic(lon);
+    auto lonUp = ascending(lon);
     if (!lonUp) return lonUp.error();
-    auto latUp = monotonic(lat);
+    auto latUp = ascending(lat);
     if (!latUp) return latUp.error();
-    auto vertUp = surface_ ? Result<bool>(true) : monotonic(vert);
+    auto vertUp = surface_ ? Result<bool>(true) : ascending(vert);
     if (!vertUp) return vertUp.error();
 
     // Longitude: ascending degrees; a repeated wrap column (last = first + 360) is dropped.

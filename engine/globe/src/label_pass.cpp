@@ -42,6 +42,8 @@ std::vector<int> latin1(const std::string& text) {
   return out;
 }
 
+}  // namespace
+
 struct LabelVertex {
   glm::vec2 pixel;
   glm::vec2 uv;
@@ -50,8 +52,6 @@ struct LabelVertex {
   glm::vec2 anchorPixel;
   float kind;
 };
-
-}  // namespace
 
 Result<LabelPass> LabelPass::create(const gl::ShaderLibrary& shaders, const std::string& fontPath,
                                     float pixelHeight) {
@@ -96,10 +96,44 @@ double LabelPass::measure(const std::string& text) const {
   return w;
 }
 
-std::size_t LabelPass::draw(gl::Device& device, const geo::Camera& camera,
-                            const frame::CameraBlock& cameraBlock,
-                            const gl::Texture& surfacePosition, const std::vector<Mark>& marks,
-                            const gl::Texture* volume) {
+namespace {
+
+// Six vertices (two triangles) of a screen-space quad for mark @p m at pixel @p px.
+void addQuad(std::vector<LabelVertex>& v, glm::vec2 lo, glm::vec2 hi, glm::vec2 uvLo,
+             glm::vec2 uvHi, const Mark& m, const glm::dvec3& px, float kind,
+             const glm::dvec3& eye, int height) {
+  const glm::vec3 anchor(m.positionMeters - eye);
+  // Window pixels have y up; the placement worked with y down.
+  const glm::vec2 anchorPx(float(px.x), float(double(height) - px.y));
+  const glm::vec4 color(m.colorLinear, 1.0f);
+  const LabelVertex c[4] = {{{lo.x, lo.y}, {uvLo.x, uvLo.y}, color, anchor, anchorPx, kind},
+                            {{hi.x, lo.y}, {uvHi.x, uvLo.y}, color, anchor, anchorPx, kind},
+                            {{hi.x, hi.y}, {uvHi.x, uvHi.y}, color, anchor, anchorPx, kind},
+                            {{lo.x, hi.y}, {uvLo.x, uvHi.y}, color, anchor, anchorPx, kind}};
+  v.insert(v.end(), {c[0], c[1], c[2], c[0], c[2], c[3]});
+}
+
+// A mark is drawn when it projects into the image, in front of the horizon, where the surface
+// faces the camera.
+bool markVisible(const geo::Camera& camera, const Mark& m, const glm::dvec3& p) {
+  if (p.z <= 0.0 || p.x < 0.0 || p.y < 0.0 || p.x >= camera.widthPx() || p.y >= camera.heightPx())
+    return false;
+  // Beyond the horizon: the sphere is hit before the mark (a little below the surface, so
+  // marks on the ground stay).
+  const glm::dvec3 eye = camera.positionMeters();
+  const glm::dvec3 to = m.positionMeters - eye;
+  const double dist = glm::length(to);
+  const double hit = geo::intersectSphere(eye, to / dist, geo::kEarthRadiusMeters - 100.0);
+  if (hit > 0.0 && hit < dist * 0.999) return false;
+  // Near the limb labels crowd and read sideways: only where the surface faces the camera.
+  return glm::dot(glm::normalize(m.positionMeters), -to / dist) >= 0.2;
+}
+
+}  // namespace
+
+std::vector<LabelVertex> LabelPass::vertices(const geo::Camera& camera,
+                                             const std::vector<Mark>& marks,
+                                             std::size_t& placedCount) const {
   const int width = camera.widthPx(), height = camera.heightPx();
   const glm::dvec3 eye = camera.positionMeters();
   std::vector<LabelCandidate> candidates;
@@ -108,15 +142,7 @@ std::size_t LabelPass::draw(gl::Device& device, const geo::Camera& camera,
   for (std::size_t i = 0; i < marks.size(); ++i) {
     const Mark& m = marks[i];
     const glm::dvec3 p = camera.projectToPixel(m.positionMeters);
-    if (p.z <= 0.0 || p.x < 0.0 || p.y < 0.0 || p.x >= width || p.y >= height) continue;
-    // Beyond the horizon: the sphere is hit before the mark (a little below the surface, so
-    // marks on the ground stay).
-    const glm::dvec3 to = m.positionMeters - eye;
-    const double dist = glm::length(to);
-    const double hit = geo::intersectSphere(eye, to / dist, geo::kEarthRadiusMeters - 100.0);
-    if (hit > 0.0 && hit < dist * 0.999) continue;
-    // Near the limb labels crowd and read sideways: only where the surface faces the camera.
-    if (glm::dot(glm::normalize(m.positionMeters), -to / dist) < 0.2) continue;
+    if (!markVisible(camera, m, p)) continue;
     visible[i] = true;
     pixels[i] = p;
     if (!m.text.empty() && hasFont_)
@@ -124,20 +150,8 @@ std::size_t LabelPass::draw(gl::Device& device, const geo::Camera& camera,
                             glm::dvec2(measure(m.text), double(pixelHeight_)), m.priority, i});
   }
   const std::vector<PlacedLabel> placed = placeLabels(candidates, 3.0, width, height);
-
+  placedCount = placed.size();
   std::vector<LabelVertex> v;
-  auto quad = [&](glm::vec2 lo, glm::vec2 hi, glm::vec2 uvLo, glm::vec2 uvHi, const Mark& m,
-                  const glm::dvec3& px, float kind) {
-    const glm::vec3 anchor(m.positionMeters - eye);
-    // Window pixels have y up; the placement worked with y down.
-    const glm::vec2 anchorPx(float(px.x), float(double(height) - px.y));
-    const glm::vec4 color(m.colorLinear, 1.0f);
-    const LabelVertex c[4] = {{{lo.x, lo.y}, {uvLo.x, uvLo.y}, color, anchor, anchorPx, kind},
-                              {{hi.x, lo.y}, {uvHi.x, uvLo.y}, color, anchor, anchorPx, kind},
-                              {{hi.x, hi.y}, {uvHi.x, uvHi.y}, color, anchor, anchorPx, kind},
-                              {{lo.x, hi.y}, {uvLo.x, uvHi.y}, color, anchor, anchorPx, kind}};
-    v.insert(v.end(), {c[0], c[1], c[2], c[0], c[2], c[3]});
-  };
   // Dots closer than 7 px to one already drawn would merge into a smear: thinned in order.
   std::vector<glm::vec2> dots;
   for (std::size_t i = 0; i < marks.size(); ++i) {
@@ -147,8 +161,8 @@ std::size_t LabelPass::draw(gl::Device& device, const geo::Camera& camera,
                                      [&](const glm::vec2& d) { return glm::length(d - c) < 7.0f; });
     if (crowded) continue;
     dots.push_back(c);
-    quad(c - glm::vec2(5.0f), c + glm::vec2(5.0f), glm::vec2(-1.0f), glm::vec2(1.0f), marks[i],
-         pixels[i], 1.0f);
+    addQuad(v, c - glm::vec2(5.0f), c + glm::vec2(5.0f), glm::vec2(-1.0f), glm::vec2(1.0f),
+            marks[i], pixels[i], 1.0f, eye, height);
   }
   for (const PlacedLabel& p : placed) {
     const Mark& m = marks[p.id];
@@ -161,12 +175,21 @@ std::size_t LabelPass::draw(gl::Device& device, const geo::Camera& camera,
       const float x0 = x + g.xoff, y0 = baseline + g.yoff;  // y down
       const float x1 = x0 + (g.x1 - g.x0), y1 = y0 + (g.y1 - g.y0);
       // Flip to window y; the atlas's rows run top to bottom as uploaded.
-      quad({x0, float(height) - y1}, {x1, float(height) - y0}, {g.x0, g.y1}, {g.x1, g.y0}, m,
-           pixels[p.id], 0.0f);
+      addQuad(v, {x0, float(height) - y1}, {x1, float(height) - y0}, {g.x0, g.y1}, {g.x1, g.y0},
+              m, pixels[p.id], 0.0f, eye, height);
       x += g.advance;
     }
   }
-  if (v.empty()) return placed.size();
+  return v;
+}
+
+std::size_t LabelPass::draw(gl::Device& device, const geo::Camera& camera,
+                            const frame::CameraBlock& cameraBlock,
+                            const gl::Texture& surfacePosition, const std::vector<Mark>& marks,
+                            const gl::Texture* volume) {
+  std::size_t placedCount = 0;
+  const std::vector<LabelVertex> v = vertices(camera, marks, placedCount);
+  if (v.empty()) return placedCount;
   gl::Buffer buffer = gl::Buffer::create(v.size() * sizeof(LabelVertex), v.data());
   gl::VertexArray vao = gl::VertexArray::create();
   vao.setVertexBuffer(0, buffer, sizeof(LabelVertex));
@@ -188,7 +211,7 @@ std::size_t LabelPass::draw(gl::Device& device, const geo::Camera& camera,
   (volume != nullptr ? *volume : clearVolume_).bind(ATMO_LABELS_VOLUME);
   program_.set("uHasVolume", volume != nullptr ? 1 : 0);
   vao.draw(gl::Primitive::Triangles, 0, int(v.size()));
-  return placed.size();
+  return placedCount;
 }
 
 }  // namespace atmo::globe

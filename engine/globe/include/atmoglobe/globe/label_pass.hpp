@@ -30,6 +30,8 @@ struct Mark {
   int priority = 0;
 };
 
+struct LabelVertex;  // label_pass.cpp
+
 class LabelPass {
  public:
   /** @brief Without a readable font the pass draws dots only; hasFont() says which. */
@@ -50,6 +52,10 @@ class LabelPass {
                    const std::vector<Mark>& marks, const gl::Texture* volume = nullptr);
 
  private:
+  // The dots and glyph quads of the marks that show, after placement; @p placedCount: the
+  // labels placed.
+  std::vector<LabelVertex> vertices(const geo::Camera& camera, const std::vector<Mark>& marks,
+                                    std::size_t& placedCount) const;
   struct Glyph {
     float x0, y0, x1, y1;  // atlas pixels
     float xoff, yoff, advance;
