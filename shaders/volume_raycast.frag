@@ -252,144 +252,184 @@ ivec2 columnOf(vec3 index) {
 // The ray is clipped to the shells exactly (the bounding mesh is only a conservative hull):
 // [a, b), less (g0, g1) where it passes below the bottom. The inner loop holds the common step,
 // jumps over invisible layers included; the outer loop handles what is rare: the gap, and
-// walls.
-int march(vec3 d, float tEnter, float tExit, float share, inout vec4 acc) {
-    // The ray as t ↦ tEnter + t in the local frame at the mesh origin:
-    // ρ² − r² = t² + 2Bt + q2 + (r0² − r²), with no term of Earth-radius size squared.
-    vec3 qb = uToLocal * (tEnter * d - uOriginRel);
-    vec3 dq = uToLocal * d;
-    float bq = dot(qb, dq) + uOriginRadius * dq.z;
-    float q2 = dot(qb, qb) + 2.0 * uOriginRadius * qb.z;
+// walls. The march is split into clipToShells, frontAt, stepFrom and crossWall below.
+
+// The ray as t ↦ tEnter + t in the local frame at the mesh origin:
+// ρ² − r² = t² + 2·bq·t + q2 + (r0² − r²), with no term of Earth-radius size squared.
+struct Ray {
+    vec3 d;
+    float tEnter, bq, q2;
+};
+
+// Where the march stands: the parameter, the point, its grid index and layer, whether it is
+// inside the lon/lat walls, and its classified value (classifyIndex(); zero outside).
+struct Front {
+    float t;
+    VolumePoint pt;
+    vec3 index;
+    int layer;
+    bool inside;
+    vec2 value;
+};
+
+// The far end of one step, and the step's length in voxels.
+struct StepEnd {
+    float t;
+    VolumePoint pt;
+    vec3 index;
+    int layer;
+    bool inside;
+    float voxels;
+};
+
+// The part of the ray inside the shells: [a, b), less (g0, g1) where it passes below the
+// bottom (g0 = g1 = b: no gap). False when it misses the top shell.
+bool clipToShells(Ray ray, float length, out float a, out float b, out float g0, out float g1) {
     float top0, top1, bottom0, bottom1;
-    if (!roots(bq, q2 + uShellC.y, top0, top1)) return 0;
-    float a = max(top0, 0.0), b = min(top1, tExit - tEnter);
-    float g0 = b, g1 = b;  // no gap
-    if (roots(bq, q2 + uShellC.x, bottom0, bottom1) && bottom1 > a) {
+    if (!roots(ray.bq, ray.q2 + uShellC.y, top0, top1)) return false;
+    a = max(top0, 0.0);
+    b = min(top1, length);
+    g0 = b;
+    g1 = b;
+    if (roots(ray.bq, ray.q2 + uShellC.x, bottom0, bottom1) && bottom1 > a) {
         g0 = min(max(bottom0, a), b);
         g1 = min(bottom1, b);
     }
-    if (b <= a) return 0;
+    return b > a;
+}
+
+Front frontAt(Ray ray, float t, int lastLayer) {
+    Front f;
+    f.t = t;
+    f.pt = locate((ray.tEnter + t) * ray.d);
+    f.index = indexAt(f.pt.uvs);
+    f.layer = clamp(int(floor(f.index.z)), 0, lastLayer);
+    f.inside = insideWalls(f.pt.uvs);
+    f.value = f.inside ? classifyIndex(f.index) : vec2(0.0);
+    return f;
+}
+
+// Where one step from `f` may go: in a layer that may hold something visible, to the next
+// level (down through the layer's bottom before the ray's closest approach to the centre, up
+// through its top after), no farther than the next cell face sideways (the data's
+// interpolation kinks there too) and at most uStepVoxels cells sideways. In one that holds
+// nothing within a brick sideways (`visible` false), on to the next layer that may, or as far
+// as the ray stays within that brick: that segment adds nothing.
+StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, out bool visible) {
+    vec3 d = ray.d;
+    bool down = f.t < -ray.bq;
+    vec3 cell = cellSize(f.pt.uvs) * metresPerUnit(f.pt);
+    float upward = abs(dot(d, f.pt.up));
+    float across = sqrt(max(1.0 - upward * upward, 0.0));
+    float cap = uStepVoxels * min(cell.x, cell.y) / max(across, 1e-6);
+    int level = down ? f.layer : f.layer + 1;
+    visible = true;
+#ifdef SKIPPING
+    uvec2 nearest = texelFetch(uNearestVisible, ivec3(columnOf(f.index), f.layer), 0).rg;
+    int next = int(down ? nearest.x : nearest.y);
+    visible = !f.inside || next == f.layer;
+    if (!visible) {
+        // Its top level going down, its bottom going up; none: out of the shells.
+        level = next == 0xFFFF ? (down ? -1 : lastLayer + 2) : (down ? next + 1 : next);
+        cap = sidewaysReach(f.pt, d, brickTurn);
+    }
+#endif
+    float lo, hi;
+    bool hit = level >= 0 && level <= lastLayer + 1 &&
+               roots(ray.bq, ray.q2 + levelC(clamp(level, 0, lastLayer + 1)), lo, hi);
+    // Down and the level not reached: the ray turns first, at its closest approach.
+    bool reaches = down ? hit && lo > f.t : hit;
+    float tLevel = down ? (reaches ? lo : -ray.bq) : (hit ? hi : tEnd);
+    int faceAxis;
+    float face;
+    float tFace = visible ? nextFace(f.pt, f.index, d, f.t, faceAxis, face) : 3.0e38;
+    StepEnd e;
+    e.t = min(min(min(tLevel, tFace), f.t + cap), tEnd);
+    bool onLevel = reaches && tLevel <= e.t;
+    bool onFace = tFace <= e.t;
+    e.pt = locate((ray.tEnter + e.t) * d);
+    e.index = indexAt(e.pt.uvs);
+    if (onLevel) e.index.z = float(level);
+    if (onFace && faceAxis == 0) e.index.x = face;
+    if (onFace && faceAxis == 1) e.index.y = face;
+    e.layer = clamp(onLevel ? (down ? level - 1 : level) : int(floor(e.index.z)), 0, lastLayer);
+    e.inside = insideWalls(e.pt.uvs);
+    e.voxels = visible ? length(indexDelta(f.index, e.index)) : 0.0;
+    return e;
+}
+
+// A step across a wall: the inside end's value over the inside part, the crossing found by the
+// secant of the coordinate that leaves [0, 1] (lon and lat are all but linear over a step);
+// the march then stands at the step's end.
+Front crossWall(Front f, StepEnd w, inout vec4 acc) {
+    vec2 back = f.inside ? vec2(0.0) : classifyIndex(w.index);
+    vec2 inner = f.inside ? f.pt.uvs.xy : w.pt.uvs.xy;
+    vec2 outer = f.inside ? w.pt.uvs.xy : f.pt.uvs.xy;
+    vec2 edge = clamp(outer, 0.0, 1.0);
+    vec2 span = outer - inner;
+    vec2 share = vec2(abs(span.x) > 1e-12 ? (edge.x - inner.x) / span.x : 1.0,
+                      abs(span.y) > 1e-12 ? (edge.y - inner.y) / span.y : 1.0);
+    vec2 v = f.inside ? f.value : back;
+    addSegment(v, v, w.voxels * clamp(min(share.x, share.y), 0.0, 1.0), acc);
+    return Front(w.t, w.pt, w.index, w.layer, !f.inside, back);
+}
+
+bool opaque(vec4 acc) {
+    return uEarlyStop != 0 && acc.a >= OPAQUE;
+}
+
+int march(vec3 d, float tEnter, float tExit, float share, inout vec4 acc) {
+    Ray ray;
+    ray.d = d;
+    ray.tEnter = tEnter;
+    vec3 qb = uToLocal * (tEnter * d - uOriginRel);
+    vec3 dq = uToLocal * d;
+    ray.bq = dot(qb, dq) + uOriginRadius * dq.z;
+    ray.q2 = dot(qb, qb) + 2.0 * uOriginRadius * qb.z;
+    float a, b, g0, g1;
+    if (!clipToShells(ray, tExit - tEnter, a, b, g0, g1)) return 0;
 
     int samples = 0;
     int lastLayer = int(uCells.z) - 1;
     float brickSpan = min(2.0 * BRICK * uMinCell.y * uHeight, 1.5707963);
     vec2 brickTurn = vec2(cos(brickSpan), sin(brickSpan));
-    float t = a;
-    VolumePoint pt;
-    vec3 index;
-    int layer;
-    bool inFront;
-    vec2 front;
+    Front f;
+    f.t = a;
     bool relocate = true;
-    // A step whose far end lies across a wall, left for the outer loop.
-    bool wall = false;
-    float tWall;
-    VolumePoint ptWall;
-    vec3 indexWall;
-    int layerWall;
-    float voxelsWall;
+    bool wall = false;  // a step whose far end lies across a wall, left for the outer loop
+    StepEnd w;
     int steps = 0;
-    // The outer loop handles what is rare: the gap below the bottom, and walls.
+    // The outer loop handles what is rare: the gap below the bottom, and walls. The inner loop
+    // holds the common step, jumps over invisible layers included.
     for (int round = 0; round < 16; ++round) {
         if (wall) {
-            // The inside end's value over the inside part, the crossing found by the secant of
-            // the coordinate that leaves [0, 1] (lon and lat are all but linear over a step).
-            vec2 back = inFront ? vec2(0.0) : classifyIndex(indexWall);
-            vec2 inner = inFront ? pt.uvs.xy : ptWall.uvs.xy;
-            vec2 outer = inFront ? ptWall.uvs.xy : pt.uvs.xy;
-            vec2 edge = clamp(outer, 0.0, 1.0);
-            vec2 span = outer - inner;
-            vec2 f = vec2(abs(span.x) > 1e-12 ? (edge.x - inner.x) / span.x : 1.0,
-                          abs(span.y) > 1e-12 ? (edge.y - inner.y) / span.y : 1.0);
-            vec2 v = inFront ? front : back;
-            addSegment(v, v, voxelsWall * clamp(min(f.x, f.y), 0.0, 1.0), acc);
+            f = crossWall(f, w, acc);
             ++samples;
-            t = tWall;
-            pt = ptWall;
-            index = indexWall;
-            layer = layerWall;
-            inFront = !inFront;
-            front = back;
             wall = false;
         }
-        if (t >= g0 && t < g1) {
-            t = g1;
+        if (f.t >= g0 && f.t < g1) {
+            f.t = g1;
             relocate = true;
         }
-        float tEnd = t < g0 ? g0 : b;
-        if (t >= tEnd || (uEarlyStop != 0 && acc.a >= OPAQUE)) break;
+        float tEnd = f.t < g0 ? g0 : b;
+        if (f.t >= tEnd || opaque(acc)) break;
         if (relocate) {
-            pt = locate((tEnter + t) * d);
-            index = indexAt(pt.uvs);
-            layer = clamp(int(floor(index.z)), 0, lastLayer);
-            inFront = insideWalls(pt.uvs);
-            front = inFront ? classifyIndex(index) : vec2(0.0);
+            f = frontAt(ray, f.t, lastLayer);
             relocate = false;
         }
         for (; steps < MAX_STEPS; ++steps) {
-            // Where the step may go: in a layer that may hold something visible, to the next
-            // level (down through the layer's bottom before the ray's closest approach to the
-            // centre, up through its top after) and at most uStepVoxels cells sideways. In one
-            // that holds nothing within a brick sideways, on to
-            // the next layer that may, or as far as the ray stays within that brick: that
-            // segment adds nothing.
-            bool down = t < -bq;
-            vec3 cell = cellSize(pt.uvs) * metresPerUnit(pt);
-            float upward = abs(dot(d, pt.up));
-            float across = sqrt(max(1.0 - upward * upward, 0.0));
-            float cap = uStepVoxels * min(cell.x, cell.y) / max(across, 1e-6);
-            int level = down ? layer : layer + 1;
-            bool visible = true;
-#ifdef SKIPPING
-            uvec2 nearest = texelFetch(uNearestVisible, ivec3(columnOf(index), layer), 0).rg;
-            int next = int(down ? nearest.x : nearest.y);
-            visible = !inFront || next == layer;
-            if (!visible) {
-                // Its top level going down, its bottom going up; none: out of the shells.
-                level = next == 0xFFFF ? (down ? -1 : lastLayer + 2) : (down ? next + 1 : next);
-                cap = sidewaysReach(pt, d, brickTurn);
-            }
-#endif
-            float lo, hi;
-            bool hit = level >= 0 && level <= lastLayer + 1 &&
-                       roots(bq, q2 + levelC(clamp(level, 0, lastLayer + 1)), lo, hi);
-            // Down and the level not reached: the ray turns first, at its closest approach.
-            bool reaches = down ? hit && lo > t : hit;
-            float tLevel = down ? (reaches ? lo : -bq) : (hit ? hi : tEnd);
-            // Nor across a cell face sideways: the data's interpolation kinks there too.
-            int faceAxis;
-            float face;
-            float tFace = visible ? nextFace(pt, index, d, t, faceAxis, face) : 3.0e38;
-            float tNext = min(min(min(tLevel, tFace), t + cap), tEnd);
-            bool onLevel = reaches && tLevel <= tNext;
-            bool onFace = tFace <= tNext;
-            VolumePoint end = locate((tEnter + tNext) * d);
-            vec3 endIndex = indexAt(end.uvs);
-            if (onLevel) endIndex.z = float(level);
-            if (onFace && faceAxis == 0) endIndex.x = face;
-            if (onFace && faceAxis == 1) endIndex.y = face;
-            int endLayer = clamp(onLevel ? (down ? level - 1 : level) : int(floor(endIndex.z)), 0,
-                                 lastLayer);
-            bool inEnd = insideWalls(end.uvs);
-            float voxels = visible ? length(indexDelta(index, endIndex)) : 0.0;
-            if (inEnd != inFront) {
+            bool visible;
+            StepEnd e = stepFrom(f, ray, tEnd, brickTurn, lastLayer, visible);
+            if (e.inside != f.inside) {
                 wall = true;
-                tWall = tNext;
-                ptWall = end;
-                indexWall = endIndex;
-                layerWall = endLayer;
-                voxelsWall = voxels;
+                w = e;
                 break;
             }
-            vec2 back = inEnd ? classifyIndex(endIndex) : vec2(0.0);
-            if (inEnd) addSegment(front, back, voxels, acc);
-            samples += visible && inEnd ? 1 : 0;
-            t = tNext;
-            pt = end;
-            index = endIndex;
-            layer = endLayer;
-            front = back;
-            if (t >= tEnd || (uEarlyStop != 0 && acc.a >= OPAQUE)) break;
+            vec2 back = e.inside ? classifyIndex(e.index) : vec2(0.0);
+            if (e.inside) addSegment(f.value, back, e.voxels, acc);
+            samples += visible && e.inside ? 1 : 0;
+            f = Front(e.t, e.pt, e.index, e.layer, e.inside, back);
+            if (f.t >= tEnd || opaque(acc)) break;
         }
     }
     return samples;
