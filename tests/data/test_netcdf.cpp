@@ -1,5 +1,5 @@
 // The CF NetCDF reader on files written by ncgen from tests/data/netcdf/*.cdl (each convention
-// DATA.md lists) and on the two real files Debian ships. Expected values come from the CDL
+// docs/DATA.md lists) and on the two real files Debian ships. Expected values come from the CDL
 // sources and from ncdump, never from the reader itself.
 #include <unistd.h>
 #include <algorithm>
@@ -256,4 +256,13 @@ TEST_CASE("pressure levels take their height from geopotential where the file ha
   bool said = false;
   for (const auto& w : d->warnings()) said = said || w.find("geopotential") != std::string::npos;
   CHECK(said);
+}
+
+TEST_CASE("a time origin too large for any integer labels steps by value, never throws",
+          "[data][netcdf]") {
+  const auto d = open(generate("huge_year", "classic"));
+  REQUIRE(d->time().size() == 2);
+  // Not a date (the year does not fit): the raw values with the file's units.
+  REQUIRE(d->timeLabels()[1].find("hours since 99999999999999999999") != std::string::npos);
+  REQUIRE(d->timeLabels()[1].rfind("6 ", 0) == 0);
 }

@@ -18,6 +18,8 @@
 #include "classic_header.hpp"
 #include "netcdf_reader.hpp"
 
+#include "atmoglobe/core/parse.hpp"
+
 namespace atmo::data {
 
 namespace {
@@ -667,18 +669,30 @@ class NetcdfDataset final : public Dataset {
       double unitSeconds = 0.0;
       long long originDays = 0;
       double originSeconds = 0.0;
+      // A date no number can hold (a year of 20 digits) is not a CF origin: the values are
+      // labelled with their units instead.
+      std::optional<long long> year, month, day;
+      std::optional<double> hours, minutes, seconds;
       if (std::regex_search(a.units, m, since)) {
+        year = parseInteger(m[2].str());
+        month = parseInteger(m[3].str());
+        day = parseInteger(m[4].str());
+        const auto clock = [&](int i) -> std::optional<double> {
+          return m[i].matched ? parseNumber(m[i].str()) : 0.0;
+        };
+        hours = clock(5);
+        minutes = clock(6);
+        seconds = clock(7);
+      }
+      if (year && month && day && hours && minutes && seconds && std::abs(*year) < 1000000) {
         const std::string unit = m[1].str();
         unitSeconds = unit == "second" || unit == "sec"               ? 1.0
                       : unit == "minute" || unit == "min"             ? 60.0
                       : unit == "hour" || unit == "hr" || unit == "h" ? 3600.0
                       : unit == "day"                                 ? 86400.0
                                                                       : 0.0;
-        originDays = daysFromCivil(std::stoll(m[2].str()), unsigned(std::stoul(m[3].str())),
-                                   unsigned(std::stoul(m[4].str())));
-        originSeconds = (m[5].matched ? std::stod(m[5].str()) * 3600.0 : 0.0) +
-                        (m[6].matched ? std::stod(m[6].str()) * 60.0 : 0.0) +
-                        (m[7].matched ? std::stod(m[7].str()) : 0.0);
+        originDays = daysFromCivil(*year, unsigned(*month), unsigned(*day));
+        originSeconds = *hours * 3600.0 + *minutes * 60.0 + *seconds;
       }
       for (double t : a.values) {
         if (unitSeconds > 0.0) {

@@ -10,6 +10,7 @@
 #include <unordered_set>
 #include <sstream>
 
+#include "atmoglobe/core/parse.hpp"
 #include "gl_internal.hpp"
 
 namespace atmo::gl {
@@ -171,8 +172,8 @@ std::string mapShaderLog(const std::string& log, const std::vector<std::string>&
   std::istringstream in(log);
   std::string line, out;
   auto fileName = [&](const std::string& number) {
-    const std::size_t i = std::stoul(number);
-    return i < files.size() ? files[i] : number;
+    const auto i = parseInteger(number);  // a driver's log: never trusted to fit
+    return i && *i >= 0 && std::size_t(*i) < files.size() ? files[std::size_t(*i)] : number;
   };
   while (std::getline(in, line)) {
     std::smatch m;
