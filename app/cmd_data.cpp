@@ -98,7 +98,7 @@ nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json v
       {"variables", variables},
   };
   if (const auto& r = d.verticalResampling()) {
-    // The error of putting column-dependent levels on one vertical axis (DATA.md).
+    // The error of putting column-dependent levels on one vertical axis (docs/DATA.md).
     j["axes"]["vertical"]["resampling"] = {{"method", r->method},
                                            {"variable", r->variable},
                                            {"rms", r->rms},

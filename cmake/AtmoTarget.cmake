@@ -12,7 +12,7 @@ function(atmo_target_settings target)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     target_compile_options(${target} PRIVATE -Wno-restrict)
   endif()
-  # A double never becomes a float without a visible cast (CONVENTIONS.md rule 5).
+  # A double never becomes a float without a visible cast (docs/ARCHITECTURE.md, convention 5).
   target_compile_definitions(${target} PUBLIC GLM_FORCE_EXPLICIT_CTOR GLM_FORCE_XYZW_ONLY)
   if(ATMO_ASAN)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)

@@ -1,5 +1,5 @@
 // Isabel raw bricks: one file per variable per hour, VARfNN.bin or VARfNN.bin.gz, each
-// nx·ny·nz big-endian float32 with x fastest, 1.0e35 below the ground (DATA.md).
+// nx·ny·nz big-endian float32 with x fastest, 1.0e35 below the ground (docs/DATA.md).
 #include <fmt/format.h>
 #include <zlib.h>
 #include <algorithm>

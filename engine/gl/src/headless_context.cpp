@@ -92,7 +92,7 @@ Result<std::unique_ptr<HeadlessContext>> HeadlessContext::create(bool debug) {
   if (gladLoaderLoadEGL(EGL_NO_DISPLAY) == 0)
     return makeError("headless OpenGL: libEGL.so.1 not found (install libegl1 and libegl-mesa0)");
   // Before a display exists glad leaves the EGL 1.5 eglGetPlatformDisplay unresolved, so the
-  // EXT entry point is the one to use (TOOLCHAIN.md).
+  // EXT entry point is the one to use (docs/DEVELOPING.md, "Headless GL").
   if (eglGetPlatformDisplayEXT == nullptr)
     return makeError("headless OpenGL: EGL lacks EGL_EXT_platform_base");
 

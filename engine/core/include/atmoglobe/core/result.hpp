@@ -1,6 +1,6 @@
 #pragma once
 /** @file
- * Returned errors for bad input (CONVENTIONS.md rule 7): a missing file, bad data or a shader that
+ * Returned errors for bad input (docs/ARCHITECTURE.md, convention 7): a missing file, bad data or a shader that
  * does not compile comes back as a Result holding a one-line message that names the thing and what
  * was expected. Programmer mistakes are asserts, not Results.
  */

@@ -1,6 +1,6 @@
 #pragma once
 /** @file
- * Hurricane Isabel (IEEE Visualization 2004 contest), as DATA.md describes it: the grid, the
+ * Hurricane Isabel (IEEE Visualization 2004 contest), as docs/DATA.md describes it: the grid, the
  * variables and their ranges, the raw brick format, and the built-in synthetic storm on that grid.
  */
 #include <filesystem>
@@ -20,7 +20,7 @@ inline constexpr std::size_t kSteps = 48;
 /** @brief The value Isabel stores in below-ground voxels. */
 inline constexpr float kBelowGround = 1.0e35f;
 
-/** @brief One Isabel variable with its units and value range (DATA.md). */
+/** @brief One Isabel variable with its units and value range (docs/DATA.md). */
 struct VariableInfo {
   const char* name;
   const char* longName;

@@ -2,7 +2,7 @@
 /** @file
  * The Earth model every layer shares: one sphere, so terrain, imagery, vectors and volume align
  * exactly. Earth-centred Cartesian axes: +x at (lon 0, lat 0), +y at (lon 90°E, lat 0), +z north.
- * Vertical exaggeration k draws a point of height h at radius R + h·k (ARCHITECTURE.md, Eq. 3).
+ * Vertical exaggeration k draws a point of height h at radius R + h·k (the paper's Eq. 3; docs/RENDERING.md, "The mapping").
  */
 #include <glm/vec3.hpp>
 #include <numbers>

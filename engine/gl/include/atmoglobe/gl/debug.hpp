@@ -1,5 +1,5 @@
 #pragma once
-/** @file GL errors are seen (CONVENTIONS.md rule 8): KHR_debug messages go to the log. */
+/** @file GL errors are seen (docs/ARCHITECTURE.md, convention 8): KHR_debug messages go to the log. */
 #include <cstdint>
 
 namespace atmo::gl {

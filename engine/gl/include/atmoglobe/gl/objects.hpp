@@ -1,6 +1,6 @@
 #pragma once
 /** @file
- * One GL object, one move-only RAII class (CONVENTIONS.md rule 3): copy deleted, move zeroes the
+ * One GL object, one move-only RAII class (docs/ARCHITECTURE.md, convention 3): copy deleted, move zeroes the
  * name, destructor deletes; objects are created with GL 4.5 DSA (glCreate*). No GL header and no
  * bare GLuint leaves this module: callers use the enums and methods below.
  */

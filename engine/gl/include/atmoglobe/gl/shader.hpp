@@ -1,6 +1,6 @@
 #pragma once
 /** @file
- * Shaders are files (CONVENTIONS.md rule 9): loaded from shaders/, with a small `#include "x"`
+ * Shaders are files (docs/ARCHITECTURE.md, convention 9): loaded from shaders/, with a small `#include "x"`
  * preprocessor, variants by `#define`, and compiler logs mapped back to the real file and line.
  */
 #include <filesystem>

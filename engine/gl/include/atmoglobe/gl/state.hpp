@@ -1,6 +1,6 @@
 #pragma once
 /** @file
- * GL state has one owner (CONVENTIONS.md rule 4): each pass states the fixed-function state it
+ * GL state has one owner (docs/ARCHITECTURE.md, convention 4): each pass states the fixed-function state it
  * needs as a PipelineState and applies it through the StateCache, which changes only what differs.
  * Nothing assumes what the previous pass left behind. Code outside the engine that touches GL
  * (ImGui's backend) must be followed by invalidate().
