@@ -15,7 +15,10 @@
 #include <sstream>
 
 #include "atmoglobe/data/dataset.hpp"
+#include "cf_units.hpp"
 #include "classic_header.hpp"
+#include "netcdf_common.hpp"
+#include "netcdf_hybrid.hpp"
 #include "netcdf_reader.hpp"
 
 #include "atmoglobe/core/parse.hpp"
@@ -23,132 +26,6 @@
 namespace atmo::data {
 
 namespace {
-
-enum class Role { None, Lon, Lat, Vertical, Time };
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return s;
-}
-
-std::optional<std::string> textAttribute(int group, int var, const char* name) {
-  nc_type type;
-  std::size_t len = 0;
-  if (nc_inq_att(group, var, name, &type, &len) != NC_NOERR || type != NC_CHAR) return std::nullopt;
-  std::string s(len, '\0');
-  if (nc_get_att_text(group, var, name, s.data()) != NC_NOERR) return std::nullopt;
-  while (!s.empty() && (s.back() == '\0' || s.back() == ' ')) s.pop_back();
-  return s;
-}
-
-std::vector<double> numberAttribute(int group, int var, const char* name) {
-  nc_type type;
-  std::size_t len = 0;
-  if (nc_inq_att(group, var, name, &type, &len) != NC_NOERR || type == NC_CHAR ||
-      type == NC_STRING || len == 0)
-    return {};
-  std::vector<double> v(len);
-  if (nc_get_att_double(group, var, name, v.data()) != NC_NOERR) return {};
-  return v;
-}
-
-// Standard atmosphere (US 1976) pressure → geometric-ish (geopotential) altitude, metres.
-double pressureToAltitude(double pa) {
-  struct Layer {
-    double baseH, baseP, baseT, lapse;
-  };
-  static const Layer layers[] = {{0.0, 101325.0, 288.15, -0.0065},
-                                 {11000.0, 22632.06, 216.65, 0.0},
-                                 {20000.0, 5474.889, 216.65, 0.001},
-                                 {32000.0, 868.0187, 228.65, 0.0028},
-                                 {47000.0, 110.9063, 270.65, 0.0}};
-  constexpr double g0 = 9.80665, R = 287.053;
-  const Layer* l = &layers[0];
-  for (const auto& layer : layers)
-    if (pa <= layer.baseP) l = &layer;
-  if (l->lapse == 0.0) return l->baseH + R * l->baseT / g0 * std::log(l->baseP / pa);
-  return l->baseH + l->baseT / l->lapse * (std::pow(pa / l->baseP, -R * l->lapse / g0) - 1.0);
-}
-
-// Days from 1970-01-01 to a proleptic Gregorian date (Howard Hinnant's algorithm).
-long long daysFromCivil(long long y, unsigned m, unsigned d) {
-  y -= m <= 2;
-  const long long era = (y >= 0 ? y : y - 399) / 400;
-  const unsigned yoe = unsigned(y - era * 400);
-  const unsigned doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return era * 146097 + static_cast<long long>(doe) - 719468;
-}
-
-std::string isoFromSeconds(double secondsSinceEpoch) {
-  const long long total = static_cast<long long>(std::floor(secondsSinceEpoch));
-  long long days = total >= 0 ? total / 86400 : -((-total + 86399) / 86400);
-  long long rest = total - days * 86400;
-  // civil from days
-  days += 719468;
-  const long long era = (days >= 0 ? days : days - 146096) / 146097;
-  const unsigned doe = unsigned(days - era * 146097);
-  const unsigned yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-  long long y = static_cast<long long>(yoe) + era * 400;
-  const unsigned doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-  const unsigned mp = (5 * doy + 2) / 153;
-  const unsigned d = doy - (153 * mp + 2) / 5 + 1;
-  const unsigned m = mp < 10 ? mp + 3 : mp - 9;
-  y += m <= 2;
-  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}Z", y, m, d, rest / 3600, (rest / 60) % 60,
-                     rest % 60);
-}
-
-struct AxisInfo {
-  Role role = Role::None;
-  int dim = -1;
-  std::string name;
-  std::vector<double> values;  // file units
-  std::string units;
-  bool positiveDown = false;
-  int group = -1, var = -1;  // the coordinate variable
-  std::string standardName, formulaTerms;
-};
-
-// Finds variable @p name in @p group or, failing that, its ancestors.
-bool findVariable(int group, const std::string& name, int& foundGroup, int& foundVar) {
-  for (int g = group;;) {
-    if (nc_inq_varid(g, name.c_str(), &foundVar) == NC_NOERR) {
-      foundGroup = g;
-      return true;
-    }
-    int parent = -1;
-    if (nc_inq_grp_parent(g, &parent) != NC_NOERR) return false;
-    g = parent;
-  }
-}
-
-// Linear interpolation of a column given at ascending heights zFrom onto heights zTo. Outside
-// the column by up to half its end cell the end cell's line is extended; beyond, NaN (no data
-// there: below the ground or above the model top).
-void interpolateColumn(const std::vector<double>& zFrom, const std::vector<double>& vFrom,
-                       const std::vector<double>& zTo, std::vector<double>& out) {
-  const std::size_t n = zFrom.size();
-  out.assign(zTo.size(), std::numeric_limits<double>::quiet_NaN());
-  for (std::size_t m = 0; m < zTo.size(); ++m) {
-    const double z = zTo[m];
-    if (z <= zFrom[0]) {
-      const double cell = zFrom[1] - zFrom[0];
-      if (zFrom[0] - z <= 0.5 * cell) out[m] = vFrom[0] + (z - zFrom[0]) / cell * (vFrom[1] - vFrom[0]);
-      continue;
-    }
-    if (z >= zFrom[n - 1]) {
-      const double cell = zFrom[n - 1] - zFrom[n - 2];
-      if (z - zFrom[n - 1] <= 0.5 * cell)
-        out[m] = vFrom[n - 1] + (z - zFrom[n - 1]) / cell * (vFrom[n - 1] - vFrom[n - 2]);
-      continue;
-    }
-    const std::size_t k = std::size_t(std::upper_bound(zFrom.begin(), zFrom.end(), z) - zFrom.begin());
-    const double t = (z - zFrom[k - 1]) / (zFrom[k] - zFrom[k - 1]);
-    out[m] = vFrom[k - 1] + t * (vFrom[k] - vFrom[k - 1]);  // NaN at either end stays NaN
-  }
-}
 
 class NetcdfDataset final : public Dataset {
  public:
@@ -246,7 +123,7 @@ class NetcdfDataset final : public Dataset {
     if (hybrid_ && !hybridOff_) {
       auto ps = readSurfacePressure(step);
       if (!ps) return ps.error();
-      resampleHybrid(f, ps.value(), false);
+      hybrid_->resample(f, ps.value(), vertical_.values, flip_[2], false);
     }
     return f;
   }
@@ -273,11 +150,7 @@ class NetcdfDataset final : public Dataset {
   NetcdfDataset() = default;
 
   // A NetCDF-C call that must succeed: its status, as an error naming the file and the call.
-  Status nc(int status, const char* call) const {
-    if (status == NC_NOERR) return Ok{};
-    return makeError(fmt::format("{}: corrupt or unreadable NetCDF metadata ({}: {})", source_,
-                                 call, nc_strerror(status)));
-  }
+  Status nc(int status, const char* call) const { return ncStatus(status, source_, call); }
 
   // Finds the group holding the data: the first (depth first) with a variable of at least
   // @p minDims dimensions; -1 when there is none.
@@ -618,9 +491,10 @@ class NetcdfDataset final : public Dataset {
     const std::string u = vert.units;
     std::vector<double> alt;
     if (vert.standardName == "atmosphere_hybrid_sigma_pressure_coordinate") {
-      auto h = setupHybrid(vert, all);
+      auto h = HybridLevels::open(source_, vert, all);
       if (!h) return h.error();
-      alt = h.value();
+      alt = h->fixedAltitudes();
+      hybrid_ = std::move(h.value());
       verticalKind_ = VerticalKind::Hybrid;
     } else if (u == "pa" || u == "hpa" || u == "mbar" || u == "millibar" || u == "mb" || u == "kpa") {
       const double toPa = u == "pa" ? 1.0 : u == "kpa" ? 1000.0 : 100.0;
@@ -661,190 +535,20 @@ class NetcdfDataset final : public Dataset {
   void readTime(const std::map<int, AxisInfo>& all) {
     for (const auto& [dim, a] : all) {
       if (a.role != Role::Time) continue;
-      time_.name = a.name;
-      time_.units = "s";
-      static const std::regex since(
-          R"(^\s*(\w+?)s?\s+since\s+(-?\d+)-(\d+)-(\d+)(?:[ T](\d+):(\d+)(?::(\d+(?:\.\d*)?))?)?)");
-      std::smatch m;
-      double unitSeconds = 0.0;
-      long long originDays = 0;
-      double originSeconds = 0.0;
-      // A date no number can hold (a year of 20 digits) is not a CF origin: the values are
-      // labelled with their units instead.
-      std::optional<long long> year, month, day;
-      std::optional<double> hours, minutes, seconds;
-      if (std::regex_search(a.units, m, since)) {
-        year = parseInteger(m[2].str());
-        month = parseInteger(m[3].str());
-        day = parseInteger(m[4].str());
-        const auto clock = [&](int i) -> std::optional<double> {
-          return m[i].matched ? parseNumber(m[i].str()) : 0.0;
-        };
-        hours = clock(5);
-        minutes = clock(6);
-        seconds = clock(7);
-      }
-      if (year && month && day && hours && minutes && seconds && std::abs(*year) < 1000000) {
-        const std::string unit = m[1].str();
-        unitSeconds = unit == "second" || unit == "sec"               ? 1.0
-                      : unit == "minute" || unit == "min"             ? 60.0
-                      : unit == "hour" || unit == "hr" || unit == "h" ? 3600.0
-                      : unit == "day"                                 ? 86400.0
-                                                                      : 0.0;
-        originDays = daysFromCivil(*year, unsigned(*month), unsigned(*day));
-        originSeconds = *hours * 3600.0 + *minutes * 60.0 + *seconds;
-      }
-      for (double t : a.values) {
-        if (unitSeconds > 0.0) {
-          const double s = t * unitSeconds;
-          time_.values.push_back(s);
-          timeLabels_.push_back(isoFromSeconds(double(originDays) * 86400.0 + originSeconds + s));
-        } else {
-          time_.values.push_back(t);
-          timeLabels_.push_back(fmt::format("{} {}", t, a.units));
-        }
-      }
-      time_.classify();
+      TimeAxis t = cfTimeAxis(a.name, a.units, a.values);
+      time_ = std::move(t.axis);
+      timeLabels_ = std::move(t.labels);
       break;
     }
     if (time_.values.empty()) {
       time_.values = {0.0};
       timeLabels_ = {"(no time axis)"};
     }
-
-  }
-
-  // Hybrid sigma-pressure levels: p(k) = a(k)·p0 + b(k)·ps (or ap(k) + b(k)·ps), per column.
-  struct Hybrid {
-    std::vector<double> a, b;  // file level order; a already multiplied by p0
-    int psGroup = -1, psVar = -1;
-    std::vector<Role> psRoles;           // per dimension of ps, in the file's order
-    std::vector<std::size_t> psLengths;  // their lengths
-    double psScale = 1.0, psOffset = 0.0;
-  };
-
-  Result<std::vector<double>> setupHybrid(const AxisInfo& vert, const std::map<int, AxisInfo>& all) {
-    std::map<std::string, std::string> terms;
-    static const std::regex term(R"((\w+)\s*:\s*(\w+))");
-    for (std::sregex_iterator it(vert.formulaTerms.begin(), vert.formulaTerms.end(), term), end;
-         it != end; ++it)
-      terms[lower((*it)[1].str())] = (*it)[2].str();
-    const bool apForm = terms.count("ap") > 0;
-    if (!terms.count("b") || !terms.count("ps") || (!apForm && (!terms.count("a") || !terms.count("p0"))))
-      return makeError(fmt::format(
-          "{}: hybrid axis '{}' has formula_terms '{}'; expected \"a: A b: B p0: P0 ps: PS\" or "
-          "\"ap: AP b: B ps: PS\"",
-          source_, vert.name, vert.formulaTerms));
-    const std::size_t nz = vert.values.size();
-    auto read1d = [&](const std::string& name) -> Result<std::vector<double>> {
-      int g = -1, v = -1;
-      if (!findVariable(vert.group, name, g, v))
-        return makeError(fmt::format("{}: formula term variable '{}' of '{}' is missing", source_,
-                                     name, vert.name));
-      int nd = 0;
-      if (auto s = nc(nc_inq_varndims(g, v, &nd), "nc_inq_varndims"); !s) return s.error();
-      std::size_t len = 1;
-      if (nd == 1) {
-        int dim = -1;
-        if (auto s = nc(nc_inq_vardimid(g, v, &dim), "nc_inq_vardimid"); !s) return s.error();
-        if (auto s = nc(nc_inq_dimlen(g, dim, &len), "nc_inq_dimlen"); !s) return s.error();
-      }
-      std::vector<double> out(len);
-      if (nd > 1 || nc_get_var_double(g, v, out.data()) != NC_NOERR)
-        return makeError(fmt::format("{}: formula term '{}' is not a 1D or scalar number", source_, name));
-      const auto scale = numberAttribute(g, v, "scale_factor");
-      const auto offset = numberAttribute(g, v, "add_offset");
-      for (double& x : out) x = x * (scale.empty() ? 1.0 : scale[0]) + (offset.empty() ? 0.0 : offset[0]);
-      return out;
-    };
-    Hybrid h;
-    auto a = read1d(apForm ? terms["ap"] : terms["a"]);
-    if (!a) return a.error();
-    auto b = read1d(terms["b"]);
-    if (!b) return b.error();
-    if (a->size() != nz || b->size() != nz)
-      return makeError(fmt::format("{}: hybrid coefficients of '{}' have {} and {} values; the axis "
-                                   "has {} levels", source_, vert.name, a->size(), b->size(), nz));
-    double p0 = 1.0;
-    if (!apForm) {
-      auto p = read1d(terms["p0"]);
-      if (!p) return p.error();
-      p0 = p->at(0);
-    }
-    for (double& x : a.value()) x *= p0;
-    h.a = a.value();
-    h.b = b.value();
-    if (!findVariable(vert.group, terms["ps"], h.psGroup, h.psVar))
-      return makeError(fmt::format("{}: surface pressure '{}' of '{}' is missing", source_,
-                                   terms["ps"], vert.name));
-    int nd = 0;
-    if (auto s = nc(nc_inq_varndims(h.psGroup, h.psVar, &nd), "nc_inq_varndims"); !s)
-      return s.error();
-    std::vector<int> dims(std::size_t(std::max(nd, 0)));
-    if (nd > 0)
-      if (auto s = nc(nc_inq_vardimid(h.psGroup, h.psVar, dims.data()), "nc_inq_vardimid"); !s)
-        return s.error();
-    for (int d : dims) {
-      h.psRoles.push_back(all.count(d) ? all.at(d).role : Role::None);
-      std::size_t len = 0;
-      if (auto s = nc(nc_inq_dimlen(h.psGroup, d, &len), "nc_inq_dimlen"); !s) return s.error();
-      h.psLengths.push_back(len);
-    }
-    const auto count = [&](Role r) { return std::count(h.psRoles.begin(), h.psRoles.end(), r); };
-    if (count(Role::Lon) != 1 || count(Role::Lat) != 1 || count(Role::None) + count(Role::Vertical) > 0)
-      return makeError(fmt::format("{}: surface pressure '{}' must lie on (time,) latitude, "
-                                   "longitude", source_, terms["ps"]));
-    if (auto sc = numberAttribute(h.psGroup, h.psVar, "scale_factor"); !sc.empty()) h.psScale = sc[0];
-    if (auto of = numberAttribute(h.psGroup, h.psVar, "add_offset"); !of.empty()) h.psOffset = of[0];
-    hybrid_ = h;
-    // The fixed axis: the levels' altitudes at the mean surface pressure of the first step.
-    auto ps = readSurfacePressureRaw(0);
-    if (!ps) return ps.error();
-    double mean = 0.0;
-    for (double p : ps.value()) mean += p;
-    mean /= double(ps->size());
-    psReference_ = mean;
-    std::vector<double> alt;
-    for (std::size_t k = 0; k < nz; ++k) alt.push_back(pressureToAltitude(h.a[k] + h.b[k] * mean));
-    return alt;
-  }
-
-  // Surface pressure of a step in the file's own lon/lat order (lon fastest), Pa.
-  Result<std::vector<double>> readSurfacePressureRaw(std::size_t step) const {
-    const Hybrid& h = *hybrid_;
-    std::vector<std::size_t> start(h.psRoles.size(), 0), count(h.psRoles.size(), 1);
-    std::size_t total = 1;
-    int lenLon = 0, lenLat = 0;
-    for (std::size_t i = 0; i < h.psRoles.size(); ++i) {
-      const std::size_t len = h.psLengths[i];
-      if (h.psRoles[i] == Role::Time) {
-        start[i] = std::min(step, len - 1);
-      } else {
-        count[i] = len;
-        total *= len;
-        (h.psRoles[i] == Role::Lon ? lenLon : lenLat) = int(len);
-      }
-    }
-    std::vector<double> raw(total);
-    if (nc_get_vara_double(h.psGroup, h.psVar, start.data(), count.data(), raw.data()) != NC_NOERR)
-      return makeError(fmt::format("{}: reading surface pressure at step {} failed", source_, step));
-    // Into lon-fastest order whatever the file's dimension order.
-    const bool lonFirst = std::find(h.psRoles.begin(), h.psRoles.end(), Role::Lon) <
-                          std::find(h.psRoles.begin(), h.psRoles.end(), Role::Lat);
-    std::vector<double> out(raw.size());
-    for (int j = 0; j < lenLat; ++j)
-      for (int i = 0; i < lenLon; ++i)
-        out[std::size_t(i + lenLon * j)] =
-            raw[std::size_t(lonFirst ? j + lenLat * i : i + lenLon * j)] * h.psScale + h.psOffset;
-    for (double p : out)
-      if (!(p > 0.0) || !std::isfinite(p))
-        return makeError(fmt::format("{}: surface pressure {} Pa at step {} is not positive", source_, p, step));
-    return out;
   }
 
   // Surface pressure in the served orientation (ascending axes, wrap column dropped).
   Result<std::vector<double>> readSurfacePressure(std::size_t step) const {
-    auto raw = readSurfacePressureRaw(step);
+    auto raw = hybrid_->surfacePressure(step);
     if (!raw) return raw.error();
     const std::size_t nx = lon_.size(), ny = lat_.size(), fileNx = nx + (repeatedLon_ ? 1 : 0);
     std::vector<double> out(nx * ny);
@@ -852,27 +556,6 @@ class NetcdfDataset final : public Dataset {
       for (std::size_t i = 0; i < nx; ++i)
         out[i + nx * j] = (*raw)[(flip_[0] ? fileNx - 1 - i : i) + fileNx * (flip_[1] ? ny - 1 - j : j)];
     return out;
-  }
-
-  // Each column from its own hybrid levels onto the fixed axis (or back, for the error).
-  void resampleHybrid(Field& f, const std::vector<double>& ps, bool back) const {
-    const Hybrid& h = *hybrid_;
-    const std::size_t nx = f.nx, ny = f.ny, nz = f.nz;
-    std::vector<double> native(nz), values(nz), out;
-    for (std::size_t j = 0; j < ny; ++j) {
-      for (std::size_t i = 0; i < nx; ++i) {
-        for (std::size_t k = 0; k < nz; ++k) {
-          const std::size_t kn = flip_[2] ? nz - 1 - k : k;
-          native[k] = pressureToAltitude(h.a[kn] + h.b[kn] * ps[i + nx * j]);
-          values[k] = double(f.values[i + nx * (j + ny * k)]);
-        }
-        if (back)
-          interpolateColumn(vertical_.values, values, native, out);
-        else
-          interpolateColumn(native, values, vertical_.values, out);
-        for (std::size_t k = 0; k < nz; ++k) f.values[i + nx * (j + ny * k)] = float(out[k]);
-      }
-    }
   }
 
   // What resampling costs: each column of the first variable at step 0 to the fixed axis and
@@ -889,7 +572,7 @@ class NetcdfDataset final : public Dataset {
     hybridOff_ = false;
     if (!original) return original.error();
     Field back = resampled.value();
-    resampleHybrid(back, ps.value(), true);
+    hybrid_->resample(back, ps.value(), vertical_.values, flip_[2], true);
     double sum = 0.0, worst = 0.0, lo = 1e300, hi = -1e300;
     std::size_t n = 0;
     for (std::size_t i = 0; i < back.values.size(); ++i) {
@@ -906,7 +589,7 @@ class NetcdfDataset final : public Dataset {
     r.method = fmt::format("hybrid sigma-pressure levels resampled per column onto {} fixed "
                            "altitudes (their heights at the mean surface pressure {:.1f} hPa, US "
                            "standard atmosphere), linear in height",
-                           vertical_.size(), psReference_ / 100.0);
+                           vertical_.size(), hybrid_->referencePressure() / 100.0);
     r.variable = name;
     r.rms = n > 0 ? std::sqrt(sum / double(n)) : 0.0;
     r.max = worst;
@@ -977,8 +660,7 @@ class NetcdfDataset final : public Dataset {
     return Ok{};
   }
 
-  std::optional<Hybrid> hybrid_;
-  double psReference_ = 101325.0;
+  std::optional<HybridLevels> hybrid_;
   bool hybridOff_ = false;  // reads native levels (to measure the resampling error)
 
   int ncid_ = -1;

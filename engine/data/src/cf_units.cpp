@@ -1,0 +1,147 @@
+#include "cf_units.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <regex>
+
+#include "atmoglobe/core/parse.hpp"
+
+namespace atmo::data {
+
+namespace {
+
+// Days from 1970-01-01 to a proleptic Gregorian date (Howard Hinnant's algorithm).
+long long daysFromCivil(long long y, unsigned m, unsigned d) {
+  y -= m <= 2;
+  const long long era = (y >= 0 ? y : y - 399) / 400;
+  const unsigned yoe = unsigned(y - era * 400);
+  const unsigned doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
+  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  return era * 146097 + static_cast<long long>(doe) - 719468;
+}
+
+std::string isoFromSeconds(double secondsSinceEpoch) {
+  const long long total = static_cast<long long>(std::floor(secondsSinceEpoch));
+  long long days = total >= 0 ? total / 86400 : -((-total + 86399) / 86400);
+  long long rest = total - days * 86400;
+  // civil from days
+  days += 719468;
+  const long long era = (days >= 0 ? days : days - 146096) / 146097;
+  const unsigned doe = unsigned(days - era * 146097);
+  const unsigned yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  long long y = static_cast<long long>(yoe) + era * 400;
+  const unsigned doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const unsigned mp = (5 * doy + 2) / 153;
+  const unsigned d = doy - (153 * mp + 2) / 5 + 1;
+  const unsigned m = mp < 10 ? mp + 3 : mp - 9;
+  y += m <= 2;
+  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}Z", y, m, d, rest / 3600, (rest / 60) % 60,
+                     rest % 60);
+}
+
+// Seconds per CF time unit; 0 for one this reader does not know (months and years are not
+// fixed lengths).
+double unitSeconds(const std::string& unit) {
+  return unit == "second" || unit == "sec"               ? 1.0
+         : unit == "minute" || unit == "min"             ? 60.0
+         : unit == "hour" || unit == "hr" || unit == "h" ? 3600.0
+         : unit == "day"                                 ? 86400.0
+                                                         : 0.0;
+}
+
+}  // namespace
+
+// Standard atmosphere (US 1976) pressure → geometric-ish (geopotential) altitude, metres.
+double pressureToAltitude(double pa) {
+  struct Layer {
+    double baseH, baseP, baseT, lapse;
+  };
+  static const Layer layers[] = {{0.0, 101325.0, 288.15, -0.0065},
+                                 {11000.0, 22632.06, 216.65, 0.0},
+                                 {20000.0, 5474.889, 216.65, 0.001},
+                                 {32000.0, 868.0187, 228.65, 0.0028},
+                                 {47000.0, 110.9063, 270.65, 0.0}};
+  constexpr double g0 = 9.80665, R = 287.053;
+  const Layer* l = &layers[0];
+  for (const auto& layer : layers)
+    if (pa <= layer.baseP) l = &layer;
+  if (l->lapse == 0.0) return l->baseH + R * l->baseT / g0 * std::log(l->baseP / pa);
+  return l->baseH + l->baseT / l->lapse * (std::pow(pa / l->baseP, -R * l->lapse / g0) - 1.0);
+}
+
+// Beyond half an end cell there is no data: below the ground or above the model top.
+void interpolateColumn(const std::vector<double>& zFrom, const std::vector<double>& vFrom,
+                       const std::vector<double>& zTo, std::vector<double>& out) {
+  const std::size_t n = zFrom.size();
+  out.assign(zTo.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t m = 0; m < zTo.size(); ++m) {
+    const double z = zTo[m];
+    if (z <= zFrom[0]) {
+      const double cell = zFrom[1] - zFrom[0];
+      if (zFrom[0] - z <= 0.5 * cell)
+        out[m] = vFrom[0] + (z - zFrom[0]) / cell * (vFrom[1] - vFrom[0]);
+      continue;
+    }
+    if (z >= zFrom[n - 1]) {
+      const double cell = zFrom[n - 1] - zFrom[n - 2];
+      if (z - zFrom[n - 1] <= 0.5 * cell)
+        out[m] = vFrom[n - 1] + (z - zFrom[n - 1]) / cell * (vFrom[n - 1] - vFrom[n - 2]);
+      continue;
+    }
+    const std::size_t k =
+        std::size_t(std::upper_bound(zFrom.begin(), zFrom.end(), z) - zFrom.begin());
+    const double t = (z - zFrom[k - 1]) / (zFrom[k] - zFrom[k - 1]);
+    out[m] = vFrom[k - 1] + t * (vFrom[k] - vFrom[k - 1]);  // NaN at either end stays NaN
+  }
+}
+
+TimeAxis cfTimeAxis(const std::string& name, const std::string& units,
+                    const std::vector<double>& values) {
+  static const std::regex since(
+      R"(^\s*(\w+?)s?\s+since\s+(-?\d+)-(\d+)-(\d+)(?:[ T](\d+):(\d+)(?::(\d+(?:\.\d*)?))?)?)");
+  TimeAxis out;
+  out.axis.name = name;
+  out.axis.units = "s";
+  std::smatch m;
+  double perUnit = 0.0;
+  long long originDays = 0;
+  double originSeconds = 0.0;
+  // A date no number can hold (a year of 20 digits) is not a CF origin: the values are
+  // labelled with their units instead.
+  std::optional<long long> year, month, day;
+  std::optional<double> hours, minutes, seconds;
+  if (std::regex_search(units, m, since)) {
+    year = parseInteger(m[2].str());
+    month = parseInteger(m[3].str());
+    day = parseInteger(m[4].str());
+    const auto clock = [&](int i) -> std::optional<double> {
+      return m[i].matched ? parseNumber(m[i].str()) : 0.0;
+    };
+    hours = clock(5);
+    minutes = clock(6);
+    seconds = clock(7);
+  }
+  if (year && month && day && hours && minutes && seconds && std::abs(*year) < 1000000) {
+    perUnit = unitSeconds(m[1].str());
+    originDays = daysFromCivil(*year, unsigned(*month), unsigned(*day));
+    originSeconds = *hours * 3600.0 + *minutes * 60.0 + *seconds;
+  }
+  for (double t : values) {
+    if (perUnit > 0.0) {
+      const double s = t * perUnit;
+      out.axis.values.push_back(s);
+      out.labels.push_back(isoFromSeconds(double(originDays) * 86400.0 + originSeconds + s));
+    } else {
+      out.axis.values.push_back(t);
+      out.labels.push_back(fmt::format("{} {}", t, units));
+    }
+  }
+  out.axis.classify();
+  return out;
+}
+
+}  // namespace atmo::data

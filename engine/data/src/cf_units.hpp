@@ -1,0 +1,33 @@
+#pragma once
+// Private to engine/data: the physical conventions the CF reader applies: the US standard
+// atmosphere for pressure levels, column interpolation for column-dependent levels, and CF
+// time units to ISO dates.
+#include <string>
+#include <vector>
+
+#include "atmoglobe/data/dataset.hpp"
+
+namespace atmo::data {
+
+/** Pressure (Pa) → altitude (m) in the US standard atmosphere 1976. */
+double pressureToAltitude(double pa);
+/**
+ * Linear interpolation of a column given at ascending heights zFrom onto heights zTo. Outside
+ * the column by up to half its end cell the end cell's line is extended; beyond, NaN.
+ */
+void interpolateColumn(const std::vector<double>& zFrom, const std::vector<double>& vFrom,
+                       const std::vector<double>& zTo, std::vector<double>& out);
+
+/** A time axis in seconds and a label per step. */
+struct TimeAxis {
+  Axis axis;
+  std::vector<std::string> labels;
+};
+/**
+ * CF time: "UNIT since DATE[ TIME]" (second, minute, hour, day) gives seconds and ISO labels;
+ * anything else (or a date no number can hold) keeps the values, labelled with their units.
+ */
+TimeAxis cfTimeAxis(const std::string& name, const std::string& units,
+                    const std::vector<double>& values);
+
+}  // namespace atmo::data

@@ -1,0 +1,44 @@
+#pragma once
+// Private to engine/data: CF hybrid sigma-pressure levels (atmosphere_hybrid_sigma_pressure_
+// coordinate), p(k) = a(k)·p0 + b(k)·ps or ap(k) + b(k)·ps, whose heights differ per column. The
+// reader serves them on one fixed axis (each level's altitude at the first step's mean surface
+// pressure) and resamples each column onto it.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/data/dataset.hpp"
+#include "netcdf_common.hpp"
+
+namespace atmo::data {
+
+class HybridLevels {
+ public:
+  /** Reads the formula terms of axis @p vert of file @p source (errors name both). */
+  static Result<HybridLevels> open(const std::string& source, const AxisInfo& vert,
+                                   const std::map<int, AxisInfo>& all);
+  /** The fixed axis: each level's altitude at the reference pressure, in the file's order. */
+  std::vector<double> fixedAltitudes() const;
+  /** The first step's mean surface pressure, Pa. */
+  double referencePressure() const { return reference_; }
+  /** The surface pressure of a step in the file's own lon/lat order (lon fastest), Pa. */
+  Result<std::vector<double>> surfacePressure(std::size_t step) const;
+  /**
+   * Each column of @p f (served order, @p ps likewise) from its own levels onto the ascending
+   * @p fixed altitudes, or back from them; @p flipZ: the file's levels run downward.
+   */
+  void resample(Field& f, const std::vector<double>& ps, const std::vector<double>& fixed,
+                bool flipZ, bool back) const;
+
+ private:
+  std::string source_;
+  std::vector<double> a_, b_;  // file level order; a already multiplied by p0
+  int psGroup_ = -1, psVar_ = -1;
+  std::vector<Role> psRoles_;           // per dimension of ps, in the file's order
+  std::vector<std::size_t> psLengths_;  // their lengths
+  double psScale_ = 1.0, psOffset_ = 0.0;
+  double reference_ = 101325.0;
+};
+
+}  // namespace atmo::data
