@@ -95,9 +95,16 @@ int runBench(const BenchCommand& cmd) {
     printError("bench", fmt::format("--out {}: cannot create folder", cmd.out));
     return kExitFailure;
   }
+  // A folder it cannot write to is found now, not after the run.
+  const std::filesystem::path probe = std::filesystem::path(cmd.out) / ".atmoglobe-write-test";
+  if (auto s = io::writeFileAtomic(probe, std::string_view("")); !s) {
+    printError("bench", fmt::format("--out {}: cannot write there ({})", cmd.out, s.error().message));
+    return kExitFailure;
+  }
+  std::filesystem::remove(probe, ec);
   if (auto s = openData(text.globe, *options); !s) {
     printError("bench", s.error().message);
-    return kExitFailure;
+    return exitCodeOf(s.error());
   }
   auto context = gl::HeadlessContext::create(false);
   if (!context) {

@@ -153,7 +153,7 @@ int runInfo(const InfoCommand& cmd) {
   auto opened = data::openDataset(cmd.data, options.value());
   if (!opened) {
     printError("info", opened.error().message);
-    return kExitFailure;
+    return exitCodeOf(opened.error());
   }
   const data::Dataset& d = *opened.value();
   for (const auto& w : d.warnings()) spdlog::warn("{}", w);
@@ -197,6 +197,10 @@ int runMakeIsabel(const MakeIsabelCommand& cmd) {
     std::tie(first, last) = steps.value();
   }
   auto dataset = data::openDataset("synthetic:isabel", options.value());
+  if (!dataset) {
+    printError("make-isabel", dataset.error().message);
+    return exitCodeOf(dataset.error());
+  }
   const data::Dataset& d = *dataset.value();
   std::vector<std::string> vars;
   if (cmd.vars.empty()) {

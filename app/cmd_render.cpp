@@ -9,6 +9,7 @@
 #include "atmoglobe/reference/reference_renderer.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 #include "commands.hpp"
+#include "outputs.hpp"
 #include "stats.hpp"
 
 namespace atmo::app {
@@ -77,11 +78,7 @@ int finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& imag
     stats.quantizationError = o.loaded->quantizationError;
     stats.method = volume::toString(o.loaded->rayCast.method);
   }
-  if (auto s = io::writePng(cmd.outPath, image); !s) {
-    printError("render", s.error().message);
-    return kExitFailure;
-  }
-  std::printf("%s\n", cmd.outPath.c_str());
+  // Everything that can fail before anything is written: a failed command leaves no file.
   if (compareTo) {
     auto error = reference::compare(image, *compareTo);
     if (!error) {
@@ -89,15 +86,25 @@ int finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& imag
       return kExitFailure;
     }
     stats.comparison = error.value();
-    std::printf("rmse %.4f max %.0f psnr %.2f dB (8-bit units, against %s)\n", error->rmse,
-                error->maxError, error->psnr, cmd.comparePath.c_str());
   }
+  WrittenFiles written;
+  if (auto s = io::writePng(cmd.outPath, image); !s) {
+    printError("render", s.error().message);
+    return kExitFailure;
+  }
+  written.add(cmd.outPath);
   if (!o.statsPath.empty()) {
     if (auto s = writeStats(o.statsPath, stats); !s) {
+      written.remove();
       printError("render", s.error().message);
       return kExitFailure;
     }
   }
+  std::printf("%s\n", cmd.outPath.c_str());
+  if (stats.comparison)
+    std::printf("rmse %.4f max %.0f psnr %.2f dB (8-bit units, against %s)\n",
+                stats.comparison->rmse, stats.comparison->maxError, stats.comparison->psnr,
+                cmd.comparePath.c_str());
   return kExitOk;
 }
 
@@ -113,7 +120,15 @@ int runRender(const RenderCommand& cmd) {
     printError("render", "--renderer '" + cmd.renderer + "': expected gpu or reference");
     return kExitUsage;
   }
-  if (auto s = checkOutputPath("--out", cmd.outPath); !s) {
+  if (cmd.outPath.empty()) {
+    printError("render", "--out '': expected a file name ending in .png");
+    return kExitUsage;
+  }
+  std::vector<std::string> inputs = inputFiles(cmd.view);
+  inputs.push_back(cmd.comparePath);
+  if (auto s = checkOutputs({{"--out", cmd.outPath, ".png"}, {"--stats", options->statsPath, ".json"}},
+                            inputs);
+      !s) {
     printError("render", s.error().message);
     return kExitUsage;
   }
@@ -128,7 +143,7 @@ int runRender(const RenderCommand& cmd) {
   }
   if (auto s = openData(cmd.view.globe, *options); !s) {
     printError("render", s.error().message);
-    return kExitFailure;
+    return exitCodeOf(s.error());
   }
   const geo::Camera camera = makeCamera(*options, options->widthPx, options->heightPx);
 

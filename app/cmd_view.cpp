@@ -17,6 +17,7 @@
 #include "atmoglobe/scene/renderer.hpp"
 #include "camera_controller.hpp"
 #include "commands.hpp"
+#include "outputs.hpp"
 #include "stats.hpp"
 #include "view_state.hpp"
 #include "viewer_session.hpp"
@@ -225,16 +226,20 @@ class Viewer {
       printError("view", s.error().message);
       return false;
     }
+    written_.add(cmd_.screenshotPath);
     std::printf("%s\n", cmd_.screenshotPath.c_str());
     return true;
   }
 
-  // The view state and the stats, when asked for and nothing failed.
+  // The view state and the stats, when asked for and nothing failed; a failure takes back what
+  // this run wrote.
   int finish(int exitCode, std::chrono::steady_clock::time_point start) {
     if (exitCode == kExitOk && !cmd_.saveStatePath.empty()) {
       if (auto s = saveState(cmd_.saveStatePath, session_.state(control_.lookAt, frame_)); !s) {
         printError("view", s.error().message);
         exitCode = kExitFailure;
+      } else if (cmd_.saveStatePath != cmd_.view.statePath) {
+        written_.add(cmd_.saveStatePath);  // (a state saved back over its own file is kept)
       }
     }
     stats_.widthPx = fbW_;
@@ -252,6 +257,7 @@ class Viewer {
         exitCode = kExitFailure;
       }
     }
+    if (exitCode != kExitOk) written_.remove();
     return exitCode;
   }
 
@@ -265,6 +271,7 @@ class Viewer {
   ViewerSession session_;
   FrameStats stats_;
   geo::Camera camera_;
+  WrittenFiles written_;
   int fbW_ = 0, fbH_ = 0, frameCount_ = 0;
   bool resetWasDown_ = false, frameWasDown_ = false, flyWasDown_ = false;
 };
@@ -277,15 +284,21 @@ int runView(const ViewCommand& cmd) {
     printError("view", options.error().message);
     return kExitUsage;
   }
-  if (!cmd.screenshotPath.empty()) {
-    if (auto s = checkOutputPath("--screenshot", cmd.screenshotPath); !s) {
-      printError("view", s.error().message);
-      return kExitUsage;
-    }
+  // The view's own state file may be saved back over itself: it is read whole before the
+  // window opens. Every other input is protected.
+  std::vector<std::string> inputs = inputFiles(cmd.view);
+  if (cmd.saveStatePath == cmd.view.statePath) std::erase(inputs, cmd.view.statePath);
+  if (auto s = checkOutputs({{"--screenshot", cmd.screenshotPath, ".png"},
+                             {"--save-state", cmd.saveStatePath, ".json"},
+                             {"--stats", options->statsPath, ".json"}},
+                            inputs);
+      !s) {
+    printError("view", s.error().message);
+    return kExitUsage;
   }
   if (auto s = openData(cmd.view.globe, *options); !s) {
     printError("view", s.error().message);
-    return kExitFailure;
+    return exitCodeOf(s.error());
   }
   Window window;
   if (auto s = openWindow(*options, cmd.frames, window); !s) {

@@ -12,6 +12,8 @@ inline constexpr int kExitUsage = 2;
 
 /** Prints "atmoglobe <command>: <message>" as one line on stderr. */
 void printError(const std::string& command, const std::string& message);
+/** 2 for an error about a value the user gave, 1 for any other. */
+inline int exitCodeOf(const Error& e) { return e.usage ? kExitUsage : kExitFailure; }
 
 struct RenderCommand {
   ViewOptionsText view;

@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -182,9 +184,22 @@ int main(int argc, char** argv) {
     applyState(state.value(), *command, *text);
   }
 
-  if (renderCmd->parsed()) return runRender(render);
-  if (infoCmd->parsed()) return runInfo(info);
-  if (makeCmd->parsed()) return runMakeIsabel(make);
-  if (benchCmd->parsed()) return runBench(bench);
-  return runView(view);
+  // The last line of defence: whatever a command did not foresee (memory that ran out, a
+  // library's exception) ends as one line and exit 1, never as an abort.
+  const std::string name =
+      renderCmd->parsed() ? "render" : infoCmd->parsed() ? "info"
+      : makeCmd->parsed() ? "make-isabel" : benchCmd->parsed() ? "bench" : "view";
+  try {
+    if (renderCmd->parsed()) return runRender(render);
+    if (infoCmd->parsed()) return runInfo(info);
+    if (makeCmd->parsed()) return runMakeIsabel(make);
+    if (benchCmd->parsed()) return runBench(bench);
+    return runView(view);
+  } catch (const std::bad_alloc&) {
+    printError(name, "out of memory (the data, grid or picture asked for more than this machine "
+                     "could allocate)");
+  } catch (const std::exception& e) {
+    printError(name, std::string("unexpected failure: ") + e.what());
+  }
+  return kExitFailure;
 }

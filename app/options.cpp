@@ -88,10 +88,7 @@ Result<ViewOptions> validate(const ViewOptionsText& t) {
   auto layers = scene::Layers::parse(t.layers);
   if (!layers) return layers.error();
   o.frame.layers = layers.value();
-  if (!t.statsPath.empty()) {
-    if (auto s = checkOutputPath("--stats", t.statsPath); !s) return s.error();
-  }
-  o.statsPath = t.statsPath;
+  o.statsPath = t.statsPath;  // checked with the command's other outputs (app/outputs.hpp)
   o.glDebug = t.glDebug;
   auto volume = parseVolumeOptions(t.volume);
   if (!volume) return volume.error();
@@ -116,17 +113,16 @@ geo::Camera makeCamera(const ViewOptions& o, int widthPx, int heightPx) {
                                  geo::radians(kFovYDegrees), o.frame.exaggeration);
 }
 
-Status checkOutputPath(const std::string& option, const std::string& path) {
-  namespace fs = std::filesystem;
-  const fs::path p(path);
-  const fs::path folder = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(folder, ec))
-    return makeError(
-        fmt::format("{} {}: folder '{}' does not exist", option, path, folder.string()));
-  if (fs::is_directory(p, ec))
-    return makeError(fmt::format("{} {}: is a folder, expected a file name", option, path));
-  return Ok{};
+std::vector<std::string> inputFiles(const ViewOptionsText& t) {
+  std::vector<std::string> files;
+  if (!t.data.empty() && t.data.rfind("synthetic:", 0) != 0) files.push_back(t.data);
+  files.push_back(t.statePath);
+  if (t.volume.transfer.ends_with(".json")) files.push_back(t.volume.transfer);
+  files.push_back(t.globe.overlay);
+  if (t.globe.terrain != "etopo20" && t.globe.terrain != "etopo5" && t.globe.terrain != "none")
+    files.push_back(t.globe.terrain);
+  if (t.globe.imagery != "default" && t.globe.imagery != "none") files.push_back(t.globe.imagery);
+  return files;
 }
 
 Status openData(const GlobeOptionsText& globeText, ViewOptions& options) {

@@ -66,8 +66,9 @@ Result<ViewOptions> validate(const ViewOptionsText& text);
 geo::LookAt initialLookAt(const ViewOptions& options, int widthPx, int heightPx);
 /** The camera of initialLookAt on a viewport. */
 geo::Camera makeCamera(const ViewOptions& options, int widthPx, int heightPx);
-/** Checks that a file can be written at @p path (its folder exists, it is not a folder). */
-Status checkOutputPath(const std::string& option, const std::string& path);
+/** The files the options read (DATA, --state, --tf, --overlay, --terrain, --imagery): what no
+ * output may overwrite. */
+std::vector<std::string> inputFiles(const ViewOptionsText& text);
 /**
  * Opens DATA, records the extent the camera frames and, when the volume layer is on, reads and
  * prepares the step to draw; loads the globe's files (@p globe: their option text).

@@ -47,3 +47,8 @@ add_dependencies(test_app atmoglobe)
 atmo_add_test(test_globe_core SOURCES globe/test_terrain.cpp globe/test_vectors.cpp
               DEPS atmo::globe_core atmo::data LABELS cpu)
 atmo_add_test(test_bench_core SOURCES bench/test_bench_core.cpp DEPS atmo::bench_core LABELS cpu)
+# The bad-input catalogue runs the executable (docs/RELIABILITY.md).
+atmo_add_test(test_bad_inputs SOURCES bad_inputs/test_bad_inputs.cpp LABELS cli)
+target_compile_definitions(test_bad_inputs PRIVATE
+  ATMOGLOBE_EXE="$<TARGET_FILE:atmoglobe>" ATMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_bad_inputs atmoglobe)

@@ -15,51 +15,18 @@
 
 #include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/io/image.hpp"
+#include "cli.hpp"
 #include "ncdump.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
-
-fs::path scratch() {
-  static const fs::path p = [] {
-    fs::path d = fs::temp_directory_path() / ("atmo_cli_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return p;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Runs the executable through the shell with @p env prefixed (e.g. "env -u DISPLAY").
-Run run(const std::string& args, const std::string& env = "") {
-  const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
-  const std::string cmd = env + " '" ATMOGLOBE_EXE "' " + args + " >'" + out.string() + "' 2>'" +
-                          err.string() + "' </dev/null";
-  const int status = std::system(cmd.c_str());
-  Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-int lineCount(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
+using atmo::test::lineCount;
+using atmo::test::run;
+using atmo::test::Run;
+using atmo::test::scratch;
+using atmo::test::slurp;
 
 bool isSky(const std::uint8_t* p) { return p[0] <= 12 && p[1] <= 14 && p[2] <= 26; }
 

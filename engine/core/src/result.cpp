@@ -10,4 +10,10 @@ Error makeError(std::string message) {
   return Error{std::move(message)};
 }
 
+Error makeUsageError(std::string message) {
+  Error e = makeError(std::move(message));
+  e.usage = true;
+  return e;
+}
+
 }  // namespace atmo

@@ -6,6 +6,7 @@
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/isabel.hpp"
+#include "atmoglobe/data/time_step_cache.hpp"
 #include "netcdf_reader.hpp"
 
 namespace atmo::data {
@@ -97,7 +98,19 @@ Result<GridSize> GridSize::parse(const std::string& text) {
 }
 
 Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec, const OpenOptions& options) {
-  if (spec == "synthetic:isabel") return isabel::openSynthetic(options.syntheticGrid);
+  if (spec == "synthetic:isabel") {
+    // Refused before anything is allocated: one step must fit the step cache's default budget
+    // (a quarter of this machine's memory), or nothing that reads it can hold it.
+    const GridSize& g = options.syntheticGrid;
+    const double stepBytes = double(g.nx) * double(g.ny) * double(g.nz) * sizeof(float);
+    const double budget = double(StepCacheBase::defaultBudget());
+    if (stepBytes > budget)
+      return makeUsageError(fmt::format(
+          "--grid {}x{}x{}: one step is {:.1f} GB, more than a quarter of this machine's memory "
+          "({:.1f} GB of {:.1f} GB); expected a grid whose step fits",
+          g.nx, g.ny, g.nz, stepBytes / 1e9, budget / 1e9, 4.0 * budget / 1e9));
+    return isabel::openSynthetic(options.syntheticGrid);
+  }
   if (spec.rfind("synthetic:", 0) == 0)
     return makeError(
         fmt::format("DATA '{}': unknown synthetic dataset; expected synthetic:isabel", spec));

@@ -162,10 +162,15 @@ Result<std::unique_ptr<Dataset>> openRawFolder(const fs::path& folder) {
   static const std::regex name(R"(^([A-Za-z]+)f(\d\d)\.bin(\.gz)?$)");
   std::map<std::string, std::map<int, fs::path>> files;
   std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+  // Error-code forms throughout: an entry that cannot be examined (a symlink loop, a dangling
+  // link, no permission) is skipped, never thrown.
+  fs::directory_iterator it(folder, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    const fs::directory_entry& entry = *it;
     std::smatch m;
     const std::string file = entry.path().filename().string();
-    if (!entry.is_regular_file() || !std::regex_match(file, m, name)) continue;
+    std::error_code entryEc;
+    if (!entry.is_regular_file(entryEc) || entryEc || !std::regex_match(file, m, name)) continue;
     const int hour = std::stoi(m[2].str());
     if (hour < 1 || hour > 99) continue;
     auto& slot = files[m[1].str()][hour];

@@ -21,6 +21,11 @@ Result<LookAt> LookAt::fromDegrees(double lonDeg, double latDeg, double rangeKm,
                                  kMaxRangeMeters / 1000.0));
   if (pitchDeg < -90.0 || pitchDeg > 0.0)
     return makeError(fmt::format("camera: pitch {} is outside -90..0 degrees", pitchDeg));
+  // Ten turns either way is any heading anyone types; beyond, the angle loses its precision.
+  for (auto [what, v] : {std::pair{"longitude", lonDeg}, std::pair{"heading", headingDeg}})
+    if (std::abs(v) > kMaxTurnDegrees)
+      return makeError(fmt::format("camera: {} {} is outside -{}..{} degrees", what, v,
+                                   kMaxTurnDegrees, kMaxTurnDegrees));
   LookAt l;
   l.longitudeRadians = wrapLongitude(radians(lonDeg));
   l.latitudeRadians = radians(latDeg);

@@ -11,14 +11,28 @@
 
 namespace atmo::io {
 
-Status writeFileAtomic(const std::filesystem::path& path, std::span<const unsigned char> bytes) {
+Status checkFileTarget(const std::filesystem::path& path) {
   namespace fs = std::filesystem;
+  if (path.empty() || !path.has_filename())
+    return makeError(fmt::format("'{}': expected a file name", path.string()));
   const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(folder, ec))
     return makeError(fmt::format("{}: folder '{}' does not exist", path.string(), folder.string()));
-  if (fs::is_directory(path, ec))
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::is_directory(status))
     return makeError(fmt::format("{}: is a folder, expected a file name", path.string()));
+  if (fs::exists(status) && !fs::is_regular_file(status))
+    return makeError(fmt::format(
+        "{}: is not a regular file (a device, FIFO or socket); refusing to replace it",
+        path.string()));
+  return Ok{};
+}
+
+Status writeFileAtomic(const std::filesystem::path& path, std::span<const unsigned char> bytes) {
+  namespace fs = std::filesystem;
+  if (auto s = checkFileTarget(path); !s) return s;
+  const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
 
   std::string tmp = (folder / fmt::format(".{}.tmp.XXXXXX", path.filename().string())).string();
   const int fd = ::mkstemp(tmp.data());

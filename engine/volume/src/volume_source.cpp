@@ -76,7 +76,9 @@ Result<TransferFunction> makeTransfer(const TransferRequest& r, const std::strin
   auto tf = !r.json.empty()   ? TransferFunction::parse(r.json, lo, hi, "state transfer_function")
             : !r.file.empty() ? TransferFunction::load(r.file, lo, hi)
                               : TransferFunction::preset(preset, lo, hi);
-  if (!tf) return tf.error();
+  // An unknown preset is a bad --tf; a file that cannot be read is bad data.
+  if (!tf) return r.json.empty() && r.file.empty() ? makeUsageError("--tf: " + tf.error().message)
+                                                   : tf.error();
   // A range asked for wins over one a file names.
   if (r.range) tf->setRange(lo, hi);
   return tf;
@@ -122,10 +124,11 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
   assert(dataset);
   const data::Dataset& d = *dataset;
   auto variable = d.variable(r.variable);
-  if (!variable) return variable.error();
+  if (!variable) return makeUsageError("--var: " + variable.error().message);
   const std::size_t steps = d.time().size();
   if (r.time > double(steps - 1))
-    return makeError(fmt::format("--time {}: {} has steps 0..{}", r.time, d.source(), steps - 1));
+    return makeUsageError(
+        fmt::format("--time {}: {} has steps 0..{}", r.time, d.source(), steps - 1));
   LoadedVolume out;
   out.stream = std::make_shared<StepStream>(dataset, r.variable);
   const auto step = std::size_t(std::floor(r.time));

@@ -14,6 +14,11 @@ namespace atmo {
 /** @brief A failure: one line naming the file/variable/option and what was expected. */
 struct Error {
   std::string message;
+  /**
+   * @brief The failure is a bad value the user gave (an option, or a state file's key), not bad
+   * data or a failing system: commands exit 2 for it instead of 1.
+   */
+  bool usage = false;
 };
 
 /** @brief Either a value or an Error (a small stand-in for C++23 std::expected). */
@@ -61,5 +66,7 @@ using Status = Result<Ok>;
 
 /** @brief Builds an Error from a format string and arguments (fmt syntax). */
 Error makeError(std::string message);
+/** @brief An Error marked as a bad value the user gave (exit 2). */
+Error makeUsageError(std::string message);
 
 }  // namespace atmo

@@ -37,6 +37,8 @@ struct LookAt {
 
 /** @brief Largest range accepted anywhere (CLI, UI): 100 000 km, beyond any useful view. */
 inline constexpr double kMaxRangeMeters = 1.0e8;
+/** @brief Largest |longitude| and |heading| a look-at accepts, degrees (ten turns). */
+inline constexpr double kMaxTurnDegrees = 3600.0;
 
 /** @brief A pinhole camera with a vertical field of view, looking from a scene-space position. */
 class Camera {

@@ -10,7 +10,14 @@
 namespace atmo::io {
 
 /**
- * @brief Writes bytes to @p path atomically: a temporary file in the same folder is written,
+ * @brief Whether @p path can be written as a file: a name is given, its folder exists, and it
+ * is absent or a regular file. A device, FIFO, socket or folder is refused: the rename of an
+ * atomic write would replace it (as root, /dev/full itself).
+ */
+Status checkFileTarget(const std::filesystem::path& path);
+
+/**
+ * @brief Writes bytes to @p path atomically (after checkFileTarget): a temporary file in the same folder is written,
  * flushed and renamed over the target, so a failure leaves any previous file untouched and no
  * partial file behind. The folder must exist.
  */

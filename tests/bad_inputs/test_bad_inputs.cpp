@@ -1,0 +1,171 @@
+// The bad-input catalogue: inputs a hostile but realistic user gives, each with the exit code
+// the project promises (2 for a bad option value or usage, 1 for bad data or a failing system),
+// the one line it must answer with, and what must not have happened (an output left behind, an
+// input or a device overwritten). A crash (a signal) is never an answer.
+#include <sys/stat.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+
+namespace fs = std::filesystem;
+using atmo::test::lineCount;
+using atmo::test::run;
+using atmo::test::scratch;
+using atmo::test::slurp;
+
+namespace {
+
+struct Case {
+  const char* what;                   // the class of input this stands for
+  std::string args;                   // after the executable; {S} is the scratch folder
+  int code;                           // the exit code promised
+  std::string pattern;                // the error line matches this (ECMAScript regex)
+  std::vector<std::string> absent;    // files that must not exist afterwards ({S} expanded)
+  std::vector<std::string> unchanged; // files whose bytes must be as before ({S} expanded)
+};
+
+std::string expand(std::string s) {
+  for (std::size_t at; (at = s.find("{S}")) != std::string::npos;)
+    s.replace(at, 3, (scratch() / "bad").string());
+  return s;
+}
+
+// The inputs the cases point at: a small NetCDF file (also under a .png name), an Isabel folder
+// whose one file is a symlink loop, a FIFO, a link to /dev/null, a folder named like a picture,
+// files that are not what their names say.
+void prepare() {
+  const fs::path d = scratch() / "bad";
+  fs::remove_all(d);
+  fs::create_directories(d / "loop");
+  fs::create_directories(d / "picture.png");
+  const std::string cdl = std::string(ATMO_SOURCE_DIR) + "/tests/data/netcdf/pressure.cdl";
+  REQUIRE(std::system(("ncgen -k classic -o '" + (d / "grid.nc").string() + "' '" + cdl + "'")
+                          .c_str()) == 0);
+  fs::copy_file(d / "grid.nc", d / "grid.png");
+  fs::create_symlink("QCLOUDf01.bin", d / "loop" / "QCLOUDf01.bin");
+  REQUIRE(::mkfifo((d / "fifo.png").c_str(), 0600) == 0);
+  fs::create_symlink("/dev/null", d / "null.png");
+  std::ofstream(d / "notapng.png") << "this is not a PNG";
+  std::ofstream(d / "random.nc") << "CDF\x01 and then nothing a reader can use";
+  std::ofstream(d / "state.json") << "{ not json";
+  std::ofstream(d / "tf.json") << R"({"opacity": [[0, 2]]})";
+  std::ofstream(d / "lines.json") << R"({"type": "LineString", "coordinates": [[0, 0], [1, 1]]})";
+}
+
+// A small synthetic storm: every case answers in well under a second.
+const std::string kGrid = " --grid 20x20x6 --log-level error";
+
+const std::vector<Case>& catalogue() {
+  static const std::vector<Case> cases = {
+      // Outputs that must not destroy anything.
+      {"output is a FIFO", "render --out {S}/fifo.png" + kGrid, 2, "not a regular file", {}, {}},
+      {"output is a link to a device", "render --out {S}/null.png" + kGrid, 2,
+       "not a regular file", {}, {}},
+      {"output is a folder", "render --out {S}/picture.png" + kGrid, 2, "is a folder", {}, {}},
+      {"output is the input", "render {S}/grid.png --out {S}/grid.png --log-level error", 2,
+       "is an input of this command", {}, {"{S}/grid.png"}},
+      {"two outputs are one file", "render --out {S}/x.png --stats {S}/x.png" + kGrid, 2,
+       "expected a file name ending in .json", {"{S}/x.png"}, {}},
+      {"an output over another option's input",
+       "render --out {S}/y.png --stats {S}/lines.json --overlay {S}/lines.json" + kGrid, 2,
+       "is an input of this command", {"{S}/y.png"}, {"{S}/lines.json"}},
+      {"two outputs one file",
+       "view --frames 1 --save-state {S}/v.json --stats {S}/v.json" + kGrid, 2,
+       "is also the file of --save-state", {"{S}/v.json"}, {}},
+      {"picture under another format's name", "render --out {S}/x.jpg" + kGrid, 2,
+       "ending in .png", {"{S}/x.jpg"}, {}},
+      {"empty output name", "render --out ''" + kGrid, 2, "expected a file name", {}, {}},
+      {"output folder missing", "render --out {S}/no/such/x.png" + kGrid, 2, "does not exist", {},
+       {}},
+      {"screenshot and state into one file",
+       "view --frames 1 --screenshot {S}/s.png --save-state {S}/s.png" + kGrid, 2,
+       "ending in .json", {"{S}/s.png"}, {}},
+      {"screenshot under another name", "view --frames 1 --screenshot {S}/s.json" + kGrid, 2,
+       "ending in .png", {"{S}/s.json"}, {}},
+      {"bad --compare leaves no picture", "render --out {S}/c.png --compare {S}/notapng.png" + kGrid,
+       1, "--compare", {"{S}/c.png"}, {"{S}/notapng.png"}},
+      // Values out of their range (exit 2, the option named).
+      {"heading beyond any sense", "render --out {S}/h.png --camera 0,0,1000,1e308,-90" + kGrid, 2,
+       "heading", {"{S}/h.png"}, {}},
+      {"longitude beyond any sense", "render --out {S}/h.png --camera 1e300,0,1000" + kGrid, 2,
+       "longitude", {"{S}/h.png"}, {}},
+      {"time past the last step", "render --out {S}/t.png --time 48" + kGrid, 2, "--time 48",
+       {"{S}/t.png"}, {}},
+      {"negative time", "render --out {S}/t.png --time -1" + kGrid, 2, "--time", {"{S}/t.png"}, {}},
+      {"unknown transfer function", "render --out {S}/t.png --tf nosuchtf" + kGrid, 2, "--tf",
+       {"{S}/t.png"}, {}},
+      {"unknown variable", "render --out {S}/t.png --var NOSUCH" + kGrid, 2, "--var",
+       {"{S}/t.png"}, {}},
+      {"exaggeration zero", "render --out {S}/t.png --vscale 0" + kGrid, 2, "--vscale", {}, {}},
+      {"exaggeration huge", "render --out {S}/t.png --vscale 1e9" + kGrid, 2, "--vscale", {}, {}},
+      {"picture of no pixels", "render --out {S}/t.png --size 0x10" + kGrid, 2, "--size", {}, {}},
+      {"no samples", "render --out {S}/t.png --method paper --samples 0" + kGrid, 2, "--samples",
+       {}, {}},
+      {"step too long", "render --out {S}/t.png --step 100" + kGrid, 2, "--step", {}, {}},
+      {"range reversed", "render --out {S}/t.png --range 5,1" + kGrid, 2, "--range", {}, {}},
+      {"extent of three numbers", "render --out {S}/t.png --extent 1,2,3" + kGrid, 2, "--extent",
+       {}, {}},
+      {"unknown layer", "render --out {S}/t.png --layers volume,nosuch" + kGrid, 2, "nosuch", {},
+       {}},
+      {"unknown texture format", "render --out {S}/t.png --format r12" + kGrid, 2, "--format", {},
+       {}},
+      {"unknown method", "render --out {S}/t.png --method fast" + kGrid, 2, "--method", {}, {}},
+      {"unknown renderer", "render --out {S}/t.png --renderer cpu" + kGrid, 2, "--renderer", {},
+       {}},
+      {"grid too large to hold a step", "info synthetic:isabel --grid 4096x4096x4096", 2, "--grid",
+       {}, {}},
+      {"grid too large, make-isabel writes nothing",
+       "make-isabel --out {S}/mk --grid 4096x4096x4096", 2, "--grid", {"{S}/mk/isabel-grid.txt"},
+       {}},
+      {"grid of one point", "info synthetic:isabel --grid 1x10x10", 2, "--grid", {}, {}},
+      {"bench label unknown", "bench --out {S}/bench --only nosuch/1" + kGrid, 2, "nosuch",
+       {"{S}/bench"}, {}},
+      // Bad data and missing files (exit 1, the file named).
+      {"no such file", "info {S}/nosuch.nc", 1, "nosuch.nc", {}, {}},
+      {"not a NetCDF file", "info {S}/random.nc", 1, "random.nc", {}, {}},
+      {"an Isabel folder whose file is a symlink loop", "info {S}/loop", 1, "no Isabel files", {},
+       {}},
+      {"state file not JSON", "render --out {S}/t.png --state {S}/state.json" + kGrid, 1,
+       "state.json", {"{S}/t.png"}, {"{S}/state.json"}},
+      {"transfer function out of range", "render --out {S}/t.png --tf {S}/tf.json" + kGrid, 1,
+       "tf.json", {"{S}/t.png"}, {"{S}/tf.json"}},
+      {"terrain file missing", "render --out {S}/t.png --terrain {S}/nosuch.nc" + kGrid, 1,
+       "nosuch.nc", {"{S}/t.png"}, {}},
+      {"overlay not GeoJSON", "render --out {S}/t.png --overlay {S}/state.json" + kGrid, 1,
+       "state.json", {"{S}/t.png"}, {"{S}/state.json"}},
+  };
+  return cases;
+}
+
+}  // namespace
+
+TEST_CASE("the bad-input catalogue: one line, the promised exit code, nothing destroyed",
+          "[cli][bad-inputs]") {
+  prepare();
+  const fs::path d = scratch() / "bad";
+  for (const Case& c : catalogue()) {
+    const std::string args = expand(c.args);
+    INFO(c.what << ": atmoglobe " << args);
+    std::vector<std::string> before;
+    for (const auto& f : c.unchanged) before.push_back(slurp(expand(f)));
+    const auto r = run(args);
+    INFO("exit " << r.code << ", stderr: " << r.err);
+    CHECK(r.code == c.code);  // -1 would be a crash
+    CHECK(lineCount(r.err) == 1);
+    CHECK(std::regex_search(r.err, std::regex(c.pattern)));
+    for (const auto& f : c.absent) CHECK_FALSE(fs::exists(expand(f)));
+    for (std::size_t i = 0; i < c.unchanged.size(); ++i)
+      CHECK(slurp(expand(c.unchanged[i])) == before[i]);
+  }
+  // The devices and special files are still what they were.
+  CHECK(fs::is_fifo(d / "fifo.png"));
+  CHECK(fs::is_character_file("/dev/null"));
+  CHECK(fs::is_directory(d / "picture.png"));
+  CHECK(catalogue().size() >= 40);
+}
