@@ -3,6 +3,9 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <fmt/format.h>
+#include <regex>
+#include <filesystem>
 #include <exception>
 #include <new>
 #include <string>
@@ -118,6 +121,18 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& bench) {
   return benchCmd;
 }
 
+// CLI11's wording in the project's: "Could not convert: --vscale = --out" becomes
+// "--vscale '--out': expected a number" (the option's value was another option).
+std::string parseErrorText(const CLI::ParseError& e) {
+  static const std::regex convert(R"(^Could not convert: (\S+) = (.*)$)");
+  std::smatch m;
+  const std::string what = e.what();
+  if (std::regex_match(what, m, convert))
+    return fmt::format("{} '{}': expected a number{}", m[1].str(), m[2].str(),
+                       m[2].str().starts_with("-") ? " (the value is missing)" : "");
+  return what;
+}
+
 }  // namespace atmo::app
 
 int main(int argc, char** argv) {
@@ -131,9 +146,21 @@ int main(int argc, char** argv) {
   const std::vector<std::string> commands = {"view", "render", "info", "make-isabel", "bench"};
   const bool topLevel =
       !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
-  if (!topLevel &&
-      (args.empty() || std::find(commands.begin(), commands.end(), args[0]) == commands.end()))
-    args.insert(args.begin(), "view");
+  const bool isCommand =
+      !args.empty() && std::find(commands.begin(), commands.end(), args[0]) != commands.end();
+  // A bare word that is no command and no file ("rendr") is a mistyped command, not DATA.
+  if (!topLevel && !isCommand && !args.empty() && !args[0].starts_with("-") &&
+      args[0].find_first_of("/.:") == std::string::npos) {
+    std::error_code ec;
+    if (!std::filesystem::exists(args[0], ec)) {
+      std::fprintf(stderr,
+                   "atmoglobe: error: unknown command '%s' (expected view, render, info, "
+                   "make-isabel or bench; or DATA: a file, a folder or synthetic:isabel)\n",
+                   args[0].c_str());
+      return kExitUsage;
+    }
+  }
+  if (!topLevel && !isCommand) args.insert(args.begin(), "view");
 
   CLI::App app{"atmoglobe: 3D atmospheric data on a virtual globe (spherical volume textures)"};
   app.set_version_flag("--version", "atmoglobe 0.1.0");
@@ -168,7 +195,7 @@ int main(int argc, char** argv) {
     for (const CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd})
       if (c->parsed()) name = c->get_name();
     std::fprintf(stderr, "atmoglobe%s%s: error: %s (see --help)\n", name.empty() ? "" : " ",
-                 name.c_str(), e.what());
+                 name.c_str(), parseErrorText(e).c_str());
     return kExitUsage;
   }
   spdlog::set_level(spdlog::level::from_str(logLevel));

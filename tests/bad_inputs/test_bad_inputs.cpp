@@ -55,6 +55,7 @@ void prepare() {
   std::ofstream(d / "random.nc") << "CDF\x01 and then nothing a reader can use";
   std::ofstream(d / "state.json") << "{ not json";
   std::ofstream(d / "tf.json") << R"({"opacity": [[0, 2]]})";
+  std::ofstream(d / "tf_x.json") << R"({"opacity": [[-0.5, 0], [1, 0.5]]})";
   std::ofstream(d / "lines.json") << R"({"type": "LineString", "coordinates": [[0, 0], [1, 1]]})";
 }
 
@@ -118,6 +119,12 @@ const std::vector<Case>& catalogue() {
       {"unknown method", "render --out {S}/t.png --method fast" + kGrid, 2, "--method", {}, {}},
       {"unknown renderer", "render --out {S}/t.png --renderer cpu" + kGrid, 2, "--renderer", {},
        {}},
+      {"a mistyped command", "rendr --out {S}/t.png", 2, "unknown command 'rendr'",
+       {"{S}/t.png"}, {}},
+      {"an option's value missing", "render --vscale --out {S}/t.png" + kGrid, 2,
+       "--vscale '--out': expected a number", {"{S}/t.png"}, {}},
+      {"a number that is not one", "render --out {S}/t.png --samples x" + kGrid, 2,
+       "--samples 'x': expected a number", {"{S}/t.png"}, {}},
       {"grid too large to hold a step", "info synthetic:isabel --grid 4096x4096x4096", 2, "--grid",
        {}, {}},
       {"grid too large, make-isabel writes nothing",
@@ -135,6 +142,8 @@ const std::vector<Case>& catalogue() {
        "state.json", {"{S}/t.png"}, {"{S}/state.json"}},
       {"transfer function out of range", "render --out {S}/t.png --tf {S}/tf.json" + kGrid, 1,
        "tf.json", {"{S}/t.png"}, {"{S}/tf.json"}},
+      {"transfer function stop outside its range", "render --out {S}/t.png --tf {S}/tf_x.json" + kGrid,
+       1, "x must lie in 0..1", {"{S}/t.png"}, {"{S}/tf_x.json"}},
       {"terrain file missing", "render --out {S}/t.png --terrain {S}/nosuch.nc" + kGrid, 1,
        "nosuch.nc", {"{S}/t.png"}, {}},
       {"overlay not GeoJSON", "render --out {S}/t.png --overlay {S}/state.json" + kGrid, 1,
@@ -167,5 +176,5 @@ TEST_CASE("the bad-input catalogue: one line, the promised exit code, nothing de
   CHECK(fs::is_fifo(d / "fifo.png"));
   CHECK(fs::is_character_file("/dev/null"));
   CHECK(fs::is_directory(d / "picture.png"));
-  CHECK(catalogue().size() >= 40);
+  CHECK(catalogue().size() >= 45);
 }

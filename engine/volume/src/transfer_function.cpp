@@ -207,6 +207,11 @@ Result<TransferFunction> TransferFunction::parse(const std::string& text, double
       if (opacity[i].x < opacity[i - 1].x) return fail("opacity stops must be sorted by x");
     for (const auto& o : opacity)
       if (o.a < 0.0 || o.a > 1.0) return fail("opacity values must lie in 0..1");
+    // x is the position across the range: 0 at its minimum, 1 at its maximum.
+    for (const auto& o : opacity)
+      if (!(o.x >= 0.0 && o.x <= 1.0)) return fail("opacity stops' x must lie in 0..1");
+    for (const auto& c : colors)
+      if (!(c.x >= 0.0 && c.x <= 1.0)) return fail("colormap stops' x must lie in 0..1");
     TransferFunction tf = fromStops(colors, opacity, lo, hi);
     tf.colormapName_ = colormapName;
     return tf;
