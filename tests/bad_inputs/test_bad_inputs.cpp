@@ -178,3 +178,20 @@ TEST_CASE("the bad-input catalogue: one line, the promised exit code, nothing de
   CHECK(fs::is_directory(d / "picture.png"));
   CHECK(catalogue().size() >= 45);
 }
+
+TEST_CASE("netCDF-4 files on which HDF5 crashes or loops are refused, not fatal",
+          "[cli][bad-inputs]") {
+  // One byte of an ncgen'd netCDF-4 file flipped (offsets 2073 and 2072 of the global heap's
+  // neighbourhood): ncdump dies with SIGSEGV on the first and never finishes the second, and so
+  // did atmoglobe (exit 139, and a hang). The probe reads the metadata in a child first; its
+  // limit is lowered here so that the looping file costs 3 s, not 20.
+  const std::string dir = std::string(ATMO_SOURCE_DIR) + "/tests/data/netcdf/";
+  for (const char* file : {"hdf5_metadata_crash.nc", "hdf5_metadata_loop.nc"}) {
+    INFO(file);
+    const auto r = run("info '" + dir + file + "'", "ATMOGLOBE_NETCDF4_PROBE_SECONDS=3");
+    INFO("exit " << r.code << ", stderr: " << r.err);
+    CHECK(r.code == 1);  // -1: the process itself crashed
+    CHECK(lineCount(r.err) == 1);
+    CHECK(r.err.find("corrupt netCDF-4 file") != std::string::npos);
+  }
+}

@@ -1,9 +1,20 @@
 #include "netcdf_common.hpp"
 
+#include "atmoglobe/core/parse.hpp"
+#include "atmoglobe/data/netcdf_lock.hpp"
+
 #include <fmt/format.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <thread>
 
 namespace atmo::data {
 
@@ -44,6 +55,109 @@ bool findVariable(int group, const std::string& name, int& foundGroup, int& foun
     if (nc_inq_grp_parent(g, &parent) != NC_NOERR) return false;
     g = parent;
   }
+}
+
+std::recursive_mutex& netcdfMutex() {
+  static std::recursive_mutex mutex;
+  return mutex;
+}
+
+bool isHdf5File(const std::string& path) {
+  static const char signature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  char head[8] = {};
+  std::ifstream in(path, std::ios::binary);
+  return in.read(head, 8) && std::equal(head, head + 8, signature);
+}
+
+namespace {
+
+// Everything the reader's scan reads, read and thrown away (in the probe's child).
+void readAllMetadata(int group) {
+  int nvars = 0, ngroups = 0, ndims = 0;
+  nc_inq_dimids(group, &ndims, nullptr, 1);
+  std::vector<int> dims(std::size_t(std::max(ndims, 0)));
+  if (ndims > 0) nc_inq_dimids(group, &ndims, dims.data(), 1);
+  for (int d : dims) {
+    char name[NC_MAX_NAME + 1] = {0};
+    std::size_t len = 0;
+    nc_inq_dim(group, d, name, &len);
+  }
+  nc_inq_nvars(group, &nvars);
+  for (int v = -1; v < nvars; ++v) {  // -1: the group's own (global) attributes
+    char name[NC_MAX_NAME + 1] = {0};
+    nc_type type = NC_NAT;
+    int vdims = 0, natts = 0;
+    int vdim[NC_MAX_VAR_DIMS] = {0};
+    if (v >= 0 && nc_inq_var(group, v, name, &type, &vdims, vdim, &natts) != NC_NOERR) continue;
+    if (v < 0 && nc_inq_natts(group, &natts) != NC_NOERR) continue;
+    for (int a = 0; a < natts; ++a) {
+      char att[NC_MAX_NAME + 1] = {0};
+      nc_type at = NC_NAT;
+      std::size_t len = 0;
+      if (nc_inq_attname(group, v, a, att) != NC_NOERR || nc_inq_att(group, v, att, &at, &len) != NC_NOERR || len > (1u << 24))
+        continue;
+      if (at == NC_STRING) {
+        std::vector<char*> s(len, nullptr);
+        if (nc_get_att_string(group, v, att, s.data()) == NC_NOERR) nc_free_string(len, s.data());
+      } else if (at == NC_CHAR) {
+        std::vector<char> s(len + 1);
+        nc_get_att_text(group, v, att, s.data());
+      } else {
+        std::vector<double> x(len + 1);
+        nc_get_att_double(group, v, att, x.data());
+      }
+    }
+    std::size_t len = 0;
+    if (v >= 0 && vdims == 1 && nc_inq_dimlen(group, vdim[0], &len) == NC_NOERR && len < (1u << 24)) {
+      std::vector<double> values(len + 1);
+      nc_get_var_double(group, v, values.data());
+    }
+  }
+  nc_inq_grps(group, &ngroups, nullptr);
+  std::vector<int> groups(std::size_t(std::max(ngroups, 0)));
+  if (ngroups > 0) nc_inq_grps(group, nullptr, groups.data());
+  for (int g : groups) readAllMetadata(g);
+}
+
+}  // namespace
+
+double probeTimeoutSeconds() {
+  const char* text = std::getenv("ATMOGLOBE_NETCDF4_PROBE_SECONDS");
+  const auto seconds = text != nullptr ? parseNumber(text) : std::nullopt;
+  return seconds && *seconds > 0.0 ? *seconds : 20.0;
+}
+
+Status probeNetcdf4(const std::string& path, double timeoutSeconds) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return Ok{};  // no child to spare: open it in the process, as before
+  if (pid == 0) {
+    int id = -1;
+    if (nc_open(path.c_str(), NC_NOWRITE, &id) == NC_NOERR) {
+      readAllMetadata(id);
+      nc_close(id);
+    }
+    ::_exit(0);  // no atexit handlers, no flush of the parent's buffers
+  }
+  int status = 0;
+  const auto start = std::chrono::steady_clock::now();
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    const double waited =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (waited > timeoutSeconds) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      return makeError(fmt::format(
+          "{}: corrupt netCDF-4 file: the HDF5 library did not finish reading its metadata in "
+          "{:.0f} s (it loops on it)",
+          path, timeoutSeconds));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (WIFSIGNALED(status))
+    return makeError(fmt::format(
+        "{}: corrupt netCDF-4 file: the HDF5 library crashed reading its metadata (signal {})",
+        path, WTERMSIG(status)));
+  return Ok{};
 }
 
 Status ncStatus(int status, const std::string& source, const char* call) {

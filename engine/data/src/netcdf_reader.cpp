@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/data/netcdf_lock.hpp"
 #include "cf_units.hpp"
 #include "classic_header.hpp"
 #include "netcdf_common.hpp"
@@ -31,12 +32,17 @@ class NetcdfDataset final : public Dataset {
  public:
   ~NetcdfDataset() override {
     // Read-only: a failing close has nothing left to lose, and a destructor cannot report it.
+    const std::lock_guard lock(netcdfMutex());
     if (ncid_ >= 0) (void)nc_close(ncid_);
   }
 
   static Result<std::unique_ptr<Dataset>> open(const std::string& path,
                                                std::vector<std::string>& warnings, bool surface) {
-    // Classic headers are checked first: NetCDF-C crashes on some corrupt ones.
+    const std::lock_guard lock(netcdfMutex());
+    // Classic headers are checked first: NetCDF-C crashes on some corrupt ones. netCDF-4
+    // metadata is read in a child first: HDF5 crashes or loops on some corrupt ones.
+    if (isHdf5File(path))
+      if (auto s = probeNetcdf4(path, probeTimeoutSeconds()); !s) return s.error();
     if (isClassicNetcdf(path)) {
       const auto need = classicRequiredSize(path);
       if (!need)
@@ -65,6 +71,7 @@ class NetcdfDataset final : public Dataset {
   }
 
   Result<Field> readStep(const std::string& name, std::size_t step) const override {
+    const std::lock_guard lock(netcdfMutex());
     auto v = variable(name);
     if (!v) return v.error();
     const VarInfo& info = vars_.at(name);

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "atmoglobe/data/isabel.hpp"
+#include "atmoglobe/data/netcdf_lock.hpp"
 
 namespace atmo::data::isabel {
 
@@ -161,6 +162,7 @@ Status writeNetcdf(const Dataset& d, const std::filesystem::path& file,
   for (const auto& v : variables)
     if (auto r = d.variable(v); !r) return r.error();
   const std::size_t steps = lastStep - firstStep + 1;
+  const std::lock_guard lock(netcdfMutex());
   Writer w(d, file);
   if (auto s = w.create(); !s) return s;
   if (auto s = w.defineHeader(variables, steps); !s) return s;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "atmoglobe/data/netcdf_lock.hpp"
 #include "atmoglobe/geo/earth.hpp"
 
 namespace atmo::globe {
@@ -107,6 +108,7 @@ Result<SegmentTable> readSegmentTable(int id, const std::string& path) {
 
 Result<std::vector<Polyline>> readGshhg(const std::string& path, int maxLevel,
                                         double minAreaKm2) {
+  const std::lock_guard lock(data::netcdfMutex());
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     return makeError(fmt::format("{}: no such file", path));
