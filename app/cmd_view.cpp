@@ -296,6 +296,7 @@ int runView(const ViewCommand& cmd) {
     printError("view", s.error().message);
     return kExitUsage;
   }
+  options->stream = {};  // the viewer plays: read ahead of the shown step
   if (auto s = openData(cmd.view.globe, *options); !s) {
     printError("view", s.error().message);
     return exitCodeOf(s.error());

@@ -117,7 +117,7 @@ std::vector<std::string> inputFiles(const ViewOptionsText& t) {
   std::vector<std::string> files;
   if (!t.data.empty() && t.data.rfind("synthetic:", 0) != 0) files.push_back(t.data);
   files.push_back(t.statePath);
-  if (t.volume.transfer.ends_with(".json")) files.push_back(t.volume.transfer);
+  if (isTransferFile(t.volume.transfer)) files.push_back(t.volume.transfer);
   files.push_back(t.globe.overlay);
   if (t.globe.terrain != "etopo20" && t.globe.terrain != "etopo5" && t.globe.terrain != "none")
     files.push_back(t.globe.terrain);
@@ -133,7 +133,7 @@ Status openData(const GlobeOptionsText& globeText, ViewOptions& options) {
   const data::Dataset& d = *options.dataset;
   options.dataExtent = d.extent();
   if (options.frame.layers.has(scene::Layer::Volume)) {
-    auto loaded = volume::loadVolume(options.dataset, options.volume);
+    auto loaded = volume::loadVolume(options.dataset, options.volume, options.stream);
     if (!loaded) return loaded.error();
     options.dataExtent = loaded->placement.extent;
     options.loaded = std::move(loaded.value());

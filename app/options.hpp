@@ -40,6 +40,8 @@ struct ViewOptions {
   data::OpenOptions open;
   /** The volume to draw, when the volume layer is on. */
   volume::VolumeRequest volume;
+  /** How its steps stream: only those drawn, unless a command (the viewer) reads ahead. */
+  data::StepCacheBase::Options stream = volume::kNoReadAhead;
   int widthPx = 0;
   int heightPx = 0;
   std::optional<geo::LookAt> lookAt;  // empty: frame the data

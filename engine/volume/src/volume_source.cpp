@@ -120,7 +120,7 @@ std::optional<VolumeSteps> tryStepsAt(StepStream& stream, double time, int direc
 }
 
 Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
-                                const VolumeRequest& r) {
+                                const VolumeRequest& r, const data::StepCacheBase::Options& stream) {
   assert(dataset);
   const data::Dataset& d = *dataset;
   auto variable = d.variable(r.variable);
@@ -130,7 +130,7 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
     return makeUsageError(
         fmt::format("--time {}: {} has steps 0..{}", r.time, d.source(), steps - 1));
   LoadedVolume out;
-  out.stream = std::make_shared<StepStream>(dataset, r.variable);
+  out.stream = std::make_shared<StepStream>(dataset, r.variable, stream);
   const auto step = std::size_t(std::floor(r.time));
   const double fraction = r.time - double(step);
   out.stream->setCurrent(step);

@@ -74,7 +74,6 @@ class StepStream : public data::StepCache<PreparedVolume> {
   StepStream(std::shared_ptr<const data::Dataset> dataset, const std::string& variable,
              Options options = {});
   const data::Dataset& dataset() const { return *dataset_; }
-  const std::shared_ptr<const data::Dataset>& datasetPointer() const { return dataset_; }
 
  private:
   std::shared_ptr<const data::Dataset> dataset_;
@@ -93,12 +92,17 @@ struct LoadedVolume {
   double quantizationError = 0.0;
 };
 
+/** @brief A stream that reads only the steps asked for: what a headless command needs. */
+inline constexpr data::StepCacheBase::Options kNoReadAhead{.prefetch = 0};
+
 /**
  * @brief Opens @p request's variable of @p dataset, waits for the step(s) at its time, and makes
  * the placement and the transfer function. Errors name the variable, the time or the file.
+ * @p stream: the stream's options (the viewer reads ahead; a picture needs only its steps).
  */
 Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
-                                const VolumeRequest& request);
+                                const VolumeRequest& request,
+                                const data::StepCacheBase::Options& stream = kNoReadAhead);
 
 /** @brief The steps to draw at fractional @p time (0 ≤ time ≤ last step), if the stream has
  * them (never waits); the next step is asked for only when the fraction is above 1e-6. */
