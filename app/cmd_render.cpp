@@ -39,18 +39,15 @@ Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camer
 }
 
 // The picture from the GPU, headless; its GL strings, pass times and samples go into @p stats.
-// A usage error (a size the GPU cannot draw) is marked in @p usage.
-Result<io::Image> renderGpu(const ViewOptions& o, const geo::Camera& camera, FrameStats& stats,
-                            bool& usage) {
+Result<io::Image> renderGpu(const ViewOptions& o, const geo::Camera& camera, FrameStats& stats) {
   auto created = gl::HeadlessContext::create(o.glDebug);
   if (!created) return created.error();
   std::unique_ptr<gl::HeadlessContext> context = std::move(created.value());
   gl::Device& device = context->device();
   const int maxSize = device.limits().maxTextureSize;
-  if (o.widthPx > maxSize || o.heightPx > maxSize) {
-    usage = true;
-    return makeError("--size: larger than this GPU's maximum texture size " + std::to_string(maxSize));
-  }
+  if (o.widthPx > maxSize || o.heightPx > maxSize)
+    return makeUsageError("--size: larger than this GPU's maximum texture size " +
+                          std::to_string(maxSize));
   auto renderer = scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
   if (!renderer) return renderer.error();
   scene::FrameSettings frame = o.frame;
@@ -163,11 +160,10 @@ int runRender(const RenderCommand& cmd) {
     stats.gl.renderer = "CPU reference (double precision)";
     stats.gl.platform = "CPU";
   } else {
-    bool usage = false;
-    auto picture = renderGpu(*options, camera, stats, usage);
+    auto picture = renderGpu(*options, camera, stats);
     if (!picture) {
       printError("render", picture.error().message);
-      return usage ? kExitUsage : kExitFailure;
+      return exitCodeOf(picture.error());
     }
     image = std::move(picture.value());
   }

@@ -72,8 +72,7 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
     if (!e) return makeError("--extent: " + e.error().message);
     r.extent = e.value();
   }
-  const bool file = t.transfer.size() > 5 && t.transfer.ends_with(".json");
-  (file ? r.transfer.file : r.transfer.preset) = t.transfer;
+  (isTransferFile(t.transfer) ? r.transfer.file : r.transfer.preset) = t.transfer;
   r.transfer.json = t.transferJson;
   return r;
 }

@@ -29,6 +29,8 @@ struct VolumeOptionsText {
 };
 
 void addVolumeOptions(CLI::App& command, VolumeOptionsText& text);
+/** Whether --tf names a JSON file (else a preset). */
+inline bool isTransferFile(const std::string& tf) { return tf.size() > 5 && tf.ends_with(".json"); }
 /** Checks every value (errors name the option; exit 2) and gives the typed request. */
 Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& text);
 /** The open options of DATA (the synthetic grid), from --grid. */

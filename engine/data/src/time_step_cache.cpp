@@ -50,11 +50,6 @@ void StepCacheBase::setVariable(const std::string& variable) {
   stats_.bytes = 0;
 }
 
-std::string StepCacheBase::variable() const {
-  std::lock_guard lock(mutex_);
-  return variable_;
-}
-
 std::string StepCacheBase::lastError() const {
   std::lock_guard lock(mutex_);
   return lastError_;

@@ -33,7 +33,6 @@ template <typename T>
 struct Limits {
   T min, max;
   bool contains(T v) const { return v >= min && v <= max; }
-  T clamp(T v) const { return v < min ? min : v > max ? max : v; }
 };
 
 }  // namespace atmo

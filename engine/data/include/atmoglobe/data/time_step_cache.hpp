@@ -58,8 +58,6 @@ class StepCacheBase {
 
   /** @brief Switches variable: drops held steps and cancels queued and running work. */
   void setVariable(const std::string& variable);
-  /** @brief The variable whose steps are loaded. */
-  std::string variable() const;
   /** @brief The step shown now and the playing direction (+1, −1); queues the read-ahead. */
   void setCurrent(std::size_t step, int direction = +1);
   Stats stats() const;
