@@ -8,7 +8,9 @@
 
 #include <chrono>
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
+#include <memory>
 
 #include "atmoglobe/bench/report.hpp"
 #include "atmoglobe/bench/runner.hpp"
@@ -22,22 +24,111 @@ namespace atmo::app {
 
 namespace {
 
-// The protocol, with --quick, --only, --distances and --vscales applied.
-Result<bench::Protocol> protocolFor(const BenchCommand& cmd, const ViewOptions& options) {
-  bench::Protocol p = bench::defaultProtocol(cmd.quick);
-  if (!cmd.only.empty()) {
-    p.configurations.clear();
-    for (const std::string& label : cmd.only) {
-      auto c = bench::parseConfiguration(label);
-      if (!c) return makeError("--only: " + c.error().message);
-      p.configurations.push_back(c.value());
-    }
+// The configurations of a suite: --only's, or the suite's own.
+Result<std::vector<bench::Configuration>> configurationsFor(const BenchCommand& cmd,
+                                                            const std::vector<std::string>& own) {
+  std::vector<bench::Configuration> out;
+  for (const std::string& label : cmd.only.empty() ? own : cmd.only) {
+    auto c = bench::parseConfiguration(label);
+    if (!c) return makeUsageError("--only: " + c.error().message);
+    out.push_back(c.value());
   }
-  if (!cmd.distancesKm.empty()) p.distancesKm = cmd.distancesKm;
-  if (!cmd.exaggerations.empty()) p.exaggerations = cmd.exaggerations;
+  return out;
+}
+
+// The real file of the exploration suite (Debian's libncarg-data): ECHAM5 temperature on a
+// global Gaussian grid, 192 × 96 × 17 pressure levels.
+constexpr const char* kEchamFile = "/usr/share/ncarg/data/nug/rectilinear_grid_3D.nc";
+
+// A field of the exploration suite besides DATA.
+struct ExtraField {
+  std::string tag, spec;
+  volume::VolumeRequest request;
+};
+
+// With the default DATA, exploration also runs on the storm with grid-scale detail and on the
+// ECHAM5 file (where it is installed); with another DATA, on that alone.
+std::vector<ExtraField> extraFields(const ViewOptions& options, bool quick) {
+  std::vector<ExtraField> out;
+  if (quick || options.dataSpec != "synthetic:isabel") return out;
+  out.push_back({"detail", "synthetic:isabel:detail", options.volume});
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(kEchamFile, ec)) {
+    volume::VolumeRequest t;
+    t.variable = "t";
+    out.push_back({"echam5", kEchamFile, t});
+  } else {
+    spdlog::warn("bench: {} is not installed (Debian package libncarg-data); exploration runs "
+                 "without the real global field",
+                 kEchamFile);
+  }
+  return out;
+}
+
+// The exploration suite's workloads on one field: one per transfer function.
+Status addExploration(const BenchCommand& cmd, const std::string& tag, const std::string& name,
+                      std::shared_ptr<const volume::LoadedVolume> field,
+                      const std::vector<bench::Configuration>& configs, bench::Protocol& p) {
+  const auto views = bench::explorationViews(
+      field->placement,
+      cmd.exaggerations.empty() ? bench::explorationExaggerations(cmd.quick) : cmd.exaggerations,
+      cmd.quick);
+  // Quick: the sharp transfer function alone, where methods differ.
+  const std::vector<std::string> transfers =
+      cmd.quick ? std::vector<std::string>{"sharp"} : bench::kExplorationTransfers;
+  for (const std::string& tf : transfers) {
+    auto transfer = bench::workloadTransfer(tf, field->transfer);
+    if (!transfer) return transfer.error();
+    p.workloads.push_back(
+        {"explore-" + tag + "-" + tf, "explore", name, field, tf, transfer.value(), views, configs});
+  }
+  return Ok{};
+}
+
+// The workloads of --suite on the loaded field (and the exploration's other fields), with
+// --quick, --only, --distances and --vscales applied.
+Result<bench::Protocol> protocolFor(const BenchCommand& cmd, ViewOptions& options) {
+  bench::Protocol p;
+  p.frames = cmd.frames > 0 ? cmd.frames : cmd.quick ? 3 : 10;
   p.widthPx = options.widthPx;
   p.heightPx = options.heightPx;
   p.verticalFovRadians = geo::radians(kFovYDegrees);
+  p.referenceConvergence = !cmd.quick;
+  if (!options.loaded) return makeError("bench: no volume was loaded");
+  const auto field = std::make_shared<const volume::LoadedVolume>(std::move(*options.loaded));
+  options.loaded.reset();
+  const auto nameOf = [](const std::string& spec, const volume::LoadedVolume& v) {
+    return fmt::format("{} {} {}", spec, v.variable, v.timeLabel);
+  };
+  if (cmd.suite != "explore") {
+    auto configs = configurationsFor(cmd, bench::protocolLabels(cmd.quick));
+    if (!configs) return configs.error();
+    bench::Workload w{"fig13", "fig13", nameOf(options.dataSpec, *field), field, "default",
+                      field->transfer, {}, *configs};
+    w.views = bench::fig13Views(
+        field->placement,
+        cmd.distancesKm.empty() ? bench::fig13Distances(cmd.quick) : cmd.distancesKm,
+        cmd.exaggerations.empty() ? bench::fig13Exaggerations(cmd.quick) : cmd.exaggerations);
+    p.workloads.push_back(std::move(w));
+  }
+  if (cmd.suite == "fig13") return p;
+  auto configs = configurationsFor(cmd, bench::explorationLabels(cmd.quick));
+  if (!configs) return configs.error();
+  const std::string tag = options.dataSpec == "synthetic:isabel" ? "storm" : "data";
+  if (auto s = addExploration(cmd, tag, nameOf(options.dataSpec, *field), field, *configs, p); !s)
+    return s.error();
+  for (const ExtraField& extra : extraFields(options, cmd.quick)) {
+    auto dataset = data::openDataset(extra.spec, options.open);
+    if (!dataset) return dataset.error();
+    std::shared_ptr<const data::Dataset> shared(std::move(dataset.value()));
+    auto loaded = volume::loadVolume(shared, extra.request);
+    if (!loaded) return loaded.error();
+    const auto extraField = std::make_shared<const volume::LoadedVolume>(std::move(*loaded));
+    if (auto s = addExploration(cmd, extra.tag, nameOf(extra.spec, *extraField), extraField,
+                                *configs, p);
+        !s)
+      return s.error();
+  }
   return p;
 }
 
@@ -60,6 +151,7 @@ Status writeReport(const std::filesystem::path& out, const bench::Results& resul
       {"pareto.csv", bench::paretoCsv(summaries)},
       {"pareto_front.csv", bench::paretoCsv(summaries, true)},
       {"fps.csv", bench::fpsCsv(results)},
+      {"curves.csv", bench::curvesCsv(summaries)},
       {"summary.md", bench::summaryMarkdown(results, summaries)},
       {"plots.gp", bench::gnuplotScript(out, results)},
   };
@@ -84,11 +176,15 @@ int runBench(const BenchCommand& cmd) {
     printError("bench", options.error().message);
     return kExitUsage;
   }
-  auto protocol = protocolFor(cmd, *options);
-  if (!protocol) {
-    printError("bench", protocol.error().message);
+  if (std::find(bench::kSuites.begin(), bench::kSuites.end(), cmd.suite) == bench::kSuites.end()) {
+    printError("bench", "--suite '" + cmd.suite + "': expected fig13, explore or all");
     return kExitUsage;
   }
+  for (const std::string& label : cmd.only)
+    if (auto c = bench::parseConfiguration(label); !c) {
+      printError("bench", "--only: " + c.error().message);
+      return kExitUsage;
+    }
   std::error_code ec;
   std::filesystem::create_directories(cmd.out, ec);
   if (ec || !std::filesystem::is_directory(cmd.out)) {
@@ -118,12 +214,18 @@ int runBench(const BenchCommand& cmd) {
     printError("bench", renderer.error().message);
     return kExitFailure;
   }
+  auto protocol = protocolFor(cmd, *options);
+  if (!protocol) {
+    printError("bench", protocol.error().message);
+    return exitCodeOf(protocol.error());
+  }
   const auto start = std::chrono::steady_clock::now();
-  auto results = bench::run(device, *renderer.value(), *options->loaded, protocol.value(),
-                            [](std::size_t view, std::size_t views, double k, double km) {
-                              std::fprintf(stderr, "bench [%zu/%zu] k=%g distance %.0f km\n",
-                                           view, views, k, km);
-                            });
+  auto results = bench::run(
+      device, *renderer.value(), protocol.value(),
+      [](std::size_t view, std::size_t views, const bench::Workload& w, const bench::View& v) {
+        std::fprintf(stderr, "bench [%zu/%zu] %s: %s, k=%g\n", view, views, w.name.c_str(),
+                     v.name.c_str(), v.exaggeration);
+      });
   if (!results) {
     printError("bench", results.error().message);
     return kExitFailure;

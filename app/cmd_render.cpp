@@ -21,10 +21,8 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// The picture from the CPU reference (comparison scene only).
-Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camera, double step) {
-  if (!o.frame.comparisonScene() || !o.loaded)
-    return makeError("--renderer reference draws the comparison scene only: use --layers volume");
+// The comparison scene as the CPU reference draws it (precondition: a volume is loaded).
+reference::ReferenceScene referenceScene(const ViewOptions& o) {
   reference::ReferenceScene scene;
   scene.placement = o.loaded->placement;
   scene.steps = o.loaded->steps;
@@ -33,13 +31,23 @@ Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camer
   scene.sphereLinear =
       glm::dvec3(scene::kComparisonSphereLinear[0], scene::kComparisonSphereLinear[1],
                  scene::kComparisonSphereLinear[2]);
+  return scene;
+}
+
+// The picture from the CPU reference (comparison scene only).
+Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camera, double step) {
+  if (!o.frame.comparisonScene() || !o.loaded)
+    return makeError("--renderer reference draws the comparison scene only: use --layers volume");
   reference::ReferenceOptions options;
   options.stepVoxels = step;
-  return reference::render(camera, scene, o.frame.exaggeration, options);
+  return reference::render(camera, referenceScene(o), o.frame.exaggeration, options);
 }
 
 // The picture from the GPU, headless; its GL strings, pass times and samples go into @p stats.
-Result<io::Image> renderGpu(const ViewOptions& o, const geo::Camera& camera, FrameStats& stats) {
+// With @p withoutVolume, also the same frame without the volume layer (what --compare's
+// covered pixels are measured against outside the comparison scene).
+Result<io::Image> renderGpu(const ViewOptions& o, const geo::Camera& camera, FrameStats& stats,
+                            std::optional<io::Image>* withoutVolume) {
   auto created = gl::HeadlessContext::create(o.glDebug);
   if (!created) return created.error();
   std::unique_ptr<gl::HeadlessContext> context = std::move(created.value());
@@ -61,12 +69,28 @@ Result<io::Image> renderGpu(const ViewOptions& o, const geo::Camera& camera, Fra
   const scene::VolumeSampleStats samples = renderer.value()->volumeSampleStats();
   stats.coveredPixels = samples.coveredPixels;
   stats.samplesPerPixel = samples.meanSamples;
+  if (withoutVolume) {
+    frame.layers.set(scene::Layer::Volume, false);
+    if (auto s = renderer.value()->render(camera, frame); !s) return s.error();
+    *withoutVolume = renderer.value()->readOutput();
+  }
   return image;
+}
+
+// What --compare measures its covered pixels against: the view without the volume (the CPU
+// reference's background in the comparison scene, the GPU's frame without the volume layer
+// elsewhere); none when no volume is drawn.
+std::optional<io::Image> backgroundFor(const ViewOptions& o, const geo::Camera& camera,
+                                       std::optional<io::Image> gpuWithoutVolume) {
+  if (!o.loaded || !o.frame.layers.has(scene::Layer::Volume)) return std::nullopt;
+  if (o.frame.comparisonScene()) return reference::renderBackground(camera, referenceScene(o));
+  return gpuWithoutVolume;
 }
 
 // Writes the picture, then the comparison and the stats when asked for; the exit code.
 int finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& image,
-           const std::optional<io::Image>& compareTo, FrameStats& stats) {
+           const std::optional<io::Image>& compareTo, const std::optional<io::Image>& background,
+           FrameStats& stats) {
   if (o.loaded) {
     stats.volume = true;
     stats.variable = o.loaded->variable;
@@ -77,7 +101,7 @@ int finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& imag
   }
   // Everything that can fail before anything is written: a failed command leaves no file.
   if (compareTo) {
-    auto error = reference::compare(image, *compareTo);
+    auto error = reference::compare(image, *compareTo, background ? &*background : nullptr);
     if (!error) {
       printError("render", "--compare " + cmd.comparePath + ": " + error.error().message);
       return kExitFailure;
@@ -98,10 +122,18 @@ int finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& imag
     }
   }
   std::printf("%s\n", cmd.outPath.c_str());
-  if (stats.comparison)
-    std::printf("rmse %.4f max %.0f psnr %.2f dB (8-bit units, against %s)\n",
-                stats.comparison->rmse, stats.comparison->maxError, stats.comparison->psnr,
-                cmd.comparePath.c_str());
+  if (stats.comparison) {
+    const reference::ImageError& e = *stats.comparison;
+    std::printf("rmse %.4f max %.0f psnr %.2f dB (8-bit units, against %s)\n", e.rmse,
+                e.maxError, e.psnr, cmd.comparePath.c_str());
+    if (e.enoughCoverage())
+      std::printf("over the %zu pixels the volume covers (%.1f %%): rmse %.4f p99 %.0f max %.0f\n",
+                  e.coveredPixels, 100.0 * e.coveredFraction, e.rmseCovered, e.p99Covered,
+                  e.maxCovered);
+    else if (e.coverageMeasured)
+      std::printf("the volume covers %zu pixels, fewer than %zu: no covered errors\n",
+                  e.coveredPixels, reference::kMinCoveredPixels);
+  }
   return kExitOk;
 }
 
@@ -148,6 +180,7 @@ int runRender(const RenderCommand& cmd) {
   stats.widthPx = options->widthPx;
   stats.heightPx = options->heightPx;
   io::Image image;
+  std::optional<io::Image> gpuWithoutVolume;
   if (cmd.renderer == "reference") {
     const auto start = Clock::now();
     auto picture = renderReference(*options, camera, cmd.referenceStep);
@@ -160,14 +193,19 @@ int runRender(const RenderCommand& cmd) {
     stats.gl.renderer = "CPU reference (double precision)";
     stats.gl.platform = "CPU";
   } else {
-    auto picture = renderGpu(*options, camera, stats);
+    const bool needsWithoutVolume = compareTo && !options->frame.comparisonScene() &&
+                                    options->frame.layers.has(scene::Layer::Volume);
+    auto picture =
+        renderGpu(*options, camera, stats, needsWithoutVolume ? &gpuWithoutVolume : nullptr);
     if (!picture) {
       printError("render", picture.error().message);
       return exitCodeOf(picture.error());
     }
     image = std::move(picture.value());
   }
-  return finish(cmd, *options, image, compareTo, stats);
+  const std::optional<io::Image> background =
+      compareTo ? backgroundFor(*options, camera, std::move(gpuWithoutVolume)) : std::nullopt;
+  return finish(cmd, *options, image, compareTo, background, stats);
 }
 
 }  // namespace atmo::app

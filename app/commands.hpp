@@ -57,7 +57,9 @@ struct BenchCommand {
   std::string size = "320x240";
   std::vector<std::string> only;  // configuration labels; empty: the protocol's
   std::vector<double> distancesKm;  // empty: the protocol's (or --quick's)
-  std::vector<double> exaggerations;
+  std::vector<double> exaggerations;  // empty: each suite's own
+  std::string suite = "all";          // fig13, explore or all
+  int frames = 0;                     // 0: the protocol's (10; --quick 3)
   VolumeOptionsText volume;
 };
 int runBench(const BenchCommand& command);

@@ -91,12 +91,21 @@ CLI::App* addMakeIsabelCommand(CLI::App& app, MakeIsabelCommand& make) {
 CLI::App* addBenchCommand(CLI::App& app, BenchCommand& bench) {
   bench.volume.time = 24.0;  // the mature storm
   CLI::App* benchCmd = app.add_subcommand(
-      "bench", "Speed against error: the paper's Fig. 13 protocol, every method side by side");
+      "bench",
+      "Speed against error: the paper's Fig. 13 views and the views users fly, every method "
+      "side by side");
   benchCmd->fallthrough();
   benchCmd->add_option("DATA", bench.data, "Dataset (default synthetic:isabel)");
   benchCmd->add_option("--out", bench.out, "Output folder (results.csv, summary.md, plots)")
       ->required();
   benchCmd->add_flag("--quick", bench.quick, "A small subset in seconds (for CI)");
+  benchCmd
+      ->add_option("--suite", bench.suite,
+                   "fig13 (the paper's views), explore (oblique, inside and grazing views with "
+                   "sharp transfer functions) or all")
+      ->capture_default_str();
+  benchCmd->add_option("--frames", bench.frames, "Measured frames per view (default 10, --quick 3)")
+      ->check(CLI::Range(1, 1000));
   benchCmd->add_option("--size", bench.size, "Image size WxH")->capture_default_str();
   benchCmd
       ->add_option("--only", bench.only,
@@ -105,12 +114,14 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& bench) {
       ->delimiter(',');
   benchCmd
       ->add_option("--distances", bench.distancesKm,
-                   "Only these camera distances, km (default: 13 from 17832 to 2000)")
+                   "Only these camera distances of the fig13 views, km (default: 13 from 17832 to "
+                   "2000)")
       ->delimiter(',')
       ->check(CLI::Range(10.0, 100000.0));
   benchCmd
       ->add_option("--vscales", bench.exaggerations,
-                   "Only these vertical exaggerations (default: 1,5,10,15,20,25)")
+                   "Only these vertical exaggerations (default: fig13 1,5,10,15,20,25; explore "
+                   "1,5,20)")
       ->delimiter(',')
       ->check(CLI::Range(0.01, 1000.0));
   benchCmd->add_option("--var", bench.volume.variable, "Variable")->capture_default_str();

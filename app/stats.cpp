@@ -49,6 +49,18 @@ Status writeStats(const std::string& path, const FrameStats& s) {
                     {"max_err", s.comparison->maxError},
                     {"psnr", std::isfinite(psnr) ? nlohmann::ordered_json(psnr)
                                                  : nlohmann::ordered_json(nullptr)}};
+    // Over the pixels the volume covers in the compared picture (null where too few).
+    const reference::ImageError& e = *s.comparison;
+    const auto covered = [&](double v) {
+      return e.enoughCoverage() ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+    };
+    if (e.coverageMeasured) {
+      j["compare"]["covered_pixels"] = e.coveredPixels;
+      j["compare"]["covered_fraction"] = e.coveredFraction;
+      j["compare"]["rmse_covered"] = covered(e.rmseCovered);
+      j["compare"]["p99_err"] = covered(e.p99Covered);
+      j["compare"]["max_err_covered"] = covered(e.maxCovered);
+    }
   }
   return io::writeFileAtomic(path, j.dump(2) + "\n");
 }

@@ -273,44 +273,72 @@ TEST_CASE("bench --quick writes the results table with finite errors", "[cli][be
   INFO(r.err);
   REQUIRE(r.code == 0);
   const Csv results = readCsv(slurp(dir / "results.csv"));
-  // The columns documented in docs/BENCHMARKS.md, in their order, then the configuration's label.
+  // The columns documented in docs/BENCHMARKS.md, in their order: the first seventeen as
+  // before the workloads, then the workload's and the covered errors.
   const std::vector<std::string> columns = {
       "method",        "setting",    "format",       "distance_km",  "vscale",
       "width",         "height",     "gpu_ms_median", "gpu_ms_min",  "gpu_ms_max",
       "covered_pixels", "samples_per_pixel", "rmse",  "max_err",     "psnr",
-      "renderer",      "configuration"};
+      "renderer",      "configuration", "suite",     "workload",     "view",
+      "heading_deg",   "pitch_deg",  "rmse_covered", "p99_err",      "max_err_covered",
+      "covered_fraction", "covered_enough"};
   REQUIRE(results.header == columns);
-  int paper128 = 0, adaptive05 = 0, cartesian = 0;
+  int paper128 = 0, adaptive05 = 0, cartesian = 0, sharpCovered = 0;
   for (const auto& row : results.rows) {
-    paper128 += row.at("method") == "paper" && row.at("setting") == "128";
-    adaptive05 += row.at("method") == "adaptive" && row.at("setting") == "0.5";
+    const bool fig13 = row.at("suite") == "fig13";
+    paper128 += fig13 && row.at("method") == "paper" && row.at("setting") == "128";
+    adaptive05 += fig13 && row.at("method") == "adaptive" && row.at("setting") == "0.5";
     cartesian += row.at("method") == "cartesian";
     // The label names the configuration that ran: the codec reads back what it wrote.
     if (row.at("method") == "adaptive") REQUIRE(row.at("configuration") == "adaptive/0.5");
-    for (const char* c : {"rmse", "max_err"}) REQUIRE(std::isfinite(std::stod(row.at(c))));
+    for (const char* c : {"rmse", "max_err", "rmse_covered", "p99_err", "max_err_covered",
+                          "covered_fraction"})
+      REQUIRE(std::isfinite(std::stod(row.at(c))));
+    // Covered errors never exceed the whole picture's largest error.
+    REQUIRE(std::stod(row.at("max_err_covered")) <= std::stod(row.at("max_err")));
+    REQUIRE(std::stod(row.at("p99_err")) <= std::stod(row.at("max_err_covered")));
     // A GPU time was measured (its value is not asserted).
     REQUIRE(std::stod(row.at("gpu_ms_median")) > 0.0);
+    // The oblique view with the sharp transfer function, where methods differ, has pixels
+    // to measure over.
+    if (row.at("workload") == "explore-storm-sharp") {
+      REQUIRE(row.at("suite") == "explore");
+      REQUIRE(std::stod(row.at("pitch_deg")) == Approx(-50.0));
+      sharpCovered += row.at("covered_enough") == "1";
+    }
   }
-  // Quick mode still runs paper/128 and the default adaptive setting at every view (2 × 2).
+  // Quick mode still runs paper/128 and the default adaptive setting at every fig13 view
+  // (2 × 2), and both on the oblique sharp view.
   REQUIRE(paper128 == 4);
   REQUIRE(adaptive05 == 4);
   REQUIRE(cartesian == 4);
-  REQUIRE(slurp(dir / "summary.md").find("Cartesian-resampling baseline") != std::string::npos);
-  REQUIRE(slurp(dir / "summary.md").find("time ratio") != std::string::npos);
-  // The Pareto front over the configurations: at least one is on it, and one on it is never
-  // both slower and less accurate than another.
+  REQUIRE(sharpCovered == 2);
+  const std::string summary = slurp(dir / "summary.md");
+  for (const char* part : {"Cartesian-resampling baseline", "time ratio", "## Workload fig13",
+                           "## Workload explore-storm-sharp", "rmse_covered"})
+    REQUIRE(summary.find(part) != std::string::npos);
+  // The Pareto front of each workload: at least one is on it, and one on it is never both
+  // slower and less accurate than another of its workload.
   const Csv pareto = readCsv(slurp(dir / "pareto.csv"));
-  REQUIRE(pareto.header ==
-          std::vector<std::string>{"configuration", "gpu_ms_median", "rmse_median", "on_front"});
-  std::vector<std::array<double, 3>> points;
+  REQUIRE(pareto.header == std::vector<std::string>{"configuration", "gpu_ms_median",
+                                                    "rmse_median", "on_front", "workload",
+                                                    "rmse_covered_median", "p99_err_median",
+                                                    "error"});
+  std::map<std::string, std::vector<std::array<double, 3>>> points;
   for (const auto& row : pareto.rows)
-    points.push_back({std::stod(row.at("gpu_ms_median")), std::stod(row.at("rmse_median")),
-                      std::stod(row.at("on_front"))});
-  REQUIRE(points.size() == 3);  // paper/128, adaptive/0.5, the Cartesian baseline
-  for (const auto& a : points)
-    for (const auto& b : points)
-      if (a[2] == 1.0) REQUIRE_FALSE((b[0] <= a[0] && b[1] <= a[1] && (b[0] < a[0] || b[1] < a[1])));
-  REQUIRE(std::any_of(points.begin(), points.end(), [](const auto& p) { return p[2] == 1.0; }));
+    points[row.at("workload")].push_back({std::stod(row.at("gpu_ms_median")),
+                                          std::stod(row.at("error")),
+                                          std::stod(row.at("on_front"))});
+  REQUIRE(points["fig13"].size() == 3);  // paper/128, adaptive/0.5, the Cartesian baseline
+  REQUIRE(points["explore-storm-sharp"].size() == 2);
+  for (const auto& [workload, front] : points) {
+    for (const auto& a : front)
+      for (const auto& b : front)
+        if (a[2] == 1.0)
+          REQUIRE_FALSE((b[0] <= a[0] && b[1] <= a[1] && (b[0] < a[0] || b[1] < a[1])));
+    REQUIRE(std::any_of(front.begin(), front.end(), [](const auto& p) { return p[2] == 1.0; }));
+  }
+  REQUIRE(readCsv(slurp(dir / "curves.csv")).rows.size() == 5);
 }
 
 TEST_CASE("bench --only runs the configurations named, and rejects others", "[cli][bench]") {
@@ -318,7 +346,7 @@ TEST_CASE("bench --only runs the configurations named, and rejects others", "[cl
   fs::remove_all(dir);
   const Run r = run("bench --out '" + dir.string() +
                     "' --only paper/32,adaptive/1/no-preint,adaptive/1/whole-mesh,"
-                    "adaptive/1/no-early-stop,adaptive/1/half "
+                    "adaptive/1/no-early-stop,adaptive/1/half --suite fig13 "
                     "--distances 5000 "
                     "--vscales 10 "
                     "--grid 40x40x16 --size 48x36 --log-level warn");
@@ -336,7 +364,7 @@ TEST_CASE("bench --only runs the configurations named, and rejects others", "[cl
   REQUIRE(slurp(dir / "passes.csv").find("paper/32,5000,10,raycast,") != std::string::npos);
   for (const char* bad : {"--only adaptive/0", "--only paper/12.5", "--only sideways/2",
                           "--only adaptive/1/r12", "--only adaptive/1/whole", "--distances 0",
-                          "--vscales -1"}) {
+                          "--vscales -1", "--suite fig14", "--frames 0"}) {
     const Run b = run("bench --out '" + (scratch() / "never").string() + "' " + bad);
     INFO(bad << ": " << b.err);
     REQUIRE(b.code == 2);

@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
+#include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/isabel.hpp"
 #include "fields.hpp"
 
@@ -147,4 +150,96 @@ TEST_CASE("grid sizes parse and reject nonsense", "[data][grid]") {
   REQUIRE(GridSize::parse("64x32x10")->ny == 32);
   for (const char* bad : {"", "64x32", "64x32x1", "0x10x10", "64x32x10x", "axbxc", "99999x2x2"})
     REQUIRE_FALSE(GridSize::parse(bad).ok());
+}
+
+namespace {
+
+// The mean |difference| between x-neighbours relative to the larger of the two, where that is
+// above 5 % of the field's maximum: how much the field changes from one cell to the next
+// inside the clouds (1 at an edge from cloud to clear air within a cell).
+double cellToCell(const Field& f) {
+  double top = 0.0;
+  for (float v : f.values)
+    if (std::isfinite(v)) top = std::max(top, double(v));
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < f.nz; ++k)
+    for (std::size_t j = 0; j < f.ny; ++j)
+      for (std::size_t i = 0; i + 1 < f.nx; ++i) {
+        const double a = f.values[i + f.nx * (j + f.ny * k)],
+                     b = f.values[i + 1 + f.nx * (j + f.ny * k)];
+        if (!std::isfinite(a) || !std::isfinite(b) || std::max(a, b) < 0.05 * top) continue;
+        sum += std::abs(a - b) / std::max(a, b);
+        ++n;
+      }
+  return n ? sum / double(n) : 0.0;
+}
+
+}  // namespace
+
+TEST_CASE("synthetic:isabel:detail adds grid-scale structure, seeded and within range",
+          "[data][synthetic]") {
+  const GridSize grid{400, 400, 12};
+  const auto plain = openDataset("synthetic:isabel", {grid}).value();
+  const auto detail = openDataset("synthetic:isabel:detail", {grid}).value();
+  const auto again = openDataset("synthetic:isabel:detail=1", {grid}).value();
+  const auto other = openDataset("synthetic:isabel:detail=7", {grid}).value();
+  CHECK(detail->source() == "synthetic:isabel:detail=1");
+  const Field p = plain->readStep("QCLOUD", 24).value();
+  const Field d = detail->readStep("QCLOUD", 24).value();
+  // Deterministic: the same seed gives the same bytes; another seed another field.
+  const auto same = [](const Field& a, const Field& b) {
+    return a.values.size() == b.values.size() &&
+           std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(float)) == 0;
+  };
+  CHECK(same(d, again->readStep("QCLOUD", 24).value()));
+  CHECK_FALSE(same(d, other->readStep("QCLOUD", 24).value()));
+  // Inside the clouds the detailed field changes several times more from cell to cell: edges
+  // a cell or two wide, where the analytic storm is smooth at the grid scale (5 km cells
+  // here). Measured 0.066 plain and 0.19 detailed on this grid; 2× leaves room for other seeds.
+  const double smooth = cellToCell(p), rough = cellToCell(d);
+  INFO("plain " << smooth << ", detail " << rough);
+  CHECK(rough > 2.0 * smooth);
+  // The storm is still there: the detail thins the clouds, it does not replace them.
+  double sumPlain = 0.0, sumDetail = 0.0;
+  for (std::size_t n = 0; n < p.values.size(); ++n)
+    if (std::isfinite(p.values[n])) {
+      sumPlain += double(p.values[n]);
+      sumDetail += double(d.values[n]);
+    }
+  CHECK(sumDetail > 0.4 * sumPlain);
+  CHECK(sumDetail < 1.2 * sumPlain);
+  // Every variable stays within the range the dataset declares; terrain stays missing.
+  for (const char* name : {"QCLOUD", "PRECIP", "W"}) {
+    const Field f = detail->readStep(name, 24).value();
+    const Field g = plain->readStep(name, 24).value();
+    const auto info = detail->variable(name).value();
+    for (std::size_t n = 0; n < f.values.size(); ++n) {
+      REQUIRE(std::isnan(f.values[n]) == std::isnan(g.values[n]));
+      if (std::isfinite(f.values[n])) {
+        REQUIRE(f.values[n] >= float(info->nominalMin) - 1e-6f);
+        REQUIRE(f.values[n] <= float(info->nominalMax) + 1e-6f);
+      }
+    }
+  }
+  // Levels read on their own equal the whole step's.
+  const Field levels = detail->readLevels("W", 24, 5, 3).value();
+  const Field whole = detail->readStep("W", 24).value();
+  const std::size_t plane = whole.nx * whole.ny;
+  REQUIRE(levels.values.size() == 3 * plane);
+  CHECK(std::memcmp(levels.values.data(), whole.values.data() + 5 * plane,
+                    levels.values.size() * sizeof(float)) == 0);
+}
+
+TEST_CASE("a bad synthetic spec names itself and the forms", "[data][synthetic]") {
+  for (const char* bad : {"synthetic:isabel:detail=x", "synthetic:isabel:detail=-1",
+                          "synthetic:isabel:detail=4294967296", "synthetic:isabel:detai",
+                          "synthetic:katrina"}) {
+    INFO(bad);
+    const auto d = openDataset(bad);
+    REQUIRE_FALSE(d.ok());
+    CHECK(d.error().usage);
+    CHECK(d.error().message.find(std::string("'") + bad + "'") != std::string::npos);
+    CHECK(d.error().message.find("synthetic:isabel:detail=SEED") != std::string::npos);
+  }
 }

@@ -26,8 +26,8 @@ struct Resampled {
 
 Result<Resampled> resampleBaseline(const volume::LoadedVolume& v, double k, double scale) {
   for (Resampled b{{}, scale};; b.scale *= 1.25) {
-    auto resampled = volume::resampleCartesian(*v.steps.current, v.placement, k, b.scale,
-                                               kMaxBaselineVoxels);
+    auto resampled =
+        volume::resampleCartesian(*v.steps.current, v.placement, k, b.scale, kMaxBaselineVoxels);
     if (resampled) {
       b.volume = std::move(resampled.value());
       return b;
@@ -93,71 +93,104 @@ Status time(scene::Renderer& renderer, const geo::Camera& camera, const scene::F
   return Ok{};
 }
 
+// The reference of a view and what it is compared with.
+struct ViewReference {
+  io::Image picture, background;
+};
+
+reference::ReferenceScene referenceScene(const Workload& w, volume::TextureFormat format) {
+  reference::ReferenceScene scene;
+  scene.placement = w.volume->placement;
+  scene.steps = w.volume->steps;
+  scene.transfer = &w.transfer;
+  scene.format = format;
+  scene.sphereLinear =
+      glm::dvec3(scene::kComparisonSphereLinear[0], scene::kComparisonSphereLinear[1],
+                 scene::kComparisonSphereLinear[2]);
+  return scene;
+}
+
 // One run's state across views: the reference and texture caches, the baselines.
 class Run {
  public:
-  Run(scene::Renderer& renderer, const volume::LoadedVolume& v, const Protocol& p)
-      : renderer_(renderer), volume_(v), protocol_(p) {}
+  Run(scene::Renderer& renderer, const Protocol& p) : renderer_(renderer), protocol_(p) {}
 
-  Status view(double k, double km, Results& out) {
-    const geo::GeoExtent& extent = volume_.placement.extent;
-    geo::LookAt look;
-    look.longitudeRadians = extent.centerLongitudeRadians();
-    look.latitudeRadians = extent.centerLatitudeRadians();
-    look.rangeMeters = km * 1000.0;
-    const geo::Camera camera = geo::Camera::fromLookAt(
-        look, protocol_.widthPx, protocol_.heightPx, protocol_.verticalFovRadians, k);
-    std::map<volume::TextureFormat, io::Image> references;  // this view's, per stored format
-    for (const Configuration& c : protocol_.configurations) {
-      if (!references.count(c.format)) references[c.format] = reference(camera, k, c.format);
-      auto m = measure(c, camera, k, km, references.at(c.format), out);
+  void begin(const Workload& w) {
+    renderer_.setTransferFunction(w.transfer);
+    workload_ = &w;
+  }
+
+  Status view(const View& v, std::size_t index, Results& out) {
+    const geo::Camera camera = cameraOf(v);
+    std::map<volume::TextureFormat, ViewReference> references;  // per stored format
+    for (const Configuration& c : workload_->configurations) {
+      if (!references.count(c.format)) {
+        const reference::ReferenceScene scene = referenceScene(*workload_, c.format);
+        references[c.format] = {reference::render(camera, scene, v.exaggeration),
+                                reference::renderBackground(camera, scene)};
+      }
+      auto m = measure(c, v, index, camera, references.at(c.format), out);
       if (!m) return m.error();
       out.rows.push_back(std::move(m.value()));
     }
     return Ok{};
   }
 
+  // The reference at 1/8 voxel against 1/32 at @p v.
+  Convergence convergence(const View& v) const {
+    const geo::Camera camera = cameraOf(v);
+    const reference::ReferenceScene scene = referenceScene(*workload_, workload_->volume->format);
+    reference::ReferenceOptions fine;
+    fine.stepVoxels = 1.0 / 32.0;
+    const io::Image coarse = reference::render(camera, scene, v.exaggeration);
+    const io::Image finer = reference::render(camera, scene, v.exaggeration, fine);
+    const io::Image background = reference::renderBackground(camera, scene);
+    return {workload_->name, v.name, v.exaggeration,
+            reference::compare(coarse, finer, &background).value()};
+  }
+
  private:
-  io::Image reference(const geo::Camera& camera, double k, volume::TextureFormat format) const {
-    reference::ReferenceScene scene;
-    scene.placement = volume_.placement;
-    scene.steps = volume_.steps;
-    scene.transfer = &volume_.transfer;
-    scene.format = format;
-    scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
-    return reference::render(camera, scene, k);
+  geo::Camera cameraOf(const View& v) const {
+    return geo::Camera::fromLookAt(v.look, protocol_.widthPx, protocol_.heightPx,
+                                   protocol_.verticalFovRadians, v.exaggeration);
   }
 
   // Uploads what @p c draws (the spherical texture in its format, or k's baseline) unless it
   // is there already; the baseline is made on first use.
   Result<const Resampled*> upload(const Configuration& c, double k, Results& out) {
-    if (c.cartesian && !baselines_.count(k)) {
-      auto b = resampleBaseline(volume_, k, c.setting);
+    const std::string baselineKey = fmt::format("{} k={}", workload_->field, k);
+    if (c.cartesian && !baselines_.count(baselineKey)) {
+      auto b = resampleBaseline(*workload_->volume, k, c.setting);
       if (!b) return b.error();
       const auto& box = b->volume.box;
-      out.baselines.push_back({k, box.nx, box.ny, box.nz, b->scale, b->volume.seconds});
-      baselines_[k] = std::move(b.value());
+      out.baselines.push_back(
+          {workload_->name, k, box.nx, box.ny, box.nz, b->scale, b->volume.seconds});
+      baselines_[baselineKey] = std::move(b.value());
     }
-    const std::string key = c.cartesian ? fmt::format("cartesian k={}", k) : volume::toString(c.format);
+    const std::string key = c.cartesian ? "cartesian " + baselineKey
+                                        : workload_->field + " " + volume::toString(c.format);
     if (uploaded_ != key) {
       if (c.cartesian)
-        renderer_.setVolume({baselines_.at(k).volume.volume, nullptr, 0.0},
+        renderer_.setVolume({baselines_.at(baselineKey).volume.volume, nullptr, 0.0},
                             volume::TextureFormat::R32F, false);
       else
-        renderer_.setVolume(volume_.steps, c.format, volume_.placement.extent.isGlobal());
+        renderer_.setVolume(workload_->volume->steps, c.format,
+                            workload_->volume->placement.extent.isGlobal());
       uploaded_ = key;
     }
-    return c.cartesian ? &baselines_.at(k) : nullptr;
+    return c.cartesian ? &baselines_.at(baselineKey) : nullptr;
   }
 
-  Result<Measurement> measure(const Configuration& c, const geo::Camera& camera, double k,
-                              double km, const io::Image& reference, Results& out) {
+  Result<Measurement> measure(const Configuration& c, const View& v, std::size_t index,
+                              const geo::Camera& camera, const ViewReference& reference,
+                              Results& out) {
+    const double k = v.exaggeration;
     auto baseline = upload(c, k, out);
     if (!baseline) return baseline.error();
     scene::FrameSettings frame;
     frame.layers = scene::Layers::parse("volume").value();
     frame.exaggeration = k;
-    frame.placement = volume_.placement;
+    frame.placement = workload_->volume->placement;
     frame.rayCast = c.rayCast();
     if (c.cartesian) frame.cartesian = baseline.value()->volume.box;
     const int w = protocol_.widthPx, h = protocol_.heightPx;
@@ -165,9 +198,15 @@ class Run {
         c.half ? camera.resized(std::max(w / 2, 1), std::max(h / 2, 1)) : camera;
     Measurement m;
     m.config = c;
+    m.workload = workload_->name;
+    m.suite = workload_->suite;
+    m.view = v.name;
+    m.viewIndex = index;
     m.setting = c.cartesian ? baseline.value()->scale : c.setting;
-    m.distanceKm = km;
+    m.distanceKm = v.look.rangeMeters / 1000.0;
     m.exaggeration = k;
+    m.headingDeg = geo::degrees(v.look.headingRadians);
+    m.pitchDeg = geo::degrees(v.look.pitchRadians);
     m.widthPx = w;
     m.heightPx = h;
     if (auto s = time(renderer_, drawn, frame, protocol_.frames, m); !s) return s.error();
@@ -175,61 +214,165 @@ class Run {
     const auto samples = renderer_.volumeSampleStats();
     m.coveredPixels = samples.coveredPixels;
     m.samplesPerPixel = samples.meanSamples;
-    auto error = reference::compare(image, reference);
+    auto error = reference::compare(image, reference.picture, &reference.background);
     if (!error) return error.error();
     m.error = error.value();
     return m;
   }
 
   scene::Renderer& renderer_;
-  const volume::LoadedVolume& volume_;
   const Protocol& protocol_;
-  std::map<double, Resampled> baselines_;
-  std::string uploaded_;  // what the volume texture holds now
+  const Workload* workload_ = nullptr;
+  std::map<std::string, Resampled> baselines_;  // by field and k
+  std::string uploaded_;                        // what the volume texture holds now
 };
+
+geo::LookAt lookAtCentre(const volume::VolumePlacement& p) {
+  geo::LookAt look;
+  look.longitudeRadians = p.extent.centerLongitudeRadians();
+  look.latitudeRadians = p.extent.centerLatitudeRadians();
+  return look;
+}
 
 }  // namespace
 
-Protocol defaultProtocol(bool quick) {
-  Protocol p;
-  for (const std::string& label : protocolLabels(quick))
-    p.configurations.push_back(parseConfiguration(label).value());
-  if (quick) {
-    p.distancesKm = {17832.0, 2000.0};
-    p.exaggerations = {1.0, 20.0};
-    p.frames = 3;
-  } else {
-    for (int i = 0; i < 13; ++i) p.distancesKm.push_back(17832.0 - i * (17832.0 - 2000.0) / 12.0);
-    p.exaggerations = {1.0, 5.0, 10.0, 15.0, 20.0, 25.0};
-    p.frames = 10;
-  }
-  p.verticalFovRadians = geo::radians(45.0);
-  return p;
+std::vector<double> fig13Distances(bool quick) {
+  if (quick) return {17832.0, 2000.0};
+  std::vector<double> d;
+  for (int i = 0; i < 13; ++i) d.push_back(17832.0 - i * (17832.0 - 2000.0) / 12.0);
+  return d;
 }
 
-Result<Results> run(gl::Device& device, scene::Renderer& renderer,
-                    const volume::LoadedVolume& volume, const Protocol& protocol,
+std::vector<double> fig13Exaggerations(bool quick) {
+  if (quick) return {1.0, 20.0};
+  return {1.0, 5.0, 10.0, 15.0, 20.0, 25.0};
+}
+
+std::vector<View> fig13Views(const volume::VolumePlacement& placement,
+                             const std::vector<double>& distancesKm,
+                             const std::vector<double>& exaggerations) {
+  std::vector<View> views;
+  for (double k : exaggerations)
+    for (double km : distancesKm) {
+      View v{fmt::format("{:.0f} km", km), lookAtCentre(placement), k};
+      v.look.rangeMeters = km * 1000.0;
+      views.push_back(v);
+    }
+  return views;
+}
+
+std::vector<double> explorationExaggerations(bool quick) {
+  if (quick) return {20.0};
+  return {1.0, 5.0, 20.0};
+}
+
+std::vector<View> explorationViews(const volume::VolumePlacement& placement,
+                                   const std::vector<double>& exaggerations, bool quick) {
+  // Oblique views as users fly them: range km, heading and pitch in degrees.
+  struct Oblique {
+    double km, heading, pitch;
+  };
+  const std::vector<Oblique> oblique = quick ? std::vector<Oblique>{{1200.0, -20.0, -50.0}}
+                                             : std::vector<Oblique>{{1200.0, -20.0, -50.0},
+                                                                    {3000.0, 30.0, -35.0},
+                                                                    {600.0, 200.0, -25.0},
+                                                                    {300.0, 90.0, -60.0}};
+  const double depth = placement.topMeters - placement.bottomMeters;
+  std::vector<View> views;
+  for (double k : exaggerations) {
+    for (const Oblique& o : oblique) {
+      View v{fmt::format("oblique {:.0f} km", o.km), lookAtCentre(placement), k};
+      v.look.rangeMeters = o.km * 1000.0;
+      v.look.headingRadians = geo::radians(o.heading);
+      v.look.pitchRadians = geo::radians(o.pitch);
+      views.push_back(v);
+    }
+    if (quick) continue;
+    // From inside: the camera at three quarters of the data's height, looking 5° down across
+    // the storm (long rays through the volume, the camera's own shell crossings).
+    View inside{"inside", lookAtCentre(placement), k};
+    inside.look.targetHeightMeters = placement.bottomMeters + 0.5 * depth;
+    inside.look.pitchRadians = geo::radians(-5.0);
+    inside.look.rangeMeters = 0.25 * depth * k / std::sin(geo::radians(5.0));
+    views.push_back(inside);
+    // Grazing the top: rays meet the top shell at 3°, from 800 km.
+    View grazing{"grazing top", lookAtCentre(placement), k};
+    grazing.look.targetHeightMeters = placement.topMeters;
+    grazing.look.headingRadians = geo::radians(45.0);
+    grazing.look.pitchRadians = geo::radians(-3.0);
+    grazing.look.rangeMeters = 800.0e3;
+    views.push_back(grazing);
+  }
+  return views;
+}
+
+Result<volume::TransferFunction> workloadTransfer(const std::string& name,
+                                                  const volume::TransferFunction& like) {
+  using TF = volume::TransferFunction;
+  const double lo = like.minValue(), hi = like.maxValue();
+  if (name == "default") return like;
+  if (name == "sharp")
+    // Two bands 4 % of the range wide, 0.9 per voxel at their peaks: thin shells of a few
+    // cells where a sampler that steps over a cell misses or doubles a band.
+    return TF::fromStops(*TF::colormap("viridis"),
+                         {{0.0, 0.0},
+                          {0.18, 0.0},
+                          {0.20, 0.9},
+                          {0.22, 0.0},
+                          {0.48, 0.0},
+                          {0.50, 0.9},
+                          {0.52, 0.0},
+                          {1.0, 0.0}},
+                         lo, hi);
+  if (name == "opaque")
+    // A step from nothing to near-opaque across 2 % of the range: close to an isosurface at
+    // 30 % of the range, where the ray first crosses it is all that shows.
+    return TF::fromStops(*TF::colormap("magma"),
+                         {{0.0, 0.0}, {0.29, 0.0}, {0.31, 0.95}, {1.0, 0.95}}, lo, hi);
+  return makeUsageError("transfer function '" + name + "': expected default, sharp or opaque");
+}
+
+std::vector<std::string> explorationLabels(bool quick) {
+  if (quick) return {"paper/128", "adaptive/0.5"};
+  return {"paper/32",
+          "paper/64",
+          "paper/128",
+          "paper/256",
+          "paper/512",
+          "paper/1024",
+          "adaptive/0.125",
+          "adaptive/0.25",
+          "adaptive/0.5",
+          "adaptive/1",
+          "adaptive/2",
+          "adaptive/0.5/no-preint",
+          "adaptive/0.5/no-skip",
+          "adaptive/0.5/r16f",
+          "adaptive/0.5/r8",
+          "adaptive/0.5/half"};
+}
+
+Result<Results> run(gl::Device& device, scene::Renderer& renderer, const Protocol& protocol,
                     const Progress& progress) {
   Results out;
-  out.distancesKm = protocol.distancesKm;
-  out.exaggerations = protocol.exaggerations;
   out.frames = protocol.frames;
   out.renderer = device.info().renderer;
   out.version = device.info().version;
-  out.variable = volume.variable;
-  out.timeLabel = volume.timeLabel;
-  out.nx = volume.placement.nx;
-  out.ny = volume.placement.ny;
-  out.nz = volume.placement.nz;
-  renderer.setTransferFunction(volume.transfer);
-  Run state(renderer, volume, protocol);
-  const std::size_t views = protocol.distancesKm.size() * protocol.exaggerations.size();
-  std::size_t view = 0;
-  for (double k : protocol.exaggerations)
-    for (double km : protocol.distancesKm) {
-      if (auto s = state.view(k, km, out); !s) return s.error();
-      if (progress) progress(++view, views, k, km);
+  Run state(renderer, protocol);
+  std::size_t views = 0, view = 0;
+  for (const Workload& w : protocol.workloads) views += w.views.size();
+  for (const Workload& w : protocol.workloads) {
+    const auto& p = w.volume->placement;
+    out.workloads.push_back(
+        {w.name, w.suite, w.field, w.transferName, w.views.size(), p.nx, p.ny, p.nz});
+    state.begin(w);
+    for (const View& v : w.views) {
+      if (auto s = state.view(v, view, out); !s) return s.error();
+      if (progress) progress(++view, views, w, v);
     }
+    if (protocol.referenceConvergence && !w.views.empty())
+      out.convergence.push_back(state.convergence(w.views[w.views.size() / 2]));
+  }
   return out;
 }
 

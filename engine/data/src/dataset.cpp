@@ -97,8 +97,33 @@ Result<GridSize> GridSize::parse(const std::string& text) {
   return g;
 }
 
+namespace {
+
+// The detail seed of a synthetic spec: none for "synthetic:isabel", the default for
+// "synthetic:isabel:detail", N for "synthetic:isabel:detail=N".
+Result<std::optional<std::uint32_t>> syntheticDetail(const std::string& spec) {
+  const auto bad = [&] {
+    return makeUsageError(fmt::format(
+        "DATA '{}': unknown synthetic dataset; expected synthetic:isabel, "
+        "synthetic:isabel:detail or synthetic:isabel:detail=SEED (SEED 0..4294967295)",
+        spec));
+  };
+  if (spec == "synthetic:isabel") return std::optional<std::uint32_t>();
+  if (spec == "synthetic:isabel:detail")
+    return std::optional<std::uint32_t>(isabel::kDefaultDetailSeed);
+  const std::string prefix = "synthetic:isabel:detail=";
+  if (spec.rfind(prefix, 0) != 0) return bad();
+  const auto seed = parseInteger(spec.substr(prefix.size()));
+  if (!seed || *seed < 0 || *seed > 4294967295LL) return bad();
+  return std::optional<std::uint32_t>(std::uint32_t(*seed));
+}
+
+}  // namespace
+
 Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec, const OpenOptions& options) {
-  if (spec == "synthetic:isabel") {
+  if (spec.rfind("synthetic:", 0) == 0) {
+    auto detail = syntheticDetail(spec);
+    if (!detail) return detail.error();
     // Refused before anything is allocated: one step must fit the step cache's default budget
     // (a quarter of this machine's memory), or nothing that reads it can hold it.
     const GridSize& g = options.syntheticGrid;
@@ -109,11 +134,8 @@ Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec, const Open
           "--grid {}x{}x{}: one step is {:.1f} GB, more than a quarter of this machine's memory "
           "({:.1f} GB of {:.1f} GB); expected a grid whose step fits",
           g.nx, g.ny, g.nz, stepBytes / 1e9, budget / 1e9, 4.0 * budget / 1e9));
-    return isabel::openSynthetic(options.syntheticGrid);
+    return isabel::openSynthetic(options.syntheticGrid, detail.value());
   }
-  if (spec.rfind("synthetic:", 0) == 0)
-    return makeError(
-        fmt::format("DATA '{}': unknown synthetic dataset; expected synthetic:isabel", spec));
   std::error_code ec;
   const std::filesystem::path path(spec);
   if (!std::filesystem::exists(path, ec))

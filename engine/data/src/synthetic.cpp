@@ -51,6 +51,78 @@ double layer(double z, double z0, double z1) {
 // exp(−x²), exactly 0 beyond |x| = 9: no time on (slow) denormal results far from the storm.
 double gauss(double x) { return x * x > 81.0 ? 0.0 : std::exp(-x * x); }
 
+// Grid-scale detail (docs/DATA.md): value noise in index space, so that its structure is a
+// few cells wide on any grid. Octaves of wavelength 2, 4, 8, 16 and 32 cells, amplitudes
+// proportional to λ^(1/3) (the k^−5/3 spectrum of turbulent kinetic energy), normalised so the
+// sum stays within −1..1; the lattice values come from a hash of (seed, step, octave, I, J, K).
+class DetailNoise {
+ public:
+  static constexpr int kOctaves = 5;
+
+  DetailNoise(std::uint32_t seed, const GridSize& grid) : seed_(seed), grid_(grid) {
+    double sum = 0.0;
+    for (int o = 0; o < kOctaves; ++o) sum += std::cbrt(double(2 << o));
+    for (int o = 0; o < kOctaves; ++o) amplitude_[o] = std::cbrt(double(2 << o)) / sum;
+  }
+
+  // The noise of level @p k of step @p step at every (i, j), into @p out (nx·ny values).
+  void level(std::size_t step, std::size_t k, std::vector<float>& out) const {
+    const std::size_t nx = grid_.nx, ny = grid_.ny;
+    out.assign(nx * ny, 0.0f);
+    std::vector<float> lower, upper;
+    for (int o = 0; o < kOctaves; ++o) {
+      const std::size_t lambda = std::size_t(2) << o;
+      const std::size_t lx = nx / lambda + 2, ly = ny / lambda + 2;
+      const std::size_t kk = k / lambda;
+      const double tz = fade(double(k % lambda) / double(lambda));
+      lattice(step, o, kk, lx, ly, lower);
+      lattice(step, o, kk + 1, lx, ly, upper);
+      const float a = float(amplitude_[o]);
+      for (std::size_t j = 0; j < ny; ++j) {
+        const std::size_t jj = j / lambda;
+        const double ty = fade(double(j % lambda) / double(lambda));
+        for (std::size_t i = 0; i < nx; ++i) {
+          const std::size_t ii = i / lambda;
+          const double tx = fade(double(i % lambda) / double(lambda));
+          const auto plane = [&](const std::vector<float>& p) {
+            const double v00 = p[ii + lx * jj], v10 = p[ii + 1 + lx * jj];
+            const double v01 = p[ii + lx * (jj + 1)], v11 = p[ii + 1 + lx * (jj + 1)];
+            return (v00 + tx * (v10 - v00)) + ty * ((v01 + tx * (v11 - v01)) - (v00 + tx * (v10 - v00)));
+          };
+          const double lo = plane(lower);
+          out[i + nx * j] += a * float(lo + tz * (plane(upper) - lo));
+        }
+      }
+    }
+  }
+
+ private:
+  static double fade(double t) { return t * t * (3.0 - 2.0 * t); }
+
+  // Lattice values in −1..1 of one lattice plane.
+  void lattice(std::size_t step, int octave, std::size_t kk, std::size_t lx, std::size_t ly,
+               std::vector<float>& out) const {
+    out.resize(lx * ly);
+    for (std::size_t j = 0; j < ly; ++j)
+      for (std::size_t i = 0; i < lx; ++i) {
+        std::uint64_t h = seed_ * 0x9E3779B97F4A7C15ull ^ (std::uint64_t(step) << 48) ^
+                          (std::uint64_t(octave) << 40) ^ (std::uint64_t(kk) << 28) ^
+                          (std::uint64_t(j) << 14) ^ std::uint64_t(i);
+        // splitmix64's finaliser: every input bit reaches every output bit.
+        h ^= h >> 30;
+        h *= 0xBF58476D1CE4E5B9ull;
+        h ^= h >> 27;
+        h *= 0x94D049BB133111EBull;
+        h ^= h >> 31;
+        out[i + lx * j] = float(double(h >> 11) * 0x1.0p-53 * 2.0 - 1.0);
+      }
+  }
+
+  std::uint64_t seed_;
+  GridSize grid_;
+  double amplitude_[kOctaves];
+};
+
 // Landfall at Drum Inlet, NC (34.9°N, 76.4°W) at hour 36, from the south-south-east.
 constexpr double kStartLon = -70.5, kStartLat = 27.2;
 constexpr double kLandfallLon = -76.4, kLandfallLat = 34.9, kLandfallHour = 36.0;
@@ -117,8 +189,12 @@ double terrainMeters(double lonDeg, double latDeg) {
 
 class SyntheticIsabel final : public Dataset {
  public:
-  explicit SyntheticIsabel(const GridSize& grid) : grid_(grid) {
+  SyntheticIsabel(const GridSize& grid, std::optional<std::uint32_t> detailSeed) : grid_(grid) {
     source_ = "synthetic:isabel";
+    if (detailSeed) {
+      detail_.emplace(*detailSeed, grid);
+      source_ = fmt::format("synthetic:isabel:detail={}", *detailSeed);
+    }
     fillAxes(grid, lon_, lat_, vertical_);
     verticalKind_ = VerticalKind::Height;
     time_.name = "time";
@@ -160,7 +236,8 @@ class SyntheticIsabel final : public Dataset {
       const unsigned csr = _mm_getcsr();
       _mm_setcsr(csr | 0x8040u);  // FTZ | DAZ
 #endif
-      for (std::size_t k = range.begin(); k != range.end(); ++k) generateLevel(which, storm, k, f);
+      for (std::size_t k = range.begin(); k != range.end(); ++k)
+        generateLevel(which, storm, step, k, f);
 #if defined(__SSE__)
       _mm_setcsr(csr);
 #endif
@@ -188,7 +265,7 @@ class SyntheticIsabel final : public Dataset {
     const unsigned csr = _mm_getcsr();  // flush-to-zero, as in readStep
     _mm_setcsr(csr | 0x8040u);
 #endif
-    for (std::size_t k = first; k < first + count; ++k) generateLevel(which, storm, k, f);
+    for (std::size_t k = first; k < first + count; ++k) generateLevel(which, storm, step, k, f);
 #if defined(__SSE__)
     _mm_setcsr(csr);
 #endif
@@ -338,7 +415,7 @@ class SyntheticIsabel final : public Dataset {
     }
   }
 
-  void generateLevel(Var which, const Storm& s, std::size_t k, Field& f) const {
+  void generateLevel(Var which, const Storm& s, std::size_t step, std::size_t k, Field& f) const {
     const double zM = vertical_.values[k];
     const Level l = level(s, zM);
     // The farthest any voxel can be from the centre: the domain's diagonal plus margin.
@@ -392,10 +469,34 @@ class SyntheticIsabel final : public Dataset {
         out[i] = float(value);
       }
     }
+    if (detail_) addDetail(which, step, k, f);
+  }
+
+  // Grid-scale structure on one generated level (docs/DATA.md). Hydrometeors: kept where the
+  // noise is above −0.1, with an edge 0.16 of noise wide (about a cell: the noise changes by
+  // ~0.3 per cell), and scaled by 1 + 0.5·noise. W: updraft cores where the noise is above
+  // 0.3 (a cell or two across), up to 4× the updraft there, within W's range.
+  void addDetail(Var which, std::size_t step, std::size_t k, Field& f) const {
+    const bool moisture = which == Var::QCLOUD || which == Var::CLOUD || which == Var::QICE ||
+                          which == Var::QRAIN || which == Var::QSNOW || which == Var::QGRAUP ||
+                          which == Var::PRECIP;
+    if (!moisture && which != Var::W) return;
+    std::vector<float> noise;
+    detail_->level(step, k, noise);
+    const double limit = moisture ? cap(which) : kVariables[std::size_t(Var::W)].max;
+    float* out = f.values.data() + f.nx * f.ny * k;
+    for (std::size_t n = 0; n < noise.size(); ++n) {
+      const double v = out[n], e = noise[n];
+      if (!std::isfinite(v) || v == 0.0) continue;
+      const double detailed = moisture ? v * smoothstep(-0.05, 0.05, e) * (1.0 + e)
+                                       : v + std::max(v, 0.0) * 3.0 * smoothstep(0.25, 0.35, e);
+      out[n] = float(std::min(detailed, limit));
+    }
   }
 
   GridSize grid_;
   std::vector<float> terrain_;
+  std::optional<DetailNoise> detail_;
 };
 
 }  // namespace
@@ -416,8 +517,9 @@ void fillAxes(const GridSize& grid, Axis& lon, Axis& lat, Axis& vertical) {
   linspace(vertical, "altitude", "m", grid.nz, kBottomMeters, kTopMeters);
 }
 
-std::unique_ptr<Dataset> openSynthetic(const GridSize& grid) {
-  return std::make_unique<SyntheticIsabel>(grid);
+std::unique_ptr<Dataset> openSynthetic(const GridSize& grid,
+                                       std::optional<std::uint32_t> detailSeed) {
+  return std::make_unique<SyntheticIsabel>(grid, detailSeed);
 }
 
 }  // namespace atmo::data::isabel

@@ -1,5 +1,6 @@
 #include "atmoglobe/reference/reference_renderer.hpp"
 
+#include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <algorithm>
@@ -52,6 +53,8 @@ class Marcher {
     cells_ = dvec3(double(wrap_ ? p.nx : p.nx - 1), double(p.ny - 1), double(p.nz - 1));
     rBottom_ = geo::kEarthRadiusMeters + p.bottomMeters * k_;
     rTop_ = geo::kEarthRadiusMeters + p.topMeters * k_;
+    valueQuantum_ = 0.5 * (s.transfer->maxValue() - s.transfer->minValue()) /
+                    double(volume::TransferFunction::kEntries - 1);
   }
 
   glm::dvec3 shade(const dvec3& origin, const dvec3& d) const {
@@ -181,6 +184,7 @@ class Marcher {
 
   void march(const dvec3& o, const dvec3& d, const Interval& part, glm::dvec4& acc) const {
     double t = part.t0;
+    double v = valueAt(o, d, t);  // the value at t, carried from step to step
     while (t < part.t1 && acc.w < 1.0 - 1e-9) {
       const dvec3 p = o + t * d;
       double rho, lat;
@@ -196,13 +200,39 @@ class Marcher {
           (insideAt(o, d, mid) == in0 ? lo : hi) = mid;
         }
         const double cut = 0.5 * (lo + hi);
-        integrate(o, d, t, cut, acc);
-        integrate(o, d, cut, t1, acc);
+        v = integrateResolved(o, d, t, cut, valueAt(o, d, t), acc);
+        v = integrateResolved(o, d, cut, t1, valueAt(o, d, cut), acc);
       } else {
-        integrate(o, d, t, t1, acc);
+        v = integrateResolved(o, d, t, t1, v, acc);
       }
       t = t1;
     }
+  }
+
+  // The value at a ray point, or NaN outside the data or where it is missing.
+  double valueAt(const dvec3& o, const dvec3& d, double t) const {
+    double rho, lat;
+    const dvec3 q = uvs(o + t * d, rho, lat);
+    if (!inside(q)) return std::numeric_limits<double>::quiet_NaN();
+    double value, validity;
+    sample(q, value, validity);
+    return validity < 0.5 ? std::numeric_limits<double>::quiet_NaN() : value;
+  }
+
+  // One step from t0 (where the value is @p v0) to t1, cut into pieces that each change the
+  // value by at most half a transfer function table entry: a narrow opacity band (a few
+  // entries wide) is then resolved whatever the data's gradient, as the step bound alone
+  // would not be (docs/RENDERING.md). Returns the value at t1.
+  double integrateResolved(const dvec3& o, const dvec3& d, double t0, double t1, double v0,
+                           glm::dvec4& acc) const {
+    const double v1 = valueAt(o, d, t1);
+    int pieces = 1;
+    if (std::isfinite(v0) && std::isfinite(v1))
+      pieces = int(std::clamp(std::ceil(std::abs(v1 - v0) / valueQuantum_), 1.0, 256.0));
+    const double dt = (t1 - t0) / pieces;
+    for (int i = 0; i < pieces && acc.w < 1.0 - 1e-9; ++i)
+      integrate(o, d, t0 + i * dt, i + 1 == pieces ? t1 : t0 + (i + 1) * dt, acc);
+    return v1;
   }
 
   const ReferenceScene& s_;
@@ -213,21 +243,20 @@ class Marcher {
   bool wrap_ = false;
   dvec3 cells_{1.0};
   double rBottom_ = 0.0, rTop_ = 0.0;
+  double valueQuantum_ = 0.0;  // half a transfer function table entry, data units
 };
 
 }  // namespace
 
-io::Image render(const geo::Camera& camera, const ReferenceScene& scene, double exaggeration,
-                 const ReferenceOptions& options) {
-  assert(exaggeration > 0.0);
+// Every pixel of the camera's viewport from @p shade(origin, direction), on all cores.
+template <typename Shade>
+io::Image renderPixels(const geo::Camera& camera, const Shade& shade) {
   const int w = camera.widthPx(), h = camera.heightPx();
   io::Image image(w, h);
-  const Marcher marcher(scene, exaggeration, options);
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y != rows.end(); ++y)
       for (int x = 0; x < w; ++x) {
-        const dvec3 c =
-            marcher.shade(camera.positionMeters(), camera.rayDirection(x + 0.5, y + 0.5));
+        const dvec3 c = shade(camera.positionMeters(), camera.rayDirection(x + 0.5, y + 0.5));
         std::uint8_t* px = image.at(x, y);
         for (int i = 0; i < 3; ++i) px[i] = io::srgbByte(c[i]);
         px[3] = 255;
@@ -236,25 +265,67 @@ io::Image render(const geo::Camera& camera, const ReferenceScene& scene, double 
   return image;
 }
 
-Result<ImageError> compare(const io::Image& a, const io::Image& b) {
-  if (a.width != b.width || a.height != b.height)
-    return makeError("images differ in size: " + std::to_string(a.width) + "x" +
-                     std::to_string(a.height) + " vs " + std::to_string(b.width) + "x" +
-                     std::to_string(b.height));
-  double sum = 0.0, worst = 0.0;
+io::Image render(const geo::Camera& camera, const ReferenceScene& scene, double exaggeration,
+                 const ReferenceOptions& options) {
+  assert(exaggeration > 0.0);
+  const Marcher marcher(scene, exaggeration, options);
+  return renderPixels(camera,
+                      [&](const dvec3& o, const dvec3& d) { return marcher.shade(o, d); });
+}
+
+io::Image renderBackground(const geo::Camera& camera, const ReferenceScene& scene) {
+  return renderPixels(camera, [&](const dvec3& o, const dvec3& d) {
+    return geo::intersectSphere(o, d, geo::kEarthRadiusMeters) >= 0.0 ? scene.sphereLinear
+                                                                      : scene.skyLinear;
+  });
+}
+
+Result<ImageError> compare(const io::Image& a, const io::Image& b, const io::Image* background) {
+  const auto sameSize = [](const io::Image& x, const io::Image& y) {
+    return x.width == y.width && x.height == y.height;
+  };
+  if (!sameSize(a, b))
+    return makeError(fmt::format("images differ in size: {}x{} vs {}x{}", a.width, a.height,
+                                 b.width, b.height));
+  if (background && !sameSize(*background, b))
+    return makeError(fmt::format("the background is {}x{}, the images {}x{}", background->width,
+                                 background->height, b.width, b.height));
+  double sum = 0.0, worst = 0.0, coveredSum = 0.0;
+  std::vector<double> coveredWorst;  // per covered pixel, its largest channel error
   const std::size_t n = std::size_t(a.width) * std::size_t(a.height);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) {
-      const double e =
-          double(a.rgba[4 * i + std::size_t(c)]) - double(b.rgba[4 * i + std::size_t(c)]);
-      sum += e * e;
-      worst = std::max(worst, std::abs(e));
+  for (std::size_t i = 0; i < n; ++i) {
+    double pixelSum = 0.0, pixelWorst = 0.0;
+    bool covered = false;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const double e = double(a.rgba[4 * i + c]) - double(b.rgba[4 * i + c]);
+      pixelSum += e * e;
+      pixelWorst = std::max(pixelWorst, std::abs(e));
+      covered = covered || (background && background->rgba[4 * i + c] != b.rgba[4 * i + c]);
     }
+    sum += pixelSum;
+    worst = std::max(worst, pixelWorst);
+    if (covered) {
+      coveredSum += pixelSum;
+      coveredWorst.push_back(pixelWorst);
+    }
+  }
   ImageError r;
   r.rmse = std::sqrt(sum / double(3 * n));
   r.maxError = worst;
   r.psnr =
       r.rmse > 0.0 ? 20.0 * std::log10(255.0 / r.rmse) : std::numeric_limits<double>::infinity();
+  r.coverageMeasured = background != nullptr;
+  r.coveredPixels = coveredWorst.size();
+  r.coveredFraction = double(r.coveredPixels) / double(n);
+  if (!coveredWorst.empty()) {
+    r.rmseCovered = std::sqrt(coveredSum / double(3 * coveredWorst.size()));
+    // Nearest rank: the smallest error that at least 99 % of the covered pixels do not exceed.
+    const std::size_t rank = std::size_t(std::ceil(0.99 * double(coveredWorst.size()))) - 1;
+    std::nth_element(coveredWorst.begin(), coveredWorst.begin() + std::ptrdiff_t(rank),
+                     coveredWorst.end());
+    r.p99Covered = coveredWorst[rank];
+    r.maxCovered = *std::max_element(coveredWorst.begin(), coveredWorst.end());
+  }
   return r;
 }
 

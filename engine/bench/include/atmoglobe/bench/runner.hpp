@@ -1,38 +1,97 @@
 #pragma once
 /** @file
- * The benchmark's protocol and its run: the paper's Fig. 13 views (13 distances from 17 832 km
- * to 2 000 km, k = 1 … 25, straight down on the data's centre) for every configuration, side by
- * side on one GL device, each time with its error against the CPU reference of the same view.
+ * The benchmark's workloads and their run. A workload is a field, a transfer function and a
+ * set of views; every configuration runs at every view side by side on one GL device, each
+ * time with its error against the CPU reference of the same view.
+ *
+ * Two suites: `fig13`, the paper's Fig. 13 views (13 distances from 17 832 km to 2 000 km,
+ * k = 1 … 25, straight down on the data's centre), and `explore`, the views users fly
+ * (oblique views from 300 to 3 000 km at pitch −25° to −60°, a view from inside the volume and
+ * one grazing its top, k = 1, 5, 20) with transfer functions that have edges.
  */
 #include <functional>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "atmoglobe/bench/configuration.hpp"
 #include "atmoglobe/bench/report.hpp"
+#include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
 
 namespace atmo::bench {
 
+/** @brief One camera of a workload, at one exaggeration. */
+struct View {
+  std::string name;  ///< e.g. "2000 km", "oblique 1200 km", "inside", "grazing top"
+  geo::LookAt look;
+  double exaggeration = 1.0;
+};
+
+/** @brief What a workload draws and from where. */
+struct Workload {
+  std::string name;   ///< unique in a run; also a file name (plots)
+  std::string suite;  ///< "fig13" or "explore"
+  std::string field;  ///< what the field is, e.g. "synthetic:isabel QCLOUD hour 24"
+  std::shared_ptr<const volume::LoadedVolume> volume;
+  std::string transferName;  ///< "default", "sharp" or "opaque"
+  volume::TransferFunction transfer;
+  std::vector<View> views;
+  std::vector<Configuration> configurations;
+};
+
 /** @brief What to measure. */
 struct Protocol {
-  std::vector<Configuration> configurations;
-  std::vector<double> distancesKm, exaggerations;
+  std::vector<Workload> workloads;
   int frames = 10;  ///< measured frames per configuration and view, after 2 warm-up frames
   int widthPx = 320, heightPx = 240;
   double verticalFovRadians = 0.0;
+  /** @brief Also the reference's own error at each workload's middle view (1/8 against 1/32
+   * voxel steps). */
+  bool referenceConvergence = true;
 };
 
-/** @brief The paper's protocol (quick: 2 distances × 2 exaggerations, 3 frames, 3 configurations). */
-Protocol defaultProtocol(bool quick);
+/** @brief The suites `--suite` names. */
+inline const std::vector<std::string> kSuites = {"fig13", "explore", "all"};
 
-/** @brief Told after each view: its number (1-based), the views in all, its k and distance. */
-using Progress = std::function<void(std::size_t view, std::size_t views, double k, double km)>;
+/** @brief The paper's Fig. 13 views: straight down on the extent's centre. */
+std::vector<View> fig13Views(const volume::VolumePlacement& placement,
+                             const std::vector<double>& distancesKm,
+                             const std::vector<double>& exaggerations);
+/** @brief The Fig. 13 distances and exaggerations (quick: 2 × 2). */
+std::vector<double> fig13Distances(bool quick);
+std::vector<double> fig13Exaggerations(bool quick);
 
-/** @brief Runs @p protocol on @p volume with @p renderer (the comparison scene). */
-Result<Results> run(gl::Device& device, scene::Renderer& renderer,
-                    const volume::LoadedVolume& volume, const Protocol& protocol,
+/** @brief The exploration views around the extent's centre at each k (quick: the oblique
+ * 1200 km view only). */
+std::vector<View> explorationViews(const volume::VolumePlacement& placement,
+                                   const std::vector<double>& exaggerations, bool quick);
+/** @brief The exploration exaggerations: 1, 5, 20 (quick: 20). */
+std::vector<double> explorationExaggerations(bool quick);
+
+/**
+ * @brief The transfer functions with edges, over @p like's range: "sharp", two narrow
+ * opacity peaks of 0.9 per voxel (viridis); "opaque", a near-opaque step to 0.95 per voxel
+ * above 30 % of the range (magma), close to an isosurface; "default" is @p like itself.
+ */
+Result<volume::TransferFunction> workloadTransfer(const std::string& name,
+                                                  const volume::TransferFunction& like);
+/** @brief The transfer function names of the exploration suite. */
+inline const std::vector<std::string> kExplorationTransfers = {"default", "sharp", "opaque"};
+
+/** @brief The configurations of the exploration suite: the curves of paper (32 … 1024
+ * samples) and adaptive (steps 0.125 … 2) and the default's variants (quick: paper/128 and
+ * adaptive/0.5). */
+std::vector<std::string> explorationLabels(bool quick);
+
+/** @brief Told after each view: its number (1-based), the views in all, its workload and name. */
+using Progress = std::function<void(std::size_t view, std::size_t views, const Workload& workload,
+                                    const View& v)>;
+
+/** @brief Runs @p protocol with @p renderer (the comparison scene). */
+Result<Results> run(gl::Device& device, scene::Renderer& renderer, const Protocol& protocol,
                     const Progress& progress);
 
 }  // namespace atmo::bench

@@ -1,4 +1,6 @@
 #pragma once
+#include <cstdint>
+#include <optional>
 /** @file
  * Hurricane Isabel (IEEE Visualization 2004 contest), as docs/DATA.md describes it: the grid, the
  * variables and their ranges, the raw brick format, and the built-in synthetic storm on that grid.
@@ -33,11 +35,18 @@ const std::vector<VariableInfo>& variables();
 /** @brief Axes of the Isabel grid resampled to @p grid (same extent and altitude range). */
 void fillAxes(const GridSize& grid, Axis& lon, Axis& lat, Axis& vertical);
 
+/** @brief The seed `synthetic:isabel:detail` uses when none is given. */
+inline constexpr std::uint32_t kDefaultDetailSeed = 1;
+
 /**
  * @brief The built-in synthetic hurricane: deterministic, analytic, 48 hourly steps on the Isabel
- * grid (or a smaller copy), generated on demand.
+ * grid (or a smaller copy), generated on demand. With @p detailSeed, grid-scale structure is
+ * added (docs/DATA.md): hydrometeors broken into cells with edges a cell or two wide by a
+ * seeded noise field with a k^−5/3 spectrum, and narrow updraft cores in W. Its source is then
+ * "synthetic:isabel:detail=SEED".
  */
-std::unique_ptr<Dataset> openSynthetic(const GridSize& grid);
+std::unique_ptr<Dataset> openSynthetic(const GridSize& grid,
+                                       std::optional<std::uint32_t> detailSeed = std::nullopt);
 
 /** @brief Opens a folder of `VARfNN.bin` / `VARfNN.bin.gz` files (any subset). */
 Result<std::unique_ptr<Dataset>> openRawFolder(const std::filesystem::path& folder);
