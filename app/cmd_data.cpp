@@ -203,13 +203,19 @@ int runMakeIsabel(const MakeIsabelCommand& cmd) {
   }
   const data::Dataset& d = *dataset.value();
   std::vector<std::string> vars;
-  if (cmd.vars.empty()) {
+  if (!cmd.varsGiven) {
     for (const auto& v : d.variables()) vars.push_back(v.name);
   } else {
     std::size_t start = 0;
     while (start <= cmd.vars.size()) {
       const std::size_t comma = std::min(cmd.vars.find(',', start), cmd.vars.size());
       const std::string name = cmd.vars.substr(start, comma - start);
+      if (name.empty()) {
+        printError("make-isabel", fmt::format("--vars '{}': an empty name; expected a "
+                                              "comma-separated list of variables",
+                                              cmd.vars));
+        return kExitUsage;
+      }
       if (auto v = d.variable(name); !v) {
         printError("make-isabel", "--vars: " + v.error().message);
         return kExitUsage;

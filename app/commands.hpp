@@ -46,6 +46,7 @@ struct MakeIsabelCommand {
   std::string format = "raw";
   std::string steps;
   std::string vars;
+  bool varsGiven = false;  // --vars was given (empty is then an error, not "all")
   std::string grid;
 };
 int runMakeIsabel(const MakeIsabelCommand& command);

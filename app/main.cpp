@@ -2,6 +2,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <cstdio>
 #include <fmt/format.h>
 #include <regex>
@@ -132,6 +133,21 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& bench) {
   return benchCmd;
 }
 
+// An option's value that is another option ("--camera --out x.png": the camera's value is
+// missing) is refused as such, instead of being taken as the value and the option after it
+// reported missing. Negative numbers ("-74.5") start with one dash and pass.
+void refuseOptionsAsValues(CLI::App& command) {
+  static const CLI::Validator notAnOption(
+      [](std::string& value) -> std::string {
+        if (value.size() > 2 && value.starts_with("--") && std::isalpha(static_cast<unsigned char>(value[2])))
+          return "'" + value + "': expected a value, not an option (the value is missing)";
+        return {};
+      },
+      "", "not an option");
+  for (CLI::Option* o : command.get_options())
+    if (o->get_type_size() > 0 && !o->get_positional()) o->check(notAnOption);
+}
+
 // CLI11's wording in the project's: "Could not convert: --vscale = --out" becomes
 // "--vscale '--out': expected a number" (the option's value was another option).
 std::string parseErrorText(const CLI::ParseError& e) {
@@ -141,6 +157,9 @@ std::string parseErrorText(const CLI::ParseError& e) {
   if (std::regex_match(what, m, convert))
     return fmt::format("{} '{}': expected a number{}", m[1].str(), m[2].str(),
                        m[2].str().starts_with("-") ? " (the value is missing)" : "");
+  // A validator's "--camera: '--out': expected ..." as "--camera '--out': expected ...".
+  static const std::regex validated(R"(^(--\S+): ('[^']*': .*)$)");
+  if (std::regex_match(what, m, validated)) return m[1].str() + " " + m[2].str();
   return what;
 }
 
@@ -191,6 +210,8 @@ int main(int argc, char** argv) {
   CLI::App* makeCmd = addMakeIsabelCommand(app, make);
   CLI::App* benchCmd = addBenchCommand(app, bench);
 
+  for (CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd}) refuseOptionsAsValues(*c);
+
   std::vector<const char*> cargs{argv[0]};
   for (const auto& a : args) cargs.push_back(a.c_str());
   try {
@@ -210,6 +231,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   spdlog::set_level(spdlog::level::from_str(logLevel));
+  make.varsGiven = makeCmd->count("--vars") > 0;
 
   // A state file fills the options not given on the command line.
   for (auto [command, text] : {std::pair{renderCmd, &render.view}, std::pair{viewCmd, &view.view}}) {

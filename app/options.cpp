@@ -69,9 +69,8 @@ Result<geo::LookAt> parseCamera(const std::string& text) {
   return lookAt.value();
 }
 
-}  // namespace
-
-Result<ViewOptions> validate(const ViewOptionsText& t) {
+// Every value of @p t checked and typed; errors name the option.
+Result<ViewOptions> validateText(const ViewOptionsText& t) {
   ViewOptions o;
   if (!t.data.empty()) o.dataSpec = t.data;
   if (auto s = parseSize(t.size, o); !s) return s.error();
@@ -98,6 +97,22 @@ Result<ViewOptions> validate(const ViewOptionsText& t) {
   o.open = open.value();
   if (auto s = validateGlobeOptions(t.globe, o.frame); !s) return s.error();
   return o;
+}
+
+}  // namespace
+
+Result<ViewOptions> validate(const ViewOptionsText& t) {
+  auto o = validateText(t);
+  if (o) return o;
+  // A value the state file gave is wrong in the file, not on the command line.
+  Error e = o.error();
+  for (const std::string& option : t.fromState)
+    if (e.message.rfind(option + " ", 0) == 0 || e.message.rfind(option + ":", 0) == 0) {
+      e.message = fmt::format("--state {}: its value for {} is wrong: {}", t.statePath, option,
+                              e.message);
+      return e;
+    }
+  return e;
 }
 
 geo::LookAt initialLookAt(const ViewOptions& o, int widthPx, int heightPx) {

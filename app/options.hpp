@@ -30,6 +30,9 @@ struct ViewOptionsText {
   bool glDebug = false;
   VolumeOptionsText volume;
   GlobeOptionsText globe;
+  /** The options whose values came from --state (applyState), e.g. "--method": an error in
+   * one of them is the state file's, and says so. */
+  std::vector<std::string> fromState;
 };
 
 /** Validated options: every value typed and checked. */

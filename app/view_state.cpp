@@ -85,24 +85,29 @@ Result<ViewState> loadState(const std::string& path) {
 
 void applyState(const ViewState& s, const CLI::App& c, ViewOptionsText& t) {
   auto unset = [&](const char* option) { return c.count(option) == 0; };
+  // An option the file fills remembers where its value came from (validate() names the file
+  // when the value is wrong).
+  auto filled = [&](const char* option) { t.fromState.push_back(option); };
   if (unset("DATA")) t.data = s.data;
-  if (unset("--grid") && !s.grid.empty()) t.volume.grid = s.grid;
-  if (unset("--var")) t.volume.variable = s.variable;
-  if (unset("--time")) t.volume.time = s.time;
-  if (unset("--camera"))
+  if (unset("--grid") && !s.grid.empty()) t.volume.grid = s.grid, filled("--grid");
+  if (unset("--var")) t.volume.variable = s.variable, filled("--var");
+  if (unset("--time")) t.volume.time = s.time, filled("--time");
+  if (unset("--camera")) {
     t.camera = fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}",
                            geo::degrees(s.camera.longitudeRadians),
                            geo::degrees(s.camera.latitudeRadians), s.camera.rangeMeters / 1000.0,
                            geo::degrees(s.camera.headingRadians),
                            geo::degrees(s.camera.pitchRadians));
-  if (unset("--vscale")) t.exaggeration = s.exaggeration;
-  if (unset("--layers") && !s.layers.empty()) t.layers = s.layers;
+    filled("--camera");
+  }
+  if (unset("--vscale")) t.exaggeration = s.exaggeration, filled("--vscale");
+  if (unset("--layers") && !s.layers.empty()) t.layers = s.layers, filled("--layers");
   if (unset("--tf") && unset("--range") && !s.transferJson.empty())
     t.volume.transferJson = s.transferJson;
-  if (unset("--method")) t.volume.method = s.method;
-  if (unset("--step")) t.volume.step = s.step;
-  if (unset("--samples")) t.volume.samples = s.samples;
-  if (unset("--format")) t.volume.format = s.format;
+  if (unset("--method")) t.volume.method = s.method, filled("--method");
+  if (unset("--step")) t.volume.step = s.step, filled("--step");
+  if (unset("--samples")) t.volume.samples = s.samples, filled("--samples");
+  if (unset("--format")) t.volume.format = s.format, filled("--format");
 }
 
 }  // namespace atmo::app

@@ -54,6 +54,9 @@ void prepare() {
   std::ofstream(d / "notapng.png") << "this is not a PNG";
   std::ofstream(d / "random.nc") << "CDF\x01 and then nothing a reader can use";
   std::ofstream(d / "state.json") << "{ not json";
+  std::ofstream(d / "state_method.json")
+      << R"({"format": "atmoglobe view state", "version": 1, "camera": {"lon_deg": -75,
+            "lat_deg": 30, "range_km": 3000}, "quality": {"method": "sideways"}})";
   std::ofstream(d / "tf.json") << R"({"opacity": [[0, 2]]})";
   std::ofstream(d / "tf_x.json") << R"({"opacity": [[-0.5, 0], [1, 0.5]]})";
   std::ofstream(d / "lines.json") << R"({"type": "LineString", "coordinates": [[0, 0], [1, 1]]})";
@@ -122,7 +125,16 @@ const std::vector<Case>& catalogue() {
       {"a mistyped command", "rendr --out {S}/t.png", 2, "unknown command 'rendr'",
        {"{S}/t.png"}, {}},
       {"an option's value missing", "render --vscale --out {S}/t.png" + kGrid, 2,
-       "--vscale '--out': expected a number", {"{S}/t.png"}, {}},
+       "--vscale '--out': expected a value, not an option", {"{S}/t.png"}, {}},
+      {"a string option's value missing", "render --camera --out {S}/t.png" + kGrid, 2,
+       "--camera '--out': expected a value, not an option", {"{S}/t.png"}, {}},
+      {"an empty variable list", "make-isabel --out {S}/mkv --vars ''" + kGrid, 2,
+       "--vars '': an empty name", {"{S}/mkv"}, {}},
+      {"a list with an empty name", "make-isabel --out {S}/mkv --vars QCLOUD,,W" + kGrid, 2,
+       "--vars 'QCLOUD,,W': an empty name", {"{S}/mkv"}, {}},
+      {"a wrong value in a state file", "render --out {S}/t.png --state {S}/state_method.json" + kGrid,
+       2, "--state .*state_method.json: its value for --method is wrong", {"{S}/t.png"},
+       {"{S}/state_method.json"}},
       {"a number that is not one", "render --out {S}/t.png --samples x" + kGrid, 2,
        "--samples 'x': expected a number", {"{S}/t.png"}, {}},
       {"grid too large to hold a step", "info synthetic:isabel --grid 4096x4096x4096", 2, "--grid",

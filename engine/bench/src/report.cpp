@@ -554,8 +554,8 @@ std::string gnuplotScript(const std::filesystem::path& folder, const Results& r)
   for (const WorkloadInfo& w : r.workloads)
     gp += fmt::format(
         "set output '{0}/curve_{1}.png'\nset title 'workload {1}: median GPU time against "
-        "median error over {2} views'\nset key inside top right\nset ylabel 'error (8-bit units: "
-        "rmse_covered, or rmse where views covered too few pixels)'\n"
+        "median error over {2} views'\nset key inside top right\nset ylabel 'error (8-bit "
+        "units; curves.csv error_name)'\n"
         "plot '{0}/curves.csv' using (strcol('workload') eq '{1}' && strcol('family') eq "
         "'paper' ? column('gpu_ms_median') : NaN):'error' with linespoints lw 2 pt 6 title "
         "'paper (32 … 1024 samples)', '{0}/curves.csv' using (strcol('workload') eq '{1}' && "
@@ -563,6 +563,8 @@ std::string gnuplotScript(const std::filesystem::path& folder, const Results& r)
         "linespoints lw 2 pt 7 title 'adaptive (steps)', '{0}/curves.csv' using "
         "(strcol('workload') eq '{1}' && column('on_front') == 1 ? column('gpu_ms_median') : "
         "NaN):'error' with points pt 4 ps 2 title 'Pareto front', '{0}/curves.csv' using "
+        "(strcol('workload') eq '{1}' && strcol('family') eq 'other' ? column('gpu_ms_median') : "
+        "NaN):'error' with points pt 2 title 'other configurations', '{0}/curves.csv' using "
         "(strcol('workload') eq '{1}' ? column('gpu_ms_median') : NaN):'error':'configuration' "
         "with labels offset 0,1 font ',8'\n",
         dir, w.name, w.views);
