@@ -107,6 +107,19 @@ TEST_CASE("pressure levels become standard-atmosphere altitudes", "[data][netcdf
   REQUIRE(ps.error().message.find("2 dimensions") != std::string::npos);
 }
 
+TEST_CASE("netCDF-4 string attributes read as text", "[data][netcdf]") {
+  // `string units = "hPa"` (NC_STRING) was read as empty, and the file refused for a vertical
+  // axis with units ''.
+  const auto d = open(generate("string_attributes", "nc4"));
+  REQUIRE(d->verticalKind() == VerticalKind::Pressure);
+  REQUIRE(d->vertical().values[1] == Approx(5574.0).margin(2.0));
+  const auto t = d->variable("t");
+  REQUIRE(t.ok());
+  CHECK(t.value()->units == "K");
+  CHECK(t.value()->longName == "air temperature");  // two strings, joined by a space
+  CHECK(d->readStep("t", 0).value().values[8] == 210.0f);
+}
+
 TEST_CASE("bad NetCDF input: one clear error each", "[data][netcdf][errors]") {
   auto message = [](const std::string& path) {
     auto r = openDataset(path);

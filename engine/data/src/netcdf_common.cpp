@@ -27,9 +27,24 @@ std::string lower(std::string s) {
 std::optional<std::string> textAttribute(int group, int var, const char* name) {
   nc_type type;
   std::size_t len = 0;
-  if (nc_inq_att(group, var, name, &type, &len) != NC_NOERR || type != NC_CHAR) return std::nullopt;
-  std::string s(len, '\0');
-  if (nc_get_att_text(group, var, name, s.data()) != NC_NOERR) return std::nullopt;
+  if (nc_inq_att(group, var, name, &type, &len) != NC_NOERR) return std::nullopt;
+  std::string s;
+  if (type == NC_CHAR) {
+    s.assign(len, '\0');
+    if (nc_get_att_text(group, var, name, s.data()) != NC_NOERR) return std::nullopt;
+  } else if (type == NC_STRING && len > 0 && len < (1u << 16)) {
+    // netCDF-4's variable-length strings (what netCDF4-python and xarray write, `string
+    // units = "hPa"`): one string, or several joined by a space.
+    std::vector<char*> strings(len, nullptr);
+    if (nc_get_att_string(group, var, name, strings.data()) != NC_NOERR) return std::nullopt;
+    for (std::size_t i = 0; i < len; ++i) {
+      if (i) s += ' ';
+      if (strings[i]) s += strings[i];
+    }
+    nc_free_string(len, strings.data());
+  } else {
+    return std::nullopt;
+  }
   while (!s.empty() && (s.back() == '\0' || s.back() == ' ')) s.pop_back();
   return s;
 }
