@@ -120,6 +120,46 @@ TEST_CASE("netCDF-4 string attributes read as text", "[data][netcdf]") {
   CHECK(d->readStep("t", 0).value().values[8] == 210.0f);
 }
 
+TEST_CASE("CAM's legacy hybrid convention reads as the CF form, P0 absent meaning 100000 Pa",
+          "[data][netcdf]") {
+  // The same levels and values as hybrid.cdl's CF form (whose P0 is 100000): before, the axis
+  // was taken as metres and the atmosphere drawn from −992 to −5 m.
+  const auto legacy = open(generate("hybrid_cam_legacy", "nc4"));
+  const auto cf = open(generate("hybrid", "nc4"));
+  REQUIRE(legacy->verticalKind() == VerticalKind::Hybrid);
+  REQUIRE(legacy->vertical().values == cf->vertical().values);
+  CHECK(legacy->vertical().values.front() > 0.0);
+  const Field a = legacy->readStep("T", 1).value(), b = cf->readStep("T", 1).value();
+  REQUIRE(a.values.size() == b.values.size());
+  for (std::size_t i = 0; i < a.values.size(); ++i)
+    REQUIRE((std::isnan(a.values[i]) ? std::isnan(b.values[i]) : a.values[i] == b.values[i]));
+  const auto& w = legacy->warnings();
+  CHECK(std::any_of(w.begin(), w.end(), [](const std::string& s) {
+    return s.find("assuming CAM's P0 = 100000 Pa") != std::string::npos;
+  }));
+}
+
+TEST_CASE("a vertical axis whose units are not a length is refused, never taken as metres",
+          "[data][netcdf][errors]") {
+  const auto r = openDataset(generate("sigma_units", "classic").string());
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.error().message.find("vertical 'lev' has units 'sigma', which is not a height") !=
+        std::string::npos);
+  CHECK(r.error().message.find("not supported yet") == std::string::npos);
+}
+
+TEST_CASE("non-CF time units open, their steps labelled by value, with a warning",
+          "[data][netcdf]") {
+  const auto d = open(generate("noncf_time", "classic"));
+  REQUIRE(d->time().size() == 2);
+  CHECK(d->timeLabels().at(1).find("2") != std::string::npos);
+  const auto& w = d->warnings();
+  CHECK(std::any_of(w.begin(), w.end(), [](const std::string& s) {
+    return s.find("since jan 1988', not CF's") != std::string::npos;  // units lower-cased
+  }));
+  CHECK(d->readStep("t", 1).value().values[0] == 9.0f);
+}
+
 TEST_CASE("bad NetCDF input: one clear error each", "[data][netcdf][errors]") {
   auto message = [](const std::string& path) {
     auto r = openDataset(path);

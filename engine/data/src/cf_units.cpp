@@ -130,6 +130,7 @@ TimeAxis cfTimeAxis(const std::string& name, const std::string& units,
     originDays = daysFromCivil(*year, unsigned(*month), unsigned(*day));
     originSeconds = *hours * 3600.0 + *minutes * 60.0 + *seconds;
   }
+  out.cf = perUnit > 0.0;
   for (double t : values) {
     if (perUnit > 0.0) {
       const double s = t * perUnit;

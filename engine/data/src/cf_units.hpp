@@ -22,6 +22,7 @@ void interpolateColumn(const std::vector<double>& zFrom, const std::vector<doubl
 struct TimeAxis {
   Axis axis;
   std::vector<std::string> labels;
+  bool cf = false;  ///< the units were CF's "UNIT since DATE" (labels are ISO times)
 };
 /**
  * CF time: "UNIT since DATE[ TIME]" (second, minute, hour, day) gives seconds and ISO labels;

@@ -24,10 +24,13 @@ struct AxisInfo {
   bool positiveDown = false;
   int group = -1, var = -1;  // the coordinate variable
   std::string standardName, formulaTerms;
+  /** What reading the axis assumed, for the dataset's warnings (empty: nothing). */
+  std::string note;
 };
 
 std::string lower(std::string s);
-/** A text attribute (NC_CHAR), trailing NULs and blanks dropped; empty when absent. */
+/** A text attribute (NC_CHAR, or NC_STRING strings joined by a space), trailing NULs and
+ * blanks dropped; empty when absent. */
 std::optional<std::string> textAttribute(int group, int var, const char* name);
 /** A numeric attribute's values; empty when absent or text. */
 std::vector<double> numberAttribute(int group, int var, const char* name);

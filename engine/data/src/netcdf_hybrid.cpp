@@ -1,5 +1,7 @@
 #include "netcdf_hybrid.hpp"
 
+#include "atmoglobe/core/parse.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -61,7 +63,11 @@ Result<HybridLevels> HybridLevels::open(const std::string& source, const AxisInf
                     "has {} levels",
                     source, vert.name, a->size(), b->size(), nz));
   double p0 = 1.0;
-  if (!apForm) {
+  int p0Group = -1, p0Var = -1;
+  if (!apForm && !findVariable(vert.group, terms["p0"], p0Group, p0Var) &&
+      parseNumber(terms["p0"])) {
+    p0 = *parseNumber(terms["p0"]);  // a number in place of the variable (CAM's default P0)
+  } else if (!apForm) {
     auto p = read1d(terms["p0"]);
     if (!p) return p.error();
     p0 = p->at(0);

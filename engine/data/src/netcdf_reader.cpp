@@ -28,6 +28,21 @@ namespace atmo::data {
 
 namespace {
 
+// Metres per unit of a vertical length axis's (lower-case) units; 0 when they are not a length.
+// "gpm" (geopotential metres, GRIB's) counts as metres; units given empty or "1" are none.
+double lengthUnitMetres(const std::string& u) {
+  if (u == "m" || u == "meter" || u == "meters" || u == "metre" || u == "metres" || u == "gpm" ||
+      u == "m above sea level")
+    return 1.0;
+  if (u == "km" || u == "kilometer" || u == "kilometers" || u == "kilometre" || u == "kilometres")
+    return 1000.0;
+  if (u == "dam" || u == "decameter" || u == "decameters" || u == "decametre" || u == "decametres")
+    return 10.0;
+  if (u == "ft" || u == "feet" || u == "foot") return 0.3048;
+  if (u == "cm") return 0.01;
+  return 0.0;
+}
+
 class NetcdfDataset final : public Dataset {
  public:
   ~NetcdfDataset() override {
@@ -237,6 +252,8 @@ class NetcdfDataset final : public Dataset {
           a.var = var;
           a.standardName = lower(textAttribute(g, var, "standard_name").value_or(""));
           a.formulaTerms = textAttribute(g, var, "formula_terms").value_or("");
+          if (a.formulaTerms.empty() && lower(a.units) == "hybrid_sigma_pressure")
+            legacyHybrid(g, var, a);
           const auto scale = numberAttribute(g, var, "scale_factor");
           const auto offset = numberAttribute(g, var, "add_offset");
           for (double& v : a.values)
@@ -246,6 +263,27 @@ class NetcdfDataset final : public Dataset {
       axes[dim] = a;
     }
     return axes;
+  }
+
+  // NCAR CAM's legacy hybrid convention: units "hybrid_sigma_pressure" and attributes A_var,
+  // B_var, P0_var and PS_var naming the coefficients, the reference pressure and the surface
+  // pressure, read as the CF form "a: A b: B p0: P0 ps: PS". P0 absent from the file means
+  // CAM's 100 000 Pa, said in a warning. Without A_var, B_var and PS_var the axis stays as it
+  // is (and is refused with its units named).
+  void legacyHybrid(int g, int var, AxisInfo& a) const {
+    const auto aVar = textAttribute(g, var, "A_var"), bVar = textAttribute(g, var, "B_var"),
+               psVar = textAttribute(g, var, "PS_var"), p0Var = textAttribute(g, var, "P0_var");
+    if (!aVar || !bVar || !psVar) return;
+    int pg = -1, pv = -1;
+    std::string p0 = p0Var.value_or("");
+    if (p0.empty() || !findVariable(g, p0, pg, pv)) {
+      a.note = fmt::format("{}: hybrid axis '{}' (CAM's legacy convention) has no reference "
+                           "pressure{}; assuming CAM's P0 = 100000 Pa",
+                           source_, a.name, p0.empty() ? "" : " variable '" + p0 + "'");
+      p0 = "100000";
+    }
+    a.standardName = "atmosphere_hybrid_sigma_pressure_coordinate";
+    a.formulaTerms = fmt::format("a: {} b: {} p0: {} ps: {}", *aVar, *bVar, p0, *psVar);
   }
 
   // Why variable @p v (with these dimension roles) cannot be drawn; empty when it can.
@@ -476,7 +514,7 @@ class NetcdfDataset final : public Dataset {
     vertical_.classify();
     vertical_.ascending = !flip_[2];  // altitude increasing with the file's index
 
-    readTime(all);
+    readTime(all, warnings);
 
     // Extent: cell edges half a step beyond the outer points of a wrapping axis; the outer
     // points themselves otherwise (the data is defined between its samples).
@@ -500,6 +538,7 @@ class NetcdfDataset final : public Dataset {
     if (vert.standardName == "atmosphere_hybrid_sigma_pressure_coordinate") {
       auto h = HybridLevels::open(source_, vert, all);
       if (!h) return h.error();
+      if (!vert.note.empty()) warnings.push_back(vert.note);
       alt = h->fixedAltitudes();
       hybrid_ = std::move(h.value());
       verticalKind_ = VerticalKind::Hybrid;
@@ -517,20 +556,16 @@ class NetcdfDataset final : public Dataset {
                       "standard atmosphere 1976",
                       source_, vert.name));
     } else {
-      double toM = 1.0;
-      if (u == "km" || u == "kilometers" || u == "kilometres")
-        toM = 1000.0;
-      else if (u == "m" || u == "meter" || u == "meters" || u == "metre" || u == "metres")
-        toM = 1.0;
-      else if (u.find("level") != std::string::npos || u.empty() || u == "1")
-        return makeError(
-            fmt::format("{}: vertical '{}' has units '{}'; expected height or depth in "
-                        "m or km, or pressure in Pa or hPa (hybrid levels are not "
-                        "supported yet)",
-                        source_, vert.name, vert.units));
-      else
-        warnings.push_back(fmt::format("{}: vertical '{}' has units '{}'; assuming metres", source_,
-                                       vert.name, vert.units));
+      // A length, or nothing: an axis whose units are not a length is never guessed as metres
+      // (a sigma or model-level index drawn as metres is an atmosphere a metre thick).
+      const double toM = lengthUnitMetres(u);
+      if (!(toM > 0.0))
+        return makeError(fmt::format(
+            "{}: vertical '{}' has units '{}', which is not a height, a depth or a pressure; "
+            "expected m, km, ft or gpm, Pa, hPa or mbar, or hybrid sigma-pressure levels "
+            "(standard_name atmosphere_hybrid_sigma_pressure_coordinate with formula_terms, "
+            "or CAM's units hybrid_sigma_pressure with A_var, B_var and PS_var)",
+            source_, vert.name, vert.units));
       const bool depth = vert.positiveDown;
       verticalKind_ = depth ? VerticalKind::Depth : VerticalKind::Height;
       for (double v : vert.values) alt.push_back(depth ? 0.0 - v * toM : v * toM);
@@ -539,10 +574,15 @@ class NetcdfDataset final : public Dataset {
   }
 
   // Time: the variables' time dimension, CF units to ISO labels where possible.
-  void readTime(const std::map<int, AxisInfo>& all) {
+  void readTime(const std::map<int, AxisInfo>& all, std::vector<std::string>& warnings) {
     for (const auto& [dim, a] : all) {
       if (a.role != Role::Time) continue;
       TimeAxis t = cfTimeAxis(a.name, a.units, a.values);
+      if (!t.cf)
+        warnings.push_back(fmt::format(
+            "{}: time '{}' has units '{}', not CF's \"UNIT since YYYY-MM-DD\"; its steps are "
+            "labelled with their values and played one per step",
+            source_, a.name, a.units));
       time_ = std::move(t.axis);
       timeLabels_ = std::move(t.labels);
       break;
