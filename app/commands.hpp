@@ -41,6 +41,17 @@ struct InfoCommand {
 };
 int runInfo(const InfoCommand& command);
 
+struct ProbeCommand {
+  std::string data;
+  std::string variable = "QCLOUD";
+  double time = 0.0;
+  std::vector<std::string> at;  // "LON,LAT,ALT_M" each
+  std::string points;           // a CSV file of them
+  std::string grid;
+  bool json = false;
+};
+int runProbe(const ProbeCommand& command);
+
 struct MakeIsabelCommand {
   std::string out;
   std::string format = "raw";

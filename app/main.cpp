@@ -74,6 +74,22 @@ CLI::App* addInfoCommand(CLI::App& app, InfoCommand& info) {
   return infoCmd;
 }
 
+CLI::App* addProbeCommand(CLI::App& app, ProbeCommand& probe) {
+  CLI::App* probeCmd = app.add_subcommand(
+      "probe", "A variable's value at points, sampled exactly as the renderers sample it");
+  probeCmd->fallthrough();
+  probeCmd->add_option("DATA", probe.data, "NetCDF file, folder of Isabel files, or synthetic:isabel")
+      ->required();
+  probeCmd->add_option("--var", probe.variable, "Variable")->capture_default_str();
+  probeCmd->add_option("--time", probe.time, "Time step, 0-based (fractions blend two steps)")
+      ->capture_default_str();
+  probeCmd->add_option("--at", probe.at, "A point LON,LAT,ALT_M (degrees, metres above sea level); repeatable");
+  probeCmd->add_option("--points", probe.points, "A CSV file of points, one LON,LAT,ALT_M per line");
+  probeCmd->add_option("--grid", probe.grid, "Grid of synthetic:isabel, NXxNYxNZ");
+  probeCmd->add_flag("--json", probe.json, "One JSON object on stdout");
+  return probeCmd;
+}
+
 CLI::App* addMakeIsabelCommand(CLI::App& app, MakeIsabelCommand& make) {
   CLI::App* makeCmd = app.add_subcommand(
       "make-isabel", "Write the synthetic hurricane to disk (Isabel raw format)");
@@ -173,7 +189,8 @@ int main(int argc, char** argv) {
 
   // `atmoglobe [DATA] [options]` means `atmoglobe view ...`.
   std::vector<std::string> args(argv + 1, argv + argc);
-  const std::vector<std::string> commands = {"view", "render", "info", "make-isabel", "bench"};
+  const std::vector<std::string> commands = {"view",        "render", "info",
+                                             "make-isabel", "bench",  "probe"};
   const bool topLevel =
       !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
   const bool isCommand =
@@ -185,7 +202,7 @@ int main(int argc, char** argv) {
     if (!std::filesystem::exists(args[0], ec)) {
       std::fprintf(stderr,
                    "atmoglobe: error: unknown command '%s' (expected view, render, info, "
-                   "make-isabel or bench; or DATA: a file, a folder or synthetic:isabel)\n",
+                   "make-isabel, bench or probe; or DATA: a file, a folder or synthetic:isabel)\n",
                    args[0].c_str());
       return kExitUsage;
     }
@@ -204,13 +221,16 @@ int main(int argc, char** argv) {
   InfoCommand info;
   MakeIsabelCommand make;
   BenchCommand bench;
+  ProbeCommand probe;
   CLI::App* viewCmd = addViewCommand(app, view);
   CLI::App* renderCmd = addRenderCommand(app, render);
   CLI::App* infoCmd = addInfoCommand(app, info);
   CLI::App* makeCmd = addMakeIsabelCommand(app, make);
   CLI::App* benchCmd = addBenchCommand(app, bench);
+  CLI::App* probeCmd = addProbeCommand(app, probe);
 
-  for (CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd}) refuseOptionsAsValues(*c);
+  for (CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd, probeCmd})
+    refuseOptionsAsValues(*c);
 
   std::vector<const char*> cargs{argv[0]};
   for (const auto& a : args) cargs.push_back(a.c_str());
@@ -224,7 +244,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::string name;
-    for (const CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd})
+    for (const CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd, probeCmd})
       if (c->parsed()) name = c->get_name();
     std::fprintf(stderr, "atmoglobe%s%s: error: %s (see --help)\n", name.empty() ? "" : " ",
                  name.c_str(), parseErrorText(e).c_str());
@@ -248,12 +268,14 @@ int main(int argc, char** argv) {
   // library's exception) ends as one line and exit 1, never as an abort.
   const std::string name =
       renderCmd->parsed() ? "render" : infoCmd->parsed() ? "info"
-      : makeCmd->parsed() ? "make-isabel" : benchCmd->parsed() ? "bench" : "view";
+      : makeCmd->parsed() ? "make-isabel" : benchCmd->parsed() ? "bench"
+      : probeCmd->parsed() ? "probe" : "view";
   try {
     if (renderCmd->parsed()) return runRender(render);
     if (infoCmd->parsed()) return runInfo(info);
     if (makeCmd->parsed()) return runMakeIsabel(make);
     if (benchCmd->parsed()) return runBench(bench);
+    if (probeCmd->parsed()) return runProbe(probe);
     return runView(view);
   } catch (const std::bad_alloc&) {
     printError(name, "out of memory (the data, grid or picture asked for more than this machine "

@@ -46,7 +46,8 @@ target_compile_definitions(test_app PRIVATE
 add_dependencies(test_app atmoglobe)
 atmo_add_test(test_globe_core SOURCES globe/test_terrain.cpp globe/test_vectors.cpp
               DEPS atmo::globe_core atmo::data LABELS cpu)
-atmo_add_test(test_reference SOURCES reference/test_compare.cpp DEPS atmo::reference LABELS cpu)
+atmo_add_test(test_reference SOURCES reference/test_compare.cpp reference/test_probe.cpp
+              DEPS atmo::reference atmo::data LABELS cpu)
 atmo_add_test(test_bench_core SOURCES bench/test_bench_core.cpp DEPS atmo::bench_core LABELS cpu)
 # The bad-input catalogue runs the executable (docs/RELIABILITY.md).
 atmo_add_test(test_bad_inputs SOURCES bad_inputs/test_bad_inputs.cpp LABELS cli)

@@ -373,6 +373,41 @@ TEST_CASE("bench --only runs the configurations named, and rejects others", "[cl
   REQUIRE_FALSE(fs::exists(scratch() / "never"));
 }
 
+TEST_CASE("probe: values at points, missing below the terrain, outside off the data",
+          "[cli][probe]") {
+  const std::string base = "probe synthetic:isabel --grid 20x20x6 --time 24 --log-level warn ";
+  // Over the storm at 3 km; over the Appalachians at 100 m (below the terrain); off the data.
+  const Run r = run(base + "--at -74.5,30.5,3000 --at -80,37.5,100 --at 0,0,0");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  std::istringstream lines(r.out);
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(lines, line);) rows.push_back(line);
+  REQUIRE(rows.size() == 3);
+  CHECK(rows[0].rfind("-74.5,30.5,3000,", 0) == 0);
+  const double value = std::stod(rows[0].substr(rows[0].rfind(',') + 1));
+  CHECK(value > 0.0);
+  CHECK(value <= 0.00332);  // QCLOUD's range
+  CHECK(rows[1] == "-80,37.5,100,missing");
+  CHECK(rows[2] == "0,0,0,outside");
+  // The same points from a file (header, comment and blank line skipped), as JSON.
+  const fs::path points = scratch() / "points.csv";
+  std::ofstream(points) << "lon,lat,alt_m\n# storm, ridge, away\n-74.5,30.5,3000\n\n"
+                           "-80,37.5,100\n0,0,0\n";
+  const Run j = run(base + "--points '" + points.string() + "' --json");
+  INFO(j.err);
+  REQUIRE(j.code == 0);
+  const auto json = nlohmann::json::parse(j.out);
+  CHECK(json.at("variable") == "QCLOUD");
+  CHECK(json.at("units") == "kg/kg");
+  REQUIRE(json.at("points").size() == 3);
+  CHECK(json.at("points")[0].at("status") == "value");
+  CHECK(json.at("points")[0].at("value").get<double>() == Approx(value).epsilon(1e-8));
+  CHECK(json.at("points")[1].at("status") == "missing");
+  CHECK(json.at("points")[1].at("value").is_null());
+  CHECK(json.at("points")[2].at("status") == "outside");
+}
+
 TEST_CASE("help on every command", "[cli][help]") {
   for (const char* cmd : {"--help", "view --help", "render --help"}) {
     const Run r = run(cmd);

@@ -54,6 +54,7 @@ void prepare() {
   std::ofstream(d / "notapng.png") << "this is not a PNG";
   std::ofstream(d / "random.nc") << "CDF\x01 and then nothing a reader can use";
   std::ofstream(d / "state.json") << "{ not json";
+  std::ofstream(d / "bad_points.csv") << "lon,lat,alt_m\n1,2\n";
   std::ofstream(d / "state_method.json")
       << R"({"format": "atmoglobe view state", "version": 1, "camera": {"lon_deg": -75,
             "lat_deg": 30, "range_km": 3000}, "quality": {"method": "sideways"}})";
@@ -135,6 +136,18 @@ const std::vector<Case>& catalogue() {
       {"a wrong value in a state file", "render --out {S}/t.png --state {S}/state_method.json" + kGrid,
        2, "--state .*state_method.json: its value for --method is wrong", {"{S}/t.png"},
        {"{S}/state_method.json"}},
+      {"probe with no point", "probe synthetic:isabel" + kGrid, 2, "--at LON,LAT,ALT_M", {}, {}},
+      {"probe point of two numbers", "probe synthetic:isabel --at 1,2" + kGrid, 2,
+       "--at '1,2': expected LON,LAT,ALT_M", {}, {}},
+      {"probe latitude beyond the pole", "probe synthetic:isabel --at 0,95,0" + kGrid, 2,
+       "latitude 95", {}, {}},
+      {"probe points file missing", "probe synthetic:isabel --points {S}/nosuch.csv" + kGrid, 1,
+       "nosuch.csv: cannot open", {}, {}},
+      {"probe points file with a bad line",
+       "probe synthetic:isabel --points {S}/bad_points.csv" + kGrid, 1, "bad_points.csv line 2",
+       {}, {"{S}/bad_points.csv"}},
+      {"probe of an unknown variable", "probe synthetic:isabel --var NOSUCH --at 0,0,0" + kGrid, 2,
+       "NOSUCH", {}, {}},
       {"a number that is not one", "render --out {S}/t.png --samples x" + kGrid, 2,
        "--samples 'x': expected a number", {"{S}/t.png"}, {}},
       {"grid too large to hold a step", "info synthetic:isabel --grid 4096x4096x4096", 2, "--grid",

@@ -53,8 +53,22 @@ class Marcher {
     cells_ = dvec3(double(wrap_ ? p.nx : p.nx - 1), double(p.ny - 1), double(p.nz - 1));
     rBottom_ = geo::kEarthRadiusMeters + p.bottomMeters * k_;
     rTop_ = geo::kEarthRadiusMeters + p.topMeters * k_;
-    valueQuantum_ = 0.5 * (s.transfer->maxValue() - s.transfer->minValue()) /
-                    double(volume::TransferFunction::kEntries - 1);
+    valueQuantum_ = s.transfer ? 0.5 * (s.transfer->maxValue() - s.transfer->minValue()) /
+                                     double(volume::TransferFunction::kEntries - 1)
+                               : std::numeric_limits<double>::infinity();
+  }
+
+  // The value at a geographic point (heights not exaggerated: the marcher of k = 1).
+  ProbeValue probe(double lon, double lat, double h) const {
+    const auto& pl = s_.placement;
+    const dvec3 q(pl.extent.longitudeOffsetRadians(lon) / pl.extent.widthRadians(),
+                  (lat - pl.extent.southRadians()) / pl.extent.heightRadians(),
+                  (h - pl.bottomMeters) / (pl.topMeters - pl.bottomMeters));
+    if (!inside(q)) return {};
+    double value, validity;
+    sample(q, value, validity);
+    if (validity < 0.5) return {ProbeValue::Status::Missing, 0.0};
+    return {ProbeValue::Status::Value, value};
   }
 
   glm::dvec3 shade(const dvec3& origin, const dvec3& d) const {
@@ -247,6 +261,20 @@ class Marcher {
 };
 
 }  // namespace
+
+struct Probe::Impl {
+  ReferenceScene scene;
+  ReferenceOptions options;
+  Marcher marcher;
+  explicit Impl(const ReferenceScene& s) : scene(s), marcher(scene, 1.0, options) {}
+};
+
+Probe::Probe(const ReferenceScene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+Probe::~Probe() = default;
+
+ProbeValue Probe::at(double longitudeRadians, double latitudeRadians, double heightMeters) const {
+  return impl_->marcher.probe(longitudeRadians, latitudeRadians, heightMeters);
+}
 
 // Every pixel of the camera's viewport from @p shade(origin, direction), on all cores.
 template <typename Shade>

@@ -1,0 +1,153 @@
+// atmoglobe probe: a variable's value at points, sampled exactly as the renderers sample it
+// (engine/reference's Probe: the same axes, missing rule and time blend), for scripts, for
+// checking a picture, and for tests against values computed elsewhere.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "atmoglobe/core/parse.hpp"
+#include "atmoglobe/geo/camera.hpp"
+#include "atmoglobe/reference/reference_renderer.hpp"
+#include "commands.hpp"
+#include "volume_setup.hpp"
+
+namespace atmo::app {
+
+namespace {
+
+struct Point {
+  double lonDeg, latDeg, altMeters;
+};
+
+// One "LON,LAT,ALT_M" (degrees, metres above sea level); @p where names its source.
+Result<Point> parsePoint(const std::string& where, const std::string& text) {
+  auto v = parseNumberList(where, text, 3, "LON,LAT,ALT_M (degrees, degrees, metres)");
+  if (!v) return makeUsageError(v.error().message);
+  const Point p{(*v)[0], (*v)[1], (*v)[2]};
+  if (std::abs(p.lonDeg) > geo::kMaxTurnDegrees)
+    return makeUsageError(fmt::format("{} '{}': longitude {} beyond ±{}", where, text, p.lonDeg,
+                                      geo::kMaxTurnDegrees));
+  if (std::abs(p.latDeg) > 90.0)
+    return makeUsageError(
+        fmt::format("{} '{}': latitude {} outside −90..90", where, text, p.latDeg));
+  return p;
+}
+
+// The points of a CSV file: one LON,LAT,ALT_M per line; a first line that is not numbers is a
+// header; blank lines and lines starting with '#' are skipped.
+Result<std::vector<Point>> readPoints(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return makeError(fmt::format("--points {}: cannot open", path));
+  std::vector<Point> out;
+  std::string line;
+  for (std::size_t n = 1; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line.front() == '#') continue;
+    const bool header = out.empty() && n == 1 && !parseNumber(splitList(line, ',').front());
+    if (header) continue;
+    auto p = parsePoint(fmt::format("--points {} line {}", path, n), line);
+    if (!p) return makeError(p.error().message);  // the file's content: exit 1
+    out.push_back(p.value());
+  }
+  if (out.empty()) return makeError(fmt::format("--points {}: no points in it", path));
+  return out;
+}
+
+const char* statusName(reference::ProbeValue::Status s) {
+  switch (s) {
+    case reference::ProbeValue::Status::Value:
+      return "value";
+    case reference::ProbeValue::Status::Missing:
+      return "missing";
+    case reference::ProbeValue::Status::Outside:
+      break;
+  }
+  return "outside";
+}
+
+}  // namespace
+
+int runProbe(const ProbeCommand& cmd) {
+  if (cmd.at.empty() == cmd.points.empty()) {
+    printError("probe", "expected --at LON,LAT,ALT_M (one or more) or --points FILE.csv, one of them");
+    return kExitUsage;
+  }
+  std::vector<Point> points;
+  for (const std::string& text : cmd.at) {
+    auto p = parsePoint("--at", text);
+    if (!p) {
+      printError("probe", p.error().message);
+      return kExitUsage;
+    }
+    points.push_back(p.value());
+  }
+  VolumeOptionsText text;
+  text.variable = cmd.variable;
+  text.time = cmd.time;
+  text.grid = cmd.grid;
+  auto request = parseVolumeOptions(text);
+  if (!request) {
+    printError("probe", request.error().message);
+    return kExitUsage;
+  }
+  auto open = parseOpenOptions(cmd.grid);
+  if (!open) {
+    printError("probe", open.error().message);
+    return kExitUsage;
+  }
+  if (!cmd.points.empty()) {
+    auto read = readPoints(cmd.points);
+    if (!read) {
+      printError("probe", read.error().message);
+      return exitCodeOf(read.error());
+    }
+    points = std::move(read.value());
+  }
+  auto dataset = data::openDataset(cmd.data, open.value());
+  if (!dataset) {
+    printError("probe", dataset.error().message);
+    return exitCodeOf(dataset.error());
+  }
+  for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
+  auto loaded = volume::loadVolume(std::shared_ptr<const data::Dataset>(std::move(dataset.value())),
+                                   request.value());
+  if (!loaded) {
+    printError("probe", loaded.error().message);
+    return exitCodeOf(loaded.error());
+  }
+  reference::ReferenceScene scene;
+  scene.placement = loaded->placement;
+  scene.steps = loaded->steps;
+  scene.format = loaded->format;
+  const reference::Probe probe(scene);
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const Point& p : points) {
+    const auto v = probe.at(geo::radians(p.lonDeg), geo::radians(p.latDeg), p.altMeters);
+    const bool has = v.status == reference::ProbeValue::Status::Value;
+    if (cmd.json)
+      list.push_back({{"lon_deg", p.lonDeg},
+                      {"lat_deg", p.latDeg},
+                      {"alt_m", p.altMeters},
+                      {"status", statusName(v.status)},
+                      {"value", has ? nlohmann::ordered_json(v.value) : nlohmann::ordered_json()}});
+    else
+      std::printf("%.10g,%.10g,%.10g,%s\n", p.lonDeg, p.latDeg, p.altMeters,
+                  has ? fmt::format("{:.9g}", v.value).c_str() : statusName(v.status));
+  }
+  if (cmd.json) {
+    nlohmann::ordered_json j = {{"data", cmd.data},
+                                {"variable", loaded->variable},
+                                {"units", loaded->units},
+                                {"time", cmd.time},
+                                {"time_label", loaded->timeLabel},
+                                {"points", list}};
+    std::printf("%s\n", j.dump(2).c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace atmo::app
