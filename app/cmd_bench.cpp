@@ -186,7 +186,17 @@ int runBench(const BenchCommand& cmd) {
       return kExitUsage;
     }
   std::error_code ec;
+  const bool existed = std::filesystem::exists(cmd.out, ec);
   std::filesystem::create_directories(cmd.out, ec);
+  // A failed run leaves no folder it made: removed (when still empty) unless the run succeeds.
+  struct MadeFolder {
+    std::filesystem::path path;
+    bool remove;
+    ~MadeFolder() {
+      std::error_code e;
+      if (remove) std::filesystem::remove(path, e);  // removes an empty folder only
+    }
+  } made{cmd.out, !existed};
   if (ec || !std::filesystem::is_directory(cmd.out)) {
     printError("bench", fmt::format("--out {}: cannot create folder", cmd.out));
     return kExitFailure;
@@ -208,6 +218,10 @@ int runBench(const BenchCommand& cmd) {
     return kExitFailure;
   }
   gl::Device& device = context.value()->device();
+  if (auto s = checkVolumeFits(*options, device.limits()); !s) {
+    printError("bench", s.error().message);
+    return exitCodeOf(s.error());
+  }
   auto renderer =
       scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
   if (!renderer) {
@@ -237,6 +251,7 @@ int runBench(const BenchCommand& cmd) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  made.remove = false;
   std::printf("%s (%zu measurements in %.0f s)\n", (out / "results.csv").string().c_str(),
               results->rows.size(), seconds);
   return kExitOk;

@@ -312,6 +312,10 @@ int runView(const ViewCommand& cmd) {
     printError("view", device.error().message);
     return kExitFailure;
   }
+  if (auto s = checkVolumeFits(*options, (*device)->limits()); !s) {
+    printError("view", s.error().message);
+    return exitCodeOf(s.error());
+  }
   auto renderer =
       scene::Renderer::create(**device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
   if (!renderer) {

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <vector>
@@ -164,6 +165,24 @@ Status openData(const GlobeOptionsText& globeText, ViewOptions& options) {
   if (!globe) return globe.error();
   options.globe = std::move(globe.value());
   return Ok{};
+}
+
+Status checkVolumeFits(const ViewOptions& o, const gl::Limits& limits) {
+  if (!o.loaded || limits.max3DTextureSize <= 0) return Ok{};
+  const auto& p = o.loaded->placement;
+  std::size_t most = std::size_t(limits.max3DTextureSize);
+  // A lower limit from the environment, for tests on any GL (tests/bad_inputs).
+  if (const char* lower = std::getenv("ATMOGLOBE_MAX_3D_TEXTURE_SIZE"))
+    if (const auto n = parseInteger(lower); n && *n > 0 && std::size_t(*n) < most)
+      most = std::size_t(*n);
+  if (p.nx <= most && p.ny <= most && p.nz <= most) return Ok{};
+  const bool synthetic = o.dataSpec.rfind("synthetic:", 0) == 0;
+  const std::string message = fmt::format(
+      "{}: the grid {}x{}x{} exceeds this GPU's 3D texture limit of {} points per axis; "
+      "expected {}",
+      synthetic ? "--grid" : o.dataSpec, p.nx, p.ny, p.nz, most,
+      synthetic ? "a grid within it" : "a file whose grid is within it (a subset, e.g. by ncks)");
+  return synthetic ? Status(makeUsageError(message)) : Status(makeError(message));
 }
 
 void applyVolume(const ViewOptions& options, scene::Renderer& renderer,

@@ -8,6 +8,7 @@
 
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/core/result.hpp"
+#include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/data/track.hpp"
 #include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/geo/extent.hpp"
@@ -79,6 +80,10 @@ std::vector<std::string> inputFiles(const ViewOptionsText& text);
  * prepares the step to draw; loads the globe's files (@p globe: their option text).
  */
 Status openData(const GlobeOptionsText& globe, ViewOptions& options);
+/** Whether the loaded volume (if any) fits the GL's 3D texture limit, checked before anything
+ * is uploaded: a larger grid is one line naming it and the limit (exit 2 for --grid, 1 for a
+ * file). */
+Status checkVolumeFits(const ViewOptions& options, const gl::Limits& limits);
 /** Hands the loaded volume (if any) and globe files to the renderer; fills the frame's settings. */
 void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
                  scene::FrameSettings& frame);

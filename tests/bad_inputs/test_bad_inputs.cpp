@@ -204,6 +204,33 @@ TEST_CASE("the bad-input catalogue: one line, the promised exit code, nothing de
   CHECK(catalogue().size() >= 45);
 }
 
+TEST_CASE("a grid beyond the GL's 3D texture limit is refused before anything is uploaded",
+          "[cli][bad-inputs]") {
+  // The limit is lowered to 64 through the environment, so that the check is exercised on any
+  // GL (llvmpipe's 2048, a GPU's 16384); without the check the upload failed with GL errors and
+  // drew a picture without the volume (exit 0).
+  prepare();
+  const fs::path d = scratch() / "bad";
+  const std::string env = "ATMOGLOBE_MAX_3D_TEXTURE_SIZE=64";
+  for (const std::string& args :
+       {"render --out '" + (d / "g.png").string() + "' --grid 80x8x4 --log-level error",
+        "bench --out '" + (d / "bigbench").string() + "' --quick --grid 80x8x4 --log-level error"}) {
+    INFO(args);
+    const auto r = run(args, env);
+    INFO("exit " << r.code << ", stderr: " << r.err);
+    CHECK(r.code == 2);
+    CHECK(lineCount(r.err) == 1);
+    CHECK(r.err.find("--grid: the grid 80x8x4 exceeds this GPU's 3D texture limit of 64") !=
+          std::string::npos);
+  }
+  CHECK_FALSE(fs::exists(d / "g.png"));
+  CHECK_FALSE(fs::exists(d / "bigbench"));  // a failed bench leaves no folder it made
+  // Within the limit, the same grid draws.
+  const auto ok = run("render --out '" + (d / "g.png").string() +
+                      "' --grid 60x8x4 --log-level error", env);
+  CHECK(ok.code == 0);
+}
+
 TEST_CASE("netCDF-4 files on which HDF5 crashes or loops are refused, not fatal",
           "[cli][bad-inputs]") {
   // One byte of an ncgen'd netCDF-4 file flipped (offsets 2073 and 2072 of the global heap's
