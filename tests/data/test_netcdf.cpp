@@ -4,6 +4,8 @@
 #include <unistd.h>
 #include <algorithm>
 #include <catch2/catch.hpp>
+
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -158,6 +160,21 @@ TEST_CASE("non-CF time units open, their steps labelled by value, with a warning
     return s.find("since jan 1988', not CF's") != std::string::npos;  // units lower-cased
   }));
   CHECK(d->readStep("t", 1).value().values[0] == 9.0f);
+}
+
+TEST_CASE("a file's step larger than the memory budget is refused before it is read",
+          "[data][netcdf][errors]") {
+  // The budget (a quarter of this machine's memory) lowered to 100 bytes: pressure.cdl's step
+  // of 12 points takes 144 bytes to read (double while unpacked, then float).
+  const auto d = open(generate("pressure", "classic"));
+  ::setenv("ATMOGLOBE_MEMORY_BUDGET_BYTES", "100", 1);
+  const auto step = d->readStep("t", 0);
+  ::unsetenv("ATMOGLOBE_MEMORY_BUDGET_BYTES");
+  REQUIRE_FALSE(step.ok());
+  CHECK(step.error().message.find("one step of 't' is 2x2x3 points") != std::string::npos);
+  CHECK(step.error().message.find("more than a quarter of this machine's memory") !=
+        std::string::npos);
+  CHECK(d->readStep("t", 0).ok());  // within the machine's own budget
 }
 
 TEST_CASE("bad NetCDF input: one clear error each", "[data][netcdf][errors]") {

@@ -16,6 +16,7 @@
 
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/netcdf_lock.hpp"
+#include "atmoglobe/data/time_step_cache.hpp"
 #include "cf_units.hpp"
 #include "classic_header.hpp"
 #include "netcdf_common.hpp"
@@ -107,6 +108,16 @@ class NetcdfDataset final : public Dataset {
         total *= count[i];
       }
     }
+    // Refused before anything is allocated: the values in double while they are unpacked and
+    // in float after, within the step cache's budget (a quarter of this machine's memory).
+    const double bytes = double(total) * double(sizeof(double) + sizeof(float));
+    const double budget = double(StepCacheBase::defaultBudget());
+    if (bytes > budget)
+      return makeError(fmt::format(
+          "{}: one step of '{}' is {}x{}x{} points, {:.2f} GB to read, more than a quarter of "
+          "this machine's memory ({:.2f} GB); expected a file whose step fits (a subset, e.g. "
+          "by ncks)",
+          source_, name, nx, ny, nz, bytes / 1e9, budget / 1e9));
     std::vector<double> raw(total);
     const int status =
         nc_get_vara_double(info.group, info.id, start.data(), count.data(), raw.data());

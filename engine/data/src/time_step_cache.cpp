@@ -2,6 +2,9 @@
 
 #include <unistd.h>
 #include <algorithm>
+#include <cstdlib>
+
+#include "atmoglobe/core/parse.hpp"
 
 namespace atmo::data {
 
@@ -17,6 +20,9 @@ TimeStepCache::TimeStepCache(std::shared_ptr<const Dataset> dataset, Options opt
           options) {}
 
 std::size_t StepCacheBase::defaultBudget() {
+  // ATMOGLOBE_MEMORY_BUDGET_BYTES sets it (a shared machine; tests of the limits).
+  if (const char* set = std::getenv("ATMOGLOBE_MEMORY_BUDGET_BYTES"))
+    if (const auto n = parseInteger(set); n && *n > 0) return std::size_t(*n);
   const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGESIZE);
   if (pages <= 0 || size <= 0) return std::size_t(1) << 30;
   return std::size_t(pages) * std::size_t(size) / 4;
