@@ -10,6 +10,8 @@
 //   TIME_BLEND     blend the next time step in by uTimeFraction
 //   TRANSLUCENT    the globe's surface is a translucent layer on the ray, not a cut
 //   NON_UNIFORM    some axis is non-uniform (common_volume.glsl)
+//   NO_FACES       adaptive, an experiment: in visible layers, steps of uStepVoxels cells in
+//                  every direction, no level or face stops (RayCastSettings::faceStops)
 #include "common_camera.glsl"
 #include "common_volume.glsl"
 #include "common_composite.glsl"
@@ -334,15 +336,31 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
         cap = sidewaysReach(f.pt, d, brickTurn);
     }
 #endif
+#ifdef NO_FACES
+    // Visible: no level or face is sought; the step is also bounded vertically.
+    if (visible) {
+        cap = min(cap, uStepVoxels * cell.z / max(upward, 1e-6));
+        level = -1;
+    }
+#endif
     float lo, hi;
     bool hit = level >= 0 && level <= lastLayer + 1 &&
                roots(ray.bq, ray.q2 + levelC(clamp(level, 0, lastLayer + 1)), lo, hi);
     // Down and the level not reached: the ray turns first, at its closest approach.
     bool reaches = down ? hit && lo > f.t : hit;
     float tLevel = down ? (reaches ? lo : -ray.bq) : (hit ? hi : tEnd);
+#ifdef NO_FACES
+    if (visible) tLevel = tEnd;
+#endif
     int faceAxis;
     float face;
+#ifdef NO_FACES
+    float tFace = 3.0e38;
+    faceAxis = -1;
+    face = 0.0;
+#else
     float tFace = visible ? nextFace(f.pt, f.index, d, f.t, faceAxis, face) : 3.0e38;
+#endif
     StepEnd e;
     e.t = min(min(min(tLevel, tFace), f.t + cap), tEnd);
     bool onLevel = reaches && tLevel <= e.t;

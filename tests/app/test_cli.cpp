@@ -346,7 +346,7 @@ TEST_CASE("bench --only runs the configurations named, and rejects others", "[cl
   fs::remove_all(dir);
   const Run r = run("bench --out '" + dir.string() +
                     "' --only paper/32,adaptive/1/no-preint,adaptive/1/whole-mesh,"
-                    "adaptive/1/no-early-stop,adaptive/1/half --suite fig13 "
+                    "adaptive/1/no-early-stop,adaptive/1/half,adaptive/1/no-faces --suite fig13 "
                     "--distances 5000 "
                     "--vscales 10 "
                     "--grid 40x40x16 --size 48x36 --log-level warn");
@@ -359,7 +359,8 @@ TEST_CASE("bench --only runs the configurations named, and rejects others", "[cl
   REQUIRE(csv.find("\nadaptive-noearlystop,1,r32f,5000,10,") != std::string::npos);
   // The half-size frame is scaled up and compared at the full size.
   REQUIRE(csv.find("\nadaptive-half,1,r32f,5000,10,48,36,") != std::string::npos);
-  REQUIRE(std::count(csv.begin(), csv.end(), '\n') == 6);  // the header and five rows
+  REQUIRE(csv.find("\nadaptive-nofaces,1,r32f,5000,10,") != std::string::npos);
+  REQUIRE(std::count(csv.begin(), csv.end(), '\n') == 7);  // the header and six rows
   // Where the time went, per pass.
   REQUIRE(slurp(dir / "passes.csv").find("paper/32,5000,10,raycast,") != std::string::npos);
   for (const char* bad : {"--only adaptive/0", "--only paper/12.5", "--only sideways/2",

@@ -14,7 +14,7 @@ using bench::Configuration;
 TEST_CASE("every label reads back as the configuration it was written from", "[bench][label]") {
   std::vector<std::string> labels = bench::protocolLabels(false);
   for (const char* extra : {"adaptive/0.5/whole-mesh", "adaptive/0.5/no-early-stop",
-                            "adaptive/1/r8/no-skip/no-preint/half", "cartesian/0.5", "paper/1",
+                            "adaptive/1/r8/no-skip/no-preint/half", "adaptive/2/no-faces", "cartesian/0.5", "paper/1",
                             "paper/4096", "adaptive/0.01", "adaptive/8"})
     labels.push_back(extra);
   for (const std::string& label : labels) {
@@ -32,6 +32,10 @@ TEST_CASE("every label reads back as the configuration it was written from", "[b
   CHECK(paper.methodColumn() == "paper");
   CHECK(paper.rayCast().samples == 128);
   CHECK_FALSE(paper.rayCast().earlyTermination);  // the paper's march never stops early
+  const Configuration noFaces = bench::parseConfiguration("adaptive/1/no-faces").value();
+  CHECK(noFaces.methodColumn() == "adaptive-nofaces");
+  CHECK_FALSE(noFaces.rayCast().faceStops);
+  CHECK(bench::parseConfiguration("adaptive/1").value().rayCast().faceStops);
 }
 
 TEST_CASE("bad labels name the label and what was expected", "[bench][label]") {

@@ -22,6 +22,7 @@ constexpr Switch kSwitches[] = {
     {"whole-mesh", "-wholemesh", &Configuration::visibleBounds, true},
     {"no-early-stop", "-noearlystop", &Configuration::earlyStop, true},
     {"half", "-half", &Configuration::half, false},
+    {"no-faces", "-nofaces", &Configuration::faceStops, true},
 };
 
 }  // namespace
@@ -54,6 +55,7 @@ volume::RayCastSettings Configuration::rayCast() const {
   r.preintegrated = preintegrated;
   r.visibleBounds = visibleBounds;
   r.earlyTermination = method == volume::Method::Adaptive && earlyStop;
+  r.faceStops = faceStops;
   return r;
 }
 
@@ -62,7 +64,7 @@ Result<Configuration> parseConfiguration(const std::string& label) {
   const auto bad = [&](const std::string& why) {
     return makeError(fmt::format("configuration '{}': {} (expected paper/N, "
                                  "adaptive/STEP[/r16f|/r8][/no-skip][/no-preint][/whole-mesh]"
-                                 "[/no-early-stop][/half] or cartesian/SCALE)",
+                                 "[/no-early-stop][/half][/no-faces] or cartesian/SCALE)",
                                  label, why));
   };
   if (parts.size() < 2) return bad("no setting");

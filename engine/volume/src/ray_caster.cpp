@@ -49,6 +49,7 @@ enum Variant : unsigned {
   kTimeBlend = 1u << 3,
   kTranslucent = 1u << 4,
   kNonUniform = 1u << 5,
+  kNoFaces = 1u << 6,
 };
 
 Result<gl::Program*> RayCaster::raycastProgram(unsigned variant) {
@@ -56,7 +57,8 @@ Result<gl::Program*> RayCaster::raycastProgram(unsigned variant) {
   std::vector<std::string> defines;
   const std::pair<Variant, const char*> names[] = {
       {kPaper, "PAPER"},           {kSkipping, "SKIPPING"},       {kPreintegrated, "PREINTEGRATED"},
-      {kTimeBlend, "TIME_BLEND"},  {kTranslucent, "TRANSLUCENT"}, {kNonUniform, "NON_UNIFORM"}};
+      {kTimeBlend, "TIME_BLEND"},  {kTranslucent, "TRANSLUCENT"}, {kNonUniform, "NON_UNIFORM"},
+      {kNoFaces, "NO_FACES"}};
   for (const auto& [flag, name] : names)
     if (variant & flag) defines.push_back(name);
   auto program = shaders_.graphics("scene_fullscreen.vert", "volume_raycast.frag", defines);
@@ -379,7 +381,8 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   if (settings.method == Method::Paper)
     variant |= kPaper;
   else
-    variant |= (settings.emptySpaceSkipping ? kSkipping : 0u) | (preintegrated ? kPreintegrated : 0u);
+    variant |= (settings.emptySpaceSkipping ? kSkipping : 0u) |
+               (preintegrated ? kPreintegrated : 0u) | (settings.faceStops ? 0u : kNoFaces);
   auto program = raycastProgram(variant);
   if (!program) return program.error();
 

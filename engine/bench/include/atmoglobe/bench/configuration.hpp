@@ -5,7 +5,7 @@
  * and parseConfiguration() reads exactly what label() writes. No GL here.
  *
  * Labels: paper/N, cartesian/SCALE, or
- * adaptive/STEP[/r16f|/r8][/no-skip][/no-preint][/whole-mesh][/no-early-stop][/half].
+ * adaptive/STEP[/r16f|/r8][/no-skip][/no-preint][/whole-mesh][/no-early-stop][/half][/no-faces].
  */
 #include <string>
 #include <vector>
@@ -32,6 +32,7 @@ struct Configuration {
   bool visibleBounds = true;   ///< adaptive: entry/exit from the visible part's mesh
   bool earlyStop = true;       ///< adaptive: early ray termination
   bool half = false;           ///< the viewer's half-size frame while moving, scaled up
+  bool faceStops = true;       ///< adaptive: stop at levels and faces (off: /no-faces)
 
   /** @brief The label (parseConfiguration's input). */
   std::string label() const;

@@ -41,6 +41,13 @@ struct RayCastSettings {
    */
   bool preintegrated = true;
   /**
+   * @brief Adaptive method: stop at every level and cell face the ray crosses (segments the
+   * data's interpolation is smooth along). Off (an experiment, `/no-faces` in the benchmark):
+   * visible layers are marched in steps of stepVoxels cells in every direction, levels and
+   * faces not sought; invisible ones are still jumped over. docs/BENCHMARKS.md measures it.
+   */
+  bool faceStops = true;
+  /**
    * @brief Opacity of the G-buffer surface. 1: opaque, rays stop at it (the paper's depth
    * cases). Below 1: a translucent globe, composited where the ray crosses it.
    */
