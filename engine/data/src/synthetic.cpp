@@ -473,9 +473,8 @@ class SyntheticIsabel final : public Dataset {
   }
 
   // Grid-scale structure on one generated level (docs/DATA.md). Hydrometeors: kept where the
-  // noise is above −0.1, with an edge 0.16 of noise wide (about a cell: the noise changes by
-  // ~0.3 per cell), and scaled by 1 + 0.5·noise. W: updraft cores where the noise is above
-  // 0.3 (a cell or two across), up to 4× the updraft there, within W's range.
+  // noise is above 0, with an edge 0.1 of noise wide, and scaled by 1 + noise. W: updraft
+  // cores where the noise is above 0.3, up to 4× the updraft there, within W's range.
   void addDetail(Var which, std::size_t step, std::size_t k, Field& f) const {
     const bool moisture = which == Var::QCLOUD || which == Var::CLOUD || which == Var::QICE ||
                           which == Var::QRAIN || which == Var::QSNOW || which == Var::QGRAUP ||
