@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <ranges>
 
 namespace atmo::bench {
 
@@ -167,7 +168,7 @@ std::string configurationTable(const std::vector<ConfigurationSummary>& summarie
 std::string standingTable(const std::vector<ConfigurationSummary>& workload) {
   std::string md;
   for (const ConfigurationSummary& s : workload) {
-    if (s.label.rfind("paper/", 0) == 0 || s.label.rfind("cartesian/", 0) == 0) continue;
+    if (s.config.method == volume::Method::Paper || s.config.cartesian) continue;
     const Standing st = standingOnPaperCurve(workload, s);
     if (std::isnan(st.timeRatio) && std::isnan(st.errorRatio)) continue;
     md += fmt::format("| {} | {}{} | {}{} |\n", s.label, st.timeNote, cell(st.timeRatio, 2),
@@ -203,6 +204,17 @@ std::string headline(const std::vector<ConfigurationSummary>& workload) {
   return line + ".\n";
 }
 
+// The curves a configuration belongs to: paper's samples, or the adaptive method's steps in
+// r32f with every switch at its default; anything else is neither curve.
+enum class Family { Paper = 0, Adaptive = 1, Other = 2 };
+Family familyOf(const Configuration& c) {
+  if (c.cartesian) return Family::Other;
+  if (c.method == volume::Method::Paper) return Family::Paper;
+  Configuration plain;
+  plain.setting = c.setting;
+  return c == plain ? Family::Adaptive : Family::Other;
+}
+
 // Log of an error or a time, bounded away from 0 (an error of 0 is exact, not −∞).
 double logOf(double v) { return std::log(std::max(v, 1e-6)); }
 
@@ -233,6 +245,7 @@ std::vector<ConfigurationSummary> summarize(const Results& r) {
       ConfigurationSummary c;
       c.workload = w.name;
       c.label = label;
+      c.config = rowsOf(r, w.name, label).front()->config;
       c.ms = median(t);
       c.msWorst = worst(t);
       c.rmse = median(e);
@@ -248,17 +261,16 @@ std::vector<ConfigurationSummary> summarize(const Results& r) {
       out.push_back(c);
     }
     // The front within the workload, on the error every configuration there has.
-    const bool covered = std::all_of(out.begin() + std::ptrdiff_t(first), out.end(),
-                                     [](const auto& c) { return c.coveredViews == c.views; });
-    const auto err = [&](const ConfigurationSummary& c) {
-      return covered ? c.rmseCovered : c.rmse;
+    const auto mine = [&] {
+      return std::ranges::subrange(out.begin() + std::ptrdiff_t(first), out.end());
     };
-    for (std::size_t i = first; i < out.size(); ++i)
-      out[i].onFront = std::none_of(out.begin() + std::ptrdiff_t(first), out.end(),
-                                    [&](const ConfigurationSummary& b) {
-                                      return b.ms <= out[i].ms && err(b) <= err(out[i]) &&
-                                             (b.ms < out[i].ms || err(b) < err(out[i]));
-                                    });
+    const bool covered = std::ranges::all_of(
+        mine(), [](const auto& c) { return c.views > 0 && c.coveredViews == c.views; });
+    for (ConfigurationSummary& c : mine()) c.covered = covered;
+    for (ConfigurationSummary& a : mine())
+      a.onFront = std::ranges::none_of(mine(), [&](const ConfigurationSummary& b) {
+        return b.ms <= a.ms && b.error() <= a.error() && (b.ms < a.ms || b.error() < a.error());
+      });
   }
   return out;
 }
@@ -270,8 +282,8 @@ Standing standingOnPaperCurve(const std::vector<ConfigurationSummary>& workload,
   };
   std::vector<Point> curve;
   for (const ConfigurationSummary& s : workload)
-    if (s.workload == c.workload && s.label.rfind("paper/", 0) == 0 && std::isfinite(s.error()))
-      curve.push_back({std::stod(s.label.substr(6)), logOf(s.ms), logOf(s.error())});
+    if (s.workload == c.workload && familyOf(s.config) == Family::Paper && std::isfinite(s.error()))
+      curve.push_back({s.config.setting, logOf(s.ms), logOf(s.error())});
   Standing st{kNaN, kNaN, "", ""};
   if (curve.size() < 2 || !std::isfinite(c.error())) return st;
   std::sort(curve.begin(), curve.end(), [](auto& a, auto& b) { return a.samples < b.samples; });
@@ -381,38 +393,30 @@ std::string paretoCsv(const std::vector<ConfigurationSummary>& summaries, bool f
 }
 
 std::string curvesCsv(const std::vector<ConfigurationSummary>& summaries) {
-  const auto family = [](const std::string& label) {
-    if (label.rfind("paper/", 0) == 0) return 0;
-    // The adaptive curve: its step settings in the r32f format, every switch on.
-    if (label.rfind("adaptive/", 0) == 0 && label.find('/', 9) == std::string::npos) return 1;
-    return 2;
-  };
   const char* names[] = {"paper", "adaptive", "other"};
   std::vector<std::string> order;
   for (const auto& s : summaries)
     if (std::find(order.begin(), order.end(), s.workload) == order.end())
       order.push_back(s.workload);
   std::vector<ConfigurationSummary> sorted = summaries;
-  const auto setting = [](const std::string& label) {
-    const std::size_t slash = label.find('/');
-    return std::stod(label.substr(slash + 1, label.find('/', slash + 1) - slash - 1));
-  };
   const auto rank = [&](const std::string& w) {
     return std::find(order.begin(), order.end(), w) - order.begin();
   };
   std::stable_sort(sorted.begin(), sorted.end(), [&](const auto& a, const auto& b) {
     if (rank(a.workload) != rank(b.workload)) return rank(a.workload) < rank(b.workload);
-    if (family(a.label) != family(b.label)) return family(a.label) < family(b.label);
-    return family(a.label) < 2 && setting(a.label) < setting(b.label);
+    const Family fa = familyOf(a.config), fb = familyOf(b.config);
+    if (fa != fb) return fa < fb;
+    return fa != Family::Other && a.config.setting < b.config.setting;
   });
   std::string csv =
       "workload,family,configuration,gpu_ms_median,gpu_ms_worst,error,error_name,rmse_covered_"
       "median,rmse_covered_worst,p99_err_median,rmse_median,on_front\n";
   for (const ConfigurationSummary& s : sorted)
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", s.workload, names[family(s.label)],
-                       s.label, number(s.ms), number(s.msWorst), number(s.error()), s.errorName(),
-                       number(s.rmseCovered), number(s.rmseCoveredWorst), number(s.p99),
-                       number(s.rmse), s.onFront ? 1 : 0);
+    csv +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", s.workload,
+                    names[int(familyOf(s.config))], s.label, number(s.ms), number(s.msWorst),
+                    number(s.error()), s.errorName(), number(s.rmseCovered),
+                    number(s.rmseCoveredWorst), number(s.p99), number(s.rmse), s.onFront ? 1 : 0);
   return csv;
 }
 

@@ -70,22 +70,25 @@ struct Results {
 /**
  * @brief A configuration's medians over one workload's views, its worst cases, and whether it
  * is on that workload's Pareto front of (GPU time, error): no other configuration is at least
- * as fast and as accurate, and better in one. The error is rmse_covered where every view
- * covered enough pixels, else the whole-picture RMSE (errorName says which).
+ * as fast and as accurate, and better in one. The error is rmse_covered where every
+ * configuration of the workload covered enough pixels at every view, else the whole-picture
+ * RMSE (errorName() says which): one error for the whole workload, so the front and the curves
+ * compare like with like.
  */
 struct ConfigurationSummary {
   std::string workload, label;
+  Configuration config;  ///< what the label names
   double ms = 0.0, msWorst = 0.0;
   double rmse = 0.0, maxErr = 0.0, maxErrWorst = 0.0, samplesPerPixel = 0.0;
   /** @brief Over the views that covered enough pixels (NaN where none did). */
   double rmseCovered = 0.0, rmseCoveredWorst = 0.0, p99 = 0.0, p99Worst = 0.0;
   std::size_t views = 0, coveredViews = 0;
+  /** @brief The workload's error is rmse_covered (see above). */
+  bool covered = false;
   bool onFront = false;
   /** @brief The error the front and the curves use. */
-  double error() const { return coveredViews == views && views > 0 ? rmseCovered : rmse; }
-  const char* errorName() const {
-    return coveredViews == views && views > 0 ? "rmse_covered" : "rmse";
-  }
+  double error() const { return covered ? rmseCovered : rmse; }
+  const char* errorName() const { return covered ? "rmse_covered" : "rmse"; }
 };
 
 /**
@@ -93,7 +96,8 @@ struct ConfigurationSummary {
  * summaries, interpolated in log time and log error between settings):
  * timeRatio = paper's time at this configuration's error ÷ its time ("at equal error it is
  * N× faster"), errorRatio = paper's error at its time ÷ its error ("at equal time paper has
- * M× its error"). NaN where the curve does not reach (then `beyond` says which end).
+ * M× its error"). Beyond the curve's ends, the end's value with timeNote / errorNote "at
+ * least " or "at most "; NaN where paper has fewer than two settings.
  */
 struct Standing {
   double timeRatio = 0.0, errorRatio = 0.0;
