@@ -24,16 +24,21 @@ namespace atmo::app {
 
 namespace {
 
-// The configurations of a suite: --only's, or the suite's own.
-Result<std::vector<bench::Configuration>> configurationsFor(const BenchCommand& cmd,
-                                                            const std::vector<std::string>& own) {
+// Configurations from labels; errors name --only.
+Result<std::vector<bench::Configuration>> parseLabels(const std::vector<std::string>& labels) {
   std::vector<bench::Configuration> out;
-  for (const std::string& label : cmd.only.empty() ? own : cmd.only) {
+  for (const std::string& label : labels) {
     auto c = bench::parseConfiguration(label);
     if (!c) return makeUsageError("--only: " + c.error().message);
     out.push_back(c.value());
   }
   return out;
+}
+
+// The configurations of a suite: --only's (@p only, parsed once), or the suite's own.
+std::vector<bench::Configuration> configurationsFor(const std::vector<bench::Configuration>& only,
+                                                    const std::vector<std::string>& own) {
+  return only.empty() ? parseLabels(own).value() : only;  // the suites' own labels parse
 }
 
 // The real file of the exploration suite (Debian's libncarg-data): ECHAM5 temperature on a
@@ -87,7 +92,9 @@ Status addExploration(const BenchCommand& cmd, const std::string& tag, const std
 
 // The workloads of --suite on the loaded field (and the exploration's other fields), with
 // --quick, --only, --distances and --vscales applied.
-Result<bench::Protocol> protocolFor(const BenchCommand& cmd, ViewOptions& options) {
+Result<bench::Protocol> protocolFor(const BenchCommand& cmd,
+                                    const std::vector<bench::Configuration>& only,
+                                    ViewOptions& options) {
   bench::Protocol p;
   p.frames = cmd.frames > 0 ? cmd.frames : cmd.quick ? 3 : 10;
   p.widthPx = options.widthPx;
@@ -101,10 +108,9 @@ Result<bench::Protocol> protocolFor(const BenchCommand& cmd, ViewOptions& option
     return fmt::format("{} {} {}", spec, v.variable, v.timeLabel);
   };
   if (cmd.suite != "explore") {
-    auto configs = configurationsFor(cmd, bench::protocolLabels(cmd.quick));
-    if (!configs) return configs.error();
+    const auto configs = configurationsFor(only, bench::protocolLabels(cmd.quick));
     bench::Workload w{"fig13", "fig13", nameOf(options.dataSpec, *field), field, "default",
-                      field->transfer, {}, *configs};
+                      field->transfer, {}, configs};
     w.views = bench::fig13Views(
         field->placement,
         cmd.distancesKm.empty() ? bench::fig13Distances(cmd.quick) : cmd.distancesKm,
@@ -112,10 +118,9 @@ Result<bench::Protocol> protocolFor(const BenchCommand& cmd, ViewOptions& option
     p.workloads.push_back(std::move(w));
   }
   if (cmd.suite == "fig13") return p;
-  auto configs = configurationsFor(cmd, bench::explorationLabels(cmd.quick));
-  if (!configs) return configs.error();
+  const auto configs = configurationsFor(only, bench::explorationLabels(cmd.quick));
   const std::string tag = options.dataSpec == "synthetic:isabel" ? "storm" : "data";
-  if (auto s = addExploration(cmd, tag, nameOf(options.dataSpec, *field), field, *configs, p); !s)
+  if (auto s = addExploration(cmd, tag, nameOf(options.dataSpec, *field), field, configs, p); !s)
     return s.error();
   for (const ExtraField& extra : extraFields(options, cmd.quick)) {
     auto dataset = data::openDataset(extra.spec, options.open);
@@ -125,7 +130,7 @@ Result<bench::Protocol> protocolFor(const BenchCommand& cmd, ViewOptions& option
     if (!loaded) return loaded.error();
     const auto extraField = std::make_shared<const volume::LoadedVolume>(std::move(*loaded));
     if (auto s = addExploration(cmd, extra.tag, nameOf(extra.spec, *extraField), extraField,
-                                *configs, p);
+                                configs, p);
         !s)
       return s.error();
   }
@@ -180,11 +185,11 @@ int runBench(const BenchCommand& cmd) {
     printError("bench", "--suite '" + cmd.suite + "': expected fig13, explore or all");
     return kExitUsage;
   }
-  for (const std::string& label : cmd.only)
-    if (auto c = bench::parseConfiguration(label); !c) {
-      printError("bench", "--only: " + c.error().message);
-      return kExitUsage;
-    }
+  const auto only = parseLabels(cmd.only);
+  if (!only) {
+    printError("bench", only.error().message);
+    return kExitUsage;
+  }
   std::error_code ec;
   const bool existed = std::filesystem::exists(cmd.out, ec);
   std::filesystem::create_directories(cmd.out, ec);
@@ -228,7 +233,7 @@ int runBench(const BenchCommand& cmd) {
     printError("bench", renderer.error().message);
     return kExitFailure;
   }
-  auto protocol = protocolFor(cmd, *options);
+  auto protocol = protocolFor(cmd, only.value(), *options);
   if (!protocol) {
     printError("bench", protocol.error().message);
     return exitCodeOf(protocol.error());
