@@ -117,14 +117,14 @@ class Marcher {
     return inside(uvs(o + t * d, rho, lat));
   }
 
-  // Length of ray that crosses one voxel, at a point.
-  double voxelLength(const dvec3& p, const dvec3& d, double rho, double lat) const {
+  // Length of ray that crosses one voxel, at a point p (its uvs() q, radius and latitude).
+  double voxelLength(const dvec3& p, const dvec3& q, const dvec3& d, double rho,
+                     double lat) const {
     const auto& pl = s_.placement;
     const dvec3 up = p / rho;
     const double h = std::hypot(up.x, up.y);
     const dvec3 east = h > 0.0 ? dvec3(-up.y, up.x, 0.0) / h : dvec3(0.0, 1.0, 0.0);
     const dvec3 north = glm::cross(up, east);
-    const dvec3 q = uvs(p, rho, lat);
     dvec3 cell = 1.0 / cells_;
     for (int a = 0; a < 3; ++a)
       if (!pl.axes[a].empty()) cell[a] = pl.axes[a].cellSize(q[a]);
@@ -192,61 +192,72 @@ class Marcher {
     if (validity < 0.5) return;
     const glm::dvec4 tf = s_.transfer->evaluate(value);
     if (tf.w <= 0.0) return;
-    const double alpha = 1.0 - std::pow(1.0 - tf.w, (t1 - t0) / voxelLength(p, d, rho, lat));
+    const double alpha =
+        1.0 - std::pow(1.0 - tf.w, (t1 - t0) / voxelLength(p, q, d, rho, lat));
     acc += glm::dvec4((1.0 - acc.w) * alpha * dvec3(tf), (1.0 - acc.w) * alpha);
+  }
+
+  // A point of the ray, found once: its uvs() coordinates, radius and latitude, whether it is
+  // inside the data, and its value (NaN outside or where missing).
+  struct RayPoint {
+    dvec3 p, q;
+    double rho = 0.0, lat = 0.0;
+    bool in = false;
+    double value = 0.0;
+  };
+  RayPoint pointAt(const dvec3& o, const dvec3& d, double t) const {
+    RayPoint r;
+    r.p = o + t * d;
+    r.q = uvs(r.p, r.rho, r.lat);
+    r.in = inside(r.q);
+    r.value = std::numeric_limits<double>::quiet_NaN();
+    if (r.in) {
+      double value, validity;
+      sample(r.q, value, validity);
+      if (validity >= 0.5) r.value = value;
+    }
+    return r;
   }
 
   void march(const dvec3& o, const dvec3& d, const Interval& part, glm::dvec4& acc) const {
     double t = part.t0;
-    double v = valueAt(o, d, t);  // the value at t, carried from step to step
+    RayPoint a = pointAt(o, d, t);  // carried from step to step
     while (t < part.t1 && acc.w < 1.0 - 1e-9) {
-      const dvec3 p = o + t * d;
-      double rho, lat;
-      uvs(p, rho, lat);
-      const double dt = std::min(o_.stepVoxels * voxelLength(p, d, rho, lat), part.t1 - t);
+      const double dt =
+          std::min(o_.stepVoxels * voxelLength(a.p, a.q, d, a.rho, a.lat), part.t1 - t);
       const double t1 = t + dt;
+      const RayPoint b = pointAt(o, d, t1);
       // A wall crossing inside the step: split there, so the boundary is exact.
-      const bool in0 = insideAt(o, d, t), in1 = insideAt(o, d, t1);
-      if (in0 != in1) {
+      if (a.in != b.in) {
         double lo = t, hi = t1;
         for (int i = 0; i < 40 && hi - lo > 1e-9 * dt; ++i) {
           const double mid = 0.5 * (lo + hi);
-          (insideAt(o, d, mid) == in0 ? lo : hi) = mid;
+          (insideAt(o, d, mid) == a.in ? lo : hi) = mid;
         }
         const double cut = 0.5 * (lo + hi);
-        v = integrateResolved(o, d, t, cut, valueAt(o, d, t), acc);
-        v = integrateResolved(o, d, cut, t1, valueAt(o, d, cut), acc);
+        const double atCut = pointAt(o, d, cut).value;
+        integrateResolved(o, d, t, cut, a.value, atCut, acc);
+        integrateResolved(o, d, cut, t1, atCut, b.value, acc);
       } else {
-        v = integrateResolved(o, d, t, t1, v, acc);
+        integrateResolved(o, d, t, t1, a.value, b.value, acc);
       }
       t = t1;
+      a = b;
     }
   }
 
-  // The value at a ray point, or NaN outside the data or where it is missing.
-  double valueAt(const dvec3& o, const dvec3& d, double t) const {
-    double rho, lat;
-    const dvec3 q = uvs(o + t * d, rho, lat);
-    if (!inside(q)) return std::numeric_limits<double>::quiet_NaN();
-    double value, validity;
-    sample(q, value, validity);
-    return validity < 0.5 ? std::numeric_limits<double>::quiet_NaN() : value;
-  }
-
-  // One step from t0 (where the value is @p v0) to t1, cut into pieces that each change the
-  // value by at most half a transfer function table entry: a narrow opacity band (a few
-  // entries wide) is then resolved whatever the data's gradient, as the step bound alone
-  // would not be (docs/RENDERING.md). Returns the value at t1.
-  double integrateResolved(const dvec3& o, const dvec3& d, double t0, double t1, double v0,
-                           glm::dvec4& acc) const {
-    const double v1 = valueAt(o, d, t1);
+  // One step from t0 to t1 (where the values are @p v0 and @p v1), cut into pieces that each
+  // change the value by at most half a transfer function table entry: a narrow opacity band (a
+  // few entries wide) is then resolved whatever the data's gradient, as the step bound alone
+  // would not be (docs/RENDERING.md).
+  void integrateResolved(const dvec3& o, const dvec3& d, double t0, double t1, double v0,
+                         double v1, glm::dvec4& acc) const {
     int pieces = 1;
     if (std::isfinite(v0) && std::isfinite(v1))
       pieces = int(std::clamp(std::ceil(std::abs(v1 - v0) / valueQuantum_), 1.0, 256.0));
     const double dt = (t1 - t0) / pieces;
     for (int i = 0; i < pieces && acc.w < 1.0 - 1e-9; ++i)
       integrate(o, d, t0 + i * dt, i + 1 == pieces ? t1 : t0 + (i + 1) * dt, acc);
-    return v1;
   }
 
   const ReferenceScene& s_;
