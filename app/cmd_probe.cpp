@@ -47,7 +47,7 @@ Result<std::vector<Point>> readPoints(const std::string& path) {
   for (std::size_t n = 1; std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line.front() == '#') continue;
-    const bool header = out.empty() && n == 1 && !parseNumber(splitList(line, ',').front());
+    const bool header = n == 1 && !parseNumber(splitList(line, ',').front());
     if (header) continue;
     auto p = parsePoint(fmt::format("--points {} line {}", path, n), line);
     if (!p) return makeError(p.error().message);  // the file's content: exit 1
@@ -119,11 +119,7 @@ int runProbe(const ProbeCommand& cmd) {
     printError("probe", loaded.error().message);
     return exitCodeOf(loaded.error());
   }
-  reference::ReferenceScene scene;
-  scene.placement = loaded->placement;
-  scene.steps = loaded->steps;
-  scene.format = loaded->format;
-  const reference::Probe probe(scene);
+  const reference::Probe probe(reference::sceneOf(loaded.value()));
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const Point& p : points) {
     const auto v = probe.at(geo::radians(p.lonDeg), geo::radians(p.latDeg), p.altMeters);

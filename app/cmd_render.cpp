@@ -23,11 +23,7 @@ double msSince(Clock::time_point t0) {
 
 // The comparison scene as the CPU reference draws it (precondition: a volume is loaded).
 reference::ReferenceScene referenceScene(const ViewOptions& o) {
-  reference::ReferenceScene scene;
-  scene.placement = o.loaded->placement;
-  scene.steps = o.loaded->steps;
-  scene.format = o.loaded->format;
-  scene.transfer = &o.loaded->transfer;
+  reference::ReferenceScene scene = reference::sceneOf(*o.loaded, &o.loaded->transfer);
   scene.sphereLinear =
       glm::dvec3(scene::kComparisonSphereLinear[0], scene::kComparisonSphereLinear[1],
                  scene::kComparisonSphereLinear[2]);

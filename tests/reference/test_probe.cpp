@@ -25,10 +25,7 @@ Probed probeAt(double time) {
   request.variable = "QCLOUD";
   request.time = time;
   p.loaded = volume::loadVolume(p.dataset, request).value();
-  reference::ReferenceScene scene;
-  scene.placement = p.loaded.placement;
-  scene.steps = p.loaded.steps;
-  p.probe = std::make_unique<reference::Probe>(scene);
+  p.probe = std::make_unique<reference::Probe>(reference::sceneOf(p.loaded));
   return p;
 }
 

@@ -99,10 +99,7 @@ struct ViewReference {
 };
 
 reference::ReferenceScene referenceScene(const Workload& w, volume::TextureFormat format) {
-  reference::ReferenceScene scene;
-  scene.placement = w.volume->placement;
-  scene.steps = w.volume->steps;
-  scene.transfer = &w.transfer;
+  reference::ReferenceScene scene = reference::sceneOf(*w.volume, &w.transfer);
   scene.format = format;
   scene.sphereLinear =
       glm::dvec3(scene::kComparisonSphereLinear[0], scene::kComparisonSphereLinear[1],

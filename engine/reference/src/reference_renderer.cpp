@@ -273,6 +273,15 @@ class Marcher {
 
 }  // namespace
 
+ReferenceScene sceneOf(const volume::LoadedVolume& v, const volume::TransferFunction* transfer) {
+  ReferenceScene scene;
+  scene.placement = v.placement;
+  scene.steps = v.steps;
+  scene.format = v.format;
+  scene.transfer = transfer;
+  return scene;
+}
+
 struct Probe::Impl {
   ReferenceScene scene;
   ReferenceOptions options;

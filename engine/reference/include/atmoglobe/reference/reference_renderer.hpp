@@ -18,6 +18,7 @@
 #include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
+#include "atmoglobe/volume/volume_source.hpp"
 
 namespace atmo::reference {
 
@@ -30,6 +31,11 @@ struct ReferenceScene {
   glm::dvec3 sphereLinear{0.05};
   glm::dvec3 skyLinear{0.0};
 };
+
+/** @brief The scene of a loaded volume: its placement, steps and stored format, drawn with
+ * @p transfer (null: values only, enough for a Probe). Sphere and sky keep their defaults. */
+ReferenceScene sceneOf(const volume::LoadedVolume& volume,
+                       const volume::TransferFunction* transfer = nullptr);
 
 struct ReferenceOptions {
   /** @brief Step as a fraction of the local voxel length along the ray (≤ 1/8). */
