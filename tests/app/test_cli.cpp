@@ -363,6 +363,10 @@ TEST_CASE("bench --only runs the configurations named, and rejects others", "[cl
   REQUIRE(std::count(csv.begin(), csv.end(), '\n') == 7);  // the header and six rows
   // Where the time went, per pass.
   REQUIRE(slurp(dir / "passes.csv").find("paper/32,5000,10,raycast,") != std::string::npos);
+  // Not --quick: the reference's own error at the (one) view.
+  const std::string summary = slurp(dir / "summary.md");
+  REQUIRE(summary.find("## The reference's own error") != std::string::npos);
+  REQUIRE(summary.find("| fig13 | 5000 km | 10 |") != std::string::npos);
   for (const char* bad : {"--only adaptive/0", "--only paper/12.5", "--only sideways/2",
                           "--only adaptive/1/r12", "--only adaptive/1/whole", "--distances 0",
                           "--vscales -1", "--suite fig14", "--frames 0"}) {

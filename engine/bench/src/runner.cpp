@@ -117,33 +117,36 @@ class Run {
     workload_ = &w;
   }
 
-  Status view(const View& v, std::size_t index, Results& out) {
+  // Every configuration at @p v; with @p convergence also the reference's own error there.
+  Status view(const View& v, std::size_t index, bool convergence, Results& out) {
     const geo::Camera camera = cameraOf(v);
     std::map<volume::TextureFormat, ViewReference> references;  // per stored format
-    for (const Configuration& c : workload_->configurations) {
-      if (!references.count(c.format)) {
-        const reference::ReferenceScene scene = referenceScene(*workload_, c.format);
-        references[c.format] = {reference::render(camera, scene, v.exaggeration),
-                                reference::renderBackground(camera, scene)};
+    const auto referenceIn = [&](volume::TextureFormat format) -> const ViewReference& {
+      if (!references.count(format)) {
+        const reference::ReferenceScene scene = referenceScene(*workload_, format);
+        references[format] = {reference::render(camera, scene, v.exaggeration),
+                              reference::renderBackground(camera, scene)};
       }
-      auto m = measure(c, v, index, camera, references.at(c.format), out);
+      return references.at(format);
+    };
+    for (const Configuration& c : workload_->configurations) {
+      auto m = measure(c, v, index, camera, referenceIn(c.format), out);
       if (!m) return m.error();
       out.rows.push_back(std::move(m.value()));
     }
+    if (convergence) {
+      // The 1/8-voxel picture every configuration was compared with, against 1/32.
+      const volume::TextureFormat format = workload_->volume->format;
+      const ViewReference& coarse = referenceIn(format);
+      reference::ReferenceOptions fine;
+      fine.stepVoxels = 1.0 / 32.0;
+      const io::Image finer =
+          reference::render(camera, referenceScene(*workload_, format), v.exaggeration, fine);
+      out.convergence.push_back(
+          {workload_->name, v.name, v.exaggeration,
+           reference::compare(coarse.picture, finer, &coarse.background).value()});
+    }
     return Ok{};
-  }
-
-  // The reference at 1/8 voxel against 1/32 at @p v.
-  Convergence convergence(const View& v) const {
-    const geo::Camera camera = cameraOf(v);
-    const reference::ReferenceScene scene = referenceScene(*workload_, workload_->volume->format);
-    reference::ReferenceOptions fine;
-    fine.stepVoxels = 1.0 / 32.0;
-    const io::Image coarse = reference::render(camera, scene, v.exaggeration);
-    const io::Image finer = reference::render(camera, scene, v.exaggeration, fine);
-    const io::Image background = reference::renderBackground(camera, scene);
-    return {workload_->name, v.name, v.exaggeration,
-            reference::compare(coarse, finer, &background).value()};
   }
 
  private:
@@ -363,12 +366,12 @@ Result<Results> run(gl::Device& device, scene::Renderer& renderer, const Protoco
     out.workloads.push_back(
         {w.name, w.suite, w.field, w.transferName, w.views.size(), p.nx, p.ny, p.nz});
     state.begin(w);
-    for (const View& v : w.views) {
-      if (auto s = state.view(v, view, out); !s) return s.error();
-      if (progress) progress(++view, views, w, v);
+    // The reference's own error is taken at the workload's middle view.
+    for (std::size_t i = 0; i < w.views.size(); ++i) {
+      const bool convergence = protocol.referenceConvergence && i == w.views.size() / 2;
+      if (auto s = state.view(w.views[i], view, convergence, out); !s) return s.error();
+      if (progress) progress(++view, views, w, w.views[i]);
     }
-    if (protocol.referenceConvergence && !w.views.empty())
-      out.convergence.push_back(state.convergence(w.views[w.views.size() / 2]));
   }
   return out;
 }
