@@ -87,7 +87,8 @@ class DetailNoise {
           const auto plane = [&](const std::vector<float>& p) {
             const double v00 = p[ii + lx * jj], v10 = p[ii + 1 + lx * jj];
             const double v01 = p[ii + lx * (jj + 1)], v11 = p[ii + 1 + lx * (jj + 1)];
-            return (v00 + tx * (v10 - v00)) + ty * ((v01 + tx * (v11 - v01)) - (v00 + tx * (v10 - v00)));
+            const double south = v00 + tx * (v10 - v00), north = v01 + tx * (v11 - v01);
+            return south + ty * (north - south);
           };
           const double lo = plane(lower);
           out[i + nx * j] += a * float(lo + tz * (plane(upper) - lo));
