@@ -132,8 +132,12 @@ bool roots(float b, float c, out float lo, out float hi) {
     return real;
 }
 
-// r0² − r², r the radius of level j (R + h_j·k), without Earth-sized squares.
+// r0² − r², r the radius of level j (R + h_j·k), without Earth-sized squares. The bottom and
+// top levels are the shells clipToShells() cuts the ray to, the same numbers: a level root and
+// a clip root of one sphere must not differ by rounding.
 float levelC(int j) {
+    if (j == 0) return uShellC.x;
+    if (j == int(uCells.z)) return uShellC.y;
 #ifdef NON_UNIFORM
     float hk = texelFetch(uLevelHeights, j, 0).r * uExaggeration;
 #else
@@ -348,7 +352,10 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
                roots(ray.bq, ray.q2 + levelC(clamp(level, 0, lastLayer + 1)), lo, hi);
     // Down and the level not reached: the ray turns first, at its closest approach.
     bool reaches = down ? hit && lo > f.t : hit;
-    float tLevel = down ? (reaches ? lo : -ray.bq) : (hit ? hi : tEnd);
+    // Up, a level already behind the front (its root rounds below f.t) is crossed here and now,
+    // with no step back; the top one behind: the ray has left the shells.
+    float tLevel = down ? (reaches ? lo : -ray.bq)
+                        : (hit ? (hi > f.t ? hi : (level > lastLayer ? tEnd : f.t)) : tEnd);
 #ifdef NO_FACES
     if (visible) tLevel = tEnd;
 #endif
@@ -370,7 +377,19 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
     if (onLevel) e.index.z = float(level);
     if (onFace && faceAxis == 0) e.index.x = face;
     if (onFace && faceAxis == 1) e.index.y = face;
-    e.layer = clamp(onLevel ? (down ? level - 1 : level) : int(floor(e.index.z)), 0, lastLayer);
+    // The layer follows the level crossings: a step that stops short of the level it sought
+    // has not left the layers between. The located height alone would not do: near a level it
+    // and the level's root are two float computations that may disagree, and a front put back
+    // below the level it has just crossed finds that level's root behind it, steps back to it,
+    // and the march can cycle between a face and the level until MAX_STEPS, adding voxels each
+    // time (the sparkles of docs/RENDERING.md, "Numerical stability").
+    int lowest = down ? clamp(level, 0, f.layer) : f.layer;
+    int highest = down ? f.layer : clamp(level - 1, f.layer, lastLayer);
+#ifdef NO_FACES
+    if (visible && !down) highest = lastLayer;  // no level sought: the step may cross several
+#endif
+    e.layer = onLevel ? clamp(down ? level - 1 : level, 0, lastLayer)
+                      : clamp(int(floor(e.index.z)), lowest, highest);
     e.inside = insideWalls(e.pt.uvs);
     e.voxels = visible ? length(indexDelta(f.index, e.index)) : 0.0;
     return e;

@@ -353,6 +353,7 @@ VolumeSampleStats Renderer::volumeSampleStats() const {
     if (stats[i] > 0.0f) {
       ++s.coveredPixels;
       total += double(stats[i]);
+      s.maxSamples = std::max(s.maxSamples, double(stats[i]));
     }
   }
   s.meanSamples = s.coveredPixels > 0 ? total / double(s.coveredPixels) : 0.0;

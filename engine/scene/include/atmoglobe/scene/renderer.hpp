@@ -94,6 +94,7 @@ struct OverlayMark {
 struct VolumeSampleStats {
   std::size_t coveredPixels = 0;  ///< pixels whose ray took at least one sample
   double meanSamples = 0.0;       ///< mean samples per covered pixel
+  double maxSamples = 0.0;        ///< the most samples any one ray took
 };
 
 /** @brief Runs the frame's passes on one GL device. */
