@@ -90,6 +90,65 @@ Status addExploration(const BenchCommand& cmd, const std::string& tag, const std
   return Ok{};
 }
 
+// The stability suite's fields (tests/volume/test_stability.cpp draws the same): the ECHAM5
+// file closed to its poles with its own transfer function; a coarse global synthetic field
+// whose edge rows lie on the poles, and the storm's cloud placed as a cap over the north pole
+// (its columns wrap round the pole), both with the strong transfer function.
+struct StabilityField {
+  std::string tag, spec, grid, variable, transfer;
+  std::optional<geo::GeoExtent> extent;
+};
+
+Status addStability(const BenchCommand& cmd, const std::vector<bench::Configuration>& only,
+                    bench::Protocol& p) {
+  const auto configs = configurationsFor(only, {"adaptive/0.5", "paper/128"});
+  std::vector<StabilityField> fields = {
+      {"global", "synthetic:isabel", "72x36x12", "QVAPOR", "strong",
+       geo::GeoExtent::fromDegrees(-180, -90, 180, 90).value()},
+      {"storm-over-pole", "synthetic:isabel", "96x96x32", "QCLOUD", "strong",
+       geo::GeoExtent::fromDegrees(-180, 72, 180, 90).value()}};
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(kEchamFile, ec))
+    fields.insert(fields.begin(), {"echam5", kEchamFile, "", "t", "default", std::nullopt});
+  else
+    spdlog::warn("bench: {} is not installed (Debian package libncarg-data); the stability "
+                 "suite runs without the real global field",
+                 kEchamFile);
+  const std::vector<double> ks = !cmd.exaggerations.empty() ? cmd.exaggerations
+                                 : cmd.quick                 ? std::vector<double>{200.0}
+                                                             : bench::stabilityExaggerations();
+  for (const StabilityField& f : fields) {
+    data::OpenOptions open;
+    if (!f.grid.empty()) open.syntheticGrid = data::GridSize::parse(f.grid).value();
+    auto dataset = data::openDataset(f.spec, open);
+    if (!dataset) return dataset.error();
+    std::shared_ptr<const data::Dataset> shared(std::move(dataset.value()));
+    volume::VolumeRequest request;
+    request.variable = f.variable;
+    request.time = f.spec == kEchamFile ? 0.0 : 23.0;
+    request.extent = f.extent;
+    auto loaded = volume::loadVolume(shared, request);
+    if (!loaded) return loaded.error();
+    const auto field = std::make_shared<const volume::LoadedVolume>(std::move(*loaded));
+    auto transfer = bench::workloadTransfer(f.transfer, field->transfer);
+    if (!transfer) return transfer.error();
+    bench::Workload w{"stability-" + f.tag,
+                      "stability",
+                      fmt::format("{}{} {} {}", f.spec, f.grid.empty() ? "" : " " + f.grid,
+                                  field->variable, field->timeLabel),
+                      field,
+                      f.transfer,
+                      transfer.value(),
+                      bench::stabilityViews(field->placement, ks),
+                      configs};
+    // Long grazing paths through coarse cells: the default 1/8-voxel reference is not
+    // converged there (tests/volume/test_stability.cpp).
+    w.referenceStepVoxels = 1.0 / 32.0;
+    p.workloads.push_back(std::move(w));
+  }
+  return Ok{};
+}
+
 // The workloads of --suite on the loaded field (and the exploration's other fields), with
 // --quick, --only, --distances and --vscales applied.
 Result<bench::Protocol> protocolFor(const BenchCommand& cmd,
@@ -107,6 +166,10 @@ Result<bench::Protocol> protocolFor(const BenchCommand& cmd,
   const auto nameOf = [](const std::string& spec, const volume::LoadedVolume& v) {
     return fmt::format("{} {} {}", spec, v.variable, v.timeLabel);
   };
+  // --quick: the stability suite only when asked for, at k = 200 (where the sparkles were).
+  if (cmd.suite == "stability" || (cmd.suite == "all" && !cmd.quick))
+    if (auto s = addStability(cmd, only, p); !s) return s.error();
+  if (cmd.suite == "stability") return p;
   if (cmd.suite != "explore") {
     const auto configs = configurationsFor(only, bench::protocolLabels(cmd.quick));
     bench::Workload w{"fig13", "fig13", nameOf(options.dataSpec, *field), field, "default",
@@ -182,7 +245,7 @@ int runBench(const BenchCommand& cmd) {
     return kExitUsage;
   }
   if (std::find(bench::kSuites.begin(), bench::kSuites.end(), cmd.suite) == bench::kSuites.end()) {
-    printError("bench", "--suite '" + cmd.suite + "': expected fig13, explore or all");
+    printError("bench", "--suite '" + cmd.suite + "': expected fig13, explore, stability or all");
     return kExitUsage;
   }
   const auto only = parseLabels(cmd.only);

@@ -119,7 +119,9 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& bench) {
   benchCmd
       ->add_option("--suite", bench.suite,
                    "fig13 (the paper's views), explore (oblique, inside and grazing views with "
-                   "sharp transfer functions) or all")
+                   "sharp transfer functions), stability (k = 1 .. 1000 at the equator, the "
+                   "poles, grazing and inside; --quick: k = 200) or all (--quick: fig13 and "
+                   "explore)")
       ->capture_default_str();
   benchCmd->add_option("--frames", bench.frames, "Measured frames per view (default 10, --quick 3)")
       ->check(CLI::Range(1, 1000));

@@ -32,6 +32,7 @@ Status saveState(const std::string& path, const ViewState& s) {
   if (!s.transferJson.empty()) j["transfer_function"] = json::parse(s.transferJson);
   j["quality"] = {{"method", s.method}, {"step_voxels", s.step}, {"samples", s.samples},
                   {"format", s.format}};
+  j["polar_gap"] = s.polarGap;
   return io::writeFileAtomic(path, j.dump(2) + "\n");
 }
 
@@ -68,6 +69,7 @@ Result<ViewState> loadState(const std::string& path) {
       return fail("missing \"camera\"");
     }
     s.exaggeration = j.value("vscale", s.exaggeration);
+    s.polarGap = j.value("polar_gap", s.polarGap);
     s.layers = j.value("layers", s.layers);
     if (j.contains("transfer_function")) s.transferJson = j.at("transfer_function").dump();
     if (j.contains("quality")) {
@@ -108,6 +110,7 @@ void applyState(const ViewState& s, const CLI::App& c, ViewOptionsText& t) {
   if (unset("--step")) t.volume.step = s.step, filled("--step");
   if (unset("--samples")) t.volume.samples = s.samples, filled("--samples");
   if (unset("--format")) t.volume.format = s.format, filled("--format");
+  if (unset("--polar-gap")) t.volume.polarGap = s.polarGap;
 }
 
 }  // namespace atmo::app

@@ -25,6 +25,7 @@ struct ViewState {
   double step = 0.5;
   int samples = 128;
   std::string format = "r32f";
+  bool polarGap = false;  // --polar-gap: a global grid not closed to the poles
 };
 
 /** Writes @p state atomically as JSON. */

@@ -19,6 +19,7 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
       dataset_(o.dataset),
       variable_(cmd.view.volume.variable),
       time_(cmd.view.volume.time) {
+  closePoles_ = !cmd.view.volume.polarGap;
   playing = cmd.play;
   firstTime_ = time_;
   openPath_ = dataSpec_;
@@ -31,8 +32,7 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
   }
   if (dataset_ && o.frame.layers.has(scene::Layer::Volume)) {
     // The stream the first step came from keeps streaming: its steps are already held.
-    stream_ = o.loaded ? o.loaded->stream
-                       : std::make_shared<volume::StepStream>(dataset_, variable_);
+    stream_ = o.loaded ? o.loaded->stream : newStream();
     if (o.loaded) {
       shown_ = o.loaded->steps.current;
       shownNext_ = o.loaded->steps.next;
@@ -40,6 +40,12 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
       histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
     }
   }
+}
+
+std::shared_ptr<volume::StepStream> ViewerSession::newStream() const {
+  return std::make_shared<volume::StepStream>(
+      dataset_, variable_, volume::StepStream::Options{},
+      closePoles_ ? volume::polarCapsFor(*dataset_) : volume::PolarCaps{});
 }
 
 void ViewerSession::applyTransfer(scene::Renderer& renderer) {
@@ -95,7 +101,7 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
     }
     if (frame.placement.nx != p0->nx() || frame.placement.ny != p0->ny() ||
         frame.placement.nz != p0->nz())
-      frame.placement = volume::placementFor(stream_->dataset());
+      frame.placement = volume::placementFor(stream_->dataset(), std::nullopt, stream_->caps());
     renderer.setVolume(*ready, format_, frame.placement.extent.isGlobal());
     shown_ = p0;
     shownNext_ = p1;
@@ -132,7 +138,7 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
     recent_.insert(recent_.begin(), openPath_);
   if (!dataset_->variable(variable_)) variable_ = dataset_->variables().front().name;
   units_ = dataset_->variable(variable_).value()->units;
-  stream_ = std::make_shared<volume::StepStream>(dataset_, variable_);
+  stream_ = newStream();
   shown_.reset();
   shownNext_.reset();
   frame.placement.nx = 0;  // a new grid: placed on its first step
@@ -411,6 +417,7 @@ ViewState ViewerSession::state(const geo::LookAt& lookAt, const scene::FrameSett
   s.step = frame.rayCast.stepVoxels;
   s.samples = frame.rayCast.samples;
   s.format = volume::toString(format_);
+  s.polarGap = !closePoles_;
   return s;
 }
 

@@ -52,12 +52,15 @@ class ViewerSession {
   void panelStats(scene::Renderer& renderer, const gl::GlInfo& gl);
   void startOpen(const std::string& path);
   void finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt);
+  // A stream of the variable, closed to the poles unless --polar-gap.
+  std::shared_ptr<volume::StepStream> newStream() const;
 
   std::string dataSpec_;
   std::string grid_;          // --grid as given, for the state file
   data::OpenOptions open_;    // how a dataset opened from the panel opens (typed --grid)
   std::shared_ptr<const data::Dataset> dataset_;
   std::shared_ptr<volume::StepStream> stream_;
+  bool closePoles_ = true;
   std::string variable_, units_;
   volume::TransferFunction tf_;
   bool hasTf_ = false, tfDirty_ = false, resetTfOnNext_ = false;

@@ -38,6 +38,9 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
              "Adaptive method without pre-integrated segments (the transfer function at each "
              "segment's mean value)");
   c.add_flag("--no-early-stop", t.noEarlyStop, "Adaptive method without early ray termination");
+  c.add_flag("--polar-gap", t.polarGap,
+             "Show the gap between a global grid's last latitude row and the pole as it is "
+             "(default: closed to the pole by the ring mean of that row)");
 }
 
 Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
@@ -57,6 +60,7 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
   r.rayCast.emptySpaceSkipping = !t.noSkipping;
   r.rayCast.preintegrated = !t.noPreintegration;
   r.rayCast.earlyTermination = !t.noEarlyStop;
+  r.closePoles = !t.polarGap;
   if (auto s = r.rayCast.validate(); !s) return s.error();
   if (!t.range.empty()) {
     auto v = parseNumberList("--range", t.range, 2, "MIN,MAX with MIN < MAX");

@@ -26,6 +26,7 @@ struct VolumeOptionsText {
   bool noSkipping = false;
   bool noPreintegration = false;
   bool noEarlyStop = false;
+  bool polarGap = false;
 };
 
 void addVolumeOptions(CLI::App& command, VolumeOptionsText& text);

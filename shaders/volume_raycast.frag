@@ -35,6 +35,7 @@ layout(location = 0) out vec4 outColor;  // premultiplied
 layout(location = 1) out vec4 outStats;  // x: samples taken
 
 const float BRICK = float(ATMO_BRICK_SIZE);
+const float SAG = 0.1;  // largest sag of a step below its chord, in uStepVoxels layers
 
 // The value at a grid index as a transfer-function coordinate (x, 0…1 across its range) and
 // its interpolated validity (y; valid where ≥ 0.5).
@@ -328,6 +329,12 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
     float upward = abs(dot(d, f.pt.up));
     float across = sqrt(max(1.0 - upward * upward, 0.0));
     float cap = uStepVoxels * min(cell.x, cell.y) / max(across, 1e-6);
+    // A straight ray's height is not linear along it: it sags below its chord by
+    // across²·L²/(8ρ) over a step L, and the value, linear in height within a layer, with it.
+    // The sag is held to SAG·uStepVoxels of the layer's height (coarse cells, long grazing
+    // paths: docs/RENDERING.md, "Numerical stability"); on fine grids the sideways cap is the
+    // shorter.
+    cap = min(cap, sqrt(8.0 * SAG * uStepVoxels * cell.z * f.pt.rho) / max(across, 1e-6));
     int level = down ? f.layer : f.layer + 1;
     visible = true;
 #ifdef SKIPPING

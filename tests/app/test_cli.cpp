@@ -378,6 +378,29 @@ TEST_CASE("bench --only runs the configurations named, and rejects others", "[cl
   REQUIRE_FALSE(fs::exists(scratch() / "never"));
 }
 
+TEST_CASE("bench --suite stability sweeps the global fields and the storm over the pole",
+          "[cli][bench]") {
+  // --quick: k = 200 only, the five views on each of the three fields (docs/BENCHMARKS.md).
+  const fs::path dir = scratch() / "bench-stability";
+  fs::remove_all(dir);
+  const Run r = run("bench --out '" + dir.string() +
+                    "' --quick --suite stability --size 48x36 --log-level warn");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const Csv results = readCsv(slurp(dir / "results.csv"));
+  std::map<std::string, int> rows;
+  for (const auto& row : results.rows) {
+    REQUIRE(row.at("suite") == "stability");
+    REQUIRE(std::stod(row.at("vscale")) == 200.0);
+    ++rows[row.at("workload")];
+  }
+  // adaptive/0.5 and paper/128 at five views of each field.
+  CHECK(rows == std::map<std::string, int>{{"stability-echam5", 10},
+                                          {"stability-global", 10},
+                                          {"stability-storm-over-pole", 10}});
+  CHECK(slurp(dir / "summary.md").find("## Workload stability-echam5") != std::string::npos);
+}
+
 TEST_CASE("probe: values at points, missing below the terrain, outside off the data",
           "[cli][probe]") {
   const std::string base = "probe synthetic:isabel --grid 20x20x6 --time 24 --log-level warn ";

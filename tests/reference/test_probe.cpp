@@ -87,3 +87,99 @@ TEST_CASE("a probe between two steps blends them as the renderers do", "[referen
       double(f24.values[at]) + 0.25 * (double(f25.values[at]) - double(f24.values[at]));
   CHECK(v.value == Approx(expected).margin(1e-9 * 0.00332));
 }
+
+namespace {
+
+// The real ECHAM5 file (libncarg-data, scripts/deps.sh): global, Gaussian latitudes ±88.5722°,
+// 96 rows 1.8653° apart at the edges, so each pole lies within one cell of the edge row.
+constexpr const char* kEcham = "/usr/share/ncarg/data/nug/rectilinear_grid_3D.nc";
+
+}  // namespace
+
+TEST_CASE("a global grid whose edge rows stop short of the poles is closed to them",
+          "[reference][probe][polar]") {
+  std::shared_ptr<const data::Dataset> d = data::openDataset(kEcham).value();
+  const volume::PolarCaps caps = volume::polarCapsFor(*d);
+  CHECK(caps.south);
+  CHECK(caps.north);
+  // Not global: no caps; rows on the poles, or a gap wider than a cell: none either.
+  CHECK(volume::polarCapsFor(*d, geo::GeoExtent::fromDegrees(-170, -88.5722, 170, 88.5722).value())
+            .count() == 0);
+  CHECK(volume::polarCapsFor(*d, geo::GeoExtent::fromDegrees(-180, -90, 180, 90).value())
+            .count() == 0);
+  CHECK(volume::polarCapsFor(*d, geo::GeoExtent::fromDegrees(-180, -80, 180, 80).value())
+            .count() == 0);
+  const auto isabel = data::isabel::openSynthetic(data::GridSize{30, 24, 8});
+  CHECK(volume::polarCapsFor(*isabel).count() == 0);
+
+  // The placement reaches the poles with one more row at each, the file's rows where they were.
+  const volume::VolumePlacement p = volume::placementFor(*d, std::nullopt, caps);
+  CHECK(p.extent.isGlobal());
+  CHECK(p.extent.southRadians() == Approx(-0.5 * geo::kPi).margin(1e-12));
+  CHECK(p.extent.northRadians() == Approx(0.5 * geo::kPi).margin(1e-12));
+  REQUIRE(p.ny == d->latitude().size() + 2);
+  const auto& positions = p.axes[1].positions();
+  REQUIRE(positions.size() == p.ny);
+  CHECK(positions.front() == 0.0);
+  CHECK(positions.back() == 1.0);
+  for (std::size_t j = 0; j < d->latitude().size(); ++j)
+    CHECK(positions[j + 1] * geo::kPi - 0.5 * geo::kPi ==
+          Approx(d->latitude().values[j]).margin(1e-12));
+}
+
+TEST_CASE("a pole row is the ring mean of the edge row, missing where half of it is",
+          "[reference][probe][polar]") {
+  // 4 columns, 3 rows, 2 levels; the north pole only.
+  data::Field f{4, 3, 2, {}};
+  f.values = {0, 1, 2, 3,  10, 11, 12, 13,  20, 21, 22, 27,   // level 0: rows 0..2
+              0, 1, 2, 3,  10, 11, 12, 13,  NAN, NAN, NAN, 5};  // level 1: 3 of 4 missing
+  const data::Field c = volume::closePoles(f, {false, true});
+  REQUIRE(c.nx == 4);
+  REQUIRE(c.ny == 4);
+  REQUIRE(c.nz == 2);
+  for (std::size_t i = 0; i < 4; ++i) {
+    CHECK(c.values[i + 4 * 3] == 22.5f);                 // (20 + 21 + 22 + 27) / 4
+    CHECK(std::isnan(c.values[i + 4 * (3 + 4)]));        // fewer than half valid
+    CHECK(c.values[i + 4 * 2] == f.values[i + 4 * 2]);   // the file's rows unchanged
+    CHECK(c.values[i + 4 * (0 + 4)] == f.values[i + 4 * (0 + 3)]);
+  }
+  // Both poles: the south row goes first, the file's rows shift up by one.
+  const data::Field both = volume::closePoles(f, {true, true});
+  REQUIRE(both.ny == 5);
+  CHECK(both.values[0] == 1.5f);  // (0 + 1 + 2 + 3) / 4
+  CHECK(both.values[4 * 1 + 2] == 2.0f);
+  // Exactly half valid is valid (the renderers' rule: validity ≥ ½).
+  data::Field half{2, 1, 1, {4.0f, NAN}};
+  CHECK(volume::closePoles(half, {false, true}).values[2] == 4.0f);
+}
+
+TEST_CASE("the polar gap holds data when closed and nothing with --polar-gap",
+          "[reference][probe][polar]") {
+  std::shared_ptr<const data::Dataset> d = data::openDataset(kEcham).value();
+  volume::VolumeRequest request;
+  request.variable = "t";
+  const volume::LoadedVolume closed = volume::loadVolume(d, request).value();
+  request.closePoles = false;
+  const volume::LoadedVolume gap = volume::loadVolume(d, request).value();
+  const reference::Probe inCap(reference::sceneOf(closed)), inGap(reference::sceneOf(gap));
+  // 89.5°N, 5 km: between the edge row (88.57°) and the pole.
+  const double lat = geo::radians(89.5), lon = geo::radians(10.0), h = 5000.0;
+  CHECK(inGap.at(lon, lat, h).status == ProbeStatus::Outside);
+  const reference::ProbeValue v = inCap.at(lon, lat, h);
+  REQUIRE(v.status == ProbeStatus::Value);
+  // Between the edge row's values at that height and their ring mean: the interpolation.
+  double lo = 1e30, hi = -1e30;
+  for (int i = 0; i < 192; ++i) {
+    const reference::ProbeValue e = inGap.at(geo::radians(-180.0 + 1.875 * i),
+                                             d->latitude().values.back() - 1e-9, h);
+    if (e.status != ProbeStatus::Value) continue;
+    lo = std::min(lo, e.value);
+    hi = std::max(hi, e.value);
+  }
+  CHECK(v.value >= lo);
+  CHECK(v.value <= hi);
+  // At the pole itself every longitude gives the one ring-mean value.
+  const double a = inCap.at(geo::radians(0.0), 0.5 * geo::kPi, h).value;
+  const double b = inCap.at(geo::radians(123.0), 0.5 * geo::kPi, h).value;
+  CHECK(a == Approx(b).epsilon(1e-6));
+}

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "atmoglobe/bench/runner.hpp"
 #include "atmoglobe/data/isabel.hpp"
 #include "atmoglobe/gl/debug.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
@@ -31,7 +32,6 @@ struct Field {
   volume::VolumeSteps steps;
   volume::VolumePlacement placement;
   volume::TransferFunction transfer;
-  double centerLonDeg = 0.0, centerLatDeg = 0.0;  // a ground point inside the data
 };
 
 scene::Renderer& renderer() {
@@ -80,27 +80,22 @@ Outcome run(const Field& f, double k, const geo::LookAt& look, int width, int he
   return o;
 }
 
-Field echam() {
-  static const Field f = [] {
+// Closed to the poles (the default) or with the polar gap as the file has it.
+Field echam(bool closePoles = true) {
+  auto load = [](bool close) {
     std::shared_ptr<const data::Dataset> d = data::openDataset(kEcham).value();
     volume::VolumeRequest request;
     request.variable = "t";
+    request.closePoles = close;
     const volume::LoadedVolume v = volume::loadVolume(d, request).value();
-    return Field{"ECHAM5 t", v.steps, v.placement, v.transfer, 180.0, 0.0};
-  }();
-  return f;
-}
-
-// Opacity up to 0.25 per voxel length over viridis (as tests/volume/test_hard_cases.cpp), so
-// that errors in geometry show instead of fading into haze.
-volume::TransferFunction strongTransfer(double lo, double hi) {
-  return volume::TransferFunction::fromStops(
-      {{0.0, 0.267, 0.005, 0.329}, {0.5, 0.164, 0.471, 0.558}, {1.0, 0.993, 0.906, 0.144}},
-      {{0.0, 0.0}, {0.08, 0.0}, {0.5, 0.12}, {1.0, 0.25}}, lo, hi);
+    return Field{"ECHAM5 t", v.steps, v.placement, v.transfer};
+  };
+  static const Field closed = load(true), gap = load(false);
+  return closePoles ? closed : gap;
 }
 
 Field synthetic(const std::string& name, const std::string& var, data::GridSize grid,
-                geo::GeoExtent extent, double lonDeg, double latDeg) {
+                geo::GeoExtent extent) {
   const auto d = data::isabel::openSynthetic(grid);
   auto v = std::make_shared<const volume::PreparedVolume>(
       volume::PreparedVolume::prepare(d->readStep(var, 23).value(), var).value());
@@ -111,48 +106,24 @@ Field synthetic(const std::string& name, const std::string& var, data::GridSize 
   p.nx = v->nx();
   p.ny = v->ny();
   p.nz = v->nz();
-  return Field{name, {v, nullptr, 0.0}, p, strongTransfer(v->validMin(), v->validMax()), lonDeg,
-               latDeg};
+  volume::TransferFunction like =
+      volume::TransferFunction::preset("viridis", v->validMin(), v->validMax()).value();
+  return Field{name, {v, nullptr, 0.0}, p, bench::workloadTransfer("strong", like).value()};
 }
 
 // A global field whose edge rows lie on the poles, and the storm's cloud placed as a cap over
-// the north pole (its columns wrap around the pole; its last row is the pole itself).
+// the north pole (its columns wrap around the pole; its last row is the pole itself): the
+// benchmark's stability suite draws the same fields (app/cmd_bench.cpp) with the same strong
+// transfer function and views (bench::stabilityViews).
 Field globalField() {
   static const Field f = synthetic("synthetic global", "QVAPOR", {72, 36, 12},
-                                   geo::GeoExtent::fromDegrees(-180, -90, 180, 90).value(), 180, 0);
+                                   geo::GeoExtent::fromDegrees(-180, -90, 180, 90).value());
   return f;
 }
 Field stormOverPole() {
   static const Field f = synthetic("storm over the pole", "QCLOUD", {96, 96, 32},
-                                   geo::GeoExtent::fromDegrees(-180, 72, 180, 90).value(), 0, 81);
+                                   geo::GeoExtent::fromDegrees(-180, 72, 180, 90).value());
   return f;
-}
-
-struct View {
-  std::string name;
-  geo::LookAt look;
-};
-
-// The sweep's cameras for a field at exaggeration k, each framed by the exaggerated top shell.
-std::vector<View> views(const Field& f, double k) {
-  const double top = f.placement.topMeters, bottom = f.placement.bottomMeters;
-  const double outer = geo::kEarthRadiusMeters + top * k;  // radius of the top shell
-  const double far = 2.0 * outer - geo::kEarthRadiusMeters;
-  auto look = [](double lon, double lat, double rangeM, double heading, double pitch,
-                 double heightM) {
-    geo::LookAt l = geo::LookAt::fromDegrees(lon, lat, rangeM / 1000.0, heading, pitch).value();
-    l.targetHeightMeters = heightM;
-    return l;
-  };
-  return {
-      {"equator", look(f.centerLonDeg, f.centerLatDeg, far, 0, -90, 0)},
-      {"pole", look(0, 90, far, 0, -90, 0)},
-      {"oblique over the pole", look(30, 80, outer, 0, -45, 0)},
-      // Level, just under the top shell: the middle rows of rays run along it.
-      {"grazing the top", look(f.centerLonDeg, f.centerLatDeg, 500e3, 90, 0,
-                               top - 0.01 * (top - bottom))},
-      {"inside", look(f.centerLonDeg, f.centerLatDeg, 50e3, 45, 0, 0.5 * (top + bottom))},
-  };
 }
 
 }  // namespace
@@ -162,13 +133,14 @@ TEST_CASE("a ray crossing a level and a parallel at one point does not cycle",
   // The minimal case of the sparkles (docs/RENDERING.md, "Numerical stability"): at k = 200
   // over the equator, the ray of pixel (332, 45) of the ECHAM5 grid crosses a level sphere
   // and a parallel's cone at nearly one point. The march used to put its front back below
-  // the level after the face (the located height and the level's root are two float computations),
-  // find the level's root behind it, and cycle between the two to MAX_STEPS (8192), adding
-  // voxels each time: a pixel up to 47 levels too bright. A ray crosses each meridian plane
+  // the level after the face (the located height and the level's root are two float
+  // computations), find the level's root behind it, and cycle between the two to MAX_STEPS (8192),
+  // adding voxels each time: a pixel up to 47 levels too bright. A ray crosses each meridian plane
   // once, each parallel's cone and each level sphere at most twice, and takes at most one
   // sideways-capped step per uStepVoxels (0.5) cells of its index path (at most nx + 2·ny
-  // cells): the bound below, plus one wall round per pass through the walls (16).
-  const Field f = echam();
+  // cells): the bound below, plus one wall round per pass through the walls (16). The grid
+  // as the file has it (--polar-gap), where the case was found.
+  const Field f = echam(false);
   const Outcome o = run(f, 200.0, geo::LookAt::fromDegrees(180, 0, 20000).value(), 400, 300);
   const double nx = double(f.placement.nx), ny = double(f.placement.ny),
                nz = double(f.placement.nz);
@@ -198,8 +170,8 @@ TEST_CASE("stability sweep: every exaggeration, at the equator, the poles, grazi
   const bool table = std::getenv("ATMOGLOBE_STABILITY_TABLE") != nullptr;
   int measured = 0, cases = 0;
   for (const Field& f : {echam(), globalField(), stormOverPole()}) {
-    for (double k : {1.0, 5.0, 20.0, 50.0, 100.0, 300.0, 1000.0}) {
-      for (const View& v : views(f, k)) {
+    for (double k : bench::stabilityExaggerations()) {
+      for (const bench::View& v : bench::stabilityViews(f.placement, {k})) {
         const std::string label = f.name + ", k = " + std::to_string(int(k)) + ", " + v.name;
         if (const char* only = std::getenv("ATMOGLOBE_STABILITY_ONLY"))
           if (label.find(only) == std::string::npos) continue;
@@ -208,7 +180,8 @@ TEST_CASE("stability sweep: every exaggeration, at the equator, the poles, grazi
         // For a person looking into a failure: the two pictures, written where this says.
         if (const char* dir = std::getenv("ATMOGLOBE_DEBUG_IMAGES")) {
           std::string n = f.name + "_k" + std::to_string(int(k)) + "_" + v.name;
-          for (char& ch : n) if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+          for (char& ch : n)
+            if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
           (void)io::writePng(std::string(dir) + "/" + n + "_gpu.png", o.gpu);
           (void)io::writePng(std::string(dir) + "/" + n + "_ref.png", o.reference);
         }

@@ -124,7 +124,9 @@ class Run {
     const auto referenceIn = [&](volume::TextureFormat format) -> const ViewReference& {
       if (!references.count(format)) {
         const reference::ReferenceScene scene = referenceScene(*workload_, format);
-        references[format] = {reference::render(camera, scene, v.exaggeration),
+        reference::ReferenceOptions options;
+        options.stepVoxels = workload_->referenceStepVoxels;
+        references[format] = {reference::render(camera, scene, v.exaggeration, options),
                               reference::renderBackground(camera, scene)};
       }
       return references.at(format);
@@ -135,11 +137,12 @@ class Run {
       out.rows.push_back(std::move(m.value()));
     }
     if (convergence) {
-      // The 1/8-voxel picture every configuration was compared with, against 1/32.
+      // The picture every configuration was compared with (1/8 voxel unless the workload
+      // says), against a quarter of its step.
       const volume::TextureFormat format = workload_->volume->format;
       const ViewReference& coarse = referenceIn(format);
       reference::ReferenceOptions fine;
-      fine.stepVoxels = 1.0 / 32.0;
+      fine.stepVoxels = 0.25 * workload_->referenceStepVoxels;
       const io::Image finer =
           reference::render(camera, referenceScene(*workload_, format), v.exaggeration, fine);
       out.convergence.push_back(
@@ -306,6 +309,38 @@ std::vector<View> explorationViews(const volume::VolumePlacement& placement,
   return views;
 }
 
+std::vector<double> stabilityExaggerations() { return {1.0, 5.0, 20.0, 50.0, 100.0, 300.0, 1000.0}; }
+
+std::vector<View> stabilityViews(const volume::VolumePlacement& placement,
+                                 const std::vector<double>& exaggerations) {
+  const double top = placement.topMeters, bottom = placement.bottomMeters;
+  std::vector<View> views;
+  for (double k : exaggerations) {
+    const double outer = geo::kEarthRadiusMeters + top * k;  // the top shell's radius
+    // The whole shell in a 45° view from twice its radius.
+    const double far = 2.0 * outer - geo::kEarthRadiusMeters;
+    auto view = [&](const char* name, geo::LookAt look, double rangeM, double headingDeg,
+                    double pitchDeg, double heightM) {
+      look.rangeMeters = rangeM;
+      look.headingRadians = geo::radians(headingDeg);
+      look.pitchRadians = geo::radians(pitchDeg);
+      look.targetHeightMeters = heightM;
+      views.push_back({name, look, k});
+    };
+    geo::LookAt pole, overPole;
+    pole.latitudeRadians = 0.5 * geo::kPi;
+    overPole.longitudeRadians = geo::radians(30.0);
+    overPole.latitudeRadians = geo::radians(80.0);
+    view("centre", lookAtCentre(placement), far, 0, -90, 0);
+    view("pole", pole, far, 0, -90, 0);
+    view("oblique over the pole", overPole, outer, 0, -45, 0);
+    // Level, just under the top shell: the middle rows of rays run along it.
+    view("grazing the top", lookAtCentre(placement), 500e3, 90, 0, top - 0.01 * (top - bottom));
+    view("inside", lookAtCentre(placement), 50e3, 45, 0, 0.5 * (top + bottom));
+  }
+  return views;
+}
+
 Result<volume::TransferFunction> workloadTransfer(const std::string& name,
                                                   const volume::TransferFunction& like) {
   using TF = volume::TransferFunction;
@@ -329,7 +364,11 @@ Result<volume::TransferFunction> workloadTransfer(const std::string& name,
     // 30 % of the range, where the ray first crosses it is all that shows.
     return TF::fromStops(*TF::colormap("magma"),
                          {{0.0, 0.0}, {0.29, 0.0}, {0.31, 0.95}, {1.0, 0.95}}, lo, hi);
-  return makeUsageError("transfer function '" + name + "': expected default, sharp or opaque");
+  if (name == "strong")
+    return TF::fromStops(*TF::colormap("viridis"), {{0.0, 0.0}, {0.08, 0.0}, {0.5, 0.12}, {1.0, 0.25}},
+                         lo, hi);
+  return makeUsageError("transfer function '" + name +
+                        "': expected default, sharp, opaque or strong");
 }
 
 std::vector<std::string> explorationLabels(bool quick) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 
 namespace atmo::volume {
 
@@ -26,7 +27,10 @@ std::size_t preparedBytes(const PreparedVolume& v) {
 
 }  // namespace
 
-VolumePlacement placementFor(const data::Dataset& d, const std::optional<geo::GeoExtent>& extent) {
+namespace {
+
+// The grid as the file has it: its extent (or the override), altitudes, size, non-uniform axes.
+VolumePlacement gridPlacement(const data::Dataset& d, const std::optional<geo::GeoExtent>& extent) {
   VolumePlacement p;
   const geo::GeoExtent& e = d.extent();
   p.extent = extent.value_or(e);
@@ -48,6 +52,85 @@ VolumePlacement placementFor(const data::Dataset& d, const std::optional<geo::Ge
   const double bottom = p.bottomMeters, span = p.topMeters - p.bottomMeters;
   if (!d.vertical().uniform)
     p.axes[2] = axisMap(d.vertical(), false, [&](double z) { return (z - bottom) / span; });
+  return p;
+}
+
+// The normalised latitude position of each row on the placed extent.
+std::vector<double> rowPositions(const VolumePlacement& p) {
+  if (!p.axes[1].empty()) return p.axes[1].positions();
+  std::vector<double> t(p.ny);
+  for (std::size_t j = 0; j < p.ny; ++j) t[j] = double(j) / double(std::max<std::size_t>(p.ny - 1, 1));
+  return t;
+}
+
+}  // namespace
+
+PolarCaps polarCapsFor(const data::Dataset& d, const std::optional<geo::GeoExtent>& extent) {
+  PolarCaps caps;
+  const geo::GeoExtent e = extent.value_or(d.extent());
+  if (!e.isGlobal() || d.latitude().size() < 2) return caps;
+  const std::vector<double> t = rowPositions(gridPlacement(d, extent));
+  const double height = e.heightRadians();
+  const double southCell = (t[1] - t[0]) * height;
+  const double northCell = (t[t.size() - 1] - t[t.size() - 2]) * height;
+  // Short of the pole (a row on it needs nothing), by at most one cell (with rounding slack).
+  const double southGap = e.southRadians() + 0.5 * geo::kPi;
+  const double northGap = 0.5 * geo::kPi - e.northRadians();
+  constexpr double kOnPole = 1e-9;  // radians: 6 mm on the ground
+  caps.south = southGap > kOnPole && southGap <= southCell * (1.0 + 1e-6);
+  caps.north = northGap > kOnPole && northGap <= northCell * (1.0 + 1e-6);
+  return caps;
+}
+
+data::Field closePoles(const data::Field& f, PolarCaps caps) {
+  if (caps.count() == 0) return f;
+  data::Field out{f.nx, f.ny + caps.count(), f.nz, {}};
+  out.values.resize(out.nx * out.ny * out.nz);
+  const std::size_t first = caps.south ? 1 : 0;
+  for (std::size_t k = 0; k < f.nz; ++k) {
+    auto row = [&](std::size_t j) { return f.values.data() + f.nx * (j + f.ny * k); };
+    float* dst = out.values.data() + out.nx * out.ny * k;
+    std::copy(row(0), row(0) + f.nx * f.ny, dst + out.nx * first);
+    auto ringMean = [&](const float* r) {
+      double sum = 0.0;
+      std::size_t valid = 0;
+      for (std::size_t i = 0; i < f.nx; ++i)
+        if (std::isfinite(r[i])) {
+          sum += double(r[i]);
+          ++valid;
+        }
+      return 2 * valid >= f.nx && valid > 0 ? float(sum / double(valid))
+                                            : std::numeric_limits<float>::quiet_NaN();
+    };
+    if (caps.south) std::fill(dst, dst + out.nx, ringMean(row(0)));
+    if (caps.north) {
+      float* top = dst + out.nx * (out.ny - 1);
+      std::fill(top, top + out.nx, ringMean(row(f.ny - 1)));
+    }
+  }
+  return out;
+}
+
+VolumePlacement placementFor(const data::Dataset& d, const std::optional<geo::GeoExtent>& extent,
+                             PolarCaps caps) {
+  VolumePlacement p = gridPlacement(d, extent);
+  if (caps.count() > 0) {
+    const geo::GeoExtent e = p.extent;
+    const double south = caps.south ? -0.5 * geo::kPi : e.southRadians();
+    const double north = caps.north ? 0.5 * geo::kPi : e.northRadians();
+    std::vector<double> positions;
+    positions.reserve(p.ny + caps.count());
+    if (caps.south) positions.push_back(0.0);
+    for (double t : rowPositions(p))
+      positions.push_back((e.southRadians() + t * e.heightRadians() - south) / (north - south));
+    if (caps.north) positions.push_back(1.0);
+    const double west = geo::degrees(e.westRadians());
+    p.extent = geo::GeoExtent::fromDegrees(west, geo::degrees(south), west + 360.0,
+                                           geo::degrees(north))
+                   .value();
+    p.ny = positions.size();
+    p.axes[1] = AxisMap(std::move(positions), false);
+  }
   return p;
 }
 
@@ -85,12 +168,13 @@ Result<TransferFunction> makeTransfer(const TransferRequest& r, const std::strin
 }
 
 StepStream::StepStream(std::shared_ptr<const data::Dataset> dataset, const std::string& variable,
-                       Options options)
+                       Options options, PolarCaps caps)
     : StepCache<PreparedVolume>(
           dataset->time().size(),
-          [d = dataset](const std::string& var, std::size_t step) -> Result<Loaded> {
+          [d = dataset, caps](const std::string& var, std::size_t step) -> Result<Loaded> {
             auto field = d->readStep(var, step);
             if (!field) return field.error();
+            if (caps.count() > 0) field = closePoles(field.value(), caps);
             auto prepared = PreparedVolume::prepare(
                 std::move(field.value()), fmt::format("{} {} step {}", d->source(), var, step));
             if (!prepared) return prepared.error();
@@ -99,7 +183,8 @@ StepStream::StepStream(std::shared_ptr<const data::Dataset> dataset, const std::
             return Loaded{std::move(shared), bytes};
           },
           options),
-      dataset_(std::move(dataset)) {
+      dataset_(std::move(dataset)),
+      caps_(caps) {
   setVariable(variable);
 }
 
@@ -130,7 +215,8 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
     return makeUsageError(
         fmt::format("--time {}: {} has steps 0..{}", r.time, d.source(), steps - 1));
   LoadedVolume out;
-  out.stream = std::make_shared<StepStream>(dataset, r.variable, stream);
+  out.caps = r.closePoles ? polarCapsFor(d, r.extent) : PolarCaps{};
+  out.stream = std::make_shared<StepStream>(dataset, r.variable, stream, out.caps);
   const auto step = std::size_t(std::floor(r.time));
   const double fraction = r.time - double(step);
   out.stream->setCurrent(step);
@@ -154,7 +240,7 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
   auto tf = makeTransfer(r.transfer, r.variable, out.steps.normalization());
   if (!tf) return tf.error();
   out.transfer = std::move(tf.value());
-  out.placement = placementFor(d, r.extent);
+  out.placement = placementFor(d, r.extent, out.caps);
   assert(out.placement.nx == out.steps.current->nx() && out.placement.ny == out.steps.current->ny() &&
          out.placement.nz == out.steps.current->nz());
   out.rayCast = r.rayCast;

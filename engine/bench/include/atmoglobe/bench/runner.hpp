@@ -4,10 +4,12 @@
  * set of views; every configuration runs at every view side by side on one GL device, each
  * time with its error against the CPU reference of the same view.
  *
- * Two suites: `fig13`, the paper's Fig. 13 views (13 distances from 17 832 km to 2 000 km,
+ * Three suites: `fig13`, the paper's Fig. 13 views (13 distances from 17 832 km to 2 000 km,
  * k = 1 … 25, straight down on the data's centre), and `explore`, the views users fly
  * (oblique views from 300 to 3 000 km at pitch −25° to −60°, a view from inside the volume and
- * one grazing its top, k = 1, 5, 20) with transfer functions that have edges.
+ * one grazing its top, k = 1, 5, 20) with transfer functions that have edges; and
+ * `stability`, the numerical stability sweep (k = 1 … 1000, at the equator, the pole, grazing
+ * and inside, on global grids and over a pole).
  */
 #include <functional>
 #include <memory>
@@ -40,6 +42,8 @@ struct Workload {
   volume::TransferFunction transfer;
   std::vector<View> views;
   std::vector<Configuration> configurations;
+  /** @brief The reference's step, voxels (the stability suite's long grazing paths need 1/32). */
+  double referenceStepVoxels = 0.125;
 };
 
 /** @brief What to measure. */
@@ -54,7 +58,7 @@ struct Protocol {
 };
 
 /** @brief The suites `--suite` names. */
-inline const std::vector<std::string> kSuites = {"fig13", "explore", "all"};
+inline const std::vector<std::string> kSuites = {"fig13", "explore", "stability", "all"};
 
 /** @brief The paper's Fig. 13 views: straight down on the extent's centre. */
 std::vector<View> fig13Views(const volume::VolumePlacement& placement,
@@ -72,9 +76,22 @@ std::vector<View> explorationViews(const volume::VolumePlacement& placement,
 std::vector<double> explorationExaggerations(bool quick);
 
 /**
+ * @brief The stability suite's views at each k (docs/RENDERING.md, "Numerical stability"),
+ * framed by the exaggerated top shell: straight down on the extent's centre and on the north
+ * pole, oblique over the pole, level just under the top shell, and level from inside at
+ * mid-height. tests/volume/test_stability.cpp runs the same views at a small size.
+ */
+std::vector<View> stabilityViews(const volume::VolumePlacement& placement,
+                                 const std::vector<double>& exaggerations);
+/** @brief The stability exaggerations: 1, 5, 20, 50, 100, 300, 1000. */
+std::vector<double> stabilityExaggerations();
+
+/**
  * @brief The transfer functions with edges, over @p like's range: "sharp", two narrow
  * opacity peaks of 0.9 per voxel (viridis); "opaque", a near-opaque step to 0.95 per voxel
- * above 30 % of the range (magma), close to an isosurface; "default" is @p like itself.
+ * above 30 % of the range (magma), close to an isosurface; "strong", opacity rising to 0.25
+ * per voxel over viridis (nothing below 8 % of the range), so that errors in geometry show
+ * instead of fading into haze; "default" is @p like itself.
  */
 Result<volume::TransferFunction> workloadTransfer(const std::string& name,
                                                   const volume::TransferFunction& like);

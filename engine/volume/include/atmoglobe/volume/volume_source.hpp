@@ -36,6 +36,32 @@ struct TransferRequest {
   std::optional<ValueRange> range;
 };
 
+/**
+ * @brief The poles a global grid is closed to (docs/RENDERING.md, "Polar caps"). A global grid
+ * whose edge row stops short of a pole by at most one cell (the spacing to its neighbour row),
+ * as every Gaussian or cell-centred grid does, leaves a cone around the Earth's axis that holds
+ * nothing and reads as a seam. Closing it adds a row at the pole holding the ring mean of the
+ * edge row: the pole gets one value, and the cap's cells interpolate from the edge row to it.
+ */
+struct PolarCaps {
+  bool south = false, north = false;
+  std::size_t count() const { return std::size_t(south) + std::size_t(north); }
+  bool operator==(const PolarCaps&) const = default;
+};
+
+/** @brief The poles to close for @p dataset placed on @p extent (its own when empty): those
+ * where the placed grid wraps in longitude and its edge row lies within one cell of the pole,
+ * short of it. */
+PolarCaps polarCapsFor(const data::Dataset& dataset,
+                       const std::optional<geo::GeoExtent>& extent = std::nullopt);
+
+/**
+ * @brief @p field with a row added at each pole of @p caps: per level, the mean of the edge
+ * row's valid values, missing where fewer than half of that row is valid (the renderers'
+ * rule for an interpolated validity).
+ */
+data::Field closePoles(const data::Field& field, PolarCaps caps);
+
 /** @brief What to draw and how: typed, every value already checked against its limits. */
 struct VolumeRequest {
   std::string variable = "QCLOUD";
@@ -46,14 +72,18 @@ struct VolumeRequest {
   TransferRequest transfer;
   TextureFormat format = TextureFormat::R32F;
   RayCastSettings rayCast;
+  /** @brief Close a global grid to the poles (polarCapsFor); false shows the gap as it is. */
+  bool closePoles = true;
 };
 
 /**
  * @brief Where @p dataset's grid sits: its extent (or @p extent), altitude range, grid size and
- * the lookup maps of its non-uniform axes.
+ * the lookup maps of its non-uniform axes; with @p caps, the grid closed to those poles (the
+ * extent reaches them, the latitude axis gains a row at each, so it is non-uniform).
  */
 VolumePlacement placementFor(const data::Dataset& dataset,
-                             const std::optional<geo::GeoExtent>& extent = std::nullopt);
+                             const std::optional<geo::GeoExtent>& extent = std::nullopt,
+                             PolarCaps caps = {});
 
 /** @brief The preset a variable gets by default (cloud water: "cloud", winds: "diverging"). */
 std::string defaultTransferName(const std::string& variable);
@@ -71,12 +101,15 @@ Result<TransferFunction> makeTransfer(const TransferRequest& request, const std:
  */
 class StepStream : public data::StepCache<PreparedVolume> {
  public:
+  /** @brief Steps of @p variable, each closed to the poles of @p caps (closePoles). */
   StepStream(std::shared_ptr<const data::Dataset> dataset, const std::string& variable,
-             Options options = {});
+             Options options = {}, PolarCaps caps = {});
   const data::Dataset& dataset() const { return *dataset_; }
+  PolarCaps caps() const { return caps_; }
 
  private:
   std::shared_ptr<const data::Dataset> dataset_;
+  PolarCaps caps_;
 };
 
 /** @brief A request loaded: what both renderers need to agree on, and the stream it came from. */
@@ -87,6 +120,8 @@ struct LoadedVolume {
   VolumePlacement placement;
   TextureFormat format = TextureFormat::R32F;
   RayCastSettings rayCast;
+  /** @brief The poles the steps and the placement are closed to. */
+  PolarCaps caps;
   std::string variable, units, timeLabel;
   /** @brief Largest |stored − true| of the format over the drawn steps (data units). */
   double quantizationError = 0.0;
