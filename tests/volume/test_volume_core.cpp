@@ -120,6 +120,38 @@ TEST_CASE("the bounding mesh encloses the volume and closes properly", "[volume]
     REQUIRE(m.lonSegments <= (p.extent.isGlobal() ? p.nx : p.nx - 1));
     REQUIRE(m.latSegments <= p.ny - 1);
   }
+  // The hull is conservative on its walls too: no point of any triangle lies inside the data
+  // (by more than 3 m, the float32 vertices). A wall along a parallel is a chord running
+  // poleward of it: into the data for a south wall north of the equator, or a north wall
+  // south of it (the tiny first cells of a stretched axis lost their sliver: the non-uniform
+  // hard cases' max 18 in tests/volume/test_hard_cases.cpp).
+  for (const Placed& placed : {placement(-83, 23.7, -62, 41.7, 25), placement(-83, -41.7, -62, -23.7, 25),
+                               placement(70, 23, 140, 41.7, 20), placement(0, 0, 180, 90, 25)}) {
+    const VolumePlacement& p = placed.p;
+    const BoundingMesh m = BoundingMesh::build(p, placed.k);
+    const double rTop = geo::kEarthRadiusMeters + p.topMeters * placed.k;
+    const double rBottom = geo::kEarthRadiusMeters + p.bottomMeters * placed.k;
+    const double slack = 3.0;  // metres
+    std::size_t inside = 0;
+    for (std::size_t t = 0; t < m.indices.size(); t += 3) {
+      const glm::dvec3 a = m.originMeters + glm::dvec3(m.positions[m.indices[t]]);
+      const glm::dvec3 b = m.originMeters + glm::dvec3(m.positions[m.indices[t + 1]]);
+      const glm::dvec3 c = m.originMeters + glm::dvec3(m.positions[m.indices[t + 2]]);
+      for (int i = 0; i <= 8; ++i)
+        for (int j = 0; i + j <= 8; ++j) {
+          const glm::dvec3 q = a + (b - a) * (i / 8.0) + (c - a) * (j / 8.0);
+          const double r = glm::length(q), lat = std::asin(q.z / r);
+          const double lon = p.extent.longitudeOffsetRadians(std::atan2(q.y, q.x));
+          // Inside by more than the slack, in metres along each axis.
+          const double east = std::min(lon, p.extent.widthRadians() - lon) * r * std::cos(lat);
+          const double north =
+              std::min(lat - p.extent.southRadians(), p.extent.northRadians() - lat) * r;
+          inside += r > rBottom + slack && r < rTop - slack && east > slack && north > slack;
+        }
+    }
+    INFO("extent " << p.extent.toString());
+    CHECK(inside == 0);
+  }
   // A global extent has no east/west walls: every vertex is on a shell.
   const BoundingMesh global = BoundingMesh::build(placement(-180, -60, 180, 60, 10).p, 10.0);
   const BoundingMesh regional = BoundingMesh::build(placement(-180, -60, 179, 60, 10).p, 10.0);

@@ -71,7 +71,19 @@ BoundingMesh BoundingMesh::build(const VolumePlacement& p, double exaggeration) 
   m.originMeters =
       rBottom * geo::surfaceNormal(e.centerLongitudeRadians(), e.centerLatitudeRadians());
   auto lonAt = [&](std::size_t i) { return e.westRadians() + dLon * double(i); };
-  auto latAt = [&](std::size_t j) { return e.southRadians() + dLat * double(j); };
+  // A wall along a parallel is flat between its vertices: the chord of the parallel's circle,
+  // which runs poleward of it by up to (dLon/2)²/2·sin2φ. Where poleward is into the data (the
+  // south wall north of the equator, the north wall south of it) the edge row is moved
+  // equatorward so that the chord's middle touches the parallel: tan φ' = tan φ·cos(dLon/2).
+  // Without it the hull cut a sliver off the data along that wall (325 m on the ground at
+  // 23.7°N with 2° segments), which both methods lost (their rays start at the hull).
+  const double halfCos = std::cos(0.5 * dLon);
+  auto equatorward = [&](double lat) { return std::atan(std::tan(lat) * halfCos); };
+  auto latAt = [&](std::size_t j) {
+    if (j == 0 && !southPole && e.southRadians() > 0.0) return equatorward(e.southRadians());
+    if (j == nb && !northPole && e.northRadians() < 0.0) return equatorward(e.northRadians());
+    return e.southRadians() + dLat * double(j);
+  };
   std::vector<glm::dvec3> points;  // double until the end
   auto vertex = [&](std::size_t i, std::size_t j, double radius) {
     points.push_back(radius * geo::surfaceNormal(lonAt(i), latAt(j)));
