@@ -402,9 +402,11 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
     return e;
 }
 
-// A step across a wall: the inside end's value over the inside part, the crossing found by the
-// secant of the coordinate that leaves [0, 1] (lon and lat are all but linear over a step);
-// the march then stands at the step's end.
+// A step across a wall: the inside part, from the inside end to the crossing, found by the
+// secant of the coordinate that leaves [0, 1] (lon and lat are all but linear over a step),
+// its value running from the inside end's to the value at the crossing (a valid corner just
+// inside the wall counts, as it does for the reference); the march then stands at the step's
+// end.
 Front crossWall(Front f, StepEnd w, inout vec4 acc) {
     vec2 back = f.inside ? vec2(0.0) : classifyIndex(w.index);
     vec2 inner = f.inside ? f.pt.uvs.xy : w.pt.uvs.xy;
@@ -413,8 +415,15 @@ Front crossWall(Front f, StepEnd w, inout vec4 acc) {
     vec2 span = outer - inner;
     vec2 share = vec2(abs(span.x) > 1e-12 ? (edge.x - inner.x) / span.x : 1.0,
                       abs(span.y) > 1e-12 ? (edge.y - inner.y) / span.y : 1.0);
+    float part = clamp(min(share.x, share.y), 0.0, 1.0);
+    vec3 innerIndex = f.inside ? f.index : w.index;
+    vec3 outerIndex = f.inside ? w.index : f.index;
+    vec3 wallIndex = innerIndex + part * indexDelta(innerIndex, outerIndex);
+    wallIndex.y = clamp(wallIndex.y, 0.0, uCells.y);
+    if (uGlobal == 0) wallIndex.x = clamp(wallIndex.x, 0.0, uCells.x);
+    vec2 atWall = classifyIndex(wallIndex);
     vec2 v = f.inside ? f.value : back;
-    addSegment(v, v, w.voxels * clamp(min(share.x, share.y), 0.0, 1.0), acc);
+    addSegment(f.inside ? v : atWall, f.inside ? atWall : v, w.voxels * part, acc);
     return Front(w.t, w.pt, w.index, w.layer, !f.inside, back);
 }
 
