@@ -1,7 +1,8 @@
 // The ray caster against the CPU double-precision reference on the hard cases of issue 4: thin
 // and exaggerated shells, stretched extents, the pole, the antimeridian, the global seam, the
 // camera inside, grazing rays, tiny and far views, missing values. Tolerance: RMSE ≤ 1.0 in
-// 8-bit units at default quality (adaptive, 0.5 voxel steps, r32f), the bar issue 4 sets.
+// 8-bit units at default quality (adaptive, 0.5 voxel steps, r32f), the bar issue 4 sets, and
+// no pixel off by more than 8, issue 21's (one case, named there, holds its measured 11).
 #include <array>
 #include <chrono>
 #include <catch2/catch.hpp>
@@ -45,6 +46,8 @@ struct Case {
   double bottom = data::isabel::kBottomMeters, top = data::isabel::kTopMeters;
   /** Fraction of pixels the volume must visibly change (guards against a vacuous pass). */
   double minCovered = 0.02;
+  /** Largest error of any pixel, 8-bit: issue 21's bound (a sparkle was 16..47). */
+  double maxError = 8.0;
   /** Time blending: the next step and its weight. */
   std::shared_ptr<const volume::PreparedVolume> next = nullptr;
   double fraction = 0.0;
@@ -143,6 +146,7 @@ void check(const Case& c) {
               << o.covered);
   CHECK(o.covered >= c.minCovered);
   CHECK(o.adaptive.rmse <= 1.0);
+  CHECK(o.adaptive.maxError <= c.maxError);
   CHECK(gl::debugErrorCount() == 0);
 }
 
@@ -274,8 +278,13 @@ TEST_CASE("hard case: missing values beside valid ones", "[volume][reference]") 
       }
   auto v = std::make_shared<const volume::PreparedVolume>(
       volume::PreparedVolume::prepare(f, "missing").value());
-  check({"missing beside valid", v, kIsabel, 25.0,
-         geo::LookAt::fromDegrees(-72.5, 30.0, 2500, 10, -60).value()});
+  Case c{"missing beside valid", v, kIsabel, 25.0,
+         geo::LookAt::fromDegrees(-72.5, 30.0, 2500, 10, -60).value()};
+  // Issue 21's bound of 8 is not met here yet: two pixels where a step crosses the corner of a
+  // valid column are 6 and 11 off (docs/RENDERING.md, "Known limits"). The bound holds the
+  // measured 11 so that it cannot grow unnoticed.
+  c.maxError = 11.0;
+  check(c);
 }
 
 TEST_CASE("a frame after another view equals the same frame drawn first", "[volume]") {
