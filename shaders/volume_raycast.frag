@@ -335,6 +335,9 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
     // paths: docs/RENDERING.md, "Numerical stability"); on fine grids the sideways cap is the
     // shorter.
     cap = min(cap, sqrt(8.0 * SAG * uStepVoxels * cell.z * f.pt.rho) / max(across, 1e-6));
+    // At a validity edge (some of the cell's corners missing) a quarter of that: validity is
+    // trilinear, and a long step can pass a valid corner with both ends missing (addStep).
+    if (f.value.y > 0.0 && f.value.y < 1.0) cap *= 0.25;
     int level = down ? f.layer : f.layer + 1;
     visible = true;
 #ifdef SKIPPING

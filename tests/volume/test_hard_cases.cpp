@@ -2,7 +2,7 @@
 // and exaggerated shells, stretched extents, the pole, the antimeridian, the global seam, the
 // camera inside, grazing rays, tiny and far views, missing values. Tolerance: RMSE ≤ 1.0 in
 // 8-bit units at default quality (adaptive, 0.5 voxel steps, r32f), the bar issue 4 sets, and
-// no pixel off by more than 8, issue 21's (one case, named there, holds its measured 11).
+// no pixel off by more than 8, issue 21's.
 #include <array>
 #include <chrono>
 #include <catch2/catch.hpp>
@@ -278,13 +278,8 @@ TEST_CASE("hard case: missing values beside valid ones", "[volume][reference]") 
       }
   auto v = std::make_shared<const volume::PreparedVolume>(
       volume::PreparedVolume::prepare(f, "missing").value());
-  Case c{"missing beside valid", v, kIsabel, 25.0,
-         geo::LookAt::fromDegrees(-72.5, 30.0, 2500, 10, -60).value()};
-  // Issue 21's bound of 8 is not met here yet: two pixels where a step crosses the corner of a
-  // valid column are 6 and 11 off (docs/RENDERING.md, "Known limits"). The bound holds the
-  // measured 11 so that it cannot grow unnoticed.
-  c.maxError = 11.0;
-  check(c);
+  check({"missing beside valid", v, kIsabel, 25.0,
+         geo::LookAt::fromDegrees(-72.5, 30.0, 2500, 10, -60).value()});
 }
 
 TEST_CASE("a frame after another view equals the same frame drawn first", "[volume]") {
