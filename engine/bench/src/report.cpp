@@ -458,9 +458,10 @@ std::string summaryMarkdown(const Results& r, const std::vector<ConfigurationSum
   }
   if (!r.convergence.empty()) {
     md +=
-        "\n## The reference's own error\n\nThe reference at 1/8 voxel steps (what every "
-        "error above is measured against) against 1/32, at each workload's middle view: the "
-        "errors above are meaningful only above these.\n\n| workload | view | k | covered | "
+        "\n## The reference's own error\n\nThe reference at its workload's step (what every "
+        "error above is measured against: 1/8 voxel, 1/32 in the stability suite) against a "
+        "quarter of that step, at each workload's middle view: the errors above are meaningful "
+        "only above these.\n\n| workload | view | k | covered | "
         "RMSE covered | p99 | max |\n|---|---|---|---|---|---|---|\n";
     for (const Convergence& c : r.convergence)
       md += fmt::format("| {} | {} | {} | {:.1f} % | {} | {} | {:.0f} |\n", c.workload, c.view,
