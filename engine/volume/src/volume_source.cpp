@@ -215,8 +215,8 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
     return makeUsageError(
         fmt::format("--time {}: {} has steps 0..{}", r.time, d.source(), steps - 1));
   LoadedVolume out;
-  out.caps = r.closePoles ? polarCapsFor(d, r.extent) : PolarCaps{};
-  out.stream = std::make_shared<StepStream>(dataset, r.variable, stream, out.caps);
+  out.stream = std::make_shared<StepStream>(
+      dataset, r.variable, stream, r.closePoles ? polarCapsFor(d, r.extent) : PolarCaps{});
   const auto step = std::size_t(std::floor(r.time));
   const double fraction = r.time - double(step);
   out.stream->setCurrent(step);
@@ -240,7 +240,7 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
   auto tf = makeTransfer(r.transfer, r.variable, out.steps.normalization());
   if (!tf) return tf.error();
   out.transfer = std::move(tf.value());
-  out.placement = placementFor(d, r.extent, out.caps);
+  out.placement = placementFor(d, r.extent, out.stream->caps());
   assert(out.placement.nx == out.steps.current->nx() && out.placement.ny == out.steps.current->ny() &&
          out.placement.nz == out.steps.current->nz());
   out.rayCast = r.rayCast;

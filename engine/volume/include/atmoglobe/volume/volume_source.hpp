@@ -120,8 +120,6 @@ struct LoadedVolume {
   VolumePlacement placement;
   TextureFormat format = TextureFormat::R32F;
   RayCastSettings rayCast;
-  /** @brief The poles the steps and the placement are closed to. */
-  PolarCaps caps;
   std::string variable, units, timeLabel;
   /** @brief Largest |stored − true| of the format over the drawn steps (data units). */
   double quantizationError = 0.0;
