@@ -35,5 +35,9 @@
 // The terrain pass (globe_terrain.frag).
 #define ATMO_TERRAIN_IMAGERY 0
 
+// Isosurface shading: colour · (ambient + (1 − ambient)·|n·d|), ambient in percent
+// (volume::kIsoAmbient).
+#define ATMO_ISO_AMBIENT_PERCENT 30
+
 // Cells per brick column side of empty-space skipping (volume::kBrickSize).
 #define ATMO_BRICK_SIZE 8

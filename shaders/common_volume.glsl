@@ -43,6 +43,11 @@ layout(std140, binding = ATMO_BLOCK_VOLUME) uniform VolumeBlock {
     int uSamples;           // paper: samples per ray
     int uEarlyStop;         // 1: stop a ray once it is opaque
     int uNormalized;        // 1: R8 storage, see uNormMin
+    vec4 uIso[4];           // ISO: x = the iso value, data units
+    vec4 uIsoColor[4];      // ISO: linear RGB, opacity
+    int uIsoCount;          // ISO: surfaces in use
+    int uShowVolume;        // ISO: 0 = the surfaces alone, no transfer function
+    vec4 uOriginAngles;     // the mesh origin's normalised (u, v), and sin φ0, cos φ0
 };
 
 // Non-uniform axes: normalised coordinate → (fractional index / cells, cell size), sampled at
@@ -70,11 +75,26 @@ VolumePoint locate(vec3 p) {
     float hk = rho2mR2 / (rho + uRadius);
     vec3 w = transpose(uToLocal) * fromCentreLocal;  // scene axes, from the Earth's centre
     float horizontal = length(w.xy);
-    float lon = atan(w.y, w.x);
+    // Longitude and latitude as small angles from the origin's (lon0, lat0), each the atan of
+    // two terms without cancellation: atan's error is relative, so a small angle keeps it
+    // small in absolute terms, where the point's own angle would carry ~1e-6 rad of a
+    // polynomial atan (measured on llvmpipe: 0.01 of a 0.015° cell; docs/RENDERING.md,
+    // "Numerical stability"). With (a, b, c) = fromCentreLocal (east, north, up at O):
+    //   λ − λ0 = atan(a, m),  m = c·cos φ0 − b·sin φ0 (the part along O's meridian plane),
+    //   φ − φ0 = atan(b − sin φ0·a²/(h + m), h·cos φ0 + z·sin φ0),  h = |w.xy|, z = w.z,
+    // since sin(φ − φ0)·ρ = z·cos φ0 − h·sin φ0 = b − sin φ0·(h − m).
+    float s0 = uOriginAngles.z, c0 = uOriginAngles.w;
+    float m = fromCentreLocal.z * c0 - q.y * s0;
+    float dLon = atan(q.x, m);
+    // a²/(h + m) = h − m (h² = a² + m²): the form that does not cancel for m's sign.
+    float bend = m >= 0.0 ? q.x * q.x / max(horizontal + m, 1e-30) : horizontal - m;
+    float dLat = atan(q.y - s0 * bend, horizontal * c0 + w.z * s0);
     float lat = atan(w.z, horizontal);
-    float offset = mod(lon - uWest, TWO_PI);
-    if (uGlobal == 0 && offset > uWidth + 0.5 * (TWO_PI - uWidth)) offset -= TWO_PI;
-    o.uvs = vec3(offset / uWidth, (lat - uSouth) / uHeight, (hk / uExaggeration - uBottom) / (uTop - uBottom));
+    float u = uOriginAngles.x + dLon / uWidth;
+    float period = TWO_PI / uWidth;
+    u = mod(u, period);
+    if (uGlobal == 0 && u > 1.0 + 0.5 * (period - 1.0)) u -= period;
+    o.uvs = vec3(u, uOriginAngles.y + dLat / uHeight, (hk / uExaggeration - uBottom) / (uTop - uBottom));
     o.up = w / rho;
     o.east = horizontal > 0.0 ? vec3(-w.y, w.x, 0.0) / horizontal : vec3(0.0, 1.0, 0.0);
     o.north = cross(o.up, o.east);

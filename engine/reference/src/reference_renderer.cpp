@@ -17,6 +17,7 @@ namespace atmo::reference {
 namespace {
 
 using glm::dvec3;
+using volume::IsoSurface;
 
 struct Interval {
   double t0, t1;
@@ -71,7 +72,7 @@ class Marcher {
     return {ProbeValue::Status::Value, value};
   }
 
-  glm::dvec3 shade(const dvec3& origin, const dvec3& d) const {
+  glm::dvec3 shade(const dvec3& origin, const dvec3& d, IsoHit* first = nullptr) const {
     const double tGlobe = geo::intersectSphere(origin, d, geo::kEarthRadiusMeters);
     const double tMax = tGlobe >= 0.0 ? tGlobe : std::numeric_limits<double>::infinity();
     const dvec3 background = tGlobe >= 0.0 ? s_.sphereLinear : s_.skyLinear;
@@ -89,7 +90,7 @@ class Marcher {
       for (auto part : parts) {
         part.t0 = std::max(part.t0, 0.0);
         part.t1 = std::min(part.t1, tMax);
-        if (part.t1 > part.t0) march(origin, d, part, acc);
+        if (part.t1 > part.t0) march(origin, d, part, acc, first);
         if (acc.w > 1.0 - 1e-9) break;
       }
     }
@@ -136,12 +137,22 @@ class Marcher {
     return 1.0 / std::max(glm::length(local), 1e-300);
   }
 
-  // Trilinear value and validity in index space.
-  void sample(const dvec3& q, double& value, double& validity) const {
+  // Fractional grid index of normalised coordinates.
+  dvec3 indexOf(const dvec3& q) const {
     const auto& pl = s_.placement;
     dvec3 f = q * cells_;
     for (int a = 0; a < 3; ++a)
       if (!pl.axes[a].empty()) f[a] = pl.axes[a].index(std::clamp(q[a], 0.0, 1.0));
+    return f;
+  }
+
+  // Trilinear value and validity in index space.
+  void sample(const dvec3& q, double& value, double& validity) const {
+    sampleIndex(indexOf(q), value, validity);
+  }
+
+  void sampleIndex(const dvec3& f, double& value, double& validity) const {
+    const auto& pl = s_.placement;
     const std::size_t nx = pl.nx, ny = pl.ny, nz = pl.nz;
     double fx = f.x, fy = std::clamp(f.y, 0.0, double(ny - 1)),
            fz = std::clamp(f.z, 0.0, double(nz - 1));
@@ -219,7 +230,16 @@ class Marcher {
     return r;
   }
 
-  void march(const dvec3& o, const dvec3& d, const Interval& part, glm::dvec4& acc) const {
+  double wallValue(const dvec3& o, const dvec3& d, double t) const {
+    double rho, lat;
+    const dvec3 q = glm::clamp(uvs(o + t * d, rho, lat), dvec3(0.0), dvec3(1.0));
+    double value, validity;
+    sample(q, value, validity);
+    return validity >= 0.5 ? value : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  void march(const dvec3& o, const dvec3& d, const Interval& part, glm::dvec4& acc,
+             IsoHit* first) const {
     double t = part.t0;
     RayPoint a = pointAt(o, d, t);  // carried from step to step
     while (t < part.t1 && acc.w < 1.0 - 1e-9) {
@@ -235,15 +255,154 @@ class Marcher {
           (insideAt(o, d, mid) == a.in ? lo : hi) = mid;
         }
         const double cut = 0.5 * (lo + hi);
-        const double atCut = pointAt(o, d, cut).value;
-        integrateResolved(o, d, t, cut, a.value, atCut, acc);
-        integrateResolved(o, d, cut, t1, atCut, b.value, acc);
+        // The value on the wall itself: the cut's coordinates clamped onto it (the cut may
+        // round to just outside, where the value would read as missing and a surface
+        // reaching the wall would lose its last sliver).
+        const double atCut = wallValue(o, d, cut);
+        integrateStep(o, d, t, cut, a.value, atCut, acc, first);
+        integrateStep(o, d, cut, t1, atCut, b.value, acc, first);
+      } else if (!s_.iso.empty() && a.in) {
+        integrateAcrossFaces(o, d, t, t1, a, b, acc, first);
       } else {
-        integrateResolved(o, d, t, t1, a.value, b.value, acc);
+        integrateStep(o, d, t, t1, a.value, b.value, acc, first);
       }
       t = t1;
       a = b;
     }
+  }
+
+  // With isosurfaces, a step is also cut where it crosses a cell face or level: the trilinear
+  // field kinks there, and a field whose maximum along the ray sits on a face and only just
+  // reaches an iso value has its sliver of surface there, between two samples (the GPU's
+  // march stops at every face). Each crossing by the secant of the index along the step,
+  // refined twice on the ray.
+  void integrateAcrossFaces(const dvec3& o, const dvec3& d, double t0, double t1,
+                            const RayPoint& a, const RayPoint& b, glm::dvec4& acc,
+                            IsoHit* first) const {
+    const dvec3 fa = indexOf(a.q);
+    dvec3 fb = indexOf(b.q);
+    const double nx = cells_.x;
+    if (wrap_ && std::abs(fb.x - fa.x) > 0.5 * nx) fb.x += fb.x < fa.x ? nx : -nx;
+    std::vector<double> cuts;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double lo = std::min(fa[axis], fb[axis]), hi = std::max(fa[axis], fb[axis]);
+      for (double n = std::floor(lo) + 1.0; n < hi; n += 1.0) {
+        double u = (n - fa[axis]) / (fb[axis] - fa[axis]);
+        for (int it = 0; it < 2; ++it) {
+          double rho, lat;
+          double at = indexOf(uvs(o + (t0 + u * (t1 - t0)) * d, rho, lat))[axis];
+          if (axis == 0 && wrap_) at += nx * std::round((fa.x + u * (fb.x - fa.x) - at) / nx);
+          u = std::clamp(u - (at - n) / (fb[axis] - fa[axis]), 0.0, 1.0);
+        }
+        cuts.push_back(t0 + u * (t1 - t0));
+      }
+    }
+    std::sort(cuts.begin(), cuts.end());
+    double prevT = t0, prevV = a.value;
+    for (double c : cuts) {
+      if (c <= prevT || c >= t1) continue;
+      const double v = pointAt(o, d, c).value;
+      integrateStep(o, d, prevT, c, prevV, v, acc, first);
+      prevT = c;
+      prevV = v;
+    }
+    integrateStep(o, d, prevT, t1, prevV, b.value, acc, first);
+  }
+
+  // One step from t0 to t1 with the isosurfaces it crosses: where f − v changes sign between
+  // the step's valid ends, the root found by bisection on the trilinear field along the ray
+  // (to 1e-12 of the distance), the volume's part up to each root (when shown), the surface
+  // composited (kIsoAmbient headlight shading, as the GPU), the rest after the last root.
+  void integrateStep(const dvec3& o, const dvec3& d, double t0, double t1, double v0,
+                     double v1, glm::dvec4& acc, IsoHit* first) const {
+    const auto& iso = s_.iso;
+    if (iso.empty()) {
+      integrateResolved(o, d, t0, t1, v0, v1, acc);
+      return;
+    }
+    struct Hit {
+      double t;
+      std::size_t surface;
+    };
+    std::vector<Hit> hits;
+    if (std::isfinite(v0) && std::isfinite(v1))
+      for (std::size_t i = 0; i < iso.surfaces.size(); ++i) {
+        const double v = iso.surfaces[i].value;
+        if ((v0 - v < 0.0) == (v1 - v < 0.0)) continue;
+        double lo = t0, hi = t1;
+        const bool loNegative = v0 - v < 0.0;
+        for (int it = 0; it < 200 && hi - lo > 1e-12 * std::max(std::abs(hi), 1.0); ++it) {
+          const double mid = 0.5 * (lo + hi);
+          const double g = pointAt(o, d, mid).value - v;  // NaN (missing): not negative
+          ((g < 0.0) == loNegative ? lo : hi) = mid;
+        }
+        hits.push_back({0.5 * (lo + hi), i});
+      }
+    std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
+    double prevT = t0, prevV = v0;
+    for (const Hit& h : hits) {
+      if (acc.w >= 1.0 - 1e-9) return;
+      const IsoSurface& surface = iso.surfaces[h.surface];
+      if (iso.showVolume) integrateResolved(o, d, prevT, h.t, prevV, surface.value, acc);
+      const dvec3 n = isoNormal(o + h.t * d, d);
+      const double light = volume::kIsoAmbient + (1.0 - volume::kIsoAmbient) * std::abs(glm::dot(n, d));
+      const double alpha = surface.opacity;
+      acc += (1.0 - acc.w) * glm::dvec4(surface.colorLinear * light * alpha, alpha);
+      if (first && first->distance == 0.0) {
+        first->distance = h.t;
+        first->normal = n;
+        first->surface = int(h.surface);
+      }
+      prevT = h.t;
+      prevV = surface.value;
+    }
+    if (iso.showVolume) integrateResolved(o, d, prevT, t1, prevV, v1, acc);
+  }
+
+  // Normalised position of fractional index x on axis a (a wrapping axis counts turns).
+  double axisPosition(int a, double x) const {
+    const auto& axis = s_.placement.axes[a];
+    if (axis.empty()) return x / cells_[a];
+    const double cells = cells_[a];
+    const double turns = a == 0 && wrap_ ? std::floor(x / cells) : 0.0;
+    const double xr = std::clamp(x - turns * cells, 0.0, cells);
+    const auto& pos = axis.positions();
+    const std::size_t i0 = std::min(std::size_t(xr), pos.size() - 2);
+    return pos[i0] + (xr - double(i0)) * (pos[i0 + 1] - pos[i0]) + turns;
+  }
+
+  // The unit normal of the isosurface through p, facing the camera (against d): central
+  // differences one cell either side in index space (one-sided at the grid's edges), each over
+  // the physical distance it spans at the frame's exaggeration (as the GPU, in double).
+  dvec3 isoNormal(const dvec3& p, const dvec3& d) const {
+    const auto& pl = s_.placement;
+    double rho, lat;
+    const dvec3 f = indexOf(uvs(p, rho, lat));
+    const dvec3 metres(pl.extent.widthRadians() * rho * std::max(std::cos(lat), 1e-4),
+                       pl.extent.heightRadians() * rho, (pl.topMeters - pl.bottomMeters) * k_);
+    dvec3 g;
+    for (int a = 0; a < 3; ++a) {
+      dvec3 lo = f, hi = f;
+      lo[a] -= 1.0;
+      hi[a] += 1.0;
+      if (a != 0 || !wrap_) {
+        lo[a] = std::max(lo[a], 0.0);
+        hi[a] = std::min(hi[a], cells_[a]);
+      }
+      double vlo, vhi, w;
+      sampleIndex(lo, vlo, w);
+      sampleIndex(hi, vhi, w);
+      const double span = (axisPosition(a, hi[a]) - axisPosition(a, lo[a])) * metres[a];
+      g[a] = (vhi - vlo) / std::max(span, 1e-300);
+    }
+    const dvec3 up = p / rho;
+    const double h = std::hypot(up.x, up.y);
+    const dvec3 east = h > 0.0 ? dvec3(-up.y, up.x, 0.0) / h : dvec3(0.0, 1.0, 0.0);
+    const dvec3 north = glm::cross(up, east);
+    dvec3 n = g.x * east + g.y * north + g.z * up;
+    const double len = glm::length(n);
+    n = len > 0.0 ? n / len : -d;
+    return glm::dot(n, d) > 0.0 ? -n : n;
   }
 
   // One step from t0 to t1 (where the values are @p v0 and @p v1), cut into pieces that each
@@ -279,6 +438,7 @@ ReferenceScene sceneOf(const volume::LoadedVolume& v, const volume::TransferFunc
   scene.steps = v.steps;
   scene.format = v.format;
   scene.transfer = transfer;
+  scene.iso = v.rayCast.iso;
   return scene;
 }
 
@@ -319,6 +479,21 @@ io::Image render(const geo::Camera& camera, const ReferenceScene& scene, double 
   const Marcher marcher(scene, exaggeration, options);
   return renderPixels(camera,
                       [&](const dvec3& o, const dvec3& d) { return marcher.shade(o, d); });
+}
+
+std::vector<IsoHit> firstIsoHits(const geo::Camera& camera, const ReferenceScene& scene,
+                                 double exaggeration, const ReferenceOptions& options) {
+  assert(exaggeration > 0.0);
+  const Marcher marcher(scene, exaggeration, options);
+  const int w = camera.widthPx(), h = camera.heightPx();
+  std::vector<IsoHit> hits(std::size_t(w) * std::size_t(h));
+  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y != rows.end(); ++y)
+      for (int x = 0; x < w; ++x)
+        marcher.shade(camera.positionMeters(), camera.rayDirection(x + 0.5, y + 0.5),
+                      &hits[std::size_t(y) * std::size_t(w) + std::size_t(x)]);
+  });
+  return hits;
 }
 
 io::Image renderBackground(const geo::Camera& camera, const ReferenceScene& scene) {

@@ -76,6 +76,11 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   volumeDrawn_ = settings.layers.has(Layer::Volume) && volume_ && tf_;
   if (volumeDrawn_) {
     rayCaster_.setPlacement(settings.placement);
+    // The skip flags follow the surfaces (a brick holding an iso value is not empty).
+    if (!(settings.rayCast.iso == skippingIso_)) {
+      skippingIso_ = settings.rayCast.iso;
+      volumeTexture_.updateSkipping(*volume_, *tf_, skippingIso_);
+    }
     volume::RayCastSettings rayCast = settings.rayCast;
     rayCast.surfaceAlpha = settings.comparisonScene() ? 1.0 : settings.globeOpacity;
     const Status s =
@@ -207,7 +212,7 @@ void Renderer::setVolume(const volume::VolumeSteps& steps, volume::TextureFormat
                          bool wrapLongitude) {
   volume_ = steps;
   volumeTexture_.upload(*volume_, format, wrapLongitude);
-  if (tf_) volumeTexture_.updateSkipping(*volume_, *tf_);
+  if (tf_) volumeTexture_.updateSkipping(*volume_, *tf_, skippingIso_);
 }
 
 void Renderer::setTerrain(std::shared_ptr<const globe::TerrainModel> model) {
@@ -341,7 +346,7 @@ void Renderer::setImagery(const io::Image& image) { terrain_->setImagery(image);
 void Renderer::setTransferFunction(const volume::TransferFunction& tf, bool wait) {
   tf_ = tf;
   rayCaster_.setTransferFunction(tf, wait);
-  if (volume_) volumeTexture_.updateSkipping(*volume_, tf);
+  if (volume_) volumeTexture_.updateSkipping(*volume_, tf, skippingIso_);
 }
 
 VolumeSampleStats Renderer::volumeSampleStats() const {
@@ -368,9 +373,9 @@ void Renderer::presentToDefault(int windowWidth, int windowHeight) const {
 
 std::size_t Renderer::gpuBytes() const {
   const std::size_t px = std::size_t(width_) * std::size_t(height_);
-  // G-buffer (RGBA16F, RGBA32F, D32F), ray caster (entry and exit D32F, RGBA16F, RG32F),
+  // G-buffer (RGBA16F, RGBA32F, D32F), ray caster (entry and exit D32F, RGBA16F, RGBA32F),
   // output RGBA8.
-  std::size_t bytes = px * (8 + 16 + 4) + px * (4 + 4 + 8 + 8) + px * 4;
+  std::size_t bytes = px * (8 + 16 + 4) + px * (4 + 4 + 8 + 16) + px * 4;
   if (volume_) {
     const auto& v = *volume_->current;
     const std::size_t voxels = v.nx() * v.ny() * v.nz();

@@ -19,6 +19,10 @@ Status RayCastSettings::validate() const {
   if (!kStepVoxelLimits.contains(stepVoxels))
     return makeError(fmt::format("--step {}: expected {}..{} voxels", stepVoxels,
                                  kStepVoxelLimits.min, kStepVoxelLimits.max));
+  if (!iso.empty() && method != Method::Adaptive)
+    return makeError("--iso: isosurfaces are found by the adaptive march: expected --method adaptive");
+  if (iso.empty() && !iso.showVolume)
+    return makeError("--iso-only: expected --iso values to draw without the volume");
   return Ok{};
 }
 

@@ -24,6 +24,17 @@ bool cameraInside(const geo::Camera& camera, const VolumePlacement& p, double ex
          p.extent.contains(c.longitudeRadians, c.latitudeRadians);
 }
 
+glm::dvec3 unpackIsoNormal(float packed) {
+  const double code = double(packed);
+  const double qx = std::floor(code / 4096.0), qy = code - 4096.0 * qx;
+  glm::dvec2 p(qx / 4095.0 * 2.0 - 1.0, qy / 4095.0 * 2.0 - 1.0);
+  glm::dvec3 n(p.x, p.y, 1.0 - std::abs(p.x) - std::abs(p.y));
+  if (n.z < 0.0)
+    n = glm::dvec3((1.0 - std::abs(p.y)) * (p.x >= 0.0 ? 1.0 : -1.0),
+                   (1.0 - std::abs(p.x)) * (p.y >= 0.0 ? 1.0 : -1.0), n.z);
+  return glm::normalize(n);
+}
+
 // The pixels the bounding mesh can cover: the bounding box of its projected vertices (a
 // triangle in front of the camera projects inside its vertices' hull), one pixel wider for
 // rasterisation's rounding. The whole image when a vertex lies behind the camera.
@@ -50,6 +61,7 @@ enum Variant : unsigned {
   kTranslucent = 1u << 4,
   kNonUniform = 1u << 5,
   kNoFaces = 1u << 6,
+  kIso = 1u << 7,
 };
 
 Result<gl::Program*> RayCaster::raycastProgram(unsigned variant) {
@@ -58,7 +70,7 @@ Result<gl::Program*> RayCaster::raycastProgram(unsigned variant) {
   const std::pair<Variant, const char*> names[] = {
       {kPaper, "PAPER"},           {kSkipping, "SKIPPING"},       {kPreintegrated, "PREINTEGRATED"},
       {kTimeBlend, "TIME_BLEND"},  {kTranslucent, "TRANSLUCENT"}, {kNonUniform, "NON_UNIFORM"},
-      {kNoFaces, "NO_FACES"}};
+      {kNoFaces, "NO_FACES"},      {kIso, "ISO"}};
   for (const auto& [flag, name] : names)
     if (variant & flag) defines.push_back(name);
   auto program = shaders_.graphics("scene_fullscreen.vert", "volume_raycast.frag", defines);
@@ -233,7 +245,7 @@ Status RayCaster::resize(int width, int height) {
   entry_ = gl::Texture::create2D(gl::Format::Depth32F, width, height);
   exit_ = gl::Texture::create2D(gl::Format::Depth32F, width, height);
   color_ = gl::Texture::create2D(gl::Format::RGBA16F, width, height);
-  stats_ = gl::Texture::create2D(gl::Format::RG32F, width, height);
+  stats_ = gl::Texture::create2D(gl::Format::RGBA32F, width, height);
   for (gl::Texture* t : {&entry_, &exit_, &color_, &stats_})
     t->setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
   entryFb_ = gl::Framebuffer::create();
@@ -304,6 +316,11 @@ void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeTexture
   const double rBottom = R + p.bottomMeters * k, rTop = R + p.topMeters * k;
   b.shellC = glm::vec2(float((r0 - rBottom) * (r0 + rBottom)), float((r0 - rTop) * (r0 + rTop)));
   b.radius = float(R);
+  // The origin's place on the grid's normalised axes, in double (locate() adds small angles).
+  b.originAngles = glm::vec4(
+      float(p.extent.longitudeOffsetRadians(oc.longitudeRadians) / p.extent.widthRadians()),
+      float((oc.latitudeRadians - p.extent.southRadians()) / p.extent.heightRadians()),
+      float(std::sin(oc.latitudeRadians)), float(std::cos(oc.latitudeRadians)));
   b.exaggeration = float(k);
   b.west = float(p.extent.westRadians());
   b.width = float(p.extent.widthRadians());
@@ -335,6 +352,14 @@ void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeTexture
   b.normRange = float(texture.normalizedMax() - texture.normalizedMin());
   b.timeFraction = float(texture.fraction());
   b.surfaceAlpha = float(std::clamp(settings.surfaceAlpha, 0.0, 1.0));
+  const auto& surfaces = settings.iso.surfaces;
+  b.isoCount = int(std::min<std::size_t>(surfaces.size(), kMaxIsoSurfaces));
+  for (int i = 0; i < b.isoCount; ++i) {
+    b.iso[i] = glm::vec4(float(surfaces[std::size_t(i)].value), 0.0f, 0.0f, 0.0f);
+    b.isoColor[i] = glm::vec4(glm::vec3(surfaces[std::size_t(i)].colorLinear),
+                              float(surfaces[std::size_t(i)].opacity));
+  }
+  b.showVolume = settings.iso.showVolume ? 1 : 0;
   volumeBlock_.update(0, sizeof(b), &b);
   volumeBlock_.bindUniform(ATMO_BLOCK_VOLUME);
 }
@@ -382,7 +407,8 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
     variant |= kPaper;
   else
     variant |= (settings.emptySpaceSkipping ? kSkipping : 0u) |
-               (preintegrated ? kPreintegrated : 0u) | (settings.faceStops ? 0u : kNoFaces);
+               (preintegrated ? kPreintegrated : 0u) | (settings.faceStops ? 0u : kNoFaces) |
+               (settings.iso.empty() ? 0u : kIso);
   auto program = raycastProgram(variant);
   if (!program) return program.error();
 

@@ -31,6 +31,10 @@ struct VolumeBlockData {
   float normRange, timeFraction, surfaceAlpha;
   std::int32_t inside;
   std::int32_t samples, earlyStop, normalized, padding;
+  glm::vec4 iso[4];       // x: the iso value (data units)
+  glm::vec4 isoColor[4];  // linear RGB, opacity
+  std::int32_t isoCount, showVolume, padding2[2];
+  glm::vec4 originAngles;  // the mesh origin's (u, v) and sin, cos of its latitude
 };
 
 static_assert(offsetof(VolumeBlockData, originRel) == 48);
@@ -42,6 +46,10 @@ static_assert(offsetof(VolumeBlockData, west) == 144);
 static_assert(offsetof(VolumeBlockData, stepVoxels) == 176);
 static_assert(offsetof(VolumeBlockData, inside) == 204);
 static_assert(offsetof(VolumeBlockData, samples) == 208);
-static_assert(sizeof(VolumeBlockData) == 224);
+static_assert(offsetof(VolumeBlockData, iso) == 224);
+static_assert(offsetof(VolumeBlockData, isoColor) == 288);
+static_assert(offsetof(VolumeBlockData, isoCount) == 352);
+static_assert(offsetof(VolumeBlockData, originAngles) == 368);
+static_assert(sizeof(VolumeBlockData) == 384);
 
 }  // namespace atmo::volume

@@ -10,12 +10,14 @@
  */
 #include <cstddef>
 #include <memory>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
 #include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/volume/bounding_mesh.hpp"
+#include "atmoglobe/volume/isosurface.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
@@ -28,6 +30,9 @@ struct ReferenceScene {
   /** @brief The stored format: the reference samples the values the GPU texture holds. */
   volume::TextureFormat format = volume::TextureFormat::R32F;
   const volume::TransferFunction* transfer = nullptr;
+  /** @brief Isosurfaces, found by root finding on the trilinear field (and whether the volume
+   * is drawn with them). */
+  volume::IsoSettings iso;
   glm::dvec3 sphereLinear{0.05};
   glm::dvec3 skyLinear{0.0};
 };
@@ -48,6 +53,20 @@ struct ReferenceOptions {
  */
 io::Image render(const geo::Camera& camera, const ReferenceScene& scene, double exaggeration,
                  const ReferenceOptions& options = {});
+
+/** @brief A ray's first isosurface hit. */
+struct IsoHit {
+  double distance = 0.0;  ///< metres from the camera along the ray; 0: no hit
+  glm::dvec3 normal{0.0};  ///< unit, scene axes, facing the camera
+  int surface = -1;        ///< index into ReferenceScene::iso.surfaces
+};
+
+/**
+ * @brief Per pixel (row 0 at the top, as the camera's pixel rows), the first isosurface the
+ * reference's ray meets (before it is opaque), on all cores.
+ */
+std::vector<IsoHit> firstIsoHits(const geo::Camera& camera, const ReferenceScene& scene,
+                                 double exaggeration, const ReferenceOptions& options = {});
 
 /** @brief What a probe found at a point. */
 struct ProbeValue {

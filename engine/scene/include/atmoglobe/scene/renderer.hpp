@@ -197,6 +197,7 @@ class Renderer {
   volume::VolumeTexture volumeTexture_;
   std::optional<volume::VolumeSteps> volume_;
   std::optional<volume::TransferFunction> tf_;
+  volume::IsoSettings skippingIso_;  // the surfaces the skip flags were built for
   bool volumeDrawn_ = false;
   // The present pass's variants, by kPresent* flags (scene_present.frag's #defines).
   std::map<unsigned, gl::Program> present_;

@@ -8,6 +8,7 @@
 
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/core/result.hpp"
+#include "atmoglobe/volume/isosurface.hpp"
 
 namespace atmo::volume {
 
@@ -52,8 +53,11 @@ struct RayCastSettings {
    * cases). Below 1: a translucent globe, composited where the ray crosses it.
    */
   double surfaceAlpha = 1.0;
+  /** @brief Isosurfaces found in the adaptive march (none: the volume alone). */
+  IsoSettings iso;
 
-  /** @brief Checks samples and step against their limits; errors name --samples or --step. */
+  /** @brief Checks samples and step against their limits (errors name --samples or --step),
+   * and that isosurfaces come with the adaptive method (--iso). */
   Status validate() const;
 };
 

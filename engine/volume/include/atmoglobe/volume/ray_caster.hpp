@@ -30,6 +30,9 @@ namespace atmo::volume {
 bool cameraInside(const geo::Camera& camera, const VolumePlacement& placement,
                   double exaggeration);
 
+/** @brief The normal the ray cast's statistics() hold in w (octahedral, 12 bits a side). */
+glm::dvec3 unpackIsoNormal(float packed);
+
 class RayCaster {
  public:
   static Result<RayCaster> create(const gl::ShaderLibrary& shaders);
@@ -75,7 +78,9 @@ class RayCaster {
    */
   const gl::Texture& entry() const { return entry_; }
   const gl::Texture& exit() const { return exit_; }
-  /** @brief Per pixel: x = samples taken. */
+  /** @brief Per pixel (RGBA32F): x = samples taken, y = 1 where the translucent globe was
+   * composited into the ray, z = the first isosurface hit's distance from the camera in metres
+   * (0: none), w = its unit normal (facing the camera) as unpackIsoNormal() reads it. */
   const gl::Texture& statistics() const { return stats_; }
   /** @brief The whole volume's bounding mesh. */
   const BoundingMesh& mesh() const { return full_.mesh; }

@@ -5,6 +5,7 @@
  * time; and the jump table of empty-space skipping.
  */
 #include "atmoglobe/gl/objects.hpp"
+#include "atmoglobe/volume/isosurface.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 
@@ -17,8 +18,13 @@ class VolumeTexture {
    * valid range); the next step goes in a second texture beside the first.
    */
   void upload(const VolumeSteps& steps, TextureFormat format, bool wrapLongitude);
-  /** @brief Rebuilds the skip flags for the transfer function's visible range (both steps). */
-  void updateSkipping(const VolumeSteps& steps, const TransferFunction& tf);
+  /**
+   * @brief Rebuilds the skip flags (both steps): a brick may show something where its values
+   * meet the transfer function's visible range (unless @p iso hides the volume) or where its
+   * range holds one of @p iso's values (a brick whose range excludes them all is skipped).
+   */
+  void updateSkipping(const VolumeSteps& steps, const TransferFunction& tf,
+                      const IsoSettings& iso = {});
 
   const gl::Texture& values() const { return values_; }
   /** @brief The next step's texture; the current one when not blending. */
