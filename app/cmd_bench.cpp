@@ -170,7 +170,7 @@ Result<bench::Protocol> protocolFor(const BenchCommand& cmd,
   if (cmd.suite == "stability" || (cmd.suite == "all" && !cmd.quick))
     if (auto s = addStability(cmd, only, p); !s) return s.error();
   if (cmd.suite == "stability") return p;
-  if (cmd.suite != "explore") {
+  if (cmd.suite == "fig13" || cmd.suite == "all") {
     const auto configs = configurationsFor(only, bench::protocolLabels(cmd.quick));
     bench::Workload w{"fig13", "fig13", nameOf(options.dataSpec, *field), field, "default",
                       field->transfer, {}, configs};
@@ -181,6 +181,27 @@ Result<bench::Protocol> protocolFor(const BenchCommand& cmd,
     p.workloads.push_back(std::move(w));
   }
   if (cmd.suite == "fig13") return p;
+  // Isosurfaces: the field's surface (--iso's, or bench::workloadIso) at the exploration
+  // views, drawn with the volume's own transfer function.
+  if (cmd.suite == "iso" || cmd.suite == "all") {
+    const auto isoConfigs = configurationsFor(only, bench::isoLabels(cmd.quick));
+    bench::Workload w{"iso-" + std::string(options.dataSpec == "synthetic:isabel" ? "storm" : "data"),
+                      "iso",
+                      nameOf(options.dataSpec, *field),
+                      field,
+                      "default",
+                      field->transfer,
+                      bench::explorationViews(field->placement,
+                                              cmd.exaggerations.empty()
+                                                  ? bench::explorationExaggerations(cmd.quick)
+                                                  : cmd.exaggerations,
+                                              cmd.quick),
+                      isoConfigs};
+    w.iso = field->rayCast.iso.empty() ? bench::workloadIso(field->variable, field->transfer)
+                                       : field->rayCast.iso.surfaces;
+    p.workloads.push_back(std::move(w));
+  }
+  if (cmd.suite == "iso") return p;
   const auto configs = configurationsFor(only, bench::explorationLabels(cmd.quick));
   const std::string tag = options.dataSpec == "synthetic:isabel" ? "storm" : "data";
   if (auto s = addExploration(cmd, tag, nameOf(options.dataSpec, *field), field, configs, p); !s)
@@ -245,7 +266,8 @@ int runBench(const BenchCommand& cmd) {
     return kExitUsage;
   }
   if (std::find(bench::kSuites.begin(), bench::kSuites.end(), cmd.suite) == bench::kSuites.end()) {
-    printError("bench", "--suite '" + cmd.suite + "': expected fig13, explore, stability or all");
+    printError("bench",
+               "--suite '" + cmd.suite + "': expected fig13, explore, stability, iso or all");
     return kExitUsage;
   }
   const auto only = parseLabels(cmd.only);

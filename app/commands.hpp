@@ -70,7 +70,7 @@ struct BenchCommand {
   std::vector<std::string> only;  // configuration labels; empty: the protocol's
   std::vector<double> distancesKm;  // empty: the protocol's (or --quick's)
   std::vector<double> exaggerations;  // empty: each suite's own
-  std::string suite = "all";          // fig13, explore, stability or all
+  std::string suite = "all";          // fig13, explore, stability, iso or all
   int frames = 0;                     // 0: the protocol's (10; --quick 3)
   VolumeOptionsText volume;
 };

@@ -120,8 +120,8 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& bench) {
       ->add_option("--suite", bench.suite,
                    "fig13 (the paper's views), explore (oblique, inside and grazing views with "
                    "sharp transfer functions), stability (k = 1 .. 1000 at the equator, the "
-                   "poles, grazing and inside; --quick: k = 200) or all (--quick: fig13 and "
-                   "explore)")
+                   "poles, grazing and inside; --quick: k = 200), iso (isosurfaces alone and with the "
+                   "volume at the exploration views) or all (--quick: fig13, explore and iso)")
       ->capture_default_str();
   benchCmd->add_option("--frames", bench.frames, "Measured frames per view (default 10, --quick 3)")
       ->check(CLI::Range(1, 1000));

@@ -33,6 +33,7 @@ Status saveState(const std::string& path, const ViewState& s) {
   j["quality"] = {{"method", s.method}, {"step_voxels", s.step}, {"samples", s.samples},
                   {"format", s.format}};
   j["polar_gap"] = s.polarGap;
+  if (!s.iso.empty()) j["isosurfaces"] = {{"surfaces", s.iso}, {"only", s.isoOnly}};
   return io::writeFileAtomic(path, j.dump(2) + "\n");
 }
 
@@ -71,6 +72,11 @@ Result<ViewState> loadState(const std::string& path) {
     s.exaggeration = j.value("vscale", s.exaggeration);
     s.polarGap = j.value("polar_gap", s.polarGap);
     s.layers = j.value("layers", s.layers);
+    if (j.contains("isosurfaces")) {
+      const json& iso = j.at("isosurfaces");
+      s.iso = iso.at("surfaces").get<std::string>();
+      s.isoOnly = iso.value("only", false);
+    }
     if (j.contains("transfer_function")) s.transferJson = j.at("transfer_function").dump();
     if (j.contains("quality")) {
       const json& q = j.at("quality");
@@ -111,6 +117,8 @@ void applyState(const ViewState& s, const CLI::App& c, ViewOptionsText& t) {
   if (unset("--samples")) t.volume.samples = s.samples, filled("--samples");
   if (unset("--format")) t.volume.format = s.format, filled("--format");
   if (unset("--polar-gap")) t.volume.polarGap = s.polarGap;
+  if (unset("--iso") && !s.iso.empty()) t.volume.iso = s.iso, t.volume.isoGiven = true, filled("--iso");
+  if (unset("--iso") && unset("--iso-only")) t.volume.isoOnly = s.isoOnly;
 }
 
 }  // namespace atmo::app

@@ -26,6 +26,8 @@ struct ViewState {
   int samples = 128;
   std::string format = "r32f";
   bool polarGap = false;  // --polar-gap: a global grid not closed to the poles
+  std::string iso;        // --iso's text (volume::isoListText); empty: none
+  bool isoOnly = false;   // --iso-only
 };
 
 /** Writes @p state atomically as JSON. */

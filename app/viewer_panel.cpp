@@ -8,6 +8,8 @@
 #include <ctime>
 #include <filesystem>
 
+#include "atmoglobe/io/srgb.hpp"
+
 namespace atmo::app {
 
 Histogram histogramOf(const volume::PreparedVolume& v, double lo, double hi, int bins) {
@@ -223,6 +225,81 @@ bool drawTransferEditor(volume::TransferFunction& tf, const Histogram& histogram
   changed |= editRange(tf, st, current);
   changed |= editOpacityCurve(tf, histogram, st);
   changed |= saveOrLoad(tf, st);
+  return changed;
+}
+
+bool drawIsoEditor(volume::IsoSettings& iso, const Histogram& histogram,
+                   const volume::TransferFunction& tf, IsoEditorState& st) {
+  bool changed = false;
+  auto& surfaces = iso.surfaces;
+  st.selected = std::clamp(st.selected, 0, std::max(int(surfaces.size()) - 1, 0));
+  // The histogram strip over the transfer function's range: every surface marked, a click
+  // sets the selected one's value (adding one when there is none).
+  const ImVec2 size(std::max(ImGui::GetContentRegionAvail().x, 220.0f), 48.0f);
+  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  TransferEditorState look;
+  drawCurveBackground(draw, p0, size, histogram, look, tf);
+  const double lo = tf.minValue(), hi = tf.maxValue();
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    const float x = p0.x + float(std::clamp((surfaces[i].value - lo) / (hi - lo), 0.0, 1.0)) * size.x;
+    const glm::vec4 c(glm::vec3(surfaces[i].colorLinear), 1.0f);
+    draw->AddLine(ImVec2(x, p0.y), ImVec2(x, p0.y + size.y), srgbColor(c, 1.0f),
+                  int(i) == st.selected ? 3.0f : 1.5f);
+  }
+  ImGui::InvisibleButton("iso-strip", size);
+  if (ImGui::IsItemActive() && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+    const double x = std::clamp(double((ImGui::GetIO().MousePos.x - p0.x) / size.x), 0.0, 1.0);
+    if (surfaces.empty()) surfaces.push_back({0.0, volume::isoPaletteColor(0), 1.0});
+    surfaces[std::size_t(st.selected)].value = lo + x * (hi - lo);
+    changed = true;
+  }
+  ImGui::TextDisabled("Click the histogram to set the selected surface's value");
+  int remove = -1;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    ImGui::PushID(int(i));
+    auto& s = surfaces[i];
+    if (ImGui::RadioButton("##sel", st.selected == int(i))) st.selected = int(i);
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(110.0f);
+    changed |= ImGui::InputDouble("##value", &s.value, 0.0, 0.0, "%.4g",
+                                  ImGuiInputTextFlags_EnterReturnsTrue);
+    ImGui::SameLine();
+    float rgb[3];
+    // The swatch shows and edits sRGB; the surface stores linear RGB.
+    for (int c = 0; c < 3; ++c) rgb[c] = float(io::srgbEncode(s.colorLinear[c]));
+    if (ImGui::ColorEdit3("##colour", rgb, ImGuiColorEditFlags_NoInputs)) {
+      for (int c = 0; c < 3; ++c) s.colorLinear[c] = io::srgbDecode(double(rgb[c]));
+      changed = true;
+    }
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(90.0f);
+    float opacity = float(s.opacity);
+    if (ImGui::SliderFloat("##opacity", &opacity, 0.05f, 1.0f, "opacity %.2f")) {
+      s.opacity = double(opacity);
+      changed = true;
+    }
+    ImGui::SameLine();
+    if (ImGui::SmallButton("x")) remove = int(i);
+    ImGui::PopID();
+  }
+  if (remove >= 0) {
+    surfaces.erase(surfaces.begin() + remove);
+    changed = true;
+  }
+  if (int(surfaces.size()) < volume::kMaxIsoSurfaces && ImGui::Button("Add surface")) {
+    surfaces.push_back({0.5 * (lo + hi), volume::isoPaletteColor(int(surfaces.size())), 1.0});
+    st.selected = int(surfaces.size()) - 1;
+    changed = true;
+  }
+  if (!surfaces.empty()) {
+    ImGui::SameLine();
+    changed |= ImGui::Checkbox("Volume too", &iso.showVolume);
+  }
+  if (surfaces.empty() && !iso.showVolume) {
+    iso.showVolume = true;
+    changed = true;
+  }
   return changed;
 }
 

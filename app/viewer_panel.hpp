@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "atmoglobe/volume/isosurface.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 
@@ -35,6 +36,20 @@ struct TransferEditorState {
  */
 bool drawTransferEditor(volume::TransferFunction& tf, const Histogram& histogram,
                         TransferEditorState& state, const volume::PreparedVolume* current);
+
+/** Which surface the iso editor's histogram click sets. */
+struct IsoEditorState {
+  int selected = 0;
+};
+
+/**
+ * The isosurface editor: up to volume::kMaxIsoSurfaces surfaces, each a value (typed, or
+ * clicked on the histogram strip, where every surface is marked), a colour and an opacity;
+ * add, remove, and whether the volume is drawn too.
+ * @return true when the surfaces changed.
+ */
+bool drawIsoEditor(volume::IsoSettings& iso, const Histogram& histogram,
+                   const volume::TransferFunction& tf, IsoEditorState& state);
 
 /** A colour bar with the range and units, bottom right of the viewport. */
 void drawColorBar(const volume::TransferFunction& tf, const std::string& variable,

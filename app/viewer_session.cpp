@@ -164,6 +164,12 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   if (stream_ && hasTf_ && ImGui::CollapsingHeader("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) panelTransfer();
   if (stream_ && ImGui::CollapsingHeader("Time", ImGuiTreeNodeFlags_DefaultOpen)) panelTime();
   if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) panelView(frame, control, camera);
+  if (stream_ && hasTf_ && ImGui::CollapsingHeader("Isosurfaces")) {
+    if (frame.rayCast.method != volume::Method::Adaptive)
+      ImGui::TextWrapped("Isosurfaces are found by the adaptive method (Rendering).");
+    else
+      drawIsoEditor(frame.rayCast.iso, histogram_, tf_, isoEditor_);
+  }
   if (ImGui::CollapsingHeader("Rendering")) panelRendering(frame);
   if (ImGui::CollapsingHeader("Layers")) panelLayers(frame);
   if (ImGui::CollapsingHeader("Stats")) panelStats(renderer, gl);
@@ -418,6 +424,8 @@ ViewState ViewerSession::state(const geo::LookAt& lookAt, const scene::FrameSett
   s.samples = frame.rayCast.samples;
   s.format = volume::toString(format_);
   s.polarGap = !closePoles_;
+  s.iso = volume::isoListText(frame.rayCast.iso.surfaces);
+  s.isoOnly = !frame.rayCast.iso.showVolume;
   return s;
 }
 

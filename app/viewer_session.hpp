@@ -68,6 +68,7 @@ class ViewerSession {
   volume::TextureFormat format_ = volume::TextureFormat::R32F;
   bool formatDirty_ = false;
   TransferEditorState tfEditor_;
+  IsoEditorState isoEditor_;
   Histogram histogram_;
   std::shared_ptr<const volume::PreparedVolume> shown_, shownNext_;
   double shownFraction_ = -1.0;

@@ -38,6 +38,12 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
              "Adaptive method without pre-integrated segments (the transfer function at each "
              "segment's mean value)");
   c.add_flag("--no-early-stop", t.noEarlyStop, "Adaptive method without early ray termination");
+  c.add_option("--iso", t.iso,
+               fmt::format("Isosurfaces of the variable: V[:COLOR[:OPACITY]],... (up to {}; "
+                           "COLOR #RRGGBB or {}; OPACITY 0..1)",
+                           volume::kMaxIsoSurfaces, fmt::join(volume::isoColorNames(), ", ")))
+      ->each([&t](const std::string&) { t.isoGiven = true; });
+  c.add_flag("--iso-only", t.isoOnly, "Draw the --iso surfaces without the volume");
   c.add_flag("--polar-gap", t.polarGap,
              "Show the gap between a global grid's last latitude row and the pole as it is "
              "(default: closed to the pole by the ring mean of that row)");
@@ -61,6 +67,12 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
   r.rayCast.preintegrated = !t.noPreintegration;
   r.rayCast.earlyTermination = !t.noEarlyStop;
   r.closePoles = !t.polarGap;
+  if (t.isoGiven || !t.iso.empty()) {
+    auto iso = volume::parseIsoList(t.iso);
+    if (!iso) return iso.error();
+    r.rayCast.iso.surfaces = std::move(iso.value());
+  }
+  r.rayCast.iso.showVolume = !t.isoOnly;
   if (auto s = r.rayCast.validate(); !s) return s.error();
   if (!t.range.empty()) {
     auto v = parseNumberList("--range", t.range, 2, "MIN,MAX with MIN < MAX");

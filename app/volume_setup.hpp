@@ -27,6 +27,9 @@ struct VolumeOptionsText {
   bool noPreintegration = false;
   bool noEarlyStop = false;
   bool polarGap = false;
+  std::string iso;        // --iso "V[:COLOR[:OPACITY]],..."
+  bool isoGiven = false;  // --iso was given (so '' is an error, not "none")
+  bool isoOnly = false;   // --iso-only
 };
 
 void addVolumeOptions(CLI::App& command, VolumeOptionsText& text);

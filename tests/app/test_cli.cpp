@@ -77,6 +77,14 @@ TEST_CASE("bad options: one line naming the option, exit 2", "[cli][errors]") {
       {"render --layers terrain,terrain --out " + png.string(), "twice"},
       {"view --screenshot x.png", "--frames"},
       {"view --frames 0", "--frames"},
+      {"render --iso '' --out " + png.string(), "--iso"},
+      {"render --iso 1,1 --out " + png.string(), "twice"},
+      {"render --iso 1:pink --out " + png.string(), "pink"},
+      {"render --iso 1:red:2 --out " + png.string(), "opacity"},
+      {"render --iso 1,2,3,4,5 --out " + png.string(), "up to 4"},
+      {"render --iso abc --out " + png.string(), "abc"},
+      {"render --iso-only --out " + png.string(), "--iso-only"},
+      {"render --iso 1 --method paper --out " + png.string(), "adaptive"},
   };
   for (const auto& c : cases) {
     const Run r = run(c.args);
@@ -284,13 +292,21 @@ TEST_CASE("bench --quick writes the results table with finite errors", "[cli][be
       "covered_fraction", "covered_enough"};
   REQUIRE(results.header == columns);
   int paper128 = 0, adaptive05 = 0, cartesian = 0, sharpCovered = 0;
+  std::map<std::string, int> isoRows;  // the isosurface suite's configurations
   for (const auto& row : results.rows) {
+    if (row.at("suite") == "iso") {
+      isoRows[row.at("configuration")] += 1;
+      REQUIRE(row.at("workload") == "iso-storm");
+    }
     const bool fig13 = row.at("suite") == "fig13";
     paper128 += fig13 && row.at("method") == "paper" && row.at("setting") == "128";
     adaptive05 += fig13 && row.at("method") == "adaptive" && row.at("setting") == "0.5";
     cartesian += row.at("method") == "cartesian";
     // The label names the configuration that ran: the codec reads back what it wrote.
     if (row.at("method") == "adaptive") REQUIRE(row.at("configuration") == "adaptive/0.5");
+    if (row.at("method") == "adaptive-iso") REQUIRE(row.at("configuration") == "adaptive/0.5/iso");
+    if (row.at("method") == "adaptive-isoonly")
+      REQUIRE(row.at("configuration") == "adaptive/0.5/iso-only");
     for (const char* c : {"rmse", "max_err", "rmse_covered", "p99_err", "max_err_covered",
                           "covered_fraction"})
       REQUIRE(std::isfinite(std::stod(row.at(c))));
@@ -313,9 +329,14 @@ TEST_CASE("bench --quick writes the results table with finite errors", "[cli][be
   REQUIRE(adaptive05 == 4);
   REQUIRE(cartesian == 4);
   REQUIRE(sharpCovered == 2);
+  // The isosurface suite: the volume alone, with its surface, and the surface alone, once
+  // each at its one quick view.
+  CHECK(isoRows == std::map<std::string, int>{
+                       {"adaptive/0.5", 1}, {"adaptive/0.5/iso", 1}, {"adaptive/0.5/iso-only", 1}});
   const std::string summary = slurp(dir / "summary.md");
   for (const char* part : {"Cartesian-resampling baseline", "time ratio", "## Workload fig13",
-                           "## Workload explore-storm-sharp", "rmse_covered"})
+                           "## Workload explore-storm-sharp", "## Workload iso-storm",
+                           "rmse_covered"})
     REQUIRE(summary.find(part) != std::string::npos);
   // The Pareto front of each workload: at least one is on it, and one on it is never both
   // slower and less accurate than another of its workload.
@@ -338,7 +359,8 @@ TEST_CASE("bench --quick writes the results table with finite errors", "[cli][be
           REQUIRE_FALSE((b[0] <= a[0] && b[1] <= a[1] && (b[0] < a[0] || b[1] < a[1])));
     REQUIRE(std::any_of(front.begin(), front.end(), [](const auto& p) { return p[2] == 1.0; }));
   }
-  REQUIRE(readCsv(slurp(dir / "curves.csv")).rows.size() == 5);
+  // fig13's three, the sharp view's two, the isosurface suite's three.
+  REQUIRE(readCsv(slurp(dir / "curves.csv")).rows.size() == 8);
 }
 
 TEST_CASE("bench --only runs the configurations named, and rejects others", "[cli][bench]") {
@@ -570,6 +592,47 @@ TEST_CASE("view state files: saved by the viewer, the same picture in view and r
   REQUIRE(run("render --state " + state.string() + " --size 960x540 --time 47 --out " +
               t47.string() + " --log-level warn").code == 0);
   CHECK(differingPixels(image(t0), image(t47), 0, 960, 0, 540) > 500);
+}
+
+TEST_CASE("isosurfaces from the command line and from a state file", "[cli][iso]") {
+  const std::string common =
+      "--grid 64x64x16 --size 320x180 --time 24 --vscale 20 --camera=-74.5,30.5,1200,-20,-50 "
+      "--log-level warn";
+  const fs::path volume = scratch() / "iso_none.png", both = scratch() / "iso_both.png",
+                 alone = scratch() / "iso_alone.png", fromState = scratch() / "iso_state.png";
+  REQUIRE(run("render " + common + " --out " + volume.string()).code == 0);
+  const Run r = run("render " + common + " --iso 0.0001:orange:0.6 --out " + both.string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  REQUIRE(run("render " + common + " --iso 0.0001:orange:0.6 --iso-only --out " + alone.string())
+              .code == 0);
+  // The surface changes the picture, and drawn alone it is another picture again.
+  CHECK(differingPixels(image(volume), image(both), 0, 320, 0, 180) > 500);
+  CHECK(differingPixels(image(both), image(alone), 0, 320, 0, 180) > 500);
+  // A state file holds the surfaces in --iso's words: the same picture.
+  const fs::path state = scratch() / "iso_state.json";
+  std::ofstream(state) << R"({"format": "atmoglobe view state", "version": 1,
+    "data": "synthetic:isabel", "grid": "64x64x16", "time": 24, "vscale": 20,
+    "camera": {"lon_deg": -74.5, "lat_deg": 30.5, "range_km": 1200, "heading_deg": -20,
+               "pitch_deg": -50},
+    "isosurfaces": {"surfaces": "0.0001:orange:0.6", "only": true}})";
+  const Run s = run("render --state " + state.string() + " --size 320x180 --out " +
+                    fromState.string() + " --log-level warn");
+  INFO(s.err);
+  REQUIRE(s.code == 0);
+  CHECK(differingPixels(image(alone), image(fromState), 0, 320, 0, 180) == 0);
+  // A bad surface in the file is the file's error, naming it.
+  std::ofstream(state) << R"({"format": "atmoglobe view state", "version": 1,
+    "camera": {"lon_deg": -74.5, "lat_deg": 30.5, "range_km": 1200},
+    "isosurfaces": {"surfaces": "0.0001:mauve"}})";
+  const Run bad = run("render --state " + state.string() + " --out " +
+                      (scratch() / "never_iso.png").string());
+  INFO(bad.err);
+  CHECK(bad.code != 0);
+  CHECK(lineCount(bad.err) == 1);
+  CHECK(bad.err.find(state.string()) != std::string::npos);
+  CHECK(bad.err.find("mauve") != std::string::npos);
+  CHECK_FALSE(fs::exists(scratch() / "never_iso.png"));
 }
 
 TEST_CASE("the user guide's shipped state renders", "[cli][state]") {

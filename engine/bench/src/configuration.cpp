@@ -34,6 +34,7 @@ std::string Configuration::label() const {
   if (format != volume::TextureFormat::R32F) out += std::string("/") + volume::toString(format);
   for (const Switch& s : kSwitches)
     if (this->*s.member != s.byDefault) out += std::string("/") + s.label;
+  if (iso) out += isoOnly ? "/iso-only" : "/iso";
   return out;
 }
 
@@ -43,11 +44,16 @@ std::string Configuration::methodColumn() const {
   std::string out = "adaptive";
   for (const Switch& s : kSwitches)
     if (this->*s.member != s.byDefault) out += s.column;
+  if (iso) out += isoOnly ? "-isoonly" : "-iso";
   return out;
 }
 
-volume::RayCastSettings Configuration::rayCast() const {
+volume::RayCastSettings Configuration::rayCast(const std::vector<volume::IsoSurface>& surfaces) const {
   volume::RayCastSettings r;
+  if (iso) {
+    r.iso.surfaces = surfaces;
+    r.iso.showVolume = !isoOnly;
+  }
   r.method = method;
   r.samples = int(setting);
   r.stepVoxels = cartesian ? 0.5 : setting;  // Cartesian: half the smallest voxel side
@@ -64,7 +70,7 @@ Result<Configuration> parseConfiguration(const std::string& label) {
   const auto bad = [&](const std::string& why) {
     return makeError(fmt::format("configuration '{}': {} (expected paper/N, "
                                  "adaptive/STEP[/r16f|/r8][/no-skip][/no-preint][/whole-mesh]"
-                                 "[/no-early-stop][/half][/no-faces] or cartesian/SCALE)",
+                                 "[/no-early-stop][/half][/no-faces][/iso|/iso-only] or cartesian/SCALE)",
                                  label, why));
   };
   if (parts.size() < 2) return bad("no setting");
@@ -101,6 +107,11 @@ Result<Configuration> parseConfiguration(const std::string& label) {
         known = true;
       }
     if (known) continue;
+    if ((parts[i] == "iso" || parts[i] == "iso-only") && !c.iso) {
+      c.iso = true;
+      c.isoOnly = parts[i] == "iso-only";
+      continue;
+    }
     auto f = volume::parseTextureFormat(parts[i]);
     if (!f) return bad("unknown option '" + parts[i] + "'");
     c.format = f.value();

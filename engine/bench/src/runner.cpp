@@ -101,6 +101,7 @@ struct ViewReference {
 reference::ReferenceScene referenceScene(const Workload& w, volume::TextureFormat format) {
   reference::ReferenceScene scene = reference::sceneOf(*w.volume, &w.transfer);
   scene.format = format;
+  scene.iso = {};  // each configuration says (referenceFor)
   scene.sphereLinear =
       glm::dvec3(scene::kComparisonSphereLinear[0], scene::kComparisonSphereLinear[1],
                  scene::kComparisonSphereLinear[2]);
@@ -120,19 +121,27 @@ class Run {
   // Every configuration at @p v; with @p convergence also the reference's own error there.
   Status view(const View& v, std::size_t index, bool convergence, Results& out) {
     const geo::Camera camera = cameraOf(v);
-    std::map<volume::TextureFormat, ViewReference> references;  // per stored format
-    const auto referenceIn = [&](volume::TextureFormat format) -> const ViewReference& {
-      if (!references.count(format)) {
-        const reference::ReferenceScene scene = referenceScene(*workload_, format);
+    // Per stored format and isosurfaces drawn (none, with the volume, alone).
+    std::map<std::pair<volume::TextureFormat, int>, ViewReference> references;
+    const auto referenceFor = [&](volume::TextureFormat format,
+                                  const volume::IsoSettings& iso) -> const ViewReference& {
+      const auto key = std::pair{format, iso.empty() ? 0 : iso.showVolume ? 1 : 2};
+      if (!references.count(key)) {
+        reference::ReferenceScene scene = referenceScene(*workload_, format);
+        scene.iso = iso;
         reference::ReferenceOptions options;
         options.stepVoxels = workload_->referenceStepVoxels;
-        references[format] = {reference::render(camera, scene, v.exaggeration, options),
-                              reference::renderBackground(camera, scene)};
+        references[key] = {reference::render(camera, scene, v.exaggeration, options),
+                           reference::renderBackground(camera, scene)};
       }
-      return references.at(format);
+      return references.at(key);
+    };
+    const auto referenceIn = [&](volume::TextureFormat format) -> const ViewReference& {
+      return referenceFor(format, {});
     };
     for (const Configuration& c : workload_->configurations) {
-      auto m = measure(c, v, index, camera, referenceIn(c.format), out);
+      auto m = measure(c, v, index, camera,
+                       referenceFor(c.format, c.rayCast(workload_->iso).iso), out);
       if (!m) return m.error();
       out.rows.push_back(std::move(m.value()));
     }
@@ -194,7 +203,7 @@ class Run {
     frame.layers = scene::Layers::parse("volume").value();
     frame.exaggeration = k;
     frame.placement = workload_->volume->placement;
-    frame.rayCast = c.rayCast();
+    frame.rayCast = c.rayCast(workload_->iso);
     if (c.cartesian) frame.cartesian = baseline.value()->volume.box;
     const int w = protocol_.widthPx, h = protocol_.heightPx;
     const geo::Camera drawn =
@@ -389,6 +398,21 @@ std::vector<std::string> explorationLabels(bool quick) {
           "adaptive/0.5/r16f",
           "adaptive/0.5/r8",
           "adaptive/0.5/half"};
+}
+
+std::vector<volume::IsoSurface> workloadIso(const std::string& variable,
+                                            const volume::TransferFunction& like) {
+  const bool condensate = variable.size() >= 2 && variable[0] == 'Q' &&
+                          (variable == "QCLOUD" || variable == "QICE" || variable == "QRAIN" ||
+                           variable == "QSNOW" || variable == "QGRAUP");
+  const double value = condensate ? 1e-4 : 0.5 * (like.minValue() + like.maxValue());
+  return {{value, glm::dvec3(0.9), 0.6}};
+}
+
+std::vector<std::string> isoLabels(bool quick) {
+  if (quick) return {"adaptive/0.5", "adaptive/0.5/iso", "adaptive/0.5/iso-only"};
+  return {"adaptive/0.5", "adaptive/0.5/iso", "adaptive/2/iso", "adaptive/0.5/iso-only",
+          "adaptive/2/iso-only"};
 }
 
 Result<Results> run(gl::Device& device, scene::Renderer& renderer, const Protocol& protocol,

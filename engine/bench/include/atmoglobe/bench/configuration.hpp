@@ -5,7 +5,8 @@
  * and parseConfiguration() reads exactly what label() writes. No GL here.
  *
  * Labels: paper/N, cartesian/SCALE, or
- * adaptive/STEP[/r16f|/r8][/no-skip][/no-preint][/whole-mesh][/no-early-stop][/half][/no-faces].
+ * adaptive/STEP[/r16f|/r8][/no-skip][/no-preint][/whole-mesh][/no-early-stop][/half][/no-faces]
+ * [/iso|/iso-only] (the workload's isosurfaces with the volume, or alone).
  */
 #include <string>
 #include <vector>
@@ -33,14 +34,17 @@ struct Configuration {
   bool earlyStop = true;       ///< adaptive: early ray termination
   bool half = false;           ///< the viewer's half-size frame while moving, scaled up
   bool faceStops = true;       ///< adaptive: stop at levels and faces (off: /no-faces)
+  bool iso = false;            ///< adaptive: the workload's isosurfaces too (/iso)
+  bool isoOnly = false;        ///< adaptive: the isosurfaces without the volume (/iso-only)
 
   /** @brief The label (parseConfiguration's input). */
   std::string label() const;
   /** @brief results.csv's `method` column: paper, cartesian, or adaptive with -noskip,
-   * -nopreint, -wholemesh, -noearlystop, -half where those apply. */
+   * -nopreint, -wholemesh, -noearlystop, -half, -nofaces, -iso, -isoonly where those apply. */
   std::string methodColumn() const;
-  /** @brief How the ray caster marches for this configuration. */
-  volume::RayCastSettings rayCast() const;
+  /** @brief How the ray caster marches for this configuration, drawing @p surfaces where it
+   * has /iso or /iso-only. */
+  volume::RayCastSettings rayCast(const std::vector<volume::IsoSurface>& surfaces = {}) const;
   bool operator==(const Configuration&) const = default;
 };
 

@@ -7,9 +7,10 @@
  * Three suites: `fig13`, the paper's Fig. 13 views (13 distances from 17 832 km to 2 000 km,
  * k = 1 … 25, straight down on the data's centre), and `explore`, the views users fly
  * (oblique views from 300 to 3 000 km at pitch −25° to −60°, a view from inside the volume and
- * one grazing its top, k = 1, 5, 20) with transfer functions that have edges; and
+ * one grazing its top, k = 1, 5, 20) with transfer functions that have edges;
  * `stability`, the numerical stability sweep (k = 1 … 1000, at the equator, the pole, grazing
- * and inside, on global grids and over a pole).
+ * and inside, on global grids and over a pole); and `iso`, isosurfaces at the exploration
+ * views.
  */
 #include <functional>
 #include <memory>
@@ -35,7 +36,7 @@ struct View {
 /** @brief What a workload draws and from where. */
 struct Workload {
   std::string name;   ///< unique in a run; also a file name (plots)
-  std::string suite;  ///< "fig13" or "explore"
+  std::string suite;  ///< "fig13", "explore", "stability" or "iso"
   std::string field;  ///< what the field is, e.g. "synthetic:isabel QCLOUD hour 24"
   std::shared_ptr<const volume::LoadedVolume> volume;
   std::string transferName;  ///< "default", "sharp" or "opaque"
@@ -44,6 +45,8 @@ struct Workload {
   std::vector<Configuration> configurations;
   /** @brief The reference's step, voxels (the stability suite's long grazing paths need 1/32). */
   double referenceStepVoxels = 0.125;
+  /** @brief The surfaces configurations with /iso or /iso-only draw (workloadIso()). */
+  std::vector<volume::IsoSurface> iso = {};
 };
 
 /** @brief What to measure. */
@@ -58,7 +61,18 @@ struct Protocol {
 };
 
 /** @brief The suites `--suite` names. */
-inline const std::vector<std::string> kSuites = {"fig13", "explore", "stability", "all"};
+inline const std::vector<std::string> kSuites = {"fig13", "explore", "stability", "iso", "all"};
+
+/**
+ * @brief The isosurface a workload on @p variable draws: the 0.1 g/kg boundary of cloud water
+ * or ice (QCLOUD, QICE, ...: 1e-4 kg/kg, what meteorologists call the cloud's edge), else the
+ * middle of @p like's range; white, 0.6 opaque, so the volume shows through.
+ */
+std::vector<volume::IsoSurface> workloadIso(const std::string& variable,
+                                            const volume::TransferFunction& like);
+/** @brief The isosurface suite's configurations: the surface alone and with the volume at
+ * steps 0.5 and 2, and the volume alone at 0.5 beside them (quick: 0.5 only). */
+std::vector<std::string> isoLabels(bool quick);
 
 /** @brief The paper's Fig. 13 views: straight down on the extent's centre. */
 std::vector<View> fig13Views(const volume::VolumePlacement& placement,
