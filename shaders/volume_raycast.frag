@@ -689,7 +689,12 @@ void isoSegment(Ray ray, float t0, float t1, vec2 v0, vec2 v1, vec3 i0, vec3 i1,
             }
             float sx = hiddenCrossing(corners, i0 - base, di, x, g0 < 0.0);
             if (sx <= 0.0 || hits + 2 > MAX_HITS) continue;
-            float gx = trilinear(corners, i0 - base + sx * di) - x;
+            // The cubic is along the chord of the segment's index path; the ray itself bends
+            // away from it (by the sag, docs/RENDERING.md): the turn is confirmed on the ray.
+            VolumePoint pm;
+            vec3 im;
+            float gx = valueOnRay(ray, mix(t0, t1, sx), pm, im).x - x;
+            if ((gx < 0.0) == (g0 < 0.0)) continue;
             for (int k = 0; k < 2; ++k) {
                 float ga = k == 0 ? g0 : gx, gb = k == 0 ? gx : g1;
                 float sa = k == 0 ? 0.0 : sx, sb = k == 0 ? sx : 1.0;
