@@ -21,6 +21,9 @@
 #define ATMO_RAYCAST_NEAREST_VISIBLE 13
 #define ATMO_RAYCAST_LON_FACES 14
 #define ATMO_RAYCAST_LAT_FACES 15
+// The slice pass (volume_slice.frag) uses the volume's units, its own transfer function in
+// the ray cast's (GL promises 16 units a stage: 0..15).
+#define ATMO_SLICE_TRANSFER 5
 
 // The present pass (scene_present.frag).
 #define ATMO_PRESENT_COLOR 0

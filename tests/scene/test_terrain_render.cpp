@@ -391,3 +391,90 @@ TEST_CASE("every pass sets only uniforms its shaders declare", "[scene][gl]") {
   INFO("uniforms no shader of their program declares: " << names);
   CHECK(unknown.size() == before);
 }
+
+namespace {
+
+// A slice of the uniform volume (value 1 everywhere but one corner) at @p heightMeters, one
+// colour (its range puts 1 at the top of the table).
+volume::Slice sliceAt(double heightMeters) {
+  volume::Slice s;
+  s.heightMeters = heightMeters;
+  s.transfer = volume::TransferFunction::preset("viridis", 0.0, 1.0).value();
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("a slice is a surface at R + H·k that terrain above it hides", "[scene][terrain][slice]") {
+  // A 4 km plateau over the west half of kBox; the slice at 2 km; k = 10. Straight down on the
+  // box's centre from 600 km: over the plateau the G-buffer holds the terrain at 4 km · k, off
+  // it the slice at 2 km · k, each at the distance known from the geometry (the camera's
+  // height above the sphere less the surface's drawn height, along the ray).
+  renderer().setTerrain(model([](double lon, double) {
+    return geo::degrees(lon) < -77.0 ? 4000.0 : 0.0;
+  }));
+  const double k = 10.0;
+  const auto camera = geo::Camera::fromLookAt(geo::LookAt::fromDegrees(-77.0, 35.0, 600.0).value(),
+                                              kW, kH, geo::radians(45.0), k);
+  auto frame = frameWith("globe,terrain", k);
+  setUniformVolume(frame, kBox, 10000.0);
+  frame.slice = sliceAt(2000.0);
+  const Frame f = draw(camera, frame);
+  const glm::dvec3 eye = camera.positionMeters();
+  std::size_t onSlice = 0, onPlateau = 0;
+  for (int row = 0; row < kH; ++row)
+    for (int x = 0; x < kW; ++x) {
+      const std::size_t px = std::size_t(row) * kW + std::size_t(x);
+      if (!covered(f.surface, px)) continue;
+      const glm::dvec3 d = camera.rayDirection(x + 0.5, kH - row - 0.5);
+      const double t = dist(f.surface, px);
+      const geo::Cartographic at = geo::toCartographic(eye + t * d, k);
+      if (!kBox.contains(at.longitudeRadians, at.latitudeRadians)) continue;
+      // Within the box the surface is the slice, exactly 2 km (to 0.5 m: float positions at
+      // 600 km), or where the plateau rises above it the terrain (4 km less its tiles'
+      // tessellation error, which the terrain's own tests bound: here within 50 m).
+      const double lon = geo::degrees(at.longitudeRadians);
+      if (lon < -77.15) {  // off the cliff, which the 0.1° heightfield ramps over a cell
+        CHECK(at.heightMeters == Approx(4000.0).margin(50.0));
+        ++onPlateau;
+      } else if (lon > -76.95) {
+        CHECK(at.heightMeters == Approx(2000.0).margin(0.5));
+        ++onSlice;
+      }
+    }
+  INFO(onSlice << " pixels on the slice, " << onPlateau << " on the plateau");
+  CHECK(onSlice > 500);
+  CHECK(onPlateau > 500);
+  renderer().setTerrain(nullptr);
+}
+
+TEST_CASE("the volume is drawn down to a slice and not below it", "[scene][slice]") {
+  // Uniform density: optical depth τ = −ln(1 − α) is proportional to the path marched.
+  // Straight down, the path to a slice at H in a volume from 0 to top is (top − H)·k of the
+  // top·k without it: τ with the slice / τ without = (top − H) / top. Tolerance 0.01: the
+  // march ends its last segment at the surface exactly (a level), so only float rounding of
+  // the depths remains.
+  const double k = 5.0, top = 10000.0, h = 4000.0;
+  const auto camera = geo::Camera::fromLookAt(geo::LookAt::fromDegrees(-77.0, 35.0, 800.0).value(),
+                                              kW, kH, geo::radians(45.0), k);
+  auto withSlice = frameWith("globe,volume", k);
+  setUniformVolume(withSlice, kBox, top);
+  auto without = withSlice;
+  withSlice.slice = sliceAt(h);
+  const Frame s = draw(camera, withSlice);
+  const Frame p = draw(camera, without);
+  std::vector<double> errors;
+  for (std::size_t px = 0; px < std::size_t(kW * kH); ++px) {
+    if (alpha(p, px) < 0.05 || alpha(s, px) <= 0.0) continue;
+    const int x = int(px % kW), row = int(px / kW);
+    const glm::dvec3 d = camera.rayDirection(x + 0.5, kH - row - 0.5);
+    if (glm::dot(d, camera.forward()) < 0.999) continue;  // near the centre: nearly vertical
+    const double ratio = std::log(1.0 - alpha(s, px)) / std::log(1.0 - alpha(p, px));
+    errors.push_back(std::abs(ratio - (top - h) / top));
+  }
+  REQUIRE(errors.size() >= 20);
+  std::sort(errors.begin(), errors.end());
+  INFO(errors.size() << " pixels, median error " << errors[errors.size() / 2] << ", max "
+                     << errors.back());
+  CHECK(errors.back() < 0.01);
+}

@@ -9,8 +9,6 @@
 
 namespace atmo::data {
 
-/** Pressure (Pa) → altitude (m) in the US standard atmosphere 1976. */
-double pressureToAltitude(double pa);
 /**
  * Linear interpolation of a column given at ascending heights zFrom onto heights zTo. Outside
  * the column by up to half its end cell the end cell's line is extended; beyond, NaN.

@@ -74,8 +74,27 @@ class Marcher {
 
   glm::dvec3 shade(const dvec3& origin, const dvec3& d, IsoHit* first = nullptr) const {
     const double tGlobe = geo::intersectSphere(origin, d, geo::kEarthRadiusMeters);
-    const double tMax = tGlobe >= 0.0 ? tGlobe : std::numeric_limits<double>::infinity();
-    const dvec3 background = tGlobe >= 0.0 ? s_.sphereLinear : s_.skyLinear;
+    double tMax = tGlobe >= 0.0 ? tGlobe : std::numeric_limits<double>::infinity();
+    dvec3 background = tGlobe >= 0.0 ? s_.sphereLinear : s_.skyLinear;
+    // The slice: where its sphere is met before the globe, inside the extent, on valid data,
+    // it is the surface the volume is drawn over.
+    if (s_.slice) {
+      double t0, t1;
+      const double r = geo::kEarthRadiusMeters + s_.slice->heightMeters * k_;
+      if (sphereRoots(origin, d, r, t0, t1)) {
+        const double t = glm::length(origin) > r ? t0 : t1;  // outside: the near root
+        double value;
+        if (t > 0.0 && t < tMax && sliceValue(origin + t * d, value)) {
+          const auto& tf = s_.slice->transfer;
+          const double x = std::clamp(value, tf.minValue(), tf.maxValue());
+          const dvec3 colour(tf.evaluate(x));
+          const double a = std::clamp(s_.slice->opacity, volume::kSliceOpacityLimits.min,
+                                      volume::kSliceOpacityLimits.max);
+          background = a * colour + (1.0 - a) * background;
+          tMax = t;
+        }
+      }
+    }
     glm::dvec4 acc(0.0);
     double a0, a1;
     if (sphereRoots(origin, d, rTop_, a0, a1)) {
@@ -98,6 +117,15 @@ class Marcher {
   }
 
  private:
+  // The value at a point of the slice's sphere, when it lies on the data and is valid.
+  bool sliceValue(const dvec3& p, double& value) const {
+    double rho, lat, validity;
+    const dvec3 q = uvs(p, rho, lat);
+    if (q.x < 0.0 || q.x > 1.0 || q.y < 0.0 || q.y > 1.0) return false;
+    sample(glm::clamp(q, dvec3(0.0), dvec3(1.0)), value, validity);
+    return validity >= 0.5;
+  }
+
   // Normalised (u, v, s) of a scene point (double, Eq. 2 and 3 in atan2 form).
   dvec3 uvs(const dvec3& p, double& rho, double& lat) const {
     const auto& pl = s_.placement;
@@ -439,6 +467,7 @@ ReferenceScene sceneOf(const volume::LoadedVolume& v, const volume::TransferFunc
   scene.format = v.format;
   scene.transfer = transfer;
   scene.iso = v.rayCast.iso;
+  scene.slice = v.slice;
   return scene;
 }
 

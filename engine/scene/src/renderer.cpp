@@ -73,6 +73,7 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   cameraBlock_.update(camera);
   timer_.beginFrame();
   const GlobeDrawn globe = drawGlobe(camera, settings);
+  if (!globe.slice) return globe.slice;
   volumeDrawn_ = settings.layers.has(Layer::Volume) && volume_ && tf_;
   if (volumeDrawn_) {
     rayCaster_.setPlacement(settings.placement);
@@ -135,6 +136,17 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
     const OverlayReach reach = drawOverlays(camera, settings, drawn.tiles);
     drawn.contentTopMeters = std::max(drawn.contentTopMeters, reach.heightMeters);
     drawn.contentPx = reach.px;
+  }
+  // The slice is one more surface of pass 1, depth-tested against the terrain (or sphere):
+  // terrain in front hides it, it covers what is behind. It comes after the overlays, which do
+  // not write depth: lines on the ground below it are covered (seen through it when it is
+  // translucent). Drawn before it, they would have to be tested against it, and their pull
+  // towards the camera (so coarse tiles do not swallow them) brings them through it.
+  if (settings.slice && volume_) {
+    rayCaster_.setPlacement(settings.placement);
+    drawn.slice = rayCaster_.renderSlice(device_, camera, cameraBlock_, volumeTexture_,
+                                         *settings.slice, settings.exaggeration);
+    drawn.contentTopMeters = std::max(drawn.contentTopMeters, settings.slice->heightMeters);
   }
   timer_.endPass();
   return drawn;

@@ -427,6 +427,54 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   return Ok{};
 }
 
+Status RayCaster::renderSlice(gl::Device& device, const geo::Camera& camera,
+                              const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
+                              const Slice& slice, double exaggeration) {
+  if (!hasPlacement_ || texture.empty()) return makeError("slice: no volume to sample");
+  const VolumePlacement& p = placement_;
+  const bool anyNonUniform = !p.axes[0].empty() || !p.axes[1].empty() || !p.axes[2].empty();
+  const unsigned variant =
+      (texture.fraction() > 0.0 ? kTimeBlend : 0u) | (anyNonUniform ? kNonUniform : 0u);
+  auto found = slice_.find(variant);
+  if (found == slice_.end()) {
+    std::vector<std::string> defines;
+    if (variant & kTimeBlend) defines.push_back("TIME_BLEND");
+    if (variant & kNonUniform) defines.push_back("NON_UNIFORM");
+    auto program = shaders_.graphics("scene_fullscreen.vert", "volume_slice.frag", defines);
+    if (!program) return program.error();
+    found = slice_.emplace(variant, std::move(program.value())).first;
+  }
+  if (sliceTransfer_.name() == 0)
+    sliceTransfer_ = gl::Texture::create1D(gl::Format::RGBA32F, TransferFunction::kEntries);
+  std::vector<float> texels;
+  texels.reserve(TransferFunction::kEntries * 4);
+  for (const auto& e : slice.transfer.table()) texels.insert(texels.end(), {e.x, e.y, e.z, 1.0f});
+  sliceTransfer_.uploadFloat(texels, 4);
+  buildMeshes(exaggeration);  // the march's frame (VolumeBlock) is at the whole mesh's origin
+  gl::Program& program = found->second;
+  program.use();
+  cameraBlock.bind();
+  uploadVolumeBlock(camera, texture, RayCastSettings{}, exaggeration);
+  // |c|² − r², r = R + H·k, c the Earth's centre from the camera: in double, it cancels.
+  const double c = glm::length(camera.positionMeters());
+  const double r = geo::kEarthRadiusMeters + slice.heightMeters * exaggeration;
+  program.set("uSliceC", float((c - r) * (c + r)));
+  program.set("uSliceMin", float(slice.transfer.minValue()));
+  program.set("uSliceMax", float(slice.transfer.maxValue()));
+  const double opacity = std::clamp(slice.opacity, kSliceOpacityLimits.min, kSliceOpacityLimits.max);
+  program.set("uSliceOpacity", float(opacity));
+  texture.values().bind(ATMO_RAYCAST_VOLUME);
+  texture.nextValues().bind(ATMO_RAYCAST_VOLUME_NEXT);
+  sliceTransfer_.bind(ATMO_SLICE_TRANSFER);
+  for (unsigned a = 0; a < 3; ++a) axisLookup_[a].bind(ATMO_RAYCAST_AXIS_LOOKUP_X + a);
+  device.state().apply({gl::DepthTest::Greater, true,
+                        opacity < 1.0 ? gl::Blend::PremultipliedOverFirst : gl::Blend::Off,
+                        gl::Cull::Off, {}});
+  device.drawFullscreenTriangle();
+  device.state().apply({});
+  return Ok{};
+}
+
 Status RayCaster::renderCartesian(gl::Device& device, gl::PassTimer& timer,
                                   const geo::Camera& camera, const frame::CameraBlock& cameraBlock,
                                   const frame::GBuffer& gbuffer, const VolumeTexture& texture,

@@ -244,6 +244,35 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
   assert(out.placement.nx == out.steps.current->nx() && out.placement.ny == out.steps.current->ny() &&
          out.placement.nz == out.steps.current->nz());
   out.rayCast = r.rayCast;
+  if (r.slice) {
+    const VolumePlacement& p = out.placement;
+    double height = r.slice->heightMeters;
+    if (r.slice->pressureHpa) {
+      if (d.verticalKind() != data::VerticalKind::Pressure)
+        return makeUsageError(fmt::format(
+            "--slice-pressure {}: {}'s vertical axis is {}, not pressure; expected --slice "
+            "HEIGHT_M",
+            *r.slice->pressureHpa, d.source(), data::toString(d.verticalKind())));
+      height = data::pressureToAltitude(*r.slice->pressureHpa * 100.0);
+      if (!(height >= p.bottomMeters && height <= p.topMeters))
+        return makeUsageError(fmt::format(
+            "--slice-pressure {}: expected a level within the data's (it lies at {:.0f} m, the "
+            "data at {:.0f} .. {:.0f} m)",
+            *r.slice->pressureHpa, height, p.bottomMeters, p.topMeters));
+    }
+    if (!(height >= p.bottomMeters && height <= p.topMeters))
+      return makeUsageError(fmt::format("--slice {}: expected a height within the data's {} .. {} m",
+                                        height, p.bottomMeters, p.topMeters));
+    if (!kSliceOpacityLimits.contains(r.slice->opacity))
+      return makeUsageError(fmt::format("--slice-opacity {}: expected {} .. {}", r.slice->opacity,
+                                        kSliceOpacityLimits.min, kSliceOpacityLimits.max));
+    TransferRequest colours = r.slice->transfer;
+    if (colours.preset.empty() && colours.file.empty() && colours.json.empty())
+      colours.preset = "viridis";
+    auto sliceTf = makeTransfer(colours, r.variable, out.steps.normalization());
+    if (!sliceTf) return makeUsageError("--slice-tf: " + sliceTf.error().message);
+    out.slice = Slice{height, r.slice->opacity, std::move(sliceTf.value()), r.slice->pressureHpa};
+  }
   return out;
 }
 

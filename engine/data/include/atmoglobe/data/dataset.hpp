@@ -35,6 +35,11 @@ struct Axis {
 
 /** @brief How the vertical coordinate was given in the file (altitude is always what we store). */
 enum class VerticalKind { Height, Pressure, Depth, Hybrid };
+/**
+ * @brief Pressure (Pa) → altitude (m) in the US standard atmosphere 1976: how pressure levels
+ * become the altitudes of Dataset::vertical() (and where a slice at a pressure level lies).
+ */
+double pressureToAltitude(double pa);
 /** @brief "height", "pressure", "depth" or "hybrid". */
 const char* toString(VerticalKind kind);
 

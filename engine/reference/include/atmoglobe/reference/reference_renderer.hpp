@@ -10,6 +10,7 @@
  */
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -18,6 +19,7 @@
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/isosurface.hpp"
+#include "atmoglobe/volume/slice.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
@@ -33,6 +35,9 @@ struct ReferenceScene {
   /** @brief Isosurfaces, found by root finding on the trilinear field (and whether the volume
    * is drawn with them). */
   volume::IsoSettings iso;
+  /** @brief A horizontal slice, an opaque (or semi-opaque) surface at R + H·k coloured by its
+   * transfer function where the data is valid, which the volume is drawn in front of. */
+  std::optional<volume::Slice> slice;
   glm::dvec3 sphereLinear{0.05};
   glm::dvec3 skyLinear{0.0};
 };

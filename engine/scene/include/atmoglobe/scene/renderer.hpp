@@ -56,6 +56,9 @@ struct FrameSettings {
   std::optional<volume::CartesianBox> cartesian;
   /** @brief Unit direction towards the sun, scene axes; empty: a light above the camera. */
   std::optional<glm::dvec3> sunDirection;
+  /** @brief A horizontal slice of the volume set by setVolume, drawn in pass 1 (with or
+   * without the volume layer). */
+  std::optional<volume::Slice> slice;
 
   /**
    * @brief The comparison scene: `--layers volume` alone draws the volume over a plain opaque
@@ -158,6 +161,7 @@ class Renderer {
   struct GlobeDrawn {
     bool tiles = false;
     double contentTopMeters = 0.0, contentPx = 0.0;
+    Status slice = Ok{};  // the slice pass's outcome
   };
   /** @brief Pass 1: the G-buffer (terrain tiles or the sphere, then the overlays). */
   GlobeDrawn drawGlobe(const geo::Camera& camera, const FrameSettings& settings);

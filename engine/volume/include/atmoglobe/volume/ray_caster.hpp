@@ -20,6 +20,7 @@
 #include "atmoglobe/volume/cartesian.hpp"
 #include "atmoglobe/volume/preintegration.hpp"
 #include "atmoglobe/volume/ray_cast_settings.hpp"
+#include "atmoglobe/volume/slice.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 #include "atmoglobe/volume/volume_texture.hpp"
 
@@ -59,6 +60,13 @@ class RayCaster {
                 const VolumeTexture& texture, const RayCastSettings& settings,
                 double exaggeration);
   /**
+   * @brief Draws @p slice into the bound G-buffer (colour and position, depth tested and
+   * written) at R + H·@p exaggeration: call it in pass 1, after the globe. Needs the placement.
+   */
+  Status renderSlice(gl::Device& device, const geo::Camera& camera,
+                     const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
+                     const Slice& slice, double exaggeration);
+  /**
    * @brief The Cartesian-resampling baseline: @p texture holds the box's voxels; the march is
    * timed as "raycast" (there is no entry/exit pass: the box is intersected analytically).
    */
@@ -97,6 +105,8 @@ class RayCaster {
   void collectPreintegration();
   gl::ShaderLibrary shaders_{""};
   gl::Program bounds_, cartesian_;
+  std::map<unsigned, gl::Program> slice_;  // by variant flags (TIME_BLEND, NON_UNIFORM)
+  gl::Texture sliceTransfer_;
   std::map<unsigned, gl::Program> raycast_;  // by variant flags
   VolumePlacement placement_;
   bool hasPlacement_ = false;

@@ -20,6 +20,8 @@
 #include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/ray_cast_settings.hpp"
+#include "atmoglobe/volume/slice.hpp"
+#include "atmoglobe/volume/slice.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 
 namespace atmo::volume {
@@ -63,6 +65,19 @@ PolarCaps polarCapsFor(const data::Dataset& dataset,
 data::Field closePoles(const data::Field& field, PolarCaps caps);
 
 /** @brief What to draw and how: typed, every value already checked against its limits. */
+/** @brief A horizontal slice to draw (volume::Slice): its height, opacity and colours. */
+struct SliceRequest {
+  double heightMeters = 5000.0;
+  /** @brief Set: the slice lies at this pressure level (hPa) instead, at its altitude in the
+   * standard atmosphere the data's pressure levels were placed by; the data's vertical axis
+   * must be pressure. */
+  std::optional<double> pressureHpa;
+  double opacity = 1.0;
+  /** @brief Its transfer function's colours and range (preset empty: viridis; range empty:
+   * the step's valid range). */
+  TransferRequest transfer;
+};
+
 struct VolumeRequest {
   std::string variable = "QCLOUD";
   /** @brief 0-based step; a fraction blends two steps. */
@@ -74,6 +89,7 @@ struct VolumeRequest {
   RayCastSettings rayCast;
   /** @brief Close a global grid to the poles (polarCapsFor); false shows the gap as it is. */
   bool closePoles = true;
+  std::optional<SliceRequest> slice;
 };
 
 /**
@@ -120,6 +136,8 @@ struct LoadedVolume {
   VolumePlacement placement;
   TextureFormat format = TextureFormat::R32F;
   RayCastSettings rayCast;
+  /** @brief The slice asked for, its transfer function made over the step's range. */
+  std::optional<Slice> slice;
   std::string variable, units, timeLabel;
   /** @brief Largest |stored − true| of the format over the drawn steps (data units). */
   double quantizationError = 0.0;

@@ -1,0 +1,108 @@
+// Horizontal slices (issue 20) against the CPU double-precision reference, in the comparison
+// scene: the slice an opaque surface at R + H·k coloured by its own transfer function, the
+// volume drawn down to it. Tolerance as the volume's hard cases: covered RMSE ≤ 1.0 (8-bit),
+// no covered pixel off by more than 8. The depth merge with terrain and the volume is tested on
+// known geometry in tests/scene/test_terrain_render.cpp.
+#include <catch2/catch.hpp>
+#include <memory>
+#include <string>
+
+#include "atmoglobe/data/isabel.hpp"
+#include "atmoglobe/gl/debug.hpp"
+#include "atmoglobe/reference/reference_renderer.hpp"
+#include "atmoglobe/scene/renderer.hpp"
+#include "atmoglobe/volume/volume_source.hpp"
+#include "headless.hpp"
+
+using namespace atmo;
+
+namespace {
+
+constexpr int kWidth = 128, kHeight = 96;
+
+reference::ImageError compareWithReference(const volume::LoadedVolume& v, double k,
+                                           const geo::LookAt& look) {
+  static std::unique_ptr<scene::Renderer> renderer = [] {
+    auto r = scene::Renderer::create(test::device(), test::shaders());
+    if (!r) FAIL(r.error().message);
+    return std::move(r.value());
+  }();
+  renderer->setVolume(v.steps, v.format, v.placement.extent.isGlobal());
+  renderer->setTransferFunction(v.transfer);
+  const geo::Camera camera =
+      geo::Camera::fromLookAt(look, kWidth, kHeight, geo::radians(45.0), k);
+  scene::FrameSettings frame;
+  frame.layers = scene::Layers::parse("volume").value();
+  frame.exaggeration = k;
+  frame.placement = v.placement;
+  frame.rayCast = v.rayCast;
+  frame.slice = v.slice;
+  REQUIRE(renderer->render(camera, frame).ok());
+  const io::Image gpu = renderer->readOutput();
+  reference::ReferenceScene scene = reference::sceneOf(v, &v.transfer);
+  scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
+  const io::Image ref = reference::render(camera, scene, k);
+  // Covered: where the reference differs from the sphere and sky alone (slice or volume).
+  const io::Image background = reference::renderBackground(camera, scene);
+  return reference::compare(gpu, ref, &background).value();
+}
+
+volume::LoadedVolume load(const std::string& spec, const std::string& variable, double height,
+                          data::OpenOptions open = {}) {
+  std::shared_ptr<const data::Dataset> d = data::openDataset(spec, open).value();
+  volume::VolumeRequest r;
+  r.variable = variable;
+  r.time = spec == "synthetic:isabel" ? 24.0 : 0.0;
+  volume::SliceRequest slice;
+  slice.heightMeters = height;
+  r.slice = slice;
+  auto v = volume::loadVolume(d, r);
+  REQUIRE(v.ok());
+  REQUIRE(v->slice.has_value());
+  return std::move(v.value());
+}
+
+}  // namespace
+
+TEST_CASE("a slice against the reference: the storm at 5 km, the ECHAM5 grid at 5 km",
+          "[volume][reference][slice]") {
+  data::OpenOptions small;
+  small.syntheticGrid = data::GridSize{100, 100, 40};
+  const volume::LoadedVolume storm = load("synthetic:isabel", "QCLOUD", 5000.0, small);
+  // The viewer's storm view, the volume above the slice and the slice's colours through it.
+  const reference::ImageError e =
+      compareWithReference(storm, 20.0, geo::LookAt::fromDegrees(-74.5, 30.5, 1200, -20, -50).value());
+  INFO("storm: covered " << e.coveredPixels << " px, rmse " << e.rmseCovered << " max "
+                         << e.maxCovered);
+  REQUIRE(e.enoughCoverage());
+  CHECK(e.rmseCovered <= 1.0);
+  CHECK(e.maxCovered <= 8.0);
+  // A global Gaussian grid with pressure levels: non-uniform latitude and height axes, the
+  // slice across the antimeridian and to the closed poles.
+  const volume::LoadedVolume echam =
+      load("/usr/share/ncarg/data/nug/rectilinear_grid_3D.nc", "t", 5000.0);
+  const reference::ImageError g =
+      compareWithReference(echam, 5.0, geo::LookAt::fromDegrees(180, 60, 12000, 0, -70).value());
+  INFO("ECHAM5: covered " << g.coveredPixels << " px, rmse " << g.rmseCovered << " max "
+                          << g.maxCovered);
+  REQUIRE(g.enoughCoverage());
+  CHECK(g.rmseCovered <= 1.0);
+  CHECK(g.maxCovered <= 8.0);
+  WARN("slice: storm covered rmse " << e.rmseCovered << " max " << e.maxCovered
+                                    << "; ECHAM5 covered rmse " << g.rmseCovered << " max "
+                                    << g.maxCovered);
+  CHECK(gl::debugErrorCount() == 0);
+}
+
+TEST_CASE("a slice outside the data's heights is refused", "[volume][slice]") {
+  std::shared_ptr<const data::Dataset> d =
+      data::openDataset("synthetic:isabel", {data::GridSize{20, 20, 5}}).value();
+  volume::VolumeRequest r;
+  volume::SliceRequest slice;
+  slice.heightMeters = 30000.0;
+  r.slice = slice;
+  const auto v = volume::loadVolume(d, r);
+  REQUIRE_FALSE(v.ok());
+  CHECK(v.error().usage);
+  CHECK(v.error().message.find("--slice 30000") != std::string::npos);
+}
