@@ -134,6 +134,7 @@ std::vector<std::string> inputFiles(const ViewOptionsText& t) {
   if (!t.data.empty() && t.data.rfind("synthetic:", 0) != 0) files.push_back(t.data);
   files.push_back(t.statePath);
   if (isTransferFile(t.volume.transfer)) files.push_back(t.volume.transfer);
+  if (isTransferFile(t.volume.sliceTf)) files.push_back(t.volume.sliceTf);
   files.push_back(t.globe.overlay);
   if (t.globe.terrain != "etopo20" && t.globe.terrain != "etopo5" && t.globe.terrain != "none")
     files.push_back(t.globe.terrain);
@@ -148,7 +149,7 @@ Status openData(const GlobeOptionsText& globeText, ViewOptions& options) {
   options.dataset = std::shared_ptr<const data::Dataset>(std::move(dataset.value()));
   const data::Dataset& d = *options.dataset;
   options.dataExtent = d.extent();
-  if (options.frame.layers.has(scene::Layer::Volume)) {
+  if (options.frame.layers.has(scene::Layer::Volume) || options.volume.slice) {
     auto loaded = volume::loadVolume(options.dataset, options.volume, options.stream);
     if (!loaded) return loaded.error();
     options.dataExtent = loaded->placement.extent;
@@ -206,6 +207,7 @@ void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
   renderer.setTransferFunction(v.transfer);
   frame.placement = v.placement;
   frame.rayCast = v.rayCast;
+  frame.slice = v.slice;
 }
 
 }  // namespace atmo::app

@@ -34,6 +34,13 @@ Status saveState(const std::string& path, const ViewState& s) {
                   {"format", s.format}};
   j["polar_gap"] = s.polarGap;
   if (!s.iso.empty()) j["isosurfaces"] = {{"surfaces", s.iso}, {"only", s.isoOnly}};
+  if (s.sliceHeight) {
+    json slice = {{"height_m", *s.sliceHeight}, {"opacity", s.sliceOpacity}};
+    if (s.slicePressure) slice["pressure_hpa"] = *s.slicePressure;
+    if (!s.sliceTf.empty()) slice["colormap"] = s.sliceTf;
+    if (!s.sliceRange.empty()) slice["range"] = s.sliceRange;
+    j["slice"] = slice;
+  }
   return io::writeFileAtomic(path, j.dump(2) + "\n");
 }
 
@@ -72,6 +79,14 @@ Result<ViewState> loadState(const std::string& path) {
     s.exaggeration = j.value("vscale", s.exaggeration);
     s.polarGap = j.value("polar_gap", s.polarGap);
     s.layers = j.value("layers", s.layers);
+    if (j.contains("slice")) {
+      const json& slice = j.at("slice");
+      s.sliceHeight = slice.at("height_m").get<double>();
+      if (slice.contains("pressure_hpa")) s.slicePressure = slice.at("pressure_hpa").get<double>();
+      s.sliceOpacity = slice.value("opacity", 1.0);
+      s.sliceTf = slice.value("colormap", std::string());
+      s.sliceRange = slice.value("range", std::string());
+    }
     if (j.contains("isosurfaces")) {
       const json& iso = j.at("isosurfaces");
       s.iso = iso.at("surfaces").get<std::string>();
@@ -119,6 +134,15 @@ void applyState(const ViewState& s, const CLI::App& c, ViewOptionsText& t) {
   if (unset("--polar-gap")) t.volume.polarGap = s.polarGap;
   if (unset("--iso") && !s.iso.empty()) t.volume.iso = s.iso, t.volume.isoGiven = true, filled("--iso");
   if (unset("--iso") && unset("--iso-only")) t.volume.isoOnly = s.isoOnly;
+  if (unset("--slice") && unset("--slice-pressure") && s.sliceHeight) {
+    if (s.slicePressure)
+      t.volume.slicePressure = *s.slicePressure, filled("--slice-pressure");
+    else
+      t.volume.slice = *s.sliceHeight, filled("--slice");
+    if (unset("--slice-tf")) t.volume.sliceTf = s.sliceTf, filled("--slice-tf");
+    if (unset("--slice-range")) t.volume.sliceRange = s.sliceRange, filled("--slice-range");
+    if (unset("--slice-opacity")) t.volume.sliceOpacity = s.sliceOpacity, filled("--slice-opacity");
+  }
 }
 
 }  // namespace atmo::app

@@ -28,6 +28,11 @@ struct ViewState {
   bool polarGap = false;  // --polar-gap: a global grid not closed to the poles
   std::string iso;        // --iso's text (volume::isoListText); empty: none
   bool isoOnly = false;   // --iso-only
+  std::optional<double> sliceHeight;  // --slice; empty: none
+  std::optional<double> slicePressure;  // --slice-pressure (hPa), instead of the height
+  std::string sliceTf;                // --slice-tf (a preset name)
+  std::string sliceRange;             // --slice-range "MIN,MAX"
+  double sliceOpacity = 1.0;          // --slice-opacity
 };
 
 /** Writes @p state atomically as JSON. */

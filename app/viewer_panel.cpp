@@ -303,11 +303,65 @@ bool drawIsoEditor(volume::IsoSettings& iso, const Histogram& histogram,
   return changed;
 }
 
+bool drawSliceEditor(std::optional<volume::Slice>& slice, double bottom, double top,
+                     std::array<double, 2> valid, const volume::PreparedVolume* current) {
+  bool changed = false;
+  bool on = slice.has_value();
+  if (ImGui::Checkbox("Show slice", &on)) {
+    if (on) {
+      volume::Slice s;
+      s.heightMeters = std::clamp(5000.0, bottom, top);
+      s.transfer = volume::TransferFunction::preset("viridis", valid[0], valid[1]).value();
+      slice = s;
+    } else {
+      slice.reset();
+    }
+    changed = true;
+  }
+  if (!slice) return changed;
+  if (slice->pressureHpa) ImGui::Text("At %g hPa (%.0f m)", *slice->pressureHpa, slice->heightMeters);
+  float h = float(slice->heightMeters);
+  if (ImGui::SliderFloat("Height", &h, float(bottom), float(top), "%.0f m")) {
+    slice->heightMeters = std::clamp(double(h), bottom, top);
+    slice->pressureHpa.reset();  // a height now
+    changed = true;
+  }
+  const std::string shown =
+      slice->transfer.colormapName().empty() ? "custom" : slice->transfer.colormapName();
+  if (ImGui::BeginCombo("Slice colours", shown.c_str())) {
+    for (const auto& n : volume::TransferFunction::presetNames())
+      if (ImGui::Selectable(n.c_str(), n == slice->transfer.colormapName())) {
+        slice->transfer.setColormap(n);
+        changed = true;
+      }
+    ImGui::EndCombo();
+  }
+  double range[2] = {slice->transfer.minValue(), slice->transfer.maxValue()};
+  if (ImGui::InputScalarN("Slice range", ImGuiDataType_Double, range, 2, nullptr, nullptr, "%.4g",
+                          ImGuiInputTextFlags_EnterReturnsTrue) &&
+      range[1] > range[0]) {
+    slice->transfer.setRange(range[0], range[1]);
+    changed = true;
+  }
+  if (current != nullptr && ImGui::Button("Slice range 1-99%")) {
+    const auto r = percentileRange(*current, 1.0, 99.0);
+    slice->transfer.setRange(r[0], r[1]);
+    changed = true;
+  }
+  float opacity = float(slice->opacity);
+  if (ImGui::SliderFloat("Slice opacity", &opacity, float(volume::kSliceOpacityLimits.min),
+                         float(volume::kSliceOpacityLimits.max), "%.2f")) {
+    slice->opacity = double(opacity);
+    changed = true;
+  }
+  return changed;
+}
+
 void drawColorBar(const volume::TransferFunction& tf, const std::string& variable,
-                  const std::string& units, float width, float height) {
+                  const std::string& units, float width, float height, float lift) {
   ImDrawList* draw = ImGui::GetForegroundDrawList();
   const float barW = 260.0f, barH = 14.0f;
-  const ImVec2 p0(width - barW - 24.0f, height - 46.0f);
+  const ImVec2 p0(width - barW - 24.0f, height - 46.0f - lift);
   draw->AddRectFilled(ImVec2(p0.x - 8, p0.y - 22), ImVec2(p0.x + barW + 8, p0.y + barH + 22),
                       IM_COL32(0, 0, 0, 150), 4.0f);
   const auto& table = tf.table();

@@ -2,10 +2,12 @@
 // Widgets of the viewer's panel that are more than a line of ImGui: the transfer-function
 // editor (opacity curve over the variable's histogram), the colour bar, file names.
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "atmoglobe/volume/isosurface.hpp"
+#include "atmoglobe/volume/slice.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 
@@ -51,9 +53,18 @@ struct IsoEditorState {
 bool drawIsoEditor(volume::IsoSettings& iso, const Histogram& histogram,
                    const volume::TransferFunction& tf, IsoEditorState& state);
 
-/** A colour bar with the range and units, bottom right of the viewport. */
+/**
+ * The slice editor: on/off, its height within [@p bottom, @p top] metres, its colours (a preset),
+ * range (typed, or the current step's 1-99 %), opacity. @p valid: the default range.
+ * @return true when the slice changed.
+ */
+bool drawSliceEditor(std::optional<volume::Slice>& slice, double bottom, double top,
+                     std::array<double, 2> valid, const volume::PreparedVolume* current);
+
+/** A colour bar with the range and units, bottom right of the viewport, @p lift pixels up. */
 void drawColorBar(const volume::TransferFunction& tf, const std::string& variable,
-                  const std::string& units, float viewportWidth, float viewportHeight);
+                  const std::string& units, float viewportWidth, float viewportHeight,
+                  float lift = 0.0f);
 
 /** "PREFIX-YYYYmmdd-HHMMSS.EXT" in the current folder, with -2, -3 … so nothing is overwritten. */
 std::string uniqueFileName(const std::string& prefix, const std::string& extension);

@@ -170,13 +170,29 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
     else
       drawIsoEditor(frame.rayCast.iso, histogram_, tf_, isoEditor_);
   }
+  if (stream_ && hasTf_ && ImGui::CollapsingHeader("Slice")) {
+    const std::array<double, 2> valid =
+        shown_ ? std::array<double, 2>{shown_->validMin(), shown_->validMax() > shown_->validMin()
+                                                               ? shown_->validMax()
+                                                               : shown_->validMin() + 1.0}
+               : std::array<double, 2>{tf_.minValue(), tf_.maxValue()};
+    drawSliceEditor(frame.slice, frame.placement.bottomMeters, frame.placement.topMeters, valid,
+                    shown_.get());
+  }
   if (ImGui::CollapsingHeader("Rendering")) panelRendering(frame);
   if (ImGui::CollapsingHeader("Layers")) panelLayers(frame);
   if (ImGui::CollapsingHeader("Stats")) panelStats(renderer, gl);
   ImGui::End();
 
-  if (hasTf_ && frame.layers.has(scene::Layer::Volume))
-    drawColorBar(tf_, variable_, units_, io.DisplaySize.x, io.DisplaySize.y);
+  const bool volumeBar = hasTf_ && frame.layers.has(scene::Layer::Volume);
+  if (volumeBar) drawColorBar(tf_, variable_, units_, io.DisplaySize.x, io.DisplaySize.y);
+  if (frame.slice)
+    drawColorBar(frame.slice->transfer,
+                 frame.slice->pressureHpa
+                     ? fmt::format("{} at {:g} hPa", variable_, *frame.slice->pressureHpa)
+                     : fmt::format("{} at {:.0f} m", variable_, frame.slice->heightMeters),
+                 units_,
+                 io.DisplaySize.x, io.DisplaySize.y, volumeBar ? 64.0f : 0.0f);
 }
 
 void ViewerSession::panelData() {
@@ -426,6 +442,13 @@ ViewState ViewerSession::state(const geo::LookAt& lookAt, const scene::FrameSett
   s.polarGap = !closePoles_;
   s.iso = volume::isoListText(frame.rayCast.iso.surfaces);
   s.isoOnly = !frame.rayCast.iso.showVolume;
+  if (frame.slice) {
+    s.sliceHeight = frame.slice->heightMeters;
+    s.slicePressure = frame.slice->pressureHpa;
+    s.sliceTf = frame.slice->transfer.colormapName();
+    s.sliceRange = fmt::format("{},{}", frame.slice->transfer.minValue(), frame.slice->transfer.maxValue());
+    s.sliceOpacity = frame.slice->opacity;
+  }
   return s;
 }
 

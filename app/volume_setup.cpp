@@ -44,6 +44,19 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
                            volume::kMaxIsoSurfaces, fmt::join(volume::isoColorNames(), ", ")))
       ->each([&t](const std::string&) { t.isoGiven = true; });
   c.add_flag("--iso-only", t.isoOnly, "Draw the --iso surfaces without the volume");
+  c.add_option("--slice", t.slice,
+               "A horizontal slice of the variable at HEIGHT_M metres above sea level, drawn at "
+               "R + h*k with the globe (also without the volume layer)");
+  c.add_option("--slice-pressure", t.slicePressure,
+               "A slice at a pressure level in hPa, for data on pressure levels (at the level's "
+               "standard-atmosphere altitude, where the data's levels are)");
+  c.add_option("--slice-tf", t.sliceTf, "The slice's colours: a preset or FILE.json (default viridis)");
+  c.add_option("--slice-range", t.sliceRange,
+               "MIN,MAX of the slice's colours (default: the step's valid range)");
+  c.add_option("--slice-opacity", t.sliceOpacity,
+               fmt::format("The slice's opacity ({}..{})", volume::kSliceOpacityLimits.min,
+                           volume::kSliceOpacityLimits.max))
+      ->capture_default_str();
   c.add_flag("--polar-gap", t.polarGap,
              "Show the gap between a global grid's last latitude row and the pole as it is "
              "(default: closed to the pole by the ring mean of that row)");
@@ -73,6 +86,31 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
     r.rayCast.iso.surfaces = std::move(iso.value());
   }
   r.rayCast.iso.showVolume = !t.isoOnly;
+  if (!std::isnan(t.slice) && !std::isnan(t.slicePressure))
+    return makeUsageError("--slice, --slice-pressure: expected one of them");
+  if (!std::isnan(t.slice) || !std::isnan(t.slicePressure)) {
+    if (!std::isnan(t.slice) && !std::isfinite(t.slice))
+      return makeUsageError(fmt::format("--slice {}: expected a height in metres", t.slice));
+    if (!std::isnan(t.slicePressure) && !(t.slicePressure > 0.0 && t.slicePressure <= 1100.0))
+      return makeUsageError(
+          fmt::format("--slice-pressure {}: expected a pressure in hPa, 0 < p <= 1100", t.slicePressure));
+    volume::SliceRequest slice;
+    slice.heightMeters = t.slice;
+    if (!std::isnan(t.slicePressure)) slice.pressureHpa = t.slicePressure;
+    slice.opacity = t.sliceOpacity;
+    (isTransferFile(t.sliceTf) ? slice.transfer.file : slice.transfer.preset) = t.sliceTf;
+    if (!t.sliceRange.empty()) {
+      auto v = parseNumberList("--slice-range", t.sliceRange, 2, "MIN,MAX with MIN < MAX");
+      if (!v) return v.error();
+      if (!((*v)[0] < (*v)[1]))
+        return makeUsageError(fmt::format("--slice-range '{}': expected MIN < MAX", t.sliceRange));
+      slice.transfer.range = volume::ValueRange{(*v)[0], (*v)[1]};
+    }
+    r.slice = slice;
+  } else if (!t.sliceTf.empty() || !t.sliceRange.empty() || t.sliceOpacity != 1.0) {
+    return makeUsageError(
+        "--slice-tf, --slice-range, --slice-opacity: expected --slice HEIGHT_M or --slice-pressure HPA too");
+  }
   if (auto s = r.rayCast.validate(); !s) return s.error();
   if (!t.range.empty()) {
     auto v = parseNumberList("--range", t.range, 2, "MIN,MAX with MIN < MAX");

@@ -2,6 +2,7 @@
 // The volume's command-line options (render, view, bench) and their one parse into the engine's
 // typed request (volume/volume_source.hpp): each value is checked here, once, at the edge.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <string>
 
 #include "atmoglobe/core/result.hpp"
@@ -30,6 +31,11 @@ struct VolumeOptionsText {
   std::string iso;        // --iso "V[:COLOR[:OPACITY]],..."
   bool isoGiven = false;  // --iso was given (so '' is an error, not "none")
   bool isoOnly = false;   // --iso-only
+  double slice = std::nan("");  // --slice HEIGHT_M; NaN: none
+  double slicePressure = std::nan("");  // --slice-pressure HPA; NaN: none
+  std::string sliceTf;          // --slice-tf
+  std::string sliceRange;       // --slice-range MIN,MAX
+  double sliceOpacity = 1.0;    // --slice-opacity
 };
 
 void addVolumeOptions(CLI::App& command, VolumeOptionsText& text);

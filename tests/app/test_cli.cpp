@@ -85,6 +85,12 @@ TEST_CASE("bad options: one line naming the option, exit 2", "[cli][errors]") {
       {"render --iso abc --out " + png.string(), "abc"},
       {"render --iso-only --out " + png.string(), "--iso-only"},
       {"render --iso 1 --method paper --out " + png.string(), "adaptive"},
+      {"render --grid 20x20x5 --slice 30000 --out " + png.string(), "--slice 30000"},
+      {"render --grid 20x20x5 --slice 5000 --slice-opacity 0 --out " + png.string(),
+       "--slice-opacity"},
+      {"render --slice-tf magma --out " + png.string(), "--slice"},
+      {"render --slice 5000 --slice-range 5,1 --out " + png.string(), "--slice-range"},
+      {"render --grid 20x20x5 --slice 5000 --slice-tf nosuch --out " + png.string(), "--slice-tf"},
   };
   for (const auto& c : cases) {
     const Run r = run(c.args);
@@ -633,6 +639,34 @@ TEST_CASE("isosurfaces from the command line and from a state file", "[cli][iso]
   CHECK(bad.err.find(state.string()) != std::string::npos);
   CHECK(bad.err.find("mauve") != std::string::npos);
   CHECK_FALSE(fs::exists(scratch() / "never_iso.png"));
+}
+
+TEST_CASE("a slice from the command line and from a state file", "[cli][slice]") {
+  const std::string common =
+      "--grid 64x64x16 --size 320x180 --time 24 --vscale 15 --camera=-74.3,32.0,1000,-10,-32 "
+      "--layers globe,coastlines --log-level warn";
+  const fs::path none = scratch() / "slice_none.png", cli = scratch() / "slice_cli.png",
+                 fromState = scratch() / "slice_state.png";
+  REQUIRE(run("render " + common + " --out " + none.string()).code == 0);
+  const Run r = run("render " + common +
+                    " --slice 5000 --slice-tf magma --slice-range 0,0.002 --slice-opacity 0.8 --out " +
+                    cli.string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  // Without the volume layer the slice is drawn alone, over the globe.
+  CHECK(differingPixels(image(none), image(cli), 0, 320, 0, 180) > 2000);
+  const fs::path state = scratch() / "slice_state.json";
+  std::ofstream(state) << R"({"format": "atmoglobe view state", "version": 1,
+    "data": "synthetic:isabel", "grid": "64x64x16", "time": 24, "vscale": 15,
+    "layers": "globe,coastlines",
+    "camera": {"lon_deg": -74.3, "lat_deg": 32.0, "range_km": 1000, "heading_deg": -10,
+               "pitch_deg": -32},
+    "slice": {"height_m": 5000, "opacity": 0.8, "colormap": "magma", "range": "0,0.002"}})";
+  const Run s = run("render --state " + state.string() + " --size 320x180 --out " +
+                    fromState.string() + " --log-level warn");
+  INFO(s.err);
+  REQUIRE(s.code == 0);
+  CHECK(differingPixels(image(cli), image(fromState), 0, 320, 0, 180) == 0);
 }
 
 TEST_CASE("the user guide's shipped state renders", "[cli][state]") {
