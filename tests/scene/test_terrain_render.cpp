@@ -12,6 +12,7 @@
 #include "atmoglobe/globe/sphere_pass.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 #include "headless.hpp"
+#include "scene_renderer.hpp"
 
 using namespace atmo;
 
@@ -19,14 +20,7 @@ namespace {
 
 constexpr int kW = 160, kH = 100;
 
-scene::Renderer& renderer() {
-  static std::unique_ptr<scene::Renderer> r = [] {
-    auto created = scene::Renderer::create(test::device(), test::shaders());
-    if (!created) FAIL(created.error().message);
-    return std::move(created.value());
-  }();
-  return *r;
-}
+using test::renderer;
 
 // A uniform volume: every voxel 1 (one corner voxel 0 so the value range is 0…1), drawn with a
 // constant, light opacity so no ray saturates and optical depth is proportional to path length.

@@ -25,6 +25,7 @@
 #include "atmoglobe/data/isabel.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 #include "headless.hpp"
+#include "scene_renderer.hpp"
 
 using namespace atmo;
 
@@ -98,14 +99,7 @@ Built build(const IsoCase& c) {
   return b;
 }
 
-scene::Renderer& renderer() {
-  static std::unique_ptr<scene::Renderer> r = [] {
-    auto made = scene::Renderer::create(test::device(), test::shaders());
-    if (!made) FAIL(made.error().message);
-    return std::move(made.value());
-  }();
-  return *r;
-}
+using test::renderer;
 
 volume::IsoSettings isoOf(const IsoCase& c) {
   volume::IsoSettings iso;

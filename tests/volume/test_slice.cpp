@@ -13,6 +13,7 @@
 #include "atmoglobe/scene/renderer.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
 #include "headless.hpp"
+#include "scene_renderer.hpp"
 
 using namespace atmo;
 
@@ -22,11 +23,7 @@ constexpr int kWidth = 128, kHeight = 96;
 
 reference::ImageError compareWithReference(const volume::LoadedVolume& v, double k,
                                            const geo::LookAt& look) {
-  static std::unique_ptr<scene::Renderer> renderer = [] {
-    auto r = scene::Renderer::create(test::device(), test::shaders());
-    if (!r) FAIL(r.error().message);
-    return std::move(r.value());
-  }();
+  scene::Renderer* renderer = &test::renderer();
   renderer->setVolume(v.steps, v.format, v.placement.extent.isGlobal());
   renderer->setTransferFunction(v.transfer);
   const geo::Camera camera =

@@ -18,6 +18,7 @@
 #include "atmoglobe/scene/renderer.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
 #include "headless.hpp"
+#include "scene_renderer.hpp"
 
 using namespace atmo;
 
@@ -34,14 +35,7 @@ struct Field {
   volume::TransferFunction transfer;
 };
 
-scene::Renderer& renderer() {
-  static std::unique_ptr<scene::Renderer> r = [] {
-    auto made = scene::Renderer::create(test::device(), test::shaders());
-    if (!made) FAIL(made.error().message);
-    return std::move(made.value());
-  }();
-  return *r;
-}
+using test::renderer;
 
 struct Outcome {
   io::Image gpu, reference;
