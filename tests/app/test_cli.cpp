@@ -91,6 +91,8 @@ TEST_CASE("bad options: one line naming the option, exit 2", "[cli][errors]") {
       {"render --slice-tf magma --out " + png.string(), "--slice"},
       {"render --slice 5000 --slice-range 5,1 --out " + png.string(), "--slice-range"},
       {"render --grid 20x20x5 --slice 5000 --slice-tf nosuch --out " + png.string(), "--slice-tf"},
+      {"render --grid 20x20x5 --slice-pressure 500 --out " + png.string(), "not pressure"},
+      {"render --slice 5000 --slice-pressure 500 --out " + png.string(), "one of them"},
   };
   for (const auto& c : cases) {
     const Run r = run(c.args);
