@@ -671,6 +671,26 @@ TEST_CASE("a slice from the command line and from a state file", "[cli][slice]")
   CHECK(differingPixels(image(cli), image(fromState), 0, 320, 0, 180) == 0);
 }
 
+TEST_CASE("the viewer saves its isosurfaces and slice in the state file", "[cli][window][state]") {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0')
+    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  const fs::path state = scratch() / "viewer_iso_slice.json";
+  const Run r = run("view --grid 40x40x10 --size 320x180 --iso 0.0001:orange:0.5 --iso-only "
+                    "--slice 5000 --slice-tf magma --slice-range 0,0.002 --slice-opacity 0.7 "
+                    "--frames 2 --save-state " + state.string() + " --log-level warn");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(slurp(state));
+  CHECK(j.at("isosurfaces").at("surfaces").get<std::string>() == "0.0001:#f28e2b:0.5");
+  CHECK(j.at("isosurfaces").at("only").get<bool>());
+  const auto& slice = j.at("slice");
+  CHECK(slice.at("height_m").get<double>() == 5000.0);
+  CHECK(slice.at("opacity").get<double>() == Approx(0.7));
+  CHECK(slice.at("colormap").get<std::string>() == "magma");
+  CHECK(slice.at("range").get<std::string>() == "0,0.002");
+}
+
 TEST_CASE("the user guide's shipped state renders", "[cli][state]") {
   const fs::path png = scratch() / "guide.png";
   const Run r = run("render --state " + std::string(ATMO_SOURCE_DIR) +
