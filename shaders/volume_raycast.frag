@@ -423,26 +423,30 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
 // classifyIndex() with the trilinear weights in float: a texture unit's linear filter holds
 // its weights to a few bits (8 on common GPUs), 1/256 of a cell, too coarse for a surface
 // placed to 1e-4 of one. Eight fetches: only where a surface is refined or shaded.
-vec2 exactIndex(vec3 index) {
+// The grid point at integer index i (longitude wrapping or clamped, the rest clamped),
+// classified as classifyIndex() classifies: (transfer coordinate, validity).
+vec2 gridPoint(ivec3 i) {
     ivec3 size = ivec3(uTexSize);
+    i.x = uGlobal != 0 ? (i.x % size.x + size.x) % size.x : clamp(i.x, 0, size.x - 1);
+    i.yz = clamp(i.yz, ivec2(0), size.yz - 1);
+    vec2 sv = texelFetch(uVolume, i, 0).rg;
+#ifdef TIME_BLEND
+    sv = mix(sv, texelFetch(uVolumeNext, i, 0).rg, uTimeFraction);
+#endif
+    float value = uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r;
+    return vec2(transferCoordinate(value, uTfMin, uTfMax), sv.g);
+}
+
+vec2 exactIndex(vec3 index) {
     vec3 base = floor(index);
     vec3 w = index - base;
-    ivec3 i0 = ivec3(base);
     vec2 sum = vec2(0.0);
     for (int c = 0; c < 8; ++c) {
         ivec3 o = ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
-        ivec3 i = i0 + o;
-        i.x = uGlobal != 0 ? (i.x % size.x + size.x) % size.x : clamp(i.x, 0, size.x - 1);
-        i.yz = clamp(i.yz, ivec2(0), size.yz - 1);
         vec3 f = mix(1.0 - w, w, vec3(o));
-        vec2 sv = texelFetch(uVolume, i, 0).rg;
-#ifdef TIME_BLEND
-        sv = mix(sv, texelFetch(uVolumeNext, i, 0).rg, uTimeFraction);
-#endif
-        sum += f.x * f.y * f.z * sv;
+        sum += f.x * f.y * f.z * gridPoint(ivec3(base) + o);  // the classification is linear
     }
-    float value = uNormalized != 0 ? uNormMin + sum.r * uNormRange : sum.r;
-    return vec2(transferCoordinate(value, uTfMin, uTfMax), sum.g);
+    return sum;
 }
 
 vec2 valueOnRay(Ray ray, float t, out VolumePoint pt, out vec3 index) {
@@ -564,18 +568,8 @@ float refineHit(Ray ray, float t0, float t1, float x, float tol, bool filtered, 
 
 // The classified values at the eight corners of the cell at `base` (integer index).
 void cellCorners(vec3 base, out float corners[8]) {
-    ivec3 size = ivec3(uTexSize);
-    for (int c = 0; c < 8; ++c) {
-        ivec3 i = ivec3(base) + ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
-        i.x = uGlobal != 0 ? (i.x % size.x + size.x) % size.x : clamp(i.x, 0, size.x - 1);
-        i.yz = clamp(i.yz, ivec2(0), size.yz - 1);
-        vec2 sv = texelFetch(uVolume, i, 0).rg;
-#ifdef TIME_BLEND
-        sv = mix(sv, texelFetch(uVolumeNext, i, 0).rg, uTimeFraction);
-#endif
-        float value = uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r;
-        corners[c] = transferCoordinate(value, uTfMin, uTfMax);
-    }
+    for (int c = 0; c < 8; ++c)
+        corners[c] = gridPoint(ivec3(base) + ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1)).x;
 }
 
 float trilinear(float corners[8], vec3 w) {

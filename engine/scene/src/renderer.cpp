@@ -68,6 +68,18 @@ Status Renderer::resize(int width, int height) {
   return Ok{};
 }
 
+namespace {
+
+// Whether two sets of surfaces skip the same bricks: the same values, the volume shown or not.
+bool sameSkipping(const volume::IsoSettings& a, const volume::IsoSettings& b) {
+  if (a.showVolume != b.showVolume || a.surfaces.size() != b.surfaces.size()) return false;
+  for (std::size_t i = 0; i < a.surfaces.size(); ++i)
+    if (a.surfaces[i].value != b.surfaces[i].value) return false;
+  return true;
+}
+
+}  // namespace
+
 Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings) {
   if (auto s = resize(camera.widthPx(), camera.heightPx()); !s) return s;
   cameraBlock_.update(camera);
@@ -77,8 +89,9 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   volumeDrawn_ = settings.layers.has(Layer::Volume) && volume_ && tf_;
   if (volumeDrawn_) {
     rayCaster_.setPlacement(settings.placement);
-    // The skip flags follow the surfaces (a brick holding an iso value is not empty).
-    if (!(settings.rayCast.iso == skippingIso_)) {
+    // The skip flags follow the surfaces' values (a brick holding one is not empty), not
+    // their colours.
+    if (!sameSkipping(settings.rayCast.iso, skippingIso_)) {
       skippingIso_ = settings.rayCast.iso;
       volumeTexture_.updateSkipping(*volume_, *tf_, skippingIso_);
     }

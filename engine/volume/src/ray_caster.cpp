@@ -64,8 +64,8 @@ enum Variant : unsigned {
   kIso = 1u << 7,
 };
 
-Result<gl::Program*> RayCaster::raycastProgram(unsigned variant) {
-  if (auto it = raycast_.find(variant); it != raycast_.end()) return &it->second;
+// The #defines of a set of variant flags.
+std::vector<std::string> definesOf(unsigned variant) {
   std::vector<std::string> defines;
   const std::pair<Variant, const char*> names[] = {
       {kPaper, "PAPER"},           {kSkipping, "SKIPPING"},       {kPreintegrated, "PREINTEGRATED"},
@@ -73,7 +73,21 @@ Result<gl::Program*> RayCaster::raycastProgram(unsigned variant) {
       {kNoFaces, "NO_FACES"},      {kIso, "ISO"}};
   for (const auto& [flag, name] : names)
     if (variant & flag) defines.push_back(name);
-  auto program = shaders_.graphics("scene_fullscreen.vert", "volume_raycast.frag", defines);
+  return defines;
+}
+
+// A transfer function's table as RGBA texels; @p opaque: every alpha 1 (colours only).
+std::vector<float> tableTexels(const TransferFunction& tf, bool opaque) {
+  std::vector<float> texels;
+  texels.reserve(TransferFunction::kEntries * 4);
+  for (const auto& e : tf.table()) texels.insert(texels.end(), {e.x, e.y, e.z, opaque ? 1.0f : e.w});
+  return texels;
+}
+
+Result<gl::Program*> RayCaster::raycastProgram(unsigned variant) {
+  if (auto it = raycast_.find(variant); it != raycast_.end()) return &it->second;
+  auto program =
+      shaders_.graphics("scene_fullscreen.vert", "volume_raycast.frag", definesOf(variant));
   if (!program) return program.error();
   return &raycast_.emplace(variant, std::move(program.value())).first->second;
 }
@@ -197,10 +211,7 @@ void RayCaster::setPlacement(const VolumePlacement& p) {
 
 void RayCaster::setTransferFunction(const TransferFunction& tf, bool wait) {
   tf_ = tf;
-  std::vector<float> texels;
-  texels.reserve(TransferFunction::kEntries * 4);
-  for (const auto& e : tf.table()) texels.insert(texels.end(), {e.x, e.y, e.z, e.w});
-  transfer_.uploadFloat(texels, 4);
+  transfer_.uploadFloat(tableTexels(tf, false), 4);
   // The pre-integrated segments, for one voxel length (a vertical step through one layer; the
   // march scales it to others).
   if (wait) {
@@ -437,19 +448,20 @@ Status RayCaster::renderSlice(gl::Device& device, const geo::Camera& camera,
       (texture.fraction() > 0.0 ? kTimeBlend : 0u) | (anyNonUniform ? kNonUniform : 0u);
   auto found = slice_.find(variant);
   if (found == slice_.end()) {
-    std::vector<std::string> defines;
-    if (variant & kTimeBlend) defines.push_back("TIME_BLEND");
-    if (variant & kNonUniform) defines.push_back("NON_UNIFORM");
-    auto program = shaders_.graphics("scene_fullscreen.vert", "volume_slice.frag", defines);
+    auto program =
+        shaders_.graphics("scene_fullscreen.vert", "volume_slice.frag", definesOf(variant));
     if (!program) return program.error();
     found = slice_.emplace(variant, std::move(program.value())).first;
   }
-  if (sliceTransfer_.name() == 0)
+  // Its colours, uploaded when they change (not every frame).
+  if (sliceTransfer_.name() == 0) {
     sliceTransfer_ = gl::Texture::create1D(gl::Format::RGBA32F, TransferFunction::kEntries);
-  std::vector<float> texels;
-  texels.reserve(TransferFunction::kEntries * 4);
-  for (const auto& e : slice.transfer.table()) texels.insert(texels.end(), {e.x, e.y, e.z, 1.0f});
-  sliceTransfer_.uploadFloat(texels, 4);
+    sliceTable_.clear();
+  }
+  if (slice.transfer.table() != sliceTable_) {
+    sliceTable_ = slice.transfer.table();
+    sliceTransfer_.uploadFloat(tableTexels(slice.transfer, true), 4);
+  }
   buildMeshes(exaggeration);  // the march's frame (VolumeBlock) is at the whole mesh's origin
   gl::Program& program = found->second;
   program.use();

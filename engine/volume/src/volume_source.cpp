@@ -246,23 +246,20 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
   out.rayCast = r.rayCast;
   if (r.slice) {
     const VolumePlacement& p = out.placement;
-    double height = r.slice->heightMeters;
-    if (r.slice->pressureHpa) {
-      if (d.verticalKind() != data::VerticalKind::Pressure)
-        return makeUsageError(fmt::format(
-            "--slice-pressure {}: {}'s vertical axis is {}, not pressure; expected --slice "
-            "HEIGHT_M",
-            *r.slice->pressureHpa, d.source(), data::toString(d.verticalKind())));
-      height = data::pressureToAltitude(*r.slice->pressureHpa * 100.0);
-      if (!(height >= p.bottomMeters && height <= p.topMeters))
-        return makeUsageError(fmt::format(
-            "--slice-pressure {}: expected a level within the data's (it lies at {:.0f} m, the "
-            "data at {:.0f} .. {:.0f} m)",
-            *r.slice->pressureHpa, height, p.bottomMeters, p.topMeters));
-    }
+    const auto& pressure = r.slice->pressureHpa;
+    if (pressure && d.verticalKind() != data::VerticalKind::Pressure)
+      return makeUsageError(fmt::format(
+          "--slice-pressure {}: {}'s vertical axis is {}, not pressure; expected --slice HEIGHT_M",
+          *pressure, d.source(), data::toString(d.verticalKind())));
+    const double height =
+        pressure ? data::pressureToAltitude(*pressure * 100.0) : r.slice->heightMeters;
     if (!(height >= p.bottomMeters && height <= p.topMeters))
-      return makeUsageError(fmt::format("--slice {}: expected a height within the data's {} .. {} m",
-                                        height, p.bottomMeters, p.topMeters));
+      return makeUsageError(
+          pressure ? fmt::format("--slice-pressure {}: expected a level within the data's (it "
+                                 "lies at {:.0f} m, the data at {:.0f} .. {:.0f} m)",
+                                 *pressure, height, p.bottomMeters, p.topMeters)
+                   : fmt::format("--slice {}: expected a height within the data's {} .. {} m",
+                                 height, p.bottomMeters, p.topMeters));
     if (!kSliceOpacityLimits.contains(r.slice->opacity))
       return makeUsageError(fmt::format("--slice-opacity {}: expected {} .. {}", r.slice->opacity,
                                         kSliceOpacityLimits.min, kSliceOpacityLimits.max));

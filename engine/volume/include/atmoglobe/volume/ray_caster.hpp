@@ -107,6 +107,7 @@ class RayCaster {
   gl::Program bounds_, cartesian_;
   std::map<unsigned, gl::Program> slice_;  // by variant flags (TIME_BLEND, NON_UNIFORM)
   gl::Texture sliceTransfer_;
+  std::vector<glm::vec4> sliceTable_;  // the table sliceTransfer_ holds
   std::map<unsigned, gl::Program> raycast_;  // by variant flags
   VolumePlacement placement_;
   bool hasPlacement_ = false;
