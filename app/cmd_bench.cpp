@@ -70,14 +70,20 @@ std::vector<ExtraField> extraFields(const ViewOptions& options, bool quick) {
   return out;
 }
 
+// The exploration views of a field at --vscales (or the suite's own k).
+std::vector<bench::View> explorationViewsFor(const BenchCommand& cmd,
+                                             const volume::VolumePlacement& placement) {
+  return bench::explorationViews(
+      placement,
+      cmd.exaggerations.empty() ? bench::explorationExaggerations(cmd.quick) : cmd.exaggerations,
+      cmd.quick);
+}
+
 // The exploration suite's workloads on one field: one per transfer function.
 Status addExploration(const BenchCommand& cmd, const std::string& tag, const std::string& name,
                       std::shared_ptr<const volume::LoadedVolume> field,
                       const std::vector<bench::Configuration>& configs, bench::Protocol& p) {
-  const auto views = bench::explorationViews(
-      field->placement,
-      cmd.exaggerations.empty() ? bench::explorationExaggerations(cmd.quick) : cmd.exaggerations,
-      cmd.quick);
+  const auto views = explorationViewsFor(cmd, field->placement);
   // Quick: the sharp transfer function alone, where methods differ.
   const std::vector<std::string> transfers =
       cmd.quick ? std::vector<std::string>{"sharp"} : bench::kExplorationTransfers;
@@ -191,11 +197,7 @@ Result<bench::Protocol> protocolFor(const BenchCommand& cmd,
                       field,
                       "default",
                       field->transfer,
-                      bench::explorationViews(field->placement,
-                                              cmd.exaggerations.empty()
-                                                  ? bench::explorationExaggerations(cmd.quick)
-                                                  : cmd.exaggerations,
-                                              cmd.quick),
+                      explorationViewsFor(cmd, field->placement),
                       isoConfigs};
     w.iso = field->rayCast.iso.empty() ? bench::workloadIso(field->variable, field->transfer)
                                        : field->rayCast.iso.surfaces;

@@ -119,11 +119,18 @@ class Marcher {
  private:
   // The value at a point of the slice's sphere, when it lies on the data and is valid.
   bool sliceValue(const dvec3& p, double& value) const {
-    double rho, lat, validity;
+    double rho, lat;
     const dvec3 q = uvs(p, rho, lat);
     if (q.x < 0.0 || q.x > 1.0 || q.y < 0.0 || q.y > 1.0) return false;
+    value = clampedValue(q);
+    return std::isfinite(value);
+  }
+
+  // The value at normalised coordinates clamped onto the data (NaN where missing).
+  double clampedValue(const dvec3& q) const {
+    double value, validity;
     sample(glm::clamp(q, dvec3(0.0), dvec3(1.0)), value, validity);
-    return validity >= 0.5;
+    return validity >= 0.5 ? value : std::numeric_limits<double>::quiet_NaN();
   }
 
   // Normalised (u, v, s) of a scene point (double, Eq. 2 and 3 in atan2 form).
@@ -258,14 +265,6 @@ class Marcher {
     return r;
   }
 
-  double wallValue(const dvec3& o, const dvec3& d, double t) const {
-    double rho, lat;
-    const dvec3 q = glm::clamp(uvs(o + t * d, rho, lat), dvec3(0.0), dvec3(1.0));
-    double value, validity;
-    sample(q, value, validity);
-    return validity >= 0.5 ? value : std::numeric_limits<double>::quiet_NaN();
-  }
-
   void march(const dvec3& o, const dvec3& d, const Interval& part, glm::dvec4& acc,
              IsoHit* first) const {
     double t = part.t0;
@@ -286,7 +285,8 @@ class Marcher {
         // The value on the wall itself: the cut's coordinates clamped onto it (the cut may
         // round to just outside, where the value would read as missing and a surface
         // reaching the wall would lose its last sliver).
-        const double atCut = wallValue(o, d, cut);
+        double rho, lat;
+        const double atCut = clampedValue(uvs(o + cut * d, rho, lat));
         integrateStep(o, d, t, cut, a.value, atCut, acc, first);
         integrateStep(o, d, cut, t1, atCut, b.value, acc, first);
       } else if (!s_.iso.empty() && a.in) {
@@ -485,19 +485,26 @@ ProbeValue Probe::at(double longitudeRadians, double latitudeRadians, double hei
   return impl_->marcher.probe(longitudeRadians, latitudeRadians, heightMeters);
 }
 
+// @p each(x, y, origin, direction) for every pixel of the camera's viewport, on all cores.
+template <typename Each>
+void forEachPixel(const geo::Camera& camera, const Each& each) {
+  const int w = camera.widthPx(), h = camera.heightPx();
+  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y != rows.end(); ++y)
+      for (int x = 0; x < w; ++x)
+        each(x, y, camera.positionMeters(), camera.rayDirection(x + 0.5, y + 0.5));
+  });
+}
+
 // Every pixel of the camera's viewport from @p shade(origin, direction), on all cores.
 template <typename Shade>
 io::Image renderPixels(const geo::Camera& camera, const Shade& shade) {
-  const int w = camera.widthPx(), h = camera.heightPx();
-  io::Image image(w, h);
-  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
-    for (int y = rows.begin(); y != rows.end(); ++y)
-      for (int x = 0; x < w; ++x) {
-        const dvec3 c = shade(camera.positionMeters(), camera.rayDirection(x + 0.5, y + 0.5));
-        std::uint8_t* px = image.at(x, y);
-        for (int i = 0; i < 3; ++i) px[i] = io::srgbByte(c[i]);
-        px[3] = 255;
-      }
+  io::Image image(camera.widthPx(), camera.heightPx());
+  forEachPixel(camera, [&](int x, int y, const dvec3& o, const dvec3& d) {
+    const dvec3 c = shade(o, d);
+    std::uint8_t* px = image.at(x, y);
+    for (int i = 0; i < 3; ++i) px[i] = io::srgbByte(c[i]);
+    px[3] = 255;
   });
   return image;
 }
@@ -514,13 +521,10 @@ std::vector<IsoHit> firstIsoHits(const geo::Camera& camera, const ReferenceScene
                                  double exaggeration, const ReferenceOptions& options) {
   assert(exaggeration > 0.0);
   const Marcher marcher(scene, exaggeration, options);
-  const int w = camera.widthPx(), h = camera.heightPx();
-  std::vector<IsoHit> hits(std::size_t(w) * std::size_t(h));
-  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
-    for (int y = rows.begin(); y != rows.end(); ++y)
-      for (int x = 0; x < w; ++x)
-        marcher.shade(camera.positionMeters(), camera.rayDirection(x + 0.5, y + 0.5),
-                      &hits[std::size_t(y) * std::size_t(w) + std::size_t(x)]);
+  const auto w = std::size_t(camera.widthPx());
+  std::vector<IsoHit> hits(w * std::size_t(camera.heightPx()));
+  forEachPixel(camera, [&](int x, int y, const dvec3& o, const dvec3& d) {
+    marcher.shade(o, d, &hits[std::size_t(y) * w + std::size_t(x)]);
   });
   return hits;
 }
