@@ -135,6 +135,7 @@ std::vector<std::string> inputFiles(const ViewOptionsText& t) {
   files.push_back(t.statePath);
   if (isTransferFile(t.volume.transfer)) files.push_back(t.volume.transfer);
   if (isTransferFile(t.volume.sliceTf)) files.push_back(t.volume.sliceTf);
+  if (isTransferFile(t.volume.sectionTf)) files.push_back(t.volume.sectionTf);
   files.push_back(t.globe.overlay);
   if (t.globe.terrain != "etopo20" && t.globe.terrain != "etopo5" && t.globe.terrain != "none")
     files.push_back(t.globe.terrain);
@@ -149,7 +150,8 @@ Status openData(const GlobeOptionsText& globeText, ViewOptions& options) {
   options.dataset = std::shared_ptr<const data::Dataset>(std::move(dataset.value()));
   const data::Dataset& d = *options.dataset;
   options.dataExtent = d.extent();
-  if (options.frame.layers.has(scene::Layer::Volume) || options.volume.slice) {
+  if (options.frame.layers.has(scene::Layer::Volume) || options.volume.slice ||
+      options.volume.section) {
     auto loaded = volume::loadVolume(options.dataset, options.volume, options.stream);
     if (!loaded) return loaded.error();
     options.dataExtent = loaded->placement.extent;
@@ -208,6 +210,7 @@ void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
   frame.placement = v.placement;
   frame.rayCast = v.rayCast;
   frame.slice = v.slice;
+  frame.section = v.section;
 }
 
 }  // namespace atmo::app

@@ -57,10 +57,44 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
                fmt::format("The slice's opacity ({}..{})", volume::kSliceOpacityLimits.min,
                            volume::kSliceOpacityLimits.max))
       ->capture_default_str();
+  c.add_option("--section", t.section,
+               fmt::format("A vertical section along great-circle segments, drawn as a curtain "
+                           "from the bottom to the top of the data: \"LON,LAT;LON,LAT;...\" "
+                           "(2 to {} points, degrees)",
+                           volume::kMaxSectionPoints));
+  c.add_option("--section-tf", t.sectionTf,
+               "The section's colours: a preset or FILE.json (default viridis)");
+  c.add_option("--section-range", t.sectionRange,
+               "MIN,MAX of the section's colours (default: the step's valid range)");
   c.add_flag("--polar-gap", t.polarGap,
              "Show the gap between a global grid's last latitude row and the pole as it is "
              "(default: closed to the pole by the ring mean of that row)");
 }
+
+namespace {
+
+// "MIN,MAX" with MIN < MAX for @p option; empty text: none asked for.
+Result<std::optional<volume::ValueRange>> parseRange(const std::string& option,
+                                                     const std::string& text) {
+  if (text.empty()) return std::optional<volume::ValueRange>{};
+  auto v = parseNumberList(option, text, 2, "MIN,MAX with MIN < MAX");
+  if (!v) return makeUsageError(v.error().message);
+  if (!((*v)[0] < (*v)[1]))
+    return makeUsageError(fmt::format("{} '{}': expected MIN < MAX", option, text));
+  return std::optional<volume::ValueRange>{volume::ValueRange{(*v)[0], (*v)[1]}};
+}
+
+// A surface's colours: a preset or FILE.json, and its range.
+Status parseColours(const std::string& tf, const std::string& rangeOption, const std::string& range,
+                    volume::TransferRequest& out) {
+  (isTransferFile(tf) ? out.file : out.preset) = tf;
+  auto r = parseRange(rangeOption, range);
+  if (!r) return r.error();
+  out.range = r.value();
+  return Ok{};
+}
+
+}  // namespace
 
 Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
   volume::VolumeRequest r;
@@ -98,27 +132,33 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
     slice.heightMeters = t.slice;
     if (!std::isnan(t.slicePressure)) slice.pressureHpa = t.slicePressure;
     slice.opacity = t.sliceOpacity;
-    (isTransferFile(t.sliceTf) ? slice.transfer.file : slice.transfer.preset) = t.sliceTf;
-    if (!t.sliceRange.empty()) {
-      auto v = parseNumberList("--slice-range", t.sliceRange, 2, "MIN,MAX with MIN < MAX");
-      if (!v) return v.error();
-      if (!((*v)[0] < (*v)[1]))
-        return makeUsageError(fmt::format("--slice-range '{}': expected MIN < MAX", t.sliceRange));
-      slice.transfer.range = volume::ValueRange{(*v)[0], (*v)[1]};
-    }
+    if (auto s = parseColours(t.sliceTf, "--slice-range", t.sliceRange,
+                              slice.transfer);
+        !s)
+      return s.error();
     r.slice = slice;
   } else if (!t.sliceTf.empty() || !t.sliceRange.empty() || t.sliceOpacity != 1.0) {
     return makeUsageError(
         "--slice-tf, --slice-range, --slice-opacity: expected --slice HEIGHT_M or --slice-pressure HPA too");
   }
-  if (auto s = r.rayCast.validate(); !s) return s.error();
-  if (!t.range.empty()) {
-    auto v = parseNumberList("--range", t.range, 2, "MIN,MAX with MIN < MAX");
-    if (!v) return v.error();
-    if (!((*v)[0] < (*v)[1]))
-      return makeError(fmt::format("--range '{}': expected MIN < MAX", t.range));
-    r.transfer.range = volume::ValueRange{(*v)[0], (*v)[1]};
+  if (!t.section.empty()) {
+    auto points = volume::parseSectionPoints("--section", t.section);
+    if (!points) return points.error();
+    volume::SectionRequest section;
+    section.points = std::move(points.value());
+    if (auto s = parseColours(t.sectionTf, "--section-range", t.sectionRange,
+                              section.transfer);
+        !s)
+      return s.error();
+    r.section = std::move(section);
+  } else if (!t.sectionTf.empty() || !t.sectionRange.empty()) {
+    return makeUsageError("--section-tf, --section-range: expected --section \"LON,LAT;LON,LAT\" too");
   }
+  if (auto s = r.rayCast.validate(); !s) return s.error();
+  if (auto range = parseRange("--range", t.range); !range)
+    return range.error();
+  else
+    r.transfer.range = range.value();
   if (!t.extent.empty()) {
     auto v = parseNumberList("--extent", t.extent, 4, "W,S,E,N in degrees");
     if (!v) return v.error();

@@ -36,6 +36,9 @@ struct VolumeOptionsText {
   std::string sliceTf;          // --slice-tf
   std::string sliceRange;       // --slice-range MIN,MAX
   double sliceOpacity = 1.0;    // --slice-opacity
+  std::string section;          // --section "LON,LAT;LON,LAT;..."; empty: none
+  std::string sectionTf;        // --section-tf
+  std::string sectionRange;     // --section-range MIN,MAX
 };
 
 void addVolumeOptions(CLI::App& command, VolumeOptionsText& text);

@@ -1,11 +1,16 @@
 #version 450 core
-// Pass 1, after the globe: a horizontal slice of the volume at a constant height H above sea
-// level, drawn at R + H·k into the G-buffer like any surface, so terrain, overlays and the volume
-// merge with it by depth. Each pixel's ray meets the slice's sphere exactly (the root in the
-// form that does not cancel, c from the CPU in double); the point is located in the volume's
-// grid as the ray caster locates its samples, and coloured by the slice's own transfer
-// function, unlit (the colour bar's colours). Missing data and the outside of the extent are
+// Pass 1, after the globe: a surface of the volume's values drawn into the G-buffer like any
+// surface, so terrain, overlays and the volume merge with it by depth, coloured by its own
+// transfer function, unlit (the colour bar's colours). The point is located in the volume's
+// grid as the ray caster locates its samples. Missing data and the outside of the data are
 // holes.
+//   slice (default): a horizontal slice at a constant height H above sea level, at R + H·k.
+//     A full-screen pass: each pixel's ray meets the slice's sphere exactly (the root in the
+//     form that does not cancel, c from the CPU in double).
+//   CURTAIN: a vertical section along great-circle segments (volume_curtain.vert draws the
+//     mesh, whose triangles lie in the segments' planes): the point is the interpolated mesh
+//     position; outside the data's height range it is discarded, so the mesh's outline does
+//     not show.
 //   TIME_BLEND    blend the next time step in by uTimeFraction
 //   NON_UNIFORM   some axis is non-uniform (common_volume.glsl)
 #include "common_camera.glsl"
@@ -15,15 +20,22 @@ layout(binding = ATMO_RAYCAST_VOLUME) uniform sampler3D uVolume;
 layout(binding = ATMO_RAYCAST_VOLUME_NEXT) uniform sampler3D uVolumeNext;
 layout(binding = ATMO_SLICE_TRANSFER) uniform sampler1D uSliceTransfer;  // linear RGB
 
-uniform float uSliceC;        // |c|² − (R + H·k)², c the Earth's centre from the camera (double)
-uniform float uSliceMin;      // the slice's value range
+uniform float uSliceMin;      // the surface's value range
 uniform float uSliceMax;
 uniform float uSliceOpacity;  // 1: opaque; below 1 over what pass 1 drew before it
+#ifdef CURTAIN
+in vec3 vPosition;            // camera-relative, in the segment's plane
+#else
+uniform float uSliceC;        // |c|² − (R + H·k)², c the Earth's centre from the camera (double)
+#endif
 
 layout(location = 0) out vec4 outColor;  // premultiplied (blended onto target 0 only)
 layout(location = 1) out vec4 outPosition;
 
 void main() {
+#ifdef CURTAIN
+    vec3 p = vPosition;
+#else
     vec3 d = cameraRayDirection(gl_FragCoord.xy);
     float b = dot(d, uEarthCenter);
     float disc = b * b - uSliceC;
@@ -33,8 +45,12 @@ void main() {
     float t = uSliceC > 0.0 ? (b > 0.0 ? uSliceC / (b + s) : -1.0) : b + s;
     if (t <= 0.0) discard;
     vec3 p = t * d;
+#endif
     VolumePoint pt = locate(p);
     if (any(lessThan(pt.uvs.xy, vec2(0.0))) || any(greaterThan(pt.uvs.xy, vec2(1.0)))) discard;
+#ifdef CURTAIN
+    if (pt.uvs.z < 0.0 || pt.uvs.z > 1.0) discard;
+#endif
     vec3 index = gridIndex(vec3(pt.uvs.xy, clamp(pt.uvs.z, 0.0, 1.0)));
     vec3 tc = (index + 0.5) / uTexSize;
     vec2 sv = textureLod(uVolume, tc, 0.0).rg;

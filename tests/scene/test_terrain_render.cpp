@@ -68,6 +68,8 @@ std::vector<float> points(const std::vector<float>& depth, const geo::Camera& ca
 
 Frame draw(const geo::Camera& camera, const scene::FrameSettings& frame) {
   REQUIRE(renderer().render(camera, frame).ok());
+  if (!frame.layers.has(scene::Layer::Volume))  // no ray cast: its targets hold nothing
+    return {renderer().gbuffer().position().readRgbaFloat(), {}, {}, {}, camera};
   return {renderer().gbuffer().position().readRgbaFloat(),
           points(renderer().rayCaster().entry().readDepth(), camera, 0.0f),
           points(renderer().rayCaster().exit().readDepth(), camera, 1.0f),
@@ -467,6 +469,132 @@ TEST_CASE("the volume is drawn down to a slice and not below it", "[scene][slice
     errors.push_back(std::abs(ratio - (top - h) / top));
   }
   REQUIRE(errors.size() >= 20);
+  std::sort(errors.begin(), errors.end());
+  INFO(errors.size() << " pixels, median error " << errors[errors.size() / 2] << ", max "
+                     << errors.back());
+  CHECK(errors.back() < 0.01);
+}
+
+namespace {
+
+// A curtain along the meridian at 77° W across kBox (33.5° .. 36.5° N) through the uniform
+// volume, one colour; its plane's unit normal (east at 77° W).
+volume::Section curtainAt77W() {
+  volume::Section s;
+  s.points = volume::parseSectionPoints("--section", "-77,33.5;-77,36.5").value();
+  s.transfer = volume::TransferFunction::preset("viridis", 0.0, 1.0).value();
+  return s;
+}
+const glm::dvec3 kCurtainNormal = geo::localFrame(geo::radians(-77.0), 0.0).east;
+
+// Distance of a scene point from the curtain's plane, metres.
+double offPlane(const glm::dvec3& p) { return std::abs(glm::dot(kCurtainNormal, p)); }
+
+}  // namespace
+
+TEST_CASE("a curtain is a vertical surface at R + h·k that terrain in front of it hides",
+          "[scene][terrain][section]") {
+  // A 4 km plateau east of 76.5° W; the curtain at 77° W from 0 to 10 km; k = 10. Looking west
+  // from above the plateau, rays that meet the curtain low pass the plateau's edge first. Every
+  // pixel the G-buffer holds: on the curtain's plane (to 1 m: float positions at 500 km) within
+  // its latitudes and heights, with no terrain above the ray between it and the camera; or,
+  // where the ray crosses the curtain's rectangle, terrain in front of it. Terrain heights
+  // carry their tiles' tessellation error, which the terrain's own tests bound: within 50 m,
+  // 500 m at k = 10.
+  renderer().setTerrain(model([](double lon, double) {
+    return geo::degrees(lon) > -76.5 ? 4000.0 : 0.0;
+  }));
+  const double k = 10.0, top = 10000.0;
+  const auto camera = geo::Camera::fromLookAt(
+      geo::LookAt::fromDegrees(-77.0, 35.0, 500.0, 270.0, -30.0).value(), kW, kH,
+      geo::radians(45.0), k);
+  auto frame = frameWith("globe,terrain", k);
+  setUniformVolume(frame, kBox, top);
+  frame.section = curtainAt77W();
+  const Frame f = draw(camera, frame);
+  const glm::dvec3 eye = camera.positionMeters();
+  std::size_t onCurtain = 0, hidden = 0, missed = 0, underTerrain = 0;
+  for (int row = 0; row < kH; ++row)
+    for (int x = 0; x < kW; ++x) {
+      const std::size_t px = std::size_t(row) * kW + std::size_t(x);
+      if (!covered(f.surface, px)) continue;
+      const glm::dvec3 d = camera.rayDirection(x + 0.5, kH - row - 0.5);
+      const double t = dist(f.surface, px);
+      const glm::dvec3 p = eye + t * d;
+      // Where the ray meets the curtain's plane, and whether that is on the curtain (away
+      // from its edges by a pixel's worth).
+      const double tPlane = -glm::dot(kCurtainNormal, eye) / glm::dot(kCurtainNormal, d);
+      const geo::Cartographic c = geo::toCartographic(eye + tPlane * d, k);
+      const double lat = geo::degrees(c.latitudeRadians);
+      const bool crossesCurtain = tPlane > 0.0 && lat > 33.55 && lat < 36.45 &&
+                                  c.heightMeters > 100.0 && c.heightMeters < top - 100.0;
+      if (offPlane(p) <= 1.0) {
+        ++onCurtain;
+        const geo::Cartographic at = geo::toCartographic(p, k);
+        CHECK(at.heightMeters >= -1.0);
+        CHECK(at.heightMeters <= top + 1.0);
+        CHECK(geo::degrees(at.latitudeRadians) == Approx(35.0).margin(1.5 + 1e-3));
+        // No plateau above the ray between the camera and the curtain (its flat top, a tile
+        // cell, 0.2°, away from the cliff, which the tiles draw as a ramp across that cell).
+        for (int i = 1; i < 200; ++i) {
+          const geo::Cartographic q = geo::toCartographic(eye + (t * i / 200.0) * d, k);
+          if (geo::degrees(q.longitudeRadians) > -76.3 && q.heightMeters < 4000.0 - 50.0)
+            ++underTerrain;
+        }
+      } else if (crossesCurtain) {
+        // Something in front of the curtain: the plateau (never the ground behind it).
+        if (t < tPlane)
+          ++hidden;
+        else
+          ++missed;
+      }
+    }
+  INFO(onCurtain << " pixels on the curtain, " << hidden << " where terrain hides it, " << missed
+                 << " where what lies behind it shows, " << underTerrain
+                 << " curtain rays under the plateau");
+  CHECK(onCurtain > 1000);
+  CHECK(hidden > 100);
+  CHECK(missed == 0);
+  CHECK(underTerrain == 0);
+  renderer().setTerrain(nullptr);
+}
+
+TEST_CASE("the volume is drawn in front of a curtain and not behind it", "[scene][section]") {
+  // Uniform density: optical depth τ = −ln(1 − α) is proportional to the path marched. A ray
+  // that meets the curtain marches from its entry to the curtain, L_c; without the curtain to
+  // the ground, L_g: τ with / τ without = L_c / L_g, the lengths from the G-buffer and the
+  // exact entry through the top shell (the march clips to the shell, not to the bounding
+  // mesh's chords; rays that enter through a side wall are left out). Tolerance 0.01, the
+  // slice's: the march ends its last segment at the surface exactly, so only float rounding of
+  // the depths remains.
+  const double k = 5.0, top = 10000.0;
+  const auto camera = geo::Camera::fromLookAt(
+      geo::LookAt::fromDegrees(-77.5, 35.0, 300.0, 270.0, -40.0).value(), kW, kH,
+      geo::radians(45.0), k);
+  auto withCurtain = frameWith("globe,volume", k);
+  setUniformVolume(withCurtain, kBox, top);
+  auto without = withCurtain;
+  withCurtain.section = curtainAt77W();
+  const Frame s = draw(camera, withCurtain);
+  const Frame p = draw(camera, without);
+  const glm::dvec3 eye = camera.positionMeters();
+  std::vector<double> errors;
+  for (std::size_t px = 0; px < std::size_t(kW * kH); ++px) {
+    if (!covered(s.surface, px) || !covered(p.surface, px)) continue;
+    if (alpha(p, px) < 0.05 || alpha(s, px) <= 0.0) continue;
+    const int x = int(px % kW), row = int(px / kW);
+    const glm::dvec3 d = camera.rayDirection(x + 0.5, kH - row - 0.5);
+    const double te = geo::intersectSphere(eye, d, geo::kEarthRadiusMeters + top * k);
+    const geo::Cartographic e = geo::toCartographic(eye + te * d, k);
+    if (!kBox.contains(e.longitudeRadians, e.latitudeRadians)) continue;  // enters by a side
+    const double tc = dist(s.surface, px), tg = dist(p.surface, px);
+    if (offPlane(eye + tc * d) > 1.0) continue;  // not on the curtain
+    const geo::Cartographic g = geo::toCartographic(eye + tg * d, k);
+    if (!kBox.contains(g.longitudeRadians, g.latitudeRadians)) continue;  // exits by a side
+    const double ratio = std::log(1.0 - alpha(s, px)) / std::log(1.0 - alpha(p, px));
+    errors.push_back(std::abs(ratio - (tc - te) / (tg - te)));
+  }
+  REQUIRE(errors.size() >= 100);
   std::sort(errors.begin(), errors.end());
   INFO(errors.size() << " pixels, median error " << errors[errors.size() / 2] << ", max "
                      << errors.back());

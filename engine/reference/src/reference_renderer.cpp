@@ -76,6 +76,16 @@ class Marcher {
     const double tGlobe = geo::intersectSphere(origin, d, geo::kEarthRadiusMeters);
     double tMax = tGlobe >= 0.0 ? tGlobe : std::numeric_limits<double>::infinity();
     dvec3 background = tGlobe >= 0.0 ? s_.sphereLinear : s_.skyLinear;
+    // The curtain: opaque, where a segment's plane is met before the globe, within the
+    // segment, on the data and valid.
+    if (s_.section) {
+      double t, value;
+      if (curtainHit(origin, d, tMax, t, value)) {
+        const auto& tf = s_.section->transfer;
+        background = dvec3(tf.evaluate(std::clamp(value, tf.minValue(), tf.maxValue())));
+        tMax = t;
+      }
+    }
     // The slice: where its sphere is met before the globe, inside the extent, on valid data,
     // it is the surface the volume is drawn over.
     if (s_.slice) {
@@ -117,6 +127,34 @@ class Marcher {
   }
 
  private:
+  // The nearest point of the curtain along the ray before @p tMax (exact: each segment's
+  // curtain is a piece of the plane through the Earth's centre and the segment's ends).
+  bool curtainHit(const dvec3& o, const dvec3& d, double tMax, double& tHit, double& value) const {
+    const auto& pts = s_.section->points;
+    bool hit = false;
+    tHit = tMax;
+    for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+      const dvec3 a = volume::unitVector(pts[i]), b = volume::unitVector(pts[i + 1]);
+      const dvec3 n = glm::normalize(glm::cross(a, b));
+      const double dn = glm::dot(n, d);
+      if (dn == 0.0) continue;  // along the plane
+      const double t = -glm::dot(n, o) / dn;
+      if (!(t > 0.0 && t < tHit)) continue;
+      const dvec3 p = o + t * d;
+      // Between a and b (the wedge of the short way round, less than π wide).
+      if (glm::dot(glm::cross(a, p), n) < 0.0 || glm::dot(glm::cross(p, b), n) < 0.0) continue;
+      double rho, lat, v;
+      const dvec3 q = uvs(p, rho, lat);
+      if (!inside(q)) continue;
+      v = clampedValue(q);
+      if (!std::isfinite(v)) continue;  // missing: a hole
+      hit = true;
+      tHit = t;
+      value = v;
+    }
+    return hit;
+  }
+
   // The value at a point of the slice's sphere, when it lies on the data and is valid.
   bool sliceValue(const dvec3& p, double& value) const {
     double rho, lat;
@@ -468,6 +506,7 @@ ReferenceScene sceneOf(const volume::LoadedVolume& v, const volume::TransferFunc
   scene.transfer = transfer;
   scene.iso = v.rayCast.iso;
   scene.slice = v.slice;
+  scene.section = v.section;
   return scene;
 }
 

@@ -155,7 +155,15 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
   // not write depth: lines on the ground below it are covered (seen through it when it is
   // translucent). Drawn before it, they would have to be tested against it, and their pull
   // towards the camera (so coarse tiles do not swallow them) brings them through it.
-  if (settings.slice && volume_) {
+  // The curtain is opaque and comes before the slice, so that a translucent slice in front of
+  // it blends over it, and one behind it is hidden by depth.
+  if (settings.section && volume_) {
+    rayCaster_.setPlacement(settings.placement);
+    drawn.slice = rayCaster_.renderCurtain(device_, camera, cameraBlock_, volumeTexture_,
+                                           *settings.section, settings.exaggeration);
+    drawn.contentTopMeters = std::max(drawn.contentTopMeters, settings.placement.topMeters);
+  }
+  if (settings.slice && volume_ && drawn.slice) {
     rayCaster_.setPlacement(settings.placement);
     drawn.slice = rayCaster_.renderSlice(device_, camera, cameraBlock_, volumeTexture_,
                                          *settings.slice, settings.exaggeration);

@@ -62,6 +62,7 @@ enum Variant : unsigned {
   kNonUniform = 1u << 5,
   kNoFaces = 1u << 6,
   kIso = 1u << 7,
+  kCurtain = 1u << 8,  // the surface pass's CURTAIN (volume_slice.frag)
 };
 
 // The #defines of a set of variant flags.
@@ -164,6 +165,7 @@ void RayCaster::setPlacement(const VolumePlacement& p) {
   placement_ = p;
   hasPlacement_ = true;
   full_ = {};  // the meshes follow at the frame's k (buildMeshes)
+  curtain_ = {};  // and the curtain (renderCurtain)
   visible_ = {};
   visibleBox_ = {};
   drawnVisible_ = false;
@@ -438,51 +440,98 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   return Ok{};
 }
 
+Result<gl::Program*> RayCaster::surfaceProgram(const VolumeTexture& texture, bool curtain) {
+  const VolumePlacement& p = placement_;
+  const bool anyNonUniform = !p.axes[0].empty() || !p.axes[1].empty() || !p.axes[2].empty();
+  const unsigned variant = (texture.fraction() > 0.0 ? kTimeBlend : 0u) |
+                           (anyNonUniform ? kNonUniform : 0u) | (curtain ? kCurtain : 0u);
+  if (auto it = surface_.find(variant); it != surface_.end()) return &it->second;
+  std::vector<std::string> defines = definesOf(variant & ~kCurtain);
+  if (curtain) defines.push_back("CURTAIN");
+  auto program = shaders_.graphics(curtain ? "volume_curtain.vert" : "scene_fullscreen.vert",
+                                   "volume_slice.frag", defines);
+  if (!program) return program.error();
+  return &surface_.emplace(variant, std::move(program.value())).first->second;
+}
+
+void RayCaster::SurfaceColours::bind(const TransferFunction& tf, unsigned unit) {
+  if (texture.name() == 0) {
+    texture = gl::Texture::create1D(gl::Format::RGBA32F, TransferFunction::kEntries);
+    table.clear();
+  }
+  if (tf.table() != table) {  // uploaded when they change, not every frame
+    table = tf.table();
+    texture.uploadFloat(tableTexels(tf, true), 4);
+  }
+  texture.bind(unit);
+}
+
+void RayCaster::bindSurface(gl::Program& program, const geo::Camera& camera,
+                            const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
+                            const TransferFunction& tf, double exaggeration) {
+  buildMeshes(exaggeration);  // the march's frame (VolumeBlock) is at the whole mesh's origin
+  program.use();
+  cameraBlock.bind();
+  uploadVolumeBlock(camera, texture, RayCastSettings{}, exaggeration);
+  program.set("uSliceMin", float(tf.minValue()));
+  program.set("uSliceMax", float(tf.maxValue()));
+  texture.values().bind(ATMO_RAYCAST_VOLUME);
+  texture.nextValues().bind(ATMO_RAYCAST_VOLUME_NEXT);
+  for (unsigned a = 0; a < 3; ++a) axisLookup_[a].bind(ATMO_RAYCAST_AXIS_LOOKUP_X + a);
+}
+
 Status RayCaster::renderSlice(gl::Device& device, const geo::Camera& camera,
                               const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
                               const Slice& slice, double exaggeration) {
   if (!hasPlacement_ || texture.empty()) return makeError("slice: no volume to sample");
-  const VolumePlacement& p = placement_;
-  const bool anyNonUniform = !p.axes[0].empty() || !p.axes[1].empty() || !p.axes[2].empty();
-  const unsigned variant =
-      (texture.fraction() > 0.0 ? kTimeBlend : 0u) | (anyNonUniform ? kNonUniform : 0u);
-  auto found = slice_.find(variant);
-  if (found == slice_.end()) {
-    auto program =
-        shaders_.graphics("scene_fullscreen.vert", "volume_slice.frag", definesOf(variant));
-    if (!program) return program.error();
-    found = slice_.emplace(variant, std::move(program.value())).first;
-  }
-  // Its colours, uploaded when they change (not every frame).
-  if (sliceTransfer_.name() == 0) {
-    sliceTransfer_ = gl::Texture::create1D(gl::Format::RGBA32F, TransferFunction::kEntries);
-    sliceTable_.clear();
-  }
-  if (slice.transfer.table() != sliceTable_) {
-    sliceTable_ = slice.transfer.table();
-    sliceTransfer_.uploadFloat(tableTexels(slice.transfer, true), 4);
-  }
-  buildMeshes(exaggeration);  // the march's frame (VolumeBlock) is at the whole mesh's origin
-  gl::Program& program = found->second;
-  program.use();
-  cameraBlock.bind();
-  uploadVolumeBlock(camera, texture, RayCastSettings{}, exaggeration);
+  auto program = surfaceProgram(texture, false);
+  if (!program) return program.error();
+  gl::Program& p = *program.value();
+  bindSurface(p, camera, cameraBlock, texture, slice.transfer, exaggeration);
+  sliceColours_.bind(slice.transfer, ATMO_SLICE_TRANSFER);
   // |c|² − r², r = R + H·k, c the Earth's centre from the camera: in double, it cancels.
   const double c = glm::length(camera.positionMeters());
   const double r = geo::kEarthRadiusMeters + slice.heightMeters * exaggeration;
-  program.set("uSliceC", float((c - r) * (c + r)));
-  program.set("uSliceMin", float(slice.transfer.minValue()));
-  program.set("uSliceMax", float(slice.transfer.maxValue()));
+  p.set("uSliceC", float((c - r) * (c + r)));
   const double opacity = std::clamp(slice.opacity, kSliceOpacityLimits.min, kSliceOpacityLimits.max);
-  program.set("uSliceOpacity", float(opacity));
-  texture.values().bind(ATMO_RAYCAST_VOLUME);
-  texture.nextValues().bind(ATMO_RAYCAST_VOLUME_NEXT);
-  sliceTransfer_.bind(ATMO_SLICE_TRANSFER);
-  for (unsigned a = 0; a < 3; ++a) axisLookup_[a].bind(ATMO_RAYCAST_AXIS_LOOKUP_X + a);
+  p.set("uSliceOpacity", float(opacity));
   device.state().apply({gl::DepthTest::Greater, true,
                         opacity < 1.0 ? gl::Blend::PremultipliedOverFirst : gl::Blend::Off,
                         gl::Cull::Off, {}});
   device.drawFullscreenTriangle();
+  device.state().apply({});
+  return Ok{};
+}
+
+Status RayCaster::renderCurtain(gl::Device& device, const geo::Camera& camera,
+                                const frame::CameraBlock& cameraBlock,
+                                const VolumeTexture& texture, const Section& section,
+                                double exaggeration) {
+  if (!hasPlacement_ || texture.empty()) return makeError("section: no volume to sample");
+  if (section.points.size() < 2) return makeError("section: expected at least 2 points");
+  auto program = surfaceProgram(texture, true);
+  if (!program) return program.error();
+  // The mesh follows the points and k (rebuilt when either changes, a few hundred vertices).
+  bool samePoints = curtainPoints_.size() == section.points.size();
+  for (std::size_t i = 0; samePoints && i < curtainPoints_.size(); ++i)
+    samePoints = curtainPoints_[i].longitudeRadians == section.points[i].longitudeRadians &&
+                 curtainPoints_[i].latitudeRadians == section.points[i].latitudeRadians;
+  if (!samePoints || curtain_.mesh.exaggeration != exaggeration || curtain_.mesh.positions.empty()) {
+    curtainPoints_ = section.points;
+    curtain_.mesh = buildCurtainMesh(section.points, placement_, exaggeration);
+    curtain_.vertices = gl::Buffer::create(curtain_.mesh.positions.size() * sizeof(glm::vec3),
+                                           curtain_.mesh.positions.data());
+    curtain_.vao = gl::VertexArray::create();
+    curtain_.vao.setVertexBuffer(0, curtain_.vertices, sizeof(glm::vec3));
+    curtain_.vao.setFloatAttribute(0, 0, 3, 0);
+  }
+  gl::Program& p = *program.value();
+  bindSurface(p, camera, cameraBlock, texture, section.transfer, exaggeration);
+  sectionColours_.bind(section.transfer, ATMO_SLICE_TRANSFER);
+  p.set("uCurtainOriginRel", glm::vec3(curtain_.mesh.originMeters - camera.positionMeters()));
+  p.set("uSliceOpacity", 1.0f);
+  device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Off, {}});
+  curtain_.vao.draw(gl::Primitive::Triangles, 0, int(curtain_.mesh.positions.size()));
   device.state().apply({});
   return Ok{};
 }

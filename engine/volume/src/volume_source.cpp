@@ -29,6 +29,13 @@ std::size_t preparedBytes(const PreparedVolume& v) {
 
 namespace {
 
+// A surface's colours: viridis where none were asked for.
+TransferRequest withDefaultPreset(TransferRequest colours) {
+  if (colours.preset.empty() && colours.file.empty() && colours.json.empty())
+    colours.preset = "viridis";
+  return colours;
+}
+
 // The grid as the file has it: its extent (or the override), altitudes, size, non-uniform axes.
 VolumePlacement gridPlacement(const data::Dataset& d, const std::optional<geo::GeoExtent>& extent) {
   VolumePlacement p;
@@ -263,12 +270,23 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
     if (!kSliceOpacityLimits.contains(r.slice->opacity))
       return makeUsageError(fmt::format("--slice-opacity {}: expected {} .. {}", r.slice->opacity,
                                         kSliceOpacityLimits.min, kSliceOpacityLimits.max));
-    TransferRequest colours = r.slice->transfer;
-    if (colours.preset.empty() && colours.file.empty() && colours.json.empty())
-      colours.preset = "viridis";
-    auto sliceTf = makeTransfer(colours, r.variable, out.steps.normalization());
+    auto sliceTf = makeTransfer(withDefaultPreset(r.slice->transfer), r.variable,
+                                out.steps.normalization());
     if (!sliceTf) return makeUsageError("--slice-tf: " + sliceTf.error().message);
     out.slice = Slice{height, r.slice->opacity, std::move(sliceTf.value()), r.slice->pressureHpa};
+  }
+  if (r.section) {
+    auto samples = samplePath(r.section->points, out.placement);
+    if (!samples) return makeUsageError("--section: " + samples.error().message);
+    if (!pathTouchesExtent(samples.value(), out.placement))
+      return makeUsageError(fmt::format(
+          "--section '{}': the path does not cross the data's extent {}; expected points on "
+          "or across it",
+          formatSectionPoints(r.section->points), out.placement.extent.toString()));
+    auto sectionTf = makeTransfer(withDefaultPreset(r.section->transfer), r.variable,
+                                  out.steps.normalization());
+    if (!sectionTf) return makeUsageError("--section-tf: " + sectionTf.error().message);
+    out.section = Section{r.section->points, std::move(sectionTf.value())};
   }
   return out;
 }

@@ -19,6 +19,7 @@
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/isosurface.hpp"
+#include "atmoglobe/volume/section.hpp"
 #include "atmoglobe/volume/slice.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
@@ -38,6 +39,9 @@ struct ReferenceScene {
   /** @brief A horizontal slice, an opaque (or semi-opaque) surface at R + H·k coloured by its
    * transfer function where the data is valid, which the volume is drawn in front of. */
   std::optional<volume::Slice> slice;
+  /** @brief A vertical section, an opaque curtain from the bottom to the top of the data at
+   * R + h·k, met by an exact ray-plane test per segment, coloured where the data is valid. */
+  std::optional<volume::Section> section;
   glm::dvec3 sphereLinear{0.05};
   glm::dvec3 skyLinear{0.0};
 };

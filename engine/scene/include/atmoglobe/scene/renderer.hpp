@@ -59,6 +59,8 @@ struct FrameSettings {
   /** @brief A horizontal slice of the volume set by setVolume, drawn in pass 1 (with or
    * without the volume layer). */
   std::optional<volume::Slice> slice;
+  /** @brief A vertical section of that volume, drawn as an opaque curtain in pass 1. */
+  std::optional<volume::Section> section;
 
   /**
    * @brief The comparison scene: `--layers volume` alone draws the volume over a plain opaque
@@ -161,7 +163,7 @@ class Renderer {
   struct GlobeDrawn {
     bool tiles = false;
     double contentTopMeters = 0.0, contentPx = 0.0;
-    Status slice = Ok{};  // the slice pass's outcome
+    Status slice = Ok{};  // the slice and curtain passes' outcome
   };
   /** @brief Pass 1: the G-buffer (terrain tiles or the sphere, then the overlays). */
   GlobeDrawn drawGlobe(const geo::Camera& camera, const FrameSettings& settings);

@@ -20,6 +20,7 @@
 #include "atmoglobe/volume/cartesian.hpp"
 #include "atmoglobe/volume/preintegration.hpp"
 #include "atmoglobe/volume/ray_cast_settings.hpp"
+#include "atmoglobe/volume/section.hpp"
 #include "atmoglobe/volume/slice.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 #include "atmoglobe/volume/volume_texture.hpp"
@@ -67,6 +68,14 @@ class RayCaster {
                      const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
                      const Slice& slice, double exaggeration);
   /**
+   * @brief Draws @p section's curtain into the bound G-buffer (colour and position, depth
+   * tested and written, opaque) from the bottom to the top of the data at R + h·@p
+   * exaggeration: call it in pass 1, after the globe and before a translucent slice.
+   */
+  Status renderCurtain(gl::Device& device, const geo::Camera& camera,
+                       const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
+                       const Section& section, double exaggeration);
+  /**
    * @brief The Cartesian-resampling baseline: @p texture holds the box's voxels; the march is
    * timed as "raycast" (there is no entry/exit pass: the box is intersected analytically).
    */
@@ -105,9 +114,28 @@ class RayCaster {
   void collectPreintegration();
   gl::ShaderLibrary shaders_{""};
   gl::Program bounds_, cartesian_;
-  std::map<unsigned, gl::Program> slice_;  // by variant flags (TIME_BLEND, NON_UNIFORM)
-  gl::Texture sliceTransfer_;
-  std::vector<glm::vec4> sliceTable_;  // the table sliceTransfer_ holds
+  // Slices and curtains (volume_slice.frag), by variant flags (TIME_BLEND, NON_UNIFORM, CURTAIN).
+  std::map<unsigned, gl::Program> surface_;
+  Result<gl::Program*> surfaceProgram(const VolumeTexture& texture, bool curtain);
+  // A surface's colours on the GPU, uploaded when its table changes.
+  struct SurfaceColours {
+    gl::Texture texture;
+    std::vector<glm::vec4> table;  // what texture holds
+    void bind(const TransferFunction& tf, unsigned unit);
+  };
+  SurfaceColours sliceColours_, sectionColours_;
+  // What slices and curtains share: the program in use, the frame's VolumeBlock, the volume's
+  // textures and lookups, the value range of @p tf.
+  void bindSurface(gl::Program& program, const geo::Camera& camera,
+                   const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
+                   const TransferFunction& tf, double exaggeration);
+  struct CurtainBuffers {
+    CurtainMesh mesh;
+    gl::Buffer vertices;
+    gl::VertexArray vao;
+  };
+  CurtainBuffers curtain_;
+  std::vector<SectionPoint> curtainPoints_;  // what curtain_ was built for
   std::map<unsigned, gl::Program> raycast_;  // by variant flags
   VolumePlacement placement_;
   bool hasPlacement_ = false;

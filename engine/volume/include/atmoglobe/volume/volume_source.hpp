@@ -20,7 +20,7 @@
 #include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/ray_cast_settings.hpp"
-#include "atmoglobe/volume/slice.hpp"
+#include "atmoglobe/volume/section.hpp"
 #include "atmoglobe/volume/slice.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 
@@ -78,6 +78,13 @@ struct SliceRequest {
   TransferRequest transfer;
 };
 
+/** @brief A vertical section to draw as a curtain (volume::Section): its path and colours. */
+struct SectionRequest {
+  std::vector<SectionPoint> points;
+  /** @brief Its colours and range (preset empty: viridis; range empty: the step's range). */
+  TransferRequest transfer;
+};
+
 struct VolumeRequest {
   std::string variable = "QCLOUD";
   /** @brief 0-based step; a fraction blends two steps. */
@@ -90,6 +97,7 @@ struct VolumeRequest {
   /** @brief Close a global grid to the poles (polarCapsFor); false shows the gap as it is. */
   bool closePoles = true;
   std::optional<SliceRequest> slice;
+  std::optional<SectionRequest> section;
 };
 
 /**
@@ -138,6 +146,8 @@ struct LoadedVolume {
   RayCastSettings rayCast;
   /** @brief The slice asked for, its transfer function made over the step's range. */
   std::optional<Slice> slice;
+  /** @brief The section asked for, its transfer function made over the step's range. */
+  std::optional<Section> section;
   std::string variable, units, timeLabel;
   /** @brief Largest |stored − true| of the format over the drawn steps (data units). */
   double quantizationError = 0.0;
