@@ -102,6 +102,18 @@ class Viewer {
     applyVolume(options, renderer_, frame_);
     stats_.gl = device_.info();
     camera_ = cameraAt(std::max(fbW_, 1), std::max(fbH_, 1));
+    // Clicks come as events, not from polling: at a few frames per second a click's press and
+    // release often fall between two frames. ImGui's handler, installed before, is chained.
+    glfwSetWindowUserPointer(window_, this);
+    previousMouseButton_ = glfwSetMouseButtonCallback(window_, onMouseButton);
+    previousCursor_ = glfwSetCursorPosCallback(window_, onCursor);
+  }
+  Viewer(const Viewer&) = delete;
+  Viewer& operator=(const Viewer&) = delete;
+  ~Viewer() {
+    glfwSetMouseButtonCallback(window_, previousMouseButton_);
+    glfwSetCursorPosCallback(window_, previousCursor_);
+    glfwSetWindowUserPointer(window_, nullptr);
   }
 
   int run() {
@@ -145,6 +157,14 @@ class Viewer {
     const ImGuiIO& io = ImGui::GetIO();
     double mx = 0.0, my = 0.0;
     glfwGetCursorPos(window_, &mx, &my);
+    // A click (pressed and released within a few pixels) picks a section's point when the
+    // panel's Section asks for them; a drag still pans.
+    int winW = 0, winH = 0;  // window pixels; the camera's are the framebuffer's
+    glfwGetWindowSize(window_, &winW, &winH);
+    for (const auto& [cx, cy] : clicks_)
+      if (!io.WantCaptureMouse && session_.picking())
+        session_.pick(camera_, cx * fbW_ / std::max(winW, 1), cy * fbH_ / std::max(winH, 1));
+    clicks_.clear();
     if (!io.WantCaptureMouse)
       control_.mouse(glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS,
                      glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS, mx, my,
@@ -274,6 +294,32 @@ class Viewer {
   WrittenFiles written_;
   int fbW_ = 0, fbH_ = 0, frameCount_ = 0;
   bool resetWasDown_ = false, frameWasDown_ = false, flyWasDown_ = false;
+  GLFWmousebuttonfun previousMouseButton_ = nullptr;  // ImGui's
+  GLFWcursorposfun previousCursor_ = nullptr;         // ImGui's
+  double cursorX_ = 0.0, cursorY_ = 0.0;  // the cursor as the events had it, in order
+  double pressX_ = 0.0, pressY_ = 0.0;  // where the left button went down, window pixels
+  std::vector<std::pair<double, double>> clicks_;  // since the last frame, window pixels
+
+  static void onMouseButton(GLFWwindow* window, int button, int action, int mods) {
+    auto* self = static_cast<Viewer*>(glfwGetWindowUserPointer(window));
+    if (self == nullptr) return;
+    if (self->previousMouseButton_ != nullptr) self->previousMouseButton_(window, button, action, mods);
+    if (button != GLFW_MOUSE_BUTTON_LEFT) return;
+    // Where the events put the cursor (glfwGetCursorPos would give where the last of this
+    // frame's events left it).
+    const double x = self->cursorX_, y = self->cursorY_;
+    if (action == GLFW_PRESS) {
+      self->pressX_ = x, self->pressY_ = y;
+    } else if (action == GLFW_RELEASE && std::hypot(x - self->pressX_, y - self->pressY_) < 4.0) {
+      self->clicks_.emplace_back(x, y);
+    }
+  }
+  static void onCursor(GLFWwindow* window, double x, double y) {
+    auto* self = static_cast<Viewer*>(glfwGetWindowUserPointer(window));
+    if (self == nullptr) return;
+    if (self->previousCursor_ != nullptr) self->previousCursor_(window, x, y);
+    self->cursorX_ = x, self->cursorY_ = y;
+  }
 };
 
 }  // namespace

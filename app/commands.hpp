@@ -52,6 +52,19 @@ struct ProbeCommand {
 };
 int runProbe(const ProbeCommand& command);
 
+struct SectionCommand {
+  std::string data;
+  std::string variable = "QCLOUD";
+  double time = 0.0;
+  std::string points;            // "LON,LAT;LON,LAT;..."
+  std::vector<std::string> out;  // .png, .csv, .nc: one of each at most
+  std::string size = "960x480";
+  std::string tf;     // the picture's colours (default viridis)
+  std::string range;  // MIN,MAX
+  std::string grid;
+};
+int runSection(const SectionCommand& command);
+
 struct MakeIsabelCommand {
   std::string out;
   std::string format = "raw";

@@ -90,6 +90,31 @@ CLI::App* addProbeCommand(CLI::App& app, ProbeCommand& probe) {
   return probeCmd;
 }
 
+CLI::App* addSectionCommand(CLI::App& app, SectionCommand& section) {
+  CLI::App* c = app.add_subcommand(
+      "section", "A vertical section along great-circle segments, exported as a picture "
+                 "(distance against altitude, axes, colour bar), CSV and NetCDF");
+  c->fallthrough();
+  c->add_option("DATA", section.data, "NetCDF file, folder of Isabel files, or synthetic:isabel")
+      ->required();
+  c->add_option("--var", section.variable, "Variable")->capture_default_str();
+  c->add_option("--time", section.time, "Time step, 0-based (fractions blend two steps)")
+      ->capture_default_str();
+  c->add_option("--points", section.points,
+                fmt::format("The path: \"LON,LAT;LON,LAT;...\" (2 to {} points, degrees)",
+                            atmo::volume::kMaxSectionPoints))
+      ->required();
+  c->add_option("--out", section.out,
+                "FILE.png (the picture), FILE.csv (distance_km,lon_deg,lat_deg,alt_m,VALUE per "
+                "sample and level) or FILE.nc; repeatable, one of each kind")
+      ->required();
+  c->add_option("--size", section.size, "The picture's WxH in pixels")->capture_default_str();
+  c->add_option("--tf", section.tf, "The picture's colours: a preset or FILE.json (default viridis)");
+  c->add_option("--range", section.range, "MIN,MAX of the colours (default: the step's valid range)");
+  c->add_option("--grid", section.grid, "Grid of synthetic:isabel, NXxNYxNZ");
+  return c;
+}
+
 CLI::App* addMakeIsabelCommand(CLI::App& app, MakeIsabelCommand& make) {
   CLI::App* makeCmd = app.add_subcommand(
       "make-isabel", "Write the synthetic hurricane to disk (Isabel raw format)");
@@ -192,7 +217,7 @@ int main(int argc, char** argv) {
   // `atmoglobe [DATA] [options]` means `atmoglobe view ...`.
   std::vector<std::string> args(argv + 1, argv + argc);
   const std::vector<std::string> commands = {"view",        "render", "info",
-                                             "make-isabel", "bench",  "probe"};
+                                             "make-isabel", "bench",  "probe", "section"};
   const bool topLevel =
       !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
   const bool isCommand =
@@ -204,7 +229,7 @@ int main(int argc, char** argv) {
     if (!std::filesystem::exists(args[0], ec)) {
       std::fprintf(stderr,
                    "atmoglobe: error: unknown command '%s' (expected view, render, info, "
-                   "make-isabel, bench or probe; or DATA: a file, a folder or synthetic:isabel)\n",
+                   "make-isabel, bench, probe or section; or DATA: a file, a folder or synthetic:isabel)\n",
                    args[0].c_str());
       return kExitUsage;
     }
@@ -224,14 +249,16 @@ int main(int argc, char** argv) {
   MakeIsabelCommand make;
   BenchCommand bench;
   ProbeCommand probe;
+  SectionCommand section;
   CLI::App* viewCmd = addViewCommand(app, view);
   CLI::App* renderCmd = addRenderCommand(app, render);
   CLI::App* infoCmd = addInfoCommand(app, info);
   CLI::App* makeCmd = addMakeIsabelCommand(app, make);
   CLI::App* benchCmd = addBenchCommand(app, bench);
   CLI::App* probeCmd = addProbeCommand(app, probe);
+  CLI::App* sectionCmd = addSectionCommand(app, section);
 
-  for (CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd, probeCmd})
+  for (CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd, probeCmd, sectionCmd})
     refuseOptionsAsValues(*c);
 
   std::vector<const char*> cargs{argv[0]};
@@ -246,7 +273,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::string name;
-    for (const CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd, probeCmd})
+    for (const CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd, probeCmd, sectionCmd})
       if (c->parsed()) name = c->get_name();
     std::fprintf(stderr, "atmoglobe%s%s: error: %s (see --help)\n", name.empty() ? "" : " ",
                  name.c_str(), parseErrorText(e).c_str());
@@ -271,13 +298,14 @@ int main(int argc, char** argv) {
   const std::string name =
       renderCmd->parsed() ? "render" : infoCmd->parsed() ? "info"
       : makeCmd->parsed() ? "make-isabel" : benchCmd->parsed() ? "bench"
-      : probeCmd->parsed() ? "probe" : "view";
+      : probeCmd->parsed() ? "probe" : sectionCmd->parsed() ? "section" : "view";
   try {
     if (renderCmd->parsed()) return runRender(render);
     if (infoCmd->parsed()) return runInfo(info);
     if (makeCmd->parsed()) return runMakeIsabel(make);
     if (benchCmd->parsed()) return runBench(bench);
     if (probeCmd->parsed()) return runProbe(probe);
+    if (sectionCmd->parsed()) return runSection(section);
     return runView(view);
   } catch (const std::bad_alloc&) {
     printError(name, "out of memory (the data, grid or picture asked for more than this machine "

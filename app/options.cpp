@@ -39,17 +39,23 @@ void addViewOptions(CLI::App& c, ViewOptionsText& t, const std::string& defaultS
   addGlobeOptions(c, t.globe);
 }
 
-namespace {
-
-Status parseSize(const std::string& text, ViewOptions& o) {
+Result<std::pair<int, int>> parseImageSize(const std::string& text) {
   const auto parts = splitList(text, 'x');
   std::optional<long long> w, h;
   if (parts.size() == 2) w = parseInteger(parts[0]), h = parseInteger(parts[1]);
   if (!w || !h || !kImageSideLimits.contains(*w) || !kImageSideLimits.contains(*h))
-    return makeError(fmt::format("--size '{}': expected WxH with whole numbers of pixels from {} to {}",
-                                 text, kImageSideLimits.min, kImageSideLimits.max));
-  o.widthPx = int(*w);
-  o.heightPx = int(*h);
+    return makeUsageError(fmt::format(
+        "--size '{}': expected WxH with whole numbers of pixels from {} to {}", text,
+        kImageSideLimits.min, kImageSideLimits.max));
+  return std::pair<int, int>{int(*w), int(*h)};
+}
+
+namespace {
+
+Status parseSize(const std::string& text, ViewOptions& o) {
+  auto size = parseImageSize(text);
+  if (!size) return size.error();
+  std::tie(o.widthPx, o.heightPx) = size.value();
   return Ok{};
 }
 

@@ -90,6 +90,8 @@ void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
 
 /** Pixels a side of a picture or window may have. */
 inline constexpr Limits<long long> kImageSideLimits{1, 16384};
+/** "WxH" within kImageSideLimits (a usage error naming --size otherwise). */
+Result<std::pair<int, int>> parseImageSize(const std::string& text);
 /** Vertical field of view of every camera the app makes. */
 inline constexpr double kFovYDegrees = 45.0;
 

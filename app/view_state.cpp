@@ -41,6 +41,12 @@ Status saveState(const std::string& path, const ViewState& s) {
     if (!s.sliceRange.empty()) slice["range"] = s.sliceRange;
     j["slice"] = slice;
   }
+  if (!s.section.empty()) {
+    json section = {{"points", s.section}};
+    if (!s.sectionTf.empty()) section["colormap"] = s.sectionTf;
+    if (!s.sectionRange.empty()) section["range"] = s.sectionRange;
+    j["section"] = section;
+  }
   return io::writeFileAtomic(path, j.dump(2) + "\n");
 }
 
@@ -86,6 +92,12 @@ Result<ViewState> loadState(const std::string& path) {
       s.sliceOpacity = slice.value("opacity", 1.0);
       s.sliceTf = slice.value("colormap", std::string());
       s.sliceRange = slice.value("range", std::string());
+    }
+    if (j.contains("section")) {
+      const json& section = j.at("section");
+      s.section = section.at("points").get<std::string>();
+      s.sectionTf = section.value("colormap", std::string());
+      s.sectionRange = section.value("range", std::string());
     }
     if (j.contains("isosurfaces")) {
       const json& iso = j.at("isosurfaces");
@@ -142,6 +154,11 @@ void applyState(const ViewState& s, const CLI::App& c, ViewOptionsText& t) {
     if (unset("--slice-tf")) t.volume.sliceTf = s.sliceTf, filled("--slice-tf");
     if (unset("--slice-range")) t.volume.sliceRange = s.sliceRange, filled("--slice-range");
     if (unset("--slice-opacity")) t.volume.sliceOpacity = s.sliceOpacity, filled("--slice-opacity");
+  }
+  if (unset("--section") && !s.section.empty()) {
+    t.volume.section = s.section, filled("--section");
+    if (unset("--section-tf")) t.volume.sectionTf = s.sectionTf, filled("--section-tf");
+    if (unset("--section-range")) t.volume.sectionRange = s.sectionRange, filled("--section-range");
   }
 }
 

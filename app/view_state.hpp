@@ -33,6 +33,9 @@ struct ViewState {
   std::string sliceTf;                // --slice-tf (a preset name)
   std::string sliceRange;             // --slice-range "MIN,MAX"
   double sliceOpacity = 1.0;          // --slice-opacity
+  std::string section;                // --section "LON,LAT;..."; empty: none
+  std::string sectionTf;              // --section-tf (a preset name)
+  std::string sectionRange;           // --section-range "MIN,MAX"
 };
 
 /** Writes @p state atomically as JSON. */

@@ -303,6 +303,39 @@ bool drawIsoEditor(volume::IsoSettings& iso, const Histogram& histogram,
   return changed;
 }
 
+namespace {
+
+// A surface's colours (slice, section): a preset, a typed range, or the current step's 1-99 %.
+// @p label prefixes each widget ("Slice colours", "Slice range", ...).
+bool editSurfaceColours(const char* label, volume::TransferFunction& tf,
+                        const volume::PreparedVolume* current) {
+  bool changed = false;
+  const std::string shown = tf.colormapName().empty() ? "custom" : tf.colormapName();
+  if (ImGui::BeginCombo(fmt::format("{} colours", label).c_str(), shown.c_str())) {
+    for (const auto& n : volume::TransferFunction::presetNames())
+      if (ImGui::Selectable(n.c_str(), n == tf.colormapName())) {
+        tf.setColormap(n);
+        changed = true;
+      }
+    ImGui::EndCombo();
+  }
+  double range[2] = {tf.minValue(), tf.maxValue()};
+  if (ImGui::InputScalarN(fmt::format("{} range", label).c_str(), ImGuiDataType_Double, range, 2,
+                          nullptr, nullptr, "%.4g", ImGuiInputTextFlags_EnterReturnsTrue) &&
+      range[1] > range[0]) {
+    tf.setRange(range[0], range[1]);
+    changed = true;
+  }
+  if (current != nullptr && ImGui::Button(fmt::format("{} range 1-99%", label).c_str())) {
+    const auto r = percentileRange(*current, 1.0, 99.0);
+    tf.setRange(r[0], r[1]);
+    changed = true;
+  }
+  return changed;
+}
+
+}  // namespace
+
 bool drawSliceEditor(std::optional<volume::Slice>& slice, double bottom, double top,
                      std::array<double, 2> valid, const volume::PreparedVolume* current) {
   bool changed = false;
@@ -326,34 +359,64 @@ bool drawSliceEditor(std::optional<volume::Slice>& slice, double bottom, double 
     slice->pressureHpa.reset();  // a height now
     changed = true;
   }
-  const std::string shown =
-      slice->transfer.colormapName().empty() ? "custom" : slice->transfer.colormapName();
-  if (ImGui::BeginCombo("Slice colours", shown.c_str())) {
-    for (const auto& n : volume::TransferFunction::presetNames())
-      if (ImGui::Selectable(n.c_str(), n == slice->transfer.colormapName())) {
-        slice->transfer.setColormap(n);
-        changed = true;
-      }
-    ImGui::EndCombo();
-  }
-  double range[2] = {slice->transfer.minValue(), slice->transfer.maxValue()};
-  if (ImGui::InputScalarN("Slice range", ImGuiDataType_Double, range, 2, nullptr, nullptr, "%.4g",
-                          ImGuiInputTextFlags_EnterReturnsTrue) &&
-      range[1] > range[0]) {
-    slice->transfer.setRange(range[0], range[1]);
-    changed = true;
-  }
-  if (current != nullptr && ImGui::Button("Slice range 1-99%")) {
-    const auto r = percentileRange(*current, 1.0, 99.0);
-    slice->transfer.setRange(r[0], r[1]);
-    changed = true;
-  }
+  changed |= editSurfaceColours("Slice", slice->transfer, current);
   float opacity = float(slice->opacity);
   if (ImGui::SliderFloat("Slice opacity", &opacity, float(volume::kSliceOpacityLimits.min),
                          float(volume::kSliceOpacityLimits.max), "%.2f")) {
     slice->opacity = double(opacity);
     changed = true;
   }
+  return changed;
+}
+
+bool drawSectionEditor(std::optional<volume::Section>& section, SectionEditorState& state,
+                       std::array<double, 2> valid, const volume::PreparedVolume* current) {
+  bool changed = false;
+  ImGui::Checkbox("Pick points (click the globe)", &state.picking);
+  if (!section || section->points.empty()) {
+    ImGui::TextWrapped(state.picking ? "Click two or more points on the globe: a curtain "
+                                       "joins them along great circles."
+                                     : "No section. Pick points, or start with --section.");
+  }
+  if (section) {
+    for (std::size_t i = 0; i < section->points.size(); ++i)
+      ImGui::Text("P%zu  %.3f, %.3f", i + 1, geo::degrees(section->points[i].longitudeRadians),
+                  geo::degrees(section->points[i].latitudeRadians));
+    if (section->points.size() >= 2)
+      ImGui::Text("%.0f km", volume::pathLengthMeters(section->points) / 1000.0);
+    if (ImGui::Button("Remove last")) {
+      section->points.pop_back();
+      changed = true;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Clear")) {
+      section.reset();
+      return true;
+    }
+    changed |= editSurfaceColours("Section", section->transfer, current);
+    if (section->points.size() >= 2) {
+      state.command =
+          fmt::format("--points \"{}\"", volume::formatSectionPoints(section->points, 4));
+      if (ImGui::Button("Copy the export's --points")) ImGui::SetClipboardText(state.command.c_str());
+      ImGui::TextWrapped("atmoglobe section DATA %s --out section.png", state.command.c_str());
+    }
+  }
+  for (const volume::SectionPoint& p : state.pending) {  // clicks on the globe, in order
+    if (!section) {
+      volume::Section s;
+      s.transfer = volume::TransferFunction::preset("viridis", valid[0], valid[1]).value();
+      section = s;
+    }
+    const auto& pts = section->points;
+    const double angle = pts.empty() ? 1.0 : volume::centralAngle(pts.back(), p);
+    const bool tooClose = angle * geo::kEarthRadiusMeters < 1000.0;
+    const bool antipodal = angle > geo::kPi - 1e-3;
+    if (!tooClose && !antipodal && pts.size() < volume::kMaxSectionPoints) {
+      section->points.push_back(p);
+      changed = true;
+    }
+  }
+  state.pending.clear();
   return changed;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "atmoglobe/volume/isosurface.hpp"
+#include "atmoglobe/volume/section.hpp"
 #include "atmoglobe/volume/slice.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
@@ -60,6 +61,23 @@ bool drawIsoEditor(volume::IsoSettings& iso, const Histogram& histogram,
  */
 bool drawSliceEditor(std::optional<volume::Slice>& slice, double bottom, double top,
                      std::array<double, 2> valid, const volume::PreparedVolume* current);
+
+/** What the section editor keeps between frames. */
+struct SectionEditorState {
+  bool picking = false;  ///< clicks on the globe add points
+  /** @brief Points the frame loop picked (clicks on the globe), added on the next draw. */
+  std::vector<volume::SectionPoint> pending;
+  std::string command;  ///< the export's --points for the current path
+};
+
+/**
+ * The section editor: picking on/off, the points (remove the last, clear), the colours (as the
+ * slice's), the export's --points to copy. Points picked since the last frame are added here
+ * (not closer than 1 km to the last one, not antipodal to it, at most kMaxSectionPoints).
+ * @return true when the section changed. The curtain is drawn once it has two points.
+ */
+bool drawSectionEditor(std::optional<volume::Section>& section, SectionEditorState& state,
+                       std::array<double, 2> valid, const volume::PreparedVolume* current);
 
 /** A colour bar with the range and units, bottom right of the viewport, @p lift pixels up. */
 void drawColorBar(const volume::TransferFunction& tf, const std::string& variable,

@@ -179,6 +179,14 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
     drawSliceEditor(frame.slice, frame.placement.bottomMeters, frame.placement.topMeters, valid,
                     shown_.get());
   }
+  if (stream_ && hasTf_ && ImGui::CollapsingHeader("Section")) {
+    drawSectionEditor(frame.section, sectionEditor_,
+                      {frame.slice ? frame.slice->transfer.minValue() : tf_.minValue(),
+                       frame.slice ? frame.slice->transfer.maxValue() : tf_.maxValue()},
+                      shown_.get());
+  } else {
+    sectionEditor_.pending.clear();  // picked while the section is folded away: nothing
+  }
   if (ImGui::CollapsingHeader("Rendering")) panelRendering(frame);
   if (ImGui::CollapsingHeader("Layers")) panelLayers(frame);
   if (ImGui::CollapsingHeader("Stats")) panelStats(renderer, gl);
@@ -193,6 +201,18 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
                      : fmt::format("{} at {:.0f} m", variable_, frame.slice->heightMeters),
                  units_,
                  io.DisplaySize.x, io.DisplaySize.y, volumeBar ? 64.0f : 0.0f);
+  if (frame.section && frame.section->points.size() >= 2)
+    drawColorBar(frame.section->transfer, fmt::format("{} on the section", variable_), units_,
+                 io.DisplaySize.x, io.DisplaySize.y,
+                 (volumeBar ? 64.0f : 0.0f) + (frame.slice ? 64.0f : 0.0f));
+}
+
+void ViewerSession::pick(const geo::Camera& camera, double x, double y) {
+  const glm::dvec3 d = camera.rayDirection(x, y);
+  const double t = geo::intersectSphere(camera.positionMeters(), d, geo::kEarthRadiusMeters);
+  if (t <= 0.0) return;
+  const geo::Cartographic c = geo::toCartographic(camera.positionMeters() + t * d);
+  sectionEditor_.pending.push_back({c.longitudeRadians, c.latitudeRadians});
 }
 
 void ViewerSession::panelData() {
@@ -448,6 +468,12 @@ ViewState ViewerSession::state(const geo::LookAt& lookAt, const scene::FrameSett
     s.sliceTf = frame.slice->transfer.colormapName();
     s.sliceRange = fmt::format("{},{}", frame.slice->transfer.minValue(), frame.slice->transfer.maxValue());
     s.sliceOpacity = frame.slice->opacity;
+  }
+  if (frame.section && frame.section->points.size() >= 2) {
+    s.section = volume::formatSectionPoints(frame.section->points);
+    s.sectionTf = frame.section->transfer.colormapName();
+    s.sectionRange = fmt::format("{},{}", frame.section->transfer.minValue(),
+                                 frame.section->transfer.maxValue());
   }
   return s;
 }

@@ -37,6 +37,11 @@ class ViewerSession {
   bool spaceWasDown = false;
   /** Playback so far, for --stats. */
   FrameStats::Playback playbackStats() const;
+  /** Whether clicks on the globe pick a section's points (the panel's Section). */
+  bool picking() const { return sectionEditor_.picking; }
+  /** A click at window pixel (@p x, @p y): the ground point under it becomes the section's
+   * next point (where the ray meets the sphere; a click on the sky picks nothing). */
+  void pick(const geo::Camera& camera, double x, double y);
   /** Draw at half resolution while the camera moves. */
   bool coarseWhileMoving = true;
 
@@ -69,6 +74,7 @@ class ViewerSession {
   bool formatDirty_ = false;
   TransferEditorState tfEditor_;
   IsoEditorState isoEditor_;
+  SectionEditorState sectionEditor_;
   Histogram histogram_;
   std::shared_ptr<const volume::PreparedVolume> shown_, shownNext_;
   double shownFraction_ = -1.0;

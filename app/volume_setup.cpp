@@ -96,6 +96,19 @@ Status parseColours(const std::string& tf, const std::string& rangeOption, const
 
 }  // namespace
 
+Result<volume::SectionRequest> parseSectionRequest(const std::string& points, const std::string& tf,
+                                                   const std::string& range,
+                                                   const SectionOptionNames& names) {
+  auto parsed = volume::parseSectionPoints(names.points, points);
+  if (!parsed) return parsed.error();
+  volume::SectionRequest section;
+  section.points = std::move(parsed.value());
+  section.pathOption = names.points;
+  section.coloursOption = names.tf;
+  if (auto s = parseColours(tf, names.range, range, section.transfer); !s) return s.error();
+  return section;
+}
+
 Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
   volume::VolumeRequest r;
   r.variable = t.variable;
@@ -142,15 +155,9 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
         "--slice-tf, --slice-range, --slice-opacity: expected --slice HEIGHT_M or --slice-pressure HPA too");
   }
   if (!t.section.empty()) {
-    auto points = volume::parseSectionPoints("--section", t.section);
-    if (!points) return points.error();
-    volume::SectionRequest section;
-    section.points = std::move(points.value());
-    if (auto s = parseColours(t.sectionTf, "--section-range", t.sectionRange,
-                              section.transfer);
-        !s)
-      return s.error();
-    r.section = std::move(section);
+    auto section = parseSectionRequest(t.section, t.sectionTf, t.sectionRange);
+    if (!section) return section.error();
+    r.section = std::move(section.value());
   } else if (!t.sectionTf.empty() || !t.sectionRange.empty()) {
     return makeUsageError("--section-tf, --section-range: expected --section \"LON,LAT;LON,LAT\" too");
   }

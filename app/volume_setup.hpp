@@ -46,6 +46,15 @@ void addVolumeOptions(CLI::App& command, VolumeOptionsText& text);
 inline bool isTransferFile(const std::string& tf) { return tf.size() > 5 && tf.ends_with(".json"); }
 /** Checks every value (errors name the option; exit 2) and gives the typed request. */
 Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& text);
+/** The options a command names a section's path and colours by. */
+struct SectionOptionNames {
+  std::string points = "--section", tf = "--section-tf", range = "--section-range";
+};
+/** A section's path ("LON,LAT;..."), colours (a preset or FILE.json) and range ("MIN,MAX"),
+ * checked; errors name the options @p names gives. */
+Result<volume::SectionRequest> parseSectionRequest(const std::string& points, const std::string& tf,
+                                                   const std::string& range,
+                                                   const SectionOptionNames& names = {});
 /** The open options of DATA (the synthetic grid), from --grid. */
 Result<data::OpenOptions> parseOpenOptions(const std::string& gridText);
 

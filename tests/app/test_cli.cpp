@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -671,13 +672,14 @@ TEST_CASE("a slice from the command line and from a state file", "[cli][slice]")
   CHECK(differingPixels(image(cli), image(fromState), 0, 320, 0, 180) == 0);
 }
 
-TEST_CASE("the viewer saves its isosurfaces and slice in the state file", "[cli][window][state]") {
+TEST_CASE("the viewer saves its isosurfaces, slice and section in the state file", "[cli][window][state]") {
   const char* display = std::getenv("DISPLAY");
   if (display == nullptr || *display == '\0')
     FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
   const fs::path state = scratch() / "viewer_iso_slice.json";
   const Run r = run("view --grid 40x40x10 --size 320x180 --iso 0.0001:orange:0.5 --iso-only "
                     "--slice 5000 --slice-tf magma --slice-range 0,0.002 --slice-opacity 0.7 "
+                    "--section '-79,30.5;-70,35.5' --section-tf thermal --section-range 0,0.003 "
                     "--frames 2 --save-state " + state.string() + " --log-level warn");
   INFO(r.err);
   REQUIRE(r.code == 0);
@@ -689,6 +691,10 @@ TEST_CASE("the viewer saves its isosurfaces and slice in the state file", "[cli]
   CHECK(slice.at("opacity").get<double>() == Approx(0.7));
   CHECK(slice.at("colormap").get<std::string>() == "magma");
   CHECK(slice.at("range").get<std::string>() == "0,0.002");
+  const auto& section = j.at("section");
+  CHECK(section.at("points").get<std::string>() == "-79,30.5;-70,35.5");
+  CHECK(section.at("colormap").get<std::string>() == "thermal");
+  CHECK(section.at("range").get<std::string>() == "0,0.003");
 }
 
 TEST_CASE("the user guide's shipped state renders", "[cli][state]") {
@@ -730,4 +736,138 @@ TEST_CASE("bad state files are one line, exit 1", "[cli][state]") {
     REQUIRE(lineCount(r.err) == 1);
     REQUIRE(r.err.find(path) != std::string::npos);
   }
+}
+
+TEST_CASE("section: the picture, CSV and NetCDF, every value probe's", "[cli][section]") {
+  const std::string path = "-79,30.5;-74.43,32.33;-70,35.5";
+  const fs::path png = scratch() / "section.png", csv = scratch() / "section.csv",
+                 nc = scratch() / "section.nc";
+  const std::string data = "synthetic:isabel --grid 40x40x10 --time 24 --log-level warn ";
+  const Run r = run("section " + data + "--points '" + path + "' --tf magma --range 0,0.002 "
+                    "--size 480x240 --out " + png.string() + " --out " + csv.string() +
+                    " --out " + nc.string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.out == png.string() + "\n" + csv.string() + "\n" + nc.string() + "\n");
+  // The picture: its size, and the plot holds the section's colours (the eyewall's bright
+  // columns among many shades), not one flat fill.
+  const auto img = image(png);
+  REQUIRE(img.width == 480);
+  REQUIRE(img.height == 240);
+  std::set<std::array<std::uint8_t, 3>> colours;
+  for (int y = 80; y < 180; ++y)
+    for (int x = 80; x < 380; ++x)
+      colours.insert({img.at(x, y)[0], img.at(x, y)[1], img.at(x, y)[2]});
+  CHECK(colours.size() > 50);
+  // The CSV: every sample at every level, distance growing along the path.
+  std::istringstream in(slurp(csv));
+  std::string line;
+  std::getline(in, line);
+  CHECK(line == "distance_km,lon_deg,lat_deg,alt_m,QCLOUD");
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string part; std::getline(ss, part, ',');) f.push_back(part);
+    REQUIRE(f.size() == 5);
+    rows.push_back(f);
+  }
+  REQUIRE(rows.size() % 10 == 0);  // 10 levels per sample
+  const std::size_t samples = rows.size() / 10;
+  CHECK(samples >= 30);  // ~1 000 km at a 40-point grid's ~50 km cells, at least one a cell
+  for (std::size_t i = 10; i < rows.size(); i += 10)
+    CHECK(std::stod(rows[i][0]) > std::stod(rows[i - 10][0]));
+  CHECK(std::stod(rows.back()[0]) == Approx(1018.6).margin(0.1));  // the path's length
+  // probe at the CSV's own points gives the CSV's values, as text (17 digits round-trip).
+  const fs::path points = scratch() / "section_points.csv";
+  {
+    std::ofstream out(points);
+    for (const auto& f : rows) out << f[1] << ',' << f[2] << ',' << f[3] << '\n';
+  }
+  const Run p = run("probe " + data + "--points '" + points.string() + "'");
+  INFO(p.err);
+  REQUIRE(p.code == 0);
+  std::istringstream probed(p.out);
+  std::size_t same = 0, valued = 0;
+  for (const auto& f : rows) {
+    REQUIRE(std::getline(probed, line));
+    same += line.substr(line.rfind(',') + 1) == f[4];
+    valued += f[4] != "missing" && f[4] != "outside";
+  }
+  CHECK(same == rows.size());
+  CHECK(valued == rows.size());  // over the ocean: every point on valid data
+  // The NetCDF file: the same values, level by level (ncdump prints 7 digits: 1e-6 relative),
+  // with its axes.
+  const auto values = atmo::test::ncdumpValues(nc.string(), "QCLOUD");
+  REQUIRE(values.size() == rows.size());
+  for (std::size_t k = 0; k < 10; ++k)
+    for (std::size_t i = 0; i < samples; ++i)
+      CHECK(values[k * samples + i] == Approx(std::stod(rows[i * 10 + k][4])).epsilon(1e-6).margin(1e-30));
+  const std::string header = atmo::test::shellOutput("ncdump -h '" + nc.string() + "'");
+  CHECK(atmo::test::ncdumpDim(header, "distance") == samples);
+  CHECK(atmo::test::ncdumpDim(header, "altitude") == 10);
+  CHECK(header.find("QCLOUD(altitude, distance)") != std::string::npos);
+  CHECK(header.find(":section_path = ") != std::string::npos);
+}
+
+TEST_CASE("section: bad paths and outputs, one line, nothing written", "[cli][section][errors]") {
+  const fs::path png = scratch() / "never_section.png";
+  const std::string base = "section synthetic:isabel --grid 20x20x5 --log-level warn ";
+  const std::string ok = "--points '-79,30;-70,35' ";
+  struct Case {
+    std::string args, mention;
+    int code;
+  };
+  const Case cases[] = {
+      {base + "--out " + png.string(), "--points", 2},
+      {base + ok, "--out", 2},
+      {base + ok + "--out x.txt", "--out 'x.txt'", 2},
+      {base + ok + "--out a.png --out b.png", "one file of each kind", 2},
+      {base + ok + "--size 100x50 --out " + png.string(), "--size", 2},
+      {base + ok + "--size 0x0 --out " + png.string(), "--size", 2},
+      {base + "--points '-79,30' --out " + png.string(), "--points", 2},
+      {base + "--points '-79,30;-79,30' --out " + png.string(), "the same place", 2},
+      {base + "--points '10,10;12,11' --out " + png.string(), "does not cross", 2},
+      {base + ok + "--range 5,1 --out " + png.string(), "--range '5,1'", 2},
+      {base + ok + "--tf nosuch --out " + png.string(), "--tf", 2},
+      {base + ok + "--out /no/such/folder/s.png", "does not exist", 2},
+      {"section /no/such/file.nc " + ok + "--out " + png.string(), "/no/such/file.nc", 1},
+      {base + ok + "--var NOSUCH --out " + png.string(), "NOSUCH", 2},
+  };
+  for (const auto& c : cases) {
+    const Run r = run(c.args);
+    INFO(c.args << "\n" << r.err);
+    CHECK(r.code == c.code);
+    CHECK(lineCount(r.err) == 1);
+    CHECK(r.err.find(c.mention) != std::string::npos);
+  }
+  CHECK_FALSE(fs::exists(png));
+}
+
+TEST_CASE("a curtain from the command line and from a state file", "[cli][section]") {
+  const std::string common =
+      "--grid 64x64x16 --size 320x180 --time 24 --vscale 15 --camera=-74.0,29.0,1300,-15,-30 "
+      "--layers globe,coastlines --log-level warn";
+  const fs::path none = scratch() / "curtain_none.png", cli = scratch() / "curtain_cli.png",
+                 fromState = scratch() / "curtain_state.png";
+  REQUIRE(run("render " + common + " --out " + none.string()).code == 0);
+  const Run r = run("render " + common +
+                    " --section '-79,32.33;-69.8,32.33' --section-tf magma "
+                    "--section-range 0,0.002 --out " + cli.string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  // Without the volume layer the curtain is drawn alone, over the globe.
+  CHECK(differingPixels(image(none), image(cli), 0, 320, 0, 180) > 800);
+  const fs::path state = scratch() / "curtain_state.json";
+  std::ofstream(state) << R"({"format": "atmoglobe view state", "version": 1,
+    "data": "synthetic:isabel", "grid": "64x64x16", "time": 24, "vscale": 15,
+    "layers": "globe,coastlines",
+    "camera": {"lon_deg": -74.0, "lat_deg": 29.0, "range_km": 1300, "heading_deg": -15,
+               "pitch_deg": -30},
+    "section": {"points": "-79,32.33;-69.8,32.33", "colormap": "magma", "range": "0,0.002"}})";
+  const Run s = run("render --state " + state.string() + " --size 320x180 --out " +
+                    fromState.string() + " --log-level warn");
+  INFO(s.err);
+  REQUIRE(s.code == 0);
+  CHECK(differingPixels(image(cli), image(fromState), 0, 320, 0, 180) == 0);
 }

@@ -1,13 +1,13 @@
 // Writes a dataset's steps as one CF-1.8 NetCDF-4 file (deflated), atomically.
 #include <fmt/format.h>
 #include <netcdf.h>
-#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "atmoglobe/data/isabel.hpp"
 #include "atmoglobe/data/netcdf_lock.hpp"
+#include "netcdf_file.hpp"
 
 namespace atmo::data::isabel {
 
@@ -16,23 +16,16 @@ namespace {
 // Isabel's marker for missing data, also the written _FillValue.
 constexpr float kFill = 1.0e35f;
 
-// One NetCDF-4 file being written to a temporary path: every call checked, the temporary file
-// removed on any failure, renamed over the target only when complete.
+// The Isabel steps into one NetCDF-4 file (AtomicNetcdfFile: all or nothing).
 class Writer {
  public:
-  Writer(const Dataset& d, std::filesystem::path file) : d_(d), file_(std::move(file)) {
-    const auto folder = file_.has_parent_path() ? file_.parent_path() : std::filesystem::path(".");
-    tmp_ = folder / fmt::format(".{}.tmp.{}", file_.filename().string(), ::getpid());
-  }
-  Writer(const Writer&) = delete;
-  Writer& operator=(const Writer&) = delete;
-  ~Writer() {
-    if (nc_ >= 0) (void)nc_close(nc_);  // an abandoned file: its status no longer matters
-    std::error_code ec;
-    if (!committed_) std::filesystem::remove(tmp_, ec);
-  }
+  Writer(const Dataset& d, std::filesystem::path file) : d_(d), file_(std::move(file)) {}
 
-  Status create() { return check(nc_create(tmp_.c_str(), NC_CLOBBER | NC_NETCDF4, &nc_), "cannot create"); }
+  Status create() {
+    if (auto s = file_.create(); !s) return s;
+    nc_ = file_.id();
+    return Ok{};
+  }
 
   // Dimensions, CF coordinate variables, global attributes and one variable per name.
   Status defineHeader(const std::vector<std::string>& variables, std::size_t steps) {
@@ -100,28 +93,12 @@ class Writer {
     return Ok{};
   }
 
-  // Closes the file and renames it over the target.
-  Status commit() {
-    const int status = nc_close(nc_);
-    nc_ = -1;
-    if (auto s = check(status, "cannot finish"); !s) return s;
-    std::error_code ec;
-    std::filesystem::rename(tmp_, file_, ec);
-    if (ec)
-      return makeError(fmt::format("{}: cannot rename into place: {}", file_.string(), ec.message()));
-    committed_ = true;
-    return Ok{};
-  }
+  Status commit() { return file_.commit(); }
 
  private:
-  Status check(int status, const std::string& what) const {
-    if (status == NC_NOERR) return Ok{};
-    return makeError(fmt::format("{}: {}: {}", file_.string(), what, nc_strerror(status)));
-  }
-
+  Status check(int status, const std::string& what) const { return file_.check(status, what); }
   Status text(int var, const char* name, const std::string& value) {
-    return check(nc_put_att_text(nc_, var, name, value.size(), value.c_str()),
-                 std::string("cannot write attribute ") + name);
+    return file_.text(var, name, value);
   }
 
   // A deflated float variable chunked by level slabs, with Isabel's fill as _FillValue.
@@ -143,12 +120,11 @@ class Writer {
   }
 
   const Dataset& d_;
-  std::filesystem::path file_, tmp_;
+  AtomicNetcdfFile file_;
   int nc_ = -1;
   int dims_[4] = {-1, -1, -1, -1};      // time, altitude, lat, lon
   int axisVars_[4] = {-1, -1, -1, -1};  // their coordinate variables
   std::vector<int> variableIds_;
-  bool committed_ = false;
 };
 
 }  // namespace

@@ -157,7 +157,7 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
   // towards the camera (so coarse tiles do not swallow them) brings them through it.
   // The curtain is opaque and comes before the slice, so that a translucent slice in front of
   // it blends over it, and one behind it is hidden by depth.
-  if (settings.section && volume_) {
+  if (settings.section && settings.section->points.size() >= 2 && volume_) {  // one: being picked
     rayCaster_.setPlacement(settings.placement);
     drawn.slice = rayCaster_.renderCurtain(device_, camera, cameraBlock_, volumeTexture_,
                                            *settings.section, settings.exaggeration);

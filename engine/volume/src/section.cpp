@@ -81,12 +81,13 @@ Result<std::vector<SectionPoint>> parseSectionPoints(const std::string& option,
   return out;
 }
 
-std::string formatSectionPoints(const std::vector<SectionPoint>& points) {
+std::string formatSectionPoints(const std::vector<SectionPoint>& points, int decimals) {
   std::string out;
   for (const auto& p : points) {
     if (!out.empty()) out += ';';
-    out += fmt::format("{:.17g},{:.17g}", geo::degrees(p.longitudeRadians),
-                       geo::degrees(p.latitudeRadians));
+    const double lon = geo::degrees(p.longitudeRadians), lat = geo::degrees(p.latitudeRadians);
+    out += decimals < 0 ? fmt::format("{:.17g},{:.17g}", lon, lat)
+                        : fmt::format("{:.{}f},{:.{}f}", lon, decimals, lat, decimals);
   }
   return out;
 }

@@ -144,7 +144,7 @@ Result<TransferFunction> TransferFunction::preset(const std::string& name, doubl
                                                   double maxValue) {
   const auto* colors = colormap(name);
   if (colors == nullptr)
-    return makeError(fmt::format("--tf '{}': unknown preset; expected {} or a .json file", name,
+    return makeError(fmt::format("'{}': unknown preset; expected {} or a .json file", name,
                                  fmt::join(presetNames(), ", ")));
   TransferFunction tf = fromStops(*colors, defaultOpacity(name), minValue, maxValue);
   tf.colormapName_ = name;

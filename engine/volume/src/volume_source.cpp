@@ -150,7 +150,7 @@ std::string defaultTransferName(const std::string& variable) {
 }
 
 Result<TransferFunction> makeTransfer(const TransferRequest& r, const std::string& variable,
-                                      ValueRange valid) {
+                                      ValueRange valid, const std::string& option) {
   const std::string preset = r.preset.empty() ? defaultTransferName(variable) : r.preset;
   double lo = valid.min, hi = valid.max;
   if (r.file.empty() && preset == "diverging") {
@@ -167,7 +167,7 @@ Result<TransferFunction> makeTransfer(const TransferRequest& r, const std::strin
             : !r.file.empty() ? TransferFunction::load(r.file, lo, hi)
                               : TransferFunction::preset(preset, lo, hi);
   // An unknown preset is a bad --tf; a file that cannot be read is bad data.
-  if (!tf) return r.json.empty() && r.file.empty() ? makeUsageError("--tf: " + tf.error().message)
+  if (!tf) return r.json.empty() && r.file.empty() ? makeUsageError(option + " " + tf.error().message)
                                                    : tf.error();
   // A range asked for wins over one a file names.
   if (r.range) tf->setRange(lo, hi);
@@ -271,21 +271,22 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
       return makeUsageError(fmt::format("--slice-opacity {}: expected {} .. {}", r.slice->opacity,
                                         kSliceOpacityLimits.min, kSliceOpacityLimits.max));
     auto sliceTf = makeTransfer(withDefaultPreset(r.slice->transfer), r.variable,
-                                out.steps.normalization());
-    if (!sliceTf) return makeUsageError("--slice-tf: " + sliceTf.error().message);
+                                out.steps.normalization(), "--slice-tf");
+    if (!sliceTf) return sliceTf.error();
     out.slice = Slice{height, r.slice->opacity, std::move(sliceTf.value()), r.slice->pressureHpa};
   }
   if (r.section) {
     auto samples = samplePath(r.section->points, out.placement);
-    if (!samples) return makeUsageError("--section: " + samples.error().message);
+    if (!samples) return makeUsageError(r.section->pathOption + ": " + samples.error().message);
     if (!pathTouchesExtent(samples.value(), out.placement))
       return makeUsageError(fmt::format(
-          "--section '{}': the path does not cross the data's extent {}; expected points on "
-          "or across it",
-          formatSectionPoints(r.section->points), out.placement.extent.toString()));
+          "{} '{}': the path does not cross the data's extent {}; expected points on or "
+          "across it",
+          r.section->pathOption, formatSectionPoints(r.section->points),
+          out.placement.extent.toString()));
     auto sectionTf = makeTransfer(withDefaultPreset(r.section->transfer), r.variable,
-                                  out.steps.normalization());
-    if (!sectionTf) return makeUsageError("--section-tf: " + sectionTf.error().message);
+                                  out.steps.normalization(), r.section->coloursOption);
+    if (!sectionTf) return sectionTf.error();
     out.section = Section{r.section->points, std::move(sectionTf.value())};
   }
   return out;

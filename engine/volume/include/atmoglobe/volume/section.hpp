@@ -45,8 +45,9 @@ struct Section {
  */
 Result<std::vector<SectionPoint>> parseSectionPoints(const std::string& option,
                                                      const std::string& text);
-/** @brief The points as parseSectionPoints reads them back (degrees, 17 digits). */
-std::string formatSectionPoints(const std::vector<SectionPoint>& points);
+/** @brief The points as parseSectionPoints reads them back: degrees to 17 significant digits
+ * (exact), or to @p decimals places (4: about 10 m, for people to read). */
+std::string formatSectionPoints(const std::vector<SectionPoint>& points, int decimals = -1);
 
 /** @brief Unit vector from the Earth's centre through a point (scene axes). */
 glm::dvec3 unitVector(const SectionPoint& p);

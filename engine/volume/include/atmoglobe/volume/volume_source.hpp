@@ -83,6 +83,9 @@ struct SectionRequest {
   std::vector<SectionPoint> points;
   /** @brief Its colours and range (preset empty: viridis; range empty: the step's range). */
   TransferRequest transfer;
+  /** @brief The options that gave the path and the colours, for errors (`section` names them
+   * --points and --tf). */
+  std::string pathOption = "--section", coloursOption = "--section-tf";
 };
 
 struct VolumeRequest {
@@ -113,10 +116,11 @@ VolumePlacement placementFor(const data::Dataset& dataset,
 std::string defaultTransferName(const std::string& variable);
 /**
  * @brief The transfer function @p request asks for, over its range or the default range of the
- * preset for @p valid (symmetric about 0 for diverging; never empty).
+ * preset for @p valid (symmetric about 0 for diverging; never empty). An unknown preset is a
+ * usage error naming @p option.
  */
 Result<TransferFunction> makeTransfer(const TransferRequest& request, const std::string& variable,
-                                      ValueRange valid);
+                                      ValueRange valid, const std::string& option = "--tf");
 
 /**
  * @brief The prepared steps of one variable, streamed: read and prepared on one worker within a

@@ -1,0 +1,319 @@
+// atmoglobe section: a vertical section of a variable along a path of great-circle segments,
+// exported as a picture (distance against height, with axes and a colour bar), a CSV and a
+// NetCDF file. Every value is sampled by engine/reference's Probe, the sampler `atmoglobe
+// probe` uses, so the files' values are probe's at the same points: along the path no coarser
+// than the grid (volume::samplePath), at the grid's own levels.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "atmoglobe/data/section_file.hpp"
+#include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/globe/label_pass.hpp"
+#include "atmoglobe/io/atomic_file.hpp"
+#include "atmoglobe/io/canvas.hpp"
+#include "atmoglobe/io/srgb.hpp"
+#include "atmoglobe/reference/reference_renderer.hpp"
+#include "atmoglobe/volume/section.hpp"
+#include "commands.hpp"
+#include "outputs.hpp"
+#include "volume_setup.hpp"
+
+namespace atmo::app {
+
+namespace {
+
+using reference::ProbeValue;
+
+// The smallest picture the plot fits in (axes, labels, colour bar around a useful area).
+constexpr int kMinPlotWidth = 320, kMinPlotHeight = 200;
+
+std::string extensionOf(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return e;
+}
+
+// Round steps (1, 2 or 5 × 10^n) between @p lo and @p hi, about @p count of them.
+std::vector<double> niceTicks(double lo, double hi, int count) {
+  const double raw = (hi - lo) / std::max(count, 1);
+  if (!(raw > 0.0)) return {lo};
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = p;
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= raw) {
+      step = m * p;
+      break;
+    }
+  std::vector<double> out;
+  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step)
+    out.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  return out;
+}
+
+std::string tickLabel(double v) { return fmt::format("{:g}", v); }
+
+io::Rgb srgbOf(const glm::dvec4& linear) {
+  return {io::srgbByte(std::clamp(linear.x, 0.0, 1.0)), io::srgbByte(std::clamp(linear.y, 0.0, 1.0)),
+          io::srgbByte(std::clamp(linear.z, 0.0, 1.0))};
+}
+
+std::string degreesText(const volume::SectionPoint& p) {
+  return fmt::format("{:.2f}, {:.2f}", geo::degrees(p.longitudeRadians),
+                     geo::degrees(p.latitudeRadians));
+}
+
+struct Plot {
+  const volume::LoadedVolume& volume;
+  const reference::Probe& probe;
+  const volume::Section& section;
+  std::string title;
+};
+
+// The section as a picture: each pixel of the plot area sampled at its distance and height,
+// coloured by the section's transfer function; missing data grey, off the data white.
+Result<io::Image> drawPlot(const Plot& plot, int width, int height) {
+  constexpr io::Rgb kWhite{255, 255, 255}, kInk{30, 30, 30}, kMissing{150, 150, 150},
+      kGuide{90, 90, 90};
+  auto canvas = io::Canvas::create(width, height, globe::kDefaultFontPath, kWhite);
+  if (!canvas) return canvas.error();
+  io::Canvas& c = canvas.value();
+  const double fs = std::clamp(height / 30.0, 11.0, 28.0);
+  const int left = int(4.6 * fs), right = int(7.0 * fs), top = int(2.6 * fs),
+            bottom = int(3.4 * fs);
+  const int x0 = left, x1 = width - right, y0 = top, y1 = height - bottom;
+  const auto& pl = plot.volume.placement;
+  const double lengthKm = volume::pathLengthMeters(plot.section.points) / 1000.0;
+  const double zLo = pl.bottomMeters / 1000.0, zHi = pl.topMeters / 1000.0;
+  const auto& tf = plot.section.transfer;
+  // The plot area, one probe per pixel, rows in parallel.
+  const int pw = x1 - x0, ph = y1 - y0;
+  std::vector<volume::PathSample> columns(static_cast<std::size_t>(pw));
+  for (int i = 0; i < pw; ++i)
+    columns[std::size_t(i)] =
+        volume::pointAlong(plot.section.points, (i + 0.5) / pw * lengthKm * 1000.0);
+  io::Image& image = c.image();
+  tbb::parallel_for(tbb::blocked_range<int>(0, ph), [&](const tbb::blocked_range<int>& rows) {
+    for (int j = rows.begin(); j < rows.end(); ++j) {
+      const double z = (zHi - (j + 0.5) / ph * (zHi - zLo)) * 1000.0;
+      for (int i = 0; i < pw; ++i) {
+        const auto& s = columns[std::size_t(i)];
+        const ProbeValue v = plot.probe.at(s.longitudeRadians, s.latitudeRadians, z);
+        const io::Rgb rgb =
+            v.status == ProbeValue::Status::Value
+                ? srgbOf(tf.evaluate(std::clamp(v.value, tf.minValue(), tf.maxValue())))
+                : v.status == ProbeValue::Status::Missing ? kMissing : kWhite;
+        std::uint8_t* p = image.at(x0 + i, y0 + j);
+        p[0] = rgb[0], p[1] = rgb[1], p[2] = rgb[2], p[3] = 255;
+      }
+    }
+  });
+  // The path's corners as guides, labelled P1.. above the plot.
+  double at = 0.0;
+  for (std::size_t k = 0; k < plot.section.points.size(); ++k) {
+    if (k > 0) at += volume::centralAngle(plot.section.points[k - 1], plot.section.points[k]) *
+                     geo::kEarthRadiusMeters / 1000.0;
+    const int x = x0 + int(std::lround(at / lengthKm * pw));
+    if (k > 0 && k + 1 < plot.section.points.size())
+      for (int y = y0; y < y1; y += 6) c.fill(x, y, x + 1, std::min(y + 3, y1), kGuide);
+    c.text(x, y0 - 0.15 * fs, fmt::format("P{}", k + 1), 0.8 * fs, kInk, 0.5, 1.0);
+  }
+  // Axes, ticks and labels: distance along the path (km) and altitude (km).
+  c.fill(x0 - 1, y0, x0, y1 + 1, kInk);
+  c.fill(x0 - 1, y1, x1, y1 + 1, kInk);
+  for (double v : niceTicks(0.0, lengthKm, std::max(2, pw / int(6 * fs)))) {
+    const int x = x0 + int(std::lround(v / lengthKm * pw));
+    c.fill(x, y1, x + 1, y1 + int(0.35 * fs), kInk);
+    c.text(x, y1 + 0.45 * fs, tickLabel(v), 0.85 * fs, kInk, 0.5, 0.0);
+  }
+  c.text(0.5 * (x0 + x1), height - 0.3 * fs, "distance along the path (km)", 0.9 * fs, kInk, 0.5, 1.0);
+  for (double v : niceTicks(zLo, zHi, std::max(2, ph / int(3 * fs)))) {
+    const int y = y1 - int(std::lround((v - zLo) / (zHi - zLo) * ph));
+    c.fill(x0 - int(0.35 * fs), y, x0, y + 1, kInk);
+    c.text(x0 - 0.5 * fs, y, tickLabel(v), 0.85 * fs, kInk, 1.0, 0.5);
+  }
+  c.text(0.35 * fs, 0.5 * (y0 + y1), "altitude (km)", 0.9 * fs, kInk, 0.0, 0.5, true);
+  // The colour bar: the transfer function's colours over its range, ticks in data units.
+  const int bx0 = x1 + int(1.2 * fs), bx1 = bx0 + int(1.1 * fs);
+  for (int y = y0; y < y1; ++y) {
+    const double v = tf.minValue() + (y1 - 1 - y + 0.5) / ph * (tf.maxValue() - tf.minValue());
+    c.fill(bx0, y, bx1, y + 1, srgbOf(tf.evaluate(v)));
+  }
+  for (double v : niceTicks(tf.minValue(), tf.maxValue(), std::max(2, ph / int(3 * fs)))) {
+    const int y = y1 - 1 - int(std::lround((v - tf.minValue()) / (tf.maxValue() - tf.minValue()) * (ph - 1)));
+    c.fill(bx1, y, bx1 + int(0.3 * fs), y + 1, kInk);
+    c.text(bx1 + 0.45 * fs, y, tickLabel(v), 0.8 * fs, kInk, 0.0, 0.5);
+  }
+  c.text(bx0, y0 - 0.15 * fs, plot.volume.units, 0.8 * fs, kInk, 0.0, 1.0);
+  c.text(x0, 0.25 * fs, plot.title, fs, kInk, 0.0, 0.0);
+  return std::move(c.image());
+}
+
+}  // namespace
+
+int runSection(const SectionCommand& cmd) {
+  if (cmd.points.empty()) {
+    printError("section", "--points: expected the path, \"LON,LAT;LON,LAT;...\" (degrees)");
+    return kExitUsage;
+  }
+  if (cmd.out.empty()) {
+    printError("section", "--out: expected one or more files ending in .png, .csv or .nc");
+    return kExitUsage;
+  }
+  std::string pngPath, csvPath, ncPath;
+  for (const std::string& out : cmd.out) {
+    const std::string e = extensionOf(out);
+    std::string* slot = e == ".png" ? &pngPath : e == ".csv" ? &csvPath : e == ".nc" ? &ncPath : nullptr;
+    if (slot == nullptr) {
+      printError("section", fmt::format("--out '{}': expected a file ending in .png, .csv or .nc", out));
+      return kExitUsage;
+    }
+    if (!slot->empty()) {
+      printError("section", fmt::format("--out '{}': a {} file is already asked for ('{}'); "
+                                        "expected one file of each kind", out, e, *slot));
+      return kExitUsage;
+    }
+    *slot = out;
+  }
+  auto size = parseImageSize(cmd.size);
+  if (!size) {
+    printError("section", size.error().message);
+    return kExitUsage;
+  }
+  const auto [width, height] = size.value();
+  if (!pngPath.empty() && (width < kMinPlotWidth || height < kMinPlotHeight)) {
+    printError("section", fmt::format("--size '{}': expected at least {}x{} for the plot",
+                                      cmd.size, kMinPlotWidth, kMinPlotHeight));
+    return kExitUsage;
+  }
+  VolumeOptionsText text;
+  text.variable = cmd.variable;
+  text.time = cmd.time;
+  text.grid = cmd.grid;
+  auto request = parseVolumeOptions(text);
+  if (!request) {
+    printError("section", request.error().message);
+    return kExitUsage;
+  }
+  auto sectionRequest = parseSectionRequest(cmd.points, cmd.tf, cmd.range, {"--points", "--tf", "--range"});
+  if (!sectionRequest) {
+    printError("section", sectionRequest.error().message);
+    return kExitUsage;
+  }
+  request->section = std::move(sectionRequest.value());
+  auto open = parseOpenOptions(cmd.grid);
+  if (!open) {
+    printError("section", open.error().message);
+    return kExitUsage;
+  }
+  std::vector<std::string> inputs;
+  if (cmd.data.rfind("synthetic:", 0) != 0) inputs.push_back(cmd.data);
+  if (isTransferFile(cmd.tf)) inputs.push_back(cmd.tf);
+  if (auto s = checkOutputs({{"--out", pngPath, ".png"}, {"--out", csvPath, ".csv"},
+                             {"--out", ncPath, ".nc"}},
+                            inputs);
+      !s) {
+    printError("section", s.error().message);
+    return kExitUsage;
+  }
+  auto dataset = data::openDataset(cmd.data, open.value());
+  if (!dataset) {
+    printError("section", dataset.error().message);
+    return exitCodeOf(dataset.error());
+  }
+  for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
+  auto loaded = volume::loadVolume(std::shared_ptr<const data::Dataset>(std::move(dataset.value())),
+                                   request.value());
+  if (!loaded) {
+    printError("section", loaded.error().message);
+    return exitCodeOf(loaded.error());
+  }
+  const volume::LoadedVolume& v = loaded.value();
+  const volume::Section& section = *v.section;
+  const reference::Probe probe(reference::sceneOf(v));
+  auto samples = volume::samplePath(section.points, v.placement);
+  if (!samples) {
+    printError("section", samples.error().message);
+    return exitCodeOf(samples.error());
+  }
+  // The table: every sample at every level of the grid, as probe samples them.
+  const auto& s = samples.value();
+  const auto& pl = v.placement;
+  data::SectionTable table;
+  table.variable = v.variable;
+  table.units = v.units;
+  if (auto info = v.stream->dataset().variable(v.variable); info) table.longName = info.value()->longName;
+  table.source = cmd.data;
+  table.timeLabel = v.timeLabel;
+  table.path = volume::formatSectionPoints(section.points);
+  for (const auto& p : s) {
+    table.distanceKm.push_back(p.distanceMeters / 1000.0);
+    table.longitudeDeg.push_back(geo::degrees(p.longitudeRadians));
+    table.latitudeDeg.push_back(geo::degrees(p.latitudeRadians));
+  }
+  for (std::size_t k = 0; k < pl.nz; ++k)
+    table.altitudeMeters.push_back(pl.bottomMeters +
+                                   volume::gridPosition(pl, 2, k, pl.nz) * (pl.topMeters - pl.bottomMeters));
+  std::vector<ProbeValue> values(s.size() * pl.nz);
+  tbb::parallel_for(std::size_t(0), pl.nz, [&](std::size_t k) {
+    for (std::size_t i = 0; i < s.size(); ++i)
+      values[k * s.size() + i] =
+          probe.at(s[i].longitudeRadians, s[i].latitudeRadians, table.altitudeMeters[k]);
+  });
+  table.values.reserve(values.size());
+  for (const ProbeValue& pv : values)
+    table.values.push_back(pv.status == ProbeValue::Status::Value
+                               ? float(pv.value)
+                               : std::numeric_limits<float>::quiet_NaN());
+  spdlog::info("section: {} samples along {:.1f} km x {} levels", s.size(),
+               volume::pathLengthMeters(section.points) / 1000.0, pl.nz);
+  // Everything is computed: now the files, removed again if one of them cannot be written.
+  WrittenFiles written;
+  auto fail = [&](const Error& e) {
+    written.remove();
+    printError("section", e.message);
+    return kExitFailure;
+  };
+  if (!csvPath.empty()) {
+    std::string csv = fmt::format("distance_km,lon_deg,lat_deg,alt_m,{}\n", v.variable);
+    for (std::size_t i = 0; i < s.size(); ++i)
+      for (std::size_t k = 0; k < pl.nz; ++k) {
+        const ProbeValue& pv = values[k * s.size() + i];
+        fmt::format_to(std::back_inserter(csv), "{:.17g},{:.17g},{:.17g},{:.17g},{}\n",
+                       table.distanceKm[i], table.longitudeDeg[i], table.latitudeDeg[i],
+                       table.altitudeMeters[k],
+                       pv.status == ProbeValue::Status::Value ? fmt::format("{:.9g}", pv.value)
+                       : pv.status == ProbeValue::Status::Missing ? std::string("missing")
+                                                                  : std::string("outside"));
+      }
+    if (auto st = io::writeFileAtomic(csvPath, csv); !st) return fail(st.error());
+    written.add(csvPath);
+  }
+  if (!ncPath.empty()) {
+    if (auto st = data::writeSectionNetcdf(table, ncPath); !st) return fail(st.error());
+    written.add(ncPath);
+  }
+  if (!pngPath.empty()) {
+    const auto& pts = section.points;
+    const std::string route =
+        pts.size() == 2 ? fmt::format("{} to {}", degreesText(pts.front()), degreesText(pts.back()))
+                        : fmt::format("{} to {} ({} points)", degreesText(pts.front()),
+                                      degreesText(pts.back()), pts.size());
+    const Plot plot{v, probe, section, fmt::format("{}, {}: {}", v.variable, v.timeLabel, route)};
+    auto image = drawPlot(plot, width, height);
+    if (!image) return fail(image.error());
+    if (auto st = io::writePng(pngPath, image.value()); !st) return fail(st.error());
+    written.add(pngPath);
+  }
+  for (const auto& path : {pngPath, csvPath, ncPath})
+    if (!path.empty()) std::printf("%s\n", path.c_str());
+  return kExitOk;
+}
+
+}  // namespace atmo::app
