@@ -57,6 +57,11 @@ class Marcher {
     valueQuantum_ = s.transfer ? 0.5 * (s.transfer->maxValue() - s.transfer->minValue()) /
                                      double(volume::TransferFunction::kEntries - 1)
                                : std::numeric_limits<double>::infinity();
+    // A transfer function with no opacity anywhere and no surfaces: the volume adds nothing,
+    // the march can be left out (a slice or curtain drawn alone).
+    clear_ = s.iso.empty() &&
+             (!s.transfer || std::all_of(s.transfer->table().begin(), s.transfer->table().end(),
+                                         [](const glm::vec4& e) { return e.w == 0.0f; }));
   }
 
   // The value at a geographic point (heights not exaggerated: the marcher of k = 1).
@@ -107,7 +112,7 @@ class Marcher {
     }
     glm::dvec4 acc(0.0);
     double a0, a1;
-    if (sphereRoots(origin, d, rTop_, a0, a1)) {
+    if (!clear_ && sphereRoots(origin, d, rTop_, a0, a1)) {
       std::vector<Interval> parts;
       double b0, b1;
       if (sphereRoots(origin, d, rBottom_, b0, b1)) {
@@ -494,6 +499,7 @@ class Marcher {
   dvec3 cells_{1.0};
   double rBottom_ = 0.0, rTop_ = 0.0;
   double valueQuantum_ = 0.0;  // half a transfer function table entry, data units
+  bool clear_ = false;         // nothing to march: no opacity, no surfaces
 };
 
 }  // namespace
