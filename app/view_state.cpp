@@ -37,6 +37,7 @@ Status saveState(const std::string& path, const ViewState& s) {
   if (s.sliceHeight) {
     json slice = {{"height_m", *s.sliceHeight}, {"opacity", s.sliceOpacity}};
     if (s.slicePressure) slice["pressure_hpa"] = *s.slicePressure;
+    if (s.sliceAboveGround) slice["above_ground"] = true;
     if (!s.sliceTf.empty()) slice["colormap"] = s.sliceTf;
     if (!s.sliceRange.empty()) slice["range"] = s.sliceRange;
     j["slice"] = slice;
@@ -89,6 +90,7 @@ Result<ViewState> loadState(const std::string& path) {
       const json& slice = j.at("slice");
       s.sliceHeight = slice.at("height_m").get<double>();
       if (slice.contains("pressure_hpa")) s.slicePressure = slice.at("pressure_hpa").get<double>();
+      s.sliceAboveGround = slice.value("above_ground", false);
       s.sliceOpacity = slice.value("opacity", 1.0);
       s.sliceTf = slice.value("colormap", std::string());
       s.sliceRange = slice.value("range", std::string());
@@ -146,9 +148,11 @@ void applyState(const ViewState& s, const CLI::App& c, ViewOptionsText& t) {
   if (unset("--polar-gap")) t.volume.polarGap = s.polarGap;
   if (unset("--iso") && !s.iso.empty()) t.volume.iso = s.iso, t.volume.isoGiven = true, filled("--iso");
   if (unset("--iso") && unset("--iso-only")) t.volume.isoOnly = s.isoOnly;
-  if (unset("--slice") && unset("--slice-pressure") && s.sliceHeight) {
+  if (unset("--slice") && unset("--slice-pressure") && unset("--slice-agl") && s.sliceHeight) {
     if (s.slicePressure)
       t.volume.slicePressure = *s.slicePressure, filled("--slice-pressure");
+    else if (s.sliceAboveGround)
+      t.volume.sliceAgl = *s.sliceHeight, filled("--slice-agl");
     else
       t.volume.slice = *s.sliceHeight, filled("--slice");
     if (unset("--slice-tf")) t.volume.sliceTf = s.sliceTf, filled("--slice-tf");

@@ -30,6 +30,7 @@ struct ViewState {
   bool isoOnly = false;   // --iso-only
   std::optional<double> sliceHeight;  // --slice; empty: none
   std::optional<double> slicePressure;  // --slice-pressure (hPa), instead of the height
+  bool sliceAboveGround = false;        // --slice-agl: the height is above the data's ground
   std::string sliceTf;                // --slice-tf (a preset name)
   std::string sliceRange;             // --slice-range "MIN,MAX"
   double sliceOpacity = 1.0;          // --slice-opacity

@@ -337,7 +337,8 @@ bool editSurfaceColours(const char* label, volume::TransferFunction& tf,
 }  // namespace
 
 bool drawSliceEditor(std::optional<volume::Slice>& slice, double bottom, double top,
-                     std::array<double, 2> valid, const volume::PreparedVolume* current) {
+                     std::array<double, 2> valid, const volume::PreparedVolume* current,
+                     std::shared_ptr<const std::vector<float>> ground) {
   bool changed = false;
   bool on = slice.has_value();
   if (ImGui::Checkbox("Show slice", &on)) {
@@ -353,9 +354,24 @@ bool drawSliceEditor(std::optional<volume::Slice>& slice, double bottom, double 
   }
   if (!slice) return changed;
   if (slice->pressureHpa) ImGui::Text("At %g hPa (%.0f m)", *slice->pressureHpa, slice->heightMeters);
+  if (ground) {
+    bool above = slice->groundMeters != nullptr;
+    if (ImGui::Checkbox("Above ground", &above)) {
+      slice->groundMeters = above ? ground : nullptr;
+      slice->pressureHpa.reset();
+      changed = true;
+    }
+  }
+  // Above ground from 0 up to where the slice leaves the data over its lowest ground.
+  const double lo = slice->groundMeters ? 0.0 : bottom;
+  const double hi =
+      slice->groundMeters
+          ? top - double(*std::min_element(slice->groundMeters->begin(), slice->groundMeters->end()))
+          : top;
   float h = float(slice->heightMeters);
-  if (ImGui::SliderFloat("Height", &h, float(bottom), float(top), "%.0f m")) {
-    slice->heightMeters = std::clamp(double(h), bottom, top);
+  if (ImGui::SliderFloat(slice->groundMeters ? "Height above ground" : "Height", &h, float(lo),
+                         float(hi), "%.0f m")) {
+    slice->heightMeters = std::clamp(double(h), lo, hi);
     slice->pressureHpa.reset();  // a height now
     changed = true;
   }

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "atmoglobe/volume/isosurface.hpp"
+#include <memory>
+
 #include "atmoglobe/volume/section.hpp"
 #include "atmoglobe/volume/slice.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
@@ -55,12 +57,14 @@ bool drawIsoEditor(volume::IsoSettings& iso, const Histogram& histogram,
                    const volume::TransferFunction& tf, IsoEditorState& state);
 
 /**
- * The slice editor: on/off, its height within [@p bottom, @p top] metres, its colours (a preset),
+ * The slice editor: on/off, its height within [@p bottom, @p top] metres (above sea level, or
+ * above @p ground when the data has one and "Above ground" is ticked), its colours (a preset),
  * range (typed, or the current step's 1-99 %), opacity. @p valid: the default range.
  * @return true when the slice changed.
  */
 bool drawSliceEditor(std::optional<volume::Slice>& slice, double bottom, double top,
-                     std::array<double, 2> valid, const volume::PreparedVolume* current);
+                     std::array<double, 2> valid, const volume::PreparedVolume* current,
+                     std::shared_ptr<const std::vector<float>> ground);
 
 /** What the section editor keeps between frames. */
 struct SectionEditorState {

@@ -33,6 +33,9 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
   if (dataset_ && o.frame.layers.has(scene::Layer::Volume)) {
     // The stream the first step came from keeps streaming: its steps are already held.
     stream_ = o.loaded ? o.loaded->stream : newStream();
+    ground_ = o.loaded && o.loaded->slice && o.loaded->slice->groundMeters
+                  ? o.loaded->slice->groundMeters
+                  : volume::groundFor(stream_->dataset(), stream_->caps());
     if (o.loaded) {
       shown_ = o.loaded->steps.current;
       shownNext_ = o.loaded->steps.next;
@@ -139,6 +142,14 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
   if (!dataset_->variable(variable_)) variable_ = dataset_->variables().front().name;
   units_ = dataset_->variable(variable_).value()->units;
   stream_ = newStream();
+  ground_ = volume::groundFor(stream_->dataset(), stream_->caps());
+  // A slice above ground stands on the new data's ground, or goes with the old.
+  if (frame.slice && frame.slice->groundMeters) {
+    if (ground_)
+      frame.slice->groundMeters = ground_;
+    else
+      frame.slice.reset();
+  }
   shown_.reset();
   shownNext_.reset();
   frame.placement.nx = 0;  // a new grid: placed on its first step
@@ -177,7 +188,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
                                                                : shown_->validMin() + 1.0}
                : std::array<double, 2>{tf_.minValue(), tf_.maxValue()};
     drawSliceEditor(frame.slice, frame.placement.bottomMeters, frame.placement.topMeters, valid,
-                    shown_.get());
+                    shown_.get(), ground_);
   }
   if (stream_ && hasTf_ && ImGui::CollapsingHeader("Section")) {
     drawSectionEditor(frame.section, sectionEditor_,
@@ -198,6 +209,8 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
     drawColorBar(frame.slice->transfer,
                  frame.slice->pressureHpa
                      ? fmt::format("{} at {:g} hPa", variable_, *frame.slice->pressureHpa)
+                 : frame.slice->groundMeters
+                     ? fmt::format("{} {:.0f} m above ground", variable_, frame.slice->heightMeters)
                      : fmt::format("{} at {:.0f} m", variable_, frame.slice->heightMeters),
                  units_,
                  io.DisplaySize.x, io.DisplaySize.y, volumeBar ? 64.0f : 0.0f);
@@ -465,6 +478,7 @@ ViewState ViewerSession::state(const geo::LookAt& lookAt, const scene::FrameSett
   if (frame.slice) {
     s.sliceHeight = frame.slice->heightMeters;
     s.slicePressure = frame.slice->pressureHpa;
+    s.sliceAboveGround = frame.slice->groundMeters != nullptr;
     s.sliceTf = frame.slice->transfer.colormapName();
     s.sliceRange = fmt::format("{},{}", frame.slice->transfer.minValue(), frame.slice->transfer.maxValue());
     s.sliceOpacity = frame.slice->opacity;

@@ -64,6 +64,8 @@ class ViewerSession {
   std::string grid_;          // --grid as given, for the state file
   data::OpenOptions open_;    // how a dataset opened from the panel opens (typed --grid)
   std::shared_ptr<const data::Dataset> dataset_;
+  // The data's ground on the placed grid (volume::groundFor), for slices above it; null: none.
+  std::shared_ptr<const std::vector<float>> ground_;
   std::shared_ptr<volume::StepStream> stream_;
   bool closePoles_ = true;
   std::string variable_, units_;

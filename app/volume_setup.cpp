@@ -50,6 +50,9 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
   c.add_option("--slice-pressure", t.slicePressure,
                "A slice at a pressure level in hPa, for data on pressure levels (at the level's "
                "standard-atmosphere altitude, where the data's levels are)");
+  c.add_option("--slice-agl", t.sliceAgl,
+               "A slice at HEIGHT_M metres above the data's ground (data that says where its "
+               "ground is: the synthetic Isabel's terrain)");
   c.add_option("--slice-tf", t.sliceTf, "The slice's colours: a preset or FILE.json (default viridis)");
   c.add_option("--slice-range", t.sliceRange,
                "MIN,MAX of the slice's colours (default: the step's valid range)");
@@ -133,17 +136,23 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
     r.rayCast.iso.surfaces = std::move(iso.value());
   }
   r.rayCast.iso.showVolume = !t.isoOnly;
-  if (!std::isnan(t.slice) && !std::isnan(t.slicePressure))
-    return makeUsageError("--slice, --slice-pressure: expected one of them");
-  if (!std::isnan(t.slice) || !std::isnan(t.slicePressure)) {
+  const int slices = int(!std::isnan(t.slice)) + int(!std::isnan(t.slicePressure)) +
+                     int(!std::isnan(t.sliceAgl));
+  if (slices > 1)
+    return makeUsageError("--slice, --slice-pressure, --slice-agl: expected one of them");
+  if (slices == 1) {
     if (!std::isnan(t.slice) && !std::isfinite(t.slice))
       return makeUsageError(fmt::format("--slice {}: expected a height in metres", t.slice));
+    if (!std::isnan(t.sliceAgl) && !(std::isfinite(t.sliceAgl) && t.sliceAgl >= 0.0))
+      return makeUsageError(
+          fmt::format("--slice-agl {}: expected a height of 0 or more metres", t.sliceAgl));
     if (!std::isnan(t.slicePressure) && !(t.slicePressure > 0.0 && t.slicePressure <= 1100.0))
       return makeUsageError(
           fmt::format("--slice-pressure {}: expected a pressure in hPa, 0 < p <= 1100", t.slicePressure));
     volume::SliceRequest slice;
     slice.heightMeters = t.slice;
     if (!std::isnan(t.slicePressure)) slice.pressureHpa = t.slicePressure;
+    if (!std::isnan(t.sliceAgl)) slice.heightMeters = t.sliceAgl, slice.aboveGround = true;
     slice.opacity = t.sliceOpacity;
     if (auto s = parseColours(t.sliceTf, "--slice-range", t.sliceRange,
                               slice.transfer);
@@ -152,7 +161,8 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
     r.slice = slice;
   } else if (!t.sliceTf.empty() || !t.sliceRange.empty() || t.sliceOpacity != 1.0) {
     return makeUsageError(
-        "--slice-tf, --slice-range, --slice-opacity: expected --slice HEIGHT_M or --slice-pressure HPA too");
+        "--slice-tf, --slice-range, --slice-opacity: expected --slice HEIGHT_M, --slice-agl "
+        "HEIGHT_M or --slice-pressure HPA too");
   }
   if (!t.section.empty()) {
     auto section = parseSectionRequest(t.section, t.sectionTf, t.sectionRange);

@@ -33,6 +33,7 @@ struct VolumeOptionsText {
   bool isoOnly = false;   // --iso-only
   double slice = std::nan("");  // --slice HEIGHT_M; NaN: none
   double slicePressure = std::nan("");  // --slice-pressure HPA; NaN: none
+  double sliceAgl = std::nan("");       // --slice-agl HEIGHT_M above ground; NaN: none
   std::string sliceTf;          // --slice-tf
   std::string sliceRange;       // --slice-range MIN,MAX
   double sliceOpacity = 1.0;    // --slice-opacity

@@ -24,6 +24,7 @@
 // The slice pass (volume_slice.frag) uses the volume's units, its own transfer function in
 // the ray cast's (GL promises 16 units a stage: 0..15).
 #define ATMO_SLICE_TRANSFER 5
+#define ATMO_SLICE_GROUND 0  // a slice above ground's ground heights (the entry unit's)
 
 // The present pass (scene_present.frag).
 #define ATMO_PRESENT_COLOR 0

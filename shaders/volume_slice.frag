@@ -7,10 +7,13 @@
 //   slice (default): a horizontal slice at a constant height H above sea level, at R + H·k.
 //     A full-screen pass: each pixel's ray meets the slice's sphere exactly (the root in the
 //     form that does not cancel, c from the CPU in double).
-//   CURTAIN: a vertical section along great-circle segments (volume_curtain.vert draws the
+//   CURTAIN: a vertical section along great-circle segments (volume_surface.vert draws the
 //     mesh, whose triangles lie in the segments' planes): the point is the interpolated mesh
 //     position; outside the data's height range it is discarded, so the mesh's outline does
 //     not show.
+//   ABOVE_GROUND: a slice H above the data's ground g (volume_surface.vert draws a grid mesh
+//     at R + (g + H)·k): the mesh places the fragment, which takes its longitude and latitude
+//     and samples the data exactly at g + H there, g bilinear in the grid's index space.
 //   TIME_BLEND    blend the next time step in by uTimeFraction
 //   NON_UNIFORM   some axis is non-uniform (common_volume.glsl)
 #include "common_camera.glsl"
@@ -23,17 +26,36 @@ layout(binding = ATMO_SLICE_TRANSFER) uniform sampler1D uSliceTransfer;  // line
 uniform float uSliceMin;      // the surface's value range
 uniform float uSliceMax;
 uniform float uSliceOpacity;  // 1: opaque; below 1 over what pass 1 drew before it
-#ifdef CURTAIN
-in vec3 vPosition;            // camera-relative, in the segment's plane
+#if defined(CURTAIN) || defined(ABOVE_GROUND)
+in vec3 vPosition;            // camera-relative, on the mesh
 #else
 uniform float uSliceC;        // |c|² − (R + H·k)², c the Earth's centre from the camera (double)
+#endif
+#ifdef ABOVE_GROUND
+layout(binding = ATMO_SLICE_GROUND) uniform sampler2D uGround;  // metres at each grid column
+uniform float uSliceHeight;   // H above the ground, metres
+
+// The ground at fractional column index f, bilinear (texel centres at the grid's columns; the
+// last column joins the first on a global grid).
+float groundAt(vec2 f) {
+    ivec2 n = textureSize(uGround, 0);
+    vec2 c = vec2(uGlobal != 0 ? float(n.x) : float(n.x - 1), float(n.y - 1));
+    f = vec2(uGlobal != 0 ? mod(f.x, c.x) : clamp(f.x, 0.0, c.x), clamp(f.y, 0.0, c.y));
+    ivec2 i0 = min(ivec2(f), ivec2(uGlobal != 0 ? n.x - 1 : n.x - 2, n.y - 2));
+    vec2 t = f - vec2(i0);
+    int i1 = uGlobal != 0 ? (i0.x + 1) % n.x : i0.x + 1;
+    float g00 = texelFetch(uGround, i0, 0).r, g10 = texelFetch(uGround, ivec2(i1, i0.y), 0).r;
+    float g01 = texelFetch(uGround, ivec2(i0.x, i0.y + 1), 0).r;
+    float g11 = texelFetch(uGround, ivec2(i1, i0.y + 1), 0).r;
+    return mix(mix(g00, g10, t.x), mix(g01, g11, t.x), t.y);
+}
 #endif
 
 layout(location = 0) out vec4 outColor;  // premultiplied (blended onto target 0 only)
 layout(location = 1) out vec4 outPosition;
 
 void main() {
-#ifdef CURTAIN
+#if defined(CURTAIN) || defined(ABOVE_GROUND)
     vec3 p = vPosition;
 #else
     vec3 d = cameraRayDirection(gl_FragCoord.xy);
@@ -51,7 +73,14 @@ void main() {
 #ifdef CURTAIN
     if (pt.uvs.z < 0.0 || pt.uvs.z > 1.0) discard;
 #endif
+#ifdef ABOVE_GROUND
+    // The exact surface's height at this longitude and latitude, not the mesh's.
+    float s = (groundAt(gridIndex(vec3(pt.uvs.xy, 0.0)).xy) + uSliceHeight - uBottom) / (uTop - uBottom);
+    if (s < 0.0 || s > 1.0) discard;
+    vec3 index = gridIndex(vec3(pt.uvs.xy, s));
+#else
     vec3 index = gridIndex(vec3(pt.uvs.xy, clamp(pt.uvs.z, 0.0, 1.0)));
+#endif
     vec3 tc = (index + 0.5) / uTexSize;
     vec2 sv = textureLod(uVolume, tc, 0.0).rg;
 #ifdef TIME_BLEND

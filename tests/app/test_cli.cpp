@@ -94,6 +94,12 @@ TEST_CASE("bad options: one line naming the option, exit 2", "[cli][errors]") {
       {"render --grid 20x20x5 --slice 5000 --slice-tf nosuch --out " + png.string(), "--slice-tf"},
       {"render --grid 20x20x5 --slice-pressure 500 --out " + png.string(), "not pressure"},
       {"render --slice 5000 --slice-pressure 500 --out " + png.string(), "one of them"},
+      {"render --slice 5000 --slice-agl 500 --out " + png.string(), "one of them"},
+      {"render --slice-agl -5 --out " + png.string(), "--slice-agl -5"},
+      {"render --grid 20x20x5 --slice-agl 30000 --out " + png.string(), "--slice-agl 30000"},
+      {"render /usr/share/ncarg/data/nug/rectilinear_grid_3D.nc --var t --slice-agl 1000 --log-level error --out " +
+           png.string(),
+       "does not say where its ground is"},
   };
   for (const auto& c : cases) {
     const Run r = run(c.args);
@@ -681,6 +687,14 @@ TEST_CASE("the viewer saves its isosurfaces, slice and section in the state file
                     "--slice 5000 --slice-tf magma --slice-range 0,0.002 --slice-opacity 0.7 "
                     "--section '-79,30.5;-70,35.5' --section-tf thermal --section-range 0,0.003 "
                     "--frames 2 --save-state " + state.string() + " --log-level warn");
+  const fs::path agl = scratch() / "viewer_agl.json";
+  const Run a = run("view --grid 40x40x10 --size 320x180 --slice-agl 1500 --frames 2 "
+                    "--save-state " + agl.string() + " --log-level warn");
+  INFO(a.err);
+  REQUIRE(a.code == 0);
+  const auto ja = nlohmann::json::parse(slurp(agl));
+  CHECK(ja.at("slice").at("height_m").get<double>() == 1500.0);
+  CHECK(ja.at("slice").at("above_ground").get<bool>());
   INFO(r.err);
   REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(slurp(state));

@@ -600,3 +600,51 @@ TEST_CASE("the volume is drawn in front of a curtain and not behind it", "[scene
                      << errors.back());
   CHECK(errors.back() < 0.01);
 }
+
+TEST_CASE("a slice above ground stands at R + (g + H)·k over the data's ground",
+          "[scene][slice]") {
+  // The uniform volume's 24×24 columns over kBox with a ground of 0 m in the west half and
+  // 3 000 m in the east half; the slice 1 km above it; k = 10; straight down from 600 km. Away
+  // from the step (which the bilinear ground ramps over one cell) every pixel of the box
+  // holds the slice at 1 000 m or 4 000 m, to the mesh's chord sag below the sphere across a
+  // cell's diagonal (19 km × 19 km cells: (27 km)² / 8R = 15 m drawn, 1.5 m true at k = 10)
+  // and 0.5 m of float positions at 600 km. (The fragments sample the exact surface; only the
+  // depth they are drawn at carries the sag.)
+  const double k = 10.0;
+  const auto camera = geo::Camera::fromLookAt(geo::LookAt::fromDegrees(-77.0, 35.0, 600.0).value(),
+                                              kW, kH, geo::radians(45.0), k);
+  auto frame = frameWith("globe", k);
+  setUniformVolume(frame, kBox, 10000.0);
+  auto ground = std::make_shared<std::vector<float>>(24 * 24, 0.0f);
+  for (std::size_t j = 0; j < 24; ++j)
+    for (std::size_t i = 12; i < 24; ++i) (*ground)[i + 24 * j] = 3000.0f;
+  volume::Slice slice = sliceAt(1000.0);
+  slice.groundMeters = ground;
+  frame.slice = slice;
+  const Frame f = draw(camera, frame);
+  const glm::dvec3 eye = camera.positionMeters();
+  std::size_t low = 0, high = 0;
+  const double west = -79.0, cell = 4.0 / 23.0;  // degrees per column
+  const double cellMeters = geo::radians(cell) * geo::kEarthRadiusMeters;
+  const double sag = 2.0 * cellMeters * cellMeters / (8.0 * geo::kEarthRadiusMeters) / k;
+  const double tolerance = sag + 0.5;
+  for (int row = 0; row < kH; ++row)
+    for (int x = 0; x < kW; ++x) {
+      const std::size_t px = std::size_t(row) * kW + std::size_t(x);
+      if (!covered(f.surface, px)) continue;
+      const glm::dvec3 d = camera.rayDirection(x + 0.5, kH - row - 0.5);
+      const geo::Cartographic at = geo::toCartographic(eye + dist(f.surface, px) * d, k);
+      if (!kBox.contains(at.longitudeRadians, at.latitudeRadians)) continue;
+      const double column = (geo::degrees(at.longitudeRadians) - west) / cell;
+      if (column < 10.9) {
+        CHECK(at.heightMeters == Approx(1000.0).margin(tolerance));
+        ++low;
+      } else if (column > 12.1) {
+        CHECK(at.heightMeters == Approx(4000.0).margin(tolerance));
+        ++high;
+      }
+    }
+  INFO(low << " pixels over the low ground, " << high << " over the high");
+  CHECK(low > 500);
+  CHECK(high > 500);
+}

@@ -45,13 +45,14 @@ reference::ImageError compareWithReference(const volume::LoadedVolume& v, double
 }
 
 volume::LoadedVolume load(const std::string& spec, const std::string& variable, double height,
-                          data::OpenOptions open = {}) {
+                          data::OpenOptions open = {}, bool aboveGround = false) {
   std::shared_ptr<const data::Dataset> d = data::openDataset(spec, open).value();
   volume::VolumeRequest r;
   r.variable = variable;
   r.time = spec == "synthetic:isabel" ? 24.0 : 0.0;
   volume::SliceRequest slice;
   slice.heightMeters = height;
+  slice.aboveGround = aboveGround;
   r.slice = slice;
   auto v = volume::loadVolume(d, r);
   REQUIRE(v.ok());
@@ -89,6 +90,40 @@ TEST_CASE("a slice against the reference: the storm at 5 km, the ECHAM5 grid at 
                                     << "; ECHAM5 covered rmse " << g.rmseCovered << " max "
                                     << g.maxCovered);
   CHECK(gl::debugErrorCount() == 0);
+}
+
+TEST_CASE("a slice above ground against the reference: over the Appalachians", "[volume][reference][slice]") {
+  // 1 km above the synthetic terrain (a coastal plain and a 1.1 km ridge) at k = 20, seen
+  // obliquely over the land with the storm's bands beyond: the GPU's mesh places each fragment,
+  // which samples the exact surface at its longitude and latitude; the reference finds the
+  // crossing of the ray with that surface by bisection. Tolerance as the slice's.
+  data::OpenOptions small;
+  small.syntheticGrid = data::GridSize{100, 100, 40};
+  const volume::LoadedVolume storm = load("synthetic:isabel", "QCLOUD", 1000.0, small, true);
+  REQUIRE(storm.slice->groundMeters != nullptr);
+  const reference::ImageError e = compareWithReference(
+      storm, 20.0, geo::LookAt::fromDegrees(-78.5, 34.5, 1300, 20, -45).value());
+  INFO("above ground: covered " << e.coveredPixels << " px, rmse " << e.rmseCovered << " max "
+                                << e.maxCovered);
+  REQUIRE(e.enoughCoverage());
+  CHECK(e.coveredFraction > 0.3);
+  CHECK(e.rmseCovered <= 1.0);
+  CHECK(e.maxCovered <= 8.0);
+  WARN("slice above ground: storm covered rmse " << e.rmseCovered << " max " << e.maxCovered);
+  // Data that does not say where its ground is: refused, naming the option.
+  std::shared_ptr<const data::Dataset> echam =
+      data::openDataset("/usr/share/ncarg/data/nug/rectilinear_grid_3D.nc").value();
+  volume::VolumeRequest r;
+  r.variable = "t";
+  volume::SliceRequest agl;
+  agl.heightMeters = 1000.0;
+  agl.aboveGround = true;
+  r.slice = agl;
+  const auto refused = volume::loadVolume(echam, r);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.error().usage);
+  CHECK(refused.error().message.find("--slice-agl 1000") != std::string::npos);
+  CHECK(refused.error().message.find("ground") != std::string::npos);
 }
 
 TEST_CASE("a slice outside the data's heights is refused", "[volume][slice]") {

@@ -219,6 +219,8 @@ class SyntheticIsabel final : public Dataset {
       for (std::size_t i = 0; i < grid.nx; ++i)
         terrain_[i + grid.nx * j] =
             float(terrainMeters(geo::degrees(lon_.values[i]), geo::degrees(lat_.values[j])));
+    groundMeters_ = terrain_;
+    groundSource_ = "the synthetic terrain";
   }
 
   Result<Field> readStep(const std::string& name, std::size_t step) const override {

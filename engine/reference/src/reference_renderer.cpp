@@ -59,6 +59,21 @@ class Marcher {
                                : std::numeric_limits<double>::infinity();
     // A transfer function with no opacity anywhere and no surfaces: the volume adds nothing,
     // the march can be left out (a slice or curtain drawn alone).
+    if (s.slice && s.slice->groundMeters) {
+      const auto& g = *s.slice->groundMeters;
+      groundMin_ = double(*std::min_element(g.begin(), g.end()));
+      groundMax_ = double(*std::max_element(g.begin(), g.end()));
+      // The smallest cell, a cell's width taken no farther poleward than 80°.
+      const double R = geo::kEarthRadiusMeters;
+      const double lat = std::min(std::max(std::abs(p.extent.southRadians()),
+                                           std::abs(p.extent.northRadians())),
+                                  geo::radians(80.0));
+      double cx = 1.0 / cells_.x, cy = 1.0 / cells_.y;
+      if (!p.axes[0].empty()) cx = p.axes[0].minCellSize();
+      if (!p.axes[1].empty()) cy = p.axes[1].minCellSize();
+      groundCellMeters_ = std::min(cx * p.extent.widthRadians() * R * std::cos(lat),
+                                   cy * p.extent.heightRadians() * R);
+    }
     clear_ = s.iso.empty() &&
              (!s.transfer || std::all_of(s.transfer->table().begin(), s.transfer->table().end(),
                                          [](const glm::vec4& e) { return e.w == 0.0f; }));
@@ -94,12 +109,17 @@ class Marcher {
     // The slice: where its sphere is met before the globe, inside the extent, on valid data,
     // it is the surface the volume is drawn over.
     if (s_.slice) {
-      double t0, t1;
+      double t0, t1, t = -1.0, value = 0.0;
       const double r = geo::kEarthRadiusMeters + s_.slice->heightMeters * k_;
-      if (sphereRoots(origin, d, r, t0, t1)) {
-        const double t = glm::length(origin) > r ? t0 : t1;  // outside: the near root
-        double value;
-        if (t > 0.0 && t < tMax && sliceValue(origin + t * d, value)) {
+      bool hit = false;
+      if (s_.slice->groundMeters) {
+        hit = groundSliceHit(origin, d, tMax, t, value);
+      } else if (sphereRoots(origin, d, r, t0, t1)) {
+        t = glm::length(origin) > r ? t0 : t1;  // outside: the near root
+        hit = t > 0.0 && t < tMax && sliceValue(origin + t * d, value);
+      }
+      {
+        if (hit) {
           const auto& tf = s_.slice->transfer;
           const double x = std::clamp(value, tf.minValue(), tf.maxValue());
           const dvec3 colour(tf.evaluate(x));
@@ -158,6 +178,61 @@ class Marcher {
       value = v;
     }
     return hit;
+  }
+
+  // The first point along the ray before @p tMax where it passes from above to below the
+  // surface H above the ground (g bilinear in index space, as the GPU's fragments take it),
+  // on the data and valid: steps of a quarter of the smallest cell or of the surface's band,
+  // then bisection to 1e-9 of a step.
+  bool groundSliceHit(const dvec3& o, const dvec3& d, double tMax, double& tHit,
+                      double& value) const {
+    const auto& pl = s_.placement;
+    const double H = s_.slice->heightMeters, R = geo::kEarthRadiusMeters;
+    double a0, a1;
+    if (!sphereRoots(o, d, R + (groundMax_ + H) * k_ + 1.0, a0, a1)) return false;
+    const double t0 = std::max(a0, 0.0), t1 = std::min(a1, tMax);
+    const double band = (groundMax_ - groundMin_) * k_ + 2.0;
+    const double dt = 0.25 * std::min(groundCellMeters_, band);
+    // Height above the surface at t, and the surface's normalised point; NaN off the extent.
+    auto above = [&](double t, dvec3& q) {
+      double rho, lat;
+      q = uvs(o + t * d, rho, lat);
+      if (q.x < 0.0 || q.x > 1.0 || q.y < 0.0 || q.y > 1.0)
+        return std::numeric_limits<double>::quiet_NaN();
+      const dvec3 f = indexOf(q);
+      const double surface =
+          volume::groundAt(*s_.slice->groundMeters, pl.nx, pl.ny, wrap_, f.x, f.y) + H;
+      const double h = pl.bottomMeters + q.z * (pl.topMeters - pl.bottomMeters);
+      q.z = (surface - pl.bottomMeters) / (pl.topMeters - pl.bottomMeters);
+      return h - surface;
+    };
+    dvec3 q;
+    double fa = above(t0, q);
+    for (double ta = t0; ta < t1;) {
+      const double tb = std::min(ta + dt, t1);
+      const double fb = above(tb, q);
+      if (fa > 0.0 && fb <= 0.0) {
+        double lo = ta, hi = tb;
+        for (int i = 0; i < 60 && hi - lo > 1e-9 * dt; ++i) {
+          const double mid = 0.5 * (lo + hi);
+          const double fm = above(mid, q);
+          (fm > 0.0 || std::isnan(fm) ? lo : hi) = mid;
+        }
+        const double t = 0.5 * (lo + hi);
+        (void)above(t, q);
+        if (q.z >= 0.0 && q.z <= 1.0) {
+          const double v = clampedValue(q);
+          if (std::isfinite(v)) {
+            tHit = t;
+            value = v;
+            return true;
+          }
+        }
+      }
+      ta = tb;
+      fa = fb;
+    }
+    return false;
   }
 
   // The value at a point of the slice's sphere, when it lies on the data and is valid.
@@ -500,6 +575,7 @@ class Marcher {
   double rBottom_ = 0.0, rTop_ = 0.0;
   double valueQuantum_ = 0.0;  // half a transfer function table entry, data units
   bool clear_ = false;         // nothing to march: no opacity, no surfaces
+  double groundMin_ = 0.0, groundMax_ = 0.0, groundCellMeters_ = 1.0;  // a slice above ground
 };
 
 }  // namespace

@@ -62,7 +62,8 @@ enum Variant : unsigned {
   kNonUniform = 1u << 5,
   kNoFaces = 1u << 6,
   kIso = 1u << 7,
-  kCurtain = 1u << 8,  // the surface pass's CURTAIN (volume_slice.frag)
+  kCurtain = 1u << 8,      // the surface pass's CURTAIN (volume_slice.frag)
+  kAboveGround = 1u << 9,  // and its ABOVE_GROUND
 };
 
 // The #defines of a set of variant flags.
@@ -165,7 +166,8 @@ void RayCaster::setPlacement(const VolumePlacement& p) {
   placement_ = p;
   hasPlacement_ = true;
   full_ = {};  // the meshes follow at the frame's k (buildMeshes)
-  curtain_ = {};  // and the curtain (renderCurtain)
+  curtain_ = {};  // and the curtain (renderCurtain) and a slice's ground (renderSlice)
+  ground_ = {};
   visible_ = {};
   visibleBox_ = {};
   drawnVisible_ = false;
@@ -440,15 +442,16 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   return Ok{};
 }
 
-Result<gl::Program*> RayCaster::surfaceProgram(const VolumeTexture& texture, bool curtain) {
+Result<gl::Program*> RayCaster::surfaceProgram(const VolumeTexture& texture, unsigned kind) {
   const VolumePlacement& p = placement_;
   const bool anyNonUniform = !p.axes[0].empty() || !p.axes[1].empty() || !p.axes[2].empty();
   const unsigned variant = (texture.fraction() > 0.0 ? kTimeBlend : 0u) |
-                           (anyNonUniform ? kNonUniform : 0u) | (curtain ? kCurtain : 0u);
+                           (anyNonUniform ? kNonUniform : 0u) | kind;
   if (auto it = surface_.find(variant); it != surface_.end()) return &it->second;
-  std::vector<std::string> defines = definesOf(variant & ~kCurtain);
-  if (curtain) defines.push_back("CURTAIN");
-  auto program = shaders_.graphics(curtain ? "volume_curtain.vert" : "scene_fullscreen.vert",
+  std::vector<std::string> defines = definesOf(variant & ~(kCurtain | kAboveGround));
+  if (kind == kCurtain) defines.push_back("CURTAIN");
+  if (kind == kAboveGround) defines.push_back("ABOVE_GROUND");
+  auto program = shaders_.graphics(kind != 0 ? "volume_surface.vert" : "scene_fullscreen.vert",
                                    "volume_slice.frag", defines);
   if (!program) return program.error();
   return &surface_.emplace(variant, std::move(program.value())).first->second;
@@ -484,21 +487,51 @@ Status RayCaster::renderSlice(gl::Device& device, const geo::Camera& camera,
                               const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
                               const Slice& slice, double exaggeration) {
   if (!hasPlacement_ || texture.empty()) return makeError("slice: no volume to sample");
-  auto program = surfaceProgram(texture, false);
+  const bool aboveGround = slice.groundMeters != nullptr;
+  if (aboveGround && slice.groundMeters->size() != placement_.nx * placement_.ny)
+    return makeError("slice: its ground is not on the volume's grid");
+  auto program = surfaceProgram(texture, aboveGround ? kAboveGround : 0u);
   if (!program) return program.error();
   gl::Program& p = *program.value();
   bindSurface(p, camera, cameraBlock, texture, slice.transfer, exaggeration);
   sliceColours_.bind(slice.transfer, ATMO_SLICE_TRANSFER);
-  // |c|² − r², r = R + H·k, c the Earth's centre from the camera: in double, it cancels.
-  const double c = glm::length(camera.positionMeters());
-  const double r = geo::kEarthRadiusMeters + slice.heightMeters * exaggeration;
-  p.set("uSliceC", float((c - r) * (c + r)));
   const double opacity = std::clamp(slice.opacity, kSliceOpacityLimits.min, kSliceOpacityLimits.max);
   p.set("uSliceOpacity", float(opacity));
   device.state().apply({gl::DepthTest::Greater, true,
                         opacity < 1.0 ? gl::Blend::PremultipliedOverFirst : gl::Blend::Off,
                         gl::Cull::Off, {}});
-  device.drawFullscreenTriangle();
+  if (aboveGround) {
+    // The mesh follows the ground, H and k; the ground's texture follows the ground.
+    const std::vector<float>& g = *slice.groundMeters;
+    if (ground_.mesh.ground != &g || ground_.mesh.exaggeration != exaggeration ||
+        ground_.mesh.heightMeters != slice.heightMeters || ground_.mesh.positions.empty()) {
+      const bool newGround = ground_.mesh.ground != &g;
+      ground_.mesh = buildGroundMesh(placement_, g, slice.heightMeters, exaggeration);
+      ground_.vertices = gl::Buffer::create(ground_.mesh.positions.size() * sizeof(glm::vec3),
+                                            ground_.mesh.positions.data());
+      ground_.indices = gl::Buffer::create(ground_.mesh.indices.size() * sizeof(std::uint32_t),
+                                           ground_.mesh.indices.data());
+      ground_.vao = gl::VertexArray::create();
+      ground_.vao.setVertexBuffer(0, ground_.vertices, sizeof(glm::vec3));
+      ground_.vao.setFloatAttribute(0, 0, 3, 0);
+      ground_.vao.setIndexBuffer(ground_.indices);
+      if (newGround || ground_.heights.name() == 0) {
+        ground_.heights = gl::Texture::create2D(gl::Format::R32F, int(placement_.nx), int(placement_.ny));
+        ground_.heights.uploadFloat(g, 1);
+        ground_.source = slice.groundMeters;
+      }
+    }
+    ground_.heights.bind(ATMO_SLICE_GROUND);
+    p.set("uMeshOriginRel", glm::vec3(ground_.mesh.originMeters - camera.positionMeters()));
+    p.set("uSliceHeight", float(slice.heightMeters));
+    ground_.vao.drawIndexed(gl::Primitive::Triangles, int(ground_.mesh.indices.size()));
+  } else {
+    // |c|² − r², r = R + H·k, c the Earth's centre from the camera: in double, it cancels.
+    const double c = glm::length(camera.positionMeters());
+    const double r = geo::kEarthRadiusMeters + slice.heightMeters * exaggeration;
+    p.set("uSliceC", float((c - r) * (c + r)));
+    device.drawFullscreenTriangle();
+  }
   device.state().apply({});
   return Ok{};
 }
@@ -509,7 +542,7 @@ Status RayCaster::renderCurtain(gl::Device& device, const geo::Camera& camera,
                                 double exaggeration) {
   if (!hasPlacement_ || texture.empty()) return makeError("section: no volume to sample");
   if (section.points.size() < 2) return makeError("section: expected at least 2 points");
-  auto program = surfaceProgram(texture, true);
+  auto program = surfaceProgram(texture, kCurtain);
   if (!program) return program.error();
   // The mesh follows the points and k (rebuilt when either changes, a few hundred vertices).
   bool samePoints = curtainPoints_.size() == section.points.size();
@@ -528,7 +561,7 @@ Status RayCaster::renderCurtain(gl::Device& device, const geo::Camera& camera,
   gl::Program& p = *program.value();
   bindSurface(p, camera, cameraBlock, texture, section.transfer, exaggeration);
   sectionColours_.bind(section.transfer, ATMO_SLICE_TRANSFER);
-  p.set("uCurtainOriginRel", glm::vec3(curtain_.mesh.originMeters - camera.positionMeters()));
+  p.set("uMeshOriginRel", glm::vec3(curtain_.mesh.originMeters - camera.positionMeters()));
   p.set("uSliceOpacity", 1.0f);
   device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Off, {}});
   curtain_.vao.draw(gl::Primitive::Triangles, 0, int(curtain_.mesh.positions.size()));

@@ -118,6 +118,14 @@ data::Field closePoles(const data::Field& f, PolarCaps caps) {
   return out;
 }
 
+std::shared_ptr<const std::vector<float>> groundFor(const data::Dataset& d, PolarCaps caps) {
+  if (d.groundHeight().empty()) return nullptr;
+  const std::size_t nx = d.longitude().size(), ny = d.latitude().size();
+  // A closed pole's row stands on the ring mean of its edge row.
+  return std::make_shared<const std::vector<float>>(
+      caps.count() > 0 ? closePoles({nx, ny, 1, d.groundHeight()}, caps).values : d.groundHeight());
+}
+
 VolumePlacement placementFor(const data::Dataset& d, const std::optional<geo::GeoExtent>& extent,
                              PolarCaps caps) {
   VolumePlacement p = gridPlacement(d, extent);
@@ -260,20 +268,37 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
           *pressure, d.source(), data::toString(d.verticalKind())));
     const double height =
         pressure ? data::pressureToAltitude(*pressure * 100.0) : r.slice->heightMeters;
-    if (!(height >= p.bottomMeters && height <= p.topMeters))
+    std::shared_ptr<const std::vector<float>> ground;
+    if (r.slice->aboveGround) {
+      if (d.groundHeight().empty())
+        return makeUsageError(fmt::format(
+            "--slice-agl {}: {} does not say where its ground is (expected data with a ground "
+            "height, such as the synthetic Isabel's terrain); expected --slice HEIGHT_M",
+            height, d.source()));
+      auto g = groundFor(d, out.stream->caps());
+      const double lowest = double(*std::min_element(g->begin(), g->end()));
+      if (!(height >= 0.0 && lowest + height <= p.topMeters))
+        return makeUsageError(fmt::format(
+            "--slice-agl {}: expected a height of 0 or more above the ground ({:.0f} m at its "
+            "lowest) that stays below the data's top {:.0f} m",
+            height, lowest, p.topMeters));
+      ground = std::move(g);
+    } else if (!(height >= p.bottomMeters && height <= p.topMeters)) {
       return makeUsageError(
           pressure ? fmt::format("--slice-pressure {}: expected a level within the data's (it "
                                  "lies at {:.0f} m, the data at {:.0f} .. {:.0f} m)",
                                  *pressure, height, p.bottomMeters, p.topMeters)
                    : fmt::format("--slice {}: expected a height within the data's {} .. {} m",
                                  height, p.bottomMeters, p.topMeters));
+    }
     if (!kSliceOpacityLimits.contains(r.slice->opacity))
       return makeUsageError(fmt::format("--slice-opacity {}: expected {} .. {}", r.slice->opacity,
                                         kSliceOpacityLimits.min, kSliceOpacityLimits.max));
     auto sliceTf = makeTransfer(withDefaultPreset(r.slice->transfer), r.variable,
                                 out.steps.normalization(), "--slice-tf");
     if (!sliceTf) return sliceTf.error();
-    out.slice = Slice{height, r.slice->opacity, std::move(sliceTf.value()), r.slice->pressureHpa};
+    out.slice = Slice{height, r.slice->opacity, std::move(sliceTf.value()), r.slice->pressureHpa,
+                      std::move(ground)};
   }
   if (r.section) {
     auto samples = samplePath(r.section->points, out.placement);

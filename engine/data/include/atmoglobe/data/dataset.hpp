@@ -101,6 +101,15 @@ class Dataset {
   /** @brief Set when the vertical axis was resampled or averaged at load. */
   const std::optional<VerticalResampling>& verticalResampling() const { return resampling_; }
 
+  /**
+   * @brief The ground's height above sea level under each column of the grid (nx·ny, x
+   * fastest), metres, where the data says where its ground is (the synthetic Isabel's
+   * terrain); empty otherwise. Slices above ground stand on it.
+   */
+  const std::vector<float>& groundHeight() const { return groundMeters_; }
+  /** @brief Where groundHeight() came from, for messages ("the synthetic terrain"). */
+  const std::string& groundSource() const { return groundSource_; }
+
   /** @brief The variable of that name; the error lists the valid names. */
   Result<const Variable*> variable(const std::string& name) const;
   /** @brief Reads step @p step of @p variable; missing values are NaN. */
@@ -122,6 +131,8 @@ class Dataset {
   std::vector<Variable> variables_;
   std::vector<std::string> warnings_;
   std::optional<VerticalResampling> resampling_;
+  std::vector<float> groundMeters_;
+  std::string groundSource_;
   /** @brief Variables found but not usable, with the reason (e.g. "has 2 dimensions ..."). */
   std::map<std::string, std::string> unsupported_;
 };

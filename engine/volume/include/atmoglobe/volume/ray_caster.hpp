@@ -116,7 +116,8 @@ class RayCaster {
   gl::Program bounds_, cartesian_;
   // Slices and curtains (volume_slice.frag), by variant flags (TIME_BLEND, NON_UNIFORM, CURTAIN).
   std::map<unsigned, gl::Program> surface_;
-  Result<gl::Program*> surfaceProgram(const VolumeTexture& texture, bool curtain);
+  // @p kind: 0 (a slice's sphere), kCurtain or kAboveGround (ray_caster.cpp's variants).
+  Result<gl::Program*> surfaceProgram(const VolumeTexture& texture, unsigned kind);
   // A surface's colours on the GPU, uploaded when its table changes.
   struct SurfaceColours {
     gl::Texture texture;
@@ -135,6 +136,15 @@ class RayCaster {
     gl::VertexArray vao;
   };
   CurtainBuffers curtain_;
+  struct GroundBuffers {
+    GroundMesh mesh;
+    gl::Buffer vertices, indices;
+    gl::VertexArray vao;
+    gl::Texture heights;  // the ground, R32F, one texel per column
+    // Held so that its address (the mesh's identity for it) cannot be reused by another.
+    std::shared_ptr<const std::vector<float>> source;
+  };
+  GroundBuffers ground_;
   std::vector<SectionPoint> curtainPoints_;  // what curtain_ was built for
   std::map<unsigned, gl::Program> raycast_;  // by variant flags
   VolumePlacement placement_;

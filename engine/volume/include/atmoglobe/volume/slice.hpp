@@ -1,13 +1,20 @@
 #pragma once
 /** @file
  * A horizontal slice of the volume: the variable at a constant height above sea level, drawn
- * at R + H·k into the G-buffer (volume::RayCaster::renderSlice) with its own transfer function,
+ * at R + H·k (or at a height above the data's ground, R + (g + H)·k) into the G-buffer (volume::RayCaster::renderSlice) with its own transfer function,
  * so terrain, overlays and the volume merge with it by depth. Plain data, no GL: the command
  * line, the panel and the CPU reference share it. docs/RENDERING.md, "Slices".
  */
+#include <memory>
 #include <optional>
+#include <vector>
+
+#include <cstdint>
+
+#include <glm/vec3.hpp>
 
 #include "atmoglobe/core/parse.hpp"
+#include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 
 namespace atmo::volume {
@@ -16,11 +23,45 @@ namespace atmo::volume {
 inline constexpr Limits<double> kSliceOpacityLimits{0.05, 1.0};
 
 struct Slice {
-  double heightMeters = 5000.0;  ///< above sea level, not exaggerated
+  /** @brief Above sea level, not exaggerated; above ground where groundMeters is set. */
+  double heightMeters = 5000.0;
   double opacity = 1.0;          ///< below 1: over the globe drawn before it
   TransferFunction transfer;     ///< its colours and value range (opacity unused)
   /** @brief Set where the slice was asked for at a pressure level (hPa; for its label). */
   std::optional<double> pressureHpa;
+  /**
+   * @brief Set: the slice stands heightMeters above this ground (metres above sea level at
+   * each column of the placed grid, nx·ny, x fastest), at R + (g + H)·k. Between columns the
+   * ground is bilinear in the grid's index space.
+   */
+  std::shared_ptr<const std::vector<float>> groundMeters;
 };
+
+/** @brief The ground under a slice above ground at fractional grid index (@p fx, @p fy) of a
+ * grid @p nx × @p ny (bilinear; @p wrap: the last column joins the first). */
+double groundAt(const std::vector<float>& ground, std::size_t nx, std::size_t ny, bool wrap,
+                double fx, double fy);
+
+/** @brief Columns a side of a slice above ground's mesh may have (a finer grid is strided). */
+inline constexpr std::size_t kGroundMeshSide = 512;
+
+/** @brief The GPU's surface of a slice above ground: a grid of triangles over the placed
+ * extent, vertex (i, j) at R + (g(i, j) + H)·k, relative to an origin. */
+struct GroundMesh {
+  glm::dvec3 originMeters{0.0};  ///< scene space: the extent's centre at radius R
+  std::vector<glm::vec3> positions;
+  std::vector<std::uint32_t> indices;  ///< triangles
+  double exaggeration = 1.0, heightMeters = 0.0;
+  const std::vector<float>* ground = nullptr;  ///< what it was built from (identity only)
+};
+
+/**
+ * @brief The mesh over @p placement's grid columns (every one up to kGroundMeshSide a side,
+ * strided beyond, the last always), closed across the antimeridian for a global grid. The
+ * fragments find the exact surface's values (volume_slice.frag, ABOVE_GROUND); the mesh only
+ * places them, within its tessellation of the bilinear ground.
+ */
+GroundMesh buildGroundMesh(const VolumePlacement& placement, const std::vector<float>& ground,
+                           double heightMeters, double exaggeration);
 
 }  // namespace atmo::volume

@@ -64,6 +64,10 @@ PolarCaps polarCapsFor(const data::Dataset& dataset,
  */
 data::Field closePoles(const data::Field& field, PolarCaps caps);
 
+/** @brief @p dataset's ground (data::Dataset::groundHeight) on the placed grid closed to the
+ * poles of @p caps; null where the data has none. */
+std::shared_ptr<const std::vector<float>> groundFor(const data::Dataset& dataset, PolarCaps caps);
+
 /** @brief What to draw and how: typed, every value already checked against its limits. */
 /** @brief A horizontal slice to draw (volume::Slice): its height, opacity and colours. */
 struct SliceRequest {
@@ -72,6 +76,8 @@ struct SliceRequest {
    * standard atmosphere the data's pressure levels were placed by; the data's vertical axis
    * must be pressure. */
   std::optional<double> pressureHpa;
+  /** @brief The height is above the data's ground (data::Dataset::groundHeight) instead. */
+  bool aboveGround = false;
   double opacity = 1.0;
   /** @brief Its transfer function's colours and range (preset empty: viridis; range empty:
    * the step's valid range). */
