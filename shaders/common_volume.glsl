@@ -56,6 +56,10 @@ layout(binding = ATMO_RAYCAST_AXIS_LOOKUP_X) uniform sampler1D uAxisLookupX;
 layout(binding = ATMO_RAYCAST_AXIS_LOOKUP_X + 1) uniform sampler1D uAxisLookupY;
 layout(binding = ATMO_RAYCAST_AXIS_LOOKUP_X + 2) uniform sampler1D uAxisLookupZ;
 
+// The volume texture: (value, validity) per grid point, and the next time step's.
+layout(binding = ATMO_RAYCAST_VOLUME) uniform sampler3D uVolume;
+layout(binding = ATMO_RAYCAST_VOLUME_NEXT) uniform sampler3D uVolumeNext;  // blended by uTimeFraction
+
 const float TWO_PI = 6.28318530717959;
 
 struct VolumePoint {
@@ -118,6 +122,18 @@ vec3 gridIndex(vec3 uvs) {
     if (uNonUniform.z != 0) index.z = axisLookup(uAxisLookupZ, uvs.z).r * uCells.z;
 #endif
     return index;
+}
+
+// The value at a fractional grid index, in data units (the R8 format's stored fraction
+// mapped back), and its interpolated validity (valid where ≥ 0.5): the hardware's trilinear
+// filter, the next step blended in with TIME_BLEND.
+vec2 storedValue(vec3 index) {
+    vec3 tc = (index + 0.5) / uTexSize;
+    vec2 sv = textureLod(uVolume, tc, 0.0).rg;
+#ifdef TIME_BLEND
+    sv = mix(sv, textureLod(uVolumeNext, tc, 0.0).rg, uTimeFraction);
+#endif
+    return vec2(uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r, sv.g);
 }
 
 // Size of the cell holding the point, per axis, in normalised units.

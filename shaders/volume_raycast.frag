@@ -20,9 +20,7 @@
 layout(binding = ATMO_RAYCAST_ENTRY) uniform sampler2D uEntry;  // bounding-mesh depths (reversed-Z): entry 0 and
 layout(binding = ATMO_RAYCAST_EXIT) uniform sampler2D uExit;   // exit 1 where the mesh does not cover the pixel
 layout(binding = ATMO_RAYCAST_SURFACE) uniform sampler2D uSurface;   // G-buffer position (w = 1 on surfaces)
-layout(binding = ATMO_RAYCAST_VOLUME) uniform sampler3D uVolume;    // (value, validity)
 layout(binding = ATMO_RAYCAST_TRANSFER) uniform sampler1D uTransfer;  // linear RGB, opacity per voxel length
-layout(binding = ATMO_RAYCAST_VOLUME_NEXT) uniform sampler3D uVolumeNext;  // the next time step, blended by uTimeFraction
 layout(binding = ATMO_RAYCAST_SURFACE_COLOR) uniform sampler2D uSurfaceColor;  // G-buffer colour (translucent globe)
 layout(binding = ATMO_RAYCAST_PREINTEGRATED) uniform sampler2D uPreint;  // pre-integrated segments (front x, back x)
 layout(binding = ATMO_RAYCAST_LEVEL_HEIGHTS) uniform sampler1D uLevelHeights;  // level j's altitude, metres (texelFetch)
@@ -46,13 +44,8 @@ const float SAG = 0.1;  // largest sag of a step below its chord, in uStepVoxels
 // The value at a grid index as a transfer-function coordinate (x, 0…1 across its range) and
 // its interpolated validity (y; valid where ≥ 0.5).
 vec2 classifyIndex(vec3 index) {
-    vec3 tc = (index + 0.5) / uTexSize;
-    vec2 sv = textureLod(uVolume, tc, 0.0).rg;
-#ifdef TIME_BLEND
-    sv = mix(sv, textureLod(uVolumeNext, tc, 0.0).rg, uTimeFraction);
-#endif
-    float value = uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r;
-    return vec2(transferCoordinate(value, uTfMin, uTfMax), sv.g);
+    vec2 sv = storedValue(index);
+    return vec2(transferCoordinate(sv.x, uTfMin, uTfMax), sv.y);
 }
 
 #ifdef PAPER

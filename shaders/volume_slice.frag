@@ -19,8 +19,6 @@
 #include "common_camera.glsl"
 #include "common_volume.glsl"
 
-layout(binding = ATMO_RAYCAST_VOLUME) uniform sampler3D uVolume;
-layout(binding = ATMO_RAYCAST_VOLUME_NEXT) uniform sampler3D uVolumeNext;
 layout(binding = ATMO_SLICE_TRANSFER) uniform sampler1D uSliceTransfer;  // linear RGB
 
 uniform float uSliceMin;      // the surface's value range
@@ -81,14 +79,9 @@ void main() {
 #else
     vec3 index = gridIndex(vec3(pt.uvs.xy, clamp(pt.uvs.z, 0.0, 1.0)));
 #endif
-    vec3 tc = (index + 0.5) / uTexSize;
-    vec2 sv = textureLod(uVolume, tc, 0.0).rg;
-#ifdef TIME_BLEND
-    sv = mix(sv, textureLod(uVolumeNext, tc, 0.0).rg, uTimeFraction);
-#endif
-    if (sv.g < 0.5) discard;  // missing
-    float value = uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r;
-    float x = clamp((value - uSliceMin) / (uSliceMax - uSliceMin), 0.0, 1.0);
+    vec2 sv = storedValue(index);
+    if (sv.y < 0.5) discard;  // missing
+    float x = clamp((sv.x - uSliceMin) / (uSliceMax - uSliceMin), 0.0, 1.0);
     vec3 color = textureLod(uSliceTransfer, x, 0.0).rgb;
     outColor = vec4(color * uSliceOpacity, uSliceOpacity);
     outPosition = vec4(p, 1.0);
