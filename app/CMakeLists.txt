@@ -1,8 +1,8 @@
 add_executable(atmoglobe
-  main.cpp options.cpp stats.cpp cmd_render.cpp cmd_view.cpp cmd_data.cpp cmd_bench.cpp cmd_probe.cpp cmd_section.cpp volume_setup.cpp globe_setup.cpp view_state.cpp
+  main.cpp options.cpp stats.cpp cmd_render.cpp cmd_view.cpp cmd_data.cpp cmd_bench.cpp cmd_probe.cpp cmd_section.cpp cmd_record.cpp volume_setup.cpp globe_setup.cpp view_state.cpp
   viewer_panel.cpp viewer_session.cpp camera_controller.cpp outputs.cpp)
 target_link_libraries(atmoglobe PRIVATE
-  atmo::scene atmo::bench atmo::reference atmo::data CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
+  atmo::scene atmo::bench atmo::reference atmo::data atmo::film CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
   glfw atmo::imgui)
 atmo_target_settings(atmoglobe)
 # GLFW must not pull in GL headers: the engine owns GL, ImGui's backend has its own loader.

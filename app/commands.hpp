@@ -52,6 +52,18 @@ struct ProbeCommand {
 };
 int runProbe(const ProbeCommand& command);
 
+struct RecordCommand {
+  std::string path;  // the camera path file
+  ViewOptionsText view;
+  bool sizeGiven = false;  // --size was given (else the path's film size)
+  std::string out;         // the frames' folder
+  double fps = 0.0;        // 0: the path's
+  std::string frames;      // "A:B"
+  std::string shard;       // "K/N"
+  std::string cameras;     // FILE.csv
+};
+int runRecord(const RecordCommand& command);
+
 struct SectionCommand {
   std::string data;
   std::string variable = "QCLOUD";

@@ -90,6 +90,22 @@ CLI::App* addProbeCommand(CLI::App& app, ProbeCommand& probe) {
   return probeCmd;
 }
 
+CLI::App* addRecordCommand(CLI::App& app, RecordCommand& record) {
+  CLI::App* c = app.add_subcommand(
+      "record", "A camera path's frames, headless (EGL): resumable, deterministic, split by "
+                "--frames or --shard");
+  c->fallthrough();
+  c->add_option("PATH", record.path, "The camera path file (docs/RECORDING.md)")->required();
+  addViewOptions(*c, record.view, "1280x720");
+  c->add_option("--out", record.out, "The folder for frame_NNNNNN.png and the manifest");
+  c->add_option("--fps", record.fps, "Frames per second (default: the path's)");
+  c->add_option("--frames", record.frames, "A:B: only frames A .. B-1 of the film (B may be empty)");
+  c->add_option("--shard", record.shard, "K/N: only the K-th (0-based) of N equal shares of the frames");
+  c->add_option("--cameras", record.cameras,
+                "FILE.csv: every frame's camera (lon, lat, height, heading, pitch, roll, data time, k)");
+  return c;
+}
+
 CLI::App* addSectionCommand(CLI::App& app, SectionCommand& section) {
   CLI::App* c = app.add_subcommand(
       "section", "A vertical section along great-circle segments, exported as a picture "
@@ -217,7 +233,7 @@ int main(int argc, char** argv) {
   // `atmoglobe [DATA] [options]` means `atmoglobe view ...`.
   std::vector<std::string> args(argv + 1, argv + argc);
   const std::vector<std::string> commands = {"view",        "render", "info",
-                                             "make-isabel", "bench",  "probe", "section"};
+                                             "make-isabel", "bench",  "probe", "section", "record"};
   const bool topLevel =
       !args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "--version");
   const bool isCommand =
@@ -229,7 +245,7 @@ int main(int argc, char** argv) {
     if (!std::filesystem::exists(args[0], ec)) {
       std::fprintf(stderr,
                    "atmoglobe: error: unknown command '%s' (expected view, render, info, "
-                   "make-isabel, bench, probe or section; or DATA: a file, a folder or synthetic:isabel)\n",
+                   "make-isabel, bench, probe, section or record; or DATA: a file, a folder or synthetic:isabel)\n",
                    args[0].c_str());
       return kExitUsage;
     }
@@ -250,6 +266,7 @@ int main(int argc, char** argv) {
   BenchCommand bench;
   ProbeCommand probe;
   SectionCommand section;
+  RecordCommand record;
   CLI::App* viewCmd = addViewCommand(app, view);
   CLI::App* renderCmd = addRenderCommand(app, render);
   CLI::App* infoCmd = addInfoCommand(app, info);
@@ -257,8 +274,9 @@ int main(int argc, char** argv) {
   CLI::App* benchCmd = addBenchCommand(app, bench);
   CLI::App* probeCmd = addProbeCommand(app, probe);
   CLI::App* sectionCmd = addSectionCommand(app, section);
+  CLI::App* recordCmd = addRecordCommand(app, record);
 
-  for (CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd, probeCmd, sectionCmd})
+  for (CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd, probeCmd, sectionCmd, recordCmd})
     refuseOptionsAsValues(*c);
 
   std::vector<const char*> cargs{argv[0]};
@@ -273,7 +291,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::string name;
-    for (const CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd, probeCmd, sectionCmd})
+    for (const CLI::App* c : {viewCmd, renderCmd, infoCmd, makeCmd, benchCmd, probeCmd, sectionCmd, recordCmd})
       if (c->parsed()) name = c->get_name();
     std::fprintf(stderr, "atmoglobe%s%s: error: %s (see --help)\n", name.empty() ? "" : " ",
                  name.c_str(), parseErrorText(e).c_str());
@@ -281,6 +299,7 @@ int main(int argc, char** argv) {
   }
   spdlog::set_level(spdlog::level::from_str(logLevel));
   make.varsGiven = makeCmd->count("--vars") > 0;
+  record.sizeGiven = recordCmd->count("--size") > 0;
 
   // A state file fills the options not given on the command line.
   for (auto [command, text] : {std::pair{renderCmd, &render.view}, std::pair{viewCmd, &view.view}}) {
@@ -298,7 +317,8 @@ int main(int argc, char** argv) {
   const std::string name =
       renderCmd->parsed() ? "render" : infoCmd->parsed() ? "info"
       : makeCmd->parsed() ? "make-isabel" : benchCmd->parsed() ? "bench"
-      : probeCmd->parsed() ? "probe" : sectionCmd->parsed() ? "section" : "view";
+      : probeCmd->parsed() ? "probe" : sectionCmd->parsed() ? "section"
+      : recordCmd->parsed() ? "record" : "view";
   try {
     if (renderCmd->parsed()) return runRender(render);
     if (infoCmd->parsed()) return runInfo(info);
@@ -306,6 +326,7 @@ int main(int argc, char** argv) {
     if (benchCmd->parsed()) return runBench(bench);
     if (probeCmd->parsed()) return runProbe(probe);
     if (sectionCmd->parsed()) return runSection(section);
+    if (recordCmd->parsed()) return runRecord(record);
     return runView(view);
   } catch (const std::bad_alloc&) {
     printError(name, "out of memory (the data, grid or picture asked for more than this machine "

@@ -49,6 +49,7 @@ atmo_add_test(test_globe_core SOURCES globe/test_terrain.cpp globe/test_vectors.
               DEPS atmo::globe_core atmo::data LABELS cpu)
 atmo_add_test(test_reference SOURCES reference/test_compare.cpp reference/test_probe.cpp
               DEPS atmo::reference atmo::data LABELS cpu)
+atmo_add_test(test_film SOURCES film/test_camera_path.cpp DEPS atmo::film LABELS cpu)
 atmo_add_test(test_bench_core SOURCES bench/test_bench_core.cpp DEPS atmo::bench_core LABELS cpu)
 # The bad-input catalogue runs the executable (docs/RELIABILITY.md).
 atmo_add_test(test_bad_inputs SOURCES bad_inputs/test_bad_inputs.cpp LABELS cli)

@@ -885,3 +885,116 @@ TEST_CASE("a curtain from the command line and from a state file", "[cli][sectio
   REQUIRE(s.code == 0);
   CHECK(differingPixels(image(cli), image(fromState), 0, 320, 0, 180) == 0);
 }
+
+namespace {
+
+fs::path frameFile(const fs::path& dir, int frame) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "frame_%06d.png", frame);
+  return dir / name;
+}
+
+// A short camera path over the storm: 2 s, three keys, the data time and k changing.
+fs::path shortPath() {
+  const fs::path p = scratch() / "short_path.json";
+  std::ofstream(p) << R"({"format": "atmoglobe camera path", "version": 1,
+    "film": {"fps": 3, "size": "64x36"},
+    "keys": [
+      {"time_s": 0, "camera": {"lon_deg": -72, "lat_deg": 29, "range_km": 3000, "heading_deg": 350, "pitch_deg": -80},
+       "data_time": 20, "vscale": 10, "easing": "ease-in"},
+      {"time_s": 1, "camera": {"lon_deg": -74, "lat_deg": 31, "range_km": 1500, "heading_deg": 10, "pitch_deg": -50},
+       "data_time": 22.5},
+      {"time_s": 2, "camera": {"lon_deg": -74.5, "lat_deg": 32, "range_km": 900, "heading_deg": 60, "pitch_deg": -35},
+       "data_time": 24, "vscale": 15}]})";
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("record: frames of a path, deterministic, resumable, in shards", "[cli][record]") {
+  const fs::path path = shortPath();
+  const std::string common = "record '" + path.string() +
+                             "' synthetic:isabel --grid 24x24x8 --layers globe,coastlines,volume "
+                             "--log-level warn ";
+  // The cameras alone: one row per frame (2 s at 3 fps: 7 frames), the keys' data times.
+  const fs::path cams = scratch() / "record_cams.csv";
+  const Run c = run(common + "--cameras " + cams.string());
+  INFO(c.err);
+  REQUIRE(c.code == 0);
+  CHECK(lineCount(slurp(cams)) == 8);
+  CHECK(slurp(cams).find("\n0,0.000000,") != std::string::npos);
+  CHECK(slurp(cams).find(",24.000000,15.000000\n") != std::string::npos);  // the last frame
+  // The whole film.
+  const fs::path all = scratch() / "record_all";
+  fs::remove_all(all);
+  const Run r = run(common + "--out " + all.string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  for (int f = 0; f < 7; ++f) REQUIRE(fs::exists(frameFile(all, f)));
+  CHECK_FALSE(fs::exists(all / "frame_000007.png"));
+  const auto manifest = nlohmann::json::parse(slurp(all / "manifest.json"));
+  CHECK(manifest.at("frames_total") == 7);
+  CHECK(manifest.at("size") == "64x36");
+  // Frames differ along the path (the camera moves).
+  CHECK(differingPixels(image(all / "frame_000000.png"), image(all / "frame_000006.png"), 0, 64, 0, 36) > 200);
+  // Frame 4 alone equals frame 4 of the whole run, pixel for pixel.
+  const fs::path alone = scratch() / "record_alone";
+  fs::remove_all(alone);
+  REQUIRE(run(common + "--frames 4:5 --out " + alone.string()).code == 0);
+  CHECK_FALSE(fs::exists(alone / "frame_000003.png"));
+  CHECK(differingPixels(image(alone / "frame_000004.png"), image(all / "frame_000004.png"), 0, 64, 0, 36) == 0);
+  // Resumed: a frame removed and one cut short are made again, the same; the rest are kept.
+  const fs::path resumed = scratch() / "record_resumed";
+  fs::remove_all(resumed);
+  fs::copy(all, resumed);
+  fs::remove(resumed / "frame_000002.png");
+  fs::resize_file(resumed / "frame_000005.png", 100);
+  const Run again = run(common + "--out " + resumed.string());
+  INFO(again.err);
+  REQUIRE(again.code == 0);
+  CHECK(nlohmann::json::parse(slurp(resumed / "manifest.json")).at("frames_kept") == 5);
+  for (int f : {2, 5})
+    CHECK(differingPixels(image(frameFile(resumed, f)), image(frameFile(all, f)), 0, 64, 0, 36) == 0);
+  // Two shards into one folder make the whole film.
+  const fs::path shards = scratch() / "record_shards";
+  fs::remove_all(shards);
+  REQUIRE(run(common + "--shard 0/2 --out " + shards.string()).code == 0);
+  REQUIRE(run(common + "--shard 1/2 --out " + shards.string()).code == 0);
+  for (int f = 0; f < 7; ++f)
+    CHECK(differingPixels(image(frameFile(shards, f)), image(frameFile(all, f)), 0, 64, 0, 36) == 0);
+}
+
+TEST_CASE("record: bad path files and options, one line, nothing written", "[cli][record][errors]") {
+  const fs::path out = scratch() / "record_never";
+  fs::remove_all(out);
+  const fs::path bad = scratch() / "bad_path.json";
+  struct Case {
+    std::string pathText, args, mention;
+  };
+  const std::string two = R"({"time_s": 0, "camera": {"lon_deg": 0, "lat_deg": 0, "range_km": 100}},
+                             {"time_s": 1, "camera": {"lon_deg": 1, "lat_deg": 0, "range_km": 100}})";
+  auto pathOf = [](const std::string& keys) {
+    return R"({"format": "atmoglobe camera path", "version": 1, "keys": [)" + keys + "]}";
+  };
+  const Case cases[] = {
+      {"not json", "", "not valid JSON"},
+      {pathOf(R"({"time_s": 0, "camera": {"lon_deg": 0, "lat_deg": 0, "range_km": 100}})"), "", "at least 2"},
+      {pathOf(R"({"time_s": 1, "camera": {"lon_deg": 0, "lat_deg": 0, "range_km": 100}},
+                 {"time_s": 1, "camera": {"lon_deg": 1, "lat_deg": 0, "range_km": 100}})"), "", "keys[1].time_s"},
+      {pathOf(R"({"time_s": 0, "camera": {"lon_deg": 0, "lat_deg": 0, "range_km": 100}, "easing": "wobble"},
+                 {"time_s": 1, "camera": {"lon_deg": 1, "lat_deg": 0, "range_km": 100}})"), "", "keys[0].easing"},
+      {pathOf(two), "--frames 5:2", "--frames"},
+      {pathOf(two), "--shard 2/2", "--shard"},
+      {pathOf(two), "--fps 1000", "--fps"},
+  };
+  for (const auto& c : cases) {
+    std::ofstream(bad) << c.pathText;
+    const Run r = run("record '" + bad.string() + "' --grid 20x20x5 --out " + out.string() + " " +
+                      c.args + " --log-level warn");
+    INFO(c.pathText << " " << c.args << "\n" << r.err);
+    CHECK(r.code == 2);
+    CHECK(lineCount(r.err) == 1);
+    CHECK(r.err.find(c.mention) != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+  }
+}

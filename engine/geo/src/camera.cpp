@@ -61,6 +61,25 @@ Camera Camera::fromLookAt(const LookAt& l, int widthPx, int heightPx, double ver
   return c;
 }
 
+Camera Camera::fromPose(const glm::dvec3& position, const glm::dvec3& forward,
+                        const glm::dvec3& up, int widthPx, int heightPx,
+                        double verticalFovRadians) {
+  assert(widthPx > 0 && heightPx > 0);
+  assert(verticalFovRadians > 0.0 && verticalFovRadians < kPi);
+  Camera c;
+  c.widthPx_ = widthPx;
+  c.heightPx_ = heightPx;
+  c.fovY_ = verticalFovRadians;
+  c.position_ = position;
+  c.forward_ = glm::normalize(forward);
+  c.right_ = glm::normalize(glm::cross(c.forward_, up));
+  c.up_ = glm::cross(c.right_, c.forward_);
+  const double t = intersectSphere(position, c.forward_, kEarthRadiusMeters);
+  c.target_ = position + (t > 0.0 ? t : 1.0e6) * c.forward_;
+  c.near_ = std::clamp(0.5 * c.heightAboveSphereMeters(), 1e-3, 1.0);
+  return c;
+}
+
 Camera Camera::resized(int widthPx, int heightPx) const {
   assert(widthPx > 0 && heightPx > 0);
   Camera c = *this;

@@ -118,6 +118,23 @@ data::Field closePoles(const data::Field& f, PolarCaps caps) {
   return out;
 }
 
+Result<VolumeSteps> stepsAt(StepStream& stream, double time) {
+  const auto step = std::size_t(std::floor(time));
+  const double fraction = time - double(step);
+  stream.setCurrent(step);
+  VolumeSteps out;
+  auto current = stream.get(step);
+  if (!current) return current.error();
+  out.current = current.value();
+  if (fraction > 0.0 && step + 1 < stream.dataset().time().size()) {
+    auto next = stream.get(step + 1);
+    if (!next) return next.error();
+    out.next = next.value();
+    out.fraction = fraction;
+  }
+  return out;
+}
+
 std::shared_ptr<const std::vector<float>> groundFor(const data::Dataset& d, PolarCaps caps) {
   if (d.groundHeight().empty()) return nullptr;
   const std::size_t nx = d.longitude().size(), ny = d.latitude().size();
@@ -234,16 +251,9 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
       dataset, r.variable, stream, r.closePoles ? polarCapsFor(d, r.extent) : PolarCaps{});
   const auto step = std::size_t(std::floor(r.time));
   const double fraction = r.time - double(step);
-  out.stream->setCurrent(step);
-  auto current = out.stream->get(step);
-  if (!current) return current.error();
-  out.steps.current = current.value();
-  if (fraction > 0.0) {
-    auto next = out.stream->get(step + 1);
-    if (!next) return next.error();
-    out.steps.next = next.value();
-    out.steps.fraction = fraction;
-  }
+  auto drawn = stepsAt(*out.stream, r.time);
+  if (!drawn) return drawn.error();
+  out.steps = std::move(drawn.value());
   out.variable = r.variable;
   out.units = variable.value()->units;
   out.timeLabel = step < d.timeLabels().size() ? d.timeLabels()[step] : std::to_string(step);

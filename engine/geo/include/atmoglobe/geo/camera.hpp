@@ -51,6 +51,15 @@ class Camera {
   static Camera fromLookAt(const LookAt& lookAt, int widthPx, int heightPx,
                            double verticalFovRadians = radians(45.0), double exaggeration = 1.0);
 
+  /**
+   * @brief A camera at scene-space @p positionMeters looking along @p forward with @p up
+   * (orthonormalised against forward; both need not be unit). Its target is where the view
+   * axis meets the sphere, or the point 1 000 km ahead when it misses.
+   */
+  static Camera fromPose(const glm::dvec3& positionMeters, const glm::dvec3& forward,
+                         const glm::dvec3& up, int widthPx, int heightPx,
+                         double verticalFovRadians = radians(45.0));
+
   /** @brief The same pose on another viewport (same vertical field of view). */
   Camera resized(int widthPx, int heightPx) const;
   /** @brief Scene-space position, metres from the Earth's centre. */

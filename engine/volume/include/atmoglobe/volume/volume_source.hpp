@@ -175,6 +175,10 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
                                 const VolumeRequest& request,
                                 const data::StepCacheBase::Options& stream = kNoReadAhead);
 
+/** @brief The steps to draw at fractional @p time (0 ≤ time ≤ last step), waiting for them
+ * (headless commands: a picture never shows a stale step). */
+Result<VolumeSteps> stepsAt(StepStream& stream, double time);
+
 /** @brief The steps to draw at fractional @p time (0 ≤ time ≤ last step), if the stream has
  * them (never waits); the next step is asked for only when the fraction is above 1e-6. */
 std::optional<VolumeSteps> tryStepsAt(StepStream& stream, double time, int direction);

@@ -1,0 +1,287 @@
+// atmoglobe record: a camera path's frames, headless (EGL), each written atomically as
+// frame_NNNNNN.png with a manifest; resumable (frames already there and whole are kept),
+// deterministic (a frame depends on its film time only), and split by --frames A:B or
+// --shard K/N so several processes or machines share a film. docs/RECORDING.md.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "atmoglobe/film/interpolation.hpp"
+#include "atmoglobe/gl/headless_context.hpp"
+#include "atmoglobe/gl/shader.hpp"
+#include "atmoglobe/io/atomic_file.hpp"
+#include "atmoglobe/io/image.hpp"
+#include "atmoglobe/scene/renderer.hpp"
+#include "commands.hpp"
+#include "outputs.hpp"
+
+namespace atmo::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// 64-bit FNV-1a of a file's bytes: the manifest names the path file it was made from.
+std::string fingerprint(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return fmt::format("{:016x}", h);
+}
+
+struct FrameRange {
+  std::size_t first = 0, end = 0;  // [first, end)
+};
+
+// --frames A:B (half open, B optional: to the end) and --shard K/N (the K-th of N contiguous
+// shares, 0-based) within a film of @p total frames.
+Result<FrameRange> frameRange(const std::string& frames, const std::string& shard, std::size_t total) {
+  FrameRange r{0, total};
+  if (!frames.empty()) {
+    const auto parts = splitList(frames, ':');
+    std::optional<long long> a, b;
+    if (parts.size() == 2) {
+      a = parseInteger(parts[0]);
+      b = parts[1].empty() ? std::optional<long long>(static_cast<long long>(total)) : parseInteger(parts[1]);
+    }
+    if (!a || !b || *a < 0 || *b <= *a || std::size_t(*b) > total)
+      return makeUsageError(fmt::format(
+          "--frames '{}': expected A:B with 0 <= A < B <= {} (the film's frames; B may be empty)",
+          frames, total));
+    r = {std::size_t(*a), std::size_t(*b)};
+  }
+  if (!shard.empty()) {
+    const auto parts = splitList(shard, '/');
+    std::optional<long long> k, n;
+    if (parts.size() == 2) k = parseInteger(parts[0]), n = parseInteger(parts[1]);
+    if (!k || !n || *n < 1 || *k < 0 || *k >= *n)
+      return makeUsageError(fmt::format("--shard '{}': expected K/N with 0 <= K < N", shard));
+    const std::size_t count = r.end - r.first;
+    const std::size_t first = r.first + count * std::size_t(*k) / std::size_t(*n);
+    const std::size_t end = r.first + count * std::size_t(*k + 1) / std::size_t(*n);
+    r = {first, end};
+  }
+  return r;
+}
+
+// The eye kept above the terrain drawn at the frame's k (20 m of clearance, as the viewer).
+film::Pose aboveTerrain(film::Pose p, const ViewOptions& o) {
+  const auto* terrain = o.globe.terrain.get();
+  if (!terrain || !o.frame.layers.has(scene::Layer::Terrain)) return p;
+  const double ground =
+      std::max(terrain->elevation(p.longitudeRadians, p.latitudeRadians), 0.0) * p.exaggeration + 20.0;
+  if (p.heightMeters >= ground) return p;
+  p.heightMeters = ground;
+  p.positionMeters = geo::toCartesian({p.longitudeRadians, p.latitudeRadians, ground});
+  return p;
+}
+
+std::string frameName(std::size_t frame) { return fmt::format("frame_{:06}.png", frame); }
+
+// A frame already written whole: a PNG of the film's size.
+bool frameDone(const fs::path& file, int width, int height) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return false;
+  auto image = io::readImage(file);
+  return image && image->width == width && image->height == height;
+}
+
+// Progress on stderr: a bar on a terminal, a line per 5 % otherwise.
+class Progress {
+ public:
+  Progress(std::size_t total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  void step(std::size_t done) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rate = s > 0.0 ? double(done) / s : 0.0;
+    const double eta = rate > 0.0 ? double(total_ - done) / rate : 0.0;
+    const int percent = total_ ? int(100 * done / total_) : 100;
+    if (isatty(2)) {
+      const int width = 30, filled = width * percent / 100;
+      std::fprintf(stderr, "\rrecord [%s%s] %zu/%zu frames, %.2f frames/s, ETA %.0f s ",
+                   std::string(std::size_t(filled), '#').c_str(),
+                   std::string(std::size_t(width - filled), '.').c_str(), done, total_, rate, eta);
+      if (done == total_) std::fprintf(stderr, "\n");
+    } else if (percent / 5 > lastStep_ || done == total_) {
+      lastStep_ = percent / 5;
+      std::fprintf(stderr, "record: %zu/%zu frames (%d %%), %.2f frames/s, ETA %.0f s\n", done,
+                   total_, percent, rate, eta);
+    }
+  }
+
+ private:
+  std::size_t total_;
+  std::chrono::steady_clock::time_point start_;
+  int lastStep_ = -1;
+};
+
+}  // namespace
+
+int runRecord(const RecordCommand& cmd) {
+  if (cmd.out.empty() && cmd.cameras.empty()) {
+    printError("record", "--out DIR or --cameras FILE.csv: expected at least one");
+    return kExitUsage;
+  }
+  auto path = film::loadCameraPath(cmd.path);
+  if (!path) {
+    printError("record", path.error().message);
+    return exitCodeOf(path.error());
+  }
+  if (cmd.fps != 0.0) {
+    if (!film::kFpsLimits.contains(cmd.fps)) {
+      printError("record", fmt::format("--fps {}: expected {} .. {}", cmd.fps, film::kFpsLimits.min,
+                                       film::kFpsLimits.max));
+      return kExitUsage;
+    }
+    path->film.fps = cmd.fps;
+  }
+  ViewOptionsText text = cmd.view;
+  if (!cmd.sizeGiven) text.size = fmt::format("{}x{}", path->film.widthPx, path->film.heightPx);
+  auto options = validate(text);
+  if (!options) {
+    printError("record", options.error().message);
+    return kExitUsage;
+  }
+  const std::size_t total = path->frameCount();
+  auto range = frameRange(cmd.frames, cmd.shard, total);
+  if (!range) {
+    printError("record", range.error().message);
+    return kExitUsage;
+  }
+  // The outputs, checked before anything is read: the folder (made if its parent exists), the
+  // cameras file.
+  std::vector<std::string> inputs = inputFiles(cmd.view);
+  inputs.push_back(cmd.path);
+  if (auto s = checkOutputs({{"--cameras", cmd.cameras, ".csv"}}, inputs); !s) {
+    printError("record", s.error().message);
+    return kExitUsage;
+  }
+  const fs::path dir(cmd.out);
+  if (!cmd.out.empty()) {
+    std::error_code ec;
+    const fs::path parent = fs::absolute(dir, ec).parent_path();
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+      printError("record", fmt::format("--out {}: not a folder; expected a folder for the frames", cmd.out));
+      return kExitUsage;
+    }
+    if (!fs::exists(dir, ec) && !fs::is_directory(parent, ec)) {
+      printError("record", fmt::format("--out {}: its folder {} does not exist", cmd.out, parent.string()));
+      return kExitUsage;
+    }
+  }
+  const film::PathInterpolator interp(path.value(), options->volume.time, options->frame.exaggeration);
+  if (!cmd.cameras.empty()) {
+    std::string csv =
+        "frame,film_s,lon_deg,lat_deg,height_m,heading_deg,pitch_deg,roll_deg,fov_deg,data_time,vscale\n";
+    for (std::size_t f = range->first; f < range->end; ++f) {
+      const film::Pose p = interp.frame(f);
+      fmt::format_to(std::back_inserter(csv), "{},{:.6f},{:.9f},{:.9f},{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n",
+                     f, path->keys.front().timeSeconds + double(f) / path->film.fps,
+                     geo::degrees(p.longitudeRadians), geo::degrees(p.latitudeRadians), p.heightMeters,
+                     geo::degrees(p.headingRadians), geo::degrees(p.pitchRadians),
+                     geo::degrees(p.rollRadians), geo::degrees(p.fovRadians), p.dataTime, p.exaggeration);
+    }
+    if (auto s = io::writeFileAtomic(cmd.cameras, csv); !s) {
+      printError("record", s.error().message);
+      return kExitFailure;
+    }
+    std::printf("%s\n", cmd.cameras.c_str());
+  }
+  if (cmd.out.empty()) return kExitOk;
+  if (auto s = openData(cmd.view.globe, *options); !s) {
+    printError("record", s.error().message);
+    return exitCodeOf(s.error());
+  }
+  std::error_code ec;
+  fs::create_directory(dir, ec);
+  if (ec) {
+    printError("record", fmt::format("--out {}: cannot make the folder: {}", cmd.out, ec.message()));
+    return kExitFailure;
+  }
+  auto created = gl::HeadlessContext::create(options->glDebug);
+  if (!created) {
+    printError("record", created.error().message);
+    return kExitFailure;
+  }
+  gl::Device& device = created.value()->device();
+  if (auto s = checkVolumeFits(*options, device.limits()); !s) {
+    printError("record", s.error().message);
+    return exitCodeOf(s.error());
+  }
+  auto renderer = scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
+  if (!renderer) {
+    printError("record", renderer.error().message);
+    return kExitFailure;
+  }
+  scene::FrameSettings frame = options->frame;
+  applyVolume(*options, *renderer.value(), frame);
+  frame.waitForTiles = true;  // a recording shows every frame finished
+  const int width = options->widthPx, height = options->heightPx;
+  const std::size_t count = range->end - range->first;
+  Progress progress(count);
+  std::size_t kept = 0;
+  for (std::size_t f = range->first; f < range->end; ++f) {
+    const fs::path file = dir / frameName(f);
+    if (frameDone(file, width, height)) {
+      ++kept;
+      progress.step(f - range->first + 1);
+      continue;
+    }
+    const film::Pose pose = aboveTerrain(interp.frame(f), *options);
+    frame.exaggeration = pose.exaggeration;
+    if (options->loaded) {
+      // The frame's data time, waited for: a recording never shows a stale step.
+      const auto& d = options->loaded->stream->dataset();
+      const double t = std::clamp(pose.dataTime, 0.0, double(d.time().size() - 1));
+      auto steps = volume::stepsAt(*options->loaded->stream, t);
+      if (!steps) {
+        printError("record", fmt::format("frame {}: {}", f, steps.error().message));
+        return kExitFailure;
+      }
+      renderer.value()->setVolume(steps.value(), options->loaded->format,
+                                  options->loaded->placement.extent.isGlobal());
+    }
+    if (auto s = renderer.value()->render(pose.camera(width, height), frame); !s) {
+      printError("record", fmt::format("frame {}: {}", f, s.error().message));
+      return kExitFailure;
+    }
+    if (auto s = io::writePng(file, renderer.value()->readOutput()); !s) {
+      printError("record", s.error().message);
+      return kExitFailure;
+    }
+    progress.step(f - range->first + 1);
+  }
+  // The manifest: what the frames are (one per shard, so shards never write one file).
+  std::ifstream in(cmd.path);
+  std::stringstream pathText;
+  pathText << in.rdbuf();
+  nlohmann::ordered_json m = {{"format", "atmoglobe recording"},
+                              {"version", 1},
+                              {"path", cmd.path},
+                              {"path_fnv1a64", fingerprint(pathText.str())},
+                              {"size", fmt::format("{}x{}", width, height)},
+                              {"fps", path->film.fps},
+                              {"frames_total", total},
+                              {"frames", {range->first, range->end}},
+                              {"frames_kept", kept},
+                              {"software", "atmoglobe 0.1.0"},
+                              {"renderer", device.info().renderer}};
+  const std::string manifest =
+      cmd.shard.empty() && cmd.frames.empty()
+          ? "manifest.json"
+          : fmt::format("manifest_{:06}-{:06}.json", range->first, range->end);
+  if (auto s = io::writeFileAtomic(dir / manifest, m.dump(2) + "\n"); !s) {
+    printError("record", s.error().message);
+    return kExitFailure;
+  }
+  std::printf("%s\n", (dir / manifest).string().c_str());
+  return kExitOk;
+}
+
+}  // namespace atmo::app
