@@ -21,6 +21,7 @@
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 #include "commands.hpp"
+#include "encoder.hpp"
 #include "outputs.hpp"
 
 namespace atmo::app {
@@ -121,11 +122,109 @@ class Progress {
   int lastStep_ = -1;
 };
 
+bool isMp4(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e == ".mp4";
+}
+
+// Width and height from a PNG's header (its IHDR), without decoding it; empty when not a PNG.
+std::optional<std::pair<int, int>> pngSize(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  unsigned char h[24] = {0};
+  if (!in.read(reinterpret_cast<char*>(h), 24) || h[1] != 'P' || h[2] != 'N' || h[3] != 'G')
+    return std::nullopt;
+  auto be = [&](int at) { return int((h[at] << 24) | (h[at + 1] << 16) | (h[at + 2] << 8) | h[at + 3]); };
+  return std::pair<int, int>{be(16), be(20)};
+}
+
+// record --encode DIR --out FILE.mp4: the folder's frames 0 .. N−1, all there, one size; the
+// frame rate from --fps or the folder's manifests.
+int runEncode(const RecordCommand& cmd) {
+  if (!isMp4(cmd.out)) {
+    printError("record", fmt::format("--out '{}': expected a FILE.mp4 for --encode", cmd.out));
+    return kExitUsage;
+  }
+  if (auto s = checkOutputs({{"--out", cmd.out, ".mp4"}}, {}); !s) {
+    printError("record", s.error().message);
+    return kExitUsage;
+  }
+  const fs::path dir(cmd.encode);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    printError("record", fmt::format("--encode {}: not a folder of frames", cmd.encode));
+    return kExitUsage;
+  }
+  std::size_t count = 0, highest = 0;
+  double fps = cmd.fps;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() == 16 && name.rfind("frame_", 0) == 0 && name.ends_with(".png")) {
+      if (auto n = parseInteger(name.substr(6, 6))) {
+        ++count;
+        highest = std::max(highest, std::size_t(*n));
+      }
+    } else if (name.rfind("manifest", 0) == 0 && name.ends_with(".json") && fps == 0.0) {
+      std::ifstream in(entry.path());
+      const auto m = nlohmann::json::parse(in, nullptr, false);
+      if (m.is_object() && m.contains("fps") && m.at("fps").is_number()) fps = m.at("fps").get<double>();
+    }
+  }
+  if (count == 0 || highest + 1 != count) {
+    std::size_t missing = 0;
+    while (count > 0 && fs::exists(dir / frameName(missing))) ++missing;
+    printError("record", count == 0
+                             ? fmt::format("--encode {}: no frame_000000.png in it", cmd.encode)
+                             : fmt::format("--encode {}: {} missing (frames up to {} are there); "
+                                           "expected every frame, e.g. all shards finished",
+                                           cmd.encode, frameName(missing), highest));
+    return kExitFailure;
+  }
+  if (!film::kFpsLimits.contains(fps)) {
+    printError("record", fmt::format("--encode {}: no frame rate (expected --fps, or a manifest "
+                                     "from record)", cmd.encode));
+    return kExitUsage;
+  }
+  const auto size = pngSize(dir / frameName(0));
+  for (std::size_t f = 0; f < count; ++f)
+    if (pngSize(dir / frameName(f)) != size || !size) {
+      printError("record", fmt::format("--encode {}: {} is not a PNG of the first frame's size",
+                                       cmd.encode, frameName(f)));
+      return kExitFailure;
+    }
+  if (size->first % 2 != 0 || size->second % 2 != 0) {
+    printError("record", fmt::format("--encode {}: frames of {}x{}; an MP4 needs even sides",
+                                     cmd.encode, size->first, size->second));
+    return kExitFailure;
+  }
+  if (auto s = encodeFolder(cmd.encode, count, fps, cmd.crf, cmd.out); !s) {
+    printError("record", s.error().message);
+    return kExitFailure;
+  }
+  std::printf("%s\n", cmd.out.c_str());
+  return kExitOk;
+}
+
 }  // namespace
 
 int runRecord(const RecordCommand& cmd) {
+  if (!kCrfLimits.contains(cmd.crf)) {
+    printError("record", fmt::format("--crf {}: expected {} .. {}", cmd.crf, kCrfLimits.min, kCrfLimits.max));
+    return kExitUsage;
+  }
+  if (!cmd.encode.empty()) return runEncode(cmd);
+  if (cmd.path.empty()) {
+    printError("record", "PATH: expected a camera path file (or --encode DIR)");
+    return kExitUsage;
+  }
   if (cmd.out.empty() && cmd.cameras.empty()) {
     printError("record", "--out DIR or --cameras FILE.csv: expected at least one");
+    return kExitUsage;
+  }
+  const bool film = isMp4(cmd.out);
+  if (film && (!cmd.frames.empty() || !cmd.shard.empty())) {
+    printError("record", "--frames, --shard: an MP4 is the whole film; expected --out DIR for a "
+                         "part (then --encode DIR --out FILE.mp4)");
     return kExitUsage;
   }
   auto path = film::loadCameraPath(cmd.path);
@@ -158,12 +257,14 @@ int runRecord(const RecordCommand& cmd) {
   // cameras file.
   std::vector<std::string> inputs = inputFiles(cmd.view);
   inputs.push_back(cmd.path);
-  if (auto s = checkOutputs({{"--cameras", cmd.cameras, ".csv"}}, inputs); !s) {
+  if (auto s = checkOutputs({{"--cameras", cmd.cameras, ".csv"}, {"--out", film ? cmd.out : "", ".mp4"}},
+                            inputs);
+      !s) {
     printError("record", s.error().message);
     return kExitUsage;
   }
   const fs::path dir(cmd.out);
-  if (!cmd.out.empty()) {
+  if (!cmd.out.empty() && !film) {
     std::error_code ec;
     const fs::path parent = fs::absolute(dir, ec).parent_path();
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
@@ -199,7 +300,7 @@ int runRecord(const RecordCommand& cmd) {
     return exitCodeOf(s.error());
   }
   std::error_code ec;
-  fs::create_directory(dir, ec);
+  if (!film) fs::create_directory(dir, ec);
   if (ec) {
     printError("record", fmt::format("--out {}: cannot make the folder: {}", cmd.out, ec.message()));
     return kExitFailure;
@@ -223,12 +324,21 @@ int runRecord(const RecordCommand& cmd) {
   applyVolume(*options, *renderer.value(), frame);
   frame.waitForTiles = true;  // a recording shows every frame finished
   const int width = options->widthPx, height = options->heightPx;
+  std::optional<Mp4Encoder> encoder;
+  if (film) {
+    auto started = Mp4Encoder::start(cmd.out, width, height, path->film.fps, cmd.crf);
+    if (!started) {
+      printError("record", started.error().message);
+      return exitCodeOf(started.error());
+    }
+    encoder.emplace(std::move(started.value()));
+  }
   const std::size_t count = range->end - range->first;
   Progress progress(count);
   std::size_t kept = 0;
   for (std::size_t f = range->first; f < range->end; ++f) {
     const fs::path file = dir / frameName(f);
-    if (frameDone(file, width, height)) {
+    if (!film && frameDone(file, width, height)) {
       ++kept;
       progress.step(f - range->first + 1);
       continue;
@@ -251,11 +361,20 @@ int runRecord(const RecordCommand& cmd) {
       printError("record", fmt::format("frame {}: {}", f, s.error().message));
       return kExitFailure;
     }
-    if (auto s = io::writePng(file, renderer.value()->readOutput()); !s) {
+    const io::Image picture = renderer.value()->readOutput();
+    if (auto s = film ? encoder->write(picture) : io::writePng(file, picture); !s) {
       printError("record", s.error().message);
       return kExitFailure;
     }
     progress.step(f - range->first + 1);
+  }
+  if (film) {
+    if (auto s = encoder->finish(); !s) {
+      printError("record", s.error().message);
+      return kExitFailure;
+    }
+    std::printf("%s\n", cmd.out.c_str());
+    return kExitOk;
   }
   // The manifest: what the frames are (one per shard, so shards never write one file).
   std::ifstream in(cmd.path);

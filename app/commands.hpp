@@ -61,6 +61,8 @@ struct RecordCommand {
   std::string frames;      // "A:B"
   std::string shard;       // "K/N"
   std::string cameras;     // FILE.csv
+  std::string encode;      // a folder of frames to join into --out FILE.mp4
+  int crf = 20;            // the MP4's quality (x264 CRF)
 };
 int runRecord(const RecordCommand& command);
 

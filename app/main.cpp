@@ -95,9 +95,15 @@ CLI::App* addRecordCommand(CLI::App& app, RecordCommand& record) {
       "record", "A camera path's frames, headless (EGL): resumable, deterministic, split by "
                 "--frames or --shard");
   c->fallthrough();
-  c->add_option("PATH", record.path, "The camera path file (docs/RECORDING.md)")->required();
+  c->add_option("PATH", record.path, "The camera path file (docs/RECORDING.md)");
   addViewOptions(*c, record.view, "1280x720");
-  c->add_option("--out", record.out, "The folder for frame_NNNNNN.png and the manifest");
+  c->add_option("--out", record.out,
+                "DIR: the folder for frame_NNNNNN.png and the manifest; FILE.mp4: the film "
+                "(H.264, through ffmpeg)");
+  c->add_option("--encode", record.encode,
+                "DIR: join the frames of a finished folder (shards included) into --out FILE.mp4");
+  c->add_option("--crf", record.crf, "The MP4's quality, x264's CRF (0 lossless .. 51)")
+      ->capture_default_str();
   c->add_option("--fps", record.fps, "Frames per second (default: the path's)");
   c->add_option("--frames", record.frames, "A:B: only frames A .. B-1 of the film (B may be empty)");
   c->add_option("--shard", record.shard, "K/N: only the K-th (0-based) of N equal shares of the frames");

@@ -998,3 +998,55 @@ TEST_CASE("record: bad path files and options, one line, nothing written", "[cli
     CHECK_FALSE(fs::exists(out));
   }
 }
+
+TEST_CASE("record: an MP4 of the film, and one joined from a folder of frames",
+          "[cli][record][mp4]") {
+  const fs::path path = shortPath();
+  const std::string common = "record '" + path.string() +
+                             "' synthetic:isabel --grid 24x24x8 --layers globe,coastlines,volume "
+                             "--log-level warn ";
+  auto probe = [](const fs::path& mp4) {
+    return atmo::test::shellOutput(
+        "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+        "stream=codec_name,width,height,r_frame_rate,nb_read_frames,pix_fmt -of default=nw=1 '" +
+        mp4.string() + "'");
+  };
+  // Streamed to the encoder: 7 frames of 64×36 at 3 fps, H.264 yuv420p.
+  const fs::path film = scratch() / "record_film.mp4";
+  const Run r = run(common + "--out " + film.string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const std::string p = probe(film);
+  INFO(p);
+  CHECK(p.find("codec_name=h264") != std::string::npos);
+  CHECK(p.find("width=64\nheight=36") != std::string::npos);
+  CHECK(p.find("r_frame_rate=3/1") != std::string::npos);
+  CHECK(p.find("pix_fmt=yuv420p") != std::string::npos);
+  CHECK(p.find("nb_read_frames=7") != std::string::npos);
+  // Frames from two shards joined: the same count and rate (from the shards' manifests).
+  const fs::path shards = scratch() / "record_mp4_shards";
+  fs::remove_all(shards);
+  REQUIRE(run(common + "--shard 0/2 --out " + shards.string()).code == 0);
+  REQUIRE(run(common + "--shard 1/2 --out " + shards.string()).code == 0);
+  const fs::path joined = scratch() / "record_joined.mp4";
+  const Run j = run("record --encode " + shards.string() + " --out " + joined.string());
+  INFO(j.err);
+  REQUIRE(j.code == 0);
+  const std::string q = probe(joined);
+  CHECK(q.find("nb_read_frames=7") != std::string::npos);
+  CHECK(q.find("r_frame_rate=3/1") != std::string::npos);
+  // Refused: an odd size, a shard of an MP4, a folder with a frame missing.
+  const fs::path never = scratch() / "record_never.mp4";
+  const Run odd = run(common + "--size 65x36 --out " + never.string());
+  CHECK(odd.code == 2);
+  CHECK(odd.err.find("even") != std::string::npos);
+  const Run shard = run(common + "--shard 0/2 --out " + never.string());
+  CHECK(shard.code == 2);
+  CHECK(shard.err.find("whole film") != std::string::npos);
+  fs::remove(frameFile(shards, 3));
+  const Run gap = run("record --encode " + shards.string() + " --out " + never.string());
+  CHECK(gap.code == 1);
+  CHECK(gap.err.find("frame_000003.png missing") != std::string::npos);
+  CHECK(lineCount(gap.err) == 1);
+  CHECK_FALSE(fs::exists(never));
+}
