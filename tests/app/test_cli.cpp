@@ -1050,3 +1050,14 @@ TEST_CASE("record: an MP4 of the film, and one joined from a folder of frames",
   CHECK(lineCount(gap.err) == 1);
   CHECK_FALSE(fs::exists(never));
 }
+
+TEST_CASE("record: the bundled path's cameras, without rendering", "[cli][record]") {
+  const fs::path cams = scratch() / "isabel_eye_cams.csv";
+  const Run r = run("record " + std::string(ATMO_SOURCE_DIR) + "/assets/paths/isabel_eye.json --cameras " +
+                    cams.string() + " --log-level warn");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(lineCount(slurp(cams)) == 1 + 16 * 30 + 1);  // the header, 16 s at 30 fps and the last
+  // It ends on its last key: hour 30 (step 29) at k = 15.
+  CHECK(slurp(cams).find(",29.000000,15.000000\n") != std::string::npos);
+}
