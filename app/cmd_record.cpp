@@ -22,6 +22,7 @@
 #include "atmoglobe/scene/renderer.hpp"
 #include "commands.hpp"
 #include "encoder.hpp"
+#include "globe_setup.hpp"
 #include "outputs.hpp"
 
 namespace atmo::app {
@@ -277,11 +278,18 @@ int runRecord(const RecordCommand& cmd) {
     }
   }
   const film::PathInterpolator interp(path.value(), options->volume.time, options->frame.exaggeration);
+  // The terrain first: the cameras written are the ones drawn, kept above it.
+  auto globe = loadGlobe(cmd.view.globe, options->frame.layers);
+  if (!globe) {
+    printError("record", globe.error().message);
+    return exitCodeOf(globe.error());
+  }
+  options->globe = std::move(globe.value());
   if (!cmd.cameras.empty()) {
     std::string csv =
         "frame,film_s,lon_deg,lat_deg,height_m,heading_deg,pitch_deg,roll_deg,fov_deg,data_time,vscale\n";
     for (std::size_t f = range->first; f < range->end; ++f) {
-      const film::Pose p = interp.frame(f);
+      const film::Pose p = aboveTerrain(interp.frame(f), *options);
       fmt::format_to(std::back_inserter(csv), "{},{:.6f},{:.9f},{:.9f},{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n",
                      f, path->keys.front().timeSeconds + double(f) / path->film.fps,
                      geo::degrees(p.longitudeRadians), geo::degrees(p.latitudeRadians), p.heightMeters,

@@ -1061,3 +1061,31 @@ TEST_CASE("record: the bundled path's cameras, without rendering", "[cli][record
   // It ends on its last key: hour 30 (step 29) at k = 15.
   CHECK(slurp(cams).find(",29.000000,15.000000\n") != std::string::npos);
 }
+
+TEST_CASE("record: the camera is kept above the terrain drawn", "[cli][record]") {
+  // Low over the Appalachians (about 1 km at 80.5° W 37.5° N) at k = 10: the keys' eyes lie
+  // under 1 km, the terrain is drawn some 10 km high there; every frame's eye is lifted above it.
+  const fs::path path = scratch() / "low_path.json";
+  std::ofstream(path) << R"({"format": "atmoglobe camera path", "version": 1, "film": {"fps": 4},
+    "keys": [
+      {"time_s": 0, "camera": {"lon_deg": -80.5, "lat_deg": 37.5, "range_km": 5, "heading_deg": 40, "pitch_deg": -10}, "vscale": 10},
+      {"time_s": 1, "camera": {"lon_deg": -80.0, "lat_deg": 38.0, "range_km": 5, "heading_deg": 40, "pitch_deg": -10}}]})";
+  const fs::path cams = scratch() / "low_cams.csv";
+  const Run r = run("record '" + path.string() + "' --layers globe,terrain --cameras " +
+                    cams.string() + " --log-level warn");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  std::istringstream in(slurp(cams));
+  std::string line;
+  std::getline(in, line);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string part; std::getline(ss, part, ',');) f.push_back(part);
+    REQUIRE(f.size() == 11);
+    CHECK(std::stod(f[4]) > 3000.0);  // the eye's height: lifted from under 1 km
+    ++rows;
+  }
+  CHECK(rows == 5);
+}
