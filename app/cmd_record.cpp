@@ -123,6 +123,9 @@ class Progress {
   int lastStep_ = -1;
 };
 
+// Pixels a side a frame may be rendered at, as a multiple of the film's.
+constexpr Limits<int> kSupersampleLimits{1, 4};
+
 bool isMp4(const std::string& path) {
   std::string e = fs::path(path).extension().string();
   for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -211,6 +214,11 @@ int runEncode(const RecordCommand& cmd) {
 int runRecord(const RecordCommand& cmd) {
   if (!kCrfLimits.contains(cmd.crf)) {
     printError("record", fmt::format("--crf {}: expected {} .. {}", cmd.crf, kCrfLimits.min, kCrfLimits.max));
+    return kExitUsage;
+  }
+  if (!kSupersampleLimits.contains(cmd.supersample)) {
+    printError("record", fmt::format("--supersample {}: expected {} .. {}", cmd.supersample,
+                                     kSupersampleLimits.min, kSupersampleLimits.max));
     return kExitUsage;
   }
   if (!cmd.encode.empty()) return runEncode(cmd);
@@ -332,6 +340,12 @@ int runRecord(const RecordCommand& cmd) {
   applyVolume(*options, *renderer.value(), frame);
   frame.waitForTiles = true;  // a recording shows every frame finished
   const int width = options->widthPx, height = options->heightPx;
+  if (std::max(width, height) * cmd.supersample > device.limits().maxTextureSize) {
+    printError("record", fmt::format("--supersample {}: {}x{} times {} is beyond this GPU's "
+                                     "{} pixels a side", cmd.supersample, width, height,
+                                     cmd.supersample, device.limits().maxTextureSize));
+    return kExitUsage;
+  }
   std::optional<Mp4Encoder> encoder;
   if (film) {
     auto started = Mp4Encoder::start(cmd.out, width, height, path->film.fps, cmd.crf);
@@ -365,11 +379,12 @@ int runRecord(const RecordCommand& cmd) {
       renderer.value()->setVolume(steps.value(), options->loaded->format,
                                   options->loaded->placement.extent.isGlobal());
     }
-    if (auto s = renderer.value()->render(pose.camera(width, height), frame); !s) {
+    const int ss = cmd.supersample;
+    if (auto s = renderer.value()->render(pose.camera(width * ss, height * ss), frame); !s) {
       printError("record", fmt::format("frame {}: {}", f, s.error().message));
       return kExitFailure;
     }
-    const io::Image picture = renderer.value()->readOutput();
+    const io::Image picture = io::downsample(renderer.value()->readOutput(), ss);
     if (auto s = film ? encoder->write(picture) : io::writePng(file, picture); !s) {
       printError("record", s.error().message);
       return kExitFailure;
@@ -397,6 +412,7 @@ int runRecord(const RecordCommand& cmd) {
                               {"frames_total", total},
                               {"frames", {range->first, range->end}},
                               {"frames_kept", kept},
+                              {"supersample", cmd.supersample},
                               {"software", "atmoglobe 0.1.0"},
                               {"renderer", device.info().renderer}};
   const std::string manifest =

@@ -63,6 +63,7 @@ struct RecordCommand {
   std::string cameras;     // FILE.csv
   std::string encode;      // a folder of frames to join into --out FILE.mp4
   int crf = 20;            // the MP4's quality (x264 CRF)
+  int supersample = 1;     // render S×S larger, filter down
 };
 int runRecord(const RecordCommand& command);
 

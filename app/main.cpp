@@ -104,6 +104,9 @@ CLI::App* addRecordCommand(CLI::App& app, RecordCommand& record) {
                 "DIR: join the frames of a finished folder (shards included) into --out FILE.mp4");
   c->add_option("--crf", record.crf, "The MP4's quality, x264's CRF (0 lossless .. 51)")
       ->capture_default_str();
+  c->add_option("--supersample", record.supersample,
+                "S: render S×S times the pixels and filter down (clean thin lines), 1..4")
+      ->capture_default_str();
   c->add_option("--fps", record.fps, "Frames per second (default: the path's)");
   c->add_option("--frames", record.frames, "A:B: only frames A .. B-1 of the film (B may be empty)");
   c->add_option("--shard", record.shard, "K/N: only the K-th (0-based) of N equal shares of the frames");

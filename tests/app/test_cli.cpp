@@ -955,6 +955,18 @@ TEST_CASE("record: frames of a path, deterministic, resumable, in shards", "[cli
   CHECK(nlohmann::json::parse(slurp(resumed / "manifest.json")).at("frames_kept") == 5);
   for (int f : {2, 5})
     CHECK(differingPixels(image(frameFile(resumed, f)), image(frameFile(all, f)), 0, 64, 0, 36) == 0);
+  // Supersampled: the film's size, smoother than the plain frame (it differs), and a factor
+  // beyond 4 refused.
+  const fs::path ss = scratch() / "record_ss";
+  fs::remove_all(ss);
+  REQUIRE(run(common + "--supersample 2 --frames 3:4 --out " + ss.string()).code == 0);
+  const auto smooth = image(frameFile(ss, 3));
+  CHECK(smooth.width == 64);
+  CHECK(smooth.height == 36);
+  CHECK(differingPixels(smooth, image(frameFile(all, 3)), 0, 64, 0, 36) > 0);
+  const Run tooMuch = run(common + "--supersample 9 --out " + ss.string());
+  CHECK(tooMuch.code == 2);
+  CHECK(tooMuch.err.find("--supersample 9") != std::string::npos);
   // Two shards into one folder make the whole film.
   const fs::path shards = scratch() / "record_shards";
   fs::remove_all(shards);

@@ -5,6 +5,7 @@
 
 #include "atmoglobe/io/atomic_file.hpp"
 #include "atmoglobe/io/image.hpp"
+#include "atmoglobe/io/srgb.hpp"
 
 namespace fs = std::filesystem;
 using namespace atmo::io;
@@ -68,4 +69,29 @@ TEST_CASE("reading a file that is not an image names it", "[io][png]") {
   auto r = readImage(file);
   REQUIRE_FALSE(r.ok());
   REQUIRE(r.error().message.find("not_an_image.png") != std::string::npos);
+}
+
+TEST_CASE("downsample averages each block in linear light", "[io]") {
+  // A 4×2 image of black and white columns halved: each pixel is half white in linear light,
+  // the sRGB byte of 0.5 (0.7354 · 255 ≈ 187.5), not the 128 an average of the bytes would
+  // give. Alpha is averaged as stored.
+  atmo::io::Image image(4, 2);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 4; ++x) {
+      std::uint8_t* p = image.at(x, y);
+      const std::uint8_t v = x % 2 == 0 ? 0 : 255;
+      p[0] = p[1] = p[2] = v;
+      p[3] = 255;
+    }
+  const atmo::io::Image half = atmo::io::downsample(image, 2);
+  REQUIRE(half.width == 2);
+  REQUIRE(half.height == 1);
+  for (int x = 0; x < 2; ++x) {
+    CHECK(int(half.at(x, 0)[0]) == int(atmo::io::srgbByte(0.5)));
+    CHECK(int(half.at(x, 0)[0]) >= 187);
+    CHECK(int(half.at(x, 0)[0]) <= 188);
+    CHECK(int(half.at(x, 0)[3]) == 255);
+  }
+  // A factor of 1 is the image itself.
+  CHECK(atmo::io::downsample(image, 1).rgba == image.rgba);
 }

@@ -1,5 +1,9 @@
 #include "atmoglobe/io/image.hpp"
 
+#include <cmath>
+
+#include "atmoglobe/io/srgb.hpp"
+
 #include <fmt/format.h>
 #include <stb_image.h>
 #include <stb_image_write.h>
@@ -38,6 +42,26 @@ Result<Image> readImage(const std::filesystem::path& path) {
   std::copy(data, data + image.rgba.size(), image.rgba.begin());
   stbi_image_free(data);
   return image;
+}
+
+Image downsample(const Image& image, int factor) {
+  if (factor <= 1) return image;
+  Image out(image.width / factor, image.height / factor);
+  const double n = double(factor * factor);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) {
+      double sum[4] = {0.0, 0.0, 0.0, 0.0};
+      for (int dy = 0; dy < factor; ++dy)
+        for (int dx = 0; dx < factor; ++dx) {
+          const std::uint8_t* p = image.at(x * factor + dx, y * factor + dy);
+          for (int c = 0; c < 3; ++c) sum[c] += srgbDecode(double(p[c]) / 255.0);
+          sum[3] += double(p[3]);
+        }
+      std::uint8_t* q = out.at(x, y);
+      for (int c = 0; c < 3; ++c) q[c] = srgbByte(sum[c] / n);
+      q[3] = std::uint8_t(std::lround(sum[3] / n));
+    }
+  return out;
 }
 
 }  // namespace atmo::io

@@ -26,6 +26,10 @@ struct Image {
   }
 };
 
+/** @brief @p image shrunk by a whole @p factor (≥ 1, dividing both sides), each pixel the mean
+ * of its factor × factor block in linear light (sRGB decoded, averaged, encoded). */
+Image downsample(const Image& image, int factor);
+
 /** @brief Encodes @p image as PNG and writes it atomically (see writeFileAtomic). */
 Status writePng(const std::filesystem::path& path, const Image& image);
 /** @brief Reads a PNG or JPEG file into RGBA8; the error names the file and the problem. */
