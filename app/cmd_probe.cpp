@@ -107,14 +107,7 @@ int runProbe(const ProbeCommand& cmd) {
     }
     points = std::move(read.value());
   }
-  auto dataset = data::openDataset(cmd.data, open.value());
-  if (!dataset) {
-    printError("probe", dataset.error().message);
-    return exitCodeOf(dataset.error());
-  }
-  for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
-  auto loaded = volume::loadVolume(std::shared_ptr<const data::Dataset>(std::move(dataset.value())),
-                                   request.value());
+  auto loaded = openAndLoad(cmd.data, open.value(), request.value());
   if (!loaded) {
     printError("probe", loaded.error().message);
     return exitCodeOf(loaded.error());

@@ -222,14 +222,7 @@ int runSection(const SectionCommand& cmd) {
     printError("section", s.error().message);
     return kExitUsage;
   }
-  auto dataset = data::openDataset(cmd.data, open.value());
-  if (!dataset) {
-    printError("section", dataset.error().message);
-    return exitCodeOf(dataset.error());
-  }
-  for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
-  auto loaded = volume::loadVolume(std::shared_ptr<const data::Dataset>(std::move(dataset.value())),
-                                   request.value());
+  auto loaded = openAndLoad(cmd.data, open.value(), request.value());
   if (!loaded) {
     printError("section", loaded.error().message);
     return exitCodeOf(loaded.error());

@@ -20,6 +20,7 @@
 #include "outputs.hpp"
 #include "stats.hpp"
 #include "view_state.hpp"
+#include "atmoglobe/film/camera_path.hpp"
 #include "viewer_session.hpp"
 
 namespace atmo::app {
@@ -107,6 +108,10 @@ class Viewer {
     glfwSetWindowUserPointer(window_, this);
     previousMouseButton_ = glfwSetMouseButtonCallback(window_, onMouseButton);
     previousCursor_ = glfwSetCursorPosCallback(window_, onCursor);
+    if (!cmd.pathFile.empty()) {
+      (void)session_.path().load(cmd.pathFile);  // read once already in runView
+      if (cmd.playPath) session_.path().play();
+    }
   }
   Viewer(const Viewer&) = delete;
   Viewer& operator=(const Viewer&) = delete;
@@ -128,7 +133,17 @@ class Viewer {
       ImGui::NewFrame();
       const double seconds = double(ImGui::GetIO().DeltaTime);
       handleInput(std::clamp(seconds, 1e-4, 0.25));
-      keepAboveTerrain();
+      // A playing (or scrubbed) path drives the camera, the data time and k.
+      if (auto pose = session_.path().pose(seconds, cmd_.frames > 0, session_.time(),
+                                           frame_.exaggeration)) {
+        frame_.exaggeration = pose->exaggeration;
+        session_.setTime(pose->dataTime);
+        camera_ = pose->camera(std::max(fbW_, 1), std::max(fbH_, 1));
+        pathDriven_ = true;
+      } else {
+        pathDriven_ = false;
+        keepAboveTerrain();
+      }
       session_.advance(seconds, renderer_, frame_);
       session_.drawPanel(renderer_, frame_, control_, camera_, stats_.gl);
       if (auto s = drawFrame(); !s) {
@@ -229,7 +244,7 @@ class Viewer {
     // follows as soon as it stops.
     const bool coarse = session_.coarseWhileMoving && control_.moving() && !frame_.waitForTiles;
     const geo::Camera drawn =
-        coarse ? cameraAt(std::max(fbW_ / 2, 1), std::max(fbH_ / 2, 1)) : camera_;
+        coarse ? camera_.resized(std::max(fbW_ / 2, 1), std::max(fbH_ / 2, 1)) : camera_;
     control_.endFrame();
     if (auto s = renderer_.render(drawn, frame_); !s) return s;
     session_.afterRender(renderer_, drawn, frame_);
@@ -294,6 +309,7 @@ class Viewer {
   WrittenFiles written_;
   int fbW_ = 0, fbH_ = 0, frameCount_ = 0;
   bool resetWasDown_ = false, frameWasDown_ = false, flyWasDown_ = false;
+  bool pathDriven_ = false;  // this frame's camera is the path's
   GLFWmousebuttonfun previousMouseButton_ = nullptr;  // ImGui's
   GLFWcursorposfun previousCursor_ = nullptr;         // ImGui's
   double cursorX_ = 0.0, cursorY_ = 0.0;  // the cursor as the events had it, in order
@@ -341,6 +357,16 @@ int runView(const ViewCommand& cmd) {
       !s) {
     printError("view", s.error().message);
     return kExitUsage;
+  }
+  if (cmd.playPath && cmd.pathFile.empty()) {
+    printError("view", "--play-path: expected --path FILE too");
+    return kExitUsage;
+  }
+  if (!cmd.pathFile.empty()) {
+    if (auto p = film::loadCameraPath(cmd.pathFile); !p) {
+      printError("view", p.error().message);
+      return exitCodeOf(p.error());
+    }
   }
   options->stream = {};  // the viewer plays: read ahead of the shown step
   if (auto s = openData(cmd.view.globe, *options); !s) {

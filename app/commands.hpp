@@ -30,6 +30,8 @@ struct ViewCommand {
   std::string screenshotPath;
   std::string saveStatePath;  // written when the window closes
   bool play = false;          // start playing
+  std::string pathFile;       // --path: a camera path loaded into the Path section
+  bool playPath = false;      // --play-path: play it from the start
 };
 int runView(const ViewCommand& command);
 

@@ -34,6 +34,11 @@ CLI::App* addViewCommand(CLI::App& app, ViewCommand& view) {
                    "After the last frame, save the window (with its panel) as this PNG")
       ->needs(framesOpt);
   viewCmd->add_flag("--play", view.play, "Start playing the time steps");
+  viewCmd->add_option("--path", view.pathFile,
+                      "A camera path file to load into the panel's Path section (docs/RECORDING.md)");
+  viewCmd->add_flag("--play-path", view.playPath,
+                    "Play the --path from its start (with --frames: one film frame per window "
+                    "frame, as record draws them)");
   viewCmd->add_option("--save-state", view.saveStatePath,
                       "When the window closes, save the view state (camera, time, transfer "
                       "function, ...) to this JSON file for view/render --state");

@@ -198,6 +198,9 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   } else {
     sectionEditor_.pending.clear();  // picked while the section is folded away: nothing
   }
+  if (ImGui::CollapsingHeader("Path")) {
+    if (auto go = pathEditor_.draw(lookAt, time_, frame.exaggeration)) lookAt = *go;
+  }
   if (ImGui::CollapsingHeader("Rendering")) panelRendering(frame);
   if (ImGui::CollapsingHeader("Layers")) panelLayers(frame);
   if (ImGui::CollapsingHeader("Stats")) panelStats(renderer, gl);

@@ -14,6 +14,7 @@
 #include "stats.hpp"
 #include "options.hpp"
 #include "view_state.hpp"
+#include "path_editor.hpp"
 #include "viewer_panel.hpp"
 
 namespace atmo::app {
@@ -37,6 +38,11 @@ class ViewerSession {
   bool spaceWasDown = false;
   /** Playback so far, for --stats. */
   FrameStats::Playback playbackStats() const;
+  /** The panel's Path section: keys, playback, files. */
+  PathEditor& path() { return pathEditor_; }
+  /** The data time shown (0-based fractional step), and setting it (a path drives it). */
+  double time() const { return time_; }
+  void setTime(double t) { time_ = t; }
   /** Whether clicks on the globe pick a section's points (the panel's Section). */
   bool picking() const { return sectionEditor_.picking; }
   /** A click at window pixel (@p x, @p y): the ground point under it becomes the section's
@@ -77,6 +83,7 @@ class ViewerSession {
   TransferEditorState tfEditor_;
   IsoEditorState isoEditor_;
   SectionEditorState sectionEditor_;
+  PathEditor pathEditor_;
   Histogram histogram_;
   std::shared_ptr<const volume::PreparedVolume> shown_, shownNext_;
   double shownFraction_ = -1.0;

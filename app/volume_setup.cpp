@@ -1,6 +1,7 @@
 #include "volume_setup.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <cmath>
 
 #include "atmoglobe/core/parse.hpp"
@@ -98,6 +99,14 @@ Status parseColours(const std::string& tf, const std::string& rangeOption, const
 }
 
 }  // namespace
+
+Result<volume::LoadedVolume> openAndLoad(const std::string& data, const data::OpenOptions& open,
+                                         const volume::VolumeRequest& request) {
+  auto dataset = data::openDataset(data, open);
+  if (!dataset) return dataset.error();
+  for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
+  return volume::loadVolume(std::shared_ptr<const data::Dataset>(std::move(dataset.value())), request);
+}
 
 Result<volume::SectionRequest> parseSectionRequest(const std::string& points, const std::string& tf,
                                                    const std::string& range,

@@ -56,6 +56,10 @@ struct SectionOptionNames {
 Result<volume::SectionRequest> parseSectionRequest(const std::string& points, const std::string& tf,
                                                    const std::string& range,
                                                    const SectionOptionNames& names = {});
+/** Opens @p data (its warnings logged) and loads @p request from it: the volume a headless
+ * command samples (probe, section). Errors name the file, variable or value. */
+Result<volume::LoadedVolume> openAndLoad(const std::string& data, const data::OpenOptions& open,
+                                         const volume::VolumeRequest& request);
 /** The open options of DATA (the synthetic grid), from --grid. */
 Result<data::OpenOptions> parseOpenOptions(const std::string& gridText);
 

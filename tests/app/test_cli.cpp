@@ -1101,3 +1101,45 @@ TEST_CASE("record: the camera is kept above the terrain drawn", "[cli][record]")
   }
   CHECK(rows == 5);
 }
+
+TEST_CASE("view --path --play-path: the window flies the path as record draws it",
+          "[cli][window][record]") {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0')
+    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  // One data time throughout (the window streams steps; the camera is what is compared).
+  const fs::path path = scratch() / "window_path.json";
+  std::ofstream(path) << R"({"format": "atmoglobe camera path", "version": 1, "film": {"fps": 4},
+    "keys": [
+      {"time_s": 0, "camera": {"lon_deg": -70, "lat_deg": 28, "range_km": 4000, "heading_deg": 0, "pitch_deg": -85},
+       "data_time": 24, "vscale": 10, "easing": "ease-in-out"},
+      {"time_s": 2, "camera": {"lon_deg": -74, "lat_deg": 31, "range_km": 1500, "heading_deg": 30, "pitch_deg": -50}}]})";
+  const std::string common = " --grid 32x32x8 --layers globe,coastlines,graticule --size 640x480 --log-level warn";
+  // --frames 6: the last window frame shows film time 5/4 s, record's frame 5.
+  const fs::path shot = scratch() / "window_path.png";
+  const Run v = run("view --path " + path.string() + " --play-path --frames 6 --screenshot " +
+                    shot.string() + common);
+  INFO(v.err);
+  REQUIRE(v.code == 0);
+  const fs::path frames = scratch() / "window_path_frames";
+  fs::remove_all(frames);
+  const Run r = run("record " + path.string() + " --frames 5:6 --out " + frames.string() + common);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto a = image(shot), b = image(frameFile(frames, 5));
+  // Right of the panel the window shows record's frame (2/255 for the contexts' rounding);
+  // the first frame, far from it, does not.
+  CHECK(differingPixels(a, b, 460, 640, 0, 400) == 0);
+  const fs::path first = scratch() / "window_path_first";
+  fs::remove_all(first);
+  REQUIRE(run("record " + path.string() + " --frames 0:1 --out " + first.string() + common).code == 0);
+  CHECK(differingPixels(a, image(frameFile(first, 0)), 460, 640, 0, 400) > 500);
+  // A --play-path without --path, and a bad path file: one line, exit 2.
+  const Run alone = run("view --play-path --frames 1" + common);
+  CHECK(alone.code == 2);
+  CHECK(alone.err.find("--path") != std::string::npos);
+  std::ofstream(scratch() / "bad_window_path.json") << "{}";
+  const Run bad = run("view --path " + (scratch() / "bad_window_path.json").string() + " --frames 1" + common);
+  CHECK(bad.code == 2);
+  CHECK(lineCount(bad.err) == 1);
+}

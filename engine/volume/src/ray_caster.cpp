@@ -114,17 +114,29 @@ Result<RayCaster> RayCaster::create(const gl::ShaderLibrary& shaders) {
   return r;
 }
 
+namespace {
+
+// A mesh's positions (and triangles, when indexed) on the GPU, attribute 0 = the position.
+gl::VertexArray uploadMesh(const std::vector<glm::vec3>& positions,
+                           const std::vector<std::uint32_t>* indices, gl::Buffer& vertexBuffer,
+                           gl::Buffer& indexBuffer) {
+  vertexBuffer = gl::Buffer::create(positions.size() * sizeof(glm::vec3), positions.data());
+  gl::VertexArray vao = gl::VertexArray::create();
+  vao.setVertexBuffer(0, vertexBuffer, sizeof(glm::vec3));
+  vao.setFloatAttribute(0, 0, 3, 0);
+  if (indices != nullptr) {
+    indexBuffer = gl::Buffer::create(indices->size() * sizeof(std::uint32_t), indices->data());
+    vao.setIndexBuffer(indexBuffer);
+  }
+  return vao;
+}
+
+}  // namespace
+
 RayCaster::MeshBuffers RayCaster::MeshBuffers::upload(BoundingMesh mesh) {
   MeshBuffers b;
   b.mesh = std::move(mesh);
-  b.vertices = gl::Buffer::create(b.mesh.positions.size() * sizeof(glm::vec3),
-                                  b.mesh.positions.data());
-  b.indices = gl::Buffer::create(b.mesh.indices.size() * sizeof(std::uint32_t),
-                                 b.mesh.indices.data());
-  b.vao = gl::VertexArray::create();
-  b.vao.setVertexBuffer(0, b.vertices, sizeof(glm::vec3));
-  b.vao.setFloatAttribute(0, 0, 3, 0);
-  b.vao.setIndexBuffer(b.indices);
+  b.vao = uploadMesh(b.mesh.positions, &b.mesh.indices, b.vertices, b.indices);
   return b;
 }
 
@@ -507,14 +519,8 @@ Status RayCaster::renderSlice(gl::Device& device, const geo::Camera& camera,
         ground_.mesh.heightMeters != slice.heightMeters || ground_.mesh.positions.empty()) {
       const bool newGround = ground_.mesh.ground != &g;
       ground_.mesh = buildGroundMesh(placement_, g, slice.heightMeters, exaggeration);
-      ground_.vertices = gl::Buffer::create(ground_.mesh.positions.size() * sizeof(glm::vec3),
-                                            ground_.mesh.positions.data());
-      ground_.indices = gl::Buffer::create(ground_.mesh.indices.size() * sizeof(std::uint32_t),
-                                           ground_.mesh.indices.data());
-      ground_.vao = gl::VertexArray::create();
-      ground_.vao.setVertexBuffer(0, ground_.vertices, sizeof(glm::vec3));
-      ground_.vao.setFloatAttribute(0, 0, 3, 0);
-      ground_.vao.setIndexBuffer(ground_.indices);
+      ground_.vao = uploadMesh(ground_.mesh.positions, &ground_.mesh.indices, ground_.vertices,
+                               ground_.indices);
       if (newGround || ground_.heights.name() == 0) {
         ground_.heights = gl::Texture::create2D(gl::Format::R32F, int(placement_.nx), int(placement_.ny));
         ground_.heights.uploadFloat(g, 1);
@@ -552,11 +558,8 @@ Status RayCaster::renderCurtain(gl::Device& device, const geo::Camera& camera,
   if (!samePoints || curtain_.mesh.exaggeration != exaggeration || curtain_.mesh.positions.empty()) {
     curtainPoints_ = section.points;
     curtain_.mesh = buildCurtainMesh(section.points, placement_, exaggeration);
-    curtain_.vertices = gl::Buffer::create(curtain_.mesh.positions.size() * sizeof(glm::vec3),
-                                           curtain_.mesh.positions.data());
-    curtain_.vao = gl::VertexArray::create();
-    curtain_.vao.setVertexBuffer(0, curtain_.vertices, sizeof(glm::vec3));
-    curtain_.vao.setFloatAttribute(0, 0, 3, 0);
+    gl::Buffer unused;
+    curtain_.vao = uploadMesh(curtain_.mesh.positions, nullptr, curtain_.vertices, unused);
   }
   gl::Program& p = *program.value();
   bindSurface(p, camera, cameraBlock, texture, section.transfer, exaggeration);

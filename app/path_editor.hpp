@@ -1,0 +1,47 @@
+#pragma once
+// The viewer's Path section (issue 15): keyframes taken from the current view, edited, played
+// and scrubbed in the window, saved and loaded as camera path files (docs/RECORDING.md).
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "atmoglobe/film/interpolation.hpp"
+
+namespace atmo::app {
+
+class PathEditor {
+ public:
+  /** @brief Loads a path file (replacing the keys); the error names the file and field. */
+  Status load(const std::string& file);
+  /** @brief Plays from the start. */
+  void play() {
+    playing_ = true;
+    filmTime_ = 0.0;
+  }
+  bool playing() const { return playing_; }
+  /**
+   * @brief The pose the camera takes this frame, when the path drives it (playing, or just
+   * scrubbed): playing moves the film on by @p seconds, or by one frame at the path's fps when
+   * @p scripted (so `view --frames N` shows film time (N−1)/fps on its last frame).
+   */
+  std::optional<film::Pose> pose(double seconds, bool scripted, double dataTime, double exaggeration);
+  /**
+   * @brief The panel: add a key at @p view (with the data time and k), list and select keys,
+   * a key's film time, easing, constant speed, turns; update to the view, delete, move; play,
+   * pause and scrub; save and load. @return a key's view to go to, when asked.
+   */
+  std::optional<geo::LookAt> draw(const geo::LookAt& view, double dataTime, double exaggeration);
+  const film::CameraPath& path() const { return path_; }
+
+ private:
+  void changed() { interp_.reset(); }
+  film::CameraPath path_;
+  std::optional<film::PathInterpolator> interp_;
+  int selected_ = -1;
+  bool playing_ = false, scrubbed_ = false, firstScripted_ = true;
+  double filmTime_ = 0.0;  // from the first key
+  std::string file_ = "path.json";
+  std::string message_;
+};
+
+}  // namespace atmo::app
