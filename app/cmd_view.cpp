@@ -110,7 +110,10 @@ class Viewer {
     previousCursor_ = glfwSetCursorPosCallback(window_, onCursor);
     if (!cmd.pathFile.empty()) {
       (void)session_.path().load(cmd.pathFile);  // read once already in runView
-      if (cmd.playPath) session_.path().play();
+      if (cmd.playPath) {
+        session_.path().play();
+        session_.keepPathLayerOff();  // flying the path, not looking at it
+      }
     }
   }
   Viewer(const Viewer&) = delete;

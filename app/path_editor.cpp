@@ -11,6 +11,30 @@
 
 namespace atmo::app {
 
+std::vector<glm::dvec3> PathEditor::way(double dataTime, double exaggeration) {
+  std::vector<glm::dvec3> out;
+  if (path_.keys.size() < 2) return out;
+  if (!interp_) interp_.emplace(path_, dataTime, exaggeration);
+  const double t0 = path_.keys.front().timeSeconds, d = path_.durationSeconds();
+  const int n = std::max(2, int(std::ceil(d * 10.0)) + 1);
+  for (int i = 0; i < n; ++i) {
+    const film::Pose p = interp_->at(t0 + d * i / (n - 1));
+    out.push_back({geo::degrees(p.longitudeRadians), geo::degrees(p.latitudeRadians), p.heightMeters});
+  }
+  return out;
+}
+
+std::vector<glm::dvec3> PathEditor::keyEyes(double dataTime, double exaggeration) {
+  std::vector<glm::dvec3> out;
+  if (path_.keys.size() < 2) return out;
+  if (!interp_) interp_.emplace(path_, dataTime, exaggeration);
+  for (const auto& k : path_.keys) {
+    const film::Pose p = interp_->at(k.timeSeconds);
+    out.push_back({geo::degrees(p.longitudeRadians), geo::degrees(p.latitudeRadians), p.heightMeters});
+  }
+  return out;
+}
+
 Status PathEditor::load(const std::string& file) {
   auto p = film::loadCameraPath(file);
   if (!p) return p.error();

@@ -32,9 +32,19 @@ class PathEditor {
    */
   std::optional<geo::LookAt> draw(const geo::LookAt& view, double dataTime, double exaggeration);
   const film::CameraPath& path() const { return path_; }
+  /** @brief Grows with every change of the keys (for the path layer's line). */
+  unsigned revision() const { return revision_; }
+  /** @brief The eye's way (lon°, lat°, metres) at 10 points a film second, and each key's eye;
+   * empty below 2 keys. */
+  std::vector<glm::dvec3> way(double dataTime, double exaggeration);
+  std::vector<glm::dvec3> keyEyes(double dataTime, double exaggeration);
 
  private:
-  void changed() { interp_.reset(); }
+  void changed() {
+    interp_.reset();
+    ++revision_;
+  }
+  unsigned revision_ = 0;
   film::CameraPath path_;
   std::optional<film::PathInterpolator> interp_;
   int selected_ = -1;

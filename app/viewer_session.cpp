@@ -4,6 +4,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 
@@ -201,6 +202,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   if (ImGui::CollapsingHeader("Path")) {
     if (auto go = pathEditor_.draw(lookAt, time_, frame.exaggeration)) lookAt = *go;
   }
+  showPath(renderer, frame);
   if (ImGui::CollapsingHeader("Rendering")) panelRendering(frame);
   if (ImGui::CollapsingHeader("Layers")) panelLayers(frame);
   if (ImGui::CollapsingHeader("Stats")) panelStats(renderer, gl);
@@ -221,6 +223,28 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
     drawColorBar(frame.section->transfer, fmt::format("{} on the section", variable_), units_,
                  io.DisplaySize.x, io.DisplaySize.y,
                  (volumeBar ? 64.0f : 0.0f) + (frame.slice ? 64.0f : 0.0f));
+}
+
+void ViewerSession::showPath(scene::Renderer& renderer, scene::FrameSettings& frame) {
+  if (pathEditor_.revision() == pathShown_.revision && frame.exaggeration == pathShown_.k) return;
+  pathShown_ = {pathEditor_.revision(), frame.exaggeration};
+  // The eye's way at its true height: overlays are drawn at R + h·k, so h / k.
+  const double k = frame.exaggeration;
+  globe::Polyline line;
+  for (const auto& p : pathEditor_.way(time_, k)) line.points.push_back({p.x, p.y, p.z / k});
+  std::vector<scene::OverlayMark> marks;
+  int n = 0;
+  for (const auto& p : pathEditor_.keyEyes(time_, k))
+    marks.push_back({p.x, p.y, p.z / k, fmt::format("K{}", ++n), true, 2});
+  std::vector<scene::OverlayLevel> levels;
+  if (!line.points.empty()) levels.push_back({std::numeric_limits<double>::infinity(), {line}});
+  renderer.setOverlay(scene::Overlay::Path, std::move(levels));
+  renderer.setMarks(scene::Overlay::Path, std::move(marks));
+  // Shown once a path exists (the Layers section turns it off again).
+  if (!line.points.empty() && !pathLayerTurnedOn_) {
+    frame.layers.set(scene::Layer::Path, true);
+    pathLayerTurnedOn_ = true;
+  }
 }
 
 void ViewerSession::pick(const geo::Camera& camera, double x, double y) {

@@ -40,6 +40,8 @@ class ViewerSession {
   FrameStats::Playback playbackStats() const;
   /** The panel's Path section: keys, playback, files. */
   PathEditor& path() { return pathEditor_; }
+  /** The path layer is not turned on by itself (a path flown with --play-path). */
+  void keepPathLayerOff() { pathLayerTurnedOn_ = true; }
   /** The data time shown (0-based fractional step), and setting it (a path drives it). */
   double time() const { return time_; }
   void setTime(double t) { time_ = t; }
@@ -84,6 +86,13 @@ class ViewerSession {
   IsoEditorState isoEditor_;
   SectionEditorState sectionEditor_;
   PathEditor pathEditor_;
+  // The path layer's line and key marks follow the keys and k.
+  void showPath(scene::Renderer& renderer, scene::FrameSettings& frame);
+  struct {
+    unsigned revision = ~0u;
+    double k = 0.0;
+  } pathShown_;
+  bool pathLayerTurnedOn_ = false;
   Histogram histogram_;
   std::shared_ptr<const volume::PreparedVolume> shown_, shownNext_;
   double shownFraction_ = -1.0;

@@ -1134,6 +1134,14 @@ TEST_CASE("view --path --play-path: the window flies the path as record draws it
   fs::remove_all(first);
   REQUIRE(run("record " + path.string() + " --frames 0:1 --out " + first.string() + common).code == 0);
   CHECK(differingPixels(a, image(frameFile(first, 0)), 460, 640, 0, 400) > 500);
+  // Loaded without flying it, the path is shown on the globe (the path layer turns on).
+  const fs::path state = scratch() / "window_path_state.json";
+  const Run shown = run("view --path " + path.string() + " --frames 2 --save-state " +
+                        state.string() + common);
+  INFO(shown.err);
+  REQUIRE(shown.code == 0);
+  CHECK(nlohmann::json::parse(slurp(state)).at("layers").get<std::string>().find("path") !=
+        std::string::npos);
   // A --play-path without --path, and a bad path file: one line, exit 2.
   const Run alone = run("view --play-path --frames 1" + common);
   CHECK(alone.code == 2);

@@ -22,3 +22,11 @@ TEST_CASE("layer lists parse, print and reject unknown names", "[scene][layers]"
   REQUIRE_FALSE(Layers::parse("globe,,marker").ok());
   REQUIRE_FALSE(Layers::parse("globe,globe").ok());
 }
+
+TEST_CASE("the camera path layer exists and pictures leave it out by default", "[scene][layers]") {
+  const auto parsed = atmo::scene::Layers::parse("globe,path");
+  REQUIRE(parsed.ok());
+  CHECK(parsed->has(atmo::scene::Layer::Path));
+  CHECK_FALSE(atmo::scene::Layers::defaults().has(atmo::scene::Layer::Path));
+  CHECK(atmo::scene::Layers::all().has(atmo::scene::Layer::Path));
+}

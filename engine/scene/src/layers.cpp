@@ -7,7 +7,7 @@
 namespace atmo::scene {
 
 namespace {
-const std::array<std::pair<const char*, Layer>, 9> kLayers = {{
+const std::array<std::pair<const char*, Layer>, 10> kLayers = {{
     {"globe", Layer::Globe},
     {"terrain", Layer::Terrain},
     {"imagery", Layer::Imagery},
@@ -17,6 +17,7 @@ const std::array<std::pair<const char*, Layer>, 9> kLayers = {{
     {"track", Layer::Track},
     {"volume", Layer::Volume},
     {"marker", Layer::Marker},
+    {"path", Layer::Path},
 }};
 }  // namespace
 
@@ -38,6 +39,7 @@ Layers Layers::all() {
 Layers Layers::defaults() {
   Layers l = all();
   l.set(Layer::Marker, false);
+  l.set(Layer::Path, false);  // a recording does not show its own path
   return l;
 }
 

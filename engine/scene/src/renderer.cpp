@@ -287,7 +287,8 @@ std::vector<globe::Mark> Renderer::frameMarks(const geo::Camera& camera,
     glm::vec3 color;
   };
   const Source sources[] = {{Overlay::User, std::nullopt, {0.15f, 0.85f, 1.0f}},
-                            {Overlay::Track, Layer::Track, {1.0f, 0.45f, 0.1f}}};
+                            {Overlay::Track, Layer::Track, {1.0f, 0.45f, 0.1f}},
+                            {Overlay::Path, Layer::Path, {0.95f, 0.45f, 0.95f}}};
   for (const Source& src : sources) {
     if (src.layer && !settings.layers.has(*src.layer)) continue;
     auto it = marks_.find(src.overlay);
@@ -339,6 +340,7 @@ Renderer::OverlayReach Renderer::drawOverlays(const geo::Camera& camera,
       {Overlay::Graticule, Layer::Graticule, {{0.40f, 0.46f, 0.52f}, 1.0f, 0.6f}},
       {Overlay::Track, Layer::Track, {{1.0f, 0.30f, 0.04f}, 2.5f, 1.0f}},
       {Overlay::User, std::nullopt, {{0.15f, 0.85f, 1.0f}, 2.0f, 1.0f}},
+      {Overlay::Path, Layer::Path, {{0.85f, 0.25f, 0.85f}, 2.0f, 1.0f}},
   };
   // Heights on tiles deviate from the heightfield by up to the screen-space error; the exact
   // sphere needs only a little.

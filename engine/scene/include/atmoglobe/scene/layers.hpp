@@ -19,6 +19,7 @@ enum class Layer : unsigned {
   Track = 1u << 6,       ///< the storm track with hour marks
   Volume = 1u << 7,      ///< the ray-cast spherical volume texture
   Marker = 1u << 8,      ///< a ring at the camera's target point
+  Path = 1u << 9,        ///< the viewer's camera path: the eye's way and its keys
 };
 
 /** @brief A set of layers. */
@@ -26,7 +27,7 @@ class Layers {
  public:
   /** @brief Everything that exists. */
   static Layers all();
-  /** @brief What a picture shows by default: everything but the marker. */
+  /** @brief What a picture shows by default: everything but the marker and the camera path. */
   static Layers defaults();
   /** @brief Parses "a,b,c"; unknown or repeated names are errors that list the valid ones. */
   static Result<Layers> parse(std::string_view list);

@@ -78,7 +78,7 @@ inline constexpr float kSkyLinear[3] = {0.002f, 0.003f, 0.008f};
 inline constexpr float kComparisonSphereLinear[3] = {0.05f, 0.05f, 0.05f};
 
 /** @brief The vector overlays a scene draws, in drawing order. */
-enum class Overlay { Coastlines, Borders, Graticule, Track, User };
+enum class Overlay { Coastlines, Borders, Graticule, Track, User, Path };
 
 /** @brief One resolution of an overlay: used while the camera is at most this high. */
 struct OverlayLevel {
