@@ -311,7 +311,7 @@ int runRecord(const RecordCommand& cmd) {
     std::printf("%s\n", cmd.cameras.c_str());
   }
   if (cmd.out.empty()) return kExitOk;
-  if (auto s = openData(cmd.view.globe, *options); !s) {
+  if (auto s = openVolumeData(*options); !s) {  // the globe is loaded above
     printError("record", s.error().message);
     return exitCodeOf(s.error());
   }

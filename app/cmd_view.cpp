@@ -142,9 +142,7 @@ class Viewer {
         frame_.exaggeration = pose->exaggeration;
         session_.setTime(pose->dataTime);
         camera_ = pose->camera(std::max(fbW_, 1), std::max(fbH_, 1));
-        pathDriven_ = true;
       } else {
-        pathDriven_ = false;
         keepAboveTerrain();
       }
       session_.advance(seconds, renderer_, frame_);
@@ -312,7 +310,6 @@ class Viewer {
   WrittenFiles written_;
   int fbW_ = 0, fbH_ = 0, frameCount_ = 0;
   bool resetWasDown_ = false, frameWasDown_ = false, flyWasDown_ = false;
-  bool pathDriven_ = false;  // this frame's camera is the path's
   GLFWmousebuttonfun previousMouseButton_ = nullptr;  // ImGui's
   GLFWcursorposfun previousCursor_ = nullptr;         // ImGui's
   double cursorX_ = 0.0, cursorY_ = 0.0;  // the cursor as the events had it, in order

@@ -91,6 +91,7 @@ Result<Mp4Encoder> Mp4Encoder::start(const std::string& outPath, int width, int 
   if (!haveFfmpeg()) return makeError("ffmpeg not found: install the Debian package ffmpeg");
   if (width % 2 != 0 || height % 2 != 0)
     return makeUsageError(fmt::format("--size {}x{}: expected even sides for an MP4 (yuv420p)", width, height));
+  std::signal(SIGPIPE, SIG_IGN);  // a dead encoder is an error to report, not a signal to die of
   Mp4Encoder e;
   e.out_ = outPath;
   e.tmp_ = tempNext(outPath);
@@ -141,7 +142,6 @@ Status Mp4Encoder::write(const io::Image& frame) {
   if (frame.width != width_ || frame.height != height_)
     return makeError(fmt::format("{}: a frame of {}x{} in a film of {}x{}", out_, frame.width,
                                  frame.height, width_, height_));
-  std::signal(SIGPIPE, SIG_IGN);  // a dead encoder is an error to report, not a signal to die of
   const auto* p = frame.rgba.data();
   std::size_t left = frame.rgba.size();
   while (left > 0) {

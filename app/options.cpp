@@ -149,7 +149,7 @@ std::vector<std::string> inputFiles(const ViewOptionsText& t) {
   return files;
 }
 
-Status openData(const GlobeOptionsText& globeText, ViewOptions& options) {
+Status openVolumeData(ViewOptions& options) {
   auto dataset = data::openDataset(options.dataSpec, options.open);
   if (!dataset) return dataset.error();
   for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
@@ -170,6 +170,11 @@ Status openData(const GlobeOptionsText& globeText, ViewOptions& options) {
     else
       spdlog::warn("track: {}; no track drawn", track.error().message);
   }
+  return Ok{};
+}
+
+Status openData(const GlobeOptionsText& globeText, ViewOptions& options) {
+  if (auto s = openVolumeData(options); !s) return s;
   auto globe = loadGlobe(globeText, options.frame.layers);
   if (!globe) return globe.error();
   options.globe = std::move(globe.value());

@@ -80,6 +80,8 @@ std::vector<std::string> inputFiles(const ViewOptionsText& text);
  * prepares the step to draw; loads the globe's files (@p globe: their option text).
  */
 Status openData(const GlobeOptionsText& globe, ViewOptions& options);
+/** openData without the globe's files (a command that loaded them already). */
+Status openVolumeData(ViewOptions& options);
 /** Whether the loaded volume (if any) fits the GL's 3D texture limit, checked before anything
  * is uploaded: a larger grid is one line naming it and the limit (exit 2 for --grid, 1 for a
  * file). */

@@ -14,11 +14,11 @@ namespace atmo::app {
 std::vector<glm::dvec3> PathEditor::way(double dataTime, double exaggeration) {
   std::vector<glm::dvec3> out;
   if (path_.keys.size() < 2) return out;
-  if (!interp_) interp_.emplace(path_, dataTime, exaggeration);
+  const film::PathInterpolator& interp = interpolator(dataTime, exaggeration);
   const double t0 = path_.keys.front().timeSeconds, d = path_.durationSeconds();
   const int n = std::max(2, int(std::ceil(d * 10.0)) + 1);
   for (int i = 0; i < n; ++i) {
-    const film::Pose p = interp_->at(t0 + d * i / (n - 1));
+    const film::Pose p = interp.at(t0 + d * i / (n - 1));
     out.push_back({geo::degrees(p.longitudeRadians), geo::degrees(p.latitudeRadians), p.heightMeters});
   }
   return out;
@@ -27,9 +27,9 @@ std::vector<glm::dvec3> PathEditor::way(double dataTime, double exaggeration) {
 std::vector<glm::dvec3> PathEditor::keyEyes(double dataTime, double exaggeration) {
   std::vector<glm::dvec3> out;
   if (path_.keys.size() < 2) return out;
-  if (!interp_) interp_.emplace(path_, dataTime, exaggeration);
+  const film::PathInterpolator& interp = interpolator(dataTime, exaggeration);
   for (const auto& k : path_.keys) {
-    const film::Pose p = interp_->at(k.timeSeconds);
+    const film::Pose p = interp.at(k.timeSeconds);
     out.push_back({geo::degrees(p.longitudeRadians), geo::degrees(p.latitudeRadians), p.heightMeters});
   }
   return out;
@@ -50,7 +50,7 @@ std::optional<film::Pose> PathEditor::pose(double seconds, bool scripted, double
                                            double exaggeration) {
   if (path_.keys.size() < 2 || (!playing_ && !scrubbed_)) return std::nullopt;
   scrubbed_ = false;
-  if (!interp_) interp_.emplace(path_, dataTime, exaggeration);
+  const film::PathInterpolator& interp = interpolator(dataTime, exaggeration);
   if (playing_) {
     // Scripted: frame 1 at film time 0, then one film frame per window frame.
     if (!(scripted && firstScripted_)) filmTime_ += scripted ? 1.0 / path_.film.fps : seconds;
@@ -60,7 +60,7 @@ std::optional<film::Pose> PathEditor::pose(double seconds, bool scripted, double
       playing_ = false;
     }
   }
-  return interp_->at(path_.keys.front().timeSeconds + filmTime_);
+  return interp.at(path_.keys.front().timeSeconds + filmTime_);
 }
 
 std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double dataTime,

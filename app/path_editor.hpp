@@ -40,6 +40,11 @@ class PathEditor {
   std::vector<glm::dvec3> keyEyes(double dataTime, double exaggeration);
 
  private:
+  // The interpolator of the current keys, made when first needed after a change.
+  const film::PathInterpolator& interpolator(double dataTime, double exaggeration) {
+    if (!interp_) interp_.emplace(path_, dataTime, exaggeration);
+    return *interp_;
+  }
   void changed() {
     interp_.reset();
     ++revision_;

@@ -338,7 +338,7 @@ bool editSurfaceColours(const char* label, volume::TransferFunction& tf,
 
 bool drawSliceEditor(std::optional<volume::Slice>& slice, double bottom, double top,
                      std::array<double, 2> valid, const volume::PreparedVolume* current,
-                     std::shared_ptr<const std::vector<float>> ground) {
+                     std::shared_ptr<const std::vector<float>> ground, double groundLowest) {
   bool changed = false;
   bool on = slice.has_value();
   if (ImGui::Checkbox("Show slice", &on)) {
@@ -364,10 +364,7 @@ bool drawSliceEditor(std::optional<volume::Slice>& slice, double bottom, double 
   }
   // Above ground from 0 up to where the slice leaves the data over its lowest ground.
   const double lo = slice->groundMeters ? 0.0 : bottom;
-  const double hi =
-      slice->groundMeters
-          ? top - double(*std::min_element(slice->groundMeters->begin(), slice->groundMeters->end()))
-          : top;
+  const double hi = slice->groundMeters ? top - groundLowest : top;
   float h = float(slice->heightMeters);
   if (ImGui::SliderFloat(slice->groundMeters ? "Height above ground" : "Height", &h, float(lo),
                          float(hi), "%.0f m")) {

@@ -58,13 +58,14 @@ bool drawIsoEditor(volume::IsoSettings& iso, const Histogram& histogram,
 
 /**
  * The slice editor: on/off, its height within [@p bottom, @p top] metres (above sea level, or
- * above @p ground when the data has one and "Above ground" is ticked), its colours (a preset),
+ * above @p ground, lowest at @p groundLowest, when the data has one and "Above ground" is
+ * ticked), its colours (a preset),
  * range (typed, or the current step's 1-99 %), opacity. @p valid: the default range.
  * @return true when the slice changed.
  */
 bool drawSliceEditor(std::optional<volume::Slice>& slice, double bottom, double top,
                      std::array<double, 2> valid, const volume::PreparedVolume* current,
-                     std::shared_ptr<const std::vector<float>> ground);
+                     std::shared_ptr<const std::vector<float>> ground, double groundLowest);
 
 /** What the section editor keeps between frames. */
 struct SectionEditorState {

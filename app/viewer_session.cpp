@@ -34,9 +34,9 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
   if (dataset_ && o.frame.layers.has(scene::Layer::Volume)) {
     // The stream the first step came from keeps streaming: its steps are already held.
     stream_ = o.loaded ? o.loaded->stream : newStream();
-    ground_ = o.loaded && o.loaded->slice && o.loaded->slice->groundMeters
+    setGround(o.loaded && o.loaded->slice && o.loaded->slice->groundMeters
                   ? o.loaded->slice->groundMeters
-                  : volume::groundFor(stream_->dataset(), stream_->caps());
+                  : volume::groundFor(stream_->dataset(), stream_->caps()));
     if (o.loaded) {
       shown_ = o.loaded->steps.current;
       shownNext_ = o.loaded->steps.next;
@@ -143,7 +143,7 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
   if (!dataset_->variable(variable_)) variable_ = dataset_->variables().front().name;
   units_ = dataset_->variable(variable_).value()->units;
   stream_ = newStream();
-  ground_ = volume::groundFor(stream_->dataset(), stream_->caps());
+  setGround(volume::groundFor(stream_->dataset(), stream_->caps()));
   // A slice above ground stands on the new data's ground, or goes with the old.
   if (frame.slice && frame.slice->groundMeters) {
     if (ground_)
@@ -189,7 +189,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
                                                                : shown_->validMin() + 1.0}
                : std::array<double, 2>{tf_.minValue(), tf_.maxValue()};
     drawSliceEditor(frame.slice, frame.placement.bottomMeters, frame.placement.topMeters, valid,
-                    shown_.get(), ground_);
+                    shown_.get(), ground_, groundLowest_);
   }
   if (stream_ && hasTf_ && ImGui::CollapsingHeader("Section")) {
     drawSectionEditor(frame.section, sectionEditor_,
@@ -223,6 +223,11 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
     drawColorBar(frame.section->transfer, fmt::format("{} on the section", variable_), units_,
                  io.DisplaySize.x, io.DisplaySize.y,
                  (volumeBar ? 64.0f : 0.0f) + (frame.slice ? 64.0f : 0.0f));
+}
+
+void ViewerSession::setGround(std::shared_ptr<const std::vector<float>> ground) {
+  ground_ = std::move(ground);
+  groundLowest_ = ground_ ? double(*std::min_element(ground_->begin(), ground_->end())) : 0.0;
 }
 
 void ViewerSession::showPath(scene::Renderer& renderer, scene::FrameSettings& frame) {

@@ -74,6 +74,8 @@ class ViewerSession {
   std::shared_ptr<const data::Dataset> dataset_;
   // The data's ground on the placed grid (volume::groundFor), for slices above it; null: none.
   std::shared_ptr<const std::vector<float>> ground_;
+  double groundLowest_ = 0.0;  // its lowest point (the slice's height limit above it)
+  void setGround(std::shared_ptr<const std::vector<float>> ground);
   std::shared_ptr<volume::StepStream> stream_;
   bool closePoles_ = true;
   std::string variable_, units_;

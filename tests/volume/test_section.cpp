@@ -15,41 +15,20 @@
 #include "atmoglobe/scene/renderer.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
 #include "headless.hpp"
+#include "comparison_scene.hpp"
 #include "scene_renderer.hpp"
 
 using namespace atmo;
 
 namespace {
 
-constexpr int kWidth = 128, kHeight = 96;
-
-reference::ImageError compareWithReference(const volume::LoadedVolume& v, double k, const geo::LookAt& look,
-                              bool withVolume) {
-  scene::Renderer* renderer = &test::renderer();
-  renderer->setVolume(v.steps, v.format, v.placement.extent.isGlobal());
-  renderer->setTransferFunction(v.transfer);
-  const geo::Camera camera =
-      geo::Camera::fromLookAt(look, kWidth, kHeight, geo::radians(45.0), k);
-  scene::FrameSettings frame;
-  frame.layers = scene::Layers::parse("volume").value();
-  frame.exaggeration = k;
-  frame.placement = v.placement;
-  frame.rayCast = v.rayCast;
-  frame.rayCast.iso.showVolume = withVolume;
-  if (!withVolume) frame.rayCast.iso.surfaces.clear();
-  frame.section = v.section;
-  // Without the volume: a transfer function that shows nothing, so the curtain stands alone.
-  const volume::TransferFunction clear = volume::TransferFunction::fromStops(
+// The comparison scene with the volume, or without it (a transfer function that shows
+// nothing, so the curtain stands alone).
+reference::ImageError compareWithReference(const volume::LoadedVolume& v, double k,
+                                           const geo::LookAt& look, bool withVolume) {
+  static const volume::TransferFunction clear = volume::TransferFunction::fromStops(
       {{0.0, 1.0, 1.0, 1.0}, {1.0, 1.0, 1.0, 1.0}}, {{0.0, 0.0}, {1.0, 0.0}}, 0.0, 1.0);
-  if (!withVolume) renderer->setTransferFunction(clear);
-  REQUIRE(renderer->render(camera, frame).ok());
-  const io::Image gpu = renderer->readOutput();
-  reference::ReferenceScene scene = reference::sceneOf(v, withVolume ? &v.transfer : &clear);
-  scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
-  const io::Image ref = reference::render(camera, scene, k);
-  // Covered: where the reference differs from the sphere and sky alone (curtain or volume).
-  const io::Image background = reference::renderBackground(camera, scene);
-  return reference::compare(gpu, ref, &background).value();
+  return test::compareWithReference(v, k, look, withVolume ? v.transfer : clear);
 }
 
 volume::LoadedVolume load(const std::string& spec, const std::string& variable,

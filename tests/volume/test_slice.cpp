@@ -13,35 +13,17 @@
 #include "atmoglobe/scene/renderer.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
 #include "headless.hpp"
+#include "comparison_scene.hpp"
 #include "scene_renderer.hpp"
 
 using namespace atmo;
 
 namespace {
 
-constexpr int kWidth = 128, kHeight = 96;
-
+// The comparison scene with the volume's own transfer function.
 reference::ImageError compareWithReference(const volume::LoadedVolume& v, double k,
                                            const geo::LookAt& look) {
-  scene::Renderer* renderer = &test::renderer();
-  renderer->setVolume(v.steps, v.format, v.placement.extent.isGlobal());
-  renderer->setTransferFunction(v.transfer);
-  const geo::Camera camera =
-      geo::Camera::fromLookAt(look, kWidth, kHeight, geo::radians(45.0), k);
-  scene::FrameSettings frame;
-  frame.layers = scene::Layers::parse("volume").value();
-  frame.exaggeration = k;
-  frame.placement = v.placement;
-  frame.rayCast = v.rayCast;
-  frame.slice = v.slice;
-  REQUIRE(renderer->render(camera, frame).ok());
-  const io::Image gpu = renderer->readOutput();
-  reference::ReferenceScene scene = reference::sceneOf(v, &v.transfer);
-  scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
-  const io::Image ref = reference::render(camera, scene, k);
-  // Covered: where the reference differs from the sphere and sky alone (slice or volume).
-  const io::Image background = reference::renderBackground(camera, scene);
-  return reference::compare(gpu, ref, &background).value();
+  return test::compareWithReference(v, k, look, v.transfer);
 }
 
 volume::LoadedVolume load(const std::string& spec, const std::string& variable, double height,

@@ -57,8 +57,6 @@ class Marcher {
     valueQuantum_ = s.transfer ? 0.5 * (s.transfer->maxValue() - s.transfer->minValue()) /
                                      double(volume::TransferFunction::kEntries - 1)
                                : std::numeric_limits<double>::infinity();
-    // A transfer function with no opacity anywhere and no surfaces: the volume adds nothing,
-    // the march can be left out (a slice or curtain drawn alone).
     if (s.slice && s.slice->groundMeters) {
       const auto& g = *s.slice->groundMeters;
       groundMin_ = double(*std::min_element(g.begin(), g.end()));
@@ -74,6 +72,8 @@ class Marcher {
       groundCellMeters_ = std::min(cx * p.extent.widthRadians() * R * std::cos(lat),
                                    cy * p.extent.heightRadians() * R);
     }
+    // A transfer function with no opacity anywhere and no surfaces: the volume adds nothing,
+    // the march can be left out (a slice or curtain drawn alone).
     clear_ = s.iso.empty() &&
              (!s.transfer || std::all_of(s.transfer->table().begin(), s.transfer->table().end(),
                                          [](const glm::vec4& e) { return e.w == 0.0f; }));
@@ -118,16 +118,14 @@ class Marcher {
         t = glm::length(origin) > r ? t0 : t1;  // outside: the near root
         hit = t > 0.0 && t < tMax && sliceValue(origin + t * d, value);
       }
-      {
-        if (hit) {
-          const auto& tf = s_.slice->transfer;
-          const double x = std::clamp(value, tf.minValue(), tf.maxValue());
-          const dvec3 colour(tf.evaluate(x));
-          const double a = std::clamp(s_.slice->opacity, volume::kSliceOpacityLimits.min,
-                                      volume::kSliceOpacityLimits.max);
-          background = a * colour + (1.0 - a) * background;
-          tMax = t;
-        }
+      if (hit) {
+        const auto& tf = s_.slice->transfer;
+        const double x = std::clamp(value, tf.minValue(), tf.maxValue());
+        const dvec3 colour(tf.evaluate(x));
+        const double a = std::clamp(s_.slice->opacity, volume::kSliceOpacityLimits.min,
+                                    volume::kSliceOpacityLimits.max);
+        background = a * colour + (1.0 - a) * background;
+        tMax = t;
       }
     }
     glm::dvec4 acc(0.0);

@@ -514,18 +514,17 @@ Status RayCaster::renderSlice(gl::Device& device, const geo::Camera& camera,
                         gl::Cull::Off, {}});
   if (aboveGround) {
     // The mesh follows the ground, H and k; the ground's texture follows the ground.
-    const std::vector<float>& g = *slice.groundMeters;
-    if (ground_.mesh.ground != &g || ground_.mesh.exaggeration != exaggeration ||
-        ground_.mesh.heightMeters != slice.heightMeters || ground_.mesh.positions.empty()) {
-      const bool newGround = ground_.mesh.ground != &g;
-      ground_.mesh = buildGroundMesh(placement_, g, slice.heightMeters, exaggeration);
+    const bool newGround = ground_.source != slice.groundMeters;
+    if (newGround) {
+      ground_.source = slice.groundMeters;
+      ground_.heights = gl::Texture::create2D(gl::Format::R32F, int(placement_.nx), int(placement_.ny));
+      ground_.heights.uploadFloat(*ground_.source, 1);
+    }
+    if (newGround || ground_.mesh.exaggeration != exaggeration ||
+        ground_.mesh.heightMeters != slice.heightMeters) {
+      ground_.mesh = buildGroundMesh(placement_, *ground_.source, slice.heightMeters, exaggeration);
       ground_.vao = uploadMesh(ground_.mesh.positions, &ground_.mesh.indices, ground_.vertices,
                                ground_.indices);
-      if (newGround || ground_.heights.name() == 0) {
-        ground_.heights = gl::Texture::create2D(gl::Format::R32F, int(placement_.nx), int(placement_.ny));
-        ground_.heights.uploadFloat(g, 1);
-        ground_.source = slice.groundMeters;
-      }
     }
     ground_.heights.bind(ATMO_SLICE_GROUND);
     p.set("uMeshOriginRel", glm::vec3(ground_.mesh.originMeters - camera.positionMeters()));
@@ -551,12 +550,8 @@ Status RayCaster::renderCurtain(gl::Device& device, const geo::Camera& camera,
   auto program = surfaceProgram(texture, kCurtain);
   if (!program) return program.error();
   // The mesh follows the points and k (rebuilt when either changes, a few hundred vertices).
-  bool samePoints = curtainPoints_.size() == section.points.size();
-  for (std::size_t i = 0; samePoints && i < curtainPoints_.size(); ++i)
-    samePoints = curtainPoints_[i].longitudeRadians == section.points[i].longitudeRadians &&
-                 curtainPoints_[i].latitudeRadians == section.points[i].latitudeRadians;
-  if (!samePoints || curtain_.mesh.exaggeration != exaggeration || curtain_.mesh.positions.empty()) {
-    curtainPoints_ = section.points;
+  if (curtain_.points != section.points || curtain_.mesh.exaggeration != exaggeration) {
+    curtain_.points = section.points;
     curtain_.mesh = buildCurtainMesh(section.points, placement_, exaggeration);
     gl::Buffer unused;
     curtain_.vao = uploadMesh(curtain_.mesh.positions, nullptr, curtain_.vertices, unused);

@@ -26,7 +26,6 @@ GroundMesh buildGroundMesh(const VolumePlacement& p, const std::vector<float>& g
   GroundMesh m;
   m.exaggeration = k;
   m.heightMeters = heightMeters;
-  m.ground = &ground;
   const bool wrap = p.extent.isGlobal();
   const double R = geo::kEarthRadiusMeters;
   m.originMeters = geo::toCartesian(

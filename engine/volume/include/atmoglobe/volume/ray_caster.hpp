@@ -131,6 +131,7 @@ class RayCaster {
                    const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
                    const TransferFunction& tf, double exaggeration);
   struct CurtainBuffers {
+    std::vector<SectionPoint> points;  // what mesh was built for
     CurtainMesh mesh;
     gl::Buffer vertices;
     gl::VertexArray vao;
@@ -141,11 +142,9 @@ class RayCaster {
     gl::Buffer vertices, indices;
     gl::VertexArray vao;
     gl::Texture heights;  // the ground, R32F, one texel per column
-    // Held so that its address (the mesh's identity for it) cannot be reused by another.
-    std::shared_ptr<const std::vector<float>> source;
+    std::shared_ptr<const std::vector<float>> source;  // what heights and mesh were built from
   };
   GroundBuffers ground_;
-  std::vector<SectionPoint> curtainPoints_;  // what curtain_ was built for
   std::map<unsigned, gl::Program> raycast_;  // by variant flags
   VolumePlacement placement_;
   bool hasPlacement_ = false;

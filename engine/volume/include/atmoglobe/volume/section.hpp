@@ -26,6 +26,7 @@ namespace atmo::volume {
 struct SectionPoint {
   double longitudeRadians = 0.0;
   double latitudeRadians = 0.0;
+  bool operator==(const SectionPoint&) const = default;
 };
 
 /** @brief Points a path may have (2 .. this). */

@@ -1,15 +1,15 @@
 #pragma once
 /** @file
  * A horizontal slice of the volume: the variable at a constant height above sea level, drawn
- * at R + H·k (or at a height above the data's ground, R + (g + H)·k) into the G-buffer (volume::RayCaster::renderSlice) with its own transfer function,
- * so terrain, overlays and the volume merge with it by depth. Plain data, no GL: the command
+ * at R + H·k (or at a height above the data's ground, R + (g + H)·k) into the G-buffer
+ * (volume::RayCaster::renderSlice) with its own transfer function, so terrain, overlays and
+ * the volume merge with it by depth. Plain data, no GL: the command
  * line, the panel and the CPU reference share it. docs/RENDERING.md, "Slices".
  */
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
-
-#include <cstdint>
 
 #include <glm/vec3.hpp>
 
@@ -52,7 +52,6 @@ struct GroundMesh {
   std::vector<glm::vec3> positions;
   std::vector<std::uint32_t> indices;  ///< triangles
   double exaggeration = 1.0, heightMeters = 0.0;
-  const std::vector<float>* ground = nullptr;  ///< what it was built from (identity only)
 };
 
 /**

@@ -68,7 +68,6 @@ data::Field closePoles(const data::Field& field, PolarCaps caps);
  * poles of @p caps; null where the data has none. */
 std::shared_ptr<const std::vector<float>> groundFor(const data::Dataset& dataset, PolarCaps caps);
 
-/** @brief What to draw and how: typed, every value already checked against its limits. */
 /** @brief A horizontal slice to draw (volume::Slice): its height, opacity and colours. */
 struct SliceRequest {
   double heightMeters = 5000.0;
@@ -94,6 +93,7 @@ struct SectionRequest {
   std::string pathOption = "--section", coloursOption = "--section-tf";
 };
 
+/** @brief What to draw and how: typed, every value already checked against its limits. */
 struct VolumeRequest {
   std::string variable = "QCLOUD";
   /** @brief 0-based step; a fraction blends two steps. */
