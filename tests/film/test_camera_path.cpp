@@ -147,20 +147,27 @@ TEST_CASE("heading takes the short way, full turns when asked, and nadir keys do
 }
 
 TEST_CASE("constant-speed segments move evenly; long hops rise", "[film]") {
-  // A descent whose plain spline speeds up and slows down (range 5 000 → 400 km over 1 000 km
-  // of ground); constant speed: the distance between frames varies by less than 1 %.
+  // A descent (range 5 000 → 400 km over 1 000 km of ground) whose plain spline moves
+  // unevenly (checked: its frame steps vary by more than 20 %); with constant speed the
+  // distance between frames varies by less than 1 %.
+  auto stepSpread = [](const film::PathInterpolator& interp) {
+    double lo = 1e300, hi = 0.0;
+    for (int n = 0; n < 200; ++n) {
+      const double d = glm::length(interp.at(10.0 * (n + 1) / 200.0).positionMeters -
+                                   interp.at(10.0 * n / 200.0).positionMeters);
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    return hi / lo - 1.0;
+  };
+  const auto plain = parse(pathText({key(0, -65, 28, 5000, 0, -80), key(10, -74, 32, 400, 30, -40)}));
+  const double uneven = stepSpread(film::PathInterpolator(plain, 0.0, 1.0));
   const auto path = parse(pathText({key(0, -65, 28, 5000, 0, -80, R"(, "constant_speed": true)"),
                                     key(10, -74, 32, 400, 30, -40)}));
-  const film::PathInterpolator interp(path, 0.0, 1.0);
-  double lo = 1e300, hi = 0.0;
-  for (int n = 0; n < 200; ++n) {
-    const double d = glm::length(interp.at(10.0 * (n + 1) / 200.0).positionMeters -
-                                 interp.at(10.0 * n / 200.0).positionMeters);
-    lo = std::min(lo, d);
-    hi = std::max(hi, d);
-  }
-  INFO("frame steps " << lo << " .. " << hi << " m");
-  CHECK(hi / lo - 1.0 < 0.01);
+  const double even = stepSpread(film::PathInterpolator(path, 0.0, 1.0));
+  INFO("frame steps vary by " << uneven << " plain, " << even << " at constant speed");
+  CHECK(uneven > 0.2);
+  CHECK(even < 0.01);
   // A hop of 5 000 km between two views from 300 km rises to about a quarter of its length.
   const auto hop = parse(pathText({key(0, -30, 20, 300, 0, -60), key(10, 15, 20, 300, 0, -60)}));
   const film::PathInterpolator h(hop, 0.0, 1.0);
