@@ -148,7 +148,7 @@ TEST_CASE("heading takes the short way, full turns when asked, and nadir keys do
 
 TEST_CASE("constant-speed segments move evenly; long hops rise", "[film]") {
   // A descent (range 5 000 → 400 km over 1 000 km of ground) whose plain spline moves
-  // unevenly (checked: its frame steps vary by more than 20 %); with constant speed the
+  // unevenly (checked: its frame steps vary by more than 20 %; measured 880 %); with constant speed the
   // distance between frames varies by less than 1 %.
   auto stepSpread = [](const film::PathInterpolator& interp) {
     double lo = 1e300, hi = 0.0;
