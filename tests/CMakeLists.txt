@@ -8,7 +8,10 @@ function(atmo_add_test name)
   target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain ${ARG_DEPS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   atmo_target_settings(${name})
-  catch_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}"
+  # ctest runs each test case by its name: a name holding ';' or '[' breaks CMake's list of
+  # names (the cases after it once ran as "No tests ran", exit 0), so --warn NoTests makes a
+  # test command that matches nothing fail.
+  catch_discover_tests(${name} EXTRA_ARGS --warn NoTests PROPERTIES LABELS "${ARG_LABELS}"
                        ENVIRONMENT "ATMOGLOBE_SHADER_DIR=${PROJECT_SOURCE_DIR}/shaders;${ARG_ENV}")
 endfunction()
 

@@ -146,7 +146,7 @@ TEST_CASE("heading takes the short way, full turns when asked, and nadir keys do
   CHECK(largest < 4.0 * total / 200.0);
 }
 
-TEST_CASE("constant-speed segments move evenly; long hops rise", "[film]") {
+TEST_CASE("constant-speed segments move evenly, and long hops rise", "[film]") {
   // A descent (range 5 000 → 400 km over 1 000 km of ground) whose plain spline moves
   // unevenly (checked: its frame steps vary by more than 20 %; measured 880 %); with constant speed the
   // distance between frames varies by less than 1 %.

@@ -24,9 +24,10 @@ TEST_CASE("the camera sits at the range from its target at every scale", "[geo][
         const LookAt l = LookAt::fromDegrees(-72.5, lat, rangeKm, 30.0, pitch).value();
         const Camera c = Camera::fromLookAt(l, 640, 480);
         INFO("range " << rangeKm << " km, lat " << lat << ", pitch " << pitch);
-        // Double precision: the range is exact to ~1e-9 m plus relative 1e-15.
+        // Double precision: both ends lie ~6.4e6 m from the centre, where one ulp is 9.3e-10 m,
+        // so the range is exact to ~1e-9 m (10 ulps: 1e-8 m) plus relative 1e-12.
         REQUIRE(glm::distance(c.positionMeters(), c.targetMeters()) ==
-                Approx(rangeKm * 1000.0).epsilon(1e-12));
+                Approx(rangeKm * 1000.0).epsilon(1e-12).margin(1e-8));
         // The target projects to the image centre to 1e-6 px in double...
         const glm::dvec3 px = c.projectToPixel(c.targetMeters());
         REQUIRE(px.x == Approx(320.0).margin(1e-6));

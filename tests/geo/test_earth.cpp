@@ -61,7 +61,7 @@ TEST_CASE("exaggeration scales height only", "[geo][earth]") {
   REQUIRE(toCartographic(toCartesian(c, 20.0), 20.0).heightMeters == Approx(10000.0).margin(1e-8));
 }
 
-TEST_CASE("wrapLongitude maps into [-pi, pi)", "[geo][earth]") {
+TEST_CASE("wrapLongitude maps into -pi..pi (pi excluded)", "[geo][earth]") {
   REQUIRE(wrapLongitude(kPi) == Approx(-kPi));
   REQUIRE(wrapLongitude(-kPi) == Approx(-kPi));
   REQUIRE(wrapLongitude(3.0 * kPi + 0.1) == Approx(-kPi + 0.1));

@@ -59,7 +59,7 @@ TEST_CASE("every project shader compiles", "[gl][shader]") {
   }
 }
 
-TEST_CASE("a uniform no shader declares is caught; a declared one optimised out is not",
+TEST_CASE("a uniform no shader declares is caught, a declared one optimised out is not",
           "[gl][shader]") {
   test::device();
   gl::ShaderLibrary lib(kData);

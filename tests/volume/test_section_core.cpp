@@ -34,7 +34,7 @@ glm::dvec2 indexOf(const volume::VolumePlacement& p, double lon, double lat) {
 
 }  // namespace
 
-TEST_CASE("a section's path is read from LON,LAT;LON,LAT and bad paths are refused",
+TEST_CASE("a section's path is read from its LON,LAT points and bad paths are refused",
           "[volume][section]") {
   auto ok = volume::parseSectionPoints("--section", "-78,30;-74.5,32.5;-71,34");
   REQUIRE(ok.ok());
