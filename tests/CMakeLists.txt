@@ -16,6 +16,7 @@ function(atmo_add_test name)
 endfunction()
 
 atmo_add_test(test_geo SOURCES geo/test_earth.cpp geo/test_extent.cpp geo/test_camera.cpp
+              geo/test_map_projection.cpp
               DEPS atmo::geo LABELS cpu)
 atmo_add_test(test_io SOURCES io/test_image.cpp DEPS atmo::io LABELS cpu)
 find_package(ZLIB REQUIRED)
