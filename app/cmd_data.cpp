@@ -105,6 +105,23 @@ nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json v
                                            {"max", r->max},
                                            {"range", r->range}};
   }
+  if (const auto& r = d.horizontalResampling())
+    j["axes"]["horizontal_resampling"] = {{"method", r->method},
+                                          {"variable", r->variable},
+                                          {"rms", r->rms},
+                                          {"max", r->max},
+                                          {"range", r->range}};
+  if (const auto& g = d.mapGrid())
+    // A model grid on a map projection (WRF): how it was placed and how well (docs/DATA.md).
+    j["map_grid"] = {{"projection", g->projection},
+                     {"dx_m", g->dxMeters},
+                     {"dy_m", g->dyMeters},
+                     {"nx", g->nx},
+                     {"ny", g->ny},
+                     {"worst_xlat_xlong_m", g->worstMeters},
+                     {"worst_xlat_xlong_cells", g->worstCells},
+                     {"placements", g->placements},
+                     {"served_exactly", g->exact}};
   return j;
 }
 
@@ -122,6 +139,17 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j) {
               lat.size(), z.size(), d.time().size());
   std::printf("  vertical  %s, %.1f .. %.1f m%s\n", data::toString(d.verticalKind()), minOf(z),
               maxOf(z), d.vertical().uniform ? "" : " (non-uniform)");
+  if (const auto& g = d.mapGrid()) {
+    std::printf("  map       %s\n", g->projection.c_str());
+    std::printf("  grid      %zu x %zu mass points, DX %g m, DY %g m; XLAT/XLONG within %.3g m "
+                "(%.2g cells) of the projection%s\n",
+                g->nx, g->ny, g->dxMeters, g->dyMeters, g->worstMeters, g->worstCells,
+                g->placements > 1 ? fmt::format("; moving nest, {} placements", g->placements).c_str()
+                                  : "");
+  }
+  if (const auto& r = d.horizontalResampling())
+    std::printf("  lon/lat   %s; on '%s' step 0: RMS %.3g, max %.3g\n", r->method.c_str(),
+                r->variable.c_str(), r->rms, r->max);
   if (const auto& r = d.verticalResampling())
     std::printf("  levels    %s; on '%s' step 0: RMS %.3g, max %.3g\n", r->method.c_str(),
                 r->variable.c_str(), r->rms, r->max);

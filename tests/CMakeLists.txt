@@ -20,20 +20,24 @@ atmo_add_test(test_geo SOURCES geo/test_earth.cpp geo/test_extent.cpp geo/test_c
               DEPS atmo::geo LABELS cpu)
 atmo_add_test(test_io SOURCES io/test_image.cpp DEPS atmo::io LABELS cpu)
 find_package(ZLIB REQUIRED)
+find_package(netCDF REQUIRED)
 # The readers' hard and bad inputs again under AddressSanitizer + UBSan.
 atmo_add_test(test_data_asan SOURCES data/test_isabel_raw.cpp data/test_netcdf.cpp
-              data/test_corruption.cpp
-              DEPS atmo_data_asan ZLIB::ZLIB LABELS cpu asan
+              data/test_corruption.cpp data/test_wrf.cpp
+              DEPS atmo_data_asan ZLIB::ZLIB netCDF::netcdf LABELS cpu asan
               # A corrupted header can make NetCDF-C ask for ~80 GB; like plain malloc, the
               # sanitizer's allocator must then return null (NetCDF reports NC_ENOMEM).
               ENV "ASAN_OPTIONS=allocator_may_return_null=1")
 target_compile_definitions(test_data_asan PRIVATE
-  ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf")
+  ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf"
+  ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_data SOURCES data/test_synthetic.cpp data/test_isabel_raw.cpp
               data/test_netcdf.cpp data/test_time_step_cache.cpp data/test_corruption.cpp
-              DEPS atmo::data ZLIB::ZLIB LABELS cpu)
+              data/test_wrf.cpp
+              DEPS atmo::data ZLIB::ZLIB netCDF::netcdf LABELS cpu)
 target_compile_definitions(test_data PRIVATE
-  ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf")
+  ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf"
+  ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_gl SOURCES gl/test_context.cpp gl/test_shader.cpp gl/test_objects.cpp
               DEPS atmo::gl LABELS gpu)
 target_compile_definitions(test_gl PRIVATE ATMO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gl/data")
@@ -43,7 +47,9 @@ atmo_add_test(test_scene SOURCES scene/test_layers.cpp scene/test_globe_render.c
 atmo_add_test(test_volume_core SOURCES volume/test_volume_core.cpp volume/test_section_core.cpp DEPS atmo::volume_core LABELS cpu)
 atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp volume/test_stability.cpp
   volume/test_isosurface.cpp volume/test_slice.cpp volume/test_section.cpp
+  volume/test_wrf_render.cpp
               DEPS atmo::scene atmo::reference atmo::data atmo::bench LABELS gpu)
+target_compile_definitions(test_volume PRIVATE ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_app SOURCES app/test_cli.cpp DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json
               LABELS cli)
 target_compile_definitions(test_app PRIVATE
@@ -53,6 +59,8 @@ atmo_add_test(test_globe_core SOURCES globe/test_terrain.cpp globe/test_vectors.
               DEPS atmo::globe_core atmo::data LABELS cpu)
 atmo_add_test(test_reference SOURCES reference/test_compare.cpp reference/test_probe.cpp
               DEPS atmo::reference atmo::data LABELS cpu)
+target_compile_definitions(test_reference PRIVATE
+  ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_film SOURCES film/test_camera_path.cpp DEPS atmo::film LABELS cpu)
 atmo_add_test(test_bench_core SOURCES bench/test_bench_core.cpp DEPS atmo::bench_core LABELS cpu)
 # The bad-input catalogue runs the executable (docs/RELIABILITY.md).

@@ -438,6 +438,69 @@ TEST_CASE("bench --suite stability sweeps the global fields and the storm over t
   CHECK(slurp(dir / "summary.md").find("## Workload stability-echam5") != std::string::npos);
 }
 
+TEST_CASE("WRF files: info, render and probe on both real files", "[cli][wrf][real]") {
+  struct WrfFile {
+    std::string name, projection;
+    bool resampled;
+    std::string altitude;  // inside the data's heights: Katrina's halved levels end at 5.6 km,
+                           // the Tibetan Plateau's start at 4.5 km
+  };
+  const WrfFile files[] = {{"katrina_mercator_d02.nc", "Mercator (MAP_PROJ 3)", false, "3000"},
+                           {"lambert_d01_cropped.nc", "Lambert conformal (MAP_PROJ 1)", true, "8000"}};
+  for (const auto& f : files) {
+    const std::string path = std::string(ATMO_SOURCE_DIR) + "/tests/data/wrf/" + f.name;
+    INFO(path);
+    const Run info = run("info '" + path + "' --json --log-level off");
+    INFO(info.err);
+    REQUIRE(info.code == 0);
+    const auto j = nlohmann::json::parse(info.out);
+    CHECK(j["map_grid"]["projection"].get<std::string>().rfind(f.projection, 0) == 0);
+    CHECK(j["map_grid"]["worst_xlat_xlong_cells"].get<double>() < 0.01);
+    CHECK(j["axes"]["vertical"]["kind"] == "terrain-following");
+    CHECK(j["axes"]["vertical"].contains("resampling"));
+    CHECK(j["axes"].contains("horizontal_resampling") == f.resampled);
+    const std::string header = atmo::test::shellOutput("ncdump -h '" + path + "'");
+    CHECK(j["axes"]["time"]["count"].get<std::size_t>() == atmo::test::ncdumpDim(header, "Time"));
+    std::map<std::string, std::string> units;
+    for (const auto& v : j["variables"]) units[v["name"]] = v["units"];
+    for (const auto& [name, unit] : std::map<std::string, std::string>{
+             {"tk", "K"}, {"tc", "degC"}, {"theta", "K"}, {"pressure", "hPa"}, {"z", "m"},
+             {"ua", "m s-1"}, {"va", "m s-1"}, {"wa", "m s-1"}, {"wspd", "m s-1"}, {"rh", "%"}})
+      CHECK(units[name] == unit);
+    // A picture of the domain at k = 20, and values at its first node and off it.
+    const auto lat = atmo::test::ncdumpValues(path, "XLAT", 1), lon = atmo::test::ncdumpValues(path, "XLONG", 1);
+    const fs::path png = scratch() / (f.name + ".png");
+    const Run r = run("render '" + path + "' --var QVAPOR --vscale 20 --size 160x90 --camera " +
+                      std::to_string(lon[0] + 1.0) + "," + std::to_string(lat[0] + 1.0) +
+                      ",900,0,-60 --layers globe,volume --out '" + png.string() + "' --log-level off");
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    const auto image = atmo::io::readImage(png).value();
+    CHECK(image.width == 160);
+    const std::string at = std::to_string(lon[0] + 0.5) + "," + std::to_string(lat[0] + 0.5);
+    const Run p = run("probe '" + path + "' --var tk --time 1 --at " + at + "," + f.altitude + " --at 0,0,0 --log-level off");
+    INFO(p.err);
+    REQUIRE(p.code == 0);
+    std::istringstream rows(p.out);
+    std::string inside, outside;
+    std::getline(rows, inside);
+    std::getline(rows, outside);
+    INFO("probe printed: " << p.out);
+    REQUIRE(inside.rfind(",") != std::string::npos);
+    const double tk = std::stod(inside.substr(inside.rfind(',') + 1));
+    CHECK(tk > 230.0);  // a temperature at 3 or 8 km, in kelvin
+    CHECK(tk < 300.0);
+    CHECK(outside == "0,0,0,outside");
+    // An unknown variable: one line listing the valid ones, a usage error (exit 2).
+    const Run bad = run("render '" + path + "' --var nosuch --out '" + (scratch() / "x.png").string() +
+                        "' --log-level off");
+    CHECK(bad.code == 2);
+    CHECK(lineCount(bad.err) == 1);
+    CHECK(bad.err.find("valid: ") != std::string::npos);
+    CHECK_FALSE(fs::exists(scratch() / "x.png"));
+  }
+}
+
 TEST_CASE("probe: values at points, missing below the terrain, outside off the data",
           "[cli][probe]") {
   const std::string base = "probe synthetic:isabel --grid 20x20x6 --time 24 --log-level warn ";

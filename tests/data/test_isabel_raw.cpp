@@ -66,6 +66,37 @@ TEST_CASE("raw bricks round-trip exactly, plain and gzip", "[data][raw]") {
   REQUIRE(computeStats(d.readStep("TC", 0).value()).missingFraction > 0.0);
 }
 
+TEST_CASE("a raw folder with U and V serves the horizontal wind speed wspd", "[data][raw]") {
+  const auto synth = isabel::openSynthetic(kGrid);
+  const fs::path dir = freshFolder("wspd");
+  REQUIRE(isabel::writeRaw(*synth, dir, {"U", "V", "W"}, 0, 1).ok());
+  auto opened = isabel::openRawFolder(dir);
+  REQUIRE(opened.ok());
+  const Dataset& d = *opened.value();
+  REQUIRE(d.variable("wspd").ok());
+  REQUIRE(d.variable("wspd").value()->units == "m/s");
+  const Field u = d.readStep("U", 1).value(), v = d.readStep("V", 1).value();
+  const Field s = d.readStep("wspd", 1).value();
+  REQUIRE(s.values.size() == u.values.size());
+  std::size_t missing = 0;
+  for (std::size_t i = 0; i < s.values.size(); ++i) {
+    if (std::isnan(u.values[i]) || std::isnan(v.values[i])) {
+      REQUIRE(std::isnan(s.values[i]));  // below ground in either: missing
+      ++missing;
+      continue;
+    }
+    // float hypot of the two stored floats: exact to one rounding (half an ulp, 6e-8 relative).
+    const double a = double(u.values[i]), b = double(v.values[i]);
+    const double want = std::sqrt(a * a + b * b);
+    REQUIRE(double(s.values[i]) == Approx(want).epsilon(1e-7));
+  }
+  REQUIRE(missing > 0);  // the synthetic terrain puts some of the grid below ground
+  // Without V there is no wind speed to derive.
+  fs::remove(dir / "Vf01.bin");
+  fs::remove(dir / "Vf02.bin");
+  REQUIRE_FALSE(isabel::openRawFolder(dir).value()->variable("wspd").ok());
+}
+
 TEST_CASE("1.0e35 and non-finite values in a file read as missing", "[data][raw]") {
   const fs::path dir = freshFolder("markers");
   std::ofstream grid(dir / "isabel-grid.txt");

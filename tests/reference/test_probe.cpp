@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "atmoglobe/data/isabel.hpp"
+#include "atmoglobe/data/wrf.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
 
@@ -86,6 +87,41 @@ TEST_CASE("a probe between two steps blends them as the renderers do", "[referen
   const double expected =
       double(f24.values[at]) + 0.25 * (double(f25.values[at]) - double(f24.values[at]));
   CHECK(v.value == Approx(expected).margin(1e-9 * 0.00332));
+}
+
+TEST_CASE("a probe at a WRF file's own nodes returns their values within the stated "
+          "resampling error", "[reference][probe][wrf]") {
+  // The Katrina file's terrain-following levels are served on fixed heights (docs/DATA.md,
+  // "WRF output"); at each of the file's own nodes (its lon/lat by the projection, its height
+  // from PH + PHB) the probe must return the file's value to within the round-trip error the
+  // reader reports, and the bound must be tight (the worst node reaches most of it).
+  const std::string file = std::string(ATMO_WRF_DIR) + "/katrina_mercator_d02.nc";
+  std::shared_ptr<const data::Dataset> d = data::openDataset(file).value();
+  const auto& w = dynamic_cast<const data::WrfDataset&>(*d);
+  const data::Field q = w.readNative("QVAPOR", 0).value(), z = w.readNative("z", 0).value();
+  volume::VolumeRequest request;
+  request.variable = "QVAPOR";
+  const auto loaded = volume::loadVolume(d, request).value();
+  const reference::Probe probe(reference::sceneOf(loaded));
+  const double bound = d->verticalResampling()->max;
+  double worst = 0.0;
+  std::size_t values = 0;
+  for (std::size_t k = 0; k < q.nz; ++k)
+    for (std::size_t j = 0; j < q.ny; j += 5)
+      for (std::size_t i = 0; i < q.nx; i += 5) {
+        const std::size_t at = i + q.nx * (j + q.ny * k);
+        const auto ll = w.nodeLonLat(double(i), double(j), 0);
+        const auto v = probe.at(ll.lon, ll.lat, double(z.values[at]));
+        INFO("node " << i << "," << j << "," << k);
+        REQUIRE(v.status == ProbeStatus::Value);
+        worst = std::max(worst, std::abs(v.value - double(q.values[at])));
+        ++values;
+      }
+  INFO("worst " << worst << " of the reported " << bound);
+  // The served values are float: 1e-7 relative of the field's 0.025 on top of the bound.
+  CHECK(worst <= bound + 1e-8);
+  CHECK(worst >= 0.25 * bound);  // the nodes sampled here include the error's worst region
+  CHECK(values > 1000);
 }
 
 namespace {

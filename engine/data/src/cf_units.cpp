@@ -99,6 +99,20 @@ void interpolateColumn(const std::vector<double>& zFrom, const std::vector<doubl
   }
 }
 
+std::optional<double> secondsSinceEpoch(const std::string& text) {
+  static const std::regex date(R"(^\s*(-?\d{1,6})-(\d{1,2})-(\d{1,2})[ T_](\d{1,2}):(\d{2})(?::(\d{2}))?\s*$)");
+  std::smatch m;
+  if (!std::regex_match(text, m, date)) return std::nullopt;
+  const auto y = parseInteger(m[1].str()), mo = parseInteger(m[2].str()), d = parseInteger(m[3].str());
+  const auto h = parseInteger(m[4].str()), mi = parseInteger(m[5].str());
+  const auto s = m[6].matched ? parseInteger(m[6].str()) : std::optional<long long>(0);
+  if (!y || !mo || !d || !h || !mi || !s || *mo < 1 || *mo > 12 || *d < 1 || *d > 31 || *h > 23 ||
+      *mi > 59 || *s > 60)
+    return std::nullopt;
+  return double(daysFromCivil(*y, unsigned(*mo), unsigned(*d))) * 86400.0 + double(*h) * 3600.0 +
+         double(*mi) * 60.0 + double(*s);
+}
+
 TimeAxis cfTimeAxis(const std::string& name, const std::string& units,
                     const std::vector<double>& values) {
   static const std::regex since(

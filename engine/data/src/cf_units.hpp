@@ -2,6 +2,7 @@
 // Private to engine/data: the physical conventions the CF reader applies: the US standard
 // atmosphere for pressure levels, column interpolation for column-dependent levels, and CF
 // time units to ISO dates.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,10 @@ namespace atmo::data {
  */
 void interpolateColumn(const std::vector<double>& zFrom, const std::vector<double>& vFrom,
                        const std::vector<double>& zTo, std::vector<double>& out);
+
+/** Seconds since 1970-01-01T00:00:00Z of "YYYY-MM-DD[ T_]HH:MM[:SS]" (WRF's Times, ISO);
+ * nothing when the text is not such a date. */
+std::optional<double> secondsSinceEpoch(const std::string& text);
 
 /** A time axis in seconds and a label per step. */
 struct TimeAxis {

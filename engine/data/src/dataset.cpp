@@ -31,6 +31,8 @@ const char* toString(VerticalKind kind) {
       return "depth";
     case VerticalKind::Hybrid:
       return "hybrid";
+    case VerticalKind::TerrainFollowing:
+      return "terrain-following";
   }
   return "?";
 }

@@ -21,6 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kGridFile = "isabel-grid.txt";
+constexpr const char* kWindSpeed = "wspd";
 // Isabel marks below-ground voxels with 1.0e35; anything this large is no physical value of any
 // Isabel variable (the largest magnitude is ~5.5e3 Pa), so ≥ 1e30 counts as missing.
 constexpr float kMissingThreshold = 1.0e30f;
@@ -123,11 +124,29 @@ class RawFolder final : public Dataset {
         }
       variables_.push_back(std::move(v));
     }
+    // Horizontal wind speed from the wind components, as for WRF files (wrf.hpp's "wspd").
+    if (files_.count("U") && files_.count("V") && !files_.count(kWindSpeed))
+      variables_.push_back({kWindSpeed,
+                            "horizontal wind speed sqrt(U² + V²)",
+                            "m/s",
+                            {"time", "z", "y", "x"},
+                            0.0,
+                            std::nan(""),
+                            "derived from U and V: missing where either is"});
   }
 
   Result<Field> readStep(const std::string& name, std::size_t step) const override {
     auto v = variable(name);
     if (!v) return v.error();
+    if (name == kWindSpeed && !files_.count(kWindSpeed)) {
+      auto u = readStep("U", step);
+      if (!u) return u.error();
+      auto w = readStep("V", step);
+      if (!w) return w.error();
+      for (std::size_t i = 0; i < u->values.size(); ++i)
+        u->values[i] = std::hypot(u->values[i], w->values[i]);  // NaN stays NaN
+      return u;
+    }
     if (step >= hours_.size())
       return makeError(
           fmt::format("{}: step {} out of range 0..{}", source_, step, hours_.size() - 1));

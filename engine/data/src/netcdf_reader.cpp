@@ -22,6 +22,7 @@
 #include "netcdf_common.hpp"
 #include "netcdf_hybrid.hpp"
 #include "netcdf_reader.hpp"
+#include "wrf_reader.hpp"
 
 #include "atmoglobe/core/parse.hpp"
 
@@ -77,6 +78,7 @@ class NetcdfDataset final : public Dataset {
             fmt::format("{}: not a NetCDF file (or truncated): {}", path, nc_strerror(status)));
       return makeError(fmt::format("{}: cannot open as NetCDF: {}", path, nc_strerror(status)));
     }
+    if (!surface && looksLikeWrf(ncid)) return openWrf(ncid, path, warnings);
     std::unique_ptr<NetcdfDataset> d(new NetcdfDataset());
     d->ncid_ = ncid;
     d->source_ = path;

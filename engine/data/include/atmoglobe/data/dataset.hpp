@@ -34,13 +34,14 @@ struct Axis {
 };
 
 /** @brief How the vertical coordinate was given in the file (altitude is always what we store). */
-enum class VerticalKind { Height, Pressure, Depth, Hybrid };
+/** TerrainFollowing: each column has its own level heights (WRF's eta levels, from geopotential). */
+enum class VerticalKind { Height, Pressure, Depth, Hybrid, TerrainFollowing };
 /**
  * @brief Pressure (Pa) → altitude (m) in the US standard atmosphere 1976: how pressure levels
  * become the altitudes of Dataset::vertical() (and where a slice at a pressure level lies).
  */
 double pressureToAltitude(double pa);
-/** @brief "height", "pressure", "depth" or "hybrid". */
+/** @brief "height", "pressure", "depth", "hybrid" or "terrain-following". */
 const char* toString(VerticalKind kind);
 
 /** @brief A 3D (per time step) variable. */
@@ -91,15 +92,36 @@ class Dataset {
   /** @brief Assumptions made while opening (one line each), for the user to see. */
   const std::vector<std::string>& warnings() const { return warnings_; }
 
-  /** @brief The error of putting column-dependent levels (hybrid, geopotential) on one axis. */
-  struct VerticalResampling {
+  /** @brief The error of serving the file's grid on these axes: column-dependent levels
+   * (hybrid, geopotential, terrain-following) on one vertical axis, or a projected grid on
+   * longitude/latitude axes. Measured as a round trip on the file's own nodes. */
+  struct Resampling {
     std::string method;    ///< what was done, one line
     std::string variable;  ///< the variable the error was measured on (step 0)
     double rms = 0.0, max = 0.0;  ///< in the variable's units
     double range = 0.0;           ///< the variable's value range, for scale
   };
+  using VerticalResampling = Resampling;
   /** @brief Set when the vertical axis was resampled or averaged at load. */
-  const std::optional<VerticalResampling>& verticalResampling() const { return resampling_; }
+  const std::optional<Resampling>& verticalResampling() const { return resampling_; }
+  /** @brief Set when a projected grid (Lambert, polar stereographic) was resampled onto the
+   * longitude/latitude axes. */
+  const std::optional<Resampling>& horizontalResampling() const { return horizontal_; }
+
+  /** @brief How a model grid on a map projection (WRF) was placed, for `info`. */
+  struct MapGrid {
+    std::string projection;  ///< e.g. "Mercator (MAP_PROJ 3): true latitude 0°, ..."
+    double dxMeters = 0.0, dyMeters = 0.0;
+    std::size_t nx = 0, ny = 0;  ///< mass points of the file's grid (one step)
+    /** @brief Worst distance between a node placed by the projection and the file's
+     * XLAT/XLONG there, over every step: metres and grid cells. */
+    double worstMeters = 0.0, worstCells = 0.0;
+    /** @brief Distinct placements over the steps (> 1: a moving nest). */
+    std::size_t placements = 1;
+    /** @brief True when the grid is served as it is (a lattice of the axes, no resampling). */
+    bool exact = true;
+  };
+  const std::optional<MapGrid>& mapGrid() const { return mapGrid_; }
 
   /**
    * @brief The ground's height above sea level under each column of the grid (nx·ny, x
@@ -130,7 +152,8 @@ class Dataset {
   geo::GeoExtent extent_;
   std::vector<Variable> variables_;
   std::vector<std::string> warnings_;
-  std::optional<VerticalResampling> resampling_;
+  std::optional<Resampling> resampling_, horizontal_;
+  std::optional<MapGrid> mapGrid_;
   std::vector<float> groundMeters_;
   std::string groundSource_;
   /** @brief Variables found but not usable, with the reason (e.g. "has 2 dimensions ..."). */

@@ -1,0 +1,395 @@
+// The WRF reader on the two real wrfout files in tests/data/wrf/ (README there: sources and
+// licences). Expected values come from ncdump and from the formulas written out here, never
+// from the reader itself.
+#include <netcdf.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/data/wrf.hpp"
+#include "atmoglobe/geo/earth.hpp"
+#include "ncdump.hpp"
+
+namespace fs = std::filesystem;
+using namespace atmo;
+using namespace atmo::data;
+
+namespace {
+
+const fs::path kWrf = ATMO_WRF_DIR;
+const fs::path kCdl = ATMO_NETCDF_CDL_DIR;
+const std::string kKatrina = (kWrf / "katrina_mercator_d02.nc").string();
+const std::string kLambert = (kWrf / "lambert_d01_cropped.nc").string();
+
+std::unique_ptr<Dataset> openOk(const std::string& path) {
+  auto d = openDataset(path);
+  INFO((d ? std::string() : d.error().message));
+  REQUIRE(d.ok());
+  return std::move(d.value());
+}
+
+const WrfDataset& wrfOf(const Dataset& d) {
+  const auto* w = dynamic_cast<const WrfDataset*>(&d);
+  REQUIRE(w != nullptr);
+  return *w;
+}
+
+// Great-circle distance in metres on WRF's sphere between two points in degrees.
+double distanceMeters(double lon1, double lat1, double lon2, double lat2) {
+  const double p1 = geo::radians(lat1), p2 = geo::radians(lat2);
+  const double dl = geo::radians(lon2 - lon1);
+  const double a = std::pow(std::sin((p2 - p1) / 2), 2) +
+                   std::cos(p1) * std::cos(p2) * std::pow(std::sin(dl / 2), 2);
+  return 2 * geo::kWrfEarthRadiusMeters * std::asin(std::sqrt(a));
+}
+
+// The file's grid nodes placed by the projection land on its XLAT/XLONG: every node, every step.
+// Returns the worst distance in metres.
+double worstNodeDistance(const WrfDataset& w, const std::string& file) {
+  const auto lat = test::ncdumpValues(file, "XLAT"), lon = test::ncdumpValues(file, "XLONG");
+  const std::size_t nx = w.nativeNx(), ny = w.nativeNy(), nt = w.time().size();
+  // XLAT/XLONG per step, or once (without Time) where the file keeps one placement.
+  const bool perStep = lat.size() == nt * nx * ny;
+  REQUIRE((perStep || lat.size() == nx * ny));
+  double worst = 0.0;
+  for (std::size_t t = 0; t < nt; ++t)
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        const auto q = w.nodeLonLat(double(i), double(j), t);
+        const std::size_t p = i + nx * (j + ny * (perStep ? t : 0));
+        worst = std::max(worst, distanceMeters(geo::degrees(q.lon), geo::degrees(q.lat), lon[p], lat[p]));
+      }
+  return worst;
+}
+
+// A 4D variable's value at (t, k, j, i) from ncdump's flat list of @p dims = {nt, nz, ny, nx}.
+struct Dumped {
+  std::vector<double> v;
+  std::size_t nz, ny, nx;
+  double at(std::size_t t, std::size_t k, std::size_t j, std::size_t i) const {
+    return v.at(i + nx * (j + ny * (k + nz * t)));
+  }
+};
+Dumped dumped(const std::string& file, const std::string& var, std::size_t nz, std::size_t ny,
+              std::size_t nx) {
+  return {test::ncdumpValues(file, var), nz, ny, nx};
+}
+
+}  // namespace
+
+TEST_CASE("real WRF: Katrina, a moving Mercator nest, placed by its projection", "[data][wrf]") {
+  auto d = openOk(kKatrina);
+  const WrfDataset& w = wrfOf(*d);
+  REQUIRE(w.mapProj() == 3);
+  REQUIRE(w.projection().kind() == geo::MapProjection::Kind::Mercator);
+  REQUIRE(w.nativeNx() == 48);
+  REQUIRE(w.nativeNy() == 48);
+  REQUIRE(w.nativeNz() == 14);
+  REQUIRE(d->verticalKind() == VerticalKind::TerrainFollowing);
+  // Times: 2005-08-28 12:00 to 21:00, three-hourly (ncdump -v Times).
+  REQUIRE(d->time().size() == 4);
+  REQUIRE(d->timeLabels().front() == "2005-08-28T12:00:00Z");
+  REQUIRE(d->timeLabels().back() == "2005-08-28T21:00:00Z");
+  REQUIRE(d->time().values[3] == Approx(9 * 3600.0));
+  // The projection places every node of every step on the file's XLAT/XLONG. XLAT/XLONG are
+  // float32 degrees (7 digits: up to ~1 m at these longitudes) computed by WRF in single
+  // precision; 20 m is 0.002 of a 10 km cell, far below the quarter cell the reader refuses.
+  const double worst = worstNodeDistance(w, kKatrina);
+  INFO("worst node distance " << worst << " m");
+  REQUIRE(worst < 20.0);
+  REQUIRE(d->mapGrid()->worstMeters < 20.0);
+  // The nest moves (the README: about a degree north over nine hours): several placements, all
+  // on one lattice, served exactly on the union (no horizontal resampling).
+  REQUIRE(d->mapGrid()->placements > 1);
+  REQUIRE(d->mapGrid()->exact);
+  REQUIRE_FALSE(d->horizontalResampling().has_value());
+  REQUIRE(d->latitude().size() > 48);
+  const auto lat = test::ncdumpValues(kKatrina, "XLAT");
+  // The served latitudes hold step 3's rows (its first column): the union lattice is exact.
+  const auto& served = d->latitude().values;
+  const double last = lat[48 * 48 * 3];  // step 3, row 0
+  const auto row = std::min_element(served.begin(), served.end(), [&](double a, double b) {
+    return std::abs(geo::degrees(a) - last) < std::abs(geo::degrees(b) - last);
+  });
+  REQUIRE(geo::degrees(*row) == Approx(last).margin(1e-4));
+}
+
+TEST_CASE("real WRF: a Lambert conformal domain, resampled onto lon/lat with its error", "[data][wrf]") {
+  auto d = openOk(kLambert);
+  const WrfDataset& w = wrfOf(*d);
+  REQUIRE(w.mapProj() == 1);
+  REQUIRE(w.projection().kind() == geo::MapProjection::Kind::LambertConformal);
+  REQUIRE(w.nativeNx() == 10);
+  REQUIRE(w.nativeNy() == 8);
+  REQUIRE(w.nativeNz() == 27);
+  const double worst = worstNodeDistance(w, kLambert);
+  INFO("worst node distance " << worst << " m");
+  REQUIRE(worst < 60.0);  // 0.002 of a 30 km cell, as for Katrina
+  REQUIRE(d->mapGrid()->placements == 1);
+  REQUIRE_FALSE(d->mapGrid()->exact);
+  const auto& h = d->horizontalResampling();
+  REQUIRE(h.has_value());
+  INFO(h->method << " RMS " << h->rms << " max " << h->max << " range " << h->range);
+  // A round trip of bilinear resampling at the grid's own spacing loses a fraction of the
+  // field's local variation, never more than its range; the number itself is reported.
+  REQUIRE(h->rms > 0.0);
+  REQUIRE(h->max < h->range);
+  // Terrain above 5 km (the README): the fixed heights reach down to the lowest valley's
+  // first level and up to the highest top, so no column is cut.
+  const auto z = wrfOf(*d).readNative("z", 0).value();
+  double lo = 1e9, hi = -1e9;
+  const std::size_t plane = 10 * 8;
+  for (std::size_t c = 0; c < plane; ++c) {
+    lo = std::min(lo, double(z.values[c]));
+    hi = std::max(hi, double(z.values[c + plane * 26]));
+  }
+  REQUIRE(d->vertical().values.front() == Approx(lo).margin(0.01));
+  REQUIRE(d->vertical().values.back() == Approx(hi).margin(0.01));
+  REQUIRE(lo > 2500.0);  // the plateau: the lowest mass level is kilometres up
+}
+
+TEST_CASE("WRF derived variables match their formulas at grid points", "[data][wrf]") {
+  auto d = openOk(kKatrina);
+  const WrfDataset& w = wrfOf(*d);
+  const std::size_t nz = 14, n = 48;
+  const auto T = dumped(kKatrina, "T", nz, n, n), P = dumped(kKatrina, "P", nz, n, n),
+             PB = dumped(kKatrina, "PB", nz, n, n), QV = dumped(kKatrina, "QVAPOR", nz, n, n);
+  const auto U = dumped(kKatrina, "U", nz, n, n + 1), V = dumped(kKatrina, "V", nz, n + 1, n);
+  const auto W = dumped(kKatrina, "W", nz + 1, n, n), PH = dumped(kKatrina, "PH", nz + 1, n, n),
+             PHB = dumped(kKatrina, "PHB", nz + 1, n, n);
+  struct At {
+    std::size_t t, k, j, i;
+  };
+  // ncdump prints 7 significant digits: inputs carry ~5e-7 relative error, so the formulas'
+  // values agree to 1e-5 relative (rh, whose exponential amplifies it, to 1e-4).
+  for (const At a : {At{0, 0, 0, 0}, At{1, 3, 10, 20}, At{3, 13, 47, 47}, At{2, 7, 30, 5}}) {
+    INFO("step " << a.t << " level " << a.k << " row " << a.j << " column " << a.i);
+    const auto value = [&](const std::string& name) {
+      auto f = w.readNative(name, a.t);
+      REQUIRE(f.ok());
+      return double(f->values[a.i + n * (a.j + n * a.k)]);
+    };
+    const double theta = T.at(a.t, a.k, a.j, a.i) + 300.0;
+    const double p = P.at(a.t, a.k, a.j, a.i) + PB.at(a.t, a.k, a.j, a.i);
+    const double tk = theta * std::pow(p / 100000.0, 2.0 / 7.0);  // RD/CP = 287/(3.5·287)
+    const double es = 6.112 * std::exp(17.67 * (tk - 273.15) / (tk - 29.65));  // hPa
+    const double qvs = 0.622 * es / (p / 100.0 - 0.378 * es);
+    const double rh = 100.0 * std::clamp(std::max(QV.at(a.t, a.k, a.j, a.i), 0.0) / qvs, 0.0, 1.0);
+    const double ua = 0.5 * (U.at(a.t, a.k, a.j, a.i) + U.at(a.t, a.k, a.j, a.i + 1));
+    const double va = 0.5 * (V.at(a.t, a.k, a.j, a.i) + V.at(a.t, a.k, a.j + 1, a.i));
+    const double wa = 0.5 * (W.at(a.t, a.k, a.j, a.i) + W.at(a.t, a.k + 1, a.j, a.i));
+    const double z = 0.5 * (PH.at(a.t, a.k, a.j, a.i) + PHB.at(a.t, a.k, a.j, a.i) +
+                            PH.at(a.t, a.k + 1, a.j, a.i) + PHB.at(a.t, a.k + 1, a.j, a.i)) / 9.81;
+    REQUIRE(value("theta") == Approx(theta).epsilon(1e-5));
+    REQUIRE(value("pressure") == Approx(p / 100.0).epsilon(1e-5));
+    REQUIRE(value("tk") == Approx(tk).epsilon(1e-5));
+    REQUIRE(value("tc") == Approx(tk - 273.15).margin(1e-5 * tk));
+    REQUIRE(value("rh") == Approx(rh).epsilon(1e-4).margin(1e-3));
+    REQUIRE(value("ua") == Approx(ua).margin(1e-5 * (1.0 + std::abs(ua))));
+    REQUIRE(value("va") == Approx(va).margin(1e-5 * (1.0 + std::abs(va))));
+    REQUIRE(value("wa") == Approx(wa).margin(1e-6 + 1e-5 * std::abs(wa)));
+    REQUIRE(value("wspd") == Approx(std::hypot(ua, va)).margin(1e-5 * (1.0 + std::hypot(ua, va))));
+    REQUIRE(value("z") == Approx(z).epsilon(1e-5));
+    REQUIRE(value("QVAPOR") == Approx(QV.at(a.t, a.k, a.j, a.i)).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("WRF served steps: each step of a moving nest where it was, missing elsewhere", "[data][wrf]") {
+  auto d = openOk(kKatrina);
+  const WrfDataset& w = wrfOf(*d);
+  const std::size_t NX = d->longitude().size(), NY = d->latitude().size();
+  for (std::size_t t : {std::size_t(0), std::size_t(3)}) {
+    auto f = d->readStep("T", t);
+    REQUIRE(f.ok());
+    REQUIRE(f->nx == NX);
+    REQUIRE(f->ny == NY);
+    REQUIRE(f->nz == d->vertical().size());
+    // Where the step's corner node lies in the union: the served axes at its lon/lat.
+    const auto corner = w.nodeLonLat(0, 0, t);
+    const auto nearest = [](const std::vector<double>& axis, double x) {
+      return std::size_t(std::min_element(axis.begin(), axis.end(), [&](double a, double b) {
+                           return std::abs(a - x) < std::abs(b - x);
+                         }) - axis.begin());
+    };
+    const std::size_t i0 = nearest(d->longitude().values, corner.lon);
+    const std::size_t j0 = nearest(d->latitude().values, corner.lat);
+    REQUIRE(d->latitude().values[j0] == Approx(corner.lat).margin(1e-9));
+    // Inside the step's 48×48 columns the middle level holds values; outside none.
+    const std::size_t k = f->nz / 2;
+    std::size_t inside = 0, outside = 0;
+    for (std::size_t j = 0; j < NY; ++j)
+      for (std::size_t i = 0; i < NX; ++i) {
+        const bool in = i >= i0 && i < i0 + 48 && j >= j0 && j < j0 + 48;
+        const bool valid = !std::isnan(f->values[i + NX * (j + NY * k)]);
+        inside += in && valid;
+        outside += !in && valid;
+      }
+    REQUIRE(inside == 48 * 48);
+    REQUIRE(outside == 0);
+  }
+  // The ground is the file's HGT (the kept half of the domain is sea and coast, below 1 m).
+  REQUIRE(d->groundHeight().size() == NX * NY);
+  const auto hgt = test::ncdumpValues(kKatrina, "HGT");
+  REQUIRE(double(*std::max_element(d->groundHeight().begin(), d->groundHeight().end())) ==
+          Approx(*std::max_element(hgt.begin(), hgt.end())).margin(1e-6));
+}
+
+namespace {
+
+// A small WRF-shaped file on MAP_PROJ @p proj whose XLAT/XLONG come from the textbook formulas
+// written out here (Snyder, "Map Projections – A Working Manual": polar stereographic eq. 21-33
+// and 21-35 inverted, on WRF's sphere; plain lat-lon), not from the reader's MapProjection.
+// Two steps, the second @p move cells away (a moving nest); heights rise 1 km per level.
+std::string writeWrfLike(const fs::path& out, int proj, std::pair<int, int> move) {
+  constexpr std::size_t nx = 7, ny = 6, nz = 3, nt = 2;
+  constexpr double R = 6370000.0, dx = 20000.0, truelat = 60.0, standLon = -100.0;
+  const double pi = std::acos(-1.0), rad = pi / 180.0;
+  int id = -1;
+  REQUIRE(nc_create(out.c_str(), NC_CLOBBER | NC_NETCDF4, &id) == NC_NOERR);
+  int t, s19, we, sn, bt, bts;
+  REQUIRE(nc_def_dim(id, "Time", NC_UNLIMITED, &t) == NC_NOERR);
+  REQUIRE(nc_def_dim(id, "DateStrLen", 19, &s19) == NC_NOERR);
+  REQUIRE(nc_def_dim(id, "west_east", nx, &we) == NC_NOERR);
+  REQUIRE(nc_def_dim(id, "south_north", ny, &sn) == NC_NOERR);
+  REQUIRE(nc_def_dim(id, "bottom_top", nz, &bt) == NC_NOERR);
+  REQUIRE(nc_def_dim(id, "bottom_top_stag", nz + 1, &bts) == NC_NOERR);
+  int times, xlat, xlong, ph, phb, temp;
+  const int d2[2] = {t, s19}, d3[3] = {t, sn, we}, d4[4] = {t, bt, sn, we}, d4s[4] = {t, bts, sn, we};
+  REQUIRE(nc_def_var(id, "Times", NC_CHAR, 2, d2, &times) == NC_NOERR);
+  REQUIRE(nc_def_var(id, "XLAT", NC_FLOAT, 3, d3, &xlat) == NC_NOERR);
+  REQUIRE(nc_def_var(id, "XLONG", NC_FLOAT, 3, d3, &xlong) == NC_NOERR);
+  REQUIRE(nc_def_var(id, "PH", NC_FLOAT, 4, d4s, &ph) == NC_NOERR);
+  REQUIRE(nc_def_var(id, "PHB", NC_FLOAT, 4, d4s, &phb) == NC_NOERR);
+  REQUIRE(nc_def_var(id, "T", NC_FLOAT, 4, d4, &temp) == NC_NOERR);
+  const float fdx = float(dx), ftl = float(truelat), fsl = float(standLon), pole = 90.0f, zero = 0.0f;
+  REQUIRE(nc_put_att_int(id, NC_GLOBAL, "MAP_PROJ", NC_INT, 1, &proj) == NC_NOERR);
+  for (const char* a : {"DX", "DY"}) REQUIRE(nc_put_att_float(id, NC_GLOBAL, a, NC_FLOAT, 1, &fdx) == NC_NOERR);
+  REQUIRE(nc_put_att_float(id, NC_GLOBAL, "TRUELAT1", NC_FLOAT, 1, &ftl) == NC_NOERR);
+  REQUIRE(nc_put_att_float(id, NC_GLOBAL, "TRUELAT2", NC_FLOAT, 1, &ftl) == NC_NOERR);
+  REQUIRE(nc_put_att_float(id, NC_GLOBAL, "STAND_LON", NC_FLOAT, 1, &fsl) == NC_NOERR);
+  REQUIRE(nc_put_att_float(id, NC_GLOBAL, "POLE_LAT", NC_FLOAT, 1, &pole) == NC_NOERR);
+  REQUIRE(nc_put_att_float(id, NC_GLOBAL, "POLE_LON", NC_FLOAT, 1, &zero) == NC_NOERR);
+  REQUIRE(nc_enddef(id) == NC_NOERR);
+  const char* stamps[2] = {"2020-01-01_00:00:00", "2020-01-01_06:00:00"};
+  for (std::size_t step = 0; step < nt; ++step) {
+    const std::size_t st[2] = {step, 0}, ct[2] = {1, 19};
+    REQUIRE(nc_put_vara_text(id, times, st, ct, stamps[step]) == NC_NOERR);
+    std::vector<float> la(nx * ny), lo(nx * ny);
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        // Grid node (i, j) of this step, cells from the plane's origin.
+        const double x = (double(i) + 40.0 + double(step) * move.first) * dx;
+        const double y = (double(j) - 150.0 + double(step) * move.second) * dx;
+        double lat, lon;
+        if (proj == 2) {  // north polar stereographic true at 60°N: ρ = R(1 + sin φ1)·tan(π/4 − φ/2)
+          const double rho = std::hypot(x, y);
+          lat = 90.0 - 2.0 * std::atan(rho / (R * (1.0 + std::sin(truelat * rad)))) / rad;
+          lon = standLon + std::atan2(x, -y) / rad;
+        } else {  // plain lat-lon: x = R·Δλ, y = R·φ
+          lat = y / R / rad;
+          lon = standLon + x / R / rad;
+        }
+        la[i + nx * j] = float(lat);
+        lo[i + nx * j] = float(lon);
+      }
+    const std::size_t s3[3] = {step, 0, 0}, c3[3] = {1, ny, nx};
+    REQUIRE(nc_put_vara_float(id, xlat, s3, c3, la.data()) == NC_NOERR);
+    REQUIRE(nc_put_vara_float(id, xlong, s3, c3, lo.data()) == NC_NOERR);
+    std::vector<float> g((nz + 1) * nx * ny), zero4((nz + 1) * nx * ny, 0.0f), tt(nz * nx * ny);
+    for (std::size_t p = 0; p < g.size(); ++p) g[p] = float(9.81 * 1000.0 * double(p / (nx * ny)));
+    for (std::size_t p = 0; p < tt.size(); ++p) tt[p] = float(p % 11);
+    const std::size_t s4[4] = {step, 0, 0, 0}, c4s[4] = {1, nz + 1, ny, nx}, c4[4] = {1, nz, ny, nx};
+    REQUIRE(nc_put_vara_float(id, ph, s4, c4s, zero4.data()) == NC_NOERR);
+    REQUIRE(nc_put_vara_float(id, phb, s4, c4s, g.data()) == NC_NOERR);
+    REQUIRE(nc_put_vara_float(id, temp, s4, c4, tt.data()) == NC_NOERR);
+  }
+  REQUIRE(nc_close(id) == NC_NOERR);
+  return out.string();
+}
+
+}  // namespace
+
+TEST_CASE("WRF polar stereographic and lat-lon grids, moving, placed by their projection",
+          "[data][wrf]") {
+  const fs::path dir = fs::temp_directory_path() / ("atmo_wrfproj_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const int proj : {2, 6}) {
+    INFO("MAP_PROJ " << proj);
+    const std::string path = writeWrfLike(dir / ("proj" + std::to_string(proj) + ".nc"), proj, {2, -3});
+    auto d = openOk(path);
+    const WrfDataset& w = wrfOf(*d);
+    REQUIRE(w.mapProj() == proj);
+    REQUIRE(d->mapGrid().has_value());
+    // XLAT/XLONG are float32 degrees: ~1e-6° at these latitudes, well under a metre; the
+    // lattice fitted to them must agree to 1 m (5e-5 of a 20 km cell).
+    INFO("worst " << d->mapGrid()->worstMeters << " m");
+    CHECK(d->mapGrid()->worstMeters < 1.0);
+    CHECK(d->mapGrid()->placements == 2);  // the second step moved 2 cells east, 3 south
+    CHECK(d->mapGrid()->exact == (proj == 6));
+    CHECK(d->horizontalResampling().has_value() == (proj == 2));
+    // The moved step's corner is step 0's node (2, −3) in the lattice.
+    const auto a = w.nodeLonLat(2.0, -3.0, 0), b = w.nodeLonLat(0.0, 0.0, 1);
+    CHECK(std::abs(a.lon - b.lon) < 1e-12);
+    CHECK(std::abs(a.lat - b.lat) < 1e-12);
+    // Heights: PHB / 9.81 at 1 km a staggered level, so the mass levels stand at 0.5, 1.5, 2.5 km.
+    const auto z = w.readNative("z", 0).value();
+    CHECK(double(z.values[0]) == Approx(500.0).margin(1e-3));
+    CHECK(double(z.values[z.values.size() - 1]) == Approx(2500.0).margin(1e-3));
+    CHECK(d->readStep("T", 1).ok());
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("bad WRF files: one clear line naming the file and what was expected", "[data][wrf]") {
+  const fs::path dir = fs::temp_directory_path() / ("atmo_wrf_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // A copy of the Katrina file changed through NetCDF-C: @p edit runs in define mode.
+  const auto variant = [&](const std::string& name, auto edit) {
+    const fs::path out = dir / (name + ".nc");
+    fs::copy_file(kKatrina, out, fs::copy_options::overwrite_existing);
+    fs::permissions(out, fs::perms::owner_read | fs::perms::owner_write);
+    int id = -1;
+    REQUIRE(nc_open(out.c_str(), NC_WRITE, &id) == NC_NOERR);
+    REQUIRE(nc_redef(id) == NC_NOERR);
+    edit(id);
+    REQUIRE(nc_close(id) == NC_NOERR);
+    return out.string();
+  };
+  const auto refused = [](const std::string& path, const std::string& words) {
+    auto d = openDataset(path);
+    REQUIRE_FALSE(d.ok());
+    INFO(d.error().message);
+    REQUIRE(d.error().message.find(path) != std::string::npos);
+    REQUIRE(d.error().message.find(words) != std::string::npos);
+    REQUIRE(d.error().message.find('\n') == std::string::npos);
+  };
+  const int nine = 9;
+  refused(variant("unknown_proj", [&](int id) { REQUIRE(nc_put_att_int(id, NC_GLOBAL, "MAP_PROJ", NC_INT, 1, &nine) == NC_NOERR); }),
+          "MAP_PROJ 9 is not a map projection");
+  // A grid spacing 20 % off: the nodes drift from XLAT/XLONG by many cells across the grid.
+  // (A Mercator grid's STAND_LON only shifts it, which its XLAT/XLONG place: not an error.)
+  const float wrong = 12000.0f;
+  refused(variant("wrong_dx", [&](int id) { REQUIRE(nc_put_att_float(id, NC_GLOBAL, "DX", NC_FLOAT, 1, &wrong) == NC_NOERR); }),
+          "the projection attributes are inconsistent");
+  const int one = 1;
+  refused(variant("mercator_as_lambert", [&](int id) { REQUIRE(nc_put_att_int(id, NC_GLOBAL, "MAP_PROJ", NC_INT, 1, &one) == NC_NOERR); }),
+          "MAP_PROJ 1");
+  refused(variant("no_ph", [&](int id) {
+            int v = -1;
+            REQUIRE(nc_inq_varid(id, "PH", &v) == NC_NOERR);
+            REQUIRE(nc_rename_var(id, v, "PH_renamed") == NC_NOERR);
+          }),
+          "without PH and PHB");
+  refused(variant("no_dx", [&](int id) { REQUIRE(nc_del_att(id, NC_GLOBAL, "DX") == NC_NOERR); }),
+          "'DX' is missing");
+  // A staggered dimension of the wrong length, from CDL (tests/data/netcdf/wrf_bad_stagger.cdl).
+  const fs::path stagger = dir / "bad_stagger.nc";
+  REQUIRE(std::system(("ncgen -k nc4 -o '" + stagger.string() + "' '" +
+                       (kCdl / "wrf_bad_stagger.cdl").string() + "'").c_str()) == 0);
+  refused(stagger.string(), "dimension 'west_east_stag' has length 3; expected 4 (west_east + 1)");
+  fs::remove_all(dir);
+}
