@@ -126,12 +126,22 @@ vec3 gridIndex(vec3 uvs) {
 
 // The value at a fractional grid index, in data units (the R8 format's stored fraction
 // mapped back), and its interpolated validity (valid where ≥ 0.5): the hardware's trilinear
-// filter, the next step blended in with TIME_BLEND.
+// filter, the next step blended in with TIME_BLEND. The blend weighs each step by its validity
+// there, so where one step has no data (a moving nest's steps cover different ground) the
+// other's value shows, never a mix with a fill; where both are valid it is the plain mix.
+#ifdef TIME_BLEND
+vec2 blendSteps(vec2 current, vec2 next) {
+    float wa = current.g * (1.0 - uTimeFraction), wb = next.g * uTimeFraction;
+    float g = wa + wb;
+    return vec2(g > 0.0 ? (current.r * wa + next.r * wb) / g : current.r, g);
+}
+#endif
+
 vec2 storedValue(vec3 index) {
     vec3 tc = (index + 0.5) / uTexSize;
     vec2 sv = textureLod(uVolume, tc, 0.0).rg;
 #ifdef TIME_BLEND
-    sv = mix(sv, textureLod(uVolumeNext, tc, 0.0).rg, uTimeFraction);
+    sv = blendSteps(sv, textureLod(uVolumeNext, tc, 0.0).rg);
 #endif
     return vec2(uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r, sv.g);
 }

@@ -416,30 +416,48 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
 // classifyIndex() with the trilinear weights in float: a texture unit's linear filter holds
 // its weights to a few bits (8 on common GPUs), 1/256 of a cell, too coarse for a surface
 // placed to 1e-4 of one. Eight fetches: only where a surface is refined or shaded.
-// The grid point at integer index i (longitude wrapping or clamped, the rest clamped),
-// classified as classifyIndex() classifies: (transfer coordinate, validity).
-vec2 gridPoint(ivec3 i) {
+// The stored (value, validity) of @p tex at integer index i (longitude wrapping or clamped,
+// the rest clamped).
+vec2 gridTexel(sampler3D tex, ivec3 i) {
     ivec3 size = ivec3(uTexSize);
     i.x = uGlobal != 0 ? (i.x % size.x + size.x) % size.x : clamp(i.x, 0, size.x - 1);
     i.yz = clamp(i.yz, ivec2(0), size.yz - 1);
-    vec2 sv = texelFetch(uVolume, i, 0).rg;
+    return texelFetch(tex, i, 0).rg;
+}
+
+// Grid point i classified: (transfer coordinate, validity), the steps blended there. Inside a
+// cell where both steps are valid, the trilinear of these is exactIndex() exactly.
+vec2 gridPoint(ivec3 i) {
+    vec2 sv = gridTexel(uVolume, i);
 #ifdef TIME_BLEND
-    sv = mix(sv, texelFetch(uVolumeNext, i, 0).rg, uTimeFraction);
+    sv = blendSteps(sv, gridTexel(uVolumeNext, i));
 #endif
     float value = uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r;
     return vec2(transferCoordinate(value, uTfMin, uTfMax), sv.g);
 }
 
+// As classifyIndex() classifies: (transfer coordinate, validity), each step trilinear and the
+// two blended as storedValue() blends them.
 vec2 exactIndex(vec3 index) {
     vec3 base = floor(index);
     vec3 w = index - base;
     vec2 sum = vec2(0.0);
+#ifdef TIME_BLEND
+    vec2 sumNext = vec2(0.0);
+#endif
     for (int c = 0; c < 8; ++c) {
         ivec3 o = ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
         vec3 f = mix(1.0 - w, w, vec3(o));
-        sum += f.x * f.y * f.z * gridPoint(ivec3(base) + o);  // the classification is linear
+        sum += f.x * f.y * f.z * gridTexel(uVolume, ivec3(base) + o);
+#ifdef TIME_BLEND
+        sumNext += f.x * f.y * f.z * gridTexel(uVolumeNext, ivec3(base) + o);
+#endif
     }
-    return sum;
+#ifdef TIME_BLEND
+    sum = blendSteps(sum, sumNext);
+#endif
+    float value = uNormalized != 0 ? uNormMin + sum.r * uNormRange : sum.r;
+    return vec2(transferCoordinate(value, uTfMin, uTfMax), sum.g);
 }
 
 vec2 valueOnRay(Ray ray, float t, out VolumePoint pt, out vec3 index) {

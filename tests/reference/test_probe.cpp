@@ -89,6 +89,45 @@ TEST_CASE("a probe between two steps blends them as the renderers do", "[referen
   CHECK(v.value == Approx(expected).margin(1e-9 * 0.00332));
 }
 
+TEST_CASE("between two steps of a moving nest, each shows where only it has data",
+          "[reference][probe][wrf]") {
+  // The Katrina nest (tests/data/wrf) moves between its steps: a union node that only step 0
+  // covers holds step 0's value while step 0 weighs more (time 0.25), and nothing once step 1
+  // does (0.75); a node both cover is the plain mix. Never a mix with the other step's fill.
+  const std::string file = std::string(ATMO_WRF_DIR) + "/katrina_mercator_d02.nc";
+  std::shared_ptr<const data::Dataset> d = data::openDataset(file).value();
+  const data::Field a = d->readStep("QVAPOR", 0).value(), b = d->readStep("QVAPOR", 1).value();
+  const std::size_t k = a.nz / 3, plane = a.nx * a.ny;
+  std::size_t onlyA = plane, both = plane;
+  for (std::size_t c = 0; c < plane && (onlyA == plane || both == plane); ++c) {
+    const bool va = !std::isnan(a.values[c + plane * k]), vb = !std::isnan(b.values[c + plane * k]);
+    if (va && !vb && onlyA == plane) onlyA = c;
+    if (va && vb && both == plane) both = c;
+  }
+  REQUIRE(onlyA < plane);  // the nest moved
+  REQUIRE(both < plane);
+  const auto probeAtTime = [&](double time, std::size_t c) {
+    volume::VolumeRequest request;
+    request.variable = "QVAPOR";
+    request.time = time;
+    const auto loaded = volume::loadVolume(d, request).value();
+    const reference::Probe probe(reference::sceneOf(loaded));
+    return probe.at(d->longitude().values[c % a.nx], d->latitude().values[c / a.nx],
+                    d->vertical().values[k]);
+  };
+  // At a node the trilinear weight is 1 − O(1e-15): the node's value to far below float.
+  const double tolerance = 1e-9 * 0.03;
+  const auto early = probeAtTime(0.25, onlyA);
+  REQUIRE(early.status == ProbeStatus::Value);
+  CHECK(early.value == Approx(double(a.values[onlyA + plane * k])).margin(tolerance));
+  CHECK(probeAtTime(0.75, onlyA).status != ProbeStatus::Value);
+  const auto mixed = probeAtTime(0.25, both);
+  REQUIRE(mixed.status == ProbeStatus::Value);
+  CHECK(mixed.value == Approx(0.75 * double(a.values[both + plane * k]) +
+                              0.25 * double(b.values[both + plane * k]))
+                           .margin(tolerance));
+}
+
 TEST_CASE("a probe at a WRF file's own nodes returns their values within the stated "
           "resampling error", "[reference][probe][wrf]") {
   // The Katrina file's terrain-following levels are served on fixed heights (docs/DATA.md,

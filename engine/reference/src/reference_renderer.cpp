@@ -324,7 +324,9 @@ class Marcher {
     const std::size_t j0 = std::min(std::size_t(fy), ny - 2),
                       k0 = std::min(std::size_t(fz), nz - 2);
     const double ty = fy - double(j0), tz = fz - double(k0);
-    value = validity = 0.0;
+    // Each step trilinear, then blended as the shaders' storedValue does: weighed by each
+    // step's validity there (shaders/common_volume.glsl).
+    double va = 0.0, ga = 0.0, vb = 0.0, gb = 0.0;
     const auto& valid = s_.steps.current->validity();
     const std::vector<float>* nextValid = s_.steps.next ? &s_.steps.next->validity() : nullptr;
     for (int c = 0; c < 8; ++c) {
@@ -333,13 +335,19 @@ class Marcher {
       const double w =
           ((c & 1) ? tx : 1.0 - tx) * ((c & 2) ? ty : 1.0 - ty) * ((c & 4) ? tz : 1.0 - tz);
       const std::size_t at = i + nx * (j + ny * k);
-      double v = double(values_[at]), g = double(valid[at]);
+      va += w * double(values_[at]);
+      ga += w * double(valid[at]);
       if (fraction_ > 0.0) {
-        v += fraction_ * (double(nextValues_[at]) - v);
-        g += fraction_ * (double((*nextValid)[at]) - g);
+        vb += w * double(nextValues_[at]);
+        gb += w * double((*nextValid)[at]);
       }
-      value += w * v;
-      validity += w * g;
+    }
+    value = va;
+    validity = ga;
+    if (fraction_ > 0.0) {
+      const double wa = ga * (1.0 - fraction_), wb = gb * fraction_;
+      validity = wa + wb;
+      if (validity > 0.0) value = (va * wa + vb * wb) / validity;
     }
   }
 
