@@ -6,5 +6,7 @@ target_link_libraries(atmoglobe PRIVATE
   glfw atmo::imgui)
 atmo_target_settings(atmoglobe)
 # GLFW must not pull in GL headers: the engine owns GL, ImGui's backend has its own loader.
-target_compile_definitions(atmoglobe PRIVATE GLFW_INCLUDE_NONE)
+target_compile_definitions(atmoglobe PRIVATE GLFW_INCLUDE_NONE
+  # The exploration benchmark's real WRF field (tests/data/wrf/README.md: source and licence).
+  ATMO_WRF_SAMPLE="${PROJECT_SOURCE_DIR}/tests/data/wrf/katrina_mercator_d02.nc")
 set_target_properties(atmoglobe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

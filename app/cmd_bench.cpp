@@ -51,8 +51,14 @@ struct ExtraField {
   volume::VolumeRequest request;
 };
 
-// With the default DATA, exploration also runs on the storm with grid-scale detail and on the
-// ECHAM5 file (where it is installed); with another DATA, on that alone.
+// The real WRF run of the exploration suite: Hurricane Katrina's moving Mercator nest, cloud
+// water at its last step (the eyewall, cut by the file's corner; docs/DATA.md).
+constexpr const char* kKatrinaFile = ATMO_WRF_SAMPLE;
+constexpr double kKatrinaStep = 3.0;
+
+// With the default DATA, exploration also runs on the storm with grid-scale detail, on the
+// ECHAM5 file (where it is installed) and on the Katrina WRF file (in the source tree); with
+// another DATA, on that alone.
 std::vector<ExtraField> extraFields(const ViewOptions& options, bool quick) {
   std::vector<ExtraField> out;
   if (quick || options.dataSpec != "synthetic:isabel") return out;
@@ -66,6 +72,16 @@ std::vector<ExtraField> extraFields(const ViewOptions& options, bool quick) {
     spdlog::warn("bench: {} is not installed (Debian package libncarg-data); exploration runs "
                  "without the real global field",
                  kEchamFile);
+  }
+  if (std::filesystem::is_regular_file(kKatrinaFile, ec)) {
+    volume::VolumeRequest q;
+    q.variable = "QCLOUD";
+    q.time = kKatrinaStep;
+    out.push_back({"katrina", kKatrinaFile, q});
+  } else {
+    spdlog::warn("bench: {} is missing (the source tree's tests/data/wrf); exploration runs "
+                 "without the real WRF field",
+                 kKatrinaFile);
   }
   return out;
 }
