@@ -253,14 +253,25 @@ int runMakeIsabel(const MakeIsabelCommand& cmd) {
     }
   }
   std::error_code ec;
+  const bool existed = std::filesystem::exists(cmd.out, ec);
   std::filesystem::create_directories(cmd.out, ec);
   if (ec || !std::filesystem::is_directory(cmd.out)) {
     printError("make-isabel", fmt::format("--out {}: cannot create folder: {}", cmd.out,
                                           ec ? ec.message() : "not a folder"));
     return kExitFailure;
   }
+  // A failure takes back the folder it made, when nothing else is in it.
+  const auto failed = [&](const std::string& message) {
+    printError("make-isabel", message);
+    std::error_code e;
+    if (!existed && std::filesystem::is_empty(cmd.out, e)) std::filesystem::remove(cmd.out, e);
+    return kExitFailure;
+  };
+  // Progress is information: shown at the default log level, not under --log-level warn.
+  const bool show = spdlog::default_logger()->should_log(spdlog::level::info);
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   auto progress = [&](std::size_t done, std::size_t total) {
+    if (!show) return;
     const int width = 30;
     const int filled = int(double(width) * double(done) / double(total));
     std::fprintf(stderr, "%smake-isabel [%s%s] %zu/%zu steps written%s", tty ? "\r" : "",
@@ -270,17 +281,13 @@ int runMakeIsabel(const MakeIsabelCommand& cmd) {
   };
   if (cmd.format == "nc") {
     const std::string file = (std::filesystem::path(cmd.out) / "isabel.nc").string();
-    if (auto s = data::isabel::writeNetcdf(d, file, vars, first - 1, last - 1, progress); !s) {
-      printError("make-isabel", s.error().message);
-      return kExitFailure;
-    }
+    if (auto s = data::isabel::writeNetcdf(d, file, vars, first - 1, last - 1, progress); !s)
+      return failed(s.error().message);
     std::printf("%s\n", file.c_str());
     return kExitOk;
   }
-  if (auto s = data::isabel::writeRaw(d, cmd.out, vars, first - 1, last - 1, progress); !s) {
-    printError("make-isabel", s.error().message);
-    return kExitFailure;
-  }
+  if (auto s = data::isabel::writeRaw(d, cmd.out, vars, first - 1, last - 1, progress); !s)
+    return failed(s.error().message);
   std::printf("%s\n", cmd.out.c_str());
   return kExitOk;
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "atmoglobe/data/netcdf_lock.hpp"
 #include "commands.hpp"
 #include "view_state.hpp"
 
@@ -243,6 +244,7 @@ int main(int argc, char** argv) {
   // Logs go to stderr so stdout carries only results (written file paths, reports).
   spdlog::set_default_logger(spdlog::stderr_color_mt("atmoglobe"));
   spdlog::set_pattern("[%l] %v");
+  atmo::data::prepareNetcdfProcess();
 
   // `atmoglobe [DATA] [options]` means `atmoglobe view ...`.
   std::vector<std::string> args(argv + 1, argv + argc);

@@ -10,7 +10,7 @@ ATMO_BUILD=${ATMO_BUILD:-$ATMO_ROOT/build}
 # but the default scene and the tests use them, so both scripts install them.
 ATMO_PACKAGES=(
   cmake g++ make pkg-config
-  libglfw3-dev libglm-dev libnetcdf-dev netcdf-bin libstb-dev catch2 libimgui-dev python3-glad
+  libglfw3-dev libglm-dev libnetcdf-dev libhdf5-dev netcdf-bin libstb-dev catch2 libimgui-dev python3-glad
   libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libtbb-dev zlib1g-dev fonts-dejavu-core
   xvfb x11-apps imagemagick gnuplot-nox ffmpeg

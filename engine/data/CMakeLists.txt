@@ -1,6 +1,8 @@
 find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(netCDF REQUIRED)
+# HDF5 directly for one call: H5dont_atexit (data/netcdf_lock.hpp, prepareNetcdfProcess).
+find_package(HDF5 REQUIRED COMPONENTS C)
 set(ATMO_DATA_SOURCES
   src/dataset.cpp src/synthetic.cpp src/isabel_raw.cpp src/netcdf_reader.cpp src/netcdf_common.cpp
   src/cf_units.cpp src/netcdf_hybrid.cpp
@@ -9,7 +11,7 @@ set(ATMO_DATA_SOURCES
 atmo_add_module(data
   SOURCES ${ATMO_DATA_SOURCES}
   PUBLIC_DEPS atmo::core atmo::geo
-  PRIVATE_DEPS atmo::io TBB::tbb ZLIB::ZLIB netCDF::netcdf fmt::fmt Threads::Threads)
+  PRIVATE_DEPS atmo::io TBB::tbb ZLIB::ZLIB netCDF::netcdf HDF5::HDF5 fmt::fmt Threads::Threads)
 
 # The readers again, built with AddressSanitizer and UBSan, for the bad-input tests.
 if(ATMO_BUILD_TESTS)
@@ -17,7 +19,7 @@ if(ATMO_BUILD_TESTS)
   target_include_directories(atmo_data_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(atmo_data_asan PUBLIC atmo::core atmo::geo
-    PRIVATE atmo::io TBB::tbb ZLIB::ZLIB netCDF::netcdf fmt::fmt Threads::Threads)
+    PRIVATE atmo::io TBB::tbb ZLIB::ZLIB netCDF::netcdf HDF5::HDF5 fmt::fmt Threads::Threads)
   atmo_target_settings(atmo_data_asan)
   # Sanitizer instrumentation makes GCC 12 report -Wmaybe-uninitialized inside libstdc++'s
   # <regex> and <functional> (false positives in system headers); only these targets need it off.

@@ -28,6 +28,7 @@ struct Case {
   std::string pattern;                // the error line matches this (ECMAScript regex)
   std::vector<std::string> absent;    // files that must not exist afterwards ({S} expanded)
   std::vector<std::string> unchanged; // files whose bytes must be as before ({S} expanded)
+  std::string shell = "";             // shell commands before the executable (limits, env)
 };
 
 std::string expand(std::string s) {
@@ -61,6 +62,9 @@ void prepare() {
   std::ofstream(d / "tf.json") << R"({"opacity": [[0, 2]]})";
   std::ofstream(d / "tf_x.json") << R"({"opacity": [[-0.5, 0], [1, 0.5]]})";
   std::ofstream(d / "lines.json") << R"({"type": "LineString", "coordinates": [[0, 0], [1, 1]]})";
+  const std::string wrf = std::string(ATMO_SOURCE_DIR) + "/tests/data/netcdf/wrf_bad_stagger.cdl";
+  REQUIRE(std::system(("ncgen -k nc4 -o '" + (d / "wrf_bad_stagger.nc").string() + "' '" + wrf +
+                       "'").c_str()) == 0);
 }
 
 // A small synthetic storm: every case answers in well under a second.
@@ -173,6 +177,30 @@ const std::vector<Case>& catalogue() {
        "nosuch.nc", {"{S}/t.png"}, {}},
       {"overlay not GeoJSON", "render --out {S}/t.png --overlay {S}/state.json" + kGrid, 1,
        "state.json", {"{S}/t.png"}, {"{S}/state.json"}},
+      {"a WRF file whose staggered dimension is not its mass dimension + 1",
+       "info {S}/wrf_bad_stagger.nc", 1,
+       "dimension 'west_east_stag' has length 3; expected 4 \\(west_east \\+ 1\\)", {}, {}},
+      {"a camera path file missing", "record {S}/nosuch.json --out {S}/rec" + kGrid, 1,
+       "nosuch.json: cannot open", {"{S}/rec"}, {}},
+      {"hours reversed", "make-isabel --out {S}/mks --steps 5-2" + kGrid, 2,
+       "--steps '5-2': expected A-B", {"{S}/mks"}, {}},
+      {"probe time past the last step", "probe synthetic:isabel --time 99 --at 0,0,0" + kGrid, 2,
+       "--time 99", {}, {}},
+      // A full disk, as a file-size limit (ulimit -f, in 512- or 1024-byte blocks: 1 or 2 MB,
+      // against a 10 MB upper bound of the file): refused before anything is written, and,
+      // with that check skipped, failing inside HDF5 when the file is closed, which crashed
+      // at exit before (SIGSEGV after the error line). Either way the folder make-isabel made
+      // is taken back.
+      {"a NetCDF file larger than the process may write",
+       "make-isabel --out {S}/nc1 --format nc --grid 100x100x40 --steps 1-3 --vars QCLOUD,U "
+       "--log-level error",
+       1, "needs up to [0-9.]+ MB, this process may write files of at most", {"{S}/nc1"},
+       {}, "ulimit -f 2000; trap '' XFSZ;"},
+      {"a disk that fills while the file is written",
+       "make-isabel --out {S}/nc2 --format nc --grid 100x100x40 --steps 1-3 --vars QCLOUD,U "
+       "--log-level error",
+       1, "isabel.nc: cannot (finish|write)", {"{S}/nc2"}, {},
+       "ulimit -f 2000; trap '' XFSZ; ATMOGLOBE_SKIP_SPACE_CHECK=1"},
   };
   return cases;
 }
@@ -188,7 +216,7 @@ TEST_CASE("the bad-input catalogue: one line, the promised exit code, nothing de
     INFO(c.what << ": atmoglobe " << args);
     std::vector<std::string> before;
     for (const auto& f : c.unchanged) before.push_back(slurp(expand(f)));
-    const auto r = run(args);
+    const auto r = run(args, c.shell);
     INFO("exit " << r.code << ", stderr: " << r.err);
     CHECK(r.code == c.code);  // -1 would be a crash
     CHECK(lineCount(r.err) == 1);
@@ -201,7 +229,7 @@ TEST_CASE("the bad-input catalogue: one line, the promised exit code, nothing de
   CHECK(fs::is_fifo(d / "fifo.png"));
   CHECK(fs::is_character_file("/dev/null"));
   CHECK(fs::is_directory(d / "picture.png"));
-  CHECK(catalogue().size() >= 45);
+  CHECK(catalogue().size() >= 60);
 }
 
 TEST_CASE("a grid beyond the GL's 3D texture limit is refused before anything is uploaded",

@@ -4,6 +4,7 @@
 #include "atmoglobe/data/netcdf_lock.hpp"
 
 #include <fmt/format.h>
+#include <hdf5.h>
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -71,6 +72,8 @@ bool findVariable(int group, const std::string& name, int& foundGroup, int& foun
     g = parent;
   }
 }
+
+void prepareNetcdfProcess() { (void)H5dont_atexit(); }
 
 std::recursive_mutex& netcdfMutex() {
   static std::recursive_mutex mutex;

@@ -2,7 +2,11 @@
 
 #include <fmt/format.h>
 #include <netcdf.h>
+#include <sys/resource.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
+
+#include <cstdlib>
 
 namespace atmo::data {
 
@@ -17,7 +21,27 @@ AtomicNetcdfFile::~AtomicNetcdfFile() {
   if (!committed_) std::filesystem::remove(tmp_, ec);
 }
 
-Status AtomicNetcdfFile::create() {
+Status AtomicNetcdfFile::create(std::uintmax_t bytes) {
+  const char* skip = std::getenv("ATMOGLOBE_SKIP_SPACE_CHECK");
+  if (skip == nullptr || std::string(skip) != "1") {
+    const double mb = 1024.0 * 1024.0;
+    struct statvfs fs {};
+    const auto folder = tmp_.parent_path();
+    if (::statvfs(folder.c_str(), &fs) == 0) {
+      const std::uintmax_t free = std::uintmax_t(fs.f_bavail) * std::uintmax_t(fs.f_frsize);
+      if (bytes > free)
+        return makeError(fmt::format("{}: needs up to {:.1f} MB, the disk has {:.1f} MB free; "
+                                     "expected room for the whole file before it is written",
+                                     file_.string(), double(bytes) / mb, double(free) / mb));
+    }
+    struct rlimit limit {};
+    if (::getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY &&
+        bytes > std::uintmax_t(limit.rlim_cur))
+      return makeError(fmt::format("{}: needs up to {:.1f} MB, this process may write files of "
+                                   "at most {:.1f} MB (ulimit -f)",
+                                   file_.string(), double(bytes) / mb,
+                                   double(limit.rlim_cur) / mb));
+  }
   return check(nc_create(tmp_.c_str(), NC_CLOBBER | NC_NETCDF4, &nc_), "cannot create");
 }
 

@@ -3,6 +3,7 @@
 // target, every call checked, the temporary file removed on any failure and renamed over the
 // target only when complete (so a failed write leaves nothing, and never half a file). Every
 // call is made holding data::netcdfMutex() (the caller takes it).
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -17,8 +18,13 @@ class AtomicNetcdfFile {
   AtomicNetcdfFile& operator=(const AtomicNetcdfFile&) = delete;
   ~AtomicNetcdfFile();
 
-  /** Creates the temporary file (NetCDF-4). */
-  Status create();
+  /**
+   * Creates the temporary file (NetCDF-4), first checking that @p bytes (an upper bound of the
+   * finished file's size) fit: the disk's free space for this user and the process's file-size
+   * limit (ulimit -f). A file that cannot fit is refused before anything is written.
+   * $ATMOGLOBE_SKIP_SPACE_CHECK=1 skips the check (tests of a write that fails late).
+   */
+  Status create(std::uintmax_t bytes);
   /** The open file's NetCDF id. */
   int id() const { return nc_; }
   /** A NetCDF-C status as an error naming the target file and @p what failed. */

@@ -21,8 +21,16 @@ class Writer {
  public:
   Writer(const Dataset& d, std::filesystem::path file) : d_(d), file_(std::move(file)) {}
 
-  Status create() {
-    if (auto s = file_.create(); !s) return s;
+  // An upper bound of the file's size: every value as a float, deflate's worst case (a
+  // thousandth more), the axes, and a megabyte for HDF5's metadata.
+  Status create(const std::vector<std::string>& variables, std::size_t steps) {
+    const double values = double(variables.size()) * double(steps) *
+                          double(d_.longitude().size() * d_.latitude().size() * d_.vertical().size());
+    const double bytes = 4.0 * values * 1.001 + 8.0 * double(d_.longitude().size() +
+                                                             d_.latitude().size() +
+                                                             d_.vertical().size() + steps) +
+                         1024.0 * 1024.0;
+    if (auto s = file_.create(std::uintmax_t(bytes)); !s) return s;
     nc_ = file_.id();
     return Ok{};
   }
@@ -140,7 +148,7 @@ Status writeNetcdf(const Dataset& d, const std::filesystem::path& file,
   const std::size_t steps = lastStep - firstStep + 1;
   const std::lock_guard lock(netcdfMutex());
   Writer w(d, file);
-  if (auto s = w.create(); !s) return s;
+  if (auto s = w.create(variables, steps); !s) return s;
   if (auto s = w.defineHeader(variables, steps); !s) return s;
   if (auto s = w.writeAxes(firstStep, steps); !s) return s;
   if (auto s = w.writeSteps(variables, firstStep, steps, progress); !s) return s;

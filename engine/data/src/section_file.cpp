@@ -18,7 +18,8 @@ Status writeSectionNetcdf(const SectionTable& t, const std::filesystem::path& fi
                                  file.string(), ns, nz, t.values.size()));
   const std::lock_guard lock(netcdfMutex());
   AtomicNetcdfFile f(file);
-  if (auto s = f.create(); !s) return s;
+  // An upper bound: every value and coordinate as a double, and a megabyte for the metadata.
+  if (auto s = f.create(std::uintmax_t(8 * (ns * nz + 3 * ns + nz)) + 1024 * 1024); !s) return s;
   const int nc = f.id();
   int dims[2] = {-1, -1};  // altitude, distance
   if (auto s = f.check(nc_def_dim(nc, "altitude", nz, &dims[0]), "cannot define dimensions"); !s)

@@ -12,4 +12,12 @@ namespace atmo::data {
 /** @brief The lock every NetCDF-C call is made under. */
 std::recursive_mutex& netcdfMutex();
 
+/**
+ * @brief Once at process start, before any NetCDF-C call: HDF5 (under NetCDF-C's netCDF-4
+ * files) does not clean up at exit. A netCDF-4 file whose close failed half way (a full disk)
+ * leaves HDF5 holding it, and HDF5's exit handler closing it again crashed (SIGSEGV after the
+ * error line, exit 139); the operating system frees what HDF5 held.
+ */
+void prepareNetcdfProcess();
+
 }  // namespace atmo::data
