@@ -330,6 +330,10 @@ int runBench(const BenchCommand& cmd) {
     printError("bench", s.error().message);
     return exitCodeOf(s.error());
   }
+  if (auto s = checkFrameFits(options->widthPx, options->heightPx, device.limits(), "--size"); !s) {
+    printError("bench", s.error().message);
+    return kExitUsage;
+  }
   auto renderer =
       scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
   if (!renderer) {

@@ -315,12 +315,6 @@ int runRecord(const RecordCommand& cmd) {
     printError("record", s.error().message);
     return exitCodeOf(s.error());
   }
-  std::error_code ec;
-  if (!film) fs::create_directory(dir, ec);
-  if (ec) {
-    printError("record", fmt::format("--out {}: cannot make the folder: {}", cmd.out, ec.message()));
-    return kExitFailure;
-  }
   auto created = gl::HeadlessContext::create(options->glDebug);
   if (!created) {
     printError("record", created.error().message);
@@ -345,6 +339,19 @@ int runRecord(const RecordCommand& cmd) {
                                      "{} pixels a side", cmd.supersample, width, height,
                                      cmd.supersample, device.limits().maxTextureSize));
     return kExitUsage;
+  }
+  if (auto s = checkFrameFits(width * cmd.supersample, height * cmd.supersample, device.limits(),
+                              cmd.supersample > 1 ? "--size times --supersample" : "--size");
+      !s) {
+    printError("record", s.error().message);
+    return kExitUsage;
+  }
+  // The frames' folder once everything is known to fit: a refused recording makes none.
+  std::error_code ec;
+  if (!film) fs::create_directory(dir, ec);
+  if (ec) {
+    printError("record", fmt::format("--out {}: cannot make the folder: {}", cmd.out, ec.message()));
+    return kExitFailure;
   }
   std::optional<Mp4Encoder> encoder;
   if (film) {

@@ -53,6 +53,8 @@ Result<io::Image> renderGpu(const ViewOptions& o, const geo::Camera& camera, Fra
     return makeUsageError("--size: larger than this GPU's maximum texture size " +
                           std::to_string(maxSize));
   if (auto s = checkVolumeFits(o, device.limits()); !s) return s.error();
+  if (auto s = checkFrameFits(o.widthPx, o.heightPx, device.limits(), "--size"); !s)
+    return s.error();
   auto renderer = scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
   if (!renderer) return renderer.error();
   scene::FrameSettings frame = o.frame;

@@ -388,6 +388,11 @@ int runView(const ViewCommand& cmd) {
     printError("view", s.error().message);
     return exitCodeOf(s.error());
   }
+  if (auto s = checkFrameFits(options->widthPx, options->heightPx, (*device)->limits(), "--size");
+      !s) {
+    printError("view", s.error().message);
+    return kExitUsage;
+  }
   auto renderer =
       scene::Renderer::create(**device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
   if (!renderer) {

@@ -4,6 +4,7 @@
 
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/data/time_step_cache.hpp"
 #include "atmoglobe/geo/earth.hpp"
 
 #include <fmt/format.h>
@@ -197,6 +198,27 @@ Status checkVolumeFits(const ViewOptions& o, const gl::Limits& limits) {
       synthetic ? "--grid" : o.dataSpec, p.nx, p.ny, p.nz, most,
       synthetic ? "a grid within it" : "a file whose grid is within it (a subset, e.g. by ncks)");
   return synthetic ? Status(makeUsageError(message)) : Status(makeError(message));
+}
+
+Status checkFrameFits(int width, int height, const gl::Limits& limits, const std::string& option) {
+  const double pixels = double(width) * double(height), gb = 1.0e9;
+  const double gpu = pixels * double(scene::kFrameGpuBytesPerPixel);
+  const double host = gpu + pixels * double(scene::kFrameHostBytesPerPixel);
+  const double budget = double(data::StepCacheBase::defaultBudget());
+  const std::string size = fmt::format("{} {}x{}", option, width, height);
+  if (limits.freeVideoMemoryBytes > 0 && gpu > double(limits.freeVideoMemoryBytes))
+    return makeUsageError(fmt::format(
+        "{}: the frame's buffers need {:.2f} GB of video memory, this GPU has {:.2f} GB free; "
+        "expected a smaller picture",
+        size, gpu / gb, double(limits.freeVideoMemoryBytes) / gb));
+  // Without a GPU of its own (llvmpipe) the buffers are host memory too.
+  if (host > budget)
+    return makeUsageError(fmt::format(
+        "{}: the frame needs {:.2f} GB of buffers, more than the memory budget of {:.2f} GB "
+        "(ATMOGLOBE_MEMORY_BUDGET_BYTES, or a quarter of this machine's memory); expected a "
+        "smaller picture",
+        size, host / gb, budget / gb));
+  return Ok{};
 }
 
 void applyVolume(const ViewOptions& options, scene::Renderer& renderer,

@@ -86,6 +86,14 @@ Status openVolumeData(ViewOptions& options);
  * is uploaded: a larger grid is one line naming it and the limit (exit 2 for --grid, 1 for a
  * file). */
 Status checkVolumeFits(const ViewOptions& options, const gl::Limits& limits);
+/**
+ * A frame of @p width × @p height pixels checked before anything is allocated: its targets
+ * (scene::kFrameGpuBytesPerPixel) against the free video memory where the driver reports it,
+ * and with the picture read back (kFrameHostBytesPerPixel) against this machine's memory
+ * budget (a quarter of its memory, data::StepCacheBase::defaultBudget); a usage error naming
+ * @p option otherwise, with what it needs and what there is.
+ */
+Status checkFrameFits(int width, int height, const gl::Limits& limits, const std::string& option);
 /** Hands the loaded volume (if any) and globe files to the renderer; fills the frame's settings. */
 void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
                  scene::FrameSettings& frame);

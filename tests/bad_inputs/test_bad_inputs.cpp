@@ -160,6 +160,16 @@ const std::vector<Case>& catalogue() {
        "make-isabel --out {S}/mk --grid 4096x4096x4096", 2, "--grid", {"{S}/mk/isabel-grid.txt"},
        {}},
       {"grid of one point", "info synthetic:isabel --grid 1x10x10", 2, "--grid", {}, {}},
+      // The largest picture the options allow, against a 4 GB budget (a machine of 16 GB):
+      // refused before anything is allocated, where it ran 13 s to 3.2 GB and failed in GL.
+      {"a picture whose buffers exceed the memory", "render --out {S}/big.png --size 16384x16384" + kGrid,
+       2, "--size 16384x16384: the frame needs 20.40 GB of buffers, more than the memory budget",
+       {"{S}/big.png"}, {}, "ATMOGLOBE_MEMORY_BUDGET_BYTES=4000000000"},
+      {"a recording whose supersampled frames exceed the memory",
+       "record " + std::string(ATMO_SOURCE_DIR) + "/assets/paths/isabel_eye.json --out {S}/recbig "
+       "--size 4096x4096 --supersample 4" + kGrid,
+       2, "--size times --supersample 16384x16384: the frame needs", {"{S}/recbig"}, {},
+       "ATMOGLOBE_MEMORY_BUDGET_BYTES=4000000000"},
       {"bench label unknown", "bench --out {S}/bench --only nosuch/1" + kGrid, 2, "nosuch",
        {"{S}/bench"}, {}},
       // Bad data and missing files (exit 1, the file named).

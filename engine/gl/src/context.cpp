@@ -13,6 +13,29 @@ std::string glString(GLenum name) {
   const auto* s = reinterpret_cast<const char*>(glGetString(name));
   return s != nullptr ? std::string(s) : std::string("?");
 }
+
+bool hasExtension(const char* name) {
+  GLint n = 0;
+  glGetIntegerv(GL_NUM_EXTENSIONS, &n);
+  for (GLint i = 0; i < n; ++i) {
+    const auto* e = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, GLuint(i)));
+    if (e != nullptr && std::string(e) == name) return true;
+  }
+  return false;
+}
+
+// Free video memory where the driver reports it (both extensions count in KiB), else 0.
+std::uint64_t freeVideoMemory() {
+  constexpr GLenum kNvxCurrentAvailable = 0x9049;  // GPU_MEMORY_INFO_CURRENT_AVAILABLE_VIDMEM_NVX
+  constexpr GLenum kAtiTextureFree = 0x87FC;       // TEXTURE_FREE_MEMORY_ATI
+  GLint kib[4] = {0, 0, 0, 0};
+  if (hasExtension("GL_NVX_gpu_memory_info"))
+    glGetIntegerv(kNvxCurrentAvailable, kib);
+  else if (hasExtension("GL_ATI_meminfo"))
+    glGetIntegerv(kAtiTextureFree, kib);
+  (void)glGetError();  // a driver that names the extension but refuses the query: unknown
+  return kib[0] > 0 ? std::uint64_t(kib[0]) * 1024u : 0u;
+}
 }  // namespace
 
 Result<std::unique_ptr<Device>> Device::create(ProcLoader loader, std::string platform,
@@ -28,6 +51,7 @@ Result<std::unique_ptr<Device>> Device::create(ProcLoader loader, std::string pl
               glString(GL_SHADING_LANGUAGE_VERSION), std::move(platform)};
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &d->limits_.max3DTextureSize);
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &d->limits_.maxTextureSize);
+  d->limits_.freeVideoMemoryBytes = freeVideoMemory();
   installDebugOutput(debug);
   d->state_.initialize();
   d->emptyVertexArray_ = VertexArray::create();

@@ -3,6 +3,7 @@
  * The engine's view of one current GL context, whoever made it (EGL headless here, a GLFW window
  * in app/): functions loaded once, limits queried once, the state cache, renderer strings.
  */
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -28,6 +29,9 @@ using ProcLoader = void (*(*)(const char*))();
 struct Limits {
   int max3DTextureSize = 0;
   int maxTextureSize = 0;
+  /** @brief Free video memory at start-up where the driver tells it (NVX_gpu_memory_info,
+   * ATI_meminfo), bytes; 0 where it does not (llvmpipe's textures are host memory). */
+  std::uint64_t freeVideoMemoryBytes = 0;
 };
 
 /** @brief Per-context engine services. Create after making a 4.5 core context current. */

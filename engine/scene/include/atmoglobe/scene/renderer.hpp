@@ -4,6 +4,7 @@
  * the globe; the present pass resolves it over the sky into an sRGB RGBA8 image with the screen-
  * space marks. Later passes (entry/exit, ray cast) slot in between.
  */
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -71,6 +72,16 @@ struct FrameSettings {
            !layers.has(Layer::Imagery);
   }
 };
+
+/**
+ * @brief GPU bytes per pixel of a frame's targets: the G-buffer (colour RGBA16F 8, position
+ * RGBA32F 16, depth 4), the ray caster's (entry and exit depth 4 + 4, colour RGBA16F 8,
+ * statistics RGBA32F 16) and the output (RGBA8 4).
+ */
+inline constexpr std::uint64_t kFrameGpuBytesPerPixel = 8 + 16 + 4 + 4 + 4 + 8 + 16 + 4;
+/** @brief Host bytes per pixel of a picture read back: the image (RGBA8), a second one for
+ * the comparison without the volume, and the PNG encoder's rows. */
+inline constexpr std::uint64_t kFrameHostBytesPerPixel = 4 + 4 + 4;
 
 /** @brief The sky colour (linear RGB) where nothing is drawn. */
 inline constexpr float kSkyLinear[3] = {0.002f, 0.003f, 0.008f};
