@@ -50,6 +50,10 @@ void prepare() {
                           .c_str()) == 0);
   fs::copy_file(d / "grid.nc", d / "grid.png");
   fs::create_symlink("QCLOUDf01.bin", d / "loop" / "QCLOUDf01.bin");
+  // An Isabel folder whose grid file declares 4096³ points: 550 GB a step.
+  fs::create_directories(d / "huge");
+  std::ofstream(d / "huge" / "isabel-grid.txt") << "4096 4096 4096\n";
+  std::ofstream(d / "huge" / "QCLOUDf01.bin") << "too short, and never read";
   REQUIRE(::mkfifo((d / "fifo.png").c_str(), 0600) == 0);
   fs::create_symlink("/dev/null", d / "null.png");
   std::ofstream(d / "notapng.png") << "this is not a PNG";
@@ -177,6 +181,9 @@ const std::vector<Case>& catalogue() {
       {"not a NetCDF file", "info {S}/random.nc", 1, "random.nc", {}, {}},
       {"an Isabel folder whose file is a symlink loop", "info {S}/loop", 1, "no Isabel files", {},
        {}},
+      {"an Isabel folder whose grid's step exceeds the memory", "info {S}/huge", 1,
+       "huge: one step of its 4096x4096x4096 grid needs 549.76 GB to read", {},
+       {"{S}/huge/QCLOUDf01.bin"}},
       {"state file not JSON", "render --out {S}/t.png --state {S}/state.json" + kGrid, 1,
        "state.json", {"{S}/t.png"}, {"{S}/state.json"}},
       {"transfer function out of range", "render --out {S}/t.png --tf {S}/tf.json" + kGrid, 1,

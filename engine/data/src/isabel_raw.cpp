@@ -12,6 +12,7 @@
 #include <set>
 
 #include "atmoglobe/data/isabel.hpp"
+#include "atmoglobe/data/time_step_cache.hpp"
 #include "atmoglobe/io/atomic_file.hpp"
 
 namespace atmo::data::isabel {
@@ -214,6 +215,16 @@ Result<std::unique_ptr<Dataset>> openRawFolder(const fs::path& folder) {
                                    gridFile.string()));
     grid = {nx, ny, nz};
   }
+  // A step is read whole (its bytes, then its floats): refused before anything is allocated
+  // when it cannot fit the memory budget the step cache keeps.
+  const double bytes = 8.0 * double(grid.nx) * double(grid.ny) * double(grid.nz);
+  const double budget = double(StepCacheBase::defaultBudget());
+  if (bytes > budget)
+    return makeError(fmt::format(
+        "{}: one step of its {}x{}x{} grid needs {:.2f} GB to read, more than the memory budget "
+        "of {:.2f} GB (ATMOGLOBE_MEMORY_BUDGET_BYTES, or a quarter of this machine's memory); "
+        "expected a grid whose step fits",
+        folder.string(), grid.nx, grid.ny, grid.nz, bytes / 1e9, budget / 1e9));
   return std::unique_ptr<Dataset>(new RawFolder(folder, grid, std::move(files)));
 }
 
