@@ -223,7 +223,8 @@ void refuseOptionsAsValues(CLI::App& command) {
 }
 
 // CLI11's wording in the project's: "Could not convert: --vscale = --out" becomes
-// "--vscale '--out': expected a number" (the option's value was another option).
+// "--vscale '--out': expected a number" (the option's value was another option), "--out: At
+// Most 1 required but received 2" becomes "--out: given 2 times; expected it once".
 std::string parseErrorText(const CLI::ParseError& e) {
   static const std::regex convert(R"(^Could not convert: (\S+) = (.*)$)");
   std::smatch m;
@@ -234,6 +235,10 @@ std::string parseErrorText(const CLI::ParseError& e) {
   // A validator's "--camera: '--out': expected ..." as "--camera '--out': expected ...".
   static const std::regex validated(R"(^(--\S+): ('[^']*': .*)$)");
   if (std::regex_match(what, m, validated)) return m[1].str() + " " + m[2].str();
+  // "--out: At Most 1 required but received 2": an option given twice.
+  static const std::regex repeated(R"(^(--\S+): At Most 1 required but received (\d+).*$)");
+  if (std::regex_match(what, m, repeated))
+    return fmt::format("{}: given {} times; expected it once", m[1].str(), m[2].str());
   return what;
 }
 

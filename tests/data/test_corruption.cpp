@@ -72,6 +72,37 @@ TEST_CASE("a classic NetCDF file cut at any length or with flipped header bytes"
   }
 }
 
+TEST_CASE("a classic header whose dimension contradicts its variables' sizes is refused",
+          "[data][corrupt]") {
+  // descending_packed.cdl's first dimension shortened by one in the header (its length is the
+  // 4 bytes after its name): every variable on it now has a recorded size its dimensions do
+  // not give. NetCDF-C opened it and read the data with the wrong stride.
+  const fs::path cdl = fs::path(ATMO_NETCDF_CDL_DIR) / "descending_packed.cdl";
+  const fs::path good = scratch("dims_good.nc");
+  REQUIRE(std::system(
+              ("ncgen -k classic -o '" + good.string() + "' '" + cdl.string() + "'").c_str()) == 0);
+  std::vector<char> bytes = slurp(good);
+  REQUIRE(exercise(good));
+  // Header: "CDF\x01", numrecs (4), NC_DIMENSION tag (4), count (4), then the first name's
+  // length (4), the name padded to 4, and the dimension's length (4, big-endian).
+  const auto be = [&](std::size_t at) {
+    return std::uint32_t(std::uint8_t(bytes[at])) << 24 | std::uint32_t(std::uint8_t(bytes[at + 1])) << 16 |
+           std::uint32_t(std::uint8_t(bytes[at + 2])) << 8 | std::uint32_t(std::uint8_t(bytes[at + 3]));
+  };
+  REQUIRE(be(8) == 0x0A);
+  const std::size_t nameLength = be(16), lengthAt = 20 + (nameLength + 3) / 4 * 4;
+  const std::uint32_t length = be(lengthAt);
+  REQUIRE(length > 2);
+  bytes[lengthAt + 3] = char(std::uint8_t(length - 1) );
+  REQUIRE(be(lengthAt) == length - 1);  // a length below 256, as descending_packed's are
+  const fs::path bad = scratch("dims_bad.nc");
+  spit(bad, bytes, bytes.size());
+  auto d = openDataset(bad.string());
+  REQUIRE_FALSE(d.ok());
+  CHECK(d.error().message.find("dims_bad.nc") != std::string::npos);
+  CHECK(d.error().message.find("corrupt") != std::string::npos);
+}
+
 TEST_CASE("Isabel bricks cut at any length", "[data][corrupt]") {
   const auto synth = isabel::openSynthetic(GridSize{6, 5, 4});
   const fs::path dir = scratch("raw");

@@ -155,7 +155,14 @@ std::optional<std::uint64_t> classicRequiredSize(const std::string& path) {
       if (typeSize(type) == 0) return std::nullopt;
       const std::uint64_t vsize = r.count();
       const std::uint64_t begin = r.be(offset64 ? 8 : 4);
-      vars.push_back({begin, vsize, elements * typeSize(type), record});
+      // vsize is the variable's size from its dimensions (a record's, for record variables),
+      // rounded up to 4 bytes; CDF-1/2 write 2³² − 1 for one that does not fit 32 bits. Any
+      // other value means a dimension's length was changed under its variables: read with it,
+      // the data would be drawn with the wrong stride.
+      const std::uint64_t unpadded = elements * typeSize(type), padded = (unpadded + 3) / 4 * 4;
+      const bool capped = !r.wide && vsize == 0xFFFFFFFFull && padded >= 0xFFFFFFFCull;
+      if (vsize != padded && vsize != unpadded && !capped) return std::nullopt;
+      vars.push_back({begin, vsize, unpadded, record});
       if (record) recsize += vsize;
     }
   }

@@ -15,7 +15,8 @@ bool isClassicNetcdf(const std::string& path);
  * @brief Bytes the data needs (largest begin + size), or nothing if the header is corrupt: a
  * count that the remaining header bytes cannot hold, a name longer than NC_MAX_NAME, an unknown
  * type. NetCDF-C 4.9.0 crashes on such headers (it sizes a hash map by the count), so they are
- * refused before nc_open sees them.
+ * refused before nc_open sees them; and a variable whose recorded size contradicts its
+ * dimensions' lengths (a length changed under it: NetCDF-C would read it with the wrong stride).
  */
 std::optional<std::uint64_t> classicRequiredSize(const std::string& path);
 
