@@ -7,6 +7,10 @@ endif()
 
 option(ATMO_BUILD_TESTS "Build the test suite" ON)
 option(ATMO_ASAN "Build with AddressSanitizer and UBSan" OFF)
+# libFuzzer targets (tests/fuzz, scripts/fuzz.sh): clang only; every library is built with the
+# fuzzer's coverage instrumentation, AddressSanitizer and UBSan.
+option(ATMO_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(ATMO_WERROR "Warnings are errors (the fuzz build under clang turns it off)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(AtmoTarget)
@@ -27,4 +31,10 @@ add_subdirectory(app)
 if(ATMO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ATMO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ATMO_FUZZ needs clang (CXX=clang++): libFuzzer is clang's")
+  endif()
+  add_subdirectory(tests/fuzz)
 endif()

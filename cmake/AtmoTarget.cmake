@@ -6,7 +6,10 @@ function(atmo_target_settings target)
   target_compile_options(${target} PRIVATE
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
-    -Wnull-dereference -Wdouble-promotion -Wformat=2 -Werror)
+    -Wnull-dereference -Wdouble-promotion -Wformat=2)
+  if(ATMO_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
   # GCC 12.2 (Debian 12) reports -Wrestrict on plain std::string concatenation at -O2, a known
   # false positive (GCC bug 105651, fixed in 13); with -Werror it would forbid `"a" + s`.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -16,6 +19,11 @@ function(atmo_target_settings target)
   target_compile_definitions(${target} PUBLIC GLM_FORCE_EXPLICIT_CTOR GLM_FORCE_XYZW_ONLY)
   if(ATMO_ASAN)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+  if(ATMO_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                                             -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()

@@ -17,9 +17,14 @@ ATMO_PACKAGES=(
   ferret-datasets xplanet-images gmt-gshhg-low libncarg-data
 )
 
+# The fuzz build's compiler and libFuzzer (scripts/fuzz.sh), installed only by the scripts
+# that need them: atmo_install_missing "${ATMO_FUZZ_PACKAGES[@]}".
+ATMO_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
+
+# Installs what is missing of ATMO_PACKAGES, and of the packages named (if any).
 atmo_install_missing() {
   local missing=() p
-  for p in "${ATMO_PACKAGES[@]}"; do
+  for p in "${ATMO_PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return 0

@@ -66,6 +66,8 @@ void prepare() {
   std::ofstream(d / "tf.json") << R"({"opacity": [[0, 2]]})";
   std::ofstream(d / "tf_x.json") << R"({"opacity": [[-0.5, 0], [1, 0.5]]})";
   std::ofstream(d / "lines.json") << R"({"type": "LineString", "coordinates": [[0, 0], [1, 1]]})";
+  // Found by fuzzing (tests/fuzz): a number no double holds escaped as nlohmann's exception.
+  std::ofstream(d / "huge.geojson") << R"({"type": "Point", "coordinates": [5.5e5555, 1]})";
   const std::string wrf = std::string(ATMO_SOURCE_DIR) + "/tests/data/netcdf/wrf_bad_stagger.cdl";
   REQUIRE(std::system(("ncgen -k nc4 -o '" + (d / "wrf_bad_stagger.nc").string() + "' '" + wrf +
                        "'").c_str()) == 0);
@@ -198,6 +200,9 @@ const std::vector<Case>& catalogue() {
        "nosuch.nc", {"{S}/t.png"}, {}},
       {"overlay not GeoJSON", "render --out {S}/t.png --overlay {S}/state.json" + kGrid, 1,
        "state.json", {"{S}/t.png"}, {"{S}/state.json"}},
+      {"an overlay with a number no double holds",
+       "render --out {S}/t.png --overlay {S}/huge.geojson" + kGrid, 1,
+       "huge.geojson: not valid JSON: .*number overflow", {"{S}/t.png"}, {"{S}/huge.geojson"}},
       {"a WRF file whose staggered dimension is not its mass dimension + 1",
        "info {S}/wrf_bad_stagger.nc", 1,
        "dimension 'west_east_stag' has length 3; expected 4 \\(west_east \\+ 1\\)", {}, {}},

@@ -336,3 +336,10 @@ TEST_CASE("a time origin too large for any integer labels steps by value, never 
   REQUIRE(d->timeLabels()[1].find("hours since 99999999999999999999") != std::string::npos);
   REQUIRE(d->timeLabels()[1].rfind("6 ", 0) == 0);
 }
+
+TEST_CASE("a time no calendar date can name is labelled by its value", "[data][netcdf]") {
+  const auto d = open(generate("huge_time", "classic"));
+  REQUIRE(d->time().size() == 2);
+  REQUIRE(d->timeLabels()[0] == "1970-01-01T00:00:00Z");
+  REQUIRE(d->timeLabels()[1] == "1e+300 s since 1970-01-01");
+}

@@ -25,6 +25,10 @@ long long daysFromCivil(long long y, unsigned m, unsigned d) {
 }
 
 std::string isoFromSeconds(double secondsSinceEpoch) {
+  // A time no calendar date can name (NaN, or beyond about nine million years, where the day
+  // arithmetic below would overflow) is labelled by its value.
+  if (!std::isfinite(secondsSinceEpoch) || std::abs(secondsSinceEpoch) > 3.0e14)
+    return fmt::format("{:g} s since 1970-01-01", secondsSinceEpoch);
   const long long total = static_cast<long long>(std::floor(secondsSinceEpoch));
   long long days = total >= 0 ? total / 86400 : -((-total + 86399) / 86400);
   long long rest = total - days * 86400;

@@ -98,11 +98,16 @@ bool isClassicNetcdf(const std::string& path) {
 
 std::optional<std::uint64_t> classicRequiredSize(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  Reader r;
   // Headers are small; 16 MiB covers files with very many attributes.
-  r.bytes.resize(16u << 20);
-  in.read(reinterpret_cast<char*>(r.bytes.data()), std::streamsize(r.bytes.size()));
-  r.bytes.resize(std::size_t(in.gcount()));
+  std::vector<unsigned char> bytes(16u << 20);
+  in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
+  bytes.resize(std::size_t(in.gcount()));
+  return classicRequiredSize(std::move(bytes));
+}
+
+std::optional<std::uint64_t> classicRequiredSize(std::vector<unsigned char> header) {
+  Reader r;
+  r.bytes = std::move(header);
   if (r.bytes.size() < 4 || r.bytes[0] != 'C' || r.bytes[1] != 'D' || r.bytes[2] != 'F')
     return std::nullopt;
   const int version = r.bytes[3];

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace atmo::data {
 
@@ -19,5 +20,8 @@ bool isClassicNetcdf(const std::string& path);
  * dimensions' lengths (a length changed under it: NetCDF-C would read it with the wrong stride).
  */
 std::optional<std::uint64_t> classicRequiredSize(const std::string& path);
+/** @brief The same for a file's first bytes (up to 16 MiB): what the fuzzer feeds it
+ * (tests/fuzz/fuzz_classic_header.cpp). */
+std::optional<std::uint64_t> classicRequiredSize(std::vector<unsigned char> header);
 
 }  // namespace atmo::data

@@ -149,6 +149,9 @@ Status probeNetcdf4(const std::string& path, double timeoutSeconds) {
   const pid_t pid = ::fork();
   if (pid < 0) return Ok{};  // no child to spare: open it in the process, as before
   if (pid == 0) {
+    // A crash in here must end this child plainly, whatever handlers the parent installed (a
+    // sanitizer's, a fuzzer's): the parent reads it from the exit status.
+    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(sig, SIG_DFL);
     int id = -1;
     if (nc_open(path.c_str(), NC_NOWRITE, &id) == NC_NOERR) {
       readAllMetadata(id);
@@ -175,6 +178,12 @@ Status probeNetcdf4(const std::string& path, double timeoutSeconds) {
     return makeError(fmt::format(
         "{}: corrupt netCDF-4 file: the HDF5 library crashed reading its metadata (signal {})",
         path, WTERMSIG(status)));
+  // The child exits 0 once it has read everything; anything else ended it early (a sanitizer
+  // that found the library corrupting memory exits 1).
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
+    return makeError(fmt::format(
+        "{}: corrupt netCDF-4 file: the HDF5 library failed reading its metadata (exit {})",
+        path, WEXITSTATUS(status)));
   return Ok{};
 }
 

@@ -302,7 +302,7 @@ Result<VectorData> readGeoJson(const std::string& path) {
   json doc;
   try {
     doc = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a syntax error, or a number no double holds
     return makeError(fmt::format("{}: not valid JSON: {}", path, e.what()));
   }
   VectorData d;

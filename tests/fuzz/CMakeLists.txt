@@ -1,0 +1,19 @@
+# libFuzzer targets (scripts/fuzz.sh builds and runs them; docs/RELIABILITY.md, "Fuzzing").
+# Each reads one input per call and must neither crash, leak, hang nor trip a sanitizer.
+function(atmo_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;INCLUDES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS})
+  target_include_directories(${name} PRIVATE ${ARG_INCLUDES})
+  atmo_target_settings(${name})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+endfunction()
+
+# The classic header validator reads engine/data's private header.
+atmo_add_fuzzer(fuzz_classic_header SOURCES fuzz_classic_header.cpp DEPS atmo::data
+                INCLUDES ${PROJECT_SOURCE_DIR}/engine/data/src)
+atmo_add_fuzzer(fuzz_netcdf SOURCES fuzz_netcdf.cpp DEPS atmo::data)
+atmo_add_fuzzer(fuzz_isabel_raw SOURCES fuzz_isabel_raw.cpp DEPS atmo::data)
+atmo_add_fuzzer(fuzz_json SOURCES fuzz_json.cpp
+                DEPS atmo::volume_core atmo::film atmo::globe_core atmo::io)
