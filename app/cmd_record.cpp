@@ -95,11 +95,13 @@ bool frameDone(const fs::path& file, int width, int height) {
   return image && image->width == width && image->height == height;
 }
 
-// Progress on stderr: a bar on a terminal, a line per 5 % otherwise.
+// Progress on stderr: a bar on a terminal, a line per 5 % otherwise; information, so not shown
+// under --log-level warn or quieter.
 class Progress {
  public:
   Progress(std::size_t total) : total_(total), start_(std::chrono::steady_clock::now()) {}
   void step(std::size_t done) {
+    if (!spdlog::default_logger()->should_log(spdlog::level::info)) return;
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const double rate = s > 0.0 ? double(done) / s : 0.0;
     const double eta = rate > 0.0 ? double(total_ - done) / rate : 0.0;

@@ -115,12 +115,15 @@ Result<Mp4Encoder> Mp4Encoder::start(const std::string& outPath, int width, int 
   }
   e.pid_ = pid.value();
   e.pipe_ = fds[1];
+  e.tmpGuard_ = std::make_unique<io::InterruptGuard>(e.tmp_, e.pid_);
+  e.logGuard_ = std::make_unique<io::InterruptGuard>(e.log_);
   return e;
 }
 
 Mp4Encoder::Mp4Encoder(Mp4Encoder&& o) noexcept
     : out_(std::move(o.out_)), tmp_(std::move(o.tmp_)), log_(std::move(o.log_)), width_(o.width_),
-      height_(o.height_), pipe_(o.pipe_), pid_(o.pid_) {
+      height_(o.height_), pipe_(o.pipe_), pid_(o.pid_), tmpGuard_(std::move(o.tmpGuard_)),
+      logGuard_(std::move(o.logGuard_)) {
   o.pipe_ = -1;
   o.pid_ = -1;
 }
@@ -159,7 +162,10 @@ Status Mp4Encoder::finish() {
   pipe_ = -1;
   const pid_t pid = pid_;
   pid_ = -1;
-  return waitFor(pid, log_, tmp_, out_);
+  const Status s = waitFor(pid, log_, tmp_, out_);
+  tmpGuard_.reset();
+  logGuard_.reset();
+  return s;
 }
 
 Status encodeFolder(const std::string& folder, std::size_t count, double fps, int crf,
@@ -174,6 +180,7 @@ Status encodeFolder(const std::string& folder, std::size_t count, double fps, in
   for (auto& a : outputArgs(crf, tmp)) args.push_back(a);
   auto pid = spawn(args, -1, log);
   if (!pid) return pid.error();
+  const io::InterruptGuard tmpGuard(tmp, pid.value()), logGuard(log);
   return waitFor(pid.value(), log, tmp, outPath);
 }
 

@@ -3,12 +3,14 @@
 // written to a temporary file next to the target and renamed into place when complete, so a
 // failed or killed encode leaves nothing. Frames are streamed to the encoder as they are
 // rendered, never all held in memory.
+#include <memory>
 #include <string>
 #include <sys/types.h>
 
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/io/image.hpp"
+#include "atmoglobe/io/interrupt.hpp"
 
 namespace atmo::app {
 
@@ -35,6 +37,9 @@ class Mp4Encoder {
   int width_ = 0, height_ = 0;
   int pipe_ = -1;
   pid_t pid_ = -1;
+  // Interrupted (Ctrl-C, a batch system's SIGTERM): the film so far and ffmpeg's log go, and
+  // ffmpeg is stopped.
+  std::unique_ptr<io::InterruptGuard> tmpGuard_, logGuard_;
 };
 
 /**

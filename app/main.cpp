@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "atmoglobe/data/netcdf_lock.hpp"
+#include "atmoglobe/io/interrupt.hpp"
 #include "commands.hpp"
 #include "view_state.hpp"
 
@@ -250,6 +251,8 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("atmoglobe"));
   spdlog::set_pattern("[%l] %v");
   atmo::data::prepareNetcdfProcess();
+  // Interrupted, a command leaves no temporary file behind (atmoglobe/io/interrupt.hpp).
+  atmo::io::installInterruptCleanup();
 
   // `atmoglobe [DATA] [options]` means `atmoglobe view ...`.
   std::vector<std::string> args(argv + 1, argv + argc);

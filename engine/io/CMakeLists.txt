@@ -1,4 +1,4 @@
 atmo_add_module(io
-  SOURCES src/atomic_file.cpp src/image.cpp src/canvas.cpp
+  SOURCES src/atomic_file.cpp src/image.cpp src/canvas.cpp src/interrupt.cpp
   PUBLIC_DEPS atmo::core
   PRIVATE_DEPS atmo::stb fmt::fmt)

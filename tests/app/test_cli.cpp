@@ -1074,6 +1074,51 @@ TEST_CASE("record: bad path files and options, one line, nothing written", "[cli
   }
 }
 
+TEST_CASE("interrupted, a command leaves no temporary file and no encoder behind",
+          "[cli][record][interrupt]") {
+  // SIGTERM (a batch system's) while record pipes frames to ffmpeg, and SIGINT (Ctrl-C) while
+  // make-isabel writes its NetCDF file: the process ends by the signal, its temporary files are
+  // gone, and no ffmpeg is left writing one (it would finish its file on a plain SIGTERM).
+  struct Interrupted {
+    std::string what, args, temporary, signal;
+    int status;  // the shell's $? for a process ended by that signal: 128 + its number
+  };
+  const fs::path dir = scratch() / "interrupted";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const Interrupted cases[] = {
+      {"record to MP4",
+       "record '" + std::string(ATMO_SOURCE_DIR) + "/assets/paths/isabel_eye.json' --out '" +
+           (dir / "film.mp4").string() + "' --size 320x180 --fps 4 --grid 30x30x8",
+       ".film.mp4.tmp.*.mp4", "TERM", 143},
+      {"make-isabel to NetCDF",
+       "make-isabel --out '" + (dir / "nc").string() + "' --format nc --grid 200x200x40",
+       "nc/.isabel.nc.tmp.*", "INT", 130},
+  };
+  for (const auto& c : cases) {
+    INFO(c.what);
+    // Start it, wait (up to 20 s) for its temporary file, then send the signal.
+    const std::string script =
+        "cd '" + dir.string() + "' && ('" ATMOGLOBE_EXE "' " + c.args +
+        " --log-level error 2>/dev/null & p=$!; for i in $(seq 400); do ls " + c.temporary +
+        " >/dev/null 2>&1 && break; sleep 0.05; done; kill -" + c.signal +
+        " $p; wait $p; echo $?)";
+    const std::string out = atmo::test::shellOutput(script);
+    CHECK(std::stoi(out) == c.status);
+    // Nothing of it is left: no temporary file (hidden names start with '.'), no film.
+    std::vector<std::string> left;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) left.push_back(e.path().filename().string());
+    for (const auto& name : left) {
+      INFO("left: " << name);
+      CHECK(name.find(".tmp.") == std::string::npos);
+      CHECK(name != "film.mp4");
+    }
+  }
+  // No ffmpeg of ours is still running (pgrep exits 1 when it finds none; "ffmpe[g]" keeps the
+  // shell that runs pgrep, whose command line holds the pattern, from matching it).
+  CHECK(std::system(("pgrep -f 'ffmpe[g].*" + (dir / ".film.mp4").string() + "' >/dev/null").c_str()) != 0);
+}
+
 TEST_CASE("record: an MP4 of the film, and one joined from a folder of frames",
           "[cli][record][mp4]") {
   const fs::path path = shortPath();

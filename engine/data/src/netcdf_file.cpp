@@ -42,6 +42,7 @@ Status AtomicNetcdfFile::create(std::uintmax_t bytes) {
                                    file_.string(), double(bytes) / mb,
                                    double(limit.rlim_cur) / mb));
   }
+  guard_ = std::make_unique<io::InterruptGuard>(tmp_.string());
   return check(nc_create(tmp_.c_str(), NC_CLOBBER | NC_NETCDF4, &nc_), "cannot create");
 }
 

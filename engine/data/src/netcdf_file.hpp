@@ -5,9 +5,11 @@
 // call is made holding data::netcdfMutex() (the caller takes it).
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "atmoglobe/core/result.hpp"
+#include "atmoglobe/io/interrupt.hpp"
 
 namespace atmo::data {
 
@@ -38,6 +40,8 @@ class AtomicNetcdfFile {
   std::filesystem::path file_, tmp_;
   int nc_ = -1;
   bool committed_ = false;
+  // Interrupted while writing (Ctrl-C): the temporary file goes (atmoglobe/io/interrupt.hpp).
+  std::unique_ptr<io::InterruptGuard> guard_;
 };
 
 }  // namespace atmo::data
