@@ -79,21 +79,22 @@ double pressureToAltitude(double pa) {
 
 // Beyond half an end cell there is no data: below the ground or above the model top.
 void interpolateColumn(const std::vector<double>& zFrom, const std::vector<double>& vFrom,
-                       const std::vector<double>& zTo, std::vector<double>& out) {
+                       const std::vector<double>& zTo, std::vector<double>& out, ColumnEnds ends) {
   const std::size_t n = zFrom.size();
+  const double line = ends == ColumnEnds::ExtendLine ? 1.0 : 0.0;
   out.assign(zTo.size(), std::numeric_limits<double>::quiet_NaN());
   for (std::size_t m = 0; m < zTo.size(); ++m) {
     const double z = zTo[m];
     if (z <= zFrom[0]) {
       const double cell = zFrom[1] - zFrom[0];
       if (zFrom[0] - z <= 0.5 * cell)
-        out[m] = vFrom[0] + (z - zFrom[0]) / cell * (vFrom[1] - vFrom[0]);
+        out[m] = vFrom[0] + line * (z - zFrom[0]) / cell * (vFrom[1] - vFrom[0]);
       continue;
     }
     if (z >= zFrom[n - 1]) {
       const double cell = zFrom[n - 1] - zFrom[n - 2];
       if (z - zFrom[n - 1] <= 0.5 * cell)
-        out[m] = vFrom[n - 1] + (z - zFrom[n - 1]) / cell * (vFrom[n - 1] - vFrom[n - 2]);
+        out[m] = vFrom[n - 1] + line * (z - zFrom[n - 1]) / cell * (vFrom[n - 1] - vFrom[n - 2]);
       continue;
     }
     const std::size_t k =

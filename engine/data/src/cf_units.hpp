@@ -10,12 +10,18 @@
 
 namespace atmo::data {
 
+/** What a column holds within half an end cell beyond its ends. */
+enum class ColumnEnds {
+  ExtendLine,  ///< the end cell's line, extended (hybrid levels)
+  HoldValue    ///< the end value: nothing overshoots the inputs (WRF's humidity stays ≤ 100 %)
+};
 /**
  * Linear interpolation of a column given at ascending heights zFrom onto heights zTo. Outside
- * the column by up to half its end cell the end cell's line is extended; beyond, NaN.
+ * the column by up to half its end cell, @p ends decides; beyond, NaN.
  */
 void interpolateColumn(const std::vector<double>& zFrom, const std::vector<double>& vFrom,
-                       const std::vector<double>& zTo, std::vector<double>& out);
+                       const std::vector<double>& zTo, std::vector<double>& out,
+                       ColumnEnds ends = ColumnEnds::ExtendLine);
 
 /** Seconds since 1970-01-01T00:00:00Z of "YYYY-MM-DD[ T_]HH:MM[:SS]" (WRF's Times, ISO);
  * nothing when the text is not such a date. */

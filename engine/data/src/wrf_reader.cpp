@@ -99,29 +99,6 @@ float bilinear(const Field& f, double fi, double fj, std::size_t k) {
   return weight >= 0.5 - 1e-12 ? float(sum / weight) : kNaN;
 }
 
-// A column given at ascending heights zFrom, linear in height onto zTo; within half an end cell
-// beyond an end (the lowest mass level stands half a layer above the ground) the end value, not
-// the end cell's line, so nothing overshoots its inputs (a humidity above 100 %); further, NaN.
-void columnValues(const std::vector<double>& zFrom, const std::vector<double>& vFrom,
-                  const std::vector<double>& zTo, std::vector<double>& out) {
-  const std::size_t n = zFrom.size();
-  out.assign(zTo.size(), std::numeric_limits<double>::quiet_NaN());
-  for (std::size_t m = 0; m < zTo.size(); ++m) {
-    const double z = zTo[m];
-    if (z <= zFrom[0]) {
-      if (zFrom[0] - z <= 0.5 * (zFrom[1] - zFrom[0])) out[m] = vFrom[0];
-      continue;
-    }
-    if (z >= zFrom[n - 1]) {
-      if (z - zFrom[n - 1] <= 0.5 * (zFrom[n - 1] - zFrom[n - 2])) out[m] = vFrom[n - 1];
-      continue;
-    }
-    const std::size_t k = std::size_t(std::upper_bound(zFrom.begin(), zFrom.end(), z) - zFrom.begin());
-    const double t = (z - zFrom[k - 1]) / (zFrom[k] - zFrom[k - 1]);
-    out[m] = vFrom[k - 1] + t * (vFrom[k] - vFrom[k - 1]);  // NaN at either end stays NaN
-  }
-}
-
 class WrfImpl final : public WrfDataset {
  public:
   explicit WrfImpl(int ncid, const std::string& path) : ncid_(ncid) { source_ = path; }
@@ -768,10 +745,12 @@ class WrfImpl final : public WrfDataset {
     for (std::size_t c = 0; c < plane; ++c) {
       for (std::size_t k = 0; k < nz_; ++k) zc[k] = z.values[c + plane * k];
       for (std::size_t k = 0; k < vc.size(); ++k) vc[k] = f.values[c + plane * k];
+      // Within half an end layer beyond a column (its lowest mass level stands half a layer
+      // above the ground) the end value holds, so nothing overshoots its inputs.
       if (back)
-        columnValues(vertical_.values, vc, zc, r);
+        interpolateColumn(vertical_.values, vc, zc, r, ColumnEnds::HoldValue);
       else
-        columnValues(zc, vc, vertical_.values, r);
+        interpolateColumn(zc, vc, vertical_.values, r, ColumnEnds::HoldValue);
       for (std::size_t k = 0; k < nOut; ++k) out.values[c + plane * k] = float(r[k]);
     }
     return out;
