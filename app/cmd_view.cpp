@@ -153,6 +153,10 @@ class Viewer {
         break;
       }
       ++frameCount_;
+      if (frameCount_ % 25 == 1)
+        stats_.memory.push_back({frameCount_,
+                                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                                 session_.time(), residentBytes(), renderer_.gpuBytes()});
       const bool last = cmd_.frames > 0 && frameCount_ >= cmd_.frames;
       if (last && !cmd_.screenshotPath.empty() && !screenshot()) exitCode = kExitFailure;
       glfwSwapBuffers(window_);

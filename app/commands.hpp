@@ -30,6 +30,7 @@ struct ViewCommand {
   std::string screenshotPath;
   std::string saveStatePath;  // written when the window closes
   bool play = false;          // start playing
+  double playSpeed = 2.0;     // --play-speed: steps per second
   std::string pathFile;       // --path: a camera path loaded into the Path section
   bool playPath = false;      // --play-path: play it from the start
 };

@@ -36,6 +36,8 @@ CLI::App* addViewCommand(CLI::App& app, ViewCommand& view) {
                    "After the last frame, save the window (with its panel) as this PNG")
       ->needs(framesOpt);
   viewCmd->add_flag("--play", view.play, "Start playing the time steps");
+  viewCmd->add_option("--play-speed", view.playSpeed, "Playback speed, steps per second (as the panel's Speed)")
+      ->check(CLI::Range(0.1, 12.0));
   viewCmd->add_option("--path", view.pathFile,
                       "A camera path file to load into the panel's Path section (docs/RECORDING.md)");
   viewCmd->add_flag("--play-path", view.playPath,

@@ -1,11 +1,22 @@
 #include "stats.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "atmoglobe/io/atomic_file.hpp"
 
 namespace atmo::app {
+
+std::uint64_t residentBytes() {
+  std::ifstream in("/proc/self/statm");
+  std::uint64_t size = 0, resident = 0;
+  if (!(in >> size >> resident)) return 0;
+  const long page = ::sysconf(_SC_PAGESIZE);
+  return resident * std::uint64_t(page > 0 ? page : 4096);
+}
 
 Status writeStats(const std::string& path, const FrameStats& s) {
   nlohmann::ordered_json passes = nlohmann::ordered_json::array();
@@ -35,6 +46,15 @@ Status writeStats(const std::string& path, const FrameStats& s) {
                    {"quantization_error", s.quantizationError},
                    {"covered_pixels", s.coveredPixels},
                    {"samples_per_pixel", s.samplesPerPixel}};
+  }
+  if (!s.memory.empty()) {
+    auto& m = j["memory"] = nlohmann::ordered_json::array();
+    for (const auto& x : s.memory)
+      m.push_back({{"frame", x.frame},
+                   {"seconds", x.seconds},
+                   {"data_time", x.dataTime},
+                   {"resident_bytes", x.residentBytes},
+                   {"gpu_bytes", x.gpuBytes}});
   }
   if (s.playback) {
     j["playback"] = {{"first_time", s.playback->firstTime},

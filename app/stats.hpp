@@ -1,5 +1,6 @@
 #pragma once
 // The --stats JSON report: GL renderer strings, image size, GPU ms per pass, total ms.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,17 @@ struct FrameStats {
     std::size_t waitedFrames = 0, hits = 0, misses = 0;
   };
   std::optional<Playback> playback;
+  /** The viewer's memory along the run (every 25th frame): what a soak plots. */
+  struct MemorySample {
+    int frame = 0;
+    double seconds = 0.0, dataTime = 0.0;
+    std::uint64_t residentBytes = 0, gpuBytes = 0;
+  };
+  std::vector<MemorySample> memory;
 };
+
+/** This process's resident memory (/proc/self/statm), bytes; 0 where it cannot be read. */
+std::uint64_t residentBytes();
 
 /** Writes @p stats as JSON to @p path atomically. */
 Status writeStats(const std::string& path, const FrameStats& stats);

@@ -22,6 +22,7 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
       time_(cmd.view.volume.time) {
   closePoles_ = !cmd.view.volume.polarGap;
   playing = cmd.play;
+  speed_ = float(cmd.playSpeed);
   firstTime_ = time_;
   openPath_ = dataSpec_;
   recent_.push_back(dataSpec_);

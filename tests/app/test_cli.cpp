@@ -801,6 +801,24 @@ TEST_CASE("playback in the window waits on no step once prefetch is warm", "[cli
   // is asked for when play starts (reading and preparing it takes a frame or two). After that
   // every step was read and prepared ahead.
   CHECK(p.at("waited_frames").get<std::size_t>() <= 3);
+  // The memory series the soak reads (scripts/soak.sh): every 25th frame, frames 1, 26, …
+  const auto& m = j.at("memory");
+  REQUIRE(m.size() == 5);
+  CHECK(m.at(1).at("frame") == 26);
+  CHECK(m.at(4).at("resident_bytes").get<double>() > 10.0e6);  // a viewer holds megabytes
+  CHECK(m.at(4).at("gpu_bytes").get<double>() > 0.0);
+  // --play-speed: 12 steps/s plays about six times as far in the same frames as the default 2.
+  const fs::path fast = scratch() / "play_fast.json";
+  const Run f = run("view --grid 40x40x10 --size 320x180 --play --play-speed 12 --frames 120 "
+                    "--stats " + fast.string() + " --log-level warn");
+  INFO(f.err);
+  REQUIRE(f.code == 0);
+  // Data time at frame 26 (before any wrap at 48 steps): frame rates differ between runs, so
+  // only "clearly faster" is checked, not six times.
+  const auto q = nlohmann::json::parse(slurp(fast)).at("memory");
+  CHECK(q.at(1).at("data_time").get<double>() > 2.0 * m.at(1).at("data_time").get<double>());
+  const Run bad = run("view --play-speed 50 --frames 1 --grid 40x40x10");
+  CHECK(bad.code == 2);
 }
 
 TEST_CASE("bad state files are one line, exit 1", "[cli][state]") {

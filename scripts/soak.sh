@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# The playback soak (docs/RELIABILITY.md, "Soak"): the viewer plays the 48 hourly steps of the
+# synthetic storm in a loop, 20 times, at 12 steps/s in a 320x180 window (Xvfb when there is
+# no display), and records its resident memory and GPU memory every 25 frames. It fails when
+# memory after the first loop (every step loaded once) rises more than 5 % above it or still
+# grows by 1 % over the second half of the loops (a leak), when the GPU memory held changes, or
+# when playback missed a step.
+#
+#   scripts/soak.sh [OUT.csv]     (default docs/bench/soak_llvmpipe.csv)
+#   SOAK_GRID=NXxNYxNZ SOAK_LOOPS=N ...   another grid (default 100x100x40) or number of loops
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/deps.sh"
+atmo_install_missing
+atmo_build
+
+out=${1:-$ATMO_ROOT/docs/bench/soak_llvmpipe.csv}
+grid=${SOAK_GRID:-100x100x40}
+loops=${SOAK_LOOPS:-20}
+speed=12
+xvfb_pid=""
+cleanup() { [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null || true; }
+trap cleanup EXIT
+if [ -z "${DISPLAY:-}" ]; then
+  for n in $(seq 141 190); do
+    [ -e "/tmp/.X$n-lock" ] || [ -e "/tmp/.X11-unix/X$n" ] || { display=":$n"; break; }
+  done
+  Xvfb "$display" -screen 0 640x480x24 -nolisten tcp >/dev/null 2>&1 &
+  xvfb_pid=$!
+  for _ in $(seq 50); do [ -e "/tmp/.X11-unix/X${display#:}" ] && break; sleep 0.1; done
+  export DISPLAY=$display
+fi
+stats=$(mktemp --suffix=.json)
+# Frames enough for the loops at the window's rate here (13 to 16 a second); the run ends
+# after them, and the report counts the loops the data time actually made.
+frames=$((loops * 48 * 16 / speed + 100))
+echo "soak: $loops loops of 48 steps at $speed steps/s, grid $grid, up to $frames frames"
+"$ATMO_BUILD/bin/atmoglobe" view --grid "$grid" --play --play-speed "$speed" --size 320x180 \
+  --frames "$frames" --stats "$stats" --log-level warn
+python3 - "$stats" "$out" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+rows, loop, last = [], 0, None
+for m in j["memory"]:
+    if last is not None and m["data_time"] < last - 24: loop += 1  # wrapped to the first step
+    last = m["data_time"]
+    rows.append((m["frame"], m["seconds"], m["data_time"], loop, m["resident_bytes"] / 2**20, m["gpu_bytes"] / 2**20))
+with open(sys.argv[2], "w") as f:
+    f.write("frame,seconds,data_time,loop,resident_mib,gpu_mib\n")
+    for r in rows: f.write("%d,%.2f,%.3f,%d,%.1f,%.1f\n" % r)
+after = [r for r in rows if r[3] >= 1]
+first = after[0][4] if after else 0  # when every step has been loaded once
+peak = max((r[4] for r in after), default=0)
+half = [r for r in after if r[3] >= loop // 2]
+late = half[-1][4] - half[0][4] if half else 0  # growth over the second half of the loops
+gpu = sorted({round(r[5], 1) for r in after})
+p = j["playback"]
+print("soak: %d loops in %.0f s, %d frames; waited frames %d, step misses %d" % (loop, rows[-1][1], j["frames"], p["waited_frames"], p["step_misses"]))
+print("soak: resident memory %.1f MiB after the first loop, peak %.1f MiB after it, %+.1f MiB over the last %d loops; GPU memory held %s MiB" % (first, peak, late, loop - loop // 2, gpu))
+ok = loop >= 2 and peak <= first * 1.05 and late <= 0.01 * first and len(gpu) <= 1 and p["step_misses"] == 0
+print("soak: %s (after the first loop: within 5 %% of it, under 1 %% growth over the second half, GPU memory constant, no step missed)" % ("flat" if ok else "GROWS"))
+sys.exit(0 if ok else 1)
+PY
+rm -f "$stats"
