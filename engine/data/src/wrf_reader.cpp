@@ -150,7 +150,7 @@ class WrfImpl final : public WrfDataset {
 
   Status nc(int status, const char* call) const { return ncStatus(status, source_, call); }
 
-  Result<std::size_t> dimension(const char* name, bool required) const {
+  Result<std::size_t> dimension(const char* name, bool required) {
     int id = -1;
     if (nc_inq_dimid(ncid_, name, &id) != NC_NOERR) {
       if (!required) return std::size_t(0);
@@ -865,7 +865,7 @@ class WrfImpl final : public WrfDataset {
   std::size_t nt_ = 0;
   double dx_ = 0.0, dy_ = 0.0, x0_ = 0.0, y0_ = 0.0;
   std::size_t unionNx_ = 0, unionNy_ = 0;
-  mutable std::map<int, std::string> dims_;
+  std::map<int, std::string> dims_;  // dimension id → name, of the dimensions read
   std::map<std::string, RawVar> raw_;
   std::map<std::string, const Derived*> derived_;
   std::vector<Placement> placements_;
