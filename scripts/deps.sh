@@ -35,6 +35,21 @@ atmo_install_missing() {
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# Without a display, a private Xvfb on a display number nobody uses (so parallel runs and a
+# user's X server are left alone), stopped when the calling script exits.
+atmo_display() {
+  [ -n "${DISPLAY:-}" ] && return 0
+  local n display=""
+  for n in $(seq 90 190); do
+    [ -e "/tmp/.X$n-lock" ] || [ -e "/tmp/.X11-unix/X$n" ] || { display=":$n"; break; }
+  done
+  Xvfb "$display" -screen 0 1280x720x24 -nolisten tcp >/dev/null 2>&1 &
+  ATMO_XVFB_PID=$!
+  trap 'kill "$ATMO_XVFB_PID" 2>/dev/null || true' EXIT
+  for _ in $(seq 50); do [ -e "/tmp/.X11-unix/X${display#:}" ] && break; sleep 0.1; done
+  export DISPLAY=$display
+}
+
 atmo_build() {
   # Configure once; later calls only rebuild what changed.
   if [ ! -f "$ATMO_BUILD/CMakeCache.txt" ]; then

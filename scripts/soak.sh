@@ -17,18 +17,7 @@ out=${1:-$ATMO_ROOT/docs/bench/soak_llvmpipe.csv}
 grid=${SOAK_GRID:-100x100x40}
 loops=${SOAK_LOOPS:-20}
 speed=12
-xvfb_pid=""
-cleanup() { [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null || true; }
-trap cleanup EXIT
-if [ -z "${DISPLAY:-}" ]; then
-  for n in $(seq 141 190); do
-    [ -e "/tmp/.X$n-lock" ] || [ -e "/tmp/.X11-unix/X$n" ] || { display=":$n"; break; }
-  done
-  Xvfb "$display" -screen 0 640x480x24 -nolisten tcp >/dev/null 2>&1 &
-  xvfb_pid=$!
-  for _ in $(seq 50); do [ -e "/tmp/.X11-unix/X${display#:}" ] && break; sleep 0.1; done
-  export DISPLAY=$display
-fi
+atmo_display
 stats=$(mktemp --suffix=.json)
 # Frames enough for the loops at the window's rate here (13 to 16 a second); the run ends
 # after them, and the report counts the loops the data time actually made.

@@ -6,19 +6,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/deps.sh"
 atmo_install_missing
 atmo_build
 
-xvfb_pid=""
-cleanup() { [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null || true; }
-trap cleanup EXIT
-if [ -z "${DISPLAY:-}" ]; then
-  # A display number nobody uses, so parallel runs and a user's X server are left alone.
-  for n in $(seq 90 140); do
-    [ -e "/tmp/.X$n-lock" ] || [ -e "/tmp/.X11-unix/X$n" ] || { display=":$n"; break; }
-  done
-  Xvfb "$display" -screen 0 1280x720x24 -nolisten tcp >/dev/null 2>&1 &
-  xvfb_pid=$!
-  for _ in $(seq 50); do [ -e "/tmp/.X11-unix/X${display#:}" ] && break; sleep 0.1; done
-  export DISPLAY=$display
-fi
+atmo_display
 
 cd "$ATMO_BUILD"
 ctest --output-on-failure --parallel "$(nproc)" --timeout 600
