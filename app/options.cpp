@@ -204,7 +204,6 @@ Status checkFrameFits(int width, int height, const gl::Limits& limits, const std
   const double pixels = double(width) * double(height), gb = 1.0e9;
   const double gpu = pixels * double(scene::kFrameGpuBytesPerPixel);
   const double host = gpu + pixels * double(scene::kFrameHostBytesPerPixel);
-  const double budget = double(data::StepCacheBase::defaultBudget());
   const std::string size = fmt::format("{} {}x{}", option, width, height);
   if (limits.freeVideoMemoryBytes > 0 && gpu > double(limits.freeVideoMemoryBytes))
     return makeUsageError(fmt::format(
@@ -212,12 +211,10 @@ Status checkFrameFits(int width, int height, const gl::Limits& limits, const std
         "expected a smaller picture",
         size, gpu / gb, double(limits.freeVideoMemoryBytes) / gb));
   // Without a GPU of its own (llvmpipe) the buffers are host memory too.
-  if (host > budget)
+  if (host > double(data::StepCacheBase::defaultBudget()))
     return makeUsageError(fmt::format(
-        "{}: the frame needs {:.2f} GB of buffers, more than the memory budget of {:.2f} GB "
-        "(ATMOGLOBE_MEMORY_BUDGET_BYTES, or a quarter of this machine's memory); expected a "
-        "smaller picture",
-        size, host / gb, budget / gb));
+        "{}: the frame needs {:.2f} GB of buffers, more than {}; expected a smaller picture",
+        size, host / gb, data::StepCacheBase::describeBudget()));
   return Ok{};
 }
 

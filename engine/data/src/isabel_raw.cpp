@@ -218,13 +218,11 @@ Result<std::unique_ptr<Dataset>> openRawFolder(const fs::path& folder) {
   // A step is read whole (its bytes, then its floats): refused before anything is allocated
   // when it cannot fit the memory budget the step cache keeps.
   const double bytes = 8.0 * double(grid.nx) * double(grid.ny) * double(grid.nz);
-  const double budget = double(StepCacheBase::defaultBudget());
-  if (bytes > budget)
+  if (bytes > double(StepCacheBase::defaultBudget()))
     return makeError(fmt::format(
-        "{}: one step of its {}x{}x{} grid needs {:.2f} GB to read, more than the memory budget "
-        "of {:.2f} GB (ATMOGLOBE_MEMORY_BUDGET_BYTES, or a quarter of this machine's memory); "
-        "expected a grid whose step fits",
-        folder.string(), grid.nx, grid.ny, grid.nz, bytes / 1e9, budget / 1e9));
+        "{}: one step of its {}x{}x{} grid needs {:.2f} GB to read, more than {}; expected a "
+        "grid whose step fits",
+        folder.string(), grid.nx, grid.ny, grid.nz, bytes / 1e9, StepCacheBase::describeBudget()));
   return std::unique_ptr<Dataset>(new RawFolder(folder, grid, std::move(files)));
 }
 

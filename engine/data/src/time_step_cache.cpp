@@ -1,5 +1,7 @@
 #include "atmoglobe/data/time_step_cache.hpp"
 
+#include <fmt/format.h>
+
 #include <unistd.h>
 #include <algorithm>
 #include <cstdlib>
@@ -26,6 +28,12 @@ std::size_t StepCacheBase::defaultBudget() {
   const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGESIZE);
   if (pages <= 0 || size <= 0) return std::size_t(1) << 30;
   return std::size_t(pages) * std::size_t(size) / 4;
+}
+
+std::string StepCacheBase::describeBudget() {
+  return fmt::format("the memory budget of {:.2f} GB (ATMOGLOBE_MEMORY_BUDGET_BYTES, or a "
+                     "quarter of this machine's memory)",
+                     double(defaultBudget()) / 1e9);
 }
 
 StepCacheBase::StepCacheBase(std::size_t stepCount, Loader loader, Options options)

@@ -55,24 +55,40 @@ struct RawVar {
   std::vector<double> fills;
 };
 
+// A derived variable: its inputs (file variables at the mass points) and its value from them,
+// given in the inputs' order.
 struct Derived {
   std::vector<std::string> inputs;
   std::string units, longName;
+  double (*formula)(const double* in);
 };
 
 // The derived variables (getvar's names; docs/DATA.md gives the formulas and their source).
 const std::map<std::string, Derived>& derivedTable() {
+  using namespace wrf;
   static const std::map<std::string, Derived> table = {
-      {"theta", {{"T"}, "K", "potential temperature (T + 300 K)"}},
-      {"pressure", {{"P", "PB"}, "hPa", "full pressure (P + PB)"}},
-      {"tk", {{"T", "P", "PB"}, "K", "temperature"}},
-      {"tc", {{"T", "P", "PB"}, "degC", "temperature"}},
-      {"rh", {{"T", "P", "PB", "QVAPOR"}, "%", "relative humidity (over water)"}},
-      {"z", {{"PH", "PHB"}, "m", "height of the mass levels above sea level ((PH + PHB) / 9.81)"}},
-      {"ua", {{"U"}, "m s-1", "x-wind on mass points (grid-relative)"}},
-      {"va", {{"V"}, "m s-1", "y-wind on mass points (grid-relative)"}},
-      {"wa", {{"W"}, "m s-1", "vertical wind on mass points"}},
-      {"wspd", {{"U", "V"}, "m s-1", "horizontal wind speed on mass points"}},
+      {"theta", {{"T"}, "K", "potential temperature (T + 300 K)",
+                 [](const double* x) { return theta(x[0]); }}},
+      {"pressure", {{"P", "PB"}, "hPa", "full pressure (P + PB)",
+                    [](const double* x) { return pressureHpa(x[0], x[1]); }}},
+      {"tk", {{"T", "P", "PB"}, "K", "temperature",
+              [](const double* x) { return temperatureK(x[0], x[1], x[2]); }}},
+      {"tc", {{"T", "P", "PB"}, "degC", "temperature",
+              [](const double* x) { return temperatureK(x[0], x[1], x[2]) - 273.15; }}},
+      {"rh", {{"T", "P", "PB", "QVAPOR"}, "%", "relative humidity (over water)",
+              [](const double* x) {
+                return relativeHumidity(x[3], x[1] + x[2], temperatureK(x[0], x[1], x[2]));
+              }}},
+      {"z", {{"PH", "PHB"}, "m", "height of the mass levels above sea level ((PH + PHB) / 9.81)",
+             [](const double* x) { return (x[0] + x[1]) / kGravity; }}},
+      {"ua", {{"U"}, "m s-1", "x-wind on mass points (grid-relative)",
+              [](const double* x) { return x[0]; }}},
+      {"va", {{"V"}, "m s-1", "y-wind on mass points (grid-relative)",
+              [](const double* x) { return x[0]; }}},
+      {"wa", {{"W"}, "m s-1", "vertical wind on mass points",
+              [](const double* x) { return x[0]; }}},
+      {"wspd", {{"U", "V"}, "m s-1", "horizontal wind speed on mass points",
+                [](const double* x) { return std::hypot(x[0], x[1]); }}},
   };
   return table;
 }
@@ -428,29 +444,17 @@ class WrfImpl final : public WrfDataset {
   Result<Field> native(const std::string& name, std::size_t step) const {
     if (raw_.count(name)) return rawMass(name, step);
     const Derived& d = *derived_.at(name);
-    std::map<std::string, Field> in;
+    std::vector<Field> in;
     for (const auto& n : d.inputs) {
       auto f = rawMass(n, step);
       if (!f) return f.error();
-      in[n] = std::move(f.value());
+      in.push_back(std::move(f.value()));
     }
     Field out{nx_, ny_, nz_, std::vector<float>(nx_ * ny_ * nz_)};
-    const auto at = [&](const char* n, std::size_t p) { return double(in.at(n).values[p]); };
+    double x[4];  // the inputs at one point (at most four: rh's)
     for (std::size_t p = 0; p < out.values.size(); ++p) {
-      double v;
-      if (name == "theta") v = wrf::theta(at("T", p));
-      else if (name == "pressure") v = wrf::pressureHpa(at("P", p), at("PB", p));
-      else if (name == "tk") v = wrf::temperatureK(at("T", p), at("P", p), at("PB", p));
-      else if (name == "tc") v = wrf::temperatureK(at("T", p), at("P", p), at("PB", p)) - 273.15;
-      else if (name == "rh")
-        v = wrf::relativeHumidity(at("QVAPOR", p), at("P", p) + at("PB", p),
-                                  wrf::temperatureK(at("T", p), at("P", p), at("PB", p)));
-      else if (name == "z") v = (at("PH", p) + at("PHB", p)) / wrf::kGravity;
-      else if (name == "ua") v = at("U", p);
-      else if (name == "va") v = at("V", p);
-      else if (name == "wa") v = at("W", p);
-      else /* wspd */ v = std::hypot(at("U", p), at("V", p));
-      out.values[p] = float(v);
+      for (std::size_t i = 0; i < in.size(); ++i) x[i] = double(in[i].values[p]);
+      out.values[p] = float(d.formula(x));  // NaN in, NaN out
     }
     return out;
   }
@@ -725,9 +729,9 @@ class WrfImpl final : public WrfDataset {
                                 6.0 * double(nx_ + 1) * double(ny_ + 1) * double(nz_ + 1));
     if (bytes > double(StepCacheBase::defaultBudget()))
       return makeError(fmt::format(
-          "{}: one step of '{}' needs {:.2f} GB, more than a quarter of this machine's memory; "
-          "expected a file whose step fits (a subset, e.g. by ncks)",
-          source_, name, bytes / 1e9));
+          "{}: one step of '{}' needs {:.2f} GB, more than {}; expected a file whose step fits "
+          "(a subset, e.g. by ncks)",
+          source_, name, bytes / 1e9, StepCacheBase::describeBudget()));
     auto f = native(name, step);
     if (!f) return f.error();
     auto h = heights(step);

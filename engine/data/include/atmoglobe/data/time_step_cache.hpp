@@ -67,6 +67,9 @@ class StepCacheBase {
   std::size_t stepCount() const { return stepCount_; }
   /** @brief The default budget: a quarter of physical memory. */
   static std::size_t defaultBudget();
+  /** @brief How error lines name the budget: "the memory budget of 6.32 GB
+   * (ATMOGLOBE_MEMORY_BUDGET_BYTES, or a quarter of this machine's memory)". */
+  static std::string describeBudget();
 
  protected:
   std::shared_ptr<const void> tryGetItem(std::size_t step);
