@@ -408,9 +408,7 @@ void Renderer::presentToDefault(int windowWidth, int windowHeight) const {
 
 std::size_t Renderer::gpuBytes() const {
   const std::size_t px = std::size_t(width_) * std::size_t(height_);
-  // G-buffer (RGBA16F, RGBA32F, D32F), ray caster (entry and exit D32F, RGBA16F, RGBA32F),
-  // output RGBA8.
-  std::size_t bytes = px * (8 + 16 + 4) + px * (4 + 4 + 8 + 16) + px * 4;
+  std::size_t bytes = px * std::size_t(kFrameGpuBytesPerPixel);  // the frame's targets
   if (volume_) {
     const auto& v = *volume_->current;
     const std::size_t voxels = v.nx() * v.ny() * v.nz();

@@ -76,7 +76,7 @@ struct FrameSettings {
 /**
  * @brief GPU bytes per pixel of a frame's targets: the G-buffer (colour RGBA16F 8, position
  * RGBA32F 16, depth 4), the ray caster's (entry and exit depth 4 + 4, colour RGBA16F 8,
- * statistics RGBA32F 16) and the output (RGBA8 4).
+ * statistics RGBA32F 16) and the output (RGBA8 4). Renderer::gpuBytes counts them with it.
  */
 inline constexpr std::uint64_t kFrameGpuBytesPerPixel = 8 + 16 + 4 + 4 + 4 + 8 + 16 + 4;
 /** @brief Host bytes per pixel of a picture read back: the image (RGBA8), a second one for
