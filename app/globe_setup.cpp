@@ -86,7 +86,7 @@ Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& la
     if (!levels) return levels.error();
     // Finest first: the renderer takes the first level whose height bound holds the camera.
     for (auto& level : levels.value())
-      out->push_back({level.maxCameraHeightMeters, std::move(level.lines)});
+      out->push_back({level.toleranceMeters, std::move(level.lines)});
     if (out->empty())
       spdlog::warn("{}: no {}*.nc in {}; install the Debian package gmt-gshhg-low",
                    layer == scene::Layer::Coastlines ? "coastlines" : "borders",
@@ -144,7 +144,7 @@ void applyGlobe(const LoadedGlobe& g, scene::Renderer& renderer) {
                  systemDataPath(kLabelFont));
   if (g.overlay) {
     renderer.setOverlay(scene::Overlay::User,
-                        {{std::numeric_limits<double>::infinity(), g.overlay->lines}});
+                        {{0.0, g.overlay->lines}});
     std::vector<scene::OverlayMark> marks;
     for (const auto& p : g.overlay->points)
       marks.push_back({p.position.x, p.position.y, p.position.z, p.name, true, 2});

@@ -225,7 +225,7 @@ void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
     globe::Polyline line;
     for (const auto& p : options.track->points)
       line.points.push_back({p.longitudeDeg, p.latitudeDeg, globe::kOnTerrain});
-    renderer.setOverlay(scene::Overlay::Track, {{std::numeric_limits<double>::infinity(), {line}}});
+    renderer.setOverlay(scene::Overlay::Track, {{0.0, {line}}});
     // A dot every step, the time label every 6.
     std::vector<scene::OverlayMark> marks;
     for (const auto& p : options.track->points)

@@ -243,7 +243,7 @@ void ViewerSession::showPath(scene::Renderer& renderer, scene::FrameSettings& fr
   for (const auto& p : pathEditor_.keyEyes(time_, k))
     marks.push_back({p.x, p.y, p.z / k, fmt::format("K{}", ++n), true, 2});
   std::vector<scene::OverlayLevel> levels;
-  if (!line.points.empty()) levels.push_back({std::numeric_limits<double>::infinity(), {line}});
+  if (!line.points.empty()) levels.push_back({0.0, {line}});
   renderer.setOverlay(scene::Overlay::Path, std::move(levels));
   renderer.setMarks(scene::Overlay::Path, std::move(marks));
   // Shown once a path exists (the Layers section turns it off again).

@@ -56,6 +56,7 @@ target_compile_definitions(test_app PRIVATE
   ATMOGLOBE_EXE="$<TARGET_FILE:atmoglobe>" ATMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_app atmoglobe)
 atmo_add_test(test_globe_core SOURCES globe/test_terrain.cpp globe/test_vectors.cpp
+              globe/test_culling.cpp
               DEPS atmo::globe_core atmo::data LABELS cpu)
 atmo_add_test(test_reference SOURCES reference/test_compare.cpp reference/test_probe.cpp
               DEPS atmo::reference atmo::data LABELS cpu)

@@ -296,7 +296,7 @@ TEST_CASE("the present pass runs wherever pass 1 drew: raised terrain, lines abo
     INFO((terrain ? "plateau" : "line along the limb"));
     renderer().setTerrain(terrain ? model([](double, double) { return 8000.0; }) : nullptr);
     std::vector<scene::OverlayLevel> line;
-    if (!terrain) line.push_back({std::numeric_limits<double>::infinity(), {high}});
+    if (!terrain) line.push_back({0.0, {high}});
     renderer().setOverlay(scene::Overlay::User, line);
     REQUIRE(renderer().render(camera, frameWith("globe,terrain,marker", k)).ok());
     const gl::Scissor rect = renderer().presentRect();

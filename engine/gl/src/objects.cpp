@@ -108,6 +108,13 @@ void VertexArray::draw(Primitive p, int first, int count) const {
   glDrawArrays(detail::primitive(p), first, count);
 }
 
+void VertexArray::multiDraw(Primitive p, const std::vector<int>& firsts,
+                            const std::vector<int>& counts) const {
+  if (firsts.empty()) return;
+  glBindVertexArray(object_.name());
+  glMultiDrawArrays(detail::primitive(p), firsts.data(), counts.data(), GLsizei(firsts.size()));
+}
+
 void VertexArray::drawIndexed(Primitive p, int count, std::size_t firstIndex) const {
   glBindVertexArray(object_.name());
   // The offset into the bound element buffer is passed as a pointer by GL's API.

@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/globe/culling.hpp"
 
 namespace atmo::globe {
 
@@ -140,21 +141,13 @@ double tileGeometricError(const TerrainModel& model, const TileKey& key, double 
 
 namespace {
 
-struct Bound {
-  glm::dvec3 centre;  // bounding sphere, scene metres
-  double radius;
-  glm::dvec3 direction;  // unit, tile centre
-  double angularRadius;  // largest angle from direction to the tile's points
-  double maxRadius;      // largest distance of the tile's points from the Earth's centre
-};
-
-Bound tileBound(const TerrainModel& model, const TileKey& key, double k) {
+SurfaceBound tileBound(const TerrainModel& model, const TileKey& key, double k) {
   const TileBounds b = tileBounds(key);
   const TileInfo info = model.info(key);
   const double rLo = geo::kEarthRadiusMeters + k * double(info.minMeters);
   const double rHi = geo::kEarthRadiusMeters + k * double(info.maxMeters);
   const double midLon = 0.5 * (b.west + b.east), midLat = 0.5 * (b.south + b.north);
-  Bound out;
+  SurfaceBound out;
   out.direction = geo::surfaceNormal(midLon, midLat);
   out.angularRadius = 0.0;
   // The points of a lon/lat rectangle farthest from its centre lie on its edges; 5 samples per
@@ -194,18 +187,10 @@ TileSelection selectTiles(const TerrainModel& model, const geo::Camera& camera,
                           double exaggeration, const TerrainOptions& options) {
   TileSelection sel;
   const glm::dvec3 cam = camera.positionMeters();
-  const double camDist = glm::length(cam);
-  const glm::dvec3 camDir = cam / camDist;
   const double occluder = geo::kEarthRadiusMeters + exaggeration * model.minMeters();
   const double tanY = std::tan(0.5 * camera.verticalFovRadians());
-  const double tanX = tanY * camera.aspect();
   const double pixelsPerRadian = 0.5 * camera.heightPx() / tanY;
-  const glm::dvec3 planes[4] = {
-      glm::normalize(camera.right() - camera.forward() * tanX),
-      glm::normalize(-camera.right() - camera.forward() * tanX),
-      glm::normalize(camera.up() - camera.forward() * tanY),
-      glm::normalize(-camera.up() - camera.forward() * tanY),
-  };
+  const ViewCuller culler(camera, occluder);
   std::deque<TileKey> queue = {{0, 0, 0}, {0, 1, 0}};
   std::vector<TileKey> done;
   while (!queue.empty()) {
@@ -213,22 +198,17 @@ TileSelection selectTiles(const TerrainModel& model, const geo::Camera& camera,
     queue.pop_front();
     bool refine = key.level < 2;  // level 0 and 1 tiles are too large to bound usefully
     if (!refine) {
-      const Bound b = tileBound(model, key, exaggeration);
-      const glm::dvec3 rel = b.centre - cam;
-      bool outside = glm::dot(rel, camera.forward()) < -b.radius;
-      for (const auto& n : planes) outside = outside || glm::dot(rel, n) > b.radius;
-      if (outside) {
+      const SurfaceBound b = tileBound(model, key, exaggeration);
+      const Culled culled = culler.test(b);
+      if (culled == Culled::Frustum) {
         ++sel.culledFrustum;
         continue;
       }
-      if (camDist > occluder && b.maxRadius > occluder) {
-        const double theta = std::acos(std::clamp(glm::dot(camDir, b.direction), -1.0, 1.0));
-        const double horizon = std::acos(occluder / camDist) + std::acos(occluder / b.maxRadius);
-        if (theta - b.angularRadius > horizon) {
-          ++sel.culledHorizon;
-          continue;
-        }
+      if (culled == Culled::Horizon) {
+        ++sel.culledHorizon;
+        continue;
       }
+      const glm::dvec3 rel = b.centre - cam;
       const double distance = glm::length(rel) - b.radius;
       const double error = tileGeometricError(model, key, exaggeration);
       refine = key.level < options.maxLevel &&

@@ -174,18 +174,16 @@ Result<std::vector<Polyline>> readGshhg(const std::string& path, int maxLevel,
 }
 
 Result<std::vector<GshhgLevel>> readGshhgLevels(const std::string& folder, GshhgKind kind) {
-  // GSHHG's crude, low and intermediate resolutions, switched by camera height (their
-  // Douglas-Peucker tolerances are 25, 5 and 1 km: at 1280 px across, each stays within about
-  // a pixel up to the height where the next coarser one takes over). Islands and lakes smaller
-  // than a few pixels at the heights a resolution serves are clutter.
+  // GSHHG's crude, low and intermediate resolutions with their Douglas-Peucker tolerances
+  // (25, 5 and 1 km); the renderer takes each part of a view from the coarsest one within a
+  // pixel there (globe::LineLevels). Islands and lakes smaller than a few pixels where a
+  // resolution serves are clutter: 5 km at a pixel puts a 1 500 km² lake at ~8 px.
   struct Resolution {
     char letter;
-    double maxHeightMeters;
+    double toleranceMeters;
     double minAreaKm2;
   };
-  const Resolution resolutions[] = {{'c', std::numeric_limits<double>::infinity(), 5000.0},
-                                    {'l', 1.5e7, 1500.0},
-                                    {'i', 1.5e6, 30.0}};
+  const Resolution resolutions[] = {{'c', 25e3, 5000.0}, {'l', 5e3, 1500.0}, {'i', 1e3, 30.0}};
   const bool shorelines = kind == GshhgKind::Shorelines;
   const char* prefix = shorelines ? "binned_GSHHS_" : "binned_border_";
   const int maxLevel = shorelines ? 2 : 1;  // land and lakes; national borders
@@ -196,7 +194,7 @@ Result<std::vector<GshhgLevel>> readGshhgLevels(const std::string& folder, Gshhg
     if (!std::filesystem::is_regular_file(path, ec)) continue;
     auto lines = readGshhg(path, maxLevel, r.minAreaKm2);
     if (!lines) return lines.error();
-    out.push_back({r.maxHeightMeters, std::move(lines.value())});
+    out.push_back({r.toleranceMeters, std::move(lines.value())});
   }
   std::reverse(out.begin(), out.end());  // finest first
   return out;

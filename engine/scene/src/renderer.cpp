@@ -39,7 +39,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
   if (!labels) return labels.error();
   r->labels_ = std::move(labels.value());
   r->fontPath_ = globe::kDefaultFontPath;
-  r->setOverlay(Overlay::Graticule, {{std::numeric_limits<double>::infinity(),
+  r->setOverlay(Overlay::Graticule, {{0.0,
                                       globe::graticuleLines(10.0)}});
   auto rayCaster = volume::RayCaster::create(shaders);
   if (!rayCaster) return rayCaster.error();
@@ -124,6 +124,7 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
   GlobeDrawn drawn;
   drawn.tiles = tiles_ && (heights || image);
   terrainStats_ = {};
+  overlaySegments_ = 0;
   const glm::dvec3 light =
       settings.sunDirection
           ? *settings.sunDirection
@@ -147,6 +148,7 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
   }
   if (!comparison) {
     const OverlayReach reach = drawOverlays(camera, settings, drawn.tiles);
+    overlaySegments_ = reach.segments;
     drawn.contentTopMeters = std::max(drawn.contentTopMeters, reach.heightMeters);
     drawn.contentPx = reach.px;
   }
@@ -253,8 +255,7 @@ void Renderer::setTerrain(std::shared_ptr<const globe::TerrainModel> model) {
   terrainModel_ = model;
   if (model) tiles_ = std::make_unique<globe::TileCache>(std::move(model));
   // Lines on the terrain take its heights: rebuild them on next use.
-  for (auto& [kind, data] : overlays_)
-    for (auto& b : data.built) b.reset();
+  for (auto& [kind, data] : overlays_) data.built.reset();
 }
 
 bool Renderer::loadLabelFont(const std::string& path) {
@@ -321,8 +322,7 @@ std::vector<globe::Mark> Renderer::frameMarks(const geo::Camera& camera,
 void Renderer::setOverlay(Overlay overlay, std::vector<OverlayLevel> levels) {
   OverlayData& d = overlays_[overlay];
   d.levels = std::move(levels);
-  d.built.clear();
-  d.built.resize(d.levels.size());
+  d.built.reset();
 }
 
 Renderer::OverlayReach Renderer::drawOverlays(const geo::Camera& camera,
@@ -348,29 +348,28 @@ Renderer::OverlayReach Renderer::drawOverlays(const geo::Camera& camera,
   const globe::TerrainModel* terrain =
       tiles && settings.layers.has(Layer::Terrain) ? terrainModel_.get() : nullptr;
   const double k = settings.exaggeration;
-  const double height = camera.heightAboveSphereMeters();
+  // What hides lines beyond the horizon: the lowest ground drawn.
+  const double lowest = terrain ? std::min(terrain->minMeters(), 0.0) : 0.0;
+  const globe::ViewCuller culler(camera, geo::kEarthRadiusMeters + k * lowest);
   for (const Entry& e : entries) {
     if (e.layer && !settings.layers.has(*e.layer)) continue;
     auto it = overlays_.find(e.overlay);
     if (it == overlays_.end() || it->second.levels.empty()) continue;
     OverlayData& d = it->second;
     if (d.builtOn != terrain) {
-      for (auto& b : d.built) b.reset();
+      d.built.reset();
       d.builtOn = terrain;
     }
-    std::size_t level = d.levels.size() - 1;
-    for (std::size_t i = 0; i < d.levels.size(); ++i) {
-      if (height <= d.levels[i].maxCameraHeightMeters) {
-        level = i;
-        break;
-      }
+    if (!d.built) {
+      d.built.emplace();
+      for (const OverlayLevel& level : d.levels)
+        d.built->add(level.toleranceMeters,
+                     globe::LineSet::build(globe::tessellateLines(level.lines, terrain, 0.5)));
     }
-    auto& built = d.built[level];
-    if (!built)
-      built = globe::LineSet::build(globe::tessellateLines(d.levels[level].lines, terrain, 0.5));
-    lines_->draw(device_, cameraBlock_, *built, k, e.style, biasPx);
-    if (built->empty()) continue;
-    reach.heightMeters = std::max(reach.heightMeters, built->maxHeightMeters());
+    const int drawn = lines_->draw(device_, cameraBlock_, camera, culler, *d.built, k, e.style, biasPx);
+    reach.segments += drawn;
+    if (drawn == 0) continue;
+    reach.heightMeters = std::max(reach.heightMeters, d.built->maxHeightMeters());
     reach.px = std::max(reach.px, globe::LinePass::reachPx(e.style));
   }
   return reach;

@@ -130,6 +130,10 @@ class VertexArray {
   void setIndexBuffer(const Buffer& buffer);
   /** @brief Draws @p count vertices starting at @p first. */
   void draw(Primitive primitive, int first, int count) const;
+  /** @brief One draw of several vertex ranges: range i is @p counts[i] vertices from
+   * @p firsts[i] (glMultiDrawArrays). */
+  void multiDraw(Primitive primitive, const std::vector<int>& firsts,
+                 const std::vector<int>& counts) const;
   /** @brief Draws @p count uint32 indices starting at index @p firstIndex. */
   void drawIndexed(Primitive primitive, int count, std::size_t firstIndex = 0) const;
 

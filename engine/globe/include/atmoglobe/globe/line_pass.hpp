@@ -10,25 +10,43 @@
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/gl/objects.hpp"
 #include "atmoglobe/gl/shader.hpp"
+#include "atmoglobe/globe/culling.hpp"
+#include "atmoglobe/globe/line_cells.hpp"
 #include "atmoglobe/globe/vectors.hpp"
 
 namespace atmo::globe {
 
-/** @brief Segments on the GPU. */
+/** @brief Segments on the GPU, grouped by LineCells so a frame draws only the cells it sees. */
 class LineSet {
  public:
-  static LineSet build(const std::vector<LineVertex>& segments);
+  static LineSet build(std::vector<LineVertex> segments);
   bool empty() const { return count_ == 0; }
   int vertexCount() const { return count_; }
-  /** @brief The highest vertex, metres above the sphere (0 when empty). */
-  double maxHeightMeters() const { return maxHeight_; }
+  const LineCells& cells() const { return cells_; }
 
  private:
   friend class LinePass;
   gl::Buffer vertices_;
   gl::VertexArray vao_;
+  LineCells cells_;
   int count_ = 0;
-  double maxHeight_ = 0.0;
+};
+
+/** @brief One overlay at several resolutions, finest first, each with its tolerance (how far
+ * its lines stray from the true ones); each cell is drawn from the one lineLevelOf picks. */
+class LineLevels {
+ public:
+  /** @brief Adds the next coarser level. */
+  void add(double toleranceMeters, LineSet set);
+  bool empty() const { return sets_.empty(); }
+  std::size_t size() const { return sets_.size(); }
+  const LineSet& level(std::size_t i) const { return sets_[i]; }
+  const std::vector<double>& tolerances() const { return tolerances_; }
+  double maxHeightMeters() const;
+
+ private:
+  std::vector<double> tolerances_;
+  std::vector<LineSet> sets_;
 };
 
 /** @brief How one set of lines looks. */
@@ -42,12 +60,14 @@ class LinePass {
  public:
   static Result<LinePass> create(const gl::ShaderLibrary& shaders);
   /**
-   * @brief Draws into the bound G-buffer, depth-tested against what is there. @p biasPx is how
-   * far (in pixels' worth of distance) lines are pulled towards the camera so coarse terrain
-   * tiles do not swallow them; use the terrain's screen-space error plus a margin.
+   * @brief Draws into the bound G-buffer, depth-tested against what is there, each cell
+   * @p culler keeps from the level that serves it; returns the segments drawn. @p biasPx is how far (in pixels' worth of
+   * distance) lines are pulled towards the camera so coarse terrain tiles do not swallow them;
+   * use the terrain's screen-space error plus a margin.
    */
-  void draw(gl::Device& device, const frame::CameraBlock& cameraBlock, const LineSet& lines,
-            double exaggeration, const LineStyle& style, double biasPx);
+  int draw(gl::Device& device, const frame::CameraBlock& cameraBlock, const geo::Camera& camera,
+           const ViewCuller& culler, const LineLevels& lines, double exaggeration,
+           const LineStyle& style, double biasPx);
   /** @brief How far a line's quad reaches from its centre line, pixels: half its width and
    * the anti-aliasing fringe (overlay_lines.geom). */
   static double reachPx(const LineStyle& style) { return 0.5 * double(style.widthPx) + 1.0; }

@@ -47,17 +47,17 @@ struct VectorData {
 Result<std::vector<Polyline>> readGshhg(const std::string& path, int maxLevel,
                                         double minAreaKm2 = 0.0);
 
-/** @brief One resolution of a GSHHG layer: used while the camera is at most this high. */
+/** @brief One resolution of a GSHHG layer and its simplification tolerance. */
 struct GshhgLevel {
-  double maxCameraHeightMeters = 0.0;
+  double toleranceMeters = 0.0;
   std::vector<Polyline> lines;
 };
 enum class GshhgKind { Shorelines, Borders };
 /**
  * @brief The crude, low and intermediate resolutions of @p kind found in @p folder (GMT's
- * binned_GSHHS_[cli].nc or binned_border_[cli].nc), finest first, each with the camera height
- * up to which it stays within about a pixel at 1280 px and without islands too small to see
- * there. Empty when none is installed.
+ * binned_GSHHS_[cli].nc or binned_border_[cli].nc), finest first, each with its
+ * Douglas-Peucker tolerance and without the islands and lakes too small to see where that
+ * tolerance is within a pixel. Empty when none is installed.
  */
 Result<std::vector<GshhgLevel>> readGshhgLevels(const std::string& folder, GshhgKind kind);
 

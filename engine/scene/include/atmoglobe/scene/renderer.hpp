@@ -91,9 +91,10 @@ inline constexpr float kComparisonSphereLinear[3] = {0.05f, 0.05f, 0.05f};
 /** @brief The vector overlays a scene draws, in drawing order. */
 enum class Overlay { Coastlines, Borders, Graticule, Track, User, Path };
 
-/** @brief One resolution of an overlay: used while the camera is at most this high. */
+/** @brief One resolution of an overlay: its lines and how far at most they stray from the
+ * true ones (0: exact, or the only level). */
 struct OverlayLevel {
-  double maxCameraHeightMeters = std::numeric_limits<double>::infinity();
+  double toleranceMeters = 0.0;
   std::vector<globe::Polyline> lines;
 };
 
@@ -140,8 +141,9 @@ class Renderer {
    */
   void setTransferFunction(const volume::TransferFunction& tf, bool wait = true);
   /**
-   * @brief Lines of one overlay, finest first; each frame draws the first level whose camera
-   * height bound holds the camera (the last when none does). The graticule is built in.
+   * @brief Lines of one overlay, finest first; each frame draws each part of it (a
+   * globe::LineSet cell) from the coarsest level whose tolerance stays within
+   * globe::LineLevels::kErrorPx on screen at that part's distance. The graticule is built in.
    */
   void setOverlay(Overlay overlay, std::vector<OverlayLevel> levels);
   /** @brief Labelled points of one overlay (drawn with its layer; user marks always). */
@@ -155,6 +157,8 @@ class Renderer {
   void setTerrain(std::shared_ptr<const globe::TerrainModel> model);
   /** @brief Imagery to drape on the tiles. */
   void setImagery(const io::Image& image);
+  /** @brief Overlay segments the last frame drew (those in chunks its view kept). */
+  int overlaySegmentsDrawn() const { return overlaySegments_; }
   /** @brief What the last frame's terrain pass drew. */
   const globe::TerrainDrawStats& terrainStats() const { return terrainStats_; }
   /** @brief The last frame's pass 1 targets and ray caster (for tests and tools). */
@@ -196,7 +200,7 @@ class Renderer {
                                       bool tiles) const;
   struct OverlayData {
     std::vector<OverlayLevel> levels;
-    std::vector<std::optional<globe::LineSet>> built;  // per level, made on first use
+    std::optional<globe::LineLevels> built;  // every level, made on first use
     const globe::TerrainModel* builtOn = nullptr;       // the terrain their heights came from
   };
   std::map<Overlay, OverlayData> overlays_;
@@ -206,10 +210,12 @@ class Renderer {
   struct OverlayReach {
     double heightMeters = 0.0;
     double px = 0.0;
+    int segments = 0;  // drawn (the chunks the view keeps)
   };
   OverlayReach drawOverlays(const geo::Camera& camera, const FrameSettings& settings, bool tiles);
   std::unique_ptr<globe::TileCache> tiles_;
   globe::TerrainDrawStats terrainStats_;
+  int overlaySegments_ = 0;
   volume::RayCaster rayCaster_;
   volume::VolumeTexture volumeTexture_;
   std::optional<volume::VolumeSteps> volume_;
