@@ -14,6 +14,7 @@
 
 #include "atmoglobe/gl/shader.hpp"
 #include "atmoglobe/io/image.hpp"
+#include "atmoglobe/scene/moving.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 #include "camera_controller.hpp"
 #include "commands.hpp"
@@ -125,10 +126,21 @@ class Viewer {
   }
 
   int run() {
-    const auto start = std::chrono::steady_clock::now();
+    using Clock = std::chrono::steady_clock;
+    const auto ms = [](Clock::time_point a, Clock::time_point b) {
+      return std::chrono::duration<double, std::milli>(b - a).count();
+    };
+    const auto start = Clock::now();
     int exitCode = kExitOk;
+    bool idle = false;  // the last frame was shown again, not drawn
     while (glfwWindowShouldClose(window_) == GLFW_FALSE) {
-      glfwPollEvents();
+      const auto begin = Clock::now();
+      // Nothing to draw: sleep until an event or a 60th of a second (time may be playing, a
+      // step or tile arriving), rather than spin. Scripted runs count frames: they poll.
+      if (idle && cmd_.frames == 0)
+        glfwWaitEventsTimeout(1.0 / 60.0);
+      else
+        glfwPollEvents();
       glfwGetFramebufferSize(window_, &fbW_, &fbH_);
       if (fbW_ <= 0 || fbH_ <= 0) continue;  // minimised
       ImGui_ImplOpenGL3_NewFrame();
@@ -137,29 +149,41 @@ class Viewer {
       const double seconds = double(ImGui::GetIO().DeltaTime);
       handleInput(std::clamp(seconds, 1e-4, 0.25));
       // A playing (or scrubbed) path drives the camera, the data time and k.
+      pathMoving_ = false;
       if (auto pose = session_.path().pose(seconds, cmd_.frames > 0, session_.time(),
                                            frame_.exaggeration)) {
         frame_.exaggeration = pose->exaggeration;
         session_.setTime(pose->dataTime);
         camera_ = pose->camera(std::max(fbW_, 1), std::max(fbH_, 1));
+        pathMoving_ = true;
       } else {
         keepAboveTerrain();
       }
       session_.advance(seconds, renderer_, frame_);
       session_.drawPanel(renderer_, frame_, control_, camera_, stats_.gl);
-      if (auto s = drawFrame(); !s) {
+      FrameStats::FrameTime timing;
+      timing.prepareMs = ms(begin, Clock::now());
+      const auto drawStart = Clock::now();
+      if (auto s = drawFrame(timing); !s) {
         printError("view", s.error().message);
         exitCode = kExitFailure;
         break;
       }
+      timing.drawMs = ms(drawStart, Clock::now());
       ++frameCount_;
       if (frameCount_ % 25 == 1)
-        stats_.memory.push_back({frameCount_,
-                                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+        stats_.memory.push_back({frameCount_, std::chrono::duration<double>(Clock::now() - start).count(),
                                  session_.time(), residentBytes(), renderer_.gpuBytes()});
       const bool last = cmd_.frames > 0 && frameCount_ >= cmd_.frames;
       if (last && !cmd_.screenshotPath.empty() && !screenshot()) exitCode = kExitFailure;
+      const auto swapStart = Clock::now();
       glfwSwapBuffers(window_);
+      const auto end = Clock::now();
+      timing.swapMs = ms(swapStart, end);
+      timing.wallMs = ms(begin, end);
+      stats_.frameTimes.push_back(timing);
+      idle = timing.kind == FrameStats::FrameKind::Reused;
+      if (timing.kind == FrameStats::FrameKind::Moving) adaptReduction(timing.wallMs);
       if (last) break;
     }
     return finish(exitCode, start);
@@ -239,25 +263,61 @@ class Viewer {
     }
   }
 
-  // The engine's frame into the window, the panel over it.
-  Status drawFrame() {
+  // The engine's frame into the window, the panel over it. While the camera moves (or a path
+  // or the data time plays) the frame is drawn at moving quality (scene/moving.hpp): the volume
+  // at reduced resolution against the full-resolution globe. When everything has held still
+  // for kSettleSeconds the converged frame follows, once; after it, until something changes,
+  // the last frame is shown again without drawing it (the panel is still drawn each frame).
+  Status drawFrame(FrameStats::FrameTime& timing) {
+    using Clock = std::chrono::steady_clock;
+    const bool scriptedLast = cmd_.frames > 0 && frameCount_ + 1 >= cmd_.frames;
     // The window never waits for tiles (ancestors stand in), except for a scripted
     // screenshot, which must show the finished picture.
-    frame_.waitForTiles = cmd_.frames > 0 && frameCount_ + 1 >= cmd_.frames;
+    frame_.waitForTiles = scriptedLast;
     ImGui::Render();
-    // While the camera moves the frame is drawn at half size and scaled up; the full picture
-    // follows as soon as it stops.
-    const bool coarse = session_.coarseWhileMoving && control_.moving() && !frame_.waitForTiles;
-    const geo::Camera drawn =
-        coarse ? camera_.resized(std::max(fbW_ / 2, 1), std::max(fbH_ / 2, 1)) : camera_;
+    const auto now = Clock::now();
+    const bool moving = control_.moving() || pathMoving_ || session_.playing;
+    if (moving) lastMotion_ = now;
+    const bool settling = std::chrono::duration<double>(now - lastMotion_).count() < kSettleSeconds;
+    const bool changed = !drawn_.valid || !(camera_ == drawn_.camera) || !(frame_ == drawn_.frame) ||
+                         renderer_.generation() != drawn_.generation;
+    // Not final (tiles still building, segments still integrating): drawn again, fast, until
+    // it is; then the converged frame.
+    const bool fast = session_.fastWhileMoving && !scriptedLast &&
+                      (moving || settling || (drawn_.valid && !drawn_.final));
     control_.endFrame();
-    if (auto s = renderer_.render(drawn, frame_); !s) return s;
-    session_.afterRender(renderer_, drawn, frame_);
+    const bool redraw = changed || !drawn_.final || (drawn_.fast && !fast) || scriptedLast;
+    if (redraw) {
+      const scene::FrameSettings drawnFrame =
+          fast ? scene::whileMoving(frame_, {movingReduction_}) : frame_;
+      if (auto s = renderer_.render(camera_, drawnFrame); !s) return s;
+      drawn_ = {true, camera_, frame_, drawnFrame, renderer_.generation(), fast,
+                renderer_.lastFrameFinal()};
+      timing.kind = fast ? FrameStats::FrameKind::Moving : FrameStats::FrameKind::Converged;
+      timing.reduction = fast ? movingReduction_ : 1;
+    } else {
+      timing.kind = FrameStats::FrameKind::Reused;
+    }
+    session_.afterRender(renderer_, camera_, frame_, drawn_.rendered);
     renderer_.presentToDefault(fbW_, fbH_);
     gl::bindDefaultFramebuffer(fbW_, fbH_);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     device_.state().invalidate();  // ImGui's backend changed GL state behind the cache
     return Ok{};
+  }
+
+  // The frame budget while moving: the reduction rises when moving frames take longer than
+  // kMovingBudgetMs and falls when they take under half of it, judged on the mean of the last
+  // few moving frames so one slow frame (a step upload, a tile) does not swing it.
+  void adaptReduction(double wallMs) {
+    movingMs_.push_back(wallMs);
+    if (movingMs_.size() < 4) return;
+    double mean = 0.0;
+    for (double m : movingMs_) mean += m;
+    mean /= double(movingMs_.size());
+    movingMs_.clear();
+    if (mean > kMovingBudgetMs && movingReduction_ < scene::kMaxMovingReduction) ++movingReduction_;
+    else if (mean < 0.5 * kMovingBudgetMs && movingReduction_ > scene::kMinMovingReduction) --movingReduction_;
   }
 
   bool screenshot() {
@@ -287,6 +347,7 @@ class Viewer {
     stats_.frames = frameCount_;
     stats_.playback = session_.playbackStats();
     stats_.passes = renderer_.passTimes(true);
+    stats_.peakResidentBytes = peakResidentBytes();
     stats_.totalMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
             .count() /
@@ -314,6 +375,23 @@ class Viewer {
   WrittenFiles written_;
   int fbW_ = 0, fbH_ = 0, frameCount_ = 0;
   bool resetWasDown_ = false, frameWasDown_ = false, flyWasDown_ = false;
+  // What the frame last drawn was drawn from, and whether a later one would show more.
+  struct Drawn {
+    bool valid = false;
+    geo::Camera camera;
+    scene::FrameSettings frame;     // the settings asked for
+    scene::FrameSettings rendered;  // what was drawn (at moving quality: whileMoving's)
+    std::uint64_t generation = 0;
+    bool fast = false;
+    bool final = false;
+  };
+  Drawn drawn_;
+  static constexpr double kSettleSeconds = 0.25;  // still this long: the converged frame
+  static constexpr double kMovingBudgetMs = 1000.0 / 15.0;
+  int movingReduction_ = scene::MovingQuality{}.reduction;
+  std::vector<double> movingMs_;
+  std::chrono::steady_clock::time_point lastMotion_{};
+  bool pathMoving_ = false;
   GLFWmousebuttonfun previousMouseButton_ = nullptr;  // ImGui's
   GLFWcursorposfun previousCursor_ = nullptr;         // ImGui's
   double cursorX_ = 0.0, cursorY_ = 0.0;  // the cursor as the events had it, in order

@@ -2,7 +2,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -17,6 +21,59 @@ std::uint64_t residentBytes() {
   const long page = ::sysconf(_SC_PAGESIZE);
   return resident * std::uint64_t(page > 0 ? page : 4096);
 }
+
+std::uint64_t peakResidentBytes() {
+  std::ifstream in("/proc/self/status");
+  std::string key;
+  while (in >> key) {
+    if (key == "VmHWM:") {
+      std::uint64_t kb = 0;
+      in >> kb;
+      return kb * 1024;
+    }
+    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return 0;
+}
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return std::nan("");
+  std::sort(values.begin(), values.end());
+  const double at = std::clamp(q, 0.0, 1.0) * double(values.size() - 1);
+  const std::size_t i = std::size_t(at);
+  const double f = at - double(i);
+  return i + 1 < values.size() ? values[i] * (1.0 - f) + values[i + 1] * f : values[i];
+}
+
+namespace {
+
+// Percentiles of the frames of one kind (all kinds when @p kind is empty) after the warm-up.
+nlohmann::ordered_json frameSummary(const FrameStats& s, std::optional<FrameStats::FrameKind> kind) {
+  std::vector<double> wall, prepare, draw, swap;
+  double started = 0.0;  // seconds from the first frame's start to this one's
+  for (const auto& f : s.frameTimes) {
+    const bool warmup = started < s.warmupSeconds;
+    started += f.wallMs / 1000.0;
+    if (warmup || (kind && f.kind != *kind)) continue;
+    wall.push_back(f.wallMs);
+    prepare.push_back(f.prepareMs);
+    draw.push_back(f.drawMs);
+    swap.push_back(f.swapMs);
+  }
+  const auto num = [](double v) {
+    return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+  };
+  return {{"frames", wall.size()},
+          {"p50_ms", num(quantile(wall, 0.5))},
+          {"p95_ms", num(quantile(wall, 0.95))},
+          {"p99_ms", num(quantile(wall, 0.99))},
+          {"max_ms", num(quantile(wall, 1.0))},
+          {"prepare_p50_ms", num(quantile(prepare, 0.5))},
+          {"draw_p50_ms", num(quantile(draw, 0.5))},
+          {"swap_p50_ms", num(quantile(swap, 0.5))}};
+}
+
+}  // namespace
 
 Status writeStats(const std::string& path, const FrameStats& s) {
   nlohmann::ordered_json passes = nlohmann::ordered_json::array();
@@ -56,6 +113,27 @@ Status writeStats(const std::string& path, const FrameStats& s) {
                    {"resident_bytes", x.residentBytes},
                    {"gpu_bytes", x.gpuBytes}});
   }
+  if (!s.frameTimes.empty()) {
+    using Kind = FrameStats::FrameKind;
+    auto& f = j["frame_times"];
+    f["warmup_seconds"] = s.warmupSeconds;
+    f["all"] = frameSummary(s, std::nullopt);
+    f["moving"] = frameSummary(s, Kind::Moving);
+    f["converged"] = frameSummary(s, Kind::Converged);
+    f["reused"] = frameSummary(s, Kind::Reused);
+    auto& each = f["each"] = nlohmann::ordered_json::array();
+    for (const auto& x : s.frameTimes)
+      each.push_back({{"kind", x.kind == Kind::Moving ? "moving" : x.kind == Kind::Reused ? "reused" : "converged"},
+                      {"wall_ms", x.wallMs},
+                      {"prepare_ms", x.prepareMs},
+                      {"draw_ms", x.drawMs},
+                      {"swap_ms", x.swapMs},
+                      {"reduction", x.reduction}});
+  }
+  if (s.peakResidentBytes > 0 || s.hostBudgetBytes > 0)
+    j["budget"] = {{"peak_resident_bytes", s.peakResidentBytes},
+                   {"host_budget_bytes", s.hostBudgetBytes},
+                   {"gpu_budget_bytes", s.gpuBudgetBytes}};
   if (s.playback) {
     j["playback"] = {{"first_time", s.playback->firstTime},
                      {"last_time", s.playback->lastTime},

@@ -38,10 +38,32 @@ struct FrameStats {
     std::uint64_t residentBytes = 0, gpuBytes = 0;
   };
   std::vector<MemorySample> memory;
+  /** The viewer's frames one by one: how each was drawn and what it cost. */
+  enum class FrameKind { Moving, Converged, Reused };
+  struct FrameTime {
+    FrameKind kind = FrameKind::Converged;
+    double wallMs = 0.0;     ///< the whole loop iteration: events to the swap's return
+    double prepareMs = 0.0;  ///< CPU before any GL: events, camera, data time, panel
+    double drawMs = 0.0;     ///< the engine's frame and the panel submitted (CPU)
+    double swapMs = 0.0;     ///< the swap (on llvmpipe: waiting for the frame to finish)
+    int reduction = 1;       ///< the volume's reduction in this frame
+  };
+  std::vector<FrameTime> frameTimes;
+  /** The first second's frames are left out of the percentiles (shaders compile, the first
+   * steps load); they are counted in frameTimes. */
+  double warmupSeconds = 1.0;
+  std::uint64_t peakResidentBytes = 0;
+  /** The budgets the viewer states (panel and stats): bytes of host and GPU memory. */
+  std::uint64_t hostBudgetBytes = 0, gpuBudgetBytes = 0;
 };
+
+/** The @p q quantile (0..1) of @p values, linear between order statistics; NaN when empty. */
+double quantile(std::vector<double> values, double q);
 
 /** This process's resident memory (/proc/self/statm), bytes; 0 where it cannot be read. */
 std::uint64_t residentBytes();
+/** The most resident memory this process has had (VmHWM in /proc/self/status), bytes. */
+std::uint64_t peakResidentBytes();
 
 /** Writes @p stats as JSON to @p path atomically. */
 Status writeStats(const std::string& path, const FrameStats& stats);

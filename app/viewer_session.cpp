@@ -81,6 +81,9 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
   // The steps the new time needs; without interpolation, whole steps only.
   const std::optional<volume::VolumeSteps> ready =
       volume::tryStepsAt(*stream_, interpolate_ ? next : std::floor(next), +1);
+  // A step read and prepared may still be on its way to the GPU (stageVolume): a frame shows
+  // what it showed until it is there.
+  renderer.pumpVolume();
   waiting_ = !ready;
   if (waiting_) {
     // Playback holds still rather than skipping a step it has not got.
@@ -88,10 +91,35 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
     if (!playing) time_ = next;  // a slider move: show the step once it arrives
     return;
   }
-  time_ = next;
   const auto& p0 = ready->current;
   const auto& p1 = ready->next;
   const double fraction = ready->fraction;
+  const bool sameGrid = shown_ && frame.placement.nx == p0->nx() &&
+                        frame.placement.ny == p0->ny() && frame.placement.nz == p0->nz();
+  if (sameGrid && !resetTfOnNext_ && !formatDirty_ &&
+      (p0 != shown_ || p1 != shownNext_ || std::abs(fraction - shownFraction_) > 1e-9)) {
+    // The same grid: staged, so a new step never stalls the frame.
+    if (!renderer.stageVolume(*ready, format_, frame.placement.extent.isGlobal())) {
+      waiting_ = true;
+      if (playing) ++waits_;
+      if (!playing) time_ = next;
+      return;
+    }
+    time_ = next;
+    const bool newStep = p0 != shown_;
+    shown_ = p0;
+    shownNext_ = p1;
+    shownFraction_ = fraction;
+    if (newStep) histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
+    if (tfDirty_) applyTransfer(renderer);
+    // Playing: the step after the pair shown goes to the GPU ahead, so the next pair is
+    // shown without a frame's wait.
+    if (playing && interpolate_)
+      renderer.prefetchVolume(stream_->peek((std::size_t(std::floor(time_)) + 2) % steps), format_,
+                              frame.placement.extent.isGlobal());
+    return;
+  }
+  time_ = next;
   if (p0 != shown_ || p1 != shownNext_ || std::abs(fraction - shownFraction_) > 1e-9 || formatDirty_) {
     const bool firstOfVariable = resetTfOnNext_;
     if (resetTfOnNext_) {
@@ -108,12 +136,14 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
         frame.placement.nz != p0->nz())
       frame.placement = volume::placementFor(stream_->dataset(), std::nullopt, stream_->caps());
     renderer.setVolume(*ready, format_, frame.placement.extent.isGlobal());
+    renderer.reserveVolumeSpare();  // playback's next step is filled into it
+    const bool newStep = p0 != shown_;  // (a new blend fraction shows the same histogram)
     shown_ = p0;
     shownNext_ = p1;
     shownFraction_ = fraction;
     formatDirty_ = false;
     if (firstOfVariable || !hasTf_) tfDirty_ = true;
-    histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
+    if (newStep) histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
   }
   if (tfDirty_) applyTransfer(renderer);
 }
@@ -423,7 +453,9 @@ void ViewerSession::panelRendering(scene::FrameSettings& frame) {
           geo::surfaceNormal(geo::radians(double(sunLonLat_[0])), geo::radians(double(sunLonLat_[1])));
     }
   }
-  ImGui::Checkbox("Half resolution while moving", &coarseWhileMoving);
+  ImGui::Checkbox("Fast while moving", &fastWhileMoving);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("While the camera moves or time plays, the volume is drawn at reduced\nresolution against the sharp globe; the full picture follows when it stops.");
   float sse = float(frame.terrain.maxScreenErrorPx);
   if (ImGui::SliderFloat("Terrain error", &sse, 0.5f, 16.0f, "%.1f px", ImGuiSliderFlags_Logarithmic))
     frame.terrain.maxScreenErrorPx = double(sse);
@@ -457,7 +489,8 @@ void ViewerSession::panelStats(scene::Renderer& renderer, const gl::GlInfo& gl) 
 }
 
 void ViewerSession::afterRender(scene::Renderer& renderer, const geo::Camera& camera,
-                                const scene::FrameSettings& frame) {
+                                const scene::FrameSettings& still,
+                                const scene::FrameSettings& drawn) {
   if (measureSamples_) {
     samplesPerPixel_ = renderer.volumeSampleStats().meanSamples;
     measureSamples_ = false;
@@ -469,13 +502,14 @@ void ViewerSession::afterRender(scene::Renderer& renderer, const geo::Camera& ca
   // with every terrain tile, then the window's frame is drawn as it was).
   const int w = shotSize_[0] > 0 ? std::min(shotSize_[0], 16384) : camera.widthPx();
   const int h = shotSize_[1] > 0 ? std::min(shotSize_[1], 16384) : camera.heightPx();
-  scene::FrameSettings full = frame;
+  scene::FrameSettings full = still;  // at full quality whatever the window's frame was
   full.waitForTiles = true;
   const geo::Camera sized = camera.resized(w, h);
-  const Status drawn = renderer.render(sized, full);
-  auto s = drawn ? io::writePng(name, renderer.readOutput()) : Status(drawn.error());
+  const Status shot = renderer.render(sized, full);
+  auto s = shot ? io::writePng(name, renderer.readOutput()) : Status(shot.error());
   message_ = s ? fmt::format("saved {} ({}x{})", name, w, h) : s.error().message;
-  if (w != camera.widthPx() || h != camera.heightPx()) (void)renderer.render(camera, frame);
+  if (w != camera.widthPx() || h != camera.heightPx() || !(full == drawn))
+    (void)renderer.render(camera, drawn);
 }
 
 FrameStats::Playback ViewerSession::playbackStats() const {

@@ -30,7 +30,7 @@ class ViewerSession {
                  CameraController& control, const geo::Camera& camera, const gl::GlInfo& gl);
   /** Work that needs the finished frame (screenshot, samples per pixel). */
   void afterRender(scene::Renderer& renderer, const geo::Camera& camera,
-                   const scene::FrameSettings& frame);
+                   const scene::FrameSettings& still, const scene::FrameSettings& drawn);
   /** The whole view, for a state file. */
   ViewState state(const geo::LookAt& lookAt, const scene::FrameSettings& frame) const;
 
@@ -50,8 +50,8 @@ class ViewerSession {
   /** A click at window pixel (@p x, @p y): the ground point under it becomes the section's
    * next point (where the ray meets the sphere; a click on the sky picks nothing). */
   void pick(const geo::Camera& camera, double x, double y);
-  /** Draw at half resolution while the camera moves. */
-  bool coarseWhileMoving = true;
+  /** While the camera moves or time plays, frames at moving quality (scene/moving.hpp). */
+  bool fastWhileMoving = true;
 
  private:
   void applyTransfer(scene::Renderer& renderer);

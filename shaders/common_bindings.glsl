@@ -30,6 +30,7 @@
 #define ATMO_PRESENT_COLOR 0
 #define ATMO_PRESENT_VOLUME 2
 #define ATMO_PRESENT_VOLUME_STATS 3
+#define ATMO_PRESENT_POSITION 4  // UPSAMPLE: the G-buffer's positions, for the depth test
 
 // The label pass (overlay_labels.*).
 #define ATMO_LABELS_ATLAS 0

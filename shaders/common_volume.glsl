@@ -47,6 +47,7 @@ layout(std140, binding = ATMO_BLOCK_VOLUME) uniform VolumeBlock {
     vec4 uIsoColor[4];      // ISO: linear RGB, opacity
     int uIsoCount;          // ISO: surfaces in use
     int uShowVolume;        // ISO: 0 = the surfaces alone, no transfer function
+    vec2 uSurfaceScale;     // G-buffer pixels per march pixel (1: the march at full resolution)
     vec4 uOriginAngles;     // the mesh origin's normalised (u, v), and sin φ0, cos φ0
 };
 

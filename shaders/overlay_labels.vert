@@ -26,7 +26,12 @@ void main() {
     vUv = aUv;
     vColor = aColor;
     // Under the storm a mark is covered in proportion to the opacity in front of it.
-    if (uHasVolume != 0) vColor.a *= 1.0 - texelFetch(uVolume, ivec2(aAnchorPixel), 0).a;
+    // (The volume may have been cast at reduced resolution: its pixel holding the anchor.)
+    if (uHasVolume != 0) {
+        vec2 size = vec2(textureSize(uVolume, 0));
+        ivec2 at = size == uViewport ? ivec2(aAnchorPixel) : ivec2(aAnchorPixel * size / uViewport);
+        vColor.a *= 1.0 - texelFetch(uVolume, at, 0).a;
+    }
     vKind = aKind;
     gl_Position = hidden ? vec4(2.0, 2.0, 2.0, 1.0)
                          : vec4(aPixel / uViewport * 2.0 - 1.0, 0.0, 1.0);

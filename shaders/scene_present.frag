@@ -4,7 +4,8 @@
 // encoding (exact: the target's own encoding, on llvmpipe, rounds ~2 % of the bytes the other
 // way from the reference's).
 // VOLUME: the ray caster's image is composited (drawn only over the ray caster's footprint;
-// elsewhere it is empty). MARKER: the target's ring.
+// elsewhere it is empty). UPSAMPLE (with VOLUME): that image was cast at reduced resolution
+// and is upsampled against the G-buffer's depths. MARKER: the target's ring.
 // Sky, where nothing is over it, is written as the exact code uSkySrgb, as the renderer's clear
 // writes it outside the rectangle that can hold more than sky.
 #include "common_color.glsl"
@@ -19,15 +20,70 @@ uniform vec2 uMarkerPx;  // window pixels, origin bottom-left
 
 out vec4 outColor;
 
+#ifdef UPSAMPLE
+layout(binding = ATMO_PRESENT_POSITION) uniform sampler2D uPosition;  // G-buffer (w = 1 on surfaces)
+uniform vec2 uVolumeSize;  // the volume image's pixels
+uniform vec2 uFrameSize;   // this image's pixels
+
+// How far the ray of pixel p runs before the G-buffer stops it (the sky: never).
+float surfaceDistance(ivec2 p) {
+    vec4 s = texelFetch(uPosition, p, 0);
+    return s.w != 0.0 ? length(s.xyz) : 1.0e30;
+}
+
+// The volume at pixel px from the reduced image: bilinear among the four nearest reduced
+// pixels, each weighted down as the surface its ray stopped at (the G-buffer pixel holding its
+// centre, as volume_raycast.frag takes it) lies farther, relatively, from px's own: a Gaussian
+// of σ = 2 % in distance, so that across a silhouette (a ridge against the sea, the limb
+// against the sky) the volume does not bleed from one side to the other, while on a smooth
+// surface the weights stay bilinear. Where no neighbour is within a few σ, the nearest in
+// distance stands in alone. `crossed`: that ray composited the translucent globe.
+vec4 upsampledVolume(ivec2 px, out float crossed) {
+    vec2 scale = uFrameSize / uVolumeSize;
+    vec2 pos = (vec2(px) + 0.5) / scale - 0.5;
+    ivec2 base = ivec2(floor(pos));
+    vec2 f = pos - vec2(base);
+    float own = surfaceDistance(px);
+    vec4 sum = vec4(0.0);
+    float weights = 0.0, bestGap = 3.0e38;
+    vec4 best = vec4(0.0);
+    crossed = 0.0;
+    for (int j = 0; j < 2; ++j) {
+        for (int i = 0; i < 2; ++i) {
+            ivec2 q = clamp(base + ivec2(i, j), ivec2(0), ivec2(uVolumeSize) - 1);
+            float d = surfaceDistance(ivec2((vec2(q) + 0.5) * scale));
+            float gap = abs(d - own) / min(d, own);
+            float w = (i == 0 ? 1.0 - f.x : f.x) * (j == 0 ? 1.0 - f.y : f.y) *
+                      exp(-0.5 * (gap / 0.02) * (gap / 0.02));
+            vec4 v = texelFetch(uVolume, q, 0);
+            sum += w * v;
+            weights += w;
+            if (gap < bestGap) {
+                bestGap = gap;
+                best = v;
+                crossed = texelFetch(uVolumeStats, q, 0).y;
+            }
+        }
+    }
+    return weights > 1e-4 ? sum / weights : best;
+}
+#endif
+
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
     vec4 surface = texelFetch(uColor, px, 0);
     vec3 color = mix(uSky, surface.rgb, surface.a * uGlobeAlpha);
     bool sky = surface.a * uGlobeAlpha == 0.0;
 #ifdef VOLUME
+#ifdef UPSAMPLE
+    float crossed;
+    vec4 v = upsampledVolume(px, crossed);
+#else
     vec4 v = texelFetch(uVolume, px, 0);
+    float crossed = texelFetch(uVolumeStats, px, 0).y;
+#endif
     // A translucent globe was composited inside the ray where the ray crossed it.
-    vec3 behind = texelFetch(uVolumeStats, px, 0).y > 0.5 ? uSky : color;
+    vec3 behind = crossed > 0.5 ? uSky : color;
     color = v.rgb + (1.0 - v.a) * behind;
     sky = sky && v == vec4(0.0);
 #endif

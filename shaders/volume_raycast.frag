@@ -915,7 +915,9 @@ void main() {
     float perAxis = uNear / dot(d, uCamForward);
     float tEnter = (uInside != 0 || entryDepth <= 0.0) ? 0.0 : perAxis / entryDepth;
     float tExit = perAxis / exitDepth;
-    vec4 surface = texelFetch(uSurface, px, 0);
+    // The G-buffer pixel holding this ray's centre (the march may run at reduced resolution).
+    ivec2 spx = ivec2(gl_FragCoord.xy * uSurfaceScale);
+    vec4 surface = texelFetch(uSurface, spx, 0);
     float tSurface = surface.w != 0.0 ? length(surface.xyz) : 3.0e38;
     vec4 acc = vec4(0.0);
     int samples = 0;
@@ -932,7 +934,7 @@ void main() {
     // front of the surface, the surface, the ray behind it.
     if (tExit <= tEnter) NO_VOLUME;
     float full = tExit - tEnter;
-    vec4 ground = vec4(texelFetch(uSurfaceColor, px, 0).rgb * uSurfaceAlpha, uSurfaceAlpha);
+    vec4 ground = vec4(texelFetch(uSurfaceColor, spx, 0).rgb * uSurfaceAlpha, uSurfaceAlpha);
     float cut = clamp(tSurface, tEnter, tExit);
     if (cut > tEnter) samples = march(d, tEnter, cut, (cut - tEnter) / full, acc);
     if (tSurface < tExit) {

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "atmoglobe/volume/ray_cast_settings.hpp"
+
 namespace atmo::bench {
 
 namespace {
@@ -28,6 +30,7 @@ constexpr Switch kSwitches[] = {
 }  // namespace
 
 std::string Configuration::label() const {
+  if (moving) return "moving";
   if (cartesian) return fmt::format("cartesian/{}", setting);
   if (method == volume::Method::Paper) return fmt::format("paper/{}", int(setting));
   std::string out = fmt::format("adaptive/{}", setting);
@@ -35,16 +38,19 @@ std::string Configuration::label() const {
   for (const Switch& s : kSwitches)
     if (this->*s.member != s.byDefault) out += std::string("/") + s.label;
   if (iso) out += isoOnly ? "/iso-only" : "/iso";
+  if (reduction > 1) out += fmt::format("/r{}", reduction);
   return out;
 }
 
 std::string Configuration::methodColumn() const {
+  if (moving) return "moving";
   if (cartesian) return "cartesian";
   if (method == volume::Method::Paper) return "paper";
   std::string out = "adaptive";
   for (const Switch& s : kSwitches)
     if (this->*s.member != s.byDefault) out += s.column;
   if (iso) out += isoOnly ? "-isoonly" : "-iso";
+  if (reduction > 1) out += "-reduced";
   return out;
 }
 
@@ -66,11 +72,17 @@ volume::RayCastSettings Configuration::rayCast(const std::vector<volume::IsoSurf
 }
 
 Result<Configuration> parseConfiguration(const std::string& label) {
+  if (label == "moving") {
+    Configuration c;
+    c.moving = true;
+    c.reduction = volume::MovingQuality{}.reduction;
+    return c;
+  }
   const std::vector<std::string> parts = splitList(label, '/');
   const auto bad = [&](const std::string& why) {
     return makeError(fmt::format("configuration '{}': {} (expected paper/N, "
                                  "adaptive/STEP[/r16f|/r8][/no-skip][/no-preint][/whole-mesh]"
-                                 "[/no-early-stop][/half][/no-faces][/iso|/iso-only] or cartesian/SCALE)",
+                                 "[/no-early-stop][/half][/no-faces][/iso|/iso-only][/rN], cartesian/SCALE or moving)",
                                  label, why));
   };
   if (parts.size() < 2) return bad("no setting");
@@ -110,6 +122,14 @@ Result<Configuration> parseConfiguration(const std::string& label) {
     if ((parts[i] == "iso" || parts[i] == "iso-only") && !c.iso) {
       c.iso = true;
       c.isoOnly = parts[i] == "iso-only";
+      continue;
+    }
+    if (parts[i].size() >= 2 && parts[i][0] == 'r' && parts[i] != "r8" && parts[i] != "r16f" &&
+        parts[i] != "r32f") {
+      const auto r = parseNumber(parts[i].substr(1));
+      if (!r || *r != std::floor(*r) || *r < 2 || *r > volume::kReductionLimits.max)
+        return bad(fmt::format("reduction '{}' is not r2..r{}", parts[i], volume::kReductionLimits.max));
+      c.reduction = int(*r);
       continue;
     }
     auto f = volume::parseTextureFormat(parts[i]);

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/scene/moving.hpp"
 #include "atmoglobe/volume/cartesian.hpp"
 
 namespace atmo::bench {
@@ -204,6 +205,8 @@ class Run {
     frame.exaggeration = k;
     frame.placement = workload_->volume->placement;
     frame.rayCast = c.rayCast(workload_->iso);
+    frame.volumeReduction = c.reduction;
+    if (c.moving) frame = scene::whileMoving(frame, {c.reduction});
     if (c.cartesian) frame.cartesian = baseline.value()->volume.box;
     const int w = protocol_.widthPx, h = protocol_.heightPx;
     const geo::Camera drawn =

@@ -129,6 +129,12 @@ std::shared_ptr<const void> StepCacheBase::tryGetItem(std::size_t step) {
   return nullptr;
 }
 
+std::shared_ptr<const void> StepCacheBase::peekItem(std::size_t step) const {
+  std::lock_guard lock(mutex_);
+  auto it = held_.find(step);
+  return it != held_.end() ? it->second.item : nullptr;
+}
+
 Result<std::shared_ptr<const void>> StepCacheBase::getItem(std::size_t step) {
   std::unique_lock lock(mutex_);
   queueLocked(step, true);

@@ -39,6 +39,13 @@ CameraBlockData CameraBlockData::of(const geo::Camera& camera) {
   return d;
 }
 
+CameraBlockData CameraBlockData::of(const geo::Camera& camera, int widthPx, int heightPx) {
+  CameraBlockData d = of(camera);
+  d.pixelAngle *= float(camera.heightPx()) / float(heightPx);
+  d.viewportPx = glm::vec2(float(widthPx), float(heightPx));
+  return d;
+}
+
 CameraBlock CameraBlock::create() {
   CameraBlock b;
   b.buffer_ = gl::Buffer::create(sizeof(CameraBlockData), nullptr, true);
@@ -47,6 +54,11 @@ CameraBlock CameraBlock::create() {
 
 void CameraBlock::update(const geo::Camera& camera) {
   const CameraBlockData d = CameraBlockData::of(camera);
+  buffer_.update(0, sizeof(d), &d);
+}
+
+void CameraBlock::update(const geo::Camera& camera, int widthPx, int heightPx) {
+  const CameraBlockData d = CameraBlockData::of(camera, widthPx, heightPx);
   buffer_.update(0, sizeof(d), &d);
 }
 

@@ -10,6 +10,10 @@
 
 namespace atmo::globe {
 
+namespace {
+constexpr float kAnisotropy = 16.0f;
+}  // namespace
+
 Result<TerrainPass> TerrainPass::create(const gl::ShaderLibrary& shaders) {
   auto program = shaders.graphics("globe_terrain.vert", "globe_terrain.frag");
   if (!program) return program.error();
@@ -28,7 +32,7 @@ void TerrainPass::setImagery(const io::Image& image) {
   imagery_.setFilter(gl::Filter::LinearMipmapLinear, gl::Filter::Linear);
   imagery_.setWrapS(gl::Wrap::Repeat);
   // Oblique views look along the surface; isotropic mipmaps would blur them to the coarse level.
-  imagery_.setAnisotropy(16.0f);
+  anisotropy_ = imagery_.setAnisotropy(kAnisotropy);
 }
 
 TerrainDrawStats TerrainPass::draw(gl::Device& device, const geo::Camera& camera,
@@ -55,7 +59,11 @@ TerrainDrawStats TerrainPass::draw(gl::Device& device, const geo::Camera& camera
   program_.set("uHasImagery", style.imagery && hasImagery() ? 1 : 0);
   program_.set("uShade", style.shade ? 1 : 0);
   program_.set("uLightDir", glm::vec3(style.lightDirection));
-  if (hasImagery()) imagery_.bind(ATMO_TERRAIN_IMAGERY);
+  if (hasImagery()) {
+    const float wanted = style.anisotropic ? kAnisotropy : 1.0f;
+    if (wanted != anisotropy_) anisotropy_ = imagery_.setAnisotropy(wanted);
+    imagery_.bind(ATMO_TERRAIN_IMAGERY);
+  }
   for (const auto& mesh : meshes) {
     auto [it, added] = gpu_.try_emplace(mesh->key);
     GpuTile& g = it->second;

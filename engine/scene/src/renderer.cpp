@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 
 #include <glm/geometric.hpp>
 
@@ -11,11 +12,14 @@
 
 namespace atmo::scene {
 
+static_assert(std::equality_comparable<FrameSettings>, "every FrameSettings member compares");
+
 namespace {
 
 // The present pass's variants (scene_present.frag's #defines).
 constexpr unsigned kPresentVolume = 1u << 0;
 constexpr unsigned kPresentMarker = 1u << 1;
+constexpr unsigned kPresentUpsample = 1u << 2;  // with kPresentVolume
 // The marker's ring (radius 7 px) and halo reach 10.5 px from the target (scene_present.frag).
 constexpr double kMarkerReachPx = 11.0;
 
@@ -44,10 +48,12 @@ Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
   auto rayCaster = volume::RayCaster::create(shaders);
   if (!rayCaster) return rayCaster.error();
   r->rayCaster_ = std::move(rayCaster.value());
-  for (unsigned variant = 0; variant < 4; ++variant) {
+  for (unsigned variant = 0; variant < 8; ++variant) {
+    if ((variant & kPresentUpsample) && !(variant & kPresentVolume)) continue;
     std::vector<std::string> defines;
     if (variant & kPresentVolume) defines.push_back("VOLUME");
     if (variant & kPresentMarker) defines.push_back("MARKER");
+    if (variant & kPresentUpsample) defines.push_back("UPSAMPLE");
     auto present = shaders.graphics("scene_fullscreen.vert", "scene_present.frag", defines);
     if (!present) return present.error();
     r->present_.emplace(variant, std::move(present.value()));
@@ -87,6 +93,8 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   const GlobeDrawn globe = drawGlobe(camera, settings);
   if (!globe.slice) return globe.slice;
   volumeDrawn_ = settings.layers.has(Layer::Volume) && volume_ && tf_;
+  reduction_ = settings.cartesian ? 1 : settings.volumeReduction;
+  preintegratedDrawn_ = true;
   if (volumeDrawn_) {
     rayCaster_.setPlacement(settings.placement);
     // The skip flags follow the surfaces' values (a brick holding one is not empty), not
@@ -102,8 +110,10 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
             ? rayCaster_.renderCartesian(device_, timer_, camera, cameraBlock_, gbuffer_,
                                          volumeTexture_, *settings.cartesian, rayCast)
             : rayCaster_.render(device_, timer_, camera, cameraBlock_, gbuffer_, volumeTexture_,
-                                rayCast, settings.exaggeration);
+                                rayCast, settings.exaggeration, reduction_);
     if (!s) return s;
+    preintegratedDrawn_ = !(rayCast.method == volume::Method::Adaptive && rayCast.preintegrated) ||
+                          rayCaster_.preintegrationReady();
   }
   timer_.beginPass("present");
   present(camera, settings, globe);
@@ -135,6 +145,7 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
     style.heights = settings.layers.has(Layer::Terrain);
     style.imagery = settings.layers.has(Layer::Imagery);
     style.lightDirection = light;
+    style.anisotropic = settings.anisotropicImagery;
     terrainStats_ = terrain_->draw(device_, camera, cameraBlock_, *tiles_, settings.exaggeration,
                                    settings.terrain, style, settings.waitForTiles);
   } else if (settings.layers.has(Layer::Globe) || comparison) {
@@ -180,9 +191,11 @@ void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,
   const bool comparison = settings.comparisonScene();
   outputFramebuffer_.bind(width_, height_);
   gbuffer_.color().bind(ATMO_PRESENT_COLOR);
+  const bool upsample = volumeDrawn_ && reduction_ > 1;
   if (volumeDrawn_) {
     rayCaster_.output().bind(ATMO_PRESENT_VOLUME);
     rayCaster_.statistics().bind(ATMO_PRESENT_VOLUME_STATS);
+    if (upsample) gbuffer_.position().bind(ATMO_PRESENT_POSITION);
   }
   // The marker is drawn where the target projects, if the camera sees that side of the globe.
   const glm::dvec3 target = camera.targetMeters();
@@ -199,8 +212,13 @@ void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,
     gl::PipelineState state;
     state.scissor = rect;
     device_.state().apply(state);
-    gl::Program& p = present_.at(variant | (marker ? kPresentMarker : 0u));
+    const bool up = upsample && (variant & kPresentVolume);
+    gl::Program& p = present_.at(variant | (marker ? kPresentMarker : 0u) | (up ? kPresentUpsample : 0u));
     p.use();
+    if (up) {
+      p.set("uVolumeSize", glm::vec2(float(rayCaster_.width()), float(rayCaster_.height())));
+      p.set("uFrameSize", glm::vec2(float(width_), float(height_)));
+    }
     p.set("uSkySrgb", skySrgb);
     p.set("uSky", comparison ? glm::vec3(0.0f)
                              : glm::vec3(kSkyLinear[0], kSkyLinear[1], kSkyLinear[2]));
@@ -223,7 +241,7 @@ void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,
     const double r = kMarkerReachPx;
     content = gl::unite(content, gl::scissorAround(x - r, y - r, x + r, y + r, width_, height_));
   }
-  const gl::Scissor footprint = volumeDrawn_ ? rayCaster_.footprint() : gl::Scissor{};
+  const gl::Scissor footprint = volumeDrawn_ ? rayCaster_.frameFootprint() : gl::Scissor{};
   presentRect_ = gl::unite(content, footprint);
   if (!(presentRect_ == whole)) {
     device_.state().apply({});
@@ -245,12 +263,41 @@ void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,
 
 void Renderer::setVolume(const volume::VolumeSteps& steps, volume::TextureFormat format,
                          bool wrapLongitude) {
+  ++generation_;
+  // The same steps at another blend fraction skip the same bricks.
+  const bool sameSteps = volume_ && volume_->current == steps.current && volume_->next == steps.next;
   volume_ = steps;
   volumeTexture_.upload(*volume_, format, wrapLongitude);
-  if (tf_) volumeTexture_.updateSkipping(*volume_, *tf_, skippingIso_);
+  if (tf_ && !sameSteps) volumeTexture_.updateSkipping(*volume_, *tf_, skippingIso_);
+}
+
+bool Renderer::stageVolume(const volume::VolumeSteps& steps, volume::TextureFormat format,
+                           bool wrapLongitude) {
+  if (!volume_) {
+    setVolume(steps, format, wrapLongitude);
+    return true;
+  }
+  if (!volumeTexture_.stage(steps, format, wrapLongitude)) return false;
+  volumeShown();
+  return true;
+}
+
+bool Renderer::pumpVolume() {
+  if (!volumeTexture_.pump()) return false;
+  volumeShown();
+  return true;
+}
+
+void Renderer::volumeShown() {
+  ++generation_;
+  const volume::VolumeSteps& shown = volumeTexture_.shown();
+  const bool sameSteps = volume_ && volume_->current == shown.current && volume_->next == shown.next;
+  volume_ = shown;
+  if (tf_ && !sameSteps) volumeTexture_.updateSkipping(*volume_, *tf_, skippingIso_);
 }
 
 void Renderer::setTerrain(std::shared_ptr<const globe::TerrainModel> model) {
+  ++generation_;
   tiles_.reset();
   terrainModel_ = model;
   if (model) tiles_ = std::make_unique<globe::TileCache>(std::move(model));
@@ -259,6 +306,7 @@ void Renderer::setTerrain(std::shared_ptr<const globe::TerrainModel> model) {
 }
 
 bool Renderer::loadLabelFont(const std::string& path) {
+  ++generation_;
   if (path == fontPath_ && labels_->hasFont()) return true;  // baked already
   fontPath_ = path;
   auto labels = globe::LabelPass::create(gl::ShaderLibrary(shaders_), path);
@@ -268,6 +316,7 @@ bool Renderer::loadLabelFont(const std::string& path) {
 }
 
 void Renderer::setMarks(Overlay overlay, std::vector<OverlayMark> marks) {
+  ++generation_;
   marks_[overlay] = std::move(marks);
 }
 
@@ -320,6 +369,7 @@ std::vector<globe::Mark> Renderer::frameMarks(const geo::Camera& camera,
 }
 
 void Renderer::setOverlay(Overlay overlay, std::vector<OverlayLevel> levels) {
+  ++generation_;
   OverlayData& d = overlays_[overlay];
   d.levels = std::move(levels);
   d.built.reset();
@@ -375,9 +425,13 @@ Renderer::OverlayReach Renderer::drawOverlays(const geo::Camera& camera,
   return reach;
 }
 
-void Renderer::setImagery(const io::Image& image) { terrain_->setImagery(image); }
+void Renderer::setImagery(const io::Image& image) {
+  ++generation_;
+  terrain_->setImagery(image);
+}
 
 void Renderer::setTransferFunction(const volume::TransferFunction& tf, bool wait) {
+  ++generation_;
   tf_ = tf;
   rayCaster_.setTransferFunction(tf, wait);
   if (volume_) volumeTexture_.updateSkipping(*volume_, tf, skippingIso_);
@@ -397,6 +451,10 @@ VolumeSampleStats Renderer::volumeSampleStats() const {
   }
   s.meanSamples = s.coveredPixels > 0 ? total / double(s.coveredPixels) : 0.0;
   return s;
+}
+
+bool Renderer::lastFrameFinal() const {
+  return terrainStats_.tilesPending == 0 && preintegratedDrawn_;
 }
 
 io::Image Renderer::readOutput() const { return outputFramebuffer_.readRgba8(0, width_, height_); }

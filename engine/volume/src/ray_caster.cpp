@@ -106,6 +106,7 @@ Result<RayCaster> RayCaster::create(const gl::ShaderLibrary& shaders) {
   r.cartesian_ = std::move(cartesian.value());
   r.bounds_ = std::move(bounds.value());
   r.volumeBlock_ = gl::Buffer::create(sizeof(VolumeBlockData), nullptr, true);
+  r.reducedCameraBlock_ = frame::CameraBlock::create();
   r.transfer_ = gl::Texture::create1D(gl::Format::RGBA32F, TransferFunction::kEntries);
   r.preint_ = gl::Texture::create2D(gl::Format::RGBA32F, TransferFunction::kEntries,
                                     TransferFunction::kEntries);
@@ -295,8 +296,16 @@ gl::Scissor RayCaster::drawEntryExit(gl::Device& device, const geo::Camera& came
                                      const frame::CameraBlock& cameraBlock, const MeshBuffers& drawn) {
   const int indexCount = int(drawn.mesh.indices.size());
   // Every target is zero outside the mesh's footprint. Only what the last frame's footprint
-  // and this one's cover can differ from that, so only that is cleared.
-  const gl::Scissor footprint = meshFootprint(drawn.mesh, camera);
+  // and this one's cover can differ from that, so only that is cleared. At reduced resolution
+  // the frame's footprint is scaled to the targets, a pixel wider for the rounding.
+  frameFootprint_ = meshFootprint(drawn.mesh, camera);
+  gl::Scissor footprint = frameFootprint_;
+  if (width_ != camera.widthPx() || height_ != camera.heightPx()) {
+    const double sx = double(width_) / camera.widthPx(), sy = double(height_) / camera.heightPx();
+    footprint = gl::scissorAround(footprint.x * sx - 1.0, footprint.y * sy - 1.0,
+                                  (footprint.x + footprint.width) * sx + 1.0,
+                                  (footprint.y + footprint.height) * sy + 1.0, width_, height_);
+  }
   const gl::Scissor cleared = gl::unite(footprint, lastFootprint_);
   lastFootprint_ = footprint;
   bounds_.use();
@@ -328,6 +337,9 @@ void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeTexture
                                   const RayCastSettings& settings, double k) {
   const VolumePlacement& p = placement_;
   VolumeBlockData b{};
+  if (width_ > 0 && height_ > 0)
+    b.surfaceScale = glm::vec2(float(camera.widthPx()) / float(width_),
+                               float(camera.heightPx()) / float(height_));
   // The local frame at the mesh origin: rows east, north, up (scene → local).
   const glm::dvec3 origin = full_.mesh.originMeters;
   const geo::Cartographic oc = geo::toCartographic(origin, k);
@@ -411,15 +423,21 @@ void RayCaster::bindMarchTextures(const frame::GBuffer& gbuffer, const VolumeTex
 Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
                          const frame::CameraBlock& cameraBlock, const frame::GBuffer& gbuffer,
                          const VolumeTexture& texture, const RayCastSettings& settings,
-                         double exaggeration) {
+                         double exaggeration, int reduction) {
   if (!hasPlacement_ || texture.empty()) return makeError("ray caster: no volume to draw");
-  if (auto s = resize(camera.widthPx(), camera.heightPx()); !s) return s;
+  if (reduction < 1 || reduction > kMaxReduction)
+    return makeError(fmt::format("ray caster: reduction {} is outside 1..{}", reduction, kMaxReduction));
+  // At reduction r the march runs on ⌈w/r⌉ × ⌈h/r⌉ pixels over the same frustum.
+  const int w = camera.widthPx(), h = camera.heightPx();
+  if (auto s = resize((w + reduction - 1) / reduction, (h + reduction - 1) / reduction); !s) return s;
+  const frame::CameraBlock& block = reduction == 1 ? cameraBlock : reducedCameraBlock_;
+  if (reduction > 1) reducedCameraBlock_.update(camera, width_, height_);
   buildMeshes(exaggeration);
   drawnVisible_ = boundVisible(texture, settings);
 
   timer.beginPass("entry_exit");
   const gl::Scissor footprint =
-      drawEntryExit(device, camera, cameraBlock, drawnVisible_ ? visible_ : full_);
+      drawEntryExit(device, camera, block, drawnVisible_ ? visible_ : full_);
   timer.endPass();
 
   collectPreintegration();
@@ -445,7 +463,7 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   march.scissor = footprint;
   device.state().apply(march);
   program.value()->use();
-  cameraBlock.bind();
+  block.bind();
   uploadVolumeBlock(camera, texture, settings, exaggeration);
   bindMarchTextures(gbuffer, texture, preintegrated);
   device.drawFullscreenTriangle();

@@ -33,7 +33,8 @@ struct VolumeBlockData {
   std::int32_t samples, earlyStop, normalized, padding;
   glm::vec4 iso[4];       // x: the iso value (data units)
   glm::vec4 isoColor[4];  // linear RGB, opacity
-  std::int32_t isoCount, showVolume, padding2[2];
+  std::int32_t isoCount, showVolume;
+  glm::vec2 surfaceScale;  // G-buffer pixels per march pixel
   glm::vec4 originAngles;  // the mesh origin's (u, v) and sin, cos of its latitude
 };
 
@@ -49,6 +50,7 @@ static_assert(offsetof(VolumeBlockData, samples) == 208);
 static_assert(offsetof(VolumeBlockData, iso) == 224);
 static_assert(offsetof(VolumeBlockData, isoColor) == 288);
 static_assert(offsetof(VolumeBlockData, isoCount) == 352);
+static_assert(offsetof(VolumeBlockData, surfaceScale) == 360);
 static_assert(offsetof(VolumeBlockData, originAngles) == 368);
 static_assert(sizeof(VolumeBlockData) == 384);
 

@@ -36,6 +36,12 @@ struct Configuration {
   bool faceStops = true;       ///< adaptive: stop at levels and faces (off: /no-faces)
   bool iso = false;            ///< adaptive: the workload's isosurfaces too (/iso)
   bool isoOnly = false;        ///< adaptive: the isosurfaces without the volume (/iso-only)
+  /** @brief The volume cast on 1/reduction of the width and height and upsampled against the
+   * G-buffer (/rN; FrameSettings::volumeReduction). */
+  int reduction = 1;
+  /** @brief The viewer's frame while the camera moves: the default adaptive/0.5 drawn through
+   * scene::whileMoving at MovingQuality's defaults (label `moving`). */
+  bool moving = false;
 
   /** @brief The label (parseConfiguration's input). */
   std::string label() const;

@@ -73,6 +73,7 @@ class StepCacheBase {
 
  protected:
   std::shared_ptr<const void> tryGetItem(std::size_t step);
+  std::shared_ptr<const void> peekItem(std::size_t step) const;
   Result<std::shared_ptr<const void>> getItem(std::size_t step);
 
  private:
@@ -115,6 +116,11 @@ class StepCache : public StepCacheBase {
   /** @brief The step if loaded (never waits); otherwise queues it first and returns null. */
   std::shared_ptr<const T> tryGet(std::size_t step) {
     return std::static_pointer_cast<const T>(tryGetItem(step));
+  }
+  /** @brief The step if loaded; never queues it, not counted in stats() (the viewer's look
+   * ahead to what playback shows next). */
+  std::shared_ptr<const T> peek(std::size_t step) const {
+    return std::static_pointer_cast<const T>(peekItem(step));
   }
   /** @brief Waits for the step (for headless rendering); the error is the loader's. */
   Result<std::shared_ptr<const T>> get(std::size_t step) {

@@ -29,6 +29,9 @@ struct CameraBlockData {
   glm::vec2 padding{0.0f};
 
   static CameraBlockData of(const geo::Camera& camera);
+  /** @brief The camera's frustum drawn into a viewport of @p widthPx × @p heightPx (a pass at
+   * reduced resolution: the same rays, fewer of them; pixelAngle per pass pixel). */
+  static CameraBlockData of(const geo::Camera& camera, int widthPx, int heightPx);
 };
 
 /** @brief The uniform buffer holding the frame's CameraBlockData. */
@@ -37,6 +40,8 @@ class CameraBlock {
   static CameraBlock create();
   /** @brief Uploads @p camera's values (call once per frame, before the passes). */
   void update(const geo::Camera& camera);
+  /** @brief Uploads @p camera's frustum for a pass of another viewport size (CameraBlockData). */
+  void update(const geo::Camera& camera, int widthPx, int heightPx);
   /** @brief Binds the block at ATMO_BLOCK_CAMERA (each pass does, before it draws). */
   void bind() const;
 

@@ -97,6 +97,9 @@ class Camera {
   /** @brief Unit direction of the ray through a pixel position (x right, y down, pixels). */
   glm::dvec3 rayDirection(double xPx, double yPx) const;
 
+  /** @brief The same pose, frustum and size (the same rays). */
+  bool operator==(const Camera&) const = default;
+
  private:
   glm::dvec3 position_{0.0};
   glm::dvec3 target_{0.0};

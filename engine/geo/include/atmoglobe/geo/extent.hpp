@@ -59,6 +59,8 @@ class GeoExtent {
   /** @brief "W,S,E,N" in degrees, for messages. */
   std::string toString() const;
 
+  bool operator==(const GeoExtent&) const = default;
+
  private:
   GeoExtent(double west, double south, double width, double north)
       : westRadians_(west), southRadians_(south), northRadians_(north), widthRadians_(width) {}

@@ -57,6 +57,7 @@ struct TerrainOptions {
   int maxLevel = 19;
   /** @brief Most tiles one frame may draw; refinement stops breadth-first beyond it. */
   std::size_t maxTiles = 1500;
+  bool operator==(const TerrainOptions&) const = default;
 };
 
 /**

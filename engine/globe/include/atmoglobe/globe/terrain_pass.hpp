@@ -26,6 +26,9 @@ struct TerrainStyle {
   /** @brief Unit direction towards the light, scene axes. */
   glm::dvec3 lightDirection{1.0, 0.0, 0.0};
   bool shade = true;
+  /** @brief The imagery filtered anisotropically (16×); off: trilinear, what a moving frame
+   * draws (on llvmpipe anisotropic filtering is most of the imagery's cost). */
+  bool anisotropic = true;
 };
 
 /** @brief What the last draw did. */
@@ -60,6 +63,7 @@ class TerrainPass {
   gl::Program program_;
   gl::Buffer indices_;
   gl::Texture imagery_;
+  float anisotropy_ = 1.0f;  // imagery_'s anisotropy now
   std::map<TileKey, GpuTile> gpu_;
 };
 

@@ -44,6 +44,15 @@ struct FrameSettings {
   /** @brief Where the volume sits (extent, altitudes, grid, axes). */
   volume::VolumePlacement placement;
   volume::RayCastSettings rayCast;
+  /**
+   * @brief The volume ray cast on 1/r of the frame's width and height (1..RayCaster::
+   * kMaxReduction) and upsampled against the full-resolution G-buffer, so that the globe,
+   * overlays and labels stay sharp: the viewer's frames while the camera moves.
+   */
+  int volumeReduction = 1;
+  /** @brief The imagery filtered anisotropically; off (moving frames): trilinear, 39 → 23 ms
+   * of terrain along the bundled path at 640×360 on llvmpipe. */
+  bool anisotropicImagery = true;
   /** @brief Terrain tile selection (screen-space error, tile limit). */
   globe::TerrainOptions terrain;
   /** @brief Build every selected tile before drawing (pictures); a window draws what is ready. */
@@ -70,7 +79,8 @@ struct FrameSettings {
   bool comparisonScene() const {
     return layers.has(Layer::Volume) && !layers.has(Layer::Globe) && !layers.has(Layer::Terrain) &&
            !layers.has(Layer::Imagery);
-  }
+  }  /** @brief Every setting equal (the viewer redraws only when something changed). */
+  bool operator==(const FrameSettings&) const = default;
 };
 
 /**
@@ -136,6 +146,26 @@ class Renderer {
   void setVolume(const volume::VolumeSteps& steps, volume::TextureFormat format,
                  bool wrapLongitude);
   /**
+   * @brief The viewer's setVolume: never stalls a frame. Steps already on the GPU (a new blend
+   * fraction, the step playback already holds) are shown at once (true); a new step's texels
+   * are built on a worker and pumpVolume() shows the steps once uploaded. The grid must be the
+   * one shown (a new grid: setVolume).
+   */
+  bool stageVolume(const volume::VolumeSteps& steps, volume::TextureFormat format,
+                   bool wrapLongitude);
+  /** @brief Builds a step's texture ahead of the stageVolume that needs it
+   * (VolumeTexture::prefetch). */
+  void prefetchVolume(const std::shared_ptr<const volume::PreparedVolume>& step,
+                      volume::TextureFormat format, bool wrapLongitude) {
+    volumeTexture_.prefetch(step, format, wrapLongitude);
+  }
+  /** @brief A spare texture for stageVolume (VolumeTexture::reserveSpare), made now. */
+  void reserveVolumeSpare() { volumeTexture_.reserveSpare(); }
+  /** @brief Shows staged steps whose upload finished; true when it did. Call once a frame. */
+  bool pumpVolume();
+  /** @brief A staged request is not shown yet. */
+  bool volumeStaging() const { return volumeTexture_.staging(); }
+  /**
    * @brief Uploads the transfer function and rebuilds the empty-space skip flags. With @p wait
    * false the pre-integrated segments follow from a worker (volume::RayCaster).
    */
@@ -161,6 +191,20 @@ class Renderer {
   int overlaySegmentsDrawn() const { return overlaySegments_; }
   /** @brief What the last frame's terrain pass drew. */
   const globe::TerrainDrawStats& terrainStats() const { return terrainStats_; }
+  /**
+   * @brief Counts the changes made to what frames show besides the camera and FrameSettings:
+   * volume, transfer function, overlays, marks, terrain, imagery, font. Equal counts, camera
+   * and settings draw the same frame (the viewer then reuses the last one).
+   */
+  std::uint64_t generation() const { return generation_; }
+  /**
+   * @brief The last frame is what its inputs will keep drawing: every terrain tile it wanted
+   * was built, and the volume's pre-integrated segments were ready. Otherwise a later frame of
+   * the same view shows more.
+   */
+  bool lastFrameFinal() const;
+  /** @brief The reduction the last frame's volume was cast at (1: full resolution). */
+  int volumeReduction() const { return volumeDrawn_ ? reduction_ : 1; }
   /** @brief The last frame's pass 1 targets and ray caster (for tests and tools). */
   const frame::GBuffer& gbuffer() const { return gbuffer_; }
   const volume::RayCaster& rayCaster() const { return rayCaster_; }
@@ -173,6 +217,8 @@ class Renderer {
  private:
   explicit Renderer(gl::Device& device) : device_(device) {}
   Status resize(int width, int height);
+  /** @brief The texture's shown steps become the frame's (skip flags follow). */
+  void volumeShown();
   // What pass 1 drew: tiles or the sphere, and how far above the sphere (metres before
   // exaggeration) and beyond it (pixels) anything reaches: outside that there is only sky.
   struct GlobeDrawn {
@@ -222,6 +268,9 @@ class Renderer {
   std::optional<volume::TransferFunction> tf_;
   volume::IsoSettings skippingIso_;  // the surfaces the skip flags were built for
   bool volumeDrawn_ = false;
+  int reduction_ = 1;  // the last frame's volumeReduction
+  bool preintegratedDrawn_ = true;  // the last frame's march had its segments (or needed none)
+  std::uint64_t generation_ = 0;
   // The present pass's variants, by kPresent* flags (scene_present.frag's #defines).
   std::map<unsigned, gl::Program> present_;
   gl::Texture output_;

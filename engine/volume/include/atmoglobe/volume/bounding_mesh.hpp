@@ -34,6 +34,7 @@ struct VolumePlacement {
   std::size_t nx = 2, ny = 2, nz = 2;
   /** @brief Non-uniform axes (lon, lat, vertical); empty maps mean evenly spaced. */
   AxisMap axes[3];
+  bool operator==(const VolumePlacement&) const = default;
 };
 
 /**

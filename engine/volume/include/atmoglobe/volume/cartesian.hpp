@@ -23,6 +23,7 @@ struct CartesianBox {
   glm::dvec3 sizeMeters{0.0};
   glm::dvec3 voxelMeters{0.0};
   std::size_t nx = 0, ny = 0, nz = 0;
+  bool operator==(const CartesianBox&) const = default;
 };
 
 struct CartesianVolume {

@@ -22,6 +22,26 @@ inline constexpr Limits<int> kSampleLimits{1, 4096};
 /** @brief Step of the adaptive method, in voxel lengths. */
 inline constexpr Limits<double> kStepVoxelLimits{0.01, 8.0};
 
+/** @brief Reduction of the volume pass: the march on 1/r of the frame's width and height,
+ * upsampled against the full-resolution G-buffer (scene::FrameSettings::volumeReduction). */
+inline constexpr Limits<int> kReductionLimits{1, 8};
+
+/**
+ * @brief The volume while the camera moves (scene/moving.hpp applies it to a frame): cast at
+ * reduced resolution, in adaptive steps of up to stepVoxels cells without stops at levels and
+ * faces (faceStops off): 2.8–3.9× cheaper per ray than the default's 0.5 with stops on the
+ * storm's cloud transfer function (docs/BENCHMARKS.md, `/no-faces`).
+ */
+struct MovingQuality {
+  /** @brief The starting reduction; the viewer adapts it to its frame budget between
+   * kMinMovingReduction and kMaxMovingReduction. */
+  int reduction = 3;
+  double stepVoxels = 1.0;
+  bool faceStops = false;
+};
+inline constexpr int kMinMovingReduction = 2;
+inline constexpr int kMaxMovingReduction = 6;
+
 /** @brief How rays are marched. */
 struct RayCastSettings {
   Method method = Method::Adaptive;
@@ -59,6 +79,7 @@ struct RayCastSettings {
   /** @brief Checks samples and step against their limits (errors name --samples or --step),
    * and that isosurfaces come with the adaptive method (--iso). */
   Status validate() const;
+  bool operator==(const RayCastSettings&) const = default;
 };
 
 }  // namespace atmo::volume

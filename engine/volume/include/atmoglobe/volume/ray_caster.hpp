@@ -37,6 +37,8 @@ glm::dvec3 unpackIsoNormal(float packed);
 
 class RayCaster {
  public:
+  /** @brief The largest reduction render() takes: the march on 1/8 of the width and height. */
+  static constexpr int kMaxReduction = kReductionLimits.max;
   static Result<RayCaster> create(const gl::ShaderLibrary& shaders);
   /** @brief Where the volume sits (extent, range, grid, axes); the lookup textures follow when it
    * changes. The bounding meshes are built in render() at the frame's k. */
@@ -54,12 +56,14 @@ class RayCaster {
   /**
    * @brief Entry, exit and march passes into output(), timed as "entry_exit" and "raycast", with
    * the volume drawn at R + h·@p exaggeration (the frame's k; the meshes are rebuilt when it
-   * changes, the texture never is).
+   * changes, the texture never is). With @p reduction r > 1 the passes run on ⌈w/r⌉ × ⌈h/r⌉
+   * pixels over the camera's frustum, each ray stopped by the G-buffer pixel holding its
+   * centre; the present pass upsamples output() against the G-buffer (scene_present.frag).
    */
   Status render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
                 const frame::CameraBlock& cameraBlock, const frame::GBuffer& gbuffer,
                 const VolumeTexture& texture, const RayCastSettings& settings,
-                double exaggeration);
+                double exaggeration, int reduction = 1);
   /**
    * @brief Draws @p slice into the bound G-buffer (colour and position, depth tested and
    * written) at R + H·@p exaggeration: call it in pass 1, after the globe. Needs the placement.
@@ -83,11 +87,17 @@ class RayCaster {
                          const frame::CameraBlock& cameraBlock, const frame::GBuffer& gbuffer,
                          const VolumeTexture& texture, const CartesianBox& box,
                          const RayCastSettings& settings);
-  /** @brief Premultiplied RGBA of the volume, camera viewport size. */
+  /** @brief Premultiplied RGBA of the volume, the camera's viewport size divided by the last
+   * render's reduction (rounded up). */
   const gl::Texture& output() const { return color_; }
   /** @brief The pixels the last render may have written (GL window coordinates); output() and
    * statistics() are zero elsewhere. */
   const gl::Scissor& footprint() const { return lastFootprint_; }
+  /** @brief The same pixels in the camera's viewport (equal to footprint() at reduction 1). */
+  const gl::Scissor& frameFootprint() const { return frameFootprint_; }
+  /** @brief Size of output() and the other targets. */
+  int width() const { return width_; }
+  int height() const { return height_; }
   /**
    * @brief Reversed-Z depth (Depth32F) of the ray's entry into and exit from the bounding mesh
    * in the last frame: entry 0 and exit 1 where the mesh does not cover the pixel. A point at
@@ -172,6 +182,8 @@ class RayCaster {
   IndexBox visibleBox_;  // what visible_ was built for (empty: not built)
   bool drawnVisible_ = false;  // the last render drew visible_
   gl::Buffer volumeBlock_;  // VolumeBlock (volume_block.hpp)
+  frame::CameraBlock reducedCameraBlock_;  // the frame's camera on the reduced targets
+  gl::Scissor frameFootprint_;  // lastFootprint_ in the camera's viewport
   gl::Texture transfer_;
   gl::Texture preint_;  // the transfer function's pre-integrated segments
   bool preintStale_ = false;  // preint_ is not tf_'s

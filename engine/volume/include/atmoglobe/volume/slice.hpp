@@ -35,6 +35,7 @@ struct Slice {
    * ground is bilinear in the grid's index space.
    */
   std::shared_ptr<const std::vector<float>> groundMeters;
+  bool operator==(const Slice&) const = default;  ///< (the same ground: the same pointer)
 };
 
 /** @brief The ground under a slice above ground at fractional grid index (@p fx, @p fy) of a

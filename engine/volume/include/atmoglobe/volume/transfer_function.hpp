@@ -42,10 +42,12 @@ class TransferFunction {
   /** @brief A colour stop: position x in 0…1 across the range and an sRGB colour 0…1. */
   struct ColorStop {
     double x, r, g, b;
+    bool operator==(const ColorStop&) const = default;
   };
   /** @brief An opacity stop: position x in 0…1 and opacity per voxel length. */
   struct OpacityStop {
     double x, a;
+    bool operator==(const OpacityStop&) const = default;
   };
   /** @brief Builds the table from stops (piecewise linear; stops sorted by x). */
   static TransferFunction fromStops(const std::vector<ColorStop>& colors,
@@ -75,6 +77,15 @@ class TransferFunction {
 
  private:
   void rebuild();
+
+ public:
+  /** @brief The same stops, colour map and range (and so the same table). */
+  bool operator==(const TransferFunction& o) const {
+    return colors_ == o.colors_ && opacity_ == o.opacity_ && colormapName_ == o.colormapName_ &&
+           min_ == o.min_ && max_ == o.max_;
+  }
+
+ private:
   std::vector<glm::vec4> table_;
   std::vector<ColorStop> colors_;
   std::vector<OpacityStop> opacity_;

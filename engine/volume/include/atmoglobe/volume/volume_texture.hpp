@@ -4,6 +4,11 @@
  * not reprojected, as an RG texture (value, validity); the next step beside it for blending in
  * time; and the jump table of empty-space skipping.
  */
+#include <future>
+#include <memory>
+#include <optional>
+#include <vector>
+
 #include "atmoglobe/gl/objects.hpp"
 #include "atmoglobe/volume/isosurface.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
@@ -15,9 +20,40 @@ class VolumeTexture {
  public:
   /**
    * @brief Uploads the step(s) in @p format (RG32F, RG16F, or RG8 normalised over both steps'
-   * valid range); the next step goes in a second texture beside the first.
+   * valid range); the next step goes in a second texture beside the first. A step already
+   * resident (the same PreparedVolume, format, wrap and, for R8, normalisation) is kept, not
+   * uploaded again: a new blend fraction uploads nothing, and playback moving on by one step
+   * uploads only the step it did not hold.
    */
   void upload(const VolumeSteps& steps, TextureFormat format, bool wrapLongitude);
+  /** @brief Steps uploaded so far (each a texture made and filled). */
+  std::size_t uploads() const { return uploads_; }
+  /**
+   * @brief Asks for @p steps without blocking the frame: where they are resident they are
+   * shown at once (true, as upload() would); otherwise the texels of each missing step are
+   * built on a worker, one step at a time, and pump() shows the steps once all are resident
+   * (until then the textures show what they showed). The latest request wins; a finished step
+   * the latest request does not need is dropped.
+   */
+  bool stage(const VolumeSteps& steps, TextureFormat format, bool wrapLongitude);
+  /** @brief Uploads a step a worker finished (one texture upload: ~16 ms for 500×500×100 on
+   * llvmpipe) and shows the request once it is resident; true when it did. Never waits. */
+  bool pump();
+  /** @brief A staged request is not shown yet. */
+  bool staging() const { return request_.has_value(); }
+  /**
+   * @brief Builds @p step's texture ahead, while nothing is staged, so that the request that
+   * needs it (playback's next pair) is shown at once. R32F and R16F only (R8 is normalised
+   * over the pair it is shown in). Kept until a request that does not need it.
+   */
+  void prefetch(const std::shared_ptr<const PreparedVolume>& step, TextureFormat format,
+                bool wrapLongitude);
+  /** @brief Makes a texture of the shown steps' size and format to be filled by stage(), so
+   * that playback's first new step does not pay for making one (~0.9 s for 500×500×100 RG32F on
+   * llvmpipe, against 16 ms to fill it). */
+  void reserveSpare();
+  /** @brief The steps the textures hold (the last upload or staged request shown). */
+  const VolumeSteps& shown() const { return shown_; }
   /**
    * @brief Rebuilds the skip flags (both steps): a brick may show something where its values
    * meet the transfer function's visible range (unless @p iso hides the volume) or where its
@@ -26,9 +62,9 @@ class VolumeTexture {
   void updateSkipping(const VolumeSteps& steps, const TransferFunction& tf,
                       const IsoSettings& iso = {});
 
-  const gl::Texture& values() const { return values_; }
+  const gl::Texture& values() const { return current_.texture; }
   /** @brief The next step's texture; the current one when not blending. */
-  const gl::Texture& nextValues() const { return hasNext_ ? next_ : values_; }
+  const gl::Texture& nextValues() const { return hasNext_ ? next_.texture : current_.texture; }
   /** @brief Weight of the next step. */
   double fraction() const { return fraction_; }
   /**
@@ -42,10 +78,37 @@ class VolumeTexture {
   /** @brief The range R8 is normalised over (value = min + stored · (max − min)). */
   double normalizedMin() const { return normMin_; }
   double normalizedMax() const { return normMax_; }
-  bool empty() const { return values_.name() == 0; }
+  bool empty() const { return current_.texture.name() == 0; }
 
  private:
-  gl::Texture values_, next_, nearestVisible_;
+  // A step on the GPU and what it was made from.
+  struct Resident {
+    std::shared_ptr<const PreparedVolume> source;
+    TextureFormat format = TextureFormat::R32F;
+    ValueRange norm;
+    bool wrap = false;
+    gl::Texture texture;
+    bool holds(const PreparedVolume* v, TextureFormat f, ValueRange n, bool w) const;
+  };
+  bool resident(const PreparedVolume* v, TextureFormat f, ValueRange n, bool w) const;
+  void apply(const VolumeSteps& steps, TextureFormat format, bool wrapLongitude);
+  // The resident step made from @p v, taken from @p a, @p b or a spare, or uploaded.
+  Resident take(const std::shared_ptr<const PreparedVolume>& v, TextureFormat f, ValueRange n,
+                bool w, Resident& a, Resident& b);
+  Resident current_, next_;
+  std::vector<Resident> spare_;  // made by pump() for the request, not shown yet
+  std::vector<gl::Texture> pool_;  // no longer shown, kept to be filled again (stage())
+  struct Request {
+    VolumeSteps steps;
+    TextureFormat format;
+    bool wrap;
+  };
+  std::optional<Request> request_;
+  std::future<std::unique_ptr<float[]>> job_;  // a step's texels being built
+  Resident jobStep_;                            // what job_ builds (no texture)
+  VolumeSteps shown_;
+  std::size_t uploads_ = 0;
+  gl::Texture nearestVisible_;
   IndexBox visibleBox_;
   bool hasNext_ = false;
   double fraction_ = 0.0;
