@@ -102,6 +102,9 @@ class Viewer {
     control_.lookAt = control_.home;
     frame_ = options.frame;
     applyVolume(options, renderer_, frame_);
+    // A texture for the first new step to be filled into, made now rather than in a frame
+    // (making one costs ~0.9 s on llvmpipe for the full grid, filling it 16 ms).
+    renderer_.reserveVolumeSpare();
     stats_.gl = device_.info();
     camera_ = cameraAt(std::max(fbW_, 1), std::max(fbH_, 1));
     // Clicks come as events, not from polling: at a few frames per second a click's press and
@@ -294,6 +297,7 @@ class Viewer {
       drawn_ = {true, camera_, frame_, drawnFrame, renderer_.generation(), fast,
                 renderer_.lastFrameFinal()};
       timing.kind = fast ? FrameStats::FrameKind::Moving : FrameStats::FrameKind::Converged;
+      timing.passes = renderer_.passTimes(false);
       timing.reduction = fast ? movingReduction_ : 1;
     } else {
       timing.kind = FrameStats::FrameKind::Reused;

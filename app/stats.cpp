@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <fstream>
@@ -50,6 +51,7 @@ namespace {
 // Percentiles of the frames of one kind (all kinds when @p kind is empty) after the warm-up.
 nlohmann::ordered_json frameSummary(const FrameStats& s, std::optional<FrameStats::FrameKind> kind) {
   std::vector<double> wall, prepare, draw, swap;
+  std::map<std::string, std::vector<double>> passes;
   double started = 0.0;  // seconds from the first frame's start to this one's
   for (const auto& f : s.frameTimes) {
     const bool warmup = started < s.warmupSeconds;
@@ -59,6 +61,7 @@ nlohmann::ordered_json frameSummary(const FrameStats& s, std::optional<FrameStat
     prepare.push_back(f.prepareMs);
     draw.push_back(f.drawMs);
     swap.push_back(f.swapMs);
+    for (const auto& p : f.passes) passes[p.pass].push_back(p.milliseconds);
   }
   const auto num = [](double v) {
     return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
@@ -70,7 +73,12 @@ nlohmann::ordered_json frameSummary(const FrameStats& s, std::optional<FrameStat
           {"max_ms", num(quantile(wall, 1.0))},
           {"prepare_p50_ms", num(quantile(prepare, 0.5))},
           {"draw_p50_ms", num(quantile(draw, 0.5))},
-          {"swap_p50_ms", num(quantile(swap, 0.5))}};
+          {"swap_p50_ms", num(quantile(swap, 0.5))},
+          {"gpu_p50_ms", [&] {
+             nlohmann::ordered_json g = nlohmann::ordered_json::object();
+             for (const auto& [name, ms] : passes) g[name] = num(quantile(ms, 0.5));
+             return g;
+           }()}};
 }
 
 }  // namespace

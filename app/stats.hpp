@@ -47,6 +47,9 @@ struct FrameStats {
     double drawMs = 0.0;     ///< the engine's frame and the panel submitted (CPU)
     double swapMs = 0.0;     ///< the swap (on llvmpipe: waiting for the frame to finish)
     int reduction = 1;       ///< the volume's reduction in this frame
+    /** GPU ms per pass of the newest frame the timers had finished when this one was drawn
+     * (the same frame on llvmpipe, which finishes each before the swap returns). */
+    std::vector<gl::PassTime> passes;
   };
   std::vector<FrameTime> frameTimes;
   /** The first second's frames are left out of the percentiles (shaders compile, the first

@@ -47,7 +47,7 @@ atmo_add_test(test_scene SOURCES scene/test_layers.cpp scene/test_globe_render.c
 atmo_add_test(test_volume_core SOURCES volume/test_volume_core.cpp volume/test_section_core.cpp DEPS atmo::volume_core LABELS cpu)
 atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp volume/test_stability.cpp
   volume/test_isosurface.cpp volume/test_slice.cpp volume/test_section.cpp
-  volume/test_wrf_render.cpp
+  volume/test_wrf_render.cpp volume/test_volume_texture.cpp
               DEPS atmo::scene atmo::reference atmo::data atmo::bench LABELS gpu)
 target_compile_definitions(test_volume PRIVATE ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_app SOURCES app/test_cli.cpp DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json

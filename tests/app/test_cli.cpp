@@ -1277,3 +1277,49 @@ TEST_CASE("view --path --play-path: the window flies the path as record draws it
   CHECK(bad.code == 2);
   CHECK(lineCount(bad.err) == 1);
 }
+
+TEST_CASE("view --stats: moving frames at reduced volume, then one converged frame, then reuse",
+          "[cli][window][moving]") {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0')
+    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  const std::string common = " --grid 32x32x8 --size 320x180 --log-level warn";
+  // Flying a path: every frame but the scripted last one is a moving frame, its volume cast
+  // at a reduction the budget keeps within scene::kMinMovingReduction..kMaxMovingReduction.
+  const fs::path path = scratch() / "moving_path.json";
+  std::ofstream(path) << R"({"format": "atmoglobe camera path", "version": 1, "film": {"fps": 10},
+    "keys": [
+      {"time_s": 0, "camera": {"lon_deg": -70, "lat_deg": 28, "range_km": 4000, "heading_deg": 0, "pitch_deg": -85},
+       "data_time": 24, "vscale": 10},
+      {"time_s": 2, "camera": {"lon_deg": -74, "lat_deg": 31, "range_km": 1500, "heading_deg": 30, "pitch_deg": -50}}]})";
+  const fs::path moving = scratch() / "moving.json";
+  const Run m = run("view --path " + path.string() + " --play-path --frames 12 --stats " +
+                    moving.string() + common);
+  INFO(m.err);
+  REQUIRE(m.code == 0);
+  const auto mj = nlohmann::json::parse(slurp(moving));
+  const auto& each = mj.at("frame_times").at("each");
+  REQUIRE(each.size() == 12);
+  for (std::size_t i = 0; i + 1 < each.size(); ++i) {
+    INFO("frame " << i);
+    CHECK(each[i].at("kind") == "moving");
+    CHECK(each[i].at("reduction").get<int>() >= 2);
+    CHECK(each[i].at("reduction").get<int>() <= 6);
+  }
+  CHECK(each.back().at("kind") == "converged");  // the screenshot-ready last frame
+  CHECK(each.back().at("reduction") == 1);
+  for (const char* k : {"all", "moving", "converged", "reused"})
+    CHECK(mj.at("frame_times").contains(k));
+  CHECK(mj.at("budget").at("peak_resident_bytes").get<double>() > 10.0e6);
+  // Holding still: the first frame is drawn, later ones show it again (nothing changed)
+  // until the scripted last frame, drawn afresh.
+  const fs::path still = scratch() / "still.json";
+  const Run s = run("view --frames 10 --stats " + still.string() + common);
+  INFO(s.err);
+  REQUIRE(s.code == 0);
+  const auto sj = nlohmann::json::parse(slurp(still));
+  std::size_t reused = 0;
+  for (const auto& f : sj.at("frame_times").at("each")) reused += f.at("kind") == "reused" ? 1 : 0;
+  CHECK(reused >= 6);  // 10 frames: the first one or two drawn (tiles may still arrive), the last
+  CHECK(sj.at("frame_times").at("each").back().at("kind") == "converged");
+}

@@ -15,7 +15,8 @@ TEST_CASE("every label reads back as the configuration it was written from", "[b
   std::vector<std::string> labels = bench::protocolLabels(false);
   for (const char* extra : {"adaptive/0.5/whole-mesh", "adaptive/0.5/no-early-stop",
                             "adaptive/1/r8/no-skip/no-preint/half", "adaptive/2/no-faces", "cartesian/0.5", "paper/1",
-                            "paper/4096", "adaptive/0.01", "adaptive/8"})
+                            "paper/4096", "adaptive/0.01", "adaptive/8", "moving", "adaptive/1/no-faces/r3",
+                            "adaptive/0.5/r2"})
     labels.push_back(extra);
   for (const std::string& label : labels) {
     INFO(label);
@@ -36,6 +37,20 @@ TEST_CASE("every label reads back as the configuration it was written from", "[b
   CHECK(noFaces.methodColumn() == "adaptive-nofaces");
   CHECK_FALSE(noFaces.rayCast().faceStops);
   CHECK(bench::parseConfiguration("adaptive/1").value().rayCast().faceStops);
+  // /rN: the volume at reduced resolution; `moving`: the viewer's moving frame, the default
+  // adaptive/0.5 through scene::whileMoving at MovingQuality's reduction.
+  const Configuration reduced = bench::parseConfiguration("adaptive/1/no-faces/r3").value();
+  CHECK(reduced.reduction == 3);
+  CHECK(reduced.methodColumn() == "adaptive-nofaces-reduced");
+  const Configuration moving = bench::parseConfiguration("moving").value();
+  CHECK(moving.moving);
+  CHECK(moving.reduction == volume::MovingQuality{}.reduction);
+  CHECK(moving.methodColumn() == "moving");
+  CHECK(moving.rayCast().stepVoxels == 0.5);  // whileMoving changes it, at draw time
+  for (const char* bad : {"adaptive/1/r1", "adaptive/1/r9", "adaptive/1/r2.5"}) {
+    INFO(bad);
+    CHECK_FALSE(bench::parseConfiguration(bad).ok());
+  }
 }
 
 TEST_CASE("bad labels name the label and what was expected", "[bench][label]") {

@@ -648,3 +648,106 @@ TEST_CASE("a slice above ground stands at R + (g + H)·k over the data's ground"
   CHECK(low > 500);
   CHECK(high > 500);
 }
+
+TEST_CASE("a volume cast at reduced resolution stays within what the full one holds nearby "
+          "and never bleeds over a ridge in front of it",
+          "[scene][terrain][moving]") {
+  // A 6 km ridge along 79.6°W, 60 km in front of a camera looking east into a uniform volume
+  // behind it: the ridge hides the volume's lower part. The same frame at reduction 1, 2 and 3
+  // (FrameSettings::volumeReduction): the globe is drawn at full resolution in all three, only
+  // the volume is cast on fewer pixels and upsampled against the G-buffer.
+  renderer().setTerrain(model([](double lon, double) {
+    const double d = (geo::degrees(lon) + 79.6) / 0.3;
+    return 6000.0 * std::exp(-d * d);
+  }));
+  const double k = 4.0;
+  constexpr int w = 320, h = 200;
+  const auto camera = geo::Camera::fromLookAt(
+      geo::LookAt::fromDegrees(-77.0, 35.0, 300.0, 90.0, -3.0).value(), w, h,
+      geo::radians(45.0), k);
+  auto frame = frameWith("globe,terrain,volume", k);
+  setUniformVolume(frame, kBox, 10000.0);
+  const Frame full = draw(camera, frame);
+  const io::Image fullImage = renderer().readOutput();
+  // Per pixel: 0 the volume hidden by the ridge (the surface nearer than the ray's entry),
+  // 1 the volume in front of everything (the surface beyond the exit, or none), 2 anything
+  // else (partly hidden, outside the volume).
+  std::vector<int> kind(std::size_t(w * h), 2);
+  for (std::size_t px = 0; px < kind.size(); ++px) {
+    if (!covered(full.entry, px)) continue;
+    const double tE = dist(full.entry, px), tX = dist(full.exit, px);
+    if (covered(full.surface, px) && dist(full.surface, px) < tE * (1.0 - 1e-4)) kind[px] = 0;
+    else if (!covered(full.surface, px) || dist(full.surface, px) > tX * 1.001) kind[px] = 1;
+  }
+  // Rows of the readback run top down; the G-buffer's bottom up.
+  auto byte = [&](const io::Image& im, int x, int y, int c) { return int(im.at(x, h - 1 - y)[c]); };
+  for (const int r : {2, 3}) {
+    frame.volumeReduction = r;
+    REQUIRE(renderer().render(camera, frame).ok());
+    REQUIRE(renderer().volumeReduction() == r);
+    REQUIRE(renderer().rayCaster().width() == (w + r - 1) / r);
+    const io::Image reduced = renderer().readOutput();
+    // Interior pixels: their whole (2r+1)² neighbourhood is of one kind, so every reduced ray
+    // the upsampling reads stopped where this pixel's would.
+    std::size_t hiddenChecked = 0, openChecked = 0, edgeHidden = 0, edgeKept = 0;
+    int worstOpen = 0;
+    for (int y = r; y < h - r; ++y)
+      for (int x = r; x < w - r; ++x) {
+        const std::size_t px = std::size_t(y) * w + std::size_t(x);
+        if (kind[px] == 2) continue;
+        bool uniform = true, nearOpen = false;
+        for (int dy = -r; dy <= r; ++dy)
+          for (int dx = -r; dx <= r; ++dx) {
+            const int other = kind[std::size_t(y + dy) * w + std::size_t(x + dx)];
+            uniform = uniform && other == kind[px];
+            nearOpen = nearOpen || other == 1;
+          }
+        if (!uniform) {
+          // The ridge's edge: a hidden pixel within r of the open volume. A plain bilinear
+          // upsampling would spread the volume over it; the depth test keeps it the ridge's.
+          if (kind[px] == 0 && nearOpen) {
+            ++edgeHidden;
+            bool same = true;
+            for (int c = 0; c < 3; ++c) same = same && byte(reduced, x, y, c) == byte(fullImage, x, y, c);
+            edgeKept += same ? 1 : 0;
+          }
+          continue;
+        }
+        INFO("reduction " << r << ", pixel " << x << "," << y << " kind " << kind[px]);
+        for (int c = 0; c < 3; ++c) {
+          const int v = byte(reduced, x, y, c);
+          if (kind[px] == 0) {
+            // Behind the ridge: no reduced ray there carries volume; the pixel is the ridge's
+            // own colour, byte for byte.
+            REQUIRE(v == byte(fullImage, x, y, c));
+            continue;
+          }
+          // In front: a weighted mean of reduced rays through points of the neighbourhood,
+          // so within what the full picture holds there, ±1 for each side's 8-bit rounding.
+          int lo = 255, hi = 0;
+          for (int dy = -r; dy <= r; ++dy)
+            for (int dx = -r; dx <= r; ++dx) {
+              lo = std::min(lo, byte(fullImage, x + dx, y + dy, c));
+              hi = std::max(hi, byte(fullImage, x + dx, y + dy, c));
+            }
+          const int outside = std::max({lo - v, v - hi, 0});
+          worstOpen = std::max(worstOpen, outside);
+          REQUIRE(outside <= 2);
+        }
+        ++(kind[px] == 0 ? hiddenChecked : openChecked);
+      }
+    INFO("reduction " << r << ": " << hiddenChecked << " hidden and " << openChecked
+                      << " open interior pixels, worst step outside the neighbourhood "
+                      << worstOpen);
+    INFO(edgeKept << " of " << edgeHidden << " hidden pixels at the ridge's edge kept");
+    CHECK(hiddenChecked >= 200);  // not vacuous: both regions are there
+    CHECK(openChecked >= 200);
+    // At the edge the reduced rays nearest a pixel may all lie across it (a sliver of ridge
+    // narrower than a reduced pixel): then the nearest in distance stands in. 95 %: measured
+    // 100 % at both reductions; bilinear weights without the depth test keep 8 % (r = 2) and
+    // 61 % (r = 3) (scene_present.frag's depth weight replaced by 1, by hand).
+    CHECK(edgeHidden >= 100);
+    CHECK(double(edgeKept) >= 0.95 * double(edgeHidden));
+  }
+  renderer().setTerrain(nullptr);
+}

@@ -400,7 +400,8 @@ std::vector<std::string> explorationLabels(bool quick) {
           "adaptive/0.5/no-skip",
           "adaptive/0.5/r16f",
           "adaptive/0.5/r8",
-          "adaptive/0.5/half"};
+          "adaptive/0.5/half",
+          "moving"};
 }
 
 std::vector<volume::IsoSurface> workloadIso(const std::string& variable,

@@ -135,10 +135,13 @@ bool VolumeTexture::pump() {
   const Request& r = *request_;
   const ValueRange norm = r.steps.normalization();
   const bool blend = r.steps.next && r.steps.next != r.steps.current;
-  // Spares the request does not need are dropped (at most its two steps are kept aside).
-  std::erase_if(spare_, [&](const Resident& x) {
-    return !(x.holds(r.steps.current.get(), r.format, norm, r.wrap) ||
-             (blend && x.holds(r.steps.next.get(), r.format, norm, r.wrap)));
+  // Spares the request does not need (a step built ahead for a pair playback did not reach)
+  // go back to the pool to be filled again: making a texture is what costs.
+  std::erase_if(spare_, [&](Resident& x) {
+    const bool needed = x.holds(r.steps.current.get(), r.format, norm, r.wrap) ||
+                        (blend && x.holds(r.steps.next.get(), r.format, norm, r.wrap));
+    if (!needed && pool_.size() < 2) pool_.push_back(std::move(x.texture));
+    return !needed;
   });
   const std::shared_ptr<const PreparedVolume>* missing = nullptr;
   if (!resident(r.steps.current.get(), r.format, norm, r.wrap))
