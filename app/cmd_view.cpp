@@ -279,11 +279,14 @@ class Viewer {
     frame_.waitForTiles = scriptedLast;
     ImGui::Render();
     const auto now = Clock::now();
-    const bool moving = control_.moving() || pathMoving_ || session_.playing;
-    if (moving) lastMotion_ = now;
-    const bool settling = std::chrono::duration<double>(now - lastMotion_).count() < kSettleSeconds;
     const bool changed = !drawn_.valid || !(camera_ == drawn_.camera) || !(frame_ == drawn_.frame) ||
                          renderer_.generation() != drawn_.generation;
+    // A change made in the panel (a transfer function point dragged, k, a layer) is answered
+    // at once at moving quality too, and refined when it settles.
+    const bool moving = control_.moving() || pathMoving_ || session_.playing ||
+                        (changed && drawn_.valid);
+    if (moving) lastMotion_ = now;
+    const bool settling = std::chrono::duration<double>(now - lastMotion_).count() < kSettleSeconds;
     // Not final (tiles still building, segments still integrating): drawn again, fast, until
     // it is; then the converged frame.
     const bool fast = session_.fastWhileMoving && !scriptedLast &&

@@ -138,10 +138,7 @@ Status writeStats(const std::string& path, const FrameStats& s) {
                       {"swap_ms", x.swapMs},
                       {"reduction", x.reduction}});
   }
-  if (s.peakResidentBytes > 0 || s.hostBudgetBytes > 0)
-    j["budget"] = {{"peak_resident_bytes", s.peakResidentBytes},
-                   {"host_budget_bytes", s.hostBudgetBytes},
-                   {"gpu_budget_bytes", s.gpuBudgetBytes}};
+  if (s.peakResidentBytes > 0) j["memory_peak"] = {{"resident_bytes", s.peakResidentBytes}};
   if (s.playback) {
     j["playback"] = {{"first_time", s.playback->firstTime},
                      {"last_time", s.playback->lastTime},

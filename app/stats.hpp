@@ -56,8 +56,6 @@ struct FrameStats {
    * steps load); they are counted in frameTimes. */
   double warmupSeconds = 1.0;
   std::uint64_t peakResidentBytes = 0;
-  /** The budgets the viewer states (panel and stats): bytes of host and GPU memory. */
-  std::uint64_t hostBudgetBytes = 0, gpuBudgetBytes = 0;
 };
 
 /** The @p q quantile (0..1) of @p values, linear between order statistics; NaN when empty. */

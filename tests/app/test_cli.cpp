@@ -1310,7 +1310,7 @@ TEST_CASE("view --stats: moving frames at reduced volume, then one converged fra
   CHECK(each.back().at("reduction") == 1);
   for (const char* k : {"all", "moving", "converged", "reused"})
     CHECK(mj.at("frame_times").contains(k));
-  CHECK(mj.at("budget").at("peak_resident_bytes").get<double>() > 10.0e6);
+  CHECK(mj.at("memory_peak").at("resident_bytes").get<double>() > 10.0e6);
   // Holding still: the first frame is drawn, later ones show it again (nothing changed)
   // until the scripted last frame, drawn afresh.
   const fs::path still = scratch() / "still.json";

@@ -87,6 +87,14 @@ std::shared_ptr<const globe::TerrainModel> model(const std::function<double(doub
   return globe::TerrainModel::build(globe::Heightfield::fromFunction(3600, 1800, h), false);
 }
 
+// A 6 km ridge along 79.6°W (a Gaussian 0.3° wide), west of kBox.
+std::shared_ptr<const globe::TerrainModel> ridge() {
+  return model([](double lon, double) {
+    const double d = (geo::degrees(lon) + 79.6) / 0.3;
+    return 6000.0 * std::exp(-d * d);
+  });
+}
+
 scene::FrameSettings frameWith(const std::string& layers, double k) {
   scene::FrameSettings s;
   s.layers = scene::Layers::parse(layers).value();
@@ -112,10 +120,7 @@ std::pair<Frame, Frame> drawWithAndWithoutTerrain(const geo::Camera& camera, dou
 TEST_CASE("a ridge in front of the volume hides exactly the pixels it is nearer than",
           "[scene][terrain]") {
   // A 6 km ridge along 79.6°W, seen from the west, in front of the volume east of it.
-  renderer().setTerrain(model([](double lon, double) {
-    const double d = (geo::degrees(lon) + 79.6) / 0.3;
-    return 6000.0 * std::exp(-d * d);
-  }));
+  renderer().setTerrain(ridge());
   const double k = 4.0;
   const auto camera = geo::Camera::fromLookAt(
       geo::LookAt::fromDegrees(-77.0, 35.0, 700.0, 90.0, -6.0).value(), kW, kH,
@@ -656,10 +661,7 @@ TEST_CASE("a volume cast at reduced resolution stays within what the full one ho
   // behind it: the ridge hides the volume's lower part. The same frame at reduction 1, 2 and 3
   // (FrameSettings::volumeReduction): the globe is drawn at full resolution in all three, only
   // the volume is cast on fewer pixels and upsampled against the G-buffer.
-  renderer().setTerrain(model([](double lon, double) {
-    const double d = (geo::degrees(lon) + 79.6) / 0.3;
-    return 6000.0 * std::exp(-d * d);
-  }));
+  renderer().setTerrain(ridge());
   const double k = 4.0;
   constexpr int w = 320, h = 200;
   const auto camera = geo::Camera::fromLookAt(
