@@ -9,10 +9,14 @@ namespace atmo::volume {
 namespace {
 
 // A step's texels as the texture stores them (value, validity), built without GL: on a worker
-// for stage(). Not zero-filled first (a 500×500×100 step is 200 MB).
-std::unique_ptr<float[]> texelsOf(const PreparedVolume& v, TextureFormat format, ValueRange norm) {
+// for stage(), into @p reuse when it has the size (a 500×500×100 step is 200 MB: a fresh buffer
+// costs most of the time in page faults), else into a new buffer, not zero-filled first.
+std::unique_ptr<float[]> texelsOf(const PreparedVolume& v, TextureFormat format, ValueRange norm,
+                                  std::unique_ptr<float[]> reuse = nullptr,
+                                  std::size_t reuseFloats = 0) {
   const std::size_t n = v.values().size();
-  std::unique_ptr<float[]> texels(new float[2 * n]);
+  std::unique_ptr<float[]> texels =
+      reuse && reuseFloats == 2 * n ? std::move(reuse) : std::unique_ptr<float[]>(new float[2 * n]);
   const double range = std::max(norm.max - norm.min, 1e-30);
   const float* values = v.values().data();
   const float* validity = v.validity().data();
@@ -108,7 +112,10 @@ void VolumeTexture::prefetch(const std::shared_ptr<const PreparedVolume>& step,
   const ValueRange norm = step->validRange();  // (unused by R32F and R16F)
   if (resident(step.get(), format, norm, wrapLongitude)) return;
   jobStep_ = {step, format, norm, wrapLongitude, {}};
-  job_ = std::async(std::launch::async, [step, format, norm] { return texelsOf(*step, format, norm); });
+  job_ = std::async(std::launch::async,
+                    [step, format, norm, buffer = std::move(staging_), floats = stagingFloats_]() mutable {
+                      return texelsOf(*step, format, norm, std::move(buffer), floats);
+                    });
 }
 
 void VolumeTexture::reserveSpare() {
@@ -130,6 +137,8 @@ bool VolumeTexture::pump() {
     ++uploads_;
     spare_.push_back({jobStep_.source, jobStep_.format, jobStep_.norm, jobStep_.wrap,
                       textureOf(*jobStep_.source, jobStep_.format, texels.get(), jobStep_.wrap, pool_)});
+    staging_ = std::move(texels);  // the next job fills it again
+    stagingFloats_ = jobStep_.source->values().size() * 2;
   }
   if (!request_) return false;
   const Request& r = *request_;
@@ -156,9 +165,11 @@ bool VolumeTexture::pump() {
   }
   if (!job_.valid()) {
     jobStep_ = {*missing, r.format, norm, r.wrap, {}};
-    job_ = std::async(std::launch::async, [v = *missing, f = r.format, norm] {
-      return texelsOf(*v, f, norm);
-    });
+    job_ = std::async(std::launch::async,
+                      [v = *missing, f = r.format, norm, buffer = std::move(staging_),
+                       floats = stagingFloats_]() mutable {
+                        return texelsOf(*v, f, norm, std::move(buffer), floats);
+                      });
   }
   return false;
 }

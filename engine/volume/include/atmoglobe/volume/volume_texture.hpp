@@ -105,6 +105,8 @@ class VolumeTexture {
   };
   std::optional<Request> request_;
   std::future<std::unique_ptr<float[]>> job_;  // a step's texels being built
+  std::unique_ptr<float[]> staging_;            // the last job's buffer, for the next one
+  std::size_t stagingFloats_ = 0;
   Resident jobStep_;                            // what job_ builds (no texture)
   VolumeSteps shown_;
   std::size_t uploads_ = 0;
