@@ -84,13 +84,15 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
   // A step read and prepared may still be on its way to the GPU (stageVolume): a frame shows
   // what it showed until it is there.
   renderer.pumpVolume();
-  waiting_ = !ready;
-  if (waiting_) {
-    // Playback holds still rather than skipping a step it has not got.
+  // Playback holds still rather than skipping a step it has not got (read, or uploaded); a
+  // slider move shows the step once it arrives.
+  const auto wait = [&] {
+    waiting_ = true;
     if (playing) ++waits_;
-    if (!playing) time_ = next;  // a slider move: show the step once it arrives
-    return;
-  }
+    if (!playing) time_ = next;
+  };
+  waiting_ = false;
+  if (!ready) return wait();
   const auto& p0 = ready->current;
   const auto& p1 = ready->next;
   const double fraction = ready->fraction;
@@ -99,12 +101,7 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
   if (sameGrid && !resetTfOnNext_ && !formatDirty_ &&
       (p0 != shown_ || p1 != shownNext_ || std::abs(fraction - shownFraction_) > 1e-9)) {
     // The same grid: staged, so a new step never stalls the frame.
-    if (!renderer.stageVolume(*ready, format_, frame.placement.extent.isGlobal())) {
-      waiting_ = true;
-      if (playing) ++waits_;
-      if (!playing) time_ = next;
-      return;
-    }
+    if (!renderer.stageVolume(*ready, format_, frame.placement.extent.isGlobal())) return wait();
     time_ = next;
     const bool newStep = p0 != shown_;
     shown_ = p0;

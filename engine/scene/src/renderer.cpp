@@ -263,12 +263,8 @@ void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,
 
 void Renderer::setVolume(const volume::VolumeSteps& steps, volume::TextureFormat format,
                          bool wrapLongitude) {
-  ++generation_;
-  // The same steps at another blend fraction skip the same bricks.
-  const bool sameSteps = volume_ && volume_->current == steps.current && volume_->next == steps.next;
-  volume_ = steps;
-  volumeTexture_.upload(*volume_, format, wrapLongitude);
-  if (tf_ && !sameSteps) volumeTexture_.updateSkipping(*volume_, *tf_, skippingIso_);
+  volumeTexture_.upload(steps, format, wrapLongitude);
+  volumeShown();
 }
 
 bool Renderer::stageVolume(const volume::VolumeSteps& steps, volume::TextureFormat format,
@@ -290,6 +286,7 @@ bool Renderer::pumpVolume() {
 
 void Renderer::volumeShown() {
   ++generation_;
+  // The same steps at another blend fraction skip the same bricks.
   const volume::VolumeSteps& shown = volumeTexture_.shown();
   const bool sameSteps = volume_ && volume_->current == shown.current && volume_->next == shown.next;
   volume_ = shown;

@@ -111,6 +111,11 @@ void VolumeTexture::prefetch(const std::shared_ptr<const PreparedVolume>& step,
   if (!step || format == TextureFormat::R8 || request_ || job_.valid()) return;
   const ValueRange norm = step->validRange();  // (unused by R32F and R16F)
   if (resident(step.get(), format, norm, wrapLongitude)) return;
+  startJob(step, format, norm, wrapLongitude);
+}
+
+void VolumeTexture::startJob(const std::shared_ptr<const PreparedVolume>& step,
+                             TextureFormat format, ValueRange norm, bool wrapLongitude) {
   jobStep_ = {step, format, norm, wrapLongitude, {}};
   job_ = std::async(std::launch::async,
                     [step, format, norm, buffer = std::move(staging_), floats = stagingFloats_]() mutable {
@@ -163,14 +168,7 @@ bool VolumeTexture::pump() {
     request_.reset();
     return true;
   }
-  if (!job_.valid()) {
-    jobStep_ = {*missing, r.format, norm, r.wrap, {}};
-    job_ = std::async(std::launch::async,
-                      [v = *missing, f = r.format, norm, buffer = std::move(staging_),
-                       floats = stagingFloats_]() mutable {
-                        return texelsOf(*v, f, norm, std::move(buffer), floats);
-                      });
-  }
+  if (!job_.valid()) startJob(*missing, r.format, norm, r.wrap);
   return false;
 }
 

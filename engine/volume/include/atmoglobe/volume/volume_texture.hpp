@@ -92,6 +92,9 @@ class VolumeTexture {
   };
   bool resident(const PreparedVolume* v, TextureFormat f, ValueRange n, bool w) const;
   void apply(const VolumeSteps& steps, TextureFormat format, bool wrapLongitude);
+  // Builds @p step's texels on a worker, into the last job's buffer (one job at a time).
+  void startJob(const std::shared_ptr<const PreparedVolume>& step, TextureFormat format,
+                ValueRange norm, bool wrapLongitude);
   // The resident step made from @p v, taken from @p a, @p b or a spare, or uploaded.
   Resident take(const std::shared_ptr<const PreparedVolume>& v, TextureFormat f, ValueRange n,
                 bool w, Resident& a, Resident& b);
