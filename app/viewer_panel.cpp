@@ -19,10 +19,9 @@ Histogram histogramOf(const volume::PreparedVolume& v, double lo, double hi, int
   h.counts.assign(std::size_t(bins), 0.0);
   if (!(hi > lo)) return h;
   const auto& values = v.values();
-  const auto& valid = v.validity();
   const std::size_t stride = std::max<std::size_t>(1, values.size() / 2000000);
   for (std::size_t i = 0; i < values.size(); i += stride) {
-    if (valid[i] < 0.5f) continue;
+    if (v.validity(i) < 0.5f) continue;
     const double x = (double(values[i]) - lo) / (hi - lo);
     if (x < 0.0 || x > 1.0) continue;
     h.counts[std::min(std::size_t(x * bins), std::size_t(bins - 1))] += 1.0;
@@ -32,11 +31,10 @@ Histogram histogramOf(const volume::PreparedVolume& v, double lo, double hi, int
 
 std::array<double, 2> percentileRange(const volume::PreparedVolume& v, double p0, double p1) {
   const auto& values = v.values();
-  const auto& valid = v.validity();
   const std::size_t stride = std::max<std::size_t>(1, values.size() / 1000000);
   std::vector<float> sample;
   for (std::size_t i = 0; i < values.size(); i += stride)
-    if (valid[i] >= 0.5f) sample.push_back(values[i]);
+    if (v.validity(i) >= 0.5f) sample.push_back(values[i]);
   if (sample.empty()) return {v.validMin(), v.validMax()};
   auto at = [&](double p) {
     const auto k = std::size_t(std::clamp(p / 100.0, 0.0, 1.0) * double(sample.size() - 1));

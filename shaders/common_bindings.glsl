@@ -21,6 +21,12 @@
 #define ATMO_RAYCAST_NEAREST_VISIBLE 13
 #define ATMO_RAYCAST_LON_FACES 14
 #define ATMO_RAYCAST_LAT_FACES 15
+// The validity boxes of both steps (volume::VolumeTexture). Unit 16 is beyond the 16 units a
+// stage GL promises; gl::Device::create refuses a driver with fewer than ATMO_TEXTURE_UNITS
+// (every GL 4.5 driver this project met has 32).
+#define ATMO_RAYCAST_VALIDITY 4
+#define ATMO_RAYCAST_VALIDITY_NEXT 16
+#define ATMO_TEXTURE_UNITS 17
 // The slice pass (volume_slice.frag) uses the volume's units, its own transfer function in
 // the ray cast's (GL promises 16 units a stage: 0..15).
 #define ATMO_SLICE_TRANSFER 5

@@ -49,6 +49,9 @@ layout(std140, binding = ATMO_BLOCK_VOLUME) uniform VolumeBlock {
     int uShowVolume;        // ISO: 0 = the surfaces alone, no transfer function
     vec2 uSurfaceScale;     // G-buffer pixels per march pixel (1: the march at full resolution)
     vec4 uOriginAngles;     // the mesh origin's normalised (u, v), and sin φ0, cos φ0
+    vec4 uValidityOrigin[2]; // per step (current, next): its validity box's first grid point;
+                             // w = 1 where it has one (0: every voxel valid)
+    vec4 uValiditySize[2];   // per step: the box's points per axis
 };
 
 // Non-uniform axes: normalised coordinate → (fractional index / cells, cell size), sampled at
@@ -57,9 +60,36 @@ layout(binding = ATMO_RAYCAST_AXIS_LOOKUP_X) uniform sampler1D uAxisLookupX;
 layout(binding = ATMO_RAYCAST_AXIS_LOOKUP_X + 1) uniform sampler1D uAxisLookupY;
 layout(binding = ATMO_RAYCAST_AXIS_LOOKUP_X + 2) uniform sampler1D uAxisLookupZ;
 
-// The volume texture: (value, validity) per grid point, and the next time step's.
+// The volume texture: the value per grid point, and the next time step's. Each step's validity
+// (1 valid, 0 missing) is stored over its validity box only (volume::PreparedVolume): outside
+// the box every voxel is valid.
 layout(binding = ATMO_RAYCAST_VOLUME) uniform sampler3D uVolume;
 layout(binding = ATMO_RAYCAST_VOLUME_NEXT) uniform sampler3D uVolumeNext;  // blended by uTimeFraction
+layout(binding = ATMO_RAYCAST_VALIDITY) uniform sampler3D uValidity;
+layout(binding = ATMO_RAYCAST_VALIDITY_NEXT) uniform sampler3D uValidityNext;
+
+// Where step s's validity must be read at grid index `index`: false where it is certainly 1,
+// on the far side of a box face that is not the grid's edge (the face's points are valid, as is
+// everything beyond it; at the grid's edge the box's texture clamps as the values' does). `q`:
+// the index in the box.
+bool inValidityBox(int s, vec3 index, out vec3 q) {
+    vec4 o = uValidityOrigin[s];
+    if (o.w == 0.0) return false;
+    vec3 size = uValiditySize[s].xyz;
+    q = index - o.xyz;
+    bvec3 below = bvec3(vec3(lessThan(q, vec3(0.0))) * vec3(greaterThan(o.xyz, vec3(0.0))));
+    bvec3 above = bvec3(vec3(greaterThan(q, size - 1.0)) *
+                        vec3(lessThan(o.xyz + size, uTexSize)));
+    return !any(below) && !any(above);
+}
+
+// Step s's interpolated validity at grid index `index` (trilinear as the values are).
+float validityAt(int s, vec3 index) {
+    vec3 q;
+    if (!inValidityBox(s, index, q)) return 1.0;
+    vec3 tc = (q + 0.5) / uValiditySize[s].xyz;
+    return s == 0 ? textureLod(uValidity, tc, 0.0).r : textureLod(uValidityNext, tc, 0.0).r;
+}
 
 const float TWO_PI = 6.28318530717959;
 
@@ -140,9 +170,9 @@ vec2 blendSteps(vec2 current, vec2 next) {
 
 vec2 storedValue(vec3 index) {
     vec3 tc = (index + 0.5) / uTexSize;
-    vec2 sv = textureLod(uVolume, tc, 0.0).rg;
+    vec2 sv = vec2(textureLod(uVolume, tc, 0.0).r, validityAt(0, index));
 #ifdef TIME_BLEND
-    sv = blendSteps(sv, textureLod(uVolumeNext, tc, 0.0).rg);
+    sv = blendSteps(sv, vec2(textureLod(uVolumeNext, tc, 0.0).r, validityAt(1, index)));
 #endif
     return vec2(uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r, sv.g);
 }

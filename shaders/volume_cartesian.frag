@@ -7,7 +7,8 @@
 #include "common_composite.glsl"
 
 layout(binding = ATMO_RAYCAST_SURFACE) uniform sampler2D uSurface;   // G-buffer position (w = 1 on surfaces)
-layout(binding = ATMO_RAYCAST_VOLUME) uniform sampler3D uVolume;    // (value, validity) in box voxels
+layout(binding = ATMO_RAYCAST_VOLUME) uniform sampler3D uVolume;    // values in box voxels
+layout(binding = ATMO_RAYCAST_VALIDITY) uniform sampler3D uValidity;  // over the validity box
 layout(binding = ATMO_RAYCAST_TRANSFER) uniform sampler1D uTransfer;  // linear RGB, opacity per voxel length
 uniform vec3 uBoxCornerRel;   // the box's corner minus the camera, metres
 uniform mat3 uSceneToBox;     // scene axes → box axes
@@ -17,6 +18,21 @@ uniform float uStepVoxels;    // step as a fraction of the smallest voxel side
 uniform int uEarlyStop;
 uniform float uTfMin;
 uniform float uTfMax;
+uniform vec3 uTexSize;          // box voxels per axis
+uniform vec4 uValidityOrigin;   // the validity box's first voxel; w = 1 where there is one
+uniform vec4 uValiditySize;     // its voxels per axis
+
+// The validity at texture coordinate tc, read as common_volume.glsl's validityAt() reads it.
+float validityAt(vec3 tc) {
+    if (uValidityOrigin.w == 0.0) return 1.0;
+    vec3 q = tc * uTexSize - 0.5 - uValidityOrigin.xyz;
+    vec3 size = uValiditySize.xyz;
+    bvec3 below = bvec3(vec3(lessThan(q, vec3(0.0))) * vec3(greaterThan(uValidityOrigin.xyz, vec3(0.0))));
+    bvec3 above = bvec3(vec3(greaterThan(q, size - 1.0)) *
+                        vec3(lessThan(uValidityOrigin.xyz + size, uTexSize)));
+    if (any(below) || any(above)) return 1.0;
+    return texture(uValidity, (q + 0.5) / size).r;
+}
 
 layout(location = 0) out vec4 outColor;  // premultiplied
 layout(location = 1) out vec4 outStats;  // x: samples taken
@@ -46,7 +62,7 @@ void main() {
         if (a >= tExit) break;
         float seg = min(dt, tExit - a);
         vec3 tc = (o + dl * (a + 0.5 * seg)) / uBoxSize;
-        vec2 sv = texture(uVolume, tc).rg;
+        vec2 sv = vec2(texture(uVolume, tc).r, validityAt(tc));
         ++samples;
         if (sv.g < 0.5) continue;
         float x = transferCoordinate(sv.r, uTfMin, uTfMax);

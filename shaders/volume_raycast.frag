@@ -416,21 +416,28 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
 // classifyIndex() with the trilinear weights in float: a texture unit's linear filter holds
 // its weights to a few bits (8 on common GPUs), 1/256 of a cell, too coarse for a surface
 // placed to 1e-4 of one. Eight fetches: only where a surface is refined or shaded.
-// The stored (value, validity) of @p tex at integer index i (longitude wrapping or clamped,
-// the rest clamped).
-vec2 gridTexel(sampler3D tex, ivec3 i) {
+// The stored (value, validity) of step s (0 current, 1 next) at integer index i (longitude
+// wrapping or clamped, the rest clamped).
+vec2 gridTexel(int s, ivec3 i) {
     ivec3 size = ivec3(uTexSize);
     i.x = uGlobal != 0 ? (i.x % size.x + size.x) % size.x : clamp(i.x, 0, size.x - 1);
     i.yz = clamp(i.yz, ivec2(0), size.yz - 1);
-    return texelFetch(tex, i, 0).rg;
+    float value = s == 0 ? texelFetch(uVolume, i, 0).r : texelFetch(uVolumeNext, i, 0).r;
+    vec3 q;
+    float valid = 1.0;
+    if (inValidityBox(s, vec3(i), q)) {
+        ivec3 b = ivec3(q);
+        valid = s == 0 ? texelFetch(uValidity, b, 0).r : texelFetch(uValidityNext, b, 0).r;
+    }
+    return vec2(value, valid);
 }
 
 // Grid point i classified: (transfer coordinate, validity), the steps blended there. Inside a
 // cell where both steps are valid, the trilinear of these is exactIndex() exactly.
 vec2 gridPoint(ivec3 i) {
-    vec2 sv = gridTexel(uVolume, i);
+    vec2 sv = gridTexel(0, i);
 #ifdef TIME_BLEND
-    sv = blendSteps(sv, gridTexel(uVolumeNext, i));
+    sv = blendSteps(sv, gridTexel(1, i));
 #endif
     float value = uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r;
     return vec2(transferCoordinate(value, uTfMin, uTfMax), sv.g);
@@ -448,9 +455,9 @@ vec2 exactIndex(vec3 index) {
     for (int c = 0; c < 8; ++c) {
         ivec3 o = ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
         vec3 f = mix(1.0 - w, w, vec3(o));
-        sum += f.x * f.y * f.z * gridTexel(uVolume, ivec3(base) + o);
+        sum += f.x * f.y * f.z * gridTexel(0, ivec3(base) + o);
 #ifdef TIME_BLEND
-        sumNext += f.x * f.y * f.z * gridTexel(uVolumeNext, ivec3(base) + o);
+        sumNext += f.x * f.y * f.z * gridTexel(1, ivec3(base) + o);
 #endif
     }
 #ifdef TIME_BLEND

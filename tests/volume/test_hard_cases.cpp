@@ -282,6 +282,43 @@ TEST_CASE("hard case: missing values beside valid ones", "[volume][reference]") 
          geo::LookAt::fromDegrees(-72.5, 30.0, 2500, 10, -60).value()});
 }
 
+TEST_CASE("hard case: missing blobs inside the grid, each step with its own validity box",
+          "[volume][reference]") {
+  // The validity is stored only over the box around a step's missing voxels
+  // (PreparedVolume::validityBox): here boxes inside the grid, away from every edge, where the
+  // shaders read 1 beyond the box's faces, and a box on the grid's floor, where the texture
+  // clamps as the values do. Two steps with different boxes, blended. A shader that ignored a
+  // box would show the filled values of the missing voxels, which the reference never does.
+  const auto field = [](bool second) {
+    data::Field f{48, 40, 16, {}};
+    f.values.resize(48 * 40 * 16);
+    for (std::size_t k = 0; k < 16; ++k)
+      for (std::size_t j = 0; j < 40; ++j)
+        for (std::size_t i = 0; i < 48; ++i) {
+          const double x = double(i) / 47.0, y = double(j) / 39.0, z = double(k) / 15.0;
+          float v = float(0.6 + 0.4 * std::sin(6.0 * x + (second ? 1.0 : 0.0)) *
+                                    std::cos(5.0 * y) * (1.0 - 0.5 * z));
+          const double di = double(i) - 20.0, dj = double(j) - 18.0, dk = double(k) - 11.0;
+          if (!second && di * di + dj * dj + 4.0 * dk * dk < 36.0) v = NAN;  // a ball
+          if (second && i >= 28 && i <= 36 && j >= 8 && j <= 30 && k <= 5) v = NAN;  // on the floor
+          f.values[i + 48 * (j + 40 * k)] = v;
+        }
+    return std::make_shared<const volume::PreparedVolume>(
+        volume::PreparedVolume::prepare(f, "blob").value());
+  };
+  const auto a = field(false), b = field(true);
+  // The boxes are what this case is about: inside the grid, and on its floor.
+  REQUIRE(a->validityBox() == volume::IndexBox{14, 26, 12, 24, 8, 14});
+  REQUIRE(b->validityBox() == volume::IndexBox{27, 37, 7, 31, 0, 6});
+  const geo::LookAt look = geo::LookAt::fromDegrees(-72.5, 30.0, 2500, 10, -55).value();
+  check({"a ball missing inside", a, kIsabel, 25.0, look});
+  check({"a block missing on the floor", b, kIsabel, 25.0, look});
+  Case blend{"two boxes blended", a, kIsabel, 25.0, look};
+  blend.next = b;
+  blend.fraction = 0.4;
+  check(blend);
+}
+
 TEST_CASE("a frame after another view equals the same frame drawn first", "[volume]") {
   // The ray caster clears only what the last frame's footprint and this one's reach: a far view
   // after a near one (and the other way round) must come out as from a fresh renderer, on

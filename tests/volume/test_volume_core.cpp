@@ -177,7 +177,8 @@ TEST_CASE("missing values are filled from valid neighbours only", "[volume][prep
   for (std::size_t i = 0; i < 9; ++i) f.values[i] = NAN;  // the whole bottom layer
   f.values[26] = 8.0f;
   const auto p = PreparedVolume::prepare(f, "t").value();
-  REQUIRE(p.validity()[13] == 0.0f);
+  REQUIRE(p.validity(13) == 0.0f);
+  REQUIRE(!p.allValid());
   // The centre's 26 neighbours: 9 missing below, 16 at 2.0, 1 at 8.0 → mean of the valid 17.
   REQUIRE(p.values()[13] == Approx((16 * 2.0 + 8.0) / 17.0));
   REQUIRE(p.validMin() == 2.0);
@@ -187,6 +188,44 @@ TEST_CASE("missing values are filled from valid neighbours only", "[volume][prep
           (8.0 - 2.0) / 255.0 / 2.0 + 1e-7);
   data::Field empty{2, 2, 2, std::vector<float>(8, NAN)};
   REQUIRE_FALSE(PreparedVolume::prepare(empty, "all missing").ok());
+}
+
+TEST_CASE("validity is stored over the missing voxels' box only", "[volume][prepared]") {
+  // Box: the missing voxels' bounding box dilated by one point (its faces valid), the whole
+  // width where it reaches an end column; outside it every voxel is valid and nothing is stored.
+  data::Field f{20, 10, 6, std::vector<float>(20 * 10 * 6, 1.0f)};
+  const auto at = [](std::size_t i, std::size_t j, std::size_t k) { return i + 20 * (j + 10 * k); };
+  f.values[at(8, 4, 2)] = NAN;
+  f.values[at(10, 5, 3)] = NAN;
+  const auto p = PreparedVolume::prepare(f, "t").value();
+  CHECK(p.validityBox() == IndexBox{7, 11, 3, 6, 1, 4});
+  CHECK(p.boxValidity().size() == 5 * 4 * 4);
+  for (std::size_t k = 0; k < 6; ++k)
+    for (std::size_t j = 0; j < 10; ++j)
+      for (std::size_t i = 0; i < 20; ++i) {
+        const float expected = std::isnan(f.values[at(i, j, k)]) ? 0.0f : 1.0f;
+        REQUIRE(p.validityAt(i, j, k) == expected);
+        REQUIRE(p.validity(at(i, j, k)) == expected);
+      }
+  // The box's faces hold valid points only (what lets the shaders read 1 beyond them).
+  const IndexBox& b = p.validityBox();
+  for (std::size_t k = b.z0; k <= b.z1; ++k)
+    for (std::size_t j = b.y0; j <= b.y1; ++j)
+      for (std::size_t i = b.x0; i <= b.x1; ++i)
+        if (i == b.x0 || i == b.x1 || j == b.y0 || j == b.y1 || k == b.z0 || k == b.z1)
+          REQUIRE(p.validityAt(i, j, k) == 1.0f);
+  CHECK(p.bytes() < 20 * 10 * 6 * sizeof(float) + 200 + 4096);
+
+  // A missing voxel in the second column: the box spans the whole width (a wrapping seam).
+  data::Field g{20, 10, 6, std::vector<float>(20 * 10 * 6, 1.0f)};
+  g.values[at(1, 4, 2)] = NAN;
+  const auto q = PreparedVolume::prepare(g, "t").value();
+  CHECK(q.validityBox() == IndexBox{0, 19, 3, 5, 1, 3});
+  // Every voxel valid: nothing stored.
+  const auto all = PreparedVolume::prepare(data::Field{4, 4, 4, std::vector<float>(64, 2.0f)}, "t").value();
+  CHECK(all.allValid());
+  CHECK(all.validityBox().empty());
+  CHECK(all.boxValidity().empty());
 }
 
 TEST_CASE("transfer functions save and load back identically", "[volume][tf]") {
@@ -244,7 +283,7 @@ TEST_CASE("the Cartesian baseline box holds the volume, resampled", "[volume][ca
     for (std::size_t y = 0; y < b.ny; ++y)
       for (std::size_t x = 0; x < b.nx; ++x) {
         const std::size_t at = x + b.nx * (y + b.ny * z);
-        if (v.validity()[at] < 0.5f) continue;
+        if (v.validity(at) < 0.5f) continue;
         ++inside;
         const glm::dvec3 centre = b.cornerMeters + b.axes * ((glm::dvec3(double(x), double(y),
                                                                          double(z)) + 0.5) *

@@ -11,6 +11,7 @@
 #include <regex>
 #include <set>
 
+#include "atmoglobe/core/large_buffer.hpp"
 #include "atmoglobe/data/isabel.hpp"
 #include "atmoglobe/data/time_step_cache.hpp"
 #include "atmoglobe/io/atomic_file.hpp"
@@ -44,18 +45,23 @@ void encodeBigEndian(float f, unsigned char* p) {
   std::memcpy(p, &u, 4);
 }
 
-// Reads the whole file (gzip-compressed or not), expecting exactly one brick of @p grid.
-Result<std::vector<unsigned char>> readBrick(const fs::path& path, const GridSize& grid) {
+// Reads the whole file (gzip-compressed or not) into @p out, expecting exactly one brick of
+// @p grid: straight into the field's memory (a second 100 MB buffer for a full Isabel step cost
+// as much in page faults as the read).
+Status readBrick(const fs::path& path, const GridSize& grid, unsigned char* out) {
   const std::size_t expected = grid.nx * grid.ny * grid.nz * 4;
-  std::vector<unsigned char> bytes(expected + 1);  // one more, to notice a file that is too long
   std::size_t got = 0;
+  bool longer = false;  // a byte beyond the brick
   if (path.extension() == ".gz") {
     gzFile gz = gzopen(path.c_str(), "rb");
     if (gz == nullptr) return makeError(fmt::format("{}: cannot open", path.string()));
     gzbuffer(gz, 1u << 20);
-    while (got < bytes.size()) {
-      const unsigned chunk = unsigned(std::min<std::size_t>(bytes.size() - got, 1u << 30));
-      const int n = gzread(gz, bytes.data() + got, chunk);
+    unsigned char extra = 0;
+    while (got <= expected) {
+      unsigned char* to = got < expected ? out + got : &extra;
+      const unsigned chunk =
+          got < expected ? unsigned(std::min<std::size_t>(expected - got, 1u << 30)) : 1u;
+      const int n = gzread(gz, to, chunk);
       if (n < 0) {
         int code = 0;
         const std::string why = gzerror(gz, &code);
@@ -75,19 +81,19 @@ Result<std::vector<unsigned char>> readBrick(const fs::path& path, const GridSiz
     if (cut && got < expected)
       return makeError(fmt::format("{}: truncated gzip stream ({} of {} bytes): {}", path.string(),
                                    got, expected, message));
+    longer = got > expected;
   } else {
     std::ifstream in(path, std::ios::binary);
     if (!in) return makeError(fmt::format("{}: cannot open", path.string()));
-    in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
+    in.read(reinterpret_cast<char*>(out), std::streamsize(expected));
     got = std::size_t(in.gcount());
+    longer = got == expected && in.peek() != std::ifstream::traits_type::eof();
   }
-  if (got != expected)
+  if (got != expected || longer)
     return makeError(fmt::format("{}: {} {} bytes, expected {} ({}x{}x{} big-endian float32)",
-                                 path.string(), got > expected ? "more than" : "only",
-                                 got > expected ? expected : got, expected, grid.nx, grid.ny,
-                                 grid.nz));
-  bytes.resize(expected);
-  return bytes;
+                                 path.string(), longer ? "more than" : "only",
+                                 longer ? expected : got, expected, grid.nx, grid.ny, grid.nz));
+  return Ok{};
 }
 
 class RawFolder final : public Dataset {
@@ -157,11 +163,11 @@ class RawFolder final : public Dataset {
       return makeError(fmt::format("{}: {}f{:02}.bin(.gz) is missing for step {}", source_, name,
                                    hours_[step], step));
     const std::size_t count = grid_.nx * grid_.ny * grid_.nz;
-    auto bytes = readBrick(it->second, grid_);
-    if (!bytes) return bytes.error();
-    Field f{grid_.nx, grid_.ny, grid_.nz, std::vector<float>(count)};
-    for (std::size_t i = 0; i < count; ++i) {
-      const float x = decodeBigEndian(bytes->data() + 4 * i);
+    Field f{grid_.nx, grid_.ny, grid_.nz, zeroedFloats(count)};
+    auto* bytes = reinterpret_cast<unsigned char*>(f.values.data());
+    if (auto s = readBrick(it->second, grid_, bytes); !s) return s.error();
+    for (std::size_t i = 0; i < count; ++i) {  // decoded in place
+      const float x = decodeBigEndian(bytes + 4 * i);
       f.values[i] = (!std::isfinite(x) || std::abs(x) >= kMissingThreshold)
                         ? std::numeric_limits<float>::quiet_NaN()
                         : x;

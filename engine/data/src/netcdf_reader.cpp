@@ -14,6 +14,7 @@
 #include <regex>
 #include <sstream>
 
+#include "atmoglobe/core/large_buffer.hpp"
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/netcdf_lock.hpp"
 #include "atmoglobe/data/time_step_cache.hpp"
@@ -136,7 +137,7 @@ class NetcdfDataset final : public Dataset {
       stride[r == Role::Lon ? 0 : r == Role::Lat ? 1 : 2] = s;
       s *= count[i];
     }
-    Field f{nx, ny, nz, std::vector<float>(nx * ny * nz)};
+    Field f{nx, ny, nz, zeroedFloats(nx * ny * nz)};
     for (std::size_t k = 0; k < nz; ++k) {
       const std::size_t fk = flip_[2] ? nz - 1 - k : k;
       for (std::size_t j = 0; j < ny; ++j) {

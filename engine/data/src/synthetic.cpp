@@ -13,6 +13,7 @@
 #include <xmmintrin.h>
 #endif
 
+#include "atmoglobe/core/large_buffer.hpp"
 #include "atmoglobe/data/isabel.hpp"
 
 namespace atmo::data::isabel {
@@ -230,7 +231,7 @@ class SyntheticIsabel final : public Dataset {
       return makeError(
           fmt::format("synthetic:isabel: step {} out of range 0..{}", step, kSteps - 1));
     const Var which = Var(std::size_t(v.value() - variables_.data()));
-    Field f{grid_.nx, grid_.ny, grid_.nz, std::vector<float>(grid_.nx * grid_.ny * grid_.nz)};
+    Field f{grid_.nx, grid_.ny, grid_.nz, zeroedFloats(grid_.nx * grid_.ny * grid_.nz)};
     const Storm storm = stormAt(double(step + 1));
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid_.nz), [&](const auto& range) {
 #if defined(__SSE__)
@@ -263,7 +264,7 @@ class SyntheticIsabel final : public Dataset {
     // Generated into a full-height field's first levels' slots, then cut: generateLevel
     // addresses levels by their index in the whole grid.
     const std::size_t plane = grid_.nx * grid_.ny;
-    Field f{grid_.nx, grid_.ny, first + count, std::vector<float>(plane * (first + count))};
+    Field f{grid_.nx, grid_.ny, first + count, zeroedFloats(plane * (first + count))};
 #if defined(__SSE__)
     const unsigned csr = _mm_getcsr();  // flush-to-zero, as in readStep
     _mm_setcsr(csr | 0x8040u);

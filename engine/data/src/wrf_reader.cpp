@@ -10,6 +10,7 @@
 #include <map>
 #include <optional>
 
+#include "atmoglobe/core/large_buffer.hpp"
 #include "atmoglobe/data/netcdf_lock.hpp"
 #include "atmoglobe/data/time_step_cache.hpp"
 #include "atmoglobe/data/wrf.hpp"
@@ -427,7 +428,7 @@ class WrfImpl final : public WrfDataset {
       for (double f : r.fills)
         if (double(x) == f) x = kNaN;
     }
-    Field f{nx_, ny_, nz_, std::vector<float>(nx_ * ny_ * nz_)};
+    Field f{nx_, ny_, nz_, zeroedFloats(nx_ * ny_ * nz_)};
     const std::size_t rnx = nx_ + sx, rny = ny_ + sy;
     const std::size_t step1 = sx ? 1 : sy ? rnx : sz ? rnx * rny : 0;
     for (std::size_t k = 0; k < nz_; ++k)
@@ -450,7 +451,7 @@ class WrfImpl final : public WrfDataset {
       if (!f) return f.error();
       in.push_back(std::move(f.value()));
     }
-    Field out{nx_, ny_, nz_, std::vector<float>(nx_ * ny_ * nz_)};
+    Field out{nx_, ny_, nz_, zeroedFloats(nx_ * ny_ * nz_)};
     double x[4];  // the inputs at one point (at most four: rh's)
     for (std::size_t p = 0; p < out.values.size(); ++p) {
       for (std::size_t i = 0; i < in.size(); ++i) x[i] = double(in[i].values[p]);
@@ -744,7 +745,7 @@ class WrfImpl final : public WrfDataset {
   Field resampleColumns(const Field& f, const Field& z, bool back) const {
     const std::size_t plane = nx_ * ny_, nzf = vertical_.size();
     const std::size_t nOut = back ? nz_ : nzf;
-    Field out{nx_, ny_, nOut, std::vector<float>(plane * nOut)};
+    Field out{nx_, ny_, nOut, zeroedFloats(plane * nOut)};
     std::vector<double> zc(nz_), vc(back ? nzf : nz_), r;
     for (std::size_t c = 0; c < plane; ++c) {
       for (std::size_t k = 0; k < nz_; ++k) zc[k] = z.values[c + plane * k];

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "atmoglobe/core/shader_interface.hpp"
 #include "atmoglobe/gl/debug.hpp"
 #include "gl_internal.hpp"
 
@@ -38,6 +39,12 @@ std::uint64_t freeVideoMemory() {
 }
 }  // namespace
 
+bool softwareRenderer(const GlInfo& info) {
+  for (const char* name : {"llvmpipe", "softpipe", "SwiftShader", "swrast"})
+    if (info.renderer.find(name) != std::string::npos) return true;
+  return false;
+}
+
 Result<std::unique_ptr<Device>> Device::create(ProcLoader loader, std::string platform,
                                                bool debug) {
   const int version = gladLoadGL(reinterpret_cast<GLADloadfunc>(loader));
@@ -51,6 +58,11 @@ Result<std::unique_ptr<Device>> Device::create(ProcLoader loader, std::string pl
               glString(GL_SHADING_LANGUAGE_VERSION), std::move(platform)};
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &d->limits_.max3DTextureSize);
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &d->limits_.maxTextureSize);
+  GLint units = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &units);
+  if (units < ATMO_TEXTURE_UNITS)
+    return makeError(fmt::format("{}: {} texture units per fragment shader, expected at least {}",
+                                 d->info_.platform, units, ATMO_TEXTURE_UNITS));
   d->limits_.freeVideoMemoryBytes = freeVideoMemory();
   installDebugOutput(debug);
   d->state_.initialize();

@@ -42,6 +42,34 @@ GLenum internalFormat(Format format) {
                          {Format::Depth32F, GL_DEPTH_COMPONENT32F}});
 }
 
+}  // namespace detail
+
+int bytesPerTexel(Format format) {
+  switch (format) {
+    case Format::RGBA8:
+    case Format::SRGB8_ALPHA8:
+    case Format::R32F:
+    case Format::RG16F:
+    case Format::RG16UI:
+    case Format::Depth32F:
+      return 4;
+    case Format::RGBA16F:
+    case Format::RG32F:
+      return 8;
+    case Format::RGBA32F:
+      return 16;
+    case Format::R16F:
+    case Format::R16:
+    case Format::RG8:
+      return 2;
+    case Format::R8:
+      return 1;
+  }
+  return 4;
+}
+
+namespace detail {
+
 GLenum primitive(Primitive p) {
   return lookup(p, {{Primitive::Triangles, GL_TRIANGLES}, {Primitive::Lines, GL_LINES},
                     {Primitive::TriangleStrip, GL_TRIANGLE_STRIP},
@@ -173,6 +201,37 @@ void Texture::uploadFloat(std::span<const float> texels, int components) {
   else
     glTextureSubImage3D(object_.name(), 0, 0, 0, 0, width_, height_, depth_, layout, GL_FLOAT,
                         texels.data());
+}
+
+void Texture::uploadFloatLayers(int z0, int count, std::span<const float> texels,
+                                int components) {
+  assert(dimensions_ == 3 && components >= 1 && components <= 4);
+  assert(z0 >= 0 && count >= 0 && z0 + count <= depth_);
+  assert(texels.size() == std::size_t(width_) * std::size_t(height_) * std::size_t(count) *
+                              std::size_t(components));
+  static constexpr GLenum kLayouts[] = {GL_RED, GL_RG, GL_RGB, GL_RGBA};
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage3D(object_.name(), 0, 0, 0, z0, width_, height_, count,
+                      kLayouts[components - 1], GL_FLOAT, texels.data());
+}
+
+void Texture::uploadUnorm8(std::span<const std::uint8_t> texels) {
+  assert(format_ == Format::R8 || format_ == Format::R16F);  // 0..255 read as 0..1
+  assert(texels.size() == std::size_t(width_) * std::size_t(height_) * std::size_t(depth_));
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  if (dimensions_ == 1)
+    glTextureSubImage1D(object_.name(), 0, 0, width_, GL_RED, GL_UNSIGNED_BYTE, texels.data());
+  else if (dimensions_ == 2)
+    glTextureSubImage2D(object_.name(), 0, 0, 0, width_, height_, GL_RED, GL_UNSIGNED_BYTE,
+                        texels.data());
+  else
+    glTextureSubImage3D(object_.name(), 0, 0, 0, 0, width_, height_, depth_, GL_RED,
+                        GL_UNSIGNED_BYTE, texels.data());
+}
+
+std::size_t Texture::bytes() const {
+  return std::size_t(width_) * std::size_t(height_) * std::size_t(depth_) *
+         std::size_t(bytesPerTexel(format_));
 }
 
 void Texture::uploadUint16(std::span<const std::uint16_t> texels) {

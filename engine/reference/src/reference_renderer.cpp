@@ -327,8 +327,8 @@ class Marcher {
     // Each step trilinear, then blended as the shaders' storedValue does: weighed by each
     // step's validity there (shaders/common_volume.glsl).
     double va = 0.0, ga = 0.0, vb = 0.0, gb = 0.0;
-    const auto& valid = s_.steps.current->validity();
-    const std::vector<float>* nextValid = s_.steps.next ? &s_.steps.next->validity() : nullptr;
+    const volume::PreparedVolume& cur = *s_.steps.current;
+    const volume::PreparedVolume* nxt = s_.steps.next.get();
     for (int c = 0; c < 8; ++c) {
       const std::size_t i = (c & 1) ? i1 : i0, j = j0 + std::size_t((c >> 1) & 1),
                         k = k0 + std::size_t((c >> 2) & 1);
@@ -336,10 +336,10 @@ class Marcher {
           ((c & 1) ? tx : 1.0 - tx) * ((c & 2) ? ty : 1.0 - ty) * ((c & 4) ? tz : 1.0 - tz);
       const std::size_t at = i + nx * (j + ny * k);
       va += w * double(values_[at]);
-      ga += w * double(valid[at]);
+      ga += w * double(cur.validityAt(i, j, k));
       if (fraction_ > 0.0) {
         vb += w * double(nextValues_[at]);
-        gb += w * double((*nextValid)[at]);
+        gb += w * double(nxt->validityAt(i, j, k));
       }
     }
     value = va;

@@ -463,16 +463,9 @@ void Renderer::presentToDefault(int windowWidth, int windowHeight) const {
 std::size_t Renderer::gpuBytes() const {
   const std::size_t px = std::size_t(width_) * std::size_t(height_);
   std::size_t bytes = px * std::size_t(kFrameGpuBytesPerPixel);  // the frame's targets
-  if (volume_) {
-    const auto& v = *volume_->current;
-    const std::size_t voxels = v.nx() * v.ny() * v.nz();
-    const std::size_t perVoxel = volumeTexture_.format() == volume::TextureFormat::R32F   ? 8
-                                 : volumeTexture_.format() == volume::TextureFormat::R16F ? 4
-                                                                                          : 2;
-    bytes += voxels * perVoxel * (volume_->next ? 2 : 1);
-    // The skipping jump table (RG16UI per brick column and layer), the pre-integration table.
-    bytes += v.bricksX() * v.bricksY() * v.layers() * 4 + std::size_t(256 * 256 * 16);
-  }
+  // Every volume texture held (the pair shown, one being filled, one retired), the skipping
+  // table; and the pre-integration table.
+  if (volume_) bytes += volumeTexture_.bytes() + std::size_t(256 * 256 * 16);
   if (tiles_) bytes += tiles_->size() * (globe::kTileSegments + 1) * (globe::kTileSegments + 5) *
                        sizeof(globe::TileVertex);
   return bytes;

@@ -59,7 +59,6 @@ Result<CartesianVolume> resampleCartesian(const PreparedVolume& v, const VolumeP
 
   data::Field field{b.nx, b.ny, b.nz, std::vector<float>(b.nx * b.ny * b.nz)};
   const auto& values = v.values();
-  const auto& valid = v.validity();
   const std::size_t sx = 1, sy = v.nx(), sz = v.nx() * v.ny();
   tbb::parallel_for(std::size_t(0), b.nz, [&](std::size_t kz) {
     for (std::size_t jy = 0; jy < b.ny; ++jy) {
@@ -85,7 +84,7 @@ Result<CartesianVolume> resampleCartesian(const PreparedVolume& v, const VolumeP
             const std::size_t at = (x0 + std::size_t(dx)) * sx + (y0 + std::size_t(dy)) * sy +
                                    (z0 + std::size_t(dz)) * sz;
             value += weight * double(values[at]);
-            validity += weight * double(valid[at]);
+            validity += weight * double(v.validityAt(x0 + std::size_t(dx), y0 + std::size_t(dy), z0 + std::size_t(dz)));
           }
           if (validity >= 0.5) result = float(value);
         }

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <limits>
 
+#include "atmoglobe/core/large_buffer.hpp"
+
 namespace atmo::volume {
 
 namespace {
@@ -56,42 +58,73 @@ Result<PreparedVolume> PreparedVolume::prepare(data::Field field, const std::str
   if (n != p.nx_ * p.ny_ * p.nz_ || p.nx_ < 2 || p.ny_ < 2 || p.nz_ < 2)
     return makeError(fmt::format("{}: field is not a 3D grid of at least 2x2x2", label));
   p.values_ = std::move(field.values);  // taken, not copied: a full Isabel step is 100 MB
-  p.validity_.assign(n, 0.0f);
+  const std::size_t nx = p.nx_, ny = p.ny_, nz = p.nz_;
+  auto at = [&](std::size_t i, std::size_t j, std::size_t k) { return i + nx * (j + ny * k); };
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isnan(p.values_[i])) {
-      p.validity_[i] = 1.0f;
-      lo = std::min(lo, double(p.values_[i]));
-      hi = std::max(hi, double(p.values_[i]));
+  IndexBox box{nx, 0, ny, 0, nz, 0};  // of the missing voxels
+  for (std::size_t k = 0; k < nz; ++k)
+    for (std::size_t j = 0; j < ny; ++j) {
+      const float* row = p.values_.data() + at(0, j, k);
+      for (std::size_t i = 0; i < nx; ++i) {
+        const float v = row[i];
+        if (std::isnan(v)) {
+          box = {std::min(box.x0, i), std::max(box.x1, i), std::min(box.y0, j),
+                 std::max(box.y1, j), std::min(box.z0, k), std::max(box.z1, k)};
+        } else {
+          lo = std::min(lo, double(v));
+          hi = std::max(hi, double(v));
+        }
+      }
     }
-  }
   if (!(lo <= hi)) return makeError(fmt::format("{}: every value is missing", label));
   p.validMin_ = lo;
   p.validMax_ = hi;
 
-  const std::size_t nx = p.nx_, ny = p.ny_, nz = p.nz_;
-  auto at = [&](std::size_t i, std::size_t j, std::size_t k) { return i + nx * (j + ny * k); };
   // Missing voxels with no valid neighbour are never part of a sample with validity ≥ 0.5.
-  std::vector<std::uint8_t> farMissing(n, 0);
-  for (std::size_t k = 0; k < nz; ++k)
-    for (std::size_t j = 0; j < ny; ++j)
-      for (std::size_t i = 0; i < nx; ++i) {
-        const std::size_t c = at(i, j, k);
-        if (p.validity_[c] != 0.0f) continue;
-        double sum = 0.0;
-        int count = 0;
-        for (std::size_t kk = k == 0 ? 0 : k - 1; kk <= std::min(k + 1, nz - 1); ++kk)
-          for (std::size_t jj = j == 0 ? 0 : j - 1; jj <= std::min(j + 1, ny - 1); ++jj)
-            for (std::size_t ii = i == 0 ? 0 : i - 1; ii <= std::min(i + 1, nx - 1); ++ii) {
-              const std::size_t q = at(ii, jj, kk);
-              if (p.validity_[q] != 0.0f) {
-                sum += double(p.values_[q]);
-                ++count;
+  std::vector<std::uint8_t> farMissing;  // over the box
+  const auto far = [&](std::size_t i, std::size_t j, std::size_t k) {
+    const IndexBox& b = p.validityBox_;
+    return !farMissing.empty() && i >= b.x0 && i <= b.x1 && j >= b.y0 && j <= b.y1 &&
+           k >= b.z0 && k <= b.z1 &&
+           farMissing[(i - b.x0) + (b.x1 - b.x0 + 1) * ((j - b.y0) + (b.y1 - b.y0 + 1) * (k - b.z0))] != 0;
+  };
+  if (box.x0 <= box.x1) {
+    // Dilated by one point, so that its faces hold valid points and trilinear filtering across
+    // them reads 1 outside; the whole width where it reaches an end column (a wrapping grid's
+    // seam joins the two).
+    box = {box.x0 == 0 ? 0 : box.x0 - 1, std::min(box.x1 + 1, nx - 1),
+           box.y0 == 0 ? 0 : box.y0 - 1, std::min(box.y1 + 1, ny - 1),
+           box.z0 == 0 ? 0 : box.z0 - 1, std::min(box.z1 + 1, nz - 1)};
+    if (box.x0 == 0 || box.x1 == nx - 1) box.x0 = 0, box.x1 = nx - 1;
+    p.validityBox_ = box;
+    const std::size_t bw = box.x1 - box.x0 + 1, bh = box.y1 - box.y0 + 1,
+                      bd = box.z1 - box.z0 + 1;
+    std::vector<std::uint8_t> validity(bw * bh * bd, 0);
+    for (std::size_t k = 0; k < bd; ++k)
+      for (std::size_t j = 0; j < bh; ++j)
+        for (std::size_t i = 0; i < bw; ++i)
+          validity[i + bw * (j + bh * k)] =
+              std::isnan(p.values_[at(box.x0 + i, box.y0 + j, box.z0 + k)]) ? 0 : 255;
+    p.validity_ = std::move(validity);
+    farMissing.assign(p.validity_.size(), 0);
+    for (std::size_t k = box.z0; k <= box.z1; ++k)
+      for (std::size_t j = box.y0; j <= box.y1; ++j)
+        for (std::size_t i = box.x0; i <= box.x1; ++i) {
+          if (p.validityAt(i, j, k) != 0.0f) continue;
+          double sum = 0.0;
+          int count = 0;
+          for (std::size_t kk = k == 0 ? 0 : k - 1; kk <= std::min(k + 1, nz - 1); ++kk)
+            for (std::size_t jj = j == 0 ? 0 : j - 1; jj <= std::min(j + 1, ny - 1); ++jj)
+              for (std::size_t ii = i == 0 ? 0 : i - 1; ii <= std::min(i + 1, nx - 1); ++ii) {
+                if (p.validityAt(ii, jj, kk) != 0.0f) {
+                  sum += double(p.values_[at(ii, jj, kk)]);
+                  ++count;
+                }
               }
-            }
-        p.values_[c] = count > 0 ? float(sum / count) : float(lo);
-        farMissing[c] = count == 0;
-      }
+          p.values_[at(i, j, k)] = count > 0 ? float(sum / count) : float(lo);
+          farMissing[(i - box.x0) + bw * ((j - box.y0) + bh * (k - box.z0))] = count == 0;
+        }
+  }
 
   // Brick columns: column b covers sample positions [8b, 8b + 8) sideways in index space,
   // whose trilinear footprints read voxels 8b … 8b + 8.
@@ -109,7 +142,7 @@ Result<PreparedVolume> PreparedVolume::prepare(data::Field field, const std::str
           for (std::size_t i = bi * kBrickSize; i <= std::min((bi + 1) * kBrickSize, nx - 1); ++i) {
             const std::size_t c = at(i, j, k);
             // Filled missing voxels take part in interpolation too, so they count.
-            if (farMissing[c] != 0) continue;
+            if (far(i, j, k)) continue;
             mn = std::min(mn, p.values_[c]);
             mx = std::max(mx, p.values_[c]);
           }
@@ -127,34 +160,55 @@ Result<PreparedVolume> PreparedVolume::prepare(data::Field field, const std::str
   return p;
 }
 
-std::vector<float> PreparedVolume::quantized(TextureFormat format, ValueRange r8) const {
-  std::vector<float> out(values_.size());
-  const double range = std::max(r8.max - r8.min, 1e-30);
-  for (std::size_t i = 0; i < values_.size(); ++i) {
-    const float v = values_[i];
-    switch (format) {
-      case TextureFormat::R32F:
-        out[i] = v;
-        break;
-      case TextureFormat::R16F:
-        out[i] = toHalfAndBack(v);
-        break;
-      case TextureFormat::R8: {
-        const double q = std::nearbyint(std::clamp((double(v) - r8.min) / range, 0.0, 1.0) * 255.0);
-        out[i] = float(r8.min + q / 255.0 * range);
-        break;
-      }
+std::size_t PreparedVolume::bytes() const {
+  return values_.size() * sizeof(float) + validity_.size() +
+         (layerMin_.size() + layerMax_.size()) * sizeof(float);
+}
+
+namespace {
+
+// One value as @p format stores it (R8 over @p r8, whose width is @p range).
+float stored(float v, TextureFormat format, ValueRange r8, double range) {
+  switch (format) {
+    case TextureFormat::R32F:
+      return v;
+    case TextureFormat::R16F:
+      return toHalfAndBack(v);
+    case TextureFormat::R8: {
+      const double q = std::nearbyint(std::clamp((double(v) - r8.min) / range, 0.0, 1.0) * 255.0);
+      return float(r8.min + q / 255.0 * range);
     }
   }
+  return v;
+}
+
+}  // namespace
+
+std::vector<float> PreparedVolume::quantized(TextureFormat format, ValueRange r8) const {
+  std::vector<float> out = zeroedFloats(values_.size());
+  const double range = std::max(r8.max - r8.min, 1e-30);
+  for (std::size_t i = 0; i < values_.size(); ++i) out[i] = stored(values_[i], format, r8, range);
   return out;
 }
 
 double PreparedVolume::quantizationError(TextureFormat format, ValueRange r8) const {
-  const std::vector<float> q = quantized(format, r8);
+  if (format == TextureFormat::R32F) return 0.0;
+  // Voxel by voxel: no quantized copy of a 100 MB step is made to measure it.
+  const double range = std::max(r8.max - r8.min, 1e-30);
   double worst = 0.0;
-  for (std::size_t i = 0; i < q.size(); ++i)
-    if (validity_[i] != 0.0f) worst = std::max(worst, std::abs(double(q[i]) - double(values_[i])));
+  std::size_t i = 0;
+  for (std::size_t z = 0; z < nz_; ++z)
+    for (std::size_t y = 0; y < ny_; ++y)
+      for (std::size_t x = 0; x < nx_; ++x, ++i)
+        if (validityAt(x, y, z) != 0.0f)
+          worst = std::max(worst, std::abs(double(stored(values_[i], format, r8, range)) -
+                                           double(values_[i])));
   return worst;
+}
+
+float PreparedVolume::validity(std::size_t i) const {
+  if (validity_.empty()) return 1.0f;
+  return validityAt(i % nx_, (i / nx_) % ny_, i / (nx_ * ny_));
 }
 
 std::vector<std::uint32_t> PreparedVolume::layerMasks(double visibleLo, double visibleHi) const {

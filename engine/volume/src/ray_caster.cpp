@@ -390,6 +390,11 @@ void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeTexture
   b.normMin = float(texture.normalizedMin());
   b.normRange = float(texture.normalizedMax() - texture.normalizedMin());
   b.timeFraction = float(texture.fraction());
+  for (int s = 0; s < 2; ++s) {
+    const auto box = texture.validityBox(s);
+    b.validityOrigin[s] = box[0];
+    b.validitySize[s] = box[1];
+  }
   b.surfaceAlpha = float(std::clamp(settings.surfaceAlpha, 0.0, 1.0));
   const auto& surfaces = settings.iso.surfaces;
   b.isoCount = int(std::min<std::size_t>(surfaces.size(), kMaxIsoSurfaces));
@@ -409,8 +414,7 @@ void RayCaster::bindMarchTextures(const frame::GBuffer& gbuffer, const VolumeTex
   exit_.bind(ATMO_RAYCAST_EXIT);
   gbuffer.position().bind(ATMO_RAYCAST_SURFACE);
   gbuffer.color().bind(ATMO_RAYCAST_SURFACE_COLOR);
-  texture.values().bind(ATMO_RAYCAST_VOLUME);
-  texture.nextValues().bind(ATMO_RAYCAST_VOLUME_NEXT);
+  texture.bind();
   texture.nearestVisible().bind(ATMO_RAYCAST_NEAREST_VISIBLE);
   transfer_.bind(ATMO_RAYCAST_TRANSFER);
   if (preintegrated) preint_.bind(ATMO_RAYCAST_PREINTEGRATED);
@@ -508,8 +512,7 @@ void RayCaster::bindSurface(gl::Program& program, const geo::Camera& camera,
   uploadVolumeBlock(camera, texture, RayCastSettings{}, exaggeration);
   program.set("uSliceMin", float(tf.minValue()));
   program.set("uSliceMax", float(tf.maxValue()));
-  texture.values().bind(ATMO_RAYCAST_VOLUME);
-  texture.nextValues().bind(ATMO_RAYCAST_VOLUME_NEXT);
+  texture.bind();
   for (unsigned a = 0; a < 3; ++a) axisLookup_[a].bind(ATMO_RAYCAST_AXIS_LOOKUP_X + a);
 }
 
@@ -606,8 +609,13 @@ Status RayCaster::renderCartesian(gl::Device& device, gl::PassTimer& timer,
   r.set("uEarlyStop", settings.earlyTermination ? 1 : 0);
   r.set("uTfMin", float(tf_.minValue()));
   r.set("uTfMax", float(tf_.maxValue()));
+  const gl::Texture& values = texture.values();
+  r.set("uTexSize", glm::vec3(float(values.width()), float(values.height()), float(values.depth())));
+  const auto validity = texture.validityBox(0);
+  r.set("uValidityOrigin", validity[0]);
+  r.set("uValiditySize", validity[1]);
   gbuffer.position().bind(ATMO_RAYCAST_SURFACE);
-  texture.values().bind(ATMO_RAYCAST_VOLUME);
+  texture.bind();
   transfer_.bind(ATMO_RAYCAST_TRANSFER);
   device.drawFullscreenTriangle();
   timer.endPass();

@@ -20,10 +20,6 @@ AxisMap axisMap(const data::Axis& axis, bool wrap, Position position) {
   return AxisMap(positions, wrap);
 }
 
-std::size_t preparedBytes(const PreparedVolume& v) {
-  // Values and validity; the per-layer bricks are small beside them.
-  return (v.values().size() + v.validity().size()) * sizeof(float);
-}
 
 }  // namespace
 
@@ -211,7 +207,7 @@ StepStream::StepStream(std::shared_ptr<const data::Dataset> dataset, const std::
                 std::move(field.value()), fmt::format("{} {} step {}", d->source(), var, step));
             if (!prepared) return prepared.error();
             auto shared = std::make_shared<const PreparedVolume>(std::move(prepared.value()));
-            const std::size_t bytes = preparedBytes(*shared);
+            const std::size_t bytes = shared->bytes();
             return Loaded{std::move(shared), bytes};
           },
           options),

@@ -4,39 +4,50 @@
 #include <chrono>
 #include <span>
 
+#include "atmoglobe/core/large_buffer.hpp"
+#include "atmoglobe/core/shader_interface.hpp"
+
 namespace atmo::volume {
 
 namespace {
 
-// A step's texels as the texture stores them (value, validity), built without GL: on a worker
-// for stage(), into @p reuse when it has the size (a 500×500×100 step is 200 MB: a fresh buffer
-// costs most of the time in page faults), else into a new buffer, not zero-filled first.
-std::unique_ptr<float[]> texelsOf(const PreparedVolume& v, TextureFormat format, ValueRange norm,
+gl::Format glFormatOf(TextureFormat format) {
+  switch (format) {
+    case TextureFormat::R32F:
+      return gl::Format::R32F;
+    case TextureFormat::R16F:
+      return gl::Format::R16F;
+    case TextureFormat::R8:
+      return gl::Format::R8;
+  }
+  return gl::Format::R32F;
+}
+
+// The step's values are the texels as they are: R32F and R16F (the driver rounds to half
+// exactly as PreparedVolume::quantized() does).
+bool direct(TextureFormat format) { return format != TextureFormat::R8; }
+
+// A step's R8 texels, normalised over @p norm, built without GL: on a worker for stage(), into
+// @p reuse when it has the size (a fresh 100 MB buffer costs most of the time in page faults).
+std::unique_ptr<float[]> texelsOf(const PreparedVolume& v, ValueRange norm,
                                   std::unique_ptr<float[]> reuse = nullptr,
                                   std::size_t reuseFloats = 0) {
   const std::size_t n = v.values().size();
   std::unique_ptr<float[]> texels =
-      reuse && reuseFloats == 2 * n ? std::move(reuse) : std::unique_ptr<float[]>(new float[2 * n]);
+      reuse && reuseFloats == n ? std::move(reuse) : uninitialisedFloats(n);
   const double range = std::max(norm.max - norm.min, 1e-30);
   const float* values = v.values().data();
-  const float* validity = v.validity().data();
-  for (std::size_t i = 0; i < n; ++i) {
-    const float value = values[i];
-    texels[2 * i] = format == TextureFormat::R8
-                        ? float(std::clamp((double(value) - norm.min) / range, 0.0, 1.0))
-                        : value;
-    texels[2 * i + 1] = validity[i];
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    texels[i] = float(std::clamp((double(values[i]) - norm.min) / range, 0.0, 1.0));
   return texels;
 }
 
-// The texture for a step: a retired one of the same size and format from @p pool where there is
-// one (making a 200 MB texture costs ~0.9 s on llvmpipe, filling one 16 ms), else a new one.
-gl::Texture textureOf(const PreparedVolume& v, TextureFormat format, const float* texels,
-                      bool wrapLongitude, std::vector<gl::Texture>& pool) {
-  const gl::Format glFormat = format == TextureFormat::R32F   ? gl::Format::RG32F
-                              : format == TextureFormat::R16F ? gl::Format::RG16F
-                                                              : gl::Format::RG8;
+// The values' texture for a step, not filled: a retired one of the same size and format from
+// @p pool where there is one (making a 100 MB texture costs ~0.5 s on llvmpipe, filling it
+// 10 ms), else a new one.
+gl::Texture textureFor(const PreparedVolume& v, TextureFormat format, bool wrapLongitude,
+                       std::vector<gl::Texture>& pool) {
+  const gl::Format glFormat = glFormatOf(format);
   gl::Texture t;
   const auto fits = [&](const gl::Texture& x) {
     return x.format() == glFormat && x.width() == int(v.nx()) && x.height() == int(v.ny()) &&
@@ -48,15 +59,76 @@ gl::Texture textureOf(const PreparedVolume& v, TextureFormat format, const float
   } else {
     t = gl::Texture::create3D(glFormat, int(v.nx()), int(v.ny()), int(v.nz()));
   }
-  // The driver rounds to the stored format exactly as PreparedVolume::quantized() does.
-  t.uploadFloat(std::span<const float>(texels, v.values().size() * 2), 2);
   t.setFilter(gl::Filter::Linear, gl::Filter::Linear);
   t.setWrap(gl::Wrap::ClampToEdge);
   if (wrapLongitude) t.setWrapS(gl::Wrap::Repeat);
   return t;
 }
 
+// The step's validity over its box (0 or 1), filtered as the values are; none where every voxel
+// is valid. A box of the whole width wraps with the values. R16F, not R8: llvmpipe filters R8 in
+// 8-bit fixed point, and its interpolated validity then crosses ½ where the reference's does
+// not (tests/volume/test_wrf_render.cpp's grazing view: max error 16 with R8, 8 with R16F).
+gl::Texture validityTexture(const PreparedVolume& v, bool wrapLongitude) {
+  if (v.allValid()) return {};
+  const IndexBox& b = v.validityBox();
+  gl::Texture t = gl::Texture::create3D(gl::Format::R16F, int(b.x1 - b.x0 + 1),
+                                        int(b.y1 - b.y0 + 1), int(b.z1 - b.z0 + 1));
+  t.uploadUnorm8(v.boxValidity());
+  t.setFilter(gl::Filter::Linear, gl::Filter::Linear);
+  t.setWrap(gl::Wrap::ClampToEdge);
+  if (wrapLongitude && b.x0 == 0 && b.x1 + 1 == v.nx()) t.setWrapS(gl::Wrap::Repeat);
+  return t;
+}
+
 }  // namespace
+
+std::size_t VolumeTexture::stepBytes(const PreparedVolume& v, TextureFormat format) {
+  return v.values().size() * std::size_t(gl::bytesPerTexel(glFormatOf(format))) +
+         v.boxValidity().size() * 2;  // (R16F)
+}
+
+std::size_t VolumeTexture::stagingBytes(const PreparedVolume& v, TextureFormat format) {
+  return direct(format) ? 0 : v.values().size() * sizeof(float);
+}
+
+std::size_t VolumeTexture::heldTextures() const {
+  // (A spare taken by apply() is an empty entry until the spares are cleared.)
+  const auto count = [](const Resident& r) { return std::size_t(r.texture.name() != 0); };
+  std::size_t n = count(current_) + count(next_) + pool_.size() + std::size_t(fill_.has_value());
+  for (const Resident& r : spare_) n += count(r);
+  return n;
+}
+
+std::size_t VolumeTexture::bytes() const {
+  const auto of = [](const Resident& r) { return r.texture.bytes() + r.validity.bytes(); };
+  std::size_t b = of(current_) + of(next_) + nearestVisible_.bytes();
+  for (const Resident& r : spare_) b += of(r);
+  for (const gl::Texture& t : pool_) b += t.bytes();
+  if (fill_) b += of(fill_->step);
+  return b;
+}
+
+void VolumeTexture::bind() const {
+  const Resident& next = hasNext_ ? next_ : current_;
+  current_.texture.bind(ATMO_RAYCAST_VOLUME);
+  next.texture.bind(ATMO_RAYCAST_VOLUME_NEXT);
+  current_.validity.bind(ATMO_RAYCAST_VALIDITY);
+  next.validity.bind(ATMO_RAYCAST_VALIDITY_NEXT);
+}
+
+std::array<glm::vec4, 2> VolumeTexture::validityBox(int which) const {
+  const Resident& r = which == 1 && hasNext_ ? next_ : current_;
+  if (!r.source || r.validity.name() == 0) return {glm::vec4(0.0f), glm::vec4(1.0f)};
+  const IndexBox& b = r.source->validityBox();
+  return {glm::vec4(float(b.x0), float(b.y0), float(b.z0), 1.0f),
+          glm::vec4(float(b.x1 - b.x0 + 1), float(b.y1 - b.y0 + 1), float(b.z1 - b.z0 + 1), 0.0f)};
+}
+
+void VolumeTexture::retire(gl::Texture texture) {
+  if (texture.name() != 0 && heldTextures() < kMostStepTextures - 1)
+    pool_.push_back(std::move(texture));
+}
 
 bool VolumeTexture::Resident::holds(const PreparedVolume* v, TextureFormat f, ValueRange n,
                                     bool w) const {
@@ -73,11 +145,20 @@ VolumeTexture::Resident VolumeTexture::take(const std::shared_ptr<const Prepared
   for (Resident& r : spare_)
     if (r.holds(v.get(), f, n, w)) return std::move(r);
   ++uploads_;
-  return {v, f, n, w, textureOf(*v, f, texelsOf(*v, f, n).get(), w, pool_)};
+  Resident r{v, f, n, w, textureFor(*v, f, w, pool_), validityTexture(*v, w)};
+  if (direct(f)) {
+    r.texture.uploadFloat(v->values(), 1);
+  } else {
+    const std::unique_ptr<float[]> texels = texelsOf(*v, n);
+    r.texture.uploadFloat(std::span<const float>(texels.get(), v->values().size()), 1);
+  }
+  return r;
 }
 
 void VolumeTexture::upload(const VolumeSteps& steps, TextureFormat format, bool wrapLongitude) {
   request_.reset();  // what is uploaded now wins over a staged request
+  fill_.reset();
+  prefetched_.reset();
   apply(steps, format, wrapLongitude);
   spare_.clear();
   pool_.clear();  // (a picture's upload: nothing follows it)
@@ -94,9 +175,9 @@ void VolumeTexture::apply(const VolumeSteps& steps, TextureFormat format, bool w
   hasNext_ = steps.next != nullptr && steps.next != steps.current;  // (itself: no blend)
   fraction_ = hasNext_ ? steps.fraction : 0.0;
   next_ = hasNext_ ? take(steps.next, format, norm, wrapLongitude, oldCurrent, oldNext) : Resident{};
-  // What is no longer shown is kept to be filled again (playback's next step), at most two.
-  for (Resident* old : {&oldCurrent, &oldNext})
-    if (old->texture.name() != 0 && pool_.size() < 2) pool_.push_back(std::move(old->texture));
+  // What is no longer shown is kept to be filled again (playback's next step).
+  retire(std::move(oldCurrent.texture));
+  retire(std::move(oldNext.texture));
 }
 
 bool VolumeTexture::resident(const PreparedVolume* v, TextureFormat f, ValueRange n, bool w) const {
@@ -108,19 +189,57 @@ bool VolumeTexture::resident(const PreparedVolume* v, TextureFormat f, ValueRang
 
 void VolumeTexture::prefetch(const std::shared_ptr<const PreparedVolume>& step,
                              TextureFormat format, bool wrapLongitude) {
-  if (!step || format == TextureFormat::R8 || request_ || job_.valid()) return;
+  if (!step || format == TextureFormat::R8 || request_ || job_.valid() || fill_) return;
   const ValueRange norm = step->validRange();  // (unused by R32F and R16F)
+  prefetched_ = step;
   if (resident(step.get(), format, norm, wrapLongitude)) return;
   startJob(step, format, norm, wrapLongitude);
 }
 
 void VolumeTexture::startJob(const std::shared_ptr<const PreparedVolume>& step,
                              TextureFormat format, ValueRange norm, bool wrapLongitude) {
-  jobStep_ = {step, format, norm, wrapLongitude, {}};
+  Resident r{step, format, norm, wrapLongitude, {}, {}};
+  if (direct(format)) {
+    beginFill(std::move(r), step->values().data(), nullptr);
+    return;
+  }
+  jobStep_ = std::move(r);
   job_ = std::async(std::launch::async,
                     [step, format, norm, buffer = std::move(staging_), floats = stagingFloats_]() mutable {
-                      return texelsOf(*step, format, norm, std::move(buffer), floats);
+                      return texelsOf(*step, norm, std::move(buffer), floats);
                     });
+}
+
+void VolumeTexture::beginFill(Resident step, const float* texels, std::unique_ptr<float[]> buffer) {
+  step.texture = textureFor(*step.source, step.format, step.wrap, pool_);
+  step.validity = validityTexture(*step.source, step.wrap);  // (small: the ground's box)
+  fill_ = Fill{std::move(step), texels, std::move(buffer), 0};
+}
+
+void VolumeTexture::keepStaging(Fill& f) {
+  if (!f.buffer) return;
+  staging_ = std::move(f.buffer);  // the next job fills it again
+  stagingFloats_ = f.step.source->values().size();
+}
+
+void VolumeTexture::continueFill() {
+  Fill& f = *fill_;
+  const PreparedVolume& v = *f.step.source;
+  const std::size_t layerFloats = v.nx() * v.ny();
+  const int depth = int(v.nz());
+  const int count = std::clamp(int(kUploadBytesPerPump / (layerFloats * sizeof(float))), 1,
+                               depth - f.nextLayer);
+  f.step.texture.uploadFloatLayers(
+      f.nextLayer, count,
+      std::span<const float>(f.texels + std::size_t(f.nextLayer) * layerFloats,
+                             std::size_t(count) * layerFloats),
+      1);
+  f.nextLayer += count;
+  if (f.nextLayer < depth) return;
+  ++uploads_;
+  keepStaging(f);
+  spare_.push_back(std::move(f.step));
+  fill_.reset();
 }
 
 void VolumeTexture::reserveSpare() {
@@ -136,27 +255,45 @@ bool VolumeTexture::stage(const VolumeSteps& steps, TextureFormat format, bool w
 }
 
 bool VolumeTexture::pump() {
-  // A finished worker's step becomes a spare texture (the one upload on this thread).
-  if (job_.valid() && job_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+  // A finished worker's texels start filling a texture; a fill goes on by one slab.
+  if (!fill_ && job_.valid() && job_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
     std::unique_ptr<float[]> texels = job_.get();
-    ++uploads_;
-    spare_.push_back({jobStep_.source, jobStep_.format, jobStep_.norm, jobStep_.wrap,
-                      textureOf(*jobStep_.source, jobStep_.format, texels.get(), jobStep_.wrap, pool_)});
-    staging_ = std::move(texels);  // the next job fills it again
-    stagingFloats_ = jobStep_.source->values().size() * 2;
+    const float* data = texels.get();
+    beginFill(std::move(jobStep_), data, std::move(texels));
   }
+  if (fill_) continueFill();
   if (!request_) return false;
   const Request& r = *request_;
   const ValueRange norm = r.steps.normalization();
   const bool blend = r.steps.next && r.steps.next != r.steps.current;
-  // Spares the request does not need (a step built ahead for a pair playback did not reach)
-  // go back to the pool to be filled again: making a texture is what costs.
-  std::erase_if(spare_, [&](Resident& x) {
-    const bool needed = x.holds(r.steps.current.get(), r.format, norm, r.wrap) ||
-                        (blend && x.holds(r.steps.next.get(), r.format, norm, r.wrap));
-    if (!needed && pool_.size() < 2) pool_.push_back(std::move(x.texture));
-    return !needed;
-  });
+  const auto needed = [&](const Resident& x) {
+    return x.holds(r.steps.current.get(), r.format, norm, r.wrap) ||
+           (blend && x.holds(r.steps.next.get(), r.format, norm, r.wrap));
+  };
+  // The step built ahead (prefetch) is kept for the pair playback reaches next.
+  const auto ahead = [&](const Resident& x) {
+    return prefetched_ && x.source == prefetched_ && x.format == r.format && x.wrap == r.wrap;
+  };
+  // What neither the request nor the step ahead needs goes back to the pool to be filled
+  // again: making a texture is what costs.
+  const auto dropSpares = [&](bool keepAhead) {
+    for (auto it = spare_.begin(); it != spare_.end();) {
+      if (it->texture.name() != 0 && (needed(*it) || (keepAhead && ahead(*it)))) {
+        ++it;
+        continue;
+      }
+      gl::Texture t = std::move(it->texture);
+      it = spare_.erase(it);
+      retire(std::move(t));
+    }
+  };
+  dropSpares(true);
+  if (fill_ && !needed(fill_->step) && !ahead(fill_->step)) {
+    keepStaging(*fill_);
+    gl::Texture t = std::move(fill_->step.texture);
+    fill_.reset();
+    retire(std::move(t));
+  }
   const std::shared_ptr<const PreparedVolume>* missing = nullptr;
   if (!resident(r.steps.current.get(), r.format, norm, r.wrap))
     missing = &r.steps.current;
@@ -164,11 +301,17 @@ bool VolumeTexture::pump() {
     missing = &r.steps.next;
   if (!missing) {
     apply(r.steps, r.format, r.wrap);
-    spare_.clear();
+    dropSpares(true);  // (the entries apply() took from)
     request_.reset();
     return true;
   }
-  if (!job_.valid()) startJob(*missing, r.format, norm, r.wrap);
+  if (job_.valid() || fill_) return false;
+  // A request that needs a new step (a jump) before the one ahead: that one's texture serves.
+  if (pool_.empty()) {
+    dropSpares(false);
+    prefetched_.reset();
+  }
+  startJob(*missing, r.format, norm, r.wrap);
   return false;
 }
 

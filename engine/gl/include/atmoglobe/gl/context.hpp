@@ -22,6 +22,9 @@ struct GlInfo {
   std::string platform;  ///< e.g. "EGL surfaceless", "EGL device", "GLFW window"
 };
 
+/** @brief A software rasteriser (llvmpipe, softpipe, SwiftShader): its textures are CPU memory. */
+bool softwareRenderer(const GlInfo& info);
+
 /** @brief Resolves a GL function by name in the current context. */
 using ProcLoader = void (*(*)(const char*))();
 

@@ -91,6 +91,8 @@ enum class Format {
   RG16UI,  ///< unsigned integers, read with texelFetch from a usampler
   Depth32F
 };
+/** @brief Bytes a texel of @p format takes in memory (GPU memory accounting). */
+int bytesPerTexel(Format format);
 /** @brief Texture minification/magnification filter. */
 enum class Filter { Nearest, Linear, LinearMipmapLinear };
 /** @brief Texture wrap mode. */
@@ -150,6 +152,13 @@ class Texture {
 
   /** @brief Uploads float texels (RGBA, RG or R matching the format) to level 0. */
   void uploadFloat(std::span<const float> texels, int components);
+  /** @brief Uploads @p count layers of a 3D texture from layer @p z0 (float texels, R, RG,
+   * RGB or RGBA): an upload in slabs, a bounded number of bytes at a time. */
+  void uploadFloatLayers(int z0, int count, std::span<const float> texels, int components);
+  /** @brief Uploads 8-bit one-channel texels, read as 0..1 (an R8 or R16F texture), to level 0. */
+  void uploadUnorm8(std::span<const std::uint8_t> texels);
+  /** @brief Bytes of level 0 (width × height × depth × bytesPerTexel). */
+  std::size_t bytes() const;
   /** @brief Uploads unsigned integer RG texels (an RG16UI texture) to level 0. */
   void uploadUint16(std::span<const std::uint16_t> texels);
   /** @brief Uploads 8-bit RGBA texels to level 0 (rows bottom to top as GL expects). */

@@ -10,8 +10,14 @@
  * the data's edge sits half-way between the last valid and the first missing voxel, and no
  * invented value ever reaches the transfer function from a missing voxel. Cells with no valid
  * corner have validity 0 and are never used, so one fill pass is complete.
+ *
+ * Memory: the validity is stored only over validityBox(), the box around the missing voxels
+ * (Isabel's ground, ~0.7 % of the grid, in its lowest levels), a byte a point, and not at all
+ * where every voxel is valid; outside the box every voxel is valid. A 500×500×100 step holds
+ * its 100 MB of values and little else. docs/DEVELOPING.md ("Memory") has the budget.
  */
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,6 +42,13 @@ struct ValueRange {
 /** @brief Cells per brick column side for min/max empty-space skipping. */
 inline constexpr std::size_t kBrickSize = ATMO_BRICK_SIZE;  // the shaders' BRICK too
 
+/** @brief Grid points [x0, x1] × [y0, y1] × [z0, z1] (inclusive); empty when x1 < x0. */
+struct IndexBox {
+  std::size_t x0 = 1, x1 = 0, y0 = 1, y1 = 0, z0 = 1, z1 = 0;
+  bool empty() const { return x1 < x0; }
+  bool operator==(const IndexBox&) const = default;
+};
+
 class PreparedVolume {
  public:
   /**
@@ -49,8 +62,31 @@ class PreparedVolume {
   std::size_t nz() const { return nz_; }
   /** @brief Values with missing neighbours filled (x fastest); far-missing voxels hold validMin. */
   const std::vector<float>& values() const { return values_; }
+  /** @brief 1 for a valid voxel, 0 for a missing one (voxel index i, x fastest). */
+  float validity(std::size_t i) const;
   /** @brief 1 for a valid voxel, 0 for a missing one. */
-  const std::vector<float>& validity() const { return validity_; }
+  float validityAt(std::size_t x, std::size_t y, std::size_t z) const {
+    const IndexBox& b = validityBox_;
+    if (validity_.empty() || x < b.x0 || x > b.x1 || y < b.y0 || y > b.y1 || z < b.z0 || z > b.z1)
+      return 1.0f;
+    return validity_[(x - b.x0) + (b.x1 - b.x0 + 1) * ((y - b.y0) + (b.y1 - b.y0 + 1) * (z - b.z0))] != 0
+               ? 1.0f
+               : 0.0f;
+  }
+  /** @brief No voxel is missing (no validity is stored). */
+  bool allValid() const { return validity_.empty(); }
+  /**
+   * @brief The grid points whose validity is stored: every missing voxel's box dilated by one
+   * point (its faces hold valid points, so trilinear filtering that crosses them reads 1, as
+   * everywhere outside), the whole width where it reaches the first or last column (a wrapping
+   * grid's seam joins them). Empty when every voxel is valid.
+   */
+  const IndexBox& validityBox() const { return validityBox_; }
+  /** @brief The validity over validityBox() (x fastest): 0 missing, 255 valid, a texture's
+   * texels. */
+  const std::vector<std::uint8_t>& boxValidity() const { return validity_; }
+  /** @brief Bytes held: values, validity (where any voxel is missing) and the brick tables. */
+  std::size_t bytes() const;
   double validMin() const { return validMin_; }
   double validMax() const { return validMax_; }
 
@@ -83,7 +119,9 @@ class PreparedVolume {
 
  private:
   std::size_t nx_ = 0, ny_ = 0, nz_ = 0;
-  std::vector<float> values_, validity_;
+  std::vector<float> values_;
+  IndexBox validityBox_;
+  std::vector<std::uint8_t> validity_;  // over validityBox_; empty: every voxel valid
   double validMin_ = 0.0, validMax_ = 0.0;
   std::size_t bx_ = 0, by_ = 0;
   // Per brick column and layer, NaN-free; min > max where no voxel is valid.
@@ -97,13 +135,6 @@ class PreparedVolume {
  */
 std::vector<std::uint16_t> nearestVisibleLayers(const std::vector<std::uint32_t>& masks,
                                                 std::size_t columns, std::size_t layers);
-
-/** @brief Grid points [x0, x1] × [y0, y1] × [z0, z1] (inclusive); empty when x1 < x0. */
-struct IndexBox {
-  std::size_t x0 = 1, x1 = 0, y0 = 1, y1 = 0, z0 = 1, z1 = 0;
-  bool empty() const { return x1 < x0; }
-  bool operator==(const IndexBox&) const = default;
-};
 
 /**
  * @brief The box of grid points around every set column and layer of layerMasks() for @p v:
