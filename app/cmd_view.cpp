@@ -174,9 +174,20 @@ class Viewer {
       }
       timing.drawMs = ms(drawStart, Clock::now());
       ++frameCount_;
+      if (frameCount_ == 1) {
+        // The memory budget shared out, now that the first frame holds what a frame needs.
+        if (auto s = session_.planMemory(renderer_, gl::softwareRenderer(device_.info()),
+                                         device_.limits().freeVideoMemoryBytes);
+            !s) {
+          printError("view", s.error().message);
+          exitCode = kExitFailure;
+          break;
+        }
+      }
       if (frameCount_ % 25 == 1)
         stats_.memory.push_back({frameCount_, std::chrono::duration<double>(Clock::now() - start).count(),
-                                 session_.time(), residentBytes(), renderer_.gpuBytes()});
+                                 session_.time(), residentBytes(), renderer_.gpuBytes(),
+                                 session_.streamBytes()});
       const bool last = cmd_.frames > 0 && frameCount_ >= cmd_.frames;
       if (last && !cmd_.screenshotPath.empty() && !screenshot()) exitCode = kExitFailure;
       const auto swapStart = Clock::now();
@@ -355,6 +366,8 @@ class Viewer {
     stats_.playback = session_.playbackStats();
     stats_.passes = renderer_.passTimes(true);
     stats_.peakResidentBytes = peakResidentBytes();
+    stats_.memoryBudgetBytes = viewerBudgetBytes(cmd_);
+    stats_.memoryPlan = session_.memoryPlan();
     stats_.totalMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
             .count() /
@@ -457,7 +470,9 @@ int runView(const ViewCommand& cmd) {
       return exitCodeOf(p.error());
     }
   }
-  options->stream = {};  // the viewer plays: read ahead of the shown step
+  // The viewer plays: it reads ahead of the shown step, once the first frame has measured what
+  // the memory budget leaves for steps (ViewerSession::planMemory); until then, the next one.
+  options->stream = {.budgetBytes = viewerBudgetBytes(cmd), .prefetch = 1};
   if (auto s = openData(cmd.view.globe, *options); !s) {
     printError("view", s.error().message);
     return exitCodeOf(s.error());

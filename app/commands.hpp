@@ -33,6 +33,7 @@ struct ViewCommand {
   double playSpeed = 2.0;     // --play-speed: steps per second
   std::string pathFile;       // --path: a camera path loaded into the Path section
   bool playPath = false;      // --play-path: play it from the start
+  double memoryBudgetGb = 0;  // --memory-budget; 0: volume::defaultViewerBudget()
 };
 int runView(const ViewCommand& command);
 

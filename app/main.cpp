@@ -38,6 +38,11 @@ CLI::App* addViewCommand(CLI::App& app, ViewCommand& view) {
   viewCmd->add_flag("--play", view.play, "Start playing the time steps");
   viewCmd->add_option("--play-speed", view.playSpeed, "Playback speed, steps per second (as the panel's Speed)")
       ->check(CLI::Range(0.1, 12.0));
+  viewCmd
+      ->add_option("--memory-budget", view.memoryBudgetGb,
+                   "Memory the viewer may use, GB, for the whole process (default 1.5, or a "
+                   "quarter of this machine's memory if less): steps are read ahead within it")
+      ->check(CLI::Range(0.05, 65536.0));
   viewCmd->add_option("--path", view.pathFile,
                       "A camera path file to load into the panel's Path section (docs/RECORDING.md)");
   viewCmd->add_flag("--play-path", view.playPath,

@@ -119,7 +119,8 @@ Status writeStats(const std::string& path, const FrameStats& s) {
                    {"seconds", x.seconds},
                    {"data_time", x.dataTime},
                    {"resident_bytes", x.residentBytes},
-                   {"gpu_bytes", x.gpuBytes}});
+                   {"gpu_bytes", x.gpuBytes},
+                   {"steps_bytes", x.stepsBytes}});
   }
   if (!s.frameTimes.empty()) {
     using Kind = FrameStats::FrameKind;
@@ -138,7 +139,28 @@ Status writeStats(const std::string& path, const FrameStats& s) {
                       {"swap_ms", x.swapMs},
                       {"reduction", x.reduction}});
   }
-  if (s.peakResidentBytes > 0) j["memory_peak"] = {{"resident_bytes", s.peakResidentBytes}};
+  if (s.peakResidentBytes > 0) {
+    j["memory_peak"] = {{"resident_bytes", s.peakResidentBytes}};
+    if (s.memoryBudgetBytes > 0)
+      j["memory_peak"]["within_budget"] = s.peakResidentBytes <= s.memoryBudgetBytes;
+  }
+  if (s.memoryBudgetBytes > 0) {
+    // How the budget was shared out (volume/memory_plan.hpp; README, "--stats").
+    auto& b = j["memory_budget"] = {{"budget_bytes", s.memoryBudgetBytes}};
+    if (const auto& p = s.memoryPlan) {
+      b["base_bytes"] = p->needs.baseBytes;
+      b["step_bytes"] = p->needs.stepBytes;
+      b["held_steps"] = p->heldSteps;
+      b["steps_bytes"] = p->stepsBytes;
+      b["read_ahead"] = p->readAhead;
+      b["texture_bytes"] = p->needs.textureBytes;
+      b["texture_count"] = p->needs.textureCount;
+      b["texture_reserve_bytes"] = p->textureReserveBytes;
+      b["textures_in_cpu_memory"] = p->needs.texturesInCpuMemory;
+      b["staging_bytes"] = p->needs.stagingBytes;
+      b["planned_bytes"] = p->plannedBytes();
+    }
+  }
   if (s.playback) {
     j["playback"] = {{"first_time", s.playback->firstTime},
                      {"last_time", s.playback->lastTime},

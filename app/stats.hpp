@@ -9,6 +9,7 @@
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/gl/timer.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
+#include "atmoglobe/volume/memory_plan.hpp"
 
 namespace atmo::app {
 
@@ -36,6 +37,7 @@ struct FrameStats {
     int frame = 0;
     double seconds = 0.0, dataTime = 0.0;
     std::uint64_t residentBytes = 0, gpuBytes = 0;
+    std::uint64_t stepsBytes = 0;  ///< prepared steps the stream holds
   };
   std::vector<MemorySample> memory;
   /** The viewer's frames one by one: how each was drawn and what it cost. */
@@ -56,6 +58,9 @@ struct FrameStats {
    * steps load); they are counted in frameTimes. */
   double warmupSeconds = 1.0;
   std::uint64_t peakResidentBytes = 0;
+  /** The viewer's memory budget and how it was shared out (none: no volume, or it failed). */
+  std::uint64_t memoryBudgetBytes = 0;
+  std::optional<volume::MemoryPlan> memoryPlan;
 };
 
 /** The @p q quantile (0..1) of @p values, linear between order statistics; NaN when empty. */

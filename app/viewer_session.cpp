@@ -13,6 +13,11 @@
 
 namespace atmo::app {
 
+std::size_t viewerBudgetBytes(const ViewCommand& cmd) {
+  return cmd.memoryBudgetGb > 0.0 ? std::size_t(cmd.memoryBudgetGb * 1e9)
+                                  : volume::defaultViewerBudget();
+}
+
 ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
     : dataSpec_(o.dataSpec),
       grid_(cmd.view.volume.grid),
@@ -21,6 +26,7 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
       variable_(cmd.view.volume.variable),
       time_(cmd.view.volume.time) {
   closePoles_ = !cmd.view.volume.polarGap;
+  budgetBytes_ = viewerBudgetBytes(cmd);
   playing = cmd.play;
   speed_ = float(cmd.playSpeed);
   firstTime_ = time_;
@@ -49,7 +55,8 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
 
 std::shared_ptr<volume::StepStream> ViewerSession::newStream() const {
   return std::make_shared<volume::StepStream>(
-      dataset_, variable_, volume::StepStream::Options{},
+      // Until the plan for its first step (planMemory): what is shown, and the next step.
+      dataset_, variable_, volume::StepStream::Options{.budgetBytes = budgetBytes_, .prefetch = 1},
       closePoles_ ? volume::polarCapsFor(*dataset_) : volume::PolarCaps{});
 }
 
@@ -141,8 +148,44 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
     formatDirty_ = false;
     if (firstOfVariable || !hasTf_) tfDirty_ = true;
     if (newStep) histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
+    if (replan_ && plan_) {
+      // Another file, variable or format: its steps and textures are other sizes.
+      if (auto s = planMemory(renderer, texturesInCpu_, freeGpuBytes_); !s) message_ = s.error().message;
+    }
   }
   if (tfDirty_) applyTransfer(renderer);
+}
+
+Status ViewerSession::planMemory(const scene::Renderer& renderer, bool texturesInCpuMemory,
+                                 std::size_t freeGpuBytes) {
+  texturesInCpu_ = texturesInCpuMemory;
+  freeGpuBytes_ = freeGpuBytes;
+  replan_ = false;
+  plan_.reset();
+  if (!stream_ || !shown_) return Ok{};
+  volume::MemoryNeeds n;
+  n.budgetBytes = budgetBytes_;
+  // The base: what the process holds now but the steps and, with a software GL, the textures
+  // (a step on its way in is counted in it: the plan errs on the safe side).
+  const std::size_t resident = residentBytes();
+  const std::size_t volume = stream_->stats().bytes + (texturesInCpuMemory ? renderer.volumeTextureBytes() : 0);
+  n.baseBytes = resident > volume ? resident - volume : 0;
+  n.stepBytes = shown_->bytes();
+  n.textureBytes = volume::VolumeTexture::stepBytes(*shown_, format_);
+  n.stagingBytes = volume::VolumeTexture::stagingBytes(*shown_, format_);
+  n.textureCount = volume::VolumeTexture::kMostStepTextures;
+  n.texturesInCpuMemory = texturesInCpuMemory;
+  n.freeGpuBytes = freeGpuBytes;
+  n.stepCount = stream_->stepCount();
+  n.what = fmt::format("{} of {}", variable_, dataSpec_);
+  auto plan = volume::planMemory(n);
+  if (!plan) {
+    stream_->setBudget(budgetBytes_, 1);  // what is shown and the next step only
+    return plan.error();
+  }
+  stream_->setBudget(plan->stepsBytes, plan->readAhead);
+  plan_ = plan.value();
+  return Ok{};
 }
 
 void ViewerSession::startOpen(const std::string& path) {
@@ -184,6 +227,7 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
   frame.placement.nx = 0;  // a new grid: placed on its first step
   time_ = std::min(time_, double(std::max<std::size_t>(dataset_->time().size(), 1) - 1));
   resetTfOnNext_ = true;
+  replan_ = true;
   frame.layers.set(scene::Layer::Volume, true);
   lookAt = geo::frameExtent(dataset_->extent(), geo::radians(kFovYDegrees), 16.0 / 9.0, 0.6);
   message_ = "opened " + dataset_->source();
@@ -312,6 +356,7 @@ void ViewerSession::panelData() {
           units_ = v.units;
           stream_->setVariable(variable_);
           resetTfOnNext_ = true;
+          replan_ = true;
         }
       }
       ImGui::EndCombo();
@@ -433,6 +478,7 @@ void ViewerSession::panelRendering(scene::FrameSettings& frame) {
               : format == 1 ? volume::TextureFormat::R16F
                             : volume::TextureFormat::R8;
     formatDirty_ = true;
+    replan_ = true;
   }
   // Lighting: from above the camera (every view lit), or a sun at a sub-solar point.
   bool sun = frame.sunDirection.has_value();
@@ -476,6 +522,19 @@ void ViewerSession::panelStats(scene::Renderer& renderer, const gl::GlInfo& gl) 
     ImGui::Text("tiles %zu drawn / %zu wanted, %zu building, level ≤ %d", terrain.tilesDrawn,
                 terrain.tilesWanted, terrain.tilesPending, terrain.deepestLevel);
   ImGui::Text("GPU memory held: %.1f MB", double(renderer.gpuBytes()) / 1.0e6);
+  // The budget and what holds it (volume/memory_plan.hpp; docs/USER_GUIDE.md, "Memory").
+  ImGui::Text("Memory: %.2f GB resident of a %.2f GB budget", double(residentBytes()) / 1e9,
+              double(budgetBytes_) / 1e9);
+  if (plan_) {
+    const auto& n = plan_->needs;
+    ImGui::Text("  steps %.0f of %.0f MB (%zu of %.0f MB, %zu ahead)", double(streamBytes()) / 1e6,
+                double(plan_->stepsBytes) / 1e6, plan_->heldSteps, double(n.stepBytes) / 1e6,
+                plan_->readAhead);
+    ImGui::Text("  textures %.0f of %.0f MB (%s)", double(renderer.volumeTextureBytes()) / 1e6,
+                double(plan_->textureReserveBytes) / 1e6,
+                n.texturesInCpuMemory ? "CPU memory: software GL" : "GPU memory");
+    ImGui::Text("  the rest %.0f MB (measured)", double(n.baseBytes) / 1e6);
+  }
   if (ImGui::Button("Measure samples/pixel")) measureSamples_ = true;
   if (samplesPerPixel_ >= 0.0) {
     ImGui::SameLine();

@@ -8,6 +8,7 @@
 
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/scene/renderer.hpp"
+#include "atmoglobe/volume/memory_plan.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
 #include "camera_controller.hpp"
 #include "commands.hpp"
@@ -18,6 +19,9 @@
 #include "viewer_panel.hpp"
 
 namespace atmo::app {
+
+/** The viewer's memory budget: --memory-budget, or volume::defaultViewerBudget(). */
+std::size_t viewerBudgetBytes(const ViewCommand& command);
 
 class ViewerSession {
  public:
@@ -52,6 +56,18 @@ class ViewerSession {
   void pick(const geo::Camera& camera, double x, double y);
   /** While the camera moves or time plays, frames at moving quality (scene/moving.hpp). */
   bool fastWhileMoving = true;
+  /**
+   * @brief Shares the memory budget out for the step shown (volume::planMemory), the base
+   * measured from the process's resident memory now, and gives the stream its budget and
+   * read-ahead. @p texturesInCpuMemory: a software GL. Fails where the budget cannot hold the
+   * pair of steps a blend shows; the stream then reads only what is shown.
+   */
+  Status planMemory(const scene::Renderer& renderer, bool texturesInCpuMemory,
+                    std::size_t freeGpuBytes);
+  /** @brief The plan in force (none before the first step, or where it failed). */
+  const std::optional<volume::MemoryPlan>& memoryPlan() const { return plan_; }
+  /** @brief Bytes of prepared steps the stream holds now. */
+  std::size_t streamBytes() const { return stream_ ? stream_->stats().bytes : 0; }
 
  private:
   void applyTransfer(scene::Renderer& renderer);
@@ -108,6 +124,11 @@ class ViewerSession {
   int shotSize_[2] = {0, 0};  // 0: the window's size
   char bookmarkName_[64] = "view";
   float sunLonLat_[2] = {-60.0f, 20.0f};
+  std::size_t budgetBytes_ = 0;
+  std::optional<volume::MemoryPlan> plan_;
+  bool replan_ = false;  // a new file, variable or format: planned again on its first step
+  bool texturesInCpu_ = false;
+  std::size_t freeGpuBytes_ = 0;
   std::string message_;
   std::string openPath_;
   std::vector<std::string> recent_;

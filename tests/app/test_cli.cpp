@@ -1323,3 +1323,33 @@ TEST_CASE("view --stats: moving frames at reduced volume, then one converged fra
   CHECK(reused >= 6);  // 10 frames: the first one or two drawn (tiles may still arrive), the last
   CHECK(sj.at("frame_times").at("each").back().at("kind") == "converged");
 }
+
+TEST_CASE("view --stats: the memory budget, how it was shared out, and a budget too small",
+          "[cli][window][memory]") {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0')
+    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  const std::string common = " --grid 64x64x16 --size 320x180 --log-level warn --play";
+  const fs::path stats = scratch() / "memory.json";
+  const Run r = run("view --frames 20 --memory-budget 2 --stats " + stats.string() + common);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(slurp(stats));
+  const auto& b = j.at("memory_budget");
+  CHECK(b.at("budget_bytes").get<double>() == 2e9);
+  CHECK(b.at("base_bytes").get<double>() > 10e6);  // measured: the window, GL, the globe
+  // 48 steps of 64×64×16 fit many times over: all held, read ahead as far as the plan goes.
+  CHECK(b.at("held_steps") == 48);
+  CHECK(b.at("read_ahead") == 4);
+  CHECK(b.at("planned_bytes").get<double>() <= 2e9);
+  CHECK(b.at("texture_count") == 4);
+  CHECK(j.at("memory_peak").at("within_budget") == true);
+  for (const auto& m : j.at("memory")) CHECK(m.contains("steps_bytes"));
+  // Too small for the rest of the viewer alone: refused with one line, nothing written.
+  const fs::path none = scratch() / "none.json";
+  const Run small = run("view --frames 5 --memory-budget 0.05 --stats " + none.string() + common);
+  CHECK(small.code == 1);
+  CHECK(small.err.find("more than the memory budget of 0.05 GB") != std::string::npos);
+  CHECK(std::count(small.err.begin(), small.err.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(none));
+}

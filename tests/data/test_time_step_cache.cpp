@@ -122,6 +122,48 @@ TEST_CASE("held steps stay within the memory budget", "[data][cache]") {
   }
 }
 
+TEST_CASE("the read-ahead shrinks to what the budget holds, and follows a new budget",
+          "[data][cache]") {
+  // A budget of 3 steps holds the current step and 2 ahead though 4 are asked for; a new budget
+  // (the viewer's plan) lets held steps beyond it go and widens the read-ahead again.
+  auto d = std::make_shared<FakeDataset>(std::chrono::milliseconds(0));
+  const std::size_t stepBytes = 64 * sizeof(float);
+  TimeStepCache cache(d, {3 * stepBytes, 4, false});
+  cache.setVariable("a");
+  cache.setCurrent(0);
+  REQUIRE(cache.get(0).ok());
+  CHECK(cache.stats().stepBytes == stepBytes);
+  CHECK(cache.stats().aheadSteps == 2);
+  const auto settle = [&](std::size_t bytes) {  // the read-ahead lands (no read takes long)
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (cache.stats().bytes != bytes) {
+      REQUIRE(std::chrono::steady_clock::now() < until);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  };
+  settle(3 * stepBytes);
+  CHECK(cache.peek(2) != nullptr);
+  CHECK(cache.peek(3) == nullptr);  // beyond the budget: never read
+  cache.setBudget(6 * stepBytes, 4);
+  CHECK(cache.stats().aheadSteps == 4);
+  settle(5 * stepBytes);
+  CHECK(cache.peek(4) != nullptr);
+  cache.setBudget(2 * stepBytes, 4);  // smaller: what is held beyond it goes
+  CHECK(cache.stats().aheadSteps == 1);
+  CHECK(cache.stats().bytes == 2 * stepBytes);  // the window (0, 1) is what stays
+  cache.setCurrent(1);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (cache.peek(2) == nullptr) {
+    REQUIRE(std::chrono::steady_clock::now() < until);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  CHECK(cache.stats().bytes == 2 * stepBytes);  // step 0, behind, went for step 2
+  CHECK(cache.peek(0) == nullptr);
+  // A budget under two steps still reads the next one (a blend's pair): at least one ahead.
+  cache.setBudget(stepBytes, 4);
+  CHECK(cache.stats().aheadSteps == 1);
+}
+
 TEST_CASE("a failed read is reported, not retried forever", "[data][cache]") {
   auto d = std::make_shared<FakeDataset>(std::chrono::milliseconds(0));
   TimeStepCache cache(d, {std::size_t(64) << 20, 2, false});

@@ -62,6 +62,7 @@ void StepCacheBase::setVariable(const std::string& variable) {
   lastError_.clear();
   queue_.clear();
   stats_.bytes = 0;
+  stats_.stepBytes = 0;  // (another variable may be another size)
 }
 
 std::string StepCacheBase::lastError() const {
@@ -85,12 +86,19 @@ void StepCacheBase::queueLocked(std::size_t step, bool front) {
     queue_.push_back(step);
 }
 
+std::size_t StepCacheBase::aheadLocked() const {
+  if (options_.prefetch == 0 || stats_.stepBytes == 0) return options_.prefetch;
+  // The current step and those ahead within the budget; one ahead at least (a blend's pair).
+  const std::size_t fit = options_.budgetBytes / stats_.stepBytes;
+  return std::clamp<std::size_t>(fit > 0 ? fit - 1 : 0, 1, options_.prefetch);
+}
+
 std::vector<std::size_t> StepCacheBase::windowLocked() const {
-  // The current step, then up to `prefetch` steps ahead in the playing direction, wrapping
+  // The current step, then up to aheadLocked() steps ahead in the playing direction, wrapping
   // around the ends only when playback loops.
   const long long n = static_cast<long long>(stepCount_);
   std::vector<std::size_t> window{current_};
-  for (long long k = 1; k <= static_cast<long long>(options_.prefetch) && k < n; ++k) {
+  for (long long k = 1; k <= static_cast<long long>(aheadLocked()) && k < n; ++k) {
     long long next = static_cast<long long>(current_) + direction_ * k;
     if (next < 0 || next >= n) {
       if (!options_.loop) break;
@@ -99,6 +107,23 @@ std::vector<std::size_t> StepCacheBase::windowLocked() const {
     window.push_back(std::size_t(next));
   }
   return window;
+}
+
+void StepCacheBase::setBudget(std::size_t budgetBytes, std::size_t prefetch) {
+  {
+    std::lock_guard lock(mutex_);
+    options_.budgetBytes = budgetBytes > 0 ? budgetBytes : defaultBudget();
+    options_.prefetch = prefetch;
+    evictLocked();
+    queue_.clear();
+    for (std::size_t s : windowLocked()) queueLocked(s, false);
+  }
+  wake_.notify_all();
+}
+
+StepCacheBase::Options StepCacheBase::options() const {
+  std::lock_guard lock(mutex_);
+  return options_;
 }
 
 void StepCacheBase::setCurrent(std::size_t step, int direction) {
@@ -149,7 +174,9 @@ Result<std::shared_ptr<const void>> StepCacheBase::getItem(std::size_t step) {
 
 StepCacheBase::Stats StepCacheBase::stats() const {
   std::lock_guard lock(mutex_);
-  return stats_;
+  Stats s = stats_;
+  s.aheadSteps = aheadLocked();
+  return s;
 }
 
 void StepCacheBase::evictLocked() {
@@ -193,6 +220,7 @@ void StepCacheBase::worker() {
       lastError_ = loaded.error().message;
     } else {
       stats_.bytes += loaded->bytes;
+      stats_.stepBytes = std::max(stats_.stepBytes, loaded->bytes);
       held_[step] = {std::move(loaded->item), loaded->bytes};
       recency_.remove(step);
       recency_.push_front(step);

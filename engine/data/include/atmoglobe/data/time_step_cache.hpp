@@ -31,7 +31,8 @@ class StepCacheBase {
   struct Options {
     /** @brief Bytes of steps to keep; 0 means a quarter of the machine's memory. */
     std::size_t budgetBytes = 0;
-    /** @brief Steps to load ahead of the current one, in the playing direction. */
+    /** @brief Steps to load ahead of the current one, in the playing direction; fewer where
+     * the budget holds fewer (the current step and this many must fit it, at least one ahead). */
     std::size_t prefetch = 4;
     /** @brief Playback wraps from the last step to the first (for read-ahead). */
     bool loop = true;
@@ -42,6 +43,8 @@ class StepCacheBase {
     std::size_t reads = 0;      ///< steps the worker loaded
     std::size_t discarded = 0;  ///< loads thrown away because the variable changed meanwhile
     std::size_t bytes = 0;      ///< bytes of loaded steps held now
+    std::size_t stepBytes = 0;  ///< the largest step loaded so far
+    std::size_t aheadSteps = 0; ///< steps read ahead now (Options::prefetch within the budget)
   };
   /** @brief A loaded step and the bytes it holds. */
   struct Loaded {
@@ -58,6 +61,10 @@ class StepCacheBase {
 
   /** @brief Switches variable: drops held steps and cancels queued and running work. */
   void setVariable(const std::string& variable);
+  /** @brief A new budget and read-ahead: held steps beyond it are let go, the window queued. */
+  void setBudget(std::size_t budgetBytes, std::size_t prefetch);
+  /** @brief The budget and read-ahead asked for. */
+  Options options() const;
   /** @brief The step shown now and the playing direction (+1, −1); queues the read-ahead. */
   void setCurrent(std::size_t step, int direction = +1);
   Stats stats() const;
@@ -82,6 +89,8 @@ class StepCacheBase {
   void evictLocked();
   /** The current step and its read-ahead window (mutex held). */
   std::vector<std::size_t> windowLocked() const;
+  /** Steps read ahead: the prefetch asked for, as many as the budget holds (mutex held). */
+  std::size_t aheadLocked() const;
 
   std::size_t stepCount_;
   Loader loader_;

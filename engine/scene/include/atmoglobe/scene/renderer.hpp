@@ -139,6 +139,9 @@ class Renderer {
   /** @brief Bytes of GPU memory the renderer's textures and buffers hold (an estimate from
    * their sizes and formats). */
   std::size_t gpuBytes() const;
+  /** @brief Bytes of the volume's textures alone (VolumeTexture::bytes): with a software GL,
+   * CPU memory the viewer's budget counts (volume/memory_plan.hpp). */
+  std::size_t volumeTextureBytes() const { return volume_ ? volumeTexture_.bytes() : 0; }
   /** @brief GPU time per pass of the newest finished frame; @p wait blocks for the last one. */
   const std::vector<gl::PassTime>& passTimes(bool wait);
 
