@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "atmoglobe/core/large_buffer.hpp"
 #include "atmoglobe/data/netcdf_lock.hpp"
 #include "atmoglobe/io/interrupt.hpp"
 #include "commands.hpp"
@@ -254,6 +255,7 @@ std::string parseErrorText(const CLI::ParseError& e) {
 
 int main(int argc, char** argv) {
   using namespace atmo::app;
+  atmo::tuneAllocatorForStreaming();  // before anything large is allocated
   // Logs go to stderr so stdout carries only results (written file paths, reports).
   spdlog::set_default_logger(spdlog::stderr_color_mt("atmoglobe"));
   spdlog::set_pattern("[%l] %v");

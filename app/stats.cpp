@@ -165,6 +165,12 @@ Status writeStats(const std::string& path, const FrameStats& s) {
     j["playback"] = {{"first_time", s.playback->firstTime},
                      {"last_time", s.playback->lastTime},
                      {"waited_frames", s.playback->waitedFrames},
+                     {"waited_frames_after_first_second", s.playback->waitedAfterFirstSecond},
+                     {"playing_seconds", s.playback->playingSeconds},
+                     {"steps_played", s.playback->stepsPlayed},
+                     {"steps_per_second", s.playback->playingSeconds > 0.0
+                                              ? s.playback->stepsPlayed / s.playback->playingSeconds
+                                              : 0.0},
                      {"step_hits", s.playback->hits},
                      {"step_misses", s.playback->misses}};
   }

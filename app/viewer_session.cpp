@@ -73,6 +73,19 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
   if (!stream_) return;
   const std::size_t steps = std::max<std::size_t>(stream_->stepCount(), 1);
   const double last = double(steps - 1);
+  // Playback's account for --stats, whichever way this returns: seconds playing, steps moved on.
+  struct Account {
+    ViewerSession& session;
+    double before, seconds, steps;
+    bool playing;
+    ~Account() {
+      if (!playing) return;
+      session.playSeconds_ += seconds;
+      double moved = session.time_ - before;
+      if (moved < -1e-9) moved += steps;  // looped round
+      session.stepsPlayed_ += std::max(moved, 0.0);
+    }
+  } account{*this, time_, seconds, double(steps), playing};
   double next = time_;
   if (playing) {
     next += seconds * double(speed_);
@@ -95,7 +108,10 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
   // slider move shows the step once it arrives.
   const auto wait = [&] {
     waiting_ = true;
-    if (playing) ++waits_;
+    if (playing) {
+      ++waits_;
+      if (playSeconds_ > 1.0) ++waitsLate_;
+    }
     if (!playing) time_ = next;
   };
   waiting_ = false;
@@ -573,6 +589,9 @@ FrameStats::Playback ViewerSession::playbackStats() const {
   p.firstTime = firstTime_;
   p.lastTime = time_;
   p.waitedFrames = waits_;
+  p.waitedAfterFirstSecond = waitsLate_;
+  p.playingSeconds = playSeconds_;
+  p.stepsPlayed = stepsPlayed_;
   if (stream_) {
     const auto stats = stream_->stats();
     p.hits = stats.hits;

@@ -120,6 +120,9 @@ class ViewerSession {
   bool waiting_ = false;
   double firstTime_ = 0.0;
   std::size_t waits_ = 0;
+  std::size_t waitsLate_ = 0;   // after the first second of playing
+  double playSeconds_ = 0.0;    // spent playing
+  double stepsPlayed_ = 0.0;    // data time moved on while playing
   bool screenshotRequested_ = false;
   int shotSize_[2] = {0, 0};  // 0: the window's size
   char bookmarkName_[64] = "view";

@@ -1,10 +1,17 @@
 #include "atmoglobe/core/large_buffer.hpp"
 
+#include <malloc.h>
 #include <sys/mman.h>
 
 #include <cstdint>
+#include <mutex>
 
 namespace atmo {
+
+void tuneAllocatorForStreaming() {
+  (void)::mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  (void)::mallopt(M_TRIM_THRESHOLD, 128 << 20);
+}
 
 void adviseHugePages(void* p, std::size_t bytes) {
   if (p == nullptr || bytes < kLargeBufferBytes) return;
@@ -21,6 +28,35 @@ std::vector<float> zeroedFloats(std::size_t n) {
   adviseHugePages(v.data(), n * sizeof(float));
   v.resize(n);
   return v;
+}
+
+namespace {
+std::mutex& poolMutex() {
+  static std::mutex m;
+  return m;
+}
+std::vector<float>& pooled() {
+  static std::vector<float> v;
+  return v;
+}
+}  // namespace
+
+std::vector<float> reusableFloats(std::size_t n) {
+  {
+    std::lock_guard lock(poolMutex());
+    if (pooled().size() == n && n > 0) return std::move(pooled());
+  }
+  return zeroedFloats(n);
+}
+
+void recycleFloats(std::vector<float>&& v) {
+  if (v.size() * sizeof(float) < kLargeBufferBytes) return;
+  std::vector<float> old;
+  {
+    std::lock_guard lock(poolMutex());
+    old = std::move(pooled());  // freed outside the lock
+    pooled() = std::move(v);
+  }
 }
 
 std::unique_ptr<float[]> uninitialisedFloats(std::size_t n) {

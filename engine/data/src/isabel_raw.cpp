@@ -163,7 +163,7 @@ class RawFolder final : public Dataset {
       return makeError(fmt::format("{}: {}f{:02}.bin(.gz) is missing for step {}", source_, name,
                                    hours_[step], step));
     const std::size_t count = grid_.nx * grid_.ny * grid_.nz;
-    Field f{grid_.nx, grid_.ny, grid_.nz, zeroedFloats(count)};
+    Field f{grid_.nx, grid_.ny, grid_.nz, reusableFloats(count)};  // every value read
     auto* bytes = reinterpret_cast<unsigned char*>(f.values.data());
     if (auto s = readBrick(it->second, grid_, bytes); !s) return s.error();
     for (std::size_t i = 0; i < count; ++i) {  // decoded in place

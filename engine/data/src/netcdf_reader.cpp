@@ -121,14 +121,7 @@ class NetcdfDataset final : public Dataset {
           "this machine's memory ({:.2f} GB); expected a file whose step fits (a subset, e.g. "
           "by ncks)",
           source_, name, nx, ny, nz, bytes / 1e9, budget / 1e9));
-    std::vector<double> raw(total);
-    const int status =
-        nc_get_vara_double(info.group, info.id, start.data(), count.data(), raw.data());
-    if (status != NC_NOERR)
-      return makeError(fmt::format("{}: reading '{}' step {} failed: {}", source_, name, step,
-                                   nc_strerror(status)));
-    // Strides of each role in the file's (C-order) block, then copy into x-fastest order with
-    // the flips that make every axis ascending.
+    // Strides of each role in the file's (C-order) block.
     std::size_t stride[4] = {0, 0, 0, 0};  // lon, lat, vertical
     std::size_t s = 1;
     for (std::size_t i = info.dims.size(); i-- > 0;) {
@@ -137,23 +130,59 @@ class NetcdfDataset final : public Dataset {
       stride[r == Role::Lon ? 0 : r == Role::Lat ? 1 : 2] = s;
       s *= count[i];
     }
-    Field f{nx, ny, nz, zeroedFloats(nx * ny * nz)};
-    for (std::size_t k = 0; k < nz; ++k) {
-      const std::size_t fk = flip_[2] ? nz - 1 - k : k;
-      for (std::size_t j = 0; j < ny; ++j) {
-        const std::size_t fj = flip_[1] ? ny - 1 - j : j;
-        for (std::size_t i = 0; i < nx; ++i) {
-          // A flipped axis with a repeated wrap column drops the file's first column.
-          const std::size_t fi = flip_[0] ? fileNx - 1 - i : i;
-          const double x = raw[fi * stride[0] + fj * stride[1] + fk * stride[2]];
-          float out;
-          if (info.isMissing(x)) {
-            out = std::numeric_limits<float>::quiet_NaN();
-          } else {
-            out = float(x * info.scale + info.offset);
+    const auto unpack = [&](double x) {
+      return info.isMissing(x) ? std::numeric_limits<float>::quiet_NaN()
+                               : float(x * info.scale + info.offset);
+    };
+    // Values a float holds exactly (floats, 8- and 16-bit integers) are read as float; where the
+    // file's order is already x fastest with every axis ascending (CF's time, level, lat, lon),
+    // straight into the field and unpacked in place: a double copy of a full Isabel step was
+    // 200 MB of page faults, most of the read (docs/DEVELOPING.md, "Memory").
+    const bool asFloat = info.type == NC_FLOAT || info.type == NC_SHORT ||
+                         info.type == NC_USHORT || info.type == NC_BYTE || info.type == NC_UBYTE;
+    const bool inOrder = stride[0] == 1 && stride[1] == fileNx && stride[2] == fileNx * ny &&
+                         !flip_[0] && !flip_[1] && !flip_[2] && !repeatedLon_;
+    const auto readFailed = [&](int status) {
+      return makeError(fmt::format("{}: reading '{}' step {} failed: {}", source_, name, step,
+                                   nc_strerror(status)));
+    };
+    Field f{nx, ny, nz, reusableFloats(nx * ny * nz)};  // every value written
+    if (asFloat && inOrder) {
+      if (const int status = nc_get_vara_float(info.group, info.id, start.data(), count.data(),
+                                               f.values.data());
+          status != NC_NOERR)
+        return readFailed(status);
+      for (float& x : f.values) x = unpack(double(x));
+    } else {
+      // Copied into x-fastest order with the flips that make every axis ascending.
+      const auto reorder = [&](const auto* raw) {
+        for (std::size_t k = 0; k < nz; ++k) {
+          const std::size_t fk = flip_[2] ? nz - 1 - k : k;
+          for (std::size_t j = 0; j < ny; ++j) {
+            const std::size_t fj = flip_[1] ? ny - 1 - j : j;
+            for (std::size_t i = 0; i < nx; ++i) {
+              // A flipped axis with a repeated wrap column drops the file's first column.
+              const std::size_t fi = flip_[0] ? fileNx - 1 - i : i;
+              f.values[i + nx * (j + ny * k)] =
+                  unpack(double(raw[fi * stride[0] + fj * stride[1] + fk * stride[2]]));
+            }
           }
-          f.values[i + nx * (j + ny * k)] = out;
         }
+      };
+      if (asFloat) {
+        const std::unique_ptr<float[]> raw = uninitialisedFloats(total);
+        if (const int status =
+                nc_get_vara_float(info.group, info.id, start.data(), count.data(), raw.get());
+            status != NC_NOERR)
+          return readFailed(status);
+        reorder(raw.get());
+      } else {
+        std::vector<double> raw(total);
+        if (const int status =
+                nc_get_vara_double(info.group, info.id, start.data(), count.data(), raw.data());
+            status != NC_NOERR)
+          return readFailed(status);
+        reorder(raw.data());
       }
     }
     if (hybrid_ && !hybridOff_) {
@@ -173,6 +202,7 @@ class NetcdfDataset final : public Dataset {
     double validMin = -std::numeric_limits<double>::infinity();
     double validMax = std::numeric_limits<double>::infinity();
     double scale = 1.0, offset = 0.0;
+    nc_type type = NC_DOUBLE;  // as stored
     std::string standardName, units;
     bool isMissing(double raw) const {
       if (!std::isfinite(raw)) return true;
@@ -380,10 +410,11 @@ class NetcdfDataset final : public Dataset {
   Status fillRules(int group, int v, VarInfo& info) const {
     for (const char* att : {"_FillValue", "missing_value"})
       for (double f : numberAttribute(group, v, att)) info.fills.push_back(f);
+    nc_type type;
+    if (auto s = nc(nc_inq_vartype(group, v, &type), "nc_inq_vartype"); !s) return s;
+    info.type = type;
     if (numberAttribute(group, v, "_FillValue").empty()) {
       // NetCDF's default fill for the type applies when no _FillValue is given.
-      nc_type type;
-      if (auto s = nc(nc_inq_vartype(group, v, &type), "nc_inq_vartype"); !s) return s;
       if (type == NC_FLOAT) info.fills.push_back(double(NC_FILL_FLOAT));
       if (type == NC_DOUBLE) info.fills.push_back(NC_FILL_DOUBLE);
       if (type == NC_SHORT) info.fills.push_back(NC_FILL_SHORT);

@@ -160,6 +160,8 @@ Result<PreparedVolume> PreparedVolume::prepare(data::Field field, const std::str
   return p;
 }
 
+PreparedVolume::~PreparedVolume() { recycleFloats(std::move(values_)); }
+
 std::size_t PreparedVolume::bytes() const {
   return values_.size() * sizeof(float) + validity_.size() +
          (layerMin_.size() + layerMax_.size()) * sizeof(float);

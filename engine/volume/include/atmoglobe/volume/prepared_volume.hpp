@@ -51,6 +51,13 @@ struct IndexBox {
 
 class PreparedVolume {
  public:
+  PreparedVolume() = default;
+  PreparedVolume(const PreparedVolume&) = default;
+  PreparedVolume(PreparedVolume&&) = default;
+  PreparedVolume& operator=(const PreparedVolume&) = default;
+  PreparedVolume& operator=(PreparedVolume&&) = default;
+  /** @brief Gives the values' buffer back for the next step read (core/large_buffer.hpp). */
+  ~PreparedVolume();
   /**
    * @brief Fills missing neighbours, computes the valid range and the min/max per layer. The
    * field's values are moved in: pass an rvalue to avoid a copy.
