@@ -283,9 +283,14 @@ int runBench(const BenchCommand& cmd) {
     printError("bench", options.error().message);
     return kExitUsage;
   }
+  if (cmd.suite == "interactive") return runInteractiveBench(cmd);
+  if (!cmd.rawFolder.empty()) {
+    printError("bench", "--raw: only for --suite interactive");
+    return kExitUsage;
+  }
   if (std::find(bench::kSuites.begin(), bench::kSuites.end(), cmd.suite) == bench::kSuites.end()) {
-    printError("bench",
-               "--suite '" + cmd.suite + "': expected fig13, explore, stability, iso or all");
+    printError("bench", "--suite '" + cmd.suite +
+                            "': expected fig13, explore, stability, iso, all or interactive");
     return kExitUsage;
   }
   const auto only = parseLabels(cmd.only);

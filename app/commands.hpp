@@ -102,10 +102,13 @@ struct BenchCommand {
   std::vector<std::string> only;  // configuration labels; empty: the protocol's
   std::vector<double> distancesKm;  // empty: the protocol's (or --quick's)
   std::vector<double> exaggerations;  // empty: each suite's own
-  std::string suite = "all";          // fig13, explore, stability, iso or all
+  std::string suite = "all";          // fig13, explore, stability, iso, all or interactive
+  std::string rawFolder;              // --raw: the interactive suite's raw folder (default: made)
   int frames = 0;                     // 0: the protocol's (10; --quick 3)
   VolumeOptionsText volume;
 };
 int runBench(const BenchCommand& command);
+/** @brief bench --suite interactive (app/cmd_bench_interactive.cpp). */
+int runInteractiveBench(const BenchCommand& command);
 
 }  // namespace atmo::app

@@ -186,8 +186,13 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& bench) {
                    "fig13 (the paper's views), explore (oblique, inside and grazing views with "
                    "sharp transfer functions), stability (k = 1 .. 1000 at the equator, the "
                    "poles, grazing and inside; --quick: k = 200), iso (isosurfaces alone and with the "
-                   "volume at the exploration views) or all (--quick: fig13, explore and iso)")
+                   "volume at the exploration views), all (--quick: fig13, explore and iso), or "
+                   "interactive (the viewer's window: frame times moving and still, playback, "
+                   "memory; needs a display; not in all)")
       ->capture_default_str();
+  benchCmd->add_option("--raw", bench.rawFolder,
+                       "The interactive suite's raw Isabel folder to play (default: 12 steps of "
+                       "QCLOUD made in --out and removed after)");
   benchCmd->add_option("--frames", bench.frames, "Measured frames per view (default 10, --quick 3)")
       ->check(CLI::Range(1, 1000));
   benchCmd->add_option("--size", bench.size, "Image size WxH")->capture_default_str();

@@ -49,9 +49,10 @@ layout(std140, binding = ATMO_BLOCK_VOLUME) uniform VolumeBlock {
     int uShowVolume;        // ISO: 0 = the surfaces alone, no transfer function
     vec2 uSurfaceScale;     // G-buffer pixels per march pixel (1: the march at full resolution)
     vec4 uOriginAngles;     // the mesh origin's normalised (u, v), and sin φ0, cos φ0
-    vec4 uValidityOrigin[2]; // per step (current, next): its validity box's first grid point;
-                             // w = 1 where it has one (0: every voxel valid)
-    vec4 uValiditySize[2];   // per step: the box's points per axis
+    vec4 uValidityLo[2];     // per step (current, next): where its validity box must be read,
+    vec4 uValidityHi[2];     // [lo, hi] in grid index; lo.w = 1 where it has one (0: all valid)
+    vec4 uValidityOrigin[2]; // per step: the box's first grid point
+    vec4 uValidityScale[2];  // per step: 1 / the box's points per axis
 };
 
 // Non-uniform axes: normalised coordinate → (fractional index / cells, cell size), sampled at
@@ -68,26 +69,19 @@ layout(binding = ATMO_RAYCAST_VOLUME_NEXT) uniform sampler3D uVolumeNext;  // bl
 layout(binding = ATMO_RAYCAST_VALIDITY) uniform sampler3D uValidity;
 layout(binding = ATMO_RAYCAST_VALIDITY_NEXT) uniform sampler3D uValidityNext;
 
-// Where step s's validity must be read at grid index `index`: false where it is certainly 1,
-// on the far side of a box face that is not the grid's edge (the face's points are valid, as is
-// everything beyond it; at the grid's edge the box's texture clamps as the values' does). `q`:
-// the index in the box.
-bool inValidityBox(int s, vec3 index, out vec3 q) {
-    vec4 o = uValidityOrigin[s];
-    if (o.w == 0.0) return false;
-    vec3 size = uValiditySize[s].xyz;
-    q = index - o.xyz;
-    bvec3 below = bvec3(vec3(lessThan(q, vec3(0.0))) * vec3(greaterThan(o.xyz, vec3(0.0))));
-    bvec3 above = bvec3(vec3(greaterThan(q, size - 1.0)) *
-                        vec3(lessThan(o.xyz + size, uTexSize)));
-    return !any(below) && !any(above);
+// Where step s's validity must be read at grid index `index`: on the box's side of each face
+// that is not the grid's edge (beyond such a face every voxel is valid, and a face's points are;
+// at the grid's edge the box's texture clamps as the values' does). The bounds come from the
+// CPU (volume::RayCaster), so the test is six comparisons.
+bool inValidityBox(int s, vec3 index) {
+    return uValidityLo[s].w != 0.0 && all(greaterThanEqual(index, uValidityLo[s].xyz)) &&
+           all(lessThanEqual(index, uValidityHi[s].xyz));
 }
 
 // Step s's interpolated validity at grid index `index` (trilinear as the values are).
 float validityAt(int s, vec3 index) {
-    vec3 q;
-    if (!inValidityBox(s, index, q)) return 1.0;
-    vec3 tc = (q + 0.5) / uValiditySize[s].xyz;
+    if (!inValidityBox(s, index)) return 1.0;
+    vec3 tc = (index - uValidityOrigin[s].xyz + 0.5) * uValidityScale[s].xyz;
     return s == 0 ? textureLod(uValidity, tc, 0.0).r : textureLod(uValidityNext, tc, 0.0).r;
 }
 

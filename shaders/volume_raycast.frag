@@ -423,10 +423,9 @@ vec2 gridTexel(int s, ivec3 i) {
     i.x = uGlobal != 0 ? (i.x % size.x + size.x) % size.x : clamp(i.x, 0, size.x - 1);
     i.yz = clamp(i.yz, ivec2(0), size.yz - 1);
     float value = s == 0 ? texelFetch(uVolume, i, 0).r : texelFetch(uVolumeNext, i, 0).r;
-    vec3 q;
     float valid = 1.0;
-    if (inValidityBox(s, vec3(i), q)) {
-        ivec3 b = ivec3(q);
+    if (inValidityBox(s, vec3(i))) {
+        ivec3 b = i - ivec3(uValidityOrigin[s].xyz);
         valid = s == 0 ? texelFetch(uValidity, b, 0).r : texelFetch(uValidityNext, b, 0).r;
     }
     return vec2(value, valid);

@@ -1353,3 +1353,44 @@ TEST_CASE("view --stats: the memory budget, how it was shared out, and a budget 
   CHECK(std::count(small.err.begin(), small.err.end(), '\n') == 1);
   CHECK_FALSE(fs::exists(none));
 }
+
+TEST_CASE("bench --suite interactive: each scenario's window statistics, gathered",
+          "[cli][window][bench]") {
+  // The statistics are produced and hold together; the times are the benchmark's to report
+  // (docs/BENCHMARKS.md), not a test's to check.
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0')
+    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  const fs::path out = scratch() / "interactive";
+  const Run r = run("bench --suite interactive --quick --grid 32x32x8 --out " + out.string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const std::string csv = slurp(out / "interactive.csv");
+  CHECK(lineCount(csv) == 5);  // the header and 4 scenarios (--quick: 640x360 only)
+  for (const char* s : {"path 640x360,path", "still 640x360,still", "play synthetic 640x360,play",
+                        "play raw 640x360,play"})
+    CHECK(csv.find(s) != std::string::npos);
+  for (const char* name : {"path_640x360", "still_640x360", "play_raw_640x360"}) {
+    INFO(name);
+    const auto j = nlohmann::json::parse(slurp(out / "interactive" / (std::string(name) + ".json")));
+    CHECK(j.at("frames").get<int>() > 0);
+    CHECK(j.at("memory_peak").at("resident_bytes").get<double>() > 10e6);
+    CHECK(j.at("memory_budget").contains("held_steps"));
+  }
+  const auto play = nlohmann::json::parse(slurp(out / "interactive" / "play_raw_640x360.json"));
+  CHECK(play.at("playback").at("steps_played").get<double>() > 0.0);
+  const std::string md = slurp(out / "interactive.md");
+  CHECK(md.find("| play raw 640x360 | raw folder (4 steps) |") != std::string::npos);
+  CHECK(md.find("Targets (issue 16") != std::string::npos);
+  CHECK_FALSE(fs::exists(out / "interactive" / "raw"));  // the folder it made, removed
+  // Without a display: refused at once, nothing made.
+  const fs::path none = scratch() / "interactive_none";
+  const Run n = run("bench --suite interactive --quick --out " + none.string(),
+                    "env -u DISPLAY -u WAYLAND_DISPLAY");
+  CHECK(n.code == 2);
+  CHECK(n.err.find("needs a display") != std::string::npos);
+  CHECK_FALSE(fs::exists(none));
+  const Run raw = run("bench --raw /nonexistent --out " + none.string() + " --quick");
+  CHECK(raw.code == 2);
+  CHECK(raw.err.find("--raw: only for --suite interactive") != std::string::npos);
+}

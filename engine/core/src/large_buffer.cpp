@@ -10,7 +10,7 @@ namespace atmo {
 
 void tuneAllocatorForStreaming() {
   (void)::mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  (void)::mallopt(M_TRIM_THRESHOLD, 128 << 20);
+  (void)::mallopt(M_TRIM_THRESHOLD, 32 << 20);
 }
 
 void adviseHugePages(void* p, std::size_t bytes) {

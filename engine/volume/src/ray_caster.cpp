@@ -391,9 +391,19 @@ void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeTexture
   b.normRange = float(texture.normalizedMax() - texture.normalizedMin());
   b.timeFraction = float(texture.fraction());
   for (int s = 0; s < 2; ++s) {
-    const auto box = texture.validityBox(s);
-    b.validityOrigin[s] = box[0];
-    b.validitySize[s] = box[1];
+    // Read only on the box's side of each face that is not the grid's edge: beyond such a face
+    // every voxel is valid (PreparedVolume::validityBox), at the grid's edge the box's texture
+    // clamps as the values' does.
+    const auto [boxOrigin, boxSize] = texture.validityBox(s);
+    constexpr float kFar = 1e30f;
+    const glm::vec3 o(boxOrigin), n(boxSize), grid = b.texSize;
+    b.validityLo[s] = glm::vec4(o.x > 0.0f ? o.x : -kFar, o.y > 0.0f ? o.y : -kFar,
+                                o.z > 0.0f ? o.z : -kFar, boxOrigin.w);
+    b.validityHi[s] = glm::vec4(o.x + n.x < grid.x ? o.x + n.x - 1.0f : kFar,
+                                o.y + n.y < grid.y ? o.y + n.y - 1.0f : kFar,
+                                o.z + n.z < grid.z ? o.z + n.z - 1.0f : kFar, 0.0f);
+    b.validityOrigin[s] = glm::vec4(o, 0.0f);
+    b.validityScale[s] = glm::vec4(1.0f / n, 0.0f);
   }
   b.surfaceAlpha = float(std::clamp(settings.surfaceAlpha, 0.0, 1.0));
   const auto& surfaces = settings.iso.surfaces;

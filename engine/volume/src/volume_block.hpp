@@ -36,8 +36,13 @@ struct VolumeBlockData {
   std::int32_t isoCount, showVolume;
   glm::vec2 surfaceScale;  // G-buffer pixels per march pixel
   glm::vec4 originAngles;  // the mesh origin's (u, v) and sin, cos of its latitude
-  glm::vec4 validityOrigin[2];  // per step: the validity box's first point; w = 1: it has one
-  glm::vec4 validitySize[2];    // per step: the box's points per axis
+  // Per step (current, next), the validity box (VolumeTexture::validityBox): where it must be
+  // read, [lo, hi] in grid index (w of lo: 1 where the step has one), and its texel origin
+  // and 1 / size.
+  glm::vec4 validityLo[2];
+  glm::vec4 validityHi[2];
+  glm::vec4 validityOrigin[2];
+  glm::vec4 validityScale[2];
 };
 
 static_assert(offsetof(VolumeBlockData, originRel) == 48);
@@ -54,8 +59,8 @@ static_assert(offsetof(VolumeBlockData, isoColor) == 288);
 static_assert(offsetof(VolumeBlockData, isoCount) == 352);
 static_assert(offsetof(VolumeBlockData, surfaceScale) == 360);
 static_assert(offsetof(VolumeBlockData, originAngles) == 368);
-static_assert(offsetof(VolumeBlockData, validityOrigin) == 384);
-static_assert(offsetof(VolumeBlockData, validitySize) == 416);
-static_assert(sizeof(VolumeBlockData) == 448);
+static_assert(offsetof(VolumeBlockData, validityLo) == 384);
+static_assert(offsetof(VolumeBlockData, validityScale) == 480);
+static_assert(sizeof(VolumeBlockData) == 512);
 
 }  // namespace atmo::volume

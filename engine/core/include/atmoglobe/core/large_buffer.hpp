@@ -19,7 +19,7 @@ inline constexpr std::size_t kLargeBufferBytes = std::size_t(8) << 20;
 /**
  * @brief Tunes the allocator for a process that streams steps (call first thing in main()):
  * buffers up to 32 MiB (HDF5's chunk buffers, 10 MB for an Isabel NetCDF file) come from the
- * heap and are reused, and up to 128 MiB of freed heap is kept rather than handed back. With
+ * heap and are reused, and up to 32 MiB of freed heap (per arena) is kept rather than handed back. With
  * glibc's defaults each step's chunks were fresh mappings of fresh pages (46 heaps of 128 MB
  * made and dropped in 150 frames of playback), and a 12-step NetCDF file played at 1.0 steps/s;
  * with these, 1.6 (docs/DEVELOPING.md, "Memory").
