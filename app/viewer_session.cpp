@@ -86,6 +86,9 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
       session.stepsPlayed_ += std::max(moved, 0.0);
     }
   } account{*this, time_, seconds, double(steps), playing};
+  // Reading ahead yields the cores to the frames while nothing plays (a still view converges
+  // sooner); playing, it must keep up.
+  stream_->setBackground(!playing);
   double next = time_;
   if (playing) {
     next += seconds * double(speed_);

@@ -1,4 +1,8 @@
 #include <fmt/format.h>
+#include <iterator>
+#include <sstream>
+#include <fstream>
+#include <filesystem>
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <chrono>
@@ -162,6 +166,41 @@ TEST_CASE("the read-ahead shrinks to what the budget holds, and follows a new bu
   // A budget under two steps still reads the next one (a blend's pair): at least one ahead.
   cache.setBudget(stepBytes, 4);
   CHECK(cache.stats().aheadSteps == 1);
+}
+
+TEST_CASE("reading in the background still reads, on an idle-priority worker",
+          "[data][cache]") {
+  // The viewer reads ahead in the background while nothing plays: a second worker at Linux's
+  // SCHED_IDLE policy (policy 5 in /proc/self/task/*/stat) takes the reads then, and the
+  // normal one again when asked.
+  const auto idleThreads = [] {
+    int n = 0;
+    for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+      std::ifstream in(task.path() / "stat");
+      std::string stat;
+      std::getline(in, stat);
+      // Fields after the command's closing parenthesis; the policy is field 41 (of 52).
+      std::istringstream rest(stat.substr(stat.rfind(')') + 2));
+      std::string field;
+      for (int i = 3; i <= 41 && rest >> field; ++i) {
+      }
+      n += field == "5" ? 1 : 0;
+    }
+    return n;
+  };
+  const int before = idleThreads();
+  auto d = std::make_shared<FakeDataset>(std::chrono::milliseconds(0));
+  TimeStepCache cache(d, {std::size_t(64) << 20, 2, false});
+  cache.setVariable("a");
+  REQUIRE(cache.get(0).ok());
+  CHECK(cache.stats().backgroundReads == 0);
+  cache.setBackground(true);
+  REQUIRE(cache.get(5).ok());
+  CHECK(cache.stats().backgroundReads == 1);
+  CHECK(idleThreads() == before + 1);
+  cache.setBackground(false);
+  REQUIRE(cache.get(9).ok());
+  CHECK(cache.stats().backgroundReads == 1);
 }
 
 TEST_CASE("a failed read is reported, not retried forever", "[data][cache]") {

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 #include <algorithm>
 #include <cstdlib>
@@ -39,7 +41,8 @@ std::string StepCacheBase::describeBudget() {
 StepCacheBase::StepCacheBase(std::size_t stepCount, Loader loader, Options options)
     : stepCount_(stepCount), loader_(std::move(loader)), options_(options) {
   if (options_.budgetBytes == 0) options_.budgetBytes = defaultBudget();
-  thread_ = std::thread([this] { worker(); });
+  thread_ = std::thread([this] { worker(false); });
+  idleThread_ = std::thread([this] { worker(true); });
 }
 
 StepCacheBase::~StepCacheBase() {
@@ -49,6 +52,7 @@ StepCacheBase::~StepCacheBase() {
   }
   wake_.notify_all();
   thread_.join();
+  idleThread_.join();
 }
 
 void StepCacheBase::setVariable(const std::string& variable) {
@@ -117,6 +121,15 @@ void StepCacheBase::setBudget(std::size_t budgetBytes, std::size_t prefetch) {
     evictLocked();
     queue_.clear();
     for (std::size_t s : windowLocked()) queueLocked(s, false);
+  }
+  wake_.notify_all();
+}
+
+void StepCacheBase::setBackground(bool background) {
+  {
+    std::lock_guard lock(mutex_);
+    if (background_ == background) return;
+    background_ = background;
   }
   wake_.notify_all();
 }
@@ -194,10 +207,19 @@ void StepCacheBase::evictLocked() {
   }
 }
 
-void StepCacheBase::worker() {
+void StepCacheBase::worker(bool idle) {
+  if (idle) {
+    // Open to any thread (sched(7)); the way back is not without privilege, hence two workers.
+    // Where the system refuses, this one reads at the normal policy.
+    const sched_param none{};
+    (void)::pthread_setschedparam(::pthread_self(), SCHED_IDLE, &none);
+  }
   std::unique_lock lock(mutex_);
   while (true) {
-    wake_.wait(lock, [&] { return stop_ || (!queue_.empty() && !variable_.empty()); });
+    // One read at a time, by the worker of the mode asked for.
+    wake_.wait(lock, [&] {
+      return stop_ || (!queue_.empty() && !variable_.empty() && !reading_ && background_ == idle);
+    });
     if (stop_) return;
     const std::size_t step = queue_.front();
     queue_.pop_front();
@@ -210,7 +232,9 @@ void StepCacheBase::worker() {
     auto loaded = loader_(variable, step);
     lock.lock();
     reading_.reset();
+    wake_.notify_all();  // the other worker may take the next read
     ++stats_.reads;
+    if (idle) ++stats_.backgroundReads;
     if (generation != generation_) {
       ++stats_.discarded;
       continue;

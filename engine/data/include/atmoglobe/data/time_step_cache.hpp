@@ -45,6 +45,7 @@ class StepCacheBase {
     std::size_t bytes = 0;      ///< bytes of loaded steps held now
     std::size_t stepBytes = 0;  ///< the largest step loaded so far
     std::size_t aheadSteps = 0; ///< steps read ahead now (Options::prefetch within the budget)
+    std::size_t backgroundReads = 0;  ///< reads by the background worker (setBackground)
   };
   /** @brief A loaded step and the bytes it holds. */
   struct Loaded {
@@ -63,6 +64,14 @@ class StepCacheBase {
   void setVariable(const std::string& variable);
   /** @brief A new budget and read-ahead: held steps beyond it are let go, the window queued. */
   void setBudget(std::size_t budgetBytes, std::size_t prefetch);
+  /**
+   * @brief Reads in the background (true: by a second worker that runs only when a core is
+   * idle, Linux's SCHED_IDLE) or as any thread (false, the default). Two workers, one read at a
+   * time: an unprivileged thread cannot leave SCHED_IDLE once in it. The viewer reads ahead in the background
+   * while nothing plays, so that a still view's converged frame has the cores, and as any
+   * thread while playing, which must keep up.
+   */
+  void setBackground(bool background);
   /** @brief The budget and read-ahead asked for. */
   Options options() const;
   /** @brief The step shown now and the playing direction (+1, −1); queues the read-ahead. */
@@ -84,7 +93,8 @@ class StepCacheBase {
   Result<std::shared_ptr<const void>> getItem(std::size_t step);
 
  private:
-  void worker();
+  // Reads queued steps; @p idle: the background worker, at Linux's SCHED_IDLE.
+  void worker(bool idle);
   void queueLocked(std::size_t step, bool front);
   void evictLocked();
   /** The current step and its read-ahead window (mutex held). */
@@ -114,7 +124,8 @@ class StepCacheBase {
   std::size_t readingGeneration_ = 0;
   Stats stats_;
   bool stop_ = false;
-  std::thread thread_;
+  bool background_ = false;
+  std::thread thread_, idleThread_;
 };
 
 /** @brief Steps of type T, loaded by the loader given (which makes `Loaded::item` a T). */
