@@ -30,7 +30,7 @@ TEST_CASE("the budget is shared out: the base, the texture reserve, steps held a
           "[volume][memory]") {
   const auto p = volume::planMemory(isabelStep(1.5)).value();
   CHECK(p.textureReserveBytes == 4 * 104'500'000u);
-  // 1.5 GB − 225 MB base − 418 MB textures − 105 MB on its way in − 75 MB headroom = 677 MB:
+  // 1.5 GB − 225 MB base − 418 MB textures − 105 MB on its way in − 120 MB headroom = 632 MB:
   // 6 whole steps.
   CHECK(p.heldSteps == 6);
   CHECK(p.stepsBytes == 6 * 105'000'000u);
@@ -60,7 +60,7 @@ TEST_CASE("a budget that cannot hold the pair shown is refused with one line",
   CHECK(m.find("--memory-budget") != std::string::npos);
   CHECK(m.find('\n') == std::string::npos);
   // A one-step dataset needs room for that step only.
-  auto one = isabelStep(0.9);
+  auto one = isabelStep(1.0);
   one.stepCount = 1;
   CHECK(volume::planMemory(one).value().heldSteps == 1);
   CHECK(volume::planMemory(one).value().readAhead == 0);
