@@ -155,6 +155,20 @@ geo::GeoExtent extent(double w, double s, double e, double n) {
 }
 const geo::GeoExtent kIsabel = extent(-83, 23.7, -62, 41.7);
 
+// A 48×40×16 field: @p value(i, j, k, x, y, z) at each point (x, y, z its normalised
+// position), NaN where missing; prepared.
+template <typename Value>
+std::shared_ptr<const volume::PreparedVolume> smallField(const char* name, Value value) {
+  data::Field f{48, 40, 16, std::vector<float>(48 * 40 * 16)};
+  for (std::size_t k = 0; k < 16; ++k)
+    for (std::size_t j = 0; j < 40; ++j)
+      for (std::size_t i = 0; i < 48; ++i)
+        f.values[i + 48 * (j + 40 * k)] =
+            value(i, j, k, double(i) / 47.0, double(j) / 39.0, double(k) / 15.0);
+  return std::make_shared<const volume::PreparedVolume>(
+      volume::PreparedVolume::prepare(f, name).value());
+}
+
 // The storm's cloud: fine structure, most of the domain empty (tests sampling and skipping).
 std::shared_ptr<const volume::PreparedVolume> storm() {
   static auto v = synthetic("QCLOUD", 23, {96, 96, 32});
@@ -265,19 +279,13 @@ TEST_CASE("depth case: the opaque surface cuts through the volume", "[volume][re
 TEST_CASE("hard case: missing values beside valid ones", "[volume][reference]") {
   // A smooth field with a missing slab and a checkerboard of missing columns: no value of a
   // missing voxel may show, on either renderer.
-  data::Field f{48, 40, 16, {}};
-  f.values.resize(48 * 40 * 16);
-  for (std::size_t k = 0; k < 16; ++k)
-    for (std::size_t j = 0; j < 40; ++j)
-      for (std::size_t i = 0; i < 48; ++i) {
-        const double x = double(i) / 47.0, y = double(j) / 39.0, z = double(k) / 15.0;
-        float v = float(0.5 + 0.5 * std::sin(6.0 * x) * std::cos(5.0 * y) * (1.0 - z));
-        if (i > 30 && k < 6) v = NAN;
-        if ((i / 4 + j / 4) % 2 == 0 && i < 20) v = NAN;
-        f.values[i + 48 * (j + 40 * k)] = v;
-      }
-  auto v = std::make_shared<const volume::PreparedVolume>(
-      volume::PreparedVolume::prepare(f, "missing").value());
+  auto v = smallField("missing", [](std::size_t i, std::size_t j, std::size_t k, double x,
+                                     double y, double z) {
+    float value = float(0.5 + 0.5 * std::sin(6.0 * x) * std::cos(5.0 * y) * (1.0 - z));
+    if (i > 30 && k < 6) value = NAN;
+    if ((i / 4 + j / 4) % 2 == 0 && i < 20) value = NAN;
+    return value;
+  });
   check({"missing beside valid", v, kIsabel, 25.0,
          geo::LookAt::fromDegrees(-72.5, 30.0, 2500, 10, -60).value()});
 }
@@ -290,21 +298,15 @@ TEST_CASE("hard case: missing blobs inside the grid, each step with its own vali
   // clamps as the values do. Two steps with different boxes, blended. A shader that ignored a
   // box would show the filled values of the missing voxels, which the reference never does.
   const auto field = [](bool second) {
-    data::Field f{48, 40, 16, {}};
-    f.values.resize(48 * 40 * 16);
-    for (std::size_t k = 0; k < 16; ++k)
-      for (std::size_t j = 0; j < 40; ++j)
-        for (std::size_t i = 0; i < 48; ++i) {
-          const double x = double(i) / 47.0, y = double(j) / 39.0, z = double(k) / 15.0;
-          float v = float(0.6 + 0.4 * std::sin(6.0 * x + (second ? 1.0 : 0.0)) *
-                                    std::cos(5.0 * y) * (1.0 - 0.5 * z));
-          const double di = double(i) - 20.0, dj = double(j) - 18.0, dk = double(k) - 11.0;
-          if (!second && di * di + dj * dj + 4.0 * dk * dk < 36.0) v = NAN;  // a ball
-          if (second && i >= 28 && i <= 36 && j >= 8 && j <= 30 && k <= 5) v = NAN;  // on the floor
-          f.values[i + 48 * (j + 40 * k)] = v;
-        }
-    return std::make_shared<const volume::PreparedVolume>(
-        volume::PreparedVolume::prepare(f, "blob").value());
+    return smallField("blob", [second](std::size_t i, std::size_t j, std::size_t k, double x,
+                                       double y, double z) {
+      float v = float(0.6 + 0.4 * std::sin(6.0 * x + (second ? 1.0 : 0.0)) * std::cos(5.0 * y) *
+                                (1.0 - 0.5 * z));
+      const double di = double(i) - 20.0, dj = double(j) - 18.0, dk = double(k) - 11.0;
+      if (!second && di * di + dj * dj + 4.0 * dk * dk < 36.0) v = NAN;  // a ball
+      if (second && i >= 28 && i <= 36 && j >= 8 && j <= 30 && k <= 5) v = NAN;  // on the floor
+      return v;
+    });
   };
   const auto a = field(false), b = field(true);
   // The boxes are what this case is about: inside the grid, and on its floor.

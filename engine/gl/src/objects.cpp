@@ -187,20 +187,25 @@ Texture Texture::create3D(Format format, int width, int height, int depth) {
   return allocate(GL_TEXTURE_3D, 3, format, width, height, depth, 1);
 }
 
+void Texture::subImage(unsigned layout, unsigned type, const void* texels, int alignment) {
+  glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
+  if (dimensions_ == 1)
+    glTextureSubImage1D(object_.name(), 0, 0, width_, layout, type, texels);
+  else if (dimensions_ == 2)
+    glTextureSubImage2D(object_.name(), 0, 0, 0, width_, height_, layout, type, texels);
+  else
+    glTextureSubImage3D(object_.name(), 0, 0, 0, 0, width_, height_, depth_, layout, type, texels);
+}
+
+namespace {
+constexpr GLenum kLayouts[] = {GL_RED, GL_RG, GL_RGB, GL_RGBA};
+}  // namespace
+
 void Texture::uploadFloat(std::span<const float> texels, int components) {
   assert(components >= 1 && components <= 4);
   assert(texels.size() == std::size_t(width_) * std::size_t(height_) * std::size_t(depth_) *
                               std::size_t(components));
-  static constexpr GLenum kLayouts[] = {GL_RED, GL_RG, GL_RGB, GL_RGBA};
-  const GLenum layout = kLayouts[components - 1];
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  if (dimensions_ == 1)
-    glTextureSubImage1D(object_.name(), 0, 0, width_, layout, GL_FLOAT, texels.data());
-  else if (dimensions_ == 2)
-    glTextureSubImage2D(object_.name(), 0, 0, 0, width_, height_, layout, GL_FLOAT, texels.data());
-  else
-    glTextureSubImage3D(object_.name(), 0, 0, 0, 0, width_, height_, depth_, layout, GL_FLOAT,
-                        texels.data());
+  subImage(kLayouts[components - 1], GL_FLOAT, texels.data(), 4);
 }
 
 void Texture::uploadFloatLayers(int z0, int count, std::span<const float> texels,
@@ -209,7 +214,6 @@ void Texture::uploadFloatLayers(int z0, int count, std::span<const float> texels
   assert(z0 >= 0 && count >= 0 && z0 + count <= depth_);
   assert(texels.size() == std::size_t(width_) * std::size_t(height_) * std::size_t(count) *
                               std::size_t(components));
-  static constexpr GLenum kLayouts[] = {GL_RED, GL_RG, GL_RGB, GL_RGBA};
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTextureSubImage3D(object_.name(), 0, 0, 0, z0, width_, height_, count,
                       kLayouts[components - 1], GL_FLOAT, texels.data());
@@ -218,15 +222,7 @@ void Texture::uploadFloatLayers(int z0, int count, std::span<const float> texels
 void Texture::uploadUnorm8(std::span<const std::uint8_t> texels) {
   assert(format_ == Format::R8 || format_ == Format::R16F);  // 0..255 read as 0..1
   assert(texels.size() == std::size_t(width_) * std::size_t(height_) * std::size_t(depth_));
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  if (dimensions_ == 1)
-    glTextureSubImage1D(object_.name(), 0, 0, width_, GL_RED, GL_UNSIGNED_BYTE, texels.data());
-  else if (dimensions_ == 2)
-    glTextureSubImage2D(object_.name(), 0, 0, 0, width_, height_, GL_RED, GL_UNSIGNED_BYTE,
-                        texels.data());
-  else
-    glTextureSubImage3D(object_.name(), 0, 0, 0, 0, width_, height_, depth_, GL_RED,
-                        GL_UNSIGNED_BYTE, texels.data());
+  subImage(GL_RED, GL_UNSIGNED_BYTE, texels.data(), 1);
 }
 
 std::size_t Texture::bytes() const {
@@ -237,29 +233,12 @@ std::size_t Texture::bytes() const {
 void Texture::uploadUint16(std::span<const std::uint16_t> texels) {
   assert(format_ == Format::RG16UI);
   assert(texels.size() == std::size_t(width_) * std::size_t(height_) * std::size_t(depth_) * 2u);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 2);
-  if (dimensions_ == 1)
-    glTextureSubImage1D(object_.name(), 0, 0, width_, GL_RG_INTEGER, GL_UNSIGNED_SHORT,
-                        texels.data());
-  else if (dimensions_ == 2)
-    glTextureSubImage2D(object_.name(), 0, 0, 0, width_, height_, GL_RG_INTEGER,
-                        GL_UNSIGNED_SHORT, texels.data());
-  else
-    glTextureSubImage3D(object_.name(), 0, 0, 0, 0, width_, height_, depth_, GL_RG_INTEGER,
-                        GL_UNSIGNED_SHORT, texels.data());
+  subImage(GL_RG_INTEGER, GL_UNSIGNED_SHORT, texels.data(), 2);
 }
 
 void Texture::uploadRgba8(std::span<const std::uint8_t> texels) {
   assert(texels.size() == std::size_t(width_) * std::size_t(height_) * std::size_t(depth_) * 4u);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  if (dimensions_ == 1)
-    glTextureSubImage1D(object_.name(), 0, 0, width_, GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
-  else if (dimensions_ == 2)
-    glTextureSubImage2D(object_.name(), 0, 0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE,
-                        texels.data());
-  else
-    glTextureSubImage3D(object_.name(), 0, 0, 0, 0, width_, height_, depth_, GL_RGBA,
-                        GL_UNSIGNED_BYTE, texels.data());
+  subImage(GL_RGBA, GL_UNSIGNED_BYTE, texels.data(), 1);
 }
 
 void Texture::setFilter(Filter minFilter, Filter magFilter) {

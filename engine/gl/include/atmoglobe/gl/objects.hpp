@@ -186,6 +186,8 @@ class Texture {
   unsigned name() const { return object_.name(); }
 
  private:
+  // Uploads the whole of level 0 from @p texels (GL's pixel @p layout and @p type).
+  void subImage(unsigned layout, unsigned type, const void* texels, int alignment);
   // Creates the texture with immutable storage (1, 2 or 3 dimensions), linear and clamped.
   static Texture allocate(unsigned target, int dimensions, Format format, int width, int height,
                           int depth, int levels);
