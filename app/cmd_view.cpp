@@ -103,7 +103,7 @@ class Viewer {
     frame_ = options.frame;
     applyVolume(options, renderer_, frame_);
     // A texture for the first new step to be filled into, made now rather than in a frame
-    // (making one costs ~0.9 s on llvmpipe for the full grid, filling it 16 ms).
+    // (making a full-grid RG32F one cost 0.9 s on llvmpipe in session 12, filling it 16 ms).
     renderer_.reserveVolumeSpare();
     stats_.gl = device_.info();
     camera_ = cameraAt(std::max(fbW_, 1), std::max(fbH_, 1));

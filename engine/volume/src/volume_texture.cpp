@@ -43,8 +43,8 @@ std::unique_ptr<float[]> texelsOf(const PreparedVolume& v, ValueRange norm,
 }
 
 // The values' texture for a step, not filled: a retired one of the same size and format from
-// @p pool where there is one (making a 100 MB texture costs ~0.5 s on llvmpipe, filling it
-// 10 ms), else a new one.
+// @p pool where there is one (making a 200 MB RG32F texture cost 0.9 s on llvmpipe, filling it
+// 16 ms, session 12), else a new one.
 gl::Texture textureFor(const PreparedVolume& v, TextureFormat format, bool wrapLongitude,
                        std::vector<gl::Texture>& pool) {
   const gl::Format glFormat = glFormatOf(format);

@@ -5,7 +5,8 @@
  * is first written; on this project's 2-core VM that was most of the time to read a raw step
  * (docs/DEVELOPING.md, "Memory"): 0.9 s against 0.3 s for `probe` on one step. Fresh pages are
  * zeroed by the kernel even so, so a step's buffer let go (a prepared step the stream evicts)
- * is kept for the next step read: playing a 12-step NetCDF file went from 1.2 to 1.9 steps/s.
+ * is kept for the next step read (its gain alone was within this machine's noise; the NetCDF
+ * playback's 1.0 → 1.6 steps/s came with tuneAllocatorForStreaming()).
  */
 #include <cstddef>
 #include <memory>

@@ -52,7 +52,8 @@ class VolumeTexture {
    * Never waits.
    */
   bool pump();
-  /** @brief Bytes uploaded per pump() at most: 32 MiB, ~5 ms on llvmpipe here. */
+  /** @brief Bytes uploaded per pump() at most: 32 MiB, a 100 MB step in four frames (the
+   * frame cost of one slab was not timed on its own). */
   static constexpr std::size_t kUploadBytesPerPump = std::size_t(32) << 20;
   /** @brief The most textures of a step's size held at once: the pair shown, one being filled
    * and one retired; four only while a request needs two new steps. */
@@ -77,8 +78,8 @@ class VolumeTexture {
   void prefetch(const std::shared_ptr<const PreparedVolume>& step, TextureFormat format,
                 bool wrapLongitude);
   /** @brief Makes a texture of the shown steps' size and format to be filled by stage(), so
-   * that playback's first new step does not pay for making one (~0.9 s for 500×500×100 RG32F on
-   * llvmpipe, against 16 ms to fill it). */
+   * that playback's first new step does not pay for making one (0.9 s for 500×500×100 RG32F on
+   * llvmpipe in session 12, against 16 ms to fill it; R32F, half the size, not timed). */
   void reserveSpare();
   /** @brief The steps the textures hold (the last upload or staged request shown). */
   const VolumeSteps& shown() const { return shown_; }
