@@ -162,6 +162,9 @@ Status writeStats(const std::string& path, const FrameStats& s) {
     }
   }
   if (s.playback) {
+    const auto perRead = [&](double seconds) {
+      return s.playback->reads > 0 ? 1e3 * seconds / double(s.playback->reads) : 0.0;
+    };
     j["playback"] = {{"first_time", s.playback->firstTime},
                      {"last_time", s.playback->lastTime},
                      {"waited_frames", s.playback->waitedFrames},
@@ -172,7 +175,12 @@ Status writeStats(const std::string& path, const FrameStats& s) {
                                               ? s.playback->stepsPlayed / s.playback->playingSeconds
                                               : 0.0},
                      {"step_hits", s.playback->hits},
-                     {"step_misses", s.playback->misses}};
+                     {"step_misses", s.playback->misses},
+                     {"step_reads", s.playback->reads},
+                     // Per read (and prepare): its wall time, and the reading thread's CPU time
+                     // (less than the wall where the thread waited for a core).
+                     {"read_ms_mean", perRead(s.playback->readSeconds)},
+                     {"read_cpu_ms_mean", perRead(s.playback->readCpuSeconds)}};
   }
   if (s.comparison) {
     const double psnr = s.comparison->psnr;

@@ -32,6 +32,8 @@ struct FrameStats {
     std::size_t waitedFrames = 0, hits = 0, misses = 0;
     std::size_t waitedAfterFirstSecond = 0;  ///< frames that waited after 1 s of playing
     double playingSeconds = 0.0, stepsPlayed = 0.0;  ///< steps/s = stepsPlayed / playingSeconds
+    std::size_t reads = 0;  ///< steps the stream read (and prepared)
+    double readSeconds = 0.0, readCpuSeconds = 0.0;  ///< summed over those reads
   };
   std::optional<Playback> playback;
   /** The viewer's memory along the run (every 25th frame): what a soak plots. */

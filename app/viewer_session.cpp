@@ -599,6 +599,9 @@ FrameStats::Playback ViewerSession::playbackStats() const {
     const auto stats = stream_->stats();
     p.hits = stats.hits;
     p.misses = stats.misses;
+    p.reads = stats.reads;
+    p.readSeconds = stats.readSeconds;
+    p.readCpuSeconds = stats.readCpuSeconds;
   }
   return p;
 }

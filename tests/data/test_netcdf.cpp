@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "atmoglobe/data/dataset.hpp"
@@ -77,6 +78,32 @@ TEST_CASE("packed shorts, every fill rule, descending lat, lon past 360, km heig
     REQUIRE(at(f, 3, 0, 1) == 21.5f);
     REQUIRE(computeStats(f).missingFraction == Approx(3.0 / 24.0));
     REQUIRE(d->readStep("q", 1).value().values[0] == 10.5f);
+  }
+}
+
+TEST_CASE("float variables in CF order: fills, valid range and non-finite values are missing",
+          "[data][netcdf]") {
+  // The reader unpacks these in place by float intervals (its fast path); the expected values
+  // are the CF rules applied by hand to tests/data/netcdf/float_fills.cdl.
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<float> q = {1, nan, nan, 1.00001e35f, 9.9e34f, nan, -999.0001f, -998.9999f,
+                                nan, nan, nan, 0, -1e35f, 1e30f, 2.5f, -0.0f};
+  const std::vector<float> r = {-100, 100, nan, nan, 99.5f, -99.5f, 0, nan,
+                                nan, nan, nan, 50.25f, nan, nan, 3, 4};
+  for (const char* kind : {"classic", "nc4"}) {
+    INFO(kind);
+    const auto d = open(generate("float_fills", kind));
+    for (const auto& [name, expected] : {std::pair{"q", q}, std::pair{"r", r}}) {
+      const Field f = d->readStep(name, 0).value();
+      REQUIRE(f.values.size() == expected.size());
+      for (std::size_t i = 0; i < expected.size(); ++i) {
+        INFO(name << "[" << i << "] = " << f.values[i]);
+        if (std::isnan(expected[i]))
+          CHECK(std::isnan(f.values[i]));
+        else
+          CHECK(f.values[i] == expected[i]);  // exact: a float read as float
+      }
+    }
   }
 }
 

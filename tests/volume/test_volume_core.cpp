@@ -1,6 +1,7 @@
 // The GL-free volume pieces: transfer functions, the bounding mesh's guarantees, axis maps.
 #include <unistd.h>
 #include <catch2/catch.hpp>
+#include <limits>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -388,6 +389,25 @@ TEST_CASE("layer masks mark the visible layers of each brick column and its neig
   const std::size_t both = 0 + 4 * 1;  // beside the blob and the edge voxel
   REQUIRE(at(both, 5, 0) == 4);
   REQUIRE(at(both, 5, 1) == 7);
+}
+
+TEST_CASE("a voxel on a brick boundary belongs to the bricks on both sides", "[volume][skipping]") {
+  // 65 × 65 × 10 voxels: 8 × 8 brick columns. Voxel (32, 32) is the last row and column of
+  // bricks 3 and the first of bricks 4 (trilinear footprints of either side read it), so columns
+  // 3–4 both ways hold it and, with their neighbours, columns 2–5 are marked. A missing voxel
+  // next to it (filled from its neighbours) must not hide it.
+  data::Field f{65, 65, 10, std::vector<float>(65 * 65 * 10, 0.0f)};
+  f.values[32 + 65 * (32 + 65 * 4)] = 1.0f;
+  f.values[40 + 65 * (40 + 65 * 6)] = std::numeric_limits<float>::quiet_NaN();
+  const auto v = PreparedVolume::prepare(f, "t").value();
+  const std::vector<std::uint32_t> masks = v.layerMasks(0.5, 1.0);
+  REQUIRE(masks.size() == 64);
+  for (std::size_t j = 0; j < 8; ++j)
+    for (std::size_t i = 0; i < 8; ++i) {
+      INFO("column " << i << ", " << j);
+      const bool near = i >= 2 && i <= 5 && j >= 2 && j <= 5;
+      REQUIRE(masks[i + 8 * j] == (near ? (1u << 3) | (1u << 4) : 0u));
+    }
 }
 
 TEST_CASE("the visible box holds every set column and layer, and the part it places",

@@ -152,7 +152,8 @@ class NetcdfDataset final : public Dataset {
                                                f.values.data());
           status != NC_NOERR)
         return readFailed(status);
-      for (float& x : f.values) x = unpack(double(x));
+      if (!info.unpackFloatsInPlace(f.values.data(), f.values.size()))
+        for (float& x : f.values) x = unpack(double(x));
     } else {
       // Copied into x-fastest order with the flips that make every axis ascending.
       const auto reorder = [&](const auto* raw) {
@@ -210,6 +211,47 @@ class NetcdfDataset final : public Dataset {
         if (raw == f || (std::abs(f) > 1e30 && std::abs(raw - f) <= 1e-6 * std::abs(f)))
           return true;
       return raw < validMin || raw > validMax;
+    }
+    // unpack(x) of every value in place, for values read as float with neither scale nor offset
+    // (most float variables): isMissing as float intervals, without branches, so that the loop
+    // is vectorised (a full Isabel step is 25 M values; the scalar loop was 75 ms of the
+    // stream's read, docs/DEVELOPING.md "Memory"). False, with nothing changed, where it does
+    // not apply.
+    bool unpackFloatsInPlace(float* v, std::size_t n) const {
+      constexpr std::size_t kMostFills = 4;
+      if (scale != 1.0 || offset != 0.0 || fills.size() > kMostFills) return false;
+      constexpr float inf = std::numeric_limits<float>::infinity();
+      // The floats x with a <= double(x) (atLeast) or double(x) <= b (atMost).
+      const auto atLeast = [](double a) {
+        float f = float(a);
+        return double(f) < a ? std::nextafter(f, inf) : f;
+      };
+      const auto atMost = [](double b) {
+        float f = float(b);
+        return double(f) > b ? std::nextafter(f, -inf) : f;
+      };
+      const float lo = atLeast(validMin), hi = atMost(validMax);
+      float fillLo[kMostFills], fillHi[kMostFills];
+      for (std::size_t k = 0; k < kMostFills; ++k) {
+        fillLo[k] = inf, fillHi[k] = -inf;  // empty
+        if (k >= fills.size()) continue;
+        const double f = fills[k];
+        if (std::abs(f) > 1e30) {
+          fillLo[k] = atLeast(f - 1e-6 * std::abs(f));
+          fillHi[k] = atMost(f + 1e-6 * std::abs(f));
+        } else if (double(float(f)) == f) {
+          fillLo[k] = fillHi[k] = float(f);
+        }
+      }
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      for (std::size_t i = 0; i < n; ++i) {
+        const float x = v[i];
+        // Not finite (x − x is NaN for ±inf and NaN), or outside the valid range.
+        bool missing = !(x - x == 0.0f) || x < lo || x > hi;
+        for (std::size_t k = 0; k < kMostFills; ++k) missing |= x >= fillLo[k] && x <= fillHi[k];
+        v[i] = missing ? nan : x;
+      }
+      return true;
     }
   };
 

@@ -6,11 +6,24 @@
 #include <sched.h>
 #include <unistd.h>
 #include <algorithm>
+#include <chrono>
+#include <ctime>
 #include <cstdlib>
 
 #include "atmoglobe/core/parse.hpp"
 
 namespace atmo::data {
+
+namespace {
+
+// CPU time of the calling thread: with the wall time of a read, how much of it waited for a core.
+double threadCpuSeconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+}  // namespace
 
 TimeStepCache::TimeStepCache(std::shared_ptr<const Dataset> dataset, Options options)
     : StepCache<Field>(
@@ -229,8 +242,15 @@ void StepCacheBase::worker(bool idle) {
     readingGeneration_ = generation;
     lock.unlock();
     // The read runs without the lock: tryGet() never waits on it.
+    const auto wallStart = std::chrono::steady_clock::now();
+    const double cpuStart = threadCpuSeconds();
     auto loaded = loader_(variable, step);
+    const double cpu = threadCpuSeconds() - cpuStart;
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
     lock.lock();
+    stats_.readSeconds += wall;
+    stats_.readCpuSeconds += cpu;
     reading_.reset();
     wake_.notify_all();  // the other worker may take the next read
     ++stats_.reads;

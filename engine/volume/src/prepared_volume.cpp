@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "atmoglobe/core/large_buffer.hpp"
 
@@ -26,6 +29,37 @@ float toHalfAndBack(float x) {
   std::frexp(a, &e);                            // a = m · 2^e, m in [0.5, 1)
   const float step = std::ldexp(1.0f, e - 11);  // 10 mantissa bits after the leading one
   return std::nearbyint(x / step) * step;
+}
+
+// Widens [lo, hi] by the values of row[0, n) that are not NaN; true where one is NaN. Four lanes
+// at a time where SSE2 is there: its MINPS/MAXPS return the second operand when the first is
+// NaN, so a missing value changes neither bound, and the result is the scalar loop's exactly.
+bool widenRange(const float* row, std::size_t n, float& lo, float& hi) {
+  std::size_t i = 0;
+  bool missing = false;
+#if defined(__SSE2__)
+  if (n >= 4) {
+    __m128 mn = _mm_set1_ps(lo), mx = _mm_set1_ps(hi), nan = _mm_setzero_ps();
+    for (; i + 4 <= n; i += 4) {
+      const __m128 v = _mm_loadu_ps(row + i);
+      nan = _mm_or_ps(nan, _mm_cmpunord_ps(v, v));
+      mn = _mm_min_ps(v, mn);
+      mx = _mm_max_ps(v, mx);
+    }
+    alignas(16) float a[4], b[4];
+    _mm_store_ps(a, mn);
+    _mm_store_ps(b, mx);
+    for (int l = 0; l < 4; ++l) lo = std::min(lo, a[l]), hi = std::max(hi, b[l]);
+    missing = _mm_movemask_ps(nan) != 0;
+  }
+#endif
+  for (; i < n; ++i) {
+    const float v = row[i];
+    missing |= std::isnan(v);
+    if (v < lo) lo = v;  // false for NaN
+    if (v > hi) hi = v;
+  }
+  return missing;
 }
 
 }  // namespace
@@ -60,21 +94,19 @@ Result<PreparedVolume> PreparedVolume::prepare(data::Field field, const std::str
   p.values_ = std::move(field.values);  // taken, not copied: a full Isabel step is 100 MB
   const std::size_t nx = p.nx_, ny = p.ny_, nz = p.nz_;
   auto at = [&](std::size_t i, std::size_t j, std::size_t k) { return i + nx * (j + ny * k); };
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  // Row by row, in float and without branches (vectorised: a full Isabel step is 25 M values,
+  // scanned on the stream's worker for every step played); a row with a missing value is
+  // scanned again for the box.
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
   IndexBox box{nx, 0, ny, 0, nz, 0};  // of the missing voxels
   for (std::size_t k = 0; k < nz; ++k)
     for (std::size_t j = 0; j < ny; ++j) {
       const float* row = p.values_.data() + at(0, j, k);
-      for (std::size_t i = 0; i < nx; ++i) {
-        const float v = row[i];
-        if (std::isnan(v)) {
+      if (!widenRange(row, nx, lo, hi)) continue;
+      for (std::size_t i = 0; i < nx; ++i)
+        if (std::isnan(row[i]))
           box = {std::min(box.x0, i), std::max(box.x1, i), std::min(box.y0, j),
                  std::max(box.y1, j), std::min(box.z0, k), std::max(box.z1, k)};
-        } else {
-          lo = std::min(lo, double(v));
-          hi = std::max(hi, double(v));
-        }
-      }
     }
   if (!(lo <= hi)) return makeError(fmt::format("{}: every value is missing", label));
   p.validMin_ = lo;
@@ -134,21 +166,41 @@ Result<PreparedVolume> PreparedVolume::prepare(data::Field field, const std::str
   const std::size_t columns = p.bx_ * p.by_;
   std::vector<float> levelMin(columns * nz, std::numeric_limits<float>::infinity());
   std::vector<float> levelMax(columns * nz, -std::numeric_limits<float>::infinity());
+  // Row by row: each row's spans [8b, 8b + 8] go into the one or two brick rows that hold it.
   for (std::size_t k = 0; k < nz; ++k)
-    for (std::size_t bj = 0; bj < p.by_; ++bj)
+    for (std::size_t j = 0; j < ny; ++j) {
+      const float* row = p.values_.data() + at(0, j, k);
+      const IndexBox& b = p.validityBox_;
+      const bool farInRow = !farMissing.empty() && j >= b.y0 && j <= b.y1 && k >= b.z0 && k <= b.z1;
+      const std::size_t q = j / kBrickSize;
+      const bool inQ = q < p.by_;                          // brick row q: rows 8q … 8q + 8
+      const bool inBelow = j % kBrickSize == 0 && q > 0;  // the last row of brick row q − 1
       for (std::size_t bi = 0; bi < p.bx_; ++bi) {
         float mn = std::numeric_limits<float>::infinity(), mx = -mn;
-        for (std::size_t j = bj * kBrickSize; j <= std::min((bj + 1) * kBrickSize, ny - 1); ++j)
-          for (std::size_t i = bi * kBrickSize; i <= std::min((bi + 1) * kBrickSize, nx - 1); ++i) {
-            const std::size_t c = at(i, j, k);
+        const std::size_t i1 = std::min((bi + 1) * kBrickSize, nx - 1);
+        if (!farInRow) {
+          for (std::size_t i = bi * kBrickSize; i <= i1; ++i) {
+            mn = std::min(mn, row[i]);
+            mx = std::max(mx, row[i]);
+          }
+        } else {
+          for (std::size_t i = bi * kBrickSize; i <= i1; ++i) {
             // Filled missing voxels take part in interpolation too, so they count.
             if (far(i, j, k)) continue;
-            mn = std::min(mn, p.values_[c]);
-            mx = std::max(mx, p.values_[c]);
+            mn = std::min(mn, row[i]);
+            mx = std::max(mx, row[i]);
           }
-        levelMin[bi + p.bx_ * (bj + p.by_ * k)] = mn;
-        levelMax[bi + p.bx_ * (bj + p.by_ * k)] = mx;
+        }
+        const auto merge = [&](std::size_t brickRow) {
+          float& lmn = levelMin[bi + p.bx_ * (brickRow + p.by_ * k)];
+          float& lmx = levelMax[bi + p.bx_ * (brickRow + p.by_ * k)];
+          lmn = std::min(lmn, mn);
+          lmx = std::max(lmx, mx);
+        };
+        if (inQ) merge(q);
+        if (inBelow) merge(q - 1);
       }
+    }
   const std::size_t layers = nz - 1;
   p.layerMin_.resize(columns * layers);
   p.layerMax_.resize(columns * layers);

@@ -46,6 +46,8 @@ class StepCacheBase {
     std::size_t stepBytes = 0;  ///< the largest step loaded so far
     std::size_t aheadSteps = 0; ///< steps read ahead now (Options::prefetch within the budget)
     std::size_t backgroundReads = 0;  ///< reads by the background worker (setBackground)
+    double readSeconds = 0.0;     ///< wall time of every read (the loader), summed
+    double readCpuSeconds = 0.0;  ///< the reading thread's CPU time over the same reads
   };
   /** @brief A loaded step and the bytes it holds. */
   struct Loaded {
