@@ -15,6 +15,7 @@ ATMO_PACKAGES=(
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libtbb-dev zlib1g-dev fonts-dejavu-core
   xvfb x11-apps imagemagick gnuplot-nox ffmpeg
   ferret-datasets xplanet-images gmt-gshhg-low libncarg-data
+  slurmctld slurmd slurm-client munge
 )
 
 # The fuzz build's compiler and libFuzzer (scripts/fuzz.sh), installed only by the scripts

@@ -69,3 +69,11 @@ atmo_add_test(test_bad_inputs SOURCES bad_inputs/test_bad_inputs.cpp LABELS cli)
 target_compile_definitions(test_bad_inputs PRIVATE
   ATMOGLOBE_EXE="$<TARGET_FILE:atmoglobe>" ATMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_bad_inputs atmoglobe)
+
+# Issue 15's cluster test: a one-node Slurm cluster (munge, slurmctld, slurmd in a temporary
+# folder) renders a stretch of the bundled path as a job array plus the encode job, and the
+# frames must equal a single-process run. Alone: it brings up daemons and uses both cores.
+add_test(NAME slurm_record_array
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/film/slurm_cluster.sh $<TARGET_FILE:atmoglobe>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_record_array PROPERTIES LABELS "slurm;app" RUN_SERIAL TRUE TIMEOUT 300)
