@@ -1,5 +1,5 @@
 add_executable(atmoglobe
-  main.cpp options.cpp stats.cpp cmd_render.cpp cmd_view.cpp cmd_data.cpp cmd_bench.cpp cmd_bench_interactive.cpp cmd_probe.cpp cmd_section.cpp cmd_record.cpp encoder.cpp path_editor.cpp volume_setup.cpp globe_setup.cpp view_state.cpp
+  main.cpp options.cpp stats.cpp cmd_render.cpp cmd_view.cpp cmd_data.cpp cmd_bench.cpp cmd_bench_interactive.cpp cmd_probe.cpp cmd_section.cpp cmd_record.cpp encoder.cpp path_editor.cpp ui_map.cpp volume_setup.cpp globe_setup.cpp view_state.cpp
   viewer_panel.cpp viewer_session.cpp camera_controller.cpp outputs.cpp)
 target_link_libraries(atmoglobe PRIVATE
   atmo::scene atmo::bench atmo::reference atmo::data atmo::film CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json

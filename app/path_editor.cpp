@@ -8,6 +8,7 @@
 
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/io/atomic_file.hpp"
+#include "ui_map.hpp"
 
 namespace atmo::app {
 
@@ -67,7 +68,9 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
                                             double exaggeration) {
   std::optional<geo::LookAt> goTo;
   auto& keys = path_.keys;
-  if (ImGui::Button("Add key at this view")) {
+  const bool add = ImGui::Button("Add key at this view");
+  uimap::mark("Add key at this view");
+  if (add) {
     film::Keyframe k;
     k.timeSeconds = keys.empty() ? 0.0 : keys.back().timeSeconds + 3.0;
     k.camera = view;
@@ -85,6 +88,7 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
                     geo::degrees(k.camera.longitudeRadians), geo::degrees(k.camera.latitudeRadians),
                     k.camera.rangeMeters / 1000.0, film::toString(k.easing), i);
     if (ImGui::Selectable(label.c_str(), i == selected_)) selected_ = i;
+    uimap::mark(fmt::format("key:{}", i + 1));
   }
   if (selected_ >= 0 && selected_ < int(keys.size())) {
     film::Keyframe& k = keys[std::size_t(selected_)];
@@ -110,7 +114,9 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
       k.turns = std::clamp(turns, film::kTurnLimits.min, film::kTurnLimits.max);
       changed();
     }
-    if (ImGui::Button("Update to this view")) {
+    const bool update = ImGui::Button("Update to this view");
+    uimap::mark("Update to this view");
+    if (update) {
       k.camera = view;
       k.dataTime = dataTime;
       k.exaggeration = exaggeration;
@@ -118,28 +124,37 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
     }
     ImGui::SameLine();
     if (ImGui::Button("Go to")) goTo = k.camera;
+    uimap::mark("Go to");
     ImGui::SameLine();
     // Moving a key swaps its view with its neighbour's; the film times stay in order.
-    if (ImGui::Button("Up") && selected_ > 0) {
+    const bool up = ImGui::Button("Up");
+    uimap::mark("Up");
+    if (up && selected_ > 0) {
       std::swap(k.camera, keys[std::size_t(selected_ - 1)].camera);
       --selected_;
       changed();
     }
     ImGui::SameLine();
-    if (ImGui::Button("Down") && selected_ + 1 < int(keys.size())) {
+    const bool down = ImGui::Button("Down");
+    uimap::mark("Down");
+    if (down && selected_ + 1 < int(keys.size())) {
       std::swap(k.camera, keys[std::size_t(selected_ + 1)].camera);
       ++selected_;
       changed();
     }
     ImGui::SameLine();
-    if (ImGui::Button("Delete")) {
+    const bool remove = ImGui::Button("Delete");
+    uimap::mark("Delete");
+    if (remove) {
       keys.erase(keys.begin() + selected_);
       selected_ = std::min(selected_, int(keys.size()) - 1);
       changed();
     }
   }
   if (keys.size() >= 2) {
-    if (ImGui::Button(playing_ ? "Pause path" : "Play path")) {
+    const bool play = ImGui::Button(playing_ ? "Pause path" : "Play path");
+    uimap::mark("Play path");
+    if (play) {
       if (!playing_ && filmTime_ >= path_.durationSeconds()) filmTime_ = 0.0;
       playing_ = !playing_;
     }
@@ -153,7 +168,10 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
   char name[256];
   std::snprintf(name, sizeof(name), "%s", file_.c_str());
   if (ImGui::InputText("Path file", name, sizeof(name))) file_ = name;
-  if (ImGui::Button("Save path")) {
+  uimap::mark("Path file");
+  const bool save = ImGui::Button("Save path");
+  uimap::mark("Save path");
+  if (save) {
     if (keys.size() < 2) {
       message_ = "a path needs at least 2 keys";
     } else {
@@ -165,11 +183,15 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
     }
   }
   ImGui::SameLine();
-  if (ImGui::Button("Load path")) {
+  const bool loadNow = ImGui::Button("Load path");
+  uimap::mark("Load path");
+  if (loadNow) {
     auto s = load(file_);
     message_ = s ? "loaded " + file_ : s.error().message;
   }
   if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
+  uimap::state("path", {{"keys", keys.size()}, {"selected", selected_ + 1}, {"playing", playing_},
+                        {"film_time", filmTime_}, {"file", file_}, {"message", message_}});
   return goTo;
 }
 

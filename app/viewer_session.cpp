@@ -10,6 +10,7 @@
 
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/io/image.hpp"
+#include "ui_map.hpp"
 
 namespace atmo::app {
 
@@ -252,6 +253,18 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
   message_ = "opened " + dataset_->source();
 }
 
+namespace {
+
+// A section's header, marked for tests that click it (ui_map.hpp).
+bool header(const char* name, ImGuiTreeNodeFlags flags = 0) {
+  const bool open = ImGui::CollapsingHeader(name, flags);
+  uimap::mark(std::string("header:") + name);
+  uimap::state(std::string("open:") + name, open);
+  return open;
+}
+
+}  // namespace
+
 void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& frame,
                               CameraController& control, const geo::Camera& camera,
                               const gl::GlInfo& gl) {
@@ -261,19 +274,20 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSizeConstraints(ImVec2(300, 0), ImVec2(420, io.DisplaySize.y - 20));
   ImGui::Begin("atmoglobe", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  uimap::beginFrame();
   ImGui::Text("%.1f FPS (%.1f ms)", double(io.Framerate), 1000.0 / double(std::max(io.Framerate, 1e-3f)));
 
-  if (ImGui::CollapsingHeader("Data", ImGuiTreeNodeFlags_DefaultOpen)) panelData();
-  if (stream_ && hasTf_ && ImGui::CollapsingHeader("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) panelTransfer();
-  if (stream_ && ImGui::CollapsingHeader("Time", ImGuiTreeNodeFlags_DefaultOpen)) panelTime();
-  if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) panelView(frame, control, camera);
-  if (stream_ && hasTf_ && ImGui::CollapsingHeader("Isosurfaces")) {
+  if (header("Data", ImGuiTreeNodeFlags_DefaultOpen)) panelData();
+  if (stream_ && hasTf_ && header("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) panelTransfer();
+  if (stream_ && header("Time", ImGuiTreeNodeFlags_DefaultOpen)) panelTime();
+  if (header("View", ImGuiTreeNodeFlags_DefaultOpen)) panelView(frame, control, camera);
+  if (stream_ && hasTf_ && header("Isosurfaces")) {
     if (frame.rayCast.method != volume::Method::Adaptive)
       ImGui::TextWrapped("Isosurfaces are found by the adaptive method (Rendering).");
     else
       drawIsoEditor(frame.rayCast.iso, histogram_, tf_, isoEditor_);
   }
-  if (stream_ && hasTf_ && ImGui::CollapsingHeader("Slice")) {
+  if (stream_ && hasTf_ && header("Slice")) {
     const std::array<double, 2> valid =
         shown_ ? std::array<double, 2>{shown_->validMin(), shown_->validMax() > shown_->validMin()
                                                                ? shown_->validMax()
@@ -282,7 +296,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
     drawSliceEditor(frame.slice, frame.placement.bottomMeters, frame.placement.topMeters, valid,
                     shown_.get(), ground_, groundLowest_);
   }
-  if (stream_ && hasTf_ && ImGui::CollapsingHeader("Section")) {
+  if (stream_ && hasTf_ && header("Section")) {
     drawSectionEditor(frame.section, sectionEditor_,
                       {frame.slice ? frame.slice->transfer.minValue() : tf_.minValue(),
                        frame.slice ? frame.slice->transfer.maxValue() : tf_.maxValue()},
@@ -290,13 +304,16 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   } else {
     sectionEditor_.pending.clear();  // picked while the section is folded away: nothing
   }
-  if (ImGui::CollapsingHeader("Path")) {
+  if (header("Path")) {
     if (auto go = pathEditor_.draw(lookAt, time_, frame.exaggeration)) lookAt = *go;
   }
   showPath(renderer, frame);
-  if (ImGui::CollapsingHeader("Rendering")) panelRendering(frame);
-  if (ImGui::CollapsingHeader("Layers")) panelLayers(frame);
-  if (ImGui::CollapsingHeader("Stats")) panelStats(renderer, gl);
+  if (header("Rendering")) panelRendering(frame);
+  if (header("Layers")) panelLayers(frame);
+  if (header("Stats")) panelStats(renderer, gl);
+  uimap::state("camera", {geo::degrees(lookAt.longitudeRadians), geo::degrees(lookAt.latitudeRadians),
+                          lookAt.rangeMeters});
+  uimap::endFrame();
   ImGui::End();
 
   const bool volumeBar = hasTf_ && frame.layers.has(scene::Layer::Volume);

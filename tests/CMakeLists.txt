@@ -77,3 +77,9 @@ add_test(NAME slurm_record_array
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/film/slurm_cluster.sh $<TARGET_FILE:atmoglobe>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm_record_array PROPERTIES LABELS "slurm;app" RUN_SERIAL TRUE TIMEOUT 300)
+
+# Issue 15's path editor, driven through the X server (xdotool) under scripts/test.sh's Xvfb:
+# add keys, save, delete, load, play. Alone: its clicks must land on the frame it measured.
+add_test(NAME path_editor_xvfb
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/path_editor_xvfb.py $<TARGET_FILE:atmoglobe>)
+set_tests_properties(path_editor_xvfb PROPERTIES LABELS "cli;window" RUN_SERIAL TRUE TIMEOUT 300)

@@ -1,0 +1,156 @@
+#!/usr/bin/env python3
+"""The viewer's path editor driven as a person would: real mouse and key events through the X
+server (xdotool) into the GLFW window under Xvfb, on the panel's buttons where the viewer says
+it drew them ($ATMOGLOBE_UI_MAP, app/ui_map.hpp). Issue 15: add keys, save, delete, load,
+play. Checks what the panel reports after each action, that the saved file is a path that
+record accepts, and that playing moves the camera along the path to its end.
+
+    tests/app/path_editor_xvfb.py ATMOGLOBE_BINARY   (needs $DISPLAY: scripts/test.sh's Xvfb)
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def fail(message):
+    print(f"path_editor_xvfb: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+if len(sys.argv) != 2 or not os.environ.get("DISPLAY"):
+    fail("expected the atmoglobe binary as the argument and a $DISPLAY")
+if shutil.which("xdotool") is None:
+    fail("xdotool not found (scripts/deps.sh installs it)")
+atmo = os.path.abspath(sys.argv[1])
+work = tempfile.mkdtemp(prefix="atmo_path_editor_")
+ui = os.path.join(work, "ui.json")
+saved = os.path.join(work, "made.json")
+env = dict(os.environ, ATMOGLOBE_UI_MAP=ui)
+viewer = subprocess.Popen([atmo, "view", "--grid", "64x64x24", "--size", "1000x760"], env=env,
+                          stdout=subprocess.DEVNULL, stderr=open(os.path.join(work, "view.log"), "w"))
+
+
+def read_map():
+    try:
+        with open(ui) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def wait_for(what, test, seconds=60.0):
+    """The first map for which test(map) holds; fails after `seconds`."""
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        if viewer.poll() is not None:
+            fail(f"the viewer exited ({viewer.returncode}) while waiting for {what}: "
+                 + open(os.path.join(work, "view.log")).read()[-400:])
+        m = read_map()
+        if m is not None and test(m):
+            return m
+        time.sleep(0.05)
+    last = read_map() or {}
+    fail(f"timed out waiting for {what}; the panel's state: {json.dumps(last.get('state'))}")
+
+
+def path_state(m):
+    return m.get("state", {}).get("path", {})
+
+
+def xdo(*args):
+    subprocess.run(["xdotool", *map(str, args)], check=True)
+
+
+window = None
+
+
+def click(name):
+    m = wait_for(f"'{name}' on the panel", lambda m: name in m["items"])
+    x0, y0, x1, y1 = m["items"][name]
+    xdo("mousemove", "--window", window, int((x0 + x1) / 2), int((y0 + y1) / 2))
+    time.sleep(0.15)
+    xdo("click", 1)
+    time.sleep(0.15)
+
+
+try:
+    # The data opened (its sections are there) and the panel drawn the same way for 1 s.
+    wait_for("the data's sections", lambda m: "header:Transfer function" in m["items"])
+    settled, since = read_map(), time.monotonic()
+    while time.monotonic() - since < 1.0:
+        time.sleep(0.1)
+        if read_map() != settled:
+            settled, since = read_map(), time.monotonic()
+    window = subprocess.run(["xdotool", "search", "--name", "^atmoglobe$"], check=True,
+                            capture_output=True, text=True).stdout.split()[0]
+    # Fold the sections open by default, so the Path section fits the window.
+    for section in ["Data", "Transfer function", "Time", "View"]:
+        click(f"header:{section}")
+        wait_for(f"{section} folded", lambda m: m["state"].get(f"open:{section}") is False)
+    click("header:Path")
+    wait_for("the Path section", lambda m: m["state"].get("open:Path") is True and
+             "Add key at this view" in m["items"])
+
+    click("Add key at this view")
+    first = wait_for("key 1", lambda m: path_state(m).get("keys") == 1)["state"]["camera"]
+    # Zoom in with the wheel over the globe (right of the panel), then the second key.
+    xdo("mousemove", "--window", window, 800, 400)
+    for _ in range(4):
+        xdo("click", 4)
+        time.sleep(0.1)
+    wait_for("the camera to move", lambda m: m["state"]["camera"] != first)
+    click("Add key at this view")
+    m = wait_for("key 2", lambda m: path_state(m).get("keys") == 2)
+    second = m["state"]["camera"]
+    if not second[2] < first[2]:
+        fail(f"the second key's range {second[2]} is not nearer than the first's {first[2]}")
+
+    # Save: the file name typed into "Path file".
+    old = path_state(read_map()).get("file", "")
+    click("Path file")
+    time.sleep(0.3)
+    xdo("key", "--delay", 30, "End", *(["BackSpace"] * len(old)))
+    wait_for("the file name cleared", lambda m: path_state(m).get("file") == "")
+    xdo("type", "--delay", 30, saved)
+    wait_for("the file name", lambda m: path_state(m).get("file") == saved)
+    click("Save path")
+    wait_for("saved", lambda m: path_state(m).get("message") == f"saved {saved}")
+    cameras = os.path.join(work, "cameras.csv")
+    r = subprocess.run([atmo, "record", saved, "--fps", "2", "--cameras", cameras],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        fail(f"record refused the saved path: {r.stderr.strip()}")
+    rows = open(cameras).read().strip().splitlines()
+    if len(rows) != 1 + 7:  # header, frames at 0, 0.5, ... 3 s
+        fail(f"the saved path's cameras have {len(rows) - 1} frames, expected 7")
+
+    # Delete the first key, then load the file back: two keys again.
+    click("key:1")
+    wait_for("key 1 selected", lambda m: path_state(m).get("selected") == 1)
+    click("Delete")
+    wait_for("one key left", lambda m: path_state(m).get("keys") == 1)
+    click("Load path")
+    wait_for("loaded", lambda m: path_state(m).get("keys") == 2 and
+             path_state(m).get("message") == f"loaded {saved}")
+
+    # Play: the camera leaves the first key's view and the film runs to its end (3 s).
+    click("Play path")
+    wait_for("playing", lambda m: path_state(m).get("playing") is True)
+    wait_for("the end of the film", lambda m: path_state(m).get("playing") is False and
+             abs(path_state(m).get("film_time", 0) - 3.0) < 1e-6, seconds=90)
+    end = read_map()["state"]["camera"]
+    if abs(end[2] - second[2]) > 1e-3 * second[2]:
+        fail(f"at the film's end the camera's range is {end[2]}, expected the last key's {second[2]}")
+    print("path_editor_xvfb: added 2 keys, saved, deleted, loaded and played them through X input")
+finally:
+    viewer.terminate()
+    try:
+        viewer.wait(10)
+    except subprocess.TimeoutExpired:
+        viewer.kill()
+    if os.environ.get("ATMO_KEEP") != "1":
+        shutil.rmtree(work, ignore_errors=True)
