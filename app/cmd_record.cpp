@@ -87,12 +87,12 @@ film::Pose aboveTerrain(film::Pose p, const ViewOptions& o) {
 
 std::string frameName(std::size_t frame) { return fmt::format("frame_{:06}.png", frame); }
 
-// A frame already written whole: a PNG of the film's size.
+// A frame already written whole: a PNG of the film's size, every chunk's CRC right (its
+// pixels are not decoded: resuming a long film reads each frame once, io::pngIsWhole).
 bool frameDone(const fs::path& file, int width, int height) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) return false;
-  auto image = io::readImage(file);
-  return image && image->width == width && image->height == height;
+  return io::pngIsWhole(file, width, height);
 }
 
 // Progress on stderr: a bar on a terminal, a line per 5 % otherwise; information, so not shown

@@ -1,4 +1,5 @@
+find_package(ZLIB REQUIRED)
 atmo_add_module(io
   SOURCES src/atomic_file.cpp src/image.cpp src/canvas.cpp src/interrupt.cpp
   PUBLIC_DEPS atmo::core
-  PRIVATE_DEPS atmo::stb fmt::fmt)
+  PRIVATE_DEPS atmo::stb fmt::fmt ZLIB::ZLIB)

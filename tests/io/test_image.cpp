@@ -95,3 +95,36 @@ TEST_CASE("downsample averages each block in linear light", "[io]") {
   // A factor of 1 is the image itself.
   CHECK(atmo::io::downsample(image, 1).rgba == image.rgba);
 }
+
+TEST_CASE("a whole PNG is told from a truncated, corrupt or other-sized one without decoding",
+          "[io][png]") {
+  Image img(40, 30);
+  for (std::size_t i = 0; i < img.rgba.size(); ++i) img.rgba[i] = std::uint8_t(i * 7 + i / 5);
+  const fs::path file = tempFolder() / "whole.png";
+  REQUIRE(writePng(file, img).ok());
+  REQUIRE(pngIsWhole(file, 40, 30));
+  CHECK_FALSE(pngIsWhole(file, 30, 40));  // another size
+  CHECK_FALSE(pngIsWhole(file, 40, 29));
+  CHECK_FALSE(pngIsWhole(tempFolder() / "missing.png", 40, 30));
+  std::string bytes(fs::file_size(file), '\0');
+  std::ifstream(file, std::ios::binary).read(bytes.data(), std::streamsize(bytes.size()));
+  const auto variant = [&](const std::string& name, const std::string& content) {
+    const fs::path p = tempFolder() / name;
+    std::ofstream(p, std::ios::binary) << content;
+    return p;
+  };
+  // Every truncation, from the signature to IEND's last CRC byte, is caught.
+  for (std::size_t n = 0; n < bytes.size(); ++n) {
+    INFO("truncated to " << n << " bytes");
+    CHECK_FALSE(pngIsWhole(variant("cut.png", bytes.substr(0, n)), 40, 30));
+  }
+  // A flipped bit anywhere after the signature breaks a chunk's CRC or its structure.
+  for (std::size_t at = 8; at < bytes.size(); at += 7) {
+    std::string flipped = bytes;
+    flipped[at] = char(flipped[at] ^ 0x10);
+    INFO("bit flipped at byte " << at);
+    CHECK_FALSE(pngIsWhole(variant("flip.png", flipped), 40, 30));
+  }
+  CHECK_FALSE(pngIsWhole(variant("tail.png", bytes + "x"), 40, 30));  // bytes after IEND
+  CHECK(pngIsWhole(variant("copy.png", bytes), 40, 30));
+}

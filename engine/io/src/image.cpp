@@ -1,6 +1,11 @@
 #include "atmoglobe/io/image.hpp"
 
+#include <zlib.h>
+
+#include <array>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 
 #include "atmoglobe/io/srgb.hpp"
 
@@ -62,6 +67,41 @@ Image downsample(const Image& image, int factor) {
       q[3] = std::uint8_t(std::lround(sum[3] / n));
     }
   return out;
+}
+
+bool pngIsWhole(const std::filesystem::path& path, int width, int height) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  std::ifstream in(path, std::ios::binary);
+  if (ec || !in) return false;
+  std::vector<unsigned char> bytes(size);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size))) return false;
+  static constexpr std::array<unsigned char, 8> kSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() < kSignature.size() || std::memcmp(bytes.data(), kSignature.data(), 8) != 0)
+    return false;
+  const auto be32 = [&](std::size_t at) {
+    return (std::uint32_t(bytes[at]) << 24) | (std::uint32_t(bytes[at + 1]) << 16) |
+           (std::uint32_t(bytes[at + 2]) << 8) | std::uint32_t(bytes[at + 3]);
+  };
+  std::size_t at = kSignature.size();
+  bool first = true;
+  while (at + 12 <= bytes.size()) {
+    const std::size_t length = be32(at);
+    if (length > bytes.size() - at - 12) return false;  // truncated inside the chunk
+    const unsigned char* type = bytes.data() + at + 4;
+    // The CRC covers the type and the data.
+    const uLong crc = ::crc32(::crc32(0L, Z_NULL, 0), type, uInt(length + 4));
+    if (crc != be32(at + 8 + length)) return false;
+    if (first) {
+      if (std::memcmp(type, "IHDR", 4) != 0 || length != 13) return false;
+      if (be32(at + 8) != std::uint32_t(width) || be32(at + 12) != std::uint32_t(height))
+        return false;
+      first = false;
+    }
+    at += 12 + length;
+    if (std::memcmp(type, "IEND", 4) == 0) return at == bytes.size();
+  }
+  return false;  // ended before IEND
 }
 
 }  // namespace atmo::io

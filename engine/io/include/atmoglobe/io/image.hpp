@@ -34,5 +34,12 @@ Image downsample(const Image& image, int factor);
 Status writePng(const std::filesystem::path& path, const Image& image);
 /** @brief Reads a PNG or JPEG file into RGBA8; the error names the file and the problem. */
 Result<Image> readImage(const std::filesystem::path& path);
+/**
+ * @brief True when @p path is a whole PNG of @p width × @p height: the signature, an IHDR of
+ * that size first, every chunk's CRC right, and IEND last with nothing after it. Reads the
+ * bytes but decodes nothing (a resumed recording checks every frame already there: a 4K frame
+ * is ~8 MB of pixels to inflate, its CRCs a fraction of that).
+ */
+bool pngIsWhole(const std::filesystem::path& path, int width, int height);
 
 }  // namespace atmo::io
