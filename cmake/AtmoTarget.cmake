@@ -18,7 +18,10 @@ function(atmo_target_settings target)
   # A double never becomes a float without a visible cast (docs/ARCHITECTURE.md, convention 5).
   target_compile_definitions(${target} PUBLIC GLM_FORCE_EXPLICIT_CTOR GLM_FORCE_XYZW_ONLY)
   if(ATMO_ASAN)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    # (-Wno-maybe-uninitialized: GCC 12's false positives inside libstdc++'s <regex> and
+    # <functional> under the instrumentation, as for atmo_data_asan in engine/data.)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                             -Wno-maybe-uninitialized)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
   if(ATMO_FUZZ)
