@@ -15,7 +15,7 @@ atmo_install_missing "${ATMO_FUZZ_PACKAGES[@]}"
 
 build=${ATMO_FUZZ_BUILD:-$ATMO_ROOT/build-fuzz}
 runs=${1:-10000000}
-targets=${FUZZ_TARGETS:-classic_header netcdf isabel_raw json}
+targets=${FUZZ_TARGETS:-classic_header netcdf isabel_raw json view_state}
 if [ ! -f "$build/CMakeCache.txt" ]; then
   CC=clang-14 CXX=clang++-14 cmake -S "$ATMO_ROOT" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DATMO_FUZZ=ON -DATMO_WERROR=OFF -DATMO_BUILD_TESTS=OFF >/dev/null

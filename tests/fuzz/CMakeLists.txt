@@ -17,3 +17,12 @@ atmo_add_fuzzer(fuzz_netcdf SOURCES fuzz_netcdf.cpp DEPS atmo::data)
 atmo_add_fuzzer(fuzz_isabel_raw SOURCES fuzz_isabel_raw.cpp DEPS atmo::data)
 atmo_add_fuzzer(fuzz_json SOURCES fuzz_json.cpp
                 DEPS atmo::volume_core atmo::film atmo::globe_core atmo::io)
+# View state files through the app's own reader and option validation (not a library: the
+# app's sources are built into the target). Not in scripts/test.sh's short run: it builds most
+# of the engine instrumented, which CI's time does not allow; scripts/fuzz.sh runs it.
+atmo_add_fuzzer(fuzz_view_state SOURCES fuzz_view_state.cpp
+                ${PROJECT_SOURCE_DIR}/app/view_state.cpp ${PROJECT_SOURCE_DIR}/app/options.cpp
+                ${PROJECT_SOURCE_DIR}/app/globe_setup.cpp ${PROJECT_SOURCE_DIR}/app/volume_setup.cpp
+                DEPS atmo::scene atmo::data atmo::film CLI11::CLI11 spdlog::spdlog fmt::fmt
+                     nlohmann_json::nlohmann_json
+                INCLUDES ${PROJECT_SOURCE_DIR}/app)
