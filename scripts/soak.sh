@@ -8,6 +8,12 @@
 #
 #   scripts/soak.sh [OUT.csv]     (default docs/bench/soak_llvmpipe.csv)
 #   SOAK_GRID=NXxNYxNZ SOAK_LOOPS=N ...   another grid (default 100x100x40) or number of loops
+#   SOAK_SPEED=S SOAK_FPS=F ...   steps a second to play (default 12) and the window's frame rate
+#                                 to expect (default 40; the run lasts as many frames as the
+#                                 loops need at that rate)
+#   SOAK_BUDGET=GB ...            the viewer's --memory-budget (default: its own)
+#   ATMO_BUILD=build-asan ...     the ASan+UBSan build (scripts/sanitize.sh): LeakSanitizer
+#                                 checks the run at exit
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/deps.sh"
 atmo_install_missing
@@ -16,15 +22,19 @@ atmo_build
 out=${1:-$ATMO_ROOT/docs/bench/soak_llvmpipe.csv}
 grid=${SOAK_GRID:-100x100x40}
 loops=${SOAK_LOOPS:-20}
-speed=12
+speed=${SOAK_SPEED:-12}
+fps=${SOAK_FPS:-40}
+budget=()
+[ -n "${SOAK_BUDGET:-}" ] && budget=(--memory-budget "$SOAK_BUDGET")
+export LSAN_OPTIONS="suppressions=$ATMO_ROOT/tests/sanitize/lsan.supp:print_suppressions=0"
 atmo_display
 stats=$(mktemp --suffix=.json)
-# Frames enough for the loops at the window's rate here (13 to 16 a second); the run ends
+# Frames enough for the loops at the window's rate here (30 to 40 a second); the run ends
 # after them, and the report counts the loops the data time actually made.
-frames=$((loops * 48 * 16 / speed + 100))
+frames=$((loops * 48 * fps / speed + 100))
 echo "soak: $loops loops of 48 steps at $speed steps/s, grid $grid, up to $frames frames"
 "$ATMO_BUILD/bin/atmoglobe" view --grid "$grid" --play --play-speed "$speed" --size 320x180 \
-  --frames "$frames" --stats "$stats" --log-level warn
+  --frames "$frames" --stats "$stats" --log-level warn "${budget[@]}"
 python3 - "$stats" "$out" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
@@ -42,11 +52,15 @@ peak = max((r[4] for r in after), default=0)
 half = [r for r in after if r[3] >= loop // 2]
 late = half[-1][4] - half[0][4] if half else 0  # growth over the second half of the loops
 gpu = sorted({round(r[5], 1) for r in after})
+# GPU memory held may move between a few textures (the full grid's pool, issue 16): after the
+# first loop it must never exceed what the first loop reached.
+gpu_first = max((r[5] for r in rows if r[3] == 0), default=0)
 p = j["playback"]
-print("soak: %d loops in %.0f s, %d frames; waited frames %d, step misses %d" % (loop, rows[-1][1], j["frames"], p["waited_frames"], p["step_misses"]))
-print("soak: resident memory %.1f MiB after the first loop, peak %.1f MiB after it, %+.1f MiB over the last %d loops; GPU memory held %s MiB" % (first, peak, late, loop - loop // 2, gpu))
-ok = loop >= 2 and peak <= first * 1.05 and late <= 0.01 * first and len(gpu) <= 1 and p["step_misses"] == 0
-print("soak: %s (after the first loop: within 5 %% of it, under 1 %% growth over the second half, GPU memory constant, no step missed)" % ("flat" if ok else "GROWS"))
+late_waits = p["waited_frames_after_first_second"]
+print("soak: %d loops in %.0f s, %d frames; waited frames %d (%d after the first second), step misses %d" % (loop, rows[-1][1], j["frames"], p["waited_frames"], late_waits, p["step_misses"]))
+print("soak: resident memory %.1f MiB after the first loop, peak %.1f MiB after it, %+.1f MiB over the last %d loops; GPU memory held %s MiB (first loop's peak %.1f)" % (first, peak, late, loop - loop // 2, gpu, gpu_first))
+ok = loop >= 2 and peak <= first * 1.05 and late <= 0.01 * first and max((r[5] for r in after), default=0) <= gpu_first and late_waits == 0
+print("soak: %s (after the first loop: within 5 %% of it, under 1 %% growth over the second half, GPU memory within the first loop's, no frame waited after the first second)" % ("flat" if ok else "GROWS"))
 sys.exit(0 if ok else 1)
 PY
 rm -f "$stats"
