@@ -284,8 +284,9 @@ int runBench(const BenchCommand& cmd) {
     return kExitUsage;
   }
   if (cmd.suite == "interactive") return runInteractiveBench(cmd);
-  if (!cmd.rawFolder.empty()) {
-    printError("bench", "--raw: only for --suite interactive");
+  if (!cmd.rawFolder.empty() || !cmd.netcdfFile.empty()) {
+    printError("bench", std::string(cmd.rawFolder.empty() ? "--netcdf" : "--raw") +
+                            ": only for --suite interactive");
     return kExitUsage;
   }
   if (std::find(bench::kSuites.begin(), bench::kSuites.end(), cmd.suite) == bench::kSuites.end()) {

@@ -54,7 +54,7 @@ int runChild(std::vector<std::string> args) {
 }
 
 std::vector<Scenario> scenarios(const BenchCommand& cmd, const std::string& raw,
-                                std::size_t rawSteps) {
+                                std::size_t rawSteps, const std::string& netcdf) {
   const std::vector<std::string> sizes =
       cmd.quick ? std::vector<std::string>{"640x360"} : std::vector<std::string>{"640x360", "1280x720"};
   const int pathFrames = cmd.frames > 0 ? cmd.frames : cmd.quick ? 20 : 150;
@@ -80,6 +80,8 @@ std::vector<Scenario> scenarios(const BenchCommand& cmd, const std::string& raw,
   for (const std::string& size : sizes)
     out.push_back({"play raw " + size, "play", fmt::format("raw folder ({} steps)", rawSteps), size,
                    {raw, "--play", "--frames", std::to_string(playFrames)}});
+  out.push_back({"play netcdf 640x360", "play", "NetCDF file (deflated)", "640x360",
+                 {netcdf, "--var", "QCLOUD", "--play", "--frames", std::to_string(playFrames)}});
   return out;
 }
 
@@ -160,8 +162,8 @@ std::string markdownOf(const std::vector<Row>& rows) {
   }
   // Issue 16's targets, at 640×360 on this machine.
   out << "\nTargets (issue 16, 640×360): moving p50 ≤ 66.7 ms (15 FPS) and p95 ≤ 100 ms; a still "
-         "view converges in ≤ 1 s; a raw folder plays at 2 steps/s waiting on ≤ 2 frames after the "
-         "first second; peak RSS ≤ 1.5 GB.\n\n";
+         "view converges in ≤ 1 s; a raw folder (and a NetCDF file) plays at 2 steps/s waiting on ≤ 2 "
+         "frames after the first second; peak RSS ≤ 1.5 GB.\n\n";
   for (const Row& r : rows) {
     if (r.scenario.size != "640x360") continue;
     const auto& j = r.stats;
@@ -200,6 +202,22 @@ int runInteractiveBench(const BenchCommand& cmd) {
     return kExitFailure;
   }
   std::error_code ec;
+  // The inputs given are checked before anything is made.
+  std::size_t rawSteps = 0;
+  if (!cmd.rawFolder.empty()) {
+    for (const auto& e : fs::directory_iterator(cmd.rawFolder, ec))
+      rawSteps += e.path().filename().string().starts_with("QCLOUDf") ? 1 : 0;
+    if (ec || rawSteps == 0) {
+      printError("bench", fmt::format("--raw {}: expected a folder of Isabel QCLOUDfNN.bin files",
+                                      cmd.rawFolder));
+      return kExitUsage;
+    }
+  }
+  if (!cmd.netcdfFile.empty() && !fs::is_regular_file(cmd.netcdfFile, ec)) {
+    printError("bench", fmt::format("--netcdf {}: no such file (expected a NetCDF file with QCLOUD)",
+                                    cmd.netcdfFile));
+    return kExitUsage;
+  }
   const fs::path out(cmd.out);
   const bool existed = fs::exists(out, ec);
   fs::create_directories(out / "interactive", ec);
@@ -215,7 +233,6 @@ int runInteractiveBench(const BenchCommand& cmd) {
   // The raw folder: the one given, or 12 steps of QCLOUD made now (1.2 GB at full size), removed
   // after the run.
   std::string raw = cmd.rawFolder;
-  std::size_t rawSteps = 0;
   fs::path made;
   if (raw.empty()) {
     made = out / "interactive" / "raw";
@@ -232,16 +249,30 @@ int runInteractiveBench(const BenchCommand& cmd) {
       return kExitFailure;
     }
     rawSteps = cmd.quick ? 4 : 12;
-  } else {
-    for (const auto& e : fs::directory_iterator(raw, ec))
-      rawSteps += e.path().filename().string().starts_with("QCLOUDf") ? 1 : 0;
-    if (ec || rawSteps == 0) {
-      printError("bench", fmt::format("--raw {}: expected a folder of Isabel QCLOUDfNN.bin files", raw));
-      return kExitUsage;
+  }
+  // The NetCDF file: the one given, or the same steps as the made raw folder, written deflated
+  // (netCDF-4, as make-isabel --format nc writes them), removed after the run.
+  std::string netcdf = cmd.netcdfFile;
+  fs::path madeNetcdf;
+  if (netcdf.empty()) {
+    madeNetcdf = out / "interactive" / "netcdf";
+    netcdf = (madeNetcdf / "isabel.nc").string();
+    const std::string steps = cmd.quick ? "1-4" : "1-12";
+    std::vector<std::string> args = {self.string(), "make-isabel", "--out", madeNetcdf.string(),
+                                     "--format", "nc", "--steps", steps, "--vars", "QCLOUD",
+                                     "--log-level", "warn"};
+    if (!cmd.volume.grid.empty()) args.insert(args.end(), {"--grid", cmd.volume.grid});
+    std::fprintf(stderr, "bench interactive: making the NetCDF file %s (QCLOUD, steps %s, deflated)\n",
+                 netcdf.c_str(), steps.c_str());
+    if (runChild(args) != 0) {
+      printError("bench", fmt::format("--suite interactive: make-isabel could not write {}", netcdf));
+      fs::remove_all(madeNetcdf, ec);
+      if (!made.empty()) fs::remove_all(made, ec);
+      return kExitFailure;
     }
   }
   std::vector<Row> rows;
-  const auto list = scenarios(cmd, raw, rawSteps);
+  const auto list = scenarios(cmd, raw, rawSteps, netcdf);
   int code = kExitOk;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const Scenario& s = list[i];
@@ -270,6 +301,7 @@ int runInteractiveBench(const BenchCommand& cmd) {
     rows.push_back({s, std::move(j)});
   }
   if (!made.empty()) fs::remove_all(made, ec);
+  if (!madeNetcdf.empty()) fs::remove_all(madeNetcdf, ec);
   if (code != kExitOk) {
     if (!existed) fs::remove_all(out, ec);
     return code;

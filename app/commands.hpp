@@ -104,6 +104,7 @@ struct BenchCommand {
   std::vector<double> exaggerations;  // empty: each suite's own
   std::string suite = "all";          // fig13, explore, stability, iso, all or interactive
   std::string rawFolder;              // --raw: the interactive suite's raw folder (default: made)
+  std::string netcdfFile;             // --netcdf: the interactive suite's NetCDF file (default: made)
   int frames = 0;                     // 0: the protocol's (10; --quick 3)
   VolumeOptionsText volume;
 };

@@ -193,6 +193,9 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& bench) {
   benchCmd->add_option("--raw", bench.rawFolder,
                        "The interactive suite's raw Isabel folder to play (default: 12 steps of "
                        "QCLOUD made in --out and removed after)");
+  benchCmd->add_option("--netcdf", bench.netcdfFile,
+                       "The interactive suite's NetCDF file to play, with QCLOUD (default: the raw "
+                       "folder's steps written deflated by make-isabel --format nc, removed after)");
   benchCmd->add_option("--frames", bench.frames, "Measured frames per view (default 10, --quick 3)")
       ->check(CLI::Range(1, 1000));
   benchCmd->add_option("--size", bench.size, "Image size WxH")->capture_default_str();

@@ -1366,23 +1366,29 @@ TEST_CASE("bench --suite interactive: each scenario's window statistics, gathere
   INFO(r.err);
   REQUIRE(r.code == 0);
   const std::string csv = slurp(out / "interactive.csv");
-  CHECK(lineCount(csv) == 5);  // the header and 4 scenarios (--quick: 640x360 only)
+  CHECK(lineCount(csv) == 6);  // the header and 5 scenarios (--quick: 640x360 only)
   for (const char* s : {"path 640x360,path", "still 640x360,still", "play synthetic 640x360,play",
-                        "play raw 640x360,play"})
+                        "play raw 640x360,play", "play netcdf 640x360,play"})
     CHECK(csv.find(s) != std::string::npos);
-  for (const char* name : {"path_640x360", "still_640x360", "play_raw_640x360"}) {
+  for (const char* name : {"path_640x360", "still_640x360", "play_raw_640x360", "play_netcdf_640x360"}) {
     INFO(name);
     const auto j = nlohmann::json::parse(slurp(out / "interactive" / (std::string(name) + ".json")));
     CHECK(j.at("frames").get<int>() > 0);
     CHECK(j.at("memory_peak").at("resident_bytes").get<double>() > 10e6);
     CHECK(j.at("memory_budget").contains("held_steps"));
   }
-  const auto play = nlohmann::json::parse(slurp(out / "interactive" / "play_raw_640x360.json"));
-  CHECK(play.at("playback").at("steps_played").get<double>() > 0.0);
+  for (const char* name : {"play_raw_640x360", "play_netcdf_640x360"}) {
+    INFO(name);
+    const auto play = nlohmann::json::parse(slurp(out / "interactive" / (std::string(name) + ".json")));
+    CHECK(play.at("playback").at("steps_played").get<double>() > 0.0);
+    CHECK(play.at("playback").at("step_reads").get<int>() > 0);
+    CHECK(play.at("playback").at("read_cpu_ms_mean").get<double>() > 0.0);
+  }
   const std::string md = slurp(out / "interactive.md");
   CHECK(md.find("| play raw 640x360 | raw folder (4 steps) |") != std::string::npos);
   CHECK(md.find("Targets (issue 16") != std::string::npos);
-  CHECK_FALSE(fs::exists(out / "interactive" / "raw"));  // the folder it made, removed
+  CHECK_FALSE(fs::exists(out / "interactive" / "raw"));  // the folders it made, removed
+  CHECK_FALSE(fs::exists(out / "interactive" / "netcdf"));
   // Without a display: refused at once, nothing made.
   const fs::path none = scratch() / "interactive_none";
   const Run n = run("bench --suite interactive --quick --out " + none.string(),
@@ -1393,4 +1399,11 @@ TEST_CASE("bench --suite interactive: each scenario's window statistics, gathere
   const Run raw = run("bench --raw /nonexistent --out " + none.string() + " --quick");
   CHECK(raw.code == 2);
   CHECK(raw.err.find("--raw: only for --suite interactive") != std::string::npos);
+  const Run nc = run("bench --netcdf /nonexistent.nc --out " + none.string() + " --quick");
+  CHECK(nc.code == 2);
+  CHECK(nc.err.find("--netcdf: only for --suite interactive") != std::string::npos);
+  const Run missing = run("bench --suite interactive --quick --netcdf /nonexistent.nc --raw " +
+                          (out / "nowhere").string() + " --out " + none.string());
+  CHECK(missing.code == 2);
+  CHECK_FALSE(fs::exists(none));
 }
