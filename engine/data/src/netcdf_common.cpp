@@ -8,6 +8,7 @@
 
 #include <signal.h>
 #include <sys/wait.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -152,6 +153,13 @@ Status probeNetcdf4(const std::string& path, double timeoutSeconds) {
     // A crash in here must end this child plainly, whatever handlers the parent installed (a
     // sanitizer's, a fuzzer's): the parent reads it from the exit status.
     for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(sig, SIG_DFL);
+    // Whatever it would print (HDF5's error stack, a sanitizer's report of the library's own
+    // fault) is not the user's to read: the parent says it in one line.
+    if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) {
+      ::dup2(null, STDERR_FILENO);
+      ::dup2(null, STDOUT_FILENO);
+      ::close(null);
+    }
     int id = -1;
     if (nc_open(path.c_str(), NC_NOWRITE, &id) == NC_NOERR) {
       readAllMetadata(id);
