@@ -30,22 +30,22 @@ TEST_CASE("the budget is shared out: the base, the texture reserve, steps held a
           "[volume][memory]") {
   const auto p = volume::planMemory(isabelStep(1.5)).value();
   CHECK(p.textureReserveBytes == 4 * 104'500'000u);
-  // 1.5 GB − 225 MB base − 418 MB textures − 105 MB on its way in − 120 MB headroom = 632 MB:
-  // 6 whole steps.
-  CHECK(p.heldSteps == 6);
-  CHECK(p.stepsBytes == 6 * 105'000'000u);
+  // 1.5 GB − 225 MB base − 418 MB textures − 105 MB on its way in − 105 MB let go, kept for the
+  // next read − 120 MB headroom = 527 MB: 5 whole steps.
+  CHECK(p.heldSteps == 5);
+  CHECK(p.stepsBytes == 5 * 105'000'000u);
   CHECK(p.readAhead == 4);
   CHECK(p.plannedBytes() <= p.needs.budgetBytes);
   // A GPU holds the textures: the same budget holds 4 more steps, but never more than all 12.
   auto gpu = isabelStep(1.5);
   gpu.texturesInCpuMemory = false;
-  CHECK(volume::planMemory(gpu).value().heldSteps == 10);
+  CHECK(volume::planMemory(gpu).value().heldSteps == 9);
   gpu.budgetBytes = 64'000'000'000;
   const auto big = volume::planMemory(gpu).value();
   CHECK(big.heldSteps == 12);
   CHECK(big.readAhead == volume::kMostReadAhead);
   // Little room: the pair and one ahead at most.
-  const auto tight = volume::planMemory(isabelStep(1.1)).value();
+  const auto tight = volume::planMemory(isabelStep(1.2)).value();
   CHECK(tight.heldSteps == 2);
   CHECK(tight.readAhead == 1);
 }

@@ -20,9 +20,15 @@ std::size_t defaultViewerBudget() {
   return std::min<std::size_t>(1'500'000'000, machine);
 }
 
+namespace {
+// Steps' buffers besides those held: one on its way in and, where the stream lets steps go, the
+// one it let go that the next read reuses.
+std::size_t transientSteps(const MemoryNeeds& n) { return n.stepCount > 1 ? 2 : 1; }
+}  // namespace
+
 std::size_t MemoryPlan::plannedBytes() const {
   return needs.baseBytes + (needs.texturesInCpuMemory ? textureReserveBytes : 0) +
-         needs.stagingBytes + stepsBytes + needs.stepBytes +
+         needs.stagingBytes + stepsBytes + transientSteps(needs) * needs.stepBytes +
          std::size_t(kHeadroom * double(needs.budgetBytes));
 }
 
@@ -31,11 +37,13 @@ Result<MemoryPlan> planMemory(const MemoryNeeds& n) {
   p.needs = n;
   p.textureReserveBytes = n.textureCount * n.textureBytes;
   const std::size_t step = std::max<std::size_t>(n.stepBytes, 1);
-  // Beside the base, the reserve, the staging buffer and the headroom: the steps held and one
-  // on its way in.
+  // Beside the base, the reserve, the staging buffer and the headroom: the steps held, one on
+  // its way in, and the buffer of a step let go that the next read reuses (core/large_buffer.hpp
+  // keeps one; the two are held together while a read starts as a step leaves: the full grid
+  // played at 320×180 peaked 2 % over the budget without it). A one-step dataset lets none go.
   const auto headroom = std::size_t(kHeadroom * double(n.budgetBytes));
   const std::size_t fixed = n.baseBytes + (n.texturesInCpuMemory ? p.textureReserveBytes : 0) +
-                            n.stagingBytes + step + headroom;
+                            n.stagingBytes + transientSteps(n) * step + headroom;
   const std::size_t held = n.budgetBytes > fixed ? (n.budgetBytes - fixed) / step : 0;
   const std::size_t least = std::min<std::size_t>(2, std::max<std::size_t>(n.stepCount, 1));
   if (held < least)
