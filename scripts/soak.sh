@@ -2,9 +2,10 @@
 # The playback soak (docs/RELIABILITY.md, "Soak"): the viewer plays the 48 hourly steps of the
 # synthetic storm in a loop, 20 times, at 12 steps/s in a 320x180 window (Xvfb when there is
 # no display), and records its resident memory and GPU memory every 25 frames. It fails when
-# memory after the first loop (every step loaded once) rises more than 5 % above it or still
-# grows by 1 % over the second half of the loops (a leak), when the GPU memory held changes, or
-# when playback missed a step.
+# memory after the first loop (every step loaded once) peaks more than 5 % above that loop's
+# peak, or its per-loop median still grows by 1 % over the second half of the loops (a leak),
+# when the GPU memory held exceeds the first loop's, or when a frame waited for a step after the
+# first second.
 #
 #   scripts/soak.sh [OUT.csv]     (default docs/bench/soak_llvmpipe.csv)
 #   SOAK_GRID=NXxNYxNZ SOAK_LOOPS=N ...   another grid (default 100x100x40) or number of loops
@@ -47,10 +48,16 @@ with open(sys.argv[2], "w") as f:
     f.write("frame,seconds,data_time,loop,resident_mib,gpu_mib\n")
     for r in rows: f.write("%d,%.2f,%.3f,%d,%.1f,%.1f\n" % r)
 after = [r for r in rows if r[3] >= 1]
-first = after[0][4] if after else 0  # when every step has been loaded once
+# Per loop, its median and its peak: where steps come and go (the full grid: one 100 MB step
+# more or less at any moment) a single sample says only where in that swing it fell.
+import statistics
+def loop_rows(n): return [r[4] for r in rows if r[3] == n]
+medians = {n: statistics.median(loop_rows(n)) for n in range(loop + 1) if loop_rows(n)}
+first_peak = max(loop_rows(0), default=0)  # the first loop: every step loaded once
+first = medians.get(1, 0)
 peak = max((r[4] for r in after), default=0)
-half = [r for r in after if r[3] >= loop // 2]
-late = half[-1][4] - half[0][4] if half else 0  # growth over the second half of the loops
+whole = [n for n in range(1, loop) if n in medians]  # loops run to their end
+late = medians[whole[-1]] - medians[whole[len(whole) // 2]] if len(whole) >= 2 else 0  # growth over the second half
 gpu = sorted({round(r[5], 1) for r in after})
 # GPU memory held may move between a few textures (the full grid's pool, issue 16): after the
 # first loop it must never exceed what the first loop reached.
@@ -58,9 +65,9 @@ gpu_first = max((r[5] for r in rows if r[3] == 0), default=0)
 p = j["playback"]
 late_waits = p["waited_frames_after_first_second"]
 print("soak: %d loops in %.0f s, %d frames; waited frames %d (%d after the first second), step misses %d" % (loop, rows[-1][1], j["frames"], p["waited_frames"], late_waits, p["step_misses"]))
-print("soak: resident memory %.1f MiB after the first loop, peak %.1f MiB after it, %+.1f MiB over the last %d loops; GPU memory held %s MiB (first loop's peak %.1f)" % (first, peak, late, loop - loop // 2, gpu, gpu_first))
-ok = loop >= 2 and peak <= first * 1.05 and late <= 0.01 * first and max((r[5] for r in after), default=0) <= gpu_first and late_waits == 0
-print("soak: %s (after the first loop: within 5 %% of it, under 1 %% growth over the second half, GPU memory within the first loop's, no frame waited after the first second)" % ("flat" if ok else "GROWS"))
+print("soak: resident memory: the first loop's peak %.1f MiB; per loop median %s MiB; peak after the first loop %.1f MiB; %+.1f MiB between the medians over the second half; GPU memory held %s MiB (first loop's peak %.1f)" % (first_peak, [round(medians[n], 1) for n in sorted(medians)], peak, late, gpu, gpu_first))
+ok = loop >= 2 and peak <= first_peak * 1.05 and late <= 0.01 * first and max((r[5] for r in after), default=0) <= gpu_first and late_waits == 0
+print("soak: %s (after the first loop: its peak within 5 %% of the first loop's, medians growing under 1 %% over the second half, GPU memory within the first loop's, no frame waited after the first second)" % ("flat" if ok else "GROWS"))
 sys.exit(0 if ok else 1)
 PY
 rm -f "$stats"
