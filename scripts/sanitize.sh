@@ -37,4 +37,14 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$ATMO_ROOT/tests/sanitize/lsan.supp:print_suppressions=0"
 cd "$build"
 # Tests that set their own ASAN_OPTIONS (test_data_asan's allocator_may_return_null) keep them.
-ctest --output-on-failure --parallel "$(nproc)" --timeout 1800 "$@"
+# One case runs outside ctest: under ctest LeakSanitizer's own tracer thread crashes (signal 11
+# inside the sanitizer runtime, "LeakSanitizer has encountered a fatal error") when that
+# process exits, every time here; run directly, with the same arguments, folder and
+# environment, it passes with leak checking (docs/RELIABILITY.md, "Sanitizers").
+alone="WRF hard cases against the reference"
+status=0
+ctest --output-on-failure --parallel "$(nproc)" --timeout 1800 -E "^$alone" "$@" || status=$?
+if [ $# -eq 0 ]; then
+  (cd tests && ./test_volume "$alone*") || status=$?
+fi
+exit $status
