@@ -82,4 +82,4 @@ set_tests_properties(slurm_record_array PROPERTIES LABELS "slurm;app" RUN_SERIAL
 # add keys, save, delete, load, play. Alone: its clicks must land on the frame it measured.
 add_test(NAME path_editor_xvfb
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/path_editor_xvfb.py $<TARGET_FILE:atmoglobe>)
-set_tests_properties(path_editor_xvfb PROPERTIES LABELS "cli;window" RUN_SERIAL TRUE TIMEOUT 300)
+set_tests_properties(path_editor_xvfb PROPERTIES LABELS "cli;window" RUN_SERIAL TRUE TIMEOUT 900)

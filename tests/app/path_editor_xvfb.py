@@ -42,8 +42,10 @@ def read_map():
         return None
 
 
-def wait_for(what, test, seconds=60.0):
-    """The first map for which test(map) holds; fails after `seconds`."""
+def wait_for(what, test, seconds=180.0):
+    """The first map for which test(map) holds; fails after `seconds`. Generous: ImGui takes a
+    key's press and release one frame each, so typing a file name is ~100 frames, and a viewer
+    built with the sanitizers (scripts/sanitize.sh) draws a few frames a second."""
     end = time.monotonic() + seconds
     while time.monotonic() < end:
         if viewer.poll() is not None:
@@ -141,7 +143,7 @@ try:
     click("Play path")
     wait_for("playing", lambda m: path_state(m).get("playing") is True)
     wait_for("the end of the film", lambda m: path_state(m).get("playing") is False and
-             abs(path_state(m).get("film_time", 0) - 3.0) < 1e-6, seconds=90)
+             abs(path_state(m).get("film_time", 0) - 3.0) < 1e-6)
     end = read_map()["state"]["camera"]
     if abs(end[2] - second[2]) > 1e-3 * second[2]:
         fail(f"at the film's end the camera's range is {end[2]}, expected the last key's {second[2]}")
