@@ -63,9 +63,14 @@ Result<ViewState> loadState(const std::string& path) {
   auto fail = [&](const std::string& what) {
     return makeError(fmt::format("--state {}: {}", path, what));
   };
-  if (!j.is_object() || j.value("format", "") != "atmoglobe view state")
+  // (Looked at by type: json::value() throws when the key holds another type, and these two come
+  // before the try below. Found by fuzzing, tests/fuzz/fuzz_view_state.cpp: "format": {...}.)
+  const auto format = j.is_object() ? j.find("format") : j.end();
+  if (format == j.end() || !format->is_string() || *format != "atmoglobe view state")
     return fail("not an atmoglobe view state (expected \"format\": \"atmoglobe view state\")");
-  if (j.value("version", 0) != 1) return fail("unsupported version (expected 1)");
+  const auto version = j.find("version");
+  if (version == j.end() || !version->is_number_integer() || *version != 1)
+    return fail("unsupported version (expected \"version\": 1)");
   ViewState s;
   try {
     s.data = j.value("data", s.data);

@@ -66,6 +66,14 @@ void prepare() {
   std::ofstream(d / "tf.json") << R"({"opacity": [[0, 2]]})";
   std::ofstream(d / "tf_x.json") << R"({"opacity": [[-0.5, 0], [1, 0.5]]})";
   std::ofstream(d / "lines.json") << R"({"type": "LineString", "coordinates": [[0, 0], [1, 1]]})";
+  // Found by fuzzing (tests/fuzz/fuzz_view_state.cpp): a "format" (or "version") of another
+  // type escaped the reader as nlohmann's exception and ended the program (std::terminate).
+  std::ofstream(d / "state_format.json")
+      << R"({"format": {"lon_deg": -75}, "version": 1, "camera": {"lon_deg": -75,
+            "lat_deg": 30, "range_km": 3000}})";
+  std::ofstream(d / "state_version.json")
+      << R"({"format": "atmoglobe view state", "version": "one", "camera": {"lon_deg": -75,
+            "lat_deg": 30, "range_km": 3000}})";
   // Found by fuzzing (tests/fuzz): a number no double holds escaped as nlohmann's exception.
   std::ofstream(d / "huge.geojson") << R"({"type": "Point", "coordinates": [5.5e5555, 1]})";
   const std::string wrf = std::string(ATMO_SOURCE_DIR) + "/tests/data/netcdf/wrf_bad_stagger.cdl";
@@ -192,6 +200,10 @@ const std::vector<Case>& catalogue() {
        {"{S}/huge/QCLOUDf01.bin"}},
       {"state file not JSON", "render --out {S}/t.png --state {S}/state.json" + kGrid, 1,
        "state.json", {"{S}/t.png"}, {"{S}/state.json"}},
+      {"a state file whose format is not a string", "render --out {S}/t.png --state {S}/state_format.json" + kGrid, 1,
+       "state_format.json: not an atmoglobe view state", {"{S}/t.png"}, {"{S}/state_format.json"}},
+      {"a state file whose version is not a number", "render --out {S}/t.png --state {S}/state_version.json" + kGrid, 1,
+       "state_version.json: unsupported version", {"{S}/t.png"}, {"{S}/state_version.json"}},
       {"transfer function out of range", "render --out {S}/t.png --tf {S}/tf.json" + kGrid, 1,
        "tf.json", {"{S}/t.png"}, {"{S}/tf.json"}},
       {"transfer function stop outside its range", "render --out {S}/t.png --tf {S}/tf_x.json" + kGrid,
