@@ -233,18 +233,25 @@ int runInteractiveBench(const BenchCommand& cmd) {
   // The raw folder: the one given, or 12 steps of QCLOUD made now (1.2 GB at full size), removed
   // after the run.
   std::string raw = cmd.rawFolder;
+  // Steps 1-12 of QCLOUD (1-4 with --quick) made by make-isabel into @p folder, as raw bricks or
+  // deflated NetCDF; false (with the line said) where it could not.
+  const std::string steps = cmd.quick ? "1-4" : "1-12";
+  const auto makeSteps = [&](const fs::path& folder, const char* format, const std::string& what) {
+    std::vector<std::string> args = {self.string(), "make-isabel", "--out", folder.string(),
+                                     "--format", format, "--steps", steps, "--vars", "QCLOUD",
+                                     "--log-level", "warn"};
+    if (!cmd.volume.grid.empty()) args.insert(args.end(), {"--grid", cmd.volume.grid});
+    std::fprintf(stderr, "bench interactive: making %s (QCLOUD, steps %s)\n", what.c_str(),
+                 steps.c_str());
+    if (runChild(args) == 0) return true;
+    printError("bench", fmt::format("--suite interactive: make-isabel could not write {}", what));
+    return false;
+  };
   fs::path made;
   if (raw.empty()) {
     made = out / "interactive" / "raw";
     raw = made.string();
-    const std::string steps = cmd.quick ? "1-4" : "1-12";
-    std::vector<std::string> args = {self.string(), "make-isabel", "--out", raw, "--steps", steps,
-                                     "--vars", "QCLOUD", "--log-level", "warn"};
-    if (!cmd.volume.grid.empty()) args.insert(args.end(), {"--grid", cmd.volume.grid});
-    std::fprintf(stderr, "bench interactive: making the raw folder %s (QCLOUD, steps %s)\n",
-                 raw.c_str(), steps.c_str());
-    if (runChild(args) != 0) {
-      printError("bench", fmt::format("--suite interactive: make-isabel could not write {}", raw));
+    if (!makeSteps(made, "raw", "the raw folder " + raw)) {
       fs::remove_all(made, ec);
       return kExitFailure;
     }
@@ -257,15 +264,7 @@ int runInteractiveBench(const BenchCommand& cmd) {
   if (netcdf.empty()) {
     madeNetcdf = out / "interactive" / "netcdf";
     netcdf = (madeNetcdf / "isabel.nc").string();
-    const std::string steps = cmd.quick ? "1-4" : "1-12";
-    std::vector<std::string> args = {self.string(), "make-isabel", "--out", madeNetcdf.string(),
-                                     "--format", "nc", "--steps", steps, "--vars", "QCLOUD",
-                                     "--log-level", "warn"};
-    if (!cmd.volume.grid.empty()) args.insert(args.end(), {"--grid", cmd.volume.grid});
-    std::fprintf(stderr, "bench interactive: making the NetCDF file %s (QCLOUD, steps %s, deflated)\n",
-                 netcdf.c_str(), steps.c_str());
-    if (runChild(args) != 0) {
-      printError("bench", fmt::format("--suite interactive: make-isabel could not write {}", netcdf));
+    if (!makeSteps(madeNetcdf, "nc", "the NetCDF file " + netcdf)) {
       fs::remove_all(madeNetcdf, ec);
       if (!made.empty()) fs::remove_all(made, ec);
       return kExitFailure;
