@@ -88,7 +88,7 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
                     geo::degrees(k.camera.longitudeRadians), geo::degrees(k.camera.latitudeRadians),
                     k.camera.rangeMeters / 1000.0, film::toString(k.easing), i);
     if (ImGui::Selectable(label.c_str(), i == selected_)) selected_ = i;
-    uimap::mark(fmt::format("key:{}", i + 1));
+    if (uimap::enabled()) uimap::mark(fmt::format("key:{}", i + 1));
   }
   if (selected_ >= 0 && selected_ < int(keys.size())) {
     film::Keyframe& k = keys[std::size_t(selected_)];
@@ -190,8 +190,9 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
     message_ = s ? "loaded " + file_ : s.error().message;
   }
   if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
-  uimap::state("path", {{"keys", keys.size()}, {"selected", selected_ + 1}, {"playing", playing_},
-                        {"film_time", filmTime_}, {"file", file_}, {"message", message_}});
+  if (uimap::enabled())
+    uimap::state("path", {{"keys", keys.size()}, {"selected", selected_ + 1}, {"playing", playing_},
+                          {"film_time", filmTime_}, {"file", file_}, {"message", message_}});
   return goTo;
 }
 

@@ -258,8 +258,10 @@ namespace {
 // A section's header, marked for tests that click it (ui_map.hpp).
 bool header(const char* name, ImGuiTreeNodeFlags flags = 0) {
   const bool open = ImGui::CollapsingHeader(name, flags);
-  uimap::mark(std::string("header:") + name);
-  uimap::state(std::string("open:") + name, open);
+  if (uimap::enabled()) {  // (nothing built when no test asked for the map)
+    uimap::mark(std::string("header:") + name);
+    uimap::state(std::string("open:") + name, open);
+  }
   return open;
 }
 
@@ -311,9 +313,11 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   if (header("Rendering")) panelRendering(frame);
   if (header("Layers")) panelLayers(frame);
   if (header("Stats")) panelStats(renderer, gl);
-  uimap::state("camera", {geo::degrees(lookAt.longitudeRadians), geo::degrees(lookAt.latitudeRadians),
-                          lookAt.rangeMeters});
-  uimap::endFrame();
+  if (uimap::enabled()) {
+    uimap::state("camera", {geo::degrees(lookAt.longitudeRadians),
+                            geo::degrees(lookAt.latitudeRadians), lookAt.rangeMeters});
+    uimap::endFrame();
+  }
   ImGui::End();
 
   const bool volumeBar = hasTf_ && frame.layers.has(scene::Layer::Volume);
