@@ -112,13 +112,26 @@ try:
         fail(f"the second key's range {second[2]} is not nearer than the first's {first[2]}")
 
     # Save: the file name typed into "Path file".
-    old = path_state(read_map()).get("file", "")
-    click("Path file")
-    time.sleep(0.3)
-    xdo("key", "--delay", 30, "End", *(["BackSpace"] * len(old)))
-    wait_for("the file name cleared", lambda m: path_state(m).get("file") == "")
-    xdo("type", "--delay", 30, saved)
-    wait_for("the file name", lambda m: path_state(m).get("file") == saved)
+    # As a person would: click the field, press backspace until it is empty, type the name,
+    # and look at what the field holds; again if a key was lost (under load some are).
+    for attempt in range(5):
+        click("Path file")
+        time.sleep(0.3)
+        old = path_state(read_map()).get("file", "")
+        xdo("key", "--delay", 60, "End", *(["BackSpace"] * len(old)))
+        try_end = time.monotonic() + 20
+        while time.monotonic() < try_end and path_state(read_map()).get("file") != "":
+            time.sleep(0.1)
+        if path_state(read_map()).get("file") != "":
+            continue
+        xdo("type", "--delay", 60, saved)
+        try_end = time.monotonic() + 60
+        while time.monotonic() < try_end and path_state(read_map()).get("file") != saved:
+            time.sleep(0.1)
+        if path_state(read_map()).get("file") == saved:
+            break
+    else:
+        fail(f"could not type the file name in 5 tries; the field holds {path_state(read_map()).get('file')!r}")
     click("Save path")
     wait_for("saved", lambda m: path_state(m).get("message") == f"saved {saved}")
     cameras = os.path.join(work, "cameras.csv")
