@@ -68,9 +68,7 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
                                             double exaggeration) {
   std::optional<geo::LookAt> goTo;
   auto& keys = path_.keys;
-  const bool add = ImGui::Button("Add key at this view");
-  uimap::mark("Add key at this view");
-  if (add) {
+  if (uimap::button("Add key at this view")) {
     film::Keyframe k;
     k.timeSeconds = keys.empty() ? 0.0 : keys.back().timeSeconds + 3.0;
     k.camera = view;
@@ -114,44 +112,36 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
       k.turns = std::clamp(turns, film::kTurnLimits.min, film::kTurnLimits.max);
       changed();
     }
-    const bool update = ImGui::Button("Update to this view");
-    uimap::mark("Update to this view");
-    if (update) {
+    if (uimap::button("Update to this view")) {
       k.camera = view;
       k.dataTime = dataTime;
       k.exaggeration = exaggeration;
       changed();
     }
     ImGui::SameLine();
-    if (ImGui::Button("Go to")) goTo = k.camera;
-    uimap::mark("Go to");
+    if (uimap::button("Go to")) goTo = k.camera;
     ImGui::SameLine();
     // Moving a key swaps its view with its neighbour's; the film times stay in order.
-    const bool up = ImGui::Button("Up");
-    uimap::mark("Up");
-    if (up && selected_ > 0) {
+    if (uimap::button("Up") && selected_ > 0) {
       std::swap(k.camera, keys[std::size_t(selected_ - 1)].camera);
       --selected_;
       changed();
     }
     ImGui::SameLine();
-    const bool down = ImGui::Button("Down");
-    uimap::mark("Down");
-    if (down && selected_ + 1 < int(keys.size())) {
+    if (uimap::button("Down") && selected_ + 1 < int(keys.size())) {
       std::swap(k.camera, keys[std::size_t(selected_ + 1)].camera);
       ++selected_;
       changed();
     }
     ImGui::SameLine();
-    const bool remove = ImGui::Button("Delete");
-    uimap::mark("Delete");
-    if (remove) {
+    if (uimap::button("Delete")) {
       keys.erase(keys.begin() + selected_);
       selected_ = std::min(selected_, int(keys.size()) - 1);
       changed();
     }
   }
   if (keys.size() >= 2) {
+    // (Marked under one name whatever it says: the test clicks it to play and to pause.)
     const bool play = ImGui::Button(playing_ ? "Pause path" : "Play path");
     uimap::mark("Play path");
     if (play) {
@@ -169,9 +159,7 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
   std::snprintf(name, sizeof(name), "%s", file_.c_str());
   if (ImGui::InputText("Path file", name, sizeof(name))) file_ = name;
   uimap::mark("Path file");
-  const bool save = ImGui::Button("Save path");
-  uimap::mark("Save path");
-  if (save) {
+  if (uimap::button("Save path")) {
     if (keys.size() < 2) {
       message_ = "a path needs at least 2 keys";
     } else {
@@ -183,9 +171,7 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
     }
   }
   ImGui::SameLine();
-  const bool loadNow = ImGui::Button("Load path");
-  uimap::mark("Load path");
-  if (loadNow) {
+  if (uimap::button("Load path")) {
     auto s = load(file_);
     message_ = s ? "loaded " + file_ : s.error().message;
   }

@@ -51,4 +51,19 @@ void endFrame() {
   if (io::writeFileAtomic(m.file, m.frame.dump())) m.written = m.frame;
 }
 
+bool button(const char* label) {
+  const bool pressed = ImGui::Button(label);
+  mark(label);
+  return pressed;
+}
+
+bool header(const char* name, int flags) {
+  const bool open = ImGui::CollapsingHeader(name, flags);
+  if (enabled()) {  // (nothing built when no test asked for the map)
+    mark(std::string("header:") + name);
+    state(std::string("open:") + name, open);
+  }
+  return open;
+}
+
 }  // namespace atmo::app::uimap

@@ -21,4 +21,10 @@ void state(const std::string& key, nlohmann::json value);
 /** @brief Writes the map when it differs from the last one written. */
 void endFrame();
 
+/** @brief ImGui::Button(@p label), marked under @p label; true when pressed. */
+bool button(const char* label);
+/** @brief ImGui::CollapsingHeader(@p name, @p flags), marked "header:NAME" with its state
+ * "open:NAME"; true when open. */
+bool header(const char* name, int flags = 0);
+
 }  // namespace atmo::app::uimap

@@ -253,20 +253,6 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
   message_ = "opened " + dataset_->source();
 }
 
-namespace {
-
-// A section's header, marked for tests that click it (ui_map.hpp).
-bool header(const char* name, ImGuiTreeNodeFlags flags = 0) {
-  const bool open = ImGui::CollapsingHeader(name, flags);
-  if (uimap::enabled()) {  // (nothing built when no test asked for the map)
-    uimap::mark(std::string("header:") + name);
-    uimap::state(std::string("open:") + name, open);
-  }
-  return open;
-}
-
-}  // namespace
-
 void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& frame,
                               CameraController& control, const geo::Camera& camera,
                               const gl::GlInfo& gl) {
@@ -279,17 +265,17 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   uimap::beginFrame();
   ImGui::Text("%.1f FPS (%.1f ms)", double(io.Framerate), 1000.0 / double(std::max(io.Framerate, 1e-3f)));
 
-  if (header("Data", ImGuiTreeNodeFlags_DefaultOpen)) panelData();
-  if (stream_ && hasTf_ && header("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) panelTransfer();
-  if (stream_ && header("Time", ImGuiTreeNodeFlags_DefaultOpen)) panelTime();
-  if (header("View", ImGuiTreeNodeFlags_DefaultOpen)) panelView(frame, control, camera);
-  if (stream_ && hasTf_ && header("Isosurfaces")) {
+  if (uimap::header("Data", ImGuiTreeNodeFlags_DefaultOpen)) panelData();
+  if (stream_ && hasTf_ && uimap::header("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) panelTransfer();
+  if (stream_ && uimap::header("Time", ImGuiTreeNodeFlags_DefaultOpen)) panelTime();
+  if (uimap::header("View", ImGuiTreeNodeFlags_DefaultOpen)) panelView(frame, control, camera);
+  if (stream_ && hasTf_ && uimap::header("Isosurfaces")) {
     if (frame.rayCast.method != volume::Method::Adaptive)
       ImGui::TextWrapped("Isosurfaces are found by the adaptive method (Rendering).");
     else
       drawIsoEditor(frame.rayCast.iso, histogram_, tf_, isoEditor_);
   }
-  if (stream_ && hasTf_ && header("Slice")) {
+  if (stream_ && hasTf_ && uimap::header("Slice")) {
     const std::array<double, 2> valid =
         shown_ ? std::array<double, 2>{shown_->validMin(), shown_->validMax() > shown_->validMin()
                                                                ? shown_->validMax()
@@ -298,7 +284,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
     drawSliceEditor(frame.slice, frame.placement.bottomMeters, frame.placement.topMeters, valid,
                     shown_.get(), ground_, groundLowest_);
   }
-  if (stream_ && hasTf_ && header("Section")) {
+  if (stream_ && hasTf_ && uimap::header("Section")) {
     drawSectionEditor(frame.section, sectionEditor_,
                       {frame.slice ? frame.slice->transfer.minValue() : tf_.minValue(),
                        frame.slice ? frame.slice->transfer.maxValue() : tf_.maxValue()},
@@ -306,13 +292,13 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   } else {
     sectionEditor_.pending.clear();  // picked while the section is folded away: nothing
   }
-  if (header("Path")) {
+  if (uimap::header("Path")) {
     if (auto go = pathEditor_.draw(lookAt, time_, frame.exaggeration)) lookAt = *go;
   }
   showPath(renderer, frame);
-  if (header("Rendering")) panelRendering(frame);
-  if (header("Layers")) panelLayers(frame);
-  if (header("Stats")) panelStats(renderer, gl);
+  if (uimap::header("Rendering")) panelRendering(frame);
+  if (uimap::header("Layers")) panelLayers(frame);
+  if (uimap::header("Stats")) panelStats(renderer, gl);
   if (uimap::enabled()) {
     uimap::state("camera", {geo::degrees(lookAt.longitudeRadians),
                             geo::degrees(lookAt.latitudeRadians), lookAt.rangeMeters});
