@@ -23,6 +23,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The window tests fail without an X display (no check is skipped); scripts/test.sh starts Xvfb.
+void requireDisplay() {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0')
+    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+}
+
 using atmo::test::lineCount;
 using atmo::test::run;
 using atmo::test::Run;
@@ -549,9 +556,7 @@ TEST_CASE("help on every command", "[cli][help]") {
 }
 
 TEST_CASE("view under X: a screenshot with the globe and the panel", "[cli][window]") {
-  const char* display = std::getenv("DISPLAY");
-  if (display == nullptr || *display == '\0')
-    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  requireDisplay();
   const fs::path shot = scratch() / "shot.png";
   const fs::path ref = scratch() / "ref.png";
   const Run v =
@@ -609,9 +614,7 @@ atmo::io::Image image(const fs::path& p) {
 
 TEST_CASE("view state files: saved by the viewer, the same picture in view and render",
           "[cli][window][state]") {
-  const char* display = std::getenv("DISPLAY");
-  if (display == nullptr || *display == '\0')
-    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  requireDisplay();
   const fs::path state = scratch() / "state.json";
   const std::string common = "--size 960x540 --grid 64x64x16 --log-level warn";
   // The viewer writes the state of the view it opened with (a camera, a time, k, the preset
@@ -742,9 +745,7 @@ TEST_CASE("a slice from the command line and from a state file", "[cli][slice]")
 }
 
 TEST_CASE("the viewer saves its isosurfaces, slice and section in the state file", "[cli][window][state]") {
-  const char* display = std::getenv("DISPLAY");
-  if (display == nullptr || *display == '\0')
-    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  requireDisplay();
   const fs::path state = scratch() / "viewer_iso_slice.json";
   const Run r = run("view --grid 40x40x10 --size 320x180 --iso 0.0001:orange:0.5 --iso-only "
                     "--slice 5000 --slice-tf magma --slice-range 0,0.002 --slice-opacity 0.7 "
@@ -785,9 +786,7 @@ TEST_CASE("the user guide's shipped state renders", "[cli][state]") {
 }
 
 TEST_CASE("playback in the window waits on no step once prefetch is warm", "[cli][window][play]") {
-  const char* display = std::getenv("DISPLAY");
-  if (display == nullptr || *display == '\0')
-    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  requireDisplay();
   const fs::path stats = scratch() / "play.json";
   const Run r = run("view --grid 40x40x10 --size 320x180 --play --frames 120 --stats " +
                     stats.string() + " --log-level warn");
@@ -1230,9 +1229,7 @@ TEST_CASE("record: the camera is kept above the terrain drawn", "[cli][record]")
 
 TEST_CASE("view --path --play-path: the window flies the path as record draws it",
           "[cli][window][record]") {
-  const char* display = std::getenv("DISPLAY");
-  if (display == nullptr || *display == '\0')
-    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  requireDisplay();
   // One data time throughout (the window streams steps; the camera is what is compared).
   const fs::path path = scratch() / "window_path.json";
   std::ofstream(path) << R"({"format": "atmoglobe camera path", "version": 1, "film": {"fps": 4},
@@ -1280,9 +1277,7 @@ TEST_CASE("view --path --play-path: the window flies the path as record draws it
 
 TEST_CASE("view --stats: moving frames at reduced volume, then one converged frame, then reuse",
           "[cli][window][moving]") {
-  const char* display = std::getenv("DISPLAY");
-  if (display == nullptr || *display == '\0')
-    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  requireDisplay();
   const std::string common = " --grid 32x32x8 --size 320x180 --log-level warn";
   // Flying a path: every frame but the scripted last one is a moving frame, its volume cast
   // at a reduction the budget keeps within scene::kMinMovingReduction..kMaxMovingReduction.
@@ -1326,9 +1321,7 @@ TEST_CASE("view --stats: moving frames at reduced volume, then one converged fra
 
 TEST_CASE("view --stats: the memory budget, how it was shared out, and a budget too small",
           "[cli][window][memory]") {
-  const char* display = std::getenv("DISPLAY");
-  if (display == nullptr || *display == '\0')
-    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  requireDisplay();
   const std::string common = " --grid 64x64x16 --size 320x180 --log-level warn --play";
   const fs::path stats = scratch() / "memory.json";
   const Run r = run("view --frames 20 --memory-budget 2 --stats " + stats.string() + common);
@@ -1358,9 +1351,7 @@ TEST_CASE("bench --suite interactive: each scenario's window statistics, gathere
           "[cli][window][bench]") {
   // The statistics are produced and hold together; the times are the benchmark's to report
   // (docs/BENCHMARKS.md), not a test's to check.
-  const char* display = std::getenv("DISPLAY");
-  if (display == nullptr || *display == '\0')
-    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  requireDisplay();
   const fs::path out = scratch() / "interactive";
   const Run r = run("bench --suite interactive --quick --grid 32x32x8 --out " + out.string());
   INFO(r.err);
