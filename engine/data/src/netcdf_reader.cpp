@@ -205,18 +205,22 @@ class NetcdfDataset final : public Dataset {
     double scale = 1.0, offset = 0.0;
     nc_type type = NC_DOUBLE;  // as stored
     std::string standardName, units;
+    // A fill beyond kLargeFill (1e35 and the like, stored as float) matches within
+    // kLargeFillTolerance of its size; a smaller one exactly.
+    static constexpr double kLargeFill = 1e30, kLargeFillTolerance = 1e-6;
     bool isMissing(double raw) const {
       if (!std::isfinite(raw)) return true;
       for (double f : fills)
-        if (raw == f || (std::abs(f) > 1e30 && std::abs(raw - f) <= 1e-6 * std::abs(f)))
+        if (raw == f ||
+            (std::abs(f) > kLargeFill && std::abs(raw - f) <= kLargeFillTolerance * std::abs(f)))
           return true;
       return raw < validMin || raw > validMax;
     }
     // unpack(x) of every value in place, for values read as float with neither scale nor offset
     // (most float variables): isMissing as float intervals, without branches, so that the loop
-    // is vectorised (a full Isabel step is 25 M values; the scalar loop was 75 ms of the
-    // stream's read, docs/DEVELOPING.md "Memory"). False, with nothing changed, where it does
-    // not apply.
+    // is vectorised (a full Isabel step is 25 M values; the scalar loop was 14 % of the stream
+    // worker's perf samples, docs/DEVELOPING.md "Session 14"). False, with nothing changed,
+    // where it does not apply.
     bool unpackFloatsInPlace(float* v, std::size_t n) const {
       constexpr std::size_t kMostFills = 4;
       if (scale != 1.0 || offset != 0.0 || fills.size() > kMostFills) return false;
@@ -236,9 +240,9 @@ class NetcdfDataset final : public Dataset {
         fillLo[k] = inf, fillHi[k] = -inf;  // empty
         if (k >= fills.size()) continue;
         const double f = fills[k];
-        if (std::abs(f) > 1e30) {
-          fillLo[k] = atLeast(f - 1e-6 * std::abs(f));
-          fillHi[k] = atMost(f + 1e-6 * std::abs(f));
+        if (std::abs(f) > kLargeFill) {
+          fillLo[k] = atLeast(f - kLargeFillTolerance * std::abs(f));
+          fillHi[k] = atMost(f + kLargeFillTolerance * std::abs(f));
         } else if (double(float(f)) == f) {
           fillLo[k] = fillHi[k] = float(f);
         }
