@@ -9,7 +9,9 @@
 #   scripts/sanitize.sh              build and run the whole suite
 #   scripts/sanitize.sh -R REGEX     only the tests matching (ctest's -R)
 #
-# About 25 minutes of build and 15 of tests on this project's 2-core machine: too long for CI
+# On this project's 2-core machine (session 14): about 25 minutes of build, timed by the clock
+# while other work shared the machine, and 876 s of tests (1 090 s with a fuzzer beside them):
+# too long for CI
 # (scripts/test.sh runs the readers' tests under the sanitizers instead, test_data_asan).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/deps.sh"
