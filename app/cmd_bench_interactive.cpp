@@ -230,12 +230,10 @@ int runInteractiveBench(const BenchCommand& cmd) {
     printError("bench", "--suite interactive: cannot find this program (/proc/self/exe)");
     return kExitFailure;
   }
-  // The raw folder: the one given, or 12 steps of QCLOUD made now (1.2 GB at full size), removed
-  // after the run.
-  std::string raw = cmd.rawFolder;
   // Steps 1-12 of QCLOUD (1-4 with --quick) made by make-isabel into @p folder, as raw bricks or
   // deflated NetCDF; false (with the line said) where it could not.
-  const std::string steps = cmd.quick ? "1-4" : "1-12";
+  const std::size_t madeSteps = cmd.quick ? 4 : 12;
+  const std::string steps = fmt::format("1-{}", madeSteps);
   const auto makeSteps = [&](const fs::path& folder, const char* format, const std::string& what) {
     std::vector<std::string> args = {self.string(), "make-isabel", "--out", folder.string(),
                                      "--format", format, "--steps", steps, "--vars", "QCLOUD",
@@ -247,6 +245,9 @@ int runInteractiveBench(const BenchCommand& cmd) {
     printError("bench", fmt::format("--suite interactive: make-isabel could not write {}", what));
     return false;
   };
+  // The raw folder: the one given, or the steps above made now (1.2 GB at full size), removed
+  // after the run.
+  std::string raw = cmd.rawFolder;
   fs::path made;
   if (raw.empty()) {
     made = out / "interactive" / "raw";
@@ -255,7 +256,7 @@ int runInteractiveBench(const BenchCommand& cmd) {
       fs::remove_all(made, ec);
       return kExitFailure;
     }
-    rawSteps = cmd.quick ? 4 : 12;
+    rawSteps = madeSteps;
   }
   // The NetCDF file: the one given, or the same steps as the made raw folder, written deflated
   // (netCDF-4, as make-isabel --format nc writes them), removed after the run.
