@@ -335,7 +335,7 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
     // shorter.
     cap = min(cap, sqrt(8.0 * SAG * uStepVoxels * cell.z * f.pt.rho) / max(across, 1e-6));
     // At a validity edge (some of the cell's corners missing) a quarter of that: validity is
-    // trilinear, and a long step can pass a valid corner with both ends missing (addStep).
+    // trilinear, and a long step can pass a valid corner with both ends missing (addEdgeStep).
     if (f.value.y > 0.0 && f.value.y < 1.0) cap *= 0.25;
     int level = down ? f.layer : f.layer + 1;
     visible = true;
@@ -411,7 +411,7 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
 // it. The crossing is refined on the ray itself (points located as the march locates them) by
 // regula falsi with the Illinois rule, to 1e-4 of a voxel along the ray or as far as float
 // allows, so a surface does not move with the step. Both ends must be valid: missing data ends
-// a surface where its validity does (addStep splits validity edges in quarters).
+// a surface where its validity does (addEdgeStep splits validity edges in quarters).
 
 // classifyIndex() with the trilinear weights in float: a texture unit's linear filter holds
 // its weights to a few bits (8 on common GPUs), 1/256 of a cell, too coarse for a surface
@@ -813,18 +813,21 @@ Front crossWall(Ray ray, Front f, StepEnd w, inout vec4 acc) {
     return Front(w.t, w.pt, w.index, w.layer, !f.inside, back);
 }
 
-// A step inside the walls. Where its ends are not both plainly valid or plainly missing (an
-// end invalid but with valid corners, or the ends disagreeing) the data's validity edge runs
-// through it, and validity, trilinear in the cell, need not be linear along the step: a step
-// with both ends just missing can cross a corner of valid data. Such a step is split in
-// quarters, so that each finds its own crossing of ½ (missing beside valid, the hard case:
-// max 30 -> 11, RMSE 0.65 -> 0.28; halves gave 0.36).
-void addStep(Ray ray, Front f, StepEnd e, vec2 back, inout vec4 acc) {
-    bool plain = (f.value.y >= 0.5 && back.y >= 0.5) || (f.value.y == 0.0 && back.y == 0.0);
-    if (plain) {
-        SEGMENT(f.t, e.t, f.value, back, f.index, e.index, e.voxels);
-        return;
-    }
+// A step inside the walls whose ends are both plainly valid or both plainly missing (no
+// corner of the data's validity edge can lie between them).
+bool plainStep(vec2 front, vec2 back) {
+    return (front.y >= 0.5 && back.y >= 0.5) || (front.y == 0.0 && back.y == 0.0);
+}
+
+// A step inside the walls that is not plain (plainStep): an end invalid but with valid corners,
+// or the ends disagreeing. The data's validity edge runs through it, and validity, trilinear in
+// the cell, need not be linear along the step: a step with both ends just missing can cross a
+// corner of valid data. Such a step is split in quarters, so that each finds its own crossing
+// of ½ (missing beside valid, the hard case: max 30 -> 11, RMSE 0.65 -> 0.28; halves gave
+// 0.36). It is rare, and march() runs it outside its inner loop: there a SIMD rasteriser would
+// run the four quarters, unrolled, on every step of every ray (measured on llvmpipe, the
+// storm view's ray cast: 750 -> 340 ms; docs/BENCHMARKS.md, "Session 15").
+void addEdgeStep(Ray ray, Front f, StepEnd e, vec2 back, inout vec4 acc) {
     vec3 delta = indexDelta(f.index, e.index);
     vec2 prev = f.value;
     for (int q = 1; q <= 4; ++q) {
@@ -859,15 +862,27 @@ int march(vec3 d, float tEnter, float tExit, float share, inout vec4 acc) {
     f.t = a;
     bool relocate = true;
     bool wall = false;  // a step whose far end lies across a wall, left for the outer loop
+    bool edge = false;  // a step across the validity edge (addEdgeStep), left for it too
     StepEnd w;
+    vec2 wBack;         // the edge step's far value
     int steps = 0;
-    // The outer loop handles what is rare: the gap below the bottom, and walls. The inner loop
-    // holds the common step, jumps over invisible layers included.
-    for (int round = 0; round < 16; ++round) {
+    // The outer loop handles what is rare: the gap below the bottom, walls and validity edges.
+    // The inner loop holds the common step, jumps over invisible layers included. Walls and
+    // the gap take at most a few rounds; edges are bounded by the steps, which they count.
+    for (int round = 0; round < 16 && steps < MAX_STEPS;) {
         if (wall) {
             f = crossWall(ray, f, w, acc);
             ++samples;
             wall = false;
+        }
+        if (edge) {
+            addEdgeStep(ray, f, w, wBack, acc);
+            ++samples;
+            ++steps;
+            f = Front(w.t, w.pt, w.index, w.layer, w.inside, wBack);
+            edge = false;
+        } else {
+            ++round;
         }
         if (f.t >= g0 && f.t < g1) {
             f.t = g1;
@@ -888,7 +903,14 @@ int march(vec3 d, float tEnter, float tExit, float share, inout vec4 acc) {
                 break;
             }
             vec2 back = e.inside ? classifyIndex(e.index) : vec2(0.0);
-            if (e.inside) addStep(ray, f, e, back, acc);
+            // (An invisible step adds nothing: it needs no split.)
+            if (visible && e.inside && !plainStep(f.value, back)) {
+                edge = true;
+                w = e;
+                wBack = back;
+                break;
+            }
+            if (e.inside) SEGMENT(f.t, e.t, f.value, back, f.index, e.index, e.voxels);
             samples += visible && e.inside ? 1 : 0;
             f = Front(e.t, e.pt, e.index, e.layer, e.inside, back);
             if (f.t >= tEnd || opaque(acc)) break;
