@@ -242,9 +242,14 @@ namespace {
 
 // A small WRF-shaped file on MAP_PROJ @p proj whose XLAT/XLONG come from the textbook formulas
 // written out here (Snyder, "Map Projections – A Working Manual": polar stereographic eq. 21-33
-// and 21-35 inverted, on WRF's sphere; plain lat-lon), not from the reader's MapProjection.
+// and 21-35 inverted, on WRF's sphere; plain lat-lon; and for @p rotated lat-lon, the grid's
+// (λ', φ') turned by rotation matrices, Rz(λp)·Ry(90° − φp), so that the grid's pole lands on
+// (λp, φp) = (170°W, 40°N) and the North Pole on the grid's (180°, 40°): WRF's recipe for a
+// domain at 50°N 10°E), not from the reader's MapProjection. @p poleLat is the file's POLE_LAT
+// (40 for the rotated grid; another value makes the attributes disagree with XLAT/XLONG).
 // Two steps, the second @p move cells away (a moving nest); heights rise 1 km per level.
-std::string writeWrfLike(const fs::path& out, int proj, std::pair<int, int> move) {
+std::string writeWrfLike(const fs::path& out, int proj, std::pair<int, int> move,
+                         bool rotated = false, float poleLat = 40.0f) {
   constexpr std::size_t nx = 7, ny = 6, nz = 3, nt = 2;
   constexpr double R = 6370000.0, dx = 20000.0, truelat = 60.0, standLon = -100.0;
   const double pi = std::acos(-1.0), rad = pi / 180.0;
@@ -265,14 +270,15 @@ std::string writeWrfLike(const fs::path& out, int proj, std::pair<int, int> move
   REQUIRE(nc_def_var(id, "PH", NC_FLOAT, 4, d4s, &ph) == NC_NOERR);
   REQUIRE(nc_def_var(id, "PHB", NC_FLOAT, 4, d4s, &phb) == NC_NOERR);
   REQUIRE(nc_def_var(id, "T", NC_FLOAT, 4, d4, &temp) == NC_NOERR);
-  const float fdx = float(dx), ftl = float(truelat), fsl = float(standLon), pole = 90.0f, zero = 0.0f;
+  const float fdx = float(dx), ftl = float(truelat), fsl = float(standLon);
+  const float pole = rotated ? poleLat : 90.0f, poleLon = rotated ? 180.0f : 0.0f;
   REQUIRE(nc_put_att_int(id, NC_GLOBAL, "MAP_PROJ", NC_INT, 1, &proj) == NC_NOERR);
   for (const char* a : {"DX", "DY"}) REQUIRE(nc_put_att_float(id, NC_GLOBAL, a, NC_FLOAT, 1, &fdx) == NC_NOERR);
   REQUIRE(nc_put_att_float(id, NC_GLOBAL, "TRUELAT1", NC_FLOAT, 1, &ftl) == NC_NOERR);
   REQUIRE(nc_put_att_float(id, NC_GLOBAL, "TRUELAT2", NC_FLOAT, 1, &ftl) == NC_NOERR);
   REQUIRE(nc_put_att_float(id, NC_GLOBAL, "STAND_LON", NC_FLOAT, 1, &fsl) == NC_NOERR);
   REQUIRE(nc_put_att_float(id, NC_GLOBAL, "POLE_LAT", NC_FLOAT, 1, &pole) == NC_NOERR);
-  REQUIRE(nc_put_att_float(id, NC_GLOBAL, "POLE_LON", NC_FLOAT, 1, &zero) == NC_NOERR);
+  REQUIRE(nc_put_att_float(id, NC_GLOBAL, "POLE_LON", NC_FLOAT, 1, &poleLon) == NC_NOERR);
   REQUIRE(nc_enddef(id) == NC_NOERR);
   const char* stamps[2] = {"2020-01-01_00:00:00", "2020-01-01_06:00:00"};
   for (std::size_t step = 0; step < nt; ++step) {
@@ -289,6 +295,14 @@ std::string writeWrfLike(const fs::path& out, int proj, std::pair<int, int> move
           const double rho = std::hypot(x, y);
           lat = 90.0 - 2.0 * std::atan(rho / (R * (1.0 + std::sin(truelat * rad)))) / rad;
           lon = standLon + std::atan2(x, -y) / rad;
+        } else if (rotated) {  // the grid's (λ', φ') = (180° + x/R, y/R) about its pole
+          const double gl = pi + (x - 43.0 * dx) / R, gp = y / R + 150.0 * dx / R;
+          const double cx = std::cos(gp) * std::cos(gl), cy = std::cos(gp) * std::sin(gl), cz = std::sin(gp);
+          const double tilt = pi / 2.0 - 40.0 * rad, turn = -170.0 * rad;
+          const double ax = cx * std::cos(tilt) + cz * std::sin(tilt), az = -cx * std::sin(tilt) + cz * std::cos(tilt);
+          const double bx = ax * std::cos(turn) - cy * std::sin(turn), by = ax * std::sin(turn) + cy * std::cos(turn);
+          lat = std::atan2(az, std::hypot(bx, by)) / rad;
+          lon = std::atan2(by, bx) / rad;
         } else {  // plain lat-lon: x = R·Δλ, y = R·φ
           lat = y / R / rad;
           lon = standLon + x / R / rad;
@@ -341,6 +355,45 @@ TEST_CASE("WRF polar stereographic and lat-lon grids, moving, placed by their pr
     CHECK(double(z.values[z.values.size() - 1]) == Approx(2500.0).margin(1e-3));
     CHECK(d->readStep("T", 1).ok());
   }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("WRF rotated lat-lon: the pole from POLE_LAT and the nodes, across the grid's seam",
+          "[data][wrf]") {
+  const fs::path dir = fs::temp_directory_path() / ("atmo_wrfrot_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = writeWrfLike(dir / "rotated.nc", 6, {2, -3}, true);
+  auto d = openOk(path);
+  const WrfDataset& w = wrfOf(*d);
+  REQUIRE(w.projection().kind() == geo::MapProjection::Kind::RotatedLatLon);
+  REQUIRE(d->mapGrid().has_value());
+  // Every node of both steps within 1 m of XLAT/XLONG (float degrees: ~0.1 m; 5e-5 of a
+  // 20 km cell), the second step 2 cells east and 3 south on the first's lattice.
+  INFO("worst " << d->mapGrid()->worstMeters << " m; " << d->mapGrid()->projection);
+  CHECK(d->mapGrid()->worstMeters < 1.0);
+  CHECK(d->mapGrid()->placements == 2);
+  const auto a = w.nodeLonLat(2.0, -3.0, 0), b = w.nodeLonLat(0.0, 0.0, 1);
+  CHECK(std::abs(a.lon - b.lon) < 1e-12);
+  CHECK(std::abs(a.lat - b.lat) < 1e-12);
+  // The grid's pole where the file's formulas put it, to 1e-6 rad (6 m at the pole).
+  const glm::dvec3 pole = w.projection().gridPole();
+  CHECK(geo::degrees(std::atan2(pole.y, pole.x)) == Approx(-170.0).margin(1e-4));
+  CHECK(geo::degrees(std::asin(pole.z)) == Approx(40.0).margin(1e-4));
+  // Not a lon/lat lattice on the Earth: resampled onto one, with its error measured.
+  CHECK_FALSE(d->mapGrid()->exact);
+  CHECK(d->horizontalResampling().has_value());
+  CHECK(d->readStep("T", 1).ok());
+  // Attributes that disagree with XLAT/XLONG are refused, naming them: POLE_LAT 80 for a grid
+  // whose poles are 40° apart puts this domain at the grid's 40°S, where its cells are
+  // cos 40° = 0.77 as wide, 0.7 cell at its edge columns. (A small domain cannot tell a few
+  // degrees of POLE_LAT: 5° off moves its columns by 0.01 cell, and the nodes placed by the
+  // lattice stay where XLAT/XLONG put them.)
+  const std::string wrong = writeWrfLike(dir / "wrong.nc", 6, {0, 0}, true, 80.0f);
+  auto bad = openDataset(wrong);
+  REQUIRE_FALSE(bad.ok());
+  INFO(bad.error().message);
+  CHECK(bad.error().message.find("XLAT/XLONG lie up to") != std::string::npos);
+  CHECK(bad.error().message.find("grid pole at") != std::string::npos);
   fs::remove_all(dir);
 }
 

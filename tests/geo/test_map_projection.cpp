@@ -8,6 +8,12 @@ using namespace atmo::geo;
 
 namespace {
 
+// The unit vector at (lon, lat), degrees.
+glm::dvec3 poleAt(double lonDeg, double latDeg) {
+  const double lon = radians(lonDeg), lat = radians(latDeg);
+  return {std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)};
+}
+
 // The projections WRF grids use, with parameters like real domains' (both hemispheres).
 std::vector<MapProjection> projections() {
   return {MapProjection::lambert(radians(30), radians(60), radians(-98)).value(),
@@ -18,7 +24,11 @@ std::vector<MapProjection> projections() {
           MapProjection::polarStereographic(radians(-71), radians(0)).value(),
           MapProjection::mercator(radians(0), radians(-89)).value(),
           MapProjection::mercator(radians(22.5), radians(120)).value(),
-          MapProjection::latLon(radians(5))};
+          MapProjection::latLon(radians(5)),
+          // Rotated: the grid's pole at 40°N 170°W, the North Pole at grid longitude 180°
+          // (a European domain, WRF's recipe); and one in the south.
+          MapProjection::rotatedLatLon(poleAt(-170, 40), radians(180), radians(10), radians(180)).value(),
+          MapProjection::rotatedLatLon(poleAt(35, -60), radians(30), radians(-120), radians(0)).value()};
 }
 
 }  // namespace
@@ -30,7 +40,7 @@ TEST_CASE("every map projection's inverse undoes its forward", "[geo][projection
     double worst = 0.0;
     for (double dlon = -60; dlon <= 60; dlon += 7.5)
       for (double lat = -80; lat <= 80; lat += 5) {
-        const bool cylinder = p.separable();
+        const bool cylinder = p.separable() || p.kind() == MapProjection::Kind::RotatedLatLon;
         // Cones: only their own hemisphere, away from the opposite pole.
         if (!cylinder && p.scaleFactor(radians(lat)) > 50.0) continue;
         const MapProjection::LonLat q{p.standardLongitude() + radians(dlon), radians(lat)};
@@ -51,7 +61,9 @@ TEST_CASE("conformal projections scale equally along both axes, by scaleFactor",
   // so 1e-7 is far above rounding (R·h = 6 m over metres-scale coordinates of 1e7 m).
   const double h = 1e-6;
   for (const MapProjection& p : projections()) {
-    if (p.kind() == MapProjection::Kind::LatLon) continue;  // equidistant, not conformal
+    // Equidistant, not conformal.
+    if (p.kind() == MapProjection::Kind::LatLon || p.kind() == MapProjection::Kind::RotatedLatLon)
+      continue;
     for (double lat : {-60.0, -30.0, -10.0, 10.0, 30.0, 45.0, 60.0, 75.0}) {
       const double phi = radians(lat);
       if (p.scaleFactor(phi) > 10.0) continue;  // the opposite hemisphere of a cone
@@ -91,6 +103,8 @@ TEST_CASE("a projection is true to scale on its true latitudes", "[geo][projecti
 
 TEST_CASE("north is up and east is right at the standard longitude", "[geo][projection]") {
   for (const MapProjection& p : projections()) {
+    // A rotated grid's north is its own pole's (the test above places that).
+    if (p.kind() == MapProjection::Kind::RotatedLatLon) continue;
     // A latitude of the projection's own hemisphere (a cone's other side is far from scale 1).
     const double lat = p.scaleFactor(radians(40)) < 10 ? radians(40) : radians(-40);
     const double lon = p.standardLongitude();
@@ -112,4 +126,57 @@ TEST_CASE("projection parameters out of range are refused with the values", "[ge
   REQUIRE_FALSE(MapProjection::lambert(radians(90), radians(60), 0).ok());
   REQUIRE_FALSE(MapProjection::polarStereographic(0.0, 0).ok());
   REQUIRE_FALSE(MapProjection::mercator(radians(90), 0).ok());
+}
+
+TEST_CASE("a rotated lat-lon grid: its pole, its longitudes from POLE_LON, fitted back from nodes",
+          "[geo][projection]") {
+  // The grid's pole at 40°N 170°W with the North Pole at grid longitude 180°: as WRF's recipe
+  // for a domain centred at 50°N 10°E (POLE_LAT = 90 − 50, POLE_LON = 180). The grid's point
+  // (180°, 0°) is then that centre, worked out by hand: the pole's colatitude is 50°, and the
+  // point opposite the North Pole along the grid's meridian lies 90° from the grid's pole.
+  const auto p = MapProjection::rotatedLatLon(poleAt(-170, 40), radians(180), radians(10), radians(180)).value();
+  const auto centre = p.fromGrid({radians(180), 0.0});
+  CHECK(degrees(centre.lon) == Approx(10.0).margin(1e-9));
+  CHECK(degrees(centre.lat) == Approx(50.0).margin(1e-9));
+  const auto north = p.toGrid({0.0, radians(90)});
+  CHECK(std::abs(degrees(wrapAngle(north.lon - radians(180)))) < 1e-9);
+  CHECK(degrees(north.lat) == Approx(40.0).margin(1e-9));
+  // The map plane is continuous across the grid's ±180°: the domain straddles it.
+  const auto west = p.forward(p.fromGrid({radians(179.5), 0.0}));
+  const auto east = p.forward(p.fromGrid({radians(-179.5), 0.0}));
+  CHECK((east.x - west.x) / kWrfEarthRadiusMeters == Approx(radians(1.0)).epsilon(1e-9));
+
+  // Its nodes alone give the pole's longitude back: a 9 × 7 lattice of 0.2° cells across the
+  // seam, its positions rounded to float as XLAT/XLONG store them (~1e-6°). The columns'
+  // great circles meet at the pole at the domain's width apart (1.6°), so the pole is well
+  // placed across them (its longitude here, to 1e-6 rad) and poorly along them (its latitude,
+  // 1e-6° / 1.6° · 1/1.2° ≈ 4e-5 rad): the reader takes the latitude from POLE_LAT.
+  std::vector<float> lon, lat;
+  for (int j = 0; j < 7; ++j)
+    for (int i = 0; i < 9; ++i) {
+      const auto q = p.fromGrid({radians(180 + 0.2 * (i - 4)), radians(0.2 * (j - 3))});
+      lon.push_back(float(degrees(q.lon)));
+      lat.push_back(float(degrees(q.lat)));
+    }
+  const auto fitted = fitGridPole(lon, lat, 9, 7);
+  REQUIRE(fitted.ok());
+  const glm::dvec3 f = fitted.value();
+  INFO("fitted pole " << degrees(std::atan2(f.y, f.x)) << ", " << degrees(std::asin(f.z)));
+  CHECK(std::abs(wrapAngle(std::atan2(f.y, f.x) - radians(-170))) < 1e-6);
+  CHECK(std::abs(std::asin(f.z) - radians(40)) < 1e-4);
+  // On POLE_LAT's parallel the fit is sharp: the pole to 1e-6 rad.
+  const auto onParallel = fitGridPole(lon, lat, 9, 7, radians(40));
+  REQUIRE(onParallel.ok());
+  CHECK(glm::length(onParallel.value() - poleAt(-170, 40)) < 1e-6);
+  // Upside down (rows running south) the pole is the other one; too small a grid is refused.
+  std::vector<float> flippedLon, flippedLat;
+  for (int j = 6; j >= 0; --j)
+    for (int i = 0; i < 9; ++i) {
+      flippedLon.push_back(lon[std::size_t(i + 9 * j)]);
+      flippedLat.push_back(lat[std::size_t(i + 9 * j)]);
+    }
+  CHECK(glm::length(fitGridPole(flippedLon, flippedLat, 9, 7).value() + f) < 1e-12);
+  CHECK_FALSE(fitGridPole({1.0f}, {2.0f}, 1, 1).ok());
+  // A pole at a geographic pole is the plain grid, not a rotated one.
+  CHECK_FALSE(MapProjection::rotatedLatLon(glm::dvec3(0, 0, 1), 0.0, 0.0, 0.0).ok());
 }

@@ -264,11 +264,14 @@ class WrfImpl final : public WrfDataset {
       case 6: {
         const auto poleLat = numberAttribute(ncid_, NC_GLOBAL, "POLE_LAT");
         const auto poleLon = numberAttribute(ncid_, NC_GLOBAL, "POLE_LON");
-        if ((!poleLat.empty() && poleLat[0] != 90.0) || (!poleLon.empty() && poleLon[0] != 0.0))
-          return makeError(fmt::format(
-              "{}: a rotated lat-lon grid (MAP_PROJ 6 with POLE_LAT {}, POLE_LON {}) is not "
-              "supported yet; expected POLE_LAT 90 and POLE_LON 0",
-              source_, poleLat.empty() ? 90.0 : poleLat[0], poleLon.empty() ? 0.0 : poleLon[0]));
+        const double pl = poleLat.empty() ? 90.0 : poleLat[0], pn = poleLon.empty() ? 0.0 : poleLon[0];
+        if (!(std::abs(pl) <= 90.0 && std::abs(pn) <= 360.0))
+          return makeError(fmt::format("{}: POLE_LAT {}, POLE_LON {}; expected a latitude and "
+                                       "a longitude in degrees",
+                                       source_, pl, pn));
+        // A rotated grid: its pole is fitted to XLAT/XLONG (placeSteps), which POLE_LAT must
+        // then agree with; POLE_LON fixes where its longitudes start.
+        if (pl != 90.0 || pn != 0.0) rotatedPole_ = {pl, pn};
         p = geo::MapProjection::latLon(lon0);
         break;
       }
@@ -478,6 +481,26 @@ class WrfImpl final : public WrfDataset {
     return heights_;
   }
 
+  // A rotated lat-lon grid's projection. POLE_LAT is the angle between the North Pole and the
+  // grid's pole, and POLE_LON where the grid's longitudes start (WRF: the North Pole's place in
+  // the grid's coordinates). Where the grid's pole lies round the Earth's axis is taken from
+  // step 0's nodes (geo::fitGridPole on POLE_LAT's parallel); STAND_LON is not needed. The
+  // lattice is then checked against every node (placeSteps), as for every projection, so
+  // attributes that do not fit XLAT/XLONG are refused there.
+  Status fitRotatedPole(const std::vector<float>& lon, const std::vector<float>& lat) {
+    const double poleLon = geo::radians(rotatedPole_->second);
+    auto pole = geo::fitGridPole(lon, lat, nx_, ny_, geo::radians(rotatedPole_->first));
+    if (!pole) return makeError(fmt::format("{}: MAP_PROJ 6: {}", source_, pole.error().message));
+    const std::size_t mid = nx_ / 2 + nx_ * (ny_ / 2);
+    const geo::MapProjection::LonLat centre{geo::radians(double(lon[mid])), geo::radians(double(lat[mid]))};
+    auto unwrapped = geo::MapProjection::rotatedLatLon(*pole, poleLon, centre.lon, 0.0);
+    if (!unwrapped) return makeError(fmt::format("{}: MAP_PROJ 6: {}", source_, unwrapped.error().message));
+    auto p = geo::MapProjection::rotatedLatLon(*pole, poleLon, centre.lon, unwrapped->toGrid(centre).lon);
+    if (!p) return makeError(fmt::format("{}: MAP_PROJ 6: {}", source_, p.error().message));
+    projection_ = p.value();
+    return Ok{};
+  }
+
   // Each step's lattice fitted to its XLAT/XLONG (the mean of x − i·dx, y − j·dy), its offset
   // from step 0 in whole cells (a moving nest moves by whole cells), and every node checked.
   Status placeSteps(std::vector<std::string>& warnings) {
@@ -508,6 +531,13 @@ class WrfImpl final : public WrfDataset {
         return makeError(fmt::format("{}: reading '{}' failed: {}", source_, what, nc_strerror(s)));
       return out;
     };
+    if (rotatedPole_) {
+      auto lat = readXY(latId, 0, "XLAT");
+      if (!lat) return lat.error();
+      auto lon = readXY(lonId, 0, "XLONG");
+      if (!lon) return lon.error();
+      if (auto s = fitRotatedPole(*lon, *lat); !s) return s;
+    }
     double worstCells = 0.0, worstMeters = 0.0;
     std::size_t worstStep = 0, worstI = 0, worstJ = 0;
     std::vector<std::pair<double, double>> origins;
@@ -868,6 +898,9 @@ class WrfImpl final : public WrfDataset {
 
   int ncid_ = -1;
   std::size_t nt_ = 0;
+  // MAP_PROJ 6 about a rotated pole: POLE_LAT and POLE_LON, degrees (the North Pole's place in
+  // the grid's own coordinates).
+  std::optional<std::pair<double, double>> rotatedPole_;
   double dx_ = 0.0, dy_ = 0.0, x0_ = 0.0, y0_ = 0.0;
   std::size_t unionNx_ = 0, unionNy_ = 0;
   std::map<int, std::string> dims_;  // dimension id → name, of the dimensions read

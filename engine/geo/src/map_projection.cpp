@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <glm/geometric.hpp>
 
 #include "atmoglobe/geo/earth.hpp"
 
@@ -90,6 +91,107 @@ MapProjection MapProjection::latLon(double standLon, double radius) {
   return p;
 }
 
+Result<MapProjection> MapProjection::rotatedLatLon(const glm::dvec3& gridPole,
+                                                   double northPoleGridLon, double centreLon,
+                                                   double centreGridLon, double radius) {
+  const double norm = glm::length(gridPole);
+  if (!(std::abs(norm - 1.0) < 1e-9))
+    return makeError(fmt::format("rotated lat-lon: a grid pole of length {}; expected a unit vector", norm));
+  // The geographic North Pole's direction in the grid's equatorial plane, at grid longitude
+  // northPoleGridLon: u = cos λN·e1 + sin λN·e2, with e2 = pole × e1.
+  const glm::dvec3 pole = gridPole / norm, z(0.0, 0.0, 1.0);
+  const glm::dvec3 h = z - glm::dot(z, pole) * pole;
+  if (glm::length(h) < 1e-9)
+    return makeError("rotated lat-lon: the grid's pole is a geographic pole; expected a rotated "
+                     "one (that grid is the plain lat-lon one)");
+  const glm::dvec3 u = glm::normalize(h), v = glm::cross(pole, u);
+  const double c = std::cos(northPoleGridLon), s = std::sin(northPoleGridLon);
+  const glm::dvec3 e1 = c * u - s * v, e2 = s * u + c * v;
+  MapProjection p;
+  p.kind_ = Kind::RotatedLatLon;
+  p.standLon_ = centreLon;
+  p.radius_ = radius;
+  p.scale_ = radius;
+  p.toGrid_ = glm::transpose(glm::dmat3(e1, e2, pole));  // rows e1, e2, pole
+  p.centreGridLon_ = centreGridLon;
+  return p;
+}
+
+namespace {
+glm::dvec3 unitOf(MapProjection::LonLat q) {
+  return {std::cos(q.lat) * std::cos(q.lon), std::cos(q.lat) * std::sin(q.lon), std::sin(q.lat)};
+}
+// atan2 for the latitude too: asin near ±1 would lose half the digits near the grid's poles.
+MapProjection::LonLat lonLatOf(const glm::dvec3& v) {
+  return {std::atan2(v.y, v.x), std::atan2(v.z, std::hypot(v.x, v.y))};
+}
+}  // namespace
+
+MapProjection::LonLat MapProjection::toGrid(LonLat q) const {
+  if (kind_ != Kind::RotatedLatLon) return q;
+  return lonLatOf(toGrid_ * unitOf(q));
+}
+
+MapProjection::LonLat MapProjection::fromGrid(LonLat q) const {
+  if (kind_ != Kind::RotatedLatLon) return q;
+  return lonLatOf(glm::transpose(toGrid_) * unitOf(q));
+}
+
+Result<glm::dvec3> fitGridPole(const std::vector<float>& lonDeg, const std::vector<float>& latDeg,
+                               std::size_t nx, std::size_t ny) {
+  if (nx < 2 || ny < 2 || lonDeg.size() != nx * ny || latDeg.size() != nx * ny)
+    return makeError(fmt::format("a rotated lat-lon grid of {}x{} nodes; expected at least 2x2", nx, ny));
+  const auto node = [&](std::size_t i, std::size_t j) {
+    const std::size_t p = i + nx * j;
+    return unitOf({radians(double(lonDeg[p])), radians(double(latDeg[p]))});
+  };
+  // Each column is a meridian of the grid: its great circle's normal is perpendicular to the
+  // pole, so the pole is perpendicular to the first and the last column's normals.
+  const glm::dvec3 first = glm::cross(node(0, 0), node(0, ny - 1));
+  const glm::dvec3 last = glm::cross(node(nx - 1, 0), node(nx - 1, ny - 1));
+  glm::dvec3 pole = glm::cross(first, last);
+  const double sine = glm::length(pole) / (glm::length(first) * glm::length(last));
+  if (!(sine > 1e-9))
+    return makeError("a rotated lat-lon grid whose first and last columns lie on one great "
+                     "circle; expected columns that are meridians of one pole");
+  pole = glm::normalize(pole);
+  if (glm::dot(pole, node(0, ny - 1) - node(0, 0)) < 0.0) pole = -pole;  // latitude grows north
+  return pole;
+}
+
+Result<glm::dvec3> fitGridPole(const std::vector<float>& lonDeg, const std::vector<float>& latDeg,
+                               std::size_t nx, std::size_t ny, double poleLat) {
+  auto free = fitGridPole(lonDeg, latDeg, nx, ny);
+  if (!free) return free;
+  // Each column's great circle, by its unit normal; f(λ) = Σ (n_i · P(λ))² on the parallel.
+  std::vector<glm::dvec3> normals;
+  for (std::size_t i = 0; i < nx; ++i) {
+    const auto node = [&](std::size_t j) {
+      const std::size_t p = i + nx * j;
+      return unitOf({radians(double(lonDeg[p])), radians(double(latDeg[p]))});
+    };
+    const glm::dvec3 n = glm::cross(node(0), node(ny - 1));
+    if (glm::length(n) > 0.0) normals.push_back(glm::normalize(n));
+  }
+  const double c = std::cos(poleLat), s = std::sin(poleLat);
+  double lambda = std::atan2(free->y, free->x);
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    const glm::dvec3 p(c * std::cos(lambda), c * std::sin(lambda), s);
+    const glm::dvec3 d1(-c * std::sin(lambda), c * std::cos(lambda), 0.0);
+    const glm::dvec3 d2(-c * std::cos(lambda), -c * std::sin(lambda), 0.0);
+    double g = 0.0, h = 0.0;
+    for (const glm::dvec3& n : normals) {
+      g += glm::dot(n, p) * glm::dot(n, d1);
+      h += glm::dot(n, d1) * glm::dot(n, d1) + glm::dot(n, p) * glm::dot(n, d2);
+    }
+    if (!(h > 0.0)) break;  // no minimum here: keep the free fit's longitude
+    const double step = g / h;
+    lambda -= step;
+    if (std::abs(step) < 1e-15) break;
+  }
+  return glm::dvec3(c * std::cos(lambda), c * std::sin(lambda), s);
+}
+
 const char* MapProjection::name() const {
   switch (kind_) {
     case Kind::LambertConformal:
@@ -98,6 +200,8 @@ const char* MapProjection::name() const {
       return "polar stereographic";
     case Kind::Mercator:
       return "Mercator";
+    case Kind::RotatedLatLon:
+      return "rotated lat-lon";
     case Kind::LatLon:
       break;
   }
@@ -113,6 +217,13 @@ std::string MapProjection::describe() const {
     case Kind::PolarStereographic:
     case Kind::Mercator:
       return fmt::format("true latitude {}, {}", deg(truelat1_), lon);
+    case Kind::RotatedLatLon: {
+      const LonLat pole = lonLatOf(gridPole());
+      const LonLat north = toGrid({0.0, kPi / 2.0});
+      return fmt::format("grid pole at {:.4f}°, {:.4f}° (lon, lat); the North Pole at grid "
+                         "longitude {:.4f}°, latitude {:.4f}°",
+                         degrees(pole.lon), degrees(pole.lat), degrees(north.lon), degrees(north.lat));
+    }
     case Kind::LatLon:
       break;
   }
@@ -132,6 +243,10 @@ MapProjection::Point MapProjection::forward(LonLat q) const {
     }
     case Kind::Mercator:
       return {scale_ * d, scale_ * std::log(std::tan(kQuarter + q.lat / 2.0))};
+    case Kind::RotatedLatLon: {
+      const LonLat g = toGrid(q);
+      return {radius_ * (centreGridLon_ + wrapAngle(g.lon - centreGridLon_)), radius_ * g.lat};
+    }
     case Kind::LatLon:
       break;
   }
@@ -153,6 +268,10 @@ MapProjection::LonLat MapProjection::inverse(Point p) const {
     }
     case Kind::Mercator:
       return {standLon_ + p.x / scale_, 2.0 * std::atan(std::exp(p.y / scale_)) - kPi / 2.0};
+    case Kind::RotatedLatLon: {
+      const LonLat g = fromGrid({p.x / radius_, p.y / radius_});
+      return {standLon_ + wrapAngle(g.lon - standLon_), g.lat};
+    }
     case Kind::LatLon:
       break;
   }
@@ -169,6 +288,7 @@ double MapProjection::scaleFactor(double lat) const {
       return (1.0 + hemi_ * std::sin(truelat1_)) / (1.0 + hemi_ * std::sin(lat));
     case Kind::Mercator:
       return std::cos(truelat1_) / std::cos(lat);
+    case Kind::RotatedLatLon:
     case Kind::LatLon:
       break;
   }

@@ -1,15 +1,19 @@
 #pragma once
 /** @file
- * The conformal map projections regional models put their grids on (WRF's MAP_PROJ 1 Lambert
- * conformal, 2 polar stereographic, 3 Mercator, 6 plain lat-lon), on a sphere: forward (lon/lat
- * → metres on the map plane) and the closed-form inverse. A grid is a lattice on this plane,
+ * The map projections regional models put their grids on (WRF's MAP_PROJ 1 Lambert conformal,
+ * 2 polar stereographic, 3 Mercator, 6 lat-lon, plain or about a rotated pole), on a sphere:
+ * forward (lon/lat → metres on the map plane) and the closed-form inverse. A grid is a lattice on this plane,
  * x0 + i·dx, y0 + j·dy, so a grid node's longitude and latitude follow from its indices.
  *
  * Map-plane origin: the cone's apex (Lambert, polar stereographic: the pole of the projection's
- * hemisphere), or the equator at the standard longitude (Mercator, lat-lon). x grows east and
- * y north at the standard longitude. Angles are radians throughout.
+ * hemisphere), or the equator at the standard longitude (Mercator, lat-lon), or the grid's own
+ * equator and prime meridian (rotated lat-lon: x = R·λ', y = R·φ' in the grid's coordinates).
+ * x grows east and y north at the standard longitude. Angles are radians throughout.
  */
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
 #include <string>
+#include <vector>
 
 #include "atmoglobe/core/result.hpp"
 
@@ -20,7 +24,7 @@ inline constexpr double kWrfEarthRadiusMeters = 6370000.0;
 
 class MapProjection {
  public:
-  enum class Kind { LambertConformal, PolarStereographic, Mercator, LatLon };
+  enum class Kind { LambertConformal, PolarStereographic, Mercator, LatLon, RotatedLatLon };
 
   /** @brief Map-plane position, metres. */
   struct Point {
@@ -47,9 +51,22 @@ class MapProjection {
                                         double radius = kWrfEarthRadiusMeters);
   /** @brief Plain latitude-longitude (cylindrical equidistant): x = R·Δlon, y = R·lat. */
   static MapProjection latLon(double standLon, double radius = kWrfEarthRadiusMeters);
+  /**
+   * @brief Lat-lon about a rotated pole: the grid's coordinates (λ', φ') are longitude and
+   * latitude about @p gridPole (a unit vector in Earth-centred axes: z to the North Pole, x to
+   * longitude 0), with λ' counted so that the geographic North Pole lies at λ' =
+   * @p northPoleGridLon (WRF's POLE_LON). The map plane is x = R·λ', y = R·φ', λ' taken within
+   * π of @p centreGridLon; inverse() gives longitudes within π of @p centreLon (the domain's
+   * middle, so that neither side of the domain wraps). Errors: a pole that is not a unit
+   * vector, or at the geographic poles (that is the plain lat-lon grid).
+   */
+  static Result<MapProjection> rotatedLatLon(const glm::dvec3& gridPole, double northPoleGridLon,
+                                             double centreLon, double centreGridLon,
+                                             double radius = kWrfEarthRadiusMeters);
 
   Kind kind() const { return kind_; }
-  /** @brief "Lambert conformal", "polar stereographic", "Mercator" or "lat-lon". */
+  /** @brief "Lambert conformal", "polar stereographic", "Mercator", "lat-lon" or "rotated
+   * lat-lon". */
   const char* name() const;
   /** @brief The parameters in words, degrees, e.g. "true latitudes 30° and 60°, standard
    * longitude −98°". */
@@ -58,6 +75,12 @@ class MapProjection {
   double standardLongitude() const { return standLon_; }
   /** @brief The cone constant n (1 for polar stereographic; unused by the cylinders). */
   double cone() const { return cone_; }
+  /** @brief Rotated lat-lon: the grid's pole, Earth-centred unit vector (else +z). */
+  glm::dvec3 gridPole() const { return glm::transpose(toGrid_)[2]; }
+  /** @brief The map-plane coordinates' own longitude and latitude (λ', φ'), radians: the
+   * geographic ones, except for a rotated lat-lon grid. */
+  LonLat toGrid(LonLat geographic) const;
+  LonLat fromGrid(LonLat grid) const;
 
   /** @brief Map-plane position of (lon, lat); longitude taken the short way from standLon. */
   Point forward(LonLat p) const;
@@ -77,7 +100,32 @@ class MapProjection {
   double scale_ = 1.0;  // R·cos(truelat1) for Mercator; R·(1 + hemi·sin tl1) polar
   // Lambert: rm = lambertK_ · tan(chi/2)^cone with chi the colatitude from the hemisphere's pole.
   double lambertK_ = 0.0;
+  // Rotated lat-lon: Earth-centred axes → the grid's axes (rows: its x, y and pole), and the
+  // grid longitude the map plane is centred on.
+  glm::dmat3 toGrid_{1.0};
+  double centreGridLon_ = 0.0;
 };
+
+/**
+ * @brief The pole of a rotated lat-lon lattice from its nodes' geographic positions (@p lonDeg,
+ * @p latDeg, degrees, @p nx × @p ny, row-major from the south-west corner): the pole every
+ * column's great circle passes through (a column is one of the grid's meridians), oriented so
+ * that the grid's latitude grows with the row. The columns meet there at the domain's width
+ * apart, so the pole is sharp across them and blurred along them (by the nodes' error over
+ * the domain's width and height in radians: float degrees on a 1.6° × 1.2° domain, 4e-5 rad;
+ * tests/geo/test_map_projection.cpp). Errors: fewer than two rows or columns, or columns on
+ * one great circle.
+ */
+Result<glm::dvec3> fitGridPole(const std::vector<float>& lonDeg, const std::vector<float>& latDeg,
+                               std::size_t nx, std::size_t ny);
+/**
+ * @brief As fitGridPole, with the pole's latitude given (@p poleLat, radians: WRF's POLE_LAT,
+ * the angle between the two poles): the point of that parallel nearest, in least squares, to
+ * every column's great circle, found from the free fit by Newton's method. Sharp wherever the
+ * columns cross that parallel at an angle (the free fit's blur is along them).
+ */
+Result<glm::dvec3> fitGridPole(const std::vector<float>& lonDeg, const std::vector<float>& latDeg,
+                               std::size_t nx, std::size_t ny, double poleLat);
 
 /** @brief Angle wrapped into [−π, π). */
 double wrapAngle(double radians);
