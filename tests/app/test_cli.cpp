@@ -508,6 +508,62 @@ TEST_CASE("WRF files: info, render and probe on both real files", "[cli][wrf][re
   }
 }
 
+TEST_CASE("real files as scientists have them: info, render, probe and view on each class",
+          "[cli][window][real]") {
+  requireDisplay();
+  // The two shared WRF files, and a small file of each class that used to fail (made from
+  // tests/data/netcdf/*.cdl by ncgen): netCDF-4 string attributes, CAM's legacy hybrid
+  // levels, non-CF time units. Each is opened by info, drawn by render, sampled by probe at
+  // the middle of what info reports, and shown by the viewer, as a user would in turn.
+  struct File {
+    std::string path, var;
+  };
+  const std::string src = ATMO_SOURCE_DIR;
+  const auto fromCdl = [&](const std::string& name, const std::string& kind) {
+    const fs::path out = scratch() / (name + ".nc");
+    REQUIRE(std::system(("ncgen -k " + kind + " -o '" + out.string() + "' '" + src +
+                         "/tests/data/netcdf/" + name + ".cdl'").c_str()) == 0);
+    return out.string();
+  };
+  const File files[] = {{src + "/tests/data/wrf/katrina_mercator_d02.nc", "QVAPOR"},
+                        {src + "/tests/data/wrf/lambert_d01_cropped.nc", "tk"},
+                        {fromCdl("string_attributes", "nc4"), "t"},
+                        {fromCdl("hybrid_cam_legacy", "nc4"), "T"},
+                        {fromCdl("noncf_time", "classic"), "t"}};
+  for (const File& f : files) {
+    INFO(f.path);
+    const Run info = run("info '" + f.path + "' --json --log-level off");
+    INFO(info.err);
+    REQUIRE(info.code == 0);
+    const auto j = nlohmann::json::parse(info.out);
+    const auto& e = j.at("extent");
+    const double lon = 0.5 * (e.at("west_deg").get<double>() + e.at("east_deg").get<double>());
+    const double lat = 0.5 * (e.at("south_deg").get<double>() + e.at("north_deg").get<double>());
+    const auto& v = j.at("axes").at("vertical");
+    const double alt = 0.5 * (v.at("min_m").get<double>() + v.at("max_m").get<double>());
+    CHECK(v.at("min_m").get<double>() >= -1.0);  // never drawn underground
+    const fs::path png = scratch() / "class.png";
+    fs::remove(png);
+    const std::string camera = std::to_string(lon) + "," + std::to_string(lat) + ",3000,0,-70";
+    const Run r = run("render '" + f.path + "' --var " + f.var + " --vscale 20 --size 96x54 --camera " +
+                      camera + " --out '" + png.string() + "' --log-level off");
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(atmo::io::readImage(png).value().width == 96);
+    const Run p = run("probe '" + f.path + "' --var " + f.var + " --at " + std::to_string(lon) + "," +
+                      std::to_string(lat) + "," + std::to_string(alt) + " --log-level off");
+    INFO(p.err << p.out);
+    REQUIRE(p.code == 0);
+    const std::string value = p.out.substr(p.out.rfind(',') + 1);
+    CHECK(value.find("outside") == std::string::npos);
+    CHECK(std::isfinite(std::stod(value)));
+    const Run w = run("view '" + f.path + "' --var " + f.var + " --camera " + camera +
+                      " --size 160x90 --frames 3 --log-level off");
+    INFO(w.err);
+    CHECK(w.code == 0);
+  }
+}
+
 TEST_CASE("probe: values at points, missing below the terrain, outside off the data",
           "[cli][probe]") {
   const std::string base = "probe synthetic:isabel --grid 20x20x6 --time 24 --log-level warn ";
