@@ -83,3 +83,6 @@ set_tests_properties(slurm_record_array PROPERTIES LABELS "slurm;app" RUN_SERIAL
 add_test(NAME path_editor_xvfb
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/path_editor_xvfb.py $<TARGET_FILE:atmoglobe>)
 set_tests_properties(path_editor_xvfb PROPERTIES LABELS "cli;window" RUN_SERIAL TRUE TIMEOUT 900)
+
+# After every atmo_add_test: the discovered cases that must run alone (tests/serial_cases.cmake).
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/serial_cases.cmake)
