@@ -9,8 +9,8 @@
 #   scripts/sanitize.sh              build and run the whole suite
 #   scripts/sanitize.sh -R REGEX     only the tests matching (ctest's -R)
 #
-# On this project's 2-core machine (session 14): about 25 minutes of build, timed by the clock
-# while other work shared the machine, and 876 s of tests (1 090 s with a fuzzer beside them):
+# On this project's 2-core machine: 20.6 minutes of build and 997 s of tests with nothing else
+# running (session 15; session 14: about 25 minutes and 876 s while other work shared it):
 # too long for CI
 # (scripts/test.sh runs the readers' tests under the sanitizers instead, test_data_asan).
 set -euo pipefail

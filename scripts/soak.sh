@@ -28,6 +28,14 @@ fps=${SOAK_FPS:-40}
 budget=()
 [ -n "${SOAK_BUDGET:-}" ] && budget=(--memory-budget "$SOAK_BUDGET")
 export LSAN_OPTIONS="suppressions=$ATMO_ROOT/tests/sanitize/lsan.supp:print_suppressions=0"
+# The ASan build, run as scripts/sanitize.sh runs its tests: dlclose a no-op (the preload that
+# script builds beside it, so the GL driver's leaks keep their module's name), leaks checked
+# at exit, and a budget that leaves room for the shadow memory and the quarantine.
+if [ -f "$ATMO_BUILD/keep_modules.so" ]; then
+  export LD_PRELOAD=$ATMO_BUILD/keep_modules.so
+  export ASAN_OPTIONS="detect_leaks=1:verify_asan_link_order=0:quarantine_size_mb=64"
+  export ATMOGLOBE_MEMORY_BUDGET_BYTES=${ATMOGLOBE_MEMORY_BUDGET_BYTES:-8000000000}
+fi
 atmo_display
 stats=$(mktemp --suffix=.json)
 # Frames enough for the loops at the window's rate here (30 to 40 a second); the run ends
