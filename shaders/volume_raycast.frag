@@ -826,7 +826,7 @@ bool plainStep(vec2 front, vec2 back) {
 // of ½ (missing beside valid, the hard case: max 30 -> 11, RMSE 0.65 -> 0.28; halves gave
 // 0.36). It is rare, and march() runs it outside its inner loop: there a SIMD rasteriser would
 // run the four quarters, unrolled, on every step of every ray (measured on llvmpipe, the
-// storm view's ray cast: 750 -> 340 ms; docs/BENCHMARKS.md, "Session 15").
+// storm view's ray cast at 640x360: ~750 -> ~355 ms; docs/BENCHMARKS.md, "Session 15").
 void addEdgeStep(Ray ray, Front f, StepEnd e, vec2 back, inout vec4 acc) {
     vec3 delta = indexDelta(f.index, e.index);
     vec2 prev = f.value;

@@ -27,8 +27,8 @@ std::vector<MapProjection> projections() {
           MapProjection::latLon(radians(5)),
           // Rotated: the grid's pole at 40°N 170°W, the North Pole at grid longitude 180°
           // (a European domain, WRF's recipe); and one in the south.
-          MapProjection::rotatedLatLon(poleAt(-170, 40), radians(180), radians(10), radians(180)).value(),
-          MapProjection::rotatedLatLon(poleAt(35, -60), radians(30), radians(-120), radians(0)).value()};
+          MapProjection::rotatedLatLon(poleAt(-170, 40), radians(180), {radians(10), radians(50)}).value(),
+          MapProjection::rotatedLatLon(poleAt(35, -60), radians(30), {radians(-120), radians(-10)}).value()};
 }
 
 }  // namespace
@@ -134,7 +134,7 @@ TEST_CASE("a rotated lat-lon grid: its pole, its longitudes from POLE_LON, fitte
   // for a domain centred at 50°N 10°E (POLE_LAT = 90 − 50, POLE_LON = 180). The grid's point
   // (180°, 0°) is then that centre, worked out by hand: the pole's colatitude is 50°, and the
   // point opposite the North Pole along the grid's meridian lies 90° from the grid's pole.
-  const auto p = MapProjection::rotatedLatLon(poleAt(-170, 40), radians(180), radians(10), radians(180)).value();
+  const auto p = MapProjection::rotatedLatLon(poleAt(-170, 40), radians(180), {radians(10), radians(50)}).value();
   const auto centre = p.fromGrid({radians(180), 0.0});
   CHECK(degrees(centre.lon) == Approx(10.0).margin(1e-9));
   CHECK(degrees(centre.lat) == Approx(50.0).margin(1e-9));
@@ -178,5 +178,5 @@ TEST_CASE("a rotated lat-lon grid: its pole, its longitudes from POLE_LON, fitte
   CHECK(glm::length(fitGridPole(flippedLon, flippedLat, 9, 7).value() + f) < 1e-12);
   CHECK_FALSE(fitGridPole({1.0f}, {2.0f}, 1, 1).ok());
   // A pole at a geographic pole is the plain grid, not a rotated one.
-  CHECK_FALSE(MapProjection::rotatedLatLon(glm::dvec3(0, 0, 1), 0.0, 0.0, 0.0).ok());
+  CHECK_FALSE(MapProjection::rotatedLatLon(glm::dvec3(0, 0, 1), 0.0, {0.0, 0.0}).ok());
 }

@@ -269,8 +269,7 @@ class WrfImpl final : public WrfDataset {
           return makeError(fmt::format("{}: POLE_LAT {}, POLE_LON {}; expected a latitude and "
                                        "a longitude in degrees",
                                        source_, pl, pn));
-        // A rotated grid: its pole is fitted to XLAT/XLONG (placeSteps), which POLE_LAT must
-        // then agree with; POLE_LON fixes where its longitudes start.
+        // A rotated grid: its projection is made once XLAT/XLONG are read (fitRotatedPole).
         if (pl != 90.0 || pn != 0.0) rotatedPole_ = {pl, pn};
         p = geo::MapProjection::latLon(lon0);
         break;
@@ -493,9 +492,7 @@ class WrfImpl final : public WrfDataset {
     if (!pole) return makeError(fmt::format("{}: MAP_PROJ 6: {}", source_, pole.error().message));
     const std::size_t mid = nx_ / 2 + nx_ * (ny_ / 2);
     const geo::MapProjection::LonLat centre{geo::radians(double(lon[mid])), geo::radians(double(lat[mid]))};
-    auto unwrapped = geo::MapProjection::rotatedLatLon(*pole, poleLon, centre.lon, 0.0);
-    if (!unwrapped) return makeError(fmt::format("{}: MAP_PROJ 6: {}", source_, unwrapped.error().message));
-    auto p = geo::MapProjection::rotatedLatLon(*pole, poleLon, centre.lon, unwrapped->toGrid(centre).lon);
+    auto p = geo::MapProjection::rotatedLatLon(*pole, poleLon, centre);
     if (!p) return makeError(fmt::format("{}: MAP_PROJ 6: {}", source_, p.error().message));
     projection_ = p.value();
     return Ok{};

@@ -91,9 +91,25 @@ MapProjection MapProjection::latLon(double standLon, double radius) {
   return p;
 }
 
+namespace {
+glm::dvec3 unitOf(MapProjection::LonLat q) {
+  return {std::cos(q.lat) * std::cos(q.lon), std::cos(q.lat) * std::sin(q.lon), std::sin(q.lat)};
+}
+// atan2 for the latitude too: asin near ±1 would lose half the digits near the grid's poles.
+MapProjection::LonLat lonLatOf(const glm::dvec3& v) {
+  return {std::atan2(v.y, v.x), std::atan2(v.z, std::hypot(v.x, v.y))};
+}
+// Node (i, j) of a lattice given in float degrees, row-major: its unit vector.
+glm::dvec3 nodeOf(const std::vector<float>& lonDeg, const std::vector<float>& latDeg,
+                  std::size_t nx, std::size_t i, std::size_t j) {
+  const std::size_t p = i + nx * j;
+  return unitOf({radians(double(lonDeg[p])), radians(double(latDeg[p]))});
+}
+}  // namespace
+
 Result<MapProjection> MapProjection::rotatedLatLon(const glm::dvec3& gridPole,
-                                                   double northPoleGridLon, double centreLon,
-                                                   double centreGridLon, double radius) {
+                                                   double northPoleGridLon, LonLat centre,
+                                                   double radius) {
   const double norm = glm::length(gridPole);
   if (!(std::abs(norm - 1.0) < 1e-9))
     return makeError(fmt::format("rotated lat-lon: a grid pole of length {}; expected a unit vector", norm));
@@ -109,23 +125,13 @@ Result<MapProjection> MapProjection::rotatedLatLon(const glm::dvec3& gridPole,
   const glm::dvec3 e1 = c * u - s * v, e2 = s * u + c * v;
   MapProjection p;
   p.kind_ = Kind::RotatedLatLon;
-  p.standLon_ = centreLon;
+  p.standLon_ = centre.lon;
   p.radius_ = radius;
   p.scale_ = radius;
   p.toGrid_ = glm::transpose(glm::dmat3(e1, e2, pole));  // rows e1, e2, pole
-  p.centreGridLon_ = centreGridLon;
+  p.centreGridLon_ = p.toGrid(centre).lon;
   return p;
 }
-
-namespace {
-glm::dvec3 unitOf(MapProjection::LonLat q) {
-  return {std::cos(q.lat) * std::cos(q.lon), std::cos(q.lat) * std::sin(q.lon), std::sin(q.lat)};
-}
-// atan2 for the latitude too: asin near ±1 would lose half the digits near the grid's poles.
-MapProjection::LonLat lonLatOf(const glm::dvec3& v) {
-  return {std::atan2(v.y, v.x), std::atan2(v.z, std::hypot(v.x, v.y))};
-}
-}  // namespace
 
 MapProjection::LonLat MapProjection::toGrid(LonLat q) const {
   if (kind_ != Kind::RotatedLatLon) return q;
@@ -141,10 +147,7 @@ Result<glm::dvec3> fitGridPole(const std::vector<float>& lonDeg, const std::vect
                                std::size_t nx, std::size_t ny) {
   if (nx < 2 || ny < 2 || lonDeg.size() != nx * ny || latDeg.size() != nx * ny)
     return makeError(fmt::format("a rotated lat-lon grid of {}x{} nodes; expected at least 2x2", nx, ny));
-  const auto node = [&](std::size_t i, std::size_t j) {
-    const std::size_t p = i + nx * j;
-    return unitOf({radians(double(lonDeg[p])), radians(double(latDeg[p]))});
-  };
+  const auto node = [&](std::size_t i, std::size_t j) { return nodeOf(lonDeg, latDeg, nx, i, j); };
   // Each column is a meridian of the grid: its great circle's normal is perpendicular to the
   // pole, so the pole is perpendicular to the first and the last column's normals.
   const glm::dvec3 first = glm::cross(node(0, 0), node(0, ny - 1));
@@ -166,11 +169,7 @@ Result<glm::dvec3> fitGridPole(const std::vector<float>& lonDeg, const std::vect
   // Each column's great circle, by its unit normal; f(λ) = Σ (n_i · P(λ))² on the parallel.
   std::vector<glm::dvec3> normals;
   for (std::size_t i = 0; i < nx; ++i) {
-    const auto node = [&](std::size_t j) {
-      const std::size_t p = i + nx * j;
-      return unitOf({radians(double(lonDeg[p])), radians(double(latDeg[p]))});
-    };
-    const glm::dvec3 n = glm::cross(node(0), node(ny - 1));
+    const glm::dvec3 n = glm::cross(nodeOf(lonDeg, latDeg, nx, i, 0), nodeOf(lonDeg, latDeg, nx, i, ny - 1));
     if (glm::length(n) > 0.0) normals.push_back(glm::normalize(n));
   }
   const double c = std::cos(poleLat), s = std::sin(poleLat);

@@ -55,14 +55,14 @@ class MapProjection {
    * @brief Lat-lon about a rotated pole: the grid's coordinates (λ', φ') are longitude and
    * latitude about @p gridPole (a unit vector in Earth-centred axes: z to the North Pole, x to
    * longitude 0), with λ' counted so that the geographic North Pole lies at λ' =
-   * @p northPoleGridLon (WRF's POLE_LON). The map plane is x = R·λ', y = R·φ', λ' taken within
-   * π of @p centreGridLon; inverse() gives longitudes within π of @p centreLon (the domain's
-   * middle, so that neither side of the domain wraps). Errors: a pole that is not a unit
-   * vector, or at the geographic poles (that is the plain lat-lon grid).
+   * @p northPoleGridLon (WRF's POLE_LON). The map plane is x = R·λ', y = R·φ', centred on
+   * @p centre (the domain's middle, geographic): forward() takes λ' within π of the centre's
+   * and inverse() gives longitudes within π of its longitude, so that neither side of the
+   * domain wraps. Errors: a pole that is not a unit vector, or at the geographic poles (that
+   * is the plain lat-lon grid).
    */
   static Result<MapProjection> rotatedLatLon(const glm::dvec3& gridPole, double northPoleGridLon,
-                                             double centreLon, double centreGridLon,
-                                             double radius = kWrfEarthRadiusMeters);
+                                             LonLat centre, double radius = kWrfEarthRadiusMeters);
 
   Kind kind() const { return kind_; }
   /** @brief "Lambert conformal", "polar stereographic", "Mercator", "lat-lon" or "rotated
