@@ -385,9 +385,9 @@ TEST_CASE("WRF rotated lat-lon: the pole from POLE_LAT and the nodes, across the
   CHECK(d->readStep("T", 1).ok());
   // Attributes that disagree with XLAT/XLONG are refused, naming them: POLE_LAT 80 for a grid
   // whose poles are 40° apart puts this domain at the grid's 40°S, where its cells are
-  // cos 40° = 0.77 as wide, 0.7 cell at its edge columns. (A small domain cannot tell a few
-  // degrees of POLE_LAT: 5° off moves its columns by 0.01 cell, and the nodes placed by the
-  // lattice stay where XLAT/XLONG put them.)
+  // cos 40° = 0.77 as wide: its nodes land up to 0.97 cell off (measured), past the quarter
+  // cell at which any projection is refused. (A few degrees of POLE_LAT stay under it on a
+  // domain this small: docs/DATA.md, "Rotated lat-lon".)
   const std::string wrong = writeWrfLike(dir / "wrong.nc", 6, {0, 0}, true, 80.0f);
   auto bad = openDataset(wrong);
   REQUIRE_FALSE(bad.ok());
