@@ -76,6 +76,27 @@ void prepare() {
             "lat_deg": 30, "range_km": 3000}})";
   // Found by fuzzing (tests/fuzz): a number no double holds escaped as nlohmann's exception.
   std::ofstream(d / "huge.geojson") << R"({"type": "Point", "coordinates": [5.5e5555, 1]})";
+  // Found by fuzzing (tests/fuzz, fuzz_netcdf_classic): a classic header with two dimensions of
+  // one name. Written here with a placeholder name, which is then overwritten in the header
+  // ("lax" → "lat", the same length). NetCDF-C opens it; a variable of that name over the first
+  // dimension read as the second's coordinates overran a buffer of the second's length.
+  {
+    std::ofstream(d / "dup.cdl") << R"(netcdf dup {
+dimensions: lev = 2 ; lon = 2 ; lat = 3 ; lax = 2 ;
+variables: double lev(lev) ; lev:units = "hPa" ; lev:positive = "down" ;
+  double lon(lon) ; lon:units = "degrees_east" ;
+  double lat(lat) ; lat:units = "degrees_north" ; float t(lev, lax, lon) ;
+data: lev = 1000, 500 ; lon = 0, 1 ; lat = 0, 1, 2 ; t = 1, 2, 3, 4, 5, 6, 7, 8 ; })";
+    REQUIRE(std::system(("ncgen -k classic -o '" + (d / "dup.nc").string() + "' '" +
+                         (d / "dup.cdl").string() + "'").c_str()) == 0);
+    std::fstream f(d / "dup.nc", std::ios::in | std::ios::out | std::ios::binary);
+    std::string bytes(std::size_t(fs::file_size(d / "dup.nc")), '\0');
+    f.read(bytes.data(), std::streamsize(bytes.size()));
+    const auto at = bytes.find("lax");
+    REQUIRE(at != std::string::npos);
+    f.seekp(std::streamoff(at));
+    f.write("lat", 3);
+  }
   const std::string wrf = std::string(ATMO_SOURCE_DIR) + "/tests/data/netcdf/wrf_bad_stagger.cdl";
   REQUIRE(std::system(("ncgen -k nc4 -o '" + (d / "wrf_bad_stagger.nc").string() + "' '" + wrf +
                        "'").c_str()) == 0);
@@ -193,6 +214,8 @@ const std::vector<Case>& catalogue() {
       // Bad data and missing files (exit 1, the file named).
       {"no such file", "info {S}/nosuch.nc", 1, "nosuch.nc", {}, {}},
       {"not a NetCDF file", "info {S}/random.nc", 1, "random.nc", {}, {}},
+      {"a classic header with two dimensions of one name", "info {S}/dup.nc --log-level error",
+       1, "corrupt NetCDF header: two dimensions are named 'lat'", {}, {"{S}/dup.nc"}},
       {"an Isabel folder whose file is a symlink loop", "info {S}/loop", 1, "no Isabel files", {},
        {}},
       {"an Isabel folder whose grid's step exceeds the memory", "info {S}/huge", 1,

@@ -10,6 +10,7 @@
 #include <ctime>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <optional>
 #include <regex>
 #include <sstream>
@@ -321,6 +322,26 @@ class NetcdfDataset final : public Dataset {
     std::vector<int> dimIds(std::size_t(std::max(ndims, 0)));
     if (auto s = nc(nc_inq_dimids(group, &ndims, dimIds.data(), 1), "nc_inq_dimids"); !s)
       return s.error();
+    // NetCDF-C reads a classic header whose dimensions share a name; which one a variable of
+    // that name describes cannot be told. (A netCDF-4 group may reuse a parent's name: only a
+    // group's own dimensions must differ.)
+    {
+      int own = 0;
+      if (auto s = nc(nc_inq_dimids(group, &own, nullptr, 0), "nc_inq_dimids"); !s)
+        return s.error();
+      std::vector<int> ownIds(std::size_t(std::max(own, 0)));
+      if (auto s = nc(nc_inq_dimids(group, &own, ownIds.data(), 0), "nc_inq_dimids"); !s)
+        return s.error();
+      std::set<std::string> names;
+      for (int dim : ownIds) {
+        char name[NC_MAX_NAME + 1] = {0};
+        if (auto s = nc(nc_inq_dimname(group, dim, name), "nc_inq_dimname"); !s) return s.error();
+        if (!names.insert(name).second)
+          return makeError(fmt::format(
+              "{}: corrupt NetCDF header: two dimensions are named '{}' (names must be unique)",
+              source_, name));
+      }
+    }
     std::map<int, AxisInfo> axes;
     for (int dim : dimIds) {
       char dimName[NC_MAX_NAME + 1] = {0};
@@ -333,7 +354,14 @@ class NetcdfDataset final : public Dataset {
       if (findVariable(group, dimName, g, var)) {
         int vdims = 0;
         if (auto s = nc(nc_inq_varndims(g, var, &vdims), "nc_inq_varndims"); !s) return s.error();
-        if (vdims == 1) {
+        // A coordinate variable is the 1D variable over its own dimension. Another variable of
+        // the dimension's name (a header may hold two dimensions of one name) is not one: its
+        // values are not this dimension's, nor of its length (read into a buffer of this
+        // length, they would overrun it; found by tests/fuzz/fuzz_netcdf.cpp).
+        int vdim = -1;
+        if (vdims == 1)
+          if (auto s = nc(nc_inq_vardimid(g, var, &vdim), "nc_inq_vardimid"); !s) return s.error();
+        if (vdims == 1 && vdim == dim) {
           a.values.resize(len);
           if (auto s = nc(nc_get_var_double(g, var, a.values.data()), "reading an axis"); !s)
             return makeError(fmt::format("{} ('{}')", s.error().message, dimName));
