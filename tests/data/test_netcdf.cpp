@@ -293,6 +293,38 @@ TEST_CASE("make-isabel's NetCDF reads back exactly", "[data][netcdf]") {
                                               ".nc.tmp") == std::string::npos);
 }
 
+TEST_CASE("hybrid levels that do not rise in a column are refused, naming the column",
+          "[data][netcdf]") {
+  // Found by fuzzing (tests/fuzz, fuzz_netcdf_classic): a B coefficient of −1.2e43 put a level's
+  // pressure below zero, its altitude NaN, and the column interpolation then read past its
+  // column. hybrid_cam_legacy.cdl with that coefficient at level 2 (and, second, levels out of
+  // order: B at level 3 below level 2's, so that going up from the ground (the file runs top
+  // down) level 3 is at 33 500 Pa and level 2, next, at 72 250 Pa: the column falls there).
+  std::ifstream in(kCdl / "hybrid_cam_legacy.cdl");
+  std::stringstream whole;
+  whole << in.rdbuf();
+  const std::string cdl = whole.str();
+  const std::string good = "hybm = 0.05, 0.25, 0.55, 0.85, 1.0 ;";
+  REQUIRE(cdl.find(good) != std::string::npos);
+  const fs::path dir = fs::temp_directory_path() / ("atmo_nc_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  int n = 0;
+  for (const auto& [bad, level] : {std::pair<std::string, std::string>{"hybm = 0.05, 0.25, -1.2e43, 0.85, 1.0 ;", "level 2"},
+                                   {"hybm = 0.05, 0.25, 0.55, 0.3, 1.0 ;", "level 2 is at 72250 Pa"}}) {
+    std::string text = cdl;
+    text.replace(text.find(good), good.size(), bad);
+    const fs::path cdlPath = dir / ("hybrid_bad" + std::to_string(n) + ".cdl");
+    const fs::path nc = dir / ("hybrid_bad" + std::to_string(n++) + ".nc");
+    std::ofstream(cdlPath) << text;
+    REQUIRE(std::system(("ncgen -k classic -o '" + nc.string() + "' '" + cdlPath.string() + "'").c_str()) == 0);
+    auto d = openDataset(nc.string());
+    REQUIRE_FALSE(d.ok());
+    INFO(d.error().message);
+    CHECK(d.error().message.find("hybrid levels give no rising column at lon index 0, lat index 0, step 0: " + level) !=
+          std::string::npos);
+  }
+}
+
 TEST_CASE("hybrid sigma-pressure levels are resampled per column, and the cost is reported",
           "[data][netcdf]") {
   const auto d = open(generate("hybrid", "nc4"));

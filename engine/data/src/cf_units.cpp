@@ -83,8 +83,10 @@ void interpolateColumn(const std::vector<double>& zFrom, const std::vector<doubl
   const std::size_t n = zFrom.size();
   const double line = ends == ColumnEnds::ExtendLine ? 1.0 : 0.0;
   out.assign(zTo.size(), std::numeric_limits<double>::quiet_NaN());
+  if (n < 2 || vFrom.size() < n) return;  // no column to interpolate in: nothing (NaN)
   for (std::size_t m = 0; m < zTo.size(); ++m) {
     const double z = zTo[m];
+    if (std::isnan(z)) continue;
     if (z <= zFrom[0]) {
       const double cell = zFrom[1] - zFrom[0];
       if (zFrom[0] - z <= 0.5 * cell)
@@ -99,6 +101,8 @@ void interpolateColumn(const std::vector<double>& zFrom, const std::vector<doubl
     }
     const std::size_t k =
         std::size_t(std::upper_bound(zFrom.begin(), zFrom.end(), z) - zFrom.begin());
+    // Only a column that does not ascend (the callers refuse those) puts k at an end.
+    if (k == 0 || k >= n) continue;
     const double t = (z - zFrom[k - 1]) / (zFrom[k] - zFrom[k - 1]);
     out[m] = vFrom[k - 1] + t * (vFrom[k] - vFrom[k - 1]);  // NaN at either end stays NaN
   }

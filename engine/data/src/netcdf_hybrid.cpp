@@ -152,15 +152,23 @@ Result<std::vector<double>> HybridLevels::surfacePressure(std::size_t step) cons
   return out;
 }
 
-void HybridLevels::resample(Field& f, const std::vector<double>& ps,
-                            const std::vector<double>& fixed, bool flipZ, bool back) const {
+Status HybridLevels::resample(Field& f, const std::vector<double>& ps,
+                              const std::vector<double>& fixed, bool flipZ, bool back,
+                              std::size_t step) const {
   const std::size_t nx = f.nx, ny = f.ny, nz = f.nz;
   std::vector<double> native(nz), values(nz), out;
   for (std::size_t j = 0; j < ny; ++j) {
     for (std::size_t i = 0; i < nx; ++i) {
       for (std::size_t k = 0; k < nz; ++k) {
         const std::size_t kn = flipZ ? nz - 1 - k : k;
-        native[k] = pressureToAltitude(a_[kn] + b_[kn] * ps[i + nx * j]);
+        const double p = a_[kn] + b_[kn] * ps[i + nx * j];
+        native[k] = pressureToAltitude(p);
+        // Interpolation needs the column's heights to rise, level by level.
+        if (!(p > 0.0) || !std::isfinite(native[k]) || (k > 0 && !(native[k] > native[k - 1])))
+          return makeError(fmt::format(
+              "{}: hybrid levels give no rising column at lon index {}, lat index {}, step {}: "
+              "level {} is at {:.6g} Pa (expected positive pressures, falling upward)",
+              source_, i, j, step, kn, p));
         values[k] = double(f.values[i + nx * (j + ny * k)]);
       }
       if (back)
@@ -170,6 +178,7 @@ void HybridLevels::resample(Field& f, const std::vector<double>& ps,
       for (std::size_t k = 0; k < nz; ++k) f.values[i + nx * (j + ny * k)] = float(out[k]);
     }
   }
+  return Ok{};
 }
 
 }  // namespace atmo::data

@@ -26,10 +26,12 @@ class HybridLevels {
   Result<std::vector<double>> surfacePressure(std::size_t step) const;
   /**
    * Each column of @p f (served order, @p ps likewise) from its own levels onto the ascending
-   * @p fixed altitudes, or back from them; @p flipZ: the file's levels run downward.
+   * @p fixed altitudes, or back from them; @p flipZ: the file's levels run downward. An error
+   * where a column's levels do not rise (a pressure that is not positive, or levels out of
+   * order: the file's coefficients or surface pressure are wrong), naming @p step.
    */
-  void resample(Field& f, const std::vector<double>& ps, const std::vector<double>& fixed,
-                bool flipZ, bool back) const;
+  Status resample(Field& f, const std::vector<double>& ps, const std::vector<double>& fixed,
+                  bool flipZ, bool back, std::size_t step) const;
 
  private:
   std::string source_;

@@ -190,7 +190,8 @@ class NetcdfDataset final : public Dataset {
     if (hybrid_ && !hybridOff_) {
       auto ps = readSurfacePressure(step);
       if (!ps) return ps.error();
-      hybrid_->resample(f, ps.value(), vertical_.values, flip_[2], false);
+      if (auto r = hybrid_->resample(f, ps.value(), vertical_.values, flip_[2], false, step); !r)
+        return r.error();
     }
     return f;
   }
@@ -738,7 +739,8 @@ class NetcdfDataset final : public Dataset {
     hybridOff_ = false;
     if (!original) return original.error();
     Field back = resampled.value();
-    hybrid_->resample(back, ps.value(), vertical_.values, flip_[2], true);
+    if (auto s = hybrid_->resample(back, ps.value(), vertical_.values, flip_[2], true, 0); !s)
+      return s.error();
     double sum = 0.0, worst = 0.0, lo = 1e300, hi = -1e300;
     std::size_t n = 0;
     for (std::size_t i = 0; i < back.values.size(); ++i) {
