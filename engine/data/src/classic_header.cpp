@@ -1,5 +1,6 @@
 #include "classic_header.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <vector>
 
@@ -97,9 +98,12 @@ bool isClassicNetcdf(const std::string& path) {
 }
 
 std::optional<std::uint64_t> classicRequiredSize(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  // Headers are small; 16 MiB covers files with very many attributes.
-  std::vector<unsigned char> bytes(16u << 20);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  // Headers are small; 16 MiB covers files with very many attributes. No more than the file
+  // holds is allocated (a small file's open does not clear 16 MiB).
+  const std::streamoff size = in ? std::streamoff(in.tellg()) : 0;
+  in.seekg(0);
+  std::vector<unsigned char> bytes(std::size_t(std::clamp<std::streamoff>(size, 0, 16 << 20)));
   in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
   bytes.resize(std::size_t(in.gcount()));
   return classicRequiredSize(std::move(bytes));

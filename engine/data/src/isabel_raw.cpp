@@ -55,7 +55,11 @@ Status readBrick(const fs::path& path, const GridSize& grid, unsigned char* out)
   if (path.extension() == ".gz") {
     gzFile gz = gzopen(path.c_str(), "rb");
     if (gz == nullptr) return makeError(fmt::format("{}: cannot open", path.string()));
-    gzbuffer(gz, 1u << 20);
+    // A 1 MiB buffer (zlib allocates three times that) for bricks of tens of MB; no more than
+    // the compressed file for small ones.
+    std::error_code sizeError;
+    const std::uintmax_t packed = std::filesystem::file_size(path, sizeError);
+    gzbuffer(gz, unsigned(std::clamp<std::uintmax_t>(sizeError ? 1u << 20 : packed, 8192, 1u << 20)));
     unsigned char extra = 0;
     while (got <= expected) {
       unsigned char* to = got < expected ? out + got : &extra;

@@ -9,14 +9,15 @@
 #include <signal.h>
 #include <sys/wait.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
-#include <thread>
 
 namespace atmo::data {
 
@@ -147,9 +148,18 @@ double probeTimeoutSeconds() {
 }
 
 Status probeNetcdf4(const std::string& path, double timeoutSeconds) {
+  // The child holds the write end of this pipe until it ends, however it ends; the parent
+  // waits for the read end to close, so it learns of the end at once rather than by polling.
+  int alive[2] = {-1, -1};
+  if (::pipe2(alive, O_CLOEXEC) != 0) return Ok{};  // no descriptors to spare: open it in the process
   const pid_t pid = ::fork();
-  if (pid < 0) return Ok{};  // no child to spare: open it in the process, as before
+  if (pid < 0) {  // no child to spare: open it in the process, as before
+    ::close(alive[0]);
+    ::close(alive[1]);
+    return Ok{};
+  }
   if (pid == 0) {
+    ::close(alive[0]);
     // A crash in here must end this child plainly, whatever handlers the parent installed (a
     // sanitizer's, a fuzzer's): the parent reads it from the exit status.
     for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(sig, SIG_DFL);
@@ -167,20 +177,35 @@ Status probeNetcdf4(const std::string& path, double timeoutSeconds) {
     }
     ::_exit(0);  // no atexit handlers, no flush of the parent's buffers
   }
-  int status = 0;
-  const auto start = std::chrono::steady_clock::now();
-  while (::waitpid(pid, &status, WNOHANG) == 0) {
-    const double waited =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (waited > timeoutSeconds) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      return makeError(fmt::format(
-          "{}: corrupt netCDF-4 file: the HDF5 library did not finish reading its metadata in "
-          "{:.0f} s (it loops on it)",
-          path, timeoutSeconds));
+  ::close(alive[1]);
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(timeoutSeconds));
+  bool ended = false;
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) break;
+    pollfd fd{alive[0], POLLIN, 0};
+    const int ready = ::poll(&fd, 1, int(std::min<long long>(left, 1000)));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready < 0) break;
+    if (ready > 0) {  // the child never writes: readable means its end closed (it ended)
+      ended = true;
+      break;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::close(alive[0]);
+  int status = 0;
+  if (!ended) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    return makeError(fmt::format(
+        "{}: corrupt netCDF-4 file: the HDF5 library did not finish reading its metadata in "
+        "{:.0f} s (it loops on it)",
+        path, timeoutSeconds));
+  }
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (WIFSIGNALED(status))
     return makeError(fmt::format(
