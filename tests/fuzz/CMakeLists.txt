@@ -14,6 +14,11 @@ endfunction()
 atmo_add_fuzzer(fuzz_classic_header SOURCES fuzz_classic_header.cpp DEPS atmo::data
                 INCLUDES ${PROJECT_SOURCE_DIR}/engine/data/src)
 atmo_add_fuzzer(fuzz_netcdf SOURCES fuzz_netcdf.cpp DEPS atmo::data)
+# The same reader with each format's magic put in front of the input (fuzz_netcdf.cpp).
+atmo_add_fuzzer(fuzz_netcdf_classic SOURCES fuzz_netcdf.cpp DEPS atmo::data)
+target_compile_definitions(fuzz_netcdf_classic PRIVATE ATMO_FUZZ_FORMAT=1)
+atmo_add_fuzzer(fuzz_netcdf4 SOURCES fuzz_netcdf.cpp DEPS atmo::data)
+target_compile_definitions(fuzz_netcdf4 PRIVATE ATMO_FUZZ_FORMAT=4)
 atmo_add_fuzzer(fuzz_isabel_raw SOURCES fuzz_isabel_raw.cpp DEPS atmo::data)
 atmo_add_fuzzer(fuzz_json SOURCES fuzz_json.cpp
                 DEPS atmo::volume_core atmo::film atmo::globe_core atmo::io)
