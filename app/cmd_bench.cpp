@@ -351,6 +351,22 @@ int runBench(const BenchCommand& cmd) {
     printError("bench", protocol.error().message);
     return exitCodeOf(protocol.error());
   }
+  if (!cmd.workloads.empty()) {
+    std::vector<bench::Workload> kept;
+    std::string names;
+    for (const auto& w : protocol->workloads) names += (names.empty() ? "" : ", ") + w.name;
+    for (const std::string& name : cmd.workloads) {
+      const auto w = std::find_if(protocol->workloads.begin(), protocol->workloads.end(),
+                                  [&](const bench::Workload& x) { return x.name == name; });
+      if (w == protocol->workloads.end()) {
+        printError("bench", "--workloads: no workload '" + name + "' in --suite " + cmd.suite +
+                                " (expected one of: " + names + ")");
+        return kExitUsage;
+      }
+      kept.push_back(*w);
+    }
+    protocol->workloads = std::move(kept);
+  }
   const auto start = std::chrono::steady_clock::now();
   auto results = bench::run(
       device, *renderer.value(), protocol.value(),

@@ -100,6 +100,7 @@ struct BenchCommand {
   bool quick = false;
   std::string size = "320x240";
   std::vector<std::string> only;  // configuration labels; empty: the protocol's
+  std::vector<std::string> workloads;  // workload names; empty: every one of the suite's
   std::vector<double> distancesKm;  // empty: the protocol's (or --quick's)
   std::vector<double> exaggerations;  // empty: each suite's own
   std::string suite = "all";          // fig13, explore, stability, iso, all or interactive

@@ -205,6 +205,11 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& bench) {
                    "(e.g. paper/128,adaptive/0.5)")
       ->delimiter(',');
   benchCmd
+      ->add_option("--workloads", bench.workloads,
+                   "Run only these workloads, comma-separated names as in summary.md (e.g. "
+                   "explore-storm-cloud)")
+      ->delimiter(',');
+  benchCmd
       ->add_option("--distances", bench.distancesKm,
                    "Only these camera distances of the fig13 views, km (default: 13 from 17832 to "
                    "2000)")

@@ -214,6 +214,9 @@ const std::vector<Case>& catalogue() {
       // Bad data and missing files (exit 1, the file named).
       {"no such file", "info {S}/nosuch.nc", 1, "nosuch.nc", {}, {}},
       {"not a NetCDF file", "info {S}/random.nc", 1, "random.nc", {}, {}},
+      {"bench with a workload its suite does not have",
+       "bench --suite fig13 --workloads nope --out {S}/bench_w --log-level error", 2,
+       "--workloads: no workload 'nope' in --suite fig13 \\(expected one of: ", {"{S}/bench_w"}, {}},
       {"a classic header with two dimensions of one name", "info {S}/dup.nc --log-level error",
        1, "corrupt NetCDF header: two dimensions are named 'lat'", {}, {"{S}/dup.nc"}},
       {"an Isabel folder whose file is a symlink loop", "info {S}/loop", 1, "no Isabel files", {},
