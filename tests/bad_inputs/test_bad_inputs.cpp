@@ -100,6 +100,16 @@ data: lev = 1000, 500 ; lon = 0, 1 ; lat = 0, 1, 2 ; t = 1, 2, 3, 4, 5, 6, 7, 8 
   const std::string wrf = std::string(ATMO_SOURCE_DIR) + "/tests/data/netcdf/wrf_bad_stagger.cdl";
   REQUIRE(std::system(("ncgen -k nc4 -o '" + (d / "wrf_bad_stagger.nc").string() + "' '" + wrf +
                        "'").c_str()) == 0);
+  // Found by fuzzing (tests/fuzz, fuzz_netcdf_classic): a classic record count of all ones
+  // ("streaming"), which NetCDF-C reads as 4 294 967 295 records; the WRF reader then sized its
+  // time axis by it (an 81 GB allocation). Record count 1 overwritten (bytes 4–7).
+  {
+    REQUIRE(std::system(("ncgen -k classic -o '" + (d / "streaming.nc").string() + "' '" + wrf +
+                         "'").c_str()) == 0);
+    std::fstream f(d / "streaming.nc", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(4);
+    f.write("\xff\xff\xff\xff", 4);
+  }
 }
 
 // A small synthetic storm: every case answers in well under a second.
@@ -217,6 +227,10 @@ const std::vector<Case>& catalogue() {
       {"bench with a workload its suite does not have",
        "bench --suite fig13 --workloads nope --out {S}/bench_w --log-level error", 2,
        "--workloads: no workload 'nope' in --suite fig13 \\(expected one of: ", {"{S}/bench_w"}, {}},
+      {"a classic header whose record count is all ones (streaming)",
+       "info {S}/streaming.nc --log-level error", 1,
+       "streaming.nc: truncated: the header needs [0-9]+ bytes, the file has [0-9]+", {},
+       {"{S}/streaming.nc"}},
       {"a classic header with two dimensions of one name", "info {S}/dup.nc --log-level error",
        1, "corrupt NetCDF header: two dimensions are named 'lat'", {}, {"{S}/dup.nc"}},
       {"an Isabel folder whose file is a symlink loop", "info {S}/loop", 1, "no Isabel files", {},

@@ -120,7 +120,9 @@ std::optional<std::uint64_t> classicRequiredSize(std::vector<unsigned char> head
   r.wide = version == 5;
   const bool offset64 = version != 1;
   std::uint64_t numrecs = r.count();
-  if (numrecs == (r.wide ? ~0ull : 0xFFFFFFFFull)) numrecs = 0;  // streaming: unknown
+  // The "streaming" count (all ones) is not read as unknown by NetCDF-C, which reports that
+  // many records (4 294 967 295): the file must hold them like any other count (found by
+  // tests/fuzz: a WRF reader then sized its time axis by it).
 
   std::vector<std::uint64_t> dimLength;
   {

@@ -197,6 +197,13 @@ class WrfImpl final : public WrfDataset {
                                    source_, nx_, ny_, nz_));
     if (nt_ == 0)
       return makeError(fmt::format("{}: WRF file with no time steps (Time has length 0)", source_));
+    // What the time axis alone holds (a date string and its parse per step) must fit: a
+    // header may declare billions of steps that no variable stores.
+    if (double(nt_) * 128.0 > double(StepCacheBase::defaultBudget()))
+      return makeError(fmt::format(
+          "{}: Time has {} steps, whose dates alone need {:.2f} GB, more than {}; expected a "
+          "file with fewer steps",
+          source_, nt_, double(nt_) * 128.0 / 1e9, StepCacheBase::describeBudget()));
     const struct {
       const char* name;
       std::size_t mass;
@@ -467,7 +474,15 @@ class WrfImpl final : public WrfDataset {
     if (heightsStep_ == step && heights_) return heights_;
     auto z = native("z", step);
     if (!z) return z.error();
-    for (std::size_t c = 0; c < nx_ * ny_; ++c)
+    for (std::size_t c = 0; c < nx_ * ny_; ++c) {
+      // Found by fuzzing (tests/fuzz): a geopotential that overflows to infinity passes the
+      // order check and left the fixed levels' spacing NaN.
+      for (std::size_t k = 0; k < nz_; ++k)
+        if (!std::isfinite(z->values[c + nx_ * ny_ * k]))
+          return makeError(fmt::format(
+              "{}: step {}: the height from PH + PHB at column ({}, {}) level {} is {}; expected "
+              "a finite geopotential",
+              source_, step, c % nx_, c / nx_, k, z->values[c + nx_ * ny_ * k]));
       for (std::size_t k = 1; k < nz_; ++k)
         if (!(z->values[c + nx_ * ny_ * k] > z->values[c + nx_ * ny_ * (k - 1)]))
           return makeError(fmt::format(
@@ -475,6 +490,7 @@ class WrfImpl final : public WrfDataset {
               "level {} ({:.1f} m above {:.1f} m); expected a geopotential that grows with height",
               source_, step, c % nx_, c / nx_, k, z->values[c + nx_ * ny_ * k],
               z->values[c + nx_ * ny_ * (k - 1)]));
+    }
     heights_ = std::make_shared<const Field>(std::move(z.value()));
     heightsStep_ = step;
     return heights_;
