@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 #include <glad/egl.h>
+#include <algorithm>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -118,6 +120,12 @@ Result<std::unique_ptr<HeadlessContext>> HeadlessContext::create(bool debug) {
     tried.emplace_back("device: platform not offered");
   }
 
+  // $ATMOGLOBE_EGL_PLATFORM=device tries the devices first: on a GPU machine Mesa's surfaceless
+  // platform may offer only its software rasteriser (scripts/gpu_bench.sh sets it).
+  if (const char* prefer = std::getenv("ATMOGLOBE_EGL_PLATFORM");
+      prefer != nullptr && std::string(prefer) == "device")
+    std::stable_partition(candidates.begin(), candidates.end(),
+                          [](const auto& c) { return c.first.rfind("EGL device", 0) == 0; });
   for (auto& [label, display] : candidates) {
     auto attempt = makeContext(display, debug);
     if (!attempt) {
