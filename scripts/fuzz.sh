@@ -63,7 +63,7 @@ for t in $targets; do
   logs=("$log")
   [ "$workers" -gt 1 ] && logs=("$build/findings/$t"/fuzz-*.log)
   runs_done=$(cat "${logs[@]}" | grep -o 'stat::number_of_executed_units: [0-9]*' | awk '{s+=$2} END {print s}')
-  seconds=$(cat "${logs[@]}" | grep -o 'Done [0-9]* runs in [0-9]* second' | awk '$5>m {m=$5} END {print m}')
+  seconds=$(cat "${logs[@]}" | grep -o 'Done [0-9]* runs in [0-9]* second' | awk 'BEGIN {m=-1} $5>m {m=$5} END {if (m >= 0) print m}')
   echo "fuzz_$t: ${runs_done:-?} executions in ${seconds:-?} s, no crash, leak or sanitizer report"
 done
 exit $status
