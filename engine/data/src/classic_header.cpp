@@ -119,11 +119,10 @@ std::optional<std::uint64_t> classicRequiredSize(std::vector<unsigned char> head
   r.at = 4;
   r.wide = version == 5;
   const bool offset64 = version != 1;
-  std::uint64_t numrecs = r.count();
   // The "streaming" count (all ones) is not read as unknown by NetCDF-C, which reports that
   // many records (4 294 967 295): the file must hold them like any other count (found by
   // tests/fuzz: a WRF reader then sized its time axis by it).
-
+  const std::uint64_t numrecs = r.count();
   std::vector<std::uint64_t> dimLength;
   {
     const std::uint64_t tag = r.be(4);

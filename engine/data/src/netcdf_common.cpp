@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <climits>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -187,7 +188,7 @@ Status probeNetcdf4(const std::string& path, double timeoutSeconds) {
                           deadline - std::chrono::steady_clock::now()).count();
     if (left <= 0) break;
     pollfd fd{alive[0], POLLIN, 0};
-    const int ready = ::poll(&fd, 1, int(std::min<long long>(left, 1000)));
+    const int ready = ::poll(&fd, 1, int(std::min<long long>(left, INT_MAX)));
     if (ready < 0 && errno == EINTR) continue;
     if (ready < 0) break;
     if (ready > 0) {  // the child never writes: readable means its end closed (it ended)

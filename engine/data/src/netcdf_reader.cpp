@@ -316,25 +316,28 @@ class NetcdfDataset final : public Dataset {
 
   // The coordinate variables of @p group's dimensions (and its parents'): 1D variables named
   // like their dimension, searched up the groups, classified and unpacked.
+  // The ids of @p group's dimensions, and its parents' with @p parents.
+  Result<std::vector<int>> dimensionIds(int group, bool parents) const {
+    int n = 0;
+    if (auto s = nc(nc_inq_dimids(group, &n, nullptr, parents), "nc_inq_dimids"); !s)
+      return s.error();
+    std::vector<int> ids(std::size_t(std::max(n, 0)));
+    if (auto s = nc(nc_inq_dimids(group, &n, ids.data(), parents), "nc_inq_dimids"); !s)
+      return s.error();
+    return ids;
+  }
+
   Result<std::map<int, AxisInfo>> readAxes(int group) const {
-    int ndims = 0;
-    if (auto s = nc(nc_inq_dimids(group, &ndims, nullptr, 1), "nc_inq_dimids"); !s)
-      return s.error();
-    std::vector<int> dimIds(std::size_t(std::max(ndims, 0)));
-    if (auto s = nc(nc_inq_dimids(group, &ndims, dimIds.data(), 1), "nc_inq_dimids"); !s)
-      return s.error();
+    auto dimIds = dimensionIds(group, true);
+    if (!dimIds) return dimIds.error();
     // NetCDF-C reads a classic header whose dimensions share a name; which one a variable of
     // that name describes cannot be told. (A netCDF-4 group may reuse a parent's name: only a
     // group's own dimensions must differ.)
     {
-      int own = 0;
-      if (auto s = nc(nc_inq_dimids(group, &own, nullptr, 0), "nc_inq_dimids"); !s)
-        return s.error();
-      std::vector<int> ownIds(std::size_t(std::max(own, 0)));
-      if (auto s = nc(nc_inq_dimids(group, &own, ownIds.data(), 0), "nc_inq_dimids"); !s)
-        return s.error();
+      auto ownIds = dimensionIds(group, false);
+      if (!ownIds) return ownIds.error();
       std::set<std::string> names;
-      for (int dim : ownIds) {
+      for (int dim : ownIds.value()) {
         char name[NC_MAX_NAME + 1] = {0};
         if (auto s = nc(nc_inq_dimname(group, dim, name), "nc_inq_dimname"); !s) return s.error();
         if (!names.insert(name).second)
@@ -344,7 +347,7 @@ class NetcdfDataset final : public Dataset {
       }
     }
     std::map<int, AxisInfo> axes;
-    for (int dim : dimIds) {
+    for (int dim : dimIds.value()) {
       char dimName[NC_MAX_NAME + 1] = {0};
       std::size_t len = 0;
       if (auto s = nc(nc_inq_dim(group, dim, dimName, &len), "nc_inq_dim"); !s) return s.error();

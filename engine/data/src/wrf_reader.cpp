@@ -474,23 +474,22 @@ class WrfImpl final : public WrfDataset {
     if (heightsStep_ == step && heights_) return heights_;
     auto z = native("z", step);
     if (!z) return z.error();
-    for (std::size_t c = 0; c < nx_ * ny_; ++c) {
-      // Found by fuzzing (tests/fuzz): a geopotential that overflows to infinity passes the
-      // order check and left the fixed levels' spacing NaN.
-      for (std::size_t k = 0; k < nz_; ++k)
+    for (std::size_t c = 0; c < nx_ * ny_; ++c)
+      for (std::size_t k = 0; k < nz_; ++k) {
+        // Found by fuzzing (tests/fuzz): a height of +infinity passes the order check and left
+        // the fixed levels' spacing NaN.
         if (!std::isfinite(z->values[c + nx_ * ny_ * k]))
           return makeError(fmt::format(
               "{}: step {}: the height from PH + PHB at column ({}, {}) level {} is {}; expected "
               "a finite geopotential",
               source_, step, c % nx_, c / nx_, k, z->values[c + nx_ * ny_ * k]));
-      for (std::size_t k = 1; k < nz_; ++k)
-        if (!(z->values[c + nx_ * ny_ * k] > z->values[c + nx_ * ny_ * (k - 1)]))
+        if (k > 0 && !(z->values[c + nx_ * ny_ * k] > z->values[c + nx_ * ny_ * (k - 1)]))
           return makeError(fmt::format(
               "{}: step {}: the heights from PH + PHB do not increase upward at column ({}, {}) "
               "level {} ({:.1f} m above {:.1f} m); expected a geopotential that grows with height",
               source_, step, c % nx_, c / nx_, k, z->values[c + nx_ * ny_ * k],
               z->values[c + nx_ * ny_ * (k - 1)]));
-    }
+      }
     heights_ = std::make_shared<const Field>(std::move(z.value()));
     heightsStep_ = step;
     return heights_;
