@@ -207,7 +207,7 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& bench) {
   benchCmd
       ->add_option("--workloads", bench.workloads,
                    "Run only these workloads, comma-separated names as in summary.md (e.g. "
-                   "explore-storm-cloud)")
+                   "explore-storm-default)")
       ->delimiter(',');
   benchCmd
       ->add_option("--distances", bench.distancesKm,

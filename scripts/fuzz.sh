@@ -46,8 +46,8 @@ for t in $targets; do
     *) len=8192 ;;
   esac
   limit=(-runs="$(( runs / workers ))")
-  [ "$workers" -gt 1 ] && limit+=(-jobs="$workers" -workers="$workers")
   [ -n "${FUZZ_SECONDS:-}" ] && limit=(-max_total_time="$FUZZ_SECONDS")
+  [ "$workers" -gt 1 ] && limit+=(-jobs="$workers" -workers="$workers")
   [ -n "${FUZZ_SEED:-}" ] && limit+=(-seed="$FUZZ_SEED")
   log="$build/findings/$t/log.txt"
   echo "fuzz_$t: ${limit[*]}, inputs up to $len bytes"
