@@ -279,6 +279,26 @@ TEST_CASE("a translucent globe shows data below the surface", "[scene][terrain]"
   CHECK(shown >= 200);
 }
 
+namespace {
+// The camera 20 000 km above (0°, 0°) at exaggeration k, and a user line 10 km up (drawn 10k km
+// up) that follows the limb of the sphere raised to its height, seen from that camera.
+geo::Camera farCamera(double k) {
+  return geo::Camera::fromLookAt(geo::LookAt::fromDegrees(0.0, 0.0, 20000.0).value(), kW, kH,
+                                 geo::radians(45.0), k);
+}
+
+globe::Polyline lineAlongLimb(double k) {
+  const double lineHeight = 10000.0;
+  const double fromCentre = geo::kEarthRadiusMeters + 20000.0e3;
+  const double limb = std::acos((geo::kEarthRadiusMeters + lineHeight * k) / fromCentre) - 1e-4;
+  globe::Polyline line;
+  for (double phi = -1.2; phi <= 1.2; phi += 0.05)
+    line.points.push_back({geo::degrees(std::atan2(std::sin(limb) * std::cos(phi), std::cos(limb))),
+                           geo::degrees(std::asin(std::sin(limb) * std::sin(phi))), lineHeight});
+  return line;
+}
+}  // namespace
+
 TEST_CASE("the present pass runs wherever pass 1 drew: raised terrain, lines above it, marker",
           "[scene][terrain]") {
   // Outside the rectangle the present pass runs in, the image is only cleared to the sky. Two
@@ -288,15 +308,9 @@ TEST_CASE("the present pass runs wherever pass 1 drew: raised terrain, lines abo
   // reaches past the limb. Every pixel the G-buffer holds must lie in the rectangle, and the
   // sky must read the same inside and outside it (no seam). No graticule: its labels are drawn
   // over the sky after the present pass.
-  const double k = 100.0, lineHeight = 10000.0;
-  const auto camera = geo::Camera::fromLookAt(geo::LookAt::fromDegrees(0.0, 0.0, 20000.0).value(),
-                                              kW, kH, geo::radians(45.0), k);
-  const double fromCentre = geo::kEarthRadiusMeters + 20000.0e3;
-  const double limb = std::acos((geo::kEarthRadiusMeters + lineHeight * k) / fromCentre) - 1e-4;
-  globe::Polyline high;
-  for (double phi = -1.2; phi <= 1.2; phi += 0.05)
-    high.points.push_back({geo::degrees(std::atan2(std::sin(limb) * std::cos(phi), std::cos(limb))),
-                           geo::degrees(std::asin(std::sin(limb) * std::sin(phi))), lineHeight});
+  const double k = 100.0;
+  const geo::Camera camera = farCamera(k);
+  const globe::Polyline high = lineAlongLimb(k);
   for (const bool terrain : {true, false}) {
     INFO((terrain ? "plateau" : "line along the limb"));
     renderer().setTerrain(terrain ? model([](double, double) { return 8000.0; }) : nullptr);
@@ -346,6 +360,35 @@ TEST_CASE("the present pass runs wherever pass 1 drew: raised terrain, lines abo
   }
   renderer().setOverlay(scene::Overlay::User, {});
   renderer().setTerrain(nullptr);
+}
+
+TEST_CASE("a texture read back holds this frame's pixels, not the frame before's",
+          "[scene][gl]") {
+  // The sphere and the sphere with the line of the test before, drawn in turn, the G-buffer's
+  // colour read after each frame (after the present pass has sampled it, as the tests here read
+  // it). On llvmpipe 22.3, without the wait gl::Texture's reads now make, the read of frame 2
+  // returned frame 1's pixels in 10 runs of 10 (session 17; in the test before's scenes, 9
+  // line frames of 60). Rasterisation is deterministic, so every read of a scene must equal
+  // its first to the bit.
+  const geo::Camera camera = farCamera(100.0);
+  const globe::Polyline line = lineAlongLimb(100.0);
+  std::vector<float> first[2];
+  for (int frame = 0; frame < 40; ++frame) {
+    const int scene = frame % 2;
+    INFO("frame " << frame << ", " << (scene == 0 ? "the sphere" : "the sphere and a line"));
+    std::vector<scene::OverlayLevel> levels;
+    if (scene == 1) levels.push_back({0.0, {line}});
+    renderer().setOverlay(scene::Overlay::User, levels);
+    REQUIRE(renderer().render(camera, frameWith("globe,terrain,marker", 100.0)).ok());
+    const std::vector<float> color = renderer().gbuffer().color().readRgbaFloat();
+    if (frame < 2) {
+      first[scene] = color;
+      continue;
+    }
+    REQUIRE(color == first[scene]);
+  }
+  REQUIRE(first[0] != first[1]);  // the two scenes can be told apart
+  renderer().setOverlay(scene::Overlay::User, {});
 }
 
 TEST_CASE("every pass sets only uniforms its shaders declare", "[scene][gl]") {

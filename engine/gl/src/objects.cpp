@@ -271,8 +271,18 @@ float Texture::setAnisotropy(float maxRatio) {
   return ratio;
 }
 
+namespace {
+// Every read back waits for all earlier commands first. GL promises that a read sees them, but
+// Mesa 22.3's llvmpipe (this project's CI renderer) broke that promise for glGetTextureImage: a
+// G-buffer drawn, sampled by the present pass, then read, came back as the frame before's
+// (tests/scene/test_terrain_render.cpp, "a texture read back holds this frame's pixels"). A
+// read waits for the GL anyway, so the finish costs it nothing it did not already wait for.
+void finishBeforeRead() { glFinish(); }
+}  // namespace
+
 std::vector<float> Texture::readRgbaFloat() const {
   std::vector<float> out(std::size_t(width_) * std::size_t(height_) * std::size_t(depth_) * 4u);
+  finishBeforeRead();
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glGetTextureImage(object_.name(), 0, GL_RGBA, GL_FLOAT, GLsizei(out.size() * sizeof(float)),
                     out.data());
@@ -281,6 +291,7 @@ std::vector<float> Texture::readRgbaFloat() const {
 
 std::vector<float> Texture::readDepth() const {
   std::vector<float> out(std::size_t(width_) * std::size_t(height_) * std::size_t(depth_));
+  finishBeforeRead();
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glGetTextureImage(object_.name(), 0, GL_DEPTH_COMPONENT, GL_FLOAT,
                     GLsizei(out.size() * sizeof(float)), out.data());
@@ -332,6 +343,7 @@ void Framebuffer::clearDepth(float value) const {
 namespace {
 io::Image readBound(int width, int height) {
   io::Image image(width, height);
+  finishBeforeRead();
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
   // GL's rows run bottom to top; images here run top to bottom.
