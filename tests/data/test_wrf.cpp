@@ -440,24 +440,28 @@ TEST_CASE("bad WRF files: one clear line naming the file and what was expected",
           "without PH and PHB");
   refused(variant("no_dx", [&](int id) { REQUIRE(nc_del_att(id, NC_GLOBAL, "DX") == NC_NOERR); }),
           "'DX' is missing");
-  // A geopotential that is not finite is refused by name. (Found by fuzzing, tests/fuzz: a
-  // small file's height of +infinity passed the order check, being above every level, and left
-  // the fixed levels' spacing NaN. Here infinite PH and PHB at the top of one column make this
-  // file's heights NaN, which the order check also caught; the message now says why.)
-  refused(variant("infinite_ph", [&](int id) {
+  // A geopotential that is not finite is refused by name. (Found by fuzzing, tests/fuzz: the
+  // two largest floats on adjacent staggered levels average, in float, to a height of
+  // +infinity, which passed the order check, being above every level, and left the fixed
+  // levels' spacing NaN. A non-finite value in the file itself is read as missing, so only
+  // such an overflow makes one.)
+  std::size_t topLevel = 0;  // the mass level under the two largest floats
+  const std::string infinite = variant("infinite_ph", [&](int id) {
             REQUIRE(nc_enddef(id) == NC_NOERR);
             int v = -1, dims[4] = {-1, -1, -1, -1};
             REQUIRE(nc_inq_varid(id, "PH", &v) == NC_NOERR);
             REQUIRE(nc_inq_vardimid(id, v, dims) == NC_NOERR);
             std::size_t top = 0;
             REQUIRE(nc_inq_dimlen(id, dims[1], &top) == NC_NOERR);
-            const std::size_t at[4] = {0, top - 1, 0, 0};
-            const float huge = std::numeric_limits<float>::infinity();
-            REQUIRE(nc_put_var1_float(id, v, at, &huge) == NC_NOERR);
-            REQUIRE(nc_inq_varid(id, "PHB", &v) == NC_NOERR);
-            REQUIRE(nc_put_var1_float(id, v, at, &huge) == NC_NOERR);
-          }),
-          "at column (0, 0) level");
+            topLevel = top - 2;
+            const float largest = std::numeric_limits<float>::max();
+            for (const std::size_t level : {top - 2, top - 1}) {
+              const std::size_t at[4] = {0, level, 0, 0};
+              REQUIRE(nc_put_var1_float(id, v, at, &largest) == NC_NOERR);
+            }
+          });
+  refused(infinite, "at column (0, 0) level " + std::to_string(topLevel) +
+                        " is inf; expected a finite geopotential");
   // A staggered dimension of the wrong length, from CDL (tests/data/netcdf/wrf_bad_stagger.cdl).
   const fs::path stagger = dir / "bad_stagger.nc";
   REQUIRE(std::system(("ncgen -k nc4 -o '" + stagger.string() + "' '" +

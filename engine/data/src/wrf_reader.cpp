@@ -476,8 +476,9 @@ class WrfImpl final : public WrfDataset {
     if (!z) return z.error();
     for (std::size_t c = 0; c < nx_ * ny_; ++c)
       for (std::size_t k = 0; k < nz_; ++k) {
-        // Found by fuzzing (tests/fuzz): a height of +infinity passes the order check and left
-        // the fixed levels' spacing NaN.
+        // Found by fuzzing (tests/fuzz): a height of +infinity (huge finite PH on two staggered
+        // levels overflows rawMass's float average) passes the order check and left the fixed
+        // levels' spacing NaN.
         if (!std::isfinite(z->values[c + nx_ * ny_ * k]))
           return makeError(fmt::format(
               "{}: step {}: the height from PH + PHB at column ({}, {}) level {} is {}; expected "
