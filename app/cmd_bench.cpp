@@ -95,19 +95,44 @@ std::vector<bench::View> explorationViewsFor(const BenchCommand& cmd,
       cmd.quick);
 }
 
+// --workloads: which of the suite's workloads to build. Every name the suite offers is
+// recorded, built or not, so that an unknown name is answered with the whole list; a field
+// none of whose workloads is asked for is not loaded.
+struct WorkloadFilter {
+  std::vector<std::string> asked;    // empty: all
+  std::vector<std::string> offered;  // in the suite's order
+
+  bool wants(const std::string& name) const {
+    return asked.empty() || std::find(asked.begin(), asked.end(), name) != asked.end();
+  }
+  // Records @p name as offered; true if it is to be built.
+  bool offer(const std::string& name) {
+    offered.push_back(name);
+    return wants(name);
+  }
+};
+
+std::string explorationName(const std::string& tag, const std::string& transfer) {
+  return "explore-" + tag + "-" + transfer;
+}
+
+std::vector<std::string> explorationTransfers(const BenchCommand& cmd) {
+  // Quick: the sharp transfer function alone, where methods differ.
+  return cmd.quick ? std::vector<std::string>{"sharp"} : bench::kExplorationTransfers;
+}
+
 // The exploration suite's workloads on one field: one per transfer function.
 Status addExploration(const BenchCommand& cmd, const std::string& tag, const std::string& name,
                       std::shared_ptr<const volume::LoadedVolume> field,
-                      const std::vector<bench::Configuration>& configs, bench::Protocol& p) {
+                      const std::vector<bench::Configuration>& configs, WorkloadFilter& filter,
+                      bench::Protocol& p) {
   const auto views = explorationViewsFor(cmd, field->placement);
-  // Quick: the sharp transfer function alone, where methods differ.
-  const std::vector<std::string> transfers =
-      cmd.quick ? std::vector<std::string>{"sharp"} : bench::kExplorationTransfers;
-  for (const std::string& tf : transfers) {
+  for (const std::string& tf : explorationTransfers(cmd)) {
+    if (!filter.offer(explorationName(tag, tf))) continue;
     auto transfer = bench::workloadTransfer(tf, field->transfer);
     if (!transfer) return transfer.error();
     p.workloads.push_back(
-        {"explore-" + tag + "-" + tf, "explore", name, field, tf, transfer.value(), views, configs});
+        {explorationName(tag, tf), "explore", name, field, tf, transfer.value(), views, configs});
   }
   return Ok{};
 }
@@ -122,7 +147,7 @@ struct StabilityField {
 };
 
 Status addStability(const BenchCommand& cmd, const std::vector<bench::Configuration>& only,
-                    bench::Protocol& p) {
+                    WorkloadFilter& filter, bench::Protocol& p) {
   const auto configs = configurationsFor(only, {"adaptive/0.5", "paper/128"});
   std::vector<StabilityField> fields = {
       {"global", "synthetic:isabel", "72x36x12", "QVAPOR", "strong",
@@ -140,6 +165,7 @@ Status addStability(const BenchCommand& cmd, const std::vector<bench::Configurat
                                  : cmd.quick                 ? std::vector<double>{200.0}
                                                              : bench::stabilityExaggerations();
   for (const StabilityField& f : fields) {
+    if (!filter.offer("stability-" + f.tag)) continue;
     data::OpenOptions open;
     if (!f.grid.empty()) open.syntheticGrid = data::GridSize::parse(f.grid).value();
     auto dataset = data::openDataset(f.spec, open);
@@ -172,10 +198,10 @@ Status addStability(const BenchCommand& cmd, const std::vector<bench::Configurat
 }
 
 // The workloads of --suite on the loaded field (and the exploration's other fields), with
-// --quick, --only, --distances and --vscales applied.
+// --quick, --only, --distances, --vscales and --workloads (@p filter) applied.
 Result<bench::Protocol> protocolFor(const BenchCommand& cmd,
                                     const std::vector<bench::Configuration>& only,
-                                    ViewOptions& options) {
+                                    ViewOptions& options, WorkloadFilter& filter) {
   bench::Protocol p;
   p.frames = cmd.frames > 0 ? cmd.frames : cmd.quick ? 3 : 10;
   p.widthPx = options.widthPx;
@@ -190,9 +216,9 @@ Result<bench::Protocol> protocolFor(const BenchCommand& cmd,
   };
   // --quick: the stability suite only when asked for, at k = 200 (where the sparkles were).
   if (cmd.suite == "stability" || (cmd.suite == "all" && !cmd.quick))
-    if (auto s = addStability(cmd, only, p); !s) return s.error();
+    if (auto s = addStability(cmd, only, filter, p); !s) return s.error();
   if (cmd.suite == "stability") return p;
-  if (cmd.suite == "fig13" || cmd.suite == "all") {
+  if ((cmd.suite == "fig13" || cmd.suite == "all") && filter.offer("fig13")) {
     const auto configs = configurationsFor(only, bench::protocolLabels(cmd.quick));
     bench::Workload w{"fig13", "fig13", nameOf(options.dataSpec, *field), field, "default",
                       field->transfer, {}, configs};
@@ -205,9 +231,11 @@ Result<bench::Protocol> protocolFor(const BenchCommand& cmd,
   if (cmd.suite == "fig13") return p;
   // Isosurfaces: the field's surface (--iso's, or bench::workloadIso) at the exploration
   // views, drawn with the volume's own transfer function.
-  if (cmd.suite == "iso" || cmd.suite == "all") {
+  const std::string isoName =
+      "iso-" + std::string(options.dataSpec == "synthetic:isabel" ? "storm" : "data");
+  if ((cmd.suite == "iso" || cmd.suite == "all") && filter.offer(isoName)) {
     const auto isoConfigs = configurationsFor(only, bench::isoLabels(cmd.quick));
-    bench::Workload w{"iso-" + std::string(options.dataSpec == "synthetic:isabel" ? "storm" : "data"),
+    bench::Workload w{isoName,
                       "iso",
                       nameOf(options.dataSpec, *field),
                       field,
@@ -222,9 +250,18 @@ Result<bench::Protocol> protocolFor(const BenchCommand& cmd,
   if (cmd.suite == "iso") return p;
   const auto configs = configurationsFor(only, bench::explorationLabels(cmd.quick));
   const std::string tag = options.dataSpec == "synthetic:isabel" ? "storm" : "data";
-  if (auto s = addExploration(cmd, tag, nameOf(options.dataSpec, *field), field, configs, p); !s)
+  if (auto s = addExploration(cmd, tag, nameOf(options.dataSpec, *field), field, configs, filter,
+                              p);
+      !s)
     return s.error();
   for (const ExtraField& extra : extraFields(options, cmd.quick)) {
+    const auto transfers = explorationTransfers(cmd);
+    if (std::none_of(transfers.begin(), transfers.end(), [&](const std::string& tf) {
+          return filter.wants(explorationName(extra.tag, tf));
+        })) {
+      for (const std::string& tf : transfers) filter.offer(explorationName(extra.tag, tf));
+      continue;  // not loaded
+    }
     auto dataset = data::openDataset(extra.spec, options.open);
     if (!dataset) return dataset.error();
     std::shared_ptr<const data::Dataset> shared(std::move(dataset.value()));
@@ -232,7 +269,7 @@ Result<bench::Protocol> protocolFor(const BenchCommand& cmd,
     if (!loaded) return loaded.error();
     const auto extraField = std::make_shared<const volume::LoadedVolume>(std::move(*loaded));
     if (auto s = addExploration(cmd, extra.tag, nameOf(extra.spec, *extraField), extraField,
-                                configs, p);
+                                configs, filter, p);
         !s)
       return s.error();
   }
@@ -346,27 +383,20 @@ int runBench(const BenchCommand& cmd) {
     printError("bench", renderer.error().message);
     return kExitFailure;
   }
-  auto protocol = protocolFor(cmd, only.value(), *options);
+  WorkloadFilter filter{cmd.workloads, {}};
+  auto protocol = protocolFor(cmd, only.value(), *options, filter);
   if (!protocol) {
     printError("bench", protocol.error().message);
     return exitCodeOf(protocol.error());
   }
-  if (!cmd.workloads.empty()) {
-    std::vector<bench::Workload> kept;
-    std::string names;
-    for (const auto& w : protocol->workloads) names += (names.empty() ? "" : ", ") + w.name;
-    for (const std::string& name : cmd.workloads) {
-      const auto w = std::find_if(protocol->workloads.begin(), protocol->workloads.end(),
-                                  [&](const bench::Workload& x) { return x.name == name; });
-      if (w == protocol->workloads.end()) {
-        printError("bench", "--workloads: no workload '" + name + "' in --suite " + cmd.suite +
-                                " (expected one of: " + names + ")");
-        return kExitUsage;
-      }
-      kept.push_back(*w);
+  for (const std::string& name : cmd.workloads)
+    if (std::find(filter.offered.begin(), filter.offered.end(), name) == filter.offered.end()) {
+      std::string names;
+      for (const std::string& n : filter.offered) names += (names.empty() ? "" : ", ") + n;
+      printError("bench", "--workloads: no workload '" + name + "' in --suite " + cmd.suite +
+                              " (expected one of: " + names + ")");
+      return kExitUsage;
     }
-    protocol->workloads = std::move(kept);
-  }
   const auto start = std::chrono::steady_clock::now();
   auto results = bench::run(
       device, *renderer.value(), protocol.value(),
