@@ -467,5 +467,20 @@ TEST_CASE("bad WRF files: one clear line naming the file and what was expected",
   REQUIRE(std::system(("ncgen -k nc4 -o '" + stagger.string() + "' '" +
                        (kCdl / "wrf_bad_stagger.cdl").string() + "'").c_str()) == 0);
   refused(stagger.string(), "dimension 'west_east_stag' has length 3; expected 4 (west_east + 1)");
+  // A header that declares billions of steps no variable stores (a netCDF-4 file whose one
+  // Times record is written at index 3e9: HDF5 stores only that chunk). The time axis alone
+  // would need hundreds of GB; refused before anything is allocated by its length.
+  const fs::path steps = dir / "billions_of_steps.nc";
+  REQUIRE(std::system(("ncgen -k nc4 -o '" + steps.string() + "' '" +
+                       (kCdl / "wrf_bad_stagger.cdl").string() + "'").c_str()) == 0);
+  {
+    int id = -1, v = -1;
+    REQUIRE(nc_open(steps.c_str(), NC_WRITE, &id) == NC_NOERR);
+    REQUIRE(nc_inq_varid(id, "Times", &v) == NC_NOERR);
+    const std::size_t start[2] = {3000000000u, 0}, count[2] = {1, 19};
+    REQUIRE(nc_put_vara_text(id, v, start, count, "2005-08-28_13:00:00") == NC_NOERR);
+    REQUIRE(nc_close(id) == NC_NOERR);
+  }
+  refused(steps.string(), "Time has 3000000001 steps, whose dates alone need");
   fs::remove_all(dir);
 }

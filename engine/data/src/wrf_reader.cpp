@@ -197,13 +197,23 @@ class WrfImpl final : public WrfDataset {
                                    source_, nx_, ny_, nz_));
     if (nt_ == 0)
       return makeError(fmt::format("{}: WRF file with no time steps (Time has length 0)", source_));
-    // What the time axis alone holds (a date string and its parse per step) must fit: a
-    // header may declare billions of steps that no variable stores.
-    if (double(nt_) * 128.0 > double(StepCacheBase::defaultBudget()))
+    // What the time axis alone holds must fit: a header may declare billions of steps that
+    // no variable stores. readTimes' peak per step, from the types: the date's characters as
+    // read (DateStrLen of them), and in texts and in the axis' labels a std::string each with
+    // its heap block (the characters, the terminator, malloc's 16-byte header), those vectors
+    // at up to twice their size as they grow; the seconds, relative seconds and axis values,
+    // doubles, likewise.
+    auto dateLength = dimension("DateStrLen", false);
+    if (!dateLength) return dateLength.error();
+    const double chars = double(std::min<std::size_t>(*dateLength, 255));
+    const double perStep =
+        chars + 2.0 * (2.0 * double(sizeof(std::string)) + chars + 1.0 + 16.0) +
+        3.0 * 2.0 * double(sizeof(double));
+    if (double(nt_) * perStep > double(StepCacheBase::defaultBudget()))
       return makeError(fmt::format(
           "{}: Time has {} steps, whose dates alone need {:.2f} GB, more than {}; expected a "
           "file with fewer steps",
-          source_, nt_, double(nt_) * 128.0 / 1e9, StepCacheBase::describeBudget()));
+          source_, nt_, double(nt_) * perStep / 1e9, StepCacheBase::describeBudget()));
     const struct {
       const char* name;
       std::size_t mass;
@@ -375,6 +385,8 @@ class WrfImpl final : public WrfDataset {
         nc_inq_dimlen(ncid_, ids[1], &len) == NC_NOERR && len > 0 && len < 256) {
       std::vector<char> chars(nt_ * len);
       const std::size_t start[2] = {0, 0}, count[2] = {nt_, len};
+      texts.reserve(nt_);  // readDimensions' bound on the axis counts on no more
+      seconds.reserve(nt_);
       if (nc_get_vara_text(ncid_, id, start, count, chars.data()) == NC_NOERR) {
         for (std::size_t t = 0; t < nt_; ++t) {
           std::string s(chars.data() + t * len, len);
