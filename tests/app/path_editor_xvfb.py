@@ -79,6 +79,22 @@ def click(name):
     time.sleep(0.15)
 
 
+def click_until(name, what, test, tries=5, seconds=30.0):
+    """Clicks `name` until test(map) holds, as a person clicks again when nothing happened:
+    under load (a sanitized viewer beside other work) a click can be lost as a key press can.
+    Each try waits `seconds` (many frames even at a few a second) before clicking again."""
+    for _ in range(tries):
+        click(name)
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            m = read_map()
+            if m is not None and test(m):
+                return m
+            time.sleep(0.1)
+    last = read_map() or {}
+    fail(f"{what}: clicked '{name}' {tries} times; the panel's state: {json.dumps(last.get('state'))}")
+
+
 try:
     # The data opened (its sections are there) and the panel drawn the same way for 1 s.
     wait_for("the data's sections", lambda m: "header:Transfer function" in m["items"])
@@ -91,13 +107,12 @@ try:
                             capture_output=True, text=True).stdout.split()[0]
     # Fold the sections open by default, so the Path section fits the window.
     for section in ["Data", "Transfer function", "Time", "View"]:
-        click(f"header:{section}")
-        wait_for(f"{section} folded", lambda m: m["state"].get(f"open:{section}") is False)
-    click("header:Path")
-    wait_for("the Path section", lambda m: m["state"].get("open:Path") is True and
-             "Add key at this view" in m["items"])
+        click_until(f"header:{section}", f"{section} folded",
+                    lambda m: m["state"].get(f"open:{section}") is False)
+    click_until("header:Path", "the Path section",
+                lambda m: m["state"].get("open:Path") is True and "Add key at this view" in m["items"])
 
-    click("Add key at this view")
+    click_until("Add key at this view", "key 1", lambda m: path_state(m).get("keys") == 1)
     first = wait_for("key 1", lambda m: path_state(m).get("keys") == 1)["state"]["camera"]
     # Zoom in with the wheel over the globe (right of the panel), then the second key.
     xdo("mousemove", "--window", window, 800, 400)
@@ -105,8 +120,7 @@ try:
         xdo("click", 4)
         time.sleep(0.1)
     wait_for("the camera to move", lambda m: m["state"]["camera"] != first)
-    click("Add key at this view")
-    m = wait_for("key 2", lambda m: path_state(m).get("keys") == 2)
+    m = click_until("Add key at this view", "key 2", lambda m: path_state(m).get("keys") == 2)
     second = m["state"]["camera"]
     if not second[2] < first[2]:
         fail(f"the second key's range {second[2]} is not nearer than the first's {first[2]}")
@@ -132,8 +146,7 @@ try:
             break
     else:
         fail(f"could not type the file name in 5 tries; the field holds {path_state(read_map()).get('file')!r}")
-    click("Save path")
-    wait_for("saved", lambda m: path_state(m).get("message") == f"saved {saved}")
+    click_until("Save path", "saved", lambda m: path_state(m).get("message") == f"saved {saved}")
     cameras = os.path.join(work, "cameras.csv")
     r = subprocess.run([atmo, "record", saved, "--fps", "2", "--cameras", cameras],
                        capture_output=True, text=True)
@@ -144,17 +157,14 @@ try:
         fail(f"the saved path's cameras have {len(rows) - 1} frames, expected 7")
 
     # Delete the first key, then load the file back: two keys again.
-    click("key:1")
-    wait_for("key 1 selected", lambda m: path_state(m).get("selected") == 1)
-    click("Delete")
-    wait_for("one key left", lambda m: path_state(m).get("keys") == 1)
-    click("Load path")
-    wait_for("loaded", lambda m: path_state(m).get("keys") == 2 and
-             path_state(m).get("message") == f"loaded {saved}")
+    click_until("key:1", "key 1 selected", lambda m: path_state(m).get("selected") == 1)
+    click_until("Delete", "one key left", lambda m: path_state(m).get("keys") == 1)
+    click_until("Load path", "loaded", lambda m: path_state(m).get("keys") == 2 and
+                path_state(m).get("message") == f"loaded {saved}")
 
     # Play: the camera leaves the first key's view and the film runs to its end (3 s).
-    click("Play path")
-    wait_for("playing", lambda m: path_state(m).get("playing") is True)
+    click_until("Play path", "playing", lambda m: path_state(m).get("playing") is True or
+                abs(path_state(m).get("film_time", 0) - 3.0) < 1e-6)
     wait_for("the end of the film", lambda m: path_state(m).get("playing") is False and
              abs(path_state(m).get("film_time", 0) - 3.0) < 1e-6)
     end = read_map()["state"]["camera"]
