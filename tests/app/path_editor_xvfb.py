@@ -42,10 +42,8 @@ def read_map():
         return None
 
 
-def wait_for(what, test, seconds=180.0):
-    """The first map for which test(map) holds; fails after `seconds`. Generous: ImGui takes a
-    key's press and release one frame each, so typing a file name is ~100 frames, and a viewer
-    built with the sanitizers (scripts/sanitize.sh) draws a few frames a second."""
+def poll(what, test, seconds):
+    """The first map for which test(map) holds within `seconds`, else None."""
     end = time.monotonic() + seconds
     while time.monotonic() < end:
         if viewer.poll() is not None:
@@ -55,8 +53,18 @@ def wait_for(what, test, seconds=180.0):
         if m is not None and test(m):
             return m
         time.sleep(0.05)
-    last = read_map() or {}
-    fail(f"timed out waiting for {what}; the panel's state: {json.dumps(last.get('state'))}")
+    return None
+
+
+def wait_for(what, test, seconds=180.0):
+    """The first map for which test(map) holds; fails after `seconds`. Generous: ImGui takes a
+    key's press and release one frame each, so typing a file name is ~100 frames, and a viewer
+    built with the sanitizers (scripts/sanitize.sh) draws a few frames a second."""
+    m = poll(what, test, seconds)
+    if m is None:
+        last = read_map() or {}
+        fail(f"timed out waiting for {what}; the panel's state: {json.dumps(last.get('state'))}")
+    return m
 
 
 def path_state(m):
@@ -85,12 +93,9 @@ def click_until(name, what, test, tries=5, seconds=30.0):
     Each try waits `seconds` (many frames even at a few a second) before clicking again."""
     for _ in range(tries):
         click(name)
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            m = read_map()
-            if m is not None and test(m):
-                return m
-            time.sleep(0.1)
+        m = poll(what, test, seconds)
+        if m is not None:
+            return m
     last = read_map() or {}
     fail(f"{what}: clicked '{name}' {tries} times; the panel's state: {json.dumps(last.get('state'))}")
 
