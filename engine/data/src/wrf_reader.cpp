@@ -385,7 +385,7 @@ class WrfImpl final : public WrfDataset {
         nc_inq_dimlen(ncid_, ids[1], &len) == NC_NOERR && len > 0 && len < 256) {
       std::vector<char> chars(nt_ * len);
       const std::size_t start[2] = {0, 0}, count[2] = {nt_, len};
-      texts.reserve(nt_);  // readDimensions' bound on the axis counts on no more
+      texts.reserve(nt_);  // exactly: readDimensions' bound on the time axis counts no growth here
       seconds.reserve(nt_);
       if (nc_get_vara_text(ncid_, id, start, count, chars.data()) == NC_NOERR) {
         for (std::size_t t = 0; t < nt_; ++t) {
@@ -488,20 +488,22 @@ class WrfImpl final : public WrfDataset {
     if (!z) return z.error();
     for (std::size_t c = 0; c < nx_ * ny_; ++c)
       for (std::size_t k = 0; k < nz_; ++k) {
+        const float here = z->values[c + nx_ * ny_ * k];
         // Found by fuzzing (tests/fuzz): a height of +infinity (huge finite PH on two staggered
         // levels overflows rawMass's float average) passes the order check and left the fixed
         // levels' spacing NaN.
-        if (!std::isfinite(z->values[c + nx_ * ny_ * k]))
+        if (!std::isfinite(here))
           return makeError(fmt::format(
               "{}: step {}: the height from PH + PHB at column ({}, {}) level {} is {}; expected "
               "a finite geopotential",
-              source_, step, c % nx_, c / nx_, k, z->values[c + nx_ * ny_ * k]));
-        if (k > 0 && !(z->values[c + nx_ * ny_ * k] > z->values[c + nx_ * ny_ * (k - 1)]))
+              source_, step, c % nx_, c / nx_, k, here));
+        if (k == 0) continue;
+        const float below = z->values[c + nx_ * ny_ * (k - 1)];
+        if (!(here > below))
           return makeError(fmt::format(
               "{}: step {}: the heights from PH + PHB do not increase upward at column ({}, {}) "
               "level {} ({:.1f} m above {:.1f} m); expected a geopotential that grows with height",
-              source_, step, c % nx_, c / nx_, k, z->values[c + nx_ * ny_ * k],
-              z->values[c + nx_ * ny_ * (k - 1)]));
+              source_, step, c % nx_, c / nx_, k, here, below));
       }
     heights_ = std::make_shared<const Field>(std::move(z.value()));
     heightsStep_ = step;
