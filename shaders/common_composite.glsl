@@ -17,3 +17,13 @@ void compositeSample(vec4 tf, float voxels, inout vec4 acc) {
     acc.rgb += (1.0 - acc.a) * alpha * tf.rgb;
     acc.a += (1.0 - acc.a) * alpha;
 }
+
+// Adds one sample of a sampling ray caster (the paper's march, the Cartesian baseline): `sv`
+// is (value in data units, validity), standing for a segment `voxels` voxel lengths long. A
+// missing sample (validity below ½) or one outside the transfer function's range [lo, hi]
+// adds nothing.
+void compositeValue(sampler1D transfer, vec2 sv, float lo, float hi, float voxels, inout vec4 acc) {
+    float x = transferCoordinate(sv.x, lo, hi);
+    if (sv.y < 0.5 || x < 0.0 || x > 1.0) return;
+    compositeSample(textureLod(transfer, x, 0.0), voxels, acc);
+}

@@ -9,6 +9,7 @@
 // The ray caster's per-frame values are one uniform block, filled by volume::RayCaster from its
 // C++ twin VolumeBlockData (engine/volume/src/volume_block.hpp), member for member (std140).
 #include "common_bindings.glsl"
+#include "common_validity.glsl"
 
 layout(std140, binding = ATMO_BLOCK_VOLUME) uniform VolumeBlock {
     mat3 uToLocal;          // scene axes → local east/north/up at O
@@ -69,19 +70,15 @@ layout(binding = ATMO_RAYCAST_VOLUME_NEXT) uniform sampler3D uVolumeNext;  // bl
 layout(binding = ATMO_RAYCAST_VALIDITY) uniform sampler3D uValidity;
 layout(binding = ATMO_RAYCAST_VALIDITY_NEXT) uniform sampler3D uValidityNext;
 
-// Where step s's validity must be read at grid index `index`: on the box's side of each face
-// that is not the grid's edge (beyond such a face every voxel is valid, and a face's points are;
-// at the grid's edge the box's texture clamps as the values' does). The bounds come from the
-// CPU (volume::RayCaster), so the test is six comparisons.
+// Where step s's validity must be read at grid index `index` (common_validity.glsl).
 bool inValidityBox(int s, vec3 index) {
-    return uValidityLo[s].w != 0.0 && all(greaterThanEqual(index, uValidityLo[s].xyz)) &&
-           all(lessThanEqual(index, uValidityHi[s].xyz));
+    return inValidityWindow(index, uValidityLo[s], uValidityHi[s]);
 }
 
 // Step s's interpolated validity at grid index `index` (trilinear as the values are).
 float validityAt(int s, vec3 index) {
     if (!inValidityBox(s, index)) return 1.0;
-    vec3 tc = (index - uValidityOrigin[s].xyz + 0.5) * uValidityScale[s].xyz;
+    vec3 tc = validityCoordinate(index, uValidityOrigin[s], uValidityScale[s]);
     return s == 0 ? textureLod(uValidity, tc, 0.0).r : textureLod(uValidityNext, tc, 0.0).r;
 }
 
@@ -162,13 +159,19 @@ vec2 blendSteps(vec2 current, vec2 next) {
 }
 #endif
 
+// A stored texel's value in data units: the R8 format's fraction mapped back (the float
+// formats store data units).
+float decodeStored(float stored) {
+    return uNormalized != 0 ? uNormMin + stored * uNormRange : stored;
+}
+
 vec2 storedValue(vec3 index) {
     vec3 tc = (index + 0.5) / uTexSize;
     vec2 sv = vec2(textureLod(uVolume, tc, 0.0).r, validityAt(0, index));
 #ifdef TIME_BLEND
     sv = blendSteps(sv, vec2(textureLod(uVolumeNext, tc, 0.0).r, validityAt(1, index)));
 #endif
-    return vec2(uNormalized != 0 ? uNormMin + sv.r * uNormRange : sv.r, sv.g);
+    return vec2(decodeStored(sv.r), sv.g);
 }
 
 // Size of the cell holding the point, per axis, in normalised units.

@@ -5,6 +5,7 @@
 // as the spherical ray caster.
 #include "common_camera.glsl"
 #include "common_composite.glsl"
+#include "common_validity.glsl"
 
 layout(binding = ATMO_RAYCAST_SURFACE) uniform sampler2D uSurface;   // G-buffer position (w = 1 on surfaces)
 layout(binding = ATMO_RAYCAST_VOLUME) uniform sampler3D uVolume;    // values in box voxels
@@ -19,19 +20,16 @@ uniform int uEarlyStop;
 uniform float uTfMin;
 uniform float uTfMax;
 uniform vec3 uTexSize;          // box voxels per axis
-uniform vec4 uValidityOrigin;   // the validity box's first voxel; w = 1 where there is one
-uniform vec4 uValiditySize;     // its voxels per axis
+uniform vec4 uValidityLo;       // the validity window (common_validity.glsl)
+uniform vec4 uValidityHi;
+uniform vec4 uValidityOrigin;
+uniform vec4 uValidityScale;
 
 // The validity at texture coordinate tc, read as common_volume.glsl's validityAt() reads it.
 float validityAt(vec3 tc) {
-    if (uValidityOrigin.w == 0.0) return 1.0;
-    vec3 q = tc * uTexSize - 0.5 - uValidityOrigin.xyz;
-    vec3 size = uValiditySize.xyz;
-    bvec3 below = bvec3(vec3(lessThan(q, vec3(0.0))) * vec3(greaterThan(uValidityOrigin.xyz, vec3(0.0))));
-    bvec3 above = bvec3(vec3(greaterThan(q, size - 1.0)) *
-                        vec3(lessThan(uValidityOrigin.xyz + size, uTexSize)));
-    if (any(below) || any(above)) return 1.0;
-    return texture(uValidity, (q + 0.5) / size).r;
+    vec3 index = tc * uTexSize - 0.5;
+    if (!inValidityWindow(index, uValidityLo, uValidityHi)) return 1.0;
+    return textureLod(uValidity, validityCoordinate(index, uValidityOrigin, uValidityScale), 0.0).r;
 }
 
 layout(location = 0) out vec4 outColor;  // premultiplied
@@ -64,10 +62,7 @@ void main() {
         vec3 tc = (o + dl * (a + 0.5 * seg)) / uBoxSize;
         vec2 sv = vec2(texture(uVolume, tc).r, validityAt(tc));
         ++samples;
-        if (sv.g < 0.5) continue;
-        float x = transferCoordinate(sv.r, uTfMin, uTfMax);
-        if (x < 0.0 || x > 1.0) continue;
-        compositeSample(texture(uTransfer, x), seg / voxelLength, acc);
+        compositeValue(uTransfer, sv, uTfMin, uTfMax, seg / voxelLength, acc);
         if (uEarlyStop != 0 && acc.a >= OPAQUE) break;
     }
     outColor = acc;

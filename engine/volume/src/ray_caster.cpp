@@ -132,6 +132,30 @@ gl::VertexArray uploadMesh(const std::vector<glm::vec3>& positions,
   return vao;
 }
 
+// Where step s's validity box must be read, in grid index: on the box's side of each face that
+// is not the grid's edge (beyond such a face every voxel is valid, PreparedVolume::validityBox;
+// at the grid's edge the box's texture clamps as the values' does), and how an index maps into
+// the box's texture. Both ray casters read it (common_validity.glsl).
+struct ValidityWindow {
+  glm::vec4 lo, hi;      // lo.w = 1 where there is a box (0: every voxel valid)
+  glm::vec4 origin, scale;
+};
+
+ValidityWindow validityWindow(const VolumeTexture& texture, int s, glm::vec3 grid) {
+  const auto [boxOrigin, boxSize] = texture.validityBox(s);
+  constexpr float kFar = 1e30f;
+  const glm::vec3 o(boxOrigin), n(boxSize);
+  ValidityWindow w;
+  w.lo = glm::vec4(o.x > 0.0f ? o.x : -kFar, o.y > 0.0f ? o.y : -kFar, o.z > 0.0f ? o.z : -kFar,
+                   boxOrigin.w);
+  w.hi = glm::vec4(o.x + n.x < grid.x ? o.x + n.x - 1.0f : kFar,
+                   o.y + n.y < grid.y ? o.y + n.y - 1.0f : kFar,
+                   o.z + n.z < grid.z ? o.z + n.z - 1.0f : kFar, 0.0f);
+  w.origin = glm::vec4(o, 0.0f);
+  w.scale = glm::vec4(1.0f / n, 0.0f);
+  return w;
+}
+
 }  // namespace
 
 RayCaster::MeshBuffers RayCaster::MeshBuffers::upload(BoundingMesh mesh) {
@@ -391,19 +415,11 @@ void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeTexture
   b.normRange = float(texture.normalizedMax() - texture.normalizedMin());
   b.timeFraction = float(texture.fraction());
   for (int s = 0; s < 2; ++s) {
-    // Read only on the box's side of each face that is not the grid's edge: beyond such a face
-    // every voxel is valid (PreparedVolume::validityBox), at the grid's edge the box's texture
-    // clamps as the values' does.
-    const auto [boxOrigin, boxSize] = texture.validityBox(s);
-    constexpr float kFar = 1e30f;
-    const glm::vec3 o(boxOrigin), n(boxSize), grid = b.texSize;
-    b.validityLo[s] = glm::vec4(o.x > 0.0f ? o.x : -kFar, o.y > 0.0f ? o.y : -kFar,
-                                o.z > 0.0f ? o.z : -kFar, boxOrigin.w);
-    b.validityHi[s] = glm::vec4(o.x + n.x < grid.x ? o.x + n.x - 1.0f : kFar,
-                                o.y + n.y < grid.y ? o.y + n.y - 1.0f : kFar,
-                                o.z + n.z < grid.z ? o.z + n.z - 1.0f : kFar, 0.0f);
-    b.validityOrigin[s] = glm::vec4(o, 0.0f);
-    b.validityScale[s] = glm::vec4(1.0f / n, 0.0f);
+    const ValidityWindow w = validityWindow(texture, s, b.texSize);
+    b.validityLo[s] = w.lo;
+    b.validityHi[s] = w.hi;
+    b.validityOrigin[s] = w.origin;
+    b.validityScale[s] = w.scale;
   }
   b.surfaceAlpha = float(std::clamp(settings.surfaceAlpha, 0.0, 1.0));
   const auto& surfaces = settings.iso.surfaces;
@@ -620,10 +636,13 @@ Status RayCaster::renderCartesian(gl::Device& device, gl::PassTimer& timer,
   r.set("uTfMin", float(tf_.minValue()));
   r.set("uTfMax", float(tf_.maxValue()));
   const gl::Texture& values = texture.values();
-  r.set("uTexSize", glm::vec3(float(values.width()), float(values.height()), float(values.depth())));
-  const auto validity = texture.validityBox(0);
-  r.set("uValidityOrigin", validity[0]);
-  r.set("uValiditySize", validity[1]);
+  const glm::vec3 texSize(float(values.width()), float(values.height()), float(values.depth()));
+  r.set("uTexSize", texSize);
+  const ValidityWindow validity = validityWindow(texture, 0, texSize);
+  r.set("uValidityLo", validity.lo);
+  r.set("uValidityHi", validity.hi);
+  r.set("uValidityOrigin", validity.origin);
+  r.set("uValidityScale", validity.scale);
   gbuffer.position().bind(ATMO_RAYCAST_SURFACE);
   texture.bind();
   transfer_.bind(ATMO_RAYCAST_TRANSFER);
