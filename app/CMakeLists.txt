@@ -1,6 +1,14 @@
+# The executable by role (docs/ARCHITECTURE.md, "app/"): cli/ parses and checks what comes from
+# outside and reports errors, commands/ holds one file per command, viewer/ the window.
 add_executable(atmoglobe
-  main.cpp options.cpp stats.cpp cmd_render.cpp cmd_view.cpp cmd_data.cpp cmd_bench.cpp cmd_bench_interactive.cpp cmd_probe.cpp cmd_section.cpp cmd_record.cpp encoder.cpp path_editor.cpp ui_map.cpp volume_setup.cpp globe_setup.cpp view_state.cpp
-  viewer_panel.cpp viewer_session.cpp camera_controller.cpp outputs.cpp)
+  main.cpp
+  cli/options.cpp cli/volume_options.cpp cli/globe_options.cpp cli/outputs.cpp cli/view_state.cpp
+  cli/stats.cpp
+  commands/render.cpp commands/info.cpp commands/bench.cpp commands/bench_interactive.cpp
+  commands/probe.cpp commands/section.cpp commands/record.cpp commands/encoder.cpp
+  viewer/window.cpp viewer/session.cpp viewer/camera_controller.cpp viewer/path_editor.cpp
+  viewer/ui_map.cpp viewer/panel/panel.cpp)
+target_include_directories(atmoglobe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atmoglobe PRIVATE
   atmo::scene atmo::bench atmo::reference atmo::data atmo::film CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
   glfw atmo::imgui)

@@ -15,8 +15,8 @@
 #include "atmoglobe/core/large_buffer.hpp"
 #include "atmoglobe/data/netcdf_lock.hpp"
 #include "atmoglobe/io/interrupt.hpp"
-#include "commands.hpp"
-#include "view_state.hpp"
+#include "commands/commands.hpp"
+#include "cli/view_state.hpp"
 
 namespace atmo::app {
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The viewer's path editor driven as a person would: real mouse and key events through the X
 server (xdotool) into the GLFW window under Xvfb, on the panel's buttons where the viewer says
-it drew them ($ATMOGLOBE_UI_MAP, app/ui_map.hpp). Issue 15: add keys, save, delete, load,
+it drew them ($ATMOGLOBE_UI_MAP, app/viewer/ui_map.hpp). Issue 15: add keys, save, delete, load,
 play. Checks what the panel reports after each action, that the saved file is a path that
 record accepts, and that playing moves the camera along the path to its end.
 

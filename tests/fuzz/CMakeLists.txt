@@ -26,8 +26,8 @@ atmo_add_fuzzer(fuzz_json SOURCES fuzz_json.cpp
 # app's sources are built into the target). Not in scripts/test.sh's short run: it builds most
 # of the engine instrumented, which CI's time does not allow; scripts/fuzz.sh runs it.
 atmo_add_fuzzer(fuzz_view_state SOURCES fuzz_view_state.cpp
-                ${PROJECT_SOURCE_DIR}/app/view_state.cpp ${PROJECT_SOURCE_DIR}/app/options.cpp
-                ${PROJECT_SOURCE_DIR}/app/globe_setup.cpp ${PROJECT_SOURCE_DIR}/app/volume_setup.cpp
+                ${PROJECT_SOURCE_DIR}/app/cli/view_state.cpp ${PROJECT_SOURCE_DIR}/app/cli/options.cpp
+                ${PROJECT_SOURCE_DIR}/app/cli/globe_options.cpp ${PROJECT_SOURCE_DIR}/app/cli/volume_options.cpp
                 DEPS atmo::scene atmo::data atmo::film CLI11::CLI11 spdlog::spdlog fmt::fmt
                      nlohmann_json::nlohmann_json
                 INCLUDES ${PROJECT_SOURCE_DIR}/app)

@@ -1,7 +1,7 @@
 // The JSON formats a user hands the program, on arbitrary text: the first byte picks the
 // reader (a transfer function, a camera path, a GeoJSON overlay), the rest is the document.
 // Each answers with a value or one error; an exception escaping, a crash or a sanitizer report
-// is a failure. (View state files are read by app/view_state.cpp, outside these libraries:
+// is a failure. (View state files are read by app/cli/view_state.cpp, outside these libraries:
 // not yet fuzzed.)
 #include <cstdint>
 #include <string>

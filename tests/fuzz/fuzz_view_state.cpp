@@ -1,6 +1,6 @@
 // View state files as `render --state FILE` reads them, on arbitrary bytes: the file parsed
-// (app/view_state.cpp), its values put into the render command's options where the command
-// line gave none, and those options validated (app/options.cpp). Each input ends in options or
+// (app/cli/view_state.cpp), its values put into the render command's options where the command
+// line gave none, and those options validated (app/cli/options.cpp). Each input ends in options or
 // one error; an exception escaping, a crash or a sanitizer report is a failure. Nothing is
 // opened or drawn (the data and GL come after validation).
 #include <CLI/CLI.hpp>
@@ -8,8 +8,8 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "options.hpp"
-#include "view_state.hpp"
+include "cli/options.hpp"
+include "cli/view_state.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const auto file = atmo::fuzz::scratch("state.json");

@@ -107,7 +107,7 @@ Field synthetic(const std::string& name, const std::string& var, data::GridSize 
 
 // A global field whose edge rows lie on the poles, and the storm's cloud placed as a cap over
 // the north pole (its columns wrap around the pole; its last row is the pole itself): the
-// benchmark's stability suite draws the same fields (app/cmd_bench.cpp) with the same strong
+// benchmark's stability suite draws the same fields (app/commands/bench.cpp) with the same strong
 // transfer function and views (bench::stabilityViews).
 Field globalField() {
   static const Field f = synthetic("synthetic global", "QVAPOR", {72, 36, 12},

@@ -10,7 +10,7 @@
 
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/isabel.hpp"
-#include "commands.hpp"
+#include "commands/commands.hpp"
 
 namespace atmo::app {
 

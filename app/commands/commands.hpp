@@ -2,7 +2,7 @@
 // The subcommands. Each returns the process exit code: 0 success, 1 failure, 2 bad usage.
 #include <string>
 
-#include "options.hpp"
+#include "cli/options.hpp"
 
 namespace atmo::app {
 
@@ -110,7 +110,7 @@ struct BenchCommand {
   VolumeOptionsText volume;
 };
 int runBench(const BenchCommand& command);
-/** @brief bench --suite interactive (app/cmd_bench_interactive.cpp). */
+/** @brief bench --suite interactive (app/commands/bench_interactive.cpp). */
 int runInteractiveBench(const BenchCommand& command);
 
 }  // namespace atmo::app

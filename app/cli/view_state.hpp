@@ -8,7 +8,7 @@
 
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/geo/camera.hpp"
-#include "options.hpp"
+#include "cli/options.hpp"
 
 namespace atmo::app {
 

@@ -12,8 +12,8 @@
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
-#include "commands.hpp"
-#include "volume_setup.hpp"
+#include "commands/commands.hpp"
+#include "cli/volume_options.hpp"
 
 namespace atmo::app {
 

@@ -1,4 +1,4 @@
-#include "path_editor.hpp"
+#include "viewer/path_editor.hpp"
 
 #include <fmt/format.h>
 #include <imgui.h>
@@ -8,7 +8,7 @@
 
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/io/atomic_file.hpp"
-#include "ui_map.hpp"
+#include "viewer/ui_map.hpp"
 
 namespace atmo::app {
 

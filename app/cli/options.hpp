@@ -14,8 +14,8 @@
 #include "atmoglobe/geo/extent.hpp"
 #include "atmoglobe/scene/layers.hpp"
 #include "atmoglobe/scene/renderer.hpp"
-#include "globe_setup.hpp"
-#include "volume_setup.hpp"
+#include "cli/globe_options.hpp"
+#include "cli/volume_options.hpp"
 
 namespace atmo::app {
 

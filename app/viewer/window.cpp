@@ -16,13 +16,13 @@
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/scene/moving.hpp"
 #include "atmoglobe/scene/renderer.hpp"
-#include "camera_controller.hpp"
-#include "commands.hpp"
-#include "outputs.hpp"
-#include "stats.hpp"
-#include "view_state.hpp"
+#include "viewer/camera_controller.hpp"
+#include "commands/commands.hpp"
+#include "cli/outputs.hpp"
+#include "cli/stats.hpp"
+#include "cli/view_state.hpp"
 #include "atmoglobe/film/camera_path.hpp"
-#include "viewer_session.hpp"
+#include "viewer/session.hpp"
 
 namespace atmo::app {
 

@@ -21,9 +21,9 @@
 #include "atmoglobe/io/srgb.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
 #include "atmoglobe/volume/section.hpp"
-#include "commands.hpp"
-#include "outputs.hpp"
-#include "volume_setup.hpp"
+#include "commands/commands.hpp"
+#include "cli/outputs.hpp"
+#include "cli/volume_options.hpp"
 
 namespace atmo::app {
 

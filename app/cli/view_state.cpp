@@ -1,4 +1,4 @@
-#include "view_state.hpp"
+#include "cli/view_state.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "viewer_panel.hpp"
+#include "viewer/panel/panel.hpp"
 
 #include <fmt/format.h>
 #include <imgui.h>

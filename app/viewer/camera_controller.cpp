@@ -1,11 +1,11 @@
-#include "camera_controller.hpp"
+#include "viewer/camera_controller.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 
 #include "atmoglobe/geo/earth.hpp"
-#include "options.hpp"
+#include "cli/options.hpp"
 
 namespace atmo::app {
 

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "atmoglobe/io/atomic_file.hpp"
-#include "commands.hpp"
+#include "commands/commands.hpp"
 
 extern char** environ;
 

@@ -1,4 +1,4 @@
-#include "encoder.hpp"
+#include "commands/encoder.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>

@@ -1,4 +1,4 @@
-#include "volume_setup.hpp"
+#include "cli/volume_options.hpp"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>

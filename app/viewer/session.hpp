@@ -10,13 +10,13 @@
 #include "atmoglobe/scene/renderer.hpp"
 #include "atmoglobe/volume/memory_plan.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
-#include "camera_controller.hpp"
-#include "commands.hpp"
-#include "stats.hpp"
-#include "options.hpp"
-#include "view_state.hpp"
-#include "path_editor.hpp"
-#include "viewer_panel.hpp"
+#include "viewer/camera_controller.hpp"
+#include "commands/commands.hpp"
+#include "cli/stats.hpp"
+#include "cli/options.hpp"
+#include "cli/view_state.hpp"
+#include "viewer/path_editor.hpp"
+#include "viewer/panel/panel.hpp"
 
 namespace atmo::app {
 

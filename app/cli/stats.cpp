@@ -1,4 +1,4 @@
-#include "stats.hpp"
+#include "cli/stats.hpp"
 
 #include <unistd.h>
 

@@ -8,9 +8,9 @@
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
 #include "atmoglobe/scene/renderer.hpp"
-#include "commands.hpp"
-#include "outputs.hpp"
-#include "stats.hpp"
+#include "commands/commands.hpp"
+#include "cli/outputs.hpp"
+#include "cli/stats.hpp"
 
 namespace atmo::app {
 

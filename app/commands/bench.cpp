@@ -16,7 +16,7 @@
 #include "atmoglobe/bench/runner.hpp"
 #include "atmoglobe/gl/headless_context.hpp"
 #include "atmoglobe/io/atomic_file.hpp"
-#include "commands.hpp"
+#include "commands/commands.hpp"
 
 extern char** environ;
 

@@ -1,4 +1,4 @@
-#include "globe_setup.hpp"
+#include "cli/globe_options.hpp"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>

@@ -1,4 +1,4 @@
-#include "ui_map.hpp"
+#include "viewer/ui_map.hpp"
 
 #include <imgui.h>
 

@@ -1,4 +1,4 @@
-#include "viewer_session.hpp"
+#include "viewer/session.hpp"
 
 #include <fmt/format.h>
 #include <imgui.h>
@@ -10,7 +10,7 @@
 
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/io/image.hpp"
-#include "ui_map.hpp"
+#include "viewer/ui_map.hpp"
 
 namespace atmo::app {
 

@@ -20,10 +20,10 @@
 #include "atmoglobe/io/atomic_file.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/scene/renderer.hpp"
-#include "commands.hpp"
-#include "encoder.hpp"
-#include "globe_setup.hpp"
-#include "outputs.hpp"
+#include "commands/commands.hpp"
+#include "commands/encoder.hpp"
+#include "cli/globe_options.hpp"
+#include "cli/outputs.hpp"
 
 namespace atmo::app {
 

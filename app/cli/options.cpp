@@ -1,4 +1,4 @@
-#include "options.hpp"
+#include "cli/options.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -95,7 +95,7 @@ Result<ViewOptions> validateText(const ViewOptionsText& t) {
   auto layers = scene::Layers::parse(t.layers);
   if (!layers) return layers.error();
   o.frame.layers = layers.value();
-  o.statsPath = t.statsPath;  // checked with the command's other outputs (app/outputs.hpp)
+  o.statsPath = t.statsPath;  // checked with the command's other outputs (app/cli/outputs.hpp)
   o.glDebug = t.glDebug;
   auto volume = parseVolumeOptions(t.volume);
   if (!volume) return volume.error();
