@@ -1,5 +1,7 @@
 #include "cli/view_state.hpp"
 
+#include "cli/report.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -169,6 +171,14 @@ void applyState(const ViewState& s, const CLI::App& c, ViewOptionsText& t) {
     if (unset("--section-tf")) t.volume.sectionTf = s.sectionTf, filled("--section-tf");
     if (unset("--section-range")) t.volume.sectionRange = s.sectionRange, filled("--section-range");
   }
+}
+
+Status applyStateFile(const CLI::App& command, ViewOptionsText& text) {
+  if (text.statePath.empty()) return Ok{};
+  auto state = loadState(text.statePath);
+  if (!state) return asFailure(state.error());
+  applyState(state.value(), command, text);
+  return Ok{};
 }
 
 }  // namespace atmo::app

@@ -48,5 +48,10 @@ Result<ViewState> loadState(const std::string& path);
  * given on the command line (which wins).
  */
 void applyState(const ViewState& state, const CLI::App& command, ViewOptionsText& text);
+/**
+ * When --state names a file, reads it and applies it to @p text (applyState); an unreadable or
+ * bad file is the error.
+ */
+Status applyStateFile(const CLI::App& command, ViewOptionsText& text);
 
 }  // namespace atmo::app

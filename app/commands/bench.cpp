@@ -16,6 +16,10 @@
 #include "atmoglobe/bench/runner.hpp"
 #include "atmoglobe/gl/headless_context.hpp"
 #include "atmoglobe/io/atomic_file.hpp"
+#include "cli/command_line.hpp"
+#include "cli/options.hpp"
+#include "cli/report.hpp"
+#include "commands/bench.hpp"
 #include "commands/commands.hpp"
 
 extern char** environ;
@@ -307,9 +311,7 @@ Status writeReport(const std::filesystem::path& out, const bench::Results& resul
   return Ok{};
 }
 
-}  // namespace
-
-int runBench(const BenchCommand& cmd) {
+Status runBench(const BenchCommand& cmd) {
   ViewOptionsText text;
   text.data = cmd.data;
   text.size = cmd.size;
@@ -317,24 +319,20 @@ int runBench(const BenchCommand& cmd) {
   text.volume = cmd.volume;
   auto options = validate(text);
   if (!options) {
-    printError("bench", options.error().message);
-    return kExitUsage;
+    return asUsage(options.error());
   }
   if (cmd.suite == "interactive") return runInteractiveBench(cmd);
   if (!cmd.rawFolder.empty() || !cmd.netcdfFile.empty()) {
-    printError("bench", std::string(cmd.rawFolder.empty() ? "--netcdf" : "--raw") +
+    return makeUsageError(std::string(cmd.rawFolder.empty() ? "--netcdf" : "--raw") +
                             ": only for --suite interactive");
-    return kExitUsage;
   }
   if (std::find(bench::kSuites.begin(), bench::kSuites.end(), cmd.suite) == bench::kSuites.end()) {
-    printError("bench", "--suite '" + cmd.suite +
+    return makeUsageError("--suite '" + cmd.suite +
                             "': expected fig13, explore, stability, iso, all or interactive");
-    return kExitUsage;
   }
   const auto only = parseLabels(cmd.only);
   if (!only) {
-    printError("bench", only.error().message);
-    return kExitUsage;
+    return asUsage(only.error());
   }
   std::error_code ec;
   const bool existed = std::filesystem::exists(cmd.out, ec);
@@ -349,53 +347,44 @@ int runBench(const BenchCommand& cmd) {
     }
   } made{cmd.out, !existed};
   if (ec || !std::filesystem::is_directory(cmd.out)) {
-    printError("bench", fmt::format("--out {}: cannot create folder", cmd.out));
-    return kExitFailure;
+    return makeError(fmt::format("--out {}: cannot create folder", cmd.out));
   }
   // A folder it cannot write to is found now, not after the run.
   const std::filesystem::path probe = std::filesystem::path(cmd.out) / ".atmoglobe-write-test";
   if (auto s = io::writeFileAtomic(probe, std::string_view("")); !s) {
-    printError("bench", fmt::format("--out {}: cannot write there ({})", cmd.out, s.error().message));
-    return kExitFailure;
+    return makeError(fmt::format("--out {}: cannot write there ({})", cmd.out, s.error().message));
   }
   std::filesystem::remove(probe, ec);
   if (auto s = openData(text.globe, *options); !s) {
-    printError("bench", s.error().message);
-    return exitCodeOf(s.error());
+    return s.error();
   }
   auto context = gl::HeadlessContext::create(false);
   if (!context) {
-    printError("bench", context.error().message);
-    return kExitFailure;
+    return asFailure(context.error());
   }
   gl::Device& device = context.value()->device();
   if (auto s = checkVolumeFits(*options, device.limits()); !s) {
-    printError("bench", s.error().message);
-    return exitCodeOf(s.error());
+    return s.error();
   }
   if (auto s = checkFrameFits(options->widthPx, options->heightPx, device.limits(), "--size"); !s) {
-    printError("bench", s.error().message);
-    return kExitUsage;
+    return asUsage(s.error());
   }
   auto renderer =
       scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
   if (!renderer) {
-    printError("bench", renderer.error().message);
-    return kExitFailure;
+    return asFailure(renderer.error());
   }
   WorkloadFilter filter{cmd.workloads, {}};
   auto protocol = protocolFor(cmd, only.value(), *options, filter);
   if (!protocol) {
-    printError("bench", protocol.error().message);
-    return exitCodeOf(protocol.error());
+    return protocol.error();
   }
   for (const std::string& name : cmd.workloads)
     if (std::find(filter.offered.begin(), filter.offered.end(), name) == filter.offered.end()) {
       std::string names;
       for (const std::string& n : filter.offered) names += (names.empty() ? "" : ", ") + n;
-      printError("bench", "--workloads: no workload '" + name + "' in --suite " + cmd.suite +
+      return makeUsageError("--workloads: no workload '" + name + "' in --suite " + cmd.suite +
                               " (expected one of: " + names + ")");
-      return kExitUsage;
     }
   const auto start = std::chrono::steady_clock::now();
   auto results = bench::run(
@@ -405,20 +394,90 @@ int runBench(const BenchCommand& cmd) {
                      v.name.c_str(), v.exaggeration);
       });
   if (!results) {
-    printError("bench", results.error().message);
-    return kExitFailure;
+    return asFailure(results.error());
   }
   const std::filesystem::path out(cmd.out);
   if (auto s = writeReport(out, results.value()); !s) {
-    printError("bench", s.error().message);
-    return kExitFailure;
+    return asFailure(s.error());
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   made.remove = false;
   std::printf("%s (%zu measurements in %.0f s)\n", (out / "results.csv").string().c_str(),
               results->rows.size(), seconds);
-  return kExitOk;
+  return Ok{};
 }
+
+class Bench final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    cmd_.volume.time = 24.0;  // the mature storm
+    CLI::App* benchCmd = app.add_subcommand(
+        "bench",
+        "Speed against error: the paper's Fig. 13 views and the views users fly, every method "
+        "side by side");
+    benchCmd->fallthrough();
+    addDataArgument(*benchCmd, cmd_.data, false);
+    benchCmd->add_option("--out", cmd_.out, "Output folder (results.csv, summary.md, plots)")
+        ->required();
+    benchCmd->add_flag("--quick", cmd_.quick, "A small subset in seconds (for CI)");
+    benchCmd
+        ->add_option("--suite", cmd_.suite,
+                     "fig13 (the paper's views), explore (oblique, inside and grazing views with "
+                     "sharp transfer functions), stability (k = 1 .. 1000 at the equator, the "
+                     "poles, grazing and inside; --quick: k = 200), iso (isosurfaces alone and with the "
+                     "volume at the exploration views), all (--quick: fig13, explore and iso), or "
+                     "interactive (the viewer's window: frame times moving and still, playback, "
+                     "memory; needs a display; not in all)")
+        ->capture_default_str();
+    benchCmd->add_option("--raw", cmd_.rawFolder,
+                         "The interactive suite's raw Isabel folder to play (default: 12 steps of "
+                         "QCLOUD made in --out and removed after)");
+    benchCmd->add_option("--netcdf", cmd_.netcdfFile,
+                         "The interactive suite's NetCDF file to play, with QCLOUD (default: the raw "
+                         "folder's steps written deflated by make-isabel --format nc, removed after)");
+    benchCmd->add_option("--frames", cmd_.frames, "Measured frames per view (default 10, --quick 3)")
+        ->check(CLI::Range(1, 1000));
+    benchCmd->add_option("--size", cmd_.size, "Image size WxH")->capture_default_str();
+    benchCmd
+        ->add_option("--only", cmd_.only,
+                     "Run only these configurations, comma-separated labels as in summary.md "
+                     "(e.g. paper/128,adaptive/0.5)")
+        ->delimiter(',');
+    benchCmd
+        ->add_option("--workloads", cmd_.workloads,
+                     "Run only these workloads, comma-separated names as in summary.md (e.g. "
+                     "explore-storm-default)")
+        ->delimiter(',');
+    benchCmd
+        ->add_option("--distances", cmd_.distancesKm,
+                     "Only these camera distances of the fig13 views, km (default: 13 from 17832 to "
+                     "2000)")
+        ->delimiter(',')
+        ->check(CLI::Range(10.0, 100000.0));
+    benchCmd
+        ->add_option("--vscales", cmd_.exaggerations,
+                     "Only these vertical exaggerations (default: fig13 1,5,10,15,20,25; explore "
+                     "1,5,20)")
+        ->delimiter(',')
+        ->check(CLI::Range(0.01, 1000.0));
+    addVariableOption(*benchCmd, cmd_.volume.variable);
+    addTimeOption(*benchCmd, cmd_.volume.time);
+    addGridOption(*benchCmd, cmd_.volume.grid);
+    benchCmd->add_option("--tf", cmd_.volume.transfer, "Transfer function preset or JSON file");
+
+    return benchCmd;
+  }
+  Status run([[maybe_unused]] const CLI::App& parsed) override {
+    return runBench(cmd_);
+  }
+
+ private:
+  BenchCommand cmd_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeBenchCommand() { return std::make_unique<Bench>(); }
 
 }  // namespace atmo::app

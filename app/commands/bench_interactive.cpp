@@ -20,7 +20,8 @@
 #include <vector>
 
 #include "atmoglobe/io/atomic_file.hpp"
-#include "commands/commands.hpp"
+#include "cli/report.hpp"
+#include "commands/bench.hpp"
 
 extern char** environ;
 
@@ -182,98 +183,61 @@ std::string markdownOf(const std::vector<Row>& rows) {
   return out.str();
 }
 
-}  // namespace
-
-int runInteractiveBench(const BenchCommand& cmd) {
-  const char* display = std::getenv("DISPLAY");
-  if (display == nullptr || *display == '\0') {
-    printError("bench", "--suite interactive: the viewer's window needs a display ($DISPLAY is not "
-                        "set; run it under Xvfb, e.g. xvfb-run -s '-screen 0 1920x1080x24')");
-    return kExitUsage;
-  }
-  if (!cmd.data.empty()) {
-    printError("bench", "--suite interactive: DATA is not used (the scenarios are the synthetic "
-                        "storm and a raw folder, --raw DIR)");
-    return kExitUsage;
-  }
-  if (!fs::exists(ATMO_BUNDLED_PATH)) {
-    printError("bench", fmt::format("--suite interactive: the bundled path {} is missing",
-                                    ATMO_BUNDLED_PATH));
-    return kExitFailure;
-  }
-  std::error_code ec;
-  // The inputs given are checked before anything is made.
+// The inputs the scenarios play: a raw folder and a NetCDF file, each given or made by
+// make-isabel (steps 1-12 of QCLOUD, 1-4 with --quick) in --out and removed after the run.
+struct ScenarioInputs {
+  std::string raw, netcdf;
   std::size_t rawSteps = 0;
-  if (!cmd.rawFolder.empty()) {
-    for (const auto& e : fs::directory_iterator(cmd.rawFolder, ec))
-      rawSteps += e.path().filename().string().starts_with("QCLOUDf") ? 1 : 0;
-    if (ec || rawSteps == 0) {
-      printError("bench", fmt::format("--raw {}: expected a folder of Isabel QCLOUDfNN.bin files",
-                                      cmd.rawFolder));
-      return kExitUsage;
-    }
+  fs::path madeRaw, madeNetcdf;  // empty: given, not made
+
+  ~ScenarioInputs() {
+    std::error_code ec;
+    if (!madeRaw.empty()) fs::remove_all(madeRaw, ec);
+    if (!madeNetcdf.empty()) fs::remove_all(madeNetcdf, ec);
   }
-  if (!cmd.netcdfFile.empty() && !fs::is_regular_file(cmd.netcdfFile, ec)) {
-    printError("bench", fmt::format("--netcdf {}: no such file (expected a NetCDF file with QCLOUD)",
-                                    cmd.netcdfFile));
-    return kExitUsage;
+};
+
+// make-isabel's steps into @p folder as raw bricks or deflated NetCDF, in a child process.
+Status makeSteps(const BenchCommand& cmd, const fs::path& self, const fs::path& folder,
+                 const char* format, const std::string& what) {
+  const std::string steps = fmt::format("1-{}", cmd.quick ? 4 : 12);
+  std::vector<std::string> args = {self.string(), "make-isabel", "--out", folder.string(),
+                                   "--format", format, "--steps", steps, "--vars", "QCLOUD",
+                                   "--log-level", "warn"};
+  if (!cmd.volume.grid.empty()) args.insert(args.end(), {"--grid", cmd.volume.grid});
+  std::fprintf(stderr, "bench interactive: making %s (QCLOUD, steps %s)\n", what.c_str(),
+               steps.c_str());
+  if (runChild(args) == 0) return Ok{};
+  std::error_code ec;
+  fs::remove_all(folder, ec);
+  return makeError(fmt::format("--suite interactive: make-isabel could not write {}", what));
+}
+
+// The raw folder and NetCDF file given, or made now in @p out.
+Status prepareInputs(const BenchCommand& cmd, const fs::path& self, const fs::path& out,
+                     ScenarioInputs& in) {
+  in.raw = cmd.rawFolder;
+  if (in.raw.empty()) {
+    const fs::path made = out / "interactive" / "raw";
+    in.raw = made.string();
+    if (auto s = makeSteps(cmd, self, made, "raw", "the raw folder " + in.raw); !s) return s;
+    in.madeRaw = made;
+    in.rawSteps = cmd.quick ? 4 : 12;
   }
-  const fs::path out(cmd.out);
-  const bool existed = fs::exists(out, ec);
-  fs::create_directories(out / "interactive", ec);
-  if (ec) {
-    printError("bench", fmt::format("--out {}: cannot create folder", cmd.out));
-    return kExitFailure;
+  in.netcdf = cmd.netcdfFile;
+  if (in.netcdf.empty()) {
+    const fs::path made = out / "interactive" / "netcdf";
+    in.netcdf = (made / "isabel.nc").string();
+    if (auto s = makeSteps(cmd, self, made, "nc", "the NetCDF file " + in.netcdf); !s) return s;
+    in.madeNetcdf = made;
   }
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) {
-    printError("bench", "--suite interactive: cannot find this program (/proc/self/exe)");
-    return kExitFailure;
-  }
-  // Steps 1-12 of QCLOUD (1-4 with --quick) made by make-isabel into @p folder, as raw bricks or
-  // deflated NetCDF; false (with the line said) where it could not.
-  const std::size_t madeSteps = cmd.quick ? 4 : 12;
-  const std::string steps = fmt::format("1-{}", madeSteps);
-  const auto makeSteps = [&](const fs::path& folder, const char* format, const std::string& what) {
-    std::vector<std::string> args = {self.string(), "make-isabel", "--out", folder.string(),
-                                     "--format", format, "--steps", steps, "--vars", "QCLOUD",
-                                     "--log-level", "warn"};
-    if (!cmd.volume.grid.empty()) args.insert(args.end(), {"--grid", cmd.volume.grid});
-    std::fprintf(stderr, "bench interactive: making %s (QCLOUD, steps %s)\n", what.c_str(),
-                 steps.c_str());
-    if (runChild(args) == 0) return true;
-    printError("bench", fmt::format("--suite interactive: make-isabel could not write {}", what));
-    return false;
-  };
-  // The raw folder: the one given, or the steps above made now (1.2 GB at full size), removed
-  // after the run.
-  std::string raw = cmd.rawFolder;
-  fs::path made;
-  if (raw.empty()) {
-    made = out / "interactive" / "raw";
-    raw = made.string();
-    if (!makeSteps(made, "raw", "the raw folder " + raw)) {
-      fs::remove_all(made, ec);
-      return kExitFailure;
-    }
-    rawSteps = madeSteps;
-  }
-  // The NetCDF file: the one given, or the same steps as the made raw folder, written deflated
-  // (netCDF-4, as make-isabel --format nc writes them), removed after the run.
-  std::string netcdf = cmd.netcdfFile;
-  fs::path madeNetcdf;
-  if (netcdf.empty()) {
-    madeNetcdf = out / "interactive" / "netcdf";
-    netcdf = (madeNetcdf / "isabel.nc").string();
-    if (!makeSteps(madeNetcdf, "nc", "the NetCDF file " + netcdf)) {
-      fs::remove_all(madeNetcdf, ec);
-      if (!made.empty()) fs::remove_all(made, ec);
-      return kExitFailure;
-    }
-  }
+  return Ok{};
+}
+
+// Each scenario in a child viewer, its --stats JSON read back.
+Result<std::vector<Row>> runScenarios(const std::vector<Scenario>& list, const fs::path& self,
+                                      const fs::path& out) {
   std::vector<Row> rows;
-  const auto list = scenarios(cmd, raw, rawSteps, netcdf);
-  int code = kExitOk;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const Scenario& s = list[i];
     std::string file = s.name;
@@ -284,36 +248,75 @@ int runInteractiveBench(const BenchCommand& cmd) {
                                      stats.string(), "--log-level", "warn"};
     args.insert(args.end(), s.args.begin(), s.args.end());
     std::fprintf(stderr, "bench interactive [%zu/%zu] %s\n", i + 1, list.size(), s.name.c_str());
-    if (const int status = runChild(args); status != 0) {
-      printError("bench", fmt::format("--suite interactive: scenario '{}': the viewer exited with {}",
-                                      s.name, status));
-      code = kExitFailure;
-      break;
-    }
+    if (const int status = runChild(args); status != 0)
+      return makeError(fmt::format(
+          "--suite interactive: scenario '{}': the viewer exited with {}", s.name, status));
     std::ifstream in(stats);
     auto j = nlohmann::json::parse(in, nullptr, false);
-    if (j.is_discarded()) {
-      printError("bench", fmt::format("--suite interactive: scenario '{}': {} is not JSON", s.name,
-                                      stats.string()));
-      code = kExitFailure;
-      break;
-    }
+    if (j.is_discarded())
+      return makeError(fmt::format("--suite interactive: scenario '{}': {} is not JSON", s.name,
+                                   stats.string()));
     rows.push_back({s, std::move(j)});
   }
-  if (!made.empty()) fs::remove_all(made, ec);
-  if (!madeNetcdf.empty()) fs::remove_all(madeNetcdf, ec);
-  if (code != kExitOk) {
-    if (!existed) fs::remove_all(out, ec);
-    return code;
+  return rows;
+}
+
+}  // namespace
+
+Status runInteractiveBench(const BenchCommand& cmd) {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0') {
+    return makeUsageError("--suite interactive: the viewer's window needs a display ($DISPLAY is not "
+                        "set; run it under Xvfb, e.g. xvfb-run -s '-screen 0 1920x1080x24')");
   }
-  for (const auto& [name, text] : {std::pair<const char*, std::string>{"interactive.csv", csvOf(rows)},
-                                   {"interactive.md", markdownOf(rows)}})
-    if (auto s = io::writeFileAtomic(out / name, text); !s) {
-      printError("bench", s.error().message);
-      return kExitFailure;
+  if (!cmd.data.empty()) {
+    return makeUsageError("--suite interactive: DATA is not used (the scenarios are the synthetic "
+                        "storm and a raw folder, --raw DIR)");
+  }
+  if (!fs::exists(ATMO_BUNDLED_PATH)) {
+    return makeError(fmt::format("--suite interactive: the bundled path {} is missing",
+                                    ATMO_BUNDLED_PATH));
+  }
+  std::error_code ec;
+  // The inputs given are checked before anything is made.
+  std::size_t rawSteps = 0;
+  if (!cmd.rawFolder.empty()) {
+    for (const auto& e : fs::directory_iterator(cmd.rawFolder, ec))
+      rawSteps += e.path().filename().string().starts_with("QCLOUDf") ? 1 : 0;
+    if (ec || rawSteps == 0) {
+      return makeUsageError(fmt::format("--raw {}: expected a folder of Isabel QCLOUDfNN.bin files",
+                                      cmd.rawFolder));
     }
-  std::printf("%s (%zu scenarios)\n", (out / "interactive.csv").string().c_str(), rows.size());
-  return kExitOk;
+  }
+  if (!cmd.netcdfFile.empty() && !fs::is_regular_file(cmd.netcdfFile, ec)) {
+    return makeUsageError(fmt::format("--netcdf {}: no such file (expected a NetCDF file with QCLOUD)",
+                                    cmd.netcdfFile));
+  }
+  const fs::path out(cmd.out);
+  const bool existed = fs::exists(out, ec);
+  fs::create_directories(out / "interactive", ec);
+  if (ec) {
+    return makeError(fmt::format("--out {}: cannot create folder", cmd.out));
+  }
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) {
+    return makeError("--suite interactive: cannot find this program (/proc/self/exe)");
+  }
+  Status result = [&]() -> Status {
+    ScenarioInputs inputs;
+    inputs.rawSteps = rawSteps;
+    if (auto s = prepareInputs(cmd, self, out, inputs); !s) return s;
+    auto rows = runScenarios(scenarios(cmd, inputs.raw, inputs.rawSteps, inputs.netcdf), self, out);
+    if (!rows) return rows.error();
+    for (const auto& [name, text] :
+         {std::pair<const char*, std::string>{"interactive.csv", csvOf(*rows)},
+          {"interactive.md", markdownOf(*rows)}})
+      if (auto s = io::writeFileAtomic(out / name, text); !s) return asFailure(s.error());
+    std::printf("%s (%zu scenarios)\n", (out / "interactive.csv").string().c_str(), rows->size());
+    return Ok{};
+  }();
+  if (!result && !existed) fs::remove_all(out, ec);
+  return result;
 }
 
 }  // namespace atmo::app

@@ -1,20 +1,27 @@
-// atmoglobe info and make-isabel: what a dataset holds, and writing the synthetic storm to disk.
+// atmoglobe info: what a dataset holds (axes, extent, variables, time), as text or JSON.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "atmoglobe/core/parse.hpp"
-#include "atmoglobe/data/isabel.hpp"
+#include "cli/command_line.hpp"
+#include "cli/options.hpp"
+#include "cli/report.hpp"
 #include "commands/commands.hpp"
 
 namespace atmo::app {
 
 namespace {
+
+struct InfoCommand {
+  std::string data;
+  std::string variable;
+  std::string grid;
+  bool json = false;
+};
 
 nlohmann::ordered_json numberOrNull(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
@@ -23,20 +30,6 @@ nlohmann::ordered_json numberOrNull(double v) {
 double minOf(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 double maxOf(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
 
-// --steps A-B (or A), 1-based hours within the 48 of Isabel.
-Result<std::pair<std::size_t, std::size_t>> parseSteps(const std::string& text) {
-  const auto parts = splitList(text, '-');
-  std::optional<long long> a = parts.size() <= 2 ? parseInteger(parts[0]) : std::nullopt;
-  std::optional<long long> b = parts.size() == 2 ? parseInteger(parts[1]) : a;
-  const long long last = static_cast<long long>(data::isabel::kSteps);
-  if (!a || !b || *a < 1 || *b < *a || *b > last)
-    return makeError(fmt::format("--steps '{}': expected A-B (or A) within 1-{}", text, last));
-  return std::pair{std::size_t(*a), std::size_t(*b)};
-}
-
-}  // namespace
-
-namespace {
 
 // Each variable's name, units, dimensions and its first step's range and missing fraction.
 Result<nlohmann::ordered_json> variablesJson(const data::Dataset& d,
@@ -170,18 +163,14 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j) {
   std::printf("  (min, max and missing over the first time step)\n");
 }
 
-}  // namespace
-
-int runInfo(const InfoCommand& cmd) {
+Status runInfo(const InfoCommand& cmd) {
   auto options = parseOpenOptions(cmd.grid);
   if (!options) {
-    printError("info", options.error().message);
-    return kExitUsage;
+    return asUsage(options.error());
   }
   auto opened = data::openDataset(cmd.data, options.value());
   if (!opened) {
-    printError("info", opened.error().message);
-    return exitCodeOf(opened.error());
+    return opened.error();
   }
   const data::Dataset& d = *opened.value();
   for (const auto& w : d.warnings()) spdlog::warn("{}", w);
@@ -189,8 +178,7 @@ int runInfo(const InfoCommand& cmd) {
   if (!cmd.variable.empty()) {
     auto v = d.variable(cmd.variable);
     if (!v) {
-      printError("info", v.error().message);
-      return kExitFailure;
+      return asFailure(v.error());
     }
     vars.push_back(v.value());
   } else {
@@ -198,98 +186,38 @@ int runInfo(const InfoCommand& cmd) {
   }
   auto variables = variablesJson(d, vars);
   if (!variables) {
-    printError("info", variables.error().message);
-    return kExitFailure;
+    return asFailure(variables.error());
   }
   const nlohmann::ordered_json j = describe(d, std::move(variables.value()));
   if (cmd.json)
     std::printf("%s\n", j.dump(2).c_str());
   else
     printDescription(d, j);
-  return kExitOk;
+  return Ok{};
 }
 
-int runMakeIsabel(const MakeIsabelCommand& cmd) {
-  auto options = parseOpenOptions(cmd.grid);
-  if (!options) {
-    printError("make-isabel", options.error().message);
-    return kExitUsage;
+class Info final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    CLI::App* infoCmd = app.add_subcommand("info", "Summarise a dataset (axes, extent, variables)");
+    infoCmd->fallthrough();
+    addDataArgument(*infoCmd, cmd_.data, true);
+    infoCmd->add_option("--var", cmd_.variable, "Only this variable");
+    addGridOption(*infoCmd, cmd_.grid);
+    infoCmd->add_flag("--json", cmd_.json, "One JSON object on stdout");
+
+    return infoCmd;
   }
-  std::size_t first = 1, last = data::isabel::kSteps;
-  if (!cmd.steps.empty()) {
-    auto steps = parseSteps(cmd.steps);
-    if (!steps) {
-      printError("make-isabel", steps.error().message);
-      return kExitUsage;
-    }
-    std::tie(first, last) = steps.value();
+  Status run([[maybe_unused]] const CLI::App& parsed) override {
+    return runInfo(cmd_);
   }
-  auto dataset = data::openDataset("synthetic:isabel", options.value());
-  if (!dataset) {
-    printError("make-isabel", dataset.error().message);
-    return exitCodeOf(dataset.error());
-  }
-  const data::Dataset& d = *dataset.value();
-  std::vector<std::string> vars;
-  if (!cmd.varsGiven) {
-    for (const auto& v : d.variables()) vars.push_back(v.name);
-  } else {
-    std::size_t start = 0;
-    while (start <= cmd.vars.size()) {
-      const std::size_t comma = std::min(cmd.vars.find(',', start), cmd.vars.size());
-      const std::string name = cmd.vars.substr(start, comma - start);
-      if (name.empty()) {
-        printError("make-isabel", fmt::format("--vars '{}': an empty name; expected a "
-                                              "comma-separated list of variables",
-                                              cmd.vars));
-        return kExitUsage;
-      }
-      if (auto v = d.variable(name); !v) {
-        printError("make-isabel", "--vars: " + v.error().message);
-        return kExitUsage;
-      }
-      vars.push_back(name);
-      start = comma + 1;
-    }
-  }
-  std::error_code ec;
-  const bool existed = std::filesystem::exists(cmd.out, ec);
-  std::filesystem::create_directories(cmd.out, ec);
-  if (ec || !std::filesystem::is_directory(cmd.out)) {
-    printError("make-isabel", fmt::format("--out {}: cannot create folder: {}", cmd.out,
-                                          ec ? ec.message() : "not a folder"));
-    return kExitFailure;
-  }
-  // A failure takes back the folder it made, when nothing else is in it.
-  const auto failed = [&](const std::string& message) {
-    printError("make-isabel", message);
-    std::error_code e;
-    if (!existed && std::filesystem::is_empty(cmd.out, e)) std::filesystem::remove(cmd.out, e);
-    return kExitFailure;
-  };
-  // Progress is information: shown at the default log level, not under --log-level warn.
-  const bool show = spdlog::default_logger()->should_log(spdlog::level::info);
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  auto progress = [&](std::size_t done, std::size_t total) {
-    if (!show) return;
-    const int width = 30;
-    const int filled = int(double(width) * double(done) / double(total));
-    std::fprintf(stderr, "%smake-isabel [%s%s] %zu/%zu steps written%s", tty ? "\r" : "",
-                 std::string(std::size_t(filled), '#').c_str(),
-                 std::string(std::size_t(width - filled), '.').c_str(), done, total,
-                 tty && done < total ? "" : "\n");
-  };
-  if (cmd.format == "nc") {
-    const std::string file = (std::filesystem::path(cmd.out) / "isabel.nc").string();
-    if (auto s = data::isabel::writeNetcdf(d, file, vars, first - 1, last - 1, progress); !s)
-      return failed(s.error().message);
-    std::printf("%s\n", file.c_str());
-    return kExitOk;
-  }
-  if (auto s = data::isabel::writeRaw(d, cmd.out, vars, first - 1, last - 1, progress); !s)
-    return failed(s.error().message);
-  std::printf("%s\n", cmd.out.c_str());
-  return kExitOk;
-}
+
+ private:
+  InfoCommand cmd_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeInfoCommand() { return std::make_unique<Info>(); }
 
 }  // namespace atmo::app

@@ -12,12 +12,25 @@
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
+#include "cli/command_line.hpp"
+#include "cli/options.hpp"
+#include "cli/report.hpp"
 #include "commands/commands.hpp"
 #include "cli/volume_options.hpp"
 
 namespace atmo::app {
 
 namespace {
+
+struct ProbeCommand {
+  std::string data;
+  std::string variable = "QCLOUD";
+  double time = 0.0;
+  std::vector<std::string> at;  // "LON,LAT,ALT_M" each
+  std::string points;           // a CSV file of them
+  std::string grid;
+  bool json = false;
+};
 
 struct Point {
   double lonDeg, latDeg, altMeters;
@@ -69,19 +82,15 @@ const char* statusName(reference::ProbeValue::Status s) {
   return "outside";
 }
 
-}  // namespace
-
-int runProbe(const ProbeCommand& cmd) {
+Status runProbe(const ProbeCommand& cmd) {
   if (cmd.at.empty() == cmd.points.empty()) {
-    printError("probe", "expected --at LON,LAT,ALT_M (one or more) or --points FILE.csv, one of them");
-    return kExitUsage;
+    return makeUsageError("expected --at LON,LAT,ALT_M (one or more) or --points FILE.csv, one of them");
   }
   std::vector<Point> points;
   for (const std::string& text : cmd.at) {
     auto p = parsePoint("--at", text);
     if (!p) {
-      printError("probe", p.error().message);
-      return kExitUsage;
+      return asUsage(p.error());
     }
     points.push_back(p.value());
   }
@@ -91,26 +100,22 @@ int runProbe(const ProbeCommand& cmd) {
   text.grid = cmd.grid;
   auto request = parseVolumeOptions(text);
   if (!request) {
-    printError("probe", request.error().message);
-    return kExitUsage;
+    return asUsage(request.error());
   }
   auto open = parseOpenOptions(cmd.grid);
   if (!open) {
-    printError("probe", open.error().message);
-    return kExitUsage;
+    return asUsage(open.error());
   }
   if (!cmd.points.empty()) {
     auto read = readPoints(cmd.points);
     if (!read) {
-      printError("probe", read.error().message);
-      return exitCodeOf(read.error());
+      return read.error();
     }
     points = std::move(read.value());
   }
   auto loaded = openAndLoad(cmd.data, open.value(), request.value());
   if (!loaded) {
-    printError("probe", loaded.error().message);
-    return exitCodeOf(loaded.error());
+    return loaded.error();
   }
   const reference::Probe probe(reference::sceneOf(loaded.value()));
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
@@ -136,7 +141,34 @@ int runProbe(const ProbeCommand& cmd) {
                                 {"points", list}};
     std::printf("%s\n", j.dump(2).c_str());
   }
-  return kExitOk;
+  return Ok{};
 }
+
+class Probe final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    CLI::App* probeCmd = app.add_subcommand(
+        "probe", "A variable's value at points, sampled exactly as the renderers sample it");
+    probeCmd->fallthrough();
+    addDataArgument(*probeCmd, cmd_.data, true);
+    addVariableOption(*probeCmd, cmd_.variable);
+    addTimeOption(*probeCmd, cmd_.time);
+    probeCmd->add_option("--at", cmd_.at, "A point LON,LAT,ALT_M (degrees, metres above sea level); repeatable");
+    probeCmd->add_option("--points", cmd_.points, "A CSV file of points, one LON,LAT,ALT_M per line");
+    addGridOption(*probeCmd, cmd_.grid);
+    probeCmd->add_flag("--json", cmd_.json, "One JSON object on stdout");
+    return probeCmd;
+  }
+  Status run([[maybe_unused]] const CLI::App& parsed) override {
+    return runProbe(cmd_);
+  }
+
+ private:
+  ProbeCommand cmd_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeProbeCommand() { return std::make_unique<Probe>(); }
 
 }  // namespace atmo::app

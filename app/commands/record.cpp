@@ -20,6 +20,9 @@
 #include "atmoglobe/io/atomic_file.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/scene/renderer.hpp"
+#include "cli/command_line.hpp"
+#include "cli/options.hpp"
+#include "cli/report.hpp"
 #include "commands/commands.hpp"
 #include "commands/encoder.hpp"
 #include "cli/globe_options.hpp"
@@ -28,6 +31,20 @@
 namespace atmo::app {
 
 namespace {
+
+struct RecordCommand {
+  std::string path;  // the camera path file
+  ViewOptionsText view;
+  bool sizeGiven = false;  // --size was given (else the path's film size)
+  std::string out;         // the frames' folder
+  double fps = 0.0;        // 0: the path's
+  std::string frames;      // "A:B"
+  std::string shard;       // "K/N"
+  std::string cameras;     // FILE.csv
+  std::string encode;      // a folder of frames to join into --out FILE.mp4
+  int crf = 20;            // the MP4's quality (x264 CRF)
+  int supersample = 1;     // render S×S larger, filter down
+};
 
 namespace fs = std::filesystem;
 
@@ -146,20 +163,17 @@ std::optional<std::pair<int, int>> pngSize(const fs::path& file) {
 
 // record --encode DIR --out FILE.mp4: the folder's frames 0 .. N−1, all there, one size; the
 // frame rate from --fps or the folder's manifests.
-int runEncode(const RecordCommand& cmd) {
+Status runEncode(const RecordCommand& cmd) {
   if (!isMp4(cmd.out)) {
-    printError("record", fmt::format("--out '{}': expected a FILE.mp4 for --encode", cmd.out));
-    return kExitUsage;
+    return makeUsageError(fmt::format("--out '{}': expected a FILE.mp4 for --encode", cmd.out));
   }
   if (auto s = checkOutputs({{"--out", cmd.out, ".mp4"}}, {}); !s) {
-    printError("record", s.error().message);
-    return kExitUsage;
+    return asUsage(s.error());
   }
   const fs::path dir(cmd.encode);
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
-    printError("record", fmt::format("--encode {}: not a folder of frames", cmd.encode));
-    return kExitUsage;
+    return makeUsageError(fmt::format("--encode {}: not a folder of frames", cmd.encode));
   }
   std::size_t count = 0, highest = 0;
   double fps = cmd.fps;
@@ -179,75 +193,61 @@ int runEncode(const RecordCommand& cmd) {
   if (count == 0 || highest + 1 != count) {
     std::size_t missing = 0;
     while (count > 0 && fs::exists(dir / frameName(missing))) ++missing;
-    printError("record", count == 0
+    return makeError(count == 0
                              ? fmt::format("--encode {}: no frame_000000.png in it", cmd.encode)
                              : fmt::format("--encode {}: {} missing (frames up to {} are there); "
                                            "expected every frame, e.g. all shards finished",
                                            cmd.encode, frameName(missing), highest));
-    return kExitFailure;
   }
   if (!film::kFpsLimits.contains(fps)) {
-    printError("record", fmt::format("--encode {}: no frame rate (expected --fps, or a manifest "
+    return makeUsageError(fmt::format("--encode {}: no frame rate (expected --fps, or a manifest "
                                      "from record)", cmd.encode));
-    return kExitUsage;
   }
   const auto size = pngSize(dir / frameName(0));
   for (std::size_t f = 0; f < count; ++f)
     if (pngSize(dir / frameName(f)) != size || !size) {
-      printError("record", fmt::format("--encode {}: {} is not a PNG of the first frame's size",
+      return makeError(fmt::format("--encode {}: {} is not a PNG of the first frame's size",
                                        cmd.encode, frameName(f)));
-      return kExitFailure;
     }
   if (size->first % 2 != 0 || size->second % 2 != 0) {
-    printError("record", fmt::format("--encode {}: frames of {}x{}; an MP4 needs even sides",
+    return makeError(fmt::format("--encode {}: frames of {}x{}; an MP4 needs even sides",
                                      cmd.encode, size->first, size->second));
-    return kExitFailure;
   }
   if (auto s = encodeFolder(cmd.encode, count, fps, cmd.crf, cmd.out); !s) {
-    printError("record", s.error().message);
-    return kExitFailure;
+    return asFailure(s.error());
   }
   std::printf("%s\n", cmd.out.c_str());
-  return kExitOk;
+  return Ok{};
 }
 
-}  // namespace
-
-int runRecord(const RecordCommand& cmd) {
+Status runRecord(const RecordCommand& cmd) {
   if (!kCrfLimits.contains(cmd.crf)) {
-    printError("record", fmt::format("--crf {}: expected {} .. {}", cmd.crf, kCrfLimits.min, kCrfLimits.max));
-    return kExitUsage;
+    return makeUsageError(fmt::format("--crf {}: expected {} .. {}", cmd.crf, kCrfLimits.min, kCrfLimits.max));
   }
   if (!kSupersampleLimits.contains(cmd.supersample)) {
-    printError("record", fmt::format("--supersample {}: expected {} .. {}", cmd.supersample,
+    return makeUsageError(fmt::format("--supersample {}: expected {} .. {}", cmd.supersample,
                                      kSupersampleLimits.min, kSupersampleLimits.max));
-    return kExitUsage;
   }
   if (!cmd.encode.empty()) return runEncode(cmd);
   if (cmd.path.empty()) {
-    printError("record", "PATH: expected a camera path file (or --encode DIR)");
-    return kExitUsage;
+    return makeUsageError("PATH: expected a camera path file (or --encode DIR)");
   }
   if (cmd.out.empty() && cmd.cameras.empty()) {
-    printError("record", "--out DIR or --cameras FILE.csv: expected at least one");
-    return kExitUsage;
+    return makeUsageError("--out DIR or --cameras FILE.csv: expected at least one");
   }
   const bool film = isMp4(cmd.out);
   if (film && (!cmd.frames.empty() || !cmd.shard.empty())) {
-    printError("record", "--frames, --shard: an MP4 is the whole film; expected --out DIR for a "
+    return makeUsageError("--frames, --shard: an MP4 is the whole film; expected --out DIR for a "
                          "part (then --encode DIR --out FILE.mp4)");
-    return kExitUsage;
   }
   auto path = film::loadCameraPath(cmd.path);
   if (!path) {
-    printError("record", path.error().message);
-    return exitCodeOf(path.error());
+    return path.error();
   }
   if (cmd.fps != 0.0) {
     if (!film::kFpsLimits.contains(cmd.fps)) {
-      printError("record", fmt::format("--fps {}: expected {} .. {}", cmd.fps, film::kFpsLimits.min,
+      return makeUsageError(fmt::format("--fps {}: expected {} .. {}", cmd.fps, film::kFpsLimits.min,
                                        film::kFpsLimits.max));
-      return kExitUsage;
     }
     path->film.fps = cmd.fps;
   }
@@ -255,14 +255,12 @@ int runRecord(const RecordCommand& cmd) {
   if (!cmd.sizeGiven) text.size = fmt::format("{}x{}", path->film.widthPx, path->film.heightPx);
   auto options = validate(text);
   if (!options) {
-    printError("record", options.error().message);
-    return kExitUsage;
+    return asUsage(options.error());
   }
   const std::size_t total = path->frameCount();
   auto range = frameRange(cmd.frames, cmd.shard, total);
   if (!range) {
-    printError("record", range.error().message);
-    return kExitUsage;
+    return asUsage(range.error());
   }
   // The outputs, checked before anything is read: the folder (made if its parent exists), the
   // cameras file.
@@ -271,28 +269,24 @@ int runRecord(const RecordCommand& cmd) {
   if (auto s = checkOutputs({{"--cameras", cmd.cameras, ".csv"}, {"--out", film ? cmd.out : "", ".mp4"}},
                             inputs);
       !s) {
-    printError("record", s.error().message);
-    return kExitUsage;
+    return asUsage(s.error());
   }
   const fs::path dir(cmd.out);
   if (!cmd.out.empty() && !film) {
     std::error_code ec;
     const fs::path parent = fs::absolute(dir, ec).parent_path();
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-      printError("record", fmt::format("--out {}: not a folder; expected a folder for the frames", cmd.out));
-      return kExitUsage;
+      return makeUsageError(fmt::format("--out {}: not a folder; expected a folder for the frames", cmd.out));
     }
     if (!fs::exists(dir, ec) && !fs::is_directory(parent, ec)) {
-      printError("record", fmt::format("--out {}: its folder {} does not exist", cmd.out, parent.string()));
-      return kExitUsage;
+      return makeUsageError(fmt::format("--out {}: its folder {} does not exist", cmd.out, parent.string()));
     }
   }
   const film::PathInterpolator interp(path.value(), options->volume.time, options->frame.exaggeration);
   // The terrain first: the cameras written are the ones drawn, kept above it.
   auto globe = loadGlobe(cmd.view.globe, options->frame.layers);
   if (!globe) {
-    printError("record", globe.error().message);
-    return exitCodeOf(globe.error());
+    return globe.error();
   }
   options->globe = std::move(globe.value());
   if (!cmd.cameras.empty()) {
@@ -307,60 +301,51 @@ int runRecord(const RecordCommand& cmd) {
                      geo::degrees(p.rollRadians), geo::degrees(p.fovRadians), p.dataTime, p.exaggeration);
     }
     if (auto s = io::writeFileAtomic(cmd.cameras, csv); !s) {
-      printError("record", s.error().message);
-      return kExitFailure;
+      return asFailure(s.error());
     }
     std::printf("%s\n", cmd.cameras.c_str());
   }
-  if (cmd.out.empty()) return kExitOk;
+  if (cmd.out.empty()) return Ok{};
   if (auto s = openVolumeData(*options); !s) {  // the globe is loaded above
-    printError("record", s.error().message);
-    return exitCodeOf(s.error());
+    return s.error();
   }
   auto created = gl::HeadlessContext::create(options->glDebug);
   if (!created) {
-    printError("record", created.error().message);
-    return kExitFailure;
+    return asFailure(created.error());
   }
   gl::Device& device = created.value()->device();
   if (auto s = checkVolumeFits(*options, device.limits()); !s) {
-    printError("record", s.error().message);
-    return exitCodeOf(s.error());
+    return s.error();
   }
   auto renderer = scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
   if (!renderer) {
-    printError("record", renderer.error().message);
-    return kExitFailure;
+    return asFailure(renderer.error());
   }
   scene::FrameSettings frame = options->frame;
   applyVolume(*options, *renderer.value(), frame);
   frame.waitForTiles = true;  // a recording shows every frame finished
   const int width = options->widthPx, height = options->heightPx;
   if (std::max(width, height) * cmd.supersample > device.limits().maxTextureSize) {
-    printError("record", fmt::format("--supersample {}: {}x{} times {} is beyond this GPU's "
+    return makeUsageError(fmt::format("--supersample {}: {}x{} times {} is beyond this GPU's "
                                      "{} pixels a side", cmd.supersample, width, height,
                                      cmd.supersample, device.limits().maxTextureSize));
-    return kExitUsage;
   }
   if (auto s = checkFrameFits(width * cmd.supersample, height * cmd.supersample, device.limits(),
                               cmd.supersample > 1 ? "--size times --supersample" : "--size");
       !s) {
-    printError("record", s.error().message);
-    return kExitUsage;
+    return asUsage(s.error());
   }
   // The frames' folder once everything is known to fit: a refused recording makes none.
   std::error_code ec;
   if (!film) fs::create_directory(dir, ec);
   if (ec) {
-    printError("record", fmt::format("--out {}: cannot make the folder: {}", cmd.out, ec.message()));
-    return kExitFailure;
+    return makeError(fmt::format("--out {}: cannot make the folder: {}", cmd.out, ec.message()));
   }
   std::optional<Mp4Encoder> encoder;
   if (film) {
     auto started = Mp4Encoder::start(cmd.out, width, height, path->film.fps, cmd.crf);
     if (!started) {
-      printError("record", started.error().message);
-      return exitCodeOf(started.error());
+      return started.error();
     }
     encoder.emplace(std::move(started.value()));
   }
@@ -382,31 +367,27 @@ int runRecord(const RecordCommand& cmd) {
       const double t = std::clamp(pose.dataTime, 0.0, double(d.time().size() - 1));
       auto steps = volume::stepsAt(*options->loaded->stream, t);
       if (!steps) {
-        printError("record", fmt::format("frame {}: {}", f, steps.error().message));
-        return kExitFailure;
+        return makeError(fmt::format("frame {}: {}", f, steps.error().message));
       }
       renderer.value()->setVolume(steps.value(), options->loaded->format,
                                   options->loaded->placement.extent.isGlobal());
     }
     const int ss = cmd.supersample;
     if (auto s = renderer.value()->render(pose.camera(width * ss, height * ss), frame); !s) {
-      printError("record", fmt::format("frame {}: {}", f, s.error().message));
-      return kExitFailure;
+      return makeError(fmt::format("frame {}: {}", f, s.error().message));
     }
     const io::Image picture = io::downsample(renderer.value()->readOutput(), ss);
     if (auto s = film ? encoder->write(picture) : io::writePng(file, picture); !s) {
-      printError("record", s.error().message);
-      return kExitFailure;
+      return asFailure(s.error());
     }
     progress.step(f - range->first + 1);
   }
   if (film) {
     if (auto s = encoder->finish(); !s) {
-      printError("record", s.error().message);
-      return kExitFailure;
+      return asFailure(s.error());
     }
     std::printf("%s\n", cmd.out.c_str());
-    return kExitOk;
+    return Ok{};
   }
   // The manifest: what the frames are (one per shard, so shards never write one file).
   std::ifstream in(cmd.path);
@@ -429,11 +410,49 @@ int runRecord(const RecordCommand& cmd) {
           ? "manifest.json"
           : fmt::format("manifest_{:06}-{:06}.json", range->first, range->end);
   if (auto s = io::writeFileAtomic(dir / manifest, m.dump(2) + "\n"); !s) {
-    printError("record", s.error().message);
-    return kExitFailure;
+    return asFailure(s.error());
   }
   std::printf("%s\n", (dir / manifest).string().c_str());
-  return kExitOk;
+  return Ok{};
 }
+
+class Record final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    CLI::App* c = app.add_subcommand(
+        "record", "A camera path's frames, headless (EGL): resumable, deterministic, split by "
+                  "--frames or --shard");
+    c->fallthrough();
+    c->add_option("PATH", cmd_.path, "The camera path file (docs/RECORDING.md)");
+    addViewOptions(*c, cmd_.view, "1280x720");
+    c->add_option("--out", cmd_.out,
+                  "DIR: the folder for frame_NNNNNN.png and the manifest; FILE.mp4: the film "
+                  "(H.264, through ffmpeg)");
+    c->add_option("--encode", cmd_.encode,
+                  "DIR: join the frames of a finished folder (shards included) into --out FILE.mp4");
+    c->add_option("--crf", cmd_.crf, "The MP4's quality, x264's CRF (0 lossless .. 51)")
+        ->capture_default_str();
+    c->add_option("--supersample", cmd_.supersample,
+                  "S: render S×S times the pixels and filter down (clean thin lines), 1..4")
+        ->capture_default_str();
+    c->add_option("--fps", cmd_.fps, "Frames per second (default: the path's)");
+    c->add_option("--frames", cmd_.frames, "A:B: only frames A .. B-1 of the film (B may be empty)");
+    c->add_option("--shard", cmd_.shard, "K/N: only the K-th (0-based) of N equal shares of the frames");
+    c->add_option("--cameras", cmd_.cameras,
+                  "FILE.csv: every frame's camera (lon, lat, height, heading, pitch, roll, data time, k)");
+    return c;
+  }
+  Status run([[maybe_unused]] const CLI::App& parsed) override {
+    cmd_.sizeGiven = parsed.count("--size") > 0;
+    return runRecord(cmd_);
+  }
+
+ private:
+  RecordCommand cmd_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeRecordCommand() { return std::make_unique<Record>(); }
 
 }  // namespace atmo::app

@@ -8,6 +8,10 @@
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
 #include "atmoglobe/scene/renderer.hpp"
+#include "cli/command_line.hpp"
+#include "cli/options.hpp"
+#include "cli/report.hpp"
+#include "cli/view_state.hpp"
 #include "commands/commands.hpp"
 #include "cli/outputs.hpp"
 #include "cli/stats.hpp"
@@ -15,6 +19,14 @@
 namespace atmo::app {
 
 namespace {
+
+struct RenderCommand {
+  ViewOptionsText view;
+  std::string outPath;
+  std::string renderer = "gpu";
+  std::string comparePath;
+  double referenceStep = 0.125;
+};
 
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0) {
@@ -86,8 +98,8 @@ std::optional<io::Image> backgroundFor(const ViewOptions& o, const geo::Camera& 
   return gpuWithoutVolume;
 }
 
-// Writes the picture, then the comparison and the stats when asked for; the exit code.
-int finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& image,
+// Writes the picture, then the comparison and the stats when asked for.
+Status finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& image,
            const std::optional<io::Image>& compareTo, const std::optional<io::Image>& background,
            FrameStats& stats) {
   if (o.loaded) {
@@ -102,22 +114,19 @@ int finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& imag
   if (compareTo) {
     auto error = reference::compare(image, *compareTo, background ? &*background : nullptr);
     if (!error) {
-      printError("render", "--compare " + cmd.comparePath + ": " + error.error().message);
-      return kExitFailure;
+      return makeError("--compare " + cmd.comparePath + ": " + error.error().message);
     }
     stats.comparison = error.value();
   }
   WrittenFiles written;
   if (auto s = io::writePng(cmd.outPath, image); !s) {
-    printError("render", s.error().message);
-    return kExitFailure;
+    return asFailure(s.error());
   }
   written.add(cmd.outPath);
   if (!o.statsPath.empty()) {
     if (auto s = writeStats(o.statsPath, stats); !s) {
       written.remove();
-      printError("render", s.error().message);
-      return kExitFailure;
+      return asFailure(s.error());
     }
   }
   std::printf("%s\n", cmd.outPath.c_str());
@@ -133,45 +142,37 @@ int finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& imag
       std::printf("the volume covers %zu pixels, fewer than %zu: no covered errors\n",
                   e.coveredPixels, reference::kMinCoveredPixels);
   }
-  return kExitOk;
+  return Ok{};
 }
 
-}  // namespace
-
-int runRender(const RenderCommand& cmd) {
+Status runRender(const RenderCommand& cmd) {
   auto options = validate(cmd.view);
   if (!options) {
-    printError("render", options.error().message);
-    return kExitUsage;
+    return asUsage(options.error());
   }
   if (cmd.renderer != "gpu" && cmd.renderer != "reference") {
-    printError("render", "--renderer '" + cmd.renderer + "': expected gpu or reference");
-    return kExitUsage;
+    return makeUsageError("--renderer '" + cmd.renderer + "': expected gpu or reference");
   }
   if (cmd.outPath.empty()) {
-    printError("render", "--out '': expected a file name ending in .png");
-    return kExitUsage;
+    return makeUsageError("--out '': expected a file name ending in .png");
   }
   std::vector<std::string> inputs = inputFiles(cmd.view);
   inputs.push_back(cmd.comparePath);
   if (auto s = checkOutputs({{"--out", cmd.outPath, ".png"}, {"--stats", options->statsPath, ".json"}},
                             inputs);
       !s) {
-    printError("render", s.error().message);
-    return kExitUsage;
+    return asUsage(s.error());
   }
   std::optional<io::Image> compareTo;
   if (!cmd.comparePath.empty()) {
     auto ref = io::readImage(cmd.comparePath);
     if (!ref) {
-      printError("render", "--compare " + ref.error().message);
-      return kExitFailure;
+      return makeError("--compare " + ref.error().message);
     }
     compareTo = std::move(ref.value());
   }
   if (auto s = openData(cmd.view.globe, *options); !s) {
-    printError("render", s.error().message);
-    return exitCodeOf(s.error());
+    return s.error();
   }
   const geo::Camera camera = makeCamera(*options, options->widthPx, options->heightPx);
 
@@ -184,8 +185,7 @@ int runRender(const RenderCommand& cmd) {
     const auto start = Clock::now();
     auto picture = renderReference(*options, camera, cmd.referenceStep);
     if (!picture) {
-      printError("render", picture.error().message);
-      return kExitUsage;
+      return asUsage(picture.error());
     }
     image = std::move(picture.value());
     stats.totalMs = msSince(start);
@@ -197,8 +197,7 @@ int runRender(const RenderCommand& cmd) {
     auto picture =
         renderGpu(*options, camera, stats, needsWithoutVolume ? &gpuWithoutVolume : nullptr);
     if (!picture) {
-      printError("render", picture.error().message);
-      return exitCodeOf(picture.error());
+      return picture.error();
     }
     image = std::move(picture.value());
   }
@@ -206,5 +205,39 @@ int runRender(const RenderCommand& cmd) {
       compareTo ? backgroundFor(*options, camera, std::move(gpuWithoutVolume)) : std::nullopt;
   return finish(cmd, *options, image, compareTo, background, stats);
 }
+
+class Render final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    CLI::App* renderCmd = app.add_subcommand("render", "Draw one picture headless (EGL) to a PNG");
+    renderCmd->fallthrough();
+    addViewOptions(*renderCmd, cmd_.view, "1280x720");
+    renderCmd->add_option("--out", cmd_.outPath, "Output PNG file")->required();
+    renderCmd
+        ->add_option("--renderer", cmd_.renderer,
+                     "gpu, or reference (CPU double precision, comparison scene only)")
+        ->capture_default_str();
+    renderCmd
+        ->add_option("--reference-step", cmd_.referenceStep,
+                     "Step of the reference renderer in voxels (1/64 .. 1/8)")
+        ->check(CLI::Range(1.0 / 64.0, 0.125))
+        ->capture_default_str();
+    renderCmd->add_option("--compare", cmd_.comparePath,
+                          "Report RMSE, max error and PSNR (8-bit units) against this PNG");
+
+    return renderCmd;
+  }
+  Status run([[maybe_unused]] const CLI::App& parsed) override {
+    if (auto s = applyStateFile(parsed, cmd_.view); !s) return s;
+    return runRender(cmd_);
+  }
+
+ private:
+  RenderCommand cmd_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeRenderCommand() { return std::make_unique<Render>(); }
 
 }  // namespace atmo::app

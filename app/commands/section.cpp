@@ -21,6 +21,9 @@
 #include "atmoglobe/io/srgb.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
 #include "atmoglobe/volume/section.hpp"
+#include "cli/command_line.hpp"
+#include "cli/options.hpp"
+#include "cli/report.hpp"
 #include "commands/commands.hpp"
 #include "cli/outputs.hpp"
 #include "cli/volume_options.hpp"
@@ -28,6 +31,18 @@
 namespace atmo::app {
 
 namespace {
+
+struct SectionCommand {
+  std::string data;
+  std::string variable = "QCLOUD";
+  double time = 0.0;
+  std::string points;            // "LON,LAT;LON,LAT;..."
+  std::vector<std::string> out;  // .png, .csv, .nc: one of each at most
+  std::string size = "960x480";
+  std::string tf;     // the picture's colours (default viridis)
+  std::string range;  // MIN,MAX
+  std::string grid;
+};
 
 using reference::ProbeValue;
 
@@ -155,42 +170,34 @@ Result<io::Image> drawPlot(const Plot& plot, int width, int height) {
   return std::move(c.image());
 }
 
-}  // namespace
-
-int runSection(const SectionCommand& cmd) {
+Status runSection(const SectionCommand& cmd) {
   if (cmd.points.empty()) {
-    printError("section", "--points: expected the path, \"LON,LAT;LON,LAT;...\" (degrees)");
-    return kExitUsage;
+    return makeUsageError("--points: expected the path, \"LON,LAT;LON,LAT;...\" (degrees)");
   }
   if (cmd.out.empty()) {
-    printError("section", "--out: expected one or more files ending in .png, .csv or .nc");
-    return kExitUsage;
+    return makeUsageError("--out: expected one or more files ending in .png, .csv or .nc");
   }
   std::string pngPath, csvPath, ncPath;
   for (const std::string& out : cmd.out) {
     const std::string e = extensionOf(out);
     std::string* slot = e == ".png" ? &pngPath : e == ".csv" ? &csvPath : e == ".nc" ? &ncPath : nullptr;
     if (slot == nullptr) {
-      printError("section", fmt::format("--out '{}': expected a file ending in .png, .csv or .nc", out));
-      return kExitUsage;
+      return makeUsageError(fmt::format("--out '{}': expected a file ending in .png, .csv or .nc", out));
     }
     if (!slot->empty()) {
-      printError("section", fmt::format("--out '{}': a {} file is already asked for ('{}'); "
+      return makeUsageError(fmt::format("--out '{}': a {} file is already asked for ('{}'); "
                                         "expected one file of each kind", out, e, *slot));
-      return kExitUsage;
     }
     *slot = out;
   }
   auto size = parseImageSize(cmd.size);
   if (!size) {
-    printError("section", size.error().message);
-    return kExitUsage;
+    return asUsage(size.error());
   }
   const auto [width, height] = size.value();
   if (!pngPath.empty() && (width < kMinPlotWidth || height < kMinPlotHeight)) {
-    printError("section", fmt::format("--size '{}': expected at least {}x{} for the plot",
+    return makeUsageError(fmt::format("--size '{}': expected at least {}x{} for the plot",
                                       cmd.size, kMinPlotWidth, kMinPlotHeight));
-    return kExitUsage;
   }
   VolumeOptionsText text;
   text.variable = cmd.variable;
@@ -198,19 +205,16 @@ int runSection(const SectionCommand& cmd) {
   text.grid = cmd.grid;
   auto request = parseVolumeOptions(text);
   if (!request) {
-    printError("section", request.error().message);
-    return kExitUsage;
+    return asUsage(request.error());
   }
   auto sectionRequest = parseSectionRequest(cmd.points, cmd.tf, cmd.range, {"--points", "--tf", "--range"});
   if (!sectionRequest) {
-    printError("section", sectionRequest.error().message);
-    return kExitUsage;
+    return asUsage(sectionRequest.error());
   }
   request->section = std::move(sectionRequest.value());
   auto open = parseOpenOptions(cmd.grid);
   if (!open) {
-    printError("section", open.error().message);
-    return kExitUsage;
+    return asUsage(open.error());
   }
   std::vector<std::string> inputs;
   if (cmd.data.rfind("synthetic:", 0) != 0) inputs.push_back(cmd.data);
@@ -219,21 +223,18 @@ int runSection(const SectionCommand& cmd) {
                              {"--out", ncPath, ".nc"}},
                             inputs);
       !s) {
-    printError("section", s.error().message);
-    return kExitUsage;
+    return asUsage(s.error());
   }
   auto loaded = openAndLoad(cmd.data, open.value(), request.value());
   if (!loaded) {
-    printError("section", loaded.error().message);
-    return exitCodeOf(loaded.error());
+    return loaded.error();
   }
   const volume::LoadedVolume& v = loaded.value();
   const volume::Section& section = *v.section;
   const reference::Probe probe(reference::sceneOf(v));
   auto samples = volume::samplePath(section.points, v.placement);
   if (!samples) {
-    printError("section", samples.error().message);
-    return exitCodeOf(samples.error());
+    return samples.error();
   }
   // The table: every sample at every level of the grid, as probe samples them.
   const auto& s = samples.value();
@@ -270,8 +271,7 @@ int runSection(const SectionCommand& cmd) {
   WrittenFiles written;
   auto fail = [&](const Error& e) {
     written.remove();
-    printError("section", e.message);
-    return kExitFailure;
+    return makeError(e.message);
   };
   if (!csvPath.empty()) {
     std::string csv = fmt::format("distance_km,lon_deg,lat_deg,alt_m,{}\n", v.variable);
@@ -306,7 +306,43 @@ int runSection(const SectionCommand& cmd) {
   }
   for (const auto& path : {pngPath, csvPath, ncPath})
     if (!path.empty()) std::printf("%s\n", path.c_str());
-  return kExitOk;
+  return Ok{};
 }
+
+class Section final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    CLI::App* c = app.add_subcommand(
+        "section", "A vertical section along great-circle segments, exported as a picture "
+                   "(distance against altitude, axes, colour bar), CSV and NetCDF");
+    c->fallthrough();
+    addDataArgument(*c, cmd_.data, true);
+    addVariableOption(*c, cmd_.variable);
+    addTimeOption(*c, cmd_.time);
+    c->add_option("--points", cmd_.points,
+                  fmt::format("The path: \"LON,LAT;LON,LAT;...\" (2 to {} points, degrees)",
+                              atmo::volume::kMaxSectionPoints))
+        ->required();
+    c->add_option("--out", cmd_.out,
+                  "FILE.png (the picture), FILE.csv (distance_km,lon_deg,lat_deg,alt_m,VALUE per "
+                  "sample and level) or FILE.nc; repeatable, one of each kind")
+        ->required();
+    c->add_option("--size", cmd_.size, "The picture's WxH in pixels")->capture_default_str();
+    c->add_option("--tf", cmd_.tf, "The picture's colours: a preset or FILE.json (default viridis)");
+    c->add_option("--range", cmd_.range, "MIN,MAX of the colours (default: the step's valid range)");
+    addGridOption(*c, cmd_.grid);
+    return c;
+  }
+  Status run([[maybe_unused]] const CLI::App& parsed) override {
+    return runSection(cmd_);
+  }
+
+ private:
+  SectionCommand cmd_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeSectionCommand() { return std::make_unique<Section>(); }
 
 }  // namespace atmo::app

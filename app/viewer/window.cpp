@@ -17,7 +17,8 @@
 #include "atmoglobe/scene/moving.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 #include "viewer/camera_controller.hpp"
-#include "commands/commands.hpp"
+#include "cli/report.hpp"
+#include "viewer/view_command.hpp"
 #include "cli/outputs.hpp"
 #include "cli/stats.hpp"
 #include "cli/view_state.hpp"
@@ -128,13 +129,13 @@ class Viewer {
     glfwSetWindowUserPointer(window_, nullptr);
   }
 
-  int run() {
+  Status run() {
     using Clock = std::chrono::steady_clock;
     const auto ms = [](Clock::time_point a, Clock::time_point b) {
       return std::chrono::duration<double, std::milli>(b - a).count();
     };
     const auto start = Clock::now();
-    int exitCode = kExitOk;
+    Status status = Ok{};
     bool idle = false;  // the last frame was shown again, not drawn
     while (glfwWindowShouldClose(window_) == GLFW_FALSE) {
       const auto begin = Clock::now();
@@ -168,8 +169,7 @@ class Viewer {
       timing.prepareMs = ms(begin, Clock::now());
       const auto drawStart = Clock::now();
       if (auto s = drawFrame(timing); !s) {
-        printError("view", s.error().message);
-        exitCode = kExitFailure;
+        status = asFailure(s.error());
         break;
       }
       timing.drawMs = ms(drawStart, Clock::now());
@@ -179,8 +179,7 @@ class Viewer {
         if (auto s = session_.planMemory(renderer_, gl::softwareRenderer(device_.info()),
                                          device_.limits().freeVideoMemoryBytes);
             !s) {
-          printError("view", s.error().message);
-          exitCode = kExitFailure;
+          status = asFailure(s.error());
           break;
         }
       }
@@ -189,7 +188,7 @@ class Viewer {
                                  session_.time(), residentBytes(), renderer_.gpuBytes(),
                                  session_.streamBytes()});
       const bool last = cmd_.frames > 0 && frameCount_ >= cmd_.frames;
-      if (last && !cmd_.screenshotPath.empty() && !screenshot()) exitCode = kExitFailure;
+      if (last && !cmd_.screenshotPath.empty() && status) status = screenshot();
       const auto swapStart = Clock::now();
       glfwSwapBuffers(window_);
       const auto end = Clock::now();
@@ -200,7 +199,7 @@ class Viewer {
       if (timing.kind == FrameStats::FrameKind::Moving) adaptReduction(timing.wallMs);
       if (last) break;
     }
-    return finish(exitCode, start);
+    return finish(std::move(status), start);
   }
 
  private:
@@ -338,24 +337,20 @@ class Viewer {
     else if (mean < 0.5 * kMovingBudgetMs && movingReduction_ > scene::kMinMovingReduction) --movingReduction_;
   }
 
-  bool screenshot() {
+  Status screenshot() {
     const io::Image shot = gl::readDefaultFramebuffer(fbW_, fbH_);
-    if (auto s = io::writePng(cmd_.screenshotPath, shot); !s) {
-      printError("view", s.error().message);
-      return false;
-    }
+    if (auto s = io::writePng(cmd_.screenshotPath, shot); !s) return asFailure(s.error());
     written_.add(cmd_.screenshotPath);
     std::printf("%s\n", cmd_.screenshotPath.c_str());
-    return true;
+    return Ok{};
   }
 
   // The view state and the stats, when asked for and nothing failed; a failure takes back what
   // this run wrote.
-  int finish(int exitCode, std::chrono::steady_clock::time_point start) {
-    if (exitCode == kExitOk && !cmd_.saveStatePath.empty()) {
+  Status finish(Status status, std::chrono::steady_clock::time_point start) {
+    if (status && !cmd_.saveStatePath.empty()) {
       if (auto s = saveState(cmd_.saveStatePath, session_.state(control_.lookAt, frame_)); !s) {
-        printError("view", s.error().message);
-        exitCode = kExitFailure;
+        status = asFailure(s.error());
       } else if (cmd_.saveStatePath != cmd_.view.statePath) {
         written_.add(cmd_.saveStatePath);  // (a state saved back over its own file is kept)
       }
@@ -372,14 +367,11 @@ class Viewer {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
             .count() /
         std::max(frameCount_, 1);
-    if (exitCode == kExitOk && !options_.statsPath.empty()) {
-      if (auto s = writeStats(options_.statsPath, stats_); !s) {
-        printError("view", s.error().message);
-        exitCode = kExitFailure;
-      }
+    if (status && !options_.statsPath.empty()) {
+      if (auto s = writeStats(options_.statsPath, stats_); !s) status = asFailure(s.error());
     }
-    if (exitCode != kExitOk) written_.remove();
-    return exitCode;
+    if (!status) written_.remove();
+    return status;
   }
 
   const ViewCommand& cmd_;
@@ -442,11 +434,10 @@ class Viewer {
 
 }  // namespace
 
-int runView(const ViewCommand& cmd) {
+Status runView(const ViewCommand& cmd) {
   auto options = validate(cmd.view);
   if (!options) {
-    printError("view", options.error().message);
-    return kExitUsage;
+    return asUsage(options.error());
   }
   // The view's own state file may be saved back over itself: it is read whole before the
   // window opens. Every other input is protected.
@@ -457,51 +448,42 @@ int runView(const ViewCommand& cmd) {
                              {"--stats", options->statsPath, ".json"}},
                             inputs);
       !s) {
-    printError("view", s.error().message);
-    return kExitUsage;
+    return asUsage(s.error());
   }
   if (cmd.playPath && cmd.pathFile.empty()) {
-    printError("view", "--play-path: expected --path FILE too");
-    return kExitUsage;
+    return makeUsageError("--play-path: expected --path FILE too");
   }
   if (!cmd.pathFile.empty()) {
     if (auto p = film::loadCameraPath(cmd.pathFile); !p) {
-      printError("view", p.error().message);
-      return exitCodeOf(p.error());
+      return p.error();
     }
   }
   // The viewer plays: it reads ahead of the shown step, once the first frame has measured what
   // the memory budget leaves for steps (ViewerSession::planMemory); until then, the next one.
   options->stream = {.budgetBytes = viewerBudgetBytes(cmd), .prefetch = 1};
   if (auto s = openData(cmd.view.globe, *options); !s) {
-    printError("view", s.error().message);
-    return exitCodeOf(s.error());
+    return s.error();
   }
   Window window;
   if (auto s = openWindow(*options, cmd.frames, window); !s) {
-    printError("view", s.error().message);
-    return kExitFailure;
+    return asFailure(s.error());
   }
   auto device = gl::Device::create(reinterpret_cast<gl::ProcLoader>(glfwGetProcAddress),
                                    "GLFW window", options->glDebug);
   if (!device) {
-    printError("view", device.error().message);
-    return kExitFailure;
+    return asFailure(device.error());
   }
   if (auto s = checkVolumeFits(*options, (*device)->limits()); !s) {
-    printError("view", s.error().message);
-    return exitCodeOf(s.error());
+    return s.error();
   }
   if (auto s = checkFrameFits(options->widthPx, options->heightPx, (*device)->limits(), "--size");
       !s) {
-    printError("view", s.error().message);
-    return kExitUsage;
+    return asUsage(s.error());
   }
   auto renderer =
       scene::Renderer::create(**device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
   if (!renderer) {
-    printError("view", renderer.error().message);
-    return kExitFailure;
+    return asFailure(renderer.error());
   }
   const ImGuiScope imgui(window.handle);
   return Viewer(cmd, *options, window.handle, **device, *renderer.value()).run();

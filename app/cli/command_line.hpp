@@ -1,0 +1,42 @@
+#pragma once
+// What every command's command line shares: the options that name the data (DATA, --var,
+// --time, --grid) registered with one wording, limits checked through core's Limits, an
+// option's value that is another option refused, and CLI11's errors in the project's words.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <string>
+
+#include "atmoglobe/core/parse.hpp"
+
+namespace atmo::app {
+
+/** @brief A CLI11 check that a number lies within @p limits, shown in --help as [min, max]. */
+template <typename T>
+CLI::Validator within(const Limits<T>& limits) {
+  return CLI::Range(limits.min, limits.max);
+}
+
+/** @brief The DATA argument (a file, a folder of Isabel files, or synthetic:isabel). */
+CLI::Option* addDataArgument(CLI::App& command, std::string& data, bool required);
+/** @brief --var, the variable (its default shown). */
+CLI::Option* addVariableOption(CLI::App& command, std::string& variable);
+/** @brief --time, the 0-based step (fractions blend two steps). */
+CLI::Option* addTimeOption(CLI::App& command, double& time);
+/** @brief --grid, the synthetic storm's grid NXxNYxNZ. */
+CLI::Option* addGridOption(CLI::App& command, std::string& grid);
+
+/**
+ * @brief Every option of @p command that takes a value refuses a value that is another option
+ * ("--camera --out x.png": the camera's value is missing), instead of taking it and reporting
+ * the option after it missing. Negative numbers ("-74.5") start with one dash and pass.
+ */
+void refuseOptionsAsValues(CLI::App& command);
+
+/**
+ * @brief CLI11's wording in the project's: "Could not convert: --vscale = --out" becomes
+ * "--vscale '--out': expected a number (the value is missing)", "--out: At Most 1 required but
+ * received 2" becomes "--out: given 2 times; expected it once".
+ */
+std::string parseErrorText(const CLI::ParseError& e);
+
+}  // namespace atmo::app

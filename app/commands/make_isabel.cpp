@@ -1,0 +1,146 @@
+// atmoglobe make-isabel: the synthetic storm written to disk, as Isabel's raw bricks or one
+// deflated NetCDF file, with a progress bar; a failure takes back the folder it made.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <tuple>
+
+#include "atmoglobe/core/parse.hpp"
+#include "atmoglobe/data/isabel.hpp"
+#include "cli/command_line.hpp"
+#include "cli/options.hpp"
+#include "cli/report.hpp"
+#include "commands/commands.hpp"
+
+namespace atmo::app {
+
+namespace {
+
+struct MakeIsabelCommand {
+  std::string out;
+  std::string format = "raw";
+  std::string steps;
+  std::string vars;
+  bool varsGiven = false;  // --vars was given (empty is then an error, not "all")
+  std::string grid;
+};
+
+// --steps A-B (or A), 1-based hours within the 48 of Isabel.
+Result<std::pair<std::size_t, std::size_t>> parseSteps(const std::string& text) {
+  const auto parts = splitList(text, '-');
+  std::optional<long long> a = parts.size() <= 2 ? parseInteger(parts[0]) : std::nullopt;
+  std::optional<long long> b = parts.size() == 2 ? parseInteger(parts[1]) : a;
+  const long long last = static_cast<long long>(data::isabel::kSteps);
+  if (!a || !b || *a < 1 || *b < *a || *b > last)
+    return makeError(fmt::format("--steps '{}': expected A-B (or A) within 1-{}", text, last));
+  return std::pair{std::size_t(*a), std::size_t(*b)};
+}
+
+// --vars: every variable when not given; otherwise each name, checked against the dataset.
+Result<std::vector<std::string>> chosenVariables(const MakeIsabelCommand& cmd, const data::Dataset& d) {
+  std::vector<std::string> vars;
+  if (!cmd.varsGiven) {
+    for (const auto& v : d.variables()) vars.push_back(v.name);
+    return vars;
+  }
+  for (const std::string& name : splitList(cmd.vars, ',')) {
+    if (name.empty())
+      return makeUsageError(fmt::format(
+          "--vars '{}': an empty name; expected a comma-separated list of variables", cmd.vars));
+    if (auto v = d.variable(name); !v) return makeUsageError("--vars: " + v.error().message);
+    vars.push_back(name);
+  }
+  return vars;
+}
+
+// Progress is information: shown at the default log level, not under --log-level warn; on a
+// terminal one line redrawn, otherwise a line a step.
+void showProgress(std::size_t done, std::size_t total) {
+  static const bool show = spdlog::default_logger()->should_log(spdlog::level::info);
+  static const bool tty = ::isatty(STDERR_FILENO) != 0;
+  if (!show) return;
+  const int width = 30;
+  const int filled = int(double(width) * double(done) / double(total));
+  std::fprintf(stderr, "%smake-isabel [%s%s] %zu/%zu steps written%s", tty ? "\r" : "",
+               std::string(std::size_t(filled), '#').c_str(),
+               std::string(std::size_t(width - filled), '.').c_str(), done, total,
+               tty && done < total ? "" : "\n");
+}
+
+// The steps written into the folder --out: raw bricks, or isabel.nc; the path written.
+Result<std::string> writeSteps(const MakeIsabelCommand& cmd, const data::Dataset& d,
+                               const std::vector<std::string>& vars, std::size_t first,
+                               std::size_t last) {
+  if (cmd.format == "nc") {
+    const std::string file = (std::filesystem::path(cmd.out) / "isabel.nc").string();
+    if (auto s = data::isabel::writeNetcdf(d, file, vars, first - 1, last - 1, showProgress); !s)
+      return asFailure(s.error());
+    return file;
+  }
+  if (auto s = data::isabel::writeRaw(d, cmd.out, vars, first - 1, last - 1, showProgress); !s)
+    return asFailure(s.error());
+  return cmd.out;
+}
+
+Status runMakeIsabel(const MakeIsabelCommand& cmd) {
+  auto options = parseOpenOptions(cmd.grid);
+  if (!options) return asUsage(options.error());
+  std::size_t first = 1, last = data::isabel::kSteps;
+  if (!cmd.steps.empty()) {
+    auto steps = parseSteps(cmd.steps);
+    if (!steps) return asUsage(steps.error());
+    std::tie(first, last) = steps.value();
+  }
+  auto dataset = data::openDataset("synthetic:isabel", options.value());
+  if (!dataset) return dataset.error();
+  auto vars = chosenVariables(cmd, *dataset.value());
+  if (!vars) return vars.error();
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(cmd.out, ec);
+  std::filesystem::create_directories(cmd.out, ec);
+  if (ec || !std::filesystem::is_directory(cmd.out))
+    return makeError(fmt::format("--out {}: cannot create folder: {}", cmd.out,
+                                 ec ? ec.message() : "not a folder"));
+  auto written = writeSteps(cmd, *dataset.value(), *vars, first, last);
+  if (!written) {
+    // A failure takes back the folder it made, when nothing else is in it.
+    if (!existed && std::filesystem::is_empty(cmd.out, ec)) std::filesystem::remove(cmd.out, ec);
+    return written.error();
+  }
+  std::printf("%s\n", written->c_str());
+  return Ok{};
+}
+
+class MakeIsabel final : public Command {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    CLI::App* makeCmd = app.add_subcommand(
+        "make-isabel", "Write the synthetic hurricane to disk (Isabel raw format)");
+    makeCmd->fallthrough();
+    makeCmd->add_option("--out", cmd_.out, "Output folder (created if missing)")->required();
+    makeCmd->add_option("--format", cmd_.format, "raw (Isabel's VARfNN.bin) or nc")
+        ->check(CLI::IsMember({"raw", "nc"}))
+        ->capture_default_str();
+    makeCmd->add_option("--steps", cmd_.steps, "Hours A-B, 1-based (default 1-48)");
+    makeCmd->add_option("--vars", cmd_.vars, "Comma-separated variables (default all)");
+    addGridOption(*makeCmd, cmd_.grid);
+
+    return makeCmd;
+  }
+  Status run([[maybe_unused]] const CLI::App& parsed) override {
+    cmd_.varsGiven = parsed.count("--vars") > 0;
+    return runMakeIsabel(cmd_);
+  }
+
+ private:
+  MakeIsabelCommand cmd_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> makeMakeIsabelCommand() { return std::make_unique<MakeIsabel>(); }
+
+}  // namespace atmo::app
