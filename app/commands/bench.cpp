@@ -21,6 +21,7 @@
 #include "cli/report.hpp"
 #include "commands/bench.hpp"
 #include "commands/commands.hpp"
+#include "commands/headless.hpp"
 
 extern char** environ;
 
@@ -358,22 +359,9 @@ Status runBench(const BenchCommand& cmd) {
   if (auto s = openData(text.globe, *options); !s) {
     return s.error();
   }
-  auto context = gl::HeadlessContext::create(false);
-  if (!context) {
-    return asFailure(context.error());
-  }
-  gl::Device& device = context.value()->device();
-  if (auto s = checkVolumeFits(*options, device.limits()); !s) {
-    return s.error();
-  }
-  if (auto s = checkFrameFits(options->widthPx, options->heightPx, device.limits(), "--size"); !s) {
-    return asUsage(s.error());
-  }
-  auto renderer =
-      scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
-  if (!renderer) {
-    return asFailure(renderer.error());
-  }
+  auto headless = startHeadless(*options, options->widthPx, options->heightPx, "--size");
+  if (!headless) return headless.error();
+  gl::Device& device = headless->device();
   WorkloadFilter filter{cmd.workloads, {}};
   auto protocol = protocolFor(cmd, only.value(), *options, filter);
   if (!protocol) {
@@ -388,7 +376,7 @@ Status runBench(const BenchCommand& cmd) {
     }
   const auto start = std::chrono::steady_clock::now();
   auto results = bench::run(
-      device, *renderer.value(), protocol.value(),
+      device, *headless->renderer, protocol.value(),
       [](std::size_t view, std::size_t views, const bench::Workload& w, const bench::View& v) {
         std::fprintf(stderr, "bench [%zu/%zu] %s: %s, k=%g\n", view, views, w.name.c_str(),
                      v.name.c_str(), v.exaggeration);

@@ -15,8 +15,6 @@
 #include <sstream>
 
 #include "atmoglobe/film/interpolation.hpp"
-#include "atmoglobe/gl/headless_context.hpp"
-#include "atmoglobe/gl/shader.hpp"
 #include "atmoglobe/io/atomic_file.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/scene/renderer.hpp"
@@ -25,6 +23,7 @@
 #include "cli/report.hpp"
 #include "commands/commands.hpp"
 #include "commands/encoder.hpp"
+#include "commands/headless.hpp"
 #include "cli/globe_options.hpp"
 #include "cli/outputs.hpp"
 
@@ -90,12 +89,12 @@ Result<FrameRange> frameRange(const std::string& frames, const std::string& shar
   return r;
 }
 
-// The eye kept above the terrain drawn at the frame's k (20 m of clearance, as the viewer).
+// The eye kept above the terrain drawn at the frame's k, as the viewer keeps it.
 film::Pose aboveTerrain(film::Pose p, const ViewOptions& o) {
   const auto* terrain = o.globe.terrain.get();
   if (!terrain || !o.frame.layers.has(scene::Layer::Terrain)) return p;
   const double ground =
-      std::max(terrain->elevation(p.longitudeRadians, p.latitudeRadians), 0.0) * p.exaggeration + 20.0;
+      globe::lowestEyeHeight(terrain, p.longitudeRadians, p.latitudeRadians, p.exaggeration);
   if (p.heightMeters >= ground) return p;
   p.heightMeters = ground;
   p.positionMeters = geo::toCartesian({p.longitudeRadians, p.latitudeRadians, ground});
@@ -220,200 +219,205 @@ Status runEncode(const RecordCommand& cmd) {
   return Ok{};
 }
 
-Status runRecord(const RecordCommand& cmd) {
-  if (!kCrfLimits.contains(cmd.crf)) {
-    return makeUsageError(fmt::format("--crf {}: expected {} .. {}", cmd.crf, kCrfLimits.min, kCrfLimits.max));
-  }
-  if (!kSupersampleLimits.contains(cmd.supersample)) {
-    return makeUsageError(fmt::format("--supersample {}: expected {} .. {}", cmd.supersample,
-                                     kSupersampleLimits.min, kSupersampleLimits.max));
-  }
-  if (!cmd.encode.empty()) return runEncode(cmd);
-  if (cmd.path.empty()) {
-    return makeUsageError("PATH: expected a camera path file (or --encode DIR)");
-  }
-  if (cmd.out.empty() && cmd.cameras.empty()) {
+// A recording as checked before anything is read: the path, the options, the frames to draw
+// and where they go.
+struct Plan {
+  film::CameraPath path;
+  ViewOptions options;
+  FrameRange range;
+  std::size_t total = 0;  // the film's frames
+  bool film = false;      // --out FILE.mp4 (else a folder of frames)
+  fs::path dir;           // the frames' folder
+};
+
+// Every option checked, the outputs included, before anything is read or made.
+Result<Plan> planRecording(const RecordCommand& cmd) {
+  if (cmd.path.empty()) return makeUsageError("PATH: expected a camera path file (or --encode DIR)");
+  if (cmd.out.empty() && cmd.cameras.empty())
     return makeUsageError("--out DIR or --cameras FILE.csv: expected at least one");
-  }
-  const bool film = isMp4(cmd.out);
-  if (film && (!cmd.frames.empty() || !cmd.shard.empty())) {
+  Plan plan;
+  plan.film = isMp4(cmd.out);
+  if (plan.film && (!cmd.frames.empty() || !cmd.shard.empty()))
     return makeUsageError("--frames, --shard: an MP4 is the whole film; expected --out DIR for a "
-                         "part (then --encode DIR --out FILE.mp4)");
-  }
+                          "part (then --encode DIR --out FILE.mp4)");
   auto path = film::loadCameraPath(cmd.path);
-  if (!path) {
-    return path.error();
-  }
+  if (!path) return path.error();
+  plan.path = std::move(path.value());
   if (cmd.fps != 0.0) {
-    if (!film::kFpsLimits.contains(cmd.fps)) {
-      return makeUsageError(fmt::format("--fps {}: expected {} .. {}", cmd.fps, film::kFpsLimits.min,
-                                       film::kFpsLimits.max));
-    }
-    path->film.fps = cmd.fps;
+    if (!film::kFpsLimits.contains(cmd.fps))
+      return makeUsageError(fmt::format("--fps {}: expected {} .. {}", cmd.fps,
+                                        film::kFpsLimits.min, film::kFpsLimits.max));
+    plan.path.film.fps = cmd.fps;
   }
   ViewOptionsText text = cmd.view;
-  if (!cmd.sizeGiven) text.size = fmt::format("{}x{}", path->film.widthPx, path->film.heightPx);
+  if (!cmd.sizeGiven) text.size = fmt::format("{}x{}", plan.path.film.widthPx, plan.path.film.heightPx);
   auto options = validate(text);
-  if (!options) {
-    return asUsage(options.error());
-  }
-  const std::size_t total = path->frameCount();
-  auto range = frameRange(cmd.frames, cmd.shard, total);
-  if (!range) {
-    return asUsage(range.error());
-  }
-  // The outputs, checked before anything is read: the folder (made if its parent exists), the
-  // cameras file.
+  if (!options) return asUsage(options.error());
+  plan.options = std::move(options.value());
+  plan.total = plan.path.frameCount();
+  auto range = frameRange(cmd.frames, cmd.shard, plan.total);
+  if (!range) return asUsage(range.error());
+  plan.range = range.value();
+  // The outputs: the folder (made later if its parent exists), the cameras file.
   std::vector<std::string> inputs = inputFiles(cmd.view);
   inputs.push_back(cmd.path);
-  if (auto s = checkOutputs({{"--cameras", cmd.cameras, ".csv"}, {"--out", film ? cmd.out : "", ".mp4"}},
-                            inputs);
-      !s) {
+  if (auto s = checkOutputs(
+          {{"--cameras", cmd.cameras, ".csv"}, {"--out", plan.film ? cmd.out : "", ".mp4"}}, inputs);
+      !s)
     return asUsage(s.error());
-  }
-  const fs::path dir(cmd.out);
-  if (!cmd.out.empty() && !film) {
+  plan.dir = cmd.out;
+  if (!cmd.out.empty() && !plan.film) {
     std::error_code ec;
-    const fs::path parent = fs::absolute(dir, ec).parent_path();
-    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-      return makeUsageError(fmt::format("--out {}: not a folder; expected a folder for the frames", cmd.out));
-    }
-    if (!fs::exists(dir, ec) && !fs::is_directory(parent, ec)) {
-      return makeUsageError(fmt::format("--out {}: its folder {} does not exist", cmd.out, parent.string()));
-    }
+    const fs::path parent = fs::absolute(plan.dir, ec).parent_path();
+    if (fs::exists(plan.dir, ec) && !fs::is_directory(plan.dir, ec))
+      return makeUsageError(
+          fmt::format("--out {}: not a folder; expected a folder for the frames", cmd.out));
+    if (!fs::exists(plan.dir, ec) && !fs::is_directory(parent, ec))
+      return makeUsageError(
+          fmt::format("--out {}: its folder {} does not exist", cmd.out, parent.string()));
   }
-  const film::PathInterpolator interp(path.value(), options->volume.time, options->frame.exaggeration);
-  // The terrain first: the cameras written are the ones drawn, kept above it.
-  auto globe = loadGlobe(cmd.view.globe, options->frame.layers);
-  if (!globe) {
-    return globe.error();
+  return plan;
+}
+
+// --cameras: every frame's camera as drawn (kept above the terrain), one CSV row a frame.
+Status writeCameras(const RecordCommand& cmd, const Plan& plan, const film::PathInterpolator& interp) {
+  std::string csv =
+      "frame,film_s,lon_deg,lat_deg,height_m,heading_deg,pitch_deg,roll_deg,fov_deg,data_time,vscale\n";
+  for (std::size_t f = plan.range.first; f < plan.range.end; ++f) {
+    const film::Pose p = aboveTerrain(interp.frame(f), plan.options);
+    fmt::format_to(std::back_inserter(csv),
+                   "{},{:.6f},{:.9f},{:.9f},{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", f,
+                   plan.path.keys.front().timeSeconds + double(f) / plan.path.film.fps,
+                   geo::degrees(p.longitudeRadians), geo::degrees(p.latitudeRadians),
+                   p.heightMeters, geo::degrees(p.headingRadians), geo::degrees(p.pitchRadians),
+                   geo::degrees(p.rollRadians), geo::degrees(p.fovRadians), p.dataTime,
+                   p.exaggeration);
   }
-  options->globe = std::move(globe.value());
-  if (!cmd.cameras.empty()) {
-    std::string csv =
-        "frame,film_s,lon_deg,lat_deg,height_m,heading_deg,pitch_deg,roll_deg,fov_deg,data_time,vscale\n";
-    for (std::size_t f = range->first; f < range->end; ++f) {
-      const film::Pose p = aboveTerrain(interp.frame(f), *options);
-      fmt::format_to(std::back_inserter(csv), "{},{:.6f},{:.9f},{:.9f},{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n",
-                     f, path->keys.front().timeSeconds + double(f) / path->film.fps,
-                     geo::degrees(p.longitudeRadians), geo::degrees(p.latitudeRadians), p.heightMeters,
-                     geo::degrees(p.headingRadians), geo::degrees(p.pitchRadians),
-                     geo::degrees(p.rollRadians), geo::degrees(p.fovRadians), p.dataTime, p.exaggeration);
-    }
-    if (auto s = io::writeFileAtomic(cmd.cameras, csv); !s) {
-      return asFailure(s.error());
-    }
-    std::printf("%s\n", cmd.cameras.c_str());
-  }
-  if (cmd.out.empty()) return Ok{};
-  if (auto s = openVolumeData(*options); !s) {  // the globe is loaded above
-    return s.error();
-  }
-  auto created = gl::HeadlessContext::create(options->glDebug);
-  if (!created) {
-    return asFailure(created.error());
-  }
-  gl::Device& device = created.value()->device();
-  if (auto s = checkVolumeFits(*options, device.limits()); !s) {
-    return s.error();
-  }
-  auto renderer = scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
-  if (!renderer) {
-    return asFailure(renderer.error());
-  }
-  scene::FrameSettings frame = options->frame;
-  applyVolume(*options, *renderer.value(), frame);
-  frame.waitForTiles = true;  // a recording shows every frame finished
-  const int width = options->widthPx, height = options->heightPx;
-  if (std::max(width, height) * cmd.supersample > device.limits().maxTextureSize) {
-    return makeUsageError(fmt::format("--supersample {}: {}x{} times {} is beyond this GPU's "
-                                     "{} pixels a side", cmd.supersample, width, height,
-                                     cmd.supersample, device.limits().maxTextureSize));
-  }
-  if (auto s = checkFrameFits(width * cmd.supersample, height * cmd.supersample, device.limits(),
-                              cmd.supersample > 1 ? "--size times --supersample" : "--size");
-      !s) {
-    return asUsage(s.error());
-  }
-  // The frames' folder once everything is known to fit: a refused recording makes none.
-  std::error_code ec;
-  if (!film) fs::create_directory(dir, ec);
-  if (ec) {
-    return makeError(fmt::format("--out {}: cannot make the folder: {}", cmd.out, ec.message()));
-  }
+  if (auto s = io::writeFileAtomic(cmd.cameras, csv); !s) return asFailure(s.error());
+  std::printf("%s\n", cmd.cameras.c_str());
+  return Ok{};
+}
+
+// Where the frames go: the PNG folder (made now, once everything is known to fit: a refused
+// recording makes none), or the MP4 encoder.
+struct FrameSink {
   std::optional<Mp4Encoder> encoder;
-  if (film) {
-    auto started = Mp4Encoder::start(cmd.out, width, height, path->film.fps, cmd.crf);
-    if (!started) {
-      return started.error();
-    }
-    encoder.emplace(std::move(started.value()));
+  std::size_t kept = 0;  // frames already there and whole, not drawn again
+};
+
+Result<FrameSink> openSink(const RecordCommand& cmd, const Plan& plan) {
+  FrameSink sink;
+  if (!plan.film) {
+    std::error_code ec;
+    fs::create_directory(plan.dir, ec);
+    if (ec)
+      return makeError(fmt::format("--out {}: cannot make the folder: {}", cmd.out, ec.message()));
+    return sink;
   }
-  const std::size_t count = range->end - range->first;
-  Progress progress(count);
-  std::size_t kept = 0;
-  for (std::size_t f = range->first; f < range->end; ++f) {
-    const fs::path file = dir / frameName(f);
-    if (!film && frameDone(file, width, height)) {
-      ++kept;
-      progress.step(f - range->first + 1);
+  auto started = Mp4Encoder::start(cmd.out, plan.options.widthPx, plan.options.heightPx,
+                                   plan.path.film.fps, cmd.crf);
+  if (!started) return started.error();
+  sink.encoder.emplace(std::move(started.value()));
+  return sink;
+}
+
+// Draws the frames of the plan's range into the sink; a folder's frames already whole are kept.
+Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathInterpolator& interp,
+                  scene::Renderer& renderer, scene::FrameSettings frame, FrameSink& sink) {
+  const ViewOptions& o = plan.options;
+  const int width = o.widthPx, height = o.heightPx, ss = cmd.supersample;
+  Progress progress(plan.range.end - plan.range.first);
+  for (std::size_t f = plan.range.first; f < plan.range.end; ++f) {
+    const fs::path file = plan.dir / frameName(f);
+    if (!plan.film && frameDone(file, width, height)) {
+      ++sink.kept;
+      progress.step(f - plan.range.first + 1);
       continue;
     }
-    const film::Pose pose = aboveTerrain(interp.frame(f), *options);
+    const film::Pose pose = aboveTerrain(interp.frame(f), o);
     frame.exaggeration = pose.exaggeration;
-    if (options->loaded) {
+    if (o.loaded) {
       // The frame's data time, waited for: a recording never shows a stale step.
-      const auto& d = options->loaded->stream->dataset();
+      const auto& d = o.loaded->stream->dataset();
       const double t = std::clamp(pose.dataTime, 0.0, double(d.time().size() - 1));
-      auto steps = volume::stepsAt(*options->loaded->stream, t);
-      if (!steps) {
-        return makeError(fmt::format("frame {}: {}", f, steps.error().message));
-      }
-      renderer.value()->setVolume(steps.value(), options->loaded->format,
-                                  options->loaded->placement.extent.isGlobal());
+      auto steps = volume::stepsAt(*o.loaded->stream, t);
+      if (!steps) return makeError(fmt::format("frame {}: {}", f, steps.error().message));
+      renderer.setVolume(steps.value(), o.loaded->format, o.loaded->placement.extent.isGlobal());
     }
-    const int ss = cmd.supersample;
-    if (auto s = renderer.value()->render(pose.camera(width * ss, height * ss), frame); !s) {
+    if (auto s = renderer.render(pose.camera(width * ss, height * ss), frame); !s)
       return makeError(fmt::format("frame {}: {}", f, s.error().message));
-    }
-    const io::Image picture = io::downsample(renderer.value()->readOutput(), ss);
-    if (auto s = film ? encoder->write(picture) : io::writePng(file, picture); !s) {
+    const io::Image picture = io::downsample(renderer.readOutput(), ss);
+    if (auto s = plan.film ? sink.encoder->write(picture) : io::writePng(file, picture); !s)
       return asFailure(s.error());
-    }
-    progress.step(f - range->first + 1);
+    progress.step(f - plan.range.first + 1);
   }
-  if (film) {
-    if (auto s = encoder->finish(); !s) {
-      return asFailure(s.error());
-    }
-    std::printf("%s\n", cmd.out.c_str());
-    return Ok{};
-  }
-  // The manifest: what the frames are (one per shard, so shards never write one file).
+  return Ok{};
+}
+
+// The manifest: what the frames are (one per shard, so shards never write one file).
+Status writeManifest(const RecordCommand& cmd, const Plan& plan, std::size_t kept,
+                     const std::string& renderer) {
   std::ifstream in(cmd.path);
   std::stringstream pathText;
   pathText << in.rdbuf();
-  nlohmann::ordered_json m = {{"format", "atmoglobe recording"},
-                              {"version", 1},
-                              {"path", cmd.path},
-                              {"path_fnv1a64", fingerprint(pathText.str())},
-                              {"size", fmt::format("{}x{}", width, height)},
-                              {"fps", path->film.fps},
-                              {"frames_total", total},
-                              {"frames", {range->first, range->end}},
-                              {"frames_kept", kept},
-                              {"supersample", cmd.supersample},
-                              {"software", "atmoglobe 0.1.0"},
-                              {"renderer", device.info().renderer}};
+  nlohmann::ordered_json m = {
+      {"format", "atmoglobe recording"},
+      {"version", 1},
+      {"path", cmd.path},
+      {"path_fnv1a64", fingerprint(pathText.str())},
+      {"size", fmt::format("{}x{}", plan.options.widthPx, plan.options.heightPx)},
+      {"fps", plan.path.film.fps},
+      {"frames_total", plan.total},
+      {"frames", {plan.range.first, plan.range.end}},
+      {"frames_kept", kept},
+      {"supersample", cmd.supersample},
+      {"software", "atmoglobe 0.1.0"},
+      {"renderer", renderer}};
   const std::string manifest =
       cmd.shard.empty() && cmd.frames.empty()
           ? "manifest.json"
-          : fmt::format("manifest_{:06}-{:06}.json", range->first, range->end);
-  if (auto s = io::writeFileAtomic(dir / manifest, m.dump(2) + "\n"); !s) {
+          : fmt::format("manifest_{:06}-{:06}.json", plan.range.first, plan.range.end);
+  if (auto s = io::writeFileAtomic(plan.dir / manifest, m.dump(2) + "\n"); !s)
     return asFailure(s.error());
-  }
-  std::printf("%s\n", (dir / manifest).string().c_str());
+  std::printf("%s\n", (plan.dir / manifest).string().c_str());
   return Ok{};
+}
+
+Status runRecord(const RecordCommand& cmd) {
+  if (!kCrfLimits.contains(cmd.crf))
+    return makeUsageError(
+        fmt::format("--crf {}: expected {} .. {}", cmd.crf, kCrfLimits.min, kCrfLimits.max));
+  if (!kSupersampleLimits.contains(cmd.supersample))
+    return makeUsageError(fmt::format("--supersample {}: expected {} .. {}", cmd.supersample,
+                                      kSupersampleLimits.min, kSupersampleLimits.max));
+  if (!cmd.encode.empty()) return runEncode(cmd);
+  auto plan = planRecording(cmd);
+  if (!plan) return plan.error();
+  ViewOptions& o = plan->options;
+  const film::PathInterpolator interp(plan->path, o.volume.time, o.frame.exaggeration);
+  // The terrain first: the cameras written are the ones drawn, kept above it.
+  auto globe = loadGlobe(cmd.view.globe, o.frame.layers);
+  if (!globe) return globe.error();
+  o.globe = std::move(globe.value());
+  if (!cmd.cameras.empty())
+    if (auto s = writeCameras(cmd, *plan, interp); !s) return s;
+  if (cmd.out.empty()) return Ok{};
+  if (auto s = openVolumeData(o); !s) return s.error();  // the globe is loaded above
+  auto headless = startHeadless(o, o.widthPx * cmd.supersample, o.heightPx * cmd.supersample,
+                                cmd.supersample > 1 ? "--size times --supersample" : "--size");
+  if (!headless) return headless.error();
+  scene::FrameSettings frame = o.frame;
+  applyVolume(o, *headless->renderer, frame);
+  frame.waitForTiles = true;  // a recording shows every frame finished
+  auto sink = openSink(cmd, *plan);
+  if (!sink) return sink.error();
+  if (auto s = drawFrames(cmd, *plan, interp, *headless->renderer, frame, *sink); !s) return s;
+  if (plan->film) {
+    if (auto s = sink->encoder->finish(); !s) return asFailure(s.error());
+    std::printf("%s\n", cmd.out.c_str());
+    return Ok{};
+  }
+  return writeManifest(cmd, *plan, sink->kept, headless->device().info().renderer);
 }
 
 class Record final : public Command {

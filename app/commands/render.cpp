@@ -13,6 +13,7 @@
 #include "cli/report.hpp"
 #include "cli/view_state.hpp"
 #include "commands/commands.hpp"
+#include "commands/headless.hpp"
 #include "cli/outputs.hpp"
 #include "cli/stats.hpp"
 
@@ -56,34 +57,25 @@ Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camer
 // covered pixels are measured against outside the comparison scene).
 Result<io::Image> renderGpu(const ViewOptions& o, const geo::Camera& camera, FrameStats& stats,
                             std::optional<io::Image>* withoutVolume) {
-  auto created = gl::HeadlessContext::create(o.glDebug);
-  if (!created) return created.error();
-  std::unique_ptr<gl::HeadlessContext> context = std::move(created.value());
-  gl::Device& device = context->device();
-  const int maxSize = device.limits().maxTextureSize;
-  if (o.widthPx > maxSize || o.heightPx > maxSize)
-    return makeUsageError("--size: larger than this GPU's maximum texture size " +
-                          std::to_string(maxSize));
-  if (auto s = checkVolumeFits(o, device.limits()); !s) return s.error();
-  if (auto s = checkFrameFits(o.widthPx, o.heightPx, device.limits(), "--size"); !s)
-    return s.error();
-  auto renderer = scene::Renderer::create(device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
-  if (!renderer) return renderer.error();
+  auto headless = startHeadless(o, o.widthPx, o.heightPx, "--size");
+  if (!headless) return headless.error();
+  gl::Device& device = headless->device();
+  scene::Renderer& renderer = *headless->renderer;
   scene::FrameSettings frame = o.frame;
-  applyVolume(o, *renderer.value(), frame);
+  applyVolume(o, renderer, frame);
   const auto start = Clock::now();
-  if (auto s = renderer.value()->render(camera, frame); !s) return s.error();
-  io::Image image = renderer.value()->readOutput();
+  if (auto s = renderer.render(camera, frame); !s) return s.error();
+  io::Image image = renderer.readOutput();
   stats.totalMs = msSince(start);
   stats.gl = device.info();
-  stats.passes = renderer.value()->passTimes(true);
-  const scene::VolumeSampleStats samples = renderer.value()->volumeSampleStats();
+  stats.passes = renderer.passTimes(true);
+  const scene::VolumeSampleStats samples = renderer.volumeSampleStats();
   stats.coveredPixels = samples.coveredPixels;
   stats.samplesPerPixel = samples.meanSamples;
   if (withoutVolume) {
     frame.layers.set(scene::Layer::Volume, false);
-    if (auto s = renderer.value()->render(camera, frame); !s) return s.error();
-    *withoutVolume = renderer.value()->readOutput();
+    if (auto s = renderer.render(camera, frame); !s) return s.error();
+    *withoutVolume = renderer.readOutput();
   }
   return image;
 }

@@ -20,6 +20,7 @@
 #include "atmoglobe/io/canvas.hpp"
 #include "atmoglobe/io/srgb.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
+#include "atmoglobe/reference/section_samples.hpp"
 #include "atmoglobe/volume/section.hpp"
 #include "cli/command_line.hpp"
 #include "cli/options.hpp"
@@ -232,41 +233,11 @@ Status runSection(const SectionCommand& cmd) {
   const volume::LoadedVolume& v = loaded.value();
   const volume::Section& section = *v.section;
   const reference::Probe probe(reference::sceneOf(v));
-  auto samples = volume::samplePath(section.points, v.placement);
-  if (!samples) {
-    return samples.error();
-  }
-  // The table: every sample at every level of the grid, as probe samples them.
-  const auto& s = samples.value();
-  const auto& pl = v.placement;
-  data::SectionTable table;
-  table.variable = v.variable;
-  table.units = v.units;
-  if (auto info = v.stream->dataset().variable(v.variable); info) table.longName = info.value()->longName;
-  table.source = cmd.data;
-  table.timeLabel = v.timeLabel;
-  table.path = volume::formatSectionPoints(section.points);
-  for (const auto& p : s) {
-    table.distanceKm.push_back(p.distanceMeters / 1000.0);
-    table.longitudeDeg.push_back(geo::degrees(p.longitudeRadians));
-    table.latitudeDeg.push_back(geo::degrees(p.latitudeRadians));
-  }
-  for (std::size_t k = 0; k < pl.nz; ++k)
-    table.altitudeMeters.push_back(pl.bottomMeters +
-                                   volume::gridPosition(pl, 2, k, pl.nz) * (pl.topMeters - pl.bottomMeters));
-  std::vector<ProbeValue> values(s.size() * pl.nz);
-  tbb::parallel_for(std::size_t(0), pl.nz, [&](std::size_t k) {
-    for (std::size_t i = 0; i < s.size(); ++i)
-      values[k * s.size() + i] =
-          probe.at(s[i].longitudeRadians, s[i].latitudeRadians, table.altitudeMeters[k]);
-  });
-  table.values.reserve(values.size());
-  for (const ProbeValue& pv : values)
-    table.values.push_back(pv.status == ProbeValue::Status::Value
-                               ? float(pv.value)
-                               : std::numeric_limits<float>::quiet_NaN());
-  spdlog::info("section: {} samples along {:.1f} km x {} levels", s.size(),
-               volume::pathLengthMeters(section.points) / 1000.0, pl.nz);
+  auto sampled = reference::sampleSection(probe, v, section, cmd.data);
+  if (!sampled) return sampled.error();
+  const reference::SectionSamples& samples = sampled.value();
+  spdlog::info("section: {} samples along {:.1f} km x {} levels", samples.samples(),
+               volume::pathLengthMeters(section.points) / 1000.0, v.placement.nz);
   // Everything is computed: now the files, removed again if one of them cannot be written.
   WrittenFiles written;
   auto fail = [&](const Error& e) {
@@ -274,22 +245,12 @@ Status runSection(const SectionCommand& cmd) {
     return makeError(e.message);
   };
   if (!csvPath.empty()) {
-    std::string csv = fmt::format("distance_km,lon_deg,lat_deg,alt_m,{}\n", v.variable);
-    for (std::size_t i = 0; i < s.size(); ++i)
-      for (std::size_t k = 0; k < pl.nz; ++k) {
-        const ProbeValue& pv = values[k * s.size() + i];
-        fmt::format_to(std::back_inserter(csv), "{:.17g},{:.17g},{:.17g},{:.17g},{}\n",
-                       table.distanceKm[i], table.longitudeDeg[i], table.latitudeDeg[i],
-                       table.altitudeMeters[k],
-                       pv.status == ProbeValue::Status::Value ? fmt::format("{:.9g}", pv.value)
-                       : pv.status == ProbeValue::Status::Missing ? std::string("missing")
-                                                                  : std::string("outside"));
-      }
-    if (auto st = io::writeFileAtomic(csvPath, csv); !st) return fail(st.error());
+    if (auto st = io::writeFileAtomic(csvPath, reference::sectionCsv(samples)); !st)
+      return fail(st.error());
     written.add(csvPath);
   }
   if (!ncPath.empty()) {
-    if (auto st = data::writeSectionNetcdf(table, ncPath); !st) return fail(st.error());
+    if (auto st = data::writeSectionNetcdf(samples.table, ncPath); !st) return fail(st.error());
     written.add(ncPath);
   }
   if (!pngPath.empty()) {

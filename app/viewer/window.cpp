@@ -259,14 +259,12 @@ class Viewer {
   // drawn surface.
   void keepAboveTerrain() {
     camera_ = cameraAt(fbW_, fbH_);
-    const auto* terrain = options_.globe.terrain.get();
-    const bool drawn = terrain && frame_.layers.has(scene::Layer::Terrain);
+    const bool drawn = frame_.layers.has(scene::Layer::Terrain);
+    const globe::TerrainModel* terrain = drawn ? options_.globe.terrain.get() : nullptr;
     const double k = frame_.exaggeration;
     for (int i = 0; i < 60; ++i) {
       const geo::Cartographic c = geo::toCartographic(camera_.positionMeters());
-      const double surface =
-          drawn ? std::max(terrain->elevation(c.longitudeRadians, c.latitudeRadians), 0.0) * k : 0.0;
-      const double ground = surface + 20.0;
+      const double ground = globe::lowestEyeHeight(terrain, c.longitudeRadians, c.latitudeRadians, k);
       if (c.heightMeters > ground) break;
       if (control_.fly)
         control_.lookAt.targetHeightMeters += (ground - c.heightMeters + 1.0) / k;

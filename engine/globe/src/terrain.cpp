@@ -51,6 +51,12 @@ TileBounds tileBounds(const TileKey& key) {
   return {west, south, west + size, south + size};
 }
 
+double lowestEyeHeight(const TerrainModel* terrain, double lonRad, double latRad,
+                       double exaggeration) {
+  const double ground = terrain ? std::max(terrain->elevation(lonRad, latRad), 0.0) : 0.0;
+  return ground * exaggeration + kEyeClearanceMeters;
+}
+
 double TerrainModel::elevation(double lonRad, double latRad) const {
   const double h = heightfield_.sample(lonRad, latRad);
   return seaFloor_ ? h : std::max(h, 0.0);

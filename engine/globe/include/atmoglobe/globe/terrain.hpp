@@ -89,6 +89,17 @@ class TerrainModel {
   std::vector<std::vector<TileInfo>> pyramid_;  // [level][x + nx * y]
 };
 
+/** @brief The clearance every camera keeps above the drawn ground (viewer, paths, recordings). */
+inline constexpr double kEyeClearanceMeters = 20.0;
+
+/**
+ * @brief The lowest height, metres, an eye above (lon, lat) may have: the drawn ground at
+ * exaggeration @p exaggeration (sea level where the ground is below it, and everywhere when
+ * @p terrain is null: no terrain drawn) plus kEyeClearanceMeters.
+ */
+double lowestEyeHeight(const TerrainModel* terrain, double lonRad, double latRad,
+                       double exaggeration);
+
 /** @brief Tiles chosen for one view and what selection did. */
 struct TileSelection {
   std::vector<TileKey> tiles;
