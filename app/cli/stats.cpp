@@ -81,6 +81,111 @@ nlohmann::ordered_json frameSummary(const FrameStats& s, std::optional<FrameStat
            }()}};
 }
 
+// The memory samples, and the frame times by kind (the viewer's).
+void addFrames(const FrameStats& s, nlohmann::ordered_json& j) {
+  if (!s.memory.empty()) {
+    auto& m = j["memory"] = nlohmann::ordered_json::array();
+    for (const auto& x : s.memory)
+      m.push_back({{"frame", x.frame},
+                   {"seconds", x.seconds},
+                   {"data_time", x.dataTime},
+                   {"resident_bytes", x.residentBytes},
+                   {"gpu_bytes", x.gpuBytes},
+                   {"steps_bytes", x.stepsBytes}});
+  }
+  if (!s.frameTimes.empty()) {
+    using Kind = FrameStats::FrameKind;
+    auto& f = j["frame_times"];
+    f["warmup_seconds"] = s.warmupSeconds;
+    f["all"] = frameSummary(s, std::nullopt);
+    f["moving"] = frameSummary(s, Kind::Moving);
+    f["converged"] = frameSummary(s, Kind::Converged);
+    f["reused"] = frameSummary(s, Kind::Reused);
+    auto& each = f["each"] = nlohmann::ordered_json::array();
+    for (const auto& x : s.frameTimes)
+      each.push_back({{"kind", x.kind == Kind::Moving ? "moving" : x.kind == Kind::Reused ? "reused" : "converged"},
+                      {"wall_ms", x.wallMs},
+                      {"prepare_ms", x.prepareMs},
+                      {"draw_ms", x.drawMs},
+                      {"swap_ms", x.swapMs},
+                      {"reduction", x.reduction}});
+  }
+}
+
+// The peak resident size and how the memory budget was shared out.
+void addMemoryBudget(const FrameStats& s, nlohmann::ordered_json& j) {
+  if (s.peakResidentBytes > 0) {
+    j["memory_peak"] = {{"resident_bytes", s.peakResidentBytes}};
+    if (s.memoryBudgetBytes > 0)
+      j["memory_peak"]["within_budget"] = s.peakResidentBytes <= s.memoryBudgetBytes;
+  }
+  if (s.memoryBudgetBytes > 0) {
+    // How the budget was shared out (volume/memory_plan.hpp; README, "--stats").
+    auto& b = j["memory_budget"] = {{"budget_bytes", s.memoryBudgetBytes}};
+    if (const auto& p = s.memoryPlan) {
+      b["base_bytes"] = p->needs.baseBytes;
+      b["step_bytes"] = p->needs.stepBytes;
+      b["held_steps"] = p->heldSteps;
+      b["steps_bytes"] = p->stepsBytes;
+      b["read_ahead"] = p->readAhead;
+      b["texture_bytes"] = p->needs.textureBytes;
+      b["texture_count"] = p->needs.textureCount;
+      b["texture_reserve_bytes"] = p->textureReserveBytes;
+      b["textures_in_cpu_memory"] = p->needs.texturesInCpuMemory;
+      b["staging_bytes"] = p->needs.stagingBytes;
+      b["planned_bytes"] = p->plannedBytes();
+    }
+  }
+}
+
+// The playback's waits and reads.
+void addPlayback(const FrameStats& s, nlohmann::ordered_json& j) {
+  if (s.playback) {
+    const auto perRead = [&](double seconds) {
+      return s.playback->reads > 0 ? 1e3 * seconds / double(s.playback->reads) : 0.0;
+    };
+    j["playback"] = {{"first_time", s.playback->firstTime},
+                     {"last_time", s.playback->lastTime},
+                     {"waited_frames", s.playback->waitedFrames},
+                     {"waited_frames_after_first_second", s.playback->waitedAfterFirstSecond},
+                     {"playing_seconds", s.playback->playingSeconds},
+                     {"steps_played", s.playback->stepsPlayed},
+                     {"steps_per_second", s.playback->playingSeconds > 0.0
+                                              ? s.playback->stepsPlayed / s.playback->playingSeconds
+                                              : 0.0},
+                     {"step_hits", s.playback->hits},
+                     {"step_misses", s.playback->misses},
+                     {"step_reads", s.playback->reads},
+                     // Per read (and prepare): its wall time, and the reading thread's CPU time
+                     // (less than the wall where the thread waited for a core).
+                     {"read_ms_mean", perRead(s.playback->readSeconds)},
+                     {"read_cpu_ms_mean", perRead(s.playback->readCpuSeconds)}};
+  }
+}
+
+// --compare's errors, over the picture and over the pixels the volume covers.
+void addComparison(const FrameStats& s, nlohmann::ordered_json& j) {
+  if (s.comparison) {
+    const double psnr = s.comparison->psnr;
+    j["compare"] = {{"rmse", s.comparison->rmse},
+                    {"max_err", s.comparison->maxError},
+                    {"psnr", std::isfinite(psnr) ? nlohmann::ordered_json(psnr)
+                                                 : nlohmann::ordered_json(nullptr)}};
+    // Over the pixels the volume covers in the compared picture (null where too few).
+    const reference::ImageError& e = *s.comparison;
+    const auto covered = [&](double v) {
+      return e.enoughCoverage() ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+    };
+    if (e.coverageMeasured) {
+      j["compare"]["covered_pixels"] = e.coveredPixels;
+      j["compare"]["covered_fraction"] = e.coveredFraction;
+      j["compare"]["rmse_covered"] = covered(e.rmseCovered);
+      j["compare"]["p99_err"] = covered(e.p99Covered);
+      j["compare"]["max_err_covered"] = covered(e.maxCovered);
+    }
+  }
+}
+
 }  // namespace
 
 Status writeStats(const std::string& path, const FrameStats& s) {
@@ -112,95 +217,10 @@ Status writeStats(const std::string& path, const FrameStats& s) {
                    {"covered_pixels", s.coveredPixels},
                    {"samples_per_pixel", s.samplesPerPixel}};
   }
-  if (!s.memory.empty()) {
-    auto& m = j["memory"] = nlohmann::ordered_json::array();
-    for (const auto& x : s.memory)
-      m.push_back({{"frame", x.frame},
-                   {"seconds", x.seconds},
-                   {"data_time", x.dataTime},
-                   {"resident_bytes", x.residentBytes},
-                   {"gpu_bytes", x.gpuBytes},
-                   {"steps_bytes", x.stepsBytes}});
-  }
-  if (!s.frameTimes.empty()) {
-    using Kind = FrameStats::FrameKind;
-    auto& f = j["frame_times"];
-    f["warmup_seconds"] = s.warmupSeconds;
-    f["all"] = frameSummary(s, std::nullopt);
-    f["moving"] = frameSummary(s, Kind::Moving);
-    f["converged"] = frameSummary(s, Kind::Converged);
-    f["reused"] = frameSummary(s, Kind::Reused);
-    auto& each = f["each"] = nlohmann::ordered_json::array();
-    for (const auto& x : s.frameTimes)
-      each.push_back({{"kind", x.kind == Kind::Moving ? "moving" : x.kind == Kind::Reused ? "reused" : "converged"},
-                      {"wall_ms", x.wallMs},
-                      {"prepare_ms", x.prepareMs},
-                      {"draw_ms", x.drawMs},
-                      {"swap_ms", x.swapMs},
-                      {"reduction", x.reduction}});
-  }
-  if (s.peakResidentBytes > 0) {
-    j["memory_peak"] = {{"resident_bytes", s.peakResidentBytes}};
-    if (s.memoryBudgetBytes > 0)
-      j["memory_peak"]["within_budget"] = s.peakResidentBytes <= s.memoryBudgetBytes;
-  }
-  if (s.memoryBudgetBytes > 0) {
-    // How the budget was shared out (volume/memory_plan.hpp; README, "--stats").
-    auto& b = j["memory_budget"] = {{"budget_bytes", s.memoryBudgetBytes}};
-    if (const auto& p = s.memoryPlan) {
-      b["base_bytes"] = p->needs.baseBytes;
-      b["step_bytes"] = p->needs.stepBytes;
-      b["held_steps"] = p->heldSteps;
-      b["steps_bytes"] = p->stepsBytes;
-      b["read_ahead"] = p->readAhead;
-      b["texture_bytes"] = p->needs.textureBytes;
-      b["texture_count"] = p->needs.textureCount;
-      b["texture_reserve_bytes"] = p->textureReserveBytes;
-      b["textures_in_cpu_memory"] = p->needs.texturesInCpuMemory;
-      b["staging_bytes"] = p->needs.stagingBytes;
-      b["planned_bytes"] = p->plannedBytes();
-    }
-  }
-  if (s.playback) {
-    const auto perRead = [&](double seconds) {
-      return s.playback->reads > 0 ? 1e3 * seconds / double(s.playback->reads) : 0.0;
-    };
-    j["playback"] = {{"first_time", s.playback->firstTime},
-                     {"last_time", s.playback->lastTime},
-                     {"waited_frames", s.playback->waitedFrames},
-                     {"waited_frames_after_first_second", s.playback->waitedAfterFirstSecond},
-                     {"playing_seconds", s.playback->playingSeconds},
-                     {"steps_played", s.playback->stepsPlayed},
-                     {"steps_per_second", s.playback->playingSeconds > 0.0
-                                              ? s.playback->stepsPlayed / s.playback->playingSeconds
-                                              : 0.0},
-                     {"step_hits", s.playback->hits},
-                     {"step_misses", s.playback->misses},
-                     {"step_reads", s.playback->reads},
-                     // Per read (and prepare): its wall time, and the reading thread's CPU time
-                     // (less than the wall where the thread waited for a core).
-                     {"read_ms_mean", perRead(s.playback->readSeconds)},
-                     {"read_cpu_ms_mean", perRead(s.playback->readCpuSeconds)}};
-  }
-  if (s.comparison) {
-    const double psnr = s.comparison->psnr;
-    j["compare"] = {{"rmse", s.comparison->rmse},
-                    {"max_err", s.comparison->maxError},
-                    {"psnr", std::isfinite(psnr) ? nlohmann::ordered_json(psnr)
-                                                 : nlohmann::ordered_json(nullptr)}};
-    // Over the pixels the volume covers in the compared picture (null where too few).
-    const reference::ImageError& e = *s.comparison;
-    const auto covered = [&](double v) {
-      return e.enoughCoverage() ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
-    };
-    if (e.coverageMeasured) {
-      j["compare"]["covered_pixels"] = e.coveredPixels;
-      j["compare"]["covered_fraction"] = e.coveredFraction;
-      j["compare"]["rmse_covered"] = covered(e.rmseCovered);
-      j["compare"]["p99_err"] = covered(e.p99Covered);
-      j["compare"]["max_err_covered"] = covered(e.maxCovered);
-    }
-  }
+  addFrames(s, j);
+  addMemoryBudget(s, j);
+  addPlayback(s, j);
+  addComparison(s, j);
   return io::writeFileAtomic(path, j.dump(2) + "\n");
 }
 

@@ -312,6 +312,28 @@ Status writeReport(const std::filesystem::path& out, const bench::Results& resul
   return Ok{};
 }
 
+// Every --workloads name is one the suite offers (a typo is refused with the list).
+Status checkWorkloads(const BenchCommand& cmd, const WorkloadFilter& filter) {
+  for (const std::string& name : cmd.workloads)
+    if (std::find(filter.offered.begin(), filter.offered.end(), name) == filter.offered.end()) {
+      std::string names;
+      for (const std::string& n : filter.offered) names += (names.empty() ? "" : ", ") + n;
+      return makeUsageError("--workloads: no workload '" + name + "' in --suite " + cmd.suite +
+                            " (expected one of: " + names + ")");
+    }
+  return Ok{};
+}
+
+// A folder it cannot write to is found now, not after the run.
+Status checkWritable(const std::string& folder) {
+  const std::filesystem::path probe = std::filesystem::path(folder) / ".atmoglobe-write-test";
+  if (auto s = io::writeFileAtomic(probe, std::string_view("")); !s)
+    return makeError(fmt::format("--out {}: cannot write there ({})", folder, s.error().message));
+  std::error_code ec;
+  std::filesystem::remove(probe, ec);
+  return Ok{};
+}
+
 Status runBench(const BenchCommand& cmd) {
   ViewOptionsText text;
   text.data = cmd.data;
@@ -319,9 +341,7 @@ Status runBench(const BenchCommand& cmd) {
   text.layers = "volume";
   text.volume = cmd.volume;
   auto options = validate(text);
-  if (!options) {
-    return asUsage(options.error());
-  }
+  if (!options) return asUsage(options.error());
   if (cmd.suite == "interactive") return runInteractiveBench(cmd);
   if (!cmd.rawFolder.empty() || !cmd.netcdfFile.empty()) {
     return makeUsageError(std::string(cmd.rawFolder.empty() ? "--netcdf" : "--raw") +
@@ -332,9 +352,7 @@ Status runBench(const BenchCommand& cmd) {
                             "': expected fig13, explore, stability, iso, all or interactive");
   }
   const auto only = parseLabels(cmd.only);
-  if (!only) {
-    return asUsage(only.error());
-  }
+  if (!only) return asUsage(only.error());
   std::error_code ec;
   const bool existed = std::filesystem::exists(cmd.out, ec);
   std::filesystem::create_directories(cmd.out, ec);
@@ -350,30 +368,15 @@ Status runBench(const BenchCommand& cmd) {
   if (ec || !std::filesystem::is_directory(cmd.out)) {
     return makeError(fmt::format("--out {}: cannot create folder", cmd.out));
   }
-  // A folder it cannot write to is found now, not after the run.
-  const std::filesystem::path probe = std::filesystem::path(cmd.out) / ".atmoglobe-write-test";
-  if (auto s = io::writeFileAtomic(probe, std::string_view("")); !s) {
-    return makeError(fmt::format("--out {}: cannot write there ({})", cmd.out, s.error().message));
-  }
-  std::filesystem::remove(probe, ec);
-  if (auto s = openData(text.globe, *options); !s) {
-    return s.error();
-  }
+  if (auto s = checkWritable(cmd.out); !s) return s;
+  if (auto s = openData(text.globe, *options); !s) return s.error();
   auto headless = startHeadless(*options, options->widthPx, options->heightPx, "--size");
   if (!headless) return headless.error();
   gl::Device& device = headless->device();
   WorkloadFilter filter{cmd.workloads, {}};
   auto protocol = protocolFor(cmd, only.value(), *options, filter);
-  if (!protocol) {
-    return protocol.error();
-  }
-  for (const std::string& name : cmd.workloads)
-    if (std::find(filter.offered.begin(), filter.offered.end(), name) == filter.offered.end()) {
-      std::string names;
-      for (const std::string& n : filter.offered) names += (names.empty() ? "" : ", ") + n;
-      return makeUsageError("--workloads: no workload '" + name + "' in --suite " + cmd.suite +
-                              " (expected one of: " + names + ")");
-    }
+  if (!protocol) return protocol.error();
+  if (auto s = checkWorkloads(cmd, filter); !s) return s;
   const auto start = std::chrono::steady_clock::now();
   auto results = bench::run(
       device, *headless->renderer, protocol.value(),
@@ -381,13 +384,9 @@ Status runBench(const BenchCommand& cmd) {
         std::fprintf(stderr, "bench [%zu/%zu] %s: %s, k=%g\n", view, views, w.name.c_str(),
                      v.name.c_str(), v.exaggeration);
       });
-  if (!results) {
-    return asFailure(results.error());
-  }
+  if (!results) return asFailure(results.error());
   const std::filesystem::path out(cmd.out);
-  if (auto s = writeReport(out, results.value()); !s) {
-    return asFailure(s.error());
-  }
+  if (auto s = writeReport(out, results.value()); !s) return asFailure(s.error());
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   made.remove = false;

@@ -295,13 +295,9 @@ Status runInteractiveBench(const BenchCommand& cmd) {
   const fs::path out(cmd.out);
   const bool existed = fs::exists(out, ec);
   fs::create_directories(out / "interactive", ec);
-  if (ec) {
-    return makeError(fmt::format("--out {}: cannot create folder", cmd.out));
-  }
+  if (ec) return makeError(fmt::format("--out {}: cannot create folder", cmd.out));
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) {
-    return makeError("--suite interactive: cannot find this program (/proc/self/exe)");
-  }
+  if (ec) return makeError("--suite interactive: cannot find this program (/proc/self/exe)");
   Status result = [&]() -> Status {
     ScenarioInputs inputs;
     inputs.rawSteps = rawSteps;

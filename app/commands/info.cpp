@@ -165,29 +165,21 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j) {
 
 Status runInfo(const InfoCommand& cmd) {
   auto options = parseOpenOptions(cmd.grid);
-  if (!options) {
-    return asUsage(options.error());
-  }
+  if (!options) return asUsage(options.error());
   auto opened = data::openDataset(cmd.data, options.value());
-  if (!opened) {
-    return opened.error();
-  }
+  if (!opened) return opened.error();
   const data::Dataset& d = *opened.value();
   for (const auto& w : d.warnings()) spdlog::warn("{}", w);
   std::vector<const data::Variable*> vars;
   if (!cmd.variable.empty()) {
     auto v = d.variable(cmd.variable);
-    if (!v) {
-      return asFailure(v.error());
-    }
+    if (!v) return asFailure(v.error());
     vars.push_back(v.value());
   } else {
     for (const auto& v : d.variables()) vars.push_back(&v);
   }
   auto variables = variablesJson(d, vars);
-  if (!variables) {
-    return asFailure(variables.error());
-  }
+  if (!variables) return asFailure(variables.error());
   const nlohmann::ordered_json j = describe(d, std::move(variables.value()));
   if (cmd.json)
     std::printf("%s\n", j.dump(2).c_str());

@@ -89,9 +89,7 @@ Status runProbe(const ProbeCommand& cmd) {
   std::vector<Point> points;
   for (const std::string& text : cmd.at) {
     auto p = parsePoint("--at", text);
-    if (!p) {
-      return asUsage(p.error());
-    }
+    if (!p) return asUsage(p.error());
     points.push_back(p.value());
   }
   VolumeOptionsText text;
@@ -99,24 +97,16 @@ Status runProbe(const ProbeCommand& cmd) {
   text.time = cmd.time;
   text.grid = cmd.grid;
   auto request = parseVolumeOptions(text);
-  if (!request) {
-    return asUsage(request.error());
-  }
+  if (!request) return asUsage(request.error());
   auto open = parseOpenOptions(cmd.grid);
-  if (!open) {
-    return asUsage(open.error());
-  }
+  if (!open) return asUsage(open.error());
   if (!cmd.points.empty()) {
     auto read = readPoints(cmd.points);
-    if (!read) {
-      return read.error();
-    }
+    if (!read) return read.error();
     points = std::move(read.value());
   }
   auto loaded = openAndLoad(cmd.data, open.value(), request.value());
-  if (!loaded) {
-    return loaded.error();
-  }
+  if (!loaded) return loaded.error();
   const reference::Probe probe(reference::sceneOf(loaded.value()));
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const Point& p : points) {

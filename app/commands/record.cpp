@@ -166,9 +166,7 @@ Status runEncode(const RecordCommand& cmd) {
   if (!isMp4(cmd.out)) {
     return makeUsageError(fmt::format("--out '{}': expected a FILE.mp4 for --encode", cmd.out));
   }
-  if (auto s = checkOutputs({{"--out", cmd.out, ".mp4"}}, {}); !s) {
-    return asUsage(s.error());
-  }
+  if (auto s = checkOutputs({{"--out", cmd.out, ".mp4"}}, {}); !s) return asUsage(s.error());
   const fs::path dir(cmd.encode);
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {

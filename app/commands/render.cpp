@@ -105,15 +105,11 @@ Status finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& i
   // Everything that can fail before anything is written: a failed command leaves no file.
   if (compareTo) {
     auto error = reference::compare(image, *compareTo, background ? &*background : nullptr);
-    if (!error) {
-      return makeError("--compare " + cmd.comparePath + ": " + error.error().message);
-    }
+    if (!error) return makeError("--compare " + cmd.comparePath + ": " + error.error().message);
     stats.comparison = error.value();
   }
   WrittenFiles written;
-  if (auto s = io::writePng(cmd.outPath, image); !s) {
-    return asFailure(s.error());
-  }
+  if (auto s = io::writePng(cmd.outPath, image); !s) return asFailure(s.error());
   written.add(cmd.outPath);
   if (!o.statsPath.empty()) {
     if (auto s = writeStats(o.statsPath, stats); !s) {
@@ -139,15 +135,11 @@ Status finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& i
 
 Status runRender(const RenderCommand& cmd) {
   auto options = validate(cmd.view);
-  if (!options) {
-    return asUsage(options.error());
-  }
+  if (!options) return asUsage(options.error());
   if (cmd.renderer != "gpu" && cmd.renderer != "reference") {
     return makeUsageError("--renderer '" + cmd.renderer + "': expected gpu or reference");
   }
-  if (cmd.outPath.empty()) {
-    return makeUsageError("--out '': expected a file name ending in .png");
-  }
+  if (cmd.outPath.empty()) return makeUsageError("--out '': expected a file name ending in .png");
   std::vector<std::string> inputs = inputFiles(cmd.view);
   inputs.push_back(cmd.comparePath);
   if (auto s = checkOutputs({{"--out", cmd.outPath, ".png"}, {"--stats", options->statsPath, ".json"}},
@@ -158,14 +150,10 @@ Status runRender(const RenderCommand& cmd) {
   std::optional<io::Image> compareTo;
   if (!cmd.comparePath.empty()) {
     auto ref = io::readImage(cmd.comparePath);
-    if (!ref) {
-      return makeError("--compare " + ref.error().message);
-    }
+    if (!ref) return makeError("--compare " + ref.error().message);
     compareTo = std::move(ref.value());
   }
-  if (auto s = openData(cmd.view.globe, *options); !s) {
-    return s.error();
-  }
+  if (auto s = openData(cmd.view.globe, *options); !s) return s.error();
   const geo::Camera camera = makeCamera(*options, options->widthPx, options->heightPx);
 
   FrameStats stats;
@@ -176,9 +164,7 @@ Status runRender(const RenderCommand& cmd) {
   if (cmd.renderer == "reference") {
     const auto start = Clock::now();
     auto picture = renderReference(*options, camera, cmd.referenceStep);
-    if (!picture) {
-      return asUsage(picture.error());
-    }
+    if (!picture) return asUsage(picture.error());
     image = std::move(picture.value());
     stats.totalMs = msSince(start);
     stats.gl.renderer = "CPU reference (double precision)";
@@ -188,9 +174,7 @@ Status runRender(const RenderCommand& cmd) {
                                     options->frame.layers.has(scene::Layer::Volume);
     auto picture =
         renderGpu(*options, camera, stats, needsWithoutVolume ? &gpuWithoutVolume : nullptr);
-    if (!picture) {
-      return picture.error();
-    }
+    if (!picture) return picture.error();
     image = std::move(picture.value());
   }
   const std::optional<io::Image> background =

@@ -171,6 +171,41 @@ Result<io::Image> drawPlot(const Plot& plot, int width, int height) {
   return std::move(c.image());
 }
 
+// The --out files by kind: at most one each of .png, .csv and .nc.
+struct SectionOutputs {
+  std::string png, csv, nc;
+};
+
+Result<SectionOutputs> sectionOutputs(const std::vector<std::string>& outs) {
+  SectionOutputs o;
+  for (const std::string& out : outs) {
+    const std::string e = extensionOf(out);
+    std::string* slot = e == ".png" ? &o.png : e == ".csv" ? &o.csv : e == ".nc" ? &o.nc : nullptr;
+    if (slot == nullptr)
+      return makeUsageError(fmt::format("--out '{}': expected a file ending in .png, .csv or .nc", out));
+    if (!slot->empty())
+      return makeUsageError(fmt::format("--out '{}': a {} file is already asked for ('{}'); "
+                                        "expected one file of each kind",
+                                        out, e, *slot));
+    *slot = out;
+  }
+  return o;
+}
+
+// What to load: the variable at the time, with the section's path and colours.
+Result<volume::VolumeRequest> sectionRequest(const SectionCommand& cmd) {
+  VolumeOptionsText text;
+  text.variable = cmd.variable;
+  text.time = cmd.time;
+  text.grid = cmd.grid;
+  auto request = parseVolumeOptions(text);
+  if (!request) return asUsage(request.error());
+  auto section = parseSectionRequest(cmd.points, cmd.tf, cmd.range, {"--points", "--tf", "--range"});
+  if (!section) return asUsage(section.error());
+  request->section = std::move(section.value());
+  return request;
+}
+
 Status runSection(const SectionCommand& cmd) {
   if (cmd.points.empty()) {
     return makeUsageError("--points: expected the path, \"LON,LAT;LON,LAT;...\" (degrees)");
@@ -178,45 +213,20 @@ Status runSection(const SectionCommand& cmd) {
   if (cmd.out.empty()) {
     return makeUsageError("--out: expected one or more files ending in .png, .csv or .nc");
   }
-  std::string pngPath, csvPath, ncPath;
-  for (const std::string& out : cmd.out) {
-    const std::string e = extensionOf(out);
-    std::string* slot = e == ".png" ? &pngPath : e == ".csv" ? &csvPath : e == ".nc" ? &ncPath : nullptr;
-    if (slot == nullptr) {
-      return makeUsageError(fmt::format("--out '{}': expected a file ending in .png, .csv or .nc", out));
-    }
-    if (!slot->empty()) {
-      return makeUsageError(fmt::format("--out '{}': a {} file is already asked for ('{}'); "
-                                        "expected one file of each kind", out, e, *slot));
-    }
-    *slot = out;
-  }
+  auto outputs = sectionOutputs(cmd.out);
+  if (!outputs) return outputs.error();
+  const auto& [pngPath, csvPath, ncPath] = outputs.value();
   auto size = parseImageSize(cmd.size);
-  if (!size) {
-    return asUsage(size.error());
-  }
+  if (!size) return asUsage(size.error());
   const auto [width, height] = size.value();
   if (!pngPath.empty() && (width < kMinPlotWidth || height < kMinPlotHeight)) {
     return makeUsageError(fmt::format("--size '{}': expected at least {}x{} for the plot",
                                       cmd.size, kMinPlotWidth, kMinPlotHeight));
   }
-  VolumeOptionsText text;
-  text.variable = cmd.variable;
-  text.time = cmd.time;
-  text.grid = cmd.grid;
-  auto request = parseVolumeOptions(text);
-  if (!request) {
-    return asUsage(request.error());
-  }
-  auto sectionRequest = parseSectionRequest(cmd.points, cmd.tf, cmd.range, {"--points", "--tf", "--range"});
-  if (!sectionRequest) {
-    return asUsage(sectionRequest.error());
-  }
-  request->section = std::move(sectionRequest.value());
+  auto request = sectionRequest(cmd);
+  if (!request) return request.error();
   auto open = parseOpenOptions(cmd.grid);
-  if (!open) {
-    return asUsage(open.error());
-  }
+  if (!open) return asUsage(open.error());
   std::vector<std::string> inputs;
   if (cmd.data.rfind("synthetic:", 0) != 0) inputs.push_back(cmd.data);
   if (isTransferFile(cmd.tf)) inputs.push_back(cmd.tf);
@@ -227,9 +237,7 @@ Status runSection(const SectionCommand& cmd) {
     return asUsage(s.error());
   }
   auto loaded = openAndLoad(cmd.data, open.value(), request.value());
-  if (!loaded) {
-    return loaded.error();
-  }
+  if (!loaded) return loaded.error();
   const volume::LoadedVolume& v = loaded.value();
   const volume::Section& section = *v.section;
   const reference::Probe probe(reference::sceneOf(v));

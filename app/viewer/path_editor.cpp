@@ -66,7 +66,6 @@ std::optional<film::Pose> PathEditor::pose(double seconds, bool scripted, double
 
 std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double dataTime,
                                             double exaggeration) {
-  std::optional<geo::LookAt> goTo;
   auto& keys = path_.keys;
   if (uimap::button("Add key at this view")) {
     film::Keyframe k;
@@ -88,73 +87,91 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
     if (ImGui::Selectable(label.c_str(), i == selected_)) selected_ = i;
     if (uimap::enabled()) uimap::mark(fmt::format("key:{}", i + 1));
   }
-  if (selected_ >= 0 && selected_ < int(keys.size())) {
-    film::Keyframe& k = keys[std::size_t(selected_)];
-    // A key's time stays between its neighbours'.
-    double t = k.timeSeconds;
-    const double lo = selected_ > 0 ? keys[std::size_t(selected_ - 1)].timeSeconds + 0.1 : 0.0;
-    const double hi = selected_ + 1 < int(keys.size()) ? keys[std::size_t(selected_ + 1)].timeSeconds - 0.1 : 1e6;
-    if (ImGui::InputDouble("Film time (s)", &t, 0.5, 2.0, "%.2f")) {
-      k.timeSeconds = std::clamp(t, lo, std::max(lo, hi));
-      changed();
-    }
-    if (ImGui::BeginCombo("Easing", film::toString(k.easing))) {
-      for (auto e : {film::Easing::Linear, film::Easing::EaseIn, film::Easing::EaseOut, film::Easing::EaseInOut})
-        if (ImGui::Selectable(film::toString(e), e == k.easing)) {
-          k.easing = e;
-          changed();
-        }
-      ImGui::EndCombo();
-    }
-    if (ImGui::Checkbox("Constant speed", &k.constantSpeed)) changed();
-    int turns = k.turns;
-    if (ImGui::InputInt("Turns", &turns)) {
-      k.turns = std::clamp(turns, film::kTurnLimits.min, film::kTurnLimits.max);
-      changed();
-    }
-    if (uimap::button("Update to this view")) {
-      k.camera = view;
-      k.dataTime = dataTime;
-      k.exaggeration = exaggeration;
-      changed();
-    }
-    ImGui::SameLine();
-    if (uimap::button("Go to")) goTo = k.camera;
-    ImGui::SameLine();
-    // Moving a key swaps its view with its neighbour's; the film times stay in order.
-    if (uimap::button("Up") && selected_ > 0) {
-      std::swap(k.camera, keys[std::size_t(selected_ - 1)].camera);
-      --selected_;
-      changed();
-    }
-    ImGui::SameLine();
-    if (uimap::button("Down") && selected_ + 1 < int(keys.size())) {
-      std::swap(k.camera, keys[std::size_t(selected_ + 1)].camera);
-      ++selected_;
-      changed();
-    }
-    ImGui::SameLine();
-    if (uimap::button("Delete")) {
-      keys.erase(keys.begin() + selected_);
-      selected_ = std::min(selected_, int(keys.size()) - 1);
-      changed();
-    }
+  std::optional<geo::LookAt> goTo;
+  if (selected_ >= 0 && selected_ < int(keys.size())) goTo = drawSelectedKey(view, dataTime, exaggeration);
+  if (keys.size() >= 2) drawPlayback();
+  drawFile();
+  return goTo;
+}
+
+// The selected key's settings and the buttons that change it; a camera to go to, when asked.
+std::optional<geo::LookAt> PathEditor::drawSelectedKey(const geo::LookAt& view, double dataTime,
+                                                       double exaggeration) {
+  auto& keys = path_.keys;
+  std::optional<geo::LookAt> goTo;
+  film::Keyframe& k = keys[std::size_t(selected_)];
+  // A key's time stays between its neighbours'.
+  double t = k.timeSeconds;
+  const double lo = selected_ > 0 ? keys[std::size_t(selected_ - 1)].timeSeconds + 0.1 : 0.0;
+  const double hi = selected_ + 1 < int(keys.size()) ? keys[std::size_t(selected_ + 1)].timeSeconds - 0.1 : 1e6;
+  if (ImGui::InputDouble("Film time (s)", &t, 0.5, 2.0, "%.2f")) {
+    k.timeSeconds = std::clamp(t, lo, std::max(lo, hi));
+    changed();
   }
-  if (keys.size() >= 2) {
-    // (Marked under one name whatever it says: the test clicks it to play and to pause.)
-    const bool play = ImGui::Button(playing_ ? "Pause path" : "Play path");
-    uimap::mark("Play path");
-    if (play) {
-      if (!playing_ && filmTime_ >= path_.durationSeconds()) filmTime_ = 0.0;
-      playing_ = !playing_;
-    }
-    ImGui::SameLine();
-    float t = float(filmTime_);
-    if (ImGui::SliderFloat("Film", &t, 0.0f, float(path_.durationSeconds()), "%.1f s")) {
-      filmTime_ = double(t);
-      scrubbed_ = true;
-    }
+  if (ImGui::BeginCombo("Easing", film::toString(k.easing))) {
+    for (auto e : {film::Easing::Linear, film::Easing::EaseIn, film::Easing::EaseOut, film::Easing::EaseInOut})
+      if (ImGui::Selectable(film::toString(e), e == k.easing)) {
+        k.easing = e;
+        changed();
+      }
+    ImGui::EndCombo();
   }
+  if (ImGui::Checkbox("Constant speed", &k.constantSpeed)) changed();
+  int turns = k.turns;
+  if (ImGui::InputInt("Turns", &turns)) {
+    k.turns = std::clamp(turns, film::kTurnLimits.min, film::kTurnLimits.max);
+    changed();
+  }
+  if (uimap::button("Update to this view")) {
+    k.camera = view;
+    k.dataTime = dataTime;
+    k.exaggeration = exaggeration;
+    changed();
+  }
+  ImGui::SameLine();
+  if (uimap::button("Go to")) goTo = k.camera;
+  ImGui::SameLine();
+  // Moving a key swaps its view with its neighbour's; the film times stay in order.
+  if (uimap::button("Up") && selected_ > 0) {
+    std::swap(k.camera, keys[std::size_t(selected_ - 1)].camera);
+    --selected_;
+    changed();
+  }
+  ImGui::SameLine();
+  if (uimap::button("Down") && selected_ + 1 < int(keys.size())) {
+    std::swap(k.camera, keys[std::size_t(selected_ + 1)].camera);
+    ++selected_;
+    changed();
+  }
+  ImGui::SameLine();
+  if (uimap::button("Delete")) {
+    keys.erase(keys.begin() + selected_);
+    selected_ = std::min(selected_, int(keys.size()) - 1);
+    changed();
+  }
+  return goTo;
+}
+
+// Play or pause the path, and the film time's slider.
+void PathEditor::drawPlayback() {
+  // (Marked under one name whatever it says: the test clicks it to play and to pause.)
+  const bool play = ImGui::Button(playing_ ? "Pause path" : "Play path");
+  uimap::mark("Play path");
+  if (play) {
+    if (!playing_ && filmTime_ >= path_.durationSeconds()) filmTime_ = 0.0;
+    playing_ = !playing_;
+  }
+  ImGui::SameLine();
+  float t = float(filmTime_);
+  if (ImGui::SliderFloat("Film", &t, 0.0f, float(path_.durationSeconds()), "%.1f s")) {
+    filmTime_ = double(t);
+    scrubbed_ = true;
+  }
+}
+
+// The path file's name, and saving and loading it.
+void PathEditor::drawFile() {
+  auto& keys = path_.keys;
   char name[256];
   std::snprintf(name, sizeof(name), "%s", file_.c_str());
   if (ImGui::InputText("Path file", name, sizeof(name))) file_ = name;
@@ -179,7 +196,6 @@ std::optional<geo::LookAt> PathEditor::draw(const geo::LookAt& view, double data
   if (uimap::enabled())
     uimap::state("path", {{"keys", keys.size()}, {"selected", selected_ + 1}, {"playing", playing_},
                           {"film_time", filmTime_}, {"file", file_}, {"message", message_}});
-  return goTo;
 }
 
 }  // namespace atmo::app

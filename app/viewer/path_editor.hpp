@@ -40,6 +40,10 @@ class PathEditor {
   std::vector<glm::dvec3> keyEyes(double dataTime, double exaggeration);
 
  private:
+  std::optional<geo::LookAt> drawSelectedKey(const geo::LookAt& view, double dataTime,
+                                             double exaggeration);
+  void drawPlayback();
+  void drawFile();
   // The interpolator of the current keys, made when first needed after a change.
   const film::PathInterpolator& interpolator(double dataTime, double exaggeration) {
     if (!interp_) interp_.emplace(path_, dataTime, exaggeration);

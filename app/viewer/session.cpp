@@ -73,7 +73,6 @@ void ViewerSession::applyTransfer(scene::Renderer& renderer) {
 void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::FrameSettings& frame) {
   if (!stream_) return;
   const std::size_t steps = std::max<std::size_t>(stream_->stepCount(), 1);
-  const double last = double(steps - 1);
   // Playback's account for --stats, whichever way this returns: seconds playing, steps moved on.
   struct Account {
     ViewerSession& session;
@@ -90,6 +89,33 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
   // Reading ahead yields the cores to the frames while nothing plays (a still view converges
   // sooner); playing, it must keep up.
   stream_->setBackground(!playing);
+  const double next = playedTo(seconds, steps);
+  // The steps the new time needs; without interpolation, whole steps only.
+  const std::optional<volume::VolumeSteps> ready =
+      volume::tryStepsAt(*stream_, interpolate_ ? next : std::floor(next), +1);
+  // A step read and prepared may still be on its way to the GPU (stageVolume): a frame shows
+  // what it showed until it is there.
+  renderer.pumpVolume();
+  waiting_ = false;
+  if (!ready) return wait(next);
+  const auto& p0 = ready->current;
+  const bool changed = p0 != shown_ || ready->next != shownNext_ ||
+                       std::abs(ready->fraction - shownFraction_) > 1e-9;
+  const bool sameGrid = shown_ && frame.placement.nx == p0->nx() &&
+                        frame.placement.ny == p0->ny() && frame.placement.nz == p0->nz();
+  if (sameGrid && !resetTfOnNext_ && !formatDirty_ && changed) {
+    // The same grid: staged, so a new step never stalls the frame.
+    if (!showStaged(*ready, next, renderer, frame, steps)) return wait(next);
+    return;
+  }
+  time_ = next;
+  if (changed || formatDirty_) showUploaded(*ready, renderer, frame);
+  if (tfDirty_) applyTransfer(renderer);
+}
+
+// The data time after @p seconds: on by the speed while playing, looped or stopped at the end.
+double ViewerSession::playedTo(double seconds, std::size_t steps) {
+  const double last = double(steps - 1);
   double next = time_;
   if (playing) {
     next += seconds * double(speed_);
@@ -102,78 +128,74 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
       }
     }
   }
-  // The steps the new time needs; without interpolation, whole steps only.
-  const std::optional<volume::VolumeSteps> ready =
-      volume::tryStepsAt(*stream_, interpolate_ ? next : std::floor(next), +1);
-  // A step read and prepared may still be on its way to the GPU (stageVolume): a frame shows
-  // what it showed until it is there.
-  renderer.pumpVolume();
-  // Playback holds still rather than skipping a step it has not got (read, or uploaded); a
-  // slider move shows the step once it arrives.
-  const auto wait = [&] {
-    waiting_ = true;
-    if (playing) {
-      ++waits_;
-      if (playSeconds_ > 1.0) ++waitsLate_;
-    }
-    if (!playing) time_ = next;
-  };
-  waiting_ = false;
-  if (!ready) return wait();
-  const auto& p0 = ready->current;
-  const auto& p1 = ready->next;
-  const double fraction = ready->fraction;
-  const bool sameGrid = shown_ && frame.placement.nx == p0->nx() &&
-                        frame.placement.ny == p0->ny() && frame.placement.nz == p0->nz();
-  if (sameGrid && !resetTfOnNext_ && !formatDirty_ &&
-      (p0 != shown_ || p1 != shownNext_ || std::abs(fraction - shownFraction_) > 1e-9)) {
-    // The same grid: staged, so a new step never stalls the frame.
-    if (!renderer.stageVolume(*ready, format_, frame.placement.extent.isGlobal())) return wait();
-    time_ = next;
-    const bool newStep = p0 != shown_;
-    shown_ = p0;
-    shownNext_ = p1;
-    shownFraction_ = fraction;
-    if (newStep) histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
-    if (tfDirty_) applyTransfer(renderer);
-    // Playing: the step after the pair shown goes to the GPU ahead, so the next pair is
-    // shown without a frame's wait.
-    if (playing && interpolate_)
-      renderer.prefetchVolume(stream_->peek((std::size_t(std::floor(time_)) + 2) % steps), format_,
-                              frame.placement.extent.isGlobal());
-    return;
+  return next;
+}
+
+// Playback holds still rather than skipping a step it has not got (read, or uploaded); a
+// slider move shows the step once it arrives.
+void ViewerSession::wait(double next) {
+  waiting_ = true;
+  if (playing) {
+    ++waits_;
+    if (playSeconds_ > 1.0) ++waitsLate_;
   }
+  if (!playing) time_ = next;
+}
+
+// A new pair on the grid shown, staged (Renderer::stageVolume); false while it is on its way.
+bool ViewerSession::showStaged(const volume::VolumeSteps& ready, double next,
+                               scene::Renderer& renderer, const scene::FrameSettings& frame,
+                               std::size_t steps) {
+  if (!renderer.stageVolume(ready, format_, frame.placement.extent.isGlobal())) return false;
   time_ = next;
-  if (p0 != shown_ || p1 != shownNext_ || std::abs(fraction - shownFraction_) > 1e-9 || formatDirty_) {
-    const bool firstOfVariable = resetTfOnNext_;
-    if (resetTfOnNext_) {
-      // A new variable: its default preset over its own range.
-      if (auto tf = volume::makeTransfer({}, variable_, p0->validRange())) {
-        tf_ = std::move(tf.value());
-        hasTf_ = true;
-      } else {
-        message_ = tf.error().message;
-      }
-      resetTfOnNext_ = false;
-    }
-    if (frame.placement.nx != p0->nx() || frame.placement.ny != p0->ny() ||
-        frame.placement.nz != p0->nz())
-      frame.placement = volume::placementFor(stream_->dataset(), std::nullopt, stream_->caps());
-    renderer.setVolume(*ready, format_, frame.placement.extent.isGlobal());
-    renderer.reserveVolumeSpare();  // playback's next step is filled into it
-    const bool newStep = p0 != shown_;  // (a new blend fraction shows the same histogram)
-    shown_ = p0;
-    shownNext_ = p1;
-    shownFraction_ = fraction;
-    formatDirty_ = false;
-    if (firstOfVariable || !hasTf_) tfDirty_ = true;
-    if (newStep) histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
-    if (replan_ && plan_) {
-      // Another file, variable or format: its steps and textures are other sizes.
-      if (auto s = planMemory(renderer, texturesInCpu_, freeGpuBytes_); !s) message_ = s.error().message;
-    }
-  }
+  const bool newStep = ready.current != shown_;
+  shown_ = ready.current;
+  shownNext_ = ready.next;
+  shownFraction_ = ready.fraction;
+  if (newStep) histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
   if (tfDirty_) applyTransfer(renderer);
+  // Playing: the step after the pair shown goes to the GPU ahead, so the next pair is shown
+  // without a frame's wait.
+  if (playing && interpolate_)
+    renderer.prefetchVolume(stream_->peek((std::size_t(std::floor(time_)) + 2) % steps),
+                            format_, frame.placement.extent.isGlobal());
+  return true;
+}
+
+// A pair uploaded whole: a new variable, grid or format (its transfer function reset to the
+// variable's default where the variable is new, the placement and memory plan made anew).
+void ViewerSession::showUploaded(const volume::VolumeSteps& ready, scene::Renderer& renderer,
+                                 scene::FrameSettings& frame) {
+  const auto& p0 = ready.current;
+  const auto& p1 = ready.next;
+  const double fraction = ready.fraction;
+  const bool firstOfVariable = resetTfOnNext_;
+  if (resetTfOnNext_) {
+    // A new variable: its default preset over its own range.
+    if (auto tf = volume::makeTransfer({}, variable_, p0->validRange())) {
+      tf_ = std::move(tf.value());
+      hasTf_ = true;
+    } else {
+      message_ = tf.error().message;
+    }
+    resetTfOnNext_ = false;
+  }
+  if (frame.placement.nx != p0->nx() || frame.placement.ny != p0->ny() ||
+      frame.placement.nz != p0->nz())
+    frame.placement = volume::placementFor(stream_->dataset(), std::nullopt, stream_->caps());
+  renderer.setVolume(ready, format_, frame.placement.extent.isGlobal());
+  renderer.reserveVolumeSpare();  // playback's next step is filled into it
+  const bool newStep = p0 != shown_;  // (a new blend fraction shows the same histogram)
+  shown_ = p0;
+  shownNext_ = p1;
+  shownFraction_ = fraction;
+  formatDirty_ = false;
+  if (firstOfVariable || !hasTf_) tfDirty_ = true;
+  if (newStep) histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
+  if (replan_ && plan_) {
+    // Another file, variable or format: its steps and textures are other sizes.
+    if (auto s = planMemory(renderer, texturesInCpu_, freeGpuBytes_); !s) message_ = s.error().message;
+  }
 }
 
 Status ViewerSession::planMemory(const scene::Renderer& renderer, bool texturesInCpuMemory,

@@ -71,6 +71,12 @@ class ViewerSession {
   std::size_t streamBytes() const { return stream_ ? stream_->stats().bytes : 0; }
 
  private:
+  double playedTo(double seconds, std::size_t steps);
+  void wait(double next);
+  bool showStaged(const volume::VolumeSteps& ready, double next, scene::Renderer& renderer,
+                  const scene::FrameSettings& frame, std::size_t steps);
+  void showUploaded(const volume::VolumeSteps& ready, scene::Renderer& renderer,
+                    scene::FrameSettings& frame);
   void applyTransfer(scene::Renderer& renderer);
   // The panel's sections, one each.
   void panelData();

@@ -434,9 +434,7 @@ class Viewer {
 
 Status runView(const ViewCommand& cmd) {
   auto options = validate(cmd.view);
-  if (!options) {
-    return asUsage(options.error());
-  }
+  if (!options) return asUsage(options.error());
   // The view's own state file may be saved back over itself: it is read whole before the
   // window opens. Every other input is protected.
   std::vector<std::string> inputs = inputFiles(cmd.view);
@@ -452,37 +450,25 @@ Status runView(const ViewCommand& cmd) {
     return makeUsageError("--play-path: expected --path FILE too");
   }
   if (!cmd.pathFile.empty()) {
-    if (auto p = film::loadCameraPath(cmd.pathFile); !p) {
-      return p.error();
-    }
+    if (auto p = film::loadCameraPath(cmd.pathFile); !p) return p.error();
   }
   // The viewer plays: it reads ahead of the shown step, once the first frame has measured what
   // the memory budget leaves for steps (ViewerSession::planMemory); until then, the next one.
   options->stream = {.budgetBytes = viewerBudgetBytes(cmd), .prefetch = 1};
-  if (auto s = openData(cmd.view.globe, *options); !s) {
-    return s.error();
-  }
+  if (auto s = openData(cmd.view.globe, *options); !s) return s.error();
   Window window;
-  if (auto s = openWindow(*options, cmd.frames, window); !s) {
-    return asFailure(s.error());
-  }
+  if (auto s = openWindow(*options, cmd.frames, window); !s) return asFailure(s.error());
   auto device = gl::Device::create(reinterpret_cast<gl::ProcLoader>(glfwGetProcAddress),
                                    "GLFW window", options->glDebug);
-  if (!device) {
-    return asFailure(device.error());
-  }
-  if (auto s = checkVolumeFits(*options, (*device)->limits()); !s) {
-    return s.error();
-  }
+  if (!device) return asFailure(device.error());
+  if (auto s = checkVolumeFits(*options, (*device)->limits()); !s) return s.error();
   if (auto s = checkFrameFits(options->widthPx, options->heightPx, (*device)->limits(), "--size");
       !s) {
     return asUsage(s.error());
   }
   auto renderer =
       scene::Renderer::create(**device, gl::ShaderLibrary(gl::ShaderLibrary::defaultRoot()));
-  if (!renderer) {
-    return asFailure(renderer.error());
-  }
+  if (!renderer) return asFailure(renderer.error());
   const ImGuiScope imgui(window.handle);
   return Viewer(cmd, *options, window.handle, **device, *renderer.value()).run();
 }

@@ -535,28 +535,11 @@ class WrfImpl final : public WrfDataset {
     if (nc_inq_varid(ncid_, "XLAT", &latId) != NC_NOERR ||
         nc_inq_varid(ncid_, "XLONG", &lonId) != NC_NOERR)
       return makeError(fmt::format("{}: WRF file without XLAT and XLONG", source_));
-    // On (Time, south_north, west_east), or without Time where a file keeps one placement
-    // (subsets written by other tools do).
-    bool perStep = true;
-    for (int id : {latId, lonId}) {
-      int nd = 0, ids[3] = {-1, -1, -1};
-      const bool ok = nc_inq_varndims(ncid_, id, &nd) == NC_NOERR && (nd == 2 || nd == 3) &&
-                      nc_inq_vardimid(ncid_, id, ids) == NC_NOERR;
-      const int first = nd == 3 ? 1 : 0;
-      if (!ok || (nd == 3 && dims_[ids[0]] != "Time") || dims_[ids[first]] != "south_north" ||
-          dims_[ids[first + 1]] != "west_east")
-        return makeError(fmt::format("{}: {} is not on (Time, south_north, west_east) or "
-                                     "(south_north, west_east)",
-                                     source_, id == latId ? "XLAT" : "XLONG"));
-      perStep = perStep && nd == 3;
-    }
-    const auto readXY = [&](int id, std::size_t t, const char* what) -> Result<std::vector<float>> {
-      if (perStep) return readRaw(id, t, 0, ny_, nx_, what);
-      std::vector<float> out(nx_ * ny_);
-      const std::size_t start[2] = {0, 0}, count[2] = {ny_, nx_};
-      if (const int s = nc_get_vara_float(ncid_, id, start, count, out.data()); s != NC_NOERR)
-        return makeError(fmt::format("{}: reading '{}' failed: {}", source_, what, nc_strerror(s)));
-      return out;
+    auto perStepOrNot = latLonPerStep(latId, lonId);
+    if (!perStepOrNot) return perStepOrNot.error();
+    const bool perStep = perStepOrNot.value();
+    const auto readXY = [&](int id, std::size_t t, const char* what) {
+      return readLatLon(id, t, perStep, what);
     };
     if (rotatedPole_) {
       auto lat = readXY(latId, 0, "XLAT");
@@ -628,6 +611,44 @@ class WrfImpl final : public WrfDataset {
       origins.push_back({x0, y0});
       placements_.push_back(pl);
     }
+    servePlacementsOnUnion(origins, worstMeters, worstCells, warnings);
+    return Ok{};
+  }
+
+  // Whether XLAT and XLONG are on (Time, south_north, west_east), or without Time where a file
+  // keeps one placement (subsets written by other tools do); an error if on neither.
+  Result<bool> latLonPerStep(int latId, int lonId) {
+    bool perStep = true;
+    for (int id : {latId, lonId}) {
+      int nd = 0, ids[3] = {-1, -1, -1};
+      const bool ok = nc_inq_varndims(ncid_, id, &nd) == NC_NOERR && (nd == 2 || nd == 3) &&
+                      nc_inq_vardimid(ncid_, id, ids) == NC_NOERR;
+      const int first = nd == 3 ? 1 : 0;
+      if (!ok || (nd == 3 && dims_[ids[0]] != "Time") || dims_[ids[first]] != "south_north" ||
+          dims_[ids[first + 1]] != "west_east")
+        return makeError(fmt::format("{}: {} is not on (Time, south_north, west_east) or "
+                                     "(south_north, west_east)",
+                                     source_, id == latId ? "XLAT" : "XLONG"));
+      perStep = perStep && nd == 3;
+    }
+    return perStep;
+  }
+
+  // Step @p t of XLAT or XLONG (the one placement where the file has no Time on them).
+  Result<std::vector<float>> readLatLon(int id, std::size_t t, bool perStep, const char* what) {
+    if (perStep) return readRaw(id, t, 0, ny_, nx_, what);
+    std::vector<float> out(nx_ * ny_);
+    const std::size_t start[2] = {0, 0}, count[2] = {ny_, nx_};
+    if (const int s = nc_get_vara_float(ncid_, id, start, count, out.data()); s != NC_NOERR)
+      return makeError(fmt::format("{}: reading '{}' failed: {}", source_, what, nc_strerror(s)));
+    return out;
+  }
+
+  // The steps' placements served on their union: offsets from its corner, its size, and the
+  // grid as info reports it (a moving nest warned about).
+  void servePlacementsOnUnion(const std::vector<std::pair<double, double>>& origins,
+                              double worstMeters, double worstCells,
+                              std::vector<std::string>& warnings) {
     long long imin = 0, jmin = 0, imax = 0, jmax = 0;
     for (const auto& p : placements_) {
       imin = std::min(imin, p.di);
@@ -662,7 +683,6 @@ class WrfImpl final : public WrfDataset {
           "{}: a moving nest: {} placements over {} steps, served on their union ({}x{} "
           "points), each step missing outside its own domain",
           source_, g.placements, nt_, unionNx_, unionNy_));
-    return Ok{};
   }
 
   // The fixed altitudes the columns are resampled onto (ascending): from the lowest mass level

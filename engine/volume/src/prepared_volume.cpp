@@ -112,52 +112,72 @@ Result<PreparedVolume> PreparedVolume::prepare(data::Field field, const std::str
   p.validMin_ = lo;
   p.validMax_ = hi;
 
-  // Missing voxels with no valid neighbour are never part of a sample with validity ≥ 0.5.
-  std::vector<std::uint8_t> farMissing;  // over the box
+  // Missing voxels next to valid ones filled (the validity box), then the brick columns.
+  std::vector<std::uint8_t> farMissing;
+  if (box.x0 <= box.x1) farMissing = p.fillMissing(box, lo);
+  p.computeBricks(farMissing);
+  return p;
+}
+
+// Missing voxels filled with the mean of their valid neighbours (the values trilinear filtering
+// mixes with valid ones), the validity stored over the box around them; returns, over that
+// box, the missing voxels with no valid neighbour (never part of a sample with validity ≥ 0.5;
+// they take @p lo).
+std::vector<std::uint8_t> PreparedVolume::fillMissing(IndexBox box, float lo) {
+  PreparedVolume& p = *this;
+  const std::size_t nx = p.nx_, ny = p.ny_, nz = p.nz_;
+  auto at = [&](std::size_t i, std::size_t j, std::size_t k) { return i + nx * (j + ny * k); };
+  std::vector<std::uint8_t> farMissing;
+  // Dilated by one point, so that its faces hold valid points and trilinear filtering across
+  // them reads 1 outside; the whole width where it reaches an end column (a wrapping grid's
+  // seam joins the two).
+  box = {box.x0 == 0 ? 0 : box.x0 - 1, std::min(box.x1 + 1, nx - 1),
+         box.y0 == 0 ? 0 : box.y0 - 1, std::min(box.y1 + 1, ny - 1),
+         box.z0 == 0 ? 0 : box.z0 - 1, std::min(box.z1 + 1, nz - 1)};
+  if (box.x0 == 0 || box.x1 == nx - 1) box.x0 = 0, box.x1 = nx - 1;
+  p.validityBox_ = box;
+  const std::size_t bw = box.x1 - box.x0 + 1, bh = box.y1 - box.y0 + 1,
+                    bd = box.z1 - box.z0 + 1;
+  std::vector<std::uint8_t> validity(bw * bh * bd, 0);
+  for (std::size_t k = 0; k < bd; ++k)
+    for (std::size_t j = 0; j < bh; ++j)
+      for (std::size_t i = 0; i < bw; ++i)
+        validity[i + bw * (j + bh * k)] =
+            std::isnan(p.values_[at(box.x0 + i, box.y0 + j, box.z0 + k)]) ? 0 : 255;
+  p.validity_ = std::move(validity);
+  farMissing.assign(p.validity_.size(), 0);
+  for (std::size_t k = box.z0; k <= box.z1; ++k)
+    for (std::size_t j = box.y0; j <= box.y1; ++j)
+      for (std::size_t i = box.x0; i <= box.x1; ++i) {
+        if (p.validityAt(i, j, k) != 0.0f) continue;
+        double sum = 0.0;
+        int count = 0;
+        for (std::size_t kk = k == 0 ? 0 : k - 1; kk <= std::min(k + 1, nz - 1); ++kk)
+          for (std::size_t jj = j == 0 ? 0 : j - 1; jj <= std::min(j + 1, ny - 1); ++jj)
+            for (std::size_t ii = i == 0 ? 0 : i - 1; ii <= std::min(i + 1, nx - 1); ++ii) {
+              if (p.validityAt(ii, jj, kk) != 0.0f) {
+                sum += double(p.values_[at(ii, jj, kk)]);
+                ++count;
+              }
+            }
+        p.values_[at(i, j, k)] = count > 0 ? float(sum / count) : float(lo);
+        farMissing[(i - box.x0) + bw * ((j - box.y0) + bh * (k - box.z0))] = count == 0;
+      }
+  return farMissing;
+}
+
+// Per brick column, the min/max of each level, then of each layer (a layer reads its two
+// levels); @p farMissing (over the validity box) marks voxels that never take part.
+void PreparedVolume::computeBricks(const std::vector<std::uint8_t>& farMissing) {
+  PreparedVolume& p = *this;
+  const std::size_t nx = p.nx_, ny = p.ny_, nz = p.nz_;
+  auto at = [&](std::size_t i, std::size_t j, std::size_t k) { return i + nx * (j + ny * k); };
   const auto far = [&](std::size_t i, std::size_t j, std::size_t k) {
     const IndexBox& b = p.validityBox_;
     return !farMissing.empty() && i >= b.x0 && i <= b.x1 && j >= b.y0 && j <= b.y1 &&
            k >= b.z0 && k <= b.z1 &&
            farMissing[(i - b.x0) + (b.x1 - b.x0 + 1) * ((j - b.y0) + (b.y1 - b.y0 + 1) * (k - b.z0))] != 0;
   };
-  if (box.x0 <= box.x1) {
-    // Dilated by one point, so that its faces hold valid points and trilinear filtering across
-    // them reads 1 outside; the whole width where it reaches an end column (a wrapping grid's
-    // seam joins the two).
-    box = {box.x0 == 0 ? 0 : box.x0 - 1, std::min(box.x1 + 1, nx - 1),
-           box.y0 == 0 ? 0 : box.y0 - 1, std::min(box.y1 + 1, ny - 1),
-           box.z0 == 0 ? 0 : box.z0 - 1, std::min(box.z1 + 1, nz - 1)};
-    if (box.x0 == 0 || box.x1 == nx - 1) box.x0 = 0, box.x1 = nx - 1;
-    p.validityBox_ = box;
-    const std::size_t bw = box.x1 - box.x0 + 1, bh = box.y1 - box.y0 + 1,
-                      bd = box.z1 - box.z0 + 1;
-    std::vector<std::uint8_t> validity(bw * bh * bd, 0);
-    for (std::size_t k = 0; k < bd; ++k)
-      for (std::size_t j = 0; j < bh; ++j)
-        for (std::size_t i = 0; i < bw; ++i)
-          validity[i + bw * (j + bh * k)] =
-              std::isnan(p.values_[at(box.x0 + i, box.y0 + j, box.z0 + k)]) ? 0 : 255;
-    p.validity_ = std::move(validity);
-    farMissing.assign(p.validity_.size(), 0);
-    for (std::size_t k = box.z0; k <= box.z1; ++k)
-      for (std::size_t j = box.y0; j <= box.y1; ++j)
-        for (std::size_t i = box.x0; i <= box.x1; ++i) {
-          if (p.validityAt(i, j, k) != 0.0f) continue;
-          double sum = 0.0;
-          int count = 0;
-          for (std::size_t kk = k == 0 ? 0 : k - 1; kk <= std::min(k + 1, nz - 1); ++kk)
-            for (std::size_t jj = j == 0 ? 0 : j - 1; jj <= std::min(j + 1, ny - 1); ++jj)
-              for (std::size_t ii = i == 0 ? 0 : i - 1; ii <= std::min(i + 1, nx - 1); ++ii) {
-                if (p.validityAt(ii, jj, kk) != 0.0f) {
-                  sum += double(p.values_[at(ii, jj, kk)]);
-                  ++count;
-                }
-              }
-          p.values_[at(i, j, k)] = count > 0 ? float(sum / count) : float(lo);
-          farMissing[(i - box.x0) + bw * ((j - box.y0) + bh * (k - box.z0))] = count == 0;
-        }
-  }
-
   // Brick columns: column b covers sample positions [8b, 8b + 8) sideways in index space,
   // whose trilinear footprints read voxels 8b … 8b + 8.
   p.bx_ = (nx - 1 + kBrickSize - 1) / kBrickSize;
@@ -209,7 +229,6 @@ Result<PreparedVolume> PreparedVolume::prepare(data::Field field, const std::str
       p.layerMin_[c + columns * l] = std::min(levelMin[c + columns * l], levelMin[c + columns * (l + 1)]);
       p.layerMax_[c + columns * l] = std::max(levelMax[c + columns * l], levelMax[c + columns * (l + 1)]);
     }
-  return p;
 }
 
 PreparedVolume::~PreparedVolume() { recycleFloats(std::move(values_)); }

@@ -125,6 +125,8 @@ class PreparedVolume {
   std::vector<std::uint32_t> layerMasks(double visibleLo, double visibleHi) const;
 
  private:
+  std::vector<std::uint8_t> fillMissing(IndexBox box, float lo);
+  void computeBricks(const std::vector<std::uint8_t>& farMissing);
   std::size_t nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<float> values_;
   IndexBox validityBox_;
