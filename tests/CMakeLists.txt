@@ -15,6 +15,7 @@ function(atmo_add_test name)
                        ENVIRONMENT "ATMOGLOBE_SHADER_DIR=${PROJECT_SOURCE_DIR}/shaders;${ARG_ENV}")
 endfunction()
 
+atmo_add_test(test_core SOURCES core/test_parse.cpp DEPS atmo::core LABELS cpu)
 atmo_add_test(test_geo SOURCES geo/test_earth.cpp geo/test_extent.cpp geo/test_camera.cpp
               geo/test_map_projection.cpp
               DEPS atmo::geo LABELS cpu)

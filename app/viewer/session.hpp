@@ -17,7 +17,7 @@
 #include "cli/options.hpp"
 #include "cli/view_state.hpp"
 #include "viewer/path_editor.hpp"
-#include "viewer/panel/panel.hpp"
+#include "viewer/panel/widgets.hpp"
 
 namespace atmo::app {
 

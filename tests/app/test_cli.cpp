@@ -600,15 +600,28 @@ TEST_CASE("probe: values at points, missing below the terrain, outside off the d
 }
 
 TEST_CASE("help on every command", "[cli][help]") {
-  for (const char* cmd : {"--help", "view --help", "render --help"}) {
-    const Run r = run(cmd);
-    INFO(cmd);
+  // Each command with an option only it has: its help must be its own, not the top level's.
+  const std::vector<std::pair<std::string, std::string>> commands = {
+      {"view", "--screenshot"}, {"render", "--renderer"}, {"info", "--json"},
+      {"make-isabel", "--format"}, {"bench", "--suite"}, {"probe", "--at"},
+      {"section", "--points"}, {"record", "--supersample"}};
+  const Run top = run("--help");
+  REQUIRE(top.code == 0);
+  std::size_t listed = 0;  // the top help's subcommands: every one must be in the table above
+  const std::size_t at = top.out.find("Subcommands:");
+  REQUIRE(at != std::string::npos);
+  std::istringstream lines(top.out.substr(at));
+  for (std::string line; std::getline(lines, line);) listed += line.starts_with("  ") ? 1 : 0;
+  CHECK(listed == commands.size());
+  for (const auto& [command, option] : commands) {
+    INFO(command);
+    CHECK(top.out.find("\n  " + command + " ") != std::string::npos);
+    const Run r = run(command + " --help");
     REQUIRE(r.code == 0);
-    const bool mentions =
-        r.out.find("--size") != std::string::npos || r.out.find("render") != std::string::npos;
-    REQUIRE(mentions);
+    CHECK(r.out.find("Usage:") != std::string::npos);
+    CHECK(r.out.find(" " + command + " ") != std::string::npos);
+    CHECK(r.out.find(option) != std::string::npos);
   }
-  REQUIRE(run("render --help").out.find("--out") != std::string::npos);
 }
 
 TEST_CASE("view under X: a screenshot with the globe and the panel", "[cli][window]") {

@@ -35,10 +35,15 @@ class FakeDataset final : public Dataset {
       latchChanged_.wait(lock, [&] { return !latched_; });
     }
     std::this_thread::sleep_for(delay_);
-    if (name == "bad" && step == 7) return makeError("fake: step 7 is corrupt");
+    if (name == "bad" && step == 7) {
+      ++badReads_;
+      return makeError("fake: step 7 is corrupt");
+    }
     Field f{4, 4, 4, std::vector<float>(64, float(step) + (name == "b" ? 1000.0f : 0.0f))};
     return f;
   }
+  /** Reads of the corrupt step so far. */
+  int badReads() const { return badReads_; }
   void latch(bool on) {
     std::lock_guard lock(latchMutex_);
     latched_ = on;
@@ -50,6 +55,7 @@ class FakeDataset final : public Dataset {
   }
 
  private:
+  mutable std::atomic<int> badReads_{0};
   std::chrono::milliseconds delay_;
   mutable std::mutex latchMutex_;
   mutable std::condition_variable latchChanged_;
@@ -210,6 +216,15 @@ TEST_CASE("a failed read is reported, not retried forever", "[data][cache]") {
   auto r = cache.get(7);
   REQUIRE_FALSE(r.ok());
   REQUIRE(r.error().message.find("step 7") != std::string::npos);
+  // The cache goes on (step 6 reads, and reads ahead over 7) but does not keep trying the
+  // corrupt step: its reads stop growing. 300 ms is many times a fake read (no delay), so a
+  // cache that retried in a loop would have read it dozens of times.
   REQUIRE(cache.get(6).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const int settled = d->badReads();
+  CHECK(settled >= 1);
+  CHECK(settled <= 3);  // the failed get, at most once ahead of 6, and once more on demand
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  CHECK(d->badReads() == settled);
   REQUIRE(TimeStepCache::defaultBudget() > 0);
 }

@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <type_traits>
 #include <vector>
 
@@ -52,6 +53,7 @@ TEST_CASE("pass timer reports non-negative times for named passes", "[gl][timer]
   gl::Framebuffer fb = gl::Framebuffer::create();
   fb.attachColor(0, color);
   REQUIRE(fb.finalize(1).ok());
+  const auto wallStart = std::chrono::steady_clock::now();
   for (int frame = 0; frame < 6; ++frame) {
     timer.beginFrame();
     timer.beginPass("clear");
@@ -66,7 +68,15 @@ TEST_CASE("pass timer reports non-negative times for named passes", "[gl][timer]
   REQUIRE(times.size() == 2);
   REQUIRE(times[0].pass == "clear");
   REQUIRE(times[1].pass == "second");
-  for (const auto& t : times) REQUIRE(t.milliseconds >= 0.0);
+  // A GPU time is a part of the wall time the frames took (a timer that read an unfinished
+  // query, or the wrong one, would give 0 for both or an absurd number); both clears did work.
+  const double wallMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wallStart).count();
+  for (const auto& t : times) {
+    REQUIRE(t.milliseconds >= 0.0);
+    REQUIRE(t.milliseconds <= wallMs);
+  }
+  REQUIRE(times[0].milliseconds + times[1].milliseconds > 0.0);
   d.finish();
   REQUIRE(gl::debugErrorCount() == 0);
 }

@@ -72,6 +72,109 @@ std::size_t CameraPath::frameCount() const {
   return std::size_t(std::floor(durationSeconds() * film.fps + 1e-9)) + 1;
 }
 
+namespace {
+
+// Each part's failure is its message without the file's name, which parseCameraPath puts first.
+// The "film" object: frame rate and size.
+Result<Film> parseFilm(const json& f, Film film) {
+  const auto fail = [](const std::string& what) { return makeUsageError(what); };
+  auto fps = number(f, "fps", "film", film.fps);
+  if (!fps) return fail(fps.error().message);
+  if (!kFpsLimits.contains(*fps))
+    return fail(fmt::format("film.fps {}: expected {} .. {}", *fps, kFpsLimits.min, kFpsLimits.max));
+  film.fps = *fps;
+  if (f.contains("size")) {
+    const std::string size = f.at("size").is_string() ? f.at("size").get<std::string>() : "";
+    const auto parts = splitList(size, 'x');
+    std::optional<long long> w, h;
+    if (parts.size() == 2) w = parseInteger(parts[0]), h = parseInteger(parts[1]);
+    if (!w || !h || !kFilmSideLimits.contains(*w) || !kFilmSideLimits.contains(*h))
+      return fail(fmt::format("film.size {}: expected \"WxH\" in pixels, {} .. {}", f.at("size").dump(),
+                              kFilmSideLimits.min, kFilmSideLimits.max));
+    film.widthPx = int(*w);
+    film.heightPx = int(*h);
+  }
+  return film;
+}
+
+// keys[i], the key before it @p previous (none for the first): times increase, and a key's
+// field of view defaults to the one before.
+Result<Keyframe> parseKeyframe(const json& k, std::size_t i, const Keyframe* previous) {
+  const auto fail = [](const std::string& what) { return makeUsageError(what); };
+  const std::string where = fmt::format("keys[{}]", i);
+  if (!k.is_object()) return fail(where + ": expected an object");
+  Keyframe key;
+  auto t = number(k, "time_s", where);
+  if (!t) return fail(t.error().message);
+  key.timeSeconds = *t;
+  if (previous == nullptr && key.timeSeconds < 0.0)
+    return fail(fmt::format("{}.time_s {}: expected 0 or more", where, key.timeSeconds));
+  if (previous != nullptr && !(key.timeSeconds > previous->timeSeconds))
+    return fail(fmt::format("{}.time_s {}: expected more than keys[{}]'s {}", where,
+                            key.timeSeconds, i - 1, previous->timeSeconds));
+  if (!k.contains("camera") || !k.at("camera").is_object())
+    return fail(where + ".camera: missing; expected lon_deg, lat_deg, range_km, heading_deg, pitch_deg");
+  const json& c = k.at("camera");
+  const std::string cw = where + ".camera";
+  double v[6];
+  const char* names[6] = {"lon_deg", "lat_deg", "range_km", "heading_deg", "pitch_deg", "roll_deg"};
+  const std::optional<double> defaults[6] = {std::nullopt, std::nullopt, std::nullopt, 0.0, -90.0, 0.0};
+  for (int n = 0; n < 6; ++n) {
+    auto x = number(c, names[n], cw, defaults[n]);
+    if (!x) return fail(x.error().message);
+    v[n] = *x;
+  }
+  auto look = geo::LookAt::fromDegrees(v[0], v[1], v[2], v[3], v[4]);
+  if (!look) return fail(fmt::format("{}: {}", cw, look.error().message));
+  key.camera = look.value();
+  if (std::abs(v[5]) > 180.0)
+    return fail(fmt::format("{}.roll_deg {}: expected −180 .. 180", cw, v[5]));
+  key.rollRadians = geo::radians(v[5]);
+  auto fov = number(k, "fov_deg", where,
+                    previous == nullptr ? std::optional<double>(45.0)
+                           : std::optional<double>(geo::degrees(previous->fovRadians)));
+  if (!fov) return fail(fov.error().message);
+  if (!kFovDegreesLimits.contains(*fov))
+    return fail(fmt::format("{}.fov_deg {}: expected {} .. {}", where, *fov,
+                            kFovDegreesLimits.min, kFovDegreesLimits.max));
+  key.fovRadians = geo::radians(*fov);
+  if (k.contains("data_time")) {
+    auto d = number(k, "data_time", where);
+    if (!d) return fail(d.error().message);
+    if (*d < 0.0) return fail(fmt::format("{}.data_time {}: expected a step of 0 or more", where, *d));
+    key.dataTime = *d;
+  }
+  if (k.contains("vscale")) {
+    auto e = number(k, "vscale", where);
+    if (!e) return fail(e.error().message);
+    if (!(*e > 0.0 && *e <= geo::kMaxExaggeration))
+      return fail(fmt::format("{}.vscale {}: expected more than 0, at most {}", where, *e,
+                              geo::kMaxExaggeration));
+    key.exaggeration = *e;
+  }
+  if (k.contains("easing")) {
+    const json& e = k.at("easing");
+    auto easing = parseEasing(e.is_string() ? e.get<std::string>() : e.dump());
+    if (!easing) return fail(fmt::format("{}.easing {}", where, easing.error().message));
+    key.easing = easing.value();
+  }
+  if (k.contains("constant_speed")) {
+    if (!k.at("constant_speed").is_boolean())
+      return fail(fmt::format("{}.constant_speed: expected true or false", where));
+    key.constantSpeed = k.at("constant_speed").get<bool>();
+  }
+  if (k.contains("turns")) {
+    const json& n = k.at("turns");
+    if (!n.is_number_integer() || !kTurnLimits.contains(n.get<int>()))
+      return fail(fmt::format("{}.turns {}: expected a whole number {} .. {}", where, n.dump(),
+                              kTurnLimits.min, kTurnLimits.max));
+    key.turns = n.get<int>();
+  }
+  return key;
+}
+
+}  // namespace
+
 Result<CameraPath> parseCameraPath(const std::string& text, const std::string& source) {
   json j;
   try {
@@ -87,99 +190,18 @@ Result<CameraPath> parseCameraPath(const std::string& text, const std::string& s
   if (!j.contains("version") || j.at("version") != 1) return fail("unsupported version (expected 1)");
   CameraPath path;
   if (j.contains("film")) {
-    const json& f = j.at("film");
-    if (!f.is_object()) return fail("film: expected an object");
-    auto fps = number(f, "fps", "film", path.film.fps);
-    if (!fps) return fail(fps.error().message);
-    if (!kFpsLimits.contains(*fps))
-      return fail(fmt::format("film.fps {}: expected {} .. {}", *fps, kFpsLimits.min, kFpsLimits.max));
-    path.film.fps = *fps;
-    if (f.contains("size")) {
-      const std::string size = f.at("size").is_string() ? f.at("size").get<std::string>() : "";
-      const auto parts = splitList(size, 'x');
-      std::optional<long long> w, h;
-      if (parts.size() == 2) w = parseInteger(parts[0]), h = parseInteger(parts[1]);
-      if (!w || !h || *w < 2 || *h < 2 || *w > 16384 || *h > 16384)
-        return fail(fmt::format("film.size {}: expected \"WxH\" in pixels, 2 .. 16384", f.at("size").dump()));
-      path.film.widthPx = int(*w);
-      path.film.heightPx = int(*h);
-    }
+    if (!j.at("film").is_object()) return fail("film: expected an object");
+    auto film = parseFilm(j.at("film"), path.film);
+    if (!film) return fail(film.error().message);
+    path.film = film.value();
   }
   if (!j.contains("keys") || !j.at("keys").is_array() || j.at("keys").size() < 2)
     return fail("keys: expected an array of at least 2 keyframes");
   const json& keys = j.at("keys");
   for (std::size_t i = 0; i < keys.size(); ++i) {
-    const std::string where = fmt::format("keys[{}]", i);
-    const json& k = keys[i];
-    if (!k.is_object()) return fail(where + ": expected an object");
-    Keyframe key;
-    auto t = number(k, "time_s", where);
-    if (!t) return fail(t.error().message);
-    key.timeSeconds = *t;
-    if (i == 0 && key.timeSeconds < 0.0)
-      return fail(fmt::format("{}.time_s {}: expected 0 or more", where, key.timeSeconds));
-    if (i > 0 && !(key.timeSeconds > path.keys.back().timeSeconds))
-      return fail(fmt::format("{}.time_s {}: expected more than keys[{}]'s {}", where,
-                              key.timeSeconds, i - 1, path.keys.back().timeSeconds));
-    if (!k.contains("camera") || !k.at("camera").is_object())
-      return fail(where + ".camera: missing; expected lon_deg, lat_deg, range_km, heading_deg, pitch_deg");
-    const json& c = k.at("camera");
-    const std::string cw = where + ".camera";
-    double v[6];
-    const char* names[6] = {"lon_deg", "lat_deg", "range_km", "heading_deg", "pitch_deg", "roll_deg"};
-    const std::optional<double> defaults[6] = {std::nullopt, std::nullopt, std::nullopt, 0.0, -90.0, 0.0};
-    for (int n = 0; n < 6; ++n) {
-      auto x = number(c, names[n], cw, defaults[n]);
-      if (!x) return fail(x.error().message);
-      v[n] = *x;
-    }
-    auto look = geo::LookAt::fromDegrees(v[0], v[1], v[2], v[3], v[4]);
-    if (!look) return fail(fmt::format("{}: {}", cw, look.error().message));
-    key.camera = look.value();
-    if (std::abs(v[5]) > 180.0)
-      return fail(fmt::format("{}.roll_deg {}: expected −180 .. 180", cw, v[5]));
-    key.rollRadians = geo::radians(v[5]);
-    auto fov = number(k, "fov_deg", where,
-                      i == 0 ? std::optional<double>(45.0)
-                             : std::optional<double>(geo::degrees(path.keys.back().fovRadians)));
-    if (!fov) return fail(fov.error().message);
-    if (!kFovDegreesLimits.contains(*fov))
-      return fail(fmt::format("{}.fov_deg {}: expected {} .. {}", where, *fov,
-                              kFovDegreesLimits.min, kFovDegreesLimits.max));
-    key.fovRadians = geo::radians(*fov);
-    if (k.contains("data_time")) {
-      auto d = number(k, "data_time", where);
-      if (!d) return fail(d.error().message);
-      if (*d < 0.0) return fail(fmt::format("{}.data_time {}: expected a step of 0 or more", where, *d));
-      key.dataTime = *d;
-    }
-    if (k.contains("vscale")) {
-      auto e = number(k, "vscale", where);
-      if (!e) return fail(e.error().message);
-      if (!(*e > 0.0 && *e <= geo::kMaxExaggeration))
-        return fail(fmt::format("{}.vscale {}: expected more than 0, at most {}", where, *e,
-                                geo::kMaxExaggeration));
-      key.exaggeration = *e;
-    }
-    if (k.contains("easing")) {
-      const json& e = k.at("easing");
-      auto easing = parseEasing(e.is_string() ? e.get<std::string>() : e.dump());
-      if (!easing) return fail(fmt::format("{}.easing {}", where, easing.error().message));
-      key.easing = easing.value();
-    }
-    if (k.contains("constant_speed")) {
-      if (!k.at("constant_speed").is_boolean())
-        return fail(fmt::format("{}.constant_speed: expected true or false", where));
-      key.constantSpeed = k.at("constant_speed").get<bool>();
-    }
-    if (k.contains("turns")) {
-      const json& n = k.at("turns");
-      if (!n.is_number_integer() || !kTurnLimits.contains(n.get<int>()))
-        return fail(fmt::format("{}.turns {}: expected a whole number {} .. {}", where, n.dump(),
-                                kTurnLimits.min, kTurnLimits.max));
-      key.turns = n.get<int>();
-    }
-    path.keys.push_back(key);
+    auto key = parseKeyframe(keys[i], i, path.keys.empty() ? nullptr : &path.keys.back());
+    if (!key) return fail(key.error().message);
+    path.keys.push_back(key.value());
   }
   return path;
 }

@@ -25,6 +25,8 @@ Result<Easing> parseEasing(const std::string& text);
 double ease(Easing e, double u);
 
 inline constexpr Limits<double> kFpsLimits{1.0, 240.0};
+/** @brief Pixels a side of a film's frames (the largest picture a GL is asked for). */
+inline constexpr Limits<long long> kFilmSideLimits{2, 16384};
 inline constexpr Limits<double> kFovDegreesLimits{5.0, 120.0};
 /** @brief Full turns a segment may add to its heading change, either way. */
 inline constexpr Limits<int> kTurnLimits{-10, 10};

@@ -1,4 +1,4 @@
-#include "viewer/panel/panel.hpp"
+#include "viewer/panel/widgets.hpp"
 
 #include <fmt/format.h>
 #include <imgui.h>

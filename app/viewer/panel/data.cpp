@@ -1,0 +1,49 @@
+// The panel's Data section: a file to open, its grid and steps, the variable.
+// A part of ViewerSession (app/viewer/session.hpp): each panel section is its own file.
+#include <fmt/format.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "atmoglobe/geo/earth.hpp"
+#include "viewer/session.hpp"
+#include "viewer/ui_map.hpp"
+
+namespace atmo::app {
+
+void ViewerSession::panelData() {
+  char path[512];
+  std::snprintf(path, sizeof(path), "%s", openPath_.c_str());
+  if (ImGui::InputText("Path", path, sizeof(path))) openPath_ = path;
+  if (ImGui::Button(opening_.valid() ? "Opening…" : "Open") && !opening_.valid())
+    startOpen(openPath_);
+  ImGui::SameLine();
+  if (ImGui::BeginCombo("##recent", "Recent", ImGuiComboFlags_NoPreview)) {
+    for (const auto& r : recent_)
+      if (ImGui::Selectable(r.c_str())) openPath_ = r;
+    ImGui::EndCombo();
+  }
+  if (dataset_) {
+    ImGui::TextWrapped("%s: %zu×%zu×%zu, %zu steps", dataset_->source().c_str(),
+                       dataset_->longitude().size(), dataset_->latitude().size(),
+                       dataset_->vertical().size(), dataset_->time().size());
+    if (ImGui::BeginCombo("Variable", variable_.c_str())) {
+      for (const auto& v : dataset_->variables()) {
+        const std::string label = fmt::format("{} ({}) {}", v.name, v.units, v.longName);
+        if (ImGui::Selectable(label.c_str(), v.name == variable_) && v.name != variable_ && stream_) {
+          variable_ = v.name;
+          units_ = v.units;
+          stream_->setVariable(variable_);
+          resetTfOnNext_ = true;
+          replan_ = true;
+        }
+      }
+      ImGui::EndCombo();
+    }
+  }
+  if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
+
+}
+
+}  // namespace atmo::app
