@@ -3,7 +3,20 @@
 #include <cctype>
 #include <regex>
 
+#include "atmoglobe/geo/earth.hpp"
+
 namespace atmo::app {
+
+CLI::Validator exaggerationCheck() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        const auto k = parseNumber(value);
+        if (k && geo::isValidExaggeration(*k)) return {};
+        return fmt::format("'{}': expected a vertical exaggeration in (0, {}]", value,
+                           geo::kMaxExaggeration);
+      },
+      fmt::format("(0, {}]", geo::kMaxExaggeration), "exaggeration");
+}
 
 CLI::Option* addDataArgument(CLI::App& command, std::string& data, bool required) {
   CLI::Option* o =

@@ -16,6 +16,9 @@ CLI::Validator within(const Limits<T>& limits) {
   return CLI::Range(limits.min, limits.max);
 }
 
+/** @brief A CLI11 check that a number is a vertical exaggeration: 0 < k ≤ geo::kMaxExaggeration. */
+CLI::Validator exaggerationCheck();
+
 /** @brief The DATA argument (a file, a folder of Isabel files, or synthetic:isabel). */
 CLI::Option* addDataArgument(CLI::App& command, std::string& data, bool required);
 /** @brief --var, the variable (its default shown). */

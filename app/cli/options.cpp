@@ -87,8 +87,7 @@ Result<ViewOptions> validateText(const ViewOptionsText& t) {
     if (!lookAt) return lookAt.error();
     o.lookAt = lookAt.value();
   }
-  if (!(t.exaggeration > 0.0) || t.exaggeration > geo::kMaxExaggeration ||
-      !std::isfinite(t.exaggeration))
+  if (!geo::isValidExaggeration(t.exaggeration))
     return makeError(fmt::format("--vscale {}: expected a number in (0, {}]", t.exaggeration,
                                  geo::kMaxExaggeration));
   o.frame.exaggeration = t.exaggeration;

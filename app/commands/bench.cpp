@@ -424,7 +424,7 @@ class Bench final : public Command {
                          "The interactive suite's NetCDF file to play, with QCLOUD (default: the raw "
                          "folder's steps written deflated by make-isabel --format nc, removed after)");
     benchCmd->add_option("--frames", cmd_.frames, "Measured frames per view (default 10, --quick 3)")
-        ->check(CLI::Range(1, 1000));
+        ->check(within(bench::kMeasuredFramesLimits));
     benchCmd->add_option("--size", cmd_.size, "Image size WxH")->capture_default_str();
     benchCmd
         ->add_option("--only", cmd_.only,
@@ -441,13 +441,13 @@ class Bench final : public Command {
                      "Only these camera distances of the fig13 views, km (default: 13 from 17832 to "
                      "2000)")
         ->delimiter(',')
-        ->check(CLI::Range(10.0, 100000.0));
+        ->check(within(bench::kDistanceKmLimits));
     benchCmd
         ->add_option("--vscales", cmd_.exaggerations,
                      "Only these vertical exaggerations (default: fig13 1,5,10,15,20,25; explore "
                      "1,5,20)")
         ->delimiter(',')
-        ->check(CLI::Range(0.01, 1000.0));
+        ->check(exaggerationCheck());
     addVariableOption(*benchCmd, cmd_.volume.variable);
     addTimeOption(*benchCmd, cmd_.volume.time);
     addGridOption(*benchCmd, cmd_.volume.grid);

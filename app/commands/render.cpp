@@ -196,7 +196,7 @@ class Render final : public Command {
     renderCmd
         ->add_option("--reference-step", cmd_.referenceStep,
                      "Step of the reference renderer in voxels (1/64 .. 1/8)")
-        ->check(CLI::Range(1.0 / 64.0, 0.125))
+        ->check(within(reference::kStepVoxelLimits))
         ->capture_default_str();
     renderCmd->add_option("--compare", cmd_.comparePath,
                           "Report RMSE, max error and PSNR (8-bit units) against this PNG");

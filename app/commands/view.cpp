@@ -5,6 +5,8 @@
 #include "commands/commands.hpp"
 #include "viewer/view_command.hpp"
 
+#include "atmoglobe/volume/memory_plan.hpp"
+
 namespace atmo::app {
 
 namespace {
@@ -17,19 +19,19 @@ class View final : public Command {
     addViewOptions(*viewCmd, cmd_.view, "1280x720");
     auto* framesOpt =
         viewCmd->add_option("--frames", cmd_.frames, "Render this many frames, then exit")
-            ->check(CLI::Range(1, 1000000));
+            ->check(within(kViewFramesLimits));
     viewCmd
         ->add_option("--screenshot", cmd_.screenshotPath,
                      "After the last frame, save the window (with its panel) as this PNG")
         ->needs(framesOpt);
     viewCmd->add_flag("--play", cmd_.play, "Start playing the time steps");
     viewCmd->add_option("--play-speed", cmd_.playSpeed, "Playback speed, steps per second (as the panel's Speed)")
-        ->check(CLI::Range(0.1, 12.0));
+        ->check(within(kPlaySpeedLimits));
     viewCmd
         ->add_option("--memory-budget", cmd_.memoryBudgetGb,
                      "Memory the viewer may use, GB, for the whole process (default 1.5, or a "
                      "quarter of this machine's memory if less): steps are read ahead within it")
-        ->check(CLI::Range(0.05, 65536.0));
+        ->check(within(volume::kMemoryBudgetGbLimits));
     viewCmd->add_option("--path", cmd_.pathFile,
                         "A camera path file to load into the panel's Path section (docs/RECORDING.md)");
     viewCmd->add_flag("--play-path", cmd_.playPath,

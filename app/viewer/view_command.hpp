@@ -8,6 +8,11 @@
 
 namespace atmo::app {
 
+/** @brief Window frames a scripted run (--frames) may draw. */
+inline constexpr Limits<int> kViewFramesLimits{1, 1000000};
+/** @brief Playback speed, steps per second (--play-speed, the panel's Speed). */
+inline constexpr Limits<double> kPlaySpeedLimits{0.1, 12.0};
+
 struct ViewCommand {
   ViewOptionsText view;
   int frames = 0;  // 0: run until the window closes

@@ -30,7 +30,7 @@ void ViewerSession::panelTime() {
   ImGui::Checkbox("Loop", &loop_);
   ImGui::SameLine();
   ImGui::Checkbox("Interpolate", &interpolate_);
-  ImGui::SliderFloat("Speed", &speed_, 0.1f, 12.0f, "%.1f steps/s", ImGuiSliderFlags_Logarithmic);
+  ImGui::SliderFloat("Speed", &speed_, float(kPlaySpeedLimits.min), float(kPlaySpeedLimits.max), "%.1f steps/s", ImGuiSliderFlags_Logarithmic);
   if (waiting_)
     ImGui::TextColored(ImVec4(1.0f, 0.7f, 0.2f, 1.0f), "waiting for step %d (reading, preparing)",
                        int(std::floor(time_)));

@@ -147,7 +147,7 @@ Result<Keyframe> parseKeyframe(const json& k, std::size_t i, const Keyframe* pre
   if (k.contains("vscale")) {
     auto e = number(k, "vscale", where);
     if (!e) return fail(e.error().message);
-    if (!(*e > 0.0 && *e <= geo::kMaxExaggeration))
+    if (!geo::isValidExaggeration(*e))
       return fail(fmt::format("{}.vscale {}: expected more than 0, at most {}", where, *e,
                               geo::kMaxExaggeration));
     key.exaggeration = *e;

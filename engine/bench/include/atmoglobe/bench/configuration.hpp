@@ -20,6 +20,10 @@ namespace atmo::bench {
 
 /** @brief Voxel scale of the Cartesian-resampling baseline. */
 inline constexpr Limits<double> kCartesianScaleLimits{0.25, 16.0};
+/** @brief Frames measured per view (bench --frames). */
+inline constexpr Limits<int> kMeasuredFramesLimits{1, 1000};
+/** @brief Camera distances of the fig13 views, km (bench --distances): from a city to a planet. */
+inline constexpr Limits<double> kDistanceKmLimits{10.0, 100000.0};
 
 /** @brief One way of drawing the volume that the benchmark measures. */
 struct Configuration {

@@ -15,6 +15,8 @@ inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 /** @brief The largest vertical exaggeration k any front end accepts (k > 0 and at most this). */
 inline constexpr double kMaxExaggeration = 1000.0;
+/** @brief Whether @p k is a vertical exaggeration any front end accepts: 0 < k ≤ kMaxExaggeration. */
+inline constexpr bool isValidExaggeration(double k) { return k > 0.0 && k <= kMaxExaggeration; }
 
 /** @brief Degrees → radians. */
 constexpr double radians(double degrees) { return degrees * (kPi / 180.0); }

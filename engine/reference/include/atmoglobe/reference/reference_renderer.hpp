@@ -51,8 +51,12 @@ struct ReferenceScene {
 ReferenceScene sceneOf(const volume::LoadedVolume& volume,
                        const volume::TransferFunction* transfer = nullptr);
 
+/** @brief The reference's step, voxels: fine enough to be the reference (at most 1/8), coarse
+ * enough to finish (at least 1/64). */
+inline constexpr Limits<double> kStepVoxelLimits{1.0 / 64.0, 0.125};
+
 struct ReferenceOptions {
-  /** @brief Step as a fraction of the local voxel length along the ray (≤ 1/8). */
+  /** @brief Step as a fraction of the local voxel length along the ray (kStepVoxelLimits). */
   double stepVoxels = 0.125;
 };
 
