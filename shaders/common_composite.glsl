@@ -23,7 +23,8 @@ void compositeSample(vec4 tf, float voxels, inout vec4 acc) {
 // missing sample (validity below ½) or one outside the transfer function's range [lo, hi]
 // adds nothing.
 void compositeValue(sampler1D transfer, vec2 sv, float lo, float hi, float voxels, inout vec4 acc) {
+    if (sv.y < 0.5) return;
     float x = transferCoordinate(sv.x, lo, hi);
-    if (sv.y < 0.5 || x < 0.0 || x > 1.0) return;
+    if (x < 0.0 || x > 1.0) return;
     compositeSample(textureLod(transfer, x, 0.0), voxels, acc);
 }

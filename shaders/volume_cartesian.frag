@@ -27,6 +27,7 @@ uniform vec4 uValidityScale;
 
 // The validity at texture coordinate tc, read as common_volume.glsl's validityAt() reads it.
 float validityAt(vec3 tc) {
+    if (uValidityLo.w == 0.0) return 1.0;  // no box: every voxel valid (before any arithmetic)
     vec3 index = tc * uTexSize - 0.5;
     if (!inValidityWindow(index, uValidityLo, uValidityHi)) return 1.0;
     return textureLod(uValidity, validityCoordinate(index, uValidityOrigin, uValidityScale), 0.0).r;

@@ -4,6 +4,7 @@
 // the pixels the volume covers (reference::compare with the reference's own background).
 // docs/RENDERING.md, "Numerical stability", explains the cause of the sparkles this guards.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "atmoglobe/bench/protocol.hpp"
 #include "atmoglobe/bench/runner.hpp"
 #include "atmoglobe/data/isabel.hpp"
 #include "atmoglobe/gl/debug.hpp"
@@ -26,7 +28,7 @@ namespace {
 
 // The real ECHAM5 file (Debian's libncarg-data, installed by scripts/deps.sh): a global
 // Gaussian grid, 192 x 96 x 17, latitudes ±88.57°, pressure levels 111 m .. 31 km.
-constexpr const char* kEcham = "/usr/share/ncarg/data/nug/rectilinear_grid_3D.nc";
+constexpr const char* kEcham = bench::kEchamFile;
 
 struct Field {
   std::string name;
@@ -105,18 +107,25 @@ Field synthetic(const std::string& name, const std::string& var, data::GridSize 
   return Field{name, {v, nullptr, 0.0}, p, bench::workloadTransfer("strong", like).value()};
 }
 
-// A global field whose edge rows lie on the poles, and the storm's cloud placed as a cap over
-// the north pole (its columns wrap around the pole; its last row is the pole itself): the
-// benchmark's stability suite draws the same fields (app/commands/bench.cpp) with the same strong
-// transfer function and views (bench::stabilityViews).
+// The benchmark's stability suite's synthetic fields (bench::stabilityFields: a global field
+// whose edge rows lie on the poles, and the storm's cloud placed as a cap over the north pole,
+// its columns wrapping around the pole, its last row the pole itself), drawn here with the
+// same strong transfer function and views (bench::stabilityViews).
+Field stabilityField(const std::string& tag, const std::string& name) {
+  const auto fields = bench::stabilityFields(false);
+  const auto f = std::find_if(fields.begin(), fields.end(),
+                              [&](const bench::StabilityField& x) { return x.tag == tag; });
+  REQUIRE(f != fields.end());
+  REQUIRE(f->transfer == "strong");
+  REQUIRE(f->time == 23.0);  // the step synthetic() draws
+  return synthetic(name, f->variable, data::GridSize::parse(f->grid).value(), f->extent.value());
+}
 Field globalField() {
-  static const Field f = synthetic("synthetic global", "QVAPOR", {72, 36, 12},
-                                   geo::GeoExtent::fromDegrees(-180, -90, 180, 90).value());
+  static const Field f = stabilityField("global", "synthetic global");
   return f;
 }
 Field stormOverPole() {
-  static const Field f = synthetic("storm over the pole", "QCLOUD", {96, 96, 32},
-                                   geo::GeoExtent::fromDegrees(-180, 72, 180, 90).value());
+  static const Field f = stabilityField("storm-over-pole", "storm over the pole");
   return f;
 }
 
@@ -169,7 +178,7 @@ TEST_CASE("stability sweep: every exaggeration, at the equator, the poles, grazi
         const std::string label = f.name + ", k = " + std::to_string(int(k)) + ", " + v.name;
         if (const char* only = std::getenv("ATMOGLOBE_STABILITY_ONLY"))
           if (label.find(only) == std::string::npos) continue;
-        const Outcome o = run(f, k, v.look, width, height, 1.0 / 32.0);
+        const Outcome o = run(f, k, v.look, width, height, bench::kStabilityReferenceStepVoxels);
         ++cases;
         // For a person looking into a failure: the two pictures, written where this says.
         if (const char* dir = std::getenv("ATMOGLOBE_DEBUG_IMAGES")) {
