@@ -33,7 +33,7 @@ target_compile_definitions(test_data_asan PRIVATE
   ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf"
   ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_data SOURCES data/test_synthetic.cpp data/test_isabel_raw.cpp
-              data/test_netcdf.cpp data/test_time_step_cache.cpp data/test_corruption.cpp
+              data/test_netcdf.cpp data/test_step_cache.cpp data/test_corruption.cpp
               data/test_wrf.cpp
               DEPS atmo::data ZLIB::ZLIB netCDF::netcdf LABELS cpu)
 target_compile_definitions(test_data PRIVATE

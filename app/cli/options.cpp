@@ -4,7 +4,7 @@
 
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/dataset.hpp"
-#include "atmoglobe/data/time_step_cache.hpp"
+#include "atmoglobe/data/step_cache.hpp"
 #include "atmoglobe/geo/earth.hpp"
 
 #include <fmt/format.h>

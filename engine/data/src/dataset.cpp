@@ -6,7 +6,7 @@
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/isabel.hpp"
-#include "atmoglobe/data/time_step_cache.hpp"
+#include "atmoglobe/data/step_cache.hpp"
 #include "netcdf_reader.hpp"
 
 namespace atmo::data {

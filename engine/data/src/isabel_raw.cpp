@@ -13,7 +13,7 @@
 
 #include "atmoglobe/core/large_buffer.hpp"
 #include "atmoglobe/data/isabel.hpp"
-#include "atmoglobe/data/time_step_cache.hpp"
+#include "atmoglobe/data/step_cache.hpp"
 #include "atmoglobe/io/atomic_file.hpp"
 
 namespace atmo::data::isabel {

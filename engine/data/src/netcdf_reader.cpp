@@ -18,7 +18,7 @@
 #include "atmoglobe/core/large_buffer.hpp"
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/netcdf_lock.hpp"
-#include "atmoglobe/data/time_step_cache.hpp"
+#include "atmoglobe/data/step_cache.hpp"
 #include "cf_units.hpp"
 #include "classic_header.hpp"
 #include "netcdf_common.hpp"

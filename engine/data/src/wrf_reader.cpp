@@ -12,7 +12,7 @@
 
 #include "atmoglobe/core/large_buffer.hpp"
 #include "atmoglobe/data/netcdf_lock.hpp"
-#include "atmoglobe/data/time_step_cache.hpp"
+#include "atmoglobe/data/step_cache.hpp"
 #include "atmoglobe/data/wrf.hpp"
 #include "atmoglobe/geo/earth.hpp"
 #include "cf_units.hpp"

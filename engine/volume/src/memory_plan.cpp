@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include "atmoglobe/data/time_step_cache.hpp"
+#include "atmoglobe/data/step_cache.hpp"
 
 namespace atmo::volume {
 

@@ -1,4 +1,4 @@
-#include "atmoglobe/data/time_step_cache.hpp"
+#include "atmoglobe/data/step_cache.hpp"
 
 #include <fmt/format.h>
 
@@ -24,17 +24,6 @@ double threadCpuSeconds() {
 }
 
 }  // namespace
-
-TimeStepCache::TimeStepCache(std::shared_ptr<const Dataset> dataset, Options options)
-    : StepCache<Field>(
-          dataset->time().size(),
-          [dataset](const std::string& variable, std::size_t step) -> Result<Loaded> {
-            auto field = dataset->readStep(variable, step);
-            if (!field) return field.error();
-            const std::size_t bytes = field->values.size() * sizeof(float);
-            return Loaded{std::make_shared<const Field>(std::move(field.value())), bytes};
-          },
-          options) {}
 
 std::size_t StepCacheBase::defaultBudget() {
   // ATMOGLOBE_MEMORY_BUDGET_BYTES sets it (a shared machine; tests of the limits).

@@ -10,7 +10,7 @@
 #include <mutex>
 #include <thread>
 
-#include "atmoglobe/data/time_step_cache.hpp"
+#include "atmoglobe/data/step_cache.hpp"
 
 using namespace atmo;
 using namespace atmo::data;
@@ -61,6 +61,21 @@ class FakeDataset final : public Dataset {
   mutable std::condition_variable latchChanged_;
   mutable int started_ = 0;
   bool latched_ = false;
+};
+
+// The generic cache over decoded fields: each step read from the dataset as it is.
+class TimeStepCache : public StepCache<Field> {
+ public:
+  TimeStepCache(std::shared_ptr<const Dataset> dataset, Options options)
+      : StepCache<Field>(
+            dataset->time().size(),
+            [dataset](const std::string& variable, std::size_t step) -> Result<Loaded> {
+              auto field = dataset->readStep(variable, step);
+              if (!field) return field.error();
+              const std::size_t bytes = field->values.size() * sizeof(float);
+              return Loaded{std::make_shared<const Field>(std::move(field.value())), bytes};
+            },
+            options) {}
 };
 
 }  // namespace

@@ -4,9 +4,9 @@
  * while the current one is shown. tryGet() never waits: the frame loop asks, and either has the
  * step or draws the last one it had while the worker catches up.
  *
- * What a step is depends on the loader: TimeStepCache holds decoded fields; the volume module's
- * StepStream (volume/volume_source.hpp) holds steps decoded and prepared for drawing, in the
- * same one cache, so a step is read and prepared once on one worker.
+ * What a step is depends on the loader: the volume module's StepStream
+ * (volume/volume_source.hpp) holds steps decoded and prepared for drawing, so a step is read
+ * and prepared once on one worker; tests/data/test_step_cache.cpp caches decoded fields.
  */
 #include <condition_variable>
 #include <cstddef>
@@ -150,12 +150,6 @@ class StepCache : public StepCacheBase {
     if (!item) return item.error();
     return std::static_pointer_cast<const T>(item.value());
   }
-};
-
-/** @brief Decoded fields of a dataset. */
-class TimeStepCache : public StepCache<Field> {
- public:
-  TimeStepCache(std::shared_ptr<const Dataset> dataset, Options options);
 };
 
 }  // namespace atmo::data

@@ -1,0 +1,70 @@
+#pragma once
+/** @file
+ * What a command or the viewer asks to draw, typed and checked: the variable at a time, its
+ * transfer function, the ray-cast settings, and the slice, section and isosurfaces with it.
+ */
+#include <optional>
+#include <string>
+
+#include "atmoglobe/geo/extent.hpp"
+#include "atmoglobe/volume/prepared_volume.hpp"
+#include "atmoglobe/volume/ray_cast_settings.hpp"
+#include "atmoglobe/volume/section.hpp"
+#include "atmoglobe/volume/slice.hpp"
+
+namespace atmo::volume {
+
+/** @brief Which transfer function, over which values. */
+struct TransferRequest {
+  /** @brief A preset name (TransferFunction::presetNames()); empty: by variable. */
+  std::string preset;
+  /** @brief A JSON file (docs/RENDERING.md); wins over the preset. */
+  std::string file;
+  /** @brief An inline JSON transfer function (a state file's); wins over both. */
+  std::string json;
+  /** @brief The value range; empty: the step's valid range (symmetric for diverging). */
+  std::optional<ValueRange> range;
+};
+
+/** @brief A horizontal slice to draw (volume::Slice): its height, opacity and colours. */
+struct SliceRequest {
+  double heightMeters = 5000.0;
+  /** @brief Set: the slice lies at this pressure level (hPa) instead, at its altitude in the
+   * standard atmosphere the data's pressure levels were placed by; the data's vertical axis
+   * must be pressure. */
+  std::optional<double> pressureHpa;
+  /** @brief The height is above the data's ground (data::Dataset::groundHeight) instead. */
+  bool aboveGround = false;
+  double opacity = 1.0;
+  /** @brief Its transfer function's colours and range (preset empty: viridis; range empty:
+   * the step's valid range). */
+  TransferRequest transfer;
+};
+
+/** @brief A vertical section to draw as a curtain (volume::Section): its path and colours. */
+struct SectionRequest {
+  std::vector<SectionPoint> points;
+  /** @brief Its colours and range (preset empty: viridis; range empty: the step's range). */
+  TransferRequest transfer;
+  /** @brief The options that gave the path and the colours, for errors (`section` names them
+   * --points and --tf). */
+  std::string pathOption = "--section", coloursOption = "--section-tf";
+};
+
+/** @brief What to draw and how: typed, every value already checked against its limits. */
+struct VolumeRequest {
+  std::string variable = "QCLOUD";
+  /** @brief 0-based step; a fraction blends two steps. */
+  double time = 0.0;
+  /** @brief Place the data on this extent instead of its own. */
+  std::optional<geo::GeoExtent> extent;
+  TransferRequest transfer;
+  TextureFormat format = TextureFormat::R32F;
+  RayCastSettings rayCast;
+  /** @brief Close a global grid to the poles (polarCapsFor); false shows the gap as it is. */
+  bool closePoles = true;
+  std::optional<SliceRequest> slice;
+  std::optional<SectionRequest> section;
+};
+
+}  // namespace atmo::volume
