@@ -150,16 +150,6 @@ bool isMp4(const std::string& path) {
   return e == ".mp4";
 }
 
-// Width and height from a PNG's header (its IHDR), without decoding it; empty when not a PNG.
-std::optional<std::pair<int, int>> pngSize(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  unsigned char h[24] = {0};
-  if (!in.read(reinterpret_cast<char*>(h), 24) || h[1] != 'P' || h[2] != 'N' || h[3] != 'G')
-    return std::nullopt;
-  auto be = [&](int at) { return int((h[at] << 24) | (h[at + 1] << 16) | (h[at + 2] << 8) | h[at + 3]); };
-  return std::pair<int, int>{be(16), be(20)};
-}
-
 // record --encode DIR --out FILE.mp4: the folder's frames 0 .. N−1, all there, one size; the
 // frame rate from --fps or the folder's manifests.
 Status runEncode(const RecordCommand& cmd) {
@@ -200,9 +190,9 @@ Status runEncode(const RecordCommand& cmd) {
     return makeUsageError(fmt::format("--encode {}: no frame rate (expected --fps, or a manifest "
                                      "from record)", cmd.encode));
   }
-  const auto size = pngSize(dir / frameName(0));
+  const auto size = io::pngSize(dir / frameName(0));
   for (std::size_t f = 0; f < count; ++f)
-    if (pngSize(dir / frameName(f)) != size || !size) {
+    if (io::pngSize(dir / frameName(f)) != size || !size) {
       return makeError(fmt::format("--encode {}: {} is not a PNG of the first frame's size",
                                        cmd.encode, frameName(f)));
     }

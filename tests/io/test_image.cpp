@@ -128,3 +128,21 @@ TEST_CASE("a whole PNG is told from a truncated, corrupt or other-sized one with
   CHECK_FALSE(pngIsWhole(variant("tail.png", bytes + "x"), 40, 30));  // bytes after IEND
   CHECK(pngIsWhole(variant("copy.png", bytes), 40, 30));
 }
+
+TEST_CASE("a PNG's size is read from its header, and anything else has none", "[io][png]") {
+  const fs::path dir = tempFolder();
+  Image img(37, 11);
+  REQUIRE(writePng(dir / "size.png", img).ok());
+  CHECK(pngSize(dir / "size.png") == std::pair<int, int>{37, 11});
+  // Not a PNG, too short for its IHDR, or missing: no size (record --encode then names it).
+  { std::ofstream(dir / "text.png") << "not a png at all, but long enough to have 24 bytes"; }
+  CHECK_FALSE(pngSize(dir / "text.png"));
+  {
+    std::ifstream in(dir / "size.png", std::ios::binary);
+    std::string head(20, '\0');
+    in.read(head.data(), 20);
+    std::ofstream(dir / "short.png", std::ios::binary) << head;
+  }
+  CHECK_FALSE(pngSize(dir / "short.png"));
+  CHECK_FALSE(pngSize(dir / "missing.png"));
+}

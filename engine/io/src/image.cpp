@@ -69,6 +69,26 @@ Image downsample(const Image& image, int factor) {
   return out;
 }
 
+namespace {
+
+constexpr std::array<unsigned char, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+
+std::uint32_t bigEndian32(const unsigned char* p) {
+  return (std::uint32_t(p[0]) << 24) | (std::uint32_t(p[1]) << 16) | (std::uint32_t(p[2]) << 8) |
+         std::uint32_t(p[3]);
+}
+
+}  // namespace
+
+std::optional<std::pair<int, int>> pngSize(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char h[24] = {0};
+  if (!in.read(reinterpret_cast<char*>(h), 24) || std::memcmp(h, kPngSignature.data(), 8) != 0 ||
+      std::memcmp(h + 12, "IHDR", 4) != 0)
+    return std::nullopt;
+  return std::pair<int, int>{int(bigEndian32(h + 16)), int(bigEndian32(h + 20))};
+}
+
 bool pngIsWhole(const std::filesystem::path& path, int width, int height) {
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
@@ -76,14 +96,11 @@ bool pngIsWhole(const std::filesystem::path& path, int width, int height) {
   if (ec || !in) return false;
   std::vector<unsigned char> bytes(size);
   if (!in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size))) return false;
-  static constexpr std::array<unsigned char, 8> kSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (bytes.size() < kSignature.size() || std::memcmp(bytes.data(), kSignature.data(), 8) != 0)
+  if (bytes.size() < kPngSignature.size() ||
+      std::memcmp(bytes.data(), kPngSignature.data(), 8) != 0)
     return false;
-  const auto be32 = [&](std::size_t at) {
-    return (std::uint32_t(bytes[at]) << 24) | (std::uint32_t(bytes[at + 1]) << 16) |
-           (std::uint32_t(bytes[at + 2]) << 8) | std::uint32_t(bytes[at + 3]);
-  };
-  std::size_t at = kSignature.size();
+  const auto be32 = [&](std::size_t at) { return bigEndian32(bytes.data() + at); };
+  std::size_t at = kPngSignature.size();
   bool first = true;
   while (at + 12 <= bytes.size()) {
     const std::size_t length = be32(at);

@@ -2,6 +2,8 @@
 /** @file 8-bit RGBA images, top row first, and their PNG encoding. */
 #include <cstdint>
 #include <filesystem>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "atmoglobe/core/result.hpp"
@@ -41,5 +43,8 @@ Result<Image> readImage(const std::filesystem::path& path);
  * is ~8 MB of pixels to inflate, its CRCs a fraction of that).
  */
 bool pngIsWhole(const std::filesystem::path& path, int width, int height);
+/** @brief A PNG's width and height from its header (the signature and IHDR), decoding
+ * nothing; empty when @p path is not a PNG. */
+std::optional<std::pair<int, int>> pngSize(const std::filesystem::path& path);
 
 }  // namespace atmo::io

@@ -24,6 +24,8 @@
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
+#include "atmoglobe/reference/compare.hpp"
+#include "atmoglobe/reference/probe.hpp"
 
 namespace atmo::reference {
 
@@ -81,65 +83,10 @@ struct IsoHit {
 std::vector<IsoHit> firstIsoHits(const geo::Camera& camera, const ReferenceScene& scene,
                                  double exaggeration, const ReferenceOptions& options = {});
 
-/** @brief What a probe found at a point. */
-struct ProbeValue {
-  enum class Status { Value, Missing, Outside };
-  Status status = Status::Outside;
-  double value = 0.0;  ///< data units, where status is Value
-};
-
-/**
- * @brief Values at geographic points exactly as the renderers sample them: the same axes and
- * lookups, trilinear in index space, the same missing rule (interpolated validity below ½ is
- * missing), the same time blend, the values the scene's format stores. Heights are metres
- * above sea level, not exaggerated. Outside the data's extent or altitude range: Outside.
- */
-class Probe {
- public:
-  explicit Probe(const ReferenceScene& scene);
-  ~Probe();
-  Probe(const Probe&) = delete;
-  Probe& operator=(const Probe&) = delete;
-  ProbeValue at(double longitudeRadians, double latitudeRadians, double heightMeters) const;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
 /**
  * @brief The same view without the volume: the sphere and the sky only. Where the reference
  * differs from it, the volume contributes (compare()'s covered pixels).
  */
 io::Image renderBackground(const geo::Camera& camera, const ReferenceScene& scene);
-
-/** @brief Fewer covered pixels than this and the covered errors mean little: a 99th
- * percentile of fewer than 100 pixels is their maximum. */
-inline constexpr std::size_t kMinCoveredPixels = 100;
-
-/**
- * @brief Error between two images of the same size, RGB, in 8-bit units: over the whole
- * picture, and over the pixels the volume covers in the reference (where the reference
- * differs from the same view without the volume by at least one 8-bit level in a channel).
- * Sky and ground are identical by construction, so the whole-picture RMSE shrinks with the
- * volume's share of the picture; the covered errors do not.
- */
-struct ImageError {
-  double rmse = 0.0;
-  double maxError = 0.0;  ///< over the whole picture (so also stray pixels off the data)
-  double psnr = 0.0;      ///< dB; infinite for identical images
-  bool coverageMeasured = false;  ///< false: no background was given, the covered fields are 0
-  std::size_t coveredPixels = 0;
-  double coveredFraction = 0.0;  ///< of the picture's pixels
-  double rmseCovered = 0.0;      ///< RMSE over the covered pixels' channels
-  double p99Covered = 0.0;  ///< 99th percentile (nearest rank) of the per-pixel max channel error
-  double maxCovered = 0.0;
-  /** @brief Whether enough pixels were covered for the covered errors to mean something. */
-  bool enoughCoverage() const { return coverageMeasured && coveredPixels >= kMinCoveredPixels; }
-};
-/** @brief @p image against @p reference; with @p background (the reference's view without
- * the volume, same size) also the covered errors. */
-Result<ImageError> compare(const io::Image& image, const io::Image& reference,
-                           const io::Image* background = nullptr);
 
 }  // namespace atmo::reference
