@@ -20,17 +20,17 @@ uniform int uEarlyStop;
 uniform float uTfMin;
 uniform float uTfMax;
 uniform vec3 uTexSize;          // box voxels per axis
-uniform vec4 uValidityLo;       // the validity window (common_validity.glsl)
-uniform vec4 uValidityHi;
-uniform vec4 uValidityOrigin;
-uniform vec4 uValidityScale;
+uniform vec4 uValidityLo;       // the validity window (common_validity.glsl), in texture
+uniform vec4 uValidityHi;       // coordinates of the box
+uniform vec3 uValidityScale;    // box texture coordinate = tc · scale + offset
+uniform vec3 uValidityOffset;
 
-// The validity at texture coordinate tc, read as common_volume.glsl's validityAt() reads it.
+// The validity at texture coordinate tc, read as common_volume.glsl's validityAt() reads it:
+// the same window, taken into the values' texture coordinates on the CPU, so that a sample
+// costs two comparisons and one multiply-add.
 float validityAt(vec3 tc) {
-    if (uValidityLo.w == 0.0) return 1.0;  // no box: every voxel valid (before any arithmetic)
-    vec3 index = tc * uTexSize - 0.5;
-    if (!inValidityWindow(index, uValidityLo, uValidityHi)) return 1.0;
-    return textureLod(uValidity, validityCoordinate(index, uValidityOrigin, uValidityScale), 0.0).r;
+    if (!inValidityWindow(tc, uValidityLo, uValidityHi)) return 1.0;
+    return textureLod(uValidity, tc * uValidityScale + uValidityOffset, 0.0).r;
 }
 
 layout(location = 0) out vec4 outColor;  // premultiplied

@@ -638,11 +638,15 @@ Status RayCaster::renderCartesian(gl::Device& device, gl::PassTimer& timer,
   const gl::Texture& values = texture.values();
   const glm::vec3 texSize(float(values.width()), float(values.height()), float(values.depth()));
   r.set("uTexSize", texSize);
-  const ValidityWindow validity = validityWindow(texture, 0, texSize);
-  r.set("uValidityLo", validity.lo);
-  r.set("uValidityHi", validity.hi);
-  r.set("uValidityOrigin", validity.origin);
-  r.set("uValidityScale", validity.scale);
+  // The window in the values' texture coordinates tc = (i + 0.5) / size of grid index i, where
+  // the box's coordinate (i − origin + 0.5) · scale is tc · size · scale − origin · scale.
+  const ValidityWindow w = validityWindow(texture, 0, texSize);
+  const glm::vec3 lo = (glm::vec3(w.lo) + 0.5f) / texSize, hi = (glm::vec3(w.hi) + 0.5f) / texSize;
+  r.set("uValidityLo", glm::vec4(lo, w.lo.w));
+  r.set("uValidityHi", glm::vec4(hi, 0.0f));
+  const glm::vec3 scale(w.scale);
+  r.set("uValidityScale", texSize * scale);
+  r.set("uValidityOffset", -glm::vec3(w.origin) * scale);
   gbuffer.position().bind(ATMO_RAYCAST_SURFACE);
   texture.bind();
   transfer_.bind(ATMO_RAYCAST_TRANSFER);
