@@ -18,6 +18,13 @@ CLI::Validator exaggerationCheck() {
       fmt::format("(0, {}]", geo::kMaxExaggeration), "exaggeration");
 }
 
+void addDataOptions(CLI::App& command, DataText& text) {
+  addDataArgument(command, text.data, true);
+  addVariableOption(command, text.variable);
+  addTimeOption(command, text.time);
+  addGridOption(command, text.grid);
+}
+
 CLI::Option* addDataArgument(CLI::App& command, std::string& data, bool required) {
   CLI::Option* o =
       command.add_option("DATA", data, "NetCDF file, folder of Isabel files, or synthetic:isabel");

@@ -19,6 +19,17 @@ CLI::Validator within(const Limits<T>& limits) {
 /** @brief A CLI11 check that a number is a vertical exaggeration: 0 < k ≤ geo::kMaxExaggeration. */
 CLI::Validator exaggerationCheck();
 
+/** @brief What names a variable of a dataset at a time, as typed (probe, section). */
+struct DataText {
+  std::string data;
+  std::string variable = "QCLOUD";
+  double time = 0.0;  // a fraction blends two steps
+  std::string grid;   // synthetic:isabel's
+};
+
+/** @brief DATA (required), --var, --time and --grid into @p text. */
+void addDataOptions(CLI::App& command, DataText& text);
+
 /** @brief The DATA argument (a file, a folder of Isabel files, or synthetic:isabel). */
 CLI::Option* addDataArgument(CLI::App& command, std::string& data, bool required);
 /** @brief --var, the variable (its default shown). */

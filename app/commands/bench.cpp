@@ -168,76 +168,67 @@ Status runBench(const BenchCommand& cmd) {
   return Ok{};
 }
 
-class Bench final : public Command {
- public:
-  CLI::App* add(CLI::App& app) override {
-    cmd_.volume.time = 24.0;  // the mature storm
-    CLI::App* benchCmd = app.add_subcommand(
-        "bench",
-        "Speed against error: the paper's Fig. 13 views and the views users fly, every method "
-        "side by side");
-    benchCmd->fallthrough();
-    addDataArgument(*benchCmd, cmd_.data, false);
-    benchCmd->add_option("--out", cmd_.out, "Output folder (results.csv, summary.md, plots)")
-        ->required();
-    benchCmd->add_flag("--quick", cmd_.quick, "A small subset in seconds (for CI)");
-    benchCmd
-        ->add_option("--suite", cmd_.suite,
-                     "fig13 (the paper's views), explore (oblique, inside and grazing views with "
-                     "sharp transfer functions), stability (k = 1 .. 1000 at the equator, the "
-                     "poles, grazing and inside; --quick: k = 200), iso (isosurfaces alone and with the "
-                     "volume at the exploration views), all (--quick: fig13, explore and iso), or "
-                     "interactive (the viewer's window: frame times moving and still, playback, "
-                     "memory; needs a display; not in all)")
-        ->capture_default_str();
-    benchCmd->add_option("--raw", cmd_.rawFolder,
-                         "The interactive suite's raw Isabel folder to play (default: 12 steps of "
-                         "QCLOUD made in --out and removed after)");
-    benchCmd->add_option("--netcdf", cmd_.netcdfFile,
-                         "The interactive suite's NetCDF file to play, with QCLOUD (default: the raw "
-                         "folder's steps written deflated by make-isabel --format nc, removed after)");
-    benchCmd->add_option("--frames", cmd_.frames, "Measured frames per view (default 10, --quick 3)")
-        ->check(within(bench::kMeasuredFramesLimits));
-    benchCmd->add_option("--size", cmd_.size, "Image size WxH")->capture_default_str();
-    benchCmd
-        ->add_option("--only", cmd_.only,
-                     "Run only these configurations, comma-separated labels as in summary.md "
-                     "(e.g. paper/128,adaptive/0.5)")
-        ->delimiter(',');
-    benchCmd
-        ->add_option("--workloads", cmd_.workloads,
-                     "Run only these workloads, comma-separated names as in summary.md (e.g. "
-                     "explore-storm-default)")
-        ->delimiter(',');
-    benchCmd
-        ->add_option("--distances", cmd_.distancesKm,
-                     "Only these camera distances of the fig13 views, km (default: 13 from 17832 to "
-                     "2000)")
-        ->delimiter(',')
-        ->check(within(bench::kDistanceKmLimits));
-    benchCmd
-        ->add_option("--vscales", cmd_.exaggerations,
-                     "Only these vertical exaggerations (default: fig13 1,5,10,15,20,25; explore "
-                     "1,5,20)")
-        ->delimiter(',')
-        ->check(exaggerationCheck());
-    addVariableOption(*benchCmd, cmd_.volume.variable);
-    addTimeOption(*benchCmd, cmd_.volume.time);
-    addGridOption(*benchCmd, cmd_.volume.grid);
-    benchCmd->add_option("--tf", cmd_.volume.transfer, "Transfer function preset or JSON file");
+CLI::App* addBench(CLI::App& app, BenchCommand& cmd) {
+  cmd.volume.time = 24.0;  // the mature storm
+  CLI::App* benchCmd = app.add_subcommand(
+      "bench",
+      "Speed against error: the paper's Fig. 13 views and the views users fly, every method "
+      "side by side");
+  benchCmd->fallthrough();
+  addDataArgument(*benchCmd, cmd.data, false);
+  benchCmd->add_option("--out", cmd.out, "Output folder (results.csv, summary.md, plots)")
+      ->required();
+  benchCmd->add_flag("--quick", cmd.quick, "A small subset in seconds (for CI)");
+  benchCmd
+      ->add_option("--suite", cmd.suite,
+                   "fig13 (the paper's views), explore (oblique, inside and grazing views with "
+                   "sharp transfer functions), stability (k = 1 .. 1000 at the equator, the "
+                   "poles, grazing and inside; --quick: k = 200), iso (isosurfaces alone and with the "
+                   "volume at the exploration views), all (--quick: fig13, explore and iso), or "
+                   "interactive (the viewer's window: frame times moving and still, playback, "
+                   "memory; needs a display; not in all)")
+      ->capture_default_str();
+  benchCmd->add_option("--raw", cmd.rawFolder,
+                       "The interactive suite's raw Isabel folder to play (default: 12 steps of "
+                       "QCLOUD made in --out and removed after)");
+  benchCmd->add_option("--netcdf", cmd.netcdfFile,
+                       "The interactive suite's NetCDF file to play, with QCLOUD (default: the raw "
+                       "folder's steps written deflated by make-isabel --format nc, removed after)");
+  benchCmd->add_option("--frames", cmd.frames, "Measured frames per view (default 10, --quick 3)")
+      ->check(within(bench::kMeasuredFramesLimits));
+  benchCmd->add_option("--size", cmd.size, "Image size WxH")->capture_default_str();
+  benchCmd
+      ->add_option("--only", cmd.only,
+                   "Run only these configurations, comma-separated labels as in summary.md "
+                   "(e.g. paper/128,adaptive/0.5)")
+      ->delimiter(',');
+  benchCmd
+      ->add_option("--workloads", cmd.workloads,
+                   "Run only these workloads, comma-separated names as in summary.md (e.g. "
+                   "explore-storm-default)")
+      ->delimiter(',');
+  benchCmd
+      ->add_option("--distances", cmd.distancesKm,
+                   "Only these camera distances of the fig13 views, km (default: 13 from 17832 to "
+                   "2000)")
+      ->delimiter(',')
+      ->check(within(bench::kDistanceKmLimits));
+  benchCmd
+      ->add_option("--vscales", cmd.exaggerations,
+                   "Only these vertical exaggerations (default: fig13 1,5,10,15,20,25; explore "
+                   "1,5,20)")
+      ->delimiter(',')
+      ->check(exaggerationCheck());
+  addVariableOption(*benchCmd, cmd.volume.variable);
+  addTimeOption(*benchCmd, cmd.volume.time);
+  addGridOption(*benchCmd, cmd.volume.grid);
+  benchCmd->add_option("--tf", cmd.volume.transfer, "Transfer function preset or JSON file");
 
-    return benchCmd;
-  }
-  Status run([[maybe_unused]] const CLI::App& parsed) override {
-    return runBench(cmd_);
-  }
-
- private:
-  BenchCommand cmd_;
-};
+  return benchCmd;
+}
 
 }  // namespace
 
-std::unique_ptr<Command> makeBenchCommand() { return std::make_unique<Bench>(); }
+std::unique_ptr<Command> makeBenchCommand() { return commandOf<BenchCommand>(addBench, runBench); }
 
 }  // namespace atmo::app

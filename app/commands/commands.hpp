@@ -4,9 +4,11 @@
  * viewer/view_command.hpp, registered by commands/view.cpp): a Command that registers its
  * subcommand's options into a struct it owns and runs on them, returning a Status that main
  * reports once (cli/report.hpp). To add a command, copy commands/probe.cpp (a small headless
- * one) and list its factory in commands/commands.cpp.
+ * one: its options struct, its add and run functions, its factory) and list the factory in
+ * commands/commands.cpp.
  */
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -23,6 +25,41 @@ class Command {
   /** @brief Runs the command; @p parsed is the subcommand add() returned, parsed. */
   virtual Status run(const CLI::App& parsed) = 0;
 };
+
+/**
+ * @brief A Command from two functions over the options struct it owns: @p add registers the
+ * subcommand's options into it, @p run runs on them (with the parsed subcommand, for what was
+ * given and what was not). Every command is one of these.
+ */
+template <typename Options>
+class CommandOf final : public Command {
+ public:
+  using Add = CLI::App* (*)(CLI::App& app, Options& options);
+  using Run = std::function<Status(Options& options, const CLI::App& parsed)>;
+  CommandOf(Add adder, Run runner) : add_(adder), run_(std::move(runner)) {}
+  CLI::App* add(CLI::App& app) override { return add_(app, options_); }
+  Status run(const CLI::App& parsed) override { return run_(options_, parsed); }
+
+ private:
+  Add add_;
+  Run run_;
+  Options options_;
+};
+
+/** @brief A CommandOf<Options> whose run needs the parsed subcommand (what was given). */
+template <typename Options>
+std::unique_ptr<Command> commandOf(typename CommandOf<Options>::Add add,
+                                   Status (*run)(Options& options, const CLI::App& parsed)) {
+  return std::make_unique<CommandOf<Options>>(add, run);
+}
+
+/** @brief A CommandOf<Options> that runs on the options alone. */
+template <typename Options>
+std::unique_ptr<Command> commandOf(typename CommandOf<Options>::Add add,
+                                   Status (*run)(const Options& options)) {
+  return std::make_unique<CommandOf<Options>>(
+      add, [run](Options& options, const CLI::App&) { return run(options); });
+}
 
 std::unique_ptr<Command> makeViewCommand();
 std::unique_ptr<Command> makeRenderCommand();

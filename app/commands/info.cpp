@@ -188,28 +188,19 @@ Status runInfo(const InfoCommand& cmd) {
   return Ok{};
 }
 
-class Info final : public Command {
- public:
-  CLI::App* add(CLI::App& app) override {
-    CLI::App* infoCmd = app.add_subcommand("info", "Summarise a dataset (axes, extent, variables)");
-    infoCmd->fallthrough();
-    addDataArgument(*infoCmd, cmd_.data, true);
-    infoCmd->add_option("--var", cmd_.variable, "Only this variable");
-    addGridOption(*infoCmd, cmd_.grid);
-    infoCmd->add_flag("--json", cmd_.json, "One JSON object on stdout");
+CLI::App* addInfo(CLI::App& app, InfoCommand& cmd) {
+  CLI::App* infoCmd = app.add_subcommand("info", "Summarise a dataset (axes, extent, variables)");
+  infoCmd->fallthrough();
+  addDataArgument(*infoCmd, cmd.data, true);
+  infoCmd->add_option("--var", cmd.variable, "Only this variable");
+  addGridOption(*infoCmd, cmd.grid);
+  infoCmd->add_flag("--json", cmd.json, "One JSON object on stdout");
 
-    return infoCmd;
-  }
-  Status run([[maybe_unused]] const CLI::App& parsed) override {
-    return runInfo(cmd_);
-  }
-
- private:
-  InfoCommand cmd_;
-};
+  return infoCmd;
+}
 
 }  // namespace
 
-std::unique_ptr<Command> makeInfoCommand() { return std::make_unique<Info>(); }
+std::unique_ptr<Command> makeInfoCommand() { return commandOf<InfoCommand>(addInfo, runInfo); }
 
 }  // namespace atmo::app

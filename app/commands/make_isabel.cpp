@@ -114,33 +114,31 @@ Status runMakeIsabel(const MakeIsabelCommand& cmd) {
   return Ok{};
 }
 
-class MakeIsabel final : public Command {
- public:
-  CLI::App* add(CLI::App& app) override {
-    CLI::App* makeCmd = app.add_subcommand(
-        "make-isabel", "Write the synthetic hurricane to disk (Isabel raw format)");
-    makeCmd->fallthrough();
-    makeCmd->add_option("--out", cmd_.out, "Output folder (created if missing)")->required();
-    makeCmd->add_option("--format", cmd_.format, "raw (Isabel's VARfNN.bin) or nc")
-        ->check(CLI::IsMember({"raw", "nc"}))
-        ->capture_default_str();
-    makeCmd->add_option("--steps", cmd_.steps, "Hours A-B, 1-based (default 1-48)");
-    makeCmd->add_option("--vars", cmd_.vars, "Comma-separated variables (default all)");
-    addGridOption(*makeCmd, cmd_.grid);
+CLI::App* addMakeIsabel(CLI::App& app, MakeIsabelCommand& cmd) {
+  CLI::App* makeCmd = app.add_subcommand(
+      "make-isabel", "Write the synthetic hurricane to disk (Isabel raw format)");
+  makeCmd->fallthrough();
+  makeCmd->add_option("--out", cmd.out, "Output folder (created if missing)")->required();
+  makeCmd->add_option("--format", cmd.format, "raw (Isabel's VARfNN.bin) or nc")
+      ->check(CLI::IsMember({"raw", "nc"}))
+      ->capture_default_str();
+  makeCmd->add_option("--steps", cmd.steps, "Hours A-B, 1-based (default 1-48)");
+  makeCmd->add_option("--vars", cmd.vars, "Comma-separated variables (default all)");
+  addGridOption(*makeCmd, cmd.grid);
 
-    return makeCmd;
-  }
-  Status run([[maybe_unused]] const CLI::App& parsed) override {
-    cmd_.varsGiven = parsed.count("--vars") > 0;
-    return runMakeIsabel(cmd_);
-  }
+  return makeCmd;
+}
 
- private:
-  MakeIsabelCommand cmd_;
-};
+// --vars given (empty is then an error, not every variable), then make-isabel.
+Status runMakeIsabelParsed(MakeIsabelCommand& cmd, const CLI::App& parsed) {
+  cmd.varsGiven = parsed.count("--vars") > 0;
+  return runMakeIsabel(cmd);
+}
 
 }  // namespace
 
-std::unique_ptr<Command> makeMakeIsabelCommand() { return std::make_unique<MakeIsabel>(); }
+std::unique_ptr<Command> makeMakeIsabelCommand() {
+  return commandOf<MakeIsabelCommand>(addMakeIsabel, runMakeIsabelParsed);
+}
 
 }  // namespace atmo::app

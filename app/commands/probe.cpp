@@ -23,12 +23,9 @@ namespace atmo::app {
 namespace {
 
 struct ProbeCommand {
-  std::string data;
-  std::string variable = "QCLOUD";
-  double time = 0.0;
+  DataText source;  // DATA, --var, --time, --grid
   std::vector<std::string> at;  // "LON,LAT,ALT_M" each
   std::string points;           // a CSV file of them
-  std::string grid;
   bool json = false;
 };
 
@@ -93,19 +90,19 @@ Status runProbe(const ProbeCommand& cmd) {
     points.push_back(p.value());
   }
   VolumeOptionsText text;
-  text.variable = cmd.variable;
-  text.time = cmd.time;
-  text.grid = cmd.grid;
+  text.variable = cmd.source.variable;
+  text.time = cmd.source.time;
+  text.grid = cmd.source.grid;
   auto request = parseVolumeOptions(text);
   if (!request) return asUsage(request.error());
-  auto open = parseOpenOptions(cmd.grid);
+  auto open = parseOpenOptions(cmd.source.grid);
   if (!open) return asUsage(open.error());
   if (!cmd.points.empty()) {
     auto read = readPoints(cmd.points);
     if (!read) return read.error();
     points = std::move(read.value());
   }
-  auto loaded = openAndLoad(cmd.data, open.value(), request.value());
+  auto loaded = openAndLoad(cmd.source.data, open.value(), request.value());
   if (!loaded) return loaded.error();
   const reference::Probe probe(reference::sceneOf(loaded.value()));
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
@@ -123,10 +120,10 @@ Status runProbe(const ProbeCommand& cmd) {
                   has ? fmt::format("{:.9g}", v.value).c_str() : statusName(v.status));
   }
   if (cmd.json) {
-    nlohmann::ordered_json j = {{"data", cmd.data},
+    nlohmann::ordered_json j = {{"data", cmd.source.data},
                                 {"variable", loaded->variable},
                                 {"units", loaded->units},
-                                {"time", cmd.time},
+                                {"time", cmd.source.time},
                                 {"time_label", loaded->timeLabel},
                                 {"points", list}};
     std::printf("%s\n", j.dump(2).c_str());
@@ -134,31 +131,19 @@ Status runProbe(const ProbeCommand& cmd) {
   return Ok{};
 }
 
-class Probe final : public Command {
- public:
-  CLI::App* add(CLI::App& app) override {
-    CLI::App* probeCmd = app.add_subcommand(
-        "probe", "A variable's value at points, sampled exactly as the renderers sample it");
-    probeCmd->fallthrough();
-    addDataArgument(*probeCmd, cmd_.data, true);
-    addVariableOption(*probeCmd, cmd_.variable);
-    addTimeOption(*probeCmd, cmd_.time);
-    probeCmd->add_option("--at", cmd_.at, "A point LON,LAT,ALT_M (degrees, metres above sea level); repeatable");
-    probeCmd->add_option("--points", cmd_.points, "A CSV file of points, one LON,LAT,ALT_M per line");
-    addGridOption(*probeCmd, cmd_.grid);
-    probeCmd->add_flag("--json", cmd_.json, "One JSON object on stdout");
-    return probeCmd;
-  }
-  Status run([[maybe_unused]] const CLI::App& parsed) override {
-    return runProbe(cmd_);
-  }
-
- private:
-  ProbeCommand cmd_;
-};
+CLI::App* addProbe(CLI::App& app, ProbeCommand& cmd) {
+  CLI::App* probeCmd = app.add_subcommand(
+      "probe", "A variable's value at points, sampled exactly as the renderers sample it");
+  probeCmd->fallthrough();
+  addDataOptions(*probeCmd, cmd.source);
+  probeCmd->add_option("--at", cmd.at, "A point LON,LAT,ALT_M (degrees, metres above sea level); repeatable");
+  probeCmd->add_option("--points", cmd.points, "A CSV file of points, one LON,LAT,ALT_M per line");
+  probeCmd->add_flag("--json", cmd.json, "One JSON object on stdout");
+  return probeCmd;
+}
 
 }  // namespace
 
-std::unique_ptr<Command> makeProbeCommand() { return std::make_unique<Probe>(); }
+std::unique_ptr<Command> makeProbeCommand() { return commandOf<ProbeCommand>(addProbe, runProbe); }
 
 }  // namespace atmo::app

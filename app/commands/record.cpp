@@ -408,43 +408,41 @@ Status runRecord(const RecordCommand& cmd) {
   return writeManifest(cmd, *plan, sink->kept, headless->device().info().renderer);
 }
 
-class Record final : public Command {
- public:
-  CLI::App* add(CLI::App& app) override {
-    CLI::App* c = app.add_subcommand(
-        "record", "A camera path's frames, headless (EGL): resumable, deterministic, split by "
-                  "--frames or --shard");
-    c->fallthrough();
-    c->add_option("PATH", cmd_.path, "The camera path file (docs/RECORDING.md)");
-    addViewOptions(*c, cmd_.view, "1280x720");
-    c->add_option("--out", cmd_.out,
-                  "DIR: the folder for frame_NNNNNN.png and the manifest; FILE.mp4: the film "
-                  "(H.264, through ffmpeg)");
-    c->add_option("--encode", cmd_.encode,
-                  "DIR: join the frames of a finished folder (shards included) into --out FILE.mp4");
-    c->add_option("--crf", cmd_.crf, "The MP4's quality, x264's CRF (0 lossless .. 51)")
-        ->capture_default_str();
-    c->add_option("--supersample", cmd_.supersample,
-                  "S: render S×S times the pixels and filter down (clean thin lines), 1..4")
-        ->capture_default_str();
-    c->add_option("--fps", cmd_.fps, "Frames per second (default: the path's)");
-    c->add_option("--frames", cmd_.frames, "A:B: only frames A .. B-1 of the film (B may be empty)");
-    c->add_option("--shard", cmd_.shard, "K/N: only the K-th (0-based) of N equal shares of the frames");
-    c->add_option("--cameras", cmd_.cameras,
-                  "FILE.csv: every frame's camera (lon, lat, height, heading, pitch, roll, data time, k)");
-    return c;
-  }
-  Status run([[maybe_unused]] const CLI::App& parsed) override {
-    cmd_.sizeGiven = parsed.count("--size") > 0;
-    return runRecord(cmd_);
-  }
+CLI::App* addRecord(CLI::App& app, RecordCommand& cmd) {
+  CLI::App* c = app.add_subcommand(
+      "record", "A camera path's frames, headless (EGL): resumable, deterministic, split by "
+                "--frames or --shard");
+  c->fallthrough();
+  c->add_option("PATH", cmd.path, "The camera path file (docs/RECORDING.md)");
+  addViewOptions(*c, cmd.view, "1280x720");
+  c->add_option("--out", cmd.out,
+                "DIR: the folder for frame_NNNNNN.png and the manifest; FILE.mp4: the film "
+                "(H.264, through ffmpeg)");
+  c->add_option("--encode", cmd.encode,
+                "DIR: join the frames of a finished folder (shards included) into --out FILE.mp4");
+  c->add_option("--crf", cmd.crf, "The MP4's quality, x264's CRF (0 lossless .. 51)")
+      ->capture_default_str();
+  c->add_option("--supersample", cmd.supersample,
+                "S: render S×S times the pixels and filter down (clean thin lines), 1..4")
+      ->capture_default_str();
+  c->add_option("--fps", cmd.fps, "Frames per second (default: the path's)");
+  c->add_option("--frames", cmd.frames, "A:B: only frames A .. B-1 of the film (B may be empty)");
+  c->add_option("--shard", cmd.shard, "K/N: only the K-th (0-based) of N equal shares of the frames");
+  c->add_option("--cameras", cmd.cameras,
+                "FILE.csv: every frame's camera (lon, lat, height, heading, pitch, roll, data time, k)");
+  return c;
+}
 
- private:
-  RecordCommand cmd_;
-};
+// --size given (else the path's film size), then record.
+Status runRecordParsed(RecordCommand& cmd, const CLI::App& parsed) {
+  cmd.sizeGiven = parsed.count("--size") > 0;
+  return runRecord(cmd);
+}
 
 }  // namespace
 
-std::unique_ptr<Command> makeRecordCommand() { return std::make_unique<Record>(); }
+std::unique_ptr<Command> makeRecordCommand() {
+  return commandOf<RecordCommand>(addRecord, runRecordParsed);
+}
 
 }  // namespace atmo::app

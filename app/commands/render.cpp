@@ -182,38 +182,36 @@ Status runRender(const RenderCommand& cmd) {
   return finish(cmd, *options, image, compareTo, background, stats);
 }
 
-class Render final : public Command {
- public:
-  CLI::App* add(CLI::App& app) override {
-    CLI::App* renderCmd = app.add_subcommand("render", "Draw one picture headless (EGL) to a PNG");
-    renderCmd->fallthrough();
-    addViewOptions(*renderCmd, cmd_.view, "1280x720");
-    renderCmd->add_option("--out", cmd_.outPath, "Output PNG file")->required();
-    renderCmd
-        ->add_option("--renderer", cmd_.renderer,
-                     "gpu, or reference (CPU double precision, comparison scene only)")
-        ->capture_default_str();
-    renderCmd
-        ->add_option("--reference-step", cmd_.referenceStep,
-                     "Step of the reference renderer in voxels (1/64 .. 1/8)")
-        ->check(within(reference::kStepVoxelLimits))
-        ->capture_default_str();
-    renderCmd->add_option("--compare", cmd_.comparePath,
-                          "Report RMSE, max error and PSNR (8-bit units) against this PNG");
+CLI::App* addRender(CLI::App& app, RenderCommand& cmd) {
+  CLI::App* renderCmd = app.add_subcommand("render", "Draw one picture headless (EGL) to a PNG");
+  renderCmd->fallthrough();
+  addViewOptions(*renderCmd, cmd.view, "1280x720");
+  renderCmd->add_option("--out", cmd.outPath, "Output PNG file")->required();
+  renderCmd
+      ->add_option("--renderer", cmd.renderer,
+                   "gpu, or reference (CPU double precision, comparison scene only)")
+      ->capture_default_str();
+  renderCmd
+      ->add_option("--reference-step", cmd.referenceStep,
+                   "Step of the reference renderer in voxels (1/64 .. 1/8)")
+      ->check(within(reference::kStepVoxelLimits))
+      ->capture_default_str();
+  renderCmd->add_option("--compare", cmd.comparePath,
+                        "Report RMSE, max error and PSNR (8-bit units) against this PNG");
 
-    return renderCmd;
-  }
-  Status run([[maybe_unused]] const CLI::App& parsed) override {
-    if (auto s = applyStateFile(parsed, cmd_.view); !s) return s;
-    return runRender(cmd_);
-  }
+  return renderCmd;
+}
 
- private:
-  RenderCommand cmd_;
-};
+// A --state file fills the options not given on the command line, then render.
+Status runRenderParsed(RenderCommand& cmd, const CLI::App& parsed) {
+  if (auto s = applyStateFile(parsed, cmd.view); !s) return s;
+  return runRender(cmd);
+}
 
 }  // namespace
 
-std::unique_ptr<Command> makeRenderCommand() { return std::make_unique<Render>(); }
+std::unique_ptr<Command> makeRenderCommand() {
+  return commandOf<RenderCommand>(addRender, runRenderParsed);
+}
 
 }  // namespace atmo::app

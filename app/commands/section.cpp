@@ -34,15 +34,12 @@ namespace atmo::app {
 namespace {
 
 struct SectionCommand {
-  std::string data;
-  std::string variable = "QCLOUD";
-  double time = 0.0;
+  DataText source;  // DATA, --var, --time, --grid
   std::string points;            // "LON,LAT;LON,LAT;..."
   std::vector<std::string> out;  // .png, .csv, .nc: one of each at most
   std::string size = "960x480";
   std::string tf;     // the picture's colours (default viridis)
   std::string range;  // MIN,MAX
-  std::string grid;
 };
 
 using reference::ProbeValue;
@@ -195,9 +192,9 @@ Result<SectionOutputs> sectionOutputs(const std::vector<std::string>& outs) {
 // What to load: the variable at the time, with the section's path and colours.
 Result<volume::VolumeRequest> sectionRequest(const SectionCommand& cmd) {
   VolumeOptionsText text;
-  text.variable = cmd.variable;
-  text.time = cmd.time;
-  text.grid = cmd.grid;
+  text.variable = cmd.source.variable;
+  text.time = cmd.source.time;
+  text.grid = cmd.source.grid;
   auto request = parseVolumeOptions(text);
   if (!request) return asUsage(request.error());
   auto section = parseSectionRequest(cmd.points, cmd.tf, cmd.range, {"--points", "--tf", "--range"});
@@ -225,10 +222,10 @@ Status runSection(const SectionCommand& cmd) {
   }
   auto request = sectionRequest(cmd);
   if (!request) return request.error();
-  auto open = parseOpenOptions(cmd.grid);
+  auto open = parseOpenOptions(cmd.source.grid);
   if (!open) return asUsage(open.error());
   std::vector<std::string> inputs;
-  if (cmd.data.rfind("synthetic:", 0) != 0) inputs.push_back(cmd.data);
+  if (cmd.source.data.rfind("synthetic:", 0) != 0) inputs.push_back(cmd.source.data);
   if (isTransferFile(cmd.tf)) inputs.push_back(cmd.tf);
   if (auto s = checkOutputs({{"--out", pngPath, ".png"}, {"--out", csvPath, ".csv"},
                              {"--out", ncPath, ".nc"}},
@@ -236,12 +233,12 @@ Status runSection(const SectionCommand& cmd) {
       !s) {
     return asUsage(s.error());
   }
-  auto loaded = openAndLoad(cmd.data, open.value(), request.value());
+  auto loaded = openAndLoad(cmd.source.data, open.value(), request.value());
   if (!loaded) return loaded.error();
   const volume::LoadedVolume& v = loaded.value();
   const volume::Section& section = *v.section;
   const reference::Probe probe(reference::sceneOf(v));
-  auto sampled = reference::sampleSection(probe, v, section, cmd.data);
+  auto sampled = reference::sampleSection(probe, v, section, cmd.source.data);
   if (!sampled) return sampled.error();
   const reference::SectionSamples& samples = sampled.value();
   spdlog::info("section: {} samples along {:.1f} km x {} levels", samples.samples(),
@@ -278,40 +275,28 @@ Status runSection(const SectionCommand& cmd) {
   return Ok{};
 }
 
-class Section final : public Command {
- public:
-  CLI::App* add(CLI::App& app) override {
-    CLI::App* c = app.add_subcommand(
-        "section", "A vertical section along great-circle segments, exported as a picture "
-                   "(distance against altitude, axes, colour bar), CSV and NetCDF");
-    c->fallthrough();
-    addDataArgument(*c, cmd_.data, true);
-    addVariableOption(*c, cmd_.variable);
-    addTimeOption(*c, cmd_.time);
-    c->add_option("--points", cmd_.points,
-                  fmt::format("The path: \"LON,LAT;LON,LAT;...\" (2 to {} points, degrees)",
-                              atmo::volume::kMaxSectionPoints))
-        ->required();
-    c->add_option("--out", cmd_.out,
-                  "FILE.png (the picture), FILE.csv (distance_km,lon_deg,lat_deg,alt_m,VALUE per "
-                  "sample and level) or FILE.nc; repeatable, one of each kind")
-        ->required();
-    c->add_option("--size", cmd_.size, "The picture's WxH in pixels")->capture_default_str();
-    c->add_option("--tf", cmd_.tf, "The picture's colours: a preset or FILE.json (default viridis)");
-    c->add_option("--range", cmd_.range, "MIN,MAX of the colours (default: the step's valid range)");
-    addGridOption(*c, cmd_.grid);
-    return c;
-  }
-  Status run([[maybe_unused]] const CLI::App& parsed) override {
-    return runSection(cmd_);
-  }
-
- private:
-  SectionCommand cmd_;
-};
+CLI::App* addSection(CLI::App& app, SectionCommand& cmd) {
+  CLI::App* c = app.add_subcommand(
+      "section", "A vertical section along great-circle segments, exported as a picture "
+                 "(distance against altitude, axes, colour bar), CSV and NetCDF");
+  c->fallthrough();
+  addDataOptions(*c, cmd.source);
+  c->add_option("--points", cmd.points,
+                fmt::format("The path: \"LON,LAT;LON,LAT;...\" (2 to {} points, degrees)",
+                            atmo::volume::kMaxSectionPoints))
+      ->required();
+  c->add_option("--out", cmd.out,
+                "FILE.png (the picture), FILE.csv (distance_km,lon_deg,lat_deg,alt_m,VALUE per "
+                "sample and level) or FILE.nc; repeatable, one of each kind")
+      ->required();
+  c->add_option("--size", cmd.size, "The picture's WxH in pixels")->capture_default_str();
+  c->add_option("--tf", cmd.tf, "The picture's colours: a preset or FILE.json (default viridis)");
+  c->add_option("--range", cmd.range, "MIN,MAX of the colours (default: the step's valid range)");
+  return c;
+}
 
 }  // namespace
 
-std::unique_ptr<Command> makeSectionCommand() { return std::make_unique<Section>(); }
+std::unique_ptr<Command> makeSectionCommand() { return commandOf<SectionCommand>(addSection, runSection); }
 
 }  // namespace atmo::app
