@@ -109,6 +109,9 @@ std::optional<std::uint64_t> classicRequiredSize(const std::string& path) {
   return classicRequiredSize(std::move(bytes));
 }
 
+// Longer than a screen (86 lines): the classic header is read in its one order (magic, record
+// count, dimensions, global attributes, variables), each part's lengths checked against the
+// bytes left before the next is read; a parser split by part would pass the cursor around.
 std::optional<std::uint64_t> classicRequiredSize(std::vector<unsigned char> header) {
   Reader r;
   r.bytes = std::move(header);

@@ -12,9 +12,39 @@
 
 namespace atmo::data {
 
+namespace {
+
+// A formula term's variable (1D or scalar), unpacked by its scale_factor and add_offset.
+Result<std::vector<double>> readFormulaTerm(const std::string& source, const AxisInfo& vert,
+                                            const std::string& name) {
+  const auto nc = [&](int status, const char* call) { return ncStatus(status, source, call); };
+  int g = -1, v = -1;
+  if (!findVariable(vert.group, name, g, v))
+    return makeError(fmt::format("{}: formula term variable '{}' of '{}' is missing", source,
+                                 name, vert.name));
+  int nd = 0;
+  if (auto s = nc(nc_inq_varndims(g, v, &nd), "nc_inq_varndims"); !s) return s.error();
+  std::size_t len = 1;
+  if (nd == 1) {
+    int dim = -1;
+    if (auto s = nc(nc_inq_vardimid(g, v, &dim), "nc_inq_vardimid"); !s) return s.error();
+    if (auto s = nc(nc_inq_dimlen(g, dim, &len), "nc_inq_dimlen"); !s) return s.error();
+  }
+  std::vector<double> out(len);
+  if (nd > 1 || nc_get_var_double(g, v, out.data()) != NC_NOERR)
+    return makeError(
+        fmt::format("{}: formula term '{}' is not a 1D or scalar number", source, name));
+  const auto scale = numberAttribute(g, v, "scale_factor");
+  const auto offset = numberAttribute(g, v, "add_offset");
+  for (double& x : out)
+    x = x * (scale.empty() ? 1.0 : scale[0]) + (offset.empty() ? 0.0 : offset[0]);
+  return out;
+}
+
+}  // namespace
+
 Result<HybridLevels> HybridLevels::open(const std::string& source, const AxisInfo& vert,
                                         const std::map<int, AxisInfo>& all) {
-  const auto nc = [&](int status, const char* call) { return ncStatus(status, source, call); };
   std::map<std::string, std::string> terms;
   static const std::regex term(R"((\w+)\s*:\s*(\w+))");
   for (std::sregex_iterator it(vert.formulaTerms.begin(), vert.formulaTerms.end(), term), end;
@@ -28,29 +58,8 @@ Result<HybridLevels> HybridLevels::open(const std::string& source, const AxisInf
         "\"ap: AP b: B ps: PS\"",
         source, vert.name, vert.formulaTerms));
   const std::size_t nz = vert.values.size();
-  auto read1d = [&](const std::string& name) -> Result<std::vector<double>> {
-    int g = -1, v = -1;
-    if (!findVariable(vert.group, name, g, v))
-      return makeError(fmt::format("{}: formula term variable '{}' of '{}' is missing", source,
-                                   name, vert.name));
-    int nd = 0;
-    if (auto s = nc(nc_inq_varndims(g, v, &nd), "nc_inq_varndims"); !s) return s.error();
-    std::size_t len = 1;
-    if (nd == 1) {
-      int dim = -1;
-      if (auto s = nc(nc_inq_vardimid(g, v, &dim), "nc_inq_vardimid"); !s) return s.error();
-      if (auto s = nc(nc_inq_dimlen(g, dim, &len), "nc_inq_dimlen"); !s) return s.error();
-    }
-    std::vector<double> out(len);
-    if (nd > 1 || nc_get_var_double(g, v, out.data()) != NC_NOERR)
-      return makeError(
-          fmt::format("{}: formula term '{}' is not a 1D or scalar number", source, name));
-    const auto scale = numberAttribute(g, v, "scale_factor");
-    const auto offset = numberAttribute(g, v, "add_offset");
-    for (double& x : out)
-      x = x * (scale.empty() ? 1.0 : scale[0]) + (offset.empty() ? 0.0 : offset[0]);
-    return out;
-  };
+  auto read1d = [&](const std::string& name) { return readFormulaTerm(source, vert, name); };
+
   HybridLevels h;
   h.source_ = source;
   auto a = read1d(apForm ? terms["ap"] : terms["a"]);
@@ -75,33 +84,7 @@ Result<HybridLevels> HybridLevels::open(const std::string& source, const AxisInf
   for (double& x : a.value()) x *= p0;
   h.a_ = a.value();
   h.b_ = b.value();
-  if (!findVariable(vert.group, terms["ps"], h.psGroup_, h.psVar_))
-    return makeError(fmt::format("{}: surface pressure '{}' of '{}' is missing", source,
-                                 terms["ps"], vert.name));
-  int nd = 0;
-  if (auto s = nc(nc_inq_varndims(h.psGroup_, h.psVar_, &nd), "nc_inq_varndims"); !s)
-    return s.error();
-  std::vector<int> dims(std::size_t(std::max(nd, 0)));
-  if (nd > 0)
-    if (auto s = nc(nc_inq_vardimid(h.psGroup_, h.psVar_, dims.data()), "nc_inq_vardimid"); !s)
-      return s.error();
-  for (int d : dims) {
-    h.psRoles_.push_back(all.count(d) ? all.at(d).role : Role::None);
-    std::size_t len = 0;
-    if (auto s = nc(nc_inq_dimlen(h.psGroup_, d, &len), "nc_inq_dimlen"); !s) return s.error();
-    h.psLengths_.push_back(len);
-  }
-  const auto count = [&](Role r) { return std::count(h.psRoles_.begin(), h.psRoles_.end(), r); };
-  if (count(Role::Lon) != 1 || count(Role::Lat) != 1 ||
-      count(Role::None) + count(Role::Vertical) > 0)
-    return makeError(
-        fmt::format("{}: surface pressure '{}' must lie on (time,) latitude, "
-                    "longitude",
-                    source, terms["ps"]));
-  if (auto sc = numberAttribute(h.psGroup_, h.psVar_, "scale_factor"); !sc.empty())
-    h.psScale_ = sc[0];
-  if (auto of = numberAttribute(h.psGroup_, h.psVar_, "add_offset"); !of.empty())
-    h.psOffset_ = of[0];
+  if (auto st = h.findSurfacePressure(terms["ps"], vert, all); !st) return st.error();
   // The fixed axis: the levels' altitudes at the mean surface pressure of the first step.
   auto ps = h.surfacePressure(0);
   if (!ps) return ps.error();
@@ -110,6 +93,40 @@ Result<HybridLevels> HybridLevels::open(const std::string& source, const AxisInf
   mean /= double(ps->size());
   h.reference_ = mean;
   return h;
+}
+
+// The surface pressure variable @p name: on (time,) latitude, longitude, its packing.
+Status HybridLevels::findSurfacePressure(const std::string& name, const AxisInfo& vert,
+                                         const std::map<int, AxisInfo>& all) {
+  const auto nc = [&](int status, const char* call) { return ncStatus(status, source_, call); };
+  if (!findVariable(vert.group, name, psGroup_, psVar_))
+    return makeError(fmt::format("{}: surface pressure '{}' of '{}' is missing", source_,
+                                 name, vert.name));
+  int nd = 0;
+  if (auto s = nc(nc_inq_varndims(psGroup_, psVar_, &nd), "nc_inq_varndims"); !s)
+    return s;
+  std::vector<int> dims(std::size_t(std::max(nd, 0)));
+  if (nd > 0)
+    if (auto s = nc(nc_inq_vardimid(psGroup_, psVar_, dims.data()), "nc_inq_vardimid"); !s)
+      return s;
+  for (int d : dims) {
+    psRoles_.push_back(all.count(d) ? all.at(d).role : Role::None);
+    std::size_t len = 0;
+    if (auto s = nc(nc_inq_dimlen(psGroup_, d, &len), "nc_inq_dimlen"); !s) return s;
+    psLengths_.push_back(len);
+  }
+  const auto count = [&](Role r) { return std::count(psRoles_.begin(), psRoles_.end(), r); };
+  if (count(Role::Lon) != 1 || count(Role::Lat) != 1 ||
+      count(Role::None) + count(Role::Vertical) > 0)
+    return makeError(
+        fmt::format("{}: surface pressure '{}' must lie on (time,) latitude, "
+                    "longitude",
+                    source_, name));
+  if (auto sc = numberAttribute(psGroup_, psVar_, "scale_factor"); !sc.empty())
+    psScale_ = sc[0];
+  if (auto of = numberAttribute(psGroup_, psVar_, "add_offset"); !of.empty())
+    psOffset_ = of[0];
+  return Ok{};
 }
 
 std::vector<double> HybridLevels::fixedAltitudes() const {

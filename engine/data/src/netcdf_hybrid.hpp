@@ -34,6 +34,8 @@ class HybridLevels {
                   bool flipZ, bool back, std::size_t step) const;
 
  private:
+  Status findSurfacePressure(const std::string& name, const AxisInfo& vert,
+                             const std::map<int, AxisInfo>& all);
   std::string source_;
   std::vector<double> a_, b_;  // file level order; a already multiplied by p0
   int psGroup_ = -1, psVar_ = -1;

@@ -100,18 +100,11 @@ class NetcdfDataset final : public Dataset {
                                    std::max<std::size_t>(time_.size(), 1) - 1));
     const std::size_t nx = lon_.size(), ny = lat_.size(), nz = vertical_.size();
     const std::size_t fileNx = nx + (repeatedLon_ ? 1 : 0);
-    std::vector<std::size_t> start(info.dims.size(), 0), count(info.dims.size(), 1);
-    std::size_t total = 1;
-    for (std::size_t i = 0; i < info.dims.size(); ++i) {
-      const Role r = info.roles[i];
-      if (r == Role::Time) {
-        start[i] = step;
-        count[i] = 1;
-      } else {
-        count[i] = r == Role::Lon ? fileNx : r == Role::Lat ? ny : nz;
-        total *= count[i];
-      }
-    }
+    const Hyperslab slab = hyperslabOf(info, step, fileNx);
+    const std::vector<std::size_t>& start = slab.start;
+    const std::vector<std::size_t>& count = slab.count;
+    const std::size_t total = slab.total;
+    const std::size_t* stride = slab.stride;
     // Refused before anything is allocated: the values in double while they are unpacked and
     // in float after, within the step cache's budget (a quarter of this machine's memory).
     const double bytes = double(total) * double(sizeof(double) + sizeof(float));
@@ -122,15 +115,6 @@ class NetcdfDataset final : public Dataset {
           "this machine's memory ({:.2f} GB); expected a file whose step fits (a subset, e.g. "
           "by ncks)",
           source_, name, nx, ny, nz, bytes / 1e9, budget / 1e9));
-    // Strides of each role in the file's (C-order) block.
-    std::size_t stride[4] = {0, 0, 0, 0};  // lon, lat, vertical
-    std::size_t s = 1;
-    for (std::size_t i = info.dims.size(); i-- > 0;) {
-      const Role r = info.roles[i];
-      if (r == Role::Time) continue;
-      stride[r == Role::Lon ? 0 : r == Role::Lat ? 1 : 2] = s;
-      s *= count[i];
-    }
     const auto unpack = [&](double x) {
       return info.isMissing(x) ? std::numeric_limits<float>::quiet_NaN()
                                : float(x * info.scale + info.offset);
@@ -157,20 +141,7 @@ class NetcdfDataset final : public Dataset {
         for (float& x : f.values) x = unpack(double(x));
     } else {
       // Copied into x-fastest order with the flips that make every axis ascending.
-      const auto reorder = [&](const auto* raw) {
-        for (std::size_t k = 0; k < nz; ++k) {
-          const std::size_t fk = flip_[2] ? nz - 1 - k : k;
-          for (std::size_t j = 0; j < ny; ++j) {
-            const std::size_t fj = flip_[1] ? ny - 1 - j : j;
-            for (std::size_t i = 0; i < nx; ++i) {
-              // A flipped axis with a repeated wrap column drops the file's first column.
-              const std::size_t fi = flip_[0] ? fileNx - 1 - i : i;
-              f.values[i + nx * (j + ny * k)] =
-                  unpack(double(raw[fi * stride[0] + fj * stride[1] + fk * stride[2]]));
-            }
-          }
-        }
-      };
+      const auto reorder = [&](const auto* raw) { reorderInto(f, raw, slab, fileNx, unpack); };
       if (asFloat) {
         const std::unique_ptr<float[]> raw = uninitialisedFloats(total);
         if (const int status =
@@ -197,6 +168,59 @@ class NetcdfDataset final : public Dataset {
   }
 
  private:
+  // Where one step of a variable lies in the file: start and count per dimension, the points
+  // read, and each role's stride (lon, lat, vertical) in the block read, which is in C order.
+  struct Hyperslab {
+    std::vector<std::size_t> start, count;
+    std::size_t total = 1;
+    std::size_t stride[3] = {0, 0, 0};
+  };
+  struct VarInfo;
+
+  // The block read (@p raw, in the file's order) into @p f, x fastest, with the flips that make
+  // every axis ascending, each value unpacked.
+  template <typename T, typename Unpack>
+  void reorderInto(Field& f, const T* raw, const Hyperslab& slab, std::size_t fileNx,
+                   const Unpack& unpack) const {
+    const std::size_t nx = f.nx, ny = f.ny, nz = f.nz;
+    const std::size_t* stride = slab.stride;
+    for (std::size_t k = 0; k < nz; ++k) {
+      const std::size_t fk = flip_[2] ? nz - 1 - k : k;
+      for (std::size_t j = 0; j < ny; ++j) {
+        const std::size_t fj = flip_[1] ? ny - 1 - j : j;
+        for (std::size_t i = 0; i < nx; ++i) {
+          // A flipped axis with a repeated wrap column drops the file's first column.
+          const std::size_t fi = flip_[0] ? fileNx - 1 - i : i;
+          f.values[i + nx * (j + ny * k)] =
+              unpack(double(raw[fi * stride[0] + fj * stride[1] + fk * stride[2]]));
+        }
+      }
+    }
+  }
+
+  Hyperslab hyperslabOf(const VarInfo& info, std::size_t step, std::size_t fileNx) const {
+    Hyperslab h;
+    h.start.assign(info.dims.size(), 0);
+    h.count.assign(info.dims.size(), 1);
+    for (std::size_t i = 0; i < info.dims.size(); ++i) {
+      const Role r = info.roles[i];
+      if (r == Role::Time) {
+        h.start[i] = step;
+      } else {
+        h.count[i] = r == Role::Lon ? fileNx : r == Role::Lat ? lat_.size() : vertical_.size();
+        h.total *= h.count[i];
+      }
+    }
+    std::size_t s = 1;
+    for (std::size_t i = info.dims.size(); i-- > 0;) {
+      const Role r = info.roles[i];
+      if (r == Role::Time) continue;
+      h.stride[r == Role::Lon ? 0 : r == Role::Lat ? 1 : 2] = s;
+      s *= h.count[i];
+    }
+    return h;
+  }
+
   struct VarInfo {
     int group = 0, id = 0;
     std::vector<int> dims;

@@ -548,8 +548,7 @@ class WrfImpl final : public WrfDataset {
       if (!lon) return lon.error();
       if (auto s = fitRotatedPole(*lon, *lat); !s) return s;
     }
-    double worstCells = 0.0, worstMeters = 0.0;
-    std::size_t worstStep = 0, worstI = 0, worstJ = 0;
+    LatticeError worst;
     std::vector<std::pair<double, double>> origins;
     for (std::size_t t = 0; t < nt_; ++t) {
       auto lat = readXY(latId, t, "XLAT");
@@ -571,27 +570,8 @@ class WrfImpl final : public WrfDataset {
           sy += pts[p].y - double(j) * dy_;
         }
       double x0 = sx / double(nx_ * ny_), y0 = sy / double(nx_ * ny_);
-      // The worst node of the step's lattice from (x0, y0), kept when it is the worst so far.
-      const auto check = [&](double ox, double oy) -> Status {
-        for (std::size_t j = 0; j < ny_; ++j)
-          for (std::size_t i = 0; i < nx_; ++i) {
-            const auto& q = pts[i + nx_ * j];
-            const double d = std::hypot(q.x - (ox + double(i) * dx_), q.y - (oy + double(j) * dy_));
-            const double cells = d / std::min(dx_, dy_);
-            if (cells <= worstCells) continue;
-            worstCells = cells;
-            worstMeters = d / projection_.scaleFactor(geo::radians((*lat)[i + nx_ * j]));
-            worstStep = t;
-            worstI = i;
-            worstJ = j;
-          }
-        if (worstCells <= 0.25) return Ok{};
-        return makeError(fmt::format(
-            "{}: XLAT/XLONG lie up to {:.2f} cells ({:.0f} m) from the grid the global "
-            "attributes give (MAP_PROJ {}, {}; DX {} m, DY {} m), at ({}, {}) step {}; expected "
-            "within 0.25 cell: the projection attributes are inconsistent",
-            source_, worstCells, worstMeters, mapProj_, projection_.describe(), dx_, dy_,
-            worstI, worstJ, worstStep));
+      const auto check = [&](double ox, double oy) {
+        return checkLattice(pts, *lat, ox, oy, t, worst);
       };
       if (auto s = check(x0, y0); !s) return s;  // the step's own fit: the attributes
       Placement pl;
@@ -611,8 +591,35 @@ class WrfImpl final : public WrfDataset {
       origins.push_back({x0, y0});
       placements_.push_back(pl);
     }
-    servePlacementsOnUnion(origins, worstMeters, worstCells, warnings);
+    servePlacementsOnUnion(origins, worst.meters, worst.cells, warnings);
     return Ok{};
+  }
+
+  // The worst node of the lattices checked so far: how far from its XLAT/XLONG, where.
+  struct LatticeError {
+    double cells = 0.0, meters = 0.0;
+    std::size_t step = 0, i = 0, j = 0;
+  };
+
+  // Step @p t's nodes (@p pts, projected from its XLAT/XLONG) against the lattice from
+  // (@p ox, @p oy), the worst kept in @p worst; an error beyond a quarter of a cell.
+  Status checkLattice(const std::vector<geo::MapProjection::Point>& pts, const std::vector<float>& lat,
+                      double ox, double oy, std::size_t t, LatticeError& worst) const {
+    for (std::size_t j = 0; j < ny_; ++j)
+      for (std::size_t i = 0; i < nx_; ++i) {
+        const auto& q = pts[i + nx_ * j];
+        const double d = std::hypot(q.x - (ox + double(i) * dx_), q.y - (oy + double(j) * dy_));
+        const double cells = d / std::min(dx_, dy_);
+        if (cells <= worst.cells) continue;
+        worst = {cells, d / projection_.scaleFactor(geo::radians(lat[i + nx_ * j])), t, i, j};
+      }
+    if (worst.cells <= 0.25) return Ok{};
+    return makeError(fmt::format(
+        "{}: XLAT/XLONG lie up to {:.2f} cells ({:.0f} m) from the grid the global "
+        "attributes give (MAP_PROJ {}, {}; DX {} m, DY {} m), at ({}, {}) step {}; expected "
+        "within 0.25 cell: the projection attributes are inconsistent",
+        source_, worst.cells, worst.meters, mapProj_, projection_.describe(), dx_, dy_, worst.i,
+        worst.j, worst.step));
   }
 
   // Whether XLAT and XLONG are on (Time, south_north, west_east), or without Time where a file

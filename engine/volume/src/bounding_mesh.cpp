@@ -45,6 +45,9 @@ struct Faces {
 
 }  // namespace
 
+// Longer than a screen (94 lines) on purpose: the segment counts, the shells' radii, the
+// equatorward edge rows and the faces all read the same few lambdas over one vertex grid, and
+// the hull is only right when they agree; split, each part would take the whole grid again.
 BoundingMesh BoundingMesh::build(const VolumePlacement& p, double exaggeration) {
   assert(exaggeration > 0.0);
   BoundingMesh m;

@@ -13,6 +13,9 @@
 
 namespace atmo::volume {
 
+// Longer than a screen (86 lines): the box's frame, its voxel size, the refusal of a box over
+// the budget and the parallel resampling loop share the frame's axes and the box's corner; the
+// loop is half of it and reads them all.
 Result<CartesianVolume> resampleCartesian(const PreparedVolume& v, const VolumePlacement& p,
                                           double k, double voxelScale, std::size_t maxVoxels) {
   const auto start = std::chrono::steady_clock::now();

@@ -178,6 +178,71 @@ Result<TransferFunction> makeTransfer(const TransferRequest& r, const std::strin
   return tf;
 }
 
+namespace {
+
+// A slice asked for: at a height, a pressure level or above the ground, checked against the
+// data's range; its colours over the values @p valid.
+Result<Slice> sliceFor(const SliceRequest& slice, const data::Dataset& d, const std::string& variable,
+                       const VolumePlacement& p, PolarCaps caps, ValueRange valid) {
+  const auto& pressure = slice.pressureHpa;
+  if (pressure && d.verticalKind() != data::VerticalKind::Pressure)
+    return makeUsageError(fmt::format(
+        "--slice-pressure {}: {}'s vertical axis is {}, not pressure; expected --slice HEIGHT_M",
+        *pressure, d.source(), data::toString(d.verticalKind())));
+  const double height =
+      pressure ? data::pressureToAltitude(*pressure * 100.0) : slice.heightMeters;
+  std::shared_ptr<const std::vector<float>> ground;
+  if (slice.aboveGround) {
+    if (d.groundHeight().empty())
+      return makeUsageError(fmt::format(
+          "--slice-agl {}: {} does not say where its ground is (expected data with a ground "
+          "height, such as the synthetic Isabel's terrain); expected --slice HEIGHT_M",
+          height, d.source()));
+    auto g = groundFor(d, caps);
+    const double lowest = double(*std::min_element(g->begin(), g->end()));
+    if (!(height >= 0.0 && lowest + height <= p.topMeters))
+      return makeUsageError(fmt::format(
+          "--slice-agl {}: expected a height of 0 or more above the ground ({:.0f} m at its "
+          "lowest) that stays below the data's top {:.0f} m",
+          height, lowest, p.topMeters));
+    ground = std::move(g);
+  } else if (!(height >= p.bottomMeters && height <= p.topMeters)) {
+    return makeUsageError(
+        pressure ? fmt::format("--slice-pressure {}: expected a level within the data's (it "
+                               "lies at {:.0f} m, the data at {:.0f} .. {:.0f} m)",
+                               *pressure, height, p.bottomMeters, p.topMeters)
+                 : fmt::format("--slice {}: expected a height within the data's {} .. {} m",
+                               height, p.bottomMeters, p.topMeters));
+  }
+  if (!kSliceOpacityLimits.contains(slice.opacity))
+    return makeUsageError(fmt::format("--slice-opacity {}: expected {} .. {}", slice.opacity,
+                                      kSliceOpacityLimits.min, kSliceOpacityLimits.max));
+  auto sliceTf = makeTransfer(withDefaultPreset(slice.transfer), variable,
+                              valid, "--slice-tf");
+  if (!sliceTf) return sliceTf.error();
+  return Slice{height, slice.opacity, std::move(sliceTf.value()), slice.pressureHpa,
+               std::move(ground)};
+}
+
+// A section asked for: its path must cross the data; its colours over the values @p valid.
+Result<Section> sectionFor(const SectionRequest& section, const std::string& variable,
+                           const VolumePlacement& p, ValueRange valid) {
+  auto samples = samplePath(section.points, p);
+  if (!samples) return makeUsageError(section.pathOption + ": " + samples.error().message);
+  if (!pathTouchesExtent(samples.value(), p))
+    return makeUsageError(fmt::format(
+        "{} '{}': the path does not cross the data's extent {}; expected points on or "
+        "across it",
+        section.pathOption, formatSectionPoints(section.points),
+        p.extent.toString()));
+  auto sectionTf = makeTransfer(withDefaultPreset(section.transfer), variable,
+                                valid, section.coloursOption);
+  if (!sectionTf) return sectionTf.error();
+  return Section{section.points, std::move(sectionTf.value())};
+}
+
+}  // namespace
+
 Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
                                 const VolumeRequest& r, const data::StepCacheBase::Options& stream) {
   assert(dataset);
@@ -212,59 +277,15 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
          out.placement.nz == out.steps.current->nz());
   out.rayCast = r.rayCast;
   if (r.slice) {
-    const VolumePlacement& p = out.placement;
-    const auto& pressure = r.slice->pressureHpa;
-    if (pressure && d.verticalKind() != data::VerticalKind::Pressure)
-      return makeUsageError(fmt::format(
-          "--slice-pressure {}: {}'s vertical axis is {}, not pressure; expected --slice HEIGHT_M",
-          *pressure, d.source(), data::toString(d.verticalKind())));
-    const double height =
-        pressure ? data::pressureToAltitude(*pressure * 100.0) : r.slice->heightMeters;
-    std::shared_ptr<const std::vector<float>> ground;
-    if (r.slice->aboveGround) {
-      if (d.groundHeight().empty())
-        return makeUsageError(fmt::format(
-            "--slice-agl {}: {} does not say where its ground is (expected data with a ground "
-            "height, such as the synthetic Isabel's terrain); expected --slice HEIGHT_M",
-            height, d.source()));
-      auto g = groundFor(d, out.stream->caps());
-      const double lowest = double(*std::min_element(g->begin(), g->end()));
-      if (!(height >= 0.0 && lowest + height <= p.topMeters))
-        return makeUsageError(fmt::format(
-            "--slice-agl {}: expected a height of 0 or more above the ground ({:.0f} m at its "
-            "lowest) that stays below the data's top {:.0f} m",
-            height, lowest, p.topMeters));
-      ground = std::move(g);
-    } else if (!(height >= p.bottomMeters && height <= p.topMeters)) {
-      return makeUsageError(
-          pressure ? fmt::format("--slice-pressure {}: expected a level within the data's (it "
-                                 "lies at {:.0f} m, the data at {:.0f} .. {:.0f} m)",
-                                 *pressure, height, p.bottomMeters, p.topMeters)
-                   : fmt::format("--slice {}: expected a height within the data's {} .. {} m",
-                                 height, p.bottomMeters, p.topMeters));
-    }
-    if (!kSliceOpacityLimits.contains(r.slice->opacity))
-      return makeUsageError(fmt::format("--slice-opacity {}: expected {} .. {}", r.slice->opacity,
-                                        kSliceOpacityLimits.min, kSliceOpacityLimits.max));
-    auto sliceTf = makeTransfer(withDefaultPreset(r.slice->transfer), r.variable,
-                                out.steps.normalization(), "--slice-tf");
-    if (!sliceTf) return sliceTf.error();
-    out.slice = Slice{height, r.slice->opacity, std::move(sliceTf.value()), r.slice->pressureHpa,
-                      std::move(ground)};
+    auto slice = sliceFor(*r.slice, d, r.variable, out.placement, out.stream->caps(),
+                          out.steps.normalization());
+    if (!slice) return slice.error();
+    out.slice = std::move(slice.value());
   }
   if (r.section) {
-    auto samples = samplePath(r.section->points, out.placement);
-    if (!samples) return makeUsageError(r.section->pathOption + ": " + samples.error().message);
-    if (!pathTouchesExtent(samples.value(), out.placement))
-      return makeUsageError(fmt::format(
-          "{} '{}': the path does not cross the data's extent {}; expected points on or "
-          "across it",
-          r.section->pathOption, formatSectionPoints(r.section->points),
-          out.placement.extent.toString()));
-    auto sectionTf = makeTransfer(withDefaultPreset(r.section->transfer), r.variable,
-                                  out.steps.normalization(), r.section->coloursOption);
-    if (!sectionTf) return sectionTf.error();
-    out.section = Section{r.section->points, std::move(sectionTf.value())};
+    auto section = sectionFor(*r.section, r.variable, out.placement, out.steps.normalization());
+    if (!section) return section.error();
+    out.section = std::move(section.value());
   }
   return out;
 }
