@@ -16,11 +16,17 @@ void ViewerSession::panelView(scene::FrameSettings& frame, CameraController& con
                             const geo::Camera& camera) {
   geo::LookAt& lookAt = control.lookAt;
   float k = float(frame.exaggeration);
+  // k has one writer at a time: a playing path's keys (the window takes its pose) or this
+  // slider, which shows the path's k meanwhile and cannot be dragged against it.
+  const bool pathDrives = pathEditor_.playing();
+  ImGui::BeginDisabled(pathDrives);
   // From 1 (below it the atmosphere is flattened; --vscale reaches that) to the limit every front
   // end shares.
-  if (ImGui::SliderFloat("Exaggeration", &k, 1.0f, float(geo::kMaxExaggeration), "%.1f x",
+  if (ImGui::SliderFloat("Exaggeration", &k, 1.0f,
+                         float(geo::kMaxExaggeration), "%.1f x",
                          ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp))
     frame.exaggeration = double(k);
+  ImGui::EndDisabled();
   ImGui::Text("Target %.3f°, %.3f°  range %.1f km", geo::degrees(lookAt.longitudeRadians),
               geo::degrees(lookAt.latitudeRadians), lookAt.rangeMeters / 1000.0);
   ImGui::Text("Heading %.1f°  pitch %.1f°  height %.2f km", geo::degrees(lookAt.headingRadians),
