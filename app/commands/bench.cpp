@@ -174,7 +174,6 @@ CLI::App* addBench(CLI::App& app, BenchCommand& cmd) {
       "bench",
       "Speed against error: the paper's Fig. 13 views and the views users fly, every method "
       "side by side");
-  benchCmd->fallthrough();
   addDataArgument(*benchCmd, cmd.data, false);
   benchCmd->add_option("--out", cmd.out, "Output folder (results.csv, summary.md, plots)")
       ->required();

@@ -190,7 +190,6 @@ Status runInfo(const InfoCommand& cmd) {
 
 CLI::App* addInfo(CLI::App& app, InfoCommand& cmd) {
   CLI::App* infoCmd = app.add_subcommand("info", "Summarise a dataset (axes, extent, variables)");
-  infoCmd->fallthrough();
   addDataArgument(*infoCmd, cmd.data, true);
   infoCmd->add_option("--var", cmd.variable, "Only this variable");
   addGridOption(*infoCmd, cmd.grid);

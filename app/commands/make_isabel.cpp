@@ -117,7 +117,6 @@ Status runMakeIsabel(const MakeIsabelCommand& cmd) {
 CLI::App* addMakeIsabel(CLI::App& app, MakeIsabelCommand& cmd) {
   CLI::App* makeCmd = app.add_subcommand(
       "make-isabel", "Write the synthetic hurricane to disk (Isabel raw format)");
-  makeCmd->fallthrough();
   makeCmd->add_option("--out", cmd.out, "Output folder (created if missing)")->required();
   makeCmd->add_option("--format", cmd.format, "raw (Isabel's VARfNN.bin) or nc")
       ->check(CLI::IsMember({"raw", "nc"}))

@@ -134,7 +134,6 @@ Status runProbe(const ProbeCommand& cmd) {
 CLI::App* addProbe(CLI::App& app, ProbeCommand& cmd) {
   CLI::App* probeCmd = app.add_subcommand(
       "probe", "A variable's value at points, sampled exactly as the renderers sample it");
-  probeCmd->fallthrough();
   addDataOptions(*probeCmd, cmd.source);
   probeCmd->add_option("--at", cmd.at, "A point LON,LAT,ALT_M (degrees, metres above sea level); repeatable");
   probeCmd->add_option("--points", cmd.points, "A CSV file of points, one LON,LAT,ALT_M per line");

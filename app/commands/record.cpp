@@ -412,7 +412,6 @@ CLI::App* addRecord(CLI::App& app, RecordCommand& cmd) {
   CLI::App* c = app.add_subcommand(
       "record", "A camera path's frames, headless (EGL): resumable, deterministic, split by "
                 "--frames or --shard");
-  c->fallthrough();
   c->add_option("PATH", cmd.path, "The camera path file (docs/RECORDING.md)");
   addViewOptions(*c, cmd.view, "1280x720");
   c->add_option("--out", cmd.out,

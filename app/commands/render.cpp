@@ -184,7 +184,6 @@ Status runRender(const RenderCommand& cmd) {
 
 CLI::App* addRender(CLI::App& app, RenderCommand& cmd) {
   CLI::App* renderCmd = app.add_subcommand("render", "Draw one picture headless (EGL) to a PNG");
-  renderCmd->fallthrough();
   addViewOptions(*renderCmd, cmd.view, "1280x720");
   renderCmd->add_option("--out", cmd.outPath, "Output PNG file")->required();
   renderCmd

@@ -279,7 +279,6 @@ CLI::App* addSection(CLI::App& app, SectionCommand& cmd) {
   CLI::App* c = app.add_subcommand(
       "section", "A vertical section along great-circle segments, exported as a picture "
                  "(distance against altitude, axes, colour bar), CSV and NetCDF");
-  c->fallthrough();
   addDataOptions(*c, cmd.source);
   c->add_option("--points", cmd.points,
                 fmt::format("The path: \"LON,LAT;LON,LAT;...\" (2 to {} points, degrees)",

@@ -13,7 +13,6 @@ namespace {
 
 CLI::App* addView(CLI::App& app, ViewCommand& cmd) {
   CLI::App* viewCmd = app.add_subcommand("view", "Open the interactive viewer window (default)");
-  viewCmd->fallthrough();  // --log-level may follow the subcommand
   addViewOptions(*viewCmd, cmd.view, "1280x720");
   auto* framesOpt =
       viewCmd->add_option("--frames", cmd.frames, "Render this many frames, then exit")
