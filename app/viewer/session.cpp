@@ -10,6 +10,7 @@
 
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/io/image.hpp"
+#include "atmoglobe/volume/step_delivery.hpp"
 #include "viewer/ui_map.hpp"
 
 namespace atmo::app {
@@ -98,18 +99,16 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
   renderer.pumpVolume();
   waiting_ = false;
   if (!ready) return wait(next);
-  const auto& p0 = ready->current;
-  const bool changed = p0 != shown_ || ready->next != shownNext_ ||
-                       std::abs(ready->fraction - shownFraction_) > 1e-9;
-  const bool sameGrid = shown_ && frame.placement.nx == p0->nx() &&
-                        frame.placement.ny == p0->ny() && frame.placement.nz == p0->nz();
-  if (sameGrid && !resetTfOnNext_ && !formatDirty_ && changed) {
+  const volume::VolumeSteps shown{shown_, shownNext_, shownFraction_};
+  const volume::StepDelivery delivery =
+      volume::deliveryOf(shown, frame.placement, *ready, resetTfOnNext_, formatDirty_);
+  if (delivery == volume::StepDelivery::Stage) {
     // The same grid: staged, so a new step never stalls the frame.
     if (!showStaged(*ready, next, renderer, frame, steps)) return wait(next);
     return;
   }
   time_ = next;
-  if (changed || formatDirty_) showUploaded(*ready, renderer, frame);
+  if (delivery == volume::StepDelivery::Upload) showUploaded(*ready, renderer, frame);
   if (tfDirty_) applyTransfer(renderer);
 }
 
@@ -157,8 +156,8 @@ bool ViewerSession::showStaged(const volume::VolumeSteps& ready, double next,
   // Playing: the step after the pair shown goes to the GPU ahead, so the next pair is shown
   // without a frame's wait.
   if (playing && interpolate_)
-    renderer.prefetchVolume(stream_->peek((std::size_t(std::floor(time_)) + 2) % steps),
-                            format_, frame.placement.extent.isGlobal());
+    renderer.prefetchVolume(stream_->peek(volume::stepAfterPair(time_, steps)), format_,
+                            frame.placement.extent.isGlobal());
   return true;
 }
 

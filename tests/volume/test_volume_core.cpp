@@ -10,6 +10,7 @@
 #include "atmoglobe/volume/axis_map.hpp"
 #include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/cartesian.hpp"
+#include "atmoglobe/volume/step_delivery.hpp"
 #include "atmoglobe/volume/preintegration.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
@@ -438,4 +439,39 @@ TEST_CASE("the visible box holds every set column and layer, and the part it pla
   CHECK(s.bottomMeters == Approx(3000.0));
   CHECK(s.topMeters == Approx(5000.0));
   CHECK((s.nx == 25 && s.ny == 25 && s.nz == 3));
+}
+
+TEST_CASE("a new pair of steps is staged on the grid shown, uploaded whole otherwise", "[volume][stream]") {
+  // The viewer's per-frame choice (volume/step_delivery.hpp): staging keeps the shown pair on
+  // screen while the new one streams in, so it is only right where the texture's size stays.
+  const auto step = [](std::size_t nx, float v) {
+    return std::make_shared<const volume::PreparedVolume>(
+        volume::PreparedVolume::prepare({nx, 3, 2, std::vector<float>(nx * 3 * 2, v)}, "test").value());
+  };
+  const auto a = step(4, 1.0f), b = step(4, 2.0f), wide = step(5, 3.0f);
+  volume::VolumePlacement grid;
+  grid.nx = 4, grid.ny = 3, grid.nz = 2;
+  using volume::StepDelivery;
+  const volume::VolumeSteps none{}, shownA{a, nullptr, 0.0}, toB{b, nullptr, 0.0};
+  // Nothing shown yet: uploaded whole.
+  CHECK(volume::deliveryOf(none, grid, toB, false, false) == StepDelivery::Upload);
+  // The next step on the same grid: staged; the same pair: nothing.
+  CHECK(volume::deliveryOf(shownA, grid, toB, false, false) == StepDelivery::Stage);
+  CHECK(volume::deliveryOf(shownA, grid, shownA, false, false) == StepDelivery::None);
+  // Another blend of the same pair is another picture: staged too.
+  const volume::VolumeSteps blend{a, b, 0.25}, blend2{a, b, 0.5};
+  CHECK(volume::differs(blend, blend2));
+  CHECK(volume::deliveryOf(blend, grid, blend2, false, false) == StepDelivery::Stage);
+  // A grid of another size, a new variable or a new format: uploaded whole.
+  CHECK(volume::deliveryOf(shownA, grid, {wide, nullptr, 0.0}, false, false) == StepDelivery::Upload);
+  CHECK(volume::deliveryOf(shownA, grid, toB, true, false) == StepDelivery::Upload);
+  CHECK(volume::deliveryOf(shownA, grid, toB, false, true) == StepDelivery::Upload);
+  // The same pair in a new format is uploaded again; a new variable's first frame waits for a
+  // step that differs.
+  CHECK(volume::deliveryOf(shownA, grid, shownA, false, true) == StepDelivery::Upload);
+  CHECK(volume::deliveryOf(shownA, grid, shownA, true, false) == StepDelivery::None);
+  // Prefetch: the step after the pair, wrapping at the end.
+  CHECK(volume::stepAfterPair(3.4, 48) == 5);
+  CHECK(volume::stepAfterPair(46.0, 48) == 0);
+  CHECK(volume::stepAfterPair(47.5, 48) == 1);
 }
