@@ -21,6 +21,15 @@ double colatitude(double lat, double hemi) { return kPi / 2.0 - hemi * lat; }
 std::string deg(double r) { return fmt::format("{:g}°", degrees(r)); }
 }  // namespace
 
+MapProjection MapProjection::made(Kind kind, double truelat1, double standLon, double radius) {
+  MapProjection p;
+  p.kind_ = kind;
+  p.truelat1_ = truelat1;
+  p.standLon_ = standLon;
+  p.radius_ = radius;
+  return p;
+}
+
 Result<MapProjection> MapProjection::lambert(double truelat1, double truelat2, double standLon,
                                              double radius) {
   const double limit = radians(89.999);
@@ -33,12 +42,8 @@ Result<MapProjection> MapProjection::lambert(double truelat1, double truelat2, d
     return makeError(fmt::format("Lambert conformal true latitudes {} and {}: expected both in "
                                  "one hemisphere",
                                  deg(truelat1), deg(truelat2)));
-  MapProjection p;
-  p.kind_ = Kind::LambertConformal;
-  p.truelat1_ = truelat1;
+  MapProjection p = made(Kind::LambertConformal, truelat1, standLon, radius);
   p.truelat2_ = truelat2;
-  p.standLon_ = standLon;
-  p.radius_ = radius;
   p.hemi_ = truelat1 < 0.0 ? -1.0 : 1.0;
   const double t1 = std::abs(truelat1), t2 = std::abs(truelat2);
   // WRF's map_utils (set_lc): the secant cone when the true latitudes differ by more than 0.1°.
@@ -58,11 +63,7 @@ Result<MapProjection> MapProjection::polarStereographic(double truelat1, double 
     return makeError(fmt::format("polar stereographic true latitude {}: expected 0.001° to 90° "
                                  "from the equator (its sign picks the pole)",
                                  deg(truelat1)));
-  MapProjection p;
-  p.kind_ = Kind::PolarStereographic;
-  p.truelat1_ = truelat1;
-  p.standLon_ = standLon;
-  p.radius_ = radius;
+  MapProjection p = made(Kind::PolarStereographic, truelat1, standLon, radius);
   p.hemi_ = truelat1 < 0.0 ? -1.0 : 1.0;
   p.scale_ = radius * (1.0 + p.hemi_ * std::sin(truelat1));
   return p;
@@ -73,20 +74,13 @@ Result<MapProjection> MapProjection::mercator(double truelat1, double standLon, 
     return makeError(
         fmt::format("Mercator true latitude {}: expected within 89.999° of the equator",
                     deg(truelat1)));
-  MapProjection p;
-  p.kind_ = Kind::Mercator;
-  p.truelat1_ = truelat1;
-  p.standLon_ = standLon;
-  p.radius_ = radius;
+  MapProjection p = made(Kind::Mercator, truelat1, standLon, radius);
   p.scale_ = radius * std::cos(truelat1);
   return p;
 }
 
 MapProjection MapProjection::latLon(double standLon, double radius) {
-  MapProjection p;
-  p.kind_ = Kind::LatLon;
-  p.standLon_ = standLon;
-  p.radius_ = radius;
+  MapProjection p = made(Kind::LatLon, 0.0, standLon, radius);
   p.scale_ = radius;
   return p;
 }
@@ -123,10 +117,7 @@ Result<MapProjection> MapProjection::rotatedLatLon(const glm::dvec3& gridPole,
   const glm::dvec3 u = glm::normalize(h), v = glm::cross(pole, u);
   const double c = std::cos(northPoleGridLon), s = std::sin(northPoleGridLon);
   const glm::dvec3 e1 = c * u - s * v, e2 = s * u + c * v;
-  MapProjection p;
-  p.kind_ = Kind::RotatedLatLon;
-  p.standLon_ = centre.lon;
-  p.radius_ = radius;
+  MapProjection p = made(Kind::RotatedLatLon, 0.0, centre.lon, radius);
   p.scale_ = radius;
   p.toGrid_ = glm::transpose(glm::dmat3(e1, e2, pole));  // rows e1, e2, pole
   p.centreGridLon_ = p.toGrid(centre).lon;

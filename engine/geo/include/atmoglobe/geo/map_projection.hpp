@@ -93,6 +93,8 @@ class MapProjection {
   bool separable() const { return kind_ == Kind::Mercator || kind_ == Kind::LatLon; }
 
  private:
+  // A projection of @p kind with the fields every kind has.
+  static MapProjection made(Kind kind, double truelat1, double standLon, double radius);
   Kind kind_ = Kind::LatLon;
   double truelat1_ = 0.0, truelat2_ = 0.0, standLon_ = 0.0, radius_ = kWrfEarthRadiusMeters;
   double hemi_ = 1.0;  // +1 northern, −1 southern (Lambert, polar stereographic)
