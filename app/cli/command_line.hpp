@@ -3,7 +3,6 @@
 // --time, --grid) registered with one wording, limits checked through core's Limits, an
 // option's value that is another option refused, and CLI11's errors in the project's words.
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
 #include <string>
 
 #include "atmoglobe/core/parse.hpp"

@@ -15,7 +15,6 @@
 #include "atmoglobe/bench/protocol.hpp"
 #include "atmoglobe/bench/report.hpp"
 #include "atmoglobe/bench/runner.hpp"
-#include "atmoglobe/gl/headless_context.hpp"
 #include "atmoglobe/io/atomic_file.hpp"
 #include "cli/command_line.hpp"
 #include "cli/options.hpp"

@@ -3,8 +3,6 @@
 #include <chrono>
 #include <cstdio>
 
-#include "atmoglobe/gl/headless_context.hpp"
-#include "atmoglobe/gl/shader.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
 #include "atmoglobe/scene/renderer.hpp"
@@ -46,7 +44,8 @@ reference::ReferenceScene referenceScene(const ViewOptions& o) {
 // The picture from the CPU reference (comparison scene only).
 Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camera, double step) {
   if (!o.frame.comparisonScene() || !o.loaded)
-    return makeError("--renderer reference draws the comparison scene only: use --layers volume");
+    return makeUsageError(
+        "--renderer reference draws the comparison scene only: use --layers volume");
   reference::ReferenceOptions options;
   options.stepVoxels = step;
   return reference::render(camera, referenceScene(o), o.frame.exaggeration, options);
@@ -92,8 +91,8 @@ std::optional<io::Image> backgroundFor(const ViewOptions& o, const geo::Camera& 
 
 // Writes the picture, then the comparison and the stats when asked for.
 Status finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& image,
-           const std::optional<io::Image>& compareTo, const std::optional<io::Image>& background,
-           FrameStats& stats) {
+              const std::optional<io::Image>& compareTo,
+              const std::optional<io::Image>& background, FrameStats& stats) {
   if (o.loaded) {
     stats.volume = true;
     stats.variable = o.loaded->variable;
@@ -164,7 +163,7 @@ Status runRender(const RenderCommand& cmd) {
   if (cmd.renderer == "reference") {
     const auto start = Clock::now();
     auto picture = renderReference(*options, camera, cmd.referenceStep);
-    if (!picture) return asUsage(picture.error());
+    if (!picture) return picture.error();
     image = std::move(picture.value());
     stats.totalMs = msSince(start);
     stats.gl.renderer = "CPU reference (double precision)";

@@ -47,10 +47,7 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
                   ? o.loaded->slice->groundMeters
                   : volume::groundFor(stream_->dataset(), stream_->caps()));
     if (o.loaded) {
-      shown_ = o.loaded->steps.current;
-      shownNext_ = o.loaded->steps.next;
-      shownFraction_ = o.loaded->steps.fraction;
-      histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
+      recordShown(o.loaded->steps);
     }
   }
 }
@@ -66,7 +63,7 @@ void ViewerSession::applyTransfer(scene::Renderer& renderer) {
   // An edit in the panel does not wait for the pre-integrated segments: while an opacity point
   // is dragged the frame would stall ~75 ms each time.
   renderer.setTransferFunction(tf_, !tfEdited_);
-  if (shown_) histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
+  if (shown_.current) histogram_ = histogramOf(*shown_.current, tf_.minValue(), tf_.maxValue());
   tfDirty_ = false;
   tfEdited_ = false;
 }
@@ -99,9 +96,8 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
   renderer.pumpVolume();
   waiting_ = false;
   if (!ready) return wait(next);
-  const volume::VolumeSteps shown{shown_, shownNext_, shownFraction_};
   const volume::StepDelivery delivery =
-      volume::deliveryOf(shown, frame.placement, *ready, resetTfOnNext_, formatDirty_);
+      volume::deliveryOf(shown_, frame.placement, *ready, resetTfOnNext_, formatDirty_);
   if (delivery == volume::StepDelivery::Stage) {
     // The same grid: staged, so a new step never stalls the frame.
     if (!showStaged(*ready, next, renderer, frame, steps)) return wait(next);
@@ -147,11 +143,7 @@ bool ViewerSession::showStaged(const volume::VolumeSteps& ready, double next,
                                std::size_t steps) {
   if (!renderer.stageVolume(ready, format_, frame.placement.extent.isGlobal())) return false;
   time_ = next;
-  const bool newStep = ready.current != shown_;
-  shown_ = ready.current;
-  shownNext_ = ready.next;
-  shownFraction_ = ready.fraction;
-  if (newStep) histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
+  recordShown(ready);
   if (tfDirty_) applyTransfer(renderer);
   // Playing: the step after the pair shown goes to the GPU ahead, so the next pair is shown
   // without a frame's wait.
@@ -166,8 +158,6 @@ bool ViewerSession::showStaged(const volume::VolumeSteps& ready, double next,
 void ViewerSession::showUploaded(const volume::VolumeSteps& ready, scene::Renderer& renderer,
                                  scene::FrameSettings& frame) {
   const auto& p0 = ready.current;
-  const auto& p1 = ready.next;
-  const double fraction = ready.fraction;
   const bool firstOfVariable = resetTfOnNext_;
   if (resetTfOnNext_) {
     // A new variable: its default preset over its own range.
@@ -184,17 +174,21 @@ void ViewerSession::showUploaded(const volume::VolumeSteps& ready, scene::Render
     frame.placement = volume::placementFor(stream_->dataset(), std::nullopt, stream_->caps());
   renderer.setVolume(ready, format_, frame.placement.extent.isGlobal());
   renderer.reserveVolumeSpare();  // playback's next step is filled into it
-  const bool newStep = p0 != shown_;  // (a new blend fraction shows the same histogram)
-  shown_ = p0;
-  shownNext_ = p1;
-  shownFraction_ = fraction;
   formatDirty_ = false;
   if (firstOfVariable || !hasTf_) tfDirty_ = true;
-  if (newStep) histogram_ = histogramOf(*shown_, tf_.minValue(), tf_.maxValue());
+  recordShown(ready);
   if (replan_ && plan_) {
     // Another file, variable or format: its steps and textures are other sizes.
     if (auto s = planMemory(renderer, texturesInCpu_, freeGpuBytes_); !s) message_ = s.error().message;
   }
+}
+
+// The pair now on screen; the histogram follows its current step (a new blend fraction shows
+// the same one).
+void ViewerSession::recordShown(const volume::VolumeSteps& shown) {
+  const bool newStep = shown.current != shown_.current;
+  shown_ = shown;
+  if (newStep) histogram_ = histogramOf(*shown_.current, tf_.minValue(), tf_.maxValue());
 }
 
 Status ViewerSession::planMemory(const scene::Renderer& renderer, bool texturesInCpuMemory,
@@ -203,7 +197,7 @@ Status ViewerSession::planMemory(const scene::Renderer& renderer, bool texturesI
   freeGpuBytes_ = freeGpuBytes;
   replan_ = false;
   plan_.reset();
-  if (!stream_ || !shown_) return Ok{};
+  if (!stream_ || !shown_.current) return Ok{};
   volume::MemoryNeeds n;
   n.budgetBytes = budgetBytes_;
   // The base: what the process holds now but the steps and, with a software GL, the textures
@@ -211,9 +205,9 @@ Status ViewerSession::planMemory(const scene::Renderer& renderer, bool texturesI
   const std::size_t resident = residentBytes();
   const std::size_t volume = stream_->stats().bytes + (texturesInCpuMemory ? renderer.volumeTextureBytes() : 0);
   n.baseBytes = resident > volume ? resident - volume : 0;
-  n.stepBytes = shown_->bytes();
-  n.textureBytes = volume::VolumeTexture::stepBytes(*shown_, format_);
-  n.stagingBytes = volume::VolumeTexture::stagingBytes(*shown_, format_);
+  n.stepBytes = shown_.current->bytes();
+  n.textureBytes = volume::VolumeTexture::stepBytes(*shown_.current, format_);
+  n.stagingBytes = volume::VolumeTexture::stagingBytes(*shown_.current, format_);
   n.textureCount = volume::VolumeTexture::kMostStepTextures;
   n.texturesInCpuMemory = texturesInCpuMemory;
   n.freeGpuBytes = freeGpuBytes;
@@ -263,8 +257,7 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
     else
       frame.slice.reset();
   }
-  shown_.reset();
-  shownNext_.reset();
+  shown_ = {};
   frame.placement.nx = 0;  // a new grid: placed on its first step
   time_ = std::min(time_, double(std::max<std::size_t>(dataset_->time().size(), 1) - 1));
   resetTfOnNext_ = true;
@@ -297,19 +290,20 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
       drawIsoEditor(frame.rayCast.iso, histogram_, tf_, isoEditor_);
   }
   if (stream_ && hasTf_ && uimap::header("Slice")) {
+    const volume::PreparedVolume* step = shown_.current.get();
     const std::array<double, 2> valid =
-        shown_ ? std::array<double, 2>{shown_->validMin(), shown_->validMax() > shown_->validMin()
-                                                               ? shown_->validMax()
-                                                               : shown_->validMin() + 1.0}
-               : std::array<double, 2>{tf_.minValue(), tf_.maxValue()};
+        step ? std::array<double, 2>{step->validMin(), step->validMax() > step->validMin()
+                                                           ? step->validMax()
+                                                           : step->validMin() + 1.0}
+             : std::array<double, 2>{tf_.minValue(), tf_.maxValue()};
     drawSliceEditor(frame.slice, frame.placement.bottomMeters, frame.placement.topMeters, valid,
-                    shown_.get(), ground_, groundLowest_);
+                    step, ground_, groundLowest_);
   }
   if (stream_ && hasTf_ && uimap::header("Section")) {
     drawSectionEditor(frame.section, sectionEditor_,
                       {frame.slice ? frame.slice->transfer.minValue() : tf_.minValue(),
                        frame.slice ? frame.slice->transfer.maxValue() : tf_.maxValue()},
-                      shown_.get());
+                      shown_.current.get());
   } else {
     sectionEditor_.pending.clear();  // picked while the section is folded away: nothing
   }

@@ -77,6 +77,7 @@ class ViewerSession {
                   const scene::FrameSettings& frame, std::size_t steps);
   void showUploaded(const volume::VolumeSteps& ready, scene::Renderer& renderer,
                     scene::FrameSettings& frame);
+  void recordShown(const volume::VolumeSteps& shown);
   void applyTransfer(scene::Renderer& renderer);
   // The panel's sections, one each.
   void panelData();
@@ -119,8 +120,7 @@ class ViewerSession {
   } pathShown_;
   bool pathLayerTurnedOn_ = false;
   Histogram histogram_;
-  std::shared_ptr<const volume::PreparedVolume> shown_, shownNext_;
-  double shownFraction_ = -1.0;
+  volume::VolumeSteps shown_;  // the pair on screen (current null: none yet)
   double time_ = 0.0;
   bool loop_ = true, interpolate_ = true;
   float speed_ = 2.0f;  // steps per second

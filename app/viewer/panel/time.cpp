@@ -13,7 +13,7 @@
 namespace atmo::app {
 
 void ViewerSession::panelTransfer() {
-  if (drawTransferEditor(tf_, histogram_, tfEditor_, shown_.get())) tfDirty_ = tfEdited_ = true;
+  if (drawTransferEditor(tf_, histogram_, tfEditor_, shown_.current.get())) tfDirty_ = tfEdited_ = true;
 
 }
 

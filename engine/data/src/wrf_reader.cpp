@@ -591,7 +591,7 @@ class WrfImpl final : public WrfDataset {
       origins.push_back({x0, y0});
       placements_.push_back(pl);
     }
-    servePlacementsOnUnion(origins, worst.meters, worst.cells, warnings);
+    servePlacementsOnUnion(origins, worst, warnings);
     return Ok{};
   }
 
@@ -654,8 +654,7 @@ class WrfImpl final : public WrfDataset {
   // The steps' placements served on their union: offsets from its corner, its size, and the
   // grid as info reports it (a moving nest warned about).
   void servePlacementsOnUnion(const std::vector<std::pair<double, double>>& origins,
-                              double worstMeters, double worstCells,
-                              std::vector<std::string>& warnings) {
+                              const LatticeError& worst, std::vector<std::string>& warnings) {
     long long imin = 0, jmin = 0, imax = 0, jmax = 0;
     for (const auto& p : placements_) {
       imin = std::min(imin, p.di);
@@ -680,8 +679,8 @@ class WrfImpl final : public WrfDataset {
     g.dyMeters = dy_;
     g.nx = nx_;
     g.ny = ny_;
-    g.worstMeters = worstMeters;
-    g.worstCells = worstCells;
+    g.worstMeters = worst.meters;
+    g.worstCells = worst.cells;
     g.placements = distinct.size();
     g.exact = projection_.separable();
     mapGrid_ = g;
