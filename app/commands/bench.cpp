@@ -2,9 +2,7 @@
 // lacks. The protocol, the run and the report live in engine/bench; this command chooses what
 // to run, prints progress, and writes the files.
 #include <fmt/format.h>
-#include <spawn.h>
 #include <spdlog/spdlog.h>
-#include <sys/wait.h>
 
 #include <chrono>
 #include <cstdio>
@@ -20,10 +18,9 @@
 #include "cli/options.hpp"
 #include "cli/report.hpp"
 #include "commands/bench.hpp"
+#include "commands/child_process.hpp"
 #include "commands/commands.hpp"
 #include "commands/headless.hpp"
-
-extern char** environ;
 
 namespace atmo::app {
 
@@ -38,17 +35,6 @@ Result<std::vector<bench::Configuration>> parseLabels(const std::vector<std::str
     out.push_back(c.value());
   }
   return out;
-}
-
-// Runs a program with arguments (no shell) and waits; false when it cannot start or fails.
-bool runProgram(std::vector<std::string> args) {
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return false;
-  int status = 0;
-  return waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
 Status writeReport(const std::filesystem::path& out, const bench::Results& results) {
@@ -66,7 +52,7 @@ Status writeReport(const std::filesystem::path& out, const bench::Results& resul
   for (const auto& [name, text] : files)
     if (auto s = io::writeFileAtomic(out / name, text); !s) return s;
   // Plots with gnuplot when it is installed (gnuplot-nox); the numbers do not depend on them.
-  if (!runProgram({"gnuplot", (out / "plots.gp").string()}))
+  if (runChild({"gnuplot", (out / "plots.gp").string()}) != 0)
     spdlog::warn("bench: gnuplot did not run, plots skipped (install the Debian package gnuplot-nox)");
   return Ok{};
 }

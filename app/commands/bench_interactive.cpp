@@ -3,8 +3,6 @@
 // and nothing one scenario loaded helps the next; this process only runs them, one at a time,
 // and gathers their statistics into interactive.csv and interactive.md (docs/BENCHMARKS.md,
 // "Session 13", says how to read them). The viewer needs a display: under Xvfb here.
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -22,8 +20,7 @@
 #include "atmoglobe/io/atomic_file.hpp"
 #include "cli/report.hpp"
 #include "commands/bench.hpp"
-
-extern char** environ;
+#include "commands/child_process.hpp"
 
 namespace atmo::app {
 
@@ -41,18 +38,6 @@ struct Scenario {
   std::string size;
   std::vector<std::string> args;  // the view command's, without --size and --stats
 };
-
-// Runs @p args (argv[0] a path) and waits; its exit status, or −1 when it could not start.
-int runChild(std::vector<std::string> args) {
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  if (waitpid(pid, &status, 0) != pid) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-}
 
 std::vector<Scenario> scenarios(const BenchCommand& cmd, const std::string& raw,
                                 std::size_t rawSteps, const std::string& netcdf) {
