@@ -45,9 +45,9 @@ atmo::Result<std::vector<std::string>> withCommand(std::vector<std::string> args
       args[0].find_first_of("/.:") == std::string::npos) {
     std::error_code ec;
     if (!std::filesystem::exists(args[0], ec))
-      return atmo::makeUsageError(
-          "unknown command '" + args[0] + "' (expected " + listed(commands) +
-          "; or DATA: a file, a folder or synthetic:isabel)");
+      return atmo::makeUsageError("unknown command '" + args[0] + "' (expected " +
+                                  listed(commands) +
+                                  "; or DATA: a file, a folder or synthetic:isabel)");
   }
   if (!topLevel && !isCommand) args.insert(args.begin(), commands.front());
   return args;
@@ -113,8 +113,9 @@ int main(int argc, char** argv) {
     try {
       return report(sub->get_name(), command->run(*sub));
     } catch (const std::bad_alloc&) {
-      printError(sub->get_name(), "out of memory (the data, grid or picture asked for more than "
-                                  "this machine could allocate)");
+      printError(sub->get_name(),
+                 "out of memory (the data, grid or picture asked for more than "
+                 "this machine could allocate)");
     } catch (const std::exception& e) {
       printError(sub->get_name(), std::string("unexpected failure: ") + e.what());
     }

@@ -43,13 +43,15 @@ CLI::Option* addTimeOption(CLI::App& command, double& time) {
 }
 
 CLI::Option* addGridOption(CLI::App& command, std::string& grid) {
-  return command.add_option("--grid", grid, "Grid of synthetic:isabel, NXxNYxNZ (default 500x500x100)");
+  return command.add_option("--grid", grid,
+                            "Grid of synthetic:isabel, NXxNYxNZ (default 500x500x100)");
 }
 
 void refuseOptionsAsValues(CLI::App& command) {
   static const CLI::Validator notAnOption(
       [](std::string& value) -> std::string {
-        if (value.size() > 2 && value.starts_with("--") && std::isalpha(static_cast<unsigned char>(value[2])))
+        if (value.size() > 2 && value.starts_with("--") &&
+            std::isalpha(static_cast<unsigned char>(value[2])))
           return "'" + value + "': expected a value, not an option (the value is missing)";
         return {};
       },

@@ -70,7 +70,8 @@ std::unique_ptr<Command> makeProbeCommand();
 std::unique_ptr<Command> makeSectionCommand();
 std::unique_ptr<Command> makeRecordCommand();
 
-/** @brief Every command, in the order --help lists them; the first (view) runs when none is named. */
+/** @brief Every command, in the order --help lists them; the first (view) runs when none is named.
+ */
 std::vector<std::unique_ptr<Command>> makeCommands();
 
 }  // namespace atmo::app

@@ -17,8 +17,8 @@ Result<Headless> startHeadless(const ViewOptions& options, int widthPx, int heig
   h.context = std::move(created.value());
   const gl::Limits& limits = h.device().limits();
   if (std::max(widthPx, heightPx) > limits.maxTextureSize)
-    return makeUsageError(fmt::format("{}: {}x{} is beyond this GPU's {} pixels a side",
-                                      sizeOption, widthPx, heightPx, limits.maxTextureSize));
+    return makeUsageError(fmt::format("{}: {}x{} is beyond this GPU's {} pixels a side", sizeOption,
+                                      widthPx, heightPx, limits.maxTextureSize));
   if (auto s = checkVolumeFits(options, limits); !s) return s.error();
   if (auto s = checkFrameFits(widthPx, heightPx, limits, sizeOption); !s) return asUsage(s.error());
   auto renderer =

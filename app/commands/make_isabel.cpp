@@ -40,7 +40,8 @@ Result<std::pair<std::size_t, std::size_t>> parseSteps(const std::string& text) 
 }
 
 // --vars: every variable when not given; otherwise each name, checked against the dataset.
-Result<std::vector<std::string>> chosenVariables(const MakeIsabelCommand& cmd, const data::Dataset& d) {
+Result<std::vector<std::string>> chosenVariables(const MakeIsabelCommand& cmd,
+                                                 const data::Dataset& d) {
   std::vector<std::string> vars;
   if (!cmd.varsGiven) {
     for (const auto& v : d.variables()) vars.push_back(v.name);

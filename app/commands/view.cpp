@@ -22,15 +22,18 @@ CLI::App* addView(CLI::App& app, ViewCommand& cmd) {
                    "After the last frame, save the window (with its panel) as this PNG")
       ->needs(framesOpt);
   viewCmd->add_flag("--play", cmd.play, "Start playing the time steps");
-  viewCmd->add_option("--play-speed", cmd.playSpeed, "Playback speed, steps per second (as the panel's Speed)")
+  viewCmd
+      ->add_option("--play-speed", cmd.playSpeed,
+                   "Playback speed, steps per second (as the panel's Speed)")
       ->check(within(kPlaySpeedLimits));
   viewCmd
       ->add_option("--memory-budget", cmd.memoryBudgetGb,
                    "Memory the viewer may use, GB, for the whole process (default 1.5, or a "
                    "quarter of this machine's memory if less): steps are read ahead within it")
       ->check(within(volume::kMemoryBudgetGbLimits));
-  viewCmd->add_option("--path", cmd.pathFile,
-                      "A camera path file to load into the panel's Path section (docs/RECORDING.md)");
+  viewCmd->add_option(
+      "--path", cmd.pathFile,
+      "A camera path file to load into the panel's Path section (docs/RECORDING.md)");
   viewCmd->add_flag("--play-path", cmd.playPath,
                     "Play the --path from its start (with --frames: one film frame per window "
                     "frame, as record draws them)");

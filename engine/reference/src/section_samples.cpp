@@ -20,7 +20,8 @@ Result<SectionSamples> sampleSection(const Probe& probe, const volume::LoadedVol
   data::SectionTable& table = out.table;
   table.variable = v.variable;
   table.units = v.units;
-  if (auto info = v.stream->dataset().variable(v.variable); info) table.longName = info.value()->longName;
+  if (auto info = v.stream->dataset().variable(v.variable); info)
+    table.longName = info.value()->longName;
   table.source = source;
   table.timeLabel = v.timeLabel;
   table.path = volume::formatSectionPoints(section.points);

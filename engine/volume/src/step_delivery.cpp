@@ -12,8 +12,8 @@ bool differs(const VolumeSteps& shown, const VolumeSteps& ready) {
 StepDelivery deliveryOf(const VolumeSteps& shown, const VolumePlacement& shownGrid,
                         const VolumeSteps& ready, bool newVariable, bool newFormat) {
   const PreparedVolume& p = *ready.current;
-  const bool sameGrid = shown.current && shownGrid.nx == p.nx() && shownGrid.ny == p.ny() &&
-                        shownGrid.nz == p.nz();
+  const bool sameGrid =
+      shown.current && shownGrid.nx == p.nx() && shownGrid.ny == p.ny() && shownGrid.nz == p.nz();
   const bool other = differs(shown, ready);
   if (sameGrid && !newVariable && !newFormat && other) return StepDelivery::Stage;
   if (other || newFormat) return StepDelivery::Upload;

@@ -60,10 +60,10 @@ struct WorkloadFilter {
 struct ProtocolRequest {
   std::string suite = "all";  ///< one of kSuites
   bool quick = false;
-  int frames = 0;                      ///< 0: the protocol's (10; quick 3)
-  std::vector<Configuration> only;     ///< empty: each suite's own configurations
-  std::vector<double> distancesKm;     ///< empty: the fig13 suite's own
-  std::vector<double> exaggerations;   ///< empty: each suite's own
+  int frames = 0;                     ///< 0: the protocol's (10; quick 3)
+  std::vector<Configuration> only;    ///< empty: each suite's own configurations
+  std::vector<double> distancesKm;    ///< empty: the fig13 suite's own
+  std::vector<double> exaggerations;  ///< empty: each suite's own
   int widthPx = 320, heightPx = 240;
   double verticalFovRadians = 0.0;
   /** DATA as given, and how it opens (the synthetic grid, for the extra fields too). */
