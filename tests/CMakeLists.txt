@@ -34,7 +34,7 @@ target_compile_definitions(test_data_asan PRIVATE
   ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_data SOURCES data/test_synthetic.cpp data/test_isabel_raw.cpp
               data/test_netcdf.cpp data/test_step_cache.cpp data/test_corruption.cpp
-              data/test_wrf.cpp
+              data/test_wrf.cpp data/test_levels.cpp
               DEPS atmo::data ZLIB::ZLIB netCDF::netcdf LABELS cpu)
 target_compile_definitions(test_data PRIVATE
   ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf"

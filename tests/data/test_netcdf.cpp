@@ -402,3 +402,25 @@ TEST_CASE("a time no calendar date can name is labelled by its value", "[data][n
   REQUIRE(d->timeLabels()[0] == "1970-01-01T00:00:00Z");
   REQUIRE(d->timeLabels()[1] == "1e+300 s since 1970-01-01");
 }
+
+TEST_CASE("readLevels reads a hyperslab of levels, equal to the step's levels", "[data][netcdf]") {
+  // descending_packed.cdl's vertical axis is flipped in the file (km heights, highest first) and
+  // its values packed: every range of levels must be the step's own, in ascending order.
+  for (const char* kind : {"classic", "nc4"}) {
+    const auto d = open(generate("descending_packed", kind));
+    const std::string name = d->variables().front().name;
+    const Field whole = d->readStep(name, 0).value();
+    const std::size_t nz = d->vertical().size(), plane = whole.nx * whole.ny;
+    for (std::size_t first = 0; first < nz; ++first)
+      for (std::size_t count = 1; first + count <= nz; ++count) {
+        INFO(kind << " levels " << first << " + " << count);
+        const Field part = d->readLevels(name, 0, first, count).value();
+        REQUIRE(part.nz == count);
+        for (std::size_t p = 0; p < plane * count; ++p) {
+          const float a = part.values[p], b = whole.values[first * plane + p];
+          REQUIRE(((std::isnan(a) && std::isnan(b)) || a == b));
+        }
+      }
+    REQUIRE_FALSE(d->readLevels(name, 0, nz - 1, 2).ok());
+  }
+}

@@ -91,6 +91,22 @@ class NetcdfDataset final : public Dataset {
   }
 
   Result<Field> readStep(const std::string& name, std::size_t step) const override {
+    return readRange(name, step, 0, vertical_.size());
+  }
+
+  // One hyperslab of the levels asked for; a hybrid file's levels are made from the whole
+  // column of model levels, so it reads the step (Dataset::readLevels).
+  Result<Field> readLevels(const std::string& name, std::size_t step, std::size_t first,
+                           std::size_t count) const override {
+    if (hybrid_ || count == 0 || first + count > vertical_.size())
+      return Dataset::readLevels(name, step, first, count);
+    return readRange(name, step, first, count);
+  }
+
+ private:
+  // Levels first … first + levels − 1 of a step (all of them for readStep).
+  Result<Field> readRange(const std::string& name, std::size_t step, std::size_t first,
+                          std::size_t levels) const {
     const std::lock_guard lock(netcdfMutex());
     auto v = variable(name);
     if (!v) return v.error();
@@ -98,9 +114,9 @@ class NetcdfDataset final : public Dataset {
     if (step >= std::max<std::size_t>(time_.size(), 1))
       return makeError(fmt::format("{}: step {} out of range 0..{}", source_, step,
                                    std::max<std::size_t>(time_.size(), 1) - 1));
-    const std::size_t nx = lon_.size(), ny = lat_.size(), nz = vertical_.size();
+    const std::size_t nx = lon_.size(), ny = lat_.size(), nz = levels;
     const std::size_t fileNx = nx + (repeatedLon_ ? 1 : 0);
-    const Hyperslab slab = hyperslabOf(info, step, fileNx);
+    const Hyperslab slab = hyperslabOf(info, step, fileNx, first, levels);
     const std::vector<std::size_t>& start = slab.start;
     const std::vector<std::size_t>& count = slab.count;
     const std::size_t total = slab.total;
@@ -167,7 +183,6 @@ class NetcdfDataset final : public Dataset {
     return f;
   }
 
- private:
   // Where one step of a variable lies in the file: start and count per dimension, the points
   // read, and each role's stride (lon, lat, vertical) in the block read, which is in C order.
   struct Hyperslab {
@@ -198,7 +213,10 @@ class NetcdfDataset final : public Dataset {
     }
   }
 
-  Hyperslab hyperslabOf(const VarInfo& info, std::size_t step, std::size_t fileNx) const {
+  // Levels first … first + levels − 1 (ascending; a flipped vertical axis reads the file's
+  // mirror range).
+  Hyperslab hyperslabOf(const VarInfo& info, std::size_t step, std::size_t fileNx,
+                        std::size_t first, std::size_t levels) const {
     Hyperslab h;
     h.start.assign(info.dims.size(), 0);
     h.count.assign(info.dims.size(), 1);
@@ -207,7 +225,9 @@ class NetcdfDataset final : public Dataset {
       if (r == Role::Time) {
         h.start[i] = step;
       } else {
-        h.count[i] = r == Role::Lon ? fileNx : r == Role::Lat ? lat_.size() : vertical_.size();
+        h.count[i] = r == Role::Lon ? fileNx : r == Role::Lat ? lat_.size() : levels;
+        if (r == Role::Vertical)
+          h.start[i] = flip_[2] ? vertical_.size() - first - levels : first;
         h.total *= h.count[i];
       }
     }

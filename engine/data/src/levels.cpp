@@ -1,0 +1,276 @@
+#include "atmoglobe/data/levels.hpp"
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace atmo::data {
+
+LevelAxis LevelAxis::of(std::size_t finePoints, bool wraps, int level) {
+  assert(level >= 0);
+  LevelAxis a;
+  a.finePoints = finePoints;
+  a.wraps = wraps;
+  a.points = finePoints;
+  if (finePoints <= 1 || level == 0) return a;
+  const std::size_t cells = wraps ? finePoints : finePoints - 1;
+  // A wrapping axis keeps four cells at least (a ring of fewer is no longer round).
+  const std::size_t least = wraps ? std::min<std::size_t>(4, cells) : 1;
+  const double halved = std::ldexp(double(cells), -std::min(level, 60));
+  const std::size_t kept = std::max<std::size_t>(least, std::size_t(std::ceil(halved - 1e-9)));
+  a.points = wraps ? kept : kept + 1;
+  a.spacing = double(cells) / double(kept);
+  return a;
+}
+
+std::vector<std::vector<LevelAxis::Tap>> LevelAxis::taps() const {
+  std::vector<std::vector<Tap>> out(points);
+  const auto n = std::ptrdiff_t(finePoints);
+  for (std::size_t i = 0; i < points; ++i) {
+    const double c = fineIndex(i);
+    // The tent's radius: the spacing, but no further than the grid's edge, so that the tent
+    // stays symmetric about its point (a one-sided tent would move an edge value inwards, by a
+    // third of a cell on a gradient); the first and last points are the file's own.
+    const double radius =
+        wraps ? spacing : std::min({spacing, c, double(finePoints - 1) - c});
+    if (radius < 1.0) {
+      out[i].push_back({std::size_t(std::lround(c)), 1.0f});
+      continue;
+    }
+    // Every file point strictly inside the tent; at spacing 1 only c itself.
+    const auto lo = std::ptrdiff_t(std::floor(c - radius)) + 1;
+    const auto hi = std::ptrdiff_t(std::ceil(c + radius)) - 1;
+    for (std::ptrdiff_t j = lo; j <= hi; ++j) {
+      const double w = 1.0 - std::abs(double(j) - c) / radius;
+      if (w <= 1e-12) continue;
+      const std::ptrdiff_t f = wraps ? ((j % n) + n) % n : j;
+      out[i].push_back({std::size_t(f), float(w)});
+    }
+  }
+  return out;
+}
+
+LevelGrid LevelGrid::of(const Dataset& d, int level) {
+  return {LevelAxis::of(d.longitude().size(), d.longitude().wraps, level),
+          LevelAxis::of(d.latitude().size(), false, level),
+          LevelAxis::of(d.vertical().size(), false, level), level};
+}
+
+int coarsestLevel(const Dataset& d) {
+  for (int level = 0; level < kMostDetailLevel; ++level) {
+    const LevelGrid a = LevelGrid::of(d, level), b = LevelGrid::of(d, level + 1);
+    if (a.x.points == b.x.points && a.y.points == b.y.points) return level;
+  }
+  return kMostDetailLevel;
+}
+
+namespace {
+std::vector<double> totals(const std::vector<std::vector<LevelAxis::Tap>>& taps) {
+  std::vector<double> out;
+  out.reserve(taps.size());
+  for (const auto& list : taps) {
+    double s = 0.0;
+    for (const auto& t : list) s += double(t.weight);
+    out.push_back(s);
+  }
+  return out;
+}
+}  // namespace
+
+LevelBuilder::LevelBuilder(const LevelGrid& grid)
+    : grid_(grid),
+      tx_(grid.x.taps()),
+      ty_(grid.y.taps()),
+      tz_(grid.z.taps()),
+      byFineLevel_(grid.z.finePoints),
+      sum_(grid.points(), 0.0f),
+      validWeight_(grid.points(), 0.0f),
+      totalX_(totals(tx_)),
+      totalY_(totals(ty_)),
+      totalZ_(totals(tz_)) {
+  for (std::size_t k = 0; k < tz_.size(); ++k)
+    for (const auto& t : tz_[k]) byFineLevel_[t.fine].push_back({k, t.weight});
+}
+
+void LevelBuilder::add(const Field& slab, std::size_t first) {
+  assert(slab.nx == grid_.x.finePoints && slab.ny == grid_.y.finePoints);
+  assert(first == next_ && first + slab.nz <= grid_.z.finePoints);
+  const std::size_t nx = slab.nx, ny = slab.ny, cx = grid_.x.points, cy = grid_.y.points;
+  const std::size_t plane = cx * cy;
+  // Per file level: the x pass over each file row, then the y pass into the level's plane, of
+  // the valid values (Σ w·v) and of their weights (Σ w); then added to the level planes whose
+  // tents hold this file level.
+  std::vector<float> rowSum(ny * cx), rowWeight(ny * cx), planeSum(plane), planeWeight(plane);
+  for (std::size_t fz = 0; fz < slab.nz; ++fz) {
+    const auto& targets = byFineLevel_[first + fz];
+    if (targets.empty()) continue;
+    const float* level = slab.values.data() + fz * nx * ny;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny), [&](const auto& rows) {
+      for (std::size_t j = rows.begin(); j != rows.end(); ++j) {
+        const float* row = level + j * nx;
+        for (std::size_t i = 0; i < cx; ++i) {
+          float s = 0.0f, w = 0.0f;
+          for (const auto& t : tx_[i]) {
+            const float v = row[t.fine];
+            if (!std::isnan(v)) {
+              s += t.weight * v;
+              w += t.weight;
+            }
+          }
+          rowSum[j * cx + i] = s;
+          rowWeight[j * cx + i] = w;
+        }
+      }
+    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cy), [&](const auto& rows) {
+      for (std::size_t j = rows.begin(); j != rows.end(); ++j) {
+        float* ps = planeSum.data() + j * cx;
+        float* pw = planeWeight.data() + j * cx;
+        std::fill(ps, ps + cx, 0.0f);
+        std::fill(pw, pw + cx, 0.0f);
+        for (const auto& t : ty_[j])
+          for (std::size_t i = 0; i < cx; ++i) {
+            ps[i] += t.weight * rowSum[t.fine * cx + i];
+            pw[i] += t.weight * rowWeight[t.fine * cx + i];
+          }
+      }
+    });
+    for (const auto& [k, w] : targets) {
+      float* s = sum_.data() + k * plane;
+      float* v = validWeight_.data() + k * plane;
+      for (std::size_t p = 0; p < plane; ++p) {
+        s[p] += w * planeSum[p];
+        v[p] += w * planeWeight[p];
+      }
+    }
+  }
+  next_ = first + slab.nz;
+}
+
+Field LevelBuilder::finish() {
+  assert(next_ == grid_.z.finePoints);
+  const std::size_t cx = grid_.x.points, cy = grid_.y.points, cz = grid_.z.points;
+  Field f{cx, cy, cz, {}};
+  f.values.resize(grid_.points());
+  constexpr float kMissing = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t k = 0; k < cz; ++k)
+    for (std::size_t j = 0; j < cy; ++j)
+      for (std::size_t i = 0; i < cx; ++i) {
+        const std::size_t p = i + cx * (j + cy * k);
+        const double total = totalX_[i] * totalY_[j] * totalZ_[k];
+        const double valid = validWeight_[p];
+        // (A relative tolerance: the sums are float, the totals double.)
+        f.values[p] = valid > 0.0 && valid >= 0.5 * total * (1.0 - 1e-5)
+                          ? float(double(sum_[p]) / valid)
+                          : kMissing;
+      }
+  sum_.clear();
+  sum_.shrink_to_fit();
+  validWeight_.clear();
+  validWeight_.shrink_to_fit();
+  return f;
+}
+
+Field restrictField(const Field& fine, const LevelGrid& grid) {
+  LevelBuilder b(grid);
+  b.add(fine, 0);
+  return b.finish();
+}
+
+namespace {
+
+// An axis' coordinates at a level: the file's, read linearly at the level's fractional indices
+// (a wrapping longitude's last cell runs on to the first point, a turn later).
+Axis levelAxis(const Axis& fine, const LevelAxis& a) {
+  Axis out = fine;
+  out.values.clear();
+  const std::size_t n = fine.size();
+  for (std::size_t i = 0; i < a.points; ++i) {
+    const double c = a.fineIndex(i);
+    const auto j = std::min<std::size_t>(std::size_t(std::floor(c)), n - 1);
+    const double t = c - double(j);
+    double next = 0.0;
+    if (j + 1 < n) {
+      next = fine.values[j + 1];
+    } else {
+      next = fine.wraps ? fine.values[0] + 2.0 * std::numbers::pi : fine.values[j];
+    }
+    out.values.push_back(t == 0.0 ? fine.values[j] : fine.values[j] + (next - fine.values[j]) * t);
+  }
+  out.classify();
+  out.wraps = fine.wraps;
+  return out;
+}
+
+class LevelDataset final : public Dataset {
+ public:
+  LevelDataset(std::shared_ptr<const Dataset> fine, int level)
+      : fine_(std::move(fine)), grid_(LevelGrid::of(*fine_, level)) {
+    const Dataset& d = *fine_;
+    source_ = d.source();
+    lon_ = levelAxis(d.longitude(), grid_.x);
+    lat_ = levelAxis(d.latitude(), grid_.y);
+    vertical_ = levelAxis(d.vertical(), grid_.z);
+    verticalKind_ = d.verticalKind();
+    time_ = d.time();
+    timeLabels_ = d.timeLabels();
+    extent_ = d.extent();
+    variables_ = d.variables();
+    warnings_ = d.warnings();
+    resampling_ = d.verticalResampling();
+    horizontal_ = d.horizontalResampling();
+    mapGrid_ = d.mapGrid();
+    groundSource_ = d.groundSource();
+    if (!d.groundHeight().empty()) {
+      const LevelGrid ground{grid_.x, grid_.y, LevelAxis::of(1, false, level), level};
+      Field g{d.longitude().size(), d.latitude().size(), 1, d.groundHeight()};
+      groundMeters_ = restrictField(g, ground).values;
+    }
+  }
+
+  Result<Field> readStep(const std::string& name, std::size_t step) const override {
+    if (auto v = fine_->variable(name); !v) return v.error();
+    const std::size_t nx = fine_->longitude().size(), ny = fine_->latitude().size();
+    const std::size_t nz = fine_->vertical().size();
+    // A slab of the file's levels at a time: 64 MB of floats, one level at least.
+    const std::size_t perSlab =
+        std::clamp<std::size_t>((std::size_t(64) << 20) / std::max<std::size_t>(nx * ny * 4, 1),
+                                1, nz);
+    LevelBuilder builder(grid_);
+    for (std::size_t first = 0; first < nz; first += perSlab) {
+      const std::size_t count = std::min(perSlab, nz - first);
+      auto slab = fine_->readLevels(name, step, first, count);
+      if (!slab) return slab.error();
+      if (slab->nx != nx || slab->ny != ny || slab->nz != count)
+        return makeError(fmt::format("{}: '{}' step {} levels {}..{} came as {}x{}x{}, expected "
+                                     "{}x{}x{}",
+                                     source_, name, step, first, first + count - 1, slab->nx,
+                                     slab->ny, slab->nz, nx, ny, count));
+      builder.add(slab.value(), first);
+    }
+    return builder.finish();
+  }
+
+ private:
+  std::shared_ptr<const Dataset> fine_;
+  LevelGrid grid_;
+};
+
+}  // namespace
+
+Result<std::shared_ptr<const Dataset>> levelDataset(std::shared_ptr<const Dataset> fine,
+                                                    int level) {
+  assert(fine);
+  if (level < 0 || level > kMostDetailLevel)
+    return makeUsageError(fmt::format("--level {}: expected 0 .. {}", level, kMostDetailLevel));
+  if (level == 0) return fine;
+  return std::shared_ptr<const Dataset>(std::make_shared<LevelDataset>(std::move(fine), level));
+}
+
+}  // namespace atmo::data

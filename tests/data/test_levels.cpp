@@ -1,0 +1,270 @@
+// Levels of detail (data/levels.hpp): the axes of each level, the missing-aware tent average
+// against a brute-force evaluation of its formula, slab-by-slab building against the whole, and
+// a dataset seen at a level.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/data/levels.hpp"
+
+using namespace atmo;
+using namespace atmo::data;
+
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+Field randomField(std::size_t nx, std::size_t ny, std::size_t nz, double missingShare,
+                  unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> value(-5.0f, 5.0f);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Field f{nx, ny, nz, {}};
+  for (std::size_t p = 0; p < nx * ny * nz; ++p)
+    f.values.push_back(u(rng) < missingShare ? kNaN : value(rng));
+  return f;
+}
+
+// The level's formula evaluated point by point in double from the taps of each axis.
+Field bruteForce(const Field& fine, const LevelGrid& g) {
+  const auto tx = g.x.taps(), ty = g.y.taps(), tz = g.z.taps();
+  Field out{g.x.points, g.y.points, g.z.points, {}};
+  for (std::size_t k = 0; k < g.z.points; ++k)
+    for (std::size_t j = 0; j < g.y.points; ++j)
+      for (std::size_t i = 0; i < g.x.points; ++i) {
+        double sum = 0.0, valid = 0.0, total = 0.0;
+        for (const auto& a : tx[i])
+          for (const auto& b : ty[j])
+            for (const auto& c : tz[k]) {
+              const double w = double(a.weight) * double(b.weight) * double(c.weight);
+              const float v = fine.values[a.fine + fine.nx * (b.fine + fine.ny * c.fine)];
+              total += w;
+              if (!std::isnan(v)) {
+                sum += w * double(v);
+                valid += w;
+              }
+            }
+        // (Exactly half the weight valid counts as valid, within float's rounding of the
+        // builder's sums: levels.cpp's 1e-5.)
+        out.values.push_back(valid > 0.0 && valid >= 0.5 * total * (1.0 - 1e-5)
+                                 ? float(sum / valid)
+                                 : kNaN);
+      }
+  return out;
+}
+
+// A dataset of an analytic field on a small grid, read a level at a time as the file readers
+// do (each readLevels call counted).
+class PlaneDataset final : public Dataset {
+ public:
+  PlaneDataset(std::size_t nx, std::size_t ny, std::size_t nz, bool global) {
+    source_ = "plane";
+    const double west = global ? 0.0 : 0.1, width = global ? 2.0 * std::numbers::pi : 0.4;
+    for (std::size_t i = 0; i < nx; ++i)
+      lon_.values.push_back(west + width * double(i) / double(global ? nx : nx - 1));
+    lon_.wraps = global;
+    for (std::size_t j = 0; j < ny; ++j) lat_.values.push_back(-0.3 + 0.6 * double(j) / double(ny - 1));
+    // Stretched levels: non-uniform, as pressure-derived heights are.
+    for (std::size_t k = 0; k < nz; ++k) vertical_.values.push_back(100.0 * double(k * k + k));
+    lon_.classify();
+    lon_.wraps = global;
+    lat_.classify();
+    vertical_.classify();
+    time_.values = {0.0};
+    timeLabels_ = {"t0"};
+    variables_ = {{"v", "", "1", {"time", "z", "y", "x"}, 0.0, 1.0, ""}};
+    groundMeters_.assign(nx * ny, 0.0f);
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) groundMeters_[i + nx * j] = float(10 * i + j);
+  }
+  static double value(std::size_t i, std::size_t j, std::size_t k) {
+    return 0.5 * double(i) - 0.25 * double(j) + 2.0 * double(k);
+  }
+  Result<Field> readStep(const std::string&, std::size_t) const override {
+    return readLevels("v", 0, 0, vertical_.size());
+  }
+  Result<Field> readLevels(const std::string&, std::size_t, std::size_t first,
+                           std::size_t count) const override {
+    ++reads;
+    Field f{lon_.size(), lat_.size(), count, {}};
+    for (std::size_t k = first; k < first + count; ++k)
+      for (std::size_t j = 0; j < lat_.size(); ++j)
+        for (std::size_t i = 0; i < lon_.size(); ++i) f.values.push_back(float(value(i, j, k)));
+    return f;
+  }
+  mutable int reads = 0;
+};
+
+}  // namespace
+
+TEST_CASE("a level's axes halve the cells and keep the grid's first and last points",
+          "[data][levels]") {
+  // Isabel's 500 points, 499 cells: 250 cells at level 1, spacing 1.996 of the file's cells.
+  const LevelAxis a = LevelAxis::of(500, false, 1);
+  REQUIRE(a.points == 251);
+  REQUIRE(a.spacing == Approx(499.0 / 250.0));
+  REQUIRE(a.fineIndex(a.points - 1) == Approx(499.0));
+  // A global 0.1° longitude, 3600 points around: 1800, 900, 450 at levels 1, 2, 3.
+  for (int level = 1; level <= 3; ++level) {
+    const LevelAxis w = LevelAxis::of(3600, true, level);
+    REQUIRE(w.points == (3600u >> level));
+    REQUIRE(w.spacing == Approx(double(1 << level)));
+  }
+  // Past its cells an axis stops shrinking: two points (four cells around a wrapping one).
+  REQUIRE(LevelAxis::of(9, false, 10).points == 2);
+  REQUIRE(LevelAxis::of(16, true, 10).points == 4);
+  REQUIRE(LevelAxis::of(5, false, 0).points == 5);
+  REQUIRE(LevelAxis::of(1, false, 3).points == 1);
+  // Every file point is under some tent, and weights are in (0, 1].
+  for (const LevelAxis& axis : {LevelAxis::of(500, false, 2), LevelAxis::of(3600, true, 3),
+                                LevelAxis::of(100, false, 1), LevelAxis::of(27, false, 3)}) {
+    std::vector<int> covered(axis.finePoints, 0);
+    for (const auto& list : axis.taps()) {
+      REQUIRE_FALSE(list.empty());
+      for (const auto& t : list) {
+        REQUIRE(t.fine < axis.finePoints);
+        REQUIRE(t.weight > 0.0f);
+        REQUIRE(t.weight <= 1.0f);
+        covered[t.fine] = 1;
+      }
+    }
+    for (int c : covered) REQUIRE(c == 1);
+  }
+}
+
+TEST_CASE("a level is the missing-aware tent average, as its formula says", "[data][levels]") {
+  // Brute force in double against the builder's separable float passes: a relative 1e-5 is
+  // float's rounding over some 64 products of weights (about 2^-23 each, summed).
+  for (const double missing : {0.0, 0.2, 0.6}) {
+    const Field fine = randomField(23, 17, 11, missing, 7u + unsigned(missing * 10));
+    for (int level = 1; level <= 3; ++level) {
+      LevelGrid g{LevelAxis::of(23, false, level), LevelAxis::of(17, false, level),
+                  LevelAxis::of(11, false, level), level};
+      const Field got = restrictField(fine, g);
+      const Field want = bruteForce(fine, g);
+      REQUIRE(got.values.size() == want.values.size());
+      std::size_t missingPoints = 0;
+      for (std::size_t p = 0; p < got.values.size(); ++p) {
+        INFO("missing share " << missing << ", level " << level << ", point " << p);
+        REQUIRE(std::isnan(got.values[p]) == std::isnan(want.values[p]));
+        if (std::isnan(want.values[p])) {
+          ++missingPoints;
+          continue;
+        }
+        REQUIRE(got.values[p] == Approx(want.values[p]).epsilon(1e-5).margin(1e-5));
+      }
+      if (missing == 0.0) REQUIRE(missingPoints == 0);
+      if (missing == 0.6) REQUIRE(missingPoints > 0);  // the rule can fail, and does here
+    }
+  }
+}
+
+TEST_CASE("a missing value never reaches a valid level value", "[data][levels]") {
+  // A block of missing values (a mountain) in a field of ones: every valid level value is
+  // exactly 1 (any weight of a NaN, or of a fill, would move it).
+  Field fine{32, 32, 16, std::vector<float>(32 * 32 * 16, 1.0f)};
+  for (std::size_t k = 0; k < 6; ++k)
+    for (std::size_t j = 8; j < 20; ++j)
+      for (std::size_t i = 5; i < 21; ++i) fine.values[i + 32 * (j + 32 * k)] = kNaN;
+  for (int level = 1; level <= 3; ++level) {
+    const LevelGrid g{LevelAxis::of(32, false, level), LevelAxis::of(32, false, level),
+                      LevelAxis::of(16, false, level), level};
+    const Field got = restrictField(fine, g);
+    std::size_t missing = 0;
+    for (float v : got.values) {
+      if (std::isnan(v)) {
+        ++missing;
+        continue;
+      }
+      REQUIRE(v == 1.0f);
+    }
+    REQUIRE(missing > 0);
+    REQUIRE(missing < got.values.size());
+  }
+}
+
+TEST_CASE("a gradient is kept where the spacing is whole, at the edges too", "[data][levels]") {
+  // 33 points: 32 cells, spacings 2, 4, 8 exactly; a linear field's tent average is the field
+  // at the level point (the tent is symmetric on an even lattice; narrowed, not cut, at an
+  // edge). Float rounding of values up to 100: 1e-4.
+  Field fine{33, 9, 5, {}};
+  const auto f = [](double i, double j, double k) { return 0.5 * i - 0.25 * j + 2.0 * k + 10.0; };
+  for (std::size_t k = 0; k < 5; ++k)
+    for (std::size_t j = 0; j < 9; ++j)
+      for (std::size_t i = 0; i < 33; ++i)
+        fine.values.push_back(float(f(double(i), double(j), double(k))));
+  for (int level = 1; level <= 3; ++level) {
+    const LevelGrid g{LevelAxis::of(33, false, level), LevelAxis::of(9, false, level),
+                      LevelAxis::of(5, false, level), level};
+    const Field got = restrictField(fine, g);
+    for (std::size_t k = 0; k < g.z.points; ++k)
+      for (std::size_t j = 0; j < g.y.points; ++j)
+        for (std::size_t i = 0; i < g.x.points; ++i)
+          REQUIRE(got.values[i + g.x.points * (j + g.y.points * k)] ==
+                  Approx(f(g.x.fineIndex(i), g.y.fineIndex(j), g.z.fineIndex(k))).margin(1e-4));
+  }
+}
+
+TEST_CASE("a level built a slab at a time is the level built whole", "[data][levels]") {
+  const Field fine = randomField(19, 13, 12, 0.15, 11u);
+  for (int level = 1; level <= 2; ++level) {
+    const LevelGrid g{LevelAxis::of(19, true, level), LevelAxis::of(13, false, level),
+                      LevelAxis::of(12, false, level), level};
+    const Field whole = restrictField(fine, g);
+    for (std::size_t slab : {std::size_t(1), std::size_t(5)}) {
+      LevelBuilder b(g);
+      const std::size_t plane = fine.nx * fine.ny;
+      for (std::size_t first = 0; first < fine.nz; first += slab) {
+        const std::size_t count = std::min(slab, fine.nz - first);
+        Field part{fine.nx, fine.ny, count,
+                   {fine.values.begin() + std::ptrdiff_t(first * plane),
+                    fine.values.begin() + std::ptrdiff_t((first + count) * plane)}};
+        b.add(part, first);
+      }
+      const Field got = b.finish();
+      for (std::size_t p = 0; p < got.values.size(); ++p)
+        REQUIRE(((std::isnan(got.values[p]) && std::isnan(whole.values[p])) ||
+                 got.values[p] == whole.values[p]));
+    }
+  }
+}
+
+TEST_CASE("a dataset at a level: same extent, axes read at the level's points, slabs read",
+          "[data][levels]") {
+  for (const bool global : {false, true}) {
+    auto fine = std::make_shared<PlaneDataset>(41, 21, 9, global);
+    auto level = levelDataset(fine, 2).value();
+    REQUIRE(levelDataset(fine, 0).value() == fine);
+    REQUIRE_FALSE(levelDataset(fine, kMostDetailLevel + 1).ok());
+    const LevelGrid g = LevelGrid::of(*fine, 2);
+    REQUIRE(level->longitude().size() == g.x.points);
+    REQUIRE(level->latitude().size() == 6);  // 20 cells → 5
+    REQUIRE(level->vertical().size() == 3);  // 8 cells → 2
+    REQUIRE(level->latitude().values.front() == fine->latitude().values.front());
+    REQUIRE(level->latitude().values.back() == fine->latitude().values.back());
+    REQUIRE(level->vertical().values.back() == fine->vertical().values.back());
+    REQUIRE(level->longitude().wraps == global);
+    REQUIRE(level->latitude().uniform);
+    REQUIRE_FALSE(level->vertical().uniform);  // the stretched levels stay stretched
+    // The vertical axis at level point 1 (file index 4): the file's height there.
+    REQUIRE(level->vertical().values[1] == fine->vertical().values[4]);
+    REQUIRE(level->extent() == fine->extent());
+    REQUIRE(level->groundHeight().size() == g.x.points * g.y.points);
+    const int before = fine->reads;
+    const Field step = level->readStep("v", 0).value();
+    REQUIRE(fine->reads > before);  // by slabs of the file's levels
+    REQUIRE(step.nx == g.x.points);
+    REQUIRE(step.nz == 3);
+    // Away from a wrapping seam the plane is kept (whole spacings, 4 cells of 40 around or 40
+    // along; 20 and 8 cells halved twice).
+    const Field want = restrictField(fine->readStep("v", 0).value(), g);
+    for (std::size_t p = 0; p < step.values.size(); ++p) REQUIRE(step.values[p] == want.values[p]);
+    if (!global)
+      REQUIRE(step.values[1 + g.x.points * (1 + g.y.points * 1)] ==
+              Approx(PlaneDataset::value(4, 4, 4)).margin(1e-4));
+  }
+}
