@@ -45,7 +45,8 @@ target_compile_definitions(test_gl PRIVATE ATMO_TEST_DATA_DIR="${CMAKE_CURRENT_S
 atmo_add_test(test_scene SOURCES scene/test_layers.cpp scene/test_globe_render.cpp
               scene/test_terrain_render.cpp
               DEPS atmo::scene LABELS gpu)
-atmo_add_test(test_volume_core SOURCES volume/test_volume_core.cpp volume/test_section_core.cpp volume/test_memory_plan.cpp DEPS atmo::volume_core LABELS cpu)
+atmo_add_test(test_volume_core SOURCES volume/test_volume_core.cpp volume/test_section_core.cpp volume/test_memory_plan.cpp
+              volume/test_level_choice.cpp DEPS atmo::volume_core LABELS cpu)
 atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp volume/test_stability.cpp
   volume/test_isosurface.cpp volume/test_slice.cpp volume/test_section.cpp
   volume/test_wrf_render.cpp volume/test_volume_texture.cpp

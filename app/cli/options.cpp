@@ -6,6 +6,7 @@
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/step_cache.hpp"
 #include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/volume/polar_caps.hpp"
 
 #include <fmt/format.h>
 #include <cmath>
@@ -149,22 +150,61 @@ std::vector<std::string> inputFiles(const ViewOptionsText& t) {
   return files;
 }
 
+std::size_t textureLimitFor(std::size_t glLimit) {
+  std::size_t most = glLimit;
+  if (const char* lower = std::getenv("ATMOGLOBE_MAX_3D_TEXTURE_SIZE"))
+    if (const auto n = parseInteger(lower); n && *n > 0 && std::size_t(*n) < most)
+      most = std::size_t(*n);
+  return most;
+}
+
+namespace {
+
+// The file's dataset at the level its volume is drawn at: the finest whole level within the
+// command's memory and every GL's texture limit and, for a picture, no finer than its view
+// needs; or the level asked for. Refused, before anything is read, where even the coarsest
+// level does not fit.
+Status chooseVolumeLevel(ViewOptions& o) {
+  if (auto v = o.dataset->variable(o.volume.variable); !v)
+    return makeUsageError("--var: " + v.error().message);
+  std::optional<volume::ViewNeed> need;
+  if (o.levelByView && !o.volume.level) {
+    const volume::VolumePlacement fine = volume::placementFor(
+        *o.dataset, o.volume.extent,
+        o.volume.closePoles ? volume::polarCapsFor(*o.dataset, o.volume.extent)
+                            : volume::PolarCaps{});
+    o.dataExtent = fine.extent;  // what the default camera frames
+    need = volume::ViewNeed{makeCamera(o, o.widthPx, o.heightPx), fine, o.frame.exaggeration,
+                            o.volume.pixelError};
+  }
+  const auto limits =
+      volume::LevelLimits::of(o.levelBudgetBytes, o.levelBytesPerPoint, textureLimitFor());
+  auto levelled = volume::datasetAtLevel(o.dataset, limits, need, o.volume.level);
+  if (!levelled) return levelled.error();
+  if (levelled->choice.level > 0) spdlog::info("{}", levelled->choice.describe(*o.dataset));
+  o.dataset = std::move(levelled->dataset);
+  o.level = std::move(levelled->choice);
+  return Ok{};
+}
+
+}  // namespace
+
 Status openVolumeData(ViewOptions& options) {
   auto dataset = data::openDataset(options.dataSpec, options.open);
   if (!dataset) return dataset.error();
   for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
   options.dataset = std::shared_ptr<const data::Dataset>(std::move(dataset.value()));
-  const data::Dataset& d = *options.dataset;
-  options.dataExtent = d.extent();
+  options.dataExtent = options.dataset->extent();
   if (options.frame.layers.has(scene::Layer::Volume) || options.volume.slice ||
       options.volume.section) {
+    if (auto s = chooseVolumeLevel(options); !s) return s;
     auto loaded = volume::loadVolume(options.dataset, options.volume, options.stream);
     if (!loaded) return loaded.error();
     options.dataExtent = loaded->placement.extent;
     options.loaded = std::move(loaded.value());
   }
   if (options.frame.layers.has(scene::Layer::Track)) {
-    auto track = data::computeTrack(d);
+    auto track = data::computeTrack(*options.dataset);
     if (track)
       options.track = std::move(track.value());
     else
@@ -184,11 +224,8 @@ Status openData(const GlobeOptionsText& globeText, ViewOptions& options) {
 Status checkVolumeFits(const ViewOptions& o, const gl::Limits& limits) {
   if (!o.loaded || limits.max3DTextureSize <= 0) return Ok{};
   const auto& p = o.loaded->placement;
-  std::size_t most = std::size_t(limits.max3DTextureSize);
-  // A lower limit from the environment, for tests on any GL (tests/bad_inputs).
-  if (const char* lower = std::getenv("ATMOGLOBE_MAX_3D_TEXTURE_SIZE"))
-    if (const auto n = parseInteger(lower); n && *n > 0 && std::size_t(*n) < most)
-      most = std::size_t(*n);
+  // (A lower limit from the environment, for tests on any GL: tests/bad_inputs.)
+  const std::size_t most = textureLimitFor(std::size_t(limits.max3DTextureSize));
   if (p.nx <= most && p.ny <= most && p.nz <= most) return Ok{};
   const bool synthetic = o.dataSpec.rfind("synthetic:", 0) == 0;
   const std::string message = fmt::format(

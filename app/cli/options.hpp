@@ -14,6 +14,8 @@
 #include "atmoglobe/geo/extent.hpp"
 #include "atmoglobe/scene/layers.hpp"
 #include "atmoglobe/scene/renderer.hpp"
+#include "atmoglobe/volume/level_choice.hpp"
+#include "atmoglobe/volume/memory_plan.hpp"
 #include "cli/globe_options.hpp"
 #include "cli/volume_options.hpp"
 
@@ -58,14 +60,26 @@ struct ViewOptions {
   std::optional<volume::LoadedVolume> loaded;
   /** Terrain and imagery, when those layers are on. */
   LoadedGlobe globe;
-  /** The opened dataset (the viewer keeps reading steps from it). */
+  /** The opened dataset at the level its volume is drawn at (the viewer keeps reading steps
+   * from it); the file's own grid at level 0. */
   std::shared_ptr<const data::Dataset> dataset;
+  /** How the volume's level is chosen (volume/level_choice.hpp): the memory a whole level may
+   * take in this command, and whether a picture's view coarsens it. */
+  std::size_t levelBudgetBytes = volume::defaultViewerBudget();
+  std::size_t levelBytesPerPoint = volume::kPictureBytesPerPoint;
+  bool levelByView = true;
+  /** The level chosen, when a volume is loaded. */
+  std::optional<volume::LevelChoice> level;
   /** The storm track, when that layer is on and the data has a pressure variable. */
   std::optional<data::StormTrack> track;
 };
 
 /** Registers the shared options on a subcommand; @p defaultSize is "WxH". */
 void addViewOptions(CLI::App& command, ViewOptionsText& text, const std::string& defaultSize);
+/** The most points per axis a volume's texture is given before the GL is asked: every GL's
+ * (volume::kPortableTextureSize), or less where $ATMOGLOBE_MAX_3D_TEXTURE_SIZE says (tests
+ * exercise the limit on any GL). */
+std::size_t textureLimitFor(std::size_t glLimit = volume::kPortableTextureSize);
 /** Validates; errors name the option and what was expected. */
 Result<ViewOptions> validate(const ViewOptionsText& text);
 /** The look-at to start from: the given one, or one that frames the data. */

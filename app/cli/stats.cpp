@@ -217,6 +217,16 @@ Status writeStats(const std::string& path, const FrameStats& s) {
                    {"covered_pixels", s.coveredPixels},
                    {"samples_per_pixel", s.samplesPerPixel}};
   }
+  if (s.level) {
+    const volume::LevelChoice& l = *s.level;
+    j["level"] = {
+          {"level", l.level},
+          {"grid", {l.grid.x.points, l.grid.y.points, l.grid.z.points}},
+          {"finest_fitting", l.finestFitting},
+          {"wanted", l.wanted},  // -1: chosen without a view
+        {"voxel_pixels", l.voxelPixels},
+        {"nearest_m", l.nearestMeters}};
+  }
   addFrames(s, j);
   addMemoryBudget(s, j);
   addPlayback(s, j);

@@ -9,6 +9,7 @@
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/gl/timer.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
+#include "atmoglobe/volume/level_choice.hpp"
 #include "atmoglobe/volume/memory_plan.hpp"
 
 namespace atmo::app {
@@ -65,6 +66,8 @@ struct FrameStats {
   /** The viewer's memory budget and how it was shared out (none: no volume, or it failed). */
   std::uint64_t memoryBudgetBytes = 0;
   std::optional<volume::MemoryPlan> memoryPlan;
+  /** The volume's level of detail (volume/level_choice.hpp), when one is loaded. */
+  std::optional<volume::LevelChoice> level;
 };
 
 /** The @p q quantile (0..1) of @p values, linear between order statistics; NaN when empty. */

@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "atmoglobe/core/parse.hpp"
+#include "atmoglobe/data/levels.hpp"
+#include "atmoglobe/volume/level_choice.hpp"
 
 namespace atmo::app {
 
@@ -70,6 +72,17 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
                "The section's colours: a preset or FILE.json (default viridis)");
   c.add_option("--section-range", t.sectionRange,
                "MIN,MAX of the section's colours (default: the step's valid range)");
+  c.add_option("--level", t.level,
+               fmt::format("Level of detail: auto (the finest whole level within the memory "
+                           "budget, and for a picture no finer than --pixel-error needs), or 0 "
+                           "(the file's grid) .. {}, each halving every axis",
+                           data::kMostDetailLevel))
+      ->capture_default_str();
+  c.add_option("--pixel-error", t.pixelError,
+               fmt::format("Screen-space error a picture's level is chosen by: the largest "
+                           "voxel at the nearest visible point, pixels ({}..{})",
+                           volume::kPixelErrorLimits.min, volume::kPixelErrorLimits.max))
+      ->capture_default_str();
   c.add_flag("--polar-gap", t.polarGap,
              "Show the gap between a global grid's last latitude row and the pole as it is "
              "(default: closed to the pole by the ring mean of that row)");
@@ -132,6 +145,18 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
   auto format = volume::parseTextureFormat(t.format);
   if (!format) return format.error();
   r.format = format.value();
+  if (t.level != "auto") {
+    const auto level = parseInteger(t.level);
+    if (!level || *level < 0 || *level > data::kMostDetailLevel)
+      return makeUsageError(fmt::format("--level '{}': expected auto or 0 .. {}", t.level,
+                                        data::kMostDetailLevel));
+    r.level = int(*level);
+  }
+  if (!volume::kPixelErrorLimits.contains(t.pixelError))
+    return makeUsageError(fmt::format("--pixel-error {}: expected {} .. {} pixels", t.pixelError,
+                                      volume::kPixelErrorLimits.min,
+                                      volume::kPixelErrorLimits.max));
+  r.pixelError = t.pixelError;
   r.rayCast.method = method.value();
   r.rayCast.samples = t.samples;
   r.rayCast.stepVoxels = t.step;

@@ -40,6 +40,8 @@ struct VolumeOptionsText {
   std::string section;          // --section "LON,LAT;LON,LAT;..."; empty: none
   std::string sectionTf;        // --section-tf
   std::string sectionRange;     // --section-range MIN,MAX
+  std::string level = "auto";   // --level auto|N
+  double pixelError = 1.0;      // --pixel-error PX
 };
 
 void addVolumeOptions(CLI::App& command, VolumeOptionsText& text);

@@ -96,6 +96,9 @@ Status runBench(const BenchCommand& cmd) {
   text.volume = cmd.volume;
   auto options = validate(text);
   if (!options) return asUsage(options.error());
+  // The benchmark measures the grid it is given: the file's level, unless --level says
+  // another (a level chosen by the view would change what each row measures).
+  if (!options->volume.level) options->volume.level = 0;
   if (cmd.suite == "interactive") return runInteractiveBench(cmd);
   if (!cmd.rawFolder.empty() || !cmd.netcdfFile.empty()) {
     return makeUsageError(std::string(cmd.rawFolder.empty() ? "--netcdf" : "--raw") +

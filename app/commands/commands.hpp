@@ -65,6 +65,7 @@ std::unique_ptr<Command> makeViewCommand();
 std::unique_ptr<Command> makeRenderCommand();
 std::unique_ptr<Command> makeInfoCommand();
 std::unique_ptr<Command> makeMakeIsabelCommand();
+std::unique_ptr<Command> makeMakeGlobalCommand();
 std::unique_ptr<Command> makeBenchCommand();
 std::unique_ptr<Command> makeProbeCommand();
 std::unique_ptr<Command> makeSectionCommand();

@@ -1,8 +1,6 @@
 // atmoglobe make-isabel: the synthetic storm written to disk, as Isabel's raw bricks or one
 // deflated NetCDF file, with a progress bar; a failure takes back the folder it made.
 #include <fmt/format.h>
-#include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +12,7 @@
 #include "cli/options.hpp"
 #include "cli/report.hpp"
 #include "commands/commands.hpp"
+#include "commands/progress.hpp"
 
 namespace atmo::app {
 
@@ -57,31 +56,18 @@ Result<std::vector<std::string>> chosenVariables(const MakeIsabelCommand& cmd,
   return vars;
 }
 
-// Progress is information: shown at the default log level, not under --log-level warn; on a
-// terminal one line redrawn, otherwise a line a step.
-void showProgress(std::size_t done, std::size_t total) {
-  static const bool show = spdlog::default_logger()->should_log(spdlog::level::info);
-  static const bool tty = ::isatty(STDERR_FILENO) != 0;
-  if (!show) return;
-  const int width = 30;
-  const int filled = int(double(width) * double(done) / double(total));
-  std::fprintf(stderr, "%smake-isabel [%s%s] %zu/%zu steps written%s", tty ? "\r" : "",
-               std::string(std::size_t(filled), '#').c_str(),
-               std::string(std::size_t(width - filled), '.').c_str(), done, total,
-               tty && done < total ? "" : "\n");
-}
-
 // The steps written into the folder --out: raw bricks, or isabel.nc; the path written.
 Result<std::string> writeSteps(const MakeIsabelCommand& cmd, const data::Dataset& d,
                                const std::vector<std::string>& vars, std::size_t first,
                                std::size_t last) {
+  const auto progress = progressBar("make-isabel", vars.size() * (last - first + 1), "steps");
   if (cmd.format == "nc") {
     const std::string file = (std::filesystem::path(cmd.out) / "isabel.nc").string();
-    if (auto s = data::isabel::writeNetcdf(d, file, vars, first - 1, last - 1, showProgress); !s)
+    if (auto s = data::isabel::writeNetcdf(d, file, vars, first - 1, last - 1, progress); !s)
       return asFailure(s.error());
     return file;
   }
-  if (auto s = data::isabel::writeRaw(d, cmd.out, vars, first - 1, last - 1, showProgress); !s)
+  if (auto s = data::isabel::writeRaw(d, cmd.out, vars, first - 1, last - 1, progress); !s)
     return asFailure(s.error());
   return cmd.out;
 }

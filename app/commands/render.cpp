@@ -100,6 +100,7 @@ Status finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& i
     stats.format = volume::toString(o.loaded->format);
     stats.quantizationError = o.loaded->quantizationError;
     stats.method = volume::toString(o.loaded->rayCast.method);
+    stats.level = o.level;
   }
   // Everything that can fail before anything is written: a failed command leaves no file.
   if (compareTo) {

@@ -25,6 +25,7 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
       grid_(cmd.view.volume.grid),
       open_(o.open),
       dataset_(o.dataset),
+      level_(o.level),
       variable_(cmd.view.volume.variable),
       time_(cmd.view.volume.time) {
   closePoles_ = !cmd.view.volume.polarGap;
@@ -238,11 +239,20 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
     message_ = opened.error().message;
     return;
   }
-  dataset_ = std::shared_ptr<const data::Dataset>(std::move(opened.value()));
-  if (dataset_->variables().empty()) {
-    message_ = dataset_->source() + ": no variable to draw";
+  std::shared_ptr<const data::Dataset> file(std::move(opened.value()));
+  if (file->variables().empty()) {
+    message_ = file->source() + ": no variable to draw";
     return;
   }
+  // At the finest whole level the viewer's budget holds, as at start (cli/options.cpp).
+  auto levelled = volume::datasetAtLevel(
+      file, volume::LevelLimits::of(budgetBytes_, volume::kViewerBytesPerPoint, textureLimitFor()));
+  if (!levelled) {
+    message_ = levelled.error().message;
+    return;
+  }
+  dataset_ = std::move(levelled->dataset);
+  level_ = std::move(levelled->choice);
   dataSpec_ = openPath_;
   if (std::find(recent_.begin(), recent_.end(), openPath_) == recent_.end())
     recent_.insert(recent_.begin(), openPath_);
@@ -264,7 +274,7 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
   replan_ = true;
   frame.layers.set(scene::Layer::Volume, true);
   lookAt = geo::frameExtent(dataset_->extent(), geo::radians(kFovYDegrees), 16.0 / 9.0, 0.6);
-  message_ = "opened " + dataset_->source();
+  message_ = level_->level > 0 ? level_->describe(*file) : "opened " + dataset_->source();
 }
 
 void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& frame,

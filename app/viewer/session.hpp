@@ -67,6 +67,8 @@ class ViewerSession {
                     std::size_t freeGpuBytes);
   /** @brief The plan in force (none before the first step, or where it failed). */
   const std::optional<volume::MemoryPlan>& memoryPlan() const { return plan_; }
+  /** The level of detail the data is drawn at (volume/level_choice.hpp), once a volume is. */
+  const std::optional<volume::LevelChoice>& level() const { return level_; }
   /** @brief Bytes of prepared steps the stream holds now. */
   std::size_t streamBytes() const { return stream_ ? stream_->stats().bytes : 0; }
 
@@ -95,7 +97,8 @@ class ViewerSession {
   std::string dataSpec_;
   std::string grid_;          // --grid as given, for the state file
   data::OpenOptions open_;    // how a dataset opened from the panel opens (typed --grid)
-  std::shared_ptr<const data::Dataset> dataset_;
+  std::shared_ptr<const data::Dataset> dataset_;  // at the level drawn (level_)
+  std::optional<volume::LevelChoice> level_;
   // The data's ground on the placed grid (volume::groundFor), for slices above it; null: none.
   std::shared_ptr<const std::vector<float>> ground_;
   double groundLowest_ = 0.0;  // its lowest point (the slice's height limit above it)

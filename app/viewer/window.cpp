@@ -361,6 +361,7 @@ class Viewer {
     stats_.peakResidentBytes = peakResidentBytes();
     stats_.memoryBudgetBytes = viewerBudgetBytes(cmd_);
     stats_.memoryPlan = session_.memoryPlan();
+    stats_.level = session_.level();
     stats_.totalMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
             .count() /
@@ -455,6 +456,11 @@ Status runView(const ViewCommand& cmd) {
   // The viewer plays: it reads ahead of the shown step, once the first frame has measured what
   // the memory budget leaves for steps (ViewerSession::planMemory); until then, the next one.
   options->stream = {.budgetBytes = viewerBudgetBytes(cmd), .prefetch = 1};
+  // A whole level the viewer's plan holds (steps ahead, four textures), whatever the camera
+  // does next: the level is chosen once, at open.
+  options->levelBudgetBytes = viewerBudgetBytes(cmd);
+  options->levelBytesPerPoint = volume::kViewerBytesPerPoint;
+  options->levelByView = false;
   if (auto s = openData(cmd.view.globe, *options); !s) return s.error();
   Window window;
   if (auto s = openWindow(*options, cmd.frames, window); !s) return asFailure(s.error());

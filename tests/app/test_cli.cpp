@@ -266,6 +266,39 @@ TEST_CASE("make-isabel writes raw bricks that info reads back", "[cli][make-isab
   REQUIRE_FALSE(fs::exists(scratch() / "never"));
 }
 
+TEST_CASE("make-global writes a chunked global file that info and render read back, at a level",
+          "[cli][make-global][levels]") {
+  const fs::path file = scratch() / "global.nc";
+  fs::remove(file);
+  const Run w = run("make-global --out '" + file.string() + "' --grid 120x60x10 --steps 2-3");
+  INFO(w.err);
+  REQUIRE(w.code == 0);
+  REQUIRE(w.err.find("2/2 steps written") != std::string::npos);  // progress, by slabs
+  const Run i = run("info '" + file.string() + "' --json");
+  REQUIRE(i.code == 0);
+  REQUIRE(i.out.find("\"name\": \"QCLOUD\"") != std::string::npos);
+  REQUIRE(i.out.find("120") != std::string::npos);
+  // The file read back through a level: 120 around becomes 60, 59 row cells become 30 (31
+  // rows), 9 level cells 5 (6 levels).
+  const fs::path png = scratch() / "global_l1.png", stats = scratch() / "global_l1.json";
+  const Run r = run("render '" + file.string() + "' --level 1 --size 160x90 --out '" +
+                    png.string() + "' --stats '" + stats.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(slurp(stats));
+  CHECK(j.at("level").at("level") == 1);
+  CHECK(j.at("level").at("grid") == nlohmann::json::array({60, 31, 6}));
+  for (const char* bad : {"--steps 0-3", "--steps 1-9", "--vars NOPE", "--grid 1x10x10"}) {
+    const Run b = run("make-global --out '" + (scratch() / "never.nc").string() + "' " + bad);
+    INFO(bad << ": " << b.err);
+    CHECK(b.code == 2);
+    CHECK(lineCount(b.err) == 1);
+  }
+  const Run notNc = run("make-global --out '" + (scratch() / "never.png").string() + "'");
+  CHECK(notNc.code == 2);
+  CHECK_FALSE(fs::exists(scratch() / "never.nc"));
+}
+
 // A CSV file as rows of cells by column name (the header's), so that a test names the columns
 // it reads; the header itself too.
 struct Csv {

@@ -162,6 +162,14 @@ const std::vector<Case>& catalogue() {
       {"no samples", "render --out {S}/t.png --method paper --samples 0" + kGrid, 2, "--samples",
        {}, {}},
       {"step too long", "render --out {S}/t.png --step 100" + kGrid, 2, "--step", {}, {}},
+      {"level not a number", "render --out {S}/t.png --level fine" + kGrid, 2,
+       "--level 'fine': expected auto or 0 .. 12", {}, {}},
+      {"level past the coarsest", "render --out {S}/t.png --level 13" + kGrid, 2,
+       "--level '13': expected auto or 0 .. 12", {}, {}},
+      {"pixel error of nothing", "render --out {S}/t.png --pixel-error 0" + kGrid, 2,
+       "--pixel-error 0: expected 0.1 .. 64 pixels", {}, {}},
+      {"pixel error not a number", "render --out {S}/t.png --pixel-error nan" + kGrid, 2,
+       "--pixel-error", {}, {}},
       {"range reversed", "render --out {S}/t.png --range 5,1" + kGrid, 2, "--range", {}, {}},
       {"extent of three numbers", "render --out {S}/t.png --extent 1,2,3" + kGrid, 2, "--extent",
        {}, {}},
@@ -310,28 +318,44 @@ TEST_CASE("the bad-input catalogue: one line, the promised exit code, nothing de
   CHECK(catalogue().size() >= 60);
 }
 
-TEST_CASE("a grid beyond the GL's 3D texture limit is refused before anything is uploaded",
+TEST_CASE("a grid beyond the GL's 3D texture limit: a picture draws a level within it, the "
+          "benchmark refuses it before anything is uploaded",
           "[cli][bad-inputs]") {
   // The limit is lowered to 64 through the environment, so that the check is exercised on any
   // GL (llvmpipe's 2048, a GPU's 16384); without the check the upload failed with GL errors and
-  // drew a picture without the volume (exit 0).
+  // drew a picture without the volume (exit 0). A picture now draws the finest level within it
+  // (data/levels.hpp: 80 points, 79 cells, become 41 at level 1); the benchmark measures the
+  // grid it is given, so it still refuses it.
   prepare();
   const fs::path d = scratch() / "bad";
   const std::string env = "ATMOGLOBE_MAX_3D_TEXTURE_SIZE=64";
-  for (const std::string& args :
-       {"render --out '" + (d / "g.png").string() + "' --grid 80x8x4 --log-level error",
-        "bench --out '" + (d / "bigbench").string() + "' --quick --grid 80x8x4 --log-level error"}) {
-    INFO(args);
-    const auto r = run(args, env);
-    INFO("exit " << r.code << ", stderr: " << r.err);
-    CHECK(r.code == 2);
-    CHECK(lineCount(r.err) == 1);
-    CHECK(r.err.find("--grid: the grid 80x8x4 exceeds this GPU's 3D texture limit of 64") !=
-          std::string::npos);
-  }
-  CHECK_FALSE(fs::exists(d / "g.png"));
+  const auto bench =
+      run("bench --out '" + (d / "bigbench").string() + "' --quick --grid 80x8x4 --log-level error",
+          env);
+  INFO("exit " << bench.code << ", stderr: " << bench.err);
+  CHECK(bench.code == 2);
+  CHECK(lineCount(bench.err) == 1);
+  CHECK(bench.err.find("--grid: the grid 80x8x4 exceeds this GPU's 3D texture limit of 64") !=
+        std::string::npos);
   CHECK_FALSE(fs::exists(d / "bigbench"));  // a failed bench leaves no folder it made
-  // Within the limit, the same grid draws.
+  const fs::path stats = d / "g.json";
+  const auto levelled = run("render --out '" + (d / "g.png").string() + "' --stats '" +
+                                stats.string() + "' --grid 80x8x4 --log-level error",
+                            env);
+  INFO("exit " << levelled.code << ", stderr: " << levelled.err);
+  REQUIRE(levelled.code == 0);
+  const std::string json = slurp(stats);
+  CHECK(json.find("\"level\": 1") != std::string::npos);
+  CHECK(json.find("\"finest_fitting\": 1") != std::string::npos);
+  // Asked for the file's level, the GL's limit refuses it, and nothing is written.
+  fs::remove(d / "g.png");
+  const auto forced = run("render --out '" + (d / "g.png").string() +
+                              "' --grid 80x8x4 --level 0 --log-level error",
+                          env);
+  CHECK(forced.code == 2);
+  CHECK(forced.err.find("exceeds this GPU's 3D texture limit of 64") != std::string::npos);
+  CHECK_FALSE(fs::exists(d / "g.png"));
+  // Within the limit, the same grid draws at its own level.
   const auto ok = run("render --out '" + (d / "g.png").string() +
                       "' --grid 60x8x4 --log-level error", env);
   CHECK(ok.code == 0);

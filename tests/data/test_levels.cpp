@@ -263,6 +263,12 @@ TEST_CASE("a dataset at a level: same extent, axes read at the level's points, s
     // along; 20 and 8 cells halved twice).
     const Field want = restrictField(fine->readStep("v", 0).value(), g);
     for (std::size_t p = 0; p < step.values.size(); ++p) REQUIRE(step.values[p] == want.values[p]);
+    // A range of its levels reads only the file's levels under their tents, and is the step's.
+    const int whole = fine->reads;
+    const Field top = level->readLevels("v", 0, 2, 1).value();
+    REQUIRE(fine->reads == whole + 1);
+    const std::size_t plane = g.x.points * g.y.points;
+    for (std::size_t p = 0; p < plane; ++p) REQUIRE(top.values[p] == step.values[2 * plane + p]);
     if (!global)
       REQUIRE(step.values[1 + g.x.points * (1 + g.y.points * 1)] ==
               Approx(PlaneDataset::value(4, 4, 4)).margin(1e-4));

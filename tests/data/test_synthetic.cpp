@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/data/global.hpp"
 #include "atmoglobe/data/isabel.hpp"
 #include "fields.hpp"
 
@@ -242,4 +243,44 @@ TEST_CASE("a bad synthetic spec names itself and the forms", "[data][synthetic]"
     CHECK(d.error().message.find(std::string("'") + bad + "'") != std::string::npos);
     CHECK(d.error().message.find("synthetic:isabel:detail=SEED") != std::string::npos);
   }
+}
+
+TEST_CASE("synthetic:global: a wrapping grid of cell-centred rows, regimes where they belong, "
+          "levels read alone as in the step",
+          "[data][synthetic]") {
+  OpenOptions open;
+  open.syntheticGrid = GridSize{96, 48, 12};
+  auto opened = openDataset("synthetic:global", open);
+  REQUIRE(opened.ok());
+  const Dataset& d = *opened.value();
+  REQUIRE(d.longitude().wraps);
+  REQUIRE(d.longitude().size() == 96);
+  // Rows are cell centres: the first half a row (1.875°) north of the south pole.
+  REQUIRE(geo::degrees(d.latitude().values.front()) == Approx(-90.0 + 1.875));
+  REQUIRE(d.extent().isGlobal());
+  REQUIRE(d.time().size() == global::kSteps);
+  const Field q = d.readStep("QCLOUD", 2).value();
+  REQUIRE(q.nz == 12);
+  // Cloud where the regimes are (the ITCZ's deep layer near the equator at 5 km), clear air in
+  // the dry subtropics aloft (30°S at 12 km), and never negative nor missing.
+  const auto at = [&](const Field& f, double lonDeg, double latDeg, std::size_t k) {
+    const auto i = std::size_t((lonDeg + 180.0) / 360.0 * 96.0);
+    const auto j = std::size_t((latDeg + 90.0) / 180.0 * 48.0);
+    return double(f.values[i + 96 * (j + 48 * k)]);
+  };
+  double tropics = 0.0;
+  for (double lon = -180.0; lon < 180.0; lon += 7.5) tropics += at(q, lon, 5.0, 3);
+  REQUIRE(tropics > 0.0);
+  double dry = 0.0;
+  for (double lon = -180.0; lon < 180.0; lon += 7.5) dry += at(q, lon, -30.0, 7);
+  REQUIRE(dry == 0.0);
+  for (float v : q.values) REQUIRE((std::isfinite(v) && v >= 0.0f));
+  const Field t = d.readStep("T", 0).value();
+  for (float v : t.values) REQUIRE((v > 150.0f && v < 320.0f));
+  // Levels read alone are the step's (generated per level, whatever else is asked).
+  const Field part = d.readLevels("QCLOUD", 2, 5, 3).value();
+  for (std::size_t p = 0; p < part.values.size(); ++p)
+    REQUIRE(part.values[p] == q.values[5 * 96 * 48 + p]);
+  REQUIRE_FALSE(d.readLevels("QCLOUD", 2, 11, 2).ok());
+  REQUIRE_FALSE(d.readStep("QCLOUD", global::kSteps).ok());
 }

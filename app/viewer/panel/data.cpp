@@ -28,6 +28,9 @@ void ViewerSession::panelData() {
     ImGui::TextWrapped("%s: %zu×%zu×%zu, %zu steps", dataset_->source().c_str(),
                        dataset_->longitude().size(), dataset_->latitude().size(),
                        dataset_->vertical().size(), dataset_->time().size());
+    if (level_ && level_->level > 0)
+      ImGui::TextWrapped("level of detail %d: the finest whole level within the memory budget",
+                         level_->level);
     if (ImGui::BeginCombo("Variable", variable_.c_str())) {
       for (const auto& v : dataset_->variables()) {
         const std::string label = fmt::format("{} ({}) {}", v.name, v.units, v.longName);

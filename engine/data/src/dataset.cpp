@@ -5,6 +5,7 @@
 
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/data/global.hpp"
 #include "atmoglobe/data/isabel.hpp"
 #include "atmoglobe/data/step_cache.hpp"
 #include "netcdf_reader.hpp"
@@ -107,7 +108,8 @@ Result<std::optional<std::uint32_t>> syntheticDetail(const std::string& spec) {
   const auto bad = [&] {
     return makeUsageError(fmt::format(
         "DATA '{}': unknown synthetic dataset; expected synthetic:isabel, "
-        "synthetic:isabel:detail or synthetic:isabel:detail=SEED (SEED 0..4294967295)",
+        "synthetic:isabel:detail, synthetic:isabel:detail=SEED (SEED 0..4294967295) or "
+        "synthetic:global",
         spec));
   };
   if (spec == "synthetic:isabel") return std::optional<std::uint32_t>();
@@ -124,7 +126,8 @@ Result<std::optional<std::uint32_t>> syntheticDetail(const std::string& spec) {
 
 Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec, const OpenOptions& options) {
   if (spec.rfind("synthetic:", 0) == 0) {
-    auto detail = syntheticDetail(spec);
+    auto detail = spec == "synthetic:global" ? Result<std::optional<std::uint32_t>>(std::nullopt)
+                                              : syntheticDetail(spec);
     if (!detail) return detail.error();
     // Refused before anything is allocated: one step must fit the step cache's default budget
     // (a quarter of this machine's memory), or nothing that reads it can hold it.
@@ -136,6 +139,7 @@ Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec, const Open
           "--grid {}x{}x{}: one step is {:.1f} GB, more than a quarter of this machine's memory "
           "({:.1f} GB of {:.1f} GB); expected a grid whose step fits",
           g.nx, g.ny, g.nz, stepBytes / 1e9, budget / 1e9, 4.0 * budget / 1e9));
+    if (spec == "synthetic:global") return global::openSynthetic(options.syntheticGrid);
     return isabel::openSynthetic(options.syntheticGrid, detail.value());
   }
   std::error_code ec;

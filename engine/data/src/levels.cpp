@@ -100,7 +100,7 @@ LevelBuilder::LevelBuilder(const LevelGrid& grid)
 
 void LevelBuilder::add(const Field& slab, std::size_t first) {
   assert(slab.nx == grid_.x.finePoints && slab.ny == grid_.y.finePoints);
-  assert(first == next_ && first + slab.nz <= grid_.z.finePoints);
+  assert(first >= next_ && first + slab.nz <= grid_.z.finePoints);
   const std::size_t nx = slab.nx, ny = slab.ny, cx = grid_.x.points, cy = grid_.y.points;
   const std::size_t plane = cx * cy;
   // Per file level: the x pass over each file row, then the y pass into the level's plane, of
@@ -153,22 +153,35 @@ void LevelBuilder::add(const Field& slab, std::size_t first) {
   next_ = first + slab.nz;
 }
 
-Field LevelBuilder::finish() {
-  assert(next_ == grid_.z.finePoints);
-  const std::size_t cx = grid_.x.points, cy = grid_.y.points, cz = grid_.z.points;
-  Field f{cx, cy, cz, {}};
-  f.values.resize(grid_.points());
+std::pair<std::size_t, std::size_t> LevelBuilder::fineLevels(std::size_t first,
+                                                              std::size_t count) const {
+  assert(count > 0 && first + count <= tz_.size());
+  std::size_t lo = SIZE_MAX, hi = 0;
+  for (std::size_t k = first; k < first + count; ++k)
+    for (const auto& t : tz_[k]) {
+      lo = std::min(lo, t.fine);
+      hi = std::max(hi, t.fine);
+    }
+  return {lo, hi};
+}
+
+Field LevelBuilder::finish(std::size_t first, std::size_t count) {
+  const std::size_t cx = grid_.x.points, cy = grid_.y.points;
+  count = std::min(count, grid_.z.points - first);
+  assert(next_ > fineLevels(first, count).second);
+  Field f{cx, cy, count, {}};
+  f.values.resize(cx * cy * count);
   constexpr float kMissing = std::numeric_limits<float>::quiet_NaN();
-  for (std::size_t k = 0; k < cz; ++k)
+  for (std::size_t k = 0; k < count; ++k)
     for (std::size_t j = 0; j < cy; ++j)
       for (std::size_t i = 0; i < cx; ++i) {
-        const std::size_t p = i + cx * (j + cy * k);
-        const double total = totalX_[i] * totalY_[j] * totalZ_[k];
+        const std::size_t p = i + cx * (j + cy * (first + k));
+        const double total = totalX_[i] * totalY_[j] * totalZ_[first + k];
         const double valid = validWeight_[p];
         // (A relative tolerance: the sums are float, the totals double.)
-        f.values[p] = valid > 0.0 && valid >= 0.5 * total * (1.0 - 1e-5)
-                          ? float(double(sum_[p]) / valid)
-                          : kMissing;
+        f.values[i + cx * (j + cy * k)] = valid > 0.0 && valid >= 0.5 * total * (1.0 - 1e-5)
+                                              ? float(double(sum_[p]) / valid)
+                                              : kMissing;
       }
   sum_.clear();
   sum_.shrink_to_fit();
@@ -235,16 +248,24 @@ class LevelDataset final : public Dataset {
   }
 
   Result<Field> readStep(const std::string& name, std::size_t step) const override {
+    return readLevels(name, step, 0, grid_.z.points);
+  }
+
+  // The file's levels under the tents of the levels asked for, a slab at a time: 64 MB of
+  // floats, one level at least.
+  Result<Field> readLevels(const std::string& name, std::size_t step, std::size_t levelFirst,
+                           std::size_t levelCount) const override {
     if (auto v = fine_->variable(name); !v) return v.error();
+    if (levelCount == 0 || levelFirst + levelCount > grid_.z.points)
+      return makeError(fmt::format("{}: levels {}..{} out of range 0..{}", source_, levelFirst,
+                                   levelFirst + levelCount - 1, grid_.z.points - 1));
     const std::size_t nx = fine_->longitude().size(), ny = fine_->latitude().size();
-    const std::size_t nz = fine_->vertical().size();
-    // A slab of the file's levels at a time: 64 MB of floats, one level at least.
-    const std::size_t perSlab =
-        std::clamp<std::size_t>((std::size_t(64) << 20) / std::max<std::size_t>(nx * ny * 4, 1),
-                                1, nz);
+    const std::size_t perSlab = std::max<std::size_t>(
+        (std::size_t(64) << 20) / std::max<std::size_t>(nx * ny * 4, 1), 1);
     LevelBuilder builder(grid_);
-    for (std::size_t first = 0; first < nz; first += perSlab) {
-      const std::size_t count = std::min(perSlab, nz - first);
+    const auto [lo, hi] = builder.fineLevels(levelFirst, levelCount);
+    for (std::size_t first = lo; first <= hi; first += perSlab) {
+      const std::size_t count = std::min(perSlab, hi + 1 - first);
       auto slab = fine_->readLevels(name, step, first, count);
       if (!slab) return slab.error();
       if (slab->nx != nx || slab->ny != ny || slab->nz != count)
@@ -254,7 +275,7 @@ class LevelDataset final : public Dataset {
                                      slab->ny, slab->nz, nx, ny, count));
       builder.add(slab.value(), first);
     }
-    return builder.finish();
+    return builder.finish(levelFirst, levelCount);
   }
 
  private:

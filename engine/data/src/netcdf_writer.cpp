@@ -19,7 +19,8 @@ constexpr float kFill = 1.0e35f;
 // The Isabel steps into one NetCDF-4 file (AtomicNetcdfFile: all or nothing).
 class Writer {
  public:
-  Writer(const Dataset& d, std::filesystem::path file) : d_(d), file_(std::move(file)) {}
+  Writer(const Dataset& d, std::filesystem::path file, const NetcdfLayout& layout)
+      : d_(d), file_(std::move(file)), layout_(layout) {}
 
   // An upper bound of the file's size: every value as a float, deflate's worst case (a
   // thousandth more), the axes, and a megabyte for HDF5's metadata.
@@ -43,7 +44,7 @@ class Writer {
     for (int i = 0; i < 4; ++i)
       if (auto s = check(nc_def_dim(nc_, names[i], sizes[i], &dims_[i]), "cannot define dimensions"); !s)
         return s;
-    const char* units[4] = {"hours since 2003-09-17 00:00:00", "m", "degrees_north", "degrees_east"};
+    const char* units[4] = {layout_.timeUnits.c_str(), "m", "degrees_north", "degrees_east"};
     const char* standard[4] = {"time", "altitude", "latitude", "longitude"};
     const char* axes[4] = {"T", "Z", "Y", "X"};
     for (int i = 0; i < 4; ++i) {
@@ -58,7 +59,7 @@ class Writer {
     if (auto s = text(axisVars_[1], "positive", "up"); !s) return s;
     for (auto [att, value] : {std::pair<const char*, std::string>{"Conventions", "CF-1.8"},
                               {"source", d_.source()},
-                              {"title", "atmoglobe synthetic hurricane on the Hurricane Isabel grid"}})
+                              {"title", layout_.title}})
       if (auto s = text(NC_GLOBAL, att, value); !s) return s;
     for (const auto& name : variables)
       if (auto s = defineVariable(name); !s) return s;
@@ -79,25 +80,30 @@ class Writer {
     return Ok{};
   }
 
-  // Every step of every variable, missing values as Isabel's fill.
+  // Every step of every variable, a chunk's levels at a time, missing values as Isabel's fill.
   Status writeSteps(const std::vector<std::string>& variables, std::size_t firstStep,
                     std::size_t steps, const Progress& progress) {
     const std::size_t nx = d_.longitude().size(), ny = d_.latitude().size(), nz = d_.vertical().size();
-    const std::size_t total = variables.size() * steps;
+    const std::size_t slab = chunkOf(layout_.chunkLevels, nz);
+    const std::size_t slabs = (nz + slab - 1) / slab;
+    const std::size_t total = variables.size() * steps * slabs;
     std::size_t done = 0;
     for (std::size_t i = 0; i < variables.size(); ++i)
-      for (std::size_t t = 0; t < steps; ++t) {
-        auto field = d_.readStep(variables[i], firstStep + t);
-        if (!field) return field.error();
-        for (float& x : field->values)
-          if (std::isnan(x)) x = kFill;
-        const std::size_t start[4] = {t, 0, 0, 0}, count[4] = {1, nz, ny, nx};
-        if (auto s = check(nc_put_vara_float(nc_, variableIds_[i], start, count, field->values.data()),
-                           "cannot write " + variables[i]);
-            !s)
-          return s;
-        if (progress) progress(++done, total);
-      }
+      for (std::size_t t = 0; t < steps; ++t)
+        for (std::size_t first = 0; first < nz; first += slab) {
+          const std::size_t count = std::min(slab, nz - first);
+          auto field = d_.readLevels(variables[i], firstStep + t, first, count);
+          if (!field) return field.error();
+          for (float& x : field->values)
+            if (std::isnan(x)) x = kFill;
+          const std::size_t start[4] = {t, first, 0, 0}, counts[4] = {1, count, ny, nx};
+          if (auto s = check(nc_put_vara_float(nc_, variableIds_[i], start, counts,
+                                               field->values.data()),
+                             "cannot write " + variables[i]);
+              !s)
+            return s;
+          if (progress) progress(++done, total);
+        }
     return Ok{};
   }
 
@@ -113,8 +119,9 @@ class Writer {
   Status defineVariable(const std::string& name) {
     const Variable& info = *d_.variable(name).value();
     int v = -1;
-    const std::size_t chunks[4] = {1, std::min<std::size_t>(d_.vertical().size(), 10),
-                                   d_.latitude().size(), d_.longitude().size()};
+    const std::size_t chunks[4] = {1, chunkOf(layout_.chunkLevels, d_.vertical().size()),
+                                   chunkOf(layout_.chunkRows, d_.latitude().size()),
+                                   chunkOf(layout_.chunkColumns, d_.longitude().size())};
     const std::string what = "cannot define variable " + name;
     if (auto s = check(nc_def_var(nc_, name.c_str(), NC_FLOAT, 4, dims_, &v), what); !s) return s;
     for (int status : {nc_def_var_chunking(nc_, v, NC_CHUNKED, chunks),
@@ -127,8 +134,14 @@ class Writer {
     return Ok{};
   }
 
+  // A chunk's extent along an axis of @p n points: @p asked, the whole axis for 0.
+  static std::size_t chunkOf(std::size_t asked, std::size_t n) {
+    return asked == 0 ? n : std::min(asked, n);
+  }
+
   const Dataset& d_;
   AtomicNetcdfFile file_;
+  NetcdfLayout layout_;
   int nc_ = -1;
   int dims_[4] = {-1, -1, -1, -1};      // time, altitude, lat, lon
   int axisVars_[4] = {-1, -1, -1, -1};  // their coordinate variables
@@ -139,7 +152,7 @@ class Writer {
 
 Status writeNetcdf(const Dataset& d, const std::filesystem::path& file,
                    const std::vector<std::string>& variables, std::size_t firstStep,
-                   std::size_t lastStep, const Progress& progress) {
+                   std::size_t lastStep, const Progress& progress, const NetcdfLayout& layout) {
   if (lastStep >= d.time().size() || firstStep > lastStep)
     return makeError(fmt::format("steps {}-{}: outside the dataset's 1-{}", firstStep + 1,
                                  lastStep + 1, d.time().size()));
@@ -147,7 +160,7 @@ Status writeNetcdf(const Dataset& d, const std::filesystem::path& file,
     if (auto r = d.variable(v); !r) return r.error();
   const std::size_t steps = lastStep - firstStep + 1;
   const std::lock_guard lock(netcdfMutex());
-  Writer w(d, file);
+  Writer w(d, file, layout);
   if (auto s = w.create(variables, steps); !s) return s;
   if (auto s = w.defineHeader(variables, steps); !s) return s;
   if (auto s = w.writeAxes(firstStep, steps); !s) return s;

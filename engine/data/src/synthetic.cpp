@@ -241,7 +241,7 @@ class SyntheticIsabel final : public Dataset {
       _mm_setcsr(csr | 0x8040u);  // FTZ | DAZ
 #endif
       for (std::size_t k = range.begin(); k != range.end(); ++k)
-        generateLevel(which, storm, step, k, f);
+        generateLevel(which, storm, step, k, f, k);
 #if defined(__SSE__)
       _mm_setcsr(csr);
 #endif
@@ -261,20 +261,19 @@ class SyntheticIsabel final : public Dataset {
                                    first + count - 1, grid_.nz - 1));
     const Var which = Var(std::size_t(v.value() - variables_.data()));
     const Storm storm = stormAt(double(step + 1));
-    // Generated into a full-height field's first levels' slots, then cut: generateLevel
-    // addresses levels by their index in the whole grid.
     const std::size_t plane = grid_.nx * grid_.ny;
-    Field f{grid_.nx, grid_.ny, first + count, zeroedFloats(plane * (first + count))};
+    Field f{grid_.nx, grid_.ny, count, zeroedFloats(plane * count)};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(first, first + count), [&](const auto& range) {
 #if defined(__SSE__)
-    const unsigned csr = _mm_getcsr();  // flush-to-zero, as in readStep
-    _mm_setcsr(csr | 0x8040u);
+      const unsigned csr = _mm_getcsr();  // flush-to-zero, as in readStep
+      _mm_setcsr(csr | 0x8040u);
 #endif
-    for (std::size_t k = first; k < first + count; ++k) generateLevel(which, storm, step, k, f);
+      for (std::size_t k = range.begin(); k != range.end(); ++k)
+        generateLevel(which, storm, step, k, f, k - first);
 #if defined(__SSE__)
-    _mm_setcsr(csr);
+      _mm_setcsr(csr);
 #endif
-    f.values.erase(f.values.begin(), f.values.begin() + std::ptrdiff_t(first * plane));
-    f.nz = count;
+    });
     return f;
   }
 
@@ -419,7 +418,9 @@ class SyntheticIsabel final : public Dataset {
     }
   }
 
-  void generateLevel(Var which, const Storm& s, std::size_t step, std::size_t k, Field& f) const {
+  // Level k of the grid into plane @p plane of @p f (k itself for a whole step).
+  void generateLevel(Var which, const Storm& s, std::size_t step, std::size_t k, Field& f,
+                     std::size_t plane) const {
     const double zM = vertical_.values[k];
     const Level l = level(s, zM);
     // The farthest any voxel can be from the centre: the domain's diagonal plus margin.
@@ -437,7 +438,7 @@ class SyntheticIsabel final : public Dataset {
       const double latDeg = geo::degrees(lat_.values[j]);
       const double kmPerLonDeg = kKmPerDeg * std::cos(geo::radians(latDeg));
       const double dy = (latDeg - l.cLat) * kKmPerDeg;
-      float* out = f.values.data() + f.nx * (j + f.ny * k);
+      float* out = f.values.data() + f.nx * (j + f.ny * plane);
       for (std::size_t i = 0; i < f.nx; ++i) {
         if (zM < double(terrain[i + f.nx * j])) {
           out[i] = std::numeric_limits<float>::quiet_NaN();
@@ -473,13 +474,13 @@ class SyntheticIsabel final : public Dataset {
         out[i] = float(value);
       }
     }
-    if (detail_) addDetail(which, step, k, f);
+    if (detail_) addDetail(which, step, k, f, plane);
   }
 
-  // Grid-scale structure on one generated level (docs/DATA.md). Hydrometeors: kept where the
+  // Grid-scale structure on one generated level, in plane @p plane of @p f (docs/DATA.md). Hydrometeors: kept where the
   // noise is above 0, with an edge 0.1 of noise wide, and scaled by 1 + noise. W: updraft
   // cores where the noise is above 0.3, up to 4× the updraft there, within W's range.
-  void addDetail(Var which, std::size_t step, std::size_t k, Field& f) const {
+  void addDetail(Var which, std::size_t step, std::size_t k, Field& f, std::size_t plane) const {
     const bool moisture = which == Var::QCLOUD || which == Var::CLOUD || which == Var::QICE ||
                           which == Var::QRAIN || which == Var::QSNOW || which == Var::QGRAUP ||
                           which == Var::PRECIP;
@@ -487,7 +488,7 @@ class SyntheticIsabel final : public Dataset {
     std::vector<float> noise;
     detail_->level(step, k, noise);
     const double limit = moisture ? cap(which) : kVariables[std::size_t(Var::W)].max;
-    float* out = f.values.data() + f.nx * f.ny * k;
+    float* out = f.values.data() + f.nx * f.ny * plane;
     for (std::size_t n = 0; n < noise.size(); ++n) {
       const double v = out[n], e = noise[n];
       if (!std::isfinite(v) || v == 0.0) continue;

@@ -64,12 +64,24 @@ Status writeRaw(const Dataset& dataset, const std::filesystem::path& folder,
                 const std::vector<std::string>& variables, std::size_t firstStep,
                 std::size_t lastStep, const Progress& progress = {});
 
+/** @brief How writeNetcdf lays a dataset out: its title, time units and chunks. */
+struct NetcdfLayout {
+  std::string title = "atmoglobe synthetic hurricane on the Hurricane Isabel grid";
+  /** @brief CF units of the time axis; the dataset's times (s) are written in its hours. */
+  std::string timeUnits = "hours since 2003-09-17 00:00:00";
+  /** @brief A chunk's levels, rows and columns (0: the whole axis). Steps are written a chunk's
+   * levels at a time, so a step larger than memory is never held whole. */
+  std::size_t chunkLevels = 10, chunkRows = 0, chunkColumns = 0;
+};
+
 /**
  * @brief Writes steps [firstStep, lastStep] of @p variables as one CF NetCDF-4 file (deflated,
- * float, _FillValue 1.0e35 for missing, time in hours since 2003-09-17 00:00), atomically.
+ * float, _FillValue 1.0e35 for missing, time in the layout's hours), atomically. Progress
+ * counts slabs of the layout's chunk levels.
  */
 Status writeNetcdf(const Dataset& dataset, const std::filesystem::path& file,
                    const std::vector<std::string>& variables, std::size_t firstStep,
-                   std::size_t lastStep, const Progress& progress = {});
+                   std::size_t lastStep, const Progress& progress = {},
+                   const NetcdfLayout& layout = {});
 
 }  // namespace atmo::data::isabel

@@ -23,7 +23,9 @@
  * larger than memory is made holding only the level and one slab of the file.
  */
 #include <cstddef>
+#include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "atmoglobe/core/result.hpp"
@@ -78,12 +80,15 @@ class LevelBuilder {
  public:
   explicit LevelBuilder(const LevelGrid& grid);
   /** @brief The file's levels first … first + slab.nz − 1 (slab's nx, ny the file's). Slabs
-   * come in order, each once. */
+   * come in order, each once; levels no level point of finish()'s needs may be left out. */
   void add(const Field& slab, std::size_t first);
-  /** @brief The level: averaged values, NaN where missing. After every level was added. */
-  Field finish();
-  /** @brief The file's levels one slab must start at to be needed next. */
-  std::size_t nextLevel() const { return next_; }
+  /** @brief The level's points at levels @p first … @p first + @p count − 1 (all of them by
+   * default): averaged values, NaN where missing. After the file's levels under their tents
+   * (fineLevels()) were added. */
+  Field finish(std::size_t first = 0, std::size_t count = SIZE_MAX);
+  /** @brief The file's levels [first, last] that the level's levels @p first … @p first +
+   * @p count − 1 are made from. */
+  std::pair<std::size_t, std::size_t> fineLevels(std::size_t first, std::size_t count) const;
 
  private:
   LevelGrid grid_;

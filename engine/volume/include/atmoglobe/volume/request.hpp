@@ -65,6 +65,11 @@ struct VolumeRequest {
   bool closePoles = true;
   std::optional<SliceRequest> slice;
   std::optional<SectionRequest> section;
+  /** @brief The level of detail to draw (data/levels.hpp); nullopt: chosen
+   * (level_choice.hpp). */
+  std::optional<int> level;
+  /** @brief The screen-space error a picture's level is chosen by, pixels. */
+  double pixelError = 1.0;
 };
 
 }  // namespace atmo::volume

@@ -1,0 +1,125 @@
+#pragma once
+/** @file
+ * Which level of detail (data/levels.hpp) a volume is drawn at (no GL).
+ *
+ * Two limits, the finer wins where both hold:
+ * - what fits: a whole level must fit the memory a command has (the viewer holds more steps of
+ *   it than a picture does) and every GL's 3D texture (2048 points per axis, the least GL 4.5
+ *   allows); the coarsest level that does not fit is refused before anything is read;
+ * - what the view needs (a picture): the coarsest level whose voxel, at the nearest point of
+ *   the volume the camera sees, projects to at most the screen-space error asked for
+ *   (--pixel-error, 1 px by default). Finer levels add nothing a pixel can show.
+ * A grid whose file level fits whole is drawn at level 0, whatever the view: Isabel's pictures
+ * are the ones they were. The view coarsens only a grid that could not be drawn whole.
+ */
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "atmoglobe/core/parse.hpp"
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/data/levels.hpp"
+#include "atmoglobe/geo/camera.hpp"
+#include "atmoglobe/volume/bounding_mesh.hpp"
+
+namespace atmo::volume {
+
+/** @brief A screen-space error a user may ask for, pixels (--pixel-error). */
+inline constexpr Limits<double> kPixelErrorLimits{0.1, 64.0};
+inline constexpr double kDefaultPixelError = 1.0;
+
+/** @brief The most points per axis of a 3D texture every GL 4.5 takes (its required minimum of
+ * GL_MAX_3D_TEXTURE_SIZE). */
+inline constexpr std::size_t kPortableTextureSize = 2048;
+
+/** @brief Bytes a grid point of a whole level costs: the viewer (two steps held and two on
+ * their way, as floats, and four textures of a step, which a software GL keeps in CPU memory;
+ * memory_plan.hpp) and one picture (its step, its texture, its R8 texels while built). */
+inline constexpr std::size_t kViewerBytesPerPoint = 32, kPictureBytesPerPoint = 12;
+/** @brief The share of a budget the rest of the process (window, GL, globe, buffers) may take
+ * before a level is chosen; the viewer's plan measures it later (memory_plan.hpp). */
+inline constexpr double kLevelBaseShare = 0.25;
+
+/** @brief What a whole level may be. */
+struct LevelLimits {
+  std::size_t mostPoints = 0;      ///< grid points of one step
+  std::size_t mostAxisPoints = 0;  ///< points along any axis
+  double budgetBytes = 0.0;        ///< where mostPoints came from, for messages
+  /** @brief From a budget: (1 − kLevelBaseShare) of it over @p bytesPerPoint; @p
+   * mostAxisPoints the texture limit. */
+  static LevelLimits of(std::size_t budgetBytes, std::size_t bytesPerPoint,
+                        std::size_t mostAxisPoints = kPortableTextureSize);
+  bool fits(const data::LevelGrid& g) const;
+};
+
+/** @brief What a picture's view needs: the camera, the file's placement, the exaggeration. */
+struct ViewNeed {
+  geo::Camera camera;
+  VolumePlacement placement;
+  double exaggeration = 1.0;
+  double pixelError = kDefaultPixelError;
+};
+
+/** @brief A choice made, and why. */
+struct LevelChoice {
+  int level = 0;
+  int finestFitting = 0;  ///< the finest level within the limits
+  /** @brief The level the view asked for (the coarsest within its pixel error); −1 without a
+   * view. */
+  int wanted = -1;
+  /** @brief The drawn level's largest voxel at the nearest visible point, pixels (0 without a
+   * view or where no point of the volume is in view). */
+  double voxelPixels = 0.0;
+  double nearestMeters = 0.0;  ///< that point's distance from the camera
+  data::LevelGrid grid;        ///< the drawn level's grid
+  /** @brief One line: the level, its grid, and which limit chose it. */
+  std::string describe(const data::Dataset& fine) const;
+};
+
+/**
+ * @brief The level to draw @p fine at: the finest within @p limits, coarsened to what @p view
+ * needs where one is given and the file's level does not fit. Fails, naming the data, the coarsest level and the limit, where
+ * even the coarsest level does not fit; nothing is read.
+ */
+Result<LevelChoice> chooseLevel(const data::Dataset& fine, const LevelLimits& limits,
+                                const std::optional<ViewNeed>& view = std::nullopt);
+
+/** @brief A dataset seen at the level chosen for it. */
+struct LevelledDataset {
+  std::shared_ptr<const data::Dataset> dataset;  ///< the file's own at level 0
+  LevelChoice choice;
+};
+
+/**
+ * @brief @p fine at @p forced (a user's --level; checked only against kMostDetailLevel: the
+ * texture limit is the GL's to check, and a reference picture may take the file's grid beyond
+ * the budget), or at the level chooseLevel() gives.
+ */
+Result<LevelledDataset> datasetAtLevel(std::shared_ptr<const data::Dataset> fine,
+                                       const LevelLimits& limits,
+                                       const std::optional<ViewNeed>& view = std::nullopt,
+                                       std::optional<int> forced = std::nullopt);
+
+/**
+ * @brief The distance from the camera to the nearest point of the volume it sees (inside the
+ * frustum and the placement's extent and heights, at exaggeration k), metres, and that
+ * point's latitude; nullopt where none is in view. Found along rays through a 33×19 lattice
+ * of the picture, each stepped 2 % further at a time from the near plane (so the distance is
+ * low by at most 2 %: a finer level, never a coarser one), and at the extent's corners and a
+ * 17×17 lattice of its points (a volume smaller than the rays' spacing).
+ */
+struct NearestPoint {
+  double meters = 0.0;
+  double latitudeRadians = 0.0;
+};
+std::optional<NearestPoint> nearestVisiblePoint(const geo::Camera& camera,
+                                                const VolumePlacement& placement,
+                                                double exaggeration);
+
+/** @brief The largest voxel of level @p g of @p placement seen at @p at, pixels. */
+double voxelPixels(const data::LevelGrid& g, const VolumePlacement& placement,
+                   const geo::Camera& camera, double exaggeration, const NearestPoint& at);
+
+}  // namespace atmo::volume
