@@ -77,4 +77,36 @@ std::string parseErrorText(const CLI::ParseError& e) {
   return what;
 }
 
+Result<IndexRange> indexRange(const std::string& range, const std::string& shard,
+                              std::size_t total, const std::string& option,
+                              const std::string& what) {
+  IndexRange r{0, total};
+  if (!range.empty()) {
+    const auto parts = splitList(range, ':');
+    std::optional<long long> a, b;
+    if (parts.size() == 2) {
+      a = parseInteger(parts[0]);
+      b = parts[1].empty() ? std::optional<long long>(static_cast<long long>(total))
+                           : parseInteger(parts[1]);
+    }
+    if (!a || !b || *a < 0 || *b <= *a || std::size_t(*b) > total)
+      return makeUsageError(fmt::format(
+          "{} '{}': expected A:B with 0 <= A < B <= {} ({}; B may be empty)", option, range,
+          total, what));
+    r = {std::size_t(*a), std::size_t(*b)};
+  }
+  if (!shard.empty()) {
+    const auto parts = splitList(shard, '/');
+    std::optional<long long> k, n;
+    if (parts.size() == 2) k = parseInteger(parts[0]), n = parseInteger(parts[1]);
+    if (!k || !n || *n < 1 || *k < 0 || *k >= *n)
+      return makeUsageError(fmt::format("--shard '{}': expected K/N with 0 <= K < N", shard));
+    const std::size_t count = r.end - r.first;
+    const std::size_t first = r.first + count * std::size_t(*k) / std::size_t(*n);
+    const std::size_t end = r.first + count * std::size_t(*k + 1) / std::size_t(*n);
+    r = {first, end};
+  }
+  return r;
+}
+
 }  // namespace atmo::app

@@ -52,4 +52,17 @@ void refuseOptionsAsValues(CLI::App& command);
  */
 std::string parseErrorText(const CLI::ParseError& e);
 
+/** A half-open range [first, end) of indices (frames, steps). */
+struct IndexRange {
+  std::size_t first = 0, end = 0;
+};
+/**
+ * @p range "A:B" (half open, B optional: to the end; empty: all @p total) and @p shard "K/N"
+ * (the K-th of N contiguous shares of it, 0-based; empty: all) of @p total indices. Errors
+ * name @p option (or --shard) and say what the indices are (@p what: "the film's frames").
+ */
+Result<IndexRange> indexRange(const std::string& range, const std::string& shard,
+                              std::size_t total, const std::string& option,
+                              const std::string& what);
+
 }  // namespace atmo::app

@@ -9,6 +9,7 @@ std::vector<std::unique_ptr<Command>> makeCommands() {
   commands.push_back(makeInfoCommand());
   commands.push_back(makeMakeIsabelCommand());
   commands.push_back(makeMakeGlobalCommand());
+  commands.push_back(makeCacheCommand());
   commands.push_back(makeBenchCommand());
   commands.push_back(makeProbeCommand());
   commands.push_back(makeSectionCommand());

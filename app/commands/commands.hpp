@@ -66,6 +66,7 @@ std::unique_ptr<Command> makeRenderCommand();
 std::unique_ptr<Command> makeInfoCommand();
 std::unique_ptr<Command> makeMakeIsabelCommand();
 std::unique_ptr<Command> makeMakeGlobalCommand();
+std::unique_ptr<Command> makeCacheCommand();
 std::unique_ptr<Command> makeBenchCommand();
 std::unique_ptr<Command> makeProbeCommand();
 std::unique_ptr<Command> makeSectionCommand();

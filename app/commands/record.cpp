@@ -54,41 +54,6 @@ std::string fingerprint(const std::string& text) {
   return fmt::format("{:016x}", h);
 }
 
-struct FrameRange {
-  std::size_t first = 0, end = 0;  // [first, end)
-};
-
-// --frames A:B (half open, B optional: to the end) and --shard K/N (the K-th of N contiguous
-// shares, 0-based) within a film of @p total frames.
-Result<FrameRange> frameRange(const std::string& frames, const std::string& shard, std::size_t total) {
-  FrameRange r{0, total};
-  if (!frames.empty()) {
-    const auto parts = splitList(frames, ':');
-    std::optional<long long> a, b;
-    if (parts.size() == 2) {
-      a = parseInteger(parts[0]);
-      b = parts[1].empty() ? std::optional<long long>(static_cast<long long>(total)) : parseInteger(parts[1]);
-    }
-    if (!a || !b || *a < 0 || *b <= *a || std::size_t(*b) > total)
-      return makeUsageError(fmt::format(
-          "--frames '{}': expected A:B with 0 <= A < B <= {} (the film's frames; B may be empty)",
-          frames, total));
-    r = {std::size_t(*a), std::size_t(*b)};
-  }
-  if (!shard.empty()) {
-    const auto parts = splitList(shard, '/');
-    std::optional<long long> k, n;
-    if (parts.size() == 2) k = parseInteger(parts[0]), n = parseInteger(parts[1]);
-    if (!k || !n || *n < 1 || *k < 0 || *k >= *n)
-      return makeUsageError(fmt::format("--shard '{}': expected K/N with 0 <= K < N", shard));
-    const std::size_t count = r.end - r.first;
-    const std::size_t first = r.first + count * std::size_t(*k) / std::size_t(*n);
-    const std::size_t end = r.first + count * std::size_t(*k + 1) / std::size_t(*n);
-    r = {first, end};
-  }
-  return r;
-}
-
 // The eye kept above the terrain drawn at the frame's k, as the viewer keeps it.
 film::Pose aboveTerrain(film::Pose p, const ViewOptions& o) {
   const auto* terrain = o.globe.terrain.get();
@@ -212,7 +177,7 @@ Status runEncode(const RecordCommand& cmd) {
 struct Plan {
   film::CameraPath path;
   ViewOptions options;
-  FrameRange range;
+  IndexRange range;
   std::size_t total = 0;  // the film's frames
   bool film = false;      // --out FILE.mp4 (else a folder of frames)
   fs::path dir;           // the frames' folder
@@ -243,7 +208,7 @@ Result<Plan> planRecording(const RecordCommand& cmd) {
   if (!options) return asUsage(options.error());
   plan.options = std::move(options.value());
   plan.total = plan.path.frameCount();
-  auto range = frameRange(cmd.frames, cmd.shard, plan.total);
+  auto range = indexRange(cmd.frames, cmd.shard, plan.total, "--frames", "the film's frames");
   if (!range) return asUsage(range.error());
   plan.range = range.value();
   // The outputs: the folder (made later if its parent exists), the cameras file.

@@ -6,12 +6,12 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 set(ATMO_DATA_SOURCES
   src/dataset.cpp src/synthetic.cpp src/isabel_raw.cpp src/netcdf_reader.cpp src/netcdf_common.cpp
   src/cf_units.cpp src/netcdf_hybrid.cpp
-  src/classic_header.cpp src/step_cache.cpp src/netcdf_writer.cpp src/track.cpp src/levels.cpp src/synthetic_global.cpp
+  src/classic_header.cpp src/step_cache.cpp src/netcdf_writer.cpp src/track.cpp src/levels.cpp src/level_cache.cpp src/synthetic_global.cpp
   src/netcdf_file.cpp src/section_file.cpp src/wrf_reader.cpp)
 atmo_add_module(data
   SOURCES ${ATMO_DATA_SOURCES}
   PUBLIC_DEPS atmo::core atmo::geo
-  PRIVATE_DEPS atmo::io TBB::tbb ZLIB::ZLIB netCDF::netcdf HDF5::HDF5 fmt::fmt Threads::Threads)
+  PRIVATE_DEPS atmo::io TBB::tbb ZLIB::ZLIB netCDF::netcdf HDF5::HDF5 fmt::fmt spdlog::spdlog Threads::Threads)
 
 # The readers again, built with AddressSanitizer and UBSan, for the bad-input tests.
 if(ATMO_BUILD_TESTS)
@@ -19,7 +19,7 @@ if(ATMO_BUILD_TESTS)
   target_include_directories(atmo_data_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(atmo_data_asan PUBLIC atmo::core atmo::geo
-    PRIVATE atmo::io TBB::tbb ZLIB::ZLIB netCDF::netcdf HDF5::HDF5 fmt::fmt Threads::Threads)
+    PRIVATE atmo::io TBB::tbb ZLIB::ZLIB netCDF::netcdf HDF5::HDF5 fmt::fmt spdlog::spdlog Threads::Threads)
   atmo_target_settings(atmo_data_asan)
   # Sanitizer instrumentation makes GCC 12 report -Wmaybe-uninitialized inside libstdc++'s
   # <regex> and <functional> (false positives in system headers); only these targets need it off.

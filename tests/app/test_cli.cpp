@@ -279,7 +279,7 @@ TEST_CASE("make-global writes a chunked global file that info and render read ba
   REQUIRE(i.out.find("\"name\": \"QCLOUD\"") != std::string::npos);
   REQUIRE(i.out.find("120") != std::string::npos);
   // The file read back through a level: 120 around becomes 60, 59 row cells become 30 (31
-  // rows), 9 level cells 5 (6 levels).
+  // rows), the 10 levels kept.
   const fs::path png = scratch() / "global_l1.png", stats = scratch() / "global_l1.json";
   const Run r = run("render '" + file.string() + "' --level 1 --size 160x90 --out '" +
                     png.string() + "' --stats '" + stats.string() + "'");
@@ -287,7 +287,7 @@ TEST_CASE("make-global writes a chunked global file that info and render read ba
   REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(slurp(stats));
   CHECK(j.at("level").at("level") == 1);
-  CHECK(j.at("level").at("grid") == nlohmann::json::array({60, 31, 6}));
+  CHECK(j.at("level").at("grid") == nlohmann::json::array({60, 31, 10}));
   for (const char* bad : {"--steps 0-3", "--steps 1-9", "--vars NOPE", "--grid 1x10x10"}) {
     const Run b = run("make-global --out '" + (scratch() / "never.nc").string() + "' " + bad);
     INFO(bad << ": " << b.err);

@@ -7,6 +7,9 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
 
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/levels.hpp"
@@ -243,34 +246,137 @@ TEST_CASE("a dataset at a level: same extent, axes read at the level's points, s
     const LevelGrid g = LevelGrid::of(*fine, 2);
     REQUIRE(level->longitude().size() == g.x.points);
     REQUIRE(level->latitude().size() == 6);  // 20 cells → 5
-    REQUIRE(level->vertical().size() == 3);  // 8 cells → 2
+    REQUIRE(level->vertical().size() == 9);  // the file's levels, kept
     REQUIRE(level->latitude().values.front() == fine->latitude().values.front());
     REQUIRE(level->latitude().values.back() == fine->latitude().values.back());
     REQUIRE(level->vertical().values.back() == fine->vertical().values.back());
     REQUIRE(level->longitude().wraps == global);
     REQUIRE(level->latitude().uniform);
     REQUIRE_FALSE(level->vertical().uniform);  // the stretched levels stay stretched
-    // The vertical axis at level point 1 (file index 4): the file's height there.
-    REQUIRE(level->vertical().values[1] == fine->vertical().values[4]);
+    REQUIRE(level->vertical().values == fine->vertical().values);
     REQUIRE(level->extent() == fine->extent());
     REQUIRE(level->groundHeight().size() == g.x.points * g.y.points);
     const int before = fine->reads;
     const Field step = level->readStep("v", 0).value();
     REQUIRE(fine->reads > before);  // by slabs of the file's levels
     REQUIRE(step.nx == g.x.points);
-    REQUIRE(step.nz == 3);
-    // Away from a wrapping seam the plane is kept (whole spacings, 4 cells of 40 around or 40
-    // along; 20 and 8 cells halved twice).
+    REQUIRE(step.nz == 9);
+    // Away from a wrapping seam the plane is kept (whole spacings: 40 cells around or along
+    // and 20 halved twice).
     const Field want = restrictField(fine->readStep("v", 0).value(), g);
     for (std::size_t p = 0; p < step.values.size(); ++p) REQUIRE(step.values[p] == want.values[p]);
     // A range of its levels reads only the file's levels under their tents, and is the step's.
     const int whole = fine->reads;
-    const Field top = level->readLevels("v", 0, 2, 1).value();
+    const Field top = level->readLevels("v", 0, 8, 1).value();
     REQUIRE(fine->reads == whole + 1);
     const std::size_t plane = g.x.points * g.y.points;
-    for (std::size_t p = 0; p < plane; ++p) REQUIRE(top.values[p] == step.values[2 * plane + p]);
+    for (std::size_t p = 0; p < plane; ++p) REQUIRE(top.values[p] == step.values[8 * plane + p]);
     if (!global)
-      REQUIRE(step.values[1 + g.x.points * (1 + g.y.points * 1)] ==
+      REQUIRE(step.values[1 + g.x.points * (1 + g.y.points * 4)] ==
               Approx(PlaneDataset::value(4, 4, 4)).margin(1e-4));
+  }
+}
+
+namespace {
+
+// A data file for the cache to key on (its contents are not read: PlaneDataset makes the
+// values), and a cache folder, both fresh.
+struct CacheScratch {
+  std::filesystem::path dir, file, root;
+  CacheScratch() {
+    dir = std::filesystem::temp_directory_path() /
+          ("atmo_level_cache_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    file = dir / "data.nc";
+    std::ofstream(file) << "data";
+    root = dir / "cache";
+  }
+  ~CacheScratch() { std::filesystem::remove_all(dir); }
+  std::size_t cached() const {
+    std::size_t n = 0;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(root, ec))
+      n += e.path().extension() == ".lvl";
+    return n;
+  }
+};
+
+class FilePlane final : public Dataset {
+ public:
+  FilePlane(const std::string& path, std::shared_ptr<PlaneDataset> plane) : plane_(std::move(plane)) {
+    source_ = path;
+    lon_ = plane_->longitude();
+    lat_ = plane_->latitude();
+    vertical_ = plane_->vertical();
+    time_ = plane_->time();
+    variables_ = plane_->variables();
+  }
+  Result<Field> readStep(const std::string& n, std::size_t s) const override {
+    return plane_->readStep(n, s);
+  }
+  Result<Field> readLevels(const std::string& n, std::size_t s, std::size_t f,
+                           std::size_t c) const override {
+    return plane_->readLevels(n, s, f, c);
+  }
+  std::shared_ptr<PlaneDataset> plane_;
+};
+
+}  // namespace
+
+TEST_CASE("the level cache: built once with the coarser levels, served after, never stale, "
+          "never fatal",
+          "[data][levels][cache]") {
+  CacheScratch s;
+  auto plane = std::make_shared<PlaneDataset>(41, 21, 9, false);
+  auto fine = std::make_shared<FilePlane>(s.file.string(), plane);
+  const Field first = levelDataset(fine, 1, s.root).value()->readStep("v", 0).value();
+  const int afterBuild = plane->reads;
+  REQUIRE(afterBuild > 0);
+  // Levels 1 up to the coarsest were built in that one pass and kept.
+  REQUIRE(s.cached() == std::size_t(coarsestLevel(*fine)));
+  // Served from the cache: the file is not read again, the values are the same.
+  const Field again = levelDataset(fine, 1, s.root).value()->readStep("v", 0).value();
+  REQUIRE(plane->reads == afterBuild);
+  REQUIRE(again.values == first.values);
+  const Field coarser = levelDataset(fine, 2, s.root).value()->readStep("v", 0).value();
+  REQUIRE(plane->reads == afterBuild);
+  REQUIRE(coarser.values == restrictField(plane->readStep("v", 0).value(), LevelGrid::of(*fine, 2)).values);
+  const int before = plane->reads;
+  // A part of a cached step is read from the cache too.
+  const Field top = levelDataset(fine, 1, s.root).value()->readLevels("v", 0, 4, 1).value();
+  REQUIRE(plane->reads == before);
+  const std::size_t planeSize = first.nx * first.ny;
+  for (std::size_t p = 0; p < planeSize; ++p) REQUIRE(top.values[p] == first.values[4 * planeSize + p]);
+  SECTION("a changed data file is never served from the old cache") {
+    std::ofstream(s.file, std::ios::app) << "changed";
+    (void)levelDataset(fine, 1, s.root).value()->readStep("v", 0).value();
+    REQUIRE(plane->reads > before);
+  }
+  SECTION("a corrupt cache file is removed and built again") {
+    for (const auto& e : std::filesystem::recursive_directory_iterator(s.root))
+      if (e.path().filename().string().find("-L1-") != std::string::npos)
+        std::filesystem::resize_file(e.path(), 100);
+    const Field rebuilt = levelDataset(fine, 1, s.root).value()->readStep("v", 0).value();
+    REQUIRE(plane->reads > before);
+    REQUIRE(rebuilt.values == first.values);
+    REQUIRE(s.cached() == std::size_t(coarsestLevel(*fine)));
+  }
+  SECTION("a cache that cannot be written: the data is read as without one") {
+    const auto blocked = s.file / "cache";  // under a regular file: cannot be made
+    const Field plain = levelDataset(fine, 1, blocked).value()->readStep("v", 0).value();
+    REQUIRE(plain.values == first.values);
+  }
+  SECTION("built ahead: each level once, then reused") {
+    std::filesystem::remove_all(s.root);
+    const CachedStep made = buildLevelCache(*fine, "v", 0, 1, s.root).value();
+    REQUIRE(made.built == std::size_t(coarsestLevel(*fine)));
+    REQUIRE(made.reused == 0);
+    const CachedStep kept = buildLevelCache(*fine, "v", 0, 1, s.root).value();
+    REQUIRE(kept.built == 0);
+    REQUIRE(kept.reused == made.built);
+    REQUIRE_FALSE(buildLevelCache(*fine, "v", 3, 1, s.root).ok());  // one step only
+    REQUIRE_FALSE(buildLevelCache(*plane, "v", 0, 1, s.root).ok());  // not a file
+    REQUIRE_FALSE(buildLevelCache(*fine, "v", 0, 1, s.file / "x").ok());  // unwritable
   }
 }

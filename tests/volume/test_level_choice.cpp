@@ -66,8 +66,8 @@ TEST_CASE("a grid too large is drawn at the finest level that fits, coarser wher
           "cannot show more",
           "[volume][levels]") {
   const auto d = storm(100, 100, 40);  // 400 000 points
-  // 60 000 points: level 1 (51×51×21 = 54 621) fits, level 0 does not.
-  const LevelLimits tight{60000, 2048, 1e6};
+  // 110 000 points: level 1 (51×51×40 = 104 040) fits, level 0 does not.
+  const LevelLimits tight{110000, 2048, 1e6};
   const LevelChoice none = chooseLevel(*d, tight).value();
   CHECK(none.level == 1);
   CHECK(none.wanted == -1);
@@ -100,7 +100,7 @@ TEST_CASE("a view that sees none of the volume wants its coarsest level; a camer
           "the file's",
           "[volume][levels]") {
   const auto d = storm(100, 100, 40);
-  const LevelLimits tight{60000, 2048, 1e6};
+  const LevelLimits tight{110000, 2048, 1e6};
   // Looking at the horizon away from the data, from the far side of the Earth.
   const auto away = geo::LookAt::fromDegrees(100.0, -30.0, 2000.0, 0.0, -90.0).value();
   ViewNeed elsewhere = viewFrom(*d, 1000.0);

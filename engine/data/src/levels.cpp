@@ -1,5 +1,7 @@
 #include "atmoglobe/data/levels.hpp"
 
+#include "level_cache.hpp"
+
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -7,6 +9,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
 
@@ -57,9 +60,12 @@ std::vector<std::vector<LevelAxis::Tap>> LevelAxis::taps() const {
 }
 
 LevelGrid LevelGrid::of(const Dataset& d, int level) {
+  // The vertical keeps its levels (levels.hpp): halved with the others, it cost a far view of
+  // the 2000×2000×100 storm a covered RMSE of 26.6 against the file's level, kept 2.2, at 0.5 px
+  // (docs/BENCHMARKS.md, "Session 19").
   return {LevelAxis::of(d.longitude().size(), d.longitude().wraps, level),
           LevelAxis::of(d.latitude().size(), false, level),
-          LevelAxis::of(d.vertical().size(), false, level), level};
+          LevelAxis::of(d.vertical().size(), false, 0), level};
 }
 
 int coarsestLevel(const Dataset& d) {
@@ -221,10 +227,46 @@ Axis levelAxis(const Axis& fine, const LevelAxis& a) {
   return out;
 }
 
+// The file's levels [lo, hi] read a slab at a time (64 MB of floats, one level at least) into
+// every builder: one pass over the file for any number of levels.
+Status feedBuilders(const Dataset& fine, const std::string& name, std::size_t step,
+                    std::size_t lo, std::size_t hi, std::vector<LevelBuilder*> builders) {
+  const std::size_t nx = fine.longitude().size(), ny = fine.latitude().size();
+  const std::size_t perSlab =
+      std::max<std::size_t>((std::size_t(64) << 20) / std::max<std::size_t>(nx * ny * 4, 1), 1);
+  for (std::size_t first = lo; first <= hi; first += perSlab) {
+    const std::size_t count = std::min(perSlab, hi + 1 - first);
+    auto slab = fine.readLevels(name, step, first, count);
+    if (!slab) return slab.error();
+    if (slab->nx != nx || slab->ny != ny || slab->nz != count)
+      return makeError(fmt::format("{}: '{}' step {} levels {}..{} came as {}x{}x{}, expected "
+                                   "{}x{}x{}",
+                                   fine.source(), name, step, first, first + count - 1, slab->nx,
+                                   slab->ny, slab->nz, nx, ny, count));
+    for (LevelBuilder* b : builders) b->add(slab.value(), first);
+  }
+  return Ok{};
+}
+
+// Levels @p levels of one step, whole, in one pass over the file.
+Result<std::vector<Field>> buildSteps(const Dataset& fine, const std::string& name,
+                                      std::size_t step, const std::vector<int>& levels) {
+  std::vector<LevelBuilder> builders;
+  builders.reserve(levels.size());
+  for (int l : levels) builders.emplace_back(LevelGrid::of(fine, l));
+  std::vector<LevelBuilder*> all;
+  for (auto& b : builders) all.push_back(&b);
+  if (auto s = feedBuilders(fine, name, step, 0, fine.vertical().size() - 1, all); !s)
+    return s.error();
+  std::vector<Field> out;
+  for (auto& b : builders) out.push_back(b.finish());
+  return out;
+}
+
 class LevelDataset final : public Dataset {
  public:
-  LevelDataset(std::shared_ptr<const Dataset> fine, int level)
-      : fine_(std::move(fine)), grid_(LevelGrid::of(*fine_, level)) {
+  LevelDataset(std::shared_ptr<const Dataset> fine, int level, std::optional<LevelCache> cache)
+      : fine_(std::move(fine)), grid_(LevelGrid::of(*fine_, level)), cache_(std::move(cache)) {
     const Dataset& d = *fine_;
     source_ = d.source();
     lon_ = levelAxis(d.longitude(), grid_.x);
@@ -251,47 +293,101 @@ class LevelDataset final : public Dataset {
     return readLevels(name, step, 0, grid_.z.points);
   }
 
-  // The file's levels under the tents of the levels asked for, a slab at a time: 64 MB of
-  // floats, one level at least.
+  // From the cache where the step is there; a whole step otherwise built with every coarser
+  // level in one pass and kept; a part of one built alone from the file's levels under its
+  // tents (the storm track's lowest levels), not kept.
   Result<Field> readLevels(const std::string& name, std::size_t step, std::size_t levelFirst,
                            std::size_t levelCount) const override {
     if (auto v = fine_->variable(name); !v) return v.error();
     if (levelCount == 0 || levelFirst + levelCount > grid_.z.points)
       return makeError(fmt::format("{}: levels {}..{} out of range 0..{}", source_, levelFirst,
                                    levelFirst + levelCount - 1, grid_.z.points - 1));
-    const std::size_t nx = fine_->longitude().size(), ny = fine_->latitude().size();
-    const std::size_t perSlab = std::max<std::size_t>(
-        (std::size_t(64) << 20) / std::max<std::size_t>(nx * ny * 4, 1), 1);
+    const std::size_t nx = grid_.x.points, ny = grid_.y.points, nz = grid_.z.points;
+    if (cache_)
+      if (auto hit = cache_->read(name, grid_.level, step, nx, ny, nz, levelFirst, levelCount))
+        return std::move(*hit);
+    if (cache_ && levelFirst == 0 && levelCount == nz) {
+      std::vector<int> levels;
+      for (int l = grid_.level; l <= coarsestLevel(*fine_); ++l)
+        if (l == grid_.level || !cacheHas(name, l, step)) levels.push_back(l);
+      auto built = buildSteps(*fine_, name, step, levels);
+      if (!built) return built.error();
+      for (std::size_t i = 0; i < levels.size(); ++i)
+        if (!cache_->write(name, levels[i], step, (*built)[i])) break;
+      return std::move(built->front());
+    }
     LevelBuilder builder(grid_);
     const auto [lo, hi] = builder.fineLevels(levelFirst, levelCount);
-    for (std::size_t first = lo; first <= hi; first += perSlab) {
-      const std::size_t count = std::min(perSlab, hi + 1 - first);
-      auto slab = fine_->readLevels(name, step, first, count);
-      if (!slab) return slab.error();
-      if (slab->nx != nx || slab->ny != ny || slab->nz != count)
-        return makeError(fmt::format("{}: '{}' step {} levels {}..{} came as {}x{}x{}, expected "
-                                     "{}x{}x{}",
-                                     source_, name, step, first, first + count - 1, slab->nx,
-                                     slab->ny, slab->nz, nx, ny, count));
-      builder.add(slab.value(), first);
-    }
+    if (auto s = feedBuilders(*fine_, name, step, lo, hi, {&builder}); !s) return s.error();
     return builder.finish(levelFirst, levelCount);
   }
 
  private:
+  bool cacheHas(const std::string& name, int level, std::size_t step) const {
+    const LevelGrid g = LevelGrid::of(*fine_, level);
+    return cache_->has(name, level, step, g.x.points, g.y.points, g.z.points);
+  }
+
   std::shared_ptr<const Dataset> fine_;
   LevelGrid grid_;
+  std::optional<LevelCache> cache_;
 };
 
 }  // namespace
 
+std::filesystem::path levelCacheFolder() {
+  if (const char* dir = std::getenv("ATMOGLOBE_CACHE_DIR"))
+    return std::string(dir) == "off" ? std::filesystem::path() : std::filesystem::path(dir);
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+    return std::filesystem::path(xdg) / "atmoglobe" / "levels";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::filesystem::path(home) / ".cache" / "atmoglobe" / "levels";
+  return {};
+}
+
 Result<std::shared_ptr<const Dataset>> levelDataset(std::shared_ptr<const Dataset> fine,
-                                                    int level) {
+                                                    int level,
+                                                    const std::filesystem::path& cacheRoot) {
   assert(fine);
   if (level < 0 || level > kMostDetailLevel)
     return makeUsageError(fmt::format("--level {}: expected 0 .. {}", level, kMostDetailLevel));
   if (level == 0) return fine;
-  return std::shared_ptr<const Dataset>(std::make_shared<LevelDataset>(std::move(fine), level));
+  auto cache = LevelCache::of(cacheRoot, fine->source());
+  return std::shared_ptr<const Dataset>(
+      std::make_shared<LevelDataset>(std::move(fine), level, std::move(cache)));
+}
+
+Result<CachedStep> buildLevelCache(const Dataset& fine, const std::string& variable,
+                                   std::size_t step, int first,
+                                   const std::filesystem::path& cacheRoot) {
+  if (auto v = fine.variable(variable); !v) return v.error();
+  if (step >= std::max<std::size_t>(fine.time().size(), 1))
+    return makeUsageError(fmt::format("{}: step {} out of range 0..{}", fine.source(), step,
+                                      std::max<std::size_t>(fine.time().size(), 1) - 1));
+  const auto cache = LevelCache::of(cacheRoot, fine.source());
+  if (!cache)
+    return makeError(fmt::format("{}: not a data file whose levels can be kept (a file, not "
+                                 "synthetic data or a folder), or no cache folder",
+                                 fine.source()));
+  CachedStep done;
+  std::vector<int> levels;
+  for (int l = std::max(first, 1); l <= coarsestLevel(fine); ++l) {
+    const LevelGrid g = LevelGrid::of(fine, l);
+    if (cache->has(variable, l, step, g.x.points, g.y.points, g.z.points))
+      ++done.reused;
+    else
+      levels.push_back(l);
+  }
+  if (levels.empty()) return done;
+  auto built = buildSteps(fine, variable, step, levels);
+  if (!built) return built.error();
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    if (!cache->write(variable, levels[i], step, (*built)[i]))
+      return makeError(fmt::format("{}: the level cache {} cannot be written", fine.source(),
+                                   cache->folder().string()));
+    ++done.built;
+  }
+  return done;
 }
 
 }  // namespace atmo::data

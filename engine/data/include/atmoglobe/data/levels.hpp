@@ -2,8 +2,9 @@
 /** @file
  * Levels of detail of a dataset's grid, built from the file as it is (no conversion step).
  *
- * Level ℓ halves every axis ℓ times: an axis of n points (n − 1 cells, n around a wrapping
- * longitude) keeps ⌈cells / 2^ℓ⌉ cells, at least one, spread evenly over the same index range,
+ * Level ℓ halves the horizontal axes ℓ times: an axis of n points (n − 1 cells, n around a
+ * wrapping longitude) keeps ⌈cells / 2^ℓ⌉ cells, at least one, spread evenly over the same
+ * index range,
  * so the level's first and last points lie on the file's (the extent is the same at every
  * level) and an evenly spaced axis stays evenly spaced. A level's coordinates are the file's
  * axes read at its (fractional) indices, linearly between the file's points: non-uniform levels
@@ -19,11 +20,20 @@
  * within half a level cell (the same ≥ ½ rule the renderers apply between points,
  * volume/prepared_volume.hpp).
  *
+ * The vertical axis keeps the file's levels at every level of detail. Atmospheric grids are
+ * thin (Isabel's cells are 4 km across and 200 m deep): a column's few thin cloud layers are
+ * what its opacity adds up from, and averaging them into thicker ones before the transfer
+ * function changes the picture seen from above more than anything else (a far view of the
+ * 2000×2000×100 storm at 0.5 px: covered RMSE 26.6 against the file's grid with the vertical
+ * halved, 2.2 with it kept; docs/BENCHMARKS.md, "Session 19"). LevelAxis and LevelBuilder
+ * halve any axis; LevelGrid::of is where the vertical is kept.
+ *
  * The filter is built a few of the file's levels at a time (LevelBuilder), so a level of a step
  * larger than memory is made holding only the level and one slab of the file.
  */
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -56,7 +66,8 @@ struct LevelAxis {
   std::vector<std::vector<Tap>> taps() const;
 };
 
-/** @brief The three axes of a grid at a level: x (longitude), y (latitude), z (vertical). */
+/** @brief The three axes of a grid at a level: x (longitude), y (latitude), z (vertical, the
+ * file's levels at every level). */
 struct LevelGrid {
   LevelAxis x, y, z;
   int level = 0;
@@ -107,11 +118,39 @@ class LevelBuilder {
 Field restrictField(const Field& fine, const LevelGrid& grid);
 
 /**
+ * @brief Where the levels of files are kept (docs/DATA.md, "The level cache"):
+ * $ATMOGLOBE_CACHE_DIR, else $XDG_CACHE_HOME/atmoglobe/levels, else
+ * ~/.cache/atmoglobe/levels; empty (no cache) where $ATMOGLOBE_CACHE_DIR is "off" or no
+ * folder can be named.
+ */
+std::filesystem::path levelCacheFolder();
+
+/**
  * @brief @p fine seen at @p level: axes, extent, variables and times as the file's, each step
  * read a slab of the file's levels at a time and averaged (LevelBuilder), the ground under the
- * level's columns averaged likewise. Level 0 is @p fine itself.
+ * level's columns averaged likewise. Level 0 is @p fine itself. A whole step is served from the
+ * level cache under @p cacheRoot where it is there; otherwise built, with every coarser level
+ * in the same pass over the file, and kept there (a data file only; nothing is fatal: a cache
+ * that cannot be used is said once and the file read).
  */
-Result<std::shared_ptr<const Dataset>> levelDataset(std::shared_ptr<const Dataset> fine,
-                                                    int level);
+Result<std::shared_ptr<const Dataset>> levelDataset(
+    std::shared_ptr<const Dataset> fine, int level,
+    const std::filesystem::path& cacheRoot = levelCacheFolder());
+
+/** @brief What buildLevelCache did for one variable's step. */
+struct CachedStep {
+  std::size_t built = 0;   ///< levels built from the file and kept
+  std::size_t reused = 0;  ///< levels already there
+};
+
+/**
+ * @brief Builds levels @p first … coarsestLevel() of step @p step of @p variable of @p fine in
+ * one pass over the file and keeps them under @p cacheRoot (those already kept are not built
+ * again). Fails where @p fine is not a data file, the step cannot be read or the cache cannot
+ * be written.
+ */
+Result<CachedStep> buildLevelCache(const Dataset& fine, const std::string& variable,
+                                   std::size_t step, int first,
+                                   const std::filesystem::path& cacheRoot);
 
 }  // namespace atmo::data
