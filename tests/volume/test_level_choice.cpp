@@ -96,7 +96,7 @@ TEST_CASE("a grid too large is drawn at the finest level that fits, coarser wher
   CHECK(chooseLevel(*d, tight, loose).value().level >= c.level);
 }
 
-TEST_CASE("a view that sees none of the volume wants its coarsest level; a camera inside it "
+TEST_CASE("a view that sees none of the volume wants its coarsest level, a camera inside it "
           "the file's",
           "[volume][levels]") {
   const auto d = storm(100, 100, 40);
