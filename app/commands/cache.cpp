@@ -8,7 +8,10 @@
 
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/levels.hpp"
+#include "atmoglobe/volume/level_choice.hpp"
+#include "atmoglobe/volume/memory_plan.hpp"
 #include "cli/command_line.hpp"
+#include "cli/options.hpp"
 #include "cli/report.hpp"
 #include "commands/commands.hpp"
 #include "commands/progress.hpp"
@@ -22,13 +25,27 @@ struct CacheCommand {
   std::string vars;   // empty: every variable
   std::string steps;  // "A:B", 0-based half open; empty: all
   std::string shard;  // "K/N"
-  int fromLevel = 1;
+  std::string fromLevel = "auto";
 };
 
-Status runCache(const CacheCommand& cmd) {
-  if (cmd.fromLevel < 1 || cmd.fromLevel > data::kMostDetailLevel)
-    return makeUsageError(fmt::format("--from-level {}: expected 1 .. {}", cmd.fromLevel,
+// --from-level: a level 1 … kMostDetailLevel, or auto: the finest a picture command draws
+// the data at within the default budget (the levels anything will read).
+Result<int> firstLevel(const std::string& text, const data::Dataset& d) {
+  if (text == "auto") {
+    auto choice = volume::chooseLevel(
+        d, volume::LevelLimits::of(volume::defaultViewerBudget(), volume::kPictureBytesPerPoint,
+                                   textureLimitFor()));
+    if (!choice) return choice.error();
+    return std::max(choice->finestFitting, 1);
+  }
+  const auto n = parseInteger(text);
+  if (!n || *n < 1 || *n > data::kMostDetailLevel)
+    return makeUsageError(fmt::format("--from-level '{}': expected auto or 1 .. {}", text,
                                       data::kMostDetailLevel));
+  return int(*n);
+}
+
+Status runCache(const CacheCommand& cmd) {
   const std::filesystem::path root = data::levelCacheFolder();
   if (root.empty())
     return makeUsageError("the level cache is off ($ATMOGLOBE_CACHE_DIR=off, or no $HOME); "
@@ -45,6 +62,8 @@ Status runCache(const CacheCommand& cmd) {
       vars.push_back(name);
     }
   }
+  auto from = firstLevel(cmd.fromLevel, d);
+  if (!from) return from.error();
   const std::size_t steps = std::max<std::size_t>(d.time().size(), 1);
   auto range = indexRange(cmd.steps, cmd.shard, steps, "--steps", "the data's steps, 0-based");
   if (!range) return range.error();
@@ -53,14 +72,14 @@ Status runCache(const CacheCommand& cmd) {
   std::size_t done = 0, built = 0, reused = 0;
   for (const std::string& v : vars)
     for (std::size_t s = first; s < end; ++s) {
-      auto made = data::buildLevelCache(d, v, s, cmd.fromLevel, root);
+      auto made = data::buildLevelCache(d, v, s, *from, root);
       if (!made) return asFailure(made.error());
       built += made->built;
       reused += made->reused;
       progress(++done, vars.size() * (end - first));
     }
-  std::printf("%zu levels built, %zu already kept, in %s\n", built, reused,
-              data::levelCacheFolder().string().c_str());
+  std::printf("levels %d and coarser: %zu built, %zu already kept, in %s\n", *from, built,
+              reused, root.string().c_str());
   return Ok{};
 }
 
@@ -72,7 +91,9 @@ CLI::App* addCache(CLI::App& app, CacheCommand& cmd) {
   c->add_option("--steps", cmd.steps, "Steps A:B, 0-based, half open (B may be empty: to the end)");
   c->add_option("--shard", cmd.shard,
                 "K/N: the K-th of N equal shares of the steps (a Slurm array task's)");
-  c->add_option("--from-level", cmd.fromLevel, "The finest level to build (1: every level)")
+  c->add_option("--from-level", cmd.fromLevel,
+                "The finest level to build: auto (the finest a picture draws within the "
+                "default memory budget) or 1 (every level) .. 12")
       ->capture_default_str();
   return c;
 }

@@ -355,6 +355,9 @@ Status runRecord(const RecordCommand& cmd) {
   if (!cmd.cameras.empty())
     if (auto s = writeCameras(cmd, *plan, interp); !s) return s;
   if (cmd.out.empty()) return Ok{};
+  // One level for the whole film, whatever each frame's camera (and every shard the same):
+  // the finest whole level within the budget.
+  o.levelByView = false;
   if (auto s = openVolumeData(o); !s) return s.error();  // the globe is loaded above
   auto headless = startHeadless(o, o.widthPx * cmd.supersample, o.heightPx * cmd.supersample,
                                 cmd.supersample > 1 ? "--size times --supersample" : "--size");

@@ -297,6 +297,29 @@ TEST_CASE("make-global writes a chunked global file that info and render read ba
   const Run notNc = run("make-global --out '" + (scratch() / "never.png").string() + "'");
   CHECK(notNc.code == 2);
   CHECK_FALSE(fs::exists(scratch() / "never.nc"));
+
+  // Its levels built ahead into a cache folder: every level from 1, once; then kept.
+  const fs::path cache = scratch() / "level_cache";
+  fs::remove_all(cache);
+  const std::string env = "ATMOGLOBE_CACHE_DIR=" + cache.string();
+  const Run c = run("cache '" + file.string() + "' --from-level 1 --steps 0:1", env);
+  INFO(c.err);
+  REQUIRE(c.code == 0);
+  CHECK(c.out.find("levels 1 and coarser: 6 built, 0 already kept") != std::string::npos);
+  std::size_t kept = 0;
+  for (const auto& e : fs::recursive_directory_iterator(cache)) kept += e.path().extension() == ".lvl";
+  CHECK(kept == 6);  // QCLOUD levels 1 to 6 of one step (59 row cells are 1 at level 6)
+  const Run again = run("cache '" + file.string() + "' --from-level 1 --steps 0:1", env);
+  CHECK(again.out.find("0 built, 6 already kept") != std::string::npos);
+  for (const char* bad : {"--steps 1:9", "--shard 2/2", "--from-level 0", "--var NOPE"}) {
+    const Run b = run("cache '" + file.string() + "' " + bad, env);
+    INFO(bad << ": " << b.err);
+    CHECK(b.code == 2);
+    CHECK(lineCount(b.err) == 1);
+  }
+  const Run synthetic = run("cache synthetic:isabel", env);
+  CHECK(synthetic.code == 1);
+  CHECK(synthetic.err.find("not a data file whose levels can be kept") != std::string::npos);
 }
 
 // A CSV file as rows of cells by column name (the header's), so that a test names the columns
