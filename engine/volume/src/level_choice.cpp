@@ -140,7 +140,10 @@ Result<LevelChoice> chooseLevel(const data::Dataset& fine, const LevelLimits& li
         limits.mostPoints, limits.mostAxisPoints));
   }
   c.level = c.finestFitting;
-  if (view) {
+  // A grid whose file level fits whole is drawn as it is: one set of bricks at level 0, the
+  // picture it always was; the view is not even looked at (the view coarsens only what could
+  // not be drawn whole).
+  if (view && c.finestFitting > 0) {
     const auto near = nearestVisiblePoint(view->camera, view->placement, view->exaggeration);
     if (!near) {
       c.wanted = coarsest;  // nothing of it is in view
@@ -155,9 +158,7 @@ Result<LevelChoice> chooseLevel(const data::Dataset& fine, const LevelLimits& li
         c.wanted = level;
       }
     }
-    // A grid whose file level fits whole is drawn as it is: one set of bricks at level 0,
-    // the picture it always was (the view coarsens only what could not be drawn whole).
-    if (c.finestFitting > 0) c.level = std::max(c.level, c.wanted);
+    c.level = std::max(c.level, c.wanted);
     if (near)
       c.voxelPixels = voxelPixels(data::LevelGrid::of(fine, c.level), view->placement,
                                   view->camera, view->exaggeration, *near);

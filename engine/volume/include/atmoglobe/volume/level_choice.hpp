@@ -67,7 +67,7 @@ struct LevelChoice {
   int level = 0;
   int finestFitting = 0;  ///< the finest level within the limits
   /** @brief The level the view asked for (the coarsest within its pixel error); −1 without a
-   * view. */
+   * view, or where the file's level fits whole (the view is then not looked at). */
   int wanted = -1;
   /** @brief The drawn level's largest voxel at the nearest visible point, pixels (0 without a
    * view or where no point of the volume is in view). */
