@@ -90,6 +90,23 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
 
 namespace {
 
+// --level auto|N and --pixel-error PX into @p r.
+Status parseLevelOptions(const VolumeOptionsText& t, volume::VolumeRequest& r) {
+  if (t.level != "auto") {
+    const auto level = parseInteger(t.level);
+    if (!level || *level < 0 || *level > data::kMostDetailLevel)
+      return makeUsageError(fmt::format("--level '{}': expected auto or 0 .. {}", t.level,
+                                        data::kMostDetailLevel));
+    r.level = int(*level);
+  }
+  if (!volume::kPixelErrorLimits.contains(t.pixelError))
+    return makeUsageError(fmt::format("--pixel-error {}: expected {} .. {} pixels", t.pixelError,
+                                      volume::kPixelErrorLimits.min,
+                                      volume::kPixelErrorLimits.max));
+  r.pixelError = t.pixelError;
+  return Ok{};
+}
+
 // "MIN,MAX" with MIN < MAX for @p option; empty text: none asked for.
 Result<std::optional<volume::ValueRange>> parseRange(const std::string& option,
                                                      const std::string& text) {
@@ -145,18 +162,7 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
   auto format = volume::parseTextureFormat(t.format);
   if (!format) return format.error();
   r.format = format.value();
-  if (t.level != "auto") {
-    const auto level = parseInteger(t.level);
-    if (!level || *level < 0 || *level > data::kMostDetailLevel)
-      return makeUsageError(fmt::format("--level '{}': expected auto or 0 .. {}", t.level,
-                                        data::kMostDetailLevel));
-    r.level = int(*level);
-  }
-  if (!volume::kPixelErrorLimits.contains(t.pixelError))
-    return makeUsageError(fmt::format("--pixel-error {}: expected {} .. {} pixels", t.pixelError,
-                                      volume::kPixelErrorLimits.min,
-                                      volume::kPixelErrorLimits.max));
-  r.pixelError = t.pixelError;
+  if (auto s = parseLevelOptions(t, r); !s) return s.error();
   r.rayCast.method = method.value();
   r.rayCast.samples = t.samples;
   r.rayCast.stepVoxels = t.step;

@@ -40,16 +40,17 @@ Result<int> firstLevel(const std::string& text, const data::Dataset& d) {
   }
   const auto n = parseInteger(text);
   if (!n || *n < 1 || *n > data::kMostDetailLevel)
-    return makeUsageError(fmt::format("--from-level '{}': expected auto or 1 .. {}", text,
-                                      data::kMostDetailLevel));
+    return makeUsageError(
+        fmt::format("--from-level '{}': expected auto or 1 .. {}", text, data::kMostDetailLevel));
   return int(*n);
 }
 
 Status runCache(const CacheCommand& cmd) {
   const std::filesystem::path root = data::levelCacheFolder();
   if (root.empty())
-    return makeUsageError("the level cache is off ($ATMOGLOBE_CACHE_DIR=off, or no $HOME); "
-                          "expected a folder to keep the levels in");
+    return makeUsageError(
+        "the level cache is off ($ATMOGLOBE_CACHE_DIR=off, or no $HOME); "
+        "expected a folder to keep the levels in");
   auto opened = data::openDataset(cmd.data);
   if (!opened) return opened.error();
   const data::Dataset& d = *opened.value();
@@ -78,8 +79,8 @@ Status runCache(const CacheCommand& cmd) {
       reused += made->reused;
       progress(++done, vars.size() * (end - first));
     }
-  std::printf("levels %d and coarser: %zu built, %zu already kept, in %s\n", *from, built,
-              reused, root.string().c_str());
+  std::printf("levels %d and coarser: %zu built, %zu already kept, in %s\n", *from, built, reused,
+              root.string().c_str());
   return Ok{};
 }
 

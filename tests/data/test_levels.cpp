@@ -3,13 +3,13 @@
 // a dataset seen at a level.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <random>
-#include <filesystem>
-#include <fstream>
-#include <unistd.h>
 
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/levels.hpp"
@@ -53,9 +53,8 @@ Field bruteForce(const Field& fine, const LevelGrid& g) {
             }
         // (Exactly half the weight valid counts as valid, within float's rounding of the
         // builder's sums: levels.cpp's 1e-5.)
-        out.values.push_back(valid > 0.0 && valid >= 0.5 * total * (1.0 - 1e-5)
-                                 ? float(sum / valid)
-                                 : kNaN);
+        out.values.push_back(valid > 0.0 && valid >= 0.5 * total * (1.0 - 1e-5) ? float(sum / valid)
+                                                                                : kNaN);
       }
   return out;
 }
@@ -70,7 +69,8 @@ class PlaneDataset final : public Dataset {
     for (std::size_t i = 0; i < nx; ++i)
       lon_.values.push_back(west + width * double(i) / double(global ? nx : nx - 1));
     lon_.wraps = global;
-    for (std::size_t j = 0; j < ny; ++j) lat_.values.push_back(-0.3 + 0.6 * double(j) / double(ny - 1));
+    for (std::size_t j = 0; j < ny; ++j)
+      lat_.values.push_back(-0.3 + 0.6 * double(j) / double(ny - 1));
     // Stretched levels: non-uniform, as pressure-derived heights are.
     for (std::size_t k = 0; k < nz; ++k) vertical_.values.push_back(100.0 * double(k * k + k));
     lon_.classify();
@@ -223,7 +223,9 @@ TEST_CASE("a level built a slab at a time is the level built whole", "[data][lev
       const std::size_t plane = fine.nx * fine.ny;
       for (std::size_t first = 0; first < fine.nz; first += slab) {
         const std::size_t count = std::min(slab, fine.nz - first);
-        Field part{fine.nx, fine.ny, count,
+        Field part{fine.nx,
+                   fine.ny,
+                   count,
                    {fine.values.begin() + std::ptrdiff_t(first * plane),
                     fine.values.begin() + std::ptrdiff_t((first + count) * plane)}};
         b.add(part, first);
@@ -284,8 +286,8 @@ namespace {
 struct CacheScratch {
   std::filesystem::path dir, file, root;
   CacheScratch() {
-    dir = std::filesystem::temp_directory_path() /
-          ("atmo_level_cache_" + std::to_string(::getpid()));
+    dir =
+        std::filesystem::temp_directory_path() / ("atmo_level_cache_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     file = dir / "data.nc";
@@ -304,7 +306,8 @@ struct CacheScratch {
 
 class FilePlane final : public Dataset {
  public:
-  FilePlane(const std::string& path, std::shared_ptr<PlaneDataset> plane) : plane_(std::move(plane)) {
+  FilePlane(const std::string& path, std::shared_ptr<PlaneDataset> plane)
+      : plane_(std::move(plane)) {
     source_ = path;
     lon_ = plane_->longitude();
     lat_ = plane_->latitude();
@@ -324,9 +327,10 @@ class FilePlane final : public Dataset {
 
 }  // namespace
 
-TEST_CASE("the level cache: built once with the coarser levels, served after, never stale, "
-          "never fatal",
-          "[data][levels][cache]") {
+TEST_CASE(
+    "the level cache: built once with the coarser levels, served after, never stale, "
+    "never fatal",
+    "[data][levels][cache]") {
   CacheScratch s;
   auto plane = std::make_shared<PlaneDataset>(41, 21, 9, false);
   auto fine = std::make_shared<FilePlane>(s.file.string(), plane);
@@ -341,13 +345,15 @@ TEST_CASE("the level cache: built once with the coarser levels, served after, ne
   REQUIRE(again.values == first.values);
   const Field coarser = levelDataset(fine, 2, s.root).value()->readStep("v", 0).value();
   REQUIRE(plane->reads == afterBuild);
-  REQUIRE(coarser.values == restrictField(plane->readStep("v", 0).value(), LevelGrid::of(*fine, 2)).values);
+  REQUIRE(coarser.values ==
+          restrictField(plane->readStep("v", 0).value(), LevelGrid::of(*fine, 2)).values);
   const int before = plane->reads;
   // A part of a cached step is read from the cache too.
   const Field top = levelDataset(fine, 1, s.root).value()->readLevels("v", 0, 4, 1).value();
   REQUIRE(plane->reads == before);
   const std::size_t planeSize = first.nx * first.ny;
-  for (std::size_t p = 0; p < planeSize; ++p) REQUIRE(top.values[p] == first.values[4 * planeSize + p]);
+  for (std::size_t p = 0; p < planeSize; ++p)
+    REQUIRE(top.values[p] == first.values[4 * planeSize + p]);
   SECTION("a changed data file is never served from the old cache") {
     std::ofstream(s.file, std::ios::app) << "changed";
     (void)levelDataset(fine, 1, s.root).value()->readStep("v", 0).value();
@@ -375,8 +381,8 @@ TEST_CASE("the level cache: built once with the coarser levels, served after, ne
     const CachedStep kept = buildLevelCache(*fine, "v", 0, 1, s.root).value();
     REQUIRE(kept.built == 0);
     REQUIRE(kept.reused == made.built);
-    REQUIRE_FALSE(buildLevelCache(*fine, "v", 3, 1, s.root).ok());  // one step only
-    REQUIRE_FALSE(buildLevelCache(*plane, "v", 0, 1, s.root).ok());  // not a file
+    REQUIRE_FALSE(buildLevelCache(*fine, "v", 3, 1, s.root).ok());        // one step only
+    REQUIRE_FALSE(buildLevelCache(*plane, "v", 0, 1, s.root).ok());       // not a file
     REQUIRE_FALSE(buildLevelCache(*fine, "v", 0, 1, s.file / "x").ok());  // unwritable
   }
 }

@@ -28,8 +28,10 @@ class AxesOnly final : public data::Dataset {
  public:
   AxesOnly(std::size_t nx, std::size_t ny, std::size_t nz) {
     source_ = "axes-only";
-    for (std::size_t i = 0; i < nx; ++i) lon_.values.push_back(-1.0 + 0.5 * double(i) / double(nx - 1));
-    for (std::size_t j = 0; j < ny; ++j) lat_.values.push_back(0.2 + 0.4 * double(j) / double(ny - 1));
+    for (std::size_t i = 0; i < nx; ++i)
+      lon_.values.push_back(-1.0 + 0.5 * double(i) / double(nx - 1));
+    for (std::size_t j = 0; j < ny; ++j)
+      lat_.values.push_back(0.2 + 0.4 * double(j) / double(ny - 1));
     for (std::size_t k = 0; k < nz; ++k) vertical_.values.push_back(200.0 * double(k));
     for (data::Axis* a : {&lon_, &lat_, &vertical_}) a->classify();
     time_.values = {0.0};
@@ -42,10 +44,10 @@ class AxesOnly final : public data::Dataset {
 
 ViewNeed viewFrom(const data::Dataset& d, double rangeKm, double pitchDeg = -90.0) {
   const geo::GeoExtent& e = d.extent();
-  const auto look = geo::LookAt::fromDegrees(geo::degrees(e.centerLongitudeRadians()),
-                                             geo::degrees(e.centerLatitudeRadians()), rangeKm, 0.0,
-                                             pitchDeg)
-                        .value();
+  const auto look =
+      geo::LookAt::fromDegrees(geo::degrees(e.centerLongitudeRadians()),
+                               geo::degrees(e.centerLatitudeRadians()), rangeKm, 0.0, pitchDeg)
+          .value();
   return {geo::Camera::fromLookAt(look, 320, 180), placementFor(d), 1.0, 1.0};
 }
 
@@ -62,9 +64,10 @@ TEST_CASE("a grid that fits whole is drawn at level 0 from any distance", "[volu
   }
 }
 
-TEST_CASE("a grid too large is drawn at the finest level that fits, coarser where the view "
-          "cannot show more",
-          "[volume][levels]") {
+TEST_CASE(
+    "a grid too large is drawn at the finest level that fits, coarser where the view "
+    "cannot show more",
+    "[volume][levels]") {
   const auto d = storm(100, 100, 40);  // 400 000 points
   // 110 000 points: level 1 (51×51×40 = 104 040) fits, level 0 does not.
   const LevelLimits tight{110000, 2048, 1e6};
@@ -84,8 +87,8 @@ TEST_CASE("a grid too large is drawn at the finest level that fits, coarser wher
   CHECK(c.level == c.wanted);
   CHECK(c.voxelPixels <= 1.0);
   const auto nearest = nearestVisiblePoint(far.camera, far.placement, 1.0).value();
-  CHECK(voxelPixels(data::LevelGrid::of(*d, c.level + 1), far.placement, far.camera, 1.0,
-                    nearest) > 1.0);
+  CHECK(voxelPixels(data::LevelGrid::of(*d, c.level + 1), far.placement, far.camera, 1.0, nearest) >
+        1.0);
   // The nearest point straight below the camera: the range less the top's 19.8 km, 2 % at most
   // nearer (the rays' step) and never farther.
   CHECK(nearest.meters <= 30000e3 - 19800.0 + 1.0);
@@ -96,9 +99,10 @@ TEST_CASE("a grid too large is drawn at the finest level that fits, coarser wher
   CHECK(chooseLevel(*d, tight, loose).value().level >= c.level);
 }
 
-TEST_CASE("a view that sees none of the volume wants its coarsest level, a camera inside it "
-          "the file's",
-          "[volume][levels]") {
+TEST_CASE(
+    "a view that sees none of the volume wants its coarsest level, a camera inside it "
+    "the file's",
+    "[volume][levels]") {
   const auto d = storm(100, 100, 40);
   const LevelLimits tight{110000, 2048, 1e6};
   // Looking at the horizon away from the data, from the far side of the Earth.

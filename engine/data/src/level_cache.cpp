@@ -100,8 +100,8 @@ std::optional<Field> LevelCache::read(const std::string& variable, int level, st
   in.seekg(std::streamoff(sizeof(Header) + first * plane * sizeof(float)));
   if (!in.read(reinterpret_cast<char*>(f.values.data()),
                std::streamsize(f.values.size() * sizeof(float)))) {
-    warnOnce(file.string(), fmt::format("level cache {}: cannot be read; reading the data file",
-                                        file.string()));
+    warnOnce(file.string(),
+             fmt::format("level cache {}: cannot be read; reading the data file", file.string()));
     return std::nullopt;
   }
   return f;

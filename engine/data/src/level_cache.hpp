@@ -31,8 +31,8 @@ class LevelCache {
   /** @brief Keeps a whole level step; false (said once) where it cannot be written. */
   bool write(const std::string& variable, int level, std::size_t step, const Field& f) const;
   /** @brief Whether a level step is cached (a header that matches). */
-  bool has(const std::string& variable, int level, std::size_t step, std::size_t nx,
-           std::size_t ny, std::size_t nz) const;
+  bool has(const std::string& variable, int level, std::size_t step, std::size_t nx, std::size_t ny,
+           std::size_t nz) const;
   const std::filesystem::path& folder() const { return folder_; }
 
  private:

@@ -40,8 +40,7 @@ std::vector<std::vector<LevelAxis::Tap>> LevelAxis::taps() const {
     // The tent's radius: the spacing, but no further than the grid's edge, so that the tent
     // stays symmetric about its point (a one-sided tent would move an edge value inwards, by a
     // third of a cell on a gradient); the first and last points are the file's own.
-    const double radius =
-        wraps ? spacing : std::min({spacing, c, double(finePoints - 1) - c});
+    const double radius = wraps ? spacing : std::min({spacing, c, double(finePoints - 1) - c});
     if (radius < 1.0) {
       out[i].push_back({std::size_t(std::lround(c)), 1.0f});
       continue;
@@ -160,7 +159,7 @@ void LevelBuilder::add(const Field& slab, std::size_t first) {
 }
 
 std::pair<std::size_t, std::size_t> LevelBuilder::fineLevels(std::size_t first,
-                                                              std::size_t count) const {
+                                                             std::size_t count) const {
   assert(count > 0 && first + count <= tz_.size());
   std::size_t lo = SIZE_MAX, hi = 0;
   for (std::size_t k = first; k < first + count; ++k)
@@ -229,8 +228,8 @@ Axis levelAxis(const Axis& fine, const LevelAxis& a) {
 
 // The file's levels [lo, hi] read a slab at a time (64 MB of floats, one level at least) into
 // every builder: one pass over the file for any number of levels.
-Status feedBuilders(const Dataset& fine, const std::string& name, std::size_t step,
-                    std::size_t lo, std::size_t hi, std::vector<LevelBuilder*> builders) {
+Status feedBuilders(const Dataset& fine, const std::string& name, std::size_t step, std::size_t lo,
+                    std::size_t hi, std::vector<LevelBuilder*> builders) {
   const std::size_t nx = fine.longitude().size(), ny = fine.latitude().size();
   const std::size_t perSlab =
       std::max<std::size_t>((std::size_t(64) << 20) / std::max<std::size_t>(nx * ny * 4, 1), 1);
@@ -239,10 +238,11 @@ Status feedBuilders(const Dataset& fine, const std::string& name, std::size_t st
     auto slab = fine.readLevels(name, step, first, count);
     if (!slab) return slab.error();
     if (slab->nx != nx || slab->ny != ny || slab->nz != count)
-      return makeError(fmt::format("{}: '{}' step {} levels {}..{} came as {}x{}x{}, expected "
-                                   "{}x{}x{}",
-                                   fine.source(), name, step, first, first + count - 1, slab->nx,
-                                   slab->ny, slab->nz, nx, ny, count));
+      return makeError(
+          fmt::format("{}: '{}' step {} levels {}..{} came as {}x{}x{}, expected "
+                      "{}x{}x{}",
+                      fine.source(), name, step, first, first + count - 1, slab->nx, slab->ny,
+                      slab->nz, nx, ny, count));
     for (LevelBuilder* b : builders) b->add(slab.value(), first);
   }
   return Ok{};
@@ -345,8 +345,7 @@ std::filesystem::path levelCacheFolder() {
   return {};
 }
 
-Result<std::shared_ptr<const Dataset>> levelDataset(std::shared_ptr<const Dataset> fine,
-                                                    int level,
+Result<std::shared_ptr<const Dataset>> levelDataset(std::shared_ptr<const Dataset> fine, int level,
                                                     const std::filesystem::path& cacheRoot) {
   assert(fine);
   if (level < 0 || level > kMostDetailLevel)
@@ -366,9 +365,10 @@ Result<CachedStep> buildLevelCache(const Dataset& fine, const std::string& varia
                                       std::max<std::size_t>(fine.time().size(), 1) - 1));
   const auto cache = LevelCache::of(cacheRoot, fine.source());
   if (!cache)
-    return makeError(fmt::format("{}: not a data file whose levels can be kept (a file, not "
-                                 "synthetic data or a folder), or no cache folder",
-                                 fine.source()));
+    return makeError(
+        fmt::format("{}: not a data file whose levels can be kept (a file, not "
+                    "synthetic data or a folder), or no cache folder",
+                    fine.source()));
   CachedStep done;
   std::vector<int> levels;
   for (int l = std::max(first, 1); l <= coarsestLevel(fine); ++l) {

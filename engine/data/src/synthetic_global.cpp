@@ -66,7 +66,8 @@ class NoiseLevel {
     for (int p = 0; p < 2; ++p) {
       const std::vector<float>& l = planes_[p];
       const float s = l[ii + lx_ * jj] + tx * (l[i1 + lx_ * jj] - l[ii + lx_ * jj]);
-      const float n = l[ii + lx_ * (jj + 1)] + tx * (l[i1 + lx_ * (jj + 1)] - l[ii + lx_ * (jj + 1)]);
+      const float n =
+          l[ii + lx_ * (jj + 1)] + tx * (l[i1 + lx_ * (jj + 1)] - l[ii + lx_ * (jj + 1)]);
       v[p] = s + ty * (n - s);
     }
     return v[0] + tz_ * (v[1] - v[0]);
@@ -108,9 +109,19 @@ class SyntheticGlobal final : public Dataset {
     time_.classify();
     const double halfRow = 90.0 / double(g.ny);
     extent_ = geo::GeoExtent::fromDegrees(-180.0, -90.0 + halfRow, 180.0, 90.0 - halfRow).value();
-    variables_ = {{"QCLOUD", "cloud water mixing ratio", "kg/kg", {"time", "altitude", "lat", "lon"},
-                   0.0, 1.5e-3, "none missing"},
-                  {"T", "air temperature", "K", {"time", "altitude", "lat", "lon"}, 180.0, 310.0,
+    variables_ = {{"QCLOUD",
+                   "cloud water mixing ratio",
+                   "kg/kg",
+                   {"time", "altitude", "lat", "lon"},
+                   0.0,
+                   1.5e-3,
+                   "none missing"},
+                  {"T",
+                   "air temperature",
+                   "K",
+                   {"time", "altitude", "lat", "lon"},
+                   180.0,
+                   310.0,
                    "none missing"}};
   }
 
@@ -123,7 +134,8 @@ class SyntheticGlobal final : public Dataset {
     auto v = variable(name);
     if (!v) return v.error();
     if (step >= kSteps)
-      return makeError(fmt::format("synthetic:global: step {} out of range 0..{}", step, kSteps - 1));
+      return makeError(
+          fmt::format("synthetic:global: step {} out of range 0..{}", step, kSteps - 1));
     if (count == 0 || first + count > grid_.nz)
       return makeError(fmt::format("synthetic:global: levels {}..{} out of range 0..{}", first,
                                    first + count - 1, grid_.nz - 1));
@@ -160,7 +172,8 @@ class SyntheticGlobal final : public Dataset {
           double tracks = 0.0;
           for (const double side : {-1.0, 1.0}) {
             const double c = side * (45.0 + 5.0 * std::sin(3.0 * lon - 0.4 * t));
-            tracks += gauss((latDeg - c) / 8.0) * (0.5 + 0.5 * std::cos(5.0 * lon - 0.8 * t + side));
+            tracks +=
+                gauss((latDeg - c) / 8.0) * (0.5 + 0.5 * std::cos(5.0 * lon - 0.8 * t + side));
           }
           double sc = 0.0;
           for (const double basin : {-120.0, -20.0, 80.0}) {

@@ -17,8 +17,8 @@ LevelLimits LevelLimits::of(std::size_t budgetBytes, std::size_t bytesPerPoint,
 }
 
 bool LevelLimits::fits(const data::LevelGrid& g) const {
-  return g.points() <= mostPoints && g.x.points <= mostAxisPoints &&
-         g.y.points <= mostAxisPoints && g.z.points <= mostAxisPoints;
+  return g.points() <= mostPoints && g.x.points <= mostAxisPoints && g.y.points <= mostAxisPoints &&
+         g.z.points <= mostAxisPoints;
 }
 
 namespace {
@@ -50,7 +50,8 @@ std::optional<NearestPoint> nearestVisiblePoint(const geo::Camera& camera,
   std::optional<NearestPoint> best;
   // A point in the volume, and a distance no more than the nearest one's on its ray.
   const auto offer = [&](const glm::dvec3& p, double d) {
-    if (!best || d < best->meters) best = NearestPoint{d, geo::toCartographic(p, k).latitudeRadians};
+    if (!best || d < best->meters)
+      best = NearestPoint{d, geo::toCartographic(p, k).latitudeRadians};
   };
   // Rays through a lattice of the picture, each from where it enters the top shell.
   constexpr int kRaysX = 33, kRaysY = 19;
@@ -100,7 +101,8 @@ std::optional<NearestPoint> nearestVisiblePoint(const geo::Camera& camera,
           offer(p, glm::length(p - eye));
       }
   // The camera inside the volume: it is the nearest point.
-  if (insideVolume(eye, placement, k)) best = NearestPoint{0.0, geo::toCartographic(eye, k).latitudeRadians};
+  if (insideVolume(eye, placement, k))
+    best = NearestPoint{0.0, geo::toCartographic(eye, k).latitudeRadians};
   return best;
 }
 
@@ -112,7 +114,8 @@ double voxelPixels(const data::LevelGrid& g, const VolumePlacement& placement,
   // The mean cell of each axis (a non-uniform axis' cells are near it: Gaussian latitudes,
   // stretched levels within a few times), east at the point's latitude.
   const double r = geo::kEarthRadiusMeters;
-  const double east = r * std::cos(at.latitudeRadians) * placement.extent.widthRadians() / cells(g.x);
+  const double east =
+      r * std::cos(at.latitudeRadians) * placement.extent.widthRadians() / cells(g.x);
   const double north = r * placement.extent.heightRadians() / cells(g.y);
   const double up = (placement.topMeters - placement.bottomMeters) * k / cells(g.z);
   const double size = std::max({east, north, up});
@@ -160,8 +163,8 @@ Result<LevelChoice> chooseLevel(const data::Dataset& fine, const LevelLimits& li
     }
     c.level = std::max(c.level, c.wanted);
     if (near)
-      c.voxelPixels = voxelPixels(data::LevelGrid::of(fine, c.level), view->placement,
-                                  view->camera, view->exaggeration, *near);
+      c.voxelPixels = voxelPixels(data::LevelGrid::of(fine, c.level), view->placement, view->camera,
+                                  view->exaggeration, *near);
   }
   c.grid = data::LevelGrid::of(fine, c.level);
   return c;
@@ -171,16 +174,18 @@ std::string LevelChoice::describe(const data::Dataset& fine) const {
   const std::string drawn = fmt::format("{}x{}x{}", grid.x.points, grid.y.points, grid.z.points);
   const std::string file = fmt::format("{}x{}x{}", fine.longitude().size(), fine.latitude().size(),
                                        fine.vertical().size());
-  if (level == 0) return fmt::format("{}: drawn at level 0, the file's {} points", fine.source(), file);
+  if (level == 0)
+    return fmt::format("{}: drawn at level 0, the file's {} points", fine.source(), file);
   const std::string why =
       level == finestFitting && (wanted < 0 || wanted < level)
           ? "the finest whole level within the memory budget and texture limit"
-          : fmt::format("the coarsest whose voxels are within the pixel error at {:.0f} m", nearestMeters);
+          : fmt::format("the coarsest whose voxels are within the pixel error at {:.0f} m",
+                        nearestMeters);
   return fmt::format("{}: drawn at level {} ({} points of the file's {}): {}{}", fine.source(),
                      level, drawn, file, why,
-                     voxelPixels > 0.0 ? fmt::format("; its voxels are {:.2f} px where nearest",
-                                                     voxelPixels)
-                                       : std::string());
+                     voxelPixels > 0.0
+                         ? fmt::format("; its voxels are {:.2f} px where nearest", voxelPixels)
+                         : std::string());
 }
 
 Result<LevelledDataset> datasetAtLevel(std::shared_ptr<const data::Dataset> fine,

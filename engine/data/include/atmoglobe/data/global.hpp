@@ -10,8 +10,9 @@
  * east of each ocean's basin at ±20°); each drifts east as the steps go on. Over them, grid-scale
  * detail in index space (value noise of wavelengths 2 and 8 cells), so that every level of
  * detail differs from the next. Temperature (T, K) from a lapse rate of 6.5 K/km up to 11 km and
- * isothermal above, colder to the poles, with the same detail at 1 K. Longitudes wrap (−180° + i·360°/nx), latitudes are cell
- * centres (the poles are not nodes, as in most global grids), heights 0-20 km evenly.
+ * isothermal above, colder to the poles, with the same detail at 1 K. Longitudes wrap (−180° +
+ * i·360°/nx), latitudes are cell centres (the poles are not nodes, as in most global grids),
+ * heights 0-20 km evenly.
  */
 #include <cstddef>
 #include <memory>

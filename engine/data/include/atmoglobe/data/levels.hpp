@@ -106,7 +106,7 @@ class LevelBuilder {
   std::vector<std::vector<LevelAxis::Tap>> tx_, ty_, tz_;
   // Per file level, the level points it adds to (index into tz_'s lists' owners), with weights.
   std::vector<std::vector<std::pair<std::size_t, float>>> byFineLevel_;
-  std::vector<float> sum_, validWeight_;  // Σ w·v over valid values, Σ_valid w
+  std::vector<float> sum_, validWeight_;          // Σ w·v over valid values, Σ_valid w
   std::vector<double> totalX_, totalY_, totalZ_;  // Σ w per level point and axis
   std::size_t next_ = 0;
 };

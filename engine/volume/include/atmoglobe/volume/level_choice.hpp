@@ -80,8 +80,8 @@ struct LevelChoice {
 
 /**
  * @brief The level to draw @p fine at: the finest within @p limits, coarsened to what @p view
- * needs where one is given and the file's level does not fit. Fails, naming the data, the coarsest level and the limit, where
- * even the coarsest level does not fit; nothing is read.
+ * needs where one is given and the file's level does not fit. Fails, naming the data, the coarsest
+ * level and the limit, where even the coarsest level does not fit; nothing is read.
  */
 Result<LevelChoice> chooseLevel(const data::Dataset& fine, const LevelLimits& limits,
                                 const std::optional<ViewNeed>& view = std::nullopt);
