@@ -3,11 +3,13 @@
 #include "level_cache.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cassert>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -228,12 +230,22 @@ Axis levelAxis(const Axis& fine, const LevelAxis& a) {
 
 // The file's levels [lo, hi] read a slab at a time (64 MB of floats, one level at least) into
 // every builder: one pass over the file for any number of levels.
+// With @p progress, a whole step's build (seconds on a large file) says how far it is, every
+// 2 s after the first 2 s.
 Status feedBuilders(const Dataset& fine, const std::string& name, std::size_t step, std::size_t lo,
-                    std::size_t hi, std::vector<LevelBuilder*> builders) {
+                    std::size_t hi, std::vector<LevelBuilder*> builders,
+                    const std::string& progress = {}) {
   const std::size_t nx = fine.longitude().size(), ny = fine.latitude().size();
   const std::size_t perSlab =
       std::max<std::size_t>((std::size_t(64) << 20) / std::max<std::size_t>(nx * ny * 4, 1), 1);
+  using Clock = std::chrono::steady_clock;
+  auto said = Clock::now();
   for (std::size_t first = lo; first <= hi; first += perSlab) {
+    if (!progress.empty() && Clock::now() - said > std::chrono::seconds(2)) {
+      spdlog::info("{}: {:.0f} % of the file's levels read", progress,
+                   100.0 * double(first - lo) / double(hi + 1 - lo));
+      said = Clock::now();
+    }
     const std::size_t count = std::min(perSlab, hi + 1 - first);
     auto slab = fine.readLevels(name, step, first, count);
     if (!slab) return slab.error();
@@ -256,7 +268,14 @@ Result<std::vector<Field>> buildSteps(const Dataset& fine, const std::string& na
   for (int l : levels) builders.emplace_back(LevelGrid::of(fine, l));
   std::vector<LevelBuilder*> all;
   for (auto& b : builders) all.push_back(&b);
-  if (auto s = feedBuilders(fine, name, step, 0, fine.vertical().size() - 1, all); !s)
+  const std::string what =
+      fmt::format("{}: building {} step {} at level{} {}", fine.source(), name, step,
+                  levels.size() > 1 ? "s" : "",
+                  levels.size() > 1 ? fmt::format("{}..{}", levels.front(), levels.back())
+                                    : std::to_string(levels.front()));
+  spdlog::info("{} from the file's {}x{}x{} points", what, fine.longitude().size(),
+               fine.latitude().size(), fine.vertical().size());
+  if (auto s = feedBuilders(fine, name, step, 0, fine.vertical().size() - 1, all, what); !s)
     return s.error();
   std::vector<Field> out;
   for (auto& b : builders) out.push_back(b.finish());
