@@ -1445,6 +1445,24 @@ TEST_CASE("view --stats: moving frames at reduced volume, then one converged fra
   CHECK(sj.at("frame_times").at("each").back().at("kind") == "converged");
 }
 
+TEST_CASE("the window opens a grid larger than its budget at the finest level within it",
+          "[cli][window][memory][levels]") {
+  requireDisplay();
+  // 400×400×100 is 16 M points; at the viewer's 32 bytes a point, ¾ of 0.6 GB holds 14 M:
+  // level 1 (201×201×100, 4 M) is drawn, within the budget at every sample.
+  const fs::path stats = scratch() / "level_view.json";
+  const Run r = run("view --frames 10 --memory-budget 0.6 --grid 400x400x100 --size 320x180 "
+                    "--log-level warn --play --stats " +
+                    stats.string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(slurp(stats));
+  CHECK(j.at("level").at("level") == 1);
+  CHECK(j.at("level").at("grid") == nlohmann::json::array({201, 201, 100}));
+  CHECK(j.at("level").at("wanted") == -1);  // the viewer's level is not chosen by a view
+  CHECK(j.at("memory_peak").at("within_budget") == true);
+}
+
 TEST_CASE("view --stats: the memory budget, how it was shared out, and a budget too small",
           "[cli][window][memory]") {
   requireDisplay();
