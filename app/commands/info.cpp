@@ -7,6 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "atmoglobe/core/parse.hpp"
+#include "atmoglobe/data/levels.hpp"
+#include "atmoglobe/volume/level_choice.hpp"
+#include "atmoglobe/volume/memory_plan.hpp"
 #include "cli/command_line.hpp"
 #include "cli/options.hpp"
 #include "cli/report.hpp"
@@ -29,7 +32,6 @@ nlohmann::ordered_json numberOrNull(double v) {
 
 double minOf(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 double maxOf(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
-
 
 // Each variable's name, units, dimensions and its first step's range and missing fraction.
 Result<nlohmann::ordered_json> variablesJson(const data::Dataset& d,
@@ -104,6 +106,17 @@ nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json v
                                           {"rms", r->rms},
                                           {"max", r->max},
                                           {"range", r->range}};
+  // The levels of detail it is drawn at (docs/RENDERING.md, "Levels of detail"): the finest
+  // whole level within the default budget, for the viewer and for a picture.
+  const auto finest = [&](std::size_t bytesPerPoint) {
+    auto c = volume::chooseLevel(d, volume::LevelLimits::of(volume::defaultViewerBudget(),
+                                                            bytesPerPoint, textureLimitFor()));
+    return c ? nlohmann::ordered_json(c->finestFitting) : nlohmann::ordered_json(nullptr);
+  };
+  j["levels"] = {{"coarsest", data::coarsestLevel(d)},
+                 {"viewer", finest(volume::kViewerBytesPerPoint)},
+                 {"picture", finest(volume::kPictureBytesPerPoint)},
+                 {"budget_bytes", volume::defaultViewerBudget()}};
   if (const auto& g = d.mapGrid())
     // A model grid on a map projection (WRF): how it was placed and how well (docs/DATA.md).
     j["map_grid"] = {{"projection", g->projection},
@@ -134,11 +147,12 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j) {
               maxOf(z), d.vertical().uniform ? "" : " (non-uniform)");
   if (const auto& g = d.mapGrid()) {
     std::printf("  map       %s\n", g->projection.c_str());
-    std::printf("  grid      %zu x %zu mass points, DX %g m, DY %g m; XLAT/XLONG within %.3g m "
-                "(%.2g cells) of the projection%s\n",
-                g->nx, g->ny, g->dxMeters, g->dyMeters, g->worstMeters, g->worstCells,
-                g->placements > 1 ? fmt::format("; moving nest, {} placements", g->placements).c_str()
-                                  : "");
+    std::printf(
+        "  grid      %zu x %zu mass points, DX %g m, DY %g m; XLAT/XLONG within %.3g m "
+        "(%.2g cells) of the projection%s\n",
+        g->nx, g->ny, g->dxMeters, g->dyMeters, g->worstMeters, g->worstCells,
+        g->placements > 1 ? fmt::format("; moving nest, {} placements", g->placements).c_str()
+                          : "");
   }
   if (const auto& r = d.horizontalResampling())
     std::printf("  lon/lat   %s; on '%s' step 0: RMS %.3g, max %.3g\n", r->method.c_str(),
@@ -149,6 +163,22 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j) {
   if (!d.timeLabels().empty())
     std::printf("  time      %s .. %s\n", d.timeLabels().front().c_str(),
                 d.timeLabels().back().c_str());
+  const auto& levels = j["levels"];
+  const auto level = [&](const char* who) {
+    const auto& l = levels[who];
+    if (l.is_null()) return std::string("none fits");
+    const data::LevelGrid g = data::LevelGrid::of(d, l.get<int>());
+    return l.get<int>() == 0 ? std::string("level 0, whole")
+                             : fmt::format("level {} ({}x{}x{})", l.get<int>(), g.x.points,
+                                           g.y.points, g.z.points);
+  };
+  const double gb = levels["budget_bytes"].get<double>() / 1e9;
+  if (levels["viewer"] == 0 && levels["picture"] == 0)
+    std::printf("  detail    drawn whole (level 0) within %.2f GB\n", gb);
+  else
+    std::printf("  detail    within %.2f GB: the viewer draws %s, a picture %s%s\n", gb,
+                level("viewer").c_str(), level("picture").c_str(),
+                levels["picture"] == 0 ? "" : " or coarser, as its view needs");
   std::printf("  %-8s %-8s %12s %12s %8s  %s\n", "variable", "units", "min", "max", "missing",
               "long name");
   for (const auto& v : j["variables"]) {

@@ -278,6 +278,11 @@ TEST_CASE("make-global writes a chunked global file that info and render read ba
   REQUIRE(i.code == 0);
   REQUIRE(i.out.find("\"name\": \"QCLOUD\"") != std::string::npos);
   REQUIRE(i.out.find("120") != std::string::npos);
+  // Small enough to draw whole; its coarsest level is where 59 row cells become one.
+  const auto levels = nlohmann::json::parse(i.out).at("levels");
+  CHECK(levels.at("viewer") == 0);
+  CHECK(levels.at("picture") == 0);
+  CHECK(levels.at("coarsest") == 6);
   // The file read back through a level: 120 around becomes 60, 59 row cells become 30 (31
   // rows), the 10 levels kept.
   const fs::path png = scratch() / "global_l1.png", stats = scratch() / "global_l1.json";
