@@ -77,9 +77,19 @@ std::string parseErrorText(const CLI::ParseError& e) {
   return what;
 }
 
-Result<IndexRange> indexRange(const std::string& range, const std::string& shard,
-                              std::size_t total, const std::string& option,
-                              const std::string& what) {
+Result<std::pair<std::size_t, std::size_t>> parseStepSpan(const std::string& text,
+                                                          std::size_t last) {
+  if (text.empty()) return std::pair<std::size_t, std::size_t>{1, last};
+  const auto parts = splitList(text, '-');
+  std::optional<long long> a = parts.size() <= 2 ? parseInteger(parts[0]) : std::nullopt;
+  std::optional<long long> b = parts.size() == 2 ? parseInteger(parts[1]) : a;
+  if (!a || !b || *a < 1 || *b < *a || *b > static_cast<long long>(last))
+    return makeUsageError(fmt::format("--steps '{}': expected A-B (or A) within 1-{}", text, last));
+  return std::pair{std::size_t(*a), std::size_t(*b)};
+}
+
+Result<IndexRange> indexRange(const std::string& range, const std::string& shard, std::size_t total,
+                              const std::string& option, const std::string& what) {
   IndexRange r{0, total};
   if (!range.empty()) {
     const auto parts = splitList(range, ':');
@@ -90,9 +100,9 @@ Result<IndexRange> indexRange(const std::string& range, const std::string& shard
                            : parseInteger(parts[1]);
     }
     if (!a || !b || *a < 0 || *b <= *a || std::size_t(*b) > total)
-      return makeUsageError(fmt::format(
-          "{} '{}': expected A:B with 0 <= A < B <= {} ({}; B may be empty)", option, range,
-          total, what));
+      return makeUsageError(
+          fmt::format("{} '{}': expected A:B with 0 <= A < B <= {} ({}; B may be empty)", option,
+                      range, total, what));
     r = {std::size_t(*a), std::size_t(*b)};
   }
   if (!shard.empty()) {

@@ -52,6 +52,11 @@ void refuseOptionsAsValues(CLI::App& command);
  */
 std::string parseErrorText(const CLI::ParseError& e);
 
+/** @p text "A-B" (or "A"), 1-based steps within 1 … @p last; empty: all of them. A usage
+ * error names --steps. (make-isabel, make-global.) */
+Result<std::pair<std::size_t, std::size_t>> parseStepSpan(const std::string& text,
+                                                          std::size_t last);
+
 /** A half-open range [first, end) of indices (frames, steps). */
 struct IndexRange {
   std::size_t first = 0, end = 0;

@@ -46,9 +46,9 @@ Result<std::pair<int, int>> parseImageSize(const std::string& text) {
   std::optional<long long> w, h;
   if (parts.size() == 2) w = parseInteger(parts[0]), h = parseInteger(parts[1]);
   if (!w || !h || !kImageSideLimits.contains(*w) || !kImageSideLimits.contains(*h))
-    return makeUsageError(fmt::format(
-        "--size '{}': expected WxH with whole numbers of pixels from {} to {}", text,
-        kImageSideLimits.min, kImageSideLimits.max));
+    return makeUsageError(
+        fmt::format("--size '{}': expected WxH with whole numbers of pixels from {} to {}", text,
+                    kImageSideLimits.min, kImageSideLimits.max));
   return std::pair<int, int>{int(*w), int(*h)};
 }
 
@@ -116,8 +116,8 @@ Result<ViewOptions> validate(const ViewOptionsText& t) {
   Error e = o.error();
   for (const std::string& option : t.fromState)
     if (e.message.rfind(option + " ", 0) == 0 || e.message.rfind(option + ":", 0) == 0) {
-      e.message = fmt::format("--state {}: its value for {} is wrong: {}", t.statePath, option,
-                              e.message);
+      e.message =
+          fmt::format("--state {}: its value for {} is wrong: {}", t.statePath, option, e.message);
       return e;
     }
   return e;
@@ -158,6 +158,10 @@ std::size_t textureLimitFor(std::size_t glLimit) {
   return most;
 }
 
+volume::LevelLimits levelLimits(std::size_t budgetBytes, std::size_t bytesPerPoint) {
+  return volume::LevelLimits::of(budgetBytes, bytesPerPoint, textureLimitFor());
+}
+
 namespace {
 
 // The file's dataset at the level its volume is drawn at: the finest whole level within the
@@ -169,17 +173,16 @@ Status chooseVolumeLevel(ViewOptions& o) {
     return makeUsageError("--var: " + v.error().message);
   std::optional<volume::ViewNeed> need;
   if (o.levelByView && !o.volume.level) {
-    const volume::VolumePlacement fine = volume::placementFor(
-        *o.dataset, o.volume.extent,
-        o.volume.closePoles ? volume::polarCapsFor(*o.dataset, o.volume.extent)
-                            : volume::PolarCaps{});
+    const volume::VolumePlacement fine =
+        volume::placementFor(*o.dataset, o.volume.extent,
+                             o.volume.closePoles ? volume::polarCapsFor(*o.dataset, o.volume.extent)
+                                                 : volume::PolarCaps{});
     o.dataExtent = fine.extent;  // what the default camera frames
     need = volume::ViewNeed{makeCamera(o, o.widthPx, o.heightPx), fine, o.frame.exaggeration,
                             o.volume.pixelError};
   }
-  const auto limits =
-      volume::LevelLimits::of(o.levelBudgetBytes, o.levelBytesPerPoint, textureLimitFor());
-  auto levelled = volume::datasetAtLevel(o.dataset, limits, need, o.volume.level);
+  auto levelled = volume::datasetAtLevel(
+      o.dataset, levelLimits(o.levelBudgetBytes, o.levelBytesPerPoint), need, o.volume.level);
   if (!levelled) return levelled.error();
   if (levelled->choice.level > 0) spdlog::info("{}", levelled->choice.describe(*o.dataset));
   o.dataset = std::move(levelled->dataset);
@@ -249,8 +252,8 @@ Status checkFrameFits(int width, int height, const gl::Limits& limits, const std
   // Without a GPU of its own (llvmpipe) the buffers are host memory too.
   if (host > double(data::StepCacheBase::defaultBudget()))
     return makeUsageError(fmt::format(
-        "{}: the frame needs {:.2f} GB of buffers, more than {}; expected a smaller picture",
-        size, host / gb, data::StepCacheBase::describeBudget()));
+        "{}: the frame needs {:.2f} GB of buffers, more than {}; expected a smaller picture", size,
+        host / gb, data::StepCacheBase::describeBudget()));
   return Ok{};
 }
 

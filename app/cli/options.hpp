@@ -80,6 +80,9 @@ void addViewOptions(CLI::App& command, ViewOptionsText& text, const std::string&
  * (volume::kPortableTextureSize), or less where $ATMOGLOBE_MAX_3D_TEXTURE_SIZE says (tests
  * exercise the limit on any GL). */
 std::size_t textureLimitFor(std::size_t glLimit = volume::kPortableTextureSize);
+/** What a whole level of detail may be in a command (volume/level_choice.hpp): its share of
+ * @p budgetBytes at @p bytesPerPoint, within textureLimitFor(). */
+volume::LevelLimits levelLimits(std::size_t budgetBytes, std::size_t bytesPerPoint);
 /** Validates; errors name the option and what was expected. */
 Result<ViewOptions> validate(const ViewOptionsText& text);
 /** The look-at to start from: the given one, or one that frames the data. */

@@ -33,8 +33,7 @@ struct CacheCommand {
 Result<int> firstLevel(const std::string& text, const data::Dataset& d) {
   if (text == "auto") {
     auto choice = volume::chooseLevel(
-        d, volume::LevelLimits::of(volume::defaultViewerBudget(), volume::kPictureBytesPerPoint,
-                                   textureLimitFor()));
+        d, levelLimits(volume::defaultViewerBudget(), volume::kPictureBytesPerPoint));
     if (!choice) return choice.error();
     return std::max(choice->finestFitting, 1);
   }

@@ -109,8 +109,7 @@ nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json v
   // The levels of detail it is drawn at (docs/RENDERING.md, "Levels of detail"): the finest
   // whole level within the default budget, for the viewer and for a picture.
   const auto finest = [&](std::size_t bytesPerPoint) {
-    auto c = volume::chooseLevel(d, volume::LevelLimits::of(volume::defaultViewerBudget(),
-                                                            bytesPerPoint, textureLimitFor()));
+    auto c = volume::chooseLevel(d, levelLimits(volume::defaultViewerBudget(), bytesPerPoint));
     return c ? nlohmann::ordered_json(c->finestFitting) : nlohmann::ordered_json(nullptr);
   };
   j["levels"] = {{"coarsest", data::coarsestLevel(d)},

@@ -25,22 +25,10 @@ struct MakeGlobalCommand {
   std::string vars = "QCLOUD";
 };
 
-// --steps A-B (or A), 1-based within the model's steps.
-Result<std::pair<std::size_t, std::size_t>> parseGlobalSteps(const std::string& text) {
-  if (text.empty()) return std::pair<std::size_t, std::size_t>{1, data::global::kSteps};
-  const auto parts = splitList(text, '-');
-  std::optional<long long> a = parts.size() <= 2 ? parseInteger(parts[0]) : std::nullopt;
-  std::optional<long long> b = parts.size() == 2 ? parseInteger(parts[1]) : a;
-  const auto last = static_cast<long long>(data::global::kSteps);
-  if (!a || !b || *a < 1 || *b < *a || *b > last)
-    return makeUsageError(fmt::format("--steps '{}': expected A-B (or A) within 1-{}", text, last));
-  return std::pair{std::size_t(*a), std::size_t(*b)};
-}
-
 Status runMakeGlobal(const MakeGlobalCommand& cmd) {
   auto grid = data::GridSize::parse(cmd.grid);
   if (!grid) return makeUsageError(grid.error().message);
-  auto steps = parseGlobalSteps(cmd.steps);
+  auto steps = parseStepSpan(cmd.steps, data::global::kSteps);
   if (!steps) return steps.error();
   if (auto s = checkOutputs({{"--out", cmd.out, ".nc"}}, {}); !s) return asUsage(s.error());
   data::OpenOptions open;

@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <tuple>
 
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/isabel.hpp"
@@ -26,17 +25,6 @@ struct MakeIsabelCommand {
   bool varsGiven = false;  // --vars was given (empty is then an error, not "all")
   std::string grid;
 };
-
-// --steps A-B (or A), 1-based hours within the 48 of Isabel.
-Result<std::pair<std::size_t, std::size_t>> parseSteps(const std::string& text) {
-  const auto parts = splitList(text, '-');
-  std::optional<long long> a = parts.size() <= 2 ? parseInteger(parts[0]) : std::nullopt;
-  std::optional<long long> b = parts.size() == 2 ? parseInteger(parts[1]) : a;
-  const long long last = static_cast<long long>(data::isabel::kSteps);
-  if (!a || !b || *a < 1 || *b < *a || *b > last)
-    return makeError(fmt::format("--steps '{}': expected A-B (or A) within 1-{}", text, last));
-  return std::pair{std::size_t(*a), std::size_t(*b)};
-}
 
 // --vars: every variable when not given; otherwise each name, checked against the dataset.
 Result<std::vector<std::string>> chosenVariables(const MakeIsabelCommand& cmd,
@@ -75,12 +63,9 @@ Result<std::string> writeSteps(const MakeIsabelCommand& cmd, const data::Dataset
 Status runMakeIsabel(const MakeIsabelCommand& cmd) {
   auto options = parseOpenOptions(cmd.grid);
   if (!options) return asUsage(options.error());
-  std::size_t first = 1, last = data::isabel::kSteps;
-  if (!cmd.steps.empty()) {
-    auto steps = parseSteps(cmd.steps);
-    if (!steps) return asUsage(steps.error());
-    std::tie(first, last) = steps.value();
-  }
+  auto steps = parseStepSpan(cmd.steps, data::isabel::kSteps);  // 1-based hours of the 48
+  if (!steps) return steps.error();
+  const auto [first, last] = steps.value();
   auto dataset = data::openDataset("synthetic:isabel", options.value());
   if (!dataset) return dataset.error();
   auto vars = chosenVariables(cmd, *dataset.value());

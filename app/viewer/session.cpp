@@ -246,7 +246,7 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
   }
   // At the finest whole level the viewer's budget holds, as at start (cli/options.cpp).
   auto levelled = volume::datasetAtLevel(
-      file, volume::LevelLimits::of(budgetBytes_, volume::kViewerBytesPerPoint, textureLimitFor()));
+      file, levelLimits(budgetBytes_, volume::kViewerBytesPerPoint));
   if (!levelled) {
     message_ = levelled.error().message;
     return;

@@ -69,11 +69,19 @@ Result<const Variable*> Dataset::variable(const std::string& name) const {
       fmt::format("{}: no variable '{}'; valid: {}", source_, name, fmt::join(names, ", ")));
 }
 
-Result<Field> Dataset::readLevels(const std::string& variable, std::size_t step,
-                                  std::size_t first, std::size_t count) const {
+Status Dataset::checkLevels(std::size_t step, std::size_t first, std::size_t count) const {
+  const std::size_t steps = std::max<std::size_t>(time_.size(), 1);
+  if (step >= steps)
+    return makeError(fmt::format("{}: step {} out of range 0..{}", source_, step, steps - 1));
   if (count == 0 || first + count > vertical_.size())
     return makeError(fmt::format("{}: levels {}..{} out of range 0..{}", source_, first,
                                  first + count - 1, vertical_.size() - 1));
+  return Ok{};
+}
+
+Result<Field> Dataset::readLevels(const std::string& variable, std::size_t step,
+                                  std::size_t first, std::size_t count) const {
+  if (auto s = checkLevels(step, first, count); !s) return s.error();
   auto whole = readStep(variable, step);
   if (!whole) return whole.error();
   const std::size_t plane = whole->nx * whole->ny;

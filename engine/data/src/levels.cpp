@@ -207,7 +207,7 @@ namespace {
 
 // An axis' coordinates at a level: the file's, read linearly at the level's fractional indices
 // (a wrapping longitude's last cell runs on to the first point, a turn later).
-Axis levelAxis(const Axis& fine, const LevelAxis& a) {
+Axis axisAtLevel(const Axis& fine, const LevelAxis& a) {
   Axis out = fine;
   out.values.clear();
   const std::size_t n = fine.size();
@@ -288,9 +288,9 @@ class LevelDataset final : public Dataset {
       : fine_(std::move(fine)), grid_(LevelGrid::of(*fine_, level)), cache_(std::move(cache)) {
     const Dataset& d = *fine_;
     source_ = d.source();
-    lon_ = levelAxis(d.longitude(), grid_.x);
-    lat_ = levelAxis(d.latitude(), grid_.y);
-    vertical_ = levelAxis(d.vertical(), grid_.z);
+    lon_ = axisAtLevel(d.longitude(), grid_.x);
+    lat_ = axisAtLevel(d.latitude(), grid_.y);
+    vertical_ = axisAtLevel(d.vertical(), grid_.z);
     verticalKind_ = d.verticalKind();
     time_ = d.time();
     timeLabels_ = d.timeLabels();
@@ -318,9 +318,7 @@ class LevelDataset final : public Dataset {
   Result<Field> readLevels(const std::string& name, std::size_t step, std::size_t levelFirst,
                            std::size_t levelCount) const override {
     if (auto v = fine_->variable(name); !v) return v.error();
-    if (levelCount == 0 || levelFirst + levelCount > grid_.z.points)
-      return makeError(fmt::format("{}: levels {}..{} out of range 0..{}", source_, levelFirst,
-                                   levelFirst + levelCount - 1, grid_.z.points - 1));
+    if (auto s = checkLevels(step, levelFirst, levelCount); !s) return s.error();
     const std::size_t nx = grid_.x.points, ny = grid_.y.points, nz = grid_.z.points;
     if (cache_)
       if (auto hit = cache_->read(name, grid_.level, step, nx, ny, nz, levelFirst, levelCount))

@@ -227,9 +227,7 @@ class SyntheticIsabel final : public Dataset {
   Result<Field> readStep(const std::string& name, std::size_t step) const override {
     auto v = variable(name);
     if (!v) return v.error();
-    if (step >= kSteps)
-      return makeError(
-          fmt::format("synthetic:isabel: step {} out of range 0..{}", step, kSteps - 1));
+    if (auto s = checkLevels(step, 0, grid_.nz); !s) return s.error();
     const Var which = Var(std::size_t(v.value() - variables_.data()));
     Field f{grid_.nx, grid_.ny, grid_.nz, zeroedFloats(grid_.nx * grid_.ny * grid_.nz)};
     const Storm storm = stormAt(double(step + 1));
@@ -253,12 +251,7 @@ class SyntheticIsabel final : public Dataset {
                            std::size_t count) const override {
     auto v = variable(name);
     if (!v) return v.error();
-    if (step >= kSteps)
-      return makeError(
-          fmt::format("synthetic:isabel: step {} out of range 0..{}", step, kSteps - 1));
-    if (count == 0 || first + count > grid_.nz)
-      return makeError(fmt::format("synthetic:isabel: levels {}..{} out of range 0..{}", first,
-                                   first + count - 1, grid_.nz - 1));
+    if (auto s = checkLevels(step, first, count); !s) return s.error();
     const Var which = Var(std::size_t(v.value() - variables_.data()));
     const Storm storm = stormAt(double(step + 1));
     const std::size_t plane = grid_.nx * grid_.ny;

@@ -133,12 +133,7 @@ class SyntheticGlobal final : public Dataset {
                            std::size_t count) const override {
     auto v = variable(name);
     if (!v) return v.error();
-    if (step >= kSteps)
-      return makeError(
-          fmt::format("synthetic:global: step {} out of range 0..{}", step, kSteps - 1));
-    if (count == 0 || first + count > grid_.nz)
-      return makeError(fmt::format("synthetic:global: levels {}..{} out of range 0..{}", first,
-                                   first + count - 1, grid_.nz - 1));
+    if (auto s = checkLevels(step, first, count); !s) return s.error();
     const Var which = v.value()->name == "T" ? Var::T : Var::QCLOUD;
     const std::size_t nx = grid_.nx, ny = grid_.ny, plane = nx * ny;
     const Regimes r = regimes(step);

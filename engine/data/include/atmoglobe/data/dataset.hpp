@@ -145,6 +145,9 @@ class Dataset {
 
  protected:
   Dataset() : extent_(geo::GeoExtent::global()) {}
+  /** @brief Step @p step and levels @p first … @p first + @p count − 1 lie within the data's
+   * (a readLevels' arguments); the error names the source and the valid range. */
+  Status checkLevels(std::size_t step, std::size_t first, std::size_t count) const;
   std::string source_;
   Axis lon_, lat_, vertical_, time_;
   VerticalKind verticalKind_ = VerticalKind::Height;
