@@ -75,7 +75,7 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
   c.add_option("--level", t.level,
                fmt::format("Level of detail: auto (the finest whole level within the memory "
                            "budget, and for a picture no finer than --pixel-error needs), or 0 "
-                           "(the file's grid) .. {}, each halving every axis",
+                           "(the file's grid) .. {}, each halving the horizontal axes",
                            data::kMostDetailLevel))
       ->capture_default_str();
   c.add_option("--pixel-error", t.pixelError,

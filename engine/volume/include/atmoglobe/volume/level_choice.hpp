@@ -102,18 +102,21 @@ Result<LevelledDataset> datasetAtLevel(std::shared_ptr<const data::Dataset> fine
                                        const std::optional<ViewNeed>& view = std::nullopt,
                                        std::optional<int> forced = std::nullopt);
 
-/**
- * @brief The distance from the camera to the nearest point of the volume it sees (inside the
- * frustum and the placement's extent and heights, at exaggeration k), metres, and that
- * point's latitude; nullopt where none is in view. Found along rays through a 33×19 lattice
- * of the picture, each stepped 2 % further at a time from the near plane (so the distance is
- * low by at most 2 %: a finer level, never a coarser one), and at the extent's corners and a
- * 17×17 lattice of its points (a volume smaller than the rays' spacing).
- */
+/** @brief The nearest point of a volume in view: its distance and latitude. */
 struct NearestPoint {
   double meters = 0.0;
   double latitudeRadians = 0.0;
 };
+/**
+ * @brief The distance from the camera to the nearest point of the volume it sees (inside the
+ * frustum and the placement's extent and heights, at exaggeration k), metres, and that
+ * point's latitude; nullopt where none is in view. Found along rays through a 33×19 lattice
+ * of the picture, each stepped 2 % further at a time from where it enters the top shell to
+ * where it meets the bottom one, the distance taken at the step before (low by at most 2 %: a
+ * finer level, never a coarser one), and at a 17×17 lattice of the extent's points on both
+ * shells, corners included, that are in view and not behind the Earth (a volume smaller than
+ * the rays' spacing).
+ */
 std::optional<NearestPoint> nearestVisiblePoint(const geo::Camera& camera,
                                                 const VolumePlacement& placement,
                                                 double exaggeration);
