@@ -13,6 +13,7 @@
 
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/levels.hpp"
+#include "atmoglobe/data/window.hpp"
 
 using namespace atmo;
 using namespace atmo::data;
@@ -354,6 +355,19 @@ TEST_CASE(
   const std::size_t planeSize = first.nx * first.ny;
   for (std::size_t p = 0; p < planeSize; ++p)
     REQUIRE(top.values[p] == first.values[4 * planeSize + p]);
+  // A window of a cached step is read from the cache too, row by row, across the seam of
+  // nothing (this grid does not wrap), equal to the step's own columns.
+  const ColumnWindow w{3, 7, 2, 5};
+  const Field part = levelDataset(fine, 1, s.root).value()->readWindow("v", 0, w, 2, 3).value();
+  REQUIRE(plane->reads == before);
+  REQUIRE(part.nx == 7);
+  REQUIRE(part.ny == 5);
+  REQUIRE(part.nz == 3);
+  for (std::size_t k = 0; k < 3; ++k)
+    for (std::size_t j = 0; j < 5; ++j)
+      for (std::size_t i = 0; i < 7; ++i)
+        REQUIRE(part.values[i + 7 * (j + 5 * k)] ==
+                first.values[(3 + i) + first.nx * ((2 + j) + first.ny * (2 + k))]);
   SECTION("a changed data file is never served from the old cache") {
     std::ofstream(s.file, std::ios::app) << "changed";
     (void)levelDataset(fine, 1, s.root).value()->readStep("v", 0).value();
@@ -385,4 +399,59 @@ TEST_CASE(
     REQUIRE_FALSE(buildLevelCache(*plane, "v", 0, 1, s.root).ok());       // not a file
     REQUIRE_FALSE(buildLevelCache(*fine, "v", 0, 1, s.file / "x").ok());  // unwritable
   }
+}
+
+TEST_CASE("a window of a grid: its own points, its extent, read as the window only",
+          "[data][levels][window]") {
+  for (const bool global : {false, true}) {
+    INFO((global ? "global" : "regional"));
+    auto plane = std::make_shared<PlaneDataset>(40, 20, 6, global);
+    // Across the seam where the longitude wraps (columns 35 .. 39, then 0 .. 4).
+    const ColumnWindow w = global ? ColumnWindow{35, 10, 4, 9} : ColumnWindow{12, 10, 4, 9};
+    const auto d = windowDataset(plane, w).value();
+    REQUIRE(d->longitude().size() == 10);
+    REQUIRE(d->latitude().size() == 9);
+    REQUIRE(d->vertical().values == plane->vertical().values);
+    REQUIRE_FALSE(d->longitude().wraps);
+    // The window's longitudes ascend, a turn on past the seam; its latitudes are the grid's.
+    for (std::size_t i = 0; i < 10; ++i) {
+      const std::size_t at = (w.x0 + i) % 40;
+      const double turn = w.x0 + i >= 40 ? 2.0 * std::numbers::pi : 0.0;
+      REQUIRE(d->longitude().values[i] == plane->longitude().values[at] + turn);
+    }
+    for (std::size_t j = 0; j < 9; ++j)
+      REQUIRE(d->latitude().values[j] == plane->latitude().values[4 + j]);
+    // The extent is that of its outer points (its west taken into −180° .. 180°).
+    CHECK(std::remainder(d->extent().westRadians() - d->longitude().values.front(),
+                         2.0 * std::numbers::pi) == Approx(0.0).margin(1e-12));
+    CHECK(d->extent().widthRadians() ==
+          Approx(d->longitude().values.back() - d->longitude().values.front()).margin(1e-12));
+    CHECK(d->extent().southRadians() == Approx(d->latitude().values.front()).margin(1e-12));
+    // Values and ground: the grid's at the window's columns, every level.
+    const Field f = d->readStep("v", 0).value();
+    REQUIRE(f.nx == 10);
+    REQUIRE(f.nz == 6);
+    for (std::size_t k = 0; k < 6; ++k)
+      for (std::size_t j = 0; j < 9; ++j)
+        for (std::size_t i = 0; i < 10; ++i)
+          REQUIRE(f.values[i + 10 * (j + 9 * k)] ==
+                  float(PlaneDataset::value((w.x0 + i) % 40, 4 + j, k)));
+    for (std::size_t j = 0; j < 9; ++j)
+      for (std::size_t i = 0; i < 10; ++i)
+        REQUIRE(d->groundHeight()[i + 10 * j] == float(10 * ((w.x0 + i) % 40) + 4 + j));
+    // Levels of it, and a window of the window (one of the grid's).
+    const Field top = d->readLevels("v", 0, 5, 1).value();
+    REQUIRE(top.nz == 1);
+    REQUIRE(top.values[0] == float(PlaneDataset::value(w.x0 % 40, 4, 5)));
+    const Field inner = d->readWindow("v", 0, ColumnWindow{6, 3, 1, 2}, 0, 2).value();
+    REQUIRE(inner.values[0] == float(PlaneDataset::value((w.x0 + 6) % 40, 5, 0)));
+    REQUIRE(inner.values.back() == float(PlaneDataset::value((w.x0 + 8) % 40, 6, 1)));
+  }
+  auto plane = std::make_shared<PlaneDataset>(40, 20, 6, false);
+  // The whole grid is the grid itself; a window off the grid, or of one point, is refused.
+  REQUIRE(windowDataset(plane, ColumnWindow{0, 40, 0, 20}).value() == plane);
+  REQUIRE_FALSE(windowDataset(plane, ColumnWindow{35, 10, 0, 5}).ok());  // past the east edge
+  REQUIRE_FALSE(windowDataset(plane, ColumnWindow{0, 1, 0, 5}).ok());
+  REQUIRE_FALSE(windowDataset(plane, ColumnWindow{0, 5, 18, 3}).ok());
+  REQUIRE_FALSE(plane->readWindow("v", 0, ColumnWindow{38, 4, 0, 2}, 0, 1).ok());
 }

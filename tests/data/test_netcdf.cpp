@@ -250,6 +250,14 @@ TEST_CASE("real file: ECHAM5 on Gaussian latitudes and pressure levels", "[data]
   const Field f = d->readStep("t", 0).value();
   for (std::size_t i = 0; i < 3; ++i)
     REQUIRE(double(at(f, i, 95, 0)) == Approx(expected[i]).epsilon(1e-6));
+  // A window across the seam of its wrapping longitude (columns 185 .. 191, then 0 .. 6),
+  // read as two hyperslabs of its flipped latitudes: the step's own columns.
+  const ColumnWindow w{185, 14, 80, 12};
+  const Field part = d->readWindow("t", 0, w, 3, 5).value();
+  for (std::size_t k = 0; k < 5; ++k)
+    for (std::size_t j = 0; j < 12; ++j)
+      for (std::size_t i = 0; i < 14; ++i)
+        REQUIRE(at(part, i, j, k) == at(f, (185 + i) % 192, 80 + j, 3 + k));
 }
 
 TEST_CASE("real file: Ferret ocean atlas with depths, fill values, lon past 360",
@@ -422,5 +430,36 @@ TEST_CASE("readLevels reads a hyperslab of levels, equal to the step's levels", 
         }
       }
     REQUIRE_FALSE(d->readLevels(name, 0, nz - 1, 2).ok());
+  }
+}
+
+TEST_CASE("readWindow reads a hyperslab of columns, equal to the step's columns",
+          "[data][netcdf][window]") {
+  // descending_packed.cdl: latitudes and levels flipped in the file, values packed, longitudes
+  // past 360; every window of every range of levels must be the step's own columns.
+  for (const char* kind : {"classic", "nc4"}) {
+    const auto d = open(generate("descending_packed", kind));
+    const std::string name = d->variables().front().name;
+    const Field whole = d->readStep(name, 0).value();
+    const std::size_t nx = whole.nx, ny = whole.ny, nz = whole.nz;
+    for (std::size_t x0 = 0; x0 < nx; ++x0)
+      for (std::size_t wx = 1; x0 + wx <= nx; ++wx)
+        for (std::size_t y0 = 0; y0 < ny; ++y0)
+          for (std::size_t wy = 1; y0 + wy <= ny; ++wy) {
+            INFO(kind << " window " << x0 << "+" << wx << " x " << y0 << "+" << wy);
+            const std::size_t first = (x0 + y0) % nz, count = nz - first;
+            const Field part =
+                d->readWindow(name, 0, ColumnWindow{x0, wx, y0, wy}, first, count).value();
+            REQUIRE(part.nx == wx);
+            REQUIRE(part.ny == wy);
+            REQUIRE(part.nz == count);
+            for (std::size_t k = 0; k < count; ++k)
+              for (std::size_t j = 0; j < wy; ++j)
+                for (std::size_t i = 0; i < wx; ++i) {
+                  const float a = at(part, i, j, k), b = at(whole, x0 + i, y0 + j, first + k);
+                  REQUIRE(((std::isnan(a) && std::isnan(b)) || a == b));
+                }
+          }
+    REQUIRE_FALSE(d->readWindow(name, 0, ColumnWindow{nx - 1, 2, 0, 1}, 0, 1).ok());
   }
 }

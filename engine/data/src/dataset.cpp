@@ -91,6 +91,51 @@ Result<Field> Dataset::readLevels(const std::string& variable, std::size_t step,
   return f;
 }
 
+Status Dataset::checkWindow(const ColumnWindow& w) const {
+  const std::size_t nx = lon_.size(), ny = lat_.size();
+  const bool across = w.x0 < nx && w.nx >= 1 && (w.x0 + w.nx <= nx || (lon_.wraps && w.nx <= nx));
+  if (!across || w.ny == 0 || w.y0 + w.ny > ny)
+    return makeError(fmt::format("{}: columns {}+{} x {}+{} out of the grid's {}x{}{}", source_,
+                                 w.x0, w.nx, w.y0, w.ny, nx, ny,
+                                 lon_.wraps ? " (its longitude wraps)" : ""));
+  return Ok{};
+}
+
+void copyWindow(const Field& from, const ColumnWindow& w, Field& to, std::size_t toLevel) {
+  for (std::size_t k = 0; k < from.nz; ++k)
+    for (std::size_t j = 0; j < w.ny; ++j) {
+      const float* row = from.values.data() + from.nx * (w.y0 + j + from.ny * k);
+      float* out = to.values.data() + to.nx * (j + to.ny * (toLevel + k));
+      // Up to the seam, then on from the first column (a window across a wrapping longitude).
+      const std::size_t first = std::min(w.nx, from.nx - w.x0);
+      std::copy(row + w.x0, row + w.x0 + first, out);
+      std::copy(row, row + (w.nx - first), out + first);
+    }
+}
+
+Result<Field> Dataset::readWindow(const std::string& variable, std::size_t step,
+                                  const ColumnWindow& window, std::size_t first,
+                                  std::size_t count) const {
+  if (auto s = checkLevels(step, first, count); !s) return s.error();
+  if (auto s = checkWindow(window); !s) return s.error();
+  const std::size_t plane = lon_.size() * lat_.size();
+  const std::size_t perSlab =
+      std::max<std::size_t>((std::size_t(64) << 20) / std::max<std::size_t>(plane * 4, 1), 1);
+  Field f{window.nx, window.ny, count, std::vector<float>(window.columns() * count)};
+  for (std::size_t k = 0; k < count; k += perSlab) {
+    const std::size_t n = std::min(perSlab, count - k);
+    auto slab = readLevels(variable, step, first + k, n);
+    if (!slab) return slab.error();
+    if (slab->nx != lon_.size() || slab->ny != lat_.size() || slab->nz != n)
+      return makeError(fmt::format("{}: '{}' step {} levels {}..{} came as {}x{}x{}, expected "
+                                   "{}x{}x{}",
+                                   source_, variable, step, first + k, first + k + n - 1, slab->nx,
+                                   slab->ny, slab->nz, lon_.size(), lat_.size(), n));
+    copyWindow(slab.value(), window, f, k);
+  }
+  return f;
+}
+
 Result<GridSize> GridSize::parse(const std::string& text) {
   GridSize g;
   std::size_t* out[3] = {&g.nx, &g.ny, &g.nz};

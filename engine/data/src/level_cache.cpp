@@ -84,6 +84,13 @@ bool LevelCache::has(const std::string& variable, int level, std::size_t step, s
 std::optional<Field> LevelCache::read(const std::string& variable, int level, std::size_t step,
                                       std::size_t nx, std::size_t ny, std::size_t nz,
                                       std::size_t first, std::size_t count) const {
+  return readWindow(variable, level, step, nx, ny, nz, ColumnWindow{0, nx, 0, ny}, first, count);
+}
+
+std::optional<Field> LevelCache::readWindow(const std::string& variable, int level,
+                                            std::size_t step, std::size_t nx, std::size_t ny,
+                                            std::size_t nz, const ColumnWindow& w,
+                                            std::size_t first, std::size_t count) const {
   const std::filesystem::path file = fileOf(variable, level, step);
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) return std::nullopt;
@@ -96,10 +103,26 @@ std::optional<Field> LevelCache::read(const std::string& variable, int level, st
   }
   std::ifstream in(file, std::ios::binary);
   const std::size_t plane = nx * ny;
-  Field f{nx, ny, count, std::vector<float>(plane * count)};
-  in.seekg(std::streamoff(sizeof(Header) + first * plane * sizeof(float)));
-  if (!in.read(reinterpret_cast<char*>(f.values.data()),
-               std::streamsize(f.values.size() * sizeof(float)))) {
+  Field f{w.nx, w.ny, count, std::vector<float>(w.columns() * count)};
+  // A run of @p n values from point @p at of the step into @p out.
+  const auto run = [&](std::size_t at, std::size_t n, float* out) {
+    in.seekg(std::streamoff(sizeof(Header) + at * sizeof(float)));
+    return bool(in.read(reinterpret_cast<char*>(out), std::streamsize(n * sizeof(float))));
+  };
+  bool ok = true;
+  if (w.x0 == 0 && w.nx == nx && w.y0 == 0 && w.ny == ny) {
+    ok = run(first * plane, f.values.size(), f.values.data());
+  } else {
+    // Row by row, up to the seam and on from the first column (a window across it).
+    const std::size_t east = std::min(w.nx, nx - w.x0);
+    for (std::size_t k = 0; k < count && ok; ++k)
+      for (std::size_t j = 0; j < w.ny && ok; ++j) {
+        const std::size_t row = nx * (w.y0 + j + ny * (first + k));
+        float* out = f.values.data() + w.nx * (j + w.ny * k);
+        ok = run(row + w.x0, east, out) && (east == w.nx || run(row, w.nx - east, out + east));
+      }
+  }
+  if (!ok) {
     warnOnce(file.string(),
              fmt::format("level cache {}: cannot be read; reading the data file", file.string()));
     return std::nullopt;

@@ -28,6 +28,11 @@ class LevelCache {
   std::optional<Field> read(const std::string& variable, int level, std::size_t step,
                             std::size_t nx, std::size_t ny, std::size_t nz, std::size_t first,
                             std::size_t count) const;
+  /** @brief The same, of the columns @p window only (read row by row). */
+  std::optional<Field> readWindow(const std::string& variable, int level, std::size_t step,
+                                  std::size_t nx, std::size_t ny, std::size_t nz,
+                                  const ColumnWindow& window, std::size_t first,
+                                  std::size_t count) const;
   /** @brief Keeps a whole level step; false (said once) where it cannot be written. */
   bool write(const std::string& variable, int level, std::size_t step, const Field& f) const;
   /** @brief Whether a level step is cached (a header that matches). */

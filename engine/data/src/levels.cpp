@@ -339,6 +339,28 @@ class LevelDataset final : public Dataset {
     return builder.finish(levelFirst, levelCount);
   }
 
+  // The window's rows from the cache; else the whole step (built and kept, as readLevels does)
+  // and the window kept of it.
+  Result<Field> readWindow(const std::string& name, std::size_t step, const ColumnWindow& w,
+                           std::size_t first, std::size_t count) const override {
+    if (auto v = fine_->variable(name); !v) return v.error();
+    if (auto s = checkLevels(step, first, count); !s) return s.error();
+    if (auto s = checkWindow(w); !s) return s.error();
+    const std::size_t nx = grid_.x.points, ny = grid_.y.points, nz = grid_.z.points;
+    if (cache_)
+      if (auto hit = cache_->readWindow(name, grid_.level, step, nx, ny, nz, w, first, count))
+        return std::move(*hit);
+    // (A whole step is what the cache keeps, so it is read whole, then its levels asked for.)
+    auto whole = readLevels(name, step, 0, nz);
+    if (!whole) return whole.error();
+    Field f{w.nx, w.ny, nz, std::vector<float>(w.columns() * nz)};
+    copyWindow(whole.value(), w, f, 0);
+    f.nz = count;
+    f.values.erase(f.values.begin(), f.values.begin() + std::ptrdiff_t(first * w.columns()));
+    f.values.resize(count * w.columns());
+    return f;
+  }
+
  private:
   bool cacheHas(const std::string& name, int level, std::size_t step) const {
     const LevelGrid g = LevelGrid::of(*fine_, level);

@@ -103,10 +103,33 @@ class NetcdfDataset final : public Dataset {
     return readRange(name, step, first, count);
   }
 
+  // One hyperslab of the window's columns (two where it runs over the seam); a hybrid file's
+  // levels need the whole step's surface pressure, so it reads by slabs (Dataset::readWindow).
+  Result<Field> readWindow(const std::string& name, std::size_t step, const ColumnWindow& w,
+                           std::size_t first, std::size_t count) const override {
+    if (hybrid_ || count == 0 || first + count > vertical_.size())
+      return Dataset::readWindow(name, step, w, first, count);
+    if (auto s = checkWindow(w); !s) return s.error();
+    const std::size_t nx = lon_.size();
+    if (w.x0 + w.nx <= nx) return readRange(name, step, first, count, &w);
+    const ColumnWindow east{w.x0, nx - w.x0, w.y0, w.ny}, west{0, w.nx - (nx - w.x0), w.y0, w.ny};
+    auto a = readRange(name, step, first, count, &east);
+    if (!a) return a.error();
+    auto b = readRange(name, step, first, count, &west);
+    if (!b) return b.error();
+    Field f{w.nx, w.ny, count, std::vector<float>(w.columns() * count)};
+    for (std::size_t r = 0; r < w.ny * count; ++r) {
+      std::copy_n(a->values.data() + r * east.nx, east.nx, f.values.data() + r * w.nx);
+      std::copy_n(b->values.data() + r * west.nx, west.nx, f.values.data() + r * w.nx + east.nx);
+    }
+    return f;
+  }
+
  private:
   // Levels first … first + levels − 1 of a step (all of them for readStep).
+  // With @p window, its columns only (within the grid, not over the seam).
   Result<Field> readRange(const std::string& name, std::size_t step, std::size_t first,
-                          std::size_t levels) const {
+                          std::size_t levels, const ColumnWindow* window = nullptr) const {
     const std::lock_guard lock(netcdfMutex());
     auto v = variable(name);
     if (!v) return v.error();
@@ -114,9 +137,11 @@ class NetcdfDataset final : public Dataset {
     if (step >= std::max<std::size_t>(time_.size(), 1))
       return makeError(fmt::format("{}: step {} out of range 0..{}", source_, step,
                                    std::max<std::size_t>(time_.size(), 1) - 1));
-    const std::size_t nx = lon_.size(), ny = lat_.size(), nz = levels;
-    const std::size_t fileNx = nx + (repeatedLon_ ? 1 : 0);
-    const Hyperslab slab = hyperslabOf(info, step, fileNx, first, levels);
+    const std::size_t nx = window ? window->nx : lon_.size();
+    const std::size_t ny = window ? window->ny : lat_.size(), nz = levels;
+    // The columns read: the window's, or the file's whole rows (a repeated wrap column too).
+    const std::size_t fileNx = window ? nx : nx + (repeatedLon_ ? 1 : 0);
+    const Hyperslab slab = hyperslabOf(info, step, fileNx, first, levels, window);
     const std::vector<std::size_t>& start = slab.start;
     const std::vector<std::size_t>& count = slab.count;
     const std::size_t total = slab.total;
@@ -142,7 +167,7 @@ class NetcdfDataset final : public Dataset {
     const bool asFloat = info.type == NC_FLOAT || info.type == NC_SHORT ||
                          info.type == NC_USHORT || info.type == NC_BYTE || info.type == NC_UBYTE;
     const bool inOrder = stride[0] == 1 && stride[1] == fileNx && stride[2] == fileNx * ny &&
-                         !flip_[0] && !flip_[1] && !flip_[2] && !repeatedLon_;
+                         !flip_[0] && !flip_[1] && !flip_[2] && fileNx == nx;
     const auto readFailed = [&](int status) {
       return makeError(fmt::format("{}: reading '{}' step {} failed: {}", source_, name, step,
                                    nc_strerror(status)));
@@ -215,8 +240,12 @@ class NetcdfDataset final : public Dataset {
 
   // Levels first … first + levels − 1 (ascending; a flipped vertical axis reads the file's
   // mirror range).
+  // With @p window, its columns: a flipped axis reads the file's mirror range.
   Hyperslab hyperslabOf(const VarInfo& info, std::size_t step, std::size_t fileNx,
-                        std::size_t first, std::size_t levels) const {
+                        std::size_t first, std::size_t levels,
+                        const ColumnWindow* window = nullptr) const {
+    const std::size_t rows = window ? window->ny : lat_.size();
+    const std::size_t wholeNx = lon_.size() + (repeatedLon_ ? 1 : 0);
     Hyperslab h;
     h.start.assign(info.dims.size(), 0);
     h.count.assign(info.dims.size(), 1);
@@ -225,9 +254,13 @@ class NetcdfDataset final : public Dataset {
       if (r == Role::Time) {
         h.start[i] = step;
       } else {
-        h.count[i] = r == Role::Lon ? fileNx : r == Role::Lat ? lat_.size() : levels;
+        h.count[i] = r == Role::Lon ? fileNx : r == Role::Lat ? rows : levels;
         if (r == Role::Vertical)
           h.start[i] = flip_[2] ? vertical_.size() - first - levels : first;
+        if (r == Role::Lon && window)
+          h.start[i] = flip_[0] ? wholeNx - window->x0 - window->nx : window->x0;
+        if (r == Role::Lat && window)
+          h.start[i] = flip_[1] ? lat_.size() - window->y0 - window->ny : window->y0;
         h.total *= h.count[i];
       }
     }

@@ -63,6 +63,16 @@ struct Field {
   std::vector<float> values;
 };
 
+/**
+ * @brief A box of a grid's columns: @p nx points from @p x0 across (modulo the axis where the
+ * longitude wraps: a window may run over the seam) and @p ny rows from @p y0, every level.
+ */
+struct ColumnWindow {
+  std::size_t x0 = 0, nx = 0, y0 = 0, ny = 0;
+  std::size_t columns() const { return nx * ny; }
+  bool operator==(const ColumnWindow&) const = default;
+};
+
 /** @brief Statistics of one field: min/max over valid values and the missing fraction. */
 struct FieldStats {
   double min = std::numeric_limits<double>::quiet_NaN();
@@ -142,12 +152,23 @@ class Dataset {
    */
   virtual Result<Field> readLevels(const std::string& variable, std::size_t step,
                                    std::size_t first, std::size_t count) const;
+  /**
+   * @brief The columns @p window of levels @p first … @p first + @p count − 1 of one step
+   * (nx, ny the window's). Readers that can read a part of a level do (a NetCDF hyperslab, the
+   * level cache's rows); the default reads a slab of levels at a time and keeps the window, so
+   * its memory is the window and one slab, never the step.
+   */
+  virtual Result<Field> readWindow(const std::string& variable, std::size_t step,
+                                   const ColumnWindow& window, std::size_t first,
+                                   std::size_t count) const;
 
  protected:
   Dataset() : extent_(geo::GeoExtent::global()) {}
   /** @brief Step @p step and levels @p first … @p first + @p count − 1 lie within the data's
    * (a readLevels' arguments); the error names the source and the valid range. */
   Status checkLevels(std::size_t step, std::size_t first, std::size_t count) const;
+  /** @brief And @p window lies within the grid (across the seam only where it wraps). */
+  Status checkWindow(const ColumnWindow& window) const;
   std::string source_;
   Axis lon_, lat_, vertical_, time_;
   VerticalKind verticalKind_ = VerticalKind::Height;
@@ -162,6 +183,10 @@ class Dataset {
   /** @brief Variables found but not usable, with the reason (e.g. "has 2 dimensions ..."). */
   std::map<std::string, std::string> unsupported_;
 };
+
+/** @brief Copies @p window's columns of every level of @p from (a whole grid's levels) into
+ * @p to (the window's grid) from its level @p toLevel on. */
+void copyWindow(const Field& from, const ColumnWindow& window, Field& to, std::size_t toLevel);
 
 /** @brief Grid dimensions, e.g. from `--grid 64x64x20`. */
 struct GridSize {
