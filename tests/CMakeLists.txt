@@ -61,6 +61,7 @@ atmo_add_test(test_globe_core SOURCES globe/test_terrain.cpp globe/test_vectors.
               globe/test_culling.cpp
               DEPS atmo::globe_core atmo::data LABELS cpu)
 atmo_add_test(test_reference SOURCES reference/test_compare.cpp reference/test_probe.cpp
+              reference/test_window.cpp
               DEPS atmo::reference atmo::data LABELS cpu)
 target_compile_definitions(test_reference PRIVATE
   ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")

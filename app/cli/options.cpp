@@ -179,13 +179,15 @@ Status chooseVolumeLevel(ViewOptions& o) {
                                                  : volume::PolarCaps{});
     o.dataExtent = fine.extent;  // what the default camera frames
     need = volume::ViewNeed{makeCamera(o, o.widthPx, o.heightPx), fine, o.frame.exaggeration,
-                            o.volume.pixelError};
+                            o.volume.pixelError, !o.volume.extent.has_value()};
   }
   auto levelled = volume::datasetAtLevel(
       o.dataset, levelLimits(o.levelBudgetBytes, o.levelBytesPerPoint), need, o.volume.level);
   if (!levelled) return levelled.error();
-  if (levelled->choice.level > 0) spdlog::info("{}", levelled->choice.describe(*o.dataset));
+  if (levelled->choice.level > 0 || levelled->choice.window)
+    spdlog::info("{}", levelled->choice.describe(*o.dataset));
   o.dataset = std::move(levelled->dataset);
+  o.wholeLevel = std::move(levelled->whole);
   o.level = std::move(levelled->choice);
   return Ok{};
 }
@@ -203,11 +205,12 @@ Status openVolumeData(ViewOptions& options) {
     if (auto s = chooseVolumeLevel(options); !s) return s;
     auto loaded = volume::loadVolume(options.dataset, options.volume, options.stream);
     if (!loaded) return loaded.error();
-    options.dataExtent = loaded->placement.extent;
+    // (Of the whole grid, where only the part in view is drawn: the camera frames the data.)
+    if (!options.level || !options.level->window) options.dataExtent = loaded->placement.extent;
     options.loaded = std::move(loaded.value());
   }
   if (options.frame.layers.has(scene::Layer::Track)) {
-    auto track = data::computeTrack(*options.dataset);
+    auto track = data::computeTrack(options.wholeLevel ? *options.wholeLevel : *options.dataset);
     if (track)
       options.track = std::move(track.value());
     else

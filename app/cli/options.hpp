@@ -61,8 +61,11 @@ struct ViewOptions {
   /** Terrain and imagery, when those layers are on. */
   LoadedGlobe globe;
   /** The opened dataset at the level its volume is drawn at (the viewer keeps reading steps
-   * from it); the file's own grid at level 0. */
+   * from it), through the part in view where a picture draws only that; the file's own grid at
+   * level 0. */
   std::shared_ptr<const data::Dataset> dataset;
+  /** That level's whole grid (what spans the data: the storm's track). */
+  std::shared_ptr<const data::Dataset> wholeLevel;
   /** How the volume's level is chosen (volume/level_choice.hpp): the memory a whole level may
    * take in this command, and whether a picture's view coarsens it. */
   std::size_t levelBudgetBytes = volume::defaultViewerBudget();

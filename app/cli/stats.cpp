@@ -219,13 +219,16 @@ Status writeStats(const std::string& path, const FrameStats& s) {
   }
   if (s.level) {
     const volume::LevelChoice& l = *s.level;
-    j["level"] = {
-          {"level", l.level},
-          {"grid", {l.grid.x.points, l.grid.y.points, l.grid.z.points}},
-          {"finest_fitting", l.finestFitting},
-          {"wanted", l.wanted},  // -1: chosen without a view
-        {"voxel_pixels", l.voxelPixels},
-        {"nearest_m", l.nearestMeters}};
+    j["level"] = {{"level", l.level},
+                  {"grid", {l.grid.x.points, l.grid.y.points, l.grid.z.points}},
+                  {"finest_fitting", l.finestFitting},
+                  {"wanted", l.wanted},  // -1: chosen without a view
+                  {"voxel_pixels", l.voxelPixels},
+                  {"nearest_m", l.nearestMeters}};
+    // The part of the level's columns drawn, where not all of them: first column, first row,
+    // columns, rows.
+    if (l.window)
+      j["level"]["window"] = {l.window->x0, l.window->y0, l.window->nx, l.window->ny};
   }
   addFrames(s, j);
   addMemoryBudget(s, j);

@@ -327,6 +327,52 @@ TEST_CASE("make-global writes a chunked global file that info and render read ba
   CHECK(synthetic.err.find("not a data file whose levels can be kept") != std::string::npos);
 }
 
+TEST_CASE("a picture of a grid too large to draw whole draws the part in view from the file's "
+          "own points",
+          "[cli][levels][window]") {
+  // The texture limit lowered to 64 (the environment, as in tests/bad_inputs): the 120-column
+  // global file no longer fits whole. A camera 1500 km above 180° sees a few of its 3° columns,
+  // across the seam: that part is read from the file at level 0, and drawn as the whole grid
+  // draws there.
+  const fs::path file = scratch() / "global_window.nc";
+  fs::remove(file);
+  REQUIRE(run("make-global --out '" + file.string() + "' --grid 120x60x10 --steps 1-1 --vars T").code == 0);
+  const std::string view =
+      " --camera 180,5,1500,0,-90 --layers volume --var T --range 200,300 --size 160x90";
+  const fs::path part = scratch() / "window.png", whole = scratch() / "window_whole.png";
+  const fs::path stats = scratch() / "window.json";
+  const Run w = run("render '" + file.string() + "'" + view + " --out '" + part.string() +
+                        "' --stats '" + stats.string() + "'",
+                    "ATMOGLOBE_MAX_3D_TEXTURE_SIZE=64 ATMOGLOBE_CACHE_DIR=off");
+  INFO(w.err);
+  REQUIRE(w.code == 0);
+  CHECK(w.err.find("of its columns in view") != std::string::npos);  // said, with its size
+  const auto j = nlohmann::json::parse(slurp(stats)).at("level");
+  CHECK(j.at("level") == 0);
+  REQUIRE(j.contains("window"));
+  const auto window = j.at("window");  // first column, first row, columns, rows
+  CHECK(window.at(2).get<int>() <= 64);
+  CHECK(window.at(0).get<int>() + window.at(2).get<int>() > 120);  // over the seam
+  const Run h = run("render '" + file.string() + "'" + view + " --out '" + whole.string() + "'",
+                    "ATMOGLOBE_CACHE_DIR=off");
+  REQUIRE(h.code == 0);
+  auto a = atmo::io::readImage(part);
+  auto b = atmo::io::readImage(whole);
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  // The same picture: the two textures hold the same points, and a point's coordinate in each
+  // differs by float rounding only (a fraction of a cell's 1e-7), which can move a channel by
+  // one level where the transfer function is steep; 2 allows for the driver.
+  int differ = 0, drawn = 0;
+  for (int y = 0; y < 90; ++y)
+    for (int x = 0; x < 160; ++x) {
+      drawn += b->at(x, y)[3] > 0 && (b->at(x, y)[0] > 0 || b->at(x, y)[1] > 0);
+      for (int c = 0; c < 3; ++c) differ += std::abs(int(a->at(x, y)[c]) - int(b->at(x, y)[c])) > 2;
+    }
+  CHECK(drawn > 1000);  // the volume fills the view
+  CHECK(differ == 0);
+}
+
 // A CSV file as rows of cells by column name (the header's), so that a test names the columns
 // it reads; the header itself too.
 struct Csv {

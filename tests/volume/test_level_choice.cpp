@@ -74,11 +74,27 @@ TEST_CASE(
   const LevelChoice none = chooseLevel(*d, tight).value();
   CHECK(none.level == 1);
   CHECK(none.wanted == -1);
-  // Close: the view wants the file's level, and gets the finest that fits.
+  // Close: the view wants the file's level, and gets it over the part in view (a few columns
+  // of the 100×100 straight below a camera 300 km up, well within the limit).
   const LevelChoice close = chooseLevel(*d, tight, viewFrom(*d, 300.0)).value();
   CHECK(close.wanted == 0);
-  CHECK(close.level == 1);
-  CHECK(close.voxelPixels > 1.0);  // said: the drawn level is coarser than the view's error
+  CHECK(close.level == 0);
+  REQUIRE(close.window);
+  CHECK(close.window->columns() * 40 <= tight.mostPoints);
+  CHECK(close.window->nx < 100);
+  CHECK(close.window->ny < 100);
+  // Where a window may not be drawn (an extent override): the finest whole level that fits.
+  ViewNeed moved = viewFrom(*d, 300.0);
+  moved.window = false;
+  const LevelChoice whole = chooseLevel(*d, tight, moved).value();
+  CHECK(whole.level == 1);
+  CHECK_FALSE(whole.window);
+  CHECK(whole.voxelPixels > 1.0);  // said: the drawn level is coarser than the view's error
+  // A part in view too large for the limit: a coarser level over its part, or whole.
+  const LevelLimits tighter{20000, 2048, 1e6};
+  const LevelChoice coarser = chooseLevel(*d, tighter, viewFrom(*d, 1500.0, -60.0)).value();
+  CHECK(coarser.level >= 1);
+  if (coarser.window) CHECK(coarser.window->columns() * 40 <= tighter.mostPoints);
   // Far: the coarsest level whose voxel is within 1 px, and the next coarser is not.
   const ViewNeed far = viewFrom(*d, 30000.0);
   const LevelChoice c = chooseLevel(*d, tight, far).value();
@@ -141,4 +157,31 @@ TEST_CASE("a budget too small for even the coarsest level is refused before anyt
   const LevelLimits roomy{std::size_t(1) << 40, 2048, 1e12};
   CHECK(chooseLevel(AxesOnly(5000, 100, 10), roomy).value().level == 2);
   CHECK(chooseLevel(*d, roomy).value().level == 1);  // 4000: 2001 at level 1
+}
+
+TEST_CASE("a box of the file's indices at a level: the points its cells touch, around the seam",
+          "[volume][levels][window]") {
+  data::LevelGrid g{data::LevelAxis::of(100, true, 0), data::LevelAxis::of(50, false, 0),
+                    data::LevelAxis::of(10, false, 0), 0};
+  // Columns 95 .. 105 of a wrapping 100: 94 .. 106 with one more each side, over the seam.
+  const auto w = windowAtLevel(VisibleBox{95.0, 105.0, 10.2, 20.7}, g).value();
+  CHECK(w.x0 == 94);
+  CHECK(w.nx == 13);
+  CHECK(w.y0 == 9);
+  CHECK(w.ny == 14);  // 9 .. 22: floor(10.2) − 1 to ceil(20.7) + 1
+  // At level 1 (spacing 2): the level's points 46 .. 54 (47.5 .. 52.5 widened), across 50's seam.
+  data::LevelGrid g1{data::LevelAxis::of(100, true, 1), data::LevelAxis::of(50, false, 1),
+                     data::LevelAxis::of(10, false, 0), 1};
+  const auto w1 = windowAtLevel(VisibleBox{95.0, 105.0, 10.2, 20.7}, g1).value();
+  CHECK(w1.x0 == 46);
+  CHECK(w1.nx == 9);
+  // Clamped at the edges of a grid that does not wrap; the whole grid is no window.
+  const auto edge = windowAtLevel(VisibleBox{-3.0, 4.0, 40.0, 60.0}, g).value();
+  CHECK(edge.y0 == 39);
+  CHECK(edge.ny == 11);  // 39 .. 49
+  CHECK_FALSE(windowAtLevel(VisibleBox{-10.0, 200.0, -5.0, 70.0}, g));
+  // A box around more than the whole wrapping axis is all of it.
+  const auto around = windowAtLevel(VisibleBox{10.0, 109.5, 5.0, 6.0}, g).value();
+  CHECK(around.x0 == 0);
+  CHECK(around.nx == 100);
 }

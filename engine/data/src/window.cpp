@@ -91,10 +91,10 @@ Result<std::shared_ptr<const Dataset>> windowDataset(std::shared_ptr<const Datas
   const bool wraps = whole->longitude().wraps;
   if (window.nx < 2 || window.ny < 2 || window.y0 + window.ny > ny || window.nx > nx ||
       (!wraps && window.x0 + window.nx > nx) || window.x0 >= nx)
-    return makeError(fmt::format("{}: window of columns {}+{} x {}+{}: expected at least two "
-                                 "points each way within the grid's {}x{}",
-                                 whole->source(), window.x0, window.nx, window.y0, window.ny, nx,
-                                 ny));
+    return makeError(
+        fmt::format("{}: window of columns {}+{} x {}+{}: expected at least two "
+                    "points each way within the grid's {}x{}",
+                    whole->source(), window.x0, window.nx, window.y0, window.ny, nx, ny));
   if (window.ny == ny && (window.nx == nx && (window.x0 == 0 || wraps))) return whole;
   auto d = std::make_shared<WindowDataset>(std::move(whole), window);
   if (auto s = d->placeExtent(); !s)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "atmoglobe/data/window.hpp"
 #include "atmoglobe/geo/earth.hpp"
 
 namespace atmo::volume {
@@ -17,11 +18,17 @@ LevelLimits LevelLimits::of(std::size_t budgetBytes, std::size_t bytesPerPoint,
 }
 
 bool LevelLimits::fits(const data::LevelGrid& g) const {
-  return g.points() <= mostPoints && g.x.points <= mostAxisPoints && g.y.points <= mostAxisPoints &&
-         g.z.points <= mostAxisPoints;
+  return fits(g.x.points, g.y.points, g.z.points);
+}
+
+bool LevelLimits::fits(std::size_t nx, std::size_t ny, std::size_t nz) const {
+  return nx * ny * nz <= mostPoints && nx <= mostAxisPoints && ny <= mostAxisPoints &&
+         nz <= mostAxisPoints;
 }
 
 namespace {
+
+constexpr double kTwoPi = 2.0 * geo::kPi;
 
 bool insideVolume(const glm::dvec3& p, const VolumePlacement& placement, double k) {
   const geo::Cartographic c = geo::toCartographic(p, k);
@@ -42,25 +49,24 @@ std::optional<std::pair<double, double>> throughSphere(const glm::dvec3& origin,
 
 }  // namespace
 
-std::optional<NearestPoint> nearestVisiblePoint(const geo::Camera& camera,
-                                                const VolumePlacement& placement, double k) {
+namespace {
+
+// Calls @p visit(p, before) at the steps of rays through an @p nx × @p ny lattice of the picture
+// that lie in the volume, each ray stepped 2 % further at a time from where it enters the top
+// shell to where it meets the bottom one (before: the step before's distance, the nearest the
+// volume can begin there), and at the ray's end where that lies in the volume; with @p
+// firstOnly, a ray's first such step only.
+template <typename Visit>
+void walkRays(const geo::Camera& camera, const VolumePlacement& placement, double k, int nx,
+              int ny, bool firstOnly, const Visit& visit) {
   const glm::dvec3 eye = camera.positionMeters();
   const double top = geo::kEarthRadiusMeters + placement.topMeters * k;
   const double bottom = geo::kEarthRadiusMeters + placement.bottomMeters * k;
-  std::optional<NearestPoint> best;
-  // A point in the volume, and a distance no more than the nearest one's on its ray.
-  const auto offer = [&](const glm::dvec3& p, double d) {
-    if (!best || d < best->meters)
-      best = NearestPoint{d, geo::toCartographic(p, k).latitudeRadians};
-  };
-  // Rays through a lattice of the picture, each from where it enters the top shell.
-  constexpr int kRaysX = 33, kRaysY = 19;
   constexpr double kStepRatio = 1.02;
   const double w = double(camera.widthPx()), h = double(camera.heightPx());
-  for (int iy = 0; iy < kRaysY; ++iy)
-    for (int ix = 0; ix < kRaysX; ++ix) {
-      const glm::dvec3 d =
-          camera.rayDirection(w * double(ix) / (kRaysX - 1), h * double(iy) / (kRaysY - 1));
+  for (int iy = 0; iy < ny; ++iy)
+    for (int ix = 0; ix < nx; ++ix) {
+      const glm::dvec3 d = camera.rayDirection(w * double(ix) / (nx - 1), h * double(iy) / (ny - 1));
       const auto shell = throughSphere(eye, d, top);
       if (!shell || shell->second <= 0.0) continue;
       // The ray ends where it meets the bottom shell (the volume lies above it).
@@ -68,20 +74,31 @@ std::optional<NearestPoint> nearestVisiblePoint(const geo::Camera& camera,
       if (const auto ground = throughSphere(eye, d, bottom); ground && ground->first > 0.0)
         end = std::min(end, ground->first);
       double t = std::max(shell->first, std::max(camera.nearMeters(), 1.0));
+      bool found = false;
       for (; t <= end; t = std::max(t * kStepRatio, t + 1.0)) {
         const glm::dvec3 p = eye + d * t;
         if (insideVolume(p, placement, k)) {
           // The volume begins somewhere after the last step outside it.
-          offer(p, std::max(t / kStepRatio, shell->first));
-          break;
+          visit(p, std::max(t / kStepRatio, shell->first));
+          found = true;
+          if (firstOnly) break;
         }
       }
       // Where the ray's last step passes the end, its end itself.
-      if (t > end && end > 0.0 && insideVolume(eye + d * end, placement, k))
-        offer(eye + d * end, end / kStepRatio);
+      if ((!found || !firstOnly) && t > end && end > 0.0 &&
+          insideVolume(eye + d * end, placement, k))
+        visit(eye + d * end, end / kStepRatio);
     }
-  // The extent's points (a volume smaller than the rays' spacing), where they are in view and
-  // not behind the Earth (the sphere below the volume's bottom, less a margin for the chord).
+}
+
+// Calls @p visit(p, distance) at the points of a 17×17 lattice of the extent on both shells,
+// corners included, that are in view and not behind the Earth (the sphere below the volume's
+// bottom, less a margin for the chord): a volume smaller than the rays' spacing.
+template <typename Visit>
+void visitExtentLattice(const geo::Camera& camera, const VolumePlacement& placement, double k,
+                        const Visit& visit) {
+  const glm::dvec3 eye = camera.positionMeters();
+  const double w = double(camera.widthPx()), h = double(camera.heightPx());
   const double earth = geo::kEarthRadiusMeters + std::min(placement.bottomMeters, 0.0) * k - 100.0;
   const auto hidden = [&](const glm::dvec3& p) {
     const glm::dvec3 d = glm::normalize(p - eye);
@@ -98,12 +115,111 @@ std::optional<NearestPoint> nearestVisiblePoint(const geo::Camera& camera,
         const glm::dvec3 p = geo::toCartesian({lon, lat, height}, k);
         const glm::dvec3 px = camera.projectToPixel(p);
         if (px.z > 0.0 && px.x >= 0.0 && px.x <= w && px.y >= 0.0 && px.y <= h && !hidden(p))
-          offer(p, glm::length(p - eye));
+          visit(p, glm::length(p - eye));
       }
+}
+
+// The fractional point index of @p value on an ascending axis, clamped to it; on a wrapping
+// longitude, in [0, n) with the last cell running on to the first point a turn later.
+double fractionalIndex(const data::Axis& a, double value) {
+  const std::vector<double>& v = a.values;
+  if (v.size() < 2) return 0.0;
+  double x = value;
+  if (a.wraps) {
+    x = v.front() + std::fmod(std::fmod(value - v.front(), kTwoPi) + kTwoPi, kTwoPi);
+    if (x >= v.back()) {
+      const double cell = v.front() + kTwoPi - v.back();
+      return double(v.size() - 1) + std::min((x - v.back()) / std::max(cell, 1e-30), 1.0);
+    }
+  } else if (std::abs(value - v.front()) > geo::kPi && v.back() - v.front() <= kTwoPi) {
+    // A longitude a turn away from the axis' (an axis past 180°, a point given before it).
+    x = v.front() + std::fmod(std::fmod(value - v.front(), kTwoPi) + kTwoPi, kTwoPi);
+  }
+  if (x <= v.front()) return 0.0;
+  if (x >= v.back()) return double(v.size() - 1);
+  const auto it = std::upper_bound(v.begin(), v.end(), x);
+  const auto j = std::size_t(it - v.begin()) - 1;
+  return double(j) + (x - v[j]) / (v[j + 1] - v[j]);
+}
+
+}  // namespace
+
+std::optional<NearestPoint> nearestVisiblePoint(const geo::Camera& camera,
+                                                const VolumePlacement& placement, double k) {
+  const glm::dvec3 eye = camera.positionMeters();
+  std::optional<NearestPoint> best;
+  // A point in the volume, and a distance no more than the nearest one's on its ray.
+  const auto offer = [&](const glm::dvec3& p, double d) {
+    if (!best || d < best->meters)
+      best = NearestPoint{d, geo::toCartographic(p, k).latitudeRadians};
+  };
+  walkRays(camera, placement, k, 33, 19, true, offer);
+  visitExtentLattice(camera, placement, k, offer);
   // The camera inside the volume: it is the nearest point.
   if (insideVolume(eye, placement, k))
     best = NearestPoint{0.0, geo::toCartographic(eye, k).latitudeRadians};
   return best;
+}
+
+std::optional<VisibleBox> visibleBox(const data::Dataset& fine, const geo::Camera& camera,
+                                   const VolumePlacement& placement, double k) {
+  std::vector<double> xs;
+  double y0 = HUGE_VAL, y1 = -HUGE_VAL;
+  const auto add = [&](const glm::dvec3& p, double) {
+    const geo::Cartographic c = geo::toCartographic(p, k);
+    xs.push_back(fractionalIndex(fine.longitude(), c.longitudeRadians));
+    const double y = fractionalIndex(fine.latitude(), c.latitudeRadians);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  };
+  walkRays(camera, placement, k, 65, 37, false, add);
+  visitExtentLattice(camera, placement, k, add);
+  if (insideVolume(camera.positionMeters(), placement, k)) add(camera.positionMeters(), 0.0);
+  if (xs.empty()) return std::nullopt;
+  std::sort(xs.begin(), xs.end());
+  const double n = double(fine.longitude().size());
+  VisibleBox box{xs.front(), xs.back(), y0, y1};
+  if (fine.longitude().wraps) {
+    // The shortest arc holding every point: all but the widest gap between neighbours.
+    double gap = xs.front() + n - xs.back();
+    for (std::size_t i = 1; i < xs.size(); ++i)
+      if (xs[i] - xs[i - 1] > gap) {
+        gap = xs[i] - xs[i - 1];
+        box.x0 = xs[i];
+        box.x1 = xs[i - 1] + n;
+      }
+  }
+  const double wx = std::max((box.x1 - box.x0) / 16.0, 1.0), wy = std::max((y1 - y0) / 16.0, 1.0);
+  box.x0 -= wx;
+  box.x1 += wx;
+  box.y0 -= wy;
+  box.y1 += wy;
+  return box;
+}
+
+std::optional<data::ColumnWindow> windowAtLevel(const VisibleBox& box, const data::LevelGrid& g) {
+  const auto span = [](const data::LevelAxis& a, double lo, double hi, std::size_t& first,
+                       std::size_t& count) {
+    // The level's points whose cells the box touches, and one more each side.
+    using Index = long long;
+    auto i0 = Index(std::floor(lo / a.spacing)) - 1, i1 = Index(std::ceil(hi / a.spacing)) + 1;
+    const auto n = Index(a.points);
+    if (a.wraps && i1 - i0 + 1 < n) {
+      first = std::size_t(((i0 % n) + n) % n);
+      count = std::size_t(i1 - i0 + 1);
+      return;
+    }
+    if (a.wraps) i0 = 0, i1 = n - 1;
+    i0 = std::clamp(i0, Index(0), n - 1);
+    i1 = std::clamp(i1, i0, n - 1);
+    first = std::size_t(i0);
+    count = std::size_t(i1 - i0 + 1);
+  };
+  data::ColumnWindow w;
+  span(g.x, box.x0, box.x1, w.x0, w.nx);
+  span(g.y, box.y0, box.y1, w.y0, w.ny);
+  if (w.nx < 2 || w.ny < 2 || (w.nx == g.x.points && w.ny == g.y.points)) return std::nullopt;
+  return w;
 }
 
 double voxelPixels(const data::LevelGrid& g, const VolumePlacement& placement,
@@ -162,6 +278,19 @@ Result<LevelChoice> chooseLevel(const data::Dataset& fine, const LevelLimits& li
       }
     }
     c.level = std::max(c.level, c.wanted);
+    // Finer than the finest whole level, over the part in view: the finest level from the one
+    // wanted on whose window fits.
+    if (near && view->window && c.wanted < c.finestFitting)
+      if (const auto box = visibleBox(fine, view->camera, view->placement, view->exaggeration))
+        for (int level = c.wanted; level < c.finestFitting; ++level) {
+          const data::LevelGrid g = data::LevelGrid::of(fine, level);
+          const auto w = windowAtLevel(*box, g);
+          if (w && limits.fits(w->nx, w->ny, g.z.points)) {
+            c.level = level;
+            c.window = w;
+            break;
+          }
+        }
     if (near)
       c.voxelPixels = voxelPixels(data::LevelGrid::of(fine, c.level), view->placement, view->camera,
                                   view->exaggeration, *near);
@@ -174,15 +303,20 @@ std::string LevelChoice::describe(const data::Dataset& fine) const {
   const std::string drawn = fmt::format("{}x{}x{}", grid.x.points, grid.y.points, grid.z.points);
   const std::string file = fmt::format("{}x{}x{}", fine.longitude().size(), fine.latitude().size(),
                                        fine.vertical().size());
-  if (level == 0)
+  if (level == 0 && !window)
     return fmt::format("{}: drawn at level 0, the file's {} points", fine.source(), file);
   const std::string why =
-      level == finestFitting && (wanted < 0 || wanted < level)
-          ? "the finest whole level within the memory budget and texture limit"
-          : fmt::format("the coarsest whose voxels are within the pixel error at {:.0f} m",
-                        nearestMeters);
-  return fmt::format("{}: drawn at level {} ({} points of the file's {}): {}{}", fine.source(),
-                     level, drawn, file, why,
+      level == wanted ? fmt::format("the coarsest whose voxels are within the pixel error at "
+                                    "{:.0f} m",
+                                    nearestMeters)
+      : window        ? "the finest whose part in view fits the memory budget and texture limit"
+                      : "the finest whole level within the memory budget and texture limit";
+  const std::string part =
+      window ? fmt::format(", over the {}x{} of its columns in view from column {}, row {}",
+                           window->nx, window->ny, window->x0, window->y0)
+             : std::string();
+  return fmt::format("{}: drawn at level {} ({} points of the file's {}{}): {}{}", fine.source(),
+                     level, drawn, file, part, why,
                      voxelPixels > 0.0
                          ? fmt::format("; its voxels are {:.2f} px where nearest", voxelPixels)
                          : std::string());
@@ -203,7 +337,13 @@ Result<LevelledDataset> datasetAtLevel(std::shared_ptr<const data::Dataset> fine
   }
   auto levelled = data::levelDataset(std::move(fine), choice.level);
   if (!levelled) return levelled.error();
-  return LevelledDataset{std::move(levelled.value()), std::move(choice)};
+  std::shared_ptr<const data::Dataset> drawn = levelled.value();
+  if (choice.window) {
+    auto part = data::windowDataset(drawn, *choice.window);
+    if (!part) return part.error();
+    drawn = std::move(part.value());
+  }
+  return LevelledDataset{std::move(drawn), std::move(levelled.value()), std::move(choice)};
 }
 
 }  // namespace atmo::volume

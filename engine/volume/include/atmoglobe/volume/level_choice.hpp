@@ -11,6 +11,11 @@
  *   (--pixel-error, 1 px by default). Finer levels add nothing a pixel can show.
  * A grid whose file level fits whole is drawn at level 0, whatever the view: Isabel's pictures
  * are the ones they were. The view coarsens only a grid that could not be drawn whole.
+ *
+ * A picture of a grid that does not fit whole is drawn at the level its view wants over the
+ * part of the grid in view only (a window of its columns, visibleWindow()), where that part
+ * fits: a close view of a 1-km run is drawn from the file's own points, a far one from a
+ * coarse level. The coarsest whole level must still fit (the viewer and a path need it).
  */
 #include <cstddef>
 #include <memory>
@@ -52,6 +57,8 @@ struct LevelLimits {
   static LevelLimits of(std::size_t budgetBytes, std::size_t bytesPerPoint,
                         std::size_t mostAxisPoints = kPortableTextureSize);
   bool fits(const data::LevelGrid& g) const;
+  /** @brief A grid of these points per axis. */
+  bool fits(std::size_t nx, std::size_t ny, std::size_t nz) const;
 };
 
 /** @brief What a picture's view needs: the camera, the file's placement, the exaggeration. */
@@ -60,6 +67,9 @@ struct ViewNeed {
   VolumePlacement placement;
   double exaggeration = 1.0;
   double pixelError = kDefaultPixelError;
+  /** @brief Whether the part in view may be drawn alone (not where an extent override moves
+   * the grid off its own coordinates). */
+  bool window = true;
 };
 
 /** @brief A choice made, and why. */
@@ -74,6 +84,9 @@ struct LevelChoice {
   double voxelPixels = 0.0;
   double nearestMeters = 0.0;  ///< that point's distance from the camera
   data::LevelGrid grid;        ///< the drawn level's grid
+  /** @brief The part of the level's columns drawn where it is not all of them (a picture's
+   * view of a grid that does not fit whole). */
+  std::optional<data::ColumnWindow> window;
   /** @brief One line: the level, its grid, and which limit chose it. */
   std::string describe(const data::Dataset& fine) const;
 };
@@ -88,7 +101,11 @@ Result<LevelChoice> chooseLevel(const data::Dataset& fine, const LevelLimits& li
 
 /** @brief A dataset seen at the level chosen for it. */
 struct LevelledDataset {
-  std::shared_ptr<const data::Dataset> dataset;  ///< the file's own at level 0
+  /** @brief What is drawn: the level (the file's own at level 0), through the window where
+   * the choice has one. */
+  std::shared_ptr<const data::Dataset> dataset;
+  /** @brief The level's whole grid (for what spans the data: the storm's track). */
+  std::shared_ptr<const data::Dataset> whole;
   LevelChoice choice;
 };
 
@@ -120,6 +137,28 @@ struct NearestPoint {
 std::optional<NearestPoint> nearestVisiblePoint(const geo::Camera& camera,
                                                 const VolumePlacement& placement,
                                                 double exaggeration);
+
+/** @brief A box of the file's grid in fractional point indices (x across the seam of a
+ * wrapping longitude where x1 ≥ the axis' points: then x runs on modulo the axis). */
+struct VisibleBox {
+  double x0 = 0.0, x1 = 0.0, y0 = 0.0, y1 = 0.0;
+};
+
+/**
+ * @brief The part of @p fine's columns the camera can see (inside the frustum, above the
+ * Earth's horizon, within the placement's extent and heights): the bounding box, in the file's
+ * point indices, of the points along rays through a 65×37 lattice of the picture (each from
+ * where it enters the top shell to where it meets the bottom one, 2 % further at a time) and
+ * of a 17×17 lattice of the extent's points in view on both shells, widened by a sixteenth of
+ * its size on each side for what lies between the rays. Around a wrapping longitude, the
+ * shortest arc holding every point. nullopt where none of the volume is in view.
+ */
+std::optional<VisibleBox> visibleBox(const data::Dataset& fine, const geo::Camera& camera,
+                                   const VolumePlacement& placement, double exaggeration);
+
+/** @brief @p box at level @p g (its points that the box's cells touch, one more each side for
+ * the trilinear filter), clamped to the grid; nullopt where that is the whole grid. */
+std::optional<data::ColumnWindow> windowAtLevel(const VisibleBox& box, const data::LevelGrid& g);
 
 /** @brief The largest voxel of level @p g of @p placement seen at @p at, pixels. */
 double voxelPixels(const data::LevelGrid& g, const VolumePlacement& placement,
