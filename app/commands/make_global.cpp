@@ -48,8 +48,6 @@ Status runMakeGlobal(const MakeGlobalCommand& cmd) {
   layout.title = "atmoglobe synthetic global model";
   layout.timeUnits = "hours since 2026-01-01 00:00:00";
   layout.chunkLevels = 8;
-  layout.chunkRows = 256;
-  layout.chunkColumns = 256;
   const auto progress = progressBar("make-global", vars.size() * (last - first + 1), "steps");
   if (auto s = data::isabel::writeNetcdf(*dataset.value(), cmd.out, vars, first - 1, last - 1,
                                          progress, layout);

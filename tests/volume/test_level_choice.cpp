@@ -61,6 +61,7 @@ TEST_CASE("a grid that fits whole is drawn at level 0 from any distance", "[volu
     INFO(rangeKm << " km");
     CHECK(c.level == 0);
     CHECK(c.finestFitting == 0);
+    CHECK_FALSE(c.window);  // drawn whole, as it always was
   }
 }
 

@@ -70,8 +70,10 @@ struct NetcdfLayout {
   /** @brief CF units of the time axis; the dataset's times (s) are written in its hours. */
   std::string timeUnits = "hours since 2003-09-17 00:00:00";
   /** @brief A chunk's levels, rows and columns (0: the whole axis). Steps are written a chunk's
-   * levels at a time, so a step larger than memory is never held whole. */
-  std::size_t chunkLevels = 10, chunkRows = 0, chunkColumns = 0;
+   * levels at a time, so a step larger than memory is never held whole; 256 × 256 columns a
+   * chunk, so that the part of a large grid a view needs (Dataset::readWindow) decompresses
+   * little more than itself. */
+  std::size_t chunkLevels = 10, chunkRows = 256, chunkColumns = 256;
 };
 
 /**
