@@ -171,18 +171,22 @@ namespace {
 Status chooseVolumeLevel(ViewOptions& o) {
   if (auto v = o.dataset->variable(o.volume.variable); !v)
     return makeUsageError("--var: " + v.error().message);
-  std::optional<volume::ViewNeed> need;
+  std::vector<volume::ViewNeed> needs;
   if (o.levelByView && !o.volume.level) {
     const volume::VolumePlacement fine =
         volume::placementFor(*o.dataset, o.volume.extent,
                              o.volume.closePoles ? volume::polarCapsFor(*o.dataset, o.volume.extent)
                                                  : volume::PolarCaps{});
     o.dataExtent = fine.extent;  // what the default camera frames
-    need = volume::ViewNeed{makeCamera(o, o.widthPx, o.heightPx), fine, o.frame.exaggeration,
-                            o.volume.pixelError, !o.volume.extent.has_value()};
+    const bool window = !o.volume.extent.has_value();
+    if (o.levelViews.empty())
+      needs.push_back({makeCamera(o, o.widthPx, o.heightPx), fine, o.frame.exaggeration,
+                       o.volume.pixelError, window});
+    for (const auto& [camera, k] : o.levelViews)
+      needs.push_back({camera, fine, k, o.volume.pixelError, window});
   }
   auto levelled = volume::datasetAtLevel(
-      o.dataset, levelLimits(o.levelBudgetBytes, o.levelBytesPerPoint), need, o.volume.level);
+      o.dataset, levelLimits(o.levelBudgetBytes, o.levelBytesPerPoint), needs, o.volume.level);
   if (!levelled) return levelled.error();
   if (levelled->choice.level > 0 || levelled->choice.window)
     spdlog::info("{}", levelled->choice.describe(*o.dataset));

@@ -71,6 +71,9 @@ struct ViewOptions {
   std::size_t levelBudgetBytes = volume::defaultViewerBudget();
   std::size_t levelBytesPerPoint = volume::kPictureBytesPerPoint;
   bool levelByView = true;
+  /** The views the level is chosen for, each camera with its exaggeration (a path's frames);
+   * empty: the one camera of the options. */
+  std::vector<std::pair<geo::Camera, double>> levelViews;
   /** The level chosen, when a volume is loaded. */
   std::optional<volume::LevelChoice> level;
   /** The storm track, when that layer is on and the data has a pressure variable. */

@@ -355,9 +355,17 @@ Status runRecord(const RecordCommand& cmd) {
   if (!cmd.cameras.empty())
     if (auto s = writeCameras(cmd, *plan, interp); !s) return s;
   if (cmd.out.empty()) return Ok{};
-  // One level for the whole film, whatever each frame's camera (and every shard the same):
-  // the finest whole level within the budget.
-  o.levelByView = false;
+  // One level for the whole film (and every shard the same): the finest any frame wants, over
+  // the part of the grid any frame sees, from the path's frames (all of them, or 600 evenly
+  // spread over a longer path: the part in view is widened a sixteenth, more than a camera
+  // moves between two of them).
+  constexpr std::size_t kMostLevelViews = 600;
+  const std::size_t views = std::min(plan->total, kMostLevelViews);
+  for (std::size_t i = 0; i < views; ++i) {
+    const std::size_t f = views > 1 ? i * (plan->total - 1) / (views - 1) : 0;
+    const film::Pose pose = aboveTerrain(interp.frame(f), o);
+    o.levelViews.emplace_back(pose.camera(o.widthPx, o.heightPx), pose.exaggeration);
+  }
   if (auto s = openVolumeData(o); !s) return s.error();  // the globe is loaded above
   auto headless = startHeadless(o, o.widthPx * cmd.supersample, o.heightPx * cmd.supersample,
                                 cmd.supersample > 1 ? "--size times --supersample" : "--size");

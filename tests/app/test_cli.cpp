@@ -371,6 +371,39 @@ TEST_CASE("a picture of a grid too large to draw whole draws the part in view fr
     }
   CHECK(drawn > 1000);  // the volume fills the view
   CHECK(differ == 0);
+
+  // A path's frames (record) share one choice: the part any frame sees, here a flight over
+  // the seam, drawn from the file's points as the whole grid draws every frame.
+  const fs::path path = scratch() / "seam_path.json";
+  std::ofstream(path) << R"({"format": "atmoglobe camera path", "version": 1,
+    "film": {"fps": 3, "size": "96x54"},
+    "keys": [
+      {"time_s": 0, "camera": {"lon_deg": 177, "lat_deg": 5, "range_km": 1500, "heading_deg": 0, "pitch_deg": -90}},
+      {"time_s": 1, "camera": {"lon_deg": -177, "lat_deg": 8, "range_km": 1200, "heading_deg": 30, "pitch_deg": -70}}]})";
+  const std::string film = "record '" + path.string() + "' '" + file.string() +
+                           "' --layers volume --var T --range 200,300 --out ";
+  const fs::path framesPart = scratch() / "seam_part", framesWhole = scratch() / "seam_whole";
+  fs::remove_all(framesPart);
+  fs::remove_all(framesWhole);
+  const Run rp = run(film + "'" + framesPart.string() + "'",
+                     "ATMOGLOBE_MAX_3D_TEXTURE_SIZE=64 ATMOGLOBE_CACHE_DIR=off");
+  INFO(rp.err);
+  REQUIRE(rp.code == 0);
+  CHECK(rp.err.find("of its columns in view") != std::string::npos);
+  REQUIRE(run(film + "'" + framesWhole.string() + "'", "ATMOGLOBE_CACHE_DIR=off").code == 0);
+  for (const char* frameName : {"frame_000000.png", "frame_000001.png", "frame_000002.png",
+                                "frame_000003.png"}) {
+    INFO(frameName);
+    auto fa = atmo::io::readImage(framesPart / frameName);
+    auto fb = atmo::io::readImage(framesWhole / frameName);
+    REQUIRE(fa.ok());
+    REQUIRE(fb.ok());
+    int off = 0;
+    for (int y = 0; y < 54; ++y)
+      for (int x = 0; x < 96; ++x)
+        for (int c = 0; c < 3; ++c) off += std::abs(int(fa->at(x, y)[c]) - int(fb->at(x, y)[c])) > 2;
+    CHECK(off == 0);
+  }
 }
 
 // A CSV file as rows of cells by column name (the header's), so that a test names the columns

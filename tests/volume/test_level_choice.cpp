@@ -186,3 +186,35 @@ TEST_CASE("a box of the file's indices at a level: the points its cells touch, a
   CHECK(around.x0 == 0);
   CHECK(around.nx == 100);
 }
+
+TEST_CASE("several views (a path's frames): the finest level any wants, over what any sees",
+          "[volume][levels][window]") {
+  const auto d = storm(100, 100, 40);
+  const LevelLimits tight{110000, 2048, 1e6};
+  const auto at = [&](double lon, double lat, double rangeKm) {
+    ViewNeed v = viewFrom(*d, rangeKm);
+    v.camera = geo::Camera::fromLookAt(
+        geo::LookAt::fromDegrees(lon, lat, rangeKm, 0.0, -90.0).value(), 320, 180);
+    return v;
+  };
+  const ViewNeed west = at(-78.0, 30.0, 300.0), east = at(-70.0, 31.0, 300.0);
+  const LevelChoice a = chooseLevel(*d, tight, west).value();
+  const LevelChoice b = chooseLevel(*d, tight, east).value();
+  const LevelChoice both = chooseLevel(*d, tight, std::vector<ViewNeed>{west, east}).value();
+  REQUIRE(a.window);
+  REQUIRE(b.window);
+  REQUIRE(both.window);
+  CHECK(both.level == 0);
+  // The path's part holds each frame's.
+  CHECK(both.window->x0 <= std::min(a.window->x0, b.window->x0));
+  CHECK(both.window->x0 + both.window->nx >=
+        std::max(a.window->x0 + a.window->nx, b.window->x0 + b.window->nx));
+  CHECK(both.window->y0 <= std::min(a.window->y0, b.window->y0));
+  // A far frame wants a coarse level, a close one the file's: the path gets the finest.
+  const LevelChoice mixed =
+      chooseLevel(*d, tight, std::vector<ViewNeed>{viewFrom(*d, 30000.0), west}).value();
+  CHECK(mixed.wanted == 0);
+  // Seen whole from afar, the part in view is all of it: the finest whole level, no window.
+  CHECK(mixed.level == 1);
+  CHECK_FALSE(mixed.window);
+}

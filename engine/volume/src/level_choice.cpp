@@ -163,18 +163,26 @@ std::optional<NearestPoint> nearestVisiblePoint(const geo::Camera& camera,
 
 std::optional<VisibleBox> visibleBox(const data::Dataset& fine, const geo::Camera& camera,
                                    const VolumePlacement& placement, double k) {
+  return visibleBox(fine, std::vector<ViewNeed>{ViewNeed{camera, placement, k}});
+}
+
+std::optional<VisibleBox> visibleBox(const data::Dataset& fine, const std::vector<ViewNeed>& views) {
   std::vector<double> xs;
   double y0 = HUGE_VAL, y1 = -HUGE_VAL;
-  const auto add = [&](const glm::dvec3& p, double) {
-    const geo::Cartographic c = geo::toCartographic(p, k);
-    xs.push_back(fractionalIndex(fine.longitude(), c.longitudeRadians));
-    const double y = fractionalIndex(fine.latitude(), c.latitudeRadians);
-    y0 = std::min(y0, y);
-    y1 = std::max(y1, y);
-  };
-  walkRays(camera, placement, k, 65, 37, false, add);
-  visitExtentLattice(camera, placement, k, add);
-  if (insideVolume(camera.positionMeters(), placement, k)) add(camera.positionMeters(), 0.0);
+  for (const ViewNeed& v : views) {
+    const double k = v.exaggeration;
+    const auto add = [&](const glm::dvec3& p, double) {
+      const geo::Cartographic c = geo::toCartographic(p, k);
+      xs.push_back(fractionalIndex(fine.longitude(), c.longitudeRadians));
+      const double y = fractionalIndex(fine.latitude(), c.latitudeRadians);
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y);
+    };
+    walkRays(v.camera, v.placement, k, 65, 37, false, add);
+    visitExtentLattice(v.camera, v.placement, k, add);
+    if (insideVolume(v.camera.positionMeters(), v.placement, k))
+      add(v.camera.positionMeters(), 0.0);
+  }
   if (xs.empty()) return std::nullopt;
   std::sort(xs.begin(), xs.end());
   const double n = double(fine.longitude().size());
@@ -241,6 +249,11 @@ double voxelPixels(const data::LevelGrid& g, const VolumePlacement& placement,
 
 Result<LevelChoice> chooseLevel(const data::Dataset& fine, const LevelLimits& limits,
                                 const std::optional<ViewNeed>& view) {
+  return chooseLevel(fine, limits, view ? std::vector<ViewNeed>{*view} : std::vector<ViewNeed>{});
+}
+
+Result<LevelChoice> chooseLevel(const data::Dataset& fine, const LevelLimits& limits,
+                                const std::vector<ViewNeed>& views) {
   const int coarsest = data::coarsestLevel(fine);
   LevelChoice c;
   c.finestFitting = -1;
@@ -260,40 +273,52 @@ Result<LevelChoice> chooseLevel(const data::Dataset& fine, const LevelLimits& li
   }
   c.level = c.finestFitting;
   // A grid whose file level fits whole is drawn as it is: one set of bricks at level 0, the
-  // picture it always was; the view is not even looked at (the view coarsens only what could
+  // picture it always was; the views are not even looked at (a view coarsens only what could
   // not be drawn whole).
-  if (view && c.finestFitting > 0) {
-    const auto near = nearestVisiblePoint(view->camera, view->placement, view->exaggeration);
-    if (!near) {
-      c.wanted = coarsest;  // nothing of it is in view
-    } else {
-      c.nearestMeters = near->meters;
-      c.wanted = 0;
-      // The coarsest level whose voxel is still within the error (each level coarser grows it).
-      for (int level = 1; level <= coarsest; ++level) {
-        const double px = voxelPixels(data::LevelGrid::of(fine, level), view->placement,
-                                      view->camera, view->exaggeration, *near);
-        if (px > view->pixelError) break;
-        c.wanted = level;
-      }
+  if (views.empty() || c.finestFitting == 0) {
+    c.grid = data::LevelGrid::of(fine, c.level);
+    return c;
+  }
+  // The finest level any view wants: the coarsest whose voxel, where that view is nearest, is
+  // still within its error (each level coarser grows it); the nearest of those views is said.
+  c.wanted = coarsest;  // what a view that sees none of the volume wants
+  std::optional<NearestPoint> nearest;
+  const ViewNeed* nearestView = nullptr;
+  for (const ViewNeed& view : views) {
+    const auto near = nearestVisiblePoint(view.camera, view.placement, view.exaggeration);
+    if (!near) continue;
+    int wanted = 0;
+    for (int level = 1; level <= coarsest; ++level) {
+      const double px = voxelPixels(data::LevelGrid::of(fine, level), view.placement,
+                                    view.camera, view.exaggeration, *near);
+      if (px > view.pixelError) break;
+      wanted = level;
     }
-    c.level = std::max(c.level, c.wanted);
-    // Finer than the finest whole level, over the part in view: the finest level from the one
-    // wanted on whose window fits.
-    if (near && view->window && c.wanted < c.finestFitting)
-      if (const auto box = visibleBox(fine, view->camera, view->placement, view->exaggeration))
-        for (int level = c.wanted; level < c.finestFitting; ++level) {
-          const data::LevelGrid g = data::LevelGrid::of(fine, level);
-          const auto w = windowAtLevel(*box, g);
-          if (w && limits.fits(w->nx, w->ny, g.z.points)) {
-            c.level = level;
-            c.window = w;
-            break;
-          }
+    if (!nearest || wanted < c.wanted || (wanted == c.wanted && near->meters < nearest->meters)) {
+      nearest = near;
+      nearestView = &view;
+    }
+    c.wanted = std::min(c.wanted, wanted);
+  }
+  c.level = std::max(c.level, c.wanted);
+  // Finer than the finest whole level, over the part in view: the finest level from the one
+  // wanted on whose window fits.
+  const bool windows = std::all_of(views.begin(), views.end(), [](const ViewNeed& v) { return v.window; });
+  if (nearest && windows && c.wanted < c.finestFitting)
+    if (const auto box = visibleBox(fine, views))
+      for (int level = c.wanted; level < c.finestFitting; ++level) {
+        const data::LevelGrid g = data::LevelGrid::of(fine, level);
+        const auto w = windowAtLevel(*box, g);
+        if (w && limits.fits(w->nx, w->ny, g.z.points)) {
+          c.level = level;
+          c.window = w;
+          break;
         }
-    if (near)
-      c.voxelPixels = voxelPixels(data::LevelGrid::of(fine, c.level), view->placement, view->camera,
-                                  view->exaggeration, *near);
+      }
+  if (nearest) {
+    c.nearestMeters = nearest->meters;
+    c.voxelPixels = voxelPixels(data::LevelGrid::of(fine, c.level), nearestView->placement,
+                                nearestView->camera, nearestView->exaggeration, *nearest);
   }
   c.grid = data::LevelGrid::of(fine, c.level);
   return c;
@@ -324,14 +349,14 @@ std::string LevelChoice::describe(const data::Dataset& fine) const {
 
 Result<LevelledDataset> datasetAtLevel(std::shared_ptr<const data::Dataset> fine,
                                        const LevelLimits& limits,
-                                       const std::optional<ViewNeed>& view,
+                                       const std::vector<ViewNeed>& views,
                                        std::optional<int> forced) {
   LevelChoice choice;
   if (forced) {
     choice.level = choice.finestFitting = *forced;
     choice.grid = data::LevelGrid::of(*fine, *forced);
   } else {
-    auto chosen = chooseLevel(*fine, limits, view);
+    auto chosen = chooseLevel(*fine, limits, views);
     if (!chosen) return chosen.error();
     choice = std::move(chosen.value());
   }

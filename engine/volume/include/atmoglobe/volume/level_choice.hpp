@@ -21,6 +21,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/core/result.hpp"
@@ -98,6 +99,12 @@ struct LevelChoice {
  */
 Result<LevelChoice> chooseLevel(const data::Dataset& fine, const LevelLimits& limits,
                                 const std::optional<ViewNeed>& view = std::nullopt);
+/**
+ * @brief The same for several views drawn from one choice (a camera path's frames): the finest
+ * level any of them wants, over the part of the grid any of them sees.
+ */
+Result<LevelChoice> chooseLevel(const data::Dataset& fine, const LevelLimits& limits,
+                                const std::vector<ViewNeed>& views);
 
 /** @brief A dataset seen at the level chosen for it. */
 struct LevelledDataset {
@@ -116,7 +123,7 @@ struct LevelledDataset {
  */
 Result<LevelledDataset> datasetAtLevel(std::shared_ptr<const data::Dataset> fine,
                                        const LevelLimits& limits,
-                                       const std::optional<ViewNeed>& view = std::nullopt,
+                                       const std::vector<ViewNeed>& views = {},
                                        std::optional<int> forced = std::nullopt);
 
 /** @brief The nearest point of a volume in view: its distance and latitude. */
@@ -155,6 +162,8 @@ struct VisibleBox {
  */
 std::optional<VisibleBox> visibleBox(const data::Dataset& fine, const geo::Camera& camera,
                                    const VolumePlacement& placement, double exaggeration);
+/** @brief The box holding what any of @p views sees (each with its own exaggeration). */
+std::optional<VisibleBox> visibleBox(const data::Dataset& fine, const std::vector<ViewNeed>& views);
 
 /** @brief @p box at level @p g (its points that the box's cells touch, one more each side for
  * the trilinear filter), clamped to the grid; nullopt where that is the whole grid. */
