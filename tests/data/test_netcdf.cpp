@@ -295,6 +295,14 @@ TEST_CASE("make-isabel's NetCDF reads back exactly", "[data][netcdf]") {
   for (std::size_t t = 0; t < 3; ++t) {
     test::requireSameField(synth->readStep("W", 3 + t).value(), d->readStep("W", t).value());
   }
+  // Its chunks of 10 levels (data/isabel.hpp's layout) are what a slab of levels reads whole;
+  // a classic file (no chunks) has no preference.
+  const std::size_t level = 40 * 30 * sizeof(float);
+  CHECK(d->levelsPerChunk("W") == 10);
+  CHECK(d->levelSlab("W") == 12);               // 64 MB of this grid: all its 12 levels
+  CHECK(d->levelSlab("W", 11 * level) == 10);   // rounded down to whole chunks
+  CHECK(d->levelSlab("W", 3 * level) == 10);    // never less than one chunk
+  CHECK(open(generate("descending_packed", "classic"))->levelsPerChunk("q") == 0);
   // No temporary file is left beside it.
   for (const auto& e : fs::directory_iterator(file.parent_path()))
     REQUIRE(e.path().filename().string().find(".atmo_written_" + std::to_string(::getpid()) +

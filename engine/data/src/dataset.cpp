@@ -113,14 +113,20 @@ void copyWindow(const Field& from, const ColumnWindow& w, Field& to, std::size_t
     }
 }
 
+std::size_t Dataset::levelSlab(const std::string& variable, std::size_t bytes) const {
+  const std::size_t plane = std::max<std::size_t>(lon_.size() * lat_.size() * sizeof(float), 1);
+  std::size_t levels = std::max<std::size_t>(bytes / plane, 1);
+  if (const std::size_t chunk = levelsPerChunk(variable); chunk > 0)
+    levels = std::max<std::size_t>(levels / chunk, 1) * chunk;
+  return std::min(levels, std::max<std::size_t>(vertical_.size(), 1));  // the step at most
+}
+
 Result<Field> Dataset::readWindow(const std::string& variable, std::size_t step,
                                   const ColumnWindow& window, std::size_t first,
                                   std::size_t count) const {
   if (auto s = checkLevels(step, first, count); !s) return s.error();
   if (auto s = checkWindow(window); !s) return s.error();
-  const std::size_t plane = lon_.size() * lat_.size();
-  const std::size_t perSlab =
-      std::max<std::size_t>((std::size_t(64) << 20) / std::max<std::size_t>(plane * 4, 1), 1);
+  const std::size_t perSlab = levelSlab(variable);
   Field f{window.nx, window.ny, count, std::vector<float>(window.columns() * count)};
   for (std::size_t k = 0; k < count; k += perSlab) {
     const std::size_t n = std::min(perSlab, count - k);

@@ -228,16 +228,18 @@ Axis axisAtLevel(const Axis& fine, const LevelAxis& a) {
   return out;
 }
 
-// The file's levels [lo, hi] read a slab at a time (64 MB of floats, one level at least) into
-// every builder: one pass over the file for any number of levels.
+// The file's levels [lo, hi] read a slab at a time (64 MB of floats, one level at least, a
+// whole number of the file's chunks: Dataset::levelSlab) into every builder: one pass over the
+// file for any number of levels.
 // With @p progress, a whole step's build (seconds on a large file) says how far it is, every
 // 2 s after the first 2 s.
 Status feedBuilders(const Dataset& fine, const std::string& name, std::size_t step, std::size_t lo,
                     std::size_t hi, std::vector<LevelBuilder*> builders,
                     const std::string& progress = {}) {
   const std::size_t nx = fine.longitude().size(), ny = fine.latitude().size();
-  const std::size_t perSlab =
-      std::max<std::size_t>((std::size_t(64) << 20) / std::max<std::size_t>(nx * ny * 4, 1), 1);
+  // Whole chunks of the file where it has them (a whole step's build starts at level 0, a
+  // chunk's edge), so each chunk is decompressed once.
+  const std::size_t perSlab = fine.levelSlab(name);
   using Clock = std::chrono::steady_clock;
   auto said = Clock::now();
   for (std::size_t first = lo; first <= hi; first += perSlab) {

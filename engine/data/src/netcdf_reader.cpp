@@ -103,6 +103,12 @@ class NetcdfDataset final : public Dataset {
     return readRange(name, step, first, count);
   }
 
+  std::size_t levelsPerChunk(const std::string& name) const override {
+    const auto it = vars_.find(name);
+    // (A flipped vertical axis puts the file's chunk edges elsewhere: no preference then.)
+    return it == vars_.end() || flip_[2] || hybrid_ ? 0 : it->second.chunkLevels;
+  }
+
   // One hyperslab of the window's columns (two where it runs over the seam); a hybrid file's
   // levels need the whole step's surface pressure, so it reads by slabs (Dataset::readWindow).
   Result<Field> readWindow(const std::string& name, std::size_t step, const ColumnWindow& w,
@@ -283,6 +289,7 @@ class NetcdfDataset final : public Dataset {
     double validMax = std::numeric_limits<double>::infinity();
     double scale = 1.0, offset = 0.0;
     nc_type type = NC_DOUBLE;  // as stored
+    std::size_t chunkLevels = 0;  // levels a chunk holds (0: not chunked)
     std::string standardName, units;
     // A fill beyond kLargeFill (1e35 and the like, stored as float) matches within
     // kLargeFillTolerance of its size; a smaller one exactly.
@@ -547,6 +554,12 @@ class NetcdfDataset final : public Dataset {
     info.dims = dims;
     info.roles = roles;
     if (auto s = fillRules(group, v, info); !s) return s;
+    // A chunked variable's levels a chunk (netCDF-4): reads of whole chunks decompress each once.
+    int storage = NC_CONTIGUOUS;
+    std::vector<std::size_t> chunks(dims.size(), 0);
+    if (nc_inq_var_chunking(group, v, &storage, chunks.data()) == NC_NOERR && storage == NC_CHUNKED)
+      for (std::size_t i = 0; i < dims.size(); ++i)
+        if (roles[i] == Role::Vertical) info.chunkLevels = chunks[i];
     Variable var;
     var.name = name;
     var.longName = textAttribute(group, v, "long_name").value_or("");

@@ -161,6 +161,19 @@ class Dataset {
   virtual Result<Field> readWindow(const std::string& variable, std::size_t step,
                                    const ColumnWindow& window, std::size_t first,
                                    std::size_t count) const;
+  /**
+   * @brief The levels one chunk of @p variable's file holds, from level 0 (a netCDF-4 file's
+   * chunking); 0 where it has none. A compressed chunk read in parts is decompressed once for
+   * each part, so slabs of levels read a whole number of chunks (levelSlab()).
+   */
+  virtual std::size_t levelsPerChunk(const std::string& variable) const {
+    (void)variable;
+    return 0;
+  }
+  /** @brief The levels a slab read of @p variable holds: about @p bytes of one step's levels
+   * (one level at least), a whole number of its chunks where the file has them, the step's
+   * levels at most. */
+  std::size_t levelSlab(const std::string& variable, std::size_t bytes = std::size_t(64) << 20) const;
 
  protected:
   Dataset() : extent_(geo::GeoExtent::global()) {}
