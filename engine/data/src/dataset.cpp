@@ -116,7 +116,12 @@ void copyWindow(const Field& from, const ColumnWindow& w, Field& to, std::size_t
 std::size_t Dataset::levelSlab(const std::string& variable, std::size_t bytes) const {
   const std::size_t plane = std::max<std::size_t>(lon_.size() * lat_.size() * sizeof(float), 1);
   std::size_t levels = std::max<std::size_t>(bytes / plane, 1);
-  if (const std::size_t chunk = levelsPerChunk(variable); chunk > 0)
+  // Whole chunks, where one chunk's levels stay within 1 GiB (a file chunked by whole steps
+  // of a large grid is read in parts, each decompressing its chunk again: slower, but memory
+  // stays a slab).
+  constexpr std::size_t kMostChunkSlabBytes = std::size_t(1) << 30;
+  if (const std::size_t chunk = levelsPerChunk(variable);
+      chunk > 0 && chunk * plane <= kMostChunkSlabBytes)
     levels = std::max<std::size_t>(levels / chunk, 1) * chunk;
   return std::min(levels, std::max<std::size_t>(vertical_.size(), 1));  // the step at most
 }

@@ -171,8 +171,8 @@ class Dataset {
     return 0;
   }
   /** @brief The levels a slab read of @p variable holds: about @p bytes of one step's levels
-   * (one level at least), a whole number of its chunks where the file has them, the step's
-   * levels at most. */
+   * (one level at least), a whole number of its chunks where the file has them and a chunk's
+   * levels are within 1 GiB, the step's levels at most. */
   std::size_t levelSlab(const std::string& variable, std::size_t bytes = std::size_t(64) << 20) const;
 
  protected:
