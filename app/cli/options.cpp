@@ -203,6 +203,7 @@ Status openVolumeData(ViewOptions& options) {
   if (!dataset) return dataset.error();
   for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
   options.dataset = std::shared_ptr<const data::Dataset>(std::move(dataset.value()));
+  options.file = options.dataset;
   options.dataExtent = options.dataset->extent();
   if (options.frame.layers.has(scene::Layer::Volume) || options.volume.slice ||
       options.volume.section) {

@@ -66,6 +66,8 @@ struct ViewOptions {
   std::shared_ptr<const data::Dataset> dataset;
   /** That level's whole grid (what spans the data: the storm's track). */
   std::shared_ptr<const data::Dataset> wholeLevel;
+  /** The dataset as opened, the file's own grid (the viewer's detail is chosen from it). */
+  std::shared_ptr<const data::Dataset> file;
   /** How the volume's level is chosen (volume/level_choice.hpp): the memory a whole level may
    * take in this command, and whether a picture's view coarsens it. */
   std::size_t levelBudgetBytes = volume::defaultViewerBudget();

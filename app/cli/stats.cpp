@@ -230,6 +230,11 @@ Status writeStats(const std::string& path, const FrameStats& s) {
     if (l.window)
       j["level"]["window"] = {l.window->x0, l.window->y0, l.window->nx, l.window->ny};
   }
+  if (s.detail) {
+    const volume::LevelChoice& d = *s.detail;
+    j["detail"] = {{"level", d.level}, {"voxel_pixels", d.voxelPixels}};
+    if (d.window) j["detail"]["window"] = {d.window->x0, d.window->y0, d.window->nx, d.window->ny};
+  }
   addFrames(s, j);
   addMemoryBudget(s, j);
   addPlayback(s, j);

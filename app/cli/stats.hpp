@@ -68,6 +68,8 @@ struct FrameStats {
   std::optional<volume::MemoryPlan> memoryPlan;
   /** The volume's level of detail (volume/level_choice.hpp), when one is loaded. */
   std::optional<volume::LevelChoice> level;
+  /** The viewer: the detail its last frame showed (a still view's finer level), if any. */
+  std::optional<volume::LevelChoice> detail;
 };
 
 /** The @p q quantile (0..1) of @p values, linear between order statistics; NaN when empty. */

@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "atmoglobe/data/levels.hpp"
+#include "atmoglobe/data/window.hpp"
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/volume/step_delivery.hpp"
@@ -28,6 +30,7 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
       level_(o.level),
       variable_(cmd.view.volume.variable),
       time_(cmd.view.volume.time) {
+  file_ = o.file ? o.file : o.dataset;
   closePoles_ = !cmd.view.volume.polarGap;
   budgetBytes_ = viewerBudgetBytes(cmd);
   playing = cmd.play;
@@ -89,6 +92,16 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
   // sooner); playing, it must keep up.
   stream_->setBackground(!playing);
   const double next = playedTo(seconds, steps);
+  // A still view's detail stays while nothing it was read for changes (refine); else the level
+  // comes back before the new steps are looked at.
+  if (detail_) {
+    if (next == detail_->time && detailCurrent(*detail_) && !playing) {
+      renderer.pumpVolume();
+      if (tfDirty_) applyTransfer(renderer);
+      return;
+    }
+    dropDetail(renderer, frame);
+  }
   // The steps the new time needs; without interpolation, whole steps only.
   const std::optional<volume::VolumeSteps> ready =
       volume::tryStepsAt(*stream_, interpolate_ ? next : std::floor(next), +1);
@@ -253,6 +266,10 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
   }
   dataset_ = std::move(levelled->dataset);
   level_ = std::move(levelled->choice);
+  file_ = file;
+  detail_.reset();  // (the renderer's volume is replaced with the new file's first step)
+  detailChoice_.reset();
+  detailAskedFor_.reset();
   dataSpec_ = openPath_;
   if (std::find(recent_.begin(), recent_.end(), openPath_) == recent_.end())
     recent_.insert(recent_.begin(), openPath_);
@@ -381,6 +398,95 @@ void ViewerSession::pick(const geo::Camera& camera, double x, double y) {
   if (t <= 0.0) return;
   const geo::Cartographic c = geo::toCartographic(camera.positionMeters() + t * d);
   sectionEditor_.pending.push_back({c.longitudeRadians, c.latitudeRadians});
+}
+
+bool ViewerSession::detailCurrent(const Detail& d) const {
+  return d.file == file_ && d.variable == variable_ && d.time == time_ && !formatDirty_ &&
+         !resetTfOnNext_ && d.volume.format == format_;
+}
+
+void ViewerSession::dropDetail(scene::Renderer& renderer, scene::FrameSettings& frame) {
+  if (!detail_) return;
+  detail_.reset();
+  detailChoice_.reset();
+  frame.placement = basePlacement_;
+  if (shown_.current) renderer.setVolume(shown_, format_, basePlacement_.extent.isGlobal());
+}
+
+void ViewerSession::refine(const geo::Camera& camera, scene::Renderer& renderer,
+                           scene::FrameSettings& frame, bool still, bool wait) {
+  // Any move goes back to the level, resident all along.
+  if (detail_ && (!still || !detailAskedFor_ || !(camera == *detailAskedFor_)))
+    dropDetail(renderer, frame);
+  if (!file_ || !level_ || level_->level == 0 || !stream_ || !shown_.current || !hasTf_ ||
+      !frame.layers.has(scene::Layer::Volume))
+    return;
+  if (detailLoading_.valid()) {
+    if (wait) detailLoading_.wait();
+    if (detailLoading_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+    auto loaded = detailLoading_.get();
+    if (!loaded) {
+      message_ = loaded.error().message;
+      return;
+    }
+    // Read for another camera, time, variable or file: not shown (asked again once still).
+    if (!still || playing || !detailAskedFor_ || !(camera == *detailAskedFor_) ||
+        !detailCurrent(*loaded)) {
+      detailAskedFor_.reset();
+      return;
+    }
+    basePlacement_ = frame.placement;
+    renderer.setVolume(loaded->volume.steps, format_, loaded->volume.placement.extent.isGlobal());
+    frame.placement = loaded->volume.placement;
+    detailChoice_ = loaded->choice;
+    message_ = "detail: " + loaded->choice.describe(*file_);
+    detail_ = std::move(loaded.value());
+    return;
+  }
+  if (!still || playing || detail_ || (detailAskedFor_ && camera == *detailAskedFor_)) return;
+  detailAskedFor_ = camera;
+  // What this view wants, within the detail's share of the budget, as a picture chooses
+  // (cli/options.cpp): only where it is finer than the level shown.
+  const volume::LevelLimits limits = levelLimits(
+      std::size_t(double(budgetBytes_) * kDetailShare), volume::kPictureBytesPerPoint);
+  const volume::PolarCaps caps = closePoles_ ? volume::polarCapsFor(*file_) : volume::PolarCaps{};
+  const volume::ViewNeed need{camera, volume::placementFor(*file_, std::nullopt, caps),
+                              frame.exaggeration, volume::kDefaultPixelError};
+  auto choice = volume::chooseLevel(*file_, limits, need);
+  if (!choice || choice->level >= level_->level) return;
+  // Only within what the budget has left now (the level's steps, read ahead, stay held).
+  const std::size_t points =
+      choice->window ? choice->window->columns() * choice->grid.z.points : choice->grid.points();
+  const std::size_t after = residentBytes() + points * volume::kPictureBytesPerPoint;
+  if (after > budgetBytes_) {
+    message_ = fmt::format("no detail: the view's {} would take the viewer to {:.2f} GB, past "
+                           "its memory budget of {:.2f} GB",
+                           choice->describe(*file_), double(after) / 1e9,
+                           double(budgetBytes_) / 1e9);
+    return;
+  }
+  volume::VolumeRequest r;
+  r.variable = variable_;
+  r.time = time_;
+  r.format = format_;
+  r.closePoles = closePoles_;
+  r.transfer.range = volume::ValueRange{tf_.minValue(), tf_.maxValue()};
+  const std::size_t bytes = std::size_t(double(budgetBytes_) * kDetailShare);
+  detailLoading_ = std::async(std::launch::async, [file = file_, c = std::move(choice.value()), r,
+                                                   bytes]() -> Result<Detail> {
+    auto level = data::levelDataset(file, c.level);
+    if (!level) return level.error();
+    std::shared_ptr<const data::Dataset> drawn = level.value();
+    if (c.window) {
+      auto part = data::windowDataset(drawn, *c.window);
+      if (!part) return part.error();
+      drawn = part.value();
+    }
+    auto loaded = volume::loadVolume(drawn, r,
+                                     volume::StepStream::Options{.budgetBytes = bytes, .prefetch = 0});
+    if (!loaded) return loaded.error();
+    return Detail{c, std::move(loaded.value()), file, r.variable, r.time};
+  });
 }
 
 void ViewerSession::afterRender(scene::Renderer& renderer, const geo::Camera& camera,

@@ -71,6 +71,20 @@ class ViewerSession {
   const std::optional<volume::LevelChoice>& level() const { return level_; }
   /** @brief Bytes of prepared steps the stream holds now. */
   std::size_t streamBytes() const { return stream_ ? stream_->stats().bytes : 0; }
+  /**
+   * @brief The detail of a still view (docs/RENDERING.md, "The viewer's detail"): where the
+   * data is drawn at a level, a view that holds still (@p still) is drawn from the finer level
+   * its camera wants over the part in view, read on a worker while the level shown stays; any
+   * move, time or variable change goes back to the level at once. @p wait: wait for a detail
+   * on its way (a scripted screenshot).
+   */
+  void refine(const geo::Camera& camera, scene::Renderer& renderer, scene::FrameSettings& frame,
+              bool still, bool wait);
+  /** @brief The detail shown, if one is. */
+  const std::optional<volume::LevelChoice>& detailShown() const { return detailChoice_; }
+  /** @brief The share of the budget a detail may take at most; it is read only where the
+   * process's resident memory and the detail stay within the budget. */
+  static constexpr double kDetailShare = 0.15;
 
  private:
   double playedTo(double seconds, std::size_t steps);
@@ -93,6 +107,22 @@ class ViewerSession {
   void finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt);
   // A stream of the variable, closed to the poles unless --polar-gap.
   std::shared_ptr<volume::StepStream> newStream() const;
+  // The detail of a still view (refine): what was read, for which file, variable and time.
+  struct Detail {
+    volume::LevelChoice choice;
+    volume::LoadedVolume volume;
+    std::shared_ptr<const data::Dataset> file;
+    std::string variable;
+    double time = 0.0;
+  };
+  void dropDetail(scene::Renderer& renderer, scene::FrameSettings& frame);
+  bool detailCurrent(const Detail& d) const;
+  std::shared_ptr<const data::Dataset> file_;  // the file's own grid (level 0)
+  std::future<Result<Detail>> detailLoading_;
+  std::optional<Detail> detail_;                    // shown
+  std::optional<volume::LevelChoice> detailChoice_;  // that detail's choice
+  std::optional<geo::Camera> detailAskedFor_;       // the camera the last one was chosen for
+  volume::VolumePlacement basePlacement_;           // the level's, while the detail is shown
 
   std::string dataSpec_;
   std::string grid_;          // --grid as given, for the state file

@@ -164,6 +164,10 @@ class Viewer {
         keepAboveTerrain();
       }
       session_.advance(seconds, renderer_, frame_);
+      // A still view gets the detail it wants (a scripted screenshot waits for it).
+      session_.refine(camera_, renderer_, frame_,
+                      !control_.moving() && !pathMoving_ && !session_.playing,
+                      cmd_.frames > 0 && frameCount_ + 1 >= cmd_.frames);
       session_.drawPanel(renderer_, frame_, control_, camera_, stats_.gl);
       FrameStats::FrameTime timing;
       timing.prepareMs = ms(begin, Clock::now());
@@ -362,6 +366,7 @@ class Viewer {
     stats_.memoryBudgetBytes = viewerBudgetBytes(cmd_);
     stats_.memoryPlan = session_.memoryPlan();
     stats_.level = session_.level();
+    stats_.detail = session_.detailShown();
     stats_.totalMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
             .count() /
@@ -457,7 +462,8 @@ Status runView(const ViewCommand& cmd) {
   // the memory budget leaves for steps (ViewerSession::planMemory); until then, the next one.
   options->stream = {.budgetBytes = viewerBudgetBytes(cmd), .prefetch = 1};
   // A whole level the viewer's plan holds (steps ahead, four textures), whatever the camera
-  // does next: the level is chosen once, at open.
+  // does next: the level is chosen once, at open (a still view then reads its detail:
+  // ViewerSession::refine).
   options->levelBudgetBytes = viewerBudgetBytes(cmd);
   options->levelBytesPerPoint = volume::kViewerBytesPerPoint;
   options->levelByView = false;

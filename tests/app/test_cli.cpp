@@ -327,6 +327,70 @@ TEST_CASE("make-global writes a chunked global file that info and render read ba
   CHECK(synthetic.err.find("not a data file whose levels can be kept") != std::string::npos);
 }
 
+TEST_CASE("the viewer draws a still view from the detail it wants, the level while moving",
+          "[cli][levels][window][view]") {
+  requireDisplay();
+  // The texture limit lowered to 64: the 120-column global file is drawn at level 1 (60×31).
+  // Held still 1500 km above 180°, the window reads the few columns in view at level 0 and
+  // shows them: the screenshot is render's picture of that view (from the file's points), not
+  // level 1's.
+  const fs::path file = scratch() / "global_detail.nc";
+  fs::remove(file);
+  REQUIRE(run("make-global --out '" + file.string() + "' --grid 120x60x10 --steps 1-1").code == 0);
+  const std::string view =
+      " --camera 180,5,1500,0,-90 --layers volume --range 0,0.001 --size 960x540 --log-level warn";
+  const std::string env = "ATMOGLOBE_MAX_3D_TEXTURE_SIZE=64 ATMOGLOBE_CACHE_DIR=off";
+  const fs::path shot = scratch() / "detail_view.png", part = scratch() / "detail_render.png";
+  const fs::path level1 = scratch() / "detail_level1.png";
+  const fs::path stats = scratch() / "detail_view.json";
+  const Run v = run("view '" + file.string() + "'" + view + " --frames 20 --screenshot '" +
+                        shot.string() + "' --stats '" + stats.string() + "'",
+                    env);
+  INFO(v.err);
+  REQUIRE(v.code == 0);
+  const auto j = nlohmann::json::parse(slurp(stats));
+  CHECK(j.at("level").at("level") == 1);
+  REQUIRE(j.contains("detail"));
+  CHECK(j.at("detail").at("level") == 0);
+  CHECK(j.at("detail").contains("window"));
+  CHECK(j.at("memory_peak").at("within_budget") == true);
+  REQUIRE(run("render '" + file.string() + "'" + view + " --out '" + part.string() + "'", env)
+              .code == 0);
+  REQUIRE(run("render '" + file.string() + "'" + view + " --level 1 --out '" + level1.string() +
+                  "'",
+              env)
+              .code == 0);
+  auto a = atmo::io::readImage(shot);
+  auto b = atmo::io::readImage(part);
+  auto c = atmo::io::readImage(level1);
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  REQUIRE(c.ok());
+  // Right of the panel, above the colour bar; 2 levels for the window's GL against EGL's.
+  int offDetail = 0, offLevel = 0;
+  for (int y = 0; y < 460; ++y)
+    for (int x = 470; x < 960; ++x)
+      for (int ch = 0; ch < 3; ++ch) {
+        offDetail += std::abs(int(a->at(x, y)[ch]) - int(b->at(x, y)[ch])) > 2;
+        offLevel += std::abs(int(a->at(x, y)[ch]) - int(c->at(x, y)[ch])) > 2;
+      }
+  CHECK(offDetail == 0);
+  CHECK(offLevel > 1000);  // level 1's picture is another one: the test can tell them apart
+  // Flying a path, the view never holds still: the level is drawn, no detail read.
+  const fs::path path = scratch() / "detail_path.json";
+  std::ofstream(path) << R"({"format": "atmoglobe camera path", "version": 1,
+    "film": {"fps": 10, "size": "960x540"},
+    "keys": [
+      {"time_s": 0, "camera": {"lon_deg": 178, "lat_deg": 5, "range_km": 1500, "heading_deg": 0, "pitch_deg": -90}},
+      {"time_s": 20, "camera": {"lon_deg": -178, "lat_deg": 5, "range_km": 1500, "heading_deg": 0, "pitch_deg": -90}}]})";
+  const Run flying = run("view '" + file.string() + "'" + view + " --path '" + path.string() +
+                             "' --play-path --frames 15 --stats '" + stats.string() + "'",
+                         env);
+  INFO(flying.err);
+  REQUIRE(flying.code == 0);
+  CHECK_FALSE(nlohmann::json::parse(slurp(stats)).contains("detail"));
+}
+
 TEST_CASE("a picture of a grid too large to draw whole draws the part in view from the file's "
           "own points",
           "[cli][levels][window]") {

@@ -331,9 +331,11 @@ std::string LevelChoice::describe(const data::Dataset& fine) const {
   if (level == 0 && !window)
     return fmt::format("{}: drawn at level 0, the file's {} points", fine.source(), file);
   const std::string why =
-      level == wanted ? fmt::format("the coarsest whose voxels are within the pixel error at "
-                                    "{:.0f} m",
-                                    nearestMeters)
+      level == wanted && level == 0
+          ? fmt::format("the file's own points, as the view at {:.0f} m wants", nearestMeters)
+      : level == wanted ? fmt::format("the coarsest whose voxels are within the pixel error at "
+                                      "{:.0f} m",
+                                      nearestMeters)
       : window        ? "the finest whose part in view fits the memory budget and texture limit"
                       : "the finest whole level within the memory budget and texture limit";
   const std::string part =
