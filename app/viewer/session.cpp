@@ -409,6 +409,7 @@ void ViewerSession::dropDetail(scene::Renderer& renderer, scene::FrameSettings& 
   if (!detail_) return;
   detail_.reset();
   detailChoice_.reset();
+  detailAskedFor_.reset();  // asked again once still (at the same camera too, for a new time)
   frame.placement = basePlacement_;
   if (shown_.current) renderer.setVolume(shown_, format_, basePlacement_.extent.isGlobal());
 }

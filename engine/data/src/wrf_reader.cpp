@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <optional>
 
 #include "atmoglobe/core/large_buffer.hpp"
@@ -482,7 +483,9 @@ class WrfImpl final : public WrfDataset {
   }
 
   // Heights of the mass levels (m above sea level) of one step, the last one kept.
+  // (Locked: the viewer's stream and its detail may read steps at once, ViewerSession::refine.)
   Result<std::shared_ptr<const Field>> heights(std::size_t step) const {
+    const std::lock_guard lock(heightsMutex_);
     if (heightsStep_ == step && heights_) return heights_;
     auto z = native("z", step);
     if (!z) return z.error();
@@ -961,6 +964,7 @@ class WrfImpl final : public WrfDataset {
   std::map<std::string, const Derived*> derived_;
   std::vector<Placement> placements_;
   std::vector<std::pair<double, double>> lattice_;  // cones: each served node's (i, j)
+  mutable std::mutex heightsMutex_;
   mutable std::shared_ptr<const Field> heights_;
   mutable std::size_t heightsStep_ = std::size_t(-1);
 };

@@ -81,7 +81,9 @@ struct FieldStats {
 };
 FieldStats computeStats(const Field& field);
 
-/** @brief An opened dataset. Reading a step may take time; it is safe from one thread at a time. */
+/** @brief An opened dataset. Reading a step may take time. Reads may come from two threads at
+ * once (the viewer's stream and a still view's detail): NetCDF calls hold netcdfMutex(), a
+ * reader's own caches their own lock. */
 class Dataset {
  public:
   virtual ~Dataset() = default;
