@@ -2,8 +2,9 @@
 # The part in view (issue 36; docs/BENCHMARKS.md, "Session 20"): close pictures of grids too
 # large to draw whole, drawn over the columns in view at the level the view wants, against the
 # same views drawn at the finest whole level (what render drew before), each with its time,
-# memory and covered error against the CPU reference at the file's own points. Uses the data
-# of scripts/bench_levels.sh (run it first, or name the files); never in CI.
+# memory and covered error against the CPU reference at the file's own points; with a display,
+# the viewer's detail of a still view. Uses the data of scripts/bench_levels.sh (run it first,
+# or name the files); never in CI.
 #
 #   scripts/bench_window.sh [DIR]      (default build/bench-levels)
 #   GLOBAL=F.nc REGIONAL=G.nc [PLANES=H.nc] scripts/bench_window.sh
@@ -52,4 +53,10 @@ if [ -n "$planes" ]; then
   echo "== the regional file chunked by whole planes: a window decompresses every plane"
   /usr/bin/time -f "  %e s, %M KB resident" "$bin" render "$planes" --camera -72,28,100,0,-90 \
     --layers volume --size 320x180 --log-level warn --out "$out/p.png"
+fi
+if [ -n "${DISPLAY:-}" ]; then
+  echo "== the viewer's detail: 40 frames at 960x540, held still 100 km over the storm"
+  /usr/bin/time -f "  %e s, %M KB resident" "$bin" view "$regional" --camera -72,28,100,0,-90 \
+    --size 960x540 --frames 40 --stats "$out/v.json" --log-level warn
+  python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print('  level', j['level']['level'], 'detail', j.get('detail', 'none'), 'peak', j['memory_peak'])" "$out/v.json"
 fi
