@@ -177,7 +177,9 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j) {
   else
     std::printf("  detail    within %.2f GB: the viewer draws %s, a picture %s%s\n", gb,
                 level("viewer").c_str(), level("picture").c_str(),
-                levels["picture"] == 0 ? "" : " or coarser, as its view needs");
+                levels["picture"] == 0
+                    ? ""
+                    : " or coarser as its view needs; up close, finer over the part in view");
   std::printf("  %-8s %-8s %12s %12s %8s  %s\n", "variable", "units", "min", "max", "missing",
               "long name");
   for (const auto& v : j["variables"]) {
