@@ -60,3 +60,11 @@ if [ -n "${DISPLAY:-}" ]; then
     --size 960x540 --frames 40 --stats "$out/v.json" --log-level warn
   python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print('  level', j['level']['level'], 'detail', j.get('detail', 'none'), 'peak', j['memory_peak'])" "$out/v.json"
 fi
+if [ -n "${DISPLAY:-}" ]; then
+  echo "== the window moving along a path: assets/paths/isabel_eye.json, 150 frames at 640x360"
+  for f in "$regional" "$global"; do
+    "$bin" view "$f" --path "$root/assets/paths/isabel_eye.json" --play-path --frames 150 \
+      --size 640x360 --stats "$out/p.json" --log-level error
+    python3 -c "import json,sys; j=json.load(open(sys.argv[1])); m=j['frame_times']['moving']; print('  %s level %d: moving p50 %.1f ms (%.1f FPS), p95 %.1f ms; peak %s; detail %s' % (sys.argv[2], j['level']['level'], m['p50_ms'], 1000 / m['p50_ms'], m['p95_ms'], j['memory_peak'], 'detail' in j))" "$out/p.json" "$(basename "$f")"
+  done
+fi
