@@ -172,7 +172,7 @@ Status chooseVolumeLevel(ViewOptions& o) {
   if (auto v = o.dataset->variable(o.volume.variable); !v)
     return makeUsageError("--var: " + v.error().message);
   std::vector<volume::ViewNeed> needs;
-  if (o.levelByView && !o.volume.level) {
+  if (o.levelByView) {  // (a --level asked for is drawn over the part in view too)
     const volume::VolumePlacement fine =
         volume::placementFor(*o.dataset, o.volume.extent,
                              o.volume.closePoles ? volume::polarCapsFor(*o.dataset, o.volume.extent)

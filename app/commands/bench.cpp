@@ -99,6 +99,7 @@ Status runBench(const BenchCommand& cmd) {
   // The benchmark measures the grid it is given: the file's level, unless --level says
   // another (a level chosen by the view would change what each row measures).
   if (!options->volume.level) options->volume.level = 0;
+  options->levelByView = false;  // every workload's camera sees the whole grid it was given
   if (cmd.suite == "interactive") return runInteractiveBench(cmd);
   if (!cmd.rawFolder.empty() || !cmd.netcdfFile.empty()) {
     return makeUsageError(std::string(cmd.rawFolder.empty() ? "--netcdf" : "--raw") +

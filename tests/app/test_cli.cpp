@@ -435,6 +435,23 @@ TEST_CASE("a picture of a grid too large to draw whole draws the part in view fr
     }
   CHECK(drawn > 1000);  // the volume fills the view
   CHECK(differ == 0);
+  // Asked for the file's level (--level 0), past the texture limit as a whole: drawn over the
+  // part in view, the same picture.
+  const fs::path forced = scratch() / "window_forced.png";
+  const Run f = run("render '" + file.string() + "'" + view + " --level 0 --out '" +
+                        forced.string() + "' --stats '" + stats.string() + "'",
+                    "ATMOGLOBE_MAX_3D_TEXTURE_SIZE=64 ATMOGLOBE_CACHE_DIR=off");
+  INFO(f.err);
+  REQUIRE(f.code == 0);
+  CHECK(nlohmann::json::parse(slurp(stats)).at("level").contains("window"));
+  auto asked = atmo::io::readImage(forced);
+  REQUIRE(asked.ok());
+  int forcedOff = 0;
+  for (int y = 0; y < 90; ++y)
+    for (int x = 0; x < 160; ++x)
+      for (int ch = 0; ch < 3; ++ch)
+        forcedOff += std::abs(int(asked->at(x, y)[ch]) - int(b->at(x, y)[ch])) > 2;
+  CHECK(forcedOff == 0);
 
   // A path's frames (record) share one choice: the part any frame sees, here a flight over
   // the seam, drawn from the file's points as the whole grid draws every frame.

@@ -331,7 +331,8 @@ std::string LevelChoice::describe(const data::Dataset& fine) const {
   if (level == 0 && !window)
     return fmt::format("{}: drawn at level 0, the file's {} points", fine.source(), file);
   const std::string why =
-      level == wanted && level == 0
+      forced ? std::string("the level --level asks for")
+      : level == wanted && level == 0
           ? fmt::format("the file's own points, as the view at {:.0f} m wants", nearestMeters)
       : level == wanted ? fmt::format("the coarsest whose voxels are within the pixel error at "
                                       "{:.0f} m",
@@ -356,7 +357,13 @@ Result<LevelledDataset> datasetAtLevel(std::shared_ptr<const data::Dataset> fine
   LevelChoice choice;
   if (forced) {
     choice.level = choice.finestFitting = *forced;
+    choice.forced = true;
     choice.grid = data::LevelGrid::of(*fine, *forced);
+    // Over the part of it the views see, where that is not all of it.
+    const bool windows =
+        std::all_of(views.begin(), views.end(), [](const ViewNeed& v) { return v.window; });
+    if (!views.empty() && windows)
+      if (const auto box = visibleBox(*fine, views)) choice.window = windowAtLevel(*box, choice.grid);
   } else {
     auto chosen = chooseLevel(*fine, limits, views);
     if (!chosen) return chosen.error();

@@ -88,6 +88,7 @@ struct LevelChoice {
   /** @brief The part of the level's columns drawn where it is not all of them (a picture's
    * view of a grid that does not fit whole). */
   std::optional<data::ColumnWindow> window;
+  bool forced = false;  ///< the level a user asked for (--level), not chosen
   /** @brief One line: the level, its grid, and which limit chose it. */
   std::string describe(const data::Dataset& fine) const;
 };
@@ -119,7 +120,8 @@ struct LevelledDataset {
 /**
  * @brief @p fine at @p forced (a user's --level; checked only against kMostDetailLevel: the
  * texture limit is the GL's to check, and a reference picture may take the file's grid beyond
- * the budget), or at the level chooseLevel() gives.
+ * the budget), over the part of it @p views see where that is not all of it; or at the level
+ * chooseLevel() gives.
  */
 Result<LevelledDataset> datasetAtLevel(std::shared_ptr<const data::Dataset> fine,
                                        const LevelLimits& limits,
