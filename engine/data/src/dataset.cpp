@@ -91,6 +91,25 @@ Result<Field> Dataset::readLevels(const std::string& variable, std::size_t step,
   return f;
 }
 
+void Dataset::describeAs(const Dataset& d) {
+  source_ = d.source_;
+  lon_ = d.lon_;
+  lat_ = d.lat_;
+  vertical_ = d.vertical_;
+  time_ = d.time_;
+  verticalKind_ = d.verticalKind_;
+  timeLabels_ = d.timeLabels_;
+  extent_ = d.extent_;
+  variables_ = d.variables_;
+  warnings_ = d.warnings_;
+  resampling_ = d.resampling_;
+  horizontal_ = d.horizontal_;
+  mapGrid_ = d.mapGrid_;
+  groundMeters_ = d.groundMeters_;
+  groundSource_ = d.groundSource_;
+  unsupported_ = d.unsupported_;
+}
+
 Status Dataset::checkWindow(const ColumnWindow& w) const {
   const std::size_t nx = lon_.size(), ny = lat_.size();
   const bool across = w.x0 < nx && w.nx >= 1 && (w.x0 + w.nx <= nx || (lon_.wraps && w.nx <= nx));

@@ -289,20 +289,10 @@ class LevelDataset final : public Dataset {
   LevelDataset(std::shared_ptr<const Dataset> fine, int level, std::optional<LevelCache> cache)
       : fine_(std::move(fine)), grid_(LevelGrid::of(*fine_, level)), cache_(std::move(cache)) {
     const Dataset& d = *fine_;
-    source_ = d.source();
+    describeAs(d);
     lon_ = axisAtLevel(d.longitude(), grid_.x);
     lat_ = axisAtLevel(d.latitude(), grid_.y);
     vertical_ = axisAtLevel(d.vertical(), grid_.z);
-    verticalKind_ = d.verticalKind();
-    time_ = d.time();
-    timeLabels_ = d.timeLabels();
-    extent_ = d.extent();
-    variables_ = d.variables();
-    warnings_ = d.warnings();
-    resampling_ = d.verticalResampling();
-    horizontal_ = d.horizontalResampling();
-    mapGrid_ = d.mapGrid();
-    groundSource_ = d.groundSource();
     if (!d.groundHeight().empty()) {
       const LevelGrid ground{grid_.x, grid_.y, LevelAxis::of(1, false, level), level};
       Field g{d.longitude().size(), d.latitude().size(), 1, d.groundHeight()};

@@ -14,9 +14,8 @@ class WindowDataset final : public Dataset {
   WindowDataset(std::shared_ptr<const Dataset> whole, const ColumnWindow& w)
       : whole_(std::move(whole)), window_(w) {
     const Dataset& d = *whole_;
-    source_ = d.source();
+    describeAs(d);
     const Axis& lon = d.longitude();
-    lon_ = lon;
     lon_.values.clear();
     for (std::size_t i = 0; i < w.nx; ++i) {
       const std::size_t at = w.x0 + i;
@@ -26,20 +25,9 @@ class WindowDataset final : public Dataset {
     }
     lon_.classify();
     lon_.wraps = false;
-    lat_ = d.latitude();
     lat_.values.assign(d.latitude().values.begin() + std::ptrdiff_t(w.y0),
                        d.latitude().values.begin() + std::ptrdiff_t(w.y0 + w.ny));
     lat_.classify();
-    vertical_ = d.vertical();
-    verticalKind_ = d.verticalKind();
-    time_ = d.time();
-    timeLabels_ = d.timeLabels();
-    variables_ = d.variables();
-    warnings_ = d.warnings();
-    resampling_ = d.verticalResampling();
-    horizontal_ = d.horizontalResampling();
-    mapGrid_ = d.mapGrid();
-    groundSource_ = d.groundSource();
     if (!d.groundHeight().empty()) {
       Field ground{lon.size(), d.latitude().size(), 1, d.groundHeight()};
       Field part{w.nx, w.ny, 1, std::vector<float>(w.columns())};
@@ -75,8 +63,6 @@ class WindowDataset final : public Dataset {
     return whole_->readWindow(name, step, inner, first, count);
   }
 
-  const ColumnWindow& window() const { return window_; }
-
  private:
   std::shared_ptr<const Dataset> whole_;
   ColumnWindow window_;
@@ -101,11 +87,6 @@ Result<std::shared_ptr<const Dataset>> windowDataset(std::shared_ptr<const Datas
     return makeError(fmt::format("{}: window {}+{} x {}+{}: {}", d->source(), window.x0, window.nx,
                                  window.y0, window.ny, s.error().message));
   return std::shared_ptr<const Dataset>(std::move(d));
-}
-
-std::optional<ColumnWindow> windowOf(const Dataset& dataset) {
-  if (const auto* w = dynamic_cast<const WindowDataset*>(&dataset)) return w->window();
-  return std::nullopt;
 }
 
 }  // namespace atmo::data

@@ -182,6 +182,10 @@ class Dataset {
   /** @brief Step @p step and levels @p first … @p first + @p count − 1 lie within the data's
    * (a readLevels' arguments); the error names the source and the valid range. */
   Status checkLevels(std::size_t step, std::size_t first, std::size_t count) const;
+  /** @brief Takes @p d's description (source, axes, times, extent, variables, warnings,
+   * resampling, map grid, ground): a dataset that serves another's data in another form (a
+   * level of it, a window of it) then changes what differs. */
+  void describeAs(const Dataset& d);
   /** @brief And @p window lies within the grid (across the seam only where it wraps). */
   Status checkWindow(const ColumnWindow& window) const;
   std::string source_;

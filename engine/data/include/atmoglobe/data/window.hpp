@@ -22,8 +22,4 @@ namespace atmo::data {
 Result<std::shared_ptr<const Dataset>> windowDataset(std::shared_ptr<const Dataset> whole,
                                                      const ColumnWindow& window);
 
-/** @brief The window a dataset made by windowDataset() shows of its whole; nullopt for any
- * other dataset. */
-std::optional<ColumnWindow> windowOf(const Dataset& dataset);
-
 }  // namespace atmo::data
