@@ -38,6 +38,20 @@ using atmo::test::slurp;
 
 bool isSky(const std::uint8_t* p) { return p[0] <= 12 && p[1] <= 14 && p[2] <= 26; }
 
+// Pixels (every @p step-th each way) whose colour differs by more than 2/255 in a channel,
+// inside [x0, x1) × [y0, y1).
+int differingPixels(const atmo::io::Image& a, const atmo::io::Image& b, int x0, int x1, int y0,
+                    int y1, int step = 2) {
+  int n = 0;
+  for (int y = y0; y < y1; y += step)
+    for (int x = x0; x < x1; x += step) {
+      bool d = false;
+      for (int c = 0; c < 3; ++c) d = d || std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])) > 2;
+      n += d ? 1 : 0;
+    }
+  return n;
+}
+
 }  // namespace
 
 TEST_CASE("render writes the plain globe to a PNG", "[cli][render]") {
@@ -367,15 +381,9 @@ TEST_CASE("the viewer draws a still view from the detail it wants, the level whi
   REQUIRE(b.ok());
   REQUIRE(c.ok());
   // Right of the panel, above the colour bar; 2 levels for the window's GL against EGL's.
-  int offDetail = 0, offLevel = 0;
-  for (int y = 0; y < 460; ++y)
-    for (int x = 470; x < 960; ++x)
-      for (int ch = 0; ch < 3; ++ch) {
-        offDetail += std::abs(int(a->at(x, y)[ch]) - int(b->at(x, y)[ch])) > 2;
-        offLevel += std::abs(int(a->at(x, y)[ch]) - int(c->at(x, y)[ch])) > 2;
-      }
-  CHECK(offDetail == 0);
-  CHECK(offLevel > 1000);  // level 1's picture is another one: the test can tell them apart
+  CHECK(differingPixels(*a, *b, 470, 960, 0, 460, 1) == 0);
+  // Level 1's picture is another one: the test can tell them apart.
+  CHECK(differingPixels(*a, *c, 470, 960, 0, 460, 1) > 1000 / 3);
   // Flying a path, the view never holds still: the level is drawn, no detail read.
   const fs::path path = scratch() / "detail_path.json";
   std::ofstream(path) << R"({"format": "atmoglobe camera path", "version": 1,
@@ -427,14 +435,12 @@ TEST_CASE("a picture of a grid too large to draw whole draws the part in view fr
   // The same picture: the two textures hold the same points, and a point's coordinate in each
   // differs by float rounding only (a fraction of a cell's 1e-7), which can move a channel by
   // one level where the transfer function is steep; 2 allows for the driver.
-  int differ = 0, drawn = 0;
+  int drawn = 0;
   for (int y = 0; y < 90; ++y)
-    for (int x = 0; x < 160; ++x) {
+    for (int x = 0; x < 160; ++x)
       drawn += b->at(x, y)[3] > 0 && (b->at(x, y)[0] > 0 || b->at(x, y)[1] > 0);
-      for (int c = 0; c < 3; ++c) differ += std::abs(int(a->at(x, y)[c]) - int(b->at(x, y)[c])) > 2;
-    }
   CHECK(drawn > 1000);  // the volume fills the view
-  CHECK(differ == 0);
+  CHECK(differingPixels(*a, *b, 0, 160, 0, 90, 1) == 0);
   // Asked for the file's level (--level 0), past the texture limit as a whole: drawn over the
   // part in view, the same picture.
   const fs::path forced = scratch() / "window_forced.png";
@@ -446,12 +452,7 @@ TEST_CASE("a picture of a grid too large to draw whole draws the part in view fr
   CHECK(nlohmann::json::parse(slurp(stats)).at("level").contains("window"));
   auto asked = atmo::io::readImage(forced);
   REQUIRE(asked.ok());
-  int forcedOff = 0;
-  for (int y = 0; y < 90; ++y)
-    for (int x = 0; x < 160; ++x)
-      for (int ch = 0; ch < 3; ++ch)
-        forcedOff += std::abs(int(asked->at(x, y)[ch]) - int(b->at(x, y)[ch])) > 2;
-  CHECK(forcedOff == 0);
+  CHECK(differingPixels(*asked, *b, 0, 160, 0, 90, 1) == 0);
 
   // A path's frames (record) share one choice: the part any frame sees, here a flight over
   // the seam, drawn from the file's points as the whole grid draws every frame.
@@ -479,11 +480,7 @@ TEST_CASE("a picture of a grid too large to draw whole draws the part in view fr
     auto fb = atmo::io::readImage(framesWhole / frameName);
     REQUIRE(fa.ok());
     REQUIRE(fb.ok());
-    int off = 0;
-    for (int y = 0; y < 54; ++y)
-      for (int x = 0; x < 96; ++x)
-        for (int c = 0; c < 3; ++c) off += std::abs(int(fa->at(x, y)[c]) - int(fb->at(x, y)[c])) > 2;
-    CHECK(off == 0);
+    CHECK(differingPixels(*fa, *fb, 0, 96, 0, 54, 1) == 0);
   }
 }
 
@@ -880,20 +877,6 @@ TEST_CASE("view under X: a screenshot with the globe and the panel", "[cli][wind
 }
 
 namespace {
-
-// Pixels (sampled every 2nd) whose colour differs by more than 2/255 in a channel, inside
-// [x0, x1) × [y0, y1).
-int differingPixels(const atmo::io::Image& a, const atmo::io::Image& b, int x0, int x1, int y0,
-                    int y1) {
-  int n = 0;
-  for (int y = y0; y < y1; y += 2)
-    for (int x = x0; x < x1; x += 2) {
-      bool d = false;
-      for (int c = 0; c < 3; ++c) d = d || std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])) > 2;
-      n += d ? 1 : 0;
-    }
-  return n;
-}
 
 atmo::io::Image image(const fs::path& p) {
   auto i = atmo::io::readImage(p);
