@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <optional>
+#include "atmoglobe/core/process_memory.hpp"
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/gl/timer.hpp"
@@ -74,11 +75,6 @@ struct FrameStats {
 
 /** The @p q quantile (0..1) of @p values, linear between order statistics; NaN when empty. */
 double quantile(std::vector<double> values, double q);
-
-/** This process's resident memory (/proc/self/statm), bytes; 0 where it cannot be read. */
-std::uint64_t residentBytes();
-/** The most resident memory this process has had (VmHWM in /proc/self/status), bytes. */
-std::uint64_t peakResidentBytes();
 
 /** Writes @p stats as JSON to @p path atomically. */
 Status writeStats(const std::string& path, const FrameStats& stats);

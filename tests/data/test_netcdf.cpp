@@ -471,3 +471,18 @@ TEST_CASE("readWindow reads a hyperslab of columns, equal to the step's columns"
     REQUIRE_FALSE(d->readWindow(name, 0, ColumnWindow{nx - 1, 2, 0, 1}, 0, 1).ok());
   }
 }
+
+TEST_CASE("bytesRead counts what a read took from the file, at its own bytes per value",
+          "[data][netcdf][window]") {
+  // descending_packed.cdl stores packed shorts: a window of 2 x 3 columns over 2 levels is 12
+  // values, 24 bytes of the file (what the scale benchmark reports per picture).
+  const auto d = open(generate("descending_packed", "nc4"));
+  const std::string name = d->variables().front().name;
+  const std::uint64_t before = atmo::data::bytesRead();
+  REQUIRE(d->readWindow(name, 0, ColumnWindow{1, 2, 0, 3}, 0, 2).ok());
+  CHECK(atmo::data::bytesRead() - before == 2 * 3 * 2 * sizeof(std::int16_t));
+  // A read refused reads nothing.
+  const std::uint64_t after = atmo::data::bytesRead();
+  REQUIRE_FALSE(d->readWindow(name, 0, ColumnWindow{0, 1, 0, 1}, 0, 99).ok());
+  CHECK(atmo::data::bytesRead() == after);
+}

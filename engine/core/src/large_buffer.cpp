@@ -59,6 +59,14 @@ void recycleFloats(std::vector<float>&& v) {
   }
 }
 
+void dropRecycledFloats() {
+  std::vector<float> old;
+  {
+    std::lock_guard lock(poolMutex());
+    old = std::move(pooled());  // freed outside the lock
+  }
+}
+
 std::unique_ptr<float[]> uninitialisedFloats(std::size_t n) {
   std::unique_ptr<float[]> p(new float[n]);
   adviseHugePages(p.get(), n * sizeof(float));

@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 
@@ -11,6 +12,14 @@
 #include "netcdf_reader.hpp"
 
 namespace atmo::data {
+
+namespace {
+std::atomic<std::uint64_t> gBytesRead{0};
+}  // namespace
+
+std::uint64_t bytesRead() { return gBytesRead.load(std::memory_order_relaxed); }
+
+void countRead(std::uint64_t bytes) { gBytesRead.fetch_add(bytes, std::memory_order_relaxed); }
 
 void Axis::classify() {
   ascending = values.size() < 2 || values.back() > values.front();

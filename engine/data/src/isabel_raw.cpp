@@ -97,6 +97,7 @@ Status readBrick(const fs::path& path, const GridSize& grid, unsigned char* out)
     return makeError(fmt::format("{}: {} {} bytes, expected {} ({}x{}x{} big-endian float32)",
                                  path.string(), longer ? "more than" : "only",
                                  longer ? expected : got, expected, grid.nx, grid.ny, grid.nz));
+  countRead(expected);
   return Ok{};
 }
 

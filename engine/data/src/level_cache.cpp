@@ -107,7 +107,9 @@ std::optional<Field> LevelCache::readWindow(const std::string& variable, int lev
   // A run of @p n values from point @p at of the step into @p out.
   const auto run = [&](std::size_t at, std::size_t n, float* out) {
     in.seekg(std::streamoff(sizeof(Header) + at * sizeof(float)));
-    return bool(in.read(reinterpret_cast<char*>(out), std::streamsize(n * sizeof(float))));
+    const bool read = bool(in.read(reinterpret_cast<char*>(out), std::streamsize(n * sizeof(float))));
+    if (read) countRead(n * sizeof(float));
+    return read;
   };
   bool ok = true;
   if (w.x0 == 0 && w.nx == nx && w.y0 == 0 && w.ny == ny) {

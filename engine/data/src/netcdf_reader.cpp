@@ -205,6 +205,7 @@ class NetcdfDataset final : public Dataset {
         reorder(raw.data());
       }
     }
+    countRead(std::uint64_t(total) * std::uint64_t(nctypelen(info.type)));
     if (hybrid_ && !hybridOff_) {
       auto ps = readSurfacePressure(step);
       if (!ps) return ps.error();

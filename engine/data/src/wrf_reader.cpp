@@ -433,6 +433,7 @@ class WrfImpl final : public WrfDataset {
     if (s != NC_NOERR)
       return makeError(fmt::format("{}: reading '{}' step {} failed: {}", source_, what, step,
                                    nc_strerror(s)));
+    countRead(out.size() * sizeof(float));
     return out;
   }
 

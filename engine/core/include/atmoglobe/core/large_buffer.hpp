@@ -42,6 +42,9 @@ std::vector<float> reusableFloats(std::size_t n);
  * the step a reader fills while the stream lets another go. */
 void recycleFloats(std::vector<float>&& v);
 
+/** @brief Frees the buffer recycleFloats() keeps, if any (after a read of a size no later one
+ * repeats: the scale benchmark's reference at the file's own points). */
+void dropRecycledFloats();
 /** @brief @p n floats, not initialised, in huge pages where large. */
 std::unique_ptr<float[]> uninitialisedFloats(std::size_t n);
 

@@ -207,6 +207,15 @@ class Dataset {
  * @p to (the window's grid) from its level @p toLevel on. */
 void copyWindow(const Field& from, const ColumnWindow& window, Field& to, std::size_t toLevel);
 
+/**
+ * @brief Bytes of values this process has read from data files and the level cache, all
+ * threads, since it started (the file's own bytes per value: a packed short counts 2). What a
+ * view costs in reading: the benchmark's scale suite reports it per picture.
+ */
+std::uint64_t bytesRead();
+/** @brief Adds @p bytes to bytesRead() (each reader, after a read that succeeded). */
+void countRead(std::uint64_t bytes);
+
 /** @brief Grid dimensions, e.g. from `--grid 64x64x20`. */
 struct GridSize {
   /** @brief Points per axis a synthetic grid may have. */
