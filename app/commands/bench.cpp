@@ -13,6 +13,7 @@
 #include "atmoglobe/bench/protocol.hpp"
 #include "atmoglobe/bench/report.hpp"
 #include "atmoglobe/bench/runner.hpp"
+#include "atmoglobe/bench/scale.hpp"
 #include "atmoglobe/io/atomic_file.hpp"
 #include "cli/command_line.hpp"
 #include "cli/options.hpp"
@@ -88,6 +89,50 @@ Status checkWritable(const std::string& folder) {
   return Ok{};
 }
 
+// The scale suite: its own grids (--scale-data), each drawn at the level and part its view
+// wants, as render draws it (engine/bench/include/atmoglobe/bench/scale.hpp).
+Status runScaleBench(const BenchCommand& cmd, const ViewOptions& options) {
+  if (cmd.scaleData.empty())
+    return makeUsageError(
+        "--suite scale: expected --scale-data FILE,... (the grids to draw; "
+        "scripts/bench_scale.sh makes them)");
+  bench::ScaleRequest r;
+  r.data = cmd.scaleData;
+  r.open = options.open;
+  r.variable = options.volume.variable;
+  r.time = cmd.timeGiven ? options.volume.time : 0.0;
+  if (!cmd.distancesKm.empty()) r.distancesKm = cmd.distancesKm;
+  if (!cmd.exaggerations.empty()) r.exaggeration = cmd.exaggerations.front();
+  if (cmd.quick) {
+    r.pixelErrors = {1.0};
+    r.supersample = 2;
+  }
+  r.frames = cmd.frames > 0 ? cmd.frames : cmd.quick ? 3 : 10;
+  r.widthPx = options.widthPx;
+  r.heightPx = options.heightPx;
+  r.verticalFovRadians = geo::radians(kFovYDegrees);
+  r.limits = levelLimits(options.levelBudgetBytes, volume::kPictureBytesPerPoint);
+  auto headless = startHeadless(options, options.widthPx, options.heightPx, "--size");
+  if (!headless) return headless.error();
+  const auto start = std::chrono::steady_clock::now();
+  auto rows = bench::runScale(*headless->renderer, r,
+                              [](std::size_t row, std::size_t total, const bench::ScaleRow& w) {
+                                std::fprintf(stderr, "bench [%zu/%zu] scale %zux%zux%zu: %s, %g px\n",
+                                             row, total, w.nx, w.ny, w.nz, w.view.c_str(),
+                                             w.pixelError);
+                              });
+  if (!rows) return asFailure(rows.error());
+  const std::filesystem::path out(cmd.out);
+  const std::string renderer = headless->device().info().renderer;
+  for (const auto& [name, text] :
+       {std::pair<const char*, std::string>{"scale.csv", bench::scaleCsv(rows.value())},
+        {"scale.md", bench::scaleMarkdown(rows.value(), renderer)}})
+    if (auto s = io::writeFileAtomic(out / name, text); !s) return asFailure(s.error());
+  std::printf("%s (%zu rows in %.0f s)\n", (out / "scale.csv").string().c_str(), rows->size(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return Ok{};
+}
+
 Status runBench(const BenchCommand& cmd) {
   ViewOptionsText text;
   text.data = cmd.data;
@@ -105,10 +150,13 @@ Status runBench(const BenchCommand& cmd) {
     return makeUsageError(std::string(cmd.rawFolder.empty() ? "--netcdf" : "--raw") +
                             ": only for --suite interactive");
   }
-  if (std::find(bench::kSuites.begin(), bench::kSuites.end(), cmd.suite) == bench::kSuites.end()) {
+  if (cmd.suite != "scale" &&
+      std::find(bench::kSuites.begin(), bench::kSuites.end(), cmd.suite) == bench::kSuites.end()) {
     return makeUsageError("--suite '" + cmd.suite +
-                            "': expected fig13, explore, stability, iso, all or interactive");
+                            "': expected fig13, explore, stability, iso, all, scale or interactive");
   }
+  if (cmd.suite != "scale" && !cmd.scaleData.empty())
+    return makeUsageError("--scale-data: only for --suite scale");
   const auto only = parseLabels(cmd.only);
   if (!only) return asUsage(only.error());
   std::error_code ec;
@@ -127,6 +175,11 @@ Status runBench(const BenchCommand& cmd) {
     return makeError(fmt::format("--out {}: cannot create folder", cmd.out));
   }
   if (auto s = checkWritable(cmd.out); !s) return s;
+  if (cmd.suite == "scale") {
+    const Status s = runScaleBench(cmd, *options);
+    if (s) made.remove = false;
+    return s;
+  }
   if (auto s = openData(text.globe, *options); !s) return s.error();
   auto headless = startHeadless(*options, options->widthPx, options->heightPx, "--size");
   if (!headless) return headless.error();
@@ -172,7 +225,9 @@ CLI::App* addBench(CLI::App& app, BenchCommand& cmd) {
                    "fig13 (the paper's views), explore (oblique, inside and grazing views with "
                    "sharp transfer functions), stability (k = 1 .. 1000 at the equator, the "
                    "poles, grazing and inside; --quick: k = 200), iso (isosurfaces alone and with the "
-                   "volume at the exploration views), all (--quick: fig13, explore and iso), or "
+                   "volume at the exploration views), all (--quick: fig13, explore and iso), "
+                   "scale (one view at three distances over the grids of --scale-data, each as "
+                   "render draws it at 0.5, 1, 2 and 4 px; not in all), or "
                    "interactive (the viewer's window: frame times moving and still, playback, "
                    "memory; needs a display; not in all)")
       ->capture_default_str();
@@ -208,7 +263,14 @@ CLI::App* addBench(CLI::App& app, BenchCommand& cmd) {
       ->delimiter(',')
       ->check(exaggerationCheck());
   addVariableOption(*benchCmd, cmd.volume.variable);
-  addTimeOption(*benchCmd, cmd.volume.time);
+  addTimeOption(*benchCmd, cmd.volume.time)->each([&cmd](const std::string&) {
+    cmd.timeGiven = true;
+  });
+  benchCmd
+      ->add_option("--scale-data", cmd.scaleData,
+                   "The scale suite's grids, comma-separated DATA (files as render takes them), "
+                   "smallest first; the views are on the first one's centre (default step: 0)")
+      ->delimiter(',');
   addGridOption(*benchCmd, cmd.volume.grid);
   benchCmd->add_option("--tf", cmd.volume.transfer, "Transfer function preset or JSON file");
 

@@ -22,6 +22,8 @@ struct BenchCommand {
   std::string rawFolder;              // --raw: the interactive suite's raw folder (default: made)
   std::string netcdfFile;             // --netcdf: the interactive suite's NetCDF file (default: made)
   int frames = 0;                     // 0: the protocol's (10; --quick 3)
+  std::vector<std::string> scaleData;  // --scale-data: the scale suite's grids
+  bool timeGiven = false;              // --time was given (the scale suite's default is step 0)
   VolumeOptionsText volume;
 };
 

@@ -6,6 +6,6 @@ atmo_add_module(bench_core
   PUBLIC_DEPS atmo::volume_core atmo::reference atmo::core
   PRIVATE_DEPS fmt::fmt)
 atmo_add_module(bench
-  SOURCES src/runner.cpp src/protocol.cpp
+  SOURCES src/runner.cpp src/protocol.cpp src/measuring.cpp src/scale.cpp
   PUBLIC_DEPS atmo::bench_core atmo::scene atmo::volume atmo::gl
   PRIVATE_DEPS fmt::fmt spdlog::spdlog)

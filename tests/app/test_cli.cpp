@@ -640,6 +640,84 @@ TEST_CASE("bench --only runs the configurations named, and rejects others", "[cl
   REQUIRE_FALSE(fs::exists(scratch() / "never"));
 }
 
+TEST_CASE("bench --suite scale: each grid drawn as render draws it, against its own points",
+          "[cli][bench]") {
+  // Two grids of the same region, one within the texture limit (lowered to 64 by the
+  // environment) and one past it, at the three distances and 1 px (--quick). The timings are
+  // the benchmark's to report; here the rows hold together.
+  const fs::path dir = scratch() / "bench-scale", data = scratch() / "scale-data";
+  fs::remove_all(dir);
+  fs::remove_all(data);
+  for (const char* grid : {"48x48x10", "160x160x10"})
+    REQUIRE(run("make-isabel --format nc --steps 1-1 --vars QCLOUD --grid " + std::string(grid) +
+                " --out '" + (data / grid).string() + "'")
+                .code == 0);
+  const std::string files = (data / "48x48x10" / "isabel.nc").string() + "," +
+                            (data / "160x160x10" / "isabel.nc").string();
+  const std::string env = "ATMOGLOBE_MAX_3D_TEXTURE_SIZE=64 ATMOGLOBE_CACHE_DIR=off";
+  const Run r = run("bench --suite scale --quick --scale-data '" + files + "' --out '" +
+                        dir.string() + "' --size 96x72 --log-level warn",
+                    env);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const Csv csv = readCsv(slurp(dir / "scale.csv"));
+  REQUIRE(csv.rows.size() == 6);  // two grids, three views, 1 px
+  std::map<std::string, const std::map<std::string, std::string>*> large;
+  for (const auto& row : csv.rows) {
+    INFO(row.at("data") << " " << row.at("view"));
+    CHECK(std::stod(row.at("pixel_error")) == 1.0);
+    CHECK(std::stod(row.at("seconds_to_picture")) > 0.0);
+    CHECK(std::stod(row.at("frame_ms")) >= std::stod(row.at("gpu_ms")) * 0.5);
+    CHECK(std::stoull(row.at("resident_bytes")) > 0);
+    CHECK(std::isfinite(std::stod(row.at("rmse"))));
+    CHECK(std::isfinite(std::stod(row.at("filtered_rmse_covered"))));
+    // Drawn within the texture limit; the reference from the file's own points over the
+    // part in view, more of them than a coarser level's picture holds.
+    CHECK(std::stoul(row.at("drawn_nx")) <= 64);
+    CHECK(std::stoul(row.at("drawn_ny")) <= 64);
+    if (row.at("level") != "0")
+      CHECK(std::stoull(row.at("reference_points")) > std::stoull(row.at("drawn_points")));
+    if (row.at("nx") == "160") large[row.at("view").substr(0, row.at("view").find(' '))] = &row;
+  }
+  REQUIRE(large.size() == 3);
+  // The large grid: the far view from a coarse level, the near one from the file's points over
+  // the part in view; the far picture reads the level built from the whole file, the near one
+  // a window of it only.
+  CHECK(large.at("far")->at("level") != "0");
+  CHECK(large.at("near")->at("level") == "0");
+  CHECK(large.at("near")->at("window") == "1");
+  CHECK(std::stoull(large.at("near")->at("bytes_read")) < 160ull * 160 * 10 * 4);
+  CHECK(std::stoull(large.at("near")->at("bytes_read")) > 0);
+  // Drawn from the file's points, the near view differs from the reference by the march's
+  // own error alone: on this coarse grid up close (10 levels 2 km apart at k = 5, 12 km cells)
+  // measured at a covered RMSE of 1.0, and 0.7 on the small grid drawn whole; 2 allows for
+  // the driver. A window that missed columns in view is off by tens of levels
+  // (tests/reference/test_window.cpp), the far view's coarse level by 8.
+  REQUIRE(std::stoul(large.at("near")->at("covered_pixels")) >= 100);
+  CHECK(std::stod(large.at("near")->at("rmse_covered")) <= 2.0);
+  // Both pictures pixel-filtered (--quick: 2x2 rays), the coarse level's picture is nearer the
+  // file's points than one ray a pixel shows: the sub-pixel detail it averages away is what
+  // the one-ray reference aliases.
+  CHECK(std::stod(large.at("far")->at("filtered_rmse_covered")) <
+        std::stod(large.at("far")->at("rmse_covered")));
+  const std::string md = slurp(dir / "scale.md");
+  CHECK(md.find("Far view at 1 px: the 160x160 grid's frame") != std::string::npos);
+  // No grids, or grids for another suite: refused before anything is drawn.
+  const Run none = run("bench --suite scale --out '" + (scratch() / "never").string() + "'");
+  CHECK(none.code == 2);
+  CHECK(lineCount(none.err) == 1);
+  CHECK(none.err.find("--scale-data") != std::string::npos);
+  const Run other = run("bench --suite fig13 --scale-data '" + files + "' --out '" +
+                        (scratch() / "never").string() + "'");
+  CHECK(other.code == 2);
+  CHECK(other.err.find("--scale-data: only for --suite scale") != std::string::npos);
+  const Run missing = run("bench --suite scale --scale-data /nonexistent.nc --out '" +
+                          (scratch() / "never").string() + "' --log-level warn");
+  CHECK(missing.code != 0);
+  CHECK(missing.err.find("/nonexistent.nc") != std::string::npos);
+  CHECK_FALSE(fs::exists(scratch() / "never"));
+}
+
 TEST_CASE("bench --suite stability sweeps the global fields and the storm over the pole",
           "[cli][bench]") {
   // --quick: k = 200 only, the five views on each of the three fields (docs/BENCHMARKS.md).

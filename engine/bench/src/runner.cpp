@@ -9,6 +9,7 @@
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/scene/moving.hpp"
 #include "atmoglobe/volume/cartesian.hpp"
+#include "measuring.hpp"
 
 namespace atmo::bench {
 
@@ -18,7 +19,6 @@ namespace {
 // redone whenever k changes), within 2^26 voxels (512 MB as RG32F): where the data's own cell
 // size would need more, the voxels grow until it fits.
 constexpr std::size_t kMaxBaselineVoxels = std::size_t(1) << 26;
-constexpr int kWarmUpFrames = 2;
 
 struct Resampled {
   volume::CartesianVolume volume;
@@ -66,47 +66,13 @@ io::Image scaleUp(const io::Image& small, int width, int height) {
   return out;
 }
 
-// Draws @p frames frames after the warm-up ones; the GPU time of all passes per frame, and the
-// median of each pass, go into @p m.
-Status time(scene::Renderer& renderer, const geo::Camera& camera, const scene::FrameSettings& frame,
-            int frames, Measurement& m) {
-  std::vector<double> totals;
-  std::vector<std::pair<std::string, std::vector<double>>> passes;
-  for (int f = 0; f < frames + kWarmUpFrames; ++f) {
-    if (auto s = renderer.render(camera, frame); !s) return s;
-    const auto& measured = renderer.passTimes(true);
-    if (passes.size() != measured.size()) {
-      passes.clear();
-      for (const auto& p : measured) passes.push_back({p.pass, {}});
-    }
-    double total = 0.0;
-    for (std::size_t i = 0; i < measured.size(); ++i) {
-      total += measured[i].milliseconds;
-      if (f >= kWarmUpFrames) passes[i].second.push_back(measured[i].milliseconds);
-    }
-    if (f >= kWarmUpFrames) totals.push_back(total);
-  }
-  m.msMedian = median(totals);
-  m.msMin = *std::min_element(totals.begin(), totals.end());
-  m.msMax = *std::max_element(totals.begin(), totals.end());
-  for (const auto& [pass, t] : passes)
-    if (!t.empty()) m.passes.push_back({pass, median(t)});
-  return Ok{};
-}
-
 // The reference of a view and what it is compared with.
 struct ViewReference {
   io::Image picture, background;
 };
 
 reference::ReferenceScene referenceScene(const Workload& w, volume::TextureFormat format) {
-  reference::ReferenceScene scene = reference::sceneOf(*w.volume, &w.transfer);
-  scene.format = format;
-  scene.iso = {};  // each configuration says (referenceFor)
-  scene.sphereLinear =
-      glm::dvec3(scene::kComparisonSphereLinear[0], scene::kComparisonSphereLinear[1],
-                 scene::kComparisonSphereLinear[2]);
-  return scene;
+  return comparisonScene(*w.volume, w.transfer, format);
 }
 
 // One run's state across views: the reference and texture caches, the baselines.
@@ -224,7 +190,12 @@ class Run {
     m.pitchDeg = geo::degrees(v.look.pitchRadians);
     m.widthPx = w;
     m.heightPx = h;
-    if (auto s = time(renderer_, drawn, frame, protocol_.frames, m); !s) return s.error();
+    auto times = timeFrames(renderer_, drawn, frame, protocol_.frames);
+    if (!times) return times.error();
+    m.msMedian = times->gpuMedian;
+    m.msMin = times->gpuMin;
+    m.msMax = times->gpuMax;
+    m.passes = std::move(times->passes);
     const io::Image image = c.half ? scaleUp(renderer_.readOutput(), w, h) : renderer_.readOutput();
     const auto samples = renderer_.volumeSampleStats();
     m.coveredPixels = samples.coveredPixels;
