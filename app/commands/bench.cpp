@@ -101,6 +101,7 @@ Status runScaleBench(const BenchCommand& cmd, const ViewOptions& options) {
   r.open = options.open;
   r.variable = options.volume.variable;
   r.time = cmd.timeGiven ? options.volume.time : 0.0;
+  r.transfer = options.volume.transfer;
   if (!cmd.distancesKm.empty()) r.distancesKm = cmd.distancesKm;
   if (!cmd.exaggerations.empty()) r.exaggeration = cmd.exaggerations.front();
   if (cmd.quick) {

@@ -76,6 +76,7 @@ volume::VolumeRequest requestOf(const ScaleRequest& r) {
   volume::VolumeRequest v;
   v.variable = r.variable;
   v.time = r.time;
+  v.transfer = r.transfer;
   return v;
 }
 

@@ -20,6 +20,7 @@
 #include "atmoglobe/reference/compare.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 #include "atmoglobe/volume/level_choice.hpp"
+#include "atmoglobe/volume/request.hpp"
 
 namespace atmo::bench {
 
@@ -29,6 +30,9 @@ struct ScaleRequest {
   data::OpenOptions open;
   std::string variable = "QCLOUD";
   double time = 0.0;
+  /** @brief Its transfer function (--tf, --range); by default the variable's over the whole
+   * grid's range. */
+  volume::TransferRequest transfer;
   /** @brief The three distances from the view's target (far, middle, near), km. */
   std::vector<double> distancesKm = {3000.0, 800.0, 150.0};
   std::vector<double> pixelErrors = {0.5, 1.0, 2.0, 4.0};
