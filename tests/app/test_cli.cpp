@@ -655,8 +655,9 @@ TEST_CASE("bench --suite scale: each grid drawn as render draws it, against its 
   const std::string files = (data / "48x48x10" / "isabel.nc").string() + "," +
                             (data / "160x160x10" / "isabel.nc").string();
   const std::string env = "ATMOGLOBE_MAX_3D_TEXTURE_SIZE=64 ATMOGLOBE_CACHE_DIR=off";
+  // (The distances in any order: the views are named far to near.)
   const Run r = run("bench --suite scale --quick --scale-data '" + files + "' --out '" +
-                        dir.string() + "' --size 96x72 --log-level warn",
+                        dir.string() + "' --size 96x72 --distances 150,3000,800 --log-level warn",
                     env);
   INFO(r.err);
   REQUIRE(r.code == 0);

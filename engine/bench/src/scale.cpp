@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -216,10 +217,13 @@ std::vector<geo::LookAt> scaleViews(const geo::Cartographic& target, const std::
   return views;
 }
 
-Result<std::vector<ScaleRow>> runScale(scene::Renderer& renderer, const ScaleRequest& r,
+Result<std::vector<ScaleRow>> runScale(scene::Renderer& renderer, const ScaleRequest& request,
                                        const ScaleProgress& progress) {
-  if (r.data.empty())
+  if (request.data.empty())
     return makeUsageError("--suite scale: expected grids to draw (--scale-data FILE,...)");
+  // (Far to near, whatever order --distances gave: the views are named so.)
+  ScaleRequest r = request;
+  std::sort(r.distancesKm.begin(), r.distancesKm.end(), std::greater<>());
   std::vector<ScaleRow> rows;
   const std::size_t total = r.data.size() * r.distancesKm.size() * r.pixelErrors.size();
   std::optional<geo::Cartographic> target;
