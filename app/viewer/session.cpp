@@ -430,64 +430,67 @@ void ViewerSession::refine(const geo::Camera& camera, scene::Renderer& renderer,
       message_ = loaded.error().message;
       return;
     }
-    // Read for another camera, time, variable or file: not shown (asked again once still).
+    // None wanted (no finer level for this view), or read for another camera, time, variable
+    // or file: not shown (asked again once still).
+    if (!loaded->has_value()) return;
+    Detail& d = **loaded;
     if (!still || playing || !detailAskedFor_ || !(camera == *detailAskedFor_) ||
-        !detailCurrent(*loaded)) {
+        !detailCurrent(d)) {
       detailAskedFor_.reset();
       return;
     }
     basePlacement_ = frame.placement;
-    renderer.setVolume(loaded->volume.steps, format_, loaded->volume.placement.extent.isGlobal());
-    frame.placement = loaded->volume.placement;
-    detailChoice_ = loaded->choice;
-    message_ = "detail: " + loaded->choice.describe(*file_);
-    detail_ = std::move(loaded.value());
+    renderer.setVolume(d.volume.steps, format_, d.volume.placement.extent.isGlobal());
+    frame.placement = d.volume.placement;
+    detailChoice_ = d.choice;
+    message_ = "detail: " + d.choice.describe(*file_);
+    detail_ = std::move(d);
     return;
   }
   if (!still || playing || detail_ || (detailAskedFor_ && camera == *detailAskedFor_)) return;
   detailAskedFor_ = camera;
-  // What this view wants, within the detail's share of the budget, as a picture chooses
-  // (cli/options.cpp): only where it is finer than the level shown.
-  const volume::LevelLimits limits = levelLimits(
-      std::size_t(double(budgetBytes_) * kDetailShare), volume::kPictureBytesPerPoint);
-  const volume::PolarCaps caps = closePoles_ ? volume::polarCapsFor(*file_) : volume::PolarCaps{};
-  const volume::ViewNeed need{camera, volume::placementFor(*file_, std::nullopt, caps),
-                              frame.exaggeration, volume::kDefaultPixelError};
-  auto choice = volume::chooseLevel(*file_, limits, need);
-  if (!choice || choice->level >= level_->level) return;
-  // Only within what the budget has left now (the level's steps, read ahead, stay held).
-  const std::size_t points =
-      choice->window ? choice->window->columns() * choice->grid.z.points : choice->grid.points();
-  const std::size_t after = residentBytes() + points * volume::kPictureBytesPerPoint;
-  if (after > budgetBytes_) {
-    message_ = fmt::format("no detail: the view's {} would take the viewer to {:.2f} GB, past "
-                           "its memory budget of {:.2f} GB",
-                           choice->describe(*file_), double(after) / 1e9,
-                           double(budgetBytes_) / 1e9);
-    return;
-  }
   volume::VolumeRequest r;
   r.variable = variable_;
   r.time = time_;
   r.format = format_;
   r.closePoles = closePoles_;
   r.transfer.range = volume::ValueRange{tf_.minValue(), tf_.maxValue()};
+  const volume::PolarCaps caps = closePoles_ ? volume::polarCapsFor(*file_) : volume::PolarCaps{};
+  const volume::ViewNeed need{camera, volume::placementFor(*file_, std::nullopt, caps),
+                              frame.exaggeration, volume::kDefaultPixelError};
+  // Chosen on the worker too (the nearest point's search takes ~15 ms of rays, a frame's
+  // worth on this machine): what this view wants, within the detail's share of the budget, as a
+  // picture chooses (cli/options.cpp), only where it is finer than the level shown and only
+  // within what the budget has left (the level's steps, read ahead, stay held).
   const std::size_t bytes = std::size_t(double(budgetBytes_) * kDetailShare);
-  detailLoading_ = std::async(std::launch::async, [file = file_, c = std::move(choice.value()), r,
-                                                   bytes]() -> Result<Detail> {
-    auto level = data::levelDataset(file, c.level);
-    if (!level) return level.error();
-    std::shared_ptr<const data::Dataset> drawn = level.value();
-    if (c.window) {
-      auto part = data::windowDataset(drawn, *c.window);
-      if (!part) return part.error();
-      drawn = part.value();
-    }
-    auto loaded = volume::loadVolume(drawn, r,
-                                     volume::StepStream::Options{.budgetBytes = bytes, .prefetch = 0});
-    if (!loaded) return loaded.error();
-    return Detail{c, std::move(loaded.value()), file, r.variable, r.time};
-  });
+  const volume::LevelLimits limits = levelLimits(bytes, volume::kPictureBytesPerPoint);
+  detailLoading_ = std::async(
+      std::launch::async, [file = file_, need, limits, r, bytes, shownLevel = level_->level,
+                           budget = budgetBytes_]() -> Result<std::optional<Detail>> {
+        auto choice = volume::chooseLevel(*file, limits, need);
+        if (!choice || choice->level >= shownLevel) return std::optional<Detail>{};
+        const volume::LevelChoice& c = choice.value();
+        const std::size_t points =
+            c.window ? c.window->columns() * c.grid.z.points : c.grid.points();
+        const std::size_t after = residentBytes() + points * volume::kPictureBytesPerPoint;
+        if (after > budget)
+          return makeError(fmt::format(
+              "no detail: the view's {} would take the viewer to {:.2f} GB, past its memory "
+              "budget of {:.2f} GB",
+              c.describe(*file), double(after) / 1e9, double(budget) / 1e9));
+        auto level = data::levelDataset(file, c.level);
+        if (!level) return level.error();
+        std::shared_ptr<const data::Dataset> drawn = level.value();
+        if (c.window) {
+          auto part = data::windowDataset(drawn, *c.window);
+          if (!part) return part.error();
+          drawn = part.value();
+        }
+        auto loaded = volume::loadVolume(
+            drawn, r, volume::StepStream::Options{.budgetBytes = bytes, .prefetch = 0});
+        if (!loaded) return loaded.error();
+        return std::optional<Detail>{Detail{c, std::move(loaded.value()), file, r.variable, r.time}};
+      });
 }
 
 void ViewerSession::afterRender(scene::Renderer& renderer, const geo::Camera& camera,

@@ -118,7 +118,8 @@ class ViewerSession {
   void dropDetail(scene::Renderer& renderer, scene::FrameSettings& frame);
   bool detailCurrent(const Detail& d) const;
   std::shared_ptr<const data::Dataset> file_;  // the file's own grid (level 0)
-  std::future<Result<Detail>> detailLoading_;
+  // The detail being chosen and read on a worker: none where the view wants no finer level.
+  std::future<Result<std::optional<Detail>>> detailLoading_;
   std::optional<Detail> detail_;                    // shown
   std::optional<volume::LevelChoice> detailChoice_;  // that detail's choice
   std::optional<geo::Camera> detailAskedFor_;       // the camera the last one was chosen for
