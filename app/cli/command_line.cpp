@@ -6,8 +6,14 @@
 #include <regex>
 
 #include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/volume/transfer_function.hpp"
 
 namespace atmo::app {
+
+std::string transferHelp(const std::string& what, const std::string& defaultWords) {
+  return fmt::format("{}: a preset ({}) or FILE.json ({})", what,
+                     fmt::join(volume::TransferFunction::presetNames(), ", "), defaultWords);
+}
 
 CLI::Validator exaggerationCheck() {
   return CLI::Validator(
@@ -34,7 +40,7 @@ CLI::Option* addDataArgument(CLI::App& command, std::string& data, bool required
 }
 
 CLI::Option* addVariableOption(CLI::App& command, std::string& variable) {
-  return command.add_option("--var", variable, "Variable")->capture_default_str();
+  return command.add_option("--var", variable, std::string("Variable (") + kDefaultVariableWords + ")");
 }
 
 CLI::Option* addTimeOption(CLI::App& command, double& time) {

@@ -21,7 +21,7 @@ CLI::Validator exaggerationCheck();
 /** @brief What names a variable of a dataset at a time, as typed (probe, section). */
 struct DataText {
   std::string data;
-  std::string variable = "QCLOUD";
+  std::string variable;  // empty: data::defaultVariable
   double time = 0.0;  // a fraction blends two steps
   std::string grid;   // synthetic:isabel's
 };
@@ -31,7 +31,14 @@ void addDataOptions(CLI::App& command, DataText& text);
 
 /** @brief The DATA argument (a file, a folder of Isabel files, or synthetic:isabel). */
 CLI::Option* addDataArgument(CLI::App& command, std::string& data, bool required);
-/** @brief --var, the variable (its default shown). */
+/** @brief The help of a transfer-function option: "@p what: a preset (every preset's name) or
+ * FILE.json (@p defaultWords)". */
+std::string transferHelp(const std::string& what, const std::string& defaultWords);
+
+/** @brief What --var's help says of its default (data::defaultVariable). */
+inline constexpr const char* kDefaultVariableWords =
+    "default: QCLOUD where the data has it, else its first 3D variable";
+/** @brief --var, the variable (its default said). */
 CLI::Option* addVariableOption(CLI::App& command, std::string& variable);
 /** @brief --time, the 0-based step (fractions blend two steps). */
 CLI::Option* addTimeOption(CLI::App& command, double& time);

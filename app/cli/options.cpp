@@ -95,6 +95,10 @@ Result<ViewOptions> validateText(const ViewOptionsText& t) {
   auto layers = scene::Layers::parse(t.layers);
   if (!layers) return layers.error();
   o.frame.layers = layers.value();
+  // The track is drawn by default where the data has a storm; asked for (--layers, a state's
+  // layers), its absence is a warning.
+  o.trackAsked = o.frame.layers.has(scene::Layer::Track) &&
+                 t.layers != scene::Layers::defaults().toString();
   o.statsPath = t.statsPath;  // checked with the command's other outputs (app/cli/outputs.hpp)
   o.glDebug = t.glDebug;
   auto volume = parseVolumeOptions(t.volume);
@@ -205,6 +209,7 @@ Status openVolumeData(ViewOptions& options) {
   options.dataset = std::shared_ptr<const data::Dataset>(std::move(dataset.value()));
   options.file = options.dataset;
   options.dataExtent = options.dataset->extent();
+  resolveVariable(options.volume, *options.dataset);  // none asked for: the data's
   if (options.frame.layers.has(scene::Layer::Volume) || options.volume.slice ||
       options.volume.section) {
     if (auto s = chooseVolumeLevel(options); !s) return s;
@@ -218,8 +223,10 @@ Status openVolumeData(ViewOptions& options) {
     auto track = data::computeTrack(options.wholeLevel ? *options.wholeLevel : *options.dataset);
     if (track)
       options.track = std::move(track.value());
-    else
+    else if (options.trackAsked)
       spdlog::warn("track: {}; no track drawn", track.error().message);
+    else
+      spdlog::info("no storm track: {}", track.error().message);
   }
   return Ok{};
 }

@@ -78,7 +78,9 @@ struct ViewOptions {
   std::vector<std::pair<geo::Camera, double>> levelViews;
   /** The level chosen, when a volume is loaded. */
   std::optional<volume::LevelChoice> level;
-  /** The storm track, when that layer is on and the data has a pressure variable. */
+  /** --layers named the track (not only the default layers): its absence is a warning. */
+  bool trackAsked = false;
+  /** The storm track, when that layer is on and the data has a storm (data/track.hpp). */
   std::optional<data::StormTrack> track;
 };
 

@@ -15,7 +15,7 @@ namespace atmo::app {
 struct ViewState {
   std::string data = "synthetic:isabel";
   std::string grid;  // synthetic grid, when not the full one
-  std::string variable = "QCLOUD";
+  std::string variable;  // empty: the data's default (data::defaultVariable)
   double time = 0.0;
   geo::LookAt camera;
   double exaggeration = 1.0;

@@ -7,18 +7,17 @@
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/levels.hpp"
 #include "atmoglobe/volume/level_choice.hpp"
+#include "cli/command_line.hpp"
 
 namespace atmo::app {
 
 void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
   using volume::kSampleLimits;
   using volume::kStepVoxelLimits;
-  c.add_option("--var", t.variable, "Variable to draw")->capture_default_str();
+  c.add_option("--var", t.variable, std::string("Variable to draw (") + kDefaultVariableWords + ")");
   c.add_option("--time", t.time, "Time step, 0-based (fractions blend two steps)")
       ->capture_default_str();
-  c.add_option("--tf", t.transfer,
-               "Transfer function: cloud, diverging, viridis or FILE.json "
-               "(default by variable)");
+  c.add_option("--tf", t.transfer, transferHelp("Transfer function", "default by variable"));
   c.add_option("--range", t.range,
                "MIN,MAX value range of the transfer function (default: the "
                "step's valid range, symmetric for diverging)");
@@ -56,7 +55,7 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
   c.add_option("--slice-agl", t.sliceAgl,
                "A slice at HEIGHT_M metres above the data's ground (data that says where its "
                "ground is: the synthetic Isabel's terrain)");
-  c.add_option("--slice-tf", t.sliceTf, "The slice's colours: a preset or FILE.json (default viridis)");
+  c.add_option("--slice-tf", t.sliceTf, transferHelp("The slice's colours", "default viridis"));
   c.add_option("--slice-range", t.sliceRange,
                "MIN,MAX of the slice's colours (default: the step's valid range)");
   c.add_option("--slice-opacity", t.sliceOpacity,
@@ -68,8 +67,7 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
                            "from the bottom to the top of the data: \"LON,LAT;LON,LAT;...\" "
                            "(2 to {} points, degrees)",
                            volume::kMaxSectionPoints));
-  c.add_option("--section-tf", t.sectionTf,
-               "The section's colours: a preset or FILE.json (default viridis)");
+  c.add_option("--section-tf", t.sectionTf, transferHelp("The section's colours", "default viridis"));
   c.add_option("--section-range", t.sectionRange,
                "MIN,MAX of the section's colours (default: the step's valid range)");
   c.add_option("--level", t.level,
@@ -130,11 +128,20 @@ Status parseColours(const std::string& tf, const std::string& rangeOption, const
 
 }  // namespace
 
+void resolveVariable(volume::VolumeRequest& request, const data::Dataset& dataset) {
+  if (!request.variable.empty()) return;
+  request.variable = data::defaultVariable(dataset);
+  if (request.variable != "QCLOUD" && !request.variable.empty())
+    spdlog::info("{}: no QCLOUD; drawing {}, its first 3D variable (--var names another)",
+                 dataset.source(), request.variable);
+}
+
 Result<volume::LoadedVolume> openAndLoad(const std::string& data, const data::OpenOptions& open,
-                                         const volume::VolumeRequest& request) {
+                                         volume::VolumeRequest request) {
   auto dataset = data::openDataset(data, open);
   if (!dataset) return dataset.error();
   for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
+  resolveVariable(request, *dataset.value());
   return volume::loadVolume(std::shared_ptr<const data::Dataset>(std::move(dataset.value())), request);
 }
 

@@ -13,7 +13,7 @@ namespace atmo::app {
 
 /** The volume options as typed. */
 struct VolumeOptionsText {
-  std::string variable = "QCLOUD";
+  std::string variable;  // empty: data::defaultVariable
   double time = 0.0;
   std::string transfer;      // preset or FILE.json; empty: by variable
   std::string transferJson;  // a transfer function inline (from a state file); wins over transfer
@@ -58,10 +58,14 @@ struct SectionOptionNames {
 Result<volume::SectionRequest> parseSectionRequest(const std::string& points, const std::string& tf,
                                                    const std::string& range,
                                                    const SectionOptionNames& names = {});
-/** Opens @p data (its warnings logged) and loads @p request from it: the volume a headless
- * command samples (probe, section). Errors name the file, variable or value. */
+/** An empty variable (no --var) made the data's default (data::defaultVariable), said where
+ * it is not QCLOUD. */
+void resolveVariable(volume::VolumeRequest& request, const data::Dataset& dataset);
+/** Opens @p data (its warnings logged) and loads @p request from it (its variable resolved):
+ * the volume a headless command samples (probe, section). Errors name the file, variable or
+ * value. */
 Result<volume::LoadedVolume> openAndLoad(const std::string& data, const data::OpenOptions& open,
-                                         const volume::VolumeRequest& request);
+                                         volume::VolumeRequest request);
 /** The open options of DATA (the synthetic grid), from --grid. */
 Result<data::OpenOptions> parseOpenOptions(const std::string& gridText);
 

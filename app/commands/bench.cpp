@@ -273,7 +273,8 @@ CLI::App* addBench(CLI::App& app, BenchCommand& cmd) {
                    "smallest first; the views are on the first one's centre (default step: 0)")
       ->delimiter(',');
   addGridOption(*benchCmd, cmd.volume.grid);
-  benchCmd->add_option("--tf", cmd.volume.transfer, "Transfer function preset or JSON file");
+  benchCmd->add_option("--tf", cmd.volume.transfer,
+                       transferHelp("Transfer function", "default by variable"));
 
   return benchCmd;
 }

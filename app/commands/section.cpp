@@ -289,7 +289,7 @@ CLI::App* addSection(CLI::App& app, SectionCommand& cmd) {
                 "sample and level) or FILE.nc; repeatable, one of each kind")
       ->required();
   c->add_option("--size", cmd.size, "The picture's WxH in pixels")->capture_default_str();
-  c->add_option("--tf", cmd.tf, "The picture's colours: a preset or FILE.json (default viridis)");
+  c->add_option("--tf", cmd.tf, transferHelp("The picture's colours", "default viridis"));
   c->add_option("--range", cmd.range, "MIN,MAX of the colours (default: the step's valid range)");
   return c;
 }

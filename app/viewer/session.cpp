@@ -28,7 +28,7 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
       open_(o.open),
       dataset_(o.dataset),
       level_(o.level),
-      variable_(cmd.view.volume.variable),
+      variable_(o.volume.variable),
       time_(cmd.view.volume.time) {
   file_ = o.file ? o.file : o.dataset;
   closePoles_ = !cmd.view.volume.polarGap;
@@ -273,7 +273,7 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
   dataSpec_ = openPath_;
   if (std::find(recent_.begin(), recent_.end(), openPath_) == recent_.end())
     recent_.insert(recent_.begin(), openPath_);
-  if (!dataset_->variable(variable_)) variable_ = dataset_->variables().front().name;
+  if (!dataset_->variable(variable_)) variable_ = data::defaultVariable(*dataset_);
   units_ = dataset_->variable(variable_).value()->units;
   stream_ = newStream();
   setGround(volume::groundFor(stream_->dataset(), stream_->caps()));

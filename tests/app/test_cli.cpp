@@ -209,6 +209,67 @@ TEST_CASE("info --json describes the synthetic storm", "[cli][info]") {
 }
 
 
+TEST_CASE("without --var a picture draws QCLOUD where the data has it, else its first 3D "
+          "variable", "[cli][real]") {
+  // ECHAM5 (Debian's libncarg-data) holds rhumidity, var3 and t, no QCLOUD: before, every
+  // command without --var failed on it ("no variable 'QCLOUD'").
+  const std::string echam = "/usr/share/ncarg/data/nug/rectilinear_grid_3D.nc";
+  const fs::path stats = scratch() / "default_var.json";
+  const Run r = run("render '" + echam + "' --size 64x36 --layers volume --out '" +
+                    (scratch() / "default_var.png").string() + "' --stats '" + stats.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.err.find("no QCLOUD; drawing rhumidity, its first 3D variable") != std::string::npos);
+  CHECK(nlohmann::json::parse(slurp(stats)).at("volume").at("variable") == "rhumidity");
+  const Run probe = run("probe '" + echam + "' --at 10,45,5000 --log-level warn");
+  INFO(probe.err);
+  CHECK(probe.code == 0);
+  // The storm has QCLOUD: drawn as before, nothing said.
+  const Run storm = run("render synthetic:isabel --grid 24x24x8 --size 48x27 --layers volume --out '" +
+                        (scratch() / "default_storm.png").string() + "' --stats '" +
+                        stats.string() + "'");
+  REQUIRE(storm.code == 0);
+  CHECK(storm.err.find("no QCLOUD") == std::string::npos);
+  CHECK(nlohmann::json::parse(slurp(stats)).at("volume").at("variable") == "QCLOUD");
+  // The help says the rule.
+  CHECK(run("render --help").out.find("QCLOUD where the data has it, else its first 3D variable") !=
+        std::string::npos);
+}
+
+TEST_CASE("the track is drawn where the data has a storm, said but not warned where not",
+          "[cli][wrf][real]") {
+  // The Lambert file's domain is the Tibetan Plateau: no storm (data/track.hpp). By default
+  // the track layer is left out with a line of information; asked for, it is a warning.
+  const std::string lambert = std::string(ATMO_SOURCE_DIR) + "/tests/data/wrf/lambert_d01_cropped.nc";
+  const std::string out = " --size 48x27 --var QVAPOR --out '" + (scratch() / "track.png").string() + "'";
+  const Run plain = run("render '" + lambert + "'" + out);
+  INFO(plain.err);
+  REQUIRE(plain.code == 0);
+  CHECK(plain.err.find("[info] no storm track:") != std::string::npos);
+  CHECK(plain.err.find("no storm in 'P'") != std::string::npos);
+  CHECK(plain.err.find("[warning] track") == std::string::npos);
+  const Run asked = run("render '" + lambert + "'" + out + " --layers globe,volume,track");
+  REQUIRE(asked.code == 0);
+  CHECK(asked.err.find("[warning] track: ") != std::string::npos);
+}
+
+TEST_CASE("every transfer-function option's help lists the presets --tf's error lists",
+          "[cli]") {
+  // The error's list: "'nope': unknown preset; expected cloud, ... or a .json file".
+  const Run bad = run("render synthetic:isabel --grid 8x8x4 --tf nope --out '" +
+                      (scratch() / "never.png").string() + "'");
+  REQUIRE(bad.code == 2);
+  const std::size_t from = bad.err.find("expected ") + 9, to = bad.err.find(" or a .json");
+  REQUIRE(to != std::string::npos);
+  const std::string list = bad.err.substr(from, to - from);
+  CHECK(std::count(list.begin(), list.end(), ',') >= 4);  // five presets
+  for (const char* command : {"render", "view", "record", "section", "bench"}) {
+    const std::string help = run(std::string(command) + " --help").out;
+    INFO(command);
+    CHECK(help.find("a preset (" + list + ") or FILE.json") != std::string::npos);
+  }
+}
+
 TEST_CASE("info --json agrees with ncdump on the real files", "[cli][info][real]") {
   struct RealFile {
     std::string path, lon, lat, vertical, time, kind;

@@ -6,6 +6,7 @@
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/global.hpp"
 #include "atmoglobe/data/isabel.hpp"
+#include "atmoglobe/data/track.hpp"
 #include "fields.hpp"
 
 using namespace atmo;
@@ -283,4 +284,20 @@ TEST_CASE("synthetic:global: a wrapping grid of cell-centred rows, regimes where
     REQUIRE(part.values[p] == q.values[5 * 96 * 48 + p]);
   REQUIRE_FALSE(d.readLevels("QCLOUD", 2, 11, 2).ok());
   REQUIRE_FALSE(d.readStep("QCLOUD", global::kSteps).ok());
+}
+
+TEST_CASE("the synthetic storm's track is found at every step, deep below its surroundings",
+          "[data][synthetic][track]") {
+  // The eye's pressure deficit against data::kTrackMinDepthPa (5 hPa): found at every hour,
+  // weakening inland (measured 6.6 hPa at hour 48, from tens of hPa over the sea) but still a
+  // storm.
+  const auto d = isabel::openSynthetic(GridSize{100, 100, 10});
+  auto track = computeTrack(*d);
+  INFO((track ? "" : track.error().message));
+  REQUIRE(track.ok());
+  REQUIRE(track->points.size() == 48);
+  for (const auto& p : track->points) {
+    INFO("hour " << p.step + 1 << ": " << p.depth << " Pa");
+    CHECK(p.depth >= kTrackMinDepthPa);
+  }
 }

@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/data/track.hpp"
 #include "atmoglobe/data/wrf.hpp"
 #include "atmoglobe/geo/earth.hpp"
 #include "ncdump.hpp"
@@ -483,4 +484,22 @@ TEST_CASE("bad WRF files: one clear line naming the file and what was expected",
   }
   refused(steps.string(), "Time has 3000000001 steps, whose dates alone need");
   fs::remove_all(dir);
+}
+
+TEST_CASE("a storm track where there is a storm: Katrina's, not the Tibetan Plateau's",
+          "[data][wrf][track]") {
+  // Katrina's nest follows the hurricane: every step's centre lies far below its
+  // surroundings. Over the plateau (the Lambert file) the lowest near-surface pressure is the
+  // highest ground's, with no depression at its own level: before, a line drawn over the
+  // mountains.
+  const auto katrina = openOk(kKatrina);
+  auto track = computeTrack(*katrina);
+  INFO((track ? "" : track.error().message));
+  REQUIRE(track.ok());
+  // (A hurricane's centre: measured 40-43 hPa below the ring of columns around it.)
+  for (const auto& p : track->points) CHECK(p.depth >= 4.0 * kTrackMinDepthPa);
+  const auto lambert = openOk(kLambert);
+  auto none = computeTrack(*lambert);
+  REQUIRE_FALSE(none.ok());
+  CHECK(none.error().message.find("no storm in 'P'") != std::string::npos);
 }

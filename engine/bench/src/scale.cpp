@@ -32,7 +32,7 @@ std::string viewName(std::size_t i, double km) {
 
 // A grid of the suite opened, with what every row of it shares.
 struct Grid {
-  std::string spec;
+  std::string spec, variable;  // --var, or the data's default
   std::shared_ptr<const data::Dataset> fine;
   volume::VolumePlacement placement;  // the file's whole grid
   volume::TransferFunction transfer;  // over the whole grid's range, for every row
@@ -73,9 +73,9 @@ geo::Cartographic shownCentre(const data::Dataset& level, const volume::Prepared
   return {std::atan2(north, east), lat / total, 0.0};
 }
 
-volume::VolumeRequest requestOf(const ScaleRequest& r) {
+volume::VolumeRequest requestOf(const ScaleRequest& r, const Grid& g) {
   volume::VolumeRequest v;
-  v.variable = r.variable;
+  v.variable = g.variable;
   v.time = r.time;
   v.transfer = r.transfer;
   return v;
@@ -95,13 +95,14 @@ Result<Grid> openGrid(const std::string& spec, const ScaleRequest& r) {
   Grid g;
   g.spec = spec;
   g.fine = std::shared_ptr<const data::Dataset>(std::move(dataset.value()));
-  if (auto v = g.fine->variable(r.variable); !v) return makeUsageError("--var: " + v.error().message);
+  g.variable = r.variable.empty() ? data::defaultVariable(*g.fine) : r.variable;
+  if (auto v = g.fine->variable(g.variable); !v) return makeUsageError("--var: " + v.error().message);
   g.placement = volume::placementFor(*g.fine, std::nullopt, volume::polarCapsFor(*g.fine, std::nullopt));
   auto whole = volume::datasetAtLevel(
       g.fine, volume::LevelLimits::of(kTransferBudgetBytes, volume::kPictureBytesPerPoint,
                                        r.limits.mostAxisPoints));
   if (!whole) return whole.error();
-  auto loaded = volume::loadVolume(whole->dataset, requestOf(r));
+  auto loaded = volume::loadVolume(whole->dataset, requestOf(r, g));
   if (!loaded) return loaded.error();
   g.transfer = loaded->transfer;
   g.centre = shownCentre(*whole->dataset, *loaded->steps.current, g.transfer);
@@ -117,7 +118,7 @@ Result<std::pair<volume::LoadedVolume, volume::LevelChoice>> loadFor(
   auto levelled = volume::datasetAtLevel(
       g.fine, r.limits, {need}, forced);
   if (!levelled) return levelled.error();
-  auto loaded = volume::loadVolume(levelled->dataset, requestOf(r));
+  auto loaded = volume::loadVolume(levelled->dataset, requestOf(r, g));
   if (!loaded) return loaded.error();
   return std::pair{std::move(loaded.value()), levelled->choice};
 }

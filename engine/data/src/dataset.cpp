@@ -21,6 +21,11 @@ std::uint64_t bytesRead() { return gBytesRead.load(std::memory_order_relaxed); }
 
 void countRead(std::uint64_t bytes) { gBytesRead.fetch_add(bytes, std::memory_order_relaxed); }
 
+std::string defaultVariable(const Dataset& dataset) {
+  if (dataset.variable("QCLOUD")) return "QCLOUD";
+  return dataset.variables().empty() ? std::string() : dataset.variables().front().name;
+}
+
 void Axis::classify() {
   ascending = values.size() < 2 || values.back() > values.front();
   uniform = true;

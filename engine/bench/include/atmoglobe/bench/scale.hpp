@@ -28,7 +28,7 @@ namespace atmo::bench {
 struct ScaleRequest {
   std::vector<std::string> data;  ///< DATA of each grid, as `render` takes it
   data::OpenOptions open;
-  std::string variable = "QCLOUD";
+  std::string variable;  ///< empty: each grid's data::defaultVariable
   double time = 0.0;
   /** @brief Its transfer function (--tf, --range); by default the variable's over the whole
    * grid's range. */

@@ -208,6 +208,13 @@ class Dataset {
 void copyWindow(const Field& from, const ColumnWindow& window, Field& to, std::size_t toLevel);
 
 /**
+ * @brief The variable drawn where none is asked for: QCLOUD where @p dataset has it (Isabel's
+ * and WRF's cloud water), else its first usable (3D) variable in the file's order; empty where
+ * it has none.
+ */
+std::string defaultVariable(const Dataset& dataset);
+
+/**
  * @brief Bytes of values this process has read from data files and the level cache, all
  * threads, since it started (the file's own bytes per value: a packed short counts 2). What a
  * view costs in reading: the benchmark's scale suite reports it per picture.
