@@ -35,7 +35,7 @@ void addDataOptions(CLI::App& command, DataText& text) {
 
 CLI::Option* addDataArgument(CLI::App& command, std::string& data, bool required) {
   CLI::Option* o =
-      command.add_option("DATA", data, "NetCDF file, folder of Isabel files, or synthetic:isabel");
+      command.add_option("DATA", data, kDataWords);
   return required ? o->required() : o;
 }
 

@@ -35,6 +35,11 @@ CLI::Option* addDataArgument(CLI::App& command, std::string& data, bool required
  * FILE.json (@p defaultWords)". */
 std::string transferHelp(const std::string& what, const std::string& defaultWords);
 
+/** @brief What every command's help says DATA is (data::openDataset takes each). */
+inline constexpr const char* kDataWords =
+    "A NetCDF file (CF or WRF output), a folder of Isabel VARfNN.bin[.gz] files, or "
+    "synthetic:isabel[:detail[=SEED]] or synthetic:global (with --grid)";
+
 /** @brief What --var's help says of its default (data::defaultVariable). */
 inline constexpr const char* kDefaultVariableWords =
     "default: QCLOUD where the data has it, else its first 3D variable";

@@ -7,6 +7,7 @@
 #include "atmoglobe/data/step_cache.hpp"
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/volume/polar_caps.hpp"
+#include "cli/command_line.hpp"
 
 #include <fmt/format.h>
 #include <cmath>
@@ -21,7 +22,7 @@ void addViewOptions(CLI::App& c, ViewOptionsText& t, const std::string& defaultS
   t.size = defaultSize;
   t.layers = scene::Layers::defaults().toString();
   c.add_option("DATA", t.data,
-               "Folder of Isabel files or synthetic:isabel (default); the camera frames it");
+               std::string(kDataWords) + " (default synthetic:isabel); the camera frames it");
   c.add_option("--size", t.size, "Image size in pixels, WxH")->capture_default_str();
   c.add_option("--camera", t.camera,
                "LON,LAT,RANGE_KM[,HEADING_DEG,PITCH_DEG]: look at that ground point from that "

@@ -268,6 +268,14 @@ TEST_CASE("every transfer-function option's help lists the presets --tf's error 
     INFO(command);
     CHECK(help.find("a preset (" + list + ") or FILE.json") != std::string::npos);
   }
+  // And DATA is said one way everywhere: files, folders and the synthetic data alike.
+  for (const char* command : {"render", "view", "record", "section", "probe", "info", "bench",
+                              "cache", "make-isabel"}) {
+    const std::string help = run(std::string(command) + " --help").out;
+    INFO(command);
+    if (help.find("DATA") == std::string::npos) continue;  // (make-isabel takes none)
+    CHECK(help.find("A NetCDF file (CF or WRF output), a folder of Isabel") != std::string::npos);
+  }
 }
 
 TEST_CASE("info --json agrees with ncdump on the real files", "[cli][info][real]") {
