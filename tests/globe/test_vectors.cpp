@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "atmoglobe/data/isabel.hpp"
 #include "atmoglobe/data/track.hpp"
@@ -132,6 +133,20 @@ TEST_CASE("tessellation follows the sphere and takes the short way round", "[glo
   for (const auto& p : v) REQUIRE(std::abs(glm::length(glm::dvec3(p.up)) - 1.0) < 1e-6);
   const auto grid = globe::graticuleLines(10.0);
   CHECK(grid.size() == 36 + 17);
+}
+
+TEST_CASE("graticule labels: one 0°, the prime meridian's; the equator is EQ", "[globe][labels]") {
+  CHECK(globe::graticuleLabel(0, true) == "0°");
+  CHECK(globe::graticuleLabel(0, false) == "EQ");
+  CHECK(globe::graticuleLabel(180, true) == "180°");
+  CHECK(globe::graticuleLabel(-30, true) == "30°W");
+  CHECK(globe::graticuleLabel(120, true) == "120°E");
+  CHECK(globe::graticuleLabel(-40, false) == "40°S");
+  CHECK(globe::graticuleLabel(60, false) == "60°N");
+  // Every label of a 10° graticule names one line only.
+  std::set<std::string> seen;
+  for (int lon = -170; lon <= 180; lon += 10) CHECK(seen.insert(globe::graticuleLabel(lon, true)).second);
+  for (int lat = -80; lat <= 80; lat += 10) CHECK(seen.insert(globe::graticuleLabel(lat, false)).second);
 }
 
 TEST_CASE("labels never overlap, and priority decides who stays", "[globe][labels]") {

@@ -310,6 +310,13 @@ Result<VectorData> readGeoJson(const std::string& path) {
   return d;
 }
 
+std::string graticuleLabel(int degrees, bool meridian) {
+  const int a = std::abs(degrees);
+  if (meridian)
+    return a == 0 || a == 180 ? fmt::format("{}°", a) : fmt::format("{}°{}", a, degrees < 0 ? 'W' : 'E');
+  return a == 0 ? std::string("EQ") : fmt::format("{}°{}", a, degrees < 0 ? 'S' : 'N');
+}
+
 std::vector<Polyline> graticuleLines(double spacingDeg) {
   std::vector<Polyline> lines;
   const int n = int(std::lround(360.0 / spacingDeg));

@@ -352,15 +352,12 @@ std::vector<globe::Mark> Renderer::frameMarks(const geo::Camera& camera,
     const double alongLat = std::clamp(10.0 * std::round(tLat / 10.0), -80.0, 80.0);
     const double alongLon = 10.0 * std::round(tLon / 10.0);
     const glm::vec3 color(0.75f, 0.8f, 0.85f);
-    for (int lon = -170; lon <= 180; lon += 10) {
-      const std::string text = lon == 0 || lon == 180 ? fmt::format("{}°", std::abs(lon))
-                                                      : fmt::format("{}°{}", std::abs(lon), lon < 0 ? 'W' : 'E');
-      out.push_back({place(double(lon), alongLat, 0.0), text, color, false, -1});
-    }
-    for (int lat = -80; lat <= 80; lat += 10) {
-      const std::string text = lat == 0 ? std::string("0°") : fmt::format("{}°{}", std::abs(lat), lat < 0 ? 'S' : 'N');
-      out.push_back({place(alongLon, double(lat), 0.0), text, color, false, -1});
-    }
+    for (int lon = -170; lon <= 180; lon += 10)
+      out.push_back({place(double(lon), alongLat, 0.0), globe::graticuleLabel(lon, true), color,
+                     false, -1});
+    for (int lat = -80; lat <= 80; lat += 10)
+      out.push_back({place(alongLon, double(lat), 0.0), globe::graticuleLabel(lat, false), color,
+                     false, -1});
   }
   return out;
 }

@@ -71,6 +71,13 @@ Result<VectorData> readGeoJson(const std::string& path);
 /** @brief Meridians and parallels every @p spacingDeg degrees (parallels stop short of the poles). */
 std::vector<Polyline> graticuleLines(double spacingDeg);
 
+/**
+ * @brief A graticule line's label: a meridian's "30°W", "0°", "180°"; a parallel's "40°N",
+ * and the equator's "EQ" (two "0°" side by side where the prime meridian crosses it read as one
+ * line labelled twice).
+ */
+std::string graticuleLabel(int degrees, bool meridian);
+
 /** @brief One end of a drawn segment: 16 bytes. */
 struct LineVertex {
   glm::vec3 up;   ///< unit direction from the Earth's centre
