@@ -52,9 +52,12 @@ atmo_display() {
 }
 
 atmo_build() {
-  # Configure once; later calls only rebuild what changed.
+  # Configure once; later calls only rebuild what changed. Arguments: the targets to build
+  # (run.sh: the executable alone, not the tests); none: everything.
   if [ ! -f "$ATMO_BUILD/CMakeCache.txt" ]; then
     cmake -S "$ATMO_ROOT" -B "$ATMO_BUILD" -DCMAKE_BUILD_TYPE=Release
   fi
-  cmake --build "$ATMO_BUILD" --parallel "$(nproc)"
+  local targets=()
+  for t in "$@"; do targets+=(--target "$t"); done
+  cmake --build "$ATMO_BUILD" --parallel "$(nproc)" "${targets[@]}"
 }

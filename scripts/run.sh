@@ -5,7 +5,7 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/deps.sh"
 atmo_install_missing
-atmo_build
+atmo_build atmoglobe  # the executable only: the tests are scripts/test.sh's
 exe="$ATMO_BUILD/bin/atmoglobe"
 if [ -n "${DISPLAY:-}" ] || [ -n "${WAYLAND_DISPLAY:-}" ]; then
   exec "$exe" view "$@"
