@@ -135,7 +135,7 @@ TEST_CASE("tessellation follows the sphere and takes the short way round", "[glo
   CHECK(grid.size() == 36 + 17);
 }
 
-TEST_CASE("graticule labels: one 0°, the prime meridian's; the equator is EQ", "[globe][labels]") {
+TEST_CASE("graticule labels: one 0°, the prime meridian's, and the equator is EQ", "[globe][labels]") {
   CHECK(globe::graticuleLabel(0, true) == "0°");
   CHECK(globe::graticuleLabel(0, false) == "EQ");
   CHECK(globe::graticuleLabel(180, true) == "180°");
