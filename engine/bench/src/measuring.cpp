@@ -41,6 +41,16 @@ Result<FrameTimes> timeFrames(scene::Renderer& renderer, const geo::Camera& came
   return t;
 }
 
+scene::FrameSettings volumeFrame(const volume::VolumePlacement& placement, double k,
+                                 const volume::RayCastSettings& rayCast) {
+  scene::FrameSettings frame;
+  frame.layers = scene::Layers::parse("volume").value();
+  frame.exaggeration = k;
+  frame.placement = placement;
+  frame.rayCast = rayCast;
+  return frame;
+}
+
 reference::ReferenceScene comparisonScene(const volume::LoadedVolume& volume,
                                           const volume::TransferFunction& transfer,
                                           volume::TextureFormat format) {

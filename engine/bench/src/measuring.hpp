@@ -28,6 +28,11 @@ struct FrameTimes {
 Result<FrameTimes> timeFrames(scene::Renderer& renderer, const geo::Camera& camera,
                               const scene::FrameSettings& frame, int frames);
 
+/** @brief The comparison scene's frame: the volume alone at @p placement, drawn at k = @p k
+ * with @p rayCast (a suite sets what else it varies). */
+scene::FrameSettings volumeFrame(const volume::VolumePlacement& placement, double k,
+                                 const volume::RayCastSettings& rayCast);
+
 /** @brief The CPU reference's scene of @p volume drawn with @p transfer stored as @p format: the
  * comparison scene's sphere behind it, no isosurfaces (a configuration adds its own). */
 reference::ReferenceScene comparisonScene(const volume::LoadedVolume& volume,

@@ -166,11 +166,7 @@ class Run {
     const double k = v.exaggeration;
     auto baseline = upload(c, k, out);
     if (!baseline) return baseline.error();
-    scene::FrameSettings frame;
-    frame.layers = scene::Layers::parse("volume").value();
-    frame.exaggeration = k;
-    frame.placement = workload_->volume->placement;
-    frame.rayCast = c.rayCast(workload_->iso);
+    scene::FrameSettings frame = volumeFrame(workload_->volume->placement, k, c.rayCast(workload_->iso));
     frame.volumeReduction = c.reduction;
     if (c.moving) frame = scene::whileMoving(frame, {c.reduction});
     if (c.cartesian) frame.cartesian = baseline.value()->volume.box;

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <functional>
 #include <cmath>
-#include <map>
 #include <memory>
 #include <optional>
 
@@ -123,13 +122,9 @@ Result<std::pair<volume::LoadedVolume, volume::LevelChoice>> loadFor(
   return std::pair{std::move(loaded.value()), levelled->choice};
 }
 
-scene::FrameSettings frameOf(const volume::LoadedVolume& v, double k) {
-  scene::FrameSettings frame;
-  frame.layers = scene::Layers::parse("volume").value();
-  frame.exaggeration = k;
-  frame.placement = v.placement;
-  frame.rayCast = volume::RayCastSettings{};  // the default
-  return frame;
+// The camera of the pixel-filtered comparison: @p s times the size, the same frustum.
+geo::Camera supersampled(const geo::Camera& camera, int s) {
+  return camera.resized(camera.widthPx() * s, camera.heightPx() * s);
 }
 
 // The reference of one view: the file's own points over the part in view, and the same
@@ -150,9 +145,7 @@ Result<ViewReference> referenceOf(const Grid& g, const ScaleRequest& r, const ge
   ref.background = reference::renderBackground(camera, scene);
   if (r.supersample > 1)
     ref.filtered = io::downsample(
-        reference::render(camera.resized(camera.widthPx() * r.supersample,
-                                         camera.heightPx() * r.supersample),
-                          scene, r.exaggeration, {}),
+        reference::render(supersampled(camera, r.supersample), scene, r.exaggeration, {}),
         r.supersample);
   ref.points = v.placement.nx * v.placement.ny * v.placement.nz;
   return ref;  // (its step's buffer is let go by the caller: the rows' memory is their own)
@@ -169,7 +162,9 @@ Result<ScaleRow> measureRow(scene::Renderer& renderer, const Grid& g, const Scal
   if (!drawn) return drawn.error();
   const volume::LoadedVolume& v = drawn->first;
   renderer.setVolume(v.steps, volume::TextureFormat::R32F, v.placement.extent.isGlobal());
-  const scene::FrameSettings frame = frameOf(v, r.exaggeration);
+  // (The default ray cast, as render draws it.)
+  const scene::FrameSettings frame =
+      volumeFrame(v.placement, r.exaggeration, volume::RayCastSettings{});
   if (auto s = renderer.render(camera, frame); !s) return s.error();
   (void)renderer.passTimes(true);  // the first picture is on the screen
   row.secondsToPicture =
@@ -183,9 +178,7 @@ Result<ScaleRow> measureRow(scene::Renderer& renderer, const Grid& g, const Scal
   if (!error) return error.error();
   row.error = error.value();
   if (r.supersample > 1) {
-    const geo::Camera big =
-        camera.resized(camera.widthPx() * r.supersample, camera.heightPx() * r.supersample);
-    if (auto s = renderer.render(big, frame); !s) return s.error();
+    if (auto s = renderer.render(supersampled(camera, r.supersample), frame); !s) return s.error();
     auto filtered = reference::compare(io::downsample(renderer.readOutput(), r.supersample),
                                        ref.filtered, &ref.background);
     if (!filtered) return filtered.error();
