@@ -5,6 +5,7 @@
 #include <cctype>
 #include <regex>
 
+#include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 
@@ -29,7 +30,7 @@ CLI::Validator exaggerationCheck() {
 void addDataOptions(CLI::App& command, DataText& text) {
   addDataArgument(command, text.data, true);
   addVariableOption(command, text.variable);
-  addTimeOption(command, text.time);
+  addTimeOption(command, text.time, text.date);
   addGridOption(command, text.grid);
 }
 
@@ -43,9 +44,18 @@ CLI::Option* addVariableOption(CLI::App& command, std::string& variable) {
   return command.add_option("--var", variable, std::string("Variable (") + kDefaultVariableWords + ")");
 }
 
-CLI::Option* addTimeOption(CLI::App& command, double& time) {
-  return command.add_option("--time", time, "Time step, 0-based (fractions blend two steps)")
-      ->capture_default_str();
+CLI::Option* addTimeOption(CLI::App& command, double& time, std::string& date) {
+  return command.add_option_function<std::string>(
+      "--time",
+      [&time, &date](const std::string& text) {
+        if (const auto step = parseNumber(text)) {
+          time = *step;
+          date.clear();
+        } else {
+          date = text;
+        }
+      },
+      kTimeWords);
 }
 
 CLI::Option* addGridOption(CLI::App& command, std::string& grid) {

@@ -23,6 +23,7 @@ struct DataText {
   std::string data;
   std::string variable;  // empty: data::defaultVariable
   double time = 0.0;  // a fraction blends two steps
+  std::string date;   // --time as a date of the data's time axis; empty: the step above
   std::string grid;   // synthetic:isabel's
 };
 
@@ -45,8 +46,13 @@ inline constexpr const char* kDefaultVariableWords =
     "default: QCLOUD where the data has it, else its first 3D variable";
 /** @brief --var, the variable (its default said). */
 CLI::Option* addVariableOption(CLI::App& command, std::string& variable);
-/** @brief --time, the 0-based step (fractions blend two steps). */
-CLI::Option* addTimeOption(CLI::App& command, double& time);
+/** @brief What --time's help says. */
+inline constexpr const char* kTimeWords =
+    "Time: a step, 0-based (fractions blend two steps; default 0), or a date and time of the "
+    "data's time axis, YYYY-MM-DD[THH:MM[:SS]][Z] in UTC (between two steps: blended)";
+/** @brief --time: a step (0-based; a fraction blends two) into @p time, or a date and time of
+ * the data's time axis into @p date (resolved once the data is open: resolveTime). */
+CLI::Option* addTimeOption(CLI::App& command, double& time, std::string& date);
 /** @brief --grid, the synthetic storm's grid NXxNYxNZ. */
 CLI::Option* addGridOption(CLI::App& command, std::string& grid);
 

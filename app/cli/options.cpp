@@ -211,6 +211,7 @@ Status openVolumeData(ViewOptions& options) {
   options.file = options.dataset;
   options.dataExtent = options.dataset->extent();
   resolveVariable(options.volume, *options.dataset);  // none asked for: the data's
+  if (auto s = resolveTime(options.volume, *options.dataset); !s) return s;
   if (options.frame.layers.has(scene::Layer::Volume) || options.volume.slice ||
       options.volume.section) {
     if (auto s = chooseVolumeLevel(options); !s) return s;

@@ -4,6 +4,8 @@
 #include <spdlog/spdlog.h>
 #include <cmath>
 
+#include "atmoglobe/data/time_axis.hpp"
+
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/levels.hpp"
 #include "atmoglobe/volume/level_choice.hpp"
@@ -15,8 +17,7 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
   using volume::kSampleLimits;
   using volume::kStepVoxelLimits;
   c.add_option("--var", t.variable, std::string("Variable to draw (") + kDefaultVariableWords + ")");
-  c.add_option("--time", t.time, "Time step, 0-based (fractions blend two steps)")
-      ->capture_default_str();
+  addTimeOption(c, t.time, t.date);
   c.add_option("--tf", t.transfer, transferHelp("Transfer function", "default by variable"));
   c.add_option("--range", t.range,
                "MIN,MAX value range of the transfer function (default: the "
@@ -136,12 +137,23 @@ void resolveVariable(volume::VolumeRequest& request, const data::Dataset& datase
                  dataset.source(), request.variable);
 }
 
+Status resolveTime(volume::VolumeRequest& request, const data::Dataset& dataset) {
+  if (request.date.empty()) return Ok{};
+  auto step = data::stepOfDate(dataset, request.date);
+  if (!step) return step.error();
+  spdlog::info("--time {}: step {:.4g} of {}", request.date, step.value(), dataset.source());
+  request.time = step.value();
+  request.date.clear();
+  return Ok{};
+}
+
 Result<volume::LoadedVolume> openAndLoad(const std::string& data, const data::OpenOptions& open,
                                          volume::VolumeRequest request) {
   auto dataset = data::openDataset(data, open);
   if (!dataset) return dataset.error();
   for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
   resolveVariable(request, *dataset.value());
+  if (auto s = resolveTime(request, *dataset.value()); !s) return s.error();
   return volume::loadVolume(std::shared_ptr<const data::Dataset>(std::move(dataset.value())), request);
 }
 
@@ -164,6 +176,11 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
   if (!(t.time >= 0.0) || !std::isfinite(t.time))
     return makeError(fmt::format("--time {}: expected a step index >= 0", t.time));
   r.time = t.time;
+  if (!t.date.empty() && !data::isoSeconds(t.date))
+    return makeError(fmt::format(
+        "--time {}: expected a step index >= 0 or a date and time (YYYY-MM-DD[THH:MM[:SS]][Z], UTC)",
+        t.date));
+  r.date = t.date;
   auto method = volume::parseMethod(t.method);
   if (!method) return method.error();
   auto format = volume::parseTextureFormat(t.format);

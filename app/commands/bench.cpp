@@ -146,6 +146,9 @@ Status runBench(const BenchCommand& cmd) {
   // another (a level chosen by the view would change what each row measures).
   if (!options->volume.level) options->volume.level = 0;
   options->levelByView = false;  // every workload's camera sees the whole grid it was given
+  // The workloads keep the range they were measured with since the first session: the step's
+  // whole valid range, not the viewer's percentile default (docs/BENCHMARKS.md).
+  options->volume.transfer.defaultRange = volume::TransferRequest::Default::WholeRange;
   if (cmd.suite == "interactive") return runInteractiveBench(cmd);
   if (!cmd.rawFolder.empty() || !cmd.netcdfFile.empty()) {
     return makeUsageError(std::string(cmd.rawFolder.empty() ? "--netcdf" : "--raw") +
@@ -264,7 +267,7 @@ CLI::App* addBench(CLI::App& app, BenchCommand& cmd) {
       ->delimiter(',')
       ->check(exaggerationCheck());
   addVariableOption(*benchCmd, cmd.volume.variable);
-  addTimeOption(*benchCmd, cmd.volume.time)->each([&cmd](const std::string&) {
+  addTimeOption(*benchCmd, cmd.volume.time, cmd.volume.date)->each([&cmd](const std::string&) {
     cmd.timeGiven = true;
   });
   benchCmd

@@ -92,6 +92,7 @@ Status runProbe(const ProbeCommand& cmd) {
   VolumeOptionsText text;
   text.variable = cmd.source.variable;
   text.time = cmd.source.time;
+  text.date = cmd.source.date;
   text.grid = cmd.source.grid;
   auto request = parseVolumeOptions(text);
   if (!request) return asUsage(request.error());
@@ -123,7 +124,7 @@ Status runProbe(const ProbeCommand& cmd) {
     nlohmann::ordered_json j = {{"data", cmd.source.data},
                                 {"variable", loaded->variable},
                                 {"units", loaded->units},
-                                {"time", cmd.source.time},
+                                {"time", loaded->time},
                                 {"time_label", loaded->timeLabel},
                                 {"points", list}};
     std::printf("%s\n", j.dump(2).c_str());

@@ -29,7 +29,7 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
       dataset_(o.dataset),
       level_(o.level),
       variable_(o.volume.variable),
-      time_(cmd.view.volume.time) {
+      time_(o.volume.time) {
   file_ = o.file ? o.file : o.dataset;
   closePoles_ = !cmd.view.volume.polarGap;
   budgetBytes_ = viewerBudgetBytes(cmd);
@@ -174,8 +174,11 @@ void ViewerSession::showUploaded(const volume::VolumeSteps& ready, scene::Render
   const auto& p0 = ready.current;
   const bool firstOfVariable = resetTfOnNext_;
   if (resetTfOnNext_) {
-    // A new variable: its default preset over its own range.
-    if (auto tf = volume::makeTransfer({}, variable_, p0->validRange())) {
+    // A new variable: its default preset over the default range of the step shown.
+    auto variable = stream_->dataset().variable(variable_);
+    auto tf = variable ? volume::makeTransfer({}, *variable.value(), volume::defaultRange(*p0))
+                       : Result<volume::TransferFunction>(variable.error());
+    if (tf) {
       tf_ = std::move(tf.value());
       hasTf_ = true;
     } else {

@@ -80,7 +80,7 @@ class PlaneDataset final : public Dataset {
     vertical_.classify();
     time_.values = {0.0};
     timeLabels_ = {"t0"};
-    variables_ = {{"v", "", "1", {"time", "z", "y", "x"}, 0.0, 1.0, ""}};
+    variables_ = {{"v", "", "1", {"time", "z", "y", "x"}, 0.0, 1.0, "", ""}};
     groundMeters_.assign(nx * ny, 0.0f);
     for (std::size_t j = 0; j < ny; ++j)
       for (std::size_t i = 0; i < nx; ++i) groundMeters_[i + nx * j] = float(10 * i + j);

@@ -25,7 +25,7 @@ class FakeDataset final : public Dataset {
     source_ = "fake";
     time_.values.resize(48);
     variables_ = {
-        {"a", "", "", {}, 0, 1, ""}, {"b", "", "", {}, 0, 1, ""}, {"bad", "", "", {}, 0, 1, ""}};
+        {"a", "", "", {}, 0, 1, "", ""}, {"b", "", "", {}, 0, 1, "", ""}, {"bad", "", "", {}, 0, 1, "", ""}};
   }
   Result<Field> readStep(const std::string& name, std::size_t step) const override {
     {

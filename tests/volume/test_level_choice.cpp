@@ -35,7 +35,7 @@ class AxesOnly final : public data::Dataset {
     for (std::size_t k = 0; k < nz; ++k) vertical_.values.push_back(200.0 * double(k));
     for (data::Axis* a : {&lon_, &lat_, &vertical_}) a->classify();
     time_.values = {0.0};
-    variables_ = {{"v", "", "", {}, 0.0, 1.0, ""}};
+    variables_ = {{"v", "", "", {}, 0.0, 1.0, "", ""}};
   }
   Result<data::Field> readStep(const std::string&, std::size_t) const override {
     return makeError("axes-only: read");

@@ -35,6 +35,11 @@ volume::LoadedVolume load(const std::string& spec, const std::string& variable, 
   volume::SliceRequest slice;
   slice.heightMeters = height;
   slice.aboveGround = aboveGround;
+  // The colours over the step's whole range, the scenes these tolerances were set on (a slice's
+  // default range is its own values' since session 22: steeper colours, so the same sampling
+  // difference is more levels; tests/volume/test_transfer_defaults.cpp tests that range).
+  r.transfer.defaultRange = volume::TransferRequest::Default::WholeRange;
+  slice.transfer.defaultRange = volume::TransferRequest::Default::WholeRange;
   r.slice = slice;
   auto v = volume::loadVolume(d, r);
   REQUIRE(v.ok());

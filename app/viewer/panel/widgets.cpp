@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "atmoglobe/io/srgb.hpp"
+#include "atmoglobe/volume/transfer_defaults.hpp"
 
 namespace atmo::app {
 
@@ -29,21 +30,10 @@ Histogram histogramOf(const volume::PreparedVolume& v, double lo, double hi, int
   return h;
 }
 
-std::array<double, 2> percentileRange(const volume::PreparedVolume& v, double p0, double p1) {
-  const auto& values = v.values();
-  const std::size_t stride = std::max<std::size_t>(1, values.size() / 1000000);
-  std::vector<float> sample;
-  for (std::size_t i = 0; i < values.size(); i += stride)
-    if (v.validity(i) >= 0.5f) sample.push_back(values[i]);
-  if (sample.empty()) return {v.validMin(), v.validMax()};
-  auto at = [&](double p) {
-    const auto k = std::size_t(std::clamp(p / 100.0, 0.0, 1.0) * double(sample.size() - 1));
-    std::nth_element(sample.begin(), sample.begin() + std::ptrdiff_t(k), sample.end());
-    return double(sample[k]);
-  };
-  double lo = at(p0), hi = at(p1);
-  if (!(hi > lo)) hi = lo + std::max(std::abs(lo) * 1e-3, 1e-12);
-  return {lo, hi};
+std::array<double, 2> defaultRangeOf(const volume::PreparedVolume& v) {
+  const volume::ValueRange r = volume::defaultRange(v);
+  if (!std::isfinite(r.min)) return {v.validMin(), v.validMax()};
+  return {r.min, r.max > r.min ? r.max : r.min + std::max(std::abs(r.min) * 1e-3, 1e-12)};
 }
 
 namespace {
@@ -90,7 +80,7 @@ bool editRange(volume::TransferFunction& tf, TransferEditorState& st,
   }
   if (current != nullptr) {
     if (ImGui::Button("Auto 1-99%")) {
-      const auto r = percentileRange(*current, 1.0, 99.0);
+      const auto r = defaultRangeOf(*current);
       tf.setRange(r[0], r[1]);
       changed = true;
     }
@@ -325,7 +315,7 @@ bool editSurfaceColours(const char* label, volume::TransferFunction& tf,
     changed = true;
   }
   if (current != nullptr && ImGui::Button(fmt::format("{} range 1-99%", label).c_str())) {
-    const auto r = percentileRange(*current, 1.0, 99.0);
+    const auto r = defaultRangeOf(*current);
     tf.setRange(r[0], r[1]);
     changed = true;
   }

@@ -22,9 +22,9 @@ struct Histogram {
   double lo = 0.0, hi = 1.0;
 };
 Histogram histogramOf(const volume::PreparedVolume& volume, double lo, double hi, int bins = 96);
-/** The values at two percentiles (0…100) of the valid voxels (sampled, at most ~1 M). */
-std::array<double, 2> percentileRange(const volume::PreparedVolume& volume, double lowPercent,
-                                      double highPercent);
+/** The default range of the step's valid voxels (volume::defaultRange: the 1st–99th
+ * percentile, or of where a mostly-zero field is present), never empty. */
+std::array<double, 2> defaultRangeOf(const volume::PreparedVolume& volume);
 
 struct TransferEditorState {
   bool logHistogram = true;

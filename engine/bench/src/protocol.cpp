@@ -44,6 +44,8 @@ std::vector<ExtraField> extraFields(const ProtocolRequest& r, const volume::Volu
   if (std::filesystem::is_regular_file(kEchamFile, ec)) {
     volume::VolumeRequest t;
     t.variable = "t";
+    t.transfer.preset = kEchamPreset;
+    t.transfer.defaultRange = volume::TransferRequest::Default::WholeRange;
     out.push_back({"echam5", kEchamFile, t});
   } else {
     spdlog::warn(
@@ -54,6 +56,7 @@ std::vector<ExtraField> extraFields(const ProtocolRequest& r, const volume::Volu
   if (!r.katrinaFile.empty() && std::filesystem::is_regular_file(r.katrinaFile, ec)) {
     volume::VolumeRequest q;
     q.variable = "QCLOUD";
+    q.transfer.defaultRange = volume::TransferRequest::Default::WholeRange;
     q.time = kKatrinaStep;
     out.push_back({"katrina", r.katrinaFile, q});
   } else {
@@ -122,6 +125,8 @@ Status addStability(const ProtocolRequest& asked, const std::vector<Configuratio
     std::shared_ptr<const data::Dataset> shared(std::move(dataset.value()));
     volume::VolumeRequest request;
     request.variable = f.variable;
+    request.transfer.defaultRange = volume::TransferRequest::Default::WholeRange;
+    if (f.spec == kEchamFile) request.transfer.preset = kEchamPreset;
     request.time = f.time;
     request.extent = f.extent;
     auto loaded = volume::loadVolume(shared, request);

@@ -1,5 +1,7 @@
 #include "cf_units.hpp"
 
+#include "atmoglobe/data/time_axis.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -109,11 +111,13 @@ void interpolateColumn(const std::vector<double>& zFrom, const std::vector<doubl
 }
 
 std::optional<double> secondsSinceEpoch(const std::string& text) {
-  static const std::regex date(R"(^\s*(-?\d{1,6})-(\d{1,2})-(\d{1,2})[ T_](\d{1,2}):(\d{2})(?::(\d{2}))?\s*$)");
+  static const std::regex date(
+      R"(^\s*(-?\d{1,6})-(\d{1,2})-(\d{1,2})(?:[ T_](\d{1,2}):(\d{2})(?::(\d{2}))?)?Z?\s*$)");
   std::smatch m;
   if (!std::regex_match(text, m, date)) return std::nullopt;
   const auto y = parseInteger(m[1].str()), mo = parseInteger(m[2].str()), d = parseInteger(m[3].str());
-  const auto h = parseInteger(m[4].str()), mi = parseInteger(m[5].str());
+  const auto h = m[4].matched ? parseInteger(m[4].str()) : std::optional<long long>(0);
+  const auto mi = m[5].matched ? parseInteger(m[5].str()) : std::optional<long long>(0);
   const auto s = m[6].matched ? parseInteger(m[6].str()) : std::optional<long long>(0);
   if (!y || !mo || !d || !h || !mi || !s || *mo < 1 || *mo > 12 || *d < 1 || *d > 31 || *h > 23 ||
       *mi > 59 || *s > 60)
@@ -122,6 +126,31 @@ std::optional<double> secondsSinceEpoch(const std::string& text) {
          double(*mi) * 60.0 + double(*s);
 }
 
+std::optional<double> isoSeconds(const std::string& text) { return secondsSinceEpoch(text); }
+
+Result<double> stepOfDate(const Dataset& d, const std::string& date, const std::string& option) {
+  const auto when = isoSeconds(date);
+  if (!when)
+    return makeUsageError(fmt::format(
+        "{} {}: expected a step index >= 0 or a date and time (YYYY-MM-DD[THH:MM[:SS]][Z], UTC)",
+        option, date));
+  const auto& labels = d.timeLabels();
+  std::vector<double> seconds;
+  for (const std::string& l : labels)
+    if (const auto s = isoSeconds(l)) seconds.push_back(*s);
+  if (labels.empty() || seconds.size() != labels.size())
+    return makeUsageError(fmt::format(
+        "{} {}: {}'s steps are not dated ({} .. {}); expected a step index 0..{}", option, date,
+        d.source(), labels.empty() ? "" : labels.front(), labels.empty() ? "" : labels.back(),
+        labels.empty() ? 0 : labels.size() - 1));
+  for (std::size_t k = 0; k < seconds.size(); ++k) {
+    if (*when == seconds[k]) return double(k);
+    if (k + 1 < seconds.size() && *when > seconds[k] && *when < seconds[k + 1])
+      return double(k) + (*when - seconds[k]) / (seconds[k + 1] - seconds[k]);
+  }
+  return makeUsageError(fmt::format("{} {}: outside {}'s time axis, {} .. {}", option, date,
+                                    d.source(), labels.front(), labels.back()));
+}
 TimeAxis cfTimeAxis(const std::string& name, const std::string& units,
                     const std::vector<double>& values) {
   static const std::regex since(

@@ -23,7 +23,7 @@ void interpolateColumn(const std::vector<double>& zFrom, const std::vector<doubl
                        const std::vector<double>& zTo, std::vector<double>& out,
                        ColumnEnds ends = ColumnEnds::ExtendLine);
 
-/** Seconds since 1970-01-01T00:00:00Z of "YYYY-MM-DD[ T_]HH:MM[:SS]" (WRF's Times, ISO);
+/** Seconds since 1970-01-01T00:00:00Z of "YYYY-MM-DD[[ T_]HH:MM[:SS]][Z]" (WRF's Times, ISO);
  * nothing when the text is not such a date. */
 std::optional<double> secondsSinceEpoch(const std::string& text);
 

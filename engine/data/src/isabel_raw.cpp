@@ -126,7 +126,8 @@ class RawFolder final : public Dataset {
                  {"time", "z", "y", "x"},
                  std::nan(""),
                  std::nan(""),
-                 "values >= 1e30 (Isabel's 1.0e35 below ground) and non-finite values"};
+                 "values >= 1e30 (Isabel's 1.0e35 below ground) and non-finite values",
+                 ""};
       for (const auto& info : isabel::variables())
         if (name == info.name) {
           v.longName = info.longName;
@@ -144,7 +145,8 @@ class RawFolder final : public Dataset {
                             {"time", "z", "y", "x"},
                             0.0,
                             std::nan(""),
-                            "derived from U and V: missing where either is"});
+                            "derived from U and V: missing where either is",
+                            ""});
   }
 
   Result<Field> readStep(const std::string& name, std::size_t step) const override {

@@ -565,6 +565,7 @@ class NetcdfDataset final : public Dataset {
     var.name = name;
     var.longName = textAttribute(group, v, "long_name").value_or("");
     var.units = textAttribute(group, v, "units").value_or("");
+    var.standardName = textAttribute(group, v, "standard_name").value_or("");
     for (int dim : dims) var.dims.push_back(axes[dim].name);
     var.missingRule =
         "NaN where the value equals _FillValue or missing_value, lies outside "
@@ -617,13 +618,16 @@ class NetcdfDataset final : public Dataset {
     std::map<int, AxisInfo>& axes = axesRead.value();
     int nvars = 0;
     if (auto s = nc(nc_inq_nvars(group, &nvars), "nc_inq_nvars"); !s) return s;
-    // Variables named in a `coordinates` attribute are coordinates, not fields.
+    // Variables named in a `coordinates` attribute are coordinates, and those named by
+    // `bounds` or `climatology` (CF cell boundaries, such as lat_bnds) describe cells: none is
+    // a field.
     std::vector<std::string> auxiliary;
     for (int v = 0; v < nvars; ++v) {
-      if (auto c = textAttribute(group, v, "coordinates")) {
-        std::istringstream words(*c);
-        for (std::string w; words >> w;) auxiliary.push_back(w);
-      }
+      for (const char* attribute : {"coordinates", "bounds", "climatology"})
+        if (auto c = textAttribute(group, v, attribute)) {
+          std::istringstream words(*c);
+          for (std::string w; words >> w;) auxiliary.push_back(w);
+        }
     }
     std::optional<std::vector<int>> grid;  // lon, lat, vertical dims of the first 3D variable
     for (int v = 0; v < nvars; ++v)
@@ -803,7 +807,7 @@ class NetcdfDataset final : public Dataset {
     }
     if (time_.values.empty()) {
       time_.values = {0.0};
-      timeLabels_ = {"(no time axis)"};
+      timeLabels_ = {kNoTimeAxisLabel};
     }
   }
 

@@ -214,7 +214,8 @@ class SyntheticIsabel final : public Dataset {
                             {"time", "z", "y", "x"},
                             v.min,
                             v.max,
-                            "NaN below the terrain (1.0e35 in raw files)"});
+                            "NaN below the terrain (1.0e35 in raw files)",
+                            ""});
     terrain_.resize(grid.nx * grid.ny);
     for (std::size_t j = 0; j < grid.ny; ++j)
       for (std::size_t i = 0; i < grid.nx; ++i)

@@ -115,14 +115,16 @@ class SyntheticGlobal final : public Dataset {
                    {"time", "altitude", "lat", "lon"},
                    0.0,
                    1.5e-3,
-                   "none missing"},
+                   "none missing",
+                   ""},
                   {"T",
                    "air temperature",
                    "K",
                    {"time", "altitude", "lat", "lon"},
                    180.0,
                    310.0,
-                   "none missing"}};
+                   "none missing",
+                   ""}};
   }
 
   Result<Field> readStep(const std::string& name, std::size_t step) const override {

@@ -350,7 +350,8 @@ class WrfImpl final : public WrfDataset {
                             std::numeric_limits<double>::quiet_NaN(),
                             std::numeric_limits<double>::quiet_NaN(),
                             r.fills.empty() ? "non-finite values"
-                                            : "_FillValue and non-finite values"});
+                                            : "_FillValue and non-finite values",
+                            ""});
     }
     if (!raw_.count("PH") || !raw_.count("PHB") || raw_.at("PH").stagger != Stagger::Z ||
         raw_.at("PHB").stagger != Stagger::Z)
@@ -368,7 +369,8 @@ class WrfImpl final : public WrfDataset {
                             {"Time", "bottom_top", "south_north", "west_east"},
                             std::numeric_limits<double>::quiet_NaN(),
                             std::numeric_limits<double>::quiet_NaN(),
-                            "derived: missing where an input is"});
+                            "derived: missing where an input is",
+                            ""});
     }
     return Ok{};
   }

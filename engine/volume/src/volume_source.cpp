@@ -1,5 +1,7 @@
 #include "atmoglobe/volume/volume_source.hpp"
 
+#include "atmoglobe/data/time_axis.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -145,45 +147,23 @@ VolumePlacement placementFor(const data::Dataset& d, const std::optional<geo::Ge
   return p;
 }
 
-std::string defaultTransferName(const std::string& variable) {
-  if (variable == "QCLOUD" || variable == "QICE" || variable == "QSNOW" || variable == "CLOUD")
-    return "cloud";
-  if (variable == "P" || variable == "W" || variable == "U" || variable == "V") return "diverging";
-  if (variable == "TC") return "thermal";
-  return "viridis";
-}
-
-Result<TransferFunction> makeTransfer(const TransferRequest& r, const std::string& variable,
-                                      ValueRange valid, const std::string& option) {
-  const std::string preset = r.preset.empty() ? defaultTransferName(variable) : r.preset;
-  double lo = valid.min, hi = valid.max;
-  if (r.file.empty() && preset == "diverging") {
-    const double m = std::max(std::abs(lo), std::abs(hi));
-    lo = -m;
-    hi = m;
-  }
-  if (!(lo < hi)) hi = lo + 1.0;  // a constant field: any non-empty range shows it
-  if (r.range) {
-    lo = r.range->min;
-    hi = r.range->max;
-  }
-  auto tf = !r.json.empty()   ? TransferFunction::parse(r.json, lo, hi, "state transfer_function")
-            : !r.file.empty() ? TransferFunction::load(r.file, lo, hi)
-                              : TransferFunction::preset(preset, lo, hi);
-  // An unknown preset is a bad --tf; a file that cannot be read is bad data.
-  if (!tf) return r.json.empty() && r.file.empty() ? makeUsageError(option + " " + tf.error().message)
-                                                   : tf.error();
-  // A range asked for wins over one a file names.
-  if (r.range) tf->setRange(lo, hi);
-  return tf;
-}
-
 namespace {
 
+// The values a transfer function's range defaults to: @p own(), the default range of the values
+// the surface shows (the step's valid range where none are valid), or the steps' whole valid
+// range where the request says so. Unused where a range is asked for.
+template <typename OwnRange>
+ValueRange shownRange(const TransferRequest& t, const VolumeSteps& steps, OwnRange own) {
+  if (t.range || t.defaultRange == TransferRequest::Default::WholeRange) return steps.normalization();
+  const ValueRange r = own();
+  return std::isfinite(r.min) ? r : steps.normalization();
+}
+
 // A slice asked for: at a height, a pressure level or above the ground, checked against the
-// data's range; its colours over the values @p valid.
-Result<Slice> sliceFor(const SliceRequest& slice, const data::Dataset& d, const std::string& variable,
-                       const VolumePlacement& p, PolarCaps caps, ValueRange valid) {
+// data's range; its colours over the values it shows.
+Result<Slice> sliceFor(const SliceRequest& slice, const data::Dataset& d,
+                       const data::Variable& variable, const VolumePlacement& p, PolarCaps caps,
+                       const VolumeSteps& steps) {
   const auto& pressure = slice.pressureHpa;
   if (pressure && d.verticalKind() != data::VerticalKind::Pressure)
     return makeUsageError(fmt::format(
@@ -217,16 +197,19 @@ Result<Slice> sliceFor(const SliceRequest& slice, const data::Dataset& d, const 
   if (!kSliceOpacityLimits.contains(slice.opacity))
     return makeUsageError(fmt::format("--slice-opacity {}: expected {} .. {}", slice.opacity,
                                       kSliceOpacityLimits.min, kSliceOpacityLimits.max));
-  auto sliceTf = makeTransfer(withDefaultPreset(slice.transfer), variable,
-                              valid, "--slice-tf");
+  const TransferRequest colours = withDefaultPreset(slice.transfer);
+  const ValueRange shown = shownRange(colours, steps, [&] {
+    return defaultRange(sliceValues(*steps.current, p, height, ground.get()));
+  });
+  auto sliceTf = makeTransfer(colours, variable, shown, "--slice-tf");
   if (!sliceTf) return sliceTf.error();
   return Slice{height, slice.opacity, std::move(sliceTf.value()), slice.pressureHpa,
                std::move(ground)};
 }
 
-// A section asked for: its path must cross the data; its colours over the values @p valid.
-Result<Section> sectionFor(const SectionRequest& section, const std::string& variable,
-                           const VolumePlacement& p, ValueRange valid) {
+// A section asked for: its path must cross the data; its colours over the values along it.
+Result<Section> sectionFor(const SectionRequest& section, const data::Variable& variable,
+                           const VolumePlacement& p, const VolumeSteps& steps) {
   auto samples = samplePath(section.points, p);
   if (!samples) return makeUsageError(section.pathOption + ": " + samples.error().message);
   if (!pathTouchesExtent(samples.value(), p))
@@ -235,8 +218,11 @@ Result<Section> sectionFor(const SectionRequest& section, const std::string& var
         "across it",
         section.pathOption, formatSectionPoints(section.points),
         p.extent.toString()));
-  auto sectionTf = makeTransfer(withDefaultPreset(section.transfer), variable,
-                                valid, section.coloursOption);
+  const TransferRequest colours = withDefaultPreset(section.transfer);
+  const ValueRange shown = shownRange(colours, steps, [&] {
+    return defaultRange(sectionValues(*steps.current, p, section.points));
+  });
+  auto sectionTf = makeTransfer(colours, variable, shown, section.coloursOption);
   if (!sectionTf) return sectionTf.error();
   return Section{section.points, std::move(sectionTf.value())};
 }
@@ -244,9 +230,15 @@ Result<Section> sectionFor(const SectionRequest& section, const std::string& var
 }  // namespace
 
 Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
-                                const VolumeRequest& r, const data::StepCacheBase::Options& stream) {
+                                const VolumeRequest& asked, const data::StepCacheBase::Options& stream) {
   assert(dataset);
   const data::Dataset& d = *dataset;
+  VolumeRequest r = asked;
+  if (!r.date.empty()) {
+    auto step = data::stepOfDate(d, r.date);
+    if (!step) return step.error();
+    r.time = step.value();
+  }
   auto variable = d.variable(r.variable);
   if (!variable) return makeUsageError("--var: " + variable.error().message);
   const std::size_t steps = d.time().size();
@@ -262,6 +254,7 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
   if (!drawn) return drawn.error();
   out.steps = std::move(drawn.value());
   out.variable = r.variable;
+  out.time = r.time;
   out.units = variable.value()->units;
   out.timeLabel = step < d.timeLabels().size() ? d.timeLabels()[step] : std::to_string(step);
   if (out.steps.next)
@@ -269,7 +262,10 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
   out.format = r.format;
   out.quantizationError =
       out.steps.current->quantizationError(out.format, out.steps.normalization());
-  auto tf = makeTransfer(r.transfer, r.variable, out.steps.normalization());
+  // The volume's colours over the values of the step shown (transfer_defaults.hpp).
+  const ValueRange shown =
+      shownRange(r.transfer, out.steps, [&] { return defaultRange(*out.steps.current); });
+  auto tf = makeTransfer(r.transfer, *variable.value(), shown);
   if (!tf) return tf.error();
   out.transfer = std::move(tf.value());
   out.placement = placementFor(d, r.extent, out.stream->caps());
@@ -277,13 +273,13 @@ Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
          out.placement.nz == out.steps.current->nz());
   out.rayCast = r.rayCast;
   if (r.slice) {
-    auto slice = sliceFor(*r.slice, d, r.variable, out.placement, out.stream->caps(),
-                          out.steps.normalization());
+    auto slice = sliceFor(*r.slice, d, *variable.value(), out.placement, out.stream->caps(),
+                          out.steps);
     if (!slice) return slice.error();
     out.slice = std::move(slice.value());
   }
   if (r.section) {
-    auto section = sectionFor(*r.section, r.variable, out.placement, out.steps.normalization());
+    auto section = sectionFor(*r.section, *variable.value(), out.placement, out.steps);
     if (!section) return section.error();
     out.section = std::move(section.value());
   }

@@ -18,6 +18,10 @@ namespace atmo::bench {
 /** @brief The exploration and stability suites' real global field (Debian's libncarg-data):
  * ECHAM5 temperature on a Gaussian grid, 192 × 96 × 17 pressure levels. */
 inline constexpr const char* kEchamFile = "/usr/share/ncarg/data/nug/rectilinear_grid_3D.nc";
+/** The preset ECHAM5's `t` is measured with: its default until the default came to follow the
+ * variable's units (volume::defaultTransferName gives temperatures "thermal"); kept so that the
+ * workloads stay the ones measured in docs/BENCHMARKS.md. */
+inline constexpr const char* kEchamPreset = "viridis";
 
 /** @brief The reference's step on the stability suite: long grazing paths through coarse cells,
  * where the default 1/8 voxel is not converged (tests/volume/test_stability.cpp). */

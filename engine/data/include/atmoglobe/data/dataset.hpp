@@ -17,6 +17,9 @@
 
 namespace atmo::data {
 
+/** @brief The one time label of a file without a time axis (its one step). */
+inline constexpr const char* kNoTimeAxisLabel = "(no time axis)";
+
 /** @brief A coordinate axis. Values in SI: radians (lon, lat), metres (vertical), seconds (time).
  */
 struct Axis {
@@ -55,6 +58,8 @@ struct Variable {
   double nominalMax = std::numeric_limits<double>::quiet_NaN();
   /** @brief How missing values are recognised, in words (for `info` and docs). */
   std::string missingRule;
+  /** @brief The CF standard_name where the file gives one (what the default colours follow). */
+  std::string standardName;
 };
 
 /** @brief One step of one variable: nx·ny·nz floats, index x + nx·(y + ny·z), NaN = missing. */

@@ -22,8 +22,13 @@ struct TransferRequest {
   std::string file;
   /** @brief An inline JSON transfer function (a state file's); wins over both. */
   std::string json;
-  /** @brief The value range; empty: the step's valid range (symmetric for diverging). */
+  /** @brief The value range; empty: from the values shown (transfer_defaults.hpp), symmetric
+   * about 0 for diverging. */
   std::optional<ValueRange> range;
+  /** @brief Where no range is asked for: the default range of the values shown (the
+   * 1st–99th percentile rule), or the step's whole valid range (the benchmark's workloads,
+   * which keep the range they were measured with). */
+  enum class Default { Percentiles, WholeRange } defaultRange = Default::Percentiles;
 };
 
 /** @brief A horizontal slice to draw (volume::Slice): its height, opacity and colours. */
@@ -37,14 +42,15 @@ struct SliceRequest {
   bool aboveGround = false;
   double opacity = 1.0;
   /** @brief Its transfer function's colours and range (preset empty: viridis; range empty:
-   * the step's valid range). */
+   * from the values on the slice). */
   TransferRequest transfer;
 };
 
 /** @brief A vertical section to draw as a curtain (volume::Section): its path and colours. */
 struct SectionRequest {
   std::vector<SectionPoint> points;
-  /** @brief Its colours and range (preset empty: viridis; range empty: the step's range). */
+  /** @brief Its colours and range (preset empty: viridis; range empty: from the values along
+   * the path). */
   TransferRequest transfer;
   /** @brief The options that gave the path and the colours, for errors (`section` names them
    * --points and --tf). */
@@ -56,6 +62,9 @@ struct VolumeRequest {
   std::string variable = "QCLOUD";
   /** @brief 0-based step; a fraction blends two steps. */
   double time = 0.0;
+  /** @brief Set: the time is this date of the data's time axis instead (data::stepOfDate,
+   * resolved by loadVolume; the error names --time). */
+  std::string date;
   /** @brief Place the data on this extent instead of its own. */
   std::optional<geo::GeoExtent> extent;
   TransferRequest transfer;

@@ -21,6 +21,7 @@
 #include "atmoglobe/volume/request.hpp"
 #include "atmoglobe/volume/step_stream.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
+#include "atmoglobe/volume/transfer_defaults.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 
 namespace atmo::volume {
@@ -33,16 +34,6 @@ namespace atmo::volume {
 VolumePlacement placementFor(const data::Dataset& dataset,
                              const std::optional<geo::GeoExtent>& extent = std::nullopt,
                              PolarCaps caps = {});
-
-/** @brief The preset a variable gets by default (cloud water: "cloud", winds: "diverging"). */
-std::string defaultTransferName(const std::string& variable);
-/**
- * @brief The transfer function @p request asks for, over its range or the default range of the
- * preset for @p valid (symmetric about 0 for diverging; never empty). An unknown preset is a
- * usage error naming @p option.
- */
-Result<TransferFunction> makeTransfer(const TransferRequest& request, const std::string& variable,
-                                      ValueRange valid, const std::string& option = "--tf");
 
 /** @brief A request loaded: what both renderers need to agree on, and the stream it came from. */
 struct LoadedVolume {
@@ -57,6 +48,8 @@ struct LoadedVolume {
   /** @brief The section asked for, its transfer function made over the step's range. */
   std::optional<Section> section;
   std::string variable, units, timeLabel;
+  /** @brief The 0-based (fractional) step drawn: the request's, or its date's. */
+  double time = 0.0;
   /** @brief Largest |stored − true| of the format over the drawn steps (data units). */
   double quantizationError = 0.0;
 };
