@@ -6,7 +6,7 @@ add_executable(atmoglobe
   cli/stats.cpp cli/report.cpp cli/command_line.cpp
   commands/commands.cpp commands/view.cpp commands/render.cpp commands/info.cpp commands/make_isabel.cpp commands/make_global.cpp commands/progress.cpp commands/cache.cpp commands/bench.cpp commands/bench_interactive.cpp
   commands/probe.cpp commands/section.cpp commands/record.cpp commands/encoder.cpp commands/headless.cpp
-  commands/child_process.cpp
+  commands/child_process.cpp commands/legend.cpp
   viewer/window.cpp viewer/session.cpp viewer/camera_controller.cpp viewer/path_editor.cpp
   viewer/ui_map.cpp viewer/panel/widgets.cpp
   viewer/panel/data.cpp viewer/panel/time.cpp viewer/panel/view.cpp viewer/panel/rendering.cpp viewer/panel/stats.cpp)

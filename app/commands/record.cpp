@@ -24,6 +24,7 @@
 #include "commands/commands.hpp"
 #include "commands/encoder.hpp"
 #include "commands/headless.hpp"
+#include "commands/legend.hpp"
 #include "cli/globe_options.hpp"
 #include "cli/outputs.hpp"
 
@@ -43,6 +44,7 @@ struct RecordCommand {
   std::string encode;      // a folder of frames to join into --out FILE.mp4
   int crf = 20;            // the MP4's quality (x264 CRF)
   int supersample = 1;     // render S×S larger, filter down
+  LegendOptions legend;
 };
 
 namespace fs = std::filesystem;
@@ -280,6 +282,7 @@ Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathIn
   const ViewOptions& o = plan.options;
   const int width = o.widthPx, height = o.heightPx, ss = cmd.supersample;
   Progress progress(plan.range.end - plan.range.first);
+  std::optional<LegendText> legend = legendFor(o, cmd.legend, o.volume.time);
   for (std::size_t f = plan.range.first; f < plan.range.end; ++f) {
     const fs::path file = plan.dir / frameName(f);
     if (!plan.film && frameDone(file, width, height)) {
@@ -289,6 +292,7 @@ Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathIn
     }
     const film::Pose pose = aboveTerrain(interp.frame(f), o);
     frame.exaggeration = pose.exaggeration;
+    if (legend) legend->time = legendTime(o.loaded->stream->dataset(), pose.dataTime);
     if (o.loaded) {
       // The frame's data time, waited for: a recording never shows a stale step.
       const auto& d = o.loaded->stream->dataset();
@@ -299,7 +303,9 @@ Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathIn
     }
     if (auto s = renderer.render(pose.camera(width * ss, height * ss), frame); !s)
       return makeError(fmt::format("frame {}: {}", f, s.error().message));
-    const io::Image picture = io::downsample(renderer.readOutput(), ss);
+    io::Image picture = io::downsample(renderer.readOutput(), ss);
+    if (legend)
+      if (auto s = drawLegend(picture, o.loaded->transfer, *legend); !s) return s;
     if (auto s = plan.film ? sink.encoder->write(picture) : io::writePng(file, picture); !s)
       return asFailure(s.error());
     progress.step(f - plan.range.first + 1);
@@ -347,6 +353,12 @@ Status runRecord(const RecordCommand& cmd) {
   auto plan = planRecording(cmd);
   if (!plan) return plan.error();
   ViewOptions& o = plan->options;
+  if (!o.volume.date.empty()) {
+    // --time as a date: the keys without a data time are at its step, so it is needed now.
+    auto dataset = data::openDataset(o.dataSpec, o.open);
+    if (!dataset) return dataset.error();
+    if (auto s = resolveTime(o.volume, *dataset.value()); !s) return s;
+  }
   const film::PathInterpolator interp(plan->path, o.volume.time, o.frame.exaggeration);
   // The terrain first: the cameras written are the ones drawn, kept above it.
   auto globe = loadGlobe(cmd.view.globe, o.frame.layers);
@@ -401,6 +413,7 @@ CLI::App* addRecord(CLI::App& app, RecordCommand& cmd) {
                 "S: render S×S times the pixels and filter down (clean thin lines), 1..4")
       ->capture_default_str();
   c->add_option("--fps", cmd.fps, "Frames per second (default: the path's)");
+  addLegendOptions(*c, cmd.legend);
   c->add_option("--frames", cmd.frames, "A:B: only frames A .. B-1 of the film (B may be empty)");
   c->add_option("--shard", cmd.shard, "K/N: only the K-th (0-based) of N equal shares of the frames");
   c->add_option("--cameras", cmd.cameras,

@@ -12,6 +12,7 @@
 #include "cli/view_state.hpp"
 #include "commands/commands.hpp"
 #include "commands/headless.hpp"
+#include "commands/legend.hpp"
 #include "cli/outputs.hpp"
 #include "cli/stats.hpp"
 
@@ -25,6 +26,7 @@ struct RenderCommand {
   std::string renderer = "gpu";
   std::string comparePath;
   double referenceStep = 0.125;
+  LegendOptions legend;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -177,6 +179,14 @@ Status runRender(const RenderCommand& cmd) {
     if (!picture) return picture.error();
     image = std::move(picture.value());
   }
+  // The legend on the picture and on the view without the volume alike, so that --compare's
+  // covered pixels are the volume's, not the legend's.
+  if (const auto legend = legendFor(*options, cmd.legend, options->volume.time)) {
+    if (auto s = drawLegend(image, options->loaded->transfer, *legend); !s) return s.error();
+    if (gpuWithoutVolume)
+      if (auto s = drawLegend(*gpuWithoutVolume, options->loaded->transfer, *legend); !s)
+        return s.error();
+  }
   const std::optional<io::Image> background =
       compareTo ? backgroundFor(*options, camera, std::move(gpuWithoutVolume)) : std::nullopt;
   return finish(cmd, *options, image, compareTo, background, stats);
@@ -195,6 +205,7 @@ CLI::App* addRender(CLI::App& app, RenderCommand& cmd) {
                    "Step of the reference renderer in voxels (1/64 .. 1/8)")
       ->check(within(reference::kStepVoxelLimits))
       ->capture_default_str();
+  addLegendOptions(*renderCmd, cmd.legend);
   renderCmd->add_option("--compare", cmd.comparePath,
                         "Report RMSE, max error and PSNR (8-bit units) against this PNG");
 

@@ -18,7 +18,6 @@
 #include "atmoglobe/globe/label_pass.hpp"
 #include "atmoglobe/io/atomic_file.hpp"
 #include "atmoglobe/io/canvas.hpp"
-#include "atmoglobe/io/srgb.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
 #include "atmoglobe/reference/section_samples.hpp"
 #include "atmoglobe/volume/section.hpp"
@@ -28,6 +27,7 @@
 #include "commands/commands.hpp"
 #include "cli/outputs.hpp"
 #include "cli/volume_options.hpp"
+#include "commands/legend.hpp"
 
 namespace atmo::app {
 
@@ -51,30 +51,6 @@ std::string extensionOf(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   return e;
-}
-
-// Round steps (1, 2 or 5 × 10^n) between @p lo and @p hi, about @p count of them.
-std::vector<double> niceTicks(double lo, double hi, int count) {
-  const double raw = (hi - lo) / std::max(count, 1);
-  if (!(raw > 0.0)) return {lo};
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = p;
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) {
-      step = m * p;
-      break;
-    }
-  std::vector<double> out;
-  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step)
-    out.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
-  return out;
-}
-
-std::string tickLabel(double v) { return fmt::format("{:g}", v); }
-
-io::Rgb srgbOf(const glm::dvec4& linear) {
-  return {io::srgbByte(std::clamp(linear.x, 0.0, 1.0)), io::srgbByte(std::clamp(linear.y, 0.0, 1.0)),
-          io::srgbByte(std::clamp(linear.z, 0.0, 1.0))};
 }
 
 std::string degreesText(const volume::SectionPoint& p) {
@@ -194,6 +170,7 @@ Result<volume::VolumeRequest> sectionRequest(const SectionCommand& cmd) {
   VolumeOptionsText text;
   text.variable = cmd.source.variable;
   text.time = cmd.source.time;
+  text.date = cmd.source.date;
   text.grid = cmd.source.grid;
   auto request = parseVolumeOptions(text);
   if (!request) return asUsage(request.error());

@@ -43,9 +43,9 @@ Canvas::Canvas(Canvas&&) noexcept = default;
 Canvas& Canvas::operator=(Canvas&&) noexcept = default;
 Canvas::~Canvas() = default;
 
-Result<Canvas> Canvas::create(int width, int height, const std::string& fontPath, Rgb background) {
-  if (width <= 0 || height <= 0)
-    return makeError(fmt::format("canvas {}x{}: expected a positive size", width, height));
+Result<Canvas> Canvas::over(Image image, const std::string& fontPath) {
+  if (image.width <= 0 || image.height <= 0)
+    return makeError(fmt::format("canvas {}x{}: expected a positive size", image.width, image.height));
   Canvas c;
   c.font_ = std::make_unique<Font>();
   std::ifstream in(fontPath, std::ios::binary);
@@ -53,8 +53,15 @@ Result<Canvas> Canvas::create(int width, int height, const std::string& fontPath
   if (c.font_->ttf.empty() || stbtt_InitFont(&c.font_->info, c.font_->ttf.data(), 0) == 0)
     return makeError(fmt::format("{}: cannot read this TrueType font (Debian: fonts-dejavu-core)",
                                  fontPath));
-  c.image_ = Image(width, height);
-  c.fill(0, 0, width, height, background);
+  c.image_ = std::move(image);
+  return c;
+}
+
+Result<Canvas> Canvas::create(int width, int height, const std::string& fontPath, Rgb background) {
+  if (width <= 0 || height <= 0)
+    return makeError(fmt::format("canvas {}x{}: expected a positive size", width, height));
+  auto c = over(Image(width, height), fontPath);
+  if (c) c->fill(0, 0, width, height, background);
   return c;
 }
 
@@ -65,6 +72,19 @@ void Canvas::fill(int x0, int y0, int x1, int y1, Rgb colour) {
     for (int x = x0; x < x1; ++x) {
       std::uint8_t* p = image_.at(x, y);
       p[0] = colour[0], p[1] = colour[1], p[2] = colour[2], p[3] = 255;
+    }
+}
+
+void Canvas::blend(int x0, int y0, int x1, int y1, Rgb colour, double alpha) {
+  x0 = std::max(x0, 0), y0 = std::max(y0, 0);
+  x1 = std::min(x1, image_.width), y1 = std::min(y1, image_.height);
+  const double a = std::clamp(alpha, 0.0, 1.0);
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      std::uint8_t* p = image_.at(x, y);
+      for (int k = 0; k < 3; ++k)
+        p[k] = std::uint8_t(std::lround(double(p[k]) + a * double(int(colour[std::size_t(k)]) - int(p[k]))));
+      p[3] = 255;
     }
 }
 

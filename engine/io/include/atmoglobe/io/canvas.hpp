@@ -21,6 +21,8 @@ class Canvas {
   /** @brief A @p width × @p height canvas filled with @p background, text in @p fontPath. The
    * error names the font file when it cannot be read. */
   static Result<Canvas> create(int width, int height, const std::string& fontPath, Rgb background);
+  /** @brief A canvas over @p image (moved in; image() gives it back), text in @p fontPath. */
+  static Result<Canvas> over(Image image, const std::string& fontPath);
   Canvas(Canvas&&) noexcept;
   Canvas& operator=(Canvas&&) noexcept;
   ~Canvas();
@@ -28,6 +30,9 @@ class Canvas {
   Image& image() { return image_; }
   /** @brief Pixels [x0, x1) × [y0, y1), clipped to the canvas. */
   void fill(int x0, int y0, int x1, int y1, Rgb colour);
+  /** @brief Pixels [x0, x1) × [y0, y1) blended toward @p colour by @p alpha (0…1, on the sRGB
+   * bytes, as text is), clipped to the canvas. */
+  void blend(int x0, int y0, int x1, int y1, Rgb colour, double alpha);
   /** @brief Width of @p text (UTF-8) at @p pixelHeight, pixels. */
   double textWidth(const std::string& text, double pixelHeight) const;
   /**

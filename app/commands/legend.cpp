@@ -1,0 +1,175 @@
+#include "commands/legend.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <optional>
+
+#include "atmoglobe/globe/label_pass.hpp"
+#include "atmoglobe/io/srgb.hpp"
+
+namespace atmo::app {
+
+std::vector<double> niceTicks(double lo, double hi, int count) {
+  const double raw = (hi - lo) / std::max(count, 1);
+  if (!(raw > 0.0)) return {lo};
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = p;
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= raw) {
+      step = m * p;
+      break;
+    }
+  std::vector<double> out;
+  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step)
+    out.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  return out;
+}
+
+std::string tickLabel(double v) { return fmt::format("{:g}", v); }
+
+io::Rgb srgbOf(const glm::dvec4& linear) {
+  return {io::srgbByte(std::clamp(linear.x, 0.0, 1.0)), io::srgbByte(std::clamp(linear.y, 0.0, 1.0)),
+          io::srgbByte(std::clamp(linear.z, 0.0, 1.0))};
+}
+
+namespace {
+
+// Seconds since 1970 (UTC) of an ISO 8601 label "YYYY-MM-DDTHH:MM:SS[Z]"; none for any other.
+std::optional<std::time_t> isoSeconds(const std::string& label) {
+  std::tm t{};
+  int chars = 0;
+  if (std::sscanf(label.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d%n", &t.tm_year, &t.tm_mon, &t.tm_mday,
+                  &t.tm_hour, &t.tm_min, &t.tm_sec, &chars) != 6)
+    return std::nullopt;
+  const std::string rest = label.substr(std::size_t(chars));
+  if (!rest.empty() && rest != "Z") return std::nullopt;
+  t.tm_year -= 1900;
+  t.tm_mon -= 1;
+  return timegm(&t);
+}
+
+std::string utcText(std::time_t seconds) {
+  std::tm t{};
+  gmtime_r(&seconds, &t);
+  char text[32];
+  std::strftime(text, sizeof(text), "%Y-%m-%d %H:%M UTC", &t);
+  return text;
+}
+
+}  // namespace
+
+std::string legendTime(const data::Dataset& d, double time) {
+  const auto& labels = d.timeLabels();
+  if (labels.empty() || (labels.size() == 1 && labels.front() == data::kNoTimeAxisLabel)) return {};
+  const double t = std::clamp(time, 0.0, double(labels.size() - 1));
+  const auto step = std::size_t(std::floor(t));
+  const std::size_t next = std::min(step + 1, labels.size() - 1);
+  const double f = t - double(step);
+  const auto a = isoSeconds(labels[step]), b = isoSeconds(labels[next]);
+  if (a && b) return utcText(*a + std::time_t(std::llround(f * double(*b - *a))));
+  return labels[f < 0.5 ? step : next];
+}
+
+double legendTextPixels(int width, int height) {
+  // A 16:9 picture's height, or less for a narrow one; 9 px where that is smaller (the least
+  // that DejaVu Sans reads at).
+  return std::max(9.0, std::min(double(width) * 9.0 / 16.0, double(height)) / 36.0);
+}
+
+namespace {
+
+constexpr io::Rgb kInk{235, 235, 235}, kBox{0, 0, 0}, kFrame{170, 170, 170};
+constexpr double kBoxAlpha = 0.55;
+
+// A line of text on its own box, the box's top left corner at (x, y).
+void textBox(io::Canvas& c, double x, double y, const std::string& text, double fs) {
+  const double pad = 0.45 * fs, w = c.textWidth(text, fs);
+  c.blend(int(x), int(y), int(std::ceil(x + w + 2.0 * pad)), int(std::ceil(y + 1.3 * fs + 2.0 * pad)),
+          kBox, kBoxAlpha);
+  c.text(x + pad, y + pad, text, fs, kInk);
+}
+
+// The colour bar, bottom right: its colours composited over the box by their opacity (scaled
+// to the function's most opaque, so where it is transparent reads dark), the name and units
+// above, the ticks below.
+void colourBar(io::Canvas& c, const volume::TransferFunction& tf, const LegendText& text, double fs) {
+  const int width = c.image().width, height = c.image().height;
+  const double margin = 0.8 * fs, pad = 0.5 * fs;
+  const std::string title = text.units.empty() ? text.variable
+                                               : fmt::format("{} ({})", text.variable, text.units);
+  const double barW = std::clamp(0.3 * width, 8.0 * fs, std::max(8.0 * fs, 0.45 * width));
+  const double boxW = std::max(barW, c.textWidth(title, fs)) + 2.0 * pad;
+  const double barH = 0.9 * fs, tickFs = 0.85 * fs;
+  const double boxH = pad + 1.25 * fs + barH + 0.3 * fs + 1.2 * tickFs + pad;
+  const double x0 = width - margin - boxW, y0 = height - margin - boxH;
+  c.blend(int(x0), int(y0), int(std::ceil(x0 + boxW)), int(std::ceil(y0 + boxH)), kBox, kBoxAlpha);
+  c.text(x0 + pad, y0 + pad, title, fs, kInk);
+  const int bx0 = int(std::lround(x0 + pad)), bx1 = int(std::lround(x0 + pad + barW));
+  const int by0 = int(std::lround(y0 + pad + 1.25 * fs)), by1 = by0 + int(std::lround(barH));
+  double most = 0.0;
+  for (const auto& e : tf.table()) most = std::max(most, double(e.w));
+  const double lo = tf.minValue(), hi = tf.maxValue();
+  for (int x = bx0; x < bx1; ++x) {
+    const glm::dvec4 colour = tf.evaluate(lo + (x - bx0 + 0.5) / double(bx1 - bx0) * (hi - lo));
+    c.blend(x, by0, x + 1, by1, srgbOf(colour), most > 0.0 ? colour.w / most : 1.0);
+  }
+  c.blend(bx0 - 1, by0 - 1, bx1 + 1, by0, kFrame, 1.0);
+  c.blend(bx0 - 1, by1, bx1 + 1, by1 + 1, kFrame, 1.0);
+  c.blend(bx0 - 1, by0, bx0, by1, kFrame, 1.0);
+  c.blend(bx1, by0, bx1 + 1, by1, kFrame, 1.0);
+  // Ticks about 3.5 font heights apart; a label that would touch the last one drawn is left out.
+  double lastRight = -1e30;
+  for (double v : niceTicks(lo, hi, std::max(2, int((bx1 - bx0) / (3.5 * fs))))) {
+    const int x = bx0 + int(std::lround((v - lo) / (hi - lo) * (bx1 - bx0 - 1)));
+    c.blend(x, by1, x + 1, by1 + int(std::lround(0.3 * fs)), kFrame, 1.0);
+    const std::string label = tickLabel(v);
+    const double w = c.textWidth(label, tickFs);
+    const double left = std::clamp(x - 0.5 * w, x0 + 0.2 * pad, x0 + boxW - 0.2 * pad - w);
+    if (left < lastRight + 0.5 * tickFs) continue;
+    c.text(left, by1 + 0.3 * fs, label, tickFs, kInk);
+    lastRight = left + w;
+  }
+}
+
+}  // namespace
+
+Status drawLegend(io::Image& image, const volume::TransferFunction& tf, const LegendText& text) {
+  const double fs = legendTextPixels(image.width, image.height);
+  auto canvas = io::Canvas::over(std::move(image), globe::kDefaultFontPath);
+  if (!canvas) return canvas.error();
+  io::Canvas& c = canvas.value();
+  const double margin = 0.8 * fs;
+  colourBar(c, tf, text, fs);
+  if (!text.time.empty())
+    textBox(c, margin, c.image().height - margin - 1.3 * fs - 0.9 * fs, text.time, fs);
+  if (!text.title.empty()) textBox(c, margin, margin, text.title, 1.2 * fs);
+  image = std::move(c.image());
+  return Ok{};
+}
+
+void addLegendOptions(CLI::App& c, LegendOptions& o) {
+  c.add_flag("--no-legend", o.off,
+             "Leave the legend out (the colour bar with the variable, units and ticks, and the "
+             "data's date; not drawn on the comparison scene, --layers volume)");
+  c.add_option("--title", o.title, "A title, top left, with the legend");
+}
+
+std::optional<LegendText> legendFor(const ViewOptions& o, const LegendOptions& options, double time) {
+  if (options.off || !o.loaded || !o.frame.layers.has(scene::Layer::Volume) ||
+      o.frame.comparisonScene())
+    return std::nullopt;
+  if (o.widthPx < kLegendMinWidth || o.heightPx < kLegendMinHeight) {
+    spdlog::info("no legend on a {}x{} picture: it needs {}x{} or more, or it covers the data",
+                 o.widthPx, o.heightPx, kLegendMinWidth, kLegendMinHeight);
+    return std::nullopt;
+  }
+  return LegendText{o.loaded->variable, o.loaded->units,
+                    legendTime(o.loaded->stream->dataset(), time), options.title};
+}
+
+}  // namespace atmo::app

@@ -1,0 +1,68 @@
+#pragma once
+// The legend `render` and `record` draw on their pictures (docs/RECORDING.md, "The legend"):
+// the colour bar of the volume's transfer function with the variable's name, units and ticks
+// (bottom right, where the viewer draws its own), the data's date and time (bottom left) and
+// an optional title (top left), each on a translucent dark box, sized to the picture. The
+// corners only: the camera frames the data in the middle. Also the ticks and labels the section
+// plot shares.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/io/canvas.hpp"
+#include "atmoglobe/io/image.hpp"
+#include "atmoglobe/volume/transfer_function.hpp"
+#include "cli/command_line.hpp"
+#include "cli/options.hpp"
+
+namespace atmo::app {
+
+/** Round steps (1, 2 or 5 × 10^n) between @p lo and @p hi, about @p count of them. */
+std::vector<double> niceTicks(double lo, double hi, int count);
+/** A tick's value as text: the shortest form that keeps its digits (%g). */
+std::string tickLabel(double value);
+/** A linear colour (0…1 a channel, clamped) as sRGB bytes. */
+io::Rgb srgbOf(const glm::dvec4& linear);
+
+/** What the legend says. Empty parts are left out. */
+struct LegendText {
+  std::string variable, units;
+  std::string time;   // the data's date and time (legendTime)
+  std::string title;  // --title
+};
+
+/**
+ * The data's time at @p time (a 0-based step; a fraction lies between two steps) as the legend
+ * writes it: ISO labels as "YYYY-MM-DD HH:MM UTC" (interpolated between two steps), other
+ * labels (the synthetic storm's "hour 01") as they are, the nearer step's between two.
+ */
+std::string legendTime(const data::Dataset& dataset, double time);
+
+/** The text height the legend uses on a @p width × @p height picture, pixels (at least 9). */
+double legendTextPixels(int width, int height);
+
+/** Draws the legend over @p image; an error only where the font cannot be read (the command
+ * then fails, and @p image is left empty). */
+Status drawLegend(io::Image& image, const volume::TransferFunction& tf, const LegendText& text);
+
+/** The legend as asked for on the command line: --no-legend, --title. */
+struct LegendOptions {
+  bool off = false;
+  std::string title;
+};
+void addLegendOptions(CLI::App& command, LegendOptions& options);
+
+/** The smallest picture a legend is drawn on (9 px text; on a smaller one it covers the data). */
+inline constexpr int kLegendMinWidth = 240, kLegendMinHeight = 135;
+
+/**
+ * What the legend of a picture of @p o at data time @p time says; none where no legend is
+ * drawn: --no-legend, no volume drawn, a picture under kLegendMinWidth × kLegendMinHeight, or
+ * the comparison scene (--layers volume alone: a measurement, compared pixel for pixel with
+ * the CPU reference's).
+ */
+std::optional<LegendText> legendFor(const ViewOptions& o, const LegendOptions& options, double time);
+
+}  // namespace atmo::app
