@@ -133,7 +133,7 @@ geo::LookAt initialLookAt(const ViewOptions& o, int widthPx, int heightPx) {
   // The data fills 60% of the view: close enough to read the storm, with the coast and the
   // land around it in view.
   return geo::frameExtent(o.dataExtent, geo::radians(kFovYDegrees),
-                          double(widthPx) / double(heightPx), 0.6);
+                          double(widthPx) / double(heightPx), kInitialFill);
 }
 
 geo::Camera makeCamera(const ViewOptions& o, int widthPx, int heightPx) {

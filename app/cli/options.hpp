@@ -131,5 +131,8 @@ inline constexpr Limits<long long> kImageSideLimits{1, 16384};
 Result<std::pair<int, int>> parseImageSize(const std::string& text);
 /** Vertical field of view of every camera the app makes. */
 inline constexpr double kFovYDegrees = 45.0;
+/** The share of the view the data fills when the camera frames it (close enough to read the
+ * storm, with the coast and the land around it in view). */
+inline constexpr double kInitialFill = 0.6;
 
 }  // namespace atmo::app

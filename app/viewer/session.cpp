@@ -304,9 +304,14 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   finishOpen(frame, lookAt);
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+  if (foldPanel_) ImGui::SetNextWindowCollapsed(*foldPanel_, ImGuiCond_Always);
+  foldPanel_.reset();
   ImGui::SetNextWindowSizeConstraints(ImVec2(300, 0), ImVec2(420, io.DisplaySize.y - 20));
   ImGui::Begin("atmoglobe", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   uimap::beginFrame();
+  panelFolded_ = ImGui::IsWindowCollapsed();
+  panelRight_ = ImGui::GetWindowPos().x + ImGui::GetWindowSize().x;
+  displayWidth_ = std::max(io.DisplaySize.x, 1.0f);
   ImGui::Text("%.1f FPS (%.1f ms)", double(io.Framerate), 1000.0 / double(std::max(io.Framerate, 1e-3f)));
 
   if (uimap::header("Data", ImGuiTreeNodeFlags_DefaultOpen)) panelData();
@@ -344,11 +349,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   if (uimap::header("Rendering")) panelRendering(frame);
   if (uimap::header("Layers")) panelLayers(frame);
   if (uimap::header("Stats")) panelStats(renderer, gl);
-  if (uimap::enabled()) {
-    uimap::state("camera", {geo::degrees(lookAt.longitudeRadians),
-                            geo::degrees(lookAt.latitudeRadians), lookAt.rangeMeters});
-    uimap::endFrame();
-  }
+  if (uimap::enabled()) mapView(frame, lookAt, camera);
   ImGui::End();
 
   const bool volumeBar = hasTf_ && frame.layers.has(scene::Layer::Volume);
@@ -366,6 +367,30 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
     drawColorBar(frame.section->transfer, fmt::format("{} on the section", variable_), units_,
                  io.DisplaySize.x, io.DisplaySize.y,
                  (volumeBar ? 64.0f : 0.0f) + (frame.slice ? 64.0f : 0.0f));
+}
+
+// The view in the UI map: the camera, where the data's centre is drawn (framebuffer pixels)
+// and the panel's rectangle (window pixels), the framing test's facts; then the map written.
+void ViewerSession::mapView(const scene::FrameSettings& frame, const geo::LookAt& lookAt,
+                            const geo::Camera& camera) const {
+  uimap::state("camera", {geo::degrees(lookAt.longitudeRadians),
+                          geo::degrees(lookAt.latitudeRadians), lookAt.rangeMeters});
+  const geo::GeoExtent& e = frame.placement.extent;
+  const glm::dvec3 c = camera.projectToPixel(geo::toCartesian(
+      {e.centerLongitudeRadians(), e.centerLatitudeRadians(), 0.0}, frame.exaggeration));
+  uimap::state("data_centre_px", {c.x, c.y});
+  uimap::state("panel", {ImGui::GetWindowPos().x, ImGui::GetWindowPos().y, panelRight_,
+                         ImGui::GetWindowPos().y + ImGui::GetWindowSize().y});
+  uimap::state("panel_folded", panelFolded_);
+  uimap::endFrame();
+}
+
+std::array<double, 2> ViewerSession::freeColumns(int framebufferWidth) const {
+  const double w = std::max(framebufferWidth, 1);
+  if (panelFolded_ || panelRight_ <= 0.0f) return {0.0, w};
+  // A margin of 2 % of the width beside the panel; never narrower than a third of the window.
+  const double x0 = std::min(double(panelRight_) * w / double(displayWidth_) + 0.02 * w, 2.0 * w / 3.0);
+  return {x0, w};
 }
 
 void ViewerSession::setGround(std::shared_ptr<const std::vector<float>> ground) {

@@ -178,6 +178,13 @@ class Viewer {
       }
       timing.drawMs = ms(drawStart, Clock::now());
       ++frameCount_;
+      if (frameCount_ <= kPanelSettleFrames && !options_.lookAt &&
+          control_.lookAt == control_.home && !control_.moving()) {
+        // The panel's width is known now (an auto-sized window settles over its first frames):
+        // the data framed in the part of the window it leaves, and R comes back there.
+        control_.home = framedInFreePart();
+        control_.lookAt = control_.home;
+      }
       if (frameCount_ == 1) {
         // The memory budget shared out, now that the first frame holds what a frame needs.
         if (auto s = session_.planMemory(renderer_, gl::softwareRenderer(device_.info()),
@@ -234,7 +241,8 @@ class Viewer {
       control_.releaseMouse();
     control_.coast(dt, fbH_);
     const auto key = [this](int k) { return glfwGetKey(window_, k) == GLFW_PRESS; };
-    const bool resetDown = key(GLFW_KEY_R), frameDown = key(GLFW_KEY_F), flyDown = key(GLFW_KEY_G);
+    const bool resetDown = key(GLFW_KEY_R), frameDown = key(GLFW_KEY_F), flyDown = key(GLFW_KEY_G),
+               panelDown = key(GLFW_KEY_H);
     if (!io.WantCaptureKeyboard) {
       control_.keys(key(GLFW_KEY_UP) || key(GLFW_KEY_W), key(GLFW_KEY_DOWN) || key(GLFW_KEY_S),
                     key(GLFW_KEY_LEFT) || key(GLFW_KEY_A), key(GLFW_KEY_RIGHT) || key(GLFW_KEY_D),
@@ -247,16 +255,26 @@ class Viewer {
       }
       if (frameDown && !frameWasDown_) {
         control_.fly = false;
-        control_.lookAt = geo::frameExtent(frame_.placement.extent, geo::radians(kFovYDegrees),
-                                           double(fbW_) / double(fbH_), 0.6);
+        control_.lookAt = framedInFreePart(frame_.placement.extent);
       }
+      if (panelDown && !panelWasDown_) session_.togglePanel();
       if (flyDown && !flyWasDown_) control_.setFly(!control_.fly, camera_, frame_.exaggeration);
       if (key(GLFW_KEY_SPACE) && !session_.spaceWasDown) session_.playing = !session_.playing;
     }
     session_.spaceWasDown = key(GLFW_KEY_SPACE);
     resetWasDown_ = resetDown;
     frameWasDown_ = frameDown;
+    panelWasDown_ = panelDown;
     flyWasDown_ = flyDown;
+  }
+
+  // The data (or @p extent) framed as the initial view frames it, in the part of the window
+  // the panel leaves free (ViewerSession::freeColumns).
+  geo::LookAt framedInFreePart(std::optional<geo::GeoExtent> extent = std::nullopt) const {
+    const int w = std::max(fbW_, 1), h = std::max(fbH_, 1);
+    const auto [x0, x1] = session_.freeColumns(w);
+    return geo::frameExtentIn(extent ? *extent : options_.dataExtent, geo::radians(kFovYDegrees), w,
+                              h, x0, x1, kInitialFill);
   }
 
   // Never below the terrain: the range (orbit) or the eye (fly) rises until it clears the
@@ -390,6 +408,9 @@ class Viewer {
   geo::Camera camera_;
   WrittenFiles written_;
   int fbW_ = 0, fbH_ = 0, frameCount_ = 0;
+  bool panelWasDown_ = false;
+  // Frames over which the initial framing follows the panel's width as ImGui sizes it.
+  static constexpr int kPanelSettleFrames = 3;
   bool resetWasDown_ = false, frameWasDown_ = false, flyWasDown_ = false;
   // What the frame last drawn was drawn from, and whether a later one would show more.
   struct Drawn {

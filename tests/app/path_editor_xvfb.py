@@ -175,7 +175,25 @@ try:
     end = read_map()["state"]["camera"]
     if abs(end[2] - second[2]) > 1e-3 * second[2]:
         fail(f"at the film's end the camera's range is {end[2]}, expected the last key's {second[2]}")
-    print("path_editor_xvfb: added 2 keys, saved, deleted, loaded and played them through X input")
+    # H folds the panel away and opens it again (the globe clicked first, so that no panel
+    # widget holds the keyboard).
+    def press_h_until(what, folded):
+        for _ in range(5):
+            xdo("mousemove", "--window", window, 900, 300)
+            time.sleep(0.15)
+            xdo("click", 1)
+            time.sleep(0.15)
+            # Held over a few frames: the viewer polls the key once a frame.
+            xdo("keydown", "--window", window, "h")
+            time.sleep(1.0)
+            xdo("keyup", "--window", window, "h")
+            if poll(what, lambda m: m["state"].get("panel_folded") is folded, 30.0) is not None:
+                return
+        fail(f"{what}: pressed H 5 times; panel_folded is {read_map()['state'].get('panel_folded')}")
+    press_h_until("the panel folded by H", True)
+    press_h_until("the panel opened again by H", False)
+    print("path_editor_xvfb: added 2 keys, saved, deleted, loaded and played them through X input; "
+          "H folded the panel and opened it")
 finally:
     viewer.terminate()
     try:

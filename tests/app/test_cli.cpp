@@ -991,15 +991,47 @@ TEST_CASE("help on every command", "[cli][help]") {
   }
 }
 
+TEST_CASE("view under X: the data framed in the part of the window the panel leaves",
+          "[cli][window]") {
+  requireDisplay();
+  // Two window sizes; the UI map gives the panel's rectangle and where the data's centre is
+  // drawn. It lands in the middle of the free columns (right of the panel and a 2 % margin),
+  // within 2 % of the width (the framing converges within a pixel: tests/geo/test_camera.cpp;
+  // the panel's width may still change by a few pixels after the framing settles).
+  for (const auto& [w, h] : {std::pair{960, 540}, std::pair{1280, 720}}) {
+    const fs::path map = scratch() / "framing_map.json";
+    fs::remove(map);
+    const Run v = run("view --grid 48x48x16 --size " + std::to_string(w) + "x" + std::to_string(h) +
+                          " --frames 5 --log-level warn",
+                      "ATMOGLOBE_UI_MAP='" + map.string() + "'");
+    INFO(v.err);
+    REQUIRE(v.code == 0);
+    const auto m = nlohmann::json::parse(slurp(map));
+    const auto panel = m.at("state").at("panel");
+    const auto centre = m.at("state").at("data_centre_px");
+    const double panelRight = panel.at(2).get<double>();
+    const double middle = 0.5 * (panelRight + 0.02 * w + w);
+    INFO(w << "x" << h << ": panel right " << panelRight << ", data centre at " << centre.dump());
+    CHECK(m.at("state").at("panel_folded") == false);
+    CHECK(centre.at(0).get<double>() > panelRight);
+    CHECK(std::abs(centre.at(0).get<double>() - middle) <= 0.02 * w);
+    CHECK(centre.at(1).get<double>() > 0.25 * h);
+    CHECK(centre.at(1).get<double>() < 0.75 * h);
+  }
+}
+
 TEST_CASE("view under X: a screenshot with the globe and the panel", "[cli][window]") {
   requireDisplay();
   const fs::path shot = scratch() / "shot.png";
   const fs::path ref = scratch() / "ref.png";
   const Run v =
-      run("view --size 640x480 --frames 30 --screenshot '" + shot.string() + "' --log-level warn");
+      run("view --size 640x480 --camera=-72.5,32.7,4000 --frames 30 --screenshot '" + shot.string() +
+          "' --log-level warn");
   INFO(v.err);
   REQUIRE(v.code == 0);
-  const Run h = run("render --size 640x480 --out '" + ref.string() + "' --log-level warn");
+  // (One camera for both: without --camera the window frames the data beside its panel.)
+  const Run h = run("render --size 640x480 --camera=-72.5,32.7,4000 --out '" + ref.string() +
+                    "' --log-level warn");
   REQUIRE(h.code == 0);
   auto a = atmo::io::readImage(shot);
   auto b = atmo::io::readImage(ref);

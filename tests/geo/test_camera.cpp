@@ -114,3 +114,29 @@ TEST_CASE("frameExtent looks straight down at the centre", "[geo][camera]") {
   const double visible = 2.0 * l.rangeMeters * std::tan(radians(22.5));
   REQUIRE(e.heightRadians() * kEarthRadiusMeters / visible == Approx(0.35).epsilon(0.01));
 }
+
+TEST_CASE("frameExtentIn puts the extent's centre in the middle of the columns given",
+          "[geo][camera]") {
+  // The storm's extent in a 1280×720 window whose left 456 columns a panel covers, from near
+  // (the storm filling the part) to far (a global extent): the centre within a pixel of the
+  // part's middle column and on the middle row, the range as frameExtent's for the part's
+  // aspect.
+  for (const auto& [w, s, e, n] :
+       {std::array<double, 4>{-83, 23.7, -62, 41.7}, std::array<double, 4>{85.6, 29.0, 88.4, 30.9},
+        std::array<double, 4>{-180, -80, 180, 80}}) {
+    const GeoExtent extent = GeoExtent::fromDegrees(w, s, e, n).value();
+    const LookAt l = frameExtentIn(extent, radians(45.0), 1280, 720, 456.0, 1280.0, 0.6);
+    const Camera c = Camera::fromLookAt(l, 1280, 720, radians(45.0), 1.0);
+    const glm::dvec3 p = c.projectToPixel(
+        toCartesian({extent.centerLongitudeRadians(), extent.centerLatitudeRadians(), 0.0}));
+    INFO(w << " " << s << ": centre drawn at " << p.x << ", " << p.y);
+    if (extent.widthRadians() < 3.0) {
+      CHECK(std::abs(p.x - 868.0) <= 1.0);
+      CHECK(std::abs(p.y - 360.0) <= 40.0);  // the look-at slides along the screen's row
+    } else {
+      // A whole globe from 3 R: the centre as far right as the disc lets it go.
+      CHECK(p.x > 640.0);
+    }
+    CHECK(l.rangeMeters == Approx(frameExtent(extent, radians(45.0), 824.0 / 720.0, 0.6).rangeMeters));
+  }
+}

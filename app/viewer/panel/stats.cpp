@@ -17,18 +17,18 @@ void ViewerSession::panelStats(scene::Renderer& renderer, const gl::GlInfo& gl) 
     ImGui::Text("GPU %-10s %7.2f ms", t.pass.c_str(), t.milliseconds);
   const auto& terrain = renderer.terrainStats();
   if (terrain.tilesWanted > 0)
-    ImGui::Text("tiles %zu drawn / %zu wanted, %zu building, level ≤ %d", terrain.tilesDrawn,
+    ImGui::TextWrapped("tiles %zu drawn / %zu wanted, %zu building, level ≤ %d", terrain.tilesDrawn,
                 terrain.tilesWanted, terrain.tilesPending, terrain.deepestLevel);
   ImGui::Text("GPU memory held: %.1f MB", double(renderer.gpuBytes()) / 1.0e6);
   // The budget and what holds it (volume/memory_plan.hpp; docs/USER_GUIDE.md, "Memory").
-  ImGui::Text("Memory: %.2f GB resident of a %.2f GB budget", double(residentBytes()) / 1e9,
+  ImGui::TextWrapped("Memory: %.2f GB resident of a %.2f GB budget", double(residentBytes()) / 1e9,
               double(budgetBytes_) / 1e9);
   if (plan_) {
     const auto& n = plan_->needs;
-    ImGui::Text("  steps %.0f of %.0f MB (%zu of %.0f MB, %zu ahead)", double(streamBytes()) / 1e6,
+    ImGui::TextWrapped("  steps %.0f of %.0f MB (%zu of %.0f MB, %zu ahead)", double(streamBytes()) / 1e6,
                 double(plan_->stepsBytes) / 1e6, plan_->heldSteps, double(n.stepBytes) / 1e6,
                 plan_->readAhead);
-    ImGui::Text("  textures %.0f of %.0f MB (%s)", double(renderer.volumeTextureBytes()) / 1e6,
+    ImGui::TextWrapped("  textures %.0f of %.0f MB (%s)", double(renderer.volumeTextureBytes()) / 1e6,
                 double(plan_->textureReserveBytes) / 1e6,
                 n.texturesInCpuMemory ? "CPU memory: software GL" : "GPU memory");
     ImGui::Text("  the rest %.0f MB (measured)", double(n.baseBytes) / 1e6);

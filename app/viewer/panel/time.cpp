@@ -35,7 +35,7 @@ void ViewerSession::panelTime() {
     ImGui::TextColored(ImVec4(1.0f, 0.7f, 0.2f, 1.0f), "waiting for step %d (reading, preparing)",
                        int(std::floor(time_)));
   else
-    ImGui::Text("steps ready: %zu hits, %zu misses; playback waited %zu frames",
+    ImGui::TextWrapped("steps ready: %zu hits, %zu misses; playback waited %zu frames",
                 stream_->stats().hits, stream_->stats().misses, waits_);
   if (const std::string error = stream_->lastError(); !error.empty())
     ImGui::TextWrapped("%s", error.c_str());

@@ -27,9 +27,9 @@ void ViewerSession::panelView(scene::FrameSettings& frame, CameraController& con
                          ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp))
     frame.exaggeration = double(k);
   ImGui::EndDisabled();
-  ImGui::Text("Target %.3f°, %.3f°  range %.1f km", geo::degrees(lookAt.longitudeRadians),
+  ImGui::TextWrapped("Target %.3f°, %.3f°  range %.1f km", geo::degrees(lookAt.longitudeRadians),
               geo::degrees(lookAt.latitudeRadians), lookAt.rangeMeters / 1000.0);
-  ImGui::Text("Heading %.1f°  pitch %.1f°  height %.2f km", geo::degrees(lookAt.headingRadians),
+  ImGui::TextWrapped("Heading %.1f°  pitch %.1f°  height %.2f km", geo::degrees(lookAt.headingRadians),
               geo::degrees(lookAt.pitchRadians), camera.heightAboveSphereMeters() / 1000.0);
   if (ImGui::Button("Reset (R)")) {
     control.fly = false;
@@ -38,8 +38,9 @@ void ViewerSession::panelView(scene::FrameSettings& frame, CameraController& con
   ImGui::SameLine();
   if (ImGui::Button("Frame data (F)")) {
     control.fly = false;
-    lookAt = geo::frameExtent(frame.placement.extent, geo::radians(kFovYDegrees),
-                              double(camera.widthPx()) / double(camera.heightPx()), 0.6);
+    const auto [x0, x1] = freeColumns(camera.widthPx());
+    lookAt = geo::frameExtentIn(frame.placement.extent, geo::radians(kFovYDegrees), camera.widthPx(),
+                                camera.heightPx(), x0, x1, kInitialFill);
   }
   ImGui::SameLine();
   bool fly = control.fly;

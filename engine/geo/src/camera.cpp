@@ -154,6 +154,33 @@ LookAt frameExtent(const GeoExtent& extent, double verticalFovRadians, double as
   return l;
 }
 
+LookAt frameExtentIn(const GeoExtent& extent, double verticalFovRadians, int widthPx,
+                     int heightPx, double x0Px, double x1Px, double fillFraction) {
+  assert(widthPx > 0 && heightPx > 0 && x1Px > x0Px);
+  LookAt l = frameExtent(extent, verticalFovRadians, (x1Px - x0Px) / double(heightPx), fillFraction);
+  const glm::dvec3 centre =
+      toCartesian({extent.centerLongitudeRadians(), extent.centerLatitudeRadians(), 0.0});
+  const double wanted = 0.5 * (x0Px + x1Px);
+  for (int i = 0; i < 8; ++i) {
+    const Camera c = Camera::fromLookAt(l, widthPx, heightPx, verticalFovRadians, 1.0);
+    const double error = wanted - c.projectToPixel(centre).x;
+    if (std::abs(error) < 0.5) break;
+    // The target becomes the ground point now drawn that far the other way from the middle
+    // (or, where that is off the globe's disc, the farthest of half as far, a quarter...).
+    glm::dvec3 d{0.0};
+    double t = -1.0;
+    for (double f = 1.0; f > 0.01 && t <= 0.0; f *= 0.5) {
+      d = c.rayDirection(0.5 * widthPx - f * error, 0.5 * heightPx);
+      t = intersectSphere(c.positionMeters(), d, kEarthRadiusMeters);
+    }
+    if (t <= 0.0) break;
+    const Cartographic g = toCartographic(c.positionMeters() + t * d);
+    l.longitudeRadians = g.longitudeRadians;
+    l.latitudeRadians = g.latitudeRadians;
+  }
+  return l;
+}
+
 double intersectSphere(const glm::dvec3& o, const glm::dvec3& d, double r) {
   const double len = glm::length(o);
   const double b = glm::dot(o, d);

@@ -33,6 +33,7 @@ struct LookAt {
   /** @brief Validated construction from CLI/UI units (degrees, kilometres). */
   static Result<LookAt> fromDegrees(double lonDeg, double latDeg, double rangeKm,
                                     double headingDeg = 0.0, double pitchDeg = -90.0);
+  bool operator==(const LookAt&) const = default;
 };
 
 /** @brief Largest range accepted anywhere (CLI, UI): 100 000 km, beyond any useful view. */
@@ -118,6 +119,15 @@ class Camera {
  */
 LookAt frameExtent(const GeoExtent& extent, double verticalFovRadians, double aspect,
                    double fillFraction = 0.35);
+
+/**
+ * @brief frameExtent within the columns [@p x0Px, @p x1Px) of a @p widthPx × @p heightPx view
+ * (the part a panel leaves free): the range fills @p fillFraction of that part, and the look-at
+ * moves across the screen until the extent's centre lands at the part's middle column (within
+ * half a pixel where the globe allows; a few iterations of the ground point under the error).
+ */
+LookAt frameExtentIn(const GeoExtent& extent, double verticalFovRadians, int widthPx,
+                     int heightPx, double x0Px, double x1Px, double fillFraction = 0.35);
 
 /**
  * @brief Distance along a ray to its first hit with a sphere centred at the Earth's centre, or a
