@@ -169,6 +169,34 @@ TEST_CASE("labels never overlap, and priority decides who stays", "[globe][label
   CHECK(globe::placeLabels({{{-100.0, -100.0}, {60.0, 15.0}, 0, 0}}, 2.0, 640, 480).empty());
 }
 
+TEST_CASE("background labels thin out along converging lines and keep to one side",
+          "[globe][labels]") {
+  // Parallels' labels near the limb: anchors 12 px apart down a line, boxes 15 px high. Plain
+  // labels hop round their anchors and fill the gaps; sparse ones stay right-above theirs and
+  // keep half a height (7.5 px) clear: boxes 22.5 px apart at least, so every other anchor
+  // (24 px apart) keeps its label, 5 of the 10.
+  std::vector<globe::LabelCandidate> plain, sparse;
+  for (std::size_t i = 0; i < 10; ++i) {
+    plain.push_back({{300.0, 100.0 + 12.0 * double(i)}, {40.0, 15.0}, -1, i, false});
+    sparse.push_back({{300.0, 100.0 + 12.0 * double(i)}, {40.0, 15.0}, -1, i, true});
+  }
+  const auto p = globe::placeLabels(plain, 3.0, 640, 480);
+  const auto s = globe::placeLabels(sparse, 3.0, 640, 480);
+  CHECK(p.size() > s.size());
+  CHECK(s.size() == 5);
+  for (const auto& l : s) {
+    const auto& anchor = sparse[l.id].anchorPx;
+    CHECK(l.cornerPx.x > anchor.x);  // right of its anchor
+    CHECK(l.cornerPx.y < anchor.y);  // above it
+  }
+  for (std::size_t a = 0; a < s.size(); ++a)
+    for (std::size_t b = a + 1; b < s.size(); ++b)
+      CHECK(std::abs(s[a].cornerPx.y - s[b].cornerPx.y) >= 15.0 + 7.5);
+  // A track label (sparse off, higher priority) still takes its place first.
+  sparse.push_back({{300.0, 130.0}, {40.0, 15.0}, 5, 99, false});
+  CHECK(globe::placeLabels(sparse, 3.0, 640, 480).front().id == 99);
+}
+
 TEST_CASE("the synthetic storm's track runs north-north-west to the Carolina coast",
           "[globe][track]") {
   const auto d = data::isabel::openSynthetic({100, 100, 20});

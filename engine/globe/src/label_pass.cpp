@@ -147,7 +147,8 @@ std::vector<LabelVertex> LabelPass::vertices(const geo::Camera& camera,
     pixels[i] = p;
     if (!m.text.empty() && hasFont_)
       candidates.push_back({glm::dvec2(p.x, p.y),
-                            glm::dvec2(measure(m.text), double(pixelHeight_)), m.priority, i});
+                            glm::dvec2(measure(m.text), double(pixelHeight_)), m.priority, i,
+                            m.sparse});
   }
   const std::vector<PlacedLabel> placed = placeLabels(candidates, 3.0, width, height);
   placedCount = placed.size();

@@ -22,12 +22,14 @@ std::vector<PlacedLabel> placeLabels(std::vector<LabelCandidate> candidates, dou
         {c.anchorPx.x - gap - c.sizePx.x, c.anchorPx.y - gap - c.sizePx.y},
         {c.anchorPx.x - gap - c.sizePx.x, c.anchorPx.y + gap},
     };
-    for (const auto& corner : corners) {
+    const double pad = c.sparse ? std::max(paddingPx, 0.5 * c.sizePx.y) : paddingPx;
+    for (int k = 0; k < (c.sparse ? 1 : 4); ++k) {
+      const glm::dvec2& corner = corners[k];
       const Box b{corner, corner + c.sizePx};
       if (b.lo.x < 0.0 || b.lo.y < 0.0 || b.hi.x > widthPx || b.hi.y > heightPx) continue;
       const bool overlaps = std::any_of(taken.begin(), taken.end(), [&](const Box& t) {
-        return b.lo.x < t.hi.x + paddingPx && t.lo.x < b.hi.x + paddingPx &&
-               b.lo.y < t.hi.y + paddingPx && t.lo.y < b.hi.y + paddingPx;
+        return b.lo.x < t.hi.x + pad && t.lo.x < b.hi.x + pad && b.lo.y < t.hi.y + pad &&
+               t.lo.y < b.hi.y + pad;
       });
       if (overlaps) continue;
       taken.push_back(b);

@@ -354,10 +354,10 @@ std::vector<globe::Mark> Renderer::frameMarks(const geo::Camera& camera,
     const glm::vec3 color(0.75f, 0.8f, 0.85f);
     for (int lon = -170; lon <= 180; lon += 10)
       out.push_back({place(double(lon), alongLat, 0.0), globe::graticuleLabel(lon, true), color,
-                     false, -1});
+                     false, -1, true});
     for (int lat = -80; lat <= 80; lat += 10)
       out.push_back({place(alongLon, double(lat), 0.0), globe::graticuleLabel(lat, false), color,
-                     false, -1});
+                     false, -1, true});
   }
   return out;
 }

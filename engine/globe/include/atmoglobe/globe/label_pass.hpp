@@ -28,6 +28,7 @@ struct Mark {
   glm::vec3 colorLinear{1.0f};
   bool dot = false;
   int priority = 0;
+  bool sparse = false;  ///< a background label (LabelCandidate::sparse)
 };
 
 struct LabelVertex;  // label_pass.cpp

@@ -17,6 +17,11 @@ struct LabelCandidate {
   glm::dvec2 sizePx;
   int priority = 0;  ///< higher is placed first
   std::size_t id = 0;
+  /** @brief A background label (the graticule's): only right-above its anchor, so labels along
+   * a line stay on one side of it, and half its height clear of every label placed, so those
+   * along lines that converge on screen (parallels near the limb) thin out instead of
+   * crowding. */
+  bool sparse = false;
 };
 
 /** @brief A placed label: the top-left corner of its box. */
