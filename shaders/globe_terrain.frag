@@ -18,6 +18,27 @@ uniform vec3 uLightDir;   // unit, towards the light
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outPosition;
 
+// The imagery at uv. Magnified (a texel wider than a pixel: close views, the default imagery's
+// 20 km texels at 50 km range) it is interpolated here, bilinearly from texelFetch (sRGB decoded
+// as by a sampler): llvmpipe's anisotropic filter (an elliptical weighted average) spreads each
+// texel into a sharp-edged disc even at level 0, and close views were a mosaic of overlapping
+// discs. Minified it is the anisotropic, mipmapped lookup that keeps oblique views sharp.
+vec3 imageryColor(vec2 uv) {
+    if (textureQueryLod(uImagery, uv).y > 0.0) return texture(uImagery, uv).rgb;
+    ivec2 size = textureSize(uImagery, 0);
+    vec2 p = uv * vec2(size) - 0.5;
+    ivec2 i = ivec2(floor(p));
+    vec2 f = p - vec2(i);
+    // Longitude wraps (the texture repeats in s), latitude stops at the poles' rows.
+    int x0 = (i.x % size.x + size.x) % size.x, x1 = (x0 + 1) % size.x;
+    int y0 = clamp(i.y, 0, size.y - 1), y1 = clamp(i.y + 1, 0, size.y - 1);
+    vec3 bottom = mix(texelFetch(uImagery, ivec2(x0, y0), 0).rgb,
+                      texelFetch(uImagery, ivec2(x1, y0), 0).rgb, f.x);
+    vec3 top = mix(texelFetch(uImagery, ivec2(x0, y1), 0).rgb,
+                   texelFetch(uImagery, ivec2(x1, y1), 0).rgb, f.x);
+    return mix(bottom, top, f.y);
+}
+
 void main() {
     vec3 up = normalize(vUp);
     // East and north from up; at the poles any horizontal pair will do (the slope is zero).
@@ -27,7 +48,7 @@ void main() {
     vec3 north = cross(up, east);
     vec3 n = normalize(up - vSlope.x * east - vSlope.y * north);
 
-    vec3 base = uHasImagery != 0 ? texture(uImagery, vUv).rgb : hypsometric(vRawHeight);
+    vec3 base = uHasImagery != 0 ? imageryColor(vUv) : hypsometric(vRawHeight);
     float diffuse = max(dot(n, uLightDir), 0.0);
     vec3 color = uShade != 0 ? base * (0.25 + 0.75 * diffuse) : base;
 

@@ -53,7 +53,7 @@ atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp volume/test_stabili
               DEPS atmo::scene atmo::reference atmo::data atmo::bench LABELS gpu)
 target_compile_definitions(test_volume PRIVATE ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_app SOURCES app/test_cli.cpp app/test_legend.cpp app/test_time_option.cpp
-              app/test_samples.cpp app/test_defaults.cpp DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json
+              app/test_samples.cpp app/test_defaults.cpp app/test_imagery.cpp DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json
               LABELS cli)
 target_compile_definitions(test_app PRIVATE
   ATMOGLOBE_EXE="$<TARGET_FILE:atmoglobe>" ATMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
