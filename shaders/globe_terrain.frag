@@ -50,7 +50,13 @@ void main() {
 
     vec3 base = uHasImagery != 0 ? imageryColor(vUv) : hypsometric(vRawHeight);
     float diffuse = max(dot(n, uLightDir), 0.0);
-    vec3 color = uShade != 0 ? base * (0.25 + 0.75 * diffuse) : base;
+    // Hill shading: the cartographer's light from the north-west, 45° up, relative to flat
+    // ground (flat land keeps its imagery's brightness; slopes facing the light brighten, those
+    // away darken), so relief reads whatever the scene's light: from above the camera, the
+    // default, it lights every gentle slope alike.
+    vec3 hill = normalize(up + 0.70710678 * (north - east));
+    float relief = clamp(max(dot(n, hill), 0.0) / dot(up, hill), 0.35, 1.65);
+    vec3 color = uShade != 0 ? base * (0.25 + 0.75 * diffuse) * relief : base;
 
     outColor = vec4(color, 1.0);
     outPosition = vec4(vRel, 1.0);
