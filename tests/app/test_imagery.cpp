@@ -45,6 +45,24 @@ TEST_CASE("magnified imagery is interpolated bilinearly, without discs", "[cli][
   // A texel is about 70 px wide here (19.5 km of longitude at 35°N over 41 km of view height
   // in 180 px); the CPU's bilinear magnification of the same image, sRGB-encoded, steps at most
   // about 3 levels a pixel (steepest near the grey). 8 allows for the lighting and rounding;
-X
+  // with the sampler's own filter (the discs) this view stepped by 20.
   CHECK(largestStep <= 8);
+}
+
+TEST_CASE("terrain relief reads under the default light (hill shading)", "[cli][render][imagery]") {
+  // Straight down from 200 km over the Blue Ridge at k = 20, with and without the terrain: the
+  // hill shading (globe_terrain.frag) changes the picture by 1.9 levels on average (measured
+  // in session 22); lit only from above the camera it was 0.7. 1.3 sits between the two.
+  const fs::path relief = scratch() / "relief.png", flat = scratch() / "relief_flat.png";
+  const std::string view = "render --camera=-79.5,37.5,200,0,-90 --vscale 20 --size 320x180 "
+                           "--layers globe,terrain,imagery --log-level error ";
+  REQUIRE(run(view + "--out '" + relief.string() + "'").code == 0);
+  REQUIRE(run(view + "--terrain none --out '" + flat.string() + "'").code == 0);
+  const auto a = atmo::io::readImage(relief).value(), b = atmo::io::readImage(flat).value();
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.rgba.size(); ++i)
+    if (i % 4 != 3) sum += std::abs(int(a.rgba[i]) - int(b.rgba[i]));
+  const double mean = sum / (double(a.rgba.size()) * 0.75);
+  INFO("mean difference " << mean << " levels");
+  CHECK(mean > 1.3);
 }
