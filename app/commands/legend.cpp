@@ -1,6 +1,7 @@
 #include "commands/legend.hpp"
 
 #include <fmt/format.h>
+#include <glm/geometric.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <ctime>
 #include <optional>
 
+#include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/globe/label_pass.hpp"
 #include "atmoglobe/io/srgb.hpp"
 
@@ -136,7 +138,55 @@ void colourBar(io::Canvas& c, const volume::TransferFunction& tf, const LegendTe
   }
 }
 
+// The scale bar, bottom centre: a round length (1, 2 or 5 × 10^n m) between 8 and 20 % of the
+// picture's width at the measured scale, its ends ticked, the length above it.
+void scaleBar(io::Canvas& c, double metersPerPixel, double fs) {
+  const int width = c.image().width, height = c.image().height;
+  const double lo = 0.08 * width * metersPerPixel, decade = std::pow(10.0, std::ceil(std::log10(lo)));
+  double length = decade;  // the first of decade/10, /5, /2 and decade that is lo or more
+  for (double m : {0.1, 0.2, 0.5})
+    if (m * decade >= lo) {
+      length = m * decade;
+      break;
+    }
+  const double px = length / metersPerPixel;
+  const std::string label = length >= 1000.0 ? fmt::format("{:g} km", length / 1000.0)
+                                             : fmt::format("{:g} m", length);
+  const double margin = 0.8 * fs, pad = 0.5 * fs, thick = std::max(2.0, 0.3 * fs);
+  const double boxW = std::max(px, c.textWidth(label, 0.85 * fs)) + 2.0 * pad;
+  const double boxH = pad + 1.1 * fs + thick + 0.4 * fs + pad;
+  const double x0 = 0.5 * (width - boxW), y0 = height - margin - boxH;
+  c.blend(int(x0), int(y0), int(std::ceil(x0 + boxW)), int(std::ceil(y0 + boxH)), kBox, kBoxAlpha);
+  c.text(0.5 * width, y0 + pad, label, 0.85 * fs, kInk, 0.5, 0.0);
+  const int bx0 = int(std::lround(0.5 * (width - px))), bx1 = bx0 + int(std::lround(px));
+  const int by0 = int(std::lround(y0 + pad + 1.1 * fs)), by1 = by0 + int(std::lround(thick));
+  c.blend(bx0, by0, bx1, by1, kInk, 1.0);
+  const int tick = int(std::lround(0.4 * fs));
+  c.blend(bx0, by0 - tick, bx0 + 2, by1, kInk, 1.0);
+  c.blend(bx1 - 2, by0 - tick, bx1, by1, kInk, 1.0);
+}
+
 }  // namespace
+
+double groundMetersPerPixel(const geo::Camera& camera) {
+  const double y = 0.85 * camera.heightPx(), x = 0.5 * camera.widthPx();
+  glm::dvec3 ground[2];
+  for (int i = 0; i < 2; ++i) {
+    const glm::dvec3 d = camera.rayDirection(x + (i == 0 ? -50.0 : 50.0), y);
+    const double t = geo::intersectSphere(camera.positionMeters(), d, geo::kEarthRadiusMeters);
+    if (t <= 0.0) return 0.0;
+    ground[i] = glm::normalize(camera.positionMeters() + t * d);
+  }
+  const double angle = std::atan2(glm::length(glm::cross(ground[0], ground[1])),
+                                  glm::dot(ground[0], ground[1]));
+  return angle * geo::kEarthRadiusMeters / 100.0;
+}
+
+double scaleFor(const geo::Camera& camera) {
+  const double scale = groundMetersPerPixel(camera);
+  if (scale <= 0.0) spdlog::info("--scale-bar: the bottom of the picture is not on the globe; no scale bar");
+  return scale;
+}
 
 Status drawLegend(io::Image& image, const volume::TransferFunction& tf, const LegendText& text) {
   const double fs = legendTextPixels(image.width, image.height);
@@ -148,6 +198,7 @@ Status drawLegend(io::Image& image, const volume::TransferFunction& tf, const Le
   if (!text.time.empty())
     textBox(c, margin, c.image().height - margin - 1.3 * fs - 0.9 * fs, text.time, fs);
   if (!text.title.empty()) textBox(c, margin, margin, text.title, 1.2 * fs);
+  if (text.metersPerPixel > 0.0) scaleBar(c, text.metersPerPixel, fs);
   image = std::move(c.image());
   return Ok{};
 }
@@ -157,6 +208,9 @@ void addLegendOptions(CLI::App& c, LegendOptions& o) {
              "Leave the legend out (the colour bar with the variable, units and ticks, and the "
              "data's date; not drawn on the comparison scene, --layers volume)");
   c.add_option("--title", o.title, "A title, top left, with the legend");
+  c.add_flag("--scale-bar", o.scaleBar,
+             "A scale bar, bottom centre, with the legend: a round length at the ground's scale "
+             "across the bottom of the picture");
 }
 
 std::optional<LegendText> legendFor(const ViewOptions& o, const LegendOptions& options, double time) {

@@ -11,6 +11,7 @@
 
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/io/canvas.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
@@ -31,7 +32,17 @@ struct LegendText {
   std::string variable, units;
   std::string time;   // the data's date and time (legendTime)
   std::string title;  // --title
+  double metersPerPixel = 0.0;  // --scale-bar: the ground's scale at the bottom centre; 0: none
 };
+
+/**
+ * The ground's metres per pixel across the bottom centre of @p camera's picture (along the row
+ * at 85 % of its height, over 100 px about the middle, great-circle distance at sea level); 0
+ * where that row is not on the globe (sky, or a view too oblique to measure).
+ */
+double groundMetersPerPixel(const geo::Camera& camera);
+/** groundMetersPerPixel, saying in the log (information) when there is no scale to draw. */
+double scaleFor(const geo::Camera& camera);
 
 /**
  * The data's time at @p time (a 0-based step; a fraction lies between two steps) as the legend
@@ -51,6 +62,7 @@ Status drawLegend(io::Image& image, const volume::TransferFunction& tf, const Le
 struct LegendOptions {
   bool off = false;
   std::string title;
+  bool scaleBar = false;
 };
 void addLegendOptions(CLI::App& command, LegendOptions& options);
 

@@ -293,6 +293,7 @@ Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathIn
     const film::Pose pose = aboveTerrain(interp.frame(f), o);
     frame.exaggeration = pose.exaggeration;
     if (legend) legend->time = legendTime(o.loaded->stream->dataset(), pose.dataTime);
+    if (legend && cmd.legend.scaleBar) legend->metersPerPixel = scaleFor(pose.camera(width, height));
     if (o.loaded) {
       // The frame's data time, waited for: a recording never shows a stale step.
       const auto& d = o.loaded->stream->dataset();

@@ -181,7 +181,8 @@ Status runRender(const RenderCommand& cmd) {
   }
   // The legend on the picture and on the view without the volume alike, so that --compare's
   // covered pixels are the volume's, not the legend's.
-  if (const auto legend = legendFor(*options, cmd.legend, options->volume.time)) {
+  if (auto legend = legendFor(*options, cmd.legend, options->volume.time)) {
+    if (cmd.legend.scaleBar) legend->metersPerPixel = scaleFor(camera);
     if (auto s = drawLegend(image, options->loaded->transfer, *legend); !s) return s.error();
     if (gpuWithoutVolume)
       if (auto s = drawLegend(*gpuWithoutVolume, options->loaded->transfer, *legend); !s)

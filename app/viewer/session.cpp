@@ -247,7 +247,8 @@ void ViewerSession::startOpen(const std::string& path) {
   message_ = "opening " + path + " …";
 }
 
-void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt) {
+void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt,
+                               const geo::Camera& camera) {
   if (!opening_.valid() || opening_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
     return;
   auto opened = opening_.get();
@@ -293,7 +294,10 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt)
   resetTfOnNext_ = true;
   replan_ = true;
   frame.layers.set(scene::Layer::Volume, true);
-  lookAt = geo::frameExtent(dataset_->extent(), geo::radians(kFovYDegrees), 16.0 / 9.0, 0.6);
+  // Framed as at start: in the part of the window the panel leaves.
+  const auto [x0, x1] = freeColumns(camera.widthPx());
+  lookAt = geo::frameExtentIn(dataset_->extent(), geo::radians(kFovYDegrees), camera.widthPx(),
+                              camera.heightPx(), x0, x1, kInitialFill);
   message_ = level_->level > 0 ? level_->describe(*file) : "opened " + dataset_->source();
 }
 
@@ -301,7 +305,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
                               CameraController& control, const geo::Camera& camera,
                               const gl::GlInfo& gl) {
   geo::LookAt& lookAt = control.lookAt;
-  finishOpen(frame, lookAt);
+  finishOpen(frame, lookAt, camera);
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
   if (foldPanel_) ImGui::SetNextWindowCollapsed(*foldPanel_, ImGuiCond_Always);

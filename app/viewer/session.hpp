@@ -116,7 +116,7 @@ class ViewerSession {
   void panelLayers(scene::FrameSettings& frame);
   void panelStats(scene::Renderer& renderer, const gl::GlInfo& gl);
   void startOpen(const std::string& path);
-  void finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt);
+  void finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt, const geo::Camera& camera);
   // A stream of the variable, closed to the poles unless --polar-gap.
   std::shared_ptr<volume::StepStream> newStream() const;
   // The detail of a still view (refine): what was read, for which file, variable and time.

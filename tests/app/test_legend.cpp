@@ -47,12 +47,13 @@ int near(const atmo::io::Image& a, Box box, std::array<int, 3> rgb, int toleranc
   return n;
 }
 
-atmo::io::Image rendered(const std::string& name, const std::string& options) {
+atmo::io::Image rendered(const std::string& name, const std::string& options,
+                         const std::string& camera = "-72.5,30,15000") {
   const fs::path png = scratch() / name;
   // The storm from far away: the globe in the middle, the corners sky (no imagery, lines or
   // track, so that nothing else there is yellow or changes with the time).
-  const Run r = run("render synthetic:isabel --grid 100x100x40 --camera=-72.5,30,15000 "
-                    "--layers globe,volume --tf viridis --range 0,0.002 --log-level warn --out '" +
+  const Run r = run("render synthetic:isabel --grid 100x100x40 --camera=" + camera +
+                    " --layers globe,volume --tf viridis --range 0,0.002 --log-level warn --out '" +
                     png.string() + "' " + options);
   INFO(r.err);
   REQUIRE(r.code == 0);
@@ -133,4 +134,28 @@ TEST_CASE("record's frames carry the legend with each frame's date", "[cli][reco
   CHECK(differing(f0, o0, Box{160, 320, 135, 180}) > 200);  // the colour bar
   CHECK(differing(f0, o0, Box{0, 80, 135, 180}) > 20);      // "hour 01"
   CHECK(differing(f0, f1, Box{0, 80, 135, 180}) > 10);      // "hour 07": the frame's own date
+}
+
+TEST_CASE("the scale bar: a round length at the ground's scale, none off the globe",
+          "[cli][render][legend]") {
+  // Straight down from 1000 km at 640x360: the ground's scale at the centre is
+  // 2 * 1000 km * tan(22.5 deg) / 360 px = 2.30 km/px, at the bar's row (85 % down) up to 5 %
+  // more; the bar picks 200 km (8..20 % of the width: 51..128 px), so 82.8..86.9 px of white,
+  // 81..89 with the bar's ends. No scale bar where the bottom of the picture is sky.
+  const auto bar = rendered("scale_bar.png", "--size 640x360 --scale-bar", "-72.5,30,1000");
+  int longest = 0;
+  for (int y = 300; y < 360; ++y) {
+    int run = 0;
+    for (int x = 160; x < 480; ++x) {
+      const auto* p = bar.at(x, y);
+      run = (p[0] > 225 && p[1] > 225 && p[2] > 225) ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+  }
+  INFO("the longest white run along the bottom centre: " << longest << " px");
+  CHECK(longest >= 81);
+  CHECK(longest <= 89);
+  const auto far = rendered("scale_bar_far.png", "--size 640x360 --scale-bar", "-72.5,30,30000");
+  const auto farOff = rendered("scale_bar_far_off.png", "--size 640x360", "-72.5,30,30000");
+  CHECK(differing(far, farOff, Box{160, 480, 270, 360}) == 0);
 }
