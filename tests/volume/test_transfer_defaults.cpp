@@ -75,14 +75,15 @@ TEST_CASE("a mostly-zero field's default range is that of where it is present") 
 }
 
 TEST_CASE("a volume's default range leaves missing voxels out") {
-  data::Field f{8, 8, 4, std::vector<float>(256)};
-  for (std::size_t i = 0; i < f.values.size(); ++i) f.values[i] = float(i % 100);
-  for (std::size_t i = 0; i < 64; ++i) f.values[i] = NAN;  // the lowest level missing
+  // Only the top of 8 levels is valid, 1 .. 64. The missing voxels far from it hold the valid
+  // minimum (prepared_volume.hpp): counted, 5 levels of 1s would make the field "mostly
+  // absent" and the range start at 1; left out, the range is the 64 values' 1st percentile, 2.
+  data::Field f{8, 8, 8, std::vector<float>(512, NAN)};
+  for (std::size_t i = 0; i < 64; ++i) f.values[448 + i] = float(i + 1);
   const auto p = PreparedVolume::prepare(f, "t").value();
   const ValueRange r = defaultRange(p);
-  CHECK(r.min >= 0.0);
-  CHECK(r.max <= 99.0);
-  CHECK(r.max > r.min);
+  CHECK(r.min == Approx(2.0));
+  CHECK(r.max == Approx(63.0));
 }
 
 TEST_CASE("a slice's values are those at its height, interpolated between levels") {

@@ -55,9 +55,9 @@ bool isCloudOrMoisture(const Words& w) {
 bool isSigned(const Words& w) {
   static constexpr std::array<std::string_view, 13> kNames = {
       "u", "v", "w", "ua", "va", "wa", "uwnd", "vwnd", "omega", "vort", "div", "p", "vo"};
-  static constexpr std::array<std::string_view, 8> kStandard = {
+  static constexpr std::array<std::string_view, 9> kStandard = {
       "eastward_", "northward_", "upward_air_velocity", "vorticity", "divergence", "tendency",
-      "anomaly", "x_wind"};
+      "anomaly", "x_wind", "y_wind"};
   static constexpr std::array<std::string_view, 7> kLong = {
       "perturbation", "anomaly", "tendency", "vorticity", "divergence", "wind component", "-wind"};
   static constexpr std::array<std::string_view, 7> kVelocity = {"m s-1", "m/s", "m s**-1",
@@ -65,8 +65,7 @@ bool isSigned(const Words& w) {
   const bool magnitude = contains(w.name, "speed") || contains(w.longName, "speed") ||
                          contains(w.standard, "speed") || contains(w.longName, "magnitude");
   return !magnitude && (isOneOf(w.name, kNames) || containsAny(w.standard, kStandard) ||
-                        w.standard == "y_wind" || containsAny(w.longName, kLong) ||
-                        isOneOf(w.units, kVelocity));
+                        containsAny(w.longName, kLong) || isOneOf(w.units, kVelocity));
 }
 
 bool isTemperature(const Words& w) {
@@ -113,23 +112,16 @@ std::string defaultTransferName(const data::Variable& v) {
   return "viridis";
 }
 
-ValueRange percentileRange(std::vector<float> values, double lowPercent, double highPercent) {
-  if (values.empty()) return {kNaN, kNaN};
-  const double lo = nearestRank(values, lowPercent);
-  return {lo, nearestRank(values, highPercent)};
-}
-
-ValueRange percentileRange(const PreparedVolume& volume, double lowPercent, double highPercent) {
-  return percentileRange(validSample(volume), lowPercent, highPercent);
-}
-
 ValueRange defaultRange(std::vector<float> values) {
   if (values.empty()) return {kNaN, kNaN};
   const auto [lowest, highest] = std::minmax_element(values.begin(), values.end());
   const double lo = *lowest, absent = lo + kAbsentFraction * (double(*highest) - lo);
   const auto near = std::size_t(std::count_if(values.begin(), values.end(),
                                               [&](float v) { return double(v) <= absent; }));
-  if (2 * near <= values.size()) return percentileRange(std::move(values), 1.0, 99.0);
+  if (2 * near <= values.size()) {
+    const double p1 = nearestRank(values, 1.0);
+    return {p1, nearestRank(values, 99.0)};
+  }
   // Mostly absent: the range of where the field is present.
   std::erase_if(values, [&](float v) { return double(v) <= absent; });
   if (values.empty()) return {lo, lo};
@@ -160,13 +152,11 @@ std::vector<float> sliceValues(const PreparedVolume& volume, const VolumePlaceme
 }
 
 std::vector<float> sectionValues(const PreparedVolume& volume, const VolumePlacement& placement,
-                                 const std::vector<SectionPoint>& points) {
+                                 const std::vector<PathSample>& samples) {
   std::vector<float> out;
-  auto samples = samplePath(points, placement);
-  if (!samples) return out;
   const geo::GeoExtent& e = placement.extent;
   const std::size_t nx = volume.nx(), ny = volume.ny(), columns = nx * ny;
-  for (const PathSample& s : samples.value()) {
+  for (const PathSample& s : samples) {
     if (!e.contains(s.longitudeRadians, s.latitudeRadians)) continue;
     const double u = e.longitudeOffsetRadians(s.longitudeRadians) / e.widthRadians();
     const double v = (s.latitudeRadians - e.southRadians()) / e.heightRadians();

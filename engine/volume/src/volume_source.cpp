@@ -220,7 +220,7 @@ Result<Section> sectionFor(const SectionRequest& section, const data::Variable& 
         p.extent.toString()));
   const TransferRequest colours = withDefaultPreset(section.transfer);
   const ValueRange shown = shownRange(colours, steps, [&] {
-    return defaultRange(sectionValues(*steps.current, p, section.points));
+    return defaultRange(sectionValues(*steps.current, p, samples.value()));
   });
   auto sectionTf = makeTransfer(colours, variable, shown, section.coloursOption);
   if (!sectionTf) return sectionTf.error();
@@ -229,16 +229,21 @@ Result<Section> sectionFor(const SectionRequest& section, const data::Variable& 
 
 }  // namespace
 
+Status resolveDate(VolumeRequest& request, const data::Dataset& dataset) {
+  if (request.date.empty()) return Ok{};
+  auto step = data::stepOfDate(dataset, request.date);
+  if (!step) return step.error();
+  request.time = step.value();
+  request.date.clear();
+  return Ok{};
+}
+
 Result<LoadedVolume> loadVolume(std::shared_ptr<const data::Dataset> dataset,
                                 const VolumeRequest& asked, const data::StepCacheBase::Options& stream) {
   assert(dataset);
   const data::Dataset& d = *dataset;
   VolumeRequest r = asked;
-  if (!r.date.empty()) {
-    auto step = data::stepOfDate(d, r.date);
-    if (!step) return step.error();
-    r.time = step.value();
-  }
+  if (auto s = resolveDate(r, d); !s) return s.error();
   auto variable = d.variable(r.variable);
   if (!variable) return makeUsageError("--var: " + variable.error().message);
   const std::size_t steps = d.time().size();

@@ -62,8 +62,8 @@ struct VolumeRequest {
   std::string variable = "QCLOUD";
   /** @brief 0-based step; a fraction blends two steps. */
   double time = 0.0;
-  /** @brief Set: the time is this date of the data's time axis instead (data::stepOfDate,
-   * resolved by loadVolume; the error names --time). */
+  /** @brief Set: the time is this date of the data's time axis instead (resolveDate in
+   * volume_source.hpp; the error names --time). */
   std::string date;
   /** @brief Place the data on this extent instead of its own. */
   std::optional<geo::GeoExtent> extent;

@@ -26,16 +26,8 @@ namespace atmo::volume {
  */
 std::string defaultTransferName(const data::Variable& variable);
 
-/** @brief At most this many values are sampled (evenly strided) for a percentile. */
+/** @brief At most this many values are sampled (evenly strided) for the default range. */
 inline constexpr std::size_t kPercentileSample = std::size_t(1) << 20;
-
-/**
- * @brief The values at @p lowPercent and @p highPercent (0…100, nearest rank) of @p values;
- * an empty range (min = max = NaN) when there are none.
- */
-ValueRange percentileRange(std::vector<float> values, double lowPercent, double highPercent);
-/** @brief percentileRange of @p volume's valid voxels (at most kPercentileSample of them). */
-ValueRange percentileRange(const PreparedVolume& volume, double lowPercent, double highPercent);
 
 /** @brief Values within this fraction of the span above the lowest count as absent (clear air)
  * for defaultRange. */
@@ -59,9 +51,10 @@ ValueRange defaultRange(const PreparedVolume& volume);
  */
 std::vector<float> sliceValues(const PreparedVolume& volume, const VolumePlacement& placement,
                                double heightMeters, const std::vector<float>* ground);
-/** @brief The valid values of the columns nearest the path's samples, every level. */
+/** @brief The valid values of the columns nearest a section's @p samples (samplePath), every
+ * level. */
 std::vector<float> sectionValues(const PreparedVolume& volume, const VolumePlacement& placement,
-                                 const std::vector<SectionPoint>& points);
+                                 const std::vector<PathSample>& samples);
 
 /**
  * @brief The transfer function @p request asks for over its range; where it names none, over

@@ -35,6 +35,12 @@ VolumePlacement placementFor(const data::Dataset& dataset,
                              const std::optional<geo::GeoExtent>& extent = std::nullopt,
                              PolarCaps caps = {});
 
+/** @brief @p request's date (VolumeRequest::date), where it has one, made its step on
+ * @p dataset's time axis (data::stepOfDate) and cleared; a usage error naming --time where
+ * the date is not on the axis. loadVolume does this itself; a caller that needs the step before
+ * loading (a recording's keys, the viewer's time) calls it first. */
+Status resolveDate(VolumeRequest& request, const data::Dataset& dataset);
+
 /** @brief A request loaded: what both renderers need to agree on, and the stream it came from. */
 struct LoadedVolume {
   std::shared_ptr<StepStream> stream;
@@ -43,9 +49,9 @@ struct LoadedVolume {
   VolumePlacement placement;
   TextureFormat format = TextureFormat::R32F;
   RayCastSettings rayCast;
-  /** @brief The slice asked for, its transfer function made over the step's range. */
+  /** @brief The slice asked for, its transfer function made over its own values' range. */
   std::optional<Slice> slice;
-  /** @brief The section asked for, its transfer function made over the step's range. */
+  /** @brief The section asked for, its transfer function made over its own values' range. */
   std::optional<Section> section;
   std::string variable, units, timeLabel;
   /** @brief The 0-based (fractional) step drawn: the request's, or its date's. */
