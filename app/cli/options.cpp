@@ -203,7 +203,8 @@ Status chooseVolumeLevel(ViewOptions& o) {
 
 }  // namespace
 
-Status openVolumeData(ViewOptions& options) {
+Status openDataOnce(ViewOptions& options) {
+  if (options.dataset) return Ok{};
   auto dataset = data::openDataset(options.dataSpec, options.open);
   if (!dataset) return dataset.error();
   for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
@@ -211,7 +212,11 @@ Status openVolumeData(ViewOptions& options) {
   options.file = options.dataset;
   options.dataExtent = options.dataset->extent();
   resolveVariable(options.volume, *options.dataset);  // none asked for: the data's
-  if (auto s = resolveTime(options.volume, *options.dataset); !s) return s;
+  return resolveTime(options.volume, *options.dataset);
+}
+
+Status openVolumeData(ViewOptions& options) {
+  if (auto s = openDataOnce(options); !s) return s;
   if (options.frame.layers.has(scene::Layer::Volume) || options.volume.slice ||
       options.volume.section) {
     if (auto s = chooseVolumeLevel(options); !s) return s;

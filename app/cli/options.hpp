@@ -107,6 +107,9 @@ std::vector<std::string> inputFiles(const ViewOptionsText& text);
  * prepares the step to draw; loads the globe's files (@p globe: their option text).
  */
 Status openData(const GlobeOptionsText& globe, ViewOptions& options);
+/** Opens DATA into @p options (dataset, file, the extent the camera frames; warnings logged),
+ * unless it is open already, and resolves the variable and a --time date on it. */
+Status openDataOnce(ViewOptions& options);
 /** openData without the globe's files (a command that loaded them already). */
 Status openVolumeData(ViewOptions& options);
 /** Whether the loaded volume (if any) fits the GL's 3D texture limit, checked before anything

@@ -20,8 +20,9 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
   addTimeOption(c, t.time, t.date);
   c.add_option("--tf", t.transfer, transferHelp("Transfer function", "default by variable"));
   c.add_option("--range", t.range,
-               "MIN,MAX value range of the transfer function (default: the "
-               "step's valid range, symmetric for diverging)");
+               "MIN,MAX value range of the transfer function (default: the 1st-99th percentile "
+               "of the step's values, of where a mostly-zero field is present; symmetric for "
+               "diverging)");
   c.add_option("--method", t.method, "adaptive or paper")->capture_default_str();
   c.add_option("--samples", t.samples,
                fmt::format("Samples per ray for --method paper ({}..{})", kSampleLimits.min,
@@ -58,7 +59,7 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
                "ground is: the synthetic Isabel's terrain)");
   c.add_option("--slice-tf", t.sliceTf, transferHelp("The slice's colours", "default viridis"));
   c.add_option("--slice-range", t.sliceRange,
-               "MIN,MAX of the slice's colours (default: the step's valid range)");
+               "MIN,MAX of the slice's colours (default: the 1st-99th percentile of the values on it)");
   c.add_option("--slice-opacity", t.sliceOpacity,
                fmt::format("The slice's opacity ({}..{})", volume::kSliceOpacityLimits.min,
                            volume::kSliceOpacityLimits.max))
@@ -70,7 +71,7 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
                            volume::kMaxSectionPoints));
   c.add_option("--section-tf", t.sectionTf, transferHelp("The section's colours", "default viridis"));
   c.add_option("--section-range", t.sectionRange,
-               "MIN,MAX of the section's colours (default: the step's valid range)");
+               "MIN,MAX of the section's colours (default: the 1st-99th percentile of the values along it)");
   c.add_option("--level", t.level,
                fmt::format("Level of detail: auto (the finest whole level within the memory "
                            "budget, and for a picture no finer than --pixel-error needs), or 0 "
@@ -139,11 +140,9 @@ void resolveVariable(volume::VolumeRequest& request, const data::Dataset& datase
 
 Status resolveTime(volume::VolumeRequest& request, const data::Dataset& dataset) {
   if (request.date.empty()) return Ok{};
-  auto step = data::stepOfDate(dataset, request.date);
-  if (!step) return step.error();
-  spdlog::info("--time {}: step {:.4g} of {}", request.date, step.value(), dataset.source());
-  request.time = step.value();
-  request.date.clear();
+  const std::string date = request.date;
+  if (auto s = volume::resolveDate(request, dataset); !s) return s;
+  spdlog::info("--time {}: step {:.4g} of {}", date, request.time, dataset.source());
   return Ok{};
 }
 
@@ -170,9 +169,10 @@ Result<volume::SectionRequest> parseSectionRequest(const std::string& points, co
   return section;
 }
 
-Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
-  volume::VolumeRequest r;
-  r.variable = t.variable;
+namespace {
+
+// --time: a step (>= 0), or a date (checked here; made a step once the data is open).
+Status parseTime(const VolumeOptionsText& t, volume::VolumeRequest& r) {
   if (!(t.time >= 0.0) || !std::isfinite(t.time))
     return makeError(fmt::format("--time {}: expected a step index >= 0", t.time));
   r.time = t.time;
@@ -181,6 +181,46 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
         "--time {}: expected a step index >= 0 or a date and time (YYYY-MM-DD[THH:MM[:SS]][Z], UTC)",
         t.date));
   r.date = t.date;
+  return Ok{};
+}
+
+// --slice, --slice-pressure or --slice-agl (one at most) with the slice's colours and opacity.
+Status parseSlice(const VolumeOptionsText& t, volume::VolumeRequest& r) {
+  const int slices = int(!std::isnan(t.slice)) + int(!std::isnan(t.slicePressure)) +
+                     int(!std::isnan(t.sliceAgl));
+  if (slices > 1)
+    return makeUsageError("--slice, --slice-pressure, --slice-agl: expected one of them");
+  if (slices == 1) {
+    if (!std::isnan(t.slice) && !std::isfinite(t.slice))
+      return makeUsageError(fmt::format("--slice {}: expected a height in metres", t.slice));
+    if (!std::isnan(t.sliceAgl) && !(std::isfinite(t.sliceAgl) && t.sliceAgl >= 0.0))
+      return makeUsageError(
+          fmt::format("--slice-agl {}: expected a height of 0 or more metres", t.sliceAgl));
+    if (!std::isnan(t.slicePressure) && !(t.slicePressure > 0.0 && t.slicePressure <= 1100.0))
+      return makeUsageError(
+          fmt::format("--slice-pressure {}: expected a pressure in hPa, 0 < p <= 1100", t.slicePressure));
+    volume::SliceRequest slice;
+    slice.heightMeters = t.slice;
+    if (!std::isnan(t.slicePressure)) slice.pressureHpa = t.slicePressure;
+    if (!std::isnan(t.sliceAgl)) slice.heightMeters = t.sliceAgl, slice.aboveGround = true;
+    slice.opacity = t.sliceOpacity;
+    if (auto s = parseColours(t.sliceTf, "--slice-range", t.sliceRange, slice.transfer); !s)
+      return s;
+    r.slice = slice;
+  } else if (!t.sliceTf.empty() || !t.sliceRange.empty() || t.sliceOpacity != 1.0) {
+    return makeUsageError(
+        "--slice-tf, --slice-range, --slice-opacity: expected --slice HEIGHT_M, --slice-agl "
+        "HEIGHT_M or --slice-pressure HPA too");
+  }
+  return Ok{};
+}
+
+}  // namespace
+
+Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
+  volume::VolumeRequest r;
+  r.variable = t.variable;
+  if (auto s = parseTime(t, r); !s) return s.error();
   auto method = volume::parseMethod(t.method);
   if (!method) return method.error();
   auto format = volume::parseTextureFormat(t.format);
@@ -200,34 +240,7 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
     r.rayCast.iso.surfaces = std::move(iso.value());
   }
   r.rayCast.iso.showVolume = !t.isoOnly;
-  const int slices = int(!std::isnan(t.slice)) + int(!std::isnan(t.slicePressure)) +
-                     int(!std::isnan(t.sliceAgl));
-  if (slices > 1)
-    return makeUsageError("--slice, --slice-pressure, --slice-agl: expected one of them");
-  if (slices == 1) {
-    if (!std::isnan(t.slice) && !std::isfinite(t.slice))
-      return makeUsageError(fmt::format("--slice {}: expected a height in metres", t.slice));
-    if (!std::isnan(t.sliceAgl) && !(std::isfinite(t.sliceAgl) && t.sliceAgl >= 0.0))
-      return makeUsageError(
-          fmt::format("--slice-agl {}: expected a height of 0 or more metres", t.sliceAgl));
-    if (!std::isnan(t.slicePressure) && !(t.slicePressure > 0.0 && t.slicePressure <= 1100.0))
-      return makeUsageError(
-          fmt::format("--slice-pressure {}: expected a pressure in hPa, 0 < p <= 1100", t.slicePressure));
-    volume::SliceRequest slice;
-    slice.heightMeters = t.slice;
-    if (!std::isnan(t.slicePressure)) slice.pressureHpa = t.slicePressure;
-    if (!std::isnan(t.sliceAgl)) slice.heightMeters = t.sliceAgl, slice.aboveGround = true;
-    slice.opacity = t.sliceOpacity;
-    if (auto s = parseColours(t.sliceTf, "--slice-range", t.sliceRange,
-                              slice.transfer);
-        !s)
-      return s.error();
-    r.slice = slice;
-  } else if (!t.sliceTf.empty() || !t.sliceRange.empty() || t.sliceOpacity != 1.0) {
-    return makeUsageError(
-        "--slice-tf, --slice-range, --slice-opacity: expected --slice HEIGHT_M, --slice-agl "
-        "HEIGHT_M or --slice-pressure HPA too");
-  }
+  if (auto s = parseSlice(t, r); !s) return s.error();
   if (!t.section.empty()) {
     auto section = parseSectionRequest(t.section, t.sectionTf, t.sectionRange);
     if (!section) return section.error();

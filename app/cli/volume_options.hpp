@@ -18,7 +18,7 @@ struct VolumeOptionsText {
   std::string date;          // --time as a date of the data's time axis; empty: time above
   std::string transfer;      // preset or FILE.json; empty: by variable
   std::string transferJson;  // a transfer function inline (from a state file); wins over transfer
-  std::string range;         // "MIN,MAX"; empty: the step's valid range
+  std::string range;         // "MIN,MAX"; empty: volume::defaultRange of the step
   std::string method = "adaptive";
   int samples = 128;
   double step = 0.5;
@@ -62,8 +62,7 @@ Result<volume::SectionRequest> parseSectionRequest(const std::string& points, co
 /** An empty variable (no --var) made the data's default (data::defaultVariable), said where
  * it is not QCLOUD. */
 void resolveVariable(volume::VolumeRequest& request, const data::Dataset& dataset);
-/** @brief --time given as a date: @p request's step from @p dataset's time axis
- * (data::stepOfDate), the date then cleared; a usage error where it is not on the axis. */
+/** @brief --time given as a date: volume::resolveDate, the step found said in the log. */
 Status resolveTime(volume::VolumeRequest& request, const data::Dataset& dataset);
 /** Opens @p data (its warnings logged) and loads @p request from it (its variable resolved):
  * the volume a headless command samples (probe, section). Errors name the file, variable or

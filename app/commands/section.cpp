@@ -267,7 +267,7 @@ CLI::App* addSection(CLI::App& app, SectionCommand& cmd) {
       ->required();
   c->add_option("--size", cmd.size, "The picture's WxH in pixels")->capture_default_str();
   c->add_option("--tf", cmd.tf, transferHelp("The picture's colours", "default viridis"));
-  c->add_option("--range", cmd.range, "MIN,MAX of the colours (default: the step's valid range)");
+  c->add_option("--range", cmd.range, "MIN,MAX of the colours (default: the 1st-99th percentile of the values along the path)");
   return c;
 }
 
