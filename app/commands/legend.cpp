@@ -6,10 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <ctime>
 #include <optional>
 
+#include "atmoglobe/data/time_axis.hpp"
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/globe/label_pass.hpp"
 #include "atmoglobe/io/srgb.hpp"
@@ -41,20 +41,6 @@ io::Rgb srgbOf(const glm::dvec4& linear) {
 
 namespace {
 
-// Seconds since 1970 (UTC) of an ISO 8601 label "YYYY-MM-DDTHH:MM:SS[Z]"; none for any other.
-std::optional<std::time_t> isoSeconds(const std::string& label) {
-  std::tm t{};
-  int chars = 0;
-  if (std::sscanf(label.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d%n", &t.tm_year, &t.tm_mon, &t.tm_mday,
-                  &t.tm_hour, &t.tm_min, &t.tm_sec, &chars) != 6)
-    return std::nullopt;
-  const std::string rest = label.substr(std::size_t(chars));
-  if (!rest.empty() && rest != "Z") return std::nullopt;
-  t.tm_year -= 1900;
-  t.tm_mon -= 1;
-  return timegm(&t);
-}
-
 std::string utcText(std::time_t seconds) {
   std::tm t{};
   gmtime_r(&seconds, &t);
@@ -72,8 +58,8 @@ std::string legendTime(const data::Dataset& d, double time) {
   const auto step = std::size_t(std::floor(t));
   const std::size_t next = std::min(step + 1, labels.size() - 1);
   const double f = t - double(step);
-  const auto a = isoSeconds(labels[step]), b = isoSeconds(labels[next]);
-  if (a && b) return utcText(*a + std::time_t(std::llround(f * double(*b - *a))));
+  const auto a = data::isoSeconds(labels[step]), b = data::isoSeconds(labels[next]);
+  if (a && b) return utcText(std::time_t(std::llround(*a + f * (*b - *a))));
   return labels[f < 0.5 ? step : next];
 }
 
@@ -120,15 +106,15 @@ void colourBar(io::Canvas& c, const volume::TransferFunction& tf, const LegendTe
     const glm::dvec4 colour = tf.evaluate(lo + (x - bx0 + 0.5) / double(bx1 - bx0) * (hi - lo));
     c.blend(x, by0, x + 1, by1, srgbOf(colour), most > 0.0 ? colour.w / most : 1.0);
   }
-  c.blend(bx0 - 1, by0 - 1, bx1 + 1, by0, kFrame, 1.0);
-  c.blend(bx0 - 1, by1, bx1 + 1, by1 + 1, kFrame, 1.0);
-  c.blend(bx0 - 1, by0, bx0, by1, kFrame, 1.0);
-  c.blend(bx1, by0, bx1 + 1, by1, kFrame, 1.0);
+  c.fill(bx0 - 1, by0 - 1, bx1 + 1, by0, kFrame);
+  c.fill(bx0 - 1, by1, bx1 + 1, by1 + 1, kFrame);
+  c.fill(bx0 - 1, by0, bx0, by1, kFrame);
+  c.fill(bx1, by0, bx1 + 1, by1, kFrame);
   // Ticks about 3.5 font heights apart; a label that would touch the last one drawn is left out.
   double lastRight = -1e30;
   for (double v : niceTicks(lo, hi, std::max(2, int((bx1 - bx0) / (3.5 * fs))))) {
     const int x = bx0 + int(std::lround((v - lo) / (hi - lo) * (bx1 - bx0 - 1)));
-    c.blend(x, by1, x + 1, by1 + int(std::lround(0.3 * fs)), kFrame, 1.0);
+    c.fill(x, by1, x + 1, by1 + int(std::lround(0.3 * fs)), kFrame);
     const std::string label = tickLabel(v);
     const double w = c.textWidth(label, tickFs);
     const double left = std::clamp(x - 0.5 * w, x0 + 0.2 * pad, x0 + boxW - 0.2 * pad - w);
@@ -160,10 +146,10 @@ void scaleBar(io::Canvas& c, double metersPerPixel, double fs) {
   c.text(0.5 * width, y0 + pad, label, 0.85 * fs, kInk, 0.5, 0.0);
   const int bx0 = int(std::lround(0.5 * (width - px))), bx1 = bx0 + int(std::lround(px));
   const int by0 = int(std::lround(y0 + pad + 1.1 * fs)), by1 = by0 + int(std::lround(thick));
-  c.blend(bx0, by0, bx1, by1, kInk, 1.0);
+  c.fill(bx0, by0, bx1, by1, kInk);
   const int tick = int(std::lround(0.4 * fs));
-  c.blend(bx0, by0 - tick, bx0 + 2, by1, kInk, 1.0);
-  c.blend(bx1 - 2, by0 - tick, bx1, by1, kInk, 1.0);
+  c.fill(bx0, by0 - tick, bx0 + 2, by1, kInk);
+  c.fill(bx1 - 2, by0 - tick, bx1, by1, kInk);
 }
 
 }  // namespace
@@ -188,11 +174,17 @@ double scaleFor(const geo::Camera& camera) {
   return scale;
 }
 
-Status drawLegend(io::Image& image, const volume::TransferFunction& tf, const LegendText& text) {
-  const double fs = legendTextPixels(image.width, image.height);
-  auto canvas = io::Canvas::over(std::move(image), globe::kDefaultFontPath);
+Result<LegendPainter> LegendPainter::create() {
+  auto canvas = io::Canvas::over(io::Image(1, 1), globe::kDefaultFontPath);
   if (!canvas) return canvas.error();
-  io::Canvas& c = canvas.value();
+  return LegendPainter(std::move(canvas.value()));
+}
+
+void LegendPainter::draw(io::Image& image, const volume::TransferFunction& tf,
+                         const LegendText& text) {
+  const double fs = legendTextPixels(image.width, image.height);
+  io::Canvas& c = canvas_;
+  c.image() = std::move(image);
   const double margin = 0.8 * fs;
   colourBar(c, tf, text, fs);
   if (!text.time.empty())
@@ -200,7 +192,6 @@ Status drawLegend(io::Image& image, const volume::TransferFunction& tf, const Le
   if (!text.title.empty()) textBox(c, margin, margin, text.title, 1.2 * fs);
   if (text.metersPerPixel > 0.0) scaleBar(c, text.metersPerPixel, fs);
   image = std::move(c.image());
-  return Ok{};
 }
 
 void addLegendOptions(CLI::App& c, LegendOptions& o) {

@@ -54,11 +54,20 @@ std::string legendTime(const data::Dataset& dataset, double time);
 /** The text height the legend uses on a @p width × @p height picture, pixels (at least 9). */
 double legendTextPixels(int width, int height);
 
-/** Draws the legend over @p image; an error only where the font cannot be read (the command
- * then fails, and @p image is left empty). */
-Status drawLegend(io::Image& image, const volume::TransferFunction& tf, const LegendText& text);
+/** What draws legends: the font read once (a recording draws one a frame). */
+class LegendPainter {
+ public:
+  /** The font (globe::kDefaultFontPath); the error names it where it cannot be read. */
+  static Result<LegendPainter> create();
+  /** Draws the legend @p text says, its colour bar from @p tf, over @p image. */
+  void draw(io::Image& image, const volume::TransferFunction& tf, const LegendText& text);
 
-/** The legend as asked for on the command line: --no-legend, --title. */
+ private:
+  explicit LegendPainter(io::Canvas canvas) : canvas_(std::move(canvas)) {}
+  io::Canvas canvas_;  // the font, over each picture in turn
+};
+
+/** The legend as asked for on the command line: --no-legend, --title, --scale-bar. */
 struct LegendOptions {
   bool off = false;
   std::string title;

@@ -283,6 +283,12 @@ Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathIn
   const int width = o.widthPx, height = o.heightPx, ss = cmd.supersample;
   Progress progress(plan.range.end - plan.range.first);
   std::optional<LegendText> legend = legendFor(o, cmd.legend, o.volume.time);
+  std::optional<LegendPainter> painter;
+  if (legend) {
+    auto made = LegendPainter::create();
+    if (!made) return made.error();
+    painter.emplace(std::move(made.value()));
+  }
   for (std::size_t f = plan.range.first; f < plan.range.end; ++f) {
     const fs::path file = plan.dir / frameName(f);
     if (!plan.film && frameDone(file, width, height)) {
@@ -305,8 +311,7 @@ Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathIn
     if (auto s = renderer.render(pose.camera(width * ss, height * ss), frame); !s)
       return makeError(fmt::format("frame {}: {}", f, s.error().message));
     io::Image picture = io::downsample(renderer.readOutput(), ss);
-    if (legend)
-      if (auto s = drawLegend(picture, o.loaded->transfer, *legend); !s) return s;
+    if (legend) painter->draw(picture, o.loaded->transfer, *legend);
     if (auto s = plan.film ? sink.encoder->write(picture) : io::writePng(file, picture); !s)
       return asFailure(s.error());
     progress.step(f - plan.range.first + 1);
@@ -354,12 +359,9 @@ Status runRecord(const RecordCommand& cmd) {
   auto plan = planRecording(cmd);
   if (!plan) return plan.error();
   ViewOptions& o = plan->options;
-  if (!o.volume.date.empty()) {
-    // --time as a date: the keys without a data time are at its step, so it is needed now.
-    auto dataset = data::openDataset(o.dataSpec, o.open);
-    if (!dataset) return dataset.error();
-    if (auto s = resolveTime(o.volume, *dataset.value()); !s) return s;
-  }
+  // --time as a date: the keys without a data time are at its step, so it is needed now.
+  if (!o.volume.date.empty())
+    if (auto s = openDataOnce(o); !s) return s;
   const film::PathInterpolator interp(plan->path, o.volume.time, o.frame.exaggeration);
   // The terrain first: the cameras written are the ones drawn, kept above it.
   auto globe = loadGlobe(cmd.view.globe, o.frame.layers);

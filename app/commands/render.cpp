@@ -183,10 +183,10 @@ Status runRender(const RenderCommand& cmd) {
   // covered pixels are the volume's, not the legend's.
   if (auto legend = legendFor(*options, cmd.legend, options->volume.time)) {
     if (cmd.legend.scaleBar) legend->metersPerPixel = scaleFor(camera);
-    if (auto s = drawLegend(image, options->loaded->transfer, *legend); !s) return s.error();
-    if (gpuWithoutVolume)
-      if (auto s = drawLegend(*gpuWithoutVolume, options->loaded->transfer, *legend); !s)
-        return s.error();
+    auto painter = LegendPainter::create();
+    if (!painter) return painter.error();
+    painter->draw(image, options->loaded->transfer, *legend);
+    if (gpuWithoutVolume) painter->draw(*gpuWithoutVolume, options->loaded->transfer, *legend);
   }
   const std::optional<io::Image> background =
       compareTo ? backgroundFor(*options, camera, std::move(gpuWithoutVolume)) : std::nullopt;
