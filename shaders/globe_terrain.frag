@@ -32,11 +32,11 @@ vec3 imageryColor(vec2 uv) {
     // Longitude wraps (the texture repeats in s), latitude stops at the poles' rows.
     int x0 = (i.x % size.x + size.x) % size.x, x1 = (x0 + 1) % size.x;
     int y0 = clamp(i.y, 0, size.y - 1), y1 = clamp(i.y + 1, 0, size.y - 1);
-    vec3 bottom = mix(texelFetch(uImagery, ivec2(x0, y0), 0).rgb,
-                      texelFetch(uImagery, ivec2(x1, y0), 0).rgb, f.x);
-    vec3 top = mix(texelFetch(uImagery, ivec2(x0, y1), 0).rgb,
-                   texelFetch(uImagery, ivec2(x1, y1), 0).rgb, f.x);
-    return mix(bottom, top, f.y);
+    vec3 row0 = mix(texelFetch(uImagery, ivec2(x0, y0), 0).rgb,
+                    texelFetch(uImagery, ivec2(x1, y0), 0).rgb, f.x);
+    vec3 row1 = mix(texelFetch(uImagery, ivec2(x0, y1), 0).rgb,
+                    texelFetch(uImagery, ivec2(x1, y1), 0).rgb, f.x);
+    return mix(row0, row1, f.y);
 }
 
 void main() {

@@ -294,10 +294,7 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt,
   resetTfOnNext_ = true;
   replan_ = true;
   frame.layers.set(scene::Layer::Volume, true);
-  // Framed as at start: in the part of the window the panel leaves.
-  const auto [x0, x1] = freeColumns(camera.widthPx());
-  lookAt = geo::frameExtentIn(dataset_->extent(), geo::radians(kFovYDegrees), camera.widthPx(),
-                              camera.heightPx(), x0, x1, kInitialFill);
+  lookAt = framing(dataset_->extent(), camera.widthPx(), camera.heightPx());  // as at start
   message_ = level_->level > 0 ? level_->describe(*file) : "opened " + dataset_->source();
 }
 
@@ -315,7 +312,6 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   uimap::beginFrame();
   panelFolded_ = ImGui::IsWindowCollapsed();
   panelRight_ = ImGui::GetWindowPos().x + ImGui::GetWindowSize().x;
-  displayWidth_ = std::max(io.DisplaySize.x, 1.0f);
   ImGui::Text("%.1f FPS (%.1f ms)", double(io.Framerate), 1000.0 / double(std::max(io.Framerate, 1e-3f)));
 
   if (uimap::header("Data", ImGuiTreeNodeFlags_DefaultOpen)) panelData();
@@ -389,12 +385,16 @@ void ViewerSession::mapView(const scene::FrameSettings& frame, const geo::LookAt
   uimap::endFrame();
 }
 
-std::array<double, 2> ViewerSession::freeColumns(int framebufferWidth) const {
-  const double w = std::max(framebufferWidth, 1);
-  if (panelFolded_ || panelRight_ <= 0.0f) return {0.0, w};
-  // A margin of 2 % of the width beside the panel; never narrower than a third of the window.
-  const double x0 = std::min(double(panelRight_) * w / double(displayWidth_) + 0.02 * w, 2.0 * w / 3.0);
-  return {x0, w};
+geo::LookAt ViewerSession::framing(const geo::GeoExtent& extent, int width, int height) const {
+  const double w = std::max(width, 1);
+  double x0 = 0.0;
+  if (!panelFolded_ && panelRight_ > 0.0f) {
+    // Window pixels to framebuffer pixels; never narrower than a third of the window.
+    const double scale = w / double(std::max(ImGui::GetIO().DisplaySize.x, 1.0f));
+    x0 = std::min(double(panelRight_) * scale + 0.02 * w, 2.0 * w / 3.0);
+  }
+  return geo::frameExtentIn(extent, geo::radians(kFovYDegrees), int(w), std::max(height, 1), x0, w,
+                            kInitialFill);
 }
 
 void ViewerSession::setGround(std::shared_ptr<const std::vector<float>> ground) {

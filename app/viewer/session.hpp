@@ -1,7 +1,6 @@
 #pragma once
 // What the viewer window holds besides the camera: the dataset and its time steps (streamed),
 // the transfer function being edited, playback, and the panel that drives them.
-#include <array>
 #include <future>
 #include <memory>
 #include <optional>
@@ -44,9 +43,10 @@ class ViewerSession {
   bool spaceWasDown = false;
   /** Folds the panel away, or opens it again (the H key). */
   void togglePanel() { foldPanel_ = !panelFolded_; }
-  /** The columns of the window (framebuffer pixels, [x0, x1)) the panel leaves free, as the
-   * last frame drew it: right of the panel, or the whole width while it is folded. */
-  std::array<double, 2> freeColumns(int framebufferWidth) const;
+  /** @p extent framed as the initial view frames it (kInitialFill), in the columns of the
+   * @p width × @p height framebuffer the panel leaves free as the last frame drew it: right of
+   * the panel (and a 2 % margin), or the whole width while it is folded. */
+  geo::LookAt framing(const geo::GeoExtent& extent, int width, int height) const;
   /** Playback so far, for --stats. */
   FrameStats::Playback playbackStats() const;
   /** The panel's Path section: keys, playback, files. */
@@ -98,7 +98,6 @@ class ViewerSession {
   std::optional<bool> foldPanel_;  // asked for by togglePanel, applied in the next panel
   bool panelFolded_ = false;
   float panelRight_ = 0.0f;  // the panel's right edge, window pixels (0: not drawn yet)
-  float displayWidth_ = 1.0f;
   double playedTo(double seconds, std::size_t steps);
   void wait(double next);
   bool showStaged(const volume::VolumeSteps& ready, double next, scene::Renderer& renderer,

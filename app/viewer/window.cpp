@@ -150,25 +150,7 @@ class Viewer {
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
-      const double seconds = double(ImGui::GetIO().DeltaTime);
-      handleInput(std::clamp(seconds, 1e-4, 0.25));
-      // A playing (or scrubbed) path drives the camera, the data time and k.
-      pathMoving_ = false;
-      if (auto pose = session_.path().pose(seconds, cmd_.frames > 0, session_.time(),
-                                           frame_.exaggeration)) {
-        frame_.exaggeration = pose->exaggeration;
-        session_.setTime(pose->dataTime);
-        camera_ = pose->camera(std::max(fbW_, 1), std::max(fbH_, 1));
-        pathMoving_ = true;
-      } else {
-        keepAboveTerrain();
-      }
-      session_.advance(seconds, renderer_, frame_);
-      // A still view gets the detail it wants (a scripted screenshot waits for it).
-      session_.refine(camera_, renderer_, frame_,
-                      !control_.moving() && !pathMoving_ && !session_.playing,
-                      cmd_.frames > 0 && frameCount_ + 1 >= cmd_.frames);
-      session_.drawPanel(renderer_, frame_, control_, camera_, stats_.gl);
+      prepareFrame(double(ImGui::GetIO().DeltaTime));
       FrameStats::FrameTime timing;
       timing.prepareMs = ms(begin, Clock::now());
       const auto drawStart = Clock::now();
@@ -178,21 +160,9 @@ class Viewer {
       }
       timing.drawMs = ms(drawStart, Clock::now());
       ++frameCount_;
-      if (frameCount_ <= kPanelSettleFrames && !options_.lookAt &&
-          control_.lookAt == control_.home && !control_.moving()) {
-        // The panel's width is known now (an auto-sized window settles over its first frames):
-        // the data framed in the part of the window it leaves, and R comes back there.
-        control_.home = framedInFreePart();
-        control_.lookAt = control_.home;
-      }
-      if (frameCount_ == 1) {
-        // The memory budget shared out, now that the first frame holds what a frame needs.
-        if (auto s = session_.planMemory(renderer_, gl::softwareRenderer(device_.info()),
-                                         device_.limits().freeVideoMemoryBytes);
-            !s) {
-          status = asFailure(s.error());
-          break;
-        }
+      if (auto s = afterFirstFrames(); !s) {
+        status = asFailure(s.error());
+        break;
       }
       if (frameCount_ % 25 == 1)
         stats_.memory.push_back({frameCount_, std::chrono::duration<double>(Clock::now() - start).count(),
@@ -255,7 +225,7 @@ class Viewer {
       }
       if (frameDown && !frameWasDown_) {
         control_.fly = false;
-        control_.lookAt = framedInFreePart(frame_.placement.extent);
+        control_.lookAt = session_.framing(frame_.placement.extent, fbW_, fbH_);
       }
       if (panelDown && !panelWasDown_) session_.togglePanel();
       if (flyDown && !flyWasDown_) control_.setFly(!control_.fly, camera_, frame_.exaggeration);
@@ -268,13 +238,39 @@ class Viewer {
     flyWasDown_ = flyDown;
   }
 
-  // The data (or @p extent) framed as the initial view frames it, in the part of the window
-  // the panel leaves free (ViewerSession::freeColumns).
-  geo::LookAt framedInFreePart(std::optional<geo::GeoExtent> extent = std::nullopt) const {
-    const int w = std::max(fbW_, 1), h = std::max(fbH_, 1);
-    const auto [x0, x1] = session_.freeColumns(w);
-    return geo::frameExtentIn(extent ? *extent : options_.dataExtent, geo::radians(kFovYDegrees), w,
-                              h, x0, x1, kInitialFill);
+  // Before the engine draws: input, a playing path (it drives the camera, the data time and
+  // k), playback, the still view's detail (a scripted screenshot waits for it), the panel.
+  void prepareFrame(double seconds) {
+    handleInput(std::clamp(seconds, 1e-4, 0.25));
+    pathMoving_ = false;
+    if (auto pose = session_.path().pose(seconds, cmd_.frames > 0, session_.time(),
+                                         frame_.exaggeration)) {
+      frame_.exaggeration = pose->exaggeration;
+      session_.setTime(pose->dataTime);
+      camera_ = pose->camera(std::max(fbW_, 1), std::max(fbH_, 1));
+      pathMoving_ = true;
+    } else {
+      keepAboveTerrain();
+    }
+    session_.advance(seconds, renderer_, frame_);
+    session_.refine(camera_, renderer_, frame_,
+                    !control_.moving() && !pathMoving_ && !session_.playing,
+                    cmd_.frames > 0 && frameCount_ + 1 >= cmd_.frames);
+    session_.drawPanel(renderer_, frame_, control_, camera_, stats_.gl);
+  }
+
+  // What the first frames drawn tell: the panel's width (an auto-sized window settles over its
+  // first frames), so the data is framed in the part of the window it leaves and R comes back
+  // there; and, after the first, what a frame needs, so the memory budget is shared out.
+  Status afterFirstFrames() {
+    if (frameCount_ <= kPanelSettleFrames && !options_.lookAt &&
+        control_.lookAt == control_.home && !control_.moving()) {
+      control_.home = session_.framing(options_.dataExtent, fbW_, fbH_);
+      control_.lookAt = control_.home;
+    }
+    if (frameCount_ != 1) return Ok{};
+    return session_.planMemory(renderer_, gl::softwareRenderer(device_.info()),
+                               device_.limits().freeVideoMemoryBytes);
   }
 
   // Never below the terrain: the range (orbit) or the eye (fly) rises until it clears the

@@ -38,9 +38,7 @@ void ViewerSession::panelView(scene::FrameSettings& frame, CameraController& con
   ImGui::SameLine();
   if (ImGui::Button("Frame data (F)")) {
     control.fly = false;
-    const auto [x0, x1] = freeColumns(camera.widthPx());
-    lookAt = geo::frameExtentIn(frame.placement.extent, geo::radians(kFovYDegrees), camera.widthPx(),
-                                camera.heightPx(), x0, x1, kInitialFill);
+    lookAt = framing(frame.placement.extent, camera.widthPx(), camera.heightPx());
   }
   ImGui::SameLine();
   bool fly = control.fly;
