@@ -45,6 +45,13 @@
 
 // The terrain pass (globe_terrain.frag).
 #define ATMO_TERRAIN_IMAGERY 0
+// A 2D field over the ground (common_field.glsl, globe::FieldLayer), in the terrain and sphere
+// passes: its two steps' values, its axes' index tables and its colours.
+#define ATMO_FIELD_VALUES 1
+#define ATMO_FIELD_VALUES_NEXT 2
+#define ATMO_FIELD_LON 3
+#define ATMO_FIELD_LAT 4
+#define ATMO_FIELD_COLOURS 5
 
 // Isosurface shading: colour · (ambient + (1 − ambient)·|n·d|), ambient in percent
 // (volume::kIsoAmbient).

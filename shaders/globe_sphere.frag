@@ -3,6 +3,7 @@
 // an overlay, drawn after it). DEPTH: also the exact depth, for the overlays that test against it.
 #include "common_camera.glsl"
 #include "common_sphere.glsl"
+#include "common_field.glsl"
 
 uniform vec3 uLightDir;
 uniform int uFlat;        // the comparison scene: one unlit colour
@@ -22,6 +23,9 @@ void main() {
     vec3 base = vec3(0.045, 0.09, 0.19);
     float diffuse = max(dot(n, uLightDir), 0.0);
     vec3 color = uFlat != 0 ? uFlatColor : base * (0.35 + 0.65 * diffuse);
+    // A 2D field over it, unlit: its colours are the legend's.
+    vec4 field = fieldColour(degrees(atan(n.y, n.x)), degrees(asin(clamp(n.z, -1.0, 1.0))));
+    color = mix(color, field.rgb, field.a);
 
     outColor = vec4(color, 1.0);
     outPosition = vec4(p, 1.0);

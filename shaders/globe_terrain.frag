@@ -3,6 +3,7 @@
 // Pass 1, terrain tiles: imagery (or a hypsometric ramp), lit with normals from the heightfield's
 // slopes at the current exaggeration; writes colour and camera-relative position.
 #include "common_globe.glsl"
+#include "common_field.glsl"
 
 in vec3 vRel;
 in vec3 vUp;
@@ -57,6 +58,9 @@ void main() {
     vec3 hill = normalize(up + 0.70710678 * (north - east));
     float relief = clamp(max(dot(n, hill), 0.0) / dot(up, hill), 0.35, 1.65);
     vec3 color = uShade != 0 ? base * (0.25 + 0.75 * diffuse) * relief : base;
+    // A 2D field over it, unlit: its colours are the legend's.
+    vec4 field = fieldColour(vUv.x * 360.0 - 180.0, 90.0 - vUv.y * 180.0);
+    color = mix(color, field.rgb, field.a);
 
     outColor = vec4(color, 1.0);
     outPosition = vec4(vRel, 1.0);

@@ -34,7 +34,7 @@ target_compile_definitions(test_data_asan PRIVATE
   ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_data SOURCES data/test_synthetic.cpp data/test_isabel_raw.cpp
               data/test_netcdf.cpp data/test_step_cache.cpp data/test_corruption.cpp
-              data/test_wrf.cpp data/test_levels.cpp
+              data/test_wrf.cpp data/test_levels.cpp data/test_surface_grid.cpp
               DEPS atmo::data ZLIB::ZLIB netCDF::netcdf LABELS cpu)
 target_compile_definitions(test_data PRIVATE
   ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf"
@@ -43,7 +43,7 @@ atmo_add_test(test_gl SOURCES gl/test_context.cpp gl/test_shader.cpp gl/test_obj
               DEPS atmo::gl LABELS gpu)
 target_compile_definitions(test_gl PRIVATE ATMO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gl/data")
 atmo_add_test(test_scene SOURCES scene/test_layers.cpp scene/test_globe_render.cpp
-              scene/test_terrain_render.cpp
+              scene/test_terrain_render.cpp scene/test_field_render.cpp
               DEPS atmo::scene LABELS gpu)
 atmo_add_test(test_volume_core SOURCES volume/test_volume_core.cpp volume/test_section_core.cpp volume/test_memory_plan.cpp
               volume/test_level_choice.cpp volume/test_transfer_defaults.cpp DEPS atmo::volume_core LABELS cpu)

@@ -8,9 +8,9 @@ atmo_add_module(globe_core
   PUBLIC_DEPS atmo::geo atmo::core glm::glm
   PRIVATE_DEPS atmo::data TBB::tbb fmt::fmt Threads::Threads netCDF::netcdf
                nlohmann_json::nlohmann_json)
-# globe: pass 1 (G-buffer, sphere, terrain, overlays).
+# globe: pass 1 (G-buffer, sphere, terrain with a 2D field over it, overlays).
 atmo_add_module(globe
   SOURCES src/sphere_pass.cpp src/terrain_pass.cpp src/line_pass.cpp
-          src/label_pass.cpp
-  PUBLIC_DEPS atmo::globe_core atmo::frame atmo::gl atmo::geo atmo::io
+          src/label_pass.cpp src/field_layer.cpp
+  PUBLIC_DEPS atmo::globe_core atmo::frame atmo::gl atmo::geo atmo::io atmo::data
   PRIVATE_DEPS atmo::stb)

@@ -257,3 +257,23 @@ Result<std::unique_ptr<Dataset>> openSurfaceNetcdf(const std::string& path) {
 }
 
 }  // namespace atmo::data
+
+namespace atmo::data {
+
+Result<OpenedData> openDataOrFields(const std::string& spec, const OpenOptions& options) {
+  auto volume = openDataset(spec, options);
+  if (volume) return OpenedData{std::move(volume.value()), false, {}};
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(spec, ec)) return volume.error();
+  auto fields = openSurfaceNetcdf(spec);
+  if (fields) return OpenedData{std::move(fields.value()), true, volume.error().message};
+  // Neither: both reasons, where they differ (a file that is no NetCDF gives one).
+  std::string why = fields.error().message;
+  if (why.rfind(spec + ": ", 0) == 0) why.erase(0, spec.size() + 2);
+  if (volume.error().message.find(why) != std::string::npos) return volume.error();
+  Error e = volume.error();
+  e.message += "; as 2D fields: " + why;
+  return e;
+}
+
+}  // namespace atmo::data

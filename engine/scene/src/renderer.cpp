@@ -146,6 +146,10 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
     style.imagery = settings.layers.has(Layer::Imagery);
     style.lightDirection = light;
     style.anisotropic = settings.anisotropicImagery;
+    if (settings.field) {
+      style.field = &field_;
+      style.fieldStyle = *settings.field;
+    }
     terrainStats_ = terrain_->draw(device_, camera, cameraBlock_, *tiles_, settings.exaggeration,
                                    settings.terrain, style, settings.waitForTiles);
   } else if (settings.layers.has(Layer::Globe) || comparison) {
@@ -155,6 +159,10 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
                                       kComparisonSphereLinear[2]);
     style.lightDirection = light;
     style.writeDepth = !comparison;  // the comparison scene draws no overlays
+    if (settings.field) {
+      style.field = &field_;
+      style.fieldStyle = *settings.field;
+    }
     sphere_.draw(device_, camera, cameraBlock_, style);
   }
   if (!comparison) {
@@ -424,6 +432,22 @@ void Renderer::setImagery(const io::Image& image) {
   terrain_->setImagery(image);
 }
 
+Status Renderer::setField(const data::SurfaceGrid& grid, std::span<const float> step,
+                          std::span<const float> next) {
+  ++generation_;
+  return field_.set(grid, step, next, device_.limits().maxTextureSize);
+}
+
+void Renderer::setFieldColours(const volume::TransferFunction& tf) {
+  ++generation_;
+  field_.setColours(tf.table(), tf.minValue(), tf.maxValue());
+}
+
+void Renderer::clearField() {
+  ++generation_;
+  field_.clear();
+}
+
 void Renderer::setTransferFunction(const volume::TransferFunction& tf, bool wait) {
   ++generation_;
   tf_ = tf;
@@ -463,6 +487,7 @@ std::size_t Renderer::gpuBytes() const {
   // Every volume texture held (the pair shown, one being filled, one retired), the skipping
   // table; and the pre-integration table.
   if (volume_) bytes += volumeTexture_.bytes() + std::size_t(256 * 256 * 16);
+  bytes += field_.bytes();
   if (tiles_) bytes += tiles_->size() * (globe::kTileSegments + 1) * (globe::kTileSegments + 5) *
                        sizeof(globe::TileVertex);
   return bytes;

@@ -256,4 +256,20 @@ Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec,
  */
 Result<std::unique_ptr<Dataset>> openSurfaceNetcdf(const std::string& path);
 
+/** @brief What DATA opened as: a volume's dataset, or a file's 2D fields where it has no 3D
+ * field (drawn over the ground). */
+struct OpenedData {
+  std::unique_ptr<Dataset> dataset;
+  bool fieldsOnly = false;
+  /** @brief Why it did not open as a volume (fieldsOnly), for the log. */
+  std::string volumeError;
+};
+/**
+ * @brief openDataset, or where a file does not open as a volume, openSurfaceNetcdf: a file of
+ * 2D fields only (SST, sea ice, surface pressure) opens as those. Where neither opens, the
+ * volume's error with the 2D fields' reason after it ("; as 2D fields: ...") where that
+ * differs.
+ */
+Result<OpenedData> openDataOrFields(const std::string& spec, const OpenOptions& options = {});
+
 }  // namespace atmo::data

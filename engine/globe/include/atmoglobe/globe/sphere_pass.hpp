@@ -10,6 +10,7 @@
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/gl/objects.hpp"
 #include "atmoglobe/gl/shader.hpp"
+#include "atmoglobe/globe/field_layer.hpp"
 
 namespace atmo::globe {
 
@@ -26,6 +27,9 @@ struct SphereStyle {
    * (on llvmpipe) half the pass.
    */
   bool writeDepth = true;
+  /** @brief A 2D field over the sphere (null: none; never on the flat sphere). */
+  const FieldLayer* field = nullptr;
+  FieldStyle fieldStyle;
 };
 
 /** @brief Draws the sphere into the bound G-buffer. */

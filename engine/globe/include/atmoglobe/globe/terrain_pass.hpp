@@ -12,6 +12,7 @@
 #include "atmoglobe/gl/context.hpp"
 #include "atmoglobe/gl/objects.hpp"
 #include "atmoglobe/gl/shader.hpp"
+#include "atmoglobe/globe/field_layer.hpp"
 #include "atmoglobe/globe/tile_cache.hpp"
 #include "atmoglobe/io/image.hpp"
 
@@ -29,6 +30,9 @@ struct TerrainStyle {
   /** @brief The imagery filtered anisotropically (16×); off: trilinear, what a moving frame
    * draws (on llvmpipe anisotropic filtering is most of the imagery's cost). */
   bool anisotropic = true;
+  /** @brief A 2D field over the ground (null: none), drawn as @p fieldStyle says. */
+  const FieldLayer* field = nullptr;
+  FieldStyle fieldStyle;
 };
 
 /** @brief What the last draw did. */

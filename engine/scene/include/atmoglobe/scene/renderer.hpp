@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "atmoglobe/core/result.hpp"
@@ -19,6 +20,7 @@
 #include "atmoglobe/gl/timer.hpp"
 #include "atmoglobe/frame/camera_block.hpp"
 #include "atmoglobe/frame/gbuffer.hpp"
+#include "atmoglobe/globe/field_layer.hpp"
 #include "atmoglobe/globe/label_pass.hpp"
 #include "atmoglobe/globe/line_pass.hpp"
 #include "atmoglobe/globe/sphere_pass.hpp"
@@ -71,6 +73,9 @@ struct FrameSettings {
   std::optional<volume::Slice> slice;
   /** @brief A vertical section of that volume, drawn as an opaque curtain in pass 1. */
   std::optional<volume::Section> section;
+  /** @brief The 2D field set by setField, drawn over the terrain or the sphere (not on the
+   * comparison scene's); empty: none. */
+  std::optional<globe::FieldStyle> field;
 
   /**
    * @brief The comparison scene: `--layers volume` alone draws the volume over a plain opaque
@@ -190,6 +195,15 @@ class Renderer {
   void setTerrain(std::shared_ptr<const globe::TerrainModel> model);
   /** @brief Imagery to drape on the tiles. */
   void setImagery(const io::Image& image);
+  /**
+   * @brief A 2D field's grid and steps to draw over the ground (globe::FieldLayer::set; the
+   * error names the grid where the GL's 2D texture limit refuses it), and its colours.
+   */
+  Status setField(const data::SurfaceGrid& grid, std::span<const float> step,
+                  std::span<const float> next);
+  void setFieldColours(const volume::TransferFunction& tf);
+  /** @brief Drops the 2D field. */
+  void clearField();
   /** @brief Overlay segments the last frame drew (those in chunks its view kept). */
   int overlaySegmentsDrawn() const { return overlaySegments_; }
   /** @brief What the last frame's terrain pass drew. */
@@ -265,6 +279,7 @@ class Renderer {
   std::unique_ptr<globe::TileCache> tiles_;
   globe::TerrainDrawStats terrainStats_;
   int overlaySegments_ = 0;
+  globe::FieldLayer field_;
   volume::RayCaster rayCaster_;
   volume::VolumeTexture volumeTexture_;
   std::optional<volume::VolumeSteps> volume_;

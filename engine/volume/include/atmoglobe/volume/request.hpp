@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/geo/extent.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/ray_cast_settings.hpp"
@@ -57,6 +58,19 @@ struct SectionRequest {
   std::string pathOption = "--section", coloursOption = "--section-tf";
 };
 
+/** @brief The opacities a 2D field may be drawn with over the ground. */
+inline constexpr Limits<double> kFieldOpacityLimits{0.0, 1.0};
+
+/** @brief Which 2D field to drape, and how. */
+struct FieldRequest {
+  /** @brief A 2D variable of the file; empty: data::defaultVariable of its 2D fields. */
+  std::string variable;
+  /** @brief Its colours and range (empty preset: by variable; empty range: the 1st–99th
+   * percentile of the step's values). */
+  TransferRequest transfer;
+  double opacity = 1.0;
+};
+
 /** @brief What to draw and how: typed, every value already checked against its limits. */
 struct VolumeRequest {
   std::string variable = "QCLOUD";
@@ -79,6 +93,8 @@ struct VolumeRequest {
   std::optional<int> level;
   /** @brief The screen-space error a picture's level is chosen by, pixels. */
   double pixelError = 1.0;
+  /** @brief A 2D field of the same file to drape over the ground (field_source.hpp). */
+  std::optional<FieldRequest> field;
 };
 
 }  // namespace atmo::volume

@@ -1,0 +1,171 @@
+// A 2D field over the sphere (globe::FieldLayer), rendered headless and checked pixel by pixel
+// against the CPU's rule (data/surface_grid.hpp) and the transfer function's colours: across a
+// wrapping grid's seam, around missing values, a regional grid across the antimeridian and
+// the blend of two steps.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "atmoglobe/data/surface_grid.hpp"
+#include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/gl/debug.hpp"
+#include "atmoglobe/io/srgb.hpp"
+#include "atmoglobe/scene/renderer.hpp"
+#include "atmoglobe/volume/transfer_function.hpp"
+#include "headless.hpp"
+
+using namespace atmo;
+
+namespace {
+
+constexpr float kMissing = std::numeric_limits<float>::quiet_NaN();
+
+scene::Renderer& renderer() {
+  static std::unique_ptr<scene::Renderer> r = [] {
+    auto made = scene::Renderer::create(test::device(), test::shaders());
+    if (!made) FAIL(made.error().message);
+    return std::move(made.value());
+  }();
+  return *r;
+}
+
+std::vector<double> nodes(double first, std::size_t n, double step) {
+  std::vector<double> v;
+  for (std::size_t i = 0; i < n; ++i) v.push_back(first + double(i) * step);
+  return v;
+}
+
+// The sphere alone, with the field set or without (@p field empty).
+io::Image render(const geo::Camera& camera, std::optional<globe::FieldStyle> field) {
+  scene::FrameSettings settings;
+  settings.layers = scene::Layers::parse("globe").value();
+  settings.field = field;
+  REQUIRE(renderer().render(camera, settings).ok());
+  return renderer().readOutput();
+}
+
+// The ground under pixel (x, y)'s centre, or none where its ray misses the sphere or grazes it
+// (within 0.3 of the limb's cosine, where a pixel spans a long way).
+std::optional<geo::Cartographic> groundAt(const geo::Camera& c, int x, int y) {
+  const glm::dvec3 d = c.rayDirection(x + 0.5, y + 0.5);
+  const double t = geo::intersectSphere(c.positionMeters(), d, geo::kEarthRadiusMeters);
+  if (t <= 0.0) return std::nullopt;
+  const glm::dvec3 p = c.positionMeters() + t * d;
+  if (-glm::dot(glm::normalize(p), d) < 0.3) return std::nullopt;
+  return geo::toCartographic(p);
+}
+
+int channelError(const std::uint8_t* px, const glm::dvec4& linear) {
+  int worst = 0;
+  for (int i = 0; i < 3; ++i)
+    worst = std::max(worst, std::abs(int(px[i]) - int(io::srgbByte(std::clamp(linear[i], 0.0, 1.0)))));
+  return worst;
+}
+
+int imageError(const std::uint8_t* a, const std::uint8_t* b) {
+  return std::max({std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2])});
+}
+
+// The transfer function's colour at @p v, clamped to its range as the layer clamps.
+glm::dvec4 colourOf(const volume::TransferFunction& tf, double v) {
+  return tf.evaluate(std::clamp(v, tf.minValue(), tf.maxValue()));
+}
+
+}  // namespace
+
+// Tolerance: 2 levels of 8 bits a channel. The G-buffer keeps colour as half floats (11-bit
+// mantissa: under 1 level after sRGB encoding), the output rounds to 8 bits (½ level), the GPU's
+// bilinear weights have 8 bits (a value off by 1/512 of a cell's difference: here under 0.02 of
+// 200 across the colours). A pixel whose value lies within 0.05° of a missing node's reach may
+// flip between the field and the ground, so those are left out, and counted.
+TEST_CASE("a global 2D field over the sphere: the CPU rule's colours across the seam and "
+          "around missing values",
+          "[scene][field]") {
+  const data::SurfaceGrid grid{nodes(0.0, 144, 2.5), nodes(-90.0, 73, 2.5), true};
+  std::vector<float> values;
+  for (double lat : grid.latDeg)
+    for (double lon : grid.lonDeg) {
+      const bool hole = lon >= 20.0 && lon <= 40.0 && lat >= -10.0 && lat <= 10.0;
+      values.push_back(hole ? kMissing : float(lat + 30.0 * std::sin(geo::radians(2.0 * lon))));
+    }
+  auto tf = volume::TransferFunction::preset("viridis", -100.0, 100.0);
+  REQUIRE(tf);
+  REQUIRE(renderer().setField(grid, values, {}).ok());
+  renderer().setFieldColours(tf.value());
+  // Looking at 10°E from 4000 km: the seam at 0° runs down the middle, the hole to the east.
+  const geo::Camera camera = geo::Camera::fromLookAt(geo::LookAt::fromDegrees(10, 0, 4000).value(),
+                                                     320, 240, geo::radians(45.0));
+  const io::Image with = render(camera, globe::FieldStyle{1.0, 0.0});
+  const io::Image without = render(camera, std::nullopt);
+  int field = 0, ground = 0, edge = 0, worstField = 0, worstGround = 0;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 320; ++x) {
+      const auto g = groundAt(camera, x, y);
+      if (!g) continue;
+      const double lon = geo::degrees(g->longitudeRadians), lat = geo::degrees(g->latitudeRadians);
+      const double v = data::sampleSurface(grid, values, lon, lat);
+      bool stable = true;
+      for (auto [dx, dy] : {std::pair{0.05, 0.0}, {-0.05, 0.0}, {0.0, 0.05}, {0.0, -0.05}})
+        stable = stable && std::isnan(data::sampleSurface(grid, values, lon + dx, lat + dy)) == std::isnan(v);
+      if (!stable) {
+        ++edge;
+      } else if (std::isfinite(v)) {
+        ++field;
+        worstField = std::max(worstField, channelError(with.at(x, y), colourOf(tf.value(), v)));
+      } else {
+        ++ground;
+        worstGround = std::max(worstGround, imageError(with.at(x, y), without.at(x, y)));
+      }
+    }
+  INFO("field " << field << " ground " << ground << " edge " << edge);
+  CHECK(field > 30000);
+  CHECK(ground > 500);  // the hole, 20° by 20°
+  CHECK(edge < field / 50);
+  CHECK(worstField <= 2);
+  CHECK(worstGround <= 1);
+  REQUIRE(gl::debugErrorCount() == 0);
+}
+
+TEST_CASE("a regional 2D field across the antimeridian ends half a cell beyond its nodes, and "
+          "two steps blend",
+          "[scene][field]") {
+  // 170°E .. 200°E (160°W) by 10°N .. 40°N, 2° cells; the steps hold 10 and 30 everywhere.
+  const data::SurfaceGrid grid{nodes(170.0, 16, 2.0), nodes(10.0, 16, 2.0), false};
+  const std::vector<float> step(256, 10.0f), next(256, 30.0f);
+  auto tf = volume::TransferFunction::preset("viridis", 0.0, 40.0);
+  REQUIRE(tf);
+  REQUIRE(renderer().setField(grid, step, next).ok());
+  renderer().setFieldColours(tf.value());
+  const geo::Camera camera = geo::Camera::fromLookAt(geo::LookAt::fromDegrees(185, 25, 7000).value(),
+                                                     320, 240, geo::radians(45.0));
+  const io::Image with = render(camera, globe::FieldStyle{1.0, 0.25});
+  const io::Image without = render(camera, std::nullopt);
+  int inside = 0, outside = 0, worstInside = 0, worstOutside = 0;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 320; ++x) {
+      const auto g = groundAt(camera, x, y);
+      if (!g) continue;
+      double lon = geo::degrees(g->longitudeRadians);
+      if (lon < 0.0) lon += 360.0;
+      const double lat = geo::degrees(g->latitudeRadians);
+      // The field's reach: 169°..201°, 9°..41°; 0.1° either side of it is left out.
+      const double beyond = std::max({169.0 - lon, lon - 201.0, 9.0 - lat, lat - 41.0});
+      if (std::abs(beyond) < 0.1) continue;
+      if (beyond < 0.0) {
+        ++inside;
+        worstInside = std::max(worstInside, channelError(with.at(x, y), colourOf(tf.value(), 15.0)));
+      } else {
+        ++outside;
+        worstOutside = std::max(worstOutside, imageError(with.at(x, y), without.at(x, y)));
+      }
+    }
+  INFO("inside " << inside << " outside " << outside);
+  CHECK(inside > 3000);
+  CHECK(outside > 3000);
+  CHECK(worstInside <= 2);
+  CHECK(worstOutside <= 1);
+  renderer().clearField();
+  REQUIRE(gl::debugErrorCount() == 0);
+}
