@@ -52,7 +52,7 @@ atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp volume/test_stabili
   volume/test_wrf_render.cpp volume/test_volume_texture.cpp
               DEPS atmo::scene atmo::reference atmo::data atmo::bench LABELS gpu)
 target_compile_definitions(test_volume PRIVATE ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
-atmo_add_test(test_app SOURCES app/test_cli.cpp app/test_legend.cpp app/test_time_option.cpp
+atmo_add_test(test_app SOURCES app/test_cli.cpp app/test_legend.cpp app/test_fields.cpp app/test_time_option.cpp
               app/test_samples.cpp app/test_defaults.cpp app/test_imagery.cpp DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json
               LABELS cli)
 target_compile_definitions(test_app PRIVATE

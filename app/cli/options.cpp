@@ -148,6 +148,7 @@ std::vector<std::string> inputFiles(const ViewOptionsText& t) {
   if (isTransferFile(t.volume.transfer)) files.push_back(t.volume.transfer);
   if (isTransferFile(t.volume.sliceTf)) files.push_back(t.volume.sliceTf);
   if (isTransferFile(t.volume.sectionTf)) files.push_back(t.volume.sectionTf);
+  if (isTransferFile(t.volume.fieldTf)) files.push_back(t.volume.fieldTf);
   files.push_back(t.globe.overlay);
   if (t.globe.terrain != "etopo20" && t.globe.terrain != "etopo5" && t.globe.terrain != "none")
     files.push_back(t.globe.terrain);
@@ -203,15 +204,53 @@ Status chooseVolumeLevel(ViewOptions& o) {
 
 }  // namespace
 
+namespace {
+
+// A file of 2D fields only (data::openDataOrFields): no volume or track, the field drawn
+// (--var names it where --field does not). A slice or section asked for is an error.
+Status useFieldsOnly(ViewOptions& o, const std::string& volumeError) {
+  if (o.volume.slice || o.volume.section)
+    return makeUsageError(fmt::format("{} holds 2D fields only; --slice and --section expected "
+                                      "a 3D variable ({})",
+                                      o.dataSpec, volumeError));
+  spdlog::info("no volume ({}); its 2D fields are drawn over the ground", volumeError);
+  o.fieldsOnly = true;
+  o.frame.layers.set(scene::Layer::Volume, false);
+  o.frame.layers.set(scene::Layer::Track, false);
+  if (!o.volume.field) o.volume.field = volume::FieldRequest{};
+  if (o.volume.field->variable.empty()) o.volume.field->variable = o.volume.variable;
+  return Ok{};
+}
+
+// The 2D field asked for (--field, or a file of 2D fields only) at the volume's time.
+Status loadFieldOf(ViewOptions& o) {
+  if (!o.volume.field) return Ok{};
+  std::shared_ptr<const data::Dataset> surface = o.fieldsOnly ? o.file : nullptr;
+  if (!surface) {
+    auto opened = data::openSurfaceNetcdf(o.dataSpec);
+    if (!opened) return makeUsageError("--field: " + opened.error().message);
+    for (const auto& w : opened.value()->warnings()) spdlog::warn("{}", w);
+    surface = std::move(opened.value());
+  }
+  auto field = volume::loadField(std::move(surface), *o.volume.field, o.volume.time);
+  if (!field) return field.error();
+  o.field = std::move(field.value());
+  return Ok{};
+}
+
+}  // namespace
+
 Status openDataOnce(ViewOptions& options) {
   if (options.dataset) return Ok{};
-  auto dataset = data::openDataset(options.dataSpec, options.open);
-  if (!dataset) return dataset.error();
-  for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
-  options.dataset = std::shared_ptr<const data::Dataset>(std::move(dataset.value()));
+  auto opened = data::openDataOrFields(options.dataSpec, options.open);
+  if (!opened) return opened.error();
+  if (opened->fieldsOnly)
+    if (auto s = useFieldsOnly(options, opened->volumeError); !s) return s;
+  for (const auto& w : opened->dataset->warnings()) spdlog::warn("{}", w);
+  options.dataset = std::shared_ptr<const data::Dataset>(std::move(opened->dataset));
   options.file = options.dataset;
   options.dataExtent = options.dataset->extent();
-  resolveVariable(options.volume, *options.dataset);  // none asked for: the data's
+  if (!options.fieldsOnly) resolveVariable(options.volume, *options.dataset);  // none asked for: the data's
   return resolveTime(options.volume, *options.dataset);
 }
 
@@ -226,6 +265,7 @@ Status openVolumeData(ViewOptions& options) {
     if (!options.level || !options.level->window) options.dataExtent = loaded->placement.extent;
     options.loaded = std::move(loaded.value());
   }
+  if (auto s = loadFieldOf(options); !s) return s;
   if (options.frame.layers.has(scene::Layer::Track)) {
     auto track = data::computeTrack(options.wholeLevel ? *options.wholeLevel : *options.dataset);
     if (track)
@@ -279,8 +319,16 @@ Status checkFrameFits(int width, int height, const gl::Limits& limits, const std
   return Ok{};
 }
 
-void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
-                 scene::FrameSettings& frame) {
+Status applyField(const volume::LoadedField& field, scene::Renderer& renderer,
+                  scene::FrameSettings& frame) {
+  if (auto s = renderer.setField(field.grid, *field.step, *field.next); !s) return s;
+  renderer.setFieldColours(field.transfer);
+  frame.field = globe::FieldStyle{field.opacity, field.blend};
+  return Ok{};
+}
+
+Status applyVolume(const ViewOptions& options, scene::Renderer& renderer,
+                   scene::FrameSettings& frame) {
   applyGlobe(options.globe, renderer);
   if (options.track) {
     globe::Polyline line;
@@ -294,14 +342,16 @@ void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
                        p.step % 6 == 0 ? p.label : std::string(), true, 1});
     renderer.setMarks(scene::Overlay::Track, std::move(marks));
   }
-  if (!options.loaded) return;
-  const volume::LoadedVolume& v = *options.loaded;
-  renderer.setVolume(v.steps, v.format, v.placement.extent.isGlobal());
-  renderer.setTransferFunction(v.transfer);
-  frame.placement = v.placement;
-  frame.rayCast = v.rayCast;
-  frame.slice = v.slice;
-  frame.section = v.section;
+  if (options.loaded) {
+    const volume::LoadedVolume& v = *options.loaded;
+    renderer.setVolume(v.steps, v.format, v.placement.extent.isGlobal());
+    renderer.setTransferFunction(v.transfer);
+    frame.placement = v.placement;
+    frame.rayCast = v.rayCast;
+    frame.slice = v.slice;
+    frame.section = v.section;
+  }
+  return options.field ? applyField(*options.field, renderer, frame) : Status(Ok{});
 }
 
 }  // namespace atmo::app

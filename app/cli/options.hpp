@@ -14,6 +14,7 @@
 #include "atmoglobe/geo/extent.hpp"
 #include "atmoglobe/scene/layers.hpp"
 #include "atmoglobe/scene/renderer.hpp"
+#include "atmoglobe/volume/field_source.hpp"
 #include "atmoglobe/volume/level_choice.hpp"
 #include "atmoglobe/volume/memory_plan.hpp"
 #include "cli/globe_options.hpp"
@@ -82,6 +83,11 @@ struct ViewOptions {
   bool trackAsked = false;
   /** The storm track, when that layer is on and the data has a storm (data/track.hpp). */
   std::optional<data::StormTrack> track;
+  /** DATA holds 2D fields only (no 3D variable): `dataset` is its 2D fields, no volume is
+   * drawn, the field is. */
+  bool fieldsOnly = false;
+  /** The 2D field drawn over the ground (--field, or a file of 2D fields only). */
+  std::optional<volume::LoadedField> field;
 };
 
 /** Registers the shared options on a subcommand; @p defaultSize is "WxH". */
@@ -124,9 +130,13 @@ Status checkVolumeFits(const ViewOptions& options, const gl::Limits& limits);
  * @p option otherwise, with what it needs and what there is.
  */
 Status checkFrameFits(int width, int height, const gl::Limits& limits, const std::string& option);
-/** Hands the loaded volume (if any) and globe files to the renderer; fills the frame's settings. */
-void applyVolume(const ViewOptions& options, scene::Renderer& renderer,
-                 scene::FrameSettings& frame);
+/** Hands the loaded volume and field (if any) and globe files to the renderer; fills the
+ * frame's settings. An error where the GL refuses the field's grid. */
+Status applyVolume(const ViewOptions& options, scene::Renderer& renderer,
+                   scene::FrameSettings& frame);
+/** Hands @p field's steps and colours to the renderer and sets the frame's field style. */
+Status applyField(const volume::LoadedField& field, scene::Renderer& renderer,
+                  scene::FrameSettings& frame);
 
 /** Pixels a side of a picture or window may have. */
 inline constexpr Limits<long long> kImageSideLimits{1, 16384};

@@ -50,6 +50,12 @@ Status saveState(const std::string& path, const ViewState& s) {
     if (!s.sectionRange.empty()) section["range"] = s.sectionRange;
     j["section"] = section;
   }
+  if (!s.field.empty()) {
+    json field = {{"variable", s.field}, {"opacity", s.fieldOpacity}};
+    if (!s.fieldTf.empty()) field["colormap"] = s.fieldTf;
+    if (!s.fieldRange.empty()) field["range"] = s.fieldRange;
+    j["field"] = field;
+  }
   return io::writeFileAtomic(path, j.dump(2) + "\n");
 }
 
@@ -101,6 +107,13 @@ Result<ViewState> loadState(const std::string& path) {
       s.sliceOpacity = slice.value("opacity", 1.0);
       s.sliceTf = slice.value("colormap", std::string());
       s.sliceRange = slice.value("range", std::string());
+    }
+    if (j.contains("field")) {
+      const json& field = j.at("field");
+      s.field = field.at("variable").get<std::string>();
+      s.fieldTf = field.value("colormap", std::string());
+      s.fieldRange = field.value("range", std::string());
+      s.fieldOpacity = field.value("opacity", 1.0);
     }
     if (j.contains("section")) {
       const json& section = j.at("section");
@@ -165,6 +178,12 @@ void applyState(const ViewState& s, const CLI::App& c, ViewOptionsText& t) {
     if (unset("--slice-tf")) t.volume.sliceTf = s.sliceTf, filled("--slice-tf");
     if (unset("--slice-range")) t.volume.sliceRange = s.sliceRange, filled("--slice-range");
     if (unset("--slice-opacity")) t.volume.sliceOpacity = s.sliceOpacity, filled("--slice-opacity");
+  }
+  if (unset("--field") && !s.field.empty()) {
+    t.volume.field = s.field, filled("--field");
+    if (unset("--field-tf")) t.volume.fieldTf = s.fieldTf, filled("--field-tf");
+    if (unset("--field-range")) t.volume.fieldRange = s.fieldRange, filled("--field-range");
+    if (unset("--field-opacity")) t.volume.fieldOpacity = s.fieldOpacity, filled("--field-opacity");
   }
   if (unset("--section") && !s.section.empty()) {
     t.volume.section = s.section, filled("--section");

@@ -13,6 +13,25 @@
 
 namespace atmo::app {
 
+namespace {
+
+// --field and its colours and opacity.
+void addFieldOptions(CLI::App& c, VolumeOptionsText& t) {
+  c.add_option("--field", t.field,
+               "A 2D variable of DATA (lon/lat, with or without time) drawn as a coloured layer "
+               "over the ground, under the volume (default: none; a file of 2D fields only draws "
+               "its first, or --var)");
+  c.add_option("--field-tf", t.fieldTf, transferHelp("The field's colours", "default by variable"));
+  c.add_option("--field-range", t.fieldRange,
+               "MIN,MAX of the field's colours (default: the 1st-99th percentile of the step's "
+               "values)");
+  c.add_option("--field-opacity", t.fieldOpacity,
+               fmt::format("The field's opacity over the ground ({}..{}, default 1)",
+                           volume::kFieldOpacityLimits.min, volume::kFieldOpacityLimits.max));
+}
+
+}  // namespace
+
 void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
   using volume::kSampleLimits;
   using volume::kStepVoxelLimits;
@@ -72,6 +91,7 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
   c.add_option("--section-tf", t.sectionTf, transferHelp("The section's colours", "default viridis"));
   c.add_option("--section-range", t.sectionRange,
                "MIN,MAX of the section's colours (default: the 1st-99th percentile of the values along it)");
+  addFieldOptions(c, t);
   c.add_option("--level", t.level,
                fmt::format("Level of detail: auto (the finest whole level within the memory "
                            "budget, and for a picture no finer than --pixel-error needs), or 0 "
@@ -125,6 +145,24 @@ Status parseColours(const std::string& tf, const std::string& rangeOption, const
   auto r = parseRange(rangeOption, range);
   if (!r) return r.error();
   out.range = r.value();
+  return Ok{};
+}
+
+// --field, --field-tf, --field-range and --field-opacity into @p r (any of them asks for a field).
+Status parseField(const VolumeOptionsText& t, volume::VolumeRequest& r) {
+  const bool opacityGiven = !std::isnan(t.fieldOpacity);
+  if (t.field.empty() && t.fieldTf.empty() && t.fieldRange.empty() && !opacityGiven) return Ok{};
+  volume::FieldRequest field;
+  field.variable = t.field;
+  if (auto s = parseColours(t.fieldTf, "--field-range", t.fieldRange, field.transfer); !s) return s;
+  if (opacityGiven) {
+    if (!volume::kFieldOpacityLimits.contains(t.fieldOpacity))
+      return makeUsageError(fmt::format("--field-opacity {}: expected {} .. {}", t.fieldOpacity,
+                                        volume::kFieldOpacityLimits.min,
+                                        volume::kFieldOpacityLimits.max));
+    field.opacity = t.fieldOpacity;
+  }
+  r.field = std::move(field);
   return Ok{};
 }
 
@@ -241,6 +279,7 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
   }
   r.rayCast.iso.showVolume = !t.isoOnly;
   if (auto s = parseSlice(t, r); !s) return s.error();
+  if (auto s = parseField(t, r); !s) return s.error();
   if (!t.section.empty()) {
     auto section = parseSectionRequest(t.section, t.sectionTf, t.sectionRange);
     if (!section) return section.error();

@@ -41,6 +41,10 @@ struct VolumeOptionsText {
   std::string section;          // --section "LON,LAT;LON,LAT;..."; empty: none
   std::string sectionTf;        // --section-tf
   std::string sectionRange;     // --section-range MIN,MAX
+  std::string field;            // --field VAR: a 2D field over the ground
+  std::string fieldTf;          // --field-tf
+  std::string fieldRange;       // --field-range MIN,MAX
+  double fieldOpacity = std::nan("");  // --field-opacity; NaN: not given (1)
   std::string level = "auto";   // --level auto|N
   double pixelError = 1.0;      // --pixel-error PX
 };

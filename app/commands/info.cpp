@@ -53,7 +53,22 @@ Result<nlohmann::ordered_json> variablesJson(const data::Dataset& d,
 }
 
 // The dataset as `info --json` prints it.
-nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json variables) {
+// The levels of detail it is drawn at (docs/RENDERING.md, "Levels of detail"): the finest
+// whole level within the default budget, for the viewer and for a picture.
+nlohmann::ordered_json levelsJson(const data::Dataset& d) {
+  const auto finest = [&](std::size_t bytesPerPoint) {
+    auto c = volume::chooseLevel(d, levelLimits(volume::defaultViewerBudget(), bytesPerPoint));
+    return c ? nlohmann::ordered_json(c->finestFitting) : nlohmann::ordered_json(nullptr);
+  };
+  return {{"coarsest", data::coarsestLevel(d)},
+          {"viewer", finest(volume::kViewerBytesPerPoint)},
+          {"picture", finest(volume::kPictureBytesPerPoint)},
+          {"budget_bytes", volume::defaultViewerBudget()}};
+}
+
+// @p fieldsOnly: a file of 2D fields only (no vertical axis, no levels of detail).
+nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json variables,
+                                bool fieldsOnly) {
   const auto& e = d.extent();
   const auto& lon = d.longitude().values;
   const auto& lat = d.latitude().values;
@@ -91,7 +106,12 @@ nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json v
           {"first", d.timeLabels().empty() ? "" : d.timeLabels().front()},
           {"last", d.timeLabels().empty() ? "" : d.timeLabels().back()}}}}},
       {"variables", variables},
+      {"fields_only", fieldsOnly},
   };
+  if (fieldsOnly) {
+    j["axes"].erase("vertical");
+    return j;
+  }
   if (const auto& r = d.verticalResampling()) {
     // The error of putting column-dependent levels on one vertical axis (docs/DATA.md).
     j["axes"]["vertical"]["resampling"] = {{"method", r->method},
@@ -106,16 +126,7 @@ nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json v
                                           {"rms", r->rms},
                                           {"max", r->max},
                                           {"range", r->range}};
-  // The levels of detail it is drawn at (docs/RENDERING.md, "Levels of detail"): the finest
-  // whole level within the default budget, for the viewer and for a picture.
-  const auto finest = [&](std::size_t bytesPerPoint) {
-    auto c = volume::chooseLevel(d, levelLimits(volume::defaultViewerBudget(), bytesPerPoint));
-    return c ? nlohmann::ordered_json(c->finestFitting) : nlohmann::ordered_json(nullptr);
-  };
-  j["levels"] = {{"coarsest", data::coarsestLevel(d)},
-                 {"viewer", finest(volume::kViewerBytesPerPoint)},
-                 {"picture", finest(volume::kPictureBytesPerPoint)},
-                 {"budget_bytes", volume::defaultViewerBudget()}};
+  j["levels"] = levelsJson(d);
   if (const auto& g = d.mapGrid())
     // A model grid on a map projection (WRF): how it was placed and how well (docs/DATA.md).
     j["map_grid"] = {{"projection", g->projection},
@@ -130,8 +141,24 @@ nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json v
   return j;
 }
 
+// The variables' table.
+void printVariables(const nlohmann::ordered_json& j) {
+  std::printf("  %-8s %-8s %12s %12s %8s  %s\n", "variable", "units", "min", "max", "missing",
+              "long name");
+  for (const auto& v : j["variables"]) {
+    auto num = [](const nlohmann::ordered_json& x) {
+      return x.is_null() ? std::string("-") : fmt::format("{:.6g}", x.get<double>());
+    };
+    std::printf("  %-8s %-8s %12s %12s %7.2f%%  %s\n", v["name"].get<std::string>().c_str(),
+                v["units"].get<std::string>().c_str(), num(v["min"]).c_str(), num(v["max"]).c_str(),
+                100.0 * v["missing_fraction"].get<double>(),
+                v["long_name"].get<std::string>().c_str());
+  }
+  std::printf("  (min, max and missing over the first time step)\n");
+}
+
 // The same, as a few lines for a person.
-void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j) {
+void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j, bool fieldsOnly) {
   const auto& e = d.extent();
   const auto& lon = d.longitude().values;
   const auto& lat = d.latitude().values;
@@ -140,6 +167,13 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j) {
   std::printf("  extent    %s%s%s\n", e.toString().c_str(),
               e.crossesAntimeridian() ? " (crosses the antimeridian)" : "",
               e.isGlobal() ? " (global)" : "");
+  if (fieldsOnly) {
+    std::printf("  grid      %zu lon x %zu lat (2D fields), %zu time steps\n", lon.size(),
+                lat.size(), d.time().size());
+    std::printf("  vertical  none: 2D fields, drawn over the ground (no volume)\n");
+    printVariables(j);
+    return;
+  }
   std::printf("  grid      %zu lon x %zu lat x %zu levels, %zu time steps\n", lon.size(),
               lat.size(), z.size(), d.time().size());
   std::printf("  vertical  %s, %.1f .. %.1f m%s\n", data::toString(d.verticalKind()), minOf(z),
@@ -180,42 +214,75 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j) {
                 levels["picture"] == 0
                     ? ""
                     : " or coarser as its view needs; up close, finer over the part in view");
-  std::printf("  %-8s %-8s %12s %12s %8s  %s\n", "variable", "units", "min", "max", "missing",
-              "long name");
-  for (const auto& v : j["variables"]) {
-    auto num = [](const nlohmann::ordered_json& x) {
-      return x.is_null() ? std::string("-") : fmt::format("{:.6g}", x.get<double>());
-    };
-    std::printf("  %-8s %-8s %12s %12s %7.2f%%  %s\n", v["name"].get<std::string>().c_str(),
-                v["units"].get<std::string>().c_str(), num(v["min"]).c_str(), num(v["max"]).c_str(),
-                100.0 * v["missing_fraction"].get<double>(),
-                v["long_name"].get<std::string>().c_str());
+  printVariables(j);
+}
+
+// The file's 2D fields (data::openSurfaceNetcdf), where DATA is a file that has them.
+std::unique_ptr<data::Dataset> surfaceOf(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return nullptr;
+  auto surface = data::openSurfaceNetcdf(path);
+  return surface ? std::move(surface.value()) : nullptr;
+}
+
+// The 2D fields beside a volume, as a line for a person.
+void printFields(const nlohmann::ordered_json& fields) {
+  if (fields.empty()) return;
+  std::string names;
+  for (const auto& v : fields) {
+    const std::string units = v["units"].get<std::string>();
+    names += " " + v["name"].get<std::string>() + (units.empty() ? "" : " (" + units + ")");
   }
-  std::printf("  (min, max and missing over the first time step)\n");
+  std::printf("  2D fields, drawn over the ground with --field:%s\n", names.c_str());
+}
+
+// --var's variable of @p d, or every one where none is named; none where it names one that
+// @p d lacks and @p elsewhere (the 2D fields beside a volume) has.
+Result<std::vector<const data::Variable*>> chosen(const data::Dataset& d, const std::string& name,
+                                                  bool elsewhere) {
+  std::vector<const data::Variable*> vars;
+  if (name.empty()) {
+    for (const auto& v : d.variables()) vars.push_back(&v);
+  } else if (auto v = d.variable(name)) {
+    vars.push_back(v.value());
+  } else if (!elsewhere) {
+    return asFailure(v.error());
+  }
+  return vars;
 }
 
 Status runInfo(const InfoCommand& cmd) {
   auto options = parseOpenOptions(cmd.grid);
   if (!options) return asUsage(options.error());
-  auto opened = data::openDataset(cmd.data, options.value());
+  // A file of 2D fields only is described as those (it opens as a layer over the ground).
+  auto opened = data::openDataOrFields(cmd.data, options.value());
   if (!opened) return opened.error();
-  const data::Dataset& d = *opened.value();
+  const bool fieldsOnly = opened->fieldsOnly;
+  const data::Dataset& d = *opened->dataset;
+  std::unique_ptr<data::Dataset> surface = fieldsOnly ? nullptr : surfaceOf(cmd.data);
   for (const auto& w : d.warnings()) spdlog::warn("{}", w);
-  std::vector<const data::Variable*> vars;
-  if (!cmd.variable.empty()) {
-    auto v = d.variable(cmd.variable);
-    if (!v) return asFailure(v.error());
-    vars.push_back(v.value());
-  } else {
-    for (const auto& v : d.variables()) vars.push_back(&v);
-  }
-  auto variables = variablesJson(d, vars);
+  const bool beside = bool(surface);  // 2D fields beside the volume
+  const bool inSurface = beside && !cmd.variable.empty() && surface->variable(cmd.variable);
+  auto vars = chosen(d, cmd.variable, inSurface);
+  if (!vars) return vars.error();
+  auto variables = variablesJson(d, vars.value());
   if (!variables) return asFailure(variables.error());
-  const nlohmann::ordered_json j = describe(d, std::move(variables.value()));
-  if (cmd.json)
+  nlohmann::ordered_json j = describe(d, std::move(variables.value()), fieldsOnly);
+  nlohmann::ordered_json fields = nlohmann::ordered_json::array();
+  if (beside && (cmd.variable.empty() || inSurface)) {
+    auto fieldVars = chosen(*surface, cmd.variable, false);
+    if (!fieldVars) return fieldVars.error();
+    auto described = variablesJson(*surface, fieldVars.value());
+    if (!described) return asFailure(described.error());
+    fields = std::move(described.value());
+  }
+  j["fields_2d"] = fields;
+  if (cmd.json) {
     std::printf("%s\n", j.dump(2).c_str());
-  else
-    printDescription(d, j);
+  } else {
+    printDescription(d, j, fieldsOnly);
+    printFields(fields);
+  }
   return Ok{};
 }
 

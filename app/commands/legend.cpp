@@ -82,19 +82,20 @@ void textBox(io::Canvas& c, double x, double y, const std::string& text, double 
   c.text(x + pad, y + pad, text, fs, kInk);
 }
 
-// The colour bar, bottom right: its colours composited over the box by their opacity (scaled
-// to the function's most opaque, so where it is transparent reads dark), the name and units
-// above, the ticks below.
-void colourBar(io::Canvas& c, const volume::TransferFunction& tf, const LegendText& text, double fs) {
-  const int width = c.image().width, height = c.image().height;
+// A colour bar, bottom right, its box's bottom at @p bottom: its colours composited over the
+// box by their opacity (scaled to the function's most opaque, so where it is transparent reads
+// dark) or opaque, the name and units above, the ticks below. Gives the box's top.
+double colourBar(io::Canvas& c, const LegendBar& bar, double fs, double bottom) {
+  const volume::TransferFunction& tf = bar.tf;
+  const int width = c.image().width;
   const double margin = 0.8 * fs, pad = 0.5 * fs;
-  const std::string title = text.units.empty() ? text.variable
-                                               : fmt::format("{} ({})", text.variable, text.units);
+  const std::string title = bar.units.empty() ? bar.variable
+                                              : fmt::format("{} ({})", bar.variable, bar.units);
   const double barW = std::clamp(0.3 * width, 8.0 * fs, std::max(8.0 * fs, 0.45 * width));
   const double boxW = std::max(barW, c.textWidth(title, fs)) + 2.0 * pad;
   const double barH = 0.9 * fs, tickFs = 0.85 * fs;
   const double boxH = pad + 1.25 * fs + barH + 0.3 * fs + 1.2 * tickFs + pad;
-  const double x0 = width - margin - boxW, y0 = height - margin - boxH;
+  const double x0 = width - margin - boxW, y0 = bottom - boxH;
   c.blend(int(x0), int(y0), int(std::ceil(x0 + boxW)), int(std::ceil(y0 + boxH)), kBox, kBoxAlpha);
   c.text(x0 + pad, y0 + pad, title, fs, kInk);
   const int bx0 = int(std::lround(x0 + pad)), bx1 = int(std::lround(x0 + pad + barW));
@@ -104,12 +105,9 @@ void colourBar(io::Canvas& c, const volume::TransferFunction& tf, const LegendTe
   const double lo = tf.minValue(), hi = tf.maxValue();
   for (int x = bx0; x < bx1; ++x) {
     const glm::dvec4 colour = tf.evaluate(lo + (x - bx0 + 0.5) / double(bx1 - bx0) * (hi - lo));
-    c.blend(x, by0, x + 1, by1, srgbOf(colour), most > 0.0 ? colour.w / most : 1.0);
+    c.blend(x, by0, x + 1, by1, srgbOf(colour),
+            bar.opaque ? 1.0 : most > 0.0 ? colour.w / most : 1.0);
   }
-  c.fill(bx0 - 1, by0 - 1, bx1 + 1, by0, kFrame);
-  c.fill(bx0 - 1, by1, bx1 + 1, by1 + 1, kFrame);
-  c.fill(bx0 - 1, by0, bx0, by1, kFrame);
-  c.fill(bx1, by0, bx1 + 1, by1, kFrame);
   // Ticks about 3.5 font heights apart; a label that would touch the last one drawn is left out.
   double lastRight = -1e30;
   for (double v : niceTicks(lo, hi, std::max(2, int((bx1 - bx0) / (3.5 * fs))))) {
@@ -122,6 +120,7 @@ void colourBar(io::Canvas& c, const volume::TransferFunction& tf, const LegendTe
     c.text(left, by1 + 0.3 * fs, label, tickFs, kInk);
     lastRight = left + w;
   }
+  return y0;
 }
 
 // The scale bar, bottom centre: a round length (1, 2 or 5 × 10^n m) between 8 and 20 % of the
@@ -180,13 +179,13 @@ Result<LegendPainter> LegendPainter::create() {
   return LegendPainter(std::move(canvas.value()));
 }
 
-void LegendPainter::draw(io::Image& image, const volume::TransferFunction& tf,
-                         const LegendText& text) {
+void LegendPainter::draw(io::Image& image, const LegendText& text) {
   const double fs = legendTextPixels(image.width, image.height);
   io::Canvas& c = canvas_;
   c.image() = std::move(image);
   const double margin = 0.8 * fs;
-  colourBar(c, tf, text, fs);
+  double bottom = c.image().height - margin;
+  for (const LegendBar& bar : text.bars) bottom = colourBar(c, bar, fs, bottom) - 0.4 * fs;
   if (!text.time.empty())
     textBox(c, margin, c.image().height - margin - 1.3 * fs - 0.9 * fs, text.time, fs);
   if (!text.title.empty()) textBox(c, margin, margin, text.title, 1.2 * fs);
@@ -204,17 +203,25 @@ void addLegendOptions(CLI::App& c, LegendOptions& o) {
              "across the bottom of the picture");
 }
 
+const data::Dataset* legendDataset(const ViewOptions& o) {
+  if (o.loaded) return &o.loaded->stream->dataset();
+  return o.field ? o.field->dataset.get() : nullptr;
+}
+
 std::optional<LegendText> legendFor(const ViewOptions& o, const LegendOptions& options, double time) {
-  if (options.off || !o.loaded || !o.frame.layers.has(scene::Layer::Volume) ||
-      o.frame.comparisonScene())
-    return std::nullopt;
+  const bool volume = o.loaded && o.frame.layers.has(scene::Layer::Volume);
+  if (options.off || (!volume && !o.field) || o.frame.comparisonScene()) return std::nullopt;
   if (o.widthPx < kLegendMinWidth || o.heightPx < kLegendMinHeight) {
     spdlog::info("no legend on a {}x{} picture: it needs {}x{} or more, or it covers the data",
                  o.widthPx, o.heightPx, kLegendMinWidth, kLegendMinHeight);
     return std::nullopt;
   }
-  return LegendText{o.loaded->variable, o.loaded->units,
-                    legendTime(o.loaded->stream->dataset(), time), options.title};
+  LegendText text;
+  if (volume) text.bars.push_back({o.loaded->transfer, o.loaded->variable, o.loaded->units, false});
+  if (o.field) text.bars.push_back({o.field->transfer, o.field->variable, o.field->units, true});
+  text.time = legendTime(*legendDataset(o), time);
+  text.title = options.title;
+  return text;
 }
 
 }  // namespace atmo::app

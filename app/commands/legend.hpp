@@ -27,9 +27,19 @@ std::string tickLabel(double value);
 /** A linear colour (0…1 a channel, clamped) as sRGB bytes. */
 io::Rgb srgbOf(const glm::dvec4& linear);
 
+/** One colour bar: a transfer function with the variable's name and units. */
+struct LegendBar {
+  volume::TransferFunction tf;
+  std::string variable, units;
+  /** Its colours drawn opaque (a 2D field's: its opacity is the layer's, not the function's);
+   * otherwise each by its opacity, as the volume shows it. */
+  bool opaque = false;
+};
+
 /** What the legend says. Empty parts are left out. */
 struct LegendText {
-  std::string variable, units;
+  /** Bottom right, the first lowest: the volume's, then the 2D field's. */
+  std::vector<LegendBar> bars;
   std::string time;   // the data's date and time (legendTime)
   std::string title;  // --title
   double metersPerPixel = 0.0;  // --scale-bar: the ground's scale at the bottom centre; 0: none
@@ -59,8 +69,8 @@ class LegendPainter {
  public:
   /** The font (globe::kDefaultFontPath); the error names it where it cannot be read. */
   static Result<LegendPainter> create();
-  /** Draws the legend @p text says, its colour bar from @p tf, over @p image. */
-  void draw(io::Image& image, const volume::TransferFunction& tf, const LegendText& text);
+  /** Draws the legend @p text says over @p image. */
+  void draw(io::Image& image, const LegendText& text);
 
  private:
   explicit LegendPainter(io::Canvas canvas) : canvas_(std::move(canvas)) {}
@@ -80,10 +90,13 @@ inline constexpr int kLegendMinWidth = 240, kLegendMinHeight = 135;
 
 /**
  * What the legend of a picture of @p o at data time @p time says; none where no legend is
- * drawn: --no-legend, no volume drawn, a picture under kLegendMinWidth × kLegendMinHeight, or
- * the comparison scene (--layers volume alone: a measurement, compared pixel for pixel with
- * the CPU reference's).
+ * drawn: --no-legend, neither a volume nor a 2D field drawn, a picture under kLegendMinWidth ×
+ * kLegendMinHeight, or the comparison scene (--layers volume alone: a measurement, compared
+ * pixel for pixel with the CPU reference's).
  */
 std::optional<LegendText> legendFor(const ViewOptions& o, const LegendOptions& options, double time);
+/** The dataset whose time axis the legend's date is read from: the volume's, else the 2D
+ * field's (null with neither). */
+const data::Dataset* legendDataset(const ViewOptions& o);
 
 }  // namespace atmo::app

@@ -283,6 +283,7 @@ Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathIn
   const int width = o.widthPx, height = o.heightPx, ss = cmd.supersample;
   Progress progress(plan.range.end - plan.range.first);
   std::optional<LegendText> legend = legendFor(o, cmd.legend, o.volume.time);
+  std::optional<volume::LoadedField> field = o.field;  // moved to each frame's data time
   std::optional<LegendPainter> painter;
   if (legend) {
     auto made = LegendPainter::create();
@@ -298,7 +299,7 @@ Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathIn
     }
     const film::Pose pose = aboveTerrain(interp.frame(f), o);
     frame.exaggeration = pose.exaggeration;
-    if (legend) legend->time = legendTime(o.loaded->stream->dataset(), pose.dataTime);
+    if (legend) legend->time = legendTime(*legendDataset(o), pose.dataTime);
     if (legend && cmd.legend.scaleBar) legend->metersPerPixel = scaleFor(pose.camera(width, height));
     if (o.loaded) {
       // The frame's data time, waited for: a recording never shows a stale step.
@@ -308,10 +309,17 @@ Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathIn
       if (!steps) return makeError(fmt::format("frame {}: {}", f, steps.error().message));
       renderer.setVolume(steps.value(), o.loaded->format, o.loaded->placement.extent.isGlobal());
     }
+    if (field) {  // the 2D field at the frame's data time too
+      const auto& d = *field->dataset;
+      auto moved = volume::moveField(*field, std::clamp(pose.dataTime, 0.0, double(d.time().size() - 1)));
+      if (!moved) return makeError(fmt::format("frame {}: {}", f, moved.error().message));
+      if (auto s = moved.value() ? applyField(*field, renderer, frame) : Status(Ok{}); !s) return s;
+      frame.field->blend = field->blend;
+    }
     if (auto s = renderer.render(pose.camera(width * ss, height * ss), frame); !s)
       return makeError(fmt::format("frame {}: {}", f, s.error().message));
     io::Image picture = io::downsample(renderer.readOutput(), ss);
-    if (legend) painter->draw(picture, o.loaded->transfer, *legend);
+    if (legend) painter->draw(picture, *legend);
     if (auto s = plan.film ? sink.encoder->write(picture) : io::writePng(file, picture); !s)
       return asFailure(s.error());
     progress.step(f - plan.range.first + 1);
@@ -386,7 +394,7 @@ Status runRecord(const RecordCommand& cmd) {
                                 cmd.supersample > 1 ? "--size times --supersample" : "--size");
   if (!headless) return headless.error();
   scene::FrameSettings frame = o.frame;
-  applyVolume(o, *headless->renderer, frame);
+  if (auto s = applyVolume(o, *headless->renderer, frame); !s) return s.error();
   frame.waitForTiles = true;  // a recording shows every frame finished
   auto sink = openSink(cmd, *plan);
   if (!sink) return sink.error();

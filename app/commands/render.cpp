@@ -63,7 +63,7 @@ Result<io::Image> renderGpu(const ViewOptions& o, const geo::Camera& camera, Fra
   gl::Device& device = headless->device();
   scene::Renderer& renderer = *headless->renderer;
   scene::FrameSettings frame = o.frame;
-  applyVolume(o, renderer, frame);
+  if (auto s = applyVolume(o, renderer, frame); !s) return s.error();
   const auto start = Clock::now();
   if (auto s = renderer.render(camera, frame); !s) return s.error();
   io::Image image = renderer.readOutput();
@@ -185,8 +185,8 @@ Status runRender(const RenderCommand& cmd) {
     if (cmd.legend.scaleBar) legend->metersPerPixel = scaleFor(camera);
     auto painter = LegendPainter::create();
     if (!painter) return painter.error();
-    painter->draw(image, options->loaded->transfer, *legend);
-    if (gpuWithoutVolume) painter->draw(*gpuWithoutVolume, options->loaded->transfer, *legend);
+    painter->draw(image, *legend);
+    if (gpuWithoutVolume) painter->draw(*gpuWithoutVolume, *legend);
   }
   const std::optional<io::Image> background =
       compareTo ? backgroundFor(*options, camera, std::move(gpuWithoutVolume)) : std::nullopt;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 
 #include "atmoglobe/data/levels.hpp"
 #include "atmoglobe/data/window.hpp"
@@ -38,6 +39,9 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
   firstTime_ = time_;
   openPath_ = dataSpec_;
   recent_.push_back(dataSpec_);
+  field_ = o.field;
+  if (field_) fieldOpacity_ = float(field_->opacity);
+  openFields(o.field ? o.field->dataset : nullptr);
   if (o.loaded) {
     tf_ = o.loaded->transfer;
     hasTf_ = true;
@@ -54,6 +58,17 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
       recordShown(o.loaded->steps);
     }
   }
+}
+
+void ViewerSession::openFields(std::shared_ptr<const data::Dataset> opened) {
+  surface_ = std::move(opened);
+  std::error_code ec;
+  if (!surface_ && std::filesystem::is_regular_file(dataSpec_, ec))
+    if (auto fields = data::openSurfaceNetcdf(dataSpec_))  // the file's 2D fields, if any
+      surface_ = std::move(fields.value());
+  fieldNames_.clear();
+  if (surface_)
+    for (const auto& v : surface_->variables()) fieldNames_.push_back(v.name);
 }
 
 std::shared_ptr<volume::StepStream> ViewerSession::newStream() const {
@@ -73,7 +88,16 @@ void ViewerSession::applyTransfer(scene::Renderer& renderer) {
 }
 
 void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::FrameSettings& frame) {
-  if (!stream_) return;
+  if (stream_) {
+    advanceVolume(seconds, renderer, frame);
+  } else if (field_) {  // a file of 2D fields only: its steps are read at once
+    time_ = playedTo(seconds, field_->dataset->time().size());
+  }
+  updateField(renderer, frame);
+}
+
+void ViewerSession::advanceVolume(double seconds, scene::Renderer& renderer,
+                                  scene::FrameSettings& frame) {
   const std::size_t steps = std::max<std::size_t>(stream_->stepCount(), 1);
   // Playback's account for --stats, whichever way this returns: seconds playing, steps moved on.
   struct Account {
@@ -275,6 +299,9 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt,
   detailChoice_.reset();
   detailAskedFor_.reset();
   dataSpec_ = openPath_;
+  field_.reset();  // the new file's 2D fields are listed; none is drawn until chosen
+  frame.field.reset();
+  openFields(nullptr);
   if (std::find(recent_.begin(), recent_.end(), openPath_) == recent_.end())
     recent_.insert(recent_.begin(), openPath_);
   if (!dataset_->variable(variable_)) variable_ = data::defaultVariable(*dataset_);
@@ -317,6 +344,9 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   if (uimap::header("Data", ImGuiTreeNodeFlags_DefaultOpen)) panelData();
   if (stream_ && hasTf_ && uimap::header("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) panelTransfer();
   if (stream_ && uimap::header("Time", ImGuiTreeNodeFlags_DefaultOpen)) panelTime();
+  if (!fieldNames_.empty() &&
+      uimap::header("2D field", field_ ? ImGuiTreeNodeFlags_DefaultOpen : ImGuiTreeNodeFlags_None))
+    panelField(renderer, frame);
   if (uimap::header("View", ImGuiTreeNodeFlags_DefaultOpen)) panelView(frame, control, camera);
   if (stream_ && hasTf_ && uimap::header("Isosurfaces")) {
     if (frame.rayCast.method != volume::Method::Adaptive)
@@ -363,10 +393,15 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
                      : fmt::format("{} at {:.0f} m", variable_, frame.slice->heightMeters),
                  units_,
                  io.DisplaySize.x, io.DisplaySize.y, volumeBar ? 64.0f : 0.0f);
-  if (frame.section && frame.section->points.size() >= 2)
+  const bool sectionBar = frame.section && frame.section->points.size() >= 2;
+  if (sectionBar)
     drawColorBar(frame.section->transfer, fmt::format("{} on the section", variable_), units_,
                  io.DisplaySize.x, io.DisplaySize.y,
                  (volumeBar ? 64.0f : 0.0f) + (frame.slice ? 64.0f : 0.0f));
+  if (field_ && frame.field)
+    drawColorBar(field_->transfer, field_->variable, field_->units, io.DisplaySize.x,
+                 io.DisplaySize.y,
+                 64.0f * float(int(volumeBar) + int(frame.slice.has_value()) + int(sectionBar)));
 }
 
 // The view in the UI map: the camera, where the data's centre is drawn (framebuffer pixels)
@@ -592,6 +627,12 @@ ViewState ViewerSession::state(const geo::LookAt& lookAt, const scene::FrameSett
     s.sliceTf = frame.slice->transfer.colormapName();
     s.sliceRange = fmt::format("{},{}", frame.slice->transfer.minValue(), frame.slice->transfer.maxValue());
     s.sliceOpacity = frame.slice->opacity;
+  }
+  if (field_ && frame.field) {
+    s.field = field_->variable;
+    s.fieldTf = field_->transfer.colormapName();
+    s.fieldRange = fmt::format("{},{}", field_->transfer.minValue(), field_->transfer.maxValue());
+    s.fieldOpacity = frame.field->opacity;
   }
   if (frame.section && frame.section->points.size() >= 2) {
     s.section = volume::formatSectionPoints(frame.section->points);

@@ -106,6 +106,20 @@ class ViewerSession {
                     scene::FrameSettings& frame);
   void recordShown(const volume::VolumeSteps& shown);
   void applyTransfer(scene::Renderer& renderer);
+  void advanceVolume(double seconds, scene::Renderer& renderer, scene::FrameSettings& frame);
+  // The 2D field at the time shown (its steps read where they change) and its style.
+  void updateField(scene::Renderer& renderer, scene::FrameSettings& frame);
+  // A 2D field chosen in the panel (empty: none), loaded at the time shown.
+  void chooseField(const std::string& variable, scene::Renderer& renderer,
+                   scene::FrameSettings& frame);
+  void panelField(scene::Renderer& renderer, scene::FrameSettings& frame);
+  // The 2D fields of DATA: @p opened, or the file's opened now (none where it has none).
+  void openFields(std::shared_ptr<const data::Dataset> opened);
+  // The file's 2D fields (data::openSurfaceNetcdf) and the one drawn over the ground.
+  std::shared_ptr<const data::Dataset> surface_;
+  std::vector<std::string> fieldNames_;
+  std::optional<volume::LoadedField> field_;
+  float fieldOpacity_ = 1.0f;
   // The panel's sections, one each.
   void panelData();
   void panelTransfer();

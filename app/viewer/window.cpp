@@ -102,7 +102,8 @@ class Viewer {
     control_.home = initialLookAt(options, std::max(fbW_, 1), std::max(fbH_, 1));
     control_.lookAt = control_.home;
     frame_ = options.frame;
-    applyVolume(options, renderer_, frame_);
+    if (auto s = applyVolume(options, renderer_, frame_); !s)
+      spdlog::error("{}; the field is not drawn", s.error().message);
     // A texture for the first new step to be filled into, made now rather than in a frame
     // (making a full-grid RG32F one cost 0.9 s on llvmpipe in session 12, filling it 16 ms).
     renderer_.reserveVolumeSpare();

@@ -25,13 +25,18 @@ void ViewerSession::panelData() {
     ImGui::EndCombo();
   }
   if (dataset_) {
-    ImGui::TextWrapped("%s: %zu×%zu×%zu, %zu steps", dataset_->source().c_str(),
-                       dataset_->longitude().size(), dataset_->latitude().size(),
-                       dataset_->vertical().size(), dataset_->time().size());
+    if (stream_)
+      ImGui::TextWrapped("%s: %zu×%zu×%zu, %zu steps", dataset_->source().c_str(),
+                         dataset_->longitude().size(), dataset_->latitude().size(),
+                         dataset_->vertical().size(), dataset_->time().size());
+    else  // a file of 2D fields only (the 2D field section draws them)
+      ImGui::TextWrapped("%s: %zu×%zu 2D fields, %zu steps", dataset_->source().c_str(),
+                         dataset_->longitude().size(), dataset_->latitude().size(),
+                         dataset_->time().size());
     if (level_ && level_->level > 0)
       ImGui::TextWrapped("level of detail %d: the finest whole level within the memory budget",
                          level_->level);
-    if (ImGui::BeginCombo("Variable", variable_.c_str())) {
+    if (stream_ && ImGui::BeginCombo("Variable", variable_.c_str())) {
       for (const auto& v : dataset_->variables()) {
         const std::string label = fmt::format("{} ({}) {}", v.name, v.units, v.longName);
         if (ImGui::Selectable(label.c_str(), v.name == variable_) && v.name != variable_ && stream_) {

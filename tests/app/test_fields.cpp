@@ -1,0 +1,142 @@
+// 2D fields on the globe from the command line (docs/USER_GUIDE.md, "2D fields"): a file of 2D
+// fields only opens as a layer with its legend; --field drapes one beside a volume; the layer
+// reads the same on the terrain's tiles as on the sphere; `info` lists them; every bad value is
+// one line. Debian's COADS climatology (ferret-datasets, scripts/deps.sh): SST, air temperature
+// and winds on 2° cells, 12 months, missing over land.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "atmoglobe/io/image.hpp"
+#include "cli.hpp"
+
+namespace fs = std::filesystem;
+using atmo::test::run;
+using atmo::test::Run;
+using atmo::test::scratch;
+
+namespace {
+
+const std::string kCoads = "/usr/share/ferret-vis/data/coads_climatology.cdf";
+const std::string kVinth2p = "/usr/share/ncarg/data/cdf/vinth2p.nc";  // T on levels, PS 2D
+
+atmo::io::Image rendered(const std::string& name, const std::string& args) {
+  const fs::path png = scratch() / name;
+  const Run r = run("render " + args + " --size 480x270 --log-level warn --out '" + png.string() + "'");
+  INFO(args << "\n" << r.err);
+  REQUIRE(r.code == 0);
+  auto image = atmo::io::readImage(png);
+  REQUIRE(image.ok());
+  return std::move(image.value());
+}
+
+// The share of pixels where two pictures differ by more than 2 levels in a channel, and their
+// mean absolute difference over those where @p a differs from @p base (the field's pixels).
+double differingShare(const atmo::io::Image& a, const atmo::io::Image& b) {
+  std::size_t n = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      for (int c = 0; c < 3; ++c)
+        if (std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])) > 2) {
+          ++n;
+          break;
+        }
+  return double(n) / double(a.width * a.height);
+}
+
+// Of the pixels where @p a differs from @p base (the field's), the share where @p b differs
+// from @p a.
+double differingWhere(const atmo::io::Image& a, const atmo::io::Image& base, const atmo::io::Image& b) {
+  auto differs = [](const atmo::io::Image& p, const atmo::io::Image& q, int x, int y) {
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(int(p.at(x, y)[c]) - int(q.at(x, y)[c])) > 2) return true;
+    return false;
+  };
+  std::size_t field = 0, n = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      if (differs(a, base, x, y)) {
+        ++field;
+        n += differs(a, b, x, y) ? 1 : 0;
+      }
+  return field ? double(n) / double(field) : 1.0;
+}
+
+}  // namespace
+
+TEST_CASE("a file of 2D fields only opens as a layer over the ground, with its legend",
+          "[cli][field]") {
+  REQUIRE(fs::is_regular_file(kCoads));  // scripts/deps.sh installs ferret-datasets
+  const std::string view = kCoads + " --camera -30,0,12000";
+  const auto drawn = rendered("coads.png", view);
+  const auto ground = rendered("coads_ground.png", view + " --field-opacity 0");
+  const auto bare = rendered("coads_bare.png", view + " --no-legend");
+  // The oceans: measured 0.24 of the picture (the disc is 0.36 of it, two thirds of it sea).
+  CHECK(differingShare(drawn, ground) > 0.15);
+  // The legend: the bar and the date, bottom right and left, and nothing else.
+  CHECK(differingShare(drawn, bare) > 0.01);
+  CHECK(differingShare(drawn, bare) < 0.1);
+  // --var names the field where --field does not; another month draws another picture.
+  const auto airt = rendered("coads_airt.png", view + " --var AIRT --no-legend");
+  CHECK(differingShare(airt, bare) > 0.1);
+  const auto july = rendered("coads_july.png", view + " --time 6 --no-legend");
+  CHECK(differingShare(july, bare) > 0.05);
+  // --time by date works on the field's axis (the file's own first step).
+  const Run log = run("render " + view + " --time 0000-01-16T06:00 --size 240x135 --out '" +
+                      (scratch() / "coads_date.png").string() + "'");
+  CHECK(log.code == 0);
+  CHECK(log.err.find("2D fields are drawn over the ground") != std::string::npos);
+}
+
+TEST_CASE("the 2D field reads the same on the terrain's tiles as on the sphere", "[cli][field]") {
+  // Unlit and opaque, the field is the picture wherever it is present, on the tiles (drawn at
+  // the ocean's height 0 at k = 1, the imagery under the field) as on the sphere: the two differ
+  // only at the coasts (the imagery beside the missing land) and by the tiles' flat facets.
+  const std::string view = kCoads + " --camera -30,0,12000 --no-legend --layers ";
+  const auto sphere = rendered("coads_sphere.png", view + "globe");
+  const auto sphereOnly = rendered("coads_sphere_ground.png", view + "globe --field-opacity 0");
+  const auto tiles = rendered("coads_tiles.png", view + "globe,terrain,imagery");
+  const auto tilesOnly = rendered("coads_tiles_ground.png", view + "globe,terrain,imagery --field-opacity 0");
+  CHECK(differingShare(tiles, tilesOnly) > 0.15);  // the field is on the tiles: measured 0.26
+  // Where the sphere shows the field, the tiles show the same colours but along the coasts
+  // (the field's edge against the imagery) and the limb's facets: measured 0.016.
+  CHECK(differingWhere(sphere, sphereOnly, tiles) < 0.05);
+}
+
+TEST_CASE("a 2D field beside a volume (--field), with both colour bars", "[cli][field]") {
+  REQUIRE(fs::is_regular_file(kVinth2p));
+  const auto volume = rendered("vinth2p.png", kVinth2p);
+  const auto both = rendered("vinth2p_ps.png", kVinth2p + " --field PS --field-opacity 0.8");
+  CHECK(differingShare(both, volume) > 0.12);  // measured 0.19 (the disc is 0.25 of it)
+  const Run info = run("info " + kVinth2p + " --log-level error");
+  CHECK(info.code == 0);
+  CHECK(info.out.find("2D fields, drawn over the ground with --field: PS (Pa)") != std::string::npos);
+  const Run json = run("info " + kCoads + " --json --log-level error");
+  CHECK(json.out.find("\"fields_only\": true") != std::string::npos);
+}
+
+TEST_CASE("bad 2D field options are one line each", "[cli][field]") {
+  const std::string out = " --size 64x64 --log-level error --out '" + (scratch() / "bad_field.png").string() + "'";
+  struct Case {
+    std::string args, expected;
+    int code;
+  };
+  for (const Case& c : {
+           Case{kCoads + " --field NOPE", "--field: ", 2},
+           Case{kCoads + " --field-opacity 2", "--field-opacity 2: expected 0 .. 1", 2},
+           Case{kCoads + " --field-range 5,1", "--field-range '5,1': expected MIN < MAX", 2},
+           Case{kCoads + " --field-tf rainbow", "--field-tf", 2},
+           Case{kCoads + " --time 12", "--time 12: ", 2},
+           Case{kCoads + " --slice 1000", "holds 2D fields only; --slice and --section expected a 3D variable", 2},
+           Case{kVinth2p + " --field T", "--field: ", 2},
+       }) {
+    const Run r = run("render " + c.args + out);
+    INFO(c.args << "\n" << r.err);
+    CHECK(r.code == c.code);
+    CHECK(atmo::test::lineCount(r.err) == 1);
+    CHECK(r.err.find(c.expected) != std::string::npos);
+  }
+  CHECK_FALSE(fs::exists(scratch() / "bad_field.png"));
+}
