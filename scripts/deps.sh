@@ -14,7 +14,7 @@ ATMO_PACKAGES=(
   libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libtbb-dev zlib1g-dev fonts-dejavu-core
   xvfb x11-apps xdotool imagemagick gnuplot-nox ffmpeg
-  ferret-datasets xplanet-images gmt-gshhg-low libncarg-data
+  ferret-datasets xplanet-images gmt-gshhg-low gmt-gshhg-high gmt-gshhg-full libncarg-data
   slurmctld slurmd slurm-client munge
 )
 

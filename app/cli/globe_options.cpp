@@ -85,10 +85,15 @@ Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& la
     auto levels = globe::readGshhgLevels(systemDataPath(kGshhgFolder), kind);
     if (!levels) return levels.error();
     // Finest first: the renderer takes the first level whose height bound holds the camera.
-    for (auto& level : levels.value())
-      out->push_back({level.toleranceMeters, std::move(level.lines)});
+    for (auto& level : levels.value()) {
+      scene::OverlayLevel l{level.toleranceMeters, std::move(level.lines), {}};
+      if (level.bins)  // the high and full resolutions: read by cell as views need them
+        l.cells = [bins = level.bins](int cell) { return bins->near(cell); };
+      out->push_back(std::move(l));
+    }
     if (out->empty())
-      spdlog::warn("{}: no {}*.nc in {}; install the Debian package gmt-gshhg-low",
+      spdlog::warn("{}: no {}*.nc in {}; install the Debian package gmt-gshhg-low (and "
+                   "gmt-gshhg-high and -full for close views)",
                    layer == scene::Layer::Coastlines ? "coastlines" : "borders",
                    kind == globe::GshhgKind::Shorelines ? "binned_GSHHS_" : "binned_border_",
                    systemDataPath(kGshhgFolder));

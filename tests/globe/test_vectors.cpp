@@ -80,6 +80,65 @@ TEST_CASE("GSHHG borders decode, and bad files are one-line errors", "[globe][ve
   CHECK_FALSE(globe::readGshhg(text.string(), 1).ok());
 }
 
+TEST_CASE("GSHHG's high and full resolutions read by cell: the bins near a cell, as a whole "
+          "read has them",
+          "[globe][vectors]") {
+  const std::string high = "/usr/share/gmt-gshhg/binned_GSHHS_h.nc";
+  const std::string full = "/usr/share/gmt-gshhg/binned_GSHHS_f.nc";
+  REQUIRE(std::filesystem::is_regular_file(full));  // scripts/deps.sh: gmt-gshhg-high, -full
+  // Cape Hatteras' cell (2.5°: 77.5..75°W, 35..37.5°N): the full resolution's Outer Banks pass
+  // the lighthouse, which stands about 0.8 km from the sea since its move in 1999 (measured:
+  // 0.65 km to the nearest point); before the width rule below, the island (a thin ring, 1 to
+  // 2 km wide) was dropped as a squashed stroke and the nearest line was 2.8 km away.
+  const int hatteras = (int(std::floor((-75.53 + 180.0) / 2.5))) + 144 * int(std::floor((35.25 + 90.0) / 2.5));
+  auto bins = globe::GshhgBins::open(full, 2, 0.0, 50.0);  // as readGshhgLevels opens it
+  REQUIRE(bins.ok());
+  CHECK(bins.value()->binDegrees() == Approx(1.0));
+  auto near = bins.value()->near(hatteras);
+  REQUIRE(near.ok());
+  std::size_t points = 0;
+  for (const auto& l : near.value()) points += l.points.size();
+  CHECK(points > 5000);
+  CHECK(nearest(near.value(), -75.529, 35.251) < 0.01);  // 0.01°: 1.1 km
+  // Every line of the high resolution with a point in a cell comes from that cell's read
+  // (same first point, same length): the bins' numbering is the whole read's. Cells around
+  // the antimeridian (Fiji), the Greenwich meridian and the far south test its edges.
+  auto highBins = globe::GshhgBins::open(high, 2, 1.0, 200.0);
+  REQUIRE(highBins.ok());
+  auto whole = highBins.value()->all();
+  REQUIRE(whole.ok());
+  for (auto [lon, lat] : {std::pair{-75.5, 35.3}, {179.0, -17.0}, {-179.0, -17.0}, {0.5, 51.0},
+                          {-64.0, -65.0}}) {
+    const int cell = int(std::floor((lon + 180.0) / 2.5)) + 144 * int(std::floor((lat + 90.0) / 2.5));
+    const double west = std::floor((lon + 180.0) / 2.5) * 2.5 - 180.0, south = std::floor((lat + 90.0) / 2.5) * 2.5 - 90.0;
+    auto read = highBins.value()->near(cell);
+    REQUIRE(read.ok());
+    std::set<std::pair<std::pair<double, double>, std::size_t>> got;
+    for (const auto& l : read.value()) got.insert({{l.points[0].x, l.points[0].y}, l.points.size()});
+    std::size_t inCell = 0, missing = 0;
+    for (const auto& l : whole.value()) {
+      bool inside = false;
+      // (Strictly inside: a line of the bin beside the cell may end on their common edge.)
+      for (const auto& p : l.points)
+        inside = inside || (p.x > west + 1e-4 && p.x < west + 2.5 - 1e-4 && p.y > south + 1e-4 &&
+                            p.y < south + 2.5 - 1e-4);
+      if (!inside) continue;
+      ++inCell;
+      missing += got.count({{l.points[0].x, l.points[0].y}, l.points.size()}) ? 0 : 1;
+    }
+    INFO("cell at " << lon << ", " << lat << ": " << inCell << " lines");
+    CHECK(inCell > 0);
+    CHECK(missing == 0);
+  }
+  // Bad files: one line naming them.
+  auto absent = globe::GshhgBins::open("/nonexistent/binned_GSHHS_f.nc", 2);
+  REQUIRE_FALSE(absent.ok());
+  CHECK(absent.error().message.find("/nonexistent/binned_GSHHS_f.nc: no such file") != std::string::npos);
+  auto wrong = globe::GshhgBins::open("/usr/share/ferret-vis/data/etopo20.cdf", 2);
+  REQUIRE_FALSE(wrong.ok());
+  CHECK(wrong.error().message.find("GSHHG") != std::string::npos);
+}
+
 TEST_CASE("GeoJSON: every geometry type, names and altitudes", "[globe][vectors]") {
   const auto path = writeTemp("all.geojson", R"({"type": "FeatureCollection", "features": [
     {"type": "Feature", "properties": {"name": "A"}, "geometry": {"type": "Point", "coordinates": [-75, 35]}},

@@ -164,3 +164,70 @@ TEST_CASE("the sphere's footprint holds every pixel the sphere covers, and littl
     }
   }
 }
+
+TEST_CASE("coastlines at 50 km come from GSHHG's full resolution, read by cell",
+          "[scene][globe][coastlines]") {
+  auto levels = globe::readGshhgLevels("/usr/share/gmt-gshhg", globe::GshhgKind::Shorelines);
+  REQUIRE(levels.ok());
+  REQUIRE(levels->size() == 5);  // full, high (by cell), intermediate, low, crude
+  REQUIRE(levels->front().bins);
+  std::vector<scene::OverlayLevel> overlay;
+  for (auto& l : levels.value()) {
+    scene::OverlayLevel o{l.toleranceMeters, std::move(l.lines), {}};
+    if (l.bins) o.cells = [bins = l.bins](int cell) { return bins->near(cell); };
+    overlay.push_back(std::move(o));
+  }
+  static std::unique_ptr<scene::Renderer> renderer = [] {
+    auto r = scene::Renderer::create(test::device(), test::shaders());
+    if (!r) FAIL(r.error().message);
+    return std::move(r.value());
+  }();
+  renderer->setOverlay(scene::Overlay::Coastlines, std::move(overlay));
+  scene::FrameSettings settings;
+  settings.layers = scene::Layers::parse("globe,coastlines").value();
+  auto draw = [&](double rangeKm) {
+    const geo::Camera camera = geo::Camera::fromLookAt(
+        geo::LookAt::fromDegrees(-75.6, 35.3, rangeKm).value(), 640, 360, geo::radians(45.0));
+    REQUIRE(renderer->render(camera, settings).ok());
+    return std::pair{camera, renderer->overlayLevelSegments(scene::Overlay::Coastlines)};
+  };
+  // From 50 km the cell under the camera is within the full resolution's reach (its 50 m a
+  // pixel up to ~22 km beyond the camera's 50 at 360 px high), and draws from it; the cells at
+  // the picture's edges, farther, from the high and intermediate ones.
+  const auto [near, nearLevels] = draw(50.0);
+  REQUIRE(nearLevels.size() == 5);
+  CHECK(nearLevels[0] > 500);
+  const int under = int(std::floor((-75.6 + 180.0) / 2.5)) + 144 * int(std::floor((35.3 + 90.0) / 2.5));
+  const double pixelsPerRadian = 0.5 * 360.0 / std::tan(0.5 * near.verticalFovRadians());
+  CHECK(globe::lineLevelOf({50.0, 200.0, 1e3, 5e3, 25e3}, under, near.positionMeters(),
+                           pixelsPerRadian) == 0);
+  // The full resolution's points are on the picture's coastline pixels: of those that project
+  // into the picture, nine in ten have a coastline-coloured pixel (sRGB red over 120, over its
+  // blue: the line is a pale yellow on the dark ocean) within 1 px.
+  const io::Image image = renderer->readOutput();
+  auto cell = globe::GshhgBins::open("/usr/share/gmt-gshhg/binned_GSHHS_f.nc", 2, 0.0, 50.0).value()->near(
+      int(std::floor((-75.6 + 180.0) / 2.5)) + 144 * int(std::floor((35.3 + 90.0) / 2.5)));
+  REQUIRE(cell.ok());
+  int inside = 0, onLine = 0;
+  for (const auto& line : cell.value())
+    for (const auto& p : line.points) {
+      const glm::dvec3 px = projectLonLat(near, p.x, p.y);
+      if (px.z <= 0.0 || px.x < 2 || px.y < 2 || px.x > 637 || px.y > 357) continue;
+      ++inside;
+      bool found = false;
+      for (int dy = -1; dy <= 1 && !found; ++dy)
+        for (int dx = -1; dx <= 1 && !found; ++dx) {
+          const auto* c = image.at(int(px.x) + dx, int(px.y) + dy);
+          found = c[0] > 120 && c[0] > c[2] + 20;
+        }
+      onLine += found ? 1 : 0;
+    }
+  INFO(onLine << " of " << inside);
+  CHECK(inside > 200);
+  CHECK(onLine >= 0.9 * inside);
+  // From 3000 km the full resolution draws nothing: coarser levels serve every cell.
+  const auto [far, farLevels] = draw(3000.0);
+  CHECK(farLevels[0] == 0);
+  CHECK(farLevels[2] + farLevels[3] + farLevels[4] > 0);
+  REQUIRE(gl::debugErrorCount() == 0);
+}

@@ -25,12 +25,64 @@ LineSet LineSet::build(std::vector<LineVertex> segments) {
 void LineLevels::add(double toleranceMeters, LineSet set) {
   tolerances_.push_back(toleranceMeters);
   sets_.push_back(std::move(set));
+  read_.emplace_back();  // built, not streamed
+}
+
+void LineLevels::addStreamed(double toleranceMeters, CellSegments read) {
+  tolerances_.push_back(toleranceMeters);
+  sets_.emplace_back();
+  read_.push_back(std::move(read));
+}
+
+const LineSet* LineLevels::candidates() const {
+  for (std::size_t i = 0; i < sets_.size(); ++i)
+    if (!read_[i]) return &sets_[i];
+  return nullptr;
+}
+
+const LineSet& LineLevels::cell(std::size_t i, int cell) const {
+  auto [it, added] = cells_.try_emplace({i, cell});
+  it->second.used = ++clock_;
+  if (added) {
+    std::vector<LineVertex> segments = read_[i](cell);
+    // Only the cell's own segments: a neighbour's read of the same bins draws the others.
+    std::vector<LineVertex> own;
+    for (std::size_t v = 0; v + 1 < segments.size(); v += 2)
+      if (LineCells::cellOf(segments[v].up, segments[v + 1].up) == cell)
+        own.insert(own.end(), {segments[v], segments[v + 1]});
+    it->second.set = LineSet::build(std::move(own));
+    if (cells_.size() > kStreamedCells) {  // the cell drawn longest ago goes
+      auto oldest = cells_.begin();
+      for (auto c = cells_.begin(); c != cells_.end(); ++c)
+        if (c->second.used < oldest->second.used) oldest = c;
+      cells_.erase(oldest);
+    }
+  }
+  return it->second.set;
 }
 
 double LineLevels::maxHeightMeters() const {
   double h = 0.0;
   for (const LineSet& s : sets_) h = std::max(h, s.cells().maxHeightMeters());
+  for (const auto& [key, c] : cells_) h = std::max(h, c.set.cells().maxHeightMeters());
   return h;
+}
+
+int LinePass::drawStreamed(const LineLevels& lines, std::size_t level, const ViewCuller& culler,
+                           double exaggeration, const glm::dvec3& eye, double pixelsPerRadian) {
+  const LineSet* candidates = lines.candidates();
+  if (!candidates) return 0;
+  int drawn = 0;
+  for (const LineCells::Cell& c : candidates->cells().cells()) {
+    if (c.count == 0 || !LineCells::visible(c, culler, exaggeration) ||
+        lineLevelOf(lines.tolerances(), c.index, eye, pixelsPerRadian) != level)
+      continue;
+    const LineSet& set = lines.cell(level, c.index);
+    if (set.empty()) continue;
+    set.vao_.multiDraw(gl::Primitive::Lines, std::vector<int>{0}, std::vector<int>{set.vertexCount()});
+    drawn += set.vertexCount() / 2;
+  }
+  return drawn;
 }
 
 Result<LinePass> LinePass::create(const gl::ShaderLibrary& shaders) {
@@ -44,7 +96,8 @@ Result<LinePass> LinePass::create(const gl::ShaderLibrary& shaders) {
 
 int LinePass::draw(gl::Device& device, const frame::CameraBlock& cameraBlock,
                    const geo::Camera& camera, const ViewCuller& culler, const LineLevels& lines,
-                   double exaggeration, const LineStyle& style, double biasPx) {
+                   double exaggeration, const LineStyle& style, double biasPx,
+                   std::vector<int>* perLevel) {
   if (lines.empty()) return 0;
   // Depth-tested, not written: crossing lines and their fringes blend instead of cutting
   // each other.
@@ -61,7 +114,14 @@ int LinePass::draw(gl::Device& device, const frame::CameraBlock& cameraBlock,
   const double pixelsPerRadian =
       0.5 * double(camera.heightPx()) / std::tan(0.5 * camera.verticalFovRadians());
   int drawn = 0;
+  if (perLevel) perLevel->assign(lines.size(), 0);
   for (std::size_t level = 0; level < lines.size(); ++level) {
+    if (lines.streamed(level)) {
+      const int n = drawStreamed(lines, level, culler, exaggeration, eye, pixelsPerRadian);
+      drawn += n;
+      if (perLevel) (*perLevel)[level] = n;
+      continue;
+    }
     const LineSet& set = lines.level(level);
     if (set.empty()) continue;
     const auto ranges = set.cells().visibleRanges(culler, exaggeration, [&](int cell) {
@@ -72,6 +132,7 @@ int LinePass::draw(gl::Device& device, const frame::CameraBlock& cameraBlock,
       firsts.push_back(first);
       counts.push_back(count);
       drawn += count / 2;
+      if (perLevel) (*perLevel)[level] += count / 2;
     }
     set.vao_.multiDraw(gl::Primitive::Lines, firsts, counts);
   }

@@ -10,6 +10,7 @@
 
 #include "atmoglobe/data/netcdf_lock.hpp"
 #include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/globe/line_cells.hpp"
 
 namespace atmo::globe {
 
@@ -42,8 +43,10 @@ Result<std::vector<int>> readInts(int nc, const std::string& path, const char* n
 
 // True for a closed ring that the file's simplification squashed into a stroke (lakes and
 // islets of a few points at the coarse resolutions): its area is under a tenth of a square's
-// with the same perimeter. Drawn, such rings read as stray dashes.
-bool collapsed(const std::vector<glm::dvec3>& ring) {
+// with the same perimeter, and its mean width (2·area / perimeter) under @p widthMeters, the
+// resolution's tolerance. Drawn, such rings read as stray dashes; a barrier island (Hatteras,
+// 1 km wide) is as thin, but real where the resolution is finer than its width.
+bool collapsed(const std::vector<glm::dvec3>& ring, double widthMeters) {
   // The files close rings to within a few of their 16-bit steps, not exactly.
   if (ring.size() < 3 || std::abs(ring.front().x - ring.back().x) > 0.02 ||
       std::abs(ring.front().y - ring.back().y) > 0.02)
@@ -55,7 +58,9 @@ bool collapsed(const std::vector<glm::dvec3>& ring) {
     area += x0 * y1 - x1 * y0;
     perimeter += std::hypot(x1 - x0, y1 - y0);
   }
-  return 0.5 * std::abs(area) < 0.1 * perimeter * perimeter / 16.0;
+  constexpr double kMetresPerDegree = geo::kEarthRadiusMeters * geo::kPi / 180.0;
+  const double width = perimeter > 0.0 ? std::abs(area) / perimeter * kMetresPerDegree : 0.0;
+  return 0.5 * std::abs(area) < 0.1 * perimeter * perimeter / 16.0 && width < widthMeters;
 }
 
 // Per segment: its point count, its level and (shorelines) the area of its polygon, km².
@@ -106,71 +111,152 @@ Result<SegmentTable> readSegmentTable(int id, const std::string& path) {
 
 }  // namespace
 
-Result<std::vector<Polyline>> readGshhg(const std::string& path, int maxLevel,
-                                        double minAreaKm2) {
+struct GshhgBins::Tables {
+  NcFile file;
+  int pxVar = -1, pyVar = -1;
+  double binDeg = 0.0;
+  int nx = 0;
+  std::vector<int> segFirst, segN, ptFirst;
+  SegmentTable segments;
+};
+
+GshhgBins::GshhgBins() = default;
+GshhgBins::~GshhgBins() = default;
+
+Result<std::shared_ptr<const GshhgBins>> GshhgBins::open(const std::string& path, int maxLevel,
+                                                         double minAreaKm2, double strokeMeters) {
   const std::lock_guard lock(data::netcdfMutex());
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     return makeError(fmt::format("{}: no such file", path));
-  NcFile f;
-  if (const int s = nc_open(path.c_str(), NC_NOWRITE, &f.id); s != NC_NOERR)
+  auto bins = std::shared_ptr<GshhgBins>(new GshhgBins());
+  bins->path_ = path;
+  bins->maxLevel_ = maxLevel;
+  bins->minAreaKm2_ = minAreaKm2;
+  bins->strokeMeters_ = strokeMeters;
+  bins->t_ = std::make_unique<Tables>();
+  Tables& t = *bins->t_;
+  if (const int s = nc_open(path.c_str(), NC_NOWRITE, &t.file.id); s != NC_NOERR)
     return makeError(fmt::format("{}: cannot open as netCDF: {}", path, nc_strerror(s)));
-  auto binMinutes = readInts(f.id, path, "Bin_size_in_minutes");
-  auto binsX = readInts(f.id, path, "N_bins_in_360_longitude_range");
-  auto firstSegment = readInts(f.id, path, "Id_of_first_segment_in_a_bin");
-  auto segmentCount = readInts(f.id, path, "N_segments_in_a_bin");
-  auto firstPoint = readInts(f.id, path, "Id_of_first_point_in_a_segment");
-  auto dx = readInts(f.id, path, "Relative_longitude_from_SW_corner_of_bin");
-  auto dy = readInts(f.id, path, "Relative_latitude_from_SW_corner_of_bin");
-  for (const auto* r : {&binMinutes, &binsX, &firstSegment, &segmentCount, &firstPoint, &dx, &dy})
+  auto binMinutes = readInts(t.file.id, path, "Bin_size_in_minutes");
+  auto binsX = readInts(t.file.id, path, "N_bins_in_360_longitude_range");
+  auto firstSegment = readInts(t.file.id, path, "Id_of_first_segment_in_a_bin");
+  auto segmentCount = readInts(t.file.id, path, "N_segments_in_a_bin");
+  auto firstPoint = readInts(t.file.id, path, "Id_of_first_point_in_a_segment");
+  for (const auto* r : {&binMinutes, &binsX, &firstSegment, &segmentCount, &firstPoint})
     if (!*r) return r->error();
-  auto table = readSegmentTable(f.id, path);
+  for (auto [name, var] : {std::pair{"Relative_longitude_from_SW_corner_of_bin", &t.pxVar},
+                           std::pair{"Relative_latitude_from_SW_corner_of_bin", &t.pyVar}})
+    if (nc_inq_varid(t.file.id, name, var) != NC_NOERR)
+      return makeError(fmt::format("{}: no variable '{}' (expected GSHHG's binned format)", path, name));
+  auto table = readSegmentTable(t.file.id, path);
   if (!table) return table.error();
-  const std::vector<int>& counts = table->counts;
-  const std::vector<int>& levels = table->levels;
-  const std::vector<double>& segmentArea = table->areaKm2;
-  const double binDeg = binMinutes.value().at(0) / 60.0;
-  const int nx = binsX.value().at(0);
-  if (!(binDeg > 0.0) || nx <= 0 || std::abs(binDeg * nx - 360.0) > 1e-6)
+  t.segments = std::move(table.value());
+  t.binDeg = binMinutes.value().at(0) / 60.0;
+  t.nx = binsX.value().at(0);
+  if (!(t.binDeg > 0.0) || t.nx <= 0 || std::abs(t.binDeg * t.nx - 360.0) > 1e-6)
     return makeError(fmt::format("{}: bins of {} degrees × {} do not span 360 degrees", path,
-                                 binDeg, nx));
-  const auto& segFirst = firstSegment.value();
-  const auto& segN = segmentCount.value();
-  const auto& ptFirst = firstPoint.value();
-  const auto& px = dx.value();
-  const auto& py = dy.value();
-  if (segN.size() != segFirst.size() || counts.size() != ptFirst.size() ||
-      levels.size() != ptFirst.size() || px.size() != py.size())
+                                 t.binDeg, t.nx));
+  t.segFirst = std::move(firstSegment.value());
+  t.segN = std::move(segmentCount.value());
+  t.ptFirst = std::move(firstPoint.value());
+  if (t.segN.size() != t.segFirst.size() || t.segments.counts.size() != t.ptFirst.size() ||
+      t.segments.levels.size() != t.ptFirst.size())
     return makeError(fmt::format("{}: GSHHG arrays disagree in length", path));
+  return std::shared_ptr<const GshhgBins>(std::move(bins));
+}
 
-  std::vector<Polyline> out;
-  for (std::size_t b = 0; b < segFirst.size(); ++b) {
-    const double lonSw = double(int(b) % nx) * binDeg;
-    const double latSw = 90.0 - double(int(b) / nx + 1) * binDeg;
-    for (int s = 0; s < segN[b]; ++s) {
-      const std::size_t seg = std::size_t(segFirst[b] + s);
-      if (seg >= ptFirst.size())
-        return makeError(fmt::format("{}: segment {} of bin {} is past the segment table", path, seg, b));
-      if (levels[seg] > maxLevel) continue;
-      if (!segmentArea.empty() && segmentArea[seg] < minAreaKm2) continue;
-      const std::size_t p0 = std::size_t(ptFirst[seg]);
-      const std::size_t n = std::size_t(counts[seg]);
-      if (p0 + n > px.size())
-        return makeError(fmt::format("{}: segment {} runs past the point table", path, seg));
-      if (n < 2) continue;
-      Polyline line;
-      line.level = levels[seg];
-      // Offsets are unsigned 16-bit fractions of the bin, stored as signed shorts.
-      const double west = lonSw >= 180.0 ? lonSw - 360.0 : lonSw;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double lon = west + double(std::uint16_t(px[p0 + i])) * binDeg / 65535.0;
-        const double lat = latSw + double(std::uint16_t(py[p0 + i])) * binDeg / 65535.0;
-        line.points.push_back({lon, lat, kOnTerrain});
-      }
-      if (!collapsed(line.points)) out.push_back(std::move(line));
-    }
+double GshhgBins::binDegrees() const { return t_->binDeg; }
+
+// The points of bin @p b's segments, [first, end) of the point arrays; an error where the
+// tables point past each other.
+Result<std::pair<std::size_t, std::size_t>> GshhgBins::pointRange(std::size_t b) const {
+  const Tables& t = *t_;
+  std::size_t first = SIZE_MAX, end = 0;
+  for (int s = 0; s < t.segN[b]; ++s) {
+    const std::size_t seg = std::size_t(t.segFirst[b] + s);
+    if (seg >= t.ptFirst.size())
+      return makeError(fmt::format("{}: segment {} of bin {} is past the segment table", path_, seg, b));
+    first = std::min(first, std::size_t(t.ptFirst[seg]));
+    end = std::max(end, std::size_t(t.ptFirst[seg]) + std::size_t(t.segments.counts[seg]));
   }
+  return std::pair{first == SIZE_MAX ? 0 : first, end};
+}
+
+Status GshhgBins::appendBin(std::size_t b, const std::vector<int>& px, const std::vector<int>& py,
+                            std::size_t offset, std::vector<Polyline>& out) const {
+  const Tables& t = *t_;
+  const double lonSw = double(int(b) % t.nx) * t.binDeg;
+  const double latSw = 90.0 - double(int(b) / t.nx + 1) * t.binDeg;
+  const double west = lonSw >= 180.0 ? lonSw - 360.0 : lonSw;
+  for (int s = 0; s < t.segN[b]; ++s) {
+    const std::size_t seg = std::size_t(t.segFirst[b] + s);
+    if (t.segments.levels[seg] > maxLevel_) continue;
+    if (!t.segments.areaKm2.empty() && t.segments.areaKm2[seg] < minAreaKm2_) continue;
+    const std::size_t p0 = std::size_t(t.ptFirst[seg]);
+    const std::size_t n = std::size_t(t.segments.counts[seg]);
+    if (p0 < offset || p0 - offset + n > px.size() || px.size() != py.size())
+      return makeError(fmt::format("{}: segment {} runs past the point table", path_, seg));
+    if (n < 2) continue;
+    Polyline line;
+    line.level = t.segments.levels[seg];
+    // Offsets are unsigned 16-bit fractions of the bin, stored as signed shorts.
+    for (std::size_t i = p0 - offset; i < p0 - offset + n; ++i)
+      line.points.push_back({west + double(std::uint16_t(px[i])) * t.binDeg / 65535.0,
+                             latSw + double(std::uint16_t(py[i])) * t.binDeg / 65535.0, kOnTerrain});
+    if (!collapsed(line.points, strokeMeters_)) out.push_back(std::move(line));
+  }
+  return Ok{};
+}
+
+Result<std::vector<Polyline>> GshhgBins::all() const {
+  const std::lock_guard lock(data::netcdfMutex());
+  auto dx = readInts(t_->file.id, path_, "Relative_longitude_from_SW_corner_of_bin");
+  auto dy = readInts(t_->file.id, path_, "Relative_latitude_from_SW_corner_of_bin");
+  for (const auto* r : {&dx, &dy})
+    if (!*r) return r->error();
+  std::vector<Polyline> out;
+  for (std::size_t b = 0; b < t_->segFirst.size(); ++b)
+    if (auto s = appendBin(b, dx.value(), dy.value(), 0, out); !s) return s.error();
   return out;
+}
+
+Result<std::vector<Polyline>> GshhgBins::near(int cell) const {
+  const Tables& t = *t_;
+  const double d = LineCells::kCellDegrees;
+  const double west = (cell % LineCells::kCellsAcross) * d - 180.0;
+  const double south = (cell / LineCells::kCellsAcross) * d - 90.0;
+  // Bins are numbered from the north-west, longitudes 0..360 east.
+  const int ny = int(t.segFirst.size()) / t.nx;
+  const int row0 = std::max(0, int(std::floor((90.0 - (south + d)) / t.binDeg)));
+  const int row1 = std::min(ny - 1, int(std::ceil((90.0 - south) / t.binDeg)) - 1);
+  const int col0 = int(std::floor((west + 360.0) / t.binDeg));
+  const int col1 = int(std::ceil((west + d + 360.0) / t.binDeg)) - 1;
+  std::vector<Polyline> out;
+  const std::lock_guard lock(data::netcdfMutex());
+  for (int row = row0; row <= row1; ++row)
+    for (int c = col0; c <= col1; ++c) {
+      const std::size_t b = std::size_t(row * t.nx + ((c % t.nx) + t.nx) % t.nx);
+      if (b >= t.segFirst.size() || t.segN[b] <= 0) continue;
+      auto range = pointRange(b);
+      if (!range) return range.error();
+      const auto [first, end] = range.value();
+      if (end <= first) continue;
+      std::vector<int> px(end - first), py(end - first);
+      const std::size_t start[1] = {first}, count[1] = {end - first};
+      if (nc_get_vara_int(t.file.id, t.pxVar, start, count, px.data()) != NC_NOERR ||
+          nc_get_vara_int(t.file.id, t.pyVar, start, count, py.data()) != NC_NOERR)
+        return makeError(fmt::format("{}: reading the points of bin {} failed", path_, b));
+      if (auto s = appendBin(b, px, py, first, out); !s) return s.error();
+    }
+  return out;
+}
+
+Result<std::vector<Polyline>> readGshhg(const std::string& path, int maxLevel,
+                                        double minAreaKm2, double strokeMeters) {
+  auto bins = GshhgBins::open(path, maxLevel, minAreaKm2, strokeMeters);
+  if (!bins) return bins.error();
+  return bins.value()->all();
 }
 
 Result<std::vector<GshhgLevel>> readGshhgLevels(const std::string& folder, GshhgKind kind) {
@@ -183,7 +269,11 @@ Result<std::vector<GshhgLevel>> readGshhgLevels(const std::string& folder, Gshhg
     double toleranceMeters;
     double minAreaKm2;
   };
-  const Resolution resolutions[] = {{'c', 25e3, 5000.0}, {'l', 5e3, 1500.0}, {'i', 1e3, 30.0}};
+  // The high (0.2 km) and full resolutions are read by cell: a 1 km² lake is ~5 px where the
+  // high one serves; the full one keeps everything (its tolerance, 50 m, is that of its
+  // sources, the World Vector Shoreline at 1:250 000).
+  const Resolution resolutions[] = {{'c', 25e3, 5000.0}, {'l', 5e3, 1500.0}, {'i', 1e3, 30.0},
+                                    {'h', 200.0, 1.0},   {'f', 50.0, 0.0}};
   const bool shorelines = kind == GshhgKind::Shorelines;
   const char* prefix = shorelines ? "binned_GSHHS_" : "binned_border_";
   const int maxLevel = shorelines ? 2 : 1;  // land and lakes; national borders
@@ -192,9 +282,15 @@ Result<std::vector<GshhgLevel>> readGshhgLevels(const std::string& folder, Gshhg
     const std::string path = fmt::format("{}/{}{}.nc", folder, prefix, r.letter);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) continue;
-    auto lines = readGshhg(path, maxLevel, r.minAreaKm2);
+    auto bins = GshhgBins::open(path, maxLevel, r.minAreaKm2, r.toleranceMeters);
+    if (!bins) return bins.error();
+    if (r.letter == 'h' || r.letter == 'f') {
+      out.push_back({r.toleranceMeters, {}, std::move(bins.value())});
+      continue;
+    }
+    auto lines = bins.value()->all();
     if (!lines) return lines.error();
-    out.push_back({r.toleranceMeters, std::move(lines.value())});
+    out.push_back({r.toleranceMeters, std::move(lines.value()), nullptr});
   }
   std::reverse(out.begin(), out.end());  // finest first
   return out;

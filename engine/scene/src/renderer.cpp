@@ -1,9 +1,11 @@
 #include "atmoglobe/scene/renderer.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -377,6 +379,28 @@ void Renderer::setOverlay(Overlay overlay, std::vector<OverlayLevel> levels) {
   d.built.reset();
 }
 
+void Renderer::buildOverlay(OverlayData& d, const globe::TerrainModel* terrain) {
+  d.built.emplace();
+  for (const OverlayLevel& level : d.levels) {
+    if (!level.cells) {
+      d.built->add(level.toleranceMeters,
+                   globe::LineSet::build(globe::tessellateLines(level.lines, terrain, 0.5)));
+      continue;
+    }
+    // A streamed level: a cell's lines read when a frame first draws it; a read that fails
+    // (a damaged file) draws nothing there and says so once.
+    d.built->addStreamed(level.toleranceMeters, [read = level.cells, terrain](int cell) {
+      auto lines = read(cell);
+      if (!lines) {
+        static bool said = false;
+        if (!std::exchange(said, true)) spdlog::warn("overlay: {}", lines.error().message);
+        return std::vector<globe::LineVertex>{};
+      }
+      return globe::tessellateLines(lines.value(), terrain, 0.5);
+    });
+  }
+}
+
 Renderer::OverlayReach Renderer::drawOverlays(const geo::Camera& camera,
                                               const FrameSettings& settings, bool tiles) {
   OverlayReach reach;
@@ -412,13 +436,9 @@ Renderer::OverlayReach Renderer::drawOverlays(const geo::Camera& camera,
       d.built.reset();
       d.builtOn = terrain;
     }
-    if (!d.built) {
-      d.built.emplace();
-      for (const OverlayLevel& level : d.levels)
-        d.built->add(level.toleranceMeters,
-                     globe::LineSet::build(globe::tessellateLines(level.lines, terrain, 0.5)));
-    }
-    const int drawn = lines_->draw(device_, cameraBlock_, camera, culler, *d.built, k, e.style, biasPx);
+    if (!d.built) buildOverlay(d, terrain);
+    const int drawn = lines_->draw(device_, cameraBlock_, camera, culler, *d.built, k, e.style,
+                                   biasPx, &overlayLevels_[e.overlay]);
     reach.segments += drawn;
     if (drawn == 0) continue;
     reach.heightMeters = std::max(reach.heightMeters, d.built->maxHeightMeters());

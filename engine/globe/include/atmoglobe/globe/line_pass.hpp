@@ -4,6 +4,12 @@
  * altitude) into the G-buffer, so the volume covers them in proportion to its opacity and
  * stops at them where they stand in front of it.
  */
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <utility>
+#include <vector>
+
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/frame/camera_block.hpp"
 #include "atmoglobe/geo/camera.hpp"
@@ -32,21 +38,44 @@ class LineSet {
   int count_ = 0;
 };
 
+/** @brief The segments (GL_LINES pairs, as tessellateLines gives them) of one LineCells cell
+ * of a streamed level: those whose middle lies in the cell. */
+using CellSegments = std::function<std::vector<LineVertex>(int cell)>;
+
 /** @brief One overlay at several resolutions, finest first, each with its tolerance (how far
- * its lines stray from the true ones); each cell is drawn from the one lineLevelOf picks. */
+ * its lines stray from the true ones); each cell is drawn from the one lineLevelOf picks. The
+ * finest may be streamed: read and built cell by cell when a frame first draws that cell from
+ * it (a close view), kept for the kStreamedCells cells drawn last. */
 class LineLevels {
  public:
+  /** @brief The streamed cells kept on the GPU (a few thousand segments each at most). */
+  static constexpr std::size_t kStreamedCells = 256;
   /** @brief Adds the next coarser level. */
   void add(double toleranceMeters, LineSet set);
+  /** @brief Adds the next coarser level, streamed; streamed levels come before built ones. */
+  void addStreamed(double toleranceMeters, CellSegments read);
   bool empty() const { return sets_.empty(); }
   std::size_t size() const { return sets_.size(); }
+  bool streamed(std::size_t i) const { return bool(read_[i]); }
   const LineSet& level(std::size_t i) const { return sets_[i]; }
+  /** @brief Streamed level @p i's set of @p cell, read and built on first use. */
+  const LineSet& cell(std::size_t i, int cell) const;
+  /** @brief The cells a streamed level may draw: those of the finest built level (a cell with
+   * no line there, an islet far from any coast the intermediate resolution has, is not). */
+  const LineSet* candidates() const;
   const std::vector<double>& tolerances() const { return tolerances_; }
   double maxHeightMeters() const;
 
  private:
   std::vector<double> tolerances_;
-  std::vector<LineSet> sets_;
+  std::vector<LineSet> sets_;  // empty for a streamed level
+  std::vector<CellSegments> read_;
+  struct Cached {
+    LineSet set;
+    std::uint64_t used = 0;
+  };
+  mutable std::map<std::pair<std::size_t, int>, Cached> cells_;
+  mutable std::uint64_t clock_ = 0;
 };
 
 /** @brief How one set of lines looks. */
@@ -67,12 +96,15 @@ class LinePass {
    */
   int draw(gl::Device& device, const frame::CameraBlock& cameraBlock, const geo::Camera& camera,
            const ViewCuller& culler, const LineLevels& lines, double exaggeration,
-           const LineStyle& style, double biasPx);
+           const LineStyle& style, double biasPx, std::vector<int>* perLevel = nullptr);
   /** @brief How far a line's quad reaches from its centre line, pixels: half its width and
    * the anti-aliasing fringe (overlay_lines.geom). */
   static double reachPx(const LineStyle& style) { return 0.5 * double(style.widthPx) + 1.0; }
 
  private:
+  // A streamed level's cells that this view draws from it, each read on first use.
+  int drawStreamed(const LineLevels& lines, std::size_t level, const ViewCuller& culler,
+                   double exaggeration, const glm::dvec3& eye, double pixelsPerRadian);
   gl::Program program_;
 };
 

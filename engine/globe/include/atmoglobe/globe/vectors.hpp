@@ -6,6 +6,7 @@
  */
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,22 +43,62 @@ struct VectorData {
  * @brief Reads a GSHHG binned netCDF file (binned_GSHHS_*.nc shorelines or binned_border_*.nc
  * borders, GMT's format) and returns its segments up to @p maxLevel, longitudes in −180…180.
  * Shoreline polygons (islands, lakes) smaller than @p minAreaKm2 are left out, and so are
- * rings the file's simplification squashed into strokes.
+ * rings the file's simplification squashed into strokes narrower than @p strokeMeters (the
+ * resolution's tolerance: a barrier island wider than it is kept).
  */
-Result<std::vector<Polyline>> readGshhg(const std::string& path, int maxLevel,
-                                        double minAreaKm2 = 0.0);
+Result<std::vector<Polyline>> readGshhg(
+    const std::string& path, int maxLevel, double minAreaKm2 = 0.0,
+    double strokeMeters = std::numeric_limits<double>::infinity());
 
-/** @brief One resolution of a GSHHG layer and its simplification tolerance. */
+/**
+ * @brief A binned GSHHG file read bin by bin: its bin and segment tables once, then only the
+ * points of the bins a view needs (the high and full resolutions: 11 million points in the full
+ * one's 1° bins, of which a close view draws a few thousand). Reads hold data::netcdfMutex().
+ */
+class GshhgBins {
+ public:
+  /** @brief Opens @p path: segments of levels up to @p maxLevel, of polygons of at least
+   * @p minAreaKm2 (shorelines). Errors name the file. */
+  static Result<std::shared_ptr<const GshhgBins>> open(
+      const std::string& path, int maxLevel, double minAreaKm2 = 0.0,
+      double strokeMeters = std::numeric_limits<double>::infinity());
+  ~GshhgBins();
+  const std::string& path() const { return path_; }
+  double binDegrees() const;
+  /** @brief Every bin's lines (readGshhg). */
+  Result<std::vector<Polyline>> all() const;
+  /** @brief The lines of the bins that overlap LineCells cell @p cell (2.5°): a segment of a
+   * bin the cell only touches is read whole, so that LineCells::cellOf finds each of the
+   * cell's segments here. */
+  Result<std::vector<Polyline>> near(int cell) const;
+
+ private:
+  GshhgBins();
+  struct Tables;
+  Result<std::pair<std::size_t, std::size_t>> pointRange(std::size_t bin) const;
+  Status appendBin(std::size_t bin, const std::vector<int>& px, const std::vector<int>& py,
+                   std::size_t offset, std::vector<Polyline>& out) const;
+  std::string path_;
+  int maxLevel_ = 1;
+  double minAreaKm2_ = 0.0;
+  double strokeMeters_ = 0.0;  // squashed rings narrower than this are dropped
+  std::unique_ptr<Tables> t_;
+};
+
+/** @brief One resolution of a GSHHG layer and its simplification tolerance: its lines, or
+ * (the high and full resolutions) its file, read by cell as views need it. */
 struct GshhgLevel {
   double toleranceMeters = 0.0;
   std::vector<Polyline> lines;
+  std::shared_ptr<const GshhgBins> bins;
 };
 enum class GshhgKind { Shorelines, Borders };
 /**
- * @brief The crude, low and intermediate resolutions of @p kind found in @p folder (GMT's
- * binned_GSHHS_[cli].nc or binned_border_[cli].nc), finest first, each with its
- * Douglas-Peucker tolerance and without the islands and lakes too small to see where that
- * tolerance is within a pixel. Empty when none is installed.
+ * @brief The resolutions of @p kind found in @p folder (GMT's binned_GSHHS_[clihf].nc or
+ * binned_border_[clihf].nc), finest first, each with its Douglas-Peucker tolerance and without
+ * the islands and lakes too small to see where that tolerance is within a pixel: the crude, low
+ * and intermediate read whole, the high and full (Debian's gmt-gshhg-high and -full) opened
+ * to be read by cell (GshhgLevel::bins). Empty when none is installed.
  */
 Result<std::vector<GshhgLevel>> readGshhgLevels(const std::string& folder, GshhgKind kind);
 

@@ -6,6 +6,7 @@
  */
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -109,8 +110,15 @@ enum class Overlay { Coastlines, Borders, Graticule, Track, User, Path };
 /** @brief One resolution of an overlay: its lines and how far at most they stray from the
  * true ones (0: exact, or the only level). */
 struct OverlayLevel {
+  using CellReader = std::function<Result<std::vector<globe::Polyline>>(int cell)>;
+  OverlayLevel() = default;
+  OverlayLevel(double tolerance, std::vector<globe::Polyline> l, CellReader reader = {})
+      : toleranceMeters(tolerance), lines(std::move(l)), cells(std::move(reader)) {}
   double toleranceMeters = 0.0;
   std::vector<globe::Polyline> lines;
+  /** @brief Set: the level is streamed, its lines near a LineCells cell read by this when a
+   * frame first draws that cell from it (GSHHG's high and full resolutions); `lines` unused. */
+  CellReader cells;
 };
 
 /** @brief A labelled point of an overlay (track hours, GeoJSON points and names). */
@@ -206,6 +214,11 @@ class Renderer {
   void clearField();
   /** @brief Overlay segments the last frame drew (those in chunks its view kept). */
   int overlaySegmentsDrawn() const { return overlaySegments_; }
+  /** @brief The segments the last frame drew of one overlay, by its level (finest first). */
+  std::vector<int> overlayLevelSegments(Overlay overlay) const {
+    auto it = overlayLevels_.find(overlay);
+    return it == overlayLevels_.end() ? std::vector<int>{} : it->second;
+  }
   /** @brief What the last frame's terrain pass drew. */
   const globe::TerrainDrawStats& terrainStats() const { return terrainStats_; }
   /**
@@ -276,9 +289,12 @@ class Renderer {
     int segments = 0;  // drawn (the chunks the view keeps)
   };
   OverlayReach drawOverlays(const geo::Camera& camera, const FrameSettings& settings, bool tiles);
+  /** @brief An overlay's levels on the GPU (a streamed one reads its cells as drawn). */
+  static void buildOverlay(OverlayData& d, const globe::TerrainModel* terrain);
   std::unique_ptr<globe::TileCache> tiles_;
   globe::TerrainDrawStats terrainStats_;
   int overlaySegments_ = 0;
+  std::map<Overlay, std::vector<int>> overlayLevels_;
   globe::FieldLayer field_;
   volume::RayCaster rayCaster_;
   volume::VolumeTexture volumeTexture_;
