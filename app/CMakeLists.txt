@@ -23,3 +23,7 @@ target_compile_definitions(atmoglobe PRIVATE GLFW_INCLUDE_NONE
   # The interactive benchmark's fixed flight.
   ATMO_BUNDLED_PATH="${PROJECT_SOURCE_DIR}/assets/paths/isabel_eye.json")
 set_target_properties(atmoglobe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# The app's files share their heavy headers (CLI11, spdlog, the scene): compiled in batches of
+# eight, each parses them once. Measured on a fresh clone (2 cores): the executable's build
+# from 277 s to 181 s, most of scripts/run.sh's first run (docs/DEVELOPING.md).
+set_target_properties(atmoglobe PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
