@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "atmoglobe/io/image.hpp"
@@ -139,4 +140,27 @@ TEST_CASE("bad 2D field options are one line each", "[cli][field]") {
     CHECK(r.err.find(c.expected) != std::string::npos);
   }
   CHECK_FALSE(fs::exists(scratch() / "bad_field.png"));
+}
+
+TEST_CASE("record moves a 2D field with each frame's data time", "[cli][field][record]") {
+  // Two frames a month apart (COADS' steps are months): the sea's colours change between them,
+  // and so does the legend's date.
+  const fs::path path = scratch() / "field_path.json";
+  std::ofstream(path) << R"({"format": "atmoglobe camera path", "version": 1,
+    "film": {"fps": 1, "size": "320x180"},
+    "keys": [
+      {"time_s": 0, "camera": {"lon_deg": -30, "lat_deg": 0, "range_km": 12000}, "data_time": 0},
+      {"time_s": 1, "camera": {"lon_deg": -30, "lat_deg": 0, "range_km": 12000}, "data_time": 6}]})";
+  const fs::path dir = scratch() / "field_frames";
+  fs::remove_all(dir);
+  const Run r = run("record '" + path.string() + "' " + kCoads + " --log-level warn --out '" +
+                    dir.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto f0 = atmo::io::readImage(dir / "frame_000000.png"), f1 = atmo::io::readImage(dir / "frame_000001.png");
+  REQUIRE(f0.ok());
+  REQUIRE(f1.ok());
+  // January against July: a fifth of the picture at least (the disc is about a third of it,
+  // the colour bar's range is January's and fixed).
+  CHECK(differingShare(f0.value(), f1.value()) > 0.05);
 }
