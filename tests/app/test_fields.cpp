@@ -118,6 +118,29 @@ TEST_CASE("a 2D field beside a volume (--field), with both colour bars", "[cli][
   CHECK(json.out.find("\"fields_only\": true") != std::string::npos);
 }
 
+TEST_CASE("WRF output's 2D fields are drawn as its volume is placed", "[cli][field][wrf]") {
+  const std::string katrina = std::string(ATMO_SOURCE_DIR) + "/tests/data/wrf/katrina_mercator_d02.nc";
+  const Run info = run("info '" + katrina + "' --log-level error");
+  REQUIRE(info.code == 0);
+  CHECK(info.out.find("2D fields, drawn over the ground with --field: Q2 (kg kg-1) T2 (K)") !=
+        std::string::npos);
+  const std::string view = "'" + katrina + "' --layers globe --no-legend";
+  const auto t2 = rendered("katrina_t2.png", view + " --field T2");
+  const auto none = rendered("katrina_none.png", view);
+  CHECK(differingShare(t2, none) > 0.07);  // measured 0.13: the domain, an eighth of the picture
+  // A 2D field asked for as the volume says where it belongs; a 3D one asked for as a field
+  // says it is not 2D.
+  const Run asVolume = run("render '" + katrina + "' --var T2 --size 64x64 --log-level error --out '" +
+                           (scratch() / "k_bad.png").string() + "'");
+  CHECK(asVolume.code != 0);
+  CHECK(asVolume.err.find("is a 2D surface field") != std::string::npos);
+  CHECK(asVolume.err.find("--field draws it") != std::string::npos);
+  const Run asField = run("render '" + katrina + "' --field QVAPOR --size 64x64 --log-level error --out '" +
+                          (scratch() / "k_bad.png").string() + "'");
+  CHECK(asField.code == 2);
+  CHECK(asField.err.find("has a vertical dimension") != std::string::npos);
+}
+
 TEST_CASE("bad 2D field options are one line each", "[cli][field]") {
   const std::string out = " --size 64x64 --log-level error --out '" + (scratch() / "bad_field.png").string() + "'";
   struct Case {
@@ -160,7 +183,7 @@ TEST_CASE("record moves a 2D field with each frame's data time", "[cli][field][r
   const auto f0 = atmo::io::readImage(dir / "frame_000000.png"), f1 = atmo::io::readImage(dir / "frame_000001.png");
   REQUIRE(f0.ok());
   REQUIRE(f1.ok());
-  // January against July: a fifth of the picture at least (the disc is about a third of it,
-  // the colour bar's range is January's and fixed).
-  CHECK(differingShare(f0.value(), f1.value()) > 0.05);
+  // January against July: measured 0.20 of the picture (the disc is about a third of it; the
+  // colour bar's range is January's, fixed over the recording).
+  CHECK(differingShare(f0.value(), f1.value()) > 0.1);
 }

@@ -80,7 +80,7 @@ class NetcdfDataset final : public Dataset {
             fmt::format("{}: not a NetCDF file (or truncated): {}", path, nc_strerror(status)));
       return makeError(fmt::format("{}: cannot open as NetCDF: {}", path, nc_strerror(status)));
     }
-    if (!surface && looksLikeWrf(ncid)) return openWrf(ncid, path, warnings);
+    if (looksLikeWrf(ncid)) return openWrf(ncid, path, warnings, surface);
     std::unique_ptr<NetcdfDataset> d(new NetcdfDataset());
     d->ncid_ = ncid;
     d->source_ = path;

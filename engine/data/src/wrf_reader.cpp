@@ -119,7 +119,9 @@ float bilinear(const Field& f, double fi, double fj, std::size_t k) {
 
 class WrfImpl final : public WrfDataset {
  public:
-  explicit WrfImpl(int ncid, const std::string& path) : ncid_(ncid) { source_ = path; }
+  WrfImpl(int ncid, const std::string& path, bool surface) : ncid_(ncid), surface_(surface) {
+    source_ = path;
+  }
   ~WrfImpl() override {
     // Read-only: a failing close has nothing left to lose, and a destructor cannot report it.
     const std::lock_guard lock(netcdfMutex());
@@ -132,6 +134,12 @@ class WrfImpl final : public WrfDataset {
     if (auto s = scanVariables(); !s) return s;
     readTimes(warnings);
     if (auto s = placeSteps(warnings); !s) return s;
+    if (surface_) {  // the 2D fields: one level at the ground, placed as the volume's columns
+      vertical_ = Axis{"surface", "m", {0.0}};
+      vertical_.classify();
+      verticalKind_ = VerticalKind::Height;
+      return buildHorizontal();
+    }
     if (auto s = buildVertical(); !s) return s;
     if (auto s = buildHorizontal(); !s) return s;
     if (auto s = readGround(); !s) return s;
@@ -146,7 +154,7 @@ class WrfImpl final : public WrfDataset {
     if (step >= time_.size())
       return makeError(
           fmt::format("{}: step {} out of range 0..{}", source_, step, time_.size() - 1));
-    return native(name, step);
+    return surface_ ? surfaceField(name, step) : native(name, step);
   }
 
   geo::MapProjection::LonLat nodeLonLat(double i, double j, std::size_t step) const override {
@@ -156,6 +164,15 @@ class WrfImpl final : public WrfDataset {
 
   Result<Field> readStep(const std::string& name, std::size_t step) const override {
     const std::lock_guard lock(netcdfMutex());
+    if (surface_) {
+      if (auto v = variable(name); !v) return v.error();
+      if (step >= time_.size())
+        return makeError(
+            fmt::format("{}: step {} out of range 0..{}", source_, step, time_.size() - 1));
+      auto f = surfaceField(name, step);
+      if (!f) return f.error();
+      return placeHorizontally(f.value(), step);
+    }
     auto col = readColumns(name, step);
     if (!col) return col.error();
     return placeHorizontally(col.value(), step);
@@ -320,10 +337,18 @@ class WrfImpl final : public WrfDataset {
       for (int i = 0; i < nd; ++i) d[i] = dims_.count(ids[i]) ? dims_.at(ids[i]) : "";
       if (d[0] != "Time") continue;
       if (nd == 3) {
-        if (d[1].rfind("south_north", 0) == 0 && d[2].rfind("west_east", 0) == 0)
+        if (surface_ && d[1] == "south_north" && d[2] == "west_east")
+          addSurfaceField(v, name);
+        else if (d[1].rfind("south_north", 0) == 0 && d[2].rfind("west_east", 0) == 0)
           unsupported_[name] =
-              "is a 2D surface field (Time, south_north, west_east); expected a 3D field on "
-              "bottom_top";
+              surface_ ? "is staggered; expected a 2D field on the mass points (south_north, "
+                         "west_east)"
+                       : "is a 2D surface field (Time, south_north, west_east); expected a 3D "
+                         "field on bottom_top (--field draws it)";
+        continue;
+      }
+      if (surface_) {
+        unsupported_[name] = "has a vertical dimension; expected a 2D field on the mass points";
         continue;
       }
       const bool zs = d[1] == "bottom_top_stag", ys = d[2] == "south_north_stag",
@@ -352,6 +377,12 @@ class WrfImpl final : public WrfDataset {
                             r.fills.empty() ? "non-finite values"
                                             : "_FillValue and non-finite values",
                             ""});
+    }
+    if (surface_) {
+      if (variables_.empty())
+        return makeError(fmt::format("{}: no 2D field on the mass points (Time, south_north, "
+                                     "west_east)", source_));
+      return Ok{};
     }
     if (!raw_.count("PH") || !raw_.count("PHB") || raw_.at("PH").stagger != Stagger::Z ||
         raw_.at("PHB").stagger != Stagger::Z)
@@ -464,6 +495,36 @@ class WrfImpl final : public WrfDataset {
               step1 == 0 ? a[at] : 0.5f * (a[at] + a[at + step1]);
         }
     return f;
+  }
+
+  // A 2D field (Time, south_north, west_east) of one step: one level.
+  Result<Field> surfaceField(const std::string& name, std::size_t step) const {
+    const RawVar& r = raw_.at(name);
+    auto v = readRaw(r.id, step, 0, ny_, nx_, name.c_str());
+    if (!v) return v.error();
+    for (float& x : v.value()) {
+      if (!std::isfinite(x)) x = kNaN;
+      for (double f : r.fills)
+        if (double(x) == f) x = kNaN;
+    }
+    return Field{nx_, ny_, 1, std::move(v.value())};
+  }
+
+  // The 2D fields on the mass points (the surface dataset's variables); XLAT and XLONG are
+  // the grid's coordinates, not fields.
+  void addSurfaceField(int v, const char* name) {
+    if (std::string(name) == "XLAT" || std::string(name) == "XLONG") return;
+    RawVar r;
+    r.id = v;
+    r.fills = numberAttribute(ncid_, v, "_FillValue");
+    raw_[name] = r;
+    variables_.push_back({name, textAttribute(ncid_, v, "description").value_or(""),
+                          textAttribute(ncid_, v, "units").value_or(""),
+                          {"Time", "south_north", "west_east"},
+                          std::numeric_limits<double>::quiet_NaN(),
+                          std::numeric_limits<double>::quiet_NaN(),
+                          r.fills.empty() ? "non-finite values" : "_FillValue and non-finite values",
+                          ""});
   }
 
   // Readers below hold netcdfMutex(): init runs under the caller's lock, the rest take it.
@@ -970,13 +1031,14 @@ class WrfImpl final : public WrfDataset {
   mutable std::mutex heightsMutex_;
   mutable std::shared_ptr<const Field> heights_;
   mutable std::size_t heightsStep_ = std::size_t(-1);
+  bool surface_ = false;  // the file's 2D fields (one level), not its volume
 };
 
 }  // namespace
 
 Result<std::unique_ptr<Dataset>> openWrf(int ncid, const std::string& path,
-                                         std::vector<std::string>& warnings) {
-  std::unique_ptr<WrfImpl> d(new WrfImpl(ncid, path));
+                                         std::vector<std::string>& warnings, bool surface) {
+  std::unique_ptr<WrfImpl> d(new WrfImpl(ncid, path, surface));
   if (auto s = d->init(warnings); !s) return s.error();
   return std::unique_ptr<Dataset>(std::move(d));
 }

@@ -13,8 +13,10 @@ namespace atmo::data {
 bool looksLikeWrf(int ncid);
 
 /** Reads open WRF file @p ncid (the dataset closes it, also on error); the caller holds
- * netcdfMutex(). Assumptions go to @p warnings. */
+ * netcdfMutex(). Assumptions go to @p warnings. With @p surface, its 2D fields on the mass
+ * points (T2, PSFC, RAINNC, HGT …) as one level at the ground, placed on the same lon/lat
+ * axes as its volume (openSurfaceNetcdf). */
 Result<std::unique_ptr<Dataset>> openWrf(int ncid, const std::string& path,
-                                         std::vector<std::string>& warnings);
+                                         std::vector<std::string>& warnings, bool surface = false);
 
 }  // namespace atmo::data
