@@ -351,32 +351,7 @@ class WrfImpl final : public WrfDataset {
         unsupported_[name] = "has a vertical dimension; expected a 2D field on the mass points";
         continue;
       }
-      const bool zs = d[1] == "bottom_top_stag", ys = d[2] == "south_north_stag",
-                 xs = d[3] == "west_east_stag";
-      if ((d[1] != "bottom_top" && !zs) || (d[2] != "south_north" && !ys) ||
-          (d[3] != "west_east" && !xs)) {
-        unsupported_[name] = fmt::format("has dimensions (Time, {}, {}, {}); expected "
-                                         "bottom_top, south_north and west_east (or one staggered)",
-                                         d[1], d[2], d[3]);
-        continue;
-      }
-      if (int(zs) + int(ys) + int(xs) > 1) {
-        unsupported_[name] = "is staggered on more than one axis";
-        continue;
-      }
-      RawVar r;
-      r.id = v;
-      r.stagger = zs ? Stagger::Z : ys ? Stagger::Y : xs ? Stagger::X : Stagger::None;
-      r.fills = numberAttribute(ncid_, v, "_FillValue");
-      raw_[name] = r;
-      variables_.push_back({name, textAttribute(ncid_, v, "description").value_or(""),
-                            textAttribute(ncid_, v, "units").value_or(""),
-                            {"Time", "bottom_top", "south_north", "west_east"},
-                            std::numeric_limits<double>::quiet_NaN(),
-                            std::numeric_limits<double>::quiet_NaN(),
-                            r.fills.empty() ? "non-finite values"
-                                            : "_FillValue and non-finite values",
-                            ""});
+      addVolumeField(v, name, d);
     }
     if (surface_) {
       if (variables_.empty())
@@ -495,6 +470,36 @@ class WrfImpl final : public WrfDataset {
               step1 == 0 ? a[at] : 0.5f * (a[at] + a[at + step1]);
         }
     return f;
+  }
+
+  // A 4D field (Time, bottom_top, south_north, west_east; @p d its dimensions' names), one
+  // axis staggered at most; the reason it is not one otherwise.
+  void addVolumeField(int v, const char* name, const std::string (&d)[4]) {
+    const bool zs = d[1] == "bottom_top_stag", ys = d[2] == "south_north_stag",
+               xs = d[3] == "west_east_stag";
+    if ((d[1] != "bottom_top" && !zs) || (d[2] != "south_north" && !ys) ||
+        (d[3] != "west_east" && !xs)) {
+      unsupported_[name] = fmt::format("has dimensions (Time, {}, {}, {}); expected "
+                                       "bottom_top, south_north and west_east (or one staggered)",
+                                       d[1], d[2], d[3]);
+      return;
+    }
+    if (int(zs) + int(ys) + int(xs) > 1) {
+      unsupported_[name] = "is staggered on more than one axis";
+      return;
+    }
+    RawVar r;
+    r.id = v;
+    r.stagger = zs ? Stagger::Z : ys ? Stagger::Y : xs ? Stagger::X : Stagger::None;
+    r.fills = numberAttribute(ncid_, v, "_FillValue");
+    raw_[name] = r;
+    variables_.push_back({name, textAttribute(ncid_, v, "description").value_or(""),
+                          textAttribute(ncid_, v, "units").value_or(""),
+                          {"Time", "bottom_top", "south_north", "west_east"},
+                          std::numeric_limits<double>::quiet_NaN(),
+                          std::numeric_limits<double>::quiet_NaN(),
+                          r.fills.empty() ? "non-finite values" : "_FillValue and non-finite values",
+                          ""});
   }
 
   // A 2D field (Time, south_north, west_east) of one step: one level.
