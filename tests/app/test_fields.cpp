@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "atmoglobe/io/image.hpp"
@@ -186,4 +187,30 @@ TEST_CASE("record moves a 2D field with each frame's data time", "[cli][field][r
   // January against July: measured 0.20 of the picture (the disc is about a third of it; the
   // colour bar's range is January's, fixed over the recording).
   CHECK(differingShare(f0.value(), f1.value()) > 0.1);
+}
+
+TEST_CASE("the viewer keeps its 2D field in a state file, and render draws it from there",
+          "[cli][field][window][state]") {
+  const char* display = std::getenv("DISPLAY");  // scripts/test.sh starts Xvfb; no skip
+  if (display == nullptr || *display == '\0') FAIL("this test needs an X display");
+  const fs::path state = scratch() / "field_state.json";
+  fs::remove(state);
+  const std::string field = " --field SST --field-opacity 0.7 --field-range 0,30 --field-tf magma";
+  const Run saved = run("view " + kCoads + field + " --camera -30,0,12000 --size 640x360 "
+                        "--frames 2 --log-level warn --save-state '" + state.string() + "'");
+  INFO(saved.err);
+  REQUIRE(saved.code == 0);
+  std::ifstream in(state);
+  std::stringstream read;
+  read << in.rdbuf();
+  const std::string text = read.str();
+  CHECK(text.find("\"field\"") != std::string::npos);
+  CHECK(text.find("\"variable\": \"SST\"") != std::string::npos);
+  CHECK(text.find("\"colormap\": \"magma\"") != std::string::npos);
+  // From the state alone, render draws what the options draw.
+  const auto fromState = rendered("field_from_state.png", "--state '" + state.string() + "'");
+  const auto direct = rendered("field_direct.png", kCoads + field + " --camera -30,0,12000");
+  CHECK(differingShare(fromState, direct) < 0.001);
+  const auto without = rendered("field_without.png", kCoads + " --field-opacity 0 --camera -30,0,12000");
+  CHECK(differingShare(fromState, without) > 0.1);
 }
