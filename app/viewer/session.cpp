@@ -266,13 +266,38 @@ Status ViewerSession::planMemory(const scene::Renderer& renderer, bool texturesI
 
 void ViewerSession::startOpen(const std::string& path) {
   opening_ = std::async(std::launch::async, [path, open = open_] {
-    return data::openDataset(path, open);
+    return data::openDataOrFields(path, open);  // a file of 2D fields only opens as those
   });
   message_ = "opening " + path + " …";
 }
 
+void ViewerSession::showFieldsOnly(std::shared_ptr<const data::Dataset> fields,
+                                   scene::FrameSettings& frame, geo::LookAt& lookAt,
+                                   const geo::Camera& camera, scene::Renderer& renderer) {
+  dataset_ = file_ = fields;
+  level_.reset();
+  detail_.reset();
+  detailChoice_.reset();
+  detailAskedFor_.reset();
+  stream_.reset();
+  hasTf_ = false;
+  shown_ = {};
+  frame.layers.set(scene::Layer::Volume, false);
+  frame.layers.set(scene::Layer::Track, false);
+  frame.slice.reset();
+  frame.section.reset();
+  dataSpec_ = openPath_;
+  if (std::find(recent_.begin(), recent_.end(), openPath_) == recent_.end())
+    recent_.insert(recent_.begin(), openPath_);
+  openFields(fields);
+  time_ = std::min(time_, double(std::max<std::size_t>(fields->time().size(), 1) - 1));
+  chooseField(data::defaultVariable(*fields), renderer, frame);
+  lookAt = framing(fields->extent(), camera.widthPx(), camera.heightPx());
+  message_ = "opened " + fields->source() + ": 2D fields only, drawn over the ground";
+}
+
 void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt,
-                               const geo::Camera& camera) {
+                               const geo::Camera& camera, scene::Renderer& renderer) {
   if (!opening_.valid() || opening_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
     return;
   auto opened = opening_.get();
@@ -280,7 +305,8 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt,
     message_ = opened.error().message;
     return;
   }
-  std::shared_ptr<const data::Dataset> file(std::move(opened.value()));
+  std::shared_ptr<const data::Dataset> file(std::move(opened->dataset));
+  if (opened->fieldsOnly) return showFieldsOnly(std::move(file), frame, lookAt, camera, renderer);
   if (file->variables().empty()) {
     message_ = file->source() + ": no variable to draw";
     return;
@@ -329,7 +355,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
                               CameraController& control, const geo::Camera& camera,
                               const gl::GlInfo& gl) {
   geo::LookAt& lookAt = control.lookAt;
-  finishOpen(frame, lookAt, camera);
+  finishOpen(frame, lookAt, camera, renderer);
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
   if (foldPanel_) ImGui::SetNextWindowCollapsed(*foldPanel_, ImGuiCond_Always);

@@ -129,7 +129,11 @@ class ViewerSession {
   void panelLayers(scene::FrameSettings& frame);
   void panelStats(scene::Renderer& renderer, const gl::GlInfo& gl);
   void startOpen(const std::string& path);
-  void finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt, const geo::Camera& camera);
+  void finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt, const geo::Camera& camera,
+                  scene::Renderer& renderer);
+  // A file of 2D fields only, opened from the panel: no volume, its first field drawn.
+  void showFieldsOnly(std::shared_ptr<const data::Dataset> fields, scene::FrameSettings& frame,
+                      geo::LookAt& lookAt, const geo::Camera& camera, scene::Renderer& renderer);
   // A stream of the variable, closed to the poles unless --polar-gap.
   std::shared_ptr<volume::StepStream> newStream() const;
   // The detail of a still view (refine): what was read, for which file, variable and time.
@@ -201,7 +205,7 @@ class ViewerSession {
   std::string message_;
   std::string openPath_;
   std::vector<std::string> recent_;
-  std::future<Result<std::unique_ptr<data::Dataset>>> opening_;
+  std::future<Result<data::OpenedData>> opening_;
   double samplesPerPixel_ = -1.0;
   bool measureSamples_ = false;
 };

@@ -100,6 +100,29 @@ def click_until(name, what, test, tries=5, seconds=30.0):
     fail(f"{what}: clicked '{name}' {tries} times; the panel's state: {json.dumps(last.get('state'))}")
 
 
+def type_into(field, text, holds):
+    """Types `text` into the panel's text field `field` as a person would: click it, press
+    backspace until it is empty, type, and look at what it holds (holds(map)); again if a key
+    was lost (under load some are)."""
+    for attempt in range(5):
+        click(field)
+        time.sleep(0.3)
+        old = holds(read_map())
+        xdo("key", "--delay", 60, "End", *(["BackSpace"] * len(old)))
+        try_end = time.monotonic() + 20
+        while time.monotonic() < try_end and holds(read_map()) != "":
+            time.sleep(0.1)
+        if holds(read_map()) != "":
+            continue
+        xdo("type", "--delay", 60, text)
+        try_end = time.monotonic() + 60
+        while time.monotonic() < try_end and holds(read_map()) != text:
+            time.sleep(0.1)
+        if holds(read_map()) == text:
+            return
+    fail(f"could not type into {field} in 5 tries; it holds {holds(read_map())!r}")
+
+
 try:
     # The data opened (its sections are there) and the panel drawn the same way for 1 s.
     wait_for("the data's sections", lambda m: "header:Transfer function" in m["items"])
@@ -131,26 +154,7 @@ try:
         fail(f"the second key's range {second[2]} is not nearer than the first's {first[2]}")
 
     # Save: the file name typed into "Path file".
-    # As a person would: click the field, press backspace until it is empty, type the name,
-    # and look at what the field holds; again if a key was lost (under load some are).
-    for attempt in range(5):
-        click("Path file")
-        time.sleep(0.3)
-        old = path_state(read_map()).get("file", "")
-        xdo("key", "--delay", 60, "End", *(["BackSpace"] * len(old)))
-        try_end = time.monotonic() + 20
-        while time.monotonic() < try_end and path_state(read_map()).get("file") != "":
-            time.sleep(0.1)
-        if path_state(read_map()).get("file") != "":
-            continue
-        xdo("type", "--delay", 60, saved)
-        try_end = time.monotonic() + 60
-        while time.monotonic() < try_end and path_state(read_map()).get("file") != saved:
-            time.sleep(0.1)
-        if path_state(read_map()).get("file") == saved:
-            break
-    else:
-        fail(f"could not type the file name in 5 tries; the field holds {path_state(read_map()).get('file')!r}")
+    type_into("Path file", saved, lambda m: path_state(m).get("file", ""))
     click_until("Save path", "saved", lambda m: path_state(m).get("message") == f"saved {saved}")
     cameras = os.path.join(work, "cameras.csv")
     r = subprocess.run([atmo, "record", saved, "--fps", "2", "--cameras", cameras],
@@ -192,8 +196,21 @@ try:
         fail(f"{what}: pressed H 5 times; panel_folded is {read_map()['state'].get('panel_folded')}")
     press_h_until("the panel folded by H", True)
     press_h_until("the panel opened again by H", False)
+
+    # A file of 2D fields only opened from the Data section's path box: no volume, its first
+    # field drawn (the path box's first click used to make ImGui assert: it shared its ID with
+    # the Path section's header).
+    coads = "/usr/share/ferret-vis/data/coads_climatology.cdf"
+    click_until("header:Path", "the Path section folded", lambda m: m["state"].get("open:Path") is False)
+    click_until("header:Data", "the Data section", lambda m: m["state"].get("open:Data") is True and
+                "Data path" in m["items"])
+    type_into("Data path", coads, lambda m: m["state"].get("data_path", ""))
+    click_until("Open file", "the 2D field drawn", lambda m: m["state"].get("field") == "SST", seconds=60.0)
+    message = read_map()["state"].get("data_message", "")
+    if "2D fields only" not in message:
+        fail(f"after opening {coads} the panel says {message!r}")
     print("path_editor_xvfb: added 2 keys, saved, deleted, loaded and played them through X input; "
-          "H folded the panel and opened it")
+          "H folded the panel and opened it; opened a file of 2D fields only from the Data section")
 finally:
     viewer.terminate()
     try:

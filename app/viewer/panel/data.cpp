@@ -15,9 +15,14 @@ namespace atmo::app {
 void ViewerSession::panelData() {
   char path[512];
   std::snprintf(path, sizeof(path), "%s", openPath_.c_str());
-  if (ImGui::InputText("Path", path, sizeof(path))) openPath_ = path;
+  // ("##open": the Path section's header has the label "Path", and two items of one ID made
+  // ImGui assert on the first click here.)
+  if (ImGui::InputText("Path##open", path, sizeof(path))) openPath_ = path;
+  uimap::mark("Data path");
+  if (uimap::enabled()) uimap::state("data_path", openPath_);
   if (ImGui::Button(opening_.valid() ? "Opening…" : "Open") && !opening_.valid())
     startOpen(openPath_);
+  uimap::mark("Open file");
   ImGui::SameLine();
   if (ImGui::BeginCombo("##recent", "Recent", ImGuiComboFlags_NoPreview)) {
     for (const auto& r : recent_)
@@ -51,6 +56,7 @@ void ViewerSession::panelData() {
     }
   }
   if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
+  if (uimap::enabled()) uimap::state("data_message", message_);
 
 }
 

@@ -54,6 +54,7 @@ void ViewerSession::chooseField(const std::string& variable, scene::Renderer& re
 
 void ViewerSession::panelField(scene::Renderer& renderer, scene::FrameSettings& frame) {
   const std::string shown = field_ && frame.field ? field_->variable : std::string("none");
+  if (uimap::enabled()) uimap::state("field", shown);
   if (ImGui::BeginCombo("Field", shown.c_str())) {
     if (ImGui::Selectable("none", !field_)) chooseField("", renderer, frame);
     for (const auto& v : surface_->variables()) {
