@@ -157,10 +157,9 @@ double groundMetersPerPixel(const geo::Camera& camera) {
   const double y = 0.85 * camera.heightPx(), x = 0.5 * camera.widthPx();
   glm::dvec3 ground[2];
   for (int i = 0; i < 2; ++i) {
-    const glm::dvec3 d = camera.rayDirection(x + (i == 0 ? -50.0 : 50.0), y);
-    const double t = geo::intersectSphere(camera.positionMeters(), d, geo::kEarthRadiusMeters);
-    if (t <= 0.0) return 0.0;
-    ground[i] = glm::normalize(camera.positionMeters() + t * d);
+    const auto hit = camera.groundAt(x + (i == 0 ? -50.0 : 50.0), y);
+    if (!hit) return 0.0;
+    ground[i] = glm::normalize(*hit);
   }
   const double angle = std::atan2(glm::length(glm::cross(ground[0], ground[1])),
                                   glm::dot(ground[0], ground[1]));

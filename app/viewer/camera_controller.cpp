@@ -64,12 +64,11 @@ void CameraController::mouse(bool left, bool right, double x, double y, double w
   if (wheel != 0.0 && !fly) {
     // Toward the cursor: the target moves toward the ground point under it by the same
     // fraction the range shrinks, so that point stays under the cursor (to first order).
-    const glm::dvec3 d = camera.rayDirection(x, y);
-    const double t = geo::intersectSphere(camera.positionMeters(), d, geo::kEarthRadiusMeters);
+    const auto ground = camera.groundAt(x, y);
     const double before = lookAt.rangeMeters;
     zoom(wheel);
-    if (t > 0.0) {
-      const geo::Cartographic hit = geo::toCartographic(camera.positionMeters() + t * d);
+    if (ground) {
+      const geo::Cartographic hit = geo::toCartographic(*ground);
       const double f = 1.0 - lookAt.rangeMeters / before;
       double dLon = geo::wrapLongitude(hit.longitudeRadians - lookAt.longitudeRadians);
       lookAt.longitudeRadians = geo::wrapLongitude(lookAt.longitudeRadians + f * dLon);

@@ -486,10 +486,9 @@ void ViewerSession::showPath(scene::Renderer& renderer, scene::FrameSettings& fr
 }
 
 void ViewerSession::pick(const geo::Camera& camera, double x, double y) {
-  const glm::dvec3 d = camera.rayDirection(x, y);
-  const double t = geo::intersectSphere(camera.positionMeters(), d, geo::kEarthRadiusMeters);
-  if (t <= 0.0) return;
-  const geo::Cartographic c = geo::toCartographic(camera.positionMeters() + t * d);
+  const auto ground = camera.groundAt(x, y);
+  if (!ground) return;
+  const geo::Cartographic c = geo::toCartographic(*ground);
   sectionEditor_.pending.push_back({c.longitudeRadians, c.latitudeRadians});
 }
 

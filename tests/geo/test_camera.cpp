@@ -140,3 +140,18 @@ TEST_CASE("frameExtentIn puts the extent's centre in the middle of the columns g
     CHECK(l.rangeMeters == Approx(frameExtent(extent, radians(45.0), 824.0 / 720.0, 0.6).rangeMeters));
   }
 }
+
+TEST_CASE("groundAt: the sea-level point under a pixel, none in the sky", "[geo][camera]") {
+  const Camera c = Camera::fromLookAt(LookAt::fromDegrees(-75.0, 35.0, 2000.0).value(),
+                                                640, 360, radians(45.0));
+  // The middle looks at the target: within 1 m (the pixel centre is the image's centre).
+  const auto middle = c.groundAt(320.0, 180.0);
+  REQUIRE(middle);
+  CHECK(glm::length(*middle - toCartesian(Cartographic::fromDegrees(-75.0, 35.0))) < 1.0);
+  CHECK(std::abs(glm::length(*middle) - kEarthRadiusMeters) < 1e-6 * kEarthRadiusMeters);
+  // From 20 000 km up the globe is a disc in the middle: the corners are sky.
+  const Camera far = Camera::fromLookAt(LookAt::fromDegrees(0.0, 0.0, 20000.0).value(),
+                                                  640, 360, radians(45.0));
+  CHECK_FALSE(far.groundAt(0.0, 0.0));
+  CHECK(far.groundAt(320.0, 180.0));
+}

@@ -135,6 +135,13 @@ glm::dvec3 Camera::rayDirection(double xPx, double yPx) const {
   return glm::normalize(forward_ + (ndcX * t * aspect()) * right_ + (ndcY * t) * up_);
 }
 
+std::optional<glm::dvec3> Camera::groundAt(double xPx, double yPx) const {
+  const glm::dvec3 d = rayDirection(xPx, yPx);
+  const double t = intersectSphere(position_, d, kEarthRadiusMeters);
+  if (t <= 0.0) return std::nullopt;
+  return position_ + t * d;
+}
+
 LookAt frameExtent(const GeoExtent& extent, double verticalFovRadians, double aspect,
                    double fillFraction) {
   assert(fillFraction > 0.0 && fillFraction <= 1.0);
@@ -167,14 +174,11 @@ LookAt frameExtentIn(const GeoExtent& extent, double verticalFovRadians, int wid
     if (std::abs(error) < 0.5) break;
     // The target becomes the ground point now drawn that far the other way from the middle
     // (or, where that is off the globe's disc, the farthest of half as far, a quarter...).
-    glm::dvec3 d{0.0};
-    double t = -1.0;
-    for (double f = 1.0; f > 0.01 && t <= 0.0; f *= 0.5) {
-      d = c.rayDirection(0.5 * widthPx - f * error, 0.5 * heightPx);
-      t = intersectSphere(c.positionMeters(), d, kEarthRadiusMeters);
-    }
-    if (t <= 0.0) break;
-    const Cartographic g = toCartographic(c.positionMeters() + t * d);
+    std::optional<glm::dvec3> ground;
+    for (double f = 1.0; f > 0.01 && !ground; f *= 0.5)
+      ground = c.groundAt(0.5 * widthPx - f * error, 0.5 * heightPx);
+    if (!ground) break;
+    const Cartographic g = toCartographic(*ground);
     l.longitudeRadians = g.longitudeRadians;
     l.latitudeRadians = g.latitudeRadians;
   }

@@ -6,6 +6,8 @@
  * ZERO_TO_ONE, clear 0, GREATER): float depth then has ~2^-24 relative precision at every
  * distance, which is what keeps 17 000 km and 5 km views free of z-fighting.
  */
+#include <optional>
+
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -97,6 +99,10 @@ class Camera {
   glm::dvec3 projectToPixel(const glm::dvec3& pointMeters) const;
   /** @brief Unit direction of the ray through a pixel position (x right, y down, pixels). */
   glm::dvec3 rayDirection(double xPx, double yPx) const;
+  /** @brief Where the ray through a pixel position first meets the sea-level sphere (scene
+   * metres); none where it misses it (the sky). What picking, zooming to the cursor, the
+   * scale bar and framing beside the panel ask. */
+  std::optional<glm::dvec3> groundAt(double xPx, double yPx) const;
 
   /** @brief The same pose, frustum and size (the same rays). */
   bool operator==(const Camera&) const = default;
