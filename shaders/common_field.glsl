@@ -8,7 +8,7 @@ layout(binding = ATMO_FIELD_VALUES) uniform sampler2D uFieldValues;
 layout(binding = ATMO_FIELD_VALUES_NEXT) uniform sampler2D uFieldValuesNext;
 layout(binding = ATMO_FIELD_LON) uniform sampler1D uFieldLonTable;  // texelFetch only
 layout(binding = ATMO_FIELD_LAT) uniform sampler1D uFieldLatTable;
-layout(binding = ATMO_FIELD_COLOURS) uniform sampler1D uFieldColours;
+layout(binding = ATMO_FIELD_COLOURS) uniform sampler1D uFieldColours;  // linear
 uniform int uField;          // 0: no field
 uniform vec4 uFieldLon;      // first node, span to the last node, first cell, last cell (degrees)
 uniform vec4 uFieldLat;
@@ -24,15 +24,6 @@ vec4 fieldTable(sampler1D table, float x) {
     float p = clamp(x, 0.0, 1.0) * float(n - 1);
     int i = min(int(p), n - 2);
     return mix(texelFetch(table, i, 0), texelFetch(table, i + 1, 0), p - float(i));
-}
-
-// The colour at x in 0…1 across the range, clamped to the ends, addressed as
-// volume::TransferFunction::evaluate addresses its table (a texel-centred 1D texture).
-vec3 fieldTableColour(float x) {
-    int n = textureSize(uFieldColours, 0);
-    float f = clamp(x * float(n) - 0.5, 0.0, float(n - 1));
-    int i = min(int(f), n - 2);
-    return mix(texelFetch(uFieldColours, i, 0), texelFetch(uFieldColours, i + 1, 0), f - float(i)).rgb;
 }
 
 // The fractional node index d degrees past an open axis' first node (its uniform `axis`),
@@ -72,5 +63,6 @@ vec4 fieldColour(float lonDeg, float latDeg) {
     float v = nearer.x / nearer.y;
     if (other.y >= 0.5) v = mix(a.x / a.y, b.x / b.y, uFieldBlend);
     float x = (v - uFieldRange.x) / (uFieldRange.y - uFieldRange.x);
-    return vec4(fieldTableColour(x), uFieldOpacity);
+    // Clamped to the ends; the linear, texel-centred lookup is TransferFunction::evaluate's.
+    return vec4(texture(uFieldColours, clamp(x, 0.0, 1.0)).rgb, uFieldOpacity);
 }

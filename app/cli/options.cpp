@@ -321,7 +321,7 @@ Status checkFrameFits(int width, int height, const gl::Limits& limits, const std
 
 Status applyField(const volume::LoadedField& field, scene::Renderer& renderer,
                   scene::FrameSettings& frame) {
-  if (auto s = renderer.setField(field.grid, *field.step, *field.next); !s) return s;
+  if (auto s = renderer.setField(field.grid, field.step, field.next); !s) return s;
   renderer.setFieldColours(field.transfer);
   frame.field = globe::FieldStyle{field.opacity, field.blend};
   return Ok{};

@@ -8,6 +8,7 @@
 
 #include "atmoglobe/io/image.hpp"
 #include "cli.hpp"
+#include "pixels.hpp"
 
 namespace fs = std::filesystem;
 using atmo::test::run;
@@ -19,15 +20,7 @@ namespace {
 // The share of pixels where the two pictures differ by more than 10 levels in a channel (4 %:
 // beyond any rounding between two draws of the same scene, which are identical here).
 double changedShare(const atmo::io::Image& a, const atmo::io::Image& b) {
-  std::size_t n = 0;
-  for (int y = 0; y < a.height; ++y)
-    for (int x = 0; x < a.width; ++x)
-      for (int c = 0; c < 3; ++c)
-        if (std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])) > 10) {
-          ++n;
-          break;
-        }
-  return double(n) / double(a.width * a.height);
+  return atmo::test::differingShare(a, b, 10);
 }
 
 }  // namespace

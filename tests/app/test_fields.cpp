@@ -8,11 +8,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "atmoglobe/io/image.hpp"
 #include "cli.hpp"
+#include "pixels.hpp"
 
 namespace fs = std::filesystem;
 using atmo::test::run;
@@ -34,34 +34,21 @@ atmo::io::Image rendered(const std::string& name, const std::string& args) {
   return std::move(image.value());
 }
 
-// The share of pixels where two pictures differ by more than 2 levels in a channel, and their
-// mean absolute difference over those where @p a differs from @p base (the field's pixels).
+// The share of pixels where two pictures differ by more than 2 levels in a channel (beyond the
+// rounding of two draws of one scene, which are identical here).
 double differingShare(const atmo::io::Image& a, const atmo::io::Image& b) {
-  std::size_t n = 0;
-  for (int y = 0; y < a.height; ++y)
-    for (int x = 0; x < a.width; ++x)
-      for (int c = 0; c < 3; ++c)
-        if (std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])) > 2) {
-          ++n;
-          break;
-        }
-  return double(n) / double(a.width * a.height);
+  return atmo::test::differingShare(a, b, 2);
 }
 
 // Of the pixels where @p a differs from @p base (the field's), the share where @p b differs
 // from @p a.
 double differingWhere(const atmo::io::Image& a, const atmo::io::Image& base, const atmo::io::Image& b) {
-  auto differs = [](const atmo::io::Image& p, const atmo::io::Image& q, int x, int y) {
-    for (int c = 0; c < 3; ++c)
-      if (std::abs(int(p.at(x, y)[c]) - int(q.at(x, y)[c])) > 2) return true;
-    return false;
-  };
   std::size_t field = 0, n = 0;
   for (int y = 0; y < a.height; ++y)
     for (int x = 0; x < a.width; ++x)
-      if (differs(a, base, x, y)) {
+      if (atmo::test::pixelDiffers(a, base, x, y, 2)) {
         ++field;
-        n += differs(a, b, x, y) ? 1 : 0;
+        n += atmo::test::pixelDiffers(a, b, x, y, 2) ? 1 : 0;
       }
   return field ? double(n) / double(field) : 1.0;
 }
@@ -200,10 +187,7 @@ TEST_CASE("the viewer keeps its 2D field in a state file, and render draws it fr
                         "--frames 2 --log-level warn --save-state '" + state.string() + "'");
   INFO(saved.err);
   REQUIRE(saved.code == 0);
-  std::ifstream in(state);
-  std::stringstream read;
-  read << in.rdbuf();
-  const std::string text = read.str();
+  const std::string text = atmo::test::slurp(state);
   CHECK(text.find("\"field\"") != std::string::npos);
   CHECK(text.find("\"variable\": \"SST\"") != std::string::npos);
   CHECK(text.find("\"colormap\": \"magma\"") != std::string::npos);

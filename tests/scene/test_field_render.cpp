@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+
+#include <fmt/format.h>
 
 #include "atmoglobe/data/surface_grid.hpp"
 #include "atmoglobe/geo/earth.hpp"
@@ -92,7 +95,7 @@ TEST_CASE("a global 2D field over the sphere: the CPU rule's colours across the 
     }
   auto tf = volume::TransferFunction::preset("viridis", -100.0, 100.0);
   REQUIRE(tf);
-  REQUIRE(renderer().setField(grid, values, {}).ok());
+  REQUIRE(renderer().setField(grid, std::make_shared<const std::vector<float>>(values)).ok());
   renderer().setFieldColours(tf.value());
   // Looking at 10°E from 4000 km: the seam at 0° runs down the middle, the hole to the east.
   const geo::Camera camera = geo::Camera::fromLookAt(geo::LookAt::fromDegrees(10, 0, 4000).value(),
@@ -133,7 +136,8 @@ TEST_CASE("a regional 2D field across the antimeridian ends half a cell beyond i
           "[scene][field]") {
   // 170°E .. 200°E (160°W) by 10°N .. 40°N, 2° cells; the steps hold 10 and 30 everywhere.
   const data::SurfaceGrid grid{nodes(170.0, 16, 2.0), nodes(10.0, 16, 2.0), false};
-  const std::vector<float> step(256, 10.0f), next(256, 30.0f);
+  const auto step = std::make_shared<const std::vector<float>>(256, 10.0f);
+  const auto next = std::make_shared<const std::vector<float>>(256, 30.0f);
   auto tf = volume::TransferFunction::preset("viridis", 0.0, 40.0);
   REQUIRE(tf);
   REQUIRE(renderer().setField(grid, step, next).ok());
@@ -168,4 +172,24 @@ TEST_CASE("a regional 2D field across the antimeridian ends half a cell beyond i
   CHECK(worstOutside <= 1);
   renderer().clearField();
   REQUIRE(gl::debugErrorCount() == 0);
+}
+
+TEST_CASE("a 2D field beyond the GL's 2D texture limit is refused with its size",
+          "[scene][field]") {
+  const int most = test::device().limits().maxTextureSize;
+  REQUIRE(most > 0);
+  std::vector<double> lon(std::size_t(most) + 1);
+  for (std::size_t i = 0; i < lon.size(); ++i) lon[i] = -180.0 + 0.01 * double(i);
+  const data::SurfaceGrid grid{lon, nodes(0.0, 2, 1.0), false};
+  const auto values = std::make_shared<const std::vector<float>>(lon.size() * 2, 1.0f);
+  const Status s = renderer().setField(grid, values);
+  REQUIRE_FALSE(s.ok());
+  CHECK(s.error().message.find(fmt::format("the grid {}x2 exceeds this GPU's 2D texture limit of {}",
+                                           lon.size(), most)) != std::string::npos);
+  WARN("the GL's 2D texture limit: " << most);
+  // And a step of the wrong size.
+  const data::SurfaceGrid small{nodes(0.0, 4, 1.0), nodes(0.0, 4, 1.0), false};
+  const Status wrong = renderer().setField(small, std::make_shared<const std::vector<float>>(15, 1.0f));
+  REQUIRE_FALSE(wrong.ok());
+  CHECK(wrong.error().message.find("a step of 15 values on a 4x4 grid") != std::string::npos);
 }

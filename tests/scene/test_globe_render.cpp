@@ -191,9 +191,9 @@ TEST_CASE("coastlines at 50 km come from GSHHG's full resolution, read by cell",
     REQUIRE(renderer->render(camera, settings).ok());
     return std::pair{camera, renderer->overlayLevelSegments(scene::Overlay::Coastlines)};
   };
-  // From 50 km the cell under the camera is within the full resolution's reach (its 50 m a
-  // pixel up to ~22 km beyond the camera's 50 at 360 px high), and draws from it; the cells at
-  // the picture's edges, farther, from the high and intermediate ones.
+  // From 50 km the cell under the camera draws from the full resolution (it serves every cell
+  // nearer than 87 km at 360 px high, where the high one's 200 m would be more than a pixel);
+  // the cells at the picture's edges, farther, from the high and intermediate ones.
   const auto [near, nearLevels] = draw(50.0);
   REQUIRE(nearLevels.size() == 5);
   CHECK(nearLevels[0] > 500);

@@ -22,7 +22,7 @@ void ViewerSession::updateField(scene::Renderer& renderer, scene::FrameSettings&
     return;
   }
   if (moved.value())
-    if (auto s = renderer.setField(field_->grid, *field_->step, *field_->next); !s)
+    if (auto s = renderer.setField(field_->grid, field_->step, field_->next); !s)
       message_ = s.error().message;
   frame.field->blend = interpolate_ ? field_->blend : 0.0;
 }
@@ -83,9 +83,8 @@ void ViewerSession::panelField(scene::Renderer& renderer, scene::FrameSettings& 
   }
   ImGui::SameLine();
   if (ImGui::Button("Auto##field")) {  // the step's 1st-99th percentile, as at the start
-    auto fresh = volume::loadField(surface_, {field_->variable, {}, field_->opacity}, field_->time);
-    if (fresh) {
-      tf.setRange(fresh->transfer.minValue(), fresh->transfer.maxValue());
+    if (auto automatic = volume::defaultFieldRange(*field_)) {
+      tf.setRange(automatic->min, automatic->max);
       changed = true;
     }
   }

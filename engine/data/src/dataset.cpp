@@ -256,10 +256,6 @@ Result<std::unique_ptr<Dataset>> openSurfaceNetcdf(const std::string& path) {
   return openNetcdfSurface(path, warnings);
 }
 
-}  // namespace atmo::data
-
-namespace atmo::data {
-
 Result<OpenedData> openDataOrFields(const std::string& spec, const OpenOptions& options) {
   auto volume = openDataset(spec, options);
   if (volume) return OpenedData{std::move(volume.value()), false, {}};

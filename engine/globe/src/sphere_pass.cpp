@@ -74,7 +74,7 @@ void SpherePass::draw(gl::Device& device, const geo::Camera& camera,
   program.set("uFlat", style.flat ? 1 : 0);
   program.set("uFlatColor", style.flatColorLinear);
   program.set("uLightDir", glm::vec3(style.lightDirection));
-  FieldLayer::bind(program, style.flat ? nullptr : style.field, &style.fieldStyle);
+  FieldLayer::bind(program, style.flat ? nullptr : style.field, style.fieldStyle);
   device.drawFullscreenTriangle();
 }
 

@@ -59,7 +59,7 @@ TerrainDrawStats TerrainPass::draw(gl::Device& device, const geo::Camera& camera
   program_.set("uHasImagery", style.imagery && hasImagery() ? 1 : 0);
   program_.set("uShade", style.shade ? 1 : 0);
   program_.set("uLightDir", glm::vec3(style.lightDirection));
-  FieldLayer::bind(program_, style.field, &style.fieldStyle);
+  FieldLayer::bind(program_, style.field, style.fieldStyle);
   if (hasImagery()) {
     const float wanted = style.anisotropic ? kAnisotropy : 1.0f;
     if (wanted != anisotropy_) anisotropy_ = imagery_.setAnisotropy(wanted);

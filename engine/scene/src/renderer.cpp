@@ -148,10 +148,8 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
     style.imagery = settings.layers.has(Layer::Imagery);
     style.lightDirection = light;
     style.anisotropic = settings.anisotropicImagery;
-    if (settings.field) {
-      style.field = &field_;
-      style.fieldStyle = *settings.field;
-    }
+    style.field = settings.field ? &field_ : nullptr;
+    style.fieldStyle = settings.field.value_or(globe::FieldStyle{});
     terrainStats_ = terrain_->draw(device_, camera, cameraBlock_, *tiles_, settings.exaggeration,
                                    settings.terrain, style, settings.waitForTiles);
   } else if (settings.layers.has(Layer::Globe) || comparison) {
@@ -161,10 +159,8 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
                                       kComparisonSphereLinear[2]);
     style.lightDirection = light;
     style.writeDepth = !comparison;  // the comparison scene draws no overlays
-    if (settings.field) {
-      style.field = &field_;
-      style.fieldStyle = *settings.field;
-    }
+    style.field = settings.field ? &field_ : nullptr;
+    style.fieldStyle = settings.field.value_or(globe::FieldStyle{});
     sphere_.draw(device_, camera, cameraBlock_, style);
   }
   if (!comparison) {
@@ -452,10 +448,10 @@ void Renderer::setImagery(const io::Image& image) {
   terrain_->setImagery(image);
 }
 
-Status Renderer::setField(const data::SurfaceGrid& grid, std::span<const float> step,
-                          std::span<const float> next) {
+Status Renderer::setField(const data::SurfaceGrid& grid, globe::FieldValues step,
+                          globe::FieldValues next) {
   ++generation_;
-  return field_.set(grid, step, next, device_.limits().maxTextureSize);
+  return field_.set(grid, std::move(step), std::move(next), device_.limits().maxTextureSize);
 }
 
 void Renderer::setFieldColours(const volume::TransferFunction& tf) {

@@ -30,16 +30,6 @@ Status checkTime(const data::Dataset& d, double time) {
                                     d.source(), steps, steps - 1));
 }
 
-// The valid values of a step, at most kPercentileSample of them evenly strided: what the
-// default range is taken over.
-std::vector<float> validValues(const std::vector<float>& values) {
-  const std::size_t stride = std::max<std::size_t>(1, values.size() / kPercentileSample);
-  std::vector<float> out;
-  for (std::size_t i = 0; i < values.size(); i += stride)
-    if (std::isfinite(values[i])) out.push_back(values[i]);
-  return out;
-}
-
 }  // namespace
 
 Result<bool> moveField(LoadedField& f, double time) {
@@ -89,10 +79,20 @@ Result<LoadedField> loadField(std::shared_ptr<const data::Dataset> surface,
   f.opacity = std::clamp(request.opacity, 0.0, 1.0);
   f.dataset = std::move(surface);
   if (auto moved = moveField(f, time); !moved) return moved.error();
-  auto tf = makeTransfer(request.transfer, *variable.value(), defaultRange(validValues(*f.step)), "--field-tf");
+  auto tf = makeTransfer(request.transfer, *variable.value(),
+                         defaultRange(percentileSample(*f.step)), "--field-tf");
   if (!tf) return tf.error();
   f.transfer = std::move(tf.value());
   return f;
+}
+
+Result<ValueRange> defaultFieldRange(const LoadedField& f) {
+  auto variable = f.dataset->variable(f.variable);
+  if (!variable) return variable.error();
+  auto tf = makeTransfer(TransferRequest{}, *variable.value(),
+                         defaultRange(percentileSample(*f.step)), "--field-tf");
+  if (!tf) return tf.error();
+  return ValueRange{tf->minValue(), tf->maxValue()};
 }
 
 }  // namespace atmo::volume

@@ -112,7 +112,17 @@ std::string defaultTransferName(const data::Variable& v) {
   return "viridis";
 }
 
+std::vector<float> percentileSample(std::span<const float> values) {
+  const std::size_t stride = std::max<std::size_t>(1, values.size() / kPercentileSample);
+  std::vector<float> out;
+  out.reserve(values.size() / stride + 1);
+  for (std::size_t i = 0; i < values.size(); i += stride)
+    if (std::isfinite(values[i])) out.push_back(values[i]);
+  return out;
+}
+
 ValueRange defaultRange(std::vector<float> values) {
+  std::erase_if(values, [](float v) { return !std::isfinite(v); });
   if (values.empty()) return {kNaN, kNaN};
   const auto [lowest, highest] = std::minmax_element(values.begin(), values.end());
   const double lo = *lowest, absent = lo + kAbsentFraction * (double(*highest) - lo);

@@ -26,6 +26,7 @@ struct SurfaceGrid {
   std::size_t ny() const { return latDeg.size(); }
   /** @brief The grid @p dataset serves (its longitude and latitude axes). */
   static SurfaceGrid of(const Dataset& dataset);
+  bool operator==(const SurfaceGrid&) const = default;
 };
 
 /** @brief The fractional node index of a longitude (any, in degrees), or NaN outside the grid
@@ -46,8 +47,8 @@ inline constexpr int kSurfaceTableSize = 4096;
  * @brief The GPU's map from a position along an axis to its fractional node index:
  * kSurfaceTableSize entries at evenly spaced positions x = i / (size − 1) across the axis'
  * span (the first node to the last, or to the first + 360 where it wraps), each the index at x
- * divided by the cells (n − 1, or n where it wraps), read with linear filtering. Exact for a
- * uniform axis; a non-uniform one (Gaussian latitudes) is off by the table's linear
+ * divided by the cells (n − 1, or n where it wraps), interpolated between entries in full
+ * precision (shaders/common_field.glsl reads them with texelFetch). Exact for a uniform axis; a non-uniform one (Gaussian latitudes) is off by the table's linear
  * interpolation of the index between entries (tests/data/test_surface_grid.cpp bounds it).
  */
 std::vector<float> surfaceAxisTable(const std::vector<double>& nodesDeg, bool wraps);

@@ -11,7 +11,6 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <span>
 #include <vector>
 
 #include "atmoglobe/core/result.hpp"
@@ -204,11 +203,12 @@ class Renderer {
   /** @brief Imagery to drape on the tiles. */
   void setImagery(const io::Image& image);
   /**
-   * @brief A 2D field's grid and steps to draw over the ground (globe::FieldLayer::set; the
-   * error names the grid where the GL's 2D texture limit refuses it), and its colours.
+   * @brief A 2D field's grid and steps to draw over the ground (globe::FieldLayer::set: a step
+   * already shown is not uploaded again; the error names the grid where the GL's 2D texture
+   * limit refuses it), and its colours.
    */
-  Status setField(const data::SurfaceGrid& grid, std::span<const float> step,
-                  std::span<const float> next);
+  Status setField(const data::SurfaceGrid& grid, globe::FieldValues step,
+                  globe::FieldValues next = nullptr);
   void setFieldColours(const volume::TransferFunction& tf);
   /** @brief Drops the 2D field. */
   void clearField();

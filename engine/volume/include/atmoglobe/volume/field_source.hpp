@@ -1,9 +1,9 @@
 #pragma once
 /** @file
- * A 2D field on the globe, the engine side every front end uses: the request (which 2D
- * variable, its colours, range and opacity), and loadField, which reads the step(s) at a data
- * time (the request is request.hpp's FieldRequest) and makes the colours by the volume's rules (transfer_defaults.hpp: the preset by what
- * the variable is, the range from the step's values). The GPU side is globe::FieldLayer; the
+ * A 2D field on the globe, the engine side every front end uses: loadField reads the step(s)
+ * of request.hpp's FieldRequest at a data time and makes the colours by the volume's rules
+ * (transfer_defaults.hpp: the preset by what the variable is, the range from the step's
+ * values). The GPU side is globe::FieldLayer; the
  * sampling rule data/surface_grid.hpp. No GL here.
  */
 #include <memory>
@@ -43,6 +43,10 @@ struct LoadedField {
  */
 Result<LoadedField> loadField(std::shared_ptr<const data::Dataset> surface,
                               const FieldRequest& request, double time);
+
+/** @brief The range loadField gives @p field's colours where none is asked for, from the step
+ * it holds (the viewer's Auto): no read. */
+Result<ValueRange> defaultFieldRange(const LoadedField& field);
 
 /** @brief @p field at another data time: the steps that change are read (its colours and range
  * are kept). True when its steps changed (a GPU layer uploads them again). */

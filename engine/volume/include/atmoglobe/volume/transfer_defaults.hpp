@@ -6,6 +6,7 @@
  * a slice and a section each take their range from their own values. docs/RENDERING.md,
  * "Default colours and range", states the rules.
  */
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,10 +38,13 @@ inline constexpr double kAbsentFraction = 1.0e-3;
  * @brief The default range of @p values: their 1st–99th percentile; where more than half of
  * them lie within kAbsentFraction of the span above their lowest value (cloud water is 0, or
  * nearly, over most of a grid), from that lowest value to the 99th percentile of the values
- * above that, so that a sparse field's range is that of where it is present. An empty range
- * (NaN) when there are no values.
+ * above that, so that a sparse field's range is that of where it is present. Non-finite
+ * values (missing) are left out; an empty range (NaN) when no value is left.
  */
 ValueRange defaultRange(std::vector<float> values);
+/** @brief The finite values of @p values, evenly strided to at most kPercentileSample: what a
+ * default range is taken over (a 2D field's step). */
+std::vector<float> percentileSample(std::span<const float> values);
 /** @brief defaultRange of @p volume's valid voxels (at most kPercentileSample of them). */
 ValueRange defaultRange(const PreparedVolume& volume);
 
