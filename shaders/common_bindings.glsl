@@ -45,6 +45,7 @@
 
 // The terrain pass (globe_terrain.frag).
 #define ATMO_TERRAIN_IMAGERY 0
+#define ATMO_TERRAIN_TILE_IMAGERY 6  // the tile's own imagery (globe::ImageryTiles)
 // A 2D field over the ground (common_field.glsl, globe::FieldLayer), in the terrain and sphere
 // passes: its two steps' values, its axes' index tables and its colours.
 #define ATMO_FIELD_VALUES 1

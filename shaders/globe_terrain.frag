@@ -13,6 +13,12 @@ in float vRawHeight;
 
 layout(binding = ATMO_TERRAIN_IMAGERY) uniform sampler2D uImagery;  // sRGB texture: sampled as linear colour
 uniform int uHasImagery;
+// The tile's own imagery, cut from a raster finer than uImagery (globe::ImageryTiles): 256²
+// texels inside a one-texel apron, alpha 0 where the raster has no data. uTileRect: its
+// north-west corner and size in vUv's coordinates.
+layout(binding = ATMO_TERRAIN_TILE_IMAGERY) uniform sampler2D uTileImagery;
+uniform int uHasTile;
+uniform vec4 uTileRect;
 uniform int uShade;       // 0: unlit (elevation only)
 uniform vec3 uLightDir;   // unit, towards the light
 
@@ -24,20 +30,31 @@ layout(location = 1) out vec4 outPosition;
 // as by a sampler): llvmpipe's anisotropic filter (an elliptical weighted average) spreads each
 // texel into a sharp-edged disc even at level 0, and close views were a mosaic of overlapping
 // discs. Minified it is the anisotropic, mipmapped lookup that keeps oblique views sharp.
-vec3 imageryColor(vec2 uv) {
-    if (textureQueryLod(uImagery, uv).y > 0.0) return texture(uImagery, uv).rgb;
-    ivec2 size = textureSize(uImagery, 0);
+// wrap: longitude repeats (the global image); otherwise the edge texels clamp (a tile's apron).
+vec4 sampleImagery(sampler2D tex, vec2 uv, bool wrap) {
+    if (textureQueryLod(tex, uv).y > 0.0) return texture(tex, uv);
+    ivec2 size = textureSize(tex, 0);
     vec2 p = uv * vec2(size) - 0.5;
     ivec2 i = ivec2(floor(p));
     vec2 f = p - vec2(i);
-    // Longitude wraps (the texture repeats in s), latitude stops at the poles' rows.
-    int x0 = (i.x % size.x + size.x) % size.x, x1 = (x0 + 1) % size.x;
+    // Latitude stops at the poles' rows.
+    int x0 = wrap ? (i.x % size.x + size.x) % size.x : clamp(i.x, 0, size.x - 1);
+    int x1 = wrap ? (x0 + 1) % size.x : clamp(i.x + 1, 0, size.x - 1);
     int y0 = clamp(i.y, 0, size.y - 1), y1 = clamp(i.y + 1, 0, size.y - 1);
-    vec3 row0 = mix(texelFetch(uImagery, ivec2(x0, y0), 0).rgb,
-                    texelFetch(uImagery, ivec2(x1, y0), 0).rgb, f.x);
-    vec3 row1 = mix(texelFetch(uImagery, ivec2(x0, y1), 0).rgb,
-                    texelFetch(uImagery, ivec2(x1, y1), 0).rgb, f.x);
+    vec4 row0 = mix(texelFetch(tex, ivec2(x0, y0), 0), texelFetch(tex, ivec2(x1, y0), 0), f.x);
+    vec4 row1 = mix(texelFetch(tex, ivec2(x0, y1), 0), texelFetch(tex, ivec2(x1, y1), 0), f.x);
     return mix(row0, row1, f.y);
+}
+
+vec3 imageryColor(vec2 uv) { return sampleImagery(uImagery, uv, true).rgb; }
+
+// The ground's colour: the tile's imagery over the global image (or the hypsometric ramp).
+vec3 groundColor() {
+    vec3 base = uHasImagery != 0 ? imageryColor(vUv) : hypsometric(vRawHeight);
+    if (uHasTile == 0) return base;
+    vec2 t = (vUv - uTileRect.xy) / uTileRect.zw;
+    vec4 tile = sampleImagery(uTileImagery, (1.0 + t * 256.0) / 258.0, false);
+    return mix(base, tile.rgb, tile.a);
 }
 
 void main() {
@@ -49,7 +66,7 @@ void main() {
     vec3 north = cross(up, east);
     vec3 n = normalize(up - vSlope.x * east - vSlope.y * north);
 
-    vec3 base = uHasImagery != 0 ? imageryColor(vUv) : hypsometric(vRawHeight);
+    vec3 base = groundColor();
     float diffuse = max(dot(n, uLightDir), 0.0);
     // Hill shading: the cartographer's light from the north-west, 45° up, relative to flat
     // ground (flat land keeps its imagery's brightness; slopes facing the light brighten, those

@@ -23,12 +23,15 @@ std::string systemDataPath(const std::string& underShare) {
 
 void addGlobeOptions(CLI::App& c, GlobeOptionsText& t) {
   c.add_option("--terrain", t.terrain,
-               "Elevation: etopo20, etopo5 (finer, 37 MB), none, or a CF NetCDF file with a 2D "
-               "lon/lat variable in metres")
+               "Elevation: etopo20, etopo5 (finer, 37 MB), none, a CF NetCDF file with a 2D "
+               "lon/lat variable in metres, or a georeferenced DEM GDAL reads (GeoTIFF, COG, a "
+               "VRT of SRTM tiles; metres), drawn over etopo20 where it has data")
       ->capture_default_str();
   c.add_option("--imagery", t.imagery,
                "Image draped on the terrain: default (xplanet's earth.jpg), none (hypsometric "
-               "colours), or any equirectangular JPEG/PNG covering -180..180, north row first")
+               "colours), an equirectangular JPEG/PNG covering -180..180 (north row first), or "
+               "a georeferenced 8-bit raster GDAL reads (GeoTIFF, COG, VRT; any size, any "
+               "coordinate system), drawn where it lies, over the default image")
       ->capture_default_str();
   c.add_flag("--sea-floor", t.seaFloor, "Draw ocean depths (default: the sea is flat at 0 m)");
   c.add_option("--max-sse", t.maxScreenError,
@@ -69,6 +72,122 @@ bool exists(const std::string& path) {
   return std::filesystem::is_regular_file(path, ec);
 }
 
+// A plain picture (stb reads it whole, as a global equirectangular image), not a raster for GDAL.
+bool isPlainImage(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return ext == ".jpg" || ext == ".jpeg" || ext == ".png";
+}
+
+bool isNetcdf(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return ext == ".nc" || ext == ".cdf" || ext == ".nc4" || ext == ".netcdf";
+}
+
+Result<globe::Heightfield> loadHeights(const std::string& path, bool named) {
+  if (named && !exists(path)) {
+    spdlog::warn("terrain: {} is missing; install the Debian package ferret-datasets "
+                 "(drawing the sea-level sphere)",
+                 path);
+    return globe::Heightfield{};
+  }
+  auto loaded = globe::Heightfield::load(path);
+  if (!loaded) return makeError("--terrain " + loaded.error().message);
+  return loaded;
+}
+
+Result<globe::Heightfield> loadTerrain(const GlobeOptionsText& t, const scene::Layers& layers) {
+  if (!layers.has(scene::Layer::Terrain) || t.terrain == "none") return globe::Heightfield{};
+  if (t.terrain == "etopo20" || t.terrain == "etopo5")
+    return loadHeights(systemDataPath(t.terrain == "etopo20" ? kEtopo20 : kEtopo5), true);
+  if (isNetcdf(t.terrain)) return loadHeights(t.terrain, false);
+  // A DEM through GDAL, over etopo20 where it has no data.
+  auto raster = io::Raster::open(t.terrain);
+  if (!raster) return makeError("--terrain " + raster.error().message);
+  if ((*raster)->byteData())
+    spdlog::warn("--terrain {}: 8-bit bands; an elevation in metres was expected (is it "
+                 "imagery? --imagery draws it)",
+                 t.terrain);
+  auto outside = loadHeights(systemDataPath(kEtopo20), true);
+  if (!outside) return outside.error();
+  auto dem = globe::Heightfield::fromRaster(*raster, std::move(outside.value()));
+  if (!dem) return makeError("--terrain " + dem.error().message);
+  spdlog::info("terrain: {} ({}, {}), {}×{} samples of {:.5f}° over {:.3f}..{:.3f}°E, "
+               "{:.3f}..{:.3f}°N; etopo20 outside",
+               t.terrain, (*raster)->driver(), (*raster)->crsName(), dem->columns(), dem->rows(),
+               geo::degrees(dem->cellRadians()), (*raster)->bounds().west,
+               (*raster)->bounds().east, (*raster)->bounds().south, (*raster)->bounds().north);
+  return dem;
+}
+
+Result<io::Image> readPlainImage(const std::string& path) {
+  auto image = io::readImage(path);
+  if (!image) return makeError("--imagery " + image.error().message);
+  if (image->width < 2 || image->height < 2)
+    return makeError(
+        fmt::format("--imagery {}: {}x{} pixels is too small", path, image->width, image->height));
+  return image;
+}
+
+// Plain pictures up to this size are one texture (every GL 4.5 driver holds 16384); larger ones
+// are cut into tiles like a georeferenced raster.
+constexpr int kLargestPlainImage = 8192;
+
+// The global texture a georeferenced raster's tiles lie over: its own reduced copy when it
+// covers the globe, else the default image (or none). @p plain: an equirectangular picture.
+Status loadImageryRaster(const std::string& path, bool plain, LoadedGlobe& g) {
+  auto raster = plain ? io::Raster::openEquirectangular(path) : io::Raster::open(path);
+  if (!raster) return makeError("--imagery " + raster.error().message);
+  const io::Raster& r = **raster;
+  if (!r.byteData())
+    return makeError(fmt::format("--imagery {}: bands are not 8-bit; imagery must be grey, "
+                                 "paletted, RGB or RGBA bytes (an elevation goes to --terrain)",
+                                 path));
+  const io::LonLatBox& b = r.bounds();
+  const bool global = b.east - b.west >= 359.0 && b.south <= -89.0 && b.north >= 89.0;
+  if (global) {
+    // The default image's size at most (2048 × 1024, 20 km a pixel): tiles add the detail
+    // where a view needs it, so a far view costs what the default's does.
+    auto copy = r.readRgba({-180.0, -90.0, 180.0, 90.0}, std::min(r.width(), 2048),
+                           std::min(r.height(), 1024));
+    if (!copy) return makeError("--imagery " + copy.error().message);
+    g.imagery = std::move(copy.value());
+    g.imageryIsRaster = true;
+  } else if (const std::string base = systemDataPath(kEarthImage); exists(base)) {
+    auto image = readPlainImage(base);
+    if (!image) return image.error();
+    g.imagery = std::move(image.value());
+  }
+  spdlog::info("imagery: {} ({}, {}{}), {}×{} pixels of {:.5f}° over {:.3f}..{:.3f}°E, "
+               "{:.3f}..{:.3f}°N",
+               path, r.driver(), r.crsName(), r.reprojected() ? ", reprojected" : "", r.width(),
+               r.height(), r.pixelLon(), b.west, b.east, b.south, b.north);
+  g.imageryRaster = std::move(raster.value());
+  return Ok{};
+}
+
+Status loadImagery(const GlobeOptionsText& t, LoadedGlobe& g) {
+  const bool byDefault = t.imagery == "default";
+  const std::string path = byDefault ? systemDataPath(kEarthImage) : t.imagery;
+  if (byDefault && !exists(path)) {
+    spdlog::warn("imagery: {} is missing; install the Debian package xplanet-images "
+                 "(drawing elevation colours)",
+                 path);
+    return Ok{};
+  }
+  if (!byDefault && !isPlainImage(path)) return loadImageryRaster(path, false, g);
+  if (const auto size = io::imageSize(path);
+      size && std::max(size->first, size->second) > kLargestPlainImage)
+    return loadImageryRaster(path, true, g);
+  auto image = readPlainImage(path);
+  if (!image) return image.error();
+  g.imagery = std::move(image.value());
+  return Ok{};
+}
+
 }  // namespace
 
 Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& layers) {
@@ -102,40 +221,11 @@ Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& la
       layers.has(scene::Layer::Terrain) || layers.has(scene::Layer::Imagery);
   if (!wantsTiles) return g;
 
-  globe::Heightfield heights;
-  if (layers.has(scene::Layer::Terrain) && t.terrain != "none") {
-    const bool named = t.terrain == "etopo20" || t.terrain == "etopo5";
-    const std::string path = t.terrain == "etopo20"  ? systemDataPath(kEtopo20)
-                             : t.terrain == "etopo5" ? systemDataPath(kEtopo5)
-                                                     : t.terrain;
-    if (named && !exists(path)) {
-      spdlog::warn("terrain: {} is missing; install the Debian package ferret-datasets "
-                   "(drawing the sea-level sphere)",
-                   path);
-    } else {
-      auto loaded = globe::Heightfield::load(path);
-      if (!loaded) return makeError("--terrain " + loaded.error().message);
-      heights = std::move(loaded.value());
-    }
-  }
-  g.terrain = globe::TerrainModel::build(std::move(heights), t.seaFloor);
-
-  if (layers.has(scene::Layer::Imagery) && t.imagery != "none") {
-    const bool byDefault = t.imagery == "default";
-    const std::string path = byDefault ? systemDataPath(kEarthImage) : t.imagery;
-    if (byDefault && !exists(path)) {
-      spdlog::warn("imagery: {} is missing; install the Debian package xplanet-images "
-                   "(drawing elevation colours)",
-                   path);
-    } else {
-      auto image = io::readImage(path);
-      if (!image) return makeError("--imagery " + image.error().message);
-      if (image->width < 2 || image->height < 2)
-        return makeError(fmt::format("--imagery {}: {}x{} pixels is too small", path,
-                                     image->width, image->height));
-      g.imagery = std::move(image.value());
-    }
-  }
+  auto heights = loadTerrain(t, layers);
+  if (!heights) return heights.error();
+  g.terrain = globe::TerrainModel::build(std::move(heights.value()), t.seaFloor);
+  if (layers.has(scene::Layer::Imagery) && t.imagery != "none")
+    if (auto s = loadImagery(t, g); !s) return s.error();
   return g;
 }
 
@@ -162,6 +252,7 @@ void applyGlobe(const LoadedGlobe& g, scene::Renderer& renderer) {
     renderer.setMarks(scene::Overlay::User, std::move(marks));
   }
   if (g.imagery) renderer.setImagery(*g.imagery);
+  renderer.setImageryRaster(g.imageryRaster, g.imageryIsRaster);
 }
 
 }  // namespace atmo::app

@@ -10,6 +10,7 @@
 #include "atmoglobe/globe/terrain.hpp"
 #include "atmoglobe/globe/vectors.hpp"
 #include "atmoglobe/io/image.hpp"
+#include "atmoglobe/io/raster.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 
 namespace atmo::app {
@@ -39,6 +40,10 @@ struct GlobeOptionsText {
 struct LoadedGlobe {
   std::shared_ptr<const globe::TerrainModel> terrain;  // null: no tiles (plain sphere)
   std::optional<io::Image> imagery;
+  // A georeferenced --imagery raster, drawn over `imagery` as tiles; imageryIsRaster: `imagery`
+  // is the raster's own reduced copy (a global raster), not the default image under it.
+  std::shared_ptr<const io::Raster> imageryRaster;
+  bool imageryIsRaster = false;
   std::vector<scene::OverlayLevel> coastlines, borders;  // finest first
   std::optional<globe::VectorData> overlay;               // --overlay FILE
 };

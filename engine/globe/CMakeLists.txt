@@ -4,8 +4,8 @@ find_package(TBB REQUIRED)
 find_package(netCDF REQUIRED)
 atmo_add_module(globe_core
   SOURCES src/heightfield.cpp src/terrain.cpp src/tile_cache.cpp src/vectors.cpp src/labels.cpp
-          src/culling.cpp src/line_cells.cpp
-  PUBLIC_DEPS atmo::geo atmo::core glm::glm
+          src/culling.cpp src/line_cells.cpp src/imagery_tiles.cpp
+  PUBLIC_DEPS atmo::geo atmo::core atmo::io glm::glm
   PRIVATE_DEPS atmo::data TBB::tbb fmt::fmt Threads::Threads netCDF::netcdf
                nlohmann_json::nlohmann_json)
 # globe: pass 1 (G-buffer, sphere, terrain with a 2D field over it, overlays).

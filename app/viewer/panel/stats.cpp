@@ -19,6 +19,9 @@ void ViewerSession::panelStats(scene::Renderer& renderer, const gl::GlInfo& gl) 
   if (terrain.tilesWanted > 0)
     ImGui::TextWrapped("tiles %zu drawn / %zu wanted, %zu building, level ≤ %d", terrain.tilesDrawn,
                 terrain.tilesWanted, terrain.tilesPending, terrain.deepestLevel);
+  if (terrain.imageryTiles > 0 || terrain.imageryTilesPending > 0)
+    ImGui::TextWrapped("imagery tiles %zu drawn, %zu reading", terrain.imageryTiles,
+                       terrain.imageryTilesPending);
   ImGui::Text("GPU memory held: %.1f MB", double(renderer.gpuBytes()) / 1.0e6);
   // The budget and what holds it (volume/memory_plan.hpp; docs/USER_GUIDE.md, "Memory").
   ImGui::TextWrapped("Memory: %.2f GB resident of a %.2f GB budget", double(residentBytes()) / 1e9,

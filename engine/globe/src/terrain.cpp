@@ -252,8 +252,27 @@ TileMesh buildTileMesh(const TerrainModel& model, const TileKey& key) {
   mesh.centre = geo::kEarthRadiusMeters *
                 geo::surfaceNormal(0.5 * (b.west + b.east), 0.5 * (b.south + b.north));
   const Heightfield& hf = model.heightfield();
+  // A DEM finer than its copy in memory is read again for the tile, at half the mesh spacing
+  // (where the tile needs it), with an apron for the slopes; the copy stands in elsewhere.
+  const double spacing = meshSpacing(key.level);
+  const double apron = spacing;
+  const auto detail = hf.detail(b.west - apron, std::max(b.south - apron, -0.5 * geo::kPi),
+                                b.east + apron, std::min(b.north + apron, 0.5 * geo::kPi),
+                                0.5 * spacing);
+  auto raw = [&](double lon, double lat) {
+    if (detail) {
+      const double h = detail->sampleCovered(lon, lat);
+      if (std::isfinite(h)) return h;
+    }
+    return hf.sample(lon, lat);
+  };
+  auto drawn = [&](double lon, double lat) {
+    const double h = raw(lon, lat);
+    return model.seaFloor() ? h : std::max(h, 0.0);
+  };
   // Slopes from central differences at the larger of the mesh and heightfield spacings.
-  const double ds = 0.5 * std::max(meshSpacing(key.level), hf.cellRadians());
+  const double ds =
+      0.5 * std::max(spacing, detail ? std::min(detail->cellRadians(), hf.cellRadians()) : hf.cellRadians());
   auto vertex = [&](int i, int j, float skirt) {
     const double lon = b.west + (b.east - b.west) * i / kN;
     const double lat = b.south + (b.north - b.south) * j / kN;
@@ -261,16 +280,16 @@ TileMesh buildTileMesh(const TerrainModel& model, const TileKey& key) {
     TileVertex v{};
     v.offset = glm::vec3(geo::kEarthRadiusMeters * up - mesh.centre);
     v.up = glm::vec3(up);
-    v.height = float(model.elevation(lon, lat));
-    v.rawHeight = float(hf.sample(lon, lat));
+    v.height = float(drawn(lon, lat));
+    v.rawHeight = float(raw(lon, lat));
     v.uv = glm::vec2(float((lon + geo::kPi) / geo::kTwoPi), float((0.5 * geo::kPi - lat) / geo::kPi));
     const double cosLat = std::cos(lat);
     if (!hf.empty() && cosLat > 1e-6) {
       const double dE = 2.0 * ds * geo::kEarthRadiusMeters * cosLat;
       const double dN = 2.0 * ds * geo::kEarthRadiusMeters;
-      v.slope = glm::vec2(float((model.elevation(lon + ds, lat) - model.elevation(lon - ds, lat)) / dE),
-                          float((model.elevation(lon, std::min(lat + ds, 0.5 * geo::kPi)) -
-                                 model.elevation(lon, std::max(lat - ds, -0.5 * geo::kPi))) / dN));
+      v.slope = glm::vec2(float((drawn(lon + ds, lat) - drawn(lon - ds, lat)) / dE),
+                          float((drawn(lon, std::min(lat + ds, 0.5 * geo::kPi)) -
+                                 drawn(lon, std::max(lat - ds, -0.5 * geo::kPi))) / dN));
     }
     v.skirt = skirt;
     return v;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/globe/sphere_pass.hpp"
 
 namespace atmo::globe {
@@ -31,8 +32,68 @@ void TerrainPass::setImagery(const io::Image& image) {
   imagery_.generateMipmaps();
   imagery_.setFilter(gl::Filter::LinearMipmapLinear, gl::Filter::Linear);
   imagery_.setWrapS(gl::Wrap::Repeat);
+  imageryDegrees_ = 360.0 / image.width;
   // Oblique views look along the surface; isotropic mipmaps would blur them to the coarse level.
   anisotropy_ = imagery_.setAnisotropy(kAnisotropy);
+}
+
+void TerrainPass::setImageryTiles(std::shared_ptr<ImageryTiles> tiles) {
+  tiles_ = std::move(tiles);
+  gpuImagery_.clear();
+}
+
+std::vector<const TerrainPass::GpuImagery*> TerrainPass::imageryFor(
+    const std::vector<std::shared_ptr<const TileMesh>>& meshes, bool wait,
+    TerrainDrawStats& stats) {
+  std::vector<const GpuImagery*> out(meshes.size(), nullptr);
+  if (!tiles_) return out;
+  for (auto it = gpuImagery_.begin(); it != gpuImagery_.end();)
+    it = it->second.tile.expired() ? gpuImagery_.erase(it) : std::next(it);
+  std::vector<TileKey> wanted;
+  std::vector<int> slot(meshes.size(), -1);
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const auto want = tiles_->want(meshes[i]->key);
+    if (!want) continue;
+    auto found = std::find(wanted.begin(), wanted.end(), *want);
+    slot[i] = int(found - wanted.begin());
+    if (found == wanted.end()) wanted.push_back(*want);
+  }
+  const auto resolved = tiles_->resolve(wanted, wait);
+  stats.imageryTilesPending = tiles_->pending();
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    if (slot[i] < 0) continue;
+    const auto& tile = resolved[std::size_t(slot[i])];
+    if (!tile || tile->image.rgba.empty()) continue;
+    auto [it, added] = gpuImagery_.try_emplace(tile->key);
+    GpuImagery& g = it->second;
+    if (added || g.tile.lock() != tile) {
+      g.tile = tile;
+      const int levels = 1 + int(std::floor(std::log2(double(kImageryTileImage))));
+      g.texture = gl::Texture::create2D(gl::Format::SRGB8_ALPHA8, kImageryTileImage,
+                                        kImageryTileImage, levels);
+      g.texture.uploadRgba8(tile->image.rgba);
+      g.texture.generateMipmaps();
+      g.texture.setFilter(gl::Filter::LinearMipmapLinear, gl::Filter::Linear);
+      g.texture.setWrap(gl::Wrap::ClampToEdge);
+      g.texture.setAnisotropy(anisotropy_);
+    }
+    out[i] = &g;
+    ++stats.imageryTiles;
+  }
+  return out;
+}
+
+void TerrainPass::bindImagery(const GpuImagery* imagery) {
+  program_.set("uHasTile", imagery != nullptr ? 1 : 0);
+  if (imagery == nullptr) return;
+  const auto tile = imagery->tile.lock();
+  const TileBounds b = tileBounds(tile->key);
+  // vUv: u = (lon + π) / 2π eastward, v = (π/2 − lat) / π southward.
+  program_.set("uTileRect", glm::vec4(float((b.west + geo::kPi) / geo::kTwoPi),
+                                      float((0.5 * geo::kPi - b.north) / geo::kPi),
+                                      float((b.east - b.west) / geo::kTwoPi),
+                                      float((b.north - b.south) / geo::kPi)));
+  imagery->texture.bind(ATMO_TERRAIN_TILE_IMAGERY);
 }
 
 TerrainDrawStats TerrainPass::draw(gl::Device& device, const geo::Camera& camera,
@@ -65,7 +126,10 @@ TerrainDrawStats TerrainPass::draw(gl::Device& device, const geo::Camera& camera
     if (wanted != anisotropy_) anisotropy_ = imagery_.setAnisotropy(wanted);
     imagery_.bind(ATMO_TERRAIN_IMAGERY);
   }
-  for (const auto& mesh : meshes) {
+  const auto imagery = imageryFor(meshes, waitForTiles, stats);
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const auto& mesh = meshes[m];
+    bindImagery(style.imagery ? imagery[m] : nullptr);
     auto [it, added] = gpu_.try_emplace(mesh->key);
     GpuTile& g = it->second;
     if (added || g.mesh.lock() != mesh) {

@@ -37,6 +37,12 @@ Status writePng(const std::filesystem::path& path, const Image& image) {
   return writeFileAtomic(path, encoded);
 }
 
+std::optional<std::pair<int, int>> imageSize(const std::filesystem::path& path) {
+  int w = 0, h = 0, channels = 0;
+  if (stbi_info(path.c_str(), &w, &h, &channels) == 0) return std::nullopt;
+  return std::pair{w, h};
+}
+
 Result<Image> readImage(const std::filesystem::path& path) {
   int w = 0, h = 0, channels = 0;
   unsigned char* data = stbi_load(path.c_str(), &w, &h, &channels, 4);

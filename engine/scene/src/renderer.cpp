@@ -132,7 +132,8 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
   // the exact sphere with its procedural colour.
   const bool heights = settings.layers.has(Layer::Terrain) && terrainModel_ &&
                        !terrainModel_->heightfield().empty();
-  const bool image = settings.layers.has(Layer::Imagery) && terrain_->hasImagery();
+  const bool image = settings.layers.has(Layer::Imagery) &&
+                     (terrain_->hasImagery() || terrain_->imageryTiles() != nullptr);
   GlobeDrawn drawn;
   drawn.tiles = tiles_ && (heights || image);
   terrainStats_ = {};
@@ -152,6 +153,14 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
     style.fieldStyle = settings.field.value_or(globe::FieldStyle{});
     terrainStats_ = terrain_->draw(device_, camera, cameraBlock_, *tiles_, settings.exaggeration,
                                    settings.terrain, style, settings.waitForTiles);
+    // A raster that fails to read (a truncated file, a network drive gone) shows the image
+    // under it there; said once.
+    if (const auto* it = terrain_->imageryTiles(); it != nullptr && !imageryWarned_) {
+      if (const std::string e = it->error(); !e.empty()) {
+        spdlog::warn("imagery: {} (drawing the image under it there)", e);
+        imageryWarned_ = true;
+      }
+    }
   } else if (settings.layers.has(Layer::Globe) || comparison) {
     globe::SphereStyle style;
     style.flat = comparison;
@@ -448,6 +457,21 @@ void Renderer::setImagery(const io::Image& image) {
   terrain_->setImagery(image);
 }
 
+void Renderer::setImageryRaster(std::shared_ptr<const io::Raster> raster, bool isGlobalImagery) {
+  ++generation_;
+  if (!raster) {
+    terrain_->setImageryTiles(nullptr);
+    return;
+  }
+  // Over a global image of its own, tiles begin where they are finer than it; over another
+  // image (or none), at the top: the raster is drawn wherever it has data.
+  const int coarsest = isGlobalImagery && terrain_->imageryDegrees() > 0.0
+                           ? globe::imageryLevelFor(terrain_->imageryDegrees()) + 1
+                           : 0;
+  terrain_->setImageryTiles(std::make_shared<globe::ImageryTiles>(std::move(raster), coarsest));
+  imageryWarned_ = false;
+}
+
 Status Renderer::setField(const data::SurfaceGrid& grid, globe::FieldValues step,
                           globe::FieldValues next) {
   ++generation_;
@@ -488,7 +512,8 @@ VolumeSampleStats Renderer::volumeSampleStats() const {
 }
 
 bool Renderer::lastFrameFinal() const {
-  return terrainStats_.tilesPending == 0 && preintegratedDrawn_;
+  return terrainStats_.tilesPending == 0 && terrainStats_.imageryTilesPending == 0 &&
+         preintegratedDrawn_;
 }
 
 io::Image Renderer::readOutput() const { return outputFramebuffer_.readRgba8(0, width_, height_); }

@@ -13,6 +13,7 @@
 #include "atmoglobe/gl/objects.hpp"
 #include "atmoglobe/gl/shader.hpp"
 #include "atmoglobe/globe/field_layer.hpp"
+#include "atmoglobe/globe/imagery_tiles.hpp"
 #include "atmoglobe/globe/tile_cache.hpp"
 #include "atmoglobe/io/image.hpp"
 
@@ -41,6 +42,8 @@ struct TerrainDrawStats {
   std::size_t tilesDrawn = 0;   ///< drawn (ancestors stand in for tiles not built yet)
   std::size_t tilesPending = 0;
   int deepestLevel = 0;
+  std::size_t imageryTiles = 0;         ///< tiles drawn with their own imagery
+  std::size_t imageryTilesPending = 0;  ///< imagery tiles queued or being read
 };
 
 class TerrainPass {
@@ -49,6 +52,11 @@ class TerrainPass {
   /** @brief Uploads the imagery (equirectangular, −180…180, north row first) with mipmaps. */
   void setImagery(const io::Image& image);
   bool hasImagery() const { return bool(imagery_.name()); }
+  /** @brief Pixel size of the global imagery, degrees (0 when none). */
+  double imageryDegrees() const { return imageryDegrees_; }
+  /** @brief Imagery tiles drawn over the global imagery where they have data (null: none). */
+  void setImageryTiles(std::shared_ptr<ImageryTiles> tiles);
+  const ImageryTiles* imageryTiles() const { return tiles_.get(); }
   /**
    * @brief Draws into the bound, cleared G-buffer. @p waitForTiles builds every selected tile
    * first (headless pictures); otherwise missing tiles are drawn as built ancestors.
@@ -68,7 +76,19 @@ class TerrainPass {
   gl::Buffer indices_;
   gl::Texture imagery_;
   float anisotropy_ = 1.0f;  // imagery_'s anisotropy now
+  struct GpuImagery {
+    std::weak_ptr<const ImageryTile> tile;
+    gl::Texture texture;
+  };
+  // The imagery tile each mesh draws (null: the global imagery alone), uploaded as needed.
+  std::vector<const GpuImagery*> imageryFor(const std::vector<std::shared_ptr<const TileMesh>>& meshes,
+                                            bool wait, TerrainDrawStats& stats);
+  void bindImagery(const GpuImagery* imagery);
+
   std::map<TileKey, GpuTile> gpu_;
+  double imageryDegrees_ = 0.0;
+  std::shared_ptr<ImageryTiles> tiles_;
+  std::map<TileKey, GpuImagery> gpuImagery_;
 };
 
 }  // namespace atmo::globe

@@ -34,6 +34,9 @@ Image downsample(const Image& image, int factor);
 
 /** @brief Encodes @p image as PNG and writes it atomically (see writeFileAtomic). */
 Status writePng(const std::filesystem::path& path, const Image& image);
+/** @brief A PNG's or JPEG's width and height from its header, decoding nothing; empty when
+ * @p path is neither. */
+std::optional<std::pair<int, int>> imageSize(const std::filesystem::path& path);
 /** @brief Reads a PNG or JPEG file into RGBA8; the error names the file and the problem. */
 Result<Image> readImage(const std::filesystem::path& path);
 /**

@@ -203,6 +203,12 @@ class Renderer {
   /** @brief Imagery to drape on the tiles. */
   void setImagery(const io::Image& image);
   /**
+   * @brief A georeferenced raster drawn over that imagery as tiles of its own, read as views
+   * need them (globe::ImageryTiles); @p isGlobalImagery: setImagery was given its reduced copy,
+   * so only tiles finer than that are cut. Null: none.
+   */
+  void setImageryRaster(std::shared_ptr<const io::Raster> raster, bool isGlobalImagery);
+  /**
    * @brief A 2D field's grid and steps to draw over the ground (globe::FieldLayer::set: a step
    * already shown is not uploaded again; the error names the grid where the GL's 2D texture
    * limit refuses it), and its colours.
@@ -266,6 +272,7 @@ class Renderer {
   frame::GBuffer gbuffer_;
   globe::SpherePass sphere_;
   std::optional<globe::TerrainPass> terrain_;
+  bool imageryWarned_ = false;  // the imagery raster's read error was logged
   std::optional<globe::LinePass> lines_;
   std::optional<globe::LabelPass> labels_;
   std::filesystem::path shaders_;
