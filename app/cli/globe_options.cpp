@@ -199,8 +199,9 @@ Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& la
   }
   for (const auto& [layer, kind, out] :
        {std::tuple{scene::Layer::Coastlines, globe::GshhgKind::Shorelines, &g.coastlines},
-        std::tuple{scene::Layer::Borders, globe::GshhgKind::Borders, &g.borders}}) {
-    if (!layers.has(layer)) continue;
+        std::tuple{scene::Layer::Borders, globe::GshhgKind::Borders, &g.borders},
+        std::tuple{scene::Layer::Rivers, globe::GshhgKind::Rivers, &g.rivers}}) {
+    if (!layers.has(layer) && !t.everyOverlay) continue;
     auto levels = globe::readGshhgLevels(systemDataPath(kGshhgFolder), kind);
     if (!levels) return levels.error();
     // Finest first: the renderer takes the first level whose height bound holds the camera.
@@ -210,11 +211,15 @@ Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& la
         l.cells = [bins = level.bins](int cell) { return bins->near(cell); };
       out->push_back(std::move(l));
     }
-    if (out->empty())
+    if (out->empty() && layers.has(layer))
       spdlog::warn("{}: no {}*.nc in {}; install the Debian package gmt-gshhg-low (and "
                    "gmt-gshhg-high and -full for close views)",
-                   layer == scene::Layer::Coastlines ? "coastlines" : "borders",
-                   kind == globe::GshhgKind::Shorelines ? "binned_GSHHS_" : "binned_border_",
+                   kind == globe::GshhgKind::Shorelines ? "coastlines"
+                   : kind == globe::GshhgKind::Rivers   ? "rivers"
+                                                        : "borders",
+                   kind == globe::GshhgKind::Shorelines ? "binned_GSHHS_"
+                   : kind == globe::GshhgKind::Rivers   ? "binned_river_"
+                                                        : "binned_border_",
                    systemDataPath(kGshhgFolder));
   }
   const bool wantsTiles =
@@ -232,6 +237,7 @@ Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& la
 void applyGlobe(const LoadedGlobe& g, scene::Renderer& renderer) {
   renderer.setOverlay(scene::Overlay::Coastlines, g.coastlines);
   renderer.setOverlay(scene::Overlay::Borders, g.borders);
+  renderer.setOverlay(scene::Overlay::Rivers, g.rivers);
   renderer.setTerrain(g.terrain);
   if (!renderer.loadLabelFont(systemDataPath(kLabelFont)))
     spdlog::warn("labels: {} is missing; install the Debian package fonts-dejavu-core (marks "

@@ -35,6 +35,9 @@ struct GlobeOptionsText {
   std::string sun;
   std::string overlay;
   double globeOpacity = 1.0;
+  // The viewer's panel turns layers on and off: it reads every GSHHG overlay (coastlines,
+  // borders, rivers), not only those on at the start.
+  bool everyOverlay = false;
 };
 
 struct LoadedGlobe {
@@ -44,7 +47,7 @@ struct LoadedGlobe {
   // is the raster's own reduced copy (a global raster), not the default image under it.
   std::shared_ptr<const io::Raster> imageryRaster;
   bool imageryIsRaster = false;
-  std::vector<scene::OverlayLevel> coastlines, borders;  // finest first
+  std::vector<scene::OverlayLevel> coastlines, borders, rivers;  // finest first
   std::optional<globe::VectorData> overlay;               // --overlay FILE
 };
 

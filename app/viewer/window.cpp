@@ -485,7 +485,9 @@ Status runView(const ViewCommand& cmd) {
   options->levelBudgetBytes = viewerBudgetBytes(cmd);
   options->levelBytesPerPoint = volume::kViewerBytesPerPoint;
   options->levelByView = false;
-  if (auto s = openData(cmd.view.globe, *options); !s) return s.error();
+  GlobeOptionsText globeText = cmd.view.globe;
+  globeText.everyOverlay = true;  // the panel's Layers turns any of them on
+  if (auto s = openData(globeText, *options); !s) return s.error();
   Window window;
   if (auto s = openWindow(*options, cmd.frames, window); !s) return asFailure(s.error());
   auto device = gl::Device::create(reinterpret_cast<gl::ProcLoader>(glfwGetProcAddress),

@@ -187,3 +187,31 @@ TEST_CASE("bad rasters for --imagery and --terrain are one clear error each", "[
     CHECK_FALSE(fs::exists(scratch() / "bad_raster.png"));
   }
 }
+
+TEST_CASE("rivers are drawn where GSHHG has them, when asked", "[cli][render][imagery]") {
+  // Straight down on the Mississippi at Vicksburg from 300 km: the river (a permanent major
+  // one, north to south through the picture) and its tributaries are blue lines over the image.
+  const std::string view = "render --camera=-90.9,32.35,300,0,-90 --size 320x180 --terrain none "
+                           "--log-level warn ";
+  const fs::path with = scratch() / "rivers.png", without = scratch() / "no_rivers.png";
+  REQUIRE(run(view + "--layers globe,terrain,imagery,rivers --out '" + with.string() + "'").code == 0);
+  REQUIRE(run(view + "--layers globe,terrain,imagery --out '" + without.string() + "'").code == 0);
+  const auto a = atmo::io::readImage(with).value(), b = atmo::io::readImage(without).value();
+  int bluer = 0, middleRows = 0;
+  for (int y = 0; y < a.height; ++y) {
+    bool rowHasRiver = false;
+    for (int x = 0; x < a.width; ++x) {
+      const std::uint8_t *p = a.at(x, y), *q = b.at(x, y);
+      const bool changed = std::abs(int(p[2]) - int(q[2])) > 20;
+      if (changed && p[2] > p[0] + 20) {
+        ++bluer;
+        rowHasRiver = rowHasRiver || std::abs(x - 160) < 40;
+      }
+    }
+    middleRows += rowHasRiver ? 1 : 0;
+  }
+  INFO(bluer << " bluer pixels; " << middleRows << " rows with one near the middle");
+  // The main stem crosses every row near the middle (it meanders within ±20 km, ±14 px here).
+  CHECK(middleRows > 150);
+  CHECK(bluer > 200);
+}

@@ -80,6 +80,36 @@ TEST_CASE("GSHHG borders decode, and bad files are one-line errors", "[globe][ve
   CHECK_FALSE(globe::readGshhg(text.string(), 1).ok());
 }
 
+TEST_CASE("GSHHG rivers: the Mississippi where it runs, classes thinned by resolution", "[globe][vectors]") {
+  auto levels = globe::readGshhgLevels("/usr/share/gmt-gshhg", globe::GshhgKind::Rivers);
+  REQUIRE(levels.ok());
+  REQUIRE(levels->size() == 5);  // full, high, intermediate, low, crude: finest first
+  for (std::size_t i = 1; i < levels->size(); ++i)
+    CHECK((*levels)[i].toleranceMeters > (*levels)[i - 1].toleranceMeters);
+  // The crude resolution (far views) keeps only the great rivers: classes 0 and 1.
+  const auto& crude = levels->back().lines;
+  REQUIRE_FALSE(crude.empty());
+  int highest = 0;
+  for (const auto& l : crude) highest = std::max(highest, l.level);
+  CHECK(highest == globe::riverClassesAt('c'));
+  // The Mississippi at Vicksburg (32.35°N 90.88°W) is a permanent major river, in the crude set.
+  CHECK(nearest(crude, -90.88, 32.35) < 0.15);
+  // Each coarser resolution keeps fewer classes than the finer one.
+  const std::string order = "clihf";
+  for (std::size_t i = 1; i < order.size(); ++i)
+    CHECK(globe::riverClassesAt(order[i - 1]) < globe::riverClassesAt(order[i]));
+  // The full resolution is read by cell and holds the canals too (class 8 and above) around
+  // the Mississippi's delta (the 2.5° cell of 90..87.5°W, 27.5..30°N, as LineCells counts).
+  const auto& full = levels->front();
+  REQUIRE(full.bins);
+  const int delta = int(std::floor((-90.0 + 180.0) / 2.5)) + 144 * int(std::floor((29.0 + 90.0) / 2.5));
+  auto nearDelta = full.bins->near(delta);
+  REQUIRE(nearDelta.ok());
+  int deltaHighest = 0;
+  for (const auto& l : nearDelta.value()) deltaHighest = std::max(deltaHighest, l.level);
+  CHECK(deltaHighest > globe::riverClassesAt('h'));
+}
+
 TEST_CASE("GSHHG's high and full resolutions read by cell: the bins near a cell, as a whole "
           "read has them",
           "[globe][vectors]") {

@@ -259,6 +259,16 @@ Result<std::vector<Polyline>> readGshhg(const std::string& path, int maxLevel,
   return bins.value()->all();
 }
 
+int riverClassesAt(char resolution) {
+  switch (resolution) {
+    case 'c': return 1;   // 25 km a pixel: the permanent major rivers
+    case 'l': return 2;   // 5 km: the additional major ones
+    case 'i': return 3;   // 1 km: additional rivers
+    case 'h': return 5;   // 200 m: minor and major intermittent rivers
+    default: return 10;   // 50 m: every river and canal
+  }
+}
+
 Result<std::vector<GshhgLevel>> readGshhgLevels(const std::string& folder, GshhgKind kind) {
   // GSHHG's crude, low and intermediate resolutions with their Douglas-Peucker tolerances
   // (25, 5 and 1 km); the renderer takes each part of a view from the coarsest one within a
@@ -274,15 +284,18 @@ Result<std::vector<GshhgLevel>> readGshhgLevels(const std::string& folder, Gshhg
   // sources, the World Vector Shoreline at 1:250 000).
   const Resolution resolutions[] = {{'c', 25e3, 5000.0}, {'l', 5e3, 1500.0}, {'i', 1e3, 30.0},
                                     {'h', 200.0, 1.0},   {'f', 50.0, 0.0}};
-  const bool shorelines = kind == GshhgKind::Shorelines;
-  const char* prefix = shorelines ? "binned_GSHHS_" : "binned_border_";
-  const int maxLevel = shorelines ? 2 : 1;  // land and lakes; national borders
+  const bool shorelines = kind == GshhgKind::Shorelines, rivers = kind == GshhgKind::Rivers;
+  const char* prefix = shorelines ? "binned_GSHHS_" : rivers ? "binned_river_" : "binned_border_";
   std::vector<GshhgLevel> out;
   for (const Resolution& r : resolutions) {
     const std::string path = fmt::format("{}/{}{}.nc", folder, prefix, r.letter);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) continue;
-    auto bins = GshhgBins::open(path, maxLevel, r.minAreaKm2, r.toleranceMeters);
+    // Land and lakes; national borders; the river classes this resolution's distance shows
+    // (rivers are lines: no area, never a squashed ring).
+    const int maxLevel = shorelines ? 2 : rivers ? riverClassesAt(r.letter) : 1;
+    auto bins = rivers ? GshhgBins::open(path, maxLevel, 0.0, 0.0)
+                       : GshhgBins::open(path, maxLevel, r.minAreaKm2, r.toleranceMeters);
     if (!bins) return bins.error();
     if (r.letter == 'h' || r.letter == 'f') {
       out.push_back({r.toleranceMeters, {}, std::move(bins.value())});

@@ -7,10 +7,11 @@
 namespace atmo::scene {
 
 namespace {
-const std::array<std::pair<const char*, Layer>, 10> kLayers = {{
+const std::array<std::pair<const char*, Layer>, 11> kLayers = {{
     {"globe", Layer::Globe},
     {"terrain", Layer::Terrain},
     {"imagery", Layer::Imagery},
+    {"rivers", Layer::Rivers},
     {"coastlines", Layer::Coastlines},
     {"borders", Layer::Borders},
     {"graticule", Layer::Graticule},
@@ -40,6 +41,7 @@ Layers Layers::defaults() {
   Layers l = all();
   l.set(Layer::Marker, false);
   l.set(Layer::Path, false);  // a recording does not show its own path
+  l.set(Layer::Rivers, false);  // asked for: they crowd a picture of the data
   return l;
 }
 

@@ -416,6 +416,7 @@ Renderer::OverlayReach Renderer::drawOverlays(const geo::Camera& camera,
   };
   // Linear colours chosen to read on imagery and on the dark comparison globe alike.
   static const Entry entries[] = {
+      {Overlay::Rivers, Layer::Rivers, {{0.20f, 0.50f, 0.95f}, 1.0f, 0.85f}},
       {Overlay::Coastlines, Layer::Coastlines, {{0.85f, 0.78f, 0.45f}, 1.5f, 0.9f}},
       {Overlay::Borders, Layer::Borders, {{0.80f, 0.35f, 0.35f}, 1.25f, 0.85f}},
       {Overlay::Graticule, Layer::Graticule, {{0.40f, 0.46f, 0.52f}, 1.0f, 0.6f}},

@@ -92,13 +92,21 @@ struct GshhgLevel {
   std::vector<Polyline> lines;
   std::shared_ptr<const GshhgBins> bins;
 };
-enum class GshhgKind { Shorelines, Borders };
+enum class GshhgKind { Shorelines, Borders, Rivers };
 /**
- * @brief The resolutions of @p kind found in @p folder (GMT's binned_GSHHS_[clihf].nc or
- * binned_border_[clihf].nc), finest first, each with its Douglas-Peucker tolerance and without
- * the islands and lakes too small to see where that tolerance is within a pixel: the crude, low
- * and intermediate read whole, the high and full (Debian's gmt-gshhg-high and -full) opened
- * to be read by cell (GshhgLevel::bins). Empty when none is installed.
+ * @brief The largest WDBII river class a resolution of the rivers keeps: 0 double-lined
+ * rivers, 1 permanent major, 2 additional major, 3 additional, 4 minor; 5–7 intermittent
+ * (major, additional, minor), 8–10 canals (major, minor, irrigation). A class is thinned by its
+ * size on screen: the crude resolution (far views) keeps the great rivers, the full one all.
+ */
+int riverClassesAt(char resolution);
+/**
+ * @brief The resolutions of @p kind found in @p folder (GMT's binned_GSHHS_[clihf].nc,
+ * binned_border_[clihf].nc or binned_river_[clihf].nc), finest first, each with its
+ * Douglas-Peucker tolerance and without the islands and lakes too small to see where that
+ * tolerance is within a pixel (and the rivers of classes smaller than riverClassesAt keeps):
+ * the crude, low and intermediate read whole, the high and full (Debian's gmt-gshhg-high and
+ * -full) opened to be read by cell (GshhgLevel::bins). Empty when none is installed.
  */
 Result<std::vector<GshhgLevel>> readGshhgLevels(const std::string& folder, GshhgKind kind);
 

@@ -20,6 +20,7 @@ enum class Layer : unsigned {
   Volume = 1u << 7,      ///< the ray-cast spherical volume texture
   Marker = 1u << 8,      ///< a ring at the camera's target point
   Path = 1u << 9,        ///< the viewer's camera path: the eye's way and its keys
+  Rivers = 1u << 10,     ///< GSHHG's rivers (WDBII), their classes thinned by distance
 };
 
 /** @brief A set of layers. */
@@ -27,7 +28,8 @@ class Layers {
  public:
   /** @brief Everything that exists. */
   static Layers all();
-  /** @brief What a picture shows by default: everything but the marker and the camera path. */
+  /** @brief What a picture shows by default: everything but the marker, the camera path and
+   * the rivers. */
   static Layers defaults();
   /** @brief Parses "a,b,c"; unknown or repeated names are errors that list the valid ones. */
   static Result<Layers> parse(std::string_view list);
