@@ -1,7 +1,7 @@
 find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(netCDF REQUIRED)
-# HDF5 directly for one call: H5dont_atexit (data/netcdf_lock.hpp, prepareNetcdfProcess).
+# HDF5 directly for two calls: H5dont_atexit and H5Eset_auto2 (data/netcdf_lock.hpp).
 find_package(HDF5 REQUIRED COMPONENTS C)
 set(ATMO_DATA_SOURCES
   src/dataset.cpp src/synthetic.cpp src/isabel_raw.cpp src/netcdf_reader.cpp src/netcdf_common.cpp

@@ -2,6 +2,9 @@
 // up where it says, at every range, with no GL errors.
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <thread>
 #include <cmath>
 #include <glm/geometric.hpp>
 
@@ -229,5 +232,62 @@ TEST_CASE("coastlines at 50 km come from GSHHG's full resolution, read by cell",
   const auto [far, farLevels] = draw(3000.0);
   CHECK(farLevels[0] == 0);
   CHECK(farLevels[2] + farLevels[3] + farLevels[4] > 0);
+  REQUIRE(gl::debugErrorCount() == 0);
+}
+
+TEST_CASE("a streamed coastline cell still being read is drawn from the finest built level",
+          "[scene][globe][coastlines]") {
+  // A streamed level whose reads take 300 ms (a slow disk), over a built coarse level: a
+  // frame that does not wait draws the cell coarse and says it is not final; once read, the
+  // next frame draws it fine. A frame that waits (render, record) draws it fine at once.
+  auto levels = globe::readGshhgLevels("/usr/share/gmt-gshhg", globe::GshhgKind::Shorelines);
+  REQUIRE(levels.ok());
+  REQUIRE(levels->front().bins);
+  std::vector<scene::OverlayLevel> overlay;
+  std::atomic<int> reads{0};
+  {
+    auto bins = levels->front().bins;
+    overlay.push_back({levels->front().toleranceMeters, {}, [bins, &reads](int cell) {
+                         std::this_thread::sleep_for(std::chrono::milliseconds(300));
+                         ++reads;
+                         return bins->near(cell);
+                       }});
+    // The intermediate resolution, built: levels[2].
+    overlay.push_back({(*levels)[2].toleranceMeters, std::move((*levels)[2].lines), {}});
+  }
+  static std::unique_ptr<scene::Renderer> renderer = [] {
+    auto r = scene::Renderer::create(test::device(), test::shaders());
+    if (!r) FAIL(r.error().message);
+    return std::move(r.value());
+  }();
+  renderer->setOverlay(scene::Overlay::Coastlines, std::move(overlay));
+  scene::FrameSettings settings;
+  settings.layers = scene::Layers::parse("globe,coastlines").value();
+  settings.waitForTiles = false;
+  const geo::Camera camera = geo::Camera::fromLookAt(
+      geo::LookAt::fromDegrees(-75.6, 35.3, 50.0).value(), 640, 360, geo::radians(45.0));
+  REQUIRE(renderer->render(camera, settings).ok());
+  auto perLevel = renderer->overlayLevelSegments(scene::Overlay::Coastlines);
+  REQUIRE(perLevel.size() == 2);
+  CHECK(perLevel[0] == 0);  // asked for, not read yet
+  CHECK(perLevel[1] > 0);   // drawn from the intermediate resolution meanwhile
+  CHECK(renderer->overlayCellsPending() > 0);
+  CHECK_FALSE(renderer->lastFrameFinal());
+  // Frames keep coming while the reads go on; within a few seconds every cell is in.
+  for (int i = 0; i < 100 && (i == 0 || renderer->overlayCellsPending() > 0); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    REQUIRE(renderer->render(camera, settings).ok());
+  }
+  CHECK(renderer->overlayCellsPending() == 0);
+  perLevel = renderer->overlayLevelSegments(scene::Overlay::Coastlines);
+  CHECK(perLevel[0] > 500);
+  const int readsSoFar = reads.load();
+  CHECK(readsSoFar > 0);
+  // A frame that waits draws the same from what is read: no read again.
+  settings.waitForTiles = true;
+  REQUIRE(renderer->render(camera, settings).ok());
+  CHECK(renderer->overlayLevelSegments(scene::Overlay::Coastlines)[0] == perLevel[0]);
+  CHECK(reads.load() == readsSoFar);
+  renderer->setOverlay(scene::Overlay::Coastlines, {});  // before `reads` goes out of scope
   REQUIRE(gl::debugErrorCount() == 0);
 }

@@ -78,6 +78,11 @@ bool findVariable(int group, const std::string& name, int& foundGroup, int& foun
 
 void prepareNetcdfProcess() { (void)H5dont_atexit(); }
 
+void quietNetcdfThread() {
+  const std::lock_guard lock(netcdfMutex());
+  (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
 std::recursive_mutex& netcdfMutex() {
   static std::recursive_mutex mutex;
   return mutex;

@@ -1,5 +1,7 @@
 #include "atmoglobe/data/step_cache.hpp"
 
+#include "atmoglobe/data/netcdf_lock.hpp"
+
 #include <fmt/format.h>
 
 #include <pthread.h>
@@ -210,6 +212,7 @@ void StepCacheBase::evictLocked() {
 }
 
 void StepCacheBase::worker(bool idle) {
+  quietNetcdfThread();  // steps may be read from netCDF-4 files
   if (idle) {
     // Open to any thread (sched(7)); the way back is not without privilege, hence two workers.
     // Where the system refuses, this one reads at the normal policy.

@@ -138,6 +138,7 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
   drawn.tiles = tiles_ && (heights || image);
   terrainStats_ = {};
   overlaySegments_ = 0;
+  overlayCellsPending_ = 0;
   const glm::dvec3 light =
       settings.sunDirection
           ? *settings.sunDirection
@@ -310,11 +311,12 @@ void Renderer::volumeShown() {
 
 void Renderer::setTerrain(std::shared_ptr<const globe::TerrainModel> model) {
   ++generation_;
+  // Lines on the terrain take its heights: rebuild them on next use. First, so that a cell
+  // being read on their worker with the old terrain ends before that terrain goes.
+  for (auto& [kind, data] : overlays_) data.built.reset();
   tiles_.reset();
   terrainModel_ = model;
   if (model) tiles_ = std::make_unique<globe::TileCache>(std::move(model));
-  // Lines on the terrain take its heights: rebuild them on next use.
-  for (auto& [kind, data] : overlays_) data.built.reset();
 }
 
 bool Renderer::loadLabelFont(const std::string& path) {
@@ -444,7 +446,8 @@ Renderer::OverlayReach Renderer::drawOverlays(const geo::Camera& camera,
     }
     if (!d.built) buildOverlay(d, terrain);
     const int drawn = lines_->draw(device_, cameraBlock_, camera, culler, *d.built, k, e.style,
-                                   biasPx, &overlayLevels_[e.overlay]);
+                                   biasPx, &overlayLevels_[e.overlay], settings.waitForTiles);
+    overlayCellsPending_ += d.built->pending();
     reach.segments += drawn;
     if (drawn == 0) continue;
     reach.heightMeters = std::max(reach.heightMeters, d.built->maxHeightMeters());
@@ -514,7 +517,7 @@ VolumeSampleStats Renderer::volumeSampleStats() const {
 
 bool Renderer::lastFrameFinal() const {
   return terrainStats_.tilesPending == 0 && terrainStats_.imageryTilesPending == 0 &&
-         preintegratedDrawn_;
+         overlayCellsPending_ == 0 && preintegratedDrawn_;
 }
 
 io::Image Renderer::readOutput() const { return outputFramebuffer_.readRgba8(0, width_, height_); }

@@ -20,4 +20,12 @@ std::recursive_mutex& netcdfMutex();
  */
 void prepareNetcdfProcess();
 
+/**
+ * @brief On a thread other than the one that first called NetCDF-C, before its first call:
+ * HDF5's error stacks are per thread, and NetCDF-C silences only its first thread's, so a
+ * worker's harmless lookups (netCDF 4.9 asks each variable for its quantize attribute) printed
+ * pages of "HDF5-DIAG: Error detected" to stderr.
+ */
+void quietNetcdfThread();
+
 }  // namespace atmo::data

@@ -220,6 +220,9 @@ class Renderer {
   void clearField();
   /** @brief Overlay segments the last frame drew (those in chunks its view kept). */
   int overlaySegmentsDrawn() const { return overlaySegments_; }
+  /** @brief Streamed overlay cells (GSHHG's high and full resolutions) the last frame asked
+   * for and drew coarser because they were still being read. */
+  std::size_t overlayCellsPending() const { return overlayCellsPending_; }
   /** @brief The segments the last frame drew of one overlay, by its level (finest first). */
   std::vector<int> overlayLevelSegments(Overlay overlay) const {
     auto it = overlayLevels_.find(overlay);
@@ -234,9 +237,9 @@ class Renderer {
    */
   std::uint64_t generation() const { return generation_; }
   /**
-   * @brief The last frame is what its inputs will keep drawing: every terrain tile it wanted
-   * was built, and the volume's pre-integrated segments were ready. Otherwise a later frame of
-   * the same view shows more.
+   * @brief The last frame is what its inputs will keep drawing: every terrain tile, imagery
+   * tile and streamed overlay cell it wanted was ready, and the volume's pre-integrated
+   * segments were. Otherwise a later frame of the same view shows more.
    */
   bool lastFrameFinal() const;
   /** @brief The reduction the last frame's volume was cast at (1: full resolution). */
@@ -273,6 +276,7 @@ class Renderer {
   globe::SpherePass sphere_;
   std::optional<globe::TerrainPass> terrain_;
   bool imageryWarned_ = false;  // the imagery raster's read error was logged
+  std::size_t overlayCellsPending_ = 0;  // streamed overlay cells the last frame still awaited
   std::optional<globe::LinePass> lines_;
   std::optional<globe::LabelPass> labels_;
   std::filesystem::path shaders_;
