@@ -12,9 +12,10 @@ ATMO_PACKAGES=(
   cmake g++ make pkg-config
   libglfw3-dev libglm-dev libnetcdf-dev libhdf5-dev netcdf-bin libstb-dev catch2 libimgui-dev python3-glad
   libegl-dev libegl-mesa0 libgl1-mesa-dri libgl-dev
-  libgdal-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libtbb-dev zlib1g-dev fonts-dejavu-core
+  libgdal-dev libtinygltf-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libtbb-dev zlib1g-dev fonts-dejavu-core
   xvfb x11-apps xdotool imagemagick gnuplot-nox ffmpeg
   ferret-datasets xplanet-images gmt-gshhg-low gmt-gshhg-high gmt-gshhg-full libncarg-data
+  assimp-testmodels
   slurmctld slurmd slurm-client munge
 )
 

@@ -46,6 +46,9 @@
 // The terrain pass (globe_terrain.frag).
 #define ATMO_TERRAIN_IMAGERY 0
 #define ATMO_TERRAIN_TILE_IMAGERY 6  // the tile's own imagery (globe::ImageryTiles)
+
+// The model pass (model.frag).
+#define ATMO_MODEL_BASE_COLOR 0
 // A 2D field over the ground (common_field.glsl, globe::FieldLayer), in the terrain and sphere
 // passes: its two steps' values, its axes' index tables and its colours.
 #define ATMO_FIELD_VALUES 1

@@ -45,8 +45,8 @@ atmo_add_test(test_gl SOURCES gl/test_context.cpp gl/test_shader.cpp gl/test_obj
 target_compile_definitions(test_gl PRIVATE ATMO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gl/data")
 atmo_add_test(test_scene SOURCES scene/test_layers.cpp scene/test_globe_render.cpp
               scene/test_terrain_render.cpp scene/test_field_render.cpp
-              scene/test_raster_render.cpp
-              DEPS atmo::scene GDAL::GDAL LABELS gpu)
+              scene/test_raster_render.cpp scene/test_model_render.cpp
+              DEPS atmo::scene GDAL::GDAL nlohmann_json::nlohmann_json LABELS gpu)
 atmo_add_test(test_volume_core SOURCES volume/test_volume_core.cpp volume/test_section_core.cpp volume/test_memory_plan.cpp
               volume/test_level_choice.cpp volume/test_transfer_defaults.cpp DEPS atmo::volume_core LABELS cpu)
 atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp volume/test_stability.cpp
@@ -55,14 +55,14 @@ atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp volume/test_stabili
               DEPS atmo::scene atmo::reference atmo::data atmo::bench LABELS gpu)
 target_compile_definitions(test_volume PRIVATE ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_app SOURCES app/test_cli.cpp app/test_legend.cpp app/test_fields.cpp app/test_time_option.cpp
-              app/test_samples.cpp app/test_defaults.cpp app/test_imagery.cpp DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json GDAL::GDAL
+              app/test_samples.cpp app/test_defaults.cpp app/test_imagery.cpp app/test_models.cpp DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json GDAL::GDAL
               LABELS cli)
 target_compile_definitions(test_app PRIVATE
   ATMOGLOBE_EXE="$<TARGET_FILE:atmoglobe>" ATMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_app atmoglobe)
 atmo_add_test(test_globe_core SOURCES globe/test_terrain.cpp globe/test_vectors.cpp
-              globe/test_culling.cpp globe/test_raster.cpp
-              DEPS atmo::globe_core atmo::data GDAL::GDAL LABELS cpu)
+              globe/test_culling.cpp globe/test_raster.cpp globe/test_model.cpp
+              DEPS atmo::globe_core atmo::data GDAL::GDAL nlohmann_json::nlohmann_json LABELS cpu)
 atmo_add_test(test_reference SOURCES reference/test_compare.cpp reference/test_probe.cpp
               reference/test_window.cpp
               DEPS atmo::reference atmo::data LABELS cpu)

@@ -14,6 +14,8 @@
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/globe/vectors.hpp"
 
+#include <glm/geometric.hpp>
+
 namespace atmo::app {
 
 std::string systemDataPath(const std::string& underShare) {
@@ -43,6 +45,13 @@ void addGlobeOptions(CLI::App& c, GlobeOptionsText& t) {
   c.add_option("--globe-opacity", t.globeOpacity,
                "Opacity of the ground (0.05..1); below 1 data under the surface shows through")
       ->capture_default_str();
+  c.add_option("--model", t.models,
+               "A glTF 2.0 model (.gltf, .glb) standing on the globe: "
+               "FILE@LON,LAT,ALT_M[,HEADING,PITCH,ROLL[,SCALE]] in degrees and metres, its +Y up "
+               "and its front (+Z) towards the heading; the altitude is exaggerated with the "
+               "scene; repeatable")
+      ->expected(1)
+      ->take_all();
   c.add_option("--sun", t.sun,
                "LON,LAT of the sub-solar point in degrees; default lights from above the camera");
 }
@@ -192,6 +201,18 @@ Status loadImagery(const GlobeOptionsText& t, LoadedGlobe& g) {
 
 Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& layers) {
   LoadedGlobe g;
+  for (const std::string& text : t.models) {
+    auto parsed = globe::parseModelOption(text);
+    if (!parsed) return parsed.error();
+    auto model = globe::loadGltf(parsed->first);
+    if (!model) return makeError("--model " + model.error().message);
+    spdlog::info("model: {}, {} triangles, {:.1f} m across, at {:.5f}°E {:.5f}°N {:.0f} m",
+                 parsed->first, (*model)->triangles,
+                 glm::length((*model)->boundsMax - (*model)->boundsMin) * parsed->second.scale,
+                 parsed->second.longitudeDeg, parsed->second.latitudeDeg,
+                 parsed->second.altitudeMeters);
+    g.models.push_back({std::move(model.value()), parsed->second, true});
+  }
   if (!t.overlay.empty()) {
     auto overlay = globe::readGeoJson(t.overlay);
     if (!overlay) return makeError("--overlay " + overlay.error().message);
@@ -259,6 +280,7 @@ void applyGlobe(const LoadedGlobe& g, scene::Renderer& renderer) {
   }
   if (g.imagery) renderer.setImagery(*g.imagery);
   renderer.setImageryRaster(g.imageryRaster, g.imageryIsRaster);
+  renderer.setModels(g.models);
 }
 
 }  // namespace atmo::app

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "atmoglobe/core/result.hpp"
+#include "atmoglobe/globe/model_pass.hpp"
 #include "atmoglobe/globe/terrain.hpp"
 #include "atmoglobe/globe/vectors.hpp"
 #include "atmoglobe/io/image.hpp"
@@ -38,6 +39,7 @@ struct GlobeOptionsText {
   // The viewer's panel turns layers on and off: it reads every GSHHG overlay (coastlines,
   // borders, rivers), not only those on at the start.
   bool everyOverlay = false;
+  std::vector<std::string> models;  // --model FILE@LON,LAT,ALT_M[,HEADING,PITCH,ROLL[,SCALE]]
 };
 
 struct LoadedGlobe {
@@ -49,6 +51,7 @@ struct LoadedGlobe {
   bool imageryIsRaster = false;
   std::vector<scene::OverlayLevel> coastlines, borders, rivers;  // finest first
   std::optional<globe::VectorData> overlay;               // --overlay FILE
+  std::vector<globe::PlacedModel> models;                 // --model
 };
 
 void addGlobeOptions(CLI::App& command, GlobeOptionsText& text);

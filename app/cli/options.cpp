@@ -153,6 +153,8 @@ std::vector<std::string> inputFiles(const ViewOptionsText& t) {
   if (t.globe.terrain != "etopo20" && t.globe.terrain != "etopo5" && t.globe.terrain != "none")
     files.push_back(t.globe.terrain);
   if (t.globe.imagery != "default" && t.globe.imagery != "none") files.push_back(t.globe.imagery);
+  for (const std::string& m : t.globe.models)
+    if (auto parsed = globe::parseModelOption(m)) files.push_back(parsed->first);
   return files;
 }
 

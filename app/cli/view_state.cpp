@@ -56,6 +56,7 @@ Status saveState(const std::string& path, const ViewState& s) {
     if (!s.fieldRange.empty()) field["range"] = s.fieldRange;
     j["field"] = field;
   }
+  if (!s.models.empty()) j["models"] = s.models;
   return io::writeFileAtomic(path, j.dump(2) + "\n");
 }
 
@@ -126,6 +127,7 @@ Result<ViewState> loadState(const std::string& path) {
       s.iso = iso.at("surfaces").get<std::string>();
       s.isoOnly = iso.value("only", false);
     }
+    if (j.contains("models")) s.models = j.at("models").get<std::vector<std::string>>();
     if (j.contains("transfer_function")) s.transferJson = j.at("transfer_function").dump();
     if (j.contains("quality")) {
       const json& q = j.at("quality");
@@ -185,6 +187,7 @@ void applyState(const ViewState& s, const CLI::App& c, ViewOptionsText& t) {
     if (unset("--field-range")) t.volume.fieldRange = s.fieldRange, filled("--field-range");
     if (unset("--field-opacity")) t.volume.fieldOpacity = s.fieldOpacity, filled("--field-opacity");
   }
+  if (unset("--model") && !s.models.empty()) t.globe.models = s.models, filled("--model");
   if (unset("--section") && !s.section.empty()) {
     t.volume.section = s.section, filled("--section");
     if (unset("--section-tf")) t.volume.sectionTf = s.sectionTf, filled("--section-tf");

@@ -41,6 +41,7 @@ struct ViewState {
   std::string fieldTf;                // --field-tf (a preset name)
   std::string fieldRange;             // --field-range "MIN,MAX"
   double fieldOpacity = 1.0;          // --field-opacity
+  std::vector<std::string> models;    // --model texts (FILE@LON,LAT,ALT_M,HEADING,PITCH,ROLL,SCALE)
 };
 
 /** Writes @p state atomically as JSON. */

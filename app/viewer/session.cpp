@@ -38,6 +38,7 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
   speed_ = float(cmd.playSpeed);
   firstTime_ = time_;
   openPath_ = dataSpec_;
+  models_ = o.globe.models;
   recent_.push_back(dataSpec_);
   field_ = o.field;
   if (field_) fieldOpacity_ = float(field_->opacity);
@@ -404,6 +405,7 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   showPath(renderer, frame);
   if (uimap::header("Rendering")) panelRendering(frame);
   if (uimap::header("Layers")) panelLayers(frame);
+  if (uimap::header("Models")) panelModels(renderer, lookAt);
   if (uimap::header("Stats")) panelStats(renderer, gl);
   if (uimap::enabled()) mapView(frame, lookAt, camera);
   ImGui::End();
@@ -659,6 +661,8 @@ ViewState ViewerSession::state(const geo::LookAt& lookAt, const scene::FrameSett
     s.fieldRange = fmt::format("{},{}", field_->transfer.minValue(), field_->transfer.maxValue());
     s.fieldOpacity = frame.field->opacity;
   }
+  for (const globe::PlacedModel& m : models_)  // what is drawn: a hidden model is not kept
+    if (m.visible && m.model) s.models.push_back(globe::formatModelOption(m.model->path, m.placement));
   if (frame.section && frame.section->points.size() >= 2) {
     s.section = volume::formatSectionPoints(frame.section->points);
     s.sectionTf = frame.section->transfer.colormapName();

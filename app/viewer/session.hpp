@@ -127,6 +127,7 @@ class ViewerSession {
   void panelView(scene::FrameSettings& frame, CameraController& control, const geo::Camera& camera);
   void panelRendering(scene::FrameSettings& frame);
   void panelLayers(scene::FrameSettings& frame);
+  void panelModels(scene::Renderer& renderer, const geo::LookAt& lookAt);
   void panelStats(scene::Renderer& renderer, const gl::GlInfo& gl);
   void startOpen(const std::string& path);
   void finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt, const geo::Camera& camera,
@@ -204,6 +205,8 @@ class ViewerSession {
   std::size_t freeGpuBytes_ = 0;
   std::string message_;
   std::string openPath_;
+  std::vector<globe::PlacedModel> models_;  // the Models section's list (renderer.setModels)
+  char modelPath_[512] = "";
   std::vector<std::string> recent_;
   std::future<Result<data::OpenedData>> opening_;
   double samplesPerPixel_ = -1.0;

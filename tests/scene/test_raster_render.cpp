@@ -15,6 +15,7 @@
 #include "atmoglobe/scene/renderer.hpp"
 #include "geotiff.hpp"
 #include "headless.hpp"
+#include "scene_renderer.hpp"
 
 using namespace atmo;
 
@@ -22,14 +23,7 @@ namespace {
 
 constexpr int kW = 200, kH = 150;
 
-scene::Renderer& renderer() {
-  static std::unique_ptr<scene::Renderer> r = [] {
-    auto made = scene::Renderer::create(test::device(), test::shaders());
-    if (!made) FAIL(made.error().message);
-    return std::move(made.value());
-  }();
-  return *r;
-}
+using test::renderer;
 
 std::filesystem::path scratch(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / "atmoglobe_test_raster_render";

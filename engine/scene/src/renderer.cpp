@@ -40,6 +40,9 @@ Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
   auto lines = globe::LinePass::create(shaders);
   if (!lines) return lines.error();
   r->lines_ = std::move(lines.value());
+  auto models = globe::ModelPass::create(shaders);
+  if (!models) return models.error();
+  r->models_ = std::move(models.value());
   r->shaders_ = shaders.root();
   auto labels = globe::LabelPass::create(shaders, globe::kDefaultFontPath);
   if (!labels) return labels.error();
@@ -172,6 +175,18 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
     style.field = settings.field ? &field_ : nullptr;
     style.fieldStyle = settings.field.value_or(globe::FieldStyle{});
     sphere_.draw(device_, camera, cameraBlock_, style);
+  }
+  // Models stand on the ground like the terrain: into the G-buffer, depth written, before the
+  // lines (which they hide) and the volume (which stops at them).
+  modelTriangles_ = 0;
+  if (!comparison && !models3d_.empty()) {
+    modelTriangles_ = models_->draw(device_, camera, cameraBlock_, models3d_,
+                                    settings.exaggeration, light, true);
+    for (const auto& m : models3d_)
+      if (m.visible && m.model)
+        drawn.contentTopMeters = std::max(
+            drawn.contentTopMeters, m.placement.altitudeMeters +
+                                        m.placement.scale * glm::length(m.model->boundsMax - m.model->boundsMin));
   }
   if (!comparison) {
     const OverlayReach reach = drawOverlays(camera, settings, drawn.tiles);
@@ -454,6 +469,11 @@ Renderer::OverlayReach Renderer::drawOverlays(const geo::Camera& camera,
     reach.px = std::max(reach.px, globe::LinePass::reachPx(e.style));
   }
   return reach;
+}
+
+void Renderer::setModels(std::vector<globe::PlacedModel> models) {
+  ++generation_;
+  models3d_ = std::move(models);
 }
 
 void Renderer::setImagery(const io::Image& image) {

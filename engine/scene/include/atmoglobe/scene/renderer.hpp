@@ -23,6 +23,7 @@
 #include "atmoglobe/globe/field_layer.hpp"
 #include "atmoglobe/globe/label_pass.hpp"
 #include "atmoglobe/globe/line_pass.hpp"
+#include "atmoglobe/globe/model_pass.hpp"
 #include "atmoglobe/globe/sphere_pass.hpp"
 #include "atmoglobe/globe/terrain_pass.hpp"
 #include "atmoglobe/globe/tile_cache.hpp"
@@ -200,6 +201,11 @@ class Renderer {
   std::size_t labelsPlaced() const { return labelsPlaced_; }
   /** @brief Terrain to draw as tiles (null: the plain sphere); built tiles are kept. */
   void setTerrain(std::shared_ptr<const globe::TerrainModel> model);
+  /** @brief glTF models standing on the globe (globe::ModelPass), drawn into the G-buffer. */
+  void setModels(std::vector<globe::PlacedModel> models);
+  const std::vector<globe::PlacedModel>& models() const { return models3d_; }
+  /** @brief Model triangles the last frame drew. */
+  std::size_t modelTrianglesDrawn() const { return modelTriangles_; }
   /** @brief Imagery to drape on the tiles. */
   void setImagery(const io::Image& image);
   /**
@@ -278,6 +284,9 @@ class Renderer {
   bool imageryWarned_ = false;  // the imagery raster's read error was logged
   std::size_t overlayCellsPending_ = 0;  // streamed overlay cells the last frame still awaited
   std::optional<globe::LinePass> lines_;
+  std::optional<globe::ModelPass> models_;
+  std::vector<globe::PlacedModel> models3d_;
+  std::size_t modelTriangles_ = 0;
   std::optional<globe::LabelPass> labels_;
   std::filesystem::path shaders_;
   std::string fontPath_;  // the font labels_ was baked from

@@ -1,0 +1,85 @@
+#pragma once
+/** @file
+ * glTF 2.0 models without GL (Debian's tinygltf reads .gltf and .glb): every mesh primitive of
+ * the default scene's node tree as indexed triangles in the model's metres, node transforms
+ * applied, with normals (flat where the file has none), texture coordinates, base colour and
+ * base-colour texture, and alpha mode; and where a model stands on the globe: the local
+ * east-north-up frame at its longitude, latitude and altitude, in double precision.
+ */
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/io/image.hpp"
+
+namespace atmo::globe {
+
+/** @brief The most triangles a model may have (a billion would not be drawn anyway). */
+inline constexpr std::size_t kMaxModelTriangles = 20'000'000;
+
+struct ModelVertex {
+  glm::vec3 position;  ///< metres, glTF axes (+Y up, +Z the model's front)
+  glm::vec3 normal;    ///< unit
+  glm::vec2 uv;        ///< base-colour texture coordinate (0 where the file has none)
+};
+
+enum class AlphaMode { Opaque, Mask, Blend };
+
+struct ModelPrimitive {
+  std::vector<ModelVertex> vertices;
+  std::vector<std::uint32_t> indices;  ///< triangles
+  glm::vec4 baseColor{1.0f};           ///< linear RGBA factor
+  int texture = -1;                    ///< index into Model::textures, -1: none
+  AlphaMode alpha = AlphaMode::Opaque;
+  float alphaCutoff = 0.5f;
+};
+
+struct Model {
+  std::string path;
+  std::vector<ModelPrimitive> primitives;
+  std::vector<io::Image> textures;  ///< sRGB RGBA8, rows top first
+  glm::dvec3 boundsMin{0.0}, boundsMax{0.0};
+  std::size_t triangles = 0;
+};
+
+/**
+ * @brief Reads a .gltf or .glb file. Errors (one line, naming the file): missing or corrupt,
+ * a buffer it names missing, an accessor out of its buffer, indices past the vertices, a node
+ * graph with a cycle, a position not finite, a texture that does not decode, more than
+ * @p maxTriangles triangles, no triangles at all.
+ */
+Result<std::shared_ptr<const Model>> loadGltf(const std::string& path,
+                                              std::size_t maxTriangles = kMaxModelTriangles);
+
+/** @brief Where a model stands: degrees, metres, degrees (heading clockwise from north, pitch
+ * nose up, roll right wing down), a scale factor. */
+struct ModelPlacement {
+  double longitudeDeg = 0.0, latitudeDeg = 0.0, altitudeMeters = 0.0;
+  double headingDeg = 0.0, pitchDeg = 0.0, rollDeg = 0.0;
+  double scale = 1.0;
+  bool operator==(const ModelPlacement&) const = default;
+};
+
+/**
+ * @brief Model metres to scene metres (Earth-centred): the model's origin at R + altitude·k
+ * above (lon, lat); its +Y up, its front (+Z) towards the heading, its −X to the right, then
+ * pitched and rolled; scaled. Double precision: the renderer subtracts the eye before floats.
+ */
+glm::dmat4 modelToScene(const ModelPlacement& placement, double exaggeration);
+
+/**
+ * @brief Parses FILE@LON,LAT,ALT_M[,HEADING,PITCH,ROLL[,SCALE]] (the --model option). Errors
+ * name the text and what was expected.
+ */
+Result<std::pair<std::string, ModelPlacement>> parseModelOption(const std::string& text);
+/** @brief The --model text of a file and placement: parseModelOption reads it back. */
+std::string formatModelOption(const std::string& file, const ModelPlacement& placement);
+
+}  // namespace atmo::globe

@@ -1,0 +1,55 @@
+#pragma once
+/** @file
+ * Pass 1's glTF models (globe::Model, model.hpp): each placed model's primitives drawn into the
+ * bound G-buffer like the terrain (colour and camera-relative position, depth written), so the
+ * volume stops at an opaque model exactly and lines and labels are hidden behind it. Placed in
+ * double precision with the eye subtracted before floats.
+ */
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/frame/camera_block.hpp"
+#include "atmoglobe/geo/camera.hpp"
+#include "atmoglobe/gl/context.hpp"
+#include "atmoglobe/gl/objects.hpp"
+#include "atmoglobe/gl/shader.hpp"
+#include "atmoglobe/globe/model.hpp"
+
+namespace atmo::globe {
+
+/** @brief A model where it stands, shown or hidden. */
+struct PlacedModel {
+  std::shared_ptr<const Model> model;
+  ModelPlacement placement;
+  bool visible = true;
+};
+
+class ModelPass {
+ public:
+  static Result<ModelPass> create(const gl::ShaderLibrary& shaders);
+  /** @brief Draws @p models into the bound G-buffer at exaggeration k; returns the triangles
+   * drawn. GPU copies are made on first use and kept while the model is. */
+  std::size_t draw(gl::Device& device, const geo::Camera& camera,
+                   const frame::CameraBlock& cameraBlock, const std::vector<PlacedModel>& models,
+                   double exaggeration, const glm::dvec3& lightDirection, bool shade);
+
+ private:
+  struct GpuPrimitive {
+    gl::Buffer vertices, indices;
+    gl::VertexArray vao;
+    int count = 0;
+  };
+  struct GpuModel {
+    std::weak_ptr<const Model> model;
+    std::vector<GpuPrimitive> primitives;
+    std::vector<gl::Texture> textures;
+  };
+  GpuModel& upload(const std::shared_ptr<const Model>& model);
+
+  gl::Program program_;
+  std::map<const Model*, GpuModel> gpu_;
+};
+
+}  // namespace atmo::globe

@@ -1,0 +1,90 @@
+#include "atmoglobe/globe/model_pass.hpp"
+
+#include "atmoglobe/core/shader_interface.hpp"
+
+#include <cmath>
+#include <cstddef>
+
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
+namespace atmo::globe {
+
+Result<ModelPass> ModelPass::create(const gl::ShaderLibrary& shaders) {
+  auto program = shaders.graphics("model.vert", "model.frag");
+  if (!program) return program.error();
+  ModelPass pass;
+  pass.program_ = std::move(program.value());
+  return pass;
+}
+
+ModelPass::GpuModel& ModelPass::upload(const std::shared_ptr<const Model>& model) {
+  for (auto it = gpu_.begin(); it != gpu_.end();)
+    it = it->second.model.expired() ? gpu_.erase(it) : std::next(it);
+  auto [it, added] = gpu_.try_emplace(model.get());
+  GpuModel& g = it->second;
+  if (!added && g.model.lock() == model) return g;
+  g = {};
+  g.model = model;
+  for (const io::Image& t : model->textures) {
+    const int levels = 1 + int(std::floor(std::log2(double(std::max(t.width, t.height)))));
+    gl::Texture tex = gl::Texture::create2D(gl::Format::SRGB8_ALPHA8, t.width, t.height, levels);
+    tex.uploadRgba8(t.rgba);
+    tex.generateMipmaps();
+    tex.setFilter(gl::Filter::LinearMipmapLinear, gl::Filter::Linear);
+    tex.setWrap(gl::Wrap::Repeat);
+    g.textures.push_back(std::move(tex));
+  }
+  for (const ModelPrimitive& p : model->primitives) {
+    GpuPrimitive gp;
+    gp.vertices = gl::Buffer::create(p.vertices.size() * sizeof(ModelVertex), p.vertices.data());
+    gp.indices = gl::Buffer::create(p.indices.size() * sizeof(std::uint32_t), p.indices.data());
+    gp.vao = gl::VertexArray::create();
+    gp.vao.setVertexBuffer(0, gp.vertices, sizeof(ModelVertex));
+    gp.vao.setFloatAttribute(0, 0, 3, offsetof(ModelVertex, position));
+    gp.vao.setFloatAttribute(1, 0, 3, offsetof(ModelVertex, normal));
+    gp.vao.setFloatAttribute(2, 0, 2, offsetof(ModelVertex, uv));
+    gp.vao.setIndexBuffer(gp.indices);
+    gp.count = int(p.indices.size());
+    g.primitives.push_back(std::move(gp));
+  }
+  return g;
+}
+
+std::size_t ModelPass::draw(gl::Device& device, const geo::Camera& camera,
+                            const frame::CameraBlock& cameraBlock,
+                            const std::vector<PlacedModel>& models, double exaggeration,
+                            const glm::dvec3& lightDirection, bool shade) {
+  std::size_t triangles = 0;
+  if (models.empty()) return 0;
+  device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Off});
+  program_.use();
+  cameraBlock.bind();
+  program_.set("uLightDir", glm::vec3(lightDirection));
+  program_.set("uShade", shade ? 1 : 0);
+  for (const PlacedModel& pm : models) {
+    if (!pm.visible || !pm.model) continue;
+    GpuModel& g = upload(pm.model);
+    const glm::dmat4 m = modelToScene(pm.placement, exaggeration);
+    const glm::dmat3 linear(m);
+    program_.set("uLinear", glm::mat3(linear));
+    program_.set("uNormal", glm::mat3(glm::transpose(glm::inverse(linear))));
+    program_.set("uOriginRel", glm::vec3(glm::dvec3(m[3]) - camera.positionMeters()));
+    for (std::size_t i = 0; i < g.primitives.size(); ++i) {
+      const ModelPrimitive& p = pm.model->primitives[i];
+      const bool textured = p.texture >= 0 && std::size_t(p.texture) < g.textures.size();
+      program_.set("uHasTexture", textured ? 1 : 0);
+      if (textured) g.textures[std::size_t(p.texture)].bind(ATMO_MODEL_BASE_COLOR);
+      program_.set("uBaseFactor", p.baseColor);
+      // BLEND is drawn as MASK at its cutoff until translucent surfaces are ordered with the
+      // volume (issue 38, part 2).
+      program_.set("uMask", p.alpha == AlphaMode::Opaque ? 0 : 1);
+      program_.set("uCutoff", p.alphaCutoff);
+      g.primitives[i].vao.drawIndexed(gl::Primitive::Triangles, g.primitives[i].count);
+      triangles += std::size_t(g.primitives[i].count / 3);
+    }
+  }
+  return triangles;
+}
+
+}  // namespace atmo::globe

@@ -1,0 +1,126 @@
+// glTF models from the command line (--model): drawn into the G-buffer, so the volume stops at
+// an opaque model exactly (a box above the storm's top hides the cloud behind it, pixel for
+// pixel; one under the cloud shows through it), and bad models and options are one line each.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "atmoglobe/io/image.hpp"
+#include "cli.hpp"
+#include "gltf.hpp"
+
+namespace fs = std::filesystem;
+using atmo::test::run;
+using atmo::test::Run;
+using atmo::test::scratch;
+
+namespace {
+
+// A 60 × 60 km box, 2 km tall, red.
+fs::path box() {
+  atmo::test::BoxGltf b;
+  b.halfX = b.halfZ = 30000.0;
+  b.height = 2000.0;
+  return atmo::test::writeBox(scratch() / "models", "box", b);
+}
+
+bool red(const std::uint8_t* p) { return p[0] > p[1] + 40 && p[0] > p[2] + 40; }
+
+// The largest channel difference over the pixels where @p mask is red, and how many there are.
+std::pair<int, int> differenceOverBox(const atmo::io::Image& mask, const atmo::io::Image& a,
+                                      const atmo::io::Image& b) {
+  int worst = 0, count = 0;
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x) {
+      if (!red(mask.at(x, y))) continue;
+      ++count;
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])));
+    }
+  return {worst, count};
+}
+
+atmo::io::Image render(const std::string& model, const std::string& layers, const std::string& name) {
+  const fs::path png = scratch() / (name + ".png");
+  const Run r = run("render synthetic:isabel --camera=-70,26,900,0,-90 --size 320x180 --vscale 5 "
+                    "--no-legend --log-level warn --layers " + layers + " --model '" + model +
+                    "' --out '" + png.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  return atmo::io::readImage(png).value();
+}
+
+}  // namespace
+
+TEST_CASE("the volume stops at an opaque model: hidden above the storm, seen through under it",
+          "[cli][render][model]") {
+  const std::string file = box().string();
+  // Above the storm's top (the synthetic storm ends below 20 km; at k = 5 the box stands at
+  // 150 km, far above the volume's 100 km): the pixels it covers are the box's alone, with or
+  // without the volume. Tolerance 0: nothing of the volume may reach them.
+  const std::string high = file + "@-70,26,30000";
+  const auto highMask = render(high, "globe", "high_mask");
+  const auto highWith = render(high, "globe,volume", "high_with");
+  const auto [highDiff, highCount] = differenceOverBox(highMask, highMask, highWith);
+  CHECK(highCount > 100);
+  CHECK(highDiff == 0);
+  // At sea level under the cloud: the cloud in front of it changes its pixels (by more than 30
+  // levels somewhere: the eyewall's cloud is thick).
+  const std::string low = file + "@-70,26,0";
+  const auto lowMask = render(low, "globe", "low_mask");
+  const auto lowWith = render(low, "globe,volume", "low_with");
+  const auto [lowDiff, lowCount] = differenceOverBox(lowMask, lowMask, lowWith);
+  CHECK(lowCount > 100);
+  CHECK(lowDiff > 30);
+}
+
+TEST_CASE("bad models and --model options are one line each", "[cli][model]") {
+  const std::string out = " --size 64x36 --log-level warn --out '" + (scratch() / "bad_model.png").string() + "'";
+  struct Case {
+    std::string model, expected;
+    int code;
+  };
+  const std::string broken = "/usr/share/assimp/models/glTF2/";
+  for (const Case& c : {Case{(scratch() / "absent.glb").string() + "@0,0,0", "no such file", 1},
+                        Case{broken + "RecursiveNodes/RecursiveNodes.gltf@0,0,0", "cycle", 1},
+                        Case{broken + "BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb@0,0,0", "not finite", 1},
+                        Case{broken + "MissingBin/BoxTextured.gltf@0,0,0", "File not found", 1},
+                        Case{box().string(), "expected FILE@LON,LAT,ALT_M", 2},
+                        Case{box().string() + "@0,100,0", "expected FILE@LON,LAT,ALT_M", 2}}) {
+    const Run r = run("render --model '" + c.model + "'" + out);
+    INFO(c.model << ": " << r.err);
+    CHECK(r.code == c.code);
+    CHECK(r.err.find(c.expected) != std::string::npos);
+    CHECK(atmo::test::lineCount(r.err) == 1);
+    CHECK_FALSE(fs::exists(scratch() / "bad_model.png"));
+  }
+}
+
+TEST_CASE("the viewer keeps its models in a state file, and render draws them from there",
+          "[cli][model][window][state]") {
+  const char* display = std::getenv("DISPLAY");  // scripts/test.sh starts Xvfb; no skip
+  if (display == nullptr || *display == '\0') FAIL("this test needs an X display");
+  const fs::path state = scratch() / "model_state.json";
+  fs::remove(state);
+  const std::string model = box().string() + "@-70,26,30000,15,0,0,1.5";
+  const Run saved = run("view synthetic:isabel --camera=-70,26,900,0,-90 --size 320x180 --vscale 5 "
+                        "--layers globe --frames 2 --log-level warn --model '" + model +
+                        "' --save-state '" + state.string() + "'");
+  INFO(saved.err);
+  REQUIRE(saved.code == 0);
+  const std::string text = atmo::test::slurp(state);
+  INFO(text);
+  CHECK(text.find("\"models\"") != std::string::npos);
+  CHECK(text.find("box.gltf@-70,26,30000,15,0,0,1.5") != std::string::npos);
+  // From the state alone, render draws the box where the option puts it.
+  const fs::path a = scratch() / "model_from_state.png", b = scratch() / "model_direct.png";
+  const std::string common = " --size 320x180 --no-legend --log-level warn ";
+  REQUIRE(run("render --state '" + state.string() + "'" + common + "--out '" + a.string() + "'").code == 0);
+  REQUIRE(run("render synthetic:isabel --camera=-70,26,900,0,-90 --vscale 5 --layers globe --model '" +
+              model + "'" + common + "--out '" + b.string() + "'").code == 0);
+  const auto fromState = atmo::io::readImage(a).value(), direct = atmo::io::readImage(b).value();
+  const auto [diff, count] = differenceOverBox(direct, direct, fromState);
+  CHECK(count > 100);
+  CHECK(diff == 0);
+}
