@@ -52,6 +52,10 @@ void addGlobeOptions(CLI::App& c, GlobeOptionsText& t) {
                "scene; repeatable")
       ->expected(1)
       ->take_all();
+  c.add_option("--model-min-px", t.modelMinPixels,
+               "The fewest pixels a model spans on screen (0..1000): farther away it is drawn "
+               "larger, so a small model stays visible; 0 keeps it true to scale")
+      ->capture_default_str();
   c.add_option("--sun", t.sun,
                "LON,LAT of the sub-solar point in degrees; default lights from above the camera");
 }
@@ -63,6 +67,8 @@ Status validateGlobeOptions(const GlobeOptionsText& t, scene::FrameSettings& fra
   if (!(t.globeOpacity >= 0.05 && t.globeOpacity <= 1.0))
     return makeError(fmt::format("--globe-opacity {}: expected 0.05..1", t.globeOpacity));
   frame.globeOpacity = t.globeOpacity;
+  if (!(t.modelMinPixels >= 0.0 && t.modelMinPixels <= 1000.0))
+    return makeError(fmt::format("--model-min-px {}: expected pixels from 0 to 1000", t.modelMinPixels));
   if (!t.sun.empty()) {
     const char* expected = "LON,LAT in degrees with latitude in -90..90";
     auto v = parseNumberList("--sun", t.sun, 2, expected);
@@ -211,6 +217,7 @@ Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& t, const scene::Layers& la
                  glm::length((*model)->boundsMax - (*model)->boundsMin) * parsed->second.scale,
                  parsed->second.longitudeDeg, parsed->second.latitudeDeg,
                  parsed->second.altitudeMeters);
+    parsed->second.minimumPixels = t.modelMinPixels;
     g.models.push_back({std::move(model.value()), parsed->second, true});
   }
   if (!t.overlay.empty()) {

@@ -40,6 +40,7 @@ struct GlobeOptionsText {
   // borders, rivers), not only those on at the start.
   bool everyOverlay = false;
   std::vector<std::string> models;  // --model FILE@LON,LAT,ALT_M[,HEADING,PITCH,ROLL[,SCALE]]
+  double modelMinPixels = 0.0;      // --model-min-px
 };
 
 struct LoadedGlobe {

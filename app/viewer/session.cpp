@@ -39,6 +39,7 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
   firstTime_ = time_;
   openPath_ = dataSpec_;
   models_ = o.globe.models;
+  modelMinPixels_ = cmd.view.globe.modelMinPixels;
   recent_.push_back(dataSpec_);
   field_ = o.field;
   if (field_) fieldOpacity_ = float(field_->opacity);

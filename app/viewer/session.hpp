@@ -207,6 +207,7 @@ class ViewerSession {
   std::string openPath_;
   std::vector<globe::PlacedModel> models_;  // the Models section's list (renderer.setModels)
   char modelPath_[512] = "";
+  double modelMinPixels_ = 0.0;  // --model-min-px, for the models the section adds
   std::vector<std::string> recent_;
   std::future<Result<data::OpenedData>> opening_;
   double samplesPerPixel_ = -1.0;

@@ -95,6 +95,9 @@ TEST_CASE("bad models and --model options are one line each", "[cli][model]") {
     CHECK(atmo::test::lineCount(r.err) == 1);
     CHECK_FALSE(fs::exists(scratch() / "bad_model.png"));
   }
+  const Run r = run("render --model-min-px 5000" + out);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--model-min-px 5000: expected pixels from 0 to 1000") != std::string::npos);
 }
 
 TEST_CASE("the viewer keeps its models in a state file, and render draws them from there",

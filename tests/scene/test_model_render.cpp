@@ -86,3 +86,36 @@ TEST_CASE("a glTF box covers the pixels its corners project to, at k = 1 and 20"
   renderer().setModels({});
   REQUIRE(gl::debugErrorCount() == 0);
 }
+
+TEST_CASE("a small model far away spans at least its minimum pixels", "[scene][model]") {
+  // A 100 m cube seen from 3000 km: under a pixel true to scale; with a 24-pixel minimum its
+  // bounding sphere spans 24 px, so its drawn box is 24/sqrt(3) = 14 px across or more (a cube
+  // seen along a face; its diagonal is the sphere's diameter).
+  test::BoxGltf box;
+  box.halfX = box.halfZ = 50.0;
+  box.height = 100.0;
+  const auto path = test::writeBox(std::filesystem::temp_directory_path() / "atmoglobe_test_model_render", "small", box);
+  auto model = globe::loadGltf(path.string());
+  REQUIRE(model.ok());
+  const geo::Camera camera = geo::Camera::fromLookAt(
+      geo::LookAt::fromDegrees(-75.0, 35.0, 3000.0).value(), 320, 240, geo::radians(45.0));
+  scene::FrameSettings settings;
+  settings.layers = scene::Layers::parse("globe").value();
+  auto width = [&](double minimumPixels) {
+    globe::ModelPlacement place{-75.0, 35.0, 0.0, 0.0, 0.0, 0.0, 1.0};
+    place.minimumPixels = minimumPixels;
+    renderer().setModels({{model.value(), place, true}});
+    REQUIRE(renderer().render(camera, settings).ok());
+    const io::Image img = renderer().readOutput();
+    int x0 = img.width, x1 = -1;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x)
+        if (isBox(img.at(x, y))) x0 = std::min(x0, x), x1 = std::max(x1, x);
+    return x1 >= x0 ? x1 - x0 + 1 : 0;
+  };
+  CHECK(width(0.0) <= 1);
+  const int grown = width(24.0);
+  CHECK(grown >= 13);
+  CHECK(grown <= 26);
+  renderer().setModels({});
+}

@@ -23,6 +23,7 @@ void ViewerSession::panelModels(scene::Renderer& renderer, const geo::LookAt& lo
       p.longitudeDeg = geo::degrees(lookAt.longitudeRadians);
       p.latitudeDeg = geo::degrees(lookAt.latitudeRadians);
       p.altitudeMeters = lookAt.targetHeightMeters;
+      p.minimumPixels = modelMinPixels_;
       models_.push_back({std::move(model.value()), p, true});
       message_.clear();
       changed = true;

@@ -64,6 +64,10 @@ struct ModelPlacement {
   double longitudeDeg = 0.0, latitudeDeg = 0.0, altitudeMeters = 0.0;
   double headingDeg = 0.0, pitchDeg = 0.0, rollDeg = 0.0;
   double scale = 1.0;
+  /** @brief The fewest pixels the model spans on screen (Cesium's minimumPixelSize): farther
+   * away it is drawn larger, about its origin, so an aircraft stays visible over a continent.
+   * 0: true to scale. */
+  double minimumPixels = 0.0;
   bool operator==(const ModelPlacement&) const = default;
 };
 
