@@ -87,18 +87,21 @@ bool exists(const std::string& path) {
   return std::filesystem::is_regular_file(path, ec);
 }
 
-// A plain picture (stb reads it whole, as a global equirectangular image), not a raster for GDAL.
-bool isPlainImage(const std::string& path) {
+std::string lowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+// A plain picture (stb reads it whole, as a global equirectangular image), not a raster for GDAL.
+bool isPlainImage(const std::string& path) {
+  const std::string ext = lowerExtension(path);
   return ext == ".jpg" || ext == ".jpeg" || ext == ".png";
 }
 
 bool isNetcdf(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string ext = lowerExtension(path);
   return ext == ".nc" || ext == ".cdf" || ext == ".nc4" || ext == ".netcdf";
 }
 

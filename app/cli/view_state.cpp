@@ -60,6 +60,41 @@ Status saveState(const std::string& path, const ViewState& s) {
   return io::writeFileAtomic(path, j.dump(2) + "\n");
 }
 
+namespace {
+
+// The state's optional surfaces and layers: slice, 2D field, section, isosurfaces.
+void readSurfaces(const json& j, ViewState& s) {
+  if (j.contains("slice")) {
+    const json& slice = j.at("slice");
+    s.sliceHeight = slice.at("height_m").get<double>();
+    if (slice.contains("pressure_hpa")) s.slicePressure = slice.at("pressure_hpa").get<double>();
+    s.sliceAboveGround = slice.value("above_ground", false);
+    s.sliceOpacity = slice.value("opacity", 1.0);
+    s.sliceTf = slice.value("colormap", std::string());
+    s.sliceRange = slice.value("range", std::string());
+  }
+  if (j.contains("field")) {
+    const json& field = j.at("field");
+    s.field = field.at("variable").get<std::string>();
+    s.fieldTf = field.value("colormap", std::string());
+    s.fieldRange = field.value("range", std::string());
+    s.fieldOpacity = field.value("opacity", 1.0);
+  }
+  if (j.contains("section")) {
+    const json& section = j.at("section");
+    s.section = section.at("points").get<std::string>();
+    s.sectionTf = section.value("colormap", std::string());
+    s.sectionRange = section.value("range", std::string());
+  }
+  if (j.contains("isosurfaces")) {
+    const json& iso = j.at("isosurfaces");
+    s.iso = iso.at("surfaces").get<std::string>();
+    s.isoOnly = iso.value("only", false);
+  }
+}
+
+}  // namespace
+
 Result<ViewState> loadState(const std::string& path) {
   std::ifstream in(path);
   if (!in) return makeError(fmt::format("--state {}: cannot open", path));
@@ -100,33 +135,7 @@ Result<ViewState> loadState(const std::string& path) {
     s.exaggeration = j.value("vscale", s.exaggeration);
     s.polarGap = j.value("polar_gap", s.polarGap);
     s.layers = j.value("layers", s.layers);
-    if (j.contains("slice")) {
-      const json& slice = j.at("slice");
-      s.sliceHeight = slice.at("height_m").get<double>();
-      if (slice.contains("pressure_hpa")) s.slicePressure = slice.at("pressure_hpa").get<double>();
-      s.sliceAboveGround = slice.value("above_ground", false);
-      s.sliceOpacity = slice.value("opacity", 1.0);
-      s.sliceTf = slice.value("colormap", std::string());
-      s.sliceRange = slice.value("range", std::string());
-    }
-    if (j.contains("field")) {
-      const json& field = j.at("field");
-      s.field = field.at("variable").get<std::string>();
-      s.fieldTf = field.value("colormap", std::string());
-      s.fieldRange = field.value("range", std::string());
-      s.fieldOpacity = field.value("opacity", 1.0);
-    }
-    if (j.contains("section")) {
-      const json& section = j.at("section");
-      s.section = section.at("points").get<std::string>();
-      s.sectionTf = section.value("colormap", std::string());
-      s.sectionRange = section.value("range", std::string());
-    }
-    if (j.contains("isosurfaces")) {
-      const json& iso = j.at("isosurfaces");
-      s.iso = iso.at("surfaces").get<std::string>();
-      s.isoOnly = iso.value("only", false);
-    }
+    readSurfaces(j, s);
     if (j.contains("models")) s.models = j.at("models").get<std::vector<std::string>>();
     if (j.contains("transfer_function")) s.transferJson = j.at("transfer_function").dump();
     if (j.contains("quality")) {

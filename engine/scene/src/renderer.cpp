@@ -176,18 +176,8 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
     style.fieldStyle = settings.field.value_or(globe::FieldStyle{});
     sphere_.draw(device_, camera, cameraBlock_, style);
   }
-  // Models stand on the ground like the terrain: into the G-buffer, depth written, before the
-  // lines (which they hide) and the volume (which stops at them).
   modelTriangles_ = 0;
-  if (!comparison && !models3d_.empty()) {
-    modelTriangles_ = models_->draw(device_, camera, cameraBlock_, models3d_,
-                                    settings.exaggeration, light, true);
-    for (const auto& m : models3d_)
-      if (m.visible && m.model)
-        drawn.contentTopMeters = std::max(
-            drawn.contentTopMeters, m.placement.altitudeMeters +
-                                        m.placement.scale * glm::length(m.model->boundsMax - m.model->boundsMin));
-  }
+  if (!comparison) drawModels(camera, settings, light, drawn);
   if (!comparison) {
     const OverlayReach reach = drawOverlays(camera, settings, drawn.tiles);
     overlaySegments_ = reach.segments;
@@ -215,6 +205,21 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
   }
   timer_.endPass();
   return drawn;
+}
+
+// Models stand on the ground like the terrain: into the G-buffer, depth written, before the
+// lines (which they hide) and the volume (which stops at them).
+void Renderer::drawModels(const geo::Camera& camera, const FrameSettings& settings,
+                          const glm::dvec3& light, GlobeDrawn& drawn) {
+  if (models3d_.empty()) return;
+  modelTriangles_ = models_->draw(device_, camera, cameraBlock_, models3d_, settings.exaggeration,
+                                  light, true);
+  for (const auto& m : models3d_)
+    if (m.visible && m.model)
+      drawn.contentTopMeters =
+          std::max(drawn.contentTopMeters,
+                   m.placement.altitudeMeters +
+                       m.placement.scale * glm::length(m.model->boundsMax - m.model->boundsMin));
 }
 
 void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,

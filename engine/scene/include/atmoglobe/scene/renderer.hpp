@@ -273,6 +273,8 @@ class Renderer {
   };
   /** @brief Pass 1: the G-buffer (terrain tiles or the sphere, then the overlays). */
   GlobeDrawn drawGlobe(const geo::Camera& camera, const FrameSettings& settings);
+  void drawModels(const geo::Camera& camera, const FrameSettings& settings,
+                  const glm::dvec3& light, GlobeDrawn& drawn);
   /** @brief The present pass: G-buffer and volume over the sky into the output, then labels. */
   void present(const geo::Camera& camera, const FrameSettings& settings, const GlobeDrawn& globe);
 
