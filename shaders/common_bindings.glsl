@@ -26,7 +26,11 @@
 // (every GL 4.5 driver this project met has 32).
 #define ATMO_RAYCAST_VALIDITY 4
 #define ATMO_RAYCAST_VALIDITY_NEXT 16
-#define ATMO_TEXTURE_UNITS 17
+// A paged volume's page atlases, current and next step (volume::BrickPool); its pool is bound
+// at ATMO_RAYCAST_VOLUME and its validity at ATMO_RAYCAST_VALIDITY.
+#define ATMO_RAYCAST_PAGES 17
+#define ATMO_RAYCAST_PAGES_NEXT 18
+#define ATMO_TEXTURE_UNITS 19
 // The slice pass (volume_slice.frag) uses the volume's units, its own transfer function in
 // the ray cast's (GL promises 16 units a stage: 0..15).
 #define ATMO_SLICE_TRANSFER 5
@@ -63,3 +67,5 @@
 
 // Cells per brick column side of empty-space skipping (volume::kBrickSize).
 #define ATMO_BRICK_SIZE 8
+// Cells per side of a paged volume's brick (volume::kPageCells); its points are one more.
+#define ATMO_PAGE_CELLS 32

@@ -54,6 +54,13 @@ layout(std140, binding = ATMO_BLOCK_VOLUME) uniform VolumeBlock {
     vec4 uValidityHi[2];     // [lo, hi] in grid index; lo.w = 1 where it has one (0: all valid)
     vec4 uValidityOrigin[2]; // per step: the box's first grid point
     vec4 uValidityScale[2];  // per step: 1 / the box's points per axis
+    // PAGED (volume/bricks.hpp): per level its spacing in the file's cells (xy) and bricks
+    // (zw); level l's first page-atlas row in uPageRows[l / 4][l % 4]; 1 / the pool's texels
+    // (xyz) and slots across (w); the coarsest level (x), the pool has a validity texture (y).
+    vec4 uPageLevels[16];
+    vec4 uPageRows[4];
+    vec4 uPoolScale;
+    ivec4 uPaging;
 };
 
 // Non-uniform axes: normalised coordinate → (fractional index / cells, cell size), sampled at
@@ -165,6 +172,53 @@ float decodeStored(float stored) {
     return uNormalized != 0 ? uNormMin + stored * uNormRange : stored;
 }
 
+#ifdef PAGED
+// A paged volume (volume/bricks.hpp): the pool of bricks at uVolume (and its validity at
+// uValidity), found through step s's page atlas. The level map's entry at the point's level-0
+// brick names the level the view chose there; that level's slot table, the slot of the brick
+// holding the point (0: not resident, and the next coarser level is tried; the coarsest is
+// always resident). Within a brick the point's index at the level is the file's index over the
+// level's spacing, less the brick's first cell: the hardware's trilinear filter then reads only
+// the brick's own points (it shares its edge points with the next brick).
+layout(binding = ATMO_RAYCAST_PAGES) uniform usampler2D uPages;
+layout(binding = ATMO_RAYCAST_PAGES_NEXT) uniform usampler2D uPagesNext;
+const float PAGE_CELLS = float(ATMO_PAGE_CELLS);
+
+uint pageEntry(int s, ivec2 at) {
+    return s == 0 ? texelFetch(uPages, at, 0).r : texelFetch(uPagesNext, at, 0).r;
+}
+
+vec3 pagedCoordinate(int s, vec3 index) {
+    ivec2 fine = ivec2(clamp(floor(index.xy / PAGE_CELLS), vec2(0.0), uPageLevels[0].zw - 1.0));
+    int coarsest = uPaging.x;
+    for (int l = int(pageEntry(s, fine)); l <= coarsest; ++l) {
+        vec4 level = uPageLevels[l];
+        vec2 at = index.xy / level.xy;
+        vec2 brick = clamp(floor(at / PAGE_CELLS), vec2(0.0), level.zw - 1.0);
+        uint entry = pageEntry(s, ivec2(brick) + ivec2(0, int(uPageRows[l >> 2][l & 3])));
+        if (entry == 0u && l < coarsest) continue;
+        int slot = max(int(entry) - 1, 0);
+        int across = int(uPoolScale.w);
+        vec2 origin = vec2(float(slot % across), float(slot / across)) * (PAGE_CELLS + 1.0);
+        return vec3(origin + at - brick * PAGE_CELLS + 0.5, index.z + 0.5) * uPoolScale.xyz;
+    }
+    return vec3(0.0);
+}
+
+vec2 pagedSample(int s, vec3 index) {
+    vec3 tc = pagedCoordinate(s, index);
+    float valid = uPaging.y != 0 ? textureLod(uValidity, tc, 0.0).r : 1.0;
+    return vec2(textureLod(uVolume, tc, 0.0).r, valid);
+}
+
+vec2 storedValue(vec3 index) {
+    vec2 sv = pagedSample(0, index);
+#ifdef TIME_BLEND
+    sv = blendSteps(sv, pagedSample(1, index));
+#endif
+    return vec2(decodeStored(sv.r), sv.g);
+}
+#else
 vec2 storedValue(vec3 index) {
     vec3 tc = (index + 0.5) / uTexSize;
     vec2 sv = vec2(textureLod(uVolume, tc, 0.0).r, validityAt(0, index));
@@ -173,6 +227,7 @@ vec2 storedValue(vec3 index) {
 #endif
     return vec2(decodeStored(sv.r), sv.g);
 }
+#endif
 
 // Size of the cell holding the point, per axis, in normalised units.
 vec3 cellSize(vec3 uvs) {

@@ -48,14 +48,16 @@ atmo_add_test(test_scene SOURCES scene/test_layers.cpp scene/test_globe_render.c
               scene/test_raster_render.cpp scene/test_model_render.cpp
               DEPS atmo::scene GDAL::GDAL nlohmann_json::nlohmann_json LABELS gpu)
 atmo_add_test(test_volume_core SOURCES volume/test_volume_core.cpp volume/test_section_core.cpp volume/test_memory_plan.cpp
-              volume/test_level_choice.cpp volume/test_transfer_defaults.cpp DEPS atmo::volume_core LABELS cpu)
+              volume/test_level_choice.cpp volume/test_transfer_defaults.cpp volume/test_bricks.cpp
+              DEPS atmo::volume_core LABELS cpu)
 atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp volume/test_stability.cpp
   volume/test_isosurface.cpp volume/test_slice.cpp volume/test_section.cpp
-  volume/test_wrf_render.cpp volume/test_volume_texture.cpp
+  volume/test_wrf_render.cpp volume/test_volume_texture.cpp volume/test_bricks_render.cpp
               DEPS atmo::scene atmo::reference atmo::data atmo::bench LABELS gpu)
 target_compile_definitions(test_volume PRIVATE ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_app SOURCES app/test_cli.cpp app/test_legend.cpp app/test_fields.cpp app/test_time_option.cpp
-              app/test_samples.cpp app/test_defaults.cpp app/test_imagery.cpp app/test_models.cpp DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json GDAL::GDAL
+              app/test_samples.cpp app/test_defaults.cpp app/test_imagery.cpp app/test_models.cpp
+              app/test_bricks_cli.cpp DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json GDAL::GDAL
               LABELS cli)
 target_compile_definitions(test_app PRIVATE
   ATMOGLOBE_EXE="$<TARGET_FILE:atmoglobe>" ATMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

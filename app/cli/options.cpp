@@ -6,6 +6,7 @@
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/step_cache.hpp"
 #include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/volume/brick_pool.hpp"
 #include "atmoglobe/volume/polar_caps.hpp"
 #include "cli/command_line.hpp"
 
@@ -256,9 +257,65 @@ Status openDataOnce(ViewOptions& options) {
   return resolveTime(options.volume, *options.dataset);
 }
 
+namespace {
+
+// --level bricks: the file's bricks (volume::BrickSource), its levels built into the level cache
+// for the steps drawn (one pass over the file; kept), and the coarsest level loaded for the
+// transfer function's defaults and a slice's or section's values, placed as the file is.
+Status openBricked(ViewOptions& o) {
+  if (!o.bricksAllowed)
+    return makeUsageError("--level bricks: only render and record draw from bricks so far; expected auto or "
+                          "0 .. " + std::to_string(data::kMostDetailLevel) + " here");
+  if (o.volume.format == volume::TextureFormat::R8)
+    return makeUsageError("--level bricks: --format r8 is not paged (it is normalised over a "
+                          "whole step); expected r16f or r32f");
+  if (auto v = o.dataset->variable(o.volume.variable); !v)
+    return makeUsageError("--var: " + v.error().message);
+  auto source = volume::BrickSource::open(o.dataset, o.volume.variable);
+  if (!source) return source.error();
+  const volume::PageLayout& layout = source.value()->layout();
+  // Refused before anything is read or built where the budget cannot hold the coarsest level.
+  const std::size_t slots = volume::BrickPool::slotsFor(
+      layout, o.volume.format,
+      std::size_t(double(o.levelBudgetBytes) * (1.0 - volume::kLevelBaseShare)));
+  if (const std::size_t least = volume::coarsestPages(layout).bricks.size(); least > slots)
+    return makeError(fmt::format(
+        "{}: even its coarsest level needs {} brick(s) of {:.3g} MB, more than the {} that {} "
+        "holds",
+        o.dataset->source(), least, double(layout.brickTexels() * sizeof(float)) / 1e6, slots,
+        data::StepCacheBase::describeBudget()));
+  auto coarsest = data::levelDataset(o.dataset, layout.coarsest());
+  if (!coarsest) return coarsest.error();
+  const std::filesystem::path cache = data::levelCacheFolder();
+  const std::size_t first = std::size_t(std::max(0.0, std::floor(o.volume.time)));
+  for (std::size_t step = first; step <= std::min(first + 1, o.dataset->time().size() - 1); ++step)
+    if (!cache.empty() && layout.coarsest() > 0)
+      if (auto built = data::buildLevelCache(*o.dataset, o.volume.variable, step, 1, cache); !built)
+        spdlog::info("level cache: {}; the levels are built from the file as bricks ask",
+                     built.error().message);
+  volume::VolumeRequest request = o.volume;
+  request.closePoles = false;  // the pages sample the file's own rows
+  auto loaded = volume::loadVolume(coarsest.value(), request, o.stream);
+  if (!loaded) return loaded.error();
+  loaded->placement = volume::placementFor(*o.dataset, o.volume.extent, {});
+  o.dataExtent = loaded->placement.extent;
+  o.wholeLevel = coarsest.value();
+  o.bricks = std::move(source.value());
+  o.loaded = std::move(loaded.value());
+  spdlog::info("{}: drawn from bricks of {}x{} cells, levels 0 .. {}", o.dataset->source(),
+               volume::kPageCells, volume::kPageCells, layout.coarsest());
+  return Ok{};
+}
+
+}  // namespace
+
 Status openVolumeData(ViewOptions& options) {
   if (auto s = openDataOnce(options); !s) return s;
-  if (options.frame.layers.has(scene::Layer::Volume) || options.volume.slice ||
+  if (options.volume.bricks &&
+      (options.frame.layers.has(scene::Layer::Volume) || options.volume.slice ||
+       options.volume.section)) {
+    if (auto s = openBricked(options); !s) return s;
+  } else if (options.frame.layers.has(scene::Layer::Volume) || options.volume.slice ||
       options.volume.section) {
     if (auto s = chooseVolumeLevel(options); !s) return s;
     auto loaded = volume::loadVolume(options.dataset, options.volume, options.stream);
@@ -289,7 +346,8 @@ Status openData(const GlobeOptionsText& globeText, ViewOptions& options) {
 }
 
 Status checkVolumeFits(const ViewOptions& o, const gl::Limits& limits) {
-  if (!o.loaded || limits.max3DTextureSize <= 0) return Ok{};
+  // (Bricks are a pool's slots, within every GL's limit whatever the grid.)
+  if (!o.loaded || o.bricks || limits.max3DTextureSize <= 0) return Ok{};
   const auto& p = o.loaded->placement;
   // (A lower limit from the environment, for tests on any GL: tests/bad_inputs.)
   const std::size_t most = textureLimitFor(std::size_t(limits.max3DTextureSize));
@@ -346,7 +404,8 @@ Status applyVolume(const ViewOptions& options, scene::Renderer& renderer,
   }
   if (options.loaded) {
     const volume::LoadedVolume& v = *options.loaded;
-    renderer.setVolume(v.steps, v.format, v.placement.extent.isGlobal());
+    // (Bricks are drawn from the pool: applyPages, app/commands/headless.hpp.)
+    if (!options.bricks) renderer.setVolume(v.steps, v.format, v.placement.extent.isGlobal());
     renderer.setTransferFunction(v.transfer);
     frame.placement = v.placement;
     frame.rayCast = v.rayCast;

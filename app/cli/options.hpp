@@ -15,6 +15,7 @@
 #include "atmoglobe/scene/layers.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 #include "atmoglobe/volume/field_source.hpp"
+#include "atmoglobe/volume/bricks.hpp"
 #include "atmoglobe/volume/level_choice.hpp"
 #include "atmoglobe/volume/memory_plan.hpp"
 #include "cli/globe_options.hpp"
@@ -88,6 +89,12 @@ struct ViewOptions {
   bool fieldsOnly = false;
   /** The 2D field drawn over the ground (--field, or a file of 2D fields only). */
   std::optional<volume::LoadedField> field;
+  /** The command draws --level bricks (render); others refuse it. */
+  bool bricksAllowed = false;
+  /** --level bricks: where the volume's bricks are read from (volume/bricks.hpp); `loaded`
+   * then holds the coarsest level's steps (for the transfer function's defaults, a slice's and
+   * a section's values) and the file's placement, which the pages are sampled in. */
+  std::shared_ptr<volume::BrickSource> bricks;
 };
 
 /** Registers the shared options on a subcommand; @p defaultSize is "WxH". */

@@ -94,7 +94,9 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
   addFieldOptions(c, t);
   c.add_option("--level", t.level,
                fmt::format("Level of detail: auto (the finest whole level within the memory "
-                           "budget, and for a picture no finer than --pixel-error needs), or 0 "
+                           "budget, and for a picture no finer than --pixel-error needs), "
+                           "bricks (render, record: each part of the view at the level --pixel-error "
+                           "needs there, from a pool of bricks within the memory budget), or 0 "
                            "(the file's grid) .. {}, each halving the horizontal axes",
                            data::kMostDetailLevel))
       ->capture_default_str();
@@ -112,10 +114,12 @@ namespace {
 
 // --level auto|N and --pixel-error PX into @p r.
 Status parseLevelOptions(const VolumeOptionsText& t, volume::VolumeRequest& r) {
-  if (t.level != "auto") {
+  if (t.level == "bricks") {
+    r.bricks = true;
+  } else if (t.level != "auto") {
     const auto level = parseInteger(t.level);
     if (!level || *level < 0 || *level > data::kMostDetailLevel)
-      return makeUsageError(fmt::format("--level '{}': expected auto or 0 .. {}", t.level,
+      return makeUsageError(fmt::format("--level '{}': expected auto, bricks or 0 .. {}", t.level,
                                         data::kMostDetailLevel));
     r.level = int(*level);
   }

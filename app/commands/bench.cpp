@@ -96,8 +96,14 @@ Status runScaleBench(const BenchCommand& cmd, const ViewOptions& options) {
     return makeUsageError(
         "--suite scale: expected --scale-data FILE,... (the grids to draw; "
         "scripts/bench_scale.sh makes them)");
+  for (const std::string& d : cmd.scaleDrawings)
+    if (d != "levels" && d != "bricks")
+      return makeUsageError("--scale-drawings '" + d + "': expected levels and/or bricks");
+  if (cmd.scaleDrawings.empty())
+    return makeUsageError("--scale-drawings: expected levels and/or bricks");
   bench::ScaleRequest r;
   r.data = cmd.scaleData;
+  r.drawings = cmd.scaleDrawings;
   r.open = options.open;
   r.variable = options.volume.variable;
   r.time = cmd.timeGiven ? options.volume.time : 0.0;
@@ -118,9 +124,9 @@ Status runScaleBench(const BenchCommand& cmd, const ViewOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   auto rows = bench::runScale(*headless->renderer, r,
                               [](std::size_t row, std::size_t total, const bench::ScaleRow& w) {
-                                std::fprintf(stderr, "bench [%zu/%zu] scale %zux%zux%zu: %s, %g px\n",
+                                std::fprintf(stderr, "bench [%zu/%zu] scale %zux%zux%zu: %s, %g px, %s\n",
                                              row, total, w.nx, w.ny, w.nz, w.view.c_str(),
-                                             w.pixelError);
+                                             w.pixelError, w.drawing.c_str());
                               });
   if (!rows) return asFailure(rows.error());
   const std::filesystem::path out(cmd.out);
@@ -275,6 +281,12 @@ CLI::App* addBench(CLI::App& app, BenchCommand& cmd) {
                    "The scale suite's grids, comma-separated DATA (files as render takes them), "
                    "smallest first; the views are on the first one's centre (default step: 0)")
       ->delimiter(',');
+  benchCmd
+      ->add_option("--scale-drawings", cmd.scaleDrawings,
+                   "How the scale suite draws each picture, a row each: levels (one level over "
+                   "the part in view, render's default) and/or bricks (render --level bricks)")
+      ->delimiter(',')
+      ->capture_default_str();
   addGridOption(*benchCmd, cmd.volume.grid);
   benchCmd->add_option("--tf", cmd.volume.transfer,
                        transferHelp("Transfer function", "default by variable"));

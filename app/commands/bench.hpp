@@ -23,6 +23,7 @@ struct BenchCommand {
   std::string netcdfFile;             // --netcdf: the interactive suite's NetCDF file (default: made)
   int frames = 0;                     // 0: the protocol's (10; --quick 3)
   std::vector<std::string> scaleData;  // --scale-data: the scale suite's grids
+  std::vector<std::string> scaleDrawings{"levels", "bricks"};  // --scale-drawings
   bool timeGiven = false;              // --time was given (the scale suite's default is step 0)
   VolumeOptionsText volume;
 };

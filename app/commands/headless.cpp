@@ -4,8 +4,14 @@
 
 #include <algorithm>
 
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
 #include "atmoglobe/gl/shader.hpp"
+#include "atmoglobe/volume/brick_pool.hpp"
 #include "cli/report.hpp"
+#include "commands/progress.hpp"
 
 namespace atmo::app {
 
@@ -26,6 +32,50 @@ Result<Headless> startHeadless(const ViewOptions& options, int widthPx, int heig
   if (!renderer) return asFailure(renderer.error());
   h.renderer = std::move(renderer.value());
   return h;
+}
+
+Status applyPages(const ViewOptions& o, scene::Renderer& renderer, const geo::Camera& camera,
+                  const scene::FrameSettings& frame, std::optional<double> time, bool say) {
+  if (!o.bricks || !o.loaded) return Ok{};
+  const volume::BrickSource& source = *o.bricks;
+  const volume::PageLayout& layout = source.layout();
+  const volume::LoadedVolume& v = *o.loaded;
+  // The step(s) drawn: the next one too where the time falls between two.
+  const double t = time.value_or(v.time);
+  const auto step = std::uint32_t(std::floor(t));
+  const double fraction = t - std::floor(t);
+  const bool blend = fraction > 0.0 && step + 1 < o.dataset->time().size();
+  const std::size_t steps = blend ? 2 : 1;
+  const std::size_t budget = std::size_t(double(o.levelBudgetBytes) * (1.0 - volume::kLevelBaseShare));
+  const std::size_t most = volume::BrickPool::slotsFor(layout, v.format, budget);
+  const volume::ViewNeed need{camera, frame.placement, frame.exaggeration, o.volume.pixelError, true};
+  auto choice = volume::choosePages(layout, source.fine(), need, most / steps);
+  if (!choice) return choice.error();
+  // A picture's pool holds what it needs (the budget is the most it may).
+  auto pool = renderer.brickPool(layout, v.format, std::min(most, choice->bricks.size() * steps));
+  if (!pool) return pool.error();
+  pool.value()->beginFrame();
+  std::vector<volume::BrickKey> missing = pool.value()->need(choice->bricks, step);
+  if (blend) {
+    const auto more = pool.value()->need(choice->bricks, step + 1);
+    missing.insert(missing.end(), more.begin(), more.end());
+  }
+  std::function<void(std::size_t, std::size_t)> progress;
+  if (say && missing.size() >= 256) progress = progressBar("render", 10, "tenths of its bricks");
+  if (auto s = volume::loadBricks(*pool.value(), source, missing, progress); !s) return s;
+  renderer.showPages(*choice, step, blend ? &*choice : nullptr, step + 1, blend ? fraction : 0.0);
+  int finest = layout.coarsest();
+  for (std::uint8_t l : choice->levelOf) finest = std::min(finest, int(l));
+  spdlog::log(say ? spdlog::level::info : spdlog::level::debug,
+              "bricks: {} of {} cells a side at levels {} .. {}, {} read ({:.0f} MB of pool); "
+               "screen-space error {:.2g} px{}",
+               choice->bricks.size() * steps, volume::kPageCells, finest, layout.coarsest(),
+               missing.size(), double(pool.value()->bytes()) / 1e6, choice->pixelError,
+               choice->pixelError > o.volume.pixelError
+                   ? fmt::format(" (raised from {:.2g}: {} bricks wanted, the budget holds {})",
+                                 o.volume.pixelError, choice->bricksWanted * steps, most)
+                   : std::string());
+  return Ok{};
 }
 
 }  // namespace atmo::app

@@ -209,6 +209,7 @@ Result<Plan> planRecording(const RecordCommand& cmd) {
   auto options = validate(text);
   if (!options) return asUsage(options.error());
   plan.options = std::move(options.value());
+  plan.options.bricksAllowed = true;
   plan.total = plan.path.frameCount();
   auto range = indexRange(cmd.frames, cmd.shard, plan.total, "--frames", "the film's frames");
   if (!range) return asUsage(range.error());
@@ -305,9 +306,14 @@ Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathIn
       // The frame's data time, waited for: a recording never shows a stale step.
       const auto& d = o.loaded->stream->dataset();
       const double t = std::clamp(pose.dataTime, 0.0, double(d.time().size() - 1));
-      auto steps = volume::stepsAt(*o.loaded->stream, t);
-      if (!steps) return makeError(fmt::format("frame {}: {}", f, steps.error().message));
-      renderer.setVolume(steps.value(), o.loaded->format, o.loaded->placement.extent.isGlobal());
+      if (o.bricks) {  // the bricks this frame's camera needs (those resident stay)
+        if (auto s = applyPages(o, renderer, pose.camera(width * ss, height * ss), frame, t, false); !s)
+          return makeError(fmt::format("frame {}: {}", f, s.error().message));
+      } else {
+        auto steps = volume::stepsAt(*o.loaded->stream, t);
+        if (!steps) return makeError(fmt::format("frame {}: {}", f, steps.error().message));
+        renderer.setVolume(steps.value(), o.loaded->format, o.loaded->placement.extent.isGlobal());
+      }
     }
     if (field) {  // the 2D field at the frame's data time too
       const auto& d = *field->dataset;

@@ -45,6 +45,9 @@ reference::ReferenceScene referenceScene(const ViewOptions& o) {
 
 // The picture from the CPU reference (comparison scene only).
 Result<io::Image> renderReference(const ViewOptions& o, const geo::Camera& camera, double step) {
+  if (o.bricks)
+    return makeUsageError("--renderer reference draws the file's own grid: use --level 0 (or "
+                          "auto), not bricks");
   if (!o.frame.comparisonScene() || !o.loaded)
     return makeUsageError(
         "--renderer reference draws the comparison scene only: use --layers volume");
@@ -64,6 +67,7 @@ Result<io::Image> renderGpu(const ViewOptions& o, const geo::Camera& camera, Fra
   scene::Renderer& renderer = *headless->renderer;
   scene::FrameSettings frame = o.frame;
   if (auto s = applyVolume(o, renderer, frame); !s) return s.error();
+  if (auto s = applyPages(o, renderer, camera, frame); !s) return s.error();
   const auto start = Clock::now();
   if (auto s = renderer.render(camera, frame); !s) return s.error();
   io::Image image = renderer.readOutput();
@@ -138,6 +142,7 @@ Status finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& i
 Status runRender(const RenderCommand& cmd) {
   auto options = validate(cmd.view);
   if (!options) return asUsage(options.error());
+  options->bricksAllowed = true;
   if (cmd.renderer != "gpu" && cmd.renderer != "reference") {
     return makeUsageError("--renderer '" + cmd.renderer + "': expected gpu or reference");
   }

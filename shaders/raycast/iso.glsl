@@ -17,6 +17,9 @@ vec2 gridTexel(int s, ivec3 i) {
     ivec3 size = ivec3(uTexSize);
     i.x = uGlobal != 0 ? (i.x % size.x + size.x) % size.x : clamp(i.x, 0, size.x - 1);
     i.yz = clamp(i.yz, ivec2(0), size.yz - 1);
+#ifdef PAGED
+    return pagedSample(s, vec3(i));  // the chosen level's trilinear at the file's point
+#endif
     float value = s == 0 ? texelFetch(uVolume, i, 0).r : texelFetch(uVolumeNext, i, 0).r;
     float valid = 1.0;
     if (inValidityBox(s, vec3(i))) {
@@ -40,6 +43,12 @@ vec2 gridPoint(ivec3 i) {
 // As classifyIndex() classifies: (transfer coordinate, validity), each step trilinear and the
 // two blended as storedValue() blends them.
 vec2 exactIndex(vec3 index) {
+#ifdef PAGED
+    // A paged volume's points are its bricks' at the level chosen there, not the file's: the
+    // hardware's filter (a few bits of weight, docs/RENDERING.md "Bricks and the page table").
+    vec2 sv = storedValue(index);
+    return vec2(transferCoordinate(sv.r, uTfMin, uTfMax), sv.g);
+#else
     vec3 base = floor(index);
     vec3 w = index - base;
     vec2 sum = vec2(0.0);
@@ -59,6 +68,7 @@ vec2 exactIndex(vec3 index) {
 #endif
     float value = decodeStored(sum.r);
     return vec2(transferCoordinate(value, uTfMin, uTfMax), sum.g);
+#endif
 }
 
 vec2 valueOnRay(Ray ray, float t, out VolumePoint pt, out vec3 index) {

@@ -731,10 +731,19 @@ TEST_CASE("bench --suite scale: each grid drawn as render draws it, against its 
   INFO(r.err);
   REQUIRE(r.code == 0);
   const Csv csv = readCsv(slurp(dir / "scale.csv"));
-  REQUIRE(csv.rows.size() == 6);  // two grids, three views, 1 px
-  std::map<std::string, const std::map<std::string, std::string>*> large;
+  REQUIRE(csv.rows.size() == 12);  // two grids, three views, 1 px, levels and bricks
+  std::map<std::string, const std::map<std::string, std::string>*> large, bricks;
   for (const auto& row : csv.rows) {
-    INFO(row.at("data") << " " << row.at("view"));
+    INFO(row.at("data") << " " << row.at("view") << " " << row.at("drawing"));
+    if (row.at("drawing") == "bricks") {
+      // Bricks of the file's grid, whatever the texture limit (a pool's slots are 33 texels).
+      CHECK(std::stoul(row.at("drawn_nx")) == std::stoul(row.at("nx")));
+      CHECK(std::stoul(row.at("bricks")) > 0);
+      CHECK(std::stod(row.at("bricks_pixel_error")) == 1.0);
+      if (row.at("nx") == "160") bricks[row.at("view").substr(0, row.at("view").find(' '))] = &row;
+      continue;
+    }
+    REQUIRE(row.at("drawing") == "levels");
     CHECK(std::stod(row.at("pixel_error")) == 1.0);
     CHECK(std::stod(row.at("seconds_to_picture")) > 0.0);
     CHECK(std::stod(row.at("frame_ms")) >= std::stod(row.at("gpu_ms")) * 0.5);
@@ -770,8 +779,20 @@ TEST_CASE("bench --suite scale: each grid drawn as render draws it, against its 
   // the one-ray reference aliases.
   CHECK(std::stod(large.at("far")->at("filtered_rmse_covered")) <
         std::stod(large.at("far")->at("rmse_covered")));
+  // From bricks: the near view at the file's points, the far one coarser, both within the
+  // same bound as the levels' near view (the same march over the same values up close).
+  REQUIRE(bricks.size() == 3);
+  CHECK(bricks.at("near")->at("level") == "0");
+  CHECK(bricks.at("far")->at("level") != "0");
+  REQUIRE(std::stoul(bricks.at("near")->at("covered_pixels")) >= 100);
+  CHECK(std::stod(bricks.at("near")->at("rmse_covered")) <= 2.0);
   const std::string md = slurp(dir / "scale.md");
-  CHECK(md.find("Far view at 1 px: the 160x160 grid's frame") != std::string::npos);
+  CHECK(md.find("Far view at 1 px, levels: the 160x160 grid's frame") != std::string::npos);
+  CHECK(md.find("Far view at 1 px, bricks: the 160x160 grid's frame") != std::string::npos);
+  const Run drawing = run("bench --suite scale --scale-data '" + files + "' --scale-drawings "
+                          "levels,tiles --out '" + (scratch() / "never").string() + "'");
+  CHECK(drawing.code == 2);
+  CHECK(drawing.err.find("--scale-drawings 'tiles': expected levels and/or bricks") != std::string::npos);
   // No grids, or grids for another suite: refused before anything is drawn.
   const Run none = run("bench --suite scale --out '" + (scratch() / "never").string() + "'");
   CHECK(none.code == 2);

@@ -14,6 +14,8 @@
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/reference/compare.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
+#include "atmoglobe/volume/brick_pool.hpp"
+#include "atmoglobe/volume/bricks.hpp"
 #include "atmoglobe/volume/level_choice.hpp"
 #include "atmoglobe/volume/polar_caps.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
@@ -151,24 +153,17 @@ Result<ViewReference> referenceOf(const Grid& g, const ScaleRequest& r, const ge
   return ref;  // (its step's buffer is let go by the caller: the rows' memory is their own)
 }
 
-// One row: the picture asked for and drawn (timed from the ask), then its frames.
-Result<ScaleRow> measureRow(scene::Renderer& renderer, const Grid& g, const ScaleRequest& r,
-                            const geo::Camera& camera, double pixelError,
-                            const ViewReference& ref) {
-  ScaleRow row;
-  const std::uint64_t readBefore = data::bytesRead();
-  const auto start = std::chrono::steady_clock::now();
-  auto drawn = loadFor(g, r, camera, pixelError, std::nullopt);
-  if (!drawn) return drawn.error();
-  const volume::LoadedVolume& v = drawn->first;
-  renderer.setVolume(v.steps, volume::TextureFormat::R32F, v.placement.extent.isGlobal());
-  // (The default ray cast, as render draws it.)
-  const scene::FrameSettings frame =
-      volumeFrame(v.placement, r.exaggeration, volume::RayCastSettings{});
-  if (auto s = renderer.render(camera, frame); !s) return s.error();
+using Clock = std::chrono::steady_clock;
+
+// A row's measurements once its picture is set up in @p renderer to be drawn with @p frame:
+// the first picture (timed from @p start, reading from @p readBefore), then its frames, its
+// error against @p ref and the process's memory.
+Status measureFrames(scene::Renderer& renderer, const ScaleRequest& r, const geo::Camera& camera,
+                     const scene::FrameSettings& frame, const ViewReference& ref,
+                     Clock::time_point start, std::uint64_t readBefore, ScaleRow& row) {
+  if (auto s = renderer.render(camera, frame); !s) return s;
   (void)renderer.passTimes(true);  // the first picture is on the screen
-  row.secondsToPicture =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  row.secondsToPicture = std::chrono::duration<double>(Clock::now() - start).count();
   row.bytesRead = data::bytesRead() - readBefore;
   auto times = timeFrames(renderer, camera, frame, r.frames);
   if (!times) return times.error();
@@ -178,20 +173,80 @@ Result<ScaleRow> measureRow(scene::Renderer& renderer, const Grid& g, const Scal
   if (!error) return error.error();
   row.error = error.value();
   if (r.supersample > 1) {
-    if (auto s = renderer.render(supersampled(camera, r.supersample), frame); !s) return s.error();
+    if (auto s = renderer.render(supersampled(camera, r.supersample), frame); !s) return s;
     auto filtered = reference::compare(io::downsample(renderer.readOutput(), r.supersample),
                                        ref.filtered, &ref.background);
     if (!filtered) return filtered.error();
     row.filteredError = filtered.value();
   }
+  row.residentBytes = residentBytes();
+  row.peakResidentBytes = peakResidentBytes();
+  return Ok{};
+}
+
+// One row: the picture asked for and drawn (timed from the ask), then its frames.
+Result<ScaleRow> measureRow(scene::Renderer& renderer, const Grid& g, const ScaleRequest& r,
+                            const geo::Camera& camera, double pixelError,
+                            const ViewReference& ref) {
+  ScaleRow row;
+  const std::uint64_t readBefore = data::bytesRead();
+  const auto start = Clock::now();
+  auto drawn = loadFor(g, r, camera, pixelError, std::nullopt);
+  if (!drawn) return drawn.error();
+  const volume::LoadedVolume& v = drawn->first;
+  renderer.setVolume(v.steps, volume::TextureFormat::R32F, v.placement.extent.isGlobal());
+  // (The default ray cast, as render draws it.)
+  const scene::FrameSettings frame =
+      volumeFrame(v.placement, r.exaggeration, volume::RayCastSettings{});
+  if (auto s = measureFrames(renderer, r, camera, frame, ref, start, readBefore, row); !s)
+    return s.error();
   const volume::LevelChoice& choice = drawn->second;
   row.level = choice.level;
   row.window = choice.window.has_value();
   row.drawnNx = v.placement.nx;
   row.drawnNy = v.placement.ny;
   row.drawnNz = v.placement.nz;
-  row.residentBytes = residentBytes();
-  row.peakResidentBytes = peakResidentBytes();
+  return row;
+}
+
+// The same drawn from bricks (render --level bricks): a pool of its own, within the budget of
+// r.limits, filled with what the view needs at @p pixelError.
+Result<ScaleRow> measureBricksRow(scene::Renderer& renderer, const Grid& g, const ScaleRequest& r,
+                                  const geo::Camera& camera, double pixelError,
+                                  const ViewReference& ref) {
+  ScaleRow row;
+  row.drawing = "bricks";
+  const std::uint64_t readBefore = data::bytesRead();
+  const auto start = Clock::now();
+  auto source = volume::BrickSource::open(g.fine, g.variable);
+  if (!source) return source.error();
+  const volume::PageLayout& layout = source.value()->layout();
+  const volume::VolumePlacement placement = volume::placementFor(*g.fine, std::nullopt, {});
+  const auto budget = std::size_t(r.limits.budgetBytes * (1.0 - volume::kLevelBaseShare));
+  const std::size_t most = volume::BrickPool::slotsFor(layout, volume::TextureFormat::R32F, budget);
+  auto choice = volume::choosePages(
+      layout, *g.fine, {camera, placement, r.exaggeration, pixelError, true}, most);
+  if (!choice) return choice.error();
+  renderer.dropPages(true);  // a row's pool starts empty
+  auto pool = renderer.brickPool(layout, volume::TextureFormat::R32F,
+                                 std::min(most, choice->bricks.size()));
+  if (!pool) return pool.error();
+  pool.value()->beginFrame();
+  const std::uint32_t step = std::uint32_t(r.time);
+  const std::vector<volume::BrickKey> missing = pool.value()->need(choice->bricks, step);
+  if (auto s = volume::loadBricks(*pool.value(), *source.value(), missing); !s) return s.error();
+  renderer.showPages(*choice, step);
+  const scene::FrameSettings frame = volumeFrame(placement, r.exaggeration, volume::RayCastSettings{});
+  if (auto s = measureFrames(renderer, r, camera, frame, ref, start, readBefore, row); !s)
+    return s.error();
+  renderer.dropPages(true);
+  row.level = layout.coarsest();
+  for (std::uint8_t l : choice->levelOf) row.level = std::min(row.level, int(l));
+  row.bricks = choice->bricks.size();
+  row.bricksPixelError = choice->pixelError;
+  row.drawnNx = placement.nx;
+  row.drawnNy = placement.ny;
+  row.drawnNz = placement.nz;
   return row;
 }
 
@@ -219,7 +274,8 @@ Result<std::vector<ScaleRow>> runScale(scene::Renderer& renderer, const ScaleReq
   ScaleRequest r = request;
   std::sort(r.distancesKm.begin(), r.distancesKm.end(), std::greater<>());
   std::vector<ScaleRow> rows;
-  const std::size_t total = r.data.size() * r.distancesKm.size() * r.pixelErrors.size();
+  const std::size_t total =
+      r.data.size() * r.distancesKm.size() * r.pixelErrors.size() * r.drawings.size();
   std::optional<geo::Cartographic> target;
   for (const std::string& spec : r.data) {
     auto grid = openGrid(spec, r);
@@ -233,8 +289,10 @@ Result<std::vector<ScaleRow>> runScale(scene::Renderer& renderer, const ScaleReq
       auto ref = referenceOf(*grid, r, camera);
       if (!ref) return ref.error();
       dropRecycledFloats();  // the reference's step, kept for a read of its size
-      for (double e : r.pixelErrors) {
-        auto row = measureRow(renderer, *grid, r, camera, e, ref.value());
+      for (double e : r.pixelErrors)
+        for (const std::string& drawing : r.drawings) {
+        auto row = drawing == "bricks" ? measureBricksRow(renderer, *grid, r, camera, e, ref.value())
+                                       : measureRow(renderer, *grid, r, camera, e, ref.value());
         if (!row) return row.error();
         row->data = spec;
         row->nx = grid->placement.nx;
@@ -258,17 +316,19 @@ std::string scaleCsv(const std::vector<ScaleRow>& rows) {
       "data,nx,ny,nz,view,distance_km,pixel_error,k,level,window,drawn_nx,drawn_ny,drawn_nz,"
       "drawn_points,bytes_read,seconds_to_picture,gpu_ms,frame_ms,resident_bytes,"
       "peak_resident_bytes,reference_points,covered_pixels,rmse_covered,p99_covered,"
-      "max_covered,rmse,filtered_rmse_covered,filtered_p99_covered,filtered_max_covered\n";
+      "max_covered,rmse,filtered_rmse_covered,filtered_p99_covered,filtered_max_covered,"
+      "drawing,bricks,bricks_pixel_error\n";
   for (const ScaleRow& w : rows)
     out += fmt::format(
         "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.2f},{:.2f},{},{},{},{},{:.4f},{:.1f},"
-        "{:.1f},{:.4f},{:.4f},{:.1f},{:.1f}\n",
+        "{:.1f},{:.4f},{:.4f},{:.1f},{:.1f},{},{},{:.3g}\n",
         w.data, w.nx, w.ny, w.nz, w.view, w.distanceKm, w.pixelError, w.exaggeration, w.level,
         w.window ? 1 : 0, w.drawnNx, w.drawnNy, w.drawnNz, w.drawnNx * w.drawnNy * w.drawnNz,
         w.bytesRead, w.secondsToPicture, w.gpuMs, w.frameMs, w.residentBytes,
         w.peakResidentBytes, w.referencePoints, w.error.coveredPixels, w.error.rmseCovered,
         w.error.p99Covered, w.error.maxCovered, w.error.rmse, w.filteredError.rmseCovered,
-        w.filteredError.p99Covered, w.filteredError.maxCovered);
+        w.filteredError.p99Covered, w.filteredError.maxCovered, w.drawing, w.bricks,
+        w.bricksPixelError);
   return out;
 }
 
@@ -276,7 +336,7 @@ namespace {
 
 // The target on the far view: the largest grid's frame within 1.5× the smallest's, at
 // 1 px (or the first error asked where 1 px was not).
-std::string farViewLine(const std::vector<ScaleRow>& rows) {
+std::string farViewLine(const std::vector<ScaleRow>& rows, const std::string& drawing) {
   if (rows.empty()) return {};
   const double e = std::any_of(rows.begin(), rows.end(),
                                [](const ScaleRow& w) { return w.pixelError == 1.0; })
@@ -285,15 +345,15 @@ std::string farViewLine(const std::vector<ScaleRow>& rows) {
   const ScaleRow *smallest = nullptr, *largest = nullptr;
   const auto columns = [](const ScaleRow& w) { return w.nx * w.ny; };
   for (const ScaleRow& w : rows) {
-    if (w.pixelError != e || w.view.rfind(kViewNames[0], 0) != 0) continue;
+    if (w.pixelError != e || w.view.rfind(kViewNames[0], 0) != 0 || w.drawing != drawing) continue;
     if (!smallest || columns(w) < columns(*smallest)) smallest = &w;
     if (!largest || columns(w) > columns(*largest)) largest = &w;
   }
   if (!smallest || !largest || smallest == largest) return {};
   return fmt::format(
-      "Far view at {} px: the {}x{} grid's frame takes {:.1f} ms, {:.2f}x the {}x{} grid's "
+      "Far view at {} px, {}: the {}x{} grid's frame takes {:.1f} ms, {:.2f}x the {}x{} grid's "
       "{:.1f} ms (target: at most 1.5x); first picture {:.2f} s against {:.2f} s.\n\n",
-      e, largest->nx, largest->ny, largest->frameMs, largest->frameMs / smallest->frameMs,
+      e, drawing, largest->nx, largest->ny, largest->frameMs, largest->frameMs / smallest->frameMs,
       smallest->nx, smallest->ny, smallest->frameMs, largest->secondsToPicture,
       smallest->secondsToPicture);
 }
@@ -308,34 +368,41 @@ std::string scaleMarkdown(const std::vector<ScaleRow>& rows, const std::string& 
       "the file's own points over the same view (8-bit units, over the pixels the data "
       "covers).\n\n",
       renderer);
-  out += farViewLine(rows);
+  for (const char* drawing : {"levels", "bricks"}) out += farViewLine(rows, drawing);
   // The worst at 1 px, one ray a pixel and pixel-filtered.
-  const auto worst = [&](bool filtered) {
+  const auto worst = [&](bool filtered, const std::string& drawing) {
     double rmse = -1.0, p99 = 0.0;
     for (const ScaleRow& w : rows) {
       const reference::ImageError& e = filtered ? w.filteredError : w.error;
-      if (w.pixelError != 1.0 || !e.enoughCoverage()) continue;
+      if (w.pixelError != 1.0 || !e.enoughCoverage() || w.drawing != drawing) continue;
       rmse = std::max(rmse, e.rmseCovered);
       p99 = std::max(p99, e.p99Covered);
     }
     return std::pair{rmse, p99};
   };
-  for (const bool filtered : {false, true})
-    if (const auto [rmse, p99] = worst(filtered); rmse >= 0.0)
-      out += fmt::format(
-          "At 1 px, {}, the worst covered RMSE is {:.2f} and the worst p99 {:.0f} (targets: "
-          "at most 0.5 and 8).\n\n",
-          filtered ? "both pictures pixel-filtered" : "one ray a pixel", rmse, p99);
+  for (const char* drawing : {"levels", "bricks"})
+    for (const bool filtered : {false, true})
+      if (const auto [rmse, p99] = worst(filtered, drawing); rmse >= 0.0)
+        out += fmt::format(
+            "At 1 px, {}, {}, the worst covered RMSE is {:.2f} and the worst p99 {:.0f} "
+            "(targets: at most 0.5 and 8).\n\n",
+            drawing, filtered ? "both pictures pixel-filtered" : "one ray a pixel", rmse, p99);
   out +=
-      "| grid | view | px | level | drawn | window | read MB | first picture s | frame ms | GPU ms "
-      "| resident MB | covered RMSE | p99 | max | filtered RMSE | p99 |\n"
+      "| grid | view | px | drawing | level | drawn | window | read MB | first picture s | frame ms "
+      "| GPU ms | resident MB | covered RMSE | p99 | max | filtered RMSE | p99 |\n"
       "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
-      "| --- |\n";
+      "| --- | --- |\n";
   for (const ScaleRow& w : rows)
     out += fmt::format(
-        "| {}x{}x{} | {} | {} | {} | {}x{}x{} | {} | {:.1f} | {:.2f} | {:.1f} | {:.1f} | {:.0f} | "
+        "| {}x{}x{} | {} | {} | {} | {} | {} | {} | {:.1f} | {:.2f} | {:.1f} | {:.1f} | {:.0f} | "
         "{} | {} | {} | {} | {} |\n",
-        w.nx, w.ny, w.nz, w.view, w.pixelError, w.level, w.drawnNx, w.drawnNy, w.drawnNz,
+        w.nx, w.ny, w.nz, w.view, w.pixelError,
+        w.drawing == "bricks" && w.bricksPixelError > w.pixelError
+            ? fmt::format("bricks (at {:.2g} px)", w.bricksPixelError)
+            : w.drawing,
+        w.drawing == "bricks" ? fmt::format("{} ..", w.level) : fmt::format("{}", w.level),
+        w.drawing == "bricks" ? fmt::format("{} bricks", w.bricks)
+                              : fmt::format("{}x{}x{}", w.drawnNx, w.drawnNy, w.drawnNz),
         w.window ? "yes" : "no", double(w.bytesRead) / 1e6, w.secondsToPicture, w.frameMs,
         w.gpuMs, double(w.residentBytes) / 1e6,
         w.error.enoughCoverage() ? fmt::format("{:.2f}", w.error.rmseCovered) : "-",

@@ -225,6 +225,24 @@ void Texture::uploadUnorm8(std::span<const std::uint8_t> texels) {
   subImage(GL_RED, GL_UNSIGNED_BYTE, texels.data(), 1);
 }
 
+void Texture::uploadFloatBox(int x, int y, int z, int w, int h, int d,
+                             std::span<const float> texels) {
+  assert(dimensions_ == 3 && x >= 0 && y >= 0 && z >= 0 && x + w <= width_ && y + h <= height_ &&
+         z + d <= depth_);
+  assert(texels.size() == std::size_t(w) * std::size_t(h) * std::size_t(d));
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage3D(object_.name(), 0, x, y, z, w, h, d, GL_RED, GL_FLOAT, texels.data());
+}
+
+void Texture::uploadUnorm8Box(int x, int y, int z, int w, int h, int d,
+                              std::span<const std::uint8_t> texels) {
+  assert(dimensions_ == 3 && x >= 0 && y >= 0 && z >= 0 && x + w <= width_ && y + h <= height_ &&
+         z + d <= depth_);
+  assert(texels.size() == std::size_t(w) * std::size_t(h) * std::size_t(d));
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage3D(object_.name(), 0, x, y, z, w, h, d, GL_RED, GL_UNSIGNED_BYTE, texels.data());
+}
+
 std::size_t Texture::bytes() const {
   return std::size_t(width_) * std::size_t(height_) * std::size_t(depth_) *
          std::size_t(bytesPerTexel(format_));

@@ -97,7 +97,7 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   timer_.beginFrame();
   const GlobeDrawn globe = drawGlobe(camera, settings);
   if (!globe.slice) return globe.slice;
-  volumeDrawn_ = settings.layers.has(Layer::Volume) && volume_ && tf_;
+  volumeDrawn_ = settings.layers.has(Layer::Volume) && hasVolume() && tf_;
   reduction_ = settings.cartesian ? 1 : settings.volumeReduction;
   preintegratedDrawn_ = true;
   if (volumeDrawn_) {
@@ -106,7 +106,7 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
     // their colours.
     if (!sameSkipping(settings.rayCast.iso, skippingIso_)) {
       skippingIso_ = settings.rayCast.iso;
-      volumeTexture_.updateSkipping(*volume_, *tf_, skippingIso_);
+      updateSkipping();
     }
     volume::RayCastSettings rayCast = settings.rayCast;
     rayCast.surfaceAlpha = settings.comparisonScene() ? 1.0 : settings.globeOpacity;
@@ -114,7 +114,7 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
         settings.cartesian
             ? rayCaster_.renderCartesian(device_, timer_, camera, cameraBlock_, gbuffer_,
                                          volumeTexture_, *settings.cartesian, rayCast)
-            : rayCaster_.render(device_, timer_, camera, cameraBlock_, gbuffer_, volumeTexture_,
+            : rayCaster_.render(device_, timer_, camera, cameraBlock_, gbuffer_, sampler(),
                                 rayCast, settings.exaggeration, reduction_);
     if (!s) return s;
     preintegratedDrawn_ = !(rayCast.method == volume::Method::Adaptive && rayCast.preintegrated) ||
@@ -191,15 +191,15 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
   // towards the camera (so coarse tiles do not swallow them) brings them through it.
   // The curtain is opaque and comes before the slice, so that a translucent slice in front of
   // it blends over it, and one behind it is hidden by depth.
-  if (settings.section && settings.section->points.size() >= 2 && volume_) {  // one: being picked
+  if (settings.section && settings.section->points.size() >= 2 && hasVolume()) {  // one: being picked
     rayCaster_.setPlacement(settings.placement);
-    drawn.slice = rayCaster_.renderCurtain(device_, camera, cameraBlock_, volumeTexture_,
+    drawn.slice = rayCaster_.renderCurtain(device_, camera, cameraBlock_, sampler(),
                                            *settings.section, settings.exaggeration);
     drawn.contentTopMeters = std::max(drawn.contentTopMeters, settings.placement.topMeters);
   }
-  if (settings.slice && volume_ && drawn.slice) {
+  if (settings.slice && hasVolume() && drawn.slice) {
     rayCaster_.setPlacement(settings.placement);
-    drawn.slice = rayCaster_.renderSlice(device_, camera, cameraBlock_, volumeTexture_,
+    drawn.slice = rayCaster_.renderSlice(device_, camera, cameraBlock_, sampler(),
                                          *settings.slice, settings.exaggeration);
     drawn.contentTopMeters = std::max(drawn.contentTopMeters, settings.slice->heightMeters);
   }
@@ -297,8 +297,53 @@ void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,
                                   volumeDrawn_ ? &rayCaster_.output() : nullptr);
 }
 
+Result<volume::BrickPool*> Renderer::brickPool(const volume::PageLayout& layout,
+                                               volume::TextureFormat format, std::size_t slots) {
+  const bool same = pool_ && pool_->format() == format && pool_->slots() == slots &&
+                    pool_->layout().levels().size() == layout.levels().size() &&
+                    pool_->layout().nz() == layout.nz() &&
+                    pool_->layout().tableWidth() == layout.tableWidth() &&
+                    pool_->layout().tableHeight() == layout.tableHeight();
+  if (!same) {
+    paged_ = false;
+    auto pool = volume::BrickPool::create(layout, format, slots);
+    if (!pool) return pool.error();
+    pool_ = std::move(pool.value());
+  }
+  return pool_.get();
+}
+
+void Renderer::showPages(const volume::PageChoice& current, std::uint32_t step,
+                         const volume::PageChoice* next, std::uint32_t nextStep, double fraction) {
+  if (!pool_) return;
+  ++generation_;
+  pool_->show(current, step, next, nextStep, fraction);
+  paged_ = true;
+  updateSkipping();
+}
+
+void Renderer::dropPages(bool release) {
+  if (paged_) ++generation_;
+  paged_ = false;
+  if (release) pool_.reset();
+}
+
+const volume::VolumeSampler& Renderer::sampler() const {
+  if (paged_) return *pool_;
+  return volumeTexture_;
+}
+
+void Renderer::updateSkipping() {
+  if (!tf_) return;
+  if (paged_)
+    pool_->updateSkipping(*tf_, skippingIso_);
+  else if (volume_)
+    volumeTexture_.updateSkipping(*volume_, *tf_, skippingIso_);
+}
+
 void Renderer::setVolume(const volume::VolumeSteps& steps, volume::TextureFormat format,
                          bool wrapLongitude) {
+  paged_ = false;
   volumeTexture_.upload(steps, format, wrapLongitude);
   volumeShown();
 }
@@ -521,7 +566,7 @@ void Renderer::setTransferFunction(const volume::TransferFunction& tf, bool wait
   ++generation_;
   tf_ = tf;
   rayCaster_.setTransferFunction(tf, wait);
-  if (volume_) volumeTexture_.updateSkipping(*volume_, tf, skippingIso_);
+  updateSkipping();
 }
 
 VolumeSampleStats Renderer::volumeSampleStats() const {
@@ -557,6 +602,7 @@ std::size_t Renderer::gpuBytes() const {
   // Every volume texture held (the pair shown, one being filled, one retired), the skipping
   // table; and the pre-integration table.
   if (volume_) bytes += volumeTexture_.bytes() + std::size_t(256 * 256 * 16);
+  if (pool_) bytes += pool_->bytes();
   bytes += field_.bytes();
   if (tiles_) bytes += tiles_->size() * (globe::kTileSegments + 1) * (globe::kTileSegments + 5) *
                        sizeof(globe::TileVertex);

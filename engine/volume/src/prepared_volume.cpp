@@ -341,14 +341,19 @@ ValueRange VolumeSteps::normalization() const {
 }
 
 IndexBox visibleBox(const std::vector<std::uint32_t>& masks, const PreparedVolume& v) {
-  const std::size_t words = v.layerMaskWords(), columns = v.bricksX() * v.bricksY();
+  return visibleBox(masks, v.bricksX(), v.bricksY(), v.nx(), v.ny(), v.nz());
+}
+
+IndexBox visibleBox(const std::vector<std::uint32_t>& masks, std::size_t columnsX,
+                    std::size_t columnsY, std::size_t nx, std::size_t ny, std::size_t nz) {
+  const std::size_t layers = nz - 1, words = (layers + 31) / 32, columns = columnsX * columnsY;
   assert(masks.size() == columns * words);
-  std::size_t bx0 = v.bricksX(), bx1 = 0, by0 = v.bricksY(), by1 = 0, l0 = v.layers(), l1 = 0;
+  std::size_t bx0 = columnsX, bx1 = 0, by0 = columnsY, by1 = 0, l0 = layers, l1 = 0;
   bool any = false;
   for (std::size_t c = 0; c < columns; ++c) {
-    for (std::size_t l = 0; l < v.layers(); ++l) {
+    for (std::size_t l = 0; l < layers; ++l) {
       if (!((masks[c * words + l / 32] >> (l % 32)) & 1u)) continue;
-      const std::size_t bx = c % v.bricksX(), by = c / v.bricksX();
+      const std::size_t bx = c % columnsX, by = c / columnsX;
       bx0 = std::min(bx0, bx);
       bx1 = std::max(bx1, bx);
       by0 = std::min(by0, by);
@@ -361,8 +366,8 @@ IndexBox visibleBox(const std::vector<std::uint32_t>& masks, const PreparedVolum
   if (!any) return {};
   // Column b holds cells [b·B, (b + 1)·B), so points b·B … (b + 1)·B; layer l lies between
   // levels l and l + 1.
-  return {bx0 * kBrickSize, std::min((bx1 + 1) * kBrickSize, v.nx() - 1),
-          by0 * kBrickSize, std::min((by1 + 1) * kBrickSize, v.ny() - 1),
+  return {bx0 * kBrickSize, std::min((bx1 + 1) * kBrickSize, nx - 1),
+          by0 * kBrickSize, std::min((by1 + 1) * kBrickSize, ny - 1),
           l0,               l1 + 1};
 }
 

@@ -64,6 +64,7 @@ enum Variant : unsigned {
   kIso = 1u << 7,
   kCurtain = 1u << 8,      // the surface pass's CURTAIN (volume_slice.frag)
   kAboveGround = 1u << 9,  // and its ABOVE_GROUND
+  kPaged = 1u << 10,       // a bricked volume through its page table (volume/bricks.hpp)
 };
 
 // The #defines of a set of variant flags.
@@ -72,7 +73,7 @@ std::vector<std::string> definesOf(unsigned variant) {
   const std::pair<Variant, const char*> names[] = {
       {kPaper, "PAPER"},           {kSkipping, "SKIPPING"},       {kPreintegrated, "PREINTEGRATED"},
       {kTimeBlend, "TIME_BLEND"},  {kTranslucent, "TRANSLUCENT"}, {kNonUniform, "NON_UNIFORM"},
-      {kNoFaces, "NO_FACES"},      {kIso, "ISO"}};
+      {kNoFaces, "NO_FACES"},      {kIso, "ISO"},                 {kPaged, "PAGED"}};
   for (const auto& [flag, name] : names)
     if (variant & flag) defines.push_back(name);
   return defines;
@@ -141,7 +142,7 @@ struct ValidityWindow {
   glm::vec4 origin, scale;
 };
 
-ValidityWindow validityWindow(const VolumeTexture& texture, int s, glm::vec3 grid) {
+ValidityWindow validityWindow(const VolumeSampler& texture, int s, glm::vec3 grid) {
   const auto [boxOrigin, boxSize] = texture.validityBox(s);
   constexpr float kFar = 1e30f;
   const glm::vec3 o(boxOrigin), n(boxSize);
@@ -172,7 +173,7 @@ void RayCaster::buildMeshes(double exaggeration) {
   drawnVisible_ = false;
 }
 
-bool RayCaster::boundVisible(const VolumeTexture& texture, const RayCastSettings& settings) {
+bool RayCaster::boundVisible(const VolumeSampler& texture, const RayCastSettings& settings) {
   // With empty-space skipping the adaptive march needs rays only through what can show
   // anything: a mesh around it covers fewer pixels and starts rays nearer the data. The march
   // still clips to the whole volume exactly, in the whole mesh's frame. (The paper's method
@@ -357,7 +358,7 @@ gl::Scissor RayCaster::drawEntryExit(gl::Device& device, const geo::Camera& came
   return footprint;
 }
 
-void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeTexture& texture,
+void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeSampler& texture,
                                   const RayCastSettings& settings, double k) {
   const VolumePlacement& p = placement_;
   VolumeBlockData b{};
@@ -430,11 +431,12 @@ void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeTexture
                               float(surfaces[std::size_t(i)].opacity));
   }
   b.showVolume = settings.iso.showVolume ? 1 : 0;
+  texture.fillPaging(b);
   volumeBlock_.update(0, sizeof(b), &b);
   volumeBlock_.bindUniform(ATMO_BLOCK_VOLUME);
 }
 
-void RayCaster::bindMarchTextures(const frame::GBuffer& gbuffer, const VolumeTexture& texture,
+void RayCaster::bindMarchTextures(const frame::GBuffer& gbuffer, const VolumeSampler& texture,
                                   bool preintegrated) const {
   entry_.bind(ATMO_RAYCAST_ENTRY);
   exit_.bind(ATMO_RAYCAST_EXIT);
@@ -452,7 +454,7 @@ void RayCaster::bindMarchTextures(const frame::GBuffer& gbuffer, const VolumeTex
 
 Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
                          const frame::CameraBlock& cameraBlock, const frame::GBuffer& gbuffer,
-                         const VolumeTexture& texture, const RayCastSettings& settings,
+                         const VolumeSampler& texture, const RayCastSettings& settings,
                          double exaggeration, int reduction) {
   if (!hasPlacement_ || texture.empty()) return makeError("ray caster: no volume to draw");
   if (reduction < 1 || reduction > kMaxReduction)
@@ -476,6 +478,7 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   const VolumePlacement& p = placement_;
   const bool anyNonUniform = !p.axes[0].empty() || !p.axes[1].empty() || !p.axes[2].empty();
   unsigned variant = (texture.fraction() > 0.0 ? kTimeBlend : 0u) |
+                     (texture.paged() ? kPaged : 0u) |
                      (settings.surfaceAlpha < 1.0 ? kTranslucent : 0u) |
                      (anyNonUniform ? kNonUniform : 0u);
   if (settings.method == Method::Paper)
@@ -502,10 +505,11 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   return Ok{};
 }
 
-Result<gl::Program*> RayCaster::surfaceProgram(const VolumeTexture& texture, unsigned kind) {
+Result<gl::Program*> RayCaster::surfaceProgram(const VolumeSampler& texture, unsigned kind) {
   const VolumePlacement& p = placement_;
   const bool anyNonUniform = !p.axes[0].empty() || !p.axes[1].empty() || !p.axes[2].empty();
   const unsigned variant = (texture.fraction() > 0.0 ? kTimeBlend : 0u) |
+                           (texture.paged() ? kPaged : 0u) |
                            (anyNonUniform ? kNonUniform : 0u) | kind;
   if (auto it = surface_.find(variant); it != surface_.end()) return &it->second;
   std::vector<std::string> defines = definesOf(variant & ~(kCurtain | kAboveGround));
@@ -530,7 +534,7 @@ void RayCaster::SurfaceColours::bind(const TransferFunction& tf, unsigned unit) 
 }
 
 void RayCaster::bindSurface(gl::Program& program, const geo::Camera& camera,
-                            const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
+                            const frame::CameraBlock& cameraBlock, const VolumeSampler& texture,
                             const TransferFunction& tf, double exaggeration) {
   buildMeshes(exaggeration);  // the march's frame (VolumeBlock) is at the whole mesh's origin
   program.use();
@@ -543,7 +547,7 @@ void RayCaster::bindSurface(gl::Program& program, const geo::Camera& camera,
 }
 
 Status RayCaster::renderSlice(gl::Device& device, const geo::Camera& camera,
-                              const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
+                              const frame::CameraBlock& cameraBlock, const VolumeSampler& texture,
                               const Slice& slice, double exaggeration) {
   if (!hasPlacement_ || texture.empty()) return makeError("slice: no volume to sample");
   const bool aboveGround = slice.groundMeters != nullptr;
@@ -590,7 +594,7 @@ Status RayCaster::renderSlice(gl::Device& device, const geo::Camera& camera,
 
 Status RayCaster::renderCurtain(gl::Device& device, const geo::Camera& camera,
                                 const frame::CameraBlock& cameraBlock,
-                                const VolumeTexture& texture, const Section& section,
+                                const VolumeSampler& texture, const Section& section,
                                 double exaggeration) {
   if (!hasPlacement_ || texture.empty()) return makeError("section: no volume to sample");
   if (section.points.size() < 2) return makeError("section: expected at least 2 points");

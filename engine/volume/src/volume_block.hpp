@@ -43,6 +43,14 @@ struct VolumeBlockData {
   glm::vec4 validityHi[2];
   glm::vec4 validityOrigin[2];
   glm::vec4 validityScale[2];
+  // A paged volume (volume/bricks.hpp, PAGED): per level its spacing in the file's cells (x,
+  // y) and its bricks (z, w); each level's first row in the page atlas (level l in component
+  // l % 4 of pageRows[l / 4]); 1 / the pool's texels per axis and its slots across (w); the
+  // coarsest level (x) and whether the pool has a validity texture (y).
+  glm::vec4 pageLevels[16];
+  glm::vec4 pageRows[4];
+  glm::vec4 poolScale;
+  glm::ivec4 paging;
 };
 
 static_assert(offsetof(VolumeBlockData, originRel) == 48);
@@ -61,6 +69,10 @@ static_assert(offsetof(VolumeBlockData, surfaceScale) == 360);
 static_assert(offsetof(VolumeBlockData, originAngles) == 368);
 static_assert(offsetof(VolumeBlockData, validityLo) == 384);
 static_assert(offsetof(VolumeBlockData, validityScale) == 480);
-static_assert(sizeof(VolumeBlockData) == 512);
+static_assert(offsetof(VolumeBlockData, pageLevels) == 512);
+static_assert(offsetof(VolumeBlockData, pageRows) == 768);
+static_assert(offsetof(VolumeBlockData, poolScale) == 832);
+static_assert(offsetof(VolumeBlockData, paging) == 848);
+static_assert(sizeof(VolumeBlockData) == 864);
 
 }  // namespace atmo::volume

@@ -50,6 +50,9 @@ struct ScaleRequest {
   /** @brief What a picture's level must fit (render's: its budget at
    * volume::kPictureBytesPerPoint, and the texture limit). */
   volume::LevelLimits limits;
+  /** @brief How each picture is drawn, a row each: "levels" (one level over the part in view,
+   * as `render` by default) and "bricks" (`render --level bricks`: the pool's pages). */
+  std::vector<std::string> drawings = {"levels", "bricks"};
 };
 
 /** @brief The views every grid is drawn from: looking at @p target (the first grid's centre of
@@ -76,6 +79,12 @@ struct ScaleRow {
   /** @brief The same, both drawn at ScaleRequest::supersample times the size and averaged
    * down to it (not measured where supersample is 1). */
   reference::ImageError filteredError;
+  /** @brief "levels" or "bricks" (ScaleRequest::drawings); for bricks, `level` is the finest
+   * level drawn, `bricks` the bricks the pages read, and bricksPixelError the screen-space
+   * error they meet (above pixelError where the budget did not hold what it wanted). */
+  std::string drawing = "levels";
+  std::size_t bricks = 0;
+  double bricksPixelError = 0.0;
 };
 
 /** @brief Told after each row. */

@@ -157,6 +157,11 @@ class Texture {
   void uploadFloatLayers(int z0, int count, std::span<const float> texels, int components);
   /** @brief Uploads 8-bit one-channel texels, read as 0..1 (an R8 or R16F texture), to level 0. */
   void uploadUnorm8(std::span<const std::uint8_t> texels);
+  /** @brief A box of a 3D texture: @p w × @p h × @p d texels from (@p x, @p y, @p z), one
+   * component a texel, as floats (converted by the GL to the texture's format) or bytes
+   * (0..255 read as 0..1). */
+  void uploadFloatBox(int x, int y, int z, int w, int h, int d, std::span<const float> texels);
+  void uploadUnorm8Box(int x, int y, int z, int w, int h, int d, std::span<const std::uint8_t> texels);
   /** @brief Bytes of level 0 (width × height × depth × bytesPerTexel). */
   std::size_t bytes() const;
   /** @brief Uploads unsigned integer RG texels (an RG16UI texture) to level 0. */

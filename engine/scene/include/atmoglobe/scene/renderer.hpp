@@ -29,6 +29,7 @@
 #include "atmoglobe/globe/tile_cache.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/scene/layers.hpp"
+#include "atmoglobe/volume/brick_pool.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/ray_caster.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
@@ -158,6 +159,24 @@ class Renderer {
   /** @brief GPU time per pass of the newest finished frame; @p wait blocks for the last one. */
   const std::vector<gl::PassTime>& passTimes(bool wait);
 
+  /**
+   * @brief The pool of a bricked volume (volume/brick_pool.hpp) of @p layout's grid in @p
+   * format with @p slots bricks: the one held where it matches, else a new one (the old one
+   * and what it showed are dropped). Fill it (volume::loadBricks), then showPages().
+   */
+  Result<volume::BrickPool*> brickPool(const volume::PageLayout& layout,
+                                       volume::TextureFormat format, std::size_t slots);
+  /** @brief Draws the pool's bricks chosen by @p current (step @p step; @p next blended by
+   * @p fraction where given) from now on, instead of a whole-grid volume. */
+  void showPages(const volume::PageChoice& current, std::uint32_t step,
+                 const volume::PageChoice* next = nullptr, std::uint32_t nextStep = 0,
+                 double fraction = 0.0);
+  /** @brief Back to the whole-grid volume (setVolume's); @p release: the pool goes too. */
+  void dropPages(bool release = false);
+  /** @brief Whether the volume drawn is the pool's. */
+  bool paged() const { return paged_; }
+  /** @brief A volume is set (a whole-grid one or the pool's pages). */
+  bool hasVolume() const { return paged_ || volume_.has_value(); }
   /** @brief Uploads the step(s) to draw (k never touches the texture). */
   void setVolume(const volume::VolumeSteps& steps, volume::TextureFormat format,
                  bool wrapLongitude);
@@ -321,6 +340,12 @@ class Renderer {
   volume::RayCaster rayCaster_;
   volume::VolumeTexture volumeTexture_;
   std::optional<volume::VolumeSteps> volume_;
+  std::unique_ptr<volume::BrickPool> pool_;  // a bricked volume's (brickPool())
+  bool paged_ = false;                       // the volume drawn is the pool's (showPages())
+  // What the ray caster, slices and curtains sample: the pool where paged, else the texture.
+  const volume::VolumeSampler& sampler() const;
+  // The skipping table of what is drawn, for the transfer function and surfaces set.
+  void updateSkipping();
   std::optional<volume::TransferFunction> tf_;
   volume::IsoSettings skippingIso_;  // the surfaces the skip flags were built for
   bool volumeDrawn_ = false;

@@ -151,6 +151,10 @@ std::vector<std::uint16_t> nearestVisibleLayers(const std::vector<std::uint32_t>
  * column's neighbours, trilinear footprints included). Empty when no bit is set.
  */
 IndexBox visibleBox(const std::vector<std::uint32_t>& masks, const PreparedVolume& v);
+/** @brief The same for masks of @p columnsX × @p columnsY columns over a grid of @p nx × @p ny ×
+ * @p nz points (a paged volume's, volume/bricks.hpp). */
+IndexBox visibleBox(const std::vector<std::uint32_t>& masks, std::size_t columnsX,
+                    std::size_t columnsY, std::size_t nx, std::size_t ny, std::size_t nz);
 
 /**
  * @brief What is drawn at a fractional time: a step, and optionally the next one blended in.

@@ -62,14 +62,14 @@ class RayCaster {
    */
   Status render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
                 const frame::CameraBlock& cameraBlock, const frame::GBuffer& gbuffer,
-                const VolumeTexture& texture, const RayCastSettings& settings,
+                const VolumeSampler& texture, const RayCastSettings& settings,
                 double exaggeration, int reduction = 1);
   /**
    * @brief Draws @p slice into the bound G-buffer (colour and position, depth tested and
    * written) at R + H·@p exaggeration: call it in pass 1, after the globe. Needs the placement.
    */
   Status renderSlice(gl::Device& device, const geo::Camera& camera,
-                     const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
+                     const frame::CameraBlock& cameraBlock, const VolumeSampler& texture,
                      const Slice& slice, double exaggeration);
   /**
    * @brief Draws @p section's curtain into the bound G-buffer (colour and position, depth
@@ -77,7 +77,7 @@ class RayCaster {
    * exaggeration: call it in pass 1, after the globe and before a translucent slice.
    */
   Status renderCurtain(gl::Device& device, const geo::Camera& camera,
-                       const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
+                       const frame::CameraBlock& cameraBlock, const VolumeSampler& texture,
                        const Section& section, double exaggeration);
   /**
    * @brief The Cartesian-resampling baseline: @p texture holds the box's voxels; the march is
@@ -127,7 +127,7 @@ class RayCaster {
   // Slices and curtains (volume_slice.frag), by variant flags (TIME_BLEND, NON_UNIFORM, CURTAIN).
   std::map<unsigned, gl::Program> surface_;
   // @p kind: 0 (a slice's sphere), kCurtain or kAboveGround (ray_caster.cpp's variants).
-  Result<gl::Program*> surfaceProgram(const VolumeTexture& texture, unsigned kind);
+  Result<gl::Program*> surfaceProgram(const VolumeSampler& texture, unsigned kind);
   // A surface's colours on the GPU, uploaded when its table changes.
   struct SurfaceColours {
     gl::Texture texture;
@@ -138,7 +138,7 @@ class RayCaster {
   // What slices and curtains share: the program in use, the frame's VolumeBlock, the volume's
   // textures and lookups, the value range of @p tf.
   void bindSurface(gl::Program& program, const geo::Camera& camera,
-                   const frame::CameraBlock& cameraBlock, const VolumeTexture& texture,
+                   const frame::CameraBlock& cameraBlock, const VolumeSampler& texture,
                    const TransferFunction& tf, double exaggeration);
   struct CurtainBuffers {
     std::vector<SectionPoint> points;  // what mesh was built for
@@ -169,14 +169,14 @@ class RayCaster {
   gl::Scissor drawEntryExit(gl::Device& device, const geo::Camera& camera,
                             const frame::CameraBlock& cameraBlock, const MeshBuffers& drawn);
   // The march's per-frame values (VolumeBlock) uploaded and bound.
-  void uploadVolumeBlock(const geo::Camera& camera, const VolumeTexture& texture,
+  void uploadVolumeBlock(const geo::Camera& camera, const VolumeSampler& texture,
                          const RayCastSettings& settings, double exaggeration);
-  void bindMarchTextures(const frame::GBuffer& gbuffer, const VolumeTexture& texture,
+  void bindMarchTextures(const frame::GBuffer& gbuffer, const VolumeSampler& texture,
                          bool preintegrated) const;
   // The whole volume's mesh at @p exaggeration, rebuilt only when k or the placement changed.
   void buildMeshes(double exaggeration);
   // Whether entry and exit are drawn from visible_ for these settings (built if need be).
-  bool boundVisible(const VolumeTexture& texture, const RayCastSettings& settings);
+  bool boundVisible(const VolumeSampler& texture, const RayCastSettings& settings);
   MeshBuffers full_;     // the whole volume's; the march's frame is at its origin
   MeshBuffers visible_;  // around visibleBox_
   IndexBox visibleBox_;  // what visible_ was built for (empty: not built)

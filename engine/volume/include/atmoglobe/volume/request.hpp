@@ -91,6 +91,9 @@ struct VolumeRequest {
   /** @brief The level of detail to draw (data/levels.hpp); nullopt: chosen
    * (level_choice.hpp). */
   std::optional<int> level;
+  /** @brief Drawn from the brick pool (--level bricks, volume/bricks.hpp): each part of the view
+   * at the level its screen-space error needs; `level` is then unset. */
+  bool bricks = false;
   /** @brief The screen-space error a picture's level is chosen by, pixels. */
   double pixelError = 1.0;
   /** @brief A 2D field of the same file to drape over the ground (field_source.hpp). */

@@ -22,10 +22,11 @@
 #include "atmoglobe/volume/isosurface.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
+#include "atmoglobe/volume/volume_sampler.hpp"
 
 namespace atmo::volume {
 
-class VolumeTexture {
+class VolumeTexture final : public VolumeSampler {
  public:
   /**
    * @brief Uploads the step(s) in @p format (R32F, R16F, or R8 normalised over both steps'
@@ -96,25 +97,25 @@ class VolumeTexture {
   const gl::Texture& nextValues() const { return hasNext_ ? next_.texture : current_.texture; }
   /** @brief Binds the values and validity of both steps to the ray cast's units
    * (ATMO_RAYCAST_VOLUME, _VOLUME_NEXT, _VALIDITY, _VALIDITY_NEXT). */
-  void bind() const;
+  void bind() const override;
   /** @brief The validity box of the current (0) or next (1) step as the shaders take it
    * (VolumeBlock's uValidityOrigin and uValiditySize): origin in grid points, w = 1 where the
    * step has one; its size in points. */
-  std::array<glm::vec4, 2> validityBox(int which) const;
+  std::array<glm::vec4, 2> validityBox(int which) const override;
   /** @brief Weight of the next step. */
-  double fraction() const { return fraction_; }
+  double fraction() const override { return fraction_; }
   /**
    * @brief Per brick column and layer: the nearest layer at or below, and at or above, that
    * may hold something visible (RG16UI; 0xFFFF: none). See nearestVisibleLayers().
    */
-  const gl::Texture& nearestVisible() const { return nearestVisible_; }
+  const gl::Texture& nearestVisible() const override { return nearestVisible_; }
   /** @brief The grid points around everything the transfer function shows (visibleBox()). */
-  const IndexBox& visibleBox() const { return visibleBox_; }
-  TextureFormat format() const { return format_; }
+  const IndexBox& visibleBox() const override { return visibleBox_; }
+  TextureFormat format() const override { return format_; }
   /** @brief The range R8 is normalised over (value = min + stored · (max − min)). */
-  double normalizedMin() const { return normMin_; }
-  double normalizedMax() const { return normMax_; }
-  bool empty() const { return current_.texture.name() == 0; }
+  double normalizedMin() const override { return normMin_; }
+  double normalizedMax() const override { return normMax_; }
+  bool empty() const override { return current_.texture.name() == 0; }
 
  private:
   // A step on the GPU and what it was made from.

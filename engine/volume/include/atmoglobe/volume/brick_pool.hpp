@@ -1,0 +1,113 @@
+#pragma once
+/** @file
+ * The GPU side of a bricked volume (volume/bricks.hpp): one pool texture of a fixed number of
+ * brick slots, set from the memory budget whatever the grid, the page atlases of the steps
+ * shown, and the skipping table over the file's grid from the bricks shown.
+ *
+ * The pool is slotsX × slotsY bricks of kPagePoints² × nz texels (R32F or R16F; R8 is not
+ * paged: its normalisation needs the whole step's range); a second R8 texture of the same
+ * shape holds the validity, made when the first brick with a missing value arrives. A brick
+ * stays in its slot until a brick the shown pages do not need takes it (least recently shown
+ * first).
+ */
+#include <cstddef>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/gl/objects.hpp"
+#include "atmoglobe/volume/bricks.hpp"
+#include "atmoglobe/volume/isosurface.hpp"
+#include "atmoglobe/volume/transfer_function.hpp"
+#include "atmoglobe/volume/volume_sampler.hpp"
+
+namespace atmo::volume {
+
+class BrickPool final : public VolumeSampler {
+ public:
+  /** @brief The slots a budget of @p budgetBytes holds (at most kMostSlotsPerSide²; 0 where
+   * not even one brick fits), the validity texture's byte a texel counted. */
+  static std::size_t slotsFor(const PageLayout& layout, TextureFormat format,
+                              std::size_t budgetBytes);
+  /** @brief A pool of @p slots bricks of @p layout's grid; fails for R8, for no slots or for a
+   * grid over kMostPageLevels levels' worth of columns. */
+  static Result<std::unique_ptr<BrickPool>> create(const PageLayout& layout, TextureFormat format,
+                                                   std::size_t slots);
+
+  const PageLayout& layout() const { return layout_; }
+  std::size_t slots() const { return slots_; }
+  /** @brief Bricks uploaded since the pool was made. */
+  std::size_t uploads() const { return uploads_; }
+  /** @brief A new frame's needs begin: what the last frame needed may now be taken. */
+  void beginFrame() { ++tick_; }
+  /**
+   * @brief Marks the bricks of @p keys (with @p step) that are resident as needed this frame,
+   * so that put() does not take their slots; returns those that are not.
+   */
+  std::vector<BrickKey> need(const std::vector<BrickKey>& keys, std::uint32_t step);
+  /** @brief Uploads @p brick into a free slot, or the least recently needed one not needed
+   * this frame (it is then needed); fails where every slot is. */
+  Status put(Brick brick);
+  bool holds(const BrickKey& key) const { return slotOf_.count(key) != 0; }
+  /**
+   * @brief Shows @p current of step @p step (and @p next of @p nextStep blended by @p fraction
+   * where given): their page atlases are uploaded. Bricks they name that are not resident fall
+   * back to coarser ones.
+   */
+  void show(const PageChoice& current, std::uint32_t step, const PageChoice* next = nullptr,
+            std::uint32_t nextStep = 0, double fraction = 0.0);
+  /** @brief Rebuilds the skipping table and visible box from the bricks shown, as
+   * VolumeTexture::updateSkipping does from whole steps. */
+  void updateSkipping(const TransferFunction& tf, const IsoSettings& iso = {});
+  /** @brief Bytes of the textures held. */
+  std::size_t bytes() const;
+
+  void bind() const override;
+  const gl::Texture& nearestVisible() const override { return nearestVisible_; }
+  const IndexBox& visibleBox() const override { return visibleBox_; }
+  TextureFormat format() const override { return format_; }
+  double normalizedMin() const override { return 0.0; }
+  double normalizedMax() const override { return 1.0; }
+  double fraction() const override { return fraction_; }
+  bool empty() const override { return !shown_; }
+  std::array<glm::vec4, 2> validityBox(int which) const override;
+  bool paged() const override { return true; }
+  void fillPaging(VolumeBlockData& block) const override;
+
+ private:
+  BrickPool() = default;
+  struct Slot {
+    std::optional<BrickKey> key;
+    std::uint64_t needed = 0;  // the need() it was last needed by
+    Brick ranges;  // the brick's key and skipping ranges (its values are the pool's)
+  };
+  PageLayout layout_;
+  TextureFormat format_ = TextureFormat::R32F;
+  std::size_t slots_ = 0, slotsX_ = 0, slotsY_ = 0, uploads_ = 0;
+  gl::Texture pool_, validity_;
+  gl::Texture pages_[2];
+  std::vector<Slot> slot_;
+  std::map<BrickKey, std::size_t> slotOf_;
+  std::uint64_t tick_ = 0;
+  // What is shown: the choices and their steps.
+  bool shown_ = false;
+  PageChoice choice_[2];
+  std::uint32_t step_[2] = {0, 0};
+  bool hasNext_ = false;
+  double fraction_ = 0.0;
+  gl::Texture nearestVisible_;
+  IndexBox visibleBox_;
+};
+
+/**
+ * @brief Reads @p keys (bricks not resident: BrickPool::need) from @p source on the task pool,
+ * a batch at a time so that at most a batch is held in memory, and puts them into @p pool;
+ * @p progress (optional) is told after each batch. Fails on the first brick that cannot be read.
+ */
+Status loadBricks(BrickPool& pool, const BrickSource& source, const std::vector<BrickKey>& keys,
+                  const std::function<void(std::size_t done, std::size_t total)>& progress = {});
+
+}  // namespace atmo::volume

@@ -1,0 +1,209 @@
+#pragma once
+/** @file
+ * The bricked, multi-resolution volume (no GL): a step cut into bricks at every level of detail
+ * (data/levels.hpp), the bricks a view needs, and the page table that finds them
+ * (docs/RENDERING.md, "Bricks and the page table").
+ *
+ * A brick is kPageCells × kPageCells cells of one level's columns, every vertical level (the
+ * vertical is kept at every level of detail, so a brick never needs a neighbour above or below):
+ * kPagePoints² points a layer, the last row and column shared with the next brick. Trilinear
+ * sampling of a point inside a brick reads only that brick's points, so neighbouring bricks of
+ * one level join without a seam and no apron texels are stored: the shared edge is the apron.
+ * 32 cells: a brick of Isabel's 100 levels is 436 KB as float, the pool of a 1 GB budget holds
+ * about 2400, and the page table of a 3600×1800 grid is 113×57 entries at level 0.
+ *
+ * Sampling (shaders/common_volume.glsl, PAGED) goes in two lookups from the file's fractional
+ * index: the level map (one entry per level-0 brick: the level the view chose there) gives
+ * the level ℓ; the point's index at ℓ is the file's index over the level's spacing (the level's
+ * points lie on the file's axes at fineIndex(i) = i·spacing, data::LevelAxis), and that level's
+ * slot table gives the pool slot holding the brick. A brick not resident falls back to coarser
+ * levels; the coarsest level is always resident.
+ */
+#include <compare>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "atmoglobe/core/result.hpp"
+#include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/data/levels.hpp"
+#include "atmoglobe/volume/level_choice.hpp"
+#include "atmoglobe/volume/prepared_volume.hpp"
+
+namespace atmo::volume {
+
+/** @brief Cells per brick side (columns); kPagePoints points with the shared edge. */
+inline constexpr std::size_t kPageCells = ATMO_PAGE_CELLS;  // the shaders' PAGE_CELLS
+inline constexpr std::size_t kPagePoints = kPageCells + 1;
+/** @brief Skipping sub-blocks per brick side (kBrickSize cells each). */
+inline constexpr std::size_t kPageSubBlocks = kPageCells / kBrickSize;
+static_assert(kPageCells % kBrickSize == 0);
+/** @brief The most levels a page table addresses (the shader's arrays). */
+inline constexpr int kMostPageLevels = 16;
+/** @brief The most pool slots along x and y: a side of kPagePoints texels each within the
+ * portable 2048 texels. */
+inline constexpr std::size_t kMostSlotsPerSide = kPortableTextureSize / kPagePoints;
+
+/** @brief A brick: which step, which level, which column of bricks. */
+struct BrickKey {
+  std::uint32_t step = 0;
+  int level = 0;
+  std::uint32_t bx = 0, by = 0;
+  auto operator<=>(const BrickKey&) const = default;
+};
+
+/** @brief One level's bricks and where its slot table lies in the page atlas. */
+struct PageLevel {
+  data::LevelGrid grid;
+  std::size_t cellsX = 0, cellsY = 0;    ///< cells (points − 1; points where x wraps)
+  std::size_t bricksX = 0, bricksY = 0;  ///< ⌈cells / kPageCells⌉
+  std::size_t tableRow = 0;              ///< its first row in the page atlas
+  double spacingX = 1.0, spacingY = 1.0; ///< the file's cells per cell of the level
+};
+
+/** @brief Every level's bricks of one grid. */
+class PageLayout {
+ public:
+  /** @brief Levels 0 … data::coarsestLevel(fine), at most kMostPageLevels. */
+  static PageLayout of(const data::Dataset& fine);
+  const std::vector<PageLevel>& levels() const { return levels_; }
+  int coarsest() const { return int(levels_.size()) - 1; }
+  std::size_t nz() const { return nz_; }
+  bool wraps() const { return wraps_; }
+  /** @brief Bricks of level 0 (the level map's entries). */
+  std::size_t fineBricks() const { return levels_[0].bricksX * levels_[0].bricksY; }
+  /** @brief The page atlas (RG16UI): the level map in rows 0 … level 0's bricksY − 1, then
+   * each level's slot table from its tableRow; as wide as level 0's bricks. */
+  std::size_t tableWidth() const { return levels_[0].bricksX; }
+  std::size_t tableHeight() const { return tableHeight_; }
+  /** @brief Floats of one brick's values. */
+  std::size_t brickTexels() const { return kPagePoints * kPagePoints * nz_; }
+  /** @brief The bricks of @p level that sampling inside level-0 brick (@p fbx, @p fby) reads:
+   * [x0, x1] × [y0, y1], inclusive. */
+  struct BrickRange {
+    std::size_t x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  };
+  BrickRange bricksUnder(std::size_t fbx, std::size_t fby, int level) const;
+  /** @brief Level @p level's bricks touching the file's cells [x0, x1] × [y0, y1]. */
+  BrickRange bricksOver(double x0, double x1, double y0, double y1, int level) const;
+
+ private:
+  std::vector<PageLevel> levels_;
+  std::size_t nz_ = 0, tableHeight_ = 0;
+  bool wraps_ = false;
+};
+
+/** @brief One brick's points, ready for the pool. */
+struct Brick {
+  BrickKey key;
+  /** @brief kPagePoints² × nz values (x fastest), missing ones next to valid ones filled as
+   * PreparedVolume fills them; past the grid's last point the last point repeated. */
+  std::vector<float> values;
+  /** @brief 0 missing, 255 valid, per value; empty where every value is valid. */
+  std::vector<std::uint8_t> validity;
+  /** @brief Per skipping sub-block (kPageSubBlocks² of them, x fastest) and layer (sub-block
+   * + kPageSubBlocks²·layer): the valid values' range over the sub-block's points at the
+   * layer's two levels (min > max where none is valid). */
+  std::vector<float> layerMin, layerMax;
+  std::size_t bytes() const;
+};
+
+/**
+ * @brief Reads brick @p key of @p variable from @p level (the dataset at the key's level,
+ * data::levelDataset): one window of its points and one more each side (so that missing values
+ * at its edge are filled from their neighbours in the next brick, as in the whole grid).
+ */
+Result<Brick> readBrick(const data::Dataset& level, const PageLayout& layout,
+                        const std::string& variable, const BrickKey& key);
+
+/**
+ * @brief Where a grid's bricks are read from: the file at level 0 and the level cache's levels
+ * (data::levelDataset, built in one pass over the file the first time a coarser level is
+ * read, and kept). Reads may come from several threads (each dataset holds the NetCDF lock).
+ */
+class BrickSource {
+ public:
+  static Result<std::shared_ptr<BrickSource>> open(
+      std::shared_ptr<const data::Dataset> fine, std::string variable,
+      std::filesystem::path cacheRoot = data::levelCacheFolder());
+  const PageLayout& layout() const { return layout_; }
+  const data::Dataset& fine() const { return *fine_; }
+  const std::shared_ptr<const data::Dataset>& fineShared() const { return fine_; }
+  const std::string& variable() const { return variable_; }
+  /** @brief The dataset at @p level (made on first use). */
+  Result<std::shared_ptr<const data::Dataset>> level(int level) const;
+  Result<Brick> read(const BrickKey& key) const;
+  /** @brief The most bytes of coarse levels' whole steps held to cut bricks from. */
+  static constexpr std::size_t kHeldLevelBytes = std::size_t(128) << 20;
+
+ private:
+  BrickSource() = default;
+  std::shared_ptr<const data::Dataset> fine_;
+  std::string variable_;
+  std::filesystem::path cacheRoot_;
+  PageLayout layout_;
+  mutable std::mutex mutex_;
+  mutable std::vector<std::shared_ptr<const data::Dataset>> levels_;
+  mutable std::mutex heldMutex_;
+  mutable std::map<std::pair<int, std::size_t>, std::shared_ptr<const data::Field>> held_;
+  mutable std::size_t heldBytes_ = 0;
+};
+
+/** @brief The same cut from a whole step of the key's level. */
+Result<Brick> readBrick(const data::Field& step, const PageLayout& layout, const BrickKey& key);
+
+/** @brief The bricks a view needs of one step. */
+struct PageChoice {
+  /** @brief Per level-0 brick (x fastest): the level sampled there. */
+  std::vector<std::uint8_t> levelOf;
+  /** @brief Every brick that sampling reads (step 0: the caller's step goes in
+   * BrickKey::step), the whole coarsest level included; sorted. */
+  std::vector<BrickKey> bricks;
+  double pixelError = kDefaultPixelError;  ///< the screen-space error the choice meets
+  std::size_t bricksWanted = 0;  ///< bricks at the error asked for (more than slots: coarsened)
+};
+
+/**
+ * @brief The bricks @p view needs of a grid laid out as @p layout: at each level-0 brick the
+ * coarsest level whose cells, at the brick's nearest point to the camera, span at most the
+ * view's pixel error; the coarsest level where the brick is out of view (outside the frustum,
+ * behind the horizon: volume::visibleBox). Where more than @p slots bricks are wanted, the
+ * error is raised by √2 at a time until they fit; fails where even the coarsest level does not.
+ */
+Result<PageChoice> choosePages(const PageLayout& layout, const data::Dataset& fine,
+                               const ViewNeed& view, std::size_t slots);
+
+/** @brief The whole coarsest level (a view that sees nothing, or the floor of any choice). */
+PageChoice coarsestPages(const PageLayout& layout);
+
+/**
+ * @brief The page atlas' texels (RG16UI, two per entry, x fastest): the level map from @p
+ * choice, then each level's slot table, an entry slot + 1 where @p slotOf finds the brick
+ * resident, 0 where not.
+ */
+std::vector<std::uint16_t> pageTexels(
+    const PageLayout& layout, const PageChoice& choice, std::uint32_t step,
+    const std::function<std::optional<std::size_t>(const BrickKey&)>& slotOf);
+
+/**
+ * @brief Empty-space skipping over the file's grid (PreparedVolume::layerMasks' layout: columns
+ * of kBrickSize cells, a bit per layer, dilated over the 3 × 3 columns around) from the bricks
+ * sampled there: a column's bit is set where a brick sub-block the sampler reads in it holds a
+ * valid value in [@p lo, @p hi]. @p brick gives the resident brick of a key (null: none).
+ */
+std::vector<std::uint32_t> pagedLayerMasks(
+    const PageLayout& layout, const PageChoice& choice, std::uint32_t step,
+    const std::function<const Brick*(const BrickKey&)>& brick, double lo, double hi);
+
+/** @brief The mask columns of the file's grid (PreparedVolume::bricksX/Y for that grid). */
+std::size_t maskColumnsX(const PageLayout& layout);
+std::size_t maskColumnsY(const PageLayout& layout);
+
+}  // namespace atmo::volume

@@ -1,0 +1,197 @@
+#include "atmoglobe/volume/brick_pool.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include "atmoglobe/core/shader_interface.hpp"
+#include "volume_block.hpp"
+
+namespace atmo::volume {
+
+std::size_t BrickPool::slotsFor(const PageLayout& layout, TextureFormat format,
+                                std::size_t budgetBytes) {
+  const std::size_t texel = (format == TextureFormat::R16F ? 2 : 4) + 1;  // and the validity
+  const std::size_t brick = layout.brickTexels() * texel;
+  return std::min(budgetBytes / std::max<std::size_t>(brick, 1), kMostSlotsPerSide * kMostSlotsPerSide);
+}
+
+Result<std::unique_ptr<BrickPool>> BrickPool::create(const PageLayout& layout,
+                                                     TextureFormat format, std::size_t slots) {
+  if (format == TextureFormat::R8)
+    return makeError("bricks: the r8 format is not paged (it is normalised over a whole step); "
+                     "use r16f or r32f");
+  if (slots == 0 || slots > kMostSlotsPerSide * kMostSlotsPerSide)
+    return makeError(fmt::format("bricks: {} slots is outside 1..{}", slots,
+                                 kMostSlotsPerSide * kMostSlotsPerSide));
+  if (layout.nz() > kPortableTextureSize || layout.nz() < 2)
+    return makeError(fmt::format("bricks: {} levels is outside 2..{}", layout.nz(), kPortableTextureSize));
+  if (layout.tableWidth() > 0xFFFF || layout.tableHeight() > 0xFFFF)
+    return makeError("bricks: the page table is too large");
+  std::unique_ptr<BrickPool> p(new BrickPool());
+  p->tick_ = 1;
+  p->layout_ = layout;
+  p->format_ = format;
+  p->slots_ = slots;
+  p->slotsX_ = std::min(kMostSlotsPerSide, std::size_t(std::ceil(std::sqrt(double(slots)))));
+  p->slotsY_ = (slots + p->slotsX_ - 1) / p->slotsX_;
+  p->pool_ = gl::Texture::create3D(format == TextureFormat::R16F ? gl::Format::R16F : gl::Format::R32F,
+                                   int(p->slotsX_ * kPagePoints), int(p->slotsY_ * kPagePoints),
+                                   int(layout.nz()));
+  p->pool_.setFilter(gl::Filter::Linear, gl::Filter::Linear);
+  for (gl::Texture& t : p->pages_) {
+    t = gl::Texture::create2D(gl::Format::RG16UI, int(layout.tableWidth()), int(layout.tableHeight()));
+    t.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
+  }
+  p->slot_.resize(slots);
+  return p;
+}
+
+std::vector<BrickKey> BrickPool::need(const std::vector<BrickKey>& keys, std::uint32_t step) {
+  std::vector<BrickKey> missing;
+  for (BrickKey k : keys) {
+    k.step = step;
+    if (auto it = slotOf_.find(k); it != slotOf_.end())
+      slot_[it->second].needed = tick_;
+    else
+      missing.push_back(k);
+  }
+  return missing;
+}
+
+Status BrickPool::put(Brick brick) {
+  if (brick.values.size() != layout_.brickTexels())
+    return makeError("bricks: a brick of the wrong size");
+  if (slotOf_.count(brick.key)) return Ok{};
+  // A free slot, else the least recently needed one not needed now.
+  std::size_t best = slots_;
+  for (std::size_t i = 0; i < slots_; ++i) {
+    const Slot& s = slot_[i];
+    if (!s.key) {
+      best = i;
+      break;
+    }
+    if (s.needed < tick_ && (best == slots_ || s.needed < slot_[best].needed)) best = i;
+  }
+  if (best == slots_)
+    return makeError(fmt::format("bricks: every one of the pool's {} slots is needed", slots_));
+  Slot& s = slot_[best];
+  if (s.key) slotOf_.erase(*s.key);
+  const int x = int((best % slotsX_) * kPagePoints), y = int((best / slotsX_) * kPagePoints);
+  const int P = int(kPagePoints), d = int(layout_.nz());
+  pool_.uploadFloatBox(x, y, 0, P, P, d, brick.values);
+  if (!brick.validity.empty() && validity_.name() == 0) {
+    validity_ = gl::Texture::create3D(gl::Format::R8, pool_.width(), pool_.height(), d);
+    validity_.setFilter(gl::Filter::Linear, gl::Filter::Linear);
+    // Every slot filled before held valid values only.
+    const std::vector<std::uint8_t> valid(std::size_t(pool_.width()) * pool_.height() * d, 255);
+    validity_.uploadUnorm8Box(0, 0, 0, pool_.width(), pool_.height(), d, valid);
+  }
+  if (validity_.name() != 0) {
+    if (brick.validity.empty()) brick.validity.assign(layout_.brickTexels(), 255);
+    validity_.uploadUnorm8Box(x, y, 0, P, P, d, brick.validity);
+  }
+  s.key = brick.key;
+  s.needed = tick_;
+  slotOf_[brick.key] = best;
+  brick.values = {};
+  brick.validity = {};
+  s.ranges = std::move(brick);
+  ++uploads_;
+  return Ok{};
+}
+
+void BrickPool::show(const PageChoice& current, std::uint32_t step, const PageChoice* next,
+                     std::uint32_t nextStep, double fraction) {
+  const auto slotOf = [&](const BrickKey& k) -> std::optional<std::size_t> {
+    if (auto it = slotOf_.find(k); it != slotOf_.end()) return it->second;
+    return std::nullopt;
+  };
+  choice_[0] = current;
+  step_[0] = step;
+  hasNext_ = next != nullptr && fraction > 0.0;
+  choice_[1] = hasNext_ ? *next : current;
+  step_[1] = hasNext_ ? nextStep : step;
+  fraction_ = hasNext_ ? fraction : 0.0;
+  for (int s = 0; s < 2; ++s)
+    pages_[s].uploadUint16(pageTexels(layout_, choice_[s], step_[s], slotOf));
+  shown_ = true;
+}
+
+void BrickPool::updateSkipping(const TransferFunction& tf, const IsoSettings& iso) {
+  const auto range = tf.visibleRange();
+  const auto brick = [&](const BrickKey& k) -> const Brick* {
+    auto it = slotOf_.find(k);
+    return it == slotOf_.end() ? nullptr : &slot_[it->second].ranges;
+  };
+  std::vector<std::uint32_t> masks;
+  const auto add = [&](double lo, double hi) {
+    for (int s = 0; s < (hasNext_ ? 2 : 1); ++s) {
+      const std::vector<std::uint32_t> m = pagedLayerMasks(layout_, choice_[s], step_[s], brick, lo, hi);
+      if (masks.empty()) masks.assign(m.size(), 0u);
+      for (std::size_t i = 0; i < m.size(); ++i) masks[i] |= m[i];
+    }
+  };
+  if (iso.showVolume || iso.empty()) add(range[0], range[1]);
+  for (const IsoSurface& s : iso.surfaces) add(s.value, s.value);
+  const std::size_t cx = maskColumnsX(layout_), cy = maskColumnsY(layout_);
+  const data::LevelGrid& g = layout_.levels()[0].grid;
+  visibleBox_ = volume::visibleBox(masks, cx, cy, g.x.points, g.y.points, layout_.nz());
+  const std::vector<std::uint16_t> nearest = nearestVisibleLayers(masks, cx * cy, layout_.nz() - 1);
+  if (nearestVisible_.name() == 0)
+    nearestVisible_ = gl::Texture::create3D(gl::Format::RG16UI, int(cx), int(cy), int(layout_.nz() - 1));
+  nearestVisible_.uploadUint16(nearest);
+  nearestVisible_.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
+}
+
+std::size_t BrickPool::bytes() const {
+  return pool_.bytes() + validity_.bytes() + pages_[0].bytes() + pages_[1].bytes() +
+         nearestVisible_.bytes();
+}
+
+void BrickPool::bind() const {
+  pool_.bind(ATMO_RAYCAST_VOLUME);
+  pool_.bind(ATMO_RAYCAST_VOLUME_NEXT);
+  // Without a validity texture the shaders never read the unit (uPaging.y = 0).
+  (validity_.name() != 0 ? validity_ : pool_).bind(ATMO_RAYCAST_VALIDITY);
+  (validity_.name() != 0 ? validity_ : pool_).bind(ATMO_RAYCAST_VALIDITY_NEXT);
+  pages_[0].bind(ATMO_RAYCAST_PAGES);
+  pages_[1].bind(ATMO_RAYCAST_PAGES_NEXT);
+}
+
+std::array<glm::vec4, 2> BrickPool::validityBox(int which) const {
+  (void)which;
+  return {glm::vec4(0.0f), glm::vec4(1.0f)};  // the validity is the pool's, by brick
+}
+
+void BrickPool::fillPaging(VolumeBlockData& b) const {
+  for (int l = 0; l <= layout_.coarsest(); ++l) {
+    const PageLevel& level = layout_.levels()[std::size_t(l)];
+    b.pageLevels[l] = glm::vec4(float(level.spacingX), float(level.spacingY), float(level.bricksX),
+                                float(level.bricksY));
+    b.pageRows[l / 4][l % 4] = float(level.tableRow);
+  }
+  b.poolScale = glm::vec4(1.0f / float(pool_.width()), 1.0f / float(pool_.height()),
+                          1.0f / float(pool_.depth()), float(slotsX_));
+  b.paging = glm::ivec4(layout_.coarsest(), validity_.name() != 0 ? 1 : 0, 0, 0);
+}
+
+Status loadBricks(BrickPool& pool, const BrickSource& source, const std::vector<BrickKey>& keys,
+                  const std::function<void(std::size_t, std::size_t)>& progress) {
+  constexpr std::size_t kBatch = 64;  // 28 MB of Isabel's bricks as float
+  for (std::size_t first = 0; first < keys.size(); first += kBatch) {
+    const std::size_t n = std::min(kBatch, keys.size() - first);
+    std::vector<std::optional<Result<Brick>>> read(n);
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) { read[i] = source.read(keys[first + i]); });
+    for (auto& r : read) {
+      if (!*r) return r->error();
+      if (auto s = pool.put(std::move(r->value())); !s) return s;
+    }
+    if (progress) progress(first + n, keys.size());
+  }
+  return Ok{};
+}
+
+}  // namespace atmo::volume

@@ -1,0 +1,523 @@
+#include "atmoglobe/volume/bricks.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+
+#include "atmoglobe/geo/earth.hpp"
+
+namespace atmo::volume {
+
+namespace {
+
+std::size_t cellsOf(const data::LevelAxis& a) {
+  return std::max<std::size_t>(a.wraps ? a.points : a.points - 1, 1);
+}
+
+std::size_t bricksOf(std::size_t cells) { return (cells + kPageCells - 1) / kPageCells; }
+
+// A brick's points along one axis of @p points (wrapping or not) as a window read with one
+// more point each side where the axis has them: the window's first point and size, and where
+// brick point i lies in it.
+struct AxisWindow {
+  std::size_t first = 0, size = 0, start = 0, points = 0;
+  bool wraps = false, whole = false;
+  std::size_t of(std::size_t i) const {
+    const std::size_t p = start + i;
+    if (!wraps) return std::min(p, points - 1) - first;
+    if (whole) return p % points;
+    return i + 1;  // the window starts one point before the brick
+  }
+};
+
+AxisWindow axisWindow(std::size_t start, std::size_t points, bool wraps) {
+  AxisWindow w;
+  w.start = start;
+  w.points = points;
+  w.wraps = wraps;
+  if (wraps) {
+    w.whole = points <= kPagePoints + 2;
+    w.first = w.whole ? 0 : (start + points - 1) % points;
+    w.size = w.whole ? points : kPagePoints + 2;
+    return w;
+  }
+  w.first = start == 0 ? 0 : start - 1;
+  const std::size_t last = std::min(start + kPagePoints, points - 1);  // one past the brick's
+  w.size = last - w.first + 1;
+  return w;
+}
+
+// Each brick's skipping ranges: per sub-block and layer, over the sub-block's points at the
+// layer's two levels where @p usable (empty: every point) is set: valid points and the missing
+// ones filled from a valid neighbour, which trilinear filtering mixes into valid samples (as
+// PreparedVolume's ranges count them).
+void computeBrickRanges(Brick& b, std::size_t nz, const std::vector<std::uint8_t>& usable) {
+  constexpr std::size_t S = kPageSubBlocks, P = kPagePoints;
+  const std::size_t layers = nz - 1;
+  b.layerMin.assign(S * S * layers, std::numeric_limits<float>::infinity());
+  b.layerMax.assign(S * S * layers, -std::numeric_limits<float>::infinity());
+  // Per level first (each sub-block's points at one level), then a layer joins two levels.
+  std::vector<float> mn(S * S * nz, std::numeric_limits<float>::infinity());
+  std::vector<float> mx(S * S * nz, -std::numeric_limits<float>::infinity());
+  for (std::size_t k = 0; k < nz; ++k)
+    for (std::size_t j = 0; j < P; ++j)
+      for (std::size_t i = 0; i < P; ++i) {
+        const std::size_t at = i + P * (j + P * k);
+        if (!usable.empty() && usable[at] == 0) continue;
+        const float v = b.values[at];
+        // Point i lies in sub-block i / kBrickSize and, on its edge, in the one before.
+        for (std::size_t sy = (j == 0 ? 0 : (j - 1) / kBrickSize); sy <= std::min(j / kBrickSize, S - 1); ++sy)
+          for (std::size_t sx = (i == 0 ? 0 : (i - 1) / kBrickSize); sx <= std::min(i / kBrickSize, S - 1); ++sx) {
+            const std::size_t s = sx + S * sy + S * S * k;
+            mn[s] = std::min(mn[s], v);
+            mx[s] = std::max(mx[s], v);
+          }
+      }
+  for (std::size_t l = 0; l < layers; ++l)
+    for (std::size_t s = 0; s < S * S; ++s) {
+      b.layerMin[s + S * S * l] = std::min(mn[s + S * S * l], mn[s + S * S * (l + 1)]);
+      b.layerMax[s + S * S * l] = std::max(mx[s + S * S * l], mx[s + S * S * (l + 1)]);
+    }
+}
+
+// A missing point (x, y, z) of @p p with a valid one among its 26 neighbours (its value the
+// neighbours' mean, PreparedVolume's fill).
+bool nextToValid(const PreparedVolume& p, std::size_t x, std::size_t y, std::size_t z) {
+  for (std::size_t k = z == 0 ? 0 : z - 1; k <= std::min(z + 1, p.nz() - 1); ++k)
+    for (std::size_t j = y == 0 ? 0 : y - 1; j <= std::min(y + 1, p.ny() - 1); ++j)
+      for (std::size_t i = x == 0 ? 0 : x - 1; i <= std::min(x + 1, p.nx() - 1); ++i)
+        if (p.validityAt(i, j, k) != 0.0f) return true;
+  return false;
+}
+
+}  // namespace
+
+PageLayout PageLayout::of(const data::Dataset& fine) {
+  PageLayout out;
+  const int coarsest = std::min(data::coarsestLevel(fine), kMostPageLevels - 1);
+  out.nz_ = fine.vertical().size();
+  out.wraps_ = fine.longitude().wraps;
+  for (int level = 0; level <= coarsest; ++level) {
+    PageLevel l;
+    l.grid = data::LevelGrid::of(fine, level);
+    l.cellsX = cellsOf(l.grid.x);
+    l.cellsY = cellsOf(l.grid.y);
+    l.bricksX = bricksOf(l.cellsX);
+    l.bricksY = bricksOf(l.cellsY);
+    l.spacingX = l.grid.x.spacing;
+    l.spacingY = l.grid.y.spacing;
+    out.levels_.push_back(l);
+  }
+  std::size_t row = out.levels_[0].bricksY;  // the level map first
+  for (PageLevel& l : out.levels_) {
+    l.tableRow = row;
+    row += l.bricksY;
+  }
+  out.tableHeight_ = row;
+  return out;
+}
+
+PageLayout::BrickRange PageLayout::bricksOver(double x0, double x1, double y0, double y1,
+                                              int level) const {
+  const PageLevel& l = levels_[std::size_t(level)];
+  // A margin of a thousandth of a cell: the shader's float division may land a point on the
+  // shared edge in either brick.
+  constexpr double kMargin = 1e-3;
+  const auto range = [](double a, double b, double spacing, std::size_t bricks) {
+    const double lo = a / spacing - kMargin, hi = b / spacing + kMargin;
+    const auto first = std::size_t(std::clamp(std::floor(lo / double(kPageCells)), 0.0, double(bricks - 1)));
+    const auto last = std::size_t(std::clamp(std::floor(hi / double(kPageCells)), 0.0, double(bricks - 1)));
+    return std::pair{first, std::max(first, last)};
+  };
+  const auto [bx0, bx1] = range(x0, x1, l.spacingX, l.bricksX);
+  const auto [by0, by1] = range(y0, y1, l.spacingY, l.bricksY);
+  return {bx0, bx1, by0, by1};
+}
+
+PageLayout::BrickRange PageLayout::bricksUnder(std::size_t fbx, std::size_t fby, int level) const {
+  const PageLevel& f = levels_[0];
+  const double x0 = double(fbx * kPageCells), y0 = double(fby * kPageCells);
+  const double x1 = std::min(x0 + double(kPageCells), double(f.cellsX));
+  const double y1 = std::min(y0 + double(kPageCells), double(f.cellsY));
+  return bricksOver(x0, x1, y0, y1, level);
+}
+
+std::size_t Brick::bytes() const {
+  return values.size() * sizeof(float) + validity.size() +
+         (layerMin.size() + layerMax.size()) * sizeof(float);
+}
+
+namespace {
+Result<Brick> brickOf(data::Field field, const AxisWindow& wx, const AxisWindow& wy,
+                      const PageLayout& layout, const BrickKey& key, const std::string& label);
+}  // namespace
+
+Result<Brick> readBrick(const data::Dataset& level, const PageLayout& layout,
+                        const std::string& variable, const BrickKey& key) {
+  if (key.level < 0 || key.level > layout.coarsest())
+    return makeError(fmt::format("brick: level {} is outside 0..{}", key.level, layout.coarsest()));
+  const PageLevel& l = layout.levels()[std::size_t(key.level)];
+  if (key.bx >= l.bricksX || key.by >= l.bricksY)
+    return makeError(fmt::format("brick: {}x{} is outside level {}'s {}x{} bricks", key.bx, key.by,
+                                 key.level, l.bricksX, l.bricksY));
+  if (level.longitude().size() != l.grid.x.points || level.latitude().size() != l.grid.y.points ||
+      level.vertical().size() != layout.nz())
+    return makeError(fmt::format("brick: {} is not level {}'s grid", level.source(), key.level));
+  const AxisWindow wx = axisWindow(key.bx * kPageCells, l.grid.x.points, layout.wraps());
+  const AxisWindow wy = axisWindow(key.by * kPageCells, l.grid.y.points, false);
+  auto field = level.readWindow(variable, key.step, {wx.first, wx.size, wy.first, wy.size}, 0,
+                                layout.nz());
+  if (!field) return field.error();
+  return brickOf(std::move(field.value()), wx, wy, layout, key, level.source());
+}
+
+Result<Brick> readBrick(const data::Field& step, const PageLayout& layout, const BrickKey& key) {
+  const PageLevel& l = layout.levels()[std::size_t(key.level)];
+  if (step.nx != l.grid.x.points || step.ny != l.grid.y.points || step.nz != layout.nz())
+    return makeError(fmt::format("brick: a step of {}x{}x{} is not level {}'s grid", step.nx,
+                                 step.ny, step.nz, key.level));
+  const AxisWindow wx = axisWindow(key.bx * kPageCells, l.grid.x.points, layout.wraps());
+  const AxisWindow wy = axisWindow(key.by * kPageCells, l.grid.y.points, false);
+  const data::ColumnWindow w{wx.first, wx.size, wy.first, wy.size};
+  data::Field f{w.nx, w.ny, step.nz, std::vector<float>(w.columns() * step.nz)};
+  data::copyWindow(step, w, f, 0);
+  return brickOf(std::move(f), wx, wy, layout, key, "a level's step");
+}
+
+namespace {
+
+Result<Brick> brickOf(data::Field field, const AxisWindow& wx, const AxisWindow& wy,
+                      const PageLayout& layout, const BrickKey& key, const std::string& label) {
+  const std::size_t nz = layout.nz(), P = kPagePoints;
+  Brick b;
+  b.key = key;
+  b.values.assign(layout.brickTexels(), 0.0f);
+  std::vector<std::uint8_t> usable;  // empty: every point
+  auto prepared = PreparedVolume::prepare(std::move(field), label);
+  if (!prepared) {
+    // Nothing valid in the window: a brick of missing values (the ground, the sea's land).
+    b.validity.assign(layout.brickTexels(), 0);
+    usable.assign(layout.brickTexels(), 0);
+  } else {
+    const PreparedVolume& p = prepared.value();
+    const bool anyMissing = !p.allValid();
+    if (anyMissing) {
+      b.validity.assign(layout.brickTexels(), 255);
+      usable.assign(layout.brickTexels(), 1);
+    }
+    for (std::size_t k = 0; k < nz; ++k)
+      for (std::size_t j = 0; j < P; ++j) {
+        const std::size_t y = wy.of(j);
+        for (std::size_t i = 0; i < P; ++i) {
+          const std::size_t x = wx.of(i), at = i + P * (j + P * k);
+          b.values[at] = p.values()[x + p.nx() * (y + p.ny() * k)];
+          if (anyMissing && p.validityAt(x, y, k) == 0.0f) {
+            b.validity[at] = 0;
+            usable[at] = nextToValid(p, x, y, k) ? 1 : 0;
+          }
+        }
+      }
+  }
+  computeBrickRanges(b, nz, usable);
+  return b;
+}
+
+}  // namespace
+
+Result<std::shared_ptr<BrickSource>> BrickSource::open(std::shared_ptr<const data::Dataset> fine,
+                                                       std::string variable,
+                                                       std::filesystem::path cacheRoot) {
+  if (auto v = fine->variable(variable); !v) return v.error();
+  if (fine->longitude().size() < 2 || fine->latitude().size() < 2 || fine->vertical().size() < 2)
+    return makeError(fmt::format("{}: a grid of at least 2x2x2 points is paged", fine->source()));
+  std::shared_ptr<BrickSource> s(new BrickSource());
+  s->layout_ = PageLayout::of(*fine);
+  s->fine_ = std::move(fine);
+  s->variable_ = std::move(variable);
+  s->cacheRoot_ = std::move(cacheRoot);
+  s->levels_.resize(s->layout_.levels().size());
+  s->levels_[0] = s->fine_;
+  return s;
+}
+
+Result<std::shared_ptr<const data::Dataset>> BrickSource::level(int level) const {
+  if (level < 0 || level > layout_.coarsest())
+    return makeError(fmt::format("brick: level {} is outside 0..{}", level, layout_.coarsest()));
+  std::lock_guard lock(mutex_);
+  auto& held = levels_[std::size_t(level)];
+  if (!held) {
+    auto made = data::levelDataset(fine_, level, cacheRoot_);
+    if (!made) return made.error();
+    held = std::move(made.value());
+  }
+  return held;
+}
+
+Result<Brick> BrickSource::read(const BrickKey& key) const {
+  auto data = level(key.level);
+  if (!data) return data.error();
+  const PageLevel& l = layout_.levels()[std::size_t(key.level)];
+  const std::size_t stepBytes = l.grid.points() * sizeof(float);
+  if (key.level == 0 || stepBytes > kHeldLevelBytes)
+    return readBrick(*data.value(), layout_, variable_, key);
+  // A coarse level small enough is read whole once and its bricks cut from it: where the
+  // level cache has the step that is one read of its rows, where it has not (no cache, a
+  // synthetic grid) one build of the level instead of one a brick.
+  std::shared_ptr<const data::Field> step;
+  {
+    std::lock_guard lock(heldMutex_);
+    const auto at = std::pair{key.level, std::size_t(key.step)};
+    if (auto it = held_.find(at); it != held_.end()) {
+      step = it->second;
+    } else {
+      auto read = data.value()->readStep(variable_, key.step);
+      if (!read) return read.error();
+      step = std::make_shared<const data::Field>(std::move(read.value()));
+      // The oldest go first past the bound (a map orders by level, then step: held steps
+      // are few).
+      while (!held_.empty() && heldBytes_ + stepBytes > kHeldLevelBytes) {
+        heldBytes_ -= held_.begin()->second->values.size() * sizeof(float);
+        held_.erase(held_.begin());
+      }
+      held_[at] = step;
+      heldBytes_ += stepBytes;
+    }
+  }
+  return readBrick(*step, layout_, key);
+}
+
+namespace {
+
+// Where a level-0 brick lies and how its cells look from the camera.
+struct BrickView {
+  bool inView = false;
+  double meters = 0.0;    // nearest point's distance
+  double cellMeters = 0;  // the file's largest horizontal cell there, metres
+};
+
+double axisValue(const data::Axis& a, double index, bool wraps) {
+  const std::size_t n = a.size();
+  if (n == 1) return a.values[0];
+  const double period = wraps ? 2.0 * geo::kPi : 0.0;
+  const double limit = wraps ? double(n) : double(n - 1);
+  index = std::clamp(index, 0.0, limit);
+  const auto i = std::min(std::size_t(index), wraps ? n - 1 : n - 2);
+  const double t = index - double(i);
+  const double a0 = a.values[i];
+  const double a1 = i + 1 < n ? a.values[i + 1] : a.values[0] + period;
+  return a0 + (a1 - a0) * t;
+}
+
+bool overlapsBox(double c0, double c1, double b0, double b1, double period) {
+  for (double shift : {-period, 0.0, period}) {
+    if (period == 0.0 && shift != 0.0) continue;
+    if (c1 >= b0 + shift && c0 <= b1 + shift) return true;
+  }
+  return false;
+}
+
+std::vector<BrickView> viewBricks(const PageLayout& layout, const data::Dataset& fine,
+                                  const ViewNeed& view) {
+  const PageLevel& f = layout.levels()[0];
+  std::vector<BrickView> out(layout.fineBricks());
+  const auto box = visibleBox(fine, view.camera, view.placement, view.exaggeration);
+  if (!box) return out;
+  const double k = view.exaggeration, R = geo::kEarthRadiusMeters;
+  const double bottom = view.placement.bottomMeters, top = view.placement.topMeters;
+  const glm::dvec3 eye = view.camera.positionMeters();
+  const geo::Cartographic eyeGeo = geo::toCartographic(eye, k);
+  const bool wraps = layout.wraps();
+  const double period = wraps ? double(fine.longitude().size()) : 0.0;
+  for (std::size_t by = 0; by < f.bricksY; ++by)
+    for (std::size_t bx = 0; bx < f.bricksX; ++bx) {
+      BrickView& v = out[bx + f.bricksX * by];
+      const double x0 = double(bx * kPageCells), y0 = double(by * kPageCells);
+      const double x1 = std::min(x0 + double(kPageCells), double(f.cellsX));
+      const double y1 = std::min(y0 + double(kPageCells), double(f.cellsY));
+      if (!overlapsBox(x0, x1, box->x0, box->x1, period) || y1 < box->y0 || y0 > box->y1) continue;
+      v.inView = true;
+      const double lon0 = axisValue(fine.longitude(), x0, wraps), lon1 = axisValue(fine.longitude(), x1, wraps);
+      const double lat0 = axisValue(fine.latitude(), y0, false), lat1 = axisValue(fine.latitude(), y1, false);
+      // The nearest of a 5 × 5 lattice of its columns at the bottom and the top, or straight
+      // down where the camera is over the brick.
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int j = 0; j <= 4; ++j)
+        for (int i = 0; i <= 4; ++i)
+          for (double h : {bottom, top}) {
+            const geo::Cartographic c{lon0 + (lon1 - lon0) * i / 4.0, lat0 + (lat1 - lat0) * j / 4.0, h};
+            nearest = std::min(nearest, glm::length(geo::toCartesian(c, k) - eye));
+          }
+      const double dLon = std::remainder(eyeGeo.longitudeRadians - lon0, 2.0 * geo::kPi);
+      if (dLon >= 0.0 && dLon <= lon1 - lon0 && eyeGeo.latitudeRadians >= lat0 &&
+          eyeGeo.latitudeRadians <= lat1) {
+        const double hk = eyeGeo.heightMeters * k;
+        nearest = std::min(nearest, std::max({0.0, hk - top * k, bottom * k - hk}));
+      }
+      v.meters = nearest;
+      const double cosLat = std::max(std::cos(lat0), std::cos(lat1));
+      v.cellMeters = R * std::max((lon1 - lon0) * cosLat / (x1 - x0), (lat1 - lat0) / (y1 - y0));
+    }
+  return out;
+}
+
+PageChoice pagesAt(const PageLayout& layout, const std::vector<BrickView>& views,
+                   double pixelRadians, double pixelError) {
+  PageChoice c;
+  c.pixelError = pixelError;
+  const int coarsest = layout.coarsest();
+  const PageLevel& f = layout.levels()[0];
+  c.levelOf.assign(layout.fineBricks(), std::uint8_t(coarsest));
+  std::set<BrickKey> keys;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const BrickView& v = views[i];
+    if (!v.inView) continue;
+    int level = 0;
+    const double pixelMeters = std::max(v.meters, 1e-3) * pixelRadians;
+    for (int l = coarsest; l > 0; --l) {
+      const PageLevel& L = layout.levels()[std::size_t(l)];
+      if (v.cellMeters * std::max(L.spacingX, L.spacingY) <= pixelError * pixelMeters) {
+        level = l;
+        break;
+      }
+    }
+    c.levelOf[i] = std::uint8_t(level);
+    if (level == coarsest) continue;
+    const auto r = layout.bricksUnder(i % f.bricksX, i / f.bricksX, level);
+    for (std::size_t y = r.y0; y <= r.y1; ++y)
+      for (std::size_t x = r.x0; x <= r.x1; ++x)
+        keys.insert({0, level, std::uint32_t(x), std::uint32_t(y)});
+  }
+  const PageLevel& last = layout.levels().back();
+  for (std::size_t y = 0; y < last.bricksY; ++y)
+    for (std::size_t x = 0; x < last.bricksX; ++x)
+      keys.insert({0, coarsest, std::uint32_t(x), std::uint32_t(y)});
+  c.bricks.assign(keys.begin(), keys.end());
+  return c;
+}
+
+}  // namespace
+
+PageChoice coarsestPages(const PageLayout& layout) {
+  return pagesAt(layout, std::vector<BrickView>(layout.fineBricks()), 1.0, kDefaultPixelError);
+}
+
+Result<PageChoice> choosePages(const PageLayout& layout, const data::Dataset& fine,
+                               const ViewNeed& view, std::size_t slots) {
+  const std::vector<BrickView> views = viewBricks(layout, fine, view);
+  const double pixelRadians =
+      2.0 * std::tan(0.5 * view.camera.verticalFovRadians()) / view.camera.heightPx();
+  double error = view.pixelError;
+  PageChoice c = pagesAt(layout, views, pixelRadians, error);
+  const std::size_t wanted = c.bricks.size();
+  // Coarser until it fits: each √2 coarsens the most distant level-0 bricks first.
+  for (int i = 0; i < 64 && c.bricks.size() > slots; ++i) {
+    error *= std::sqrt(2.0);
+    c = pagesAt(layout, views, pixelRadians, error);
+  }
+  if (c.bricks.size() > slots)
+    return makeError(fmt::format(
+        "{}: even its coarsest level needs {} brick(s) of {:.3g} MB, more than the {} the memory "
+        "budget holds",
+        fine.source(), coarsestPages(layout).bricks.size(),
+        double(layout.brickTexels() * sizeof(float)) / 1e6, slots));
+  c.bricksWanted = wanted;
+  return c;
+}
+
+std::vector<std::uint16_t> pageTexels(
+    const PageLayout& layout, const PageChoice& choice, std::uint32_t step,
+    const std::function<std::optional<std::size_t>(const BrickKey&)>& slotOf) {
+  const std::size_t w = layout.tableWidth();
+  std::vector<std::uint16_t> texels(w * layout.tableHeight() * 2, 0);
+  const PageLevel& f = layout.levels()[0];
+  for (std::size_t i = 0; i < layout.fineBricks(); ++i)
+    texels[((i % f.bricksX) + w * (i / f.bricksX)) * 2] = choice.levelOf[i];
+  for (int level = 0; level <= layout.coarsest(); ++level) {
+    const PageLevel& l = layout.levels()[std::size_t(level)];
+    for (std::size_t y = 0; y < l.bricksY; ++y)
+      for (std::size_t x = 0; x < l.bricksX; ++x)
+        if (auto slot = slotOf({step, level, std::uint32_t(x), std::uint32_t(y)}))
+          texels[(x + w * (l.tableRow + y)) * 2] = std::uint16_t(*slot + 1);
+  }
+  return texels;
+}
+
+std::size_t maskColumnsX(const PageLayout& layout) {
+  return (layout.levels()[0].grid.x.points - 1 + kBrickSize - 1) / kBrickSize;
+}
+std::size_t maskColumnsY(const PageLayout& layout) {
+  return (layout.levels()[0].grid.y.points - 1 + kBrickSize - 1) / kBrickSize;
+}
+
+std::vector<std::uint32_t> pagedLayerMasks(
+    const PageLayout& layout, const PageChoice& choice, std::uint32_t step,
+    const std::function<const Brick*(const BrickKey&)>& brick, double lo, double hi) {
+  const std::size_t cx = maskColumnsX(layout), cy = maskColumnsY(layout);
+  const std::size_t layers = layout.nz() - 1, words = (layers + 31) / 32;
+  const PageLevel& f = layout.levels()[0];
+  constexpr std::size_t S = kPageSubBlocks;
+  std::vector<std::uint32_t> own(cx * cy * words, 0u);
+  for (std::size_t j = 0; j < cy; ++j)
+    for (std::size_t i = 0; i < cx; ++i) {
+      // The column's cells (the last one to the grid's end: a wrapping grid's closing cell).
+      const double x0 = double(i * kBrickSize), y0 = double(j * kBrickSize);
+      const double x1 = i + 1 == cx ? double(f.cellsX) : x0 + double(kBrickSize);
+      const double y1 = j + 1 == cy ? double(f.cellsY) : y0 + double(kBrickSize);
+      // Sampled at the level its level-0 brick chose, or coarser where a brick is missing:
+      // every level from the chosen one down counts.
+      const std::size_t fb = std::min(i * kBrickSize / kPageCells, f.bricksX - 1) +
+                             f.bricksX * std::min(j * kBrickSize / kPageCells, f.bricksY - 1);
+      for (int level = choice.levelOf[fb]; level <= layout.coarsest(); ++level) {
+        const PageLevel& l = layout.levels()[std::size_t(level)];
+        const auto r = layout.bricksOver(x0, x1, y0, y1, level);
+        bool allResident = true;
+        for (std::size_t by = r.y0; by <= r.y1; ++by)
+          for (std::size_t bx = r.x0; bx <= r.x1; ++bx) {
+            const Brick* b = brick({step, level, std::uint32_t(bx), std::uint32_t(by)});
+            if (!b) {
+              allResident = false;
+              continue;
+            }
+            // The sub-blocks under the column's cells at this level.
+            // (A brick the margin of bricksOver adds beside the cells shares only its edge
+            // points with them: those are in the next brick's ranges too.)
+            const double lx0 = x0 / l.spacingX - double(bx * kPageCells), lx1 = x1 / l.spacingX - double(bx * kPageCells);
+            const double ly0 = y0 / l.spacingY - double(by * kPageCells), ly1 = y1 / l.spacingY - double(by * kPageCells);
+            if (lx1 <= 0.0 || ly1 <= 0.0 || lx0 >= double(kPageCells) || ly0 >= double(kPageCells)) continue;
+            const auto sub = [&](double local) {
+              return std::size_t(std::clamp(std::floor(local / double(kBrickSize)), 0.0, double(S - 1)));
+            };
+            const std::size_t sx0 = sub(lx0), sx1 = sub(lx1 - 1e-6);
+            const std::size_t sy0 = sub(ly0), sy1 = sub(ly1 - 1e-6);
+            for (std::size_t layer = 0; layer < layers; ++layer)
+              for (std::size_t sy = sy0; sy <= sy1; ++sy)
+                for (std::size_t sx = sx0; sx <= sx1; ++sx) {
+                  const std::size_t s = sx + S * sy + S * S * layer;
+                  const float mn = b->layerMin[s], mx = b->layerMax[s];
+                  if (mn <= mx && double(mx) >= lo && double(mn) <= hi)
+                    own[(i + cx * j) * words + layer / 32] |= 1u << (layer % 32);
+                }
+          }
+        if (allResident) break;
+      }
+    }
+  // Dilated over the 3 × 3 columns around, as PreparedVolume::layerMasks.
+  std::vector<std::uint32_t> out(own.size(), 0u);
+  for (std::size_t j = 0; j < cy; ++j)
+    for (std::size_t i = 0; i < cx; ++i)
+      for (std::size_t w = 0; w < words; ++w) {
+        std::uint32_t bits = 0u;
+        for (std::size_t jj = j == 0 ? 0 : j - 1; jj <= std::min(j + 1, cy - 1); ++jj)
+          for (std::size_t d = 0; d < 3; ++d)
+            bits |= own[((i + cx - 1 + d) % cx + cx * jj) * words + w];
+        out[(i + cx * j) * words + w] = bits;
+      }
+  return out;
+}
+
+}  // namespace atmo::volume

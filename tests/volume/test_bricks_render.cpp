@@ -1,0 +1,263 @@
+// The bricked volume drawn through its page table and pool (volume/brick_pool.hpp, PAGED
+// shaders) against the same grid drawn whole (one 3D texture), on the GPU, the comparison
+// scene. Where the pages name the file's own level everywhere, or a level the whole picture is
+// drawn at, both sample the same values at the same indices: the pictures differ only by the
+// texture unit's rounding of the two textures' coordinates (a pool is larger than the grid),
+// so the tolerance is RMSE ≤ 0.25 and no channel off by more than 3 (8-bit). On a field that
+// is linear in the grid's indices every level of detail is the file's field, so any mix of
+// levels, bricks at level 0 beside bricks at level 2, must draw the file's picture: a seam at a
+// brick's edge would be a step in the colour ramp, many levels high.
+#include <catch2/catch.hpp>
+#include <memory>
+
+#include "atmoglobe/data/isabel.hpp"
+#include "atmoglobe/data/levels.hpp"
+#include "atmoglobe/reference/compare.hpp"
+#include "atmoglobe/io/image.hpp"
+#include "atmoglobe/reference/reference_renderer.hpp"
+#include "atmoglobe/scene/renderer.hpp"
+#include "atmoglobe/volume/brick_pool.hpp"
+#include "atmoglobe/volume/volume_source.hpp"
+#include "plane_dataset.hpp"
+#include "scene_renderer.hpp"
+
+using namespace atmo;
+
+namespace {
+
+constexpr double kPlaneTolRmse = 0.25, kPlaneTolMax = 3.0;
+
+// A colour ramp over the plane's values, translucent (every layer of the march counts).
+volume::TransferFunction ramp(double lo, double hi) {
+  return volume::TransferFunction::fromStops(
+      {{0.0, 0.1, 0.2, 0.9}, {0.5, 0.9, 0.9, 0.2}, {1.0, 0.9, 0.1, 0.1}},
+      {{0.0, 0.02}, {1.0, 0.08}}, lo, hi);
+}
+
+struct Scene {
+  std::shared_ptr<const data::Dataset> data;
+  volume::LoadedVolume whole;  // the grid drawn whole (its placement and settings are the pages')
+  volume::TransferFunction tf;
+  geo::Camera camera;
+  double k = 5.0;
+};
+
+Scene sceneOf(std::shared_ptr<const data::Dataset> d, const std::string& variable, double time,
+              volume::TransferFunction tf, const geo::LookAt& look, double k) {
+  volume::VolumeRequest r;
+  r.variable = variable;
+  r.time = time;
+  auto v = volume::loadVolume(d, r);
+  REQUIRE(v.ok());
+  Scene s{std::move(d), std::move(v.value()), std::move(tf),
+          geo::Camera::fromLookAt(look, 160, 120, geo::radians(45.0), k), k};
+  return s;
+}
+
+scene::FrameSettings frameOf(const Scene& s) {
+  scene::FrameSettings frame;
+  frame.slice = s.whole.slice;
+  frame.layers = scene::Layers::parse("volume").value();
+  frame.exaggeration = s.k;
+  frame.placement = s.whole.placement;
+  frame.rayCast = s.whole.rayCast;
+  return frame;
+}
+
+// @p withVolume false: the sphere and sky alone.
+io::Image drawWhole(const Scene& s, const volume::VolumeSteps& steps, bool withVolume = true) {
+  scene::Renderer& r = test::renderer();
+  r.setVolume(steps, volume::TextureFormat::R32F, false);
+  r.setTransferFunction(s.tf);
+  scene::FrameSettings frame = frameOf(s);
+  frame.layers.set(scene::Layer::Volume, withVolume);
+  REQUIRE(r.render(s.camera, frame).ok());
+  return r.readOutput();
+}
+
+// The pages @p levelOf (per level-0 brick) of step @p step (and @p next blended by @p fraction).
+io::Image drawPaged(const Scene& s, const volume::BrickSource& source,
+                    const std::vector<std::uint8_t>& levelOf, std::uint32_t step,
+                    std::optional<std::uint32_t> next = std::nullopt, double fraction = 0.0) {
+  const volume::PageLayout& layout = source.layout();
+  volume::PageChoice c = volume::coarsestPages(layout);
+  c.levelOf = levelOf;
+  std::vector<volume::BrickKey> keys = c.bricks;
+  const auto& f = layout.levels()[0];
+  for (std::size_t i = 0; i < levelOf.size(); ++i) {
+    const auto b = layout.bricksUnder(i % f.bricksX, i / f.bricksX, levelOf[i]);
+    for (std::size_t y = b.y0; y <= b.y1; ++y)
+      for (std::size_t x = b.x0; x <= b.x1; ++x)
+        keys.push_back({0, levelOf[i], std::uint32_t(x), std::uint32_t(y)});
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  c.bricks = keys;
+  scene::Renderer& r = test::renderer();
+  auto pool = r.brickPool(layout, volume::TextureFormat::R32F, 2 * keys.size());
+  REQUIRE(pool.ok());
+  pool.value()->beginFrame();
+  std::vector<volume::BrickKey> missing = pool.value()->need(keys, step);
+  if (next) {
+    const auto more = pool.value()->need(keys, *next);
+    missing.insert(missing.end(), more.begin(), more.end());
+  }
+  REQUIRE(volume::loadBricks(*pool.value(), source, missing).ok());
+  r.setTransferFunction(s.tf);
+  r.showPages(c, step, next ? &c : nullptr, next.value_or(0), fraction);
+  REQUIRE(r.paged());
+  // Sampled at the file's indices: the file's placement (the pages' level-0 grid).
+  scene::FrameSettings frame = frameOf(s);
+  frame.placement = volume::placementFor(source.fine(), std::nullopt, {});
+  REQUIRE(r.render(s.camera, frame).ok());
+  io::Image out = r.readOutput();
+  r.dropPages();
+  return out;
+}
+
+std::shared_ptr<const data::Dataset> plane(std::optional<test::PlaneDataset::Hole> hole = {},
+                                           std::size_t steps = 1) {
+  return std::make_shared<test::PlaneDataset>(150, 110, 12, false, hole, steps);
+}
+
+// Over the plane's middle (−67.5°, 28.5°) from the south-west, oblique.
+const geo::LookAt kPlaneLook = geo::LookAt::fromDegrees(-67.5, 28.5, 900.0, 30.0, -35.0).value();
+
+}  // namespace
+
+TEST_CASE("pages at the file's level draw the grid drawn whole", "[volume][bricks][gpu]") {
+  Scene s = sceneOf(plane(), "v", 0.0, ramp(-30.0, 100.0), kPlaneLook, 5.0);
+  auto source = volume::BrickSource::open(s.data, "v", {});
+  REQUIRE(source.ok());
+  const io::Image whole = drawWhole(s, s.whole.steps);
+  const io::Image paged =
+      drawPaged(s, *source.value(), std::vector<std::uint8_t>(source.value()->layout().fineBricks(), 0), 0);
+  const auto e = reference::compare(paged, whole).value();
+  INFO("rmse " << e.rmse << " max " << e.maxError);
+  CHECK(e.rmse <= kPlaneTolRmse);
+  CHECK(e.maxError <= kPlaneTolMax);
+  // (The picture is not empty: the ramp covers much of it.)
+  const auto blank = reference::compare(whole, drawWhole(s, s.whole.steps, false)).value();
+  CHECK(blank.rmse > 20.0);
+}
+
+TEST_CASE("bricks of three levels side by side draw a linear field without a seam",
+          "[volume][bricks][gpu]") {
+  Scene s = sceneOf(plane(), "v", 0.0, ramp(-30.0, 100.0), kPlaneLook, 5.0);
+  auto source = volume::BrickSource::open(s.data, "v", {});
+  REQUIRE(source.ok());
+  const volume::PageLayout& layout = source.value()->layout();
+  const auto& f = layout.levels()[0];
+  std::vector<std::uint8_t> levels(layout.fineBricks());
+  for (std::size_t i = 0; i < levels.size(); ++i)
+    levels[i] = std::uint8_t(((i % f.bricksX) + (i / f.bricksX)) % 3);  // 0, 1, 2 diagonally
+  const io::Image whole = drawWhole(s, s.whole.steps);
+  const io::Image paged = drawPaged(s, *source.value(), levels, 0);
+  const auto e = reference::compare(paged, whole).value();
+  INFO("rmse " << e.rmse << " max " << e.maxError);
+  CHECK(e.rmse <= kPlaneTolRmse);
+  CHECK(e.maxError <= kPlaneTolMax);
+}
+
+TEST_CASE("the storm's pages at level 1: its level's values, the file's opacity per length",
+          "[volume][bricks][gpu]") {
+  data::OpenOptions small;
+  small.syntheticGrid = data::GridSize{120, 110, 30};
+  std::shared_ptr<const data::Dataset> fine = data::openDataset("synthetic:isabel", small).value();
+  auto level1 = data::levelDataset(fine, 1, {});
+  REQUIRE(level1.ok());
+  const auto look = geo::LookAt::fromDegrees(-72.0, 31.0, 1500.0, 20.0, -50.0).value();
+  Scene s = sceneOf(level1.value(), "QCLOUD", 24.0, volume::TransferFunction(), look, 10.0);
+  auto source = volume::BrickSource::open(fine, "QCLOUD", {});
+  REQUIRE(source.ok());
+  const std::vector<std::uint8_t> level(source.value()->layout().fineBricks(), 1);
+  // The sampler: a slice (one sample a pixel, no march) through the pages at level 1 is the
+  // slice through the whole level 1, above the ground (below, where the storm's missing ground
+  // is, a pixel on the data's edge may fall either side of validity ½ in the filter's rounding).
+  for (double h : {3000.0, 8000.0}) {
+    volume::Slice slice;
+    slice.heightMeters = h;
+    slice.transfer = ramp(0.0, 0.0009);
+    s.whole.slice = slice;
+    s.tf = volume::TransferFunction::fromStops({{0.0, 1.0, 1.0, 1.0}, {1.0, 1.0, 1.0, 1.0}},
+                                               {{0.0, 0.0}, {1.0, 0.0}}, 0.0, 1.0);
+    const auto e = reference::compare(drawPaged(s, *source.value(), level, 24),
+                                      drawWhole(s, s.whole.steps)).value();
+    INFO("slice at " << h << " m: rmse " << e.rmse << " max " << e.maxError);
+    CHECK(e.rmse <= kPlaneTolRmse);
+    CHECK(e.maxError <= kPlaneTolMax);
+  }
+  s.whole.slice.reset();
+  // The march. Pages at level 0 draw the storm as the whole grid does (missing ground and all).
+  // Pages at level 1 count a sample's opacity per the file's voxel length (the length the
+  // picture of the file's own points counts by), where the whole level 1 counts per its own
+  // voxel, twice as long sideways: their errors against the CPU reference of the file's points
+  // are the level's, and within a quarter of each other (measured 7.39 and 7.16 covered RMSE:
+  // a 120×110 storm halved loses its rain bands' edges).
+  s.tf = s.whole.transfer;
+  Scene full = sceneOf(fine, "QCLOUD", 24.0, s.tf, look, 10.0);
+  full.tf = s.tf;
+  const io::Image paged0 = drawPaged(full, *source.value(), std::vector<std::uint8_t>(level.size(), 0), 24);
+  const auto same = reference::compare(paged0, drawWhole(full, full.whole.steps)).value();
+  INFO("pages at level 0 against the whole grid: rmse " << same.rmse << " max " << same.maxError);
+  CHECK(same.rmse <= kPlaneTolRmse);
+  CHECK(same.maxError <= kPlaneTolMax);
+  reference::ReferenceScene scene = reference::sceneOf(full.whole, &full.tf);
+  scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
+  const io::Image ref = reference::render(s.camera, scene, s.k);
+  const io::Image background = reference::renderBackground(s.camera, scene);
+  const auto paged1 = reference::compare(drawPaged(s, *source.value(), level, 24), ref, &background).value();
+  const auto whole1 = reference::compare(drawWhole(s, s.whole.steps), ref, &background).value();
+  INFO("covered rmse against the file's reference: pages at level 1 " << paged1.rmseCovered
+       << ", whole level 1 " << whole1.rmseCovered);
+  REQUIRE(paged1.enoughCoverage());
+  CHECK(std::abs(paged1.rmseCovered - whole1.rmseCovered) <= 0.25 * whole1.rmseCovered);
+}
+
+TEST_CASE("pages blend two steps and keep missing values out as the whole grid does",
+          "[volume][bricks][gpu]") {
+  // A hole across four bricks below level 6; two steps a third of the ramp apart.
+  auto d = plane(test::PlaneDataset::Hole{20, 70, 30, 80, 6}, 2);
+  Scene s = sceneOf(d, "v", 0.5, ramp(-30.0, 100.0), kPlaneLook, 5.0);
+  REQUIRE(s.whole.steps.next);
+  auto source = volume::BrickSource::open(s.data, "v", {});
+  REQUIRE(source.ok());
+  const std::size_t n = source.value()->layout().fineBricks();
+  const io::Image whole = drawWhole(s, s.whole.steps);
+  const io::Image paged = drawPaged(s, *source.value(), std::vector<std::uint8_t>(n, 0), 0, 1, 0.5);
+  const auto e = reference::compare(paged, whole).value();
+  INFO("rmse " << e.rmse << " max " << e.maxError);
+  CHECK(e.rmse <= kPlaneTolRmse);
+  CHECK(e.maxError <= kPlaneTolMax);
+  // Step 0 alone differs: the blend is there.
+  const io::Image first = drawPaged(s, *source.value(), std::vector<std::uint8_t>(n, 0), 0);
+  CHECK(reference::compare(first, whole).value().rmse > 1.0);
+}
+
+TEST_CASE("a pool refuses a brick when every slot is needed, and r8", "[volume][bricks][gpu]") {
+  auto d = plane();
+  auto source = volume::BrickSource::open(d, "v", {});
+  REQUIRE(source.ok());
+  const volume::PageLayout& layout = source.value()->layout();
+  (void)test::renderer();  // the GL context
+  auto r8 = volume::BrickPool::create(layout, volume::TextureFormat::R8, 4);
+  REQUIRE_FALSE(r8.ok());
+  CHECK_THAT(r8.error().message, Catch::Contains("r8"));
+  auto pool = volume::BrickPool::create(layout, volume::TextureFormat::R16F, 2);
+  REQUIRE(pool.ok());
+  const std::vector<volume::BrickKey> keys{{0, 0, 0, 0}, {0, 0, 1, 0}, {0, 0, 2, 0}};
+  pool.value()->beginFrame();
+  auto missing = pool.value()->need(keys, 0);
+  CHECK(missing.size() == 3);
+  REQUIRE(pool.value()->put(source.value()->read(keys[0]).value()).ok());
+  REQUIRE(pool.value()->put(source.value()->read(keys[1]).value()).ok());
+  const auto full = pool.value()->put(source.value()->read(keys[2]).value());
+  REQUIRE_FALSE(full.ok());
+  CHECK_THAT(full.error().message, Catch::Contains("every one of the pool's 2 slots is needed"));
+  // The next frame needs only the third: the least recently needed slot takes it.
+  pool.value()->beginFrame();
+  (void)pool.value()->need({keys[2]}, 0);
+  REQUIRE(pool.value()->put(source.value()->read(keys[2]).value()).ok());
+  CHECK(pool.value()->holds(keys[2]));
+  CHECK(pool.value()->uploads() == 3);
+}
