@@ -205,6 +205,13 @@ vec3 pagedCoordinate(int s, vec3 index) {
     return vec3(0.0);
 }
 
+// The file's cells per cell of the level the view chose at the point (x, y): the march's
+// steps and faces follow that level's cells (raycast/steps.glsl, raycast/geometry.glsl).
+vec2 pagedSpacing(vec3 index) {
+    ivec2 fine = ivec2(clamp(floor(index.xy / PAGE_CELLS), vec2(0.0), uPageLevels[0].zw - 1.0));
+    return uPageLevels[int(pageEntry(0, fine))].xy;
+}
+
 vec2 pagedSample(int s, vec3 index) {
     vec3 tc = pagedCoordinate(s, index);
     float valid = uPaging.y != 0 ? textureLod(uValidity, tc, 0.0).r : 1.0;

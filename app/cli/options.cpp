@@ -264,7 +264,7 @@ namespace {
 // transfer function's defaults and a slice's or section's values, placed as the file is.
 Status openBricked(ViewOptions& o) {
   if (!o.bricksAllowed)
-    return makeUsageError("--level bricks: only render and record draw from bricks so far; expected auto or "
+    return makeUsageError("--level bricks: only render, record and view draw from bricks; expected auto or "
                           "0 .. " + std::to_string(data::kMostDetailLevel) + " here");
   if (o.volume.format == volume::TextureFormat::R8)
     return makeUsageError("--level bricks: --format r8 is not paged (it is normalised over a "
@@ -277,7 +277,7 @@ Status openBricked(ViewOptions& o) {
   // Refused before anything is read or built where the budget cannot hold the coarsest level.
   const std::size_t slots = volume::BrickPool::slotsFor(
       layout, o.volume.format,
-      std::size_t(double(o.levelBudgetBytes) * (1.0 - volume::kLevelBaseShare)));
+      std::size_t(double(o.levelBudgetBytes) * volume::kPoolShare));
   if (const std::size_t least = volume::coarsestPages(layout).bricks.size(); least > slots)
     return makeError(fmt::format(
         "{}: even its coarsest level needs {} brick(s) of {:.3g} MB, more than the {} that {} "

@@ -95,7 +95,7 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
   c.add_option("--level", t.level,
                fmt::format("Level of detail: auto (the finest whole level within the memory "
                            "budget, and for a picture no finer than --pixel-error needs), "
-                           "bricks (render, record: each part of the view at the level --pixel-error "
+                           "bricks (each part of the view at the level --pixel-error "
                            "needs there, from a pool of bricks within the memory budget), or 0 "
                            "(the file's grid) .. {}, each halving the horizontal axes",
                            data::kMostDetailLevel))

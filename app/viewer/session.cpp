@@ -13,6 +13,7 @@
 #include "atmoglobe/data/window.hpp"
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/io/image.hpp"
+#include "atmoglobe/volume/brick_pool.hpp"
 #include "atmoglobe/volume/step_delivery.hpp"
 #include "viewer/ui_map.hpp"
 
@@ -49,6 +50,11 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
     hasTf_ = true;
     units_ = o.loaded->units;
     format_ = o.loaded->format;
+  }
+  if (o.bricks) {
+    bricks_ = o.bricks;
+    brickLoader_ = std::make_unique<volume::BrickLoader>(bricks_);
+    pixelError_ = o.volume.pixelError;
   }
   if (dataset_ && o.frame.layers.has(scene::Layer::Volume)) {
     // The stream the first step came from keeps streaming: its steps are already held.
@@ -90,7 +96,10 @@ void ViewerSession::applyTransfer(scene::Renderer& renderer) {
 }
 
 void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::FrameSettings& frame) {
-  if (stream_) {
+  if (bricks_ && stream_) {  // the pages follow the time (updatePages)
+    time_ = playedTo(seconds, std::max<std::size_t>(stream_->stepCount(), 1));
+    if (tfDirty_) applyTransfer(renderer);
+  } else if (stream_) {
     advanceVolume(seconds, renderer, frame);
   } else if (field_) {  // a file of 2D fields only: its steps are read at once
     time_ = playedTo(seconds, field_->dataset->time().size());
@@ -586,6 +595,66 @@ void ViewerSession::refine(const geo::Camera& camera, scene::Renderer& renderer,
         if (!loaded) return loaded.error();
         return std::optional<Detail>{Detail{c, std::move(loaded.value()), file, r.variable, r.time}};
       });
+}
+
+void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& renderer,
+                                scene::FrameSettings& frame, bool wait) {
+  if (!bricks_ || !hasTf_ || !frame.layers.has(scene::Layer::Volume)) return;
+  const volume::PageLayout& layout = bricks_->layout();
+  const std::size_t stepCount = bricks_->fine().time().size();
+  const double t = interpolate_ ? time_ : std::floor(time_);
+  const auto step = std::uint32_t(std::floor(t));
+  const double fraction = t - std::floor(t);
+  const bool blend = fraction > 0.0 && step + 1 < stepCount;
+  const std::size_t slots = volume::BrickPool::slotsFor(
+      layout, format_, std::size_t(double(budgetBytes_) * volume::kPoolShare));
+  auto pool = renderer.brickPool(layout, format_, slots);
+  if (!pool) {
+    message_ = pool.error().message;
+    return;
+  }
+  bool changed = !renderer.paged();
+  if (!pagesFor_ || !(pagesFor_->camera == camera) || pagesFor_->time != t ||
+      pagesFor_->exaggeration != frame.exaggeration) {
+    auto choice = volume::choosePages(
+        layout, bricks_->fine(),
+        {camera, frame.placement, frame.exaggeration, pixelError_, true}, slots / (blend ? 2 : 1));
+    if (!choice) {
+      message_ = choice.error().message;
+      return;
+    }
+    pageChoice_ = std::move(choice.value());
+    pagesFor_ = PagesFor{camera, t, frame.exaggeration};
+    changed = true;
+  }
+  volume::BrickPool& p = *pool.value();
+  p.beginFrame();
+  std::vector<volume::BrickKey> missing = p.need(pageChoice_.bricks, step);
+  if (blend) {
+    const auto more = p.need(pageChoice_.bricks, step + 1);
+    missing.insert(missing.end(), more.begin(), more.end());
+  }
+  // The coarsest level now (a few bricks; the frame is never empty), then coarse to fine.
+  std::vector<volume::BrickKey> now, later;
+  for (const volume::BrickKey& k : missing)
+    (wait || k.level == layout.coarsest() ? now : later).push_back(k);
+  std::stable_sort(later.begin(), later.end(), [](const auto& a, const auto& b) { return a.level > b.level; });
+  if (!now.empty()) {
+    if (auto s = volume::loadBricks(p, *bricks_, now); !s) {
+      message_ = s.error().message;
+      return;
+    }
+    changed = true;
+  }
+  brickLoader_->ask(later);
+  for (volume::Brick& b : brickLoader_->take(kBricksPerFrame)) {
+    if (auto s = p.put(std::move(b)); !s) break;  // every slot needed: the rest next frame
+    changed = true;
+  }
+  if (auto e = brickLoader_->takeError()) message_ = *e;
+  if (changed) renderer.showPages(pageChoice_, step, blend ? &pageChoice_ : nullptr, step + 1,
+                                  blend ? fraction : 0.0);
+  renderer.setPagesPending(brickLoader_->pending());
 }
 
 void ViewerSession::afterRender(scene::Renderer& renderer, const geo::Camera& camera,

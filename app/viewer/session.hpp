@@ -86,6 +86,21 @@ class ViewerSession {
    */
   void refine(const geo::Camera& camera, scene::Renderer& renderer, scene::FrameSettings& frame,
               bool still, bool wait);
+  /** @brief --level bricks: the volume is drawn from the renderer's brick pool. */
+  bool paged() const { return bricks_ != nullptr; }
+  /**
+   * @brief --level bricks, each frame: the bricks @p camera needs at the time shown
+   * (volume::choosePages, chosen again when the camera, time or k changed), the coarsest level
+   * of the steps shown read at once (so no frame is empty), the rest asked of the worker and
+   * put in the pool a few a frame as they arrive; the pages shown follow. While some are
+   * missing the renderer says its frame is not final. @p wait: every brick read now (a
+   * scripted screenshot).
+   */
+  void updatePages(const geo::Camera& camera, scene::Renderer& renderer,
+                   scene::FrameSettings& frame, bool wait);
+  /** @brief The most bricks updatePages() puts into the pool a frame (~16 ms of uploads of
+   * Isabel-sized bricks on llvmpipe, not timed on its own). */
+  static constexpr std::size_t kBricksPerFrame = 32;
   /** @brief The detail shown, if one is. */
   const std::optional<volume::LevelChoice>& detailShown() const { return detailChoice_; }
   /** @brief The share of the budget a detail may take at most; it is read only where the
@@ -148,6 +163,17 @@ class ViewerSession {
   void dropDetail(scene::Renderer& renderer, scene::FrameSettings& frame);
   bool detailCurrent(const Detail& d) const;
   std::shared_ptr<const data::Dataset> file_;  // the file's own grid (level 0)
+  // --level bricks (updatePages): where bricks come from, the worker reading them, what the
+  // pages were chosen for and what they are.
+  std::shared_ptr<volume::BrickSource> bricks_;
+  std::unique_ptr<volume::BrickLoader> brickLoader_;
+  struct PagesFor {
+    geo::Camera camera;
+    double time = 0.0, exaggeration = 1.0;
+  };
+  std::optional<PagesFor> pagesFor_;
+  volume::PageChoice pageChoice_;
+  double pixelError_ = volume::kDefaultPixelError;
   // The detail being chosen and read on a worker: none where the view wants no finer level.
   std::future<Result<std::optional<Detail>>> detailLoading_;
   std::optional<Detail> detail_;                    // shown

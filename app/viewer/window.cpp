@@ -254,9 +254,12 @@ class Viewer {
       keepAboveTerrain();
     }
     session_.advance(seconds, renderer_, frame_);
-    session_.refine(camera_, renderer_, frame_,
-                    !control_.moving() && !pathMoving_ && !session_.playing,
-                    cmd_.frames > 0 && frameCount_ + 1 >= cmd_.frames);
+    if (session_.paged())
+      session_.updatePages(camera_, renderer_, frame_, cmd_.frames > 0 && frameCount_ + 1 >= cmd_.frames);
+    else
+      session_.refine(camera_, renderer_, frame_,
+                      !control_.moving() && !pathMoving_ && !session_.playing,
+                      cmd_.frames > 0 && frameCount_ + 1 >= cmd_.frames);
     session_.drawPanel(renderer_, frame_, control_, camera_, stats_.gl);
   }
 
@@ -485,6 +488,7 @@ Status runView(const ViewCommand& cmd) {
   options->levelBudgetBytes = viewerBudgetBytes(cmd);
   options->levelBytesPerPoint = volume::kViewerBytesPerPoint;
   options->levelByView = false;
+  options->bricksAllowed = true;  // --level bricks: the pool's pages (ViewerSession::updatePages)
   GlobeOptionsText globeText = cmd.view.globe;
   globeText.everyOverlay = true;  // the panel's Layers turns any of them on
   if (auto s = openData(globeText, *options); !s) return s.error();

@@ -64,9 +64,18 @@ float nextFace(VolumePoint pt, vec3 index, vec3 d, float t, out int axis, out fl
     axis = -1;
     face = 0.0;
     vec3 w = pt.up * pt.rho;  // the point from the Earth's centre, scene axes
-    int lonFaces = int(uCells.x) + 1;
-    int ahead = (w.x * d.y - w.y * d.x) > 0.0 ? int(floor(index.x + 1e-3)) + 1
-                                              : int(ceil(index.x - 1e-3)) - 1;
+    // A paged volume's faces are those of the level drawn at the point (its cells are `sp` of
+    // the file's; the interpolation kinks there only); on uniform axes, worked out in the
+    // level's index and taken back to the file's (non-uniform ones keep the file's faces).
+#if defined(PAGED) && !defined(NON_UNIFORM)
+    vec2 sp = pagedSpacing(index);
+#else
+    vec2 sp = vec2(1.0);
+#endif
+    float cellsX = floor(uCells.x / sp.x + 0.5);
+    int lonFaces = int(cellsX) + 1;
+    float lx = index.x / sp.x;
+    int ahead = (w.x * d.y - w.y * d.x) > 0.0 ? int(floor(lx + 1e-3)) + 1 : int(ceil(lx - 1e-3)) - 1;
     int i = ahead;
     if (uGlobal != 0) i = i < 0 ? i + lonFaces - 1 : (i > lonFaces - 1 ? i - lonFaces + 1 : i);
     if (i >= 0 && i < lonFaces) {
@@ -75,7 +84,7 @@ float nextFace(VolumePoint pt, vec3 index, vec3 d, float t, out int axis, out fl
 #else
         float horizontal = pt.cosLat * pt.rho;
         vec2 sc = turned(vec2(w.y, w.x) / max(horizontal, 1e-30),
-                         (float(ahead) - index.x) * uWidth / uCells.x);
+                         (float(ahead) * sp.x - index.x) * uWidth / uCells.x);
 #endif
         vec2 n = vec2(-sc.x, sc.y);
         float den = dot(n, d.xy);
@@ -83,17 +92,18 @@ float nextFace(VolumePoint pt, vec3 index, vec3 d, float t, out int axis, out fl
         if (s > 0.0 && dot(w.xy + s * d.xy, sc.yx) > 0.0) {
             best = t + s;
             axis = 0;
-            face = float(i);
+            face = float(i) * sp.x;
         }
     }
-    int latFaces = int(uCells.y) + 1;
-    int j = dot(d, pt.north) > 0.0 ? int(floor(index.y + 1e-3)) + 1 : int(ceil(index.y - 1e-3)) - 1;
+    int latFaces = int(floor(uCells.y / sp.y + 0.5)) + 1;
+    float ly = index.y / sp.y;
+    int j = dot(d, pt.north) > 0.0 ? int(floor(ly + 1e-3)) + 1 : int(ceil(ly - 1e-3)) - 1;
     if (j >= 0 && j < latFaces) {
         float sinLat = pt.up.z, cosLat = pt.cosLat;
 #ifdef NON_UNIFORM
         vec2 sc = texelFetch(uLatFaces, j, 0).rg;  // sin φ, cos φ
 #else
-        vec2 sc = turned(vec2(sinLat, cosLat), (float(j) - index.y) * uHeight / uCells.y);
+        vec2 sc = turned(vec2(sinLat, cosLat), (float(j) * sp.y - index.y) * uHeight / uCells.y);
 #endif
         float qa = d.z * d.z - sc.x * sc.x;
         float qb = sc.y * sc.y * w.z * d.z - sc.x * sc.x * dot(w.xy, d.xy);
@@ -107,7 +117,7 @@ float nextFace(VolumePoint pt, vec3 index, vec3 d, float t, out int axis, out fl
             if (s > 0.0 && t + s < best) {
                 best = t + s;
                 axis = 1;
-                face = float(j);
+                face = float(j) * sp.y;
             }
         }
     }

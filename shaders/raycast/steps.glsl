@@ -78,6 +78,9 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
     vec3 d = ray.d;
     bool down = f.t < -ray.bq;
     vec3 cell = cellSize(f.pt.uvs) * metresPerUnit(f.pt);
+#ifdef PAGED
+    cell.xy *= pagedSpacing(f.index);  // the cells of the level drawn here
+#endif
     float upward = abs(dot(d, f.pt.up));
     float across = sqrt(max(1.0 - upward * upward, 0.0));
     float cap = uStepVoxels * min(cell.x, cell.y) / max(across, 1e-6);

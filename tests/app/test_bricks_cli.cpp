@@ -2,8 +2,10 @@
 // drawn from the brick pool, against the same drawn from the whole grid, across a wrapping
 // longitude's seam and past a lowered texture limit; what it says; what it refuses.
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "atmoglobe/io/image.hpp"
@@ -117,11 +119,6 @@ TEST_CASE("render --level bricks: a far view from coarse bricks, what it refuses
     CHECK(r.err.find(k.message) != std::string::npos);
     CHECK_FALSE(fs::exists(never));
   }
-  // The viewer does not draw from bricks yet: it says so before it opens a window.
-  const Run v = run("view '" + file.string() + "' --var T --level bricks --log-level warn");
-  CHECK(v.code == 2);
-  CHECK(lineCount(v.err) == 1);
-  CHECK(v.err.find("--level bricks: only render and record draw from bricks so far") != std::string::npos);
 }
 
 TEST_CASE("record --level bricks: each frame's bricks, the frames the whole grid draws",
@@ -158,4 +155,44 @@ TEST_CASE("record --level bricks: each frame's bricks, the frames the whole grid
     CHECK(atmo::test::differingShare(*a, *b, 1) == 0.0);
   }
   CHECK(frames == 4);
+}
+
+TEST_CASE("view --level bricks: the window's converged frame is render's picture from bricks",
+          "[cli][bricks][window]") {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0')
+    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  const fs::path& file = globalFile();
+  const std::string view = " --camera 178,5,4000,30,-50 --layers volume --var T --range 220,300";
+  const fs::path shot = scratch() / "bricks_view.png", ref = scratch() / "bricks_view_ref.png";
+  const fs::path stats = scratch() / "bricks_view.json";
+  fs::remove(shot);
+  // The last scripted frame reads every brick it wants; the frames before show what arrived.
+  const Run v = run("view '" + file.string() + "'" + view + " --level bricks --size 960x540 "
+                    "--frames 20 --screenshot '" + shot.string() + "' --stats '" + stats.string() +
+                    "' --log-level warn",
+                    "ATMOGLOBE_MAX_3D_TEXTURE_SIZE=64 ATMOGLOBE_CACHE_DIR=off");
+  INFO(v.err);
+  REQUIRE(v.code == 0);
+  const Run r = run("render '" + file.string() + "'" + view + " --level bricks --size 960x540 "
+                    "--no-legend --out '" + ref.string() + "' --log-level warn",
+                    "ATMOGLOBE_MAX_3D_TEXTURE_SIZE=64 ATMOGLOBE_CACHE_DIR=off");
+  REQUIRE(r.code == 0);
+  auto a = atmo::io::readImage(shot);
+  auto b = atmo::io::readImage(ref);
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  // Right of the panel and above the colour bar the window is the headless picture: 2/255 for
+  // the two contexts.
+  int differ = 0, drawn = 0;
+  for (int y = 0; y < 420; y += 3)
+    for (int x = 560; x < 960; x += 3) {
+      differ += atmo::test::pixelDiffers(*a, *b, x, y, 2) ? 1 : 0;
+      drawn += b->at(x, y)[0] > 0 || b->at(x, y)[1] > 0;
+    }
+  CHECK(drawn > 4000);
+  CHECK(differ == 0);
+  // Within the memory budget at every sample.
+  const auto j = nlohmann::json::parse(slurp(stats));
+  CHECK(j.at("memory_peak").at("resident_bytes").get<double>() < 1.5e9);
 }

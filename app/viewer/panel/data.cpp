@@ -20,8 +20,11 @@ void ViewerSession::panelData() {
   if (ImGui::InputText("Path##open", path, sizeof(path))) openPath_ = path;
   uimap::mark("Data path");
   if (uimap::enabled()) uimap::state("data_path", openPath_);
+  // (Drawn from bricks, the file and variable are the ones opened: --level bricks.)
+  ImGui::BeginDisabled(paged());
   if (ImGui::Button(opening_.valid() ? "Opening…" : "Open") && !opening_.valid())
     startOpen(openPath_);
+  ImGui::EndDisabled();
   uimap::mark("Open file");
   ImGui::SameLine();
   if (ImGui::BeginCombo("##recent", "Recent", ImGuiComboFlags_NoPreview)) {
@@ -38,10 +41,13 @@ void ViewerSession::panelData() {
       ImGui::TextWrapped("%s: %zu×%zu 2D fields, %zu steps", dataset_->source().c_str(),
                          dataset_->longitude().size(), dataset_->latitude().size(),
                          dataset_->time().size());
-    if (level_ && level_->level > 0)
+    if (paged())
+      ImGui::TextWrapped("drawn from bricks (--level bricks): %zu in the pages, at %.2g px",
+                         pageChoice_.bricks.size(), pageChoice_.pixelError);
+    else if (level_ && level_->level > 0)
       ImGui::TextWrapped("level of detail %d: the finest whole level within the memory budget",
                          level_->level);
-    if (stream_ && ImGui::BeginCombo("Variable", variable_.c_str())) {
+    if (stream_ && !paged() && ImGui::BeginCombo("Variable", variable_.c_str())) {
       for (const auto& v : dataset_->variables()) {
         const std::string label = fmt::format("{} ({}) {}", v.name, v.units, v.longName);
         if (ImGui::Selectable(label.c_str(), v.name == variable_) && v.name != variable_ && stream_) {

@@ -222,7 +222,7 @@ Result<ScaleRow> measureBricksRow(scene::Renderer& renderer, const Grid& g, cons
   if (!source) return source.error();
   const volume::PageLayout& layout = source.value()->layout();
   const volume::VolumePlacement placement = volume::placementFor(*g.fine, std::nullopt, {});
-  const auto budget = std::size_t(r.limits.budgetBytes * (1.0 - volume::kLevelBaseShare));
+  const auto budget = std::size_t(r.limits.budgetBytes * volume::kPoolShare);
   const std::size_t most = volume::BrickPool::slotsFor(layout, volume::TextureFormat::R32F, budget);
   auto choice = volume::choosePages(
       layout, *g.fine, {camera, placement, r.exaggeration, pixelError, true}, most);

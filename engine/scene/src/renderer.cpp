@@ -587,7 +587,7 @@ VolumeSampleStats Renderer::volumeSampleStats() const {
 
 bool Renderer::lastFrameFinal() const {
   return terrainStats_.tilesPending == 0 && terrainStats_.imageryTilesPending == 0 &&
-         overlayCellsPending_ == 0 && preintegratedDrawn_;
+         overlayCellsPending_ == 0 && preintegratedDrawn_ && (!paged_ || pagesPending_ == 0);
 }
 
 io::Image Renderer::readOutput() const { return outputFramebuffer_.readRgba8(0, width_, height_); }

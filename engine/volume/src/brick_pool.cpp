@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -180,16 +181,39 @@ void BrickPool::fillPaging(VolumeBlockData& b) const {
 
 Status loadBricks(BrickPool& pool, const BrickSource& source, const std::vector<BrickKey>& keys,
                   const std::function<void(std::size_t, std::size_t)>& progress) {
+  // The file's own bricks a slab of levels at a time for many at once (BrickSource::readFine),
+  // row by row so that each batch's window is compact; coarser ones a brick at a time (the
+  // level cache's rows, or a held step), on the task pool.
+  std::vector<BrickKey> fine, coarse;
+  for (const BrickKey& k : keys) (k.level == 0 ? fine : coarse).push_back(k);
+  std::sort(fine.begin(), fine.end(), [](const BrickKey& a, const BrickKey& b) {
+    return std::tie(a.step, a.by, a.bx) < std::tie(b.step, b.by, b.bx);
+  });
+  const std::size_t window = (kPagePoints + 2) * (kPagePoints + 2) * source.layout().nz() * sizeof(float);
+  const std::size_t perBatch = std::max<std::size_t>(BrickSource::kBatchBytes / window, 1);
+  std::size_t done = 0;
+  for (std::size_t first = 0; first < fine.size();) {
+    std::size_t end = first;
+    while (end < fine.size() && end - first < perBatch && fine[end].step == fine[first].step) ++end;
+    auto read = source.readFine({fine.begin() + std::ptrdiff_t(first), fine.begin() + std::ptrdiff_t(end)});
+    if (!read) return read.error();
+    for (Brick& b : read.value())
+      if (auto s = pool.put(std::move(b)); !s) return s;
+    done += end - first;
+    first = end;
+    if (progress) progress(done, keys.size());
+  }
   constexpr std::size_t kBatch = 64;  // 28 MB of Isabel's bricks as float
-  for (std::size_t first = 0; first < keys.size(); first += kBatch) {
-    const std::size_t n = std::min(kBatch, keys.size() - first);
+  for (std::size_t first = 0; first < coarse.size(); first += kBatch) {
+    const std::size_t n = std::min(kBatch, coarse.size() - first);
     std::vector<std::optional<Result<Brick>>> read(n);
-    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) { read[i] = source.read(keys[first + i]); });
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) { read[i] = source.read(coarse[first + i]); });
     for (auto& r : read) {
       if (!*r) return r->error();
       if (auto s = pool.put(std::move(r->value())); !s) return s;
     }
-    if (progress) progress(first + n, keys.size());
+    done += n;
+    if (progress) progress(done, keys.size());
   }
   return Ok{};
 }

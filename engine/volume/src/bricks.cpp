@@ -5,10 +5,13 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <utility>
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
+#include <tbb/parallel_for.h>
 
+#include "atmoglobe/data/netcdf_lock.hpp"
 #include "atmoglobe/geo/earth.hpp"
 
 namespace atmo::volume {
@@ -157,14 +160,23 @@ Result<Brick> brickOf(data::Field field, const AxisWindow& wx, const AxisWindow&
                       const PageLayout& layout, const BrickKey& key, const std::string& label);
 }  // namespace
 
-Result<Brick> readBrick(const data::Dataset& level, const PageLayout& layout,
-                        const std::string& variable, const BrickKey& key) {
+namespace {
+// @p key within @p layout's levels and bricks.
+Status checkKey(const PageLayout& layout, const BrickKey& key) {
   if (key.level < 0 || key.level > layout.coarsest())
     return makeError(fmt::format("brick: level {} is outside 0..{}", key.level, layout.coarsest()));
   const PageLevel& l = layout.levels()[std::size_t(key.level)];
   if (key.bx >= l.bricksX || key.by >= l.bricksY)
     return makeError(fmt::format("brick: {}x{} is outside level {}'s {}x{} bricks", key.bx, key.by,
                                  key.level, l.bricksX, l.bricksY));
+  return Ok{};
+}
+}  // namespace
+
+Result<Brick> readBrick(const data::Dataset& level, const PageLayout& layout,
+                        const std::string& variable, const BrickKey& key) {
+  if (auto s = checkKey(layout, key); !s) return s.error();
+  const PageLevel& l = layout.levels()[std::size_t(key.level)];
   if (level.longitude().size() != l.grid.x.points || level.latitude().size() != l.grid.y.points ||
       level.vertical().size() != layout.nz())
     return makeError(fmt::format("brick: {} is not level {}'s grid", level.source(), key.level));
@@ -177,6 +189,7 @@ Result<Brick> readBrick(const data::Dataset& level, const PageLayout& layout,
 }
 
 Result<Brick> readBrick(const data::Field& step, const PageLayout& layout, const BrickKey& key) {
+  if (auto s = checkKey(layout, key); !s) return s.error();
   const PageLevel& l = layout.levels()[std::size_t(key.level)];
   if (step.nx != l.grid.x.points || step.ny != l.grid.y.points || step.nz != layout.nz())
     return makeError(fmt::format("brick: a step of {}x{}x{} is not level {}'s grid", step.nx,
@@ -187,6 +200,66 @@ Result<Brick> readBrick(const data::Field& step, const PageLayout& layout, const
   data::Field f{w.nx, w.ny, step.nz, std::vector<float>(w.columns() * step.nz)};
   data::copyWindow(step, w, f, 0);
   return brickOf(std::move(f), wx, wy, layout, key, "a level's step");
+}
+
+Result<std::vector<Brick>> BrickSource::readFine(const std::vector<BrickKey>& keys) const {
+  std::vector<Brick> out;
+  if (keys.empty()) return out;
+  const PageLevel& l = layout_.levels()[0];
+  const std::size_t nx = l.grid.x.points, ny = l.grid.y.points, nz = layout_.nz();
+  struct Part {
+    AxisWindow wx, wy;
+    data::Field field;
+  };
+  std::vector<Part> parts;
+  // The window around every brick's: rows y0..y1, columns x0..x1 (the whole ring where a
+  // wrapping grid's windows run over the seam or span it).
+  std::size_t x0 = nx, x1 = 0, y0 = ny, y1 = 0;
+  bool across = false;
+  for (const BrickKey& k : keys) {
+    if (k.level != 0 || k.step != keys.front().step)
+      return makeError("brick: readFine takes level-0 bricks of one step");
+    if (auto s = checkKey(layout_, k); !s) return s.error();
+    Part p{axisWindow(k.bx * kPageCells, nx, layout_.wraps()),
+           axisWindow(k.by * kPageCells, ny, false), {}};
+    p.field = {p.wx.size, p.wy.size, nz, std::vector<float>(p.wx.size * p.wy.size * nz)};
+    across = across || p.wx.first + p.wx.size > nx;
+    x0 = std::min(x0, p.wx.first);
+    x1 = std::max(x1, p.wx.first + p.wx.size - 1);
+    y0 = std::min(y0, p.wy.first);
+    y1 = std::max(y1, p.wy.first + p.wy.size - 1);
+    parts.push_back(std::move(p));
+  }
+  if (across) x0 = 0, x1 = nx - 1;
+  const data::ColumnWindow all{x0, x1 - x0 + 1, y0, y1 - y0 + 1};
+  const std::size_t slab = std::max<std::size_t>(
+      fine_->levelsPerChunk(variable_) > 0 ? fine_->levelsPerChunk(variable_)
+                                           : fine_->levelSlab(variable_),
+      1);
+  for (std::size_t k0 = 0; k0 < nz; k0 += slab) {
+    const std::size_t n = std::min(slab, nz - k0);
+    auto f = fine_->readWindow(variable_, keys.front().step, all, k0, n);
+    if (!f) return f.error();
+    for (Part& p : parts)
+      for (std::size_t k = 0; k < n; ++k)
+        for (std::size_t j = 0; j < p.wy.size; ++j) {
+          const float* row = f->values.data() + all.nx * ((p.wy.first + j - all.y0) + all.ny * k);
+          float* to = p.field.values.data() + p.wx.size * (j + p.wy.size * (k0 + k));
+          for (std::size_t i = 0; i < p.wx.size; ++i) to[i] = row[(p.wx.first + i) % nx - all.x0];
+        }
+  }
+  out.resize(parts.size());
+  std::vector<std::optional<Error>> failed(parts.size());
+  tbb::parallel_for(std::size_t(0), parts.size(), [&](std::size_t i) {
+    auto b = brickOf(std::move(parts[i].field), parts[i].wx, parts[i].wy, layout_, keys[i], fine_->source());
+    if (b)
+      out[i] = std::move(b.value());
+    else
+      failed[i] = b.error();
+  });
+  for (auto& e : failed)
+    if (e) return *e;
+  return out;
 }
 
 namespace {
@@ -289,6 +362,96 @@ Result<Brick> BrickSource::read(const BrickKey& key) const {
     }
   }
   return readBrick(*step, layout_, key);
+}
+
+BrickLoader::BrickLoader(std::shared_ptr<const BrickSource> source)
+    : source_(std::move(source)), worker_([this] { run(); }) {}
+
+BrickLoader::~BrickLoader() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  worker_.join();
+}
+
+void BrickLoader::ask(std::vector<BrickKey> keys) {
+  {
+    std::lock_guard lock(mutex_);
+    // Those being read or read and not taken are not asked for again.
+    std::set<BrickKey> have(reading_.begin(), reading_.end());
+    for (const Brick& b : done_) have.insert(b.key);
+    wanted_.clear();
+    for (const BrickKey& k : keys)
+      if (!have.count(k)) wanted_.push_back(k);
+  }
+  wake_.notify_all();
+}
+
+std::vector<Brick> BrickLoader::take(std::size_t most) {
+  std::lock_guard lock(mutex_);
+  std::vector<Brick> out;
+  if (most >= done_.size()) {
+    out.swap(done_);
+    return out;
+  }
+  std::vector<Brick> rest;
+  for (std::size_t i = 0; i < done_.size(); ++i)
+    (i < most ? out : rest).push_back(std::move(done_[i]));
+  done_.swap(rest);
+  return out;
+}
+
+std::size_t BrickLoader::pending() const {
+  std::lock_guard lock(mutex_);
+  return wanted_.size() + reading_.size() + done_.size();
+}
+
+std::optional<std::string> BrickLoader::takeError() {
+  std::lock_guard lock(mutex_);
+  return std::exchange(error_, std::nullopt);
+}
+
+void BrickLoader::run() {
+  data::quietNetcdfThread();
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    wake_.wait(lock, [&] { return stop_ || !wanted_.empty(); });
+    if (stop_) return;
+    // The file's own bricks together (a chunk decompressed once for the lot: readFine), up to
+    // kFineBatch of one step from the front; a coarser one alone.
+    std::vector<BrickKey> batch{wanted_.front()};
+    wanted_.erase(wanted_.begin());
+    if (batch.front().level == 0)
+      for (auto it = wanted_.begin(); it != wanted_.end() && batch.size() < kFineBatch;) {
+        if (it->level == 0 && it->step == batch.front().step) {
+          batch.push_back(*it);
+          it = wanted_.erase(it);
+        } else {
+          ++it;
+        }
+      }
+    reading_.insert(batch.begin(), batch.end());
+    lock.unlock();
+    std::vector<Result<Brick>> read;
+    if (batch.front().level == 0) {
+      auto fine = source_->readFine(batch);
+      if (fine)
+        for (Brick& b : fine.value()) read.emplace_back(std::move(b));
+      else
+        read.emplace_back(fine.error());
+    } else {
+      read.push_back(source_->read(batch.front()));
+    }
+    lock.lock();
+    for (const BrickKey& k : batch) reading_.erase(k);
+    for (auto& brick : read)
+      if (brick)
+        done_.push_back(std::move(brick.value()));
+      else if (!error_)
+        error_ = brick.error().message;
+  }
 }
 
 namespace {

@@ -175,7 +175,10 @@ class Renderer {
   void dropPages(bool release = false);
   /** @brief Whether the volume drawn is the pool's. */
   bool paged() const { return paged_; }
-  /** @brief A volume is set (a whole-grid one or the pool's pages). */
+  /** @brief Bricks the pages want that are still on their way (the viewer's worker): the
+   * frame drawn until none are is not final. */
+  void setPagesPending(std::size_t bricks) { pagesPending_ = bricks; }
+    /** @brief A volume is set (a whole-grid one or the pool's pages). */
   bool hasVolume() const { return paged_ || volume_.has_value(); }
   /** @brief Uploads the step(s) to draw (k never touches the texture). */
   void setVolume(const volume::VolumeSteps& steps, volume::TextureFormat format,
@@ -342,6 +345,7 @@ class Renderer {
   std::optional<volume::VolumeSteps> volume_;
   std::unique_ptr<volume::BrickPool> pool_;  // a bricked volume's (brickPool())
   bool paged_ = false;                       // the volume drawn is the pool's (showPages())
+  std::size_t pagesPending_ = 0;             // setPagesPending()
   // What the ray caster, slices and curtains sample: the pool where paged, else the texture.
   const volume::VolumeSampler& sampler() const;
   // The skipping table of what is drawn, for the transfer function and surfaces set.

@@ -26,6 +26,11 @@
 
 namespace atmo::volume {
 
+/** @brief The share of a command's memory budget its brick pool may take: the rest holds the
+ * process (window, GL, globe: about 300 MB measured on llvmpipe), the bricks being read
+ * (BrickSource::kBatchBytes and as much again while they are prepared) and the file's reads. */
+inline constexpr double kPoolShare = 0.5;
+
 class BrickPool final : public VolumeSampler {
  public:
   /** @brief The slots a budget of @p budgetBytes holds (at most kMostSlotsPerSide²; 0 where

@@ -20,6 +20,7 @@
  * levels; the coarsest level is always resident.
  */
 #include <compare>
+#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -27,8 +28,10 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "atmoglobe/core/result.hpp"
@@ -140,6 +143,15 @@ class BrickSource {
   /** @brief The dataset at @p level (made on first use). */
   Result<std::shared_ptr<const data::Dataset>> level(int level) const;
   Result<Brick> read(const BrickKey& key) const;
+  /**
+   * @brief Bricks of the file's own level (level 0) of one step, read together a slab of the
+   * file's levels at a time, each slab one window around all of them: a chunk of the file
+   * (netCDF-4: its chunks may span the whole grid) is decompressed once for the lot, not once a
+   * brick. @p keys: level 0, one step, at most kBatchBytes of windows.
+   */
+  Result<std::vector<Brick>> readFine(const std::vector<BrickKey>& keys) const;
+  /** @brief The most bytes of bricks' windows readFine() is given at once. */
+  static constexpr std::size_t kBatchBytes = std::size_t(64) << 20;
   /** @brief The most bytes of coarse levels' whole steps held to cut bricks from. */
   static constexpr std::size_t kHeldLevelBytes = std::size_t(128) << 20;
 
@@ -158,6 +170,43 @@ class BrickSource {
 
 /** @brief The same cut from a whole step of the key's level. */
 Result<Brick> readBrick(const data::Field& step, const PageLayout& layout, const BrickKey& key);
+
+/**
+ * @brief Reads bricks on a worker for a window that never waits (the viewer): ask() replaces
+ * what is wanted (the latest ask wins; keys read already or being read are not read again),
+ * take() hands over what has been read since. Errors are kept, the first one said by
+ * takeError(); the worker goes on with the rest.
+ */
+class BrickLoader {
+ public:
+  explicit BrickLoader(std::shared_ptr<const BrickSource> source);
+  ~BrickLoader();
+  BrickLoader(const BrickLoader&) = delete;
+  BrickLoader& operator=(const BrickLoader&) = delete;
+  /** @brief Wants @p keys, in that order (the first read first). */
+  void ask(std::vector<BrickKey> keys);
+  /** @brief Up to @p most bricks read since the last take. */
+  std::vector<Brick> take(std::size_t most);
+  /** @brief Bricks asked for and not yet taken (being read, or read and waiting). */
+  std::size_t pending() const;
+  /** @brief The first read that failed since the last call, if any. */
+  std::optional<std::string> takeError();
+  const BrickSource& source() const { return *source_; }
+  /** @brief The most of the file's own bricks read together (BrickSource::readFine). */
+  static constexpr std::size_t kFineBatch = 64;
+
+ private:
+  void run();
+  std::shared_ptr<const BrickSource> source_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::vector<BrickKey> wanted_;  // front first
+  std::set<BrickKey> reading_;    // being read now
+  std::vector<Brick> done_;
+  std::optional<std::string> error_;
+  bool stop_ = false;
+  std::thread worker_;
+};
 
 /** @brief The bricks a view needs of one step. */
 struct PageChoice {
