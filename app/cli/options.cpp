@@ -260,8 +260,11 @@ Status openDataOnce(ViewOptions& options) {
 namespace {
 
 // --level bricks: the file's bricks (volume::BrickSource), its levels built into the level cache
-// for the steps drawn (one pass over the file; kept), and the coarsest level loaded for the
-// transfer function's defaults and a slice's or section's values, placed as the file is.
+// for the steps drawn (one pass over the file; kept), and a level of at most kDefaultsBytes a
+// step loaded for the transfer function's defaults and a slice's or section's values, placed as
+// the file is.
+constexpr std::size_t kDefaultsBytes = std::size_t(64) << 20;
+
 Status openBricked(ViewOptions& o) {
   if (!o.bricksAllowed)
     return makeUsageError("--level bricks: only render, record and view draw from bricks; expected auto or "
@@ -284,7 +287,17 @@ Status openBricked(ViewOptions& o) {
         "holds",
         o.dataset->source(), least, double(layout.brickTexels() * sizeof(float)) / 1e6, slots,
         data::StepCacheBase::describeBudget()));
-  auto coarsest = data::levelDataset(o.dataset, layout.coarsest());
+  // The transfer function's defaults (its range: percentiles of the values) from the finest
+  // level within kDefaultsBytes a step: the coarsest level's averages are narrower than the
+  // file's, and a range from them drew a 2000x2000 storm far too opaque (covered RMSE 43.7
+  // against the file's reference, 10.4 for the level drawn whole).
+  int defaultsLevel = layout.coarsest();
+  for (int l = 0; l <= layout.coarsest(); ++l)
+    if (layout.levels()[std::size_t(l)].grid.points() * sizeof(float) <= kDefaultsBytes) {
+      defaultsLevel = l;
+      break;
+    }
+  auto coarsest = data::levelDataset(o.dataset, defaultsLevel);
   if (!coarsest) return coarsest.error();
   const std::filesystem::path cache = data::levelCacheFolder();
   const std::size_t first = std::size_t(std::max(0.0, std::floor(o.volume.time)));
@@ -295,7 +308,8 @@ Status openBricked(ViewOptions& o) {
                      built.error().message);
   volume::VolumeRequest request = o.volume;
   request.closePoles = false;  // the pages sample the file's own rows
-  auto loaded = volume::loadVolume(coarsest.value(), request, o.stream);
+  // (No steps read ahead: the pages are what is drawn.)
+  auto loaded = volume::loadVolume(coarsest.value(), request, volume::kNoReadAhead);
   if (!loaded) return loaded.error();
   loaded->placement = volume::placementFor(*o.dataset, o.volume.extent, {});
   o.dataExtent = loaded->placement.extent;

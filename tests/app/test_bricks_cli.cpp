@@ -66,6 +66,20 @@ TEST_CASE("render --level bricks draws the file's grid from bricks, over the sea
   // The same points at the same indices (tests/volume/test_bricks_render.cpp: the same picture
   // to a level); one level allowed for the two textures' coordinate rounding.
   CHECK(atmo::test::differingShare(*a, *c, 1) == 0.0);
+  // With no --range, the transfer function's defaults come from the finest level within 64 MB
+  // a step (here the file's own grid), not from the coarsest level's narrower averages: the
+  // picture is the whole grid's default picture.
+  const std::string plain = " --camera 180,5,1500,0,-90 --layers volume --var T --size 160x90";
+  const fs::path dp = scratch() / "bricks_default.png", dw = scratch() / "bricks_default_whole.png";
+  REQUIRE(run("render '" + file.string() + "'" + plain + " --level bricks --out '" + dp.string() + "'",
+              "ATMOGLOBE_CACHE_DIR=off").code == 0);
+  REQUIRE(run("render '" + file.string() + "'" + plain + " --polar-gap --out '" + dw.string() + "'",
+              "ATMOGLOBE_CACHE_DIR=off").code == 0);
+  auto pd = atmo::io::readImage(dp);
+  auto wd = atmo::io::readImage(dw);
+  REQUIRE(pd.ok());
+  REQUIRE(wd.ok());
+  CHECK(atmo::test::differingShare(*pd, *wd, 1) == 0.0);
   // Between two steps: both steps' bricks, blended as the whole grid blends them.
   const fs::path half = scratch() / "bricks_half.png", halfWhole = scratch() / "bricks_half_whole.png";
   const Run h = run("render '" + file.string() + "'" + view + " --time 0.5 --level bricks --out '" +
