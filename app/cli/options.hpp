@@ -92,8 +92,9 @@ struct ViewOptions {
   /** The command draws --level bricks (render); others refuse it. */
   bool bricksAllowed = false;
   /** --level bricks: where the volume's bricks are read from (volume/bricks.hpp); `loaded`
-   * then holds the coarsest level's steps (for the transfer function's defaults, a slice's and
-   * a section's values) and the file's placement, which the pages are sampled in. */
+   * then holds the steps of the finest level within 64 MB a step (for the transfer function's
+   * defaults, a slice's and a section's values) and the file's placement, which the pages are
+   * sampled in. */
   std::shared_ptr<volume::BrickSource> bricks;
 };
 
