@@ -249,6 +249,9 @@ Status ViewerSession::planMemory(const scene::Renderer& renderer, bool texturesI
   freeGpuBytes_ = freeGpuBytes;
   replan_ = false;
   plan_.reset();
+  // Drawn from bricks, no step is uploaded or read ahead: the pool holds what is drawn, within
+  // its share of the budget (volume::kPoolShare), and the stream only the defaults' level.
+  if (bricks_) return Ok{};
   if (!stream_ || !shown_.current) return Ok{};
   volume::MemoryNeeds n;
   n.budgetBytes = budgetBytes_;

@@ -380,6 +380,13 @@ void BrickLoader::ask(std::vector<BrickKey> keys) {
   {
     std::lock_guard lock(mutex_);
     // Those being read or read and not taken are not asked for again.
+    // Read bricks no longer asked for are let go (the camera moved on): what waits is bounded
+    // by what is wanted.
+    const std::set<BrickKey> asked(keys.begin(), keys.end());
+    std::vector<Brick> kept;
+    for (Brick& b : done_)
+      if (asked.count(b.key)) kept.push_back(std::move(b));
+    done_.swap(kept);
     std::set<BrickKey> have(reading_.begin(), reading_.end());
     for (const Brick& b : done_) have.insert(b.key);
     wanted_.clear();
@@ -392,6 +399,7 @@ void BrickLoader::ask(std::vector<BrickKey> keys) {
 std::vector<Brick> BrickLoader::take(std::size_t most) {
   std::lock_guard lock(mutex_);
   std::vector<Brick> out;
+  wake_.notify_all();  // room for more
   if (most >= done_.size()) {
     out.swap(done_);
     return out;
@@ -417,7 +425,8 @@ void BrickLoader::run() {
   data::quietNetcdfThread();
   std::unique_lock lock(mutex_);
   for (;;) {
-    wake_.wait(lock, [&] { return stop_ || !wanted_.empty(); });
+    // (At most kMostWaiting read and not taken: the rest waits for the frames to take them.)
+    wake_.wait(lock, [&] { return stop_ || (!wanted_.empty() && done_.size() < kMostWaiting); });
     if (stop_) return;
     // The file's own bricks together (a chunk decompressed once for the lot: readFine), up to
     // kFineBatch of one step from the front; a coarser one alone.

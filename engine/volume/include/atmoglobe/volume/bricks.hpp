@@ -194,6 +194,8 @@ class BrickLoader {
   const BrickSource& source() const { return *source_; }
   /** @brief The most of the file's own bricks read together (BrickSource::readFine). */
   static constexpr std::size_t kFineBatch = 64;
+  /** @brief The most bricks read and waiting to be taken (the worker waits past it). */
+  static constexpr std::size_t kMostWaiting = 128;
 
  private:
   void run();
