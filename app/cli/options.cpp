@@ -266,9 +266,6 @@ namespace {
 constexpr std::size_t kDefaultsBytes = std::size_t(64) << 20;
 
 Status openBricked(ViewOptions& o) {
-  if (!o.bricksAllowed)
-    return makeUsageError("--level bricks: only render, record and view draw from bricks; expected auto or "
-                          "0 .. " + std::to_string(data::kMostDetailLevel) + " here");
   if (o.volume.format == volume::TextureFormat::R8)
     return makeUsageError("--level bricks: --format r8 is not paged (it is normalised over a "
                           "whole step); expected r16f or r32f");
@@ -278,9 +275,8 @@ Status openBricked(ViewOptions& o) {
   if (!source) return source.error();
   const volume::PageLayout& layout = source.value()->layout();
   // Refused before anything is read or built where the budget cannot hold the coarsest level.
-  const std::size_t slots = volume::BrickPool::slotsFor(
-      layout, o.volume.format,
-      std::size_t(double(o.levelBudgetBytes) * volume::kPoolShare));
+  const std::size_t slots =
+      volume::BrickPool::slotsOfBudget(layout, o.volume.format, o.levelBudgetBytes);
   if (const std::size_t least = volume::coarsestPages(layout).bricks.size(); least > slots)
     return makeError(fmt::format(
         "{}: even its coarsest level needs {} brick(s) of {:.3g} MB, more than the {} that {} "

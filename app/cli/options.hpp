@@ -89,8 +89,6 @@ struct ViewOptions {
   bool fieldsOnly = false;
   /** The 2D field drawn over the ground (--field, or a file of 2D fields only). */
   std::optional<volume::LoadedField> field;
-  /** The command draws --level bricks (render); others refuse it. */
-  bool bricksAllowed = false;
   /** --level bricks: where the volume's bricks are read from (volume/bricks.hpp); `loaded`
    * then holds the steps of the finest level within 64 MB a step (for the transfer function's
    * defaults, a slice's and a section's values) and the file's placement, which the pages are

@@ -46,8 +46,7 @@ Status applyPages(const ViewOptions& o, scene::Renderer& renderer, const geo::Ca
   const double fraction = t - std::floor(t);
   const bool blend = fraction > 0.0 && step + 1 < o.dataset->time().size();
   const std::size_t steps = blend ? 2 : 1;
-  const std::size_t budget = std::size_t(double(o.levelBudgetBytes) * volume::kPoolShare);
-  const std::size_t most = volume::BrickPool::slotsFor(layout, v.format, budget);
+  const std::size_t most = volume::BrickPool::slotsOfBudget(layout, v.format, o.levelBudgetBytes);
   const volume::ViewNeed need{camera, frame.placement, frame.exaggeration, o.volume.pixelError, true};
   auto choice = volume::choosePages(layout, source.fine(), need, most / steps);
   if (!choice) return choice.error();

@@ -209,7 +209,6 @@ Result<Plan> planRecording(const RecordCommand& cmd) {
   auto options = validate(text);
   if (!options) return asUsage(options.error());
   plan.options = std::move(options.value());
-  plan.options.bricksAllowed = true;
   plan.total = plan.path.frameCount();
   auto range = indexRange(cmd.frames, cmd.shard, plan.total, "--frames", "the film's frames");
   if (!range) return asUsage(range.error());

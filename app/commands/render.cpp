@@ -142,7 +142,6 @@ Status finish(const RenderCommand& cmd, const ViewOptions& o, const io::Image& i
 Status runRender(const RenderCommand& cmd) {
   auto options = validate(cmd.view);
   if (!options) return asUsage(options.error());
-  options->bricksAllowed = true;
   if (cmd.renderer != "gpu" && cmd.renderer != "reference") {
     return makeUsageError("--renderer '" + cmd.renderer + "': expected gpu or reference");
   }

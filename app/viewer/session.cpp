@@ -609,8 +609,7 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
   const auto step = std::uint32_t(std::floor(t));
   const double fraction = t - std::floor(t);
   const bool blend = fraction > 0.0 && step + 1 < stepCount;
-  const std::size_t slots = volume::BrickPool::slotsFor(
-      layout, format_, std::size_t(double(budgetBytes_) * volume::kPoolShare));
+  const std::size_t slots = volume::BrickPool::slotsOfBudget(layout, format_, budgetBytes_);
   auto pool = renderer.brickPool(layout, format_, slots);
   if (!pool) {
     message_ = pool.error().message;

@@ -488,7 +488,6 @@ Status runView(const ViewCommand& cmd) {
   options->levelBudgetBytes = viewerBudgetBytes(cmd);
   options->levelBytesPerPoint = volume::kViewerBytesPerPoint;
   options->levelByView = false;
-  options->bricksAllowed = true;  // --level bricks: the pool's pages (ViewerSession::updatePages)
   GlobeOptionsText globeText = cmd.view.globe;
   globeText.everyOverlay = true;  // the panel's Layers turns any of them on
   if (auto s = openData(globeText, *options); !s) return s.error();

@@ -222,8 +222,8 @@ Result<ScaleRow> measureBricksRow(scene::Renderer& renderer, const Grid& g, cons
   if (!source) return source.error();
   const volume::PageLayout& layout = source.value()->layout();
   const volume::VolumePlacement placement = volume::placementFor(*g.fine, std::nullopt, {});
-  const auto budget = std::size_t(r.limits.budgetBytes * volume::kPoolShare);
-  const std::size_t most = volume::BrickPool::slotsFor(layout, volume::TextureFormat::R32F, budget);
+  const std::size_t most = volume::BrickPool::slotsOfBudget(layout, volume::TextureFormat::R32F,
+                                                            std::size_t(r.limits.budgetBytes));
   auto choice = volume::choosePages(
       layout, *g.fine, {camera, placement, r.exaggeration, pixelError, true}, most);
   if (!choice) return choice.error();

@@ -150,11 +150,6 @@ PageLayout::BrickRange PageLayout::bricksUnder(std::size_t fbx, std::size_t fby,
   return bricksOver(x0, x1, y0, y1, level);
 }
 
-std::size_t Brick::bytes() const {
-  return values.size() * sizeof(float) + validity.size() +
-         (layerMin.size() + layerMax.size()) * sizeof(float);
-}
-
 namespace {
 Result<Brick> brickOf(data::Field field, const AxisWindow& wx, const AxisWindow& wy,
                       const PageLayout& layout, const BrickKey& key, const std::string& label);

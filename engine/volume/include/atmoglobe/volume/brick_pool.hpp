@@ -37,6 +37,12 @@ class BrickPool final : public VolumeSampler {
    * not even one brick fits), the validity texture's byte a texel counted. */
   static std::size_t slotsFor(const PageLayout& layout, TextureFormat format,
                               std::size_t budgetBytes);
+  /** @brief The slots a command's pool has of its memory budget @p commandBudgetBytes: its
+   * kPoolShare of it. */
+  static std::size_t slotsOfBudget(const PageLayout& layout, TextureFormat format,
+                                   std::size_t commandBudgetBytes) {
+    return slotsFor(layout, format, std::size_t(double(commandBudgetBytes) * kPoolShare));
+  }
   /** @brief A pool of @p slots bricks of @p layout's grid; fails for R8, for no slots or for a
    * grid over kMostPageLevels levels' worth of columns. */
   static Result<std::unique_ptr<BrickPool>> create(const PageLayout& layout, TextureFormat format,

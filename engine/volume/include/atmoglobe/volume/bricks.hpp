@@ -115,7 +115,6 @@ struct Brick {
    * + kPageSubBlocks²·layer): the valid values' range over the sub-block's points at the
    * layer's two levels (min > max where none is valid). */
   std::vector<float> layerMin, layerMax;
-  std::size_t bytes() const;
 };
 
 /**
@@ -138,7 +137,6 @@ class BrickSource {
       std::filesystem::path cacheRoot = data::levelCacheFolder());
   const PageLayout& layout() const { return layout_; }
   const data::Dataset& fine() const { return *fine_; }
-  const std::shared_ptr<const data::Dataset>& fineShared() const { return fine_; }
   const std::string& variable() const { return variable_; }
   /** @brief The dataset at @p level (made on first use). */
   Result<std::shared_ptr<const data::Dataset>> level(int level) const;
@@ -191,7 +189,6 @@ class BrickLoader {
   std::size_t pending() const;
   /** @brief The first read that failed since the last call, if any. */
   std::optional<std::string> takeError();
-  const BrickSource& source() const { return *source_; }
   /** @brief The most of the file's own bricks read together (BrickSource::readFine). */
   static constexpr std::size_t kFineBatch = 64;
   /** @brief The most bricks read and waiting to be taken (the worker waits past it). */
