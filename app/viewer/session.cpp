@@ -600,6 +600,44 @@ void ViewerSession::refine(const geo::Camera& camera, scene::Renderer& renderer,
       });
 }
 
+bool ViewerSession::choosePagesFor(const geo::Camera& camera, const scene::FrameSettings& frame,
+                                   double t, std::size_t slots, bool wait, bool& changed) {
+  const PagesFor asked{camera, t, frame.exaggeration};
+  const auto wanted = [&](const PagesFor& f) {
+    return f.camera == asked.camera && f.time == asked.time && f.exaggeration == asked.exaggeration;
+  };
+  const auto use = [&](Result<volume::PageChoice> choice, const PagesFor& chosenFor) {
+    if (!choice) {
+      message_ = choice.error().message;
+      return false;
+    }
+    // A small move mostly wants the same bricks: the pages (and the skipping masks drawn from
+    // them) are shown again only where the choice differs.
+    if (choice->levelOf != pageChoice_.levelOf || choice->bricks != pageChoice_.bricks)
+      changed = true;
+    pageChoice_ = std::move(choice.value());
+    pagesFor_ = chosenFor;
+    return true;
+  };
+  const volume::PageLayout& layout = bricks_->layout();
+  const volume::ViewNeed need{camera, frame.placement, frame.exaggeration, pixelError_, true};
+  if (choosing_.valid() && (wait || choosing_.wait_for(std::chrono::seconds(0)) == std::future_status::ready)) {
+    auto chosen = choosing_.get();
+    if (!use(std::move(chosen), choosingFor_)) return false;
+  }
+  if (pagesFor_ && wanted(*pagesFor_)) return true;
+  // The first choice, and a frame that waits, here; later ones on a worker while the frames
+  // go on drawing the last (a 2000 × 2000 grid's choice is several ms of the frame's thread).
+  if (!pagesFor_ || wait) return use(volume::choosePages(layout, bricks_->fine(), need, slots), asked);
+  if (!choosing_.valid()) {
+    choosingFor_ = asked;
+    choosing_ = std::async(std::launch::async, [source = bricks_, need, slots] {
+      return volume::choosePages(source->layout(), source->fine(), need, slots);
+    });
+  }
+  return true;
+}
+
 void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& renderer,
                                 scene::FrameSettings& frame, bool wait) {
   if (!bricks_ || !hasTf_ || !frame.layers.has(scene::Layer::Volume)) return;
@@ -615,20 +653,8 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
     message_ = pool.error().message;
     return;
   }
-  bool changed = !renderer.paged();
-  if (!pagesFor_ || !(pagesFor_->camera == camera) || pagesFor_->time != t ||
-      pagesFor_->exaggeration != frame.exaggeration) {
-    auto choice = volume::choosePages(
-        layout, bricks_->fine(),
-        {camera, frame.placement, frame.exaggeration, pixelError_, true}, slots / (blend ? 2 : 1));
-    if (!choice) {
-      message_ = choice.error().message;
-      return;
-    }
-    pageChoice_ = std::move(choice.value());
-    pagesFor_ = PagesFor{camera, t, frame.exaggeration};
-    changed = true;
-  }
+  bool changed = !renderer.paged() || pagesShownAt_ != t;  // (a new fraction is shown too)
+  if (!choosePagesFor(camera, frame, t, blend ? slots / 2 : slots, wait, changed)) return;
   volume::BrickPool& p = *pool.value();
   p.beginFrame();
   std::vector<volume::BrickKey> missing = p.need(pageChoice_.bricks, step);
@@ -656,7 +682,9 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
   if (auto e = brickLoader_->takeError()) message_ = *e;
   if (changed) renderer.showPages(pageChoice_, step, blend ? &pageChoice_ : nullptr, step + 1,
                                   blend ? fraction : 0.0);
-  renderer.setPagesPending(brickLoader_->pending());
+  pagesShownAt_ = t;
+  // A choice still being made for this view is a frame that is not final either.
+  renderer.setPagesPending(brickLoader_->pending() + (choosing_.valid() ? 1 : 0));
 }
 
 void ViewerSession::afterRender(scene::Renderer& renderer, const geo::Camera& camera,

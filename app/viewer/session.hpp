@@ -173,6 +173,12 @@ class ViewerSession {
   };
   std::optional<PagesFor> pagesFor_;
   volume::PageChoice pageChoice_;
+  // The next choice, made on a worker for choosingFor_ (choosePagesFor).
+  std::future<Result<volume::PageChoice>> choosing_;
+  PagesFor choosingFor_;
+  double pagesShownAt_ = -1.0;  // the time last shown (its step and fraction)
+  bool choosePagesFor(const geo::Camera& camera, const scene::FrameSettings& frame, double t,
+                      std::size_t slots, bool wait, bool& changed);
   double pixelError_ = volume::kDefaultPixelError;
   // The detail being chosen and read on a worker: none where the view wants no finer level.
   std::future<Result<std::optional<Detail>>> detailLoading_;

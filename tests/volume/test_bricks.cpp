@@ -186,14 +186,20 @@ TEST_CASE("skipping masks of level-0 bricks are the whole grid's", "[volume][bri
   for (std::uint32_t by = 0; by < layout.levels()[0].bricksY; ++by)
     for (std::uint32_t bx = 0; bx < layout.levels()[0].bricksX; ++bx)
       bricks.push_back(volume::readBrick(d, layout, "v", {0, 0, bx, by}).value());
-  const auto find = [&](const BrickKey& k) -> const volume::Brick* {
-    for (const auto& b : bricks)
-      if (b.key == k) return &b;
-    return nullptr;
+  // Each brick's sub-block bits for one range, looked up by key (what BrickPool keeps a slot).
+  std::vector<std::vector<std::uint32_t>> bits;
+  const auto masksOf = [&](double lo, double hi) {
+    bits.clear();
+    for (const auto& b : bricks) bits.push_back(volume::subBlockBits(b, layout.nz() - 1, {{lo, hi}}));
+    return volume::pagedLayerMasks(layout, c, 0, [&](const BrickKey& k) -> const std::uint32_t* {
+      for (std::size_t i = 0; i < bricks.size(); ++i)
+        if (bricks[i].key == k) return bits[i].data();
+      return nullptr;
+    });
   };
   const volume::PreparedVolume whole = wholeLevel(d, 0);
   for (const auto& [lo, hi] : {std::pair{0.0, 1e9}, std::pair{20.0, 30.0}, std::pair{60.0, 61.0}}) {
-    const auto paged = volume::pagedLayerMasks(layout, c, 0, find, lo, hi);
+    const auto paged = masksOf(lo, hi);
     const auto masks = whole.layerMasks(lo, hi);
     INFO("visible " << lo << ".." << hi);
     REQUIRE(volume::maskColumnsX(layout) == whole.bricksX());
@@ -220,7 +226,7 @@ TEST_CASE("skipping masks of level-0 bricks are the whole grid's", "[volume][bri
   for (std::uint32_t by = 0; by < layout.levels()[1].bricksY; ++by)
     for (std::uint32_t bx = 0; bx < layout.levels()[1].bricksX; ++bx)
       bricks.push_back(volume::readBrick(*level1.value(), layout, "v", {0, 1, bx, by}).value());
-  const auto paged = volume::pagedLayerMasks(layout, c, 0, find, 20.0, 30.0);
+  const auto paged = masksOf(20.0, 30.0);
   const auto masks = whole.layerMasks(20.0, 30.0);
   std::size_t missed = 0, set = 0;
   for (std::size_t i = 0; i < masks.size(); ++i) {

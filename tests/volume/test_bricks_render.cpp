@@ -260,4 +260,9 @@ TEST_CASE("a pool refuses a brick when every slot is needed, and r8", "[volume][
   REQUIRE(pool.value()->put(source.value()->read(keys[2]).value()).ok());
   CHECK(pool.value()->holds(keys[2]));
   CHECK(pool.value()->uploads() == 3);
+  // A slot keeps its brick's ranges, not its values (the pool texture has those): under a
+  // tenth of a brick's values a slot. (Keeping the values' capacity once held as many bytes
+  // again as the pool: a 2000 × 2000 window grew by 1 GB.)
+  const std::size_t values = layout.brickTexels() * sizeof(float);
+  CHECK(pool.value()->hostBytes() < 2 * values / 10);
 }

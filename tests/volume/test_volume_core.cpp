@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <glm/geometric.hpp>
 
 #include "atmoglobe/volume/axis_map.hpp"
@@ -390,6 +391,41 @@ TEST_CASE("layer masks mark the visible layers of each brick column and its neig
   const std::size_t both = 0 + 4 * 1;  // beside the blob and the edge voxel
   REQUIRE(at(both, 5, 0) == 4);
   REQUIRE(at(both, 5, 1) == 7);
+}
+
+TEST_CASE("the jump table and visible box of many columns of several words are bit by bit's",
+          "[volume][skipping]") {
+  // 10 000 columns (several of the table's runs of columns) of 70 layers (three words), bits
+  // at random: nearestVisibleLayers and visibleBox against a layer-by-layer reading here.
+  const std::size_t cx = 125, cy = 80, columns = cx * cy, layers = 70, words = 3;
+  std::mt19937 random(7);
+  std::vector<std::uint32_t> masks(columns * words, 0u);
+  for (std::size_t c = 0; c < columns; ++c)
+    if (c % 7 != 0)  // some columns empty throughout
+      for (std::size_t l = 0; l < layers; ++l)
+        if (random() % 13 == 0) masks[c * words + l / 32] |= 1u << (l % 32);
+  const auto set = [&](std::size_t c, std::size_t l) { return (masks[c * words + l / 32] >> (l % 32)) & 1u; };
+  const std::vector<std::uint16_t> nearest = nearestVisibleLayers(masks, columns, layers);
+  REQUIRE(nearest.size() == columns * layers * 2);
+  std::size_t wrong = 0;
+  for (std::size_t c = 0; c < columns; ++c)
+    for (std::size_t l = 0; l < layers; ++l) {
+      std::uint16_t below = 0xFFFF, above = 0xFFFF;
+      for (std::size_t m = 0; m <= l; ++m)
+        if (set(c, m)) below = std::uint16_t(m);
+      for (std::size_t m = layers; m-- > l;)
+        if (set(c, m)) above = std::uint16_t(m);
+      wrong += nearest[(c + columns * l) * 2] != below || nearest[(c + columns * l) * 2 + 1] != above;
+    }
+  CHECK(wrong == 0);
+  // Only a few columns set, far apart: the box is theirs.
+  std::fill(masks.begin(), masks.end(), 0u);
+  masks[(3 + cx * 5) * words + 1] = 1u << 4;   // column (3, 5), layer 36
+  masks[(90 + cx * 60) * words + 2] = 1u << 5;  // column (90, 60), layer 69
+  masks[(40 + cx * 9) * words + 0] = 1u << 2;   // column (40, 9), layer 2
+  const std::size_t nx = cx * kBrickSize + 1, ny = cy * kBrickSize + 1;
+  const IndexBox box = visibleBox(masks, cx, cy, nx, ny, layers + 1);
+  CHECK(box == IndexBox{3 * kBrickSize, 91 * kBrickSize, 5 * kBrickSize, 61 * kBrickSize, 2, 70});
 }
 
 TEST_CASE("a voxel on a brick boundary belongs to the bricks on both sides", "[volume][skipping]") {

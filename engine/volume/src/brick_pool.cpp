@@ -97,9 +97,10 @@ Status BrickPool::put(Brick brick) {
   s.key = brick.key;
   s.needed = tick_;
   slotOf_[brick.key] = best;
-  brick.values = {};
-  brick.validity = {};
-  s.ranges = std::move(brick);
+  // Only the key and the ranges are kept: the values are the pool's now (`values = {}` would
+  // keep their 436 KB of capacity a slot, as many bytes again as the pool).
+  s.ranges = Brick{brick.key, {}, {}, std::move(brick.layerMin), std::move(brick.layerMax)};
+  s.bits = subBlockBits(s.ranges, layout_.nz() - 1, shownRanges_);
   ++uploads_;
   return Ok{};
 }
@@ -122,34 +123,54 @@ void BrickPool::show(const PageChoice& current, std::uint32_t step, const PageCh
 }
 
 void BrickPool::updateSkipping(const TransferFunction& tf, const IsoSettings& iso) {
-  const auto range = tf.visibleRange();
-  const auto brick = [&](const BrickKey& k) -> const Brick* {
-    auto it = slotOf_.find(k);
-    return it == slotOf_.end() ? nullptr : &slot_[it->second].ranges;
-  };
+  // Each slot's bits are kept for the ranges shown: only a new function or isosurface set
+  // recomputes them all; a new brick gets its own in put().
+  std::vector<ValueRange> ranges;
+  if (iso.showVolume || iso.empty()) ranges.push_back({tf.visibleRange()[0], tf.visibleRange()[1]});
+  for (const IsoSurface& s : iso.surfaces) ranges.push_back({s.value, s.value});
+  if (ranges != shownRanges_) {
+    shownRanges_ = ranges;
+    tbb::parallel_for(std::size_t(0), slots_, [&](std::size_t i) {
+      if (slot_[i].key) slot_[i].bits = subBlockBits(slot_[i].ranges, layout_.nz() - 1, shownRanges_);
+    });
+  }
   std::vector<std::uint32_t> masks;
-  const auto add = [&](double lo, double hi) {
-    for (int s = 0; s < (hasNext_ ? 2 : 1); ++s) {
-      const std::vector<std::uint32_t> m = pagedLayerMasks(layout_, choice_[s], step_[s], brick, lo, hi);
-      if (masks.empty()) masks.assign(m.size(), 0u);
-      for (std::size_t i = 0; i < m.size(); ++i) masks[i] |= m[i];
-    }
-  };
-  if (iso.showVolume || iso.empty()) add(range[0], range[1]);
-  for (const IsoSurface& s : iso.surfaces) add(s.value, s.value);
+  for (int s = 0; s < (hasNext_ ? 2 : 1); ++s) {
+    const std::vector<std::uint32_t> m = pagedLayerMasks(
+        layout_, choice_[s], step_[s], [&](const BrickKey& k) -> const std::uint32_t* {
+          auto it = slotOf_.find(k);
+          return it == slotOf_.end() ? nullptr : slot_[it->second].bits.data();
+        });
+    if (masks.empty()) masks.assign(m.size(), 0u);
+    for (std::size_t i = 0; i < m.size(); ++i) masks[i] |= m[i];
+  }
+  // New bricks often leave a column's bits as they were (a finer brick under the same
+  // function): the table, 25 MB for a 2000 × 2000 grid, is then left as it is.
+  if (masks == masks_ && nearestVisible_.name() != 0) return;
+  masks_ = masks;
   const std::size_t cx = maskColumnsX(layout_), cy = maskColumnsY(layout_);
   const data::LevelGrid& g = layout_.levels()[0].grid;
   visibleBox_ = volume::visibleBox(masks, cx, cy, g.x.points, g.y.points, layout_.nz());
-  const std::vector<std::uint16_t> nearest = nearestVisibleLayers(masks, cx * cy, layout_.nz() - 1);
+  nearestVisibleLayers(masks, cx * cy, layout_.nz() - 1, nearest_);
   if (nearestVisible_.name() == 0)
     nearestVisible_ = gl::Texture::create3D(gl::Format::RG16UI, int(cx), int(cy), int(layout_.nz() - 1));
-  nearestVisible_.uploadUint16(nearest);
+  nearestVisible_.uploadUint16(nearest_);
   nearestVisible_.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
 }
 
 std::size_t BrickPool::bytes() const {
   return pool_.bytes() + validity_.bytes() + pages_[0].bytes() + pages_[1].bytes() +
          nearestVisible_.bytes();
+}
+
+std::size_t BrickPool::hostBytes() const {
+  std::size_t n = 0;
+  for (const Slot& s : slot_) {
+    const Brick& b = s.ranges;
+    n += (b.values.capacity() + b.layerMin.capacity() + b.layerMax.capacity()) * sizeof(float) +
+         b.validity.capacity() + s.bits.capacity() * sizeof(std::uint32_t);
+  }
+  return n;
 }
 
 void BrickPool::bind() const {

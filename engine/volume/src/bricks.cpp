@@ -7,6 +7,10 @@
 #include <set>
 #include <utility>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 #include <tbb/parallel_for.h>
@@ -197,7 +201,7 @@ Result<Brick> readBrick(const data::Field& step, const PageLayout& layout, const
   return brickOf(std::move(f), wx, wy, layout, key, "a level's step");
 }
 
-Result<std::vector<Brick>> BrickSource::readFine(const std::vector<BrickKey>& keys) const {
+Result<std::vector<Brick>> BrickSource::readFine(const std::vector<BrickKey>& keys, bool onPool) const {
   std::vector<Brick> out;
   if (keys.empty()) return out;
   const PageLevel& l = layout_.levels()[0];
@@ -245,13 +249,17 @@ Result<std::vector<Brick>> BrickSource::readFine(const std::vector<BrickKey>& ke
   }
   out.resize(parts.size());
   std::vector<std::optional<Error>> failed(parts.size());
-  tbb::parallel_for(std::size_t(0), parts.size(), [&](std::size_t i) {
+  const auto make = [&](std::size_t i) {
     auto b = brickOf(std::move(parts[i].field), parts[i].wx, parts[i].wy, layout_, keys[i], fine_->source());
     if (b)
       out[i] = std::move(b.value());
     else
       failed[i] = b.error();
-  });
+  };
+  if (onPool)
+    tbb::parallel_for(std::size_t(0), parts.size(), make);
+  else
+    for (std::size_t i = 0; i < parts.size(); ++i) make(i);
   for (auto& e : failed)
     if (e) return *e;
   return out;
@@ -418,6 +426,9 @@ std::optional<std::string> BrickLoader::takeError() {
 
 void BrickLoader::run() {
   data::quietNetcdfThread();
+  // Below the frames' threads (Linux nice 10: about a tenth of a core they want): a moving
+  // view keeps its frame rate where the CPU draws too (llvmpipe), and refines when it stops.
+  (void)::setpriority(PRIO_PROCESS, pid_t(::syscall(SYS_gettid)), kNice);
   std::unique_lock lock(mutex_);
   for (;;) {
     // (At most kMostWaiting read and not taken: the rest waits for the frames to take them.)
@@ -440,7 +451,7 @@ void BrickLoader::run() {
     lock.unlock();
     std::vector<Result<Brick>> read;
     if (batch.front().level == 0) {
-      auto fine = source_->readFine(batch);
+      auto fine = source_->readFine(batch, false);
       if (fine)
         for (Brick& b : fine.value()) read.emplace_back(std::move(b));
       else
@@ -488,18 +499,65 @@ bool overlapsBox(double c0, double c1, double b0, double b1, double period) {
   return false;
 }
 
+// The lattice of a level-0 brick's columns (4 cells of it a side) over the whole grid, each
+// point's distance to the eye at the nearest of the volume's bottom and top: neighbouring
+// bricks share their edge points, and a point's trigonometry is its row's and column's.
+struct ColumnLattice {
+  std::size_t nx = 0, ny = 0;
+  std::vector<double> lon, lat, meters;  // meters: nx × ny, x fastest
+};
+
+ColumnLattice columnLattice(const PageLayout& layout, const data::Dataset& fine, const ViewNeed& view) {
+  const PageLevel& f = layout.levels()[0];
+  ColumnLattice L;
+  L.nx = 4 * f.bricksX + 1;
+  L.ny = 4 * f.bricksY + 1;
+  L.lon.resize(L.nx);
+  L.lat.resize(L.ny);
+  for (std::size_t bx = 0; bx < f.bricksX; ++bx) {
+    const double x0 = double(bx * kPageCells), x1 = std::min(x0 + double(kPageCells), double(f.cellsX));
+    for (int i = 0; i <= 4; ++i) L.lon[4 * bx + std::size_t(i)] = axisValue(fine.longitude(), x0 + (x1 - x0) * i / 4.0, layout.wraps());
+  }
+  for (std::size_t by = 0; by < f.bricksY; ++by) {
+    const double y0 = double(by * kPageCells), y1 = std::min(y0 + double(kPageCells), double(f.cellsY));
+    for (int j = 0; j <= 4; ++j) L.lat[4 * by + std::size_t(j)] = axisValue(fine.latitude(), y0 + (y1 - y0) * j / 4.0, false);
+  }
+  const double k = view.exaggeration, R = geo::kEarthRadiusMeters;
+  const glm::dvec3 eye = view.camera.positionMeters();
+  const double e2 = glm::dot(eye, eye);
+  std::vector<double> cosLon(L.nx), sinLon(L.nx);
+  for (std::size_t i = 0; i < L.nx; ++i) {
+    cosLon[i] = std::cos(L.lon[i]);
+    sinLon[i] = std::sin(L.lon[i]);
+  }
+  L.meters.resize(L.nx * L.ny);
+  for (std::size_t j = 0; j < L.ny; ++j) {
+    const double cLat = std::cos(L.lat[j]), sLat = std::sin(L.lat[j]);
+    for (std::size_t i = 0; i < L.nx; ++i) {
+      // |r·u − e|² = r² + |e|² − 2 r (u · e) at the bottom and top radii r.
+      const double ue = cLat * cosLon[i] * eye.x + cLat * sinLon[i] * eye.y + sLat * eye.z;
+      double best = std::numeric_limits<double>::infinity();
+      for (double h : {view.placement.bottomMeters, view.placement.topMeters}) {
+        const double r = R + h * k;
+        best = std::min(best, std::sqrt(std::max(0.0, r * r + e2 - 2.0 * r * ue)));
+      }
+      L.meters[i + L.nx * j] = best;
+    }
+  }
+  return L;
+}
+
 std::vector<BrickView> viewBricks(const PageLayout& layout, const data::Dataset& fine,
                                   const ViewNeed& view) {
   const PageLevel& f = layout.levels()[0];
   std::vector<BrickView> out(layout.fineBricks());
   const auto box = visibleBox(fine, view.camera, view.placement, view.exaggeration);
   if (!box) return out;
+  const ColumnLattice L = columnLattice(layout, fine, view);
   const double k = view.exaggeration, R = geo::kEarthRadiusMeters;
   const double bottom = view.placement.bottomMeters, top = view.placement.topMeters;
-  const glm::dvec3 eye = view.camera.positionMeters();
-  const geo::Cartographic eyeGeo = geo::toCartographic(eye, k);
-  const bool wraps = layout.wraps();
-  const double period = wraps ? double(fine.longitude().size()) : 0.0;
+  const geo::Cartographic eyeGeo = geo::toCartographic(view.camera.positionMeters(), k);
+  const double period = layout.wraps() ? double(fine.longitude().size()) : 0.0;
   for (std::size_t by = 0; by < f.bricksY; ++by)
     for (std::size_t bx = 0; bx < f.bricksX; ++bx) {
       BrickView& v = out[bx + f.bricksX * by];
@@ -508,17 +566,13 @@ std::vector<BrickView> viewBricks(const PageLayout& layout, const data::Dataset&
       const double y1 = std::min(y0 + double(kPageCells), double(f.cellsY));
       if (!overlapsBox(x0, x1, box->x0, box->x1, period) || y1 < box->y0 || y0 > box->y1) continue;
       v.inView = true;
-      const double lon0 = axisValue(fine.longitude(), x0, wraps), lon1 = axisValue(fine.longitude(), x1, wraps);
-      const double lat0 = axisValue(fine.latitude(), y0, false), lat1 = axisValue(fine.latitude(), y1, false);
+      const double lon0 = L.lon[4 * bx], lon1 = L.lon[4 * bx + 4];
+      const double lat0 = L.lat[4 * by], lat1 = L.lat[4 * by + 4];
       // The nearest of a 5 × 5 lattice of its columns at the bottom and the top, or straight
       // down where the camera is over the brick.
       double nearest = std::numeric_limits<double>::infinity();
-      for (int j = 0; j <= 4; ++j)
-        for (int i = 0; i <= 4; ++i)
-          for (double h : {bottom, top}) {
-            const geo::Cartographic c{lon0 + (lon1 - lon0) * i / 4.0, lat0 + (lat1 - lat0) * j / 4.0, h};
-            nearest = std::min(nearest, glm::length(geo::toCartesian(c, k) - eye));
-          }
+      for (std::size_t j = 4 * by; j <= 4 * by + 4; ++j)
+        for (std::size_t i = 4 * bx; i <= 4 * bx + 4; ++i) nearest = std::min(nearest, L.meters[i + L.nx * j]);
       const double dLon = std::remainder(eyeGeo.longitudeRadians - lon0, 2.0 * geo::kPi);
       if (dLon >= 0.0 && dLon <= lon1 - lon0 && eyeGeo.latitudeRadians >= lat0 &&
           eyeGeo.latitudeRadians <= lat1) {
@@ -621,69 +675,102 @@ std::size_t maskColumnsY(const PageLayout& layout) {
   return (layout.levels()[0].grid.y.points - 1 + kBrickSize - 1) / kBrickSize;
 }
 
+std::vector<std::uint32_t> subBlockBits(const Brick& brick, std::size_t layers,
+                                        const std::vector<ValueRange>& ranges) {
+  constexpr std::size_t S = kPageSubBlocks;
+  const std::size_t words = (layers + 31) / 32;
+  std::vector<std::uint32_t> bits(S * S * words, 0u);
+  for (std::size_t layer = 0; layer < layers; ++layer)
+    for (std::size_t s = 0; s < S * S; ++s) {
+      const float mn = brick.layerMin[s + S * S * layer], mx = brick.layerMax[s + S * S * layer];
+      if (!(mn <= mx)) continue;  // no valid value there
+      for (const ValueRange& r : ranges)
+        if (double(mx) >= r.min && double(mn) <= r.max) {
+          bits[s * words + layer / 32] |= 1u << (layer % 32);
+          break;
+        }
+    }
+  return bits;
+}
+
+namespace {
+
+// One mask column's own bits (before dilation): the sub-blocks under its cells of the bricks
+// sampled there, at the level its level-0 brick chose or coarser where a brick is missing
+// (every level from the chosen one down counts, until one is wholly resident).
+void columnBits(const PageLayout& layout, const std::vector<std::vector<const std::uint32_t*>>& bits,
+                int chosen, double x0, double x1, double y0, double y1, std::uint32_t* own) {
+  constexpr std::size_t S = kPageSubBlocks;
+  const std::size_t words = (layout.nz() - 1 + 31) / 32;
+  const auto sub = [](double local) {
+    return std::size_t(std::clamp(std::floor(local / double(kBrickSize)), 0.0, double(S - 1)));
+  };
+  for (int level = chosen; level <= layout.coarsest(); ++level) {
+    const PageLevel& l = layout.levels()[std::size_t(level)];
+    const auto r = layout.bricksOver(x0, x1, y0, y1, level);
+    bool allResident = true;
+    for (std::size_t by = r.y0; by <= r.y1; ++by)
+      for (std::size_t bx = r.x0; bx <= r.x1; ++bx) {
+        const std::uint32_t* b = bits[std::size_t(level)][bx + l.bricksX * by];
+        if (!b) {
+          allResident = false;
+          continue;
+        }
+        // The sub-blocks under the column's cells at this level. (A brick the margin of
+        // bricksOver adds beside the cells shares only its edge points with them: those are
+        // in the next brick's ranges too.)
+        const double lx0 = x0 / l.spacingX - double(bx * kPageCells), lx1 = x1 / l.spacingX - double(bx * kPageCells);
+        const double ly0 = y0 / l.spacingY - double(by * kPageCells), ly1 = y1 / l.spacingY - double(by * kPageCells);
+        if (lx1 <= 0.0 || ly1 <= 0.0 || lx0 >= double(kPageCells) || ly0 >= double(kPageCells)) continue;
+        for (std::size_t sy = sub(ly0); sy <= sub(ly1 - 1e-6); ++sy)
+          for (std::size_t sx = sub(lx0); sx <= sub(lx1 - 1e-6); ++sx)
+            for (std::size_t w = 0; w < words; ++w) own[w] |= b[(sx + S * sy) * words + w];
+      }
+    if (allResident) return;
+  }
+}
+
+}  // namespace
+
 std::vector<std::uint32_t> pagedLayerMasks(
     const PageLayout& layout, const PageChoice& choice, std::uint32_t step,
-    const std::function<const Brick*(const BrickKey&)>& brick, double lo, double hi) {
+    const std::function<const std::uint32_t*(const BrickKey&)>& brickBits) {
   const std::size_t cx = maskColumnsX(layout), cy = maskColumnsY(layout);
-  const std::size_t layers = layout.nz() - 1, words = (layers + 31) / 32;
+  const std::size_t words = (layout.nz() - 1 + 31) / 32;
   const PageLevel& f = layout.levels()[0];
-  constexpr std::size_t S = kPageSubBlocks;
+  // Each level's resident bricks' bits, looked up once (a brick spans 16 columns).
+  std::vector<std::vector<const std::uint32_t*>> bits(std::size_t(layout.coarsest()) + 1);
+  for (int level = 0; level <= layout.coarsest(); ++level) {
+    const PageLevel& l = layout.levels()[std::size_t(level)];
+    auto& at = bits[std::size_t(level)];
+    at.assign(l.bricksX * l.bricksY, nullptr);
+    for (std::size_t y = 0; y < l.bricksY; ++y)
+      for (std::size_t x = 0; x < l.bricksX; ++x)
+        at[x + l.bricksX * y] = brickBits({step, level, std::uint32_t(x), std::uint32_t(y)});
+  }
   std::vector<std::uint32_t> own(cx * cy * words, 0u);
-  for (std::size_t j = 0; j < cy; ++j)
+  tbb::parallel_for(std::size_t(0), cy, [&](std::size_t j) {
     for (std::size_t i = 0; i < cx; ++i) {
       // The column's cells (the last one to the grid's end: a wrapping grid's closing cell).
       const double x0 = double(i * kBrickSize), y0 = double(j * kBrickSize);
       const double x1 = i + 1 == cx ? double(f.cellsX) : x0 + double(kBrickSize);
       const double y1 = j + 1 == cy ? double(f.cellsY) : y0 + double(kBrickSize);
-      // Sampled at the level its level-0 brick chose, or coarser where a brick is missing:
-      // every level from the chosen one down counts.
       const std::size_t fb = std::min(i * kBrickSize / kPageCells, f.bricksX - 1) +
                              f.bricksX * std::min(j * kBrickSize / kPageCells, f.bricksY - 1);
-      for (int level = choice.levelOf[fb]; level <= layout.coarsest(); ++level) {
-        const PageLevel& l = layout.levels()[std::size_t(level)];
-        const auto r = layout.bricksOver(x0, x1, y0, y1, level);
-        bool allResident = true;
-        for (std::size_t by = r.y0; by <= r.y1; ++by)
-          for (std::size_t bx = r.x0; bx <= r.x1; ++bx) {
-            const Brick* b = brick({step, level, std::uint32_t(bx), std::uint32_t(by)});
-            if (!b) {
-              allResident = false;
-              continue;
-            }
-            // The sub-blocks under the column's cells at this level.
-            // (A brick the margin of bricksOver adds beside the cells shares only its edge
-            // points with them: those are in the next brick's ranges too.)
-            const double lx0 = x0 / l.spacingX - double(bx * kPageCells), lx1 = x1 / l.spacingX - double(bx * kPageCells);
-            const double ly0 = y0 / l.spacingY - double(by * kPageCells), ly1 = y1 / l.spacingY - double(by * kPageCells);
-            if (lx1 <= 0.0 || ly1 <= 0.0 || lx0 >= double(kPageCells) || ly0 >= double(kPageCells)) continue;
-            const auto sub = [&](double local) {
-              return std::size_t(std::clamp(std::floor(local / double(kBrickSize)), 0.0, double(S - 1)));
-            };
-            const std::size_t sx0 = sub(lx0), sx1 = sub(lx1 - 1e-6);
-            const std::size_t sy0 = sub(ly0), sy1 = sub(ly1 - 1e-6);
-            for (std::size_t layer = 0; layer < layers; ++layer)
-              for (std::size_t sy = sy0; sy <= sy1; ++sy)
-                for (std::size_t sx = sx0; sx <= sx1; ++sx) {
-                  const std::size_t s = sx + S * sy + S * S * layer;
-                  const float mn = b->layerMin[s], mx = b->layerMax[s];
-                  if (mn <= mx && double(mx) >= lo && double(mn) <= hi)
-                    own[(i + cx * j) * words + layer / 32] |= 1u << (layer % 32);
-                }
-          }
-        if (allResident) break;
-      }
+      columnBits(layout, bits, choice.levelOf[fb], x0, x1, y0, y1, &own[(i + cx * j) * words]);
     }
+  });
   // Dilated over the 3 × 3 columns around, as PreparedVolume::layerMasks.
   std::vector<std::uint32_t> out(own.size(), 0u);
-  for (std::size_t j = 0; j < cy; ++j)
+  tbb::parallel_for(std::size_t(0), cy, [&](std::size_t j) {
     for (std::size_t i = 0; i < cx; ++i)
       for (std::size_t w = 0; w < words; ++w) {
-        std::uint32_t bits = 0u;
+        std::uint32_t b = 0u;
         for (std::size_t jj = j == 0 ? 0 : j - 1; jj <= std::min(j + 1, cy - 1); ++jj)
-          for (std::size_t d = 0; d < 3; ++d)
-            bits |= own[((i + cx - 1 + d) % cx + cx * jj) * words + w];
-        out[(i + cx * j) * words + w] = bits;
+          for (std::size_t d = 0; d < 3; ++d) b |= own[((i + cx - 1 + d) % cx + cx * jj) * words + w];
+        out[(i + cx * j) * words + w] = b;
       }
+  });
   return out;
 }
 

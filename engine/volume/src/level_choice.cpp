@@ -52,17 +52,16 @@ std::optional<std::pair<double, double>> throughSphere(const glm::dvec3& origin,
 namespace {
 
 // Calls @p visit(p, before) at the steps of rays through an @p nx × @p ny lattice of the picture
-// that lie in the volume, each ray stepped 2 % further at a time from where it enters the top
-// shell to where it meets the bottom one (before: the step before's distance, the nearest the
-// volume can begin there), and at the ray's end where that lies in the volume; with @p
-// firstOnly, a ray's first such step only.
+// that lie in the volume, each ray stepped @p stepRatio further at a time from where it enters
+// the top shell to where it meets the bottom one (before: the step before's distance, the
+// nearest the volume can begin there), and at the ray's end where that lies in the volume; with
+// @p firstOnly, a ray's first such step only.
 template <typename Visit>
 void walkRays(const geo::Camera& camera, const VolumePlacement& placement, double k, int nx,
-              int ny, bool firstOnly, const Visit& visit) {
+              int ny, bool firstOnly, const Visit& visit, double stepRatio = 1.02) {
   const glm::dvec3 eye = camera.positionMeters();
   const double top = geo::kEarthRadiusMeters + placement.topMeters * k;
   const double bottom = geo::kEarthRadiusMeters + placement.bottomMeters * k;
-  constexpr double kStepRatio = 1.02;
   const double w = double(camera.widthPx()), h = double(camera.heightPx());
   for (int iy = 0; iy < ny; ++iy)
     for (int ix = 0; ix < nx; ++ix) {
@@ -75,11 +74,11 @@ void walkRays(const geo::Camera& camera, const VolumePlacement& placement, doubl
         end = std::min(end, ground->first);
       double t = std::max(shell->first, std::max(camera.nearMeters(), 1.0));
       bool found = false;
-      for (; t <= end; t = std::max(t * kStepRatio, t + 1.0)) {
+      for (; t <= end; t = std::max(t * stepRatio, t + 1.0)) {
         const glm::dvec3 p = eye + d * t;
         if (insideVolume(p, placement, k)) {
           // The volume begins somewhere after the last step outside it.
-          visit(p, std::max(t / kStepRatio, shell->first));
+          visit(p, std::max(t / stepRatio, shell->first));
           found = true;
           if (firstOnly) break;
         }
@@ -87,7 +86,7 @@ void walkRays(const geo::Camera& camera, const VolumePlacement& placement, doubl
       // Where the ray's last step passes the end, its end itself.
       if ((!found || !firstOnly) && t > end && end > 0.0 &&
           insideVolume(eye + d * end, placement, k))
-        visit(eye + d * end, end / kStepRatio);
+        visit(eye + d * end, end / stepRatio);
     }
 }
 
@@ -178,7 +177,12 @@ std::optional<VisibleBox> visibleBox(const data::Dataset& fine, const std::vecto
       y0 = std::min(y0, y);
       y1 = std::max(y1, y);
     };
-    walkRays(v.camera, v.placement, k, 65, 37, false, add);
+    // Steps of 5 %, not 2 %: a ray's part in the volume is a near-straight line over the
+    // grid, whose extent its points at 5 % steps hold to within a step (its end on the ground
+    // is visited itself, the data's edges by the extent lattice), and the box is widened by a
+    // sixteenth below; 2.5 times fewer steps (4.7 ms a choice of bricks for a 2000 × 2000 grid
+    // before).
+    walkRays(v.camera, v.placement, k, 65, 37, false, add, 1.05);
     visitExtentLattice(v.camera, v.placement, k, add);
     if (insideVolume(v.camera.positionMeters(), v.placement, k))
       add(v.camera.positionMeters(), 0.0);

@@ -1,7 +1,10 @@
 #include "atmoglobe/volume/prepared_volume.hpp"
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstring>
@@ -311,24 +314,34 @@ std::vector<std::uint32_t> PreparedVolume::layerMasks(double visibleLo, double v
 
 std::vector<std::uint16_t> nearestVisibleLayers(const std::vector<std::uint32_t>& masks,
                                                 std::size_t columns, std::size_t layers) {
+  std::vector<std::uint16_t> out;
+  nearestVisibleLayers(masks, columns, layers, out);
+  return out;
+}
+
+void nearestVisibleLayers(const std::vector<std::uint32_t>& masks, std::size_t columns,
+                          std::size_t layers, std::vector<std::uint16_t>& out) {
   constexpr std::uint16_t kNone = 0xFFFF;
   const std::size_t words = (layers + 31) / 32;
   assert(masks.size() == columns * words && layers < kNone);
-  std::vector<std::uint16_t> out(columns * layers * 2, kNone);
-  for (std::size_t c = 0; c < columns; ++c) {
-    auto set = [&](std::size_t l) { return (masks[c * words + l / 32] >> (l % 32)) & 1u; };
-    std::uint16_t below = kNone;
-    for (std::size_t l = 0; l < layers; ++l) {
-      if (set(l)) below = std::uint16_t(l);
-      out[(c + columns * l) * 2] = below;
-    }
-    std::uint16_t above = kNone;
-    for (std::size_t l = layers; l-- > 0;) {
-      if (set(l)) above = std::uint16_t(l);
-      out[(c + columns * l) * 2 + 1] = above;
-    }
-  }
-  return out;
+  out.resize(columns * layers * 2);
+  // Layer by layer over a run of columns, each column's nearest so far carried along: the
+  // output is written in its own order (a layer's columns are neighbours), not a column's
+  // layers a texture row apart (10 ms for a 2000 × 2000 grid's 62 500 columns before).
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, columns, 2048), [&](const auto& r) {
+    std::vector<std::uint16_t> nearest(r.size());
+    const auto sweep = [&](std::size_t l, int side) {
+      for (std::size_t c = r.begin(); c < r.end(); ++c) {
+        std::uint16_t& n = nearest[c - r.begin()];
+        if ((masks[c * words + l / 32] >> (l % 32)) & 1u) n = std::uint16_t(l);
+        out[(c + columns * l) * 2 + std::size_t(side)] = n;
+      }
+    };
+    std::fill(nearest.begin(), nearest.end(), kNone);
+    for (std::size_t l = 0; l < layers; ++l) sweep(l, 0);  // below (or at) each layer
+    std::fill(nearest.begin(), nearest.end(), kNone);
+    for (std::size_t l = layers; l-- > 0;) sweep(l, 1);  // above (or at)
+  });
 }
 
 ValueRange VolumeSteps::normalization() const {
@@ -351,17 +364,22 @@ IndexBox visibleBox(const std::vector<std::uint32_t>& masks, std::size_t columns
   std::size_t bx0 = columnsX, bx1 = 0, by0 = columnsY, by1 = 0, l0 = layers, l1 = 0;
   bool any = false;
   for (std::size_t c = 0; c < columns; ++c) {
-    for (std::size_t l = 0; l < layers; ++l) {
-      if (!((masks[c * words + l / 32] >> (l % 32)) & 1u)) continue;
-      const std::size_t bx = c % columnsX, by = c / columnsX;
-      bx0 = std::min(bx0, bx);
-      bx1 = std::max(bx1, bx);
-      by0 = std::min(by0, by);
-      by1 = std::max(by1, by);
-      l0 = std::min(l0, l);
-      l1 = std::max(l1, l);
-      any = true;
-    }
+    // The lowest and highest set bits of the column's words (a word a time, not a bit).
+    std::size_t lo = layers, hi = 0;
+    for (std::size_t w = 0; w < words; ++w)
+      if (const std::uint32_t m = masks[c * words + w]; m != 0u) {
+        lo = std::min(lo, w * 32 + std::size_t(std::countr_zero(m)));
+        hi = std::max(hi, w * 32 + std::size_t(std::bit_width(m)) - 1);
+      }
+    if (lo == layers) continue;
+    const std::size_t bx = c % columnsX, by = c / columnsX;
+    bx0 = std::min(bx0, bx);
+    bx1 = std::max(bx1, bx);
+    by0 = std::min(by0, by);
+    by1 = std::max(by1, by);
+    l0 = std::min(l0, lo);
+    l1 = std::max(l1, hi);
+    any = true;
   }
   if (!any) return {};
   // Column b holds cells [b·B, (b + 1)·B), so points b·B … (b + 1)·B; layer l lies between

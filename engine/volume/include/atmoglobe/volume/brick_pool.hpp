@@ -29,7 +29,7 @@ namespace atmo::volume {
 /** @brief The share of a command's memory budget its brick pool may take: the rest holds the
  * process (window, GL, globe: about 300 MB measured on llvmpipe), the bricks being read
  * (BrickSource::kBatchBytes and as much again while they are prepared) and the file's reads. */
-inline constexpr double kPoolShare = 0.5;
+inline constexpr double kPoolShare = 0.4;
 
 class BrickPool final : public VolumeSampler {
  public:
@@ -75,6 +75,9 @@ class BrickPool final : public VolumeSampler {
   void updateSkipping(const TransferFunction& tf, const IsoSettings& iso = {});
   /** @brief Bytes of the textures held. */
   std::size_t bytes() const;
+  /** @brief Bytes held in memory for the resident bricks (their skipping ranges and bits, a
+   * few KB a brick; their values are only the pool's). */
+  std::size_t hostBytes() const;
 
   void bind() const override;
   const gl::Texture& nearestVisible() const override { return nearestVisible_; }
@@ -94,6 +97,7 @@ class BrickPool final : public VolumeSampler {
     std::optional<BrickKey> key;
     std::uint64_t needed = 0;  // the need() it was last needed by
     Brick ranges;  // the brick's key and skipping ranges (its values are the pool's)
+    std::vector<std::uint32_t> bits;  // subBlockBits() for shownRanges_
   };
   PageLayout layout_;
   TextureFormat format_ = TextureFormat::R32F;
@@ -109,7 +113,10 @@ class BrickPool final : public VolumeSampler {
   std::uint32_t step_[2] = {0, 0};
   bool hasNext_ = false;
   double fraction_ = 0.0;
+  std::vector<ValueRange> shownRanges_;  // what the slots' bits are for (updateSkipping)
   gl::Texture nearestVisible_;
+  std::vector<std::uint32_t> masks_;  // what nearestVisible_ was made from
+  std::vector<std::uint16_t> nearest_;  // its texels (kept: 25 MB for a 2000 × 2000 grid)
   IndexBox visibleBox_;
 };
 

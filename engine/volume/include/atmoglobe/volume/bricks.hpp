@@ -145,9 +145,11 @@ class BrickSource {
    * @brief Bricks of the file's own level (level 0) of one step, read together a slab of the
    * file's levels at a time, each slab one window around all of them: a chunk of the file
    * (netCDF-4: its chunks may span the whole grid) is decompressed once for the lot, not once a
-   * brick. @p keys: level 0, one step, at most kBatchBytes of windows.
+   * brick. @p keys: level 0, one step, at most kBatchBytes of windows. The bricks are made
+   * from the windows on the task pool (@p onPool), or on the calling thread (BrickLoader's
+   * worker, which stays below the frames' threads).
    */
-  Result<std::vector<Brick>> readFine(const std::vector<BrickKey>& keys) const;
+  Result<std::vector<Brick>> readFine(const std::vector<BrickKey>& keys, bool onPool = true) const;
   /** @brief The most bytes of bricks' windows readFine() is given at once. */
   static constexpr std::size_t kBatchBytes = std::size_t(64) << 20;
   /** @brief The most bytes of coarse levels' whole steps held to cut bricks from. */
@@ -193,6 +195,8 @@ class BrickLoader {
   static constexpr std::size_t kFineBatch = 64;
   /** @brief The most bricks read and waiting to be taken (the worker waits past it). */
   static constexpr std::size_t kMostWaiting = 128;
+  /** @brief The worker's niceness (Linux): below the threads that draw. */
+  static constexpr int kNice = 10;
 
  private:
   void run();
@@ -241,14 +245,24 @@ std::vector<std::uint16_t> pageTexels(
     const std::function<std::optional<std::size_t>(const BrickKey&)>& slotOf);
 
 /**
+ * @brief Per skipping sub-block of @p brick (kPageSubBlocks² of them, x fastest), the
+ * `(layers + 31) / 32` words of a bit per layer (Brick::layerMin/layerMax): set where the
+ * sub-block holds a valid value in one of @p ranges (what a transfer function or an
+ * isosurface shows). What pagedLayerMasks() reads of a brick.
+ */
+std::vector<std::uint32_t> subBlockBits(const Brick& brick, std::size_t layers,
+                                        const std::vector<ValueRange>& ranges);
+
+/**
  * @brief Empty-space skipping over the file's grid (PreparedVolume::layerMasks' layout: columns
  * of kBrickSize cells, a bit per layer, dilated over the 3 × 3 columns around) from the bricks
- * sampled there: a column's bit is set where a brick sub-block the sampler reads in it holds a
- * valid value in [@p lo, @p hi]. @p brick gives the resident brick of a key (null: none).
+ * sampled there: a column's bit is set where a brick sub-block the sampler reads in it has its
+ * bit set. @p brickBits gives a resident brick's subBlockBits() (null: not resident); it is
+ * asked once per brick of the layout.
  */
 std::vector<std::uint32_t> pagedLayerMasks(
     const PageLayout& layout, const PageChoice& choice, std::uint32_t step,
-    const std::function<const Brick*(const BrickKey&)>& brick, double lo, double hi);
+    const std::function<const std::uint32_t*(const BrickKey&)>& brickBits);
 
 /** @brief The mask columns of the file's grid (PreparedVolume::bricksX/Y for that grid). */
 std::size_t maskColumnsX(const PageLayout& layout);

@@ -37,6 +37,7 @@ Result<TextureFormat> parseTextureFormat(const std::string& text);
 /** @brief A closed value interval. */
 struct ValueRange {
   double min = 0.0, max = 1.0;
+  bool operator==(const ValueRange&) const = default;
 };
 
 /** @brief Cells per brick column side for min/max empty-space skipping. */
@@ -144,6 +145,10 @@ class PreparedVolume {
  */
 std::vector<std::uint16_t> nearestVisibleLayers(const std::vector<std::uint32_t>& masks,
                                                 std::size_t columns, std::size_t layers);
+/** @brief nearestVisibleLayers() into @p out (resized; its memory reused from call to call:
+ * the table of a 2000 × 2000 grid is 25 MB, whose fresh pages cost as much as filling it). */
+void nearestVisibleLayers(const std::vector<std::uint32_t>& masks, std::size_t columns,
+                          std::size_t layers, std::vector<std::uint16_t>& out);
 
 /**
  * @brief The box of grid points around every set column and layer of layerMasks() for @p v:
