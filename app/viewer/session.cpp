@@ -96,8 +96,12 @@ void ViewerSession::applyTransfer(scene::Renderer& renderer) {
 }
 
 void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::FrameSettings& frame) {
-  if (bricks_ && stream_) {  // the pages follow the time (updatePages)
-    time_ = playedTo(seconds, std::max<std::size_t>(stream_->stepCount(), 1));
+  if (bricks_ && stream_) {  // the pages follow the time (updatePages): playback never waits
+    const std::size_t steps = std::max<std::size_t>(stream_->stepCount(), 1);
+    const double before = time_;
+    const bool wasPlaying = playing;
+    time_ = playedTo(seconds, steps);
+    if (wasPlaying) accountPlayback(before, seconds, steps);
     if (tfDirty_) applyTransfer(renderer);
   } else if (stream_) {
     advanceVolume(seconds, renderer, frame);
@@ -113,16 +117,13 @@ void ViewerSession::advanceVolume(double seconds, scene::Renderer& renderer,
   // Playback's account for --stats, whichever way this returns: seconds playing, steps moved on.
   struct Account {
     ViewerSession& session;
-    double before, seconds, steps;
+    double before, seconds;
+    std::size_t steps;
     bool playing;
     ~Account() {
-      if (!playing) return;
-      session.playSeconds_ += seconds;
-      double moved = session.time_ - before;
-      if (moved < -1e-9) moved += steps;  // looped round
-      session.stepsPlayed_ += std::max(moved, 0.0);
+      if (playing) session.accountPlayback(before, seconds, steps);
     }
-  } account{*this, time_, seconds, double(steps), playing};
+  } account{*this, time_, seconds, steps, playing};
   // Reading ahead yields the cores to the frames while nothing plays (a still view converges
   // sooner); playing, it must keep up.
   stream_->setBackground(!playing);
@@ -155,6 +156,14 @@ void ViewerSession::advanceVolume(double seconds, scene::Renderer& renderer,
   time_ = next;
   if (delivery == volume::StepDelivery::Upload) showUploaded(*ready, renderer, frame);
   if (tfDirty_) applyTransfer(renderer);
+}
+
+// --stats' playback: @p seconds more of it, from @p before to the time now.
+void ViewerSession::accountPlayback(double before, double seconds, std::size_t steps) {
+  playSeconds_ += seconds;
+  double moved = time_ - before;
+  if (moved < -1e-9) moved += double(steps);  // looped round
+  stepsPlayed_ += std::max(moved, 0.0);
 }
 
 // The data time after @p seconds: on by the speed while playing, looped or stopped at the end.
@@ -600,6 +609,22 @@ void ViewerSession::refine(const geo::Camera& camera, scene::Renderer& renderer,
       });
 }
 
+std::vector<volume::BrickKey> ViewerSession::aheadOf(volume::BrickPool& pool, double t,
+                                                     std::size_t stepCount, bool blend) {
+  const std::size_t shown = blend ? 2 : 1;
+  std::size_t upcoming = std::size_t(std::floor(t)) + shown;
+  if (upcoming >= stepCount) {
+    if (!loop_ || stepCount <= shown) return {};
+    upcoming %= stepCount;
+  }
+  const std::size_t wanted = pageChoice_.bricks.size() * shown;
+  const std::size_t room = pool.slots() > wanted ? std::min(pool.slots() - wanted, pool.slots() / 4) : 0;
+  std::vector<volume::BrickKey> keys = pageChoice_.bricks;  // coarse first, as far as there is room
+  std::stable_sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) { return a.level > b.level; });
+  keys.resize(std::min(keys.size(), room));
+  return pool.need(keys, std::uint32_t(upcoming));  // resident ones kept, the rest to read
+}
+
 bool ViewerSession::choosePagesFor(const geo::Camera& camera, const scene::FrameSettings& frame,
                                    double t, std::size_t slots, bool wait, bool& changed) {
   const PagesFor asked{camera, t, frame.exaggeration};
@@ -674,6 +699,13 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
     }
     changed = true;
   }
+  // Playing: the step after those shown read ahead, coarse to fine, in the slots the view
+  // leaves (so that a new step is not a frame of its coarsest level read then, nor a blur).
+  const std::size_t shownLater = later.size();
+  if (playing && !wait) {
+    const std::vector<volume::BrickKey> ahead = aheadOf(p, t, stepCount, blend);
+    later.insert(later.end(), ahead.begin(), ahead.end());
+  }
   brickLoader_->ask(later);
   for (volume::Brick& b : brickLoader_->take(kBricksPerFrame)) {
     if (auto s = p.put(std::move(b)); !s) break;  // every slot needed: the rest next frame
@@ -683,8 +715,11 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
   if (changed) renderer.showPages(pageChoice_, step, blend ? &pageChoice_ : nullptr, step + 1,
                                   blend ? fraction : 0.0);
   pagesShownAt_ = t;
-  // A choice still being made for this view is a frame that is not final either.
-  renderer.setPagesPending(brickLoader_->pending() + (choosing_.valid() ? 1 : 0));
+  // The frame is final when every brick of the steps shown is there (not those read ahead)
+  // and no choice is still being made for this view.
+  const auto missingNow = std::count_if(later.begin(), later.begin() + std::ptrdiff_t(shownLater),
+                                        [&](const volume::BrickKey& k) { return !p.holds(k); });
+  renderer.setPagesPending(std::size_t(missingNow) + (choosing_.valid() ? 1 : 0));
 }
 
 void ViewerSession::afterRender(scene::Renderer& renderer, const geo::Camera& camera,
