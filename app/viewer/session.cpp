@@ -101,7 +101,11 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
     const double before = time_;
     const bool wasPlaying = playing;
     time_ = playedTo(seconds, steps);
-    if (wasPlaying) accountPlayback(before, seconds, steps);
+    if (wasPlaying) {
+      // Never held: on by the speed (whole loops of a long frame too), or to the end.
+      playSeconds_ += seconds;
+      stepsPlayed_ += playing ? seconds * double(speed_) : std::max(time_ - before, 0.0);
+    }
     if (tfDirty_) applyTransfer(renderer);
   } else if (stream_) {
     advanceVolume(seconds, renderer, frame);

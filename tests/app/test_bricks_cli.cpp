@@ -210,3 +210,26 @@ TEST_CASE("view --level bricks: the window's converged frame is render's picture
   const auto j = nlohmann::json::parse(slurp(stats));
   CHECK(j.at("memory_peak").at("resident_bytes").get<double>() < 1.5e9);
 }
+
+TEST_CASE("view --level bricks --play: the steps follow the time, no frame waits, it is counted",
+          "[cli][bricks][window]") {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0')
+    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  const fs::path& file = globalFile();
+  const fs::path stats = scratch() / "bricks_play.json";
+  // Two steps looped at 4 steps a second: the step after those shown is read ahead while the
+  // frames go on; playback never holds still for a brick (coarser ones stand in).
+  const Run v = run("view '" + file.string() + "' --camera 178,5,4000,30,-50 --layers volume "
+                    "--var T --range 220,300 --level bricks --size 320x180 --play --play-speed 4 "
+                    "--frames 60 --stats '" + stats.string() + "' --log-level warn",
+                    "ATMOGLOBE_MAX_3D_TEXTURE_SIZE=64 ATMOGLOBE_CACHE_DIR=off");
+  INFO(v.err);
+  REQUIRE(v.code == 0);
+  const auto p = nlohmann::json::parse(slurp(stats)).at("playback");
+  const double seconds = p.at("playing_seconds").get<double>();
+  CHECK(seconds > 0.0);
+  CHECK(p.at("waited_frames").get<int>() == 0);
+  // Nothing waited: the steps played are the speed times the time played (to rounding).
+  CHECK(p.at("steps_played").get<double>() == Approx(4.0 * seconds).epsilon(1e-6));
+}
