@@ -632,9 +632,6 @@ std::vector<volume::BrickKey> ViewerSession::aheadOf(volume::BrickPool& pool, do
 bool ViewerSession::choosePagesFor(const geo::Camera& camera, const scene::FrameSettings& frame,
                                    double t, std::size_t slots, bool wait, bool& changed) {
   const PagesFor asked{camera, t, frame.exaggeration};
-  const auto wanted = [&](const PagesFor& f) {
-    return f.camera == asked.camera && f.time == asked.time && f.exaggeration == asked.exaggeration;
-  };
   const auto use = [&](Result<volume::PageChoice> choice, const PagesFor& chosenFor) {
     if (!choice) {
       message_ = choice.error().message;
@@ -654,7 +651,7 @@ bool ViewerSession::choosePagesFor(const geo::Camera& camera, const scene::Frame
     auto chosen = choosing_.get();
     if (!use(std::move(chosen), choosingFor_)) return false;
   }
-  if (pagesFor_ && wanted(*pagesFor_)) return true;
+  if (pagesFor_ == asked) return true;
   // The first choice, and a frame that waits, here; later ones on a worker while the frames
   // go on drawing the last (a 2000 × 2000 grid's choice is several ms of the frame's thread).
   if (!pagesFor_ || wait) return use(volume::choosePages(layout, bricks_->fine(), need, slots), asked);

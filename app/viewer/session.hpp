@@ -170,6 +170,7 @@ class ViewerSession {
   struct PagesFor {
     geo::Camera camera;
     double time = 0.0, exaggeration = 1.0;
+    bool operator==(const PagesFor&) const = default;
   };
   std::optional<PagesFor> pagesFor_;
   volume::PageChoice pageChoice_;

@@ -126,7 +126,10 @@ void BrickPool::updateSkipping(const TransferFunction& tf, const IsoSettings& is
   // Each slot's bits are kept for the ranges shown: only a new function or isosurface set
   // recomputes them all; a new brick gets its own in put().
   std::vector<ValueRange> ranges;
-  if (iso.showVolume || iso.empty()) ranges.push_back({tf.visibleRange()[0], tf.visibleRange()[1]});
+  if (iso.showVolume || iso.empty()) {
+    const auto [lo, hi] = tf.visibleRange();
+    ranges.push_back({lo, hi});
+  }
   for (const IsoSurface& s : iso.surfaces) ranges.push_back({s.value, s.value});
   if (ranges != shownRanges_) {
     shownRanges_ = ranges;

@@ -27,8 +27,9 @@
 namespace atmo::volume {
 
 /** @brief The share of a command's memory budget its brick pool may take: the rest holds the
- * process (window, GL, globe: about 300 MB measured on llvmpipe), the bricks being read
- * (BrickSource::kBatchBytes and as much again while they are prepared) and the file's reads. */
+ * process (the window with its globe, GL, a coarse level held whole, the bricks being read and
+ * prepared: about 750 MB beside the pool, measured flying over a 2000 × 2000 storm on
+ * llvmpipe; docs/BENCHMARKS.md, "Session 26"). */
 inline constexpr double kPoolShare = 0.4;
 
 class BrickPool final : public VolumeSampler {
