@@ -41,11 +41,8 @@ Status applyPages(const ViewOptions& o, scene::Renderer& renderer, const geo::Ca
   const volume::PageLayout& layout = source.layout();
   const volume::LoadedVolume& v = *o.loaded;
   // The step(s) drawn: the next one too where the time falls between two.
-  const double t = time.value_or(v.time);
-  const auto step = std::uint32_t(std::floor(t));
-  const double fraction = t - std::floor(t);
-  const bool blend = fraction > 0.0 && step + 1 < o.dataset->time().size();
-  const std::size_t steps = blend ? 2 : 1;
+  const volume::ShownSteps shown = volume::ShownSteps::at(time.value_or(v.time), o.dataset->time().size());
+  const std::size_t steps = shown.count();
   const std::size_t most = volume::BrickPool::slotsOfBudget(layout, v.format, o.levelBudgetBytes);
   const volume::ViewNeed need{camera, frame.placement, frame.exaggeration, o.volume.pixelError, true};
   auto choice = volume::choosePages(layout, source.fine(), need, most / steps);
@@ -54,15 +51,12 @@ Status applyPages(const ViewOptions& o, scene::Renderer& renderer, const geo::Ca
   auto pool = renderer.brickPool(layout, v.format, std::min(most, choice->bricks.size() * steps));
   if (!pool) return pool.error();
   pool.value()->beginFrame();
-  std::vector<volume::BrickKey> missing = pool.value()->need(choice->bricks, step);
-  if (blend) {
-    const auto more = pool.value()->need(choice->bricks, step + 1);
-    missing.insert(missing.end(), more.begin(), more.end());
-  }
+  const std::vector<volume::BrickKey> missing = pool.value()->need(*choice, shown);
   std::function<void(std::size_t, std::size_t)> progress;
   if (say && missing.size() >= 256) progress = progressBar("render", 10, "tenths of its bricks");
   if (auto s = volume::loadBricks(*pool.value(), source, missing, progress); !s) return s;
-  renderer.showPages(*choice, step, blend ? &*choice : nullptr, step + 1, blend ? fraction : 0.0);
+  renderer.showPages(*choice, shown.step, shown.blend ? &*choice : nullptr, shown.step + 1,
+                     shown.blend ? shown.fraction : 0.0);
   int finest = layout.coarsest();
   for (std::uint8_t l : choice->levelOf) finest = std::min(finest, int(l));
   spdlog::log(say ? spdlog::level::info : spdlog::level::debug,

@@ -613,15 +613,15 @@ void ViewerSession::refine(const geo::Camera& camera, scene::Renderer& renderer,
       });
 }
 
-std::vector<volume::BrickKey> ViewerSession::aheadOf(volume::BrickPool& pool, double t,
-                                                     std::size_t stepCount, bool blend) {
-  const std::size_t shown = blend ? 2 : 1;
-  std::size_t upcoming = std::size_t(std::floor(t)) + shown;
+std::vector<volume::BrickKey> ViewerSession::aheadOf(volume::BrickPool& pool,
+                                                     const volume::ShownSteps& shown,
+                                                     std::size_t stepCount) {
+  std::size_t upcoming = std::size_t(shown.step) + shown.count();
   if (upcoming >= stepCount) {
-    if (!loop_ || stepCount <= shown) return {};
+    if (!loop_ || stepCount <= shown.count()) return {};
     upcoming %= stepCount;
   }
-  const std::size_t wanted = pageChoice_.bricks.size() * shown;
+  const std::size_t wanted = pageChoice_.bricks.size() * shown.count();
   const std::size_t room = pool.slots() > wanted ? std::min(pool.slots() - wanted, pool.slots() / 4) : 0;
   std::vector<volume::BrickKey> keys = pageChoice_.bricks;  // coarse first, as far as there is room
   std::stable_sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) { return a.level > b.level; });
@@ -670,9 +670,7 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
   const volume::PageLayout& layout = bricks_->layout();
   const std::size_t stepCount = bricks_->fine().time().size();
   const double t = interpolate_ ? time_ : std::floor(time_);
-  const auto step = std::uint32_t(std::floor(t));
-  const double fraction = t - std::floor(t);
-  const bool blend = fraction > 0.0 && step + 1 < stepCount;
+  const volume::ShownSteps shown = volume::ShownSteps::at(t, stepCount);
   const std::size_t slots = volume::BrickPool::slotsOfBudget(layout, format_, budgetBytes_);
   auto pool = renderer.brickPool(layout, format_, slots);
   if (!pool) {
@@ -680,14 +678,10 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
     return;
   }
   bool changed = !renderer.paged() || pagesShownAt_ != t;  // (a new fraction is shown too)
-  if (!choosePagesFor(camera, frame, t, blend ? slots / 2 : slots, wait, changed)) return;
+  if (!choosePagesFor(camera, frame, t, slots / shown.count(), wait, changed)) return;
   volume::BrickPool& p = *pool.value();
   p.beginFrame();
-  std::vector<volume::BrickKey> missing = p.need(pageChoice_.bricks, step);
-  if (blend) {
-    const auto more = p.need(pageChoice_.bricks, step + 1);
-    missing.insert(missing.end(), more.begin(), more.end());
-  }
+  const std::vector<volume::BrickKey> missing = p.need(pageChoice_, shown);
   // The coarsest level now (a few bricks; the frame is never empty), then coarse to fine.
   std::vector<volume::BrickKey> now, later;
   for (const volume::BrickKey& k : missing)
@@ -704,7 +698,7 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
   // leaves (so that a new step is not a frame of its coarsest level read then, nor a blur).
   const std::size_t shownLater = later.size();
   if (playing && !wait) {
-    const std::vector<volume::BrickKey> ahead = aheadOf(p, t, stepCount, blend);
+    const std::vector<volume::BrickKey> ahead = aheadOf(p, shown, stepCount);
     later.insert(later.end(), ahead.begin(), ahead.end());
   }
   brickLoader_->ask(later);
@@ -713,8 +707,9 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
     changed = true;
   }
   if (auto e = brickLoader_->takeError()) message_ = *e;
-  if (changed) renderer.showPages(pageChoice_, step, blend ? &pageChoice_ : nullptr, step + 1,
-                                  blend ? fraction : 0.0);
+  if (changed)
+    renderer.showPages(pageChoice_, shown.step, shown.blend ? &pageChoice_ : nullptr, shown.step + 1,
+                       shown.blend ? shown.fraction : 0.0);
   pagesShownAt_ = t;
   // The frame is final when every brick of the steps shown is there (not those read ahead)
   // and no choice is still being made for this view.

@@ -178,8 +178,8 @@ class ViewerSession {
   std::future<Result<volume::PageChoice>> choosing_;
   PagesFor choosingFor_;
   double pagesShownAt_ = -1.0;  // the time last shown (its step and fraction)
-  std::vector<volume::BrickKey> aheadOf(volume::BrickPool& pool, double t, std::size_t stepCount,
-                                        bool blend);
+  std::vector<volume::BrickKey> aheadOf(volume::BrickPool& pool, const volume::ShownSteps& shown,
+                                        std::size_t stepCount);
   void accountPlayback(double before, double seconds, std::size_t steps);
   bool choosePagesFor(const geo::Camera& camera, const scene::FrameSettings& frame, double t,
                       std::size_t slots, bool wait, bool& changed);

@@ -62,6 +62,15 @@ std::vector<BrickKey> BrickPool::need(const std::vector<BrickKey>& keys, std::ui
   return missing;
 }
 
+std::vector<BrickKey> BrickPool::need(const PageChoice& choice, const ShownSteps& shown) {
+  std::vector<BrickKey> missing = need(choice.bricks, shown.step);
+  if (shown.blend) {
+    const std::vector<BrickKey> more = need(choice.bricks, shown.step + 1);
+    missing.insert(missing.end(), more.begin(), more.end());
+  }
+  return missing;
+}
+
 Status BrickPool::put(Brick brick) {
   if (brick.values.size() != layout_.brickTexels())
     return makeError("bricks: a brick of the wrong size");

@@ -60,6 +60,8 @@ class BrickPool final : public VolumeSampler {
    * so that put() does not take their slots; returns those that are not.
    */
   std::vector<BrickKey> need(const std::vector<BrickKey>& keys, std::uint32_t step);
+  /** @brief need() of @p choice's bricks for each of the steps @p shown. */
+  std::vector<BrickKey> need(const PageChoice& choice, const ShownSteps& shown);
   /** @brief Uploads @p brick into a free slot, or the least recently needed one not needed
    * this frame (it is then needed); fails where every slot is. */
   Status put(Brick brick);

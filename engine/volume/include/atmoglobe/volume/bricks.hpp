@@ -19,6 +19,7 @@
  * slot table gives the pool slot holding the brick. A brick not resident falls back to coarser
  * levels; the coarsest level is always resident.
  */
+#include <cmath>
 #include <compare>
 #include <condition_variable>
 #include <cstddef>
@@ -209,6 +210,22 @@ class BrickLoader {
   std::optional<std::string> error_;
   bool stop_ = false;
   std::thread worker_;
+};
+
+/** @brief The steps a data time shows: its step, and the next one blended by @ref fraction
+ * where the time falls between two (and there is a next). */
+struct ShownSteps {
+  std::uint32_t step = 0;
+  double fraction = 0.0;
+  bool blend = false;
+  static ShownSteps at(double time, std::size_t stepCount) {
+    ShownSteps s;
+    s.step = std::uint32_t(std::floor(time));
+    s.fraction = time - std::floor(time);
+    s.blend = s.fraction > 0.0 && std::size_t(s.step) + 1 < stepCount;
+    return s;
+  }
+  std::size_t count() const { return blend ? 2 : 1; }
 };
 
 /** @brief The bricks a view needs of one step. */
