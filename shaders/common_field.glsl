@@ -17,6 +17,8 @@ uniform int uFieldWraps;     // the longitudes go round the globe
 uniform vec2 uFieldRange;    // the colours' min and max
 uniform float uFieldOpacity;
 uniform float uFieldBlend;   // between the two steps
+uniform int uFieldRotated;   // 1: the grid's axes are about a rotated pole (SurfaceGrid::rotation)
+uniform mat3 uFieldGridFromEarth;  // Earth-centred axes → the grid's
 
 // A table read at x in 0…1 (entries at i / (size − 1)), interpolated in full precision.
 vec4 fieldTable(sampler1D table, float x) {
@@ -37,6 +39,14 @@ float fieldIndexOpen(sampler1D table, vec4 axis, float nodes, float d) {
 // The field's colour (linear RGB) and opacity at a point; alpha 0 where there is none.
 vec4 fieldColour(float lonDeg, float latDeg) {
     if (uField == 0) return vec4(0.0);
+    if (uFieldRotated != 0) {
+        // Into the grid's longitude and latitude (float: ~1e-7 rad, under a metre).
+        const float toRad = 0.0174532925199433;
+        float cl = cos(latDeg * toRad);
+        vec3 g = uFieldGridFromEarth * vec3(cl * cos(lonDeg * toRad), cl * sin(lonDeg * toRad), sin(latDeg * toRad));
+        lonDeg = atan(g.y, g.x) / toRad;
+        latDeg = atan(g.z, length(g.xy)) / toRad;
+    }
     float d = mod(lonDeg - uFieldLon.x, 360.0);
     vec2 fi;
     if (uFieldWraps != 0) {

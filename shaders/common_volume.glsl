@@ -61,6 +61,9 @@ layout(std140, binding = ATMO_BLOCK_VOLUME) uniform VolumeBlock {
     vec4 uPageRows[4];
     vec4 uPoolScale;
     ivec4 uPaging;
+    // Scene (Earth-centred) axes → the grid's (a rotated pole's; the identity otherwise): every
+    // point and direction is taken into them before locate(), which works in the grid's axes.
+    mat3 uGridFromScene;
 };
 
 // Non-uniform axes: normalised coordinate → (fractional index / cells, cell size), sampled at
@@ -99,6 +102,12 @@ struct VolumePoint {
     float cosLat;      // cos(latitude), from the point's distance to the axis
 };
 
+// A camera-relative point or a direction of the scene in the grid's axes (locate's input).
+vec3 toGrid(vec3 v) {
+    return uGridFromScene * v;
+}
+
+// p: camera-relative, in the grid's axes (toGrid); so are the point's up, east and north.
 VolumePoint locate(vec3 p) {
     VolumePoint o;
     vec3 q = uToLocal * (p - uOriginRel);

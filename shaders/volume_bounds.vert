@@ -3,7 +3,8 @@
 layout(location = 0) in vec3 aPosition;
 #include "common_camera.glsl"
 
-uniform vec3 uOriginRel;      // mesh origin minus camera, metres (formed in double)
+uniform vec3 uOriginRel;      // mesh origin minus camera, metres (formed in double), grid axes
+uniform mat3 uGridToScene;    // the mesh's (the grid's) axes → the scene's (a rotated pole)
 void main() {
-    gl_Position = uViewProjection * vec4(aPosition + uOriginRel, 1.0);
+    gl_Position = uViewProjection * vec4(uGridToScene * (aPosition + uOriginRel), 1.0);
 }

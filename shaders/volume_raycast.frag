@@ -86,6 +86,9 @@ void main() {
     ivec2 spx = ivec2(gl_FragCoord.xy * uSurfaceScale);
     vec4 surface = texelFetch(uSurface, spx, 0);
     float tSurface = surface.w != 0.0 ? length(surface.xyz) : 3.0e38;
+    // The march works in the grid's axes (a rotated pole's turn; distances along the ray are
+    // the same in both).
+    d = toGrid(d);
     vec4 acc = vec4(0.0);
     int samples = 0;
     float crossed = 0.0;
@@ -116,7 +119,8 @@ void main() {
     outColor = acc;
     // y: the surface was composited into this ray (the present pass must not add it again).
 #ifdef ISO
-    outStats = vec4(float(samples), crossed, gFirstHit, gFirstHit > 0.0 ? packNormal(gFirstNormal) : 0.0);
+    outStats = vec4(float(samples), crossed, gFirstHit,
+                    gFirstHit > 0.0 ? packNormal(transpose(uGridFromScene) * gFirstNormal) : 0.0);
 #else
     outStats = vec4(float(samples), crossed, 0.0, 0.0);
 #endif

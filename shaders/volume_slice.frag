@@ -66,7 +66,7 @@ void main() {
     if (t <= 0.0) discard;
     vec3 p = t * d;
 #endif
-    VolumePoint pt = locate(p);
+    VolumePoint pt = locate(toGrid(p));
     if (any(lessThan(pt.uvs.xy, vec2(0.0))) || any(greaterThan(pt.uvs.xy, vec2(1.0)))) discard;
 #ifdef CURTAIN
     if (pt.uvs.z < 0.0 || pt.uvs.z > 1.0) discard;

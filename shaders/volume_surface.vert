@@ -7,9 +7,10 @@
 layout(location = 0) in vec3 aPosition;
 #include "common_camera.glsl"
 
-uniform vec3 uMeshOriginRel;  // mesh origin minus camera, metres (formed in double)
+uniform vec3 uMeshOriginRel;  // mesh origin minus camera, metres (formed in double), mesh axes
+uniform mat3 uMeshToScene;    // the mesh's axes → the scene's: a ground mesh lies in the grid's
 out vec3 vPosition;
 void main() {
-    vPosition = aPosition + uMeshOriginRel;
+    vPosition = uMeshToScene * (aPosition + uMeshOriginRel);
     gl_Position = uViewProjection * vec4(vPosition, 1.0);
 }

@@ -18,7 +18,7 @@ endfunction()
 
 atmo_add_test(test_core SOURCES core/test_parse.cpp DEPS atmo::core LABELS cpu)
 atmo_add_test(test_geo SOURCES geo/test_earth.cpp geo/test_extent.cpp geo/test_camera.cpp
-              geo/test_map_projection.cpp
+              geo/test_map_projection.cpp geo/test_grid_rotation.cpp
               DEPS atmo::geo LABELS cpu)
 atmo_add_test(test_io SOURCES io/test_image.cpp DEPS atmo::io LABELS cpu)
 find_package(ZLIB REQUIRED)
@@ -53,11 +53,12 @@ atmo_add_test(test_volume_core SOURCES volume/test_volume_core.cpp volume/test_s
 atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp volume/test_stability.cpp
   volume/test_isosurface.cpp volume/test_slice.cpp volume/test_section.cpp
   volume/test_wrf_render.cpp volume/test_volume_texture.cpp volume/test_bricks_render.cpp
+  volume/test_rotated_render.cpp
               DEPS atmo::scene atmo::reference atmo::data atmo::bench LABELS gpu)
 target_compile_definitions(test_volume PRIVATE ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_app SOURCES app/test_cli.cpp app/test_legend.cpp app/test_fields.cpp app/test_time_option.cpp
               app/test_samples.cpp app/test_defaults.cpp app/test_imagery.cpp app/test_models.cpp
-              app/test_bricks_cli.cpp DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json GDAL::GDAL
+              app/test_bricks_cli.cpp app/test_rotated_cli.cpp DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json GDAL::GDAL
               LABELS cli)
 target_compile_definitions(test_app PRIVATE
   ATMOGLOBE_EXE="$<TARGET_FILE:atmoglobe>" ATMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -69,7 +70,8 @@ atmo_add_test(test_reference SOURCES reference/test_compare.cpp reference/test_p
               reference/test_window.cpp
               DEPS atmo::reference atmo::data LABELS cpu)
 target_compile_definitions(test_reference PRIVATE
-  ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
+  ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf"
+  ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf")
 atmo_add_test(test_film SOURCES film/test_camera_path.cpp DEPS atmo::film LABELS cpu)
 atmo_add_test(test_bench_core SOURCES bench/test_bench_core.cpp DEPS atmo::bench_core LABELS cpu)
 # The bad-input catalogue runs the executable (docs/RELIABILITY.md).

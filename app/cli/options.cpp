@@ -186,7 +186,7 @@ Status chooseVolumeLevel(ViewOptions& o) {
         volume::placementFor(*o.dataset, o.volume.extent,
                              o.volume.closePoles ? volume::polarCapsFor(*o.dataset, o.volume.extent)
                                                  : volume::PolarCaps{});
-    o.dataExtent = fine.extent;  // what the default camera frames
+    o.dataExtent = volume::geographicExtent(fine);  // what the default camera frames
     const bool window = !o.volume.extent.has_value();
     if (o.levelViews.empty())
       needs.push_back({makeCamera(o, o.widthPx, o.heightPx), fine, o.frame.exaggeration,
@@ -252,8 +252,10 @@ Status openDataOnce(ViewOptions& options) {
   for (const auto& w : opened->dataset->warnings()) spdlog::warn("{}", w);
   options.dataset = std::shared_ptr<const data::Dataset>(std::move(opened->dataset));
   options.file = options.dataset;
-  options.dataExtent = options.dataset->extent();
-  if (!options.fieldsOnly) resolveVariable(options.volume, *options.dataset);  // none asked for: the data's
+  options.dataExtent =
+      geo::geographicBounds(options.dataset->extent(), options.dataset->gridRotation());
+  if (!options.fieldsOnly)
+    resolveVariable(options.volume, *options.dataset);  // none asked for: the data's
   return resolveTime(options.volume, *options.dataset);
 }
 
@@ -308,7 +310,7 @@ Status openBricked(ViewOptions& o) {
   auto loaded = volume::loadVolume(coarsest.value(), request, volume::kNoReadAhead);
   if (!loaded) return loaded.error();
   loaded->placement = volume::placementFor(*o.dataset, o.volume.extent, {});
-  o.dataExtent = loaded->placement.extent;
+  o.dataExtent = volume::geographicExtent(loaded->placement);
   o.wholeLevel = coarsest.value();
   o.bricks = std::move(source.value());
   o.loaded = std::move(loaded.value());
@@ -331,7 +333,8 @@ Status openVolumeData(ViewOptions& options) {
     auto loaded = volume::loadVolume(options.dataset, options.volume, options.stream);
     if (!loaded) return loaded.error();
     // (Of the whole grid, where only the part in view is drawn: the camera frames the data.)
-    if (!options.level || !options.level->window) options.dataExtent = loaded->placement.extent;
+    if (!options.level || !options.level->window)
+      options.dataExtent = volume::geographicExtent(loaded->placement);
     options.loaded = std::move(loaded.value());
   }
   if (auto s = loadFieldOf(options); !s) return s;

@@ -66,10 +66,30 @@ nlohmann::ordered_json levelsJson(const data::Dataset& d) {
           {"budget_bytes", volume::defaultViewerBudget()}};
 }
 
+// A grid about a rotated pole: its pole, the grid's own extent (the lon/lat axes are counted
+// about the pole); null for a geographic grid.
+nlohmann::ordered_json rotationJson(const data::Dataset& d) {
+  const geo::GridRotation& r = d.gridRotation();
+  if (r.isIdentity()) return nullptr;
+  const glm::dvec3 pole = r.pole();
+  const geo::Cartographic north = r.gridOf(geo::Cartographic{0.0, geo::kPi / 2.0, 0.0});
+  const geo::GeoExtent& g = d.extent();
+  return {{"pole_lon_deg", geo::degrees(std::atan2(pole.y, pole.x))},
+          {"pole_lat_deg", geo::degrees(std::atan2(pole.z, std::hypot(pole.x, pole.y)))},
+          {"north_pole_grid_lon_deg", geo::degrees(north.longitudeRadians)},
+          {"grid_extent",
+           {{"west_deg", geo::degrees(g.westRadians())},
+            {"south_deg", geo::degrees(g.southRadians())},
+            {"east_deg", geo::degrees(g.eastRadians())},
+            {"north_deg", geo::degrees(g.northRadians())}}},
+          {"sampled", "natively: each point taken into the grid's axes, nothing resampled"}};
+}
+
 // @p fieldsOnly: a file of 2D fields only (no vertical axis, no levels of detail).
 nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json variables,
                                 bool fieldsOnly) {
-  const auto& e = d.extent();
+  // Where the data lies: a rotated grid's outline's geographic box (its axes are the grid's).
+  const geo::GeoExtent e = geo::geographicBounds(d.extent(), d.gridRotation());
   const auto& lon = d.longitude().values;
   const auto& lat = d.latitude().values;
   const auto& z = d.vertical().values;
@@ -82,6 +102,7 @@ nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json v
         {"north_deg", geo::degrees(e.northRadians())},
         {"crosses_antimeridian", e.crossesAntimeridian()},
         {"global", e.isGlobal()}}},
+      {"grid_rotation", rotationJson(d)},
       {"axes",
        {{"lon",
          {{"count", lon.size()},
@@ -159,7 +180,7 @@ void printVariables(const nlohmann::ordered_json& j) {
 
 // The same, as a few lines for a person.
 void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j, bool fieldsOnly) {
-  const auto& e = d.extent();
+  const geo::GeoExtent e = geo::geographicBounds(d.extent(), d.gridRotation());
   const auto& lon = d.longitude().values;
   const auto& lat = d.latitude().values;
   const auto& z = d.vertical().values;
@@ -167,6 +188,9 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j, b
   std::printf("  extent    %s%s%s\n", e.toString().c_str(),
               e.crossesAntimeridian() ? " (crosses the antimeridian)" : "",
               e.isGlobal() ? " (global)" : "");
+  if (!d.gridRotation().isIdentity())
+    std::printf("  rotated   %s; the grid's own extent %s (sampled natively)\n",
+                d.gridRotation().describe().c_str(), d.extent().toString().c_str());
   if (fieldsOnly) {
     std::printf("  grid      %zu lon x %zu lat (2D fields), %zu time steps\n", lon.size(),
                 lat.size(), d.time().size());

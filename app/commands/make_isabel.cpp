@@ -7,6 +7,8 @@
 
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/isabel.hpp"
+#include "atmoglobe/data/rotated.hpp"
+#include "atmoglobe/geo/grid_rotation.hpp"
 #include "cli/command_line.hpp"
 #include "cli/options.hpp"
 #include "cli/report.hpp"
@@ -24,7 +26,26 @@ struct MakeIsabelCommand {
   std::string vars;
   bool varsGiven = false;  // --vars was given (empty is then an error, not "all")
   std::string grid;
+  std::string rotatedPole;  // --rotated-pole LON,LAT: CF's grid_north_pole_longitude/latitude
 };
+
+// --rotated-pole: the storm on a grid about that pole, centred on its (0, 0) (data/rotated.hpp);
+// only NetCDF can say so (CORDEX's layout).
+Result<std::shared_ptr<const data::Dataset>> placed(const MakeIsabelCommand& cmd,
+                                                   std::shared_ptr<const data::Dataset> d) {
+  if (cmd.rotatedPole.empty()) return d;
+  if (cmd.format != "nc")
+    return makeUsageError("--rotated-pole: only --format nc can describe a rotated grid; "
+                          "expected --format nc");
+  auto v = parseNumberList("--rotated-pole", cmd.rotatedPole, 2,
+                           "LON,LAT of the grid's North Pole in degrees");
+  if (!v) return makeUsageError(v.error().message);
+  auto turn = geo::GridRotation::fromCf(geo::radians((*v)[0]), geo::radians((*v)[1]));
+  if (!turn) return makeUsageError("--rotated-pole " + cmd.rotatedPole + ": " + turn.error().message);
+  auto rotated = data::aboutRotatedPole(std::move(d), turn.value());
+  if (!rotated) return makeUsageError("--rotated-pole: " + rotated.error().message);
+  return std::shared_ptr<const data::Dataset>(std::move(rotated.value()));
+}
 
 // --vars: every variable when not given; otherwise each name, checked against the dataset.
 Result<std::vector<std::string>> chosenVariables(const MakeIsabelCommand& cmd,
@@ -66,7 +87,9 @@ Status runMakeIsabel(const MakeIsabelCommand& cmd) {
   auto steps = parseStepSpan(cmd.steps, data::isabel::kSteps);  // 1-based hours of the 48
   if (!steps) return steps.error();
   const auto [first, last] = steps.value();
-  auto dataset = data::openDataset("synthetic:isabel", options.value());
+  auto opened = data::openDataset("synthetic:isabel", options.value());
+  if (!opened) return opened.error();
+  auto dataset = placed(cmd, std::shared_ptr<const data::Dataset>(std::move(opened.value())));
   if (!dataset) return dataset.error();
   auto vars = chosenVariables(cmd, *dataset.value());
   if (!vars) return vars.error();
@@ -96,6 +119,10 @@ CLI::App* addMakeIsabel(CLI::App& app, MakeIsabelCommand& cmd) {
   makeCmd->add_option("--steps", cmd.steps, "Hours A-B, 1-based (default 1-48)");
   makeCmd->add_option("--vars", cmd.vars, "Comma-separated variables (default all)");
   addGridOption(*makeCmd, cmd.grid);
+  makeCmd->add_option("--rotated-pole", cmd.rotatedPole,
+                      "LON,LAT: write the storm on a grid about that pole (CF "
+                      "rotated_latitude_longitude, CORDEX's layout; --format nc), centred on "
+                      "its (0, 0); e.g. -162,39.25 puts it over Europe");
 
   return makeCmd;
 }

@@ -319,7 +319,8 @@ void ViewerSession::showFieldsOnly(std::shared_ptr<const data::Dataset> fields,
   openFields(fields);
   time_ = std::min(time_, double(std::max<std::size_t>(fields->time().size(), 1) - 1));
   chooseField(data::defaultVariable(*fields), renderer, frame);
-  lookAt = framing(fields->extent(), camera.widthPx(), camera.heightPx());
+  lookAt = framing(geo::geographicBounds(fields->extent(), fields->gridRotation()),
+                   camera.widthPx(), camera.heightPx());
   message_ = "opened " + fields->source() + ": 2D fields only, drawn over the ground";
 }
 
@@ -465,8 +466,10 @@ void ViewerSession::mapView(const scene::FrameSettings& frame, const geo::LookAt
   uimap::state("camera", {geo::degrees(lookAt.longitudeRadians),
                           geo::degrees(lookAt.latitudeRadians), lookAt.rangeMeters});
   const geo::GeoExtent& e = frame.placement.extent;
-  const glm::dvec3 c = camera.projectToPixel(geo::toCartesian(
-      {e.centerLongitudeRadians(), e.centerLatitudeRadians(), 0.0}, frame.exaggeration));
+  const glm::dvec3 c = camera.projectToPixel(
+      geo::toCartesian(frame.placement.rotation.earthOf(geo::Cartographic{
+                           e.centerLongitudeRadians(), e.centerLatitudeRadians(), 0.0}),
+                       frame.exaggeration));
   uimap::state("data_centre_px", {c.x, c.y});
   uimap::state("panel", {ImGui::GetWindowPos().x, ImGui::GetWindowPos().y, panelRight_,
                          ImGui::GetWindowPos().y + ImGui::GetWindowSize().y});

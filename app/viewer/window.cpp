@@ -226,7 +226,7 @@ class Viewer {
       }
       if (frameDown && !frameWasDown_) {
         control_.fly = false;
-        control_.lookAt = session_.framing(frame_.placement.extent, fbW_, fbH_);
+        control_.lookAt = session_.framing(volume::geographicExtent(frame_.placement), fbW_, fbH_);
       }
       if (panelDown && !panelWasDown_) session_.togglePanel();
       if (flyDown && !flyWasDown_) control_.setFly(!control_.fly, camera_, frame_.exaggeration);

@@ -486,3 +486,89 @@ TEST_CASE("bytesRead counts what a read took from the file, at its own bytes per
   REQUIRE_FALSE(d->readWindow(name, 0, ColumnWindow{0, 1, 0, 1}, 0, 99).ok());
   CHECK(atmo::data::bytesRead() == after);
 }
+
+namespace {
+
+// tests/data/netcdf/rotated_pole.cdl with each (from, to) replaced, written as a classic file.
+fs::path rotatedVariant(const std::string& name,
+                        const std::vector<std::pair<std::string, std::string>>& edits) {
+  std::ifstream in(kCdl / "rotated_pole.cdl");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string cdl = text.str();
+  for (const auto& [from, to] : edits) {
+    const auto at = cdl.find(from);
+    REQUIRE(at != std::string::npos);
+    cdl.replace(at, from.size(), to);
+  }
+  const fs::path dir = fs::temp_directory_path() / ("atmo_nc_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path cdlPath = dir / (name + ".cdl"), out = dir / (name + ".nc");
+  { std::ofstream(cdlPath) << cdl; }
+  const std::string cmd = "ncgen -k classic -o '" + out.string() + "' '" + cdlPath.string() + "'";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a CF rotated-pole grid (CORDEX's layout) is kept in its own coordinates, placed "
+          "about its pole",
+          "[data][netcdf][rotated]") {
+  for (const char* kind : {"classic", "nc4"}) {
+    INFO(kind);
+    const auto d = open(generate("rotated_pole", kind));
+    // The axes are the grid's own rlon/rlat (the CDL's values), not resampled.
+    REQUIRE(d->longitude().size() == 6);
+    REQUIRE(d->latitude().size() == 5);
+    CHECK(geo::degrees(d->longitude().values.front()) == Approx(-10.0));
+    CHECK(geo::degrees(d->latitude().values.back()) == Approx(8.0));
+    CHECK(d->extent() == geo::GeoExtent::fromDegrees(-10.0, -8.0, 10.0, 8.0).value());
+    REQUIRE_FALSE(d->gridRotation().isIdentity());
+    // Where the data lies: the bounds of the CDL's own 2D lat/lon (written by the CF formulas),
+    // -0.658..36.658° E, from 41.848° N, within the thousandth of the box the bounds widen by
+    // (0.02°) and never inside them.
+    const geo::GeoExtent where = geo::geographicBounds(d->extent(), d->gridRotation());
+    CHECK(geo::degrees(where.westRadians()) == Approx(-0.658106).margin(0.03));
+    CHECK(geo::degrees(where.westRadians()) <= -0.658106);
+    CHECK(geo::degrees(where.eastRadians()) == Approx(36.658106).margin(0.03));
+    CHECK(geo::degrees(where.southRadians()) == Approx(41.847516).margin(0.03));
+    // The north edge bows poleward between the nodes: its middle, grid (0, 8), lies on the
+    // grid's meridian 0, the geographic 18° E, 8° north of grid (0, 0): 58.75° N.
+    CHECK(geo::degrees(where.northRadians()) == Approx(58.75).margin(0.03));
+    CHECK(geo::degrees(where.northRadians()) >= 58.75);
+    // Values as the file has them: ta = rlon + 2 rlat + 0.01 height.
+    const Field f = d->readStep("ta", 0).value();
+    CHECK(at(f, 0, 0, 0) == Approx(-26.0));
+    CHECK(at(f, 5, 4, 2) == Approx(46.0));
+  }
+}
+
+TEST_CASE("rotated-pole files that cannot be placed are refused, naming what is missing",
+          "[data][netcdf][rotated][errors]") {
+  const auto message = [](const fs::path& p) {
+    auto d = openDataset(p.string());
+    REQUIRE_FALSE(d.ok());
+    return d.error().message;
+  };
+  // grid_longitude axes with no grid mapping: placing them as geographic would put Europe's data
+  // off West Africa, silently.
+  const std::string none =
+      message(rotatedVariant("rp_no_mapping", {{"ta:grid_mapping = \"rotated_pole\" ;", ""}}));
+  CHECK(none.find("grid_longitude") != std::string::npos);
+  CHECK(none.find("rotated_latitude_longitude") != std::string::npos);
+  // The mapping without its pole.
+  const std::string noPole = message(rotatedVariant(
+      "rp_no_pole", {{"rotated_pole:grid_north_pole_latitude = 39.25 ;", ""}}));
+  CHECK(noPole.find("grid_north_pole_latitude") != std::string::npos);
+  // A grid pole on the South Pole (the North Pole's is a turn of longitudes, opened).
+  const std::string polar = message(rotatedVariant(
+      "rp_polar", {{"grid_north_pole_latitude = 39.25", "grid_north_pole_latitude = -90."}}));
+  CHECK(polar.find("geographic pole") != std::string::npos);
+  // A projection's plane (metres), not degrees: refused by name.
+  const std::string plane = message(rotatedVariant(
+      "rp_plane", {{"rlon:standard_name = \"grid_longitude\"", "rlon:standard_name = \"projection_x_coordinate\""},
+                   {"\"rotated_latitude_longitude\"", "\"lambert_conformal_conic\""}}));
+  CHECK(plane.find("map projection's plane") != std::string::npos);
+  CHECK(plane.find("lambert_conformal_conic") != std::string::npos);
+}

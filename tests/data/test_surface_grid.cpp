@@ -33,7 +33,7 @@ double tableIndex(const std::vector<float>& table, double x) {
 }  // namespace
 
 TEST_CASE("a 2D field: bilinear between nodes, over the valid ones only", "[data][surface]") {
-  data::SurfaceGrid g{nodes(0.0, 3, 10.0), nodes(0.0, 3, 10.0), false};
+  data::SurfaceGrid g{nodes(0.0, 3, 10.0), nodes(0.0, 3, 10.0), false, {}};
   // Values 0..8, x fastest.
   std::vector<float> v{0, 1, 2, 3, 4, 5, 6, 7, 8};
   // At nodes the node's value; between them the bilinear mean (exact in double: 1e-12).
@@ -53,7 +53,7 @@ TEST_CASE("a 2D field: bilinear between nodes, over the valid ones only", "[data
 }
 
 TEST_CASE("a 2D field reaches half a cell beyond its edge nodes, not further", "[data][surface]") {
-  data::SurfaceGrid g{nodes(-20.0, 5, 10.0), nodes(30.0, 3, 5.0), false};
+  data::SurfaceGrid g{nodes(-20.0, 5, 10.0), nodes(30.0, 3, 5.0), false, {}};
   std::vector<float> v(15);
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = float(i % 5);  // the column's index
   CHECK(data::sampleSurface(g, v, -24.9, 35.0) == Approx(0.0).margin(1e-12));
@@ -71,7 +71,7 @@ TEST_CASE("a wrapping 2D field interpolates across its seam, and one across the 
           "is found from either side",
           "[data][surface]") {
   // 0, 90, 180, 270: the cell from 270 back to 360 joins the last column to the first.
-  data::SurfaceGrid global{nodes(0.0, 4, 90.0), nodes(-45.0, 2, 90.0), true};
+  data::SurfaceGrid global{nodes(0.0, 4, 90.0), nodes(-45.0, 2, 90.0), true, {}};
   std::vector<float> v{0, 1, 2, 3, 0, 1, 2, 3};
   CHECK(data::surfaceLonIndex(global, 315.0) == Approx(3.5).margin(1e-12));
   CHECK(data::sampleSurface(global, v, 315.0, 0.0) == Approx(1.5).margin(1e-12));
@@ -79,7 +79,7 @@ TEST_CASE("a wrapping 2D field interpolates across its seam, and one across the 
   // No edge: every longitude has a value.
   CHECK(std::isfinite(data::sampleSurface(global, v, 359.99, 0.0)));
   // A regional grid from 170° to 200° (served ascending past 180°).
-  data::SurfaceGrid pacific{nodes(170.0, 4, 10.0), nodes(0.0, 2, 10.0), false};
+  data::SurfaceGrid pacific{nodes(170.0, 4, 10.0), nodes(0.0, 2, 10.0), false, {}};
   CHECK(data::surfaceLonIndex(pacific, -175.0) == Approx(1.5).margin(1e-12));
   CHECK(data::surfaceLonIndex(pacific, 185.0) == Approx(1.5).margin(1e-12));
   CHECK(data::surfaceLonIndex(pacific, 166.0) == Approx(-0.4).margin(1e-12));
@@ -103,7 +103,7 @@ TEST_CASE("the GPU's axis tables give the node index within 0.001 of a cell", "[
   for (const auto& axis : {nodes(-90.0, 181, 1.0), gaussian, stretched}) {
     const std::vector<float> table = data::surfaceAxisTable(axis, false);
     REQUIRE(table.size() == std::size_t(data::kSurfaceTableSize));
-    const data::SurfaceGrid g{nodes(0.0, 2, 1.0), axis, false};
+    const data::SurfaceGrid g{nodes(0.0, 2, 1.0), axis, false, {}};
     const double span = axis.back() - axis.front();
     double worst = 0.0;
     for (int i = 0; i <= 100000; ++i) {
@@ -119,4 +119,27 @@ TEST_CASE("the GPU's axis tables give the node index within 0.001 of a cell", "[
   const std::vector<float> wrap = data::surfaceAxisTable(nodes(0.0, 144, 2.5), true);
   CHECK(wrap.back() == Approx(1.0).margin(1e-7));
   CHECK(tableIndex(wrap, 358.75 / 360.0) * 144.0 == Approx(143.5).margin(1e-3));
+}
+
+TEST_CASE("real file: CORDEX EUR-11's near-surface temperature on its rotated grid lies over "
+          "Europe",
+          "[data][surface][rotated][real]") {
+  // Debian's NCL sample (docs/DATA.md's table): tas(time, height = 1, rlat, rlon) about the
+  // pole at 162° W, 39.25° N, January 2006. A 2D field with its one height level.
+  const char* path = "/usr/share/ncarg/data/nug/tas_rotated_grid_EUR11.nc";
+  auto d = data::openSurfaceNetcdf(path);
+  INFO((d ? std::string() : d.error().message));
+  REQUIRE(d.ok());
+  REQUIRE_FALSE(d.value()->gridRotation().isIdentity());
+  const data::SurfaceGrid g = data::SurfaceGrid::of(*d.value());
+  const data::Field f = d.value()->readStep("tas", 0).value();
+  const auto tas = [&](double lon, double lat) { return data::sampleSurface(g, f.values, lon, lat); };
+  // Placed by the pole, the field's geography is the Earth's: in January the Alps (Jungfrau
+  // region, 8° E 46.5° N) are colder than the Po valley beside them (10° E, 45° N) by more than
+  // 8 K, and the Atlantic off Portugal (-12° E, 40° N) warmer than Lapland (25° E, 68° N) by
+  // more than 15 K (19.9 K in this file). Read as geographic degrees, the grid would lie off
+  // West Africa and these points outside it.
+  CHECK(tas(8.0, 46.5) < tas(10.0, 45.0) - 8.0);
+  CHECK(tas(-12.0, 40.0) > tas(25.0, 68.0) + 15.0);
+  CHECK(std::isnan(tas(-2.0, 0.0)));  // the grid's own (-2, 0) as if geographic
 }

@@ -381,9 +381,32 @@ TEST_CASE("WRF rotated lat-lon: the pole from POLE_LAT and the nodes, across the
   const glm::dvec3 pole = w.projection().gridPole();
   CHECK(geo::degrees(std::atan2(pole.y, pole.x)) == Approx(-170.0).margin(1e-4));
   CHECK(geo::degrees(std::asin(pole.z)) == Approx(40.0).margin(1e-4));
-  // Not a lon/lat lattice on the Earth: resampled onto one, with its error measured.
-  CHECK_FALSE(d->mapGrid()->exact);
-  CHECK(d->horizontalResampling().has_value());
+  // A lon/lat lattice about its own pole: served as it is in the grid's (λ', φ') and placed by
+  // the turn, nothing resampled; each served node lies where the lattice puts it, to 1e-9 rad
+  // (6 mm), across the grid's seam (λ' runs on past 180°, ascending).
+  CHECK(d->mapGrid()->exact);
+  CHECK_FALSE(d->horizontalResampling().has_value());
+  REQUIRE_FALSE(d->gridRotation().isIdentity());
+  REQUIRE(d->longitude().values.back() > geo::kPi);  // past the grid's 180°
+  const auto served = [&](std::size_t i, std::size_t j) {
+    return d->gridRotation().earthOf(
+        geo::Cartographic{d->longitude().values[i], d->latitude().values[j], 0.0});
+  };
+  const auto near = [](const geo::Cartographic& p, const geo::MapProjection::LonLat& q) {
+    return std::abs(geo::wrapAngle(p.longitudeRadians - q.lon)) < 1e-9 &&
+           std::abs(p.latitudeRadians - q.lat) < 1e-9;
+  };
+  // Step 0's place on the union of both steps' lattices (the nest moved 2 east, 3 south).
+  std::size_t di = 9, dj = 9;
+  for (std::size_t x = 0; x <= 3; ++x)
+    for (std::size_t y = 0; y <= 3; ++y)
+      if (near(served(x, y), w.nodeLonLat(0.0, 0.0, 0))) di = x, dj = y;
+  REQUIRE(di <= 3);
+  for (std::size_t j = 0; j < w.nativeNy(); j += 7)
+    for (std::size_t i = 0; i < w.nativeNx(); i += 5) {
+      INFO(i << ", " << j);
+      CHECK(near(served(i + di, j + dj), w.nodeLonLat(double(i), double(j), 0)));
+    }
   CHECK(d->readStep("T", 1).ok());
   // Attributes that disagree with XLAT/XLONG are refused, naming them: POLE_LAT 80 for a grid
   // whose poles are 40° apart puts this domain at the grid's 40°S, where its cells are

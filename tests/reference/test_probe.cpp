@@ -1,7 +1,15 @@
 // reference::Probe: values at points exactly as the renderers sample them.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "atmoglobe/data/isabel.hpp"
 #include "atmoglobe/data/wrf.hpp"
@@ -257,4 +265,58 @@ TEST_CASE("the polar gap holds data when closed and nothing with --polar-gap",
   const double a = inCap.at(geo::radians(0.0), 0.5 * geo::kPi, h).value;
   const double b = inCap.at(geo::radians(123.0), 0.5 * geo::kPi, h).value;
   CHECK(a == Approx(b).epsilon(1e-6));
+}
+
+namespace {
+
+// The numbers of `NAME = a, b, ... ;` in a CDL file's data section.
+std::vector<double> cdlValues(const std::string& cdl, const std::string& name) {
+  const auto start = cdl.find("\n  " + name + " = ");
+  REQUIRE(start != std::string::npos);
+  const auto from = cdl.find('=', start) + 1, to = cdl.find(';', from);
+  std::vector<double> out;
+  std::stringstream values(cdl.substr(from, to - from));
+  for (std::string item; std::getline(values, item, ',');) out.push_back(std::stod(item));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a probe on a rotated-pole grid finds each node at the geographic place the file "
+          "gives it",
+          "[reference][probe][rotated]") {
+  namespace fs = std::filesystem;
+  const fs::path cdlPath = fs::path(ATMO_NETCDF_CDL_DIR) / "rotated_pole.cdl";
+  const fs::path nc = fs::temp_directory_path() / ("atmo_probe_rp_" + std::to_string(::getpid()) + ".nc");
+  REQUIRE(std::system(("ncgen -k classic -o '" + nc.string() + "' '" + cdlPath.string() + "'").c_str()) == 0);
+  std::ifstream in(cdlPath);
+  std::stringstream text;
+  text << in.rdbuf();
+  // The file's own 2D lat/lon (the CF formulas at each node, 6 decimals) and its axes.
+  const auto lat = cdlValues(text.str(), "lat"), lon = cdlValues(text.str(), "lon");
+  const auto rlat = cdlValues(text.str(), "rlat"), rlon = cdlValues(text.str(), "rlon");
+  const auto heights = cdlValues(text.str(), "height");
+  REQUIRE(lat.size() == rlat.size() * rlon.size());
+  std::shared_ptr<const data::Dataset> d = data::openDataset(nc.string()).value();
+  volume::VolumeRequest request;
+  request.variable = "ta";
+  const volume::LoadedVolume v = volume::loadVolume(d, request).value();
+  const reference::Probe probe(reference::sceneOf(v));
+  // ta = rlon + 2 rlat + 0.01 h. A node's lat/lon are rounded to 1e-6°, so the probe lands
+  // within 1e-6° of the node: ta changes by at most 3e-6 there (its gradient is ≤ 2 per grid
+  // degree, √5 across); float storage adds ~5e-6 on values up to 46. Interior nodes only (an
+  // edge node rounded outward lies outside the grid).
+  for (std::size_t j = 1; j + 1 < rlat.size(); ++j)
+    for (std::size_t i = 1; i + 1 < rlon.size(); ++i)
+      for (double h : heights) {
+        const std::size_t n = i + rlon.size() * j;
+        const auto value = probe.at(geo::radians(lon[n]), geo::radians(lat[n]), h);
+        INFO(rlon[i] << ", " << rlat[j] << " at " << lon[n] << "E " << lat[n] << "N, " << h << " m");
+        REQUIRE(value.status == ProbeStatus::Value);
+        CHECK(value.value == Approx(rlon[i] + 2.0 * rlat[j] + 0.01 * h).margin(1e-5));
+      }
+  // The geographic point the axes would name if they were taken as geographic (-2° E, 0° N,
+  // off West Africa) holds nothing.
+  CHECK(probe.at(geo::radians(-2.0), 0.0, 1000.0).status != ProbeStatus::Value);
+  fs::remove(nc);
 }

@@ -86,7 +86,7 @@ glm::dvec4 colourOf(const volume::TransferFunction& tf, double v) {
 TEST_CASE("a global 2D field over the sphere: the CPU rule's colours across the seam and "
           "around missing values",
           "[scene][field]") {
-  const data::SurfaceGrid grid{nodes(0.0, 144, 2.5), nodes(-90.0, 73, 2.5), true};
+  const data::SurfaceGrid grid{nodes(0.0, 144, 2.5), nodes(-90.0, 73, 2.5), true, {}};
   std::vector<float> values;
   for (double lat : grid.latDeg)
     for (double lon : grid.lonDeg) {
@@ -135,7 +135,7 @@ TEST_CASE("a regional 2D field across the antimeridian ends half a cell beyond i
           "two steps blend",
           "[scene][field]") {
   // 170°E .. 200°E (160°W) by 10°N .. 40°N, 2° cells; the steps hold 10 and 30 everywhere.
-  const data::SurfaceGrid grid{nodes(170.0, 16, 2.0), nodes(10.0, 16, 2.0), false};
+  const data::SurfaceGrid grid{nodes(170.0, 16, 2.0), nodes(10.0, 16, 2.0), false, {}};
   const auto step = std::make_shared<const std::vector<float>>(256, 10.0f);
   const auto next = std::make_shared<const std::vector<float>>(256, 30.0f);
   auto tf = volume::TransferFunction::preset("viridis", 0.0, 40.0);
@@ -180,7 +180,7 @@ TEST_CASE("a 2D field beyond the GL's 2D texture limit is refused with its size"
   REQUIRE(most > 0);
   std::vector<double> lon(std::size_t(most) + 1);
   for (std::size_t i = 0; i < lon.size(); ++i) lon[i] = -180.0 + 0.01 * double(i);
-  const data::SurfaceGrid grid{lon, nodes(0.0, 2, 1.0), false};
+  const data::SurfaceGrid grid{lon, nodes(0.0, 2, 1.0), false, {}};
   const auto values = std::make_shared<const std::vector<float>>(lon.size() * 2, 1.0f);
   const Status s = renderer().setField(grid, values);
   REQUIRE_FALSE(s.ok());
@@ -188,8 +188,51 @@ TEST_CASE("a 2D field beyond the GL's 2D texture limit is refused with its size"
                                            lon.size(), most)) != std::string::npos);
   WARN("the GL's 2D texture limit: " << most);
   // And a step of the wrong size.
-  const data::SurfaceGrid small{nodes(0.0, 4, 1.0), nodes(0.0, 4, 1.0), false};
+  const data::SurfaceGrid small{nodes(0.0, 4, 1.0), nodes(0.0, 4, 1.0), false, {}};
   const Status wrong = renderer().setField(small, std::make_shared<const std::vector<float>>(15, 1.0f));
   REQUIRE_FALSE(wrong.ok());
   CHECK(wrong.error().message.find("a step of 15 values on a 4x4 grid") != std::string::npos);
+}
+
+TEST_CASE("a 2D field on a rotated-pole grid is drawn where the CPU rule places it",
+          "[scene][field][rotated]") {
+  // CORDEX EUR-11's pole: grid (0, 0) at 18° E, 50.75° N; 0.5° cells of the grid's own axes.
+  data::SurfaceGrid grid{nodes(-10.0, 41, 0.5), nodes(-8.0, 33, 0.5), false, {}};
+  grid.rotation = geo::GridRotation::fromCf(geo::radians(-162.0), geo::radians(39.25)).value();
+  std::vector<float> values;
+  for (double rlat : grid.latDeg)
+    for (double rlon : grid.lonDeg) values.push_back(float(4.0 * rlat + 30.0 * std::sin(geo::radians(9.0 * rlon))));
+  auto tf = volume::TransferFunction::preset("viridis", -60.0, 60.0);
+  REQUIRE(tf);
+  REQUIRE(renderer().setField(grid, std::make_shared<const std::vector<float>>(values)).ok());
+  renderer().setFieldColours(tf.value());
+  const geo::Camera camera = geo::Camera::fromLookAt(geo::LookAt::fromDegrees(18, 50, 4000).value(),
+                                                     320, 240, geo::radians(45.0));
+  const io::Image with = render(camera, globe::FieldStyle{1.0, 0.0});
+  int field = 0, ground = 0, edge = 0, worst = 0;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 320; ++x) {
+      const auto g = groundAt(camera, x, y);
+      if (!g) continue;
+      const double lon = geo::degrees(g->longitudeRadians), lat = geo::degrees(g->latitudeRadians);
+      const double v = data::sampleSurface(grid, values, lon, lat);
+      bool stable = true;  // not within 0.05° of the grid's edge
+      for (auto [dx, dy] : {std::pair{0.05, 0.0}, {-0.05, 0.0}, {0.0, 0.05}, {0.0, -0.05}})
+        stable = stable && std::isnan(data::sampleSurface(grid, values, lon + dx, lat + dy)) == std::isnan(v);
+      if (!stable) {
+        ++edge;
+      } else if (std::isfinite(v)) {
+        ++field;
+        worst = std::max(worst, channelError(with.at(x, y), colourOf(tf.value(), v)));
+      } else {
+        ++ground;
+      }
+    }
+  INFO("field " << field << " ground " << ground << " edge " << edge);
+  CHECK(field > 10000);
+  CHECK(ground > 10000);  // the rest of the globe in view: no field there
+  // The section's tolerance (2 levels), plus the float turn in the shader: ~1e-7 rad, 1e-5 of
+  // a cell, nothing a colour shows.
+  CHECK(worst <= 2);
+  REQUIRE(gl::debugErrorCount() == 0);
 }

@@ -12,6 +12,7 @@
 #include "atmoglobe/volume/prepared_volume.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
 #include "plane_dataset.hpp"
+#include "rotated_dataset.hpp"
 
 using namespace atmo;
 using volume::BrickKey;
@@ -235,4 +236,40 @@ TEST_CASE("skipping masks of level-0 bricks are the whole grid's", "[volume][bri
   }
   CHECK(set > 0);
   CHECK(missed == 0);
+}
+
+TEST_CASE("a rotated grid's bricks are chosen in its own axes: a turned camera chooses the "
+          "plain grid's bricks",
+          "[volume][bricks][rotated]") {
+  // The same lattice twice: about the real North Pole (centred on 0° E, 0° N) and about
+  // CORDEX EUR-11's pole (centred on 18° E, 50.75° N); a camera low over the first's south-west
+  // corner, and that camera turned with the grid. The views are one view in the grid's axes:
+  // the same bricks at the same levels (a choice is made from distances, which the turn keeps).
+  const test::RotatedStorm plain(321, 257, 10, false), rotated(321, 257, 10, true);
+  const volume::PageLayout layout = volume::PageLayout::of(plain);
+  REQUIRE(layout.levels()[0].bricksX >= 10);
+  const volume::VolumePlacement pp = volume::placementFor(plain, std::nullopt, {});
+  const volume::VolumePlacement rp = volume::placementFor(rotated, std::nullopt, {});
+  REQUIRE_FALSE(rp.rotation.isIdentity());
+  const geo::Camera a = geo::Camera::fromLookAt(
+      geo::LookAt::fromDegrees(-7.0, -5.0, 1500.0, 45.0, -25.0).value(), 160, 90,
+      geo::radians(45.0), 5.0);
+  const geo::GridRotation& turn = rp.rotation;
+  const geo::Camera b = geo::Camera::fromPose(turn.earthOf(a.positionMeters()), turn.earthOf(a.forward()),
+                                              turn.earthOf(a.up()), 160, 90, a.verticalFovRadians());
+  const auto ca = volume::choosePages(layout, plain, {a, pp, 5.0, 1.0, true}, 100000);
+  const auto cb = volume::choosePages(layout, rotated, {b, rp, 5.0, 1.0, true}, 100000);
+  REQUIRE(ca.ok());
+  REQUIRE(cb.ok());
+  CHECK(ca->levelOf == cb->levelOf);
+  CHECK(ca->bricks == cb->bricks);
+  int fine = 0, coarse = 0;
+  for (std::uint8_t l : ca->levelOf) (l == 0 ? fine : coarse) += 1;
+  CHECK(fine > 0);    // the near corner at the file's points
+  CHECK(coarse > 0);  // the far side coarser
+  // The same camera not turned looks at the plain grid's place, off the rotated grid: it sees
+  // none of it (only the coarsest level, always resident).
+  const auto off = volume::choosePages(layout, rotated, {a, rp, 5.0, 1.0, true}, 100000);
+  REQUIRE(off.ok());
+  for (std::uint8_t l : off->levelOf) CHECK(l == layout.coarsest());
 }

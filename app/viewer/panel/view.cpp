@@ -38,7 +38,8 @@ void ViewerSession::panelView(scene::FrameSettings& frame, CameraController& con
   ImGui::SameLine();
   if (ImGui::Button("Frame data (F)")) {
     control.fly = false;
-    lookAt = framing(frame.placement.extent, camera.widthPx(), camera.heightPx());
+    lookAt =
+        framing(volume::geographicExtent(frame.placement), camera.widthPx(), camera.heightPx());
   }
   ImGui::SameLine();
   bool fly = control.fly;

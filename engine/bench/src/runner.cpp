@@ -211,8 +211,10 @@ class Run {
 
 geo::LookAt lookAtCentre(const volume::VolumePlacement& p) {
   geo::LookAt look;
-  look.longitudeRadians = p.extent.centerLongitudeRadians();
-  look.latitudeRadians = p.extent.centerLatitudeRadians();
+  const geo::Cartographic centre = p.rotation.earthOf(
+      geo::Cartographic{p.extent.centerLongitudeRadians(), p.extent.centerLatitudeRadians(), 0.0});
+  look.longitudeRadians = centre.longitudeRadians;
+  look.latitudeRadians = centre.latitudeRadians;
   return look;
 }
 

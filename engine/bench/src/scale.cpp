@@ -69,9 +69,12 @@ geo::Cartographic shownCentre(const data::Dataset& level, const volume::Prepared
       lat += w * phi;
       total += w;
     }
+  // (In the grid's own longitude and latitude: geographic where it is about a rotated pole.)
+  const geo::GridRotation& turn = level.gridRotation();
   if (!(total > 0.0))
-    return {level.extent().centerLongitudeRadians(), level.extent().centerLatitudeRadians(), 0.0};
-  return {std::atan2(north, east), lat / total, 0.0};
+    return turn.earthOf(geo::Cartographic{level.extent().centerLongitudeRadians(),
+                                          level.extent().centerLatitudeRadians(), 0.0});
+  return turn.earthOf(geo::Cartographic{std::atan2(north, east), lat / total, 0.0});
 }
 
 volume::VolumeRequest requestOf(const ScaleRequest& r, const Grid& g) {

@@ -114,6 +114,7 @@ void Dataset::describeAs(const Dataset& d) {
   verticalKind_ = d.verticalKind_;
   timeLabels_ = d.timeLabels_;
   extent_ = d.extent_;
+  gridRotation_ = d.gridRotation_;
   variables_ = d.variables_;
   warnings_ = d.warnings_;
   resampling_ = d.resampling_;

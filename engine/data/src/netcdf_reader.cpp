@@ -494,7 +494,10 @@ class NetcdfDataset final : public Dataset {
   }
 
   // Why variable @p v (with these dimension roles) cannot be drawn; empty when it can.
-  std::string unsupportedBecause(int group, int v, int vdims, const std::vector<Role>& roles) const {
+  // @p flatVertical: every vertical dimension it has holds one level (CORDEX's 2 m tas on
+  // height = 1), which a 2D field may have.
+  std::string unsupportedBecause(int group, int v, int vdims, const std::vector<Role>& roles,
+                                 bool flatVertical) const {
     int counts[5] = {0, 0, 0, 0, 0};
     for (Role r : roles) counts[int(r)]++;
     const auto coordinates = textAttribute(group, v, "coordinates");
@@ -503,8 +506,10 @@ class NetcdfDataset final : public Dataset {
                                "', which are not supported yet"
                          : "has no longitude and latitude dimensions with coordinate "
                            "variables (expected CF axes X and Y)";
-    if (surface_ && counts[int(Role::Vertical)] != 0)
-      return "has a vertical dimension; expected a 2D surface field on longitude and latitude";
+    const bool oneLevel = flatVertical && counts[int(Role::Vertical)] == 1;
+    if (surface_ && counts[int(Role::Vertical)] != 0 && !oneLevel)
+      return "has a vertical dimension of more than one level; expected a 2D surface field on "
+             "longitude and latitude";
     if (!surface_ && counts[int(Role::Vertical)] != 1)
       return fmt::format(
           "has {} dimensions without a vertical axis; expected 3 spatial "
@@ -534,7 +539,15 @@ class NetcdfDataset final : public Dataset {
     if (std::find(auxiliary.begin(), auxiliary.end(), name) != auxiliary.end()) return Ok{};
     std::vector<Role> roles;
     for (int dim : dims) roles.push_back(axes.count(dim) ? axes[dim].role : Role::None);
-    if (std::string problem = unsupportedBecause(group, v, vdims, roles); !problem.empty()) {
+    bool flatVertical = true;
+    for (std::size_t i = 0; i < dims.size(); ++i)
+      if (roles[i] == Role::Vertical) {
+        std::size_t len = 0;
+        if (auto s = nc(nc_inq_dimlen(group, dims[i], &len), "nc_inq_dimlen"); !s) return s;
+        flatVertical = flatVertical && len == 1;
+      }
+    if (std::string problem = unsupportedBecause(group, v, vdims, roles, flatVertical);
+        !problem.empty()) {
       unsupported_[name] = problem;
       return Ok{};
     }
@@ -640,6 +653,7 @@ class NetcdfDataset final : public Dataset {
       return makeError(
           fmt::format("{}: no 3D variable on longitude, latitude and vertical axes", source_));
     }
+    if (auto s = readGridMapping(axes.at((*grid)[0]), axes.at((*grid)[1])); !s) return s;
     AxisInfo surfaceLevel;  // a surface field: one level at 0 m
     surfaceLevel.name = "surface";
     surfaceLevel.units = "m";
@@ -650,6 +664,58 @@ class NetcdfDataset final : public Dataset {
       return s;
     if (hybrid_) return measureHybridError(warnings);
     if (verticalKind_ == VerticalKind::Pressure) return useGeopotential(warnings);
+    return Ok{};
+  }
+
+  // The horizontal axes' coordinates (CF 5.6): geographic, or longitude and latitude about a
+  // rotated pole (standard names grid_longitude and grid_latitude, or a rotated_latitude_
+  // longitude grid mapping on the first field), kept as the grid's own (gridRotation_). Axes
+  // on another projection's plane (projection_x/y_coordinate) are refused by name, not read
+  // as degrees.
+  Status readGridMapping(const AxisInfo& lon, const AxisInfo& lat) {
+    const VarInfo& first = vars_.at(variables_.front().name);
+    const std::string mappingName =
+        textAttribute(first.group, first.id, "grid_mapping").value_or("");
+    std::string kind;
+    int mg = -1, mv = -1;
+    if (!mappingName.empty()) {
+      // CF 1.7's extended form "crs: x y" names the mapping first.
+      const std::string name = mappingName.substr(0, mappingName.find_first_of(": "));
+      if (findVariable(first.group, name, mg, mv))
+        kind = lower(textAttribute(mg, mv, "grid_mapping_name").value_or(""));
+    }
+    const bool gridAxes =
+        lon.standardName == "grid_longitude" || lat.standardName == "grid_latitude";
+    const bool planeAxes = lon.standardName == "projection_x_coordinate" ||
+                           lat.standardName == "projection_y_coordinate";
+    if (planeAxes || (!kind.empty() && kind != "rotated_latitude_longitude" &&
+                      kind != "latitude_longitude" && gridAxes))
+      return makeError(fmt::format(
+          "{}: axes '{}' and '{}' lie on a map projection's plane (grid mapping '{}'); this "
+          "reader takes longitude/latitude axes, plain or about a rotated pole",
+          source_, lon.name, lat.name, kind.empty() ? mappingName : kind));
+    if (kind != "rotated_latitude_longitude" && !gridAxes) return Ok{};
+    if (kind != "rotated_latitude_longitude")
+      return makeError(fmt::format(
+          "{}: axes '{}' and '{}' are grid_longitude and grid_latitude (about a rotated pole) "
+          "but variable '{}' names no rotated_latitude_longitude grid mapping{}; expected one "
+          "with grid_north_pole_latitude and grid_north_pole_longitude",
+          source_, lon.name, lat.name, variables_.front().name,
+          mappingName.empty() ? "" : " ('" + mappingName + "' is not one)"));
+    const auto poleLat = numberAttribute(mg, mv, "grid_north_pole_latitude");
+    const auto poleLon = numberAttribute(mg, mv, "grid_north_pole_longitude");
+    const auto northLon = numberAttribute(mg, mv, "north_pole_grid_longitude");
+    if (poleLat.size() != 1 || poleLon.size() != 1)
+      return makeError(fmt::format(
+          "{}: rotated_latitude_longitude grid mapping '{}' lacks grid_north_pole_latitude or "
+          "grid_north_pole_longitude; expected one number each (degrees)",
+          source_, mappingName));
+    auto rotation = geo::GridRotation::fromCf(geo::radians(poleLon[0]), geo::radians(poleLat[0]),
+                                              geo::radians(northLon.empty() ? 0.0 : northLon[0]));
+    if (!rotation)
+      return makeError(
+          fmt::format("{}: grid mapping '{}': {}", source_, mappingName, rotation.error().message));
+    gridRotation_ = rotation.value();
     return Ok{};
   }
 

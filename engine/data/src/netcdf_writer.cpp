@@ -30,6 +30,7 @@ class Writer {
     const double bytes = 4.0 * values * 1.001 + 8.0 * double(d_.longitude().size() +
                                                              d_.latitude().size() +
                                                              d_.vertical().size() + steps) +
+                         16.0 * double(d_.longitude().size() * d_.latitude().size()) +
                          1024.0 * 1024.0;
     if (auto s = file_.create(std::uintmax_t(bytes)); !s) return s;
     nc_ = file_.id();
@@ -40,12 +41,17 @@ class Writer {
   Status defineHeader(const std::vector<std::string>& variables, std::size_t steps) {
     const std::size_t sizes[4] = {steps, d_.vertical().size(), d_.latitude().size(),
                                   d_.longitude().size()};
-    const char* names[4] = {"time", "altitude", "lat", "lon"};
+    // About a rotated pole: CORDEX's layout (rlon/rlat in degrees, a rotated_latitude_longitude
+    // grid mapping, 2D geographic lat/lon as auxiliary coordinates; defineRotation).
+    const bool rotated = !d_.gridRotation().isIdentity();
+    const char* names[4] = {"time", "altitude", rotated ? "rlat" : "lat", rotated ? "rlon" : "lon"};
     for (int i = 0; i < 4; ++i)
       if (auto s = check(nc_def_dim(nc_, names[i], sizes[i], &dims_[i]), "cannot define dimensions"); !s)
         return s;
-    const char* units[4] = {layout_.timeUnits.c_str(), "m", "degrees_north", "degrees_east"};
-    const char* standard[4] = {"time", "altitude", "latitude", "longitude"};
+    const char* units[4] = {layout_.timeUnits.c_str(), "m", rotated ? "degrees" : "degrees_north",
+                            rotated ? "degrees" : "degrees_east"};
+    const char* standard[4] = {"time", "altitude", rotated ? "grid_latitude" : "latitude",
+                               rotated ? "grid_longitude" : "longitude"};
     const char* axes[4] = {"T", "Z", "Y", "X"};
     for (int i = 0; i < 4; ++i) {
       if (auto s = check(nc_def_var(nc_, names[i], NC_DOUBLE, 1, &dims_[i], &axisVars_[i]),
@@ -57,6 +63,8 @@ class Writer {
         if (auto s = text(axisVars_[i], att, value); !s) return s;
     }
     if (auto s = text(axisVars_[1], "positive", "up"); !s) return s;
+    if (rotated)
+      if (auto s = defineRotation(); !s) return s;
     for (auto [att, value] : {std::pair<const char*, std::string>{"Conventions", "CF-1.8"},
                               {"source", d_.source()},
                               {"title", layout_.title}})
@@ -77,7 +85,19 @@ class Writer {
       if (auto s = check(nc_put_var_double(nc_, axisVars_[i], values[i]->data()), "cannot write axes");
           !s)
         return s;
-    return Ok{};
+    if (d_.gridRotation().isIdentity()) return Ok{};
+    // Each node's geographic place (the CF auxiliary coordinates a reader without the mapping
+    // uses).
+    std::vector<double> lat2, lon2;
+    for (double y : d_.latitude().values)
+      for (double x : d_.longitude().values) {
+        const geo::Cartographic g = d_.gridRotation().earthOf(geo::Cartographic{x, y, 0.0});
+        lat2.push_back(geo::degrees(g.latitudeRadians));
+        lon2.push_back(geo::degrees(g.longitudeRadians));
+      }
+    if (auto s = check(nc_put_var_double(nc_, geoVars_[0], lat2.data()), "cannot write lat"); !s)
+      return s;
+    return check(nc_put_var_double(nc_, geoVars_[1], lon2.data()), "cannot write lon");
   }
 
   // Every step of every variable, a chunk's levels at a time, missing values as Isabel's fill.
@@ -115,6 +135,43 @@ class Writer {
     return file_.text(var, name, value);
   }
 
+  // The grid mapping (its pole from the dataset's turn) and the 2D geographic lat/lon.
+  Status defineRotation() {
+    const geo::GridRotation& r = d_.gridRotation();
+    const glm::dvec3 pole = r.pole();
+    const geo::Cartographic north = r.gridOf(geo::Cartographic{0.0, geo::kPi / 2.0, 0.0});
+    const double attrs[3] = {geo::degrees(std::atan2(pole.z, std::hypot(pole.x, pole.y))),
+                             geo::degrees(std::atan2(pole.y, pole.x)),
+                             std::abs(north.longitudeRadians) < 1e-12
+                                 ? 0.0
+                                 : geo::degrees(north.longitudeRadians)};
+    const char* names[3] = {"grid_north_pole_latitude", "grid_north_pole_longitude",
+                            "north_pole_grid_longitude"};
+    if (auto s = check(nc_def_var(nc_, "rotated_pole", NC_CHAR, 0, nullptr, &mappingVar_),
+                       "cannot define the grid mapping");
+        !s)
+      return s;
+    if (auto s = text(mappingVar_, "grid_mapping_name", "rotated_latitude_longitude"); !s) return s;
+    for (int i = 0; i < 3; ++i)
+      if (auto s = check(nc_put_att_double(nc_, mappingVar_, names[i], NC_DOUBLE, 1, &attrs[i]),
+                         "cannot define the grid mapping");
+          !s)
+        return s;
+    const int plane[2] = {dims_[2], dims_[3]};
+    const char* geoNames[2] = {"lat", "lon"};
+    const char* geoUnits[2] = {"degrees_north", "degrees_east"};
+    const char* geoStandard[2] = {"latitude", "longitude"};
+    for (int i = 0; i < 2; ++i) {
+      if (auto s = check(nc_def_var(nc_, geoNames[i], NC_DOUBLE, 2, plane, &geoVars_[i]),
+                         "cannot define 2D lat/lon");
+          !s)
+        return s;
+      if (auto s = text(geoVars_[i], "units", geoUnits[i]); !s) return s;
+      if (auto s = text(geoVars_[i], "standard_name", geoStandard[i]); !s) return s;
+    }
+    return Ok{};
+  }
+
   // A deflated float variable chunked by level slabs, with Isabel's fill as _FillValue.
   Status defineVariable(const std::string& name) {
     const Variable& info = *d_.variable(name).value();
@@ -130,6 +187,10 @@ class Writer {
       if (auto s = check(status, what); !s) return s;
     if (auto s = text(v, "units", info.units); !s) return s;
     if (auto s = text(v, "long_name", info.longName); !s) return s;
+    if (mappingVar_ >= 0) {
+      if (auto s = text(v, "grid_mapping", "rotated_pole"); !s) return s;
+      if (auto s = text(v, "coordinates", "lat lon"); !s) return s;
+    }
     variableIds_.push_back(v);
     return Ok{};
   }
@@ -145,6 +206,8 @@ class Writer {
   int nc_ = -1;
   int dims_[4] = {-1, -1, -1, -1};      // time, altitude, lat, lon
   int axisVars_[4] = {-1, -1, -1, -1};  // their coordinate variables
+  int mappingVar_ = -1;                 // a rotated grid's mapping, and its 2D lat and lon
+  int geoVars_[2] = {-1, -1};
   std::vector<int> variableIds_;
 };
 

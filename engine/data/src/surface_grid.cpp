@@ -45,6 +45,7 @@ SurfaceGrid SurfaceGrid::of(const Dataset& d) {
   for (double v : d.longitude().values) g.lonDeg.push_back(v * kDegrees);
   for (double v : d.latitude().values) g.latDeg.push_back(v * kDegrees);
   g.wraps = d.longitude().wraps;
+  g.rotation = d.gridRotation();
   return g;
 }
 
@@ -69,8 +70,10 @@ double surfaceLatIndex(const SurfaceGrid& g, double latDeg) {
   return indexOpen(g.latDeg, latDeg - g.latDeg.front());
 }
 
-double sampleSurface(const SurfaceGrid& g, std::span<const float> values, double lonDeg,
-                     double latDeg) {
+double sampleSurface(const SurfaceGrid& g, std::span<const float> values, double geoLonDeg,
+                     double geoLatDeg) {
+  const geo::Cartographic at = g.rotation.gridOf(geo::Cartographic::fromDegrees(geoLonDeg, geoLatDeg));
+  const double lonDeg = geo::degrees(at.longitudeRadians), latDeg = geo::degrees(at.latitudeRadians);
   const double fi = surfaceLonIndex(g, lonDeg), fj = surfaceLatIndex(g, latDeg);
   if (std::isnan(fi) || std::isnan(fj) || values.size() < g.nx() * g.ny()) return kNaN;
   const auto nx = std::ptrdiff_t(g.nx()), ny = std::ptrdiff_t(g.ny());

@@ -597,7 +597,17 @@ class WrfImpl final : public WrfDataset {
     auto p = geo::MapProjection::rotatedLatLon(*pole, poleLon, centre);
     if (!p) return makeError(fmt::format("{}: MAP_PROJ 6: {}", source_, p.error().message));
     projection_ = p.value();
+    auto turn = geo::GridRotation::aboutPole(projection_.gridPole(), poleLon);
+    if (!turn) return makeError(fmt::format("{}: MAP_PROJ 6: {}", source_, turn.error().message));
+    gridRotation_ = turn.value();
     return Ok{};
+  }
+
+  // The lattice lies on lon/lat axes (the cylinders' own, a rotated grid's in its own axes):
+  // served as it is, no resampling.
+  bool onAxes() const {
+    return projection_.separable() ||
+           projection_.kind() == geo::MapProjection::Kind::RotatedLatLon;
   }
 
   // Each step's lattice fitted to its XLAT/XLONG (the mean of x − i·dx, y − j·dy), its offset
@@ -754,7 +764,7 @@ class WrfImpl final : public WrfDataset {
     g.worstMeters = worst.meters;
     g.worstCells = worst.cells;
     g.placements = distinct.size();
-    g.exact = projection_.separable();
+    g.exact = onAxes();
     mapGrid_ = g;
     if (g.placements > 1)
       warnings.push_back(fmt::format(
@@ -818,6 +828,18 @@ class WrfImpl final : public WrfDataset {
         lon_.values.push_back(projection_.inverse({x0_ + double(i) * dx_, y0_}).lon);
       for (std::size_t j = 0; j < unionNy_; ++j)
         lat_.values.push_back(projection_.inverse({x0_, y0_ + double(j) * dy_}).lat);
+    } else if (onAxes()) {
+      // A rotated lat-lon lattice is a lon/lat lattice in its grid's axes: served as it is, in
+      // the grid's (λ', φ'), placed by the turn (gridRotation_), never resampled. λ' runs on
+      // across the grid's own seam (its 180°) rather than wrapping.
+      for (std::size_t i = 0; i < unionNx_; ++i) {
+        double l = projection_.toGrid(projection_.inverse({x0_ + double(i) * dx_, y0_})).lon;
+        if (i > 0) l = lon_.values.back() + geo::wrapAngle(l - lon_.values.back());
+        lon_.values.push_back(l);
+      }
+      for (std::size_t j = 0; j < unionNy_; ++j)
+        lat_.values.push_back(
+            projection_.toGrid(projection_.inverse({x0_, y0_ + double(j) * dy_})).lat);
     } else {
       double w = 1e9, e = -1e9, s = 1e9, n = -1e9, finest = 1e30;
       const auto visit = [&](double i, double j) {
@@ -921,7 +943,7 @@ class WrfImpl final : public WrfDataset {
     const std::size_t NX = lon_.size(), NY = lat_.size(), nz = f.nz;
     Field out{NX, NY, nz, std::vector<float>(NX * NY * nz, kNaN)};
     const Placement& p = placements_.at(step);
-    if (projection_.separable()) {
+    if (onAxes()) {
       for (std::size_t k = 0; k < nz; ++k)
         for (std::size_t j = 0; j < ny_; ++j)
           for (std::size_t i = 0; i < nx_; ++i)
@@ -995,7 +1017,7 @@ class WrfImpl final : public WrfDataset {
     warnings.push_back(fmt::format("{}: {}; round trip on '{}' step 0: RMS {:.3g}, max {:.3g} "
                                    "(range {:.3g})",
                                    source_, v.method, name, v.rms, v.max, v.range));
-    if (projection_.separable()) return Ok{};
+    if (onAxes()) return Ok{};
     // The lon/lat grid back to the lattice's nodes (step 0), level by level on the fixed axis.
     const Field served = placeHorizontally(fixed, 0);
     Field again{nx_, ny_, fixed.nz, std::vector<float>(fixed.values.size(), kNaN)};

@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "atmoglobe/geo/earth.hpp"
+#include "atmoglobe/geo/grid_rotation.hpp"
 
 namespace atmo::geo {
 
@@ -104,22 +105,11 @@ glm::dvec3 nodeOf(const std::vector<float>& lonDeg, const std::vector<float>& la
 Result<MapProjection> MapProjection::rotatedLatLon(const glm::dvec3& gridPole,
                                                    double northPoleGridLon, LonLat centre,
                                                    double radius) {
-  const double norm = glm::length(gridPole);
-  if (!(std::abs(norm - 1.0) < 1e-9))
-    return makeError(fmt::format("rotated lat-lon: a grid pole of length {}; expected a unit vector", norm));
-  // The geographic North Pole's direction in the grid's equatorial plane, at grid longitude
-  // northPoleGridLon: u = cos λN·e1 + sin λN·e2, with e2 = pole × e1.
-  const glm::dvec3 pole = gridPole / norm, z(0.0, 0.0, 1.0);
-  const glm::dvec3 h = z - glm::dot(z, pole) * pole;
-  if (glm::length(h) < 1e-9)
-    return makeError("rotated lat-lon: the grid's pole is a geographic pole; expected a rotated "
-                     "one (that grid is the plain lat-lon one)");
-  const glm::dvec3 u = glm::normalize(h), v = glm::cross(pole, u);
-  const double c = std::cos(northPoleGridLon), s = std::sin(northPoleGridLon);
-  const glm::dvec3 e1 = c * u - s * v, e2 = s * u + c * v;
+  auto rotation = GridRotation::aboutPole(gridPole, northPoleGridLon);
+  if (!rotation) return rotation.error();
   MapProjection p = made(Kind::RotatedLatLon, 0.0, centre.lon, radius);
   p.scale_ = radius;
-  p.toGrid_ = glm::transpose(glm::dmat3(e1, e2, pole));  // rows e1, e2, pole
+  p.toGrid_ = rotation->toGrid;
   p.centreGridLon_ = p.toGrid(centre).lon;
   return p;
 }

@@ -109,6 +109,8 @@ void FieldLayer::bind(gl::Program& program, const FieldLayer* layer, const Field
   program.set("uFieldLat", axisUniform(g.latDeg));
   program.set("uFieldNodes", glm::vec2(float(g.nx()), float(g.ny())));
   program.set("uFieldWraps", g.wraps ? 1 : 0);
+  program.set("uFieldRotated", g.rotation.isIdentity() ? 0 : 1);
+  program.set("uFieldGridFromEarth", glm::mat3(g.rotation.toGrid));
   program.set("uFieldRange", glm::vec2(float(layer->min_), float(layer->max_)));
   program.set("uFieldOpacity", float(std::clamp(style.opacity, 0.0, 1.0)));
   program.set("uFieldBlend", float(std::clamp(style.blend, 0.0, 1.0)));

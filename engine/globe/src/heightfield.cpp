@@ -30,6 +30,11 @@ Result<Heightfield> Heightfield::load(const std::string& path, const std::string
              units == "metres"))
     return makeError(
         fmt::format("{}: elevation '{}' has units '{}'; expected m or km", path, name, units));
+  // The terrain is looked up at geographic longitude and latitude.
+  if (!d.gridRotation().isIdentity())
+    return makeError(fmt::format("{}: elevation '{}' lies on a grid about a rotated pole ({}); "
+                                 "expected a geographic longitude/latitude grid",
+                                 path, name, d.gridRotation().describe()));
   auto field = d.readStep(name, 0);
   if (!field) return field.error();
   Heightfield h;

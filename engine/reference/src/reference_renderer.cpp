@@ -79,9 +79,12 @@ class Marcher {
                                          [](const glm::vec4& e) { return e.w == 0.0f; }));
   }
 
-  // The value at a geographic point (heights not exaggerated: the marcher of k = 1).
-  ProbeValue probe(double lon, double lat, double h) const {
+  // The value at a geographic point (heights not exaggerated: the marcher of k = 1), located
+  // in the grid's own longitude and latitude.
+  ProbeValue probe(double geoLon, double geoLat, double h) const {
     const auto& pl = s_.placement;
+    const geo::Cartographic g = pl.rotation.gridOf(geo::Cartographic{geoLon, geoLat, h});
+    const double lon = g.longitudeRadians, lat = g.latitudeRadians;
     const dvec3 q(pl.extent.longitudeOffsetRadians(lon) / pl.extent.widthRadians(),
                   (lat - pl.extent.southRadians()) / pl.extent.heightRadians(),
                   (h - pl.bottomMeters) / (pl.topMeters - pl.bottomMeters));
@@ -92,7 +95,20 @@ class Marcher {
     return {ProbeValue::Status::Value, value};
   }
 
-  glm::dvec3 shade(const dvec3& origin, const dvec3& d, IsoHit* first = nullptr) const {
+  // The colour along the ray from @p sceneOrigin in direction @p sceneDirection (scene axes):
+  // worked out in the grid's axes (a rotated pole's turn, the identity otherwise), in which the
+  // sphere, the shells and the slice are the same and the grid is a lon/lat grid.
+  glm::dvec3 shade(const dvec3& sceneOrigin, const dvec3& sceneDirection,
+                   IsoHit* first = nullptr) const {
+    const geo::GridRotation& turn = s_.placement.rotation;
+    const dvec3 origin = turn.gridOf(sceneOrigin), d = turn.gridOf(sceneDirection);
+    const glm::dvec3 colour = shadeInGrid(origin, d, first);
+    if (first && first->distance > 0.0) first->normal = turn.earthOf(first->normal);
+    return colour;
+  }
+
+ private:
+  glm::dvec3 shadeInGrid(const dvec3& origin, const dvec3& d, IsoHit* first) const {
     const double tGlobe = geo::intersectSphere(origin, d, geo::kEarthRadiusMeters);
     double tMax = tGlobe >= 0.0 ? tGlobe : std::numeric_limits<double>::infinity();
     dvec3 background = tGlobe >= 0.0 ? s_.sphereLinear : s_.skyLinear;
@@ -149,7 +165,6 @@ class Marcher {
     return dvec3(acc) + (1.0 - acc.w) * background;
   }
 
- private:
   // The nearest point of the curtain along the ray before @p tMax (exact: each segment's
   // curtain is a piece of the plane through the Earth's centre and the segment's ends).
   bool curtainHit(const dvec3& o, const dvec3& d, double tMax, double& tHit, double& value) const {
@@ -157,7 +172,10 @@ class Marcher {
     bool hit = false;
     tHit = tMax;
     for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-      const dvec3 a = volume::unitVector(pts[i]), b = volume::unitVector(pts[i + 1]);
+      // The segment's ends in the grid's axes, as the ray is (shade()).
+      const geo::GridRotation& turn = s_.placement.rotation;
+      const dvec3 a = turn.gridOf(volume::unitVector(pts[i]));
+      const dvec3 b = turn.gridOf(volume::unitVector(pts[i + 1]));
       const dvec3 n = glm::normalize(glm::cross(a, b));
       const double dn = glm::dot(n, d);
       if (dn == 0.0) continue;  // along the plane

@@ -48,6 +48,14 @@ struct Faces {
 // Longer than a screen (94 lines) on purpose: the segment counts, the shells' radii, the
 // equatorward edge rows and the faces all read the same few lambdas over one vertex grid, and
 // the hull is only right when they agree; split, each part would take the whole grid again.
+geo::Camera inGridAxes(const geo::Camera& camera, const VolumePlacement& placement) {
+  const geo::GridRotation& r = placement.rotation;
+  if (r.isIdentity()) return camera;
+  return geo::Camera::fromPose(r.gridOf(camera.positionMeters()), r.gridOf(camera.forward()),
+                               r.gridOf(camera.up()), camera.widthPx(), camera.heightPx(),
+                               camera.verticalFovRadians());
+}
+
 BoundingMesh BoundingMesh::build(const VolumePlacement& p, double exaggeration) {
   assert(exaggeration > 0.0);
   BoundingMesh m;

@@ -523,7 +523,8 @@ ColumnLattice columnLattice(const PageLayout& layout, const data::Dataset& fine,
     for (int j = 0; j <= 4; ++j) L.lat[4 * by + std::size_t(j)] = axisValue(fine.latitude(), y0 + (y1 - y0) * j / 4.0, false);
   }
   const double k = view.exaggeration, R = geo::kEarthRadiusMeters;
-  const glm::dvec3 eye = view.camera.positionMeters();
+  // The eye in the grid's axes, where the lattice's longitudes and latitudes are counted.
+  const glm::dvec3 eye = view.placement.rotation.gridOf(view.camera.positionMeters());
   const double e2 = glm::dot(eye, eye);
   std::vector<double> cosLon(L.nx), sinLon(L.nx);
   for (std::size_t i = 0; i < L.nx; ++i) {
@@ -556,7 +557,8 @@ std::vector<BrickView> viewBricks(const PageLayout& layout, const data::Dataset&
   const ColumnLattice L = columnLattice(layout, fine, view);
   const double k = view.exaggeration, R = geo::kEarthRadiusMeters;
   const double bottom = view.placement.bottomMeters, top = view.placement.topMeters;
-  const geo::Cartographic eyeGeo = geo::toCartographic(view.camera.positionMeters(), k);
+  const geo::Cartographic eyeGeo =  // in the grid's longitude and latitude
+      geo::toCartographic(view.placement.rotation.gridOf(view.camera.positionMeters()), k);
   const double period = layout.wraps() ? double(fine.longitude().size()) : 0.0;
   for (std::size_t by = 0; by < f.bricksY; ++by)
     for (std::size_t bx = 0; bx < f.bricksX; ++bx) {

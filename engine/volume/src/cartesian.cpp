@@ -13,7 +13,7 @@
 
 namespace atmo::volume {
 
-// Longer than a screen (86 lines): the box's frame, its voxel size, the refusal of a box over
+// Longer than a screen (90 lines): the box's frame, its voxel size, the refusal of a box over
 // the budget and the parallel resampling loop share the frame's axes and the box's corner; the
 // loop is half of it and reads them all.
 Result<CartesianVolume> resampleCartesian(const PreparedVolume& v, const VolumePlacement& p,
@@ -22,6 +22,10 @@ Result<CartesianVolume> resampleCartesian(const PreparedVolume& v, const VolumeP
   for (int a = 0; a < 3; ++a)
     if (!p.axes[a].empty())
       return makeError("Cartesian resampling: non-uniform axes are not supported");
+  if (!p.rotation.isIdentity())
+    return makeError(
+        "Cartesian resampling: a grid about a rotated pole is not supported (the "
+        "baseline resamples geographic longitude/latitude grids)");
   const geo::GeoExtent& e = p.extent;
   const double lonC = e.centerLongitudeRadians(), latC = e.centerLatitudeRadians();
   const geo::LocalFrame f = geo::localFrame(lonC, latC);

@@ -143,8 +143,11 @@ double fractionalIndex(const data::Axis& a, double value) {
 
 }  // namespace
 
-std::optional<NearestPoint> nearestVisiblePoint(const geo::Camera& camera,
+std::optional<NearestPoint> nearestVisiblePoint(const geo::Camera& sceneCamera,
                                                 const VolumePlacement& placement, double k) {
+  // In the grid's axes, where its extent is a lon/lat box (the latitude below is the grid's,
+  // the one its cells' width follows).
+  const geo::Camera camera = inGridAxes(sceneCamera, placement);
   const glm::dvec3 eye = camera.positionMeters();
   std::optional<NearestPoint> best;
   // A point in the volume, and a distance no more than the nearest one's on its ray.
@@ -182,10 +185,10 @@ std::optional<VisibleBox> visibleBox(const data::Dataset& fine, const std::vecto
     // is visited itself, the data's edges by the extent lattice), and the box is widened by a
     // sixteenth below; 2.5 times fewer steps (4.7 ms a choice of bricks for a 2000 × 2000 grid
     // before).
-    walkRays(v.camera, v.placement, k, 65, 37, false, add, 1.05);
-    visitExtentLattice(v.camera, v.placement, k, add);
-    if (insideVolume(v.camera.positionMeters(), v.placement, k))
-      add(v.camera.positionMeters(), 0.0);
+    const geo::Camera camera = inGridAxes(v.camera, v.placement);  // the grid's lon/lat
+    walkRays(camera, v.placement, k, 65, 37, false, add, 1.05);
+    visitExtentLattice(camera, v.placement, k, add);
+    if (insideVolume(camera.positionMeters(), v.placement, k)) add(camera.positionMeters(), 0.0);
   }
   if (xs.empty()) return std::nullopt;
   std::sort(xs.begin(), xs.end());

@@ -192,14 +192,15 @@ bool RayCaster::boundVisible(const VolumeSampler& texture, const RayCastSettings
 }
 
 void RayCaster::setPlacement(const VolumePlacement& p) {
-  const bool same =
-      hasPlacement_ && p.bottomMeters == placement_.bottomMeters && p.topMeters == placement_.topMeters &&
-      p.extent.westRadians() == placement_.extent.westRadians() &&
-      p.extent.widthRadians() == placement_.extent.widthRadians() &&
-      p.extent.southRadians() == placement_.extent.southRadians() &&
-      p.extent.northRadians() == placement_.extent.northRadians() && p.nx == placement_.nx &&
-      p.ny == placement_.ny && p.nz == placement_.nz && p.axes[0] == placement_.axes[0] &&
-      p.axes[1] == placement_.axes[1] && p.axes[2] == placement_.axes[2];
+  const bool same = hasPlacement_ && p.bottomMeters == placement_.bottomMeters &&
+                    p.topMeters == placement_.topMeters &&
+                    p.extent.westRadians() == placement_.extent.westRadians() &&
+                    p.extent.widthRadians() == placement_.extent.widthRadians() &&
+                    p.extent.southRadians() == placement_.extent.southRadians() &&
+                    p.extent.northRadians() == placement_.extent.northRadians() &&
+                    p.nx == placement_.nx && p.ny == placement_.ny && p.nz == placement_.nz &&
+                    p.axes[0] == placement_.axes[0] && p.axes[1] == placement_.axes[1] &&
+                    p.axes[2] == placement_.axes[2] && p.rotation == placement_.rotation;
   if (same) return;
   placement_ = p;
   hasPlacement_ = true;
@@ -335,7 +336,9 @@ gl::Scissor RayCaster::drawEntryExit(gl::Device& device, const geo::Camera& came
   lastFootprint_ = footprint;
   bounds_.use();
   cameraBlock.bind();
+  // The mesh lies in the grid's axes, as @p camera does (inGridAxes); the shader turns it back.
   bounds_.set("uOriginRel", glm::vec3(drawn.mesh.originMeters - camera.positionMeters()));
+  bounds_.set("uGridToScene", glm::mat3(glm::transpose(placement_.rotation.toGrid)));
   // Entries: nearest front faces (reversed-Z: greater is nearer).
   device.state().apply({gl::DepthTest::Off, true, gl::Blend::Off, gl::Cull::Off, cleared});
   entryFb_.bind(width_, height_);
@@ -432,6 +435,8 @@ void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeSampler
   }
   b.showVolume = settings.iso.showVolume ? 1 : 0;
   texture.fillPaging(b);
+  const glm::mat3 gridFromScene(p.rotation.toGrid);
+  for (int i = 0; i < 3; ++i) b.gridFromScene[i] = glm::vec4(gridFromScene[i], 0.0f);
   volumeBlock_.update(0, sizeof(b), &b);
   volumeBlock_.bindUniform(ATMO_BLOCK_VOLUME);
 }
@@ -466,10 +471,12 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   if (reduction > 1) reducedCameraBlock_.update(camera, width_, height_);
   buildMeshes(exaggeration);
   drawnVisible_ = boundVisible(texture, settings);
+  // The meshes and the march's frame lie in the grid's axes; so does the camera they meet.
+  const geo::Camera grid = inGridAxes(camera, placement_);
 
   timer.beginPass("entry_exit");
   const gl::Scissor footprint =
-      drawEntryExit(device, camera, block, drawnVisible_ ? visible_ : full_);
+      drawEntryExit(device, grid, block, drawnVisible_ ? visible_ : full_);
   timer.endPass();
 
   collectPreintegration();
@@ -497,7 +504,7 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   device.state().apply(march);
   program.value()->use();
   block.bind();
-  uploadVolumeBlock(camera, texture, settings, exaggeration);
+  uploadVolumeBlock(grid, texture, settings, exaggeration);
   bindMarchTextures(gbuffer, texture, preintegrated);
   device.drawFullscreenTriangle();
   device.state().apply({});
@@ -539,7 +546,7 @@ void RayCaster::bindSurface(gl::Program& program, const geo::Camera& camera,
   buildMeshes(exaggeration);  // the march's frame (VolumeBlock) is at the whole mesh's origin
   program.use();
   cameraBlock.bind();
-  uploadVolumeBlock(camera, texture, RayCastSettings{}, exaggeration);
+  uploadVolumeBlock(inGridAxes(camera, placement_), texture, RayCastSettings{}, exaggeration);
   program.set("uSliceMin", float(tf.minValue()));
   program.set("uSliceMax", float(tf.maxValue()));
   texture.bind();
@@ -578,7 +585,10 @@ Status RayCaster::renderSlice(gl::Device& device, const geo::Camera& camera,
                                ground_.indices);
     }
     ground_.heights.bind(ATMO_SLICE_GROUND);
-    p.set("uMeshOriginRel", glm::vec3(ground_.mesh.originMeters - camera.positionMeters()));
+    // The ground's mesh lies in the grid's axes (buildGroundMesh), turned back by the shader.
+    const geo::Camera grid = inGridAxes(camera, placement_);
+    p.set("uMeshOriginRel", glm::vec3(ground_.mesh.originMeters - grid.positionMeters()));
+    p.set("uMeshToScene", glm::mat3(glm::transpose(placement_.rotation.toGrid)));
     p.set("uSliceHeight", float(slice.heightMeters));
     ground_.vao.drawIndexed(gl::Primitive::Triangles, int(ground_.mesh.indices.size()));
   } else {
@@ -611,6 +621,7 @@ Status RayCaster::renderCurtain(gl::Device& device, const geo::Camera& camera,
   bindSurface(p, camera, cameraBlock, texture, section.transfer, exaggeration);
   sectionColours_.bind(section.transfer, ATMO_SLICE_TRANSFER);
   p.set("uMeshOriginRel", glm::vec3(curtain_.mesh.originMeters - camera.positionMeters()));
+  p.set("uMeshToScene", glm::mat3(1.0f));  // the curtain's mesh is the section's, in scene axes
   p.set("uSliceOpacity", 1.0f);
   device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Off, {}});
   curtain_.vao.draw(gl::Primitive::Triangles, 0, int(curtain_.mesh.positions.size()));

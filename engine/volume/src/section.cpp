@@ -27,7 +27,10 @@ SectionPoint pointOf(const dvec3& u) {
 }
 
 // Cells crossed per metre of path at @p u going along unit tangent @p tangent (ground metres).
-double crossingsPerMeter(const dvec3& u, const dvec3& tangent, const VolumePlacement& p) {
+double crossingsPerMeter(const dvec3& geographic, const dvec3& geographicTangent,
+                         const VolumePlacement& p) {
+  // In the grid's axes, where its cells are lon/lat cells (a rotated pole's turn).
+  const dvec3 u = p.rotation.gridOf(geographic), tangent = p.rotation.gridOf(geographicTangent);
   const SectionPoint g = pointOf(u);
   const geo::LocalFrame f = geo::localFrame(g.longitudeRadians, g.latitudeRadians);
   const double e = std::abs(glm::dot(tangent, f.east)), n = std::abs(glm::dot(tangent, f.north));
@@ -161,7 +164,9 @@ Result<std::vector<PathSample>> samplePath(const std::vector<SectionPoint>& poin
 
 bool pathTouchesExtent(const std::vector<PathSample>& samples, const VolumePlacement& placement) {
   return std::any_of(samples.begin(), samples.end(), [&](const PathSample& s) {
-    return placement.extent.contains(s.longitudeRadians, s.latitudeRadians);
+    const geo::Cartographic g =
+        placement.rotation.gridOf(geo::Cartographic{s.longitudeRadians, s.latitudeRadians, 0.0});
+    return placement.extent.contains(g.longitudeRadians, g.latitudeRadians);
   });
 }
 

@@ -51,6 +51,9 @@ struct VolumeBlockData {
   glm::vec4 pageRows[4];
   glm::vec4 poolScale;
   glm::ivec4 paging;
+  // Earth-centred (scene) axes → the grid's (VolumePlacement::rotation; columns): the march
+  // turns its ray into them, the surfaces their points; the identity for a geographic grid.
+  glm::vec4 gridFromScene[3];
 };
 
 static_assert(offsetof(VolumeBlockData, originRel) == 48);
@@ -73,6 +76,7 @@ static_assert(offsetof(VolumeBlockData, pageLevels) == 512);
 static_assert(offsetof(VolumeBlockData, pageRows) == 768);
 static_assert(offsetof(VolumeBlockData, poolScale) == 832);
 static_assert(offsetof(VolumeBlockData, paging) == 848);
-static_assert(sizeof(VolumeBlockData) == 864);
+static_assert(offsetof(VolumeBlockData, gridFromScene) == 864);
+static_assert(sizeof(VolumeBlockData) == 912);
 
 }  // namespace atmo::volume

@@ -44,6 +44,7 @@ VolumePlacement gridPlacement(const data::Dataset& d, const std::optional<geo::G
   p.nx = d.longitude().size();
   p.ny = d.latitude().size();
   p.nz = d.vertical().size();
+  p.rotation = d.gridRotation();
   // Non-uniform axes are sampled through lookup maps of normalised positions, relative to the
   // data's own extent (an extent override moves the grid, not the points within it).
   if (!d.longitude().uniform)

@@ -14,6 +14,7 @@
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/geo/extent.hpp"
+#include "atmoglobe/geo/grid_rotation.hpp"
 
 namespace atmo::data {
 
@@ -103,7 +104,13 @@ class Dataset {
   /** @brief Time of each step in seconds since timeOrigin, and a label per step. */
   const Axis& time() const { return time_; }
   const std::vector<std::string>& timeLabels() const { return timeLabels_; }
+  /** @brief The extent of the grid's own longitude and latitude: geographic, or about the
+   * grid's rotated pole where gridRotation() is not the identity. */
   const geo::GeoExtent& extent() const { return extent_; }
+  /** @brief Earth-centred axes → the axes longitude() and latitude() are counted in: the
+   * identity, or a rotated pole's turn (CF rotated_latitude_longitude; geo/grid_rotation.hpp).
+   * The grid is served in its own coordinates, never resampled onto geographic ones. */
+  const geo::GridRotation& gridRotation() const { return gridRotation_; }
   const std::vector<Variable>& variables() const { return variables_; }
 
   /** @brief Assumptions made while opening (one line each), for the user to see. */
@@ -198,6 +205,7 @@ class Dataset {
   VerticalKind verticalKind_ = VerticalKind::Height;
   std::vector<std::string> timeLabels_;
   geo::GeoExtent extent_;
+  geo::GridRotation gridRotation_;
   std::vector<Variable> variables_;
   std::vector<std::string> warnings_;
   std::optional<Resampling> resampling_, horizontal_;

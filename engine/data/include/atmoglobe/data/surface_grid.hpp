@@ -22,6 +22,9 @@ struct SurfaceGrid {
   std::vector<double> lonDeg, latDeg;
   /** @brief The longitudes go round the globe: the last node's cell ends at the first + 360. */
   bool wraps = false;
+  /** @brief The axes' own turn (a rotated pole's: lonDeg and latDeg are the grid's); points are
+   * given geographic and taken into the grid's axes first. */
+  geo::GridRotation rotation;
   std::size_t nx() const { return lonDeg.size(); }
   std::size_t ny() const { return latDeg.size(); }
   /** @brief The grid @p dataset serves (its longitude and latitude axes). */
@@ -35,8 +38,9 @@ double surfaceLonIndex(const SurfaceGrid& grid, double lonDeg);
 /** @brief The fractional node index of a latitude, or NaN outside the grid. */
 double surfaceLatIndex(const SurfaceGrid& grid, double latDeg);
 
-/** @brief The field @p values (nx·ny, x fastest, NaN missing) at a point by the rule above;
- * NaN where it is missing or outside the grid. */
+/** @brief The field @p values (nx·ny, x fastest, NaN missing) at a geographic point by the
+ * rule above (in the grid's own axes where it is rotated); NaN where it is missing or outside
+ * the grid. */
 double sampleSurface(const SurfaceGrid& grid, std::span<const float> values, double lonDeg,
                      double latDeg);
 

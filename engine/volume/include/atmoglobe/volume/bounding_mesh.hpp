@@ -16,7 +16,9 @@
 
 #include <glm/vec3.hpp>
 
+#include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/geo/extent.hpp"
+#include "atmoglobe/geo/grid_rotation.hpp"
 #include "atmoglobe/volume/axis_map.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 
@@ -34,8 +36,23 @@ struct VolumePlacement {
   std::size_t nx = 2, ny = 2, nz = 2;
   /** @brief Non-uniform axes (lon, lat, vertical); empty maps mean evenly spaced. */
   AxisMap axes[3];
+  /** @brief The axes the extent's longitude and latitude are counted in (a rotated pole's;
+   * geo/grid_rotation.hpp): everything built from the placement (the meshes, the lattice of
+   * the level choice, the page choice) lies in them, and a camera is taken into them
+   * (inGridAxes) before it meets any of it. The identity for a geographic grid. */
+  geo::GridRotation rotation;
   bool operator==(const VolumePlacement&) const = default;
 };
+
+/** @brief @p camera in @p placement's grid axes: the same rays, turned with the grid (the
+ * same camera where the grid is not rotated). Distances along a ray, pixels and heights are
+ * the same in both. */
+geo::Camera inGridAxes(const geo::Camera& camera, const VolumePlacement& placement);
+/** @brief Where @p placement lies in geographic longitude and latitude (its extent, or the box
+ * holding a rotated grid's outline: geo::geographicBounds): what a camera frames. */
+inline geo::GeoExtent geographicExtent(const VolumePlacement& placement) {
+  return geo::geographicBounds(placement.extent, placement.rotation);
+}
 
 /**
  * @brief Normalised coordinate 0…1 of grid point @p i of @p n along @p axis (0 lon, 1 lat,

@@ -47,7 +47,8 @@ double groundAt(const std::vector<float>& ground, std::size_t nx, std::size_t ny
 inline constexpr std::size_t kGroundMeshSide = 512;
 
 /** @brief The GPU's surface of a slice above ground: a grid of triangles over the placed
- * extent, vertex (i, j) at R + (g(i, j) + H)·k, relative to an origin. */
+ * extent, vertex (i, j) at R + (g(i, j) + H)·k, relative to an origin; origin and vertices in
+ * the grid's axes (VolumePlacement::rotation), which the vertex shader turns back. */
 struct GroundMesh {
   glm::dvec3 originMeters{0.0};  ///< scene space: the extent's centre at radius R
   std::vector<glm::vec3> positions;
