@@ -375,7 +375,8 @@ void ViewerSession::finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt,
   resetTfOnNext_ = true;
   replan_ = true;
   frame.layers.set(scene::Layer::Volume, true);
-  lookAt = framing(dataset_->extent(), camera.widthPx(), camera.heightPx());  // as at start
+  lookAt = framing(geo::geographicBounds(dataset_->extent(), dataset_->gridRotation()),
+                   camera.widthPx(), camera.heightPx());  // as at start
   message_ = level_->level > 0 ? level_->describe(*file) : "opened " + dataset_->source();
 }
 
