@@ -96,6 +96,7 @@ TEST_CASE("the turn is the only difference: a rotated grid seen by a turned came
   const io::Image a = draw(plain, plainCamera), b = draw(rotated, turned);
   const reference::ImageError e = reference::compare(b, a).value();
   INFO("rmse " << e.rmse << " max " << e.maxError);
+  WARN("rotated grid, turned camera against the plain grid: rmse " << e.rmse << " max " << e.maxError);
   // The float turn of the ray (≈ 1e-7 relative) moves a sample by millimetres: a few pixels of
   // silhouette may change by a level or two, nothing more.
   CHECK(e.rmse <= 0.25);
