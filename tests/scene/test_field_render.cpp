@@ -76,6 +76,39 @@ glm::dvec4 colourOf(const volume::TransferFunction& tf, double v) {
   return tf.evaluate(std::clamp(v, tf.minValue(), tf.maxValue()));
 }
 
+// Every pixel of @p with (the field drawn) whose ground the CPU rule gives a value: its colour's
+// worst error; where it gives none, the worst difference from @p without (no field drawn). A
+// pixel within 0.05° of where the rule's answer changes (a missing node's reach, the grid's
+// edge) is counted as an edge and left out.
+struct PixelCheck {
+  int field = 0, ground = 0, edge = 0, worstField = 0, worstGround = 0;
+};
+PixelCheck checkPixels(const geo::Camera& camera, const data::SurfaceGrid& grid,
+                       const std::vector<float>& values, const volume::TransferFunction& tf,
+                       const io::Image& with, const io::Image& without) {
+  PixelCheck c;
+  for (int y = 0; y < camera.heightPx(); ++y)
+    for (int x = 0; x < camera.widthPx(); ++x) {
+      const auto g = groundAt(camera, x, y);
+      if (!g) continue;
+      const double lon = geo::degrees(g->longitudeRadians), lat = geo::degrees(g->latitudeRadians);
+      const double v = data::sampleSurface(grid, values, lon, lat);
+      bool stable = true;
+      for (auto [dx, dy] : {std::pair{0.05, 0.0}, {-0.05, 0.0}, {0.0, 0.05}, {0.0, -0.05}})
+        stable = stable && std::isnan(data::sampleSurface(grid, values, lon + dx, lat + dy)) == std::isnan(v);
+      if (!stable) {
+        ++c.edge;
+      } else if (std::isfinite(v)) {
+        ++c.field;
+        c.worstField = std::max(c.worstField, channelError(with.at(x, y), colourOf(tf, v)));
+      } else {
+        ++c.ground;
+        c.worstGround = std::max(c.worstGround, imageError(with.at(x, y), without.at(x, y)));
+      }
+    }
+  return c;
+}
+
 }  // namespace
 
 // Tolerance: 2 levels of 8 bits a channel. The G-buffer keeps colour as half floats (11-bit
@@ -102,32 +135,13 @@ TEST_CASE("a global 2D field over the sphere: the CPU rule's colours across the 
                                                      320, 240, geo::radians(45.0));
   const io::Image with = render(camera, globe::FieldStyle{1.0, 0.0});
   const io::Image without = render(camera, std::nullopt);
-  int field = 0, ground = 0, edge = 0, worstField = 0, worstGround = 0;
-  for (int y = 0; y < 240; ++y)
-    for (int x = 0; x < 320; ++x) {
-      const auto g = groundAt(camera, x, y);
-      if (!g) continue;
-      const double lon = geo::degrees(g->longitudeRadians), lat = geo::degrees(g->latitudeRadians);
-      const double v = data::sampleSurface(grid, values, lon, lat);
-      bool stable = true;
-      for (auto [dx, dy] : {std::pair{0.05, 0.0}, {-0.05, 0.0}, {0.0, 0.05}, {0.0, -0.05}})
-        stable = stable && std::isnan(data::sampleSurface(grid, values, lon + dx, lat + dy)) == std::isnan(v);
-      if (!stable) {
-        ++edge;
-      } else if (std::isfinite(v)) {
-        ++field;
-        worstField = std::max(worstField, channelError(with.at(x, y), colourOf(tf.value(), v)));
-      } else {
-        ++ground;
-        worstGround = std::max(worstGround, imageError(with.at(x, y), without.at(x, y)));
-      }
-    }
-  INFO("field " << field << " ground " << ground << " edge " << edge);
-  CHECK(field > 30000);
-  CHECK(ground > 500);  // the hole, 20° by 20°
-  CHECK(edge < field / 50);
-  CHECK(worstField <= 2);
-  CHECK(worstGround <= 1);
+  const PixelCheck c = checkPixels(camera, grid, values, tf.value(), with, without);
+  INFO("field " << c.field << " ground " << c.ground << " edge " << c.edge);
+  CHECK(c.field > 30000);
+  CHECK(c.ground > 500);  // the hole, 20° by 20°
+  CHECK(c.edge < c.field / 50);
+  CHECK(c.worstField <= 2);
+  CHECK(c.worstGround <= 1);
   REQUIRE(gl::debugErrorCount() == 0);
 }
 
@@ -209,30 +223,14 @@ TEST_CASE("a 2D field on a rotated-pole grid is drawn where the CPU rule places 
   const geo::Camera camera = geo::Camera::fromLookAt(geo::LookAt::fromDegrees(18, 50, 4000).value(),
                                                      320, 240, geo::radians(45.0));
   const io::Image with = render(camera, globe::FieldStyle{1.0, 0.0});
-  int field = 0, ground = 0, edge = 0, worst = 0;
-  for (int y = 0; y < 240; ++y)
-    for (int x = 0; x < 320; ++x) {
-      const auto g = groundAt(camera, x, y);
-      if (!g) continue;
-      const double lon = geo::degrees(g->longitudeRadians), lat = geo::degrees(g->latitudeRadians);
-      const double v = data::sampleSurface(grid, values, lon, lat);
-      bool stable = true;  // not within 0.05° of the grid's edge
-      for (auto [dx, dy] : {std::pair{0.05, 0.0}, {-0.05, 0.0}, {0.0, 0.05}, {0.0, -0.05}})
-        stable = stable && std::isnan(data::sampleSurface(grid, values, lon + dx, lat + dy)) == std::isnan(v);
-      if (!stable) {
-        ++edge;
-      } else if (std::isfinite(v)) {
-        ++field;
-        worst = std::max(worst, channelError(with.at(x, y), colourOf(tf.value(), v)));
-      } else {
-        ++ground;
-      }
-    }
-  INFO("field " << field << " ground " << ground << " edge " << edge);
-  CHECK(field > 10000);
-  CHECK(ground > 10000);  // the rest of the globe in view: no field there
-  // The section's tolerance (2 levels), plus the float turn in the shader: ~1e-7 rad, 1e-5 of
-  // a cell, nothing a colour shows.
-  CHECK(worst <= 2);
+  const io::Image without = render(camera, std::nullopt);
+  const PixelCheck c = checkPixels(camera, grid, values, tf.value(), with, without);
+  INFO("field " << c.field << " ground " << c.ground << " edge " << c.edge);
+  CHECK(c.field > 10000);
+  CHECK(c.ground > 10000);  // the rest of the globe in view: no field there
+  // The first test's tolerance (2 levels), plus the float turn in the shader: ~1e-7 rad, 1e-5
+  // of a cell, nothing a colour shows.
+  CHECK(c.worstField <= 2);
+  CHECK(c.worstGround <= 1);
   REQUIRE(gl::debugErrorCount() == 0);
 }
