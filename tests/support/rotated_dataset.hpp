@@ -3,7 +3,8 @@
 // memory: rlon −10..10°, rlat −8..8°, 0..15 km, three smooth cells of cloud and a shear layer
 // in the grid's own coordinates, so the picture has edges, overlaps and empty space the march
 // must get right wherever it crosses the grid. Optionally the same field on a geographic grid
-// (no rotation) for comparisons that do not involve the turn.
+// (no rotation) for comparisons that do not involve the turn, and the grid moved by
+// @p lonOffset degrees of grid longitude (180: across the grid's own ±180°).
 #include <cmath>
 #include <cstddef>
 #include <numbers>
@@ -16,11 +17,13 @@ namespace atmo::test {
 
 class RotatedStorm final : public data::Dataset {
  public:
-  RotatedStorm(std::size_t nx, std::size_t ny, std::size_t nz, bool rotated = true) {
+  RotatedStorm(std::size_t nx, std::size_t ny, std::size_t nz, bool rotated = true,
+               double lonOffset = 0.0)
+      : lonOffset_(lonOffset) {
     source_ = rotated ? "rotated-storm" : "plain-storm";
     constexpr double kDeg = std::numbers::pi / 180.0;
     for (std::size_t i = 0; i < nx; ++i)
-      lon_.values.push_back((-10.0 + 20.0 * double(i) / double(nx - 1)) * kDeg);
+      lon_.values.push_back((lonOffset - 10.0 + 20.0 * double(i) / double(nx - 1)) * kDeg);
     for (std::size_t j = 0; j < ny; ++j)
       lat_.values.push_back((-8.0 + 16.0 * double(j) / double(ny - 1)) * kDeg);
     for (std::size_t k = 0; k < nz; ++k) vertical_.values.push_back(15000.0 * double(k) / double(nz - 1));
@@ -31,7 +34,7 @@ class RotatedStorm final : public data::Dataset {
     lat_.name = "rlat";
     time_.values = {0.0};
     timeLabels_ = {"t0"};
-    extent_ = geo::GeoExtent::fromDegrees(-10.0, -8.0, 10.0, 8.0).value();
+    extent_ = geo::GeoExtent::fromDegrees(lonOffset - 10.0, -8.0, lonOffset + 10.0, 8.0).value();
     if (rotated) gridRotation_ = geo::GridRotation::fromCf(-162.0 * kDeg, 39.25 * kDeg).value();
     variables_ = {{"q", "cloud", "1", {"time", "z", "rlat", "rlon"}, 0.0, 1.0, "", ""}};
   }
@@ -58,10 +61,13 @@ class RotatedStorm final : public data::Dataset {
     for (std::size_t k = first; k < first + count; ++k)
       for (std::size_t j = 0; j < lat_.size(); ++j)
         for (std::size_t i = 0; i < lon_.size(); ++i)
-          f.values.push_back(
-              float(value(lon_.values[i] / kDeg, lat_.values[j] / kDeg, vertical_.values[k])));
+          f.values.push_back(float(
+              value(lon_.values[i] / kDeg - lonOffset_, lat_.values[j] / kDeg, vertical_.values[k])));
     return f;
   }
+
+ private:
+  double lonOffset_ = 0.0;
 };
 
 }  // namespace atmo::test

@@ -17,8 +17,10 @@ using namespace atmo;
 namespace {
 
 volume::LoadedVolume load(bool rotated, const std::optional<volume::SliceRequest>& slice = {},
-                          const std::optional<volume::SectionRequest>& section = {}) {
-  std::shared_ptr<const data::Dataset> d = std::make_shared<test::RotatedStorm>(81, 65, 31, rotated);
+                          const std::optional<volume::SectionRequest>& section = {},
+                          double lonOffset = 0.0) {
+  std::shared_ptr<const data::Dataset> d =
+      std::make_shared<test::RotatedStorm>(81, 65, 31, rotated, lonOffset);
   volume::VolumeRequest r;
   r.variable = "q";
   r.slice = slice;
@@ -66,6 +68,12 @@ TEST_CASE("a rotated-pole grid against the reference: from above, oblique at k =
   section.points = volume::parseSectionPoints("--section", "5,46;30,56").value();
   check("a slice and a curtain k = 20", load(true, slice, section), 20.0,
         geo::LookAt::fromDegrees(18.0, 48.0, 2500, 10, -40).value());
+  // Across the grid's own ±180° (grid longitudes 170..190): grid (180, 0) lies opposite grid
+  // (0, 0), at 162° W, 50.75° S.
+  const auto seam = load(true, {}, {}, 180.0);
+  REQUIRE(seam.placement.extent.crossesAntimeridian());
+  check("across the grid's ±180° k = 20", seam, 20.0,
+        geo::LookAt::fromDegrees(-162.0, -50.0, 2000, 20, -45).value());
 }
 
 TEST_CASE("the turn is the only difference: a rotated grid seen by a turned camera is the "
