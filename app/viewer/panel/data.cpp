@@ -41,6 +41,9 @@ void ViewerSession::panelData() {
       ImGui::TextWrapped("%s: %zu×%zu 2D fields, %zu steps", dataset_->source().c_str(),
                          dataset_->longitude().size(), dataset_->latitude().size(),
                          dataset_->time().size());
+    if (!dataset_->gridRotation().isIdentity())
+      ImGui::TextWrapped("about a rotated pole (%s), sampled natively",
+                         dataset_->gridRotation().describe().c_str());
     if (paged())
       ImGui::TextWrapped("drawn from bricks (--level bricks): %zu in the pages, at %.2g px",
                          pageChoice_.bricks.size(), pageChoice_.pixelError);
