@@ -42,7 +42,8 @@ double relativeHumidity(double qv, double pPa, double tk);
 
 /**
  * @brief A WRF file as a Dataset. Its grid is served on longitude/latitude axes: exactly for
- * the cylinders (Mercator, lat-lon: the lattice is a lon/lat grid), resampled bilinearly for
+ * the cylinders (Mercator, lat-lon: the lattice is a lon/lat grid) and for a rotated lat-lon
+ * grid (on its own (λ′, φ′), placed by Dataset::gridRotation()), resampled bilinearly for
  * Lambert and polar stereographic (horizontalResampling() gives the error); the union of every
  * step's placement, so a moving nest's steps each sit where they were (missing elsewhere). The
  * terrain-following levels are resampled per column onto one fixed altitude axis, no coarser
