@@ -8,6 +8,7 @@
 
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/data/levels.hpp"
+#include "atmoglobe/data/wrf.hpp"
 #include "atmoglobe/volume/level_choice.hpp"
 #include "atmoglobe/volume/memory_plan.hpp"
 #include "cli/command_line.hpp"
@@ -64,6 +65,22 @@ nlohmann::ordered_json levelsJson(const data::Dataset& d) {
           {"viewer", finest(volume::kViewerBytesPerPoint)},
           {"picture", finest(volume::kPictureBytesPerPoint)},
           {"budget_bytes", volume::defaultViewerBudget()}};
+}
+
+// What one step of a variable costs: the points served (float32 bytes) against the file's own
+// points, which differ where the grid is resampled (WRF's cones onto lon/lat, terrain-following
+// levels onto fixed heights; a rotated grid is served as the file has it).
+nlohmann::ordered_json stepJson(const data::Dataset& d, bool fieldsOnly) {
+  const std::size_t levels = fieldsOnly ? 1 : d.vertical().size();
+  const std::size_t served = d.longitude().size() * d.latitude().size() * levels;
+  std::size_t file = served;
+  if (const auto* w = dynamic_cast<const data::WrfDataset*>(&d))
+    file = w->nativeNx() * w->nativeNy() * (fieldsOnly ? 1 : w->nativeNz());
+  return {{"points", served},
+          {"bytes_float32", served * sizeof(float)},
+          {"file_points", file},
+          {"served_as_the_file", served == file && !d.horizontalResampling() &&
+                                     !d.verticalResampling()}};
 }
 
 // A grid about a rotated pole: its pole, the grid's own extent (the lon/lat axes are counted
@@ -148,6 +165,7 @@ nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json v
                                           {"max", r->max},
                                           {"range", r->range}};
   j["levels"] = levelsJson(d);
+  j["step"] = stepJson(d, fieldsOnly);
   if (const auto& g = d.mapGrid())
     // A model grid on a map projection (WRF): how it was placed and how well (docs/DATA.md).
     j["map_grid"] = {{"projection", g->projection},

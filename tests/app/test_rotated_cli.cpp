@@ -65,6 +65,17 @@ TEST_CASE("info on a rotated-pole file: where it lies, about which pole, its own
   CHECK(info["grid_rotation"]["pole_lon_deg"].get<double>() == Approx(-162.0));
   CHECK(info["grid_rotation"]["pole_lat_deg"].get<double>() == Approx(39.25));
   CHECK(info["grid_rotation"]["grid_extent"]["west_deg"].get<double>() == Approx(-10.5).margin(0.01));
+  // A step costs the file's own points (160 × 160 × 20), nothing resampled; WRF's Lambert test
+  // file, resampled onto lon/lat and fixed heights, costs 7.9 times its 10 × 8 × 27.
+  CHECK(info["step"]["points"].get<long long>() == 160 * 160 * 20);
+  CHECK(info["step"]["file_points"].get<long long>() == 160 * 160 * 20);
+  CHECK(info["step"]["served_as_the_file"].get<bool>());
+  const Run lambert = run("info '" ATMO_SOURCE_DIR "/tests/data/wrf/lambert_d01_cropped.nc' --json");
+  REQUIRE(lambert.code == 0);
+  const auto l = nlohmann::json::parse(lambert.out);
+  CHECK(l["step"]["file_points"].get<long long>() == 10 * 8 * 27);
+  CHECK(l["step"]["points"].get<long long>() > 4 * 10 * 8 * 27);
+  CHECK_FALSE(l["step"]["served_as_the_file"].get<bool>());
 }
 
 TEST_CASE("render draws a rotated-pole grid where it lies, whole and from bricks, as the "
