@@ -88,12 +88,10 @@ nlohmann::ordered_json stepJson(const data::Dataset& d, bool fieldsOnly) {
 nlohmann::ordered_json rotationJson(const data::Dataset& d) {
   const geo::GridRotation& r = d.gridRotation();
   if (r.isIdentity()) return nullptr;
-  const glm::dvec3 pole = r.pole();
-  const geo::Cartographic north = r.gridOf(geo::Cartographic{0.0, geo::kPi / 2.0, 0.0});
   const geo::GeoExtent& g = d.extent();
-  return {{"pole_lon_deg", geo::degrees(std::atan2(pole.y, pole.x))},
-          {"pole_lat_deg", geo::degrees(std::atan2(pole.z, std::hypot(pole.x, pole.y)))},
-          {"north_pole_grid_lon_deg", geo::degrees(north.longitudeRadians)},
+  return {{"pole_lon_deg", geo::degrees(r.poleLongitude())},
+          {"pole_lat_deg", geo::degrees(r.poleLatitude())},
+          {"north_pole_grid_lon_deg", geo::degrees(r.northPoleGridLongitude())},
           {"grid_extent",
            {{"west_deg", geo::degrees(g.westRadians())},
             {"south_deg", geo::degrees(g.southRadians())},

@@ -138,13 +138,8 @@ class Writer {
   // The grid mapping (its pole from the dataset's turn) and the 2D geographic lat/lon.
   Status defineRotation() {
     const geo::GridRotation& r = d_.gridRotation();
-    const glm::dvec3 pole = r.pole();
-    const geo::Cartographic north = r.gridOf(geo::Cartographic{0.0, geo::kPi / 2.0, 0.0});
-    const double attrs[3] = {geo::degrees(std::atan2(pole.z, std::hypot(pole.x, pole.y))),
-                             geo::degrees(std::atan2(pole.y, pole.x)),
-                             std::abs(north.longitudeRadians) < 1e-12
-                                 ? 0.0
-                                 : geo::degrees(north.longitudeRadians)};
+    const double attrs[3] = {geo::degrees(r.poleLatitude()), geo::degrees(r.poleLongitude()),
+                             geo::degrees(r.northPoleGridLongitude())};
     const char* names[3] = {"grid_north_pole_latitude", "grid_north_pole_longitude",
                             "north_pole_grid_longitude"};
     if (auto s = check(nc_def_var(nc_, "rotated_pole", NC_CHAR, 0, nullptr, &mappingVar_),

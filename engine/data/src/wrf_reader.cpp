@@ -597,9 +597,7 @@ class WrfImpl final : public WrfDataset {
     auto p = geo::MapProjection::rotatedLatLon(*pole, poleLon, centre);
     if (!p) return makeError(fmt::format("{}: MAP_PROJ 6: {}", source_, p.error().message));
     projection_ = p.value();
-    auto turn = geo::GridRotation::aboutPole(projection_.gridPole(), poleLon);
-    if (!turn) return makeError(fmt::format("{}: MAP_PROJ 6: {}", source_, turn.error().message));
-    gridRotation_ = turn.value();
+    gridRotation_ = projection_.rotation();
     return Ok{};
   }
 

@@ -73,6 +73,17 @@ std::string GeoExtent::toString() const {
                      degrees(eastRadians()), degrees(northRadians_));
 }
 
+std::pair<double, double> shortestArc(const std::vector<double>& sorted, double period) {
+  double gap = sorted.front() + period - sorted.back();
+  std::pair<double, double> arc{sorted.front(), sorted.back()};
+  for (std::size_t i = 1; i < sorted.size(); ++i)
+    if (sorted[i] - sorted[i - 1] > gap) {
+      gap = sorted[i] - sorted[i - 1];
+      arc = {sorted[i], sorted[i - 1] + period};
+    }
+  return arc;
+}
+
 glm::dvec3 VolumeMapping::normalizedCoordinates(const glm::dvec3& positionMeters,
                                                 double exaggeration) const {
   const Cartographic c = toCartographic(positionMeters, exaggeration);

@@ -68,16 +68,27 @@ Cartographic GridRotation::earthOf(const Cartographic& grid) const {
   return isIdentity() ? grid : turned(glm::transpose(toGrid), grid);
 }
 
+double GridRotation::poleLongitude() const {
+  const glm::dvec3 p = pole();
+  return std::atan2(p.y, p.x);
+}
+
+double GridRotation::poleLatitude() const {
+  const glm::dvec3 p = pole();
+  return std::atan2(p.z, std::hypot(p.x, p.y));
+}
+
+double GridRotation::northPoleGridLongitude() const {
+  const double lon = gridOf(Cartographic{0.0, kPi / 2.0, 0.0}).longitudeRadians;
+  return std::abs(lon) < 1e-12 ? 0.0 : lon;
+}
+
 std::string GridRotation::describe() const {
   if (isIdentity()) return "no rotation";
-  const glm::dvec3 p = pole();
-  const double lon = degrees(std::atan2(p.y, p.x)),
-               lat = degrees(std::atan2(p.z, std::hypot(p.x, p.y)));
-  const Cartographic north = gridOf(Cartographic{0.0, kPi / 2.0, 0.0});
-  const double northLon = std::abs(north.longitudeRadians) < 1e-12 ? 0.0 : north.longitudeRadians;
+  const double lon = degrees(poleLongitude()), lat = degrees(poleLatitude());
   return fmt::format("grid pole at {:.6g}° {}, {:.6g}° {}; North Pole at grid longitude {:.6g}°",
                      std::abs(lon), lon < 0.0 ? "W" : "E", std::abs(lat), lat < 0.0 ? "S" : "N",
-                     degrees(northLon));
+                     degrees(northPoleGridLongitude()));
 }
 
 GeoExtent geographicBounds(const GeoExtent& gridExtent, const GridRotation& rotation) {
@@ -110,15 +121,8 @@ GeoExtent geographicBounds(const GeoExtent& gridExtent, const GridRotation& rota
   north = northPole ? kPi / 2.0 : std::min(north + margin, kPi / 2.0);
   if (northPole || southPole || gridExtent.isGlobal())
     return GeoExtent::fromDegrees(-180.0, degrees(south), 180.0, degrees(north)).value();
-  // The shortest arc holding every longitude: all but the widest gap between neighbours.
   std::sort(lons.begin(), lons.end());
-  double gap = lons.front() + kTwoPi - lons.back(), west = lons.front(), east = lons.back();
-  for (std::size_t i = 1; i < lons.size(); ++i)
-    if (lons[i] - lons[i - 1] > gap) {
-      gap = lons[i] - lons[i - 1];
-      west = lons[i];
-      east = lons[i - 1] + kTwoPi;
-    }
+  auto [west, east] = shortestArc(lons, kTwoPi);
   west -= margin;
   east += margin;
   if (east - west >= kTwoPi)

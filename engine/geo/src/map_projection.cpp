@@ -109,19 +109,19 @@ Result<MapProjection> MapProjection::rotatedLatLon(const glm::dvec3& gridPole,
   if (!rotation) return rotation.error();
   MapProjection p = made(Kind::RotatedLatLon, 0.0, centre.lon, radius);
   p.scale_ = radius;
-  p.toGrid_ = rotation->toGrid;
+  p.rotation_ = rotation.value();
   p.centreGridLon_ = p.toGrid(centre).lon;
   return p;
 }
 
 MapProjection::LonLat MapProjection::toGrid(LonLat q) const {
   if (kind_ != Kind::RotatedLatLon) return q;
-  return lonLatOf(toGrid_ * unitOf(q));
+  return lonLatOf(rotation_.gridOf(unitOf(q)));
 }
 
 MapProjection::LonLat MapProjection::fromGrid(LonLat q) const {
   if (kind_ != Kind::RotatedLatLon) return q;
-  return lonLatOf(glm::transpose(toGrid_) * unitOf(q));
+  return lonLatOf(rotation_.earthOf(unitOf(q)));
 }
 
 Result<glm::dvec3> fitGridPole(const std::vector<float>& lonDeg, const std::vector<float>& latDeg,

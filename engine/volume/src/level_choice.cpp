@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "atmoglobe/data/window.hpp"
 #include "atmoglobe/geo/earth.hpp"
@@ -194,16 +195,7 @@ std::optional<VisibleBox> visibleBox(const data::Dataset& fine, const std::vecto
   std::sort(xs.begin(), xs.end());
   const double n = double(fine.longitude().size());
   VisibleBox box{xs.front(), xs.back(), y0, y1};
-  if (fine.longitude().wraps) {
-    // The shortest arc holding every point: all but the widest gap between neighbours.
-    double gap = xs.front() + n - xs.back();
-    for (std::size_t i = 1; i < xs.size(); ++i)
-      if (xs[i] - xs[i - 1] > gap) {
-        gap = xs[i] - xs[i - 1];
-        box.x0 = xs[i];
-        box.x1 = xs[i - 1] + n;
-      }
-  }
+  if (fine.longitude().wraps) std::tie(box.x0, box.x1) = geo::shortestArc(xs, n);
   const double wx = std::max((box.x1 - box.x0) / 16.0, 1.0), wy = std::max((y1 - y0) / 16.0, 1.0);
   box.x0 -= wx;
   box.x1 += wx;

@@ -5,6 +5,8 @@
  */
 #include <glm/vec3.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/geo/earth.hpp"
@@ -69,6 +71,14 @@ class GeoExtent {
   double northRadians_;
   double widthRadians_;
 };
+
+/**
+ * @brief The shortest arc of a circle of @p period (2π for longitudes, a wrapping grid's
+ * columns for indices) that holds every one of @p sorted (ascending, within one period, at
+ * least one): all of the circle but the widest gap between neighbours. {start, end}: end ≥
+ * start, past the last value by a period where the arc runs over the seam.
+ */
+std::pair<double, double> shortestArc(const std::vector<double>& sorted, double period);
 
 /**
  * @brief The paper's Eq. 3: normalised texture coordinates of a scene point.

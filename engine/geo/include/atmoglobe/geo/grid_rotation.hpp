@@ -52,6 +52,13 @@ struct GridRotation {
   Cartographic earthOf(const Cartographic& grid) const;
   /** @brief The grid's pole, Earth-centred unit vector. */
   glm::dvec3 pole() const { return glm::transpose(toGrid)[2]; }
+  /** @brief The grid's pole's geographic longitude and latitude (CF's grid_north_pole_*),
+   * radians. */
+  double poleLongitude() const;
+  double poleLatitude() const;
+  /** @brief The North Pole's grid longitude (CF's north_pole_grid_longitude), radians; 0 where
+   * it is within rounding of 0. */
+  double northPoleGridLongitude() const;
   /** @brief "grid pole at 162° W, 39.25° N" (or "no rotation"), for `info` and messages. */
   std::string describe() const;
 

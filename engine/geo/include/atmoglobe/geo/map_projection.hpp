@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "atmoglobe/core/result.hpp"
+#include "atmoglobe/geo/grid_rotation.hpp"
 
 namespace atmo::geo {
 
@@ -76,7 +77,9 @@ class MapProjection {
   /** @brief The cone constant n (1 for polar stereographic; unused by the cylinders). */
   double cone() const { return cone_; }
   /** @brief Rotated lat-lon: the grid's pole, Earth-centred unit vector (else +z). */
-  glm::dvec3 gridPole() const { return glm::transpose(toGrid_)[2]; }
+  glm::dvec3 gridPole() const { return rotation_.pole(); }
+  /** @brief Rotated lat-lon: Earth-centred axes → the grid's (the identity otherwise). */
+  const GridRotation& rotation() const { return rotation_; }
   /** @brief The map-plane coordinates' own longitude and latitude (λ', φ'), radians: the
    * geographic ones, except for a rotated lat-lon grid. */
   LonLat toGrid(LonLat geographic) const;
@@ -104,7 +107,7 @@ class MapProjection {
   double lambertK_ = 0.0;
   // Rotated lat-lon: Earth-centred axes → the grid's axes (rows: its x, y and pole), and the
   // grid longitude the map plane is centred on.
-  glm::dmat3 toGrid_{1.0};
+  GridRotation rotation_;
   double centreGridLon_ = 0.0;
 };
 
