@@ -55,8 +55,7 @@ Status applyPages(const ViewOptions& o, scene::Renderer& renderer, const geo::Ca
   std::function<void(std::size_t, std::size_t)> progress;
   if (say && missing.size() >= 256) progress = progressBar("render", 10, "tenths of its bricks");
   if (auto s = volume::loadBricks(*pool.value(), source, missing, progress); !s) return s;
-  renderer.showPages(*choice, shown.step, shown.blend ? &*choice : nullptr, shown.step + 1,
-                     shown.blend ? shown.fraction : 0.0);
+  renderer.showPages(*choice, shown);
   int finest = layout.coarsest();
   for (std::uint8_t l : choice->levelOf) finest = std::min(finest, int(l));
   spdlog::log(say ? spdlog::level::info : spdlog::level::debug,

@@ -711,9 +711,7 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
     changed = true;
   }
   if (auto e = brickLoader_->takeError()) message_ = *e;
-  if (changed)
-    renderer.showPages(pageChoice_, shown.step, shown.blend ? &pageChoice_ : nullptr, shown.step + 1,
-                       shown.blend ? shown.fraction : 0.0);
+  if (changed) renderer.showPages(pageChoice_, shown);
   pagesShownAt_ = t;
   // The frame is final when every brick of the steps shown is there (not those read ahead)
   // and no choice is still being made for this view.

@@ -72,8 +72,12 @@ double surfaceLatIndex(const SurfaceGrid& g, double latDeg) {
 
 double sampleSurface(const SurfaceGrid& g, std::span<const float> values, double geoLonDeg,
                      double geoLatDeg) {
-  const geo::Cartographic at = g.rotation.gridOf(geo::Cartographic::fromDegrees(geoLonDeg, geoLatDeg));
-  const double lonDeg = geo::degrees(at.longitudeRadians), latDeg = geo::degrees(at.latitudeRadians);
+  double lonDeg = geoLonDeg, latDeg = geoLatDeg;
+  if (!g.rotation.isIdentity()) {  // into the grid's own longitude and latitude
+    const geo::Cartographic at = g.rotation.gridOf(geo::Cartographic::fromDegrees(lonDeg, latDeg));
+    lonDeg = geo::degrees(at.longitudeRadians);
+    latDeg = geo::degrees(at.latitudeRadians);
+  }
   const double fi = surfaceLonIndex(g, lonDeg), fj = surfaceLatIndex(g, latDeg);
   if (std::isnan(fi) || std::isnan(fj) || values.size() < g.nx() * g.ny()) return kNaN;
   const auto nx = std::ptrdiff_t(g.nx()), ny = std::ptrdiff_t(g.ny());

@@ -45,9 +45,6 @@ struct Faces {
 
 }  // namespace
 
-// Longer than a screen (94 lines) on purpose: the segment counts, the shells' radii, the
-// equatorward edge rows and the faces all read the same few lambdas over one vertex grid, and
-// the hull is only right when they agree; split, each part would take the whole grid again.
 geo::Camera inGridAxes(const geo::Camera& camera, const VolumePlacement& placement) {
   const geo::GridRotation& r = placement.rotation;
   if (r.isIdentity()) return camera;
@@ -56,6 +53,9 @@ geo::Camera inGridAxes(const geo::Camera& camera, const VolumePlacement& placeme
                                camera.verticalFovRadians());
 }
 
+// Longer than a screen (94 lines) on purpose: the segment counts, the shells' radii, the
+// equatorward edge rows and the faces all read the same few lambdas over one vertex grid, and
+// the hull is only right when they agree; split, each part would take the whole grid again.
 BoundingMesh BoundingMesh::build(const VolumePlacement& p, double exaggeration) {
   assert(exaggeration > 0.0);
   BoundingMesh m;

@@ -134,14 +134,8 @@ void BrickPool::show(const PageChoice& current, std::uint32_t step, const PageCh
 void BrickPool::updateSkipping(const TransferFunction& tf, const IsoSettings& iso) {
   // Each slot's bits are kept for the ranges shown: only a new function or isosurface set
   // recomputes them all; a new brick gets its own in put().
-  std::vector<ValueRange> ranges;
-  if (iso.showVolume || iso.empty()) {
-    const auto [lo, hi] = tf.visibleRange();
-    ranges.push_back({lo, hi});
-  }
-  for (const IsoSurface& s : iso.surfaces) ranges.push_back({s.value, s.value});
-  if (ranges != shownRanges_) {
-    shownRanges_ = ranges;
+  if (std::vector<ValueRange> ranges = shownValueRanges(tf, iso); ranges != shownRanges_) {
+    shownRanges_ = std::move(ranges);
     tbb::parallel_for(std::size_t(0), slots_, [&](std::size_t i) {
       if (slot_[i].key) slot_[i].bits = subBlockBits(slot_[i].ranges, layout_.nz() - 1, shownRanges_);
     });

@@ -312,6 +312,16 @@ std::vector<std::uint32_t> PreparedVolume::layerMasks(double visibleLo, double v
   return out;
 }
 
+std::vector<ValueRange> shownValueRanges(const TransferFunction& tf, const IsoSettings& iso) {
+  std::vector<ValueRange> ranges;
+  if (iso.showVolume || iso.empty()) {
+    const auto [lo, hi] = tf.visibleRange();
+    ranges.push_back({lo, hi});
+  }
+  for (const IsoSurface& s : iso.surfaces) ranges.push_back({s.value, s.value});
+  return ranges;
+}
+
 std::vector<std::uint16_t> nearestVisibleLayers(const std::vector<std::uint32_t>& masks,
                                                 std::size_t columns, std::size_t layers) {
   std::vector<std::uint16_t> out;

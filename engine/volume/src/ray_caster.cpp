@@ -192,16 +192,7 @@ bool RayCaster::boundVisible(const VolumeSampler& texture, const RayCastSettings
 }
 
 void RayCaster::setPlacement(const VolumePlacement& p) {
-  const bool same = hasPlacement_ && p.bottomMeters == placement_.bottomMeters &&
-                    p.topMeters == placement_.topMeters &&
-                    p.extent.westRadians() == placement_.extent.westRadians() &&
-                    p.extent.widthRadians() == placement_.extent.widthRadians() &&
-                    p.extent.southRadians() == placement_.extent.southRadians() &&
-                    p.extent.northRadians() == placement_.extent.northRadians() &&
-                    p.nx == placement_.nx && p.ny == placement_.ny && p.nz == placement_.nz &&
-                    p.axes[0] == placement_.axes[0] && p.axes[1] == placement_.axes[1] &&
-                    p.axes[2] == placement_.axes[2] && p.rotation == placement_.rotation;
-  if (same) return;
+  if (hasPlacement_ && p == placement_) return;
   placement_ = p;
   hasPlacement_ = true;
   full_ = {};  // the meshes follow at the frame's k (buildMeshes)

@@ -317,20 +317,16 @@ bool VolumeTexture::pump() {
 
 void VolumeTexture::updateSkipping(const VolumeSteps& steps, const TransferFunction& tf,
                                    const IsoSettings& iso) {
-  const auto range = tf.visibleRange();
   const PreparedVolume& v = *steps.current;
-  // Each step's bricks that meet [lo, hi], OR-ed into masks (empty: the first sets them).
+  // Each step's bricks that meet a range shown, OR-ed into masks (empty: the first sets them).
   std::vector<std::uint32_t> masks;
-  const auto add = [&](double lo, double hi) {
+  for (const ValueRange& r : shownValueRanges(tf, iso))
     for (const PreparedVolume* step : {steps.current.get(), steps.next.get()}) {
       if (!step) continue;
-      const std::vector<std::uint32_t> m = step->layerMasks(lo, hi);
+      const std::vector<std::uint32_t> m = step->layerMasks(r.min, r.max);
       if (masks.empty()) masks.assign(m.size(), 0u);
       for (std::size_t i = 0; i < m.size(); ++i) masks[i] |= m[i];
     }
-  };
-  if (iso.showVolume || iso.empty()) add(range[0], range[1]);
-  for (const IsoSurface& s : iso.surfaces) add(s.value, s.value);
   visibleBox_ = volume::visibleBox(masks, v);
   const std::vector<std::uint16_t> nearest =
       nearestVisibleLayers(masks, v.bricksX() * v.bricksY(), v.layers());

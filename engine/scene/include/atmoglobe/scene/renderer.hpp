@@ -171,6 +171,11 @@ class Renderer {
   void showPages(const volume::PageChoice& current, std::uint32_t step,
                  const volume::PageChoice* next = nullptr, std::uint32_t nextStep = 0,
                  double fraction = 0.0);
+  /** @brief showPages() of @p choice for the steps @p shown (one choice for both). */
+  void showPages(const volume::PageChoice& choice, const volume::ShownSteps& shown) {
+    showPages(choice, shown.step, shown.blend ? &choice : nullptr, shown.step + 1,
+              shown.blend ? shown.fraction : 0.0);
+  }
   /** @brief Back to the whole-grid volume (setVolume's); @p release: the pool goes too. */
   void dropPages(bool release = false);
   /** @brief Whether the volume drawn is the pool's. */

@@ -25,6 +25,8 @@
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/core/shader_interface.hpp"
 #include "atmoglobe/data/dataset.hpp"
+#include "atmoglobe/volume/isosurface.hpp"
+#include "atmoglobe/volume/transfer_function.hpp"
 
 namespace atmo::volume {
 
@@ -39,6 +41,10 @@ struct ValueRange {
   double min = 0.0, max = 1.0;
   bool operator==(const ValueRange&) const = default;
 };
+
+/** @brief The values a frame shows, which empty-space skipping must keep: @p tf's visible range
+ * (unless the isosurfaces are drawn alone) and each isosurface's value. */
+std::vector<ValueRange> shownValueRanges(const TransferFunction& tf, const IsoSettings& iso);
 
 /** @brief Cells per brick column side for min/max empty-space skipping. */
 inline constexpr std::size_t kBrickSize = ATMO_BRICK_SIZE;  // the shaders' BRICK too
