@@ -18,7 +18,7 @@ endfunction()
 
 atmo_add_test(test_core SOURCES core/test_parse.cpp DEPS atmo::core LABELS cpu)
 atmo_add_test(test_geo SOURCES geo/test_earth.cpp geo/test_extent.cpp geo/test_camera.cpp
-              geo/test_map_projection.cpp geo/test_grid_rotation.cpp
+              geo/test_map_projection.cpp geo/test_grid_rotation.cpp geo/test_lattice.cpp
               DEPS atmo::geo LABELS cpu)
 atmo_add_test(test_io SOURCES io/test_image.cpp DEPS atmo::io LABELS cpu)
 find_package(ZLIB REQUIRED)

@@ -76,6 +76,12 @@ class MapProjection {
   double standardLongitude() const { return standLon_; }
   /** @brief The cone constant n (1 for polar stereographic; unused by the cylinders). */
   double cone() const { return cone_; }
+  /** @brief The cones' plane radius of a colatitude χ from the hemisphere's pole is
+   * coneScale()·tan(χ/2)^cone() (Lambert's K, polar stereographic's R·(1 + h·sin tl1)). */
+  double coneScale() const { return kind_ == Kind::LambertConformal ? lambertK_ : scale_; }
+  /** @brief +1 for a cone about the North Pole, −1 about the South Pole. */
+  double hemisphere() const { return hemi_; }
+  bool operator==(const MapProjection&) const = default;
   /** @brief Rotated lat-lon: the grid's pole, Earth-centred unit vector (else +z). */
   glm::dvec3 gridPole() const { return rotation_.pole(); }
   /** @brief Rotated lat-lon: Earth-centred axes → the grid's (the identity otherwise). */
