@@ -64,6 +64,13 @@ layout(std140, binding = ATMO_BLOCK_VOLUME) uniform VolumeBlock {
     // Scene (Earth-centred) axes → the grid's (a rotated pole's; the identity otherwise): every
     // point and direction is taken into them before locate(), which works in the grid's axes.
     mat3 uGridFromScene;
+    // LATTICE (geo/lattice.hpp): the cone (x: n, y: K, the plane radius at colatitude χ being
+    // K·tan(χ/2)^n, z: the hemisphere's sign h, w: 1 for polar stereographic, n = 1); the
+    // plane's first node and 1 / the span to its last (x0, y0, 1/(x1 − x0), 1/(y1 − y0));
+    // (cos, sin) of the standard longitude.
+    vec4 uLatticeCone;
+    vec4 uLatticePlane;
+    vec4 uLatticeTurn;
 };
 
 // Non-uniform axes: normalised coordinate → (fractional index / cells, cell size), sampled at
@@ -98,14 +105,48 @@ struct VolumePoint {
     vec3 uvs;          // normalised coordinates; inside the data when all in [0, 1]
     vec3 up, east, north;
     float rho;         // scene radius, metres
-    float latitude;
     float cosLat;      // cos(latitude), from the point's distance to the axis
+    float scale;       // LATTICE: plane metres per scene metre here (the map scale at ρ)
 };
 
 // A camera-relative point or a direction of the scene in the grid's axes (locate's input).
 vec3 toGrid(vec3 v) {
     return uGridFromScene * v;
 }
+
+#ifdef LATTICE
+// A point's normalised (u, v) on a cone's lattice (geo/lattice.hpp), and the lattice's axes on
+// the ground there in place of east and north (with the map scale, what metresPerUnit and the
+// march's faces need). From w, the point from the Earth's centre, with no angle of Earth size:
+// tan(χ/2) = |w.xy| / (ρ + h·w.z) (χ the colatitude from the cone's pole), the plane radius
+// K·tan(χ/2)^n, the angle n·Δλ, Δλ from w turned to the standard longitude. Polar
+// stereographic (n = 1) is rational in w. Float error: ~1 m on a plane of 10⁷ m
+// (docs/RENDERING.md, "Grids on a projection's lattice").
+void latticeLocate(vec3 w, float rho, float horizontal, inout VolumePoint o) {
+    float h = uLatticeCone.z;
+    vec2 turned = vec2(uLatticeTurn.x * w.x + uLatticeTurn.y * w.y,
+                       uLatticeTurn.x * w.y - uLatticeTurn.y * w.x);
+    float denom = rho + h * w.z;
+    vec2 plane, sc;  // sc: sin, cos of the meridians' convergence a
+    if (uLatticeCone.w != 0.0) {
+        float k = uLatticeCone.y / denom;
+        plane = vec2(k * turned.y, -h * k * turned.x);
+        o.scale = k;
+        sc = horizontal > 0.0 ? vec2(turned.y, turned.x) / horizontal : vec2(0.0, 1.0);
+    } else {
+        float n = uLatticeCone.x;
+        float rm = uLatticeCone.y * exp2(n * log2(max(horizontal / denom, 1e-30)));
+        float a = n * atan(turned.y, turned.x);
+        sc = vec2(sin(a), cos(a));
+        plane = rm * vec2(sc.x, -h * sc.y);
+        o.scale = n * rm / max(horizontal, 1e-30);
+    }
+    o.uvs.xy = (plane - uLatticePlane.xy) * uLatticePlane.zw;
+    vec3 east = o.east, north = o.north;
+    o.east = sc.y * east - h * sc.x * north;   // the lattice's +x on the ground
+    o.north = h * sc.x * east + sc.y * north;  // and its +y
+}
+#endif
 
 // p: camera-relative, in the grid's axes (toGrid); so are the point's up, east and north.
 VolumePoint locate(vec3 p) {
@@ -117,6 +158,10 @@ VolumePoint locate(vec3 p) {
     float hk = rho2mR2 / (rho + uRadius);
     vec3 w = transpose(uToLocal) * fromCentreLocal;  // scene axes, from the Earth's centre
     float horizontal = length(w.xy);
+    float s = (hk / uExaggeration - uBottom) / (uTop - uBottom);
+#ifdef LATTICE
+    o.uvs = vec3(0.0, 0.0, s);  // (u, v) from the lattice below
+#else
     // Longitude and latitude as small angles from the origin's (lon0, lat0), each the atan of
     // two terms without cancellation: atan's error is relative, so a small angle keeps it
     // small in absolute terms, where the point's own angle would carry ~1e-6 rad of a
@@ -131,18 +176,21 @@ VolumePoint locate(vec3 p) {
     // a²/(h + m) = h − m (h² = a² + m²): the form that does not cancel for m's sign.
     float bend = m >= 0.0 ? q.x * q.x / max(horizontal + m, 1e-30) : horizontal - m;
     float dLat = atan(q.y - s0 * bend, horizontal * c0 + w.z * s0);
-    float lat = atan(w.z, horizontal);
     float u = uOriginAngles.x + dLon / uWidth;
     float period = TWO_PI / uWidth;
     u = mod(u, period);
     if (uGlobal == 0 && u > 1.0 + 0.5 * (period - 1.0)) u -= period;
-    o.uvs = vec3(u, uOriginAngles.y + dLat / uHeight, (hk / uExaggeration - uBottom) / (uTop - uBottom));
+    o.uvs = vec3(u, uOriginAngles.y + dLat / uHeight, s);
+#endif
     o.up = w / rho;
     o.east = horizontal > 0.0 ? vec3(-w.y, w.x, 0.0) / horizontal : vec3(0.0, 1.0, 0.0);
     o.north = cross(o.up, o.east);
     o.rho = rho;
-    o.latitude = lat;
     o.cosLat = horizontal / rho;
+    o.scale = 1.0;
+#ifdef LATTICE
+    latticeLocate(w, rho, horizontal, o);
+#endif
     return o;
 }
 
@@ -258,6 +306,9 @@ vec3 cellSize(vec3 uvs) {
 
 // Normalised units → scene metres at a point (east, north, up).
 vec3 metresPerUnit(VolumePoint pt) {
+#ifdef LATTICE
+    return vec3(1.0 / (uLatticePlane.zw * pt.scale), (uTop - uBottom) * uExaggeration);
+#endif
     float cosLat = max(pt.cosLat, 1e-4);
     return vec3(uWidth * pt.rho * cosLat, uHeight * pt.rho, (uTop - uBottom) * uExaggeration);
 }

@@ -32,6 +32,14 @@ void addDataOptions(CLI::App& command, DataText& text) {
   addVariableOption(command, text.variable);
   addTimeOption(command, text.time, text.date);
   addGridOption(command, text.grid);
+  addResampleOption(command, text.resample);
+}
+
+CLI::Option* addResampleOption(CLI::App& command, bool& resample) {
+  return command.add_flag("--resample", resample,
+                          "Resample a grid on a map projection's lattice (WRF's Lambert, polar "
+                          "stereographic) onto longitude/latitude axes (default: sampled on its "
+                          "lattice, as the model wrote it)");
 }
 
 CLI::Option* addDataArgument(CLI::App& command, std::string& data, bool required) {

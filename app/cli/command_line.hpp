@@ -25,6 +25,7 @@ struct DataText {
   double time = 0.0;  // a fraction blends two steps
   std::string date;   // --time as a date of the data's time axis; empty: the step above
   std::string grid;   // synthetic:isabel's
+  bool resample = false;  // --resample: a map projection's lattice onto lon/lat
 };
 
 /** @brief DATA (required), --var, --time and --grid into @p text. */
@@ -55,6 +56,9 @@ inline constexpr const char* kTimeWords =
 CLI::Option* addTimeOption(CLI::App& command, double& time, std::string& date);
 /** @brief --grid, the synthetic storm's grid NXxNYxNZ. */
 CLI::Option* addGridOption(CLI::App& command, std::string& grid);
+/** @brief --resample: a grid on a map projection's lattice (WRF's Lambert, polar
+ * stereographic) resampled onto longitude/latitude axes instead of sampled on it. */
+CLI::Option* addResampleOption(CLI::App& command, bool& resample);
 
 /**
  * @brief Every option of @p command that takes a value refuses a value that is another option

@@ -106,7 +106,7 @@ Result<ViewOptions> validateText(const ViewOptionsText& t) {
   auto volume = parseVolumeOptions(t.volume);
   if (!volume) return volume.error();
   o.volume = std::move(volume.value());
-  auto open = parseOpenOptions(t.volume.grid);
+  auto open = parseOpenOptions(t.volume.grid, t.volume.resample);
   if (!open) return open.error();
   o.open = open.value();
   if (auto s = validateGlobeOptions(t.globe, o.frame); !s) return s.error();

@@ -56,6 +56,7 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
                "W,S,E,N degrees: place the data on another extent (west > "
                "east crosses the antimeridian)");
   c.add_option("--grid", t.grid, "Grid of synthetic:isabel, NXxNYxNZ (default 500x500x100)");
+  addResampleOption(c, t.resample);
   c.add_flag("--no-skipping", t.noSkipping, "Adaptive method without empty-space skipping");
   c.add_flag("--no-preintegration", t.noPreintegration,
              "Adaptive method without pre-integrated segments (the transfer function at each "
@@ -308,8 +309,9 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
   return r;
 }
 
-Result<data::OpenOptions> parseOpenOptions(const std::string& gridText) {
+Result<data::OpenOptions> parseOpenOptions(const std::string& gridText, bool resample) {
   data::OpenOptions o;
+  o.resampleLattice = resample;
   if (gridText.empty()) return o;
   auto g = data::GridSize::parse(gridText);
   if (!g) return g.error();

@@ -25,6 +25,7 @@ struct VolumeOptionsText {
   std::string format = "r32f";
   std::string extent;  // "W,S,E,N"; empty: the dataset's own
   std::string grid;    // synthetic grid
+  bool resample = false;  // --resample (addResampleOption)
   bool noSkipping = false;
   bool noPreintegration = false;
   bool noEarlyStop = false;
@@ -74,6 +75,6 @@ Status resolveTime(volume::VolumeRequest& request, const data::Dataset& dataset)
 Result<volume::LoadedVolume> openAndLoad(const std::string& data, const data::OpenOptions& open,
                                          volume::VolumeRequest request);
 /** The open options of DATA (the synthetic grid), from --grid. */
-Result<data::OpenOptions> parseOpenOptions(const std::string& gridText);
+Result<data::OpenOptions> parseOpenOptions(const std::string& gridText, bool resample = false);
 
 }  // namespace atmo::app

@@ -24,6 +24,7 @@ struct InfoCommand {
   std::string data;
   std::string variable;
   std::string grid;
+  bool resample = false;
   bool json = false;
 };
 
@@ -100,13 +101,37 @@ nlohmann::ordered_json rotationJson(const data::Dataset& d) {
           {"sampled", "natively: each point taken into the grid's axes, nothing resampled"}};
 }
 
+// A grid on a cone's lattice: its projection and nodes, sampled natively; null otherwise.
+nlohmann::ordered_json latticeJson(const data::Dataset& d) {
+  const auto l = d.lattice();
+  if (!l) return nullptr;
+  const std::size_t nx = d.longitude().size(), ny = d.latitude().size();
+  return {{"projection", l->projection.name()},
+          {"parameters", l->projection.describe()},
+          {"nx", nx},
+          {"ny", ny},
+          {"dx_m", (l->x1 - l->x0) / double(std::max<std::size_t>(nx - 1, 1))},
+          {"dy_m", (l->y1 - l->y0) / double(std::max<std::size_t>(ny - 1, 1))},
+          {"sampled", "natively: each point taken to the lattice through the projection, nothing "
+                      "resampled"}};
+}
+
+// A horizontal axis: degrees, or a lattice's metres on the plane.
+nlohmann::ordered_json horizontalAxisJson(const data::Axis& a, bool lattice, const char* flag,
+                                          bool flagValue) {
+  if (lattice)
+    return {{"count", a.size()}, {"name", a.name}, {"min_m", minOf(a.values)},
+            {"max_m", maxOf(a.values)}, {"uniform", a.uniform}};
+  return {{"count", a.size()}, {"min_deg", geo::degrees(minOf(a.values))},
+          {"max_deg", geo::degrees(maxOf(a.values))}, {"uniform", a.uniform}, {flag, flagValue}};
+}
+
 // @p fieldsOnly: a file of 2D fields only (no vertical axis, no levels of detail).
 nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json variables,
                                 bool fieldsOnly) {
   // Where the data lies: a rotated grid's outline's geographic box (its axes are the grid's).
   const geo::GeoExtent e = geo::geographicBounds(d.extent(), d.gridRotation());
-  const auto& lon = d.longitude().values;
-  const auto& lat = d.latitude().values;
+  const bool onLattice = d.lattice().has_value();
   const auto& z = d.vertical().values;
   nlohmann::ordered_json j = {
       {"source", d.source()},
@@ -118,19 +143,10 @@ nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json v
         {"crosses_antimeridian", e.crossesAntimeridian()},
         {"global", e.isGlobal()}}},
       {"grid_rotation", rotationJson(d)},
+      {"lattice", latticeJson(d)},
       {"axes",
-       {{"lon",
-         {{"count", lon.size()},
-          {"min_deg", geo::degrees(minOf(lon))},
-          {"max_deg", geo::degrees(maxOf(lon))},
-          {"uniform", d.longitude().uniform},
-          {"wraps", d.longitude().wraps}}},
-        {"lat",
-         {{"count", lat.size()},
-          {"min_deg", geo::degrees(minOf(lat))},
-          {"max_deg", geo::degrees(maxOf(lat))},
-          {"uniform", d.latitude().uniform},
-          {"ascending", d.latitude().ascending}}},
+       {{"lon", horizontalAxisJson(d.longitude(), onLattice, "wraps", d.longitude().wraps)},
+        {"lat", horizontalAxisJson(d.latitude(), onLattice, "ascending", d.latitude().ascending)},
         {"vertical",
          {{"kind", data::toString(d.verticalKind())},
           {"count", z.size()},
@@ -207,6 +223,9 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j, b
   if (!d.gridRotation().isIdentity())
     std::printf("  rotated   %s; the grid's own extent %s (sampled natively)\n",
                 d.gridRotation().describe().c_str(), d.extent().toString().c_str());
+  if (const auto l = d.lattice())
+    std::printf("  lattice   %s (sampled natively)\n",
+                l->describe(lon.size(), lat.size()).c_str());
   if (fieldsOnly) {
     std::printf("  grid      %zu lon x %zu lat (2D fields), %zu time steps\n", lon.size(),
                 lat.size(), d.time().size());
@@ -292,7 +311,7 @@ Result<std::vector<const data::Variable*>> chosen(const data::Dataset& d, const 
 }
 
 Status runInfo(const InfoCommand& cmd) {
-  auto options = parseOpenOptions(cmd.grid);
+  auto options = parseOpenOptions(cmd.grid, cmd.resample);
   if (!options) return asUsage(options.error());
   // A file of 2D fields only is described as those (it opens as a layer over the ground).
   auto opened = data::openDataOrFields(cmd.data, options.value());
@@ -331,6 +350,7 @@ CLI::App* addInfo(CLI::App& app, InfoCommand& cmd) {
   addDataArgument(*infoCmd, cmd.data, true);
   infoCmd->add_option("--var", cmd.variable, "Only this variable");
   addGridOption(*infoCmd, cmd.grid);
+  addResampleOption(*infoCmd, cmd.resample);
   infoCmd->add_flag("--json", cmd.json, "One JSON object on stdout");
 
   return infoCmd;

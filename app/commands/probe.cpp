@@ -96,7 +96,7 @@ Status runProbe(const ProbeCommand& cmd) {
   text.grid = cmd.source.grid;
   auto request = parseVolumeOptions(text);
   if (!request) return asUsage(request.error());
-  auto open = parseOpenOptions(cmd.source.grid);
+  auto open = parseOpenOptions(cmd.source.grid, cmd.source.resample);
   if (!open) return asUsage(open.error());
   if (!cmd.points.empty()) {
     auto read = readPoints(cmd.points);

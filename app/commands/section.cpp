@@ -199,7 +199,7 @@ Status runSection(const SectionCommand& cmd) {
   }
   auto request = sectionRequest(cmd);
   if (!request) return request.error();
-  auto open = parseOpenOptions(cmd.source.grid);
+  auto open = parseOpenOptions(cmd.source.grid, cmd.source.resample);
   if (!open) return asUsage(open.error());
   std::vector<std::string> inputs;
   if (cmd.source.data.rfind("synthetic:", 0) != 0) inputs.push_back(cmd.source.data);

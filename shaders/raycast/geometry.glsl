@@ -53,6 +53,38 @@ vec2 turned(vec2 sc, float delta) {
     return vec2(sc.x * c + sc.y * s, sc.y * c - sc.x * s);
 }
 
+#ifdef LATTICE
+// On a cone's lattice the faces are the plane's lines x = x_i and y = y_j, curved on the
+// globe: the nearest ahead along each axis from the index's rate along the ray at pt (locate's
+// ground axes over the cell's size). The lattice is all but linear across a cell (its scale
+// changes by ~cell/R), so the estimate lands within a hair of the face, where the step's end
+// is then put on it.
+float nextFace(VolumePoint pt, vec3 index, vec3 d, float t, out int axis, out float face) {
+#ifdef PAGED
+    vec2 sp = pagedSpacing(index);
+#else
+    vec2 sp = vec2(1.0);
+#endif
+    vec3 size = voxelSize(pt);
+    vec2 rate = vec2(dot(d, pt.east), dot(d, pt.north)) / size.xy / sp;
+    float best = 3.0e38;
+    axis = -1;
+    face = 0.0;
+    for (int a = 0; a < 2; ++a) {
+        if (abs(rate[a]) < 1e-20) continue;
+        float l = index[a] / sp[a];
+        float next = rate[a] > 0.0 ? floor(l + 1e-3) + 1.0 : ceil(l - 1e-3) - 1.0;
+        if (next < 0.0 || next > floor(uCells[a] / sp[a] + 0.5)) continue;
+        float s = (next - l) / rate[a];
+        if (s > 0.0 && t + s < best) {
+            best = t + s;
+            axis = a;
+            face = next * sp[a];
+        }
+    }
+    return best;
+}
+#else
 // Along the ray from pt (parameter t there), the nearest meridian and parallel cell faces
 // ahead: a plane through the axis, and a cone (its roots in the stable form, c from the
 // angle difference, so nothing cancels). Returns the parameter, 3e38 when none; `axis` and
@@ -123,6 +155,7 @@ float nextFace(VolumePoint pt, vec3 index, vec3 d, float t, out int axis, out fl
     }
     return best;
 }
+#endif
 
 // Grid-index step from one point to the next, the short way round a wrapping longitude.
 vec3 indexDelta(vec3 from, vec3 to) {
@@ -136,6 +169,10 @@ vec3 indexDelta(vec3 from, vec3 to) {
 // latitude span, so that the cosine two bricks poleward is cos(|φ| + δ) by the angle sum.
 float sidewaysReach(VolumePoint pt, vec3 d, vec2 turn) {
     vec3 size = uMinCell * metresPerUnit(pt);
+#ifdef LATTICE
+    // The map scale changes by under 10 % across two bricks of any cone a model runs on.
+    return 0.9 * BRICK * min(size.x, size.y) / max(sqrt(max(1.0 - dot(d, pt.up) * dot(d, pt.up), 0.0)), 1e-6);
+#endif
     float cosHere = max(pt.cosLat, 1e-4);
     float cosFar = max(pt.cosLat * turn.x - abs(pt.up.z) * turn.y, 1e-4);
     float side = 0.95 * BRICK * min(size.x / cosHere * cosFar, size.y);

@@ -835,7 +835,7 @@ TEST_CASE("bench --suite stability sweeps the global fields and the storm over t
 TEST_CASE("WRF files: info, render and probe on both real files", "[cli][wrf][real]") {
   struct WrfFile {
     std::string name, projection;
-    bool resampled;
+    bool lattice;  // kept on a cone's lattice (neither is resampled horizontally any more)
     std::string altitude;  // inside the data's heights: Katrina's halved levels end at 5.6 km,
                            // the Tibetan Plateau's start at 4.5 km
   };
@@ -852,7 +852,8 @@ TEST_CASE("WRF files: info, render and probe on both real files", "[cli][wrf][re
     CHECK(j["map_grid"]["worst_xlat_xlong_cells"].get<double>() < 0.01);
     CHECK(j["axes"]["vertical"]["kind"] == "terrain-following");
     CHECK(j["axes"]["vertical"].contains("resampling"));
-    CHECK(j["axes"].contains("horizontal_resampling") == f.resampled);
+    CHECK_FALSE(j["axes"].contains("horizontal_resampling"));
+    CHECK(j["lattice"].is_null() == !f.lattice);
     const std::string header = atmo::test::shellOutput("ncdump -h '" + path + "'");
     CHECK(j["axes"]["time"]["count"].get<std::size_t>() == atmo::test::ncdumpDim(header, "Time"));
     std::map<std::string, std::string> units;

@@ -66,7 +66,8 @@ TEST_CASE("info on a rotated-pole file: where it lies, about which pole, its own
   CHECK(info["grid_rotation"]["pole_lat_deg"].get<double>() == Approx(39.25));
   CHECK(info["grid_rotation"]["grid_extent"]["west_deg"].get<double>() == Approx(-10.5).margin(0.01));
   // A step costs the file's own points (160 × 160 × 20), nothing resampled; WRF's Lambert test
-  // file, resampled onto lon/lat and fixed heights, costs 7.9 times its 10 × 8 × 27.
+  // file costs its own 10 × 8 columns on its lattice (each on the fixed heights its levels are
+  // resampled onto), and with --resample, onto lon/lat too, 7.9 times its 10 × 8 × 27.
   CHECK(info["step"]["points"].get<long long>() == 160 * 160 * 20);
   CHECK(info["step"]["file_points"].get<long long>() == 160 * 160 * 20);
   CHECK(info["step"]["served_as_the_file"].get<bool>());
@@ -74,8 +75,17 @@ TEST_CASE("info on a rotated-pole file: where it lies, about which pole, its own
   REQUIRE(lambert.code == 0);
   const auto l = nlohmann::json::parse(lambert.out);
   CHECK(l["step"]["file_points"].get<long long>() == 10 * 8 * 27);
-  CHECK(l["step"]["points"].get<long long>() > 4 * 10 * 8 * 27);
-  CHECK_FALSE(l["step"]["served_as_the_file"].get<bool>());
+  CHECK(l["lattice"]["projection"].get<std::string>() == "Lambert conformal");
+  CHECK(l["lattice"]["dx_m"].get<double>() == Approx(30000.0));
+  CHECK(l["step"]["points"].get<long long>() ==
+        10 * 8 * l["axes"]["vertical"]["count"].get<long long>());
+  CHECK_FALSE(l["step"]["served_as_the_file"].get<bool>());  // the vertical is resampled
+  const Run resampled =
+      run("info '" ATMO_SOURCE_DIR "/tests/data/wrf/lambert_d01_cropped.nc' --json --resample");
+  REQUIRE(resampled.code == 0);
+  const auto r = nlohmann::json::parse(resampled.out);
+  CHECK(r["lattice"].is_null());
+  CHECK(r["step"]["points"].get<long long>() > 4 * 10 * 8 * 27);
 }
 
 TEST_CASE("render draws a rotated-pole grid where it lies, whole and from bricks, as the "

@@ -27,8 +27,10 @@ const fs::path kCdl = ATMO_NETCDF_CDL_DIR;
 const std::string kKatrina = (kWrf / "katrina_mercator_d02.nc").string();
 const std::string kLambert = (kWrf / "lambert_d01_cropped.nc").string();
 
-std::unique_ptr<Dataset> openOk(const std::string& path) {
-  auto d = openDataset(path);
+std::unique_ptr<Dataset> openOk(const std::string& path, bool resampleLattice = false) {
+  OpenOptions options;
+  options.resampleLattice = resampleLattice;
+  auto d = openDataset(path, options);
   INFO((d ? std::string() : d.error().message));
   REQUIRE(d.ok());
   return std::move(d.value());
@@ -120,8 +122,45 @@ TEST_CASE("real WRF: Katrina, a moving Mercator nest, placed by its projection",
   REQUIRE(geo::degrees(*row) == Approx(last).margin(1e-4));
 }
 
-TEST_CASE("real WRF: a Lambert conformal domain, resampled onto lon/lat with its error", "[data][wrf]") {
+TEST_CASE("real WRF: a Lambert conformal domain kept on its lattice, each column where "
+          "XLAT/XLONG put it",
+          "[data][wrf][lattice]") {
   auto d = openOk(kLambert);
+  const WrfDataset& w = wrfOf(*d);
+  const auto lattice = d->lattice();
+  REQUIRE(lattice.has_value());
+  REQUIRE(lattice->projection.kind() == geo::MapProjection::Kind::LambertConformal);
+  // The file's own columns, 30 km apart on the plane: no resampling, nothing added.
+  REQUIRE(d->longitude().size() == 10);
+  REQUIRE(d->latitude().size() == 8);
+  CHECK(d->longitude().values[1] - d->longitude().values[0] == Approx(30000.0));
+  CHECK(d->mapGrid()->exact);
+  CHECK_FALSE(d->horizontalResampling().has_value());
+  const auto step = d->readStep("QVAPOR", 0);
+  REQUIRE(step.ok());
+  CHECK(step->nx * step->ny == 10u * 8u);
+  // Each served column through the lattice's projection lies on the file's XLAT/XLONG, as the
+  // reader's own nodes do (worstNodeDistance: 60 m, 0.002 of a cell).
+  const auto lat = test::ncdumpValues(kLambert, "XLAT"), lon = test::ncdumpValues(kLambert, "XLONG");
+  double worst = 0.0;
+  for (std::size_t j = 0; j < 8; ++j)
+    for (std::size_t i = 0; i < 10; ++i) {
+      const geo::Cartographic c = d->columnAt(i, j);
+      worst = std::max(worst, distanceMeters(geo::degrees(c.longitudeRadians),
+                                             geo::degrees(c.latitudeRadians), lon[i + 10 * j],
+                                             lat[i + 10 * j]));
+    }
+  INFO("worst column " << worst << " m");
+  CHECK(worst < 60.0);
+  (void)w;
+  // The geographic box holds every column.
+  for (std::size_t q = 0; q < 80; ++q)
+    CHECK(d->extent().contains(geo::radians(lon[q]), geo::radians(lat[q])));
+}
+
+TEST_CASE("real WRF: a Lambert conformal domain, resampled onto lon/lat with its error "
+          "(--resample)", "[data][wrf]") {
+  auto d = openOk(kLambert, true);
   const WrfDataset& w = wrfOf(*d);
   REQUIRE(w.mapProj() == 1);
   REQUIRE(w.projection().kind() == geo::MapProjection::Kind::LambertConformal);
@@ -345,8 +384,17 @@ TEST_CASE("WRF polar stereographic and lat-lon grids, moving, placed by their pr
     INFO("worst " << d->mapGrid()->worstMeters << " m");
     CHECK(d->mapGrid()->worstMeters < 1.0);
     CHECK(d->mapGrid()->placements == 2);  // the second step moved 2 cells east, 3 south
-    CHECK(d->mapGrid()->exact == (proj == 6));
-    CHECK(d->horizontalResampling().has_value() == (proj == 2));
+    // Both kept as the file has them: the rotated grid on its (λ′, φ′), the polar one on its
+    // lattice (Dataset::lattice()); resampled onto lon/lat only when asked.
+    CHECK(d->mapGrid()->exact);
+    CHECK_FALSE(d->horizontalResampling().has_value());
+    CHECK(d->lattice().has_value() == (proj == 2));
+    if (proj == 2) {
+      auto resampled = openOk(path, true);
+      CHECK_FALSE(resampled->mapGrid()->exact);
+      CHECK(resampled->horizontalResampling().has_value());
+      CHECK_FALSE(resampled->lattice().has_value());
+    }
     // The moved step's corner is step 0's node (2, −3) in the lattice.
     const auto a = w.nodeLonLat(2.0, -3.0, 0), b = w.nodeLonLat(0.0, 0.0, 1);
     CHECK(std::abs(a.lon - b.lon) < 1e-12);

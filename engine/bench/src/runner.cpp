@@ -211,8 +211,7 @@ class Run {
 
 geo::LookAt lookAtCentre(const volume::VolumePlacement& p) {
   geo::LookAt look;
-  const geo::Cartographic centre = p.rotation.earthOf(
-      geo::Cartographic{p.extent.centerLongitudeRadians(), p.extent.centerLatitudeRadians(), 0.0});
+  const geo::Cartographic centre = volume::geographicAt(p, 0.5, 0.5, 0.0);
   look.longitudeRadians = centre.longitudeRadians;
   look.latitudeRadians = centre.latitudeRadians;
   return look;

@@ -54,6 +54,7 @@ geo::Cartographic shownCentre(const data::Dataset& level, const volume::Prepared
   // level's rows are those after the south one.)
   const volume::PolarCaps caps = volume::polarCapsFor(level);
   const std::size_t south = caps.south ? 1 : 0, rows = level.latitude().size();
+  const bool onLattice = level.lattice().has_value();
   for (std::size_t j = south; j < std::min(v.ny(), rows + south); ++j)
     for (std::size_t i = 0; i < v.nx(); ++i) {
       double w = 0.0;
@@ -63,7 +64,11 @@ geo::Cartographic shownCentre(const data::Dataset& level, const volume::Prepared
         const double at = std::clamp((double(x) - lo) / span, 0.0, 1.0) * last;
         w += double(table[std::size_t(at + 0.5)].w);
       }
-      const double lon = level.longitude().values[i], phi = level.latitude().values[j - south];
+      // (A lattice's columns through its projection: geographic, as its turn is the identity.)
+      const geo::Cartographic c =
+          onLattice ? level.columnAt(i, j - south)
+                          : geo::Cartographic{level.longitude().values[i], level.latitude().values[j - south], 0.0};
+      const double lon = c.longitudeRadians, phi = c.latitudeRadians;
       east += w * std::cos(lon);
       north += w * std::sin(lon);
       lat += w * phi;

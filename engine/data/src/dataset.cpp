@@ -105,6 +105,20 @@ Result<Field> Dataset::readLevels(const std::string& variable, std::size_t step,
   return f;
 }
 
+std::optional<geo::Lattice> Dataset::lattice() const {
+  if (!latticeProjection_ || lon_.values.empty() || lat_.values.empty()) return std::nullopt;
+  return geo::Lattice{*latticeProjection_, lon_.values.front(), lat_.values.front(),
+                      lon_.values.back(), lat_.values.back()};
+}
+
+geo::Cartographic Dataset::columnAt(std::size_t i, std::size_t j) const {
+  if (latticeProjection_) {
+    const geo::MapProjection::LonLat q = latticeProjection_->inverse({lon_.values[i], lat_.values[j]});
+    return geo::Cartographic{q.lon, q.lat, 0.0};
+  }
+  return gridRotation_.earthOf(geo::Cartographic{lon_.values[i], lat_.values[j], 0.0});
+}
+
 void Dataset::describeAs(const Dataset& d) {
   source_ = d.source_;
   lon_ = d.lon_;
@@ -115,6 +129,7 @@ void Dataset::describeAs(const Dataset& d) {
   timeLabels_ = d.timeLabels_;
   extent_ = d.extent_;
   gridRotation_ = d.gridRotation_;
+  latticeProjection_ = d.latticeProjection_;
   variables_ = d.variables_;
   warnings_ = d.warnings_;
   resampling_ = d.resampling_;
@@ -246,7 +261,7 @@ Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec, const Open
     return makeError(fmt::format("{}: no such file or folder", spec));
   if (std::filesystem::is_directory(path, ec)) return isabel::openRawFolder(path);
   std::vector<std::string> warnings;
-  return openNetcdf(spec, warnings);
+  return openNetcdf(spec, warnings, options.resampleLattice);
 }
 
 Result<std::unique_ptr<Dataset>> openSurfaceNetcdf(const std::string& path) {

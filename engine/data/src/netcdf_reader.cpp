@@ -56,7 +56,8 @@ class NetcdfDataset final : public Dataset {
   }
 
   static Result<std::unique_ptr<Dataset>> open(const std::string& path,
-                                               std::vector<std::string>& warnings, bool surface) {
+                                               std::vector<std::string>& warnings, bool surface,
+                                               bool resampleLattice = false) {
     const std::lock_guard lock(netcdfMutex());
     // Classic headers are checked first: NetCDF-C crashes on some corrupt ones. netCDF-4
     // metadata is read in a child first: HDF5 crashes or loops on some corrupt ones.
@@ -80,7 +81,7 @@ class NetcdfDataset final : public Dataset {
             fmt::format("{}: not a NetCDF file (or truncated): {}", path, nc_strerror(status)));
       return makeError(fmt::format("{}: cannot open as NetCDF: {}", path, nc_strerror(status)));
     }
-    if (looksLikeWrf(ncid)) return openWrf(ncid, path, warnings, surface);
+    if (looksLikeWrf(ncid)) return openWrf(ncid, path, warnings, surface, resampleLattice);
     std::unique_ptr<NetcdfDataset> d(new NetcdfDataset());
     d->ncid_ = ncid;
     d->source_ = path;
@@ -1005,8 +1006,9 @@ class NetcdfDataset final : public Dataset {
 }  // namespace
 
 Result<std::unique_ptr<Dataset>> openNetcdf(const std::string& path,
-                                            std::vector<std::string>& warnings) {
-  return NetcdfDataset::open(path, warnings, false);
+                                            std::vector<std::string>& warnings,
+                                            bool resampleLattice) {
+  return NetcdfDataset::open(path, warnings, false, resampleLattice);
 }
 
 Result<std::unique_ptr<Dataset>> openNetcdfSurface(const std::string& path,

@@ -81,9 +81,8 @@ Result<StormTrack> computeTrack(const Dataset& dataset, const std::string& varia
     p.depth = ringMean(f, bi, bj, bk, std::max<std::size_t>(side / 8, 1),
                        std::max<std::size_t>(side / 4, 2)) -
               best;
-    // Geographic, where the axes are a rotated grid's own.
-    const geo::Cartographic at = dataset.gridRotation().earthOf(
-        geo::Cartographic{dataset.longitude().values[bi], dataset.latitude().values[bj], 0.0});
+    // Geographic, where the axes are a rotated grid's own or a lattice's.
+    const geo::Cartographic at = dataset.columnAt(bi, bj);
     p.longitudeDeg = geo::degrees(at.longitudeRadians);
     p.latitudeDeg = geo::degrees(at.latitudeRadians);
     p.label = step < dataset.timeLabels().size() ? dataset.timeLabels()[step] : "";

@@ -38,6 +38,10 @@ class WindowDataset final : public Dataset {
 
   // The extent of the window's outer points (the data is defined between its samples).
   Status placeExtent() {
+    if (auto lattice = this->lattice()) {
+      extent_ = lattice->geographicBounds();
+      return Ok{};
+    }
     constexpr double kDeg = 180.0 / std::numbers::pi;
     auto e = geo::GeoExtent::fromDegrees(lon_.values.front() * kDeg, lat_.values.front() * kDeg,
                                          lon_.values.back() * kDeg, lat_.values.back() * kDeg);

@@ -119,7 +119,8 @@ float bilinear(const Field& f, double fi, double fj, std::size_t k) {
 
 class WrfImpl final : public WrfDataset {
  public:
-  WrfImpl(int ncid, const std::string& path, bool surface) : ncid_(ncid), surface_(surface) {
+  WrfImpl(int ncid, const std::string& path, bool surface, bool resampleLattice)
+      : ncid_(ncid), surface_(surface), resampleLattice_(resampleLattice) {
     source_ = path;
   }
   ~WrfImpl() override {
@@ -605,8 +606,10 @@ class WrfImpl final : public WrfDataset {
   // served as it is, no resampling.
   bool onAxes() const {
     return projection_.separable() ||
-           projection_.kind() == geo::MapProjection::Kind::RotatedLatLon;
+           projection_.kind() == geo::MapProjection::Kind::RotatedLatLon || onLattice();
   }
+  // A cone's lattice kept as it is: the axes are its x and y on the plane (Dataset::lattice()).
+  bool onLattice() const { return geo::Lattice::isCone(projection_) && !resampleLattice_; }
 
   // Each step's lattice fitted to its XLAT/XLONG (the mean of x − i·dx, y − j·dy), its offset
   // from step 0 in whole cells (a moving nest moves by whole cells), and every node checked.
@@ -812,6 +815,21 @@ class WrfImpl final : public WrfDataset {
     return Ok{};
   }
 
+  // A cone's lattice kept on its plane: the axes are its nodes' x and y, metres, and the
+  // sampler takes each point there through the projection (geo/lattice.hpp).
+  Status placeOnLattice() {
+    lon_.name = "projection_x_coordinate";
+    lat_.name = "projection_y_coordinate";
+    lon_.units = lat_.units = "m";
+    for (std::size_t i = 0; i < unionNx_; ++i) lon_.values.push_back(x0_ + double(i) * dx_);
+    for (std::size_t j = 0; j < unionNy_; ++j) lat_.values.push_back(y0_ + double(j) * dy_);
+    lon_.classify();
+    lat_.classify();
+    latticeProjection_ = projection_;
+    extent_ = lattice()->geographicBounds();
+    return Ok{};
+  }
+
   // The served longitude/latitude axes: the union lattice itself for the cylinders; for the
   // cones a lon/lat grid over the union's outline, as fine as its finest ground spacing, with
   // the lattice position of each of its nodes.
@@ -826,6 +844,8 @@ class WrfImpl final : public WrfDataset {
         lon_.values.push_back(projection_.inverse({x0_ + double(i) * dx_, y0_}).lon);
       for (std::size_t j = 0; j < unionNy_; ++j)
         lat_.values.push_back(projection_.inverse({x0_, y0_ + double(j) * dy_}).lat);
+    } else if (onLattice()) {
+      return placeOnLattice();
     } else if (onAxes()) {
       // A rotated lat-lon lattice is a lon/lat lattice in its grid's axes: served as it is, in
       // the grid's (λ', φ'), placed by the turn (gridRotation_), never resampled. λ' runs on
@@ -1057,13 +1077,15 @@ class WrfImpl final : public WrfDataset {
   mutable std::shared_ptr<const Field> heights_;
   mutable std::size_t heightsStep_ = std::size_t(-1);
   bool surface_ = false;  // the file's 2D fields (one level), not its volume
+  bool resampleLattice_ = false;  // a cone's lattice onto lon/lat axes (else kept: onLattice())
 };
 
 }  // namespace
 
 Result<std::unique_ptr<Dataset>> openWrf(int ncid, const std::string& path,
-                                         std::vector<std::string>& warnings, bool surface) {
-  std::unique_ptr<WrfImpl> d(new WrfImpl(ncid, path, surface));
+                                         std::vector<std::string>& warnings, bool surface,
+                                         bool resampleLattice) {
+  std::unique_ptr<WrfImpl> d(new WrfImpl(ncid, path, surface, surface || resampleLattice));
   if (auto s = d->init(warnings); !s) return s.error();
   return std::unique_ptr<Dataset>(std::move(d));
 }

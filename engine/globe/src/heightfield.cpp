@@ -31,6 +31,10 @@ Result<Heightfield> Heightfield::load(const std::string& path, const std::string
     return makeError(
         fmt::format("{}: elevation '{}' has units '{}'; expected m or km", path, name, units));
   // The terrain is looked up at geographic longitude and latitude.
+  if (d.lattice())
+    return makeError(fmt::format("{}: elevation '{}' lies on a map projection's lattice ({}); "
+                                 "expected a geographic longitude/latitude grid",
+                                 path, name, d.lattice()->projection.name()));
   if (!d.gridRotation().isIdentity())
     return makeError(fmt::format("{}: elevation '{}' lies on a grid about a rotated pole ({}); "
                                  "expected a geographic longitude/latitude grid",

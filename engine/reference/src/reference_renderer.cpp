@@ -71,6 +71,13 @@ class Marcher {
       if (!p.axes[1].empty()) cy = p.axes[1].minCellSize();
       groundCellMeters_ = std::min(cx * p.extent.widthRadians() * R * std::cos(lat),
                                    cy * p.extent.heightRadians() * R);
+      if (p.lattice) {  // the plane's cell over the largest map scale at a corner or the middle
+        const geo::Lattice& l = *p.lattice;
+        double most = 0.0;
+        for (const auto& [u, v] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}, {1.0, 1.0}, {0.5, 0.5}})
+          most = std::max(most, l.planePerMetre(l.lonLatAt(u, v).lat, R));
+        groundCellMeters_ = std::min(cx * (l.x1 - l.x0), cy * (l.y1 - l.y0)) / most;
+      }
     }
     // A transfer function with no opacity anywhere and no surfaces: the volume adds nothing,
     // the march can be left out (a slice or curtain drawn alone).
@@ -83,11 +90,8 @@ class Marcher {
   // in the grid's own longitude and latitude.
   ProbeValue probe(double geoLon, double geoLat, double h) const {
     const auto& pl = s_.placement;
-    const geo::Cartographic g = pl.rotation.gridOf(geo::Cartographic{geoLon, geoLat, h});
-    const double lon = g.longitudeRadians, lat = g.latitudeRadians;
-    const dvec3 q(pl.extent.longitudeOffsetRadians(lon) / pl.extent.widthRadians(),
-                  (lat - pl.extent.southRadians()) / pl.extent.heightRadians(),
-                  (h - pl.bottomMeters) / (pl.topMeters - pl.bottomMeters));
+    const glm::dvec2 uv = volume::gridCoordinates(pl, geoLon, geoLat);
+    const dvec3 q(uv.x, uv.y, (h - pl.bottomMeters) / (pl.topMeters - pl.bottomMeters));
     if (!inside(q)) return {};
     double value, validity;
     sample(q, value, validity);
@@ -273,9 +277,12 @@ class Marcher {
     const geo::Cartographic c = geo::toCartographic(p, k_);
     rho = glm::length(p);
     lat = c.latitudeRadians;
-    return {pl.extent.longitudeOffsetRadians(c.longitudeRadians) / pl.extent.widthRadians(),
-            (c.latitudeRadians - pl.extent.southRadians()) / pl.extent.heightRadians(),
-            (c.heightMeters - pl.bottomMeters) / (pl.topMeters - pl.bottomMeters)};
+    const glm::dvec2 uv = pl.lattice ? pl.lattice->coordinatesOf(c.longitudeRadians, lat)
+                                     : glm::dvec2(pl.extent.longitudeOffsetRadians(c.longitudeRadians) /
+                                                 pl.extent.widthRadians(),
+                                             (lat - pl.extent.southRadians()) /
+                                                 pl.extent.heightRadians());
+    return {uv.x, uv.y, (c.heightMeters - pl.bottomMeters) / (pl.topMeters - pl.bottomMeters)};
   }
 
   static bool inside(const dvec3& q) {
@@ -287,22 +294,47 @@ class Marcher {
     return inside(uvs(o + t * d, rho, lat));
   }
 
+  // The grid's axes on the ground at a point p (radius rho, latitude lat): east and north, or
+  // a lattice's +x and +y; and the scene metres one normalised unit spans along each.
+  struct Axes {
+    dvec3 x, y, up, metres;
+  };
+  Axes axesAt(const dvec3& p, double rho, double lat) const {
+    const auto& pl = s_.placement;
+    Axes a;
+    a.up = p / rho;
+    const double h = std::hypot(a.up.x, a.up.y);
+    const dvec3 east = h > 0.0 ? dvec3(-a.up.y, a.up.x, 0.0) / h : dvec3(0.0, 1.0, 0.0);
+    const dvec3 north = glm::cross(a.up, east);
+    const double vertical = (pl.topMeters - pl.bottomMeters) * k_;
+    if (pl.lattice) {
+      const geo::Lattice& l = *pl.lattice;
+      const double lon = std::atan2(p.y, p.x);
+      const glm::dvec2 ex = l.xDirection(lon), ey = l.yDirection(lon);
+      a.x = ex.x * east + ex.y * north;
+      a.y = ey.x * east + ey.y * north;
+      const double scale = l.planePerMetre(lat, rho);
+      a.metres = dvec3((l.x1 - l.x0) / scale, (l.y1 - l.y0) / scale, vertical);
+      return a;
+    }
+    a.x = east;
+    a.y = north;
+    a.metres = dvec3(pl.extent.widthRadians() * rho * std::max(std::cos(lat), 1e-4),
+                     pl.extent.heightRadians() * rho, vertical);
+    return a;
+  }
+
   // Length of ray that crosses one voxel, at a point p (its uvs() q, radius and latitude).
   double voxelLength(const dvec3& p, const dvec3& q, const dvec3& d, double rho,
                      double lat) const {
     const auto& pl = s_.placement;
-    const dvec3 up = p / rho;
-    const double h = std::hypot(up.x, up.y);
-    const dvec3 east = h > 0.0 ? dvec3(-up.y, up.x, 0.0) / h : dvec3(0.0, 1.0, 0.0);
-    const dvec3 north = glm::cross(up, east);
+    const Axes axes = axesAt(p, rho, lat);
     dvec3 cell = 1.0 / cells_;
     for (int a = 0; a < 3; ++a)
       if (!pl.axes[a].empty()) cell[a] = pl.axes[a].cellSize(q[a]);
-    const dvec3 size(cell.x * pl.extent.widthRadians() * rho * std::max(std::cos(lat), 1e-4),
-                     cell.y * pl.extent.heightRadians() * rho,
-                     cell.z * (pl.topMeters - pl.bottomMeters) * k_);
-    const dvec3 local(glm::dot(d, east) / size.x, glm::dot(d, north) / size.y,
-                      glm::dot(d, up) / size.z);
+    const dvec3 size = cell * axes.metres;
+    const dvec3 local(glm::dot(d, axes.x) / size.x, glm::dot(d, axes.y) / size.y,
+                      glm::dot(d, axes.up) / size.z);
     return 1.0 / std::max(glm::length(local), 1e-300);
   }
 
@@ -545,11 +577,10 @@ class Marcher {
   // differences one cell either side in index space (one-sided at the grid's edges), each over
   // the physical distance it spans at the frame's exaggeration (as the GPU, in double).
   dvec3 isoNormal(const dvec3& p, const dvec3& d) const {
-    const auto& pl = s_.placement;
     double rho, lat;
     const dvec3 f = indexOf(uvs(p, rho, lat));
-    const dvec3 metres(pl.extent.widthRadians() * rho * std::max(std::cos(lat), 1e-4),
-                       pl.extent.heightRadians() * rho, (pl.topMeters - pl.bottomMeters) * k_);
+    const Axes axes = axesAt(p, rho, lat);
+    const dvec3 metres = axes.metres;
     dvec3 g;
     for (int a = 0; a < 3; ++a) {
       dvec3 lo = f, hi = f;
@@ -565,11 +596,7 @@ class Marcher {
       const double span = (axisPosition(a, hi[a]) - axisPosition(a, lo[a])) * metres[a];
       g[a] = (vhi - vlo) / std::max(span, 1e-300);
     }
-    const dvec3 up = p / rho;
-    const double h = std::hypot(up.x, up.y);
-    const dvec3 east = h > 0.0 ? dvec3(-up.y, up.x, 0.0) / h : dvec3(0.0, 1.0, 0.0);
-    const dvec3 north = glm::cross(up, east);
-    dvec3 n = g.x * east + g.y * north + g.z * up;
+    dvec3 n = g.x * axes.x + g.y * axes.y + g.z * axes.up;
     const double len = glm::length(n);
     n = len > 0.0 ? n / len : -d;
     return glm::dot(n, d) > 0.0 ? -n : n;

@@ -45,6 +45,30 @@ struct Faces {
 
 }  // namespace
 
+glm::dvec2 gridCoordinates(const VolumePlacement& p, double lon, double lat) {
+  if (p.lattice) return p.lattice->coordinatesOf(lon, lat);
+  const geo::Cartographic g = p.rotation.gridOf(geo::Cartographic{lon, lat, 0.0});
+  return {p.extent.longitudeOffsetRadians(g.longitudeRadians) / p.extent.widthRadians(),
+          (g.latitudeRadians - p.extent.southRadians()) / p.extent.heightRadians()};
+}
+
+geo::Cartographic gridAxesAt(const VolumePlacement& p, double u, double v, double h) {
+  if (p.lattice) return p.lattice->at(u, v, h);
+  const geo::GeoExtent& e = p.extent;
+  return geo::Cartographic{e.westRadians() + u * e.widthRadians(),
+                           e.southRadians() + v * e.heightRadians(), h};
+}
+
+geo::Cartographic geographicAt(const VolumePlacement& p, double u, double v, double h) {
+  return p.rotation.earthOf(gridAxesAt(p, u, v, h));
+}
+
+bool onGrid(const VolumePlacement& p, const geo::Cartographic& c) {
+  if (!p.lattice) return p.extent.contains(c.longitudeRadians, c.latitudeRadians);
+  const glm::dvec2 uv = p.lattice->coordinatesOf(c.longitudeRadians, c.latitudeRadians);
+  return uv.x >= 0.0 && uv.x <= 1.0 && uv.y >= 0.0 && uv.y <= 1.0;
+}
+
 geo::Camera inGridAxes(const geo::Camera& camera, const VolumePlacement& placement) {
   const geo::GridRotation& r = placement.rotation;
   if (r.isIdentity()) return camera;
@@ -53,11 +77,99 @@ geo::Camera inGridAxes(const geo::Camera& camera, const VolumePlacement& placeme
                                camera.verticalFovRadians());
 }
 
-// Longer than a screen (94 lines) on purpose: the segment counts, the shells' radii, the
+// Longer than a screen (95 lines) on purpose: the segment counts, the shells' radii, the
 // equatorward edge rows and the faces all read the same few lambdas over one vertex grid, and
 // the hull is only right when they agree; split, each part would take the whole grid again.
+namespace {
+// The hull of a grid on a cone's lattice: the top and bottom shells over a grid of the
+// lattice's (u, v), the walls along its four edges. The lattice's lines are straight on the
+// plane, curved on the globe: between two vertices a wall's chord strays from its line by at
+// most a segment's sagitta on the sphere (L²/8R), so the outline is widened by that, and by
+// half a cell at least (the march cuts at the lattice's own edges: insideWalls).
+BoundingMesh latticeMesh(const VolumePlacement& p, double exaggeration, double segment) {
+  const geo::Lattice& l = *p.lattice;
+  BoundingMesh m;
+  m.exaggeration = exaggeration;
+  const double R = geo::kEarthRadiusMeters;
+  double finest = 1e300;  // the smallest plane metres per metre over the corners and centre
+  for (const auto& [u, v] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}, {1.0, 1.0}, {0.5, 0.5}})
+    finest = std::min(finest, l.planePerMetre(l.lonLatAt(u, v).lat, R));
+  const double planeSegment = segment * R * finest;
+  const double width = l.x1 - l.x0, height = l.y1 - l.y0;
+  m.lonSegments = std::clamp<std::size_t>(std::size_t(std::ceil(width / planeSegment)), 1,
+                                          std::clamp<std::size_t>(p.nx - 1, 1, 1024));
+  m.latSegments = std::clamp<std::size_t>(std::size_t(std::ceil(height / planeSegment)), 1,
+                                          std::clamp<std::size_t>(p.ny - 1, 1, 1024));
+  const std::size_t nl = m.lonSegments, nb = m.latSegments;
+  const double longest = std::max(width / double(nl), height / double(nb)) / finest;  // ground
+  const double stray = 1.5 * longest * longest / (8.0 * R) * (2.0 * finest);
+  const double mu = std::max(0.5 / double(std::max<std::size_t>(p.nx - 1, 1)), stray / width);
+  const double mv = std::max(0.5 / double(std::max<std::size_t>(p.ny - 1, 1)), stray / height);
+  // The top's chords sag below its sphere by up to a cell's half-diagonal angle θ: the top
+  // vertices stand at r/cos θ, θ over the cells as widened.
+  const double theta = 0.5 * std::hypot((1.0 + 2.0 * mu) * width / double(nl),
+                                        (1.0 + 2.0 * mv) * height / double(nb)) / (finest * R);
+  const double rBottom = R + p.bottomMeters * exaggeration;
+  const double rTop = (R + p.topMeters * exaggeration) / std::cos(theta);
+  const auto normalAt = [&](double u, double v) {
+    const geo::Cartographic c = l.at(u, v, 0.0);
+    return geo::surfaceNormal(c.longitudeRadians, c.latitudeRadians);
+  };
+  m.originMeters = rBottom * normalAt(0.5, 0.5);
+  std::vector<glm::dvec3> points;
+  std::vector<std::uint32_t> top, bottom;
+  const auto uAt = [&](double i) { return -mu + (1.0 + 2.0 * mu) * i / double(nl); };
+  const auto vAt = [&](double j) { return -mv + (1.0 + 2.0 * mv) * j / double(nb); };
+  for (std::size_t j = 0; j <= nb; ++j)
+    for (std::size_t i = 0; i <= nl; ++i) {
+      const glm::dvec3 n = normalAt(uAt(double(i)), vAt(double(j)));
+      points.push_back(rTop * n);
+      top.push_back(std::uint32_t(points.size() - 1));
+      points.push_back(rBottom * n);
+      bottom.push_back(std::uint32_t(points.size() - 1));
+    }
+  const auto idx = [&](const std::vector<std::uint32_t>& g, std::size_t i, std::size_t j) {
+    return g[i + (nl + 1) * j];
+  };
+  Faces faces{points, m.indices};
+  const auto centre = [&](std::uint32_t a, std::uint32_t c) { return 0.5 * (points[a] + points[c]); };
+  for (std::size_t j = 0; j < nb; ++j)
+    for (std::size_t i = 0; i < nl; ++i) {
+      const auto t0 = idx(top, i, j), t1 = idx(top, i + 1, j), t2 = idx(top, i + 1, j + 1),
+                 t3 = idx(top, i, j + 1);
+      faces.quad(t0, t1, t2, t3, glm::normalize(centre(t0, t2)));
+      const auto b0 = idx(bottom, i, j), b1 = idx(bottom, i + 1, j),
+                 b2 = idx(bottom, i + 1, j + 1), b3 = idx(bottom, i, j + 1);
+      faces.quad(b0, b1, b2, b3, -glm::normalize(centre(b0, b2)));
+    }
+  // A wall faces out of the lattice: along its axis across the wall, at the edge's middle (the
+  // direction to the domain's middle would not do for a thin box, whose long walls it meets
+  // almost along them).
+  const auto wall = [&](std::size_t i0, std::size_t j0, std::size_t i1, std::size_t j1) {
+    const auto b0 = idx(bottom, i0, j0), b1 = idx(bottom, i1, j1);
+    const double i = 0.5 * double(i0 + i1), j = 0.5 * double(j0 + j1);
+    const double di = i0 != i1 ? 0.0 : (i0 == 0 ? -0.25 : 0.25);
+    const double dj = j0 != j1 ? 0.0 : (j0 == 0 ? -0.25 : 0.25);
+    const glm::dvec3 outward = normalAt(uAt(i + di), vAt(j + dj)) - normalAt(uAt(i - di), vAt(j - dj));
+    faces.quad(b0, b1, idx(top, i1, j1), idx(top, i0, j0), outward);
+  };
+  for (std::size_t i = 0; i < nl; ++i) {
+    wall(i, 0, i + 1, 0);
+    wall(i, nb, i + 1, nb);
+  }
+  for (std::size_t j = 0; j < nb; ++j) {
+    wall(0, j, 0, j + 1);
+    wall(nl, j, nl, j + 1);
+  }
+  m.positions.reserve(points.size());
+  for (const auto& q : points) m.positions.push_back(glm::vec3(q - m.originMeters));
+  return m;
+}
+}  // namespace
+
 BoundingMesh BoundingMesh::build(const VolumePlacement& p, double exaggeration) {
   assert(exaggeration > 0.0);
+  if (p.lattice) return latticeMesh(p, exaggeration, segmentRadians(p, exaggeration));
   BoundingMesh m;
   m.exaggeration = exaggeration;
   const geo::GeoExtent& e = p.extent;
@@ -170,6 +282,18 @@ VolumePlacement subPlacement(const VolumePlacement& p, const IndexBox& box) {
   }
   s.ny = box.y1 - box.y0 + 1;
   s.nz = box.z1 - box.z0 + 1;
+  if (p.lattice) {
+    geo::Lattice l = *p.lattice;
+    const double w = l.x1 - l.x0, h = l.y1 - l.y0;
+    l.x0 = p.lattice->x0 + position(0, box.x0, p.nx) * w;
+    l.x1 = p.lattice->x0 + position(0, box.x1, p.nx) * w;
+    l.y0 = p.lattice->y0 + position(1, box.y0, p.ny) * h;
+    l.y1 = p.lattice->y0 + position(1, box.y1, p.ny) * h;
+    s.nx = box.x1 - box.x0 + 1;
+    s.lattice = l;
+    s.extent = l.geographicBounds();
+    return s;
+  }
   s.extent = geo::GeoExtent::fromDegrees(geo::degrees(west), geo::degrees(south),
                                          geo::degrees(east), geo::degrees(north))
                  .value();

@@ -13,19 +13,31 @@
 
 namespace atmo::volume {
 
-// Longer than a screen (90 lines): the box's frame, its voxel size, the refusal of a box over
+namespace {
+// The grids the baseline resamples: uniform geographic longitude/latitude grids.
+Status resamplable(const VolumePlacement& p) {
+  for (int a = 0; a < 3; ++a)
+    if (!p.axes[a].empty())
+      return makeError("Cartesian resampling: non-uniform axes are not supported");
+  if (p.lattice)
+    return makeError(
+        "Cartesian resampling: a grid on a map projection's lattice is not supported (the "
+        "baseline resamples longitude/latitude grids; open the data with --resample)");
+  if (!p.rotation.isIdentity())
+    return makeError(
+        "Cartesian resampling: a grid about a rotated pole is not supported (the "
+        "baseline resamples geographic longitude/latitude grids)");
+  return Ok{};
+}
+}  // namespace
+
+// Longer than a screen (84 lines): the box's frame, its voxel size, the refusal of a box over
 // the budget and the parallel resampling loop share the frame's axes and the box's corner; the
 // loop is half of it and reads them all.
 Result<CartesianVolume> resampleCartesian(const PreparedVolume& v, const VolumePlacement& p,
                                           double k, double voxelScale, std::size_t maxVoxels) {
   const auto start = std::chrono::steady_clock::now();
-  for (int a = 0; a < 3; ++a)
-    if (!p.axes[a].empty())
-      return makeError("Cartesian resampling: non-uniform axes are not supported");
-  if (!p.rotation.isIdentity())
-    return makeError(
-        "Cartesian resampling: a grid about a rotated pole is not supported (the "
-        "baseline resamples geographic longitude/latitude grids)");
+  if (auto s = resamplable(p); !s) return s.error();
   const geo::GeoExtent& e = p.extent;
   const double lonC = e.centerLongitudeRadians(), latC = e.centerLatitudeRadians();
   const geo::LocalFrame f = geo::localFrame(lonC, latC);

@@ -34,7 +34,7 @@ constexpr double kTwoPi = 2.0 * geo::kPi;
 bool insideVolume(const glm::dvec3& p, const VolumePlacement& placement, double k) {
   const geo::Cartographic c = geo::toCartographic(p, k);
   return c.heightMeters >= placement.bottomMeters && c.heightMeters <= placement.topMeters &&
-         placement.extent.contains(c.longitudeRadians, c.latitudeRadians);
+         onGrid(placement, c);
 }
 
 // The ray's parameters [enter, leave] within the sphere of radius @p r, if it meets it.
@@ -106,13 +106,11 @@ void visitExtentLattice(const geo::Camera& camera, const VolumePlacement& placem
     return hit && hit->first > 0.0 && hit->first < glm::length(p - eye);
   };
   constexpr int kLattice = 17;
-  const geo::GeoExtent& e = placement.extent;
   for (const double height : {placement.bottomMeters, placement.topMeters})
     for (int j = 0; j < kLattice; ++j)
       for (int i = 0; i < kLattice; ++i) {
-        const double lon = e.westRadians() + e.widthRadians() * double(i) / (kLattice - 1);
-        const double lat = e.southRadians() + e.heightRadians() * double(j) / (kLattice - 1);
-        const glm::dvec3 p = geo::toCartesian({lon, lat, height}, k);
+        const glm::dvec3 p = geo::toCartesian(
+            gridAxesAt(placement, double(i) / (kLattice - 1), double(j) / (kLattice - 1), height), k);
         const glm::dvec3 px = camera.projectToPixel(p);
         if (px.z > 0.0 && px.x >= 0.0 && px.x <= w && px.y >= 0.0 && px.y <= h && !hidden(p))
           visit(p, glm::length(p - eye));
@@ -176,6 +174,14 @@ std::optional<VisibleBox> visibleBox(const data::Dataset& fine, const std::vecto
     const double k = v.exaggeration;
     const auto add = [&](const glm::dvec3& p, double) {
       const geo::Cartographic c = geo::toCartographic(p, k);
+      if (const auto& l = v.placement.lattice) {  // a lattice's index through its projection
+        const glm::dvec2 uv = l->coordinatesOf(c.longitudeRadians, c.latitudeRadians);
+        const double nx = double(fine.longitude().size() - 1), ny = double(fine.latitude().size() - 1);
+        xs.push_back(std::clamp(uv.x, 0.0, 1.0) * nx);
+        y0 = std::min(y0, std::clamp(uv.y, 0.0, 1.0) * ny);
+        y1 = std::max(y1, std::clamp(uv.y, 0.0, 1.0) * ny);
+        return;
+      }
       xs.push_back(fractionalIndex(fine.longitude(), c.longitudeRadians));
       const double y = fractionalIndex(fine.latitude(), c.latitudeRadians);
       y0 = std::min(y0, y);
@@ -237,9 +243,13 @@ double voxelPixels(const data::LevelGrid& g, const VolumePlacement& placement,
   // The mean cell of each axis (a non-uniform axis' cells are near it: Gaussian latitudes,
   // stretched levels within a few times), east at the point's latitude.
   const double r = geo::kEarthRadiusMeters;
-  const double east =
-      r * std::cos(at.latitudeRadians) * placement.extent.widthRadians() / cells(g.x);
-  const double north = r * placement.extent.heightRadians() / cells(g.y);
+  double east = r * std::cos(at.latitudeRadians) * placement.extent.widthRadians() / cells(g.x);
+  double north = r * placement.extent.heightRadians() / cells(g.y);
+  if (const auto& l = placement.lattice) {  // the plane's cell at the map scale there
+    const double scale = l->planePerMetre(at.latitudeRadians, r);
+    east = (l->x1 - l->x0) / cells(g.x) / scale;
+    north = (l->y1 - l->y0) / cells(g.y) / scale;
+  }
   const double up = (placement.topMeters - placement.bottomMeters) * k / cells(g.z);
   const double size = std::max({east, north, up});
   const double pixelRadians = 2.0 * std::tan(0.5 * camera.verticalFovRadians()) / camera.heightPx();

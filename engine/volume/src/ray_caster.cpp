@@ -20,9 +20,22 @@ constexpr int kLookupSize = 4096;
 
 bool cameraInside(const geo::Camera& camera, const VolumePlacement& p, double exaggeration) {
   const geo::Cartographic c = geo::toCartographic(camera.positionMeters(), exaggeration);
-  return c.heightMeters >= p.bottomMeters && c.heightMeters <= p.topMeters &&
-         p.extent.contains(c.longitudeRadians, c.latitudeRadians);
+  return c.heightMeters >= p.bottomMeters && c.heightMeters <= p.topMeters && onGrid(p, c);
 }
+
+namespace {
+// The lattice's members of the volume block (common_volume.glsl's LATTICE).
+void fillLattice(const geo::Lattice& l, VolumeBlockData& b) {
+  const geo::MapProjection& m = l.projection;
+  const bool polar = m.kind() == geo::MapProjection::Kind::PolarStereographic;
+  b.latticeCone = glm::vec4(float(m.cone()), float(m.coneScale()), float(m.hemisphere()),
+                            polar ? 1.0f : 0.0f);
+  b.latticePlane = glm::vec4(float(l.x0), float(l.y0), float(1.0 / (l.x1 - l.x0)),
+                             float(1.0 / (l.y1 - l.y0)));
+  b.latticeTurn = glm::vec4(float(std::cos(m.standardLongitude())),
+                            float(std::sin(m.standardLongitude())), 0.0f, 0.0f);
+}
+}  // namespace
 
 glm::dvec3 unpackIsoNormal(float packed) {
   const double code = double(packed);
@@ -65,6 +78,7 @@ enum Variant : unsigned {
   kCurtain = 1u << 8,      // the surface pass's CURTAIN (volume_slice.frag)
   kAboveGround = 1u << 9,  // and its ABOVE_GROUND
   kPaged = 1u << 10,       // a bricked volume through its page table (volume/bricks.hpp)
+  kLattice = 1u << 11,     // columns on a cone's lattice (VolumePlacement::lattice)
 };
 
 // The #defines of a set of variant flags.
@@ -73,10 +87,19 @@ std::vector<std::string> definesOf(unsigned variant) {
   const std::pair<Variant, const char*> names[] = {
       {kPaper, "PAPER"},           {kSkipping, "SKIPPING"},       {kPreintegrated, "PREINTEGRATED"},
       {kTimeBlend, "TIME_BLEND"},  {kTranslucent, "TRANSLUCENT"}, {kNonUniform, "NON_UNIFORM"},
-      {kNoFaces, "NO_FACES"},      {kIso, "ISO"},                 {kPaged, "PAGED"}};
+      {kNoFaces, "NO_FACES"},      {kIso, "ISO"},                 {kPaged, "PAGED"},
+      {kLattice, "LATTICE"}};
   for (const auto& [flag, name] : names)
     if (variant & flag) defines.push_back(name);
   return defines;
+}
+
+// The variants every program sampling the volume takes from its grid and texture: the time
+// blend, paging, non-uniform axes, a lattice.
+unsigned gridVariant(const VolumePlacement& p, const VolumeSampler& texture) {
+  const bool anyNonUniform = !p.axes[0].empty() || !p.axes[1].empty() || !p.axes[2].empty();
+  return (texture.fraction() > 0.0 ? kTimeBlend : 0u) | (texture.paged() ? kPaged : 0u) |
+         (anyNonUniform ? kNonUniform : 0u) | (p.lattice ? kLattice : 0u);
 }
 
 // A transfer function's table as RGBA texels; @p opaque: every alpha 1 (colours only).
@@ -428,6 +451,7 @@ void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeSampler
   texture.fillPaging(b);
   const glm::mat3 gridFromScene(p.rotation.toGrid);
   for (int i = 0; i < 3; ++i) b.gridFromScene[i] = glm::vec4(gridFromScene[i], 0.0f);
+  if (p.lattice) fillLattice(*p.lattice, b);
   volumeBlock_.update(0, sizeof(b), &b);
   volumeBlock_.bindUniform(ATMO_BLOCK_VOLUME);
 }
@@ -473,12 +497,8 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   collectPreintegration();
   const bool preintegrated =
       settings.method == Method::Adaptive && settings.preintegrated && !preintStale_;
-  const VolumePlacement& p = placement_;
-  const bool anyNonUniform = !p.axes[0].empty() || !p.axes[1].empty() || !p.axes[2].empty();
-  unsigned variant = (texture.fraction() > 0.0 ? kTimeBlend : 0u) |
-                     (texture.paged() ? kPaged : 0u) |
-                     (settings.surfaceAlpha < 1.0 ? kTranslucent : 0u) |
-                     (anyNonUniform ? kNonUniform : 0u);
+  unsigned variant = gridVariant(placement_, texture) |
+                     (settings.surfaceAlpha < 1.0 ? kTranslucent : 0u);
   if (settings.method == Method::Paper)
     variant |= kPaper;
   else
@@ -504,11 +524,7 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
 }
 
 Result<gl::Program*> RayCaster::surfaceProgram(const VolumeSampler& texture, unsigned kind) {
-  const VolumePlacement& p = placement_;
-  const bool anyNonUniform = !p.axes[0].empty() || !p.axes[1].empty() || !p.axes[2].empty();
-  const unsigned variant = (texture.fraction() > 0.0 ? kTimeBlend : 0u) |
-                           (texture.paged() ? kPaged : 0u) |
-                           (anyNonUniform ? kNonUniform : 0u) | kind;
+  const unsigned variant = gridVariant(placement_, texture) | kind;
   if (auto it = surface_.find(variant); it != surface_.end()) return &it->second;
   std::vector<std::string> defines = definesOf(variant & ~(kCurtain | kAboveGround));
   if (kind == kCurtain) defines.push_back("CURTAIN");

@@ -29,6 +29,17 @@ SectionPoint pointOf(const dvec3& u) {
 // Cells crossed per metre of path at @p u going along unit tangent @p tangent (ground metres).
 double crossingsPerMeter(const dvec3& geographic, const dvec3& geographicTangent,
                          const VolumePlacement& p) {
+  if (p.lattice) {  // a lattice's cells along its own axes, at the map scale there
+    const geo::Lattice& l = *p.lattice;
+    const SectionPoint g = pointOf(geographic);
+    const geo::LocalFrame f = geo::localFrame(g.longitudeRadians, g.latitudeRadians);
+    const glm::dvec2 t(glm::dot(geographicTangent, f.east), glm::dot(geographicTangent, f.north));
+    const glm::dvec2 ex = l.xDirection(g.longitudeRadians), ey = l.yDirection(g.longitudeRadians);
+    const double scale = l.planePerMetre(g.latitudeRadians, geo::kEarthRadiusMeters);
+    const double dx = (l.x1 - l.x0) / double(p.nx - 1) / scale;
+    const double dy = (l.y1 - l.y0) / double(p.ny - 1) / scale;
+    return std::abs(glm::dot(t, ex)) / dx + std::abs(glm::dot(t, ey)) / dy;
+  }
   // In the grid's axes, where its cells are lon/lat cells (a rotated pole's turn).
   const dvec3 u = p.rotation.gridOf(geographic), tangent = p.rotation.gridOf(geographicTangent);
   const SectionPoint g = pointOf(u);
@@ -164,9 +175,8 @@ Result<std::vector<PathSample>> samplePath(const std::vector<SectionPoint>& poin
 
 bool pathTouchesExtent(const std::vector<PathSample>& samples, const VolumePlacement& placement) {
   return std::any_of(samples.begin(), samples.end(), [&](const PathSample& s) {
-    const geo::Cartographic g =
-        placement.rotation.gridOf(geo::Cartographic{s.longitudeRadians, s.latitudeRadians, 0.0});
-    return placement.extent.contains(g.longitudeRadians, g.latitudeRadians);
+    return onGrid(placement, placement.rotation.gridOf(
+                                 geo::Cartographic{s.longitudeRadians, s.latitudeRadians, 0.0}));
   });
 }
 

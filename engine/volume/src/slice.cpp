@@ -46,8 +46,9 @@ GroundMesh buildGroundMesh(const VolumePlacement& p, const std::vector<float>& g
     for (std::size_t i : is) {
       const double u = p.axes[0].empty() ? double(i) / cellsX : p.axes[0].positions()[i];
       const double v = p.axes[1].empty() ? double(j) / cellsY : p.axes[1].positions()[j];
-      const double lon = p.extent.westRadians() + u * p.extent.widthRadians();
-      const double lat = p.extent.southRadians() + v * p.extent.heightRadians();
+      // In the grid's axes (a rotated grid's mesh is turned back by the shader).
+      const geo::Cartographic c = gridAxesAt(p, u, v, 0.0);
+      const double lon = c.longitudeRadians, lat = c.latitudeRadians;
       const double g = double(ground[(i % p.nx) + p.nx * j]);
       const glm::dvec3 at = geo::surfaceNormal(lon, lat) * (R + (g + heightMeters) * k);
       m.positions.push_back(glm::vec3(at - m.originMeters));

@@ -54,6 +54,12 @@ struct VolumeBlockData {
   // Earth-centred (scene) axes → the grid's (VolumePlacement::rotation; columns): the march
   // turns its ray into them, the surfaces their points; the identity for a geographic grid.
   glm::vec4 gridFromScene[3];
+  // LATTICE (VolumePlacement::lattice, geo/lattice.hpp): the cone (n, K, hemisphere, 1 for
+  // polar stereographic), the plane (x0, y0, 1/(x1 − x0), 1/(y1 − y0)), (cos, sin) of the
+  // standard longitude.
+  glm::vec4 latticeCone{0.0f};
+  glm::vec4 latticePlane{0.0f};
+  glm::vec4 latticeTurn{0.0f};
 };
 
 static_assert(offsetof(VolumeBlockData, originRel) == 48);
@@ -77,6 +83,7 @@ static_assert(offsetof(VolumeBlockData, pageRows) == 768);
 static_assert(offsetof(VolumeBlockData, poolScale) == 832);
 static_assert(offsetof(VolumeBlockData, paging) == 848);
 static_assert(offsetof(VolumeBlockData, gridFromScene) == 864);
-static_assert(sizeof(VolumeBlockData) == 912);
+static_assert(offsetof(VolumeBlockData, latticeCone) == 912);
+static_assert(sizeof(VolumeBlockData) == 960);
 
 }  // namespace atmo::volume

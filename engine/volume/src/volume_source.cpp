@@ -38,13 +38,15 @@ TransferRequest withDefaultPreset(TransferRequest colours) {
 VolumePlacement gridPlacement(const data::Dataset& d, const std::optional<geo::GeoExtent>& extent) {
   VolumePlacement p;
   const geo::GeoExtent& e = d.extent();
-  p.extent = extent.value_or(e);
+  // A lattice is placed by its projection: an extent override cannot move it.
+  p.extent = d.lattice() ? e : extent.value_or(e);
   p.bottomMeters = d.vertical().values.front();
   p.topMeters = d.vertical().values.back();
   p.nx = d.longitude().size();
   p.ny = d.latitude().size();
   p.nz = d.vertical().size();
   p.rotation = d.gridRotation();
+  p.lattice = d.lattice();  // its axes are the lattice's nodes: uniform, no maps
   // Non-uniform axes are sampled through lookup maps of normalised positions, relative to the
   // data's own extent (an extent override moves the grid, not the points within it).
   if (!d.longitude().uniform)

@@ -15,6 +15,7 @@
 #include "atmoglobe/core/result.hpp"
 #include "atmoglobe/geo/extent.hpp"
 #include "atmoglobe/geo/grid_rotation.hpp"
+#include "atmoglobe/geo/lattice.hpp"
 
 namespace atmo::data {
 
@@ -111,6 +112,14 @@ class Dataset {
    * identity, or a rotated pole's turn (CF rotated_latitude_longitude; geo/grid_rotation.hpp).
    * The grid is served in its own coordinates, never resampled onto geographic ones. */
   const geo::GridRotation& gridRotation() const { return gridRotation_; }
+  /** @brief Where the columns lie on a cone's plane (geo/lattice.hpp: WRF's Lambert and polar
+   * stereographic grids, kept as the model wrote them): longitude() and latitude() are then
+   * the lattice's x and y, metres on the plane, and extent() the geographic box of its
+   * outline. Empty for a lon/lat grid (plain or rotated). */
+  std::optional<geo::Lattice> lattice() const;
+  /** @brief The geographic longitude and latitude of column (@p i, @p j) (height 0): through
+   * the lattice's projection, or the axes' values turned by gridRotation(). */
+  geo::Cartographic columnAt(std::size_t i, std::size_t j) const;
   const std::vector<Variable>& variables() const { return variables_; }
 
   /** @brief Assumptions made while opening (one line each), for the user to see. */
@@ -206,6 +215,8 @@ class Dataset {
   std::vector<std::string> timeLabels_;
   geo::GeoExtent extent_;
   geo::GridRotation gridRotation_;
+  /** @brief The cone a lattice lies on (lattice()); its nodes are the axes' values. */
+  std::optional<geo::MapProjection> latticeProjection_;
   std::vector<Variable> variables_;
   std::vector<std::string> warnings_;
   std::optional<Resampling> resampling_, horizontal_;
@@ -249,6 +260,9 @@ struct GridSize {
 struct OpenOptions {
   /** @brief Grid of the synthetic dataset (ignored for files). */
   GridSize syntheticGrid;
+  /** @brief Resample a grid on a cone's lattice (WRF's Lambert, polar stereographic) onto
+   * longitude/latitude axes instead of keeping it (`--resample`; Dataset::lattice()). */
+  bool resampleLattice = false;
 };
 
 /**

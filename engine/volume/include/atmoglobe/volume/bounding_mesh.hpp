@@ -12,13 +12,16 @@
  * the sagitta of a latitude circle, below 0.05 voxel of the Isabel grid.
  */
 #include <cstdint>
+#include <optional>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/geo/extent.hpp"
 #include "atmoglobe/geo/grid_rotation.hpp"
+#include "atmoglobe/geo/lattice.hpp"
 #include "atmoglobe/volume/axis_map.hpp"
 #include "atmoglobe/volume/prepared_volume.hpp"
 
@@ -41,8 +44,25 @@ struct VolumePlacement {
    * the level choice, the page choice) lies in them, and a camera is taken into them
    * (inGridAxes) before it meets any of it. The identity for a geographic grid. */
   geo::GridRotation rotation;
+  /** @brief Columns on a cone's lattice (geo/lattice.hpp): the normalised (u, v) are then the
+   * lattice's, not the extent's longitude and latitude, and the extent is the geographic box
+   * of its outline (what a camera frames). Empty for a lon/lat grid. */
+  std::optional<geo::Lattice> lattice;
   bool operator==(const VolumePlacement&) const = default;
 };
+
+/** @brief Normalised (u, v) on @p placement's grid of a geographic longitude and latitude
+ * (radians): through the lattice's projection, or the grid's rotation and the extent. Outside
+ * [0, 1] off the grid. Before the axis maps (as the shader's uvs). */
+glm::dvec2 gridCoordinates(const VolumePlacement& placement, double lon, double lat);
+/** @brief The geographic point at normalised (u, v) of @p placement's grid, height @p h. */
+geo::Cartographic geographicAt(const VolumePlacement& placement, double u, double v, double h);
+/** @brief The same point in the grid's axes (inGridAxes; where the meshes are built): a
+ * rotated grid's own longitude and latitude, a lattice's geographic ones. */
+geo::Cartographic gridAxesAt(const VolumePlacement& placement, double u, double v, double h);
+/** @brief Whether the column at @p c (longitude and latitude in the grid's axes) lies on the
+ * grid: within the extent, or a lattice's (u, v) within [0, 1]². */
+bool onGrid(const VolumePlacement& placement, const geo::Cartographic& c);
 
 /** @brief @p camera in @p placement's grid axes: the same rays, turned with the grid (the
  * same camera where the grid is not rotated). Distances along a ray, pixels and heights are
@@ -51,6 +71,7 @@ geo::Camera inGridAxes(const geo::Camera& camera, const VolumePlacement& placeme
 /** @brief Where @p placement lies in geographic longitude and latitude (its extent, or the box
  * holding a rotated grid's outline: geo::geographicBounds): what a camera frames. */
 inline geo::GeoExtent geographicExtent(const VolumePlacement& placement) {
+  if (placement.lattice) return placement.extent;
   return geo::geographicBounds(placement.extent, placement.rotation);
 }
 
