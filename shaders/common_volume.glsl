@@ -67,7 +67,8 @@ layout(std140, binding = ATMO_BLOCK_VOLUME) uniform VolumeBlock {
     // LATTICE (geo/lattice.hpp): the cone (x: n, y: K, the plane radius at colatitude χ being
     // K·tan(χ/2)^n, z: the hemisphere's sign h, w: 1 for polar stereographic, n = 1); the
     // plane's first node and 1 / the span to its last (x0, y0, 1/(x1 − x0), 1/(y1 − y0));
-    // (cos, sin) of the standard longitude.
+    // (cos, sin) of the standard longitude and 1 / (m_max·R), m_max the largest map scale on
+    // the lattice and R the projection's sphere.
     vec4 uLatticeCone;
     vec4 uLatticePlane;
     vec4 uLatticeTurn;

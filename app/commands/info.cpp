@@ -233,8 +233,10 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j, b
     printVariables(j);
     return;
   }
-  std::printf("  grid      %zu lon x %zu lat x %zu levels, %zu time steps\n", lon.size(),
-              lat.size(), z.size(), d.time().size());
+  const bool onLattice = d.lattice().has_value();  // its axes are the plane's x and y
+  std::printf("  grid      %zu %s x %zu %s x %zu levels, %zu time steps\n", lon.size(),
+              onLattice ? "x" : "lon", lat.size(), onLattice ? "y" : "lat", z.size(),
+              d.time().size());
   std::printf("  vertical  %s, %.1f .. %.1f m%s\n", data::toString(d.verticalKind()), minOf(z),
               maxOf(z), d.vertical().uniform ? "" : " (non-uniform)");
   if (const auto& g = d.mapGrid()) {

@@ -170,12 +170,14 @@ vec3 indexDelta(vec3 from, vec3 to) {
 float sidewaysReach(VolumePoint pt, vec3 d, vec2 turn) {
     vec3 size = uMinCell * metresPerUnit(pt);
 #ifdef LATTICE
-    // The map scale changes by under 10 % across two bricks of any cone a model runs on.
-    return 0.9 * BRICK * min(size.x, size.y) / max(sqrt(max(1.0 - dot(d, pt.up) * dot(d, pt.up), 0.0)), 1e-6);
-#endif
+    // A lattice's cell is smallest on the ground where the map scale is largest: this one's
+    // size over the ratio of the largest scale to its own (m / m_max = scale·ρ / (m_max·R)).
+    float side = 0.95 * BRICK * min(size.x, size.y) * (pt.scale * pt.rho * uLatticeTurn.z);
+#else
     float cosHere = max(pt.cosLat, 1e-4);
     float cosFar = max(pt.cosLat * turn.x - abs(pt.up.z) * turn.y, 1e-4);
     float side = 0.95 * BRICK * min(size.x / cosHere * cosFar, size.y);
+#endif
     float across = sqrt(max(1.0 - dot(d, pt.up) * dot(d, pt.up), 0.0));
     return side / max(across, 1e-6);
 }

@@ -126,7 +126,7 @@ TEST_CASE("real WRF: a Lambert conformal domain kept on its lattice, each column
           "XLAT/XLONG put it",
           "[data][wrf][lattice]") {
   auto d = openOk(kLambert);
-  const WrfDataset& w = wrfOf(*d);
+  REQUIRE(wrfOf(*d).mapProj() == 1);
   const auto lattice = d->lattice();
   REQUIRE(lattice.has_value());
   REQUIRE(lattice->projection.kind() == geo::MapProjection::Kind::LambertConformal);
@@ -152,7 +152,6 @@ TEST_CASE("real WRF: a Lambert conformal domain kept on its lattice, each column
     }
   INFO("worst column " << worst << " m");
   CHECK(worst < 60.0);
-  (void)w;
   // The geographic box holds every column.
   for (std::size_t q = 0; q < 80; ++q)
     CHECK(d->extent().contains(geo::radians(lon[q]), geo::radians(lat[q])));

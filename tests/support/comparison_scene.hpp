@@ -2,6 +2,7 @@
 // The comparison scene (the volume over a plain sphere, black sky) drawn by the GPU and by the
 // CPU reference, compared over the pixels the reference covers: the volume with the slice and
 // the section a loaded volume carries, drawn with @p tf.
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -35,14 +36,44 @@ inline reference::ImageError compareWithReference(const volume::LoadedVolume& v,
   const io::Image ref = reference::render(camera, scene, k);
   // Covered: where the reference differs from the sphere and sky alone.
   const io::Image background = reference::renderBackground(camera, scene);
-  // To look at both pictures: ATMO_TEST_PICTURES=folder (each call writes gpu_N.png, ref_N.png).
-  if (const char* folder = std::getenv("ATMO_TEST_PICTURES")) {
+  // For a person looking into a failure, as the hard cases do: ATMOGLOBE_DEBUG_IMAGES=DIR
+  // (each comparison writes gpu_N.png and ref_N.png there, N counting them in the run).
+  if (const char* folder = std::getenv("ATMOGLOBE_DEBUG_IMAGES")) {
     static int count = 0;
     const std::string n = std::to_string(count++);
     (void)io::writePng(std::filesystem::path(folder) / ("gpu_" + n + ".png"), gpu);
     (void)io::writePng(std::filesystem::path(folder) / ("ref_" + n + ".png"), ref);
   }
   return reference::compare(gpu, ref, &background).value();
+}
+
+/**
+ * The hard cases' transfer function (tests/volume/test_hard_cases.cpp): viridis, clear below
+ * @p clearBelow of [@p lo, @p hi], opacity rising to 0.12 at its middle and 0.25 per voxel
+ * length at its top, so that geometry and sampling errors show instead of fading into haze.
+ */
+inline volume::TransferFunction hardCaseTransfer(double lo, double hi, double clearBelow = 0.08) {
+  return volume::TransferFunction::fromStops(
+      {{0.0, 0.267, 0.005, 0.329}, {0.5, 0.164, 0.471, 0.558}, {1.0, 0.993, 0.906, 0.144}},
+      {{0.0, 0.0}, {clearBelow, 0.0}, {0.5, 0.12}, {1.0, 0.25}}, lo, hi);
+}
+
+/**
+ * @p v at @p k from @p look, 160 × 120, against the reference at the hard cases' bar: over the
+ * pixels the data covers (at least 1500), 8-bit RMSE ≤ 0.5 and no pixel off by more than 8. The
+ * numbers go to the log as a warning, labelled @p label.
+ */
+inline void checkHardCase(const std::string& label, const volume::LoadedVolume& v, double k,
+                          const geo::LookAt& look, const volume::TransferFunction& tf) {
+  const reference::ImageError e = compareWithReference(v, k, look, tf, 160, 120);
+  INFO(label << ": covered " << e.coveredPixels << " px, rmse " << e.rmseCovered << " p99 "
+             << e.p99Covered << " max " << e.maxCovered);
+  REQUIRE(e.enoughCoverage());
+  CHECK(e.coveredPixels >= 1500);
+  CHECK(e.rmseCovered <= 0.5);
+  CHECK(e.maxCovered <= 8.0);
+  WARN(label << ": covered " << e.coveredPixels << " px, rmse " << e.rmseCovered << " p99 "
+             << e.p99Covered << " max " << e.maxCovered);
 }
 
 }  // namespace atmo::test

@@ -11,11 +11,12 @@
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/geo/lattice.hpp"
+#include "field_dataset.hpp"
 #include "rotated_dataset.hpp"
 
 namespace atmo::test {
 
-class LatticeStorm final : public data::Dataset {
+class LatticeStorm final : public FieldDataset {
  public:
   /** @p centreLonDeg, @p centreLatDeg: the lattice's middle node; @p widthKm × @p heightKm on
    * the plane. */
@@ -40,20 +41,12 @@ class LatticeStorm final : public data::Dataset {
     extent_ = lattice()->geographicBounds();
     variables_ = {{"q", "cloud", "1", {"time", "z", "y", "x"}, 0.0, 1.0, "", ""}};
   }
-  Result<data::Field> readStep(const std::string& v, std::size_t step) const override {
-    return readLevels(v, step, 0, vertical_.size());
-  }
-  Result<data::Field> readLevels(const std::string&, std::size_t step, std::size_t first,
-                                 std::size_t count) const override {
-    if (auto s = checkLevels(step, first, count); !s) return s.error();
-    data::Field f{lon_.size(), lat_.size(), count, {}};
-    for (std::size_t k = first; k < first + count; ++k)
-      for (std::size_t j = 0; j < lat_.size(); ++j)
-        for (std::size_t i = 0; i < lon_.size(); ++i)
-          f.values.push_back(float(RotatedStorm::value(-10.0 + 20.0 * double(i) / double(lon_.size() - 1),
-                                                       -8.0 + 16.0 * double(j) / double(lat_.size() - 1),
-                                                       vertical_.values[k])));
-    return f;
+
+ private:
+  float pointValue(std::size_t i, std::size_t j, std::size_t k, std::size_t) const override {
+    return float(RotatedStorm::value(-10.0 + 20.0 * double(i) / double(lon_.size() - 1),
+                                     -8.0 + 16.0 * double(j) / double(lat_.size() - 1),
+                                     vertical_.values[k]));
   }
 };
 

@@ -11,10 +11,11 @@
 #include <string>
 
 #include "atmoglobe/data/dataset.hpp"
+#include "field_dataset.hpp"
 
 namespace atmo::test {
 
-class PlaneDataset final : public data::Dataset {
+class PlaneDataset final : public FieldDataset {
  public:
   struct Hole {
     std::size_t x0, x1, y0, y1, belowLevel;  // columns [x0, x1] × [y0, y1], levels < belowLevel
@@ -48,26 +49,13 @@ class PlaneDataset final : public data::Dataset {
   static double value(std::size_t i, std::size_t j, std::size_t k, std::size_t step = 0) {
     return 0.5 * double(i) - 0.25 * double(j) + 2.0 * double(k) + 3.0 * double(step);
   }
-  Result<data::Field> readStep(const std::string& v, std::size_t step) const override {
-    return readLevels(v, step, 0, vertical_.size());
-  }
-  Result<data::Field> readLevels(const std::string&, std::size_t step, std::size_t first,
-                                 std::size_t count) const override {
-    if (auto s = checkLevels(step, first, count); !s) return s.error();
-    data::Field f{lon_.size(), lat_.size(), count, {}};
-    f.values.reserve(f.nx * f.ny * count);
-    for (std::size_t k = first; k < first + count; ++k)
-      for (std::size_t j = 0; j < lat_.size(); ++j)
-        for (std::size_t i = 0; i < lon_.size(); ++i) {
-          const bool missing = hole_ && i >= hole_->x0 && i <= hole_->x1 && j >= hole_->y0 &&
-                               j <= hole_->y1 && k < hole_->belowLevel;
-          f.values.push_back(missing ? std::numeric_limits<float>::quiet_NaN()
-                                     : float(value(i, j, k, step)));
-        }
-    return f;
-  }
 
  private:
+  float pointValue(std::size_t i, std::size_t j, std::size_t k, std::size_t step) const override {
+    const bool missing = hole_ && i >= hole_->x0 && i <= hole_->x1 && j >= hole_->y0 &&
+                         j <= hole_->y1 && k < hole_->belowLevel;
+    return missing ? std::numeric_limits<float>::quiet_NaN() : float(value(i, j, k, step));
+  }
   std::optional<Hole> hole_;
 };
 

@@ -12,10 +12,11 @@
 
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/geo/grid_rotation.hpp"
+#include "field_dataset.hpp"
 
 namespace atmo::test {
 
-class RotatedStorm final : public data::Dataset {
+class RotatedStorm final : public FieldDataset {
  public:
   RotatedStorm(std::size_t nx, std::size_t ny, std::size_t nz, bool rotated = true,
                double lonOffset = 0.0)
@@ -50,23 +51,12 @@ class RotatedStorm final : public data::Dataset {
     return cell(-4.0, 2.0, 4000.0, 2.5, 2500.0) + 0.8 * cell(3.0, -3.0, 6000.0, 3.0, 3000.0) +
            0.6 * cell(5.5, 4.0, 8000.0, 1.5, 2000.0) + shear;
   }
-  Result<data::Field> readStep(const std::string& v, std::size_t step) const override {
-    return readLevels(v, step, 0, vertical_.size());
-  }
-  Result<data::Field> readLevels(const std::string&, std::size_t step, std::size_t first,
-                                 std::size_t count) const override {
-    if (auto s = checkLevels(step, first, count); !s) return s.error();
-    data::Field f{lon_.size(), lat_.size(), count, {}};
-    constexpr double kDeg = std::numbers::pi / 180.0;
-    for (std::size_t k = first; k < first + count; ++k)
-      for (std::size_t j = 0; j < lat_.size(); ++j)
-        for (std::size_t i = 0; i < lon_.size(); ++i)
-          f.values.push_back(float(
-              value(lon_.values[i] / kDeg - lonOffset_, lat_.values[j] / kDeg, vertical_.values[k])));
-    return f;
-  }
 
  private:
+  float pointValue(std::size_t i, std::size_t j, std::size_t k, std::size_t) const override {
+    constexpr double kDeg = std::numbers::pi / 180.0;
+    return float(value(lon_.values[i] / kDeg - lonOffset_, lat_.values[j] / kDeg, vertical_.values[k]));
+  }
   double lonOffset_ = 0.0;
 };
 

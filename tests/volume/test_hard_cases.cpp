@@ -14,6 +14,7 @@
 #include "atmoglobe/gl/debug.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
 #include "atmoglobe/scene/renderer.hpp"
+#include "comparison_scene.hpp"
 #include "headless.hpp"
 
 using namespace atmo;
@@ -22,12 +23,9 @@ namespace {
 
 constexpr int kWidth = 96, kHeight = 72;
 
-// A clearly visible transfer function: opacity up to 0.25 per voxel length over viridis colours,
-// so errors in geometry or sampling show up instead of fading into a faint haze.
+// A clearly visible transfer function (tests/support/comparison_scene.hpp).
 volume::TransferFunction strongTransfer(double lo, double hi) {
-  return volume::TransferFunction::fromStops(
-      {{0.0, 0.267, 0.005, 0.329}, {0.5, 0.164, 0.471, 0.558}, {1.0, 0.993, 0.906, 0.144}},
-      {{0.0, 0.0}, {0.08, 0.0}, {0.5, 0.12}, {1.0, 0.25}}, lo, hi);
+  return test::hardCaseTransfer(lo, hi);
 }
 
 std::shared_ptr<const volume::PreparedVolume> synthetic(const std::string& var, std::size_t step,

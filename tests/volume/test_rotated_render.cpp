@@ -31,23 +31,9 @@ volume::LoadedVolume load(bool rotated, const std::optional<volume::SliceRequest
   return std::move(v.value());
 }
 
-// The hard cases' function: opacity up to 0.25 per voxel length over viridis.
-volume::TransferFunction visible() {
-  return volume::TransferFunction::fromStops(
-      {{0.0, 0.267, 0.005, 0.329}, {0.5, 0.164, 0.471, 0.558}, {1.0, 0.993, 0.906, 0.144}},
-      {{0.0, 0.0}, {0.15, 0.0}, {0.5, 0.12}, {1.0, 0.25}}, 0.0, 1.2);
-}
-
+// The hard cases' function over the storm's range, clear below 0.15 of it, and their bar.
 void check(const std::string& name, const volume::LoadedVolume& v, double k, const geo::LookAt& look) {
-  const reference::ImageError e = test::compareWithReference(v, k, look, visible(), 160, 120);
-  INFO(name << ": covered " << e.coveredPixels << " px, rmse " << e.rmseCovered << " p99 "
-            << e.p99Covered << " max " << e.maxCovered);
-  REQUIRE(e.enoughCoverage());
-  CHECK(e.coveredPixels >= 1500);
-  CHECK(e.rmseCovered <= 0.5);
-  CHECK(e.maxCovered <= 8.0);
-  WARN("rotated " << name << ": covered " << e.coveredPixels << " px, rmse " << e.rmseCovered
-                  << " p99 " << e.p99Covered << " max " << e.maxCovered);
+  test::checkHardCase("rotated " + name, v, k, look, test::hardCaseTransfer(0.0, 1.2, 0.15));
 }
 
 }  // namespace
@@ -92,7 +78,7 @@ TEST_CASE("the turn is the only difference: a rotated grid seen by a turned came
   const auto draw = [&](const volume::LoadedVolume& v, const geo::Camera& camera) {
     scene::Renderer& renderer = test::renderer();
     renderer.setVolume(v.steps, v.format, false);
-    renderer.setTransferFunction(visible());
+    renderer.setTransferFunction(test::hardCaseTransfer(0.0, 1.2, 0.15));
     scene::FrameSettings frame;
     frame.layers = scene::Layers::parse("volume").value();
     frame.exaggeration = 20.0;

@@ -36,10 +36,7 @@ volume::LoadedVolume load(const std::string& file, const std::string& variable, 
 // The hard cases' transfer function (tests/volume/test_hard_cases.cpp): opacity up to 0.25 per
 // voxel length over viridis, so geometry and sampling errors show instead of fading into haze.
 volume::TransferFunction visible(const volume::LoadedVolume& v) {
-  const double lo = v.steps.current->validMin(), hi = v.steps.current->validMax();
-  return volume::TransferFunction::fromStops(
-      {{0.0, 0.267, 0.005, 0.329}, {0.5, 0.164, 0.471, 0.558}, {1.0, 0.993, 0.906, 0.144}},
-      {{0.0, 0.0}, {0.08, 0.0}, {0.5, 0.12}, {1.0, 0.25}}, lo, hi);
+  return test::hardCaseTransfer(v.steps.current->validMin(), v.steps.current->validMax());
 }
 
 void check(const std::string& name, const volume::LoadedVolume& v, double k,

@@ -67,7 +67,8 @@ geo::Cartographic shownCentre(const data::Dataset& level, const volume::Prepared
       // (A lattice's columns through its projection: geographic, as its turn is the identity.)
       const geo::Cartographic c =
           onLattice ? level.columnAt(i, j - south)
-                          : geo::Cartographic{level.longitude().values[i], level.latitude().values[j - south], 0.0};
+                    : geo::Cartographic{level.longitude().values[i],
+                                        level.latitude().values[j - south], 0.0};
       const double lon = c.longitudeRadians, phi = c.latitudeRadians;
       east += w * std::cos(lon);
       north += w * std::sin(lon);

@@ -6,8 +6,8 @@
 #include "atmoglobe/data/dataset.hpp"
 
 namespace atmo::data {
-/** Opens a CF NetCDF file; assumptions it makes are appended to @p warnings. */
-/** With @p resampleLattice, a WRF grid on a cone's lattice is resampled onto lon/lat axes. */
+/** Opens a CF NetCDF file; assumptions it makes are appended to @p warnings. With
+ * @p resampleLattice, a WRF grid on a cone's lattice is resampled onto lon/lat axes. */
 Result<std::unique_ptr<Dataset>> openNetcdf(const std::string& path,
                                             std::vector<std::string>& warnings,
                                             bool resampleLattice = false);

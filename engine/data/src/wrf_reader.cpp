@@ -609,7 +609,10 @@ class WrfImpl final : public WrfDataset {
            projection_.kind() == geo::MapProjection::Kind::RotatedLatLon || onLattice();
   }
   // A cone's lattice kept as it is: the axes are its x and y on the plane (Dataset::lattice()).
-  bool onLattice() const { return geo::Lattice::isCone(projection_) && !resampleLattice_; }
+  // The 2D fields over the ground are always resampled (their layer samples lon/lat axes).
+  bool onLattice() const {
+    return geo::Lattice::isCone(projection_) && !resampleLattice_ && !surface_;
+  }
 
   // Each step's lattice fitted to its XLAT/XLONG (the mean of x − i·dx, y − j·dy), its offset
   // from step 0 in whole cells (a moving nest moves by whole cells), and every node checked.
@@ -1077,7 +1080,7 @@ class WrfImpl final : public WrfDataset {
   mutable std::shared_ptr<const Field> heights_;
   mutable std::size_t heightsStep_ = std::size_t(-1);
   bool surface_ = false;  // the file's 2D fields (one level), not its volume
-  bool resampleLattice_ = false;  // a cone's lattice onto lon/lat axes (else kept: onLattice())
+  bool resampleLattice_ = false;  // --resample: a cone's lattice onto lon/lat (onLattice())
 };
 
 }  // namespace
@@ -1085,7 +1088,7 @@ class WrfImpl final : public WrfDataset {
 Result<std::unique_ptr<Dataset>> openWrf(int ncid, const std::string& path,
                                          std::vector<std::string>& warnings, bool surface,
                                          bool resampleLattice) {
-  std::unique_ptr<WrfImpl> d(new WrfImpl(ncid, path, surface, surface || resampleLattice));
+  std::unique_ptr<WrfImpl> d(new WrfImpl(ncid, path, surface, resampleLattice));
   if (auto s = d->init(warnings); !s) return s.error();
   return std::unique_ptr<Dataset>(std::move(d));
 }

@@ -1,6 +1,7 @@
 #include "atmoglobe/geo/extent.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <cmath>
 
 namespace atmo::geo {
@@ -82,6 +83,39 @@ std::pair<double, double> shortestArc(const std::vector<double>& sorted, double 
       arc = {sorted[i], sorted[i - 1] + period};
     }
   return arc;
+}
+
+GeoExtent outlineBounds(const std::function<glm::dvec2(double u, double v)>& lonLatAt,
+                        double margin, bool northPole, bool southPole, bool allLongitudes) {
+  constexpr int kPerEdge = 256;
+  std::vector<double> lons;
+  double south = kPi, north = -kPi;
+  const auto add = [&](double u, double v) {
+    const glm::dvec2 q = lonLatAt(u, v);
+    lons.push_back(std::remainder(q.x, kTwoPi));
+    south = std::min(south, q.y);
+    north = std::max(north, q.y);
+  };
+  for (int i = 0; i <= kPerEdge; ++i) {
+    const double t = double(i) / kPerEdge;
+    add(t, 0.0);
+    add(t, 1.0);
+    add(0.0, t);
+    add(1.0, t);
+  }
+  south = southPole ? -kPi / 2.0 : std::max(south - margin, -kPi / 2.0);
+  north = northPole ? kPi / 2.0 : std::min(north + margin, kPi / 2.0);
+  const auto everyLongitude = [&] {
+    return GeoExtent::fromDegrees(-180.0, degrees(south), 180.0, degrees(north)).value();
+  };
+  if (northPole || southPole || allLongitudes) return everyLongitude();
+  std::sort(lons.begin(), lons.end());
+  auto [west, east] = shortestArc(lons, kTwoPi);
+  west -= margin;
+  east += margin;
+  if (east - west >= kTwoPi) return everyLongitude();
+  return GeoExtent::fromDegrees(degrees(west), degrees(south), degrees(east), degrees(north))
+      .value();
 }
 
 glm::dvec3 VolumeMapping::normalizedCoordinates(const glm::dvec3& positionMeters,

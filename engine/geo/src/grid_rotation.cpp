@@ -95,40 +95,16 @@ GeoExtent geographicBounds(const GeoExtent& gridExtent, const GridRotation& rota
   if (rotation.isIdentity()) return gridExtent;
   const double w = gridExtent.westRadians(), s = gridExtent.southRadians();
   const double width = gridExtent.widthRadians(), height = gridExtent.heightRadians();
-  constexpr int kPerEdge = 256;
-  std::vector<double> lons;
-  double south = kPi, north = -kPi;
-  const auto add = [&](double u, double v) {
-    const Cartographic g = rotation.earthOf(Cartographic{w + u * width, s + v * height, 0.0});
-    lons.push_back(g.longitudeRadians);
-    south = std::min(south, g.latitudeRadians);
-    north = std::max(north, g.latitudeRadians);
-  };
-  for (int i = 0; i <= kPerEdge; ++i) {
-    const double t = double(i) / kPerEdge;
-    add(t, 0.0);
-    add(t, 1.0);
-    add(0.0, t);
-    add(1.0, t);
-  }
-  const double margin = 1e-3 * std::max(width, height);
   const auto holds = [&](double lat) {
     const Cartographic g = rotation.gridOf(Cartographic{0.0, lat, 0.0});
     return gridExtent.contains(g.longitudeRadians, g.latitudeRadians);
   };
-  const bool northPole = holds(kPi / 2.0), southPole = holds(-kPi / 2.0);
-  south = southPole ? -kPi / 2.0 : std::max(south - margin, -kPi / 2.0);
-  north = northPole ? kPi / 2.0 : std::min(north + margin, kPi / 2.0);
-  if (northPole || southPole || gridExtent.isGlobal())
-    return GeoExtent::fromDegrees(-180.0, degrees(south), 180.0, degrees(north)).value();
-  std::sort(lons.begin(), lons.end());
-  auto [west, east] = shortestArc(lons, kTwoPi);
-  west -= margin;
-  east += margin;
-  if (east - west >= kTwoPi)
-    return GeoExtent::fromDegrees(-180.0, degrees(south), 180.0, degrees(north)).value();
-  return GeoExtent::fromDegrees(degrees(west), degrees(south), degrees(east), degrees(north))
-      .value();
+  return outlineBounds(
+      [&](double u, double v) {
+        const Cartographic g = rotation.earthOf(Cartographic{w + u * width, s + v * height, 0.0});
+        return glm::dvec2(g.longitudeRadians, g.latitudeRadians);
+      },
+      1e-3 * std::max(width, height), holds(kPi / 2.0), holds(-kPi / 2.0), gridExtent.isGlobal());
 }
 
 }  // namespace atmo::geo

@@ -43,44 +43,29 @@ glm::dvec2 Lattice::yDirection(double lon) const {
 }
 
 GeoExtent Lattice::geographicBounds() const {
-  constexpr int kPerEdge = 256;
-  std::vector<double> lons;
-  double south = kPi, north = -kPi;
-  const auto add = [&](double u, double v) {
-    const MapProjection::LonLat q = lonLatAt(u, v);
-    lons.push_back(wrapAngle(q.lon));
-    south = std::min(south, q.lat);
-    north = std::max(north, q.lat);
-  };
-  for (int i = 0; i <= kPerEdge; ++i) {
-    const double t = double(i) / kPerEdge;
-    add(t, 0.0);
-    add(t, 1.0);
-    add(0.0, t);
-    add(1.0, t);
-  }
-  // The hemisphere's pole is the plane's origin: inside the lattice when (0, 0) is.
+  // The hemisphere's pole is the plane's origin: held when (0, 0) lies on the lattice.
   const bool pole = x0 <= 0.0 && x1 >= 0.0 && y0 <= 0.0 && y1 >= 0.0;
-  const double margin = 1e-3 * std::max(north - south, 1e-6);
-  if (pole) {
-    const bool northern = projection.hemisphere() > 0.0;
-    const double s = northern ? south - margin : -kPi / 2.0;
-    const double n = northern ? kPi / 2.0 : north + margin;
-    return GeoExtent::fromDegrees(-180.0, degrees(std::max(s, -kPi / 2.0)), 180.0,
-                                  degrees(std::min(n, kPi / 2.0)))
-        .value();
-  }
-  std::sort(lons.begin(), lons.end());
-  auto [west, east] = shortestArc(lons, kTwoPi);
-  const double lonMargin = 1e-3 * std::max(east - west, 1e-6);
-  west -= lonMargin;
-  east += lonMargin;
-  south = std::max(south - margin, -kPi / 2.0);
-  north = std::min(north + margin, kPi / 2.0);
-  if (east - west >= kTwoPi)
-    return GeoExtent::fromDegrees(-180.0, degrees(south), 180.0, degrees(north)).value();
-  return GeoExtent::fromDegrees(degrees(west), degrees(south), degrees(east), degrees(north))
-      .value();
+  const bool northern = projection.hemisphere() > 0.0;
+  const double span = std::max(x1 - x0, y1 - y0) / projection.radius();  // radians, about
+  return outlineBounds(
+      [&](double u, double v) {
+        const MapProjection::LonLat q = lonLatAt(u, v);
+        return glm::dvec2(q.lon, q.lat);
+      },
+      1e-3 * span, pole && northern, pole && !northern);
+}
+
+std::pair<double, double> Lattice::planePerMetreRange(double rho) const {
+  // The scale depends on the latitude alone, and along a meridian falls to its least at
+  // sin φ = h·n (Lambert's; a polar stereographic plane's at its pole) and rises either side:
+  // its extremes over the lattice are at the outline's southmost and northmost latitudes, or
+  // that least one where it lies between them.
+  const GeoExtent box = geographicBounds();
+  const double least = projection.hemisphere() * std::asin(std::min(projection.cone(), 1.0));
+  double lo = std::min(planePerMetre(box.southRadians(), rho), planePerMetre(box.northRadians(), rho));
+  double hi = std::max(planePerMetre(box.southRadians(), rho), planePerMetre(box.northRadians(), rho));
+  if (least > box.southRadians() && least < box.northRadians()) lo = std::min(lo, planePerMetre(least, rho));
+  return {lo, hi};
 }
 
 std::string Lattice::describe(std::size_t nx, std::size_t ny) const {

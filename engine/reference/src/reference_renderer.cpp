@@ -71,13 +71,9 @@ class Marcher {
       if (!p.axes[1].empty()) cy = p.axes[1].minCellSize();
       groundCellMeters_ = std::min(cx * p.extent.widthRadians() * R * std::cos(lat),
                                    cy * p.extent.heightRadians() * R);
-      if (p.lattice) {  // the plane's cell over the largest map scale at a corner or the middle
-        const geo::Lattice& l = *p.lattice;
-        double most = 0.0;
-        for (const auto& [u, v] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}, {1.0, 1.0}, {0.5, 0.5}})
-          most = std::max(most, l.planePerMetre(l.lonLatAt(u, v).lat, R));
-        groundCellMeters_ = std::min(cx * (l.x1 - l.x0), cy * (l.y1 - l.y0)) / most;
-      }
+      if (const auto& l = p.lattice)  // the plane's cell over the largest map scale on it
+        groundCellMeters_ =
+            std::min(cx * (l->x1 - l->x0), cy * (l->y1 - l->y0)) / l->planePerMetreRange(R).second;
     }
     // A transfer function with no opacity anywhere and no surfaces: the volume adds nothing,
     // the march can be left out (a slice or curtain drawn alone).
@@ -277,11 +273,7 @@ class Marcher {
     const geo::Cartographic c = geo::toCartographic(p, k_);
     rho = glm::length(p);
     lat = c.latitudeRadians;
-    const glm::dvec2 uv = pl.lattice ? pl.lattice->coordinatesOf(c.longitudeRadians, lat)
-                                     : glm::dvec2(pl.extent.longitudeOffsetRadians(c.longitudeRadians) /
-                                                 pl.extent.widthRadians(),
-                                             (lat - pl.extent.southRadians()) /
-                                                 pl.extent.heightRadians());
+    const glm::dvec2 uv = volume::gridAxesCoordinates(pl, c.longitudeRadians, lat);
     return {uv.x, uv.y, (c.heightMeters - pl.bottomMeters) / (pl.topMeters - pl.bottomMeters)};
   }
 
@@ -306,21 +298,10 @@ class Marcher {
     const double h = std::hypot(a.up.x, a.up.y);
     const dvec3 east = h > 0.0 ? dvec3(-a.up.y, a.up.x, 0.0) / h : dvec3(0.0, 1.0, 0.0);
     const dvec3 north = glm::cross(a.up, east);
-    const double vertical = (pl.topMeters - pl.bottomMeters) * k_;
-    if (pl.lattice) {
-      const geo::Lattice& l = *pl.lattice;
-      const double lon = std::atan2(p.y, p.x);
-      const glm::dvec2 ex = l.xDirection(lon), ey = l.yDirection(lon);
-      a.x = ex.x * east + ex.y * north;
-      a.y = ey.x * east + ey.y * north;
-      const double scale = l.planePerMetre(lat, rho);
-      a.metres = dvec3((l.x1 - l.x0) / scale, (l.y1 - l.y0) / scale, vertical);
-      return a;
-    }
-    a.x = east;
-    a.y = north;
-    a.metres = dvec3(pl.extent.widthRadians() * rho * std::max(std::cos(lat), 1e-4),
-                     pl.extent.heightRadians() * rho, vertical);
+    const volume::GroundAxes g = volume::groundAxes(pl, std::atan2(p.y, p.x), lat, rho, 1e-4);
+    a.x = g.u.x * east + g.u.y * north;
+    a.y = g.v.x * east + g.v.y * north;
+    a.metres = dvec3(g.metresPerUnit, (pl.topMeters - pl.bottomMeters) * k_);
     return a;
   }
 

@@ -45,11 +45,30 @@ struct Faces {
 
 }  // namespace
 
-glm::dvec2 gridCoordinates(const VolumePlacement& p, double lon, double lat) {
+glm::dvec2 gridAxesCoordinates(const VolumePlacement& p, double lon, double lat) {
   if (p.lattice) return p.lattice->coordinatesOf(lon, lat);
+  return {p.extent.longitudeOffsetRadians(lon) / p.extent.widthRadians(),
+          (lat - p.extent.southRadians()) / p.extent.heightRadians()};
+}
+
+glm::dvec2 gridCoordinates(const VolumePlacement& p, double lon, double lat) {
   const geo::Cartographic g = p.rotation.gridOf(geo::Cartographic{lon, lat, 0.0});
-  return {p.extent.longitudeOffsetRadians(g.longitudeRadians) / p.extent.widthRadians(),
-          (g.latitudeRadians - p.extent.southRadians()) / p.extent.heightRadians()};
+  return gridAxesCoordinates(p, g.longitudeRadians, g.latitudeRadians);
+}
+
+GroundAxes groundAxes(const VolumePlacement& p, double lon, double lat, double rho,
+                      double cosFloor) {
+  GroundAxes a;
+  if (const auto& l = p.lattice) {
+    a.u = l->xDirection(lon);
+    a.v = l->yDirection(lon);
+    const double scale = l->planePerMetre(lat, rho);
+    a.metresPerUnit = glm::dvec2((l->x1 - l->x0) / scale, (l->y1 - l->y0) / scale);
+    return a;
+  }
+  a.metresPerUnit = glm::dvec2(p.extent.widthRadians() * rho * std::max(std::cos(lat), cosFloor),
+                               p.extent.heightRadians() * rho);
+  return a;
 }
 
 geo::Cartographic gridAxesAt(const VolumePlacement& p, double u, double v, double h) {
@@ -65,7 +84,7 @@ geo::Cartographic geographicAt(const VolumePlacement& p, double u, double v, dou
 
 bool onGrid(const VolumePlacement& p, const geo::Cartographic& c) {
   if (!p.lattice) return p.extent.contains(c.longitudeRadians, c.latitudeRadians);
-  const glm::dvec2 uv = p.lattice->coordinatesOf(c.longitudeRadians, c.latitudeRadians);
+  const glm::dvec2 uv = gridAxesCoordinates(p, c.longitudeRadians, c.latitudeRadians);
   return uv.x >= 0.0 && uv.x <= 1.0 && uv.y >= 0.0 && uv.y <= 1.0;
 }
 
@@ -77,24 +96,19 @@ geo::Camera inGridAxes(const geo::Camera& camera, const VolumePlacement& placeme
                                camera.verticalFovRadians());
 }
 
-// Longer than a screen (95 lines) on purpose: the segment counts, the shells' radii, the
-// equatorward edge rows and the faces all read the same few lambdas over one vertex grid, and
-// the hull is only right when they agree; split, each part would take the whole grid again.
 namespace {
 // The hull of a grid on a cone's lattice: the top and bottom shells over a grid of the
 // lattice's (u, v), the walls along its four edges. The lattice's lines are straight on the
 // plane, curved on the globe: between two vertices a wall's chord strays from its line by at
 // most a segment's sagitta on the sphere (L²/8R), so the outline is widened by that, and by
 // half a cell at least (the march cuts at the lattice's own edges: insideWalls).
-BoundingMesh latticeMesh(const VolumePlacement& p, double exaggeration, double segment) {
+BoundingMesh latticeMesh(const VolumePlacement& p, double exaggeration) {
   const geo::Lattice& l = *p.lattice;
   BoundingMesh m;
   m.exaggeration = exaggeration;
   const double R = geo::kEarthRadiusMeters;
-  double finest = 1e300;  // the smallest plane metres per metre over the corners and centre
-  for (const auto& [u, v] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}, {1.0, 1.0}, {0.5, 0.5}})
-    finest = std::min(finest, l.planePerMetre(l.lonLatAt(u, v).lat, R));
-  const double planeSegment = segment * R * finest;
+  const double finest = l.planePerMetreRange(R).first;  // the least plane metres per metre
+  const double planeSegment = segmentRadians(p, exaggeration) * R * finest;
   const double width = l.x1 - l.x0, height = l.y1 - l.y0;
   m.lonSegments = std::clamp<std::size_t>(std::size_t(std::ceil(width / planeSegment)), 1,
                                           std::clamp<std::size_t>(p.nx - 1, 1, 1024));
@@ -165,11 +179,12 @@ BoundingMesh latticeMesh(const VolumePlacement& p, double exaggeration, double s
   for (const auto& q : points) m.positions.push_back(glm::vec3(q - m.originMeters));
   return m;
 }
-}  // namespace
 
-BoundingMesh BoundingMesh::build(const VolumePlacement& p, double exaggeration) {
-  assert(exaggeration > 0.0);
-  if (p.lattice) return latticeMesh(p, exaggeration, segmentRadians(p, exaggeration));
+// The hull of a lon/lat grid. Longer than a screen (93 lines) on purpose: the segment counts,
+// the shells' radii, the equatorward edge rows and the faces all read the same few lambdas
+// over one vertex grid, and the hull is only right when they agree; split, each part would
+// take the whole grid again.
+BoundingMesh lonLatMesh(const VolumePlacement& p, double exaggeration) {
   BoundingMesh m;
   m.exaggeration = exaggeration;
   const geo::GeoExtent& e = p.extent;
@@ -261,6 +276,13 @@ BoundingMesh BoundingMesh::build(const VolumePlacement& p, double exaggeration) 
   m.positions.reserve(points.size());
   for (const auto& q : points) m.positions.push_back(glm::vec3(q - m.originMeters));
   return m;
+}
+
+}  // namespace
+
+BoundingMesh BoundingMesh::build(const VolumePlacement& p, double exaggeration) {
+  assert(exaggeration > 0.0);
+  return p.lattice ? latticeMesh(p, exaggeration) : lonLatMesh(p, exaggeration);
 }
 
 VolumePlacement subPlacement(const VolumePlacement& p, const IndexBox& box) {

@@ -505,6 +505,9 @@ bool overlapsBox(double c0, double c1, double b0, double b1, double period) {
 struct ColumnLattice {
   std::size_t nx = 0, ny = 0;
   std::vector<double> lon, lat, meters;  // meters: nx × ny, x fastest
+  // A lattice's (VolumePlacement::lattice; lon and lat are then its plane's x and y): each
+  // point's latitude, nx × ny, for the map scale at a brick's corners.
+  std::vector<double> pointLat;
 };
 
 ColumnLattice columnLattice(const PageLayout& layout, const data::Dataset& fine, const ViewNeed& view) {
@@ -526,22 +529,31 @@ ColumnLattice columnLattice(const PageLayout& layout, const data::Dataset& fine,
   // The eye in the grid's axes, where the lattice's longitudes and latitudes are counted.
   const glm::dvec3 eye = view.placement.rotation.gridOf(view.camera.positionMeters());
   const double e2 = glm::dot(eye, eye);
-  std::vector<double> cosLon(L.nx), sinLon(L.nx);
-  for (std::size_t i = 0; i < L.nx; ++i) {
+  const auto& lattice = view.placement.lattice;
+  std::vector<double> cosLon(L.nx), sinLon(L.nx), cosLat(L.ny), sinLat(L.ny);
+  for (std::size_t i = 0; i < L.nx && !lattice; ++i) {
     cosLon[i] = std::cos(L.lon[i]);
     sinLon[i] = std::sin(L.lon[i]);
   }
+  for (std::size_t j = 0; j < L.ny && !lattice; ++j) {
+    cosLat[j] = std::cos(L.lat[j]);
+    sinLat[j] = std::sin(L.lat[j]);
+  }
+  // A point's unit vector: its row's and column's trigonometry, or a lattice's projection.
+  const auto unitAt = [&](std::size_t i, std::size_t j) {
+    if (lattice) {
+      const geo::MapProjection::LonLat q = lattice->projection.inverse({L.lon[i], L.lat[j]});
+      L.pointLat[i + L.nx * j] = q.lat;
+      return geo::surfaceNormal(q.lon, q.lat);
+    }
+    return glm::dvec3(cosLat[j] * cosLon[i], cosLat[j] * sinLon[i], sinLat[j]);
+  };
   L.meters.resize(L.nx * L.ny);
-  const auto& lattice = view.placement.lattice;  // its axes are the plane's x and y, metres
+  if (lattice) L.pointLat.resize(L.nx * L.ny);
   for (std::size_t j = 0; j < L.ny; ++j) {
-    const double cLat = std::cos(L.lat[j]), sLat = std::sin(L.lat[j]);
     for (std::size_t i = 0; i < L.nx; ++i) {
       // |r·u − e|² = r² + |e|² − 2 r (u · e) at the bottom and top radii r.
-      double ue = cLat * cosLon[i] * eye.x + cLat * sinLon[i] * eye.y + sLat * eye.z;
-      if (lattice) {
-        const geo::MapProjection::LonLat q = lattice->projection.inverse({L.lon[i], L.lat[j]});
-        ue = glm::dot(geo::surfaceNormal(q.lon, q.lat), eye);
-      }
+      const double ue = glm::dot(unitAt(i, j), eye);
       double best = std::numeric_limits<double>::infinity();
       for (double h : {view.placement.bottomMeters, view.placement.topMeters}) {
         const double r = R + h * k;
@@ -565,24 +577,11 @@ std::vector<BrickView> viewBricks(const PageLayout& layout, const data::Dataset&
   const geo::Cartographic eyeGeo =  // in the grid's longitude and latitude
       geo::toCartographic(view.placement.rotation.gridOf(view.camera.positionMeters()), k);
   const double period = layout.wraps() ? double(fine.longitude().size()) : 0.0;
-  const auto& lattice = view.placement.lattice;  // L's lon and lat: the plane's x and y
-  // A lattice's brick (plane x0..x1, y0..y1): the eye's height above it where it is over it.
-  const auto overLattice = [&](const geo::Lattice& l, const geo::Cartographic& eye, double px0,
-                               double px1, double py0, double py1) {
-    const geo::MapProjection::Point q = l.projection.forward({eye.longitudeRadians, eye.latitudeRadians});
-    if (q.x < px0 || q.x > px1 || q.y < py0 || q.y > py1) return std::numeric_limits<double>::infinity();
-    const double hk = eye.heightMeters * k;
-    return std::max({0.0, hk - top * k, bottom * k - hk});
-  };
-  // Its cell on the ground: the plane's over the largest map scale at its corners.
-  const auto latticeCell = [&](const geo::Lattice& l, double px0, double px1, double py0,
-                               double py1, double cellsX, double cellsY) {
-    double most = 0.0;
-    for (const double px : {px0, px1})
-      for (const double py : {py0, py1})
-        most = std::max(most, l.planePerMetre(l.projection.inverse({px, py}).lat, R));
-    return std::max((px1 - px0) / cellsX, (py1 - py0) / cellsY) / most;
-  };
+  // A lattice's bricks are boxes of its plane (L's lon and lat are then its x and y): the eye
+  // is over one where its point on the plane is in it.
+  const auto& lattice = view.placement.lattice;
+  geo::MapProjection::Point eyePlane;
+  if (lattice) eyePlane = lattice->projection.forward({eyeGeo.longitudeRadians, eyeGeo.latitudeRadians});
   for (std::size_t by = 0; by < f.bricksY; ++by)
     for (std::size_t bx = 0; bx < f.bricksX; ++bx) {
       BrickView& v = out[bx + f.bricksX * by];
@@ -599,16 +598,25 @@ std::vector<BrickView> viewBricks(const PageLayout& layout, const data::Dataset&
       for (std::size_t j = 4 * by; j <= 4 * by + 4; ++j)
         for (std::size_t i = 4 * bx; i <= 4 * bx + 4; ++i) nearest = std::min(nearest, L.meters[i + L.nx * j]);
       const double dLon = std::remainder(eyeGeo.longitudeRadians - lon0, 2.0 * geo::kPi);
-      if (!lattice && dLon >= 0.0 && dLon <= lon1 - lon0 && eyeGeo.latitudeRadians >= lat0 &&
-          eyeGeo.latitudeRadians <= lat1) {
+      const bool over = lattice ? eyePlane.x >= lon0 && eyePlane.x <= lon1 && eyePlane.y >= lat0 &&
+                                      eyePlane.y <= lat1
+                                : dLon >= 0.0 && dLon <= lon1 - lon0 &&
+                                      eyeGeo.latitudeRadians >= lat0 && eyeGeo.latitudeRadians <= lat1;
+      if (over) {
         const double hk = eyeGeo.heightMeters * k;
         nearest = std::min(nearest, std::max({0.0, hk - top * k, bottom * k - hk}));
       }
-      if (lattice) nearest = std::min(nearest, overLattice(*lattice, eyeGeo, lon0, lon1, lat0, lat1));
       v.meters = nearest;
+      if (lattice) {  // the plane's cell over the largest map scale at the brick's corners
+        double most = 0.0;
+        for (const std::size_t j : {4 * by, 4 * by + 4})
+          for (const std::size_t i : {4 * bx, 4 * bx + 4})
+            most = std::max(most, lattice->planePerMetre(L.pointLat[i + L.nx * j], R));
+        v.cellMeters = std::max((lon1 - lon0) / (x1 - x0), (lat1 - lat0) / (y1 - y0)) / most;
+        continue;
+      }
       const double cosLat = std::max(std::cos(lat0), std::cos(lat1));
       v.cellMeters = R * std::max((lon1 - lon0) * cosLat / (x1 - x0), (lat1 - lat0) / (y1 - y0));
-      if (lattice) v.cellMeters = latticeCell(*lattice, lon0, lon1, lat0, lat1, x1 - x0, y1 - y0);
     }
   return out;
 }

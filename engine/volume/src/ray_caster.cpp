@@ -25,7 +25,7 @@ bool cameraInside(const geo::Camera& camera, const VolumePlacement& p, double ex
 
 namespace {
 // The lattice's members of the volume block (common_volume.glsl's LATTICE).
-void fillLattice(const geo::Lattice& l, VolumeBlockData& b) {
+void fillLattice(const geo::Lattice& l, double scaleMost, VolumeBlockData& b) {
   const geo::MapProjection& m = l.projection;
   const bool polar = m.kind() == geo::MapProjection::Kind::PolarStereographic;
   b.latticeCone = glm::vec4(float(m.cone()), float(m.coneScale()), float(m.hemisphere()),
@@ -33,7 +33,8 @@ void fillLattice(const geo::Lattice& l, VolumeBlockData& b) {
   b.latticePlane = glm::vec4(float(l.x0), float(l.y0), float(1.0 / (l.x1 - l.x0)),
                              float(1.0 / (l.y1 - l.y0)));
   b.latticeTurn = glm::vec4(float(std::cos(m.standardLongitude())),
-                            float(std::sin(m.standardLongitude())), 0.0f, 0.0f);
+                            float(std::sin(m.standardLongitude())),
+                            float(1.0 / scaleMost), 0.0f);
 }
 }  // namespace
 
@@ -218,6 +219,7 @@ void RayCaster::setPlacement(const VolumePlacement& p) {
   if (hasPlacement_ && p == placement_) return;
   placement_ = p;
   hasPlacement_ = true;
+  latticeScaleMost_ = p.lattice ? p.lattice->planePerMetreRange(1.0).second : 1.0;
   full_ = {};  // the meshes follow at the frame's k (buildMeshes)
   curtain_ = {};  // and the curtain (renderCurtain) and a slice's ground (renderSlice)
   ground_ = {};
@@ -451,7 +453,7 @@ void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeSampler
   texture.fillPaging(b);
   const glm::mat3 gridFromScene(p.rotation.toGrid);
   for (int i = 0; i < 3; ++i) b.gridFromScene[i] = glm::vec4(gridFromScene[i], 0.0f);
-  if (p.lattice) fillLattice(*p.lattice, b);
+  if (p.lattice) fillLattice(*p.lattice, latticeScaleMost_, b);
   volumeBlock_.update(0, sizeof(b), &b);
   volumeBlock_.bindUniform(ATMO_BLOCK_VOLUME);
 }

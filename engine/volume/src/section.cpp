@@ -30,15 +30,13 @@ SectionPoint pointOf(const dvec3& u) {
 double crossingsPerMeter(const dvec3& geographic, const dvec3& geographicTangent,
                          const VolumePlacement& p) {
   if (p.lattice) {  // a lattice's cells along its own axes, at the map scale there
-    const geo::Lattice& l = *p.lattice;
     const SectionPoint g = pointOf(geographic);
     const geo::LocalFrame f = geo::localFrame(g.longitudeRadians, g.latitudeRadians);
     const glm::dvec2 t(glm::dot(geographicTangent, f.east), glm::dot(geographicTangent, f.north));
-    const glm::dvec2 ex = l.xDirection(g.longitudeRadians), ey = l.yDirection(g.longitudeRadians);
-    const double scale = l.planePerMetre(g.latitudeRadians, geo::kEarthRadiusMeters);
-    const double dx = (l.x1 - l.x0) / double(p.nx - 1) / scale;
-    const double dy = (l.y1 - l.y0) / double(p.ny - 1) / scale;
-    return std::abs(glm::dot(t, ex)) / dx + std::abs(glm::dot(t, ey)) / dy;
+    const GroundAxes a =
+        groundAxes(p, g.longitudeRadians, g.latitudeRadians, geo::kEarthRadiusMeters, 1e-6);
+    const glm::dvec2 cell = a.metresPerUnit / glm::dvec2(double(p.nx - 1), double(p.ny - 1));
+    return std::abs(glm::dot(t, a.u)) / cell.x + std::abs(glm::dot(t, a.v)) / cell.y;
   }
   // In the grid's axes, where its cells are lon/lat cells (a rotated pole's turn).
   const dvec3 u = p.rotation.gridOf(geographic), tangent = p.rotation.gridOf(geographicTangent);

@@ -56,7 +56,7 @@ struct VolumeBlockData {
   glm::vec4 gridFromScene[3];
   // LATTICE (VolumePlacement::lattice, geo/lattice.hpp): the cone (n, K, hemisphere, 1 for
   // polar stereographic), the plane (x0, y0, 1/(x1 − x0), 1/(y1 − y0)), (cos, sin) of the
-  // standard longitude.
+  // standard longitude and 1 / (the largest map scale · the projection's radius).
   glm::vec4 latticeCone{0.0f};
   glm::vec4 latticePlane{0.0f};
   glm::vec4 latticeTurn{0.0f};

@@ -3,6 +3,8 @@
  * A longitude/latitude rectangle that may cross the antimeridian (west > east) or span 360°, and
  * the normalised coordinates (u, v, s) of the paper's Eq. 3 over it.
  */
+#include <functional>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <string>
 #include <utility>
@@ -79,6 +81,18 @@ class GeoExtent {
  * start, past the last value by a period where the arc runs over the seam.
  */
 std::pair<double, double> shortestArc(const std::vector<double>& sorted, double period);
+
+/**
+ * @brief The geographic box of a grid's outline: @p lonLatAt(u, v) (radians) at 256 points an
+ * edge of the unit square of its normalised coordinates (a box's extremes lie on its outline
+ * unless it holds a pole, which then bounds it), the shortest arc of their longitudes, widened
+ * by @p margin radians each way for the chords between the points. Where @p northPole or
+ * @p southPole (the grid holds it) the box runs to it round every longitude, as it does round
+ * every longitude for @p allLongitudes (a grid global in its own axes). What a camera frames
+ * and `info` reports for a rotated grid (geographicBounds) and a lattice's.
+ */
+GeoExtent outlineBounds(const std::function<glm::dvec2(double u, double v)>& lonLatAt,
+                        double margin, bool northPole, bool southPole, bool allLongitudes = false);
 
 /**
  * @brief The paper's Eq. 3: normalised texture coordinates of a scene point.

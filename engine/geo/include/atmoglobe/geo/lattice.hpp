@@ -14,6 +14,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <string>
+#include <utility>
 
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/geo/extent.hpp"
@@ -44,6 +45,9 @@ struct Lattice {
    * conformal map: the same along x and y.
    */
   double planePerMetre(double lat, double rho) const;
+  /** @brief The least and the most of planePerMetre over the lattice (on a sphere of radius
+   * @p rho): what bounds a cell's size on the ground, at its smallest and largest. */
+  std::pair<double, double> planePerMetreRange(double rho) const;
   /**
    * @brief The ground directions of the lattice's +x and +y at longitude @p lon, as
    * (east, north) components: x along (cos a, −h·sin a), y along (h·sin a, cos a), with
@@ -51,8 +55,8 @@ struct Lattice {
    */
   glm::dvec2 xDirection(double lon) const;
   glm::dvec2 yDirection(double lon) const;
-  /** @brief The geographic box of the lattice's outline (256 points an edge, widened by a
-   * thousandth of the box; the pole where the lattice holds it). */
+  /** @brief The geographic box of the lattice's outline (geo::outlineBounds: 256 points an
+   * edge, widened by a thousandth of the lattice's span; the pole where the lattice holds it). */
   GeoExtent geographicBounds() const;
   /** @brief "Lambert conformal (true latitudes …) lattice, 10x8 nodes 30 km apart". */
   std::string describe(std::size_t nx, std::size_t ny) const;

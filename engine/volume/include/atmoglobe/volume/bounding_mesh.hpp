@@ -55,6 +55,22 @@ struct VolumePlacement {
  * (radians): through the lattice's projection, or the grid's rotation and the extent. Outside
  * [0, 1] off the grid. Before the axis maps (as the shader's uvs). */
 glm::dvec2 gridCoordinates(const VolumePlacement& placement, double lon, double lat);
+/** @brief The same of a longitude and latitude already in the grid's axes (a rotated grid's
+ * own; a lattice's are geographic): what the renderers' points, taken into them, meet. */
+glm::dvec2 gridAxesCoordinates(const VolumePlacement& placement, double lon, double lat);
+/**
+ * @brief The grid's horizontal axes on the ground at a point of longitude @p lon and latitude
+ * @p lat in the grid's axes and radius @p rho: the directions its +u and +v run, as (east,
+ * north) components (east and north themselves on a lon/lat grid, turned by the meridians'
+ * convergence on a lattice), and the metres one normalised unit spans along each (a lon/lat
+ * grid's width takes cos φ no smaller than @p cosFloor, so that it stays finite at a pole).
+ */
+struct GroundAxes {
+  glm::dvec2 u{1.0, 0.0}, v{0.0, 1.0};
+  glm::dvec2 metresPerUnit{1.0};
+};
+GroundAxes groundAxes(const VolumePlacement& placement, double lon, double lat, double rho,
+                      double cosFloor);
 /** @brief The geographic point at normalised (u, v) of @p placement's grid, height @p h. */
 geo::Cartographic geographicAt(const VolumePlacement& placement, double u, double v, double h);
 /** @brief The same point in the grid's axes (inGridAxes; where the meshes are built): a

@@ -157,6 +157,9 @@ class RayCaster {
   GroundBuffers ground_;
   std::map<unsigned, gl::Program> raycast_;  // by variant flags
   VolumePlacement placement_;
+  // A lattice's largest map scale times its projection's radius (geo::Lattice::
+  // planePerMetreRange at ρ = 1), found once per placement for the march's skipping reach.
+  double latticeScaleMost_ = 1.0;
   bool hasPlacement_ = false;
   // A bounding mesh on the GPU.
   struct MeshBuffers {
