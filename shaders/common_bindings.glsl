@@ -30,7 +30,14 @@
 // at ATMO_RAYCAST_VOLUME and its validity at ATMO_RAYCAST_VALIDITY.
 #define ATMO_RAYCAST_PAGES 17
 #define ATMO_RAYCAST_PAGES_NEXT 18
-#define ATMO_TEXTURE_UNITS 19
+// Column levels (COLUMNS, volume::VolumeTexture): each step's node heights, the levels' spans
+// over the columns of both steps, and the first guess of a point's level from its share of
+// the column.
+#define ATMO_RAYCAST_HEIGHTS 19
+#define ATMO_RAYCAST_HEIGHTS_NEXT 20
+#define ATMO_RAYCAST_LEVEL_SPANS 21
+#define ATMO_RAYCAST_LEVEL_SHARES 22
+#define ATMO_TEXTURE_UNITS 23
 // The slice pass (volume_slice.frag) uses the volume's units, its own transfer function in
 // the ray cast's (GL promises 16 units a stage: 0..15).
 #define ATMO_SLICE_TRANSFER 5

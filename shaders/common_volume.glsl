@@ -108,6 +108,7 @@ struct VolumePoint {
     float rho;         // scene radius, metres
     float cosLat;      // cos(latitude), from the point's distance to the axis
     float scale;       // LATTICE: plane metres per scene metre here (the map scale at ρ)
+    float layer;       // COLUMNS: the height of the layer holding it, metres (indexAt)
 };
 
 // A camera-relative point or a direction of the scene in the grid's axes (locate's input).
@@ -189,11 +190,100 @@ VolumePoint locate(vec3 p) {
     o.rho = rho;
     o.cosLat = horizontal / rho;
     o.scale = 1.0;
+    o.layer = 0.0;
 #ifdef LATTICE
     latticeLocate(w, rho, horizontal, o);
 #endif
     return o;
 }
+
+#ifdef COLUMNS
+// Levels in their columns (data::Dataset::columnLevels(): WRF's terrain-following levels as
+// the model wrote them). Each step's node heights are a texture of the values' size; a level's
+// height at a point is their bilinear at its (x, y), weighed in float (a texture unit's filter
+// holds its weights to 8 bits: over a ridge whose columns differ by 3 km that is 12 m, most of
+// a thin layer), blended in time as the values are; the point's level is where its column's
+// heights pass its own, linear in height between levels: the reference's rule
+// (engine/reference/src/reference_renderer.cpp). Found by bisection, its first two probes at
+// the level the point's share of its column's span guesses (uLevelShares) and the one next to
+// it: four levels where the guess holds, one more per halving where it does not.
+layout(binding = ATMO_RAYCAST_HEIGHTS) uniform sampler3D uHeights;
+layout(binding = ATMO_RAYCAST_HEIGHTS_NEXT) uniform sampler3D uHeightsNext;
+layout(binding = ATMO_RAYCAST_LEVEL_SPANS) uniform sampler1D uLevelSpans;    // lowest, highest (texelFetch)
+layout(binding = ATMO_RAYCAST_LEVEL_SHARES) uniform sampler1D uLevelShares;  // share → level / cells
+
+// Level k's height (metres) at the fractional column (x, y).
+// (A wrapping longitude's last cell joins its last column to its first.)
+float levelHeight(vec2 xy, int k) {
+    ivec2 size = ivec2(uTexSize.xy);
+    vec2 c = clamp(xy, vec2(0.0), vec2(size - 1));
+    ivec2 i0 = min(ivec2(floor(c)), size - 2);
+    if (uGlobal != 0) {
+        c.x = mod(xy.x, float(size.x));
+        i0.x = min(int(floor(c.x)), size.x - 1);
+    }
+    vec2 w = c - vec2(i0);
+    int x1 = uGlobal != 0 ? (i0.x + 1) % size.x : i0.x + 1;
+    ivec3 a = ivec3(i0, k), b = ivec3(x1, i0.y, k), up = ivec3(0, 1, 0);
+    vec4 h = vec4(texelFetch(uHeights, a, 0).r, texelFetch(uHeights, b, 0).r,
+                  texelFetch(uHeights, a + up, 0).r, texelFetch(uHeights, b + up, 0).r);
+#ifdef TIME_BLEND
+    vec4 n = vec4(texelFetch(uHeightsNext, a, 0).r, texelFetch(uHeightsNext, b, 0).r,
+                  texelFetch(uHeightsNext, a + up, 0).r, texelFetch(uHeightsNext, b + up, 0).r);
+    h = mix(h, n, uTimeFraction);
+#endif
+    return mix(mix(h.x, h.y, w.x), mix(h.z, h.w, w.x), w.y);
+}
+
+// The fractional level at height h in the column at (x, y), and its layer's height (metres).
+// Beyond the first and last levels the end layers go on (below 0, above the cells: no data
+// there, columnEdge()), so that the march's linear validity finds the column's ends.
+float columnLevel(vec2 xy, float h, out float layer) {
+    int n = int(uCells.z);
+    float lo = levelHeight(xy, 0), hi = levelHeight(xy, n);
+    if (h <= lo) {
+        layer = levelHeight(xy, 1) - lo;
+        return (h - lo) / layer;
+    }
+    if (h >= hi) {
+        layer = hi - levelHeight(xy, n - 1);
+        return float(n) + (h - hi) / layer;
+    }
+    float share = (h - lo) / (hi - lo);
+    float size = float(textureSize(uLevelShares, 0));
+    float guessed = textureLod(uLevelShares, (share * (size - 1.0) + 0.5) / size, 0.0).r;
+    int guess = clamp(int(guessed * float(n)), 0, n - 1);
+    int a = 0, b = n;
+    float ha = lo, hb = hi;
+    for (int i = 0; i < 18 && b - a > 1; ++i) {
+        int m = i == 0 ? guess : (i == 1 ? (a == guess ? guess + 1 : guess - 1) : (a + b) / 2);
+        if (m <= a || m >= b) m = (a + b) / 2;
+        float hm = levelHeight(xy, m);
+        if (hm <= h) {
+            a = m;
+            ha = hm;
+        } else {
+            b = m;
+            hb = hm;
+        }
+    }
+    layer = hb - ha;
+    return float(a) + (h - ha) / layer;
+}
+
+// The height (metres) of fractional level k in the column at (x, y), linear between levels.
+float columnHeight(vec2 xy, float k) {
+    int k0 = clamp(int(floor(k)), 0, int(uCells.z) - 1);
+    return mix(levelHeight(xy, k0), levelHeight(xy, k0 + 1), k - float(k0));
+}
+
+// How valid the column's ends let a point at fractional level k be: ½ on the first and the
+// last level, rising to 1 a layer inside and falling to 0 a layer outside, so that a step's
+// linear validity crosses ½ where the step crosses the column's end (raycast/segment.glsl).
+float columnEdge(float k) {
+    return clamp(0.5 + 0.5 * min(k, uCells.z - k), 0.0, 1.0);
+}
+#endif
 
 vec2 axisLookup(sampler1D map, float x) {
     return textureLod(map, (clamp(x, 0.0, 1.0) * (uLookupSize - 1.0) + 0.5) / uLookupSize, 0.0).rg;
@@ -201,7 +291,8 @@ vec2 axisLookup(sampler1D map, float x) {
 
 // Fractional grid index of normalised coordinates. Programs for grids with a non-uniform axis
 // are built with NON_UNIFORM; the others never look an axis up.
-vec3 gridIndex(vec3 uvs) {
+// The fractional grid index, but with COLUMNS the vertical's as its axis has it (not sought).
+vec3 horizontalIndex(vec3 uvs) {
     vec3 index = uvs * uCells;
 #ifdef NON_UNIFORM
     if (uNonUniform.x != 0) index.x = axisLookup(uAxisLookupX, uvs.x).r * uCells.x;
@@ -209,6 +300,21 @@ vec3 gridIndex(vec3 uvs) {
     if (uNonUniform.z != 0) index.z = axisLookup(uAxisLookupZ, uvs.z).r * uCells.z;
 #endif
     return index;
+}
+
+// With COLUMNS the level is the column's (columnLevel), and `layer` its layer's height.
+vec3 gridIndexLayer(vec3 uvs, out float layer) {
+    vec3 index = horizontalIndex(uvs);
+    layer = 0.0;
+#ifdef COLUMNS
+    index.z = columnLevel(index.xy, uBottom + uvs.z * (uTop - uBottom), layer);
+#endif
+    return index;
+}
+
+vec3 gridIndex(vec3 uvs) {
+    float layer;
+    return gridIndexLayer(uvs, layer);
 }
 
 // The value at a fractional grid index, in data units (the R8 format's stored fraction
@@ -223,6 +329,24 @@ vec2 blendSteps(vec2 current, vec2 next) {
     return vec2(g > 0.0 ? (current.r * wa + next.r * wb) / g : current.r, g);
 }
 #endif
+
+// Where a grid index reads the texture, and the validity there: with COLUMNS a level beyond
+// the column's ends reads the end's value, its validity falling with columnEdge().
+vec3 storedIndex(vec3 at) {
+#ifdef COLUMNS
+    return vec3(at.xy, clamp(at.z, 0.0, uCells.z));
+#else
+    return at;
+#endif
+}
+
+float columnValidity(float validity, vec3 at) {
+#ifdef COLUMNS
+    return min(validity, columnEdge(at.z));
+#else
+    return validity;
+#endif
+}
 
 // A stored texel's value in data units: the R8 format's fraction mapped back (the float
 // formats store data units).
@@ -276,31 +400,46 @@ vec2 pagedSample(int s, vec3 index) {
     return vec2(textureLod(uVolume, tc, 0.0).r, valid);
 }
 
-vec2 storedValue(vec3 index) {
+vec2 storedValue(vec3 at) {
+    vec3 index = storedIndex(at);
     vec2 sv = pagedSample(0, index);
 #ifdef TIME_BLEND
     sv = blendSteps(sv, pagedSample(1, index));
 #endif
-    return vec2(decodeStored(sv.r), sv.g);
+    return vec2(decodeStored(sv.r), columnValidity(sv.g, at));
 }
 #else
-vec2 storedValue(vec3 index) {
+vec2 storedValue(vec3 at) {
+    vec3 index = storedIndex(at);
     vec3 tc = (index + 0.5) / uTexSize;
     vec2 sv = vec2(textureLod(uVolume, tc, 0.0).r, validityAt(0, index));
 #ifdef TIME_BLEND
     sv = blendSteps(sv, vec2(textureLod(uVolumeNext, tc, 0.0).r, validityAt(1, index)));
 #endif
-    return vec2(decodeStored(sv.r), sv.g);
+    return vec2(decodeStored(sv.r), columnValidity(sv.g, at));
 }
 #endif
 
 // Size of the cell holding the point, per axis, in normalised units.
-vec3 cellSize(vec3 uvs) {
+// The axes' own cell sizes (with COLUMNS the vertical's is not the axis', see cellSize).
+vec3 axisCellSize(vec3 uvs) {
     vec3 size = 1.0 / uCells;
 #ifdef NON_UNIFORM
     if (uNonUniform.x != 0) size.x = axisLookup(uAxisLookupX, uvs.x).g;
     if (uNonUniform.y != 0) size.y = axisLookup(uAxisLookupY, uvs.y).g;
     if (uNonUniform.z != 0) size.z = axisLookup(uAxisLookupZ, uvs.z).g;
+#endif
+    return size;
+}
+
+// With COLUMNS the point's layer is sought in its column (four levels or more): callers that
+// know it (the adaptive march, VolumePoint::layer) use it instead.
+vec3 cellSize(vec3 uvs) {
+    vec3 size = axisCellSize(uvs);
+#ifdef COLUMNS
+    float layer;
+    gridIndexLayer(vec3(uvs.xy, clamp(uvs.z, 0.0, 1.0)), layer);
+    size.z = layer / (uTop - uBottom);
 #endif
     return size;
 }

@@ -38,8 +38,9 @@ void addDataOptions(CLI::App& command, DataText& text) {
 CLI::Option* addResampleOption(CLI::App& command, bool& resample) {
   return command.add_flag("--resample", resample,
                           "Resample a grid on a map projection's lattice (WRF's Lambert, polar "
-                          "stereographic) onto longitude/latitude axes (default: sampled on its "
-                          "lattice, as the model wrote it)");
+                          "stereographic) onto longitude/latitude axes and terrain-following "
+                          "levels onto fixed heights (default: sampled on its lattice and in "
+                          "each column's own levels, as the model wrote them)");
 }
 
 CLI::Option* addDataArgument(CLI::App& command, std::string& data, bool required) {

@@ -311,7 +311,7 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
 
 Result<data::OpenOptions> parseOpenOptions(const std::string& gridText, bool resample) {
   data::OpenOptions o;
-  o.resampleLattice = resample;
+  o.resample = resample;
   if (gridText.empty()) return o;
   auto g = data::GridSize::parse(gridText);
   if (!g) return g.error();

@@ -77,8 +77,11 @@ nlohmann::ordered_json stepJson(const data::Dataset& d, bool fieldsOnly) {
   std::size_t file = served;
   if (const auto* w = dynamic_cast<const data::WrfDataset*>(&d))
     file = w->nativeNx() * w->nativeNy() * (fieldsOnly ? 1 : w->nativeNz());
+  // Column levels add each node's height, once a step for all its variables.
+  const std::size_t heights = d.columnLevels() ? served : 0;
   return {{"points", served},
           {"bytes_float32", served * sizeof(float)},
+          {"column_heights_bytes_float32", heights * sizeof(float)},
           {"file_points", file},
           {"served_as_the_file", served == file && !d.horizontalResampling() &&
                                      !d.verticalResampling()}};
@@ -164,6 +167,15 @@ nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json v
     j["axes"].erase("vertical");
     return j;
   }
+  const auto [lowest, highest] = d.levelBounds();
+  j["axes"]["vertical"]["sampled"] =
+      d.columnLevels() ? "in each column" : (d.verticalResampling() ? "resampled" : "as the axis");
+  if (d.columnLevels())
+    // Each column's own levels (docs/DATA.md): the axis holds their mean heights, the bounds
+    // are where any column's levels reach (step 0's, widened for the later steps).
+    j["axes"]["vertical"]["columns"] = {{"lowest_m", lowest},
+                                        {"highest_m", highest},
+                                        {"margin", data::Dataset::kColumnLevelMargin}};
   if (const auto& r = d.verticalResampling()) {
     // The error of putting column-dependent levels on one vertical axis (docs/DATA.md).
     j["axes"]["vertical"]["resampling"] = {{"method", r->method},
@@ -235,10 +247,17 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j, b
   }
   const bool onLattice = d.lattice().has_value();  // its axes are the plane's x and y
   std::printf("  grid      %zu %s x %zu %s x %zu levels, %zu time steps\n", lon.size(),
-              onLattice ? "x" : "lon", lat.size(), onLattice ? "y" : "lat", z.size(),
+              onLattice ? "lattice x" : "lon", lat.size(), onLattice ? "y" : "lat", z.size(),
               d.time().size());
-  std::printf("  vertical  %s, %.1f .. %.1f m%s\n", data::toString(d.verticalKind()), minOf(z),
-              maxOf(z), d.vertical().uniform ? "" : " (non-uniform)");
+  if (d.columnLevels()) {
+    const auto [lowest, highest] = d.levelBounds();
+    std::printf("  vertical  %s, each column's own levels (sampled natively): %zu levels within "
+                "%.1f .. %.1f m, their mean heights %.1f .. %.1f m\n",
+                data::toString(d.verticalKind()), z.size(), lowest, highest, minOf(z), maxOf(z));
+  } else {
+    std::printf("  vertical  %s, %.1f .. %.1f m%s\n", data::toString(d.verticalKind()), minOf(z),
+                maxOf(z), d.vertical().uniform ? "" : " (non-uniform)");
+  }
   if (const auto& g = d.mapGrid()) {
     std::printf("  map       %s\n", g->projection.c_str());
     std::printf(

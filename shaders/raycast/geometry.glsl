@@ -21,18 +21,23 @@ bool roots(float b, float c, out float lo, out float hi) {
     return real;
 }
 
-// r0² − r², r the radius of level j (R + h_j·k), without Earth-sized squares. The bottom and
-// top levels are the shells clipToShells() cuts the ray to, the same numbers: a level root and
-// a clip root of one sphere must not differ by rounding.
+// r0² − r², r the radius of the sphere at height h (R + h·k, h true altitude in metres),
+// without Earth-sized squares.
+float sphereC(float h) {
+    float hk = h * uExaggeration;
+    return (uOriginLift - hk) * (2.0 * uRadius + uOriginLift + hk);
+}
+
+// The same of level j. The bottom and top levels are the shells clipToShells() cuts the ray
+// to, the same numbers: a level root and a clip root of one sphere must not differ by rounding.
 float levelC(int j) {
     if (j == 0) return uShellC.x;
     if (j == int(uCells.z)) return uShellC.y;
 #ifdef NON_UNIFORM
-    float hk = texelFetch(uLevelHeights, j, 0).r * uExaggeration;
+    return sphereC(texelFetch(uLevelHeights, j, 0).r);
 #else
-    float hk = (uBottom + float(j) * (uTop - uBottom) / uCells.z) * uExaggeration;
+    return sphereC(uBottom + float(j) * (uTop - uBottom) / uCells.z);
 #endif
-    return (uOriginLift - hk) * (2.0 * uRadius + uOriginLift + hk);
 }
 
 // The lon/lat walls only: between the shells the altitude is known to be inside.
@@ -40,8 +45,9 @@ bool insideWalls(vec3 uvs) {
     return all(greaterThanEqual(uvs.xy, vec2(0.0))) && all(lessThanEqual(uvs.xy, vec2(1.0)));
 }
 
-vec3 indexAt(vec3 uvs) {
-    return gridIndex(vec3(uvs.xy, clamp(uvs.z, 0.0, 1.0)));
+// The point's grid index; with COLUMNS its layer's height is kept in pt.layer.
+vec3 indexAt(inout VolumePoint pt) {
+    return gridIndexLayer(vec3(pt.uvs.xy, clamp(pt.uvs.z, 0.0, 1.0)), pt.layer);
 }
 
 // (sin, cos) of the angle a + δ from a's (sin, cos), for |δ| within a cell or so (the series'
@@ -65,8 +71,8 @@ float nextFace(VolumePoint pt, vec3 index, vec3 d, float t, out int axis, out fl
 #else
     vec2 sp = vec2(1.0);
 #endif
-    vec3 size = voxelSize(pt);
-    vec2 rate = vec2(dot(d, pt.east), dot(d, pt.north)) / size.xy / sp;
+    vec2 size = metresPerUnit(pt).xy / uCells.xy;  // (a lattice's axes are uniform)
+    vec2 rate = vec2(dot(d, pt.east), dot(d, pt.north)) / size / sp;
     float best = 3.0e38;
     axis = -1;
     face = 0.0;

@@ -42,11 +42,12 @@ vec2 gridPoint(ivec3 i) {
 
 // As classifyIndex() classifies: (transfer coordinate, validity), each step trilinear and the
 // two blended as storedValue() blends them.
-vec2 exactIndex(vec3 index) {
+vec2 exactIndex(vec3 at) {
+    vec3 index = storedIndex(at);  // (storedValue's rule)
 #ifdef PAGED
     // A paged volume's points are its bricks' at the level chosen there, not the file's: the
     // hardware's filter (a few bits of weight, docs/RENDERING.md "Bricks and the page table").
-    vec2 sv = storedValue(index);
+    vec2 sv = storedValue(at);
     return vec2(transferCoordinate(sv.r, uTfMin, uTfMax), sv.g);
 #else
     vec3 base = floor(index);
@@ -66,6 +67,7 @@ vec2 exactIndex(vec3 index) {
 #ifdef TIME_BLEND
     sum = blendSteps(sum, sumNext);
 #endif
+    sum.g = columnValidity(sum.g, at);
     float value = decodeStored(sum.r);
     return vec2(transferCoordinate(value, uTfMin, uTfMax), sum.g);
 #endif
@@ -73,7 +75,7 @@ vec2 exactIndex(vec3 index) {
 
 vec2 valueOnRay(Ray ray, float t, out VolumePoint pt, out vec3 index) {
     pt = locate((ray.tEnter + t) * ray.d);
-    index = indexAt(pt.uvs);
+    index = indexAt(pt);
     return exactIndex(index);
 }
 
@@ -129,6 +131,11 @@ vec3 isoNormal(VolumePoint pt, vec3 index, vec3 d) {
             hi[a] = min(hi[a], uCells[a]);
         }
         float span = (axisPosition(a, hi[a]) - axisPosition(a, lo[a])) * metres[a];
+#ifdef COLUMNS
+        // (The level's tilt over the terrain is left out: the normal shades, it places nothing.)
+        if (a == 2)
+            span = (columnHeight(index.xy, hi.z) - columnHeight(index.xy, lo.z)) * uExaggeration;
+#endif
         g[a] = (exactIndex(hi).x - exactIndex(lo).x) / max(span, 1e-30);
     }
     vec3 n = g.x * pt.east + g.y * pt.north + g.z * pt.up;

@@ -61,12 +61,68 @@ Front frontAt(Ray ray, float t, int lastLayer) {
     Front f;
     f.t = t;
     f.pt = locate((ray.tEnter + t) * ray.d);
-    f.index = indexAt(f.pt.uvs);
+    f.index = indexAt(f.pt);
     f.layer = clamp(int(floor(f.index.z)), 0, lastLayer);
     f.inside = insideWalls(f.pt.uvs);
     f.value = f.inside ? classifyIndex(f.index) : vec2(0.0);
     return f;
 }
+
+#ifdef COLUMNS
+// With column levels, where a visible step from f to e first crosses a level (the index's
+// level, nearly linear across a step: by the secant) e is put there, on the level; returns
+// e's layer (the one below a level crossed going down).
+int columnCrossing(Front f, Ray ray, inout StepEnd e, int lastLayer) {
+    float k0 = f.index.z, k1 = e.index.z;
+    bool rising = k1 > k0;
+    float level = rising ? floor(k0 + 1e-3) + 1.0 : ceil(k0 - 1e-3) - 1.0;
+    bool crosses = (rising ? k1 > level + 1e-3 : k1 < level - 1e-3) && level >= 0.0 &&
+                   level <= uCells.z;
+    if (crosses) {
+        // One secant, the point put there on the level: its (x, y) located, its layer the one
+        // it enters (two levels' heights, not a search). Measured on the Katrina nest at k = 20,
+        // median GPU ms of six views and covered RMSE (docs/BENCHMARKS.md, "Session 29"): this
+        // 134 ms, 1.27; the secant then a search there 189, 1.35; two rounds of regula falsi
+        // with the search 232, 1.24; no stop on the levels 104, 2.05 (worst view 6.9).
+        e.t = mix(f.t, e.t, (level - k0) / (k1 - k0));
+        e.pt = locate((ray.tEnter + e.t) * ray.d);
+        e.index = horizontalIndex(e.pt.uvs);
+        e.index.z = level;
+        int below = clamp(int(level) - (rising ? 0 : 1), 0, int(uCells.z) - 1);
+        e.pt.layer = levelHeight(e.index.xy, below + 1) - levelHeight(e.index.xy, below);
+    }
+    return clamp(int(floor(e.index.z)) - (crosses && !rising ? 1 : 0), 0, lastLayer);
+}
+
+#ifdef SKIPPING
+// A jump from f through the run of invisible layers holding its layer (levels nearest.x + 1
+// to nearest.y, volume::PreparedVolume::layerMasks in its brick column): it may go as far as
+// its height stays above the highest any column puts the run's first level and below the
+// lowest any puts its last (uLevelSpans), so that wherever it is it lies in the run. False
+// where f's own height is outside that (a valley's column beside a ridge's): a step instead.
+bool columnJump(Front f, Ray ray, uvec2 nearest, bool down, float tEnd, out float tJump) {
+    float floorH = nearest.x == 0xFFFFu ? -3.0e38 : texelFetch(uLevelSpans, int(nearest.x) + 1, 0).g;
+    float ceilH = nearest.y == 0xFFFFu ? 3.0e38 : texelFetch(uLevelSpans, int(nearest.y), 0).r;
+    float h = uBottom + f.pt.uvs.z * (uTop - uBottom);
+    tJump = tEnd;
+    // Not from where a jump just ended (its height rounds either way of the bound, and jumps
+    // of nothing would run the march out of steps): a step on from there.
+    float margin = 1e-5 * (uTop - uBottom);
+    if (h < floorH + margin || h > ceilH - margin) return false;
+    float lo, hi;
+    if (down) {
+        tJump = -ray.bq;  // the closest approach, where it turns up
+        if (floorH > -1e38 && roots(ray.bq, ray.q2 + sphereC(floorH), lo, hi) && lo > f.t)
+            tJump = lo;
+    } else if (ceilH < 1e38 && roots(ray.bq, ray.q2 + sphereC(ceilH), lo, hi)) {
+        tJump = hi;
+    }
+    if (tJump > f.t) return true;
+    tJump = tEnd;  // (a step instead: unbounded by the jump)
+    return false;
+}
+#endif
+#endif
 
 // Where one step from `f` may go: in a layer that may hold something visible, to the next
 // level (down through the layer's bottom before the ray's closest approach to the centre, up
@@ -77,7 +133,12 @@ Front frontAt(Ray ray, float t, int lastLayer) {
 StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, out bool visible) {
     vec3 d = ray.d;
     bool down = f.t < -ray.bq;
+#ifdef COLUMNS
+    vec3 cell = axisCellSize(f.pt.uvs) * metresPerUnit(f.pt);
+    cell.z = f.pt.layer * uExaggeration;  // the layer indexAt() found (cellSize would seek it)
+#else
     vec3 cell = cellSize(f.pt.uvs) * metresPerUnit(f.pt);
+#endif
 #ifdef PAGED
     cell.xy *= pagedSpacing(f.index);  // the cells of the level drawn here
 #endif
@@ -93,6 +154,7 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
     // At a validity edge (some of the cell's corners missing) a quarter of that: validity is
     // trilinear, and a long step can pass a valid corner with both ends missing (addEdgeStep).
     if (f.value.y > 0.0 && f.value.y < 1.0) cap *= 0.25;
+    float visibleCap = cap;
     int level = down ? f.layer : f.layer + 1;
     visible = true;
 #ifdef SKIPPING
@@ -112,6 +174,18 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
         level = -1;
     }
 #endif
+#ifdef COLUMNS
+    // The levels are no spheres: a visible step is bounded vertically by its layer and then
+    // put on the first level it crosses (columnCrossing); a jump goes as far as its height
+    // stays within the invisible layers' span over every column (columnJump), or is a step.
+    float tJump = tEnd;
+#ifdef SKIPPING
+    if (!visible) visible = !columnJump(f, ray, nearest, down, tEnd, tJump);
+    if (visible) cap = visibleCap;  // (a jump refused: a step)
+#endif
+    if (visible) cap = min(cap, uStepVoxels * cell.z / max(upward, 1e-6));
+    level = -1;
+#endif
     float lo, hi;
     bool hit = level >= 0 && level <= lastLayer + 1 &&
                roots(ray.bq, ray.q2 + levelC(clamp(level, 0, lastLayer + 1)), lo, hi);
@@ -123,6 +197,9 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
                         : (hit ? (hi > f.t ? hi : (level > lastLayer ? tEnd : f.t)) : tEnd);
 #ifdef NO_FACES
     if (visible) tLevel = tEnd;
+#endif
+#ifdef COLUMNS
+    tLevel = min(tLevel, tJump);
 #endif
     int faceAxis;
     float face;
@@ -138,7 +215,7 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
     bool onLevel = reaches && tLevel <= e.t;
     bool onFace = tFace <= e.t;
     e.pt = locate((ray.tEnter + e.t) * d);
-    e.index = indexAt(e.pt.uvs);
+    e.index = indexAt(e.pt);
     if (onLevel) e.index.z = float(level);
     if (onFace && faceAxis == 0) e.index.x = face;
     if (onFace && faceAxis == 1) e.index.y = face;
@@ -155,6 +232,10 @@ StepEnd stepFrom(Front f, Ray ray, float tEnd, vec2 brickTurn, int lastLayer, ou
 #endif
     e.layer = onLevel ? clamp(down ? level - 1 : level, 0, lastLayer)
                       : clamp(int(floor(e.index.z)), lowest, highest);
+#ifdef COLUMNS
+    e.layer = visible ? columnCrossing(f, ray, e, lastLayer)
+                      : clamp(int(floor(e.index.z)), 0, lastLayer);
+#endif
     e.inside = insideWalls(e.pt.uvs);
     e.voxels = visible ? length(indexDelta(f.index, e.index)) : 0.0;
     return e;

@@ -851,11 +851,28 @@ TEST_CASE("WRF files: info, render and probe on both real files", "[cli][wrf][re
     CHECK(j["map_grid"]["projection"].get<std::string>().rfind(f.projection, 0) == 0);
     CHECK(j["map_grid"]["worst_xlat_xlong_cells"].get<double>() < 0.01);
     CHECK(j["axes"]["vertical"]["kind"] == "terrain-following");
-    CHECK(j["axes"]["vertical"].contains("resampling"));
+    // Each column's own levels, the file's nodes and no more (and --resample's fixed heights
+    // with their error, below).
+    CHECK(j["axes"]["vertical"]["sampled"] == "in each column");
+    CHECK_FALSE(j["axes"]["vertical"].contains("resampling"));
+    if (f.lattice) {  // (the Katrina nest moves: its steps are served on their union)
+      CHECK(j["step"]["points"] == j["step"]["file_points"]);
+      CHECK(j["step"]["served_as_the_file"] == true);
+    }
+    CHECK(j["axes"]["vertical"]["columns"]["lowest_m"].get<double>() <
+          j["axes"]["vertical"]["min_m"].get<double>());
+    const Run fixed = run("info '" + path + "' --json --resample --log-level off");
+    REQUIRE(fixed.code == 0);
+    const auto jf = nlohmann::json::parse(fixed.out);
+    CHECK(jf["axes"]["vertical"]["sampled"] == "resampled");
+    CHECK(jf["axes"]["vertical"].contains("resampling"));
+    CHECK(jf["step"]["points"].get<double>() > 1.5 * j["step"]["points"].get<double>());
     CHECK_FALSE(j["axes"].contains("horizontal_resampling"));
     CHECK(j["lattice"].is_null() == !f.lattice);
     const std::string header = atmo::test::shellOutput("ncdump -h '" + path + "'");
     CHECK(j["axes"]["time"]["count"].get<std::size_t>() == atmo::test::ncdumpDim(header, "Time"));
+    CHECK(j["axes"]["vertical"]["count"].get<std::size_t>() ==
+          atmo::test::ncdumpDim(header, "bottom_top"));
     std::map<std::string, std::string> units;
     for (const auto& v : j["variables"]) units[v["name"]] = v["units"];
     for (const auto& [name, unit] : std::map<std::string, std::string>{

@@ -65,9 +65,9 @@ TEST_CASE("info on a rotated-pole file: where it lies, about which pole, its own
   CHECK(info["grid_rotation"]["pole_lon_deg"].get<double>() == Approx(-162.0));
   CHECK(info["grid_rotation"]["pole_lat_deg"].get<double>() == Approx(39.25));
   CHECK(info["grid_rotation"]["grid_extent"]["west_deg"].get<double>() == Approx(-10.5).margin(0.01));
-  // A step costs the file's own points (160 × 160 × 20), nothing resampled; WRF's Lambert test
-  // file costs its own 10 × 8 columns on its lattice (each on the fixed heights its levels are
-  // resampled onto), and with --resample, onto lon/lat too, 7.9 times its 10 × 8 × 27.
+  // A step costs the file's own points (160 × 160 × 20), nothing resampled; so does WRF's
+  // Lambert test file (its 10 × 8 columns on its lattice, each with its own 27 levels), and
+  // with --resample, onto lon/lat and fixed heights, 7.9 times its 10 × 8 × 27.
   CHECK(info["step"]["points"].get<long long>() == 160 * 160 * 20);
   CHECK(info["step"]["file_points"].get<long long>() == 160 * 160 * 20);
   CHECK(info["step"]["served_as_the_file"].get<bool>());
@@ -77,9 +77,10 @@ TEST_CASE("info on a rotated-pole file: where it lies, about which pole, its own
   CHECK(l["step"]["file_points"].get<long long>() == 10 * 8 * 27);
   CHECK(l["lattice"]["projection"].get<std::string>() == "Lambert conformal");
   CHECK(l["lattice"]["dx_m"].get<double>() == Approx(30000.0));
-  CHECK(l["step"]["points"].get<long long>() ==
-        10 * 8 * l["axes"]["vertical"]["count"].get<long long>());
-  CHECK_FALSE(l["step"]["served_as_the_file"].get<bool>());  // the vertical is resampled
+  // Its lattice and its columns' own levels: the file's points, and their heights beside.
+  CHECK(l["step"]["points"].get<long long>() == 10 * 8 * 27);
+  CHECK(l["step"]["column_heights_bytes_float32"].get<long long>() == 4 * 10 * 8 * 27);
+  CHECK(l["step"]["served_as_the_file"].get<bool>());
   const Run resampled =
       run("info '" ATMO_SOURCE_DIR "/tests/data/wrf/lambert_d01_cropped.nc' --json --resample");
   REQUIRE(resampled.code == 0);

@@ -38,8 +38,10 @@ fs::path generate(const std::string& name, const std::string& kind) {
   return out;
 }
 
-std::unique_ptr<Dataset> open(const fs::path& p) {
-  auto d = openDataset(p.string());
+std::unique_ptr<Dataset> open(const fs::path& p, bool resample = false) {
+  OpenOptions options;
+  options.resample = resample;
+  auto d = openDataset(p.string(), options);
   INFO(p << ": " << (d.ok() ? std::string("ok") : d.error().message));
   REQUIRE(d.ok());
   return std::move(d.value());
@@ -341,9 +343,43 @@ TEST_CASE("hybrid levels that do not rise in a column are refused, naming the co
   }
 }
 
-TEST_CASE("hybrid sigma-pressure levels are resampled per column, and the cost is reported",
+TEST_CASE("hybrid sigma-pressure levels are kept in their columns, each node at its height",
           "[data][netcdf]") {
+  // Each node's height is the standard-atmosphere altitude of its pressure a·P0 + b·PS, the
+  // formula written out here (hybrid.cdl: P0 100000 Pa), and its value is the file's: nothing
+  // is resampled (the renderers find a point's level in its column, docs/RENDERING.md).
   const auto d = open(generate("hybrid", "nc4"));
+  REQUIRE(d->columnLevels());
+  REQUIRE(d->verticalKind() == VerticalKind::Hybrid);
+  CHECK_FALSE(d->verticalResampling().has_value());
+  const double a[5] = {0.2, 0.3, 0.2, 0.05, 0.0}, b[5] = {0.05, 0.25, 0.55, 0.85, 1.0};
+  for (std::size_t step : {0u, 1u}) {
+    const Field t = d->readStep("T", step).value();
+    REQUIRE(t.heights);
+    REQUIRE(t.nz == 5);
+    const std::vector<float> ps = {95000, 96000, 97000, 98000, 96000, 97000,
+                                   98000, 99000, 97000, 98000, 99000, 100000};
+    for (std::size_t k = 0; k < 5; ++k)  // ascending: the file's last level first
+      for (std::size_t p = 0; p < 12; ++p) {
+        const double pressure = 100000.0 * a[4 - k] + b[4 - k] * (double(ps[p]) + 500.0 * double(step));
+        const double z = double((*t.heights)[p + 12 * k]);
+        // 1e-3 m: float storage of heights up to 11 km (6e-4 m a step).
+        REQUIRE(z == Approx(pressureToAltitude(pressure)).margin(1e-3));
+        // T is 288.15·(p/101325)^0.190263, linear in that height: the node's own value.
+        REQUIRE(double(t.values[p + 12 * k]) == Approx(288.15 - 0.0065 * z).margin(1e-3));
+      }
+  }
+  // The hull holds every column's levels (step 0's, widened for the later steps).
+  const auto [lowest, highest] = d->levelBounds();
+  CHECK(lowest < d->vertical().values.front());
+  CHECK(highest > d->vertical().values.back());
+}
+
+TEST_CASE("hybrid sigma-pressure levels are resampled per column with --resample, and the cost "
+          "is reported",
+          "[data][netcdf]") {
+  const auto d = open(generate("hybrid", "nc4"), true);
+  CHECK_FALSE(d->columnLevels());
   REQUIRE(d->verticalKind() == VerticalKind::Hybrid);
   REQUIRE(d->vertical().size() == 5);
   // Ascending altitudes (the file runs top to bottom).

@@ -27,9 +27,9 @@ const fs::path kCdl = ATMO_NETCDF_CDL_DIR;
 const std::string kKatrina = (kWrf / "katrina_mercator_d02.nc").string();
 const std::string kLambert = (kWrf / "lambert_d01_cropped.nc").string();
 
-std::unique_ptr<Dataset> openOk(const std::string& path, bool resampleLattice = false) {
+std::unique_ptr<Dataset> openOk(const std::string& path, bool resample = false) {
   OpenOptions options;
-  options.resampleLattice = resampleLattice;
+  options.resample = resample;
   auto d = openDataset(path, options);
   INFO((d ? std::string() : d.error().message));
   REQUIRE(d.ok());

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -105,6 +106,8 @@ TEST_CASE("between two steps of a moving nest, each shows where only it has data
   const std::string file = std::string(ATMO_WRF_DIR) + "/katrina_mercator_d02.nc";
   std::shared_ptr<const data::Dataset> d = data::openDataset(file).value();
   const data::Field a = d->readStep("QVAPOR", 0).value(), b = d->readStep("QVAPOR", 1).value();
+  REQUIRE(a.heights);  // its terrain-following levels in their columns
+  REQUIRE(b.heights);
   const std::size_t k = a.nz / 3, plane = a.nx * a.ny;
   std::size_t onlyA = plane, both = plane;
   for (std::size_t c = 0; c < plane && (onlyA == plane || both == plane); ++c) {
@@ -120,8 +123,11 @@ TEST_CASE("between two steps of a moving nest, each shows where only it has data
     request.time = time;
     const auto loaded = volume::loadVolume(d, request).value();
     const reference::Probe probe(reference::sceneOf(loaded));
-    return probe.at(d->longitude().values[c % a.nx], d->latitude().values[c / a.nx],
-                    d->vertical().values[k]);
+    // The node's own level: its column's heights, blended in time as the values are (a
+    // column a step does not cover keeps the other's levels, engine/data/src/wrf_reader.cpp).
+    const std::size_t at = c + plane * k;
+    const double h = (1.0 - time) * double((*a.heights)[at]) + time * double((*b.heights)[at]);
+    return probe.at(d->longitude().values[c % a.nx], d->latitude().values[c / a.nx], h);
   };
   // At a node the trilinear weight is 1 − O(1e-15): the node's value to far below float.
   const double tolerance = 1e-9 * 0.03;
@@ -136,39 +142,76 @@ TEST_CASE("between two steps of a moving nest, each shows where only it has data
                            .margin(tolerance));
 }
 
-TEST_CASE("a probe at a WRF file's own nodes returns their values within the stated "
-          "resampling error", "[reference][probe][wrf]") {
-  // The Katrina file's terrain-following levels are served on fixed heights (docs/DATA.md,
-  // "WRF output"); at each of the file's own nodes (its lon/lat by the projection, its height
-  // from PH + PHB) the probe must return the file's value to within the round-trip error the
-  // reader reports, and the bound must be tight (the worst node reaches most of it).
-  const std::string file = std::string(ATMO_WRF_DIR) + "/katrina_mercator_d02.nc";
-  std::shared_ptr<const data::Dataset> d = data::openDataset(file).value();
+namespace {
+
+// The worst |probe − file| over nodes of step 0 of @p file's @p variable (every level, every
+// @p stride-th column each way; a node at its own lon/lat from the projection, which
+// tests/data/test_wrf.cpp holds to XLAT/XLONG, and its own height from PH + PHB), relative to
+// the largest |value|, and the nodes probed.
+struct NodeError {
+  double worst = 0.0, relative = 0.0;
+  std::size_t nodes = 0;
+};
+NodeError probeNodes(const std::string& file, const std::string& variable, bool resample,
+                     std::size_t stride, std::optional<data::Dataset::Resampling>* bound) {
+  data::OpenOptions options;
+  options.resample = resample;
+  std::shared_ptr<const data::Dataset> d = data::openDataset(file, options).value();
+  if (bound) *bound = d->verticalResampling();
   const auto& w = dynamic_cast<const data::WrfDataset&>(*d);
-  const data::Field q = w.readNative("QVAPOR", 0).value(), z = w.readNative("z", 0).value();
+  const data::Field q = w.readNative(variable, 0).value(), z = w.readNative("z", 0).value();
   volume::VolumeRequest request;
-  request.variable = "QVAPOR";
+  request.variable = variable;
   const auto loaded = volume::loadVolume(d, request).value();
   const reference::Probe probe(reference::sceneOf(loaded));
-  const double bound = d->verticalResampling()->max;
-  double worst = 0.0;
-  std::size_t values = 0;
+  NodeError e;
+  double largest = 0.0;
   for (std::size_t k = 0; k < q.nz; ++k)
-    for (std::size_t j = 0; j < q.ny; j += 5)
-      for (std::size_t i = 0; i < q.nx; i += 5) {
+    for (std::size_t j = 0; j < q.ny; j += stride)
+      for (std::size_t i = 0; i < q.nx; i += stride) {
         const std::size_t at = i + q.nx * (j + q.ny * k);
         const auto ll = w.nodeLonLat(double(i), double(j), 0);
         const auto v = probe.at(ll.lon, ll.lat, double(z.values[at]));
-        INFO("node " << i << "," << j << "," << k);
+        INFO(file << " node " << i << "," << j << "," << k);
         REQUIRE(v.status == ProbeStatus::Value);
-        worst = std::max(worst, std::abs(v.value - double(q.values[at])));
-        ++values;
+        e.worst = std::max(e.worst, std::abs(v.value - double(q.values[at])));
+        largest = std::max(largest, std::abs(double(q.values[at])));
+        ++e.nodes;
       }
-  INFO("worst " << worst << " of the reported " << bound);
+  e.relative = e.worst / largest;
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("a probe at a WRF file's own nodes returns their values: exactly where sampled as "
+          "written, within the stated error where resampled", "[reference][probe][wrf]") {
+  // Both real files, sampled as the model wrote them (the Mercator nest's lattice, the Lambert
+  // lattice, every column's own terrain-following levels): a node at its own lon/lat and
+  // height is the file's value to float precision: 1e-6 of the field's largest value, the
+  // issue's bar (measured 1.7e-14 and 3.5e-14: the node's trilinear weight is 1 to rounding,
+  // and its level is found in its own column at its own height). Where the projection puts a
+  // node against XLAT/XLONG is tests/data/test_wrf.cpp's.
+  const std::string dir = ATMO_WRF_DIR;
+  for (const char* file : {"/katrina_mercator_d02.nc", "/lambert_d01_cropped.nc"}) {
+    const NodeError native = probeNodes(dir + file, "QVAPOR", false, 1, nullptr);
+    INFO(file << ": worst " << native.worst << ", relative " << native.relative << " over "
+              << native.nodes << " nodes");
+    CHECK(native.relative <= 1e-6);
+    CHECK(native.nodes >= 2000);
+    WARN("probe at the nodes of " << file << ": relative " << native.relative);
+  }
+  // --resample serves the levels on fixed heights (docs/DATA.md, "WRF output"): at the
+  // nodes the probe is within the round trip the reader reports, and the bound is tight (the
+  // worst node reaches most of it).
+  std::optional<data::Dataset::Resampling> bound;
+  const NodeError resampled = probeNodes(dir + "/katrina_mercator_d02.nc", "QVAPOR", true, 5, &bound);
+  REQUIRE(bound);
+  INFO("worst " << resampled.worst << " of the reported " << bound->max);
   // The served values are float: 1e-7 relative of the field's 0.025 on top of the bound.
-  CHECK(worst <= bound + 1e-8);
-  CHECK(worst >= 0.25 * bound);  // the nodes sampled here include the error's worst region
-  CHECK(values > 1000);
+  CHECK(resampled.worst <= bound->max + 1e-8);
+  CHECK(resampled.worst >= 0.25 * bound->max);  // the nodes include the error's worst region
+  CHECK(resampled.nodes > 1000);
 }
 
 namespace {

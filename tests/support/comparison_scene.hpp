@@ -14,14 +14,30 @@
 
 namespace atmo::test {
 
-inline reference::ImageError compareWithReference(const volume::LoadedVolume& v, double k,
-                                                  const geo::LookAt& look,
-                                                  const volume::TransferFunction& tf,
-                                                  int width = 128, int height = 96) {
+// The reference's picture of @p v (and of its sphere and sky alone: what it covers).
+struct ReferencePicture {
+  io::Image image, background;
+};
+inline ReferencePicture referencePicture(const volume::LoadedVolume& v, double k,
+                                         const geo::Camera& camera,
+                                         const volume::TransferFunction& tf,
+                                         double referenceStep) {
+  reference::ReferenceScene scene = reference::sceneOf(v, &tf);
+  scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
+  reference::ReferenceOptions options;
+  options.stepVoxels = referenceStep;
+  return {reference::render(camera, scene, k, options), reference::renderBackground(camera, scene)};
+}
+
+// The GPU's picture of @p v against @p ref (another's: the same data served another way, a
+// resampled grid against the file's own).
+inline reference::ImageError compareWith(const volume::LoadedVolume& v, double k,
+                                         const geo::Camera& camera,
+                                         const volume::TransferFunction& tf,
+                                         const ReferencePicture& ref) {
   scene::Renderer* renderer = &test::renderer();
   renderer->setVolume(v.steps, v.format, v.placement.extent.isGlobal());
   renderer->setTransferFunction(tf);
-  const geo::Camera camera = geo::Camera::fromLookAt(look, width, height, geo::radians(45.0), k);
   scene::FrameSettings frame;
   frame.layers = scene::Layers::parse("volume").value();
   frame.exaggeration = k;
@@ -31,20 +47,28 @@ inline reference::ImageError compareWithReference(const volume::LoadedVolume& v,
   frame.section = v.section;
   REQUIRE(renderer->render(camera, frame).ok());
   const io::Image gpu = renderer->readOutput();
-  reference::ReferenceScene scene = reference::sceneOf(v, &tf);
-  scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
-  const io::Image ref = reference::render(camera, scene, k);
-  // Covered: where the reference differs from the sphere and sky alone.
-  const io::Image background = reference::renderBackground(camera, scene);
   // For a person looking into a failure, as the hard cases do: ATMOGLOBE_DEBUG_IMAGES=DIR
   // (each comparison writes gpu_N.png and ref_N.png there, N counting them in the run).
   if (const char* folder = std::getenv("ATMOGLOBE_DEBUG_IMAGES")) {
     static int count = 0;
     const std::string n = std::to_string(count++);
     (void)io::writePng(std::filesystem::path(folder) / ("gpu_" + n + ".png"), gpu);
-    (void)io::writePng(std::filesystem::path(folder) / ("ref_" + n + ".png"), ref);
+    (void)io::writePng(std::filesystem::path(folder) / ("ref_" + n + ".png"), ref.image);
   }
-  return reference::compare(gpu, ref, &background).value();
+  return reference::compare(gpu, ref.image, &ref.background).value();
+}
+
+inline geo::Camera comparisonCamera(const geo::LookAt& look, int width, int height, double k) {
+  return geo::Camera::fromLookAt(look, width, height, geo::radians(45.0), k);
+}
+
+inline reference::ImageError compareWithReference(const volume::LoadedVolume& v, double k,
+                                                  const geo::LookAt& look,
+                                                  const volume::TransferFunction& tf,
+                                                  int width = 128, int height = 96,
+                                                  double referenceStep = 0.125) {
+  const geo::Camera camera = comparisonCamera(look, width, height, k);
+  return compareWith(v, k, camera, tf, referencePicture(v, k, camera, tf, referenceStep));
 }
 
 /**
@@ -64,8 +88,9 @@ inline volume::TransferFunction hardCaseTransfer(double lo, double hi, double cl
  * numbers go to the log as a warning, labelled @p label.
  */
 inline void checkHardCase(const std::string& label, const volume::LoadedVolume& v, double k,
-                          const geo::LookAt& look, const volume::TransferFunction& tf) {
-  const reference::ImageError e = compareWithReference(v, k, look, tf, 160, 120);
+                          const geo::LookAt& look, const volume::TransferFunction& tf,
+                          double referenceStep = 0.125) {
+  const reference::ImageError e = compareWithReference(v, k, look, tf, 160, 120, referenceStep);
   INFO(label << ": covered " << e.coveredPixels << " px, rmse " << e.rmseCovered << " p99 "
              << e.p99Covered << " max " << e.maxCovered);
   REQUIRE(e.enoughCoverage());

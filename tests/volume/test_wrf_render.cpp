@@ -1,14 +1,18 @@
 // WRF files drawn by the ray caster against the CPU double-precision reference (issue 18's hard
 // cases): a Lambert conformal domain on the Tibetan Plateau at k = 20, oblique; rays grazing the
-// terrain-following bottom; a moving nest between two steps. Tolerance over the pixels the data
-// covers, 8-bit: RMSE ≤ 1.0, the bar of every hard case (tests/volume/test_hard_cases.cpp), the
-// 99th percentile ≤ 6 (measured 2, 3 and 5, the last on the moving nest's edges, below), and no
-// pixel off by more than 12 instead of the hard cases' 8, for two measured reasons: silhouette pixels whose ray just clips a corner of the data's
-// bottom, where the humidity is highest (the path through the sliver changes by its whole length
-// within the float rounding of the entry point: 9 at one pixel of the Lambert view); and a
-// moving nest's edges, where the time blend weighs each step by its validity there, a rational
-// function inside a cell that the ray caster's segments take as linear between their ends (9 at
-// two of 3 300 pixels, against 1 between whole steps of the same file).
+// terrain-following bottom; a moving nest between two steps. Both files are sampled as the model
+// wrote them: the Lambert lattice, and every column's own levels (the reference's column search,
+// engine/reference/src/reference_renderer.cpp), the data ending at each column's first level.
+// Tolerance over the pixels the data covers, 8-bit: RMSE ≤ 1.0, the bar of every hard case
+// (tests/volume/test_hard_cases.cpp), the 99th percentile ≤ 6 (measured 1, 1 and 4, the last on
+// the moving nest's edges, below), and no pixel off by more than 12 instead of the hard cases'
+// 8, for a measured reason: a moving nest's edges, where the time blend weighs each step by its
+// validity there, a rational function inside a cell that the ray caster's segments take as
+// linear between their ends (6 at two of 3 300 pixels, against 1 between whole steps of the same
+// file). The reference steps 1/32 of a voxel, not its default 1/8: rays grazing the columns'
+// bottom, which tilts with the terrain by k, cross it in slivers its 1/8 misses (13 at a
+// silhouette pixel of the grazing view, where 1/32 measures 5; the ray caster stops on the
+// column's first level itself). Measured on llvmpipe: RMSE 0.18, 0.34 and 0.75, max 1, 5 and 6.
 #include <catch2/catch.hpp>
 
 #include "atmoglobe/data/dataset.hpp"
@@ -41,7 +45,8 @@ volume::TransferFunction visible(const volume::LoadedVolume& v) {
 
 void check(const std::string& name, const volume::LoadedVolume& v, double k,
            const geo::LookAt& look) {
-  const reference::ImageError e = test::compareWithReference(v, k, look, visible(v), 160, 120);
+  const reference::ImageError e =
+      test::compareWithReference(v, k, look, visible(v), 160, 120, 1.0 / 32.0);
   INFO(name << ": covered " << e.coveredPixels << " px, rmse " << e.rmseCovered << " max "
             << e.maxCovered);
   REQUIRE(e.enoughCoverage());
@@ -64,7 +69,7 @@ TEST_CASE("WRF hard cases against the reference: Lambert at k = 20, the terrain-
         geo::LookAt::fromDegrees(87.0, 30.0, 1000, 15, -40).value());
   // Grazing the bottom: from just above the plateau's lowest level (4.5 km, × 20), looking
   // across the domain nearly level, where the terrain-following columns start at different
-  // heights (the fixed axis' lowest levels are missing over the high columns).
+  // heights (each column's data ends at its own first level).
   check("Lambert grazing the bottom", lambert, 20.0,
         geo::LookAt::fromDegrees(87.0, 29.9, 260, 0, -8).value());
   // The Katrina nest between steps 1 and 2 (it moved): wind speed at k = 20, the whole union in

@@ -16,6 +16,8 @@ namespace {
 // The real WRF run of the exploration suite: Hurricane Katrina's moving Mercator nest, cloud
 // water at its last step (the eyewall, cut by the file's corner; docs/DATA.md).
 constexpr double kKatrinaStep = 3.0;
+// The Lambert WRF run beside it (the Tibetan Plateau; water vapour at step 0).
+constexpr const char* kLambertFile = "lambert_d01_cropped.nc";
 
 // The configurations of a suite: --only's (@p only, parsed once), or the suite's own.
 std::vector<Configuration> configurationsFor(const std::vector<Configuration>& only,
@@ -27,10 +29,12 @@ std::vector<Configuration> configurationsFor(const std::vector<Configuration>& o
   return out;
 }
 
-// A field of the exploration suite besides DATA.
+// A field of the exploration suite besides DATA; `resampled`: served with --resample and
+// measured against the file's own grid (its reference draws that).
 struct ExtraField {
   std::string tag, spec;
   volume::VolumeRequest request;
+  bool resampled = false;
 };
 
 // With the default DATA, exploration also runs on the storm with grid-scale detail, on the
@@ -59,6 +63,19 @@ std::vector<ExtraField> extraFields(const ProtocolRequest& r, const volume::Volu
     q.transfer.defaultRange = volume::TransferRequest::Default::WholeRange;
     q.time = kKatrinaStep;
     out.push_back({"katrina", r.katrinaFile, q});
+    // WRF's levels in their columns (and its Lambert lattice) against --resample's fixed
+    // heights (and lon/lat), each against the file's own grid: what sampling as the model
+    // wrote it costs and saves (docs/BENCHMARKS.md).
+    out.push_back({"katrina-resampled", r.katrinaFile, q, true});
+    const std::string lambert =
+        (std::filesystem::path(r.katrinaFile).parent_path() / kLambertFile).string();
+    if (std::filesystem::is_regular_file(lambert, ec)) {
+      volume::VolumeRequest v;
+      v.variable = "QVAPOR";
+      v.transfer.defaultRange = volume::TransferRequest::Default::WholeRange;
+      out.push_back({"lambert", lambert, v});
+      out.push_back({"lambert-resampled", lambert, v, true});
+    }
   } else {
     spdlog::warn(
         "bench: {} is missing (the source tree's tests/data/wrf); exploration runs "
@@ -87,19 +104,40 @@ std::vector<std::string> explorationTransfers(const ProtocolRequest& asked) {
 }
 
 // The exploration suite's workloads on one field: one per transfer function.
+// With @p truth, @p field is served resampled from it: the views, the transfer function and
+// the reference are the truth's.
 Status addExploration(const ProtocolRequest& asked, const std::string& tag, const std::string& name,
                       std::shared_ptr<const volume::LoadedVolume> field,
                       const std::vector<Configuration>& configs, WorkloadFilter& filter,
-                      Protocol& p) {
-  const auto views = explorationViewsFor(asked, field->placement);
+                      Protocol& p,
+                      std::shared_ptr<const volume::LoadedVolume> truth = nullptr) {
+  const volume::LoadedVolume& own = truth ? *truth : *field;
+  const auto views = explorationViewsFor(asked, own.placement);
   for (const std::string& tf : explorationTransfers(asked)) {
     if (!filter.offer(explorationName(tag, tf))) continue;
-    auto transfer = workloadTransfer(tf, field->transfer);
+    auto transfer = workloadTransfer(tf, own.transfer);
     if (!transfer) return transfer.error();
-    p.workloads.push_back(
-        {explorationName(tag, tf), "explore", name, field, tf, transfer.value(), views, configs});
+    Workload w{explorationName(tag, tf), "explore", name, field, tf, transfer.value(), views,
+               configs};
+    w.truth = truth;
+    p.workloads.push_back(std::move(w));
   }
   return Ok{};
+}
+
+// An extra field loaded as asked (with --resample where it is `resampled`).
+Result<std::shared_ptr<const volume::LoadedVolume>> loadExtra(const ProtocolRequest& asked,
+                                                              const ExtraField& extra,
+                                                              bool resample) {
+  data::OpenOptions open = asked.open;
+  open.resample = resample;
+  auto dataset = data::openDataset(extra.spec, open);
+  if (!dataset) return dataset.error();
+  std::shared_ptr<const data::Dataset> shared(std::move(dataset.value()));
+  auto loaded = volume::loadVolume(shared, extra.request);
+  if (!loaded) return loaded.error();
+  return std::shared_ptr<const volume::LoadedVolume>(
+      std::make_shared<const volume::LoadedVolume>(std::move(*loaded)));
 }
 
 Status addStability(const ProtocolRequest& asked, const std::vector<Configuration>& only,
@@ -211,14 +249,18 @@ Result<Protocol> buildProtocol(const ProtocolRequest& asked,
       for (const std::string& tf : transfers) filter.offer(explorationName(extra.tag, tf));
       continue;  // not loaded
     }
-    auto dataset = data::openDataset(extra.spec, asked.open);
-    if (!dataset) return dataset.error();
-    std::shared_ptr<const data::Dataset> shared(std::move(dataset.value()));
-    auto loaded = volume::loadVolume(shared, extra.request);
-    if (!loaded) return loaded.error();
-    const auto extraField = std::make_shared<const volume::LoadedVolume>(std::move(*loaded));
-    if (auto s = addExploration(asked, extra.tag, nameOf(extra.spec, *extraField), extraField,
-                                configs, filter, p);
+    auto extraField = loadExtra(asked, extra, extra.resampled);
+    if (!extraField) return extraField.error();
+    std::shared_ptr<const volume::LoadedVolume> truth;
+    if (extra.resampled) {
+      auto own = loadExtra(asked, extra, false);
+      if (!own) return own.error();
+      truth = own.value();
+    }
+    const std::string name =
+        nameOf(extra.spec, *extraField.value()) + (extra.resampled ? " --resample" : "");
+    if (auto s = addExploration(asked, extra.tag, name, extraField.value(), configs, filter, p,
+                                truth);
         !s)
       return s.error();
   }

@@ -72,7 +72,7 @@ struct ViewReference {
 };
 
 reference::ReferenceScene referenceScene(const Workload& w, volume::TextureFormat format) {
-  return comparisonScene(*w.volume, w.transfer, format);
+  return comparisonScene(w.truth ? *w.truth : *w.volume, w.transfer, format);
 }
 
 // One run's state across views: the reference and texture caches, the baselines.

@@ -99,9 +99,15 @@ Result<Field> Dataset::readLevels(const std::string& variable, std::size_t step,
   auto whole = readStep(variable, step);
   if (!whole) return whole.error();
   const std::size_t plane = whole->nx * whole->ny;
-  Field f{whole->nx, whole->ny, count, {}};
+  Field f{whole->nx, whole->ny, count, {}, nullptr};
   f.values.assign(whole->values.begin() + std::ptrdiff_t(first * plane),
                   whole->values.begin() + std::ptrdiff_t((first + count) * plane));
+  if (whole->heights && (first > 0 || count < whole->nz))
+    f.heights = std::make_shared<const std::vector<float>>(
+        whole->heights->begin() + std::ptrdiff_t(first * plane),
+        whole->heights->begin() + std::ptrdiff_t((first + count) * plane));
+  else
+    f.heights = whole->heights;
   return f;
 }
 
@@ -137,7 +143,16 @@ void Dataset::describeAs(const Dataset& d) {
   mapGrid_ = d.mapGrid_;
   groundMeters_ = d.groundMeters_;
   groundSource_ = d.groundSource_;
+  columnLevels_ = d.columnLevels_;
+  columnBottom_ = d.columnBottom_;
+  columnTop_ = d.columnTop_;
   unsupported_ = d.unsupported_;
+}
+
+std::pair<double, double> Dataset::levelBounds() const {
+  if (columnLevels_) return {columnBottom_, columnTop_};
+  if (vertical_.values.empty()) return {0.0, 0.0};
+  return {vertical_.values.front(), vertical_.values.back()};
 }
 
 Status Dataset::checkWindow(const ColumnWindow& w) const {
@@ -181,7 +196,9 @@ Result<Field> Dataset::readWindow(const std::string& variable, std::size_t step,
   if (auto s = checkLevels(step, first, count); !s) return s.error();
   if (auto s = checkWindow(window); !s) return s.error();
   const std::size_t perSlab = levelSlab(variable);
-  Field f{window.nx, window.ny, count, std::vector<float>(window.columns() * count)};
+  Field f{window.nx, window.ny, count, std::vector<float>(window.columns() * count), nullptr};
+  Field heights{window.nx, window.ny, count, {}, nullptr};
+  if (columnLevels_) heights.values.resize(window.columns() * count);
   for (std::size_t k = 0; k < count; k += perSlab) {
     const std::size_t n = std::min(perSlab, count - k);
     auto slab = readLevels(variable, step, first + k, n);
@@ -192,7 +209,14 @@ Result<Field> Dataset::readWindow(const std::string& variable, std::size_t step,
                                    source_, variable, step, first + k, first + k + n - 1, slab->nx,
                                    slab->ny, slab->nz, lon_.size(), lat_.size(), n));
     copyWindow(slab.value(), window, f, k);
+    if (columnLevels_) {
+      if (!slab->heights || slab->heights->size() != slab->values.size())
+        return makeError(fmt::format("{}: '{}' step {} came without its columns' heights",
+                                     source_, variable, step));
+      copyWindow(Field{slab->nx, slab->ny, n, *slab->heights, nullptr}, window, heights, k);
+    }
   }
+  if (columnLevels_) f.heights = std::make_shared<const std::vector<float>>(std::move(heights.values));
   return f;
 }
 
@@ -261,7 +285,7 @@ Result<std::unique_ptr<Dataset>> openDataset(const std::string& spec, const Open
     return makeError(fmt::format("{}: no such file or folder", spec));
   if (std::filesystem::is_directory(path, ec)) return isabel::openRawFolder(path);
   std::vector<std::string> warnings;
-  return openNetcdf(spec, warnings, options.resampleLattice);
+  return openNetcdf(spec, warnings, options.resample);
 }
 
 Result<std::unique_ptr<Dataset>> openSurfaceNetcdf(const std::string& path) {

@@ -169,6 +169,27 @@ Result<std::vector<double>> HybridLevels::surfacePressure(std::size_t step) cons
   return out;
 }
 
+Result<std::vector<float>> HybridLevels::heights(const std::vector<double>& ps, std::size_t nx,
+                                                 std::size_t ny, std::size_t nz, bool flipZ,
+                                                 std::size_t step) const {
+  std::vector<float> z(nx * ny * nz);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i)
+      for (std::size_t k = 0; k < nz; ++k) {
+        const std::size_t kn = flipZ ? nz - 1 - k : k;
+        const double p = a_[kn] + b_[kn] * ps[i + nx * j];
+        const double h = pressureToAltitude(p);
+        const std::size_t at = i + nx * (j + ny * k);
+        if (!(p > 0.0) || !std::isfinite(h) || (k > 0 && !(float(h) > z[at - nx * ny])))
+          return makeError(fmt::format(
+              "{}: hybrid levels give no rising column at lon index {}, lat index {}, step {}: "
+              "level {} is at {:.6g} Pa (expected positive pressures, falling upward)",
+              source_, i, j, step, kn, p));
+        z[at] = float(h);
+      }
+  return z;
+}
+
 Status HybridLevels::resample(Field& f, const std::vector<double>& ps,
                               const std::vector<double>& fixed, bool flipZ, bool back,
                               std::size_t step) const {

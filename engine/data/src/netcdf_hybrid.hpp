@@ -1,8 +1,9 @@
 #pragma once
 // Private to engine/data: CF hybrid sigma-pressure levels (atmosphere_hybrid_sigma_pressure_
 // coordinate), p(k) = a(k)·p0 + b(k)·ps or ap(k) + b(k)·ps, whose heights differ per column. The
-// reader serves them on one fixed axis (each level's altitude at the first step's mean surface
-// pressure) and resamples each column onto it.
+// reader keeps each column's own levels (their heights, heights()), its axis each level's
+// altitude at the first step's mean surface pressure; with --resample it resamples each column
+// onto that axis.
 #include <map>
 #include <string>
 #include <vector>
@@ -32,6 +33,15 @@ class HybridLevels {
    */
   Status resample(Field& f, const std::vector<double>& ps, const std::vector<double>& fixed,
                   bool flipZ, bool back, std::size_t step) const;
+  /**
+   * Each node's height (metres above sea level, US standard atmosphere of its pressure) of
+   * an @p nx × @p ny × @p nz field in the served order (ascending levels: @p flipZ as for
+   * resample), for its columns' own levels (Dataset::columnLevels()); the same error as
+   * resample where a column's levels do not rise.
+   */
+  Result<std::vector<float>> heights(const std::vector<double>& ps, std::size_t nx,
+                                     std::size_t ny, std::size_t nz, bool flipZ,
+                                     std::size_t step) const;
 
  private:
   Status findSurfacePressure(const std::string& name, const AxisInfo& vert,

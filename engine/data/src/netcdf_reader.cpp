@@ -57,7 +57,7 @@ class NetcdfDataset final : public Dataset {
 
   static Result<std::unique_ptr<Dataset>> open(const std::string& path,
                                                std::vector<std::string>& warnings, bool surface,
-                                               bool resampleLattice = false) {
+                                               bool resample = false) {
     const std::lock_guard lock(netcdfMutex());
     // Classic headers are checked first: NetCDF-C crashes on some corrupt ones. netCDF-4
     // metadata is read in a child first: HDF5 crashes or loops on some corrupt ones.
@@ -81,11 +81,12 @@ class NetcdfDataset final : public Dataset {
             fmt::format("{}: not a NetCDF file (or truncated): {}", path, nc_strerror(status)));
       return makeError(fmt::format("{}: cannot open as NetCDF: {}", path, nc_strerror(status)));
     }
-    if (looksLikeWrf(ncid)) return openWrf(ncid, path, warnings, surface, resampleLattice);
+    if (looksLikeWrf(ncid)) return openWrf(ncid, path, warnings, surface, resample);
     std::unique_ptr<NetcdfDataset> d(new NetcdfDataset());
     d->ncid_ = ncid;
     d->source_ = path;
     d->surface_ = surface;
+    d->resample_ = resample;
     if (auto s = d->scan(warnings); !s) return s.error();
     d->warnings_ = warnings;
     return std::unique_ptr<Dataset>(std::move(d));
@@ -210,6 +211,12 @@ class NetcdfDataset final : public Dataset {
     if (hybrid_ && !hybridOff_) {
       auto ps = readSurfacePressure(step);
       if (!ps) return ps.error();
+      if (columnLevels_) {  // each column's own levels, their heights beside the values
+        auto z = columnHeights(ps.value(), step);
+        if (!z) return z.error();
+        f.heights = std::move(z.value());
+        return f;
+      }
       if (auto r = hybrid_->resample(f, ps.value(), vertical_.values, flip_[2], false, step); !r)
         return r.error();
     }
@@ -663,7 +670,7 @@ class NetcdfDataset final : public Dataset {
                            surface_ ? surfaceLevel : axes.at((*grid)[2]), axes, warnings);
         !s)
       return s;
-    if (hybrid_) return measureHybridError(warnings);
+    if (hybrid_) return resample_ ? measureHybridError(warnings) : keepHybridColumns();
     if (verticalKind_ == VerticalKind::Pressure) return useGeopotential(warnings);
     return Ok{};
   }
@@ -890,6 +897,45 @@ class NetcdfDataset final : public Dataset {
     return out;
   }
 
+  // A step's node heights from its surface pressure, within the bounds step 0 gave (the hull
+  // the renderers clip to, Dataset::levelBounds()).
+  Result<std::shared_ptr<const std::vector<float>>> columnHeights(const std::vector<double>& ps,
+                                                                  std::size_t step) const {
+    const std::size_t nx = lon_.size(), ny = lat_.size(), nz = vertical_.size();
+    auto z = hybrid_->heights(ps, nx, ny, nz, flip_[2], step);
+    if (!z) return z.error();
+    const std::size_t plane = nx * ny;
+    for (std::size_t c = 0; c < plane && columnTop_ > columnBottom_; ++c)
+      if (double((*z)[c]) < columnBottom_ || double((*z)[c + plane * (nz - 1)]) > columnTop_)
+        return makeError(fmt::format(
+            "{}: step {}: the hybrid column at lon index {}, lat index {} spans {:.1f} .. {:.1f} "
+            "m, outside {:.1f} .. {:.1f} m (step 0's levels widened by {:.0f} %); expected a "
+            "surface pressure near step 0's, or --resample",
+            source_, step, c % nx, c / nx, (*z)[c], (*z)[c + plane * (nz - 1)], columnBottom_,
+            columnTop_, 100.0 * kColumnLevelMargin));
+    return std::shared_ptr<const std::vector<float>>(
+        std::make_shared<const std::vector<float>>(std::move(z.value())));
+  }
+
+  // Hybrid levels kept in their columns (unless --resample): the bounds from step 0's heights.
+  Status keepHybridColumns() {
+    auto ps = readSurfacePressure(0);
+    if (!ps) return ps.error();
+    auto z = columnHeights(ps.value(), 0);  // (bounds not set yet: unchecked)
+    if (!z) return z.error();
+    const std::size_t plane = lon_.size() * lat_.size(), nz = vertical_.size();
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t c = 0; c < plane; ++c) {
+      lo = std::min(lo, double((*z.value())[c]));
+      hi = std::max(hi, double((*z.value())[c + plane * (nz - 1)]));
+    }
+    const double margin = kColumnLevelMargin * (hi - lo);
+    columnBottom_ = lo - margin;
+    columnTop_ = hi + margin;
+    columnLevels_ = true;
+    return Ok{};
+  }
+
   // What resampling costs: each column of the first variable at step 0 to the fixed axis and
   // back, against the original.
   Status measureHybridError(std::vector<std::string>& warnings) {
@@ -994,6 +1040,7 @@ class NetcdfDataset final : public Dataset {
   }
 
   std::optional<HybridLevels> hybrid_;
+  bool resample_ = false;  // --resample: hybrid levels onto the fixed axis (else in their columns)
   bool hybridOff_ = false;  // reads native levels (to measure the resampling error)
 
   int ncid_ = -1;
@@ -1007,8 +1054,8 @@ class NetcdfDataset final : public Dataset {
 
 Result<std::unique_ptr<Dataset>> openNetcdf(const std::string& path,
                                             std::vector<std::string>& warnings,
-                                            bool resampleLattice) {
-  return NetcdfDataset::open(path, warnings, false, resampleLattice);
+                                            bool resample) {
+  return NetcdfDataset::open(path, warnings, false, resample);
 }
 
 Result<std::unique_ptr<Dataset>> openNetcdfSurface(const std::string& path,

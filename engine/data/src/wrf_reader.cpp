@@ -119,8 +119,8 @@ float bilinear(const Field& f, double fi, double fj, std::size_t k) {
 
 class WrfImpl final : public WrfDataset {
  public:
-  WrfImpl(int ncid, const std::string& path, bool surface, bool resampleLattice)
-      : ncid_(ncid), surface_(surface), resampleLattice_(resampleLattice) {
+  WrfImpl(int ncid, const std::string& path, bool surface, bool resample)
+      : ncid_(ncid), surface_(surface), resample_(resample) {
     source_ = path;
   }
   ~WrfImpl() override {
@@ -176,7 +176,13 @@ class WrfImpl final : public WrfDataset {
     }
     auto col = readColumns(name, step);
     if (!col) return col.error();
-    return placeHorizontally(col.value(), step);
+    Field placed = placeHorizontally(col.value(), step);
+    if (columnsNative()) {
+      auto h = placedHeights(step);
+      if (!h) return h.error();
+      placed.heights = std::move(h.value());
+    }
+    return placed;
   }
 
  private:
@@ -611,7 +617,7 @@ class WrfImpl final : public WrfDataset {
   // A cone's lattice kept as it is: the axes are its x and y on the plane (Dataset::lattice()).
   // The 2D fields over the ground are always resampled (their layer samples lon/lat axes).
   bool onLattice() const {
-    return geo::Lattice::isCone(projection_) && !resampleLattice_ && !surface_;
+    return geo::Lattice::isCone(projection_) && !resample_ && !surface_;
   }
 
   // Each step's lattice fitted to its XLAT/XLONG (the mean of x − i·dx, y − j·dy), its offset
@@ -785,6 +791,7 @@ class WrfImpl final : public WrfDataset {
     if (!h) return h.error();
     const Field& z = *h.value();
     const std::size_t plane = nx_ * ny_;
+    if (columnsNative()) return keepColumns(z);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (std::size_t c = 0; c < plane; ++c) {
       lo = std::min(lo, double(z.values[c]));
@@ -817,6 +824,34 @@ class WrfImpl final : public WrfDataset {
     verticalKind_ = VerticalKind::TerrainFollowing;
     return Ok{};
   }
+
+  // Terrain-following levels kept in their columns (Dataset::columnLevels()): the axis holds
+  // each level's mean height over step 0's columns (labels); the bounds are step 0's lowest
+  // first level and highest last level, widened for the later steps (kColumnLevelMargin).
+  Status keepColumns(const Field& z) {
+    const std::size_t plane = nx_ * ny_;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    std::vector<double> mean(nz_, 0.0);
+    for (std::size_t k = 0; k < nz_; ++k) {
+      for (std::size_t c = 0; c < plane; ++c) mean[k] += double(z.values[c + plane * k]);
+      mean[k] /= double(plane);
+    }
+    for (std::size_t c = 0; c < plane; ++c) {
+      lo = std::min(lo, double(z.values[c]));
+      hi = std::max(hi, double(z.values[c + plane * (nz_ - 1)]));
+    }
+    vertical_ = Axis{"bottom_top", "m", mean};
+    vertical_.classify();
+    verticalKind_ = VerticalKind::TerrainFollowing;
+    columnLevels_ = true;
+    const double margin = kColumnLevelMargin * (hi - lo);
+    columnBottom_ = lo - margin;
+    columnTop_ = hi + margin;
+    return Ok{};
+  }
+
+  // Each column's levels in place (!resample_), or resampled onto fixed heights.
+  bool columnsNative() const { return !resample_ && !surface_; }
 
   // A cone's lattice kept on its plane: the axes are its nodes' x and y, metres, and the
   // sampler takes each point there through the projection (geo/lattice.hpp).
@@ -935,7 +970,57 @@ class WrfImpl final : public WrfDataset {
     if (!f) return f.error();
     auto h = heights(step);
     if (!h) return h.error();
-    return resampleColumns(f.value(), *h.value(), false);
+    if (!columnsNative()) return resampleColumns(f.value(), *h.value(), false);
+    if (auto s = withinBounds(*h.value(), step); !s) return s.error();
+    return std::move(f.value());
+  }
+
+  // A later step's levels within the bounds step 0 gave (the hull the renderers clip to).
+  Status withinBounds(const Field& z, std::size_t step) const {
+    const std::size_t plane = nx_ * ny_;
+    for (std::size_t c = 0; c < plane; ++c) {
+      const double lo = z.values[c], hi = z.values[c + plane * (nz_ - 1)];
+      if (lo < columnBottom_ || hi > columnTop_)
+        return makeError(fmt::format(
+            "{}: step {}: column ({}, {}) spans {:.1f} .. {:.1f} m, outside {:.1f} .. {:.1f} m "
+            "(step 0's levels widened by {:.0f} %); expected levels near step 0's, or "
+            "--resample",
+            source_, step, c % nx_, c / nx_, lo, hi, columnBottom_, columnTop_,
+            100.0 * kColumnLevelMargin));
+    }
+    return Ok{};
+  }
+
+  // The step's heights placed like its values (placeHorizontally). A column of a moving
+  // nest's union this step does not cover takes the nearest step's that does (the renderers
+  // blend two steps' heights as they blend the values: a column one step lacks then keeps
+  // the other's levels, not a mix with a fill); one no step covers, the nominal levels
+  // (vertical()). Finite everywhere.
+  Result<std::shared_ptr<const std::vector<float>>> placedHeights(std::size_t step) const {
+    auto h = heights(step);
+    if (!h) return h.error();
+    Field placed = placeHorizontally(*h.value(), step);
+    const std::size_t plane = placed.nx * placed.ny;
+    const auto missing = [&] {
+      for (std::size_t c = 0; c < plane; ++c)
+        if (!std::isfinite(placed.values[c])) return true;
+      return false;
+    };
+    for (std::size_t d = 1; d < nt_ && missing(); ++d)
+      for (const std::size_t other : {step + d, step - d}) {
+        if (other >= nt_) continue;  // (step − d wraps below 0 to a huge value)
+        auto o = heights(other);
+        if (!o) return o.error();
+        const Field near = placeHorizontally(*o.value(), other);
+        for (std::size_t q = 0; q < placed.values.size(); ++q)
+          if (!std::isfinite(placed.values[q])) placed.values[q] = near.values[q];
+      }
+    for (std::size_t k = 0; k < placed.nz; ++k)
+      for (std::size_t c = 0; c < plane; ++c)
+        if (!std::isfinite(placed.values[c + plane * k]))
+          placed.values[c + plane * k] = float(vertical_.values[k]);
+    return std::shared_ptr<const std::vector<float>>(
+        std::make_shared<const std::vector<float>>(std::move(placed.values)));
   }
 
   // Columns of @p f (nz_ levels at heights @p z) onto the fixed altitudes, or (@p back) a field
@@ -1005,6 +1090,7 @@ class WrfImpl final : public WrfDataset {
   // fixed altitudes and back to their own heights; for the cones, the lon/lat grid back to the
   // lattice's nodes. Both against the file's values at its own nodes.
   Status measureResampling(std::vector<std::string>& warnings) {
+    if (columnsNative()) return Ok{};  // nothing resampled: the file's own nodes are served
     std::string name = raw_.count("QVAPOR") ? "QVAPOR" : raw_.count("T") ? "T" : variables_[0].name;
     auto f = native(name, 0);
     if (!f) return f.error();
@@ -1080,15 +1166,15 @@ class WrfImpl final : public WrfDataset {
   mutable std::shared_ptr<const Field> heights_;
   mutable std::size_t heightsStep_ = std::size_t(-1);
   bool surface_ = false;  // the file's 2D fields (one level), not its volume
-  bool resampleLattice_ = false;  // --resample: a cone's lattice onto lon/lat (onLattice())
+  bool resample_ = false;  // --resample: a cone's lattice onto lon/lat (onLattice())
 };
 
 }  // namespace
 
 Result<std::unique_ptr<Dataset>> openWrf(int ncid, const std::string& path,
                                          std::vector<std::string>& warnings, bool surface,
-                                         bool resampleLattice) {
-  std::unique_ptr<WrfImpl> d(new WrfImpl(ncid, path, surface, resampleLattice));
+                                         bool resample) {
+  std::unique_ptr<WrfImpl> d(new WrfImpl(ncid, path, surface, resample));
   if (auto s = d->init(warnings); !s) return s.error();
   return std::unique_ptr<Dataset>(std::move(d));
 }

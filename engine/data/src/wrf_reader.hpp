@@ -16,10 +16,10 @@ bool looksLikeWrf(int ncid);
  * netcdfMutex(). Assumptions go to @p warnings. With @p surface, its 2D fields on the mass
  * points (T2, PSFC, RAINNC, HGT …) as one level at the ground, placed on the same lon/lat
  * axes as its volume (openSurfaceNetcdf). A grid on a cone's lattice (Lambert, polar
- * stereographic) is kept on it (Dataset::lattice()), or with @p resampleLattice (and always
+ * stereographic) is kept on it (Dataset::lattice()), or with @p resample (and always
  * for the 2D fields) resampled onto lon/lat axes. */
 Result<std::unique_ptr<Dataset>> openWrf(int ncid, const std::string& path,
                                          std::vector<std::string>& warnings, bool surface = false,
-                                         bool resampleLattice = false);
+                                         bool resample = false);
 
 }  // namespace atmo::data

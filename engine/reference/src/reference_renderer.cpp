@@ -52,6 +52,11 @@ class Marcher {
     const auto& p = s.placement;
     wrap_ = p.extent.isGlobal();
     cells_ = dvec3(double(wrap_ ? p.nx : p.nx - 1), double(p.ny - 1), double(p.nz - 1));
+    if (p.columns) {
+      heights_ = s.steps.current->heights().get();
+      if (fraction_ > 0.0) nextHeights_ = s.steps.next->heights().get();
+      assert(heights_ && (fraction_ == 0.0 || nextHeights_));
+    }
     rBottom_ = geo::kEarthRadiusMeters + p.bottomMeters * k_;
     rTop_ = geo::kEarthRadiusMeters + p.topMeters * k_;
     valueQuantum_ = s.transfer ? 0.5 * (s.transfer->maxValue() - s.transfer->minValue()) /
@@ -87,7 +92,11 @@ class Marcher {
   ProbeValue probe(double geoLon, double geoLat, double h) const {
     const auto& pl = s_.placement;
     const glm::dvec2 uv = volume::gridCoordinates(pl, geoLon, geoLat);
-    const dvec3 q(uv.x, uv.y, (h - pl.bottomMeters) / (pl.topMeters - pl.bottomMeters));
+    dvec3 q(uv.x, uv.y, (h - pl.bottomMeters) / (pl.topMeters - pl.bottomMeters));
+    // A point on the grid's edge counts, where its coordinates round just beyond (a node of
+    // the last column, found through the projection: 1e-16 past 1).
+    for (int a = 0; a < 3; ++a)
+      if (q[a] > -1e-12 && q[a] < 1.0 + 1e-12) q[a] = std::clamp(q[a], 0.0, 1.0);
     if (!inside(q)) return {};
     double value, validity;
     sample(q, value, validity);
@@ -313,19 +322,101 @@ class Marcher {
     dvec3 cell = 1.0 / cells_;
     for (int a = 0; a < 3; ++a)
       if (!pl.axes[a].empty()) cell[a] = pl.axes[a].cellSize(q[a]);
+    if (heights_) {  // the layer of the point's column
+      const dvec3 f = q * cells_;
+      double layer;
+      (void)columnLevel(f.x, f.y, pl.bottomMeters + q.z * (pl.topMeters - pl.bottomMeters), layer);
+      cell.z = layer / (pl.topMeters - pl.bottomMeters);
+    }
     const dvec3 size = cell * axes.metres;
     const dvec3 local(glm::dot(d, axes.x) / size.x, glm::dot(d, axes.y) / size.y,
                       glm::dot(d, axes.up) / size.z);
-    return 1.0 / std::max(glm::length(local), 1e-300);
+    const double metric = 1.0 / std::max(glm::length(local), 1e-300);
+    if (!heights_) return metric;
+    // Column levels tilt with the terrain (by k, drawn): the voxels a ray crosses are the
+    // length of its path in grid index, as the GPU's march counts them (its segments' index
+    // length), here by a central difference over a hundredth of the untilted voxel.
+    const double dt = 1e-2 * metric;
+    double r, l;
+    const dvec3 a = indexOf(uvs(p - dt * d, r, l)), b = indexOf(uvs(p + dt * d, r, l));
+    return 2.0 * dt / std::max(glm::length(b - a), 1e-300);
   }
 
-  // Fractional grid index of normalised coordinates.
+  // Fractional grid index of normalised coordinates; with column levels the level is the
+  // column's (columnLevel).
   dvec3 indexOf(const dvec3& q) const {
     const auto& pl = s_.placement;
     dvec3 f = q * cells_;
     for (int a = 0; a < 3; ++a)
       if (!pl.axes[a].empty()) f[a] = pl.axes[a].index(std::clamp(q[a], 0.0, 1.0));
+    if (heights_) {
+      double layer;
+      f.z = columnLevel(f.x, f.y, pl.bottomMeters + q.z * (pl.topMeters - pl.bottomMeters), layer);
+    }
     return f;
+  }
+
+  // Column levels (VolumePlacement::columns): level k's height at the fractional column
+  // (fx, fy), bilinear in the nodes' heights and blended in time as the values are.
+  double levelHeight(double fx, double fy, std::size_t k) const {
+    const auto& pl = s_.placement;
+    const std::size_t nx = pl.nx, ny = pl.ny;
+    fy = std::clamp(fy, 0.0, double(ny - 1));
+    std::size_t i0, i1;
+    if (wrap_) {  // a wrapping longitude's last cell joins its last column to its first
+      fx = std::fmod(fx, double(nx));
+      if (fx < 0.0) fx += double(nx);
+      i0 = std::min(std::size_t(fx), nx - 1);
+      i1 = (i0 + 1) % nx;
+    } else {
+      fx = std::clamp(fx, 0.0, double(nx - 1));
+      i0 = std::min(std::size_t(fx), nx - 2);
+      i1 = i0 + 1;
+    }
+    const std::size_t j0 = std::min(std::size_t(fy), ny - 2);
+    const double tx = fx - double(i0), ty = fy - double(j0);
+    const auto bilinear = [&](const std::vector<float>& z) {
+      const auto v = [&](std::size_t i, std::size_t j) { return double(z[i + nx * (j + ny * k)]); };
+      return (1.0 - ty) * ((1.0 - tx) * v(i0, j0) + tx * v(i1, j0)) +
+             ty * ((1.0 - tx) * v(i0, j0 + 1) + tx * v(i1, j0 + 1));
+    };
+    const double h = bilinear(*heights_);
+    return fraction_ > 0.0 ? h + fraction_ * (bilinear(*nextHeights_) - h) : h;
+  }
+
+  // The fractional level at height @p h in the column at (fx, fy), linear in height between
+  // levels, and its layer's height: beyond the first and last levels the end layers go on
+  // (outside [0, cells] there is no data, sampleIndex). The rule of
+  // shaders/common_volume.glsl's columnLevel, found by bisection in double.
+  double columnLevel(double fx, double fy, double h, double& layer) const {
+    const std::size_t n = s_.placement.nz - 1;
+    const double lo = levelHeight(fx, fy, 0), hi = levelHeight(fx, fy, n);
+    if (h <= lo) {
+      layer = levelHeight(fx, fy, 1) - lo;
+      return (h - lo) / layer;
+    }
+    if (h >= hi) {
+      layer = hi - levelHeight(fx, fy, n - 1);
+      return double(n) + (h - hi) / layer;
+    }
+    std::size_t a = 0, b = n;
+    double ha = lo, hb = hi;
+    while (b - a > 1) {
+      const std::size_t m = (a + b) / 2;
+      const double hm = levelHeight(fx, fy, m);
+      (hm <= h ? a : b) = m;
+      (hm <= h ? ha : hb) = hm;
+    }
+    layer = hb - ha;
+    return double(a) + (h - ha) / layer;
+  }
+
+  // The height of fractional level @p k in the column at (fx, fy), linear between levels.
+  double columnHeight(double fx, double fy, double k) const {
+    const std::size_t n = s_.placement.nz - 1;
+    const std::size_t k0 = std::min(std::size_t(std::max(k, 0.0)), n - 1);
+    const double h0 = levelHeight(fx, fy, k0);
+    return h0 + (k - double(k0)) * (levelHeight(fx, fy, k0 + 1) - h0);
   }
 
   // Trilinear value and validity in index space.
@@ -336,6 +427,13 @@ class Marcher {
   void sampleIndex(const dvec3& f, double& value, double& validity) const {
     const auto& pl = s_.placement;
     const std::size_t nx = pl.nx, ny = pl.ny, nz = pl.nz;
+    // Below or above its column: nothing (a point on its first or last level, found through
+    // heights that round by 1e-16 of their own, still counts).
+    if (heights_ && !(f.z >= -1e-9 && f.z <= double(nz - 1) + 1e-9)) {
+      value = 0.0;
+      validity = 0.0;
+      return;
+    }
     double fx = f.x, fy = std::clamp(f.y, 0.0, double(ny - 1)),
            fz = std::clamp(f.z, 0.0, double(nz - 1));
     std::size_t i0, i1;
@@ -574,7 +672,9 @@ class Marcher {
       double vlo, vhi, w;
       sampleIndex(lo, vlo, w);
       sampleIndex(hi, vhi, w);
-      const double span = (axisPosition(a, hi[a]) - axisPosition(a, lo[a])) * metres[a];
+      double span = (axisPosition(a, hi[a]) - axisPosition(a, lo[a])) * metres[a];
+      if (heights_ && a == 2)  // (the level's tilt left out, as on the GPU)
+        span = (columnHeight(f.x, f.y, hi.z) - columnHeight(f.x, f.y, lo.z)) * k_;
       g[a] = (vhi - vlo) / std::max(span, 1e-300);
     }
     dvec3 n = g.x * axes.x + g.y * axes.y + g.z * axes.up;
@@ -601,6 +701,9 @@ class Marcher {
   const ReferenceOptions& o_;
   double k_;  // vertical exaggeration
   std::vector<float> values_, nextValues_;
+  // Column levels' heights of both steps (VolumePlacement::columns); null otherwise.
+  const std::vector<float>* heights_ = nullptr;
+  const std::vector<float>* nextHeights_ = nullptr;
   double fraction_ = 0.0;
   bool wrap_ = false;
   dvec3 cells_{1.0};

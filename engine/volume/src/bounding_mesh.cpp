@@ -293,6 +293,10 @@ VolumePlacement subPlacement(const VolumePlacement& p, const IndexBox& box) {
   const double span = p.topMeters - p.bottomMeters;
   s.bottomMeters = p.bottomMeters + position(2, box.z0, p.nz) * span;
   s.topMeters = p.bottomMeters + position(2, box.z1, p.nz) * span;
+  if (p.columns) {  // a level's height is its column's: the part spans the whole of them
+    s.bottomMeters = p.bottomMeters;
+    s.topMeters = p.topMeters;
+  }
   const double south = e.southRadians() + position(1, box.y0, p.ny) * e.heightRadians();
   const double north = e.southRadians() + position(1, box.y1, p.ny) * e.heightRadians();
   double west = e.westRadians(), east = e.westRadians() + e.widthRadians();

@@ -311,6 +311,11 @@ Result<std::shared_ptr<BrickSource>> BrickSource::open(std::shared_ptr<const dat
   if (auto v = fine->variable(variable); !v) return v.error();
   if (fine->longitude().size() < 2 || fine->latitude().size() < 2 || fine->vertical().size() < 2)
     return makeError(fmt::format("{}: a grid of at least 2x2x2 points is paged", fine->source()));
+  if (fine->columnLevels())
+    return makeError(fmt::format(
+        "{}: its levels are sampled in their columns, which bricks do not do yet; expected "
+        "--level full, or --resample for fixed heights",
+        fine->source()));
   std::shared_ptr<BrickSource> s(new BrickSource());
   s->layout_ = PageLayout::of(*fine);
   s->fine_ = std::move(fine);

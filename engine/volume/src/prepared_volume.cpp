@@ -95,6 +95,8 @@ Result<PreparedVolume> PreparedVolume::prepare(data::Field field, const std::str
   if (n != p.nx_ * p.ny_ * p.nz_ || p.nx_ < 2 || p.ny_ < 2 || p.nz_ < 2)
     return makeError(fmt::format("{}: field is not a 3D grid of at least 2x2x2", label));
   p.values_ = std::move(field.values);  // taken, not copied: a full Isabel step is 100 MB
+  if (field.heights)
+    if (auto s = p.takeHeights(std::move(field.heights), label); !s) return s.error();
   const std::size_t nx = p.nx_, ny = p.ny_, nz = p.nz_;
   auto at = [&](std::size_t i, std::size_t j, std::size_t k) { return i + nx * (j + ny * k); };
   // Row by row, in float and without branches (vectorised: a full Isabel step is 25 M values,
@@ -120,6 +122,38 @@ Result<PreparedVolume> PreparedVolume::prepare(data::Field field, const std::str
   if (box.x0 <= box.x1) farMissing = p.fillMissing(box, lo);
   p.computeBricks(farMissing);
   return p;
+}
+
+// The columns' heights, checked (finite, rising in every column: the column search of
+// shaders/common_volume.glsl and the reference rely on it) and summed up per level.
+Status PreparedVolume::takeHeights(std::shared_ptr<const std::vector<float>> heights,
+                                   const std::string& label) {
+  const std::size_t plane = nx_ * ny_;
+  if (heights->size() != plane * nz_)
+    return makeError(fmt::format("{}: {} column heights for {}x{}x{} nodes", label,
+                                 heights->size(), nx_, ny_, nz_));
+  const std::vector<float>& z = *heights;
+  levelSpans_.assign(nz_, {std::numeric_limits<float>::infinity(),
+                           -std::numeric_limits<float>::infinity(), 0.0});
+  for (std::size_t c = 0; c < plane; ++c) {
+    const double bottom = z[c], span = double(z[c + plane * (nz_ - 1)]) - bottom;
+    for (std::size_t k = 0; k < nz_; ++k) {
+      const float h = z[c + plane * k];
+      if (!std::isfinite(h) || (k > 0 && !(h > z[c + plane * (k - 1)])))
+        return makeError(fmt::format(
+            "{}: column ({}, {}) level {} stands at {} m, not above level {}; expected heights "
+            "that rise in every column",
+            label, c % nx_, c / nx_, k, h, k == 0 ? 0 : k - 1));
+      LevelSpan& l = levelSpans_[k];
+      l.lowest = std::min(l.lowest, h);
+      l.highest = std::max(l.highest, h);
+      l.meanShare += (double(h) - bottom) / span / double(plane);
+    }
+  }
+  levelSpans_.front().meanShare = 0.0;  // exactly, whatever the rounding
+  levelSpans_.back().meanShare = 1.0;
+  heights_ = std::move(heights);
+  return Ok{};
 }
 
 // Missing voxels filled with the mean of their valid neighbours (the values trilinear filtering
@@ -237,8 +271,10 @@ void PreparedVolume::computeBricks(const std::vector<std::uint8_t>& farMissing) 
 PreparedVolume::~PreparedVolume() { recycleFloats(std::move(values_)); }
 
 std::size_t PreparedVolume::bytes() const {
+  // (The heights, shared with the step's other variables, count with each.)
   return values_.size() * sizeof(float) + validity_.size() +
-         (layerMin_.size() + layerMax_.size()) * sizeof(float);
+         (layerMin_.size() + layerMax_.size()) * sizeof(float) +
+         (heights_ ? heights_->size() * sizeof(float) : 0);
 }
 
 namespace {

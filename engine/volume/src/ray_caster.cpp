@@ -80,6 +80,7 @@ enum Variant : unsigned {
   kAboveGround = 1u << 9,  // and its ABOVE_GROUND
   kPaged = 1u << 10,       // a bricked volume through its page table (volume/bricks.hpp)
   kLattice = 1u << 11,     // columns on a cone's lattice (VolumePlacement::lattice)
+  kColumns = 1u << 12,     // levels in their columns (VolumePlacement::columns)
 };
 
 // The #defines of a set of variant flags.
@@ -89,18 +90,19 @@ std::vector<std::string> definesOf(unsigned variant) {
       {kPaper, "PAPER"},           {kSkipping, "SKIPPING"},       {kPreintegrated, "PREINTEGRATED"},
       {kTimeBlend, "TIME_BLEND"},  {kTranslucent, "TRANSLUCENT"}, {kNonUniform, "NON_UNIFORM"},
       {kNoFaces, "NO_FACES"},      {kIso, "ISO"},                 {kPaged, "PAGED"},
-      {kLattice, "LATTICE"}};
+      {kLattice, "LATTICE"},       {kColumns, "COLUMNS"}};
   for (const auto& [flag, name] : names)
     if (variant & flag) defines.push_back(name);
   return defines;
 }
 
 // The variants every program sampling the volume takes from its grid and texture: the time
-// blend, paging, non-uniform axes, a lattice.
+// blend, paging, non-uniform axes, a lattice, column levels.
 unsigned gridVariant(const VolumePlacement& p, const VolumeSampler& texture) {
   const bool anyNonUniform = !p.axes[0].empty() || !p.axes[1].empty() || !p.axes[2].empty();
   return (texture.fraction() > 0.0 ? kTimeBlend : 0u) | (texture.paged() ? kPaged : 0u) |
-         (anyNonUniform ? kNonUniform : 0u) | (p.lattice ? kLattice : 0u);
+         (anyNonUniform ? kNonUniform : 0u) | (p.lattice ? kLattice : 0u) |
+         (p.columns ? kColumns : 0u);
 }
 
 // A transfer function's table as RGBA texels; @p opaque: every alpha 1 (colours only).

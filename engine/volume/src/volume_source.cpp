@@ -8,6 +8,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace atmo::volume {
 
@@ -40,8 +41,8 @@ VolumePlacement gridPlacement(const data::Dataset& d, const std::optional<geo::G
   const geo::GeoExtent& e = d.extent();
   // A lattice is placed by its projection: an extent override cannot move it.
   p.extent = d.lattice() ? e : extent.value_or(e);
-  p.bottomMeters = d.vertical().values.front();
-  p.topMeters = d.vertical().values.back();
+  std::tie(p.bottomMeters, p.topMeters) = d.levelBounds();
+  p.columns = d.columnLevels();
   p.nx = d.longitude().size();
   p.ny = d.latitude().size();
   p.nz = d.vertical().size();
@@ -58,7 +59,7 @@ VolumePlacement gridPlacement(const data::Dataset& d, const std::optional<geo::G
       return (lat - e.southRadians()) / e.heightRadians();
     });
   const double bottom = p.bottomMeters, span = p.topMeters - p.bottomMeters;
-  if (!d.vertical().uniform)
+  if (!d.vertical().uniform && !p.columns)
     p.axes[2] = axisMap(d.vertical(), false, [&](double z) { return (z - bottom) / span; });
   return p;
 }
@@ -93,6 +94,9 @@ PolarCaps polarCapsFor(const data::Dataset& d, const std::optional<geo::GeoExten
 data::Field closePoles(const data::Field& f, PolarCaps caps) {
   if (caps.count() == 0) return f;
   data::Field out{f.nx, f.ny + caps.count(), f.nz, {}};
+  if (f.heights)  // a column's levels on a closed pole: the ring mean of the edge row's
+    out.heights = std::make_shared<const std::vector<float>>(
+        closePoles(data::Field{f.nx, f.ny, f.nz, *f.heights}, caps).values);
   out.values.resize(out.nx * out.ny * out.nz);
   const std::size_t first = caps.south ? 1 : 0;
   for (std::size_t k = 0; k < f.nz; ++k) {

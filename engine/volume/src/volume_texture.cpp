@@ -81,11 +81,41 @@ gl::Texture validityTexture(const PreparedVolume& v, bool wrapLongitude) {
   return t;
 }
 
+// The step's column heights (R32F, nearest: the column search weighs them in float), none
+// where its levels are the placement's. Uploaded whole with the step's first slab: a
+// regional grid's (column levels are not bricked, BrickSource::open).
+gl::Texture heightsTexture(const PreparedVolume& v) {
+  if (!v.heights()) return {};
+  gl::Texture t = gl::Texture::create3D(gl::Format::R32F, int(v.nx()), int(v.ny()), int(v.nz()));
+  t.uploadFloat(*v.heights(), 1);
+  t.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
+  t.setWrap(gl::Wrap::ClampToEdge);
+  return t;
+}
+
+// Texels of the share → level guess: at share i / (n − 1), the fractional level (over the
+// cells) where the step's mean shares (PreparedVolume::levelSpans) pass it, linear between.
+constexpr int kLevelShareTexels = 256;
+std::vector<float> levelShareTexels(const std::vector<PreparedVolume::LevelSpan>& spans) {
+  std::vector<float> texels(kLevelShareTexels);
+  const std::size_t cells = spans.size() - 1;
+  std::size_t k = 0;
+  for (int i = 0; i < kLevelShareTexels; ++i) {
+    const double share = double(i) / double(kLevelShareTexels - 1);
+    while (k + 1 < cells && spans[k + 1].meanShare <= share) ++k;
+    const double a = spans[k].meanShare, b = spans[k + 1].meanShare;
+    const double level = double(k) + (b > a ? std::clamp((share - a) / (b - a), 0.0, 1.0) : 0.0);
+    texels[std::size_t(i)] = float(level / double(cells));
+  }
+  return texels;
+}
+
 }  // namespace
 
 std::size_t VolumeTexture::stepBytes(const PreparedVolume& v, TextureFormat format) {
   return v.values().size() * std::size_t(gl::bytesPerTexel(glFormatOf(format))) +
-         v.boxValidity().size() * 2;  // (R16F)
+         v.boxValidity().size() * 2 +  // (R16F)
+         (v.heights() ? v.heights()->size() * sizeof(float) : 0);
 }
 
 std::size_t VolumeTexture::stagingBytes(const PreparedVolume& v, TextureFormat format) {
@@ -101,8 +131,11 @@ std::size_t VolumeTexture::heldTextures() const {
 }
 
 std::size_t VolumeTexture::bytes() const {
-  const auto of = [](const Resident& r) { return r.texture.bytes() + r.validity.bytes(); };
-  std::size_t b = of(current_) + of(next_) + nearestVisible_.bytes();
+  const auto of = [](const Resident& r) {
+    return r.texture.bytes() + r.validity.bytes() + r.heights.bytes();
+  };
+  std::size_t b = of(current_) + of(next_) + nearestVisible_.bytes() + levelSpans_.bytes() +
+                  levelShares_.bytes();
   for (const Resident& r : spare_) b += of(r);
   for (const gl::Texture& t : pool_) b += t.bytes();
   if (fill_) b += of(fill_->step);
@@ -115,6 +148,38 @@ void VolumeTexture::bind() const {
   next.texture.bind(ATMO_RAYCAST_VOLUME_NEXT);
   current_.validity.bind(ATMO_RAYCAST_VALIDITY);
   next.validity.bind(ATMO_RAYCAST_VALIDITY_NEXT);
+  if (current_.heights.name() == 0) return;
+  current_.heights.bind(ATMO_RAYCAST_HEIGHTS);
+  next.heights.bind(ATMO_RAYCAST_HEIGHTS_NEXT);
+  levelSpans_.bind(ATMO_RAYCAST_LEVEL_SPANS);
+  levelShares_.bind(ATMO_RAYCAST_LEVEL_SHARES);
+}
+
+void VolumeTexture::buildLevelTables() {
+  const PreparedVolume* cur = current_.source.get();
+  if (!cur || cur->levelSpans().empty()) {
+    levelSpans_ = {};
+    levelShares_ = {};
+    return;
+  }
+  const PreparedVolume* nxt = hasNext_ ? next_.source.get() : nullptr;
+  const auto& a = cur->levelSpans();
+  std::vector<float> spans;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    float lo = a[k].lowest, hi = a[k].highest;
+    if (nxt && nxt->levelSpans().size() == a.size()) {
+      lo = std::min(lo, nxt->levelSpans()[k].lowest);
+      hi = std::max(hi, nxt->levelSpans()[k].highest);
+    }
+    spans.insert(spans.end(), {lo, hi});
+  }
+  levelSpans_ = gl::Texture::create1D(gl::Format::RG32F, int(a.size()));
+  levelSpans_.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
+  levelSpans_.uploadFloat(spans, 2);
+  levelShares_ = gl::Texture::create1D(gl::Format::R32F, kLevelShareTexels);
+  levelShares_.setFilter(gl::Filter::Linear, gl::Filter::Linear);
+  levelShares_.setWrap(gl::Wrap::ClampToEdge);
+  levelShares_.uploadFloat(levelShareTexels(a), 1);
 }
 
 std::array<glm::vec4, 2> VolumeTexture::validityBox(int which) const {
@@ -145,7 +210,7 @@ VolumeTexture::Resident VolumeTexture::take(const std::shared_ptr<const Prepared
   for (Resident& r : spare_)
     if (r.holds(v.get(), f, n, w)) return std::move(r);
   ++uploads_;
-  Resident r{v, f, n, w, textureFor(*v, f, w, pool_), validityTexture(*v, w)};
+  Resident r{v, f, n, w, textureFor(*v, f, w, pool_), validityTexture(*v, w), heightsTexture(*v)};
   if (direct(f)) {
     r.texture.uploadFloat(v->values(), 1);
   } else {
@@ -175,6 +240,7 @@ void VolumeTexture::apply(const VolumeSteps& steps, TextureFormat format, bool w
   hasNext_ = steps.next != nullptr && steps.next != steps.current;  // (itself: no blend)
   fraction_ = hasNext_ ? steps.fraction : 0.0;
   next_ = hasNext_ ? take(steps.next, format, norm, wrapLongitude, oldCurrent, oldNext) : Resident{};
+  buildLevelTables();
   // What is no longer shown is kept to be filled again (playback's next step).
   retire(std::move(oldCurrent.texture));
   retire(std::move(oldNext.texture));
@@ -198,7 +264,7 @@ void VolumeTexture::prefetch(const std::shared_ptr<const PreparedVolume>& step,
 
 void VolumeTexture::startJob(const std::shared_ptr<const PreparedVolume>& step,
                              TextureFormat format, ValueRange norm, bool wrapLongitude) {
-  Resident r{step, format, norm, wrapLongitude, {}, {}};
+  Resident r{step, format, norm, wrapLongitude, {}, {}, {}};
   if (direct(format)) {
     beginFill(std::move(r), step->values().data(), nullptr);
     return;
@@ -213,6 +279,7 @@ void VolumeTexture::startJob(const std::shared_ptr<const PreparedVolume>& step,
 void VolumeTexture::beginFill(Resident step, const float* texels, std::unique_ptr<float[]> buffer) {
   step.texture = textureFor(*step.source, step.format, step.wrap, pool_);
   step.validity = validityTexture(*step.source, step.wrap);  // (small: the ground's box)
+  step.heights = heightsTexture(*step.source);
   fill_ = Fill{std::move(step), texels, std::move(buffer), 0};
 }
 

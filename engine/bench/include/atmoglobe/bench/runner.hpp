@@ -47,6 +47,10 @@ struct Workload {
   double referenceStepVoxels = 0.125;
   /** @brief The surfaces configurations with /iso or /iso-only draw (workloadIso()). */
   std::vector<volume::IsoSurface> iso = {};
+  /** @brief What the reference draws, where it is not `volume`: the file's own grid, for a
+   * volume served resampled from it (`--resample`), so that its error includes the
+   * resampling's. */
+  std::shared_ptr<const volume::LoadedVolume> truth = nullptr;
 };
 
 /** @brief What to measure. */

@@ -66,8 +66,17 @@ struct Variable {
 
 /** @brief One step of one variable: nx·ny·nz floats, index x + nx·(y + ny·z), NaN = missing. */
 struct Field {
+  Field() = default;
+  Field(std::size_t x, std::size_t y, std::size_t z, std::vector<float> v,
+        std::shared_ptr<const std::vector<float>> h = nullptr)
+      : nx(x), ny(y), nz(z), values(std::move(v)), heights(std::move(h)) {}
   std::size_t nx = 0, ny = 0, nz = 0;
   std::vector<float> values;
+  /** @brief Where each column has its own levels (Dataset::columnLevels()): the height of
+   * every node, metres above sea level, laid out as `values` (the step's, shared by its
+   * variables; finite everywhere: a column with no data stands on the nominal levels). Null
+   * where the levels are Dataset::vertical()'s. */
+  std::shared_ptr<const std::vector<float>> heights;
 };
 
 /**
@@ -99,8 +108,23 @@ class Dataset {
   const std::string& source() const { return source_; }
   const Axis& longitude() const { return lon_; }
   const Axis& latitude() const { return lat_; }
-  /** @brief Altitude of each level in metres (negative below sea level: depths). */
+  /** @brief Altitude of each level in metres (negative below sea level: depths); where each
+   * column has its own levels (columnLevels()), each level's mean height over the columns
+   * of step 0, for labels only: the samplers take a point's level from its column. */
   const Axis& vertical() const { return vertical_; }
+  /** @brief Each column has its own levels, sampled where the model put them (WRF's
+   * terrain-following levels, kept unless `--resample`): every step's Field::heights gives
+   * them, and a point's fractional level is found in its column, linear in height between
+   * levels; below a column's first level and above its last there is no data. */
+  bool columnLevels() const { return columnLevels_; }
+  /** @brief The lowest and highest height any level of any step reaches (metres): the
+   * vertical axis' ends, or for column levels (columnLevels()) step 0's lowest first level
+   * and highest last level, widened by kColumnLevelMargin of the span for the other steps. */
+  std::pair<double, double> levelBounds() const;
+  /** @brief Column levels' bounds are widened by this share of their span, for the steps
+   * after 0 (WRF: the top is a pressure, whose height moves by tens of metres an hour; the
+   * lowest level stands on the fixed ground). A later step beyond it is refused, named. */
+  static constexpr double kColumnLevelMargin = 0.02;
   VerticalKind verticalKind() const { return verticalKind_; }
   /** @brief Time of each step in seconds since timeOrigin, and a label per step. */
   const Axis& time() const { return time_; }
@@ -223,6 +247,9 @@ class Dataset {
   std::optional<MapGrid> mapGrid_;
   std::vector<float> groundMeters_;
   std::string groundSource_;
+  bool columnLevels_ = false;
+  /** @brief Column levels' bounds (levelBounds()). */
+  double columnBottom_ = 0.0, columnTop_ = 0.0;
   /** @brief Variables found but not usable, with the reason (e.g. "has 2 dimensions ..."). */
   std::map<std::string, std::string> unsupported_;
 };
@@ -260,9 +287,10 @@ struct GridSize {
 struct OpenOptions {
   /** @brief Grid of the synthetic dataset (ignored for files). */
   GridSize syntheticGrid;
-  /** @brief Resample a grid on a cone's lattice (WRF's Lambert, polar stereographic) onto
-   * longitude/latitude axes instead of keeping it (`--resample`; Dataset::lattice()). */
-  bool resampleLattice = false;
+  /** @brief Resample what is kept as the model wrote it (`--resample`): a grid on a cone's
+   * lattice (WRF's Lambert, polar stereographic; Dataset::lattice()) onto longitude/latitude
+   * axes, and terrain-following levels (Dataset::columnLevels()) onto fixed heights. */
+  bool resample = false;
 };
 
 /**

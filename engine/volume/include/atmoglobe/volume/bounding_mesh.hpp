@@ -48,6 +48,11 @@ struct VolumePlacement {
    * lattice's, not the extent's longitude and latitude, and the extent is the geographic box
    * of its outline (what a camera frames). Empty for a lon/lat grid. */
   std::optional<geo::Lattice> lattice;
+  /** @brief Each column has its own levels (data::Dataset::columnLevels()): a point's level
+   * is found in its column from the step's heights (PreparedVolume::heights()); bottom and
+   * top are then the lowest and highest any column reaches (the shells the rays are clipped
+   * to), and the vertical has no axis map. */
+  bool columns = false;
   bool operator==(const VolumePlacement&) const = default;
 };
 

@@ -99,6 +99,19 @@ class PreparedVolume {
   /** @brief The validity over validityBox() (x fastest): 0 missing, 255 valid, a texture's
    * texels. */
   const std::vector<std::uint8_t>& boxValidity() const { return validity_; }
+  /** @brief Where each column has its own levels (data::Dataset::columnLevels()): every
+   * node's height, metres above sea level (the field's data::Field::heights, shared with the
+   * step's other variables); null where the levels are the placement's. */
+  const std::shared_ptr<const std::vector<float>>& heights() const { return heights_; }
+  /** @brief With heights(): per level, the lowest and highest height any column gives it
+   * (how far the march may jump through layers that show nothing), and its mean height as a
+   * share of its column's span from the first level to the last (σ, 0 at level 0, 1 at the
+   * last: where the column search starts). Empty without heights(). */
+  struct LevelSpan {
+    float lowest = 0.0f, highest = 0.0f;
+    double meanShare = 0.0;
+  };
+  const std::vector<LevelSpan>& levelSpans() const { return levelSpans_; }
   /** @brief Bytes held: values, validity (where any voxel is missing) and the brick tables. */
   std::size_t bytes() const;
   double validMin() const { return validMin_; }
@@ -134,8 +147,11 @@ class PreparedVolume {
  private:
   std::vector<std::uint8_t> fillMissing(IndexBox box, float lo);
   void computeBricks(const std::vector<std::uint8_t>& farMissing);
+  Status takeHeights(std::shared_ptr<const std::vector<float>> heights, const std::string& label);
   std::size_t nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<float> values_;
+  std::shared_ptr<const std::vector<float>> heights_;
+  std::vector<LevelSpan> levelSpans_;
   IndexBox validityBox_;
   std::vector<std::uint8_t> validity_;  // over validityBox_; empty: every voxel valid
   double validMin_ = 0.0, validMax_ = 0.0;

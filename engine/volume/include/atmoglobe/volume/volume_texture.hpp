@@ -59,7 +59,8 @@ class VolumeTexture final : public VolumeSampler {
   /** @brief The most textures of a step's size held at once: the pair shown, one being filled
    * and one retired; four only while a request needs two new steps. */
   static constexpr std::size_t kMostStepTextures = 4;
-  /** @brief Bytes of one step's textures in @p format: its values, and its validity box. */
+  /** @brief Bytes of one step's textures in @p format: its values, its validity box, and its
+   * columns' heights where it has them (R32F, as the values' size). */
   static std::size_t stepBytes(const PreparedVolume& v, TextureFormat format);
   /** @brief Bytes of CPU memory a step's texels take while built for upload (R8; 0 where the
    * step's own values are uploaded: R32F and R16F). */
@@ -126,10 +127,13 @@ class VolumeTexture final : public VolumeSampler {
     bool wrap = false;
     gl::Texture texture;
     gl::Texture validity;  // over source->validityBox(); none where every voxel is valid
+    gl::Texture heights;   // the columns' heights (PreparedVolume::heights()); none without
     bool holds(const PreparedVolume* v, TextureFormat f, ValueRange n, bool w) const;
   };
   bool resident(const PreparedVolume* v, TextureFormat f, ValueRange n, bool w) const;
   void apply(const VolumeSteps& steps, TextureFormat format, bool wrapLongitude);
+  // The column levels' tables of the steps shown (none without heights).
+  void buildLevelTables();
   // Fills @p step's texture: from its values at once where they are the texels, else from
   // texels built on a worker into the last job's buffer (one job at a time).
   void startJob(const std::shared_ptr<const PreparedVolume>& step, TextureFormat format,
@@ -171,6 +175,8 @@ class VolumeTexture final : public VolumeSampler {
   VolumeSteps shown_;
   std::size_t uploads_ = 0;
   gl::Texture nearestVisible_;
+  // Column levels (COLUMNS): both steps' level spans, the current step's share → level guess.
+  gl::Texture levelSpans_, levelShares_;
   IndexBox visibleBox_;
   bool hasNext_ = false;
   double fraction_ = 0.0;
