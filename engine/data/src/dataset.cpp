@@ -99,7 +99,7 @@ Result<Field> Dataset::readLevels(const std::string& variable, std::size_t step,
   auto whole = readStep(variable, step);
   if (!whole) return whole.error();
   const std::size_t plane = whole->nx * whole->ny;
-  Field f{whole->nx, whole->ny, count, {}, nullptr};
+  Field f{whole->nx, whole->ny, count, {}};
   f.values.assign(whole->values.begin() + std::ptrdiff_t(first * plane),
                   whole->values.begin() + std::ptrdiff_t((first + count) * plane));
   if (whole->heights && (first > 0 || count < whole->nz))
@@ -149,6 +149,35 @@ void Dataset::describeAs(const Dataset& d) {
   unsupported_ = d.unsupported_;
 }
 
+void Dataset::keepColumnLevels(const std::vector<float>& heights, std::size_t nx, std::size_t ny,
+                               std::size_t nz) {
+  const std::size_t plane = nx * ny;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t c = 0; c < plane; ++c) {
+    lo = std::min(lo, double(heights[c]));
+    hi = std::max(hi, double(heights[c + plane * (nz - 1)]));
+  }
+  const double margin = kColumnLevelMargin * (hi - lo);
+  columnBottom_ = lo - margin;
+  columnTop_ = hi + margin;
+  columnLevels_ = true;
+}
+
+Status Dataset::checkColumnBounds(const std::vector<float>& heights, std::size_t nx,
+                                  std::size_t ny, std::size_t nz, std::size_t step) const {
+  const std::size_t plane = nx * ny;
+  for (std::size_t c = 0; c < plane; ++c) {
+    const double lo = heights[c], hi = heights[c + plane * (nz - 1)];
+    if (lo < columnBottom_ || hi > columnTop_)
+      return makeError(fmt::format(
+          "{}: step {}: column ({}, {}) spans {:.1f} .. {:.1f} m, outside {:.1f} .. {:.1f} m "
+          "(step 0's levels widened by {:.0f} %); expected levels near step 0's, or --resample",
+          source_, step, c % nx, c / nx, lo, hi, columnBottom_, columnTop_,
+          100.0 * kColumnLevelMargin));
+  }
+  return Ok{};
+}
+
 std::pair<double, double> Dataset::levelBounds() const {
   if (columnLevels_) return {columnBottom_, columnTop_};
   if (vertical_.values.empty()) return {0.0, 0.0};
@@ -196,8 +225,8 @@ Result<Field> Dataset::readWindow(const std::string& variable, std::size_t step,
   if (auto s = checkLevels(step, first, count); !s) return s.error();
   if (auto s = checkWindow(window); !s) return s.error();
   const std::size_t perSlab = levelSlab(variable);
-  Field f{window.nx, window.ny, count, std::vector<float>(window.columns() * count), nullptr};
-  Field heights{window.nx, window.ny, count, {}, nullptr};
+  Field f{window.nx, window.ny, count, std::vector<float>(window.columns() * count)};
+  Field heights{window.nx, window.ny, count, {}};
   if (columnLevels_) heights.values.resize(window.columns() * count);
   for (std::size_t k = 0; k < count; k += perSlab) {
     const std::size_t n = std::min(perSlab, count - k);
@@ -213,7 +242,7 @@ Result<Field> Dataset::readWindow(const std::string& variable, std::size_t step,
       if (!slab->heights || slab->heights->size() != slab->values.size())
         return makeError(fmt::format("{}: '{}' step {} came without its columns' heights",
                                      source_, variable, step));
-      copyWindow(Field{slab->nx, slab->ny, n, *slab->heights, nullptr}, window, heights, k);
+      copyWindow(Field{slab->nx, slab->ny, n, *slab->heights}, window, heights, k);
     }
   }
   if (columnLevels_) f.heights = std::make_shared<const std::vector<float>>(std::move(heights.values));

@@ -70,6 +70,10 @@ LevelGrid LevelGrid::of(const Dataset& d, int level) {
 }
 
 int coarsestLevel(const Dataset& d) {
+  // Levels in their columns are not averaged to coarser levels yet (their heights would be
+  // averaged with the values, and cached beside them): the file's level is the only one, and
+  // a grid it does not fit is refused by the level choice, with the budget named.
+  if (d.columnLevels()) return 0;
   for (int level = 0; level < kMostDetailLevel; ++level) {
     const LevelGrid a = LevelGrid::of(d, level), b = LevelGrid::of(d, level + 1);
     if (a.x.points == b.x.points && a.y.points == b.y.points) return level;

@@ -208,18 +208,8 @@ class NetcdfDataset final : public Dataset {
       }
     }
     countRead(std::uint64_t(total) * std::uint64_t(nctypelen(info.type)));
-    if (hybrid_ && !hybridOff_) {
-      auto ps = readSurfacePressure(step);
-      if (!ps) return ps.error();
-      if (columnLevels_) {  // each column's own levels, their heights beside the values
-        auto z = columnHeights(ps.value(), step);
-        if (!z) return z.error();
-        f.heights = std::move(z.value());
-        return f;
-      }
-      if (auto r = hybrid_->resample(f, ps.value(), vertical_.values, flip_[2], false, step); !r)
-        return r.error();
-    }
+    if (hybrid_ && !hybridOff_)
+      if (auto s = applyHybrid(f, step); !s) return s.error();
     return f;
   }
 
@@ -897,22 +887,16 @@ class NetcdfDataset final : public Dataset {
     return out;
   }
 
-  // A step's node heights from its surface pressure, within the bounds step 0 gave (the hull
-  // the renderers clip to, Dataset::levelBounds()).
+  // A step's node heights from its surface pressure; @p checked: within the bounds step 0
+  // gave (the hull the renderers clip to, Dataset::levelBounds()).
   Result<std::shared_ptr<const std::vector<float>>> columnHeights(const std::vector<double>& ps,
-                                                                  std::size_t step) const {
+                                                                  std::size_t step,
+                                                                  bool checked = true) const {
     const std::size_t nx = lon_.size(), ny = lat_.size(), nz = vertical_.size();
     auto z = hybrid_->heights(ps, nx, ny, nz, flip_[2], step);
     if (!z) return z.error();
-    const std::size_t plane = nx * ny;
-    for (std::size_t c = 0; c < plane && columnTop_ > columnBottom_; ++c)
-      if (double((*z)[c]) < columnBottom_ || double((*z)[c + plane * (nz - 1)]) > columnTop_)
-        return makeError(fmt::format(
-            "{}: step {}: the hybrid column at lon index {}, lat index {} spans {:.1f} .. {:.1f} "
-            "m, outside {:.1f} .. {:.1f} m (step 0's levels widened by {:.0f} %); expected a "
-            "surface pressure near step 0's, or --resample",
-            source_, step, c % nx, c / nx, (*z)[c], (*z)[c + plane * (nz - 1)], columnBottom_,
-            columnTop_, 100.0 * kColumnLevelMargin));
+    if (checked)
+      if (auto s = checkColumnBounds(z.value(), nx, ny, nz, step); !s) return s.error();
     return std::shared_ptr<const std::vector<float>>(
         std::make_shared<const std::vector<float>>(std::move(z.value())));
   }
@@ -921,18 +905,21 @@ class NetcdfDataset final : public Dataset {
   Status keepHybridColumns() {
     auto ps = readSurfacePressure(0);
     if (!ps) return ps.error();
-    auto z = columnHeights(ps.value(), 0);  // (bounds not set yet: unchecked)
+    auto z = columnHeights(ps.value(), 0, false);
     if (!z) return z.error();
-    const std::size_t plane = lon_.size() * lat_.size(), nz = vertical_.size();
-    double lo = 1e300, hi = -1e300;
-    for (std::size_t c = 0; c < plane; ++c) {
-      lo = std::min(lo, double((*z.value())[c]));
-      hi = std::max(hi, double((*z.value())[c + plane * (nz - 1)]));
-    }
-    const double margin = kColumnLevelMargin * (hi - lo);
-    columnBottom_ = lo - margin;
-    columnTop_ = hi + margin;
-    columnLevels_ = true;
+    keepColumnLevels(*z.value(), lon_.size(), lat_.size(), vertical_.size());
+    return Ok{};
+  }
+
+  // A hybrid step's columns: their heights beside the values (columnLevels()), or each
+  // resampled onto the fixed axis (--resample).
+  Status applyHybrid(Field& f, std::size_t step) const {
+    auto ps = readSurfacePressure(step);
+    if (!ps) return ps.error();
+    if (!columnLevels_) return hybrid_->resample(f, ps.value(), vertical_.values, flip_[2], false, step);
+    auto z = columnHeights(ps.value(), step);
+    if (!z) return z.error();
+    f.heights = std::move(z.value());
     return Ok{};
   }
 

@@ -830,23 +830,15 @@ class WrfImpl final : public WrfDataset {
   // first level and highest last level, widened for the later steps (kColumnLevelMargin).
   Status keepColumns(const Field& z) {
     const std::size_t plane = nx_ * ny_;
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     std::vector<double> mean(nz_, 0.0);
     for (std::size_t k = 0; k < nz_; ++k) {
       for (std::size_t c = 0; c < plane; ++c) mean[k] += double(z.values[c + plane * k]);
       mean[k] /= double(plane);
     }
-    for (std::size_t c = 0; c < plane; ++c) {
-      lo = std::min(lo, double(z.values[c]));
-      hi = std::max(hi, double(z.values[c + plane * (nz_ - 1)]));
-    }
     vertical_ = Axis{"bottom_top", "m", mean};
     vertical_.classify();
     verticalKind_ = VerticalKind::TerrainFollowing;
-    columnLevels_ = true;
-    const double margin = kColumnLevelMargin * (hi - lo);
-    columnBottom_ = lo - margin;
-    columnTop_ = hi + margin;
+    keepColumnLevels(z.values, nx_, ny_, nz_);
     return Ok{};
   }
 
@@ -971,24 +963,8 @@ class WrfImpl final : public WrfDataset {
     auto h = heights(step);
     if (!h) return h.error();
     if (!columnsNative()) return resampleColumns(f.value(), *h.value(), false);
-    if (auto s = withinBounds(*h.value(), step); !s) return s.error();
+    if (auto s = checkColumnBounds(h.value()->values, nx_, ny_, nz_, step); !s) return s.error();
     return std::move(f.value());
-  }
-
-  // A later step's levels within the bounds step 0 gave (the hull the renderers clip to).
-  Status withinBounds(const Field& z, std::size_t step) const {
-    const std::size_t plane = nx_ * ny_;
-    for (std::size_t c = 0; c < plane; ++c) {
-      const double lo = z.values[c], hi = z.values[c + plane * (nz_ - 1)];
-      if (lo < columnBottom_ || hi > columnTop_)
-        return makeError(fmt::format(
-            "{}: step {}: column ({}, {}) spans {:.1f} .. {:.1f} m, outside {:.1f} .. {:.1f} m "
-            "(step 0's levels widened by {:.0f} %); expected levels near step 0's, or "
-            "--resample",
-            source_, step, c % nx_, c / nx_, lo, hi, columnBottom_, columnTop_,
-            100.0 * kColumnLevelMargin));
-    }
-    return Ok{};
   }
 
   // The step's heights placed like its values (placeHorizontally). A column of a moving

@@ -323,9 +323,8 @@ class Marcher {
     for (int a = 0; a < 3; ++a)
       if (!pl.axes[a].empty()) cell[a] = pl.axes[a].cellSize(q[a]);
     if (heights_) {  // the layer of the point's column
-      const dvec3 f = q * cells_;
-      double layer;
-      (void)columnLevel(f.x, f.y, pl.bottomMeters + q.z * (pl.topMeters - pl.bottomMeters), layer);
+      double layer = 0.0;
+      (void)indexOf(q, &layer);
       cell.z = layer / (pl.topMeters - pl.bottomMeters);
     }
     const dvec3 size = cell * axes.metres;
@@ -343,15 +342,17 @@ class Marcher {
   }
 
   // Fractional grid index of normalised coordinates; with column levels the level is the
-  // column's (columnLevel).
-  dvec3 indexOf(const dvec3& q) const {
+  // column's (columnLevel), and @p layer, where asked, its layer's height.
+  dvec3 indexOf(const dvec3& q, double* layer = nullptr) const {
     const auto& pl = s_.placement;
     dvec3 f = q * cells_;
     for (int a = 0; a < 3; ++a)
       if (!pl.axes[a].empty()) f[a] = pl.axes[a].index(std::clamp(q[a], 0.0, 1.0));
     if (heights_) {
-      double layer;
-      f.z = columnLevel(f.x, f.y, pl.bottomMeters + q.z * (pl.topMeters - pl.bottomMeters), layer);
+      double thickness;
+      f.z = columnLevel(f.x, f.y, pl.bottomMeters + q.z * (pl.topMeters - pl.bottomMeters),
+                        thickness);
+      if (layer) *layer = thickness;
     }
     return f;
   }

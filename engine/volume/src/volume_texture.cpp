@@ -6,6 +6,7 @@
 
 #include "atmoglobe/core/large_buffer.hpp"
 #include "atmoglobe/core/shader_interface.hpp"
+#include "atmoglobe/volume/axis_map.hpp"
 
 namespace atmo::volume {
 
@@ -94,19 +95,17 @@ gl::Texture heightsTexture(const PreparedVolume& v) {
 }
 
 // Texels of the share → level guess: at share i / (n − 1), the fractional level (over the
-// cells) where the step's mean shares (PreparedVolume::levelSpans) pass it, linear between.
+// cells) where the step's mean shares (PreparedVolume::levelSpans) pass it, linear between
+// (the lookup of a non-uniform axis whose positions are the shares, volume/axis_map.hpp).
 constexpr int kLevelShareTexels = 256;
 std::vector<float> levelShareTexels(const std::vector<PreparedVolume::LevelSpan>& spans) {
+  std::vector<double> shares;
+  for (const auto& l : spans) shares.push_back(l.meanShare);
+  const AxisMap map(std::move(shares), false);
   std::vector<float> texels(kLevelShareTexels);
-  const std::size_t cells = spans.size() - 1;
-  std::size_t k = 0;
-  for (int i = 0; i < kLevelShareTexels; ++i) {
-    const double share = double(i) / double(kLevelShareTexels - 1);
-    while (k + 1 < cells && spans[k + 1].meanShare <= share) ++k;
-    const double a = spans[k].meanShare, b = spans[k + 1].meanShare;
-    const double level = double(k) + (b > a ? std::clamp((share - a) / (b - a), 0.0, 1.0) : 0.0);
-    texels[std::size_t(i)] = float(level / double(cells));
-  }
+  for (int i = 0; i < kLevelShareTexels; ++i)
+    texels[std::size_t(i)] =
+        float(map.index(double(i) / double(kLevelShareTexels - 1)) / map.cells());
   return texels;
 }
 

@@ -74,8 +74,9 @@ struct Field {
   std::vector<float> values;
   /** @brief Where each column has its own levels (Dataset::columnLevels()): the height of
    * every node, metres above sea level, laid out as `values` (the step's, shared by its
-   * variables; finite everywhere: a column with no data stands on the nominal levels). Null
-   * where the levels are Dataset::vertical()'s. */
+   * variables; finite everywhere: a column the step has no data for stands on levels its
+   * reader chose, a moving nest's on the nearest step's). Null where the levels are
+   * Dataset::vertical()'s. */
   std::shared_ptr<const std::vector<float>> heights;
 };
 
@@ -233,6 +234,14 @@ class Dataset {
   void describeAs(const Dataset& d);
   /** @brief And @p window lies within the grid (across the seam only where it wraps). */
   Status checkWindow(const ColumnWindow& window) const;
+  /** @brief Serves the levels in their columns (columnLevels()), the bounds from step 0's
+   * node @p heights (nx·ny·nz, x fastest, levels ascending) widened by kColumnLevelMargin. */
+  void keepColumnLevels(const std::vector<float>& heights, std::size_t nx, std::size_t ny,
+                        std::size_t nz);
+  /** @brief Step @p step's node @p heights within the bounds keepColumnLevels() set; the
+   * error names the first column (i, j) beyond them. */
+  Status checkColumnBounds(const std::vector<float>& heights, std::size_t nx, std::size_t ny,
+                           std::size_t nz, std::size_t step) const;
   std::string source_;
   Axis lon_, lat_, vertical_, time_;
   VerticalKind verticalKind_ = VerticalKind::Height;
