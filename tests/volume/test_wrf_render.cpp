@@ -8,11 +8,11 @@
 // the moving nest's edges, below), and no pixel off by more than 12 instead of the hard cases'
 // 8, for a measured reason: a moving nest's edges, where the time blend weighs each step by its
 // validity there, a rational function inside a cell that the ray caster's segments take as
-// linear between their ends (6 at two of 3 300 pixels, against 1 between whole steps of the same
+// linear between their ends (7 at a few of 3 300 pixels, against 1 between whole steps of the same
 // file). The reference steps 1/32 of a voxel, not its default 1/8: rays grazing the columns'
 // bottom, which tilts with the terrain by k, cross it in slivers its 1/8 misses (13 at a
 // silhouette pixel of the grazing view, where 1/32 measures 5; the ray caster stops on the
-// column's first level itself). Measured on llvmpipe: RMSE 0.18, 0.34 and 0.75, max 1, 5 and 6.
+// column's first level itself). Measured on llvmpipe: RMSE 0.17, 0.35 and 0.75, max 1, 5 and 7.
 #include <catch2/catch.hpp>
 
 #include "atmoglobe/data/dataset.hpp"
