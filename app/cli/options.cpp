@@ -418,7 +418,7 @@ Status applyVolume(const ViewOptions& options, scene::Renderer& renderer,
   if (options.loaded) {
     const volume::LoadedVolume& v = *options.loaded;
     // (Bricks are drawn from the pool: applyPages, app/commands/headless.hpp.)
-    if (!options.bricks) renderer.setVolume(v.steps, v.format, v.placement.extent.isGlobal());
+    if (!options.bricks) renderer.setVolume(v.steps, v.format, v.placement.wraps());
     renderer.setTransferFunction(v.transfer);
     frame.placement = v.placement;
     frame.rayCast = v.rayCast;

@@ -311,7 +311,7 @@ Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathIn
       } else {
         auto steps = volume::stepsAt(*o.loaded->stream, t);
         if (!steps) return makeError(fmt::format("frame {}: {}", f, steps.error().message));
-        renderer.setVolume(steps.value(), o.loaded->format, o.loaded->placement.extent.isGlobal());
+        renderer.setVolume(steps.value(), o.loaded->format, o.loaded->placement.wraps());
       }
     }
     if (field) {  // the 2D field at the frame's data time too

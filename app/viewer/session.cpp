@@ -203,7 +203,7 @@ void ViewerSession::wait(double next) {
 bool ViewerSession::showStaged(const volume::VolumeSteps& ready, double next,
                                scene::Renderer& renderer, const scene::FrameSettings& frame,
                                std::size_t steps) {
-  if (!renderer.stageVolume(ready, format_, frame.placement.extent.isGlobal())) return false;
+  if (!renderer.stageVolume(ready, format_, frame.placement.wraps())) return false;
   time_ = next;
   recordShown(ready);
   if (tfDirty_) applyTransfer(renderer);
@@ -211,7 +211,7 @@ bool ViewerSession::showStaged(const volume::VolumeSteps& ready, double next,
   // without a frame's wait.
   if (playing && interpolate_)
     renderer.prefetchVolume(stream_->peek(volume::stepAfterPair(time_, steps)), format_,
-                            frame.placement.extent.isGlobal());
+                            frame.placement.wraps());
   return true;
 }
 
@@ -237,7 +237,7 @@ void ViewerSession::showUploaded(const volume::VolumeSteps& ready, scene::Render
   if (frame.placement.nx != p0->nx() || frame.placement.ny != p0->ny() ||
       frame.placement.nz != p0->nz())
     frame.placement = volume::placementFor(stream_->dataset(), std::nullopt, stream_->caps());
-  renderer.setVolume(ready, format_, frame.placement.extent.isGlobal());
+  renderer.setVolume(ready, format_, frame.placement.wraps());
   renderer.reserveVolumeSpare();  // playback's next step is filled into it
   formatDirty_ = false;
   if (firstOfVariable || !hasTf_) tfDirty_ = true;
@@ -535,7 +535,7 @@ void ViewerSession::dropDetail(scene::Renderer& renderer, scene::FrameSettings& 
   detailChoice_.reset();
   detailAskedFor_.reset();  // asked again once still (at the same camera too, for a new time)
   frame.placement = basePlacement_;
-  if (shown_.current) renderer.setVolume(shown_, format_, basePlacement_.extent.isGlobal());
+  if (shown_.current) renderer.setVolume(shown_, format_, basePlacement_.wraps());
 }
 
 void ViewerSession::refine(const geo::Camera& camera, scene::Renderer& renderer,
@@ -564,7 +564,7 @@ void ViewerSession::refine(const geo::Camera& camera, scene::Renderer& renderer,
       return;
     }
     basePlacement_ = frame.placement;
-    renderer.setVolume(d.volume.steps, format_, d.volume.placement.extent.isGlobal());
+    renderer.setVolume(d.volume.steps, format_, d.volume.placement.wraps());
     frame.placement = d.volume.placement;
     detailChoice_ = d.choice;
     message_ = "detail: " + d.choice.describe(*file_);

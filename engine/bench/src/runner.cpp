@@ -154,7 +154,7 @@ class Run {
                             volume::TextureFormat::R32F, false);
       else
         renderer_.setVolume(workload_->volume->steps, c.format,
-                            workload_->volume->placement.extent.isGlobal());
+                            workload_->volume->placement.wraps());
       uploaded_ = key;
     }
     return c.cartesian ? &baselines_.at(baselineKey) : nullptr;

@@ -203,7 +203,7 @@ Result<ScaleRow> measureRow(scene::Renderer& renderer, const Grid& g, const Scal
   auto drawn = loadFor(g, r, camera, pixelError, std::nullopt);
   if (!drawn) return drawn.error();
   const volume::LoadedVolume& v = drawn->first;
-  renderer.setVolume(v.steps, volume::TextureFormat::R32F, v.placement.extent.isGlobal());
+  renderer.setVolume(v.steps, volume::TextureFormat::R32F, v.placement.wraps());
   // (The default ray cast, as render draws it.)
   const scene::FrameSettings frame =
       volumeFrame(v.placement, r.exaggeration, volume::RayCastSettings{});

@@ -50,7 +50,7 @@ class Marcher {
     fraction_ = s.steps.next ? s.steps.fraction : 0.0;
     if (s.steps.next) nextValues_ = s.steps.next->quantized(s.format, norm);
     const auto& p = s.placement;
-    wrap_ = p.extent.isGlobal();
+    wrap_ = p.wraps();
     cells_ = dvec3(double(wrap_ ? p.nx : p.nx - 1), double(p.ny - 1), double(p.nz - 1));
     if (p.columns) {
       heights_ = s.steps.current->heights().get();

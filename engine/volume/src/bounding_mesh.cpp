@@ -301,7 +301,7 @@ VolumePlacement subPlacement(const VolumePlacement& p, const IndexBox& box) {
   const double north = e.southRadians() + position(1, box.y1, p.ny) * e.heightRadians();
   double west = e.westRadians(), east = e.westRadians() + e.widthRadians();
   s.nx = p.nx;
-  if (!e.isGlobal()) {
+  if (!p.wraps()) {
     west = e.westRadians() + position(0, box.x0, p.nx) * e.widthRadians();
     east = e.westRadians() + position(0, box.x1, p.nx) * e.widthRadians();
     s.nx = box.x1 - box.x0 + 1;

@@ -265,7 +265,7 @@ void RayCaster::setPlacement(const VolumePlacement& p) {
     t.uploadFloat(sc, 2);
     return t;
   };
-  const bool wrap = p.extent.isGlobal();
+  const bool wrap = p.wraps();
   lonFaces_ = faces(0, wrap ? p.nx + 1 : p.nx, p.extent.westRadians(), p.extent.widthRadians());
   latFaces_ = faces(1, p.ny, p.extent.southRadians(), p.extent.heightRadians());
 }
@@ -413,7 +413,7 @@ void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeSampler
   b.height = float(p.extent.heightRadians());
   b.bottom = float(p.bottomMeters);
   b.top = float(p.topMeters);
-  const bool wrap = p.extent.isGlobal();
+  const bool wrap = p.wraps();
   b.global = wrap ? 1 : 0;
   b.cells = glm::vec3(float(wrap ? p.nx : p.nx - 1), float(p.ny - 1), float(p.nz - 1));
   b.minCell = 1.0f / b.cells;

@@ -43,7 +43,7 @@ double crossingsPerMeter(const dvec3& geographic, const dvec3& geographicTangent
   const SectionPoint g = pointOf(u);
   const geo::LocalFrame f = geo::localFrame(g.longitudeRadians, g.latitudeRadians);
   const double e = std::abs(glm::dot(tangent, f.east)), n = std::abs(glm::dot(tangent, f.north));
-  const double cellsX = double(p.extent.isGlobal() ? p.nx : p.nx - 1), cellsY = double(p.ny - 1);
+  const double cellsX = double(p.wraps() ? p.nx : p.nx - 1), cellsY = double(p.ny - 1);
   const double qx = std::clamp(
       p.extent.longitudeOffsetRadians(g.longitudeRadians) / p.extent.widthRadians(), 0.0, 1.0);
   const double qy = std::clamp(

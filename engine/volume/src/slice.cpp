@@ -26,7 +26,7 @@ GroundMesh buildGroundMesh(const VolumePlacement& p, const std::vector<float>& g
   GroundMesh m;
   m.exaggeration = k;
   m.heightMeters = heightMeters;
-  const bool wrap = p.extent.isGlobal();
+  const bool wrap = p.wraps();
   const double R = geo::kEarthRadiusMeters;
   m.originMeters = geo::toCartesian(
       {p.extent.centerLongitudeRadians(), p.extent.centerLatitudeRadians(), 0.0}, 1.0);

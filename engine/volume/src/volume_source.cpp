@@ -51,7 +51,7 @@ VolumePlacement gridPlacement(const data::Dataset& d, const std::optional<geo::G
   // Non-uniform axes are sampled through lookup maps of normalised positions, relative to the
   // data's own extent (an extent override moves the grid, not the points within it).
   if (!d.longitude().uniform)
-    p.axes[0] = axisMap(d.longitude(), e.isGlobal(), [&](double lon) {
+    p.axes[0] = axisMap(d.longitude(), !d.lattice() && e.isGlobal(), [&](double lon) {
       return e.longitudeOffsetRadians(lon) / e.widthRadians();
     });
   if (!d.latitude().uniform)
@@ -77,7 +77,7 @@ std::vector<double> rowPositions(const VolumePlacement& p) {
 PolarCaps polarCapsFor(const data::Dataset& d, const std::optional<geo::GeoExtent>& extent) {
   PolarCaps caps;
   const geo::GeoExtent e = extent.value_or(d.extent());
-  if (!e.isGlobal() || d.latitude().size() < 2) return caps;
+  if (d.lattice() || !e.isGlobal() || d.latitude().size() < 2) return caps;
   const std::vector<double> t = rowPositions(gridPlacement(d, extent));
   const double height = e.heightRadians();
   const double southCell = (t[1] - t[0]) * height;

@@ -53,6 +53,10 @@ struct VolumePlacement {
    * top are then the lowest and highest any column reaches (the shells the rays are clipped
    * to), and the vertical has no axis map. */
   bool columns = false;
+  /** @brief The grid's longitude wraps around (its last cell joins its first): a global
+   * lon/lat grid. A lattice never does, though its geographic box may go round a pole it
+   * holds. */
+  bool wraps() const { return !lattice && extent.isGlobal(); }
   bool operator==(const VolumePlacement&) const = default;
 };
 
