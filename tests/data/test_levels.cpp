@@ -14,6 +14,7 @@
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/levels.hpp"
 #include "atmoglobe/data/window.hpp"
+#include "ridge_dataset.hpp"
 
 using namespace atmo;
 using namespace atmo::data;
@@ -454,4 +455,52 @@ TEST_CASE("a window of a grid: its own points, its extent, read as the window on
   REQUIRE_FALSE(windowDataset(plane, ColumnWindow{0, 1, 0, 5}).ok());
   REQUIRE_FALSE(windowDataset(plane, ColumnWindow{0, 5, 18, 3}).ok());
   REQUIRE_FALSE(plane->readWindow("v", 0, ColumnWindow{38, 4, 0, 2}, 0, 1).ok());
+}
+
+TEST_CASE("levels in their columns: a level's heights are averaged with its values",
+          "[data][levels][columns]") {
+  // tests/support/ridge_dataset.hpp: terrain-following levels over a 3 km ridge. At level 1
+  // each node's height is the tent average of the file's heights under it (the same tent as
+  // its value: restrictField of the heights as a field), so the level's columns rise and a
+  // node lies at the mean height of what it averages.
+  auto fine = std::make_shared<const atmo::test::RidgeColumns>();
+  REQUIRE(fine->columnLevels());
+  REQUIRE(coarsestLevel(*fine) >= 2);
+  const Field whole = fine->readStep("fog", 0).value();
+  for (int level : {1, 2}) {
+    INFO("level " << level);
+    const auto d = levelDataset(fine, level, {}).value();
+    CHECK(d->columnLevels());
+    const LevelGrid grid = LevelGrid::of(*fine, level);
+    const Field f = d->readStep("fog", 0).value();
+    REQUIRE(f.heights);
+    const Field values = restrictField(whole, grid);
+    const Field heights = restrictField(Field{whole.nx, whole.ny, whole.nz, *whole.heights}, grid);
+    REQUIRE(f.heights->size() == heights.values.size());
+    const std::size_t plane = f.nx * f.ny;
+    for (std::size_t q = 0; q < f.values.size(); ++q) {
+      // 2e-3 m: float sums of heights up to 12 km.
+      REQUIRE(double((*f.heights)[q]) == Approx(double(heights.values[q])).margin(2e-3));
+      REQUIRE(f.values[q] == Approx(values.values[q]).margin(1e-6));
+      if (q >= plane) REQUIRE((*f.heights)[q] > (*f.heights)[q - plane]);
+    }
+    // Within the file's bounds (the hull the renderers clip to).
+    const auto [lo, hi] = fine->levelBounds();
+    CHECK(double(*std::min_element(f.heights->begin(), f.heights->end())) >= lo);
+    CHECK(double(*std::max_element(f.heights->begin(), f.heights->end())) <= hi);
+    // A window's heights are the step's under it.
+    const ColumnWindow w{3, 5, 2, 4};
+    const Field part = d->readWindow("fog", 0, w, 2, 6).value();
+    REQUIRE(part.heights);
+    for (std::size_t k = 0; k < 6; ++k)
+      for (std::size_t j = 0; j < w.ny; ++j)
+        for (std::size_t i = 0; i < w.nx; ++i)
+          REQUIRE((*part.heights)[i + w.nx * (j + w.ny * k)] ==
+                  (*f.heights)[(w.x0 + i) + f.nx * ((w.y0 + j) + f.ny * (2 + k))]);
+  }
+  // The level cache keeps values only: such levels are built from the file, and asking for
+  // them to be kept says so.
+  auto kept = buildLevelCache(*fine, "fog", 0, 1, std::filesystem::temp_directory_path());
+  REQUIRE_FALSE(kept.ok());
+  CHECK(kept.error().message.find("not kept in the level cache") != std::string::npos);
 }

@@ -87,9 +87,17 @@ class RidgeColumns final : public FieldDataset {
     return std::exp(-std::pow((aboveGround - kLayerMeters) / 60.0, 2.0));
   }
 
-  Result<data::Field> readStep(const std::string& v, std::size_t step) const override {
-    auto f = FieldDataset::readStep(v, step);
-    if (f && columnLevels_) f->heights = heights_;
+  // Levels first … first + count − 1 (readStep's too), each node's height beside its value.
+  Result<data::Field> readLevels(const std::string& v, std::size_t step, std::size_t first,
+                                 std::size_t count) const override {
+    auto f = FieldDataset::readLevels(v, step, first, count);
+    if (!f || !columnLevels_) return f;
+    const std::size_t plane = kNx * kNy;
+    f->heights = first == 0 && count == kNz
+                     ? heights_
+                     : std::make_shared<const std::vector<float>>(
+                           heights_->begin() + std::ptrdiff_t(first * plane),
+                           heights_->begin() + std::ptrdiff_t((first + count) * plane));
     return f;
   }
 

@@ -12,6 +12,7 @@
 // RMSE 0.30 at k = 1 and 0.41 at k = 20, max 1 and 3 (0.26 and 0.32 against a 1/32 reference).
 #include <catch2/catch.hpp>
 
+#include "atmoglobe/volume/isosurface.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
 #include "comparison_scene.hpp"
 #include "headless.hpp"
@@ -21,10 +22,13 @@ using namespace atmo;
 
 namespace {
 
-volume::LoadedVolume load(bool fixedHeights) {
+volume::LoadedVolume load(bool fixedHeights, const std::optional<volume::SliceRequest>& slice = {},
+                          const std::optional<volume::SectionRequest>& section = {}) {
   std::shared_ptr<const data::Dataset> d = std::make_shared<test::RidgeColumns>(fixedHeights);
   volume::VolumeRequest r;
   r.variable = "fog";
+  r.slice = slice;
+  r.section = section;
   auto v = volume::loadVolume(d, r);
   INFO((v ? std::string() : v.error().message));
   REQUIRE(v.ok());
@@ -63,4 +67,50 @@ TEST_CASE("terrain-following levels over a 3 km ridge, a layer 150 m above the g
   WARN("ridge at k = 20: columns RMSE " << own.rmseCovered << " max " << own.maxCovered
                                         << ", fixed heights RMSE " << steps.rmseCovered
                                         << " max " << steps.maxCovered);
+}
+
+TEST_CASE("isosurfaces, a slice above the ground and a curtain on levels in their columns",
+          "[volume][reference][columns]") {
+  // The fog's half-value surfaces (two shells, 100 m and 200 m above the ground, over the
+  // ridge), a slice 150 m above the ground (through the layer's core, whatever the ground
+  // does) and a curtain across the ridge: each found in the columns' own levels by the GPU
+  // (shaders/raycast/iso.glsl, the slice and curtain passes) and by the reference in double.
+  // The hard cases' bar; the reference at 1/16 of a voxel as above.
+  const auto tf = test::hardCaseTransfer(0.0, 1.0, 0.1);
+  const auto look = geo::LookAt::fromDegrees(10.0, 45.0, 260, 75, -25).value();
+  auto iso = load(false);
+  iso.rayCast.iso.surfaces = volume::parseIsoList("0.5:white").value();
+  test::checkHardCase("ridge isosurfaces k = 20", iso, 20.0, look, tf, 1.0 / 16.0);
+  volume::SliceRequest slice;
+  slice.heightMeters = test::RidgeColumns::kLayerMeters;
+  slice.aboveGround = true;
+  volume::SectionRequest section;
+  section.points = volume::parseSectionPoints("--section", "9.3,45.1;10.7,44.9").value();
+  // The slice seen over the ridge's flank, its edges out of the picture (a hard edge at the
+  // data's end differs by a pixel between the GPU's mesh and the reference's ray, whatever
+  // the levels: tests/volume/test_slice.cpp frames its slice likewise).
+  const auto agl = load(false, slice);
+  test::checkHardCase("ridge slice above ground k = 20", agl, 20.0,
+                      geo::LookAt::fromDegrees(10.0, 45.0, 60, 90, -35).value(), tf, 1.0 / 16.0);
+  // Its colours span the values it shows: each column's fog 150 m above its ground, linear in
+  // height between the column's own levels (before session 30 the range was read at fixed
+  // heights, as if the levels were the axis', and missed the layer).
+  double lo = 1e30, hi = -1e30;
+  for (std::size_t i = 0; i < test::RidgeColumns::kNx; ++i) {
+    const double g = test::RidgeColumns::ground(i, 0), h = g + test::RidgeColumns::kLayerMeters;
+    for (std::size_t k = 0; k + 1 < test::RidgeColumns::kNz; ++k) {
+      const double a = test::RidgeColumns::levelHeight(g, k), b = test::RidgeColumns::levelHeight(g, k + 1);
+      if (h < a || h > b) continue;
+      const double fa = test::RidgeColumns::fog(a - g), fb = test::RidgeColumns::fog(b - g);
+      const double v = fa + (fb - fa) * (h - a) / (b - a);
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  INFO("slice colours over " << agl.slice->transfer.minValue() << " .. " << agl.slice->transfer.maxValue()
+                             << ", its values " << lo << " .. " << hi);
+  CHECK(agl.slice->transfer.minValue() >= lo - 1e-3);  // the range's percentiles lie within
+  CHECK(agl.slice->transfer.maxValue() <= hi + 1e-3);
+  CHECK(agl.slice->transfer.maxValue() - agl.slice->transfer.minValue() >= 0.5 * (hi - lo));
+  test::checkHardCase("ridge curtain k = 20", load(false, {}, section), 20.0, look, tf, 1.0 / 16.0);
 }

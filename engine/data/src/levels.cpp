@@ -70,10 +70,6 @@ LevelGrid LevelGrid::of(const Dataset& d, int level) {
 }
 
 int coarsestLevel(const Dataset& d) {
-  // Levels in their columns are not averaged to coarser levels yet (their heights would be
-  // averaged with the values, and cached beside them): the file's level is the only one, and
-  // a grid it does not fit is refused by the level choice, with the budget named.
-  if (d.columnLevels()) return 0;
   for (int level = 0; level < kMostDetailLevel; ++level) {
     const LevelGrid a = LevelGrid::of(d, level), b = LevelGrid::of(d, level + 1);
     if (a.x.points == b.x.points && a.y.points == b.y.points) return level;
@@ -109,55 +105,80 @@ LevelBuilder::LevelBuilder(const LevelGrid& grid)
     for (const auto& t : tz_[k]) byFineLevel_[t.fine].push_back({k, t.weight});
 }
 
+// One file level's x pass over each row, then y pass into the level's plane: Σ w·v over the
+// valid values and Σ w of their weights, per level point.
+void LevelBuilder::restrictPlane(const float* level, std::size_t nx, std::size_t ny,
+                                 std::vector<float>& planeSum, std::vector<float>& planeWeight) const {
+  const std::size_t cx = grid_.x.points, cy = grid_.y.points;
+  std::vector<float> rowSum(ny * cx), rowWeight(ny * cx);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny), [&](const auto& rows) {
+    for (std::size_t j = rows.begin(); j != rows.end(); ++j) {
+      const float* row = level + j * nx;
+      for (std::size_t i = 0; i < cx; ++i) {
+        float s = 0.0f, w = 0.0f;
+        for (const auto& t : tx_[i]) {
+          const float v = row[t.fine];
+          if (!std::isnan(v)) {
+            s += t.weight * v;
+            w += t.weight;
+          }
+        }
+        rowSum[j * cx + i] = s;
+        rowWeight[j * cx + i] = w;
+      }
+    }
+  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cy), [&](const auto& rows) {
+    for (std::size_t j = rows.begin(); j != rows.end(); ++j) {
+      float* ps = planeSum.data() + j * cx;
+      float* pw = planeWeight.data() + j * cx;
+      std::fill(ps, ps + cx, 0.0f);
+      std::fill(pw, pw + cx, 0.0f);
+      for (const auto& t : ty_[j])
+        for (std::size_t i = 0; i < cx; ++i) {
+          ps[i] += t.weight * rowSum[t.fine * cx + i];
+          pw[i] += t.weight * rowWeight[t.fine * cx + i];
+        }
+    }
+  });
+}
+
 void LevelBuilder::add(const Field& slab, std::size_t first) {
   assert(slab.nx == grid_.x.finePoints && slab.ny == grid_.y.finePoints);
   assert(first >= next_ && first + slab.nz <= grid_.z.finePoints);
-  const std::size_t nx = slab.nx, ny = slab.ny, cx = grid_.x.points, cy = grid_.y.points;
-  const std::size_t plane = cx * cy;
-  // Per file level: the x pass over each file row, then the y pass into the level's plane, of
-  // the valid values (Σ w·v) and of their weights (Σ w); then added to the level planes whose
-  // tents hold this file level.
-  std::vector<float> rowSum(ny * cx), rowWeight(ny * cx), planeSum(plane), planeWeight(plane);
+  const std::size_t nx = slab.nx, ny = slab.ny, plane = grid_.x.points * grid_.y.points;
+  // Levels in their columns (Field::heights): each node's height is averaged under the same
+  // tents as the values (all of them: a height is never missing), so a level's columns rise
+  // as the file's do and its nodes lie at the mean height of the values they average.
+  const bool heights = slab.heights != nullptr;
+  if (heights && heightSum_.empty()) {
+    heightSum_.assign(grid_.points(), 0.0f);
+    heightWeight_.assign(grid_.points(), 0.0f);
+  }
+  // Per file level, its plane (restrictPlane), added to the level planes whose tents hold it.
+  std::vector<float> planeSum(plane), planeWeight(plane), hSum, hWeight;
+  if (heights) {
+    hSum.resize(plane);
+    hWeight.resize(plane);
+  }
   for (std::size_t fz = 0; fz < slab.nz; ++fz) {
     const auto& targets = byFineLevel_[first + fz];
     if (targets.empty()) continue;
-    const float* level = slab.values.data() + fz * nx * ny;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny), [&](const auto& rows) {
-      for (std::size_t j = rows.begin(); j != rows.end(); ++j) {
-        const float* row = level + j * nx;
-        for (std::size_t i = 0; i < cx; ++i) {
-          float s = 0.0f, w = 0.0f;
-          for (const auto& t : tx_[i]) {
-            const float v = row[t.fine];
-            if (!std::isnan(v)) {
-              s += t.weight * v;
-              w += t.weight;
-            }
-          }
-          rowSum[j * cx + i] = s;
-          rowWeight[j * cx + i] = w;
-        }
-      }
-    });
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cy), [&](const auto& rows) {
-      for (std::size_t j = rows.begin(); j != rows.end(); ++j) {
-        float* ps = planeSum.data() + j * cx;
-        float* pw = planeWeight.data() + j * cx;
-        std::fill(ps, ps + cx, 0.0f);
-        std::fill(pw, pw + cx, 0.0f);
-        for (const auto& t : ty_[j])
-          for (std::size_t i = 0; i < cx; ++i) {
-            ps[i] += t.weight * rowSum[t.fine * cx + i];
-            pw[i] += t.weight * rowWeight[t.fine * cx + i];
-          }
-      }
-    });
+    restrictPlane(slab.values.data() + fz * nx * ny, nx, ny, planeSum, planeWeight);
+    if (heights) restrictPlane(slab.heights->data() + fz * nx * ny, nx, ny, hSum, hWeight);
     for (const auto& [k, w] : targets) {
       float* s = sum_.data() + k * plane;
       float* v = validWeight_.data() + k * plane;
       for (std::size_t p = 0; p < plane; ++p) {
         s[p] += w * planeSum[p];
         v[p] += w * planeWeight[p];
+      }
+      if (!heights) continue;
+      float* hs = heightSum_.data() + k * plane;
+      float* hw = heightWeight_.data() + k * plane;
+      for (std::size_t p = 0; p < plane; ++p) {
+        hs[p] += w * hSum[p];
+        hw[p] += w * hWeight[p];
       }
     }
   }
@@ -194,10 +215,17 @@ Field LevelBuilder::finish(std::size_t first, std::size_t count) {
                                               ? float(double(sum_[p]) / valid)
                                               : kMissing;
       }
-  sum_.clear();
-  sum_.shrink_to_fit();
-  validWeight_.clear();
-  validWeight_.shrink_to_fit();
+  if (!heightSum_.empty()) {
+    std::vector<float> z(cx * cy * count);
+    const std::size_t plane = cx * cy;
+    for (std::size_t q = 0; q < z.size(); ++q)
+      z[q] = float(double(heightSum_[q + plane * first]) / double(heightWeight_[q + plane * first]));
+    f.heights = std::make_shared<const std::vector<float>>(std::move(z));
+  }
+  for (auto* v : {&sum_, &validWeight_, &heightSum_, &heightWeight_}) {
+    v->clear();
+    v->shrink_to_fit();
+  }
   return f;
 }
 
@@ -349,11 +377,18 @@ class LevelDataset final : public Dataset {
     // (A whole step is what the cache keeps, so it is read whole, then its levels asked for.)
     auto whole = readLevels(name, step, 0, nz);
     if (!whole) return whole.error();
-    Field f{w.nx, w.ny, nz, std::vector<float>(w.columns() * nz)};
-    copyWindow(whole.value(), w, f, 0);
-    f.nz = count;
-    f.values.erase(f.values.begin(), f.values.begin() + std::ptrdiff_t(first * w.columns()));
-    f.values.resize(count * w.columns());
+    const auto cut = [&](const Field& from) {
+      Field f{w.nx, w.ny, nz, std::vector<float>(w.columns() * nz)};
+      copyWindow(from, w, f, 0);
+      f.nz = count;
+      f.values.erase(f.values.begin(), f.values.begin() + std::ptrdiff_t(first * w.columns()));
+      f.values.resize(count * w.columns());
+      return f;
+    };
+    Field f = cut(whole.value());
+    if (whole->heights)  // levels in their columns: the window's heights beside its values
+      f.heights = std::make_shared<const std::vector<float>>(
+          cut(Field{whole->nx, whole->ny, whole->nz, *whole->heights}).values);
     return f;
   }
 
@@ -386,7 +421,9 @@ Result<std::shared_ptr<const Dataset>> levelDataset(std::shared_ptr<const Datase
   if (level < 0 || level > kMostDetailLevel)
     return makeUsageError(fmt::format("--level {}: expected 0 .. {}", level, kMostDetailLevel));
   if (level == 0) return fine;
-  auto cache = LevelCache::of(cacheRoot, fine->source());
+  // The cache keeps a level's values, not the heights of levels in their columns: such a
+  // level is built from the file each time it is read.
+  auto cache = fine->columnLevels() ? std::nullopt : LevelCache::of(cacheRoot, fine->source());
   return std::shared_ptr<const Dataset>(
       std::make_shared<LevelDataset>(std::move(fine), level, std::move(cache)));
 }
@@ -398,6 +435,11 @@ Result<CachedStep> buildLevelCache(const Dataset& fine, const std::string& varia
   if (step >= std::max<std::size_t>(fine.time().size(), 1))
     return makeUsageError(fmt::format("{}: step {} out of range 0..{}", fine.source(), step,
                                       std::max<std::size_t>(fine.time().size(), 1) - 1));
+  if (fine.columnLevels())
+    return makeError(fmt::format("{}: levels in their columns (terrain-following, hybrid) are "
+                                 "not kept in the level cache yet; each level is built from the "
+                                 "file when it is read (or open it with --resample)",
+                                 fine.source()));
   const auto cache = LevelCache::of(cacheRoot, fine.source());
   if (!cache)
     return makeError(

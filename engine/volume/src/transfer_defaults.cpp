@@ -140,6 +140,20 @@ ValueRange defaultRange(std::vector<float> values) {
 
 ValueRange defaultRange(const PreparedVolume& volume) { return defaultRange(validSample(volume)); }
 
+namespace {
+// Height @p h's fractional level in column @p c of levels in their columns (@p heights, each
+// node's, rising in each column): linear between its levels, −1 below them, nz above.
+double columnIndex(const std::vector<float>& heights, std::size_t columns, std::size_t nz,
+                   std::size_t c, double h) {
+  if (h < double(heights[c])) return -1.0;
+  for (std::size_t k = 0; k + 1 < nz; ++k) {
+    const double a = heights[c + columns * k], b = heights[c + columns * (k + 1)];
+    if (h <= b) return double(k) + (h - a) / (b - a);
+  }
+  return double(nz);
+}
+}  // namespace
+
 std::vector<float> sliceValues(const PreparedVolume& volume, const VolumePlacement& placement,
                                double heightMeters, const std::vector<float>* ground) {
   const std::size_t nx = volume.nx(), ny = volume.ny(), nz = volume.nz(), columns = nx * ny;
@@ -148,7 +162,9 @@ std::vector<float> sliceValues(const PreparedVolume& volume, const VolumePlaceme
   std::vector<float> out;
   for (std::size_t c = 0; c < columns; c += stride) {
     const double h = heightMeters + (ground && c < ground->size() ? double((*ground)[c]) : 0.0);
-    const double z = indexOf(placement, 2, (h - placement.bottomMeters) / depth, nz);
+    const double z = volume.heights() ? columnIndex(*volume.heights(), columns, nz, c, h)
+                                      : indexOf(placement, 2, (h - placement.bottomMeters) / depth, nz);
+    if (volume.heights() && (z < 0.0 || z > double(nz - 1))) continue;  // below or above its levels
     const auto z0 = std::min(std::size_t(std::max(z, 0.0)), nz - 1), z1 = std::min(z0 + 1, nz - 1);
     const double f = z - double(z0);
     const std::size_t x = c % nx, y = c / nx;

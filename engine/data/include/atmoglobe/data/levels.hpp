@@ -94,7 +94,8 @@ class LevelBuilder {
    * come in order, each once; levels no level point of finish()'s needs may be left out. */
   void add(const Field& slab, std::size_t first);
   /** @brief The level's points at levels @p first … @p first + @p count − 1 (all of them by
-   * default): averaged values, NaN where missing. After the file's levels under their tents
+   * default): averaged values, NaN where missing; for levels in their columns (slabs with
+   * Field::heights) each node's height too, averaged under the same tents. After the file's levels under their tents
    * (fineLevels()) were added. */
   Field finish(std::size_t first = 0, std::size_t count = SIZE_MAX);
   /** @brief The file's levels [first, last] that the level's levels @p first … @p first +
@@ -106,7 +107,11 @@ class LevelBuilder {
   std::vector<std::vector<LevelAxis::Tap>> tx_, ty_, tz_;
   // Per file level, the level points it adds to (index into tz_'s lists' owners), with weights.
   std::vector<std::vector<std::pair<std::size_t, float>>> byFineLevel_;
+  // One file level's plane at the level's x and y (Σ w·v over valid values, their Σ w).
+  void restrictPlane(const float* level, std::size_t nx, std::size_t ny,
+                     std::vector<float>& planeSum, std::vector<float>& planeWeight) const;
   std::vector<float> sum_, validWeight_;          // Σ w·v over valid values, Σ_valid w
+  std::vector<float> heightSum_, heightWeight_;   // the same of Field::heights, where given
   std::vector<double> totalX_, totalY_, totalZ_;  // Σ w per level point and axis
   std::size_t next_ = 0;
 };
