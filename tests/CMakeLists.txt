@@ -60,7 +60,8 @@ atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp volume/test_stabili
 target_compile_definitions(test_volume PRIVATE ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_app SOURCES app/test_cli.cpp app/test_legend.cpp app/test_fields.cpp app/test_time_option.cpp
               app/test_samples.cpp app/test_defaults.cpp app/test_imagery.cpp app/test_models.cpp
-              app/test_bricks_cli.cpp app/test_rotated_cli.cpp DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json GDAL::GDAL
+              app/test_bricks_cli.cpp app/test_rotated_cli.cpp app/test_cf_planes_cli.cpp
+              DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json GDAL::GDAL netCDF::netcdf
               LABELS cli)
 target_compile_definitions(test_app PRIVATE
   ATMOGLOBE_EXE="$<TARGET_FILE:atmoglobe>" ATMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -69,8 +70,8 @@ atmo_add_test(test_globe_core SOURCES globe/test_terrain.cpp globe/test_vectors.
               globe/test_culling.cpp globe/test_raster.cpp globe/test_model.cpp
               DEPS atmo::globe_core atmo::data GDAL::GDAL nlohmann_json::nlohmann_json LABELS cpu)
 atmo_add_test(test_reference SOURCES reference/test_compare.cpp reference/test_probe.cpp
-              reference/test_window.cpp
-              DEPS atmo::reference atmo::data LABELS cpu)
+              reference/test_window.cpp reference/test_cf_planes.cpp
+              DEPS atmo::reference atmo::data netCDF::netcdf LABELS cpu)
 target_compile_definitions(test_reference PRIVATE
   ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf"
   ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf")

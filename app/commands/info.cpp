@@ -144,7 +144,7 @@ nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json v
         {"east_deg", geo::degrees(e.eastRadians())},
         {"north_deg", geo::degrees(e.northRadians())},
         {"crosses_antimeridian", e.crossesAntimeridian()},
-        {"global", e.isGlobal()}}},
+        {"global", e.isGlobal() && !d.lattice()}}},
       {"grid_rotation", rotationJson(d)},
       {"lattice", latticeJson(d)},
       {"axes",
@@ -199,8 +199,10 @@ nlohmann::ordered_json describe(const data::Dataset& d, nlohmann::ordered_json v
                      {"dy_m", g->dyMeters},
                      {"nx", g->nx},
                      {"ny", g->ny},
-                     {"worst_xlat_xlong_m", g->worstMeters},
-                     {"worst_xlat_xlong_cells", g->worstCells},
+                     {"checked_against", g->checked ? nlohmann::ordered_json(g->coordinates)
+                                                    : nlohmann::ordered_json()},
+                     {"worst_node_m", g->worstMeters},
+                     {"worst_node_cells", g->worstCells},
                      {"placements", g->placements},
                      {"served_exactly", g->exact}};
   return j;
@@ -231,7 +233,7 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j, b
   std::printf("%s\n", d.source().c_str());
   std::printf("  extent    %s%s%s\n", e.toString().c_str(),
               e.crossesAntimeridian() ? " (crosses the antimeridian)" : "",
-              e.isGlobal() ? " (global)" : "");
+              e.isGlobal() && !d.lattice() ? " (global)" : "");
   if (!d.gridRotation().isIdentity())
     std::printf("  rotated   %s; the grid's own extent %s (sampled natively)\n",
                 d.gridRotation().describe().c_str(), d.extent().toString().c_str());
@@ -260,12 +262,14 @@ void printDescription(const data::Dataset& d, const nlohmann::ordered_json& j, b
   }
   if (const auto& g = d.mapGrid()) {
     std::printf("  map       %s\n", g->projection.c_str());
-    std::printf(
-        "  grid      %zu x %zu mass points, DX %g m, DY %g m; XLAT/XLONG within %.3g m "
-        "(%.2g cells) of the projection%s\n",
-        g->nx, g->ny, g->dxMeters, g->dyMeters, g->worstMeters, g->worstCells,
-        g->placements > 1 ? fmt::format("; moving nest, {} placements", g->placements).c_str()
-                          : "");
+    const std::string fit =
+        g->checked ? fmt::format("{} within {:.3g} m ({:.2g} cells) of the projection",
+                                 g->coordinates, g->worstMeters, g->worstCells)
+                   : std::string("no 2D latitude/longitude in the file to check it against");
+    std::printf("  grid      %zu x %zu points, DX %g m, DY %g m; %s%s\n", g->nx, g->ny,
+                g->dxMeters, g->dyMeters, fit.c_str(),
+                g->placements > 1 ? fmt::format("; moving nest, {} placements", g->placements).c_str()
+                                  : "");
   }
   if (const auto& r = d.horizontalResampling())
     std::printf("  lon/lat   %s; on '%s' step 0: RMS %.3g, max %.3g\n", r->method.c_str(),

@@ -849,7 +849,7 @@ TEST_CASE("WRF files: info, render and probe on both real files", "[cli][wrf][re
     REQUIRE(info.code == 0);
     const auto j = nlohmann::json::parse(info.out);
     CHECK(j["map_grid"]["projection"].get<std::string>().rfind(f.projection, 0) == 0);
-    CHECK(j["map_grid"]["worst_xlat_xlong_cells"].get<double>() < 0.01);
+    CHECK(j["map_grid"]["worst_node_cells"].get<double>() < 0.01);
     CHECK(j["axes"]["vertical"]["kind"] == "terrain-following");
     // Each column's own levels, the file's nodes and no more (and --resample's fixed heights
     // with their error, below).
@@ -918,7 +918,7 @@ TEST_CASE("real files as scientists have them: info, render, probe and view on e
   requireDisplay();
   // The two shared WRF files, and a small file of each class that used to fail (made from
   // tests/data/netcdf/*.cdl by ncgen): netCDF-4 string attributes, CAM's legacy hybrid
-  // levels, non-CF time units. Each is opened by info, drawn by render, sampled by probe at
+  // levels, non-CF time units, CF hybrid height and SLEVE levels. Each is opened by info, drawn by render, sampled by probe at
   // the middle of what info reports, and shown by the viewer, as a user would in turn.
   struct File {
     std::string path, var;
@@ -934,6 +934,8 @@ TEST_CASE("real files as scientists have them: info, render, probe and view on e
                         {src + "/tests/data/wrf/lambert_d01_cropped.nc", "tk"},
                         {fromCdl("string_attributes", "nc4"), "t"},
                         {fromCdl("hybrid_cam_legacy", "nc4"), "T"},
+                        {fromCdl("hybrid_height", "nc4"), "theta"},
+                        {fromCdl("sleve", "classic"), "theta"},
                         {fromCdl("noncf_time", "classic"), "t"}};
   for (const File& f : files) {
     INFO(f.path);
@@ -1908,4 +1910,30 @@ TEST_CASE("bench --suite interactive: each scenario's window statistics, gathere
                           (out / "nowhere").string() + " --out " + none.string());
   CHECK(missing.code == 2);
   CHECK_FALSE(fs::exists(none));
+}
+
+TEST_CASE("a WRF file's terrain-following levels at a coarser level match the reference there",
+          "[cli][wrf][levels]") {
+  // Level 1 of Katrina's nest: each node's height averaged with its value under the level's
+  // tents (engine/data/src/levels.cpp), the columns' own levels kept. The GPU against the
+  // reference of the same level, the hard cases' bar over the covered pixels: RMSE ≤ 0.5,
+  // max ≤ 8 (measured 0.27, 2).
+  const std::string file = std::string(ATMO_SOURCE_DIR) + "/tests/data/wrf/katrina_mercator_d02.nc";
+  const std::string view = " --level 1 --size 320x240 --vscale 20 --layers volume";
+  const fs::path ref = scratch() / "wrf_level1_ref.png", gpu = scratch() / "wrf_level1.png";
+  const Run r = run("render '" + file + "'" + view + " --renderer reference --out '" + ref.string() + "'",
+                    "ATMOGLOBE_CACHE_DIR=off");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.err.find("drawn at level 1") != std::string::npos);
+  const Run g = run("render '" + file + "'" + view + " --out '" + gpu.string() + "' --compare '" +
+                        ref.string() + "'",
+                    "ATMOGLOBE_CACHE_DIR=off");
+  INFO(g.out << g.err);
+  REQUIRE(g.code == 0);
+  const auto c = atmo::test::coveredOf(g.out + g.err);
+  REQUIRE(c);
+  CHECK(c->share > 1.0);  // the cloud is in the picture
+  CHECK(c->rmse <= 0.5);
+  CHECK(c->max <= 8.0);
 }

@@ -32,19 +32,6 @@ const fs::path& rotatedStorm() {
   return file;
 }
 
-// The covered errors `render --compare` prints: "... covers (..): rmse R p99 P max M".
-struct Covered {
-  double rmse = -1.0, p99 = -1.0, max = -1.0;
-};
-Covered coveredOf(const std::string& out) {
-  Covered c;
-  const auto at = out.find("the volume covers");
-  REQUIRE(at != std::string::npos);
-  const auto from = out.find("rmse", at);
-  REQUIRE(std::sscanf(out.c_str() + from, "rmse %lf p99 %lf max %lf", &c.rmse, &c.p99, &c.max) == 3);
-  return c;
-}
-
 }  // namespace
 
 TEST_CASE("info on a rotated-pole file: where it lies, about which pole, its own extent",
@@ -110,9 +97,10 @@ TEST_CASE("render draws a rotated-pole grid where it lies, whole and from bricks
                                     : "ATMOGLOBE_MAX_3D_TEXTURE_SIZE=64 ATMOGLOBE_CACHE_DIR=off");
     INFO(g.err);
     REQUIRE(g.code == 0);
-    const Covered c = coveredOf(g.out + g.err);
-    CHECK(c.rmse <= 0.5);
-    CHECK(c.max <= 8.0);
+    const auto c = atmo::test::coveredOf(g.out + g.err);
+    REQUIRE(c);
+    CHECK(c->rmse <= 0.5);
+    CHECK(c->max <= 8.0);
   }
   // Bricks were drawn (several of them: 160 columns are five bricks a side).
   const Run b = run("render '" + file.string() + "'" + view + " --level bricks --out '" +

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -214,8 +215,10 @@ TEST_CASE("bad NetCDF input: one clear error each", "[data][netcdf][errors]") {
   };
   CHECK(message(generate("bad_axis", "classic").string()).find("not monotonic") !=
         std::string::npos);
-  CHECK(message(generate("curvilinear", "classic").string()).find("curvilinear") !=
-        std::string::npos);
+  // 2D lat/lon with no grid mapping: no lattice to read it on, and that is said.
+  const std::string curvilinear = message(generate("curvilinear", "classic").string());
+  CHECK(curvilinear.find("curvilinear") != std::string::npos);
+  CHECK(curvilinear.find("names no grid_mapping") != std::string::npos);
   const fs::path text = fs::temp_directory_path() / "atmo_not_netcdf.nc";
   { std::ofstream(text) << "just text\n"; }
   CHECK(message(text.string()).find("not a NetCDF file") != std::string::npos);
@@ -373,6 +376,95 @@ TEST_CASE("hybrid sigma-pressure levels are kept in their columns, each node at 
   const auto [lowest, highest] = d->levelBounds();
   CHECK(lowest < d->vertical().values.front());
   CHECK(highest > d->vertical().values.back());
+}
+
+TEST_CASE("hybrid height and SLEVE levels are kept in their columns", "[data][netcdf][hybrid]") {
+  // hybrid_height.cdl (the UM's layout: the formula on level_height beside model_level_number)
+  // and sleve.cdl (levels top down, ztop in km): theta = 290 + 0.004·z + step at each node, so
+  // a node's height follows from its value; here each node's height, written out from the
+  // CDL's coefficients, must be the reader's, and the value beside it the file's.
+  struct Form {
+    const char* file;
+    std::function<double(std::size_t k, std::size_t c)> z;  // ascending level k, column c
+  };
+  const double orog[12] = {0, 500, 1500, 3000, 100, 700, 2000, 2500, 0, 0, 300, 800};
+  const double zs1[12] = {0, 400, 1200, 2000, 100, 500, 1400, 1800, 0, 0, 200, 500};
+  const Form forms[] = {
+      {"hybrid_height",
+       [&](std::size_t k, std::size_t c) {
+         const double a[5] = {20, 200, 800, 3000, 12000}, b[5] = {1, 0.95, 0.8, 0.4, 0};
+         return a[k] + b[k] * orog[c];
+       }},
+      {"sleve", [&](std::size_t k, std::size_t c) {
+         const double a[5] = {0.001, 0.01, 0.04, 0.15, 0.6}, b1[5] = {1, 0.97, 0.85, 0.5, 0},
+                      b2[5] = {1, 0.9, 0.6, 0.2, 0};
+         return a[k] * 20000.0 + b1[k] * zs1[c] + b2[k] * (orog[c] - zs1[c]);
+       }}};
+  for (const Form& form : forms)
+    for (const char* kind : {"classic", "nc4"}) {
+      INFO(form.file << " " << kind);
+      const auto d = open(generate(form.file, kind));
+      REQUIRE(d->columnLevels());
+      CHECK(d->verticalKind() == VerticalKind::TerrainFollowing);
+      REQUIRE(d->vertical().size() == 5);
+      for (std::size_t step : {0u, 1u}) {
+        const Field f = d->readStep("theta", step).value();
+        REQUIRE(f.heights);
+        for (std::size_t k = 0; k < 5; ++k)
+          for (std::size_t c = 0; c < 12; ++c) {
+            const double z = double((*f.heights)[c + 12 * k]);
+            // 1e-3 m: float heights up to 12 km (5e-4 m a step).
+            REQUIRE(z == Approx(form.z(k, c)).margin(1e-3));
+            // 3e-5 K: float values near 300 K.
+            REQUIRE(double(f.values[c + 12 * k]) ==
+                    Approx(290.0 + 0.004 * z + double(step)).margin(3e-5 + 0.004 * 1e-3));
+          }
+      }
+    }
+  // --resample: onto fixed heights (each level's over the mean surfaces), where theta, linear
+  // in height, is exact wherever the column reaches.
+  const auto r = open(generate("hybrid_height", "nc4"), true);
+  CHECK_FALSE(r->columnLevels());
+  const Field f = r->readStep("theta", 1).value();
+  std::size_t valid = 0;
+  for (std::size_t k = 0; k < f.nz; ++k)
+    for (std::size_t c = 0; c < 12; ++c)
+      if (const float v = f.values[c + 12 * k]; !std::isnan(v)) {
+        ++valid;
+        REQUIRE(double(v) == Approx(291.0 + 0.004 * r->vertical().values[k]).margin(1e-4));
+      }
+  CHECK(valid >= 12 * 3);
+  REQUIRE(r->verticalResampling());
+  CHECK(r->verticalResampling()->method.find("hybrid height levels resampled per column") == 0);
+}
+
+TEST_CASE("hybrid height levels that fold are refused, naming the column and level",
+          "[data][netcdf][hybrid][errors]") {
+  // Level 3's a lowered to 1000 m: from 500 m of orography up it lies no higher than level 2
+  // (the first such column, lon index 1, lat index 0: 1000 + 0.4·500 = 1200 m against
+  // 800 + 0.8·500 = 1200 m; over the 3 km peak 2200 m below 3200 m).
+  std::ifstream in(kCdl / "hybrid_height.cdl");
+  std::stringstream whole;
+  whole << in.rdbuf();
+  std::string cdl = whole.str();
+  const std::string good = "level_height = 20, 200, 800, 3000, 12000 ;";
+  REQUIRE(cdl.find(good) != std::string::npos);
+  cdl.replace(cdl.find(good), good.size(), "level_height = 20, 200, 800, 1000, 12000 ;");
+  const fs::path dir = fs::temp_directory_path() / ("atmo_nc_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path cdlPath = dir / "hybrid_height_fold.cdl", nc = dir / "hybrid_height_fold.nc";
+  std::ofstream(cdlPath) << cdl;
+  REQUIRE(std::system(("ncgen -k classic -o '" + nc.string() + "' '" + cdlPath.string() + "'").c_str()) == 0);
+  for (bool resample : {false, true}) {
+    OpenOptions options;
+    options.resample = resample;
+    auto d = openDataset(nc.string(), options);
+    REQUIRE_FALSE(d.ok());
+    INFO(d.error().message);
+    CHECK(d.error().message.find("hybrid height levels give no rising column at lon index 1, lat "
+                                 "index 0, step 0: level 3 is at 1200 m, not above the level "
+                                 "below it (1200 m)") != std::string::npos);
+  }
 }
 
 TEST_CASE("hybrid sigma-pressure levels are resampled per column with --resample, and the cost "
@@ -573,6 +665,12 @@ TEST_CASE("a CF rotated-pole grid (CORDEX's layout) is kept in its own coordinat
     // grid's meridian 0, the geographic 18° E, 8° north of grid (0, 0): 58.75° N.
     CHECK(geo::degrees(where.northRadians()) == Approx(58.75).margin(0.03));
     CHECK(geo::degrees(where.northRadians()) >= 58.75);
+    // Checked against the file's own 2D lat/lon (rounded to 1e-6° in the CDL: 2.5e-7 of a 4°
+    // cell), the worst node reported as for WRF's XLAT/XLONG.
+    REQUIRE(d->mapGrid());
+    CHECK(d->mapGrid()->checked);
+    CHECK(d->mapGrid()->coordinates == "'lat'/'lon'");
+    CHECK(d->mapGrid()->worstCells < 1e-5);
     // Values as the file has them: ta = rlon + 2 rlat + 0.01 height.
     const Field f = d->readStep("ta", 0).value();
     CHECK(at(f, 0, 0, 0) == Approx(-26.0));
@@ -601,10 +699,20 @@ TEST_CASE("rotated-pole files that cannot be placed are refused, naming what is 
   const std::string polar = message(rotatedVariant(
       "rp_polar", {{"grid_north_pole_latitude = 39.25", "grid_north_pole_latitude = -90."}}));
   CHECK(polar.find("geographic pole") != std::string::npos);
-  // A projection's plane (metres), not degrees: refused by name.
+  // A pole 2° off the one the 2D lat/lon were made with: its nodes lie half a cell from them.
+  const std::string moved = message(rotatedVariant(
+      "rp_moved", {{"grid_north_pole_latitude = 39.25", "grid_north_pole_latitude = 41.25"}}));
+  CHECK(moved.find("fit no lattice") != std::string::npos);
+  // A Lambert plane whose mapping has none of its parameters: refused, naming the first.
   const std::string plane = message(rotatedVariant(
       "rp_plane", {{"rlon:standard_name = \"grid_longitude\"", "rlon:standard_name = \"projection_x_coordinate\""},
                    {"\"rotated_latitude_longitude\"", "\"lambert_conformal_conic\""}}));
-  CHECK(plane.find("map projection's plane") != std::string::npos);
   CHECK(plane.find("lambert_conformal_conic") != std::string::npos);
+  CHECK(plane.find("standard_parallel") != std::string::npos);
+  // A plane this reader has no formulas for: refused by name, not read as degrees.
+  const std::string other = message(rotatedVariant(
+      "rp_other", {{"rlon:standard_name = \"grid_longitude\"", "rlon:standard_name = \"projection_x_coordinate\""},
+                   {"\"rotated_latitude_longitude\"", "\"albers_conical_equal_area\""}}));
+  CHECK(other.find("map projection's plane") != std::string::npos);
+  CHECK(other.find("albers_conical_equal_area") != std::string::npos);
 }

@@ -533,6 +533,24 @@ TEST_CASE("bad WRF files: one clear line naming the file and what was expected",
           });
   refused(infinite, "at column (0, 0) level " + std::to_string(topLevel) +
                         " is inf; expected a finite geopotential");
+  // Levels that fold: the staggered geopotential under mass levels 3 and 4 of column (0, 0)
+  // sunk far below the ground, so mass level 3 (their mean with the one below) stands under
+  // level 2. The column search needs every column to rise: refused, naming column and level,
+  // whether the columns are kept or resampled.
+  const std::string folded = variant("folded_ph", [&](int id) {
+    REQUIRE(nc_enddef(id) == NC_NOERR);
+    int v = -1;
+    REQUIRE(nc_inq_varid(id, "PH", &v) == NC_NOERR);
+    const std::size_t at[4] = {0, 4, 0, 0};
+    const float sunk = -2.0e6f;
+    REQUIRE(nc_put_var1_float(id, v, at, &sunk) == NC_NOERR);
+  });
+  refused(folded, "the heights from PH + PHB do not increase upward at column (0, 0) level 3");
+  OpenOptions resample;
+  resample.resample = true;
+  auto foldedResampled = openDataset(folded, resample);
+  REQUIRE_FALSE(foldedResampled.ok());
+  CHECK(foldedResampled.error().message.find("do not increase upward") != std::string::npos);
   // A staggered dimension of the wrong length, from CDL (tests/data/netcdf/wrf_bad_stagger.cdl).
   const fs::path stagger = dir / "bad_stagger.nc";
   REQUIRE(std::system(("ncgen -k nc4 -o '" + stagger.string() + "' '" +

@@ -363,3 +363,41 @@ TEST_CASE("a probe on a rotated-pole grid finds each node at the geographic plac
   CHECK(probe.at(geo::radians(-2.0), 0.0, 1000.0).status != ProbeStatus::Value);
   fs::remove(nc);
 }
+
+TEST_CASE("a probe at the nodes of CF hybrid height and SLEVE levels returns their values",
+          "[reference][probe][hybrid]") {
+  // tests/data/netcdf/hybrid_height.cdl and sleve.cdl: levels over a 3 km ridge, each node at
+  // a + b·orog (or SLEVE's sum); a node at its own lon/lat and height is its value to float
+  // precision (issue #37's bar, 1e-6 relative), both steps.
+  namespace fs = std::filesystem;
+  for (const char* name : {"hybrid_height", "sleve"}) {
+    INFO(name);
+    const fs::path cdlPath = fs::path(ATMO_NETCDF_CDL_DIR) / (std::string(name) + ".cdl");
+    const fs::path nc = fs::temp_directory_path() /
+                        ("atmo_probe_" + std::string(name) + std::to_string(::getpid()) + ".nc");
+    REQUIRE(std::system(("ncgen -k nc4 -o '" + nc.string() + "' '" + cdlPath.string() + "'").c_str()) == 0);
+    std::shared_ptr<const data::Dataset> d = data::openDataset(nc.string()).value();
+    REQUIRE(d->columnLevels());
+    for (double step : {0.0, 1.0}) {
+      volume::VolumeRequest request;
+      request.variable = "theta";
+      request.time = step;
+      const volume::LoadedVolume v = volume::loadVolume(d, request).value();
+      const reference::Probe probe(reference::sceneOf(v));
+      const data::Field f = d->readStep("theta", std::size_t(step)).value();
+      double worst = 0.0;
+      for (std::size_t k = 0; k < f.nz; ++k)
+        for (std::size_t j = 0; j < f.ny; ++j)
+          for (std::size_t i = 0; i < f.nx; ++i) {
+            const std::size_t at = i + f.nx * (j + f.ny * k);
+            const auto value = probe.at(d->longitude().values[i], d->latitude().values[j],
+                                        double((*f.heights)[at]));
+            INFO("node " << i << ", " << j << ", " << k << " at " << (*f.heights)[at] << " m");
+            REQUIRE(value.status == ProbeStatus::Value);
+            worst = std::max(worst, std::abs(value.value - double(f.values[at])) / double(f.values[at]));
+          }
+      CHECK(worst <= 1e-6);
+    }
+    fs::remove(nc);
+  }
+}

@@ -4,9 +4,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -45,6 +47,24 @@ inline Run run(const std::string& args, const std::string& env = "") {
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
+}
+
+/** @brief The covered errors `render --compare` prints ("over the N pixels the volume covers
+ * (S %): rmse R p99 P max M"): the share of the picture in percent and the errors. */
+struct Covered {
+  double share = 0.0, rmse = -1.0, p99 = -1.0, max = -1.0;
+};
+/** @brief The covered errors in @p out; empty where it has none. */
+inline std::optional<Covered> coveredOf(const std::string& out) {
+  const auto at = out.find("the volume covers");
+  if (at == std::string::npos) return std::nullopt;
+  const auto from = out.find("rmse", at);
+  Covered c;
+  if (from == std::string::npos ||
+      std::sscanf(out.c_str() + at, "the volume covers (%lf", &c.share) != 1 ||
+      std::sscanf(out.c_str() + from, "rmse %lf p99 %lf max %lf", &c.rmse, &c.p99, &c.max) != 3)
+    return std::nullopt;
+  return c;
 }
 
 inline int lineCount(const std::string& s) {

@@ -14,6 +14,19 @@
 
 namespace atmo::data {
 
+double lengthUnitMetres(const std::string& u) {
+  if (u == "m" || u == "meter" || u == "meters" || u == "metre" || u == "metres" || u == "gpm" ||
+      u == "m above sea level")
+    return 1.0;
+  if (u == "km" || u == "kilometer" || u == "kilometers" || u == "kilometre" || u == "kilometres")
+    return 1000.0;
+  if (u == "dam" || u == "decameter" || u == "decameters" || u == "decametre" || u == "decametres")
+    return 10.0;
+  if (u == "ft" || u == "feet" || u == "foot") return 0.3048;
+  if (u == "cm") return 0.01;
+  return 0.0;
+}
+
 namespace {
 
 // Days from 1970-01-01 to a proleptic Gregorian date (Howard Hinnant's algorithm).

@@ -10,6 +10,10 @@
 
 namespace atmo::data {
 
+/** Metres per unit of a length's (lower-case) units; 0 when they are not a length. "gpm"
+ * (geopotential metres, GRIB's) counts as metres; units given empty or "1" are none. */
+double lengthUnitMetres(const std::string& u);
+
 /** What a column holds within half an end cell beyond its ends. */
 enum class ColumnEnds {
   ExtendLine,  ///< the end cell's line, extended (hybrid levels)

@@ -4,6 +4,8 @@
 // warning; the rest is a one-line error naming the file, the variable and what was expected.
 #include <fmt/format.h>
 #include <netcdf.h>
+
+#include <glm/geometric.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -19,6 +21,7 @@
 #include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/data/netcdf_lock.hpp"
 #include "atmoglobe/data/step_cache.hpp"
+#include "cf_grid_mapping.hpp"
 #include "cf_units.hpp"
 #include "classic_header.hpp"
 #include "netcdf_common.hpp"
@@ -31,21 +34,6 @@
 namespace atmo::data {
 
 namespace {
-
-// Metres per unit of a vertical length axis's (lower-case) units; 0 when they are not a length.
-// "gpm" (geopotential metres, GRIB's) counts as metres; units given empty or "1" are none.
-double lengthUnitMetres(const std::string& u) {
-  if (u == "m" || u == "meter" || u == "meters" || u == "metre" || u == "metres" || u == "gpm" ||
-      u == "m above sea level")
-    return 1.0;
-  if (u == "km" || u == "kilometer" || u == "kilometers" || u == "kilometre" || u == "kilometres")
-    return 1000.0;
-  if (u == "dam" || u == "decameter" || u == "decameters" || u == "decametre" || u == "decametres")
-    return 10.0;
-  if (u == "ft" || u == "feet" || u == "foot") return 0.3048;
-  if (u == "cm") return 0.01;
-  return 0.0;
-}
 
 class NetcdfDataset final : public Dataset {
  public:
@@ -380,10 +368,12 @@ class NetcdfDataset final : public Dataset {
     const std::string n = lower(name);
     a.units = units;
     a.positiveDown = positive == "down";
-    if (axis == "x" || standard == "longitude" || units.rfind("degrees_east", 0) == 0 ||
+    if (axis == "x" || standard == "longitude" || standard == "grid_longitude" ||
+        standard == "projection_x_coordinate" || units.rfind("degrees_east", 0) == 0 ||
         units == "degree_east" || units == "degreese" || n == "lon" || n == "longitude")
       return Role::Lon;
-    if (axis == "y" || standard == "latitude" || units.rfind("degrees_north", 0) == 0 ||
+    if (axis == "y" || standard == "latitude" || standard == "grid_latitude" ||
+        standard == "projection_y_coordinate" || units.rfind("degrees_north", 0) == 0 ||
         units == "degree_north" || units == "degreesn" || n == "lat" || n == "latitude")
       return Role::Lat;
     if (axis == "t" || standard == "time" || units.find(" since ") != std::string::npos ||
@@ -467,6 +457,7 @@ class NetcdfDataset final : public Dataset {
       }
       axes[dim] = a;
     }
+    if (auto s = adoptFormulaCoordinates(group, axes); !s) return s.error();
     return axes;
   }
 
@@ -491,6 +482,40 @@ class NetcdfDataset final : public Dataset {
     a.formulaTerms = fmt::format("a: {} b: {} p0: {} ps: {}", *aVar, *bVar, p0, *psVar);
   }
 
+  // A dimension whose hybrid formula lies on an auxiliary coordinate takes the formula from it
+  // (the UM's layout as Iris writes it: model_level_number the dimension's coordinate, and
+  // level_height beside it with the atmosphere_hybrid_height_coordinate standard name and the
+  // formula_terms); so does a dimension with no coordinate variable, which takes its values.
+  Status adoptFormulaCoordinates(int group, std::map<int, AxisInfo>& axes) const {
+    int nvars = 0;
+    if (auto s = nc(nc_inq_nvars(group, &nvars), "nc_inq_nvars"); !s) return s;
+    for (int v = 0; v < nvars; ++v) {
+      int nd = 0, dim = -1;
+      if (nc_inq_varndims(group, v, &nd) != NC_NOERR || nd != 1 ||
+          nc_inq_vardimid(group, v, &dim) != NC_NOERR)
+        continue;
+      const auto it = axes.find(dim);
+      const auto terms = textAttribute(group, v, "formula_terms");
+      const std::string standard = lower(textAttribute(group, v, "standard_name").value_or(""));
+      if (it == axes.end() || !it->second.formulaTerms.empty() || !terms ||
+          !HybridLevels::isHybrid(standard))
+        continue;
+      AxisInfo& a = it->second;
+      if (a.values.empty()) {
+        std::size_t len = 0;
+        if (auto s = nc(nc_inq_dimlen(group, dim, &len), "nc_inq_dimlen"); !s) return s;
+        a.values.resize(len);
+        if (auto s = nc(nc_get_var_double(group, v, a.values.data()), "reading an axis"); !s)
+          return s;
+      }
+      a.role = Role::Vertical;
+      a.standardName = standard;
+      a.formulaTerms = *terms;
+      a.group = group;
+    }
+    return Ok{};
+  }
+
   // Why variable @p v (with these dimension roles) cannot be drawn; empty when it can.
   // @p flatVertical: every vertical dimension it has holds one level (CORDEX's 2 m tas on
   // height = 1), which a 2D field may have.
@@ -500,10 +525,16 @@ class NetcdfDataset final : public Dataset {
     for (Role r : roles) counts[int(r)]++;
     const auto coordinates = textAttribute(group, v, "coordinates");
     if (counts[int(Role::Lon)] != 1 || counts[int(Role::Lat)] != 1)
-      return coordinates ? "uses curvilinear (2D) coordinates '" + *coordinates +
-                               "', which are not supported yet"
-                         : "has no longitude and latitude dimensions with coordinate "
-                           "variables (expected CF axes X and Y)";
+      return !coordinates ? "has no longitude and latitude dimensions with coordinate "
+                            "variables (expected CF axes X and Y)"
+             : textAttribute(group, v, "grid_mapping")
+                 ? "uses 2D coordinates '" + *coordinates +
+                       "' on dimensions without 1D coordinate variables; expected its grid "
+                       "mapping's projection_x/y_coordinate (or grid_longitude/latitude) axes"
+                 : "uses 2D coordinates '" + *coordinates +
+                       "' and names no grid_mapping: a curvilinear grid without a projection "
+                       "is not read (expected a grid_mapping and its projection_x/y_coordinate "
+                       "axes)";
     const bool oneLevel = flatVertical && counts[int(Role::Vertical)] == 1;
     if (surface_ && counts[int(Role::Vertical)] != 0 && !oneLevel)
       return "has a vertical dimension of more than one level; expected a 2D surface field on "
@@ -651,7 +682,8 @@ class NetcdfDataset final : public Dataset {
       return makeError(
           fmt::format("{}: no 3D variable on longitude, latitude and vertical axes", source_));
     }
-    if (auto s = readGridMapping(axes.at((*grid)[0]), axes.at((*grid)[1])); !s) return s;
+    if (auto s = readGridMapping(axes.at((*grid)[0]), axes.at((*grid)[1]), warnings); !s)
+      return s;
     AxisInfo surfaceLevel;  // a surface field: one level at 0 m
     surfaceLevel.name = "surface";
     surfaceLevel.units = "m";
@@ -660,6 +692,13 @@ class NetcdfDataset final : public Dataset {
                            surface_ ? surfaceLevel : axes.at((*grid)[2]), axes, warnings);
         !s)
       return s;
+    if (!surface_)
+      if (auto s = checkCoordinates(axes.at((*grid)[0]), axes.at((*grid)[1])); !s) return s;
+    if (plane_ && resample_ && !hybrid_)
+      warnings.push_back(fmt::format("{}: --resample resamples WRF's grids and columns' levels; "
+                                     "a CF grid on a projection's plane is always served on "
+                                     "its own nodes",
+                                     source_));
     if (hybrid_) return resample_ ? measureHybridError(warnings) : keepHybridColumns();
     if (verticalKind_ == VerticalKind::Pressure) return useGeopotential(warnings);
     return Ok{};
@@ -667,32 +706,54 @@ class NetcdfDataset final : public Dataset {
 
   // The horizontal axes' coordinates (CF 5.6): geographic, or longitude and latitude about a
   // rotated pole (standard names grid_longitude and grid_latitude, or a rotated_latitude_
-  // longitude grid mapping on the first field), kept as the grid's own (gridRotation_). Axes
-  // on another projection's plane (projection_x/y_coordinate) are refused by name, not read
-  // as degrees.
-  Status readGridMapping(const AxisInfo& lon, const AxisInfo& lat) {
+  // longitude grid mapping on the first field), kept as the grid's own (gridRotation_), or a
+  // projection's plane (projection_x/y_coordinate, or lengths, on a lambert_conformal_conic,
+  // polar_stereographic or mercator mapping: plane_). Plane axes on another mapping, or on
+  // none, are refused by name, not read as degrees.
+  Status readGridMapping(const AxisInfo& lon, const AxisInfo& lat, std::vector<std::string>& warnings) {
     const VarInfo& first = vars_.at(variables_.front().name);
     const std::string mappingName =
         textAttribute(first.group, first.id, "grid_mapping").value_or("");
-    std::string kind;
+    std::string kind, name;
     int mg = -1, mv = -1;
     if (!mappingName.empty()) {
       // CF 1.7's extended form "crs: x y" names the mapping first.
-      const std::string name = mappingName.substr(0, mappingName.find_first_of(": "));
+      name = mappingName.substr(0, mappingName.find_first_of(": "));
       if (findVariable(first.group, name, mg, mv))
         kind = lower(textAttribute(mg, mv, "grid_mapping_name").value_or(""));
     }
     const bool gridAxes =
         lon.standardName == "grid_longitude" || lat.standardName == "grid_latitude";
+    const bool lengths = lengthUnitMetres(lon.units) > 0.0 && lengthUnitMetres(lat.units) > 0.0;
     const bool planeAxes = lon.standardName == "projection_x_coordinate" ||
-                           lat.standardName == "projection_y_coordinate";
+                           lat.standardName == "projection_y_coordinate" ||
+                           (isCfPlane(kind) && lengths);
+    if (planeAxes && isCfPlane(kind) && !surface_) {
+      auto plane = readCfPlane(source_, mg, mv, name, kind);
+      if (!plane) return plane.error();
+      if (plane->radiusAssumed)
+        warnings.push_back(fmt::format("{}: grid mapping '{}' gives no earth shape; taken as a "
+                                       "sphere of {:.0f} m (GRIB 2's)",
+                                       source_, name, kAssumedEarthRadius));
+      plane_ = std::move(plane.value());
+      return Ok{};
+    }
     if (planeAxes || (!kind.empty() && kind != "rotated_latitude_longitude" &&
                       kind != "latitude_longitude" && gridAxes))
       return makeError(fmt::format(
           "{}: axes '{}' and '{}' lie on a map projection's plane (grid mapping '{}'); this "
-          "reader takes longitude/latitude axes, plain or about a rotated pole",
-          source_, lon.name, lat.name, kind.empty() ? mappingName : kind));
+          "reader takes longitude/latitude axes, plain or about a rotated pole, or a "
+          "lambert_conformal_conic, polar_stereographic or mercator plane{}",
+          source_, lon.name, lat.name, kind.empty() ? mappingName : kind,
+          surface_ ? " for 3D data (a surface layer on one is not read yet)" : " named by the "
+                     "variable's grid_mapping"));
     if (kind != "rotated_latitude_longitude" && !gridAxes) return Ok{};
+    return readRotatedPole(lon, lat, kind, mappingName, mg, mv);
+  }
+
+  // A rotated_latitude_longitude mapping's pole (gridRotation_).
+  Status readRotatedPole(const AxisInfo& lon, const AxisInfo& lat, const std::string& kind,
+                         const std::string& mappingName, int mg, int mv) {
     if (kind != "rotated_latitude_longitude")
       return makeError(fmt::format(
           "{}: axes '{}' and '{}' are grid_longitude and grid_latitude (about a rotated pole) "
@@ -737,12 +798,33 @@ class NetcdfDataset final : public Dataset {
         if (!std::isfinite(v))
           return makeError(fmt::format("{}: axis '{}' holds a non-finite value", source_, a->name));
     }
+    if (auto s = plane_ ? planeAxes(lon, lat) : geographicAxes(lon, lat, warnings); !s) return s;
+    auto vertUp = surface_ ? Result<bool>(true) : ascending(vert);
+    if (!vertUp) return vertUp.error();
+
+    // Vertical → altitude in metres, ascending.
+    auto altitudes = verticalAltitudes(vert, all, warnings);
+    if (!altitudes) return altitudes.error();
+    std::vector<double> alt = std::move(altitudes.value());
+    flip_[2] = alt.front() > alt.back();
+    if (flip_[2]) std::reverse(alt.begin(), alt.end());
+    vertical_.name = vert.name;
+    vertical_.units = "m";
+    vertical_.values = alt;
+    vertical_.classify();
+    vertical_.ascending = !flip_[2];  // altitude increasing with the file's index
+
+    readTime(all, warnings);
+    return Ok{};
+  }
+
+  // Longitude and latitude axes in degrees (geographic, or about a rotated pole), served
+  // ascending in radians, and the extent they cover.
+  Status geographicAxes(const AxisInfo& lon, const AxisInfo& lat, std::vector<std::string>& warnings) {
     auto lonUp = ascending(lon);
     if (!lonUp) return lonUp.error();
     auto latUp = ascending(lat);
     if (!latUp) return latUp.error();
-    auto vertUp = surface_ ? Result<bool>(true) : ascending(vert);
-    if (!vertUp) return vertUp.error();
 
     // Longitude: ascending degrees; a repeated wrap column (last = first + 360) is dropped.
     std::vector<double> lonDeg = lon.values;
@@ -784,20 +866,6 @@ class NetcdfDataset final : public Dataset {
     lat_.classify();
     lat_.ascending = latUp.value();
 
-    // Vertical → altitude in metres, ascending.
-    auto altitudes = verticalAltitudes(vert, all, warnings);
-    if (!altitudes) return altitudes.error();
-    std::vector<double> alt = std::move(altitudes.value());
-    flip_[2] = alt.front() > alt.back();
-    if (flip_[2]) std::reverse(alt.begin(), alt.end());
-    vertical_.name = vert.name;
-    vertical_.units = "m";
-    vertical_.values = alt;
-    vertical_.classify();
-    vertical_.ascending = !flip_[2];  // altitude increasing with the file's index
-
-    readTime(all, warnings);
-
     // Extent: cell edges half a step beyond the outer points of a wrapping axis; the outer
     // points themselves otherwise (the data is defined between its samples).
     const double west = lonDeg.front();
@@ -810,6 +878,185 @@ class NetcdfDataset final : public Dataset {
     return Ok{};
   }
 
+  // Axes on a projection's plane (plane_): lengths, evenly spaced (a lattice), taken to
+  // MapProjection's plane in metres. The cones are served as that lattice (Dataset::lattice()),
+  // Mercator as the lon/lat grid it is (its columns are meridians, its rows parallels).
+  Status planeAxes(const AxisInfo& x, const AxisInfo& y) {
+    std::vector<double> plane[2];
+    for (int a = 0; a < 2; ++a) {
+      const AxisInfo& axis = a == 0 ? x : y;
+      const double toM = lengthUnitMetres(axis.units);
+      if (!(toM > 0.0))
+        return makeError(fmt::format("{}: projection axis '{}' has units '{}'; expected a "
+                                     "length (m or km) on grid mapping '{}'",
+                                     source_, axis.name, axis.units, plane_->mapping));
+      auto up = ascending(axis);
+      if (!up) return up.error();
+      flip_[a] = !up.value();
+      const double origin = a == 0 ? plane_->originX : plane_->originY;
+      for (double v : axis.values) plane[a].push_back(v * toM + origin);
+      if (flip_[a]) std::reverse(plane[a].begin(), plane[a].end());
+      const std::vector<double>& v = plane[a];
+      const double step = (v.back() - v.front()) / double(v.size() - 1);
+      for (std::size_t i = 1; i + 1 < v.size(); ++i)
+        if (const double off = (v[i] - (v.front() + double(i) * step)) / step; std::abs(off) > 1e-3)
+          return makeError(fmt::format(
+              "{}: projection axis '{}' is not evenly spaced: its value {} lies {:.3g} cells "
+              "from the lattice of its ends; expected a lattice (x0 + i dx)",
+              source_, axis.name, flip_[a] ? v.size() - 1 - i : i, off));
+    }
+    const geo::MapProjection& p = plane_->projection;
+    lon_ = Axis{x.name, "m", plane[0]};
+    lat_ = Axis{y.name, "m", plane[1]};
+    if (geo::Lattice::isCone(p)) {
+      latticeProjection_ = p;
+      extent_ = lattice()->geographicBounds();
+    } else {
+      lon_.units = lat_.units = "rad";
+      for (double& v : lon_.values) v = p.inverse({v, 0.0}).lon;
+      for (double& v : lat_.values) v = p.inverse({0.0, v}).lat;
+      const double span = lon_.values.back() - lon_.values.front();
+      const double step = span / double(lon_.size() - 1);
+      if (span > geo::kTwoPi + 1e-9)
+        return makeError(fmt::format("{}: projection axis '{}' spans more than 360 degrees of "
+                                     "longitude", source_, x.name));
+      lon_.wraps = std::abs(span + step - geo::kTwoPi) < 0.01 * step;
+      const double west = geo::degrees(lon_.values.front());
+      auto extent = geo::GeoExtent::fromDegrees(
+          west, geo::degrees(lat_.values.front()),
+          lon_.wraps ? west + 360.0 : geo::degrees(lon_.values.back()),
+          geo::degrees(lat_.values.back()));
+      if (!extent)
+        return makeError(fmt::format("{}: the axes give no usable extent: {}", source_,
+                                     extent.error().message));
+      extent_ = extent.value();
+    }
+    lon_.classify();
+    lat_.classify();
+    lon_.ascending = !flip_[0];
+    lat_.ascending = !flip_[1];
+    return Ok{};
+  }
+
+  // The first variable's 2D latitude and longitude (its `coordinates`, CF 5.2) on the grid's
+  // two horizontal dimensions, served order (lon fastest), degrees; empty where it has none.
+  Result<std::pair<std::vector<double>, std::vector<double>>> coordinates2D(
+      const AxisInfo& lon, const AxisInfo& lat, std::string& names) const {
+    const VarInfo& first = vars_.at(variables_.front().name);
+    std::istringstream words(textAttribute(first.group, first.id, "coordinates").value_or(""));
+    std::vector<double> found[2];  // latitude, longitude
+    std::string named[2];
+    const std::size_t nx = lon.values.size(), ny = lat.values.size();
+    for (std::string w; words >> w;) {
+      int g = -1, v = -1, nd = 0, dims[2] = {-1, -1};
+      if (!findVariable(first.group, w, g, v) || nc_inq_varndims(g, v, &nd) != NC_NOERR || nd != 2 ||
+          nc_inq_vardimid(g, v, dims) != NC_NOERR)
+        continue;
+      const std::string standard = lower(textAttribute(g, v, "standard_name").value_or(""));
+      const std::string units = lower(textAttribute(g, v, "units").value_or(""));
+      const int which = standard == "latitude" || units.rfind("degrees_north", 0) == 0 ? 0
+                        : standard == "longitude" || units.rfind("degrees_east", 0) == 0 ? 1
+                                                                                        : -1;
+      const bool latFirst = dims[0] == lat.dim && dims[1] == lon.dim;
+      if (which < 0 || (!latFirst && !(dims[0] == lon.dim && dims[1] == lat.dim))) continue;
+      std::vector<double> raw(nx * ny);
+      if (auto s = nc(nc_get_var_double(g, v, raw.data()), "reading 2D coordinates"); !s)
+        return makeError(fmt::format("{} ('{}')", s.error().message, w));
+      const auto scale = numberAttribute(g, v, "scale_factor");
+      const auto offset = numberAttribute(g, v, "add_offset");
+      std::vector<double>& out = found[which];
+      out.resize(nx * ny);
+      for (std::size_t j = 0; j < ny; ++j)
+        for (std::size_t i = 0; i < nx; ++i) {
+          const std::size_t fi = flip_[0] ? nx - 1 - i : i, fj = flip_[1] ? ny - 1 - j : j;
+          const double r = raw[latFirst ? fi + nx * fj : fj + ny * fi];
+          out[i + nx * j] = r * (scale.empty() ? 1.0 : scale[0]) + (offset.empty() ? 0.0 : offset[0]);
+        }
+      named[which] = w;
+    }
+    if (found[0].empty() || found[1].empty()) return std::pair<std::vector<double>, std::vector<double>>{};
+    names = "'" + named[0] + "'/'" + named[1] + "'";
+    return std::pair{std::move(found[0]), std::move(found[1])};
+  }
+
+  // A grid on a plane or about a rotated pole, as info reports it (mapGrid_), against the
+  // file's own 2D latitude/longitude where it has them: each node where the served grid puts
+  // it (columnAt) against them, the worst kept; an error beyond a quarter of a cell (the
+  // mapping's attributes contradict the coordinates: they fit no lattice of these axes).
+  Status checkCoordinates(const AxisInfo& lon, const AxisInfo& lat) {
+    if (!plane_ && gridRotation_.isIdentity()) return Ok{};
+    const std::size_t nx = lon_.size(), ny = lat_.size();
+    MapGrid g;
+    g.nx = nx;
+    g.ny = ny;
+    const double radius = plane_ ? plane_->projection.radius() : geo::kEarthRadiusMeters;
+    if (plane_) {
+      const geo::MapProjection& p = plane_->projection;
+      g.projection = fmt::format("{} (CF {} '{}'): {}", p.name(), plane_->kind, plane_->mapping,
+                                 p.describe());
+      g.dxMeters = std::abs(lon.values[1] - lon.values[0]) * lengthUnitMetres(lon.units);
+      g.dyMeters = std::abs(lat.values[1] - lat.values[0]) * lengthUnitMetres(lat.units);
+    } else {
+      g.projection = "rotated lat-lon (CF rotated_latitude_longitude): " + gridRotation_.describe();
+      g.dxMeters = radius * std::abs(lon_.values[1] - lon_.values[0]);
+      g.dyMeters = radius * std::abs(lat_.values[1] - lat_.values[0]);
+    }
+    std::string names;
+    auto coords = coordinates2D(lon, lat, names);
+    if (!coords) return coords.error();
+    g.checked = !coords->first.empty();
+    g.coordinates = g.checked ? names : "";
+    mapGrid_ = g;
+    if (!g.checked) return Ok{};
+    const auto unit = [](double lonRad, double latRad) {
+      return glm::dvec3(std::cos(latRad) * std::cos(lonRad), std::cos(latRad) * std::sin(lonRad),
+                        std::sin(latRad));
+    };
+    const auto angle = [](const glm::dvec3& a, const glm::dvec3& b) {
+      return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+    };
+    std::vector<glm::dvec3> node(nx * ny);
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        const geo::Cartographic c = columnAt(i, j);
+        node[i + nx * j] = unit(c.longitudeRadians, c.latitudeRadians);
+      }
+    double worst = 0.0, worstM = 0.0;
+    std::size_t wi = 0, wj = 0;
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        const std::size_t n = i + nx * j;
+        const double la = coords->first[n], lo = coords->second[n];
+        if (!(std::abs(la) <= 90.0 && std::abs(lo) <= 720.0))
+          return makeError(fmt::format("{}: 2D coordinates {} at ({}, {}) are ({}, {}); expected "
+                                       "a latitude and longitude in degrees",
+                                       source_, names, i, j, la, lo));
+        double cell = std::numeric_limits<double>::infinity();
+        if (i > 0) cell = std::min(cell, angle(node[n], node[n - 1]));
+        if (i + 1 < nx) cell = std::min(cell, angle(node[n], node[n + 1]));
+        if (j > 0) cell = std::min(cell, angle(node[n], node[n - nx]));
+        if (j + 1 < ny) cell = std::min(cell, angle(node[n], node[n + nx]));
+        const double d = angle(node[n], unit(geo::radians(lo), geo::radians(la)));
+        if (d / cell <= worst) continue;
+        worst = d / cell;
+        worstM = d * radius;
+        wi = i;
+        wj = j;
+      }
+    mapGrid_->worstCells = worst;
+    mapGrid_->worstMeters = worstM;
+    if (worst <= 0.25) return Ok{};
+    return makeError(fmt::format(
+        "{}: the 2D coordinates {} lie up to {:.2f} cells ({:.0f} m) from where grid mapping "
+        "'{}' puts the nodes of axes '{}' and '{}', at ({}, {}); expected within 0.25 cell: the "
+        "mapping's attributes or the coordinates are wrong (they fit no lattice of these axes)",
+        source_, names, worst, worstM,
+        plane_ ? plane_->mapping : textAttribute(vars_.at(variables_.front().name).group,
+                                                 vars_.at(variables_.front().name).id,
+                                                 "grid_mapping").value_or(""),
+        lon.name, lat.name, wi, wj));
+  }
+
   // The vertical axis as altitudes in metres (file order): hybrid levels, pressure (US standard
   // atmosphere), or height/depth in m or km; anything else is refused with the axis and units.
   Result<std::vector<double>> verticalAltitudes(const AxisInfo& vert,
@@ -817,13 +1064,15 @@ class NetcdfDataset final : public Dataset {
                                                 std::vector<std::string>& warnings) {
     const std::string u = vert.units;
     std::vector<double> alt;
-    if (vert.standardName == "atmosphere_hybrid_sigma_pressure_coordinate") {
+    if (HybridLevels::isHybrid(vert.standardName)) {
       auto h = HybridLevels::open(source_, vert, all);
       if (!h) return h.error();
       if (!vert.note.empty()) warnings.push_back(vert.note);
       alt = h->fixedAltitudes();
       hybrid_ = std::move(h.value());
-      verticalKind_ = VerticalKind::Hybrid;
+      verticalKind_ = hybrid_->form() == HybridLevels::Form::SigmaPressure
+                          ? VerticalKind::Hybrid
+                          : VerticalKind::TerrainFollowing;
     } else if (u == "pa" || u == "hpa" || u == "mbar" || u == "millibar" || u == "mb" || u == "kpa") {
       const double toPa = u == "pa" ? 1.0 : u == "kpa" ? 1000.0 : 100.0;
       verticalKind_ = VerticalKind::Pressure;
@@ -844,9 +1093,10 @@ class NetcdfDataset final : public Dataset {
       if (!(toM > 0.0))
         return makeError(fmt::format(
             "{}: vertical '{}' has units '{}', which is not a height, a depth or a pressure; "
-            "expected m, km, ft or gpm, Pa, hPa or mbar, or hybrid sigma-pressure levels "
-            "(standard_name atmosphere_hybrid_sigma_pressure_coordinate with formula_terms, "
-            "or CAM's units hybrid_sigma_pressure with A_var, B_var and PS_var)",
+            "expected m, km, ft or gpm, Pa, hPa or mbar, or hybrid levels with formula_terms "
+            "(standard_name atmosphere_hybrid_sigma_pressure_coordinate, "
+            "atmosphere_hybrid_height_coordinate or atmosphere_sleve_coordinate; or CAM's "
+            "units hybrid_sigma_pressure with A_var, B_var and PS_var)",
             source_, vert.name, vert.units));
       const bool depth = vert.positiveDown;
       verticalKind_ = depth ? VerticalKind::Depth : VerticalKind::Height;
@@ -875,21 +1125,24 @@ class NetcdfDataset final : public Dataset {
     }
   }
 
-  // Surface pressure in the served orientation (ascending axes, wrap column dropped).
-  Result<std::vector<double>> readSurfacePressure(std::size_t step) const {
-    auto raw = hybrid_->surfacePressure(step);
+  // The hybrid formula's surface fields (surface pressure, orography) in the served
+  // orientation (ascending axes, wrap column dropped).
+  Result<HybridLevels::Surfaces> readSurfaces(std::size_t step) const {
+    auto raw = hybrid_->surfaces(step);
     if (!raw) return raw.error();
     const std::size_t nx = lon_.size(), ny = lat_.size(), fileNx = nx + (repeatedLon_ ? 1 : 0);
-    std::vector<double> out(nx * ny);
-    for (std::size_t j = 0; j < ny; ++j)
-      for (std::size_t i = 0; i < nx; ++i)
-        out[i + nx * j] = (*raw)[(flip_[0] ? fileNx - 1 - i : i) + fileNx * (flip_[1] ? ny - 1 - j : j)];
+    HybridLevels::Surfaces out(raw->size(), std::vector<double>(nx * ny));
+    for (std::size_t s = 0; s < raw->size(); ++s)
+      for (std::size_t j = 0; j < ny; ++j)
+        for (std::size_t i = 0; i < nx; ++i)
+          out[s][i + nx * j] =
+              (*raw)[s][(flip_[0] ? fileNx - 1 - i : i) + fileNx * (flip_[1] ? ny - 1 - j : j)];
     return out;
   }
 
-  // A step's node heights from its surface pressure; @p checked: within the bounds step 0
+  // A step's node heights from its surface fields; @p checked: within the bounds step 0
   // gave (the hull the renderers clip to, Dataset::levelBounds()).
-  Result<std::shared_ptr<const std::vector<float>>> columnHeights(const std::vector<double>& ps,
+  Result<std::shared_ptr<const std::vector<float>>> columnHeights(const HybridLevels::Surfaces& ps,
                                                                   std::size_t step,
                                                                   bool checked = true) const {
     const std::size_t nx = lon_.size(), ny = lat_.size(), nz = vertical_.size();
@@ -903,7 +1156,7 @@ class NetcdfDataset final : public Dataset {
 
   // Hybrid levels kept in their columns (unless --resample): the bounds from step 0's heights.
   Status keepHybridColumns() {
-    auto ps = readSurfacePressure(0);
+    auto ps = readSurfaces(0);
     if (!ps) return ps.error();
     auto z = columnHeights(ps.value(), 0, false);
     if (!z) return z.error();
@@ -914,7 +1167,7 @@ class NetcdfDataset final : public Dataset {
   // A hybrid step's columns: their heights beside the values (columnLevels()), or each
   // resampled onto the fixed axis (--resample).
   Status applyHybrid(Field& f, std::size_t step) const {
-    auto ps = readSurfacePressure(step);
+    auto ps = readSurfaces(step);
     if (!ps) return ps.error();
     if (!columnLevels_) return hybrid_->resample(f, ps.value(), vertical_.values, flip_[2], false, step);
     auto z = columnHeights(ps.value(), step);
@@ -930,7 +1183,7 @@ class NetcdfDataset final : public Dataset {
     const std::string name = variables_.front().name;
     auto resampled = readStep(name, 0);
     if (!resampled) return resampled.error();
-    auto ps = readSurfacePressure(0);
+    auto ps = readSurfaces(0);
     if (!ps) return ps.error();
     hybridOff_ = true;
     auto original = readStep(name, 0);
@@ -952,10 +1205,9 @@ class NetcdfDataset final : public Dataset {
       ++n;
     }
     VerticalResampling r;
-    r.method = fmt::format("hybrid sigma-pressure levels resampled per column onto {} fixed "
-                           "altitudes (their heights at the mean surface pressure {:.1f} hPa, US "
-                           "standard atmosphere), linear in height",
-                           vertical_.size(), hybrid_->referencePressure() / 100.0);
+    r.method = fmt::format("{} levels resampled per column onto {} fixed altitudes (their "
+                           "heights for {}), linear in height",
+                           hybrid_->name(), vertical_.size(), hybrid_->reference());
     r.variable = name;
     r.rms = n > 0 ? std::sqrt(sum / double(n)) : 0.0;
     r.max = worst;
@@ -1027,6 +1279,7 @@ class NetcdfDataset final : public Dataset {
   }
 
   std::optional<HybridLevels> hybrid_;
+  std::optional<CfPlane> plane_;  // axes on a projection's plane (readGridMapping)
   bool resample_ = false;  // --resample: hybrid levels onto the fixed axis (else in their columns)
   bool hybridOff_ = false;  // reads native levels (to measure the resampling error)
 

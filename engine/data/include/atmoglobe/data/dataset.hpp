@@ -166,14 +166,19 @@ class Dataset {
    * longitude/latitude axes. */
   const std::optional<Resampling>& horizontalResampling() const { return horizontal_; }
 
-  /** @brief How a model grid on a map projection (WRF) was placed, for `info`. */
+  /** @brief How a model grid on a map projection was placed (WRF's, and CF's on a plane or
+   * about a rotated pole), for `info`. */
   struct MapGrid {
     std::string projection;  ///< e.g. "Mercator (MAP_PROJ 3): true latitude 0°, ..."
     double dxMeters = 0.0, dyMeters = 0.0;
     std::size_t nx = 0, ny = 0;  ///< mass points of the file's grid (one step)
-    /** @brief Worst distance between a node placed by the projection and the file's
-     * XLAT/XLONG there, over every step: metres and grid cells. */
+    /** @brief Worst distance between a node placed by the projection and the file's 2D
+     * coordinates there (coordinates), over every step: metres and grid cells. */
     double worstMeters = 0.0, worstCells = 0.0;
+    /** @brief The file's 2D coordinates the nodes were checked against ("XLAT/XLONG", or a CF
+     * file's "'lat'/'lon'"); checked false where the file has none (nothing to check). */
+    std::string coordinates = "XLAT/XLONG";
+    bool checked = true;
     /** @brief Distinct placements over the steps (> 1: a moving nest). */
     std::size_t placements = 1;
     /** @brief True when the grid is served as it is (a lattice of the axes, no resampling). */
