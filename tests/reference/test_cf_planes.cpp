@@ -146,6 +146,22 @@ TEST_CASE("CF plane grids that cannot be placed are refused, naming what is wron
   g.x[7] += 5.0;
   g.writeCoordinates = false;
   CHECK(refusal("uneven", g).find("not evenly spaced") != std::string::npos);
+  // Axes of no size (denormal metres: found by fuzzing, tests/fuzz) or wider than the Earth.
+  g = test::lambertAcross60N();
+  for (double& x : g.x) x *= 1e-310;
+  g.writeCoordinates = false;
+  CHECK(refusal("tiny", g).find("expected cells of at least 1 m") != std::string::npos);
+  g = test::lambertAcross60N();
+  for (double& y : g.y) y *= 1000.0;
+  g.writeCoordinates = false;
+  CHECK(refusal("huge", g).find("over at most 40000 km") != std::string::npos);
+  // A Mercator plane reaching the pole.
+  g = test::mercatorAcross180();
+  for (double& y : g.y) y += 9.0 * 0.9 * 6371000.0;  // 9 plane radii north: 89.98° N and more
+  g.writeCoordinates = false;
+  const std::string pole = refusal("mercator_pole", g);
+  INFO(pole);
+  CHECK(pole.find("within 89.5° of the equator") != std::string::npos);
   // A plane this reader does not know.
   g = test::lambertAcross60N();
   g.kind = "transverse_mercator";

@@ -878,6 +878,9 @@ class NetcdfDataset final : public Dataset {
     return Ok{};
   }
 
+  // The longest side a projection plane's lattice may have: the Earth's circumference.
+  static constexpr double kLongestPlaneMetres = 4.0e7;
+
   // Axes on a projection's plane (plane_): lengths, evenly spaced (a lattice), taken to
   // MapProjection's plane in metres. The cones are served as that lattice (Dataset::lattice()),
   // Mercator as the lon/lat grid it is (its columns are meridians, its rows parallels).
@@ -898,6 +901,13 @@ class NetcdfDataset final : public Dataset {
       if (flip_[a]) std::reverse(plane[a].begin(), plane[a].end());
       const std::vector<double>& v = plane[a];
       const double step = (v.back() - v.front()) / double(v.size() - 1);
+      // (Found by fuzzing, tests/fuzz: axes of denormal metres made a lattice of no size,
+      // whose outline has no extent.)
+      if (!(step >= 1.0) || !(v.back() - v.front() <= kLongestPlaneMetres))
+        return makeError(fmt::format(
+            "{}: projection axis '{}' has cells of {:.6g} m over {:.6g} km; expected cells of "
+            "at least 1 m over at most {:.0f} km",
+            source_, axis.name, step, (v.back() - v.front()) / 1000.0, kLongestPlaneMetres / 1000.0));
       for (std::size_t i = 1; i + 1 < v.size(); ++i)
         if (const double off = (v[i] - (v.front() + double(i) * step)) / step; std::abs(off) > 1e-3)
           return makeError(fmt::format(
@@ -915,6 +925,13 @@ class NetcdfDataset final : public Dataset {
       lon_.units = lat_.units = "rad";
       for (double& v : lon_.values) v = p.inverse({v, 0.0}).lon;
       for (double& v : lat_.values) v = p.inverse({0.0, v}).lat;
+      if (!(std::abs(lat_.values.front()) <= geo::radians(89.5) &&
+            std::abs(lat_.values.back()) <= geo::radians(89.5)))
+        return makeError(fmt::format("{}: projection axis '{}' reaches {:.3f}° on a Mercator "
+                                     "plane; expected within 89.5° of the equator",
+                                     source_, y.name,
+                                     geo::degrees(std::max(std::abs(lat_.values.front()),
+                                                           std::abs(lat_.values.back())))));
       const double span = lon_.values.back() - lon_.values.front();
       const double step = span / double(lon_.size() - 1);
       if (span > geo::kTwoPi + 1e-9)
