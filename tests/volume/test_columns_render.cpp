@@ -15,6 +15,7 @@
 #include "atmoglobe/volume/isosurface.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
 #include "comparison_scene.hpp"
+#include "global_columns.hpp"
 #include "headless.hpp"
 #include "ridge_dataset.hpp"
 
@@ -113,4 +114,29 @@ TEST_CASE("isosurfaces, a slice above the ground and a curtain on levels in thei
   CHECK(agl.slice->transfer.maxValue() <= hi + 1e-3);
   CHECK(agl.slice->transfer.maxValue() - agl.slice->transfer.minValue() >= 0.5 * (hi - lo));
   test::checkHardCase("ridge curtain k = 20", load(false, {}, section), 20.0, look, tf, 1.0 / 16.0);
+}
+
+TEST_CASE("levels in their columns on a global grid: across the antimeridian and over the poles",
+          "[volume][reference][columns]") {
+  // tests/support/global_columns.hpp: the heights wrap across ±180° and are closed at the poles
+  // with the values (the loader's polar caps). A mountain on the antimeridian seen obliquely
+  // at k = 20, and the South Pole's plateau from 2000 km above; the hard cases' bar, the
+  // reference at 1/16 of a voxel as above. Measured on llvmpipe: RMSE 0.10 max 3, 0.11 max 1.
+  // (The seam view found the reference counting a ray's voxels across the seam as the whole
+  // grid's width, engine/reference/src/reference_renderer.cpp voxelLength: max 63 before.
+  // From 6000 km the limb, grazed at k = 5 past the plateau's 2.5 km cliff, still differs in
+  // a few dozen speckled pixels, RMSE 1.5: not yet understood, docs/RENDERING.md.)
+  std::shared_ptr<const data::Dataset> d = std::make_shared<test::GlobalColumns>();
+  volume::VolumeRequest r;
+  r.variable = "cloud";
+  auto v = volume::loadVolume(d, r);
+  INFO((v ? std::string() : v.error().message));
+  REQUIRE(v.ok());
+  REQUIRE(v->placement.columns);
+  REQUIRE(v->placement.wraps());
+  const auto tf = test::hardCaseTransfer(0.0, 1.0, 0.1);
+  test::checkHardCase("global columns across 180° k = 20", v.value(), 20.0,
+                      geo::LookAt::fromDegrees(180.0, 55.0, 3000, 10, -35).value(), tf, 1.0 / 16.0);
+  test::checkHardCase("global columns over the South Pole k = 5", v.value(), 5.0,
+                      geo::LookAt::fromDegrees(0.0, -90.0, 2000, 0, -90).value(), tf, 1.0 / 16.0);
 }

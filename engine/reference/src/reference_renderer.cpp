@@ -338,7 +338,10 @@ class Marcher {
     const double dt = 1e-2 * metric;
     double r, l;
     const dvec3 a = indexOf(uvs(p - dt * d, r, l)), b = indexOf(uvs(p + dt * d, r, l));
-    return 2.0 * dt / std::max(glm::length(b - a), 1e-300);
+    dvec3 step = b - a;
+    // Across a wrapping grid's seam the column index runs on from the last cell to the first.
+    if (wrap_) step.x = std::remainder(step.x, cells_.x);
+    return 2.0 * dt / std::max(glm::length(step), 1e-300);
   }
 
   // Fractional grid index of normalised coordinates; with column levels the level is the
