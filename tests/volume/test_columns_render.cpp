@@ -124,8 +124,8 @@ TEST_CASE("levels in their columns on a global grid: across the antimeridian and
   // reference at 1/16 of a voxel as above. Measured on llvmpipe: RMSE 0.10 max 3, 0.11 max 1.
   // (The seam view found the reference counting a ray's voxels across the seam as the whole
   // grid's width, engine/reference/src/reference_renderer.cpp voxelLength: max 63 before.
-  // From 6000 km the limb, grazed at k = 5 past the plateau's 2.5 km cliff, still differs in
-  // a few dozen speckled pixels, RMSE 1.5: not yet understood, docs/RENDERING.md.)
+  // From 6000 km the limb, grazed at k = 5, still differs in a few dozen speckled pixels, RMSE
+  // 1.5: the GPU's skipping on column levels (none: 0.13), not yet fixed, docs/RENDERING.md.)
   std::shared_ptr<const data::Dataset> d = std::make_shared<test::GlobalColumns>();
   volume::VolumeRequest r;
   r.variable = "cloud";
