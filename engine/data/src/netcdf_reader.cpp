@@ -956,14 +956,15 @@ class NetcdfDataset final : public Dataset {
   }
 
   // The first variable's 2D latitude and longitude (its `coordinates`, CF 5.2) on the grid's
-  // two horizontal dimensions, served order (lon fastest), degrees; empty where it has none.
+  // two horizontal dimensions, served order (lon fastest, a repeated wrap column dropped as
+  // the axes drop it), degrees; empty where it has none.
   Result<std::pair<std::vector<double>, std::vector<double>>> coordinates2D(
       const AxisInfo& lon, const AxisInfo& lat, std::string& names) const {
     const VarInfo& first = vars_.at(variables_.front().name);
     std::istringstream words(textAttribute(first.group, first.id, "coordinates").value_or(""));
     std::vector<double> found[2];  // latitude, longitude
     std::string named[2];
-    const std::size_t nx = lon.values.size(), ny = lat.values.size();
+    const std::size_t fileNx = lon.values.size(), ny = lat.values.size(), nx = lon_.size();
     for (std::string w; words >> w;) {
       int g = -1, v = -1, nd = 0, dims[2] = {-1, -1};
       if (!findVariable(first.group, w, g, v) || nc_inq_varndims(g, v, &nd) != NC_NOERR || nd != 2 ||
@@ -976,7 +977,7 @@ class NetcdfDataset final : public Dataset {
                                                                                         : -1;
       const bool latFirst = dims[0] == lat.dim && dims[1] == lon.dim;
       if (which < 0 || (!latFirst && !(dims[0] == lon.dim && dims[1] == lat.dim))) continue;
-      std::vector<double> raw(nx * ny);
+      std::vector<double> raw(fileNx * ny);
       if (auto s = nc(nc_get_var_double(g, v, raw.data()), "reading 2D coordinates"); !s)
         return makeError(fmt::format("{} ('{}')", s.error().message, w));
       const auto scale = numberAttribute(g, v, "scale_factor");
@@ -985,8 +986,8 @@ class NetcdfDataset final : public Dataset {
       out.resize(nx * ny);
       for (std::size_t j = 0; j < ny; ++j)
         for (std::size_t i = 0; i < nx; ++i) {
-          const std::size_t fi = flip_[0] ? nx - 1 - i : i, fj = flip_[1] ? ny - 1 - j : j;
-          const double r = raw[latFirst ? fi + nx * fj : fj + ny * fi];
+          const std::size_t fi = flip_[0] ? fileNx - 1 - i : i, fj = flip_[1] ? ny - 1 - j : j;
+          const double r = raw[latFirst ? fi + fileNx * fj : fj + ny * fi];
           out[i + nx * j] = r * (scale.empty() ? 1.0 : scale[0]) + (offset.empty() ? 0.0 : offset[0]);
         }
       named[which] = w;
