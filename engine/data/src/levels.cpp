@@ -108,9 +108,12 @@ LevelBuilder::LevelBuilder(const LevelGrid& grid)
 // One file level's x pass over each row, then y pass into the level's plane: Σ w·v over the
 // valid values and Σ w of their weights, per level point.
 void LevelBuilder::restrictPlane(const float* level, std::size_t nx, std::size_t ny,
-                                 std::vector<float>& planeSum, std::vector<float>& planeWeight) const {
+                                 std::vector<float>& planeSum, std::vector<float>& planeWeight) {
   const std::size_t cx = grid_.x.points, cy = grid_.y.points;
-  std::vector<float> rowSum(ny * cx), rowWeight(ny * cx);
+  std::vector<float>& rowSum = rowSum_;  // the x pass, kept between levels (no allocation each)
+  std::vector<float>& rowWeight = rowWeight_;
+  rowSum.resize(ny * cx);
+  rowWeight.resize(ny * cx);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ny), [&](const auto& rows) {
     for (std::size_t j = rows.begin(); j != rows.end(); ++j) {
       const float* row = level + j * nx;
@@ -222,7 +225,7 @@ Field LevelBuilder::finish(std::size_t first, std::size_t count) {
       z[q] = float(double(heightSum_[q + plane * first]) / double(heightWeight_[q + plane * first]));
     f.heights = std::make_shared<const std::vector<float>>(std::move(z));
   }
-  for (auto* v : {&sum_, &validWeight_, &heightSum_, &heightWeight_}) {
+  for (auto* v : {&sum_, &validWeight_, &heightSum_, &heightWeight_, &rowSum_, &rowWeight_}) {
     v->clear();
     v->shrink_to_fit();
   }

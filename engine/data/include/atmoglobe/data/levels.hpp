@@ -109,7 +109,8 @@ class LevelBuilder {
   std::vector<std::vector<std::pair<std::size_t, float>>> byFineLevel_;
   // One file level's plane at the level's x and y (Σ w·v over valid values, their Σ w).
   void restrictPlane(const float* level, std::size_t nx, std::size_t ny,
-                     std::vector<float>& planeSum, std::vector<float>& planeWeight) const;
+                     std::vector<float>& planeSum, std::vector<float>& planeWeight);
+  std::vector<float> rowSum_, rowWeight_;         // restrictPlane's x pass, reused
   std::vector<float> sum_, validWeight_;          // Σ w·v over valid values, Σ_valid w
   std::vector<float> heightSum_, heightWeight_;   // the same of Field::heights, where given
   std::vector<double> totalX_, totalY_, totalZ_;  // Σ w per level point and axis
