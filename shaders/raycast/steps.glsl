@@ -111,9 +111,14 @@ bool columnJump(Front f, Ray ray, uvec2 nearest, bool down, float tEnd, out floa
     if (h < floorH + margin || h > ceilH - margin) return false;
     float lo, hi;
     if (down) {
-        tJump = -ray.bq;  // the closest approach, where it turns up
-        if (floorH > -1e38 && roots(ray.bq, ray.q2 + sphereC(floorH), lo, hi) && lo > f.t)
-            tJump = lo;
+        // Down to the floor's sphere, or where it turns up (its closest approach) if it never
+        // reaches it. A root behind the front says the front is already at or below the floor
+        // (its located height and the root round differently: at a grazing limb a few
+        // centimetres of height are kilometres of ray): a step, not a jump on to the turn,
+        // which would pass the visible layers below unseen.
+        tJump = -ray.bq;
+        if (floorH > -1e38 && roots(ray.bq, ray.q2 + sphereC(floorH), lo, hi))
+            tJump = lo > f.t ? lo : f.t;
     } else if (ceilH < 1e38 && roots(ray.bq, ray.q2 + sphereC(ceilH), lo, hi)) {
         tJump = hi;
     }

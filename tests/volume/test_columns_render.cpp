@@ -120,12 +120,14 @@ TEST_CASE("levels in their columns on a global grid: across the antimeridian and
           "[volume][reference][columns]") {
   // tests/support/global_columns.hpp: the heights wrap across ±180° and are closed at the poles
   // with the values (the loader's polar caps). A mountain on the antimeridian seen obliquely
-  // at k = 20, and the South Pole's plateau from 2000 km above; the hard cases' bar, the
-  // reference at 1/16 of a voxel as above. Measured on llvmpipe: RMSE 0.10 max 3, 0.11 max 1.
+  // at k = 20, the South Pole's plateau from 2000 km above, and from 6000 km, where the limb's
+  // rays graze the cloud layer; the hard cases' bar, the reference at 1/16 of a voxel as above.
+  // Measured on llvmpipe: RMSE 0.10 max 3, 0.11 max 1, 0.12 max 2.
   // (The seam view found the reference counting a ray's voxels across the seam as the whole
-  // grid's width, engine/reference/src/reference_renderer.cpp voxelLength: max 63 before.
-  // From 6000 km the limb, grazed at k = 5, still differs in a few dozen speckled pixels, RMSE
-  // 1.5: the GPU's skipping on column levels (none: 0.13), not yet fixed, docs/RENDERING.md.)
+  // grid's width, engine/reference/src/reference_renderer.cpp voxelLength: max 63 before. The
+  // 6000 km view found a jump over invisible layers going down from a front that its floor's
+  // root put already below the floor, on to the ray's turn past the cloud: RMSE 1.5, max 54,
+  // a few dozen limb pixels, shaders/raycast/steps.glsl columnJump.)
   std::shared_ptr<const data::Dataset> d = std::make_shared<test::GlobalColumns>();
   volume::VolumeRequest r;
   r.variable = "cloud";
@@ -139,4 +141,6 @@ TEST_CASE("levels in their columns on a global grid: across the antimeridian and
                       geo::LookAt::fromDegrees(180.0, 55.0, 3000, 10, -35).value(), tf, 1.0 / 16.0);
   test::checkHardCase("global columns over the South Pole k = 5", v.value(), 5.0,
                       geo::LookAt::fromDegrees(0.0, -90.0, 2000, 0, -90).value(), tf, 1.0 / 16.0);
+  test::checkHardCase("global columns' limb from 6000 km k = 5", v.value(), 5.0,
+                      geo::LookAt::fromDegrees(0.0, -90.0, 6000, 0, -90).value(), tf, 1.0 / 16.0);
 }
