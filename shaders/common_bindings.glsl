@@ -37,7 +37,14 @@
 #define ATMO_RAYCAST_HEIGHTS_NEXT 20
 #define ATMO_RAYCAST_LEVEL_SPANS 21
 #define ATMO_RAYCAST_LEVEL_SHARES 22
-#define ATMO_TEXTURE_UNITS 23
+// Translucent surfaces peeled nearest first (frame::TranslucentLayers): each layer's
+// premultiplied colour and its distance from the camera (sampler2DArray, a layer each).
+#define ATMO_RAYCAST_LAYER_COLOR 23
+#define ATMO_RAYCAST_LAYER_DISTANCE 24
+#define ATMO_TEXTURE_UNITS 25
+// A peel pass (common_peel.glsl): the opaque surfaces' depth and the previous peel's.
+#define ATMO_PEEL_OPAQUE 23
+#define ATMO_PEEL_PREVIOUS 24
 // The slice pass (volume_slice.frag) uses the volume's units, its own transfer function in
 // the ray cast's (GL promises 16 units a stage: 0..15).
 #define ATMO_SLICE_TRANSFER 5
@@ -48,6 +55,7 @@
 #define ATMO_PRESENT_VOLUME 2
 #define ATMO_PRESENT_VOLUME_STATS 3
 #define ATMO_PRESENT_POSITION 4  // UPSAMPLE: the G-buffer's positions, for the depth test
+#define ATMO_PRESENT_LAYER_COLOR 5  // LAYERS: the translucent layers' colours, nearest first
 
 // The label pass (overlay_labels.*).
 #define ATMO_LABELS_ATLAS 0

@@ -5,7 +5,10 @@
 // way from the reference's).
 // VOLUME: the ray caster's image is composited (drawn only over the ray caster's footprint;
 // elsewhere it is empty). UPSAMPLE (with VOLUME): that image was cast at reduced resolution
-// and is upsampled against the G-buffer's depths. MARKER: the target's ring.
+// and is upsampled against the G-buffer's depths. MARKER: the target's ring. LAYERS (without
+// VOLUME): the translucent surfaces' layers (frame::TranslucentLayers), nearest first, over the
+// surface where no ray was cast (inside its footprint the ray caster composited them, in depth
+// order with the volume).
 // Sky, where nothing is over it, is written as the exact code uSkySrgb, as the renderer's clear
 // writes it outside the rectangle that can hold more than sky.
 #include "common_color.glsl"
@@ -19,6 +22,18 @@ uniform vec3 uSkySrgb;  // the sky's exact 8-bit code / 255
 uniform vec2 uMarkerPx;  // window pixels, origin bottom-left
 
 out vec4 outColor;
+
+#ifdef LAYERS
+layout(binding = ATMO_PRESENT_LAYER_COLOR) uniform sampler2DArray uLayerColor;  // premultiplied
+uniform int uLayerCount;
+
+// The layers at px composited front to back (a layer with no surface is zero).
+vec4 layersAt(ivec2 px) {
+    vec4 acc = vec4(0.0);
+    for (int k = 0; k < uLayerCount; ++k) acc += (1.0 - acc.a) * texelFetch(uLayerColor, ivec3(px, k), 0);
+    return acc;
+}
+#endif
 
 #ifdef UPSAMPLE
 layout(binding = ATMO_PRESENT_POSITION) uniform sampler2D uPosition;  // G-buffer (w = 1 on surfaces)
@@ -85,6 +100,10 @@ void main() {
     // A translucent globe was composited inside the ray where the ray crossed it.
     vec3 behind = crossed > 0.5 ? uSky : color;
     color = v.rgb + (1.0 - v.a) * behind;
+    sky = sky && v == vec4(0.0);
+#elif defined(LAYERS)
+    vec4 v = layersAt(px);
+    color = v.rgb + (1.0 - v.a) * color;
     sky = sky && v == vec4(0.0);
 #endif
 #ifdef MARKER

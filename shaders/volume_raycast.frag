@@ -13,6 +13,8 @@
 //   ISO            adaptive: isosurfaces (uIso), with the volume or alone (uShowVolume)
 //   NO_FACES       adaptive, an experiment: in visible layers, steps of uStepVoxels cells in
 //                  every direction, no level or face stops (RayCastSettings::faceStops)
+//   LAYERS         translucent surfaces (frame::TranslucentLayers) composited on the ray where
+//                  it crosses them, in depth order
 //
 // This file is the skeleton every variant shares: the bindings, classification and main() (the
 // entry and exit, the G-buffer's surface as a cut or a translucent layer). The marches are
@@ -70,20 +72,59 @@ vec2 classifyIndex(vec3 index) {
 #define NO_VOLUME return
 #endif
 
+#ifdef LAYERS
+// The translucent surfaces peeled nearest first (frame::TranslucentLayers): each layer's
+// premultiplied colour and its distance from the camera (0: no more layers at this pixel).
+layout(binding = ATMO_RAYCAST_LAYER_COLOR) uniform sampler2DArray uLayerColor;
+layout(binding = ATMO_RAYCAST_LAYER_DISTANCE) uniform sampler2DArray uLayerDistance;
+uniform int uLayerCount;
+
+// The volume over [a, b) within [tEnter, tExit), its share of the ray's `full` length.
+int marchPart(vec3 d, float a, float b, float tEnter, float tExit, float full, inout vec4 acc) {
+    float lo = max(a, tEnter), hi = min(b, tExit);
+    return hi > lo ? march(d, lo, hi, (hi - lo) / full, acc) : 0;
+}
+
+// The ray from `from` to t1: the volume, and each layer (from `next` on) that lies before t1
+// composited where the ray crosses it, in depth order; `from` and `next` move past them.
+int marchLayers(vec3 d, ivec2 px, float t1, float tEnter, float tExit, float full,
+                inout float from, inout int next, inout vec4 acc) {
+    int samples = 0;
+    for (; next < uLayerCount; ++next) {
+        float tl = texelFetch(uLayerDistance, ivec3(px, next), 0).r;
+        if (tl <= 0.0 || tl >= t1) break;
+        samples += marchPart(d, from, tl, tEnter, tExit, full, acc);
+        acc += (1.0 - acc.a) * texelFetch(uLayerColor, ivec3(px, next), 0);
+        from = tl;
+    }
+    samples += marchPart(d, from, t1, tEnter, tExit, full, acc);
+    from = max(from, t1);
+    return samples;
+}
+#endif
+
 void main() {
     outColor = vec4(0.0);
     outStats = vec4(0.0);
     ivec2 px = ivec2(gl_FragCoord.xy);
+    // The G-buffer pixel holding this ray's centre (the march may run at reduced resolution;
+    // the translucent layers are the G-buffer's size).
+    ivec2 spx = ivec2(gl_FragCoord.xy * uSurfaceScale);
+#ifdef LAYERS
+    bool layered = texelFetch(uLayerDistance, ivec3(spx, 0), 0).r > 0.0;
+#else
+    const bool layered = false;
+#endif
     float exitDepth = texelFetch(uExit, px, 0).r;
-    if (exitDepth >= 1.0) NO_VOLUME;
+    bool volume = exitDepth < 1.0;  // the bounding mesh covers the pixel
+    if (!volume && !layered) NO_VOLUME;
     float entryDepth = texelFetch(uEntry, px, 0).r;
     vec3 d = cameraRayDirection(gl_FragCoord.xy);
     // Depth z lies uNear / z along the view axis; the ray's parameter divides by d's share of it.
     float perAxis = uNear / dot(d, uCamForward);
     float tEnter = (uInside != 0 || entryDepth <= 0.0) ? 0.0 : perAxis / entryDepth;
     float tExit = perAxis / exitDepth;
-    // The G-buffer pixel holding this ray's centre (the march may run at reduced resolution).
-    ivec2 spx = ivec2(gl_FragCoord.xy * uSurfaceScale);
+    if (!volume) tEnter = tExit = 0.0;  // the layers alone
     vec4 surface = texelFetch(uSurface, spx, 0);
     float tSurface = surface.w != 0.0 ? length(surface.xyz) : 3.0e38;
     // The march works in the grid's axes (a rotated pole's turn; distances along the ray are
@@ -92,21 +133,37 @@ void main() {
     vec4 acc = vec4(0.0);
     int samples = 0;
     float crossed = 0.0;
+#ifdef LAYERS
+    float from = 0.0;
+    int next = 0;
+#endif
 #ifndef TRANSLUCENT
     // The paper's three depth cases against an opaque surface.
-    if (tSurface <= tEnter) NO_VOLUME;       // case 1: the volume is hidden
     tExit = min(tExit, tSurface);          // case 2: partly hidden, exit moves to the surface
-    if (tExit <= tEnter) NO_VOLUME;          // case 3: not hidden
-    samples = march(d, tEnter, tExit, 1.0, acc);
+    if (!layered) {
+        if (tExit <= tEnter) NO_VOLUME;      // cases 1 and 3: hidden, or not there
+        samples = march(d, tEnter, tExit, 1.0, acc);
+    }
+#ifdef LAYERS
+    else {
+        // The layers all lie in front of the surface (the peel passes drop what is behind it).
+        samples = marchLayers(d, spx, tSurface, tEnter, tExit, max(tExit - tEnter, 1e-30), from,
+                              next, acc);
+    }
+#endif
 #else
     // A translucent globe: the surface is one more layer on the ray, composited where the ray
     // crosses it, so what lies below (ocean depths, subsurface data) shows through: the ray in
     // front of the surface, the surface, the ray behind it.
-    if (tExit <= tEnter) NO_VOLUME;
-    float full = tExit - tEnter;
+    if (tExit <= tEnter && !layered) NO_VOLUME;
+    float full = max(tExit - tEnter, 1e-30);
     vec4 ground = vec4(texelFetch(uSurfaceColor, spx, 0).rgb * uSurfaceAlpha, uSurfaceAlpha);
     float cut = clamp(tSurface, tEnter, tExit);
+#ifdef LAYERS
+    samples = marchLayers(d, spx, cut, tEnter, tExit, full, from, next, acc);
+#else
     if (cut > tEnter) samples = march(d, tEnter, cut, (cut - tEnter) / full, acc);
+#endif
     if (tSurface < tExit) {
         acc += (1.0 - acc.a) * ground;
         crossed = 1.0;

@@ -14,10 +14,14 @@
 //   ABOVE_GROUND: a slice H above the data's ground g (volume_surface.vert draws a grid mesh
 //     at R + (g + H)·k): the mesh places the fragment, which takes its longitude and latitude
 //     and samples the data exactly at g + H there, g bilinear in the grid's index space.
+//   PEEL          translucent (opacity below 1): a peel pass of frame::TranslucentLayers
+//                 (common_peel.glsl), writing its premultiplied colour and its distance from
+//                 the camera to the pass's layer; a slice's sphere offers both of its roots.
 //   TIME_BLEND    blend the next time step in by uTimeFraction
 //   NON_UNIFORM   some axis is non-uniform (common_volume.glsl)
 #include "common_camera.glsl"
 #include "common_volume.glsl"
+#include "common_peel.glsl"
 
 layout(binding = ATMO_SLICE_TRANSFER) uniform sampler1D uSliceTransfer;  // linear RGB
 
@@ -50,11 +54,55 @@ float groundAt(vec2 f) {
 #endif
 
 layout(location = 0) out vec4 outColor;  // premultiplied (blended onto target 0 only)
+// The G-buffer's position (w = 1), or with PEEL the distance from the camera (a layer's R32F).
 layout(location = 1) out vec4 outPosition;
+
+// The surface's premultiplied colour at camera-relative point p; false where it is a hole
+// (outside the data, missing).
+bool surfaceColor(vec3 p, out vec4 color) {
+    color = vec4(0.0);
+    VolumePoint pt = locate(toGrid(p));
+    if (any(lessThan(pt.uvs.xy, vec2(0.0))) || any(greaterThan(pt.uvs.xy, vec2(1.0)))) return false;
+#ifdef CURTAIN
+    if (pt.uvs.z < 0.0 || pt.uvs.z > 1.0) return false;
+#endif
+#ifdef ABOVE_GROUND
+    // The exact surface's height at this longitude and latitude, not the mesh's.
+    float s = (groundAt(gridIndex(vec3(pt.uvs.xy, 0.0)).xy) + uSliceHeight - uBottom) / (uTop - uBottom);
+    if (s < 0.0 || s > 1.0) return false;
+    vec3 index = gridIndex(vec3(pt.uvs.xy, s));
+#else
+    vec3 index = gridIndex(vec3(pt.uvs.xy, clamp(pt.uvs.z, 0.0, 1.0)));
+#endif
+    vec2 sv = storedValue(index);
+    if (sv.y < 0.5) return false;  // missing
+    float x = clamp((sv.x - uSliceMin) / (uSliceMax - uSliceMin), 0.0, 1.0);
+    color = vec4(textureLod(uSliceTransfer, x, 0.0).rgb * uSliceOpacity, uSliceOpacity);
+    return true;
+}
+
+// Writes the fragment at p; false where the surface has a hole there or (PEEL) the pass does
+// not keep it.
+bool emit(vec3 p) {
+    vec4 color;
+    float depth = reversedDepth(p);
+#ifdef PEEL
+    if (!peelKeeps(p, depth)) return false;
+#endif
+    if (!surfaceColor(p, color)) return false;
+    outColor = color;
+#ifdef PEEL
+    outPosition = vec4(length(p));
+#else
+    outPosition = vec4(p, 1.0);
+#endif
+    gl_FragDepth = depth;
+    return true;
+}
 
 void main() {
 #if defined(CURTAIN) || defined(ABOVE_GROUND)
-    vec3 p = vPosition;
+    if (!emit(vPosition)) discard;
 #else
     vec3 d = cameraRayDirection(gl_FragCoord.xy);
     float b = dot(d, uEarthCenter);
@@ -62,28 +110,16 @@ void main() {
     if (disc < 0.0) discard;
     float s = sqrt(disc);
     // Outside the slice's sphere: the near root (c / q does not cancel); inside: the far one.
-    float t = uSliceC > 0.0 ? (b > 0.0 ? uSliceC / (b + s) : -1.0) : b + s;
-    if (t <= 0.0) discard;
-    vec3 p = t * d;
-#endif
-    VolumePoint pt = locate(toGrid(p));
-    if (any(lessThan(pt.uvs.xy, vec2(0.0))) || any(greaterThan(pt.uvs.xy, vec2(1.0)))) discard;
-#ifdef CURTAIN
-    if (pt.uvs.z < 0.0 || pt.uvs.z > 1.0) discard;
-#endif
-#ifdef ABOVE_GROUND
-    // The exact surface's height at this longitude and latitude, not the mesh's.
-    float s = (groundAt(gridIndex(vec3(pt.uvs.xy, 0.0)).xy) + uSliceHeight - uBottom) / (uTop - uBottom);
-    if (s < 0.0 || s > 1.0) discard;
-    vec3 index = gridIndex(vec3(pt.uvs.xy, s));
+    float tNear = uSliceC > 0.0 ? (b > 0.0 ? uSliceC / (b + s) : -1.0) : b + s;
+#ifdef PEEL
+    // Translucent, the ray's way out of the sphere shows too (from above: beyond the limb, or
+    // where the near crossing is off the data).
+    if (tNear > 0.0 && emit(tNear * d)) return;
+    float tFar = b + s;
+    if (uSliceC > 0.0 && b > 0.0 && emit(tFar * d)) return;
+    discard;
 #else
-    vec3 index = gridIndex(vec3(pt.uvs.xy, clamp(pt.uvs.z, 0.0, 1.0)));
+    if (tNear <= 0.0 || !emit(tNear * d)) discard;
 #endif
-    vec2 sv = storedValue(index);
-    if (sv.y < 0.5) discard;  // missing
-    float x = clamp((sv.x - uSliceMin) / (uSliceMax - uSliceMin), 0.0, 1.0);
-    vec3 color = textureLod(uSliceTransfer, x, 0.0).rgb;
-    outColor = vec4(color * uSliceOpacity, uSliceOpacity);
-    outPosition = vec4(p, 1.0);
-    gl_FragDepth = reversedDepth(p);
+#endif
 }

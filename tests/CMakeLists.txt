@@ -55,7 +55,7 @@ atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp volume/test_stabili
   volume/test_wrf_render.cpp volume/test_volume_texture.cpp volume/test_bricks_render.cpp
   volume/test_rotated_render.cpp
   volume/test_lattice_render.cpp
-  volume/test_columns_render.cpp
+  volume/test_columns_render.cpp volume/test_translucent.cpp
               DEPS atmo::scene atmo::reference atmo::data atmo::bench LABELS gpu)
 target_compile_definitions(test_volume PRIVATE ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_app SOURCES app/test_cli.cpp app/test_legend.cpp app/test_fields.cpp app/test_time_option.cpp

@@ -45,6 +45,12 @@ void addGlobeOptions(CLI::App& c, GlobeOptionsText& t) {
   c.add_option("--globe-opacity", t.globeOpacity,
                "Opacity of the ground (0.05..1); below 1 data under the surface shows through")
       ->capture_default_str();
+  c.add_option("--translucent-layers", t.translucentLayers,
+               fmt::format("How many translucent surfaces (a slice or curtain with opacity below "
+                           "1) a pixel blends with the volume in depth order (1..{}); past that, "
+                           "the nearest ones",
+                           frame::TranslucentLayers::kMaxLayers))
+      ->capture_default_str();
   c.add_option("--model", t.models,
                "A glTF 2.0 model (.gltf, .glb) standing on the globe: "
                "FILE@LON,LAT,ALT_M[,HEADING,PITCH,ROLL[,SCALE]] in degrees and metres, its +Y up "
@@ -67,6 +73,10 @@ Status validateGlobeOptions(const GlobeOptionsText& t, scene::FrameSettings& fra
   if (!(t.globeOpacity >= 0.05 && t.globeOpacity <= 1.0))
     return makeError(fmt::format("--globe-opacity {}: expected 0.05..1", t.globeOpacity));
   frame.globeOpacity = t.globeOpacity;
+  if (!(t.translucentLayers >= 1 && t.translucentLayers <= frame::TranslucentLayers::kMaxLayers))
+    return makeError(fmt::format("--translucent-layers {}: expected 1..{}", t.translucentLayers,
+                                 frame::TranslucentLayers::kMaxLayers));
+  frame.translucentLayers = t.translucentLayers;
   if (!(t.modelMinPixels >= 0.0 && t.modelMinPixels <= 1000.0))
     return makeError(fmt::format("--model-min-px {}: expected pixels from 0 to 1000", t.modelMinPixels));
   if (!t.sun.empty()) {

@@ -36,6 +36,7 @@ struct GlobeOptionsText {
   std::string sun;
   std::string overlay;
   double globeOpacity = 1.0;
+  int translucentLayers = 4;  // --translucent-layers (frame::TranslucentLayers::kDefaultLayers)
   // The viewer's panel turns layers on and off: it reads every GSHHG overlay (coastlines,
   // borders, rivers), not only those on at the start.
   bool everyOverlay = false;

@@ -45,7 +45,7 @@ Status saveState(const std::string& path, const ViewState& s) {
     j["slice"] = slice;
   }
   if (!s.section.empty()) {
-    json section = {{"points", s.section}};
+    json section = {{"points", s.section}, {"opacity", s.sectionOpacity}};
     if (!s.sectionTf.empty()) section["colormap"] = s.sectionTf;
     if (!s.sectionRange.empty()) section["range"] = s.sectionRange;
     j["section"] = section;
@@ -85,6 +85,7 @@ void readSurfaces(const json& j, ViewState& s) {
     s.section = section.at("points").get<std::string>();
     s.sectionTf = section.value("colormap", std::string());
     s.sectionRange = section.value("range", std::string());
+    s.sectionOpacity = section.value("opacity", 1.0);
   }
   if (j.contains("isosurfaces")) {
     const json& iso = j.at("isosurfaces");
@@ -201,6 +202,8 @@ void applyState(const ViewState& s, const CLI::App& c, ViewOptionsText& t) {
     t.volume.section = s.section, filled("--section");
     if (unset("--section-tf")) t.volume.sectionTf = s.sectionTf, filled("--section-tf");
     if (unset("--section-range")) t.volume.sectionRange = s.sectionRange, filled("--section-range");
+    if (unset("--section-opacity"))
+      t.volume.sectionOpacity = s.sectionOpacity, filled("--section-opacity");
   }
 }
 

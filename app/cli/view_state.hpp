@@ -37,6 +37,7 @@ struct ViewState {
   std::string section;                // --section "LON,LAT;..."; empty: none
   std::string sectionTf;              // --section-tf (a preset name)
   std::string sectionRange;           // --section-range "MIN,MAX"
+  double sectionOpacity = 1.0;        // --section-opacity
   std::string field;                  // --field: a 2D field over the ground; empty: none
   std::string fieldTf;                // --field-tf (a preset name)
   std::string fieldRange;             // --field-range "MIN,MAX"

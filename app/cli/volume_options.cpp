@@ -16,6 +16,22 @@ namespace atmo::app {
 namespace {
 
 // --field and its colours and opacity.
+void addSectionOptions(CLI::App& c, VolumeOptionsText& t) {
+  c.add_option("--section", t.section,
+               fmt::format("A vertical section along great-circle segments, drawn as a curtain "
+                           "from the bottom to the top of the data: \"LON,LAT;LON,LAT;...\" "
+                           "(2 to {} points, degrees)",
+                           volume::kMaxSectionPoints));
+  c.add_option("--section-tf", t.sectionTf, transferHelp("The section's colours", "default viridis"));
+  c.add_option("--section-range", t.sectionRange,
+               "MIN,MAX of the section's colours (default: the 1st-99th percentile of the values along it)");
+  c.add_option("--section-opacity", t.sectionOpacity,
+               fmt::format("The curtain's opacity ({}..{}); below 1 the volume behind it shows "
+                           "through, in depth order",
+                           volume::kSliceOpacityLimits.min, volume::kSliceOpacityLimits.max))
+      ->capture_default_str();
+}
+
 void addFieldOptions(CLI::App& c, VolumeOptionsText& t) {
   c.add_option("--field", t.field,
                "A 2D variable of DATA (lon/lat, with or without time) drawn as a coloured layer "
@@ -81,17 +97,11 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
   c.add_option("--slice-range", t.sliceRange,
                "MIN,MAX of the slice's colours (default: the 1st-99th percentile of the values on it)");
   c.add_option("--slice-opacity", t.sliceOpacity,
-               fmt::format("The slice's opacity ({}..{})", volume::kSliceOpacityLimits.min,
-                           volume::kSliceOpacityLimits.max))
+               fmt::format("The slice's opacity ({}..{}); below 1 the volume behind it shows "
+                           "through, in depth order",
+                           volume::kSliceOpacityLimits.min, volume::kSliceOpacityLimits.max))
       ->capture_default_str();
-  c.add_option("--section", t.section,
-               fmt::format("A vertical section along great-circle segments, drawn as a curtain "
-                           "from the bottom to the top of the data: \"LON,LAT;LON,LAT;...\" "
-                           "(2 to {} points, degrees)",
-                           volume::kMaxSectionPoints));
-  c.add_option("--section-tf", t.sectionTf, transferHelp("The section's colours", "default viridis"));
-  c.add_option("--section-range", t.sectionRange,
-               "MIN,MAX of the section's colours (default: the 1st-99th percentile of the values along it)");
+  addSectionOptions(c, t);
   addFieldOptions(c, t);
   c.add_option("--level", t.level,
                fmt::format("Level of detail: auto (the finest whole level within the memory "
@@ -289,8 +299,10 @@ Result<volume::VolumeRequest> parseVolumeOptions(const VolumeOptionsText& t) {
     auto section = parseSectionRequest(t.section, t.sectionTf, t.sectionRange);
     if (!section) return section.error();
     r.section = std::move(section.value());
-  } else if (!t.sectionTf.empty() || !t.sectionRange.empty()) {
-    return makeUsageError("--section-tf, --section-range: expected --section \"LON,LAT;LON,LAT\" too");
+    r.section->opacity = t.sectionOpacity;
+  } else if (!t.sectionTf.empty() || !t.sectionRange.empty() || t.sectionOpacity != 1.0) {
+    return makeUsageError(
+        "--section-tf, --section-range, --section-opacity: expected --section \"LON,LAT;LON,LAT\" too");
   }
   if (auto s = r.rayCast.validate(); !s) return s.error();
   if (auto range = parseRange("--range", t.range); !range)

@@ -42,6 +42,7 @@ struct VolumeOptionsText {
   std::string section;          // --section "LON,LAT;LON,LAT;..."; empty: none
   std::string sectionTf;        // --section-tf
   std::string sectionRange;     // --section-range MIN,MAX
+  double sectionOpacity = 1.0;  // --section-opacity
   std::string field;            // --field VAR: a 2D field over the ground
   std::string fieldTf;          // --field-tf
   std::string fieldRange;       // --field-range MIN,MAX

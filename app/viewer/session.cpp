@@ -801,6 +801,7 @@ ViewState ViewerSession::state(const geo::LookAt& lookAt, const scene::FrameSett
     s.sectionTf = frame.section->transfer.colormapName();
     s.sectionRange = fmt::format("{},{}", frame.section->transfer.minValue(),
                                  frame.section->transfer.maxValue());
+    s.sectionOpacity = frame.section->opacity;
   }
   return s;
 }

@@ -395,6 +395,12 @@ bool drawSectionEditor(std::optional<volume::Section>& section, SectionEditorSta
       return true;
     }
     changed |= editSurfaceColours("Section", section->transfer, current);
+    float opacity = float(section->opacity);
+    if (ImGui::SliderFloat("Curtain opacity", &opacity, float(volume::kSliceOpacityLimits.min),
+                           float(volume::kSliceOpacityLimits.max), "%.2f")) {
+      section->opacity = double(opacity);
+      changed = true;
+    }
     if (section->points.size() >= 2) {
       state.command =
           fmt::format("--points \"{}\"", volume::formatSectionPoints(section->points, 4));

@@ -187,6 +187,10 @@ Texture Texture::create3D(Format format, int width, int height, int depth) {
   return allocate(GL_TEXTURE_3D, 3, format, width, height, depth, 1);
 }
 
+Texture Texture::create2DArray(Format format, int width, int height, int layers) {
+  return allocate(GL_TEXTURE_2D_ARRAY, 3, format, width, height, layers, 1);
+}
+
 void Texture::subImage(unsigned layout, unsigned type, const void* texels, int alignment) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, alignment);
   if (dimensions_ == 1)
@@ -328,6 +332,11 @@ Framebuffer Framebuffer::create() {
 
 void Framebuffer::attachColor(unsigned index, const Texture& texture) {
   glNamedFramebufferTexture(object_.name(), GL_COLOR_ATTACHMENT0 + index, texture.name(), 0);
+}
+
+void Framebuffer::attachColorLayer(unsigned index, const Texture& texture, int layer) {
+  glNamedFramebufferTextureLayer(object_.name(), GL_COLOR_ATTACHMENT0 + index, texture.name(), 0,
+                                 layer);
 }
 
 void Framebuffer::attachDepth(const Texture& texture) {

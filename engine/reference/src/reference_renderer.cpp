@@ -117,69 +117,113 @@ class Marcher {
   }
 
  private:
+  // A translucent surface where the ray crosses it: its distance and premultiplied colour.
+  struct Crossing {
+    double t;
+    glm::dvec4 colour;
+  };
+
   glm::dvec3 shadeInGrid(const dvec3& origin, const dvec3& d, IsoHit* first) const {
     const double tGlobe = geo::intersectSphere(origin, d, geo::kEarthRadiusMeters);
     double tMax = tGlobe >= 0.0 ? tGlobe : std::numeric_limits<double>::infinity();
     dvec3 background = tGlobe >= 0.0 ? s_.sphereLinear : s_.skyLinear;
-    // The curtain: opaque, where a segment's plane is met before the globe, within the
-    // segment, on the data and valid.
-    if (s_.section) {
-      double t, value;
-      if (curtainHit(origin, d, tMax, t, value)) {
-        const auto& tf = s_.section->transfer;
-        background = dvec3(tf.evaluate(std::clamp(value, tf.minValue(), tf.maxValue())));
-        tMax = t;
-      }
-    }
-    // The slice: where its sphere is met before the globe, inside the extent, on valid data,
-    // it is the surface the volume is drawn over.
-    if (s_.slice) {
-      double t0, t1, t = -1.0, value = 0.0;
-      const double r = geo::kEarthRadiusMeters + s_.slice->heightMeters * k_;
-      bool hit = false;
-      if (s_.slice->groundMeters) {
-        hit = groundSliceHit(origin, d, tMax, t, value);
-      } else if (sphereRoots(origin, d, r, t0, t1)) {
-        t = glm::length(origin) > r ? t0 : t1;  // outside: the near root
-        hit = t > 0.0 && t < tMax && sliceValue(origin + t * d, value);
-      }
-      if (hit) {
-        const auto& tf = s_.slice->transfer;
-        const double x = std::clamp(value, tf.minValue(), tf.maxValue());
-        const dvec3 colour(tf.evaluate(x));
-        const double a = std::clamp(s_.slice->opacity, volume::kSliceOpacityLimits.min,
-                                    volume::kSliceOpacityLimits.max);
-        background = a * colour + (1.0 - a) * background;
-        tMax = t;
-      }
-    }
+    // Opaque, the curtain and the slice are the surface the volume is drawn over (the curtain
+    // first: an opaque slice is over it, the GPU's order); translucent, every crossing of each
+    // is composited with the volume at its distance, in order.
+    std::vector<Crossing> crossings;
+    if (s_.section) curtain(origin, d, tMax, background, crossings);
+    if (s_.slice) slice(origin, d, tMax, background, crossings);
+    std::erase_if(crossings, [&](const Crossing& c) { return !(c.t < tMax); });
+    std::sort(crossings.begin(), crossings.end(),
+              [](const Crossing& a, const Crossing& b) { return a.t < b.t; });
     glm::dvec4 acc(0.0);
-    double a0, a1;
-    if (!clear_ && sphereRoots(origin, d, rTop_, a0, a1)) {
-      std::vector<Interval> parts;
-      double b0, b1;
-      if (sphereRoots(origin, d, rBottom_, b0, b1)) {
-        parts.push_back({a0, std::min(b0, a1)});
-        parts.push_back({std::max(b1, a0), a1});
-      } else {
-        parts.push_back({a0, a1});
-      }
-      for (auto part : parts) {
-        part.t0 = std::max(part.t0, 0.0);
-        part.t1 = std::min(part.t1, tMax);
-        if (part.t1 > part.t0) march(origin, d, part, acc, first);
-        if (acc.w > 1.0 - 1e-9) break;
-      }
+    double from = 0.0;
+    for (const Crossing& c : crossings) {
+      marchBetween(origin, d, from, c.t, acc, first);
+      acc += (1.0 - acc.w) * c.colour;
+      from = c.t;
     }
+    marchBetween(origin, d, from, tMax, acc, first);
     return dvec3(acc) + (1.0 - acc.w) * background;
   }
 
-  // The nearest point of the curtain along the ray before @p tMax (exact: each segment's
+  // The volume along the ray over [lo, hi): the part of it between the shells.
+  void marchBetween(const dvec3& origin, const dvec3& d, double lo, double hi, glm::dvec4& acc,
+                    IsoHit* first) const {
+    double a0, a1;
+    if (clear_ || hi <= lo || acc.w > 1.0 - 1e-9 || !sphereRoots(origin, d, rTop_, a0, a1)) return;
+    std::vector<Interval> parts;
+    double b0, b1;
+    if (sphereRoots(origin, d, rBottom_, b0, b1)) {
+      parts.push_back({a0, std::min(b0, a1)});
+      parts.push_back({std::max(b1, a0), a1});
+    } else {
+      parts.push_back({a0, a1});
+    }
+    for (auto part : parts) {
+      part.t0 = std::max({part.t0, lo, 0.0});
+      part.t1 = std::min(part.t1, hi);
+      if (part.t1 > part.t0) march(origin, d, part, acc, first);
+      if (acc.w > 1.0 - 1e-9) break;
+    }
+  }
+
+  // The curtain: opaque, its nearest point before tMax becomes the background and tMax; a
+  // translucent one adds every point the ray crosses.
+  void curtain(const dvec3& o, const dvec3& d, double& tMax, dvec3& background,
+               std::vector<Crossing>& crossings) const {
+    const auto& tf = s_.section->transfer;
+    const double a = volume::surfaceOpacity(s_.section->opacity);
+    for (const auto& [t, value] : curtainHits(o, d, tMax)) {
+      const dvec3 colour(tf.evaluate(std::clamp(value, tf.minValue(), tf.maxValue())));
+      if (a < 1.0) {
+        crossings.push_back({t, glm::dvec4(a * colour, a)});
+      } else if (t < tMax) {
+        background = colour;
+        tMax = t;
+      }
+    }
+  }
+
+  // The slice, as the curtain: opaque, where it is met first (outside its sphere the near
+  // root); translucent, at each root of its sphere (or each crossing of the surface above
+  // the ground) on the data.
+  void slice(const dvec3& o, const dvec3& d, double& tMax, dvec3& background,
+             std::vector<Crossing>& crossings) const {
+    const double a = volume::surfaceOpacity(s_.slice->opacity);
+    std::vector<std::pair<double, double>> hits;
+    if (s_.slice->groundMeters) {
+      hits = groundSliceHits(o, d, tMax, a < 1.0);
+    } else {
+      double t0, t1, value;
+      const double r = geo::kEarthRadiusMeters + s_.slice->heightMeters * k_;
+      if (sphereRoots(o, d, r, t0, t1)) {
+        const bool outside = glm::length(o) > r;
+        for (double t : {t0, t1}) {
+          if (outside != (t == t0) && !(a < 1.0 && outside)) continue;  // opaque: the first root it meets
+          if (t > 0.0 && t < tMax && sliceValue(o + t * d, value)) hits.push_back({t, value});
+        }
+      }
+    }
+    const auto& tf = s_.slice->transfer;
+    for (const auto& [t, value] : hits) {
+      const dvec3 colour(tf.evaluate(std::clamp(value, tf.minValue(), tf.maxValue())));
+      if (a < 1.0) {
+        crossings.push_back({t, glm::dvec4(a * colour, a)});
+      } else if (t < tMax) {
+        background = colour;
+        tMax = t;
+        break;
+      }
+    }
+  }
+
+  // The points of the curtain along the ray before @p tMax, (t, value) (exact: each segment's
   // curtain is a piece of the plane through the Earth's centre and the segment's ends).
-  bool curtainHit(const dvec3& o, const dvec3& d, double tMax, double& tHit, double& value) const {
+  std::vector<std::pair<double, double>> curtainHits(const dvec3& o, const dvec3& d,
+                                                     double tMax) const {
     const auto& pts = s_.section->points;
-    bool hit = false;
-    tHit = tMax;
+    std::vector<std::pair<double, double>> hits;
     for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
       // The segment's ends in the grid's axes, as the ray is (shade()).
       const geo::GridRotation& turn = s_.placement.rotation;
@@ -189,32 +233,31 @@ class Marcher {
       const double dn = glm::dot(n, d);
       if (dn == 0.0) continue;  // along the plane
       const double t = -glm::dot(n, o) / dn;
-      if (!(t > 0.0 && t < tHit)) continue;
+      if (!(t > 0.0 && t < tMax)) continue;
       const dvec3 p = o + t * d;
       // Between a and b (the wedge of the short way round, less than π wide).
       if (glm::dot(glm::cross(a, p), n) < 0.0 || glm::dot(glm::cross(p, b), n) < 0.0) continue;
-      double rho, lat, v;
+      double rho, lat;
       const dvec3 q = uvs(p, rho, lat);
       if (!inside(q)) continue;
-      v = clampedValue(q);
+      const double v = clampedValue(q);
       if (!std::isfinite(v)) continue;  // missing: a hole
-      hit = true;
-      tHit = t;
-      value = v;
+      hits.push_back({t, v});
     }
-    return hit;
+    return hits;
   }
 
-  // The first point along the ray before @p tMax where it passes from above to below the
-  // surface H above the ground (g bilinear in index space, as the GPU's fragments take it),
-  // on the data and valid: steps of a quarter of the smallest cell or of the surface's band,
-  // then bisection to 1e-9 of a step.
-  bool groundSliceHit(const dvec3& o, const dvec3& d, double tMax, double& tHit,
-                      double& value) const {
+  // Where the ray before @p tMax passes from above to below the surface H above the ground (g
+  // bilinear in index space, as the GPU's fragments take it), on the data and valid, (t,
+  // value): the first such point, or with @p every each crossing either way. Steps of a
+  // quarter of the smallest cell or of the surface's band, then bisection to 1e-9 of a step.
+  std::vector<std::pair<double, double>> groundSliceHits(const dvec3& o, const dvec3& d,
+                                                         double tMax, bool every) const {
+    std::vector<std::pair<double, double>> hits;
     const auto& pl = s_.placement;
     const double H = s_.slice->heightMeters, R = geo::kEarthRadiusMeters;
     double a0, a1;
-    if (!sphereRoots(o, d, R + (groundMax_ + H) * k_ + 1.0, a0, a1)) return false;
+    if (!sphereRoots(o, d, R + (groundMax_ + H) * k_ + 1.0, a0, a1)) return hits;
     const double t0 = std::max(a0, 0.0), t1 = std::min(a1, tMax);
     const double band = (groundMax_ - groundMin_) * k_ + 2.0;
     const double dt = 0.25 * std::min(groundCellMeters_, band);
@@ -236,28 +279,28 @@ class Marcher {
     for (double ta = t0; ta < t1;) {
       const double tb = std::min(ta + dt, t1);
       const double fb = above(tb, q);
-      if (fa > 0.0 && fb <= 0.0) {
+      const bool down = fa > 0.0 && fb <= 0.0, up = fa <= 0.0 && fb > 0.0;
+      if (down || (every && up)) {
         double lo = ta, hi = tb;
         for (int i = 0; i < 60 && hi - lo > 1e-9 * dt; ++i) {
           const double mid = 0.5 * (lo + hi);
           const double fm = above(mid, q);
-          (fm > 0.0 || std::isnan(fm) ? lo : hi) = mid;
+          ((fm > 0.0 || std::isnan(fm)) == down ? lo : hi) = mid;
         }
         const double t = 0.5 * (lo + hi);
         (void)above(t, q);
         if (q.z >= 0.0 && q.z <= 1.0) {
           const double v = clampedValue(q);
           if (std::isfinite(v)) {
-            tHit = t;
-            value = v;
-            return true;
+            hits.push_back({t, v});
+            if (!every) return hits;
           }
         }
       }
       ta = tb;
       fa = fb;
     }
-    return false;
+    return hits;
   }
 
   // The value at a point of the slice's sphere, when it lies on the data and is valid.

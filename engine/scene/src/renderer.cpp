@@ -22,6 +22,7 @@ namespace {
 constexpr unsigned kPresentVolume = 1u << 0;
 constexpr unsigned kPresentMarker = 1u << 1;
 constexpr unsigned kPresentUpsample = 1u << 2;  // with kPresentVolume
+constexpr unsigned kPresentLayers = 1u << 3;    // without kPresentVolume
 // The marker's ring (radius 7 px) and halo reach 10.5 px from the target (scene_present.frag).
 constexpr double kMarkerReachPx = 11.0;
 
@@ -53,12 +54,14 @@ Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
   auto rayCaster = volume::RayCaster::create(shaders);
   if (!rayCaster) return rayCaster.error();
   r->rayCaster_ = std::move(rayCaster.value());
-  for (unsigned variant = 0; variant < 8; ++variant) {
+  for (unsigned variant = 0; variant < 16; ++variant) {
     if ((variant & kPresentUpsample) && !(variant & kPresentVolume)) continue;
+    if ((variant & kPresentLayers) && (variant & kPresentVolume)) continue;
     std::vector<std::string> defines;
     if (variant & kPresentVolume) defines.push_back("VOLUME");
     if (variant & kPresentMarker) defines.push_back("MARKER");
     if (variant & kPresentUpsample) defines.push_back("UPSAMPLE");
+    if (variant & kPresentLayers) defines.push_back("LAYERS");
     auto present = shaders.graphics("scene_fullscreen.vert", "scene_present.frag", defines);
     if (!present) return present.error();
     r->present_.emplace(variant, std::move(present.value()));
@@ -97,6 +100,7 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   timer_.beginFrame();
   const GlobeDrawn globe = drawGlobe(camera, settings);
   if (!globe.slice) return globe.slice;
+  if (auto s = drawTranslucent(camera, settings); !s) return s;
   volumeDrawn_ = settings.layers.has(Layer::Volume) && hasVolume() && tf_;
   reduction_ = settings.cartesian ? 1 : settings.volumeReduction;
   preintegratedDrawn_ = true;
@@ -115,7 +119,8 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
             ? rayCaster_.renderCartesian(device_, timer_, camera, cameraBlock_, gbuffer_,
                                          volumeTexture_, *settings.cartesian, rayCast)
             : rayCaster_.render(device_, timer_, camera, cameraBlock_, gbuffer_, sampler(),
-                                rayCast, settings.exaggeration, reduction_);
+                                rayCast, settings.exaggeration, reduction_,
+                                layersDrawn_ > 0 ? &layers_ : nullptr);
     if (!s) return s;
     preintegratedDrawn_ = !(rayCast.method == volume::Method::Adaptive && rayCast.preintegrated) ||
                           rayCaster_.preintegrationReady();
@@ -184,27 +189,69 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
     drawn.contentTopMeters = std::max(drawn.contentTopMeters, reach.heightMeters);
     drawn.contentPx = reach.px;
   }
-  // The slice is one more surface of pass 1, depth-tested against the terrain (or sphere):
-  // terrain in front hides it, it covers what is behind. It comes after the overlays, which do
-  // not write depth: lines on the ground below it are covered (seen through it when it is
-  // translucent). Drawn before it, they would have to be tested against it, and their pull
-  // towards the camera (so coarse tiles do not swallow them) brings them through it.
-  // The curtain is opaque and comes before the slice, so that a translucent slice in front of
-  // it blends over it, and one behind it is hidden by depth.
-  if (settings.section && settings.section->points.size() >= 2 && hasVolume()) {  // one: being picked
+  // An opaque slice or curtain is one more surface of pass 1, depth-tested against the
+  // terrain: it comes after the overlays, which do not write depth, so lines on the ground
+  // below it are covered (drawn before it, their pull towards the camera would bring them
+  // through it). A translucent one is peeled after pass 1 (drawTranslucent).
+  const bool section = settings.section && settings.section->points.size() >= 2 && hasVolume();  // one: being picked
+  if (section && volume::surfaceOpacity(settings.section->opacity) >= 1.0) {
     rayCaster_.setPlacement(settings.placement);
     drawn.slice = rayCaster_.renderCurtain(device_, camera, cameraBlock_, sampler(),
                                            *settings.section, settings.exaggeration);
-    drawn.contentTopMeters = std::max(drawn.contentTopMeters, settings.placement.topMeters);
   }
+  if (section) drawn.contentTopMeters = std::max(drawn.contentTopMeters, settings.placement.topMeters);
   if (settings.slice && hasVolume() && drawn.slice) {
-    rayCaster_.setPlacement(settings.placement);
-    drawn.slice = rayCaster_.renderSlice(device_, camera, cameraBlock_, sampler(),
-                                         *settings.slice, settings.exaggeration);
+    if (volume::surfaceOpacity(settings.slice->opacity) >= 1.0) {
+      rayCaster_.setPlacement(settings.placement);
+      drawn.slice = rayCaster_.renderSlice(device_, camera, cameraBlock_, sampler(),
+                                           *settings.slice, settings.exaggeration);
+    }
     drawn.contentTopMeters = std::max(drawn.contentTopMeters, settings.slice->heightMeters);
   }
   timer_.endPass();
   return drawn;
+}
+
+// The translucent slice and curtain, peeled nearest first into layers_ (depth peeling: pass k
+// keeps each pixel's nearest fragment behind pass k − 1's and in front of the G-buffer's
+// surfaces), so that the march composites each where its ray crosses it. Every pass draws
+// every translucent surface: a few full-screen or mesh passes, k of them.
+Status Renderer::drawTranslucent(const geo::Camera& camera, const FrameSettings& settings) {
+  layersDrawn_ = 0;
+  if (!hasVolume()) return Ok{};
+  const bool curtain = settings.section && settings.section->points.size() >= 2 &&
+                       volume::surfaceOpacity(settings.section->opacity) < 1.0;
+  const bool slice = settings.slice && volume::surfaceOpacity(settings.slice->opacity) < 1.0;
+  if (!curtain && !slice) return Ok{};
+  const int count = settings.translucentLayers;
+  if (count < 1 || count > frame::TranslucentLayers::kMaxLayers)
+    return makeError(fmt::format("translucent layers: {} is outside 1..{}", count,
+                                 frame::TranslucentLayers::kMaxLayers));
+  // No more passes than a ray can cross surfaces: a slice's sphere twice, a curtain once a
+  // segment (its plane); a slice above the ground any number of times. The rest would be empty.
+  int crossings = 0;
+  if (curtain) crossings += int(settings.section->points.size()) - 1;
+  if (slice) crossings += settings.slice->groundMeters ? count : 2;
+  const int passes = std::min(count, crossings);
+  timer_.beginPass("translucent");
+  if (auto s = layers_.resize(camera.widthPx(), camera.heightPx(), count); !s) return s;
+  rayCaster_.setPlacement(settings.placement);
+  for (int k = 0; k < count; ++k) {
+    layers_.beginPeel(device_.state(), k, gbuffer_.position());  // cleared, drawn or not
+    if (k >= passes) continue;
+    if (curtain)
+      if (auto s = rayCaster_.renderCurtain(device_, camera, cameraBlock_, sampler(),
+                                            *settings.section, settings.exaggeration, k); !s)
+        return s;
+    if (slice)
+      if (auto s = rayCaster_.renderSlice(device_, camera, cameraBlock_, sampler(),
+                                          *settings.slice, settings.exaggeration, k); !s)
+        return s;
+  }
+  device_.state().apply({});
+  timer_.endPass();
+  layersDrawn_ = count;
+  return Ok{};
 }
 
 // Models stand on the ground like the terrain: into the G-buffer, depth written, before the
@@ -228,6 +275,7 @@ void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,
   outputFramebuffer_.bind(width_, height_);
   gbuffer_.color().bind(ATMO_PRESENT_COLOR);
   const bool upsample = volumeDrawn_ && reduction_ > 1;
+  if (layersDrawn_ > 0) layers_.colors().bind(ATMO_PRESENT_LAYER_COLOR);
   if (volumeDrawn_) {
     rayCaster_.output().bind(ATMO_PRESENT_VOLUME);
     rayCaster_.statistics().bind(ATMO_PRESENT_VOLUME_STATS);
@@ -249,8 +297,12 @@ void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,
     state.scissor = rect;
     device_.state().apply(state);
     const bool up = upsample && (variant & kPresentVolume);
-    gl::Program& p = present_.at(variant | (marker ? kPresentMarker : 0u) | (up ? kPresentUpsample : 0u));
+    // Outside the ray cast's footprint (or with no volume) the layers are composited here.
+    const bool layered = layersDrawn_ > 0 && !(variant & kPresentVolume);
+    gl::Program& p = present_.at(variant | (marker ? kPresentMarker : 0u) |
+                                 (up ? kPresentUpsample : 0u) | (layered ? kPresentLayers : 0u));
     p.use();
+    if (layered) p.set("uLayerCount", layersDrawn_);
     if (up) {
       p.set("uVolumeSize", glm::vec2(float(rayCaster_.width()), float(rayCaster_.height())));
       p.set("uFrameSize", glm::vec2(float(width_), float(height_)));

@@ -81,6 +81,8 @@ enum Variant : unsigned {
   kPaged = 1u << 10,       // a bricked volume through its page table (volume/bricks.hpp)
   kLattice = 1u << 11,     // columns on a cone's lattice (VolumePlacement::lattice)
   kColumns = 1u << 12,     // levels in their columns (VolumePlacement::columns)
+  kLayers = 1u << 13,      // translucent surfaces' layers on the ray (frame::TranslucentLayers)
+  kPeel = 1u << 14,        // the surface pass's PEEL: a peel pass of those layers
 };
 
 // The #defines of a set of variant flags.
@@ -90,7 +92,8 @@ std::vector<std::string> definesOf(unsigned variant) {
       {kPaper, "PAPER"},           {kSkipping, "SKIPPING"},       {kPreintegrated, "PREINTEGRATED"},
       {kTimeBlend, "TIME_BLEND"},  {kTranslucent, "TRANSLUCENT"}, {kNonUniform, "NON_UNIFORM"},
       {kNoFaces, "NO_FACES"},      {kIso, "ISO"},                 {kPaged, "PAGED"},
-      {kLattice, "LATTICE"},       {kColumns, "COLUMNS"}};
+      {kLattice, "LATTICE"},       {kColumns, "COLUMNS"},         {kLayers, "LAYERS"},
+      {kPeel, "PEEL"}};
   for (const auto& [flag, name] : names)
     if (variant & flag) defines.push_back(name);
   return defines;
@@ -479,7 +482,8 @@ void RayCaster::bindMarchTextures(const frame::GBuffer& gbuffer, const VolumeSam
 Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
                          const frame::CameraBlock& cameraBlock, const frame::GBuffer& gbuffer,
                          const VolumeSampler& texture, const RayCastSettings& settings,
-                         double exaggeration, int reduction) {
+                         double exaggeration, int reduction,
+                         const frame::TranslucentLayers* layers) {
   if (!hasPlacement_ || texture.empty()) return makeError("ray caster: no volume to draw");
   if (reduction < 1 || reduction > kMaxReduction)
     return makeError(fmt::format("ray caster: reduction {} is outside 1..{}", reduction, kMaxReduction));
@@ -502,7 +506,7 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   const bool preintegrated =
       settings.method == Method::Adaptive && settings.preintegrated && !preintStale_;
   unsigned variant = gridVariant(placement_, texture) |
-                     (settings.surfaceAlpha < 1.0 ? kTranslucent : 0u);
+                     (settings.surfaceAlpha < 1.0 ? kTranslucent : 0u) | (layers ? kLayers : 0u);
   if (settings.method == Method::Paper)
     variant |= kPaper;
   else
@@ -521,6 +525,10 @@ Status RayCaster::render(gl::Device& device, gl::PassTimer& timer, const geo::Ca
   block.bind();
   uploadVolumeBlock(grid, texture, settings, exaggeration);
   bindMarchTextures(gbuffer, texture, preintegrated);
+  if (layers) {
+    layers->bind(ATMO_RAYCAST_LAYER_COLOR, ATMO_RAYCAST_LAYER_DISTANCE);
+    program.value()->set("uLayerCount", layers->layers());
+  }
   device.drawFullscreenTriangle();
   device.state().apply({});
   timer.endPass();
@@ -531,9 +539,10 @@ Result<gl::Program*> RayCaster::surfaceProgram(const VolumeSampler& texture, uns
   const unsigned variant = gridVariant(placement_, texture) | kind;
   if (auto it = surface_.find(variant); it != surface_.end()) return &it->second;
   std::vector<std::string> defines = definesOf(variant & ~(kCurtain | kAboveGround));
-  if (kind == kCurtain) defines.push_back("CURTAIN");
-  if (kind == kAboveGround) defines.push_back("ABOVE_GROUND");
-  auto program = shaders_.graphics(kind != 0 ? "volume_surface.vert" : "scene_fullscreen.vert",
+  if (kind & kCurtain) defines.push_back("CURTAIN");
+  if (kind & kAboveGround) defines.push_back("ABOVE_GROUND");
+  const bool mesh = (kind & (kCurtain | kAboveGround)) != 0;
+  auto program = shaders_.graphics(mesh ? "volume_surface.vert" : "scene_fullscreen.vert",
                                    "volume_slice.frag", defines);
   if (!program) return program.error();
   return &surface_.emplace(variant, std::move(program.value())).first->second;
@@ -566,21 +575,19 @@ void RayCaster::bindSurface(gl::Program& program, const geo::Camera& camera,
 
 Status RayCaster::renderSlice(gl::Device& device, const geo::Camera& camera,
                               const frame::CameraBlock& cameraBlock, const VolumeSampler& texture,
-                              const Slice& slice, double exaggeration) {
+                              const Slice& slice, double exaggeration, int peel) {
   if (!hasPlacement_ || texture.empty()) return makeError("slice: no volume to sample");
   const bool aboveGround = slice.groundMeters != nullptr;
   if (aboveGround && slice.groundMeters->size() != placement_.nx * placement_.ny)
     return makeError("slice: its ground is not on the volume's grid");
-  auto program = surfaceProgram(texture, aboveGround ? kAboveGround : 0u);
+  auto program = surfaceProgram(texture, (aboveGround ? kAboveGround : 0u) | (peel >= 0 ? kPeel : 0u));
   if (!program) return program.error();
   gl::Program& p = *program.value();
   bindSurface(p, camera, cameraBlock, texture, slice.transfer, exaggeration);
   sliceColours_.bind(slice.transfer, ATMO_SLICE_TRANSFER);
-  const double opacity = std::clamp(slice.opacity, kSliceOpacityLimits.min, kSliceOpacityLimits.max);
-  p.set("uSliceOpacity", float(opacity));
-  device.state().apply({gl::DepthTest::Greater, true,
-                        opacity < 1.0 ? gl::Blend::PremultipliedOverFirst : gl::Blend::Off,
-                        gl::Cull::Off, {}});
+  p.set("uSliceOpacity", float(surfaceOpacity(slice.opacity)));
+  if (peel >= 0) p.set("uPeelLayer", peel);
+  device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Off, {}});
   if (aboveGround) {
     // The mesh follows the ground, H and k; the ground's texture follows the ground.
     const bool newGround = ground_.source != slice.groundMeters;
@@ -616,10 +623,10 @@ Status RayCaster::renderSlice(gl::Device& device, const geo::Camera& camera,
 Status RayCaster::renderCurtain(gl::Device& device, const geo::Camera& camera,
                                 const frame::CameraBlock& cameraBlock,
                                 const VolumeSampler& texture, const Section& section,
-                                double exaggeration) {
+                                double exaggeration, int peel) {
   if (!hasPlacement_ || texture.empty()) return makeError("section: no volume to sample");
   if (section.points.size() < 2) return makeError("section: expected at least 2 points");
-  auto program = surfaceProgram(texture, kCurtain);
+  auto program = surfaceProgram(texture, kCurtain | (peel >= 0 ? kPeel : 0u));
   if (!program) return program.error();
   // The mesh follows the points and k (rebuilt when either changes, a few hundred vertices).
   if (curtain_.points != section.points || curtain_.mesh.exaggeration != exaggeration) {
@@ -633,7 +640,8 @@ Status RayCaster::renderCurtain(gl::Device& device, const geo::Camera& camera,
   sectionColours_.bind(section.transfer, ATMO_SLICE_TRANSFER);
   p.set("uMeshOriginRel", glm::vec3(curtain_.mesh.originMeters - camera.positionMeters()));
   p.set("uMeshToScene", glm::mat3(1.0f));  // the curtain's mesh is the section's, in scene axes
-  p.set("uSliceOpacity", 1.0f);
+  p.set("uSliceOpacity", float(surfaceOpacity(section.opacity)));
+  if (peel >= 0) p.set("uPeelLayer", peel);
   device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Off, {}});
   curtain_.vao.draw(gl::Primitive::Triangles, 0, int(curtain_.mesh.positions.size()));
   device.state().apply({});

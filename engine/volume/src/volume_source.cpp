@@ -225,13 +225,16 @@ Result<Section> sectionFor(const SectionRequest& section, const data::Variable& 
         "across it",
         section.pathOption, formatSectionPoints(section.points),
         p.extent.toString()));
+  if (!kSliceOpacityLimits.contains(section.opacity))
+    return makeUsageError(fmt::format("--section-opacity {}: expected {} .. {}", section.opacity,
+                                      kSliceOpacityLimits.min, kSliceOpacityLimits.max));
   const TransferRequest colours = withDefaultPreset(section.transfer);
   const ValueRange shown = shownRange(colours, steps, [&] {
     return defaultRange(sectionValues(*steps.current, p, samples.value()));
   });
   auto sectionTf = makeTransfer(colours, variable, shown, section.coloursOption);
   if (!sectionTf) return sectionTf.error();
-  return Section{section.points, std::move(sectionTf.value())};
+  return Section{section.points, std::move(sectionTf.value()), section.opacity};
 }
 
 }  // namespace

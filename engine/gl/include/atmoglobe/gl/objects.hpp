@@ -149,6 +149,8 @@ class Texture {
   static Texture create1D(Format format, int width);
   static Texture create2D(Format format, int width, int height, int levels = 1);
   static Texture create3D(Format format, int width, int height, int depth);
+  /** @brief @p layers 2D images of one size, sampled as a sampler2DArray (depth() = layers). */
+  static Texture create2DArray(Format format, int width, int height, int layers);
 
   /** @brief Uploads float texels (RGBA, RG or R matching the format) to level 0. */
   void uploadFloat(std::span<const float> texels, int components);
@@ -208,6 +210,8 @@ class Framebuffer {
   static Framebuffer create();
   /** @brief Attaches level 0 of @p texture as colour attachment @p index. */
   void attachColor(unsigned index, const Texture& texture);
+  /** @brief Attaches layer @p layer of a 2D array texture as colour attachment @p index. */
+  void attachColorLayer(unsigned index, const Texture& texture, int layer);
   void attachDepth(const Texture& texture);
   /** @brief Selects colour attachments 0..count-1 as draw buffers and checks completeness. */
   Status finalize(unsigned colorCount);

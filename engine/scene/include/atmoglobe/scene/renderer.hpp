@@ -20,6 +20,7 @@
 #include "atmoglobe/gl/timer.hpp"
 #include "atmoglobe/frame/camera_block.hpp"
 #include "atmoglobe/frame/gbuffer.hpp"
+#include "atmoglobe/frame/translucent_layers.hpp"
 #include "atmoglobe/globe/field_layer.hpp"
 #include "atmoglobe/globe/label_pass.hpp"
 #include "atmoglobe/globe/line_pass.hpp"
@@ -73,8 +74,14 @@ struct FrameSettings {
   /** @brief A horizontal slice of the volume set by setVolume, drawn in pass 1 (with or
    * without the volume layer). */
   std::optional<volume::Slice> slice;
-  /** @brief A vertical section of that volume, drawn as an opaque curtain in pass 1. */
+  /** @brief A vertical section of that volume, a curtain: opaque in pass 1, or translucent. */
   std::optional<volume::Section> section;
+  /**
+   * @brief How many translucent surfaces (a slice or curtain with opacity below 1) a pixel
+   * composites with the volume in depth order, 1..frame::TranslucentLayers::kMaxLayers; past
+   * that, the nearest ones (docs/RENDERING.md, "Translucent surfaces in depth order").
+   */
+  int translucentLayers = frame::TranslucentLayers::kDefaultLayers;
   /** @brief The 2D field set by setField, drawn over the terrain or the sphere (not on the
    * comparison scene's); empty: none. */
   std::optional<globe::FieldStyle> field;
@@ -279,6 +286,9 @@ class Renderer {
   int volumeReduction() const { return volumeDrawn_ ? reduction_ : 1; }
   /** @brief The last frame's pass 1 targets and ray caster (for tests and tools). */
   const frame::GBuffer& gbuffer() const { return gbuffer_; }
+  /** @brief The last frame's translucent layers; translucentLayersDrawn() of them (0: none). */
+  const frame::TranslucentLayers& translucentLayers() const { return layers_; }
+  int translucentLayersDrawn() const { return layersDrawn_; }
   const volume::RayCaster& rayCaster() const { return rayCaster_; }
   /** @brief The rectangle the last frame's present pass ran in (GL window coordinates); the
    * rest of the image was cleared to the sky. */
@@ -302,12 +312,16 @@ class Renderer {
   GlobeDrawn drawGlobe(const geo::Camera& camera, const FrameSettings& settings);
   void drawModels(const geo::Camera& camera, const FrameSettings& settings,
                   const glm::dvec3& light, GlobeDrawn& drawn);
+  /** @brief The translucent surfaces peeled into layers_ (none: layersDrawn_ 0). */
+  Status drawTranslucent(const geo::Camera& camera, const FrameSettings& settings);
   /** @brief The present pass: G-buffer and volume over the sky into the output, then labels. */
   void present(const geo::Camera& camera, const FrameSettings& settings, const GlobeDrawn& globe);
 
   gl::Device& device_;
   frame::CameraBlock cameraBlock_;
   frame::GBuffer gbuffer_;
+  frame::TranslucentLayers layers_;
+  int layersDrawn_ = 0;  // the last frame's translucent layers (0: none)
   globe::SpherePass sphere_;
   std::optional<globe::TerrainPass> terrain_;
   bool imageryWarned_ = false;  // the imagery raster's read error was logged

@@ -16,6 +16,7 @@
 #include "atmoglobe/gl/timer.hpp"
 #include "atmoglobe/frame/camera_block.hpp"
 #include "atmoglobe/frame/gbuffer.hpp"
+#include "atmoglobe/frame/translucent_layers.hpp"
 #include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/cartesian.hpp"
 #include "atmoglobe/volume/preintegration.hpp"
@@ -59,26 +60,31 @@ class RayCaster {
    * changes, the texture never is). With @p reduction r > 1 the passes run on ⌈w/r⌉ × ⌈h/r⌉
    * pixels over the camera's frustum, each ray stopped by the G-buffer pixel holding its
    * centre; the present pass upsamples output() against the G-buffer (scene_present.frag).
+   * With @p layers each ray composites the translucent surfaces peeled into them where it
+   * crosses them (at the G-buffer pixel holding its centre, as its surface), in depth order
+   * with the volume, on every pixel of the footprint, with volume or not.
    */
   Status render(gl::Device& device, gl::PassTimer& timer, const geo::Camera& camera,
                 const frame::CameraBlock& cameraBlock, const frame::GBuffer& gbuffer,
                 const VolumeSampler& texture, const RayCastSettings& settings,
-                double exaggeration, int reduction = 1);
+                double exaggeration, int reduction = 1,
+                const frame::TranslucentLayers* layers = nullptr);
   /**
-   * @brief Draws @p slice into the bound G-buffer (colour and position, depth tested and
-   * written) at R + H·@p exaggeration: call it in pass 1, after the globe. Needs the placement.
+   * @brief Draws @p slice at R + H·@p exaggeration into the bound G-buffer (colour and
+   * position, depth tested and written; @p peel < 0: call it in pass 1, after the globe), or
+   * as peel pass @p peel ≥ 0 into the bound layer of frame::TranslucentLayers (its colour,
+   * opacity included, and distance). Needs the placement.
    */
   Status renderSlice(gl::Device& device, const geo::Camera& camera,
                      const frame::CameraBlock& cameraBlock, const VolumeSampler& texture,
-                     const Slice& slice, double exaggeration);
+                     const Slice& slice, double exaggeration, int peel = -1);
   /**
-   * @brief Draws @p section's curtain into the bound G-buffer (colour and position, depth
-   * tested and written, opaque) from the bottom to the top of the data at R + h·@p
-   * exaggeration: call it in pass 1, after the globe and before a translucent slice.
+   * @brief Draws @p section's curtain from the bottom to the top of the data at R + h·@p
+   * exaggeration, into the bound G-buffer or as peel pass @p peel, as renderSlice().
    */
   Status renderCurtain(gl::Device& device, const geo::Camera& camera,
                        const frame::CameraBlock& cameraBlock, const VolumeSampler& texture,
-                       const Section& section, double exaggeration);
+                       const Section& section, double exaggeration, int peel = -1);
   /**
    * @brief The Cartesian-resampling baseline: @p texture holds the box's voxels; the march is
    * timed as "raycast" (there is no entry/exit pass: the box is intersected analytically).

@@ -53,6 +53,7 @@ struct SectionRequest {
   /** @brief Its colours and range (preset empty: viridis; range empty: from the values along
    * the path). */
   TransferRequest transfer;
+  double opacity = 1.0;  ///< below 1: a translucent curtain (kSliceOpacityLimits)
   /** @brief The options that gave the path and the colours, for errors (`section` names them
    * --points and --tf). */
   std::string pathOption = "--section", coloursOption = "--section-tf";

@@ -37,6 +37,7 @@ inline constexpr std::size_t kMaxSectionSamples = 200000;
 struct Section {
   std::vector<SectionPoint> points;  ///< ≥ 2; a great-circle segment joins each to the next
   TransferFunction transfer;         ///< its colours and value range (opacity unused)
+  double opacity = 1.0;              ///< below 1: translucent (kSliceOpacityLimits)
   bool operator==(const Section&) const = default;
 };
 

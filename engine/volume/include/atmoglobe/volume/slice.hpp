@@ -13,19 +13,26 @@
 
 #include <glm/vec3.hpp>
 
+#include <algorithm>
+
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 
 namespace atmo::volume {
 
-/** @brief The opacity a slice may have. */
+/** @brief The opacity a slice (or a curtain) may have; below 1 it is a translucent surface,
+ * composited with the volume in depth order (frame::TranslucentLayers). */
 inline constexpr Limits<double> kSliceOpacityLimits{0.05, 1.0};
+/** @brief @p opacity within kSliceOpacityLimits. */
+inline double surfaceOpacity(double opacity) {
+  return std::clamp(opacity, kSliceOpacityLimits.min, kSliceOpacityLimits.max);
+}
 
 struct Slice {
   /** @brief Above sea level, not exaggerated; above ground where groundMeters is set. */
   double heightMeters = 5000.0;
-  double opacity = 1.0;          ///< below 1: over the globe drawn before it
+  double opacity = 1.0;          ///< below 1: translucent, in depth order with the volume
   TransferFunction transfer;     ///< its colours and value range (opacity unused)
   /** @brief Set where the slice was asked for at a pressure level (hPa; for its label). */
   std::optional<double> pressureHpa;

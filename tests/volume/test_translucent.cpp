@@ -1,0 +1,169 @@
+// Translucent surfaces composited with the volume in depth order (issue 38, part 2;
+// frame::TranslucentLayers, docs/RENDERING.md "Translucent surfaces in depth order"): a slice
+// or curtain with opacity below 1 is peeled into layers, nearest first, and the ray caster
+// composites each where its ray crosses it. Against the CPU reference, which sorts every
+// crossing of every surface on the ray in double and marches the volume between them, at the
+// hard cases' bar (tests/support/comparison_scene.hpp: covered RMSE ≤ 0.5, no pixel off by
+// more than 8), 160 × 120.
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "atmoglobe/data/isabel.hpp"
+#include "atmoglobe/gl/debug.hpp"
+#include "atmoglobe/volume/volume_source.hpp"
+#include "comparison_scene.hpp"
+#include "headless.hpp"
+
+using namespace atmo;
+
+namespace {
+
+volume::LoadedVolume storm(const std::optional<volume::SliceRequest>& slice,
+                           const std::optional<volume::SectionRequest>& section) {
+  data::OpenOptions small;
+  small.syntheticGrid = data::GridSize{100, 100, 40};
+  std::shared_ptr<const data::Dataset> d = data::openDataset("synthetic:isabel", small).value();
+  volume::VolumeRequest r;
+  r.variable = "QCLOUD";
+  r.time = 24.0;
+  r.transfer.defaultRange = volume::TransferRequest::Default::WholeRange;
+  r.slice = slice;
+  r.section = section;
+  auto v = volume::loadVolume(d, r);
+  INFO((v ? std::string() : v.error().message));
+  REQUIRE(v.ok());
+  return std::move(v.value());
+}
+
+volume::SliceRequest sliceAt(double heightMeters, double opacity) {
+  volume::SliceRequest s;
+  s.heightMeters = heightMeters;
+  s.opacity = opacity;
+  s.transfer.defaultRange = volume::TransferRequest::Default::WholeRange;
+  return s;
+}
+
+// A curtain across the storm's centre, west to east.
+volume::SectionRequest curtainAcross(double opacity) {
+  volume::SectionRequest s;
+  s.points = volume::parseSectionPoints("--section", "-80,30.5;-69,30.5").value();
+  s.transfer.defaultRange = volume::TransferRequest::Default::WholeRange;
+  s.opacity = opacity;
+  return s;
+}
+
+// The GPU's picture of the comparison scene with @p layers translucent layers.
+io::Image gpuPicture(const volume::LoadedVolume& v, double k, const geo::Camera& camera,
+                     int layers = frame::TranslucentLayers::kDefaultLayers) {
+  scene::Renderer& renderer = test::renderer();
+  renderer.setVolume(v.steps, v.format, v.placement.extent.isGlobal());
+  renderer.setTransferFunction(v.transfer);
+  scene::FrameSettings frame;
+  frame.layers = scene::Layers::parse("volume").value();
+  frame.exaggeration = k;
+  frame.placement = v.placement;
+  frame.rayCast = v.rayCast;
+  frame.slice = v.slice;
+  frame.section = v.section;
+  frame.translucentLayers = layers;
+  REQUIRE(renderer.render(camera, frame).ok());
+  return renderer.readOutput();
+}
+
+const geo::LookAt kOblique = geo::LookAt::fromDegrees(-74.5, 30.5, 1200, -20, -50).value();
+
+}  // namespace
+
+TEST_CASE("a translucent slice above the storm: the storm shows through it, as the reference draws it",
+          "[volume][reference][slice][translucent]") {
+  // The issue's case: a slice at 16 km with opacity 0.05 over the storm, seen obliquely at
+  // k = 20. Before the layers the slice was a surface of the G-buffer and the volume stopped
+  // there: the whole storm below vanished (RMSE 42 against the same view without the slice).
+  // Now 0.05 of the slice's colour over the storm changes the picture by a few levels.
+  const volume::LoadedVolume withSlice = storm(sliceAt(16000.0, 0.05), {});
+  test::checkHardCase("translucent slice at 16 km, 0.05", withSlice, 20.0, kOblique, withSlice.transfer);
+  const geo::Camera camera = test::comparisonCamera(kOblique, 160, 120, 20.0);
+  const io::Image with = gpuPicture(withSlice, 20.0, camera);
+  const io::Image without = gpuPicture(storm({}, {}), 20.0, camera);
+  const reference::ImageError change = reference::compare(with, without).value();
+  INFO("with the slice against without: rmse " << change.rmse << " max " << change.maxError);
+  // 0.05 of a viridis colour (≤ 255 a channel, sRGB-encoded over dark cloud) moves a pixel by
+  // at most ~0.05·255 = 13 levels before encoding, a few after; the storm is all still there.
+  CHECK(change.rmse <= 6.0);
+  CHECK(change.rmse > 0.0);
+  // A half-opaque slice through the storm at 8 km: cloud above and below it.
+  const volume::LoadedVolume through = storm(sliceAt(8000.0, 0.5), {});
+  test::checkHardCase("translucent slice at 8 km, 0.5", through, 20.0, kOblique, through.transfer);
+  CHECK(gl::debugErrorCount() == 0);
+}
+
+TEST_CASE("a translucent curtain crossing a translucent slice: each pixel's order, as the reference's",
+          "[volume][reference][section][translucent]") {
+  // The curtain stands across the storm's centre, the slice cuts it at 8 km: above the slice
+  // the curtain lies behind it on some rays and in front on others, with cloud between.
+  const volume::LoadedVolume both = storm(sliceAt(8000.0, 0.4), curtainAcross(0.5));
+  test::checkHardCase("translucent curtain and slice", both, 20.0, kOblique, both.transfer);
+  // An opaque curtain behind a translucent slice: the curtain is the G-buffer's surface.
+  const volume::LoadedVolume opaqueCurtain = storm(sliceAt(8000.0, 0.4), curtainAcross(1.0));
+  test::checkHardCase("opaque curtain, translucent slice", opaqueCurtain, 20.0, kOblique,
+                      opaqueCurtain.transfer);
+  CHECK(gl::debugErrorCount() == 0);
+}
+
+TEST_CASE("past the layers' limit a pixel keeps its nearest surfaces, in order",
+          "[volume][translucent]") {
+  // The curtain and the slice: where a ray crosses both, two layers. Read back: with one
+  // layer each pixel keeps the nearest (the same distance, bit for bit, as the first of four);
+  // with four the distances rise with the layer and stop at the first empty one; and the one
+  // layer's picture differs from the four's only where a second surface was dropped.
+  const volume::LoadedVolume both = storm(sliceAt(8000.0, 0.4), curtainAcross(0.5));
+  const geo::Camera camera = test::comparisonCamera(kOblique, 160, 120, 20.0);
+  const scene::Renderer& renderer = test::renderer();
+  const io::Image one = gpuPicture(both, 20.0, camera, 1);
+  REQUIRE(renderer.translucentLayersDrawn() == 1);
+  const std::vector<float> nearest = renderer.translucentLayers().distances().readRgbaFloat();
+  const io::Image four = gpuPicture(both, 20.0, camera, 4);
+  REQUIRE(renderer.translucentLayersDrawn() == 4);
+  const std::vector<float> all = renderer.translucentLayers().distances().readRgbaFloat();
+  const std::size_t n = std::size_t(camera.widthPx()) * std::size_t(camera.heightPx());
+  REQUIRE(nearest.size() == n * 4);
+  REQUIRE(all.size() == n * 16);
+  std::size_t twoOrMore = 0, three = 0, differing = 0, differingWithOne = 0;
+  for (std::size_t p = 0; p < n; ++p) {
+    const float d0 = all[4 * p];  // layer k of pixel p at 4 (k n + p)
+    CHECK(d0 == nearest[4 * p]);
+    int count = 0;
+    float last = 0.0f;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const float d = all[4 * (k * n + p)];
+      if (d > 0.0f) {
+        CHECK(count == int(k));  // no gap before it
+        CHECK(d > last);
+        last = d;
+        ++count;
+      }
+    }
+    twoOrMore += count >= 2 ? 1 : 0;
+    three += count >= 3 ? 1 : 0;
+    // Pixel p of the pictures: row-major from the top; the layers' rows run from the bottom.
+    const std::size_t x = p % std::size_t(camera.widthPx()), y = p / std::size_t(camera.widthPx());
+    const std::size_t q = (std::size_t(camera.heightPx()) - 1 - y) * std::size_t(camera.widthPx()) + x;
+    bool same = true;
+    for (std::size_t c = 0; c < 3; ++c) same = same && one.rgba[4 * q + c] == four.rgba[4 * q + c];
+    if (!same) {
+      ++differing;
+      differingWithOne += count <= 1 ? 1 : 0;
+    }
+  }
+  INFO("pixels with two layers or more " << twoOrMore << ", three " << three << "; differing "
+                                         << differing << ", of them with one layer " << differingWithOne);
+  CHECK(twoOrMore >= 500);
+  CHECK(three == 0);  // a curtain and a slice seen from above cross a ray at most twice here
+  CHECK(differing >= 100);
+  CHECK(differingWithOne == 0);
+  CHECK(gl::debugErrorCount() == 0);
+}
