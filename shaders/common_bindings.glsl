@@ -56,6 +56,7 @@
 #define ATMO_PRESENT_VOLUME_STATS 3
 #define ATMO_PRESENT_POSITION 4  // UPSAMPLE: the G-buffer's positions, for the depth test
 #define ATMO_PRESENT_LAYER_COLOR 5  // LAYERS: the translucent layers' colours, nearest first
+#define ATMO_PRESENT_LAYER_DISTANCE 6  // and their distances (with ATMO_PRESENT_POSITION's surface)
 
 // The label pass (overlay_labels.*).
 #define ATMO_LABELS_ATLAS 0

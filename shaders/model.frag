@@ -1,8 +1,11 @@
 #version 450 core
 #include "common_bindings.glsl"
+#include "common_peel.glsl"
 // Pass 1, glTF models: base colour (factor × texture, sRGB decoded), lit by the scene's light as
 // the terrain is; MASK discards below the cutoff. Writes colour and camera-relative position, so
 // the volume stops at an opaque model exactly.
+// PEEL: a BLEND primitive as a peel pass of the translucent layers (frame::TranslucentLayers,
+// common_peel.glsl): its premultiplied colour and its distance from the camera.
 in vec3 vRel;
 in vec3 vNormal;
 in vec2 vUv;
@@ -27,6 +30,12 @@ void main() {
     if (dot(n, vRel) > 0.0) n = -n;
     float diffuse = max(dot(n, uLightDir), 0.0);
     vec3 color = uShade != 0 ? base.rgb * (0.3 + 0.7 * diffuse) : base.rgb;
+#ifdef PEEL
+    if (!peelKeeps(vRel, gl_FragCoord.z)) discard;
+    outColor = vec4(color * base.a, base.a);
+    outPosition = vec4(length(vRel));
+#else
     outColor = vec4(color, 1.0);
     outPosition = vec4(vRel, 1.0);
+#endif
 }

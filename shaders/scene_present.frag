@@ -25,12 +25,27 @@ out vec4 outColor;
 
 #ifdef LAYERS
 layout(binding = ATMO_PRESENT_LAYER_COLOR) uniform sampler2DArray uLayerColor;  // premultiplied
+layout(binding = ATMO_PRESENT_LAYER_DISTANCE) uniform sampler2DArray uLayerDistance;  // 0: none
+layout(binding = ATMO_PRESENT_POSITION) uniform sampler2D uSurfacePosition;  // w = 1 on surfaces
 uniform int uLayerCount;
 
-// The layers at px composited front to back (a layer with no surface is zero).
-vec4 layersAt(ivec2 px) {
+// The layers at px and the surface (colour `surface`, coverage a) composited front to back in
+// their order: behind a translucent globe lie the layers farther than it.
+vec4 layersAt(ivec2 px, vec3 surface, float a) {
+    vec4 s = texelFetch(uSurfacePosition, px, 0);
+    float tSurface = s.w != 0.0 ? length(s.xyz) : 3.0e38;
     vec4 acc = vec4(0.0);
-    for (int k = 0; k < uLayerCount; ++k) acc += (1.0 - acc.a) * texelFetch(uLayerColor, ivec3(px, k), 0);
+    bool passed = false;
+    for (int k = 0; k < uLayerCount; ++k) {
+        float t = texelFetch(uLayerDistance, ivec3(px, k), 0).r;
+        if (t <= 0.0) break;
+        if (!passed && t > tSurface) {
+            acc += (1.0 - acc.a) * vec4(surface * a, a);
+            passed = true;
+        }
+        acc += (1.0 - acc.a) * texelFetch(uLayerColor, ivec3(px, k), 0);
+    }
+    if (!passed) acc += (1.0 - acc.a) * vec4(surface * a, a);
     return acc;
 }
 #endif
@@ -102,8 +117,8 @@ void main() {
     color = v.rgb + (1.0 - v.a) * behind;
     sky = sky && v == vec4(0.0);
 #elif defined(LAYERS)
-    vec4 v = layersAt(px);
-    color = v.rgb + (1.0 - v.a) * color;
+    vec4 v = layersAt(px, surface.rgb, surface.a * uGlobeAlpha);
+    color = v.rgb + (1.0 - v.a) * uSky;
     sky = sky && v == vec4(0.0);
 #endif
 #ifdef MARKER

@@ -160,14 +160,24 @@ void main() {
     vec4 ground = vec4(texelFetch(uSurfaceColor, spx, 0).rgb * uSurfaceAlpha, uSurfaceAlpha);
     float cut = clamp(tSurface, tEnter, tExit);
 #ifdef LAYERS
-    samples = marchLayers(d, spx, cut, tEnter, tExit, full, from, next, acc);
-#else
-    if (cut > tEnter) samples = march(d, tEnter, cut, (cut - tEnter) / full, acc);
+    if (layered) {
+        // The surface is one layer among the others (the peel passes did not stop at it): the
+        // layers and the volume in front of it, the surface, then those behind it.
+        samples = marchLayers(d, spx, tSurface, tEnter, tExit, full, from, next, acc);
+        if (surface.w != 0.0) {
+            acc += (1.0 - acc.a) * ground;
+            crossed = 1.0;
+            samples += marchLayers(d, spx, 3.0e38, tEnter, tExit, full, from, next, acc);
+        }
+    } else
 #endif
-    if (tSurface < tExit) {
-        acc += (1.0 - acc.a) * ground;
-        crossed = 1.0;
-        samples += march(d, cut, tExit, (tExit - cut) / full, acc);
+    {
+        if (cut > tEnter) samples = march(d, tEnter, cut, (cut - tEnter) / full, acc);
+        if (tSurface < tExit) {
+            acc += (1.0 - acc.a) * ground;
+            crossed = 1.0;
+            samples += march(d, cut, tExit, (tExit - cut) / full, acc);
+        }
     }
 #endif
 #ifdef ISO

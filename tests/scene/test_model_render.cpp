@@ -1,16 +1,22 @@
 // glTF models in the G-buffer, headless: a box of known size at a known place covers exactly
 // the pixels the camera's projection of its corners says (its screen box within 1 px), at
-// k = 1 and 20; the volume stops at it.
+// k = 1 and 20; the volume stops at it. A BLEND model is a translucent layer over what lies
+// behind it.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <string>
+#include <vector>
 
+#include "atmoglobe/data/dataset.hpp"
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/gl/debug.hpp"
 #include "atmoglobe/globe/model.hpp"
 #include "atmoglobe/scene/renderer.hpp"
+#include "atmoglobe/volume/volume_source.hpp"
 #include "gltf.hpp"
 #include "headless.hpp"
 #include "scene_renderer.hpp"
@@ -118,4 +124,87 @@ TEST_CASE("a small model far away spans at least its minimum pixels", "[scene][m
   CHECK(grown >= 13);
   CHECK(grown <= 26);
   renderer().setModels({});
+}
+
+namespace {
+
+// A flat 80 × 80 km square (model +Y up), one colour, alphaMode @p mode at alpha @p alpha.
+std::shared_ptr<const globe::Model> square(const std::string& name, const std::string& mode,
+                                           double alpha) {
+  test::BoxGltf quad;
+  quad.colour = {0.1, 0.3, 0.9, alpha};
+  quad.positions = {-40000.0f, 0.0f, -40000.0f, 40000.0f, 0.0f, -40000.0f,
+                    40000.0f,  0.0f, 40000.0f,  -40000.0f, 0.0f, 40000.0f};
+  quad.indices = {0, 1, 2, 0, 2, 3};
+  const auto path = test::writeBox(std::filesystem::temp_directory_path() / "atmoglobe_test_model_render",
+                                   name, quad, [&](nlohmann::json& j) {
+                                     j["materials"][0]["alphaMode"] = mode;
+                                   });
+  auto model = globe::loadGltf(path.string());
+  REQUIRE(model.ok());
+  return model.value();
+}
+
+double srgbToLinear(std::uint8_t c) {
+  const double v = double(c) / 255.0;
+  return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+}
+
+}  // namespace
+
+TEST_CASE("a BLEND model is a translucent layer: over what lies behind it, by its alpha", "[scene][model][translucent]") {
+  // The square 30 km above the storm, seen from above: where it covers the picture, the
+  // BLEND square's pixel is α·(the OPAQUE square's) + (1 − α)·(the picture without it), in
+  // linear light, the volume and the globe behind it included (frame::TranslucentLayers, one
+  // peel pass). The tolerance: three pictures' sRGB rounding, each within half a level, is
+  // 2 levels after the linear blend is encoded again.
+  scene::Renderer& r = renderer();
+  data::OpenOptions small;
+  small.syntheticGrid = data::GridSize{60, 60, 20};
+  auto d = std::shared_ptr<const data::Dataset>(data::openDataset("synthetic:isabel", small).value());
+  volume::VolumeRequest request;
+  request.variable = "QCLOUD";
+  request.time = 24.0;
+  auto v = volume::loadVolume(d, request);
+  REQUIRE(v.ok());
+  r.setVolume(v->steps, v->format, false);
+  r.setTransferFunction(v->transfer);
+  const geo::Camera camera = geo::Camera::fromLookAt(
+      geo::LookAt::fromDegrees(-74.5, 30.5, 400.0, 0.0, -80.0).value(), 160, 120, geo::radians(45.0), 5.0);
+  scene::FrameSettings settings;
+  settings.layers = scene::Layers::parse("globe,volume").value();
+  settings.exaggeration = 5.0;
+  settings.placement = v->placement;
+  settings.rayCast = v->rayCast;
+  const globe::ModelPlacement place{-74.5, 30.5, 30000.0, 0.0, 0.0, 0.0, 1.0};
+  auto picture = [&](std::shared_ptr<const globe::Model> model) {
+    r.setModels(model ? std::vector<globe::PlacedModel>{{model, place, true}}
+                      : std::vector<globe::PlacedModel>{});
+    REQUIRE(r.render(camera, settings).ok());
+    return r.readOutput();
+  };
+  const io::Image behind = picture(nullptr);
+  const io::Image opaque = picture(square("opaque_square", "OPAQUE", 1.0));
+  REQUIRE(r.translucentLayersDrawn() == 0);
+  const double alpha = 0.4;
+  const io::Image blended = picture(square("blend_square", "BLEND", alpha));
+  REQUIRE(r.translucentLayersDrawn() == frame::TranslucentLayers::kDefaultLayers);
+  std::size_t covered = 0;
+  double worst = 0.0;
+  for (int y = 0; y < behind.height; ++y)
+    for (int x = 0; x < behind.width; ++x) {
+      const std::uint8_t *b = behind.at(x, y), *o = opaque.at(x, y), *m = blended.at(x, y);
+      if (std::equal(b, b + 3, o)) continue;  // the square does not cover it
+      ++covered;
+      for (int c = 0; c < 3; ++c) {
+        const double lin = alpha * srgbToLinear(o[c]) + (1.0 - alpha) * srgbToLinear(b[c]);
+        const double expected = 255.0 * (lin <= 0.0031308 ? 12.92 * lin : 1.055 * std::pow(lin, 1.0 / 2.4) - 0.055);
+        worst = std::max(worst, std::abs(expected - double(m[c])));
+      }
+    }
+  INFO("covered " << covered << " px, worst " << worst << " levels");
+  CHECK(covered >= 1500);
+  CHECK(worst <= 2.0);
+  r.setModels({});
+  REQUIRE(gl::debugErrorCount() == 0);
 }

@@ -21,20 +21,21 @@ struct ReferencePicture {
 inline ReferencePicture referencePicture(const volume::LoadedVolume& v, double k,
                                          const geo::Camera& camera,
                                          const volume::TransferFunction& tf,
-                                         double referenceStep) {
+                                         double referenceStep, double globeOpacity = 1.0) {
   reference::ReferenceScene scene = reference::sceneOf(v, &tf);
   scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
+  scene.globeOpacity = globeOpacity;
   reference::ReferenceOptions options;
   options.stepVoxels = referenceStep;
   return {reference::render(camera, scene, k, options), reference::renderBackground(camera, scene)};
 }
 
-// The GPU's picture of @p v against @p ref (another's: the same data served another way, a
-// resampled grid against the file's own).
-inline reference::ImageError compareWith(const volume::LoadedVolume& v, double k,
-                                         const geo::Camera& camera,
-                                         const volume::TransferFunction& tf,
-                                         const ReferencePicture& ref) {
+// The GPU's picture of the comparison scene of @p v drawn with @p tf (and @p layers
+// translucent layers, frame::TranslucentLayers; the sphere at @p globeOpacity).
+inline io::Image gpuPicture(const volume::LoadedVolume& v, double k, const geo::Camera& camera,
+                            const volume::TransferFunction& tf,
+                            int layers = frame::TranslucentLayers::kDefaultLayers,
+                            double globeOpacity = 1.0) {
   scene::Renderer* renderer = &test::renderer();
   renderer->setVolume(v.steps, v.format, v.placement.extent.isGlobal());
   renderer->setTransferFunction(tf);
@@ -45,8 +46,19 @@ inline reference::ImageError compareWith(const volume::LoadedVolume& v, double k
   frame.rayCast = v.rayCast;
   frame.slice = v.slice;
   frame.section = v.section;
+  frame.translucentLayers = layers;
+  frame.globeOpacity = globeOpacity;
   REQUIRE(renderer->render(camera, frame).ok());
-  const io::Image gpu = renderer->readOutput();
+  return renderer->readOutput();
+}
+
+// The GPU's picture of @p v against @p ref (another's: the same data served another way, a
+// resampled grid against the file's own).
+inline reference::ImageError compareWith(const volume::LoadedVolume& v, double k,
+                                         const geo::Camera& camera,
+                                         const volume::TransferFunction& tf,
+                                         const ReferencePicture& ref) {
+  const io::Image gpu = gpuPicture(v, k, camera, tf);
   // For a person looking into a failure, as the hard cases do: ATMOGLOBE_DEBUG_IMAGES=DIR
   // (each comparison writes gpu_N.png and ref_N.png there, N counting them in the run).
   if (const char* folder = std::getenv("ATMOGLOBE_DEBUG_IMAGES")) {

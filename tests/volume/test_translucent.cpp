@@ -59,19 +59,7 @@ volume::SectionRequest curtainAcross(double opacity) {
 // The GPU's picture of the comparison scene with @p layers translucent layers.
 io::Image gpuPicture(const volume::LoadedVolume& v, double k, const geo::Camera& camera,
                      int layers = frame::TranslucentLayers::kDefaultLayers) {
-  scene::Renderer& renderer = test::renderer();
-  renderer.setVolume(v.steps, v.format, v.placement.extent.isGlobal());
-  renderer.setTransferFunction(v.transfer);
-  scene::FrameSettings frame;
-  frame.layers = scene::Layers::parse("volume").value();
-  frame.exaggeration = k;
-  frame.placement = v.placement;
-  frame.rayCast = v.rayCast;
-  frame.slice = v.slice;
-  frame.section = v.section;
-  frame.translucentLayers = layers;
-  REQUIRE(renderer.render(camera, frame).ok());
-  return renderer.readOutput();
+  return test::gpuPicture(v, k, camera, v.transfer, layers);
 }
 
 const geo::LookAt kOblique = geo::LookAt::fromDegrees(-74.5, 30.5, 1200, -20, -50).value();
@@ -95,14 +83,17 @@ TEST_CASE("a translucent slice above the storm: the storm shows through it, as t
   // at most ~0.05·255 = 13 levels before encoding, a few after; the storm is all still there.
   CHECK(change.rmse <= 6.0);
   CHECK(change.rmse > 0.0);
-  // A half-opaque slice through the storm at 8 km: cloud above and below it.
-  const volume::LoadedVolume through = storm(sliceAt(8000.0, 0.5), {});
-  test::checkHardCase("translucent slice at 8 km, 0.5", through, 20.0, kOblique, through.transfer);
+  // A half-opaque slice through the storm at 5 km: cloud above and below it.
+  const volume::LoadedVolume through = storm(sliceAt(5000.0, 0.5), {});
+  test::checkHardCase("translucent slice at 5 km, 0.5", through, 20.0, kOblique, through.transfer);
   CHECK(gl::debugErrorCount() == 0);
 }
 
 TEST_CASE("a translucent curtain crossing a translucent slice: each pixel's order, as the reference's",
           "[volume][reference][section][translucent]") {
+  // A half-opaque curtain across the eye alone: the cloud in front of it and behind it.
+  const volume::LoadedVolume curtain = storm({}, curtainAcross(0.5));
+  test::checkHardCase("translucent curtain across the eye, 0.5", curtain, 20.0, kOblique, curtain.transfer);
   // The curtain stands across the storm's centre, the slice cuts it at 8 km: above the slice
   // the curtain lies behind it on some rays and in front on others, with cloud between.
   const volume::LoadedVolume both = storm(sliceAt(8000.0, 0.4), curtainAcross(0.5));
@@ -111,6 +102,60 @@ TEST_CASE("a translucent curtain crossing a translucent slice: each pixel's orde
   const volume::LoadedVolume opaqueCurtain = storm(sliceAt(8000.0, 0.4), curtainAcross(1.0));
   test::checkHardCase("opaque curtain, translucent slice", opaqueCurtain, 20.0, kOblique,
                       opaqueCurtain.transfer);
+  CHECK(gl::debugErrorCount() == 0);
+}
+
+TEST_CASE("two translucent isosurfaces and a translucent slice in one view", "[volume][reference][iso][translucent]") {
+  // The isosurfaces are found in the march (shaders/raycast/iso.glsl), the slice is a layer:
+  // on each ray the cloud's edge and the eyewall (each half opaque) and the slice at 5 km
+  // (0.4) take their places in depth order with the cloud between them. The isosurfaces' bar
+  // is theirs (tests/volume/test_isosurface.cpp: covered RMSE ≤ 1.0, max ≤ 8: a hit refined
+  // in float on the GPU lands within a fraction of a voxel of the reference's), less one
+  // pixel: the march, split at the slice, meets the cloud's edge there at a graze, where the
+  // cell's cubic finds a crossing confirmed on the ray that the reference's steps do not
+  // (still not at 1/64 of a voxel): off by 127, RMSE 0.85 with it, p99 1. So the bar here is
+  // the covered RMSE and the p99 (no more than 1 % of the pixels off by more than 8).
+  volume::LoadedVolume v = storm(sliceAt(5000.0, 0.4), {});
+  v.rayCast.iso.surfaces = {{1e-4, volume::isoPaletteColor(0), 0.5},
+                            {1.2e-3, volume::isoPaletteColor(1), 0.5}};
+  const reference::ImageError e = test::compareWithReference(v, 20.0, kOblique, v.transfer, 160, 120);
+  INFO("covered " << e.coveredPixels << " px, rmse " << e.rmseCovered << " p99 " << e.p99Covered
+                  << " max " << e.maxCovered);
+  REQUIRE(e.enoughCoverage());
+  CHECK(e.rmseCovered <= 1.0);
+  CHECK(e.p99Covered <= 8.0);
+  WARN("two translucent isosurfaces and a slice: covered rmse " << e.rmseCovered << " p99 "
+                                                                 << e.p99Covered << " max " << e.maxCovered);
+  CHECK(gl::debugErrorCount() == 0);
+}
+
+TEST_CASE("a translucent globe over data below sea level with a slice in it", "[volume][reference][slice][translucent]") {
+  // The storm's cloud put 20 km down (from −19.97 to −0.17 km: an ocean's depths, as far as
+  // the renderers know) under a globe of opacity 0.4, a slice at 10 km below sea level at
+  // 0.5 in it, k = 5: on each ray the globe, the cloud above the slice, the slice and the cloud
+  // below it, in that order. The reference takes the globe as one more crossing. (This case
+  // found the present pass compositing the layers over the globe where no ray was cast: the
+  // slice beyond the visible part's footprint drawn in front of the ground, 13 levels off.)
+  volume::LoadedVolume v = storm(sliceAt(10000.0, 0.5), {});
+  v.placement.bottomMeters -= 20000.0;
+  v.placement.topMeters -= 20000.0;
+  v.slice->heightMeters -= 20000.0;
+  const double k = 5.0, globe = 0.4;
+  const geo::Camera camera = test::comparisonCamera(kOblique, 160, 120, k);
+  const test::ReferencePicture ref = test::referencePicture(v, k, camera, v.transfer, 0.125, globe);
+  const reference::ImageError e =
+      reference::compare(test::gpuPicture(v, k, camera, v.transfer,
+                                          frame::TranslucentLayers::kDefaultLayers, globe),
+                         ref.image, &ref.background)
+          .value();
+  INFO("covered " << e.coveredPixels << " px, rmse " << e.rmseCovered << " p99 " << e.p99Covered
+                  << " max " << e.maxCovered);
+  REQUIRE(e.enoughCoverage());
+  CHECK(e.coveredPixels >= 1500);
+  CHECK(e.rmseCovered <= 0.5);
+  CHECK(e.maxCovered <= 8.0);
+  WARN("translucent globe over a slice below sea level: covered rmse " << e.rmseCovered << " p99 "
+                                                                       << e.p99Covered << " max " << e.maxCovered);
   CHECK(gl::debugErrorCount() == 0);
 }
 

@@ -1,7 +1,9 @@
 #include "atmoglobe/frame/translucent_layers.hpp"
 
 #include <cassert>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "atmoglobe/core/shader_interface.hpp"
 
@@ -31,14 +33,22 @@ Status TranslucentLayers::resize(int width, int height, int layers) {
   return Ok{};
 }
 
-void TranslucentLayers::beginPeel(gl::StateCache& state, int k, const gl::Texture& opaquePositions) {
+void TranslucentLayers::beginPeel(gl::StateCache& state, int k, const gl::Texture* opaquePositions) {
   assert(k >= 0 && k < layers_);
   state.apply({gl::DepthTest::Off, true, gl::Blend::Off, gl::Cull::Off});
   const gl::Framebuffer& fb = framebuffers_[k];
   fb.bind(width_, height_);
   for (unsigned i = 0; i < 2; ++i) fb.clearColor(i, glm::vec4(0.0f));
   fb.clearDepth(0.0f);
-  opaquePositions.bind(ATMO_PEEL_OPAQUE);
+  if (!opaquePositions) {
+    if (noSurface_.width() != width_ || noSurface_.height() != height_) {
+      noSurface_ = gl::Texture::create2D(gl::Format::RGBA8, width_, height_);
+      noSurface_.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
+      noSurface_.uploadRgba8(std::vector<std::uint8_t>(std::size_t(width_) * std::size_t(height_) * 4u, 0));
+    }
+    opaquePositions = &noSurface_;
+  }
+  opaquePositions->bind(ATMO_PEEL_OPAQUE);
   // Pass 0 reads the other (cleared, far) buffer, which keeps everything; the shader skips it.
   depth_[(k + 1) % 2].bind(ATMO_PEEL_PREVIOUS);
 }

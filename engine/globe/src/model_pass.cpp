@@ -13,8 +13,11 @@ namespace atmo::globe {
 Result<ModelPass> ModelPass::create(const gl::ShaderLibrary& shaders) {
   auto program = shaders.graphics("model.vert", "model.frag");
   if (!program) return program.error();
+  auto peel = shaders.graphics("model.vert", "model.frag", {"PEEL"});
+  if (!peel) return peel.error();
   ModelPass pass;
   pass.program_ = std::move(program.value());
+  pass.peel_ = std::move(peel.value());
   return pass;
 }
 
@@ -54,14 +57,16 @@ ModelPass::GpuModel& ModelPass::upload(const std::shared_ptr<const Model>& model
 std::size_t ModelPass::draw(gl::Device& device, const geo::Camera& camera,
                             const frame::CameraBlock& cameraBlock,
                             const std::vector<PlacedModel>& models, double exaggeration,
-                            const glm::dvec3& lightDirection, bool shade) {
+                            const glm::dvec3& lightDirection, bool shade, int peel) {
   std::size_t triangles = 0;
   if (models.empty()) return 0;
   device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off, gl::Cull::Off});
-  program_.use();
+  gl::Program& program = peel >= 0 ? peel_ : program_;
+  program.use();
   cameraBlock.bind();
-  program_.set("uLightDir", glm::vec3(lightDirection));
-  program_.set("uShade", shade ? 1 : 0);
+  program.set("uLightDir", glm::vec3(lightDirection));
+  program.set("uShade", shade ? 1 : 0);
+  if (peel >= 0) program.set("uPeelLayer", peel);
   for (const PlacedModel& pm : models) {
     if (!pm.visible || !pm.model) continue;
     GpuModel& g = upload(pm.model);
@@ -77,24 +82,31 @@ std::size_t ModelPass::draw(gl::Device& device, const geo::Camera& camera,
       const double span = distance > 0.0 ? 2.0 * radius / distance * pixelsPerRadian : 0.0;
       if (span > 0.0 && span < pm.placement.minimumPixels) linear *= pm.placement.minimumPixels / span;
     }
-    program_.set("uLinear", glm::mat3(linear));
-    program_.set("uNormal", glm::mat3(glm::transpose(glm::inverse(linear))));
-    program_.set("uOriginRel", glm::vec3(glm::dvec3(m[3]) - camera.positionMeters()));
+    program.set("uLinear", glm::mat3(linear));
+    program.set("uNormal", glm::mat3(glm::transpose(glm::inverse(linear))));
+    program.set("uOriginRel", glm::vec3(glm::dvec3(m[3]) - camera.positionMeters()));
     for (std::size_t i = 0; i < g.primitives.size(); ++i) {
       const ModelPrimitive& p = pm.model->primitives[i];
+      if ((p.alpha == AlphaMode::Blend) != (peel >= 0)) continue;  // the other pass's
       const bool textured = p.texture >= 0 && std::size_t(p.texture) < g.textures.size();
-      program_.set("uHasTexture", textured ? 1 : 0);
+      program.set("uHasTexture", textured ? 1 : 0);
       if (textured) g.textures[std::size_t(p.texture)].bind(ATMO_MODEL_BASE_COLOR);
-      program_.set("uBaseFactor", p.baseColor);
-      // BLEND is drawn as MASK at its cutoff until translucent surfaces are ordered with the
-      // volume (issue 38, part 2).
-      program_.set("uMask", p.alpha == AlphaMode::Opaque ? 0 : 1);
-      program_.set("uCutoff", p.alphaCutoff);
+      program.set("uBaseFactor", p.baseColor);
+      program.set("uMask", p.alpha == AlphaMode::Mask ? 1 : 0);
+      program.set("uCutoff", p.alphaCutoff);
       g.primitives[i].vao.drawIndexed(gl::Primitive::Triangles, g.primitives[i].count);
       triangles += std::size_t(g.primitives[i].count / 3);
     }
   }
   return triangles;
+}
+
+bool ModelPass::anyTranslucent(const std::vector<PlacedModel>& models) {
+  for (const PlacedModel& pm : models)
+    if (pm.visible && pm.model)
+      for (const ModelPrimitive& p : pm.model->primitives)
+        if (p.alpha == AlphaMode::Blend) return true;
+  return false;
 }
 
 }  // namespace atmo::globe

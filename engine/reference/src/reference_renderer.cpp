@@ -125,12 +125,16 @@ class Marcher {
 
   glm::dvec3 shadeInGrid(const dvec3& origin, const dvec3& d, IsoHit* first) const {
     const double tGlobe = geo::intersectSphere(origin, d, geo::kEarthRadiusMeters);
-    double tMax = tGlobe >= 0.0 ? tGlobe : std::numeric_limits<double>::infinity();
-    dvec3 background = tGlobe >= 0.0 ? s_.sphereLinear : s_.skyLinear;
+    const bool clearGlobe = s_.globeOpacity < 1.0;
+    double tMax = tGlobe >= 0.0 && !clearGlobe ? tGlobe : std::numeric_limits<double>::infinity();
+    dvec3 background = tGlobe >= 0.0 && !clearGlobe ? s_.sphereLinear : s_.skyLinear;
     // Opaque, the curtain and the slice are the surface the volume is drawn over (the curtain
     // first: an opaque slice is over it, the GPU's order); translucent, every crossing of each
     // is composited with the volume at its distance, in order.
     std::vector<Crossing> crossings;
+    // A translucent globe: a layer where the ray first meets it, the ray going on through.
+    if (tGlobe >= 0.0 && clearGlobe)
+      crossings.push_back({tGlobe, glm::dvec4(s_.globeOpacity * s_.sphereLinear, s_.globeOpacity)});
     if (s_.section) curtain(origin, d, tMax, background, crossings);
     if (s_.slice) slice(origin, d, tMax, background, crossings);
     std::erase_if(crossings, [&](const Crossing& c) { return !(c.t < tMax); });
@@ -168,13 +172,12 @@ class Marcher {
     }
   }
 
-  // The curtain: opaque, its nearest point before tMax becomes the background and tMax; a
-  // translucent one adds every point the ray crosses.
-  void curtain(const dvec3& o, const dvec3& d, double& tMax, dvec3& background,
-               std::vector<Crossing>& crossings) const {
-    const auto& tf = s_.section->transfer;
-    const double a = volume::surfaceOpacity(s_.section->opacity);
-    for (const auto& [t, value] : curtainHits(o, d, tMax)) {
+  // A surface's points on the ray, (t, value), coloured by @p tf at opacity @p a: opaque, the
+  // nearest before tMax becomes the background and tMax; translucent, each is a crossing.
+  static void addHits(const std::vector<std::pair<double, double>>& hits,
+                      const volume::TransferFunction& tf, double a, double& tMax,
+                      dvec3& background, std::vector<Crossing>& crossings) {
+    for (const auto& [t, value] : hits) {
       const dvec3 colour(tf.evaluate(std::clamp(value, tf.minValue(), tf.maxValue())));
       if (a < 1.0) {
         crossings.push_back({t, glm::dvec4(a * colour, a)});
@@ -185,9 +188,15 @@ class Marcher {
     }
   }
 
-  // The slice, as the curtain: opaque, where it is met first (outside its sphere the near
-  // root); translucent, at each root of its sphere (or each crossing of the surface above
-  // the ground) on the data.
+  // The curtain: every point of it the ray meets before tMax.
+  void curtain(const dvec3& o, const dvec3& d, double& tMax, dvec3& background,
+               std::vector<Crossing>& crossings) const {
+    addHits(curtainHits(o, d, tMax), s_.section->transfer, volume::surfaceOpacity(s_.section->opacity),
+            tMax, background, crossings);
+  }
+
+  // The slice: opaque, where it is met first (outside its sphere the near root); translucent,
+  // at each root of its sphere (or each crossing of the surface above the ground) on the data.
   void slice(const dvec3& o, const dvec3& d, double& tMax, dvec3& background,
              std::vector<Crossing>& crossings) const {
     const double a = volume::surfaceOpacity(s_.slice->opacity);
@@ -205,17 +214,7 @@ class Marcher {
         }
       }
     }
-    const auto& tf = s_.slice->transfer;
-    for (const auto& [t, value] : hits) {
-      const dvec3 colour(tf.evaluate(std::clamp(value, tf.minValue(), tf.maxValue())));
-      if (a < 1.0) {
-        crossings.push_back({t, glm::dvec4(a * colour, a)});
-      } else if (t < tMax) {
-        background = colour;
-        tMax = t;
-        break;
-      }
-    }
+    addHits(hits, s_.slice->transfer, a, tMax, background, crossings);
   }
 
   // The points of the curtain along the ray before @p tMax, (t, value) (exact: each segment's
@@ -834,8 +833,9 @@ std::vector<IsoHit> firstIsoHits(const geo::Camera& camera, const ReferenceScene
 
 io::Image renderBackground(const geo::Camera& camera, const ReferenceScene& scene) {
   return renderPixels(camera, [&](const dvec3& o, const dvec3& d) {
-    return geo::intersectSphere(o, d, geo::kEarthRadiusMeters) >= 0.0 ? scene.sphereLinear
-                                                                      : scene.skyLinear;
+    if (geo::intersectSphere(o, d, geo::kEarthRadiusMeters) < 0.0) return scene.skyLinear;
+    const double a = std::min(scene.globeOpacity, 1.0);
+    return a * scene.sphereLinear + (1.0 - a) * scene.skyLinear;
   });
 }
 

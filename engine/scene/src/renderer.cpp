@@ -100,7 +100,7 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   timer_.beginFrame();
   const GlobeDrawn globe = drawGlobe(camera, settings);
   if (!globe.slice) return globe.slice;
-  if (auto s = drawTranslucent(camera, settings); !s) return s;
+  if (auto s = drawTranslucent(camera, settings, globe); !s) return s;
   volumeDrawn_ = settings.layers.has(Layer::Volume) && hasVolume() && tf_;
   reduction_ = settings.cartesian ? 1 : settings.volumeReduction;
   preintegratedDrawn_ = true;
@@ -113,7 +113,7 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
       updateSkipping();
     }
     volume::RayCastSettings rayCast = settings.rayCast;
-    rayCast.surfaceAlpha = settings.comparisonScene() ? 1.0 : settings.globeOpacity;
+    rayCast.surfaceAlpha = settings.globeOpacity;
     const Status s =
         settings.cartesian
             ? rayCaster_.renderCartesian(device_, timer_, camera, cameraBlock_, gbuffer_,
@@ -151,6 +151,7 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
       settings.sunDirection
           ? *settings.sunDirection
           : glm::normalize(-camera.forward() + 0.6 * camera.up());  // a light above the camera
+  drawn.light = light;
   if (drawn.tiles) {
     if (heights) drawn.contentTopMeters = std::max(terrainModel_->heightfield().maxMeters(), 0.0);
     globe::TerrainStyle style;
@@ -216,29 +217,38 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
 // keeps each pixel's nearest fragment behind pass k − 1's and in front of the G-buffer's
 // surfaces), so that the march composites each where its ray crosses it. Every pass draws
 // every translucent surface: a few full-screen or mesh passes, k of them.
-Status Renderer::drawTranslucent(const geo::Camera& camera, const FrameSettings& settings) {
+Status Renderer::drawTranslucent(const geo::Camera& camera, const FrameSettings& settings,
+                                 const GlobeDrawn& globe) {
   layersDrawn_ = 0;
-  if (!hasVolume()) return Ok{};
-  const bool curtain = settings.section && settings.section->points.size() >= 2 &&
+  const bool curtain = hasVolume() && settings.section && settings.section->points.size() >= 2 &&
                        volume::surfaceOpacity(settings.section->opacity) < 1.0;
-  const bool slice = settings.slice && volume::surfaceOpacity(settings.slice->opacity) < 1.0;
-  if (!curtain && !slice) return Ok{};
+  const bool slice =
+      hasVolume() && settings.slice && volume::surfaceOpacity(settings.slice->opacity) < 1.0;
+  // BLEND models (the comparison scene draws no models).
+  const bool models = !settings.comparisonScene() && globe::ModelPass::anyTranslucent(models3d_);
+  if (!curtain && !slice && !models) return Ok{};
   const int count = settings.translucentLayers;
   if (count < 1 || count > frame::TranslucentLayers::kMaxLayers)
     return makeError(fmt::format("translucent layers: {} is outside 1..{}", count,
                                  frame::TranslucentLayers::kMaxLayers));
   // No more passes than a ray can cross surfaces: a slice's sphere twice, a curtain once a
-  // segment (its plane); a slice above the ground any number of times. The rest would be empty.
-  int crossings = 0;
+  // segment (its plane); a slice above the ground or models any number of times. The rest
+  // would be empty.
+  int crossings = models ? count : 0;
   if (curtain) crossings += int(settings.section->points.size()) - 1;
   if (slice) crossings += settings.slice->groundMeters ? count : 2;
   const int passes = std::min(count, crossings);
   timer_.beginPass("translucent");
   if (auto s = layers_.resize(camera.widthPx(), camera.heightPx(), count); !s) return s;
-  rayCaster_.setPlacement(settings.placement);
+  if (curtain || slice) rayCaster_.setPlacement(settings.placement);
   for (int k = 0; k < count; ++k) {
-    layers_.beginPeel(device_.state(), k, gbuffer_.position());  // cleared, drawn or not
+    // Through a translucent globe the surfaces below it are layers too: no cut at the
+    // G-buffer's surface (the march takes that surface as one more layer).
+    layers_.beginPeel(device_.state(), k, settings.globeOpacity < 1.0 ? nullptr : &gbuffer_.position());
     if (k >= passes) continue;
+    if (models)
+      modelTriangles_ += models_->draw(device_, camera, cameraBlock_, models3d_,
+                                       settings.exaggeration, globe.light, true, k);
     if (curtain)
       if (auto s = rayCaster_.renderCurtain(device_, camera, cameraBlock_, sampler(),
                                             *settings.section, settings.exaggeration, k); !s)
@@ -275,11 +285,11 @@ void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,
   outputFramebuffer_.bind(width_, height_);
   gbuffer_.color().bind(ATMO_PRESENT_COLOR);
   const bool upsample = volumeDrawn_ && reduction_ > 1;
-  if (layersDrawn_ > 0) layers_.colors().bind(ATMO_PRESENT_LAYER_COLOR);
+  if (layersDrawn_ > 0) layers_.bind(ATMO_PRESENT_LAYER_COLOR, ATMO_PRESENT_LAYER_DISTANCE);
+  if (upsample || layersDrawn_ > 0) gbuffer_.position().bind(ATMO_PRESENT_POSITION);
   if (volumeDrawn_) {
     rayCaster_.output().bind(ATMO_PRESENT_VOLUME);
     rayCaster_.statistics().bind(ATMO_PRESENT_VOLUME_STATS);
-    if (upsample) gbuffer_.position().bind(ATMO_PRESENT_POSITION);
   }
   // The marker is drawn where the target projects, if the camera sees that side of the globe.
   const glm::dvec3 target = camera.targetMeters();
@@ -310,7 +320,7 @@ void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,
     p.set("uSkySrgb", skySrgb);
     p.set("uSky", comparison ? glm::vec3(0.0f)
                              : glm::vec3(kSkyLinear[0], kSkyLinear[1], kSkyLinear[2]));
-    p.set("uGlobeAlpha", comparison ? 1.0f : float(std::clamp(settings.globeOpacity, 0.0, 1.0)));
+    p.set("uGlobeAlpha", float(std::clamp(settings.globeOpacity, 0.0, 1.0)));
     // GL's window y runs bottom to top.
     if (marker) p.set("uMarkerPx", glm::vec2(float(pixel.x), float(height_ - pixel.y)));
     device_.drawFullscreenTriangle();

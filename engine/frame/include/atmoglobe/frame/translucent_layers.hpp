@@ -26,10 +26,11 @@ class TranslucentLayers {
   Status resize(int width, int height, int layers);
   /**
    * @brief Binds peel pass @p k for drawing and clears its layer (colour, distance: 0, none)
-   * and depth (0: far); binds the G-buffer's @p opaquePositions and the previous pass's depth
-   * for the peel shaders (ATMO_PEEL_OPAQUE, ATMO_PEEL_PREVIOUS).
+   * and depth (0: far); binds the G-buffer's @p opaquePositions (null: no surface cuts the
+   * layers, a translucent globe's case) and the previous pass's depth for the peel shaders
+   * (ATMO_PEEL_OPAQUE, ATMO_PEEL_PREVIOUS).
    */
-  void beginPeel(gl::StateCache& state, int k, const gl::Texture& opaquePositions);
+  void beginPeel(gl::StateCache& state, int k, const gl::Texture* opaquePositions);
   /** @brief Binds the layers' colours and distances for sampling at @p colorUnit and @p distanceUnit. */
   void bind(unsigned colorUnit, unsigned distanceUnit) const;
 
@@ -41,6 +42,7 @@ class TranslucentLayers {
   int width_ = 0, height_ = 0, layers_ = 0;
   gl::Texture colors_, distances_;
   gl::Texture depth_[2];  // ping-pong: pass k writes depth_[k % 2] and reads the other
+  gl::Texture noSurface_;  // RGBA8 zeros (w = 0: no surface), made when first asked for
   gl::Framebuffer framebuffers_[kMaxLayers];
 };
 

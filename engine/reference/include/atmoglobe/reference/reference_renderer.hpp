@@ -46,6 +46,9 @@ struct ReferenceScene {
   std::optional<volume::Section> section;
   glm::dvec3 sphereLinear{0.05};
   glm::dvec3 skyLinear{0.0};
+  /** @brief Below 1: the sphere is one more translucent layer on the ray (the GPU's
+   * `--globe-opacity`), what lies beyond it (data below sea level) composited behind it. */
+  double globeOpacity = 1.0;
 };
 
 /** @brief The scene of a loaded volume: its placement, steps and stored format, drawn with

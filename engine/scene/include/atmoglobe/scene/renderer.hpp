@@ -307,13 +307,15 @@ class Renderer {
     bool tiles = false;
     double contentTopMeters = 0.0, contentPx = 0.0;
     Status slice = Ok{};  // the slice and curtain passes' outcome
+    glm::dvec3 light{0.0};  // towards the scene's light (models, terrain)
   };
   /** @brief Pass 1: the G-buffer (terrain tiles or the sphere, then the overlays). */
   GlobeDrawn drawGlobe(const geo::Camera& camera, const FrameSettings& settings);
   void drawModels(const geo::Camera& camera, const FrameSettings& settings,
                   const glm::dvec3& light, GlobeDrawn& drawn);
   /** @brief The translucent surfaces peeled into layers_ (none: layersDrawn_ 0). */
-  Status drawTranslucent(const geo::Camera& camera, const FrameSettings& settings);
+  Status drawTranslucent(const geo::Camera& camera, const FrameSettings& settings,
+                         const GlobeDrawn& globe);
   /** @brief The present pass: G-buffer and volume over the sky into the output, then labels. */
   void present(const geo::Camera& camera, const FrameSettings& settings, const GlobeDrawn& globe);
 
