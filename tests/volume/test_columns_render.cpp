@@ -76,12 +76,15 @@ TEST_CASE("isosurfaces, a slice above the ground and a curtain on levels in thei
   // ridge), a slice 150 m above the ground (through the layer's core, whatever the ground
   // does) and a curtain across the ridge: each found in the columns' own levels by the GPU
   // (shaders/raycast/iso.glsl, the slice and curtain passes) and by the reference in double.
-  // The hard cases' bar; the reference at 1/16 of a voxel as above.
+  // The hard cases' bar; the reference at its default 1/8 of a voxel: what these views test
+  // is the surfaces, which the reference finds exactly whatever its step (measured on
+  // llvmpipe: RMSE 0.20, 0.28, 0.30, max 1, 2, 2; at 1/16 0.20, 0.27, 0.29, max 1, 1, 2, at
+  // twice the time).
   const auto tf = test::hardCaseTransfer(0.0, 1.0, 0.1);
   const auto look = geo::LookAt::fromDegrees(10.0, 45.0, 260, 75, -25).value();
   auto iso = load(false);
   iso.rayCast.iso.surfaces = volume::parseIsoList("0.5:white").value();
-  test::checkHardCase("ridge isosurfaces k = 20", iso, 20.0, look, tf, 1.0 / 16.0);
+  test::checkHardCase("ridge isosurfaces k = 20", iso, 20.0, look, tf);
   volume::SliceRequest slice;
   slice.heightMeters = test::RidgeColumns::kLayerMeters;
   slice.aboveGround = true;
@@ -92,7 +95,7 @@ TEST_CASE("isosurfaces, a slice above the ground and a curtain on levels in thei
   // the levels: tests/volume/test_slice.cpp frames its slice likewise).
   const auto agl = load(false, slice);
   test::checkHardCase("ridge slice above ground k = 20", agl, 20.0,
-                      geo::LookAt::fromDegrees(10.0, 45.0, 60, 90, -35).value(), tf, 1.0 / 16.0);
+                      geo::LookAt::fromDegrees(10.0, 45.0, 60, 90, -35).value(), tf);
   // Its colours span the values it shows: each column's fog 150 m above its ground, linear in
   // height between the column's own levels (before session 30 the range was read at fixed
   // heights, as if the levels were the axis', and missed the layer).
@@ -113,7 +116,7 @@ TEST_CASE("isosurfaces, a slice above the ground and a curtain on levels in thei
   CHECK(agl.slice->transfer.minValue() >= lo - 1e-3);  // the range's percentiles lie within
   CHECK(agl.slice->transfer.maxValue() <= hi + 1e-3);
   CHECK(agl.slice->transfer.maxValue() - agl.slice->transfer.minValue() >= 0.5 * (hi - lo));
-  test::checkHardCase("ridge curtain k = 20", load(false, {}, section), 20.0, look, tf, 1.0 / 16.0);
+  test::checkHardCase("ridge curtain k = 20", load(false, {}, section), 20.0, look, tf);
 }
 
 TEST_CASE("levels in their columns on a global grid: across the antimeridian and over the poles",
