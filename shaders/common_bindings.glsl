@@ -42,7 +42,7 @@
 #define ATMO_RAYCAST_LAYER_COLOR 23
 #define ATMO_RAYCAST_LAYER_DISTANCE 24
 #define ATMO_TEXTURE_UNITS 25
-// A peel pass (common_peel.glsl): the opaque surfaces' depth and the previous peel's.
+// A peel pass (common_peel.glsl): the opaque surfaces' positions and the previous peel's depth.
 #define ATMO_PEEL_OPAQUE 23
 #define ATMO_PEEL_PREVIOUS 24
 // The slice pass (volume_slice.frag) uses the volume's units, its own transfer function in

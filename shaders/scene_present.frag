@@ -6,9 +6,9 @@
 // VOLUME: the ray caster's image is composited (drawn only over the ray caster's footprint;
 // elsewhere it is empty). UPSAMPLE (with VOLUME): that image was cast at reduced resolution
 // and is upsampled against the G-buffer's depths. MARKER: the target's ring. LAYERS (without
-// VOLUME): the translucent surfaces' layers (frame::TranslucentLayers), nearest first, over the
-// surface where no ray was cast (inside its footprint the ray caster composited them, in depth
-// order with the volume).
+// VOLUME): the translucent surfaces' layers (frame::TranslucentLayers) where no ray was cast,
+// composited with the surface in their order (inside its footprint the ray caster composited
+// them, in depth order with the volume).
 // Sky, where nothing is over it, is written as the exact code uSkySrgb, as the renderer's clear
 // writes it outside the rectangle that can hold more than sky.
 #include "common_color.glsl"

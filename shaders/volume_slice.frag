@@ -53,7 +53,7 @@ float groundAt(vec2 f) {
 }
 #endif
 
-layout(location = 0) out vec4 outColor;  // premultiplied (blended onto target 0 only)
+layout(location = 0) out vec4 outColor;  // premultiplied (with PEEL, the layer's colour)
 // The G-buffer's position (w = 1), or with PEEL the distance from the camera (a layer's R32F).
 layout(location = 1) out vec4 outPosition;
 

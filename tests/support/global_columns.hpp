@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "atmoglobe/geo/earth.hpp"
-#include "field_dataset.hpp"
+#include "columns_dataset.hpp"
 
 namespace atmo::test {
 
-class GlobalColumns final : public FieldDataset {
+class GlobalColumns final : public ColumnsDataset {
  public:
   static constexpr std::size_t kNx = 72, kNy = 36, kNz = 16;
   static constexpr double kTopMeters = 20000.0, kLayerMeters = 1500.0;
@@ -40,22 +40,8 @@ class GlobalColumns final : public FieldDataset {
     extent_ = geo::GeoExtent::fromDegrees(-180.0, -90.0 + half, 180.0, 90.0 - half).value();
     variables_ = {{"cloud", "cloud layer", "1", {"time", "z", "y", "x"}, 0.0, 1.0, "", ""}};
     verticalKind_ = data::VerticalKind::TerrainFollowing;
-    const std::size_t plane = kNx * kNy;
-    heights_ = std::make_shared<std::vector<float>>(plane * kNz);
-    std::vector<double> mean(kNz, 0.0);
-    double lowest = 1e30, highest = -1e30;
-    for (std::size_t j = 0; j < kNy; ++j)
-      for (std::size_t i = 0; i < kNx; ++i) {
-        const double g = ground(i, j);
-        groundMeters_.push_back(float(g));
-        for (std::size_t k = 0; k < kNz; ++k) {
-          const double z = levelHeight(g, k);
-          (*heights_)[i + kNx * j + plane * k] = float(z);
-          mean[k] += z / double(plane);
-          if (k == 0) lowest = std::min(lowest, z);
-          if (k + 1 == kNz) highest = std::max(highest, z);
-        }
-      }
+    const auto [mean, lowest, highest] = buildColumns(
+        kNx, kNy, kNz, [this](std::size_t i, std::size_t j) { return ground(i, j); }, levelHeight);
     groundSource_ = "the mountains";
     vertical_.values = mean;
     vertical_.name = "level";
@@ -81,19 +67,6 @@ class GlobalColumns final : public FieldDataset {
     return g + 30.0 + (kTopMeters - g - 30.0) * eta;
   }
 
-  Result<data::Field> readLevels(const std::string& v, std::size_t step, std::size_t first,
-                                 std::size_t count) const override {
-    auto f = FieldDataset::readLevels(v, step, first, count);
-    if (!f) return f;
-    const std::size_t plane = kNx * kNy;
-    f->heights = first == 0 && count == kNz
-                     ? heights_
-                     : std::make_shared<const std::vector<float>>(
-                           heights_->begin() + std::ptrdiff_t(first * plane),
-                           heights_->begin() + std::ptrdiff_t((first + count) * plane));
-    return f;
-  }
-
  private:
   float pointValue(std::size_t i, std::size_t j, std::size_t k, std::size_t) const override {
     const double g = ground(i, j), above = levelHeight(g, k) - g;
@@ -101,7 +74,6 @@ class GlobalColumns final : public FieldDataset {
     return float(layer * (0.6 + 0.4 * std::cos(3.0 * lon_.values[i])));
   }
 
-  std::shared_ptr<std::vector<float>> heights_;
 };
 
 }  // namespace atmo::test

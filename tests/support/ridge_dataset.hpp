@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "atmoglobe/geo/earth.hpp"
-#include "field_dataset.hpp"
+#include "columns_dataset.hpp"
 
 namespace atmo::test {
 
-class RidgeColumns final : public FieldDataset {
+class RidgeColumns final : public ColumnsDataset {
  public:
   static constexpr double kRidgeMeters = 3000.0, kLayerMeters = 150.0, kTopMeters = 12000.0;
   static constexpr std::size_t kNx = 97, kNy = 25, kNz = 30;
@@ -39,22 +39,7 @@ class RidgeColumns final : public FieldDataset {
     extent_ = geo::GeoExtent::fromDegrees(9.0, 44.7, 11.0, 45.3).value();
     variables_ = {{"fog", "fog layer", "1", {"time", "z", "y", "x"}, 0.0, 1.0, "", ""}};
     verticalKind_ = data::VerticalKind::TerrainFollowing;
-    const std::size_t plane = kNx * kNy;
-    heights_ = std::make_shared<std::vector<float>>(plane * kNz);
-    std::vector<double> mean(kNz, 0.0);
-    double lowest = 1e30, highest = -1e30;
-    for (std::size_t j = 0; j < kNy; ++j)
-      for (std::size_t i = 0; i < kNx; ++i) {
-        const double g = ground(i, j);
-        groundMeters_.push_back(float(g));
-        for (std::size_t k = 0; k < kNz; ++k) {
-          const double z = levelHeight(g, k);
-          (*heights_)[i + kNx * j + plane * k] = float(z);
-          mean[k] += z / double(plane);
-          if (k == 0) lowest = std::min(lowest, z);
-          if (k + 1 == kNz) highest = std::max(highest, z);
-        }
-      }
+    const auto [mean, lowest, highest] = buildColumns(kNx, kNy, kNz, ground, levelHeight);
     groundSource_ = "the ridge";
     if (fixedHeights) {
       const double step = (highest - lowest) / double(4 * (kNz - 1));
@@ -87,20 +72,6 @@ class RidgeColumns final : public FieldDataset {
     return std::exp(-std::pow((aboveGround - kLayerMeters) / 60.0, 2.0));
   }
 
-  // Levels first … first + count − 1 (readStep's too), each node's height beside its value.
-  Result<data::Field> readLevels(const std::string& v, std::size_t step, std::size_t first,
-                                 std::size_t count) const override {
-    auto f = FieldDataset::readLevels(v, step, first, count);
-    if (!f || !columnLevels_) return f;
-    const std::size_t plane = kNx * kNy;
-    f->heights = first == 0 && count == kNz
-                     ? heights_
-                     : std::make_shared<const std::vector<float>>(
-                           heights_->begin() + std::ptrdiff_t(first * plane),
-                           heights_->begin() + std::ptrdiff_t((first + count) * plane));
-    return f;
-  }
-
  private:
   float pointValue(std::size_t i, std::size_t j, std::size_t k, std::size_t) const override {
     const double g = ground(i, j);
@@ -117,7 +88,6 @@ class RidgeColumns final : public FieldDataset {
     return float(value);
   }
 
-  std::shared_ptr<std::vector<float>> heights_;
 };
 
 }  // namespace atmo::test

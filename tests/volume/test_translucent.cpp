@@ -4,7 +4,7 @@
 // composites each where its ray crosses it. Against the CPU reference, which sorts every
 // crossing of every surface on the ray in double and marches the volume between them, at the
 // hard cases' bar (tests/support/comparison_scene.hpp: covered RMSE ≤ 0.5, no pixel off by
-// more than 8), 160 × 120.
+// more than 8; the isosurfaces' case has its own, stated there), 160 × 120.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cstddef>

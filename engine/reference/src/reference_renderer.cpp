@@ -199,22 +199,24 @@ class Marcher {
   // at each root of its sphere (or each crossing of the surface above the ground) on the data.
   void slice(const dvec3& o, const dvec3& d, double& tMax, dvec3& background,
              std::vector<Crossing>& crossings) const {
-    const double a = volume::surfaceOpacity(s_.slice->opacity);
+    const bool translucent = volume::isTranslucent(s_.slice->opacity);
     std::vector<std::pair<double, double>> hits;
     if (s_.slice->groundMeters) {
-      hits = groundSliceHits(o, d, tMax, a < 1.0);
+      hits = groundSliceHits(o, d, tMax, translucent);
     } else {
       double t0, t1, value;
       const double r = geo::kEarthRadiusMeters + s_.slice->heightMeters * k_;
       if (sphereRoots(o, d, r, t0, t1)) {
+        // From outside the near root is met first, translucent the far one too; from inside
+        // the far one alone.
         const bool outside = glm::length(o) > r;
-        for (double t : {t0, t1}) {
-          if (outside != (t == t0) && !(a < 1.0 && outside)) continue;  // opaque: the first root it meets
+        for (const double t : outside ? (translucent ? std::vector{t0, t1} : std::vector{t0})
+                                      : std::vector{t1})
           if (t > 0.0 && t < tMax && sliceValue(o + t * d, value)) hits.push_back({t, value});
-        }
       }
     }
-    addHits(hits, s_.slice->transfer, a, tMax, background, crossings);
+    addHits(hits, s_.slice->transfer, volume::surfaceOpacity(s_.slice->opacity), tMax, background,
+            crossings);
   }
 
   // The points of the curtain along the ray before @p tMax, (t, value) (exact: each segment's

@@ -195,14 +195,14 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
   // below it are covered (drawn before it, their pull towards the camera would bring them
   // through it). A translucent one is peeled after pass 1 (drawTranslucent).
   const bool section = settings.section && settings.section->points.size() >= 2 && hasVolume();  // one: being picked
-  if (section && volume::surfaceOpacity(settings.section->opacity) >= 1.0) {
+  if (section && !volume::isTranslucent(settings.section->opacity)) {
     rayCaster_.setPlacement(settings.placement);
     drawn.slice = rayCaster_.renderCurtain(device_, camera, cameraBlock_, sampler(),
                                            *settings.section, settings.exaggeration);
   }
   if (section) drawn.contentTopMeters = std::max(drawn.contentTopMeters, settings.placement.topMeters);
   if (settings.slice && hasVolume() && drawn.slice) {
-    if (volume::surfaceOpacity(settings.slice->opacity) >= 1.0) {
+    if (!volume::isTranslucent(settings.slice->opacity)) {
       rayCaster_.setPlacement(settings.placement);
       drawn.slice = rayCaster_.renderSlice(device_, camera, cameraBlock_, sampler(),
                                            *settings.slice, settings.exaggeration);
@@ -213,17 +213,16 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
   return drawn;
 }
 
-// The translucent slice and curtain, peeled nearest first into layers_ (depth peeling: pass k
-// keeps each pixel's nearest fragment behind pass k − 1's and in front of the G-buffer's
-// surfaces), so that the march composites each where its ray crosses it. Every pass draws
-// every translucent surface: a few full-screen or mesh passes, k of them.
+// The translucent slice, curtain and BLEND models, peeled nearest first into layers_ (depth
+// peeling: pass k keeps each pixel's nearest fragment behind pass k − 1's and in front of the
+// G-buffer's surfaces), so that the march composites each where its ray crosses it. Every pass
+// draws every translucent surface: a few full-screen or mesh passes, k of them.
 Status Renderer::drawTranslucent(const geo::Camera& camera, const FrameSettings& settings,
                                  const GlobeDrawn& globe) {
   layersDrawn_ = 0;
   const bool curtain = hasVolume() && settings.section && settings.section->points.size() >= 2 &&
-                       volume::surfaceOpacity(settings.section->opacity) < 1.0;
-  const bool slice =
-      hasVolume() && settings.slice && volume::surfaceOpacity(settings.slice->opacity) < 1.0;
+                       volume::isTranslucent(settings.section->opacity);
+  const bool slice = hasVolume() && settings.slice && volume::isTranslucent(settings.slice->opacity);
   // BLEND models (the comparison scene draws no models).
   const bool models = !settings.comparisonScene() && globe::ModelPass::anyTranslucent(models3d_);
   if (!curtain && !slice && !models) return Ok{};

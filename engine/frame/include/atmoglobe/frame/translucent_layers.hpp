@@ -1,9 +1,10 @@
 #pragma once
 /** @file
  * Translucent surfaces in depth order (issue 38): every surface drawn with opacity below 1 (a
- * slice, a curtain) is not blended into the G-buffer but peeled into up to kMaxLayers layers,
- * nearest first (depth peeling: pass k keeps, per pixel, the nearest fragment farther than the
- * one pass k − 1 kept and nearer than the opaque surfaces). Each layer holds the surface's
+ * slice, a curtain, a glTF model's BLEND primitives) is not blended into the G-buffer but
+ * peeled into up to kMaxLayers layers, nearest first (depth peeling: pass k keeps, per pixel,
+ * the nearest fragment farther than the one pass k − 1 kept and nearer than the opaque
+ * surfaces; under a translucent globe, nearer than nothing). Each layer holds the surface's
  * premultiplied colour and its distance from the camera, so that the ray caster composites it
  * with the volume exactly where its ray crosses it, and the present pass where no volume is.
  * A pixel crossed by more surfaces than the layers keeps the nearest ones: the rest are not

@@ -38,11 +38,13 @@ struct ReferenceScene {
   /** @brief Isosurfaces, found by root finding on the trilinear field (and whether the volume
    * is drawn with them). */
   volume::IsoSettings iso;
-  /** @brief A horizontal slice, an opaque (or semi-opaque) surface at R + H·k coloured by its
-   * transfer function where the data is valid, which the volume is drawn in front of. */
+  /** @brief A horizontal slice at R + H·k coloured by its transfer function where the data is
+   * valid: opaque, the surface the volume is drawn in front of; translucent, composited with
+   * the volume at each crossing, in order. */
   std::optional<volume::Slice> slice;
-  /** @brief A vertical section, an opaque curtain from the bottom to the top of the data at
-   * R + h·k, met by an exact ray-plane test per segment, coloured where the data is valid. */
+  /** @brief A vertical section, a curtain from the bottom to the top of the data at R + h·k,
+   * met by an exact ray-plane test per segment, coloured where the data is valid; opaque or
+   * translucent as the slice. */
   std::optional<volume::Section> section;
   glm::dvec3 sphereLinear{0.05};
   glm::dvec3 skyLinear{0.0};

@@ -77,9 +77,9 @@ struct FrameSettings {
   /** @brief A vertical section of that volume, a curtain: opaque in pass 1, or translucent. */
   std::optional<volume::Section> section;
   /**
-   * @brief How many translucent surfaces (a slice or curtain with opacity below 1) a pixel
-   * composites with the volume in depth order, 1..frame::TranslucentLayers::kMaxLayers; past
-   * that, the nearest ones (docs/RENDERING.md, "Translucent surfaces in depth order").
+   * @brief How many translucent surfaces (a slice or curtain with opacity below 1, a BLEND
+   * model) a pixel composites with the volume in depth order,
+   * 1..frame::TranslucentLayers::kMaxLayers; past that, the nearest ones (docs/RENDERING.md, "Translucent surfaces in depth order").
    */
   int translucentLayers = frame::TranslucentLayers::kDefaultLayers;
   /** @brief The 2D field set by setField, drawn over the terrain or the sphere (not on the

@@ -28,6 +28,9 @@ inline constexpr Limits<double> kSliceOpacityLimits{0.05, 1.0};
 inline double surfaceOpacity(double opacity) {
   return std::clamp(opacity, kSliceOpacityLimits.min, kSliceOpacityLimits.max);
 }
+/** @brief Whether a surface of @p opacity is translucent: peeled and composited in depth order
+ * rather than drawn into the G-buffer. */
+inline bool isTranslucent(double opacity) { return surfaceOpacity(opacity) < 1.0; }
 
 struct Slice {
   /** @brief Above sea level, not exaggerated; above ground where groundMeters is set. */
