@@ -40,6 +40,8 @@ reference::ReferenceScene referenceScene(const ViewOptions& o) {
   scene.sphereLinear =
       glm::dvec3(scene::kComparisonSphereLinear[0], scene::kComparisonSphereLinear[1],
                  scene::kComparisonSphereLinear[2]);
+  scene.models = o.globe.models;
+  scene.globeOpacity = o.frame.globeOpacity;
   return scene;
 }
 

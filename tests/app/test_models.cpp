@@ -127,3 +127,44 @@ TEST_CASE("the viewer keeps its models in a state file, and render draws them fr
   CHECK(count > 100);
   CHECK(diff == 0);
 }
+
+TEST_CASE("render --renderer reference draws the models too: a textured Khronos box in the storm",
+          "[cli][render][model][reference]") {
+  // Debian's assimp-testmodels BoxTextured.glb (1 m about its centre, scaled to 60 km: from
+  // −10 to 50 km at 1 km·k, k = 20) in the comparison scene (--layers volume), seen from straight
+  // above so that its top face spans about 230 pixels of its 211-texel image: magnified, where
+  // the GPU's mipmapped texture samples the full-size image as the reference's bilinear does
+  // (minified, the two filters differ: docs/GLOBE.md, Models). The hard cases' RMSE over the
+  // covered pixels (≤ 0.5; measured 0.09, max 1), and the p99 ≤ 8 rather than the max: a pixel
+  // centre within GL's sub-pixel snapping of the box's edge may fall the other side of it
+  // (tests/volume/test_translucent.cpp leaves those out).
+  const std::string model = "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb";
+  REQUIRE(fs::exists(model));
+  const std::string view = " synthetic:isabel --grid 100x100x40 --time 24 --size 320x240 --vscale 20"
+                           " --camera=-75.5,29.9,125,20,-90 --layers volume --no-legend --model '" +
+                           model + "@-75.5,29.9,1000,20,0,0,60000'";
+  const fs::path ref = scratch() / "model_ref.png", gpu = scratch() / "model_gpu.png";
+  const Run r = run("render" + view + " --renderer reference --out '" + ref.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const Run g = run("render" + view + " --out '" + gpu.string() + "' --compare '" + ref.string() + "'");
+  INFO(g.out << g.err);
+  REQUIRE(g.code == 0);
+  const auto c = atmo::test::coveredOf(g.out + g.err);
+  REQUIRE(c);
+  CHECK(c->share > 10.0);
+  CHECK(c->rmse <= 0.5);
+  CHECK(c->p99 <= 8.0);
+  // The box is there, textured: of the file's two colours (a white ground, a blue and green
+  // logo) some pixels are each.
+  const atmo::io::Image image = atmo::io::readImage(gpu).value();
+  int white = 0, blue = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = image.at(x, y);
+      white += p[0] > 200 && p[1] > 200 && p[2] > 200 ? 1 : 0;
+      blue += p[2] > p[0] + 60 ? 1 : 0;
+    }
+  CHECK(white > 200);
+  CHECK(blue > 200);
+}

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "atmoglobe/reference/reference_renderer.hpp"
 #include "atmoglobe/scene/renderer.hpp"
@@ -21,22 +22,27 @@ struct ReferencePicture {
 inline ReferencePicture referencePicture(const volume::LoadedVolume& v, double k,
                                          const geo::Camera& camera,
                                          const volume::TransferFunction& tf,
-                                         double referenceStep, double globeOpacity = 1.0) {
+                                         double referenceStep, double globeOpacity = 1.0,
+                                         const std::vector<globe::PlacedModel>& models = {}) {
   reference::ReferenceScene scene = reference::sceneOf(v, &tf);
   scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
   scene.globeOpacity = globeOpacity;
+  scene.models = models;
   reference::ReferenceOptions options;
   options.stepVoxels = referenceStep;
   return {reference::render(camera, scene, k, options), reference::renderBackground(camera, scene)};
 }
 
 // The GPU's picture of the comparison scene of @p v drawn with @p tf (and @p layers
-// translucent layers, frame::TranslucentLayers; the sphere at @p globeOpacity).
+// translucent layers, frame::TranslucentLayers; the sphere at @p globeOpacity; @p models on it,
+// unlit as the comparison scene draws them).
 inline io::Image gpuPicture(const volume::LoadedVolume& v, double k, const geo::Camera& camera,
                             const volume::TransferFunction& tf,
                             int layers = frame::TranslucentLayers::kDefaultLayers,
-                            double globeOpacity = 1.0) {
+                            double globeOpacity = 1.0,
+                            const std::vector<globe::PlacedModel>& models = {}) {
   scene::Renderer* renderer = &test::renderer();
+  renderer->setModels(models);  // the shared renderer: none left from another test
   renderer->setVolume(v.steps, v.format, v.placement.extent.isGlobal());
   renderer->setTransferFunction(tf);
   scene::FrameSettings frame;
@@ -52,6 +58,17 @@ inline io::Image gpuPicture(const volume::LoadedVolume& v, double k, const geo::
   return renderer->readOutput();
 }
 
+// For a person looking into a failure, as the hard cases do: ATMOGLOBE_DEBUG_IMAGES=DIR (each
+// comparison writes gpu_N.png and ref_N.png there, N counting them in the run).
+inline void writeDebugImages(const io::Image& gpu, const io::Image& ref) {
+  if (const char* folder = std::getenv("ATMOGLOBE_DEBUG_IMAGES")) {
+    static int count = 0;
+    const std::string n = std::to_string(count++);
+    (void)io::writePng(std::filesystem::path(folder) / ("gpu_" + n + ".png"), gpu);
+    (void)io::writePng(std::filesystem::path(folder) / ("ref_" + n + ".png"), ref);
+  }
+}
+
 // The GPU's picture of @p v against @p ref (another's: the same data served another way, a
 // resampled grid against the file's own).
 inline reference::ImageError compareWith(const volume::LoadedVolume& v, double k,
@@ -59,14 +76,7 @@ inline reference::ImageError compareWith(const volume::LoadedVolume& v, double k
                                          const volume::TransferFunction& tf,
                                          const ReferencePicture& ref) {
   const io::Image gpu = gpuPicture(v, k, camera, tf);
-  // For a person looking into a failure, as the hard cases do: ATMOGLOBE_DEBUG_IMAGES=DIR
-  // (each comparison writes gpu_N.png and ref_N.png there, N counting them in the run).
-  if (const char* folder = std::getenv("ATMOGLOBE_DEBUG_IMAGES")) {
-    static int count = 0;
-    const std::string n = std::to_string(count++);
-    (void)io::writePng(std::filesystem::path(folder) / ("gpu_" + n + ".png"), gpu);
-    (void)io::writePng(std::filesystem::path(folder) / ("ref_" + n + ".png"), ref.image);
-  }
+  writeDebugImages(gpu, ref.image);
   return reference::compare(gpu, ref.image, &ref.background).value();
 }
 

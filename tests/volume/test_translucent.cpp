@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cstddef>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,7 +16,9 @@
 #include "atmoglobe/data/isabel.hpp"
 #include "atmoglobe/gl/debug.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
+#include "atmoglobe/globe/model.hpp"
 #include "comparison_scene.hpp"
+#include "gltf.hpp"
 #include "headless.hpp"
 
 using namespace atmo;
@@ -156,6 +159,126 @@ TEST_CASE("a translucent globe over data below sea level with a slice in it", "[
   CHECK(e.maxCovered <= 8.0);
   WARN("translucent globe over a slice below sea level: covered rmse " << e.rmseCovered << " p99 "
                                                                        << e.p99Covered << " max " << e.maxCovered);
+  CHECK(gl::debugErrorCount() == 0);
+}
+
+namespace {
+
+// A box 300 km square and 100 km tall (scene metres: not exaggerated, as a model is not) in the
+// storm south-west of the eye, its base at 4 km·k, of colour (0.9, 0.45, 0.1) at @p alpha in
+// @p mode; k = 20 puts it across 4–9 km of the data's heights, cloud above, below and inside.
+globe::PlacedModel boxInStorm(const std::string& mode, double alpha) {
+  test::BoxGltf box;
+  box.halfX = box.halfZ = 150e3;
+  box.height = 100e3;
+  box.colour = {0.9, 0.45, 0.1, alpha};
+  const auto dir = std::filesystem::temp_directory_path() / "atmoglobe_test_translucent_models";
+  const auto file = test::writeBox(dir, "box_" + mode, box, [&](nlohmann::json& j) {
+    j["materials"][0]["alphaMode"] = mode;
+  });
+  auto model = globe::loadGltf(file.string());
+  INFO((model ? std::string() : model.error().message));
+  REQUIRE(model.ok());
+  globe::ModelPlacement place;
+  place.longitudeDeg = -76.0;
+  place.latitudeDeg = 29.5;
+  place.altitudeMeters = 4000.0;
+  place.headingDeg = 30.0;
+  return {model.value(), place, true};
+}
+
+// GL rasterises a triangle from its corners snapped to a sub-pixel grid (at least 4 bits, the
+// GL 4.5 spec's SUBPIXEL_BITS minimum; llvmpipe 8): a pixel whose centre lies within 1/16 px of
+// a model's projected edge may fall either side of it, where the reference's exact test puts
+// it on one. Those pixels are left out (set equal in both pictures and their background) and
+// counted: some 75 of the 6000 covered pixels on the boxes here.
+std::size_t leaveOutModelEdges(io::Image& gpu, test::ReferencePicture& ref, const geo::Camera& camera,
+                               const std::vector<globe::PlacedModel>& models, double k) {
+  std::vector<std::pair<glm::dvec2, glm::dvec2>> edges;
+  for (const globe::PlacedModel& pm : models) {
+    const glm::dmat4 m = globe::modelToView(pm, camera, k);
+    for (const globe::ModelPrimitive& p : pm.model->primitives)
+      for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3)
+        for (std::size_t e = 0; e < 3; ++e) {
+          const auto corner = [&](std::size_t c) {
+            const glm::dvec3 q = glm::dvec3(m * glm::dvec4(glm::dvec3(p.vertices[p.indices[i + c]].position), 1.0));
+            const glm::dvec3 px = camera.projectToPixel(q);
+            REQUIRE(px.z > 0.0);  // in front of the camera: its projection is the edge's
+            return glm::dvec2(px);
+          };
+          edges.push_back({corner(e), corner((e + 1) % 3)});
+        }
+  }
+  std::size_t left = 0;
+  for (int y = 0; y < camera.heightPx(); ++y)
+    for (int x = 0; x < camera.widthPx(); ++x) {
+      const glm::dvec2 c(x + 0.5, y + 0.5);
+      bool near = false;
+      for (const auto& [a, b] : edges) {
+        const glm::dvec2 ab = b - a;
+        const double len2 = glm::dot(ab, ab);
+        const double u = len2 > 0.0 ? std::clamp(glm::dot(c - a, ab) / len2, 0.0, 1.0) : 0.0;
+        near = near || glm::length(c - (a + u * ab)) < 1.0 / 16.0;
+      }
+      if (!near) continue;
+      ++left;
+      std::copy_n(ref.background.at(x, y), 4, gpu.at(x, y));
+      std::copy_n(ref.background.at(x, y), 4, ref.image.at(x, y));
+    }
+  return left;
+}
+
+// The comparison scene with @p models against the reference's, at the hard cases' bar (less
+// the pixels on a model's edges, leaveOutModelEdges).
+reference::ImageError compareWithModels(const std::string& label, const volume::LoadedVolume& v,
+                                        double k, const std::vector<globe::PlacedModel>& models) {
+  const geo::Camera camera = test::comparisonCamera(kOblique, 160, 120, k);
+  test::ReferencePicture ref = test::referencePicture(v, k, camera, v.transfer, 0.125, 1.0, models);
+  io::Image gpu = test::gpuPicture(v, k, camera, v.transfer,
+                                   frame::TranslucentLayers::kDefaultLayers, 1.0, models);
+  test::writeDebugImages(gpu, ref.image);
+  const std::size_t left = leaveOutModelEdges(gpu, ref, camera, models, k);
+  const reference::ImageError e = reference::compare(gpu, ref.image, &ref.background).value();
+  INFO(label << ": covered " << e.coveredPixels << " px, rmse " << e.rmseCovered << " p99 "
+             << e.p99Covered << " max " << e.maxCovered << "; " << left << " px on edges left out");
+  CHECK(left <= e.coveredPixels / 20);
+  REQUIRE(e.enoughCoverage());
+  CHECK(e.coveredPixels >= 1500);
+  CHECK(e.rmseCovered <= 0.5);
+  CHECK(e.maxCovered <= 8.0);
+  WARN(label << ": covered rmse " << e.rmseCovered << " p99 " << e.p99Covered << " max "
+             << e.maxCovered << "; " << left << " px on edges left out");
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("a BLEND model inside the volume: its faces in depth order with the cloud, as the reference's",
+          "[volume][reference][model][translucent]") {
+  // Each ray through the box crosses two faces (front and back, two layers): cloud in front of
+  // the box, inside it and behind it. The reference meets the box's triangles exactly in double
+  // (engine/reference/src/model_hits.cpp) and composites each face at its distance.
+  const volume::LoadedVolume v = storm({}, {});
+  const globe::PlacedModel blend = boxInStorm("BLEND", 0.4);
+  compareWithModels("BLEND box in the storm, 0.4", v, 20.0, {blend});
+  // Its pixels change by its alpha: not drawn at all, or drawn opaque, would fail the bar; and
+  // seen from above without the volume the box's own colour is there at 0.4 over the sphere.
+  const geo::Camera camera = test::comparisonCamera(kOblique, 160, 120, 20.0);
+  const io::Image with = test::gpuPicture(v, 20.0, camera, v.transfer,
+                                          frame::TranslucentLayers::kDefaultLayers, 1.0, {blend});
+  const io::Image without = test::gpuPicture(v, 20.0, camera, v.transfer);
+  CHECK(reference::compare(with, without).value().rmse > 2.0);
+  // A translucent slice through the box as well: box faces and slice sorted together per pixel.
+  const volume::LoadedVolume sliced = storm(sliceAt(6000.0, 0.4), {});
+  compareWithModels("BLEND box and a slice at 6 km, 0.4", sliced, 20.0, {blend});
+  CHECK(gl::debugErrorCount() == 0);
+}
+
+TEST_CASE("an opaque model inside the volume: the march stops at it, as the reference's",
+          "[volume][reference][model]") {
+  const volume::LoadedVolume v = storm({}, {});
+  compareWithModels("opaque box in the storm", v, 20.0, {boxInStorm("OPAQUE", 1.0)});
+  compareWithModels("opaque box in the storm, k = 1", v, 1.0, {boxInStorm("OPAQUE", 1.0)});
   CHECK(gl::debugErrorCount() == 0);
 }
 

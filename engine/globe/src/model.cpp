@@ -285,6 +285,25 @@ glm::dmat4 modelToScene(const ModelPlacement& p, double exaggeration) {
   return m;
 }
 
+glm::dmat4 modelToView(const PlacedModel& pm, const geo::Camera& camera, double exaggeration) {
+  glm::dmat4 m = modelToScene(pm.placement, exaggeration);
+  if (pm.placement.minimumPixels <= 0.0 || !pm.model) return m;
+  // Its bounding sphere's span on screen, seen from the eye; grown to the minimum.
+  const glm::dvec3 centre =
+      glm::dvec3(m * glm::dvec4(0.5 * (pm.model->boundsMin + pm.model->boundsMax), 1.0));
+  const double radius =
+      0.5 * glm::length(pm.model->boundsMax - pm.model->boundsMin) * pm.placement.scale;
+  const double distance = glm::length(centre - camera.positionMeters());
+  const double pixelsPerRadian =
+      0.5 * double(camera.heightPx()) / std::tan(0.5 * camera.verticalFovRadians());
+  const double span = distance > 0.0 ? 2.0 * radius / distance * pixelsPerRadian : 0.0;
+  if (span > 0.0 && span < pm.placement.minimumPixels) {
+    const double grow = pm.placement.minimumPixels / span;
+    for (int c = 0; c < 3; ++c) m[c] *= grow;
+  }
+  return m;
+}
+
 Result<std::pair<std::string, ModelPlacement>> parseModelOption(const std::string& text) {
   const char* expected = "FILE@LON,LAT,ALT_M[,HEADING,PITCH,ROLL[,SCALE]] (degrees, metres; scale > 0)";
   const auto at = text.rfind('@');

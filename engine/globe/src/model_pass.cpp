@@ -70,18 +70,8 @@ std::size_t ModelPass::draw(gl::Device& device, const geo::Camera& camera,
   for (const PlacedModel& pm : models) {
     if (!pm.visible || !pm.model) continue;
     GpuModel& g = upload(pm.model);
-    const glm::dmat4 m = modelToScene(pm.placement, exaggeration);
-    glm::dmat3 linear(m);
-    if (pm.placement.minimumPixels > 0.0) {
-      // Its bounding sphere's span on screen, seen from the eye; grown to the minimum.
-      const glm::dvec3 centre = glm::dvec3(m * glm::dvec4(0.5 * (pm.model->boundsMin + pm.model->boundsMax), 1.0));
-      const double radius = 0.5 * glm::length(pm.model->boundsMax - pm.model->boundsMin) * pm.placement.scale;
-      const double distance = glm::length(centre - camera.positionMeters());
-      const double pixelsPerRadian =
-          0.5 * double(camera.heightPx()) / std::tan(0.5 * camera.verticalFovRadians());
-      const double span = distance > 0.0 ? 2.0 * radius / distance * pixelsPerRadian : 0.0;
-      if (span > 0.0 && span < pm.placement.minimumPixels) linear *= pm.placement.minimumPixels / span;
-    }
+    const glm::dmat4 m = modelToView(pm, camera, exaggeration);
+    const glm::dmat3 linear(m);
     program.set("uLinear", glm::mat3(linear));
     program.set("uNormal", glm::mat3(glm::transpose(glm::inverse(linear))));
     program.set("uOriginRel", glm::vec3(glm::dvec3(m[3]) - camera.positionMeters()));

@@ -8,9 +8,11 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "atmoglobe/io/srgb.hpp"
+#include "model_hits.hpp"
 
 namespace atmo::reference {
 
@@ -43,8 +45,11 @@ bool sphereRoots(const dvec3& o, const dvec3& d, double r, double& t0, double& t
 
 class Marcher {
  public:
-  Marcher(const ReferenceScene& s, double exaggeration, const ReferenceOptions& o)
+  // @p camera: where the models are seen from (their minimum size on screen); none, no models.
+  Marcher(const ReferenceScene& s, double exaggeration, const ReferenceOptions& o,
+          const geo::Camera* camera = nullptr)
       : s_(s), o_(o), k_(exaggeration) {
+    if (camera && !s.models.empty()) models_.emplace(s.models, *camera, exaggeration);
     const volume::ValueRange norm = s.steps.normalization();
     values_ = s.steps.current->quantized(s.format, norm);
     fraction_ = s.steps.next ? s.steps.fraction : 0.0;
@@ -109,9 +114,11 @@ class Marcher {
   // sphere, the shells and the slice are the same and the grid is a lon/lat grid.
   glm::dvec3 shade(const dvec3& sceneOrigin, const dvec3& sceneDirection,
                    IsoHit* first = nullptr) const {
+    // The models in scene axes (a distance along the ray is the same in the grid's).
+    const ModelReach models = models_ ? models_->trace(sceneOrigin, sceneDirection) : ModelReach{};
     const geo::GridRotation& turn = s_.placement.rotation;
     const dvec3 origin = turn.gridOf(sceneOrigin), d = turn.gridOf(sceneDirection);
-    const glm::dvec3 colour = shadeInGrid(origin, d, first);
+    const glm::dvec3 colour = shadeInGrid(origin, d, models, first);
     if (first && first->distance > 0.0) first->normal = turn.earthOf(first->normal);
     return colour;
   }
@@ -123,15 +130,22 @@ class Marcher {
     glm::dvec4 colour;
   };
 
-  glm::dvec3 shadeInGrid(const dvec3& origin, const dvec3& d, IsoHit* first) const {
+  glm::dvec3 shadeInGrid(const dvec3& origin, const dvec3& d, const ModelReach& models,
+                         IsoHit* first) const {
     const double tGlobe = geo::intersectSphere(origin, d, geo::kEarthRadiusMeters);
     const bool clearGlobe = s_.globeOpacity < 1.0;
     double tMax = tGlobe >= 0.0 && !clearGlobe ? tGlobe : std::numeric_limits<double>::infinity();
     dvec3 background = tGlobe >= 0.0 && !clearGlobe ? s_.sphereLinear : s_.skyLinear;
+    // An opaque model nearer than the globe is the surface; each BLEND hit a layer.
+    if (models.opaqueT >= 0.0 && models.opaqueT < tMax) {
+      tMax = models.opaqueT;
+      background = models.opaqueColour;
+    }
     // Opaque, the curtain and the slice are the surface the volume is drawn over (the curtain
     // first: an opaque slice is over it, the GPU's order); translucent, every crossing of each
     // is composited with the volume at its distance, in order.
     std::vector<Crossing> crossings;
+    for (const ModelReach::Layer& l : models.blends) crossings.push_back({l.t, l.colour});
     // A translucent globe: a layer where the ray first meets it, the ray going on through.
     if (tGlobe >= 0.0 && clearGlobe)
       crossings.push_back({tGlobe, glm::dvec4(s_.globeOpacity * s_.sphereLinear, s_.globeOpacity)});
@@ -748,6 +762,7 @@ class Marcher {
   const ReferenceScene& s_;
   const ReferenceOptions& o_;
   double k_;  // vertical exaggeration
+  std::optional<ModelTriangles> models_;
   std::vector<float> values_, nextValues_;
   // Column levels' heights of both steps (VolumePlacement::columns); null otherwise.
   const std::vector<float>* heights_ = nullptr;
@@ -816,7 +831,7 @@ io::Image renderPixels(const geo::Camera& camera, const Shade& shade) {
 io::Image render(const geo::Camera& camera, const ReferenceScene& scene, double exaggeration,
                  const ReferenceOptions& options) {
   assert(exaggeration > 0.0);
-  const Marcher marcher(scene, exaggeration, options);
+  const Marcher marcher(scene, exaggeration, options, &camera);
   return renderPixels(camera,
                       [&](const dvec3& o, const dvec3& d) { return marcher.shade(o, d); });
 }
@@ -824,7 +839,7 @@ io::Image render(const geo::Camera& camera, const ReferenceScene& scene, double 
 std::vector<IsoHit> firstIsoHits(const geo::Camera& camera, const ReferenceScene& scene,
                                  double exaggeration, const ReferenceOptions& options) {
   assert(exaggeration > 0.0);
-  const Marcher marcher(scene, exaggeration, options);
+  const Marcher marcher(scene, exaggeration, options, &camera);
   const auto w = std::size_t(camera.widthPx());
   std::vector<IsoHit> hits(w * std::size_t(camera.heightPx()));
   forEachPixel(camera, [&](int x, int y, const dvec3& o, const dvec3& d) {

@@ -177,13 +177,14 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
     style.flatColorLinear = glm::vec3(kComparisonSphereLinear[0], kComparisonSphereLinear[1],
                                       kComparisonSphereLinear[2]);
     style.lightDirection = light;
-    style.writeDepth = !comparison;  // the comparison scene draws no overlays
+    // The comparison scene draws no overlays; its models test against the sphere's depth.
+    style.writeDepth = !comparison || !models3d_.empty();
     style.field = settings.field ? &field_ : nullptr;
     style.fieldStyle = settings.field.value_or(globe::FieldStyle{});
     sphere_.draw(device_, camera, cameraBlock_, style);
   }
   modelTriangles_ = 0;
-  if (!comparison) drawModels(camera, settings, light, drawn);
+  drawModels(camera, settings, light, drawn);
   if (!comparison) {
     const OverlayReach reach = drawOverlays(camera, settings, drawn.tiles);
     overlaySegments_ = reach.segments;
@@ -223,8 +224,7 @@ Status Renderer::drawTranslucent(const geo::Camera& camera, const FrameSettings&
   const bool curtain = hasVolume() && settings.section && settings.section->points.size() >= 2 &&
                        volume::isTranslucent(settings.section->opacity);
   const bool slice = hasVolume() && settings.slice && volume::isTranslucent(settings.slice->opacity);
-  // BLEND models (the comparison scene draws no models).
-  const bool models = !settings.comparisonScene() && globe::ModelPass::anyTranslucent(models3d_);
+  const bool models = globe::ModelPass::anyTranslucent(models3d_);
   if (!curtain && !slice && !models) return Ok{};
   const int count = settings.translucentLayers;
   if (count < 1 || count > frame::TranslucentLayers::kMaxLayers)
@@ -247,7 +247,8 @@ Status Renderer::drawTranslucent(const geo::Camera& camera, const FrameSettings&
     if (k >= passes) continue;
     if (models)
       modelTriangles_ += models_->draw(device_, camera, cameraBlock_, models3d_,
-                                       settings.exaggeration, globe.light, true, k);
+                                       settings.exaggeration, globe.light,
+                                       !settings.comparisonScene(), k);
     if (curtain)
       if (auto s = rayCaster_.renderCurtain(device_, camera, cameraBlock_, sampler(),
                                             *settings.section, settings.exaggeration, k); !s)
@@ -268,8 +269,9 @@ Status Renderer::drawTranslucent(const geo::Camera& camera, const FrameSettings&
 void Renderer::drawModels(const geo::Camera& camera, const FrameSettings& settings,
                           const glm::dvec3& light, GlobeDrawn& drawn) {
   if (models3d_.empty()) return;
+  // Unlit in the comparison scene, as its sphere is flat (and the reference draws them).
   modelTriangles_ = models_->draw(device_, camera, cameraBlock_, models3d_, settings.exaggeration,
-                                  light, true);
+                                  light, !settings.comparisonScene());
   for (const auto& m : models3d_)
     if (m.visible && m.model)
       drawn.contentTopMeters =

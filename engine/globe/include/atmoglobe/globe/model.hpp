@@ -17,6 +17,7 @@
 #include <glm/vec4.hpp>
 
 #include "atmoglobe/core/result.hpp"
+#include "atmoglobe/geo/camera.hpp"
 #include "atmoglobe/io/image.hpp"
 
 namespace atmo::globe {
@@ -77,6 +78,20 @@ struct ModelPlacement {
  * pitched and rolled; scaled. Double precision: the renderer subtracts the eye before floats.
  */
 glm::dmat4 modelToScene(const ModelPlacement& placement, double exaggeration);
+
+/** @brief A model where it stands, shown or hidden. */
+struct PlacedModel {
+  std::shared_ptr<const Model> model;
+  ModelPlacement placement;
+  bool visible = true;
+};
+
+/**
+ * @brief modelToScene as @p camera sees it: grown about the model's origin where its bounding
+ * sphere would span fewer than ModelPlacement::minimumPixels on screen. The one placement the
+ * GPU (ModelPass) and the CPU reference draw.
+ */
+glm::dmat4 modelToView(const PlacedModel& model, const geo::Camera& camera, double exaggeration);
 
 /**
  * @brief Parses FILE@LON,LAT,ALT_M[,HEADING,PITCH,ROLL[,SCALE]] (the --model option). Errors

@@ -21,13 +21,6 @@
 
 namespace atmo::globe {
 
-/** @brief A model where it stands, shown or hidden. */
-struct PlacedModel {
-  std::shared_ptr<const Model> model;
-  ModelPlacement placement;
-  bool visible = true;
-};
-
 class ModelPass {
  public:
   static Result<ModelPass> create(const gl::ShaderLibrary& shaders);

@@ -16,6 +16,7 @@
 #include <glm/vec3.hpp>
 
 #include "atmoglobe/geo/camera.hpp"
+#include "atmoglobe/globe/model.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/volume/bounding_mesh.hpp"
 #include "atmoglobe/volume/isosurface.hpp"
@@ -48,6 +49,12 @@ struct ReferenceScene {
   std::optional<volume::Section> section;
   glm::dvec3 sphereLinear{0.05};
   glm::dvec3 skyLinear{0.0};
+  /** @brief glTF models as triangles (exact ray–triangle tests in double, unlit: base colour
+   * times texture, as the comparison scene draws them): OPAQUE and MASK end the ray, BLEND is
+   * one more translucent layer at its distance. Placed as the GPU places them
+   * (globe::modelToView, at the frame's k). Every triangle is tested on every ray its model's
+   * box meets: for test scenes, not for a model of millions of triangles. */
+  std::vector<globe::PlacedModel> models;
   /** @brief Below 1: the sphere is one more translucent layer on the ray (the GPU's
    * `--globe-opacity`), what lies beyond it (data below sea level) composited behind it. */
   double globeOpacity = 1.0;
