@@ -177,8 +177,7 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
     style.flatColorLinear = glm::vec3(kComparisonSphereLinear[0], kComparisonSphereLinear[1],
                                       kComparisonSphereLinear[2]);
     style.lightDirection = light;
-    // The comparison scene draws no overlays; its models test against the sphere's depth.
-    style.writeDepth = !comparison || !models3d_.empty();
+    style.writeDepth = !comparison || !models3d_.empty();  // for overlays or models
     style.field = settings.field ? &field_ : nullptr;
     style.fieldStyle = settings.field.value_or(globe::FieldStyle{});
     sphere_.draw(device_, camera, cameraBlock_, style);
