@@ -67,6 +67,13 @@ io::Image gpuPicture(const volume::LoadedVolume& v, double k, const geo::Camera&
 
 const geo::LookAt kOblique = geo::LookAt::fromDegrees(-74.5, 30.5, 1200, -20, -50).value();
 
+// Pixel (x, y) left out of a comparison: set to the background in both pictures (so it is not
+// covered), for what a single-precision renderer cannot decide (the cases say which).
+void leaveOut(io::Image& gpu, test::ReferencePicture& ref, int x, int y) {
+  std::copy_n(ref.background.at(x, y), 4, gpu.at(x, y));
+  std::copy_n(ref.background.at(x, y), 4, ref.image.at(x, y));
+}
+
 }  // namespace
 
 TEST_CASE("a translucent slice above the storm: the storm shows through it, as the reference draws it",
@@ -111,24 +118,40 @@ TEST_CASE("a translucent curtain crossing a translucent slice: each pixel's orde
 TEST_CASE("two translucent isosurfaces and a translucent slice in one view", "[volume][reference][iso][translucent]") {
   // The isosurfaces are found in the march (shaders/raycast/iso.glsl), the slice is a layer:
   // on each ray the cloud's edge and the eyewall (each half opaque) and the slice at 5 km
-  // (0.4) take their places in depth order with the cloud between them. The isosurfaces' bar
-  // is theirs (tests/volume/test_isosurface.cpp: covered RMSE ≤ 1.0, max ≤ 8: a hit refined
-  // in float on the GPU lands within a fraction of a voxel of the reference's), less one
-  // pixel: the march, split at the slice, meets the cloud's edge there at a graze, where the
-  // cell's cubic finds a crossing confirmed on the ray that the reference's steps do not
-  // (still not at 1/64 of a voxel): off by 127, RMSE 0.85 with it, p99 1. So the bar here is
-  // the covered RMSE and the p99 (no more than 1 % of the pixels off by more than 8).
+  // (0.4) take their places in depth order with the cloud between them. The isosurfaces' RMSE
+  // bar is theirs (tests/volume/test_isosurface.cpp: covered RMSE ≤ 1.0: a hit refined in float
+  // on the GPU lands within a fraction of a voxel of the reference's) and the max the hard
+  // cases' 8, less the pixels whose ray grazes an isosurface within 4 m (reference::IsoHit::
+  // grazeMeters; five float ulps of a position on the Earth, 2⁻²³·R ≈ 0.8 m): there the GPU's
+  // float position decides whether the ray touches the surface (one pixel here, 127 off before
+  // it was left out: the ray passes 5e-5 of the value below the cloud's edge).
   volume::LoadedVolume v = storm(sliceAt(5000.0, 0.4), {});
   v.rayCast.iso.surfaces = {{1e-4, volume::isoPaletteColor(0), 0.5},
                             {1.2e-3, volume::isoPaletteColor(1), 0.5}};
-  const reference::ImageError e = test::compareWithReference(v, 20.0, kOblique, v.transfer, 160, 120);
-  INFO("covered " << e.coveredPixels << " px, rmse " << e.rmseCovered << " p99 " << e.p99Covered
-                  << " max " << e.maxCovered);
-  REQUIRE(e.enoughCoverage());
-  CHECK(e.rmseCovered <= 1.0);
-  CHECK(e.p99Covered <= 8.0);
-  WARN("two translucent isosurfaces and a slice: covered rmse " << e.rmseCovered << " p99 "
-                                                                 << e.p99Covered << " max " << e.maxCovered);
+  const double k = 20.0;
+  const geo::Camera camera = test::comparisonCamera(kOblique, 160, 120, k);
+  test::ReferencePicture ref = test::referencePicture(v, k, camera, v.transfer, 0.125);
+  io::Image gpu = gpuPicture(v, k, camera);
+  const reference::ImageError all = reference::compare(gpu, ref.image, &ref.background).value();
+  const std::vector<reference::IsoHit> hits =
+      reference::firstIsoHits(camera, reference::sceneOf(v, &v.transfer), k);
+  std::size_t grazing = 0;
+  for (int y = 0; y < camera.heightPx(); ++y)
+    for (int x = 0; x < camera.widthPx(); ++x)
+      if (hits[std::size_t(y * camera.widthPx() + x)].grazeMeters < 4.0) {
+        leaveOut(gpu, ref, x, y);
+        ++grazing;
+      }
+  const reference::ImageError e = reference::compare(gpu, ref.image, &ref.background).value();
+  INFO("covered " << all.coveredPixels << " px, rmse " << all.rmseCovered << " p99 " << all.p99Covered
+                  << " max " << all.maxCovered << "; " << grazing << " grazing px left out: max " << e.maxCovered);
+  REQUIRE(all.enoughCoverage());
+  CHECK(all.rmseCovered <= 1.0);
+  CHECK(grazing <= 5);
+  CHECK(e.maxCovered <= 8.0);
+  WARN("two translucent isosurfaces and a slice: covered rmse " << all.rmseCovered << " p99 "
+       << all.p99Covered << " max " << all.maxCovered << "; " << grazing
+       << " grazing px left out: max " << e.maxCovered);
   CHECK(gl::debugErrorCount() == 0);
 }
 
@@ -222,8 +245,7 @@ std::size_t leaveOutModelEdges(io::Image& gpu, test::ReferencePicture& ref, cons
       }
       if (!near) continue;
       ++left;
-      std::copy_n(ref.background.at(x, y), 4, gpu.at(x, y));
-      std::copy_n(ref.background.at(x, y), 4, ref.image.at(x, y));
+      leaveOut(gpu, ref, x, y);
     }
   return left;
 }

@@ -645,6 +645,7 @@ class Marcher {
     for (double c : cuts) {
       if (c <= prevT || c >= t1) continue;
       const double v = pointAt(o, d, c).value;
+      if (first) faceGraze(o, d, c, v, 1e-6 * (t1 - t0), *first);
       integrateStep(o, d, prevT, c, prevV, v, acc, first);
       prevT = c;
       prevV = v;
@@ -671,15 +672,15 @@ class Marcher {
     if (std::isfinite(v0) && std::isfinite(v1))
       for (std::size_t i = 0; i < iso.surfaces.size(); ++i) {
         const double v = iso.surfaces[i].value;
-        if ((v0 - v < 0.0) == (v1 - v < 0.0)) continue;
-        double lo = t0, hi = t1;
-        const bool loNegative = v0 - v < 0.0;
-        for (int it = 0; it < 200 && hi - lo > 1e-12 * std::max(std::abs(hi), 1.0); ++it) {
-          const double mid = 0.5 * (lo + hi);
-          const double g = pointAt(o, d, mid).value - v;  // NaN (missing): not negative
-          ((g < 0.0) == loNegative ? lo : hi) = mid;
+        if ((v0 - v < 0.0) != (v1 - v < 0.0)) {
+          hits.push_back({isoRoot(o, d, t0, t1, v0 - v < 0.0, v), i});
+        } else if (const Graze g = grazeAt(o, d, t0, t1, v0, v1, v); g.t > 0.0) {
+          if (first) first->grazeMeters = std::min(first->grazeMeters, g.missMeters);
+          if (g.crosses) {
+            hits.push_back({isoRoot(o, d, t0, g.t, v0 - v < 0.0, v), i});
+            hits.push_back({isoRoot(o, d, g.t, t1, v0 - v >= 0.0, v), i});
+          }
         }
-        hits.push_back({0.5 * (lo + hi), i});
       }
     std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
     double prevT = t0, prevV = v0;
@@ -702,6 +703,96 @@ class Marcher {
     if (iso.showVolume) integrateResolved(o, d, prevT, t1, prevV, v1, acc);
   }
 
+  // The root of f − v between lo and hi, where f − v is negative at lo when @p loNegative: by
+  // bisection on the trilinear field along the ray, to 1e-12 of the distance.
+  double isoRoot(const dvec3& o, const dvec3& d, double lo, double hi, bool loNegative,
+                 double v) const {
+    for (int it = 0; it < 200 && hi - lo > 1e-12 * std::max(std::abs(hi), 1.0); ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const double g = pointAt(o, d, mid).value - v;  // NaN (missing): not negative
+      ((g < 0.0) == loNegative ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  }
+
+  // A graze: the field along a step whose ends lie on one side of v turning back between
+  // them, at t (0: none), past v or not, and how far the ray passes from the surface there
+  // (|f − v| over the gradient's length).
+  struct Graze {
+    double t = 0.0;
+    bool crosses = false;
+    double missMeters = std::numeric_limits<double>::infinity();
+  };
+  // Where the field along a step whose ends lie on one side of @p v reaches v and comes back
+  // between them (a sliver of surface no sample meets, the GPU's cubic finds: it solves the
+  // cell's trilinear along the ray). Only in a cell whose nodes' values bracket v (the
+  // trilinear field within a cell lies between them); there, where the field's slope has
+  // opposite signs at the step's ends, its extremum between them by bisection on the slope's
+  // sign. A step lies in one cell here (integrateAcrossFaces cuts at faces).
+  Graze grazeAt(const dvec3& o, const dvec3& d, double t0, double t1, double v0, double v1,
+                double v) const {
+    if (!cellBrackets(pointAt(o, d, 0.5 * (t0 + t1)).q, v)) return {};
+    const double h = 1e-6 * (t1 - t0);
+    const auto slope = [&](double t) { return pointAt(o, d, t + h).value - pointAt(o, d, t - h).value; };
+    const double s0 = pointAt(o, d, t0 + h).value - v0, s1 = v1 - pointAt(o, d, t1 - h).value;
+    if (!std::isfinite(s0) || !std::isfinite(s1) || (s0 < 0.0) == (s1 < 0.0)) return {};
+    double lo = t0 + h, hi = t1 - h;
+    for (int it = 0; it < 60 && hi - lo > 4.0 * h; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const double s = slope(mid);
+      if (!std::isfinite(s)) return {};
+      ((s < 0.0) == (s0 < 0.0) ? lo : hi) = mid;
+    }
+    Graze g;
+    g.t = 0.5 * (lo + hi);
+    const double ge = pointAt(o, d, g.t).value - v;
+    if (!std::isfinite(ge)) return {};
+    g.crosses = (ge < 0.0) != (v0 - v < 0.0);
+    g.missMeters = std::abs(ge) / std::max(glm::length(isoGradient(o + g.t * d)), 1e-300);
+    return g;
+  }
+
+  // The field's kink at a cell face (at t, value @p v there) as a graze (grazeAt's, at a face):
+  // where the value along the ray turns back at the face, how far the ray passes from each
+  // isosurface there, into @p hit's grazeMeters.
+  void faceGraze(const dvec3& o, const dvec3& d, double t, double v, double h, IsoHit& hit) const {
+    const double before = pointAt(o, d, t - h).value, after = pointAt(o, d, t + h).value;
+    if (!std::isfinite(v) || !std::isfinite(before) || !std::isfinite(after) ||
+        (v - before < 0.0) == (after - v < 0.0))
+      return;
+    double gradient = -1.0;
+    for (const IsoSurface& surface : s_.iso.surfaces) {
+      if (gradient < 0.0) gradient = std::max(glm::length(isoGradient(o + t * d)), 1e-300);
+      hit.grazeMeters = std::min(hit.grazeMeters, std::abs(v - surface.value) / gradient);
+    }
+  }
+
+  // Whether the stored values at the nodes of the cell holding normalised point @p q (both
+  // steps' where time is blended) bracket @p v.
+  bool cellBrackets(const dvec3& q, double v) const {
+    const auto& pl = s_.placement;
+    const dvec3 f = indexOf(q);
+    const std::size_t nx = pl.nx, ny = pl.ny, nz = pl.nz;
+    double fx = f.x;
+    if (wrap_) fx -= double(nx) * std::floor(fx / double(nx));
+    const std::size_t i0 = std::min(std::size_t(std::clamp(fx, 0.0, double(nx - 1))), wrap_ ? nx - 1 : nx - 2);
+    const std::size_t i1 = wrap_ ? (i0 + 1) % nx : i0 + 1;
+    const std::size_t j0 = std::min(std::size_t(std::clamp(f.y, 0.0, double(ny - 1))), ny - 2);
+    const std::size_t k0 = std::min(std::size_t(std::clamp(f.z, 0.0, double(nz - 1))), nz - 2);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int c = 0; c < 8; ++c) {
+      const std::size_t at = ((c & 1) ? i1 : i0) + nx * (j0 + std::size_t((c >> 1) & 1) +
+                                                         ny * (k0 + std::size_t((c >> 2) & 1)));
+      lo = std::min(lo, double(values_[at]));
+      hi = std::max(hi, double(values_[at]));
+      if (fraction_ > 0.0) {
+        lo = std::min(lo, double(nextValues_[at]));
+        hi = std::max(hi, double(nextValues_[at]));
+      }
+    }
+    return lo <= v && v <= hi;
+  }
+
   // Normalised position of fractional index x on axis a (a wrapping axis counts turns).
   double axisPosition(int a, double x) const {
     const auto& axis = s_.placement.axes[a];
@@ -718,6 +809,14 @@ class Marcher {
   // differences one cell either side in index space (one-sided at the grid's edges), each over
   // the physical distance it spans at the frame's exaggeration (as the GPU, in double).
   dvec3 isoNormal(const dvec3& p, const dvec3& d) const {
+    dvec3 n = isoGradient(p);
+    const double len = glm::length(n);
+    n = len > 0.0 ? n / len : -d;
+    return glm::dot(n, d) > 0.0 ? -n : n;
+  }
+
+  // The field's gradient at p, value per scene metre (isoNormal's differences).
+  dvec3 isoGradient(const dvec3& p) const {
     double rho, lat;
     const dvec3 f = indexOf(uvs(p, rho, lat));
     const Axes axes = axesAt(p, rho, lat);
@@ -739,10 +838,7 @@ class Marcher {
         span = (columnHeight(f.x, f.y, hi.z) - columnHeight(f.x, f.y, lo.z)) * k_;
       g[a] = (vhi - vlo) / std::max(span, 1e-300);
     }
-    dvec3 n = g.x * axes.x + g.y * axes.y + g.z * axes.up;
-    const double len = glm::length(n);
-    n = len > 0.0 ? n / len : -d;
-    return glm::dot(n, d) > 0.0 ? -n : n;
+    return g.x * axes.x + g.y * axes.y + g.z * axes.up;
   }
 
   // One step from t0 to t1 (where the values are @p v0 and @p v1), cut into pieces that each

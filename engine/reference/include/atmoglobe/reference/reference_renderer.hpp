@@ -9,6 +9,7 @@
  * with the same missing rule.
  */
 #include <cstddef>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -86,6 +87,11 @@ struct IsoHit {
   double distance = 0.0;  ///< metres from the camera along the ray; 0: no hit
   glm::dvec3 normal{0.0};  ///< unit, scene axes, facing the camera
   int surface = -1;        ///< index into ReferenceScene::iso.surfaces
+  /** @brief The least distance, scene metres, by which the ray passes an isosurface it grazes
+   * (the value turning back near the surface's between the march's samples), crossing it or
+   * not; infinite where it grazes none. Within float's precision of a position on the Earth
+   * (2⁻²³·R ≈ 0.8 m) a single-precision renderer may decide either way. */
+  double grazeMeters = std::numeric_limits<double>::infinity();
 };
 
 /**
