@@ -21,12 +21,14 @@ atmo_install_missing "${ATMO_FUZZ_PACKAGES[@]}"
 
 build=${ATMO_FUZZ_BUILD:-$ATMO_ROOT/build-fuzz}
 runs=${1:-10000000}
-targets=${FUZZ_TARGETS:-classic_header netcdf netcdf_classic netcdf4 isabel_raw json view_state}
+targets=${FUZZ_TARGETS:-classic_header netcdf netcdf_classic netcdf4 isabel_raw json gltf view_state}
 workers=${FUZZ_WORKERS:-1}
 if [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 if [ ! -f "$build/CMakeCache.txt" ]; then
   CC=clang-14 CXX=clang++-14 cmake -S "$ATMO_ROOT" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DATMO_FUZZ=ON -DATMO_WERROR=OFF -DATMO_BUILD_TESTS=OFF >/dev/null
+else
+  cmake "$build" >/dev/null  # a target added since the folder was made
 fi
 fuzzers=()
 for t in $targets; do fuzzers+=("fuzz_$t"); done

@@ -13,7 +13,7 @@ ctest --output-on-failure --parallel "$(nproc)" --timeout 600
 
 # A short, seeded run of each fuzz target (docs/RELIABILITY.md, "Fuzzing"): the same inputs
 # every time, about a minute in all; the long campaign is scripts/fuzz.sh on its own.
-FUZZ_SEED=1 FUZZ_TARGETS="classic_header json" "$ATMO_ROOT/scripts/fuzz.sh" 100000
+FUZZ_SEED=1 FUZZ_TARGETS="classic_header json gltf" "$ATMO_ROOT/scripts/fuzz.sh" 100000
 FUZZ_SEED=1 FUZZ_TARGETS="isabel_raw" "$ATMO_ROOT/scripts/fuzz.sh" 10000
 FUZZ_SEED=1 FUZZ_TARGETS="netcdf" "$ATMO_ROOT/scripts/fuzz.sh" 500
 FUZZ_SEED=1 FUZZ_TARGETS="netcdf_classic" "$ATMO_ROOT/scripts/fuzz.sh" 20000

@@ -8,7 +8,7 @@ atmo_add_module(globe_core
           src/culling.cpp src/line_cells.cpp src/imagery_tiles.cpp src/model.cpp
   PUBLIC_DEPS atmo::geo atmo::core atmo::io glm::glm
   PRIVATE_DEPS atmo::data TBB::tbb fmt::fmt Threads::Threads netCDF::netcdf
-               nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
+               nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF atmo::stb)
 # globe: pass 1 (G-buffer, sphere, terrain with a 2D field over it, overlays).
 atmo_add_module(globe
   SOURCES src/sphere_pass.cpp src/terrain_pass.cpp src/line_pass.cpp

@@ -22,6 +22,7 @@ target_compile_definitions(fuzz_netcdf4 PRIVATE ATMO_FUZZ_FORMAT=4)
 atmo_add_fuzzer(fuzz_isabel_raw SOURCES fuzz_isabel_raw.cpp DEPS atmo::data)
 atmo_add_fuzzer(fuzz_json SOURCES fuzz_json.cpp
                 DEPS atmo::volume_core atmo::film atmo::globe_core atmo::io)
+atmo_add_fuzzer(fuzz_gltf SOURCES fuzz_gltf.cpp DEPS atmo::globe_core)
 # View state files through the app's own reader and option validation (not a library: the
 # app's sources are built into the target). Not in scripts/test.sh's short run: it builds most
 # of the engine instrumented, which CI's time does not allow; scripts/fuzz.sh runs it.

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include <glm/geometric.hpp>
 
@@ -104,6 +105,45 @@ TEST_CASE("broken glTF files are one clear error each", "[globe][model]") {
   CHECK(errorOf(broken + "IndexOutOfRange/IndexOutOfRange.gltf").find("index 0 is 255; the primitive has 24 vertices") != std::string::npos);
   CHECK(errorOf(broken + "RecursiveNodes/RecursiveNodes.gltf").find("cycle") != std::string::npos);
   CHECK(errorOf(broken + "MissingBin/BoxTextured.gltf").find("BoxTextured0.bin") != std::string::npos);
+}
+
+TEST_CASE("a model's URIs read only regular files of a bounded size, and textures of a bounded size",
+          "[globe][model]") {
+  test::BoxGltf box;
+  // A device would never end: refused, not read (named relative to the file: tinygltf looks
+  // for a URI beside the file only).
+  const auto device = test::writeBox(dir(), "device", box, [](nlohmann::json& j) {
+    j["buffers"][0]["uri"] = std::filesystem::relative("/dev/zero", dir()).string();
+  });
+  const std::string deviceError = errorOf(device);
+  INFO(deviceError);
+  CHECK(deviceError.find("not a regular file") != std::string::npos);
+  // A file over kMaxModelFileBytes (sparse: no disk spent) is refused before it is read.
+  const auto big = dir() / "big.bin";
+  {
+    std::ofstream(big).put('x');
+    std::filesystem::resize_file(big, globe::kMaxModelFileBytes + 1);
+  }
+  const auto huge = test::writeBox(dir(), "hugebuffer", box, [&](nlohmann::json& j) {
+    j["buffers"][0]["uri"] = big.filename().string();
+  });
+  CHECK(errorOf(huge).find("larger than 1073741824 bytes") != std::string::npos);
+  std::filesystem::remove(big);
+  // A PNG whose header declares 12 000 × 12 000 pixels (576 MB decoded, under stb's own 1 GiB
+  // bound) in 33 bytes.
+  const unsigned char header[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13,
+                                  'I', 'H', 'D', 'R', 0, 0, 0x2e, 0xe0, 0, 0, 0x2e, 0xe0, 8, 6,
+                                  0, 0, 0, 0, 0, 0, 0};
+  std::ofstream(dir() / "huge.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(header), sizeof header);
+  const auto texture = test::writeBox(dir(), "hugetexture", box, [](nlohmann::json& j) {
+    j["images"] = {{{"uri", "huge.png"}}};
+    j["textures"] = {{{"source", 0}}};
+  });
+  const std::string textureError = errorOf(texture);
+  INFO(textureError);
+  CHECK(textureError.find("12000 × 12000 pixels, more than a model's texture may be") !=
+        std::string::npos);
 }
 
 TEST_CASE("a model stands in its east-north-up frame, exaggerated with the scene", "[globe][model]") {

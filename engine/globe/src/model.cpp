@@ -1,12 +1,14 @@
 #include "atmoglobe/globe/model.hpp"
 
 #include <fmt/format.h>
+#include <stb_image.h>
 #include <tiny_gltf.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -229,12 +231,68 @@ struct Loader {
   }
 };
 
+// What a model file may make tinygltf read: its buffers' and images' URIs only as regular
+// files (not a device, a FIFO or /proc: /dev/zero would never end), each no larger than
+// kMaxModelFileBytes, read for the size it has.
+bool pathExists(const std::string& path, void*) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);  // (read, readRegularFile says why not)
+}
+std::string samePath(const std::string& path, void*) { return path; }
+bool readRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+  std::error_code ec;
+  const auto size = std::filesystem::is_regular_file(path, ec) ? std::filesystem::file_size(path, ec)
+                                                               : std::uintmax_t(0);
+  if (ec || size == 0 || size > kMaxModelFileBytes) {
+    if (err)
+      *err += size > kMaxModelFileBytes  // (tinygltf names the file before it)
+                  ? fmt::format("larger than {} bytes\n", kMaxModelFileBytes)
+                  : std::string("not a regular file with data\n");
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  out->resize(std::size_t(size));
+  in.read(reinterpret_cast<char*>(out->data()), std::streamsize(size));
+  if (!in) {
+    if (err) *err += "could not be read\n";
+    return false;
+  }
+  return true;
+}
+bool writeNothing(std::string* err, const std::string& path, const std::vector<unsigned char>&, void*) {
+  if (err) *err += path + ": a model is only read\n";
+  return false;
+}
+
+// A texture's size from its header before it is decoded (a PNG of a few bytes may declare 10⁹
+// pixels): no side over kMaxTextureSide, no more than kMaxTexturePixels; then tinygltf's own
+// decoder.
+bool loadCheckedImage(tinygltf::Image* image, const int index, std::string* err, std::string* warn,
+                      int width, int height, const unsigned char* bytes, int size, void* user) {
+  int w = 0, h = 0, components = 0;
+  if (stbi_info_from_memory(bytes, size, &w, &h, &components) &&
+      (w > kMaxTextureSide || h > kMaxTextureSide ||
+       double(w) * double(h) > double(kMaxTexturePixels))) {
+    if (err)
+      *err += fmt::format("texture {} is {} × {} pixels, more than a model's texture may be "
+                          "({} a side, {} in all)\n",
+                          index, w, h, kMaxTextureSide, kMaxTexturePixels);
+    return false;
+  }
+  return tinygltf::LoadImageData(image, index, err, warn, width, height, bytes, size, user);
+}
+
 }  // namespace
 
 Result<std::shared_ptr<const Model>> loadGltf(const std::string& path, std::size_t maxTriangles) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return makeError(fmt::format("{}: no such file", path));
   tinygltf::TinyGLTF loader;
+  loader.SetFsCallbacks({pathExists, samePath, readRegularFile, writeNothing, nullptr});
+  loader.SetImageLoader(loadCheckedImage, nullptr);
+  if (auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxModelFileBytes)
+    return makeError(fmt::format("{}: larger than {} bytes; a model that large is not read", path,
+                                 kMaxModelFileBytes));
   tinygltf::Model m;
   std::string err, warn;
   std::string ext = std::filesystem::path(path).extension().string();

@@ -24,6 +24,12 @@ namespace atmo::globe {
 
 /** @brief The most triangles a model may have (a billion would not be drawn anyway). */
 inline constexpr std::size_t kMaxModelTriangles = 20'000'000;
+/** @brief The largest model file, and file a model's URIs name, that is read (1 GiB). */
+inline constexpr std::uintmax_t kMaxModelFileBytes = std::uintmax_t(1) << 30;
+/** @brief The largest texture a model may have: a side (what GPUs take) and pixels in all
+ * (256 MiB as RGBA8), checked from the image's header before it is decoded. */
+inline constexpr int kMaxTextureSide = 16384;
+inline constexpr long kMaxTexturePixels = 64L << 20;
 
 struct ModelVertex {
   glm::vec3 position;  ///< metres, glTF axes (+Y up, +Z the model's front)
@@ -52,7 +58,8 @@ struct Model {
 
 /**
  * @brief Reads a .gltf or .glb file. Errors (one line, naming the file): missing or corrupt,
- * a buffer it names missing, an accessor out of its buffer, indices past the vertices, a node
+ * a buffer it names missing (or not a regular file, or over kMaxModelFileBytes), an accessor
+ * out of its buffer, indices past the vertices, a node
  * graph with a cycle, a position not finite, a texture that does not decode, more than
  * @p maxTriangles triangles, no triangles at all.
  */
