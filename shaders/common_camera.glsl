@@ -22,6 +22,14 @@ vec3 cameraRayDirection(vec2 fragCoord) {
     return normalize(uCamForward + ndc.x * uCamRight + ndc.y * uCamUp);
 }
 
+// The pixel of a full-resolution target of `fullSize` (the G-buffer) holding this fragment's
+// centre, where the pass runs at a reduced resolution (the camera block's viewport; at full
+// resolution, the fragment's own). One expression for every pass that needs it (the march and
+// the peel passes), so each finds the same pixel.
+ivec2 fullResolutionPixel(vec2 fragCoord, ivec2 fullSize) {
+    return ivec2(fragCoord * (vec2(fullSize) / uViewport));
+}
+
 // Reversed-Z depth of a camera-relative point in front of the camera.
 float reversedDepth(vec3 p) {
     return uNear / dot(p, uCamForward);

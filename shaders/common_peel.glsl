@@ -11,9 +11,12 @@ layout(binding = ATMO_PEEL_PREVIOUS) uniform sampler2D uPeelPrevious;  // pass k
 uniform int uPeelLayer;  // k
 
 // Whether this pass keeps a fragment at camera-relative point p of reversed-Z depth `depth`.
+// While the camera moves the layers are peeled at the march's reduced resolution (the camera
+// block's viewport): the opaque surface is then the G-buffer pixel holding this pixel's centre,
+// the one the march reads (common_camera.glsl's fullResolutionPixel).
 bool peelKeeps(vec3 p, float depth) {
     ivec2 px = ivec2(gl_FragCoord.xy);
-    vec4 surface = texelFetch(uPeelOpaque, px, 0);
+    vec4 surface = texelFetch(uPeelOpaque, fullResolutionPixel(gl_FragCoord.xy, textureSize(uPeelOpaque, 0)), 0);
     if (surface.w != 0.0 && length(p) >= length(surface.xyz)) return false;  // behind a surface
     return uPeelLayer == 0 || depth < texelFetch(uPeelPrevious, px, 0).r;
 }

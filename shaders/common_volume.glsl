@@ -48,7 +48,7 @@ layout(std140, binding = ATMO_BLOCK_VOLUME) uniform VolumeBlock {
     vec4 uIsoColor[4];      // ISO: linear RGB, opacity
     int uIsoCount;          // ISO: surfaces in use
     int uShowVolume;        // ISO: 0 = the surfaces alone, no transfer function
-    vec2 uSurfaceScale;     // G-buffer pixels per march pixel (1: the march at full resolution)
+    vec2 uReserved;         // (unused: the G-buffer's pixel is common_camera.glsl's fullResolutionPixel)
     vec4 uOriginAngles;     // the mesh origin's normalised (u, v), and sin φ0, cos φ0
     vec4 uValidityLo[2];     // per step (current, next): where its validity box must be read,
     vec4 uValidityHi[2];     // [lo, hi] in grid index; lo.w = 1 where it has one (0: all valid)

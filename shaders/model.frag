@@ -1,5 +1,6 @@
 #version 450 core
 #include "common_bindings.glsl"
+#include "common_camera.glsl"
 #include "common_peel.glsl"
 // Pass 1, glTF models: base colour (factor × texture, sRGB decoded), lit by the scene's light as
 // the terrain is; MASK discards below the cutoff. Writes colour and camera-relative position, so

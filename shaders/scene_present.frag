@@ -28,22 +28,25 @@ layout(binding = ATMO_PRESENT_LAYER_COLOR) uniform sampler2DArray uLayerColor;  
 layout(binding = ATMO_PRESENT_LAYER_DISTANCE) uniform sampler2DArray uLayerDistance;  // 0: none
 layout(binding = ATMO_PRESENT_POSITION) uniform sampler2D uSurfacePosition;  // w = 1 on surfaces
 uniform int uLayerCount;
+uniform vec2 uLayerScale;  // frame pixels per layer pixel (above 1: peeled at reduced resolution)
 
 // The layers at px and the surface (colour `surface`, coverage a) composited front to back in
-// their order: behind a translucent globe lie the layers farther than it.
+// their order: behind a translucent globe lie the layers farther than it. Peeled at reduced
+// resolution (a moving frame), the layer pixel holding px's centre.
 vec4 layersAt(ivec2 px, vec3 surface, float a) {
     vec4 s = texelFetch(uSurfacePosition, px, 0);
     float tSurface = s.w != 0.0 ? length(s.xyz) : 3.0e38;
+    ivec2 lpx = ivec2((vec2(px) + 0.5) / uLayerScale);
     vec4 acc = vec4(0.0);
     bool passed = false;
     for (int k = 0; k < uLayerCount; ++k) {
-        float t = texelFetch(uLayerDistance, ivec3(px, k), 0).r;
+        float t = texelFetch(uLayerDistance, ivec3(lpx, k), 0).r;
         if (t <= 0.0) break;
         if (!passed && t > tSurface) {
             acc += (1.0 - acc.a) * vec4(surface * a, a);
             passed = true;
         }
-        acc += (1.0 - acc.a) * texelFetch(uLayerColor, ivec3(px, k), 0);
+        acc += (1.0 - acc.a) * texelFetch(uLayerColor, ivec3(lpx, k), 0);
     }
     if (!passed) acc += (1.0 - acc.a) * vec4(surface * a, a);
     return acc;

@@ -108,10 +108,10 @@ void main() {
     outStats = vec4(0.0);
     ivec2 px = ivec2(gl_FragCoord.xy);
     // The G-buffer pixel holding this ray's centre (the march may run at reduced resolution;
-    // the translucent layers are the G-buffer's size).
-    ivec2 spx = ivec2(gl_FragCoord.xy * uSurfaceScale);
+    // the translucent layers are then peeled at the march's, pixel for pixel: px).
+    ivec2 spx = fullResolutionPixel(gl_FragCoord.xy, textureSize(uSurface, 0));
 #ifdef LAYERS
-    bool layered = texelFetch(uLayerDistance, ivec3(spx, 0), 0).r > 0.0;
+    bool layered = texelFetch(uLayerDistance, ivec3(px, 0), 0).r > 0.0;
 #else
     const bool layered = false;
 #endif
@@ -147,7 +147,7 @@ void main() {
 #ifdef LAYERS
     else {
         // The layers all lie in front of the surface (the peel passes drop what is behind it).
-        samples = marchLayers(d, spx, tSurface, tEnter, tExit, max(tExit - tEnter, 1e-30), from,
+        samples = marchLayers(d, px, tSurface, tEnter, tExit, max(tExit - tEnter, 1e-30), from,
                               next, acc);
     }
 #endif
@@ -163,11 +163,11 @@ void main() {
     if (layered) {
         // The surface is one layer among the others (the peel passes did not stop at it): the
         // layers and the volume in front of it, the surface, then those behind it.
-        samples = marchLayers(d, spx, tSurface, tEnter, tExit, full, from, next, acc);
+        samples = marchLayers(d, px, tSurface, tEnter, tExit, full, from, next, acc);
         if (surface.w != 0.0) {
             acc += (1.0 - acc.a) * ground;
             crossed = 1.0;
-            samples += marchLayers(d, spx, 3.0e38, tEnter, tExit, full, from, next, acc);
+            samples += marchLayers(d, px, 3.0e38, tEnter, tExit, full, from, next, acc);
         }
     } else
 #endif

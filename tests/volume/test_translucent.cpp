@@ -357,3 +357,46 @@ TEST_CASE("past the layers' limit a pixel keeps its nearest surfaces, in order",
   CHECK(differingWithOne == 0);
   CHECK(gl::debugErrorCount() == 0);
 }
+
+TEST_CASE("a moving frame peels the layers at the march's resolution, its picture the still one's upsampled",
+          "[volume][translucent]") {
+  // While the camera moves the march runs at reduced resolution r and reads one layer pixel a
+  // ray; the layers are peeled at that resolution (1/r² of the peel's pixels). The moving
+  // frame with a translucent slice must differ from its still frame no more than the moving
+  // frame of the volume alone differs from its own (the upsampling's softness), give or take a
+  // level; peeled at full resolution and read at the wrong pixels, or cut at the wrong
+  // G-buffer pixel, the slice's edges and the cloud behind it would shift.
+  const geo::Camera camera = test::comparisonCamera(kOblique, 160, 120, 20.0);
+  auto picture = [&](const volume::LoadedVolume& v, int reduction) {
+    scene::Renderer& r = test::renderer();
+    r.setModels({});
+    r.setVolume(v.steps, v.format, v.placement.extent.isGlobal());
+    r.setTransferFunction(v.transfer);
+    scene::FrameSettings frame;
+    frame.layers = scene::Layers::parse("volume").value();
+    frame.exaggeration = 20.0;
+    frame.placement = v.placement;
+    frame.rayCast = v.rayCast;
+    frame.slice = v.slice;
+    frame.volumeReduction = reduction;
+    REQUIRE(r.render(camera, frame).ok());
+    return r.readOutput();
+  };
+  const volume::LoadedVolume alone = storm({}, {});
+  const volume::LoadedVolume sliced = storm(sliceAt(5000.0, 0.5), {});
+  for (int reduction : {2, 3}) {
+    const reference::ImageError volumeOnly =
+        reference::compare(picture(alone, reduction), picture(alone, 1)).value();
+    const io::Image moving = picture(sliced, reduction);
+    REQUIRE(test::renderer().translucentLayers().reduction() == reduction);
+    const reference::ImageError withSlice = reference::compare(moving, picture(sliced, 1)).value();
+    INFO("r = " << reduction << ": the volume alone moving against still rmse " << volumeOnly.rmse
+                << " max " << volumeOnly.maxError << "; with the translucent slice rmse "
+                << withSlice.rmse << " max " << withSlice.maxError);
+    CHECK(withSlice.rmse <= volumeOnly.rmse + 1.0);
+    WARN("moving against still at r = " << reduction << ": volume alone rmse " << volumeOnly.rmse
+         << ", with a translucent slice " << withSlice.rmse);
+  }
+  CHECK(test::renderer().translucentLayers().reduction() == 1);  // the still frame's, last
+  CHECK(gl::debugErrorCount() == 0);
+}

@@ -37,7 +37,7 @@ void TranslucentLayers::beginPeel(gl::StateCache& state, int k, const gl::Textur
   assert(k >= 0 && k < layers_);
   state.apply({gl::DepthTest::Off, true, gl::Blend::Off, gl::Cull::Off});
   const gl::Framebuffer& fb = framebuffers_[k];
-  fb.bind(width_, height_);
+  fb.bind(drawnWidth(), drawnHeight());
   for (unsigned i = 0; i < 2; ++i) fb.clearColor(i, glm::vec4(0.0f));
   fb.clearDepth(0.0f);
   if (!opaquePositions) {
@@ -51,6 +51,11 @@ void TranslucentLayers::beginPeel(gl::StateCache& state, int k, const gl::Textur
   opaquePositions->bind(ATMO_PEEL_OPAQUE);
   // Pass 0 reads the other (cleared, far) buffer, which keeps everything; the shader skips it.
   depth_[(k + 1) % 2].bind(ATMO_PEEL_PREVIOUS);
+}
+
+void TranslucentLayers::setReduction(int reduction) {
+  assert(reduction >= 1);
+  reduction_ = reduction;
 }
 
 void TranslucentLayers::bind(unsigned colorUnit, unsigned distanceUnit) const {

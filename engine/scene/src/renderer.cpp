@@ -32,6 +32,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(gl::Device& device,
                                                    const gl::ShaderLibrary& shaders) {
   std::unique_ptr<Renderer> r(new Renderer(device));
   r->cameraBlock_ = frame::CameraBlock::create();
+  r->peelCameraBlock_ = frame::CameraBlock::create();
   auto sphere = globe::SpherePass::create(shaders);
   if (!sphere) return sphere.error();
   r->sphere_ = std::move(sphere.value());
@@ -100,9 +101,9 @@ Status Renderer::render(const geo::Camera& camera, const FrameSettings& settings
   timer_.beginFrame();
   const GlobeDrawn globe = drawGlobe(camera, settings);
   if (!globe.slice) return globe.slice;
-  if (auto s = drawTranslucent(camera, settings, globe); !s) return s;
   volumeDrawn_ = settings.layers.has(Layer::Volume) && hasVolume() && tf_;
   reduction_ = settings.cartesian ? 1 : settings.volumeReduction;
+  if (auto s = drawTranslucent(camera, settings, globe); !s) return s;
   preintegratedDrawn_ = true;
   if (volumeDrawn_) {
     rayCaster_.setPlacement(settings.placement);
@@ -239,21 +240,29 @@ Status Renderer::drawTranslucent(const geo::Camera& camera, const FrameSettings&
   timer_.beginPass("translucent");
   if (auto s = layers_.resize(camera.widthPx(), camera.heightPx(), count); !s) return s;
   if (curtain || slice) rayCaster_.setPlacement(settings.placement);
+  // While the camera moves the march runs at reduced resolution and reads one layer pixel a
+  // ray: the layers are peeled at its resolution (1/r² of the pixels), through its frustum.
+  layers_.setReduction(volumeDrawn_ ? reduction_ : 1);
+  const frame::CameraBlock* block = &cameraBlock_;
+  if (layers_.reduction() > 1) {
+    peelCameraBlock_.update(camera, layers_.drawnWidth(), layers_.drawnHeight());
+    block = &peelCameraBlock_;
+  }
   for (int k = 0; k < count; ++k) {
     // Through a translucent globe the surfaces below it are layers too: no cut at the
     // G-buffer's surface (the march takes that surface as one more layer).
     layers_.beginPeel(device_.state(), k, settings.globeOpacity < 1.0 ? nullptr : &gbuffer_.position());
     if (k >= passes) continue;
     if (models)
-      modelTriangles_ += models_->draw(device_, camera, cameraBlock_, models3d_,
+      modelTriangles_ += models_->draw(device_, camera, *block, models3d_,
                                        settings.exaggeration, globe.light,
                                        !settings.comparisonScene(), k);
     if (curtain)
-      if (auto s = rayCaster_.renderCurtain(device_, camera, cameraBlock_, sampler(),
+      if (auto s = rayCaster_.renderCurtain(device_, camera, *block, sampler(),
                                             *settings.section, settings.exaggeration, k); !s)
         return s;
     if (slice)
-      if (auto s = rayCaster_.renderSlice(device_, camera, cameraBlock_, sampler(),
+      if (auto s = rayCaster_.renderSlice(device_, camera, *block, sampler(),
                                           *settings.slice, settings.exaggeration, k); !s)
         return s;
   }
@@ -298,8 +307,7 @@ void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,
   const bool marker = settings.layers.has(Layer::Marker) && facing && pixel.z > 0.0;
   // The sky's exact 8-bit code, for the clear and for the shader's sky pixels alike.
   glm::vec3 skySrgb(0.0f);
-  if (!comparison)
-    for (int i = 0; i < 3; ++i) skySrgb[i] = float(io::srgbByte(double(kSkyLinear[i]))) / 255.0f;
+  for (int i = 0; i < 3 && !comparison; ++i) skySrgb[i] = float(io::srgbByte(double(kSkyLinear[i]))) / 255.0f;
   // The volume's image is empty outside the ray caster's footprint: there the variant without
   // it. Each pixel is written once.
   auto draw = [&](unsigned variant, const gl::Scissor& rect) {
@@ -312,11 +320,13 @@ void Renderer::present(const geo::Camera& camera, const FrameSettings& settings,
     gl::Program& p = present_.at(variant | (marker ? kPresentMarker : 0u) |
                                  (up ? kPresentUpsample : 0u) | (layered ? kPresentLayers : 0u));
     p.use();
-    if (layered) p.set("uLayerCount", layersDrawn_);
-    if (up) {
-      p.set("uVolumeSize", glm::vec2(float(rayCaster_.width()), float(rayCaster_.height())));
-      p.set("uFrameSize", glm::vec2(float(width_), float(height_)));
+    if (layered) {
+      p.set("uLayerCount", layersDrawn_);
+      p.set("uLayerScale", glm::vec2(float(width_) / float(layers_.drawnWidth()),
+                                     float(height_) / float(layers_.drawnHeight())));
     }
+    if (up) p.set("uVolumeSize", glm::vec2(float(rayCaster_.width()), float(rayCaster_.height())));
+    if (up) p.set("uFrameSize", glm::vec2(float(width_), float(height_)));
     p.set("uSkySrgb", skySrgb);
     p.set("uSky", comparison ? glm::vec3(0.0f)
                              : glm::vec3(kSkyLinear[0], kSkyLinear[1], kSkyLinear[2]));

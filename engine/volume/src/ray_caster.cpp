@@ -386,9 +386,6 @@ void RayCaster::uploadVolumeBlock(const geo::Camera& camera, const VolumeSampler
                                   const RayCastSettings& settings, double k) {
   const VolumePlacement& p = placement_;
   VolumeBlockData b{};
-  if (width_ > 0 && height_ > 0)
-    b.surfaceScale = glm::vec2(float(camera.widthPx()) / float(width_),
-                               float(camera.heightPx()) / float(height_));
   // The local frame at the mesh origin: rows east, north, up (scene → local).
   const glm::dvec3 origin = full_.mesh.originMeters;
   const geo::Cartographic oc = geo::toCartographic(origin, k);

@@ -34,7 +34,7 @@ struct VolumeBlockData {
   glm::vec4 iso[4];       // x: the iso value (data units)
   glm::vec4 isoColor[4];  // linear RGB, opacity
   std::int32_t isoCount, showVolume;
-  glm::vec2 surfaceScale;  // G-buffer pixels per march pixel
+  glm::vec2 reserved;      // unused (the shaders find the G-buffer's pixel themselves)
   glm::vec4 originAngles;  // the mesh origin's (u, v) and sin, cos of its latitude
   // Per step (current, next), the validity box (VolumeTexture::validityBox): where it must be
   // read, [lo, hi] in grid index (w of lo: 1 where the step has one), and its texel origin
@@ -74,7 +74,7 @@ static_assert(offsetof(VolumeBlockData, samples) == 208);
 static_assert(offsetof(VolumeBlockData, iso) == 224);
 static_assert(offsetof(VolumeBlockData, isoColor) == 288);
 static_assert(offsetof(VolumeBlockData, isoCount) == 352);
-static_assert(offsetof(VolumeBlockData, surfaceScale) == 360);
+static_assert(offsetof(VolumeBlockData, reserved) == 360);
 static_assert(offsetof(VolumeBlockData, originAngles) == 368);
 static_assert(offsetof(VolumeBlockData, validityLo) == 384);
 static_assert(offsetof(VolumeBlockData, validityScale) == 480);

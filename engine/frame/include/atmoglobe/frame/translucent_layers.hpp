@@ -26,10 +26,20 @@ class TranslucentLayers {
   /** @brief (Re)allocates for @p layers layers of @p width × @p height; no-op when the same. */
   Status resize(int width, int height, int layers);
   /**
-   * @brief Binds peel pass @p k for drawing and clears its layer (colour, distance: 0, none)
-   * and depth (0: far); binds the G-buffer's @p opaquePositions (null: no surface cuts the
-   * layers, a translucent globe's case) and the previous pass's depth for the peel shaders
-   * (ATMO_PEEL_OPAQUE, ATMO_PEEL_PREVIOUS).
+   * @brief The pixels the next peel passes draw: the whole layers (@p reduction 1), or, while
+   * the camera moves and the march runs at reduction r, its ⌈w/r⌉ × ⌈h/r⌉ pixels in the
+   * layers' lower left, one layer pixel for each ray (the peel passes then draw with the
+   * march's camera block). The textures keep their size: moving and still frames alternate.
+   */
+  void setReduction(int reduction);
+  int reduction() const { return reduction_; }
+  int drawnWidth() const { return (width_ + reduction_ - 1) / reduction_; }
+  int drawnHeight() const { return (height_ + reduction_ - 1) / reduction_; }
+  /**
+   * @brief Binds peel pass @p k for drawing (its drawn pixels) and clears its layer (colour,
+   * distance: 0, none) and depth (0: far); binds the G-buffer's @p opaquePositions (null: no
+   * surface cuts the layers, a translucent globe's case) and the previous pass's depth for the
+   * peel shaders (ATMO_PEEL_OPAQUE, ATMO_PEEL_PREVIOUS).
    */
   void beginPeel(gl::StateCache& state, int k, const gl::Texture* opaquePositions);
   /** @brief Binds the layers' colours and distances for sampling at @p colorUnit and @p distanceUnit. */
@@ -40,7 +50,7 @@ class TranslucentLayers {
   const gl::Texture& distances() const { return distances_; }
 
  private:
-  int width_ = 0, height_ = 0, layers_ = 0;
+  int width_ = 0, height_ = 0, layers_ = 0, reduction_ = 1;
   gl::Texture colors_, distances_;
   gl::Texture depth_[2];  // ping-pong: pass k writes depth_[k % 2] and reads the other
   gl::Texture noSurface_;  // RGBA8 zeros (w = 0: no surface), made when first asked for

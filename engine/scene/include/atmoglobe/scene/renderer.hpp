@@ -321,6 +321,7 @@ class Renderer {
 
   gl::Device& device_;
   frame::CameraBlock cameraBlock_;
+  frame::CameraBlock peelCameraBlock_;  // the peel passes' at the march's reduced resolution
   frame::GBuffer gbuffer_;
   frame::TranslucentLayers layers_;
   int layersDrawn_ = 0;  // the last frame's translucent layers (0: none)
