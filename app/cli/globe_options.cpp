@@ -54,8 +54,9 @@ void addGlobeOptions(CLI::App& c, GlobeOptionsText& t) {
   c.add_option("--model", t.models,
                "A glTF 2.0 model (.gltf, .glb) standing on the globe: "
                "FILE@LON,LAT,ALT_M[,HEADING,PITCH,ROLL[,SCALE]] in degrees and metres, its +Y up "
-               "and its front (+Z) towards the heading; the altitude is exaggerated with the "
-               "scene; repeatable")
+               "and its front (+Z) towards the heading; ALT_M above sea level, or ground (on "
+               "the terrain drawn) or ground+M (M above it); the altitude is exaggerated with "
+               "the scene; repeatable")
       ->expected(1)
       ->take_all();
   c.add_option("--model-min-px", t.modelMinPixels,

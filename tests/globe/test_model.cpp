@@ -175,8 +175,28 @@ TEST_CASE("a model stands in its east-north-up frame, exaggerated with the scene
   REQUIRE(parsed.ok());
   CHECK(parsed->first == "plane.glb");
   CHECK(parsed->second == globe::ModelPlacement{-75, 35, 3000, 90, 5, -10, 2.5});
+  // Measured from the ground: on it, or above or below it; each reads back as written.
+  auto ground = globe::parseModelOption("buoy.glb@-75,35,ground");
+  REQUIRE(ground.ok());
+  CHECK(ground->second.height == globe::HeightReference::Ground);
+  auto above = globe::parseModelOption("mast.glb@-75,35,ground+30,10,0,0,2");
+  REQUIRE(above.ok());
+  CHECK(above->second.height == globe::HeightReference::AboveGround);
+  CHECK(above->second.altitudeMeters == 30.0);
+  CHECK(above->second.scale == 2.0);
+  for (const auto& [file, placed] : {*parsed, *ground, *above})
+    CHECK(globe::parseModelOption(globe::formatModelOption(file, placed)).value().second == placed);
+  // Standing on a ground 1200 m high at k = 5: clamped at R + 1200·5, above it at R + 1230·5.
+  globe::ModelPlacement g = above->second;
+  g.groundMeters = 1200.0;
+  CHECK(globe::standingMeters(g) == 1230.0);
+  CHECK(glm::length(glm::dvec3(modelToScene(g, 5.0)[3])) ==
+        Approx(geo::kEarthRadiusMeters + 1230.0 * 5.0).epsilon(1e-15));
+  g.height = globe::HeightReference::Ground;
+  CHECK(globe::standingMeters(g) == 1200.0);
   for (const char* bad : {"plane.glb", "@1,2,3", "plane.glb@1,2", "plane.glb@1,95,0",
-                          "plane.glb@1,2,3,4", "plane.glb@1,2,3,0,0,0,0", "a@1,2,x"}) {
+                          "plane.glb@1,2,3,4", "plane.glb@1,2,3,0,0,0,0", "a@1,2,x",
+                          "a@1,2,groundx", "a@1,2,ground+", "a@1,2,ground30"}) {
     auto r = globe::parseModelOption(bad);
     INFO(bad);
     REQUIRE_FALSE(r.ok());

@@ -15,6 +15,7 @@
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/gl/debug.hpp"
 #include "atmoglobe/globe/model.hpp"
+#include "atmoglobe/globe/terrain.hpp"
 #include "atmoglobe/scene/renderer.hpp"
 #include "atmoglobe/volume/volume_source.hpp"
 #include "gltf.hpp"
@@ -206,5 +207,71 @@ TEST_CASE("a BLEND model is a translucent layer: over what lies behind it, by it
   CHECK(covered >= 1500);
   CHECK(worst <= 2.0);
   r.setModels({});
+  REQUIRE(gl::debugErrorCount() == 0);
+}
+
+TEST_CASE("a model on the ground stands on the terrain drawn: a plateau, then the sea-level sphere",
+          "[scene][model][terrain]") {
+  // A 3 km plateau (a Gaussian 2° wide about 75°W 35°N, 0.1° cells). A box clamped to the ground
+  // is drawn exactly as the same box placed at the terrain's height under it (bit for bit: the
+  // same matrix), one 500 m above the ground as the box at that height + 500; with the
+  // terrain layer off the ground is the sea-level sphere and both stand there.
+  const auto terrain = globe::TerrainModel::build(
+      globe::Heightfield::fromFunction(3600, 1800,
+                                       [](double lon, double lat) {
+                                         const double dx = geo::degrees(lon) + 75.0;
+                                         const double dy = geo::degrees(lat) - 35.0;
+                                         return 3000.0 * std::exp(-(dx * dx + dy * dy) / 4.0);
+                                       }),
+      false);
+  renderer().setTerrain(terrain);
+  test::BoxGltf box;
+  box.halfX = box.halfZ = 8000.0;
+  box.height = 4000.0;
+  const auto path = test::writeBox(std::filesystem::temp_directory_path() / "atmoglobe_test_model_render", "ground", box);
+  auto model = globe::loadGltf(path.string());
+  REQUIRE(model.ok());
+  const double k = 5.0;
+  const geo::Camera camera = geo::Camera::fromLookAt(
+      geo::LookAt::fromDegrees(-75.0, 35.0, 200.0, 30.0, -40.0).value(), 320, 240,
+      geo::radians(45.0), k);
+  auto maxDifference = [](const io::Image& a, const io::Image& b) {
+    int worst = 0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i) worst = std::max(worst, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
+    return double(worst);
+  };
+  auto picture = [&](const globe::ModelPlacement& p, const std::string& layers) {
+    renderer().setModels({{model.value(), p, true}});
+    scene::FrameSettings settings;
+    settings.layers = scene::Layers::parse(layers).value();
+    settings.exaggeration = k;
+    REQUIRE(renderer().render(camera, settings).ok());
+    return renderer().readOutput();
+  };
+  globe::ModelPlacement ground{-75.3, 35.2, 0.0, 20.0, 0.0, 0.0, 1.0};
+  ground.height = globe::HeightReference::Ground;
+  globe::ModelPlacement above = ground;
+  above.height = globe::HeightReference::AboveGround;
+  above.altitudeMeters = 500.0;
+  // The DEM's value there, as the renderer samples it (about 2.9 km).
+  const double h = terrain->heightfield().sample(geo::radians(-75.3), geo::radians(35.2));
+  CHECK(h > 2800.0);
+  globe::ModelPlacement at = ground;
+  at.height = globe::HeightReference::Sea;
+  at.altitudeMeters = h;
+  const io::Image onGround = picture(ground, "globe,terrain");
+  CHECK(maxDifference(onGround, picture(at, "globe,terrain")) == 0.0);
+  at.altitudeMeters = h + 500.0;
+  const io::Image raised = picture(above, "globe,terrain");
+  CHECK(maxDifference(raised, picture(at, "globe,terrain")) == 0.0);
+  CHECK(maxDifference(raised, onGround) > 0.0);  // 500 m·k apart
+  // No terrain drawn: at sea level (the box at 0 m), and not at the plateau's height.
+  at.altitudeMeters = 0.0;
+  const io::Image flat = picture(ground, "globe");
+  CHECK(maxDifference(flat, picture(at, "globe")) == 0.0);
+  at.altitudeMeters = h;
+  CHECK(maxDifference(flat, picture(at, "globe")) > 0.0);
+  renderer().setModels({});
+  renderer().setTerrain(nullptr);
   REQUIRE(gl::debugErrorCount() == 0);
 }

@@ -1,5 +1,6 @@
 // The panel's Models section: glTF models added from a file at the view's target, moved,
-// turned, scaled, shown or hidden, removed (docs/GLOBE.md, "3D models").
+// turned, scaled, stood on the ground or at an altitude, shown or hidden, removed
+// (docs/GLOBE.md, "3D models").
 // A part of ViewerSession (app/viewer/session.hpp): each panel section is its own file.
 #include <imgui.h>
 
@@ -39,7 +40,14 @@ void ViewerSession::panelModels(scene::Renderer& renderer, const geo::LookAt& lo
     globe::ModelPlacement& p = m.placement;
     changed |= ImGui::InputDouble("Longitude", &p.longitudeDeg, 0.01, 0.1, "%.4f°");
     changed |= ImGui::InputDouble("Latitude", &p.latitudeDeg, 0.01, 0.1, "%.4f°");
-    changed |= ImGui::InputDouble("Altitude", &p.altitudeMeters, 100.0, 1000.0, "%.0f m");
+    // Cesium's height references: above sea level, on the ground, above the ground.
+    int reference = int(p.height);
+    if (ImGui::Combo("Height from", &reference, "sea level\0the ground (on it)\0the ground\0")) {
+      p.height = globe::HeightReference(reference);
+      changed = true;
+    }
+    if (p.height != globe::HeightReference::Ground)
+      changed |= ImGui::InputDouble("Altitude", &p.altitudeMeters, 100.0, 1000.0, "%.0f m");
     float turn[3] = {float(p.headingDeg), float(p.pitchDeg), float(p.rollDeg)};
     if (ImGui::DragFloat3("Heading, pitch, roll", turn, 0.5f, -360.0f, 360.0f, "%.1f°")) {
       p.headingDeg = turn[0], p.pitchDeg = turn[1], p.rollDeg = turn[2];

@@ -321,6 +321,15 @@ Result<std::shared_ptr<const Model>> loadGltf(const std::string& path, std::size
   return std::shared_ptr<const Model>(std::make_shared<Model>(std::move(l.out)));
 }
 
+double standingMeters(const ModelPlacement& p) {
+  switch (p.height) {
+    case HeightReference::Ground: return p.groundMeters;
+    case HeightReference::AboveGround: return p.groundMeters + p.altitudeMeters;
+    case HeightReference::Sea: break;
+  }
+  return p.altitudeMeters;
+}
+
 glm::dmat4 modelToScene(const ModelPlacement& p, double exaggeration) {
   const double lon = geo::radians(p.longitudeDeg), lat = geo::radians(p.latitudeDeg);
   const glm::dvec3 up = geo::surfaceNormal(lon, lat);
@@ -339,7 +348,7 @@ glm::dmat4 modelToScene(const ModelPlacement& p, double exaggeration) {
   m[0] = glm::dvec4(-right * p.scale, 0.0);
   m[1] = glm::dvec4(top * p.scale, 0.0);
   m[2] = glm::dvec4(fwd1 * p.scale, 0.0);
-  m[3] = glm::dvec4(up * (geo::kEarthRadiusMeters + p.altitudeMeters * exaggeration), 1.0);
+  m[3] = glm::dvec4(up * (geo::kEarthRadiusMeters + standingMeters(p) * exaggeration), 1.0);
   return m;
 }
 
@@ -363,11 +372,32 @@ glm::dmat4 modelToView(const PlacedModel& pm, const geo::Camera& camera, double 
 }
 
 Result<std::pair<std::string, ModelPlacement>> parseModelOption(const std::string& text) {
-  const char* expected = "FILE@LON,LAT,ALT_M[,HEADING,PITCH,ROLL[,SCALE]] (degrees, metres; scale > 0)";
+  const char* expected =
+      "FILE@LON,LAT,ALT_M[,HEADING,PITCH,ROLL[,SCALE]] (degrees, metres; ALT_M also ground or "
+      "ground+M; scale > 0)";
   const auto at = text.rfind('@');
   if (at == std::string::npos || at == 0)
     return makeUsageError(fmt::format("--model '{}': expected {}", text, expected));
-  const std::string file = text.substr(0, at), rest = text.substr(at + 1);
+  const std::string file = text.substr(0, at);
+  std::string rest = text.substr(at + 1);
+  // The altitude's field: a number, or measured from the ground.
+  HeightReference height = HeightReference::Sea;
+  const auto second = rest.find(',', rest.find(',') + 1);
+  if (second != std::string::npos && rest.compare(second + 1, 6, "ground") == 0) {
+    const auto end = rest.find(',', second + 1);
+    std::string offset = rest.substr(second + 7, end == std::string::npos ? std::string::npos : end - second - 7);
+    height = offset.empty() ? HeightReference::Ground : HeightReference::AboveGround;
+    if (offset.empty()) {
+      offset = "0";
+    } else {
+      if (offset[0] != '+' && offset[0] != '-')
+        return makeUsageError(fmt::format("--model '{}': expected {}", text, expected));
+      if (offset[0] == '+') offset.erase(0, 1);
+      if (offset.empty() || offset[0] == '+' || offset[0] == '-')
+        return makeUsageError(fmt::format("--model '{}': expected {}", text, expected));
+    }
+    rest = rest.substr(0, second + 1) + offset + (end == std::string::npos ? "" : rest.substr(end));
+  }
   const auto commas = std::count(rest.begin(), rest.end(), ',');
   if (commas != 2 && commas != 5 && commas != 6)
     return makeUsageError(fmt::format("--model '{}': expected {}", text, expected));
@@ -377,6 +407,7 @@ Result<std::pair<std::string, ModelPlacement>> parseModelOption(const std::strin
   p.longitudeDeg = (*v)[0];
   p.latitudeDeg = (*v)[1];
   p.altitudeMeters = (*v)[2];
+  p.height = height;
   if (commas >= 5) {
     p.headingDeg = (*v)[3];
     p.pitchDeg = (*v)[4];
@@ -389,8 +420,12 @@ Result<std::pair<std::string, ModelPlacement>> parseModelOption(const std::strin
 }
 
 std::string formatModelOption(const std::string& file, const ModelPlacement& p) {
-  return fmt::format("{}@{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}", file,
-                     p.longitudeDeg, p.latitudeDeg, p.altitudeMeters, p.headingDeg, p.pitchDeg,
+  const std::string altitude =
+      p.height == HeightReference::Sea      ? fmt::format("{:.10g}", p.altitudeMeters)
+      : p.height == HeightReference::Ground ? std::string("ground")
+                                            : fmt::format("ground{:+.10g}", p.altitudeMeters);
+  return fmt::format("{}@{:.10g},{:.10g},{},{:.10g},{:.10g},{:.10g},{:.10g}", file,
+                     p.longitudeDeg, p.latitudeDeg, altitude, p.headingDeg, p.pitchDeg,
                      p.rollDeg, p.scale);
 }
 

@@ -183,8 +183,7 @@ Renderer::GlobeDrawn Renderer::drawGlobe(const geo::Camera& camera, const FrameS
     style.fieldStyle = settings.field.value_or(globe::FieldStyle{});
     sphere_.draw(device_, camera, cameraBlock_, style);
   }
-  modelTriangles_ = 0;
-  drawModels(camera, settings, light, drawn);
+  drawModels(camera, settings, light, drawn.tiles && heights, drawn);
   if (!comparison) {
     const OverlayReach reach = drawOverlays(camera, settings, drawn.tiles);
     overlaySegments_ = reach.segments;
@@ -224,7 +223,7 @@ Status Renderer::drawTranslucent(const geo::Camera& camera, const FrameSettings&
   const bool curtain = hasVolume() && settings.section && settings.section->points.size() >= 2 &&
                        volume::isTranslucent(settings.section->opacity);
   const bool slice = hasVolume() && settings.slice && volume::isTranslucent(settings.slice->opacity);
-  const bool models = globe::ModelPass::anyTranslucent(models3d_);
+  const bool models = globe::ModelPass::anyTranslucent(grounded_);
   if (!curtain && !slice && !models) return Ok{};
   const int count = settings.translucentLayers;
   if (count < 1 || count > frame::TranslucentLayers::kMaxLayers)
@@ -254,7 +253,7 @@ Status Renderer::drawTranslucent(const geo::Camera& camera, const FrameSettings&
     layers_.beginPeel(device_.state(), k, settings.globeOpacity < 1.0 ? nullptr : &gbuffer_.position());
     if (k >= passes) continue;
     if (models)
-      modelTriangles_ += models_->draw(device_, camera, *block, models3d_,
+      modelTriangles_ += models_->draw(device_, camera, *block, grounded_,
                                        settings.exaggeration, globe.light,
                                        !settings.comparisonScene(), k);
     if (curtain)
@@ -274,17 +273,32 @@ Status Renderer::drawTranslucent(const geo::Camera& camera, const FrameSettings&
 
 // Models stand on the ground like the terrain: into the G-buffer, depth written, before the
 // lines (which they hide) and the volume (which stops at them).
+// Each model measured from the ground stands on the terrain this frame draws (its DEM's value
+// under it; none drawn, sea level), as the overlays do.
+void Renderer::groundModels(bool heights) {
+  grounded_ = models3d_;
+  for (globe::PlacedModel& m : grounded_) {
+    globe::ModelPlacement& p = m.placement;
+    p.groundMeters = heights && p.height != globe::HeightReference::Sea
+                         ? terrainModel_->heightfield().sample(geo::radians(p.longitudeDeg),
+                                                               geo::radians(p.latitudeDeg))
+                         : 0.0;
+  }
+}
+
 void Renderer::drawModels(const geo::Camera& camera, const FrameSettings& settings,
-                          const glm::dvec3& light, GlobeDrawn& drawn) {
-  if (models3d_.empty()) return;
+                          const glm::dvec3& light, bool heights, GlobeDrawn& drawn) {
+  modelTriangles_ = 0;
+  groundModels(heights);
+  if (grounded_.empty()) return;
   // Unlit in the comparison scene, as its sphere is flat (and the reference draws them).
-  modelTriangles_ = models_->draw(device_, camera, cameraBlock_, models3d_, settings.exaggeration,
+  modelTriangles_ = models_->draw(device_, camera, cameraBlock_, grounded_, settings.exaggeration,
                                   light, !settings.comparisonScene());
-  for (const auto& m : models3d_)
+  for (const auto& m : grounded_)
     if (m.visible && m.model)
       drawn.contentTopMeters =
           std::max(drawn.contentTopMeters,
-                   m.placement.altitudeMeters +
+                   globe::standingMeters(m.placement) +
                        m.placement.scale * glm::length(m.model->boundsMax - m.model->boundsMin));
 }
 

@@ -66,6 +66,11 @@ struct Model {
 Result<std::shared_ptr<const Model>> loadGltf(const std::string& path,
                                               std::size_t maxTriangles = kMaxModelTriangles);
 
+/** @brief What a model's altitude is measured from (Cesium's height references): sea level
+ * (R + ALT·k), the ground under it (clamped: the terrain's height, ALT unused), or above the
+ * ground (the terrain's height + ALT, exaggerated together as the terrain is). */
+enum class HeightReference { Sea, Ground, AboveGround };
+
 /** @brief Where a model stands: degrees, metres, degrees (heading clockwise from north, pitch
  * nose up, roll right wing down), a scale factor. */
 struct ModelPlacement {
@@ -76,12 +81,20 @@ struct ModelPlacement {
    * away it is drawn larger, about its origin, so an aircraft stays visible over a continent.
    * 0: true to scale. */
   double minimumPixels = 0.0;
+  HeightReference height = HeightReference::Sea;
+  /** @brief The ground's height under the model, metres: the terrain drawn there (its DEM's
+   * value; scene::Renderer sets it each frame from the terrain it draws), 0 with none. */
+  double groundMeters = 0.0;
   bool operator==(const ModelPlacement&) const = default;
 };
 
+/** @brief The model's origin's height above sea level, metres (not exaggerated), by its
+ * height reference. */
+double standingMeters(const ModelPlacement& placement);
+
 /**
- * @brief Model metres to scene metres (Earth-centred): the model's origin at R + altitude·k
- * above (lon, lat); its +Y up, its front (+Z) towards the heading, its −X to the right, then
+ * @brief Model metres to scene metres (Earth-centred): the model's origin at
+ * R + standingMeters·k above (lon, lat); its +Y up, its front (+Z) towards the heading, its −X to the right, then
  * pitched and rolled; scaled. Double precision: the renderer subtracts the eye before floats.
  */
 glm::dmat4 modelToScene(const ModelPlacement& placement, double exaggeration);
@@ -101,8 +114,9 @@ struct PlacedModel {
 glm::dmat4 modelToView(const PlacedModel& model, const geo::Camera& camera, double exaggeration);
 
 /**
- * @brief Parses FILE@LON,LAT,ALT_M[,HEADING,PITCH,ROLL[,SCALE]] (the --model option). Errors
- * name the text and what was expected.
+ * @brief Parses FILE@LON,LAT,ALT_M[,HEADING,PITCH,ROLL[,SCALE]] (the --model option); ALT_M is
+ * metres above sea level, or `ground` (on the ground under it) or `ground+M` / `ground-M` (M
+ * metres above or below the ground). Errors name the text and what was expected.
  */
 Result<std::pair<std::string, ModelPlacement>> parseModelOption(const std::string& text);
 /** @brief The --model text of a file and placement: parseModelOption reads it back. */

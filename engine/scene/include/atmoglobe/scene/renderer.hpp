@@ -311,8 +311,9 @@ class Renderer {
   };
   /** @brief Pass 1: the G-buffer (terrain tiles or the sphere, then the overlays). */
   GlobeDrawn drawGlobe(const geo::Camera& camera, const FrameSettings& settings);
+  // Models into the G-buffer, those measured from the ground on the terrain drawn (heights).
   void drawModels(const geo::Camera& camera, const FrameSettings& settings,
-                  const glm::dvec3& light, GlobeDrawn& drawn);
+                  const glm::dvec3& light, bool heights, GlobeDrawn& drawn);
   /** @brief The translucent surfaces peeled into layers_ (none: layersDrawn_ 0). */
   Status drawTranslucent(const geo::Camera& camera, const FrameSettings& settings,
                          const GlobeDrawn& globe);
@@ -332,6 +333,8 @@ class Renderer {
   std::optional<globe::LinePass> lines_;
   std::optional<globe::ModelPass> models_;
   std::vector<globe::PlacedModel> models3d_;
+  std::vector<globe::PlacedModel> grounded_;  // this frame's: models3d_ on the terrain drawn
+  void groundModels(bool heights);
   std::size_t modelTriangles_ = 0;
   std::optional<globe::LabelPass> labels_;
   std::filesystem::path shaders_;
