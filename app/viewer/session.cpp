@@ -472,6 +472,8 @@ void ViewerSession::mapView(const scene::FrameSettings& frame, const geo::LookAt
                            e.centerLongitudeRadians(), e.centerLatitudeRadians(), 0.0}),
                        frame.exaggeration));
   uimap::state("data_centre_px", {c.x, c.y});
+  uimap::state("data_centre", {geo::degrees(e.centerLongitudeRadians()),
+                               geo::degrees(e.centerLatitudeRadians())});
   uimap::state("panel", {ImGui::GetWindowPos().x, ImGui::GetWindowPos().y, panelRight_,
                          ImGui::GetWindowPos().y + ImGui::GetWindowSize().y});
   uimap::state("panel_folded", panelFolded_);
@@ -521,6 +523,15 @@ void ViewerSession::pick(const geo::Camera& camera, double x, double y) {
   const auto ground = camera.groundAt(x, y);
   if (!ground) return;
   const geo::Cartographic c = geo::toCartographic(*ground);
+  if (placingModel_ >= 0 && std::size_t(placingModel_) < models_.size()) {
+    globe::ModelPlacement& p = models_[std::size_t(placingModel_)].placement;
+    p.longitudeDeg = geo::degrees(c.longitudeRadians);
+    p.latitudeDeg = geo::degrees(c.latitudeRadians);
+    placingModel_ = -1;
+    modelsMoved_ = true;
+    return;
+  }
+  placingModel_ = -1;
   sectionEditor_.pending.push_back({c.longitudeRadians, c.latitudeRadians});
 }
 

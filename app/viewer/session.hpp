@@ -57,9 +57,10 @@ class ViewerSession {
   double time() const { return time_; }
   void setTime(double t) { time_ = t; }
   /** Whether clicks on the globe pick a section's points (the panel's Section). */
-  bool picking() const { return sectionEditor_.picking; }
-  /** A click at window pixel (@p x, @p y): the ground point under it becomes the section's
-   * next point (where the ray meets the sphere; a click on the sky picks nothing). */
+  bool picking() const { return sectionEditor_.picking || placingModel_ >= 0; }
+  /** A click at window pixel (@p x, @p y): the ground point under it (where the ray meets the
+   * sphere; a click on the sky picks nothing) is where the model the Models section is placing
+   * goes, or else the section's next point. */
   void pick(const geo::Camera& camera, double x, double y);
   /** While the camera moves or time plays, frames at moving quality (scene/moving.hpp). */
   bool fastWhileMoving = true;
@@ -244,6 +245,8 @@ class ViewerSession {
   std::vector<globe::PlacedModel> models_;  // the Models section's list (renderer.setModels)
   char modelPath_[512] = "";
   double modelMinPixels_ = 0.0;  // --model-min-px, for the models the section adds
+  int placingModel_ = -1;        // the model the next click on the globe places; -1: none
+  bool modelsMoved_ = false;     // a click placed one: the section gives the list to the renderer
   std::vector<std::string> recent_;
   std::future<Result<data::OpenedData>> opening_;
   double samplesPerPixel_ = -1.0;

@@ -3,7 +3,8 @@
 server (xdotool) into the GLFW window under Xvfb, on the panel's buttons where the viewer says
 it drew them ($ATMOGLOBE_UI_MAP, app/viewer/ui_map.hpp). Issue 15: add keys, save, delete, load,
 play. Checks what the panel reports after each action, that the saved file is a path that
-record accepts, and that playing moves the camera along the path to its end.
+record accepts, and that playing moves the camera along the path to its end. Then issue 38's
+model placed with a click on the globe (the Models section).
 
     tests/app/path_editor_xvfb.py ATMOGLOBE_BINARY   (needs $DISPLAY: scripts/test.sh's Xvfb)
 """
@@ -30,7 +31,32 @@ work = tempfile.mkdtemp(prefix="atmo_path_editor_")
 ui = os.path.join(work, "ui.json")
 saved = os.path.join(work, "made.json")
 env = dict(os.environ, ATMOGLOBE_UI_MAP=ui)
-viewer = subprocess.Popen([atmo, "view", "--grid", "64x64x24", "--size", "1000x760"], env=env,
+
+
+def write_box(path):
+    """A 20 km glTF box, its buffer inline (the Models section places it with a click)."""
+    import base64, struct
+    p = [(((i & 1) * 2 - 1) * 1e4, (i >> 1 & 1) * 2e4, ((i >> 2 & 1) * 2 - 1) * 1e4) for i in range(8)]
+    faces = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    idx = [k for f in faces for k in (f[0], f[1], f[2], f[0], f[2], f[3])]
+    b = b"".join(struct.pack("<3f", *v) for v in p) + b"".join(struct.pack("<H", i) for i in idx)
+    doc = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+           "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+           "buffers": [{"byteLength": len(b),
+                        "uri": "data:application/octet-stream;base64," + base64.b64encode(b).decode()}],
+           "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 96},
+                           {"buffer": 0, "byteOffset": 96, "byteLength": 72}],
+           "accessors": [{"bufferView": 0, "componentType": 5126, "count": 8, "type": "VEC3",
+                          "min": [-1e4, 0, -1e4], "max": [1e4, 2e4, 1e4]},
+                         {"bufferView": 1, "componentType": 5123, "count": 36, "type": "SCALAR"}]}
+    with open(path, "w") as f:
+        json.dump(doc, f)
+
+
+box = os.path.join(work, "box.gltf")
+write_box(box)
+viewer = subprocess.Popen([atmo, "view", "--grid", "64x64x24", "--size", "1000x760",
+                           "--model", box + "@-60,20,0"], env=env,
                           stdout=subprocess.DEVNULL, stderr=open(os.path.join(work, "view.log"), "w"))
 
 
@@ -197,11 +223,34 @@ try:
     press_h_until("the panel folded by H", True)
     press_h_until("the panel opened again by H", False)
 
+    # Place the model with a click: armed in the Models section, then a click on the globe at
+    # the data's centre puts it there (within a few pixels' ground: 0.2°).
+    click_until("header:Path", "the Path section folded", lambda m: m["state"].get("open:Path") is False)
+    click_until("header:Models", "the Models section",
+                lambda m: m["state"].get("open:Models") is True and "Place with a click" in m["items"])
+    click_until("Place with a click", "placing", lambda m: m["state"].get("placing_model") == 0)
+    m = read_map()
+    cx, cy = m["state"]["data_centre_px"]
+    lon, lat = m["state"]["data_centre"]
+    for _ in range(5):
+        xdo("mousemove", "--window", window, int(round(cx)), int(round(cy)))
+        time.sleep(0.15)
+        xdo("click", 1)
+        placed = poll("the model placed", lambda m: m["state"].get("placing_model") == -1, 30.0)
+        if placed is not None:
+            break
+    else:
+        fail("clicked the globe 5 times; the Models section still places")
+    where = wait_for("the model's place", lambda m: m["state"].get("models", [[0, 0]])[0] != [-60, 20])
+    mlon, mlat = where["state"]["models"][0]
+    if abs(mlon - lon) > 0.2 or abs(mlat - lat) > 0.2:
+        fail(f"the click at the data's centre ({lon:.3f}, {lat:.3f}) put the model at ({mlon:.3f}, {mlat:.3f})")
+    click_until("header:Models", "the Models section folded", lambda m: m["state"].get("open:Models") is False)
+
     # A file of 2D fields only opened from the Data section's path box: no volume, its first
     # field drawn (the path box's first click used to make ImGui assert: it shared its ID with
     # the Path section's header).
     coads = "/usr/share/ferret-vis/data/coads_climatology.cdf"
-    click_until("header:Path", "the Path section folded", lambda m: m["state"].get("open:Path") is False)
     click_until("header:Data", "the Data section", lambda m: m["state"].get("open:Data") is True and
                 "Data path" in m["items"])
     type_into("Data path", coads, lambda m: m["state"].get("data_path", ""))
@@ -210,7 +259,8 @@ try:
     if "2D fields only" not in message:
         fail(f"after opening {coads} the panel says {message!r}")
     print("path_editor_xvfb: added 2 keys, saved, deleted, loaded and played them through X input; "
-          "H folded the panel and opened it; opened a file of 2D fields only from the Data section")
+          "H folded the panel and opened it; placed a model with a click; opened a file of 2D "
+          "fields only from the Data section")
 finally:
     viewer.terminate()
     try:

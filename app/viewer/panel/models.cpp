@@ -13,7 +13,8 @@
 namespace atmo::app {
 
 void ViewerSession::panelModels(scene::Renderer& renderer, const geo::LookAt& lookAt) {
-  bool changed = false;
+  bool changed = modelsMoved_;  // a click on the globe placed one (pick)
+  modelsMoved_ = false;
   ImGui::InputText("File##model", modelPath_, sizeof(modelPath_));
   if (ImGui::Button("Add at the target")) {
     auto model = globe::loadGltf(modelPath_);
@@ -31,7 +32,12 @@ void ViewerSession::panelModels(scene::Renderer& renderer, const geo::LookAt& lo
     }
   }
   if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
-  if (uimap::enabled()) uimap::state("models", int(models_.size()));
+  if (uimap::enabled()) {
+    nlohmann::json where = nlohmann::json::array();
+    for (const auto& m : models_) where.push_back({m.placement.longitudeDeg, m.placement.latitudeDeg});
+    uimap::state("models", where);
+    uimap::state("placing_model", placingModel_);
+  }
   for (std::size_t i = 0; i < models_.size(); ++i) {
     globe::PlacedModel& m = models_[i];
     ImGui::PushID(int(i));
@@ -61,6 +67,11 @@ void ViewerSession::panelModels(scene::Renderer& renderer, const geo::LookAt& lo
       p.latitudeDeg = geo::degrees(lookAt.latitudeRadians);
       changed = true;
     }
+    ImGui::SameLine();
+    // The next click on the globe puts it there (ViewerSession::pick); again to cancel.
+    const bool placing = placingModel_ == int(i);
+    if (uimap::button(placing ? "Click the globe..." : "Place with a click"))
+      placingModel_ = placing ? -1 : int(i);
     ImGui::SameLine();
     const bool remove = ImGui::Button("Remove");
     ImGui::Separator();
