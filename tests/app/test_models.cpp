@@ -3,9 +3,13 @@
 // pixel; one under the cloud shows through it), and bad models and options are one line each.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "atmoglobe/io/image.hpp"
 #include "cli.hpp"
@@ -167,4 +171,59 @@ TEST_CASE("render --renderer reference draws the models too: a textured Khronos 
     }
   CHECK(white > 200);
   CHECK(blue > 200);
+}
+
+TEST_CASE("record moves a path's model along its track, each frame as render draws it there",
+          "[cli][record][model]") {
+  // A path whose camera holds still over the storm while BoxTextured (scaled to 30 km) flies
+  // from 76°W 30°N at 2 km to 72°W 31°N at 4 km in 1 s, heading along its way; 1 frame a
+  // second. Each frame is bit for bit `render --model` at the track's place then (the same
+  // camera, the same transfer function range).
+  const std::string model = "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb";
+  const fs::path dir = scratch() / "model_track";
+  fs::create_directories(dir);
+  const fs::path path = dir / "track.json";
+  auto writePath = [&](const std::string& file) {
+    std::ofstream(path) << R"({"format": "atmoglobe camera path", "version": 1,
+      "film": {"fps": 1, "size": "320x180"},
+      "keys": [{"time_s": 0, "camera": {"lon_deg": -74, "lat_deg": 30, "range_km": 600,
+                "heading_deg": 0, "pitch_deg": -60}, "vscale": 5, "data_time": 24},
+               {"time_s": 1, "camera": {"lon_deg": -74, "lat_deg": 30, "range_km": 600,
+                "heading_deg": 0, "pitch_deg": -60}}],
+      "models": [{"file": ")" + file + R"(", "scale": 30000, "keys": [
+        {"time_s": 0, "lon_deg": -76, "lat_deg": 30, "alt_m": 2000},
+        {"time_s": 1, "lon_deg": -72, "lat_deg": 31, "alt_m": 4000}]}]})";
+  };
+  writePath(model);
+  const std::string common = " --no-legend --log-level warn --range 0,0.0008";
+  const Run r = run("record '" + path.string() + "' --out '" + (dir / "frames").string() + "'" + common);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  // Heading along the way at each end: atan2(Δlon·cos φ, Δlat), φ the latitude there.
+  const double pi = std::acos(-1.0);
+  const auto heading = [&](double lat) { return std::atan2(4.0 * std::cos(lat * pi / 180.0), 1.0) * 180.0 / pi; };
+  const struct {
+    const char* frame;
+    std::string place;
+  } frames[] = {{"frame_000000.png", fmt::format("-76,30,2000,{:.17g},0,0,30000", heading(30.0))},
+                {"frame_000001.png", fmt::format("-72,31,4000,{:.17g},0,0,30000", heading(31.0))}};
+  for (const auto& f : frames) {
+    const fs::path png = dir / (std::string("render_") + f.frame);
+    const Run g = run("render --camera=-74,30,600,0,-60 --vscale 5 --time 24 --size 320x180" + common +
+                      " --model '" + model + "@" + f.place + "' --out '" + png.string() + "'");
+    INFO(g.err);
+    REQUIRE(g.code == 0);
+    const atmo::io::Image a = atmo::io::readImage(png).value();
+    const atmo::io::Image b = atmo::io::readImage(dir / "frames" / f.frame).value();
+    INFO(f.frame);
+    CHECK(a.rgba == b.rgba);
+  }
+  // A track whose file is missing: one line naming the track, nothing recorded.
+  writePath("nowhere.glb");
+  const Run bad = run("record '" + path.string() + "' --out '" + (dir / "bad").string() + "'" + common);
+  CHECK(bad.code == 1);
+  CHECK(bad.err.find("models[0]") != std::string::npos);
+  CHECK(bad.err.find("nowhere.glb") != std::string::npos);
+  CHECK(atmo::test::lineCount(bad.err) == 1);
+  CHECK_FALSE(fs::exists(dir / "bad"));
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <string>
+#include <tuple>
 
 #include "atmoglobe/film/interpolation.hpp"
 #include "atmoglobe/geo/earth.hpp"
@@ -175,4 +176,64 @@ TEST_CASE("constant-speed segments move evenly, and long hops rise", "[film]") {
   INFO("apex " << mid / 1000.0 << " km");
   CHECK(mid > 1.0e6);
   CHECK(mid < 2.0e6);
+}
+
+TEST_CASE("a model track flies through its keys, heading along its way, and bad tracks are refused",
+          "[film][model]") {
+  // An aircraft from 70°W 30°N at 3 km to 74°W 30°N at 5 km in 4 s, then north to 74°W 32°N.
+  const std::string models = R"(, "models": [{"file": "p3.glb", "scale": 2, "keys": [
+      {"time_s": 1, "lon_deg": -70, "lat_deg": 30, "alt_m": 3000},
+      {"time_s": 5, "lon_deg": -74, "lat_deg": 30, "alt_m": 5000},
+      {"time_s": 7, "lon_deg": -74, "lat_deg": 32, "alt_m": 5000, "heading_deg": 10}]}])";
+  std::string text = pathText({key(0, -72, 30, 800, 0, -60), key(8, -72, 31, 800, 0, -60)});
+  text.insert(text.size() - 1, models);
+  const film::CameraPath path = parse(text);
+  REQUIRE(path.models.size() == 1);
+  const film::ModelTrack& t = path.models[0];
+  CHECK(t.file == "p3.glb");
+  CHECK(t.scale == 2.0);
+  // At each key exactly its place; held before the first and after the last.
+  for (const auto& [s, lon, lat, alt] : {std::tuple{1.0, -70.0, 30.0, 3000.0}, {5.0, -74.0, 30.0, 5000.0},
+                                         {7.0, -74.0, 32.0, 5000.0}, {0.0, -70.0, 30.0, 3000.0},
+                                         {8.0, -74.0, 32.0, 5000.0}}) {
+    const film::ModelPose p = film::modelPoseAt(t, s);
+    INFO("t = " << s);
+    CHECK(p.longitudeDeg == Approx(lon).margin(1e-12));
+    CHECK(p.latitudeDeg == Approx(lat).margin(1e-12));
+    CHECK(p.altitudeMeters == Approx(alt).margin(1e-9));
+  }
+  // Half way along the first leg: half way there, heading west (270°, or −90°) along its way.
+  const film::ModelPose mid = film::modelPoseAt(t, 3.0);
+  CHECK(mid.longitudeDeg == Approx(-72.0));
+  CHECK(mid.altitudeMeters == Approx(4000.0));
+  CHECK(std::remainder(mid.headingDeg - 270.0, 360.0) == Approx(0.0).margin(1e-9));
+  // The second leg runs north; its end key's heading is given but its start's is not: along it.
+  CHECK(std::remainder(film::modelPoseAt(t, 6.0).headingDeg, 360.0) == Approx(0.0).margin(1e-9));
+  // Across the antimeridian the short way: 179°E to 179°W passes 180°.
+  film::ModelTrack across{"a.glb", 1.0, {{0.0, 179.0, 0.0, 0.0, {}, 0, 0}, {2.0, -179.0, 0.0, 0.0, {}, 0, 0}}};
+  CHECK(std::abs(film::modelPoseAt(across, 1.0).longitudeDeg) == Approx(180.0));
+  CHECK(film::modelPoseAt(across, 1.0).headingDeg == Approx(90.0));
+  // Written back and read again, the same track.
+  const film::CameraPath again = parse(film::toJson(path));
+  REQUIRE(again.models.size() == 1);
+  CHECK(again.models[0].keys.size() == 3);
+  CHECK(again.models[0].keys[2].headingDeg == 10.0);
+  CHECK_FALSE(again.models[0].keys[0].headingDeg.has_value());
+  const std::pair<std::string, std::string> bad[] = {
+      {R"(, "models": {})", "models: expected an array"},
+      {R"(, "models": [{"keys": [{"time_s": 0, "lon_deg": 0, "lat_deg": 0}]}])", "models[0].file"},
+      {R"(, "models": [{"file": "a.glb", "keys": []}])", "models[0].keys"},
+      {R"(, "models": [{"file": "a.glb", "scale": 0, "keys": [{"time_s": 0, "lon_deg": 0, "lat_deg": 0}]}])", "models[0].scale"},
+      {R"(, "models": [{"file": "a.glb", "keys": [{"time_s": 0, "lon_deg": 0, "lat_deg": 95}]}])", "models[0].keys[0].lat_deg"},
+      {R"(, "models": [{"file": "a.glb", "keys": [{"time_s": 1, "lon_deg": 0, "lat_deg": 0}, {"time_s": 1, "lon_deg": 1, "lat_deg": 0}]}])", "models[0].keys[1].time_s"},
+      {R"(, "models": [{"file": "a.glb", "keys": [{"time_s": 0, "lat_deg": 0}]}])", "models[0].keys[0].lon_deg"},
+  };
+  for (const auto& [fragment, mention] : bad) {
+    std::string b = pathText({key(0, -72, 30, 800, 0, -60), key(8, -72, 31, 800, 0, -60)});
+    b.insert(b.size() - 1, fragment);
+    const auto r = film::parseCameraPath(b, "bad.json");
+    INFO(fragment);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().message.find(mention) != std::string::npos);
+  }
 }

@@ -173,7 +173,82 @@ Result<Keyframe> parseKeyframe(const json& k, std::size_t i, const Keyframe* pre
   return key;
 }
 
+// models[i]: a file, a scale and keys at increasing times, each a place (heading optional).
+Result<ModelTrack> parseModelTrack(const json& m, std::size_t i) {
+  const auto fail = [](const std::string& what) { return makeUsageError(what); };
+  const std::string where = fmt::format("models[{}]", i);
+  if (!m.is_object()) return fail(where + ": expected an object");
+  ModelTrack track;
+  if (!m.contains("file") || !m.at("file").is_string() || m.at("file").get<std::string>().empty())
+    return fail(where + ".file: missing; expected the glTF file's path");
+  track.file = m.at("file").get<std::string>();
+  auto scale = number(m, "scale", where, 1.0);
+  if (!scale) return fail(scale.error().message);
+  if (!(*scale > 0.0)) return fail(fmt::format("{}.scale {}: expected more than 0", where, *scale));
+  track.scale = *scale;
+  if (!m.contains("keys") || !m.at("keys").is_array() || m.at("keys").empty())
+    return fail(where + ".keys: expected an array of at least 1 key");
+  const json& keys = m.at("keys");
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const std::string kw = fmt::format("{}.keys[{}]", where, k);
+    if (!keys[k].is_object()) return fail(kw + ": expected an object");
+    ModelKey key;
+    double* fields[6] = {&key.timeSeconds, &key.longitudeDeg, &key.latitudeDeg,
+                         &key.altitudeMeters, &key.pitchDeg, &key.rollDeg};
+    const char* names[6] = {"time_s", "lon_deg", "lat_deg", "alt_m", "pitch_deg", "roll_deg"};
+    const std::optional<double> defaults[6] = {std::nullopt, std::nullopt, std::nullopt, 0.0, 0.0, 0.0};
+    for (int n = 0; n < 6; ++n) {
+      auto x = number(keys[k], names[n], kw, defaults[n]);
+      if (!x) return fail(x.error().message);
+      *fields[n] = *x;
+    }
+    if (keys[k].contains("heading_deg")) {
+      auto h = number(keys[k], "heading_deg", kw);
+      if (!h) return fail(h.error().message);
+      key.headingDeg = *h;
+    }
+    if (std::abs(key.latitudeDeg) > 90.0)
+      return fail(fmt::format("{}.lat_deg {}: expected −90 .. 90", kw, key.latitudeDeg));
+    if (std::abs(key.altitudeMeters) > 1.0e8)
+      return fail(fmt::format("{}.alt_m {}: expected within ±1e8 m", kw, key.altitudeMeters));
+    if (!track.keys.empty() && !(key.timeSeconds > track.keys.back().timeSeconds))
+      return fail(fmt::format("{}.time_s {}: expected more than the key before's {}", kw,
+                              key.timeSeconds, track.keys.back().timeSeconds));
+    track.keys.push_back(key);
+  }
+  return track;
+}
+
 }  // namespace
+
+ModelPose modelPoseAt(const ModelTrack& track, double seconds) {
+  const std::vector<ModelKey>& k = track.keys;
+  ModelPose pose;
+  if (k.empty()) return pose;
+  // The segment [a, b] holding the time (the first or last beyond the keys), and where in it.
+  std::size_t b = 1;
+  while (b + 1 < k.size() && seconds > k[b].timeSeconds) ++b;
+  const ModelKey& ka = k[k.size() == 1 ? 0 : b - 1];
+  const ModelKey& kb = k[k.size() == 1 ? 0 : b];
+  const double span = kb.timeSeconds - ka.timeSeconds;
+  const double u = span > 0.0 ? std::clamp((seconds - ka.timeSeconds) / span, 0.0, 1.0) : 0.0;
+  const double dLon = std::remainder(kb.longitudeDeg - ka.longitudeDeg, 360.0);
+  const double dLat = kb.latitudeDeg - ka.latitudeDeg;
+  pose.longitudeDeg = std::remainder(ka.longitudeDeg + u * dLon, 360.0);
+  pose.latitudeDeg = ka.latitudeDeg + u * dLat;
+  pose.altitudeMeters = ka.altitudeMeters + u * (kb.altitudeMeters - ka.altitudeMeters);
+  pose.pitchDeg = ka.pitchDeg + u * (kb.pitchDeg - ka.pitchDeg);
+  pose.rollDeg = ka.rollDeg + u * (kb.rollDeg - ka.rollDeg);
+  if (ka.headingDeg && kb.headingDeg) {  // both given: the short way between them
+    pose.headingDeg = *ka.headingDeg + u * std::remainder(*kb.headingDeg - *ka.headingDeg, 360.0);
+  } else if (dLon != 0.0 || dLat != 0.0) {  // along the way: east and north in the local frame
+    const double east = dLon * std::cos(geo::radians(pose.latitudeDeg));
+    pose.headingDeg = geo::degrees(std::atan2(east, dLat));
+  } else {  // standing still: the one given, else north
+    pose.headingDeg = ka.headingDeg.value_or(kb.headingDeg.value_or(0.0));
+  }
+  return pose;
+}
 
 Result<CameraPath> parseCameraPath(const std::string& text, const std::string& source) {
   json j;
@@ -202,6 +277,14 @@ Result<CameraPath> parseCameraPath(const std::string& text, const std::string& s
     auto key = parseKeyframe(keys[i], i, path.keys.empty() ? nullptr : &path.keys.back());
     if (!key) return fail(key.error().message);
     path.keys.push_back(key.value());
+  }
+  if (j.contains("models")) {
+    if (!j.at("models").is_array()) return fail("models: expected an array of model tracks");
+    for (std::size_t i = 0; i < j.at("models").size(); ++i) {
+      auto track = parseModelTrack(j.at("models")[i], i);
+      if (!track) return fail(track.error().message);
+      path.models.push_back(std::move(track.value()));
+    }
   }
   return path;
 }
@@ -239,6 +322,20 @@ std::string toJson(const CameraPath& path) {
     keys.push_back(o);
   }
   j["keys"] = keys;
+  if (!path.models.empty()) {
+    json models = json::array();
+    for (const ModelTrack& t : path.models) {
+      json mk = json::array();
+      for (const ModelKey& k : t.keys) {
+        json o = {{"time_s", k.timeSeconds}, {"lon_deg", k.longitudeDeg}, {"lat_deg", k.latitudeDeg},
+                  {"alt_m", k.altitudeMeters}, {"pitch_deg", k.pitchDeg}, {"roll_deg", k.rollDeg}};
+        if (k.headingDeg) o["heading_deg"] = *k.headingDeg;
+        mk.push_back(o);
+      }
+      models.push_back({{"file", t.file}, {"scale", t.scale}, {"keys", mk}});
+    }
+    j["models"] = models;
+  }
   return j.dump(2) + "\n";
 }
 

@@ -50,8 +50,37 @@ struct Film {
   int widthPx = 1280, heightPx = 720;
 };
 
+/** @brief Where a model moving on the film is at a key: degrees, metres above sea level (its
+ * altitude exaggerated with the scene); heading empty: along its way; pitch and roll. */
+struct ModelKey {
+  double timeSeconds = 0.0;
+  double longitudeDeg = 0.0, latitudeDeg = 0.0, altitudeMeters = 0.0;
+  std::optional<double> headingDeg;
+  double pitchDeg = 0.0, rollDeg = 0.0;
+};
+/**
+ * @brief A glTF model moving along the film (an aircraft flying a track through the eye): its
+ * file (relative to the path file's folder unless absolute), scale and keys (at least one,
+ * times increasing). Between keys linear in longitude (the short way), latitude and altitude;
+ * held before the first key and after the last.
+ */
+struct ModelTrack {
+  std::string file;
+  double scale = 1.0;
+  std::vector<ModelKey> keys;
+};
+/** @brief A track's model at a film time: degrees and metres, heading clockwise from north. */
+struct ModelPose {
+  double longitudeDeg = 0.0, latitudeDeg = 0.0, altitudeMeters = 0.0;
+  double headingDeg = 0.0, pitchDeg = 0.0, rollDeg = 0.0;
+};
+/** @brief @p track at film time @p seconds; a key without a heading heads along its segment
+ * (the first segment's before it, the last's after; north with one key). */
+ModelPose modelPoseAt(const ModelTrack& track, double seconds);
+
 struct CameraPath {
   std::vector<Keyframe> keys;  ///< at least 2
+  std::vector<ModelTrack> models;  ///< "models": glTF models moving on the film (may be none)
   Film film;
   double durationSeconds() const { return keys.back().timeSeconds - keys.front().timeSeconds; }
   /** @brief Frames of the film: one at each 1/fps from the first key to the last, both ends. */
