@@ -30,6 +30,14 @@ using test::renderer;
 
 bool isBox(const std::uint8_t* p) { return p[0] > p[1] + 40 && p[0] > p[2] + 40; }
 
+// @p box written as a .gltf under @p name and read back.
+std::shared_ptr<const globe::Model> boxModel(const std::string& name, const test::BoxGltf& box) {
+  const auto path = test::writeBox(std::filesystem::temp_directory_path() / "atmoglobe_test_model_render", name, box);
+  auto model = globe::loadGltf(path.string());
+  REQUIRE(model.ok());
+  return model.value();
+}
+
 struct ScreenBox {
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
 };
@@ -42,11 +50,9 @@ TEST_CASE("a glTF box covers the pixels its corners project to, at k = 1 and 20"
   box.halfX = 10000.0;
   box.height = 8000.0;
   box.halfZ = 6000.0;
-  const auto path = test::writeBox(std::filesystem::temp_directory_path() / "atmoglobe_test_model_render", "box", box);
-  auto model = globe::loadGltf(path.string());
-  REQUIRE(model.ok());
+  const std::shared_ptr<const globe::Model> model = boxModel("box", box);
   const globe::ModelPlacement place{-75.0, 35.0, 3000.0, 30.0, 0.0, 0.0, 1.0};
-  renderer().setModels({{model.value(), place, true}});
+  renderer().setModels({{model, place, true}});
   for (double k : {1.0, 20.0}) {
     geo::LookAt look;
     look.longitudeRadians = geo::radians(-75.0);
@@ -101,9 +107,7 @@ TEST_CASE("a small model far away spans at least its minimum pixels", "[scene][m
   test::BoxGltf box;
   box.halfX = box.halfZ = 50.0;
   box.height = 100.0;
-  const auto path = test::writeBox(std::filesystem::temp_directory_path() / "atmoglobe_test_model_render", "small", box);
-  auto model = globe::loadGltf(path.string());
-  REQUIRE(model.ok());
+  const std::shared_ptr<const globe::Model> model = boxModel("small", box);
   const geo::Camera camera = geo::Camera::fromLookAt(
       geo::LookAt::fromDegrees(-75.0, 35.0, 3000.0).value(), 320, 240, geo::radians(45.0));
   scene::FrameSettings settings;
@@ -111,7 +115,7 @@ TEST_CASE("a small model far away spans at least its minimum pixels", "[scene][m
   auto width = [&](double minimumPixels) {
     globe::ModelPlacement place{-75.0, 35.0, 0.0, 0.0, 0.0, 0.0, 1.0};
     place.minimumPixels = minimumPixels;
-    renderer().setModels({{model.value(), place, true}});
+    renderer().setModels({{model, place, true}});
     REQUIRE(renderer().render(camera, settings).ok());
     const io::Image img = renderer().readOutput();
     int x0 = img.width, x1 = -1;
@@ -228,9 +232,7 @@ TEST_CASE("a model on the ground stands on the terrain drawn: a plateau, then th
   test::BoxGltf box;
   box.halfX = box.halfZ = 8000.0;
   box.height = 4000.0;
-  const auto path = test::writeBox(std::filesystem::temp_directory_path() / "atmoglobe_test_model_render", "ground", box);
-  auto model = globe::loadGltf(path.string());
-  REQUIRE(model.ok());
+  const std::shared_ptr<const globe::Model> model = boxModel("ground", box);
   const double k = 5.0;
   const geo::Camera camera = geo::Camera::fromLookAt(
       geo::LookAt::fromDegrees(-75.0, 35.0, 200.0, 30.0, -40.0).value(), 320, 240,
@@ -241,7 +243,7 @@ TEST_CASE("a model on the ground stands on the terrain drawn: a plateau, then th
     return double(worst);
   };
   auto picture = [&](const globe::ModelPlacement& p, const std::string& layers) {
-    renderer().setModels({{model.value(), p, true}});
+    renderer().setModels({{model, p, true}});
     scene::FrameSettings settings;
     settings.layers = scene::Layers::parse(layers).value();
     settings.exaggeration = k;
