@@ -304,4 +304,31 @@ void applyGlobe(const LoadedGlobe& g, scene::Renderer& renderer) {
   renderer.setModels(g.models);
 }
 
+Result<std::vector<std::shared_ptr<const globe::Model>>> loadTrackModels(
+    const film::CameraPath& path, const std::string& pathFile) {
+  std::vector<std::shared_ptr<const globe::Model>> models;
+  for (std::size_t i = 0; i < path.models.size(); ++i) {
+    std::filesystem::path file = path.models[i].file;
+    if (file.is_relative()) file = std::filesystem::path(pathFile).parent_path() / file;
+    auto model = globe::loadGltf(file.string());
+    if (!model) return makeError(fmt::format("{}: models[{}]: {}", pathFile, i, model.error().message));
+    models.push_back(std::move(model.value()));
+  }
+  return models;
+}
+
+std::vector<globe::PlacedModel> modelsOnFilm(
+    std::vector<globe::PlacedModel> fixed, const film::CameraPath& path,
+    const std::vector<std::shared_ptr<const globe::Model>>& tracked, double seconds,
+    double minimumPixels) {
+  for (std::size_t i = 0; i < tracked.size() && i < path.models.size(); ++i) {
+    const film::ModelPose p = film::modelPoseAt(path.models[i], seconds);
+    const globe::ModelPlacement place{p.longitudeDeg, p.latitudeDeg, p.altitudeMeters,
+                                      p.headingDeg,   p.pitchDeg,    p.rollDeg,
+                                      path.models[i].scale, minimumPixels};
+    fixed.push_back({tracked[i], place, true});
+  }
+  return fixed;
+}
+
 }  // namespace atmo::app

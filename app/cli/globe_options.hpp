@@ -7,6 +7,7 @@
 #include <string>
 
 #include "atmoglobe/core/result.hpp"
+#include "atmoglobe/film/camera_path.hpp"
 #include "atmoglobe/globe/model_pass.hpp"
 #include "atmoglobe/globe/terrain.hpp"
 #include "atmoglobe/globe/vectors.hpp"
@@ -65,5 +66,16 @@ Status validateGlobeOptions(const GlobeOptionsText& text, scene::FrameSettings& 
  */
 Result<LoadedGlobe> loadGlobe(const GlobeOptionsText& text, const scene::Layers& layers);
 void applyGlobe(const LoadedGlobe& globe, scene::Renderer& renderer);
+
+/** @brief A camera path's model tracks' files (docs/RECORDING.md: relative to @p pathFile's
+ * folder unless absolute), read in order; an error names the path file and the track. */
+Result<std::vector<std::shared_ptr<const globe::Model>>> loadTrackModels(
+    const film::CameraPath& path, const std::string& pathFile);
+/** @brief @p fixed (the --model ones) and each of @p path's tracks' model (@p tracked, as
+ * loadTrackModels read them) where its track puts it at film time @p seconds. */
+std::vector<globe::PlacedModel> modelsOnFilm(
+    std::vector<globe::PlacedModel> fixed, const film::CameraPath& path,
+    const std::vector<std::shared_ptr<const globe::Model>>& tracked, double seconds,
+    double minimumPixels);
 
 }  // namespace atmo::app

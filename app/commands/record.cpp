@@ -278,32 +278,11 @@ Result<FrameSink> openSink(const RecordCommand& cmd, const Plan& plan) {
   return sink;
 }
 
-// The path's model tracks' files (relative to the path file's folder unless absolute), read
-// once; a file that does not read is the recording's error, naming the track.
-Status loadTrackModels(const RecordCommand& cmd, Plan& plan) {
-  for (std::size_t i = 0; i < plan.path.models.size(); ++i) {
-    fs::path file = plan.path.models[i].file;
-    if (file.is_relative()) file = fs::path(cmd.path).parent_path() / file;
-    auto model = globe::loadGltf(file.string());
-    if (!model) return makeError(fmt::format("{}: models[{}]: {}", cmd.path, i, model.error().message));
-    plan.trackModels.push_back(std::move(model.value()));
-  }
-  plan.modelMinPixels = cmd.view.globe.modelMinPixels;
-  return Ok{};
-}
-
 // Frame f's models: the --model ones where they stand, each track's where it is then.
 std::vector<globe::PlacedModel> modelsAt(const Plan& plan, std::size_t f) {
-  std::vector<globe::PlacedModel> models = plan.options.globe.models;
-  const double t = plan.path.keys.front().timeSeconds + double(f) / plan.path.film.fps;
-  for (std::size_t i = 0; i < plan.trackModels.size(); ++i) {
-    const film::ModelPose p = film::modelPoseAt(plan.path.models[i], t);
-    globe::ModelPlacement place{p.longitudeDeg, p.latitudeDeg, p.altitudeMeters, p.headingDeg,
-                                p.pitchDeg, p.rollDeg, plan.path.models[i].scale,
-                                plan.modelMinPixels};
-    models.push_back({plan.trackModels[i], place, true});
-  }
-  return models;
+  return modelsOnFilm(plan.options.globe.models, plan.path, plan.trackModels,
+                      plan.path.keys.front().timeSeconds + double(f) / plan.path.film.fps,
+                      plan.modelMinPixels);
 }
 
 // Draws the frames of the plan's range into the sink; a folder's frames already whole are kept.
@@ -411,7 +390,10 @@ Status runRecord(const RecordCommand& cmd) {
   auto globe = loadGlobe(cmd.view.globe, o.frame.layers);
   if (!globe) return globe.error();
   o.globe = std::move(globe.value());
-  if (auto s = loadTrackModels(cmd, *plan); !s) return s;
+  auto tracked = loadTrackModels(plan->path, cmd.path);
+  if (!tracked) return tracked.error();
+  plan->trackModels = std::move(tracked.value());
+  plan->modelMinPixels = cmd.view.globe.modelMinPixels;
   if (!cmd.cameras.empty())
     if (auto s = writeCameras(cmd, *plan, interp); !s) return s;
   if (cmd.out.empty()) return Ok{};

@@ -8,6 +8,7 @@
 
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/io/atomic_file.hpp"
+#include "cli/globe_options.hpp"
 #include "viewer/ui_map.hpp"
 
 namespace atmo::app {
@@ -39,7 +40,10 @@ std::vector<glm::dvec3> PathEditor::keyEyes(double dataTime, double exaggeration
 Status PathEditor::load(const std::string& file) {
   auto p = film::loadCameraPath(file);
   if (!p) return p.error();
+  auto tracked = loadTrackModels(p.value(), file);
+  if (!tracked) return tracked.error();
   path_ = std::move(p.value());
+  tracked_ = std::move(tracked.value());
   file_ = file;
   selected_ = -1;
   filmTime_ = 0.0;

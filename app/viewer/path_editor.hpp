@@ -6,6 +6,7 @@
 #include <string>
 
 #include "atmoglobe/film/interpolation.hpp"
+#include "atmoglobe/globe/model.hpp"
 
 namespace atmo::app {
 
@@ -32,6 +33,10 @@ class PathEditor {
    */
   std::optional<geo::LookAt> draw(const geo::LookAt& view, double dataTime, double exaggeration);
   const film::CameraPath& path() const { return path_; }
+  /** @brief The loaded path's model tracks' models (loadTrackModels), in its order. */
+  const std::vector<std::shared_ptr<const globe::Model>>& trackModels() const { return tracked_; }
+  /** @brief The film's time now, seconds on the path's time line. */
+  double filmSeconds() const { return path_.keys.empty() ? 0.0 : path_.keys.front().timeSeconds + filmTime_; }
   /** @brief Grows with every change of the keys (for the path layer's line). */
   unsigned revision() const { return revision_; }
   /** @brief The eye's way (lon°, lat°, metres) at 10 points a film second, and each key's eye;
@@ -55,6 +60,7 @@ class PathEditor {
   }
   unsigned revision_ = 0;
   film::CameraPath path_;
+  std::vector<std::shared_ptr<const globe::Model>> tracked_;  // path_.models' files
   std::optional<film::PathInterpolator> interp_;
   int selected_ = -1;
   bool playing_ = false, scrubbed_ = false, firstScripted_ = true;

@@ -477,6 +477,8 @@ void ViewerSession::mapView(const scene::FrameSettings& frame, const geo::LookAt
   uimap::state("panel", {ImGui::GetWindowPos().x, ImGui::GetWindowPos().y, panelRight_,
                          ImGui::GetWindowPos().y + ImGui::GetWindowSize().y});
   uimap::state("panel_folded", panelFolded_);
+  if (!trackState_.is_null()) uimap::state("track_models", trackState_);
+  if (!trackState_.is_null()) uimap::state("film_s", filmState_);
   uimap::endFrame();
 }
 
@@ -517,6 +519,22 @@ void ViewerSession::showPath(scene::Renderer& renderer, scene::FrameSettings& fr
     frame.layers.set(scene::Layer::Path, true);
     pathLayerTurnedOn_ = true;
   }
+}
+
+void ViewerSession::placeTrackedModels(scene::Renderer& renderer) {
+  const auto& tracked = pathEditor_.trackModels();
+  if (tracked.empty()) return;
+  std::vector<globe::PlacedModel> models = modelsOnFilm(
+      models_, pathEditor_.path(), tracked, pathEditor_.filmSeconds(), modelMinPixels_);
+  if (uimap::enabled()) {  // for the map of this frame (mapView)
+    trackState_ = nlohmann::json::array();
+    for (std::size_t i = models_.size(); i < models.size(); ++i) {
+      const globe::ModelPlacement& p = models[i].placement;
+      trackState_.push_back({p.longitudeDeg, p.latitudeDeg, p.altitudeMeters});
+    }
+    filmState_ = pathEditor_.filmSeconds();
+  }
+  renderer.setModels(std::move(models));
 }
 
 void ViewerSession::pick(const geo::Camera& camera, double x, double y) {

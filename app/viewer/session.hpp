@@ -14,6 +14,8 @@
 #include "cli/report.hpp"
 #include "viewer/view_command.hpp"
 #include "cli/stats.hpp"
+#include <nlohmann/json.hpp>
+
 #include "cli/options.hpp"
 #include "cli/view_state.hpp"
 #include "viewer/path_editor.hpp"
@@ -51,6 +53,9 @@ class ViewerSession {
   FrameStats::Playback playbackStats() const;
   /** The panel's Path section: keys, playback, files. */
   PathEditor& path() { return pathEditor_; }
+  /** While the path drives the camera: the Models section's models and the path's tracked
+   * ones where their tracks put them at the film's time (docs/RECORDING.md). */
+  void placeTrackedModels(scene::Renderer& renderer);
   /** The path layer is not turned on by itself (a path flown with --play-path). */
   void keepPathLayerOff() { pathLayerTurnedOn_ = true; }
   /** The data time shown (0-based fractional step), and setting it (a path drives it). */
@@ -246,6 +251,8 @@ class ViewerSession {
   char modelPath_[512] = "";
   double modelMinPixels_ = 0.0;  // --model-min-px, for the models the section adds
   int placingModel_ = -1;        // the model the next click on the globe places; -1: none
+  nlohmann::json trackState_;    // the UI map's: the path's tracked models' places, its film time
+  double filmState_ = 0.0;
   bool modelsMoved_ = false;     // a click placed one: the section gives the list to the renderer
   std::vector<std::string> recent_;
   std::future<Result<data::OpenedData>> opening_;

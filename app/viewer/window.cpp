@@ -249,6 +249,7 @@ class Viewer {
       frame_.exaggeration = pose->exaggeration;
       session_.setTime(pose->dataTime);
       camera_ = pose->camera(std::max(fbW_, 1), std::max(fbH_, 1));
+      session_.placeTrackedModels(renderer_);
       pathMoving_ = true;
     } else {
       keepAboveTerrain();
@@ -476,8 +477,10 @@ Status runView(const ViewCommand& cmd) {
   if (cmd.playPath && cmd.pathFile.empty()) {
     return makeUsageError("--play-path: expected --path FILE too");
   }
-  if (!cmd.pathFile.empty()) {
-    if (auto p = film::loadCameraPath(cmd.pathFile); !p) return p.error();
+  if (!cmd.pathFile.empty()) {  // and its models' files: a bad one is refused before a window opens
+    auto p = film::loadCameraPath(cmd.pathFile);
+    if (!p) return p.error();
+    if (auto m = loadTrackModels(p.value(), cmd.pathFile); !m) return m.error();
   }
   // The viewer plays: it reads ahead of the shown step, once the first frame has measured what
   // the memory budget leaves for steps (ViewerSession::planMemory); until then, the next one.

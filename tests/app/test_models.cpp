@@ -10,6 +10,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "atmoglobe/io/image.hpp"
 #include "cli.hpp"
@@ -173,8 +174,8 @@ TEST_CASE("render --renderer reference draws the models too: a textured Khronos 
   CHECK(blue > 200);
 }
 
-TEST_CASE("record moves a path's model along its track, each frame as render draws it there",
-          "[cli][record][model]") {
+TEST_CASE("record and the viewer move a path's model along its track, each frame as render draws it there",
+          "[cli][record][model][window]") {
   // A path whose camera holds still over the storm while BoxTextured (scaled to 30 km) flies
   // from 76°W 30°N at 2 km to 72°W 31°N at 4 km in 1 s, heading along its way; 1 frame a
   // second. Each frame is bit for bit `render --model` at the track's place then (the same
@@ -218,6 +219,19 @@ TEST_CASE("record moves a path's model along its track, each frame as render dra
     INFO(f.frame);
     CHECK(a.rgba == b.rgba);
   }
+  // The viewer playing the path moves it too: 2 scripted frames at the path's 1 frame a
+  // second end at film time 1 s, the track's last key.
+  const char* display = std::getenv("DISPLAY");  // scripts/test.sh starts Xvfb; no skip
+  if (display == nullptr || *display == '\0') FAIL("this test needs an X display");
+  const fs::path map = dir / "ui.json";
+  const Run v = run("view --path '" + path.string() + "' --play-path --frames 2 --size 320x180 --log-level warn",
+                    "ATMOGLOBE_UI_MAP='" + map.string() + "'");
+  INFO(v.err);
+  REQUIRE(v.code == 0);
+  const auto m = nlohmann::json::parse(std::ifstream(map));
+  INFO(m.at("state").dump());
+  CHECK(m.at("state").at("film_s").get<double>() == Approx(1.0));
+  CHECK(m.at("state").at("track_models") == nlohmann::json::array({{-72.0, 31.0, 4000.0}}));
   // A track whose file is missing: one line naming the track, nothing recorded.
   writePath("nowhere.glb");
   const Run bad = run("record '" + path.string() + "' --out '" + (dir / "bad").string() + "'" + common);
@@ -226,4 +240,7 @@ TEST_CASE("record moves a path's model along its track, each frame as render dra
   CHECK(bad.err.find("nowhere.glb") != std::string::npos);
   CHECK(atmo::test::lineCount(bad.err) == 1);
   CHECK_FALSE(fs::exists(dir / "bad"));
+  const Run badView = run("view --path '" + path.string() + "' --play-path --frames 1 --size 320x180");
+  CHECK(badView.code == 1);
+  CHECK(badView.err.find("models[0]") != std::string::npos);
 }
