@@ -118,13 +118,12 @@ TEST_CASE("a translucent curtain crossing a translucent slice: each pixel's orde
 TEST_CASE("two translucent isosurfaces and a translucent slice in one view", "[volume][reference][iso][translucent]") {
   // The isosurfaces are found in the march (shaders/raycast/iso.glsl), the slice is a layer:
   // on each ray the cloud's edge and the eyewall (each half opaque) and the slice at 5 km
-  // (0.4) take their places in depth order with the cloud between them. The isosurfaces' RMSE
-  // bar is theirs (tests/volume/test_isosurface.cpp: covered RMSE ≤ 1.0: a hit refined in float
-  // on the GPU lands within a fraction of a voxel of the reference's) and the max the hard
-  // cases' 8, less the pixels whose ray grazes an isosurface within 4 m (reference::IsoHit::
-  // grazeMeters; five float ulps of a position on the Earth, 2⁻²³·R ≈ 0.8 m): there the GPU's
-  // float position decides whether the ray touches the surface (one pixel here, 127 off before
-  // it was left out: the ray passes 5e-5 of the value below the cloud's edge).
+  // (0.4) take their places in depth order with the cloud between them. The hard cases' bar
+  // (covered RMSE ≤ 0.5, max ≤ 8) over every pixel but those whose ray grazes an isosurface
+  // within 4 m (reference::IsoHit::grazeMeters; five float ulps of a position on the Earth,
+  // 2⁻²³·R ≈ 0.8 m): there the GPU's float position decides whether the ray touches the
+  // surface. One pixel here, 127 off before it was left out (the ray passes 5e-5 of the value
+  // below the cloud's edge); it alone made the RMSE 0.85 over the ~19 000 covered pixels.
   volume::LoadedVolume v = storm(sliceAt(5000.0, 0.4), {});
   v.rayCast.iso.surfaces = {{1e-4, volume::isoPaletteColor(0), 0.5},
                             {1.2e-3, volume::isoPaletteColor(1), 0.5}};
@@ -144,14 +143,15 @@ TEST_CASE("two translucent isosurfaces and a translucent slice in one view", "[v
       }
   const reference::ImageError e = reference::compare(gpu, ref.image, &ref.background).value();
   INFO("covered " << all.coveredPixels << " px, rmse " << all.rmseCovered << " p99 " << all.p99Covered
-                  << " max " << all.maxCovered << "; " << grazing << " grazing px left out: max " << e.maxCovered);
-  REQUIRE(all.enoughCoverage());
-  CHECK(all.rmseCovered <= 1.0);
+                  << " max " << all.maxCovered << "; " << grazing << " grazing px left out: rmse "
+                  << e.rmseCovered << " max " << e.maxCovered);
+  REQUIRE(e.enoughCoverage());
   CHECK(grazing <= 5);
+  CHECK(e.rmseCovered <= 0.5);
   CHECK(e.maxCovered <= 8.0);
   WARN("two translucent isosurfaces and a slice: covered rmse " << all.rmseCovered << " p99 "
        << all.p99Covered << " max " << all.maxCovered << "; " << grazing
-       << " grazing px left out: max " << e.maxCovered);
+       << " grazing px left out: rmse " << e.rmseCovered << " max " << e.maxCovered);
   CHECK(gl::debugErrorCount() == 0);
 }
 
