@@ -277,3 +277,62 @@ TEST_CASE("a model on the ground stands on the terrain drawn: a plateau, then th
   renderer().setTerrain(nullptr);
   REQUIRE(gl::debugErrorCount() == 0);
 }
+
+TEST_CASE("far away a model is drawn from a coarser level, its picture the full model's within a pixel",
+          "[scene][model]") {
+  // Khronos' 2CylinderEngine (121 496 triangles), 50 km across (scale 60): its levels halve
+  // the triangles or better and keep the model's own vertices (vertex clustering). Seen from
+  // 500 km it is ~25 px across: a level is drawn whose cells' diagonal spans under a pixel, so
+  // its silhouette is the full model's but for pixels along its edge (each vertex moved under
+  // a pixel). Inside it, which of the engine's overlapping parts is in front of a pixel may
+  // change (parts within a pixel of each other): colours there are not compared. Close up, the
+  // full model is drawn.
+  const std::string file = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+  auto loaded = globe::loadGltf(file);
+  REQUIRE(loaded.ok());
+  const std::shared_ptr<const globe::Model> model = loaded.value();
+  REQUIRE_FALSE(model->levels.empty());
+  std::size_t previous = model->triangles;
+  for (const globe::ModelLevel& level : model->levels) {
+    CHECK(level.triangles * 2 <= previous);
+    previous = level.triangles;
+  }
+  auto full = std::make_shared<globe::Model>(*model);
+  full->levels.clear();
+  const globe::ModelPlacement place{-75.0, 35.0, 20000.0, 30.0, 0.0, 0.0, 60.0};
+  scene::FrameSettings settings;
+  settings.layers = scene::Layers::parse("globe").value();
+  auto picture = [&](const std::shared_ptr<const globe::Model>& m, double rangeKm) {
+    renderer().setModels({{m, place, true}});
+    const geo::Camera camera = geo::Camera::fromLookAt(
+        geo::LookAt::fromDegrees(-75.0, 35.0, rangeKm, 0.0, -60.0).value(), 320, 240, geo::radians(45.0));
+    REQUIRE(renderer().render(camera, settings).ok());
+    return std::pair{renderer().readOutput(), renderer().modelTrianglesDrawn()};
+  };
+  const auto [coarse, coarseTriangles] = picture(model, 500.0);
+  const auto [fine, fineTriangles] = picture(full, 500.0);
+  CHECK(fineTriangles == model->triangles);
+  CHECK(coarseTriangles * 4 <= fineTriangles);
+  // Its silhouette: the pixels each picture's model covers (differs from the empty view).
+  std::size_t covered = 0, either = 0;
+  const io::Image empty = picture(nullptr, 500.0).first;
+  for (std::size_t i = 0; i < fine.rgba.size(); i += 4) {
+    bool inFine = false, inCoarse = false;
+    for (std::size_t c = 0; c < 3; ++c) {
+      inFine = inFine || fine.rgba[i + c] != empty.rgba[i + c];
+      inCoarse = inCoarse || coarse.rgba[i + c] != empty.rgba[i + c];
+    }
+    covered += inFine ? 1 : 0;
+    either += inFine != inCoarse ? 1 : 0;
+  }
+  INFO(coarseTriangles << " of " << fineTriangles << " triangles; " << either << " of " << covered
+                       << " silhouette pixels differ");
+  CHECK(covered >= 150);
+  CHECK(either * 10 <= covered);
+  WARN("2CylinderEngine from 500 km: " << coarseTriangles << " of " << fineTriangles
+       << " triangles, " << either << " of " << covered << " covered pixels in one silhouette only");
+  // Close up (the model fills much of the view) the full model.
+  CHECK(picture(model, 120.0).second == model->triangles);
+  renderer().setModels({});
+  REQUIRE(gl::debugErrorCount() == 0);
+}

@@ -12,6 +12,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <unordered_map>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -318,6 +319,7 @@ Result<std::shared_ptr<const Model>> loadGltf(const std::string& path, std::size
   for (int r : roots)
     if (auto s = l.node(r, glm::dmat4(1.0), stack); !s) return s.error();
   if (l.out.triangles == 0) return makeError(fmt::format("{}: no triangles in its scene", path));
+  l.out.levels = modelLevels(l.out);
   return std::shared_ptr<const Model>(std::make_shared<Model>(std::move(l.out)));
 }
 
@@ -328,6 +330,64 @@ double standingMeters(const ModelPlacement& p) {
     case HeightReference::Sea: break;
   }
   return p.altitudeMeters;
+}
+
+namespace {
+
+// @p p with its vertices clustered in cells of @p cell (from @p origin): each cell's first
+// vertex stands for all of it, with their mean normal (the shading a pixel over them averages);
+// triangles whose corners share a cell are dropped.
+ModelPrimitive clustered(const ModelPrimitive& p, const glm::dvec3& origin, double cell) {
+  ModelPrimitive out = p;
+  out.vertices.clear();
+  out.indices.clear();
+  std::unordered_map<std::uint64_t, std::uint32_t> cells;
+  std::vector<std::uint32_t> rep(p.vertices.size());
+  for (std::size_t i = 0; i < p.vertices.size(); ++i) {
+    const glm::dvec3 q = glm::floor((glm::dvec3(p.vertices[i].position) - origin) / cell);
+    const auto key = (std::uint64_t(std::int64_t(q.x) & 0x1fffff) << 42) |
+                     (std::uint64_t(std::int64_t(q.y) & 0x1fffff) << 21) |
+                     std::uint64_t(std::int64_t(q.z) & 0x1fffff);
+    const auto [it, added] = cells.try_emplace(key, std::uint32_t(out.vertices.size()));
+    if (added) {
+      out.vertices.push_back(p.vertices[i]);
+      out.vertices.back().normal = glm::vec3(0.0f);
+    }
+    out.vertices[it->second].normal += p.vertices[i].normal;  // the cell's mean normal
+    rep[i] = it->second;
+  }
+  for (ModelVertex& v : out.vertices) {
+    const float len = glm::length(v.normal);
+    v.normal = len > 0.0f ? v.normal / len : glm::vec3(0.0f, 1.0f, 0.0f);
+  }
+  for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+    const std::uint32_t a = rep[p.indices[t]], b = rep[p.indices[t + 1]], c = rep[p.indices[t + 2]];
+    if (a == b || b == c || a == c) continue;
+    out.indices.insert(out.indices.end(), {a, b, c});
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<ModelLevel> modelLevels(const Model& model) {
+  std::vector<ModelLevel> levels;
+  const double diagonal = glm::length(model.boundsMax - model.boundsMin);
+  if (!(diagonal > 0.0)) return levels;
+  std::size_t last = model.triangles;
+  for (int k = 12; k >= 2 && last > 200; --k) {
+    ModelLevel level;
+    level.cellMeters = diagonal / double(1 << k);
+    for (const ModelPrimitive& p : model.primitives) {
+      ModelPrimitive c = clustered(p, model.boundsMin, level.cellMeters);
+      level.triangles += c.indices.size() / 3;
+      level.primitives.push_back(std::move(c));
+    }
+    if (level.triangles * 2 > last) continue;  // not worth a level
+    last = level.triangles;
+    levels.push_back(std::move(level));
+  }
+  return levels;
 }
 
 glm::dmat4 modelToScene(const ModelPlacement& p, double exaggeration) {

@@ -2,6 +2,7 @@
 
 #include "atmoglobe/core/shader_interface.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -38,21 +39,50 @@ ModelPass::GpuModel& ModelPass::upload(const std::shared_ptr<const Model>& model
     tex.setWrap(gl::Wrap::Repeat);
     g.textures.push_back(std::move(tex));
   }
-  for (const ModelPrimitive& p : model->primitives) {
-    GpuPrimitive gp;
-    gp.vertices = gl::Buffer::create(p.vertices.size() * sizeof(ModelVertex), p.vertices.data());
-    gp.indices = gl::Buffer::create(p.indices.size() * sizeof(std::uint32_t), p.indices.data());
-    gp.vao = gl::VertexArray::create();
-    gp.vao.setVertexBuffer(0, gp.vertices, sizeof(ModelVertex));
-    gp.vao.setFloatAttribute(0, 0, 3, offsetof(ModelVertex, position));
-    gp.vao.setFloatAttribute(1, 0, 3, offsetof(ModelVertex, normal));
-    gp.vao.setFloatAttribute(2, 0, 2, offsetof(ModelVertex, uv));
-    gp.vao.setIndexBuffer(gp.indices);
-    gp.count = int(p.indices.size());
-    g.primitives.push_back(std::move(gp));
+  for (const ModelPrimitive& p : model->primitives) g.primitives.push_back(uploadPrimitive(p));
+  for (const ModelLevel& level : model->levels) {
+    g.levels.emplace_back();
+    for (const ModelPrimitive& p : level.primitives) g.levels.back().push_back(uploadPrimitive(p));
   }
   return g;
 }
+
+ModelPass::GpuPrimitive ModelPass::uploadPrimitive(const ModelPrimitive& p) {
+  GpuPrimitive gp;
+  gp.vertices = gl::Buffer::create(p.vertices.size() * sizeof(ModelVertex), p.vertices.data());
+  gp.indices = gl::Buffer::create(std::max<std::size_t>(p.indices.size(), 1) * sizeof(std::uint32_t),
+                                  p.indices.data());
+  gp.vao = gl::VertexArray::create();
+  gp.vao.setVertexBuffer(0, gp.vertices, sizeof(ModelVertex));
+  gp.vao.setFloatAttribute(0, 0, 3, offsetof(ModelVertex, position));
+  gp.vao.setFloatAttribute(1, 0, 3, offsetof(ModelVertex, normal));
+  gp.vao.setFloatAttribute(2, 0, 2, offsetof(ModelVertex, uv));
+  gp.vao.setIndexBuffer(gp.indices);
+  gp.count = int(p.indices.size());
+  return gp;
+}
+
+namespace {
+
+// The coarsest of @p model's levels (-1: the model itself) whose cells' diagonal spans under a
+// pixel at the model's nearest point, @p m placing it, seen by @p camera.
+int levelFor(const Model& model, const glm::dmat4& m, const geo::Camera& camera) {
+  if (model.levels.empty()) return -1;
+  const glm::dvec3 centre = glm::dvec3(m * glm::dvec4(0.5 * (model.boundsMin + model.boundsMax), 1.0));
+  const double scale = std::max({glm::length(glm::dvec3(m[0])), glm::length(glm::dvec3(m[1])),
+                                 glm::length(glm::dvec3(m[2]))});
+  const double radius = 0.5 * glm::length(model.boundsMax - model.boundsMin) * scale;
+  const double nearest = glm::length(centre - camera.positionMeters()) - radius;
+  if (!(nearest > 0.0)) return -1;
+  const double pixelsPerMeter =
+      0.5 * double(camera.heightPx()) / std::tan(0.5 * camera.verticalFovRadians()) / nearest;
+  int chosen = -1;
+  for (std::size_t l = 0; l < model.levels.size(); ++l)
+    if (model.levels[l].cellMeters * std::sqrt(3.0) * scale * pixelsPerMeter < 1.0) chosen = int(l);
+  return chosen;
+}
+
+}  // namespace
 
 std::size_t ModelPass::draw(gl::Device& device, const geo::Camera& camera,
                             const frame::CameraBlock& cameraBlock,
@@ -75,8 +105,11 @@ std::size_t ModelPass::draw(gl::Device& device, const geo::Camera& camera,
     program.set("uLinear", glm::mat3(linear));
     program.set("uNormal", glm::mat3(glm::transpose(glm::inverse(linear))));
     program.set("uOriginRel", glm::vec3(glm::dvec3(m[3]) - camera.positionMeters()));
-    for (std::size_t i = 0; i < g.primitives.size(); ++i) {
-      const ModelPrimitive& p = pm.model->primitives[i];
+    const int level = levelFor(*pm.model, m, camera);
+    const auto& gpu = level < 0 ? g.primitives : g.levels[std::size_t(level)];
+    const auto& prims = level < 0 ? pm.model->primitives : pm.model->levels[std::size_t(level)].primitives;
+    for (std::size_t i = 0; i < gpu.size(); ++i) {
+      const ModelPrimitive& p = prims[i];
       if ((p.alpha == AlphaMode::Blend) != (peel >= 0)) continue;  // the other pass's
       const bool textured = p.texture >= 0 && std::size_t(p.texture) < g.textures.size();
       program.set("uHasTexture", textured ? 1 : 0);
@@ -84,8 +117,9 @@ std::size_t ModelPass::draw(gl::Device& device, const geo::Camera& camera,
       program.set("uBaseFactor", p.baseColor);
       program.set("uMask", p.alpha == AlphaMode::Mask ? 1 : 0);
       program.set("uCutoff", p.alphaCutoff);
-      g.primitives[i].vao.drawIndexed(gl::Primitive::Triangles, g.primitives[i].count);
-      triangles += std::size_t(g.primitives[i].count / 3);
+      if (gpu[i].count == 0) continue;
+      gpu[i].vao.drawIndexed(gl::Primitive::Triangles, gpu[i].count);
+      triangles += std::size_t(gpu[i].count / 3);
     }
   }
   return triangles;

@@ -48,13 +48,32 @@ struct ModelPrimitive {
   float alphaCutoff = 0.5f;
 };
 
+/** @brief A coarser copy of a model's primitives (levels of detail): its vertices are the
+ * model's own, each vertex of the model moved at most cellMeters·√3 (vertex clustering). */
+struct ModelLevel {
+  double cellMeters = 0.0;  ///< model metres
+  std::vector<ModelPrimitive> primitives;
+  std::size_t triangles = 0;
+};
+
 struct Model {
   std::string path;
   std::vector<ModelPrimitive> primitives;
   std::vector<io::Image> textures;  ///< sRGB RGBA8, rows top first
   glm::dvec3 boundsMin{0.0}, boundsMax{0.0};
   std::size_t triangles = 0;
+  /** @brief Coarser levels, finest first, each at most half the triangles of the one before
+   * (modelLevels); drawn where a cell's diagonal spans under a pixel (ModelPass). */
+  std::vector<ModelLevel> levels;
 };
+
+/**
+ * @brief Levels of detail of @p model by vertex clustering: for cells of the bounding box's
+ * diagonal / 2^k, each cell's vertices become its first one and the triangles that collapse
+ * are dropped; a level is kept when it has at most half the triangles of the last kept, down
+ * to a few hundred. The surface moves at most a cell's diagonal at each level.
+ */
+std::vector<ModelLevel> modelLevels(const Model& model);
 
 /**
  * @brief Reads a .gltf or .glb file. Errors (one line, naming the file): missing or corrupt,

@@ -5,7 +5,8 @@
  * volume stops at an opaque model exactly and lines and labels are hidden behind it. Placed in
  * double precision with the eye subtracted before floats. BLEND primitives are translucent:
  * drawn not there but as peel passes of frame::TranslucentLayers, composited with the volume
- * in depth order.
+ * in depth order. Far away a model is drawn from its coarsest level whose cells' diagonal
+ * spans under a pixel at its nearest point (Model::levels: the surface moves less than that).
  */
 #include <map>
 #include <memory>
@@ -44,8 +45,10 @@ class ModelPass {
   struct GpuModel {
     std::weak_ptr<const Model> model;
     std::vector<GpuPrimitive> primitives;
+    std::vector<std::vector<GpuPrimitive>> levels;  // Model::levels', in order
     std::vector<gl::Texture> textures;
   };
+  static GpuPrimitive uploadPrimitive(const ModelPrimitive& p);
   GpuModel& upload(const std::shared_ptr<const Model>& model);
 
   gl::Program program_, peel_;  // model.frag, and its PEEL variant
