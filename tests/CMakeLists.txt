@@ -49,6 +49,7 @@ atmo_add_test(test_scene SOURCES scene/test_layers.cpp scene/test_globe_render.c
               DEPS atmo::scene GDAL::GDAL nlohmann_json::nlohmann_json LABELS gpu)
 atmo_add_test(test_volume_core SOURCES volume/test_volume_core.cpp volume/test_section_core.cpp volume/test_memory_plan.cpp
               volume/test_level_choice.cpp volume/test_transfer_defaults.cpp volume/test_bricks.cpp
+              volume/test_page_refinement.cpp
               DEPS atmo::volume_core LABELS cpu)
 atmo_add_test(test_volume SOURCES volume/test_hard_cases.cpp volume/test_stability.cpp
   volume/test_isosurface.cpp volume/test_slice.cpp volume/test_section.cpp

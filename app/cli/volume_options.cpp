@@ -116,6 +116,11 @@ void addVolumeOptions(CLI::App& c, VolumeOptionsText& t) {
                            "voxel at the nearest visible point, pixels ({}..{})",
                            volume::kPixelErrorLimits.min, volume::kPixelErrorLimits.max))
       ->capture_default_str();
+  c.add_option("--brick-rule", t.brickRule,
+               "With --level bricks: detail (each part at the level --pixel-error needs, finer "
+               "where the transfer function changes over its values) or pixels (the "
+               "screen-space error alone)")
+      ->capture_default_str();
   c.add_flag("--polar-gap", t.polarGap,
              "Show the gap between a global grid's last latitude row and the pole as it is "
              "(default: closed to the pole by the ring mean of that row)");
@@ -138,6 +143,9 @@ Status parseLevelOptions(const VolumeOptionsText& t, volume::VolumeRequest& r) {
     return makeUsageError(fmt::format("--pixel-error {}: expected {} .. {} pixels", t.pixelError,
                                       volume::kPixelErrorLimits.min,
                                       volume::kPixelErrorLimits.max));
+  if (t.brickRule != "detail" && t.brickRule != "pixels")
+    return makeUsageError(fmt::format("--brick-rule {}: expected detail or pixels", t.brickRule));
+  r.refineByDetail = t.brickRule == "detail";
   r.pixelError = t.pixelError;
   return Ok{};
 }

@@ -49,6 +49,7 @@ struct VolumeOptionsText {
   double fieldOpacity = std::nan("");  // --field-opacity; NaN: not given (1)
   std::string level = "auto";   // --level auto|N
   double pixelError = 1.0;      // --pixel-error PX
+  std::string brickRule = "detail";  // --brick-rule pixels|detail
 };
 
 void addVolumeOptions(CLI::App& command, VolumeOptionsText& text);

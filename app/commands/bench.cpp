@@ -97,10 +97,10 @@ Status runScaleBench(const BenchCommand& cmd, const ViewOptions& options) {
         "--suite scale: expected --scale-data FILE,... (the grids to draw; "
         "scripts/bench_scale.sh makes them)");
   for (const std::string& d : cmd.scaleDrawings)
-    if (d != "levels" && d != "bricks")
-      return makeUsageError("--scale-drawings '" + d + "': expected levels and/or bricks");
+    if (d != "levels" && d != "bricks" && d != "bricks-pixels")
+      return makeUsageError("--scale-drawings '" + d + "': expected levels, bricks and/or bricks-pixels");
   if (cmd.scaleDrawings.empty())
-    return makeUsageError("--scale-drawings: expected levels and/or bricks");
+    return makeUsageError("--scale-drawings: expected levels, bricks and/or bricks-pixels");
   bench::ScaleRequest r;
   r.data = cmd.scaleData;
   r.drawings = cmd.scaleDrawings;
@@ -284,7 +284,8 @@ CLI::App* addBench(CLI::App& app, BenchCommand& cmd) {
   benchCmd
       ->add_option("--scale-drawings", cmd.scaleDrawings,
                    "How the scale suite draws each picture, a row each: levels (one level over "
-                   "the part in view, render's default) and/or bricks (render --level bricks)")
+                   "the part in view, render's default), bricks (render --level bricks) and/or "
+                   "bricks-pixels (--brick-rule pixels)")
       ->delimiter(',')
       ->capture_default_str();
   addGridOption(*benchCmd, cmd.volume.grid);

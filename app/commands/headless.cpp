@@ -47,22 +47,32 @@ Status applyPages(const ViewOptions& o, scene::Renderer& renderer, const geo::Ca
   const volume::ViewNeed need{camera, frame.placement, frame.exaggeration, o.volume.pixelError, true};
   auto choice = volume::choosePages(layout, source.fine(), need, most / steps);
   if (!choice) return choice.error();
-  // A picture's pool holds what it needs (the budget is the most it may).
-  auto pool = renderer.brickPool(layout, v.format, std::min(most, choice->bricks.size() * steps));
+  // The pool at its budget: the refinement by detail may want more than the pixel rule chose.
+  auto pool = renderer.brickPool(layout, v.format, most);
   if (!pool) return pool.error();
   pool.value()->beginFrame();
-  const std::vector<volume::BrickKey> missing = pool.value()->need(*choice, shown);
   std::function<void(std::size_t, std::size_t)> progress;
-  if (say && missing.size() >= 256) progress = progressBar("render", 10, "tenths of its bricks");
-  if (auto s = volume::loadBricks(*pool.value(), source, missing, progress); !s) return s;
+  if (say && choice->bricks.size() * steps >= 256) progress = progressBar("render", 10, "tenths of its bricks");
+  auto loaded = volume::loadRefined(*pool.value(), source, std::move(choice.value()), shown, need,
+                                    o.volume.refineByDetail ? &v.transfer : nullptr,
+                                    frame.rayCast.iso, most / steps, progress);
+  if (!loaded) return loaded.error();
+  choice = loaded->choice;
   renderer.showPages(*choice, shown);
   int finest = layout.coarsest();
   for (std::uint8_t l : choice->levelOf) finest = std::min(finest, int(l));
   spdlog::log(say ? spdlog::level::info : spdlog::level::debug,
               "bricks: {} of {} cells a side at levels {} .. {}, {} read ({:.0f} MB of pool); "
-               "screen-space error {:.2g} px{}",
+               "screen-space error {:.2g} px{}{}",
                choice->bricks.size() * steps, volume::kPageCells, finest, layout.coarsest(),
-               missing.size(), double(pool.value()->bytes()) / 1e6, choice->pixelError,
+               loaded->read, double(pool.value()->bytes()) / 1e6, choice->pixelError,
+               loaded->refined || loaded->heldBack
+                   ? fmt::format("; {} of the file's bricks' columns finer where the transfer "
+                                 "function shows detail{}",
+                                 loaded->refined,
+                                 loaded->heldBack ? fmt::format(" ({} more wanted, past the budget)", loaded->heldBack)
+                                                  : std::string())
+                   : std::string(),
                choice->pixelError > o.volume.pixelError
                    ? fmt::format(" (raised from {:.2g}: {} bricks wanted, the budget holds {})",
                                  o.volume.pixelError, choice->bricksWanted * steps, most)

@@ -55,6 +55,7 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
     bricks_ = o.bricks;
     brickLoader_ = std::make_unique<volume::BrickLoader>(bricks_);
     pixelError_ = o.volume.pixelError;
+    refineByDetail_ = o.volume.refineByDetail;
   }
   if (dataset_ && o.frame.layers.has(scene::Layer::Volume)) {
     // The stream the first step came from keeps streaming: its steps are already held.
@@ -740,13 +741,28 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
     changed = true;
   }
   if (auto e = brickLoader_->takeError()) message_ = *e;
+  // Finer where the resident bricks show the transfer function's detail (refinePages, their
+  // detail under the function the last pages were shown with): the refined bricks are asked
+  // for next frame, and refined again as they arrive.
+  bool refining = false;
+  if (changed && refineByDetail_ && renderer.paged() && !choosing_.valid()) {
+    const volume::ViewNeed need{camera, frame.placement, frame.exaggeration, pixelError_, true};
+    volume::Refinement r = volume::refinePages(
+        layout, bricks_->fine(), need, pageChoice_,
+        [&](const volume::BrickKey& k) { return p.detailOf({shown.step, k.level, k.bx, k.by}); },
+        slots / shown.count());
+    if (r.choice.levelOf != pageChoice_.levelOf) {
+      pageChoice_ = std::move(r.choice);
+      refining = !p.need(pageChoice_, shown).empty();
+    }
+  }
   if (changed) renderer.showPages(pageChoice_, shown);
   pagesShownAt_ = t;
   // The frame is final when every brick of the steps shown is there (not those read ahead)
   // and no choice is still being made for this view.
   const auto missingNow = std::count_if(later.begin(), later.begin() + std::ptrdiff_t(shownLater),
                                         [&](const volume::BrickKey& k) { return !p.holds(k); });
-  renderer.setPagesPending(std::size_t(missingNow) + (choosing_.valid() ? 1 : 0));
+  renderer.setPagesPending(std::size_t(missingNow) + (choosing_.valid() || refining ? 1 : 0));
 }
 
 void ViewerSession::afterRender(scene::Renderer& renderer, const geo::Camera& camera,

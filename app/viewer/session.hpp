@@ -190,6 +190,7 @@ class ViewerSession {
   bool choosePagesFor(const geo::Camera& camera, const scene::FrameSettings& frame, double t,
                       std::size_t slots, bool wait, bool& changed);
   double pixelError_ = volume::kDefaultPixelError;
+  bool refineByDetail_ = true;  // --brick-rule detail
   // The detail being chosen and read on a worker: none where the view wants no finer level.
   std::future<Result<std::optional<Detail>>> detailLoading_;
   std::optional<Detail> detail_;                    // shown

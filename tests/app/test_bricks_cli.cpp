@@ -102,9 +102,10 @@ TEST_CASE("render --level bricks: a far view from coarse bricks, what it refuses
   const fs::path out = scratch() / "bricks_far.png";
   fs::remove(out);
   // 13 600 km from the nearest data at 90 px high a pixel is 125 km: the file's 333 km cells
-  // span 2.7 px; within 8 px the far view needs nothing of the file's own points.
+  // span 2.7 px; within 8 px the far view needs nothing of the file's own points (by the pixel
+  // rule alone: the detail rule may take bricks three levels finer, test_bricks_render.cpp).
   const Run far = run("render '" + file.string() + "' --camera 0,0,20000,0,-90 --var T --level "
-                      "bricks --pixel-error 8 --size 160x90 --out '" + out.string() + "'",
+                      "bricks --pixel-error 8 --brick-rule pixels --size 160x90 --out '" + out.string() + "'",
                       "ATMOGLOBE_CACHE_DIR=off");
   INFO(far.err);
   REQUIRE(far.code == 0);

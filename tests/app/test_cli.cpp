@@ -731,21 +731,23 @@ TEST_CASE("bench --suite scale: each grid drawn as render draws it, against its 
   const std::string env = "ATMOGLOBE_MAX_3D_TEXTURE_SIZE=64 ATMOGLOBE_CACHE_DIR=off";
   // (The distances in any order: the views are named far to near.)
   const Run r = run("bench --suite scale --quick --scale-data '" + files + "' --out '" +
-                        dir.string() + "' --size 96x72 --distances 150,3000,800 --log-level warn",
+                        dir.string() + "' --size 96x72 --distances 150,3000,800 --log-level warn "
+                        "--scale-drawings levels,bricks,bricks-pixels",
                     env);
   INFO(r.err);
   REQUIRE(r.code == 0);
   const Csv csv = readCsv(slurp(dir / "scale.csv"));
-  REQUIRE(csv.rows.size() == 12);  // two grids, three views, 1 px, levels and bricks
-  std::map<std::string, const std::map<std::string, std::string>*> large, bricks;
+  REQUIRE(csv.rows.size() == 18);  // two grids, three views, 1 px, levels and two brick rules
+  std::map<std::string, const std::map<std::string, std::string>*> large, bricks, byPixels;
   for (const auto& row : csv.rows) {
     INFO(row.at("data") << " " << row.at("view") << " " << row.at("drawing"));
-    if (row.at("drawing") == "bricks") {
+    if (row.at("drawing").starts_with("bricks")) {
       // Bricks of the file's grid, whatever the texture limit (a pool's slots are 33 texels).
       CHECK(std::stoul(row.at("drawn_nx")) == std::stoul(row.at("nx")));
       CHECK(std::stoul(row.at("bricks")) > 0);
       CHECK(std::stod(row.at("bricks_pixel_error")) == 1.0);
-      if (row.at("nx") == "160") bricks[row.at("view").substr(0, row.at("view").find(' '))] = &row;
+      if (row.at("nx") == "160")
+        (row.at("drawing") == "bricks" ? bricks : byPixels)[row.at("view").substr(0, row.at("view").find(' '))] = &row;
       continue;
     }
     REQUIRE(row.at("drawing") == "levels");
@@ -784,11 +786,17 @@ TEST_CASE("bench --suite scale: each grid drawn as render draws it, against its 
   // the one-ray reference aliases.
   CHECK(std::stod(large.at("far")->at("filtered_rmse_covered")) <
         std::stod(large.at("far")->at("rmse_covered")));
-  // From bricks: the near view at the file's points, the far one coarser, both within the
-  // same bound as the levels' near view (the same march over the same values up close).
+  // From bricks: the near view at the file's points, the far one coarser by the pixel rule
+  // alone, both within the same bound as the levels' near view (the same march over the same
+  // values up close). Refined where the cloud function shows detail (the default), the far
+  // view takes the file's points under the cloud and is nearer the reference than the pixel
+  // rule's (volume/page_refinement.hpp).
   REQUIRE(bricks.size() == 3);
+  REQUIRE(byPixels.size() == 3);
   CHECK(bricks.at("near")->at("level") == "0");
-  CHECK(bricks.at("far")->at("level") != "0");
+  CHECK(byPixels.at("far")->at("level") != "0");
+  CHECK(bricks.at("far")->at("level") == "0");
+  CHECK(std::stod(bricks.at("far")->at("rmse_covered")) < std::stod(byPixels.at("far")->at("rmse_covered")));
   REQUIRE(std::stoul(bricks.at("near")->at("covered_pixels")) >= 100);
   CHECK(std::stod(bricks.at("near")->at("rmse_covered")) <= 2.0);
   const std::string md = slurp(dir / "scale.md");
@@ -797,7 +805,8 @@ TEST_CASE("bench --suite scale: each grid drawn as render draws it, against its 
   const Run drawing = run("bench --suite scale --scale-data '" + files + "' --scale-drawings "
                           "levels,tiles --out '" + (scratch() / "never").string() + "'");
   CHECK(drawing.code == 2);
-  CHECK(drawing.err.find("--scale-drawings 'tiles': expected levels and/or bricks") != std::string::npos);
+  CHECK(drawing.err.find("--scale-drawings 'tiles': expected levels, bricks and/or bricks-pixels") !=
+        std::string::npos);
   // No grids, or grids for another suite: refused before anything is drawn.
   const Run none = run("bench --suite scale --out '" + (scratch() / "never").string() + "'");
   CHECK(none.code == 2);

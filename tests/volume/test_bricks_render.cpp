@@ -266,3 +266,77 @@ TEST_CASE("a pool refuses a brick when every slot is needed, and r8", "[volume][
   const std::size_t values = layout.brickTexels() * sizeof(float);
   CHECK(pool.value()->hostBytes() < 2 * values / 10);
 }
+
+TEST_CASE("a far view: bricks finer where the transfer function shows detail draw the file's "
+          "picture, the pixel rule alone does not", "[volume][bricks][gpu]") {
+  // The issue's far-view case small enough for CI: a 256 × 256 × 30 storm from 4000 km, where
+  // the pixel rule (cells within 1 px) takes level 1 and 2 bricks whose averaged cloud the
+  // cloud function classifies otherwise than the file's points (docs/RENDERING.md, "What a
+  // level costs in error"). Refined by detail (volume/page_refinement.hpp) the cloud's bricks
+  // are the file's and the clear air's stay coarse. Bar: the issue's, over the covered pixels
+  // against the CPU reference of the file's points, RMSE ≤ 0.5 and p99 ≤ 8; and the pixel
+  // rule at least four times as far off (measured on llvmpipe: 0.19, p99 1, against 3.27, p99
+  // 17; 66 bricks against 19), so that the
+  // case can fail.
+  data::OpenOptions grid;
+  grid.syntheticGrid = data::GridSize{256, 256, 30};
+  std::shared_ptr<const data::Dataset> fine = data::openDataset("synthetic:isabel", grid).value();
+  const auto look = geo::LookAt::fromDegrees(-72.0, 28.0, 4000.0, 20.0, -60.0).value();
+  Scene s = sceneOf(fine, "QCLOUD", 24.0, volume::TransferFunction(), look, 5.0);
+  s.tf = s.whole.transfer;
+  auto source = volume::BrickSource::open(fine, "QCLOUD", {});
+  REQUIRE(source.ok());
+  const volume::PageLayout& layout = source.value()->layout();
+  scene::Renderer& r = test::renderer();
+  r.setTransferFunction(s.tf);
+  scene::FrameSettings frame = frameOf(s);
+  frame.placement = volume::placementFor(*fine, std::nullopt, {});
+  const volume::ViewNeed need{s.camera, frame.placement, s.k, 1.0, true};
+  const auto draw = [&](bool byDetail, volume::LoadedPages& loaded) {
+    auto choice = volume::choosePages(layout, *fine, need, 1024);
+    REQUIRE(choice.ok());
+    r.dropPages(true);
+    auto pool = r.brickPool(layout, volume::TextureFormat::R32F, 1024);
+    REQUIRE(pool.ok());
+    pool.value()->beginFrame();
+    const volume::ShownSteps shown = volume::ShownSteps::at(24.0, fine->time().size());
+    auto l = volume::loadRefined(*pool.value(), *source.value(), choice.value(), shown, need,
+                                 byDetail ? &s.tf : nullptr, {}, 1024);
+    REQUIRE(l.ok());
+    loaded = l.value();
+    r.showPages(loaded.choice, shown.step);
+    REQUIRE(r.render(s.camera, frame).ok());
+    io::Image out = r.readOutput();
+    r.dropPages(true);
+    return out;
+  };
+  volume::LoadedPages byPixels, byDetail;
+  const io::Image pixelsPicture = draw(false, byPixels);
+  const io::Image detailPicture = draw(true, byDetail);
+  const auto finest = [](const volume::PageChoice& c) {
+    return int(*std::min_element(c.levelOf.begin(), c.levelOf.end()));
+  };
+  REQUIRE(finest(byPixels.choice) >= 1);  // the pixel rule draws no file point here
+  CHECK(byPixels.refined == 0);
+  CHECK(byDetail.refined > 0);
+  CHECK(finest(byDetail.choice) == 0);
+  // Clear air stays coarse: not every brick in view is refined.
+  std::size_t coarse = 0;
+  for (std::size_t i = 0; i < byDetail.choice.levelOf.size(); ++i)
+    coarse += byDetail.choice.levelOf[i] == byPixels.choice.levelOf[i] && byPixels.choice.levelOf[i] > 0;
+  CHECK(coarse > 0);
+  reference::ReferenceScene scene = reference::sceneOf(s.whole, &s.tf);
+  scene.sphereLinear = glm::dvec3(scene::kComparisonSphereLinear[0]);
+  const io::Image ref = reference::render(s.camera, scene, s.k);
+  const io::Image background = reference::renderBackground(s.camera, scene);
+  const auto pixels = reference::compare(pixelsPicture, ref, &background).value();
+  const auto detail = reference::compare(detailPicture, ref, &background).value();
+  INFO("covered rmse (p99): pixel rule " << pixels.rmseCovered << " (" << pixels.p99Covered
+       << "), detail " << detail.rmseCovered << " (" << detail.p99Covered << "); "
+       << byDetail.refined << " bricks refined, " << byDetail.choice.bricks.size() << " against "
+       << byPixels.choice.bricks.size() << "; covered " << detail.coveredPixels << " px");
+  REQUIRE(detail.enoughCoverage());
+  CHECK(detail.rmseCovered <= 0.5);
+  CHECK(detail.p99Covered <= 8.0);
+  CHECK(pixels.rmseCovered >= 4.0 * detail.rmseCovered);
+}

@@ -219,12 +219,13 @@ Result<ScaleRow> measureRow(scene::Renderer& renderer, const Grid& g, const Scal
 }
 
 // The same drawn from bricks (render --level bricks): a pool of its own, within the budget of
-// r.limits, filled with what the view needs at @p pixelError.
+// r.limits, filled with what the view needs at @p pixelError, refined where the transfer
+// function shows detail ("bricks") or by the pixel rule alone ("bricks-pixels").
 Result<ScaleRow> measureBricksRow(scene::Renderer& renderer, const Grid& g, const ScaleRequest& r,
                                   const geo::Camera& camera, double pixelError,
-                                  const ViewReference& ref) {
+                                  const ViewReference& ref, bool byDetail) {
   ScaleRow row;
-  row.drawing = "bricks";
+  row.drawing = byDetail ? "bricks" : "bricks-pixels";
   const std::uint64_t readBefore = data::bytesRead();
   const auto start = Clock::now();
   auto source = volume::BrickSource::open(g.fine, g.variable);
@@ -233,18 +234,19 @@ Result<ScaleRow> measureBricksRow(scene::Renderer& renderer, const Grid& g, cons
   const volume::VolumePlacement placement = volume::placementFor(*g.fine, std::nullopt, {});
   const std::size_t most = volume::BrickPool::slotsOfBudget(layout, volume::TextureFormat::R32F,
                                                             std::size_t(r.limits.budgetBytes));
-  auto choice = volume::choosePages(
-      layout, *g.fine, {camera, placement, r.exaggeration, pixelError, true}, most);
+  const volume::ViewNeed need{camera, placement, r.exaggeration, pixelError, true};
+  auto choice = volume::choosePages(layout, *g.fine, need, most);
   if (!choice) return choice.error();
   renderer.dropPages(true);  // a row's pool starts empty
-  auto pool = renderer.brickPool(layout, volume::TextureFormat::R32F,
-                                 std::min(most, choice->bricks.size()));
+  auto pool = renderer.brickPool(layout, volume::TextureFormat::R32F, most);
   if (!pool) return pool.error();
   pool.value()->beginFrame();
-  const std::uint32_t step = std::uint32_t(r.time);
-  const std::vector<volume::BrickKey> missing = pool.value()->need(choice->bricks, step);
-  if (auto s = volume::loadBricks(*pool.value(), *source.value(), missing); !s) return s.error();
-  renderer.showPages(*choice, step);
+  const volume::ShownSteps shown = volume::ShownSteps::at(std::floor(r.time), g.fine->time().size());
+  auto loaded = volume::loadRefined(*pool.value(), *source.value(), std::move(choice.value()), shown,
+                                    need, byDetail ? &g.transfer : nullptr, {}, most);
+  if (!loaded) return loaded.error();
+  renderer.showPages(loaded->choice, shown.step);
+  choice = loaded->choice;
   const scene::FrameSettings frame = volumeFrame(placement, r.exaggeration, volume::RayCastSettings{});
   if (auto s = measureFrames(renderer, r, camera, frame, ref, start, readBefore, row); !s)
     return s.error();
@@ -300,7 +302,8 @@ Result<std::vector<ScaleRow>> runScale(scene::Renderer& renderer, const ScaleReq
       dropRecycledFloats();  // the reference's step, kept for a read of its size
       for (double e : r.pixelErrors)
         for (const std::string& drawing : r.drawings) {
-        auto row = drawing == "bricks" ? measureBricksRow(renderer, *grid, r, camera, e, ref.value())
+        auto row = drawing.starts_with("bricks")
+                       ? measureBricksRow(renderer, *grid, r, camera, e, ref.value(), drawing == "bricks")
                                        : measureRow(renderer, *grid, r, camera, e, ref.value());
         if (!row) return row.error();
         row->data = spec;
@@ -377,7 +380,7 @@ std::string scaleMarkdown(const std::vector<ScaleRow>& rows, const std::string& 
       "the file's own points over the same view (8-bit units, over the pixels the data "
       "covers).\n\n",
       renderer);
-  for (const char* drawing : {"levels", "bricks"}) out += farViewLine(rows, drawing);
+  for (const char* drawing : {"levels", "bricks-pixels", "bricks"}) out += farViewLine(rows, drawing);
   // The worst at 1 px, one ray a pixel and pixel-filtered.
   const auto worst = [&](bool filtered, const std::string& drawing) {
     double rmse = -1.0, p99 = 0.0;
@@ -389,7 +392,7 @@ std::string scaleMarkdown(const std::vector<ScaleRow>& rows, const std::string& 
     }
     return std::pair{rmse, p99};
   };
-  for (const char* drawing : {"levels", "bricks"})
+  for (const char* drawing : {"levels", "bricks-pixels", "bricks"})
     for (const bool filtered : {false, true})
       if (const auto [rmse, p99] = worst(filtered, drawing); rmse >= 0.0)
         out += fmt::format(
@@ -406,11 +409,11 @@ std::string scaleMarkdown(const std::vector<ScaleRow>& rows, const std::string& 
         "| {}x{}x{} | {} | {} | {} | {} | {} | {} | {:.1f} | {:.2f} | {:.1f} | {:.1f} | {:.0f} | "
         "{} | {} | {} | {} | {} |\n",
         w.nx, w.ny, w.nz, w.view, w.pixelError,
-        w.drawing == "bricks" && w.bricksPixelError > w.pixelError
-            ? fmt::format("bricks (at {:.2g} px)", w.bricksPixelError)
+        w.drawing.starts_with("bricks") && w.bricksPixelError > w.pixelError
+            ? fmt::format("{} (at {:.2g} px)", w.drawing, w.bricksPixelError)
             : w.drawing,
-        w.drawing == "bricks" ? fmt::format("{} ..", w.level) : fmt::format("{}", w.level),
-        w.drawing == "bricks" ? fmt::format("{} bricks", w.bricks)
+        w.drawing.starts_with("bricks") ? fmt::format("{} ..", w.level) : fmt::format("{}", w.level),
+        w.drawing.starts_with("bricks") ? fmt::format("{} bricks", w.bricks)
                               : fmt::format("{}x{}x{}", w.drawnNx, w.drawnNy, w.drawnNz),
         w.window ? "yes" : "no", double(w.bytesRead) / 1e6, w.secondsToPicture, w.frameMs,
         w.gpuMs, double(w.residentBytes) / 1e6,

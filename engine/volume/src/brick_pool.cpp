@@ -110,6 +110,7 @@ Status BrickPool::put(Brick brick) {
   // keep their 436 KB of capacity a slot, as many bytes again as the pool).
   s.ranges = Brick{brick.key, {}, {}, std::move(brick.layerMin), std::move(brick.layerMax)};
   s.bits = subBlockBits(s.ranges, layout_.nz() - 1, shownRanges_);
+  s.detail = subBlockDetail(s.ranges, layout_.nz() - 1, detail_);
   ++uploads_;
   return Ok{};
 }
@@ -140,6 +141,7 @@ void BrickPool::updateSkipping(const TransferFunction& tf, const IsoSettings& is
       if (slot_[i].key) slot_[i].bits = subBlockBits(slot_[i].ranges, layout_.nz() - 1, shownRanges_);
     });
   }
+  setDetail(TransferDetail(tf, iso));
   std::vector<std::uint32_t> masks;
   for (int s = 0; s < (hasNext_ ? 2 : 1); ++s) {
     const std::vector<std::uint32_t> m = pagedLayerMasks(
@@ -164,6 +166,19 @@ void BrickPool::updateSkipping(const TransferFunction& tf, const IsoSettings& is
   nearestVisible_.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
 }
 
+void BrickPool::setDetail(TransferDetail detail) {
+  if (detail == detail_) return;
+  detail_ = std::move(detail);
+  tbb::parallel_for(std::size_t(0), slots_, [&](std::size_t i) {
+    if (slot_[i].key) slot_[i].detail = subBlockDetail(slot_[i].ranges, layout_.nz() - 1, detail_);
+  });
+}
+
+const float* BrickPool::detailOf(const BrickKey& key) const {
+  const auto it = slotOf_.find(key);
+  return it == slotOf_.end() || slot_[it->second].detail.empty() ? nullptr : slot_[it->second].detail.data();
+}
+
 std::size_t BrickPool::bytes() const {
   return pool_.bytes() + validity_.bytes() + pages_[0].bytes() + pages_[1].bytes() +
          nearestVisible_.bytes();
@@ -174,7 +189,8 @@ std::size_t BrickPool::hostBytes() const {
   for (const Slot& s : slot_) {
     const Brick& b = s.ranges;
     n += (b.values.capacity() + b.layerMin.capacity() + b.layerMax.capacity()) * sizeof(float) +
-         b.validity.capacity() + s.bits.capacity() * sizeof(std::uint32_t);
+         b.validity.capacity() + s.bits.capacity() * sizeof(std::uint32_t) +
+         s.detail.capacity() * sizeof(float);
   }
   return n;
 }
@@ -243,6 +259,34 @@ Status loadBricks(BrickPool& pool, const BrickSource& source, const std::vector<
     if (progress) progress(done, keys.size());
   }
   return Ok{};
+}
+
+Result<LoadedPages> loadRefined(BrickPool& pool, const BrickSource& source, PageChoice choice,
+                                const ShownSteps& shown, const ViewNeed& need,
+                                const TransferFunction* tf, const IsoSettings& iso,
+                                std::size_t slotsPerStep,
+                                const std::function<void(std::size_t, std::size_t)>& progress) {
+  LoadedPages out;
+  if (tf) pool.setDetail(TransferDetail(*tf, iso));  // the slots' detail under this function
+  const PageChoice pixelRule = choice;
+  for (int pass = 0;; ++pass) {
+    if (pass > 0) pool.beginFrame();  // the bricks a refined brick no longer reads may go
+    const std::vector<BrickKey> missing = pool.need(choice, shown);
+    if (auto s = loadBricks(pool, source, missing, pass == 0 ? progress : nullptr); !s) return s.error();
+    out.read += missing.size();
+    if (!tf || pass > kMostLevelsFiner + source.layout().coarsest()) break;
+    // The detail of the step shown (its first, where two are blended).
+    const Refinement r = refinePages(
+        source.layout(), source.fine(), need, choice,
+        [&](const BrickKey& k) { return pool.detailOf({shown.step, k.level, k.bx, k.by}); }, slotsPerStep);
+    out.heldBack = r.heldBack;
+    if (r.choice.levelOf == choice.levelOf) break;
+    choice = r.choice;
+  }
+  for (std::size_t i = 0; i < choice.levelOf.size(); ++i)
+    if (choice.levelOf[i] < pixelRule.levelOf[i]) ++out.refined;
+  out.choice = std::move(choice);
+  return out;
 }
 
 }  // namespace atmo::volume

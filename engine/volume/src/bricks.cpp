@@ -1,5 +1,7 @@
 #include "atmoglobe/volume/bricks.hpp"
 
+#include "brick_view.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -476,12 +478,7 @@ void BrickLoader::run() {
 
 namespace {
 
-// Where a level-0 brick lies and how its cells look from the camera.
-struct BrickView {
-  bool inView = false;
-  double meters = 0.0;    // nearest point's distance
-  double cellMeters = 0;  // the file's largest horizontal cell there, metres
-};
+using detail::BrickView;
 
 double axisValue(const data::Axis& a, double index, bool wraps) {
   const std::size_t n = a.size();
@@ -570,6 +567,10 @@ ColumnLattice columnLattice(const PageLayout& layout, const data::Dataset& fine,
   return L;
 }
 
+}  // namespace
+
+namespace detail {
+
 std::vector<BrickView> viewBricks(const PageLayout& layout, const data::Dataset& fine,
                                   const ViewNeed& view) {
   const PageLevel& f = layout.levels()[0];
@@ -626,27 +627,21 @@ std::vector<BrickView> viewBricks(const PageLayout& layout, const data::Dataset&
   return out;
 }
 
-PageChoice pagesAt(const PageLayout& layout, const std::vector<BrickView>& views,
-                   double pixelRadians, double pixelError) {
-  PageChoice c;
-  c.pixelError = pixelError;
+double pixelRadians(const ViewNeed& view) {
+  return 2.0 * std::tan(0.5 * view.camera.verticalFovRadians()) / view.camera.heightPx();
+}
+
+double cellPixels(const PageLayout& layout, const BrickView& v, int level, double pixelRadians) {
+  const PageLevel& L = layout.levels()[std::size_t(level)];
+  return v.cellMeters * std::max(L.spacingX, L.spacingY) / (std::max(v.meters, 1e-3) * pixelRadians);
+}
+
+std::vector<BrickKey> bricksOf(const PageLayout& layout, const std::vector<std::uint8_t>& levelOf) {
   const int coarsest = layout.coarsest();
   const PageLevel& f = layout.levels()[0];
-  c.levelOf.assign(layout.fineBricks(), std::uint8_t(coarsest));
   std::set<BrickKey> keys;
-  for (std::size_t i = 0; i < views.size(); ++i) {
-    const BrickView& v = views[i];
-    if (!v.inView) continue;
-    int level = 0;
-    const double pixelMeters = std::max(v.meters, 1e-3) * pixelRadians;
-    for (int l = coarsest; l > 0; --l) {
-      const PageLevel& L = layout.levels()[std::size_t(l)];
-      if (v.cellMeters * std::max(L.spacingX, L.spacingY) <= pixelError * pixelMeters) {
-        level = l;
-        break;
-      }
-    }
-    c.levelOf[i] = std::uint8_t(level);
+  for (std::size_t i = 0; i < levelOf.size(); ++i) {
+    const int level = levelOf[i];
     if (level == coarsest) continue;
     const auto r = layout.bricksUnder(i % f.bricksX, i / f.bricksX, level);
     for (std::size_t y = r.y0; y <= r.y1; ++y)
@@ -657,7 +652,30 @@ PageChoice pagesAt(const PageLayout& layout, const std::vector<BrickView>& views
   for (std::size_t y = 0; y < last.bricksY; ++y)
     for (std::size_t x = 0; x < last.bricksX; ++x)
       keys.insert({0, coarsest, std::uint32_t(x), std::uint32_t(y)});
-  c.bricks.assign(keys.begin(), keys.end());
+  return {keys.begin(), keys.end()};
+}
+
+}  // namespace detail
+
+namespace {
+
+PageChoice pagesAt(const PageLayout& layout, const std::vector<BrickView>& views,
+                   double pixelRadians, double pixelError) {
+  PageChoice c;
+  c.pixelError = pixelError;
+  const int coarsest = layout.coarsest();
+  c.levelOf.assign(layout.fineBricks(), std::uint8_t(coarsest));
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    if (!views[i].inView) continue;
+    int level = 0;
+    for (int l = coarsest; l > 0; --l)
+      if (detail::cellPixels(layout, views[i], l, pixelRadians) <= pixelError) {
+        level = l;
+        break;
+      }
+    c.levelOf[i] = std::uint8_t(level);
+  }
+  c.bricks = detail::bricksOf(layout, c.levelOf);
   return c;
 }
 
@@ -669,9 +687,8 @@ PageChoice coarsestPages(const PageLayout& layout) {
 
 Result<PageChoice> choosePages(const PageLayout& layout, const data::Dataset& fine,
                                const ViewNeed& view, std::size_t slots) {
-  const std::vector<BrickView> views = viewBricks(layout, fine, view);
-  const double pixelRadians =
-      2.0 * std::tan(0.5 * view.camera.verticalFovRadians()) / view.camera.heightPx();
+  const std::vector<BrickView> views = detail::viewBricks(layout, fine, view);
+  const double pixelRadians = detail::pixelRadians(view);
   double error = view.pixelError;
   PageChoice c = pagesAt(layout, views, pixelRadians, error);
   const std::size_t wanted = c.bricks.size();

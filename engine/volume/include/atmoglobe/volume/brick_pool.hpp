@@ -21,6 +21,7 @@
 #include "atmoglobe/gl/objects.hpp"
 #include "atmoglobe/volume/bricks.hpp"
 #include "atmoglobe/volume/isosurface.hpp"
+#include "atmoglobe/volume/page_refinement.hpp"
 #include "atmoglobe/volume/transfer_function.hpp"
 #include "atmoglobe/volume/volume_sampler.hpp"
 
@@ -76,6 +77,12 @@ class BrickPool final : public VolumeSampler {
   /** @brief Rebuilds the skipping table and visible box from the bricks shown, as
    * VolumeTexture::updateSkipping does from whole steps. */
   void updateSkipping(const TransferFunction& tf, const IsoSettings& iso = {});
+  /** @brief The function (and surfaces) the slots' detail is for; updateSkipping() sets it
+   * too. */
+  void setDetail(TransferDetail detail);
+  /** @brief A resident brick's subBlockDetail() under the function set (refinePages reads
+   * it); null where the brick is not resident. */
+  const float* detailOf(const BrickKey& key) const;
   /** @brief Bytes of the textures held. */
   std::size_t bytes() const;
   /** @brief Bytes held in memory for the resident bricks (their skipping ranges and bits, a
@@ -101,6 +108,7 @@ class BrickPool final : public VolumeSampler {
     std::uint64_t needed = 0;  // the need() it was last needed by
     Brick ranges;  // the brick's key and skipping ranges (its values are the pool's)
     std::vector<std::uint32_t> bits;  // subBlockBits() for shownRanges_
+    std::vector<float> detail;        // subBlockDetail() for detail_
   };
   PageLayout layout_;
   TextureFormat format_ = TextureFormat::R32F;
@@ -117,6 +125,7 @@ class BrickPool final : public VolumeSampler {
   bool hasNext_ = false;
   double fraction_ = 0.0;
   std::vector<ValueRange> shownRanges_;  // what the slots' bits are for (updateSkipping)
+  TransferDetail detail_;                // what the slots' detail is for
   gl::Texture nearestVisible_;
   std::vector<std::uint32_t> masks_;  // what nearestVisible_ was made from
   std::vector<std::uint16_t> nearest_;  // its texels (kept: 25 MB for a 2000 × 2000 grid)
@@ -130,5 +139,26 @@ class BrickPool final : public VolumeSampler {
  */
 Status loadBricks(BrickPool& pool, const BrickSource& source, const std::vector<BrickKey>& keys,
                   const std::function<void(std::size_t done, std::size_t total)>& progress = {});
+
+/** @brief What loadRefined() read and drew. */
+struct LoadedPages {
+  PageChoice choice;        ///< the choice loaded, refined where the bricks showed detail
+  std::size_t read = 0;     ///< bricks read
+  std::size_t refined = 0;  ///< level-0 bricks drawn finer than the pixel rule chose
+  std::size_t heldBack = 0; ///< those with detail left coarser for want of slots
+};
+
+/**
+ * @brief Reads what @p choice (choosePages' for @p need) needs of the steps @p shown into
+ * @p pool, then refines it where the bricks read show the transfer function's detail (@p tf
+ * with @p iso: refinePages, within @p slotsPerStep a step) and reads again, until nothing more
+ * is refined: a picture that waits for every brick it wants (render, record, bench).
+ * @p tf null: the pixel rule alone.
+ */
+Result<LoadedPages> loadRefined(BrickPool& pool, const BrickSource& source, PageChoice choice,
+                                const ShownSteps& shown, const ViewNeed& need,
+                                const TransferFunction* tf, const IsoSettings& iso,
+                                std::size_t slotsPerStep,
+                                const std::function<void(std::size_t done, std::size_t total)>& progress = {});
 
 }  // namespace atmo::volume

@@ -97,6 +97,9 @@ struct VolumeRequest {
   bool bricks = false;
   /** @brief The screen-space error a picture's level is chosen by, pixels. */
   double pixelError = 1.0;
+  /** @brief With bricks: finer where the transfer function shows detail over a brick's values
+   * (volume/page_refinement.hpp, --brick-rule detail); false: the pixel rule alone. */
+  bool refineByDetail = true;
   /** @brief A 2D field of the same file to drape over the ground (field_source.hpp). */
   std::optional<FieldRequest> field;
 };
