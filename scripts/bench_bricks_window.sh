@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The window with bricks against the window with levels (issue 36; docs/BENCHMARKS.md,
-# "Session 26"): a 4 s flight from 900 to 600 km over a 2000x2000x100 storm at k = 5 and
-# 640x360, each way in the same run, then two steps played with bricks. Prints, per run, the
+# "Session 26", "Session 33"): a 4 s flight from 900 to 600 km over a 2000x2000x100 storm at
+# k = 5 and 640x360, each way in the same run (levels, bricks by the pixel rule, bricks by the
+# transfer function's detail), twice, then two steps played with bricks. Prints, per run, the
 # moving frames' median and p95, the CPU before GL ("prepare"), the G-buffer and ray-cast
 # passes, the peak resident memory and, for playback, its steps per second and waited frames.
 # Needs a display (Xvfb); the data (2 steps, 1.8 GB) is made once; never in CI.
@@ -46,15 +47,19 @@ if p["playing_seconds"] > 0:
 print(line)
 EOF
 }
+# $1: --level; $2: --brick-rule (bricks: detail, the default, or pixels).
 fly() {
-  "$bin" view "$data" --level "$1" --vscale 5 --size 640x360 --path "$out/flight.json" \
-    --play-path --frames 120 --stats "$out/fly_$1.json" --log-level warn > /dev/null
-  summary "flight $1" "$out/fly_$1.json"
+  local rule=${2:-detail}
+  "$bin" view "$data" --level "$1" --brick-rule "$rule" --vscale 5 --size 640x360 \
+    --path "$out/flight.json" --play-path --frames 120 --stats "$out/fly_$1_$rule.json" \
+    --log-level warn > /dev/null
+  summary "flight $1 ${2:-}" "$out/fly_$1_$rule.json"
 }
-fly auto
-fly bricks
-fly auto
-fly bricks
+for pass in 1 2; do
+  fly auto
+  fly bricks pixels
+  fly bricks detail
+done
 "$bin" view "$data" --level bricks --camera -72,28,900,0,-60 --vscale 5 --size 640x360 --play \
   --play-speed 0.5 --frames 200 --stats "$out/play_bricks.json" --log-level warn > /dev/null
 summary "play bricks" "$out/play_bricks.json"
