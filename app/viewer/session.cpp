@@ -699,7 +699,7 @@ bool ViewerSession::choosePagesFor(const geo::Camera& camera, const scene::Frame
 }
 
 void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& renderer,
-                                scene::FrameSettings& frame, bool wait) {
+                                scene::FrameSettings& frame, bool still, bool wait) {
   if (!bricks_ || !hasTf_ || !frame.layers.has(scene::Layer::Volume)) return;
   const volume::PageLayout& layout = bricks_->layout();
   const std::size_t stepCount = bricks_->fine().time().size();
@@ -744,17 +744,32 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
   // Finer where the resident bricks show the transfer function's detail (refinePages, their
   // detail under the function the last pages were shown with): the refined bricks are asked
   // for next frame, and refined again as they arrive.
+  // Only while the view holds still: a moving frame is drawn at the march's reduced
+  // resolution, where the detail would not show, and would pay for its bricks' faces.
   bool refining = false;
-  if (changed && refineByDetail_ && renderer.paged() && !choosing_.valid()) {
+  const bool refine = refineByDetail_ && (still || wait) && renderer.paged() && !choosing_.valid();
+  if (changed) detailSettled_ = false;  // new pages or bricks: their detail not looked at yet
+  for (int pass = 0; refine && !detailSettled_ && pass <= volume::kMostLevelsFiner + layout.coarsest(); ++pass) {
     const volume::ViewNeed need{camera, frame.placement, frame.exaggeration, pixelError_, true};
     volume::Refinement r = volume::refinePages(
         layout, bricks_->fine(), need, pageChoice_,
         [&](const volume::BrickKey& k) { return p.detailOf({shown.step, k.level, k.bx, k.by}); },
         slots / shown.count());
-    if (r.choice.levelOf != pageChoice_.levelOf) {
-      pageChoice_ = std::move(r.choice);
-      refining = !p.need(pageChoice_, shown).empty();
+    if (r.choice.levelOf == pageChoice_.levelOf) {
+      detailSettled_ = true;
+      break;
     }
+    pageChoice_ = std::move(r.choice);
+    changed = true;
+    const std::vector<volume::BrickKey> wanted = p.need(pageChoice_, shown);
+    refining = !wanted.empty();
+    if (!wait) break;  // the loader reads them; refined again as they arrive
+    // A frame that waits (a scripted screenshot's) reads them now and refines on.
+    if (auto s = volume::loadBricks(p, *bricks_, wanted); !s) {
+      message_ = s.error().message;
+      return;
+    }
+    refining = false;
   }
   if (changed) renderer.showPages(pageChoice_, shown);
   pagesShownAt_ = t;

@@ -99,11 +99,13 @@ class ViewerSession {
    * (volume::choosePages, chosen again when the camera, time or k changed), the coarsest level
    * of the steps shown read at once (so no frame is empty), the rest asked of the worker and
    * put in the pool a few a frame as they arrive; the pages shown follow. While some are
-   * missing the renderer says its frame is not final. @p wait: every brick read now (a
-   * scripted screenshot).
+   * missing the renderer says its frame is not final. @p still (the view holds still, nothing
+   * plays): refined where the resident bricks show the transfer function's detail
+   * (volume::refinePages), the finer bricks asked for as the rest. @p wait: every brick read
+   * now, refined until nothing changes (a scripted screenshot).
    */
   void updatePages(const geo::Camera& camera, scene::Renderer& renderer,
-                   scene::FrameSettings& frame, bool wait);
+                   scene::FrameSettings& frame, bool still, bool wait);
   /** @brief The most bricks updatePages() puts into the pool a frame (~16 ms of uploads of
    * Isabel-sized bricks on llvmpipe, not timed on its own). */
   static constexpr std::size_t kBricksPerFrame = 32;
@@ -191,6 +193,7 @@ class ViewerSession {
                       std::size_t slots, bool wait, bool& changed);
   double pixelError_ = volume::kDefaultPixelError;
   bool refineByDetail_ = true;  // --brick-rule detail
+  bool detailSettled_ = false;  // the pages shown are refined as far as the resident bricks say
   // The detail being chosen and read on a worker: none where the view wants no finer level.
   std::future<Result<std::optional<Detail>>> detailLoading_;
   std::optional<Detail> detail_;                    // shown

@@ -256,7 +256,9 @@ class Viewer {
     }
     session_.advance(seconds, renderer_, frame_);
     if (session_.paged())
-      session_.updatePages(camera_, renderer_, frame_, cmd_.frames > 0 && frameCount_ + 1 >= cmd_.frames);
+      session_.updatePages(camera_, renderer_, frame_,
+                           !control_.moving() && !pathMoving_ && !session_.playing,
+                           cmd_.frames > 0 && frameCount_ + 1 >= cmd_.frames);
     else
       session_.refine(camera_, renderer_, frame_,
                       !control_.moving() && !pathMoving_ && !session_.playing,

@@ -212,6 +212,51 @@ TEST_CASE("view --level bricks: the window's converged frame is render's picture
   CHECK(j.at("memory_peak").at("resident_bytes").get<double>() < 1.5e9);
 }
 
+TEST_CASE("view --level bricks: the window refines by detail once still, as render does",
+          "[cli][bricks][window]") {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0')
+    FAIL("this test needs an X display; scripts/test.sh starts Xvfb for it");
+  // A 256 x 256 x 30 storm from 15 000 km: the pixel rule takes level 1, the cloud's edges
+  // want the file's points (volume/page_refinement.hpp). The window's converged frame must be
+  // render's refined picture, which differs from the pixel rule's: the window refined.
+  const fs::path dir = scratch() / "bricks_detail";
+  fs::remove_all(dir);
+  REQUIRE(run("make-isabel --format nc --steps 24-24 --vars QCLOUD --grid 256x256x30 --out '" +
+              dir.string() + "'").code == 0);
+  const std::string file = (dir / "isabel.nc").string();
+  const std::string view = " --camera -110,28,15000,0,-60 --vscale 5 --layers volume --level bricks";
+  const fs::path shot = dir / "view.png", detail = dir / "detail.png", pixels = dir / "pixels.png";
+  const Run v = run("view '" + file + "'" + view + " --size 960x540 --frames 20 --screenshot '" +
+                    shot.string() + "' --log-level warn", "ATMOGLOBE_CACHE_DIR=off");
+  INFO(v.err);
+  REQUIRE(v.code == 0);
+  const Run d = run("render '" + file + "'" + view + " --size 960x540 --no-legend --out '" +
+                    detail.string() + "'", "ATMOGLOBE_CACHE_DIR=off");
+  REQUIRE(d.code == 0);
+  CHECK(d.err.find("finer where the transfer function shows detail") != std::string::npos);
+  const Run p = run("render '" + file + "'" + view + " --brick-rule pixels --size 960x540 "
+                    "--no-legend --out '" + pixels.string() + "' --log-level warn", "ATMOGLOBE_CACHE_DIR=off");
+  REQUIRE(p.code == 0);
+  auto a = atmo::io::readImage(shot);
+  auto b = atmo::io::readImage(detail);
+  auto c = atmo::io::readImage(pixels);
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  REQUIRE(c.ok());
+  // Right of the panel (the storm lies there): the window is render's refined picture within
+  // 2/255 for the two contexts; the pixel rule's is not (measured: 97 of its pixels differ by
+  // more than 1 %).
+  int differ = 0, byRule = 0;
+  for (int y = 0; y < 420; ++y)
+    for (int x = 560; x < 960; ++x) {
+      differ += atmo::test::pixelDiffers(*a, *b, x, y, 2) ? 1 : 0;
+      byRule += atmo::test::pixelDiffers(*c, *b, x, y, 2) ? 1 : 0;
+    }
+  CHECK(differ == 0);
+  CHECK(byRule >= 30);
+}
+
 TEST_CASE("view --level bricks --play: the steps follow the time, no frame waits, it is counted",
           "[cli][bricks][window]") {
   const char* display = std::getenv("DISPLAY");
