@@ -2,12 +2,15 @@
 # The window with bricks against the window with levels (issue 36; docs/BENCHMARKS.md,
 # "Session 26", "Session 33"): a 4 s flight from 900 to 600 km over a 2000x2000x100 storm at
 # k = 5 and 640x360, each way in the same run (levels, bricks by the pixel rule, bricks by the
-# transfer function's detail), twice, then two steps played with bricks. Prints, per run, the
-# moving frames' median and p95, the CPU before GL ("prepare"), the G-buffer and ray-cast
-# passes, the peak resident memory and, for playback, its steps per second and waited frames.
-# Needs a display (Xvfb); the data (2 steps, 1.8 GB) is made once; never in CI.
+# transfer function's detail), twice, then two steps played with bricks; then a flight from
+# 6000 to 2500 km over a global 3600x1800x60 field, levels and bricks, twice. Prints, per run,
+# the moving frames' median and p95, the CPU before GL ("prepare"), the G-buffer and ray-cast
+# passes, the peak resident memory, the time from the process's start to the first frame and to
+# the first final one and, for playback, its steps per second and waited frames. Needs a
+# display (Xvfb); the data (2 steps each, 1.8 GB and 360 MB) is made once; never in CI.
 #
 #   scripts/bench_bricks_window.sh [DIR]      (default build/bench-levels)
+#   ONLY=regional|global scripts/bench_bricks_window.sh
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin=${ATMOGLOBE:-$root/build/bin/atmoglobe}
@@ -15,23 +18,25 @@ dir=${1:-$root/build/bench-levels}
 mkdir -p "$dir/bricks-window"
 out="$dir/bricks-window"
 export ATMOGLOBE_CACHE_DIR="${ATMOGLOBE_CACHE_DIR:-$dir/cache}"
-data="$dir/regional2000x2/isabel.nc"
-[ -f "$data" ] || "$bin" make-isabel --format nc --out "$(dirname "$data")" --grid 2000x2000x100 \
-  --steps 1-2 --vars QCLOUD
-"$bin" cache "$data" --steps 0:2 --from-level 1 --log-level warn
-cat > "$out/flight.json" <<'EOF'
+
+# $1: the file; $2: from lon,lat,range_km,heading,pitch; $3: to the same.
+flight() {
+  IFS=, read -r lon0 lat0 km0 h0 p0 <<< "$2"
+  IFS=, read -r lon1 lat1 km1 h1 p1 <<< "$3"
+  cat > "$1" <<EOF
 {
   "format": "atmoglobe camera path",
   "version": 1,
   "film": {"fps": 30, "size": "640x360"},
   "keys": [
-    {"time_s": 0, "camera": {"lon_deg": -72.0, "lat_deg": 28.0, "range_km": 900,
-                             "heading_deg": 0, "pitch_deg": -60}, "vscale": 5},
-    {"time_s": 4, "camera": {"lon_deg": -70.0, "lat_deg": 29.0, "range_km": 600,
-                             "heading_deg": 30, "pitch_deg": -50}}
+    {"time_s": 0, "camera": {"lon_deg": $lon0, "lat_deg": $lat0, "range_km": $km0,
+                             "heading_deg": $h0, "pitch_deg": $p0}, "vscale": 5},
+    {"time_s": 4, "camera": {"lon_deg": $lon1, "lat_deg": $lat1, "range_km": $km1,
+                             "heading_deg": $h1, "pitch_deg": $p1}}
   ]
 }
 EOF
+}
 summary() {
   python3 - "$1" "$2" <<'EOF'
 import json, sys
@@ -39,27 +44,50 @@ j = json.load(open(sys.argv[2]))
 m = j["frame_times"]["moving"] if j["frame_times"]["moving"]["frames"] else j["frame_times"]["all"]
 g = m.get("gpu_p50_ms", {})
 p = j["playback"]
-line = (f"{sys.argv[1]:<16} p50 {m['p50_ms']:6.1f} ms  p95 {m['p95_ms']:6.1f}  prepare {m['prepare_p50_ms']:5.1f}"
+line = (f"{sys.argv[1]:<22} p50 {m['p50_ms']:6.1f} ms  p95 {m['p95_ms']:6.1f}  prepare {m['prepare_p50_ms']:5.1f}"
         f"  gbuffer {g.get('gbuffer', 0):5.1f}  raycast {g.get('raycast', 0):5.1f}"
         f"  peak {j['memory_peak']['resident_bytes'] / 1e6:6.0f} MB")
+if "first_frame_s" in j:
+    line += f"  first frame {j['first_frame_s']:.2f} s, final {j.get('first_final_frame_s', 0):.2f} s"
 if p["playing_seconds"] > 0:
     line += f"  playback {p['steps_per_second']:.2f} steps/s, {p['waited_frames']} frames waited"
 print(line)
 EOF
 }
-# $1: --level; $2: --brick-rule (bricks: detail, the default, or pixels).
+# $1: --level; $2: --brick-rule (bricks: detail, the default, or pixels). Reads $name, $data,
+# $path.
 fly() {
   local rule=${2:-detail}
   "$bin" view "$data" --level "$1" --brick-rule "$rule" --vscale 5 --size 640x360 \
-    --path "$out/flight.json" --play-path --frames 120 --stats "$out/fly_$1_$rule.json" \
+    --path "$path" --play-path --frames 120 --stats "$out/fly_${name}_$1_$rule.json" \
     --log-level warn > /dev/null
-  summary "flight $1 ${2:-}" "$out/fly_$1_$rule.json"
+  summary "$name $1 ${2:-}" "$out/fly_${name}_$1_$rule.json"
 }
-for pass in 1 2; do
-  fly auto
-  fly bricks pixels
-  fly bricks detail
-done
-"$bin" view "$data" --level bricks --camera -72,28,900,0,-60 --vscale 5 --size 640x360 --play \
-  --play-speed 0.5 --frames 200 --stats "$out/play_bricks.json" --log-level warn > /dev/null
-summary "play bricks" "$out/play_bricks.json"
+
+if [ "${ONLY:-regional}" = regional ]; then
+  data="$dir/regional2000x2/isabel.nc"
+  [ -f "$data" ] || "$bin" make-isabel --format nc --out "$(dirname "$data")" --grid 2000x2000x100 \
+    --steps 1-2 --vars QCLOUD
+  "$bin" cache "$data" --steps 0:2 --from-level 1 --log-level warn
+  name=regional path="$out/flight.json"
+  flight "$path" -72.0,28.0,900,0,-60 -70.0,29.0,600,30,-50
+  for pass in 1 2; do
+    fly auto
+    fly bricks pixels
+    fly bricks detail
+  done
+  "$bin" view "$data" --level bricks --camera -72,28,900,0,-60 --vscale 5 --size 640x360 --play \
+    --play-speed 0.5 --frames 200 --stats "$out/play_bricks.json" --log-level warn > /dev/null
+  summary "play bricks" "$out/play_bricks.json"
+fi
+if [ "${ONLY:-global}" = global ]; then
+  data="$dir/global3600.nc"
+  [ -f "$data" ] || "$bin" make-global --out "$data" --grid 3600x1800x60 --steps 1-2
+  "$bin" cache "$data" --steps 0:2 --from-level 1 --log-level warn
+  name=global path="$out/flight_global.json"
+  flight "$path" -20.0,20.0,6000,0,-70 10.0,35.0,2500,30,-50
+  for pass in 1 2; do
+    fly auto
+    fly bricks
+  done
+fi

@@ -182,6 +182,8 @@ Status writeStats(const std::string& path, const FrameStats& s) {
       {"gpu_ms_total", gpuTotal},
       {"total_ms", s.totalMs},
   };
+  if (s.firstFrameSeconds > 0.0) j["first_frame_s"] = s.firstFrameSeconds;
+  if (s.firstFinalSeconds > 0.0) j["first_final_frame_s"] = s.firstFinalSeconds;
   if (s.volume) {
     j["volume"] = {{"variable", s.variable},
                    {"time", s.timeLabel},

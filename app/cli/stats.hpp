@@ -64,6 +64,12 @@ struct FrameStats {
    * steps load); they are counted in frameTimes. */
   double warmupSeconds = 1.0;
   std::uint64_t peakResidentBytes = 0;
+  /** The viewer: seconds from the process's start (the command line read, the data opened) to
+   * its first frame on the screen; 0 where not known. */
+  double firstFrameSeconds = 0.0;
+  /** The viewer: the same to its first final frame (every brick and detail it wanted there, no
+   * step awaited); 0 where none was final. */
+  double firstFinalSeconds = 0.0;
   /** The viewer's memory budget and how it was shared out (none: no volume, or it failed). */
   std::uint64_t memoryBudgetBytes = 0;
   std::optional<volume::MemoryPlan> memoryPlan;

@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "atmoglobe/core/process_memory.hpp"
 #include "atmoglobe/gl/shader.hpp"
 #include "atmoglobe/io/image.hpp"
 #include "atmoglobe/scene/moving.hpp"
@@ -176,6 +177,10 @@ class Viewer {
       const auto end = Clock::now();
       timing.swapMs = ms(swapStart, end);
       timing.wallMs = ms(begin, end);
+      // Time to the first picture, and to the first final one, from the process's start.
+      if (frameCount_ == 1) stats_.firstFrameSeconds = processSeconds();
+      if (stats_.firstFinalSeconds == 0.0 && timing.kind == FrameStats::FrameKind::Converged && drawn_.final)
+        stats_.firstFinalSeconds = processSeconds();
       stats_.frameTimes.push_back(timing);
       idle = timing.kind == FrameStats::FrameKind::Reused;
       if (timing.kind == FrameStats::FrameKind::Moving) adaptReduction(timing.wallMs);

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 
 namespace atmo {
@@ -28,6 +29,24 @@ std::uint64_t peakResidentBytes() {
     in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
   }
   return 0;
+}
+
+double processSeconds() {
+  std::ifstream stat("/proc/self/stat"), uptime("/proc/uptime");
+  std::string line;
+  double up = 0.0;
+  if (!std::getline(stat, line) || !(uptime >> up)) return -1.0;
+  // The command name (field 2) may hold spaces: the fields after its closing parenthesis.
+  const std::size_t close = line.rfind(')');
+  if (close == std::string::npos) return -1.0;
+  std::istringstream fields(line.substr(close + 1));
+  std::string field;
+  for (int i = 3; i <= 22 && fields >> field; ++i)
+    if (i == 22) {
+      const long ticks = ::sysconf(_SC_CLK_TCK);
+      return ticks > 0 ? up - std::stod(field) / double(ticks) : -1.0;
+    }
+  return -1.0;
 }
 
 }  // namespace atmo
