@@ -210,6 +210,12 @@ TEST_CASE("view --level bricks: the window's converged frame is render's picture
   // Within the memory budget at every sample.
   const auto j = nlohmann::json::parse(slurp(stats));
   CHECK(j.at("memory_peak").at("resident_bytes").get<double>() < 1.5e9);
+  // When the first frame, and the first final one, were on the screen: after the process
+  // started, the final one not before the first (the last scripted frame is final).
+  const double first = j.at("first_frame_s").get<double>(), final = j.at("first_final_frame_s").get<double>();
+  CHECK(first > 0.0);
+  CHECK(first < 120.0);
+  CHECK(final >= first);
 }
 
 TEST_CASE("view --level bricks: the window refines by detail once still, as render does",
