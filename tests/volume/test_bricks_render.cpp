@@ -340,3 +340,73 @@ TEST_CASE("a far view: bricks finer where the transfer function shows detail dra
   CHECK(detail.p99Covered <= 8.0);
   CHECK(pixels.rmseCovered >= 4.0 * detail.rmseCovered);
 }
+
+TEST_CASE("the pool's skipping table made again only where bricks or levels changed is the "
+          "whole table made again", "[volume][bricks][gpu]") {
+  // BrickPool::updateMasks remakes the masks and the jump table over the level-0 bricks whose
+  // chosen level or read bricks changed (a signature of slots and versions), and one column
+  // around; here after each change they are held, bit for bit, against pagedLayerMasks over
+  // the whole grid (and its jump table): coarse pages, finer ones half arrived, all arrived,
+  // a new transfer function, two steps blended, one step again.
+  data::OpenOptions grid;
+  grid.syntheticGrid = data::GridSize{256, 256, 30};
+  std::shared_ptr<const data::Dataset> fine = data::openDataset("synthetic:isabel", grid).value();
+  auto source = volume::BrickSource::open(fine, "QCLOUD", {});
+  REQUIRE(source.ok());
+  const volume::PageLayout& layout = source.value()->layout();
+  scene::Renderer& r = test::renderer();
+  r.dropPages(true);
+  auto made = r.brickPool(layout, volume::TextureFormat::R32F, 600);
+  REQUIRE(made.ok());
+  volume::BrickPool& pool = *made.value();
+  // Close over the storm's south-west part, looking north-east: fine there, coarse elsewhere.
+  const auto look = geo::LookAt::fromDegrees(-80.0, 22.0, 300.0, 45.0, -40.0).value();
+  const geo::Camera camera = geo::Camera::fromLookAt(look, 320, 240, geo::radians(45.0), 5.0);
+  const volume::VolumePlacement placement = volume::placementFor(*fine, std::nullopt, {});
+  const volume::PageChoice coarse = volume::coarsestPages(layout);
+  const volume::PageChoice view =
+      volume::choosePages(layout, *fine, {camera, placement, 5.0, 1.0, true}, 600).value();
+  REQUIRE(view.bricks.size() > coarse.bricks.size() + 8);
+  const std::size_t cx = volume::maskColumnsX(layout), cy = volume::maskColumnsY(layout);
+  const auto check = [&](const std::string& what, const volume::PageChoice& c, std::uint32_t step,
+                         std::optional<std::uint32_t> next) {
+    INFO(what);
+    auto whole = volume::pagedLayerMasks(layout, c, step, [&](const volume::BrickKey& k) { return pool.bitsOf(k); });
+    if (next) {
+      const auto more = volume::pagedLayerMasks(layout, c, *next, [&](const volume::BrickKey& k) { return pool.bitsOf(k); });
+      for (std::size_t i = 0; i < whole.size(); ++i) whole[i] |= more[i];
+    }
+    CHECK(pool.masks() == whole);
+    CHECK(pool.nearestTexels() == volume::nearestVisibleLayers(whole, cx * cy, layout.nz() - 1));
+    return pool.masksUpdated();
+  };
+  const auto load = [&](const std::vector<volume::BrickKey>& keys, std::uint32_t step) {
+    REQUIRE(volume::loadBricks(pool, *source.value(), pool.need(keys, step)).ok());
+  };
+  volume::TransferFunction tf = volume::TransferFunction::preset("cloud", 0.0, 0.0005).value();
+  r.setTransferFunction(tf);
+  pool.beginFrame();
+  load(coarse.bricks, 24);
+  r.showPages(coarse, 24);
+  CHECK(check("coarse pages", coarse, 24, std::nullopt) == cx * cy);  // the first: every column
+  // Half of the view's bricks arrive: the rest fall back to coarser ones.
+  std::vector<volume::BrickKey> half(view.bricks.begin(), view.bricks.begin() + std::ptrdiff_t(view.bricks.size() / 2));
+  load(half, 24);
+  r.showPages(view, 24);
+  check("half arrived", view, 24, std::nullopt);
+  load(view.bricks, 24);
+  r.showPages(view, 24);
+  const std::size_t rest = check("all arrived", view, 24, std::nullopt);
+  CHECK(rest < cx * cy);  // only where bricks arrived
+  r.showPages(view, 24);
+  CHECK(check("nothing new", view, 24, std::nullopt) == 0);
+  tf.setRange(0.0, 0.0002);
+  r.setTransferFunction(tf);
+  CHECK(check("a new function", view, 24, std::nullopt) == cx * cy);
+  load(view.bricks, 25);
+  r.showPages(view, 24, &view, 25, 0.5);
+  check("two steps blended", view, 24, 25);
+  r.showPages(view, 24);
+  check("one step again", view, 24, std::nullopt);
+  r.dropPages(true);
+}

@@ -258,6 +258,20 @@ void Texture::uploadUint16(std::span<const std::uint16_t> texels) {
   subImage(GL_RG_INTEGER, GL_UNSIGNED_SHORT, texels.data(), 2);
 }
 
+void Texture::uploadUint16Box(int x, int y, int z, int w, int h, int d,
+                              std::span<const std::uint16_t> all, int fullW, int fullH) {
+  assert(format_ == Format::RG16UI && dimensions_ == 3);
+  assert(x >= 0 && y >= 0 && z >= 0 && x + w <= width_ && y + h <= height_ && z + d <= depth_);
+  assert(all.size() >= std::size_t(fullW) * std::size_t(fullH) * std::size_t(z + d) * 2u);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 2);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, fullW);
+  glPixelStorei(GL_UNPACK_IMAGE_HEIGHT, fullH);
+  const std::size_t first = ((std::size_t(z) * std::size_t(fullH) + std::size_t(y)) * std::size_t(fullW) + std::size_t(x)) * 2u;
+  glTextureSubImage3D(object_.name(), 0, x, y, z, w, h, d, GL_RG_INTEGER, GL_UNSIGNED_SHORT, all.data() + first);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  glPixelStorei(GL_UNPACK_IMAGE_HEIGHT, 0);
+}
+
 void Texture::uploadRgba8(std::span<const std::uint8_t> texels) {
   assert(texels.size() == std::size_t(width_) * std::size_t(height_) * std::size_t(depth_) * 4u);
   subImage(GL_RGBA, GL_UNSIGNED_BYTE, texels.data(), 1);

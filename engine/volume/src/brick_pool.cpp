@@ -104,6 +104,7 @@ Status BrickPool::put(Brick brick) {
     validity_.uploadUnorm8Box(x, y, 0, P, P, d, brick.validity);
   }
   s.key = brick.key;
+  s.version = ++versions_;
   s.needed = tick_;
   slotOf_[brick.key] = best;
   // Only the key and the ranges are kept: the values are the pool's now (`values = {}` would
@@ -134,36 +135,168 @@ void BrickPool::show(const PageChoice& current, std::uint32_t step, const PageCh
 
 void BrickPool::updateSkipping(const TransferFunction& tf, const IsoSettings& iso) {
   // Each slot's bits are kept for the ranges shown: only a new function or isosurface set
-  // recomputes them all; a new brick gets its own in put().
+  // recomputes them all (and the masks over every column); a new brick gets its own in put().
   if (std::vector<ValueRange> ranges = shownValueRanges(tf, iso); ranges != shownRanges_) {
     shownRanges_ = std::move(ranges);
     tbb::parallel_for(std::size_t(0), slots_, [&](std::size_t i) {
       if (slot_[i].key) slot_[i].bits = subBlockBits(slot_[i].ranges, layout_.nz() - 1, shownRanges_);
     });
+    for (Slot& slot : slot_) slot.version = ++versions_;
   }
   setDetail(TransferDetail(tf, iso));
-  std::vector<std::uint32_t> masks;
-  for (int s = 0; s < (hasNext_ ? 2 : 1); ++s) {
-    const std::vector<std::uint32_t> m = pagedLayerMasks(
-        layout_, choice_[s], step_[s], [&](const BrickKey& k) -> const std::uint32_t* {
-          auto it = slotOf_.find(k);
-          return it == slotOf_.end() ? nullptr : slot_[it->second].bits.data();
-        });
-    if (masks.empty()) masks.assign(m.size(), 0u);
-    for (std::size_t i = 0; i < m.size(); ++i) masks[i] |= m[i];
+  updateMasks();
+}
+
+std::uint64_t BrickPool::regionSignature(int s, std::size_t fb,
+                                         const std::vector<std::vector<std::int64_t>>& slots) const {
+  // What the columns of level-0 brick fb read (ownColumnBits: the chosen level, coarser where a
+  // brick is missing): the level, then each brick's slot and version, a level at a time until
+  // one is wholly resident (the bricks under the whole brick: at least what any column reads).
+  const auto mix = [](std::uint64_t h, std::uint64_t v) {
+    v += 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+    v ^= v >> 31;
+    v *= 0xbf58476d1ce4e5b9ull;
+    return h ^ (v ^ (v >> 29));
+  };
+  const PageLevel& f = layout_.levels()[0];
+  const int chosen = choice_[s].levelOf[fb];
+  std::uint64_t h = mix(0x51ed270b27a3c1a5ull, std::uint64_t(chosen));
+  for (int level = chosen; level <= layout_.coarsest(); ++level) {
+    const auto r = layout_.bricksUnder(fb % f.bricksX, fb / f.bricksX, level);
+    const PageLevel& l = layout_.levels()[std::size_t(level)];
+    bool all = true;
+    for (std::size_t y = r.y0; y <= r.y1; ++y)
+      for (std::size_t x = r.x0; x <= r.x1; ++x) {
+        const std::int64_t slot = slots[std::size_t(level)][x + l.bricksX * y];
+        all = all && slot >= 0;
+        h = mix(h, slot < 0 ? ~0ull : (std::uint64_t(slot) << 32) ^ slot_[std::size_t(slot)].version);
+      }
+    if (all) break;
   }
-  // New bricks often leave a column's bits as they were (a finer brick under the same
-  // function): the table, 25 MB for a 2000 × 2000 grid, is then left as it is.
-  if (masks == masks_ && nearestVisible_.name() != 0) return;
-  masks_ = masks;
+  return h;
+}
+
+namespace {
+
+// nearestVisibleLayers' jump table for the columns @p r only (the rest of @p out as it is).
+void nearestVisibleIn(const std::vector<std::uint32_t>& masks, std::size_t cx, std::size_t cy,
+                      std::size_t layers, ColumnRect r, std::vector<std::uint16_t>& out) {
+  constexpr std::uint16_t kNone = 0xFFFF;
+  const std::size_t words = (layers + 31) / 32, columns = cx * cy;
+  tbb::parallel_for(r.j0, r.j1, [&](std::size_t j) {
+    for (std::size_t i = r.i0; i < r.i1; ++i) {
+      const std::size_t c = i + cx * j;
+      std::uint16_t below = kNone, above = kNone;
+      for (std::size_t l = 0; l < layers; ++l) {
+        if ((masks[c * words + l / 32] >> (l % 32)) & 1u) below = std::uint16_t(l);
+        out[(c + columns * l) * 2] = below;
+      }
+      for (std::size_t l = layers; l-- > 0;) {
+        if ((masks[c * words + l / 32] >> (l % 32)) & 1u) above = std::uint16_t(l);
+        out[(c + columns * l) * 2 + 1] = above;
+      }
+    }
+  });
+}
+
+}  // namespace
+
+void BrickPool::updateMasks() {
   const std::size_t cx = maskColumnsX(layout_), cy = maskColumnsY(layout_);
+  const std::size_t words = (layout_.nz() - 1 + 31) / 32, layers = layout_.nz() - 1;
+  const PageLevel& f = layout_.levels()[0];
+  const std::size_t regions = f.bricksX * f.bricksY, per = kPageCells / kBrickSize;
+  // A level-0 brick's mask columns (the last brick's to the grid's last column).
+  const auto rectOf = [&](std::size_t fb) {
+    const std::size_t bx = fb % f.bricksX, by = fb / f.bricksX;
+    return ColumnRect{bx * per, bx + 1 == f.bricksX ? cx : std::min(cx, (bx + 1) * per), by * per,
+                      by + 1 == f.bricksY ? cy : std::min(cy, (by + 1) * per)};
+  };
+  std::vector<char> dirty(regions, 0);
+  bool any = own_.empty();
+  if (own_.empty()) own_.assign(cx * cy * words, 0u);
+  for (int s = 0; s < 2; ++s) {
+    StepMasks& m = stepMasks_[s];
+    if (s == 1 && !hasNext_) {  // no second step: its bits go
+      if (!m.own.empty()) std::fill(dirty.begin(), dirty.end(), char(1)), any = true;
+      m = {};
+      continue;
+    }
+    if (m.own.empty()) {
+      m.own.assign(cx * cy * words, 0u);
+      m.signature.assign(regions, 0u);
+      std::fill(dirty.begin(), dirty.end(), char(1));
+      any = true;
+    }
+    // Each level's bricks' slots for this step (−1: not resident), looked up once.
+    std::vector<std::vector<std::int64_t>> slots(std::size_t(layout_.coarsest()) + 1);
+    for (int level = 0; level <= layout_.coarsest(); ++level) {
+      const PageLevel& l = layout_.levels()[std::size_t(level)];
+      auto& at = slots[std::size_t(level)];
+      at.assign(l.bricksX * l.bricksY, -1);
+      for (std::size_t y = 0; y < l.bricksY; ++y)
+        for (std::size_t x = 0; x < l.bricksX; ++x)
+          if (auto it = slotOf_.find({step_[s], level, std::uint32_t(x), std::uint32_t(y)}); it != slotOf_.end())
+            at[x + l.bricksX * y] = std::int64_t(it->second);
+    }
+    LevelBits bits(slots.size());
+    for (std::size_t level = 0; level < slots.size(); ++level) {
+      bits[level].resize(slots[level].size());
+      for (std::size_t b = 0; b < slots[level].size(); ++b)
+        bits[level][b] = slots[level][b] < 0 ? nullptr : slot_[std::size_t(slots[level][b])].bits.data();
+    }
+    for (std::size_t fb = 0; fb < regions; ++fb) {
+      const std::uint64_t sig = regionSignature(s, fb, slots);
+      if (sig == m.signature[fb] && !dirty[fb]) continue;
+      m.signature[fb] = sig;
+      ownColumnBits(layout_, bits, choice_[s], rectOf(fb), m.own.data());
+      dirty[fb] = 1;
+      any = true;
+    }
+  }
+  masksUpdated_ = 0;
+  if (!any && nearestVisible_.name() != 0) return;
+  masks_.resize(cx * cy * words, 0u);
+  // The steps' bits ORed, then dilated and the jump table made, over the dirty bricks' columns
+  // and one more each side (a column's dilation reads its neighbours').
+  for (std::size_t fb = 0; fb < regions; ++fb) {
+    if (!dirty[fb]) continue;
+    const ColumnRect r = rectOf(fb);
+    for (std::size_t j = r.j0; j < r.j1; ++j)
+      for (std::size_t i = r.i0; i < r.i1; ++i)
+        for (std::size_t w = 0; w < words; ++w) {
+          const std::size_t at = (i + cx * j) * words + w;
+          own_[at] = stepMasks_[0].own[at] | (stepMasks_[1].own.empty() ? 0u : stepMasks_[1].own[at]);
+        }
+  }
+  nearest_.resize(cx * cy * layers * 2);
+  std::vector<char> touched(cx * cy, 0);
+  const bool fresh = nearestVisible_.name() == 0;
+  if (fresh) nearestVisible_ = gl::Texture::create3D(gl::Format::RG16UI, int(cx), int(cy), int(layers));
+  for (std::size_t by = 0; by < f.bricksY; ++by) {
+    // One box a row of level-0 bricks: from the first dirty one's columns to the last's.
+    std::size_t first = f.bricksX, last = 0;
+    for (std::size_t bx = 0; bx < f.bricksX; ++bx)
+      if (dirty[bx + f.bricksX * by]) first = std::min(first, bx), last = bx;
+    if (first == f.bricksX) continue;
+    ColumnRect r{rectOf(first + f.bricksX * by).i0, rectOf(last + f.bricksX * by).i1,
+                 rectOf(f.bricksX * by).j0, rectOf(f.bricksX * by).j1};
+    // A column's dilation reads its neighbours: one more each side (x taken round).
+    const bool whole = r.i0 == 0 || r.i1 == cx;
+    r = {whole ? 0 : r.i0 - 1, whole ? cx : r.i1 + 1, r.j0 == 0 ? 0 : r.j0 - 1, std::min(cy, r.j1 + 1)};
+    dilateColumns(layout_, own_.data(), r, masks_.data());
+    nearestVisibleIn(masks_, cx, cy, layers, r, nearest_);
+    for (std::size_t j = r.j0; j < r.j1; ++j) std::fill_n(touched.begin() + std::ptrdiff_t(r.i0 + cx * j), r.i1 - r.i0, char(1));
+    if (!fresh) nearestVisible_.uploadUint16Box(int(r.i0), int(r.j0), 0, int(r.i1 - r.i0), int(r.j1 - r.j0),
+                                                int(layers), nearest_, int(cx), int(cy));
+  }
+  masksUpdated_ = std::size_t(std::count(touched.begin(), touched.end(), char(1)));
   const data::LevelGrid& g = layout_.levels()[0].grid;
-  visibleBox_ = volume::visibleBox(masks, cx, cy, g.x.points, g.y.points, layout_.nz());
-  nearestVisibleLayers(masks, cx * cy, layout_.nz() - 1, nearest_);
-  if (nearestVisible_.name() == 0)
-    nearestVisible_ = gl::Texture::create3D(gl::Format::RG16UI, int(cx), int(cy), int(layout_.nz() - 1));
-  nearestVisible_.uploadUint16(nearest_);
-  nearestVisible_.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
+  visibleBox_ = volume::visibleBox(masks_, cx, cy, g.x.points, g.y.points, layout_.nz());
+  if (fresh) {
+    nearestVisible_.uploadUint16(nearest_);
+    nearestVisible_.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
+  }
 }
 
 void BrickPool::setDetail(TransferDetail detail) {

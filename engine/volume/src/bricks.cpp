@@ -789,14 +789,9 @@ void columnBits(const PageLayout& layout, const std::vector<std::vector<const st
 
 }  // namespace
 
-std::vector<std::uint32_t> pagedLayerMasks(
-    const PageLayout& layout, const PageChoice& choice, std::uint32_t step,
-    const std::function<const std::uint32_t*(const BrickKey&)>& brickBits) {
-  const std::size_t cx = maskColumnsX(layout), cy = maskColumnsY(layout);
-  const std::size_t words = (layout.nz() - 1 + 31) / 32;
-  const PageLevel& f = layout.levels()[0];
-  // Each level's resident bricks' bits, looked up once (a brick spans 16 columns).
-  std::vector<std::vector<const std::uint32_t*>> bits(std::size_t(layout.coarsest()) + 1);
+LevelBits levelBits(const PageLayout& layout, std::uint32_t step,
+                    const std::function<const std::uint32_t*(const BrickKey&)>& brickBits) {
+  LevelBits bits(std::size_t(layout.coarsest()) + 1);
   for (int level = 0; level <= layout.coarsest(); ++level) {
     const PageLevel& l = layout.levels()[std::size_t(level)];
     auto& at = bits[std::size_t(level)];
@@ -805,22 +800,37 @@ std::vector<std::uint32_t> pagedLayerMasks(
       for (std::size_t x = 0; x < l.bricksX; ++x)
         at[x + l.bricksX * y] = brickBits({step, level, std::uint32_t(x), std::uint32_t(y)});
   }
-  std::vector<std::uint32_t> own(cx * cy * words, 0u);
-  tbb::parallel_for(std::size_t(0), cy, [&](std::size_t j) {
-    for (std::size_t i = 0; i < cx; ++i) {
+  return bits;
+}
+
+void ownColumnBits(const PageLayout& layout, const LevelBits& bits, const PageChoice& choice,
+                   ColumnRect r, std::uint32_t* own) {
+  const std::size_t cx = maskColumnsX(layout), cy = maskColumnsY(layout);
+  const std::size_t words = (layout.nz() - 1 + 31) / 32;
+  const PageLevel& f = layout.levels()[0];
+  tbb::parallel_for(r.j0, r.j1, [&](std::size_t j) {
+    for (std::size_t i = r.i0; i < r.i1; ++i) {
       // The column's cells (the last one to the grid's end: a wrapping grid's closing cell).
       const double x0 = double(i * kBrickSize), y0 = double(j * kBrickSize);
       const double x1 = i + 1 == cx ? double(f.cellsX) : x0 + double(kBrickSize);
       const double y1 = j + 1 == cy ? double(f.cellsY) : y0 + double(kBrickSize);
       const std::size_t fb = std::min(i * kBrickSize / kPageCells, f.bricksX - 1) +
                              f.bricksX * std::min(j * kBrickSize / kPageCells, f.bricksY - 1);
-      columnBits(layout, bits, choice.levelOf[fb], x0, x1, y0, y1, &own[(i + cx * j) * words]);
+      std::uint32_t* column = &own[(i + cx * j) * words];
+      std::fill(column, column + words, 0u);
+      columnBits(layout, bits, choice.levelOf[fb], x0, x1, y0, y1, column);
     }
   });
-  // Dilated over the 3 × 3 columns around, as PreparedVolume::layerMasks.
-  std::vector<std::uint32_t> out(own.size(), 0u);
-  tbb::parallel_for(std::size_t(0), cy, [&](std::size_t j) {
-    for (std::size_t i = 0; i < cx; ++i)
+}
+
+void dilateColumns(const PageLayout& layout, const std::uint32_t* own, ColumnRect r, std::uint32_t* out) {
+  const std::size_t cx = maskColumnsX(layout), cy = maskColumnsY(layout);
+  const std::size_t words = (layout.nz() - 1 + 31) / 32;
+  // Over the 3 × 3 columns around, as PreparedVolume::layerMasks (x taken round: the first and
+  // last columns count as neighbours, which a global grid's seam needs and costs a regional
+  // grid's edge columns nothing but a few samples).
+  tbb::parallel_for(r.j0, r.j1, [&](std::size_t j) {
+    for (std::size_t i = r.i0; i < r.i1; ++i)
       for (std::size_t w = 0; w < words; ++w) {
         std::uint32_t b = 0u;
         for (std::size_t jj = j == 0 ? 0 : j - 1; jj <= std::min(j + 1, cy - 1); ++jj)
@@ -828,6 +838,17 @@ std::vector<std::uint32_t> pagedLayerMasks(
         out[(i + cx * j) * words + w] = b;
       }
   });
+}
+
+std::vector<std::uint32_t> pagedLayerMasks(
+    const PageLayout& layout, const PageChoice& choice, std::uint32_t step,
+    const std::function<const std::uint32_t*(const BrickKey&)>& brickBits) {
+  const std::size_t cx = maskColumnsX(layout), cy = maskColumnsY(layout);
+  const std::size_t words = (layout.nz() - 1 + 31) / 32;
+  const ColumnRect all{0, cx, 0, cy};
+  std::vector<std::uint32_t> own(cx * cy * words, 0u), out(own.size(), 0u);
+  ownColumnBits(layout, levelBits(layout, step, brickBits), choice, all, own.data());
+  dilateColumns(layout, own.data(), all, out.data());
   return out;
 }
 

@@ -168,6 +168,10 @@ class Texture {
   std::size_t bytes() const;
   /** @brief Uploads unsigned integer RG texels (an RG16UI texture) to level 0. */
   void uploadUint16(std::span<const std::uint16_t> texels);
+  /** @brief RG16UI texels of the box at (x, y, z) of size w × h × d, read out of @p all, a
+   * whole fullW × fullH × depth set of them (two a texel, x fastest). */
+  void uploadUint16Box(int x, int y, int z, int w, int h, int d, std::span<const std::uint16_t> all,
+                       int fullW, int fullH);
   /** @brief Uploads 8-bit RGBA texels to level 0 (rows bottom to top as GL expects). */
   void uploadRgba8(std::span<const std::uint8_t> texels);
   void setFilter(Filter minFilter, Filter magFilter);

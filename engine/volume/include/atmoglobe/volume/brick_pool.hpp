@@ -83,6 +83,18 @@ class BrickPool final : public VolumeSampler {
   /** @brief A resident brick's subBlockDetail() under the function set (refinePages reads
    * it); null where the brick is not resident. */
   const float* detailOf(const BrickKey& key) const;
+  /** @brief A resident brick's subBlockBits() for the ranges shown; null where not resident. */
+  const std::uint32_t* bitsOf(const BrickKey& key) const {
+    const auto it = slotOf_.find(key);
+    return it == slotOf_.end() ? nullptr : slot_[it->second].bits.data();
+  }
+  /** @brief The skipping masks over the file's grid (pagedLayerMasks' layout, the steps shown
+   * ORed) and the jump table made from them (nearestVisibleLayers'), as the last
+   * updateSkipping() left them: tests check them against the whole remade. */
+  const std::vector<std::uint32_t>& masks() const { return masks_; }
+  const std::vector<std::uint16_t>& nearestTexels() const { return nearest_; }
+  /** @brief Mask columns the last updateSkipping() made again (all of them the first time). */
+  std::size_t masksUpdated() const { return masksUpdated_; }
   /** @brief Bytes of the textures held. */
   std::size_t bytes() const;
   /** @brief Bytes held in memory for the resident bricks (their skipping ranges and bits, a
@@ -105,6 +117,7 @@ class BrickPool final : public VolumeSampler {
   BrickPool() = default;
   struct Slot {
     std::optional<BrickKey> key;
+    std::uint64_t version = 0;  // a new brick or new bits: the masks over it are made again
     std::uint64_t needed = 0;  // the need() it was last needed by
     Brick ranges;  // the brick's key and skipping ranges (its values are the pool's)
     std::vector<std::uint32_t> bits;  // subBlockBits() for shownRanges_
@@ -127,6 +140,20 @@ class BrickPool final : public VolumeSampler {
   std::vector<ValueRange> shownRanges_;  // what the slots' bits are for (updateSkipping)
   TransferDetail detail_;                // what the slots' detail is for
   gl::Texture nearestVisible_;
+  // The skipping table is made again only over the level-0 bricks' columns whose inputs
+  // changed (updateMasks): per step shown, its own bits (before dilation) and per level-0
+  // brick a signature of what they were made from (the level chosen, the slots and versions
+  // of the bricks read there).
+  struct StepMasks {
+    std::vector<std::uint32_t> own;
+    std::vector<std::uint64_t> signature;
+  };
+  StepMasks stepMasks_[2];
+  std::vector<std::uint32_t> own_;    // the steps' own bits ORed
+  std::uint64_t versions_ = 0;
+  std::size_t masksUpdated_ = 0;      // columns made again by the last updateMasks()
+  void updateMasks();
+  std::uint64_t regionSignature(int s, std::size_t fb, const std::vector<std::vector<std::int64_t>>& slots) const;
   std::vector<std::uint32_t> masks_;  // what nearestVisible_ was made from
   std::vector<std::uint16_t> nearest_;  // its texels (kept: 25 MB for a 2000 × 2000 grid)
   IndexBox visibleBox_;

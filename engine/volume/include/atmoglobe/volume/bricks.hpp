@@ -281,6 +281,22 @@ std::vector<std::uint32_t> pagedLayerMasks(
     const PageLayout& layout, const PageChoice& choice, std::uint32_t step,
     const std::function<const std::uint32_t*(const BrickKey&)>& brickBits);
 
+/** @brief Each level's bricks' subBlockBits() for one step, per brick of the level (x fastest;
+ * null where not resident): what the masks read, looked up once. */
+using LevelBits = std::vector<std::vector<const std::uint32_t*>>;
+LevelBits levelBits(const PageLayout& layout, std::uint32_t step,
+                    const std::function<const std::uint32_t*(const BrickKey&)>& brickBits);
+/** @brief Mask columns [i0, i1) × [j0, j1). */
+struct ColumnRect {
+  std::size_t i0 = 0, i1 = 0, j0 = 0, j1 = 0;
+};
+/** @brief pagedLayerMasks()' own bits (before dilation) of the columns @p r, written into
+ * @p own (the whole grid's, columns × words), the rest left as they are. */
+void ownColumnBits(const PageLayout& layout, const LevelBits& bits, const PageChoice& choice,
+                   ColumnRect r, std::uint32_t* own);
+/** @brief @p own dilated over each column's 3 × 3 neighbours, for the columns @p r, into @p out. */
+void dilateColumns(const PageLayout& layout, const std::uint32_t* own, ColumnRect r, std::uint32_t* out);
+
 /** @brief The mask columns of the file's grid (PreparedVolume::bricksX/Y for that grid). */
 std::size_t maskColumnsX(const PageLayout& layout);
 std::size_t maskColumnsY(const PageLayout& layout);
