@@ -47,8 +47,10 @@ Status applyPages(const ViewOptions& o, scene::Renderer& renderer, const geo::Ca
   const volume::ViewNeed need{camera, frame.placement, frame.exaggeration, o.volume.pixelError, true};
   auto choice = volume::choosePages(layout, source.fine(), need, most / steps);
   if (!choice) return choice.error();
-  // The pool at its budget: the refinement by detail may want more than the pixel rule chose.
-  auto pool = renderer.brickPool(layout, v.format, most);
+  // A picture's pool holds what it needs: the budget's where the detail may want more than the
+  // pixel rule chose (a pool grown would hold its old and new textures at once).
+  auto pool = renderer.brickPool(
+      layout, v.format, o.volume.refineByDetail ? most : std::min(most, choice->bricks.size() * steps));
   if (!pool) return pool.error();
   pool.value()->beginFrame();
   std::function<void(std::size_t, std::size_t)> progress;

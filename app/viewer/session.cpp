@@ -706,13 +706,18 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
   const double t = interpolate_ ? time_ : std::floor(time_);
   const volume::ShownSteps shown = volume::ShownSteps::at(t, stepCount);
   const std::size_t slots = volume::BrickPool::slotsOfBudget(layout, format_, budgetBytes_);
-  auto pool = renderer.brickPool(layout, format_, slots);
+  bool changed = !renderer.paged() || pagesShownAt_ != t;  // (a new fraction is shown too)
+  if (!choosePagesFor(camera, frame, t, slots / shown.count(), wait, changed)) return;
+  // The pool: the first frame's holds the coarsest level only (a few bricks; the frame is
+  // never empty), the next frames' the budget's slots, the first pool's bricks copied over (on
+  // llvmpipe a texture is cleared when made: the 490 MB pool of a 2000 x 2000 storm was a
+  // second before the first frame; grown once from a few bricks, the two are never both large).
+  const std::size_t coarsest = volume::coarsestPages(layout).bricks.size() * shown.count();
+  auto pool = renderer.brickPoolFor(layout, format_, renderer.paged() ? slots : coarsest, slots);
   if (!pool) {
     message_ = pool.error().message;
     return;
   }
-  bool changed = !renderer.paged() || pagesShownAt_ != t;  // (a new fraction is shown too)
-  if (!choosePagesFor(camera, frame, t, slots / shown.count(), wait, changed)) return;
   volume::BrickPool& p = *pool.value();
   p.beginFrame();
   const std::vector<volume::BrickKey> missing = p.need(pageChoice_, shown);
@@ -761,6 +766,7 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
     }
     pageChoice_ = std::move(r.choice);
     changed = true;
+    if (!renderer.brickPoolFor(layout, format_, slots, slots)) break;
     const std::vector<volume::BrickKey> wanted = p.need(pageChoice_, shown);
     refining = !wanted.empty();
     if (!wait) break;  // the loader reads them; refined again as they arrive

@@ -410,3 +410,60 @@ TEST_CASE("the pool's skipping table made again only where bricks or levels chan
   check("one step again", view, 24, std::nullopt);
   r.dropPages(true);
 }
+
+TEST_CASE("a pool grown keeps its bricks where they were drawn from", "[volume][bricks][gpu]") {
+  // BrickPool::grow: new textures with more slots, the resident bricks copied over at their
+  // slot numbers; the pages drawn before and after are the same picture, bit for bit (the same
+  // texels sampled at the same slot; only the pool's size, and so its texel coordinates, change:
+  // the pages' own tolerance, RMSE ≤ 0.25 and 3 levels, for the coordinates' rounding).
+  Scene s = sceneOf(plane(test::PlaneDataset::Hole{60, 90, 40, 70, 5}), "v", 0.0, ramp(-30.0, 100.0),
+                    kPlaneLook, 5.0);
+  auto source = volume::BrickSource::open(s.data, "v", {});
+  REQUIRE(source.ok());
+  const volume::PageLayout& layout = source.value()->layout();
+  volume::PageChoice c = volume::coarsestPages(layout);
+  c.levelOf.assign(layout.fineBricks(), 0);
+  c.bricks = volume::coarsestPages(layout).bricks;
+  const auto& f = layout.levels()[0];
+  for (std::size_t i = 0; i < c.levelOf.size(); ++i) {
+    const auto b = layout.bricksUnder(i % f.bricksX, i / f.bricksX, 0);
+    for (std::size_t y = b.y0; y <= b.y1; ++y)
+      for (std::size_t x = b.x0; x <= b.x1; ++x) c.bricks.push_back({0, 0, std::uint32_t(x), std::uint32_t(y)});
+  }
+  std::sort(c.bricks.begin(), c.bricks.end());
+  c.bricks.erase(std::unique(c.bricks.begin(), c.bricks.end()), c.bricks.end());
+  scene::Renderer& r = test::renderer();
+  r.dropPages(true);
+  auto made = r.brickPoolFor(layout, volume::TextureFormat::R32F, c.bricks.size(), 1000);
+  REQUIRE(made.ok());
+  volume::BrickPool& pool = *made.value();
+  CHECK(pool.slots() == c.bricks.size());
+  pool.beginFrame();
+  REQUIRE(volume::loadBricks(pool, *source.value(), pool.need(c.bricks, 0)).ok());
+  r.setTransferFunction(s.tf);
+  r.showPages(c, 0);
+  scene::FrameSettings frame = frameOf(s);
+  frame.placement = volume::placementFor(source.value()->fine(), std::nullopt, {});
+  REQUIRE(r.render(s.camera, frame).ok());
+  const io::Image before = r.readOutput();
+  // Grown for more than it holds: the same pool, the slots asked for, its bricks resident.
+  const std::size_t had = pool.slots();
+  auto grown = r.brickPoolFor(layout, volume::TextureFormat::R32F, 4 * had, 1000);
+  REQUIRE(grown.ok());
+  CHECK(grown.value() == &pool);
+  CHECK(pool.slots() == std::min<std::size_t>(1000, 4 * had));
+  for (const volume::BrickKey& k : c.bricks) CHECK(pool.holds(k));
+  r.showPages(c, 0);
+  REQUIRE(r.render(s.camera, frame).ok());
+  const io::Image after = r.readOutput();
+  const auto e = reference::compare(after, before).value();
+  INFO("rmse " << e.rmse << " max " << e.maxError);
+  CHECK(e.rmse <= kPlaneTolRmse);
+  CHECK(e.maxError <= kPlaneTolMax);
+  const auto blank = reference::compare(before, drawWhole(s, s.whole.steps, false)).value();
+  CHECK(blank.rmse > 5.0);  // the picture shows the field
+  // Past the most slots a pool may have: refused, the pool as it was.
+  CHECK_FALSE(pool.grow(volume::kMostSlotsPerSide * volume::kMostSlotsPerSide + 1).ok());
+  CHECK(pool.slots() == std::min<std::size_t>(1000, 4 * had));
+  r.dropPages(true);
+}

@@ -238,7 +238,8 @@ Result<ScaleRow> measureBricksRow(scene::Renderer& renderer, const Grid& g, cons
   auto choice = volume::choosePages(layout, *g.fine, need, most);
   if (!choice) return choice.error();
   renderer.dropPages(true);  // a row's pool starts empty
-  auto pool = renderer.brickPool(layout, volume::TextureFormat::R32F, most);
+  auto pool = renderer.brickPool(layout, volume::TextureFormat::R32F,
+                                 byDetail ? most : std::min(most, choice->bricks.size()));
   if (!pool) return pool.error();
   pool.value()->beginFrame();
   const volume::ShownSteps shown = volume::ShownSteps::at(std::floor(r.time), g.fine->time().size());

@@ -258,6 +258,14 @@ void Texture::uploadUint16(std::span<const std::uint16_t> texels) {
   subImage(GL_RG_INTEGER, GL_UNSIGNED_SHORT, texels.data(), 2);
 }
 
+void Texture::copyBoxFrom(const Texture& source, int sx, int sy, int sz, int x, int y, int z, int w,
+                          int h, int d) {
+  assert(source.format_ == format_ && source.dimensions_ == 3 && dimensions_ == 3);
+  assert(x >= 0 && y >= 0 && z >= 0 && x + w <= width_ && y + h <= height_ && z + d <= depth_);
+  glCopyImageSubData(source.object_.name(), GL_TEXTURE_3D, 0, sx, sy, sz, object_.name(), GL_TEXTURE_3D,
+                     0, x, y, z, w, h, d);
+}
+
 void Texture::uploadUint16Box(int x, int y, int z, int w, int h, int d,
                               std::span<const std::uint16_t> all, int fullW, int fullH) {
   assert(format_ == Format::RG16UI && dimensions_ == 3);

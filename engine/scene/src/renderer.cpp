@@ -399,6 +399,23 @@ Result<volume::BrickPool*> Renderer::brickPool(const volume::PageLayout& layout,
   return pool_.get();
 }
 
+Result<volume::BrickPool*> Renderer::brickPoolFor(const volume::PageLayout& layout,
+                                                  volume::TextureFormat format, std::size_t wanted,
+                                                  std::size_t most) {
+  wanted = std::max<std::size_t>(std::min(wanted, most), 1);
+  const bool same = pool_ && pool_->format() == format &&
+                    pool_->layout().levels().size() == layout.levels().size() &&
+                    pool_->layout().nz() == layout.nz() &&
+                    pool_->layout().tableWidth() == layout.tableWidth() &&
+                    pool_->layout().tableHeight() == layout.tableHeight();
+  if (!same) return brickPool(layout, format, wanted);
+  if (pool_->slots() < wanted) {
+    if (auto s = pool_->grow(wanted); !s) return s.error();
+    ++generation_;  // other textures bound: drawn again
+  }
+  return pool_.get();
+}
+
 void Renderer::showPages(const volume::PageChoice& current, std::uint32_t step,
                          const volume::PageChoice* next, std::uint32_t nextStep, double fraction) {
   if (!pool_) return;

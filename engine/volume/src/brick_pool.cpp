@@ -50,6 +50,38 @@ Result<std::unique_ptr<BrickPool>> BrickPool::create(const PageLayout& layout,
   return p;
 }
 
+Status BrickPool::grow(std::size_t slots) {
+  if (slots <= slots_) return Ok{};
+  if (slots > kMostSlotsPerSide * kMostSlotsPerSide)
+    return makeError(fmt::format("bricks: {} slots is outside 1..{}", slots,
+                                 kMostSlotsPerSide * kMostSlotsPerSide));
+  const std::size_t sx = std::min(kMostSlotsPerSide, std::size_t(std::ceil(std::sqrt(double(slots)))));
+  const std::size_t sy = (slots + sx - 1) / sx;
+  const int P = int(kPagePoints), d = int(layout_.nz());
+  gl::Texture pool = gl::Texture::create3D(format_ == TextureFormat::R16F ? gl::Format::R16F : gl::Format::R32F,
+                                           int(sx * kPagePoints), int(sy * kPagePoints), d);
+  pool.setFilter(gl::Filter::Linear, gl::Filter::Linear);
+  gl::Texture validity;
+  if (validity_.name() != 0) {
+    validity = gl::Texture::create3D(gl::Format::R8, pool.width(), pool.height(), d);
+    validity.setFilter(gl::Filter::Linear, gl::Filter::Linear);
+  }
+  for (std::size_t i = 0; i < slots_; ++i) {
+    if (!slot_[i].key) continue;
+    const int ox = int((i % slotsX_) * kPagePoints), oy = int((i / slotsX_) * kPagePoints);
+    const int nx = int((i % sx) * kPagePoints), ny = int((i / sx) * kPagePoints);
+    pool.copyBoxFrom(pool_, ox, oy, 0, nx, ny, 0, P, P, d);
+    if (validity.name() != 0) validity.copyBoxFrom(validity_, ox, oy, 0, nx, ny, 0, P, P, d);
+  }
+  pool_ = std::move(pool);
+  validity_ = std::move(validity);
+  slotsX_ = sx;
+  slotsY_ = sy;
+  slots_ = slots;
+  slot_.resize(slots);
+  return Ok{};
+}
+
 std::vector<BrickKey> BrickPool::need(const std::vector<BrickKey>& keys, std::uint32_t step) {
   std::vector<BrickKey> missing;
   for (BrickKey k : keys) {
@@ -95,9 +127,13 @@ Status BrickPool::put(Brick brick) {
   if (!brick.validity.empty() && validity_.name() == 0) {
     validity_ = gl::Texture::create3D(gl::Format::R8, pool_.width(), pool_.height(), d);
     validity_.setFilter(gl::Filter::Linear, gl::Filter::Linear);
-    // Every slot filled before held valid values only.
-    const std::vector<std::uint8_t> valid(std::size_t(pool_.width()) * pool_.height() * d, 255);
-    validity_.uploadUnorm8Box(0, 0, 0, pool_.width(), pool_.height(), d, valid);
+    // Every slot filled before held valid values only (the others are never sampled before a
+    // brick fills them, its validity with it): 255 there, a slot at a time, not the whole
+    // texture (123 MB for a 2000 x 2000 grid's pool, half a second on llvmpipe).
+    const std::vector<std::uint8_t> valid(layout_.brickTexels(), 255);
+    for (std::size_t i = 0; i < slots_; ++i)
+      if (slot_[i].key)
+        validity_.uploadUnorm8Box(int((i % slotsX_) * kPagePoints), int((i / slotsX_) * kPagePoints), 0, P, P, d, valid);
   }
   if (validity_.name() != 0) {
     if (brick.validity.empty()) brick.validity.assign(layout_.brickTexels(), 255);

@@ -168,6 +168,9 @@ class Texture {
   std::size_t bytes() const;
   /** @brief Uploads unsigned integer RG texels (an RG16UI texture) to level 0. */
   void uploadUint16(std::span<const std::uint16_t> texels);
+  /** @brief Copies the box at (@p sx, @p sy, @p sz) of @p source, @p w × @p h × @p d texels of
+   * the same format, to (@p x, @p y, @p z) here, on the GPU (glCopyImageSubData). */
+  void copyBoxFrom(const Texture& source, int sx, int sy, int sz, int x, int y, int z, int w, int h, int d);
   /** @brief RG16UI texels of the box at (x, y, z) of size w × h × d, read out of @p all, a
    * whole fullW × fullH × depth set of them (two a texel, x fastest). */
   void uploadUint16Box(int x, int y, int z, int w, int h, int d, std::span<const std::uint16_t> all,

@@ -173,6 +173,14 @@ class Renderer {
    */
   Result<volume::BrickPool*> brickPool(const volume::PageLayout& layout,
                                        volume::TextureFormat format, std::size_t slots);
+  /**
+   * @brief The same with room for at least @p wanted bricks (at most @p most): the one held
+   * where it matches, grown to @p wanted where it has fewer slots (BrickPool::grow, its
+   * bricks kept), else a new one of @p wanted slots.
+   */
+  Result<volume::BrickPool*> brickPoolFor(const volume::PageLayout& layout,
+                                          volume::TextureFormat format, std::size_t wanted,
+                                          std::size_t most);
   /** @brief Draws the pool's bricks chosen by @p current (step @p step; @p next blended by
    * @p fraction where given) from now on, instead of a whole-grid volume. */
   void showPages(const volume::PageChoice& current, std::uint32_t step,

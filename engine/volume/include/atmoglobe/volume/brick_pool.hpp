@@ -52,6 +52,15 @@ class BrickPool final : public VolumeSampler {
 
   const PageLayout& layout() const { return layout_; }
   std::size_t slots() const { return slots_; }
+  /**
+   * @brief Makes room for @p slots bricks in all (at most kMostSlotsPerSide²; fewer than now:
+   * nothing): new textures, the resident bricks copied over on the GPU at their slots (slot
+   * numbers, page tables and skipping stay as they are). While it copies, the old and the new
+   * textures are both held: the window grows its pool once, from the first frame's few bricks
+   * to the budget's (on llvmpipe a texture is cleared when made: a second for 490 MB, which
+   * the first frame need not wait for).
+   */
+  Status grow(std::size_t slots);
   /** @brief Bricks uploaded since the pool was made. */
   std::size_t uploads() const { return uploads_; }
   /** @brief A new frame's needs begin: what the last frame needed may now be taken. */
