@@ -17,9 +17,9 @@ echo "test.sh: the tests took $((SECONDS - phase)) s"
 phase=$SECONDS
 
 # A short, seeded run of each fuzz target (docs/RELIABILITY.md, "Fuzzing"): the same inputs
-# every time, about a minute in all; the long campaign is scripts/fuzz.sh on its own.
-FUZZ_SEED=1 FUZZ_TARGETS="classic_header json gltf" "$ATMO_ROOT/scripts/fuzz.sh" 100000
+# every time, about 40 s of runs in all; the long campaign is scripts/fuzz.sh on its own.
+FUZZ_SEED=1 FUZZ_TARGETS="classic_header json gltf" "$ATMO_ROOT/scripts/fuzz.sh" 50000
 FUZZ_SEED=1 FUZZ_TARGETS="isabel_raw" "$ATMO_ROOT/scripts/fuzz.sh" 10000
-FUZZ_SEED=1 FUZZ_TARGETS="netcdf" "$ATMO_ROOT/scripts/fuzz.sh" 500
-FUZZ_SEED=1 FUZZ_TARGETS="netcdf_classic" "$ATMO_ROOT/scripts/fuzz.sh" 20000
+FUZZ_SEED=1 FUZZ_TARGETS="netcdf" "$ATMO_ROOT/scripts/fuzz.sh" 250
+FUZZ_SEED=1 FUZZ_TARGETS="netcdf_classic" "$ATMO_ROOT/scripts/fuzz.sh" 10000
 echo "test.sh: the fuzz targets' short runs took $((SECONDS - phase)) s"

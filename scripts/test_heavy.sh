@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The checks too long for CI's 20 minutes, run on their own (docs/RELIABILITY.md, "Heavier
-# checks"): the stability sweep at every exaggeration the benchmark sweeps (CI draws k = 1, 20
-# and 1000 of them). Builds as scripts/test.sh does, runs GL tests on EGL.
+# checks"): the stability sweep at every exaggeration the benchmark sweeps (CI draws k = 1 and
+# 1000 of them). Builds as scripts/test.sh does, runs GL tests on EGL.
 #
 #   scripts/test_heavy.sh
 set -euo pipefail

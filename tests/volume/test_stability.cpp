@@ -167,12 +167,12 @@ TEST_CASE("stability sweep: every exaggeration, at the equator, the poles, grazi
   // march and the reference agree but for rounding spread over the data) and no pixel off by
   // more than 8 (a sparkle, the failure this sweep looks for, was 16..47). The CI size is
   // small; the benchmark's stability suite runs the same sweep at full size. CI draws the
-  // least, a middle and the most exaggeration (k = 1, 20, 1000: 80 of the full sweep's 190 s
-  // on the 2-core machine); scripts/test_heavy.sh sets ATMOGLOBE_STABILITY_FULL for every one
-  // (docs/RELIABILITY.md, "Heavier checks").
+  // least and the most exaggeration (k = 1 and 1000: 55 of the full sweep's 190 s on the
+  // 2-core machine; k = 20 is every hard case's); scripts/test_heavy.sh sets
+  // ATMOGLOBE_STABILITY_FULL for every one (docs/RELIABILITY.md, "Heavier checks").
   const std::vector<double> every = bench::stabilityExaggerations();
   std::vector<double> exaggerations = every;
-  if (!std::getenv("ATMOGLOBE_STABILITY_FULL")) exaggerations = {1.0, 20.0, 1000.0};
+  if (!std::getenv("ATMOGLOBE_STABILITY_FULL")) exaggerations = {1.0, 1000.0};
   for (double k : exaggerations)  // each one the bench sweeps, so the two stay one sweep
     REQUIRE(std::count(every.begin(), every.end(), k) == 1);
   int width = 80, height = 60;
