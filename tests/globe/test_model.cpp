@@ -99,6 +99,13 @@ TEST_CASE("broken glTF files are one clear error each", "[globe][model]") {
   });
   CHECK_FALSE(globe::loadGltf(past.string()).ok());
   CHECK(errorOf(test::writeBox(dir(), "many", box), 11).find("more than 11 triangles") != std::string::npos);
+  // POSITION as scalars, its buffer as long as they are: refused, not read three a vertex past
+  // the buffer's end (fuzz_gltf found it in session 33: an ASan heap overflow).
+  const auto scalar = test::writeBox(dir(), "scalar", box, [](nlohmann::json& j) {
+    j["accessors"][0]["type"] = "SCALAR";
+    j["accessors"][0]["count"] = 24;
+  });
+  CHECK(errorOf(scalar).find("POSITION has 1 component(s) an element, expected 3") != std::string::npos);
   // The broken files of Debian's assimp-testmodels, each its one line.
   const std::string broken = "/usr/share/assimp/models/glTF2/";
   CHECK(errorOf(broken + "BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb").find("not finite") != std::string::npos);

@@ -5,6 +5,7 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -41,8 +42,9 @@ glm::dmat4 nodeTransform(const tinygltf::Node& n) {
 // error naming what is out of range.
 class AccessorReader {
  public:
+  // @p components: the fewest the caller reads of an element (POSITION and NORMAL 3, TEXCOORD 2).
   static Result<AccessorReader> make(const tinygltf::Model& m, int index, const std::string& what,
-                                     const std::string& path) {
+                                     const std::string& path, int components = 1) {
     if (index < 0 || std::size_t(index) >= m.accessors.size())
       return makeError(fmt::format("{}: {} names accessor {}, which is not there", path, what, index));
     AccessorReader r;
@@ -60,6 +62,9 @@ class AccessorReader {
     const int stride = r.a_->ByteStride(v);
     if (r.components_ <= 0 || r.size_ <= 0 || stride <= 0)
       return makeError(fmt::format("{}: {} has an unknown component type", path, what));
+    if (r.components_ < components)  // (fuzz_gltf found a scalar POSITION read as three)
+      return makeError(fmt::format("{}: {} has {} component(s) an element, expected {}", path, what,
+                                   r.components_, components));
     r.stride_ = std::size_t(stride);
     const std::size_t first = v.byteOffset + r.a_->byteOffset;
     const std::size_t need = r.a_->count == 0 ? 0
@@ -73,6 +78,7 @@ class AccessorReader {
   std::size_t count() const { return a_->count; }
   int components() const { return components_; }
   double get(std::size_t i, int c) const {
+    assert(c < components_);
     const unsigned char* p = base_ + i * stride_ + std::size_t(c * size_);
     const bool norm = a_->normalized;
     switch (a_->componentType) {
@@ -103,19 +109,19 @@ struct Loader {
     if (p.mode != TINYGLTF_MODE_TRIANGLES) return Ok{};  // points, lines, strips: not drawn
     const auto pos = p.attributes.find("POSITION");
     if (pos == p.attributes.end()) return makeError(fmt::format("{}: a primitive has no POSITION", path));
-    auto positions = AccessorReader::make(m, pos->second, "POSITION", path);
+    auto positions = AccessorReader::make(m, pos->second, "POSITION", path, 3);
     if (!positions) return positions.error();
     ModelPrimitive prim;
     const std::size_t n = positions->count();
     const glm::dmat3 normalMatrix = glm::transpose(glm::inverse(glm::dmat3(transform)));
     std::optional<AccessorReader> normals, uvs;
     if (auto it = p.attributes.find("NORMAL"); it != p.attributes.end()) {
-      auto r = AccessorReader::make(m, it->second, "NORMAL", path);
+      auto r = AccessorReader::make(m, it->second, "NORMAL", path, 3);
       if (!r) return r.error();
       if (r->count() == n) normals = r.value();
     }
     if (auto it = p.attributes.find("TEXCOORD_0"); it != p.attributes.end()) {
-      auto r = AccessorReader::make(m, it->second, "TEXCOORD_0", path);
+      auto r = AccessorReader::make(m, it->second, "TEXCOORD_0", path, 2);
       if (!r) return r.error();
       if (r->count() == n) uvs = r.value();
     }
