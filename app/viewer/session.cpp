@@ -698,6 +698,37 @@ bool ViewerSession::choosePagesFor(const geo::Camera& camera, const scene::Frame
   return true;
 }
 
+bool ViewerSession::refineShownPages(const geo::Camera& camera, scene::Renderer& renderer,
+                                     const scene::FrameSettings& frame, volume::BrickPool& p,
+                                     const volume::ShownSteps& shown, std::size_t slots, bool wait,
+                                     bool& changed, bool& refining) {
+  const volume::PageLayout& layout = bricks_->layout();
+  const volume::ViewNeed need{camera, frame.placement, frame.exaggeration, pixelError_, true};
+  for (int pass = 0; pass <= volume::kMostLevelsFiner + layout.coarsest(); ++pass) {
+    volume::Refinement r = volume::refinePages(
+        layout, bricks_->fine(), need, pageChoice_,
+        [&](const volume::BrickKey& k) { return p.detailOf({shown.step, k.level, k.bx, k.by}); },
+        slots / shown.count());
+    if (r.choice.levelOf == pageChoice_.levelOf) {
+      detailSettled_ = true;
+      return true;
+    }
+    pageChoice_ = std::move(r.choice);
+    changed = true;
+    if (!renderer.brickPoolFor(layout, format_, slots, slots)) return true;
+    const std::vector<volume::BrickKey> wanted = p.need(pageChoice_, shown);
+    refining = !wanted.empty();
+    if (!wait) return true;  // the loader reads them; refined again as they arrive
+    // A frame that waits (a scripted screenshot's) reads them now and refines on.
+    if (auto s = volume::loadBricks(p, *bricks_, wanted); !s) {
+      message_ = s.error().message;
+      return false;
+    }
+    refining = false;
+  }
+  return true;
+}
+
 void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& renderer,
                                 scene::FrameSettings& frame, bool still, bool wait) {
   if (!bricks_ || !hasTf_ || !frame.layers.has(scene::Layer::Volume)) return;
@@ -752,31 +783,10 @@ void ViewerSession::updatePages(const geo::Camera& camera, scene::Renderer& rend
   // Only while the view holds still: a moving frame is drawn at the march's reduced
   // resolution, where the detail would not show, and would pay for its bricks' faces.
   bool refining = false;
-  const bool refine = refineByDetail_ && (still || wait) && renderer.paged() && !choosing_.valid();
   if (changed) detailSettled_ = false;  // new pages or bricks: their detail not looked at yet
-  for (int pass = 0; refine && !detailSettled_ && pass <= volume::kMostLevelsFiner + layout.coarsest(); ++pass) {
-    const volume::ViewNeed need{camera, frame.placement, frame.exaggeration, pixelError_, true};
-    volume::Refinement r = volume::refinePages(
-        layout, bricks_->fine(), need, pageChoice_,
-        [&](const volume::BrickKey& k) { return p.detailOf({shown.step, k.level, k.bx, k.by}); },
-        slots / shown.count());
-    if (r.choice.levelOf == pageChoice_.levelOf) {
-      detailSettled_ = true;
-      break;
-    }
-    pageChoice_ = std::move(r.choice);
-    changed = true;
-    if (!renderer.brickPoolFor(layout, format_, slots, slots)) break;
-    const std::vector<volume::BrickKey> wanted = p.need(pageChoice_, shown);
-    refining = !wanted.empty();
-    if (!wait) break;  // the loader reads them; refined again as they arrive
-    // A frame that waits (a scripted screenshot's) reads them now and refines on.
-    if (auto s = volume::loadBricks(p, *bricks_, wanted); !s) {
-      message_ = s.error().message;
-      return;
-    }
-    refining = false;
-  }
+  if (refineByDetail_ && (still || wait) && renderer.paged() && !choosing_.valid() && !detailSettled_ &&
+      !refineShownPages(camera, renderer, frame, p, shown, slots, wait, changed, refining))
+    return;
   if (changed) renderer.showPages(pageChoice_, shown);
   pagesShownAt_ = t;
   // The frame is final when every brick of the steps shown is there (not those read ahead)

@@ -106,6 +106,14 @@ class ViewerSession {
    */
   void updatePages(const geo::Camera& camera, scene::Renderer& renderer,
                    scene::FrameSettings& frame, bool still, bool wait);
+  /** @brief updatePages' refinement by detail of the pages shown (volume::refinePages), a level
+   * at a time while the resident bricks say so; @p wait: the bricks it wants read now, until
+   * nothing changes. Sets @p changed where the pages changed, @p refining where bricks it
+   * wants are still to come; false where a read failed (said in the message). */
+  bool refineShownPages(const geo::Camera& camera, scene::Renderer& renderer,
+                        const scene::FrameSettings& frame, volume::BrickPool& p,
+                        const volume::ShownSteps& shown, std::size_t slots, bool wait,
+                        bool& changed, bool& refining);
   /** @brief The most bricks updatePages() puts into the pool a frame (~16 ms of uploads of
    * Isabel-sized bricks on llvmpipe, not timed on its own). */
   static constexpr std::size_t kBricksPerFrame = 32;

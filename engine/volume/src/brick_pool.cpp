@@ -237,67 +237,69 @@ void nearestVisibleIn(const std::vector<std::uint32_t>& masks, std::size_t cx, s
 
 }  // namespace
 
-void BrickPool::updateMasks() {
+ColumnRect BrickPool::columnsOf(std::size_t fb) const {
+  // A level-0 brick's mask columns (the last brick's to the grid's last column).
+  const std::size_t cx = maskColumnsX(layout_), cy = maskColumnsY(layout_);
+  const std::size_t per = kPageCells / kBrickSize;
+  const PageLevel& f = layout_.levels()[0];
+  const std::size_t bx = fb % f.bricksX, by = fb / f.bricksX;
+  return ColumnRect{bx * per, bx + 1 == f.bricksX ? cx : std::min(cx, (bx + 1) * per), by * per,
+                    by + 1 == f.bricksY ? cy : std::min(cy, (by + 1) * per)};
+}
+
+std::vector<std::vector<std::int64_t>> BrickPool::slotTable(std::uint32_t step) const {
+  // Each level's bricks' slots for @p step (−1: not resident), looked up once.
+  std::vector<std::vector<std::int64_t>> slots(std::size_t(layout_.coarsest()) + 1);
+  for (int level = 0; level <= layout_.coarsest(); ++level) {
+    const PageLevel& l = layout_.levels()[std::size_t(level)];
+    auto& at = slots[std::size_t(level)];
+    at.assign(l.bricksX * l.bricksY, -1);
+    for (std::size_t y = 0; y < l.bricksY; ++y)
+      for (std::size_t x = 0; x < l.bricksX; ++x)
+        if (auto it = slotOf_.find({step, level, std::uint32_t(x), std::uint32_t(y)}); it != slotOf_.end())
+          at[x + l.bricksX * y] = std::int64_t(it->second);
+  }
+  return slots;
+}
+
+bool BrickPool::updateStepMasks(int s, std::vector<char>& dirty) {
+  const std::size_t cx = maskColumnsX(layout_), cy = maskColumnsY(layout_);
+  const std::size_t words = (layout_.nz() - 1 + 31) / 32;
+  StepMasks& m = stepMasks_[s];
+  bool any = false;
+  if (m.own.empty()) {
+    m.own.assign(cx * cy * words, 0u);
+    m.signature.assign(dirty.size(), 0u);
+    std::fill(dirty.begin(), dirty.end(), char(1));
+    any = true;
+  }
+  const std::vector<std::vector<std::int64_t>> slots = slotTable(step_[s]);
+  LevelBits bits(slots.size());
+  for (std::size_t level = 0; level < slots.size(); ++level) {
+    bits[level].resize(slots[level].size());
+    for (std::size_t b = 0; b < slots[level].size(); ++b)
+      bits[level][b] = slots[level][b] < 0 ? nullptr : slot_[std::size_t(slots[level][b])].bits.data();
+  }
+  for (std::size_t fb = 0; fb < dirty.size(); ++fb) {
+    const std::uint64_t sig = regionSignature(s, fb, slots);
+    if (sig == m.signature[fb] && !dirty[fb]) continue;
+    m.signature[fb] = sig;
+    ownColumnBits(layout_, bits, choice_[s], columnsOf(fb), m.own.data());
+    dirty[fb] = 1;
+    any = true;
+  }
+  return any;
+}
+
+void BrickPool::remakeMasks(const std::vector<char>& dirty) {
   const std::size_t cx = maskColumnsX(layout_), cy = maskColumnsY(layout_);
   const std::size_t words = (layout_.nz() - 1 + 31) / 32, layers = layout_.nz() - 1;
   const PageLevel& f = layout_.levels()[0];
-  const std::size_t regions = f.bricksX * f.bricksY, per = kPageCells / kBrickSize;
-  // A level-0 brick's mask columns (the last brick's to the grid's last column).
-  const auto rectOf = [&](std::size_t fb) {
-    const std::size_t bx = fb % f.bricksX, by = fb / f.bricksX;
-    return ColumnRect{bx * per, bx + 1 == f.bricksX ? cx : std::min(cx, (bx + 1) * per), by * per,
-                      by + 1 == f.bricksY ? cy : std::min(cy, (by + 1) * per)};
-  };
-  std::vector<char> dirty(regions, 0);
-  bool any = own_.empty();
-  if (own_.empty()) own_.assign(cx * cy * words, 0u);
-  for (int s = 0; s < 2; ++s) {
-    StepMasks& m = stepMasks_[s];
-    if (s == 1 && !hasNext_) {  // no second step: its bits go
-      if (!m.own.empty()) std::fill(dirty.begin(), dirty.end(), char(1)), any = true;
-      m = {};
-      continue;
-    }
-    if (m.own.empty()) {
-      m.own.assign(cx * cy * words, 0u);
-      m.signature.assign(regions, 0u);
-      std::fill(dirty.begin(), dirty.end(), char(1));
-      any = true;
-    }
-    // Each level's bricks' slots for this step (−1: not resident), looked up once.
-    std::vector<std::vector<std::int64_t>> slots(std::size_t(layout_.coarsest()) + 1);
-    for (int level = 0; level <= layout_.coarsest(); ++level) {
-      const PageLevel& l = layout_.levels()[std::size_t(level)];
-      auto& at = slots[std::size_t(level)];
-      at.assign(l.bricksX * l.bricksY, -1);
-      for (std::size_t y = 0; y < l.bricksY; ++y)
-        for (std::size_t x = 0; x < l.bricksX; ++x)
-          if (auto it = slotOf_.find({step_[s], level, std::uint32_t(x), std::uint32_t(y)}); it != slotOf_.end())
-            at[x + l.bricksX * y] = std::int64_t(it->second);
-    }
-    LevelBits bits(slots.size());
-    for (std::size_t level = 0; level < slots.size(); ++level) {
-      bits[level].resize(slots[level].size());
-      for (std::size_t b = 0; b < slots[level].size(); ++b)
-        bits[level][b] = slots[level][b] < 0 ? nullptr : slot_[std::size_t(slots[level][b])].bits.data();
-    }
-    for (std::size_t fb = 0; fb < regions; ++fb) {
-      const std::uint64_t sig = regionSignature(s, fb, slots);
-      if (sig == m.signature[fb] && !dirty[fb]) continue;
-      m.signature[fb] = sig;
-      ownColumnBits(layout_, bits, choice_[s], rectOf(fb), m.own.data());
-      dirty[fb] = 1;
-      any = true;
-    }
-  }
-  masksUpdated_ = 0;
-  if (!any && nearestVisible_.name() != 0) return;
   masks_.resize(cx * cy * words, 0u);
-  // The steps' bits ORed, then dilated and the jump table made, over the dirty bricks' columns
-  // and one more each side (a column's dilation reads its neighbours').
-  for (std::size_t fb = 0; fb < regions; ++fb) {
+  // The steps' bits ORed over the dirty bricks' columns.
+  for (std::size_t fb = 0; fb < dirty.size(); ++fb) {
     if (!dirty[fb]) continue;
-    const ColumnRect r = rectOf(fb);
+    const ColumnRect r = columnsOf(fb);
     for (std::size_t j = r.j0; j < r.j1; ++j)
       for (std::size_t i = r.i0; i < r.i1; ++i)
         for (std::size_t w = 0; w < words; ++w) {
@@ -310,14 +312,15 @@ void BrickPool::updateMasks() {
   const bool fresh = nearestVisible_.name() == 0;
   if (fresh) nearestVisible_ = gl::Texture::create3D(gl::Format::RG16UI, int(cx), int(cy), int(layers));
   for (std::size_t by = 0; by < f.bricksY; ++by) {
-    // One box a row of level-0 bricks: from the first dirty one's columns to the last's.
+    // Dilated and the jump table made over one box a row of level-0 bricks: from the first
+    // dirty one's columns to the last's, and one more each side (a column's dilation reads its
+    // neighbours'; x taken round).
     std::size_t first = f.bricksX, last = 0;
     for (std::size_t bx = 0; bx < f.bricksX; ++bx)
       if (dirty[bx + f.bricksX * by]) first = std::min(first, bx), last = bx;
     if (first == f.bricksX) continue;
-    ColumnRect r{rectOf(first + f.bricksX * by).i0, rectOf(last + f.bricksX * by).i1,
-                 rectOf(f.bricksX * by).j0, rectOf(f.bricksX * by).j1};
-    // A column's dilation reads its neighbours: one more each side (x taken round).
+    ColumnRect r{columnsOf(first + f.bricksX * by).i0, columnsOf(last + f.bricksX * by).i1,
+                 columnsOf(f.bricksX * by).j0, columnsOf(f.bricksX * by).j1};
     const bool whole = r.i0 == 0 || r.i1 == cx;
     r = {whole ? 0 : r.i0 - 1, whole ? cx : r.i1 + 1, r.j0 == 0 ? 0 : r.j0 - 1, std::min(cy, r.j1 + 1)};
     dilateColumns(layout_, own_.data(), r, masks_.data());
@@ -333,6 +336,23 @@ void BrickPool::updateMasks() {
     nearestVisible_.uploadUint16(nearest_);
     nearestVisible_.setFilter(gl::Filter::Nearest, gl::Filter::Nearest);
   }
+}
+
+void BrickPool::updateMasks() {
+  const std::size_t words = (layout_.nz() - 1 + 31) / 32;
+  std::vector<char> dirty(layout_.fineBricks(), 0);
+  bool any = own_.empty();
+  if (own_.empty()) own_.assign(maskColumnsX(layout_) * maskColumnsY(layout_) * words, 0u);
+  any = updateStepMasks(0, dirty) || any;
+  if (hasNext_) {
+    any = updateStepMasks(1, dirty) || any;
+  } else if (!stepMasks_[1].own.empty()) {  // no second step: its bits go
+    stepMasks_[1] = {};
+    std::fill(dirty.begin(), dirty.end(), char(1));
+    any = true;
+  }
+  masksUpdated_ = 0;
+  if (any || nearestVisible_.name() == 0) remakeMasks(dirty);
 }
 
 void BrickPool::setDetail(TransferDetail detail) {

@@ -162,6 +162,13 @@ class BrickPool final : public VolumeSampler {
   std::uint64_t versions_ = 0;
   std::size_t masksUpdated_ = 0;      // columns made again by the last updateMasks()
   void updateMasks();
+  // updateMasks' parts: a level-0 brick's mask columns; each level's slots of a step; a step's
+  // own bits remade where its signatures changed (those bricks marked in @p dirty); the masks,
+  // jump table and box remade over the dirty bricks' rows.
+  ColumnRect columnsOf(std::size_t fb) const;
+  std::vector<std::vector<std::int64_t>> slotTable(std::uint32_t step) const;
+  bool updateStepMasks(int s, std::vector<char>& dirty);
+  void remakeMasks(const std::vector<char>& dirty);
   std::uint64_t regionSignature(int s, std::size_t fb, const std::vector<std::vector<std::int64_t>>& slots) const;
   std::vector<std::uint32_t> masks_;  // what nearestVisible_ was made from
   std::vector<std::uint16_t> nearest_;  // its texels (kept: 25 MB for a 2000 × 2000 grid)
