@@ -3,9 +3,9 @@
 add_executable(atmoglobe
   main.cpp
   cli/options.cpp cli/volume_options.cpp cli/globe_options.cpp cli/outputs.cpp cli/view_state.cpp
-  cli/stats.cpp cli/report.cpp cli/command_line.cpp
+  cli/stats.cpp cli/report.cpp cli/command_line.cpp cli/points.cpp
   commands/commands.cpp commands/view.cpp commands/render.cpp commands/info.cpp commands/make_isabel.cpp commands/make_global.cpp commands/progress.cpp commands/cache.cpp commands/bench.cpp commands/bench_interactive.cpp
-  commands/probe.cpp commands/section.cpp commands/record.cpp commands/encoder.cpp commands/headless.cpp
+  commands/probe.cpp commands/section.cpp commands/trace.cpp commands/record.cpp commands/encoder.cpp commands/headless.cpp
   commands/child_process.cpp commands/legend.cpp
   viewer/window.cpp viewer/session.cpp viewer/camera_controller.cpp viewer/path_editor.cpp
   viewer/ui_map.cpp viewer/panel/widgets.cpp
@@ -13,7 +13,7 @@ add_executable(atmoglobe
   viewer/panel/field.cpp viewer/panel/models.cpp)
 target_include_directories(atmoglobe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atmoglobe PRIVATE
-  atmo::scene atmo::bench atmo::reference atmo::data atmo::film CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
+  atmo::scene atmo::bench atmo::reference atmo::flow atmo::data atmo::film CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
   glfw atmo::imgui)
 atmo_target_settings(atmoglobe)
 # GLFW must not pull in GL headers: the engine owns GL, ImGui's backend has its own loader.

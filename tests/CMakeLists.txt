@@ -62,6 +62,7 @@ target_compile_definitions(test_volume PRIVATE ATMO_WRF_DIR="${CMAKE_CURRENT_SOU
 atmo_add_test(test_app SOURCES app/test_cli.cpp app/test_legend.cpp app/test_fields.cpp app/test_time_option.cpp
               app/test_samples.cpp app/test_defaults.cpp app/test_imagery.cpp app/test_models.cpp
               app/test_bricks_cli.cpp app/test_rotated_cli.cpp app/test_cf_planes_cli.cpp
+              app/test_trace_cli.cpp
               DEPS atmo::io atmo::geo nlohmann_json::nlohmann_json GDAL::GDAL netCDF::netcdf
               LABELS cli)
 target_compile_definitions(test_app PRIVATE
@@ -76,6 +77,9 @@ atmo_add_test(test_reference SOURCES reference/test_compare.cpp reference/test_p
 target_compile_definitions(test_reference PRIVATE
   ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf"
   ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf")
+atmo_add_test(test_flow SOURCES flow/test_trace.cpp flow/test_data_wind.cpp
+              DEPS atmo::flow atmo::data netCDF::netcdf LABELS cpu)
+target_compile_definitions(test_flow PRIVATE ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_film SOURCES film/test_camera_path.cpp DEPS atmo::film LABELS cpu)
 atmo_add_test(test_bench_core SOURCES bench/test_bench_core.cpp DEPS atmo::bench_core LABELS cpu)
 # The bad-input catalogue runs the executable (docs/RELIABILITY.md).

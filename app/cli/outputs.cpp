@@ -12,12 +12,16 @@ namespace atmo::app {
 
 namespace fs = std::filesystem;
 
+std::string extensionOf(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return e;
+}
+
 namespace {
 
 bool hasExtension(const std::string& path, const std::string& extension) {
-  std::string e = fs::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return e == extension;
+  return extensionOf(path) == extension;
 }
 
 // The same file: both exist and are one inode, or (not yet written) one resolved path.

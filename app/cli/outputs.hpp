@@ -16,6 +16,9 @@ struct OutputFile {
   std::string extension;  ///< ".png", ".json"
 };
 
+/** The extension of @p path, lower case, with its dot (".png"; empty where it has none). */
+std::string extensionOf(const std::string& path);
+
 /**
  * Checks every output: a file name with @p extension (any case), in a folder that exists, absent
  * or a regular file, not the same file as any of @p inputs (by device and inode) and not the

@@ -13,6 +13,7 @@ std::vector<std::unique_ptr<Command>> makeCommands() {
   commands.push_back(makeBenchCommand());
   commands.push_back(makeProbeCommand());
   commands.push_back(makeSectionCommand());
+  commands.push_back(makeTraceCommand());
   commands.push_back(makeRecordCommand());
   return commands;
 }

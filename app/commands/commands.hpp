@@ -70,6 +70,7 @@ std::unique_ptr<Command> makeCacheCommand();
 std::unique_ptr<Command> makeBenchCommand();
 std::unique_ptr<Command> makeProbeCommand();
 std::unique_ptr<Command> makeSectionCommand();
+std::unique_ptr<Command> makeTraceCommand();
 std::unique_ptr<Command> makeRecordCommand();
 
 /** @brief Every command, in the order --help lists them; the first (view) runs when none is named.

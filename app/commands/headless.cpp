@@ -54,7 +54,7 @@ Status applyPages(const ViewOptions& o, scene::Renderer& renderer, const geo::Ca
   if (!pool) return pool.error();
   pool.value()->beginFrame();
   std::function<void(std::size_t, std::size_t)> progress;
-  if (say && choice->bricks.size() * steps >= 256) progress = progressBar("render", 10, "tenths of its bricks");
+  if (say && choice->bricks.size() * steps >= 256) progress = progressBar("render", 10, "tenths of its bricks", "read");
   auto loaded = volume::loadRefined(*pool.value(), source, std::move(choice.value()), shown, need,
                                     o.volume.refineByDetail ? &v.transfer : nullptr,
                                     frame.rayCast.iso, most / steps, progress);

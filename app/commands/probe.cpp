@@ -10,10 +10,11 @@
 #include <nlohmann/json.hpp>
 
 #include "atmoglobe/core/parse.hpp"
-#include "atmoglobe/geo/camera.hpp"
+#include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
 #include "cli/command_line.hpp"
 #include "cli/options.hpp"
+#include "cli/points.hpp"
 #include "cli/report.hpp"
 #include "commands/commands.hpp"
 #include "cli/volume_options.hpp"
@@ -29,23 +30,7 @@ struct ProbeCommand {
   bool json = false;
 };
 
-struct Point {
-  double lonDeg, latDeg, altMeters;
-};
-
-// One "LON,LAT,ALT_M" (degrees, metres above sea level); @p where names its source.
-Result<Point> parsePoint(const std::string& where, const std::string& text) {
-  auto v = parseNumberList(where, text, 3, "LON,LAT,ALT_M (degrees, degrees, metres)");
-  if (!v) return makeUsageError(v.error().message);
-  const Point p{(*v)[0], (*v)[1], (*v)[2]};
-  if (std::abs(p.lonDeg) > geo::kMaxTurnDegrees)
-    return makeUsageError(fmt::format("{} '{}': longitude {} beyond ±{}", where, text, p.lonDeg,
-                                      geo::kMaxTurnDegrees));
-  if (std::abs(p.latDeg) > 90.0)
-    return makeUsageError(
-        fmt::format("{} '{}': latitude {} outside −90..90", where, text, p.latDeg));
-  return p;
-}
+using Point = GeoPoint;
 
 // The points of a CSV file: one LON,LAT,ALT_M per line; a first line that is not numbers is a
 // header; blank lines and lines starting with '#' are skipped.
@@ -59,7 +44,7 @@ Result<std::vector<Point>> readPoints(const std::string& path) {
     if (line.empty() || line.front() == '#') continue;
     const bool header = n == 1 && !parseNumber(splitList(line, ',').front());
     if (header) continue;
-    auto p = parsePoint(fmt::format("--points {} line {}", path, n), line);
+    auto p = parseGeoPoint(fmt::format("--points {} line {}", path, n), line);
     if (!p) return makeError(p.error().message);  // the file's content: exit 1
     out.push_back(p.value());
   }
@@ -85,7 +70,7 @@ Status runProbe(const ProbeCommand& cmd) {
   }
   std::vector<Point> points;
   for (const std::string& text : cmd.at) {
-    auto p = parsePoint("--at", text);
+    auto p = parseGeoPoint("--at", text);
     if (!p) return asUsage(p.error());
     points.push_back(p.value());
   }

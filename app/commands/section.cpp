@@ -47,12 +47,6 @@ using reference::ProbeValue;
 // The smallest picture the plot fits in (axes, labels, colour bar around a useful area).
 constexpr int kMinPlotWidth = 320, kMinPlotHeight = 200;
 
-std::string extensionOf(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return e;
-}
-
 std::string degreesText(const volume::SectionPoint& p) {
   return fmt::format("{:.2f}, {:.2f}", geo::degrees(p.longitudeRadians),
                      geo::degrees(p.latitudeRadians));

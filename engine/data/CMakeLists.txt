@@ -7,7 +7,7 @@ set(ATMO_DATA_SOURCES
   src/dataset.cpp src/synthetic.cpp src/isabel_raw.cpp src/netcdf_reader.cpp src/netcdf_common.cpp
   src/cf_units.cpp src/cf_grid_mapping.cpp src/netcdf_hybrid.cpp
   src/classic_header.cpp src/step_cache.cpp src/netcdf_writer.cpp src/track.cpp src/levels.cpp src/level_cache.cpp src/window.cpp src/synthetic_global.cpp
-  src/netcdf_file.cpp src/section_file.cpp src/wrf_reader.cpp src/surface_grid.cpp src/rotated.cpp)
+  src/netcdf_file.cpp src/section_file.cpp src/trajectory_file.cpp src/wrf_reader.cpp src/surface_grid.cpp src/rotated.cpp)
 atmo_add_module(data
   SOURCES ${ATMO_DATA_SOURCES}
   PUBLIC_DEPS atmo::core atmo::geo

@@ -275,7 +275,7 @@ TEST_CASE("every transfer-function option's help lists the presets --tf's error 
   }
   // And DATA is said one way everywhere: files, folders and the synthetic data alike.
   for (const char* command : {"render", "view", "record", "section", "probe", "info", "bench",
-                              "cache", "make-isabel"}) {
+                              "cache", "make-isabel", "trace"}) {
     const std::string help = run(std::string(command) + " --help").out;
     INFO(command);
     if (help.find("DATA") == std::string::npos) continue;  // (make-isabel takes none)

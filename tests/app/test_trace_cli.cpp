@@ -1,0 +1,157 @@
+// `atmoglobe trace` as a user runs it: streamlines and pathlines of the synthetic storm and of a
+// real WRF file exported as CSV and CF trajectory NetCDF (read back with NetCDF-C), and every bad
+// input one line, a non-zero exit and no file written.
+#include <netcdf.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "cli.hpp"
+
+using namespace atmo::test;
+
+namespace {
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> out;
+  std::string c;
+  std::istringstream in(line);
+  while (std::getline(in, c, ',')) out.push_back(c);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+std::string textAttribute(int nc, int var, const char* name) {
+  std::size_t n = 0;
+  if (nc_inq_attlen(nc, var, name, &n) != NC_NOERR) return "";
+  std::string s(n, '\0');
+  nc_get_att_text(nc, var, name, s.data());
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("trace writes streamlines as CSV and CF trajectories", "[cli][trace]") {
+  const auto csv = scratch() / "trace.csv", nc = scratch() / "trace.nc";
+  std::filesystem::remove(csv);
+  std::filesystem::remove(nc);
+  const Run r = run("trace synthetic:isabel --grid 60x60x20 --time 3 --seeds '-75,26,2000;-72,27,5000' "
+                    "--seed-line '-78,24,1000;-76,24,1000' --seed-count 3 --hours 2 --sample QCLOUD "
+                    "--out '" + csv.string() + "' --out '" + nc.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.out == csv.string() + "\n" + nc.string() + "\n");
+  const auto rows = lines(slurp(csv));
+  REQUIRE(rows.size() > 6);
+  CHECK(rows[0] == "line,t_s,lon,lat,alt_m,U,V,W,QCLOUD,end");
+  // Every line starts at its seed at t = 0, and its last row says why it ended.
+  std::vector<std::string> ends;
+  std::string last = "-1";
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto c = cells(rows[i]);
+    REQUIRE(c.size() == 10);
+    if (c[0] != last) {
+      CHECK(c[1] == "0");
+      last = c[0];
+    }
+    const bool lastOfLine = i + 1 == rows.size() || cells(rows[i + 1])[0] != c[0];
+    CHECK(c[9].empty() != lastOfLine);
+    if (lastOfLine) ends.push_back(c[9]);
+  }
+  REQUIRE(ends.size() == 5);
+  for (const auto& e : ends) CHECK((e == "duration" || e == "left the data"));
+  const auto first = cells(rows[1]);
+  CHECK(std::stod(first[2]) == Approx(-75.0));
+  CHECK(std::stod(first[4]) == Approx(2000.0));
+  // The NetCDF file: CF's contiguous ragged array of the same points.
+  int id = -1;
+  REQUIRE(nc_open(nc.c_str(), NC_NOWRITE, &id) == NC_NOERR);
+  CHECK(textAttribute(id, NC_GLOBAL, "featureType") == "trajectory");
+  CHECK(textAttribute(id, NC_GLOBAL, "Conventions") == "CF-1.8");
+  int dim = -1, rowVar = -1, traj = -1;
+  std::size_t nTraj = 0, nObs = 0;
+  REQUIRE(nc_inq_dimid(id, "trajectory", &dim) == NC_NOERR);
+  nc_inq_dimlen(id, dim, &nTraj);
+  REQUIRE(nc_inq_dimid(id, "obs", &dim) == NC_NOERR);
+  nc_inq_dimlen(id, dim, &nObs);
+  CHECK(nTraj == 5);
+  CHECK(nObs == rows.size() - 1);
+  REQUIRE(nc_inq_varid(id, "rowSize", &rowVar) == NC_NOERR);
+  CHECK(textAttribute(id, rowVar, "sample_dimension") == "obs");
+  REQUIRE(nc_inq_varid(id, "trajectory", &traj) == NC_NOERR);
+  CHECK(textAttribute(id, traj, "cf_role") == "trajectory_id");
+  std::vector<int> sizes(nTraj);
+  nc_get_var_int(id, rowVar, sizes.data());
+  std::size_t total = 0;
+  for (int s : sizes) total += std::size_t(s);
+  CHECK(total == nObs);
+  int lonVar = -1;
+  REQUIRE(nc_inq_varid(id, "lon", &lonVar) == NC_NOERR);
+  std::vector<double> lon(nObs);
+  nc_get_var_double(id, lonVar, lon.data());
+  CHECK(lon[0] == Approx(-75.0));
+  nc_close(id);
+}
+
+TEST_CASE("trace follows pathlines through the steps, and on a Lambert WRF grid", "[cli][trace]") {
+  const auto csv = scratch() / "paths.csv";
+  const Run r = run("trace synthetic:isabel --grid 40x40x10 --time 10 --pathlines --hours 5 "
+                    "--seed-box '-76,25,1000;-72,28,6000' --seed-grid 2x2x2 --out '" + csv.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto rows = lines(slurp(csv));
+  REQUIRE(rows.size() > 8);
+  double latest = 0.0;
+  for (std::size_t i = 1; i < rows.size(); ++i) latest = std::max(latest, std::stod(cells(rows[i])[1]));
+  CHECK(latest == Approx(5 * 3600.0));  // some line ran its whole 5 hours through 5 steps
+  // A real WRF file on a Lambert lattice, its terrain-following levels kept; its wind is the
+  // grid's and is said to be turned.
+  const auto wrf = scratch() / "wrf.csv";
+  const Run w = run("trace '" ATMO_SOURCE_DIR "/tests/data/wrf/lambert_d01_cropped.nc' --wind U,V,W "
+                    "--seeds '87,30,8000' --pathlines --hours 3 --out '" + wrf.string() + "'");
+  INFO(w.err);
+  REQUIRE(w.code == 0);
+  CHECK(w.err.find("turned from the grid's axes to east and north") != std::string::npos);
+  CHECK(lines(slurp(wrf)).size() > 3);
+}
+
+TEST_CASE("trace's bad inputs: one line, exit 2 or 1, nothing written", "[cli][trace]") {
+  const auto out = scratch() / "never.csv";
+  std::filesystem::remove(out);
+  const std::string to = " --out '" + out.string() + "'";
+  struct Case {
+    std::string args, says;
+    int code;
+  };
+  const Case cases[] = {
+      {"trace synthetic:isabel --grid 20x20x5 --seeds '10,10,1000'" + to, "seed 1 (10.0000,10.0000,1000 m) lies outside the data", 2},
+      {"trace synthetic:isabel --grid 20x20x5 --seeds '-75,26,99000'" + to, "lies outside the data", 2},
+      {"trace synthetic:isabel --grid 20x20x5" + to, "expected seeds", 2},
+      {"trace synthetic:isabel --grid 20x20x5 --seeds '-75,26'" + to, "--seeds '-75,26'", 2},
+      {"trace synthetic:isabel --grid 20x20x5 --seeds '-75,26,1000' --wind U,NOPE" + to, "--wind", 2},
+      {"trace synthetic:isabel --grid 20x20x5 --seeds '-75,26,1000' --wind U,QCLOUD" + to, "expected a wind in m s-1", 2},
+      {"trace synthetic:isabel --grid 20x20x5 --seeds '-75,26,1000' --time 99" + to, "--time", 2},
+      {"trace synthetic:isabel --grid 20x20x5 --seeds '-75,26,1000' --hours 0" + to, "--hours", 2},
+      {"trace synthetic:isabel --grid 20x20x5 --seeds '-75,26,1000' --sample NOPE" + to, "--sample", 2},
+      {"trace synthetic:isabel --grid 20x20x5 --seed-box '-76,25,1000;-72,28,6000' --seed-grid 0x2x2" + to, "--seed-grid", 2},
+      {"trace synthetic:isabel --grid 20x20x5 --seeds '-75,26,1000' --out x.txt", "--out 'x.txt'", 2},
+      {"trace /nonexistent/file.nc --seeds '-75,26,1000'" + to, "/nonexistent/file.nc", 1},
+  };
+  for (const Case& c : cases) {
+    INFO(c.args);
+    const Run r = run(c.args);
+    CHECK(r.code == c.code);
+    CHECK(r.err.find(c.says) != std::string::npos);
+    CHECK(lineCount(r.err) == 1);
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+}
