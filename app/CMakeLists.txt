@@ -3,7 +3,7 @@
 add_executable(atmoglobe
   main.cpp
   cli/options.cpp cli/volume_options.cpp cli/globe_options.cpp cli/outputs.cpp cli/view_state.cpp
-  cli/stats.cpp cli/report.cpp cli/command_line.cpp cli/points.cpp
+  cli/stats.cpp cli/report.cpp cli/command_line.cpp cli/points.cpp cli/lines_options.cpp
   commands/commands.cpp commands/view.cpp commands/render.cpp commands/info.cpp commands/make_isabel.cpp commands/make_global.cpp commands/progress.cpp commands/cache.cpp commands/bench.cpp commands/bench_interactive.cpp
   commands/probe.cpp commands/section.cpp commands/trace.cpp commands/record.cpp commands/encoder.cpp commands/headless.cpp
   commands/child_process.cpp commands/legend.cpp

@@ -41,6 +41,7 @@ void addViewOptions(CLI::App& c, ViewOptionsText& t, const std::string& defaultS
   c.add_flag("--gl-debug", t.glDebug, "Synchronous OpenGL debug output");
   addVolumeOptions(c, t.volume);
   addGlobeOptions(c, t.globe);
+  addLinesOptions(c, t.lines);
 }
 
 Result<std::pair<int, int>> parseImageSize(const std::string& text) {
@@ -110,6 +111,9 @@ Result<ViewOptions> validateText(const ViewOptionsText& t) {
   if (!open) return open.error();
   o.open = open.value();
   if (auto s = validateGlobeOptions(t.globe, o.frame); !s) return s.error();
+  auto lines = parseLinesOptions(t.lines);
+  if (!lines) return lines.error();
+  o.lines = std::move(lines.value());
   return o;
 }
 
@@ -347,7 +351,7 @@ Status openVolumeData(ViewOptions& options) {
     else
       spdlog::info("no storm track: {}", track.error().message);
   }
-  return Ok{};
+  return loadLines(options);
 }
 
 Status openData(const GlobeOptionsText& globeText, ViewOptions& options) {
@@ -403,6 +407,7 @@ Status applyField(const volume::LoadedField& field, scene::Renderer& renderer,
 Status applyVolume(const ViewOptions& options, scene::Renderer& renderer,
                    scene::FrameSettings& frame) {
   applyGlobe(options.globe, renderer);
+  if (options.tubes) renderer.setModels(withTubes(options.globe.models, options.tubes.get(), frame.exaggeration));
   if (options.track) {
     globe::Polyline line;
     for (const auto& p : options.track->points)

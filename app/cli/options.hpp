@@ -19,6 +19,7 @@
 #include "atmoglobe/volume/level_choice.hpp"
 #include "atmoglobe/volume/memory_plan.hpp"
 #include "cli/globe_options.hpp"
+#include "cli/lines_options.hpp"
 #include "cli/volume_options.hpp"
 
 namespace atmo::app {
@@ -35,6 +36,7 @@ struct ViewOptionsText {
   bool glDebug = false;
   VolumeOptionsText volume;
   GlobeOptionsText globe;
+  LinesOptionsText lines;
   /** The options whose values came from --state (applyState), e.g. "--method": an error in
    * one of them is the state file's, and says so. */
   std::vector<std::string> fromState;
@@ -94,6 +96,10 @@ struct ViewOptions {
    * defaults, a slice's and a section's values) and the file's placement, which the pages are
    * sampled in. */
   std::shared_ptr<volume::BrickSource> bricks;
+  /** Streamlines or trajectories asked for (--streamlines, --trajectories), and once traced
+   * (loadLines) the lines and their tubes (drawn after globe.models: withTubes). */
+  std::optional<flow::SceneLinesRequest> lines;
+  std::shared_ptr<LineTubes> tubes;
 };
 
 /** Registers the shared options on a subcommand; @p defaultSize is "WxH". */

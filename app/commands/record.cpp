@@ -308,7 +308,8 @@ Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathIn
     }
     const film::Pose pose = aboveTerrain(interp.frame(f), o);
     frame.exaggeration = pose.exaggeration;
-    if (!plan.trackModels.empty()) renderer.setModels(modelsAt(plan, f));
+    if (!plan.trackModels.empty() || o.tubes)
+      renderer.setModels(withTubes(modelsAt(plan, f), o.tubes.get(), frame.exaggeration));
     if (legend) legend->time = legendTime(*legendDataset(o), pose.dataTime);
     if (legend && cmd.legend.scaleBar) legend->metersPerPixel = scaleFor(pose.camera(width, height));
     if (o.loaded) {

@@ -40,7 +40,7 @@ reference::ReferenceScene referenceScene(const ViewOptions& o) {
   scene.sphereLinear =
       glm::dvec3(scene::kComparisonSphereLinear[0], scene::kComparisonSphereLinear[1],
                  scene::kComparisonSphereLinear[2]);
-  scene.models = o.globe.models;
+  scene.models = withTubes(o.globe.models, o.tubes.get(), o.frame.exaggeration);
   scene.globeOpacity = o.frame.globeOpacity;
   return scene;
 }

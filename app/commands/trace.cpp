@@ -23,9 +23,6 @@ namespace atmo::app {
 
 namespace {
 
-// Seeds one trace may start from (each line's points are held until written).
-constexpr long long kSeedLimit = 100000;
-
 struct TraceCommand {
   DataText source;  // DATA, --time, --grid, --resample (no --var: --wind and --sample)
   std::string wind;   // "U,V[,W]"
@@ -42,79 +39,27 @@ struct TraceCommand {
   std::vector<std::string> out;
 };
 
-Result<std::vector<GeoPoint>> corners(const std::string& option, const std::string& text) {
-  auto p = parseGeoPoints(option, text);
-  if (!p) return p.error();
-  if (p->size() != 2)
-    return makeUsageError(fmt::format("{} '{}': expected two points, LON,LAT,ALT_M;LON,LAT,ALT_M", option, text));
-  return p;
-}
-
-geo::Cartographic cartographicOf(const GeoPoint& p) {
-  return geo::Cartographic::fromDegrees(p.lonDeg, p.latDeg, p.altMeters);
-}
-
-// "NXxNYxNZ", each 1..1000, 100 000 seeds at most.
-Result<std::array<std::size_t, 3>> seedGrid(const std::string& text) {
-  const auto parts = splitList(text, 'x');
-  std::array<std::size_t, 3> n{};
-  bool ok = parts.size() == 3;
-  for (std::size_t i = 0; ok && i < 3; ++i) {
-    const auto v = parseInteger(parts[i]);
-    ok = v && *v >= 1 && *v <= 1000;
-    if (ok) n[i] = std::size_t(*v);
-  }
-  if (!ok || n[0] * n[1] * n[2] > std::size_t(kSeedLimit))
-    return makeUsageError(fmt::format(
-        "--seed-grid '{}': expected NXxNYxNZ, each 1..1000, {} seeds at most", text, kSeedLimit));
-  return n;
-}
-
-// Every seed the options give, in order: --seeds, then --seed-line's, then --seed-box's.
+// Every seed the options give, in order: --seeds, then --seed-line's, then --seed-box's (each
+// as the one seed syntax of cli/points.hpp).
 Result<std::vector<geo::Cartographic>> seedsOf(const TraceCommand& cmd) {
   std::vector<geo::Cartographic> seeds;
-  if (!cmd.seeds.empty()) {
-    auto p = parseGeoPoints("--seeds", cmd.seeds);
-    if (!p) return p.error();
-    for (const GeoPoint& g : p.value()) seeds.push_back(cartographicOf(g));
-  }
-  if (!cmd.seedLine.empty()) {
-    auto ab = corners("--seed-line", cmd.seedLine);
-    if (!ab) return ab.error();
-    for (const auto& c : flow::seedsAlong(cartographicOf((*ab)[0]), cartographicOf((*ab)[1]),
-                                          std::size_t(cmd.seedCount)))
-      seeds.push_back(c);
-  }
-  if (!cmd.seedBox.empty()) {
-    auto ab = corners("--seed-box", cmd.seedBox);
-    if (!ab) return ab.error();
-    auto n = seedGrid(cmd.seedGrid);
-    if (!n) return n.error();
-    for (const auto& c : flow::seedsInBox(cartographicOf((*ab)[0]), cartographicOf((*ab)[1]),
-                                          (*n)[0], (*n)[1], (*n)[2]))
-      seeds.push_back(c);
+  if (!cmd.seedBox.empty())
+    if (auto n = parseSeedGrid("--seed-grid", cmd.seedGrid); !n) return n.error();
+  const std::pair<std::string, std::string> specs[] = {
+      {"--seeds", cmd.seeds},
+      {"--seed-line", cmd.seedLine.empty() ? "" : fmt::format("line:{}:{}", cmd.seedLine, cmd.seedCount)},
+      {"--seed-box", cmd.seedBox.empty() ? "" : fmt::format("box:{}:{}", cmd.seedBox, cmd.seedGrid)}};
+  for (const auto& [option, spec] : specs) {
+    if (spec.empty()) continue;
+    auto more = parseSeedSpec(option, spec);
+    if (!more) return more.error();
+    seeds.insert(seeds.end(), more->begin(), more->end());
   }
   if (seeds.empty())
     return makeUsageError("expected seeds: --seeds \"LON,LAT,ALT_M;...\", --seed-line or --seed-box");
-  if (seeds.size() > std::size_t(kSeedLimit))
-    return makeUsageError(fmt::format("{} seeds: expected {} at most", seeds.size(), kSeedLimit));
+  if (seeds.size() > kMaxSeeds)
+    return makeUsageError(fmt::format("{} seeds: expected {} at most", seeds.size(), kMaxSeeds));
   return seeds;
-}
-
-// Every seed inside the data where the lines are released, else the first that is not, named.
-Status checkSeeds(flow::WindField& wind, const std::vector<geo::Cartographic>& seeds, double t,
-                  const data::Dataset& d) {
-  if (auto s = wind.prepare(t, t); !s) return s;
-  for (std::size_t i = 0; i < seeds.size(); ++i)
-    if (wind.at(geo::toCartesian(seeds[i]), t).status == flow::WindSample::Status::Outside) {
-      const auto [lo, hi] = d.levelBounds();
-      return makeUsageError(fmt::format(
-          "seed {} ({:.4f},{:.4f},{:.0f} m) lies outside the data of {} (its grid, heights "
-          "{:.0f}..{:.0f} m)",
-          i + 1, geo::degrees(seeds[i].longitudeRadians), geo::degrees(seeds[i].latitudeRadians),
-          seeds[i].heightMeters, d.source(), lo, hi));
-    }
-  return Ok{};
 }
 
 struct TraceOutputs {
@@ -207,7 +152,7 @@ Status runTrace(const TraceCommand& cmd) {
   if (!step) return step.error();
   const double start = flow::timeOfStep(*d, step.value());
   flow::DataWind wind(d, windNames.value());
-  if (auto s = checkSeeds(wind, seeds.value(), start, *d); !s) return s;
+  if (auto s = flow::checkSeeds(wind, seeds.value(), start, *d); !s) return s;
   spdlog::info("trace: {} seeds, wind {},{}{}{}{}", seeds->size(), windNames->u, windNames->v,
                windNames->w.empty() ? "" : ",", windNames->w,
                windNames->gridRelative ? " (turned from the grid's axes to east and north)" : "");

@@ -40,6 +40,8 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
   firstTime_ = time_;
   openPath_ = dataSpec_;
   models_ = o.globe.models;
+  tubes_ = o.tubes;
+  tubesK_ = o.frame.exaggeration;
   modelMinPixels_ = cmd.view.globe.modelMinPixels;
   recent_.push_back(dataSpec_);
   field_ = o.field;
@@ -114,6 +116,7 @@ void ViewerSession::advance(double seconds, scene::Renderer& renderer, scene::Fr
     time_ = playedTo(seconds, field_->dataset->time().size());
   }
   updateField(renderer, frame);
+  refreshTubes(renderer, frame.exaggeration);
 }
 
 void ViewerSession::advanceVolume(double seconds, scene::Renderer& renderer,
@@ -535,6 +538,20 @@ void ViewerSession::placeTrackedModels(scene::Renderer& renderer) {
     }
     filmState_ = pathEditor_.filmSeconds();
   }
+  showModels(renderer, std::move(models));
+}
+
+void ViewerSession::showModels(scene::Renderer& renderer, std::vector<globe::PlacedModel> models) {
+  renderer.setModels(withTubes(std::move(models), tubes_.get(), tubesK_));
+}
+
+void ViewerSession::refreshTubes(scene::Renderer& renderer, double k) {
+  if (!tubes_ || k == tubesK_) return;
+  const globe::Model* old = tubes_->at(tubesK_).model.get();
+  tubesK_ = k;
+  std::vector<globe::PlacedModel> models = renderer.models();
+  for (globe::PlacedModel& m : models)
+    if (m.model.get() == old) m = tubes_->at(k);
   renderer.setModels(std::move(models));
 }
 

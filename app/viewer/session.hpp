@@ -56,6 +56,9 @@ class ViewerSession {
   /** While the path drives the camera: the Models section's models and the path's tracked
    * ones where their tracks put them at the film's time (docs/RECORDING.md). */
   void placeTrackedModels(scene::Renderer& renderer);
+  /** The streamlines' or trajectories' tubes rebuilt where k changed (their centres stand at
+   * R + h·k): the renderer's models with the new tubes in place of the old. */
+  void refreshTubes(scene::Renderer& renderer, double exaggeration);
   /** The path layer is not turned on by itself (a path flown with --play-path). */
   void keepPathLayerOff() { pathLayerTurnedOn_ = true; }
   /** The data time shown (0-based fractional step), and setting it (a path drives it). */
@@ -260,6 +263,11 @@ class ViewerSession {
   std::string message_;
   std::string openPath_;
   std::vector<globe::PlacedModel> models_;  // the Models section's list (renderer.setModels)
+  // The lines' tubes (--streamlines, --trajectories), drawn after the models at tubesK_.
+  std::shared_ptr<LineTubes> tubes_;
+  double tubesK_ = 1.0;
+  // @p models and the tubes, to the renderer.
+  void showModels(scene::Renderer& renderer, std::vector<globe::PlacedModel> models);
   char modelPath_[512] = "";
   double modelMinPixels_ = 0.0;  // --model-min-px, for the models the section adds
   int placingModel_ = -1;        // the model the next click on the globe places; -1: none

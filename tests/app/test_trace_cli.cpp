@@ -4,10 +4,13 @@
 #include <netcdf.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <vector>
 
+#include "atmoglobe/io/image.hpp"
 #include "cli.hpp"
 
 using namespace atmo::test;
@@ -154,4 +157,87 @@ TEST_CASE("trace's bad inputs: one line, exit 2 or 1, nothing written", "[cli][t
     CHECK(lineCount(r.err) == 1);
     CHECK_FALSE(std::filesystem::exists(out));
   }
+}
+
+TEST_CASE("render draws streamlines as tubes, merged by depth with the volume, as the reference does",
+          "[cli][trace][render][reference]") {
+  // The comparison scene (--layers volume) at the storm's oblique view, k = 20: the tubes run
+  // through and around the cloud at 1–9 km. The reference intersects the same triangles exactly;
+  // the GPU rasterises them, so a pixel centre within GL's sub-pixel snapping of a tube's edge
+  // may fall on the other side of it (tests/app/test_models.cpp): the covered p99 ≤ 8 (the hard
+  // cases' bound), and pixels more than 8 apart at most 0.2 % of the picture, the tubes'
+  // silhouettes (measured 17 of 76 800).
+  const std::string view = " synthetic:isabel --grid 100x100x30 --size 320x240 --vscale 20 "
+                           "--camera=-72,27,1500,20,-45 --layers volume --no-legend "
+                           "--streamlines 'box:-78,24,1000;-66,34,9000:4x4x2' --line-hours 4 --tube-km 8";
+  const auto ref = scratch() / "lines_ref.png", gpu = scratch() / "lines_gpu.png";
+  const Run r = run("render" + view + " --renderer reference --out '" + ref.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.err.find("streamlines: 32 lines") != std::string::npos);
+  const Run g = run("render" + view + " --out '" + gpu.string() + "' --compare '" + ref.string() + "'");
+  INFO(g.out << g.err);
+  REQUIRE(g.code == 0);
+  const auto c = coveredOf(g.out + g.err);
+  REQUIRE(c);
+  CHECK(c->p99 <= 8.0);
+  const atmo::io::Image a = atmo::io::readImage(gpu).value(), b = atmo::io::readImage(ref).value();
+  int apart = 0, tube = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const std::uint8_t *p = a.at(x, y), *q = b.at(x, y);
+      int most = 0;
+      for (int i = 0; i < 3; ++i) most = std::max(most, std::abs(int(p[i]) - int(q[i])));
+      apart += most > 8 ? 1 : 0;
+      // Viridis' blues and purples and its yellows: no grey of the cloud or the background.
+      tube += (p[2] > p[1] + 25 && p[2] > p[0] + 10) || (p[0] > 150 && p[1] > 150 && p[2] < 100) ? 1 : 0;
+    }
+  CHECK(apart <= a.width * a.height / 500);
+  CHECK(tube > 1000);
+}
+
+TEST_CASE("the viewer draws streamlines; bad lines options stop it first", "[cli][trace][window]") {
+  const char* display = std::getenv("DISPLAY");  // scripts/test.sh starts Xvfb; no skip
+  if (display == nullptr || *display == '\0') FAIL("this test needs an X display");
+  const auto shot = scratch() / "lines_view.png";
+  const Run v = run("view synthetic:isabel --grid 60x60x20 --size 320x180 --vscale 20 --frames 3 "
+                    "--camera=-72,27,1500,20,-45 --streamlines 'line:-78,26,2000;-66,30,2000:8' "
+                    "--screenshot '" + shot.string() + "'");
+  INFO(v.err);
+  REQUIRE(v.code == 0);
+  CHECK(v.err.find("streamlines: 8 lines") != std::string::npos);
+  REQUIRE(std::filesystem::exists(shot));
+  // Bad lines options stop the window before it opens: one line, exit 2.
+  const Run bad = run("view synthetic:isabel --grid 20x20x5 --frames 1 --streamlines '10,10,1000'");
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("--streamlines") == std::string::npos);  // the seed is named instead
+  CHECK(bad.err.find("seed 1 (10.0000,10.0000,1000 m) lies outside the data") != std::string::npos);
+  CHECK(lineCount(bad.err) == 1);
+  const Run both = run("render synthetic:isabel --grid 20x20x5 --streamlines '-75,26,1000' "
+                       "--trajectories '-75,26,1000' --out '" + (scratch() / "never.png").string() + "'");
+  CHECK(both.code == 2);
+  CHECK(both.err.find("--streamlines and --trajectories: expected one of them") != std::string::npos);
+}
+
+TEST_CASE("record rebuilds the tubes at each frame's k: its k = 40 frame is render's", "[cli][trace][record]") {
+  // A path from k = 1 to k = 40 at one camera: the tubes' centres stand at R + h·k, so a tube
+  // model kept from the first frame would stand 40 times too low at the last.
+  const auto path = scratch() / "k_path.json", dir = scratch() / "k_frames", png = scratch() / "k40.png";
+  std::filesystem::remove_all(dir);
+  const std::string key = R"("camera": {"lon_deg": -72, "lat_deg": 27, "range_km": 1500, "heading_deg": 20, "pitch_deg": -45}, "data_time": 0)";
+  std::ofstream(path) << R"({"format": "atmoglobe camera path", "version": 1, "film": {"fps": 2, "size": "320x240"}, "keys": [)"
+                      << R"({"time_s": 0, )" << key << R"(, "vscale": 1}, {"time_s": 1, )" << key << R"(, "vscale": 40}]})";
+  const std::string common = " synthetic:isabel --grid 60x60x20 --layers volume --no-legend "
+                             "--streamlines 'line:-78,26,2000;-66,30,2000:8' --log-level warn";
+  const Run r = run("record '" + path.string() + "'" + common + " --out '" + dir.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const Run g = run("render" + common + " --size 320x240 --vscale 40 --camera=-72,27,1500,20,-45 --out '" +
+                    png.string() + "'");
+  REQUIRE(g.code == 0);
+  const atmo::io::Image last = atmo::io::readImage(dir / "frame_000002.png").value();
+  const atmo::io::Image first = atmo::io::readImage(dir / "frame_000000.png").value();
+  const atmo::io::Image k40 = atmo::io::readImage(png).value();
+  CHECK(last.rgba == k40.rgba);
+  CHECK(first.rgba != k40.rgba);
 }

@@ -82,7 +82,7 @@ void ViewerSession::panelModels(scene::Renderer& renderer, const geo::LookAt& lo
       break;
     }
   }
-  if (changed) renderer.setModels(models_);
+  if (changed) showModels(renderer, models_);
 }
 
 }  // namespace atmo::app

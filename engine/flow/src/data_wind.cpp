@@ -54,10 +54,10 @@ bool gridRelativeWind(const data::Dataset& d, const data::Variable& u) {
   return d.lattice().has_value() || !d.gridRotation().isIdentity();
 }
 
-Status checkUnits(const data::Variable& v) {
+Status checkUnits(const data::Variable& v, const std::string& option) {
   if (v.units.empty() || metresPerSecond(v.units)) return Ok{};
   return makeUsageError(
-      fmt::format("--wind: {} is in '{}', expected a wind in m s-1", v.name, v.units));
+      fmt::format("{}: {} is in '{}', expected a wind in m s-1", option, v.name, v.units));
 }
 
 // The data's own wind where the user named none: by standard name, then by name.
@@ -77,32 +77,48 @@ std::optional<std::array<const data::Variable*, 3>> foundWind(const data::Datase
 
 }  // namespace
 
-Result<WindVariables> findWind(const data::Dataset& d, const std::string& given) {
+Result<WindVariables> findWind(const data::Dataset& d, const std::string& given,
+                               const std::string& option) {
   std::array<const data::Variable*, 3> vars{};
   if (given.empty()) {
     const auto found = foundWind(d);
     if (!found)
       return makeUsageError(fmt::format(
           "{}: no wind found (by standard name eastward_wind/northward_wind or as U,V / ua,va / "
-          "u,v); name its variables with --wind U,V[,W]",
-          d.source()));
+          "u,v); name its variables with {} U,V[,W]",
+          d.source(), option));
     vars = *found;
   } else {
     const std::vector<std::string> names = splitList(given, ',');
     if (names.size() < 2 || names.size() > 3)
       return makeUsageError(
-          fmt::format("--wind '{}': expected U,V or U,V,W (the variables' names)", given));
+          fmt::format("{} '{}': expected U,V or U,V,W (the variables' names)", option, given));
     for (std::size_t i = 0; i < names.size(); ++i) {
       auto v = d.variable(names[i]);
-      if (!v) return makeUsageError("--wind: " + v.error().message);
+      if (!v) return makeUsageError(option + ": " + v.error().message);
       vars[i] = v.value();
     }
   }
   for (const data::Variable* v : vars)
     if (v)
-      if (auto s = checkUnits(*v); !s) return s.error();
+      if (auto s = checkUnits(*v, option); !s) return s.error();
   return WindVariables{vars[0]->name, vars[1]->name, vars[2] ? vars[2]->name : std::string(),
                        gridRelativeWind(d, *vars[0])};
+}
+
+Status checkSeeds(WindField& wind, const std::vector<geo::Cartographic>& seeds, double t,
+                  const data::Dataset& d) {
+  if (auto s = wind.prepare(t, t); !s) return s;
+  for (std::size_t i = 0; i < seeds.size(); ++i)
+    if (wind.at(geo::toCartesian(seeds[i]), t).status == WindSample::Status::Outside) {
+      const auto [lo, hi] = d.levelBounds();
+      return makeUsageError(fmt::format(
+          "seed {} ({:.4f},{:.4f},{:.0f} m) lies outside the data of {} (its grid, heights "
+          "{:.0f}..{:.0f} m)",
+          i + 1, geo::degrees(seeds[i].longitudeRadians), geo::degrees(seeds[i].latitudeRadians),
+          seeds[i].heightMeters, d.source(), lo, hi));
+    }
+  return Ok{};
 }
 
 namespace {

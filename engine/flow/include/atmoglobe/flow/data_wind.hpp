@@ -38,7 +38,14 @@ struct WindVariables {
  * name (U/V/W, ua/va/wa, u/v/w). Errors name what is missing and list what there is. A variable
  * in m s-1 is expected (its units checked where the file gives them).
  */
-Result<WindVariables> findWind(const data::Dataset& dataset, const std::string& given);
+Result<WindVariables> findWind(const data::Dataset& dataset, const std::string& given,
+                               const std::string& option = "--wind");
+
+/** @brief Every seed (geographic, true heights) inside @p dataset's data at time @p t of
+ * @p wind, else a usage error naming the first that is not (counted from 1), its place and
+ * the data's heights. */
+Status checkSeeds(WindField& wind, const std::vector<geo::Cartographic>& seeds, double t,
+                  const data::Dataset& dataset);
 
 /** @brief The seconds of @p dataset's time axis at the (fractional) step @p step. */
 double timeOfStep(const data::Dataset& dataset, double step);

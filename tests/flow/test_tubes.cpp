@@ -1,0 +1,90 @@
+// Lines as tubes (engine/flow/tubes.hpp): a straight line's tube is a cylinder of the radius
+// asked for about its centres at R + h·k, its triangles facing out, coloured along the ramp by
+// the values, missing values grey; lines stopped at their seed are left out.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+#include <limits>
+
+#include "atmoglobe/flow/tubes.hpp"
+#include "atmoglobe/geo/earth.hpp"
+
+using namespace atmo;
+using glm::dvec3;
+
+namespace {
+
+// A line from (-70, 25) eastward along the latitude, @p n points 10 km apart, at height @p h.
+flow::TraceLine eastward(std::size_t n, double h) {
+  flow::TraceLine l;
+  for (std::size_t i = 0; i < n; ++i)
+    l.points.push_back({double(i) * 60.0,
+                        geo::toCartesian(geo::Cartographic::fromDegrees(-70.0 + 0.1 * double(i), 25.0, h))});
+  return l;
+}
+
+}  // namespace
+
+TEST_CASE("a line's tube is a cylinder about its exaggerated centres, facing out", "[flow]") {
+  const double k = 20.0, h = 3000.0;
+  flow::TraceLine line = eastward(12, h);
+  std::vector<double> values;
+  for (std::size_t i = 0; i < 12; ++i) values.push_back(double(i));
+  values[5] = std::numeric_limits<double>::quiet_NaN();
+  flow::TubeStyle style;
+  style.radiusMeters = 2000.0;
+  style.minValue = 0.0;
+  style.maxValue = 11.0;
+  // The second line, stopped at its seed, is left out; its one value follows the first's 12.
+  values.push_back(0.0);
+  auto placed = flow::tubeModel({line, flow::TraceLine{{line.points.front()}, flow::LineEnd::MissingWind}},
+                           values, style, k);
+  REQUIRE(placed);
+  const globe::Model& m = *placed->model;
+  REQUIRE(m.primitives.size() == 1);
+  const auto& p = m.primitives[0];
+  const std::size_t sides = std::size_t(style.sides);
+  CHECK(p.vertices.size() == 12 * sides + 2);         // rings and the two caps' centres
+  CHECK(m.triangles == 11 * sides * 2 + 2 * sides);  // quads between rings, two fans
+  const glm::dmat4 toScene = globe::modelToScene(placed->placement, k);
+  const auto scene = [&](const glm::vec3& v) { return dvec3(toScene * glm::dvec4(dvec3(v), 1.0)); };
+  // Every ring vertex is the radius from its centre at R + h·k (float vertices relative to an
+  // origin under the line: 1e-2 m of 1e6 m), its normal the way from the centre.
+  for (std::size_t i = 0; i < 12; ++i) {
+    const dvec3 c = geo::toCartesian(geo::toCartographic(line.points[i].positionMeters), k);
+    for (std::size_t s = 0; s < sides; ++s) {
+      const auto& v = p.vertices[i * sides + s];
+      const dvec3 q = scene(v.position);
+      CHECK(glm::length(q - c) == Approx(style.radiusMeters).margin(0.05));
+      const dvec3 n = glm::normalize(dvec3(toScene * glm::dvec4(dvec3(v.normal), 0.0)));
+      CHECK(glm::dot(n, glm::normalize(q - c)) > 0.999);
+    }
+  }
+  // Every triangle faces out: its winding's normal along the vertices' own.
+  for (std::size_t t = 0; t < p.indices.size(); t += 3) {
+    const auto& a = p.vertices[p.indices[t]], &b = p.vertices[p.indices[t + 1]], &c = p.vertices[p.indices[t + 2]];
+    const glm::vec3 face = glm::cross(b.position - a.position, c.position - a.position);
+    CHECK(glm::dot(face, a.normal + b.normal + c.normal) > 0.0f);
+  }
+  // The colour: the ramp's texture coordinate grows with the value; missing is texel 0 (grey).
+  CHECK(p.vertices[0].uv.x < p.vertices[11 * sides].uv.x);
+  const float missingU = p.vertices[5 * sides].uv.x;
+  CHECK(missingU < p.vertices[0].uv.x);
+  const io::Image& ramp = m.textures.at(0);
+  CHECK(ramp.at(0, 0)[0] == ramp.at(0, 0)[1]);  // grey
+  CHECK(ramp.at(0, 0)[1] == ramp.at(0, 0)[2]);
+}
+
+TEST_CASE("tubes refuse lines too short to draw and an unknown colour map", "[flow]") {
+  flow::TubeStyle style;
+  const flow::TraceLine one{{{0.0, geo::toCartesian(geo::Cartographic::fromDegrees(-70, 25, 0))}},
+                            flow::LineEnd::MissingWind};
+  const auto none = flow::tubeModel({one}, {1.0}, style, 1.0);
+  REQUIRE_FALSE(none);
+  CHECK(none.error().message == "no line is long enough to draw (each stopped at its seed)");
+  style.colormap = "nope";
+  const auto bad = flow::tubeModel({eastward(3, 0.0)}, {1, 2, 3}, style, 1.0);
+  REQUIRE_FALSE(bad);
+  CHECK(bad.error().message == "colour map 'nope': unknown");
+}
