@@ -79,6 +79,7 @@ Status loadLines(ViewOptions& o) {
   auto tubes = LineTubes::make(std::move(traced.value()), o.frame.exaggeration);
   if (!tubes) return makeError((o.lines->pathlines ? "--trajectories: " : "--streamlines: ") + tubes.error().message);
   o.tubes = std::move(tubes.value());
+  spdlog::info("tubes: {} triangles", o.tubes->at(o.frame.exaggeration).model->triangles);
   return Ok{};
 }
 

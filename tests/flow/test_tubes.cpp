@@ -2,6 +2,7 @@
 // asked for about its centres at R + h·k, its triangles facing out, coloured along the ramp by
 // the values, missing values grey; lines stopped at their seed are left out.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -15,12 +16,13 @@ using glm::dvec3;
 
 namespace {
 
-// A line from (-70, 25) eastward along the latitude, @p n points 10 km apart, at height @p h.
-flow::TraceLine eastward(std::size_t n, double h) {
+// A line from (-70, 25) eastward, @p n points 10 km apart at height @p h, zigzagging ±@p zigDeg
+// of latitude (0: along the latitude).
+flow::TraceLine eastward(std::size_t n, double h, double zigDeg = 0.05) {
   flow::TraceLine l;
   for (std::size_t i = 0; i < n; ++i)
-    l.points.push_back({double(i) * 60.0,
-                        geo::toCartesian(geo::Cartographic::fromDegrees(-70.0 + 0.1 * double(i), 25.0, h))});
+    l.points.push_back({double(i) * 60.0, geo::toCartesian(geo::Cartographic::fromDegrees(
+                                              -70.0 + 0.1 * double(i), 25.0 + (i % 2 ? zigDeg : 0.0), h))});
   return l;
 }
 
@@ -74,6 +76,40 @@ TEST_CASE("a line's tube is a cylinder about its exaggerated centres, facing out
   const io::Image& ramp = m.textures.at(0);
   CHECK(ramp.at(0, 0)[0] == ramp.at(0, 0)[1]);  // grey
   CHECK(ramp.at(0, 0)[1] == ramp.at(0, 0)[2]);
+}
+
+TEST_CASE("a tube drops the points its axis does not need, within a tenth of its radius", "[flow]") {
+  // Along a latitude in 10 km steps the line bends by under 2 m a step: within the 0.1 × 5 km
+  // allowed, few of its 40 points remain rings (4 here); every point of the line stays within
+  // 0.1 r of the axis drawn.
+  const flow::TraceLine line = eastward(40, 2000.0, 0.0);
+  flow::TubeStyle style;
+  style.radiusMeters = 5000.0;
+  auto placed = flow::tubeModel({line}, std::vector<double>(40, 1.0), style, 1.0);
+  REQUIRE(placed);
+  const auto& p = placed->model->primitives[0];
+  const std::size_t sides = std::size_t(style.sides), rings = (p.vertices.size() - 2) / sides;
+  INFO(rings << " rings");
+  CHECK(rings >= 2);
+  CHECK(rings < 10);
+  // The axis: each ring's centre (the mean of its vertices), in scene metres.
+  const glm::dmat4 toScene = globe::modelToScene(placed->placement, 1.0);
+  std::vector<dvec3> axis;
+  for (std::size_t r = 0; r < rings; ++r) {
+    dvec3 c{0.0};
+    for (std::size_t v = 0; v < sides; ++v) c += dvec3(p.vertices[r * sides + v].position);
+    axis.push_back(dvec3(toScene * glm::dvec4(c / double(sides), 1.0)));
+  }
+  for (const auto& pt : line.points) {
+    double nearest = 1e30;
+    for (std::size_t r = 0; r + 1 < axis.size(); ++r) {
+      const dvec3 ab = axis[r + 1] - axis[r];
+      const double t = std::clamp(glm::dot(pt.positionMeters - axis[r], ab) / glm::dot(ab, ab), 0.0, 1.0);
+      nearest = std::min(nearest, glm::length(pt.positionMeters - (axis[r] + t * ab)));
+    }
+    // 0.1 r, and float vertices (1e-2 m) averaged into the centres.
+    CHECK(nearest <= 0.1 * style.radiusMeters + 0.05);
+  }
 }
 
 TEST_CASE("tubes refuse lines too short to draw and an unknown colour map", "[flow]") {

@@ -46,13 +46,33 @@ float rampU(double value, const TubeStyle& s) {
   return float((1.5 + t * double(kRampTexels - 1)) / double(kTexels));
 }
 
-// One line's centres at exaggeration k, points closer than a hundredth of the radius to the
-// last kept dropped, with each kept point's index.
+// The distance from @p p to the segment @p a–@p b.
+double toSegment(const dvec3& p, const dvec3& a, const dvec3& b) {
+  const dvec3 ab = b - a;
+  const double len2 = glm::dot(ab, ab);
+  const double t = len2 > 0.0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return glm::length(p - (a + t * ab));
+}
+
+// One line's centres at exaggeration k, each kept point's index with it: the points a tube
+// needs, every point dropped within kThinning of the radius of the chord between the kept ones
+// around it (a greedy pass: a straight stretch of many steps becomes one segment).
+constexpr double kThinning = 0.1;
 std::vector<std::pair<dvec3, std::size_t>> centres(const TraceLine& l, double k, double radius) {
+  std::vector<dvec3> all;
+  for (const TracePoint& p : l.points) all.push_back(geo::toCartesian(geo::toCartographic(p.positionMeters), k));
   std::vector<std::pair<dvec3, std::size_t>> out;
-  for (std::size_t i = 0; i < l.points.size(); ++i) {
-    const dvec3 c = geo::toCartesian(geo::toCartographic(l.points[i].positionMeters), k);
-    if (out.empty() || glm::length(c - out.back().first) > 0.01 * radius) out.push_back({c, i});
+  if (all.empty()) return out;
+  out.push_back({all[0], 0});
+  std::size_t a = 0;
+  for (std::size_t b = 2; b <= all.size(); ++b) {
+    bool fits = b < all.size();
+    for (std::size_t i = a + 1; fits && i < b; ++i)
+      fits = toSegment(all[i], all[a], all[b]) <= kThinning * radius;
+    if (!fits && glm::length(all[b - 1] - all[a]) > 0.01 * radius) {
+      out.push_back({all[b - 1], b - 1});
+      a = b - 1;
+    }
   }
   return out;
 }
@@ -138,6 +158,7 @@ Result<globe::PlacedModel> tubeModel(const std::vector<TraceLine>& lines,
   placed.placement.latitudeDeg = geo::degrees(anchor.latitudeRadians);
   Builder b{style, glm::inverse(globe::modelToScene(placed.placement, k)), {}};
   b.prim.texture = 0;
+  b.prim.doubleSided = false;  // closed tubes, wound outward
   std::size_t first = 0, drawn = 0;
   for (const auto& l : lines) {
     const auto c = centres(l, k, style.radiusMeters);

@@ -118,6 +118,8 @@ std::size_t ModelPass::draw(gl::Device& device, const geo::Camera& camera,
       program.set("uMask", p.alpha == AlphaMode::Mask ? 1 : 0);
       program.set("uCutoff", p.alphaCutoff);
       if (gpu[i].count == 0) continue;
+      device.state().apply({gl::DepthTest::Greater, true, gl::Blend::Off,
+                            p.doubleSided ? gl::Cull::Off : gl::Cull::Back});
       gpu[i].vao.drawIndexed(gl::Primitive::Triangles, gpu[i].count);
       triangles += std::size_t(gpu[i].count / 3);
     }

@@ -50,10 +50,17 @@ class Marcher {
           const geo::Camera* camera = nullptr)
       : s_(s), o_(o), k_(exaggeration) {
     if (camera && !s.models.empty()) models_.emplace(s.models, *camera, exaggeration);
+    // The values the GPU's texture holds: the step's own as float (no copy: a probe of every
+    // wind component at two steps would otherwise double the memory), quantized otherwise.
     const volume::ValueRange norm = s.steps.normalization();
-    values_ = s.steps.current->quantized(s.format, norm);
+    const auto stored = [&](const volume::PreparedVolume& step, std::vector<float>& own) -> const float* {
+      if (s.format == volume::TextureFormat::R32F) return step.values().data();
+      own = step.quantized(s.format, norm);
+      return own.data();
+    };
+    values_ = stored(*s.steps.current, ownValues_);
     fraction_ = s.steps.next ? s.steps.fraction : 0.0;
-    if (s.steps.next) nextValues_ = s.steps.next->quantized(s.format, norm);
+    if (s.steps.next) nextValues_ = stored(*s.steps.next, ownNextValues_);
     const auto& p = s.placement;
     wrap_ = p.wraps();
     cells_ = dvec3(double(wrap_ ? p.nx : p.nx - 1), double(p.ny - 1), double(p.nz - 1));
@@ -859,7 +866,9 @@ class Marcher {
   const ReferenceOptions& o_;
   double k_;  // vertical exaggeration
   std::optional<ModelTriangles> models_;
-  std::vector<float> values_, nextValues_;
+  const float* values_ = nullptr;
+  const float* nextValues_ = nullptr;
+  std::vector<float> ownValues_, ownNextValues_;  // quantized copies, where the format is not float
   // Column levels' heights of both steps (VolumePlacement::columns); null otherwise.
   const std::vector<float>* heights_ = nullptr;
   const std::vector<float>* nextHeights_ = nullptr;

@@ -46,6 +46,10 @@ struct ModelPrimitive {
   int texture = -1;                    ///< index into Model::textures, -1: none
   AlphaMode alpha = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;
+  /** @brief Both sides drawn (every glTF model's primitives, as read); false: the back faces
+   * culled, for closed surfaces wound counter-clockwise seen from outside (the lines' tubes,
+   * flow/tubes.hpp), which halves what the rasteriser fills. */
+  bool doubleSided = true;
 };
 
 /** @brief A coarser copy of a model's primitives (levels of detail): its vertices are the
