@@ -77,7 +77,7 @@ atmo_add_test(test_reference SOURCES reference/test_compare.cpp reference/test_p
 target_compile_definitions(test_reference PRIVATE
   ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf"
   ATMO_NETCDF_CDL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/netcdf")
-atmo_add_test(test_flow SOURCES flow/test_trace.cpp flow/test_data_wind.cpp flow/test_tubes.cpp
+atmo_add_test(test_flow SOURCES flow/test_trace.cpp flow/test_data_wind.cpp flow/test_tubes.cpp flow/test_barbs.cpp
               DEPS atmo::flow atmo::data netCDF::netcdf LABELS cpu)
 target_compile_definitions(test_flow PRIVATE ATMO_WRF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wrf")
 atmo_add_test(test_film SOURCES film/test_camera_path.cpp DEPS atmo::film LABELS cpu)

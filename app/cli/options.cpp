@@ -114,6 +114,9 @@ Result<ViewOptions> validateText(const ViewOptionsText& t) {
   auto lines = parseLinesOptions(t.lines);
   if (!lines) return lines.error();
   o.lines = std::move(lines.value());
+  auto barbs = parseBarbsOptions(t.lines);
+  if (!barbs) return barbs.error();
+  o.barbs = std::move(barbs.value());
   return o;
 }
 
@@ -351,7 +354,8 @@ Status openVolumeData(ViewOptions& options) {
     else
       spdlog::info("no storm track: {}", track.error().message);
   }
-  return loadLines(options);
+  if (auto s = loadLines(options); !s) return s;
+  return loadBarbs(options);
 }
 
 Status openData(const GlobeOptionsText& globeText, ViewOptions& options) {

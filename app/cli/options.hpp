@@ -100,6 +100,9 @@ struct ViewOptions {
    * (loadLines) the lines and their tubes (drawn after globe.models: withTubes). */
   std::optional<flow::SceneLinesRequest> lines;
   std::shared_ptr<LineTubes> tubes;
+  /** Barbs asked for (--barbs), and once the data is open their glyphs (placed each view). */
+  std::optional<BarbsRequest> barbs;
+  std::shared_ptr<WindGlyphs> glyphs;
 };
 
 /** Registers the shared options on a subcommand; @p defaultSize is "WxH". */

@@ -332,6 +332,10 @@ Status drawFrames(const RecordCommand& cmd, const Plan& plan, const film::PathIn
       if (auto s = moved.value() ? applyField(*field, renderer, frame) : Status(Ok{}); !s) return s;
       frame.field->blend = field->blend;
     }
+    if (auto s = applyGlyphs(o.glyphs.get(), renderer, pose.camera(width * ss, height * ss),
+                             frame.exaggeration, std::max(pose.dataTime, 0.0));
+        !s)
+      return makeError(fmt::format("frame {}: {}", f, s.error().message));
     if (auto s = renderer.render(pose.camera(width * ss, height * ss), frame); !s)
       return makeError(fmt::format("frame {}: {}", f, s.error().message));
     io::Image picture = io::downsample(renderer.readOutput(), ss);

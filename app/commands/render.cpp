@@ -70,6 +70,10 @@ Result<io::Image> renderGpu(const ViewOptions& o, const geo::Camera& camera, Fra
   scene::FrameSettings frame = o.frame;
   if (auto s = applyVolume(o, renderer, frame); !s) return s.error();
   if (auto s = applyPages(o, renderer, camera, frame); !s) return s.error();
+  if (auto s = applyGlyphs(o.glyphs.get(), renderer, camera, frame.exaggeration,
+                           o.loaded ? o.loaded->time : o.volume.time);
+      !s)
+    return s.error();
   const auto start = Clock::now();
   if (auto s = renderer.render(camera, frame); !s) return s.error();
   io::Image image = renderer.readOutput();

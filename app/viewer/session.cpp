@@ -41,6 +41,7 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
   openPath_ = dataSpec_;
   models_ = o.globe.models;
   tubes_ = o.tubes;
+  glyphs_ = o.glyphs;
   tubesK_ = o.frame.exaggeration;
   modelMinPixels_ = cmd.view.globe.modelMinPixels;
   recent_.push_back(dataSpec_);
@@ -553,6 +554,14 @@ void ViewerSession::refreshTubes(scene::Renderer& renderer, double k) {
   for (globe::PlacedModel& m : models)
     if (m.model.get() == old) m = tubes_->at(k);
   renderer.setModels(std::move(models));
+}
+
+void ViewerSession::updateGlyphs(const geo::Camera& camera, scene::Renderer& renderer, double k) {
+  if (!glyphs_) return;
+  const auto view = std::make_tuple(camera, k, time_);
+  if (glyphsView_ == view) return;
+  glyphsView_ = view;
+  if (auto s = applyGlyphs(glyphs_.get(), renderer, camera, k, time_); !s) message_ = s.error().message;
 }
 
 void ViewerSession::pick(const geo::Camera& camera, double x, double y) {

@@ -4,6 +4,7 @@
 #include <future>
 #include <memory>
 #include <optional>
+#include <tuple>
 #include <string>
 
 #include "atmoglobe/gl/context.hpp"
@@ -59,6 +60,8 @@ class ViewerSession {
   /** The streamlines' or trajectories' tubes rebuilt where k changed (their centres stand at
    * R + h·k): the renderer's models with the new tubes in place of the old. */
   void refreshTubes(scene::Renderer& renderer, double exaggeration);
+  /** The wind's barbs placed again where the camera, k or the data time changed (--barbs). */
+  void updateGlyphs(const geo::Camera& camera, scene::Renderer& renderer, double exaggeration);
   /** The path layer is not turned on by itself (a path flown with --play-path). */
   void keepPathLayerOff() { pathLayerTurnedOn_ = true; }
   /** The data time shown (0-based fractional step), and setting it (a path drives it). */
@@ -265,6 +268,9 @@ class ViewerSession {
   std::vector<globe::PlacedModel> models_;  // the Models section's list (renderer.setModels)
   // The lines' tubes (--streamlines, --trajectories), drawn after the models at tubesK_.
   std::shared_ptr<LineTubes> tubes_;
+  // The barbs (--barbs) and the view they were last placed for.
+  std::shared_ptr<WindGlyphs> glyphs_;
+  std::optional<std::tuple<geo::Camera, double, double>> glyphsView_;
   double tubesK_ = 1.0;
   // @p models and the tubes, to the renderer.
   void showModels(scene::Renderer& renderer, std::vector<globe::PlacedModel> models);

@@ -260,6 +260,7 @@ class Viewer {
       keepAboveTerrain();
     }
     session_.advance(seconds, renderer_, frame_);
+    session_.updateGlyphs(camera_, renderer_, frame_.exaggeration);
     if (session_.paged())
       session_.updatePages(camera_, renderer_, frame_,
                            !control_.moving() && !pathMoving_ && !session_.playing,

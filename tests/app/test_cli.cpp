@@ -1026,7 +1026,7 @@ TEST_CASE("help on every command", "[cli][help]") {
       {"view", "--screenshot"}, {"render", "--renderer"}, {"info", "--json"},
       {"make-isabel", "--format"}, {"bench", "--suite"}, {"probe", "--at"},
       {"section", "--points"}, {"record", "--supersample"}, {"make-global", "--vars"},
-      {"cache", "--from-level"}};
+      {"cache", "--from-level"}, {"trace", "--pathlines"}};
   const Run top = run("--help");
   REQUIRE(top.code == 0);
   std::size_t listed = 0;  // the top help's subcommands: every one must be in the table above

@@ -196,7 +196,7 @@ TEST_CASE("render draws streamlines as tubes, merged by depth with the volume, a
   CHECK(tube > 1000);
 }
 
-TEST_CASE("the viewer draws streamlines; bad lines options stop it first", "[cli][trace][window]") {
+TEST_CASE("the viewer draws streamlines, and bad lines options stop it first", "[cli][trace][window]") {
   const char* display = std::getenv("DISPLAY");  // scripts/test.sh starts Xvfb; no skip
   if (display == nullptr || *display == '\0') FAIL("this test needs an X display");
   const auto shot = scratch() / "lines_view.png";
@@ -240,4 +240,46 @@ TEST_CASE("record rebuilds the tubes at each frame's k: its k = 40 frame is rend
   const atmo::io::Image k40 = atmo::io::readImage(png).value();
   CHECK(last.rgba == k40.rgba);
   CHECK(first.rgba != k40.rgba);
+}
+
+TEST_CASE("render and the viewer draw the wind's barbs on a level, and bad levels are one line",
+          "[cli][trace][barbs][window]") {
+  // The same view with and without barbs at 850 hPa: the barbs add white strokes (the overlay's
+  // colour) over the sea, and nothing else changes the picture.
+  const std::string scene = " synthetic:isabel --grid 60x60x20 --time 24 --size 480x270 --vscale 20 "
+                            "--camera=-74.0,31.0,1300,-15,-42 --log-level warn";
+  const std::string view = scene + " --no-legend";
+  const auto with = scratch() / "barbs.png", without = scratch() / "no_barbs.png";
+  REQUIRE(run("render" + view + " --barbs 850hPa --out '" + with.string() + "'").code == 0);
+  REQUIRE(run("render" + view + " --out '" + without.string() + "'").code == 0);
+  const atmo::io::Image a = atmo::io::readImage(with).value(), b = atmo::io::readImage(without).value();
+  int white = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const std::uint8_t *p = a.at(x, y), *q = b.at(x, y);
+      const bool changed = p[0] != q[0] || p[1] != q[1] || p[2] != q[2];
+      white += changed && p[0] > 180 && p[1] > 180 && p[2] > 180 ? 1 : 0;
+    }
+  CHECK(white > 1500);
+  const char* display = std::getenv("DISPLAY");  // scripts/test.sh starts Xvfb; no skip
+  if (display == nullptr || *display == '\0') FAIL("this test needs an X display");
+  const Run v = run("view" + scene + " --frames 2 --barbs ground --barb-style arrows");
+  INFO(v.err);
+  CHECK(v.code == 0);
+  const auto never = " --out '" + (scratch() / "never.png").string() + "'";
+  const std::pair<std::string, std::string> bad[] = {
+      {"--barbs 99999", "--barbs '99999': 99999 m lies outside the data's heights"},
+      {"--barbs high", "--barbs 'high': expected a height in metres above sea level, ground or NNNhPa"},
+      {"--barbs 2000hPa", "--barbs '2000hPa': expected a pressure in (0, 1100] hPa"},
+      {"--barbs 3000 --barb-style feathers", "--barb-style 'feathers': expected barbs or arrows"},
+      {"--barbs 3000 --barb-spacing 2", "--barb-spacing"},
+      {"--barbs 3000 --wind U,QCLOUD", "expected a wind in m s-1"},
+  };
+  for (const auto& [args, says] : bad) {
+    INFO(args);
+    const Run r = run("render synthetic:isabel --grid 20x20x5 " + args + never);
+    CHECK(r.code == 2);
+    CHECK(r.err.find(says) != std::string::npos);
+    CHECK(lineCount(r.err) == 1);
+  }
 }

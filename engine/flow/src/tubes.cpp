@@ -213,7 +213,7 @@ std::vector<double> colourValues(const SampledLines& s, bool bySpeed) {
 
 Result<SceneLines> traceSceneLines(std::shared_ptr<const data::Dataset> d,
                                    const SceneLinesRequest& r, double step) {
-  auto names = findWind(*d, r.wind, "--line-wind");
+  auto names = findWind(*d, r.wind, "--wind");
   if (!names) return names.error();
   if (!r.colourBy.empty())
     if (auto v = d->variable(r.colourBy); !v) return makeUsageError("--line-colour: " + v.error().message);

@@ -593,6 +593,7 @@ Renderer::OverlayReach Renderer::drawOverlays(const geo::Camera& camera,
       {Overlay::Track, Layer::Track, {{1.0f, 0.30f, 0.04f}, 2.5f, 1.0f}},
       {Overlay::User, std::nullopt, {{0.15f, 0.85f, 1.0f}, 2.0f, 1.0f}},
       {Overlay::Path, Layer::Path, {{0.85f, 0.25f, 0.85f}, 2.0f, 1.0f}},
+      {Overlay::Wind, std::nullopt, {{0.95f, 0.95f, 0.95f}, 1.5f, 1.0f}},
   };
   // Heights on tiles deviate from the heightfield by up to the screen-space error; the exact
   // sphere needs only a little.

@@ -62,7 +62,7 @@ struct SceneLines {
 };
 
 /** @brief Traces @p request's lines through @p dataset's wind from its (fractional) @p step and
- * samples their colour; errors name the option (--streamlines, --line-wind, --line-colour) and
+ * samples their colour; errors name the option (--streamlines, --wind, --line-colour) and
  * what was expected (a seed outside the data among them). */
 Result<SceneLines> traceSceneLines(std::shared_ptr<const data::Dataset> dataset,
                                    const SceneLinesRequest& request, double step);

@@ -113,7 +113,9 @@ inline constexpr float kSkyLinear[3] = {0.002f, 0.003f, 0.008f};
 inline constexpr float kComparisonSphereLinear[3] = {0.05f, 0.05f, 0.05f};
 
 /** @brief The vector overlays a scene draws, in drawing order. */
-enum class Overlay { Coastlines, Borders, Graticule, Track, User, Path, Rivers };
+/** @brief Overlay line sets. Wind: the wind's barbs or arrows (flow/barbs.hpp), drawn where set
+ * (no layer of their own: they are there when asked for). */
+enum class Overlay { Coastlines, Borders, Graticule, Track, User, Path, Rivers, Wind };
 
 /** @brief One resolution of an overlay: its lines and how far at most they stray from the
  * true ones (0: exact, or the only level). */
