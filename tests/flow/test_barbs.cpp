@@ -2,8 +2,6 @@
 // speed, the staff pointing where the wind comes from with the feathers on the hemisphere's side,
 // on a Lambert WRF grid too (its grid-relative wind turned as wrf-python's uvmet turns it), and
 // a view's glyphs spaced on screen and kept where they are as the camera moves.
-#include <netcdf.h>
-
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -11,6 +9,7 @@
 
 #include "atmoglobe/flow/barbs.hpp"
 #include "atmoglobe/flow/data_wind.hpp"
+#include "uvmet.hpp"
 
 using namespace atmo;
 using glm::dvec2;
@@ -67,35 +66,20 @@ TEST_CASE("a barb's staff points into the wind, its feathers on the hemisphere's
 }
 
 TEST_CASE("barbs on a Lambert WRF grid point where wrf-python's uvmet says", "[flow][barbs]") {
-  const std::string file = std::string(ATMO_WRF_DIR) + "/lambert_d01_cropped.nc";
-  auto opened = data::openDataset(file);
-  REQUIRE(opened);
-  std::shared_ptr<const data::Dataset> d(std::move(opened.value()));
+  const auto d = test::lambertDataset();
   const auto w = flow::findWind(*d, "U,V");
   REQUIRE(w);
   flow::DataWind wind(d, w.value());
   const double t = flow::timeOfStep(*d, 1.0);
   REQUIRE(wind.prepare(t, t));
   const flow::GroundWind ground = flow::groundWindOf(wind, t);
-  // At column (8, 6), 5 km up: the staff along −(u_e, v_n) of uvmet's turn (wrf/projection.py:
-  // α = (lon − STAND_LON)·cone, u_e = v sin α + u cos α, v_n = v cos α − u sin α).
-  float t1f = 0, t2f = 0, standF = 0;
-  int nc = -1;
-  REQUIRE(nc_open(file.c_str(), NC_NOWRITE, &nc) == NC_NOERR);
-  nc_get_att_float(nc, NC_GLOBAL, "TRUELAT1", &t1f);
-  nc_get_att_float(nc, NC_GLOBAL, "TRUELAT2", &t2f);
-  nc_get_att_float(nc, NC_GLOBAL, "STAND_LON", &standF);
-  nc_close(nc);
-  const double r = geo::kPi / 180.0, t1 = double(t1f) * r, t2 = double(t2f) * r;
-  const double cone = (std::log(std::cos(t1)) - std::log(std::cos(t2))) /
-                      (std::log(std::tan(geo::kPi / 4 - t1 / 2)) - std::log(std::tan(geo::kPi / 4 - t2 / 2)));
+  // At column (8, 6), 9 km up: the staff along −(east, north) of uvmet's turn.
   geo::Cartographic c = d->columnAt(8, 6);
   c.heightMeters = 9000.0;
   flow::StepSamples samples(d, {"U", "V"});
   REQUIRE(samples.prepare(t, t));
   const double u = samples.at(0, c, t).value, v = samples.at(1, c, t).value;
-  const double alpha = (geo::degrees(c.longitudeRadians) - double(standF)) * cone * r;
-  const dvec2 earth(v * std::sin(alpha) + u * std::cos(alpha), v * std::cos(alpha) - u * std::sin(alpha));
+  const dvec2 earth = test::uvmetOf(test::kLambertFile).earth(u, v, geo::degrees(c.longitudeRadians));
   const auto g = ground(c);
   REQUIRE(g);
   CHECK(g->x == Approx(earth.x).margin(1e-6));

@@ -2,8 +2,6 @@
 // Lambert grid's axes to east and north as wrf-python's uvmet turns it, the synthetic Isabel's
 // streamlines circling its eye counter-clockwise, pathlines through its steps, and variables
 // sampled along lines as `atmoglobe probe` samples them.
-#include <netcdf.h>
-
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -12,6 +10,7 @@
 #include "atmoglobe/flow/data_wind.hpp"
 #include "atmoglobe/flow/seeds.hpp"
 #include "atmoglobe/geo/earth.hpp"
+#include "uvmet.hpp"
 
 using namespace atmo;
 using glm::dvec3;
@@ -65,27 +64,11 @@ TEST_CASE("the wind is found by name and checked", "[flow]") {
 }
 
 TEST_CASE("a Lambert grid's wind is turned to east and north as wrf-python's uvmet turns it", "[flow]") {
-  const std::string file = std::string(ATMO_WRF_DIR) + "/lambert_d01_cropped.nc";
-  auto opened = data::openDataset(file);
-  REQUIRE(opened);
-  std::shared_ptr<const data::Dataset> d(std::move(opened.value()));
+  const auto d = test::lambertDataset();
   const auto w = flow::findWind(*d, "U,V");
   REQUIRE(w);
   CHECK(w->gridRelative);
-  // The cone and standard longitude from the file's attributes, by wrf-python's formula
-  // (wrf/projection.py), not through the engine's projection.
-  float t1f = 0, t2f = 0, standLonF = 0;
-  int nc = -1;
-  REQUIRE(nc_open(file.c_str(), NC_NOWRITE, &nc) == NC_NOERR);
-  REQUIRE(nc_get_att_float(nc, NC_GLOBAL, "TRUELAT1", &t1f) == NC_NOERR);
-  REQUIRE(nc_get_att_float(nc, NC_GLOBAL, "TRUELAT2", &t2f) == NC_NOERR);
-  REQUIRE(nc_get_att_float(nc, NC_GLOBAL, "STAND_LON", &standLonF) == NC_NOERR);
-  nc_close(nc);
-  const double t1 = double(t1f), t2 = double(t2f), standLon = double(standLonF);
-  const double r = geo::kPi / 180.0;
-  const double cone = (std::log(std::cos(t1 * r)) - std::log(std::cos(t2 * r))) /
-                      (std::log(std::tan((90.0 - std::abs(t1)) * r / 2.0)) -
-                       std::log(std::tan((90.0 - std::abs(t2)) * r / 2.0)));
+  const test::Uvmet uvmet = test::uvmetOf(test::kLambertFile);
   const auto u = d->readStep("U", 0), v = d->readStep("V", 0);
   REQUIRE(u);
   REQUIRE(v);
@@ -96,14 +79,12 @@ TEST_CASE("a Lambert grid's wind is turned to east and north as wrf-python's uvm
     const std::size_t n = i + u->nx * (j + u->ny * k);
     const geo::Cartographic c0 = d->columnAt(i, j);
     const geo::Cartographic c{c0.longitudeRadians, c0.latitudeRadians, double((*u->heights)[n])};
-    const double alpha = (geo::degrees(c.longitudeRadians) - standLon) * cone * r * (t1 < 0 ? -1.0 : 1.0);
-    const double un = double(u->values[n]), vg = double(v->values[n]);
-    const double ue = vg * std::sin(alpha) + un * std::cos(alpha);
-    const double vn = vg * std::cos(alpha) - un * std::sin(alpha);
+    const glm::dvec2 earth = uvmet.earth(double(u->values[n]), double(v->values[n]), geo::degrees(c.longitudeRadians));
+    const double ue = earth.x, vn = earth.y;
     const flow::WindSample s = wind.at(geo::toCartesian(c), t);
     REQUIRE(s.status == flow::WindSample::Status::Value);
     const geo::LocalFrame f = geo::localFrame(c.longitudeRadians, c.latitudeRadians);
-    INFO("column " << i << "," << j << " level " << k << ": alpha " << alpha);
+    INFO("column " << i << "," << j << " level " << k);
     // At a node the trilinear value is the node's (to float rounding of the grid's
     // coordinates); 1e-3 m/s is a thousandth of these winds.
     CHECK(glm::dot(s.velocity, f.east) == Approx(ue).margin(1e-3));
