@@ -1,4 +1,4 @@
-// atmoglobe probe: a variable's value at points, sampled exactly as the renderers sample it
+// atmoglobe probe: variables' values at points (every one of --var A,B,... at once), sampled exactly as the renderers sample it
 // (engine/reference's Probe: the same axes, missing rule and time blend), for scripts, for
 // checking a picture, and for tests against values computed elsewhere.
 #include <fmt/format.h>
@@ -12,6 +12,7 @@
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
+#include "atmoglobe/volume/volume_source.hpp"
 #include "cli/command_line.hpp"
 #include "cli/options.hpp"
 #include "cli/points.hpp"
@@ -64,6 +65,46 @@ const char* statusName(reference::ProbeValue::Status s) {
   return "outside";
 }
 
+// One variable's probe and what it is.
+struct Probed {
+  std::string variable, units;
+  std::unique_ptr<reference::Probe> probe;
+};
+
+// Each variable of --var ("A,B,..."; empty: the data's default) loaded at the time asked, from
+// one opening of DATA; the time label is the first's.
+Result<std::vector<Probed>> loadProbes(const ProbeCommand& cmd, std::string& timeLabel, double& time) {
+  auto open = parseOpenOptions(cmd.source.grid, cmd.source.resample);
+  if (!open) return asUsage(open.error());
+  auto opened = data::openDataset(cmd.source.data, open.value());
+  if (!opened) return opened.error();
+  for (const auto& w : opened.value()->warnings()) spdlog::warn("{}", w);
+  std::shared_ptr<const data::Dataset> d(std::move(opened.value()));
+  std::vector<std::string> names = splitList(cmd.source.variable, ',');
+  if (cmd.source.variable.empty()) names = {""};
+  std::vector<Probed> out;
+  for (const std::string& name : names) {
+    VolumeOptionsText text;
+    text.variable = name;
+    text.time = cmd.source.time;
+    text.date = cmd.source.date;
+    text.grid = cmd.source.grid;
+    auto request = parseVolumeOptions(text);
+    if (!request) return asUsage(request.error());
+    resolveVariable(request.value(), *d);
+    if (auto s = resolveTime(request.value(), *d); !s) return s.error();
+    auto loaded = volume::loadVolume(d, request.value());
+    if (!loaded) return loaded.error();
+    if (out.empty()) {
+      timeLabel = loaded->timeLabel;
+      time = loaded->time;
+    }
+    out.push_back({loaded->variable, loaded->units,
+                   std::make_unique<reference::Probe>(reference::sceneOf(loaded.value()))});
+  }
+  return out;
+}
+
 Status runProbe(const ProbeCommand& cmd) {
   if (cmd.at.empty() == cmd.points.empty()) {
     return makeUsageError("expected --at LON,LAT,ALT_M (one or more) or --points FILE.csv, one of them");
@@ -74,44 +115,56 @@ Status runProbe(const ProbeCommand& cmd) {
     if (!p) return asUsage(p.error());
     points.push_back(p.value());
   }
-  VolumeOptionsText text;
-  text.variable = cmd.source.variable;
-  text.time = cmd.source.time;
-  text.date = cmd.source.date;
-  text.grid = cmd.source.grid;
-  auto request = parseVolumeOptions(text);
-  if (!request) return asUsage(request.error());
-  auto open = parseOpenOptions(cmd.source.grid, cmd.source.resample);
-  if (!open) return asUsage(open.error());
   if (!cmd.points.empty()) {
     auto read = readPoints(cmd.points);
     if (!read) return read.error();
     points = std::move(read.value());
   }
-  auto loaded = openAndLoad(cmd.source.data, open.value(), request.value());
-  if (!loaded) return loaded.error();
-  const reference::Probe probe(reference::sceneOf(loaded.value()));
+  std::string timeLabel;
+  double time = 0.0;
+  auto probes = loadProbes(cmd, timeLabel, time);
+  if (!probes) return probes.error();
+  const bool one = probes->size() == 1;
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const Point& p : points) {
-    const auto v = probe.at(geo::radians(p.lonDeg), geo::radians(p.latDeg), p.altMeters);
-    const bool has = v.status == reference::ProbeValue::Status::Value;
+    nlohmann::ordered_json values = nlohmann::ordered_json::object(), statuses = values;
+    std::string line = fmt::format("{:.10g},{:.10g},{:.10g}", p.lonDeg, p.latDeg, p.altMeters);
+    for (const Probed& pr : probes.value()) {
+      const auto v = pr.probe->at(geo::radians(p.lonDeg), geo::radians(p.latDeg), p.altMeters);
+      const bool has = v.status == reference::ProbeValue::Status::Value;
+      values[pr.variable] = has ? nlohmann::ordered_json(v.value) : nlohmann::ordered_json();
+      statuses[pr.variable] = statusName(v.status);
+      line += "," + (has ? fmt::format("{:.9g}", v.value) : std::string(statusName(v.status)));
+    }
+    nlohmann::ordered_json point = {{"lon_deg", p.lonDeg}, {"lat_deg", p.latDeg}, {"alt_m", p.altMeters}};
+    if (one) {
+      point["status"] = statuses.front();
+      point["value"] = values.front();
+    } else {
+      point["status"] = statuses;
+      point["values"] = values;
+    }
     if (cmd.json)
-      list.push_back({{"lon_deg", p.lonDeg},
-                      {"lat_deg", p.latDeg},
-                      {"alt_m", p.altMeters},
-                      {"status", statusName(v.status)},
-                      {"value", has ? nlohmann::ordered_json(v.value) : nlohmann::ordered_json()}});
+      list.push_back(std::move(point));
     else
-      std::printf("%.10g,%.10g,%.10g,%s\n", p.lonDeg, p.latDeg, p.altMeters,
-                  has ? fmt::format("{:.9g}", v.value).c_str() : statusName(v.status));
+      std::printf("%s\n", line.c_str());
   }
   if (cmd.json) {
-    nlohmann::ordered_json j = {{"data", cmd.source.data},
-                                {"variable", loaded->variable},
-                                {"units", loaded->units},
-                                {"time", loaded->time},
-                                {"time_label", loaded->timeLabel},
-                                {"points", list}};
+    nlohmann::ordered_json j = {{"data", cmd.source.data}};
+    if (one) {
+      j["variable"] = probes->front().variable;
+      j["units"] = probes->front().units;
+    } else {
+      j["variables"] = nlohmann::ordered_json::array();
+      j["units"] = nlohmann::ordered_json::array();
+      for (const Probed& pr : probes.value()) {
+        j["variables"].push_back(pr.variable);
+        j["units"].push_back(pr.units);
+      }
+    }
+    j["time"] = time;
+    j["time_label"] = timeLabel;
+    j["points"] = std::move(list);
     std::printf("%s\n", j.dump(2).c_str());
   }
   return Ok{};
@@ -119,7 +172,7 @@ Status runProbe(const ProbeCommand& cmd) {
 
 CLI::App* addProbe(CLI::App& app, ProbeCommand& cmd) {
   CLI::App* probeCmd = app.add_subcommand(
-      "probe", "A variable's value at points, sampled exactly as the renderers sample it");
+      "probe", "Variables' values at points (--var A,B,...), sampled exactly as the renderers sample them");
   addDataOptions(*probeCmd, cmd.source);
   probeCmd->add_option("--at", cmd.at, "A point LON,LAT,ALT_M (degrees, metres above sea level); repeatable");
   probeCmd->add_option("--points", cmd.points, "A CSV file of points, one LON,LAT,ALT_M per line");

@@ -1018,6 +1018,30 @@ TEST_CASE("probe: values at points, missing below the terrain, outside off the d
   CHECK(json.at("points")[1].at("status") == "missing");
   CHECK(json.at("points")[1].at("value").is_null());
   CHECK(json.at("points")[2].at("status") == "outside");
+  // Several variables at once (issue 39): each column the variable's own probe gives, in order.
+  const Run many = run(base + "--var QCLOUD,TC,U --at -74.5,30.5,3000 --at 0,0,0");
+  INFO(many.err);
+  REQUIRE(many.code == 0);
+  std::istringstream mlines(many.out);
+  std::string first, second;
+  std::getline(mlines, first);
+  std::getline(mlines, second);
+  CHECK(first.rfind(rows[0] + ",", 0) == 0);  // QCLOUD's value first, as asked alone
+  const Run tc = run(base + "--var TC --at -74.5,30.5,3000");
+  const Run u = run(base + "--var U --at -74.5,30.5,3000");
+  const auto last = [](const std::string& line) { return line.substr(line.rfind(',') + 1); };
+  CHECK(first == rows[0] + "," + last(tc.out.substr(0, tc.out.find('\n'))) + "," + last(u.out.substr(0, u.out.find('\n'))));
+  CHECK(second == "0,0,0,outside,outside,outside");
+  const Run mj = run(base + "--var QCLOUD,TC --at -74.5,30.5,3000 --json");
+  REQUIRE(mj.code == 0);
+  const auto mjson = nlohmann::json::parse(mj.out);
+  CHECK(mjson.at("variables") == nlohmann::json::array({"QCLOUD", "TC"}));
+  CHECK(mjson.at("points")[0].at("values").at("TC").get<double>() == Approx(std::stod(last(tc.out))));
+  CHECK(mjson.at("points")[0].at("status").at("QCLOUD") == "value");
+  const Run badVar = run(base + "--var QCLOUD,NOPE --at -74.5,30.5,3000");
+  CHECK(badVar.code == 2);
+  CHECK(badVar.err.find("NOPE") != std::string::npos);
+  CHECK(lineCount(badVar.err) == 1);
 }
 
 TEST_CASE("help on every command", "[cli][help]") {
