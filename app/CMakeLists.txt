@@ -10,7 +10,7 @@ add_executable(atmoglobe
   viewer/window.cpp viewer/session.cpp viewer/camera_controller.cpp viewer/path_editor.cpp
   viewer/ui_map.cpp viewer/panel/widgets.cpp
   viewer/panel/data.cpp viewer/panel/time.cpp viewer/panel/view.cpp viewer/panel/rendering.cpp viewer/panel/stats.cpp
-  viewer/panel/field.cpp viewer/panel/models.cpp)
+  viewer/panel/field.cpp viewer/panel/models.cpp viewer/panel/wind.cpp)
 target_include_directories(atmoglobe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atmoglobe PRIVATE
   atmo::scene atmo::bench atmo::reference atmo::flow atmo::data atmo::film CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json

@@ -42,6 +42,13 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
   models_ = o.globe.models;
   tubes_ = o.tubes;
   glyphs_ = o.glyphs;
+  dataExtent_ = o.dataExtent;
+  if (o.barbs) {
+    wind_.barbs = true;
+    wind_.barbSpacing = float(o.barbs->layout.spacingPx);
+    wind_.barbStyle = o.barbs->layout.style == flow::GlyphStyle::Arrows ? 1 : 0;
+  }
+  if (o.glyphs) wind_.barbLevelM = float(o.glyphs->layout().heightMeters);
   tubesK_ = o.frame.exaggeration;
   modelMinPixels_ = cmd.view.globe.modelMinPixels;
   recent_.push_back(dataSpec_);
@@ -439,6 +446,8 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   if (uimap::header("Rendering")) panelRendering(frame);
   if (uimap::header("Layers")) panelLayers(frame);
   if (uimap::header("Models")) panelModels(renderer, lookAt);
+  if (file_ && uimap::header("Wind")) panelWind(renderer, lookAt);
+  finishTracing(renderer, frame.exaggeration);
   if (uimap::header("Stats")) panelStats(renderer, gl);
   if (uimap::enabled()) mapView(frame, lookAt, camera);
   ImGui::End();
@@ -459,10 +468,18 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
     drawColorBar(frame.section->transfer, fmt::format("{} on the section", variable_), units_,
                  io.DisplaySize.x, io.DisplaySize.y,
                  (volumeBar ? 64.0f : 0.0f) + (frame.slice ? 64.0f : 0.0f));
-  if (field_ && frame.field)
+  const bool fieldBar = field_ && frame.field;
+  if (fieldBar)
     drawColorBar(field_->transfer, field_->variable, field_->units, io.DisplaySize.x,
                  io.DisplaySize.y,
                  64.0f * float(int(volumeBar) + int(frame.slice.has_value()) + int(sectionBar)));
+  if (tubes_) {  // the lines' colours (flow/tubes.hpp: the style's map over its range)
+    const flow::SceneLines& l = tubes_->lines();
+    if (auto tf = volume::TransferFunction::preset(l.style.colormap, l.style.minValue, l.style.maxValue))
+      drawColorBar(tf.value(), fmt::format("lines: {}", l.colourName), l.colourUnits, io.DisplaySize.x,
+                   io.DisplaySize.y,
+                   64.0f * float(int(volumeBar) + int(frame.slice.has_value()) + int(sectionBar) + int(fieldBar)));
+  }
 }
 
 // The view in the UI map: the camera, where the data's centre is drawn (framebuffer pixels)

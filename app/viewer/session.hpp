@@ -165,6 +165,7 @@ class ViewerSession {
   void panelRendering(scene::FrameSettings& frame);
   void panelLayers(scene::FrameSettings& frame);
   void panelModels(scene::Renderer& renderer, const geo::LookAt& lookAt);
+  void panelWind(scene::Renderer& renderer, const geo::LookAt& lookAt);
   void panelStats(scene::Renderer& renderer, const gl::GlInfo& gl);
   void startOpen(const std::string& path);
   void finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt, const geo::Camera& camera,
@@ -271,6 +272,25 @@ class ViewerSession {
   // The barbs (--barbs) and the view they were last placed for.
   std::shared_ptr<WindGlyphs> glyphs_;
   std::optional<std::tuple<geo::Camera, double, double>> glyphsView_;
+  // The Wind section (app/viewer/panel/wind.cpp): the lines it asks for, traced on a worker,
+  // and the barbs it shows.
+  struct WindPanel {
+    int seeds = 8;          // per side of the box around the target
+    int levels = 1;         // heights from the box's bottom to its top
+    float boxKm = 400.0f;   // half the box's side
+    float bottomM = 2000.0f, topM = 8000.0f;
+    float hours = 6.0f;
+    bool pathlines = false;
+    bool barbs = false;
+    float barbLevelM = 1500.0f, barbSpacing = 40.0f;
+    int barbStyle = 0;      // 0 barbs, 1 arrows
+    std::string status;
+  } wind_;
+  std::future<Result<flow::SceneLines>> tracing_;
+  void finishTracing(scene::Renderer& renderer, double exaggeration);
+  void showBarbs(scene::Renderer& renderer);
+  // Where the data lies (geographic): what the barbs' lattice covers.
+  geo::GeoExtent dataExtent_ = geo::GeoExtent::global();
   double tubesK_ = 1.0;
   // @p models and the tubes, to the renderer.
   void showModels(scene::Renderer& renderer, std::vector<globe::PlacedModel> models);

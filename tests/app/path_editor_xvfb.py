@@ -247,6 +247,18 @@ try:
         fail(f"the click at the data's centre ({lon:.3f}, {lat:.3f}) put the model at ({mlon:.3f}, {mlat:.3f})")
     click_until("header:Models", "the Models section folded", lambda m: m["state"].get("open:Models") is False)
 
+    # Streamlines from the Wind section: traced on a worker around the view's target (8 x 8
+    # seeds by default), then drawn; the section says how many.
+    click_until("header:Wind", "the Wind section",
+                lambda m: m["state"].get("open:Wind") is True and "Trace at the target" in m["items"])
+    click_until("Trace at the target", "tracing", lambda m: m["state"].get("wind_status", "") != "")
+    traced = wait_for("the lines traced", lambda m: m["state"].get("wind_status", "") not in
+                      ("", "tracing..."), seconds=120.0)
+    if traced["state"].get("lines", 0) != 64:
+        fail(f"the Wind section traced {traced['state'].get('lines')} lines "
+             f"({traced['state'].get('wind_status')!r}), expected 64")
+    click_until("header:Wind", "the Wind section folded", lambda m: m["state"].get("open:Wind") is False)
+
     # A file of 2D fields only opened from the Data section's path box: no volume, its first
     # field drawn (the path box's first click used to make ImGui assert: it shared its ID with
     # the Path section's header).
