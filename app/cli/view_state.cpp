@@ -57,6 +57,18 @@ Status saveState(const std::string& path, const ViewState& s) {
     j["field"] = field;
   }
   if (!s.models.empty()) j["models"] = s.models;
+  if (!s.streamlines.empty() || !s.trajectories.empty() || !s.barbs.empty()) {
+    json wind = json::object();
+    if (!s.streamlines.empty()) wind["streamlines"] = s.streamlines;
+    if (!s.trajectories.empty()) wind["trajectories"] = s.trajectories;
+    if (!s.streamlines.empty() || !s.trajectories.empty()) wind["hours"] = s.lineHours;
+    if (!s.barbs.empty()) {
+      wind["barbs"] = s.barbs;
+      wind["barb_style"] = s.barbStyle;
+      wind["barb_spacing_px"] = s.barbSpacing;
+    }
+    j["wind"] = wind;
+  }
   return io::writeFileAtomic(path, j.dump(2) + "\n");
 }
 
@@ -138,6 +150,15 @@ Result<ViewState> loadState(const std::string& path) {
     s.layers = j.value("layers", s.layers);
     readSurfaces(j, s);
     if (j.contains("models")) s.models = j.at("models").get<std::vector<std::string>>();
+    if (j.contains("wind")) {
+      const json& w = j.at("wind");
+      s.streamlines = w.value("streamlines", s.streamlines);
+      s.trajectories = w.value("trajectories", s.trajectories);
+      s.lineHours = w.value("hours", s.lineHours);
+      s.barbs = w.value("barbs", s.barbs);
+      s.barbStyle = w.value("barb_style", s.barbStyle);
+      s.barbSpacing = w.value("barb_spacing_px", s.barbSpacing);
+    }
     if (j.contains("transfer_function")) s.transferJson = j.at("transfer_function").dump();
     if (j.contains("quality")) {
       const json& q = j.at("quality");
@@ -198,6 +219,16 @@ void applyState(const ViewState& s, const CLI::App& c, ViewOptionsText& t) {
     if (unset("--field-opacity")) t.volume.fieldOpacity = s.fieldOpacity, filled("--field-opacity");
   }
   if (unset("--model") && !s.models.empty()) t.globe.models = s.models, filled("--model");
+  if (unset("--streamlines") && unset("--trajectories") && (!s.streamlines.empty() || !s.trajectories.empty())) {
+    t.lines.streamlines = s.streamlines, t.lines.trajectories = s.trajectories;
+    filled(s.streamlines.empty() ? "--trajectories" : "--streamlines");
+    if (unset("--line-hours")) t.lines.hours = s.lineHours, filled("--line-hours");
+  }
+  if (unset("--barbs") && !s.barbs.empty()) {
+    t.lines.barbs = s.barbs, filled("--barbs");
+    if (unset("--barb-style")) t.lines.barbStyle = s.barbStyle, filled("--barb-style");
+    if (unset("--barb-spacing")) t.lines.barbSpacing = s.barbSpacing, filled("--barb-spacing");
+  }
   if (unset("--section") && !s.section.empty()) {
     t.volume.section = s.section, filled("--section");
     if (unset("--section-tf")) t.volume.sectionTf = s.sectionTf, filled("--section-tf");

@@ -43,6 +43,11 @@ struct ViewState {
   std::string fieldRange;             // --field-range "MIN,MAX"
   double fieldOpacity = 1.0;          // --field-opacity
   std::vector<std::string> models;    // --model texts (FILE@LON,LAT,ALT_M,HEADING,PITCH,ROLL,SCALE)
+  std::string streamlines, trajectories;  // --streamlines / --trajectories seeds; empty: none
+  double lineHours = 6.0;                 // --line-hours
+  std::string barbs;                      // --barbs' level; empty: none
+  std::string barbStyle = "barbs";        // --barb-style
+  double barbSpacing = 40.0;              // --barb-spacing
 };
 
 /** Writes @p state atomically as JSON. */

@@ -49,6 +49,11 @@ ViewerSession::ViewerSession(const ViewOptions& o, const ViewCommand& cmd)
     wind_.barbStyle = o.barbs->layout.style == flow::GlyphStyle::Arrows ? 1 : 0;
   }
   if (o.glyphs) wind_.barbLevelM = float(o.glyphs->layout().heightMeters);
+  if (o.tubes) {
+    wind_.seedsText = o.lines->pathlines ? cmd.view.lines.trajectories : cmd.view.lines.streamlines;
+    wind_.drawnPathlines = o.lines->pathlines;
+    wind_.drawnHours = cmd.view.lines.hours;
+  }
   tubesK_ = o.frame.exaggeration;
   modelMinPixels_ = cmd.view.globe.modelMinPixels;
   recent_.push_back(dataSpec_);
@@ -451,7 +456,11 @@ void ViewerSession::drawPanel(scene::Renderer& renderer, scene::FrameSettings& f
   if (uimap::header("Stats")) panelStats(renderer, gl);
   if (uimap::enabled()) mapView(frame, lookAt, camera);
   ImGui::End();
+  drawColourBars(frame);
+}
 
+void ViewerSession::drawColourBars(const scene::FrameSettings& frame) const {
+  const ImGuiIO& io = ImGui::GetIO();
   const bool volumeBar = hasTf_ && frame.layers.has(scene::Layer::Volume);
   if (volumeBar) drawColorBar(tf_, variable_, units_, io.DisplaySize.x, io.DisplaySize.y);
   if (frame.slice)
@@ -915,6 +924,15 @@ ViewState ViewerSession::state(const geo::LookAt& lookAt, const scene::FrameSett
   }
   for (const globe::PlacedModel& m : models_)  // what is drawn: a hidden model is not kept
     if (m.visible && m.model) s.models.push_back(globe::formatModelOption(m.model->path, m.placement));
+  if (tubes_ && !wind_.seedsText.empty()) {
+    (wind_.drawnPathlines ? s.trajectories : s.streamlines) = wind_.seedsText;
+    s.lineHours = wind_.drawnHours;
+  }
+  if (glyphs_) {
+    s.barbs = fmt::format("{}", glyphs_->layout().heightMeters);
+    s.barbStyle = glyphs_->layout().style == flow::GlyphStyle::Arrows ? "arrows" : "barbs";
+    s.barbSpacing = glyphs_->layout().spacingPx;
+  }
   if (frame.section && frame.section->points.size() >= 2) {
     s.section = volume::formatSectionPoints(frame.section->points);
     s.sectionTf = frame.section->transfer.colormapName();

@@ -166,6 +166,9 @@ class ViewerSession {
   void panelLayers(scene::FrameSettings& frame);
   void panelModels(scene::Renderer& renderer, const geo::LookAt& lookAt);
   void panelWind(scene::Renderer& renderer, const geo::LookAt& lookAt);
+  // The colour bars over the picture: the volume's, the slice's, the section's, the 2D field's
+  // and the lines', stacked from the bottom.
+  void drawColourBars(const scene::FrameSettings& frame) const;
   void panelStats(scene::Renderer& renderer, const gl::GlInfo& gl);
   void startOpen(const std::string& path);
   void finishOpen(scene::FrameSettings& frame, geo::LookAt& lookAt, const geo::Camera& camera,
@@ -285,6 +288,10 @@ class ViewerSession {
     float barbLevelM = 1500.0f, barbSpacing = 40.0f;
     int barbStyle = 0;      // 0 barbs, 1 arrows
     std::string status;
+    // The lines drawn, as a state file keeps them: their seeds' text, kind and hours.
+    std::string seedsText;
+    bool drawnPathlines = false;
+    double drawnHours = 6.0;
   } wind_;
   std::future<Result<flow::SceneLines>> tracing_;
   void finishTracing(scene::Renderer& renderer, double exaggeration);

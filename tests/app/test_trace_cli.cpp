@@ -199,14 +199,27 @@ TEST_CASE("render draws streamlines as tubes, merged by depth with the volume, a
 TEST_CASE("the viewer draws streamlines, and bad lines options stop it first", "[cli][trace][window]") {
   const char* display = std::getenv("DISPLAY");  // scripts/test.sh starts Xvfb; no skip
   if (display == nullptr || *display == '\0') FAIL("this test needs an X display");
-  const auto shot = scratch() / "lines_view.png";
+  const auto shot = scratch() / "lines_view.png", state = scratch() / "lines_state.json";
+  std::filesystem::remove(state);
   const Run v = run("view synthetic:isabel --grid 60x60x20 --size 320x180 --vscale 20 --frames 3 "
                     "--camera=-72,27,1500,20,-45 --streamlines 'line:-78,26,2000;-66,30,2000:8' "
-                    "--screenshot '" + shot.string() + "'");
+                    "--line-hours 2 --barbs 850hPa --barb-style arrows --screenshot '" + shot.string() +
+                    "' --save-state '" + state.string() + "'");
   INFO(v.err);
   REQUIRE(v.code == 0);
   CHECK(v.err.find("streamlines: 8 lines") != std::string::npos);
   REQUIRE(std::filesystem::exists(shot));
+  // The state keeps the lines and the barbs; render draws them again from it alone.
+  const std::string text = slurp(state);
+  INFO(text);
+  CHECK(text.find("\"streamlines\": \"line:-78,26,2000;-66,30,2000:8\"") != std::string::npos);
+  CHECK(text.find("\"barb_style\": \"arrows\"") != std::string::npos);
+  const Run again = run("render --state '" + state.string() + "' --size 320x180 --out '" +
+                        (scratch() / "lines_from_state.png").string() + "'");
+  INFO(again.err);
+  CHECK(again.code == 0);
+  CHECK(again.err.find("streamlines: 8 lines") != std::string::npos);
+  CHECK(again.err.find("barbs: arrows at 1457 m") != std::string::npos);
   // Bad lines options stop the window before it opens: one line, exit 2.
   const Run bad = run("view synthetic:isabel --grid 20x20x5 --frames 1 --streamlines '10,10,1000'");
   CHECK(bad.code == 2);

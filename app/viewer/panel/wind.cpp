@@ -47,6 +47,12 @@ void ViewerSession::panelWind(scene::Renderer& renderer, const geo::LookAt& look
                        w.levels, double(w.bottomM), double(std::max(w.topM, w.bottomM)));
     r.pathlines = w.pathlines;
     r.trace.durationSeconds = double(w.hours) * 3600.0;
+    const auto& a = r.seeds.front(), &b = r.seeds.back();
+    w.seedsText = fmt::format("box:{:.6f},{:.6f},{:.1f};{:.6f},{:.6f},{:.1f}:{}x{}x{}", geo::degrees(a.longitudeRadians),
+                              geo::degrees(a.latitudeRadians), double(w.bottomM), geo::degrees(b.longitudeRadians),
+                              geo::degrees(b.latitudeRadians), double(std::max(w.topM, w.bottomM)), w.seeds, w.seeds, w.levels);
+    w.drawnPathlines = w.pathlines;
+    w.drawnHours = double(w.hours);
     if (tubes_) r.tubeKm = tubes_->lines().style.radiusMeters / 1000.0;  // the radius kept
     tracing_ = std::async(std::launch::async, [file = file_, r, t = time_] {
       return flow::traceSceneLines(file, r, t);
