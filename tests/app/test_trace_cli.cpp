@@ -157,6 +157,28 @@ TEST_CASE("trace's bad inputs: one line, exit 2 or 1, nothing written", "[cli][t
     CHECK(lineCount(r.err) == 1);
     CHECK_FALSE(std::filesystem::exists(out));
   }
+  // A CF file whose upward wind lies on other levels than its horizontal wind
+  // (tests/data/netcdf/staggered_wind.cdl): named, it is refused in one line; found by its
+  // standard name, it is left out and the lines keep their height (10 and 5 m/s for 6 h:
+  // 216 km east, 108 km north, at 21.5°N).
+  const auto staggered = scratch() / "staggered_wind.nc";
+  REQUIRE(std::system(("ncgen -4 -o '" + staggered.string() + "' '" ATMO_SOURCE_DIR
+                       "/tests/data/netcdf/staggered_wind.cdl'").c_str()) == 0);
+  const Run w = run("trace '" + staggered.string() + "' --seeds '-79.5,20.5,2000' --wind u,v,w" + to);
+  CHECK(w.code == 2);
+  CHECK(w.err.find("variable 'w' lies on another grid") != std::string::npos);
+  CHECK(lineCount(w.err) == 1);
+  CHECK_FALSE(std::filesystem::exists(out));
+  const Run uv = run("trace '" + staggered.string() + "' --seeds '-79.5,20.5,2000' --log-level warn" + to);
+  REQUIRE(uv.code == 0);
+  const auto rows = lines(slurp(out));
+  CHECK(rows.front() == "line,t_s,lon,lat,alt_m,u,v,end");
+  const auto last = cells(rows.back());
+  CHECK(std::stod(last[1]) == Approx(6 * 3600.0));
+  CHECK(std::stod(last[2]) == Approx(-79.5 + 2.0824).margin(0.01));
+  CHECK(std::stod(last[3]) == Approx(20.5 + 0.9710).margin(0.01));
+  CHECK(std::stod(last[4]) == Approx(2000.0));
+  std::filesystem::remove(out);
 }
 
 TEST_CASE("render draws streamlines as tubes, merged by depth with the volume, as the reference does",
