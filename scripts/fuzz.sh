@@ -24,8 +24,13 @@ runs=${1:-10000000}
 targets=${FUZZ_TARGETS:-classic_header netcdf netcdf_classic netcdf4 isabel_raw json gltf view_state}
 workers=${FUZZ_WORKERS:-1}
 if [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
+# FUZZ_CFLAGS (scripts/test.sh's short runs): the targets built with these optimisation flags
+# instead of RelWithDebInfo's, in their own folder.
+flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo)
+[ -n "${FUZZ_CFLAGS:-}" ] && flags=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=$FUZZ_CFLAGS"
+                                    "-DCMAKE_C_FLAGS_RELEASE=$FUZZ_CFLAGS")
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  CC=clang-14 CXX=clang++-14 cmake -S "$ATMO_ROOT" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  CC=clang-14 CXX=clang++-14 cmake -S "$ATMO_ROOT" -B "$build" "${flags[@]}" \
     -DATMO_FUZZ=ON -DATMO_WERROR=OFF -DATMO_BUILD_TESTS=OFF >/dev/null
 else
   cmake "$build" >/dev/null  # a target added since the folder was made

@@ -17,7 +17,10 @@ echo "test.sh: the tests took $((SECONDS - phase)) s"
 phase=$SECONDS
 
 # A short, seeded run of each fuzz target (docs/RELIABILITY.md, "Fuzzing"): the same inputs
-# every time, about 40 s of runs in all; the long campaign is scripts/fuzz.sh on its own.
+# every time, about 40 s of runs in all; the long campaign is scripts/fuzz.sh on its own. Built
+# at -O1 with line tables only, in their own folder: 30 s less to build than RelWithDebInfo,
+# the runs as fast (measured, session 34), the reports still with file and line.
+export ATMO_FUZZ_BUILD="$ATMO_ROOT/build-fuzz-ci" FUZZ_CFLAGS="-O1 -gline-tables-only"
 FUZZ_SEED=1 FUZZ_TARGETS="classic_header json gltf" "$ATMO_ROOT/scripts/fuzz.sh" 50000
 FUZZ_SEED=1 FUZZ_TARGETS="isabel_raw" "$ATMO_ROOT/scripts/fuzz.sh" 10000
 FUZZ_SEED=1 FUZZ_TARGETS="netcdf" "$ATMO_ROOT/scripts/fuzz.sh" 250
