@@ -161,6 +161,8 @@ Status loadLines(ViewOptions& o) {
   const double step = o.loaded ? o.loaded->time : o.volume.time;
   auto traced = flow::traceSceneLines(data, *o.lines, step);
   if (!traced) return traced.error();
+  if (!traced->windLeftOut.empty())
+    spdlog::warn("{}: no upward wind, the lines keep their height", traced->windLeftOut);
   std::size_t points = 0;
   for (const auto& l : traced->sampled.lines) points += l.points.size();
   spdlog::info("{}: {} lines, {} points, coloured by {} ({:.3g}..{:.3g} {}), tubes {:.1f} km",

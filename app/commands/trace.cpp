@@ -145,6 +145,7 @@ Status runTrace(const TraceCommand& cmd) {
   for (const auto& w : d->warnings()) spdlog::warn("{}", w);
   auto windNames = flow::findWind(*d, cmd.wind);
   if (!windNames) return windNames.error();
+  if (!windNames->leftOut.empty()) spdlog::warn("{}: no upward wind, the lines keep their height", windNames->leftOut);
   for (const std::string& v : splitList(cmd.sample, ','))
     if (auto found = d->variable(v); !v.empty() && !found)
       return makeUsageError("--sample: " + found.error().message);

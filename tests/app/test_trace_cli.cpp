@@ -171,6 +171,8 @@ TEST_CASE("trace's bad inputs: one line, exit 2 or 1, nothing written", "[cli][t
   CHECK_FALSE(std::filesystem::exists(out));
   const Run uv = run("trace '" + staggered.string() + "' --seeds '-79.5,20.5,2000' --log-level warn" + to);
   REQUIRE(uv.code == 0);
+  CHECK(uv.err.find("variable 'w' lies on another grid") != std::string::npos);  // said, as a warning
+  CHECK(uv.err.find("no upward wind, the lines keep their height") != std::string::npos);
   const auto rows = lines(slurp(out));
   CHECK(rows.front() == "line,t_s,lon,lat,alt_m,u,v,end");
   const auto last = cells(rows.back());

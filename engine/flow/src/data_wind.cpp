@@ -77,6 +77,20 @@ std::optional<std::array<const data::Variable*, 3>> foundWind(const data::Datase
 
 }  // namespace
 
+namespace {
+
+// An upward wind (W, wa or w) the file has but the dataset refuses (another grid: not among
+// its variables, so not found by standard name either): why, in the dataset's words; empty
+// where there is none.
+std::string upwardLeftOut(const data::Dataset& d) {
+  for (const char* name : {"W", "wa", "w"})
+    if (auto v = d.variable(name); !v && v.error().message.find(": no variable '") == std::string::npos)
+      return v.error().message;
+  return {};
+}
+
+}  // namespace
+
 Result<WindVariables> findWind(const data::Dataset& d, const std::string& given,
                                const std::string& option) {
   std::array<const data::Variable*, 3> vars{};
@@ -103,7 +117,8 @@ Result<WindVariables> findWind(const data::Dataset& d, const std::string& given,
     if (v)
       if (auto s = checkUnits(*v, option); !s) return s.error();
   return WindVariables{vars[0]->name, vars[1]->name, vars[2] ? vars[2]->name : std::string(),
-                       gridRelativeWind(d, *vars[0])};
+                       gridRelativeWind(d, *vars[0]),
+                       given.empty() && !vars[2] ? upwardLeftOut(d) : std::string()};
 }
 
 Status checkSeeds(WindField& wind, const std::vector<geo::Cartographic>& seeds, double t,

@@ -234,6 +234,7 @@ Result<SceneLines> traceSceneLines(std::shared_ptr<const data::Dataset> d,
   auto sampled = sampleAlong(d, std::move(lines.value()), columns, start, !r.pathlines);
   if (!sampled) return sampled.error();
   SceneLines out;
+  out.windLeftOut = names->leftOut;
   out.colourValues = colourValues(sampled.value(), r.colourBy.empty());
   out.colourName = r.colourBy.empty() ? "wind speed" : r.colourBy;
   out.colourUnits = r.colourBy.empty() ? "m/s" : sampled->units.front();

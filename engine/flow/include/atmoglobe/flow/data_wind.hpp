@@ -29,6 +29,9 @@ struct WindVariables {
    * Lambert or polar stereographic lattice, CF's grid_eastward_wind and x_wind, a rotated
    * pole's winds); they are turned to the ground's east and north at each point. */
   bool gridRelative = false;
+  /** @brief Found, not named: an upward wind the data has but does not serve on the
+   * horizontal wind's grid, left out (the lines keep their height), in words; else empty. */
+  std::string leftOut;
 };
 
 /**

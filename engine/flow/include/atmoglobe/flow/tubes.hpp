@@ -59,6 +59,8 @@ struct SceneLines {
   std::vector<double> colourValues;  ///< per point
   std::string colourName, colourUnits;
   TubeStyle style;
+  /** @brief The upward wind found but left out (WindVariables::leftOut), for the log. */
+  std::string windLeftOut;
 };
 
 /** @brief Traces @p request's lines through @p dataset's wind from its (fractional) @p step and
