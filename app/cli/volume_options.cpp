@@ -207,14 +207,26 @@ Status resolveTime(volume::VolumeRequest& request, const data::Dataset& dataset)
   return Ok{};
 }
 
-Result<volume::LoadedVolume> openAndLoad(const std::string& data, const data::OpenOptions& open,
-                                         volume::VolumeRequest request) {
+Result<std::shared_ptr<const data::Dataset>> openLogged(const std::string& data,
+                                                       const data::OpenOptions& open) {
   auto dataset = data::openDataset(data, open);
   if (!dataset) return dataset.error();
   for (const auto& w : dataset.value()->warnings()) spdlog::warn("{}", w);
-  resolveVariable(request, *dataset.value());
-  if (auto s = resolveTime(request, *dataset.value()); !s) return s.error();
-  return volume::loadVolume(std::shared_ptr<const data::Dataset>(std::move(dataset.value())), request);
+  return std::shared_ptr<const data::Dataset>(std::move(dataset.value()));
+}
+
+Result<volume::LoadedVolume> loadFrom(std::shared_ptr<const data::Dataset> dataset,
+                                      volume::VolumeRequest request) {
+  resolveVariable(request, *dataset);
+  if (auto s = resolveTime(request, *dataset); !s) return s.error();
+  return volume::loadVolume(std::move(dataset), request);
+}
+
+Result<volume::LoadedVolume> openAndLoad(const std::string& data, const data::OpenOptions& open,
+                                         volume::VolumeRequest request) {
+  auto dataset = openLogged(data, open);
+  if (!dataset) return dataset.error();
+  return loadFrom(std::move(dataset.value()), std::move(request));
 }
 
 Result<volume::SectionRequest> parseSectionRequest(const std::string& points, const std::string& tf,

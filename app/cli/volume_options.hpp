@@ -76,6 +76,13 @@ Status resolveTime(volume::VolumeRequest& request, const data::Dataset& dataset)
  * value. */
 Result<volume::LoadedVolume> openAndLoad(const std::string& data, const data::OpenOptions& open,
                                          volume::VolumeRequest request);
+/** openAndLoad's halves, for a command that loads several variables of one opening (probe) or
+ * samples the data itself (trace): DATA opened, its warnings logged; @p request loaded from an
+ * open dataset, its variable and time resolved. */
+Result<std::shared_ptr<const data::Dataset>> openLogged(const std::string& data,
+                                                       const data::OpenOptions& open);
+Result<volume::LoadedVolume> loadFrom(std::shared_ptr<const data::Dataset> dataset,
+                                      volume::VolumeRequest request);
 /** The open options of DATA (the synthetic grid), from --grid. */
 Result<data::OpenOptions> parseOpenOptions(const std::string& gridText, bool resample = false);
 

@@ -12,7 +12,6 @@
 #include "atmoglobe/core/parse.hpp"
 #include "atmoglobe/geo/earth.hpp"
 #include "atmoglobe/reference/reference_renderer.hpp"
-#include "atmoglobe/volume/volume_source.hpp"
 #include "cli/command_line.hpp"
 #include "cli/options.hpp"
 #include "cli/points.hpp"
@@ -76,10 +75,9 @@ struct Probed {
 Result<std::vector<Probed>> loadProbes(const ProbeCommand& cmd, std::string& timeLabel, double& time) {
   auto open = parseOpenOptions(cmd.source.grid, cmd.source.resample);
   if (!open) return asUsage(open.error());
-  auto opened = data::openDataset(cmd.source.data, open.value());
+  auto opened = openLogged(cmd.source.data, open.value());
   if (!opened) return opened.error();
-  for (const auto& w : opened.value()->warnings()) spdlog::warn("{}", w);
-  std::shared_ptr<const data::Dataset> d(std::move(opened.value()));
+  const std::shared_ptr<const data::Dataset> d = std::move(opened.value());
   std::vector<std::string> names = splitList(cmd.source.variable, ',');
   if (cmd.source.variable.empty()) names = {""};
   std::vector<Probed> out;
@@ -91,9 +89,7 @@ Result<std::vector<Probed>> loadProbes(const ProbeCommand& cmd, std::string& tim
     text.grid = cmd.source.grid;
     auto request = parseVolumeOptions(text);
     if (!request) return asUsage(request.error());
-    resolveVariable(request.value(), *d);
-    if (auto s = resolveTime(request.value(), *d); !s) return s.error();
-    auto loaded = volume::loadVolume(d, request.value());
+    auto loaded = loadFrom(d, std::move(request.value()));
     if (!loaded) return loaded.error();
     if (out.empty()) {
       timeLabel = loaded->timeLabel;

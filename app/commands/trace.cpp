@@ -139,10 +139,9 @@ Status runTrace(const TraceCommand& cmd) {
     return asUsage(s.error());
   auto open = parseOpenOptions(cmd.source.grid, cmd.source.resample);
   if (!open) return asUsage(open.error());
-  auto opened = data::openDataset(cmd.source.data, open.value());
+  auto opened = openLogged(cmd.source.data, open.value());
   if (!opened) return opened.error();
-  std::shared_ptr<const data::Dataset> d(std::move(opened.value()));
-  for (const auto& w : d->warnings()) spdlog::warn("{}", w);
+  const std::shared_ptr<const data::Dataset> d = std::move(opened.value());
   auto windNames = flow::findWind(*d, cmd.wind);
   if (!windNames) return windNames.error();
   if (!windNames->leftOut.empty()) spdlog::warn("{}: no upward wind, the lines keep their height", windNames->leftOut);

@@ -70,7 +70,6 @@ class StepSamples {
 
  private:
   struct Step;
-  std::size_t stepBefore(double t) const;
   std::shared_ptr<const data::Dataset> dataset_;
   std::vector<std::string> variables_;
   std::map<std::size_t, std::unique_ptr<Step>> steps_;
